@@ -1,0 +1,142 @@
+#include "fivebar/model/robot_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace fivebar::model {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+void require(bool ok, const std::string& field, const std::string& what) {
+  if (!ok) throw ModelError(field + ": " + what);
+}
+
+void require_positive(double value, const std::string& field) {
+  require(std::isfinite(value), field, "must be a finite number");
+  require(value > 0.0, field, "must be positive");
+}
+
+void require_non_negative(double value, const std::string& field) {
+  require(std::isfinite(value), field, "must be a finite number");
+  require(value >= 0.0, field, "must not be negative");
+}
+
+void validate_constraints(const ConstraintSet& set, const std::string& prefix) {
+  require_positive(set.max_velocity, prefix + ".max_velocity");
+  require_positive(set.max_acceleration_kinematic, prefix + ".max_acceleration_kinematic");
+  require_positive(set.max_acceleration_dynamic, prefix + ".max_acceleration_dynamic");
+  require_positive(set.max_jerk, prefix + ".max_jerk");
+  require_positive(set.max_torque, prefix + ".max_torque");
+}
+
+ConstraintSet constraint_set(double velocity, double accel_kinematic, double accel_dynamic,
+                             double jerk, double torque) {
+  return {velocity, accel_kinematic, accel_dynamic, jerk, torque};
+}
+
+}  // namespace
+
+void RobotModel::validate() const {
+  require(!name.empty(), "name", "must not be empty");
+  require_positive(geometry.proximal_1, "geometry.proximal_1");
+  require_positive(geometry.distal_2, "geometry.distal_2");
+  require_positive(geometry.proximal_3, "geometry.proximal_3");
+  require_positive(geometry.distal_4, "geometry.distal_4");
+  require_positive(geometry.base_distance, "geometry.base_distance");
+
+  // The chain closes when some distance |A1 A2| is reachable by both the proximal links and the
+  // distal pair: [max(0, d - l1 - l3, |l1 - l3| - d), d + l1 + l3] meets [|l2 - l4|, l2 + l4].
+  const auto& g = geometry;
+  const double elbow_min =
+      std::max({0.0, g.base_distance - g.proximal_1 - g.proximal_3,
+                std::abs(g.proximal_1 - g.proximal_3) - g.base_distance});
+  const double elbow_max = g.base_distance + g.proximal_1 + g.proximal_3;
+  const double distal_min = std::abs(g.distal_2 - g.distal_4);
+  const double distal_max = g.distal_2 + g.distal_4;
+  require(elbow_min <= distal_max && distal_min <= elbow_max, "geometry",
+          "the links cannot close the chain (no elbow distance reachable by both sides)");
+
+  static constexpr std::array<const char*, 4> kLinkNames{"links.proximal_1", "links.distal_2",
+                                                         "links.proximal_3", "links.distal_4"};
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const std::string prefix = kLinkNames[i];
+    require_positive(links[i].mass, prefix + ".mass");
+    require(std::isfinite(links[i].com_x), prefix + ".com_x", "must be a finite number");
+    require(std::isfinite(links[i].com_y), prefix + ".com_y", "must be a finite number");
+    require_non_negative(links[i].inertia_zz, prefix + ".inertia_zz");
+  }
+  require_non_negative(rotor_inertia, "rotor_inertia");
+  require_positive(peak_torque, "peak_torque");
+
+  const auto& lim = interference;
+  require_positive(lim.link_width, "interference.link_width");
+  require_non_negative(lim.min_proximal_gap, "interference.min_proximal_gap");
+  for (const auto& [value, field] :
+       {std::pair{lim.restricted_angle_min, "interference.restricted_angle_min_deg"},
+        std::pair{lim.distal_angle_min, "interference.distal_angle_min_deg"},
+        std::pair{lim.distal_angle_max, "interference.distal_angle_max_deg"},
+        std::pair{lim.restricted_angle_max, "interference.restricted_angle_max_deg"}}) {
+    require(std::isfinite(value) && value >= 0.0 && value <= std::numbers::pi, field,
+            "must lie in [0, 180] degrees");
+  }
+  require(lim.restricted_angle_min <= lim.distal_angle_min, "interference.restricted_angle_min_deg",
+          "limits inverted: must not exceed distal_angle_min_deg");
+  require(lim.distal_angle_min < lim.distal_angle_max, "interference.distal_angle_min_deg",
+          "limits inverted: must be below distal_angle_max_deg");
+  require(lim.distal_angle_max <= lim.restricted_angle_max, "interference.restricted_angle_max_deg",
+          "limits inverted: must not be below distal_angle_max_deg");
+
+  validate_constraints(planning, "constraints.planning");
+  validate_constraints(robot, "constraints.robot");
+  validate_constraints(restricted, "constraints.restricted");
+  require(!working_modes.empty(), "working_modes", "must name at least one working mode");
+}
+
+bool RobotModel::allows(WorkingMode mode) const {
+  return std::find(working_modes.begin(), working_modes.end(), mode) != working_modes.end();
+}
+
+double RobotModel::arm_reach(int arm) const { return proximal(arm) + distal(arm); }
+
+RobotModel dextar() {
+  RobotModel robot;
+  robot.name = "dextar";
+  robot.geometry = {0.230, 0.230, 0.230, 0.230, 0.275};
+  robot.links = {LinkDynamics{0.838, 0.09163, 0.0, 0.00694},
+                 LinkDynamics{0.43309048, 0.09860, 0.0, 0.00306266},
+                 LinkDynamics{0.838, 0.09163, 0.0, 0.00694},
+                 LinkDynamics{0.51444, 0.12294, 0.00011, 0.00423}};
+  robot.interference = {0.040, 0.040, 35.0 * kDeg, 145.0 * kDeg, 18.0 * kDeg, 162.0 * kDeg};
+  robot.planning = constraint_set(52.0, 220.0, 500.0, 60000.0, 20.0);
+  robot.robot = constraint_set(52.0, 240.0, 1000.0, 60000.0, 22.0);
+  robot.restricted = constraint_set(52.0, 10.0, 10.0, 60000.0, 1.0);
+  return robot;
+}
+
+RobotModel rp5ah() {
+  RobotModel robot = dextar();
+  robot.name = "rp5ah";
+  robot.geometry = {0.200, 0.260, 0.200, 0.260, 0.170};
+  // Not published: DexTAR's links scaled by length (mass ~ l, centre ~ l, inertia ~ m l^2),
+  // rounded to four digits.
+  robot.links = {LinkDynamics{0.7287, 0.07968, 0.0, 0.004563},
+                 LinkDynamics{0.4896, 0.1115, 0.0, 0.004424},
+                 LinkDynamics{0.7287, 0.07968, 0.0, 0.004563},
+                 LinkDynamics{0.5815, 0.1390, 0.000124, 0.006111}};
+  robot.working_modes = {WorkingMode::MinusPlus};
+  return robot;
+}
+
+std::vector<std::string> builtin_robot_names() { return {"dextar", "rp5ah"}; }
+
+RobotModel resolve_robot(const std::string& name_or_path) {
+  if (name_or_path == "dextar") return dextar();
+  if (name_or_path == "rp5ah") return rp5ah();
+  if (std::filesystem::exists(name_or_path)) return load_robot(name_or_path);
+  throw ModelError("unknown robot '" + name_or_path +
+                   "': not a built-in robot (dextar, rp5ah) nor an existing file");
+}
+
+}  // namespace fivebar::model

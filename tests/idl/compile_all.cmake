@@ -1,0 +1,15 @@
+# Compiles every idl/**/*.idl with idlc into OUT_DIR; fails on the first file that does not compile.
+file(GLOB_RECURSE idl_files RELATIVE ${IDL_DIR} ${IDL_DIR}/*.idl)
+if(NOT idl_files)
+  message(FATAL_ERROR "no IDL file under ${IDL_DIR}")
+endif()
+file(REMOVE_RECURSE ${OUT_DIR})
+file(MAKE_DIRECTORY ${OUT_DIR})
+foreach(idl ${idl_files})
+  execute_process(COMMAND ${IDLC} -I ${IDL_DIR} -o ${OUT_DIR} ${IDL_DIR}/${idl}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "idlc failed on ${idl}:\n${out}${err}")
+  endif()
+  message(STATUS "idlc: ${idl} ok")
+endforeach()

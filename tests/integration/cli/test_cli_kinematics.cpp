@@ -1,0 +1,90 @@
+// `fivebar ik`, `fivebar dk`, `--help` and `--version`, run as a person would run them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "../../support/run_command.hpp"
+
+namespace {
+
+using fivebar::test::run_command;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+std::string cli(const std::string& arguments) { return std::string(FIVEBAR_CLI) + " " + arguments; }
+
+TEST(CliIk, JsonHasOneSolutionPerModeInRadians) {
+  const auto result = run_command(cli("ik 0 330 --mm --deg --json"));
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const auto doc = nlohmann::json::parse(result.out);
+  ASSERT_EQ(doc["solutions"].size(), 4u);
+  for (const auto& solution : doc["solutions"]) {
+    const std::string mode = solution["mode"];
+    if (mode == "-+") {
+      EXPECT_NEAR(solution["q"][0].get<double>(), 106.378 * kDeg, 1e-5);
+      EXPECT_NEAR(solution["q"][1].get<double>(), 73.622 * kDeg, 1e-5);
+      EXPECT_TRUE(solution["valid"].get<bool>());
+      EXPECT_EQ(solution["state"], "free");
+    }
+    if (mode == "+-") {
+      EXPECT_FALSE(solution["valid"].get<bool>());
+    }
+  }
+}
+
+TEST(CliIk, OutOfReachGivesNoSolution) {
+  const auto result = run_command(cli("ik 0 2 --json"));
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_TRUE(nlohmann::json::parse(result.out)["solutions"].empty());
+}
+
+TEST(CliDk, JsonGivesThePointModeAndVerdict) {
+  const auto result = run_command(cli("dk 106.378 73.622 --deg --json"));
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const auto doc = nlohmann::json::parse(result.out);
+  EXPECT_NEAR(doc["assembly_positive"]["x"].get<double>(), 0.0, 1e-4);
+  EXPECT_NEAR(doc["assembly_positive"]["y"].get<double>(), 0.330, 1e-4);
+  EXPECT_EQ(doc["mode"], "-+");
+  EXPECT_NEAR(doc["distal_angle"].get<double>(), 123.23 * kDeg, 1e-3);
+  EXPECT_NEAR(doc["proximal_gap"].get<double>(), 0.275, 1e-3);
+  EXPECT_EQ(doc["state"], "free");
+}
+
+TEST(CliDk, DisassembledGivesNull) {
+  const auto result = run_command(cli("dk 3.14159 0 --json"));
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const auto doc = nlohmann::json::parse(result.out);
+  EXPECT_TRUE(doc["assembly_positive"].is_null());
+  EXPECT_EQ(doc["state"], "blocked");
+  EXPECT_EQ(doc["reason"], "disassembled");
+}
+
+TEST(CliDk, RobotFromFile) {
+  const auto result =
+      run_command(cli("dk 1.0 2.0 --json --robot " FIVEBAR_SOURCE_DIR "/deploy/robots/rp5ah.yaml"));
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_TRUE(nlohmann::json::parse(result.out).contains("mode"));
+}
+
+TEST(CliErrors, BadArgumentsExitWithStatusTwo) {
+  for (const char* arguments : {"ik abc 3", "ik 1", "dk 1 nan", "ik 0 0.3 --robot nosuch",
+                                "frobnicate", "ik 0 0.3 --unknown", "bench nosuchsuite"}) {
+    const auto result = run_command(cli(arguments));
+    EXPECT_EQ(result.exit_code, 2) << arguments;
+    EXPECT_FALSE(result.err.empty()) << arguments;
+    EXPECT_TRUE(result.out.empty() || result.out.find('{') == std::string::npos) << arguments;
+  }
+}
+
+TEST(CliHelp, ListsCommandsAndVersionNamesCommit) {
+  const auto help = run_command(cli("--help"));
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("ik"), std::string::npos);
+  EXPECT_NE(help.out.find("dk"), std::string::npos);
+  const auto version = run_command(cli("--version"));
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_NE(version.out.find("commit"), std::string::npos);
+}
+
+}  // namespace

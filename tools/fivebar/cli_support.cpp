@@ -1,0 +1,34 @@
+#include "fivebar/cli_support.hpp"
+
+#include <iostream>
+#include <numbers>
+
+namespace fivebar::cli {
+
+double Units::angle_in(double value) const {
+  return degrees ? value * std::numbers::pi / 180.0 : value;
+}
+
+double Units::angle_out(double radians) const {
+  return degrees ? radians * 180.0 / std::numbers::pi : radians;
+}
+
+void add_common_options(CLI::App& command, CommonOptions& options) {
+  command.add_option("--robot", options.robot, "dextar, rp5ah or a robot YAML file")
+      ->capture_default_str();
+  command.add_flag("--mm", options.units.millimetres, "lengths in millimetres (SI otherwise)");
+  command.add_flag("--deg", options.units.degrees, "angles in degrees (SI otherwise)");
+  command.add_flag("--json", options.json, "one JSON object on stdout, always in SI units");
+}
+
+void print_json(const nlohmann::json& document) { std::cout << document.dump() << "\n"; }
+
+model::RobotModel load_robot_option(const std::string& name_or_path) {
+  try {
+    return model::resolve_robot(name_or_path);
+  } catch (const model::ModelError& error) {
+    throw UsageError(error.what());
+  }
+}
+
+}  // namespace fivebar::cli

@@ -1,0 +1,12 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace fivebar::cli {
+
+/// `fivebar ik` and `fivebar dk`.
+void register_kinematics_commands(CLI::App& app);
+/// `fivebar bench SUITE`.
+void register_bench_command(CLI::App& app);
+
+}  // namespace fivebar::cli

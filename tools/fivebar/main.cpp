@@ -1,0 +1,35 @@
+// fivebar: the reference client of the fivebar mesh.
+#include <iostream>
+#include <string>
+
+#include "fivebar/cli_support.hpp"
+#include "fivebar/commands.hpp"
+#include "fivebar/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"fivebar: plan, execute and inspect motions of planar five-bar robots"};
+  app.set_version_flag("--version", std::string("fivebar ") + fivebar::kVersion + " (commit " +
+                                        fivebar::kGitCommit + ")");
+  app.require_subcommand(1);
+  fivebar::cli::register_kinematics_commands(app);
+  fivebar::cli::register_bench_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& help) {
+    return app.exit(help);
+  } catch (const CLI::CallForAllHelp& help) {
+    return app.exit(help);
+  } catch (const CLI::CallForVersion& version) {
+    return app.exit(version);
+  } catch (const CLI::ParseError& error) {
+    app.exit(error);
+    return 2;
+  } catch (const fivebar::cli::UsageError& error) {
+    std::cerr << "fivebar: " << error.what() << "\n";
+    return 2;
+  } catch (const std::exception& error) {
+    std::cerr << "fivebar: internal error: " << error.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages fivebar-mesh needs. Idempotent: does nothing when all are there.
+# Works as root or through sudo.
+set -euo pipefail
+
+packages=(
+  build-essential cmake git          # toolchain
+  cyclonedds-dev cyclonedds-tools    # DDS: C API, idlc, ddsperf
+  libeigen3-dev                      # linear algebra
+  libfcl-dev                         # collision and distance between link capsules and obstacles
+  libyaml-cpp-dev                    # robot and configuration files
+  libcli11-dev                       # command-line parsing
+  nlohmann-json3-dev                 # JSON output of the CLI
+  libspdlog-dev                      # service logging
+  libgtest-dev libbenchmark-dev      # tests and benchmarks
+)
+
+missing=()
+for package in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" ||
+    missing+=("$package")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+as_root=()
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "setup: run as root or install sudo" >&2; exit 1; }
+  as_root=(sudo)
+fi
+echo "setup: installing ${missing[*]}"
+"${as_root[@]}" apt-get update -qq
+DEBIAN_FRONTEND=noninteractive "${as_root[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
