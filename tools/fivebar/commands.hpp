@@ -8,5 +8,7 @@ namespace fivebar::cli {
 void register_kinematics_commands(CLI::App& app);
 /// `fivebar bench SUITE`.
 void register_bench_command(CLI::App& app);
+/// `fivebar workspace` and `fivebar path`.
+void register_workspace_commands(CLI::App& app);
 
 }  // namespace fivebar::cli

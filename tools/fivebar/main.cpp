@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   fivebar::cli::register_kinematics_commands(app);
   fivebar::cli::register_bench_command(app);
+  fivebar::cli::register_workspace_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& help) {

@@ -36,6 +36,7 @@ std::string_view to_string(Reason reason) {
     case Reason::RestrictedBand: return "restricted band";
     case Reason::ProximalContact: return "proximal contact";
     case Reason::Obstacle: return "obstacle";
+    case Reason::ModeNotAllowed: return "mode not allowed";
   }
   return "unknown";
 }
@@ -58,7 +59,12 @@ Vec2 FiveBar::elbow(int arm, double q) const {
 }
 
 std::optional<Pose> FiveBar::pose(const Joints& q, Assembly assembly) const {
-  Pose pose{base(0), base(1), elbow(0, q[0]), elbow(1, q[1]), Vec2::Zero()};
+  return pose_at_elbows(elbow(0, q[0]), elbow(1, q[1]), assembly);
+}
+
+std::optional<Pose> FiveBar::pose_at_elbows(const Vec2& elbow_1, const Vec2& elbow_2,
+                                            Assembly assembly) const {
+  Pose pose{base(0), base(1), elbow_1, elbow_2, Vec2::Zero()};
   // C is where the circle about A1 (radius l2) meets the circle about A2 (radius l4).
   const Vec2 elbow_to_elbow = pose.elbow_2 - pose.elbow_1;
   const double s = elbow_to_elbow.norm();
@@ -119,10 +125,13 @@ std::vector<IkSolution> FiveBar::inverse_all(const Vec2& c) const {
 std::optional<WorkingMode> FiveBar::working_mode(const Joints& q) const {
   const auto p = pose(q);
   if (!p) return std::nullopt;
+  return working_mode(*p);
+}
+
+WorkingMode FiveBar::working_mode(const Pose& p) const {
   const auto sign_of = [](double value) { return value >= 0.0 ? ArmSign::Plus : ArmSign::Minus; };
-  return model::make_working_mode(
-      sign_of(cross(p->elbow_1 - p->base_1, p->tool - p->elbow_1)),
-      sign_of(cross(p->elbow_2 - p->base_2, p->tool - p->elbow_2)));
+  return model::make_working_mode(sign_of(cross(p.elbow_1 - p.base_1, p.tool - p.elbow_1)),
+                                  sign_of(cross(p.elbow_2 - p.base_2, p.tool - p.elbow_2)));
 }
 
 std::optional<PassiveJoints> FiveBar::passive(const Joints& q) const {
@@ -147,17 +156,26 @@ double FiveBar::proximal_gap(const Joints& q) const {
 }
 
 Interference FiveBar::interference(const Joints& q) const {
-  Interference verdict;
+  const auto p = pose(q);
+  if (p) return interference(*p);
+  Interference verdict;  // blocked, disassembled
   verdict.proximal_gap = proximal_gap(q);
-  const auto alpha = distal_angle(q);
-  if (!alpha) return verdict;  // blocked, disassembled
-  verdict.distal_angle = *alpha;
+  return verdict;
+}
+
+Interference FiveBar::interference(const Pose& p) const {
+  Interference verdict;
+  verdict.proximal_gap = segment_distance(p.base_1, p.elbow_1, p.base_2, p.elbow_2);
+  const Vec2 a = p.tool - p.elbow_1;
+  const Vec2 b = p.tool - p.elbow_2;
+  const double alpha = std::atan2(cross(a, b), a.dot(b));
+  verdict.distal_angle = alpha;
   const auto& lim = robot_.interference;
-  if (*alpha < lim.restricted_angle_min || *alpha > lim.restricted_angle_max) {
+  if (alpha < lim.restricted_angle_min || alpha > lim.restricted_angle_max) {
     verdict.reason = Reason::DistalAngle;
   } else if (verdict.proximal_gap < lim.min_proximal_gap) {
     verdict.reason = Reason::ProximalContact;
-  } else if (*alpha < lim.distal_angle_min || *alpha > lim.distal_angle_max) {
+  } else if (alpha < lim.distal_angle_min || alpha > lim.distal_angle_max) {
     verdict.state = CellState::Restricted;
     verdict.reason = Reason::RestrictedBand;
   } else {

@@ -25,7 +25,15 @@ enum class Assembly { Positive, Negative };
 enum class CellState : char { Free = 'F', Restricted = 'R', Blocked = 'B' };
 
 /// Why a configuration is not free.
-enum class Reason { None, Disassembled, DistalAngle, RestrictedBand, ProximalContact, Obstacle };
+enum class Reason {
+  None,
+  Disassembled,
+  DistalAngle,
+  RestrictedBand,
+  ProximalContact,
+  Obstacle,
+  ModeNotAllowed,  ///< the robot does not allow the working mode of the configuration
+};
 
 std::string_view to_string(CellState state);
 std::string_view to_string(Reason reason);
@@ -84,6 +92,9 @@ class FiveBar {
   std::optional<Vec2> direct(const Joints& q, Assembly assembly = Assembly::Positive) const;
   /// All points of the chain in the given assembly mode, or nullopt when disassembled.
   std::optional<Pose> pose(const Joints& q, Assembly assembly = Assembly::Positive) const;
+  /// All points of the chain from given elbow positions A1, A2 [m] (grids precompute them).
+  std::optional<Pose> pose_at_elbows(const Vec2& elbow_1, const Vec2& elbow_2,
+                                     Assembly assembly = Assembly::Positive) const;
 
   /// Angle of arm `arm` that puts its distal end at `c` with working-mode sign `sign`.
   std::optional<double> inverse_arm(int arm, const Vec2& c, ArmSign sign) const;
@@ -94,6 +105,8 @@ class FiveBar {
 
   /// Working mode of a configuration in the positive assembly mode (a zero sign counts as +).
   std::optional<WorkingMode> working_mode(const Joints& q) const;
+  /// Working mode of an assembled pose (a zero sign counts as +).
+  WorkingMode working_mode(const Pose& pose) const;
   /// Passive joint angles in the positive assembly mode.
   std::optional<PassiveJoints> passive(const Joints& q) const;
 
@@ -103,6 +116,8 @@ class FiveBar {
   double proximal_gap(const Joints& q) const;
   /// Free, restricted (distal angle in the restricted band) or blocked, with the reason.
   Interference interference(const Joints& q) const;
+  /// The same verdict from an assembled pose (what interference(q) computes once assembled).
+  Interference interference(const Pose& pose) const;
 
   /// Signed type-1 measure of one arm: sin of the angle between its proximal and distal links;
   /// 0 when the arm is extended or folded, its sign is the arm's working-mode sign.
