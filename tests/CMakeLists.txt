@@ -27,3 +27,10 @@ find_program(IDLC_EXECUTABLE idlc REQUIRED)
 add_test(NAME idl.compiles_with_idlc
          COMMAND ${CMAKE_COMMAND} -DIDLC=${IDLC_EXECUTABLE} -DIDL_DIR=${CMAKE_SOURCE_DIR}/idl
                  -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/idl_check -P ${CMAKE_CURRENT_SOURCE_DIR}/idl/compile_all.cmake)
+
+fivebar_add_test(test_workspace
+  SOURCES unit/workspace/test_joint_map.cpp unit/workspace/test_obstacles.cpp
+          unit/workspace/test_paving.cpp unit/workspace/test_area.cpp
+          unit/workspace/test_singularity_loci.cpp
+  LIBS fivebar::workspace)
+target_compile_definitions(test_workspace PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

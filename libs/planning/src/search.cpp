@@ -259,15 +259,23 @@ bool segment_passable(const JointMap& map, const Joints& a, const Joints& b,
 std::vector<Joints> shortcut(const JointMap& map, const std::vector<Joints>& waypoints,
                              bool allow_restricted) {
   if (waypoints.size() <= 2) return waypoints;
-  std::vector<Joints> reduced{waypoints.front()};
-  std::size_t i = 0;
-  while (i + 1 < waypoints.size()) {
+  const auto visible = [&](const Joints& a, const Joints& b) {
+    return segment_passable(map, a, b, allow_restricted);
+  };
+  // Forward pass, linear in the path: walk on while the next waypoint stays visible.
+  std::vector<Joints> forward{waypoints.front()};
+  for (std::size_t i = 0; i + 1 < waypoints.size();) {
     std::size_t j = i + 1;
-    while (j + 1 < waypoints.size() &&
-           segment_passable(map, waypoints[i], waypoints[j + 1], allow_restricted)) {
-      ++j;
-    }
-    reduced.push_back(waypoints[j]);
+    while (j + 1 < waypoints.size() && visible(waypoints[i], waypoints[j + 1])) ++j;
+    forward.push_back(waypoints[j]);
+    i = j;
+  }
+  // Farthest-first pass over the few points left: catches shortcuts the walk stopped short of.
+  std::vector<Joints> reduced{forward.front()};
+  for (std::size_t i = 0; i + 1 < forward.size();) {
+    std::size_t j = forward.size() - 1;
+    while (j > i + 1 && !visible(forward[i], forward[j])) --j;
+    reduced.push_back(forward[j]);
     i = j;
   }
   return reduced;

@@ -19,6 +19,14 @@ namespace {
 /// are the planar ones.
 constexpr double kPrismHeight = 1.0;
 
+/// FCL's own GJK, tightened: libccd's default stops about 10 um short on convex prisms.
+fcl::DistanceRequestd distance_request() {
+  fcl::DistanceRequestd request;
+  request.gjk_solver_type = fcl::GST_INDEP;
+  request.distance_tolerance = 1e-9;
+  return request;
+}
+
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 bool finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
@@ -188,7 +196,7 @@ double ObstacleField::tool_distance(const Vec2& tool, std::size_t index) const {
   // FCL needs a positive sphere radius; a zero-radius tool is a point.
   const double radius = std::max(set_.tool_radius, 1e-9);
   const fcl::Sphered disc(radius);
-  fcl::DistanceRequestd request;
+  const fcl::DistanceRequestd request = distance_request();
   fcl::DistanceResultd result;
   fcl::distance(&disc, planar_pose(tool, 0.0), g.shape.get(), g.pose, request, result);
   return result.min_distance - (radius - set_.tool_radius);
@@ -211,7 +219,7 @@ std::optional<std::size_t> ObstacleField::capsule_hit(const kinematics::Capsule&
   for (std::size_t i = 0; i < geometry_.size(); ++i) {
     const Geometry& g = geometry_[i];
     if ((middle - g.centre).norm() > g.bound + length / 2.0 + capsule.radius) continue;
-    fcl::DistanceRequestd request;
+    const fcl::DistanceRequestd request = distance_request();
     fcl::DistanceResultd result;
     fcl::distance(&shape, pose, g.shape.get(), g.pose, request, result);
     if (result.min_distance <= 0.0) return i;

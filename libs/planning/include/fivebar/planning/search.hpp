@@ -46,8 +46,9 @@ Path graph_astar(const Paving& paving, const Joints& start, const Joints& goal);
 /// both side cells checked where it passes through a corner) and within the search range.
 bool segment_passable(const JointMap& map, const Joints& a, const Joints& b, bool allow_restricted);
 
-/// Shortens a passable path by line-of-sight shortcuts: from each kept waypoint, jump to the last
-/// of the following waypoints that a passable segment reaches. Keeps the first and last points.
+/// Shortens a passable path by line-of-sight shortcuts checked with segment_passable: a forward
+/// walk (jump on while the next waypoint stays visible), then from each kept point the farthest
+/// kept point it sees. Keeps the first and last points; every new segment is passable.
 std::vector<Joints> shortcut(const JointMap& map, const std::vector<Joints>& waypoints,
                              bool allow_restricted);
 
