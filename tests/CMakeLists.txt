@@ -34,3 +34,8 @@ fivebar_add_test(test_workspace
           unit/workspace/test_singularity_loci.cpp
   LIBS fivebar::workspace)
 target_compile_definitions(test_workspace PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+fivebar_add_test(test_planning
+  SOURCES unit/planning/test_search.cpp unit/planning/test_planner.cpp
+  LIBS fivebar::planning)
+target_compile_definitions(test_planning PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
