@@ -39,3 +39,10 @@ fivebar_add_test(test_planning
   SOURCES unit/planning/test_search.cpp unit/planning/test_planner.cpp
   LIBS fivebar::planning)
 target_compile_definitions(test_planning PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+fivebar_add_test(test_cli_workspace
+  SOURCES integration/cli/test_cli_workspace.cpp
+  LIBS fivebar::kinematics nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli_workspace PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>"
+                           FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(test_cli_workspace fivebar)
