@@ -26,6 +26,47 @@ struct Open {
 };
 using OpenList = std::priority_queue<Open, std::vector<Open>, std::greater<>>;
 
+/// What a best-first search leaves: the cost of every settled node and how it was reached.
+struct SearchTree {
+  std::vector<double> cost;
+  std::vector<std::uint32_t> parent;
+  std::vector<std::uint32_t> tag;  ///< what expand() passed along the edge into each node
+  bool reached = false;
+};
+
+/// A* core of both searches: settles nodes by cost + heuristic (consistent) until the target.
+/// expand(node, relax) calls relax(next, step_cost, tag) for every neighbour of node.
+template <typename Heuristic, typename Expand>
+SearchTree best_first(std::size_t nodes, std::uint32_t source, std::uint32_t target,
+                      const Heuristic& heuristic, const Expand& expand) {
+  SearchTree tree{std::vector<double>(nodes, kInf), std::vector<std::uint32_t>(nodes, 0),
+                  std::vector<std::uint32_t>(nodes, 0), false};
+  std::vector<bool> closed(nodes, false);
+  OpenList open;
+  tree.cost[source] = 0.0;
+  open.push({heuristic(source), source});
+  while (!open.empty()) {
+    const std::uint32_t node = open.top().node;
+    open.pop();
+    if (closed[node]) continue;
+    closed[node] = true;
+    if (node == target) {
+      tree.reached = true;
+      break;
+    }
+    expand(node, [&](std::uint32_t next, double step, std::uint32_t tag) {
+      const double candidate = tree.cost[node] + step;
+      if (candidate < tree.cost[next]) {
+        tree.cost[next] = candidate;
+        tree.parent[next] = node;
+        tree.tag[next] = tag;
+        open.push({candidate + heuristic(next), next});
+      }
+    });
+  }
+  return tree;
+}
+
 Path failure(Status status, std::string message) {
   Path path;
   path.status = status;
@@ -84,26 +125,14 @@ Path grid_astar(const JointMap& map, const Joints& start, const Joints& goal,
   }
   const double r = grid.resolution();
   const double diagonal = std::numbers::sqrt2 * r;
-  const auto heuristic = [&](std::int64_t j1, std::int64_t j3) {
-    const auto a = static_cast<double>(std::abs(j1 - g1));
-    const auto b = static_cast<double>(std::abs(j3 - g3));
+  const auto octile = [&](std::uint32_t node) {
+    const auto a = static_cast<double>(std::abs(node / side + low - g1));
+    const auto b = static_cast<double>(std::abs(node % side + low - g3));
     return r * std::max(a, b) + (diagonal - r) * std::min(a, b);
   };
-  const std::size_t nodes = std::size_t(side) * side;
-  std::vector<double> cost(nodes, kInf);
-  std::vector<std::uint32_t> parent(nodes, 0);
-  std::vector<bool> closed(nodes, false);
-  OpenList open;
   const std::uint32_t source = node_of(s1, s3);
   const std::uint32_t target = node_of(g1, g3);
-  cost[source] = 0.0;
-  open.push({heuristic(s1, s3), source});
-  while (!open.empty()) {
-    const std::uint32_t node = open.top().node;
-    open.pop();
-    if (closed[node]) continue;
-    closed[node] = true;
-    if (node == target) break;
+  const auto expand = [&](std::uint32_t node, const auto& relax) {
     const std::int64_t j1 = node / side + low;
     const std::int64_t j3 = node % side + low;
     for (int d1 = -1; d1 <= 1; ++d1) {
@@ -115,25 +144,21 @@ Path grid_astar(const JointMap& map, const Joints& start, const Joints& goal,
                                    !map.passable_unwrapped(j1, k3, allow_restricted))) {
           continue;
         }
-        const std::uint32_t next = node_of(k1, k3);
-        const double candidate = cost[node] + (d1 != 0 && d3 != 0 ? diagonal : r);
-        if (candidate < cost[next]) {
-          cost[next] = candidate;
-          parent[next] = node;
-          open.push({candidate + heuristic(k1, k3), next});
-        }
+        relax(node_of(k1, k3), d1 != 0 && d3 != 0 ? diagonal : r, 0);
       }
     }
-  }
-  if (!closed[target]) return failure(Status::NoPath, "no passable grid path joins start and goal");
+  };
+  const SearchTree tree =
+      best_first(std::size_t(side) * side, source, target, octile, expand);
+  if (!tree.reached) return failure(Status::NoPath, "no passable grid path joins start and goal");
   std::vector<Joints> waypoints{goal};
-  for (std::uint32_t node = target;; node = parent[node]) {
+  for (std::uint32_t node = target;; node = tree.parent[node]) {
     waypoints.emplace_back(grid.centre(node / side + low), grid.centre(node % side + low));
     if (node == source) break;
   }
   waypoints.push_back(start);
   std::reverse(waypoints.begin(), waypoints.end());
-  return finished(cost[target], std::move(waypoints));
+  return finished(tree.cost[target], std::move(waypoints));
 }
 
 Path graph_astar(const Paving& paving, const Joints& start, const Joints& goal) {
@@ -167,48 +192,36 @@ Path graph_astar(const Paving& paving, const Joints& start, const Joints& goal) 
   const std::uint32_t source = node_of(std::size_t(from.box), from.turn[0], from.turn[1]);
   const std::uint32_t target = node_of(std::size_t(to.box), to.turn[0], to.turn[1]);
   const Joints target_centre = lifted_centre(target);
-  const std::size_t nodes = paving.boxes().size() * kNodesPerBox;
-  std::vector<double> cost(nodes, kInf);
-  std::vector<std::uint32_t> parent(nodes, 0);
-  std::vector<const workspace::BoxEdge*> via(nodes, nullptr);
-  std::vector<bool> closed(nodes, false);
-  OpenList open;
-  cost[source] = 0.0;
-  open.push({(lifted_centre(source) - target_centre).norm(), source});
-  while (!open.empty()) {
-    const std::uint32_t node = open.top().node;
-    open.pop();
-    if (closed[node]) continue;
-    closed[node] = true;
-    if (node == target) break;
+  const auto heuristic = [&](std::uint32_t node) {
+    return (lifted_centre(node) - target_centre).norm();
+  };
+  const auto expand = [&](std::uint32_t node, const auto& relax) {
     const std::size_t box = node / kNodesPerBox;
     const int tile = static_cast<int>(node % kNodesPerBox);
     const int t1 = tile / kTiles - kSearchTurns, t3 = tile % kTiles - kSearchTurns;
-    for (const workspace::BoxEdge& edge : paving.edges(box)) {
-      const int u1 = t1 + edge.turn[0], u3 = t3 + edge.turn[1];
+    const auto edges = paving.edges(box);
+    for (std::uint32_t e = 0; e < edges.size(); ++e) {
+      const int u1 = t1 + edges[e].turn[0], u3 = t3 + edges[e].turn[1];
       if (std::abs(u1) > kSearchTurns || std::abs(u3) > kSearchTurns) continue;
-      const std::uint32_t next = node_of(edge.target, u1, u3);
-      const double candidate = cost[node] + edge.length;
-      if (candidate < cost[next]) {
-        cost[next] = candidate;
-        parent[next] = node;
-        via[next] = &edge;
-        open.push({candidate + (lifted_centre(next) - target_centre).norm(), next});
-      }
+      relax(node_of(edges[e].target, u1, u3), edges[e].length, e);
     }
-  }
-  if (!closed[target]) return failure(Status::NoPath, "no chain of free boxes joins start and goal");
+  };
+  const SearchTree tree =
+      best_first(paving.boxes().size() * kNodesPerBox, source, target, heuristic, expand);
+  if (!tree.reached) return failure(Status::NoPath, "no chain of free boxes joins start and goal");
   std::vector<Joints> waypoints{goal};
-  for (std::uint32_t node = target;; node = parent[node]) {
+  for (std::uint32_t node = target;; node = tree.parent[node]) {
     waypoints.push_back(lifted_centre(node));
     if (node == source) break;
-    const int tile = static_cast<int>(parent[node] % kNodesPerBox);
+    const std::uint32_t from_node = tree.parent[node];
+    const int tile = static_cast<int>(from_node % kNodesPerBox);
     const Joints turns(tile / kTiles - kSearchTurns, tile % kTiles - kSearchTurns);
-    waypoints.push_back(via[node]->portal + kTwoPi * turns);
+    const auto& edge = paving.edges(from_node / kNodesPerBox)[tree.tag[node]];
+    waypoints.push_back(edge.portal + kTwoPi * turns);
   }
   waypoints.push_back(start);
   std::reverse(waypoints.begin(), waypoints.end());
-  return finished(cost[target], std::move(waypoints));
+  return finished(tree.cost[target], std::move(waypoints));
 }
 
 bool segment_passable(const JointMap& map, const Joints& a, const Joints& b,

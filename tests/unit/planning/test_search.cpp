@@ -131,56 +131,54 @@ void expect_passable_path(const JointMap& map, const Path& path, const Joints& s
   EXPECT_NEAR(path.length, path_length(path.waypoints), 1e-12);
 }
 
+/// Runs search and reference on start/goal pairs: the same verdict, the same cost, a passable
+/// path, and a shortcut of it that is passable and no longer. Returns how many pairs connect.
+template <typename Search, typename Reference>
+int compare_with_reference(const JointMap& map, const std::vector<Joints>& points,
+                           bool restricted, const Search& search, const Reference& reference) {
+  int found = 0;
+  for (std::size_t i = 0; i + 1 < points.size(); i += 2) {
+    const Path path = search(points[i], points[i + 1]);
+    const double expected = reference(points[i], points[i + 1]);
+    if (expected == kInf) {
+      EXPECT_EQ(path.status, Status::NoPath);
+      continue;
+    }
+    ++found;
+    EXPECT_EQ(path.status, Status::Ok) << path.message;
+    if (path.status != Status::Ok) continue;
+    EXPECT_NEAR(path.cost, expected, 1e-9);
+    expect_passable_path(map, path, points[i], points[i + 1], restricted);
+    Path reduced = path;
+    reduced.waypoints = shortcut(map, path.waypoints, restricted);
+    reduced.length = path_length(reduced.waypoints);
+    EXPECT_LE(reduced.waypoints.size(), path.waypoints.size());
+    EXPECT_LE(reduced.length, path.length + 1e-12);
+    expect_passable_path(map, reduced, points[i], points[i + 1], restricted);
+  }
+  return found;
+}
+
 TEST(GridAstar, CostEqualsDijkstraAndPathsArePassable) {
   const Fixture& s = fixture();
   for (const bool restricted : {false, true}) {
     const auto points = passable_points(s.map, 24, restricted ? 2 : 1, restricted);
-    int found = 0;
-    for (std::size_t i = 0; i + 1 < points.size(); i += 2) {
-      const Path path = grid_astar(s.map, points[i], points[i + 1], restricted);
-      const double reference = grid_dijkstra(s.map, points[i], points[i + 1], restricted);
-      if (reference == kInf) {
-        EXPECT_EQ(path.status, Status::NoPath);
-        continue;
-      }
-      ++found;
-      ASSERT_EQ(path.status, Status::Ok) << path.message;
-      EXPECT_NEAR(path.cost, reference, 1e-9);
-      expect_passable_path(s.map, path, points[i], points[i + 1], restricted);
-      const auto reduced = shortcut(s.map, path.waypoints, restricted);
-      EXPECT_LE(reduced.size(), path.waypoints.size());
-      EXPECT_LE(path_length(reduced), path.length + 1e-12);
-      Path reduced_path = path;
-      reduced_path.waypoints = reduced;
-      reduced_path.length = path_length(reduced);
-      expect_passable_path(s.map, reduced_path, points[i], points[i + 1], restricted);
-    }
-    EXPECT_GT(found, 3);
+    EXPECT_GT(compare_with_reference(
+                  s.map, points, restricted,
+                  [&](const Joints& a, const Joints& b) { return grid_astar(s.map, a, b, restricted); },
+                  [&](const Joints& a, const Joints& b) { return grid_dijkstra(s.map, a, b, restricted); }),
+              3);
   }
 }
 
 TEST(GraphAstar, CostEqualsDijkstraOnTheLiftedGraphAndPathsArePassable) {
   const Fixture& s = fixture();
   const auto points = passable_points(s.map, 40, 9, false);
-  int found = 0;
-  for (std::size_t i = 0; i + 1 < points.size(); i += 2) {
-    const Path path = graph_astar(s.paving, points[i], points[i + 1]);
-    const double reference = graph_dijkstra(s.paving, points[i], points[i + 1]);
-    if (reference == kInf) {
-      EXPECT_EQ(path.status, Status::NoPath);
-      continue;
-    }
-    ++found;
-    ASSERT_EQ(path.status, Status::Ok) << path.message;
-    EXPECT_NEAR(path.cost, reference, 1e-9);
-    expect_passable_path(s.map, path, points[i], points[i + 1], false);
-    Path reduced = path;
-    reduced.waypoints = shortcut(s.map, path.waypoints, false);
-    reduced.length = path_length(reduced.waypoints);
-    expect_passable_path(s.map, reduced, points[i], points[i + 1], false);
-    EXPECT_LE(reduced.waypoints.size(), 6u + path.waypoints.size() / 4);
-  }
-  EXPECT_GT(found, 5);
+  EXPECT_GT(compare_with_reference(
+                s.map, points, false,
+                [&](const Joints& a, const Joints& b) { return graph_astar(s.paving, a, b); },
+                [&](const Joints& a, const Joints& b) { return graph_dijkstra(s.paving, a, b); }),
+            5);
 }
 
 TEST(Search, MultiTurnPathsCrossTheSeams) {

@@ -146,6 +146,23 @@ TEST(Obstacles, FclToolDistanceMatchesClosedForms) {
   }
 }
 
+TEST(Obstacles, BoxCornersLieOnTheBoxInCounterClockwiseOrder) {
+  const ObstacleSet set = sample_set();
+  const ObstacleField field(set);
+  const Box& box = std::get<Box>(set.obstacles[1].shape);
+  const auto corners = box.corners();
+  ASSERT_EQ(corners.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_NEAR(point_obstacle(corners[i], set.obstacles[1]), 0.0, 1e-12);
+    EXPECT_LE(field.tool_distance(corners[i], 1), 0.0);
+    EXPECT_NEAR(field.tool_distance(corners[i] + 0.05 * (corners[i] - box.centre).normalized(), 1),
+                0.05 - set.tool_radius, 1e-7);
+    const Vec2 a = corners[(i + 1) % 4] - corners[i];
+    const Vec2 b = corners[(i + 2) % 4] - corners[(i + 1) % 4];
+    EXPECT_GT(fivebar::test::cross2(a, b), 0.0);
+  }
+}
+
 TEST(Obstacles, MapBlocksExactlyTheCellsWhoseToolDiscTouches) {
   const FiveBar five_bar(fivebar::model::dextar());
   MapOptions options;

@@ -86,7 +86,8 @@ class ObstacleField {
   std::optional<std::size_t> capsule_hit(const kinematics::Capsule& capsule) const;
   /// Index of the first obstacle that this pose hits: tool disc, then links when they must clear.
   std::optional<std::size_t> pose_hit(const kinematics::Pose& pose, double link_width) const;
-  /// FCL distance from the tool disc about `tool` to obstacle `index` (<= 0 when touching) [m].
+  /// FCL distance from the tool disc about `tool` to obstacle `index` [m]; when they touch, some
+  /// value <= 0 (FCL gives no penetration depth here).
   double tool_distance(const Vec2& tool, std::size_t index) const;
 
  private:
