@@ -55,7 +55,7 @@ Paving Paving::build(const JointMap& map, bool allow_restricted) {
       paving.boxes_.push_back(box);
       continue;
     }
-    if (box.cells() == 1) continue;
+    if (bad == std::uint32_t(box.cells())) continue;  // wholly impassable, single cells included
     const int axis = (box.hi[0] - box.lo[0]) >= (box.hi[1] - box.lo[1]) ? 0 : 1;
     const int middle = (box.lo[axis] + box.hi[axis]) / 2;
     CellBox upper = box;

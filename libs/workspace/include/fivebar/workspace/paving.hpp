@@ -25,8 +25,8 @@ struct BoxEdge {
 
 /// SIVIA paving of a joint-space map (thesis 6.4.2) and its connectivity graph.
 ///
-/// Boxes are bisected, longer side first, until they hold only passable cells (kept) or a single
-/// cell that is not (dropped), so every kept box is passable cell by cell and the boxes cover
+/// Boxes are bisected, longer side first, until they hold only passable cells (kept) or only
+/// impassable ones (dropped; a single cell is one or the other), so every kept box is passable cell by cell and the boxes cover
 /// exactly the passable cells. Boxes are adjacent when they share part of a side, including across
 /// the seams of the torus (the edge then carries a turn offset). Edge lengths go through the
 /// middle of the shared side: the straight line between two centres can leave the two boxes when
