@@ -5,10 +5,11 @@ add_executable(fivebar
   fivebar/cli_support.cpp
   fivebar/kinematics_commands.cpp
   fivebar/bench_command.cpp
-  bench/bench_kinematics.cpp
-  fivebar/workspace_commands.cpp
-  bench/bench_workspace.cpp)
+  bench/bench_kinematics.cpp)
 target_include_directories(fivebar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(fivebar PRIVATE fivebar::kinematics CLI11::CLI11 nlohmann_json::nlohmann_json
                       benchmark::benchmark fivebar::warnings)
+
+# fivebar workspace, fivebar path and the "workspace" benchmark suite.
+target_sources(fivebar PRIVATE fivebar/workspace_commands.cpp bench/bench_workspace.cpp)
 target_link_libraries(fivebar PRIVATE fivebar::workspace fivebar::planning)
