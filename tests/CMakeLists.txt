@@ -31,3 +31,7 @@ add_test(NAME idl.compiles_with_idlc
 fivebar_add_test(test_plot
   SOURCES unit/plot/test_figure.cpp
   LIBS fivebar::plot PkgConfig::CAIRO)
+
+fivebar_add_test(test_trajectory
+  SOURCES unit/trajectory/test_straight_line.cpp
+  LIBS fivebar::trajectory)

@@ -1,0 +1,6 @@
+add_library(fivebar_trajectory
+  src/profile.cpp
+  src/straight_line.cpp)
+add_library(fivebar::trajectory ALIAS fivebar_trajectory)
+target_include_directories(fivebar_trajectory PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(fivebar_trajectory PUBLIC fivebar::kinematics PRIVATE fivebar::warnings)
