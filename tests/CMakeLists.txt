@@ -35,3 +35,7 @@ fivebar_add_test(test_plot
 fivebar_add_test(test_trajectory
   SOURCES unit/trajectory/test_straight_line.cpp
   LIBS fivebar::trajectory)
+
+fivebar_add_test(test_service
+  SOURCES unit/service/test_service_runtime.cpp
+  LIBS fivebar::service)

@@ -1,0 +1,44 @@
+#pragma once
+
+#include <chrono>
+#include <csignal>
+#include <memory>
+#include <string>
+#include <spdlog/logger.h>
+
+namespace fivebar::service {
+
+/// Blocks SIGINT and SIGTERM in every thread created after it, and reports them through a
+/// signalfd: services poll `stop_requested()` or wait in `wait(timeout)`. One per process, made
+/// first thing in main().
+class ShutdownSignal {
+ public:
+  ShutdownSignal();
+  ~ShutdownSignal();
+  ShutdownSignal(const ShutdownSignal&) = delete;
+  ShutdownSignal& operator=(const ShutdownSignal&) = delete;
+
+  /// Waits up to `timeout` for SIGINT/SIGTERM; true once one has arrived.
+  bool wait(std::chrono::milliseconds timeout);
+  /// True once SIGINT or SIGTERM has arrived (does not wait).
+  bool stop_requested();
+  /// The signal that asked to stop, 0 before.
+  int signal_number() const { return received_; }
+
+ private:
+  int fd_ = -1;
+  int received_ = 0;
+  sigset_t previous_mask_{};
+};
+
+/// A logger that writes to stderr, one line per message; under systemd (JOURNAL_STREAM set) each
+/// line starts with the sd-daemon priority prefix (<3> error ... <7> debug) and has no timestamp,
+/// since journald adds its own. Level names: trace, debug, info, warn, error, off.
+std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::string& level);
+
+/// systemd notifications; each is a no-op unless the service runs under systemd (NOTIFY_SOCKET).
+void notify_ready(const std::string& status);
+void notify_status(const std::string& status);
+void notify_stopping();
+
+}  // namespace fivebar::service
