@@ -1,38 +1,21 @@
 #pragma once
 
-#include "fivebar/kinematics/five_bar.hpp"
+#include "fivebar/trajectory/motion.hpp"
 #include "fivebar/trajectory/profile.hpp"
 
 namespace fivebar::trajectory {
 
-using kinematics::Joints;
-
-/// Positions, velocities, accelerations and jerks of both actuated joints at one instant.
-struct JointState {
-  Joints position = Joints::Zero();      ///< [rad]
-  Joints velocity = Joints::Zero();      ///< [rad/s]
-  Joints acceleration = Joints::Zero();  ///< [rad/s^2]
-  Joints jerk = Joints::Zero();          ///< [rad/s^3]
-};
-
-/// Per-joint limits of a kinematic timing law (the "without dynamics" set of the thesis).
-struct JointLimits {
-  double velocity = 0.0;      ///< [rad/s]
-  double acceleration = 0.0;  ///< [rad/s^2]
-  double jerk = 0.0;          ///< [rad/s^3]
-};
-
 /// Straight line in joint space, timed so that both joints start, cruise and stop together
 /// (thesis 6.6.3): trapezoidal velocity, or the smoothed (jerk-limited) trapezoid.
-class StraightLine {
+class StraightLine : public Motion {
  public:
   enum class Shape { Trapezoid, Smoothed };
 
   /// Throws std::invalid_argument for non-finite positions or non-positive limits.
   StraightLine(const Joints& start, const Joints& goal, const JointLimits& limits, Shape shape);
 
-  double duration() const;
-  JointState at(double t) const;
+  double duration() const override;
+  JointState at(double t) const override;
   const Joints& start() const { return start_; }
   const Joints& goal() const { return goal_; }
 
