@@ -27,3 +27,7 @@ find_program(IDLC_EXECUTABLE idlc REQUIRED)
 add_test(NAME idl.compiles_with_idlc
          COMMAND ${CMAKE_COMMAND} -DIDLC=${IDLC_EXECUTABLE} -DIDL_DIR=${CMAKE_SOURCE_DIR}/idl
                  -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/idl_check -P ${CMAKE_CURRENT_SOURCE_DIR}/idl/compile_all.cmake)
+
+fivebar_add_test(test_dynamics
+  SOURCES unit/dynamics/test_dynamics.cpp unit/dynamics/test_time_scaling.cpp
+  LIBS fivebar::dynamics)
