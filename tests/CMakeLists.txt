@@ -31,3 +31,9 @@ add_test(NAME idl.compiles_with_idlc
 fivebar_add_test(test_dynamics
   SOURCES unit/dynamics/test_dynamics.cpp unit/dynamics/test_time_scaling.cpp
   LIBS fivebar::dynamics)
+
+fivebar_add_test(test_cli_dynamics
+  SOURCES integration/cli/test_cli_dynamics.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli_dynamics PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>")
+add_dependencies(test_cli_dynamics fivebar)

@@ -9,3 +9,7 @@ add_executable(fivebar
 target_include_directories(fivebar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(fivebar PRIVATE fivebar::kinematics CLI11::CLI11 nlohmann_json::nlohmann_json
                       benchmark::benchmark fivebar::warnings)
+
+# fivebar dynamics and the "dynamics" benchmark suite.
+target_sources(fivebar PRIVATE fivebar/dynamics_command.cpp bench/bench_dynamics.cpp)
+target_link_libraries(fivebar PRIVATE fivebar::dynamics)

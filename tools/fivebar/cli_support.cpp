@@ -1,5 +1,6 @@
 #include "fivebar/cli_support.hpp"
 
+#include <cmath>
 #include <iostream>
 #include <numbers>
 
@@ -22,6 +23,11 @@ void add_common_options(CLI::App& command, CommonOptions& options) {
 }
 
 void print_json(const nlohmann::json& document) { std::cout << document.dump() << "\n"; }
+
+double finite_or_throw(double value, const char* name) {
+  if (!std::isfinite(value)) throw UsageError(std::string(name) + " must be a finite number");
+  return value;
+}
 
 model::RobotModel load_robot_option(const std::string& name_or_path) {
   try {

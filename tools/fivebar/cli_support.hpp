@@ -40,6 +40,9 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The value when it is finite; UsageError naming the argument otherwise.
+double finite_or_throw(double value, const char* name);
+
 /// The robot named by --robot; UsageError when it cannot be loaded.
 model::RobotModel load_robot_option(const std::string& name_or_path);
 

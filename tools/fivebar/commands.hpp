@@ -6,6 +6,8 @@ namespace fivebar::cli {
 
 /// `fivebar ik` and `fivebar dk`.
 void register_kinematics_commands(CLI::App& app);
+/// `fivebar dynamics`.
+void register_dynamics_command(CLI::App& app);
 /// `fivebar bench SUITE`.
 void register_bench_command(CLI::App& app);
 

@@ -27,11 +27,6 @@ struct DkOptions {
   double q3 = 0.0;
 };
 
-double finite_or_throw(double value, const char* name) {
-  if (!std::isfinite(value)) throw UsageError(std::string(name) + " must be a finite number");
-  return value;
-}
-
 void run_ik(const IkOptions& options) {
   const Units& units = options.common.units;
   const FiveBar five_bar(load_robot_option(options.common.robot));

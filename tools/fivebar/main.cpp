@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
                                         fivebar::kGitCommit + ")");
   app.require_subcommand(1);
   fivebar::cli::register_kinematics_commands(app);
+  fivebar::cli::register_dynamics_command(app);
   fivebar::cli::register_bench_command(app);
   try {
     app.parse(argc, argv);

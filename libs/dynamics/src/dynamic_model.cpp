@@ -6,14 +6,16 @@ namespace fivebar::dynamics {
 namespace {
 
 /// z component of the 2D cross product.
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+double cross(const Vec2& a, const Vec2& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 /// Vectors of the closure A1 + d1 = A2 + d2. With phi_i the absolute distal angles, its time
 /// derivative perp(d1) phi1_dot - perp(d2) phi2_dot = rhs solves as phi1_dot = rhs.d2 / D,
 /// phi2_dot = rhs.d1 / D with D = cross(d1, d2), zero at type-2 singularities.
 struct Closure {
-  Vec2 r1, r2;  ///< A1 - O1, A2 - O2 [m]
-  Vec2 d1, d2;  ///< C - A1, C - A2 [m]
+  Vec2 r1, r2;       ///< A1 - O1, A2 - O2 [m]
+  Vec2 d1, d2;       ///< C - A1, C - A2 [m]
   double det = 0.0;  ///< cross(d1, d2) [m^2]
 };
 
@@ -21,11 +23,16 @@ struct Closure {
 
 std::string_view to_string(Status status) {
   switch (status) {
-    case Status::Ok: return "ok";
-    case Status::InvalidInput: return "input is not a finite number";
-    case Status::Disassembled: return "disassembled: the distal links cannot meet";
-    case Status::Type2Singular: return "type-2 singular: the dynamic model is not defined";
-    case Status::SingularMass: return "the mass matrix is not invertible";
+    case Status::Ok:
+      return "ok";
+    case Status::InvalidInput:
+      return "input is not a finite number";
+    case Status::Disassembled:
+      return "disassembled: the distal links cannot meet";
+    case Status::Type2Singular:
+      return "type-2 singular: the dynamic model is not defined";
+    case Status::SingularMass:
+      return "the mass matrix is not invertible";
   }
   return "unknown status";
 }
@@ -140,7 +147,8 @@ Result<Vec2> DynamicModel::forward(const Joints& q, const Vec2& qd, const Vec2& 
   const double det = m.determinant();
   if (!(det > 1e-14 * m.squaredNorm())) return {Status::SingularMass, Vec2::Zero()};
   const Vec2 rhs = tau - t.value.coriolis;
-  return {Status::Ok, Vec2(m(1, 1) * rhs[0] - m(0, 1) * rhs[1], m(0, 0) * rhs[1] - m(1, 0) * rhs[0]) / det};
+  return {Status::Ok,
+          Vec2(m(1, 1) * rhs[0] - m(0, 1) * rhs[1], m(0, 0) * rhs[1] - m(1, 0) * rhs[0]) / det};
 }
 
 Result<double> DynamicModel::kinetic_energy(const Joints& q, const Vec2& qd) const {

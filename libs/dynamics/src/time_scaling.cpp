@@ -8,7 +8,9 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-TimeInterval infeasible() { return {kInfinity, 0.0, false}; }
+TimeInterval infeasible() {
+  return {kInfinity, 0.0, false};
+}
 
 /// Durations T with low <= h / T^2 <= high (low < high): table 6 for one joint.
 TimeInterval one_joint(double h, double low, double high) {

@@ -46,7 +46,9 @@ model::RobotModel asymmetric_robot() {
   return robot;
 }
 
-std::vector<model::RobotModel> robots() { return {model::dextar(), model::rp5ah(), asymmetric_robot()}; }
+std::vector<model::RobotModel> robots() {
+  return {model::dextar(), model::rp5ah(), asymmetric_robot()};
+}
 
 /// Seeded random states where the model is defined and |sin(distal angle)| >= min_type2.
 struct StateSampler {
@@ -71,7 +73,8 @@ struct StateSampler {
 };
 
 /// Rigid-body kinetic energy of the four links and the rotors at (q, qd), from link poses only:
-/// link frames built from O, A, C of FiveBar::pose, velocities by central differences along q + t qd.
+/// link frames built from O, A, C of FiveBar::pose, velocities by central differences along q + t
+/// qd.
 double brute_force_kinetic_energy(const DynamicModel& dynamics, const Joints& q, const Vec2& qd) {
   struct LinkPose {
     Vec2 com;
@@ -126,7 +129,8 @@ TEST(DynamicModel, MassMatrixMatchesBruteForceKineticEnergyOfTheLinks) {
       const auto energy = dynamics.kinetic_energy(q, qd);
       ASSERT_TRUE(energy.ok());
       EXPECT_NEAR(energy.value, brute_force_kinetic_energy(dynamics, q, qd),
-                  1e-6 * scale * qd.squaredNorm()) << robot.name;
+                  1e-6 * scale * qd.squaredNorm())
+          << robot.name;
     }
   }
 }
@@ -185,7 +189,8 @@ TEST(DynamicModel, CoriolisMatchesLagrangeEquationsOfTheReducedMassMatrix) {
       const double h = 1e-6;
       for (int k = 0; k < 2; ++k) {
         const Joints step = h * Joints::Unit(k);
-        dm[k] = (dynamics.mass_matrix(q + step).value - dynamics.mass_matrix(q - step).value) / (2.0 * h);
+        dm[k] = (dynamics.mass_matrix(q + step).value - dynamics.mass_matrix(q - step).value) /
+                (2.0 * h);
       }
       Vec2 expected = Vec2::Zero();
       for (int i = 0; i < 2; ++i) {
@@ -214,10 +219,12 @@ TEST(ArmModel, CoriolisMatchesLagrangeEquationsOfTheArmMassMatrix) {
     for (int n = 0; n < 1000; ++n) {
       const double qd_rel = angle(random);
       const Vec2 rates(rate(random), rate(random));
-      // M depends on the relative distal angle only: F_i = dM_i./dq_d qdot_d . qdot - 0.5 delta_i1 qdot^T dM/dq_d qdot.
+      // M depends on the relative distal angle only: F_i = dM_i./dq_d qdot_d . qdot - 0.5 delta_i1
+      // qdot^T dM/dq_d qdot.
       const double h = 1e-6;
       const Mat2 dm = (model.mass_matrix(std::cos(qd_rel + h), std::sin(qd_rel + h)) -
-                       model.mass_matrix(std::cos(qd_rel - h), std::sin(qd_rel - h))) / (2.0 * h);
+                       model.mass_matrix(std::cos(qd_rel - h), std::sin(qd_rel - h))) /
+                      (2.0 * h);
       Vec2 expected = dm * rates * rates[1];
       expected[1] -= 0.5 * rates.dot(dm * rates);
       const Vec2 f = model.coriolis(std::cos(qd_rel), std::sin(qd_rel), rates);
@@ -243,7 +250,8 @@ TEST(DynamicModel, PassiveRatesMatchDifferencesOfTheKinematics) {
       const auto passive_at = [&](double t) {
         const auto p = five_bar.passive(q0 + v * t + a * (t * t / 2.0));
         EXPECT_TRUE(p);
-        return Vec2(origin[0] + wrap_angle(p->q2 - origin[0]), origin[1] + wrap_angle(p->q4 - origin[1]));
+        return Vec2(origin[0] + wrap_angle(p->q2 - origin[0]),
+                    origin[1] + wrap_angle(p->q4 - origin[1]));
       };
       const Vec2 velocity = first_derivative(passive_at, 1e-5);
       const Vec2 acceleration = second_derivative(passive_at, 1e-5);
@@ -255,7 +263,8 @@ TEST(DynamicModel, PassiveRatesMatchDifferencesOfTheKinematics) {
       EXPECT_NEAR(motion.value.velocity[1], velocity[1], 1e-6 * scale_v);
       EXPECT_LT((motion.value.velocity - motion.value.jacobian * v).norm(), 1e-12 * scale_v);
       const Vec2 model_acceleration = motion.value.jacobian * a + motion.value.acceleration_bias;
-      const double scale_a = 1.0 + model_acceleration.norm() + motion.value.acceleration_bias.norm();
+      const double scale_a =
+          1.0 + model_acceleration.norm() + motion.value.acceleration_bias.norm();
       EXPECT_NEAR(model_acceleration[0], acceleration[0], 2e-4 * scale_a) << robot.name;
       EXPECT_NEAR(model_acceleration[1], acceleration[1], 2e-4 * scale_a) << robot.name;
     }
@@ -345,8 +354,10 @@ TEST(DynamicModel, NormalizedTermsGiveTheTorqueOfTheTimeScaledPath) {
     const Mat2 m = dynamics.mass_matrix(q).value;
     EXPECT_NEAR(n_terms.mass(1, 0), m(1, 0) / tau_max[1], 1e-15);
   }
-  EXPECT_EQ(dynamics.normalized(sampler.configuration(), Vec2::Ones(), Vec2::Ones(), Vec2(20.0, 0.0)).status,
-            Status::InvalidInput);
+  EXPECT_EQ(
+      dynamics.normalized(sampler.configuration(), Vec2::Ones(), Vec2::Ones(), Vec2(20.0, 0.0))
+          .status,
+      Status::InvalidInput);
 }
 
 /// q1, q3 that put A1, C, A2 nearly on one line (distal angle near pi) for DexTAR:
@@ -386,7 +397,8 @@ TEST(DynamicModel, SingularAndDisassembledConfigurationsReturnStatus) {
   StateSampler sampler(dynamics, 21);
   const auto m_close = dynamics.mass_matrix(close);
   ASSERT_TRUE(m_close.ok());
-  EXPECT_GT(m_close.value.norm(), 100.0 * dynamics.mass_matrix(sampler.configuration()).value.norm());
+  EXPECT_GT(m_close.value.norm(),
+            100.0 * dynamics.mass_matrix(sampler.configuration()).value.norm());
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const Joints good = sampler.configuration();
@@ -409,7 +421,8 @@ TEST(DynamicModel, ConstructionRejectsBadRobotAndTolerance) {
   broken.links[3].mass = -1.0;
   EXPECT_THROW(DynamicModel{broken}, model::ModelError);
   EXPECT_THROW(DynamicModel(model::dextar(), -1e-3), model::ModelError);
-  EXPECT_THROW(DynamicModel(model::dextar(), std::numeric_limits<double>::quiet_NaN()), model::ModelError);
+  EXPECT_THROW(DynamicModel(model::dextar(), std::numeric_limits<double>::quiet_NaN()),
+               model::ModelError);
   EXPECT_NO_THROW(DynamicModel(model::dextar(), 0.0));
 }
 

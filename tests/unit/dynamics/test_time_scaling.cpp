@@ -61,8 +61,8 @@ TEST(TorqueTimeInterval, AgreesWithBruteForceOverDurations) {
       const double margin = 1.0 - psi.cwiseAbs().maxCoeff();
       if (std::abs(margin) < 1e-9) continue;  // on a boundary
       const bool inside = interval.feasible && interval.lower <= t && t <= interval.upper;
-      EXPECT_EQ(inside, margin > 0.0) << "H = " << hs.transpose() << " G = " << gs.transpose()
-                                      << " T = " << t;
+      EXPECT_EQ(inside, margin > 0.0)
+          << "H = " << hs.transpose() << " G = " << gs.transpose() << " T = " << t;
     }
   }
 }

@@ -34,7 +34,7 @@ struct Result {
   std::string_view message() const { return to_string(status); }
 };
 
-/// Motion of the passive joints q2, q4 (relative to their proximal links) imposed by the closure at C.
+/// Motion of the passive joints q2, q4 (relative to their proximal links) closing the chain at C.
 struct PassiveMotion {
   Mat2 jacobian = Mat2::Zero();  ///< d(q2, q4)/d(q1, q3) [-]
   Vec2 velocity = Vec2::Zero();  ///< (q2_dot, q4_dot) [rad/s]
@@ -45,8 +45,8 @@ struct PassiveMotion {
 
 /// Reduced dynamics at one state: tau = mass * q_ddot + coriolis.
 struct DynamicTerms {
-  Mat2 mass = Mat2::Zero();       ///< M(q) [kg m^2]
-  Vec2 coriolis = Vec2::Zero();   ///< c(q, q_dot), centrifugal and Coriolis [N m]
+  Mat2 mass = Mat2::Zero();      ///< M(q) [kg m^2]
+  Vec2 coriolis = Vec2::Zero();  ///< c(q, q_dot), centrifugal and Coriolis [N m]
 };
 
 /// Normalized model along a time-scaled path q(s), s in [0, 1], t = T s (thesis eq. 6.6-6.11).
@@ -58,16 +58,16 @@ struct DynamicTerms {
 ///          psi_j = H_j / T^2 + Gbar_j,  H_j = sum_i Mbar_ji q''_i + Qbar_j(q, q')   (eq. 6.11),
 /// i.e. tau = (M(q) q'' + c(q, q')) / T^2 + G. Gravity is along z here, so G = Gbar = 0.
 struct NormalizedTerms {
-  Mat2 mass = Mat2::Zero();       ///< Mbar = M / tau_max, row j divided by tau_max_j [s^2]
-  Vec2 coriolis = Vec2::Zero();   ///< Qbar(q, q') = c(q, q') / tau_max [-], per unit path rate
-  Vec2 gravity = Vec2::Zero();    ///< Gbar = G / tau_max [-], zero for a horizontal five-bar
-  Vec2 path_torque = Vec2::Zero();///< H = Mbar q'' + Qbar(q, q') [s^2]: psi = H / T^2 + Gbar
+  Mat2 mass = Mat2::Zero();         ///< Mbar: row j of M divided by tau_max_j [s^2/rad]
+  Vec2 coriolis = Vec2::Zero();     ///< Qbar(q, q') = c(q, q') / tau_max, q' per unit s [s^2]
+  Vec2 gravity = Vec2::Zero();      ///< Gbar = G / tau_max [-], zero for a horizontal five-bar
+  Vec2 path_torque = Vec2::Zero();  ///< H = Mbar q'' + Qbar(q, q') [s^2]: psi = H / T^2 + Gbar
 };
 
-/// Reduced closed-chain dynamic model of a five-bar in the positive assembly mode (thesis 2.5.7-2.5.9):
-/// the Lagrangian models of the two arms as free serial chains, reduced onto the actuated joints
-/// (q1, q3) through the passive rates that keep the chain closed at C.
-/// Every evaluation is const, thread-safe, returns a status and does not allocate.
+/// Reduced closed-chain dynamic model of a five-bar in the positive assembly mode
+/// (thesis 2.5.7-2.5.9): the Lagrangian models of the two arms as free serial chains, reduced onto
+/// the actuated joints (q1, q3) through the passive rates that keep the chain closed at C. Every
+/// evaluation is const, thread-safe, returns a status and does not allocate.
 class DynamicModel {
  public:
   /// Throws model::ModelError when the robot does not validate or the tolerance is not in [0, 1).

@@ -7,8 +7,8 @@ namespace fivebar::dynamics {
 
 /// Durations T of a time-scaled path that keep a torque constraint, [lower, upper] [s].
 struct TimeInterval {
-  double lower = 0.0;                                       ///< [s]
-  double upper = std::numeric_limits<double>::infinity();   ///< [s], infinite when unbounded
+  double lower = 0.0;                                      ///< [s]
+  double upper = std::numeric_limits<double>::infinity();  ///< [s], infinite when unbounded
   bool feasible = true;  ///< false when no duration works (e.g. |Gbar| > 1)
 
   /// The durations that both intervals allow.
