@@ -1,9 +1,11 @@
 // The reduced closed-chain model checked against independent computations: energy balance,
-// brute-force kinetic energy of the four links, Lagrange's equations by finite differences.
+// brute-force kinetic energy of the four links, Lagrange's equations by finite differences, the
+// constrained model with Lagrange multipliers (thesis eq. 2.43).
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -267,6 +269,76 @@ TEST(DynamicModel, PassiveRatesMatchDifferencesOfTheKinematics) {
           1.0 + model_acceleration.norm() + motion.value.acceleration_bias.norm();
       EXPECT_NEAR(model_acceleration[0], acceleration[0], 2e-4 * scale_a) << robot.name;
       EXPECT_NEAR(model_acceleration[1], acceleration[1], 2e-4 * scale_a) << robot.name;
+    }
+  }
+}
+
+/// Closure residual g(q1, q2, q3, q4) = A1 + l2 e(q1 + q2) - A2 - l4 e(q3 + q4) (thesis eq. 2.22).
+Vec2 closure_residual(const model::RobotModel& robot, const Eigen::Vector4d& qf) {
+  const auto& g = robot.geometry;
+  const auto unit = [](double angle) { return Vec2(std::cos(angle), std::sin(angle)); };
+  return Vec2(-g.base_distance / 2.0, 0.0) + g.proximal_1 * unit(qf[0]) +
+         g.distal_2 * unit(qf[0] + qf[1]) - Vec2(g.base_distance / 2.0, 0.0) -
+         g.proximal_3 * unit(qf[2]) - g.distal_4 * unit(qf[2] + qf[3]);
+}
+
+/// The constraint Jacobian J_c = dg/dq (eq. 2.25) by central differences.
+Eigen::Matrix<double, 2, 4> constraint_jacobian(const model::RobotModel& robot,
+                                                const Eigen::Vector4d& qf) {
+  Eigen::Matrix<double, 2, 4> jc;
+  const double h = 1e-6;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector4d step = h * Eigen::Vector4d::Unit(k);
+    jc.col(k) =
+        (closure_residual(robot, qf + step) - closure_residual(robot, qf - step)) / (2.0 * h);
+  }
+  return jc;
+}
+
+TEST(DynamicModel, ForwardMatchesTheLagrangeMultiplierModel) {
+  // Eq. 2.43: M_f qf_ddot + F + J_c^T lambda = B tau, J_c qf_ddot + J_c_dot qf_dot = 0, solved as
+  // one 6x6 system in (qf_ddot, lambda), with J_c and J_c_dot by finite differences of the closure.
+  for (const auto& robot : robots()) {
+    const DynamicModel dynamics(robot);
+    const ArmModel arm_1(robot, 0), arm_2(robot, 1);
+    StateSampler sampler(dynamics, 22);
+    for (int n = 0; n < 300; ++n) {
+      const Joints q = sampler.configuration();
+      const Vec2 qd = sampler.vector(10.0);
+      const Vec2 tau = sampler.vector(5.0);
+      const auto passive = dynamics.kinematics().passive(q);
+      ASSERT_TRUE(passive);
+      const Eigen::Vector4d qf(q[0], passive->q2, q[1], passive->q4);
+      const Eigen::Matrix<double, 2, 4> jc = constraint_jacobian(robot, qf);
+      // Passive rates from J_c qf_dot = 0.
+      Mat2 jc_passive, jc_actuated;
+      jc_passive << jc.col(1), jc.col(3);
+      jc_actuated << jc.col(0), jc.col(2);
+      const Vec2 passive_rates = -jc_passive.inverse() * (jc_actuated * qd);
+      const Eigen::Vector4d qfd(qd[0], passive_rates[0], qd[1], passive_rates[1]);
+      const double h = 1e-5;
+      const Vec2 jc_dot_qfd =
+          (constraint_jacobian(robot, qf + h * qfd) - constraint_jacobian(robot, qf - h * qfd)) *
+          qfd / (2.0 * h);
+
+      Eigen::Matrix<double, 6, 6> system = Eigen::Matrix<double, 6, 6>::Zero();
+      Eigen::Matrix<double, 6, 1> rhs = Eigen::Matrix<double, 6, 1>::Zero();
+      system.block<2, 2>(0, 0) = arm_1.mass_matrix(std::cos(qf[1]), std::sin(qf[1]));
+      system.block<2, 2>(2, 2) = arm_2.mass_matrix(std::cos(qf[3]), std::sin(qf[3]));
+      system.block<4, 2>(0, 4) = jc.transpose();
+      system.block<2, 4>(4, 0) = jc;
+      rhs.segment<2>(0) = -arm_1.coriolis(std::cos(qf[1]), std::sin(qf[1]), qfd.segment<2>(0));
+      rhs.segment<2>(2) = -arm_2.coriolis(std::cos(qf[3]), std::sin(qf[3]), qfd.segment<2>(2));
+      rhs[0] += tau[0];
+      rhs[2] += tau[1];
+      rhs.segment<2>(4) = -jc_dot_qfd;
+      const Eigen::Matrix<double, 6, 1> solution = system.fullPivLu().solve(rhs);
+
+      const auto qdd = dynamics.forward(q, qd, tau);
+      ASSERT_TRUE(qdd.ok());
+      const double scale = 1.0 + qdd.value.norm() + qd.squaredNorm();
+      EXPECT_NEAR(qdd.value[0], solution[0], 1e-5 * scale) << robot.name;
+      EXPECT_NEAR(qdd.value[1], solution[2], 1e-5 * scale) << robot.name;
     }
   }
 }
