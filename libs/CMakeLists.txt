@@ -1,5 +1,6 @@
 add_subdirectory(model)
 add_subdirectory(kinematics)
-add_subdirectory(plot)
+add_subdirectory(dynamics)
 add_subdirectory(trajectory)
+add_subdirectory(plot)
 add_subdirectory(service)
