@@ -1,4 +1,8 @@
 add_subdirectory(model)
 add_subdirectory(kinematics)
+add_subdirectory(dynamics)
+add_subdirectory(trajectory)
+add_subdirectory(plot)
+add_subdirectory(service)
 add_subdirectory(workspace)
 add_subdirectory(planning)

@@ -28,6 +28,28 @@ add_test(NAME idl.compiles_with_idlc
          COMMAND ${CMAKE_COMMAND} -DIDLC=${IDLC_EXECUTABLE} -DIDL_DIR=${CMAKE_SOURCE_DIR}/idl
                  -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/idl_check -P ${CMAKE_CURRENT_SOURCE_DIR}/idl/compile_all.cmake)
 
+fivebar_add_test(test_plot
+  SOURCES unit/plot/test_figure.cpp
+  LIBS fivebar::plot PkgConfig::CAIRO)
+
+fivebar_add_test(test_trajectory
+  SOURCES unit/trajectory/test_straight_line.cpp
+  LIBS fivebar::trajectory)
+
+fivebar_add_test(test_service
+  SOURCES unit/service/test_service_runtime.cpp
+  LIBS fivebar::service)
+
+fivebar_add_test(test_dynamics
+  SOURCES unit/dynamics/test_dynamics.cpp unit/dynamics/test_time_scaling.cpp
+  LIBS fivebar::dynamics)
+
+fivebar_add_test(test_cli_dynamics
+  SOURCES integration/cli/test_cli_dynamics.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli_dynamics PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>")
+add_dependencies(test_cli_dynamics fivebar)
+
 fivebar_add_test(test_workspace
   SOURCES unit/workspace/test_joint_map.cpp unit/workspace/test_obstacles.cpp
           unit/workspace/test_paving.cpp unit/workspace/test_area.cpp

@@ -10,6 +10,10 @@ target_include_directories(fivebar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_C
 target_link_libraries(fivebar PRIVATE fivebar::kinematics CLI11::CLI11 nlohmann_json::nlohmann_json
                       benchmark::benchmark fivebar::warnings)
 
+# fivebar dynamics and the "dynamics" benchmark suite.
+target_sources(fivebar PRIVATE fivebar/dynamics_command.cpp bench/bench_dynamics.cpp)
+target_link_libraries(fivebar PRIVATE fivebar::dynamics)
+
 # fivebar workspace, fivebar path and the "workspace" benchmark suite.
 target_sources(fivebar PRIVATE fivebar/workspace_commands.cpp bench/bench_workspace.cpp)
 target_link_libraries(fivebar PRIVATE fivebar::workspace fivebar::planning)

@@ -1,0 +1,31 @@
+#pragma once
+
+#include "fivebar/trajectory/motion.hpp"
+#include "fivebar/trajectory/profile.hpp"
+
+namespace fivebar::trajectory {
+
+/// Straight line in joint space, timed so that both joints start, cruise and stop together
+/// (thesis 6.6.3): trapezoidal velocity, or the smoothed (jerk-limited) trapezoid.
+class StraightLine : public Motion {
+ public:
+  enum class Shape { Trapezoid, Smoothed };
+
+  /// Throws std::invalid_argument for non-finite positions or non-positive limits.
+  StraightLine(const Joints& start, const Joints& goal, const JointLimits& limits, Shape shape);
+
+  double duration() const override;
+  JointState at(double t) const override;
+  const Joints& start() const { return start_; }
+  const Joints& goal() const { return goal_; }
+
+ private:
+  Joints start_;
+  Joints goal_;
+  Shape shape_;
+  double scale_;  ///< largest joint displacement [rad]; limits on s are the joint limits / scale
+  TrapezoidProfile trapezoid_;
+  DoubleSProfile smoothed_;
+};
+
+}  // namespace fivebar::trajectory
