@@ -183,19 +183,26 @@ TEST(GraphAstar, CostEqualsDijkstraOnTheLiftedGraphAndPathsArePassable) {
 
 TEST(Search, MultiTurnPathsCrossTheSeams) {
   const Fixture& s = fixture();
-  // The same configuration one turn further on q3: reachable only across a seam of the map.
+  // The same configuration one turn further: reachable only across the seams of the map.
   const Joints start(1.6, 1.0);
-  const Joints goal = start + Joints(0.0, kTwoPi);
-  for (const Path& path : {grid_astar(s.map, start, goal, false), graph_astar(s.paving, start, goal)}) {
-    if (path.status != Status::Ok) {
-      EXPECT_EQ(path.status, Status::NoPath);
-      continue;
+  for (const Joints& turns : {Joints(0.0, 1.0), Joints(1.0, 0.0), Joints(1.0, 1.0), Joints(-1.0, 0.0)}) {
+    const Joints goal = start + kTwoPi * turns;
+    for (const Path& path :
+         {grid_astar(s.map, start, goal, false), graph_astar(s.paving, start, goal)}) {
+      ASSERT_EQ(path.status, Status::Ok) << path.message;
+      expect_passable_path(s.map, path, start, goal, false);
+      EXPECT_GE(path.length, kTwoPi * turns.norm() - 1e-9);
+      Path reduced = path;
+      reduced.waypoints = shortcut(s.map, path.waypoints, false);
+      reduced.length = path_length(reduced.waypoints);
+      expect_passable_path(s.map, reduced, start, goal, false);
     }
-    expect_passable_path(s.map, path, start, goal, false);
   }
   EXPECT_EQ(grid_astar(s.map, start, Joints(10.0, 0.0), false).status, Status::InvalidRequest);
-  EXPECT_EQ(graph_astar(s.paving, Joints(std::nan(""), 0.0), goal).status, Status::InvalidRequest);
-  EXPECT_EQ(grid_astar(s.map, Joints(std::numbers::pi, 0.0), goal, false).status, Status::Unreachable);
+  EXPECT_EQ(graph_astar(s.paving, Joints(std::nan(""), 0.0), start).status, Status::InvalidRequest);
+  EXPECT_EQ(grid_astar(s.map, Joints(std::numbers::pi, 0.0), start, false).status,
+            Status::Unreachable);
+  EXPECT_EQ(graph_astar(s.paving, Joints(std::numbers::pi, 0.0), start).status, Status::Unreachable);
 }
 
 TEST(SegmentPassable, NeverPassesWhatDenseSamplingBlocks) {
@@ -214,12 +221,22 @@ TEST(SegmentPassable, NeverPassesWhatDenseSamplingBlocks) {
   }
   EXPECT_GT(passable, 200);
   EXPECT_LT(passable, 2000);
-  // Exactly along a grid diagonal through cell corners.
+  // Exactly along grid diagonals, through cell corners: both side cells must be passable too.
   const double r = s.map.grid().resolution();
-  const Joints corner(-std::numbers::pi + 90 * r, -std::numbers::pi + 40 * r);
-  EXPECT_EQ(segment_passable(s.map, corner, corner + Joints(3 * r, 3 * r), false),
-            densely_passable(s.map, corner, corner + Joints(3 * r, 3 * r), false) &&
-                segment_passable(s.map, corner, corner + Joints(3 * r, 3 * r), false));
+  int corner_segments = 0;
+  for (int i1 = 0; i1 + 3 < s.map.size(); ++i1) {
+    for (int i3 = 0; i3 + 3 < s.map.size(); ++i3) {
+      const Joints corner(-std::numbers::pi + i1 * r, -std::numbers::pi + i3 * r);
+      const Joints end = corner + Joints(3 * r, 3 * r);
+      if (!segment_passable(s.map, corner, end, false)) continue;
+      ++corner_segments;
+      for (int k = 1; k < 3; ++k) {  // the corners inside the segment
+        ASSERT_TRUE(s.map.passable(i1 + k, i3 + k - 1, false));
+        ASSERT_TRUE(s.map.passable(i1 + k - 1, i3 + k, false));
+      }
+    }
+  }
+  EXPECT_GT(corner_segments, 100);
 }
 
 }  // namespace
