@@ -27,3 +27,14 @@ find_program(IDLC_EXECUTABLE idlc REQUIRED)
 add_test(NAME idl.compiles_with_idlc
          COMMAND ${CMAKE_COMMAND} -DIDLC=${IDLC_EXECUTABLE} -DIDL_DIR=${CMAKE_SOURCE_DIR}/idl
                  -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/idl_check -P ${CMAKE_CURRENT_SOURCE_DIR}/idl/compile_all.cmake)
+# The contract must also compile for Fast DDS: the proof that other vendors can use it (DESIGN.md §6).
+find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
+add_test(NAME idl.compiles_with_fastddsgen
+         COMMAND ${CMAKE_COMMAND} -DCOMPILER=fastddsgen -DEXECUTABLE=${FASTDDSGEN_EXECUTABLE}
+                 -DIDL_DIR=${CMAKE_SOURCE_DIR}/idl -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/idl_check_fastdds
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/idl/compile_all.cmake)
+
+fivebar_add_test(test_dds
+  SOURCES unit/dds/test_error.cpp unit/dds/test_pubsub.cpp unit/dds/test_request_reply.cpp
+  LIBS fivebar::dds)
+target_compile_definitions(test_dds PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,4 +1,10 @@
-# Compiles every idl/**/*.idl with idlc into OUT_DIR; fails on the first file that does not compile.
+# Compiles every idl/**/*.idl with one IDL compiler into OUT_DIR; fails on the first file that does
+# not compile. COMPILER is idlc (Cyclone DDS) or fastddsgen (eProsima Fast DDS); EXECUTABLE its path.
+# Kept for old callers: -DIDLC=path means COMPILER=idlc.
+if(IDLC AND NOT COMPILER)
+  set(COMPILER idlc)
+  set(EXECUTABLE ${IDLC})
+endif()
 file(GLOB_RECURSE idl_files RELATIVE ${IDL_DIR} ${IDL_DIR}/*.idl)
 if(NOT idl_files)
   message(FATAL_ERROR "no IDL file under ${IDL_DIR}")
@@ -6,10 +12,17 @@ endif()
 file(REMOVE_RECURSE ${OUT_DIR})
 file(MAKE_DIRECTORY ${OUT_DIR})
 foreach(idl ${idl_files})
-  execute_process(COMMAND ${IDLC} -I ${IDL_DIR} -o ${OUT_DIR} ${IDL_DIR}/${idl}
-                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "idlc failed on ${idl}:\n${out}${err}")
+  if(COMPILER STREQUAL "idlc")
+    set(command ${EXECUTABLE} -I ${IDL_DIR} -o ${OUT_DIR} ${IDL_DIR}/${idl})
+  elseif(COMPILER STREQUAL "fastddsgen")
+    set(command ${EXECUTABLE} -I ${IDL_DIR} -d ${OUT_DIR} -replace ${IDL_DIR}/${idl})
+  else()
+    message(FATAL_ERROR "unknown COMPILER '${COMPILER}' (idlc or fastddsgen)")
   endif()
-  message(STATUS "idlc: ${idl} ok")
+  execute_process(COMMAND ${command} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  # fastddsgen reports some errors on its output with a zero status.
+  if(NOT rc EQUAL 0 OR "${out}${err}" MATCHES "[Ee]rror|[Ee]xception")
+    message(FATAL_ERROR "${COMPILER} failed on ${idl}:\n${out}${err}")
+  endif()
+  message(STATUS "${COMPILER}: ${idl} ok")
 endforeach()

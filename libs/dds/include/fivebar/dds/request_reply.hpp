@@ -1,0 +1,361 @@
+#pragma once
+
+// Request/reply over two keyed topics (DESIGN.md §6): the reply carries the request's key
+// (client_id, request_id or command_id); only standard DDS, so any vendor's client interoperates.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <cstring>
+#include <deque>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fivebar/dds/entity.hpp"
+#include "fivebar/dds/matching.hpp"
+#include "fivebar/dds/qos.hpp"
+#include "fivebar/dds/sample.hpp"
+#include "fivebar/dds/topic.hpp"
+
+namespace fivebar::dds {
+
+/// A request or reply type: keyed by client_id and request_id (or command_id).
+template <class T>
+concept Keyed = Message<T> && requires(T t) { t.client_id; } &&
+                (requires(T t) { t.request_id; } || requires(T t) { t.command_id; });
+
+template <Keyed T>
+std::uint64_t& request_id_of(T& sample) noexcept {
+  if constexpr (requires { sample.request_id; }) {
+    return sample.request_id;
+  } else {
+    return sample.command_id;
+  }
+}
+template <Keyed T>
+std::uint64_t request_id_of(const T& sample) noexcept {
+  return request_id_of(const_cast<T&>(sample));
+}
+
+/// Copies the key of a request into its reply.
+template <Keyed Req, Keyed Resp>
+void copy_key(const Req& request, Resp& reply) noexcept {
+  static_assert(sizeof request.client_id == sizeof reply.client_id, "client_id bounds differ");
+  std::memcpy(reply.client_id, request.client_id, sizeof reply.client_id);
+  request_id_of(reply) = request_id_of(request);
+}
+
+/// "host-pid-n": unique per process and call, at most 64 characters.
+std::string default_client_id();
+/// First request id of a client: nanoseconds since the epoch, so a restarted client with the same
+/// client_id never repeats an id that a server still has in its cache.
+std::uint64_t clock_seeded_id() noexcept;
+
+/// The two topics and the partitions of a request/reply pair.
+struct Endpoints {
+  std::string request_topic;  ///< e.g. fivebar/plan_request
+  std::string reply_topic;    ///< e.g. fivebar/plan_response
+  std::vector<std::string> partitions;  ///< empty: the default partition
+};
+
+enum class CallStatus { ok, no_server, timeout, error };
+std::string_view call_status_name(CallStatus status) noexcept;
+
+struct CallOptions {
+  dds_duration_t attempt_timeout = DDS_SECS(2);  ///< wait for the reply of one attempt [ns]
+  int attempts = 3;                              ///< sends of the same request id
+  dds_duration_t match_timeout = DDS_SECS(5);    ///< wait for a server to be matched [ns]
+  /// Throws UsageError unless timeouts are positive and attempts >= 1.
+  void validate() const;
+};
+
+struct CallResult {
+  CallStatus status = CallStatus::ok;
+  int attempts = 0;     ///< sends made
+  std::string message;  ///< what went wrong, empty when ok
+  bool ok() const noexcept { return status == CallStatus::ok; }
+};
+
+namespace detail {
+std::string no_server_message(const Endpoints& endpoints, dds_duration_t timeout);
+std::string timeout_message(const Endpoints& endpoints, int attempts, dds_duration_t attempt_timeout);
+}  // namespace detail
+
+/// Client side: sends a request once a server is matched both ways, waits for the reply with the
+/// same key (ignoring the others), retries with the same id. One call at a time per client; the
+/// participant must outlive it.
+template <Keyed Req, Keyed Resp>
+class Client {
+ public:
+  Client(const Participant& participant, Endpoints endpoints, std::string client_id = default_client_id())
+      : endpoints_(std::move(endpoints)),
+        client_id_(std::move(client_id)),
+        next_id_(clock_seeded_id()),
+        publisher_(participant, endpoints_.partitions),
+        subscriber_(participant, endpoints_.partitions),
+        request_topic_(participant, endpoints_.request_topic),
+        reply_topic_(participant, endpoints_.reply_topic),
+        writer_(publisher_, request_topic_, writer_qos(Profile::command)),
+        reader_(subscriber_, reply_topic_, reader_qos(Profile::command)) {
+    Req probe{};
+    assign_string(probe.client_id, client_id_, "client_id");
+    if (client_id_.empty()) throw UsageError("client_id must not be empty");
+  }
+
+  const std::string& client_id() const noexcept { return client_id_; }
+  std::uint64_t next_request_id() noexcept { return next_id_++; }
+
+  /// True once one participant reads our requests and writes replies we read.
+  bool wait_for_server(dds_duration_t timeout) const {
+    return detail::wait_until([&] { return matched_both_ways(writer_.handle(), reader_.handle()); }, timeout);
+  }
+  /// True while some reply writer is alive (its liveliness lease holds).
+  bool server_alive() const { return reader_.liveliness().alive > 0; }
+  Reader<Resp>& reader() noexcept { return reader_; }
+
+  /// Sets request's client_id (and request id when 0), sends it, and swaps the matching reply into
+  /// reply. Retries with the same id after each attempt_timeout.
+  CallResult call(Req& request, Sample<Resp>& reply, const CallOptions& options = {}) {
+    options.validate();
+    assign_string(request.client_id, client_id_, "client_id");
+    if (request_id_of(request) == 0) request_id_of(request) = next_request_id();
+    if (!wait_for_server(options.match_timeout)) {
+      return {CallStatus::no_server, 0, detail::no_server_message(endpoints_, options.match_timeout)};
+    }
+    CallResult result{CallStatus::timeout, 0, {}};
+    for (int attempt = 1; attempt <= options.attempts && result.status == CallStatus::timeout; ++attempt) {
+      result.attempts = attempt;
+      if (const Retcode code = writer_.write(request); code != Retcode::ok) {
+        result = {CallStatus::error, attempt, "write to '" + endpoints_.request_topic + "': " +
+                                                  std::string(retcode_name(code))};
+      } else if (await_reply(request, reply, options.attempt_timeout)) {
+        result.status = CallStatus::ok;
+      }
+    }
+    if (result.status == CallStatus::timeout) {
+      result.message = detail::timeout_message(endpoints_, result.attempts, options.attempt_timeout);
+    }
+    static_cast<void>(writer_.unregister(request));  // the request's instance is done with
+    return result;
+  }
+
+ private:
+  bool await_reply(const Req& request, Sample<Resp>& reply, dds_duration_t timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::nanoseconds(timeout);
+    const std::uint64_t id = request_id_of(request);
+    for (;;) {
+      const auto remaining = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                 deadline - std::chrono::steady_clock::now()).count();
+      if (remaining <= 0 || !reader_.wait_for_data(remaining)) return false;
+      while (reader_.take(buffer_).count > 0) {
+        for (std::size_t i = 0; i < buffer_.size(); ++i) {
+          if (buffer_.valid(i) && request_id_of(buffer_[i]) == id && view(buffer_[i].client_id) == client_id_) {
+            reply.swap(buffer_[i]);
+            return true;
+          }
+        }
+      }
+    }
+  }
+
+  Endpoints endpoints_;
+  std::string client_id_;
+  std::uint64_t next_id_;
+  Publisher publisher_;
+  Subscriber subscriber_;
+  Topic<Req> request_topic_;
+  Topic<Resp> reply_topic_;
+  Writer<Req> writer_;
+  Reader<Resp> reader_;
+  SampleBuffer<Resp> buffer_{8};
+};
+
+struct ServerOptions {
+  std::size_t cache_per_client = 16;  ///< replies kept per client for repeated requests
+  std::size_t max_clients = 256;      ///< clients kept in the cache, least recently seen evicted
+  dds_duration_t reply_match_timeout = DDS_SECS(1);  ///< wait for the requester's reply reader [ns]
+  /// Throws UsageError unless both sizes are >= 1 and the timeout >= 0.
+  void validate() const;
+};
+
+struct ServerStats {
+  std::uint64_t handled = 0;           ///< new requests passed on
+  std::uint64_t repeats_answered = 0;  ///< repeated requests answered from the cache
+  std::uint64_t repeats_pending = 0;   ///< repeated requests dropped while the first is in progress
+};
+
+/// Server side: takes requests, answers a repeated (client_id, id) from a per-client cache without
+/// running the handler again, waits (bounded) until the requester's reply reader is matched before
+/// replying. reply() may be called from any thread; take_new/serve from one thread.
+template <Keyed Req, Keyed Resp>
+class Server {
+ public:
+  using Handler = std::function<void(const Req& request, Resp& reply)>;
+  using Accept = std::function<void(Sample<Req>&& request)>;
+
+  Server(const Participant& participant, Endpoints endpoints, ServerOptions options = {})
+      : endpoints_((options.validate(), std::move(endpoints))),
+        options_(options),
+        publisher_(participant, endpoints_.partitions),
+        subscriber_(participant, endpoints_.partitions),
+        request_topic_(participant, endpoints_.request_topic),
+        reply_topic_(participant, endpoints_.reply_topic),
+        writer_(publisher_, reply_topic_, writer_qos(Profile::command)),
+        reader_(subscriber_, request_topic_, reader_qos(Profile::command)) {}
+
+  /// Waits up to timeout for requests and answers them: a new one with handler (the reply's key
+  /// already set), a repeat from the cache. Returns the number of new requests handled.
+  std::size_t serve(const Handler& handler, dds_duration_t timeout) {
+    return take_new(
+        [&](Sample<Req>&& request) {
+          Sample<Resp> answer;
+          copy_key(*request, *answer);
+          handler(*request, *answer);
+          reply(std::move(answer));
+        },
+        timeout);
+  }
+
+  /// For worker pools: waits up to timeout, answers repeats, passes each new request to accept
+  /// (which owns it) and expects a reply() for it later. Returns the number passed on.
+  std::size_t take_new(const Accept& accept, dds_duration_t timeout) {
+    if (!reader_.wait_for_data(timeout)) return 0;
+    std::size_t passed = 0;
+    while (reader_.take(buffer_).count > 0) {
+      for (std::size_t i = 0; i < buffer_.size(); ++i) {
+        if (buffer_.valid(i) && admit(buffer_[i], buffer_.info(i))) {
+          Sample<Req> request;
+          request.swap(buffer_[i]);
+          ++passed;
+          accept(std::move(request));
+        }
+      }
+    }
+    return passed;
+  }
+
+  /// Sends the reply to the request with its key and caches it. Thread-safe.
+  void reply(Sample<Resp>&& answer) {
+    const std::string client{view(answer->client_id)};
+    const std::uint64_t id = request_id_of(*answer);
+    std::optional<ParticipantKey> requester;
+    {
+      std::scoped_lock lock(mutex_);
+      if (Entry* entry = find(client, id)) requester = entry->requester;
+    }
+    if (requester) wait_for_reply_reader(*requester);
+    writer_.write_or_throw(*answer);
+    std::scoped_lock lock(mutex_);
+    if (Entry* entry = find(client, id)) {
+      entry->reply = std::move(answer);
+      entry->answered = true;
+    }
+  }
+
+  /// Wakes a thread blocked in serve/take_new (e.g. on shutdown).
+  void wake() noexcept { reader_.wake(); }
+  ServerStats stats() const {
+    std::scoped_lock lock(mutex_);
+    return stats_;
+  }
+  const Writer<Resp>& writer() const noexcept { return writer_; }
+
+ private:
+  struct Entry {
+    std::uint64_t id = 0;
+    std::optional<ParticipantKey> requester;
+    bool answered = false;
+    Sample<Resp> reply;
+  };
+  struct ClientEntries {
+    std::deque<Entry> entries;
+    std::uint64_t last_seen = 0;
+  };
+
+  Entry* find(const std::string& client, std::uint64_t id) {
+    const auto it = clients_.find(client);
+    if (it == clients_.end()) return nullptr;
+    for (Entry& entry : it->second.entries) {
+      if (entry.id == id) return &entry;
+    }
+    return nullptr;
+  }
+
+  /// True for a new request (now pending); a repeat is answered from the cache or dropped.
+  bool admit(const Req& request, const dds_sample_info_t& info) {
+    std::scoped_lock lock(mutex_);
+    const std::string client{view(request.client_id)};
+    const std::uint64_t id = request_id_of(request);
+    if (Entry* entry = find(client, id)) {
+      if (entry->answered) {
+        writer_.write_or_throw(*entry->reply);
+        ++stats_.repeats_answered;
+      } else {
+        ++stats_.repeats_pending;
+      }
+      clients_[client].last_seen = ++clock_;
+      return false;
+    }
+    ClientEntries& entries = clients_[client];
+    entries.last_seen = ++clock_;
+    entries.entries.push_back(Entry{id, publisher_participant(reader_.handle(), info.publication_handle), false, {}});
+    while (entries.entries.size() > options_.cache_per_client) {
+      forget(entries.entries.front());
+      entries.entries.pop_front();
+    }
+    if (clients_.size() > options_.max_clients) evict_least_recent();
+    ++stats_.handled;
+    return true;
+  }
+
+  void forget(Entry& entry) noexcept {
+    if (entry.answered) static_cast<void>(writer_.unregister(*entry.reply));
+  }
+
+  void evict_least_recent() {
+    auto oldest = std::min_element(clients_.begin(), clients_.end(), [](const auto& a, const auto& b) {
+      return a.second.last_seen < b.second.last_seen;
+    });
+    for (Entry& entry : oldest->second.entries) forget(entry);
+    clients_.erase(oldest);
+  }
+
+  /// Cyclone delivers only to readers matched when writing: wait (bounded) for the requester's.
+  void wait_for_reply_reader(const ParticipantKey& requester) {
+    {
+      std::scoped_lock lock(mutex_);
+      if (contains(known_readers_, requester)) return;
+    }
+    std::vector<ParticipantKey> readers;
+    detail::wait_until(
+        [&] {
+          readers = reader_participants(writer_.handle());
+          return contains(readers, requester);
+        },
+        options_.reply_match_timeout);
+    std::scoped_lock lock(mutex_);
+    known_readers_ = std::move(readers);
+  }
+
+  Endpoints endpoints_;
+  ServerOptions options_;
+  Publisher publisher_;
+  Subscriber subscriber_;
+  Topic<Req> request_topic_;
+  Topic<Resp> reply_topic_;
+  Writer<Resp> writer_;
+  Reader<Req> reader_;
+  SampleBuffer<Req> buffer_{8};
+  mutable std::mutex mutex_;
+  std::map<std::string, ClientEntries, std::less<>> clients_;
+  std::vector<ParticipantKey> known_readers_;
+  std::uint64_t clock_ = 0;
+  ServerStats stats_;
+};
+
+}  // namespace fivebar::dds

@@ -1,0 +1,87 @@
+#include "fivebar/dds/qos.hpp"
+
+#include <utility>
+
+#include "fivebar/dds/error.hpp"
+
+namespace fivebar::dds {
+
+Qos::Qos() : qos_(dds_create_qos()) {}
+Qos::Qos(const Qos& other) : qos_(dds_create_qos()) {
+  check(dds_copy_qos(qos_, other.qos_), "copy QoS");
+}
+Qos::Qos(Qos&& other) noexcept : qos_(std::exchange(other.qos_, nullptr)) {}
+Qos& Qos::operator=(Qos other) noexcept {
+  std::swap(qos_, other.qos_);
+  return *this;
+}
+Qos::~Qos() {
+  if (qos_ != nullptr) dds_delete_qos(qos_);
+}
+
+Qos& Qos::reliable(dds_duration_t max_blocking) {
+  dds_qset_reliability(qos_, DDS_RELIABILITY_RELIABLE, max_blocking);
+  return *this;
+}
+Qos& Qos::best_effort() {
+  dds_qset_reliability(qos_, DDS_RELIABILITY_BEST_EFFORT, 0);
+  return *this;
+}
+Qos& Qos::volatile_durability() {
+  dds_qset_durability(qos_, DDS_DURABILITY_VOLATILE);
+  return *this;
+}
+Qos& Qos::transient_local() {
+  dds_qset_durability(qos_, DDS_DURABILITY_TRANSIENT_LOCAL);
+  return *this;
+}
+Qos& Qos::keep_last(std::int32_t depth) {
+  if (depth < 1) throw UsageError("keep-last history depth must be at least 1, got " + std::to_string(depth));
+  dds_qset_history(qos_, DDS_HISTORY_KEEP_LAST, depth);
+  return *this;
+}
+Qos& Qos::keep_all() {
+  dds_qset_history(qos_, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
+  return *this;
+}
+Qos& Qos::liveliness_automatic(dds_duration_t lease) {
+  dds_qset_liveliness(qos_, DDS_LIVELINESS_AUTOMATIC, lease);
+  return *this;
+}
+Qos& Qos::partitions(const std::vector<std::string>& names) {
+  std::vector<const char*> pointers;
+  pointers.reserve(names.size());
+  for (const auto& name : names) pointers.push_back(name.c_str());
+  dds_qset_partition(qos_, static_cast<uint32_t>(pointers.size()), pointers.data());
+  return *this;
+}
+
+std::string_view profile_name(Profile profile) noexcept {
+  switch (profile) {
+    case Profile::command: return "command";
+    case Profile::state: return "state";
+    case Profile::durable: return "durable";
+    case Profile::telemetry: return "telemetry";
+  }
+  return "unknown";
+}
+
+Qos reader_qos(Profile profile) {
+  Qos qos;
+  qos.keep_last(1);
+  switch (profile) {
+    case Profile::command:
+    case Profile::state: qos.reliable().volatile_durability(); break;
+    case Profile::durable: qos.reliable().transient_local(); break;
+    case Profile::telemetry: qos.best_effort().volatile_durability(); break;
+  }
+  return qos;
+}
+
+Qos writer_qos(Profile profile) {
+  Qos qos = reader_qos(profile);
+  qos.liveliness_automatic(kLivelinessLease);
+  return qos;
+}
+
+}  // namespace fivebar::dds

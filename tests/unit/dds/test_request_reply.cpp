@@ -1,0 +1,243 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <optional>
+#include <thread>
+
+#include "dds_test_support.hpp"
+#include "fivebar/dds/request_reply.hpp"
+#include "fivebar/dds/types.hpp"
+
+namespace fivebar::dds {
+namespace {
+
+using PlanClient = Client<fivebar_PlanRequest, fivebar_PlanResponse>;
+using PlanServer = Server<fivebar_PlanRequest, fivebar_PlanResponse>;
+
+const Endpoints kPlan{fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}};
+constexpr dds_duration_t kWait = DDS_SECS(5);
+
+/// A planner stand-in on its own participant and thread: answers duration = goal.x, counts handler runs.
+class EchoServer {
+ public:
+  explicit EchoServer(dds_domainid_t domain, ServerOptions options = {})
+      : participant_(domain), server_(participant_, kPlan, options), thread_([this] { run(); }) {}
+  ~EchoServer() { stop(); }
+  void stop() {
+    if (!thread_.joinable()) return;
+    stop_ = true;
+    server_.wake();
+    thread_.join();
+  }
+  int runs() const { return runs_; }
+  PlanServer& server() { return server_; }
+  Participant& participant() { return participant_; }
+
+ private:
+  void run() {
+    while (!stop_) {
+      server_.serve(
+          [this](const fivebar_PlanRequest& request, fivebar_PlanResponse& reply) {
+            ++runs_;
+            reply.status = fivebar_PLAN_OK;
+            reply.duration = request.goal.x;
+            resize(reply.points, 2);
+            reply.points._buffer[1].time_from_start = request.goal.x;
+          },
+          DDS_MSECS(100));
+    }
+  }
+
+  Participant participant_;
+  PlanServer server_;
+  std::atomic<bool> stop_{false};
+  std::atomic<int> runs_{0};
+  std::thread thread_;
+};
+
+TEST(DdsRequestReply, EachReplyReachesOnlyItsClient) {
+  EchoServer echo(test::domain(20));
+  Participant participant(test::domain(20));
+  PlanClient alice(participant, kPlan, "alice");
+  PlanClient bob(participant, kPlan, "bob");
+  ASSERT_TRUE(alice.wait_for_server(kWait));
+  ASSERT_TRUE(bob.wait_for_server(kWait));
+  for (int i = 1; i <= 20; ++i) {
+    fivebar_PlanRequest a{};
+    a.goal.x = i;
+    fivebar_PlanRequest b{};
+    b.goal.x = -i;
+    Sample<fivebar_PlanResponse> reply_a;
+    Sample<fivebar_PlanResponse> reply_b;
+    // Both requests in flight before either reply is taken: each reader sees the other's reply too.
+    std::thread other([&] { EXPECT_TRUE(bob.call(b, reply_b).ok()); });
+    const CallResult result = alice.call(a, reply_a);
+    other.join();
+    ASSERT_TRUE(result.ok()) << result.message;
+    EXPECT_EQ(view(reply_a->client_id), "alice");
+    EXPECT_EQ(reply_a->request_id, a.request_id);
+    EXPECT_EQ(reply_a->duration, i);
+    ASSERT_EQ(reply_a->points._length, 2u);
+    EXPECT_EQ(reply_a->points._buffer[1].time_from_start, i);
+    EXPECT_EQ(view(reply_b->client_id), "bob");
+    EXPECT_EQ(reply_b->duration, -i);
+  }
+  EXPECT_EQ(echo.runs(), 40);
+}
+
+TEST(DdsRequestReply, RepeatedRequestIsAnsweredFromTheCache) {
+  EchoServer echo(test::domain(21));
+  Participant participant(test::domain(21));
+  PlanClient client(participant, kPlan, "retrying");
+  fivebar_PlanRequest request{};
+  request.goal.x = 0.5;
+  Sample<fivebar_PlanResponse> first;
+  ASSERT_TRUE(client.call(request, first).ok());
+  const std::uint64_t id = request.request_id;
+  ASSERT_NE(id, 0u);
+  // The same id again (a retry after a lost reply): answered, and the handler does not run again.
+  Sample<fivebar_PlanResponse> second;
+  const CallResult result = client.call(request, second);
+  ASSERT_TRUE(result.ok()) << result.message;
+  EXPECT_EQ(request.request_id, id);
+  EXPECT_EQ(second->request_id, id);
+  EXPECT_EQ(second->duration, 0.5);
+  EXPECT_EQ(echo.runs(), 1);
+  EXPECT_EQ(echo.server().stats().repeats_answered, 1u);
+  EXPECT_EQ(echo.server().stats().handled, 1u);
+  // A new id runs the handler.
+  request.request_id = 0;
+  ASSERT_TRUE(client.call(request, second).ok());
+  EXPECT_NE(request.request_id, id);
+  EXPECT_EQ(echo.runs(), 2);
+}
+
+TEST(DdsRequestReply, CacheForgetsTheOldestRepliesOfAClient) {
+  ServerOptions options;
+  options.cache_per_client = 2;
+  EchoServer echo(test::domain(22), options);
+  Participant participant(test::domain(22));
+  PlanClient client(participant, kPlan);
+  std::uint64_t ids[3] = {};
+  for (auto& id : ids) {
+    fivebar_PlanRequest request{};
+    Sample<fivebar_PlanResponse> reply;
+    ASSERT_TRUE(client.call(request, reply).ok());
+    id = request.request_id;
+  }
+  fivebar_PlanRequest oldest{};
+  oldest.request_id = ids[0];
+  Sample<fivebar_PlanResponse> reply;
+  ASSERT_TRUE(client.call(oldest, reply).ok());
+  EXPECT_EQ(echo.runs(), 4);  // evicted: planned again
+  fivebar_PlanRequest newest{};
+  newest.request_id = ids[2];
+  ASSERT_TRUE(client.call(newest, reply).ok());
+  EXPECT_EQ(echo.runs(), 4);  // still cached
+}
+
+TEST(DdsRequestReply, NoServerGivesNoServerAndASilentServerATimeout) {
+  Participant participant(test::domain(23));
+  PlanClient client(participant, kPlan, "lonely");
+  fivebar_PlanRequest request{};
+  Sample<fivebar_PlanResponse> reply;
+  CallOptions options;
+  options.match_timeout = DDS_MSECS(300);
+  options.attempt_timeout = DDS_MSECS(100);
+  options.attempts = 2;
+  CallResult result = client.call(request, reply, options);
+  EXPECT_EQ(result.status, CallStatus::no_server);
+  EXPECT_EQ(result.attempts, 0);
+  EXPECT_NE(result.message.find("fivebar/plan_request"), std::string::npos) << result.message;
+
+  // A server that is matched but never serves: every attempt times out, with the same id.
+  Participant server_side(test::domain(23));
+  PlanServer silent(server_side, kPlan);
+  ASSERT_TRUE(client.wait_for_server(kWait));
+  request.request_id = 0;
+  result = client.call(request, reply, options);
+  EXPECT_EQ(result.status, CallStatus::timeout);
+  EXPECT_EQ(result.attempts, 2);
+  EXPECT_NE(result.message.find("2 attempt(s)"), std::string::npos) << result.message;
+  // Both sends carried one id: the server sees one new request and one repeat still pending.
+  std::size_t taken = 0;
+  silent.take_new([&](Sample<fivebar_PlanRequest>&& r) { ++taken; EXPECT_EQ(r->request_id, request.request_id); },
+                  DDS_MSECS(500));
+  EXPECT_EQ(taken, 1u);
+}
+
+TEST(DdsRequestReply, A_ReaderThatIsNotAServerDoesNotCountAsMatched) {
+  Participant participant(test::domain(24));
+  PlanClient client(participant, kPlan);
+  // A logger-like participant reads requests but never writes replies.
+  Participant logger(test::domain(24));
+  Topic<fivebar_PlanRequest> topic(logger, kPlan.request_topic);
+  Reader<fivebar_PlanRequest> recorder(logger, topic, reader_qos(Profile::command));
+  ASSERT_TRUE(recorder.wait_for_writers(1, kWait));
+  EXPECT_FALSE(client.wait_for_server(DDS_MSECS(300)));
+}
+
+TEST(DdsRequestReply, ClientLearnsQuicklyThatTheServerIsGone) {
+  Participant participant(test::domain(25));
+  PlanClient client(participant, kPlan);
+  std::optional<EchoServer> echo;
+  echo.emplace(test::domain(25));
+  ASSERT_TRUE(client.wait_for_server(kWait));
+  ASSERT_TRUE(detail::wait_until([&] { return client.server_alive(); }, kWait));
+  const auto gone_at = std::chrono::steady_clock::now();
+  echo.reset();  // deletes the server's participant
+  // Generous bound: the design asks for about a second; this only proves the event arrives.
+  EXPECT_TRUE(detail::wait_until([&] { return !client.server_alive(); }, DDS_SECS(5)));
+  EXPECT_LT(std::chrono::steady_clock::now() - gone_at, std::chrono::seconds(5));
+  fivebar_PlanRequest request{};
+  Sample<fivebar_PlanResponse> reply;
+  CallOptions options;
+  options.match_timeout = DDS_MSECS(200);
+  EXPECT_EQ(client.call(request, reply, options).status, CallStatus::no_server);
+}
+
+TEST(DdsRequestReply, BadClientAndOptionsAreRejected) {
+  Participant participant(test::domain(26));
+  EXPECT_THROW(PlanClient(participant, kPlan, std::string(65, 'x')), UsageError);
+  EXPECT_THROW(PlanClient(participant, kPlan, ""), UsageError);
+  PlanClient client(participant, kPlan);
+  EXPECT_LE(client.client_id().size(), 64u);
+  fivebar_PlanRequest request{};
+  Sample<fivebar_PlanResponse> reply;
+  CallOptions options;
+  options.attempts = 0;
+  EXPECT_THROW(client.call(request, reply, options), UsageError);
+  ServerOptions server_options;
+  server_options.cache_per_client = 0;
+  EXPECT_THROW(PlanServer(participant, kPlan, server_options), UsageError);
+}
+
+TEST(DdsRequestReply, ExecutionCommandsUseCommandIdAsTheirKey) {
+  using ExecClient = Client<fivebar_ExecutionCommand, fivebar_ExecutionAck>;
+  using ExecServer = Server<fivebar_ExecutionCommand, fivebar_ExecutionAck>;
+  const Endpoints endpoints{fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}};
+  Participant participant(test::domain(27));
+  ExecServer server(participant, endpoints);
+  std::atomic<bool> stop{false};
+  std::thread serving([&] {
+    while (!stop) {
+      server.serve([](const fivebar_ExecutionCommand& c, fivebar_ExecutionAck& ack) { ack.accepted = c.preempt; },
+                   DDS_MSECS(50));
+    }
+  });
+  ExecClient client(participant, endpoints, "exec-client");
+  fivebar_ExecutionCommand command{};
+  command.preempt = true;
+  Sample<fivebar_ExecutionAck> ack;
+  const CallResult result = client.call(command, ack);
+  stop = true;
+  server.wake();
+  serving.join();
+  ASSERT_TRUE(result.ok()) << result.message;
+  EXPECT_EQ(ack->command_id, command.command_id);
+  EXPECT_TRUE(ack->accepted);
+}
+
+}  // namespace
+}  // namespace fivebar::dds
