@@ -36,5 +36,6 @@ add_test(NAME idl.compiles_with_fastddsgen
 
 fivebar_add_test(test_dds
   SOURCES unit/dds/test_error.cpp unit/dds/test_pubsub.cpp unit/dds/test_request_reply.cpp
+          unit/dds/test_heartbeat.cpp
   LIBS fivebar::dds)
 target_compile_definitions(test_dds PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -4,7 +4,8 @@ add_library(fivebar_dds
   src/qos.cpp
   src/domain.cpp
   src/matching.cpp
-  src/request_reply.cpp)
+  src/request_reply.cpp
+  src/heartbeat.cpp)
 add_library(fivebar::dds ALIAS fivebar_dds)
 target_include_directories(fivebar_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fivebar_dds PUBLIC fivebar::msgs CycloneDDS::ddsc PRIVATE fivebar::warnings)
