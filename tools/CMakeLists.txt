@@ -5,7 +5,8 @@ add_executable(fivebar
   fivebar/cli_support.cpp
   fivebar/kinematics_commands.cpp
   fivebar/bench_command.cpp
-  bench/bench_kinematics.cpp)
+  bench/bench_kinematics.cpp
+  bench/bench_dds.cpp)
 target_include_directories(fivebar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(fivebar PRIVATE fivebar::kinematics CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(fivebar PRIVATE fivebar::kinematics fivebar::dds CLI11::CLI11 nlohmann_json::nlohmann_json
                       benchmark::benchmark fivebar::warnings)

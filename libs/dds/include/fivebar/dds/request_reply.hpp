@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "fivebar/dds/entity.hpp"
@@ -110,9 +111,18 @@ class Client {
   const std::string& client_id() const noexcept { return client_id_; }
   std::uint64_t next_request_id() noexcept { return next_id_++; }
 
-  /// True once one participant reads our requests and writes replies we read.
-  bool wait_for_server(dds_duration_t timeout) const {
-    return detail::wait_until([&] { return matched_both_ways(writer_.handle(), reader_.handle()); }, timeout);
+  /// True once one participant reads our requests and writes replies we read. The full check
+  /// (discovery data of every match) runs again only when some match was gained or lost.
+  bool wait_for_server(dds_duration_t timeout) {
+    return detail::wait_until(
+        [&] {
+          const MatchStamp now{writer_.match_counts(), reader_.match_counts()};
+          if (server_seen_ && now == seen_at_) return true;
+          server_seen_ = matched_both_ways(writer_.handle(), reader_.handle());
+          seen_at_ = now;
+          return server_seen_;
+        },
+        timeout);
   }
   /// True while some reply writer is alive (its liveliness lease holds).
   bool server_alive() const { return reader_.liveliness().alive > 0; }
@@ -163,9 +173,18 @@ class Client {
     }
   }
 
+  using Counts = std::pair<std::uint32_t, std::uint32_t>;
+  struct MatchStamp {
+    Counts writer;
+    Counts reader;
+    bool operator==(const MatchStamp&) const = default;
+  };
+
   Endpoints endpoints_;
   std::string client_id_;
   std::uint64_t next_id_;
+  bool server_seen_ = false;
+  MatchStamp seen_at_{};
   Publisher publisher_;
   Subscriber subscriber_;
   Topic<Req> request_topic_;

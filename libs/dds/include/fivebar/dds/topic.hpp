@@ -86,6 +86,12 @@ class Writer : public Entity {
     check(dds_get_publication_matched_status(handle(), &matched_status), "publication matched status");
     return matched_status.current_count;
   }
+  /// Readers matched now and ever: changes whenever a match is gained or lost (cheap to poll).
+  std::pair<std::uint32_t, std::uint32_t> match_counts() const {
+    dds_publication_matched_status_t matched_status{};
+    check(dds_get_publication_matched_status(handle(), &matched_status), "publication matched status");
+    return {matched_status.current_count, matched_status.total_count};
+  }
   /// Waits until at least count readers are matched; false on timeout.
   bool wait_for_readers(std::uint32_t count, dds_duration_t timeout) const {
     return detail::wait_until([&] { return matched() >= count; }, timeout);
@@ -206,6 +212,12 @@ class Reader : public Entity {
     dds_subscription_matched_status_t matched_status{};
     check(dds_get_subscription_matched_status(handle(), &matched_status), "subscription matched status");
     return matched_status.current_count;
+  }
+  /// Writers matched now and ever: changes whenever a match is gained or lost (cheap to poll).
+  std::pair<std::uint32_t, std::uint32_t> match_counts() const {
+    dds_subscription_matched_status_t matched_status{};
+    check(dds_get_subscription_matched_status(handle(), &matched_status), "subscription matched status");
+    return {matched_status.current_count, matched_status.total_count};
   }
   bool wait_for_writers(std::uint32_t count, dds_duration_t timeout) const {
     return detail::wait_until([&] { return matched() >= count; }, timeout);

@@ -1,0 +1,111 @@
+// Suite "dds": round trip of a request/reply through fivebar::dds (Client/Server with matching
+// checks, dedup cache) versus a raw write/take ping-pong of the same payload, both within one
+// process on loopback. Domain 230 (out of the tests' way); CYCLONEDDS_URI should name
+// deploy/cyclonedds/loopback.xml. Compare with `ddsperf` ping/pong in the same session.
+#include <benchmark/benchmark.h>
+
+#include <atomic>
+#include <cstdint>
+#include <stdexcept>
+#include <thread>
+
+#include "fivebar/dds/request_reply.hpp"
+#include "fivebar/dds/types.hpp"
+
+namespace {
+
+namespace dds = fivebar::dds;
+
+constexpr dds_domainid_t kBenchDomain = 230;
+constexpr dds_duration_t kWait = DDS_SECS(10);
+
+/// A PlanResponse of n trajectory points (72 bytes each on the wire).
+void fill_reply(fivebar_PlanResponse& reply, std::uint32_t n) {
+  dds::resize(reply.points, n);
+  for (std::uint32_t i = 0; i < n; ++i) reply.points._buffer[i].time_from_start = i * 1e-3;
+  reply.duration = n * 1e-3;
+}
+
+void request_reply(benchmark::State& state) {
+  const auto n = static_cast<std::uint32_t>(state.range(0));
+  const dds::Endpoints endpoints{"fivebar/bench_plan_request", "fivebar/bench_plan_response", {}};
+  dds::Participant participant(kBenchDomain);
+  dds::Server<fivebar_PlanRequest, fivebar_PlanResponse> server(participant, endpoints);
+  std::atomic<bool> stop{false};
+  std::thread serving([&] {
+    while (!stop) {
+      server.serve([n](const fivebar_PlanRequest&, fivebar_PlanResponse& reply) { fill_reply(reply, n); },
+                   DDS_MSECS(100));
+    }
+  });
+  dds::Client<fivebar_PlanRequest, fivebar_PlanResponse> client(participant, endpoints);
+  if (!client.wait_for_server(kWait)) throw std::runtime_error("bench: server not matched");
+  dds::Sample<fivebar_PlanResponse> reply;
+  for (auto _ : state) {
+    fivebar_PlanRequest request{};
+    const dds::CallResult result = client.call(request, reply);
+    if (!result.ok()) {
+      state.SkipWithError(result.message.c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(reply->points._buffer);
+  }
+  stop = true;
+  server.wake();
+  serving.join();
+  state.counters["payload_bytes"] = 72.0 * n;
+}
+BENCHMARK(request_reply)->Name("dds/request_reply")->Arg(1)->Arg(300)->Arg(1000)->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+
+/// The same exchange without the layer's request/reply: a PlanRequest out, a prebuilt PlanResponse
+/// of n points back, plain write and take on both sides.
+void raw_ping_pong(benchmark::State& state) {
+  const auto n = static_cast<std::uint32_t>(state.range(0));
+  dds::Participant participant(kBenchDomain);
+  dds::Topic<fivebar_PlanRequest> ping_topic(participant, "fivebar/bench_ping");
+  dds::Topic<fivebar_PlanResponse> pong_topic(participant, "fivebar/bench_pong");
+  dds::Writer<fivebar_PlanRequest> ping(participant, ping_topic, dds::writer_qos(dds::Profile::command));
+  dds::Reader<fivebar_PlanRequest> ping_in(participant, ping_topic, dds::reader_qos(dds::Profile::command));
+  dds::Writer<fivebar_PlanResponse> pong(participant, pong_topic, dds::writer_qos(dds::Profile::command));
+  dds::Reader<fivebar_PlanResponse> pong_in(participant, pong_topic, dds::reader_qos(dds::Profile::command));
+  if (!ping.wait_for_readers(1, kWait) || !pong.wait_for_readers(1, kWait)) {
+    throw std::runtime_error("bench: ping/pong not matched");
+  }
+  std::atomic<bool> stop{false};
+  std::thread echo([&] {
+    dds::SampleBuffer<fivebar_PlanRequest> buffer(1);
+    dds::Sample<fivebar_PlanResponse> reply;
+    fill_reply(*reply, n);
+    while (!stop) {
+      if (!ping_in.wait_for_data(DDS_MSECS(100))) continue;
+      if (ping_in.take(buffer).count == 1 && buffer.valid(0)) {
+        reply->request_id = buffer[0].request_id;
+        static_cast<void>(pong.write(*reply));
+      }
+    }
+  });
+  fivebar_PlanRequest request{};
+  dds::SampleBuffer<fivebar_PlanResponse> buffer(1);
+  for (auto _ : state) {
+    ++request.request_id;
+    if (ping.write(request) != dds::Retcode::ok) {
+      state.SkipWithError("ping write failed");
+      break;
+    }
+    bool back = false;
+    while (!back && pong_in.wait_for_data(kWait)) back = pong_in.take(buffer).count == 1 && buffer.valid(0);
+    if (!back) {
+      state.SkipWithError("pong lost");
+      break;
+    }
+  }
+  stop = true;
+  ping_in.wake();
+  echo.join();
+  state.counters["payload_bytes"] = 72.0 * n;
+}
+BENCHMARK(raw_ping_pong)->Name("dds/raw_ping_pong")->Arg(1)->Arg(300)->Arg(1000)->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
