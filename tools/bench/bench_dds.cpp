@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <thread>
 
@@ -19,6 +20,26 @@ namespace dds = fivebar::dds;
 constexpr dds_domainid_t kBenchDomain = 230;
 constexpr dds_duration_t kWait = DDS_SECS(10);
 
+/// Runs step() on a thread until destruction, then wake()s it out of its wait and joins it.
+class Background {
+ public:
+  template <class Step, class Wake>
+  Background(Step step, Wake wake)
+      : wake_(wake), thread_([this, step] {
+          while (!stop_) step();
+        }) {}
+  ~Background() {
+    stop_ = true;
+    wake_();
+    thread_.join();
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::function<void()> wake_;
+  std::thread thread_;
+};
+
 /// A PlanResponse of n trajectory points (72 bytes each on the wire).
 void fill_reply(fivebar_PlanResponse& reply, std::uint32_t n) {
   dds::resize(reply.points, n);
@@ -31,13 +52,12 @@ void request_reply(benchmark::State& state) {
   const dds::Endpoints endpoints{"fivebar/bench_plan_request", "fivebar/bench_plan_response", {}};
   dds::Participant participant(kBenchDomain);
   dds::Server<fivebar_PlanRequest, fivebar_PlanResponse> server(participant, endpoints);
-  std::atomic<bool> stop{false};
-  std::thread serving([&] {
-    while (!stop) {
-      server.serve([n](const fivebar_PlanRequest&, fivebar_PlanResponse& reply) { fill_reply(reply, n); },
-                   DDS_MSECS(100));
-    }
-  });
+  Background serving(
+      [&] {
+        server.serve([n](const fivebar_PlanRequest&, fivebar_PlanResponse& reply) { fill_reply(reply, n); },
+                     DDS_MSECS(100));
+      },
+      [&] { server.wake(); });
   dds::Client<fivebar_PlanRequest, fivebar_PlanResponse> client(participant, endpoints);
   if (!client.wait_for_server(kWait)) throw std::runtime_error("bench: server not matched");
   dds::Sample<fivebar_PlanResponse> reply;
@@ -50,9 +70,6 @@ void request_reply(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(reply->points._buffer);
   }
-  stop = true;
-  server.wake();
-  serving.join();
   state.counters["payload_bytes"] = 72.0 * n;
 }
 BENCHMARK(request_reply)->Name("dds/request_reply")->Arg(1)->Arg(300)->Arg(1000)->UseRealTime()
@@ -72,19 +89,17 @@ void raw_ping_pong(benchmark::State& state) {
   if (!ping.wait_for_readers(1, kWait) || !pong.wait_for_readers(1, kWait)) {
     throw std::runtime_error("bench: ping/pong not matched");
   }
-  std::atomic<bool> stop{false};
-  std::thread echo([&] {
-    dds::SampleBuffer<fivebar_PlanRequest> buffer(1);
-    dds::Sample<fivebar_PlanResponse> reply;
-    fill_reply(*reply, n);
-    while (!stop) {
-      if (!ping_in.wait_for_data(DDS_MSECS(100))) continue;
-      if (ping_in.take(buffer).count == 1 && buffer.valid(0)) {
-        reply->request_id = buffer[0].request_id;
-        static_cast<void>(pong.write(*reply));
-      }
-    }
-  });
+  dds::SampleBuffer<fivebar_PlanRequest> requests(1);
+  dds::Sample<fivebar_PlanResponse> reply;
+  fill_reply(*reply, n);
+  Background echo(
+      [&] {
+        if (ping_in.wait_for_data(DDS_MSECS(100)) && ping_in.take(requests).count == 1 && requests.valid(0)) {
+          reply->request_id = requests[0].request_id;
+          static_cast<void>(pong.write(*reply));
+        }
+      },
+      [&] { ping_in.wake(); });
   fivebar_PlanRequest request{};
   dds::SampleBuffer<fivebar_PlanResponse> buffer(1);
   for (auto _ : state) {
@@ -100,9 +115,6 @@ void raw_ping_pong(benchmark::State& state) {
       break;
     }
   }
-  stop = true;
-  ping_in.wake();
-  echo.join();
   state.counters["payload_bytes"] = 72.0 * n;
 }
 BENCHMARK(raw_ping_pong)->Name("dds/raw_ping_pong")->Arg(1)->Arg(300)->Arg(1000)->UseRealTime()

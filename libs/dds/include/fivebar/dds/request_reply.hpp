@@ -173,10 +173,9 @@ class Client {
     }
   }
 
-  using Counts = std::pair<std::uint32_t, std::uint32_t>;
   struct MatchStamp {
-    Counts writer;
-    Counts reader;
+    MatchCounts writer;
+    MatchCounts reader;
     bool operator==(const MatchStamp&) const = default;
   };
 

@@ -48,7 +48,23 @@ struct LivelinessStatus {
   std::uint32_t not_alive = 0;  ///< matched writers whose lease expired
 };
 
+/// Matches of a writer or reader: `total` grows with every match gained, `current` drops with every
+/// match lost, so any change of the pair means discovery changed something (cheap to poll).
+struct MatchCounts {
+  std::uint32_t current = 0;  ///< matched now
+  std::uint32_t total = 0;    ///< matched ever
+  bool operator==(const MatchCounts&) const = default;
+};
+
 namespace detail {
+/// One status of an entity, through its dds_get_*_status function; throws with what as context.
+template <class Status>
+Status get_status(dds_return_t (*get)(dds_entity_t, Status*), dds_entity_t entity, const char* what) {
+  Status value{};
+  check(get(entity, &value), what);
+  return value;
+}
+
 /// Polls done() every millisecond until it holds or timeout passes; setup paths only.
 template <class Done>
 bool wait_until(Done done, dds_duration_t timeout) {
@@ -80,18 +96,14 @@ class Writer : public Entity {
   [[nodiscard]] Retcode unregister(const T& sample) noexcept {
     return status(dds_unregister_instance(handle(), &sample));
   }
-  /// Readers matched now.
-  std::uint32_t matched() const {
-    dds_publication_matched_status_t matched_status{};
-    check(dds_get_publication_matched_status(handle(), &matched_status), "publication matched status");
-    return matched_status.current_count;
-  }
-  /// Readers matched now and ever: changes whenever a match is gained or lost (cheap to poll).
-  std::pair<std::uint32_t, std::uint32_t> match_counts() const {
-    dds_publication_matched_status_t matched_status{};
-    check(dds_get_publication_matched_status(handle(), &matched_status), "publication matched status");
+  /// Readers matched.
+  MatchCounts match_counts() const {
+    const auto matched_status =
+        detail::get_status(dds_get_publication_matched_status, handle(), "publication matched status");
     return {matched_status.current_count, matched_status.total_count};
   }
+  /// Readers matched now.
+  std::uint32_t matched() const { return match_counts().current; }
   /// Waits until at least count readers are matched; false on timeout.
   bool wait_for_readers(std::uint32_t count, dds_duration_t timeout) const {
     return detail::wait_until([&] { return matched() >= count; }, timeout);
@@ -207,25 +219,21 @@ class Reader : public Entity {
   /// Clears a wake().
   void clear_wake() noexcept { static_cast<void>(dds_waitset_set_trigger(waitset_.handle(), false)); }
 
-  /// Writers matched now.
-  std::uint32_t matched() const {
-    dds_subscription_matched_status_t matched_status{};
-    check(dds_get_subscription_matched_status(handle(), &matched_status), "subscription matched status");
-    return matched_status.current_count;
-  }
-  /// Writers matched now and ever: changes whenever a match is gained or lost (cheap to poll).
-  std::pair<std::uint32_t, std::uint32_t> match_counts() const {
-    dds_subscription_matched_status_t matched_status{};
-    check(dds_get_subscription_matched_status(handle(), &matched_status), "subscription matched status");
+  /// Writers matched.
+  MatchCounts match_counts() const {
+    const auto matched_status =
+        detail::get_status(dds_get_subscription_matched_status, handle(), "subscription matched status");
     return {matched_status.current_count, matched_status.total_count};
   }
+  /// Writers matched now.
+  std::uint32_t matched() const { return match_counts().current; }
+  /// Waits until at least count writers are matched; false on timeout.
   bool wait_for_writers(std::uint32_t count, dds_duration_t timeout) const {
     return detail::wait_until([&] { return matched() >= count; }, timeout);
   }
   /// Liveliness of the matched writers (a writer whose lease expired or that left is not alive).
   LivelinessStatus liveliness() const {
-    dds_liveliness_changed_status_t changed{};
-    check(dds_get_liveliness_changed_status(handle(), &changed), "liveliness changed status");
+    const auto changed = detail::get_status(dds_get_liveliness_changed_status, handle(), "liveliness changed status");
     return {changed.alive_count, changed.not_alive_count};
   }
   const std::string& topic_name() const noexcept { return topic_name_; }
