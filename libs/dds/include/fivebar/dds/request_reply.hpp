@@ -321,7 +321,7 @@ class Server {
     }
     ClientEntries& entries = clients_[client];
     entries.last_seen = ++clock_;
-    entries.entries.push_back(Entry{id, publisher_participant(reader_.handle(), info.publication_handle), false, {}});
+    entries.entries.push_back(Entry{id, requester_of(info.publication_handle), false, {}});
     while (entries.entries.size() > options_.cache_per_client) {
       forget(entries.entries.front());
       entries.entries.pop_front();
@@ -329,6 +329,19 @@ class Server {
     if (clients_.size() > options_.max_clients) evict_least_recent();
     ++stats_.handled;
     return true;
+  }
+
+  /// Participant of a request writer, looked up in discovery data once per writer.
+  std::optional<ParticipantKey> requester_of(dds_instance_handle_t publication) {
+    for (const auto& [handle, key] : requesters_) {
+      if (handle == publication) return key;
+    }
+    const auto key = publisher_participant(reader_.handle(), publication);
+    if (key) {
+      if (requesters_.size() >= options_.max_clients) requesters_.erase(requesters_.begin());
+      requesters_.emplace_back(publication, *key);
+    }
+    return key;
   }
 
   void forget(Entry& entry) noexcept {
@@ -372,6 +385,7 @@ class Server {
   mutable std::mutex mutex_;
   std::map<std::string, ClientEntries, std::less<>> clients_;
   std::vector<ParticipantKey> known_readers_;
+  std::vector<std::pair<dds_instance_handle_t, ParticipantKey>> requesters_;
   std::uint64_t clock_ = 0;
   ServerStats stats_;
 };
