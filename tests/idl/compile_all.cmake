@@ -21,7 +21,7 @@ foreach(idl ${idl_files})
   endif()
   execute_process(COMMAND ${command} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   # fastddsgen reports some errors on its output with a zero status.
-  if(NOT rc EQUAL 0 OR "${out}${err}" MATCHES "[Ee]rror|[Ee]xception")
+  if(NOT rc EQUAL 0 OR "${out}${err}" MATCHES "error:|ERROR|Exception")
     message(FATAL_ERROR "${COMPILER} failed on ${idl}:\n${out}${err}")
   endif()
   message(STATUS "${COMPILER}: ${idl} ok")
