@@ -2,6 +2,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
 #include <optional>
 #include <thread>
 
@@ -211,6 +214,55 @@ TEST(DdsRequestReply, BadClientAndOptionsAreRejected) {
   ServerOptions server_options;
   server_options.cache_per_client = 0;
   EXPECT_THROW(PlanServer(participant, kPlan, server_options), UsageError);
+}
+
+TEST(DdsRequestReply, WorkerThreadsReplyToRequestsTakenElsewhere) {
+  Participant server_side(test::domain(28));
+  PlanServer server(server_side, kPlan);
+  std::mutex mutex;
+  std::condition_variable ready;
+  std::deque<Sample<fivebar_PlanRequest>> queue;
+  std::atomic<bool> stop{false};
+  std::thread taker([&] {
+    while (!stop) {
+      server.take_new(
+          [&](Sample<fivebar_PlanRequest>&& request) {
+            std::scoped_lock lock(mutex);
+            queue.push_back(std::move(request));
+            ready.notify_one();
+          },
+          DDS_MSECS(50));
+    }
+  });
+  std::thread worker([&] {
+    std::unique_lock lock(mutex);
+    while (!stop) {
+      if (!ready.wait_for(lock, std::chrono::milliseconds(50), [&] { return !queue.empty(); })) continue;
+      Sample<fivebar_PlanRequest> request = std::move(queue.front());
+      queue.pop_front();
+      lock.unlock();
+      Sample<fivebar_PlanResponse> reply;
+      copy_key(*request, *reply);
+      reply->duration = 2.0 * request->goal.x;
+      server.reply(std::move(reply));
+      lock.lock();
+    }
+  });
+  Participant client_side(test::domain(28));
+  PlanClient client(client_side, kPlan);
+  for (int i = 1; i <= 10; ++i) {
+    fivebar_PlanRequest request{};
+    request.goal.x = i;
+    Sample<fivebar_PlanResponse> reply;
+    const CallResult result = client.call(request, reply);
+    ASSERT_TRUE(result.ok()) << result.message;
+    EXPECT_EQ(reply->duration, 2.0 * i);
+  }
+  stop = true;
+  server.wake();
+  taker.join();
+  worker.join();
+  EXPECT_EQ(server.stats().handled, 10u);
 }
 
 TEST(DdsRequestReply, ExecutionCommandsUseCommandIdAsTheirKey) {
