@@ -40,7 +40,11 @@ std::uint64_t& request_id_of(T& sample) noexcept {
 }
 template <Keyed T>
 std::uint64_t request_id_of(const T& sample) noexcept {
-  return request_id_of(const_cast<T&>(sample));
+  if constexpr (requires { sample.request_id; }) {
+    return sample.request_id;
+  } else {
+    return sample.command_id;
+  }
 }
 
 /// Copies the key of a request into its reply.
