@@ -68,3 +68,15 @@ fivebar_add_test(test_cli_workspace
 target_compile_definitions(test_cli_workspace PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>"
                            FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(test_cli_workspace fivebar)
+# The contract must also compile for Fast DDS: the proof that other vendors can use it (DESIGN.md §6).
+find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
+add_test(NAME idl.compiles_with_fastddsgen
+         COMMAND ${CMAKE_COMMAND} -DCOMPILER=fastddsgen -DEXECUTABLE=${FASTDDSGEN_EXECUTABLE}
+                 -DIDL_DIR=${CMAKE_SOURCE_DIR}/idl -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/idl_check_fastdds
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/idl/compile_all.cmake)
+
+fivebar_add_test(test_dds
+  SOURCES unit/dds/test_error.cpp unit/dds/test_pubsub.cpp unit/dds/test_request_reply.cpp
+          unit/dds/test_heartbeat.cpp
+  LIBS fivebar::dds)
+target_compile_definitions(test_dds PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -18,7 +18,10 @@ struct BenchOptions {
 };
 
 void run_bench(const BenchOptions& options) {
-  std::vector<std::string> arguments{"fivebar-bench", "--benchmark_filter=^" + options.suite + "/"};
+  const bool list = options.suite == "list";
+  std::vector<std::string> arguments{"fivebar-bench",
+                                     list ? "--benchmark_list_tests=true"
+                                          : "--benchmark_filter=^" + options.suite + "/"};
   arguments.insert(arguments.end(), options.benchmark_flags.begin(), options.benchmark_flags.end());
   std::vector<char*> argv;
   for (auto& argument : arguments) argv.push_back(argument.data());
@@ -38,10 +41,8 @@ void run_bench(const BenchOptions& options) {
 void register_bench_command(CLI::App& app) {
   auto options = std::make_shared<BenchOptions>();
   CLI::App* command = app.add_subcommand(
-      "bench", "run a benchmark suite (kinematics, dynamics, workspace); flags after -- go to Google Benchmark");
-  command->add_option("SUITE", options->suite, "suite name")
-      ->required()
-      ->check(CLI::IsMember({"kinematics", "dynamics", "workspace"}));
+      "bench", "run a benchmark suite; `fivebar bench list` names them; flags after -- go to Google Benchmark");
+  command->add_option("SUITE", options->suite, "suite name, or list")->required();
   command->add_option("benchmark_flags", options->benchmark_flags,
                       "Google Benchmark flags, e.g. -- --benchmark_repetitions=5");
   command->callback([options] { run_bench(*options); });
