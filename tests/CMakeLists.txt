@@ -33,7 +33,7 @@ fivebar_add_test(test_plot
   LIBS fivebar::plot PkgConfig::CAIRO)
 
 fivebar_add_test(test_trajectory
-  SOURCES unit/trajectory/test_straight_line.cpp
+  SOURCES unit/trajectory/test_straight_line.cpp unit/trajectory/test_validator.cpp
   LIBS fivebar::trajectory)
 
 fivebar_add_test(test_service
@@ -49,3 +49,21 @@ fivebar_add_test(test_cli_dynamics
   LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli_dynamics PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>")
 add_dependencies(test_cli_dynamics fivebar)
+fivebar_add_test(test_workspace
+  SOURCES unit/workspace/test_joint_map.cpp unit/workspace/test_obstacles.cpp
+          unit/workspace/test_paving.cpp unit/workspace/test_area.cpp
+          unit/workspace/test_singularity_loci.cpp
+  LIBS fivebar::workspace)
+target_compile_definitions(test_workspace PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+fivebar_add_test(test_planning
+  SOURCES unit/planning/test_search.cpp unit/planning/test_planner.cpp
+  LIBS fivebar::planning)
+target_compile_definitions(test_planning PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+fivebar_add_test(test_cli_workspace
+  SOURCES integration/cli/test_cli_workspace.cpp
+  LIBS fivebar::kinematics nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli_workspace PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>"
+                           FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(test_cli_workspace fivebar)

@@ -1,15 +1,17 @@
 configure_file(fivebar/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/fivebar/version.hpp @ONLY)
 
+# The fivebar CLI; every benchmark suite is linked into it (`fivebar bench SUITE`).
 add_executable(fivebar
   fivebar/main.cpp
   fivebar/cli_support.cpp
-  fivebar/kinematics_commands.cpp
   fivebar/bench_command.cpp
-  bench/bench_kinematics.cpp)
+  fivebar/kinematics_commands.cpp
+  fivebar/dynamics_command.cpp
+  fivebar/workspace_commands.cpp
+  bench/bench_kinematics.cpp
+  bench/bench_dynamics.cpp
+  bench/bench_workspace.cpp)
 target_include_directories(fivebar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(fivebar PRIVATE fivebar::kinematics CLI11::CLI11 nlohmann_json::nlohmann_json
-                      benchmark::benchmark fivebar::warnings)
-
-# fivebar dynamics and the "dynamics" benchmark suite.
-target_sources(fivebar PRIVATE fivebar/dynamics_command.cpp bench/bench_dynamics.cpp)
-target_link_libraries(fivebar PRIVATE fivebar::dynamics)
+target_link_libraries(fivebar PRIVATE
+  fivebar::kinematics fivebar::dynamics fivebar::workspace fivebar::planning
+  CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark fivebar::warnings)

@@ -10,5 +10,7 @@ void register_kinematics_commands(CLI::App& app);
 void register_dynamics_command(CLI::App& app);
 /// `fivebar bench SUITE`.
 void register_bench_command(CLI::App& app);
+/// `fivebar workspace` and `fivebar path`.
+void register_workspace_commands(CLI::App& app);
 
 }  // namespace fivebar::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   fivebar::cli::register_kinematics_commands(app);
   fivebar::cli::register_dynamics_command(app);
   fivebar::cli::register_bench_command(app);
+  fivebar::cli::register_workspace_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& help) {
