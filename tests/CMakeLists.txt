@@ -33,7 +33,7 @@ fivebar_add_test(test_plot
   LIBS fivebar::plot PkgConfig::CAIRO)
 
 fivebar_add_test(test_trajectory
-  SOURCES unit/trajectory/test_straight_line.cpp
+  SOURCES unit/trajectory/test_straight_line.cpp unit/trajectory/test_validator.cpp
   LIBS fivebar::trajectory)
 
 fivebar_add_test(test_service

@@ -1,0 +1,57 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fivebar/dynamics/dynamic_model.hpp"
+#include "fivebar/trajectory/motion.hpp"
+
+namespace fivebar::trajectory {
+
+/// The planning methods (plan.idl PlanMethod, without AUTO).
+enum class Method {
+  TimeOptimal,
+  RandomSplines,       ///< Chettibi and Lehtihet, free path (thesis 6.6.1)
+  RandomSplinesFixed,  ///< on the A* path (6.6.2)
+  NlpFixed,            ///< Lin, Chang and Luh cubic splines on the A* path (6.6.4)
+  StraightLine,        ///< trapezoidal velocity, straight line in joint space (6.6.3)
+  StraightLineSmooth,  ///< the smoothed (jerk-limited) trapezoid
+  CartesianPath,       ///< a Cartesian path followed in one working mode (7.2.6)
+};
+
+/// CLI name: time-optimal, splines, splines-fixed, nlp, straight, straight-smooth, cartesian.
+std::string_view to_string(Method method);
+std::optional<Method> parse_method(std::string_view name);
+
+/// One sample at the controller period (plan.idl TrajectoryPoint).
+struct TrajectoryPoint {
+  double time = 0.0;                     ///< from the start [s]
+  Joints position = Joints::Zero();      ///< [rad], unwrapped
+  Joints velocity = Joints::Zero();      ///< [rad/s]
+  Joints acceleration = Joints::Zero();  ///< [rad/s^2]
+  Joints effort = Joints::Zero();        ///< [N m], from the dynamic model
+};
+
+/// A sampled trajectory, what planners return and executors run.
+struct Trajectory {
+  Method method = Method::StraightLine;
+  std::vector<TrajectoryPoint> points;
+
+  double duration() const { return points.empty() ? 0.0 : points.back().time; }
+};
+
+/// Result of sampling: the trajectory, or the reason the dynamics are undefined somewhere.
+struct SampleResult {
+  bool ok = false;
+  std::string message;
+  Trajectory trajectory;
+};
+
+/// Samples a motion every `period` [s] from 0 to its duration (the last sample exactly at the end)
+/// with the torque of the dynamic model at each sample.
+SampleResult sample(const Motion& motion, Method method, double period,
+                    const dynamics::DynamicModel& dynamics);
+
+}  // namespace fivebar::trajectory

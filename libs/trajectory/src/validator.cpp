@@ -1,0 +1,295 @@
+#include "fivebar/trajectory/validator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace fivebar::trajectory {
+namespace {
+
+using kinematics::CellState;
+
+std::string format_time(double t) {
+  std::ostringstream text;
+  text << "t = " << t << " s";
+  return text.str();
+}
+
+/// Cubic Hermite interpolation of position between two samples, u in [0, 1].
+Joints hermite(const TrajectoryPoint& a, const TrajectoryPoint& b, double u) {
+  const double dt = b.time - a.time;
+  const double u2 = u * u;
+  const double u3 = u2 * u;
+  return (2 * u3 - 3 * u2 + 1) * a.position + (u3 - 2 * u2 + u) * dt * a.velocity +
+         (-2 * u3 + 3 * u2) * b.position + (u3 - u2) * dt * b.velocity;
+}
+
+struct Limits {
+  double velocity;
+  double acceleration;
+  double jerk;
+  double torque;
+};
+
+Limits limits_of(const model::ConstraintSet& set, bool dynamic_acceleration) {
+  return {set.max_velocity,
+          dynamic_acceleration ? set.max_acceleration_dynamic : set.max_acceleration_kinematic,
+          set.max_jerk, set.max_torque};
+}
+
+class Checker {
+ public:
+  Checker(const Trajectory& trajectory, const dynamics::DynamicModel& dynamics,
+          const workspace::JointMap& map, const ValidationOptions& options)
+      : trajectory_(trajectory), dynamics_(dynamics), map_(map), options_(options) {}
+
+  ValidationReport run() {
+    const auto& points = trajectory_.points;
+    if (points.empty()) return fail(Violation::Empty, 0.0, "the trajectory has no sample");
+    if (!check_form() || !check_ends() || !check_path()) return report_;
+    const Limits limits = limits_of(report_.enters_restricted ? options_.restricted : options_.limits,
+                                    options_.dynamic_acceleration);
+    check_limits(limits);
+    return report_;
+  }
+
+ private:
+  ValidationReport fail(Violation violation, double time, const std::string& message) {
+    report_.violation = violation;
+    report_.time = time;
+    report_.message = message;
+    return report_;
+  }
+
+  bool check_form() {
+    const auto& points = trajectory_.points;
+    if (points.front().time != 0.0) {
+      fail(Violation::Time, points.front().time, "the first sample must be at t = 0");
+      return false;
+    }
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const auto& p = points[i];
+      if (!std::isfinite(p.time) || !p.position.allFinite() || !p.velocity.allFinite() ||
+          !p.acceleration.allFinite() || !p.effort.allFinite()) {
+        fail(Violation::NotFinite, p.time, "sample " + std::to_string(i) + " is not finite");
+        return false;
+      }
+      if (i > 0 && !(p.time > points[i - 1].time)) {
+        fail(Violation::Time, p.time,
+             "time does not increase at sample " + std::to_string(i) + " (" + format_time(p.time) + ")");
+        return false;
+      }
+    }
+    return true;
+  }
+
+  bool check_ends() {
+    const auto& first = trajectory_.points.front();
+    const auto& last = trajectory_.points.back();
+    if (options_.start && (first.position - *options_.start).cwiseAbs().maxCoeff() >
+                              options_.position_tolerance) {
+      fail(Violation::Start, 0.0, "the first sample is not at the requested start");
+      return false;
+    }
+    if (options_.goal_joints && (last.position - *options_.goal_joints).cwiseAbs().maxCoeff() >
+                                    options_.position_tolerance) {
+      fail(Violation::Goal, last.time, "the last sample is not at the requested goal joints");
+      return false;
+    }
+    if (options_.goal_tool) {
+      const auto tool = dynamics_.kinematics().direct(last.position);
+      if (!tool || (*tool - *options_.goal_tool).norm() > options_.tool_tolerance) {
+        fail(Violation::Goal, last.time, "the last sample does not put the tool at the goal");
+        return false;
+      }
+    }
+    for (const auto* end : {&first, &last}) {
+      if (end->velocity.cwiseAbs().maxCoeff() > options_.rest_tolerance) {
+        fail(Violation::NotAtRest, end->time, "not at rest at " + format_time(end->time));
+        return false;
+      }
+    }
+    return true;
+  }
+
+  /// One configuration against the map (with obstacles) and the exact interference verdict.
+  bool check_configuration(const Joints& q, double time) {
+    if (!map_.grid().in_search_range(q)) {
+      fail(Violation::Interference, time, "leaves the multi-turn search range at " + format_time(time));
+      return false;
+    }
+    const workspace::Cell cell = map_.cell_at(q);
+    const kinematics::Interference exact = dynamics_.kinematics().interference(q);
+    if (cell.state == CellState::Blocked || exact.state == CellState::Blocked) {
+      const auto reason = cell.state == CellState::Blocked ? cell.reason : exact.reason;
+      fail(Violation::Interference, time,
+           "blocked (" + std::string(kinematics::to_string(reason)) + ") at " + format_time(time));
+      return false;
+    }
+    if (cell.state == CellState::Restricted || exact.state == CellState::Restricted) {
+      report_.enters_restricted = true;
+      if (!options_.allow_restricted) {
+        fail(Violation::Restricted, time, "enters the restricted band at " + format_time(time));
+        return false;
+      }
+    }
+    return true;
+  }
+
+  bool check_path() {
+    const auto& points = trajectory_.points;
+    const double step =
+        options_.check_step > 0.0 ? options_.check_step : map_.grid().resolution() / 4.0;
+    if (!check_configuration(points.front().position, 0.0)) return false;
+    for (std::size_t i = 1; i < points.size(); ++i) {
+      const auto& a = points[i - 1];
+      const auto& b = points[i];
+      // Hermite curves bulge at most ~ dt |v| / 4 beyond the chord: count that in the step number.
+      const double span = (b.position - a.position).cwiseAbs().maxCoeff() +
+                          0.25 * (b.time - a.time) *
+                              std::max(a.velocity.cwiseAbs().maxCoeff(), b.velocity.cwiseAbs().maxCoeff());
+      const int steps = std::max(1, static_cast<int>(std::ceil(span / step)));
+      for (int k = 1; k <= steps; ++k) {
+        const double u = static_cast<double>(k) / steps;
+        if (!check_configuration(hermite(a, b, u), a.time + u * (b.time - a.time))) return false;
+      }
+    }
+    return true;
+  }
+
+  bool check_limits(const Limits& limits) {
+    const auto& points = trajectory_.points;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (i > 0 && !check_step(points[i - 1], points[i], limits)) return false;
+      if (!check_sample(points[i], limits)) return false;
+    }
+    return true;
+  }
+
+  /// Limits at one sample, torque recomputed by the dynamic model.
+  bool check_sample(const TrajectoryPoint& p, const Limits& limits) {
+    const double slack = 1.0 + options_.relative_tolerance;
+    const double velocity = p.velocity.cwiseAbs().maxCoeff();
+    const double acceleration = p.acceleration.cwiseAbs().maxCoeff();
+    report_.peak_velocity_ratio = std::max(report_.peak_velocity_ratio, velocity / limits.velocity);
+    report_.peak_acceleration_ratio =
+        std::max(report_.peak_acceleration_ratio, acceleration / limits.acceleration);
+    if (velocity > limits.velocity * slack) {
+      return over(Violation::Velocity, p.time, "velocity", velocity, limits.velocity, "rad/s");
+    }
+    if (acceleration > limits.acceleration * slack) {
+      return over(Violation::Acceleration, p.time, "acceleration", acceleration,
+                  limits.acceleration, "rad/s^2");
+    }
+    const auto torque = dynamics_.inverse(p.position, p.velocity, p.acceleration);
+    if (!torque.ok()) {
+      fail(Violation::Singular, p.time, std::string(torque.message()) + " at " + format_time(p.time));
+      return false;
+    }
+    const double peak_torque = torque.value.cwiseAbs().maxCoeff();
+    report_.peak_torque_ratio = std::max(report_.peak_torque_ratio, peak_torque / limits.torque);
+    if (peak_torque > limits.torque * slack) {
+      return over(Violation::Torque, p.time, "torque", peak_torque, limits.torque, "N m");
+    }
+    if ((torque.value - p.effort).cwiseAbs().maxCoeff() >
+        options_.relative_tolerance * limits.torque + 1e-9) {
+      fail(Violation::EffortMismatch, p.time,
+           "stored effort differs from the dynamic model at " + format_time(p.time));
+      return false;
+    }
+    return true;
+  }
+
+  /// Continuity and jerk between consecutive samples a and b.
+  bool check_step(const TrajectoryPoint& a, const TrajectoryPoint& b, const Limits& limits) {
+    const double slack = 1.0 + options_.relative_tolerance;
+    const double dt = b.time - a.time;
+    // |acceleration| <= limit bounds how far velocity and position can move within one period.
+    const double velocity_jump = (b.velocity - a.velocity).cwiseAbs().maxCoeff();
+    const double position_error =
+        (b.position - a.position - 0.5 * dt * (a.velocity + b.velocity)).cwiseAbs().maxCoeff();
+    if (velocity_jump > limits.acceleration * dt * slack + 1e-9 ||
+        position_error > 0.25 * limits.acceleration * dt * dt * slack + 1e-9) {
+      fail(Violation::Continuity, b.time, "position or velocity jumps at " + format_time(b.time));
+      return false;
+    }
+    const double jerk = (b.acceleration - a.acceleration).cwiseAbs().maxCoeff() / dt;
+    if (options_.check_jerk && jerk > limits.jerk * slack) {
+      return over(Violation::Jerk, b.time, "jerk", jerk, limits.jerk, "rad/s^3");
+    }
+    return true;
+  }
+
+  bool over(Violation violation, double time, const char* what, double value, double limit,
+            const char* unit) {
+    std::ostringstream text;
+    text << what << " " << value << " " << unit << " above the limit " << limit << " at "
+         << format_time(time);
+    fail(violation, time, text.str());
+    return false;
+  }
+
+  const Trajectory& trajectory_;
+  const dynamics::DynamicModel& dynamics_;
+  const workspace::JointMap& map_;
+  const ValidationOptions& options_;
+  ValidationReport report_;
+};
+
+void require_positive(double value, const char* name) {
+  if (!(value > 0.0) || !std::isfinite(value)) {
+    throw std::invalid_argument(std::string("validation option ") + name + " must be positive");
+  }
+}
+
+}  // namespace
+
+void ValidationOptions::validate() const {
+  for (const auto* set : {&limits, &restricted}) {
+    require_positive(set->max_velocity, "max_velocity");
+    require_positive(set->max_acceleration_kinematic, "max_acceleration_kinematic");
+    require_positive(set->max_acceleration_dynamic, "max_acceleration_dynamic");
+    require_positive(set->max_jerk, "max_jerk");
+    require_positive(set->max_torque, "max_torque");
+  }
+  require_positive(position_tolerance, "position_tolerance");
+  require_positive(tool_tolerance, "tool_tolerance");
+  require_positive(rest_tolerance, "rest_tolerance");
+  require_positive(relative_tolerance, "relative_tolerance");
+  if (check_step < 0.0 || !std::isfinite(check_step)) {
+    throw std::invalid_argument("validation option check_step must not be negative");
+  }
+}
+
+std::string_view to_string(Violation violation) {
+  switch (violation) {
+    case Violation::None: return "valid";
+    case Violation::Empty: return "empty";
+    case Violation::NotFinite: return "not finite";
+    case Violation::Time: return "time";
+    case Violation::Start: return "start";
+    case Violation::Goal: return "goal";
+    case Violation::NotAtRest: return "not at rest";
+    case Violation::Velocity: return "velocity";
+    case Violation::Acceleration: return "acceleration";
+    case Violation::Jerk: return "jerk";
+    case Violation::Torque: return "torque";
+    case Violation::EffortMismatch: return "effort mismatch";
+    case Violation::Continuity: return "continuity";
+    case Violation::Interference: return "interference";
+    case Violation::Restricted: return "restricted band";
+    case Violation::Singular: return "singular";
+  }
+  return "unknown";
+}
+
+ValidationReport validate_trajectory(const Trajectory& trajectory,
+                                     const dynamics::DynamicModel& dynamics,
+                                     const workspace::JointMap& map,
+                                     const ValidationOptions& options) {
+  options.validate();
+  return Checker(trajectory, dynamics, map, options).run();
+}
+
+}  // namespace fivebar::trajectory
