@@ -1,0 +1,98 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fivebar/dynamics/dynamic_model.hpp"
+#include "fivebar/planning/planner.hpp"
+#include "fivebar/trajectory/trajectory.hpp"
+#include "fivebar/trajectory/validator.hpp"
+
+namespace fivebar::trajectory {
+
+using kinematics::Vec2;
+using model::WorkingMode;
+
+/// Outcome of a planning request (plan.idl PlanStatus without BUSY, which is the service's).
+enum class PlanStatus { Ok, InvalidRequest, Unreachable, NoPath, Timeout, InternalError };
+
+/// "ok", "invalid_request", "unreachable", "no_path", "timeout", "internal_error".
+std::string_view to_string(PlanStatus status);
+
+/// Limits a client may ask for; 0 means the robot's planning default. Values above the robot's
+/// own limits (robot constraint set) are rejected.
+struct LimitOverrides {
+  double max_velocity = 0.0;      ///< [rad/s]
+  double max_acceleration = 0.0;  ///< [rad/s^2], replaces both acceleration limits
+  double max_jerk = 0.0;          ///< [rad/s^3]
+  double max_torque = 0.0;        ///< [N m]
+};
+
+/// One planning request, in the planner's own terms (the service converts plan.idl to this).
+struct PlanQuery {
+  /// Start: joint angles (unwrapped [rad]), or a tool position with a working mode (any mode when
+  /// start_mode is empty: every valid start is tried).
+  std::optional<Joints> start_joints;
+  std::optional<Vec2> start_tool;           ///< [m]
+  std::optional<WorkingMode> start_mode;
+  Vec2 goal = Vec2::Zero();                 ///< tool goal [m]; ignored when cartesian_path is set
+  std::optional<WorkingMode> goal_mode;     ///< empty: any
+  std::optional<Method> method;             ///< empty: AUTO, the best valid trajectory of all
+  LimitOverrides limits;
+  std::vector<Vec2> cartesian_path;         ///< non-empty: follow this polyline, one working mode
+  double sample_period = 1e-3;              ///< [s]
+  double timeout = 10.0;                    ///< [s] of planning time
+  std::uint64_t seed = 1;                   ///< for the stochastic methods
+
+  /// Empty when the query is well formed; otherwise what is wrong (NaN, negative, both or no
+  /// start, period outside [1e-4, 0.1] s, path longer than kMaxCartesianPoints, ...).
+  std::string check() const;
+  static constexpr std::size_t kMaxCartesianPoints = 10000;
+};
+
+/// How one method did on one start/goal candidate pair.
+struct CandidateOutcome {
+  Method method = Method::StraightLine;
+  WorkingMode start_mode = WorkingMode::MinusPlus;
+  WorkingMode goal_mode = WorkingMode::MinusPlus;
+  bool valid = false;
+  double duration = 0.0;  ///< [s], when valid
+  std::string message;    ///< why not, when not valid
+};
+
+/// The answer: the fastest valid trajectory found, or why there is none.
+struct PlanOutcome {
+  PlanStatus status = PlanStatus::InternalError;
+  std::string message;
+  Method method = Method::StraightLine;
+  WorkingMode start_mode = WorkingMode::MinusPlus;
+  WorkingMode goal_mode = WorkingMode::MinusPlus;
+  Trajectory trajectory;              ///< validated; empty unless ok
+  ValidationReport validation;
+  double planning_time = 0.0;         ///< [s]
+  std::vector<CandidateOutcome> candidates;
+};
+
+/// Plans trajectories for one robot on one environment (its map with obstacles): every method,
+/// every feasible start and goal candidate, the fastest valid result kept. Every result has been
+/// through validate_trajectory. Thread-safe: plan() is const.
+class TrajectoryPlanner {
+ public:
+  /// Throws on a bad robot or obstacles (as planning::Planner does).
+  TrajectoryPlanner(const model::RobotModel& robot, workspace::MapOptions environment);
+
+  const dynamics::DynamicModel& dynamics() const { return dynamics_; }
+  const planning::Planner& paths() const { return paths_; }
+  const workspace::JointMap& map() const { return paths_.map(); }
+
+  /// Never throws on a bad query: the status and message say what is wrong.
+  PlanOutcome plan(const PlanQuery& query) const;
+
+ private:
+  dynamics::DynamicModel dynamics_;
+  planning::Planner paths_;
+};
+
+}  // namespace fivebar::trajectory
