@@ -34,6 +34,7 @@ fivebar_add_test(test_plot
 
 fivebar_add_test(test_trajectory
   SOURCES unit/trajectory/test_straight_line.cpp unit/trajectory/test_validator.cpp
+          unit/trajectory/test_trajectory_planner.cpp
   LIBS fivebar::trajectory)
 
 fivebar_add_test(test_service

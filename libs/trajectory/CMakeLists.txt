@@ -2,8 +2,9 @@ add_library(fivebar_trajectory
   src/profile.cpp
   src/straight_line.cpp
   src/trajectory.cpp
-  src/validator.cpp)
+  src/validator.cpp
+  src/trajectory_planner.cpp)
 add_library(fivebar::trajectory ALIAS fivebar_trajectory)
 target_include_directories(fivebar_trajectory PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(fivebar_trajectory PUBLIC fivebar::kinematics fivebar::dynamics fivebar::workspace
+target_link_libraries(fivebar_trajectory PUBLIC fivebar::kinematics fivebar::dynamics fivebar::workspace fivebar::planning
                       PRIVATE fivebar::warnings)

@@ -49,6 +49,13 @@ Planner::Planner(FiveBar five_bar, workspace::MapOptions options)
       paving_free_(Paving::build(map_, false)),
       paving_restricted_(Paving::build(map_, true)) {}
 
+Planner::Planner(FiveBar five_bar, JointMap map, const workspace::ObstacleSet& obstacles)
+    : five_bar_(std::move(five_bar)),
+      obstacles_(obstacles),
+      map_(std::move(map)),
+      paving_free_(Paving::build(map_, false)),
+      paving_restricted_(Paving::build(map_, true)) {}
+
 PlanResult Planner::plan(const PlanRequest& request) const {
   if (!std::isfinite(request.start[0]) || !std::isfinite(request.start[1])) {
     return refuse(Status::InvalidRequest, "the start configuration is not finite");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace fivebar::workspace {
 namespace {
@@ -58,6 +59,33 @@ JointMap JointMap::build(const FiveBar& five_bar, const MapOptions& options) {
         options.progress ? ProgressCallback([&](double f) { options.progress(0.5 + 0.5 * f); })
                          : ProgressCallback{};
     map.add_obstacles(five_bar, options.obstacles, options.threads, obstacle_progress);
+  }
+  return map;
+}
+
+JointMap JointMap::from_states(const FiveBar& five_bar, const GridSpec& grid,
+                               const std::vector<CellState>& states) {
+  MapOptions options;
+  options.grid = grid;
+  JointMap map = build(five_bar, options);
+  if (states.size() != map.states_.size()) {
+    throw std::invalid_argument("map has " + std::to_string(states.size()) + " cells, expected " +
+                                std::to_string(map.states_.size()));
+  }
+  std::size_t mismatches = 0;
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    if (states[k] == map.states_[k]) continue;
+    if (states[k] == CellState::Blocked) {
+      map.states_[k] = CellState::Blocked;
+      map.reasons_[k] = Reason::Obstacle;
+    } else {
+      ++mismatches;
+    }
+  }
+  if (mismatches > 0) {
+    throw std::invalid_argument(std::to_string(mismatches) +
+                                " cells disagree with the robot's own map: not a map of " +
+                                five_bar.robot().name);
   }
   return map;
 }

@@ -57,6 +57,9 @@ class Planner {
   /// Builds the map, merges the obstacles and paves it (with and without the restricted band).
   /// Throws ObstacleError or std::invalid_argument on bad input.
   Planner(FiveBar five_bar, workspace::MapOptions options);
+  /// Plans on a map computed elsewhere (obstacles already merged into it); `obstacles` is the set
+  /// it was made with, used to tell a goal inside an obstacle. Throws like Paving::build.
+  Planner(FiveBar five_bar, JointMap map, const workspace::ObstacleSet& obstacles);
 
   const FiveBar& five_bar() const { return five_bar_; }
   const JointMap& map() const { return map_; }

@@ -82,6 +82,9 @@ class TrajectoryPlanner {
  public:
   /// Throws on a bad robot or obstacles (as planning::Planner does).
   TrajectoryPlanner(const model::RobotModel& robot, workspace::MapOptions environment);
+  /// On a map computed elsewhere (see workspace::JointMap::from_states) with its obstacle set.
+  TrajectoryPlanner(const model::RobotModel& robot, workspace::JointMap map,
+                    const workspace::ObstacleSet& obstacles);
 
   const dynamics::DynamicModel& dynamics() const { return dynamics_; }
   const planning::Planner& paths() const { return paths_; }

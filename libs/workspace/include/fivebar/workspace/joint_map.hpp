@@ -46,6 +46,13 @@ class JointMap {
   /// Throws std::invalid_argument (grid) or ObstacleError (obstacles).
   static JointMap build(const FiveBar& five_bar, const MapOptions& options = {});
 
+  /// The map of a robot whose cell states were computed elsewhere (received from fivebar-envd):
+  /// modes and reasons are recomputed from the kinematics, and a cell blocked in `states` but not
+  /// by the robot itself is blocked by an obstacle. Throws std::invalid_argument when the size is
+  /// wrong or a cell the robot blocks is not blocked in `states` (a map of another robot).
+  static JointMap from_states(const FiveBar& five_bar, const GridSpec& grid,
+                              const std::vector<CellState>& states);
+
   const GridSpec& grid() const { return grid_; }
   int size() const { return grid_.cells_per_turn; }  ///< cells per axis
   std::size_t index(int i1, int i3) const { return std::size_t(i1) * size() + i3; }

@@ -1,0 +1,285 @@
+#include "fivebar/trajectory/trajectory_planner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include "fivebar/trajectory/straight_line.hpp"
+
+namespace fivebar::trajectory {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// One joint configuration the motion may start from.
+struct StartCandidate {
+  Joints q;
+  WorkingMode mode;
+};
+
+/// Everything one request needs while it is planned.
+struct Context {
+  const PlanQuery& query;
+  const dynamics::DynamicModel& dynamics;
+  const planning::Planner& paths;
+  model::ConstraintSet limits;  ///< the full set after the request's overrides
+  Clock::time_point deadline;
+
+  bool out_of_time() const { return Clock::now() > deadline; }
+};
+
+bool finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
+
+std::string check_override(double value, double robot_limit, const char* name, const char* unit) {
+  if (!std::isfinite(value) || value < 0.0) {
+    return std::string("limits.") + name + " must be a non-negative number (0: the robot's default)";
+  }
+  if (value > robot_limit) {
+    std::ostringstream text;
+    text << "limits." << name << " " << value << " " << unit << " is above the robot's limit "
+         << robot_limit << " " << unit;
+    return text.str();
+  }
+  return "";
+}
+
+/// The planning set with the request's overrides, or why they are refused.
+std::string apply_overrides(const LimitOverrides& overrides, const model::RobotModel& robot,
+                            model::ConstraintSet& limits) {
+  limits = robot.planning;
+  const auto& hard = robot.robot;
+  for (const std::string& error :
+       {check_override(overrides.max_velocity, hard.max_velocity, "max_velocity", "rad/s"),
+        check_override(overrides.max_acceleration, hard.max_acceleration_dynamic,
+                       "max_acceleration", "rad/s^2"),
+        check_override(overrides.max_jerk, hard.max_jerk, "max_jerk", "rad/s^3"),
+        check_override(overrides.max_torque, hard.max_torque, "max_torque", "N m")}) {
+    if (!error.empty()) return error;
+  }
+  if (overrides.max_velocity > 0.0) limits.max_velocity = overrides.max_velocity;
+  if (overrides.max_acceleration > 0.0) {
+    limits.max_acceleration_kinematic = overrides.max_acceleration;
+    limits.max_acceleration_dynamic = overrides.max_acceleration;
+  }
+  if (overrides.max_jerk > 0.0) limits.max_jerk = overrides.max_jerk;
+  if (overrides.max_torque > 0.0) limits.max_torque = overrides.max_torque;
+  return "";
+}
+
+/// The configurations the motion may start from, or a refusal.
+PlanStatus start_candidates(const Context& context, std::vector<StartCandidate>& starts,
+                            std::string& message) {
+  const auto& kinematics = context.dynamics.kinematics();
+  const auto& map = context.paths.map();
+  if (context.query.start_joints) {
+    const Joints q = *context.query.start_joints;
+    if (!map.grid().in_search_range(q)) {
+      message = "the start joints lie outside the search range [-540, 540) deg";
+      return PlanStatus::InvalidRequest;
+    }
+    const auto mode = kinematics.working_mode(q);
+    const auto cell = map.cell_at(q);
+    if (!mode || cell.state == kinematics::CellState::Blocked) {
+      message = "the start joints are not a valid configuration (" +
+                std::string(kinematics::to_string(cell.reason)) + ")";
+      return PlanStatus::InvalidRequest;
+    }
+    starts.push_back({q, *mode});
+    return PlanStatus::Ok;
+  }
+  const Vec2 tool = *context.query.start_tool;
+  for (const auto& solution : kinematics.inverse_all(tool)) {
+    if (!solution.valid || !kinematics.robot().allows(solution.mode)) continue;
+    if (context.query.start_mode && solution.mode != *context.query.start_mode) continue;
+    if (map.cell_at(solution.q).state == kinematics::CellState::Blocked) continue;
+    starts.push_back({solution.q, solution.mode});
+  }
+  if (starts.empty()) {
+    message = "no allowed working mode reaches the start point in a usable configuration";
+    return PlanStatus::Unreachable;
+  }
+  return PlanStatus::Ok;
+}
+
+ValidationOptions validation_options(const Context& context, const StartCandidate& start,
+                                     bool kinematic_method, bool jerk_limited) {
+  ValidationOptions options;
+  options.limits = context.limits;
+  options.restricted = context.dynamics.robot().restricted;
+  options.dynamic_acceleration = !kinematic_method;
+  options.check_jerk = jerk_limited;
+  options.start = start.q;
+  options.goal_tool = context.query.goal;
+  options.tool_tolerance = 1e-6;
+  return options;
+}
+
+/// A timed motion, sampled and validated; `outcome` records how it went.
+std::optional<std::pair<Trajectory, ValidationReport>> finish(const Context& context,
+                                                              const Motion& motion, Method method,
+                                                              const ValidationOptions& options,
+                                                              CandidateOutcome& outcome) {
+  SampleResult sampled = sample(motion, method, context.query.sample_period, context.dynamics);
+  if (!sampled.ok) {
+    outcome.message = sampled.message;
+    return std::nullopt;
+  }
+  ValidationReport report =
+      validate_trajectory(sampled.trajectory, context.dynamics, context.paths.map(), options);
+  if (!report.ok()) {
+    outcome.message = std::string(to_string(report.violation)) + ": " + report.message;
+    return std::nullopt;
+  }
+  outcome.valid = true;
+  outcome.duration = sampled.trajectory.duration();
+  return std::pair{std::move(sampled.trajectory), std::move(report)};
+}
+
+/// Straight line in joint space, first with the full set avoiding the restricted band, then,
+/// if the line enters the band, with the restricted set (thesis 7.3.1).
+std::optional<std::pair<Trajectory, ValidationReport>> straight_line(
+    const Context& context, const StartCandidate& start, const planning::GoalCandidate& goal,
+    Method method, CandidateOutcome& outcome) {
+  const bool smooth = method == Method::StraightLineSmooth;
+  const auto shape = smooth ? StraightLine::Shape::Smoothed : StraightLine::Shape::Trapezoid;
+  if (!planning::segment_passable(context.paths.map(), start.q, goal.q, true)) {
+    outcome.message = "the straight line crosses blocked cells";
+    return std::nullopt;
+  }
+  const bool restricted = !planning::segment_passable(context.paths.map(), start.q, goal.q, false);
+  const model::ConstraintSet& set = restricted ? context.dynamics.robot().restricted : context.limits;
+  const StraightLine motion(start.q, goal.q,
+                            {set.max_velocity, set.max_acceleration_kinematic, set.max_jerk}, shape);
+  ValidationOptions options = validation_options(context, start, true, smooth);
+  options.allow_restricted = restricted;
+  return finish(context, motion, method, options, outcome);
+}
+
+std::vector<Method> methods_to_try(const PlanQuery& query) {
+  if (query.method) return {*query.method};
+  return {Method::StraightLine, Method::StraightLineSmooth};
+}
+
+bool implemented(Method method) {
+  return method == Method::StraightLine || method == Method::StraightLineSmooth;
+}
+
+}  // namespace
+
+std::string_view to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::Ok: return "ok";
+    case PlanStatus::InvalidRequest: return "invalid_request";
+    case PlanStatus::Unreachable: return "unreachable";
+    case PlanStatus::NoPath: return "no_path";
+    case PlanStatus::Timeout: return "timeout";
+    case PlanStatus::InternalError: return "internal_error";
+  }
+  return "internal_error";
+}
+
+std::string PlanQuery::check() const {
+  if (start_joints.has_value() == start_tool.has_value()) {
+    return "give exactly one start: joint angles or a tool position";
+  }
+  if (start_joints && !start_joints->allFinite()) return "the start joints are not finite";
+  if (start_tool && !finite(*start_tool)) return "the start point is not finite";
+  if (start_joints && start_mode) return "a start mode goes with a start point, not with joints";
+  if (cartesian_path.empty() && !finite(goal)) return "the goal is not finite";
+  if (cartesian_path.size() > kMaxCartesianPoints) {
+    return "the Cartesian path has " + std::to_string(cartesian_path.size()) +
+           " points, more than " + std::to_string(kMaxCartesianPoints);
+  }
+  for (const Vec2& point : cartesian_path) {
+    if (!finite(point)) return "a Cartesian path point is not finite";
+  }
+  if (!std::isfinite(sample_period) || sample_period < 1e-4 || sample_period > 0.1) {
+    return "the sample period must lie in [0.0001, 0.1] s";
+  }
+  if (!std::isfinite(timeout) || timeout <= 0.0) return "the timeout must be positive";
+  return "";
+}
+
+TrajectoryPlanner::TrajectoryPlanner(const model::RobotModel& robot,
+                                     workspace::MapOptions environment)
+    : dynamics_(robot), paths_(kinematics::FiveBar(robot), std::move(environment)) {}
+
+TrajectoryPlanner::TrajectoryPlanner(const model::RobotModel& robot, workspace::JointMap map,
+                                     const workspace::ObstacleSet& obstacles)
+    : dynamics_(robot), paths_(kinematics::FiveBar(robot), std::move(map), obstacles) {}
+
+PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
+  const auto started = Clock::now();
+  PlanOutcome outcome;
+  const auto finish_with = [&](PlanStatus status, std::string message) {
+    outcome.status = status;
+    outcome.message = std::move(message);
+    outcome.planning_time = std::chrono::duration<double>(Clock::now() - started).count();
+    return outcome;
+  };
+  if (const std::string problem = query.check(); !problem.empty()) {
+    return finish_with(PlanStatus::InvalidRequest, problem);
+  }
+  Context context{query, dynamics_, paths_, {},
+                  started + std::chrono::duration_cast<Clock::duration>(
+                                std::chrono::duration<double>(query.timeout))};
+  if (std::string problem = apply_overrides(query.limits, dynamics_.robot(), context.limits);
+      !problem.empty()) {
+    return finish_with(PlanStatus::InvalidRequest, problem);
+  }
+  if (!query.cartesian_path.empty()) {
+    return finish_with(PlanStatus::InvalidRequest, "Cartesian path following is not available yet");
+  }
+  for (const Method method : methods_to_try(query)) {
+    if (!implemented(method)) {
+      return finish_with(PlanStatus::InvalidRequest,
+                         "method " + std::string(to_string(method)) + " is not available yet");
+    }
+  }
+  std::vector<StartCandidate> starts;
+  std::string message;
+  if (const PlanStatus status = start_candidates(context, starts, message); status != PlanStatus::Ok) {
+    return finish_with(status, message);
+  }
+
+  std::optional<std::pair<Trajectory, ValidationReport>> best;
+  bool any_goal = false;
+  for (const StartCandidate& start : starts) {
+    // The candidates with the restricted band allowed include those without it.
+    const planning::PlanResult paths = paths_.plan({start.q, query.goal, true});
+    if (paths.status == planning::Status::InvalidRequest || paths.status == planning::Status::Unreachable) {
+      message = paths.message;
+      continue;
+    }
+    for (const planning::CandidatePlan& candidate : paths.candidates) {
+      if (query.goal_mode && candidate.goal.mode != *query.goal_mode) continue;
+      any_goal = true;
+      for (const Method method : methods_to_try(query)) {
+        if (context.out_of_time()) break;
+        CandidateOutcome tried{method, start.mode, candidate.goal.mode, false, 0.0, ""};
+        auto result = straight_line(context, start, candidate.goal, method, tried);
+        if (result && (!best || result->first.duration() < best->first.duration())) {
+          best = std::move(result);
+          outcome.start_mode = start.mode;
+          outcome.goal_mode = candidate.goal.mode;
+        }
+        outcome.candidates.push_back(std::move(tried));
+      }
+    }
+  }
+  if (best) {
+    outcome.method = best->first.method;
+    outcome.trajectory = std::move(best->first);
+    outcome.validation = std::move(best->second);
+    return finish_with(PlanStatus::Ok, context.out_of_time() ? "timed out: best trajectory so far" : "");
+  }
+  if (context.out_of_time()) return finish_with(PlanStatus::Timeout, "no valid trajectory within the timeout");
+  if (!any_goal) {
+    return finish_with(PlanStatus::Unreachable,
+                       message.empty() ? "no goal candidate in the requested working mode" : message);
+  }
+  return finish_with(PlanStatus::NoPath, "no method found a valid trajectory to any goal candidate");
+}
+
+}  // namespace fivebar::trajectory

@@ -1,0 +1,167 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fivebar/trajectory/trajectory_planner.hpp"
+
+namespace fivebar::trajectory {
+namespace {
+
+Vec2 mm(double x, double y) { return {x / 1000.0, y / 1000.0}; }
+
+class TrajectoryPlannerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { planner_ = new TrajectoryPlanner(model::dextar(), {}); }
+  static void TearDownTestSuite() { delete planner_; }
+
+  static PlanQuery move(Vec2 from, Vec2 to, std::optional<Method> method) {
+    PlanQuery query;
+    query.start_tool = from;
+    query.goal = to;
+    query.method = method;
+    return query;
+  }
+
+  static TrajectoryPlanner* planner_;
+};
+
+TrajectoryPlanner* TrajectoryPlannerTest::planner_ = nullptr;
+
+/// Re-checks a returned trajectory independently of the planner's own validation.
+void expect_sound(const PlanOutcome& outcome, const TrajectoryPlanner& planner, Vec2 goal) {
+  ASSERT_EQ(outcome.status, PlanStatus::Ok) << outcome.message;
+  const auto& points = outcome.trajectory.points;
+  ASSERT_GE(points.size(), 2u);
+  EXPECT_LT(points.front().velocity.norm(), 1e-9);
+  EXPECT_LT(points.back().velocity.norm(), 1e-9);
+  const auto tool = planner.dynamics().kinematics().direct(points.back().position);
+  ASSERT_TRUE(tool);
+  EXPECT_LT((*tool - goal).norm(), 1e-6);
+  EXPECT_NEAR(outcome.trajectory.duration(), points.back().time, 0.0);
+  EXPECT_EQ(*planner.dynamics().kinematics().working_mode(points.back().position), outcome.goal_mode);
+  ValidationOptions options;
+  options.limits = planner.dynamics().robot().planning;
+  options.restricted = planner.dynamics().robot().restricted;
+  options.dynamic_acceleration = false;
+  options.allow_restricted = outcome.validation.enters_restricted;
+  EXPECT_TRUE(validate_trajectory(outcome.trajectory, planner.dynamics(), planner.map(), options).ok());
+}
+
+TEST_F(TrajectoryPlannerTest, ThesisMovesOneAndTwoByStraightLine) {
+  for (const auto& [from, to] : {std::pair{mm(-20, 40), mm(280, -70)},
+                                 std::pair{mm(-150, 225), mm(150, 225)}}) {
+    for (const Method method : {Method::StraightLine, Method::StraightLineSmooth}) {
+      const PlanOutcome outcome = planner_->plan(move(from, to, method));
+      expect_sound(outcome, *planner_, to);
+      EXPECT_EQ(outcome.method, method);
+      EXPECT_GT(outcome.trajectory.duration(), 0.1);
+      EXPECT_LT(outcome.trajectory.duration(), 1.0);
+    }
+  }
+}
+
+TEST_F(TrajectoryPlannerTest, AutoKeepsTheFastestCandidate) {
+  const PlanOutcome outcome = planner_->plan(move(mm(-20, 40), mm(280, -70), std::nullopt));
+  expect_sound(outcome, *planner_, mm(280, -70));
+  for (const auto& candidate : outcome.candidates) {
+    if (candidate.valid) {
+      EXPECT_GE(candidate.duration, outcome.trajectory.duration() - 1e-12);
+    }
+  }
+  // The smoothed trapezoid is never faster than the trapezoid on the same line.
+  EXPECT_EQ(outcome.method, Method::StraightLine);
+}
+
+TEST_F(TrajectoryPlannerTest, ReproducibleForTheSameQuery) {
+  const PlanQuery query = move(mm(-150, 225), mm(150, 225), std::nullopt);
+  const PlanOutcome a = planner_->plan(query);
+  const PlanOutcome b = planner_->plan(query);
+  ASSERT_EQ(a.status, PlanStatus::Ok);
+  EXPECT_EQ(a.trajectory.duration(), b.trajectory.duration());
+  EXPECT_EQ(a.goal_mode, b.goal_mode);
+}
+
+TEST_F(TrajectoryPlannerTest, StartModeAndGoalModeAreHonoured) {
+  PlanQuery query = move(mm(-150, 225), mm(150, 225), Method::StraightLine);
+  query.start_mode = WorkingMode::MinusPlus;
+  const PlanOutcome any_goal = planner_->plan(query);
+  ASSERT_EQ(any_goal.status, PlanStatus::Ok) << any_goal.message;
+  EXPECT_EQ(any_goal.start_mode, WorkingMode::MinusPlus);
+  // Thesis move 2: the straight line needs a mode change; keeping "-+" has none.
+  EXPECT_NE(any_goal.goal_mode, WorkingMode::MinusPlus);
+  query.goal_mode = any_goal.goal_mode;
+  EXPECT_EQ(planner_->plan(query).trajectory.duration(), any_goal.trajectory.duration());
+  query.goal_mode = WorkingMode::MinusPlus;
+  EXPECT_EQ(planner_->plan(query).status, PlanStatus::NoPath);
+}
+
+TEST_F(TrajectoryPlannerTest, RefusalsCarryTheirStatus) {
+  struct Case {
+    const char* name;
+    PlanStatus expected;
+    PlanQuery query;
+  };
+  PlanQuery nan_goal = move(mm(-150, 225), mm(150, 225), std::nullopt);
+  nan_goal.goal.x() = std::nan("");
+  PlanQuery no_start = nan_goal;
+  no_start.start_tool.reset();
+  no_start.goal = mm(150, 225);
+  PlanQuery far_goal = move(mm(-150, 225), mm(0, 900), std::nullopt);
+  PlanQuery blocked_start;
+  blocked_start.start_joints = Joints(M_PI, 0.0);  // disassembled
+  blocked_start.goal = mm(150, 225);
+  PlanQuery too_fast = move(mm(-150, 225), mm(150, 225), std::nullopt);
+  too_fast.limits.max_velocity = 100.0;  // above the robot's 52 rad/s
+  PlanQuery negative = too_fast;
+  negative.limits.max_velocity = -1.0;
+  PlanQuery bad_period = move(mm(-150, 225), mm(150, 225), std::nullopt);
+  bad_period.sample_period = 0.0;
+  PlanQuery long_path = move(mm(-150, 225), mm(150, 225), std::nullopt);
+  long_path.cartesian_path.assign(PlanQuery::kMaxCartesianPoints + 1, mm(0, 300));
+  PlanQuery impossible = move(mm(-308, -55), mm(308, -55), Method::StraightLine);
+  for (const Case& c : {Case{"nan goal", PlanStatus::InvalidRequest, nan_goal},
+                        Case{"no start", PlanStatus::InvalidRequest, no_start},
+                        Case{"far goal", PlanStatus::Unreachable, far_goal},
+                        Case{"blocked start", PlanStatus::InvalidRequest, blocked_start},
+                        Case{"limit above robot", PlanStatus::InvalidRequest, too_fast},
+                        Case{"negative limit", PlanStatus::InvalidRequest, negative},
+                        Case{"bad period", PlanStatus::InvalidRequest, bad_period},
+                        Case{"long path", PlanStatus::InvalidRequest, long_path},
+                        Case{"move 3 straight", PlanStatus::NoPath, impossible}}) {
+    const PlanOutcome outcome = planner_->plan(c.query);
+    EXPECT_EQ(outcome.status, c.expected) << c.name << ": " << outcome.message;
+    EXPECT_FALSE(outcome.message.empty()) << c.name;
+    EXPECT_TRUE(outcome.trajectory.points.empty()) << c.name;
+  }
+}
+
+TEST_F(TrajectoryPlannerTest, GoalInsideAnObstacleIsUnreachable) {
+  workspace::MapOptions environment;
+  workspace::Obstacle post;
+  post.name = "post";
+  post.shape = workspace::Circle{mm(0, 300), 0.02};
+  environment.obstacles.obstacles.push_back(post);
+  const TrajectoryPlanner with_post(model::dextar(), environment);
+  const PlanOutcome outcome = with_post.plan(move(mm(-150, 225), mm(0, 305), std::nullopt));
+  EXPECT_EQ(outcome.status, PlanStatus::Unreachable) << outcome.message;
+  EXPECT_NE(outcome.message.find("post"), std::string::npos) << outcome.message;
+}
+
+TEST_F(TrajectoryPlannerTest, ReceivedMapPlansLikeALocalOne) {
+  const auto& local = planner_->map();
+  std::vector<kinematics::CellState> states(local.size() * local.size());
+  for (int i1 = 0; i1 < local.size(); ++i1) {
+    for (int i3 = 0; i3 < local.size(); ++i3) states[local.index(i1, i3)] = local.state(i1, i3);
+  }
+  const kinematics::FiveBar five_bar(model::dextar());
+  const TrajectoryPlanner received(
+      model::dextar(), workspace::JointMap::from_states(five_bar, local.grid(), states), {});
+  const PlanQuery query = move(mm(-150, 225), mm(150, 225), std::nullopt);
+  EXPECT_EQ(received.plan(query).trajectory.duration(), planner_->plan(query).trajectory.duration());
+  // A map of another robot is refused.
+  EXPECT_THROW(workspace::JointMap::from_states(kinematics::FiveBar(model::rp5ah()), local.grid(), states),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace fivebar::trajectory
