@@ -49,3 +49,14 @@ fivebar_add_test(test_cli_dynamics
   LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli_dynamics PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>")
 add_dependencies(test_cli_dynamics fivebar)
+
+fivebar_add_test(test_sim
+  SOURCES unit/sim/test_plant.cpp
+  LIBS fivebar::sim)
+
+fivebar_add_test(test_control
+  SOURCES unit/control/control_support.cpp unit/control/test_encoder.cpp
+          unit/control/test_controller.cpp unit/control/test_supervisor.cpp
+          unit/control/test_tracking.cpp
+  LIBS fivebar::control fivebar::sim fivebar::trajectory)
+target_compile_definitions(test_control PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,0 +1,407 @@
+#include "fivebar/control/supervisor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+namespace fivebar::control {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+/// Absolute slack on position and velocity comparisons (rounding of the samples).
+constexpr double kEpsilon = 1e-9;
+
+bool finite(const TrajectorySample& s) {
+  return std::isfinite(s.t) && s.q.allFinite() && s.qd.allFinite() && s.qdd.allFinite() &&
+         s.effort.allFinite();
+}
+
+/// First joint where |v| > limit, as a failed check; None when both are within.
+CheckResult over_limit(const Vec2& v, double limit, Rejection reason, std::size_t sample) {
+  for (int j = 0; j < 2; ++j) {
+    if (std::abs(v[j]) > limit) return {reason, sample, j, v[j], limit};
+  }
+  return {};
+}
+
+/// 2 pi k closest to `difference`, per joint.
+Vec2 whole_turns(const Vec2& difference) {
+  return kTwoPi * (difference / kTwoPi).array().round().matrix();
+}
+
+}  // namespace
+
+std::string_view to_string(SupervisorState state) {
+  switch (state) {
+    case SupervisorState::Idle: return "IDLE";
+    case SupervisorState::Executing: return "EXECUTING";
+    case SupervisorState::Holding: return "HOLDING";
+    case SupervisorState::Fault: return "FAULT";
+    case SupervisorState::Estop: return "ESTOP";
+  }
+  return "UNKNOWN";
+}
+
+std::string_view to_string(Rejection reason) {
+  switch (reason) {
+    case Rejection::None: return "accepted";
+    case Rejection::Busy: return "busy: not idle or holding";
+    case Rejection::NoPosition: return "the robot's position is not known yet";
+    case Rejection::TooShort: return "a trajectory needs at least two samples";
+    case Rejection::NotFinite: return "a value is not a finite number";
+    case Rejection::TimeNotIncreasing: return "sample times do not strictly increase";
+    case Rejection::NotAtRest: return "the trajectory does not start and end at rest";
+    case Rejection::VelocityLimit: return "velocity above the limit";
+    case Rejection::AccelerationLimit: return "acceleration above the limit";
+    case Rejection::TorqueLimit: return "torque above the limit";
+    case Rejection::Discontinuous: return "jump between samples beyond what the limits allow";
+    case Rejection::Interference: return "the path goes through a blocked configuration";
+    case Rejection::ModelFailure: return "the dynamic model is undefined at a sample";
+    case Rejection::StartMismatch: return "the start is not the robot's position modulo 2 pi";
+    case Rejection::LoopNotClosed: return "loop mode needs the end equal to the start modulo 2 pi";
+  }
+  return "unknown reason";
+}
+
+std::string_view to_string(Fault fault) {
+  switch (fault) {
+    case Fault::None: return "none";
+    case Fault::TrackingError: return "tracking error above the cutoff";
+    case Fault::ControlFailure: return "the controller could not compute a command";
+    case Fault::ClockError: return "the loop time did not increase";
+  }
+  return "unknown fault";
+}
+
+std::string_view to_string(StopCause cause) {
+  switch (cause) {
+    case StopCause::None: return "none";
+    case StopCause::Command: return "stop command";
+    case StopCause::Watchdog: return "watchdog: no command or heartbeat in time";
+  }
+  return "unknown cause";
+}
+
+std::string CheckResult::message() const {
+  std::ostringstream out;
+  out << to_string(reason);
+  if (ok()) return out.str();
+  out << " (sample " << sample;
+  if (joint >= 0) out << ", joint " << (joint == 0 ? "q1" : "q3");
+  if (value != 0.0 || limit != 0.0) out << ": " << value << ", limit " << limit;
+  out << ")";
+  return out.str();
+}
+
+void SupervisorConfig::validate() const {
+  const auto require = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string("supervisor config: ") + what);
+  };
+  require(std::isfinite(period) && period > 0.0, "period must be positive");
+  require(std::isfinite(max_tracking_error) && max_tracking_error > 0.0,
+          "max_tracking_error must be positive");
+  require(std::isfinite(watchdog_timeout) && watchdog_timeout >= 0.0,
+          "watchdog_timeout must be >= 0");
+  require(std::isfinite(start_tolerance) && start_tolerance > 0.0 && start_tolerance < 1.0,
+          "start_tolerance must be in (0, 1) rad");
+  require(std::isfinite(rest_velocity) && rest_velocity >= 0.0, "rest_velocity must be >= 0");
+  require(std::isfinite(interference_step) && interference_step > 0.0,
+          "interference_step must be positive");
+  require(std::isfinite(limit_tolerance) && limit_tolerance >= 0.0 && limit_tolerance < 1.0,
+          "limit_tolerance must be in [0, 1)");
+  require(std::isfinite(stop_acceleration) && stop_acceleration >= 0.0,
+          "stop_acceleration must be >= 0");
+}
+
+Supervisor::Supervisor(dynamics::DynamicModel model, const ControllerOptions& controller,
+                       const SupervisorConfig& config,
+                       const std::array<EncoderConfig, 2>& encoders)
+    : controller_(std::move(model), controller),
+      config_((config.validate(), config)),
+      stop_acceleration_(config.stop_acceleration > 0.0
+                             ? config.stop_acceleration
+                             : controller_.model().robot().robot.max_acceleration_kinematic),
+      decoders_{EncoderDecoder(encoders[0]), EncoderDecoder(encoders[1])} {}
+
+CheckResult Supervisor::prepare(Trajectory trajectory, const Joints& current, bool loop,
+                                PreparedTrajectory& out) const {
+  auto& samples = trajectory.samples;
+  if (samples.size() < 2) return {Rejection::TooShort, 0, -1, 0.0, 0.0};
+  if (!current.allFinite()) return {Rejection::NoPosition, 0, -1, 0.0, 0.0};
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    if (!finite(samples[i])) return {Rejection::NotFinite, i, -1, 0.0, 0.0};
+    if (i > 0 && !(samples[i].t > samples[i - 1].t)) {
+      return {Rejection::TimeNotIncreasing, i, -1, samples[i].t, samples[i - 1].t};
+    }
+  }
+  for (const std::size_t i : {std::size_t{0}, samples.size() - 1}) {
+    if (auto bad = over_limit(samples[i].qd, config_.rest_velocity, Rejection::NotAtRest, i);
+        !bad.ok()) {
+      return bad;
+    }
+  }
+
+  const dynamics::DynamicModel& model = controller_.model();
+  const kinematics::FiveBar& five_bar = model.kinematics();
+  const model::RobotModel& robot = model.robot();
+  const double slack = 1.0 + config_.limit_tolerance;
+  // The path first: no blocked configuration at or between the samples.
+  std::vector<bool> restricted(samples.size(), false);
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const auto verdict = five_bar.interference(samples[i].q);
+    if (verdict.state == kinematics::CellState::Blocked) {
+      return {Rejection::Interference, i, -1, verdict.distal_angle, 0.0};
+    }
+    restricted[i] = verdict.state == kinematics::CellState::Restricted;
+    if (i + 1 == samples.size()) break;
+    const double travel = (samples[i + 1].q - samples[i].q).cwiseAbs().maxCoeff();
+    const auto checks = static_cast<std::size_t>(std::ceil(travel / config_.interference_step));
+    for (std::size_t k = 1; k < checks; ++k) {
+      const double u = static_cast<double>(k) / static_cast<double>(checks);
+      const auto between = five_bar.interference(trajectory.position_in_segment(i, u));
+      if (between.state == kinematics::CellState::Blocked) {
+        return {Rejection::Interference, i, -1, between.distal_angle, 0.0};
+      }
+    }
+  }
+  // Limits of each sample: the restricted set inside the restricted distal-angle band.
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const TrajectorySample& s = samples[i];
+    const model::ConstraintSet& set = restricted[i] ? robot.restricted : robot.robot;
+    const auto torque = model.inverse(s.q, s.qd, s.qdd);
+    if (!torque.ok()) return {Rejection::ModelFailure, i, -1, 0.0, 0.0};
+    const Vec2 model_torque = torque.value + controller_.options().friction.torque(s.qd);
+    for (auto bad : {over_limit(s.qd, set.max_velocity * slack, Rejection::VelocityLimit, i),
+                     over_limit(s.qdd, set.max_acceleration_dynamic * slack,
+                                Rejection::AccelerationLimit, i),
+                     over_limit(s.effort, set.max_torque * slack, Rejection::TorqueLimit, i),
+                     over_limit(model_torque, set.max_torque * slack, Rejection::TorqueLimit, i)}) {
+      if (!bad.ok()) return bad;
+    }
+  }
+  // Continuity between samples, with the looser of the two samples' sets (the band is entered
+  // somewhere in between). With |qdd| <= A: |qd_b - qd_a| <= A dt and
+  // |q_b - q_a - dt (qd_a + qd_b) / 2| <= A dt^2 / 4.
+  for (std::size_t i = 0; i + 1 < samples.size(); ++i) {
+    const TrajectorySample& a = samples[i];
+    const TrajectorySample& b = samples[i + 1];
+    const double dt = b.t - a.t;
+    const model::ConstraintSet& set = restricted[i] && restricted[i + 1] ? robot.restricted
+                                                                         : robot.robot;
+    const double accel = set.max_acceleration_dynamic * slack;
+    const Vec2 velocity_jump = b.qd - a.qd;
+    const Vec2 position_defect = b.q - a.q - 0.5 * dt * (a.qd + b.qd);
+    for (int j = 0; j < 2; ++j) {
+      if (std::abs(velocity_jump[j]) > accel * dt + kEpsilon) {
+        return {Rejection::Discontinuous, i + 1, j, velocity_jump[j], accel * dt};
+      }
+      if (std::abs(position_defect[j]) > 0.25 * accel * dt * dt + kEpsilon) {
+        return {Rejection::Discontinuous, i + 1, j, b.q[j] - a.q[j], 0.25 * accel * dt * dt};
+      }
+    }
+  }
+
+  const Vec2 offset = whole_turns(current - samples.front().q);
+  const Vec2 start_error = samples.front().q + offset - current;
+  if (auto bad = over_limit(start_error, config_.start_tolerance, Rejection::StartMismatch, 0);
+      !bad.ok()) {
+    return bad;
+  }
+  const Vec2 shift = whole_turns(samples.back().q - samples.front().q);
+  if (loop) {
+    const Vec2 closure = samples.back().q - samples.front().q - shift;
+    if (auto bad = over_limit(closure, config_.start_tolerance, Rejection::LoopNotClosed,
+                              samples.size() - 1);
+        !bad.ok()) {
+      return bad;
+    }
+  }
+  for (TrajectorySample& s : samples) s.q += offset;
+  out.trajectory = std::move(trajectory);
+  out.loop = loop;
+  out.offset = offset;
+  out.loop_shift = loop ? shift : Vec2::Zero();
+  return {};
+}
+
+CheckResult Supervisor::execute(PreparedTrajectory& prepared, double now) {
+  if (state_ != SupervisorState::Idle && state_ != SupervisorState::Holding) {
+    return {Rejection::Busy, 0, -1, 0.0, 0.0};
+  }
+  if (!measured_) return {Rejection::NoPosition, 0, -1, 0.0, 0.0};
+  if (prepared.trajectory.samples.size() < 2) return {Rejection::TooShort, 0, -1, 0.0, 0.0};
+  const Vec2 start_error = prepared.trajectory.samples.front().q - q_;
+  if (auto bad = over_limit(start_error, config_.start_tolerance, Rejection::StartMismatch, 0);
+      !bad.ok()) {
+    return bad;
+  }
+  if (state_ == SupervisorState::Idle) controller_.reset();
+  std::swap(active_, prepared);
+  last_desired_ = active_.trajectory.samples.front().q;
+  state_ = SupervisorState::Executing;
+  stopping_ = StopCause::None;
+  starting_ = true;
+  hint_ = 0;
+  time_ = 0.0;
+  rate_ = 1.0;
+  loop_offset_.setZero();
+  repetitions_ = 0;
+  saturations_ = 0;
+  max_error_.setZero();
+  last_heartbeat_ = now;
+  return {};
+}
+
+bool Supervisor::stop() {
+  if (state_ != SupervisorState::Executing) return false;
+  if (stopping_ == StopCause::None) stopping_ = StopCause::Command;
+  return true;
+}
+
+bool Supervisor::hold() {
+  if (state_ == SupervisorState::Executing) return stop();
+  if (state_ != SupervisorState::Idle || !measured_) return false;
+  controller_.reset();
+  max_error_.setZero();
+  saturations_ = 0;
+  begin_hold(q_);
+  return true;
+}
+
+void Supervisor::estop() {
+  state_ = SupervisorState::Estop;
+  stopping_ = StopCause::None;
+}
+
+bool Supervisor::reset() {
+  if (state_ != SupervisorState::Fault && state_ != SupervisorState::Estop &&
+      state_ != SupervisorState::Holding) {
+    return false;
+  }
+  state_ = SupervisorState::Idle;
+  fault_ = Fault::None;
+  stopping_ = StopCause::None;
+  controller_.reset();
+  return true;
+}
+
+void Supervisor::trip(Fault fault) {
+  state_ = SupervisorState::Fault;
+  fault_ = fault;
+  stopping_ = StopCause::None;
+}
+
+void Supervisor::begin_hold(const Joints& position) {
+  state_ = SupervisorState::Holding;
+  stopping_ = StopCause::None;
+  hold_position_ = position;
+}
+
+Setpoint Supervisor::trajectory_setpoint(double dt) {
+  const Trajectory& trajectory = active_.trajectory;
+  double rate_change = 0.0;  // -d(rate)/dt over this step [1/s]
+  if (starting_) {
+    starting_ = false;
+  } else if (stopping_ == StopCause::None) {
+    time_ += dt;
+  } else {
+    // Along the path with d(rate)/dt = -A / max|q'|: the path term q' rate_dot stays within A.
+    const double speed = trajectory.at(time_, hint_).qd.cwiseAbs().maxCoeff();
+    rate_change = speed > 0.0 ? std::min(stop_acceleration_ / speed, rate_ / dt) : rate_ / dt;
+    const double rate = std::max(0.0, rate_ - rate_change * dt);
+    time_ += 0.5 * (rate_ + rate) * dt;
+    rate_ = rate;
+  }
+  if (active_.loop && stopping_ == StopCause::None && time_ >= trajectory.duration()) {
+    time_ -= trajectory.duration();
+    loop_offset_ += active_.loop_shift;
+    ++repetitions_;
+    hint_ = 0;
+  }
+  Setpoint s = trajectory.at(time_, hint_);
+  s.q += loop_offset_;
+  if (stopping_ != StopCause::None) {
+    s.qdd = s.qdd * rate_ * rate_ - s.qd * rate_change;
+    s.qd *= rate_;
+  } else {
+    // The command is held over the next period: feed forward its mean acceleration.
+    std::size_t ahead = hint_;
+    feedforward_acceleration_ = 0.5 * (s.qdd + trajectory.at(time_ + dt, ahead).qdd);
+    return s;
+  }
+  feedforward_acceleration_ = s.qdd;
+  return s;
+}
+
+StepOutput Supervisor::step(double now, const std::array<std::uint32_t, 2>& counts) {
+  StepOutput out;
+  const Joints q(decoders_[0].update(counts[0]), decoders_[1].update(counts[1]));
+  double dt = config_.period;
+  if (measured_) {
+    dt = now - last_time_;
+    if (!(dt > 0.0)) {
+      trip(Fault::ClockError);
+      dt = config_.period;
+    }
+    qd_ = (q - q_) / dt;
+  }
+  q_ = q;
+  last_time_ = now;
+  measured_ = true;
+
+  const bool executing = state_ == SupervisorState::Executing;
+  if (executing && stopping_ == StopCause::None && config_.watchdog_timeout > 0.0 &&
+      now - last_heartbeat_ > config_.watchdog_timeout) {
+    stopping_ = StopCause::Watchdog;
+  }
+  if (executing) {
+    out.desired = trajectory_setpoint(dt);
+    const double duration = active_.trajectory.duration();
+    out.progress = duration > 0.0 ? std::clamp(time_ / duration, 0.0, 1.0) : 1.0;
+    const bool finished = (stopping_ == StopCause::None && time_ >= duration) ||
+                          (stopping_ != StopCause::None && (rate_ <= 0.0 || time_ >= duration));
+    if (finished) begin_hold(out.desired.q);
+  } else if (state_ == SupervisorState::Holding) {
+    out.desired.q = hold_position_;
+  }
+
+  if (state_ == SupervisorState::Executing || state_ == SupervisorState::Holding) {
+    // The backward difference of q lags by dt / 2; correct it by the same lag of the setpoint's
+    // difference, so that qd_d - qd is the backward difference of the error.
+    if (controlling_) qd_ += out.desired.qd - (out.desired.q - last_desired_) / dt;
+    last_desired_ = out.desired.q;
+    controlling_ = true;
+    Setpoint command = out.desired;
+    if (state_ == SupervisorState::Executing) command.qdd = feedforward_acceleration_;
+    const ControlOutput control = controller_.compute(command, q_, qd_, dt);
+    out.error = control.error;
+    if (control.status != ControlStatus::Ok) {
+      trip(Fault::ControlFailure);
+    } else if (control.error.cwiseAbs().maxCoeff() > config_.max_tracking_error) {
+      trip(Fault::TrackingError);
+    } else {
+      out.torque = control.torque;
+      out.drives_enabled = true;
+      if (control.saturated[0] || control.saturated[1]) ++saturations_;
+    }
+    max_error_ = max_error_.cwiseMax(control.error.cwiseAbs());
+  }
+  if (state_ != SupervisorState::Executing && state_ != SupervisorState::Holding) {
+    controller_.reset();
+    controlling_ = false;
+  }
+  out.state = state_;
+  out.fault = fault_;
+  out.stopping = stopping_;
+  out.q = q_;
+  out.qd = qd_;
+  out.max_error = max_error_;
+  out.repetitions = repetitions_;
+  out.saturations = saturations_;
+  return out;
+}
+
+}  // namespace fivebar::control

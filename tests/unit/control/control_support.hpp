@@ -1,0 +1,48 @@
+#pragma once
+// Helpers of the control tests: sampled trajectories, the table-26 move, a simulated 1 kHz loop.
+
+#include <array>
+#include <functional>
+#include <string>
+
+#include "fivebar/control/supervisor.hpp"
+#include "fivebar/sim/plant.hpp"
+#include "fivebar/trajectory/straight_line.hpp"
+
+namespace fivebar::control::testing {
+
+constexpr double kPeriod = 1e-3;  ///< loop period [s]
+
+/// A Motion sampled every `period` (and at its end), effort from `model`'s inverse dynamics.
+Trajectory sample_motion(const trajectory::Motion& motion, double period,
+                         const dynamics::DynamicModel& model);
+/// A smoothed straight line (robot constraint set, kinematic acceleration `acceleration`) sampled.
+Trajectory straight(const Joints& start, const Joints& goal, double acceleration,
+                    const dynamics::DynamicModel& model);
+/// Rest at q for `seconds`.
+Trajectory pause(const Joints& q, double seconds);
+/// Appends `segment` after `into` (its first sample, equal to the last of `into`, dropped).
+void append(Trajectory& into, const Trajectory& segment);
+
+/// The thesis table-26 move read from tests/data/table26_move.csv: straight segments between
+/// the IK configurations, each as fast as `checker` accepts it alone (acceleration lowered from
+/// the robot set's until the torque and restricted-band limits hold), pauses as hold segments.
+Trajectory table26(const Supervisor& checker);
+
+/// Encoder settings matching a plant.
+std::array<EncoderConfig, 2> encoders_of(const sim::PlantOptions& options);
+
+/// What a closed-loop run saw.
+struct RunResult {
+  Vec2 max_error = Vec2::Zero();        ///< max |q_d - q| while executing or holding [rad]
+  control::StepOutput last;             ///< output of the last step
+  std::int64_t steps = 0;
+  std::int64_t torque_steps = 0;        ///< steps with the drives enabled
+};
+
+/// Runs the supervisor on the plant at 1 kHz for at most `seconds` of simulated time, feeding the
+/// watchdog every step unless `heartbeat` is false; `each(output)` returns false to stop early.
+RunResult run(sim::Plant& plant, Supervisor& supervisor, double seconds, bool heartbeat = true,
+              const std::function<bool(const StepOutput&)>& each = {});
+
+}  // namespace fivebar::control::testing

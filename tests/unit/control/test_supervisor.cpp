@@ -1,0 +1,300 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "control_support.hpp"
+
+namespace {
+
+using namespace fivebar::control;
+using namespace fivebar::control::testing;
+using fivebar::dynamics::DynamicModel;
+using fivebar::sim::Plant;
+using fivebar::sim::PlantOptions;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+const Joints kHome(106.378 * kDeg, 73.622 * kDeg);  // (0, 330) mm, -+
+const Joints kAway = kHome + Joints(0.5, 0.5);        // a free configuration nearby, -+
+/// Kinematic acceleration of the test moves: within the 22 N m of the robot set [rad/s^2].
+constexpr double kAcceleration = 150.0;
+
+/// A nominal plant at q0 and a supervisor on the nominal model, with the default settings.
+struct Rig {
+  DynamicModel model{fivebar::model::dextar()};
+  PlantOptions plant_options;
+  Plant plant;
+  Supervisor supervisor;
+
+  explicit Rig(const Joints& q0 = kHome, SupervisorConfig config = {})
+      : plant(fivebar::model::dextar(), plant_options, q0),
+        supervisor(model, ControllerOptions{}, config, encoders_of(plant_options)) {
+    run(plant, supervisor, kPeriod);  // one idle step: the position is known
+  }
+
+  CheckResult start(const Trajectory& trajectory, bool loop = false) {
+    PreparedTrajectory prepared;
+    const CheckResult checked = supervisor.prepare(trajectory, supervisor.position(), loop, prepared);
+    if (!checked.ok()) return checked;
+    return supervisor.execute(prepared, plant.time());
+  }
+};
+
+Trajectory out_and_back(const DynamicModel& model, double acceleration = kAcceleration) {
+  Trajectory t = straight(kHome, kAway, acceleration, model);
+  append(t, straight(kAway, kHome, acceleration, model));
+  return t;
+}
+
+TEST(Supervisor, AcceptsAValidTrajectoryAndEndsHolding) {
+  Rig rig;
+  const Trajectory t = straight(kHome, kAway, kAcceleration, rig.model);
+  ASSERT_TRUE(rig.start(t).ok());
+  EXPECT_EQ(rig.supervisor.state(), SupervisorState::Executing);
+  const auto result = run(rig.plant, rig.supervisor, t.duration() + 0.3);
+  EXPECT_EQ(result.last.state, SupervisorState::Holding);
+  EXPECT_EQ(result.last.desired.q, kAway);
+  EXPECT_LT((rig.plant.position() - kAway).cwiseAbs().maxCoeff(), 1e-4);
+  EXPECT_LT(rig.plant.velocity().norm(), 1e-2);
+  // Holding can be released; the drives go off.
+  EXPECT_TRUE(rig.supervisor.reset());
+  EXPECT_FALSE(run(rig.plant, rig.supervisor, kPeriod).last.drives_enabled);
+}
+
+/// Expects `trajectory` rejected with `reason`, and no torque on the plant afterwards.
+void expect_rejected(Rig& rig, const Trajectory& trajectory, Rejection reason,
+                     const Joints& current = kHome, bool loop = false) {
+  PreparedTrajectory prepared;
+  const CheckResult result = rig.supervisor.prepare(trajectory, current, loop, prepared);
+  EXPECT_EQ(result.reason, reason) << result.message();
+  EXPECT_FALSE(result.message().empty());
+  EXPECT_TRUE(prepared.trajectory.samples.empty());
+  const Joints before = rig.plant.position();
+  const auto after = run(rig.plant, rig.supervisor, 0.05);
+  EXPECT_EQ(after.torque_steps, 0);
+  EXPECT_EQ(after.last.state, SupervisorState::Idle);
+  EXPECT_EQ(rig.plant.position(), before);
+}
+
+TEST(Supervisor, RejectsUnsafeTrajectoriesBeforeAnyTorque) {
+  Rig rig;
+  const Trajectory good = straight(kHome, kAway, kAcceleration, rig.model);
+  const std::size_t mid = good.samples.size() / 2;
+  {
+    Trajectory t = good;
+    t.samples[mid].qd += Vec2(5.0, 0.0);  // velocity jump of 5 rad/s in 1 ms
+    expect_rejected(rig, t, Rejection::Discontinuous);
+  }
+  {
+    Trajectory t = good;
+    t.samples[mid].q += Vec2(0.0, 0.01);  // position jump
+    expect_rejected(rig, t, Rejection::Discontinuous);
+  }
+  expect_rejected(rig, good, Rejection::StartMismatch, kHome + Joints(0.2, 0.0));
+  {
+    // (0, 330) -+ to (85, -180) -+ in a straight joint-space line meets interferences.
+    const fivebar::kinematics::FiveBar& five_bar = rig.model.kinematics();
+    const Joints goal = *five_bar.inverse(Vec2(0.085, -0.180), fivebar::model::WorkingMode::MinusPlus);
+    expect_rejected(rig, straight(kHome, goal, 240.0, rig.model), Rejection::Interference);
+  }
+  // 1000 rad/s^2 is within the acceleration limit, but the torque it takes is not.
+  expect_rejected(rig, straight(kHome, kAway, 1000.0, rig.model), Rejection::TorqueLimit);
+  {
+    Trajectory t = good;
+    t.samples[mid].effort[1] = 30.0;  // the planner's effort above 22 N m
+    expect_rejected(rig, t, Rejection::TorqueLimit);
+  }
+  {
+    Trajectory t = good;
+    t.samples[mid].qdd[0] = std::nan("");
+    expect_rejected(rig, t, Rejection::NotFinite);
+  }
+  {
+    Trajectory t = good;
+    t.samples[mid].qd[0] = 60.0;
+    expect_rejected(rig, t, Rejection::VelocityLimit);
+  }
+  {
+    Trajectory t = good;
+    t.samples[mid].t = t.samples[mid - 1].t;
+    expect_rejected(rig, t, Rejection::TimeNotIncreasing);
+  }
+  {
+    Trajectory t = good;
+    t.samples.resize(mid);  // ends moving
+    expect_rejected(rig, t, Rejection::NotAtRest);
+  }
+  expect_rejected(rig, Trajectory{{good.samples[0]}}, Rejection::TooShort);
+  expect_rejected(rig, good, Rejection::LoopNotClosed, kHome, true);
+}
+
+TEST(Supervisor, AppliesTheMultiTurnOffset) {
+  const Joints turns(2.0 * std::numbers::pi, -4.0 * std::numbers::pi);
+  Rig rig(kHome + turns);
+  EXPECT_LT((rig.supervisor.position() - (kHome + turns)).cwiseAbs().maxCoeff(), 1e-4);
+  const Trajectory t = straight(kHome, kAway, kAcceleration, rig.model);
+  PreparedTrajectory prepared;
+  ASSERT_TRUE(rig.supervisor.prepare(t, rig.supervisor.position(), false, prepared).ok());
+  EXPECT_LT((prepared.offset - turns).norm(), 1e-12);
+  EXPECT_EQ(prepared.trajectory.samples.back().q, kAway + prepared.offset);
+  ASSERT_TRUE(rig.supervisor.execute(prepared, rig.plant.time()).ok());
+  run(rig.plant, rig.supervisor, t.duration() + 0.2);
+  EXPECT_LT((rig.plant.position() - (kAway + turns)).cwiseAbs().maxCoeff(), 1e-4);
+}
+
+TEST(Supervisor, RefusesWhileBusyOrWhenTheRobotMoved) {
+  Rig rig;
+  const Trajectory t = straight(kHome, kAway, kAcceleration, rig.model);
+  ASSERT_TRUE(rig.start(t).ok());
+  PreparedTrajectory prepared;
+  ASSERT_TRUE(rig.supervisor.prepare(t, kHome, false, prepared).ok());
+  EXPECT_EQ(rig.supervisor.execute(prepared, rig.plant.time()).reason, Rejection::Busy);
+  run(rig.plant, rig.supervisor, t.duration() + 0.1);
+  // Holding at kAway now: the trajectory prepared from kHome no longer starts at the robot.
+  EXPECT_EQ(rig.supervisor.execute(prepared, rig.plant.time()).reason, Rejection::StartMismatch);
+  EXPECT_EQ(prepared.trajectory.samples.size(), t.samples.size());
+}
+
+TEST(Supervisor, LargeErrorFaultsWithTorqueOffUntilReset) {
+  Rig rig;
+  const Trajectory t = straight(kHome, kAway, kAcceleration, rig.model);
+  ASSERT_TRUE(rig.start(t).ok());
+  run(rig.plant, rig.supervisor, 0.05);
+  rig.plant.set_disturbance(Vec2(-200.0, 200.0));  // the arm is blocked
+  const auto result = run(rig.plant, rig.supervisor, 0.5, true, [](const StepOutput& out) {
+    return out.state != SupervisorState::Fault;
+  });
+  EXPECT_EQ(result.last.state, SupervisorState::Fault);
+  EXPECT_EQ(result.last.fault, Fault::TrackingError);
+  EXPECT_EQ(result.last.torque, Vec2::Zero());
+  EXPECT_FALSE(result.last.drives_enabled);
+  EXPECT_GT(result.last.error.cwiseAbs().maxCoeff(), rig.supervisor.config().max_tracking_error);
+  rig.plant.set_disturbance(Vec2::Zero());
+  const auto faulted = run(rig.plant, rig.supervisor, 0.05);
+  EXPECT_EQ(faulted.torque_steps, 0);
+  EXPECT_EQ(faulted.last.state, SupervisorState::Fault);
+  EXPECT_FALSE(rig.supervisor.stop());
+  EXPECT_TRUE(rig.supervisor.reset());
+  EXPECT_EQ(rig.supervisor.state(), SupervisorState::Idle);
+  EXPECT_EQ(run(rig.plant, rig.supervisor, kPeriod).last.fault, Fault::None);
+}
+
+TEST(Supervisor, StopDeceleratesAlongThePathWithinTheLimits) {
+  Rig rig;
+  const Trajectory t = straight(kHome, kAway, kAcceleration, rig.model);
+  ASSERT_TRUE(rig.start(t).ok());
+  run(rig.plant, rig.supervisor, 0.4 * t.duration());
+  ASSERT_TRUE(rig.supervisor.stop());
+  const auto& robot = rig.model.robot();
+  double peak_acceleration = 0.0, peak_velocity = 0.0, stop_time = 0.0;
+  const auto result = run(rig.plant, rig.supervisor, 1.0, true, [&](const StepOutput& out) {
+    if (out.state != SupervisorState::Executing) return false;
+    EXPECT_EQ(out.stopping, StopCause::Command);
+    peak_acceleration = std::max(peak_acceleration, out.desired.qdd.cwiseAbs().maxCoeff());
+    peak_velocity = std::max(peak_velocity, out.desired.qd.cwiseAbs().maxCoeff());
+    stop_time += kPeriod;
+    return true;
+  });
+  EXPECT_EQ(result.last.state, SupervisorState::Holding);
+  EXPECT_LT(result.last.progress, 1.0);
+  // The path deceleration adds at most the stop acceleration to the trajectory's own.
+  EXPECT_LE(peak_acceleration, kAcceleration + robot.robot.max_acceleration_kinematic + 1.0);
+  EXPECT_LE(peak_velocity, robot.robot.max_velocity);
+  EXPECT_LT(stop_time, peak_velocity / robot.robot.max_acceleration_kinematic * 1.5 + 0.01);
+  run(rig.plant, rig.supervisor, 0.2);
+  EXPECT_LT(rig.plant.velocity().norm(), 1e-2);
+  // The robot stopped on the path: between the start and the goal of the straight line.
+  const Vec2 along = (rig.plant.position() - kHome).cwiseQuotient(kAway - kHome);
+  EXPECT_NEAR(along[0], along[1], 1e-3);
+  EXPECT_GT(along[0], 0.4);
+  EXPECT_LT(along[0], 1.0);
+}
+
+TEST(Supervisor, EstopCutsTheTorqueAtOnce) {
+  Rig rig;
+  const Trajectory t = straight(kHome, kAway, kAcceleration, rig.model);
+  ASSERT_TRUE(rig.start(t).ok());
+  const auto moving = run(rig.plant, rig.supervisor, 0.1);
+  EXPECT_TRUE(moving.last.drives_enabled);
+  EXPECT_GT(moving.last.torque.norm(), 0.0);
+  rig.supervisor.estop();
+  const auto first = run(rig.plant, rig.supervisor, kPeriod);
+  EXPECT_EQ(first.last.state, SupervisorState::Estop);
+  EXPECT_EQ(first.last.torque, Vec2::Zero());
+  EXPECT_FALSE(first.last.drives_enabled);
+  EXPECT_EQ(first.torque_steps, 0);
+  PreparedTrajectory prepared;
+  ASSERT_TRUE(rig.supervisor.prepare(pause(rig.supervisor.position(), 0.1),
+                                     rig.supervisor.position(), false, prepared).ok());
+  EXPECT_EQ(rig.supervisor.execute(prepared, rig.plant.time()).reason, Rejection::Busy);
+  EXPECT_TRUE(rig.supervisor.reset());
+  EXPECT_EQ(rig.supervisor.state(), SupervisorState::Idle);
+}
+
+TEST(Supervisor, WatchdogStopsAnExecutionWithoutHeartbeat) {
+  SupervisorConfig config;
+  config.watchdog_timeout = 0.1;
+  Rig rig(kHome, config);
+  const Trajectory t = straight(kHome, kAway, 10.0, rig.model);
+  ASSERT_TRUE(rig.start(t).ok());
+  double stopped_at = -1.0;
+  const auto result = run(rig.plant, rig.supervisor, t.duration() + 0.5, false,
+                          [&](const StepOutput& out) {
+                            if (stopped_at < 0.0 && out.stopping == StopCause::Watchdog) {
+                              stopped_at = rig.plant.time();
+                            }
+                            return true;
+                          });
+  EXPECT_NEAR(stopped_at, 0.1 + 2 * kPeriod, 2 * kPeriod);
+  EXPECT_EQ(result.last.state, SupervisorState::Holding);
+  EXPECT_GT((rig.plant.position() - kAway).cwiseAbs().maxCoeff(), 0.05);
+}
+
+TEST(Supervisor, LoopModeRepeatsUntilStopped) {
+  Rig rig;
+  const Trajectory t = out_and_back(rig.model);
+  ASSERT_TRUE(rig.start(t, true).ok());
+  const auto looping = run(rig.plant, rig.supervisor, 2.5 * t.duration());
+  EXPECT_EQ(looping.last.state, SupervisorState::Executing);
+  EXPECT_EQ(looping.last.repetitions, 2);
+  EXPECT_LT(looping.max_error.maxCoeff(), 1e-3);
+  EXPECT_TRUE(rig.supervisor.stop());
+  const auto stopped = run(rig.plant, rig.supervisor, t.duration());
+  EXPECT_EQ(stopped.last.state, SupervisorState::Holding);
+}
+
+TEST(Supervisor, HoldFromIdleKeepsThePosition) {
+  Rig rig;
+  EXPECT_TRUE(rig.supervisor.hold());
+  rig.plant.set_disturbance(Vec2(0.5, -0.5));
+  const auto result = run(rig.plant, rig.supervisor, 0.5);
+  EXPECT_EQ(result.last.state, SupervisorState::Holding);
+  EXPECT_TRUE(result.last.drives_enabled);
+  EXPECT_LT((rig.plant.position() - kHome).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_FALSE(rig.supervisor.hold());
+}
+
+TEST(Supervisor, ClockGoingBackFaults) {
+  Rig rig;
+  EXPECT_TRUE(rig.supervisor.hold());
+  const auto counts = rig.plant.read_encoders().counts;
+  rig.supervisor.step(1.0, counts);
+  const StepOutput out = rig.supervisor.step(0.5, counts);
+  EXPECT_EQ(out.state, SupervisorState::Fault);
+  EXPECT_EQ(out.fault, Fault::ClockError);
+  EXPECT_EQ(out.torque, Vec2::Zero());
+}
+
+TEST(Supervisor, RejectsBadConfiguration) {
+  const DynamicModel model(fivebar::model::dextar());
+  SupervisorConfig config;
+  config.max_tracking_error = 0.0;
+  EXPECT_THROW(Supervisor(model, ControllerOptions{}, config, encoders_of(PlantOptions{})),
+               std::invalid_argument);
+  config = SupervisorConfig{};
+  config.interference_step = -1.0;
+  EXPECT_THROW(Supervisor(model, ControllerOptions{}, config, encoders_of(PlantOptions{})),
+               std::invalid_argument);
+}
+
+}  // namespace
