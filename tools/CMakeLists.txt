@@ -13,3 +13,7 @@ target_link_libraries(fivebar PRIVATE fivebar::kinematics CLI11::CLI11 nlohmann_
 # fivebar dynamics and the "dynamics" benchmark suite.
 target_sources(fivebar PRIVATE fivebar/dynamics_command.cpp bench/bench_dynamics.cpp)
 target_link_libraries(fivebar PRIVATE fivebar::dynamics)
+
+# The "control" benchmark suite (executor loop, supervisor check, simulated plant).
+target_sources(fivebar PRIVATE bench/bench_control.cpp)
+target_link_libraries(fivebar PRIVATE fivebar::control fivebar::sim)

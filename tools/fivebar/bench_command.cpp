@@ -38,10 +38,10 @@ void run_bench(const BenchOptions& options) {
 void register_bench_command(CLI::App& app) {
   auto options = std::make_shared<BenchOptions>();
   CLI::App* command = app.add_subcommand(
-      "bench", "run a benchmark suite (kinematics, dynamics); flags after -- go to Google Benchmark");
+      "bench", "run a benchmark suite (kinematics, dynamics, control); flags after -- go to Google Benchmark");
   command->add_option("SUITE", options->suite, "suite name")
       ->required()
-      ->check(CLI::IsMember({"kinematics", "dynamics"}));
+      ->check(CLI::IsMember({"kinematics", "dynamics", "control"}));
   command->add_option("benchmark_flags", options->benchmark_flags,
                       "Google Benchmark flags, e.g. -- --benchmark_repetitions=5");
   command->callback([options] { run_bench(*options); });

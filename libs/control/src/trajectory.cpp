@@ -1,6 +1,8 @@
 #include "fivebar/control/trajectory.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 
 namespace fivebar::control {
 namespace {
@@ -54,6 +56,26 @@ Setpoint Trajectory::at(double t, std::size_t& hint) const {
   const double u = (time - a.t) / dt;
   const Hermite h = hermite(a.q, a.qd * dt, b.q, b.qd * dt, u);
   return {h.value, h.derivative / dt, (1.0 - u) * a.qdd + u * b.qdd};
+}
+
+Trajectory sample_motion(const trajectory::Motion& motion, double period,
+                         const dynamics::DynamicModel& model) {
+  if (!(std::isfinite(period) && period > 0.0)) {
+    throw std::invalid_argument("sample_motion: period must be positive");
+  }
+  Trajectory out;
+  const double duration = motion.duration();
+  const auto steps = static_cast<std::size_t>(std::ceil(duration / period - 1e-9));
+  out.samples.reserve(steps + 1);
+  for (std::size_t k = 0; k <= steps; ++k) {
+    const double t = std::min(duration, static_cast<double>(k) * period);
+    const trajectory::JointState state = motion.at(t);
+    TrajectorySample s{t, state.position, state.velocity, state.acceleration, Vec2::Zero()};
+    const auto effort = model.inverse(s.q, s.qd, s.qdd);
+    if (effort.ok()) s.effort = effort.value;
+    out.samples.push_back(s);
+  }
+  return out;
 }
 
 }  // namespace fivebar::control

@@ -73,21 +73,6 @@ Trajectory checked_segment(const Supervisor& checker, const Joints& a, const Joi
 
 }  // namespace
 
-Trajectory sample_motion(const trajectory::Motion& motion, double period,
-                         const dynamics::DynamicModel& model) {
-  Trajectory out;
-  const double duration = motion.duration();
-  const auto steps = static_cast<std::size_t>(std::ceil(duration / period - 1e-9));
-  for (std::size_t k = 0; k <= steps; ++k) {
-    const double t = std::min(duration, static_cast<double>(k) * period);
-    const trajectory::JointState state = motion.at(t);
-    TrajectorySample s{t, state.position, state.velocity, state.acceleration, Vec2::Zero()};
-    s.effort = model.inverse(s.q, s.qd, s.qdd).value;
-    out.samples.push_back(s);
-  }
-  return out;
-}
-
 Trajectory straight(const Joints& start, const Joints& goal, double acceleration,
                     const dynamics::DynamicModel& model) {
   const auto& set = model.robot().robot;

@@ -13,9 +13,6 @@ namespace fivebar::control::testing {
 
 constexpr double kPeriod = 1e-3;  ///< loop period [s]
 
-/// A Motion sampled every `period` (and at its end), effort from `model`'s inverse dynamics.
-Trajectory sample_motion(const trajectory::Motion& motion, double period,
-                         const dynamics::DynamicModel& model);
 /// A smoothed straight line (robot constraint set, kinematic acceleration `acceleration`) sampled.
 Trajectory straight(const Joints& start, const Joints& goal, double acceleration,
                     const dynamics::DynamicModel& model);

@@ -4,7 +4,8 @@
 #include <cstddef>
 #include <vector>
 
-#include "fivebar/kinematics/five_bar.hpp"
+#include "fivebar/dynamics/dynamic_model.hpp"
+#include "fivebar/trajectory/motion.hpp"
 
 namespace fivebar::control {
 
@@ -40,5 +41,10 @@ struct Trajectory {
   /// Position on the Hermite curve of segment i (samples i, i+1) at fraction u in [0, 1].
   Joints position_in_segment(std::size_t i, double u) const;
 };
+
+/// `motion` sampled every `period` [s] and at its end, the effort from `model`'s inverse
+/// dynamics (zero where the model is undefined). Throws std::invalid_argument unless period > 0.
+Trajectory sample_motion(const trajectory::Motion& motion, double period,
+                         const dynamics::DynamicModel& model);
 
 }  // namespace fivebar::control
