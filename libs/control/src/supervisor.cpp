@@ -308,9 +308,17 @@ Setpoint Supervisor::trajectory_setpoint(double dt) {
   } else if (stopping_ == StopCause::None) {
     time_ += dt;
   } else {
-    // Along the path with d(rate)/dt = -A / max|q'|: the path term q' rate_dot stays within A.
-    const double speed = trajectory.at(time_, hint_).qd.cwiseAbs().maxCoeff();
-    rate_change = speed > 0.0 ? std::min(stop_acceleration_ / speed, rate_ / dt) : rate_ / dt;
+    // Along the path with d(rate)/dt = -A / max|q'|: the path term q' rate_dot stays within A,
+    // A the restricted set's acceleration inside the restricted band.
+    const Setpoint here = trajectory.at(time_, hint_);
+    const bool in_band = controller_.model().kinematics().interference(here.q + loop_offset_).state ==
+                         kinematics::CellState::Restricted;
+    const double acceleration =
+        in_band ? std::min(stop_acceleration_,
+                           controller_.model().robot().restricted.max_acceleration_kinematic)
+                : stop_acceleration_;
+    const double speed = here.qd.cwiseAbs().maxCoeff();
+    rate_change = speed > 0.0 ? std::min(acceleration / speed, rate_ / dt) : rate_ / dt;
     const double rate = std::max(0.0, rate_ - rate_change * dt);
     time_ += 0.5 * (rate_ + rate) * dt;
     rate_ = rate;
@@ -342,11 +350,14 @@ StepOutput Supervisor::step(double now, const std::array<std::uint32_t, 2>& coun
   double dt = config_.period;
   if (measured_) {
     dt = now - last_time_;
-    if (!(dt > 0.0)) {
-      trip(Fault::ClockError);
+    if (dt > 0.0) {
+      qd_ = (q - q_) / dt;
+    } else {
+      if (state_ == SupervisorState::Executing || state_ == SupervisorState::Holding) {
+        trip(Fault::ClockError);
+      }
       dt = config_.period;
     }
-    qd_ = (q - q_) / dt;
   }
   q_ = q;
   last_time_ = now;
@@ -366,6 +377,8 @@ StepOutput Supervisor::step(double now, const std::array<std::uint32_t, 2>& coun
     if (finished) begin_hold(out.desired.q);
   } else if (state_ == SupervisorState::Holding) {
     out.desired.q = hold_position_;
+  } else {
+    out.desired.q = q_;
   }
 
   if (state_ == SupervisorState::Executing || state_ == SupervisorState::Holding) {

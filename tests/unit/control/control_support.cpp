@@ -10,7 +10,7 @@
 namespace fivebar::control::testing {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> fields;

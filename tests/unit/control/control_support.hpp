@@ -3,6 +3,7 @@
 
 #include <array>
 #include <functional>
+#include <numbers>
 #include <string>
 
 #include "fivebar/control/supervisor.hpp"
@@ -12,6 +13,8 @@
 namespace fivebar::control::testing {
 
 constexpr double kPeriod = 1e-3;  ///< loop period [s]
+constexpr double kDeg = std::numbers::pi / 180.0;
+inline const Joints kHome(106.378 * kDeg, 73.622 * kDeg);  ///< (0, 330) mm in the -+ mode
 
 /// A smoothed straight line (robot constraint set, kinematic acceleration `acceleration`) sampled.
 Trajectory straight(const Joints& start, const Joints& goal, double acceleration,
@@ -43,3 +46,10 @@ RunResult run(sim::Plant& plant, Supervisor& supervisor, double seconds, bool he
               const std::function<bool(const StepOutput&)>& each = {});
 
 }  // namespace fivebar::control::testing
+
+// Every control test speaks of the same types.
+using namespace fivebar::control;
+using namespace fivebar::control::testing;
+using fivebar::dynamics::DynamicModel;
+using fivebar::sim::Plant;
+using fivebar::sim::PlantOptions;

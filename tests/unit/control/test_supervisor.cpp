@@ -1,20 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 
 #include "control_support.hpp"
 
 namespace {
 
-using namespace fivebar::control;
-using namespace fivebar::control::testing;
-using fivebar::dynamics::DynamicModel;
-using fivebar::sim::Plant;
-using fivebar::sim::PlantOptions;
-
-constexpr double kDeg = std::numbers::pi / 180.0;
-const Joints kHome(106.378 * kDeg, 73.622 * kDeg);  // (0, 330) mm, -+
 const Joints kAway = kHome + Joints(0.5, 0.5);        // a free configuration nearby, -+
 /// Kinematic acceleration of the test moves: within the 22 N m of the robot set [rad/s^2].
 constexpr double kAcceleration = 150.0;

@@ -3,19 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
+#include <cstdio>
 
 #include "control_support.hpp"
 
 namespace {
 
-using namespace fivebar::control;
-using namespace fivebar::control::testing;
-using fivebar::dynamics::DynamicModel;
-using fivebar::sim::Plant;
-using fivebar::sim::PlantOptions;
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 /// The controller's friction estimate in the mismatch test (the plant's viscous friction 20 %
 /// low, no Coulomb compensation); the move is built with it so that its torques stay in limits.
@@ -71,6 +64,7 @@ TEST(Table26, VisitsAllFourModesAndTheRestrictedBand) {
   }
   EXPECT_EQ(modes, (std::array<bool, 4>{true, true, true, true}));
   EXPECT_TRUE(restricted);
+  std::printf("table 26 move: %.3f s, %zu samples\n", move().duration(), move().samples.size());
   EXPECT_GT(move().duration(), 3.0);
   // Back at (0, 330) mm at the end.
   const auto end = five_bar.direct(move().samples.back().q);

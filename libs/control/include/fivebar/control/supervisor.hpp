@@ -86,7 +86,8 @@ struct SupervisorConfig {
   double interference_step = 0.0087;    ///< path checked every this much joint motion [rad]
   double limit_tolerance = 1e-3;        ///< relative slack on every limit [-]
   double stop_acceleration = 0.0;       ///< path deceleration of stop() [rad/s^2]; 0: the robot
-                                        ///< set's kinematic acceleration
+                                        ///< set's kinematic acceleration (the restricted set's
+                                        ///< inside the restricted band)
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -102,10 +103,10 @@ struct StepOutput {
   Joints q = Joints::Zero();         ///< measured positions [rad], unwrapped
   Vec2 qd = Vec2::Zero();            ///< estimated rates [rad/s]: backward difference, corrected
                                      ///< by the setpoint's own difference lag while controlling
-  Setpoint desired;                  ///< setpoint of this step (the hold position when holding)
+  Setpoint desired;                  ///< setpoint of this step (hold position; q when drives are off)
   Vec2 error = Vec2::Zero();         ///< tracking error q_d - q [rad]
   Vec2 max_error = Vec2::Zero();     ///< max |error| since the trajectory started [rad]
-  double progress = 0.0;             ///< trajectory time / duration, in [0, 1]
+  double progress = 0.0;             ///< trajectory time / duration, in [0, 1], while executing
   std::int64_t repetitions = 0;      ///< completed passes in loop mode
   std::int64_t saturations = 0;      ///< steps with a clamped torque since the trajectory started
 };
