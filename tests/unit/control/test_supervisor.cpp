@@ -289,3 +289,42 @@ TEST(Supervisor, RejectsBadConfiguration) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Supervisor, RestrictedBandLimitsApplyInsideTheBand) {
+  Rig rig;
+  // (0, 18) mm in the +- mode has a distal angle of 20 deg: inside the restricted band.
+  const auto& five_bar = rig.model.kinematics();
+  const Joints band = *five_bar.inverse(Vec2(0.0, 0.018), fivebar::model::WorkingMode::PlusMinus);
+  ASSERT_EQ(five_bar.interference(band).state, fivebar::kinematics::CellState::Restricted);
+  const Joints nearby = band + Joints(0.02, 0.02);
+  ASSERT_EQ(five_bar.interference(nearby).state, fivebar::kinematics::CellState::Restricted);
+  PreparedTrajectory prepared;
+  // 50 rad/s^2 is fine outside the band, above the restricted set's 10 rad/s^2 inside it.
+  const CheckResult fast =
+      rig.supervisor.prepare(straight(band, nearby, 50.0, rig.model), band, false, prepared);
+  EXPECT_EQ(fast.reason, Rejection::AccelerationLimit) << fast.message();
+  EXPECT_NEAR(fast.limit, 10.0 * (1.0 + rig.supervisor.config().limit_tolerance), 1e-12);
+  EXPECT_TRUE(
+      rig.supervisor.prepare(straight(band, nearby, 5.0, rig.model), band, false, prepared).ok());
+}
+
+TEST(Supervisor, CountsSaturatedSteps) {
+  const DynamicModel model(fivebar::model::dextar());
+  ControllerOptions weak;
+  weak.torque_limit = 3.0;  // the drives clamp below what the move needs
+  PlantOptions options;
+  Plant plant(fivebar::model::dextar(), options, kHome);
+  Supervisor supervisor(model, weak, SupervisorConfig{}, encoders_of(options));
+  run(plant, supervisor, kPeriod);
+  PreparedTrajectory prepared;
+  ASSERT_TRUE(supervisor.prepare(straight(kHome, kAway, kAcceleration, model), kHome, false,
+                                 prepared).ok());
+  ASSERT_TRUE(supervisor.execute(prepared, plant.time()).ok());
+  const auto result = run(plant, supervisor, 0.05);
+  EXPECT_GT(result.last.saturations, 10);
+  EXPECT_LE(result.last.torque.cwiseAbs().maxCoeff(), 3.0);
+}
+
+}  // namespace
