@@ -70,8 +70,8 @@ void supervisor_step(benchmark::State& state) {
   control::SupervisorConfig config;
   config.watchdog_timeout = 0.0;
   control::Supervisor supervisor(model, control::ControllerOptions{}, config, encoders());
-  const double counts_per_radian = static_cast<double>(control::EncoderConfig{}.counts_per_turn) /
-                                   (2.0 * std::numbers::pi);
+  const double counts_per_radian =
+      static_cast<double>(control::EncoderConfig{}.counts_per_turn) / (2.0 * std::numbers::pi);
   const auto counts = [&](const Joints& q) {
     return std::array<std::uint32_t, 2>{
         static_cast<std::uint32_t>(std::llround(q[0] * counts_per_radian)),

@@ -56,8 +56,10 @@ ControlOutput ComputedTorque::compute(const Setpoint& desired, const Joints& q, 
   const double integral_limit = options_.max_integral_acceleration / gains_.ki;
   const Vec2 integral =
       (integral_ + out.error * dt).cwiseMax(-integral_limit).cwiseMin(integral_limit);
-  const Vec2 u = desired.qdd + gains_.kd * error_rate + gains_.kp * out.error + gains_.ki * integral;
-  const Vec2 tau = terms.value.mass * u + terms.value.coriolis + options_.friction.torque(desired.qd);
+  const Vec2 u =
+      desired.qdd + gains_.kd * error_rate + gains_.kp * out.error + gains_.ki * integral;
+  const Vec2 tau =
+      terms.value.mass * u + terms.value.coriolis + options_.friction.torque(desired.qd);
   for (int j = 0; j < 2; ++j) {
     const auto index = static_cast<std::size_t>(j);
     out.saturated[index] = std::abs(tau[j]) > torque_limit_;

@@ -26,9 +26,9 @@ EncoderDecoder::EncoderDecoder(const EncoderConfig& config)
 std::int64_t EncoderDecoder::signed_difference(std::uint32_t raw, std::uint32_t reference) const {
   const std::uint64_t difference = (std::uint64_t{raw} - std::uint64_t{reference}) & mask_;
   const std::uint64_t half = (mask_ >> 1) + 1;
-  return difference >= half ? static_cast<std::int64_t>(difference) -
-                                  static_cast<std::int64_t>(mask_ + 1)
-                            : static_cast<std::int64_t>(difference);
+  return difference >= half
+             ? static_cast<std::int64_t>(difference) - static_cast<std::int64_t>(mask_ + 1)
+             : static_cast<std::int64_t>(difference);
 }
 
 double EncoderDecoder::update(std::uint32_t raw) {

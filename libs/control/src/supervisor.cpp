@@ -36,51 +36,78 @@ Vec2 whole_turns(const Vec2& difference) {
 
 std::string_view to_string(SupervisorState state) {
   switch (state) {
-    case SupervisorState::Idle: return "IDLE";
-    case SupervisorState::Executing: return "EXECUTING";
-    case SupervisorState::Holding: return "HOLDING";
-    case SupervisorState::Fault: return "FAULT";
-    case SupervisorState::Estop: return "ESTOP";
+    case SupervisorState::Idle:
+      return "IDLE";
+    case SupervisorState::Executing:
+      return "EXECUTING";
+    case SupervisorState::Holding:
+      return "HOLDING";
+    case SupervisorState::Fault:
+      return "FAULT";
+    case SupervisorState::Estop:
+      return "ESTOP";
   }
   return "UNKNOWN";
 }
 
 std::string_view to_string(Rejection reason) {
   switch (reason) {
-    case Rejection::None: return "accepted";
-    case Rejection::Busy: return "busy: not idle or holding";
-    case Rejection::NoPosition: return "the robot's position is not known yet";
-    case Rejection::TooShort: return "a trajectory needs at least two samples";
-    case Rejection::NotFinite: return "a value is not a finite number";
-    case Rejection::TimeNotIncreasing: return "sample times do not strictly increase";
-    case Rejection::NotAtRest: return "the trajectory does not start and end at rest";
-    case Rejection::VelocityLimit: return "velocity above the limit";
-    case Rejection::AccelerationLimit: return "acceleration above the limit";
-    case Rejection::TorqueLimit: return "torque above the limit";
-    case Rejection::Discontinuous: return "jump between samples beyond what the limits allow";
-    case Rejection::Interference: return "the path goes through a blocked configuration";
-    case Rejection::ModelFailure: return "the dynamic model is undefined at a sample";
-    case Rejection::StartMismatch: return "the start is not the robot's position modulo 2 pi";
-    case Rejection::LoopNotClosed: return "loop mode needs the end equal to the start modulo 2 pi";
+    case Rejection::None:
+      return "accepted";
+    case Rejection::Busy:
+      return "busy: not idle or holding";
+    case Rejection::NoPosition:
+      return "the robot's position is not known yet";
+    case Rejection::TooShort:
+      return "a trajectory needs at least two samples";
+    case Rejection::NotFinite:
+      return "a value is not a finite number";
+    case Rejection::TimeNotIncreasing:
+      return "sample times do not strictly increase";
+    case Rejection::NotAtRest:
+      return "the trajectory does not start and end at rest";
+    case Rejection::VelocityLimit:
+      return "velocity above the limit";
+    case Rejection::AccelerationLimit:
+      return "acceleration above the limit";
+    case Rejection::TorqueLimit:
+      return "torque above the limit";
+    case Rejection::Discontinuous:
+      return "jump between samples beyond what the limits allow";
+    case Rejection::Interference:
+      return "the path goes through a blocked configuration";
+    case Rejection::ModelFailure:
+      return "the dynamic model is undefined at a sample";
+    case Rejection::StartMismatch:
+      return "the start is not the robot's position modulo 2 pi";
+    case Rejection::LoopNotClosed:
+      return "loop mode needs the end equal to the start modulo 2 pi";
   }
   return "unknown reason";
 }
 
 std::string_view to_string(Fault fault) {
   switch (fault) {
-    case Fault::None: return "none";
-    case Fault::TrackingError: return "tracking error above the cutoff";
-    case Fault::ControlFailure: return "the controller could not compute a command";
-    case Fault::ClockError: return "the loop time did not increase";
+    case Fault::None:
+      return "none";
+    case Fault::TrackingError:
+      return "tracking error above the cutoff";
+    case Fault::ControlFailure:
+      return "the controller could not compute a command";
+    case Fault::ClockError:
+      return "the loop time did not increase";
   }
   return "unknown fault";
 }
 
 std::string_view to_string(StopCause cause) {
   switch (cause) {
-    case StopCause::None: return "none";
-    case StopCause::Command: return "stop command";
-    case StopCause::Watchdog: return "watchdog: no command or heartbeat in time";
+    case StopCause::None:
+      return "none";
+    case StopCause::Command:
+      return "stop command";
+    case StopCause::Watchdog:
+      return "watchdog: no command or heartbeat in time";
   }
   return "unknown cause";
 }
@@ -117,8 +144,7 @@ void SupervisorConfig::validate() const {
 }
 
 Supervisor::Supervisor(dynamics::DynamicModel model, const ControllerOptions& controller,
-                       const SupervisorConfig& config,
-                       const std::array<EncoderConfig, 2>& encoders)
+                       const SupervisorConfig& config, const std::array<EncoderConfig, 2>& encoders)
     : controller_(std::move(model), controller),
       config_((config.validate(), config)),
       stop_acceleration_(config.stop_acceleration > 0.0
@@ -174,11 +200,11 @@ CheckResult Supervisor::prepare(Trajectory trajectory, const Joints& current, bo
     const auto torque = model.inverse(s.q, s.qd, s.qdd);
     if (!torque.ok()) return {Rejection::ModelFailure, i, -1, 0.0, 0.0};
     const Vec2 model_torque = torque.value + controller_.options().friction.torque(s.qd);
-    for (auto bad : {over_limit(s.qd, set.max_velocity * slack, Rejection::VelocityLimit, i),
-                     over_limit(s.qdd, set.max_acceleration_dynamic * slack,
-                                Rejection::AccelerationLimit, i),
-                     over_limit(s.effort, set.max_torque * slack, Rejection::TorqueLimit, i),
-                     over_limit(model_torque, set.max_torque * slack, Rejection::TorqueLimit, i)}) {
+    for (auto bad :
+         {over_limit(s.qd, set.max_velocity * slack, Rejection::VelocityLimit, i),
+          over_limit(s.qdd, set.max_acceleration_dynamic * slack, Rejection::AccelerationLimit, i),
+          over_limit(s.effort, set.max_torque * slack, Rejection::TorqueLimit, i),
+          over_limit(model_torque, set.max_torque * slack, Rejection::TorqueLimit, i)}) {
       if (!bad.ok()) return bad;
     }
   }
@@ -189,8 +215,8 @@ CheckResult Supervisor::prepare(Trajectory trajectory, const Joints& current, bo
     const TrajectorySample& a = samples[i];
     const TrajectorySample& b = samples[i + 1];
     const double dt = b.t - a.t;
-    const model::ConstraintSet& set = restricted[i] && restricted[i + 1] ? robot.restricted
-                                                                         : robot.robot;
+    const model::ConstraintSet& set =
+        restricted[i] && restricted[i + 1] ? robot.restricted : robot.robot;
     const double accel = set.max_acceleration_dynamic * slack;
     const Vec2 velocity_jump = b.qd - a.qd;
     const Vec2 position_defect = b.q - a.q - 0.5 * dt * (a.qd + b.qd);
@@ -311,8 +337,9 @@ Setpoint Supervisor::trajectory_setpoint(double dt) {
     // Along the path with d(rate)/dt = -A / max|q'|: the path term q' rate_dot stays within A,
     // A the restricted set's acceleration inside the restricted band.
     const Setpoint here = trajectory.at(time_, hint_);
-    const bool in_band = controller_.model().kinematics().interference(here.q + loop_offset_).state ==
-                         kinematics::CellState::Restricted;
+    const bool in_band =
+        controller_.model().kinematics().interference(here.q + loop_offset_).state ==
+        kinematics::CellState::Restricted;
     const double acceleration =
         in_band ? std::min(stop_acceleration_,
                            controller_.model().robot().restricted.max_acceleration_kinematic)

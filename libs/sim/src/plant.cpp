@@ -75,10 +75,13 @@ PlantStatus Plant::write_torque(const Vec2& tau) {
   return PlantStatus::Ok;
 }
 
-Vec2 Plant::applied_torque() const { return enabled_ ? command_ : Vec2::Zero(); }
+Vec2 Plant::applied_torque() const {
+  return enabled_ ? command_ : Vec2::Zero();
+}
 
 bool Plant::acceleration(const Joints& q, const Vec2& qd, Vec2& qdd) const {
-  const auto result = model_.forward(q, qd, applied_torque() + disturbance_ - options_.friction.torque(qd));
+  const auto result =
+      model_.forward(q, qd, applied_torque() + disturbance_ - options_.friction.torque(qd));
   qdd = result.value;
   return result.ok();
 }
@@ -121,7 +124,8 @@ EncoderReading Plant::read_encoders() {
   const std::uint64_t mask =
       options_.counter_bits == 32 ? 0xFFFFFFFFull : (std::uint64_t{1} << options_.counter_bits) - 1;
   for (std::size_t j = 0; j < 2; ++j) {
-    const double noise = options_.encoder_noise > 0.0 ? options_.encoder_noise * noise_(random_) : 0.0;
+    const double noise =
+        options_.encoder_noise > 0.0 ? options_.encoder_noise * noise_(random_) : 0.0;
     const auto count = static_cast<std::int64_t>(
         std::floor(q_[static_cast<Eigen::Index>(j)] * counts_per_radian + noise + 0.5));
     reading.counts[j] = static_cast<std::uint32_t>(

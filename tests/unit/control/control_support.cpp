@@ -10,8 +10,6 @@
 namespace fivebar::control::testing {
 namespace {
 
-
-
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> fields;
   std::stringstream in(line);
@@ -86,8 +84,8 @@ Trajectory pause(const Joints& q, double seconds) {
   Trajectory out;
   const auto steps = static_cast<std::size_t>(std::llround(seconds / kPeriod));
   for (std::size_t k = 0; k <= steps; ++k) {
-    out.samples.push_back({static_cast<double>(k) * kPeriod, q, Vec2::Zero(), Vec2::Zero(),
-                           Vec2::Zero()});
+    out.samples.push_back(
+        {static_cast<double>(k) * kPeriod, q, Vec2::Zero(), Vec2::Zero(), Vec2::Zero()});
   }
   return out;
 }

@@ -34,10 +34,10 @@ std::array<EncoderConfig, 2> encoders_of(const sim::PlantOptions& options);
 
 /// What a closed-loop run saw.
 struct RunResult {
-  Vec2 max_error = Vec2::Zero();        ///< max |q_d - q| while executing or holding [rad]
-  control::StepOutput last;             ///< output of the last step
+  Vec2 max_error = Vec2::Zero();  ///< max |q_d - q| while executing or holding [rad]
+  control::StepOutput last;       ///< output of the last step
   std::int64_t steps = 0;
-  std::int64_t torque_steps = 0;        ///< steps with the drives enabled
+  std::int64_t torque_steps = 0;  ///< steps with the drives enabled
 };
 
 /// Runs the supervisor on the plant at 1 kHz for at most `seconds` of simulated time, feeding the

@@ -42,8 +42,7 @@ TEST(ComputedTorque, OnTrackItIsInverseDynamicsPlusFriction) {
   const Setpoint desired{kHome, Vec2(3.0, -2.0), Vec2(100.0, 50.0)};
   const auto out = controller.compute(desired, desired.q, desired.qd, 1e-3);
   ASSERT_EQ(out.status, ControlStatus::Ok);
-  const Vec2 expected =
-      model.inverse(desired.q, desired.qd, desired.qdd).value + Vec2(0.3, -0.4);
+  const Vec2 expected = model.inverse(desired.q, desired.qd, desired.qdd).value + Vec2(0.3, -0.4);
   EXPECT_LT((out.torque - expected).norm(), 1e-12);
   EXPECT_EQ(out.error, Vec2::Zero());
 }

@@ -34,11 +34,13 @@ TEST(EncoderDecoder, UnwrapsAcrossTheCounterWrapBothWays) {
     EXPECT_DOUBLE_EQ(decoder.update(raw()), 0.0);
     for (int k = 0; k < 5 * 1024 / 37; ++k) {
       count += 37;
-      ASSERT_DOUBLE_EQ(decoder.update(raw()), static_cast<double>(count) * kTurn / 1024.0) << bits << " bits";
+      ASSERT_DOUBLE_EQ(decoder.update(raw()), static_cast<double>(count) * kTurn / 1024.0)
+          << bits << " bits";
     }
     for (int k = 0; k < 12 * 1024 / 37; ++k) {
       count -= 37;
-      ASSERT_DOUBLE_EQ(decoder.update(raw()), static_cast<double>(count) * kTurn / 1024.0) << bits << " bits";
+      ASSERT_DOUBLE_EQ(decoder.update(raw()), static_cast<double>(count) * kTurn / 1024.0)
+          << bits << " bits";
     }
     EXPECT_EQ(decoder.count(), count);
     EXPECT_LT(decoder.angle(), -6.0 * kTurn);

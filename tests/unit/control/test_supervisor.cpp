@@ -6,7 +6,7 @@
 
 namespace {
 
-const Joints kAway = kHome + Joints(0.5, 0.5);        // a free configuration nearby, -+
+const Joints kAway = kHome + Joints(0.5, 0.5);  // a free configuration nearby, -+
 /// Kinematic acceleration of the test moves: within the 22 N m of the robot set [rad/s^2].
 constexpr double kAcceleration = 150.0;
 
@@ -25,7 +25,8 @@ struct Rig {
 
   CheckResult start(const Trajectory& trajectory, bool loop = false) {
     PreparedTrajectory prepared;
-    const CheckResult checked = supervisor.prepare(trajectory, supervisor.position(), loop, prepared);
+    const CheckResult checked =
+        supervisor.prepare(trajectory, supervisor.position(), loop, prepared);
     if (!checked.ok()) return checked;
     return supervisor.execute(prepared, plant.time());
   }
@@ -85,7 +86,8 @@ TEST(Supervisor, RejectsUnsafeTrajectoriesBeforeAnyTorque) {
   {
     // (0, 330) -+ to (85, -180) -+ in a straight joint-space line meets interferences.
     const fivebar::kinematics::FiveBar& five_bar = rig.model.kinematics();
-    const Joints goal = *five_bar.inverse(Vec2(0.085, -0.180), fivebar::model::WorkingMode::MinusPlus);
+    const Joints goal =
+        *five_bar.inverse(Vec2(0.085, -0.180), fivebar::model::WorkingMode::MinusPlus);
     expect_rejected(rig, straight(kHome, goal, 240.0, rig.model), Rejection::Interference);
   }
   // 1000 rad/s^2 is within the acceleration limit, but the torque it takes is not.
@@ -215,8 +217,10 @@ TEST(Supervisor, EstopCutsTheTorqueAtOnce) {
   EXPECT_FALSE(first.last.drives_enabled);
   EXPECT_EQ(first.torque_steps, 0);
   PreparedTrajectory prepared;
-  ASSERT_TRUE(rig.supervisor.prepare(pause(rig.supervisor.position(), 0.1),
-                                     rig.supervisor.position(), false, prepared).ok());
+  ASSERT_TRUE(rig.supervisor
+                  .prepare(pause(rig.supervisor.position(), 0.1), rig.supervisor.position(), false,
+                           prepared)
+                  .ok());
   EXPECT_EQ(rig.supervisor.execute(prepared, rig.plant.time()).reason, Rejection::Busy);
   EXPECT_TRUE(rig.supervisor.reset());
   EXPECT_EQ(rig.supervisor.state(), SupervisorState::Idle);
@@ -229,13 +233,13 @@ TEST(Supervisor, WatchdogStopsAnExecutionWithoutHeartbeat) {
   const Trajectory t = straight(kHome, kAway, 10.0, rig.model);
   ASSERT_TRUE(rig.start(t).ok());
   double stopped_at = -1.0;
-  const auto result = run(rig.plant, rig.supervisor, t.duration() + 0.5, false,
-                          [&](const StepOutput& out) {
-                            if (stopped_at < 0.0 && out.stopping == StopCause::Watchdog) {
-                              stopped_at = rig.plant.time();
-                            }
-                            return true;
-                          });
+  const auto result =
+      run(rig.plant, rig.supervisor, t.duration() + 0.5, false, [&](const StepOutput& out) {
+        if (stopped_at < 0.0 && out.stopping == StopCause::Watchdog) {
+          stopped_at = rig.plant.time();
+        }
+        return true;
+      });
   EXPECT_NEAR(stopped_at, 0.1 + 2 * kPeriod, 2 * kPeriod);
   EXPECT_EQ(result.last.state, SupervisorState::Holding);
   EXPECT_GT((rig.plant.position() - kAway).cwiseAbs().maxCoeff(), 0.05);
@@ -319,12 +323,43 @@ TEST(Supervisor, CountsSaturatedSteps) {
   Supervisor supervisor(model, weak, SupervisorConfig{}, encoders_of(options));
   run(plant, supervisor, kPeriod);
   PreparedTrajectory prepared;
-  ASSERT_TRUE(supervisor.prepare(straight(kHome, kAway, kAcceleration, model), kHome, false,
-                                 prepared).ok());
+  ASSERT_TRUE(
+      supervisor.prepare(straight(kHome, kAway, kAcceleration, model), kHome, false, prepared)
+          .ok());
   ASSERT_TRUE(supervisor.execute(prepared, plant.time()).ok());
   const auto result = run(plant, supervisor, 0.05);
   EXPECT_GT(result.last.saturations, 10);
   EXPECT_LE(result.last.torque.cwiseAbs().maxCoeff(), 3.0);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Supervisor, TracksAcrossTheEncoderCounterWrap) {
+  const DynamicModel model(fivebar::model::dextar());
+  PlantOptions options;
+  // q1's counter reads 2^32 - 100 at kHome: moving towards kAway wraps it through zero.
+  const auto home_counts = static_cast<std::int64_t>(std::floor(
+      kHome[0] * static_cast<double>(options.counts_per_turn) / (2.0 * std::numbers::pi) + 0.5));
+  options.counter_offset = {static_cast<std::uint32_t>((std::int64_t{1} << 32) - 100 - home_counts),
+                            7u};
+  Plant plant(fivebar::model::dextar(), options, kHome);
+  Supervisor supervisor(model, ControllerOptions{}, SupervisorConfig{}, encoders_of(options));
+  run(plant, supervisor, kPeriod);
+  EXPECT_GT(plant.read_encoders().counts[0], 0xFFFFFF00u);
+  PreparedTrajectory prepared;
+  ASSERT_TRUE(supervisor
+                  .prepare(straight(kHome, kAway, kAcceleration, model), supervisor.position(),
+                           false, prepared)
+                  .ok());
+  EXPECT_EQ(prepared.offset, Vec2::Zero());
+  ASSERT_TRUE(supervisor.execute(prepared, plant.time()).ok());
+  const auto result = run(plant, supervisor, 0.5);
+  EXPECT_LT(plant.read_encoders().counts[0], 20000u);  // wrapped
+  EXPECT_EQ(result.last.state, SupervisorState::Holding);
+  EXPECT_LT(result.max_error.maxCoeff(), 1e-3);
+  EXPECT_LT((result.last.q - kAway).cwiseAbs().maxCoeff(), 1e-3);
 }
 
 }  // namespace

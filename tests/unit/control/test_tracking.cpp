@@ -9,7 +9,6 @@
 
 namespace {
 
-
 /// The controller's friction estimate in the mismatch test (the plant's viscous friction 20 %
 /// low, no Coulomb compensation); the move is built with it so that its torques stay in limits.
 ControllerOptions identified_friction() {
@@ -77,7 +76,8 @@ TEST(Table26, PerfectModelTracksWithinAHundredthOfADegree) {
   const Vec2 error = track(plant, DynamicModel(fivebar::model::dextar()), ControllerOptions{});
   RecordProperty("max_error_q1_deg", std::to_string(error[0] / kDeg));
   RecordProperty("max_error_q3_deg", std::to_string(error[1] / kDeg));
-  std::printf("perfect model: max tracking error %.5f %.5f deg\n", error[0] / kDeg, error[1] / kDeg);
+  std::printf("perfect model: max tracking error %.5f %.5f deg\n", error[0] / kDeg,
+              error[1] / kDeg);
   EXPECT_LT(error.maxCoeff(), 0.01 * kDeg);
 }
 

@@ -17,8 +17,10 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct Line {
   fivebar::dynamics::DynamicModel model{fivebar::model::dextar()};
-  StraightLine motion{Joints(106.378 * kDeg, 73.622 * kDeg), Joints(135.0 * kDeg, 102.0 * kDeg),
-                      {52.0, 150.0, 60000.0}, StraightLine::Shape::Smoothed};
+  StraightLine motion{Joints(106.378 * kDeg, 73.622 * kDeg),
+                      Joints(135.0 * kDeg, 102.0 * kDeg),
+                      {52.0, 150.0, 60000.0},
+                      StraightLine::Shape::Smoothed};
 };
 
 TEST(Trajectory, SamplesAtThePeriodAndTheEndWithInverseDynamicsEffort) {

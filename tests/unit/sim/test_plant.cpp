@@ -164,9 +164,8 @@ TEST(Plant, RejectsBadOptionsAndStates) {
   EXPECT_THROW(Plant(dextar(), with([](PlantOptions& o) { o.step = 0.0; }), kHome), ModelError);
   EXPECT_THROW(Plant(dextar(), with([](PlantOptions& o) { o.mass_scale = -1.0; }), kHome),
                ModelError);
-  EXPECT_THROW(
-      Plant(dextar(), with([](PlantOptions& o) { o.friction.viscous[0] = -0.1; }), kHome),
-      ModelError);
+  EXPECT_THROW(Plant(dextar(), with([](PlantOptions& o) { o.friction.viscous[0] = -0.1; }), kHome),
+               ModelError);
   EXPECT_THROW(Plant(dextar(), with([](PlantOptions& o) { o.counter_bits = 40; }), kHome),
                ModelError);
   EXPECT_THROW(Plant(dextar(), with([](PlantOptions& o) { o.counts_per_turn = 1; }), kHome),

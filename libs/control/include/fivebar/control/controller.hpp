@@ -42,8 +42,8 @@ enum class ControlStatus {
 /// Output of one control period.
 struct ControlOutput {
   ControlStatus status = ControlStatus::Ok;
-  Vec2 torque = Vec2::Zero();  ///< command after saturation [N m]; zero unless ok
-  Vec2 error = Vec2::Zero();   ///< tracking error q_d - q [rad]
+  Vec2 torque = Vec2::Zero();                   ///< command after saturation [N m]; zero unless ok
+  Vec2 error = Vec2::Zero();                    ///< tracking error q_d - q [rad]
   std::array<bool, 2> saturated{false, false};  ///< the command was clamped on this joint
 };
 

@@ -71,23 +71,23 @@ struct CheckResult {
 /// A trajectory that passed the checks, shifted by the multi-turn offset, ready to execute.
 struct PreparedTrajectory {
   Trajectory trajectory;
-  bool loop = false;                  ///< repeat until stop()
-  Vec2 offset = Vec2::Zero();         ///< 2 pi k added to every sample [rad]
-  Vec2 loop_shift = Vec2::Zero();     ///< end - start, a multiple of 2 pi, added per repetition [rad]
+  bool loop = false;               ///< repeat until stop()
+  Vec2 offset = Vec2::Zero();      ///< 2 pi k added to every sample [rad]
+  Vec2 loop_shift = Vec2::Zero();  ///< end - start, a multiple of 2 pi, added per repetition [rad]
 };
 
 /// Settings of the supervisor; limits come from the robot's constraint sets.
 struct SupervisorConfig {
-  double period = 1e-3;                 ///< nominal loop period [s]
-  double max_tracking_error = 0.0873;   ///< cutoff on |q_d - q| of either joint (5 deg) [rad]
-  double watchdog_timeout = 0.5;        ///< executing without heartbeat() this long stops [s]; 0: off
-  double start_tolerance = 0.0175;      ///< start vs robot position, modulo 2 pi (1 deg) [rad]
-  double rest_velocity = 0.05;          ///< first and last sample speeds below this [rad/s]
-  double interference_step = 0.0087;    ///< path checked every this much joint motion [rad]
-  double limit_tolerance = 1e-3;        ///< relative slack on every limit [-]
-  double stop_acceleration = 0.0;       ///< path deceleration of stop() [rad/s^2]; 0: the robot
-                                        ///< set's kinematic acceleration (the restricted set's
-                                        ///< inside the restricted band)
+  double period = 1e-3;                ///< nominal loop period [s]
+  double max_tracking_error = 0.0873;  ///< cutoff on |q_d - q| of either joint (5 deg) [rad]
+  double watchdog_timeout = 0.5;      ///< executing without heartbeat() this long stops [s]; 0: off
+  double start_tolerance = 0.0175;    ///< start vs robot position, modulo 2 pi (1 deg) [rad]
+  double rest_velocity = 0.05;        ///< first and last sample speeds below this [rad/s]
+  double interference_step = 0.0087;  ///< path checked every this much joint motion [rad]
+  double limit_tolerance = 1e-3;      ///< relative slack on every limit [-]
+  double stop_acceleration = 0.0;     ///< path deceleration of stop() [rad/s^2]; 0: the robot
+                                      ///< set's kinematic acceleration (the restricted set's
+                                      ///< inside the restricted band)
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -95,20 +95,20 @@ struct SupervisorConfig {
 
 /// Everything the loop reports after one step.
 struct StepOutput {
-  Vec2 torque = Vec2::Zero();        ///< command for the drives [N m]; zero when disabled
-  bool drives_enabled = false;       ///< enable output of the drives
+  Vec2 torque = Vec2::Zero();   ///< command for the drives [N m]; zero when disabled
+  bool drives_enabled = false;  ///< enable output of the drives
   SupervisorState state = SupervisorState::Idle;
-  Fault fault = Fault::None;         ///< set in the Fault state
+  Fault fault = Fault::None;             ///< set in the Fault state
   StopCause stopping = StopCause::None;  ///< set while decelerating to rest
-  Joints q = Joints::Zero();         ///< measured positions [rad], unwrapped
-  Vec2 qd = Vec2::Zero();            ///< estimated rates [rad/s]: backward difference, corrected
-                                     ///< by the setpoint's own difference lag while controlling
-  Setpoint desired;                  ///< setpoint of this step (hold position; q when drives are off)
-  Vec2 error = Vec2::Zero();         ///< tracking error q_d - q [rad]
-  Vec2 max_error = Vec2::Zero();     ///< max |error| since the trajectory started [rad]
-  double progress = 0.0;             ///< trajectory time / duration, in [0, 1], while executing
-  std::int64_t repetitions = 0;      ///< completed passes in loop mode
-  std::int64_t saturations = 0;      ///< steps with a clamped torque since the trajectory started
+  Joints q = Joints::Zero();             ///< measured positions [rad], unwrapped
+  Vec2 qd = Vec2::Zero();         ///< estimated rates [rad/s]: backward difference, corrected
+                                  ///< by the setpoint's own difference lag while controlling
+  Setpoint desired;               ///< setpoint of this step (hold position; q when drives are off)
+  Vec2 error = Vec2::Zero();      ///< tracking error q_d - q [rad]
+  Vec2 max_error = Vec2::Zero();  ///< max |error| since the trajectory started [rad]
+  double progress = 0.0;          ///< trajectory time / duration, in [0, 1], while executing
+  std::int64_t repetitions = 0;   ///< completed passes in loop mode
+  std::int64_t saturations = 0;   ///< steps with a clamped torque since the trajectory started
 };
 
 /// Safety supervisor and executor of one robot (thesis 5.2.3): checks trajectories before they
@@ -171,9 +171,9 @@ class Supervisor {
   StopCause stopping_ = StopCause::None;
   PreparedTrajectory active_;
   std::size_t hint_ = 0;
-  double time_ = 0.0;       ///< trajectory time [s]
-  double rate_ = 1.0;       ///< d(trajectory time)/dt, 1 until stop() [-]
-  bool starting_ = false;   ///< execute() was called, the first step is pending
+  double time_ = 0.0;      ///< trajectory time [s]
+  double rate_ = 1.0;      ///< d(trajectory time)/dt, 1 until stop() [-]
+  bool starting_ = false;  ///< execute() was called, the first step is pending
   Vec2 loop_offset_ = Vec2::Zero();
   std::int64_t repetitions_ = 0;
   std::int64_t saturations_ = 0;

@@ -14,11 +14,11 @@ using Vec2 = Eigen::Vector2d;
 
 /// One sample of a joint trajectory, as a planner sends it.
 struct TrajectorySample {
-  double t = 0.0;                ///< time from the start of the trajectory [s]
-  Joints q = Joints::Zero();     ///< positions (q1, q3) [rad], unwrapped
-  Vec2 qd = Vec2::Zero();        ///< velocities [rad/s]
-  Vec2 qdd = Vec2::Zero();       ///< accelerations [rad/s^2]
-  Vec2 effort = Vec2::Zero();    ///< feed-forward torques of the planner's model [N m]
+  double t = 0.0;              ///< time from the start of the trajectory [s]
+  Joints q = Joints::Zero();   ///< positions (q1, q3) [rad], unwrapped
+  Vec2 qd = Vec2::Zero();      ///< velocities [rad/s]
+  Vec2 qdd = Vec2::Zero();     ///< accelerations [rad/s^2]
+  Vec2 effort = Vec2::Zero();  ///< feed-forward torques of the planner's model [N m]
 };
 
 /// Desired state of the joints at one instant.

@@ -17,16 +17,16 @@ using Vec2 = Eigen::Vector2d;
 /// What the simulated drives differ by from the nominal robot, and how they are sensed.
 /// Every random draw comes from `seed`.
 struct PlantOptions {
-  double step = 1e-4;                 ///< internal RK4 step [s]
-  double mass_scale = 1.0;            ///< applied to every link mass of the plant [-]
-  double inertia_scale = 1.0;         ///< applied to every link inertia and the rotor inertia [-]
-  dynamics::Friction friction;        ///< friction of the plant's motors
+  double step = 1e-4;           ///< internal RK4 step [s]
+  double mass_scale = 1.0;      ///< applied to every link mass of the plant [-]
+  double inertia_scale = 1.0;   ///< applied to every link inertia and the rotor inertia [-]
+  dynamics::Friction friction;  ///< friction of the plant's motors
   std::int64_t counts_per_turn = 1 << 17;  ///< encoder resolution [counts/turn]
-  int counter_bits = 32;              ///< width of the encoder counter, wraps modulo 2^bits [2, 32]
+  int counter_bits = 32;  ///< width of the encoder counter, wraps modulo 2^bits [2, 32]
   std::array<std::uint32_t, 2> counter_offset{0, 0};  ///< counter value at joint angle 0 [counts]
-  double encoder_noise = 0.0;         ///< standard deviation of the reading noise [counts]
-  double torque_limit = 0.0;          ///< drive saturation [N m]; 0: the robot's peak_torque
-  std::uint64_t seed = 1;             ///< seed of the sensor noise
+  double encoder_noise = 0.0;  ///< standard deviation of the reading noise [counts]
+  double torque_limit = 0.0;   ///< drive saturation [N m]; 0: the robot's peak_torque
+  std::uint64_t seed = 1;      ///< seed of the sensor noise
 
   /// Throws model::ModelError naming the first bad field.
   void validate() const;
