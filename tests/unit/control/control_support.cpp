@@ -31,14 +31,16 @@ int line_state(const kinematics::FiveBar& five_bar, const Joints& a, const Joint
   return worst;
 }
 
-/// The 2 pi offset of `goal` with the best straight line from `from`.
+/// The 2 pi offset of `goal`, within a turn of `from`, with the best straight line from `from`.
 Joints unwrapped_goal(const kinematics::FiveBar& five_bar, const Joints& from, const Joints& goal) {
-  Joints best = goal;
+  constexpr double kTurn = 2.0 * std::numbers::pi;
+  const Joints nearest = goal + kTurn * ((from - goal) / kTurn).array().round().matrix();
+  Joints best = nearest;
   int best_state = 3;
   double best_length = 1e9;
   for (int k1 = -1; k1 <= 1; ++k1) {
     for (int k3 = -1; k3 <= 1; ++k3) {
-      const Joints candidate = goal + 2.0 * std::numbers::pi * Joints(k1, k3);
+      const Joints candidate = nearest + kTurn * Joints(k1, k3);
       const int state = line_state(five_bar, from, candidate);
       const double length = (candidate - from).cwiseAbs().maxCoeff();
       if (state < best_state || (state == best_state && length < best_length - 1e-9)) {
