@@ -81,3 +81,14 @@ fivebar_add_test(test_dds
           unit/dds/test_heartbeat.cpp
   LIBS fivebar::dds)
 target_compile_definitions(test_dds PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+fivebar_add_test(test_sim
+  SOURCES unit/sim/test_plant.cpp
+  LIBS fivebar::sim)
+
+fivebar_add_test(test_control
+  SOURCES unit/control/control_support.cpp unit/control/test_encoder.cpp
+          unit/control/test_controller.cpp unit/control/test_supervisor.cpp
+          unit/control/test_tracking.cpp unit/control/test_trajectory.cpp
+          unit/control/test_no_allocation.cpp
+  LIBS fivebar::control fivebar::sim fivebar::trajectory)
+target_compile_definitions(test_control PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
