@@ -8,6 +8,7 @@ add_executable(fivebar
   fivebar/kinematics_commands.cpp
   fivebar/dynamics_command.cpp
   fivebar/workspace_commands.cpp
+  fivebar/thesis_bench.cpp
   bench/bench_kinematics.cpp
   bench/bench_dynamics.cpp
   bench/bench_workspace.cpp
@@ -16,5 +17,6 @@ add_executable(fivebar
 target_include_directories(fivebar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(fivebar PRIVATE
   fivebar::kinematics fivebar::dynamics fivebar::workspace fivebar::planning fivebar::dds
-  fivebar::sim fivebar::control
+  fivebar::sim fivebar::control fivebar::trajectory
   CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark fivebar::warnings)
+target_compile_definitions(fivebar PRIVATE FIVEBAR_DEPLOY_DIR="${CMAKE_SOURCE_DIR}/deploy")

@@ -8,6 +8,7 @@
 
 #include "fivebar/cli_support.hpp"
 #include "fivebar/commands.hpp"
+#include "fivebar/thesis_bench.hpp"
 
 namespace fivebar::cli {
 namespace {
@@ -15,9 +16,15 @@ namespace {
 struct BenchOptions {
   std::string suite;
   std::vector<std::string> benchmark_flags;
+  std::string out_dir = "out/thesis";
+  std::string deploy_dir = FIVEBAR_DEPLOY_DIR;
 };
 
 void run_bench(const BenchOptions& options) {
+  if (options.suite == "thesis") {
+    run_thesis_bench(options.out_dir, options.deploy_dir);
+    return;
+  }
   const bool list = options.suite == "list";
   std::vector<std::string> arguments{"fivebar-bench",
                                      list ? "--benchmark_list_tests=true"
@@ -41,8 +48,14 @@ void run_bench(const BenchOptions& options) {
 void register_bench_command(CLI::App& app) {
   auto options = std::make_shared<BenchOptions>();
   CLI::App* command = app.add_subcommand(
-      "bench", "run a benchmark suite; `fivebar bench list` names them; flags after -- go to Google Benchmark");
-  command->add_option("SUITE", options->suite, "suite name, or list")->required();
+      "bench",
+      "run a benchmark suite (`fivebar bench list` names them; flags after -- go to Google "
+      "Benchmark), or `fivebar bench thesis`: the thesis's tables regenerated with our methods");
+  command->add_option("SUITE", options->suite, "suite name, list, or thesis")->required();
+  command->add_option("--out", options->out_dir, "thesis: directory of the report")
+      ->capture_default_str();
+  command->add_option("--deploy", options->deploy_dir, "thesis: the deploy/ directory (obstacles)")
+      ->capture_default_str();
   command->add_option("benchmark_flags", options->benchmark_flags,
                       "Google Benchmark flags, e.g. -- --benchmark_repetitions=5");
   command->callback([options] { run_bench(*options); });
