@@ -39,3 +39,7 @@ fivebar_add_test(test_trajectory
 fivebar_add_test(test_service
   SOURCES unit/service/test_service_runtime.cpp
   LIBS fivebar::service)
+
+fivebar_add_test(test_trajectory_nlp
+  SOURCES unit/trajectory/test_cubic_spline.cpp
+  LIBS fivebar::trajectory)
