@@ -15,6 +15,7 @@ packages=(
   libsystemd-dev                     # sd_notify readiness of the services under systemd
   libcairo2-dev pkg-config          # PNG pictures of maps, moves and runs (libs/plot)
   libgtest-dev libbenchmark-dev      # tests and benchmarks
+  libnlopt-cxx-dev                   # SLSQP/COBYLA: NLP timing of a fixed path (thesis 6.6.4)
 )
 
 missing=()

@@ -1,0 +1,273 @@
+#include "fivebar/trajectory/nlp_timing.hpp"
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+namespace fivebar::trajectory {
+
+std::string_view to_string(TimingStatus status) {
+  switch (status) {
+    case TimingStatus::Ok:
+      return "ok";
+    case TimingStatus::InvalidRequest:
+      return "invalid_request";
+    case TimingStatus::Unreachable:
+      return "unreachable";
+  }
+  return "internal_error";
+}
+
+JointLimits kinematic_limits(const model::ConstraintSet& constraints) {
+  return {constraints.max_velocity, constraints.max_acceleration_kinematic, constraints.max_jerk};
+}
+
+void NlpOptions::validate() const {
+  if (max_evaluations <= 0) {
+    throw std::invalid_argument("nlp timing: max_evaluations must be positive");
+  }
+  if (!std::isfinite(relative_tolerance) || relative_tolerance <= 0.0) {
+    throw std::invalid_argument("nlp timing: relative_tolerance must be positive");
+  }
+}
+
+double feasible_time_scale(const JointPeaks& peaks, const JointLimits& limits) {
+  double scale = 0.0;
+  for (int joint = 0; joint < 2; ++joint) {
+    scale = std::max({scale, peaks.velocity[joint] / limits.velocity,
+                      std::sqrt(peaks.acceleration[joint] / limits.acceleration),
+                      std::cbrt(peaks.jerk[joint] / limits.jerk)});
+  }
+  return scale;
+}
+
+namespace {
+
+/// Relative margin kept below the limits so that rounding never puts a peak above them.
+constexpr double kScaleMargin = 1e-12;
+
+/// Empty when the request is sound, else what is wrong with it.
+std::string check_request(const std::vector<Joints>& waypoints, const JointLimits& limits) {
+  if (waypoints.size() < 2) {
+    return "at least 2 waypoints are needed, got " + std::to_string(waypoints.size());
+  }
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    if (!waypoints[i].allFinite()) return "waypoint " + std::to_string(i) + " is not finite";
+  }
+  for (const double limit : {limits.velocity, limits.acceleration, limits.jerk}) {
+    if (!std::isfinite(limit) || limit <= 0.0) {
+      return "velocity, acceleration and jerk limits must be positive and finite";
+    }
+  }
+  const bool moves = std::any_of(waypoints.begin(), waypoints.end(),
+                                 [&](const Joints& q) { return q != waypoints.front(); });
+  if (!moves) return "all waypoints are the same configuration: there is no motion to time";
+  return {};
+}
+
+/// Re-times the spline with the durations scaled so that the binding limit is just reached.
+void scale_to_limits(CubicSplineMotion& spline, std::vector<double>& durations,
+                     const JointLimits& limits) {
+  const double scale = feasible_time_scale(spline.peaks(), limits) * (1.0 + kScaleMargin);
+  for (double& h : durations) h *= scale;
+  spline.set_durations(durations);
+}
+
+/// Number of normalized constraints of a spline with `pieces` pieces (see constraint_values).
+std::size_t constraint_count(std::size_t pieces) {
+  return 8 * pieces - 4;
+}
+
+/// Constraints g <= 0 of both joints, normalized by the limits: |v| at each interior knot and
+/// where the acceleration of each piece vanishes, |a| at each interior knot, |jerk| per piece.
+void constraint_values(const CubicSplineMotion& spline, const JointLimits& limits, double* out) {
+  const auto& pieces = spline.pieces();
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    const CubicPiece& piece = pieces[k];
+    const JointState start = piece.at(0.0);
+    for (int joint = 0; joint < 2; ++joint) {
+      const double extremum = piece.at(piece.velocity_extremum_time(joint)).velocity[joint];
+      *out++ = std::abs(extremum) / limits.velocity - 1.0;
+      *out++ = std::abs(start.jerk[joint]) / limits.jerk - 1.0;
+      if (k == 0) continue;  // the start knot is at rest
+      *out++ = std::abs(start.velocity[joint]) / limits.velocity - 1.0;
+      *out++ = std::abs(start.acceleration[joint]) / limits.acceleration - 1.0;
+    }
+  }
+}
+
+/// The optimizer's view: variables x_i = h_i / start_i (about 1), a spline re-timed in place.
+struct Problem {
+  CubicSplineMotion spline;
+  JointLimits limits;
+  std::vector<double> start;  ///< feasible starting durations [s]
+  double lower = 1e-3;        ///< bound on x
+  std::vector<double> upper;  ///< bound on x: no interval longer than the whole start
+  std::vector<double> durations;
+  std::vector<double> plus, minus;  ///< constraint values at x +- a step
+
+  /// Re-times the spline at x (clamped into the bounds, so it always is a valid spline).
+  void retime(const double* x) {
+    for (std::size_t i = 0; i < start.size(); ++i) {
+      const double xi = std::isfinite(x[i]) ? std::clamp(x[i], lower, upper[i]) : 1.0;
+      durations[i] = start[i] * xi;
+    }
+    spline.set_durations(durations);
+  }
+};
+
+double objective(unsigned n, const double* x, double* grad, void* data) {
+  const auto& problem = *static_cast<const Problem*>(data);
+  double sum = 0.0;
+  for (unsigned i = 0; i < n; ++i) {
+    sum += problem.start[i] * x[i];
+    if (grad != nullptr) grad[i] = problem.start[i];
+  }
+  return sum;
+}
+
+/// Constraint values and, for SLSQP, their central-difference gradient (row-major, m x n).
+void constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                 void* data) {
+  auto& problem = *static_cast<Problem*>(data);
+  problem.retime(x);
+  constraint_values(problem.spline, problem.limits, result);
+  if (grad == nullptr) return;
+  std::vector<double> shifted(x, x + n);
+  for (unsigned i = 0; i < n; ++i) {
+    const double step = 1e-6 * std::max(x[i], problem.lower);
+    shifted[i] = x[i] + step;
+    problem.retime(shifted.data());
+    constraint_values(problem.spline, problem.limits, problem.plus.data());
+    shifted[i] = x[i] - step;
+    problem.retime(shifted.data());
+    constraint_values(problem.spline, problem.limits, problem.minus.data());
+    shifted[i] = x[i];
+    for (unsigned r = 0; r < m; ++r) {
+      grad[r * n + i] = (problem.plus[r] - problem.minus[r]) / (2.0 * step);
+    }
+  }
+  problem.retime(x);
+}
+
+std::string seconds(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4f s", value);
+  return text;
+}
+
+TimingResult invalid(std::string message) {
+  TimingResult result;
+  result.message = std::move(message);
+  return result;
+}
+
+/// Spline through the waypoints with equal steps, scaled to the limits (request checked).
+CubicSplineMotion equal_steps(const std::vector<Joints>& waypoints, const JointLimits& limits) {
+  std::vector<double> durations(waypoints.size() - 1, 1.0);
+  CubicSplineMotion spline(waypoints, durations);
+  scale_to_limits(spline, durations, limits);
+  return spline;
+}
+
+}  // namespace
+
+TimingResult time_equal_steps(const std::vector<Joints>& waypoints, const JointLimits& limits) {
+  if (std::string problem = check_request(waypoints, limits); !problem.empty()) {
+    return invalid("equal steps: " + problem);
+  }
+  TimingResult result;
+  result.motion = equal_steps(waypoints, limits);
+  result.status = TimingStatus::Ok;
+  result.equal_steps_duration = result.motion->duration();
+  result.message = "equal steps of " + seconds(result.motion->durations().front()) + ", " +
+                   seconds(result.equal_steps_duration) + " in all";
+  return result;
+}
+
+TimingResult time_fixed_path(const std::vector<Joints>& waypoints, const JointLimits& limits,
+                             const NlpOptions& options) {
+  if (std::string problem = check_request(waypoints, limits); !problem.empty()) {
+    return invalid("nlp timing: " + problem);
+  }
+  try {
+    options.validate();
+  } catch (const std::invalid_argument& error) {
+    return invalid(error.what());
+  }
+  const std::size_t n = waypoints.size() - 1;
+
+  // Two feasible starts: equal steps, and steps proportional to the largest joint displacement.
+  CubicSplineMotion best = equal_steps(waypoints, limits);
+  const double equal_duration = best.duration();
+  std::vector<double> durations(n);
+  double longest = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    durations[i] = (waypoints[i + 1] - waypoints[i]).cwiseAbs().maxCoeff();
+    longest = std::max(longest, durations[i]);
+  }
+  for (double& h : durations) h = std::max(h, 1e-3 * longest);
+  {
+    CubicSplineMotion proportional(waypoints, durations);
+    scale_to_limits(proportional, durations, limits);
+    if (proportional.duration() < best.duration()) best = std::move(proportional);
+  }
+  const double start_duration = best.duration();
+
+  Problem problem{best, limits, best.durations(), 1e-3, {}, best.durations(), {}, {}};
+  for (const double h : problem.start) problem.upper.push_back(start_duration / h);
+  const std::size_t m = constraint_count(best.pieces().size());
+  problem.plus.resize(m);
+  problem.minus.resize(m);
+
+  const bool slsqp = options.algorithm == NlpAlgorithm::Slsqp;
+  nlopt::opt optimizer(slsqp ? nlopt::LD_SLSQP : nlopt::LN_COBYLA, static_cast<unsigned>(n));
+  optimizer.set_lower_bounds(problem.lower);
+  optimizer.set_upper_bounds(problem.upper);
+  optimizer.set_min_objective(objective, &problem);
+  optimizer.add_inequality_mconstraint(constraints, &problem, std::vector<double>(m, 1e-10));
+  optimizer.set_xtol_rel(options.relative_tolerance);
+  optimizer.set_ftol_rel(0.1 * options.relative_tolerance);
+  optimizer.set_maxeval(options.max_evaluations);
+  std::vector<double> x(n, 1.0);
+  double value = start_duration;
+  std::string outcome;
+  try {
+    outcome = nlopt_result_to_string(static_cast<nlopt_result>(optimizer.optimize(x, value)));
+  } catch (const std::exception& error) {
+    // x still holds the last point NLopt reported; it is repaired and compared below.
+    outcome = std::string("stopped: ") + error.what();
+  }
+
+  TimingResult result;
+  result.status = TimingStatus::Ok;
+  result.iterations = optimizer.get_numevals();
+  result.equal_steps_duration = equal_duration;
+  const std::string name = slsqp ? "slsqp" : "cobyla";
+  result.message = "nlp (" + name + ", " + outcome + ", " + std::to_string(result.iterations) +
+                   " evaluations): ";
+  // Scale the optimizer's point onto the limits: a slightly infeasible optimum becomes feasible,
+  // a slack one becomes faster.
+  problem.retime(x.data());
+  const double excess = feasible_time_scale(problem.spline.peaks(), limits) - 1.0;
+  scale_to_limits(problem.spline, problem.durations, limits);
+  if (problem.spline.duration() < start_duration) {
+    result.motion = problem.spline;
+    result.message += seconds(problem.spline.duration()) + " from " + seconds(start_duration);
+    if (excess > 1e-6) {
+      result.message += "; the optimum exceeded the limits (scale " + std::to_string(1 + excess) +
+                        ") and was scaled back onto them";
+    }
+  } else {
+    result.motion = best;
+    result.message += "kept the feasible start, " + seconds(start_duration) +
+                      ", which the optimizer did not improve on";
+  }
+  return result;
+}
+
+}  // namespace fivebar::trajectory
