@@ -43,4 +43,5 @@ fivebar_add_test(test_service
 fivebar_add_test(test_trajectory_nlp
   SOURCES unit/trajectory/test_cubic_spline.cpp
           unit/trajectory/test_nlp_timing.cpp
+          unit/trajectory/test_cartesian_path.cpp
   LIBS fivebar::trajectory)

@@ -7,6 +7,7 @@ target_link_libraries(fivebar_trajectory PUBLIC fivebar::kinematics PRIVATE five
 # Cubic splines through waypoints, NLP timing on a fixed path, Cartesian path following (6.6.4, 7.2.6).
 target_sources(fivebar_trajectory PRIVATE
   src/cubic_spline.cpp
-  src/nlp_timing.cpp)
+  src/nlp_timing.cpp
+  src/cartesian_path.cpp)
 find_package(NLopt REQUIRED)  # SLSQP/COBYLA for the NLP timing (thesis 6.6.4)
 target_link_libraries(fivebar_trajectory PRIVATE NLopt::nlopt)

@@ -1,5 +1,7 @@
 #include "fivebar/trajectory/nlp_timing.hpp"
 
+#include "fivebar/trajectory/profile.hpp"
+
 #include <nlopt.hpp>
 
 #include <algorithm>
@@ -84,6 +86,17 @@ std::size_t constraint_count(std::size_t pieces) {
 
 /// Constraints g <= 0 of both joints, normalized by the limits: |v| at each interior knot and
 /// where the acceleration of each piece vanishes, |a| at each interior knot, |jerk| per piece.
+/// r^(1/p) for a ratio r = |x| / limit of a quantity that scales as 1/k^p when the durations are
+/// scaled by k: every constraint then scales alike, as 1/k. Linear below 1e-3, where the root
+/// would be infinitely steep.
+double time_scale_form(double r, int p) {
+  if (p == 1) return r;
+  const double power = 1.0 / p;
+  constexpr double knee = 1e-3;
+  if (r >= knee) return std::pow(r, power);
+  return std::pow(knee, power) * (1.0 + power * (r / knee - 1.0));
+}
+
 void constraint_values(const CubicSplineMotion& spline, const JointLimits& limits, double* out) {
   const auto& pieces = spline.pieces();
   for (std::size_t k = 0; k < pieces.size(); ++k) {
@@ -92,10 +105,10 @@ void constraint_values(const CubicSplineMotion& spline, const JointLimits& limit
     for (int joint = 0; joint < 2; ++joint) {
       const double extremum = piece.at(piece.velocity_extremum_time(joint)).velocity[joint];
       *out++ = std::abs(extremum) / limits.velocity - 1.0;
-      *out++ = std::abs(start.jerk[joint]) / limits.jerk - 1.0;
+      *out++ = time_scale_form(std::abs(start.jerk[joint]) / limits.jerk, 3) - 1.0;
       if (k == 0) continue;  // the start knot is at rest
       *out++ = std::abs(start.velocity[joint]) / limits.velocity - 1.0;
-      *out++ = std::abs(start.acceleration[joint]) / limits.acceleration - 1.0;
+      *out++ = time_scale_form(std::abs(start.acceleration[joint]) / limits.acceleration, 2) - 1.0;
     }
   }
 }
@@ -166,12 +179,101 @@ TimingResult invalid(std::string message) {
   return result;
 }
 
+/// Durations proportional to the largest joint step of each interval (a floor keeps them positive).
+std::vector<double> chord_durations(const std::vector<Joints>& waypoints) {
+  std::vector<double> durations;
+  for (std::size_t i = 1; i < waypoints.size(); ++i) {
+    durations.push_back((waypoints[i] - waypoints[i - 1]).cwiseAbs().maxCoeff());
+  }
+  const double floor = 1e-3 * *std::max_element(durations.begin(), durations.end());
+  for (double& h : durations) h = std::max(h, floor);
+  return durations;
+}
+
+/// Durations that run along the path length (the sum of the largest joint steps) with the
+/// rest-to-rest jerk-limited profile of the straight line: short steps cruising, long ones where
+/// the motion starts and stops. Often close to the optimum.
+std::vector<double> profile_durations(const std::vector<Joints>& waypoints,
+                                      const JointLimits& limits) {
+  std::vector<double> arc{0.0};
+  for (std::size_t i = 1; i < waypoints.size(); ++i) {
+    arc.push_back(arc.back() + (waypoints[i] - waypoints[i - 1]).cwiseAbs().maxCoeff());
+  }
+  const double length = arc.back();
+  const DoubleSProfile profile(
+      {limits.velocity / length, limits.acceleration / length, limits.jerk / length});
+  // Time at which the profile reaches each waypoint's share of the length (s is monotonic).
+  std::vector<double> times;
+  for (const double s : arc) {
+    double low = 0.0;
+    double high = profile.duration();
+    for (int i = 0; i < 60; ++i) {
+      const double middle = 0.5 * (low + high);
+      (profile.at(middle).s < s / length ? low : high) = middle;
+    }
+    times.push_back(0.5 * (low + high));
+  }
+  std::vector<double> durations;
+  for (std::size_t i = 1; i < times.size(); ++i) {
+    durations.push_back(std::max(times[i] - times[i - 1], 1e-6 * profile.duration()));
+  }
+  return durations;
+}
+
 /// Spline through the waypoints with equal steps, scaled to the limits (request checked).
 CubicSplineMotion equal_steps(const std::vector<Joints>& waypoints, const JointLimits& limits) {
   std::vector<double> durations(waypoints.size() - 1, 1.0);
   CubicSplineMotion spline(waypoints, durations);
   scale_to_limits(spline, durations, limits);
   return spline;
+}
+
+/// Rounds stop when one gains less than this fraction of the duration.
+constexpr double kRoundGain = 1e-9;
+
+/// One run of the optimizer from a feasible spline.
+struct Round {
+  CubicSplineMotion spline;  ///< the optimizer's point, scaled onto the limits
+  int evaluations = 0;
+  std::string outcome;  ///< NLopt's verdict
+  double excess = 0.0;  ///< how far the raw point was beyond the limits, as a time scale - 1
+};
+
+Round optimize_once(const CubicSplineMotion& start, const JointLimits& limits,
+                    const NlpOptions& options, int budget) {
+  const std::size_t n = start.durations().size();
+  Problem problem{start, limits, start.durations(), 1e-3, {}, start.durations(), {}, {}};
+  for (const double h : problem.start) problem.upper.push_back(start.duration() / h);
+  const std::size_t m = constraint_count(start.pieces().size());
+  problem.plus.resize(m);
+  problem.minus.resize(m);
+
+  nlopt::opt optimizer(
+      options.algorithm == NlpAlgorithm::Slsqp ? nlopt::LD_SLSQP : nlopt::LN_COBYLA,
+      static_cast<unsigned>(n));
+  optimizer.set_lower_bounds(problem.lower);
+  optimizer.set_upper_bounds(problem.upper);
+  optimizer.set_min_objective(objective, &problem);
+  optimizer.add_inequality_mconstraint(constraints, &problem, std::vector<double>(m, 1e-10));
+  optimizer.set_xtol_rel(options.relative_tolerance);
+  optimizer.set_ftol_rel(0.1 * options.relative_tolerance);
+  optimizer.set_maxeval(budget);
+  std::vector<double> x(n, 1.0);
+  double value = start.duration();
+  Round round{start, 0, {}, 0.0};
+  try {
+    round.outcome = nlopt_result_to_string(static_cast<nlopt_result>(optimizer.optimize(x, value)));
+  } catch (const std::exception& error) {
+    // x still holds the last point NLopt reported; it is scaled onto the limits below.
+    round.outcome = std::string("stopped: ") + error.what();
+  }
+  round.evaluations = optimizer.get_numevals();
+  // Scaling onto the limits makes a slightly infeasible point feasible, a slack one faster.
+  problem.retime(x.data());
+  round.excess = feasible_time_scale(problem.spline.peaks(), limits) - 1.0;
+  scale_to_limits(problem.spline, problem.durations, limits);
+  round.spline = problem.spline;
+  return round;
 }
 
 }  // namespace
@@ -199,73 +301,52 @@ TimingResult time_fixed_path(const std::vector<Joints>& waypoints, const JointLi
   } catch (const std::invalid_argument& error) {
     return invalid(error.what());
   }
-  const std::size_t n = waypoints.size() - 1;
 
-  // Two feasible starts: equal steps, and steps proportional to the largest joint displacement.
+  // Feasible starts: equal steps, steps proportional to the largest joint step, and the straight
+  // line's profile along the path; the fastest once scaled onto the limits.
   CubicSplineMotion best = equal_steps(waypoints, limits);
   const double equal_duration = best.duration();
-  std::vector<double> durations(n);
-  double longest = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    durations[i] = (waypoints[i + 1] - waypoints[i]).cwiseAbs().maxCoeff();
-    longest = std::max(longest, durations[i]);
-  }
-  for (double& h : durations) h = std::max(h, 1e-3 * longest);
-  {
-    CubicSplineMotion proportional(waypoints, durations);
-    scale_to_limits(proportional, durations, limits);
-    if (proportional.duration() < best.duration()) best = std::move(proportional);
+  CubicSplineMotion candidate = best;
+  for (std::vector<double> durations :
+       {chord_durations(waypoints), profile_durations(waypoints, limits)}) {
+    candidate.set_durations(durations);
+    scale_to_limits(candidate, durations, limits);
+    if (candidate.duration() < best.duration()) best = candidate;
   }
   const double start_duration = best.duration();
 
-  Problem problem{best, limits, best.durations(), 1e-3, {}, best.durations(), {}, {}};
-  for (const double h : problem.start) problem.upper.push_back(start_duration / h);
-  const std::size_t m = constraint_count(best.pieces().size());
-  problem.plus.resize(m);
-  problem.minus.resize(m);
-
-  const bool slsqp = options.algorithm == NlpAlgorithm::Slsqp;
-  nlopt::opt optimizer(slsqp ? nlopt::LD_SLSQP : nlopt::LN_COBYLA, static_cast<unsigned>(n));
-  optimizer.set_lower_bounds(problem.lower);
-  optimizer.set_upper_bounds(problem.upper);
-  optimizer.set_min_objective(objective, &problem);
-  optimizer.add_inequality_mconstraint(constraints, &problem, std::vector<double>(m, 1e-10));
-  optimizer.set_xtol_rel(options.relative_tolerance);
-  optimizer.set_ftol_rel(0.1 * options.relative_tolerance);
-  optimizer.set_maxeval(options.max_evaluations);
-  std::vector<double> x(n, 1.0);
-  double value = start_duration;
+  // SLSQP's quasi-Newton model can stall far from the optimum; a new round from the point
+  // reached (scaled onto the limits, the variables re-normalized) starts it afresh.
+  int evaluations = 0;
+  int rounds = 0;
+  const int slsqp_round = 100 + 5 * static_cast<int>(waypoints.size());
   std::string outcome;
-  try {
-    outcome = nlopt_result_to_string(static_cast<nlopt_result>(optimizer.optimize(x, value)));
-  } catch (const std::exception& error) {
-    // x still holds the last point NLopt reported; it is repaired and compared below.
-    outcome = std::string("stopped: ") + error.what();
+  double excess = 0.0;
+  while (evaluations < options.max_evaluations) {
+    const int budget = std::min(options.max_evaluations - evaluations,
+                                options.algorithm == NlpAlgorithm::Slsqp ? slsqp_round : 1 << 30);
+    Round round = optimize_once(best, limits, options, budget);
+    evaluations += round.evaluations;
+    ++rounds;
+    outcome = round.outcome;
+    excess = std::max(excess, round.excess);
+    const double previous = best.duration();
+    if (round.spline.duration() < previous) best = std::move(round.spline);
+    if (best.duration() > previous * (1.0 - kRoundGain)) break;
   }
 
   TimingResult result;
   result.status = TimingStatus::Ok;
-  result.iterations = optimizer.get_numevals();
+  result.iterations = evaluations;
   result.equal_steps_duration = equal_duration;
-  const std::string name = slsqp ? "slsqp" : "cobyla";
-  result.message = "nlp (" + name + ", " + outcome + ", " + std::to_string(result.iterations) +
-                   " evaluations): ";
-  // Scale the optimizer's point onto the limits: a slightly infeasible optimum becomes feasible,
-  // a slack one becomes faster.
-  problem.retime(x.data());
-  const double excess = feasible_time_scale(problem.spline.peaks(), limits) - 1.0;
-  scale_to_limits(problem.spline, problem.durations, limits);
-  if (problem.spline.duration() < start_duration) {
-    result.motion = problem.spline;
-    result.message += seconds(problem.spline.duration()) + " from " + seconds(start_duration);
-    if (excess > 1e-6) {
-      result.message += "; the optimum exceeded the limits (scale " + std::to_string(1 + excess) +
-                        ") and was scaled back onto them";
-    }
-  } else {
-    result.motion = best;
-    result.message += "kept the feasible start, " + seconds(start_duration) +
-                      ", which the optimizer did not improve on";
+  result.motion = best;
+  const std::string name = options.algorithm == NlpAlgorithm::Slsqp ? "slsqp" : "cobyla";
+  result.message = "nlp (" + name + ", " + std::to_string(rounds) + " rounds, " + outcome + ", " +
+                   std::to_string(evaluations) + " evaluations): " + seconds(best.duration()) +
+                   " from " + seconds(start_duration);
+  if (excess > 1e-6) {
+    result.message += "; an optimum exceeded the limits (scale " + std::to_string(1 + excess) +
+                      ") and was scaled back onto them";
   }
   return result;
 }
