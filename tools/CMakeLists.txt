@@ -9,3 +9,6 @@ add_executable(fivebar
 target_include_directories(fivebar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(fivebar PRIVATE fivebar::kinematics CLI11::CLI11 nlohmann_json::nlohmann_json
                       benchmark::benchmark fivebar::warnings)
+# Suite "nlp": NLP timing of fixed paths and Cartesian path following (libs/trajectory).
+target_sources(fivebar PRIVATE bench/bench_nlp.cpp)
+target_link_libraries(fivebar PRIVATE fivebar::trajectory)

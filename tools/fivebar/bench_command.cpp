@@ -41,7 +41,7 @@ void register_bench_command(CLI::App& app) {
       "bench", "run a benchmark suite (kinematics); flags after -- go to Google Benchmark");
   command->add_option("SUITE", options->suite, "suite name")
       ->required()
-      ->check(CLI::IsMember({"kinematics"}));
+      ->check(CLI::IsMember({"kinematics", "nlp"}));
   command->add_option("benchmark_flags", options->benchmark_flags,
                       "Google Benchmark flags, e.g. -- --benchmark_repetitions=5");
   command->callback([options] { run_bench(*options); });

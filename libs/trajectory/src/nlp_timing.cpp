@@ -86,17 +86,6 @@ std::size_t constraint_count(std::size_t pieces) {
 
 /// Constraints g <= 0 of both joints, normalized by the limits: |v| at each interior knot and
 /// where the acceleration of each piece vanishes, |a| at each interior knot, |jerk| per piece.
-/// r^(1/p) for a ratio r = |x| / limit of a quantity that scales as 1/k^p when the durations are
-/// scaled by k: every constraint then scales alike, as 1/k. Linear below 1e-3, where the root
-/// would be infinitely steep.
-double time_scale_form(double r, int p) {
-  if (p == 1) return r;
-  const double power = 1.0 / p;
-  constexpr double knee = 1e-3;
-  if (r >= knee) return std::pow(r, power);
-  return std::pow(knee, power) * (1.0 + power * (r / knee - 1.0));
-}
-
 void constraint_values(const CubicSplineMotion& spline, const JointLimits& limits, double* out) {
   const auto& pieces = spline.pieces();
   for (std::size_t k = 0; k < pieces.size(); ++k) {
@@ -105,10 +94,10 @@ void constraint_values(const CubicSplineMotion& spline, const JointLimits& limit
     for (int joint = 0; joint < 2; ++joint) {
       const double extremum = piece.at(piece.velocity_extremum_time(joint)).velocity[joint];
       *out++ = std::abs(extremum) / limits.velocity - 1.0;
-      *out++ = time_scale_form(std::abs(start.jerk[joint]) / limits.jerk, 3) - 1.0;
+      *out++ = std::abs(start.jerk[joint]) / limits.jerk - 1.0;
       if (k == 0) continue;  // the start knot is at rest
       *out++ = std::abs(start.velocity[joint]) / limits.velocity - 1.0;
-      *out++ = time_scale_form(std::abs(start.acceleration[joint]) / limits.acceleration, 2) - 1.0;
+      *out++ = std::abs(start.acceleration[joint]) / limits.acceleration - 1.0;
     }
   }
 }
