@@ -32,7 +32,7 @@ enum class NlpAlgorithm {
 /// Settings of time_fixed_path.
 struct NlpOptions {
   NlpAlgorithm algorithm = NlpAlgorithm::Slsqp;
-  int max_evaluations = 2000;         ///< objective evaluations of the optimizer
+  int max_evaluations = 2000;         ///< objective evaluations, all rounds together
   double relative_tolerance = 1e-10;  ///< stop when the durations change by less than this
 
   /// Throws std::invalid_argument on a non-positive count or tolerance.
@@ -44,7 +44,7 @@ struct TimingResult {
   TimingStatus status = TimingStatus::InvalidRequest;
   std::string message;
   std::optional<CubicSplineMotion> motion;  ///< set when status is Ok
-  int iterations = 0;                       ///< objective evaluations of the optimizer
+  int iterations = 0;                       ///< objective evaluations, all rounds together
   double equal_steps_duration = 0.0;        ///< the equal time-step spline, the baseline [s]
 };
 
@@ -59,10 +59,13 @@ TimingResult time_equal_steps(const std::vector<Joints>& waypoints, const JointL
 /// Minimum-time durations of the spline through the waypoints under per-joint velocity,
 /// acceleration and jerk limits (Lin, Chang and Luh; thesis 6.6.4, fmincon there, NLopt here).
 /// Constraints are exact per piece (velocity at the knots and where the acceleration vanishes,
-/// acceleration at the knots, constant jerk). Starts from the faster of the equal-step and the
-/// displacement-proportional durations, each scaled to the limits; the optimum is scaled to the
-/// limits again, so the result is always feasible, and never slower than the start.
-/// Deterministic. Never throws; bad input gives InvalidRequest.
+/// acceleration at the knots, constant jerk), normalized by the limits; SLSQP gets their
+/// central-difference gradients. Starts from the fastest of three feasible timings (equal steps,
+/// steps proportional to the largest joint step, the straight line's jerk-limited profile along
+/// the path length), each scaled onto the limits; SLSQP is restarted from the point reached while
+/// a round gains time. Every optimizer point is scaled onto the limits again, so the result is
+/// always feasible and never slower than the start. Deterministic. Never throws; bad input gives
+/// InvalidRequest.
 TimingResult time_fixed_path(const std::vector<Joints>& waypoints, const JointLimits& limits,
                              const NlpOptions& options = {});
 
