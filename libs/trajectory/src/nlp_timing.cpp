@@ -291,37 +291,44 @@ TimingResult time_fixed_path(const std::vector<Joints>& waypoints, const JointLi
     return invalid(error.what());
   }
 
-  // Feasible starts: equal steps, steps proportional to the largest joint step, and the straight
-  // line's profile along the path; the fastest once scaled onto the limits.
-  CubicSplineMotion best = equal_steps(waypoints, limits);
-  const double equal_duration = best.duration();
-  CubicSplineMotion candidate = best;
-  for (std::vector<double> durations :
-       {chord_durations(waypoints), profile_durations(waypoints, limits)}) {
-    candidate.set_durations(durations);
-    scale_to_limits(candidate, durations, limits);
-    if (candidate.duration() < best.duration()) best = candidate;
-  }
-  const double start_duration = best.duration();
-
-  // SLSQP's quasi-Newton model can stall far from the optimum; a new round from the point
-  // reached (scaled onto the limits, the variables re-normalized) starts it afresh.
+  // Three feasible starts, each scaled onto the limits: equal steps, steps proportional to the
+  // largest joint step, the straight line's profile along the path. SLSQP's quasi-Newton model
+  // can stall far from the optimum, so each start gets rounds (a new round starts afresh from
+  // the point reached, scaled onto the limits) while they gain time; the fastest result is kept.
+  const CubicSplineMotion equal = equal_steps(waypoints, limits);
+  const double equal_duration = equal.duration();
+  CubicSplineMotion best = equal;
+  double start_duration = equal_duration;
   int evaluations = 0;
   int rounds = 0;
   const int slsqp_round = 100 + 5 * static_cast<int>(waypoints.size());
   std::string outcome;
   double excess = 0.0;
-  while (evaluations < options.max_evaluations) {
-    const int budget = std::min(options.max_evaluations - evaluations,
-                                options.algorithm == NlpAlgorithm::Slsqp ? slsqp_round : 1 << 30);
-    Round round = optimize_once(best, limits, options, budget);
-    evaluations += round.evaluations;
-    ++rounds;
-    outcome = round.outcome;
-    excess = std::max(excess, round.excess);
-    const double previous = best.duration();
-    if (round.spline.duration() < previous) best = std::move(round.spline);
-    if (best.duration() > previous * (1.0 - kRoundGain)) break;
+  const std::vector<double> starts[] = {equal.durations(), chord_durations(waypoints),
+                                        profile_durations(waypoints, limits)};
+  for (std::size_t s = 0; s < std::size(starts); ++s) {
+    CubicSplineMotion current = equal;
+    std::vector<double> durations = starts[s];
+    current.set_durations(durations);
+    scale_to_limits(current, durations, limits);
+    start_duration = std::min(start_duration, current.duration());
+    const int share = static_cast<int>((options.max_evaluations - evaluations) /
+                                       static_cast<int>(std::size(starts) - s));
+    int spent = 0;
+    while (spent < share) {
+      const int budget =
+          std::min(share - spent, options.algorithm == NlpAlgorithm::Slsqp ? slsqp_round : 1 << 30);
+      Round round = optimize_once(current, limits, options, budget);
+      spent += round.evaluations;
+      ++rounds;
+      excess = std::max(excess, round.excess);
+      const double previous = current.duration();
+      if (round.spline.duration() < previous) current = std::move(round.spline);
+      if (current.duration() < best.duration()) outcome = round.outcome;
+      if (current.duration() > previous * (1.0 - kRoundGain)) break;
+    }
+    evaluations += spent;
+    if (current.duration() < best.duration()) best = std::move(current);
   }
 
   TimingResult result;

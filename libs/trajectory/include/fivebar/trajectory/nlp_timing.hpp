@@ -60,12 +60,12 @@ TimingResult time_equal_steps(const std::vector<Joints>& waypoints, const JointL
 /// acceleration and jerk limits (Lin, Chang and Luh; thesis 6.6.4, fmincon there, NLopt here).
 /// Constraints are exact per piece (velocity at the knots and where the acceleration vanishes,
 /// acceleration at the knots, constant jerk), normalized by the limits; SLSQP gets their
-/// central-difference gradients. Starts from the fastest of three feasible timings (equal steps,
-/// steps proportional to the largest joint step, the straight line's jerk-limited profile along
-/// the path length), each scaled onto the limits; SLSQP is restarted from the point reached while
-/// a round gains time. Every optimizer point is scaled onto the limits again, so the result is
-/// always feasible and never slower than the start. Deterministic. Never throws; bad input gives
-/// InvalidRequest.
+/// central-difference gradients. Runs from each of three feasible timings (equal steps, steps
+/// proportional to the largest joint step, the straight line's jerk-limited profile along the
+/// path length), each scaled onto the limits, restarting SLSQP from the point reached while a
+/// round gains time, and keeps the fastest. Every optimizer point is scaled onto the limits
+/// again, so the result is always feasible and never slower than equal steps. Deterministic.
+/// Never throws; bad input gives InvalidRequest.
 TimingResult time_fixed_path(const std::vector<Joints>& waypoints, const JointLimits& limits,
                              const NlpOptions& options = {});
 
