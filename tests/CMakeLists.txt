@@ -92,3 +92,8 @@ fivebar_add_test(test_control
           unit/control/test_no_allocation.cpp
   LIBS fivebar::control fivebar::sim fivebar::trajectory)
 target_compile_definitions(test_control PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+fivebar_add_test(test_trajectory_nlp
+  SOURCES unit/trajectory/test_cubic_spline.cpp
+          unit/trajectory/test_nlp_timing.cpp
+          unit/trajectory/test_cartesian_path.cpp
+  LIBS fivebar::trajectory)
