@@ -1,10 +1,15 @@
 #include "fivebar/trajectory/trajectory_planner.hpp"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <sstream>
 
+#include "fivebar/trajectory/cartesian_path.hpp"
+#include "fivebar/trajectory/nlp_timing.hpp"
 #include "fivebar/trajectory/straight_line.hpp"
 
 namespace fivebar::trajectory {
@@ -16,6 +21,13 @@ using Clock = std::chrono::steady_clock;
 struct StartCandidate {
   Joints q;
   WorkingMode mode;
+};
+
+/// A goal candidate with the A* path that reaches it, through the restricted band or not.
+struct PathCandidate {
+  planning::GoalCandidate goal;
+  std::vector<Joints> waypoints;
+  bool restricted = false;
 };
 
 /// Everything one request needs while it is planned.
@@ -156,13 +168,157 @@ std::optional<std::pair<Trajectory, ValidationReport>> straight_line(
   return finish(context, motion, method, options, outcome);
 }
 
+/// Splits every segment into equal parts no longer than `step` [rad] on either joint: the
+/// NLP gets knots along long straight segments to shape the velocity profile on.
+std::vector<Joints> resampled(const std::vector<Joints>& waypoints, double step) {
+  std::vector<Joints> dense;
+  for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
+    const Joints delta = waypoints[i + 1] - waypoints[i];
+    const int parts = std::max(1, static_cast<int>(std::ceil(delta.cwiseAbs().maxCoeff() / step)));
+    for (int k = 0; k < parts; ++k) dense.push_back(waypoints[i] + (static_cast<double>(k) / parts) * delta);
+  }
+  dense.push_back(waypoints.back());
+  return dense;
+}
+
+/// Inserts the midpoint of every segment: a spline through more points strays less.
+std::vector<Joints> densified(const std::vector<Joints>& waypoints) {
+  std::vector<Joints> dense;
+  dense.reserve(2 * waypoints.size());
+  for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
+    dense.push_back(waypoints[i]);
+    dense.push_back(0.5 * (waypoints[i] + waypoints[i + 1]));
+  }
+  dense.push_back(waypoints.back());
+  return dense;
+}
+
+/// Cubic splines through the A* waypoints timed by the NLP (thesis 6.6.4); when the spline
+/// strays into a blocked cell between waypoints, again through twice as many points.
+std::optional<std::pair<Trajectory, ValidationReport>> nlp_on_path(const Context& context,
+                                                                   const StartCandidate& start,
+                                                                   const PathCandidate& path,
+                                                                   CandidateOutcome& outcome) {
+  const model::ConstraintSet& set = path.restricted ? context.dynamics.robot().restricted : context.limits;
+  ValidationOptions options = validation_options(context, start, true, true);
+  options.allow_restricted = path.restricted;
+  constexpr double kKnotStep = 1.0;  // [rad]
+  std::vector<Joints> waypoints = resampled(path.waypoints, kKnotStep);
+  constexpr int kRefinements = 3;
+  for (int round = 0; round < kRefinements && !context.out_of_time(); ++round) {
+    const TimingResult timed = time_fixed_path(waypoints, kinematic_limits(set));
+    if (timed.status != TimingStatus::Ok) {
+      outcome.message = timed.message;
+      return std::nullopt;
+    }
+    auto result = finish(context, *timed.motion, Method::NlpFixed, options, outcome);
+    if (result || outcome.message.rfind("interference", 0) != 0) return result;
+    waypoints = densified(waypoints);
+  }
+  return std::nullopt;
+}
+
+std::optional<std::pair<Trajectory, ValidationReport>> run_method(const Context& context,
+                                                                  const StartCandidate& start,
+                                                                  const PathCandidate& path,
+                                                                  Method method,
+                                                                  CandidateOutcome& outcome) {
+  switch (method) {
+    case Method::StraightLine:
+    case Method::StraightLineSmooth: return straight_line(context, start, path.goal, method, outcome);
+    case Method::NlpFixed: return nlp_on_path(context, start, path, outcome);
+    default: outcome.message = "not available"; return std::nullopt;
+  }
+}
+
+/// Goal candidates with their paths: avoiding the restricted band where a path exists, through
+/// it (and then with the restricted set) otherwise.
+std::vector<PathCandidate> path_candidates(const Context& context, const StartCandidate& start,
+                                           std::string& message) {
+  std::vector<PathCandidate> candidates;
+  for (const bool restricted : {false, true}) {
+    const planning::PlanResult plans = context.paths.plan({start.q, context.query.goal, restricted});
+    if (plans.status == planning::Status::InvalidRequest || plans.status == planning::Status::Unreachable) {
+      if (!restricted || candidates.empty()) message = plans.message;
+      continue;
+    }
+    for (const planning::CandidatePlan& plan : plans.candidates) {
+      if (context.query.goal_mode && plan.goal.mode != *context.query.goal_mode) continue;
+      const bool known = std::any_of(candidates.begin(), candidates.end(), [&](const PathCandidate& c) {
+        return c.goal.q == plan.goal.q && !c.waypoints.empty();
+      });
+      if (known) continue;
+      const bool reached = plan.path.status == planning::Status::Ok;
+      candidates.push_back({plan.goal, reached ? plan.path.waypoints : std::vector<Joints>{}, restricted});
+    }
+  }
+  // Shortest paths first: the path-based methods only time the kShortestPaths best of them.
+  std::stable_sort(candidates.begin(), candidates.end(), [](const PathCandidate& a, const PathCandidate& b) {
+    const auto length = [](const PathCandidate& c) {
+      return c.waypoints.empty() ? std::numeric_limits<double>::infinity() : planning::path_length(c.waypoints);
+    };
+    return length(a) < length(b);
+  });
+  // A candidate found unreachable without the band and reachable through it is kept once.
+  std::erase_if(candidates, [&](const PathCandidate& c) {
+    return c.waypoints.empty() && std::any_of(candidates.begin(), candidates.end(), [&](const PathCandidate& o) {
+             return o.goal.q == c.goal.q && !o.waypoints.empty();
+           });
+  });
+  return candidates;
+}
+
+/// Follows query.cartesian_path in one working mode (thesis 7.2.6), from the start point: the
+/// start is prepended when the path does not begin there. Each allowed mode is tried.
+std::optional<std::pair<Trajectory, ValidationReport>> cartesian_path(const Context& context,
+                                                                      const std::vector<StartCandidate>& starts,
+                                                                      PlanOutcome& outcome) {
+  const auto& kinematics = context.dynamics.kinematics();
+  std::optional<std::pair<Trajectory, ValidationReport>> best;
+  for (const StartCandidate& start : starts) {
+    std::vector<Vec2> points = context.query.cartesian_path;
+    const Vec2 start_tool = *kinematics.direct(start.q);
+    if ((points.front() - start_tool).norm() > 1e-9) points.insert(points.begin(), start_tool);
+    CandidateOutcome tried{Method::CartesianPath, start.mode, start.mode, false, 0.0, ""};
+    const CartesianPathResult followed =
+        follow_cartesian_path(kinematics, points, start.mode, kinematic_limits(context.limits));
+    if (followed.status != TimingStatus::Ok) {
+      tried.message = followed.message;
+    } else {
+      // The joint waypoints are unwrapped from the first IK solution: shift them onto the start.
+      const Joints shift = start.q - followed.waypoints.front();
+      std::vector<Joints> waypoints = followed.waypoints;
+      for (Joints& q : waypoints) q += shift;
+      const TimingResult timed = time_fixed_path(waypoints, kinematic_limits(context.limits));
+      ValidationOptions options = validation_options(context, start, true, true);
+      options.goal_tool = points.back();
+      if (timed.status != TimingStatus::Ok) {
+        tried.message = timed.message;
+      } else if (auto result = finish(context, *timed.motion, Method::CartesianPath, options, tried);
+                 result && (!best || result->first.duration() < best->first.duration())) {
+        best = std::move(result);
+        outcome.start_mode = outcome.goal_mode = start.mode;
+      }
+    }
+    outcome.candidates.push_back(std::move(tried));
+  }
+  return best;
+}
+
+/// Path-based methods time the paths to this many goal candidates per start, shortest first.
+constexpr std::size_t kShortestPaths = 3;
+
+constexpr std::array<Method, 3> kAvailable{Method::StraightLine, Method::StraightLineSmooth,
+                                           Method::NlpFixed};
+
 std::vector<Method> methods_to_try(const PlanQuery& query) {
   if (query.method) return {*query.method};
-  return {Method::StraightLine, Method::StraightLineSmooth};
+  return {kAvailable.begin(), kAvailable.end()};
 }
 
 bool implemented(Method method) {
-  return method == Method::StraightLine || method == Method::StraightLineSmooth;
+  return std::find(kAvailable.begin(), kAvailable.end(), method) != kAvailable.end() ||
+         method == Method::CartesianPath;
 }
 
 }  // namespace
@@ -228,9 +384,6 @@ PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
       !problem.empty()) {
     return finish_with(PlanStatus::InvalidRequest, problem);
   }
-  if (!query.cartesian_path.empty()) {
-    return finish_with(PlanStatus::InvalidRequest, "Cartesian path following is not available yet");
-  }
   for (const Method method : methods_to_try(query)) {
     if (!implemented(method)) {
       return finish_with(PlanStatus::InvalidRequest,
@@ -244,25 +397,33 @@ PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
   }
 
   std::optional<std::pair<Trajectory, ValidationReport>> best;
-  bool any_goal = false;
-  for (const StartCandidate& start : starts) {
-    // The candidates with the restricted band allowed include those without it.
-    const planning::PlanResult paths = paths_.plan({start.q, query.goal, true});
-    if (paths.status == planning::Status::InvalidRequest || paths.status == planning::Status::Unreachable) {
-      message = paths.message;
-      continue;
+  bool any_goal = !query.cartesian_path.empty();
+  if (!query.cartesian_path.empty()) {
+    if (query.method && *query.method != Method::CartesianPath) {
+      return finish_with(PlanStatus::InvalidRequest, "a Cartesian path is followed by its own method");
     }
-    for (const planning::CandidatePlan& candidate : paths.candidates) {
-      if (query.goal_mode && candidate.goal.mode != *query.goal_mode) continue;
+    best = cartesian_path(context, starts, outcome);
+    starts.clear();
+  }
+  for (const StartCandidate& start : starts) {
+    const std::vector<PathCandidate> paths = path_candidates(context, start, message);
+    for (std::size_t rank = 0; rank < paths.size(); ++rank) {
+      const PathCandidate& path = paths[rank];
       any_goal = true;
       for (const Method method : methods_to_try(query)) {
         if (context.out_of_time()) break;
-        CandidateOutcome tried{method, start.mode, candidate.goal.mode, false, 0.0, ""};
-        auto result = straight_line(context, start, candidate.goal, method, tried);
+        CandidateOutcome tried{method, start.mode, path.goal.mode, false, 0.0, ""};
+        const bool needs_path = method != Method::StraightLine && method != Method::StraightLineSmooth;
+        const bool skipped = needs_path && (path.waypoints.empty() || rank >= kShortestPaths);
+        auto result = skipped ? std::nullopt : run_method(context, start, path, method, tried);
+        if (skipped) {
+          tried.message = path.waypoints.empty() ? "no path to this goal candidate"
+                                                 : "not among the shortest paths timed";
+        }
         if (result && (!best || result->first.duration() < best->first.duration())) {
           best = std::move(result);
           outcome.start_mode = start.mode;
-          outcome.goal_mode = candidate.goal.mode;
+          outcome.goal_mode = path.goal.mode;
         }
         outcome.candidates.push_back(std::move(tried));
       }
@@ -275,6 +436,11 @@ PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
     return finish_with(PlanStatus::Ok, context.out_of_time() ? "timed out: best trajectory so far" : "");
   }
   if (context.out_of_time()) return finish_with(PlanStatus::Timeout, "no valid trajectory within the timeout");
+  if (!query.cartesian_path.empty()) {
+    return finish_with(PlanStatus::Unreachable,
+                       "no working mode follows the Cartesian path: " +
+                           (outcome.candidates.empty() ? std::string("no start") : outcome.candidates.front().message));
+  }
   if (!any_goal) {
     return finish_with(PlanStatus::Unreachable,
                        message.empty() ? "no goal candidate in the requested working mode" : message);

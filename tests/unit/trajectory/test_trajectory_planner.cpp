@@ -60,6 +60,42 @@ TEST_F(TrajectoryPlannerTest, ThesisMovesOneAndTwoByStraightLine) {
   }
 }
 
+TEST_F(TrajectoryPlannerTest, NlpOnThePathPlansMoveThreeWhereNoStraightLineExists) {
+  const PlanOutcome outcome = planner_->plan(move(mm(-308, -55), mm(308, -55), Method::NlpFixed));
+  expect_sound(outcome, *planner_, mm(308, -55));
+  EXPECT_EQ(outcome.method, Method::NlpFixed);
+  // Jerk-limited: the sampled acceleration changes by at most j_max per period.
+  const auto& points = outcome.trajectory.points;
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    EXPECT_LE((points[i].acceleration - points[i - 1].acceleration).cwiseAbs().maxCoeff(),
+              60000.0 * (points[i].time - points[i - 1].time) * (1.0 + 1e-6));
+  }
+}
+
+TEST_F(TrajectoryPlannerTest, CartesianCircleInOneMode) {
+  // A 150 mm diameter circle that "-+" holds (nlp helper: centre (-0.23, -0.07) m).
+  PlanQuery query;
+  const Vec2 centre(-0.23, -0.07);
+  for (int k = 0; k <= 24; ++k) {
+    const double angle = 2.0 * M_PI * k / 24;
+    query.cartesian_path.push_back(centre + 0.075 * Vec2(std::cos(angle), std::sin(angle)));
+  }
+  query.start_tool = query.cartesian_path.front();
+  query.start_mode = WorkingMode::MinusPlus;
+  const PlanOutcome outcome = planner_->plan(query);
+  ASSERT_EQ(outcome.status, PlanStatus::Ok) << outcome.message;
+  EXPECT_EQ(outcome.method, Method::CartesianPath);
+  EXPECT_EQ(outcome.start_mode, WorkingMode::MinusPlus);
+  for (const auto& p : outcome.trajectory.points) {
+    ASSERT_EQ(*planner_->dynamics().kinematics().working_mode(p.position), WorkingMode::MinusPlus);
+    const Vec2 tool = *planner_->dynamics().kinematics().direct(p.position);
+    EXPECT_NEAR((tool - centre).norm(), 0.075, 0.003);  // within 3 mm of the circle
+  }
+  // The same circle in "+-" is out of reach.
+  query.start_mode = WorkingMode::PlusMinus;
+  EXPECT_NE(planner_->plan(query).status, PlanStatus::Ok);
+}
+
 TEST_F(TrajectoryPlannerTest, AutoKeepsTheFastestCandidate) {
   const PlanOutcome outcome = planner_->plan(move(mm(-20, 40), mm(280, -70), std::nullopt));
   expect_sound(outcome, *planner_, mm(280, -70));
