@@ -36,6 +36,7 @@ fivebar_add_test(test_trajectory
   SOURCES unit/trajectory/test_straight_line.cpp unit/trajectory/test_validator.cpp
           unit/trajectory/test_trajectory_planner.cpp
   LIBS fivebar::trajectory)
+target_compile_definitions(test_trajectory PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 fivebar_add_test(test_service
   SOURCES unit/service/test_service_runtime.cpp

@@ -142,12 +142,12 @@ TEST(CliPath, Move4JsonListsTheCandidatesWithWaypoints) {
 
 TEST(CliPath, GoalInsideAnObstacleIsUnreachable) {
   const auto result =
-      run_command(cli("path --from -180,300 --to 0,300 --mm --json --obstacles " + kMove4));
+      run_command(cli("path --from -180,300 --to 0,350 --mm --json --obstacles " + kMove4));
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const auto doc = nlohmann::json::parse(result.out);
   EXPECT_EQ(doc["status"], "unreachable");
-  EXPECT_NE(doc["message"].get<std::string>().find("post"), std::string::npos);
-  const auto text = run_command(cli("path --from -180,300 --to 0,300 --mm --obstacles " + kMove4));
+  EXPECT_NE(doc["message"].get<std::string>().find("wall"), std::string::npos);
+  const auto text = run_command(cli("path --from -180,300 --to 0,350 --mm --obstacles " + kMove4));
   EXPECT_EQ(text.exit_code, 0);
   EXPECT_NE(text.out.find("unreachable"), std::string::npos);
 }

@@ -96,7 +96,7 @@ TEST(Planner, BadRequestsGetAStatusAndAMessage) {
   request.goal = Vec2(0.0, 0.30);  // inside the post
   PlanResult result = planner.plan(request);
   EXPECT_EQ(result.status, Status::Unreachable);
-  EXPECT_NE(result.message.find("inside obstacle 'post'"), std::string::npos) << result.message;
+  EXPECT_NE(result.message.find("inside obstacle 'wall'"), std::string::npos) << result.message;
   EXPECT_TRUE(result.candidates.empty());
 
   request.goal = Vec2(2.0, 0.0);  // out of reach

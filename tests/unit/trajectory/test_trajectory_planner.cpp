@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "fivebar/trajectory/trajectory_planner.hpp"
+#include "fivebar/workspace/obstacles.hpp"
 
 namespace fivebar::trajectory {
 namespace {
@@ -181,6 +182,16 @@ TEST_F(TrajectoryPlannerTest, GoalInsideAnObstacleIsUnreachable) {
   const PlanOutcome outcome = with_post.plan(move(mm(-150, 225), mm(0, 305), std::nullopt));
   EXPECT_EQ(outcome.status, PlanStatus::Unreachable) << outcome.message;
   EXPECT_NE(outcome.message.find("post"), std::string::npos) << outcome.message;
+}
+
+TEST_F(TrajectoryPlannerTest, MoveFourObstaclesBlockEveryStraightLineButNotThePath) {
+  workspace::MapOptions environment;
+  environment.obstacles = workspace::load_obstacles(FIVEBAR_SOURCE_DIR "/deploy/obstacles/move4.yaml");
+  const TrajectoryPlanner among_obstacles(model::dextar(), environment);
+  EXPECT_EQ(among_obstacles.plan(move(mm(-180, 300), mm(180, 300), Method::StraightLine)).status,
+            PlanStatus::NoPath);
+  const PlanOutcome around = among_obstacles.plan(move(mm(-180, 300), mm(180, 300), Method::NlpFixed));
+  expect_sound(around, among_obstacles, mm(180, 300));
 }
 
 TEST_F(TrajectoryPlannerTest, ReceivedMapPlansLikeALocalOne) {
