@@ -34,7 +34,7 @@ fivebar_add_test(test_plot
 
 fivebar_add_test(test_trajectory
   SOURCES unit/trajectory/test_straight_line.cpp unit/trajectory/test_validator.cpp
-          unit/trajectory/test_trajectory_planner.cpp
+          unit/trajectory/test_trajectory_planner.cpp unit/trajectory/test_trajectory.cpp
   LIBS fivebar::trajectory)
 
 fivebar_add_test(test_service
@@ -88,7 +88,7 @@ fivebar_add_test(test_sim
 fivebar_add_test(test_control
   SOURCES unit/control/control_support.cpp unit/control/test_encoder.cpp
           unit/control/test_controller.cpp unit/control/test_supervisor.cpp
-          unit/control/test_tracking.cpp unit/control/test_trajectory.cpp
+          unit/control/test_tracking.cpp
           unit/control/test_no_allocation.cpp
   LIBS fivebar::control fivebar::sim fivebar::trajectory)
 target_compile_definitions(test_control PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

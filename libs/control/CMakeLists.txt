@@ -1,5 +1,4 @@
 add_library(fivebar_control
-  src/trajectory.cpp
   src/encoder.cpp
   src/controller.cpp
   src/supervisor.cpp)

@@ -13,6 +13,7 @@
 #include "fivebar/control/supervisor.hpp"
 #include "fivebar/sim/plant.hpp"
 #include "fivebar/trajectory/straight_line.hpp"
+#include "fivebar/trajectory/trajectory.hpp"
 
 namespace {
 
@@ -24,18 +25,22 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 const Joints kHome(106.378 * kDeg, 73.622 * kDeg);  // (0, 330) mm, -+
 const Joints kAway = kHome + Joints(0.5, 0.5);
 
-/// kHome to kAway and back, smoothed straight lines at `acceleration`, sampled at 1 ms.
-control::Trajectory out_and_back(const dynamics::DynamicModel& model, double acceleration) {
+/// kHome to kAway and back, smoothed straight lines at `acceleration`, sampled at 1 ms; empty
+/// when the model is undefined somewhere on them.
+trajectory::Trajectory out_and_back(const dynamics::DynamicModel& model, double acceleration) {
   const trajectory::JointLimits limits{52.0, acceleration, 60000.0};
   const auto shape = trajectory::StraightLine::Shape::Smoothed;
-  control::Trajectory t =
-      control::sample_motion(trajectory::StraightLine(kHome, kAway, limits, shape), 1e-3, model);
-  const control::Trajectory back =
-      control::sample_motion(trajectory::StraightLine(kAway, kHome, limits, shape), 1e-3, model);
-  for (std::size_t i = 1; i < back.samples.size(); ++i) {
-    control::TrajectorySample s = back.samples[i];
-    s.t += t.samples.back().t;
-    t.samples.push_back(s);
+  const auto method = trajectory::Method::StraightLineSmooth;
+  trajectory::SampleResult out = trajectory::sample(
+      trajectory::StraightLine(kHome, kAway, limits, shape), method, 1e-3, model);
+  const trajectory::SampleResult back = trajectory::sample(
+      trajectory::StraightLine(kAway, kHome, limits, shape), method, 1e-3, model);
+  if (!out.ok || !back.ok) return {};
+  trajectory::Trajectory& t = out.trajectory;
+  for (std::size_t i = 1; i < back.trajectory.points.size(); ++i) {
+    trajectory::TrajectoryPoint p = back.trajectory.points[i];
+    p.time += t.points.back().time;
+    t.points.push_back(p);
   }
   return t;
 }
@@ -49,7 +54,7 @@ void controller_step(benchmark::State& state) {
   control::ComputedTorque controller(model, control::ControllerOptions{});
   std::mt19937_64 random(42);
   std::normal_distribution<double> normal(0.0, 1.0);
-  std::vector<control::Setpoint> setpoints;
+  std::vector<trajectory::JointState> setpoints;
   std::vector<Joints> measured;
   for (int i = 0; i < 1024; ++i) {
     const Joints q = kHome + 0.3 * Joints(normal(random), normal(random));
@@ -60,7 +65,8 @@ void controller_step(benchmark::State& state) {
   std::size_t i = 0;
   for (auto _ : state) {
     const std::size_t k = i++ & 1023;
-    benchmark::DoNotOptimize(controller.compute(setpoints[k], measured[k], setpoints[k].qd, 1e-3));
+    benchmark::DoNotOptimize(
+        controller.compute(setpoints[k], measured[k], setpoints[k].velocity, 1e-3));
   }
 }
 BENCHMARK(controller_step)->Name("control/controller_step");
@@ -89,7 +95,7 @@ void supervisor_step(benchmark::State& state) {
   for (auto _ : state) {
     now += 1e-3;
     const control::StepOutput out = supervisor.step(now, counts(q));
-    q = out.desired.q;  // a perfect plant
+    q = out.desired.position;  // a perfect plant
     benchmark::DoNotOptimize(out);
   }
   if (supervisor.state() != control::SupervisorState::Executing) {
@@ -103,11 +109,11 @@ void supervisor_check(benchmark::State& state) {
   const control::Supervisor supervisor(model, control::ControllerOptions{},
                                        control::SupervisorConfig{}, encoders());
   // Out and back at 8 rad/s^2: 1 s.
-  const control::Trajectory trajectory = out_and_back(model, 8.0);
-  state.counters["samples"] = static_cast<double>(trajectory.samples.size());
+  const trajectory::Trajectory path = out_and_back(model, 8.0);
+  state.counters["samples"] = static_cast<double>(path.points.size());
   for (auto _ : state) {
     control::PreparedTrajectory prepared;
-    const auto result = supervisor.prepare(trajectory, kHome, false, prepared);
+    const auto result = supervisor.prepare(path, kHome, false, prepared);
     if (!result.ok()) {
       state.SkipWithError("trajectory rejected");
       break;

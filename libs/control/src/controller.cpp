@@ -35,31 +35,32 @@ ComputedTorque::ComputedTorque(dynamics::DynamicModel model, const ControllerOpt
       torque_limit_(options.torque_limit > 0.0 ? options.torque_limit
                                                : model_.robot().peak_torque) {}
 
-ControlOutput ComputedTorque::compute(const Setpoint& desired, const Joints& q, const Vec2& qd,
-                                      double dt) {
+ControlOutput ComputedTorque::compute(const trajectory::JointState& desired, const Joints& q,
+                                      const Vec2& qd, double dt) {
   ControlOutput out;
-  if (!desired.q.allFinite() || !desired.qd.allFinite() || !desired.qdd.allFinite() ||
-      !q.allFinite() || !qd.allFinite() || !std::isfinite(dt) || dt <= 0.0) {
+  if (!desired.position.allFinite() || !desired.velocity.allFinite() ||
+      !desired.acceleration.allFinite() || !q.allFinite() || !qd.allFinite() ||
+      !std::isfinite(dt) || dt <= 0.0) {
     out.status = ControlStatus::InvalidInput;
     return out;
   }
   // The drives hold the command for the whole period: evaluate the model at the middle of it.
   const double lead = options_.mid_period_model ? 0.5 * dt : 0.0;
-  const auto terms = model_.terms(q + lead * qd, qd + lead * desired.qdd);
+  const auto terms = model_.terms(q + lead * qd, qd + lead * desired.acceleration);
   if (!terms.ok()) {
     out.status = ControlStatus::ModelFailure;
     return out;
   }
-  out.error = desired.q - q;
-  const Vec2 error_rate = desired.qd - qd;
+  out.error = desired.position - q;
+  const Vec2 error_rate = desired.velocity - qd;
   // Candidate integral; kept below only on joints that do not saturate towards the error.
   const double integral_limit = options_.max_integral_acceleration / gains_.ki;
   const Vec2 integral =
       (integral_ + out.error * dt).cwiseMax(-integral_limit).cwiseMin(integral_limit);
   const Vec2 u =
-      desired.qdd + gains_.kd * error_rate + gains_.kp * out.error + gains_.ki * integral;
+      desired.acceleration + gains_.kd * error_rate + gains_.kp * out.error + gains_.ki * integral;
   const Vec2 tau =
-      terms.value.mass * u + terms.value.coriolis + options_.friction.torque(desired.qd);
+      terms.value.mass * u + terms.value.coriolis + options_.friction.torque(desired.velocity);
   for (int j = 0; j < 2; ++j) {
     const auto index = static_cast<std::size_t>(j);
     out.saturated[index] = std::abs(tau[j]) > torque_limit_;

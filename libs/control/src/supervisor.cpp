@@ -14,9 +14,9 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 /// Absolute slack on position and velocity comparisons (rounding of the samples).
 constexpr double kEpsilon = 1e-9;
 
-bool finite(const TrajectorySample& s) {
-  return std::isfinite(s.t) && s.q.allFinite() && s.qd.allFinite() && s.qdd.allFinite() &&
-         s.effort.allFinite();
+bool finite(const trajectory::TrajectoryPoint& p) {
+  return std::isfinite(p.time) && p.position.allFinite() && p.velocity.allFinite() &&
+         p.acceleration.allFinite() && p.effort.allFinite();
 }
 
 /// First joint where |v| > limit, as a failed check; None when both are within.
@@ -152,19 +152,19 @@ Supervisor::Supervisor(dynamics::DynamicModel model, const ControllerOptions& co
                              : controller_.model().robot().robot.max_acceleration_kinematic),
       decoders_{EncoderDecoder(encoders[0]), EncoderDecoder(encoders[1])} {}
 
-CheckResult Supervisor::prepare(Trajectory trajectory, const Joints& current, bool loop,
+CheckResult Supervisor::prepare(trajectory::Trajectory candidate, const Joints& current, bool loop,
                                 PreparedTrajectory& out) const {
-  auto& samples = trajectory.samples;
+  auto& samples = candidate.points;
   if (samples.size() < 2) return {Rejection::TooShort, 0, -1, 0.0, 0.0};
   if (!current.allFinite()) return {Rejection::NoPosition, 0, -1, 0.0, 0.0};
   for (std::size_t i = 0; i < samples.size(); ++i) {
     if (!finite(samples[i])) return {Rejection::NotFinite, i, -1, 0.0, 0.0};
-    if (i > 0 && !(samples[i].t > samples[i - 1].t)) {
-      return {Rejection::TimeNotIncreasing, i, -1, samples[i].t, samples[i - 1].t};
+    if (i > 0 && !(samples[i].time > samples[i - 1].time)) {
+      return {Rejection::TimeNotIncreasing, i, -1, samples[i].time, samples[i - 1].time};
     }
   }
   for (const std::size_t i : {std::size_t{0}, samples.size() - 1}) {
-    if (auto bad = over_limit(samples[i].qd, config_.rest_velocity, Rejection::NotAtRest, i);
+    if (auto bad = over_limit(samples[i].velocity, config_.rest_velocity, Rejection::NotAtRest, i);
         !bad.ok()) {
       return bad;
     }
@@ -177,17 +177,18 @@ CheckResult Supervisor::prepare(Trajectory trajectory, const Joints& current, bo
   // The path first: no blocked configuration at or between the samples.
   std::vector<bool> restricted(samples.size(), false);
   for (std::size_t i = 0; i < samples.size(); ++i) {
-    const auto verdict = five_bar.interference(samples[i].q);
+    const auto verdict = five_bar.interference(samples[i].position);
     if (verdict.state == kinematics::CellState::Blocked) {
       return {Rejection::Interference, i, -1, verdict.distal_angle, 0.0};
     }
     restricted[i] = verdict.state == kinematics::CellState::Restricted;
     if (i + 1 == samples.size()) break;
-    const double travel = (samples[i + 1].q - samples[i].q).cwiseAbs().maxCoeff();
+    const double travel = (samples[i + 1].position - samples[i].position).cwiseAbs().maxCoeff();
     const auto checks = static_cast<std::size_t>(std::ceil(travel / config_.interference_step));
     for (std::size_t k = 1; k < checks; ++k) {
       const double u = static_cast<double>(k) / static_cast<double>(checks);
-      const auto between = five_bar.interference(trajectory.position_in_segment(i, u));
+      const auto between =
+          five_bar.interference(trajectory::hermite_position(samples[i], samples[i + 1], u));
       if (between.state == kinematics::CellState::Blocked) {
         return {Rejection::Interference, i, -1, between.distal_angle, 0.0};
       }
@@ -195,16 +196,16 @@ CheckResult Supervisor::prepare(Trajectory trajectory, const Joints& current, bo
   }
   // Limits of each sample: the restricted set inside the restricted distal-angle band.
   for (std::size_t i = 0; i < samples.size(); ++i) {
-    const TrajectorySample& s = samples[i];
+    const trajectory::TrajectoryPoint& s = samples[i];
     const model::ConstraintSet& set = restricted[i] ? robot.restricted : robot.robot;
-    const auto torque = model.inverse(s.q, s.qd, s.qdd);
+    const auto torque = model.inverse(s.position, s.velocity, s.acceleration);
     if (!torque.ok()) return {Rejection::ModelFailure, i, -1, 0.0, 0.0};
-    const Vec2 model_torque = torque.value + controller_.options().friction.torque(s.qd);
-    for (auto bad :
-         {over_limit(s.qd, set.max_velocity * slack, Rejection::VelocityLimit, i),
-          over_limit(s.qdd, set.max_acceleration_dynamic * slack, Rejection::AccelerationLimit, i),
-          over_limit(s.effort, set.max_torque * slack, Rejection::TorqueLimit, i),
-          over_limit(model_torque, set.max_torque * slack, Rejection::TorqueLimit, i)}) {
+    const Vec2 model_torque = torque.value + controller_.options().friction.torque(s.velocity);
+    for (auto bad : {over_limit(s.velocity, set.max_velocity * slack, Rejection::VelocityLimit, i),
+                     over_limit(s.acceleration, set.max_acceleration_dynamic * slack,
+                                Rejection::AccelerationLimit, i),
+                     over_limit(s.effort, set.max_torque * slack, Rejection::TorqueLimit, i),
+                     over_limit(model_torque, set.max_torque * slack, Rejection::TorqueLimit, i)}) {
       if (!bad.ok()) return bad;
     }
   }
@@ -212,41 +213,46 @@ CheckResult Supervisor::prepare(Trajectory trajectory, const Joints& current, bo
   // somewhere in between). With |qdd| <= A: |qd_b - qd_a| <= A dt and
   // |q_b - q_a - dt (qd_a + qd_b) / 2| <= A dt^2 / 4.
   for (std::size_t i = 0; i + 1 < samples.size(); ++i) {
-    const TrajectorySample& a = samples[i];
-    const TrajectorySample& b = samples[i + 1];
-    const double dt = b.t - a.t;
+    const trajectory::TrajectoryPoint& a = samples[i];
+    const trajectory::TrajectoryPoint& b = samples[i + 1];
+    const double dt = b.time - a.time;
     const model::ConstraintSet& set =
         restricted[i] && restricted[i + 1] ? robot.restricted : robot.robot;
     const double accel = set.max_acceleration_dynamic * slack;
-    const Vec2 velocity_jump = b.qd - a.qd;
-    const Vec2 position_defect = b.q - a.q - 0.5 * dt * (a.qd + b.qd);
+    const Vec2 velocity_jump = b.velocity - a.velocity;
+    const Vec2 position_defect = b.position - a.position - 0.5 * dt * (a.velocity + b.velocity);
     for (int j = 0; j < 2; ++j) {
       if (std::abs(velocity_jump[j]) > accel * dt + kEpsilon) {
         return {Rejection::Discontinuous, i + 1, j, velocity_jump[j], accel * dt};
       }
       if (std::abs(position_defect[j]) > 0.25 * accel * dt * dt + kEpsilon) {
-        return {Rejection::Discontinuous, i + 1, j, b.q[j] - a.q[j], 0.25 * accel * dt * dt};
+        return {Rejection::Discontinuous, i + 1, j, b.position[j] - a.position[j],
+                0.25 * accel * dt * dt};
       }
     }
   }
 
-  const Vec2 offset = whole_turns(current - samples.front().q);
-  const Vec2 start_error = samples.front().q + offset - current;
+  const Vec2 offset = whole_turns(current - samples.front().position);
+  const Vec2 start_error = samples.front().position + offset - current;
   if (auto bad = over_limit(start_error, config_.start_tolerance, Rejection::StartMismatch, 0);
       !bad.ok()) {
     return bad;
   }
-  const Vec2 shift = whole_turns(samples.back().q - samples.front().q);
+  const Vec2 shift = whole_turns(samples.back().position - samples.front().position);
   if (loop) {
-    const Vec2 closure = samples.back().q - samples.front().q - shift;
+    const Vec2 closure = samples.back().position - samples.front().position - shift;
     if (auto bad = over_limit(closure, config_.start_tolerance, Rejection::LoopNotClosed,
                               samples.size() - 1);
         !bad.ok()) {
       return bad;
     }
   }
-  for (TrajectorySample& s : samples) s.q += offset;
-  out.trajectory = std::move(trajectory);
+  const double start_time = samples.front().time;
+  for (trajectory::TrajectoryPoint& s : samples) {
+    s.position += offset;
+    s.time -= start_time;
+  }
+  out.trajectory = std::move(candidate);
   out.loop = loop;
   out.offset = offset;
   out.loop_shift = loop ? shift : Vec2::Zero();
@@ -258,15 +264,15 @@ CheckResult Supervisor::execute(PreparedTrajectory& prepared, double now) {
     return {Rejection::Busy, 0, -1, 0.0, 0.0};
   }
   if (!measured_) return {Rejection::NoPosition, 0, -1, 0.0, 0.0};
-  if (prepared.trajectory.samples.size() < 2) return {Rejection::TooShort, 0, -1, 0.0, 0.0};
-  const Vec2 start_error = prepared.trajectory.samples.front().q - q_;
+  if (prepared.trajectory.points.size() < 2) return {Rejection::TooShort, 0, -1, 0.0, 0.0};
+  const Vec2 start_error = prepared.trajectory.points.front().position - q_;
   if (auto bad = over_limit(start_error, config_.start_tolerance, Rejection::StartMismatch, 0);
       !bad.ok()) {
     return bad;
   }
   if (state_ == SupervisorState::Idle) controller_.reset();
   std::swap(active_, prepared);
-  last_desired_ = active_.trajectory.samples.front().q;
+  last_desired_ = active_.trajectory.points.front().position;
   state_ = SupervisorState::Executing;
   stopping_ = StopCause::None;
   starting_ = true;
@@ -326,8 +332,8 @@ void Supervisor::begin_hold(const Joints& position) {
   hold_position_ = position;
 }
 
-Setpoint Supervisor::trajectory_setpoint(double dt) {
-  const Trajectory& trajectory = active_.trajectory;
+trajectory::JointState Supervisor::trajectory_setpoint(double dt) {
+  const trajectory::Trajectory& path = active_.trajectory;
   double rate_change = 0.0;  // -d(rate)/dt over this step [1/s]
   if (starting_) {
     starting_ = false;
@@ -336,38 +342,39 @@ Setpoint Supervisor::trajectory_setpoint(double dt) {
   } else {
     // Along the path with d(rate)/dt = -A / max|q'|: the path term q' rate_dot stays within A,
     // A the restricted set's acceleration inside the restricted band.
-    const Setpoint here = trajectory.at(time_, hint_);
+    const trajectory::JointState here = trajectory::interpolate(path, time_, hint_);
     const bool in_band =
-        controller_.model().kinematics().interference(here.q + loop_offset_).state ==
+        controller_.model().kinematics().interference(here.position + loop_offset_).state ==
         kinematics::CellState::Restricted;
     const double acceleration =
         in_band ? std::min(stop_acceleration_,
                            controller_.model().robot().restricted.max_acceleration_kinematic)
                 : stop_acceleration_;
-    const double speed = here.qd.cwiseAbs().maxCoeff();
+    const double speed = here.velocity.cwiseAbs().maxCoeff();
     rate_change = speed > 0.0 ? std::min(acceleration / speed, rate_ / dt) : rate_ / dt;
     const double rate = std::max(0.0, rate_ - rate_change * dt);
     time_ += 0.5 * (rate_ + rate) * dt;
     rate_ = rate;
   }
-  if (active_.loop && stopping_ == StopCause::None && time_ >= trajectory.duration()) {
-    time_ -= trajectory.duration();
+  if (active_.loop && stopping_ == StopCause::None && time_ >= path.duration()) {
+    time_ -= path.duration();
     loop_offset_ += active_.loop_shift;
     ++repetitions_;
     hint_ = 0;
   }
-  Setpoint s = trajectory.at(time_, hint_);
-  s.q += loop_offset_;
+  trajectory::JointState s = trajectory::interpolate(path, time_, hint_);
+  s.position += loop_offset_;
   if (stopping_ != StopCause::None) {
-    s.qdd = s.qdd * rate_ * rate_ - s.qd * rate_change;
-    s.qd *= rate_;
+    s.acceleration = s.acceleration * rate_ * rate_ - s.velocity * rate_change;
+    s.velocity *= rate_;
   } else {
     // The command is held over the next period: feed forward its mean acceleration.
     std::size_t ahead = hint_;
-    feedforward_acceleration_ = 0.5 * (s.qdd + trajectory.at(time_ + dt, ahead).qdd);
+    feedforward_acceleration_ =
+        0.5 * (s.acceleration + trajectory::interpolate(path, time_ + dt, ahead).acceleration);
     return s;
   }
-  feedforward_acceleration_ = s.qdd;
+  feedforward_acceleration_ = s.acceleration;
   return s;
 }
 
@@ -401,21 +408,21 @@ StepOutput Supervisor::step(double now, const std::array<std::uint32_t, 2>& coun
     out.progress = duration > 0.0 ? std::clamp(time_ / duration, 0.0, 1.0) : 1.0;
     const bool finished = (stopping_ == StopCause::None && time_ >= duration) ||
                           (stopping_ != StopCause::None && (rate_ <= 0.0 || time_ >= duration));
-    if (finished) begin_hold(out.desired.q);
+    if (finished) begin_hold(out.desired.position);
   } else if (state_ == SupervisorState::Holding) {
-    out.desired.q = hold_position_;
+    out.desired.position = hold_position_;
   } else {
-    out.desired.q = q_;
+    out.desired.position = q_;
   }
 
   if (state_ == SupervisorState::Executing || state_ == SupervisorState::Holding) {
     // The backward difference of q lags by dt / 2; correct it by the same lag of the setpoint's
     // difference, so that qd_d - qd is the backward difference of the error.
-    if (controlling_) qd_ += out.desired.qd - (out.desired.q - last_desired_) / dt;
-    last_desired_ = out.desired.q;
+    if (controlling_) qd_ += out.desired.velocity - (out.desired.position - last_desired_) / dt;
+    last_desired_ = out.desired.position;
     controlling_ = true;
-    Setpoint command = out.desired;
-    if (state_ == SupervisorState::Executing) command.qdd = feedforward_acceleration_;
+    trajectory::JointState command = out.desired;
+    if (state_ == SupervisorState::Executing) command.acceleration = feedforward_acceleration_;
     const ControlOutput control = controller_.compute(command, q_, qd_, dt);
     out.error = control.error;
     if (control.status != ControlStatus::Ok) {

@@ -16,15 +16,6 @@ std::string format_time(double t) {
   return text.str();
 }
 
-/// Cubic Hermite interpolation of position between two samples, u in [0, 1].
-Joints hermite(const TrajectoryPoint& a, const TrajectoryPoint& b, double u) {
-  const double dt = b.time - a.time;
-  const double u2 = u * u;
-  const double u3 = u2 * u;
-  return (2 * u3 - 3 * u2 + 1) * a.position + (u3 - 2 * u2 + u) * dt * a.velocity +
-         (-2 * u3 + 3 * u2) * b.position + (u3 - u2) * dt * b.velocity;
-}
-
 struct Limits {
   double velocity;
   double acceleration;
@@ -152,7 +143,7 @@ class Checker {
       const int steps = std::max(1, static_cast<int>(std::ceil(span / step)));
       for (int k = 1; k <= steps; ++k) {
         const double u = static_cast<double>(k) / steps;
-        if (!check_configuration(hermite(a, b, u), a.time + u * (b.time - a.time))) return false;
+        if (!check_configuration(hermite_position(a, b, u), a.time + u * (b.time - a.time))) return false;
       }
     }
     return true;

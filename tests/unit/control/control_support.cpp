@@ -55,11 +55,12 @@ Joints unwrapped_goal(const kinematics::FiveBar& five_bar, const Joints& from, c
 }
 
 /// The fastest straight segment a -> b that the checker accepts alone.
-Trajectory checked_segment(const Supervisor& checker, const Joints& a, const Joints& b) {
+trajectory::Trajectory checked_segment(const Supervisor& checker, const Joints& a,
+                                       const Joints& b) {
   const auto& robot = checker.controller().model().robot();
   for (double acceleration = robot.robot.max_acceleration_kinematic; acceleration > 0.05;
        acceleration *= 0.9) {
-    Trajectory segment = straight(a, b, acceleration, checker.controller().model());
+    trajectory::Trajectory segment = straight(a, b, acceleration, checker.controller().model());
     PreparedTrajectory prepared;
     const CheckResult result = checker.prepare(segment, a, false, prepared);
     if (result.ok()) return segment;
@@ -73,43 +74,46 @@ Trajectory checked_segment(const Supervisor& checker, const Joints& a, const Joi
 
 }  // namespace
 
-Trajectory straight(const Joints& start, const Joints& goal, double acceleration,
-                    const dynamics::DynamicModel& model) {
+trajectory::Trajectory straight(const Joints& start, const Joints& goal, double acceleration,
+                                const dynamics::DynamicModel& model) {
   const auto& set = model.robot().robot;
   const trajectory::JointLimits limits{set.max_velocity, acceleration, set.max_jerk};
   const trajectory::StraightLine line(start, goal, limits,
                                       trajectory::StraightLine::Shape::Smoothed);
-  return sample_motion(line, kPeriod, model);
+  trajectory::SampleResult sampled =
+      trajectory::sample(line, trajectory::Method::StraightLineSmooth, kPeriod, model);
+  if (!sampled.ok) throw std::runtime_error("straight line not sampled: " + sampled.message);
+  return std::move(sampled.trajectory);
 }
 
-Trajectory pause(const Joints& q, double seconds) {
-  Trajectory out;
+trajectory::Trajectory pause(const Joints& q, double seconds) {
+  trajectory::Trajectory out;
   const auto steps = static_cast<std::size_t>(std::llround(seconds / kPeriod));
   for (std::size_t k = 0; k <= steps; ++k) {
-    out.samples.push_back(
+    out.points.push_back(
         {static_cast<double>(k) * kPeriod, q, Vec2::Zero(), Vec2::Zero(), Vec2::Zero()});
   }
   return out;
 }
 
-void append(Trajectory& into, const Trajectory& segment) {
-  if (into.samples.empty()) {
+void append(trajectory::Trajectory& into, const trajectory::Trajectory& segment) {
+  if (into.points.empty()) {
     into = segment;
     return;
   }
-  const double shift = into.samples.back().t - segment.samples.front().t;
-  for (std::size_t i = 1; i < segment.samples.size(); ++i) {
-    TrajectorySample s = segment.samples[i];
-    s.t += shift;
-    into.samples.push_back(s);
+  const double shift = into.points.back().time - segment.points.front().time;
+  for (std::size_t i = 1; i < segment.points.size(); ++i) {
+    trajectory::TrajectoryPoint p = segment.points[i];
+    p.time += shift;
+    into.points.push_back(p);
   }
 }
 
-Trajectory table26(const Supervisor& checker) {
+trajectory::Trajectory table26(const Supervisor& checker) {
   const kinematics::FiveBar& five_bar = checker.controller().model().kinematics();
   std::ifstream file(std::string(FIVEBAR_SOURCE_DIR) + "/tests/data/table26_move.csv");
   if (!file) throw std::runtime_error("cannot read tests/data/table26_move.csv");
-  Trajectory out;
+  trajectory::Trajectory out;
   std::optional<Joints> current;
   std::string line;
   while (std::getline(file, line)) {

@@ -9,6 +9,7 @@
 #include "fivebar/control/supervisor.hpp"
 #include "fivebar/sim/plant.hpp"
 #include "fivebar/trajectory/straight_line.hpp"
+#include "fivebar/trajectory/trajectory.hpp"
 
 namespace fivebar::control::testing {
 
@@ -16,18 +17,19 @@ constexpr double kPeriod = 1e-3;  ///< loop period [s]
 constexpr double kDeg = std::numbers::pi / 180.0;
 inline const Joints kHome(106.378 * kDeg, 73.622 * kDeg);  ///< (0, 330) mm in the -+ mode
 
-/// A smoothed straight line (robot constraint set, kinematic acceleration `acceleration`) sampled.
-Trajectory straight(const Joints& start, const Joints& goal, double acceleration,
-                    const dynamics::DynamicModel& model);
+/// A smoothed straight line (robot constraint set, kinematic acceleration `acceleration`) sampled;
+/// throws std::runtime_error (failing the test) unless the model is defined everywhere on it.
+trajectory::Trajectory straight(const Joints& start, const Joints& goal, double acceleration,
+                                const dynamics::DynamicModel& model);
 /// Rest at q for `seconds`.
-Trajectory pause(const Joints& q, double seconds);
+trajectory::Trajectory pause(const Joints& q, double seconds);
 /// Appends `segment` after `into` (its first sample, equal to the last of `into`, dropped).
-void append(Trajectory& into, const Trajectory& segment);
+void append(trajectory::Trajectory& into, const trajectory::Trajectory& segment);
 
 /// The thesis table-26 move read from tests/data/table26_move.csv: straight segments between
 /// the IK configurations, each as fast as `checker` accepts it alone (acceleration lowered from
 /// the robot set's until the torque and restricted-band limits hold), pauses as hold segments.
-Trajectory table26(const Supervisor& checker);
+trajectory::Trajectory table26(const Supervisor& checker);
 
 /// Encoder settings matching a plant.
 std::array<EncoderConfig, 2> encoders_of(const sim::PlantOptions& options);
@@ -53,3 +55,5 @@ using namespace fivebar::control::testing;
 using fivebar::dynamics::DynamicModel;
 using fivebar::sim::Plant;
 using fivebar::sim::PlantOptions;
+using fivebar::trajectory::Trajectory;
+using fivebar::trajectory::TrajectoryPoint;

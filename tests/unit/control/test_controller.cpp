@@ -13,9 +13,9 @@ using fivebar::control::ControllerOptions;
 using fivebar::control::ControlStatus;
 using fivebar::control::Gains;
 using fivebar::control::Joints;
-using fivebar::control::Setpoint;
 using fivebar::control::Vec2;
 using fivebar::dynamics::DynamicModel;
+using fivebar::trajectory::JointState;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 const Joints kHome(106.378 * kDeg, 73.622 * kDeg);
@@ -39,10 +39,12 @@ TEST(ComputedTorque, OnTrackItIsInverseDynamicsPlusFriction) {
   options.friction.viscous = Vec2(0.1, 0.2);
   options.mid_period_model = false;  // the model at the measured state itself
   ComputedTorque controller(model, options);
-  const Setpoint desired{kHome, Vec2(3.0, -2.0), Vec2(100.0, 50.0)};
-  const auto out = controller.compute(desired, desired.q, desired.qd, 1e-3);
+  const JointState desired{kHome, Vec2(3.0, -2.0), Vec2(100.0, 50.0)};
+  const auto out = controller.compute(desired, desired.position, desired.velocity, 1e-3);
   ASSERT_EQ(out.status, ControlStatus::Ok);
-  const Vec2 expected = model.inverse(desired.q, desired.qd, desired.qdd).value + Vec2(0.3, -0.4);
+  const Vec2 expected =
+      model.inverse(desired.position, desired.velocity, desired.acceleration).value +
+      Vec2(0.3, -0.4);
   EXPECT_LT((out.torque - expected).norm(), 1e-12);
   EXPECT_EQ(out.error, Vec2::Zero());
 }
@@ -52,7 +54,7 @@ TEST(ComputedTorque, ErrorTermsFollowTheGains) {
   ControllerOptions options;
   options.mid_period_model = false;
   ComputedTorque controller(model, options);
-  const Setpoint desired{kHome + Vec2(1e-3, 0.0), Vec2::Zero(), Vec2::Zero()};
+  const JointState desired{kHome + Vec2(1e-3, 0.0), Vec2::Zero(), Vec2::Zero()};
   const auto out = controller.compute(desired, kHome, Vec2::Zero(), 1e-3);
   const auto mass = model.mass_matrix(kHome).value;
   const Gains g = controller.gains();
@@ -66,7 +68,7 @@ TEST(ComputedTorque, SaturationClampsAndStopsTheIntegralWindingUp) {
   ControllerOptions options;
   options.torque_limit = 5.0;
   ComputedTorque controller(model, options);
-  const Setpoint far{kHome + Vec2(0.5, -0.5), Vec2::Zero(), Vec2::Zero()};
+  const JointState far{kHome + Vec2(0.5, -0.5), Vec2::Zero(), Vec2::Zero()};
   for (int k = 0; k < 100; ++k) {
     const auto out = controller.compute(far, kHome, Vec2::Zero(), 1e-3);
     ASSERT_TRUE(out.saturated[0] && out.saturated[1]);
@@ -84,7 +86,7 @@ TEST(ComputedTorque, SaturationClampsAndStopsTheIntegralWindingUp) {
 TEST(ComputedTorque, ReportsBadInputWithZeroTorque) {
   const DynamicModel model(fivebar::model::dextar());
   ComputedTorque controller(model, ControllerOptions{});
-  const Setpoint desired{kHome, Vec2::Zero(), Vec2::Zero()};
+  const JointState desired{kHome, Vec2::Zero(), Vec2::Zero()};
   auto out = controller.compute(desired, Joints(std::nan(""), 0.0), Vec2::Zero(), 1e-3);
   EXPECT_EQ(out.status, ControlStatus::InvalidInput);
   EXPECT_EQ(out.torque, Vec2::Zero());

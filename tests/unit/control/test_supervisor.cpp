@@ -45,7 +45,7 @@ TEST(Supervisor, AcceptsAValidTrajectoryAndEndsHolding) {
   EXPECT_EQ(rig.supervisor.state(), SupervisorState::Executing);
   const auto result = run(rig.plant, rig.supervisor, t.duration() + 0.3);
   EXPECT_EQ(result.last.state, SupervisorState::Holding);
-  EXPECT_EQ(result.last.desired.q, kAway);
+  EXPECT_EQ(result.last.desired.position, kAway);
   EXPECT_LT((rig.plant.position() - kAway).cwiseAbs().maxCoeff(), 1e-4);
   EXPECT_LT(rig.plant.velocity().norm(), 1e-2);
   // Holding can be released; the drives go off.
@@ -60,7 +60,7 @@ void expect_rejected(Rig& rig, const Trajectory& trajectory, Rejection reason,
   const CheckResult result = rig.supervisor.prepare(trajectory, current, loop, prepared);
   EXPECT_EQ(result.reason, reason) << result.message();
   EXPECT_FALSE(result.message().empty());
-  EXPECT_TRUE(prepared.trajectory.samples.empty());
+  EXPECT_TRUE(prepared.trajectory.points.empty());
   const Joints before = rig.plant.position();
   const auto after = run(rig.plant, rig.supervisor, 0.05);
   EXPECT_EQ(after.torque_steps, 0);
@@ -71,53 +71,68 @@ void expect_rejected(Rig& rig, const Trajectory& trajectory, Rejection reason,
 TEST(Supervisor, RejectsUnsafeTrajectoriesBeforeAnyTorque) {
   Rig rig;
   const Trajectory good = straight(kHome, kAway, kAcceleration, rig.model);
-  const std::size_t mid = good.samples.size() / 2;
+  const std::size_t mid = good.points.size() / 2;
   {
     Trajectory t = good;
-    t.samples[mid].qd += Vec2(5.0, 0.0);  // velocity jump of 5 rad/s in 1 ms
+    t.points[mid].velocity += Vec2(5.0, 0.0);  // velocity jump of 5 rad/s in 1 ms
     expect_rejected(rig, t, Rejection::Discontinuous);
   }
   {
     Trajectory t = good;
-    t.samples[mid].q += Vec2(0.0, 0.01);  // position jump
+    t.points[mid].position += Vec2(0.0, 0.01);  // position jump
     expect_rejected(rig, t, Rejection::Discontinuous);
   }
   expect_rejected(rig, good, Rejection::StartMismatch, kHome + Joints(0.2, 0.0));
   {
-    // (0, 330) -+ to (85, -180) -+ in a straight joint-space line meets interferences.
+    // (0, 330) -+ to (85, -180) -+ in a straight joint-space line meets interferences, and
+    // disassembled configurations where the model has no torque: a planner cannot sample it, so
+    // it is sampled here with zero effort, as a faulty planner might send it.
     const fivebar::kinematics::FiveBar& five_bar = rig.model.kinematics();
     const Joints goal =
         *five_bar.inverse(Vec2(0.085, -0.180), fivebar::model::WorkingMode::MinusPlus);
-    expect_rejected(rig, straight(kHome, goal, 240.0, rig.model), Rejection::Interference);
+    const auto& set = rig.model.robot().robot;
+    const fivebar::trajectory::StraightLine line(
+        kHome, goal, {set.max_velocity, 240.0, set.max_jerk},
+        fivebar::trajectory::StraightLine::Shape::Smoothed);
+    const auto method = fivebar::trajectory::Method::StraightLineSmooth;
+    EXPECT_FALSE(fivebar::trajectory::sample(line, method, kPeriod, rig.model).ok);
+    Trajectory t{method, {}};
+    const auto steps = static_cast<int>(std::ceil(line.duration() / kPeriod));
+    for (int k = 0; k <= steps; ++k) {
+      const double time = k == steps ? line.duration() : k * kPeriod;
+      const auto state = line.at(time);
+      t.points.push_back({time, state.position, state.velocity, state.acceleration, Vec2::Zero()});
+    }
+    expect_rejected(rig, t, Rejection::Interference);
   }
   // 1000 rad/s^2 is within the acceleration limit, but the torque it takes is not.
   expect_rejected(rig, straight(kHome, kAway, 1000.0, rig.model), Rejection::TorqueLimit);
   {
     Trajectory t = good;
-    t.samples[mid].effort[1] = 30.0;  // the planner's effort above 22 N m
+    t.points[mid].effort[1] = 30.0;  // the planner's effort above 22 N m
     expect_rejected(rig, t, Rejection::TorqueLimit);
   }
   {
     Trajectory t = good;
-    t.samples[mid].qdd[0] = std::nan("");
+    t.points[mid].acceleration[0] = std::nan("");
     expect_rejected(rig, t, Rejection::NotFinite);
   }
   {
     Trajectory t = good;
-    t.samples[mid].qd[0] = 60.0;
+    t.points[mid].velocity[0] = 60.0;
     expect_rejected(rig, t, Rejection::VelocityLimit);
   }
   {
     Trajectory t = good;
-    t.samples[mid].t = t.samples[mid - 1].t;
+    t.points[mid].time = t.points[mid - 1].time;
     expect_rejected(rig, t, Rejection::TimeNotIncreasing);
   }
   {
     Trajectory t = good;
-    t.samples.resize(mid);  // ends moving
+    t.points.resize(mid);  // ends moving
     expect_rejected(rig, t, Rejection::NotAtRest);
   }
-  expect_rejected(rig, Trajectory{{good.samples[0]}}, Rejection::TooShort);
+  expect_rejected(rig, Trajectory{good.method, {good.points[0]}}, Rejection::TooShort);
   expect_rejected(rig, good, Rejection::LoopNotClosed, kHome, true);
 }
 
@@ -129,7 +144,7 @@ TEST(Supervisor, AppliesTheMultiTurnOffset) {
   PreparedTrajectory prepared;
   ASSERT_TRUE(rig.supervisor.prepare(t, rig.supervisor.position(), false, prepared).ok());
   EXPECT_LT((prepared.offset - turns).norm(), 1e-12);
-  EXPECT_EQ(prepared.trajectory.samples.back().q, kAway + prepared.offset);
+  EXPECT_EQ(prepared.trajectory.points.back().position, kAway + prepared.offset);
   ASSERT_TRUE(rig.supervisor.execute(prepared, rig.plant.time()).ok());
   run(rig.plant, rig.supervisor, t.duration() + 0.2);
   EXPECT_LT((rig.plant.position() - (kAway + turns)).cwiseAbs().maxCoeff(), 1e-4);
@@ -145,7 +160,7 @@ TEST(Supervisor, RefusesWhileBusyOrWhenTheRobotMoved) {
   run(rig.plant, rig.supervisor, t.duration() + 0.1);
   // Holding at kAway now: the trajectory prepared from kHome no longer starts at the robot.
   EXPECT_EQ(rig.supervisor.execute(prepared, rig.plant.time()).reason, Rejection::StartMismatch);
-  EXPECT_EQ(prepared.trajectory.samples.size(), t.samples.size());
+  EXPECT_EQ(prepared.trajectory.points.size(), t.points.size());
 }
 
 TEST(Supervisor, LargeErrorFaultsWithTorqueOffUntilReset) {
@@ -183,8 +198,8 @@ TEST(Supervisor, StopDeceleratesAlongThePathWithinTheLimits) {
   const auto result = run(rig.plant, rig.supervisor, 1.0, true, [&](const StepOutput& out) {
     if (out.state != SupervisorState::Executing) return false;
     EXPECT_EQ(out.stopping, StopCause::Command);
-    peak_acceleration = std::max(peak_acceleration, out.desired.qdd.cwiseAbs().maxCoeff());
-    peak_velocity = std::max(peak_velocity, out.desired.qd.cwiseAbs().maxCoeff());
+    peak_acceleration = std::max(peak_acceleration, out.desired.acceleration.cwiseAbs().maxCoeff());
+    peak_velocity = std::max(peak_velocity, out.desired.velocity.cwiseAbs().maxCoeff());
     stop_time += kPeriod;
     return true;
   });

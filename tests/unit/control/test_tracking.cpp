@@ -31,7 +31,7 @@ const Trajectory& move() {
 Vec2 track(const PlantOptions& options, const DynamicModel& identified,
            const ControllerOptions& controller) {
   const Trajectory& trajectory = move();
-  Plant plant(fivebar::model::dextar(), options, trajectory.samples.front().q);
+  Plant plant(fivebar::model::dextar(), options, trajectory.points.front().position);
   Supervisor supervisor(identified, controller, SupervisorConfig{}, encoders_of(options));
   run(plant, supervisor, kPeriod);
   PreparedTrajectory prepared;
@@ -42,7 +42,8 @@ Vec2 track(const PlantOptions& options, const DynamicModel& identified,
   const auto result = run(plant, supervisor, trajectory.duration() + 0.1);
   EXPECT_EQ(result.last.state, SupervisorState::Holding);
   EXPECT_EQ(result.last.fault, Fault::None);
-  EXPECT_LT((plant.position() - trajectory.samples.back().q).cwiseAbs().maxCoeff(), 0.7 * kDeg);
+  EXPECT_LT((plant.position() - trajectory.points.back().position).cwiseAbs().maxCoeff(),
+            0.7 * kDeg);
   return result.max_error;
 }
 
@@ -51,22 +52,22 @@ TEST(Table26, VisitsAllFourModesAndTheRestrictedBand) {
   const auto& five_bar = model.kinematics();
   std::array<bool, 4> modes{};
   bool restricted = false;
-  for (const TrajectorySample& s : move().samples) {
-    const auto mode = five_bar.working_mode(s.q);
+  for (const TrajectoryPoint& s : move().points) {
+    const auto mode = five_bar.working_mode(s.position);
     ASSERT_TRUE(mode.has_value());
-    if (std::abs(*five_bar.type1_measure(s.q, 0)) > 0.05 &&
-        std::abs(*five_bar.type1_measure(s.q, 1)) > 0.05) {
+    if (std::abs(*five_bar.type1_measure(s.position, 0)) > 0.05 &&
+        std::abs(*five_bar.type1_measure(s.position, 1)) > 0.05) {
       modes[static_cast<std::size_t>(*mode)] = true;
     }
-    restricted = restricted ||
-                 five_bar.interference(s.q).state == fivebar::kinematics::CellState::Restricted;
+    restricted = restricted || five_bar.interference(s.position).state ==
+                                   fivebar::kinematics::CellState::Restricted;
   }
   EXPECT_EQ(modes, (std::array<bool, 4>{true, true, true, true}));
   EXPECT_TRUE(restricted);
-  std::printf("table 26 move: %.3f s, %zu samples\n", move().duration(), move().samples.size());
+  std::printf("table 26 move: %.3f s, %zu samples\n", move().duration(), move().points.size());
   EXPECT_GT(move().duration(), 3.0);
   // Back at (0, 330) mm at the end.
-  const auto end = five_bar.direct(move().samples.back().q);
+  const auto end = five_bar.direct(move().points.back().position);
   EXPECT_LT((*end - Vec2(0.0, 0.330)).norm(), 1e-9);
 }
 

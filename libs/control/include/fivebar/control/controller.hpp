@@ -1,12 +1,16 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 
-#include "fivebar/control/trajectory.hpp"
 #include "fivebar/dynamics/dynamic_model.hpp"
 #include "fivebar/dynamics/friction.hpp"
+#include "fivebar/trajectory/motion.hpp"
 
 namespace fivebar::control {
+
+using kinematics::Joints;
+using Vec2 = Eigen::Vector2d;
 
 /// Diagonal PID gains, the same on both joints.
 struct Gains {
@@ -56,8 +60,10 @@ class ComputedTorque {
   /// Throws std::invalid_argument on bad options.
   ComputedTorque(dynamics::DynamicModel model, const ControllerOptions& options);
 
-  /// One period: desired setpoint, measured q and qd, period dt [s] (> 0) for the integral.
-  ControlOutput compute(const Setpoint& desired, const Joints& q, const Vec2& qd, double dt);
+  /// One period: desired state (jerk unused), measured q and qd, period dt [s] (> 0) for the
+  /// integral.
+  ControlOutput compute(const trajectory::JointState& desired, const Joints& q, const Vec2& qd,
+                        double dt);
   /// Clears the integral of the error.
   void reset() { integral_.setZero(); }
 

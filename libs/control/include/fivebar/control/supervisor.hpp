@@ -7,7 +7,7 @@
 
 #include "fivebar/control/controller.hpp"
 #include "fivebar/control/encoder.hpp"
-#include "fivebar/control/trajectory.hpp"
+#include "fivebar/trajectory/trajectory.hpp"
 
 namespace fivebar::control {
 
@@ -70,9 +70,9 @@ struct CheckResult {
 
 /// A trajectory that passed the checks, shifted by the multi-turn offset, ready to execute.
 struct PreparedTrajectory {
-  Trajectory trajectory;
-  bool loop = false;               ///< repeat until stop()
-  Vec2 offset = Vec2::Zero();      ///< 2 pi k added to every sample [rad]
+  fivebar::trajectory::Trajectory trajectory;  ///< times from 0 at the first point
+  bool loop = false;                           ///< repeat until stop()
+  Vec2 offset = Vec2::Zero();                  ///< 2 pi k added to every sample [rad]
   Vec2 loop_shift = Vec2::Zero();  ///< end - start, a multiple of 2 pi, added per repetition [rad]
 };
 
@@ -101,14 +101,15 @@ struct StepOutput {
   Fault fault = Fault::None;             ///< set in the Fault state
   StopCause stopping = StopCause::None;  ///< set while decelerating to rest
   Joints q = Joints::Zero();             ///< measured positions [rad], unwrapped
-  Vec2 qd = Vec2::Zero();         ///< estimated rates [rad/s]: backward difference, corrected
-                                  ///< by the setpoint's own difference lag while controlling
-  Setpoint desired;               ///< setpoint of this step (hold position; q when drives are off)
-  Vec2 error = Vec2::Zero();      ///< tracking error q_d - q [rad]
-  Vec2 max_error = Vec2::Zero();  ///< max |error| since the trajectory started [rad]
-  double progress = 0.0;          ///< trajectory time / duration, in [0, 1], while executing
-  std::int64_t repetitions = 0;   ///< completed passes in loop mode
-  std::int64_t saturations = 0;   ///< steps with a clamped torque since the trajectory started
+  Vec2 qd = Vec2::Zero();          ///< estimated rates [rad/s]: backward difference, corrected
+                                   ///< by the setpoint's own difference lag while controlling
+  trajectory::JointState desired;  ///< setpoint of this step (hold position; q when drives are
+                                   ///< off); jerk unused
+  Vec2 error = Vec2::Zero();       ///< tracking error q_d - q [rad]
+  Vec2 max_error = Vec2::Zero();   ///< max |error| since the trajectory started [rad]
+  double progress = 0.0;           ///< trajectory time / duration, in [0, 1], while executing
+  std::int64_t repetitions = 0;    ///< completed passes in loop mode
+  std::int64_t saturations = 0;    ///< steps with a clamped torque since the trajectory started
 };
 
 /// Safety supervisor and executor of one robot (thesis 5.2.3): checks trajectories before they
@@ -124,9 +125,10 @@ class Supervisor {
   Supervisor(dynamics::DynamicModel model, const ControllerOptions& controller,
              const SupervisorConfig& config, const std::array<EncoderConfig, 2>& encoders);
 
-  /// Checks `trajectory` against the limits and the path, with `current` the robot's position,
-  /// then adds the multi-turn offset; `out` is filled only when the result is ok.
-  CheckResult prepare(Trajectory trajectory, const Joints& current, bool loop,
+  /// Checks `candidate` against the limits and the path, with `current` the robot's position,
+  /// then adds the multi-turn offset and starts the times at 0; `out` is filled only when the
+  /// result is ok.
+  CheckResult prepare(trajectory::Trajectory candidate, const Joints& current, bool loop,
                       PreparedTrajectory& out) const;
 
   /// Starts a prepared trajectory at the next step (swapped with `prepared`). Refused unless
@@ -155,7 +157,7 @@ class Supervisor {
 
  private:
   /// Setpoint of the running trajectory at the current trajectory time, with stop scaling.
-  Setpoint trajectory_setpoint(double dt);
+  trajectory::JointState trajectory_setpoint(double dt);
   /// Cuts the drives with a fault.
   void trip(Fault fault);
   /// Holds `position` from now.

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -41,6 +42,16 @@ struct Trajectory {
 
   double duration() const { return points.empty() ? 0.0 : points.back().time; }
 };
+
+/// Position [rad] on the cubic Hermite curve of the positions and velocities of `a` and `b`, at
+/// fraction u in [0, 1] of the time from a to b.
+Joints hermite_position(const TrajectoryPoint& a, const TrajectoryPoint& b, double u);
+
+/// State at time t [s] (clamped to the first and last points): positions on the Hermite curve of
+/// the two points around t, velocity its derivative, acceleration linear between the points, jerk
+/// the slope of that line. `hint` is the segment used last (updated): a forward sweep costs O(1)
+/// per call. No allocation.
+JointState interpolate(const Trajectory& trajectory, double t, std::size_t& hint);
 
 /// Result of sampling: the trajectory, or the reason the dynamics are undefined somewhere.
 struct SampleResult {
