@@ -150,6 +150,21 @@ TEST(Supervisor, AppliesTheMultiTurnOffset) {
   EXPECT_LT((rig.plant.position() - (kAway + turns)).cwiseAbs().maxCoeff(), 1e-4);
 }
 
+TEST(Supervisor, StartsTheTimesAtZero) {
+  Rig rig;
+  Trajectory t = straight(kHome, kAway, kAcceleration, rig.model);
+  const double duration = t.duration();
+  for (auto& p : t.points) p.time += 2.5;
+  PreparedTrajectory prepared;
+  ASSERT_TRUE(rig.supervisor.prepare(t, kHome, false, prepared).ok());
+  EXPECT_EQ(prepared.trajectory.points.front().time, 0.0);
+  EXPECT_NEAR(prepared.trajectory.duration(), duration, 1e-12);
+  ASSERT_TRUE(rig.supervisor.execute(prepared, rig.plant.time()).ok());
+  const auto result = run(rig.plant, rig.supervisor, duration + 0.3);
+  EXPECT_EQ(result.last.state, SupervisorState::Holding);
+  EXPECT_EQ(result.last.desired.position, kAway);
+}
+
 TEST(Supervisor, RefusesWhileBusyOrWhenTheRobotMoved) {
   Rig rig;
   const Trajectory t = straight(kHome, kAway, kAcceleration, rig.model);
