@@ -4,7 +4,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/tools/setup.sh"
-"$root/tools/build.sh" -DFIVEBAR_BUILD_TESTS=OFF
+FIVEBAR_TARGETS="fivebar" "$root/tools/build.sh"
 fivebar="${FIVEBAR_BUILD_DIR:-$root/build}/bin/fivebar"
 "$fivebar" --version
 
