@@ -8,11 +8,12 @@ add_executable(fivebar
   fivebar/kinematics_commands.cpp
   fivebar/dynamics_command.cpp
   fivebar/workspace_commands.cpp
+  fivebar/workspace_pictures.cpp
   bench/bench_kinematics.cpp
   bench/bench_dynamics.cpp
   bench/bench_workspace.cpp
   bench/bench_dds.cpp)
 target_include_directories(fivebar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(fivebar PRIVATE
-  fivebar::kinematics fivebar::dynamics fivebar::workspace fivebar::planning fivebar::dds
+  fivebar::kinematics fivebar::dynamics fivebar::workspace fivebar::planning fivebar::plot fivebar::dds
   CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark fivebar::warnings)

@@ -1,4 +1,4 @@
-// `fivebar workspace [--export-map F] [--export-loci F] [--area]` and `fivebar path`.
+// `fivebar workspace [--export-map F] [--export-loci F] [--area] [--png F]` and `fivebar path`.
 #include "fivebar/workspace_commands.hpp"
 
 #include <cmath>
@@ -13,6 +13,7 @@
 #include "fivebar/commands.hpp"
 #include "fivebar/planning/planner.hpp"
 #include "fivebar/workspace/paving.hpp"
+#include "fivebar/workspace_pictures.hpp"
 
 namespace fivebar::cli {
 namespace {
@@ -115,9 +116,12 @@ void print_area(const workspace::AreaFigures& figures, const char* title) {
 }
 
 void run_workspace(const WorkspaceOptions& options) {
-  const bool summary = options.export_map.empty() && options.export_loci.empty() && !options.area;
-  const WorkspaceScene scene =
-      build_workspace_scene(options, {!options.export_loci.empty(), options.area});
+  const bool picture = !options.png.empty();
+  if (picture) check_output_path(options.png, "--png");
+  const bool summary =
+      options.export_map.empty() && options.export_loci.empty() && !options.area && !picture;
+  const WorkspaceScene scene = build_workspace_scene(
+      options, {!options.export_loci.empty() || picture, options.area || picture});
   const workspace::JointMap& map = scene.map;
   if (!options.export_map.empty()) {
     const nlohmann::json document{{"resolution", map.grid().resolution()},
@@ -135,6 +139,7 @@ void run_workspace(const WorkspaceOptions& options) {
                                             .dump() +
                                         "\n");
   }
+  if (picture) save_figure(workspace_figure(scene), options.png);
   if (options.area) {
     const auto report = workspace::workspace_area(scene.coverage);
     if (options.common.json) {
@@ -293,7 +298,7 @@ WorkspaceScene build_workspace_scene(const WorkspaceOptions& options, SceneParts
 void register_workspace_commands(CLI::App& app) {
   auto ws = std::make_shared<WorkspaceOptions>();
   CLI::App* command = app.add_subcommand(
-      "workspace", "joint-space map of the robot (with obstacles): summary, exports, areas");
+      "workspace", "joint-space map of the robot (with obstacles): summary, exports, areas, pictures");
   add_common_options(*command, ws->common);
   command->add_option("--resolution-deg", ws->resolution_deg, "map resolution [deg]")
       ->capture_default_str();
@@ -301,6 +306,8 @@ void register_workspace_commands(CLI::App& app) {
   command->add_option("--export-map", ws->export_map, "write the map as JSON to this file");
   command->add_option("--export-loci", ws->export_loci,
                       "write the singularity loci (joint and Cartesian polylines) as JSON");
+  command->add_option("--png", ws->png,
+                      "draw the joint-space map and the Cartesian workspace per mode to this PNG");
   command->add_flag("--area", ws->area, "Cartesian workspace area per working mode and in total");
   command->add_option("--area-step-mm", ws->area_step_mm, "Cartesian sampling step for --area [mm]")
       ->capture_default_str();

@@ -11,14 +11,14 @@
 
 namespace fivebar::cli {
 
-/// Options of `fivebar workspace`. A picture option (`--png FILE`) belongs here too: register it
-/// in register_workspace_commands and draw build_workspace_scene(options) in run_workspace.
+/// Options of `fivebar workspace`.
 struct WorkspaceOptions {
   CommonOptions common;
   double resolution_deg = 1.0;  ///< joint-space map resolution [deg]
   std::string obstacles;        ///< obstacle YAML file, empty for none
   std::string export_map;       ///< write the map JSON here
   std::string export_loci;      ///< write the singularity loci JSON here
+  std::string png;              ///< draw the workspace picture (workspace_figure) here
   bool area = false;            ///< print the Cartesian workspace areas
   double area_step_mm = 1.0;    ///< Cartesian sampling step for areas [mm]
   unsigned threads = 0;         ///< 0: one per core

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 #include <memory>
 
@@ -51,6 +53,17 @@ Axes& Axes::equal_aspect(bool on) {
   return *this;
 }
 
+Axes& Axes::ticks(std::vector<double> x_ticks, std::vector<double> y_ticks) {
+  x_ticks_ = std::move(x_ticks);
+  y_ticks_ = std::move(y_ticks);
+  return *this;
+}
+
+Axes& Axes::legend_outside(bool on) {
+  legend_outside_ = on;
+  return *this;
+}
+
 Axes& Axes::raster(Raster image) {
   if (image.cells.size() != image.rows * image.columns) {
     throw PlotError("raster has " + std::to_string(image.cells.size()) + " cells, expected " +
@@ -62,13 +75,15 @@ Axes& Axes::raster(Raster image) {
 
 Axes& Axes::polyline(std::vector<Point> points, Color color, double width_px, bool dashed,
                      std::string label) {
-  if (!label.empty()) legend_.push_back({std::move(label), color});
+  if (!label.empty()) {
+    legend_.push_back({std::move(label), color, dashed ? Swatch::DashedLine : Swatch::Line});
+  }
   lines_.push_back({std::move(points), color, width_px, dashed});
   return *this;
 }
 
 Axes& Axes::markers(std::vector<Point> points, Color color, double radius_px, std::string label) {
-  if (!label.empty()) legend_.push_back({std::move(label), color});
+  if (!label.empty()) legend_.push_back({std::move(label), color, Swatch::Marker});
   markers_.push_back({std::move(points), color, radius_px});
   return *this;
 }
@@ -84,7 +99,7 @@ Axes& Axes::text(Point at, std::string label, Color color) {
 }
 
 Axes& Axes::legend_entry(std::string label, Color color) {
-  legend_.push_back({std::move(label), color});
+  legend_.push_back({std::move(label), color, Swatch::Box});
   return *this;
 }
 
@@ -174,14 +189,129 @@ void draw_text(cairo_t* cr, double x, double y, const std::string& text, double 
   cairo_restore(cr);
 }
 
+void set_dash(cairo_t* cr, bool dashed) {
+  const double dash = 4.0;
+  cairo_set_dash(cr, &dash, dashed ? 1 : 0, 0.0);
+}
+
+/// Paints a raster as one image: sharp cells when they are larger than a pixel, smoothed when
+/// smaller (fine Cartesian grids).
+void draw_raster(cairo_t* cr, const Frame& frame, const Raster& image) {
+  const int columns = static_cast<int>(image.columns);
+  const int rows = static_cast<int>(image.rows);
+  std::unique_ptr<cairo_surface_t, SurfaceDeleter> surface(
+      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, columns, rows));
+  if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS) {
+    throw PlotError("raster too large: " + std::to_string(columns) + " x " + std::to_string(rows));
+  }
+  unsigned char* data = cairo_image_surface_get_data(surface.get());
+  const int stride = cairo_image_surface_get_stride(surface.get());
+  const auto channel = [](double value, double alpha) {
+    return static_cast<std::uint32_t>(std::lround(std::clamp(value, 0.0, 1.0) * alpha * 255.0));
+  };
+  for (int row = 0; row < rows; ++row) {
+    // Image rows run downwards, raster rows upwards; channels are premultiplied by alpha.
+    auto* line = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(rows - 1 - row) * stride);
+    for (int column = 0; column < columns; ++column) {
+      const Color& c = image.cells[static_cast<std::size_t>(row) * image.columns + static_cast<std::size_t>(column)];
+      const double a = std::clamp(c.a, 0.0, 1.0);
+      line[column] = channel(1.0, a) << 24 | channel(c.r, a) << 16 | channel(c.g, a) << 8 | channel(c.b, a);
+    }
+  }
+  cairo_surface_mark_dirty(surface.get());
+  const double x0 = frame.px(image.x.min);
+  const double y0 = frame.py(image.y.max);
+  const double sx = (frame.px(image.x.max) - x0) / columns;
+  const double sy = (frame.py(image.y.min) - y0) / rows;
+  cairo_save(cr);
+  cairo_translate(cr, x0, y0);
+  cairo_scale(cr, sx, sy);
+  cairo_set_source_surface(cr, surface.get(), 0.0, 0.0);
+  cairo_pattern_t* pattern = cairo_get_source(cr);
+  cairo_pattern_set_filter(pattern, sx >= 1.0 && sy >= 1.0 ? CAIRO_FILTER_NEAREST : CAIRO_FILTER_GOOD);
+  cairo_pattern_set_extend(pattern, CAIRO_EXTEND_PAD);
+  cairo_rectangle(cr, 0.0, 0.0, columns, rows);
+  cairo_fill(cr);
+  cairo_restore(cr);
+}
+
+void draw_swatch(cairo_t* cr, const Axes::LegendEntry& entry, double left, double top) {
+  set_color(cr, entry.color);
+  switch (entry.swatch) {
+    case Axes::Swatch::Box:
+      cairo_rectangle(cr, left, top, 14.0, 10.0);
+      cairo_fill_preserve(cr);
+      set_color(cr, palette::kGrey);
+      cairo_set_line_width(cr, 0.5);
+      cairo_stroke(cr);
+      break;
+    case Axes::Swatch::Line:
+    case Axes::Swatch::DashedLine:
+      cairo_set_line_width(cr, 2.0);
+      set_dash(cr, entry.swatch == Axes::Swatch::DashedLine);
+      cairo_move_to(cr, left, top + 5.0);
+      cairo_line_to(cr, left + 14.0, top + 5.0);
+      cairo_stroke(cr);
+      set_dash(cr, false);
+      break;
+    case Axes::Swatch::Marker:
+      cairo_arc(cr, left + 7.0, top + 5.0, 3.5, 0.0, 2.0 * M_PI);
+      cairo_fill(cr);
+      break;
+  }
+}
+
+constexpr double kLegendFont = 10.0;
+constexpr double kLegendRow = 15.0;
+constexpr double kLegendSwatch = 18.0;  ///< swatch width and the gap after it [px]
+
+double legend_width(cairo_t* cr, const Axes& axes) {
+  double width = 0.0;
+  cairo_set_font_size(cr, kLegendFont);
+  for (const auto& entry : axes.legend()) {
+    cairo_text_extents_t extents;
+    cairo_text_extents(cr, entry.label.c_str(), &extents);
+    width = std::max(width, extents.x_advance);
+  }
+  return axes.legend().empty() ? 0.0 : width + kLegendSwatch + 8.0;
+}
+
+/// Legend entries stacked from (left, top), on a white box.
+void draw_legend(cairo_t* cr, const Axes& axes, double left, double top, double width) {
+  if (axes.legend().empty()) return;
+  set_color(cr, palette::kWhite);
+  cairo_rectangle(cr, left - 4.0, top - 4.0, width, kLegendRow * static_cast<double>(axes.legend().size()) + 4.0);
+  cairo_fill(cr);
+  double y = top;
+  for (const auto& entry : axes.legend()) {
+    draw_swatch(cr, entry, left, y);
+    set_color(cr, palette::kBlack);
+    draw_text(cr, left + kLegendSwatch, y + 5.0, entry.label, kLegendFont, 0.0, 0.5);
+    y += kLegendRow;
+  }
+}
+
+/// The given ticks inside the range, or round ones.
+std::vector<double> visible_ticks(const std::vector<double>& given, Range range) {
+  if (given.empty()) return nice_ticks(range);
+  std::vector<double> ticks;
+  const double slack = (range.max - range.min) * 1e-9;
+  std::copy_if(given.begin(), given.end(), std::back_inserter(ticks), [&](double tick) {
+    return tick >= range.min - slack && tick <= range.max + slack;
+  });
+  return ticks;
+}
+
 void draw_panel(cairo_t* cr, const Axes& axes, double left, double top, double width,
                 double height) {
   constexpr double kMarginLeft = 62.0;
   constexpr double kMarginRight = 16.0;
   constexpr double kMarginTop = 28.0;
   constexpr double kMarginBottom = 46.0;
+  const double legend_w = legend_width(cr, axes);
+  const double outside_w = axes.is_legend_outside() && legend_w > 0.0 ? legend_w + 10.0 : 0.0;
   auto [x_range, y_range] = axes.visible_ranges();
-  Frame frame{left + kMarginLeft, top + kMarginTop, width - kMarginLeft - kMarginRight,
+  Frame frame{left + kMarginLeft, top + kMarginTop, width - kMarginLeft - kMarginRight - outside_w,
               height - kMarginTop - kMarginBottom, x_range, y_range};
   if (frame.width <= 10.0 || frame.height <= 10.0) throw PlotError("panel too small to draw");
   if (axes.is_equal_aspect()) {
@@ -195,22 +325,17 @@ void draw_panel(cairo_t* cr, const Axes& axes, double left, double top, double w
     frame.width = w;
     frame.height = h;
   }
+  // Whole pixels: crisp frame lines and raster edges.
+  frame.left = std::round(frame.left);
+  frame.top = std::round(frame.top);
+  frame.width = std::round(frame.width);
+  frame.height = std::round(frame.height);
 
   cairo_save(cr);
   cairo_rectangle(cr, frame.left, frame.top, frame.width, frame.height);
   cairo_clip(cr);
   for (const auto& image : axes.rasters()) {
-    const double cell_w = (frame.px(image.x.max) - frame.px(image.x.min)) / static_cast<double>(image.columns);
-    const double cell_h = (frame.py(image.y.min) - frame.py(image.y.max)) / static_cast<double>(image.rows);
-    for (std::size_t row = 0; row < image.rows; ++row) {
-      for (std::size_t column = 0; column < image.columns; ++column) {
-        set_color(cr, image.cells[row * image.columns + column]);
-        // Overlap by a fraction of a pixel so no seams show between cells.
-        cairo_rectangle(cr, frame.px(image.x.min) + static_cast<double>(column) * cell_w,
-                        frame.py(image.y.min) - static_cast<double>(row + 1) * cell_h, cell_w + 0.5, cell_h + 0.5);
-        cairo_fill(cr);
-      }
-    }
+    if (!image.cells.empty()) draw_raster(cr, frame, image);
   }
   for (const auto& shape : axes.polygons()) {
     if (shape.points.empty()) continue;
@@ -226,8 +351,7 @@ void draw_panel(cairo_t* cr, const Axes& axes, double left, double top, double w
   for (const auto& line : axes.lines()) {
     set_color(cr, line.color);
     cairo_set_line_width(cr, line.width_px);
-    const double dash = 4.0;
-    cairo_set_dash(cr, &dash, line.dashed ? 1 : 0, 0.0);
+    set_dash(cr, line.dashed);
     bool pen_down = false;
     for (const auto& p : line.points) {
       // A NaN point lifts the pen: one polyline can hold several curves.
@@ -243,7 +367,7 @@ void draw_panel(cairo_t* cr, const Axes& axes, double left, double top, double w
       }
     }
     cairo_stroke(cr);
-    cairo_set_dash(cr, nullptr, 0, 0.0);
+    set_dash(cr, false);
   }
   for (const auto& set : axes.marker_sets()) {
     set_color(cr, set.color);
@@ -260,45 +384,38 @@ void draw_panel(cairo_t* cr, const Axes& axes, double left, double top, double w
   cairo_restore(cr);
 
   // Frame, ticks and labels.
+  // One pixel wide, just outside the plot area.
   set_color(cr, palette::kBlack);
   cairo_set_line_width(cr, 1.0);
-  cairo_rectangle(cr, frame.left, frame.top, frame.width, frame.height);
+  cairo_rectangle(cr, frame.left - 0.5, frame.top - 0.5, frame.width + 1.0, frame.height + 1.0);
   cairo_stroke(cr);
-  for (const double tick : nice_ticks(frame.x)) {
+  for (const double tick : visible_ticks(axes.x_ticks(), frame.x)) {
     const double x = frame.px(tick);
     cairo_move_to(cr, x, frame.top + frame.height);
     cairo_line_to(cr, x, frame.top + frame.height + 4.0);
     cairo_stroke(cr);
     draw_text(cr, x, frame.top + frame.height + 7.0, tick_label(tick), 10.0, 0.5, 0.0);
   }
-  for (const double tick : nice_ticks(frame.y)) {
+  for (const double tick : visible_ticks(axes.y_ticks(), frame.y)) {
     const double y = frame.py(tick);
     cairo_move_to(cr, frame.left - 4.0, y);
     cairo_line_to(cr, frame.left, y);
     cairo_stroke(cr);
     draw_text(cr, frame.left - 7.0, y, tick_label(tick), 10.0, 1.0, 0.5);
   }
-  draw_text(cr, frame.left + frame.width / 2.0, top + height - 6.0, axes.x_label(), 12.0, 0.5, 1.0);
-  draw_text(cr, left + 6.0, frame.top + frame.height / 2.0, axes.y_label(), 12.0, 0.5, 0.0,
-            -M_PI / 2.0);
-  draw_text(cr, frame.left + frame.width / 2.0, top + 6.0, axes.title_text(), 13.0, 0.5, 0.0);
+  // Labels and title follow the frame, which equal_aspect may have shrunk.
+  draw_text(cr, frame.left + frame.width / 2.0, frame.top + frame.height + kMarginBottom - 6.0,
+            axes.x_label(), 12.0, 0.5, 1.0);
+  draw_text(cr, frame.left - kMarginLeft + 6.0, frame.top + frame.height / 2.0, axes.y_label(), 12.0,
+            0.5, 0.0, -M_PI / 2.0);
+  draw_text(cr, frame.left + frame.width / 2.0, frame.top - kMarginTop + 6.0, axes.title_text(), 13.0,
+            0.5, 0.0);
 
-  // Legend, top right inside the frame.
-  double legend_y = frame.top + 8.0;
-  for (const auto& entry : axes.legend()) {
-    set_color(cr, palette::kWhite);
-    cairo_set_font_size(cr, 10.0);
-    cairo_text_extents_t extents;
-    cairo_text_extents(cr, entry.label.c_str(), &extents);
-    const double box_left = frame.left + frame.width - extents.width - 30.0;
-    cairo_rectangle(cr, box_left - 2.0, legend_y - 2.0, extents.width + 26.0, 14.0);
-    cairo_fill(cr);
-    set_color(cr, entry.color);
-    cairo_rectangle(cr, box_left, legend_y, 14.0, 10.0);
-    cairo_fill(cr);
-    set_color(cr, palette::kBlack);
-    draw_text(cr, box_left + 18.0, legend_y + 5.0, entry.label, 10.0, 0.0, 0.5);
-    legend_y += 15.0;
+  if (axes.is_legend_outside()) {
+    draw_legend(cr, axes, frame.left + frame.width + 14.0, frame.top + 4.0, legend_w);
+  } else {
+    // Top right inside the frame.
+    draw_legend(cr, axes, frame.left + frame.width - legend_w, frame.top + 8.0, legend_w);
   }
 }
 
@@ -310,13 +427,37 @@ Figure::Figure(int width_px, int height_px, int rows, int columns)
     throw PlotError("figure size and grid must be positive");
   }
   panels_.resize(static_cast<std::size_t>(rows * columns));
+  spans_.assign(panels_.size(), {1, 1});
 }
 
-Axes& Figure::panel(int row, int column) {
-  if (row < 0 || row >= rows_ || column < 0 || column >= columns_) {
-    throw PlotError("no panel (" + std::to_string(row) + ", " + std::to_string(column) + ")");
+Axes& Figure::panel(int row, int column) { return panel(row, column, 1, 1); }
+
+Axes& Figure::panel(int row, int column, int row_span, int column_span) {
+  const std::string name = "panel (" + std::to_string(row) + ", " + std::to_string(column) + ")";
+  if (row < 0 || row >= rows_ || column < 0 || column >= columns_) throw PlotError("no " + name);
+  if (row_span < 1 || column_span < 1 || row + row_span > rows_ || column + column_span > columns_) {
+    throw PlotError(name + " cannot span " + std::to_string(row_span) + " x " +
+                    std::to_string(column_span) + " cells of a " + std::to_string(rows_) + " x " +
+                    std::to_string(columns_) + " grid");
   }
-  return panels_[static_cast<std::size_t>(row * columns_ + column)];
+  const auto slot = [this](int r, int c) { return static_cast<std::size_t>(r * columns_ + c); };
+  const std::array<int, 2> span{row_span, column_span};
+  auto& own = spans_[slot(row, column)];
+  if (own == span) return panels_[slot(row, column)];
+  if (own == std::array<int, 2>{0, 0}) throw PlotError(name + " is covered by another panel");
+  if (own != std::array<int, 2>{1, 1}) throw PlotError(name + " already spans other cells");
+  for (int r = row; r < row + row_span; ++r) {
+    for (int c = column; c < column + column_span; ++c) {
+      if (spans_[slot(r, c)] != std::array<int, 2>{1, 1}) {
+        throw PlotError(name + " would overlap the span of another panel");
+      }
+    }
+  }
+  for (int r = row; r < row + row_span; ++r) {
+    for (int c = column; c < column + column_span; ++c) spans_[slot(r, c)] = {0, 0};
+  }
+  own = span;
+  return panels_[slot(row, column)];
 }
 
 Figure& Figure::title(std::string text) {
@@ -341,8 +482,11 @@ void Figure::save_png(const std::filesystem::path& path) const {
   const double panel_h = (height_px_ - title_height) / rows_;
   for (int row = 0; row < rows_; ++row) {
     for (int column = 0; column < columns_; ++column) {
-      draw_panel(cr, panels_[static_cast<std::size_t>(row * columns_ + column)], column * panel_w,
-                 title_height + row * panel_h, panel_w, panel_h);
+      const auto slot = static_cast<std::size_t>(row * columns_ + column);
+      const auto [row_span, column_span] = spans_[slot];
+      if (row_span == 0) continue;
+      draw_panel(cr, panels_[slot], column * panel_w, title_height + row * panel_h,
+                 column_span * panel_w, row_span * panel_h);
     }
   }
   if (cairo_status(cr) != CAIRO_STATUS_SUCCESS) {
