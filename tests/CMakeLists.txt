@@ -80,3 +80,10 @@ fivebar_add_test(test_dds
           unit/dds/test_heartbeat.cpp
   LIBS fivebar::dds)
 target_compile_definitions(test_dds PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+fivebar_add_test(test_cli_workspace_png
+  SOURCES integration/cli/test_cli_workspace_png.cpp
+  LIBS fivebar::kinematics fivebar::plot PkgConfig::CAIRO)
+target_compile_definitions(test_cli_workspace_png PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>"
+                           FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(test_cli_workspace_png fivebar)

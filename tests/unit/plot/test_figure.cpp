@@ -4,27 +4,13 @@
 #include <cmath>
 #include <filesystem>
 
+#include "../../support/png_image.hpp"
 #include "fivebar/plot/figure.hpp"
 
 namespace fivebar::plot {
 namespace {
 
-struct Png {
-  cairo_surface_t* surface;
-  explicit Png(const std::filesystem::path& path)
-      : surface(cairo_image_surface_create_from_png(path.c_str())) {}
-  ~Png() { cairo_surface_destroy(surface); }
-  bool ok() const { return cairo_surface_status(surface) == CAIRO_STATUS_SUCCESS; }
-  int width() const { return cairo_image_surface_get_width(surface); }
-  int height() const { return cairo_image_surface_get_height(surface); }
-  /// 0xAARRGGBB at a pixel.
-  uint32_t pixel(int x, int y) const {
-    cairo_surface_flush(surface);
-    const auto* data = cairo_image_surface_get_data(surface);
-    const int stride = cairo_image_surface_get_stride(surface);
-    return *reinterpret_cast<const uint32_t*>(data + y * stride + x * 4);
-  }
-};
+using Png = test::PngImage;
 
 TEST(Figure, WritesARasterWithItsColours) {
   const auto path = std::filesystem::temp_directory_path() / "fivebar_test_figure.png";
@@ -56,6 +42,28 @@ TEST(Figure, PanelsLinesAndUnwritablePath) {
   EXPECT_THROW(Figure(0, 10), PlotError);
   Raster wrong{3, 3, {0, 1}, {0, 1}, {palette::kRed}};
   EXPECT_THROW(figure.panel(0, 0).raster(wrong), PlotError);
+}
+
+TEST(Figure, SpannedPanelsCoverTheirCellsAndFramesSitOutsideThePlotArea) {
+  const auto path = std::filesystem::temp_directory_path() / "fivebar_test_figure_spans.png";
+  Figure figure(400, 300, 2, 2);
+  figure.panel(0, 0, 2, 1).raster({1, 1, {0.0, 1.0}, {0.0, 1.0}, {palette::kRed}});
+  figure.panel(0, 1, 2, 1).raster({1, 1, {0.0, 1.0}, {0.0, 1.0}, {palette::kBlue}});
+  EXPECT_NO_THROW(figure.panel(0, 0, 2, 1));             // the same span again
+  EXPECT_THROW(figure.panel(1, 0), PlotError);           // covered by (0, 0)
+  EXPECT_THROW(figure.panel(0, 0, 1, 2), PlotError);     // already spans other cells
+  EXPECT_THROW(figure.panel(0, 1, 3, 1), PlotError);     // beyond the grid
+  EXPECT_THROW(figure.panel(0, 0, 0, 1), PlotError);
+  figure.save_png(path);
+  const Png png(path);
+  ASSERT_TRUE(png.ok());
+  // Each panel is 200 x 300 px; its plot area spans x in [62, 184), y in [28, 254).
+  EXPECT_EQ(png.pixel(100, 150), 0xffd62629u);  // kRed over the whole height
+  EXPECT_EQ(png.pixel(300, 150), 0xff1f78b5u);  // kBlue
+  EXPECT_EQ(png.pixel(61, 150), 0xff000000u);   // the frame, one whole pixel left of the area
+  EXPECT_EQ(png.pixel(62, 150), 0xffd62629u);
+  EXPECT_EQ(png.pixel(100, 27), 0xff000000u);
+  std::filesystem::remove(path);
 }
 
 TEST(NiceTicks, RoundStepsCoveringTheRange) {
