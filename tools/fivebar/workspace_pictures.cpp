@@ -113,6 +113,15 @@ std::array<plot::Range, 2> cartesian_extent(const WorkspaceScene& scene) {
           plot::Range{low.y() - margin.y(), high.y() + margin.y()}};
 }
 
+/// Multiples of `step` inside `range`.
+std::vector<double> ticks_every(plot::Range range, double step) {
+  std::vector<double> ticks;
+  for (double tick = std::ceil(range.min / step) * step; tick <= range.max; tick += step) {
+    ticks.push_back(tick);
+  }
+  return ticks;
+}
+
 /// Which cells of the map are in each colour, for a legend that lists only what is drawn.
 struct MapCensus {
   std::array<bool, 4> free{};
@@ -251,7 +260,10 @@ plot::Figure workspace_figure(const WorkspaceScene& scene) {
   }
   figure.title(text);
   draw_joint_map(figure.panel(0, 0, 5, 2), scene);
-  draw_cartesian_workspace(figure.panel(0, 2, 5, 2), scene, std::nullopt);
+  plot::Axes& total = figure.panel(0, 2, 5, 2);
+  draw_cartesian_workspace(total, scene, std::nullopt);
+  const auto [x_range, y_range] = cartesian_extent(scene);
+  total.ticks(ticks_every(x_range, 100.0), ticks_every(y_range, 100.0));  // mm
   for (const WorkingMode mode : model::kAllWorkingModes) {
     draw_cartesian_workspace(figure.panel(5, static_cast<int>(mode), 3, 1), scene, mode);
   }

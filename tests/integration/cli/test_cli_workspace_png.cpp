@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <unistd.h>
@@ -50,28 +51,29 @@ struct MapArea {
   int left = 0, top = 0, width = 0, height = 0;
 
   static std::optional<MapArea> find(const PngImage& png) {
-    constexpr int kRun = 300;
     const int right = std::min(png.width(), 900);
     const int bottom = std::min(png.height(), 790);
     const auto black = [&](int x, int y) { return png.pixel(x, y) == 0xff000000u; };
-    std::optional<int> first_column, last_column, first_row, last_row;
-    for (int x = 0; x < right; ++x) {
+    const auto columns = edges(right, bottom, [&](int x, int y) { return black(x, y); });
+    const auto rows = edges(bottom, right, [&](int y, int x) { return black(x, y); });
+    if (!columns || !rows) return std::nullopt;
+    return MapArea{(*columns)[0] + 1, (*rows)[0] + 1, (*columns)[1] - (*columns)[0] - 1,
+                   (*rows)[1] - (*rows)[0] - 1};
+  }
+
+  /// First and last of `lines` lines of `length` pixels that hold a black run of 300 pixels.
+  template <typename Black>
+  static std::optional<std::array<int, 2>> edges(int lines, int length, Black black) {
+    constexpr int kRun = 300;
+    std::optional<std::array<int, 2>> found;
+    for (int i = 0; i < lines; ++i) {
       int run = 0;
-      for (int y = 0; y < bottom && run < kRun; ++y) run = black(x, y) ? run + 1 : 0;
+      for (int j = 0; j < length && run < kRun; ++j) run = black(i, j) ? run + 1 : 0;
       if (run < kRun) continue;
-      if (!first_column) first_column = x;
-      last_column = x;
+      if (!found) found = std::array<int, 2>{i, i};
+      (*found)[1] = i;
     }
-    for (int y = 0; y < bottom; ++y) {
-      int run = 0;
-      for (int x = 0; x < right && run < kRun; ++x) run = black(x, y) ? run + 1 : 0;
-      if (run < kRun) continue;
-      if (!first_row) first_row = y;
-      last_row = y;
-    }
-    if (!first_column || !first_row) return std::nullopt;
-    return MapArea{*first_column + 1, *first_row + 1, *last_column - *first_column - 1,
-                   *last_row - *first_row - 1};
+    return found;
   }
 
   /// Pixel of (q1, q3) [deg] on the principal turn.
@@ -100,34 +102,45 @@ bool uniform_around(const FiveBar& five_bar, double q1, double q3, CellState sta
 class WorkspacePng : public ::testing::Test {
  protected:
   void TearDown() override { std::filesystem::remove(file_); }
+
+  /// Runs `fivebar workspace --png` with these options; reads the PNG back and finds the map.
+  void draw(const std::string& options) {
+    const auto result = run_command(cli("workspace --quiet " + options + " --png " + file_.string()));
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+    png_ = std::make_unique<PngImage>(file_);
+    ASSERT_TRUE(png_->ok());
+    EXPECT_EQ(png_->width(), kWidth);
+    EXPECT_EQ(png_->height(), kHeight);
+    const auto area = MapArea::find(*png_);
+    ASSERT_TRUE(area);
+    EXPECT_NEAR(area->width, area->height, 2);  // equal aspect
+    EXPECT_GT(area->width, 600);
+    area_ = *area;
+  }
+  /// Pixel of (q1, q3) [deg] in the map.
+  std::uint32_t at(double q1, double q3) const { return area_.at(*png_, q1, q3); }
+
   const std::filesystem::path file_ = temp_file("workspace.png");
+  std::unique_ptr<PngImage> png_;
+  MapArea area_;
 };
 
 TEST_F(WorkspacePng, DextarMapShowsEachVerdictInItsColour) {
-  const auto result = run_command(cli("workspace --quiet --png " + file_.string()));
-  ASSERT_EQ(result.exit_code, 0) << result.err;
-  const PngImage png(file_);
-  ASSERT_TRUE(png.ok());
-  EXPECT_EQ(png.width(), kWidth);
-  EXPECT_EQ(png.height(), kHeight);
-  const auto area = MapArea::find(png);
-  ASSERT_TRUE(area);
-  EXPECT_NEAR(area->width, area->height, 2);  // equal aspect
-  EXPECT_GT(area->width, 600);
+  ASSERT_NO_FATAL_FAILURE(draw(""));
 
   const FiveBar five_bar(fivebar::model::dextar());
   // DESIGN.md §2: C = (0, 0.330) m in mode -+ is (106.378, 73.622) deg, free.
   ASSERT_TRUE(uniform_around(five_bar, 106.378, 73.622, CellState::Free, std::nullopt,
                              WorkingMode::MinusPlus));
-  EXPECT_EQ(area->at(png, 106.378, 73.622), argb(palette::kWorkingModes[1]));
+  EXPECT_EQ(at(106.378, 73.622), argb(palette::kWorkingModes[1]));
   // Proximal links crossing each other above the base: blocked by interference, black.
   ASSERT_TRUE(uniform_around(five_bar, 0.0, 160.0, CellState::Blocked, std::nullopt, std::nullopt));
   ASSERT_NE(five_bar.interference({0.0, 160.0 * kDeg}).reason, Reason::Disassembled);
-  EXPECT_EQ(area->at(png, 0.0, 160.0), argb(palette::kInterference));
+  EXPECT_EQ(at(0.0, 160.0), argb(palette::kInterference));
   // Elbows too far apart for the distal links: the chain cannot close.
   ASSERT_TRUE(uniform_around(five_bar, -150.0, 0.0, CellState::Blocked, Reason::Disassembled,
                              std::nullopt));
-  EXPECT_EQ(area->at(png, -150.0, 0.0), argb(palette::kDisassembled));
+  EXPECT_EQ(at(-150.0, 0.0), argb(palette::kDisassembled));
   // Some restricted patch wide enough to sample: a lighter tint of its mode's colour.
   bool restricted_seen = false;
   for (double q1 = -170.0; q1 < 170.0 && !restricted_seen; q1 += 2.0) {
@@ -138,7 +151,7 @@ TEST_F(WorkspacePng, DextarMapShowsEachVerdictInItsColour) {
       }
       restricted_seen = true;
       const Color free = palette::kWorkingModes[static_cast<std::size_t>(*mode)];
-      EXPECT_EQ(area->at(png, q1, q3), argb(palette::lighten(free, palette::kRestrictedTint)))
+      EXPECT_EQ(at(q1, q3), argb(palette::lighten(free, palette::kRestrictedTint)))
           << q1 << ", " << q3;
     }
   }
@@ -146,35 +159,23 @@ TEST_F(WorkspacePng, DextarMapShowsEachVerdictInItsColour) {
 }
 
 TEST_F(WorkspacePng, ObstaclesHaveTheirOwnColourInTheMap) {
-  const auto result =
-      run_command(cli("workspace --quiet --obstacles " + kMove4 + " --png " + file_.string()));
-  ASSERT_EQ(result.exit_code, 0) << result.err;
-  const PngImage png(file_);
-  ASSERT_TRUE(png.ok());
-  const auto area = MapArea::find(png);
-  ASSERT_TRUE(area);
+  ASSERT_NO_FATAL_FAILURE(draw("--obstacles " + kMove4));
   // The tool at the centre of the "post" (0, 0.300) m, 35 mm inside the blocked disc, in mode -+.
   const FiveBar five_bar(fivebar::model::dextar());
   const auto q = five_bar.inverse({0.0, 0.300}, WorkingMode::MinusPlus);
   ASSERT_TRUE(q);
-  EXPECT_EQ(area->at(png, (*q)[0] / kDeg, (*q)[1] / kDeg), argb(palette::kObstacle));
+  EXPECT_EQ(at((*q)[0] / kDeg, (*q)[1] / kDeg), argb(palette::kObstacle));
   // (0.25, 0.10) m is over 200 mm from every obstacle: still the free -+ colour.
   const auto clear = five_bar.inverse({0.25, 0.10}, WorkingMode::MinusPlus);
   ASSERT_TRUE(clear);
   const double q1 = (*clear)[0] / kDeg;
   const double q3 = (*clear)[1] / kDeg;
   ASSERT_TRUE(uniform_around(five_bar, q1, q3, CellState::Free, std::nullopt, WorkingMode::MinusPlus));
-  EXPECT_EQ(area->at(png, q1, q3), argb(palette::kWorkingModes[1]));
+  EXPECT_EQ(at(q1, q3), argb(palette::kWorkingModes[1]));
 }
 
 TEST_F(WorkspacePng, Rp5ahShowsTheModesItDoesNotAllow) {
-  const auto result = run_command(cli("workspace --quiet --robot rp5ah --png " + file_.string()));
-  ASSERT_EQ(result.exit_code, 0) << result.err;
-  const PngImage png(file_);
-  ASSERT_TRUE(png.ok());
-  EXPECT_EQ(png.width(), kWidth);
-  const auto area = MapArea::find(png);
-  ASSERT_TRUE(area);
+  ASSERT_NO_FATAL_FAILURE(draw("--robot rp5ah"));
   const FiveBar five_bar(fivebar::model::rp5ah());
   int checked = 0;
   for (double q1 = -170.0; q1 < 170.0; q1 += 10.0) {
@@ -184,7 +185,7 @@ TEST_F(WorkspacePng, Rp5ahShowsTheModesItDoesNotAllow) {
       if (!mode || !uniform_around(five_bar, q1, q3, CellState::Free, std::nullopt, mode)) continue;
       const Color expected = *mode == WorkingMode::MinusPlus ? palette::kWorkingModes[1]
                                                              : palette::kModeNotAllowed;
-      EXPECT_EQ(area->at(png, q1, q3), argb(expected)) << q1 << ", " << q3;
+      EXPECT_EQ(at(q1, q3), argb(expected)) << q1 << ", " << q3;
       ++checked;
     }
   }
