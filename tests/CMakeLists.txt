@@ -84,6 +84,5 @@ target_compile_definitions(test_dds PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_D
 fivebar_add_test(test_cli_workspace_png
   SOURCES integration/cli/test_cli_workspace_png.cpp
   LIBS fivebar::kinematics fivebar::plot PkgConfig::CAIRO)
-target_compile_definitions(test_cli_workspace_png PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>"
-                           FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(test_cli_workspace_png PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>")
 add_dependencies(test_cli_workspace_png fivebar)

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -30,7 +31,6 @@ namespace palette = fivebar::plot::palette;
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr int kWidth = 1800;   // kWorkspaceFigureWidth
 constexpr int kHeight = 1260;  // kWorkspaceFigureHeight
-const std::string kMove4 = std::string(FIVEBAR_SOURCE_DIR) + "/deploy/obstacles/move4.yaml";
 
 std::string cli(const std::string& arguments) { return std::string(FIVEBAR_CLI) + " " + arguments; }
 
@@ -159,13 +159,22 @@ TEST_F(WorkspacePng, DextarMapShowsEachVerdictInItsColour) {
 }
 
 TEST_F(WorkspacePng, ObstaclesHaveTheirOwnColourInTheMap) {
-  ASSERT_NO_FATAL_FAILURE(draw("--obstacles " + kMove4));
-  // The tool at the centre of the "post" (0, 0.300) m, 35 mm inside the blocked disc, in mode -+.
+  // Our own post, so the test does not follow edits of deploy/obstacles/move4.yaml.
+  const auto obstacles = temp_file("post.yaml");
+  {
+    std::ofstream file(obstacles);
+    file << "tool_radius: 0.010\nobstacles:\n  - name: post\n"
+            "    circle: {centre: [0.0, 0.300], radius: 0.025}\n";
+  }
+  draw("--obstacles " + obstacles.string());
+  std::filesystem::remove(obstacles);
+  ASSERT_FALSE(HasFatalFailure());
+  // The tool at the centre of the post, 35 mm inside the blocked disc, in mode -+.
   const FiveBar five_bar(fivebar::model::dextar());
   const auto q = five_bar.inverse({0.0, 0.300}, WorkingMode::MinusPlus);
   ASSERT_TRUE(q);
   EXPECT_EQ(at((*q)[0] / kDeg, (*q)[1] / kDeg), argb(palette::kObstacle));
-  // (0.25, 0.10) m is over 200 mm from every obstacle: still the free -+ colour.
+  // (0.25, 0.10) m is over 200 mm from the post: still the free -+ colour.
   const auto clear = five_bar.inverse({0.25, 0.10}, WorkingMode::MinusPlus);
   ASSERT_TRUE(clear);
   const double q1 = (*clear)[0] / kDeg;
