@@ -98,3 +98,9 @@ fivebar_add_test(test_trajectory_nlp
           unit/trajectory/test_nlp_timing.cpp
           unit/trajectory/test_cartesian_path.cpp
   LIBS fivebar::trajectory)
+
+fivebar_add_test(test_cli_workspace_png
+  SOURCES integration/cli/test_cli_workspace_png.cpp
+  LIBS fivebar::kinematics fivebar::plot PkgConfig::CAIRO)
+target_compile_definitions(test_cli_workspace_png PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>")
+add_dependencies(test_cli_workspace_png fivebar)
