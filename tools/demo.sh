@@ -31,6 +31,9 @@ echo "== Workspace areas (1 mm grid over the 1 deg joint-space map), DexTAR then
 "$fivebar" workspace --area
 "$fivebar" workspace --area --robot rp5ah
 "$fivebar" workspace --export-map "$out/dextar_map.json"
+"$fivebar" workspace --png "$out/workspace_dextar.png"
+"$fivebar" workspace --png "$out/workspace_dextar_move4.png" --obstacles "$root/deploy/obstacles/move4.yaml"
+"$fivebar" workspace --png "$out/workspace_rp5ah.png" --robot rp5ah
 
 echo
 echo "== A* paths of thesis move 4 among the obstacles of deploy/obstacles/move4.yaml"

@@ -7,7 +7,13 @@
 #   around between the wall and the base; start and goal stay 165 mm from the wall.
 #
 # Format (SI: metres; box angles in degrees, counter-clockwise from +x):
-#   tool_radius: 0.010
+#   tool_radius: the tool is a disc of this radius about C that must clear every obstacle [m]
+#   links_must_clear: when true, the four links (capsules of the robot's link width) must clear too
+#   obstacles: a list; each entry has an optional unique name and exactly one shape:
+#     circle:  {centre: [x, y], radius: r}
+#     box:     {centre: [x, y], size: [width, height], angle_deg: a}   (full side lengths)
+#     polygon: [[x, y], [x, y], [x, y], ...]                           (convex, either winding)
+tool_radius: 0.010
 links_must_clear: false
 obstacles:
   - name: wall
