@@ -97,3 +97,7 @@ fivebar_add_test(test_trajectory_nlp
           unit/trajectory/test_nlp_timing.cpp
           unit/trajectory/test_cartesian_path.cpp
   LIBS fivebar::trajectory)
+
+fivebar_add_test(test_random_splines
+  SOURCES unit/trajectory/test_random_splines.cpp
+  LIBS fivebar::trajectory fivebar::planning)

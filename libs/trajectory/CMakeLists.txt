@@ -6,6 +6,7 @@ add_library(fivebar_trajectory
   src/cubic_spline.cpp
   src/nlp_timing.cpp
   src/cartesian_path.cpp
+  src/random_splines.cpp
   src/trajectory.cpp
   src/validator.cpp
   src/trajectory_planner.cpp)

@@ -1,0 +1,114 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fivebar/dynamics/dynamic_model.hpp"
+#include "fivebar/dynamics/time_scaling.hpp"
+#include "fivebar/trajectory/cubic_spline.hpp"
+#include "fivebar/workspace/joint_map.hpp"
+
+namespace fivebar::trajectory {
+
+/// Settings of the random cubic splines method (Chettibi and Lehtihet; thesis 6.6.1, 6.7).
+struct RandomSplineOptions {
+  double mu = 1.0;              ///< weight of time against effort in (0, 1]; 1: minimum time [-]
+  std::uint64_t seed = 1;       ///< of the stochastic search
+  int max_free_points = 7;      ///< outer loop stops above this many via points (1, 3, 7, ...)
+  int max_failures = 40;        ///< inner loop: trials in a row without improvement
+  int max_trials = 4000;        ///< all trials together (keeps a run bounded and deterministic)
+  double expansion = 1.5;       ///< half-size of a new point's region / half its neighbours' gap [-]
+  double contraction = 0.3;     ///< an optimized point's region, relative to a new point's [-]
+  double relative_gain = 1e-3;  ///< outer loop stops when a level gains less than this [-]
+  double time_budget = 5.0;     ///< wall-clock budget of one call [s]
+  int torque_samples = 100;     ///< samples of x in [0, 1] for [T_L, T_R] during the search
+  int final_torque_samples = 4000;  ///< samples of x for the final interval of the best spline
+  double safety_factor = 1e-4;  ///< final T is raised by this fraction over the sampled bound [-]
+  double sample_period = 1e-3;  ///< period of the final validation by validate_trajectory [s]
+
+  /// Throws std::invalid_argument on a value out of range.
+  void validate() const;
+};
+
+/// Outcome of plan_random_splines.
+enum class RandomSplineStatus {
+  Ok,       ///< a motion within the limits and the map
+  NoPath,   ///< no trial met the constraints
+  Timeout,  ///< the time budget ran out before any trial met them
+  Invalid,  ///< bad input
+};
+
+/// "ok", "no_path", "timeout", "invalid".
+std::string_view to_string(RandomSplineStatus status);
+
+/// The best spline found and how the search went.
+struct RandomSplineResult {
+  RandomSplineStatus status = RandomSplineStatus::Invalid;
+  std::string message;
+  std::optional<CubicSplineMotion> motion;  ///< set when status is Ok
+  double duration = 0.0;                    ///< T [s], when Ok
+  double objective = 0.0;                   ///< mu T + (1 - mu) integral of |psi|^2 dt, when Ok
+  int trials = 0;                           ///< random trajectories generated
+  int free_points = 0;                      ///< via points of the best spline
+};
+
+/// Coefficients of the objective in the normalized time x = t / T (thesis eq. 6.13-6.16):
+/// F(T) = s3 T + s2 / T + s1 / T^3.
+struct ObjectiveCoefficients {
+  double s1 = 0.0;  ///< (1 - mu) integral of sum H_j^2 dx [s^4]
+  double s2 = 0.0;  ///< 2 (1 - mu) integral of sum H_j Gbar_j dx [s^2]
+  double s3 = 0.0;  ///< mu + (1 - mu) integral of sum Gbar_j^2 dx [-]
+
+  /// F(T) for T > 0 [s].
+  double objective(double duration) const { return s3 * duration + s2 / duration + s1 / (duration * duration * duration); }
+  /// The minimum of F over T > 0, eq. 6.17 (the form that does not cancel for the sign of s2);
+  /// 0 when s1 = 0 (minimum time); infinite when s3 = 0 [s].
+  double optimal_duration() const;
+};
+
+/// A path in the normalized time x in [0, 1]: the spline with durations summing to 1.
+/// T_v, T_a of eq. 6.21 and 6.23 and their maximum T* (eq. 6.19) from its exact peaks [s].
+double velocity_acceleration_bound(const CubicSplineMotion& normalized, double max_velocity,
+                                   double max_acceleration);
+
+/// The S coefficients (trapezoid rule on `samples` + 1 points of x) and the torque interval
+/// [T_L, T_R] (table 6, intersected over the same samples) of a normalized spline. Status not ok
+/// when the dynamics are undefined at a sample.
+struct NormalizedDynamics {
+  dynamics::Status status = dynamics::Status::Ok;
+  ObjectiveCoefficients coefficients;
+  dynamics::TimeInterval torque_interval;
+};
+NormalizedDynamics normalized_dynamics(const CubicSplineMotion& normalized,
+                                       const dynamics::DynamicModel& model, double max_torque,
+                                       double mu, int samples);
+
+/// Random cubic splines from `start` to `goal` (unwrapped joints [rad]) at rest at both ends.
+/// Outer loop: 1 via point, then one inserted between each pair (1, 3, 7, ...) up to
+/// max_free_points, or until a level gains less than relative_gain. Inner loop (ASRT, 6.7): every
+/// via point drawn uniformly in a square around its base point (the midpoint of its neighbours
+/// for a new point) of half-side expansion * half the neighbours' distance, contracted by
+/// `contraction` for a point already optimized; trials until max_failures in a row do not improve.
+/// Each trial's spline has chordal normalized durations (proportional to the joint-space distance
+/// between via points, summing to 1); T = max(T_opt (6.17), T*, T_L), rejected when T > T_R, when
+/// the dynamics are undefined or when a densely sampled segment of the spline crosses a cell that
+/// is not passable (restricted cells are not) or a configuration the exact kinematics block. When
+/// a level finds nothing, `stall_points` (A* interior waypoints) become the via points. The best
+/// spline is then timed on final_torque_samples, raised by safety_factor, sampled every
+/// sample_period and must pass validate_trajectory (dynamic acceleration, restricted band not
+/// allowed); a torque excess there raises T by 0.1 % at a time (a few times at most).
+/// `fixed_path` (the A* waypoints, start first and goal last) set: via points are drawn on that
+/// polyline by arc length, kept in order. Deterministic for a seed unless the time budget
+/// stops the search. Never throws; bad input gives Invalid.
+RandomSplineResult plan_random_splines(const dynamics::DynamicModel& model,
+                                       const workspace::JointMap& map, const Joints& start,
+                                       const Joints& goal, const model::ConstraintSet& limits,
+                                       const std::vector<Joints>* fixed_path,
+                                       const std::vector<Joints>& stall_points,
+                                       const RandomSplineOptions& options = {});
+
+}  // namespace fivebar::trajectory
