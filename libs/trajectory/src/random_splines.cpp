@@ -19,20 +19,10 @@ void require(bool condition, const char* message) {
   if (!condition) throw std::invalid_argument(std::string("random splines: ") + message);
 }
 
-/// Durations proportional to the joint-space chords, summing to 1; a chord shorter than a
-/// thousandth of the total counts as that (the spline needs positive durations).
-std::vector<double> chordal_durations(const std::vector<Joints>& waypoints) {
-  std::vector<double> durations(waypoints.size() - 1);
-  double total = 0.0;
-  for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
-    durations[i] = (waypoints[i + 1] - waypoints[i]).norm();
-    total += durations[i];
-  }
-  const double floor = 1e-3 * total;
-  double sum = 0.0;
-  for (double& d : durations) sum += (d = std::max(d, floor));
-  for (double& d : durations) d /= sum;
-  return durations;
+/// Uniform knots of the normalized time: every interval lasts 1 / (number of intervals). A level's
+/// points then keep their times when points are inserted halfway between them.
+std::vector<double> uniform_durations(const std::vector<Joints>& waypoints) {
+  return std::vector<double>(waypoints.size() - 1, 1.0 / static_cast<double>(waypoints.size() - 1));
 }
 
 /// The duration T and the objective of one candidate spline.
@@ -157,7 +147,9 @@ class Search {
       previous = current;
       const std::size_t next = 2 * level.size() + 1;
       if (next > static_cast<std::size_t>(options_.max_free_points)) break;
-      level = refine(best_ ? best_->points : level);
+      if (!best_) break;
+      level = refine();
+      try_points(level);
     }
     result.trials = trials_;
     if (!best_) {
@@ -186,28 +178,32 @@ class Search {
     return path_ ? path_->at(coordinate[0]) : coordinate;
   }
 
-  /// The base points of the next level: a new point between each pair of the best ones.
-  std::vector<ViaPoint> refine(const std::vector<ViaPoint>& points) const {
+  /// The base points of the next level: a new point between each pair of the best ones, on the
+  /// best spline halfway in time between them (on a fixed path, halfway in arc length).
+  std::vector<ViaPoint> refine() const {
+    const CubicSplineMotion spline(best_->waypoints, uniform_durations(best_->waypoints));
     std::vector<ViaPoint> next;
     Joints previous = end_coordinate(false);
-    for (const ViaPoint& p : points) {
-      next.push_back({0.5 * (previous + p.centre), false});
-      next.push_back({p.centre, true});
-      previous = p.centre;
+    for (std::size_t i = 0; i <= best_->points.size(); ++i) {
+      const Joints following =
+          i < best_->points.size() ? best_->points[i].centre : end_coordinate(true);
+      const double t = 0.5 * (spline.waypoint_time(i) + spline.waypoint_time(i + 1));
+      next.push_back({path_ ? Joints(0.5 * (previous + following)) : spline.at(t).position, false});
+      if (i < best_->points.size()) next.push_back({following, true});
+      previous = following;
     }
-    next.push_back({0.5 * (previous + end_coordinate(true)), false});
     return next;
   }
 
   /// One random trial around the centres: a square (an interval on a fixed path) of half-side
   /// expansion * half the gap between the neighbours, times contraction when optimized.
-  std::vector<ViaPoint> draw(const std::vector<ViaPoint>& centres) {
+  std::vector<ViaPoint> draw(const std::vector<ViaPoint>& centres, double scale) {
     std::vector<ViaPoint> points = centres;
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
     for (std::size_t i = 0; i < centres.size(); ++i) {
       const Joints before = i == 0 ? end_coordinate(false) : centres[i - 1].centre;
       const Joints after = i + 1 == centres.size() ? end_coordinate(true) : centres[i + 1].centre;
-      const double half = options_.expansion * 0.5 * (after - before).norm() *
+      const double half = scale * options_.expansion * 0.5 * (after - before).norm() *
                           (centres[i].optimized ? options_.contraction : 1.0);
       points[i].centre[0] += half * unit(random_);
       if (path_) {
@@ -234,7 +230,7 @@ class Search {
                      [](const Joints& q) { return q.allFinite(); })) {
       return false;
     }
-    const CubicSplineMotion spline(waypoints, chordal_durations(waypoints));
+    const CubicSplineMotion spline(waypoints, uniform_durations(waypoints));
     const auto timing = time_spline(spline, model_, limits_, options_.mu, options_.torque_samples);
     if (!timing || (best_ && timing->objective >= best_->objective)) return false;
     if (!spline_is_free(spline, model_, map_)) return false;
@@ -246,25 +242,28 @@ class Search {
   /// in a row do not improve.
   void inner_loop(std::vector<ViaPoint>& level) {
     int failures = 0;
+    double scale = 1.0;
     const std::size_t size = level.size();
     while (failures < options_.max_failures && trials_ < options_.max_trials) {
       if (std::chrono::steady_clock::now() > deadline_) {
         timed_out_ = true;
         return;
       }
-      const bool improved = try_points(draw(level));
+      const bool improved = try_points(draw(level, scale));
       if (improved && best_->points.size() == size) {
         level = best_->points;
         failures = 0;
+        scale = 1.0;
       } else {
         ++failures;
+        scale *= options_.failure_shrink;
       }
     }
   }
 
   /// Times the best spline on the final samples and checks it by sampling and validation.
   void finish(RandomSplineResult& result) const {
-    const std::vector<double> normalized = chordal_durations(best_->waypoints);
+    const std::vector<double> normalized = uniform_durations(best_->waypoints);
     CubicSplineMotion spline(best_->waypoints, normalized);
     const auto timing =
         time_spline(spline, model_, limits_, options_.mu, options_.final_torque_samples);
@@ -331,6 +330,8 @@ void RandomSplineOptions::validate() const {
   require(std::isfinite(expansion) && expansion > 0.0, "expansion must be positive");
   require(std::isfinite(contraction) && contraction > 0.0 && contraction <= 1.0,
           "contraction must be in (0, 1]");
+  require(std::isfinite(failure_shrink) && failure_shrink > 0.0 && failure_shrink <= 1.0,
+          "failure_shrink must be in (0, 1]");
   require(std::isfinite(relative_gain) && relative_gain >= 0.0,
           "relative_gain must not be negative");
   require(std::isfinite(time_budget) && time_budget > 0.0, "time_budget must be positive");

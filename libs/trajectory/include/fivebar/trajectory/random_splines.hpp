@@ -19,11 +19,12 @@ struct RandomSplineOptions {
   double mu = 1.0;              ///< weight of time against effort in (0, 1]; 1: minimum time [-]
   std::uint64_t seed = 1;       ///< of the stochastic search
   int max_free_points = 7;      ///< outer loop stops above this many via points (1, 3, 7, ...)
-  int max_failures = 40;        ///< inner loop: trials in a row without improvement
+  int max_failures = 60;        ///< inner loop: trials in a row without improvement
   int max_trials = 4000;        ///< all trials together (keeps a run bounded and deterministic)
   double expansion = 1.5;       ///< half-size of a new point's region / half its neighbours' gap [-]
   double contraction = 0.3;     ///< an optimized point's region, relative to a new point's [-]
-  double relative_gain = 1e-3;  ///< outer loop stops when a level gains less than this [-]
+  double failure_shrink = 0.9;  ///< every failure in a row shrinks all regions by this [-]
+  double relative_gain = 0.0;   ///< outer loop stops when a level gains less; 0: every level [-]
   double time_budget = 5.0;     ///< wall-clock budget of one call [s]
   int torque_samples = 100;     ///< samples of x in [0, 1] for [T_L, T_R] during the search
   int final_torque_samples = 4000;  ///< samples of x for the final interval of the best spline
@@ -89,12 +90,16 @@ NormalizedDynamics normalized_dynamics(const CubicSplineMotion& normalized,
 
 /// Random cubic splines from `start` to `goal` (unwrapped joints [rad]) at rest at both ends.
 /// Outer loop: 1 via point, then one inserted between each pair (1, 3, 7, ...) up to
-/// max_free_points, or until a level gains less than relative_gain. Inner loop (ASRT, 6.7): every
+/// max_free_points, or until a level gains less than relative_gain (never, by default: the inner
+/// loop is random, so a level that gains little may be followed by one that gains more). Inner loop (ASRT, 6.7): every
 /// via point drawn uniformly in a square around its base point (the midpoint of its neighbours
 /// for a new point) of half-side expansion * half the neighbours' distance, contracted by
 /// `contraction` for a point already optimized; trials until max_failures in a row do not improve.
-/// Each trial's spline has chordal normalized durations (proportional to the joint-space distance
-/// between via points, summing to 1); T = max(T_opt (6.17), T*, T_L), rejected when T > T_R, when
+/// Our addition: each failure in a row also shrinks every region by failure_shrink (an
+/// improvement resets them), so the search refines around its best before it gives up.
+/// Each trial's spline has uniform knots in the normalized time (n + 1 equal intervals summing to
+/// 1: a new point inserted on the best spline halfway in time between two points keeps the old
+/// points' times, so a level starts from the previous level's curve); T = max(T_opt (6.17), T*, T_L), rejected when T > T_R, when
 /// the dynamics are undefined or when a densely sampled segment of the spline crosses a cell that
 /// is not passable (restricted cells are not) or a configuration the exact kinematics block. When
 /// a level finds nothing, `stall_points` (A* interior waypoints) become the via points. The best
