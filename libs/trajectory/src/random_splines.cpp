@@ -7,6 +7,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "fivebar/planning/search.hpp"
 #include "fivebar/trajectory/trajectory.hpp"
 #include "fivebar/trajectory/validator.hpp"
 
@@ -48,18 +49,19 @@ std::optional<Timing> time_spline(const CubicSplineMotion& normalized,
   return Timing{duration, dyn.coefficients.objective(duration)};
 }
 
-/// Every configuration along the normalized spline, an eighth of a map cell apart, is in a free
-/// cell and free by the exact kinematics.
+/// The normalized spline sampled an eighth of a map cell apart: every sample free by the exact
+/// kinematics, every chord between samples through free cells only (segment_passable).
 bool spline_is_free(const CubicSplineMotion& normalized, const dynamics::DynamicModel& model,
                     const workspace::JointMap& map) {
   const double speed = std::max(normalized.peaks().velocity.maxCoeff(), 1e-9);
   const double step = map.grid().resolution() / 8.0;
   const int samples = std::max(2, static_cast<int>(std::ceil(speed / step)));
+  Joints previous = normalized.at(0.0).position;
   for (int i = 0; i <= samples; ++i) {
     const Joints q = normalized.at(static_cast<double>(i) / samples).position;
-    if (!map.grid().in_search_range(q)) return false;
-    if (map.cell_at(q).state != kinematics::CellState::Free) return false;
+    if (!planning::segment_passable(map, previous, q, false)) return false;
     if (model.kinematics().interference(q).state != kinematics::CellState::Free) return false;
+    previous = q;
   }
   return true;
 }
@@ -158,7 +160,11 @@ class Search {
                                   : "no random spline met the constraints";
       return result;
     }
-    finish(result);
+    // The best spline first; when the sampled validation rejects it (a grazed cell between the
+    // search's samples), the previous best, and so on.
+    for (auto it = history_.rbegin(); it != history_.rend(); ++it) {
+      if (finish(*it, result)) break;
+    }
     return result;
   }
 
@@ -235,6 +241,7 @@ class Search {
     if (!timing || (best_ && timing->objective >= best_->objective)) return false;
     if (!spline_is_free(spline, model_, map_)) return false;
     best_ = Best{points, waypoints, timing->objective};
+    history_.push_back(*best_);
     return true;
   }
 
@@ -262,16 +269,16 @@ class Search {
   }
 
   /// Times the best spline on the final samples and checks it by sampling and validation.
-  void finish(RandomSplineResult& result) const {
-    const std::vector<double> normalized = uniform_durations(best_->waypoints);
-    CubicSplineMotion spline(best_->waypoints, normalized);
+  bool finish(const Best& best, RandomSplineResult& result) const {
+    const std::vector<double> normalized = uniform_durations(best.waypoints);
+    CubicSplineMotion spline(best.waypoints, normalized);
     const auto timing =
         time_spline(spline, model_, limits_, options_.mu, options_.final_torque_samples);
-    result.free_points = static_cast<int>(best_->points.size());
+    result.free_points = static_cast<int>(best.points.size());
     if (!timing) {
       result.status = RandomSplineStatus::NoPath;
       result.message = "the best spline has no feasible duration on the final samples";
-      return;
+      return false;
     }
     ValidationOptions validation;
     validation.limits = limits_;
@@ -290,7 +297,7 @@ class Search {
       if (!sampled.ok) {
         result.status = RandomSplineStatus::NoPath;
         result.message = "the best spline cannot be sampled: " + sampled.message;
-        return;
+        return false;
       }
       report = validate_trajectory(sampled.trajectory, model_, map_, validation);
       if (report.ok() || report.violation != Violation::Torque) break;
@@ -298,13 +305,14 @@ class Search {
     if (!report.ok()) {
       result.status = RandomSplineStatus::NoPath;
       result.message = "the best spline fails validation: " + report.message;
-      return;
+      return false;
     }
     result.status = RandomSplineStatus::Ok;
     result.message = timed_out_ ? "time budget reached; best spline kept" : "ok";
     result.duration = duration;
     result.objective = timing->objective;
     result.motion = std::move(spline);
+    return true;
   }
 
   const dynamics::DynamicModel& model_;
@@ -316,6 +324,7 @@ class Search {
   std::mt19937_64 random_;
   std::chrono::steady_clock::time_point deadline_;
   std::optional<Best> best_;
+  std::vector<Best> history_;  ///< every improvement, the best last
   int trials_ = 0;
   bool timed_out_ = false;
 };

@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "fivebar/planning/planner.hpp"
@@ -237,6 +240,34 @@ TEST_F(RandomSplinesTest, ReproducibleWithASeed) {
   EXPECT_EQ(a.trials, b.trials);
   EXPECT_EQ(a.motion->waypoints(), b.motion->waypoints());
   EXPECT_NE(a.motion->waypoints(), c.motion->waypoints());
+}
+
+TEST_F(RandomSplinesTest, StallPointsRescueASearchThatFindsNothing) {
+  // Thesis move 1 to each goal candidate: where the random search alone finds no spline (a long
+  // detour around blocked regions), the A* interior points injected on the stall give one.
+  const Move m = move(mm(-20, 40), mm(280, -70));
+  planning::PlanRequest request;
+  request.start = m.start;
+  request.goal = mm(280, -70);
+  const planning::PlanResult paths = planner_->plan(request);
+  int rescued = 0;
+  for (const auto& candidate : paths.candidates) {
+    if (candidate.path.status != planning::Status::Ok) continue;
+    const auto& w = candidate.path.waypoints;
+    const Move detour{m.start, w.back(), w, std::vector<Joints>(w.begin() + 1, w.end() - 1)};
+    Move alone = detour;
+    alone.interior.clear();
+    const RandomSplineResult without = plan(alone, false);
+    if (without.status == RandomSplineStatus::Ok) continue;
+    EXPECT_EQ(without.status, RandomSplineStatus::NoPath) << without.message;
+    const RandomSplineResult with = plan(detour, false);
+    if (with.status != RandomSplineStatus::Ok) continue;
+    ++rescued;
+    EXPECT_GE(with.free_points, static_cast<int>(detour.interior.size()));
+    const ValidationReport report = validate(with, detour);
+    EXPECT_TRUE(report.ok()) << report.message;
+  }
+  EXPECT_GT(rescued, 0);
 }
 
 TEST_F(RandomSplinesTest, ImpossibleRequestsEndWithAClearStatus) {

@@ -105,7 +105,8 @@ NormalizedDynamics normalized_dynamics(const CubicSplineMotion& normalized,
 /// a level finds nothing, `stall_points` (A* interior waypoints) become the via points. The best
 /// spline is then timed on final_torque_samples, raised by safety_factor, sampled every
 /// sample_period and must pass validate_trajectory (dynamic acceleration, restricted band not
-/// allowed); a torque excess there raises T by 0.1 % at a time (a few times at most).
+/// allowed); a torque excess there raises T by 0.1 % at a time (a few times at most), and any
+/// other rejection falls back to the previous improvement of the search.
 /// `fixed_path` (the A* waypoints, start first and goal last) set: via points are drawn on that
 /// polyline by arc length, kept in order. Deterministic for a seed unless the time budget
 /// stops the search. Never throws; bad input gives Invalid.
