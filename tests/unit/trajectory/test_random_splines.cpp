@@ -227,6 +227,29 @@ TEST_F(RandomSplinesTest, ThesisMovesOneAndTwoAreValidFreeAndOnTheFixedPath) {
   }
 }
 
+TEST_F(RandomSplinesTest, EffortWeightGivesAValidSlowerTradeOff) {
+  const Move m = move(mm(-150, 225), mm(150, 225));
+  RandomSplineOptions options;
+  options.mu = 0.5;
+  const RandomSplineResult result = plan(m, false, options);
+  ASSERT_EQ(result.status, RandomSplineStatus::Ok) << result.message;
+  const ValidationReport report = validate(result, m);
+  EXPECT_TRUE(report.ok()) << report.message;
+  // The objective is mu T + (1 - mu) integral of |tau / tau_max|^2 dt of the returned motion.
+  const double tau_max = dynamics_->robot().planning.max_torque;
+  const int n = 4000;
+  double integral = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    const JointState s = result.motion->at(result.duration * i / n);
+    const auto tau = dynamics_->inverse(s.position, s.velocity, s.acceleration);
+    integral += (i == 0 || i == n ? 0.5 : 1.0) * result.duration / n * (tau.value / tau_max).squaredNorm();
+  }
+  EXPECT_NEAR(result.objective, 0.5 * result.duration + 0.5 * integral, 1e-3 * result.objective);
+  // Effort counts, so no limit is reached: the duration is the interior minimum of eq. 6.17.
+  EXPECT_LT(report.peak_torque_ratio, 0.99);
+  EXPECT_LT(report.peak_velocity_ratio, 0.99);
+}
+
 TEST_F(RandomSplinesTest, ReproducibleWithASeed) {
   const Move m = move(mm(-150, 225), mm(150, 225));
   RandomSplineOptions options;
