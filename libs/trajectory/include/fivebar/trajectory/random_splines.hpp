@@ -90,22 +90,23 @@ NormalizedDynamics normalized_dynamics(const CubicSplineMotion& normalized,
 
 /// Random cubic splines from `start` to `goal` (unwrapped joints [rad]) at rest at both ends.
 /// Outer loop: 1 via point, then one inserted between each pair (1, 3, 7, ...) up to
-/// max_free_points, or until a level gains less than relative_gain (never, by default: the inner
-/// loop is random, so a level that gains little may be followed by one that gains more). Inner loop (ASRT, 6.7): every
-/// via point drawn uniformly in a square around its base point (the midpoint of its neighbours
-/// for a new point) of half-side expansion * half the neighbours' distance, contracted by
-/// `contraction` for a point already optimized; trials until max_failures in a row do not improve.
-/// Our addition: each failure in a row also shrinks every region by failure_shrink (an
-/// improvement resets them), so the search refines around its best before it gives up.
+/// max_free_points, or until a level gains less than relative_gain (never by default: the inner
+/// loop is random, a level that gains little may be followed by one that gains more).
+/// Inner loop (ASRT, 6.7): every via point drawn uniformly in a square (an interval of arc length
+/// on a fixed path) around its base point, of half-side expansion * half the distance between its
+/// neighbours, times `contraction` for a point already optimized; trials until max_failures in a
+/// row do not improve. Our addition: each failure in a row also shrinks every region by
+/// failure_shrink (an improvement resets them), so the search refines around its best.
 /// Each trial's spline has uniform knots in the normalized time (n + 1 equal intervals summing to
-/// 1: a new point inserted on the best spline halfway in time between two points keeps the old
-/// points' times, so a level starts from the previous level's curve); T = max(T_opt (6.17), T*, T_L), rejected when T > T_R, when
-/// the dynamics are undefined or when a densely sampled segment of the spline crosses a cell that
-/// is not passable (restricted cells are not) or a configuration the exact kinematics block. When
-/// a level finds nothing, `stall_points` (A* interior waypoints) become the via points. The best
-/// spline is then timed on final_torque_samples, raised by safety_factor, sampled every
-/// sample_period and must pass validate_trajectory (dynamic acceleration, restricted band not
-/// allowed); a torque excess there raises T by 0.1 % at a time (a few times at most), and any
+/// 1); a level's new points start on the best spline halfway in time between its points (halfway
+/// in arc length on a fixed path), so the old points keep their times and a level starts from the
+/// previous level's curve. T = max(T_opt (6.17), T*, T_L); a trial is rejected when T > T_R, when
+/// the dynamics are undefined, or when the spline, sampled an eighth of a cell apart, crosses a
+/// cell that is not free (restricted cells are not) or a configuration the exact kinematics do
+/// not find free. When a level finds nothing, `stall_points` (A* interior waypoints) become the
+/// via points. The best spline is then timed on final_torque_samples, raised by safety_factor,
+/// sampled every sample_period and must pass validate_trajectory (dynamic acceleration, restricted
+/// band not allowed); a torque excess there raises T by 0.1 % at a time (a few times at most), any
 /// other rejection falls back to the previous improvement of the search.
 /// `fixed_path` (the A* waypoints, start first and goal last) set: via points are drawn on that
 /// polyline by arc length, kept in order. Deterministic for a seed unless the time budget
