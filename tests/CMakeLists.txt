@@ -104,3 +104,6 @@ fivebar_add_test(test_cli_workspace_png
   LIBS fivebar::kinematics fivebar::plot PkgConfig::CAIRO)
 target_compile_definitions(test_cli_workspace_png PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>")
 add_dependencies(test_cli_workspace_png fivebar)
+fivebar_add_test(test_random_splines
+  SOURCES unit/trajectory/test_random_splines.cpp
+  LIBS fivebar::trajectory fivebar::planning)

@@ -10,6 +10,7 @@
 
 #include "fivebar/trajectory/cartesian_path.hpp"
 #include "fivebar/trajectory/nlp_timing.hpp"
+#include "fivebar/trajectory/random_splines.hpp"
 #include "fivebar/trajectory/straight_line.hpp"
 
 namespace fivebar::trajectory {
@@ -115,11 +116,11 @@ PlanStatus start_candidates(const Context& context, std::vector<StartCandidate>&
 }
 
 ValidationOptions validation_options(const Context& context, const StartCandidate& start,
-                                     bool kinematic_method, bool jerk_limited) {
+                                     Method method, bool jerk_limited) {
   ValidationOptions options;
   options.limits = context.limits;
   options.restricted = context.dynamics.robot().restricted;
-  options.dynamic_acceleration = !kinematic_method;
+  options.dynamic_acceleration = uses_dynamic_model(method);
   options.check_jerk = jerk_limited;
   options.start = start.q;
   options.goal_tool = context.query.goal;
@@ -163,7 +164,7 @@ std::optional<std::pair<Trajectory, ValidationReport>> straight_line(
   const model::ConstraintSet& set = restricted ? context.dynamics.robot().restricted : context.limits;
   const StraightLine motion(start.q, goal.q,
                             {set.max_velocity, set.max_acceleration_kinematic, set.max_jerk}, shape);
-  ValidationOptions options = validation_options(context, start, true, smooth);
+  ValidationOptions options = validation_options(context, start, method, smooth);
   options.allow_restricted = restricted;
   return finish(context, motion, method, options, outcome);
 }
@@ -200,7 +201,7 @@ std::optional<std::pair<Trajectory, ValidationReport>> nlp_on_path(const Context
                                                                    const PathCandidate& path,
                                                                    CandidateOutcome& outcome) {
   const model::ConstraintSet& set = path.restricted ? context.dynamics.robot().restricted : context.limits;
-  ValidationOptions options = validation_options(context, start, true, true);
+  ValidationOptions options = validation_options(context, start, Method::NlpFixed, true);
   options.allow_restricted = path.restricted;
   constexpr double kKnotStep = 1.0;  // [rad]
   std::vector<Joints> waypoints = resampled(path.waypoints, kKnotStep);
@@ -218,6 +219,36 @@ std::optional<std::pair<Trajectory, ValidationReport>> nlp_on_path(const Context
   return std::nullopt;
 }
 
+/// Random cubic splines (thesis 6.6.1, 6.6.2): free via points, or via points on the A* path;
+/// the A* points are injected when the search stalls. Timed with the dynamic model.
+std::optional<std::pair<Trajectory, ValidationReport>> random_splines(const Context& context,
+                                                                      const StartCandidate& start,
+                                                                      const PathCandidate& path,
+                                                                      bool fixed_path,
+                                                                      CandidateOutcome& outcome) {
+  if (path.restricted) {
+    outcome.message = "the path crosses the restricted band, which the spline search avoids";
+    return std::nullopt;
+  }
+  RandomSplineOptions options;
+  options.seed = context.query.seed;
+  options.sample_period = context.query.sample_period;
+  const double remaining =
+      std::chrono::duration<double>(context.deadline - Clock::now()).count();
+  options.time_budget = std::max(remaining, 1e-3);
+  const std::vector<Joints> stall_points(path.waypoints.begin() + 1, path.waypoints.end() - 1);
+  const RandomSplineResult found =
+      plan_random_splines(context.dynamics, context.paths.map(), start.q, path.goal.q,
+                          context.limits, fixed_path ? &path.waypoints : nullptr, stall_points, options);
+  if (found.status != RandomSplineStatus::Ok) {
+    outcome.message = found.message;
+    return std::nullopt;
+  }
+  return finish(context, *found.motion, fixed_path ? Method::RandomSplinesFixed : Method::RandomSplines,
+                validation_options(context, start, fixed_path ? Method::RandomSplinesFixed : Method::RandomSplines, false),
+                outcome);
+}
+
 std::optional<std::pair<Trajectory, ValidationReport>> run_method(const Context& context,
                                                                   const StartCandidate& start,
                                                                   const PathCandidate& path,
@@ -227,6 +258,8 @@ std::optional<std::pair<Trajectory, ValidationReport>> run_method(const Context&
     case Method::StraightLine:
     case Method::StraightLineSmooth: return straight_line(context, start, path.goal, method, outcome);
     case Method::NlpFixed: return nlp_on_path(context, start, path, outcome);
+    case Method::RandomSplines: return random_splines(context, start, path, false, outcome);
+    case Method::RandomSplinesFixed: return random_splines(context, start, path, true, outcome);
     default: outcome.message = "not available"; return std::nullopt;
   }
 }
@@ -290,7 +323,7 @@ std::optional<std::pair<Trajectory, ValidationReport>> cartesian_path(const Cont
       std::vector<Joints> waypoints = followed.waypoints;
       for (Joints& q : waypoints) q += shift;
       const TimingResult timed = time_fixed_path(waypoints, kinematic_limits(context.limits));
-      ValidationOptions options = validation_options(context, start, true, true);
+      ValidationOptions options = validation_options(context, start, Method::CartesianPath, true);
       options.goal_tool = points.back();
       if (timed.status != TimingStatus::Ok) {
         tried.message = timed.message;
@@ -308,8 +341,9 @@ std::optional<std::pair<Trajectory, ValidationReport>> cartesian_path(const Cont
 /// Path-based methods time the paths to this many goal candidates per start, shortest first.
 constexpr std::size_t kShortestPaths = 3;
 
-constexpr std::array<Method, 3> kAvailable{Method::StraightLine, Method::StraightLineSmooth,
-                                           Method::NlpFixed};
+constexpr std::array<Method, 5> kAvailable{Method::StraightLine, Method::StraightLineSmooth,
+                                           Method::NlpFixed, Method::RandomSplines,
+                                           Method::RandomSplinesFixed};
 
 std::vector<Method> methods_to_try(const PlanQuery& query) {
   if (query.method) return {*query.method};

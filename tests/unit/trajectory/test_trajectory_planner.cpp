@@ -43,7 +43,7 @@ void expect_sound(const PlanOutcome& outcome, const TrajectoryPlanner& planner, 
   ValidationOptions options;
   options.limits = planner.dynamics().robot().planning;
   options.restricted = planner.dynamics().robot().restricted;
-  options.dynamic_acceleration = false;
+  options.dynamic_acceleration = uses_dynamic_model(outcome.method);
   options.allow_restricted = outcome.validation.enters_restricted;
   EXPECT_TRUE(validate_trajectory(outcome.trajectory, planner.dynamics(), planner.map(), options).ok());
 }
@@ -105,8 +105,15 @@ TEST_F(TrajectoryPlannerTest, AutoKeepsTheFastestCandidate) {
       EXPECT_GE(candidate.duration, outcome.trajectory.duration() - 1e-12);
     }
   }
-  // The smoothed trapezoid is never faster than the trapezoid on the same line.
-  EXPECT_EQ(outcome.method, Method::StraightLine);
+  // AUTO is at least as fast as each method alone, and the dynamic-model splines beat the
+  // kinematic straight line here (thesis table 10).
+  for (const Method method : {Method::StraightLine, Method::StraightLineSmooth, Method::NlpFixed,
+                              Method::RandomSplines, Method::RandomSplinesFixed}) {
+    const PlanOutcome alone = planner_->plan(move(mm(-20, 40), mm(280, -70), method));
+    ASSERT_EQ(alone.status, PlanStatus::Ok) << trajectory::to_string(method) << ": " << alone.message;
+    EXPECT_LE(outcome.trajectory.duration(), alone.trajectory.duration() + 1e-12);
+  }
+  EXPECT_TRUE(outcome.method == Method::RandomSplines || outcome.method == Method::RandomSplinesFixed);
 }
 
 TEST_F(TrajectoryPlannerTest, ReproducibleForTheSameQuery) {

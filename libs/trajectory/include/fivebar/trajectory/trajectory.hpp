@@ -26,6 +26,13 @@ enum class Method {
 std::string_view to_string(Method method);
 std::optional<Method> parse_method(std::string_view name);
 
+/// True for the methods timed with the dynamic model, which the "with dynamics" acceleration
+/// limit applies to (thesis table 7); the others use the "without dynamics" one.
+constexpr bool uses_dynamic_model(Method method) {
+  return method == Method::TimeOptimal || method == Method::RandomSplines ||
+         method == Method::RandomSplinesFixed;
+}
+
 /// One sample at the controller period (plan.idl TrajectoryPoint).
 struct TrajectoryPoint {
   double time = 0.0;                     ///< from the start [s]
