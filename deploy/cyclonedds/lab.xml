@@ -1,0 +1,25 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Lab LAN template. Copy to /etc/fivebar/cyclonedds.xml and set the interface of the robot
+     network (here through the environment: FIVEBAR_DDS_INTERFACE=enp3s0, which Cyclone expands
+     as ${FIVEBAR_DDS_INTERFACE}). Multicast discovery stays on for a LAN; where the switch
+     blocks multicast, set AllowMulticast to false and list the lab PCs as Peers. -->
+<CycloneDDS xmlns="https://cdds.io/config">
+  <Domain Id="any">
+    <General>
+      <Interfaces>
+        <NetworkInterface name="${FIVEBAR_DDS_INTERFACE}" />
+      </Interfaces>
+      <AllowMulticast>spdp</AllowMulticast>
+      <MaxMessageSize>65500B</MaxMessageSize>
+    </General>
+    <Discovery>
+      <ParticipantIndex>auto</ParticipantIndex>
+      <MaxAutoParticipantIndex>64</MaxAutoParticipantIndex>
+      <!-- <Peers><Peer address="192.0.2.10"/></Peers> -->
+    </Discovery>
+    <Internal>
+      <!-- Joint state at 1 kHz: keep socket buffers large enough for bursts. -->
+      <SocketReceiveBufferSize min="2MB" />
+    </Internal>
+  </Domain>
+</CycloneDDS>
