@@ -34,6 +34,7 @@ fivebar_add_test(test_plot
 
 fivebar_add_test(test_trajectory
   SOURCES unit/trajectory/test_straight_line.cpp unit/trajectory/test_validator.cpp
+          unit/trajectory/test_trajectory_planner.cpp
   LIBS fivebar::trajectory)
 
 fivebar_add_test(test_service
@@ -80,3 +81,14 @@ fivebar_add_test(test_dds
           unit/dds/test_heartbeat.cpp
   LIBS fivebar::dds)
 target_compile_definitions(test_dds PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+fivebar_add_test(test_sim
+  SOURCES unit/sim/test_plant.cpp
+  LIBS fivebar::sim)
+
+fivebar_add_test(test_control
+  SOURCES unit/control/control_support.cpp unit/control/test_encoder.cpp
+          unit/control/test_controller.cpp unit/control/test_supervisor.cpp
+          unit/control/test_tracking.cpp unit/control/test_trajectory.cpp
+          unit/control/test_no_allocation.cpp
+  LIBS fivebar::control fivebar::sim fivebar::trajectory)
+target_compile_definitions(test_control PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -11,8 +11,10 @@ add_executable(fivebar
   bench/bench_kinematics.cpp
   bench/bench_dynamics.cpp
   bench/bench_workspace.cpp
-  bench/bench_dds.cpp)
+  bench/bench_dds.cpp
+  bench/bench_control.cpp)
 target_include_directories(fivebar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(fivebar PRIVATE
   fivebar::kinematics fivebar::dynamics fivebar::workspace fivebar::planning fivebar::dds
+  fivebar::sim fivebar::control
   CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark fivebar::warnings)
