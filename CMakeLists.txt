@@ -42,6 +42,7 @@ endif()
 
 add_subdirectory(libs)
 add_subdirectory(tools)
+add_subdirectory(services)
 if(FIVEBAR_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -18,3 +18,7 @@ target_link_libraries(fivebar PRIVATE
   fivebar::kinematics fivebar::dynamics fivebar::workspace fivebar::planning fivebar::dds
   fivebar::sim fivebar::control
   CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark fivebar::warnings)
+
+# Clients of the services: `fivebar plan`, `fivebar obstacles`, `fivebar status`.
+target_sources(fivebar PRIVATE fivebar/mesh_commands.cpp fivebar/plan_json.cpp)
+target_link_libraries(fivebar PRIVATE fivebar::wire)

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iostream>
 #include <numbers>
+#include <sstream>
 
 namespace fivebar::cli {
 
@@ -23,6 +24,18 @@ void add_common_options(CLI::App& command, CommonOptions& options) {
 }
 
 void print_json(const nlohmann::json& document) { std::cout << document.dump() << "\n"; }
+
+std::array<double, 2> parse_pair(const std::string& text, const char* name) {
+  std::istringstream stream(text);
+  double a = 0.0;
+  double b = 0.0;
+  char comma = 0;
+  if (!(stream >> a >> comma >> b) || comma != ',' || !(stream >> std::ws).eof() || !std::isfinite(a) ||
+      !std::isfinite(b)) {
+    throw UsageError(std::string(name) + " must be X,Y (two finite numbers), not '" + text + "'");
+  }
+  return {a, b};
+}
 
 double finite_or_throw(double value, const char* name) {
   if (!std::isfinite(value)) throw UsageError(std::string(name) + " must be a finite number");

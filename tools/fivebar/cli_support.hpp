@@ -1,6 +1,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -39,6 +40,16 @@ class UsageError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// A command that ran but did not succeed (a plan that is not ok, a rejected obstacle set): what
+/// it found is printed; the CLI exits with status 1 (and prints the message when there is one).
+class CommandFailed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Two finite numbers "A,B"; UsageError naming the argument otherwise.
+std::array<double, 2> parse_pair(const std::string& text, const char* name);
 
 /// The value when it is finite; UsageError naming the argument otherwise.
 double finite_or_throw(double value, const char* name);

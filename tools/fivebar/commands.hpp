@@ -12,5 +12,7 @@ void register_dynamics_command(CLI::App& app);
 void register_bench_command(CLI::App& app);
 /// `fivebar workspace` and `fivebar path`.
 void register_workspace_commands(CLI::App& app);
+/// `fivebar plan`, `fivebar obstacles` and `fivebar status`: clients of the services.
+void register_mesh_commands(CLI::App& app);
 
 }  // namespace fivebar::cli

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   fivebar::cli::register_dynamics_command(app);
   fivebar::cli::register_bench_command(app);
   fivebar::cli::register_workspace_commands(app);
+  fivebar::cli::register_mesh_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& help) {
@@ -29,6 +30,9 @@ int main(int argc, char** argv) {
   } catch (const fivebar::cli::UsageError& error) {
     std::cerr << "fivebar: " << error.what() << "\n";
     return 2;
+  } catch (const fivebar::cli::CommandFailed& failed) {
+    if (*failed.what() != '\0') std::cerr << "fivebar " << failed.what() << "\n";
+    return 1;
   } catch (const std::exception& error) {
     std::cerr << "fivebar: internal error: " << error.what() << "\n";
     return 1;

@@ -175,14 +175,7 @@ void run_workspace(const WorkspaceOptions& options) {
 }
 
 Vec2 point_option(const std::string& text, const char* name, const Units& units) {
-  std::istringstream stream(text);
-  double x = 0.0;
-  double y = 0.0;
-  char comma = 0;
-  if (!(stream >> x >> comma >> y) || comma != ',' || !(stream >> std::ws).eof() ||
-      !std::isfinite(x) || !std::isfinite(y)) {
-    throw UsageError(std::string(name) + " must be X,Y (two finite numbers), not '" + text + "'");
-  }
+  const auto [x, y] = parse_pair(text, name);
   return {units.length_in(x), units.length_in(y)};
 }
 

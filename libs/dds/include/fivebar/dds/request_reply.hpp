@@ -219,6 +219,9 @@ class Server {
  public:
   using Handler = std::function<void(const Req& request, Resp& reply)>;
   using Accept = std::function<void(Sample<Req>&& request)>;
+  /// Says whether this server answers a request at all; a request it declines is neither cached
+  /// nor answered (another server answers it, e.g. the claim rule of several planners).
+  using Filter = std::function<bool(const Req& request)>;
 
   Server(const Participant& participant, Endpoints endpoints, ServerOptions options = {})
       : endpoints_((options.validate(), std::move(endpoints))),
@@ -244,13 +247,14 @@ class Server {
   }
 
   /// For worker pools: waits up to timeout, answers repeats, passes each new request to accept
-  /// (which owns it) and expects a reply() for it later. Returns the number passed on.
-  std::size_t take_new(const Accept& accept, dds_duration_t timeout) {
+  /// (which owns it) and expects a reply() for it later. Requests that `wanted` declines (when
+  /// given) are dropped before the cache. Returns the number passed on.
+  std::size_t take_new(const Accept& accept, dds_duration_t timeout, const Filter& wanted = {}) {
     if (!reader_.wait_for_data(timeout)) return 0;
     std::size_t passed = 0;
     while (reader_.take(buffer_).count > 0) {
       for (std::size_t i = 0; i < buffer_.size(); ++i) {
-        if (buffer_.valid(i) && admit(buffer_[i], buffer_.info(i))) {
+        if (buffer_.valid(i) && (!wanted || wanted(buffer_[i])) && admit(buffer_[i], buffer_.info(i))) {
           Sample<Req> request;
           request.swap(buffer_[i]);
           ++passed;

@@ -1,0 +1,10 @@
+# Conversions between the wire types (libs/msgs) and the library value types, and the stable
+# content hashes of environments. Used by the services and the CLI at their DDS edge.
+add_library(fivebar_wire
+  src/hash.cpp
+  src/environment.cpp
+  src/plan.cpp)
+add_library(fivebar::wire ALIAS fivebar_wire)
+target_include_directories(fivebar_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(fivebar_wire PUBLIC fivebar::dds fivebar::trajectory fivebar::planning fivebar::workspace fivebar::model
+                      PRIVATE fivebar::warnings)

@@ -1,0 +1,57 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "fivebar/plan.h"
+#include "fivebar/model/robot_model.hpp"
+#include "fivebar/trajectory/trajectory_planner.hpp"
+
+namespace fivebar::wire {
+
+/// "ok", "invalid_request", "unreachable", "no_path", "timeout", "internal_error", "busy".
+std::string_view status_name(fivebar_PlanStatus status) noexcept;
+fivebar_PlanStatus status_to_wire(trajectory::PlanStatus status) noexcept;
+
+/// "auto" for METHOD_AUTO, else trajectory::to_string of the method; "unknown" out of range.
+std::string_view method_name(fivebar_PlanMethod method) noexcept;
+fivebar_PlanMethod method_to_wire(std::optional<trajectory::Method> method) noexcept;
+/// "auto" parses to METHOD_AUTO; nullopt for an unknown name.
+std::optional<fivebar_PlanMethod> parse_method_name(std::string_view name) noexcept;
+
+/// "any" for WM_ANY, else "--", "-+", "+-", "++"; "unknown" out of range.
+std::string_view mode_name(fivebar_WorkingMode mode) noexcept;
+fivebar_WorkingMode mode_to_wire(std::optional<model::WorkingMode> mode) noexcept;
+/// "any" parses to WM_ANY.
+std::optional<fivebar_WorkingMode> parse_mode_name(std::string_view name) noexcept;
+
+/// Service-side defaults of a request's zero fields.
+struct RequestDefaults {
+  double timeout = 10.0;         ///< planning time when the request says 0 [s]
+  double max_timeout = 600.0;    ///< longest planning time a request may ask [s]
+  double sample_period = 1e-3;   ///< when the request says 0 [s]
+};
+
+/// A request turned into a query, or the status and message that say what is wrong with it.
+struct RequestCheck {
+  fivebar_PlanStatus status = fivebar_PLAN_OK;
+  std::string message;
+  trajectory::PlanQuery query;
+  bool ok() const noexcept { return status == fivebar_PLAN_OK; }
+};
+
+/// Checks every field of a request that does not need the map (NaN/inf, enums, start range,
+/// limits negative or above the robot's hard limits, path length, period, timeout) and converts it.
+/// The robot, environment version and planner id are the service's to check.
+RequestCheck query_from_request(const fivebar_PlanRequest& request, const model::RobotModel& robot,
+                                const RequestDefaults& defaults = {});
+
+/// Status, message, method, modes, duration, planning time and points of an outcome into a
+/// response (the key, planner_id and environment_version are the service's).
+void outcome_to_response(const trajectory::PlanOutcome& outcome, fivebar_PlanResponse& response);
+
+/// The points of a response as library trajectory points.
+std::vector<trajectory::TrajectoryPoint> points_from_response(const fivebar_PlanResponse& response);
+
+}  // namespace fivebar::wire

@@ -1,0 +1,248 @@
+#include "fivebar/wire/plan.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <utility>
+
+#include "fivebar/dds/sample.hpp"
+#include "fivebar/dds/types.hpp"
+#include "fivebar/workspace/grid.hpp"
+
+namespace fivebar::wire {
+
+namespace {
+
+using trajectory::Method;
+
+constexpr std::array<std::pair<fivebar_PlanMethod, Method>, 7> kMethods{{
+    {fivebar_METHOD_TIME_OPTIMAL, Method::TimeOptimal},
+    {fivebar_METHOD_RANDOM_SPLINES, Method::RandomSplines},
+    {fivebar_METHOD_RANDOM_SPLINES_FIXED, Method::RandomSplinesFixed},
+    {fivebar_METHOD_NLP_FIXED, Method::NlpFixed},
+    {fivebar_METHOD_STRAIGHT_LINE, Method::StraightLine},
+    {fivebar_METHOD_STRAIGHT_LINE_SMOOTH, Method::StraightLineSmooth},
+    {fivebar_METHOD_CARTESIAN_PATH, Method::CartesianPath},
+}};
+
+constexpr std::array<std::pair<fivebar_WorkingMode, model::WorkingMode>, 4> kModes{{
+    {fivebar_WM_MINUS_MINUS, model::WorkingMode::MinusMinus},
+    {fivebar_WM_MINUS_PLUS, model::WorkingMode::MinusPlus},
+    {fivebar_WM_PLUS_MINUS, model::WorkingMode::PlusMinus},
+    {fivebar_WM_PLUS_PLUS, model::WorkingMode::PlusPlus},
+}};
+
+std::string number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  return buffer;
+}
+
+/// Empty when value is finite, non-negative and at most limit; otherwise what is wrong.
+std::string check_limit(const char* name, double value, double limit, const char* unit) {
+  if (!std::isfinite(value)) return std::string("limits.") + name + " is not finite";
+  if (value < 0.0) return std::string("limits.") + name + " is negative (" + number(value) + " " + unit + ")";
+  if (value > limit * (1.0 + 1e-12)) {
+    return std::string("limits.") + name + " " + number(value) + " " + unit + " is above the robot's limit " +
+           number(limit) + " " + unit;
+  }
+  return {};
+}
+
+RequestCheck invalid(std::string message) {
+  RequestCheck check;
+  check.status = fivebar_PLAN_INVALID_REQUEST;
+  check.message = std::move(message);
+  return check;
+}
+
+}  // namespace
+
+std::string_view status_name(fivebar_PlanStatus status) noexcept {
+  switch (status) {
+    case fivebar_PLAN_OK: return "ok";
+    case fivebar_PLAN_INVALID_REQUEST: return "invalid_request";
+    case fivebar_PLAN_UNREACHABLE: return "unreachable";
+    case fivebar_PLAN_NO_PATH: return "no_path";
+    case fivebar_PLAN_TIMEOUT: return "timeout";
+    case fivebar_PLAN_INTERNAL_ERROR: return "internal_error";
+    case fivebar_PLAN_BUSY: return "busy";
+  }
+  return "unknown";
+}
+
+fivebar_PlanStatus status_to_wire(trajectory::PlanStatus status) noexcept {
+  switch (status) {
+    case trajectory::PlanStatus::Ok: return fivebar_PLAN_OK;
+    case trajectory::PlanStatus::InvalidRequest: return fivebar_PLAN_INVALID_REQUEST;
+    case trajectory::PlanStatus::Unreachable: return fivebar_PLAN_UNREACHABLE;
+    case trajectory::PlanStatus::NoPath: return fivebar_PLAN_NO_PATH;
+    case trajectory::PlanStatus::Timeout: return fivebar_PLAN_TIMEOUT;
+    case trajectory::PlanStatus::InternalError: return fivebar_PLAN_INTERNAL_ERROR;
+  }
+  return fivebar_PLAN_INTERNAL_ERROR;
+}
+
+std::string_view method_name(fivebar_PlanMethod method) noexcept {
+  if (method == fivebar_METHOD_AUTO) return "auto";
+  for (const auto& [wire, value] : kMethods) {
+    if (wire == method) return trajectory::to_string(value);
+  }
+  return "unknown";
+}
+
+fivebar_PlanMethod method_to_wire(std::optional<trajectory::Method> method) noexcept {
+  if (!method) return fivebar_METHOD_AUTO;
+  for (const auto& [wire, value] : kMethods) {
+    if (value == *method) return wire;
+  }
+  return fivebar_METHOD_AUTO;
+}
+
+std::optional<fivebar_PlanMethod> parse_method_name(std::string_view name) noexcept {
+  if (name == "auto") return fivebar_METHOD_AUTO;
+  for (const auto& [wire, value] : kMethods) {
+    if (trajectory::to_string(value) == name) return wire;
+  }
+  return std::nullopt;
+}
+
+std::string_view mode_name(fivebar_WorkingMode mode) noexcept {
+  if (mode == fivebar_WM_ANY) return "any";
+  for (const auto& [wire, value] : kModes) {
+    if (wire == mode) return model::to_string(value);
+  }
+  return "unknown";
+}
+
+fivebar_WorkingMode mode_to_wire(std::optional<model::WorkingMode> mode) noexcept {
+  if (!mode) return fivebar_WM_ANY;
+  for (const auto& [wire, value] : kModes) {
+    if (value == *mode) return wire;
+  }
+  return fivebar_WM_ANY;
+}
+
+std::optional<fivebar_WorkingMode> parse_mode_name(std::string_view name) noexcept {
+  if (name == "any") return fivebar_WM_ANY;
+  for (const auto& [wire, value] : kModes) {
+    if (model::to_string(value) == name) return wire;
+  }
+  return std::nullopt;
+}
+
+RequestCheck query_from_request(const fivebar_PlanRequest& request, const model::RobotModel& robot,
+                                const RequestDefaults& defaults) {
+  RequestCheck check;
+  trajectory::PlanQuery& query = check.query;
+  if (request.start_from_current) {
+    return invalid("start_from_current needs the executor (fivebar-execd), which does not exist yet: "
+                   "give start_position");
+  }
+  const kinematics::Joints start{request.start_position[0], request.start_position[1]};
+  if (!start.allFinite()) return invalid("start_position is not finite");
+  if (!workspace::GridSpec{}.in_search_range(start)) {
+    return invalid("start_position (" + number(start[0]) + ", " + number(start[1]) +
+                   ") rad is outside the multi-turn range [-3 pi, 3 pi)");
+  }
+  query.start_joints = start;
+  if (!std::isfinite(request.goal.x) || !std::isfinite(request.goal.y)) return invalid("goal is not finite");
+  query.goal = {request.goal.x, request.goal.y};
+
+  if (request.goal_mode != fivebar_WM_ANY) {
+    const auto found = std::find_if(kModes.begin(), kModes.end(),
+                                    [&](const auto& pair) { return pair.first == request.goal_mode; });
+    if (found == kModes.end()) return invalid("goal_mode " + std::to_string(int(request.goal_mode)) + " is unknown");
+    if (!robot.allows(found->second)) {
+      return invalid("goal_mode " + std::string(model::to_string(found->second)) + " is not a mode of robot " +
+                     robot.name);
+    }
+    query.goal_mode = found->second;
+  }
+  if (request.method != fivebar_METHOD_AUTO) {
+    const auto found = std::find_if(kMethods.begin(), kMethods.end(),
+                                    [&](const auto& pair) { return pair.first == request.method; });
+    if (found == kMethods.end()) return invalid("method " + std::to_string(int(request.method)) + " is unknown");
+    query.method = found->second;
+  }
+
+  const model::ConstraintSet& hard = robot.robot;
+  const double max_acceleration = std::max(hard.max_acceleration_dynamic, hard.max_acceleration_kinematic);
+  for (const std::string& problem :
+       {check_limit("max_velocity", request.limits.max_velocity, hard.max_velocity, "rad/s"),
+        check_limit("max_acceleration", request.limits.max_acceleration, max_acceleration, "rad/s^2"),
+        check_limit("max_jerk", request.limits.max_jerk, hard.max_jerk, "rad/s^3"),
+        check_limit("max_torque", request.limits.max_torque, hard.max_torque, "N m")}) {
+    if (!problem.empty()) return invalid(problem);
+  }
+  query.limits = {request.limits.max_velocity, request.limits.max_acceleration, request.limits.max_jerk,
+                  request.limits.max_torque};
+
+  const std::uint32_t path_points = request.cartesian_path._length;
+  if (path_points > trajectory::PlanQuery::kMaxCartesianPoints) {
+    return invalid("cartesian_path has " + std::to_string(path_points) + " points, at most " +
+                   std::to_string(trajectory::PlanQuery::kMaxCartesianPoints));
+  }
+  for (std::uint32_t i = 0; i < path_points; ++i) {
+    const fivebar_Point2& p = request.cartesian_path._buffer[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
+      return invalid("cartesian_path point " + std::to_string(i) + " is not finite");
+    }
+    query.cartesian_path.emplace_back(p.x, p.y);
+  }
+
+  if (!std::isfinite(request.sample_period)) return invalid("sample_period is not finite");
+  query.sample_period = request.sample_period == 0.0 ? defaults.sample_period : request.sample_period;
+  if (query.sample_period < 1e-4 || query.sample_period > 0.1) {
+    return invalid("sample_period " + number(request.sample_period) + " s is outside [1e-4, 0.1] s");
+  }
+  if (!std::isfinite(request.timeout) || request.timeout < 0.0) {
+    return invalid("timeout " + number(request.timeout) + " s is not a finite duration >= 0");
+  }
+  if (request.timeout > defaults.max_timeout) {
+    return invalid("timeout " + number(request.timeout) + " s is above the planner's maximum " +
+                   number(defaults.max_timeout) + " s");
+  }
+  query.timeout = request.timeout == 0.0 ? defaults.timeout : request.timeout;
+  query.seed = request.request_id;
+  return check;
+}
+
+void outcome_to_response(const trajectory::PlanOutcome& outcome, fivebar_PlanResponse& response) {
+  response.status = status_to_wire(outcome.status);
+  std::string message = outcome.message.substr(0, sizeof response.message - 1);
+  dds::assign_string(response.message, message, "message");
+  response.method = method_to_wire(outcome.method);
+  response.start_mode = mode_to_wire(outcome.start_mode);
+  response.goal_mode = mode_to_wire(outcome.goal_mode);
+  response.planning_time = outcome.planning_time;
+  const auto& points = outcome.status == trajectory::PlanStatus::Ok ? outcome.trajectory.points
+                                                                     : std::vector<trajectory::TrajectoryPoint>{};
+  response.duration = points.empty() ? 0.0 : points.back().time;
+  dds::resize(response.points, static_cast<std::uint32_t>(points.size()));
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    fivebar_TrajectoryPoint& out = response.points._buffer[i];
+    out.time_from_start = points[i].time;
+    for (int k = 0; k < 2; ++k) {
+      out.position[k] = points[i].position[k];
+      out.velocity[k] = points[i].velocity[k];
+      out.acceleration[k] = points[i].acceleration[k];
+      out.effort[k] = points[i].effort[k];
+    }
+  }
+}
+
+std::vector<trajectory::TrajectoryPoint> points_from_response(const fivebar_PlanResponse& response) {
+  std::vector<trajectory::TrajectoryPoint> points(response.points._length);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const fivebar_TrajectoryPoint& in = response.points._buffer[i];
+    points[i].time = in.time_from_start;
+    points[i].position = {in.position[0], in.position[1]};
+    points[i].velocity = {in.velocity[0], in.velocity[1]};
+    points[i].acceleration = {in.acceleration[0], in.acceleration[1]};
+    points[i].effort = {in.effort[0], in.effort[1]};
+  }
+  return points;
+}
+
+}  // namespace fivebar::wire

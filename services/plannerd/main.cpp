@@ -1,0 +1,72 @@
+// fivebar-plannerd: the planner service of the mesh (DESIGN.md §1).
+#include <iostream>
+
+#include "common/service_options.hpp"
+#include "fivebar/dds/domain.hpp"
+#include "fivebar/dds/error.hpp"
+#include "fivebar/service/runtime.hpp"
+#include "fivebar/version.hpp"
+#include "plannerd/planner_service.hpp"
+
+int main(int argc, char** argv) {
+  namespace dds = fivebar::dds;
+  fivebar::service::ShutdownSignal shutdown;
+  CLI::App app{"fivebar-plannerd: plans minimum-time trajectories for the clients of the mesh"};
+  app.set_version_flag("--version", std::string("fivebar-plannerd ") + fivebar::kVersion);
+  fivebar::services::CommonOptions common;
+  fivebar::plannerd::PlannerOptions options;
+  double settle = 1.0;
+  fivebar::services::add_common_options(app, common);
+  app.add_option("--robot", options.robots, "built-in robot name or YAML file it may plan for (repeatable)")
+      ->capture_default_str();
+  app.add_option("--workers", options.workers, "planning threads")->capture_default_str();
+  app.add_option("--queue", options.queue, "requests waiting beyond the busy workers; more get PLAN_BUSY")
+      ->capture_default_str();
+  app.add_option("--default-timeout", options.defaults.timeout, "planning time of a request that says 0 [s]")
+      ->capture_default_str();
+  app.add_option("--max-timeout", options.defaults.max_timeout, "longest planning time a request may ask [s]")
+      ->capture_default_str();
+  app.add_option("--settle", settle, "time to learn the other planners before claiming requests [s]")
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    return app.exit(error) == 0 ? 0 : 2;
+  }
+  try {
+    auto logger = fivebar::service::make_logger("plannerd", common.log_level);
+    const auto config = dds::DomainConfig::from_environment(common.domain);
+    logger->info("fivebar-plannerd {} (commit {}) on {}", fivebar::kVersion, fivebar::kGitCommit,
+                 config.describe());
+    dds::Participant participant(config);
+    const auto identity = common.identity("fivebar-plannerd", fivebar::kVersion, fivebar::kGitCommit);
+    fivebar::plannerd::PlannerService service(participant, options, identity.instance_id, logger);
+    dds::Heartbeat heartbeat(participant, identity);
+    const auto started = std::chrono::steady_clock::now();
+    bool ready = false;
+    while (!shutdown.stop_requested()) {
+      service.serve(DDS_MSECS(50));
+      if (!ready && service.has_environment() &&
+          std::chrono::steady_clock::now() - started >= std::chrono::duration<double>(settle)) {
+        ready = true;
+        service.set_ready();
+        heartbeat.set_state(fivebar_SERVICE_READY);
+        fivebar::service::notify_ready("serving plan requests");
+        logger->info("ready: instance {}, {} workers, queue {}", heartbeat.instance_id(), options.workers,
+                     options.queue);
+      }
+      heartbeat.set_load(service.load(), service.queue_depth());
+    }
+    fivebar::service::notify_stopping();
+    logger->info("stopping on signal {}", shutdown.signal_number());
+    heartbeat.set_state(fivebar_SERVICE_STOPPING);
+    service.stop();
+  } catch (const dds::UsageError& error) {
+    std::cerr << "fivebar-plannerd: " << error.what() << "\n";
+    return 2;
+  } catch (const std::exception& error) {
+    std::cerr << "fivebar-plannerd: " << error.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

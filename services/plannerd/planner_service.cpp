@@ -1,0 +1,350 @@
+#include "plannerd/planner_service.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "fivebar/dds/error.hpp"
+#include "fivebar/planning/planner.hpp"
+#include "fivebar/topics.h"
+#include "fivebar/wire/environment.hpp"
+#include "fivebar/wire/hash.hpp"
+
+namespace fivebar::plannerd {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr auto kClaimRefresh = std::chrono::milliseconds(100);
+constexpr std::string_view kServiceName = "fivebar-plannerd";
+
+std::string format_point(double x, double y, const char* unit) {
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, "(%.6g, %.6g) %s", x, y, unit);
+  return buffer;
+}
+
+void set_message(fivebar_PlanResponse& response, fivebar_PlanStatus status, const std::string& message) {
+  response.status = status;
+  static_cast<void>(dds::set_string(response.message, message.substr(0, sizeof response.message - 1)));
+}
+
+/// Why the goal has no valid configuration, or empty when it has one (in the mode asked).
+std::pair<fivebar_PlanStatus, std::string> check_goal(const trajectory::TrajectoryPlanner& planner,
+                                                      const workspace::ObstacleField& obstacles,
+                                                      const trajectory::PlanQuery& query) {
+  const kinematics::FiveBar& five_bar = planner.paths().five_bar();
+  const std::string where = "goal " + format_point(query.goal.x(), query.goal.y(), "m");
+  const auto solutions = five_bar.inverse_all(query.goal);
+  if (std::none_of(solutions.begin(), solutions.end(), [](const auto& s) { return s.valid; })) {
+    return {fivebar_PLAN_UNREACHABLE, where + " is out of reach of the robot"};
+  }
+  if (const auto hit = obstacles.tool_hit(query.goal)) {
+    return {fivebar_PLAN_UNREACHABLE, where + " is inside obstacle '" + obstacles.set().obstacles[*hit].name + "'"};
+  }
+  auto candidates = planning::goal_candidates(five_bar, planner.map(), query.goal, true);
+  if (candidates.empty()) {
+    return {fivebar_PLAN_UNREACHABLE, where + ": every configuration that reaches it is blocked (interference, "
+                                              "obstacle or a mode the robot does not allow)"};
+  }
+  if (query.goal_mode && std::none_of(candidates.begin(), candidates.end(),
+                                      [&](const auto& c) { return c.mode == *query.goal_mode; })) {
+    return {fivebar_PLAN_UNREACHABLE,
+            where + " has no valid configuration in working mode " + std::string(model::to_string(*query.goal_mode))};
+  }
+  return {fivebar_PLAN_OK, {}};
+}
+
+}  // namespace
+
+void PlannerOptions::validate() const {
+  if (workers == 0) throw dds::UsageError("--workers must be at least 1");
+  if (queue == 0) throw dds::UsageError("--queue must be at least 1");
+  if (versions_kept == 0) throw dds::UsageError("at least one environment version must be kept");
+}
+
+PlannerService::PlannerService(const dds::Participant& participant, PlannerOptions options, std::string instance_id,
+                               std::shared_ptr<spdlog::logger> logger)
+    : options_((options.validate(), std::move(options))),
+      instance_id_(std::move(instance_id)),
+      logger_(std::move(logger)),
+      server_(participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}}),
+      monitor_(participant),
+      map_topic_(participant, fivebar_topic_names_JOINT_SPACE_MAP),
+      obstacle_topic_(participant, fivebar_topic_names_OBSTACLE_SET),
+      map_reader_(participant, map_topic_, dds::reader_qos(dds::Profile::durable)),
+      obstacle_reader_(participant, obstacle_topic_, dds::reader_qos(dds::Profile::durable)) {
+  for (const std::string& name : options_.robots) {
+    auto robot = std::make_shared<const model::RobotModel>(model::resolve_robot(name));
+    models_[robot->name] = robot;
+  }
+  watcher_ = std::thread([this] { watch_environment(); });
+  for (unsigned i = 0; i < options_.workers; ++i) workers_.emplace_back([this] { work(); });
+}
+
+PlannerService::~PlannerService() { stop(); }
+
+void PlannerService::stop() {
+  if (stop_.exchange(true)) return;
+  queue_ready_.notify_all();
+  map_reader_.wake();
+  server_.wake();
+  if (watcher_.joinable()) watcher_.join();
+  for (std::thread& worker : workers_) worker.join();
+}
+
+bool PlannerService::has_environment() const {
+  std::scoped_lock lock(environment_mutex_);
+  return !environments_.empty();
+}
+
+double PlannerService::load() const {
+  std::scoped_lock lock(queue_mutex_);
+  return static_cast<double>(busy_) / options_.workers;
+}
+
+std::uint32_t PlannerService::queue_depth() const {
+  std::scoped_lock lock(queue_mutex_);
+  return static_cast<std::uint32_t>(queue_.size());
+}
+
+void PlannerService::serve(dds_duration_t timeout) {
+  server_.take_new([this](dds::Sample<fivebar_PlanRequest>&& request) { accept(std::move(request)); }, timeout,
+                   [this](const fivebar_PlanRequest& request) { return claims(request); });
+}
+
+bool PlannerService::claims(const fivebar_PlanRequest& request) {
+  const std::string_view target = dds::view(request.planner_id);
+  if (!target.empty()) return target == instance_id_;
+  if (!ready_) return false;
+  const auto now = Clock::now();
+  if (now - claim_checked_ > kClaimRefresh) {
+    claim_checked_ = now;
+    claim_owner_ = instance_id_;
+    for (const dds::ServiceView& view : monitor_.alive()) {
+      const bool serving = view.state == fivebar_SERVICE_READY || view.state == fivebar_SERVICE_BUSY;
+      if (view.service_name == kServiceName && serving && view.instance_id < claim_owner_) {
+        claim_owner_ = view.instance_id;
+      }
+    }
+  }
+  return claim_owner_ == instance_id_;
+}
+
+void PlannerService::accept(dds::Sample<fivebar_PlanRequest>&& request) {
+  std::unique_lock lock(queue_mutex_);
+  if (queue_.size() >= options_.queue) {
+    const std::size_t waiting = queue_.size();
+    lock.unlock();
+    dds::Sample<fivebar_PlanResponse> busy;
+    dds::copy_key(*request, *busy);
+    static_cast<void>(dds::set_string(busy->planner_id, instance_id_));
+    set_message(*busy, fivebar_PLAN_BUSY,
+                "planner " + instance_id_ + " is busy: " + std::to_string(waiting) + " requests queued, " +
+                    std::to_string(options_.workers) + " workers busy; retry later with a new request id");
+    server_.reply(std::move(busy));
+    return;
+  }
+  queue_.push_back(Job{std::move(request), Clock::now()});
+  lock.unlock();
+  queue_ready_.notify_one();
+}
+
+void PlannerService::work() {
+  for (;;) {
+    Job job;
+    {
+      std::unique_lock lock(queue_mutex_);
+      queue_ready_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+      if (stop_) return;
+      job = std::move(queue_.front());
+      queue_.pop_front();
+      ++busy_;
+    }
+    dds::Sample<fivebar_PlanResponse> response;
+    dds::copy_key(*job.request, *response);
+    static_cast<void>(dds::set_string(response->planner_id, instance_id_));
+    try {
+      answer(*job.request, job.received, *response);
+    } catch (const std::exception& error) {  // a bad request never takes a worker down
+      dds::resize(response->points, 0);
+      set_message(*response, fivebar_PLAN_INTERNAL_ERROR, std::string("planner failed: ") + error.what());
+    }
+    if (response->status != fivebar_PLAN_OK) {
+      logger_->info("request {} of {}: {}: {}", job.request->request_id, dds::view(job.request->client_id),
+                    wire::status_name(response->status), dds::view(response->message));
+    }
+    try {
+      server_.reply(std::move(response));
+    } catch (const std::exception& error) {
+      logger_->error("reply to request {} failed: {}", job.request->request_id, error.what());
+    }
+    std::scoped_lock lock(queue_mutex_);
+    --busy_;
+  }
+}
+
+std::optional<PlannerService::Environment> PlannerService::environment_for(const fivebar_PlanRequest& request,
+                                                                            std::string& problem) const {
+  std::scoped_lock lock(environment_mutex_);
+  std::string known;
+  for (const auto& [id, versions] : environments_) known += (known.empty() ? "" : ", ") + id;
+  std::string robot_id{dds::view(request.robot_id)};
+  if (robot_id.empty()) {
+    if (environments_.size() != 1) {
+      problem = "robot_id is empty but the planner knows " + std::to_string(environments_.size()) +
+                " robots (" + known + ")";
+      return std::nullopt;
+    }
+    robot_id = environments_.begin()->first;
+  }
+  const auto it = environments_.find(robot_id);
+  if (it == environments_.end()) {
+    problem = "unknown robot '" + robot_id + "' (the planner has maps of: " + (known.empty() ? "none" : known) + ")";
+    return std::nullopt;
+  }
+  if (request.environment_version == 0) return it->second.back();
+  std::string versions;
+  for (const Environment& environment : it->second) {
+    if (environment.version == request.environment_version) return environment;
+    versions += (versions.empty() ? "" : ", ") + std::to_string(environment.version);
+  }
+  problem = "environment_version " + std::to_string(request.environment_version) + " of robot " + robot_id +
+            " is unknown (known: " + versions + ")";
+  return std::nullopt;
+}
+
+void PlannerService::answer(const fivebar_PlanRequest& request, Clock::time_point received,
+                            fivebar_PlanResponse& response) const {
+  std::string problem;
+  const std::optional<Environment> environment = environment_for(request, problem);
+  if (!environment) return set_message(response, fivebar_PLAN_INVALID_REQUEST, problem);
+  response.environment_version = environment->version;
+  wire::RequestCheck check = wire::query_from_request(request, *environment->robot, options_.defaults);
+  if (!check.ok()) return set_message(response, check.status, check.message);
+  trajectory::PlanQuery& query = check.query;
+
+  const double waited = std::chrono::duration<double>(Clock::now() - received).count();
+  if (waited >= query.timeout) {
+    return set_message(response, fivebar_PLAN_TIMEOUT,
+                       "waited " + std::to_string(waited) + " s in the queue, longer than the timeout of " +
+                           std::to_string(query.timeout) + " s");
+  }
+  query.timeout -= waited;
+
+  const trajectory::TrajectoryPlanner& planner = *environment->planner;
+  const kinematics::Joints start = *query.start_joints;
+  if (const workspace::Cell cell = planner.map().cell_at(start); cell.state == kinematics::CellState::Blocked) {
+    return set_message(response, fivebar_PLAN_INVALID_REQUEST,
+                       "start_position " + format_point(start[0], start[1], "rad") +
+                           " is not a valid configuration: " + std::string(kinematics::to_string(cell.reason)));
+  }
+  if (query.cartesian_path.empty()) {
+    if (auto [status, message] = check_goal(planner, *environment->obstacles, query); status != fivebar_PLAN_OK) {
+      return set_message(response, status, message);
+    }
+  }
+  if (const std::string message = query.check(); !message.empty()) {
+    return set_message(response, fivebar_PLAN_INVALID_REQUEST, message);
+  }
+  const trajectory::PlanOutcome outcome = planner.plan(query);
+  wire::outcome_to_response(outcome, response);
+}
+
+void PlannerService::watch_environment() {
+  dds::SampleBuffer<fivebar_JointSpaceMap> maps(4);
+  dds::SampleBuffer<fivebar_ObstacleSet> sets(16);
+  while (!stop_) {
+    static_cast<void>(map_reader_.wait_for_data(DDS_MSECS(100)));
+    std::vector<std::string> touched;
+    while (obstacle_reader_.take(sets).count > 0) {
+      for (std::size_t i = 0; i < sets.size(); ++i) {
+        if (!sets.valid(i)) continue;
+        const fivebar_ObstacleSet& set = sets[i];
+        const std::string robot_id{dds::view(set.robot_id)};
+        try {
+          obstacle_sets_[robot_id][set.environment_version] =
+              wire::obstacles_from_wire(set.obstacles, set.tool_radius, set.links_must_clear);
+          touched.push_back(robot_id);
+        } catch (const std::exception& error) {
+          logger_->error("obstacle set {} of robot {} unusable: {}", set.environment_version, robot_id, error.what());
+        }
+      }
+    }
+    while (map_reader_.take(maps).count > 0) {
+      for (std::size_t i = 0; i < maps.size(); ++i) {
+        if (!maps.valid(i)) continue;
+        const fivebar_JointSpaceMap& map = maps[i];
+        const std::string robot_id{dds::view(map.robot_id)};
+        const std::uint32_t n = map.size[0];
+        if (map.size[1] != n || map.states._length != std::size_t(n) * n) {
+          logger_->error("map {} of robot {} ignored: {} states for {} x {} cells", map.environment_version,
+                         robot_id, map.states._length, map.size[0], map.size[1]);
+          continue;
+        }
+        PendingMap pending{map.environment_version, std::string(dds::view(map.content_hash)), map.resolution,
+                           std::vector<kinematics::CellState>(map.states._length, kinematics::CellState::Blocked)};
+        for (std::uint32_t i1 = 0; i1 < n; ++i1) {
+          for (std::uint32_t i3 = 0; i3 < n; ++i3) {
+            const auto state = map.states._buffer[std::size_t(i3) * n + i1];
+            pending.states[std::size_t(i1) * n + i3] = state == fivebar_CELL_FREE         ? kinematics::CellState::Free
+                                                       : state == fivebar_CELL_RESTRICTED ? kinematics::CellState::Restricted
+                                                                                          : kinematics::CellState::Blocked;
+          }
+        }
+        pending_maps_[robot_id] = std::move(pending);
+        touched.push_back(robot_id);
+      }
+    }
+    for (const std::string& robot_id : touched) {
+      if (stop_) return;
+      try_build(robot_id);
+    }
+  }
+}
+
+void PlannerService::try_build(const std::string& robot_id) {
+  const auto pending = pending_maps_.find(robot_id);
+  if (pending == pending_maps_.end()) return;
+  auto& sets = obstacle_sets_[robot_id];
+  const auto set = sets.find(pending->second.version);
+  if (set == sets.end()) return;  // the obstacle set of this version has not arrived yet
+  const PendingMap map = std::move(pending->second);
+  pending_maps_.erase(pending);
+  const auto model = models_.find(robot_id);
+  if (model == models_.end()) {
+    logger_->warn("map of robot {} ignored: plannerd has no model of it (give --robot)", robot_id);
+    return;
+  }
+  const workspace::GridSpec grid = workspace::GridSpec::from_resolution(map.resolution);
+  const std::string hash = wire::environment_hash(*model->second, set->second, grid.cells_per_turn);
+  if (hash != map.content_hash) {
+    logger_->error("map {} of robot {} ignored: local description and obstacles hash to {} (descriptions differ)",
+                   map.content_hash, robot_id, hash);
+    return;
+  }
+  const auto started = Clock::now();
+  Environment environment;
+  environment.version = map.version;
+  environment.content_hash = hash;
+  environment.robot = model->second;
+  try {
+    environment.obstacles = std::make_shared<const workspace::ObstacleField>(set->second);
+    const kinematics::FiveBar five_bar(*model->second);
+    environment.planner = std::make_shared<const trajectory::TrajectoryPlanner>(
+        *model->second, workspace::JointMap::from_states(five_bar, grid, map.states), set->second);
+  } catch (const std::exception& error) {
+    logger_->error("environment {} of robot {}: planner not built: {}", map.version, robot_id, error.what());
+    return;
+  }
+  logger_->info("robot {} version {}: planner ready on map {} (built in {:.3f} s)", robot_id, map.version, hash,
+                std::chrono::duration<double>(Clock::now() - started).count());
+  std::erase_if(sets, [&](const auto& entry) { return entry.first < map.version; });
+  std::scoped_lock lock(environment_mutex_);
+  auto& versions = environments_[robot_id];
+  versions.push_back(std::move(environment));
+  while (versions.size() > options_.versions_kept) versions.pop_front();
+}
+
+}  // namespace fivebar::plannerd

@@ -1,0 +1,116 @@
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <spdlog/logger.h>
+
+#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/dds/request_reply.hpp"
+#include "fivebar/dds/types.hpp"
+#include "fivebar/trajectory/trajectory_planner.hpp"
+#include "fivebar/wire/plan.hpp"
+
+namespace fivebar::plannerd {
+
+struct PlannerOptions {
+  std::vector<std::string> robots{"dextar", "rp5ah"};  ///< models plannerd can plan for (robot_id = name)
+  unsigned workers = 2;                                ///< planning threads
+  std::size_t queue = 16;                              ///< requests waiting beyond the busy workers
+  wire::RequestDefaults defaults;
+  std::size_t versions_kept = 4;                       ///< environment versions kept per robot
+  /// Throws dds::UsageError for zero workers or queue.
+  void validate() const;
+};
+
+/// fivebar-plannerd: keeps a TrajectoryPlanner per robot and environment version (on the map envd
+/// publishes, with its obstacle set; the content hash of the local description must match), and
+/// serves fivebar/plan_request with a worker pool and a bounded queue. Of several planners, the
+/// one named by the request's planner_id answers, or for an untargeted request the live planner
+/// with the lowest instance id (idl/README.md).
+class PlannerService {
+ public:
+  PlannerService(const dds::Participant& participant, PlannerOptions options, std::string instance_id,
+                 std::shared_ptr<spdlog::logger> logger);
+  ~PlannerService();
+  PlannerService(const PlannerService&) = delete;
+  PlannerService& operator=(const PlannerService&) = delete;
+
+  /// Takes requests for up to timeout and queues (or rejects as busy) the ones this planner claims.
+  void serve(dds_duration_t timeout);
+  /// From now on this planner claims untargeted requests too (when it has the lowest live id).
+  void set_ready() { ready_ = true; }
+  /// True once some environment's planner has been built.
+  bool has_environment() const;
+  double load() const;                ///< busy workers / workers
+  std::uint32_t queue_depth() const;  ///< requests waiting
+  void stop();
+
+ private:
+  struct Environment {
+    std::uint64_t version = 0;
+    std::string content_hash;
+    std::shared_ptr<const model::RobotModel> robot;
+    std::shared_ptr<const trajectory::TrajectoryPlanner> planner;
+    std::shared_ptr<const workspace::ObstacleField> obstacles;
+  };
+  struct PendingMap {
+    std::uint64_t version = 0;
+    std::string content_hash;
+    double resolution = 0.0;
+    std::vector<kinematics::CellState> states;  ///< library layout, index i1 * n + i3
+  };
+  struct Job {
+    dds::Sample<fivebar_PlanRequest> request;
+    std::chrono::steady_clock::time_point received;
+  };
+
+  bool claims(const fivebar_PlanRequest& request);
+  void accept(dds::Sample<fivebar_PlanRequest>&& request);
+  void work();
+  void answer(const fivebar_PlanRequest& request, std::chrono::steady_clock::time_point received,
+              fivebar_PlanResponse& response) const;
+  std::optional<Environment> environment_for(const fivebar_PlanRequest& request, std::string& problem) const;
+  void watch_environment();
+  void try_build(const std::string& robot_id);
+
+  PlannerOptions options_;
+  std::string instance_id_;
+  std::shared_ptr<spdlog::logger> logger_;
+  std::map<std::string, std::shared_ptr<const model::RobotModel>> models_;
+  dds::Server<fivebar_PlanRequest, fivebar_PlanResponse> server_;
+  dds::ServiceMonitor monitor_;
+  dds::Topic<fivebar_JointSpaceMap> map_topic_;
+  dds::Topic<fivebar_ObstacleSet> obstacle_topic_;
+  dds::Reader<fivebar_JointSpaceMap> map_reader_;
+  dds::Reader<fivebar_ObstacleSet> obstacle_reader_;
+
+  std::atomic<bool> ready_{false};
+  std::atomic<bool> stop_{false};
+  std::string claim_owner_;  ///< lowest live planner, refreshed every claim_refresh_
+  std::chrono::steady_clock::time_point claim_checked_{};
+
+  mutable std::mutex environment_mutex_;
+  std::map<std::string, std::deque<Environment>> environments_;  ///< newest last
+  std::map<std::string, PendingMap> pending_maps_;               ///< touched by the watcher only
+  std::map<std::string, std::map<std::uint64_t, workspace::ObstacleSet>> obstacle_sets_;
+
+  mutable std::mutex queue_mutex_;
+  std::condition_variable queue_ready_;
+  std::deque<Job> queue_;
+  unsigned busy_ = 0;
+
+  std::thread watcher_;
+  std::vector<std::thread> workers_;
+};
+
+}  // namespace fivebar::plannerd

@@ -1,0 +1,341 @@
+// `fivebar plan`, `fivebar obstacles` and `fivebar status`: clients of the running services.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <thread>
+#include <variant>
+
+#include "fivebar/cli_support.hpp"
+#include "fivebar/commands.hpp"
+#include "fivebar/dds/domain.hpp"
+#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/dds/request_reply.hpp"
+#include "fivebar/dds/types.hpp"
+#include "fivebar/plan_json.hpp"
+#include "fivebar/topics.h"
+#include "fivebar/wire/environment.hpp"
+#include "fivebar/wire/plan.hpp"
+
+namespace fivebar::cli {
+namespace {
+
+/// Options of every mesh command: which domain, how long to wait for a service.
+struct MeshOptions {
+  std::optional<long> domain;
+  double wait = 5.0;  ///< for a service to appear [s]
+};
+
+void add_mesh_options(CLI::App& command, MeshOptions& options) {
+  command.add_option("--domain", options.domain, "DDS domain id (default 0); CYCLONEDDS_URI selects the config");
+  command.add_option("--wait", options.wait, "how long to wait for the service to appear [s]")
+      ->capture_default_str();
+}
+
+dds::DomainConfig domain_config(const MeshOptions& options) {
+  if (!(options.wait > 0.0 && options.wait < 3600.0)) throw UsageError("--wait must be in (0, 3600) s");
+  try {
+    return dds::DomainConfig::from_environment(options.domain);
+  } catch (const dds::UsageError& error) {
+    throw UsageError(error.what());
+  }
+}
+
+dds_duration_t seconds(double value) { return static_cast<dds_duration_t>(value * 1e9); }
+
+std::string_view state_name(fivebar_ServiceState state) {
+  switch (state) {
+    case fivebar_SERVICE_STARTING: return "starting";
+    case fivebar_SERVICE_READY: return "ready";
+    case fivebar_SERVICE_BUSY: return "busy";
+    case fivebar_SERVICE_DEGRADED: return "degraded";
+    case fivebar_SERVICE_STOPPING: return "stopping";
+    case fivebar_SERVICE_FAULT: return "fault";
+  }
+  return "unknown";
+}
+
+// ---------------------------------------------------------------- plan
+
+struct PlanOptions {
+  CommonOptions common;
+  MeshOptions mesh;
+  std::string goal;
+  std::string start;
+  bool from_current = false;
+  std::string method = "auto";
+  std::string goal_mode = "any";
+  double timeout = 0.0;
+  std::string planner_id;
+  std::uint64_t environment_version = 0;
+};
+
+void run_plan(const PlanOptions& options) {
+  const Units& units = options.common.units;
+  if (options.from_current) {
+    throw UsageError("--from-current needs the executor (fivebar-execd), which does not exist yet: use --start Q1,Q3");
+  }
+  if (options.start.empty()) throw UsageError("give the start: --start Q1,Q3 (or --from-current)");
+  const auto goal = parse_pair(options.goal, "--goal");
+  const auto start = parse_pair(options.start, "--start");
+  const auto method = wire::parse_method_name(options.method);
+  if (!method) {
+    throw UsageError("--method must be auto, time-optimal, splines, splines-fixed, nlp, straight or "
+                     "straight-smooth, not '" + options.method + "'");
+  }
+  const auto goal_mode = wire::parse_mode_name(options.goal_mode);
+  if (!goal_mode) throw UsageError("--goal-mode must be --, -+, +-, ++ or any, not '" + options.goal_mode + "'");
+  if (!std::isfinite(options.timeout) || options.timeout < 0.0) throw UsageError("--timeout must be >= 0 s");
+
+  const dds::Participant participant(domain_config(options.mesh));
+  dds::Client<fivebar_PlanRequest, fivebar_PlanResponse> client(
+      participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
+  dds::Sample<fivebar_PlanRequest> request;
+  try {
+    dds::assign_string(request->robot_id, options.common.robot, "--robot");
+    dds::assign_string(request->planner_id, options.planner_id, "--planner");
+  } catch (const dds::UsageError& error) {
+    throw UsageError(error.what());
+  }
+  request->start_position[0] = units.angle_in(start[0]);
+  request->start_position[1] = units.angle_in(start[1]);
+  request->goal = {units.length_in(goal[0]), units.length_in(goal[1])};
+  request->goal_mode = *goal_mode;
+  request->method = *method;
+  request->timeout = options.timeout;
+  request->environment_version = options.environment_version;
+
+  dds::Sample<fivebar_PlanResponse> response;
+  const double attempt = (options.timeout > 0.0 ? options.timeout : 10.0) + 5.0;
+  const dds::CallResult result =
+      client.call(*request, response, {.attempt_timeout = seconds(attempt), .attempts = 2,
+                                       .match_timeout = seconds(options.mesh.wait)});
+  if (!result.ok()) {
+    throw CommandFailed("plan: " + result.message);
+  }
+  const std::vector<trajectory::TrajectoryPoint> points = wire::points_from_response(*response);
+  const PlanSummary summary{std::string(wire::status_name(response->status)),
+                            std::string(dds::view(response->message)),
+                            std::string(wire::method_name(response->method)),
+                            std::string(wire::mode_name(response->start_mode)),
+                            std::string(wire::mode_name(response->goal_mode)),
+                            response->duration,
+                            response->planning_time,
+                            points};
+  if (options.common.json) {
+    print_json(plan_outcome_json(summary));
+  } else if (response->status == fivebar_PLAN_OK) {
+    std::printf("ok: %s, duration %.4f s, modes %s -> %s, planned in %.4f s by %s (environment %llu), %zu points\n",
+                summary.method.c_str(), summary.duration, summary.start_mode.c_str(), summary.goal_mode.c_str(),
+                summary.planning_time, std::string(dds::view(response->planner_id)).c_str(),
+                static_cast<unsigned long long>(response->environment_version), points.size());
+  } else {
+    std::printf("%s: %s\n", summary.status.c_str(), summary.message.c_str());
+  }
+  if (response->status != fivebar_PLAN_OK) throw CommandFailed("");
+}
+
+// ---------------------------------------------------------------- obstacles
+
+struct ObstacleOptions {
+  MeshOptions mesh;
+  std::string robot;
+  std::string file;
+  bool json = false;
+};
+
+void send_obstacles(const ObstacleOptions& options, fivebar_ObstacleAction action) {
+  dds::Sample<fivebar_ObstacleCommand> command;
+  command->action = action;
+  if (action == fivebar_OBSTACLES_REPLACE) {
+    try {
+      const workspace::ObstacleSet set = workspace::load_obstacles(options.file);
+      wire::obstacles_to_wire(set, command->obstacles);
+      command->tool_radius = set.tool_radius;
+      command->links_must_clear = set.links_must_clear;
+    } catch (const workspace::ObstacleError& error) {
+      throw UsageError(error.what());
+    }
+  }
+  if (!dds::set_string(command->robot_id, options.robot)) throw UsageError("--robot: longer than 64 characters");
+  const dds::Participant participant(domain_config(options.mesh));
+  dds::Client<fivebar_ObstacleCommand, fivebar_ObstacleReply> client(
+      participant, {fivebar_topic_names_OBSTACLE_COMMAND, fivebar_topic_names_OBSTACLE_REPLY, {}});
+  dds::Sample<fivebar_ObstacleReply> reply;
+  const dds::CallResult result =
+      client.call(*command, reply, {.attempt_timeout = DDS_SECS(5), .match_timeout = seconds(options.mesh.wait)});
+  if (!result.ok()) {
+    throw CommandFailed("obstacles: " + result.message);
+  }
+  const std::string robot{dds::view(reply->robot_id)};
+  const std::string reason{dds::view(reply->reason)};
+  if (options.json) {
+    print_json({{"accepted", reply->accepted},
+                {"robot", robot},
+                {"reason", reason},
+                {"environment_version", reply->environment_version}});
+  } else if (reply->accepted) {
+    std::printf("accepted: robot %s, environment version %llu\n", robot.c_str(),
+                static_cast<unsigned long long>(reply->environment_version));
+  } else {
+    std::printf("rejected: %s (the current set of robot %s stays)\n", reason.c_str(), robot.c_str());
+  }
+  if (!reply->accepted) throw CommandFailed("");
+}
+
+nlohmann::json obstacle_json(const workspace::Obstacle& obstacle) {
+  nlohmann::json out{{"name", obstacle.name}};
+  if (const auto* circle = std::get_if<workspace::Circle>(&obstacle.shape)) {
+    out.update({{"shape", "circle"}, {"center", {circle->centre.x(), circle->centre.y()}}, {"radius", circle->radius}});
+  } else if (const auto* box = std::get_if<workspace::Box>(&obstacle.shape)) {
+    out.update({{"shape", "box"},
+                {"center", {box->centre.x(), box->centre.y()}},
+                {"size", {box->size.x(), box->size.y()}},
+                {"angle", box->angle}});
+  } else {
+    nlohmann::json vertices = nlohmann::json::array();
+    for (const auto& v : std::get<workspace::ConvexPolygon>(obstacle.shape).vertices) vertices.push_back({v.x(), v.y()});
+    out.update({{"shape", "polygon"}, {"vertices", vertices}});
+  }
+  return out;
+}
+
+void show_obstacles(const ObstacleOptions& options) {
+  const dds::Participant participant(domain_config(options.mesh));
+  dds::ServiceMonitor monitor(participant);
+  if (!monitor.wait_for("fivebar-envd", seconds(options.mesh.wait))) {
+    throw CommandFailed("obstacles: no fivebar-envd alive after " + std::to_string(options.mesh.wait) + " s");
+  }
+  dds::Topic<fivebar_ObstacleSet> topic(participant, fivebar_topic_names_OBSTACLE_SET);
+  dds::Reader<fivebar_ObstacleSet> reader(participant, topic, dds::reader_qos(dds::Profile::durable));
+  dds::SampleBuffer<fivebar_ObstacleSet> buffer(16);
+  std::map<std::string, nlohmann::json> robots;
+  // Durable sets arrive once the reader is matched; stop after a quiet spell once some came.
+  dds_duration_t wait = seconds(options.mesh.wait);
+  while (reader.wait_for_data(wait)) {
+    while (reader.take(buffer).count > 0) {
+      for (std::size_t i = 0; i < buffer.size(); ++i) {
+        if (!buffer.valid(i)) continue;
+        const fivebar_ObstacleSet& set = buffer[i];
+        const std::string id{dds::view(set.robot_id)};
+        if (!options.robot.empty() && id != options.robot) continue;
+        nlohmann::json obstacles = nlohmann::json::array();
+        for (const auto& obstacle :
+             wire::obstacles_from_wire(set.obstacles, set.tool_radius, set.links_must_clear).obstacles) {
+          obstacles.push_back(obstacle_json(obstacle));
+        }
+        robots[id] = {{"robot", id},
+                      {"environment_version", set.environment_version},
+                      {"tool_radius", set.tool_radius},
+                      {"links_must_clear", set.links_must_clear},
+                      {"obstacles", obstacles}};
+      }
+    }
+    wait = DDS_MSECS(300);
+  }
+  if (!options.robot.empty() && robots.empty()) {
+    throw CommandFailed("obstacles: envd publishes no obstacle set of robot '" + options.robot + "'");
+  }
+  if (options.json) {
+    nlohmann::json list = nlohmann::json::array();
+    for (auto& [id, robot] : robots) list.push_back(robot);
+    print_json({{"robots", list}});
+    return;
+  }
+  for (const auto& [id, robot] : robots) {
+    std::printf("robot %s, environment version %llu: %zu obstacles\n", id.c_str(),
+                static_cast<unsigned long long>(robot["environment_version"].get<std::uint64_t>()),
+                robot["obstacles"].size());
+    for (const auto& obstacle : robot["obstacles"]) std::printf("  %s\n", obstacle.dump().c_str());
+  }
+}
+
+// ---------------------------------------------------------------- status
+
+struct StatusOptions {
+  MeshOptions mesh;
+  bool json = false;
+};
+
+void run_status(const StatusOptions& options) {
+  const dds::Participant participant(domain_config(options.mesh));
+  dds::ServiceMonitor monitor(participant);
+  // Heartbeats are durable: they arrive once discovery has matched us, well within a second.
+  std::this_thread::sleep_for(std::chrono::duration<double>(std::min(options.mesh.wait, 1.5)));
+  std::vector<dds::ServiceView> services = monitor.alive();
+  std::sort(services.begin(), services.end(), [](const auto& a, const auto& b) {
+    return std::tie(a.service_name, a.instance_id) < std::tie(b.service_name, b.instance_id);
+  });
+  if (options.json) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& s : services) {
+      list.push_back({{"name", s.service_name}, {"instance", s.instance_id}, {"state", state_name(s.state)},
+                      {"version", s.version}, {"git_commit", s.git_commit}, {"host", s.host}, {"load", s.load},
+                      {"heartbeats", s.heartbeat_count}});
+    }
+    print_json({{"services", list}});
+    return;
+  }
+  if (services.empty()) {
+    std::printf("no live service\n");
+    return;
+  }
+  std::printf("%-18s %-28s %-9s %-8s %s\n", "name", "instance", "state", "version", "load");
+  for (const auto& s : services) {
+    std::printf("%-18s %-28s %-9s %-8s %.2f\n", s.service_name.c_str(), s.instance_id.c_str(),
+                std::string(state_name(s.state)).c_str(), s.version.c_str(), s.load);
+  }
+}
+
+}  // namespace
+
+void register_mesh_commands(CLI::App& app) {
+  auto plan = std::make_shared<PlanOptions>();
+  plan->common.robot.clear();
+  CLI::App* plan_command = app.add_subcommand("plan", "plan a trajectory with the running planner services");
+  add_common_options(*plan_command, plan->common);
+  add_mesh_options(*plan_command, plan->mesh);
+  plan_command->add_option("--goal", plan->goal, "goal point X,Y (m, or mm with --mm)")->required();
+  plan_command->add_option("--start", plan->start, "start joints Q1,Q3 (rad, or deg with --deg)");
+  plan_command->add_flag("--from-current", plan->from_current, "start where the robot is (needs fivebar-execd)");
+  plan_command->add_option("--method", plan->method,
+                           "auto, time-optimal, splines, splines-fixed, nlp, straight or straight-smooth")
+      ->capture_default_str();
+  plan_command->add_option("--goal-mode", plan->goal_mode, "working mode at the goal: --, -+, +-, ++ or any")
+      ->capture_default_str();
+  plan_command->add_option("--timeout", plan->timeout, "planning time allowed [s] (0: the planner's default)");
+  plan_command->add_option("--planner", plan->planner_id, "instance id of the planner that must answer");
+  plan_command->add_option("--environment-version", plan->environment_version, "map version (0: newest)");
+  plan_command->callback([plan] { run_plan(*plan); });
+
+  auto obstacles = std::make_shared<ObstacleOptions>();
+  CLI::App* obstacles_command = app.add_subcommand("obstacles", "set, clear or show the obstacles envd applies");
+  obstacles_command->require_subcommand(1);
+  const auto add_options = [&](CLI::App* command) {
+    add_mesh_options(*command, obstacles->mesh);
+    command->add_option("--robot", obstacles->robot, "robot id (empty: the only robot)");
+    command->add_flag("--json", obstacles->json, "one JSON object on stdout");
+  };
+  CLI::App* set = obstacles_command->add_subcommand("set", "replace a robot's obstacles with those of a YAML file");
+  set->add_option("file", obstacles->file, "obstacle YAML file")->required()->check(CLI::ExistingFile);
+  add_options(set);
+  set->callback([obstacles] { send_obstacles(*obstacles, fivebar_OBSTACLES_REPLACE); });
+  CLI::App* clear = obstacles_command->add_subcommand("clear", "remove a robot's obstacles");
+  add_options(clear);
+  clear->callback([obstacles] { send_obstacles(*obstacles, fivebar_OBSTACLES_CLEAR); });
+  CLI::App* show = obstacles_command->add_subcommand("show", "print the obstacle sets envd publishes");
+  add_options(show);
+  show->callback([obstacles] { show_obstacles(*obstacles); });
+
+  auto status = std::make_shared<StatusOptions>();
+  CLI::App* status_command = app.add_subcommand("status", "list the live services of the mesh");
+  add_mesh_options(*status_command, status->mesh);
+  status_command->add_flag("--json", status->json, "one JSON object on stdout");
+  status_command->callback([status] { run_status(*status); });
+}
+
+}  // namespace fivebar::cli
