@@ -92,3 +92,12 @@ fivebar_add_test(test_control
           unit/control/test_no_allocation.cpp
   LIBS fivebar::control fivebar::sim fivebar::trajectory)
 target_compile_definitions(test_control PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# fivebar-envd and fivebar-plannerd as processes on loopback, with the CLI as a client.
+fivebar_add_test(test_services
+  SOURCES integration/services/test_services.cpp
+  LIBS fivebar::dds fivebar::kinematics nlohmann_json::nlohmann_json)
+target_include_directories(test_services PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(test_services PRIVATE FIVEBAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                           FIVEBAR_CLI="$<TARGET_FILE:fivebar>" FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(test_services fivebar fivebar-envd fivebar-plannerd)

@@ -1,0 +1,359 @@
+// fivebar-envd and fivebar-plannerd as real processes on loopback (DESIGN.md §7). Domains 190-199.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <set>
+#include <thread>
+
+#include "mesh_fixture.hpp"
+
+namespace fivebar::test {
+namespace {
+
+using model::WorkingMode;
+
+constexpr double kMm = 1e-3;
+
+/// Durable samples of a topic as a late joiner sees them (waits for the first, up to 10 s).
+template <class T>
+std::vector<dds::Sample<T>> durable_samples(const dds::Participant& participant, const char* topic_name,
+                                            std::size_t at_least = 1) {
+  dds::Topic<T> topic(participant, topic_name);
+  dds::Reader<T> reader(participant, topic, dds::reader_qos(dds::Profile::durable));
+  dds::SampleBuffer<T> buffer(8);
+  std::vector<dds::Sample<T>> samples;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (samples.size() < at_least && std::chrono::steady_clock::now() < deadline) {
+    if (!reader.wait_for_data(DDS_MSECS(100))) continue;
+    while (reader.take(buffer).count > 0) {
+      for (std::size_t i = 0; i < buffer.size(); ++i) {
+        if (!buffer.valid(i)) continue;
+        samples.emplace_back();
+        samples.back().swap(buffer[i]);
+      }
+    }
+  }
+  return samples;
+}
+
+dds::Sample<fivebar_PlanResponse> call(PlanClient& client, dds::Sample<fivebar_PlanRequest>& request) {
+  dds::Sample<fivebar_PlanResponse> response;
+  const dds::CallResult result = client.call(*request, response, {.attempt_timeout = DDS_SECS(20)});
+  EXPECT_TRUE(result.ok()) << result.message;
+  return response;
+}
+
+struct ThesisMove {
+  Vec2 start_tool;
+  WorkingMode start_mode;  // free at the start
+  Vec2 goal;
+};
+
+// Moves 1-3 of DESIGN.md §4; straight lines cannot do move 3 (thesis), the other methods can.
+const std::vector<ThesisMove> kMoves{
+    {{-20 * kMm, 40 * kMm}, WorkingMode::PlusPlus, {280 * kMm, -70 * kMm}},
+    {{-150 * kMm, 225 * kMm}, WorkingMode::MinusMinus, {150 * kMm, 225 * kMm}},
+    {{-308 * kMm, -55 * kMm}, WorkingMode::MinusPlus, {308 * kMm, -55 * kMm}},
+};
+
+TEST(Services, PlansThesisMovesEndToEnd) {
+  Mesh mesh(190);
+  auto envd = mesh.envd();
+  auto plannerd = mesh.plannerd();
+  PlanClient client(mesh.participant(), plan_endpoints());
+  int planned = 0;
+  for (std::size_t m = 0; m < kMoves.size(); ++m) {
+    const Joints start = ik(kMoves[m].start_tool, kMoves[m].start_mode);
+    auto request = plan_request(start, kMoves[m].goal);
+    const auto response = call(client, request);
+    SCOPED_TRACE("move " + std::to_string(m + 1) + ": " + std::string(dds::view(response->message)));
+    EXPECT_EQ(response->environment_version, 1u);
+    EXPECT_EQ(dds::view(response->planner_id).empty(), false);
+    if (m == 2 && response->status == fivebar_PLAN_NO_PATH) continue;  // straight lines only so far
+    expect_valid_plan(*response, start, kMoves[m].goal);
+    ++planned;
+  }
+  EXPECT_GE(planned, 2);
+  EXPECT_EQ(plannerd->stop(), 0);
+  EXPECT_EQ(envd->stop(), 0);
+}
+
+TEST(Services, EightConcurrentClientsGetTheirOwnAnswers) {
+  Mesh mesh(191);
+  auto envd = mesh.envd();
+  auto plannerd = mesh.plannerd({"--workers", "2", "--queue", "64"});
+  constexpr int kClients = 8;
+  constexpr int kRequests = 50;
+  const Joints start = ik({0.0, 0.33}, WorkingMode::MinusPlus);
+  std::atomic<int> valid{0};
+  std::vector<std::thread> threads;
+  for (int c = 0; c < kClients; ++c) {
+    threads.emplace_back([&, c] {
+      PlanClient client(mesh.participant(), plan_endpoints(), "client-" + std::to_string(c));
+      for (int k = 0; k < kRequests; ++k) {
+        // A goal of its own per request: a crossed answer would reach another goal.
+        const Vec2 goal{-0.06 + 0.12 * k / (kRequests - 1), 0.30 + 0.008 * c};
+        auto request = plan_request(start, goal, fivebar_METHOD_STRAIGHT_LINE);
+        const auto response = call(client, request);
+        EXPECT_EQ(dds::view(response->client_id), client.client_id());
+        EXPECT_EQ(response->request_id, request->request_id);
+        expect_valid_plan(*response, start, goal);
+        if (!::testing::Test::HasFailure()) ++valid;
+      }
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+  EXPECT_EQ(valid.load(), kClients * kRequests);
+}
+
+TEST(Services, LateJoinerGetsTheMapAndARestartedEnvdItsCache) {
+  Mesh mesh(192);
+  const std::string cache = (mesh.dir() / "cache").string();
+  std::string first_hash;
+  {
+    auto envd = mesh.envd({"--cache-dir", cache}, "envd-first");
+    const auto maps = durable_samples<fivebar_JointSpaceMap>(mesh.participant(), fivebar_topic_names_JOINT_SPACE_MAP);
+    ASSERT_EQ(maps.size(), 1u);
+    EXPECT_GT(maps[0]->compute_time, 0.0);
+    EXPECT_EQ(maps[0]->size[0], 360u);
+    EXPECT_EQ(maps[0]->states._length, 360u * 360u);
+    EXPECT_GT(maps[0]->boxes._length, 0u);
+    first_hash = std::string(dds::view(maps[0]->content_hash));
+    // A planner that starts after envd published gets the map at once and plans on it.
+    auto plannerd = mesh.plannerd();
+    PlanClient client(mesh.participant(), plan_endpoints());
+    const Joints start = ik({0.0, 0.33}, WorkingMode::MinusPlus);
+    auto request = plan_request(start, {0.05, 0.30});
+    expect_valid_plan(*call(client, request), start, {0.05, 0.30});
+  }
+  ASSERT_TRUE(std::filesystem::exists(std::filesystem::path(cache) / (first_hash + ".fbmap")));
+  {
+    auto envd = mesh.envd({"--cache-dir", cache}, "envd-second");
+    EXPECT_NE(envd->log_text().find("from the disk cache"), std::string::npos) << envd->log_text();
+    const auto maps = durable_samples<fivebar_JointSpaceMap>(mesh.participant(), fivebar_topic_names_JOINT_SPACE_MAP);
+    ASSERT_EQ(maps.size(), 1u);
+    EXPECT_EQ(maps[0]->compute_time, 0.0);
+    EXPECT_EQ(dds::view(maps[0]->content_hash), first_hash);
+  }
+  {  // a corrupt cache file is ignored with a warning and the map computed again
+    std::fstream file(std::filesystem::path(cache) / (first_hash + ".fbmap"), std::ios::in | std::ios::out | std::ios::binary);
+    file.seekp(100);
+    file.put('\x7f');
+  }
+  auto envd = mesh.envd({"--cache-dir", cache}, "envd-third");
+  EXPECT_NE(envd->log_text().find("ignored: checksum mismatch"), std::string::npos) << envd->log_text();
+  const auto maps = durable_samples<fivebar_JointSpaceMap>(mesh.participant(), fivebar_topic_names_JOINT_SPACE_MAP);
+  ASSERT_EQ(maps.size(), 1u);
+  EXPECT_GT(maps[0]->compute_time, 0.0);
+}
+
+TEST(Services, TwoPlannersAnswerEachRequestExactlyOnce) {
+  Mesh mesh(193);
+  auto envd = mesh.envd();
+  auto first = mesh.plannerd({"--instance-id", "planner-a"}, "planner-a");
+  auto second = mesh.plannerd({"--instance-id", "planner-b"}, "planner-b");
+  // Every response on the topic, whoever it is for.
+  dds::Topic<fivebar_PlanResponse> topic(mesh.participant(), fivebar_topic_names_PLAN_RESPONSE);
+  dds::Reader<fivebar_PlanResponse> spy(mesh.participant(), topic, dds::reader_qos(dds::Profile::command));
+  PlanClient client(mesh.participant(), plan_endpoints());
+  ASSERT_TRUE(client.wait_for_server(DDS_SECS(10)));
+  const auto matched = [&] { return spy.match_counts().current >= 2; };
+  for (int i = 0; i < 500 && !matched(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(matched());
+
+  const Joints start = ik({0.0, 0.33}, WorkingMode::MinusPlus);
+  std::map<std::uint64_t, std::string> expected;  // request id -> planner that must answer
+  const auto send = [&](const std::string& target, int k) {
+    auto request = plan_request(start, {-0.05 + 0.01 * k, 0.30}, fivebar_METHOD_STRAIGHT_LINE);
+    ASSERT_TRUE(dds::set_string(request->planner_id, target));
+    const auto response = call(client, request);
+    EXPECT_EQ(response->status, fivebar_PLAN_OK) << dds::view(response->message);
+    expected[request->request_id] = target.empty() ? "planner-a" : target;
+    EXPECT_EQ(dds::view(response->planner_id), expected[request->request_id]);
+  };
+  for (int k = 0; k < 10; ++k) send("", k);           // the lowest live instance id claims them
+  for (int k = 0; k < 5; ++k) send("planner-b", k);   // targeted
+  first->kill();                                      // failover once its lease expires
+  auto request = plan_request(start, {0.055, 0.30}, fivebar_METHOD_STRAIGHT_LINE);
+  dds::Sample<fivebar_PlanResponse> response;
+  ASSERT_TRUE(client.call(*request, response, {.attempt_timeout = DDS_SECS(2), .attempts = 5}).ok());
+  EXPECT_EQ(dds::view(response->planner_id), "planner-b");
+  expected[request->request_id] = "planner-b";
+
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // any late duplicate would be in by now
+  std::map<std::uint64_t, int> answers;
+  dds::SampleBuffer<fivebar_PlanResponse> buffer(16);
+  while (spy.take(buffer).count > 0) {
+    for (std::size_t i = 0; i < buffer.size(); ++i) {
+      if (!buffer.valid(i)) continue;
+      ++answers[buffer[i].request_id];
+      EXPECT_EQ(dds::view(buffer[i].planner_id), expected[buffer[i].request_id]);
+    }
+  }
+  EXPECT_EQ(answers.size(), expected.size());
+  for (const auto& [id, count] : answers) EXPECT_EQ(count, 1) << "request " << id;
+}
+
+struct BadRequest {
+  std::string name;
+  std::function<void(fivebar_PlanRequest&)> spoil;
+  fivebar_PlanStatus status;
+  std::string message;  // part of the message that says what is wrong
+};
+
+TEST(Services, EveryBadRequestGetsItsStatusAndThePlannerStillServes) {
+  Mesh mesh(194);
+  auto envd = mesh.envd();
+  // The move-4 obstacles (a post at (0, 0.3) m among them).
+  const auto set = run_command(mesh.cli("obstacles set " FIVEBAR_SOURCE_DIR "/deploy/obstacles/move4.yaml"));
+  ASSERT_EQ(set.exit_code, 0) << set.out << set.err;
+  auto plannerd = mesh.plannerd({"--max-timeout", "60"});
+  ASSERT_TRUE(plannerd->wait_for_log("robot dextar version 2: planner ready"));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<BadRequest> cases{
+      {"nan start", [&](auto& r) { r.start_position[0] = nan; }, fivebar_PLAN_INVALID_REQUEST, "start_position is not finite"},
+      {"inf goal", [&](auto& r) { r.goal.y = inf; }, fivebar_PLAN_INVALID_REQUEST, "goal is not finite"},
+      {"start off range", [&](auto& r) { r.start_position[1] = 20.0; }, fivebar_PLAN_INVALID_REQUEST, "outside the multi-turn range"},
+      {"unknown robot", [&](auto& r) { ASSERT_TRUE(dds::set_string(r.robot_id, "scara")); }, fivebar_PLAN_INVALID_REQUEST, "unknown robot 'scara'"},
+      {"unknown version", [&](auto& r) { r.environment_version = 7; }, fivebar_PLAN_INVALID_REQUEST, "environment_version 7 of robot dextar is unknown"},
+      {"out of reach", [&](auto& r) { r.goal = {0.0, 0.5}; }, fivebar_PLAN_UNREACHABLE, "out of reach"},
+      {"in an obstacle", [&](auto& r) { r.goal = {0.0, 0.3}; }, fivebar_PLAN_UNREACHABLE, "inside obstacle 'post'"},
+      {"blocked start", [&](auto& r) { r.start_position[0] = 0.0; r.start_position[1] = std::numbers::pi; }, fivebar_PLAN_INVALID_REQUEST, "is not a valid configuration"},
+      {"negative limit", [&](auto& r) { r.limits.max_velocity = -1.0; }, fivebar_PLAN_INVALID_REQUEST, "limits.max_velocity is negative"},
+      {"limit above the robot's", [&](auto& r) { r.limits.max_torque = 100.0; }, fivebar_PLAN_INVALID_REQUEST, "above the robot's limit 22"},
+      {"nan limit", [&](auto& r) { r.limits.max_jerk = nan; }, fivebar_PLAN_INVALID_REQUEST, "limits.max_jerk is not finite"},
+      {"path too long", [&](auto& r) { dds::resize(r.cartesian_path, 10001); }, fivebar_PLAN_INVALID_REQUEST, "cartesian_path has 10001 points, at most 10000"},
+      {"nan path point", [&](auto& r) { dds::resize(r.cartesian_path, 2); r.cartesian_path._buffer[1].x = nan; }, fivebar_PLAN_INVALID_REQUEST, "cartesian_path point 1 is not finite"},
+      {"bad period", [&](auto& r) { r.sample_period = 1.0; }, fivebar_PLAN_INVALID_REQUEST, "sample_period 1 s is outside"},
+      {"negative timeout", [&](auto& r) { r.timeout = -1.0; }, fivebar_PLAN_INVALID_REQUEST, "timeout -1 s"},
+      {"timeout too long", [&](auto& r) { r.timeout = 1e6; }, fivebar_PLAN_INVALID_REQUEST, "above the planner's maximum"},
+      {"from current", [&](auto& r) { r.start_from_current = true; }, fivebar_PLAN_INVALID_REQUEST, "needs the executor"},
+  };
+  PlanClient client(mesh.participant(), plan_endpoints());
+  // Clear of the move-4 obstacles: start, goal and the motion between them.
+  const Joints start = ik({-0.06, 0.30}, WorkingMode::MinusPlus);
+  const Vec2 goal{-0.06, 0.37};
+  for (const BadRequest& bad : cases) {
+    SCOPED_TRACE(bad.name);
+    auto request = plan_request(start, goal);
+    bad.spoil(*request);
+    const auto response = call(client, request);
+    EXPECT_EQ(response->status, bad.status) << dds::view(response->message);
+    EXPECT_NE(dds::view(response->message).find(bad.message), std::string_view::npos) << dds::view(response->message);
+    EXPECT_EQ(response->points._length, 0u);
+  }
+  auto good = plan_request(start, goal);
+  const auto first = call(client, good);
+  expect_valid_plan(*first, start, goal);
+  // A repeated (client_id, request_id) is answered from the cache, not planned again.
+  dds::Sample<fivebar_PlanResponse> again;
+  ASSERT_TRUE(client.call(*good, again).ok());
+  EXPECT_EQ(again->planning_time, first->planning_time);
+  EXPECT_EQ(again->points._length, first->points._length);
+  EXPECT_TRUE(plannerd->running());
+}
+
+TEST(Services, BadObstacleSetIsRejectedAndTheOldOneStays) {
+  Mesh mesh(195);
+  auto envd = mesh.envd();
+  dds::Client<fivebar_ObstacleCommand, fivebar_ObstacleReply> client(
+      mesh.participant(), {fivebar_topic_names_OBSTACLE_COMMAND, fivebar_topic_names_OBSTACLE_REPLY, {}});
+  const auto send = [&](const std::function<void(fivebar_ObstacleCommand&)>& fill) {
+    dds::Sample<fivebar_ObstacleCommand> command;
+    fill(*command);
+    dds::Sample<fivebar_ObstacleReply> reply;
+    EXPECT_TRUE(client.call(*command, reply).ok());
+    return reply;
+  };
+  const auto good = send([](fivebar_ObstacleCommand& c) {
+    c.action = fivebar_OBSTACLES_REPLACE;
+    dds::resize(c.obstacles, 1);
+    ASSERT_TRUE(dds::set_string(c.obstacles._buffer[0].name, "post"));
+    c.obstacles._buffer[0].shape = fivebar_SHAPE_CIRCLE;
+    c.obstacles._buffer[0].center = {0.0, 0.3};
+    c.obstacles._buffer[0].radius = 0.02;
+  });
+  ASSERT_TRUE(good->accepted) << dds::view(good->reason);
+  EXPECT_EQ(good->environment_version, 2u);
+  const auto bad = send([](fivebar_ObstacleCommand& c) {
+    c.action = fivebar_OBSTACLES_REPLACE;
+    dds::resize(c.obstacles, 1);
+    ASSERT_TRUE(dds::set_string(c.obstacles._buffer[0].name, "hole"));
+    c.obstacles._buffer[0].shape = fivebar_SHAPE_CIRCLE;
+    c.obstacles._buffer[0].radius = -0.01;
+  });
+  EXPECT_FALSE(bad->accepted);
+  EXPECT_NE(dds::view(bad->reason).find("hole"), std::string_view::npos) << dds::view(bad->reason);
+  EXPECT_EQ(bad->environment_version, 2u);
+  const auto unknown = send([](fivebar_ObstacleCommand& c) {
+    ASSERT_TRUE(dds::set_string(c.robot_id, "scara"));
+    c.action = fivebar_OBSTACLES_CLEAR;
+  });
+  EXPECT_FALSE(unknown->accepted);
+  EXPECT_NE(dds::view(unknown->reason).find("unknown robot 'scara'"), std::string_view::npos);
+
+  const auto sets = durable_samples<fivebar_ObstacleSet>(mesh.participant(), fivebar_topic_names_OBSTACLE_SET);
+  ASSERT_EQ(sets.size(), 1u);
+  EXPECT_EQ(sets[0]->environment_version, 2u);
+  ASSERT_EQ(sets[0]->obstacles._length, 1u);
+  EXPECT_EQ(dds::view(sets[0]->obstacles._buffer[0].name), "post");
+}
+
+TEST(Services, CliPlansSetsObstaclesAndListsServices) {
+  Mesh mesh(196);
+  auto envd = mesh.envd();
+  auto plannerd = mesh.plannerd({"--instance-id", "cli-planner"});
+
+  auto result = run_command(mesh.cli("status --json"));
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  std::set<std::string> names;
+  const auto status = nlohmann::json::parse(result.out);
+  for (const auto& service : status["services"]) {
+    names.insert(service["name"].get<std::string>());
+    EXPECT_EQ(service["state"], "ready");
+    EXPECT_EQ(service["version"], "0.1.0");
+  }
+  EXPECT_EQ(names, (std::set<std::string>{"fivebar-envd", "fivebar-plannerd"})) << result.out << result.err;
+
+  const Joints start = ik({-150 * kMm, 225 * kMm}, WorkingMode::MinusMinus);
+  result = run_command(mesh.cli("plan --goal 150,225 --mm --method straight --json --start=" +
+                                std::to_string(start[0]) + "," + std::to_string(start[1])));
+  ASSERT_EQ(result.exit_code, 0) << result.out << result.err;
+  const auto plan = nlohmann::json::parse(result.out);
+  EXPECT_EQ(plan["status"], "ok");
+  EXPECT_EQ(plan["method"], "straight");
+  ASSERT_GT(plan["points"].size(), 2u);
+  EXPECT_NEAR(plan["points"].back()["t"].get<double>(), plan["duration"].get<double>(), 1e-12);
+  EXPECT_EQ(plan["points"][0]["qd"], nlohmann::json({0.0, 0.0}));
+
+  result = run_command(mesh.cli("plan --goal 0,500 --mm --json --start=0,1"));
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(nlohmann::json::parse(result.out)["status"], "unreachable");
+  result = run_command(mesh.cli("plan --goal 0,0.2 --from-current"));
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("does not exist yet"), std::string::npos) << result.err;
+
+  result = run_command(mesh.cli("obstacles set " FIVEBAR_SOURCE_DIR "/deploy/obstacles/move4.yaml --json"));
+  ASSERT_EQ(result.exit_code, 0) << result.out << result.err;
+  EXPECT_EQ(nlohmann::json::parse(result.out)["environment_version"], 2);
+  result = run_command(mesh.cli("obstacles show --robot dextar --json"));
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const auto shown = nlohmann::json::parse(result.out)["robots"][0];
+  EXPECT_EQ(shown["environment_version"], 2);
+  EXPECT_EQ(shown["obstacles"].size(), 3u);
+  ASSERT_TRUE(plannerd->wait_for_log("robot dextar version 2: planner ready"));
+  result = run_command(mesh.cli("plan --goal 0,300 --mm --json --start=0,1"));
+  EXPECT_EQ(nlohmann::json::parse(result.out)["status"], "unreachable");
+  EXPECT_NE(result.out.find("inside obstacle 'post'"), std::string::npos) << result.out;
+  result = run_command(mesh.cli("obstacles clear"));
+  EXPECT_EQ(result.exit_code, 0) << result.out << result.err;
+  EXPECT_NE(result.out.find("environment version 3"), std::string::npos) << result.out;
+}
+
+}  // namespace
+}  // namespace fivebar::test
