@@ -4,11 +4,18 @@
 
 #include <CLI/CLI.hpp>
 
+#include <functional>
+#include <iostream>
+#include <memory>
 #include <optional>
 #include <string>
 
+#include "fivebar/dds/domain.hpp"
+#include "fivebar/dds/error.hpp"
 #include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/service/runtime.hpp"
 #include "fivebar/service/yaml_config.hpp"
+#include "fivebar/version.hpp"
 
 namespace fivebar::services {
 
@@ -29,6 +36,36 @@ inline void add_common_options(CLI::App& app, CommonOptions& options) {
   app.add_option("--domain", options.domain, "DDS domain id (default 0); CYCLONEDDS_URI selects the config");
   app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error or off")->capture_default_str();
   app.add_option("--instance-id", options.instance_id, "instance id in the heartbeat (default host-pid)");
+}
+
+using ServiceBody = std::function<void(const std::shared_ptr<spdlog::logger>&, const dds::Participant&)>;
+
+/// What every service main does around its own part: parses the command line, makes the logger
+/// ("fivebar-" + short_name) and the participant, runs body, and turns errors into the exit
+/// status (2: bad options or usage, 1: any other failure), with a line on stderr.
+inline int run_service(CLI::App& app, int argc, char** argv, const CommonOptions& common,
+                       const std::string& short_name, const ServiceBody& body) {
+  const std::string name = "fivebar-" + short_name;
+  app.set_version_flag("--version", name + " " + kVersion + " (commit " + kGitCommit + ")");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    return app.exit(error) == 0 ? 0 : 2;
+  }
+  try {
+    auto logger = service::make_logger(short_name, common.log_level);
+    const auto config = dds::DomainConfig::from_environment(common.domain);
+    logger->info("{} {} (commit {}) on {}", name, kVersion, kGitCommit, config.describe());
+    const dds::Participant participant(config);
+    body(logger, participant);
+  } catch (const dds::UsageError& error) {
+    std::cerr << name << ": " << error.what() << "\n";
+    return 2;
+  } catch (const std::exception& error) {
+    std::cerr << name << ": " << error.what() << "\n";
+    return 1;
+  }
+  return 0;
 }
 
 }  // namespace fivebar::services

@@ -1,19 +1,13 @@
 // fivebar-envd: the environment cache of the mesh (DESIGN.md §1).
-#include <iostream>
 #include <numbers>
 
 #include "common/service_options.hpp"
 #include "envd/environment_service.hpp"
-#include "fivebar/dds/domain.hpp"
-#include "fivebar/dds/error.hpp"
-#include "fivebar/service/runtime.hpp"
-#include "fivebar/version.hpp"
 
 int main(int argc, char** argv) {
   namespace dds = fivebar::dds;
   fivebar::service::ShutdownSignal shutdown;
   CLI::App app{"fivebar-envd: robot descriptions, obstacle sets and joint-space maps of the mesh"};
-  app.set_version_flag("--version", std::string("fivebar-envd ") + fivebar::kVersion);
   fivebar::services::CommonOptions common;
   fivebar::envd::EnvironmentOptions options;
   double resolution_deg = 1.0;
@@ -24,18 +18,9 @@ int main(int argc, char** argv) {
   app.add_option("--resolution-deg", resolution_deg, "joint-space map resolution [deg]")->capture_default_str();
   app.add_option("--cache-dir", cache_dir, "directory of the map cache files (default: memory only)");
   app.add_option("--threads", options.threads, "map computation threads (0: one per core)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& error) {
-    return app.exit(error) == 0 ? 0 : 2;
-  }
-  try {
-    auto logger = fivebar::service::make_logger("envd", common.log_level);
+  return fivebar::services::run_service(app, argc, argv, common, "envd", [&](const auto& logger, const auto& participant) {
     options.resolution = resolution_deg * std::numbers::pi / 180.0;
     options.cache_dir = cache_dir;
-    const auto config = dds::DomainConfig::from_environment(common.domain);
-    logger->info("fivebar-envd {} (commit {}) on {}", fivebar::kVersion, fivebar::kGitCommit, config.describe());
-    dds::Participant participant(config);
     fivebar::envd::EnvironmentService service(participant, options, logger);
     dds::Heartbeat heartbeat(participant, common.identity("fivebar-envd", fivebar::kVersion, fivebar::kGitCommit));
     heartbeat.set_state(fivebar_SERVICE_BUSY, "computing maps");
@@ -43,18 +28,9 @@ int main(int argc, char** argv) {
     heartbeat.set_state(fivebar_SERVICE_READY);
     fivebar::service::notify_ready("serving " + std::to_string(service.robot_count()) + " robots");
     logger->info("ready: instance {}, {} robots", heartbeat.instance_id(), service.robot_count());
-    while (!shutdown.stop_requested()) {
-      if (service.serve(DDS_MSECS(100)) > 0) heartbeat.set_state(fivebar_SERVICE_READY);
-    }
+    while (!shutdown.stop_requested()) service.serve(DDS_MSECS(100));
     fivebar::service::notify_stopping();
     logger->info("stopping on signal {}", shutdown.signal_number());
     heartbeat.set_state(fivebar_SERVICE_STOPPING);
-  } catch (const dds::UsageError& error) {
-    std::cerr << "fivebar-envd: " << error.what() << "\n";
-    return 2;
-  } catch (const std::exception& error) {
-    std::cerr << "fivebar-envd: " << error.what() << "\n";
-    return 1;
-  }
-  return 0;
+  });
 }

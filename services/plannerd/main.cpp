@@ -1,18 +1,11 @@
 // fivebar-plannerd: the planner service of the mesh (DESIGN.md §1).
-#include <iostream>
-
 #include "common/service_options.hpp"
-#include "fivebar/dds/domain.hpp"
-#include "fivebar/dds/error.hpp"
-#include "fivebar/service/runtime.hpp"
-#include "fivebar/version.hpp"
 #include "plannerd/planner_service.hpp"
 
 int main(int argc, char** argv) {
   namespace dds = fivebar::dds;
   fivebar::service::ShutdownSignal shutdown;
   CLI::App app{"fivebar-plannerd: plans minimum-time trajectories for the clients of the mesh"};
-  app.set_version_flag("--version", std::string("fivebar-plannerd ") + fivebar::kVersion);
   fivebar::services::CommonOptions common;
   fivebar::plannerd::PlannerOptions options;
   double settle = 1.0;
@@ -28,17 +21,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--settle", settle, "time to learn the other planners before claiming requests [s]")
       ->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& error) {
-    return app.exit(error) == 0 ? 0 : 2;
-  }
-  try {
-    auto logger = fivebar::service::make_logger("plannerd", common.log_level);
-    const auto config = dds::DomainConfig::from_environment(common.domain);
-    logger->info("fivebar-plannerd {} (commit {}) on {}", fivebar::kVersion, fivebar::kGitCommit,
-                 config.describe());
-    dds::Participant participant(config);
+  return fivebar::services::run_service(app, argc, argv, common, "plannerd", [&](const auto& logger, const auto& participant) {
     const auto identity = common.identity("fivebar-plannerd", fivebar::kVersion, fivebar::kGitCommit);
     fivebar::plannerd::PlannerService service(participant, options, identity.instance_id, logger);
     dds::Heartbeat heartbeat(participant, identity);
@@ -61,12 +44,5 @@ int main(int argc, char** argv) {
     logger->info("stopping on signal {}", shutdown.signal_number());
     heartbeat.set_state(fivebar_SERVICE_STOPPING);
     service.stop();
-  } catch (const dds::UsageError& error) {
-    std::cerr << "fivebar-plannerd: " << error.what() << "\n";
-    return 2;
-  } catch (const std::exception& error) {
-    std::cerr << "fivebar-plannerd: " << error.what() << "\n";
-    return 1;
-  }
-  return 0;
+  });
 }
