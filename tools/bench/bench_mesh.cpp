@@ -1,0 +1,203 @@
+// Suite "mesh": a plan request through the real services (fivebar-envd and fivebar-plannerd
+// started from the CLI's directory, domain 231, loopback via CYCLONEDDS_URI): round trip versus
+// the planner's compute time, throughput with 1, 2, 4 and 8 clients, and ddsperf's ping round
+// trip for a payload of the same size, all in one run.
+#include <benchmark/benchmark.h>
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <regex>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/dds/request_reply.hpp"
+#include "fivebar/dds/types.hpp"
+#include "fivebar/topics.h"
+
+extern char** environ;
+
+namespace {
+
+namespace dds = fivebar::dds;
+
+constexpr dds_domainid_t kMeshDomain = 231;
+const std::string kDomainArg = std::to_string(kMeshDomain);
+
+/// A child process, ended (SIGTERM, then waited for) on destruction.
+class Child {
+ public:
+  explicit Child(std::vector<std::string> args) {
+    std::vector<char*> argv;
+    for (std::string& arg : args) argv.push_back(arg.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+    const int error = posix_spawnp(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (error != 0) throw std::runtime_error("bench mesh: cannot start " + args[0]);
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+  ~Child() {
+    ::kill(pid_, SIGTERM);
+    ::waitpid(pid_, nullptr, 0);
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+std::string sibling(const char* name) {
+  return (std::filesystem::read_symlink("/proc/self/exe").parent_path() / name).string();
+}
+
+/// envd and plannerd running, and a participant of the bench.
+struct Mesh {
+  Mesh()
+      : envd({sibling("fivebar-envd"), "--domain", kDomainArg, "--log-level", "warn"}),
+        plannerd({sibling("fivebar-plannerd"), "--domain", kDomainArg, "--workers", "2", "--queue", "64",
+                  "--settle", "0.2", "--log-level", "warn"}),
+        participant(kMeshDomain),
+        monitor(participant) {
+    // plannerd claims requests once READY (it has a map and has settled), not when first seen.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (!ready("fivebar-envd") || !ready("fivebar-plannerd")) {
+      if (std::chrono::steady_clock::now() > deadline) throw std::runtime_error("bench mesh: services did not start");
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+  bool ready(const std::string& name) {
+    for (const dds::ServiceView& view : monitor.alive()) {
+      if (view.service_name == name && view.state == fivebar_SERVICE_READY) return true;
+    }
+    return false;
+  }
+  Child envd;
+  Child plannerd;
+  dds::Participant participant;
+  dds::ServiceMonitor monitor;
+};
+
+using PlanClient = dds::Client<fivebar_PlanRequest, fivebar_PlanResponse>;
+
+/// Thesis move 2 (-150, 225) -> (150, 225) mm from `--`, straight line: about 220 points.
+void move2(fivebar_PlanRequest& request) {
+  request.start_position[0] = 2.6851336860202;
+  request.start_position[1] = 3.131564468392616;
+  request.goal = {0.150, 0.225};
+  request.method = fivebar_METHOD_STRAIGHT_LINE;
+  request.goal_mode = fivebar_WM_ANY;
+}
+
+/// One plan, a new request id each time; false (and the benchmark skipped) when it is not ok.
+bool plan_once(benchmark::State& state, PlanClient& client, dds::Sample<fivebar_PlanResponse>& response) {
+  dds::Sample<fivebar_PlanRequest> request;
+  move2(*request);
+  const dds::CallResult result = client.call(*request, response, {.attempt_timeout = DDS_SECS(10)});
+  if (!result.ok() || response->status != fivebar_PLAN_OK) {
+    state.SkipWithError(result.ok() ? dds::view(response->message).data() : result.message.c_str());
+    return false;
+  }
+  return true;
+}
+
+void round_trip(benchmark::State& state) {
+  Mesh mesh;
+  PlanClient client(mesh.participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
+  dds::Sample<fivebar_PlanResponse> response;
+  if (!plan_once(state, client, response)) return;  // warm up: first match, first plan
+  double planning = 0.0;
+  for (auto _ : state) {
+    if (!plan_once(state, client, response)) return;
+    planning += response->planning_time;
+  }
+  state.counters["planning_time_us"] = 1e6 * planning / static_cast<double>(state.iterations());
+  state.counters["payload_bytes"] = 72.0 * response->points._length;
+}
+BENCHMARK(round_trip)->Name("mesh/plan_round_trip")->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+
+void throughput(benchmark::State& state) {
+  const auto clients = static_cast<int>(state.range(0));
+  constexpr int kPerClient = 10;
+  Mesh mesh;
+  std::vector<std::unique_ptr<PlanClient>> pool;
+  dds::Sample<fivebar_PlanResponse> warm_up;
+  for (int c = 0; c < clients; ++c) {
+    pool.push_back(std::make_unique<PlanClient>(
+        mesh.participant, dds::Endpoints{fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}}));
+    if (!plan_once(state, *pool.back(), warm_up)) return;  // matched and served once before timing
+  }
+  for (auto _ : state) {
+    std::vector<std::thread> threads;
+    std::atomic<int> failures{0};
+    for (int c = 0; c < clients; ++c) {
+      threads.emplace_back([&, c] {
+        dds::Sample<fivebar_PlanResponse> response;
+        for (int k = 0; k < kPerClient; ++k) {
+          dds::Sample<fivebar_PlanRequest> request;
+          move2(*request);
+          if (!pool[c]->call(*request, response, {.attempt_timeout = DDS_SECS(10)}).ok() ||
+              response->status != fivebar_PLAN_OK) {
+            ++failures;
+          }
+        }
+      });
+    }
+    for (std::thread& thread : threads) thread.join();
+    if (failures > 0) {
+      state.SkipWithError("a plan failed");
+      return;
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * clients * kPerClient);
+}
+BENCHMARK(throughput)->Name("mesh/throughput")->Arg(1)->Arg(2)->Arg(4)->Arg(8)->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+/// ddsperf ping/pong for a payload of the plan response's size; the median round trip it prints
+/// is reported as the iteration time (manual time).
+void ddsperf_ping(benchmark::State& state) {
+  const std::string size = std::to_string(state.range(0));
+  for (auto _ : state) {
+    Child pong({"ddsperf", "-D", "4", "-i", kDomainArg, "pong"});
+    const std::string command = "ddsperf -D 3 -i " + kDomainArg + " ping size " + size + " 2>&1";
+    std::unique_ptr<FILE, int (*)(FILE*)> pipe(::popen(command.c_str(), "r"), ::pclose);
+    if (!pipe) {
+      state.SkipWithError("cannot run ddsperf");
+      return;
+    }
+    const std::regex median(R"(size \d+ mean [0-9.]+us min [0-9.]+us 50% ([0-9.]+)us)");
+    double median_us = NAN;
+    char line[512];
+    while (std::fgets(line, sizeof line, pipe.get()) != nullptr) {
+      std::cmatch match;
+      if (std::regex_search(line, match, median)) median_us = std::stod(match[1].str());
+    }
+    if (std::isnan(median_us)) {
+      state.SkipWithError("no round trip in ddsperf's output (is ddsperf installed?)");
+      return;
+    }
+    state.SetIterationTime(median_us * 1e-6);
+  }
+  state.counters["payload_bytes"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(ddsperf_ping)->Name("mesh/ddsperf_ping")->Arg(16000)->Iterations(1)->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
