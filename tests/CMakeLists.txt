@@ -34,8 +34,9 @@ fivebar_add_test(test_plot
 
 fivebar_add_test(test_trajectory
   SOURCES unit/trajectory/test_straight_line.cpp unit/trajectory/test_validator.cpp
-          unit/trajectory/test_trajectory_planner.cpp
+          unit/trajectory/test_trajectory_planner.cpp unit/trajectory/test_trajectory.cpp
   LIBS fivebar::trajectory)
+target_compile_definitions(test_trajectory PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 fivebar_add_test(test_service
   SOURCES unit/service/test_service_runtime.cpp
@@ -88,7 +89,7 @@ fivebar_add_test(test_sim
 fivebar_add_test(test_control
   SOURCES unit/control/control_support.cpp unit/control/test_encoder.cpp
           unit/control/test_controller.cpp unit/control/test_supervisor.cpp
-          unit/control/test_tracking.cpp unit/control/test_trajectory.cpp
+          unit/control/test_tracking.cpp
           unit/control/test_no_allocation.cpp
   LIBS fivebar::control fivebar::sim fivebar::trajectory)
 target_compile_definitions(test_control PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -101,3 +102,14 @@ target_include_directories(test_services PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/sup
 target_compile_definitions(test_services PRIVATE FIVEBAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
                            FIVEBAR_CLI="$<TARGET_FILE:fivebar>" FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(test_services fivebar fivebar-envd fivebar-plannerd)
+fivebar_add_test(test_trajectory_nlp
+  SOURCES unit/trajectory/test_cubic_spline.cpp
+          unit/trajectory/test_nlp_timing.cpp
+          unit/trajectory/test_cartesian_path.cpp
+  LIBS fivebar::trajectory)
+
+fivebar_add_test(test_cli_workspace_png
+  SOURCES integration/cli/test_cli_workspace_png.cpp
+  LIBS fivebar::kinematics fivebar::plot PkgConfig::CAIRO)
+target_compile_definitions(test_cli_workspace_png PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>")
+add_dependencies(test_cli_workspace_png fivebar)

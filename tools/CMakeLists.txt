@@ -8,17 +8,21 @@ add_executable(fivebar
   fivebar/kinematics_commands.cpp
   fivebar/dynamics_command.cpp
   fivebar/workspace_commands.cpp
+  fivebar/workspace_pictures.cpp
+  fivebar/thesis_bench.cpp
   bench/bench_kinematics.cpp
   bench/bench_dynamics.cpp
   bench/bench_workspace.cpp
   bench/bench_dds.cpp
-  bench/bench_control.cpp)
+  bench/bench_control.cpp
+  bench/bench_nlp.cpp)
 target_include_directories(fivebar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(fivebar PRIVATE
   fivebar::kinematics fivebar::dynamics fivebar::workspace fivebar::planning fivebar::dds
-  fivebar::sim fivebar::control
+  fivebar::sim fivebar::control fivebar::trajectory fivebar::plot
   CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark fivebar::warnings)
 
 # Clients of the services: `fivebar plan`, `fivebar obstacles`, `fivebar status`.
 target_sources(fivebar PRIVATE fivebar/mesh_commands.cpp fivebar/plan_json.cpp bench/bench_mesh.cpp)
 target_link_libraries(fivebar PRIVATE fivebar::wire)
+target_compile_definitions(fivebar PRIVATE FIVEBAR_DEPLOY_DIR="${CMAKE_SOURCE_DIR}/deploy")
