@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -61,6 +62,17 @@ class Mesh {
     auto process = start("fivebar-plannerd", std::move(args), log);
     EXPECT_TRUE(process->wait_for_log("ready: instance")) << process->log_text();
     return process;
+  }
+
+  /// An obstacle file of the test's own (independent of deploy/ edits): a post at (0, 0.3) m, a
+  /// bar and a wedge.
+  std::string obstacle_file() const {
+    const auto path = dir_ / "obstacles.yaml";
+    std::ofstream(path) << "tool_radius: 0.010\nlinks_must_clear: false\nobstacles:\n"
+                           "  - name: post\n    circle: {centre: [0.0, 0.300], radius: 0.025}\n"
+                           "  - name: bar\n    box: {centre: [0.060, 0.400], size: [0.100, 0.020], angle_deg: 20}\n"
+                           "  - name: wedge\n    polygon: [[-0.110, 0.180], [-0.050, 0.180], [-0.080, 0.230]]\n";
+    return path.string();
   }
 
   const dds::Participant& participant() const { return *participant_; }

@@ -208,8 +208,8 @@ struct BadRequest {
 TEST(Services, EveryBadRequestGetsItsStatusAndThePlannerStillServes) {
   Mesh mesh(194);
   auto envd = mesh.envd();
-  // The move-4 obstacles (a post at (0, 0.3) m among them).
-  const auto set = run_command(mesh.cli("obstacles set " FIVEBAR_SOURCE_DIR "/deploy/obstacles/move4.yaml"));
+  // The test's obstacles (a post at (0, 0.3) m among them).
+  const auto set = run_command(mesh.cli("obstacles set " + mesh.obstacle_file()));
   ASSERT_EQ(set.exit_code, 0) << set.out << set.err;
   auto plannerd = mesh.plannerd({"--max-timeout", "60"});
   ASSERT_TRUE(plannerd->wait_for_log("robot dextar version 2: planner ready"));
@@ -235,7 +235,7 @@ TEST(Services, EveryBadRequestGetsItsStatusAndThePlannerStillServes) {
       {"from current", [&](auto& r) { r.start_from_current = true; }, fivebar_PLAN_INVALID_REQUEST, "needs the executor"},
   };
   PlanClient client(mesh.participant(), plan_endpoints());
-  // Clear of the move-4 obstacles: start, goal and the motion between them.
+  // Clear of those obstacles: start, goal and the motion between them.
   const Joints start = ik({-0.06, 0.30}, WorkingMode::MinusPlus);
   const Vec2 goal{-0.06, 0.37};
   for (const BadRequest& bad : cases) {
@@ -338,7 +338,7 @@ TEST(Services, CliPlansSetsObstaclesAndListsServices) {
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_NE(result.err.find("does not exist yet"), std::string::npos) << result.err;
 
-  result = run_command(mesh.cli("obstacles set " FIVEBAR_SOURCE_DIR "/deploy/obstacles/move4.yaml --json"));
+  result = run_command(mesh.cli("obstacles set " + mesh.obstacle_file() + " --json"));
   ASSERT_EQ(result.exit_code, 0) << result.out << result.err;
   EXPECT_EQ(nlohmann::json::parse(result.out)["environment_version"], 2);
   result = run_command(mesh.cli("obstacles show --robot dextar --json"));
