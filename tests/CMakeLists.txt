@@ -116,3 +116,10 @@ add_dependencies(test_cli_workspace_png fivebar)
 fivebar_add_test(test_random_splines
   SOURCES unit/trajectory/test_random_splines.cpp
   LIBS fivebar::trajectory fivebar::planning)
+
+fivebar_add_test(test_cli_plan_offline
+  SOURCES integration/cli/test_cli_plan_offline.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli_plan_offline PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>"
+                           FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(test_cli_plan_offline fivebar)

@@ -23,6 +23,7 @@ target_link_libraries(fivebar PRIVATE
   CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark fivebar::warnings)
 
 # Clients of the services: `fivebar plan`, `fivebar obstacles`, `fivebar status`.
-target_sources(fivebar PRIVATE fivebar/mesh_commands.cpp fivebar/plan_json.cpp bench/bench_mesh.cpp)
+target_sources(fivebar PRIVATE fivebar/mesh_commands.cpp fivebar/plan_json.cpp fivebar/plan_offline.cpp
+                               bench/bench_mesh.cpp)
 target_link_libraries(fivebar PRIVATE fivebar::wire)
 target_compile_definitions(fivebar PRIVATE FIVEBAR_DEPLOY_DIR="${CMAKE_SOURCE_DIR}/deploy")

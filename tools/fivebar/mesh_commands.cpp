@@ -17,6 +17,8 @@
 #include "fivebar/dds/request_reply.hpp"
 #include "fivebar/dds/types.hpp"
 #include "fivebar/plan_json.hpp"
+#include "fivebar/plan_offline.hpp"
+#include "fivebar/trajectory/cartesian_path.hpp"
 #include "fivebar/topics.h"
 #include "fivebar/wire/environment.hpp"
 #include "fivebar/wire/plan.hpp"
@@ -72,16 +74,75 @@ struct PlanOptions {
   double timeout = 0.0;
   std::string planner_id;
   std::uint64_t environment_version = 0;
+  // --offline: plan in this process, no service needed.
+  bool offline = false;
+  std::string from;
+  std::string start_mode = "any";
+  std::string obstacles;
+  std::string circle;
+  std::uint64_t seed = 1;
 };
+
+/// `fivebar plan --offline`: the options turned into a query (SI), planned here.
+void run_plan_offline(const PlanOptions& options) {
+  const Units& units = options.common.units;
+  // Offline there is no "only robot" of the services: no --robot means DexTAR.
+  OfflinePlan plan{options.common.robot.empty() ? "dextar" : options.common.robot, options.obstacles, {},
+                   options.common.json};
+  trajectory::PlanQuery& query = plan.query;
+  if (options.from.empty() == options.start.empty()) {
+    throw UsageError("give one start: --from X,Y (a point) or --start Q1,Q3 (joints)");
+  }
+  if (!options.from.empty()) {
+    const auto from = parse_pair(options.from, "--from");
+    query.start_tool = kinematics::Vec2(units.length_in(from[0]), units.length_in(from[1]));
+    if (options.start_mode != "any") {
+      query.start_mode = model::parse_working_mode(options.start_mode);
+      if (!query.start_mode) throw UsageError("--start-mode must be --, -+, +-, ++ or any");
+    }
+  } else {
+    const auto start = parse_pair(options.start, "--start");
+    query.start_joints = kinematics::Joints(units.angle_in(start[0]), units.angle_in(start[1]));
+  }
+  if (!options.circle.empty()) {
+    std::vector<double> circle;
+    std::stringstream text(options.circle);
+    for (std::string part; std::getline(text, part, ',');) {
+      try {
+        circle.push_back(std::stod(part));
+      } catch (const std::exception&) {
+        throw UsageError("--circle takes CX,CY,R, not '" + options.circle + "'");
+      }
+    }
+    if (circle.size() != 3) throw UsageError("--circle takes CX,CY,R");
+    const kinematics::Vec2 centre(units.length_in(circle[0]), units.length_in(circle[1]));
+    try {
+      query.cartesian_path = trajectory::circle_points(centre, units.length_in(circle[2]), 48);
+    } catch (const std::invalid_argument& error) {
+      throw UsageError(std::string("--circle: ") + error.what());
+    }
+    // The circle starts where the robot starts: its first point is the start point.
+    if (!query.start_tool) throw UsageError("--circle starts at --from (its first point)");
+    query.cartesian_path.front() = *query.start_tool;
+    query.cartesian_path.back() = *query.start_tool;
+  } else {
+    if (options.goal.empty()) throw UsageError("give the goal: --to X,Y (or --goal X,Y)");
+    const auto goal = parse_pair(options.goal, "--to");
+    query.goal = kinematics::Vec2(units.length_in(goal[0]), units.length_in(goal[1]));
+  }
+  // Names were checked by run_plan: "auto" and "any" parse to no value.
+  query.method = trajectory::parse_method(options.method);
+  query.goal_mode = model::parse_working_mode(options.goal_mode);
+  query.seed = options.seed;
+  if (options.timeout > 0.0) query.timeout = options.timeout;
+  run_offline_plan(plan);
+}
 
 void run_plan(const PlanOptions& options) {
   const Units& units = options.common.units;
   if (options.from_current) {
     throw UsageError("--from-current needs the executor (fivebar-execd), which does not exist yet: use --start Q1,Q3");
   }
-  if (options.start.empty()) throw UsageError("give the start: --start Q1,Q3 (or --from-current)");
-  const auto goal = parse_pair(options.goal, "--goal");
-  const auto start = parse_pair(options.start, "--start");
   const auto method = wire::parse_method_name(options.method);
   if (!method) {
     throw UsageError("--method must be auto, time-optimal, splines, splines-fixed, nlp, straight or "
@@ -90,6 +151,14 @@ void run_plan(const PlanOptions& options) {
   const auto goal_mode = wire::parse_mode_name(options.goal_mode);
   if (!goal_mode) throw UsageError("--goal-mode must be --, -+, +-, ++ or any, not '" + options.goal_mode + "'");
   if (!std::isfinite(options.timeout) || options.timeout < 0.0) throw UsageError("--timeout must be >= 0 s");
+  if (options.offline) {
+    run_plan_offline(options);
+    return;
+  }
+  if (options.start.empty()) throw UsageError("give the start: --start Q1,Q3 (or --from-current)");
+  if (options.goal.empty()) throw UsageError("give the goal: --goal X,Y");
+  const auto goal = parse_pair(options.goal, "--goal");
+  const auto start = parse_pair(options.start, "--start");
 
   const dds::Participant participant(domain_config(options.mesh));
   dds::Client<fivebar_PlanRequest, fivebar_PlanResponse> client(
@@ -299,7 +368,13 @@ void register_mesh_commands(CLI::App& app) {
   CLI::App* plan_command = app.add_subcommand("plan", "plan a trajectory with the running planner services");
   add_common_options(*plan_command, plan->common);
   add_mesh_options(*plan_command, plan->mesh);
-  plan_command->add_option("--goal", plan->goal, "goal point X,Y (m, or mm with --mm)")->required();
+  plan_command->add_option("--goal,--to", plan->goal, "goal point X,Y (m, or mm with --mm)");
+  plan_command->add_flag("--offline", plan->offline, "plan in this process, without the services");
+  plan_command->add_option("--from", plan->from, "offline: start point X,Y (m, or mm with --mm)");
+  plan_command->add_option("--start-mode", plan->start_mode, "offline, with --from: --, -+, +-, ++ or any");
+  plan_command->add_option("--obstacles", plan->obstacles, "offline: obstacle YAML file");
+  plan_command->add_option("--circle", plan->circle, "offline: follow the circle CX,CY,R from --from");
+  plan_command->add_option("--seed", plan->seed, "offline: seed of the stochastic methods");
   plan_command->add_option("--start", plan->start, "start joints Q1,Q3 (rad, or deg with --deg)");
   plan_command->add_flag("--from-current", plan->from_current, "start where the robot is (needs fivebar-execd)");
   plan_command->add_option("--method", plan->method,

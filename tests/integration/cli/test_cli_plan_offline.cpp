@@ -1,0 +1,73 @@
+// `fivebar plan --offline`: the planner in the CLI's own process, as a person would run it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "../../support/run_command.hpp"
+
+namespace {
+
+using fivebar::test::run_command;
+
+std::string cli(const std::string& arguments) { return std::string(FIVEBAR_CLI) + " " + arguments; }
+
+TEST(CliPlanOffline, ThesisMoveOneJsonIsAValidTrajectory) {
+  const auto result = run_command(cli("plan --offline --from -20,40 --to 280,-70 --mm --json"));
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const auto doc = nlohmann::json::parse(result.out);
+  EXPECT_EQ(doc["status"], "ok");
+  const auto& points = doc["points"];
+  ASSERT_GT(points.size(), 100u);
+  EXPECT_NEAR(points.back()["t"].get<double>(), doc["duration"].get<double>(), 1e-12);
+  double previous = -1.0;
+  for (const auto& p : points) {
+    EXPECT_GT(p["t"].get<double>(), previous);
+    previous = p["t"].get<double>();
+    for (const char* key : {"q", "qd", "qdd", "tau"}) {
+      ASSERT_EQ(p[key].size(), 2u);
+      EXPECT_TRUE(std::isfinite(p[key][0].get<double>()) && std::isfinite(p[key][1].get<double>()));
+    }
+    EXPECT_LE(std::abs(p["qd"][0].get<double>()), 52.0 * (1 + 1e-6));
+    EXPECT_LE(std::abs(p["tau"][1].get<double>()), 20.0 * (1 + 1e-6));
+  }
+  for (const auto* end : {&points.front(), &points.back()}) {
+    EXPECT_LT(std::abs((*end)["qd"][0].get<double>()) + std::abs((*end)["qd"][1].get<double>()), 1e-9);
+  }
+}
+
+TEST(CliPlanOffline, MethodsObstaclesAndCircle) {
+  for (const char* arguments :
+       {"--from -308,-55 --to 308,-55 --mm --method nlp",
+        "--from -150,225 --to 150,225 --mm --method straight-smooth",
+        "--from -180,300 --to 180,300 --mm --method splines-fixed --obstacles " FIVEBAR_SOURCE_DIR
+        "/deploy/obstacles/move4.yaml",
+        "--from -155,-70 --circle -230,-70,75 --mm --start-mode -+"}) {
+    const auto result = run_command(cli(std::string("plan --offline --json ") + arguments));
+    EXPECT_EQ(result.exit_code, 0) << arguments << ": " << result.out << result.err;
+    EXPECT_EQ(nlohmann::json::parse(result.out)["status"], "ok") << arguments;
+  }
+}
+
+TEST(CliPlanOffline, RefusalsAndBadArguments) {
+  // Planned but refused: a status in the JSON and exit 1.
+  const auto far = run_command(cli("plan --offline --from -20,40 --to 0,900 --mm --json"));
+  EXPECT_EQ(far.exit_code, 1);
+  EXPECT_EQ(nlohmann::json::parse(far.out)["status"], "unreachable");
+  const auto blocked = run_command(
+      cli("plan --offline --from -180,300 --to 180,300 --mm --method straight --json --obstacles " FIVEBAR_SOURCE_DIR
+          "/deploy/obstacles/move4.yaml"));
+  EXPECT_EQ(blocked.exit_code, 1);
+  EXPECT_EQ(nlohmann::json::parse(blocked.out)["status"], "no_path");
+  // Bad arguments: a message and exit 2.
+  for (const char* arguments : {"--from -20,40 --mm", "--from -20,40 --to 1,nan", "--to 0,0.3",
+                                "--from 0,0.3 --to 0,0.35 --method fastest",
+                                "--from 0,0.3 --to 0,0.35 --obstacles /nonexistent.yaml",
+                                "--from 0,0.3 --circle 1,2"}) {
+    const auto result = run_command(cli(std::string("plan --offline ") + arguments));
+    EXPECT_EQ(result.exit_code, 2) << arguments << ": " << result.out;
+    EXPECT_FALSE(result.err.empty()) << arguments;
+  }
+}
+
+}  // namespace
