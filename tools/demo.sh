@@ -4,7 +4,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/tools/setup.sh"
-FIVEBAR_TARGETS="fivebar" "$root/tools/build.sh"
+FIVEBAR_TARGETS="fivebar fivebar-envd fivebar-plannerd" "$root/tools/build.sh"
 fivebar="${FIVEBAR_BUILD_DIR:-$root/build}/bin/fivebar"
 "$fivebar" --version
 
@@ -42,6 +42,36 @@ echo "== A* paths of thesis move 4 among the obstacles of deploy/obstacles/move4
 echo
 echo "== Thesis moves 1-4 planned with our methods, beside the thesis's figures"
 "$fivebar" bench thesis --out "$out/thesis"
+
+echo
+echo "== The mesh on loopback: fivebar-envd and fivebar-plannerd, thesis moves 1-3 planned through DDS"
+export CYCLONEDDS_URI="file://$root/deploy/cyclonedds/loopback.xml"
+domain=${FIVEBAR_DEMO_DOMAIN:-42}
+bin="${FIVEBAR_BUILD_DIR:-$root/build}/bin"
+pids=()
+stop_services() { for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; wait "$pid" 2>/dev/null || true; done; }
+trap stop_services EXIT
+"$bin/fivebar-envd" --domain "$domain" --robot dextar --cache-dir "$out/cache" 2>"$out/envd.log" &
+pids+=($!)
+"$bin/fivebar-plannerd" --domain "$domain" --robot dextar 2>"$out/plannerd.log" &
+pids+=($!)
+# Joint starts: the IK of each move's start point in a mode that is free there.
+for move in "1 -20,40 280,-70" "2 -150,225 150,225" "3 -308,-55 308,-55"; do
+  read -r number from to <<<"$move"
+  start=$("$fivebar" ik ${from/,/ } --mm --json | python3 -c '
+import json, sys
+solutions = [s for s in json.load(sys.stdin)["solutions"] if s["valid"] and s["state"] == "free"]
+print("%.12g,%.12g" % tuple(solutions[0]["q"]))')
+  echo "move $number: from $from mm (joints $start rad) to $to mm"
+  "$fivebar" plan --domain "$domain" --wait 20 --start="$start" --goal "$to" --mm
+done
+"$fivebar" status --domain "$domain"
+stop_services
+trap - EXIT
+
+echo
+echo "== The 150 mm circle of thesis 7.2.6 followed in -+ (offline planner, same code as plannerd)"
+"$fivebar" plan --offline --from -155,-70 --circle -230,-70,75 --mm --start-mode -+
 
 echo
 echo "main job done: outputs in $out"

@@ -12,6 +12,7 @@ packages=(
   libyaml-cpp-dev                    # robot and configuration files
   libcli11-dev                       # command-line parsing
   nlohmann-json3-dev                 # JSON output of the CLI
+  python3                            # the demo reads the CLI's JSON
   libspdlog-dev                      # service logging
   libsystemd-dev                     # sd_notify readiness of the services under systemd
   libcairo2-dev pkg-config          # PNG pictures of maps, moves and runs (libs/plot)
