@@ -1,6 +1,7 @@
 #include "fivebar/thesis_bench.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -10,6 +11,8 @@
 #include <vector>
 
 #include "fivebar/cli_support.hpp"
+#include "fivebar/workspace_commands.hpp"
+#include "fivebar/workspace_pictures.hpp"
 #include "fivebar/trajectory/trajectory_planner.hpp"
 #include "fivebar/workspace/obstacles.hpp"
 
@@ -74,7 +77,60 @@ std::string gain(double ours, std::optional<double> reference) {
   return text;
 }
 
-std::string table(const ThesisMove& move, const TrajectoryPlanner& planner) {
+constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
+
+/// Joint path in degrees on the principal turn, the pen lifted (NaN) where it wraps.
+std::vector<plot::Point> joint_polyline(const trajectory::Trajectory& trajectory) {
+  std::vector<plot::Point> points;
+  std::optional<plot::Point> previous;
+  for (const auto& sample : trajectory.points) {
+    const plot::Point p{kinematics::wrap_angle(sample.position[0]) * kDegPerRad,
+                        kinematics::wrap_angle(sample.position[1]) * kDegPerRad};
+    if (previous && (std::abs(p.x - previous->x) > 180.0 || std::abs(p.y - previous->y) > 180.0)) {
+      points.push_back({NAN, NAN});
+    }
+    points.push_back(p);
+    previous = p;
+  }
+  return points;
+}
+
+/// The move's trajectories over the joint-space map and the Cartesian workspace (like thesis
+/// figures 52-59), written to `path`.
+void draw_move(const ThesisMove& move, const std::vector<std::pair<Method, PlanOutcome>>& results,
+               const kinematics::FiveBar& five_bar, const std::filesystem::path& deploy_dir,
+               const std::filesystem::path& path) {
+  WorkspaceOptions options;
+  options.quiet = true;
+  options.area_step_mm = 2.0;
+  if (move.obstacles) options.obstacles = (deploy_dir / "obstacles/move4.yaml").string();
+  const WorkspaceScene scene = build_workspace_scene(options, {.loci = true, .coverage = true});
+  plot::Figure figure(1800, 820, 1, 2);
+  figure.title(std::string("DexTAR ") + move.name);
+  plot::Axes& joints = figure.panel(0, 0);
+  plot::Axes& cartesian = figure.panel(0, 1);
+  draw_joint_map(joints, scene);
+  draw_cartesian_workspace(cartesian, scene, std::nullopt);
+  std::size_t colour = 0;
+  for (const auto& [method, outcome] : results) {
+    if (outcome.status != PlanStatus::Ok) continue;
+    const plot::Color color = plot::palette::series(colour++);
+    const std::string label = std::string(trajectory::to_string(method));
+    joints.polyline(joint_polyline(outcome.trajectory), color, 2.0, false, label);
+    std::vector<plot::Point> tool;
+    for (const auto& sample : outcome.trajectory.points) {
+      const auto c = five_bar.direct(sample.position);
+      if (c) tool.push_back({c->x() * 1000.0, c->y() * 1000.0});
+    }
+    cartesian.polyline(tool, color, 2.0, false, label);
+  }
+  cartesian.markers({{move.start_mm[0], move.start_mm[1]}, {move.goal_mm[0], move.goal_mm[1]}},
+                    plot::palette::kRed, 5.0, "start, goal");
+  save_figure(figure, path);
+}
+
+std::string table(const ThesisMove& move, const TrajectoryPlanner& planner,
+                  const std::filesystem::path& deploy_dir, const std::filesystem::path& picture) {
   std::vector<std::pair<Method, PlanOutcome>> results;
   for (const Method method : kMethods) {
     PlanQuery query;
@@ -114,7 +170,8 @@ std::string table(const ThesisMove& move, const TrajectoryPlanner& planner) {
           << " | - | - | - | " << outcome.message << " |\n";
     }
   }
-  out << "\n";
+  draw_move(move, results, planner.dynamics().kinematics(), deploy_dir, picture);
+  out << "\n![" << move.name << "](" << picture.filename().string() << ")\n\n";
   return out.str();
 }
 
@@ -137,10 +194,12 @@ void run_thesis_bench(const std::filesystem::path& out_dir, const std::filesyste
          << "500 rad/s^2 with, 20 N m). Thesis figures from DESIGN.md §4. Every trajectory here "
          << "passed the validator (limits, torque from our dynamic model, the interference map "
          << "between samples).\n\n";
-  for (const ThesisMove& move : kMoves) {
-    report << table(move, move.obstacles ? among_obstacles : free_space);
-  }
   std::filesystem::create_directories(out_dir);
+  for (std::size_t i = 0; i < kMoves.size(); ++i) {
+    const ThesisMove& move = kMoves[i];
+    report << table(move, move.obstacles ? among_obstacles : free_space, deploy_dir,
+                    out_dir / ("move" + std::to_string(i + 1) + ".png"));
+  }
   const auto path = out_dir / "thesis.md";
   std::ofstream(path) << report.str();
   std::cout << report.str() << "report written to " << path.string() << "\n";

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "../../support/run_command.hpp"
@@ -68,6 +69,24 @@ TEST(CliPlanOffline, RefusalsAndBadArguments) {
     EXPECT_EQ(result.exit_code, 2) << arguments << ": " << result.out;
     EXPECT_FALSE(result.err.empty()) << arguments;
   }
+}
+
+TEST(CliBenchThesis, WritesTheFourTablesAndPictures) {
+  const auto dir = std::filesystem::temp_directory_path() / ("fivebar_thesis_" + std::to_string(::getpid()));
+  const auto result = run_command(cli("bench thesis --out " + dir.string()), 300);
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::string report = fivebar::test::read_all(dir / "thesis.md");
+  for (int move = 1; move <= 4; ++move) {
+    EXPECT_NE(report.find("### move " + std::to_string(move)), std::string::npos) << move;
+    const auto png = dir / ("move" + std::to_string(move) + ".png");
+    EXPECT_TRUE(std::filesystem::exists(png)) << png;
+    EXPECT_GT(std::filesystem::file_size(png), 10000u) << png;
+  }
+  // Moves 3 and 4 have no straight line in joint space (thesis tables 16 and 19).
+  const auto move3 = report.find("### move 3");
+  EXPECT_NE(report.find("| straight | no_path | impossible", move3), std::string::npos);
+  EXPECT_NE(report.find("| splines-fixed | 0.", move3), std::string::npos);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
