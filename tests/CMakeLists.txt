@@ -1,8 +1,14 @@
 # Unit tests per library, integration tests of the executables, and the IDL contract check.
+# Every test knows FIVEBAR_SOURCE_DIR; USES_CLI ones also FIVEBAR_CLI, the fivebar binary they run.
 function(fivebar_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "USES_CLI" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main fivebar::warnings)
+  target_compile_definitions(${name} PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  if(ARG_USES_CLI)
+    target_compile_definitions(${name} PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>")
+    add_dependencies(${name} fivebar)
+  endif()
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/bin)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -10,18 +16,15 @@ endfunction()
 fivebar_add_test(test_model
   SOURCES unit/model/test_robot_model.cpp
   LIBS fivebar::model)
-target_compile_definitions(test_model PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 fivebar_add_test(test_kinematics
   SOURCES unit/kinematics/test_five_bar.cpp unit/kinematics/test_link_geometry.cpp
   LIBS fivebar::kinematics)
 
 fivebar_add_test(test_cli_kinematics
+  USES_CLI
   SOURCES integration/cli/test_cli_kinematics.cpp
   LIBS nlohmann_json::nlohmann_json)
-target_compile_definitions(test_cli_kinematics PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>"
-                           FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(test_cli_kinematics fivebar)
 
 find_program(IDLC_EXECUTABLE idlc REQUIRED)
 add_test(NAME idl.compiles_with_idlc
@@ -36,7 +39,6 @@ fivebar_add_test(test_trajectory
   SOURCES unit/trajectory/test_straight_line.cpp unit/trajectory/test_validator.cpp
           unit/trajectory/test_trajectory_planner.cpp unit/trajectory/test_trajectory.cpp
   LIBS fivebar::trajectory)
-target_compile_definitions(test_trajectory PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 fivebar_add_test(test_service
   SOURCES unit/service/test_service_runtime.cpp
@@ -47,29 +49,24 @@ fivebar_add_test(test_dynamics
   LIBS fivebar::dynamics)
 
 fivebar_add_test(test_cli_dynamics
+  USES_CLI
   SOURCES integration/cli/test_cli_dynamics.cpp
   LIBS nlohmann_json::nlohmann_json)
-target_compile_definitions(test_cli_dynamics PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>")
-add_dependencies(test_cli_dynamics fivebar)
 
 fivebar_add_test(test_workspace
   SOURCES unit/workspace/test_joint_map.cpp unit/workspace/test_obstacles.cpp
           unit/workspace/test_paving.cpp unit/workspace/test_area.cpp
           unit/workspace/test_singularity_loci.cpp
   LIBS fivebar::workspace)
-target_compile_definitions(test_workspace PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 fivebar_add_test(test_planning
   SOURCES unit/planning/test_search.cpp unit/planning/test_planner.cpp
   LIBS fivebar::planning)
-target_compile_definitions(test_planning PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 fivebar_add_test(test_cli_workspace
+  USES_CLI
   SOURCES integration/cli/test_cli_workspace.cpp
   LIBS fivebar::kinematics nlohmann_json::nlohmann_json)
-target_compile_definitions(test_cli_workspace PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>"
-                           FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(test_cli_workspace fivebar)
 # The contract must also compile for Fast DDS: the proof that other vendors can use it (DESIGN.md §6).
 find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
 add_test(NAME idl.compiles_with_fastddsgen
@@ -81,7 +78,6 @@ fivebar_add_test(test_dds
   SOURCES unit/dds/test_error.cpp unit/dds/test_pubsub.cpp unit/dds/test_request_reply.cpp
           unit/dds/test_heartbeat.cpp
   LIBS fivebar::dds)
-target_compile_definitions(test_dds PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 fivebar_add_test(test_sim
   SOURCES unit/sim/test_plant.cpp
   LIBS fivebar::sim)
@@ -92,16 +88,15 @@ fivebar_add_test(test_control
           unit/control/test_tracking.cpp
           unit/control/test_no_allocation.cpp
   LIBS fivebar::control fivebar::sim fivebar::trajectory)
-target_compile_definitions(test_control PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # fivebar-envd and fivebar-plannerd as processes on loopback, with the CLI as a client.
 fivebar_add_test(test_services
+  USES_CLI
   SOURCES integration/services/test_services.cpp
   LIBS fivebar::dds fivebar::kinematics nlohmann_json::nlohmann_json)
 target_include_directories(test_services PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_compile_definitions(test_services PRIVATE FIVEBAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
-                           FIVEBAR_CLI="$<TARGET_FILE:fivebar>" FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(test_services fivebar fivebar-envd fivebar-plannerd)
+target_compile_definitions(test_services PRIVATE FIVEBAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(test_services fivebar-envd fivebar-plannerd)
 fivebar_add_test(test_trajectory_nlp
   SOURCES unit/trajectory/test_cubic_spline.cpp
           unit/trajectory/test_nlp_timing.cpp
@@ -109,17 +104,14 @@ fivebar_add_test(test_trajectory_nlp
   LIBS fivebar::trajectory)
 
 fivebar_add_test(test_cli_workspace_png
+  USES_CLI
   SOURCES integration/cli/test_cli_workspace_png.cpp
   LIBS fivebar::kinematics fivebar::plot PkgConfig::CAIRO)
-target_compile_definitions(test_cli_workspace_png PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>")
-add_dependencies(test_cli_workspace_png fivebar)
 fivebar_add_test(test_random_splines
   SOURCES unit/trajectory/test_random_splines.cpp
   LIBS fivebar::trajectory fivebar::planning)
 
 fivebar_add_test(test_cli_plan_offline
+  USES_CLI
   SOURCES integration/cli/test_cli_plan_offline.cpp
   LIBS nlohmann_json::nlohmann_json)
-target_compile_definitions(test_cli_plan_offline PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>"
-                           FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(test_cli_plan_offline fivebar)
