@@ -39,6 +39,13 @@ fivebar_add_test(test_trajectory
   SOURCES unit/trajectory/test_straight_line.cpp unit/trajectory/test_validator.cpp
           unit/trajectory/test_trajectory_planner.cpp unit/trajectory/test_trajectory.cpp
   LIBS fivebar::trajectory)
+target_include_directories(test_trajectory PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+
+# Every thesis method on moves 1-5 and on seeded random moves of both robots (issue 4).
+fivebar_add_test(test_thesis_methods
+  SOURCES unit/trajectory/test_thesis_methods.cpp
+  LIBS fivebar::trajectory)
+target_include_directories(test_thesis_methods PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 fivebar_add_test(test_service
   SOURCES unit/service/test_service_runtime.cpp

@@ -1,5 +1,6 @@
 #include "fivebar/thesis_bench.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include "fivebar/cli_support.hpp"
 #include "fivebar/workspace_commands.hpp"
 #include "fivebar/workspace_pictures.hpp"
+#include "fivebar/trajectory/cartesian_path.hpp"
 #include "fivebar/trajectory/trajectory_planner.hpp"
 #include "fivebar/workspace/obstacles.hpp"
 
@@ -175,6 +177,39 @@ std::string table(const ThesisMove& move, const TrajectoryPlanner& planner,
   return out.str();
 }
 
+/// Thesis 7.2.6 (DESIGN.md §4, move 5): a 150 mm circle followed in "-+" without a mode change,
+/// equal time steps then NLP timing; its centre (-230, -70) mm is where "-+" holds the whole circle.
+constexpr double kCircleThesis = 0.911;  // [s]
+
+std::string circle_table(const TrajectoryPlanner& planner) {
+  const kinematics::Vec2 centre(-0.230, -0.070);
+  const double radius = 0.075;  // [m]
+  PlanQuery query;
+  query.cartesian_path = trajectory::circle_points(centre, radius, 48);
+  query.start_tool = query.cartesian_path.front();
+  query.start_mode = model::WorkingMode::MinusPlus;
+  const PlanOutcome outcome = planner.plan(query);
+  std::ostringstream out;
+  out << "### move 5, circle (7.2.6): 150 mm diameter, centre (-230, -70) mm, mode -+\n\n"
+      << "| method | ours (s) | thesis (s) | planning time (s) | largest distance to the circle (mm) |\n"
+      << "| --- | --- | --- | --- | --- |\n";
+  if (outcome.status != PlanStatus::Ok) {
+    out << "| cartesian | " << trajectory::to_string(outcome.status) << " | " << seconds(kCircleThesis)
+        << " | - | " << outcome.message << " |\n\n";
+    return out.str();
+  }
+  double deviation = 0.0;  // [m]
+  for (const auto& sample : outcome.trajectory.points) {
+    const auto tool = planner.dynamics().kinematics().direct(sample.position);
+    if (tool) deviation = std::max(deviation, std::abs((*tool - centre).norm() - radius));
+  }
+  char row[160];
+  std::snprintf(row, sizeof row, "| cartesian | %.3f | %.3f | %.4f | %.2f |\n\n",
+                outcome.trajectory.duration(), kCircleThesis, outcome.planning_time, deviation * 1000.0);
+  out << row;
+  return out.str();
+}
+
 }  // namespace
 
 void run_thesis_bench(const std::filesystem::path& out_dir, const std::filesystem::path& deploy_dir) {
@@ -200,6 +235,7 @@ void run_thesis_bench(const std::filesystem::path& out_dir, const std::filesyste
     report << table(move, move.obstacles ? among_obstacles : free_space, deploy_dir,
                     out_dir / ("move" + std::to_string(i + 1) + ".png"));
   }
+  report << circle_table(free_space);
   const auto path = out_dir / "thesis.md";
   std::ofstream(path) << report.str();
   std::cout << report.str() << "report written to " << path.string() << "\n";

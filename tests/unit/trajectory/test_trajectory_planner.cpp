@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "fivebar/trajectory/trajectory_planner.hpp"
+#include "trajectory_checks.hpp"
 #include "fivebar/workspace/obstacles.hpp"
 
 namespace fivebar::trajectory {
@@ -27,26 +28,6 @@ class TrajectoryPlannerTest : public ::testing::Test {
 };
 
 TrajectoryPlanner* TrajectoryPlannerTest::planner_ = nullptr;
-
-/// Re-checks a returned trajectory independently of the planner's own validation.
-void expect_sound(const PlanOutcome& outcome, const TrajectoryPlanner& planner, Vec2 goal) {
-  ASSERT_EQ(outcome.status, PlanStatus::Ok) << outcome.message;
-  const auto& points = outcome.trajectory.points;
-  ASSERT_GE(points.size(), 2u);
-  EXPECT_LT(points.front().velocity.norm(), 1e-9);
-  EXPECT_LT(points.back().velocity.norm(), 1e-9);
-  const auto tool = planner.dynamics().kinematics().direct(points.back().position);
-  ASSERT_TRUE(tool);
-  EXPECT_LT((*tool - goal).norm(), 1e-6);
-  EXPECT_NEAR(outcome.trajectory.duration(), points.back().time, 0.0);
-  EXPECT_EQ(*planner.dynamics().kinematics().working_mode(points.back().position), outcome.goal_mode);
-  ValidationOptions options;
-  options.limits = planner.dynamics().robot().planning;
-  options.restricted = planner.dynamics().robot().restricted;
-  options.dynamic_acceleration = uses_dynamic_model(outcome.method);
-  options.allow_restricted = outcome.validation.enters_restricted;
-  EXPECT_TRUE(validate_trajectory(outcome.trajectory, planner.dynamics(), planner.map(), options).ok());
-}
 
 TEST_F(TrajectoryPlannerTest, ThesisMovesOneAndTwoByStraightLine) {
   for (const auto& [from, to] : {std::pair{mm(-20, 40), mm(280, -70)},

@@ -1,0 +1,175 @@
+// Every thesis method (issue 4) on the thesis moves 1-5 and on seeded random moves of both robots.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "fivebar/trajectory/cartesian_path.hpp"
+#include "fivebar/trajectory/nlp_timing.hpp"
+#include "fivebar/trajectory/straight_line.hpp"
+#include "fivebar/trajectory/trajectory_planner.hpp"
+#include "fivebar/workspace/obstacles.hpp"
+#include "trajectory_checks.hpp"
+
+namespace fivebar::trajectory {
+namespace {
+
+Vec2 mm(double x, double y) { return {x / 1000.0, y / 1000.0}; }
+
+constexpr Method kThesisMethods[] = {Method::StraightLine, Method::StraightLineSmooth, Method::NlpFixed,
+                                     Method::RandomSplines, Method::RandomSplinesFixed};
+
+bool is_straight(Method method) { return method == Method::StraightLine || method == Method::StraightLineSmooth; }
+
+PlanQuery move_query(Vec2 from, Vec2 to, Method method, std::uint64_t seed) {
+  PlanQuery query;
+  query.start_tool = from;
+  query.goal = to;
+  query.method = method;
+  query.seed = seed;
+  return query;
+}
+
+struct ThesisMove {
+  Vec2 from;
+  Vec2 to;
+  bool obstacles;
+  bool straight_line_exists;  ///< thesis tables 10, 13: yes; 16, 19: impossible
+};
+
+const ThesisMove kMoves[] = {{mm(-20, 40), mm(280, -70), false, true},
+                             {mm(-150, 225), mm(150, 225), false, true},
+                             {mm(-308, -55), mm(308, -55), false, false},
+                             {mm(-180, 300), mm(180, 300), true, false}};
+
+class ThesisMethodsTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    free_space_ = new TrajectoryPlanner(model::dextar(), {});
+    workspace::MapOptions with_obstacles;
+    with_obstacles.obstacles = workspace::load_obstacles(FIVEBAR_SOURCE_DIR "/deploy/obstacles/move4.yaml");
+    among_obstacles_ = new TrajectoryPlanner(model::dextar(), with_obstacles);
+  }
+  static void TearDownTestSuite() {
+    delete free_space_;
+    delete among_obstacles_;
+  }
+  static TrajectoryPlanner* free_space_;
+  static TrajectoryPlanner* among_obstacles_;
+};
+
+TrajectoryPlanner* ThesisMethodsTest::free_space_ = nullptr;
+TrajectoryPlanner* ThesisMethodsTest::among_obstacles_ = nullptr;
+
+TEST_F(ThesisMethodsTest, EveryMethodOnMovesOneToFourIsValidAndReproducible) {
+  for (std::size_t index = 0; index < std::size(kMoves); ++index) {
+    const ThesisMove& move = kMoves[index];
+    const TrajectoryPlanner& planner = move.obstacles ? *among_obstacles_ : *free_space_;
+    for (const Method method : kThesisMethods) {
+      SCOPED_TRACE("move " + std::to_string(index + 1) + " " + std::string(to_string(method)));
+      const PlanOutcome first = planner.plan(move_query(move.from, move.to, method, 7));
+      if (is_straight(method) && !move.straight_line_exists) {
+        EXPECT_EQ(first.status, PlanStatus::NoPath) << first.message;
+        continue;
+      }
+      expect_sound(first, planner, move.to);
+      EXPECT_EQ(first.method, method);
+      const PlanOutcome again = planner.plan(move_query(move.from, move.to, method, 7));
+      ASSERT_EQ(again.status, PlanStatus::Ok);
+      EXPECT_EQ(again.trajectory.duration(), first.trajectory.duration());
+      EXPECT_EQ(again.trajectory.points.size(), first.trajectory.points.size());
+    }
+  }
+}
+
+TEST_F(ThesisMethodsTest, MoveFiveFollowsTheCircleAndEveryOtherMethodRefusesAPath) {
+  const Vec2 centre = mm(-230, -70);
+  PlanQuery query;
+  query.cartesian_path = circle_points(centre, 0.075, 48);
+  query.start_tool = query.cartesian_path.front();
+  query.start_mode = WorkingMode::MinusPlus;
+  const PlanOutcome outcome = free_space_->plan(query);
+  ASSERT_EQ(outcome.status, PlanStatus::Ok) << outcome.message;
+  EXPECT_EQ(outcome.method, Method::CartesianPath);
+  EXPECT_GT(outcome.trajectory.duration(), 0.1);
+  for (const auto& sample : outcome.trajectory.points) {
+    const Vec2 tool = *free_space_->dynamics().kinematics().direct(sample.position);
+    ASSERT_NEAR((tool - centre).norm(), 0.075, 0.001);
+  }
+  EXPECT_EQ(free_space_->plan(query).trajectory.duration(), outcome.trajectory.duration());
+  // A path is followed by the Cartesian method only: asking another is a bad request.
+  query.method = Method::NlpFixed;
+  EXPECT_EQ(free_space_->plan(query).status, PlanStatus::InvalidRequest);
+}
+
+// On the straight joint-space segment the synchronized trapezoid is bang-bang in the velocity and
+// acceleration limits: the NLP (C2 splines, jerk-limited) timed on the same segment, under the
+// same limits, cannot beat it; the smoothed trapezoid lies between.
+TEST_F(ThesisMethodsTest, OnTheStraightSegmentNlpIsNeverFasterThanTheTrapezoid) {
+  const JointLimits limits = kinematic_limits(model::dextar().planning);
+  std::mt19937_64 random(41);
+  std::uniform_real_distribution<double> angle(-1.5, 1.5);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Joints start(angle(random), angle(random));
+    const Joints goal(angle(random), angle(random));
+    if ((goal - start).norm() < 0.05) continue;
+    std::vector<Joints> waypoints;
+    for (int k = 0; k <= 4; ++k) waypoints.push_back(start + (goal - start) * (k / 4.0));
+    const double trapezoid = StraightLine(start, goal, limits, StraightLine::Shape::Trapezoid).duration();
+    const double smoothed = StraightLine(start, goal, limits, StraightLine::Shape::Smoothed).duration();
+    const TimingResult nlp = time_fixed_path(waypoints, limits);
+    ASSERT_EQ(nlp.status, TimingStatus::Ok) << nlp.message;
+    EXPECT_GE(smoothed, trapezoid - 1e-9);
+    EXPECT_GE(nlp.motion->duration(), trapezoid - 1e-9) << "trial " << trial;
+  }
+}
+
+/// Seeded random tool positions that some configuration of the robot reaches in a free cell.
+std::vector<Vec2> random_reachable_points(const TrajectoryPlanner& planner, std::uint64_t seed, int count) {
+  std::mt19937_64 random(seed);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  std::vector<Vec2> points;
+  const auto& kinematics = planner.dynamics().kinematics();
+  while (static_cast<int>(points.size()) < count) {
+    const Joints q(angle(random), angle(random));
+    const auto tool = kinematics.direct(q);
+    if (!tool || !kinematics.working_mode(q) || planner.map().cell_at(q).state != workspace::CellState::Free) continue;
+    points.push_back(*tool);
+  }
+  return points;
+}
+
+void expect_random_moves_sound(const model::RobotModel& robot, std::uint64_t seed, int moves) {
+  const TrajectoryPlanner planner(robot, {});
+  const std::vector<Vec2> points = random_reachable_points(planner, seed, 2 * moves);
+  int planned = 0;
+  for (int k = 0; k < moves; ++k) {
+    const Vec2 from = points[2 * k];
+    const Vec2 to = points[2 * k + 1];
+    for (const Method method : kThesisMethods) {
+      SCOPED_TRACE(robot.name + " move " + std::to_string(k) + " " + std::string(to_string(method)));
+      const PlanOutcome outcome = planner.plan(move_query(from, to, method, seed + k));
+      if (outcome.status != PlanStatus::Ok) {
+        // The straight line may be blocked; every other method plans on the A* path.
+        EXPECT_TRUE(is_straight(method)) << to_string(outcome.status) << ": " << outcome.message;
+        EXPECT_EQ(outcome.status, PlanStatus::NoPath);
+        continue;
+      }
+      ++planned;
+      expect_sound(outcome, planner, to);
+      if (method == Method::RandomSplines) {
+        EXPECT_EQ(planner.plan(move_query(from, to, method, seed + k)).trajectory.duration(),
+                  outcome.trajectory.duration());
+      }
+    }
+  }
+  EXPECT_GE(planned, 4 * moves);
+}
+
+TEST(ThesisMethodsRandomMoves, DexTar) { expect_random_moves_sound(model::dextar(), 2026, 6); }
+
+TEST(ThesisMethodsRandomMoves, Rp5ah) { expect_random_moves_sound(model::rp5ah(), 2027, 6); }
+
+}  // namespace
+}  // namespace fivebar::trajectory
