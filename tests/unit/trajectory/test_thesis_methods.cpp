@@ -125,6 +125,43 @@ TEST_F(ThesisMethodsTest, OnTheStraightSegmentNlpIsNeverFasterThanTheTrapezoid) 
   }
 }
 
+// Thesis 7.3.1: a goal inside the restricted band is reached with the restricted set; a goal
+// outside it is reached avoiding the band.
+TEST_F(ThesisMethodsTest, RestrictedBandIsUsedOnlyWhenTheGoalNeedsIt) {
+  const auto& kinematics = free_space_->dynamics().kinematics();
+  std::optional<Vec2> in_band;
+  for (double x = -0.35; x < 0.35 && !in_band; x += 0.005) {
+    for (double y = -0.20; y < 0.40 && !in_band; y += 0.005) {
+      // Some configuration of the point is in the band and none is free: the band is needed.
+      bool restricted = false;
+      bool free = false;
+      for (const WorkingMode mode : model::kAllWorkingModes) {
+        const auto q = kinematics.inverse(Vec2(x, y), mode);
+        if (!q) continue;
+        const workspace::CellState state = free_space_->map().cell_at(*q).state;
+        restricted |= state == workspace::CellState::Restricted;
+        free |= state == workspace::CellState::Free;
+      }
+      if (restricted && !free) in_band = Vec2(x, y);
+    }
+  }
+  ASSERT_TRUE(in_band);
+  const model::ConstraintSet& restricted = model::dextar().restricted;
+  for (const Method method : {Method::StraightLine, Method::NlpFixed}) {
+    SCOPED_TRACE(std::string(to_string(method)));
+    const PlanOutcome into = free_space_->plan(move_query(mm(0, 330), *in_band, method, 1));
+    if (method == Method::StraightLine && into.status == PlanStatus::NoPath) continue;
+    expect_sound(into, *free_space_, *in_band);
+    EXPECT_TRUE(into.validation.enters_restricted);
+    for (const auto& sample : into.trajectory.points) {
+      ASSERT_LE(sample.velocity.cwiseAbs().maxCoeff(), restricted.max_velocity + 1e-9);
+    }
+    const PlanOutcome around = free_space_->plan(move_query(mm(0, 330), mm(-150, 225), method, 1));
+    ASSERT_EQ(around.status, PlanStatus::Ok) << around.message;
+    EXPECT_FALSE(around.validation.enters_restricted);
+  }
+}
+
 /// Seeded random tool positions that some configuration of the robot reaches in a free cell.
 std::vector<Vec2> random_reachable_points(const TrajectoryPlanner& planner, std::uint64_t seed, int count) {
   std::mt19937_64 random(seed);
