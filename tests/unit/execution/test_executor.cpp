@@ -1,0 +1,283 @@
+// The executor without threads: which command runs, how it ends, what each refusal says, and
+// that the drives are off whenever the supervisor says so. Deterministic: one cycle per period.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../control/control_support.hpp"
+#include "fivebar/execution/executor.hpp"
+
+namespace {
+
+using namespace fivebar::execution;
+using fivebar::control::SupervisorState;
+
+const Joints kAway = kHome + Joints(0.5, 0.5);
+
+struct Rig {
+  fivebar::model::RobotModel robot = fivebar::model::dextar();
+  ExecutorOptions options;
+  std::unique_ptr<Executor> executor;
+  CycleReport report;
+  bool feed = true;  ///< feed the watchdog every cycle, as the service's command thread does
+
+  explicit Rig(ExecutorOptions o = {}) : options(o) {
+    executor = std::make_unique<Executor>(robot, options);
+    cycle();  // the position is known from here
+  }
+  void cycle(int n = 1) {
+    for (int i = 0; i < n; ++i) {
+      if (feed) executor->feed_watchdog(0.0);
+      executor->cycle(report);
+    }
+  }
+  /// Cycles (at least once) until pred(report) or max cycles; the cycles run.
+  template <class Pred>
+  int cycle_until(Pred pred, int max) {
+    int n = 0;
+    do {
+      cycle();
+      ++n;
+    } while (!pred(report) && n < max);
+    return n;
+  }
+  Trajectory move(const Joints& from, const Joints& to, double acceleration = 150.0) const {
+    return straight(from, to, acceleration, executor->supervisor().controller().model());
+  }
+  /// Prepares from the robot's position and executes; the ack.
+  Ack execute(const Trajectory& t, std::uint64_t id, bool loop = false) {
+    PreparedTrajectory prepared;
+    const auto check = executor->prepare(t, report.step.q, loop, prepared);
+    EXPECT_TRUE(check.ok()) << check.message();
+    return executor->apply({CommandKind::Execute, CommandKey::make("test", id), false, false, -1}, &prepared);
+  }
+  Ack command(CommandKind kind, std::uint64_t id) {
+    return executor->apply({kind, CommandKey::make("test", id)}, nullptr);
+  }
+};
+
+TEST(Executor, StartsAtHomeIdleWithTheDrivesOff) {
+  Rig rig;
+  EXPECT_LT((rig.report.step.q - kHome).cwiseAbs().maxCoeff(), 1e-4);
+  EXPECT_EQ(rig.report.step.state, SupervisorState::Idle);
+  EXPECT_FALSE(rig.executor->plant().enabled());
+  EXPECT_EQ(rig.report.sequence, 0u);
+  rig.cycle();
+  EXPECT_EQ(rig.report.sequence, 1u);
+  EXPECT_NEAR(rig.report.time, rig.executor->period(), 1e-12);
+  EXPECT_LT((default_home(rig.robot) - kHome).cwiseAbs().maxCoeff(), 1e-4);
+}
+
+TEST(Executor, RunsATrajectoryToItsEndAndReportsSuccess) {
+  Rig rig;
+  const Trajectory t = rig.move(kHome, kAway);
+  const std::uint64_t changes = rig.report.changes;
+  const Ack ack = rig.execute(t, 7);
+  EXPECT_TRUE(ack.accepted);
+  EXPECT_EQ(ack.key, CommandKey::make("test", 7));
+  rig.cycle();
+  EXPECT_TRUE(rig.report.active);
+  EXPECT_EQ(rig.report.current.key.id, 7u);
+  EXPECT_EQ(rig.report.current.duration, t.duration());
+  EXPECT_GT(rig.report.changes, changes);
+  const int cycles = rig.cycle_until([](const CycleReport& r) { return !r.active; }, 5000) + 1;
+  EXPECT_NEAR(cycles * rig.executor->period(), t.duration(), 3e-3);
+  EXPECT_EQ(rig.report.step.state, SupervisorState::Holding);
+  const ExecutionRecord& last = rig.report.last;
+  EXPECT_EQ(last.key.id, 7u);
+  EXPECT_EQ(last.outcome, Outcome::Succeeded);
+  EXPECT_EQ(last.verdict.cause, Cause::Completed);
+  EXPECT_EQ(last.progress, 1.0);
+  EXPECT_NEAR(last.elapsed, t.duration(), 2e-3);
+  EXPECT_GT(last.max_error.maxCoeff(), 0.0);
+  EXPECT_LT(last.max_error.maxCoeff(), 0.01 * kDeg);
+  EXPECT_LT((rig.executor->plant().position() - kAway).cwiseAbs().maxCoeff(), 1e-4);
+}
+
+TEST(Executor, RefusesASecondExecutionWhileBusyNamingTheRunningOne) {
+  Rig rig;
+  ASSERT_TRUE(rig.execute(rig.move(kHome, kAway), 1).accepted);
+  rig.cycle(10);
+  PreparedTrajectory other;
+  ASSERT_TRUE(rig.executor->prepare(rig.move(kHome, kAway), kHome, false, other).ok());
+  const Ack busy = rig.executor->apply({CommandKind::Execute, CommandKey::make("other", 2), false, false, -1}, &other);
+  EXPECT_FALSE(busy.accepted);
+  EXPECT_EQ(busy.verdict.cause, Cause::Busy);
+  EXPECT_EQ(busy.verdict.by.id, 1u);
+  EXPECT_NE(busy.verdict.message().find("command 1 of test"), std::string::npos) << busy.verdict.message();
+  EXPECT_FALSE(other.trajectory.points.empty());  // still the caller's
+  EXPECT_TRUE(rig.report.active);
+  const Ack no_trajectory = rig.executor->apply({CommandKind::Execute, CommandKey::make("x", 3)}, nullptr);
+  EXPECT_EQ(no_trajectory.verdict.cause, Cause::InvalidCommand);
+}
+
+TEST(Executor, StopBringsItToRestAndTheEndSaysWhoStoppedIt) {
+  Rig rig;
+  ASSERT_TRUE(rig.execute(rig.move(kHome, kAway), 1).accepted);
+  rig.cycle(100);
+  EXPECT_TRUE(rig.command(CommandKind::Stop, 2).accepted);
+  rig.cycle_until([](const CycleReport& r) { return !r.active; }, 2000);
+  EXPECT_EQ(rig.report.last.outcome, Outcome::Aborted);
+  EXPECT_EQ(rig.report.last.verdict.cause, Cause::Stopped);
+  EXPECT_EQ(rig.report.last.verdict.by.id, 2u);
+  EXPECT_LT(rig.report.last.progress, 1.0);
+  EXPECT_EQ(rig.report.step.state, SupervisorState::Holding);
+  rig.cycle(300);
+  EXPECT_LT(rig.executor->plant().velocity().norm(), 0.02);
+  // Nothing runs any more: stop is refused, hold accepted (already holding), reset to Idle.
+  const Ack stop = rig.command(CommandKind::Stop, 3);
+  EXPECT_FALSE(stop.accepted);
+  EXPECT_EQ(stop.verdict.cause, Cause::NotExecuting);
+  EXPECT_NE(stop.verdict.message().find("HOLDING"), std::string::npos);
+  EXPECT_TRUE(rig.command(CommandKind::Hold, 4).accepted);
+  EXPECT_TRUE(rig.command(CommandKind::Reset, 5).accepted);
+  rig.cycle();
+  EXPECT_EQ(rig.report.step.state, SupervisorState::Idle);
+  EXPECT_FALSE(rig.executor->plant().enabled());
+  EXPECT_TRUE(rig.command(CommandKind::Reset, 6).accepted);  // idempotent
+}
+
+TEST(Executor, PreemptingStopIsReportedAsAPreemption) {
+  Rig rig;
+  ASSERT_TRUE(rig.execute(rig.move(kHome, kAway), 1).accepted);
+  rig.cycle(50);
+  EXPECT_TRUE(rig.executor->apply({CommandKind::Stop, CommandKey::make("next", 9), true, true}, nullptr).internal);
+  rig.cycle_until([](const CycleReport& r) { return !r.active; }, 2000);
+  EXPECT_EQ(rig.report.last.verdict.cause, Cause::Preempted);
+  EXPECT_EQ(rig.report.last.verdict.message(), "preempted by command 9 of next");
+  // From where it came to rest, the next one starts.
+  EXPECT_TRUE(rig.execute(rig.move(rig.report.step.q, kHome), 9).accepted);
+}
+
+TEST(Executor, HoldFromIdleKeepsThePositionWithTheDrivesOn) {
+  Rig rig;
+  EXPECT_TRUE(rig.command(CommandKind::Hold, 1).accepted);
+  rig.cycle(50);
+  EXPECT_EQ(rig.report.step.state, SupervisorState::Holding);
+  EXPECT_TRUE(rig.executor->plant().enabled());
+  EXPECT_LT((rig.report.step.q - kHome).cwiseAbs().maxCoeff(), 1e-4);
+  EXPECT_TRUE(rig.command(CommandKind::Reset, 2).accepted);
+  rig.cycle();
+  EXPECT_EQ(rig.report.step.state, SupervisorState::Idle);
+}
+
+TEST(Executor, EstopCutsTheDrivesAtOnceAndNeedsAReset) {
+  Rig rig;
+  ASSERT_TRUE(rig.execute(rig.move(kHome, kAway), 1).accepted);
+  rig.cycle(100);
+  EXPECT_TRUE(rig.executor->plant().enabled());
+  EXPECT_TRUE(rig.command(CommandKind::Estop, 2).accepted);
+  EXPECT_FALSE(rig.executor->plant().enabled());
+  rig.cycle();
+  EXPECT_FALSE(rig.report.active);
+  EXPECT_EQ(rig.report.step.state, SupervisorState::Estop);
+  EXPECT_EQ(rig.report.step.torque, Vec2::Zero());
+  EXPECT_EQ(rig.executor->plant().applied_torque(), Vec2::Zero());
+  EXPECT_EQ(rig.report.last.outcome, Outcome::Aborted);
+  EXPECT_EQ(rig.report.last.verdict.cause, Cause::Estop);
+  for (const CommandKind kind : {CommandKind::Hold, CommandKind::Execute}) {
+    PreparedTrajectory prepared;
+    ASSERT_TRUE(rig.executor->prepare(rig.move(rig.report.step.q, kHome, 50.0), rig.report.step.q, false, prepared)
+                    .ok());
+    const Ack refused = rig.executor->apply({kind, CommandKey::make("test", 3)}, &prepared);
+    EXPECT_FALSE(refused.accepted);
+    EXPECT_EQ(refused.verdict.cause, Cause::NeedsReset);
+    EXPECT_EQ(refused.verdict.message(), "the executor is in ESTOP: send reset first");
+  }
+  EXPECT_TRUE(rig.command(CommandKind::Reset, 4).accepted);
+  rig.cycle();
+  EXPECT_EQ(rig.report.step.state, SupervisorState::Idle);
+}
+
+TEST(Executor, WeakDrivesFaultWithTheDrivesOffUntilReset) {
+  ExecutorOptions options;
+  options.plant.torque_limit = 2.0;  // the drives saturate far below what the move needs
+  Rig rig(options);
+  ASSERT_TRUE(rig.execute(rig.move(kHome, kAway), 1).accepted);
+  rig.cycle_until([](const CycleReport& r) { return !r.active; }, 3000);
+  EXPECT_EQ(rig.report.step.state, SupervisorState::Fault);
+  EXPECT_EQ(rig.report.last.outcome, Outcome::Fault);
+  EXPECT_EQ(rig.report.last.verdict.fault, fivebar::control::Fault::TrackingError);
+  EXPECT_GT(rig.report.last.max_error.maxCoeff(), rig.options.supervisor.max_tracking_error);
+  rig.cycle(10);
+  EXPECT_FALSE(rig.executor->plant().enabled());
+  EXPECT_EQ(rig.report.step.torque, Vec2::Zero());
+  EXPECT_FALSE(rig.command(CommandKind::Hold, 2).accepted);
+  EXPECT_TRUE(rig.command(CommandKind::Reset, 3).accepted);
+  rig.cycle();
+  EXPECT_EQ(rig.report.step.state, SupervisorState::Idle);
+}
+
+TEST(Executor, AStarvedWatchdogBringsTheExecutionToRest) {
+  Rig rig;
+  ASSERT_TRUE(rig.execute(rig.move(kHome, kAway), 1).accepted);
+  rig.cycle(20);
+  rig.feed = false;
+  rig.executor->feed_watchdog(1.0);  // the command thread has been silent for a second
+  rig.cycle_until([](const CycleReport& r) { return !r.active; }, 2000);
+  EXPECT_EQ(rig.report.last.outcome, Outcome::Aborted);
+  EXPECT_EQ(rig.report.last.verdict.cause, Cause::Watchdog);
+  EXPECT_EQ(rig.report.step.state, SupervisorState::Holding);
+}
+
+TEST(Executor, ShutdownBringsTheRobotToRestThenCutsTheDrives) {
+  Rig rig;
+  ASSERT_TRUE(rig.execute(rig.move(kHome, kAway), 1).accepted);
+  rig.cycle(100);
+  EXPECT_FALSE(rig.executor->shutdown(false));
+  const int cycles = rig.cycle_until([&](const CycleReport&) { return rig.executor->shutdown(false); }, 2000);
+  EXPECT_LT(cycles, 2000);
+  EXPECT_LT(rig.executor->plant().velocity().cwiseAbs().maxCoeff(), rig.options.supervisor.rest_velocity);
+  EXPECT_EQ(rig.report.last.verdict.cause, Cause::Shutdown);
+  EXPECT_TRUE(rig.executor->shutdown(true));
+  rig.cycle();
+  EXPECT_EQ(rig.report.step.state, SupervisorState::Estop);
+  EXPECT_FALSE(rig.executor->plant().enabled());
+  // The drives stay off for good, even held after a reset.
+  EXPECT_TRUE(rig.command(CommandKind::Reset, 3).accepted);
+  EXPECT_TRUE(rig.command(CommandKind::Hold, 4).accepted);
+  rig.cycle(5);
+  EXPECT_FALSE(rig.executor->plant().enabled());
+}
+
+TEST(Executor, LoopModeRepeatsAndCountsThePasses) {
+  Rig rig;
+  Trajectory t = rig.move(kHome, kAway);
+  append(t, rig.move(kAway, kHome));
+  ASSERT_TRUE(rig.execute(t, 1, true).accepted);
+  rig.cycle(static_cast<int>(2.5 * t.duration() / rig.executor->period()));
+  EXPECT_TRUE(rig.report.active);
+  EXPECT_TRUE(rig.report.current.repeat);
+  EXPECT_EQ(rig.report.current.verdict.repetitions, 2);
+  EXPECT_TRUE(rig.command(CommandKind::Stop, 2).accepted);
+  rig.cycle_until([](const CycleReport& r) { return !r.active; }, 2000);
+  EXPECT_EQ(rig.report.last.verdict.repetitions, 2);
+  EXPECT_EQ(rig.report.last.verdict.cause, Cause::Stopped);
+}
+
+TEST(Executor, EveryCauseHasAMessage) {
+  for (int c = static_cast<int>(Cause::Check); c <= static_cast<int>(Cause::InvalidCommand); ++c) {
+    Verdict verdict{.cause = static_cast<Cause>(c)};
+    verdict.check.reason = fivebar::control::Rejection::TorqueLimit;
+    EXPECT_FALSE(verdict.message().empty()) << c;
+  }
+  EXPECT_EQ(Verdict{}.message(), "");
+  EXPECT_EQ(to_string(Outcome::Succeeded), "succeeded");
+  EXPECT_EQ(to_string(CommandKind::Estop), "estop");
+}
+
+TEST(Executor, RefusesBadOptionsAndUnreachableStarts) {
+  const auto robot = fivebar::model::dextar();
+  ExecutorOptions bad;
+  bad.plant.mass_scale = -1.0;
+  EXPECT_THROW(Executor(robot, bad), fivebar::model::ModelError);
+  ExecutorOptions nan;
+  nan.initial = Joints(std::nan(""), 0.0);
+  EXPECT_THROW(Executor(robot, nan), std::invalid_argument);
+  ExecutorOptions far;
+  far.supervisor.period = -1.0;
+  EXPECT_THROW(Executor(robot, far), std::invalid_argument);
+  EXPECT_EQ(CommandKey::make(std::string(100, 'x'), 1).client_id().size(), kClientIdSize - 1);
+}
+
+}  // namespace
