@@ -13,3 +13,10 @@ add_executable(fivebar-plannerd
 target_include_directories(fivebar-plannerd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/tools/generated)
 target_link_libraries(fivebar-plannerd PRIVATE fivebar::wire fivebar::service fivebar::dds fivebar::trajectory
                       fivebar::planning fivebar::warnings)
+
+add_executable(fivebar-execd
+  execd/main.cpp
+  execd/execution_service.cpp)
+target_include_directories(fivebar-execd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/tools/generated)
+target_link_libraries(fivebar-execd PRIVATE fivebar::wire fivebar::service fivebar::dds fivebar::execution
+                      fivebar::warnings)

@@ -3,8 +3,9 @@
 add_library(fivebar_wire
   src/hash.cpp
   src/environment.cpp
-  src/plan.cpp)
+  src/plan.cpp
+  src/execution.cpp)
 add_library(fivebar::wire ALIAS fivebar_wire)
 target_include_directories(fivebar_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(fivebar_wire PUBLIC fivebar::dds fivebar::trajectory fivebar::planning fivebar::workspace fivebar::model
+target_link_libraries(fivebar_wire PUBLIC fivebar::dds fivebar::execution fivebar::trajectory fivebar::planning fivebar::workspace fivebar::model
                       PRIVATE fivebar::warnings)

@@ -7,6 +7,7 @@
 
 #include "fivebar/dds/sample.hpp"
 #include "fivebar/dds/types.hpp"
+#include "fivebar/wire/execution.hpp"
 #include "fivebar/workspace/grid.hpp"
 
 namespace fivebar::wire {
@@ -219,30 +220,11 @@ void outcome_to_response(const trajectory::PlanOutcome& outcome, fivebar_PlanRes
   const auto& points = outcome.status == trajectory::PlanStatus::Ok ? outcome.trajectory.points
                                                                      : std::vector<trajectory::TrajectoryPoint>{};
   response.duration = points.empty() ? 0.0 : points.back().time;
-  dds::resize(response.points, static_cast<std::uint32_t>(points.size()));
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    fivebar_TrajectoryPoint& out = response.points._buffer[i];
-    out.time_from_start = points[i].time;
-    for (int k = 0; k < 2; ++k) {
-      out.position[k] = points[i].position[k];
-      out.velocity[k] = points[i].velocity[k];
-      out.acceleration[k] = points[i].acceleration[k];
-      out.effort[k] = points[i].effort[k];
-    }
-  }
+  points_to_wire(points, response.points);
 }
 
 std::vector<trajectory::TrajectoryPoint> points_from_response(const fivebar_PlanResponse& response) {
-  std::vector<trajectory::TrajectoryPoint> points(response.points._length);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const fivebar_TrajectoryPoint& in = response.points._buffer[i];
-    points[i].time = in.time_from_start;
-    points[i].position = {in.position[0], in.position[1]};
-    points[i].velocity = {in.velocity[0], in.velocity[1]};
-    points[i].acceleration = {in.acceleration[0], in.acceleration[1]};
-    points[i].effort = {in.effort[0], in.effort[1]};
-  }
-  return points;
+  return points_from_wire(response.points);
 }
 
 }  // namespace fivebar::wire

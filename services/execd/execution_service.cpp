@@ -1,0 +1,323 @@
+#include "execd/execution_service.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <future>
+#include <utility>
+
+#include "fivebar/dds/error.hpp"
+#include "fivebar/topics.h"
+#include "fivebar/wire/execution.hpp"
+#include "fivebar/wire/plan.hpp"
+
+namespace fivebar::execd {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using control::SupervisorState;
+using execution::CommandKey;
+
+/// Converts the errors of a library's validation into the usage errors of a service option.
+template <class Body>
+auto as_usage(Body body) {
+  try {
+    return body();
+  } catch (const dds::UsageError&) {
+    throw;
+  } catch (const std::invalid_argument& error) {
+    throw dds::UsageError(error.what());
+  } catch (const model::ModelError& error) {
+    throw dds::UsageError(error.what());
+  }
+}
+
+CommandKey key_of(const fivebar_ExecutionCommand& command) {
+  return CommandKey::make(dds::view(command.client_id), command.command_id);
+}
+
+}  // namespace
+
+void ExecdOptions::validate() const {
+  as_usage([&] {
+    executor.validate();
+    loop.validate();
+  });
+  if (monitor_decimation == 0) throw dds::UsageError("--monitor-decimation must be at least 1");
+  if (!(std::isfinite(status_period) && status_period > 0.0 && status_period <= 10.0)) {
+    throw dds::UsageError("the status period must be in (0, 10] s");
+  }
+  if (!(std::isfinite(preempt_timeout) && preempt_timeout > 0.0)) {
+    throw dds::UsageError("the preempt timeout must be positive");
+  }
+}
+
+ExecutionService::ExecutionService(const dds::Participant& participant, ExecdOptions options,
+                                   std::shared_ptr<spdlog::logger> logger)
+    : options_((options.validate(), std::move(options))),
+      logger_(std::move(logger)),
+      robot_(as_usage([&] { return model::resolve_robot(options_.robot); })),
+      robot_id_(robot_.name),
+      five_bar_(robot_),
+      executor_(as_usage([&] { return execution::Executor(robot_, options_.executor); })),
+      loop_(executor_, options_.loop),
+      server_(participant, {fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}}),
+      status_topic_(participant, fivebar_topic_names_EXECUTION_STATUS),
+      joint_topic_(participant, fivebar_topic_names_JOINT_STATE),
+      monitor_topic_(participant, fivebar_topic_names_JOINT_STATE_MONITOR),
+      status_writer_(participant, status_topic_, dds::writer_qos(dds::Profile::state)),
+      joint_writer_(participant, joint_topic_, dds::writer_qos(dds::Profile::state)),
+      monitor_writer_(participant, monitor_topic_, dds::writer_qos(dds::Profile::telemetry)) {
+  fivebar_JointState probe{};
+  dds::assign_string(probe.robot_id, robot_id_, "robot name");
+}
+
+ExecutionService::~ExecutionService() { stop(); }
+
+void ExecutionService::start() {
+  if (started_) return;
+  started_ = true;
+  std::promise<void> running;
+  std::future<void> ready = running.get_future();
+  loop_thread_ = std::thread([this, &running] {
+    loop_.run([&](const execution::RealtimeReport& granted) {
+      logger_->info("control loop at {:.0f} Hz: {}", 1.0 / executor_.period(), granted.describe());
+      running.set_value();
+    });
+    loop_finished_ = true;
+  });
+  ready.wait();
+  publisher_thread_ = std::thread([this] { publish(); });
+  worker_thread_ = std::thread([this] { work(); });
+  commands_thread_ = std::thread([this] { read_commands(); });
+}
+
+void ExecutionService::stop() {
+  if (!started_) return;
+  started_ = false;
+  loop_.request_stop();
+  loop_thread_.join();
+  publisher_thread_.join();
+  stopping_ = true;
+  server_.wake();
+  jobs_ready_.notify_all();
+  commands_thread_.join();
+  worker_thread_.join();
+  logger_->info("drives off; control loop stopped after {} cycles ({} overruns)", loop_.timing().cycles,
+                loop_.timing().overruns);
+}
+
+std::pair<fivebar_ServiceState, std::string> ExecutionService::service_state() const {
+  const Latest now = latest();
+  switch (now.state) {
+    case SupervisorState::Executing:
+      return {fivebar_SERVICE_BUSY, {}};
+    case SupervisorState::Fault:
+      return {fivebar_SERVICE_FAULT, now.message.empty() ? "fault: send reset" : now.message};
+    case SupervisorState::Estop:
+      return {fivebar_SERVICE_DEGRADED, "emergency stop: send reset to resume"};
+    case SupervisorState::Idle:
+    case SupervisorState::Holding:
+      break;
+  }
+  return {fivebar_SERVICE_READY, {}};
+}
+
+double ExecutionService::load() const { return latest().load; }
+
+ExecutionService::Latest ExecutionService::latest() const {
+  std::scoped_lock lock(latest_mutex_);
+  return latest_;
+}
+
+bool ExecutionService::for_this_robot(const fivebar_ExecutionCommand& command) const {
+  const std::string_view target = dds::view(command.robot_id);
+  return target.empty() || target == robot_id_;
+}
+
+// ------------------------------------------------------------------ commands thread
+
+void ExecutionService::read_commands() {
+  while (!stopping_) {
+    loop_.feed_watchdog();
+    server_.take_new([this](dds::Sample<fivebar_ExecutionCommand>&& command) { accept(std::move(command)); },
+                     DDS_MSECS(20), [this](const fivebar_ExecutionCommand& command) {
+                       return for_this_robot(command);
+                     });
+  }
+}
+
+void ExecutionService::accept(dds::Sample<fivebar_ExecutionCommand>&& command) {
+  const auto kind = wire::command_kind_from_wire(command->kind);
+  Job job;
+  if (!kind) {
+    job.rejection = "unknown command kind " + std::to_string(static_cast<int>(command->kind));
+  } else if (*kind != execution::CommandKind::Execute) {
+    if (loop_.submit_command({*kind, key_of(*command)})) return;  // the loop answers
+    job.rejection = execution::Verdict{.cause = execution::Cause::NoBuffer}.message();
+  }
+  job.command = std::move(command);
+  {
+    std::scoped_lock lock(jobs_mutex_);
+    jobs_.push_back(std::move(job));
+  }
+  jobs_ready_.notify_one();
+}
+
+// ------------------------------------------------------------------ worker thread
+
+void ExecutionService::work() {
+  while (!stopping_) {
+    std::optional<Job> job;
+    {
+      std::unique_lock lock(jobs_mutex_);
+      jobs_ready_.wait_for(lock, std::chrono::milliseconds(2), [&] { return stopping_ || !jobs_.empty(); });
+      if (!jobs_.empty()) {
+        job = std::move(jobs_.front());
+        jobs_.pop_front();
+      }
+    }
+    answer_acks();
+    if (!job) continue;
+    const fivebar_ExecutionCommand& command = *job->command;
+    if (!job->rejection.empty()) {
+      reply(key_of(command), false, job->rejection);
+    } else {
+      execute(command);
+    }
+  }
+}
+
+void ExecutionService::execute(const fivebar_ExecutionCommand& command) {
+  const CommandKey key = key_of(command);
+  const auto reject = [&](const std::string& reason) { reply(key, false, reason); };
+  Latest now = latest();
+  if (!now.known) return reject(std::string(control::to_string(control::Rejection::NoPosition)));
+  if (now.state == SupervisorState::Executing) {
+    if (!command.preempt) {
+      return reject(execution::Verdict{.cause = execution::Cause::Busy, .by = now.active}.message());
+    }
+    if (!preempt(key)) {
+      return reject("preempt: the running execution did not come to rest within " +
+                    std::to_string(options_.preempt_timeout) + " s");
+    }
+    now = latest();
+  }
+  const std::optional<int> slot = loop_.acquire_slot();
+  if (!slot) return reject(execution::Verdict{.cause = execution::Cause::NoBuffer}.message());
+  trajectory::Trajectory candidate;
+  candidate.points = wire::points_from_wire(command.points);
+  const control::CheckResult check =
+      executor_.prepare(std::move(candidate), now.q, command.repeat, loop_.slot(*slot));
+  if (!check.ok()) {
+    loop_.release_slot(*slot);
+    return reject(check.message());
+  }
+  if (!loop_.submit_execute({execution::CommandKind::Execute, key, command.preempt, false, *slot})) {
+    loop_.release_slot(*slot);
+    return reject(execution::Verdict{.cause = execution::Cause::NoBuffer}.message());
+  }
+  // The loop starts it (or refuses it) and its ack is answered by answer_acks().
+}
+
+bool ExecutionService::preempt(const CommandKey& key) {
+  const std::uint64_t asked_at = latest().sequence;
+  if (!loop_.submit_execute({execution::CommandKind::Stop, key, true, true, -1})) return false;
+  const auto deadline = Clock::now() + std::chrono::duration<double>(options_.preempt_timeout);
+  while (Clock::now() < deadline) {
+    const Latest now = latest();
+    if (now.sequence > asked_at && now.state != SupervisorState::Executing) return true;
+    answer_acks();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return false;
+}
+
+void ExecutionService::answer_acks() {
+  execution::Ack ack;
+  while (loop_.take_ack(ack)) {
+    if (ack.internal) continue;
+    reply(ack.key, ack.accepted, ack.accepted ? std::string() : ack.verdict.message());
+  }
+}
+
+void ExecutionService::reply(const CommandKey& key, bool accepted, const std::string& reason) {
+  dds::Sample<fivebar_ExecutionAck> ack;
+  static_cast<void>(dds::set_string(ack->client_id, key.client_id()));
+  ack->command_id = key.id;
+  static_cast<void>(dds::set_string(ack->robot_id, robot_id_));
+  ack->accepted = accepted;
+  static_cast<void>(dds::set_string(ack->reason, reason.substr(0, sizeof ack->reason - 1)));
+  if (accepted) {
+    logger_->info("command {} of {}: accepted", key.id, key.client_id());
+  } else {
+    logger_->info("command {} of {}: rejected: {}", key.id, key.client_id(), reason);
+  }
+  try {
+    server_.reply(std::move(ack));
+  } catch (const std::exception& error) {
+    logger_->error("ack of command {} of {} not sent: {}", key.id, key.client_id(), error.what());
+  }
+}
+
+// ------------------------------------------------------------------ publisher thread
+
+void ExecutionService::publish() {
+  execution::CycleReport report;
+  fivebar_JointState joint{};
+  static_cast<void>(dds::set_string(joint.robot_id, robot_id_));
+  dds::Sample<fivebar_ExecutionStatus> status;
+  static_cast<void>(dds::set_string(status->robot_id, robot_id_));
+  std::uint64_t published_changes = ~std::uint64_t{0};
+  double status_stamp = -1e9;
+  execution::ExecutionRecord logged_start;
+  execution::ExecutionRecord logged_end;
+  for (;;) {
+    const bool finished = loop_finished_.load();
+    bool any = false;
+    while (loop_.take_report(report)) {
+      any = true;
+      wire::joint_state_to_wire(report, joint);
+      joint.working_mode = wire::mode_to_wire(five_bar_.working_mode(report.step.q));
+      static_cast<void>(joint_writer_.write(joint));
+      if (report.sequence % options_.monitor_decimation == 0) static_cast<void>(monitor_writer_.write(joint));
+      if (report.changes == published_changes && report.stamp - status_stamp < options_.status_period) {
+        std::scoped_lock lock(latest_mutex_);
+        latest_.q = report.step.q;
+        latest_.sequence = report.sequence;
+        continue;
+      }
+      wire::status_to_wire(report, *status);
+      static_cast<void>(status_writer_.write(*status));
+      published_changes = report.changes;
+      status_stamp = report.stamp;
+      const auto same = [](const execution::ExecutionRecord& a, const execution::ExecutionRecord& b) {
+        return a.key == b.key && a.started == b.started;
+      };
+      if (report.active && !same(report.current, logged_start)) {
+        logged_start = report.current;
+        logger_->info("command {} of {}: executing {:.3f} s{}", logged_start.key.id, logged_start.key.client_id(),
+                      logged_start.duration, logged_start.repeat ? ", repeated" : "");
+      }
+      const execution::ExecutionRecord& last = report.last;
+      const bool ended = last.outcome != execution::Outcome::None && !same(last, logged_end);
+      if (ended) {
+        logged_end = last;
+        logger_->info("command {} of {}: {} after {:.3f} s, max tracking error {:.5f} {:.5f} deg: {}", last.key.id,
+                      last.key.client_id(), execution::to_string(last.outcome), last.elapsed,
+                      last.max_error[0] * 180.0 / std::numbers::pi, last.max_error[1] * 180.0 / std::numbers::pi, last.verdict.message());
+      }
+      std::scoped_lock lock(latest_mutex_);
+      latest_.known = true;
+      latest_.q = report.step.q;
+      latest_.state = report.step.state;
+      latest_.sequence = report.sequence;
+      latest_.active = report.active ? report.current.key : CommandKey{};
+      latest_.load = report.timing.compute_p50 / report.timing.period;
+      if (ended) latest_.message = last.outcome == execution::Outcome::Succeeded ? "" : last.verdict.message();
+    }
+    if (finished && !any) return;
+    if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
+}  // namespace fivebar::execd

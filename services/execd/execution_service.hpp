@@ -1,0 +1,120 @@
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include <spdlog/logger.h>
+
+#include "fivebar/dds/request_reply.hpp"
+#include "fivebar/dds/types.hpp"
+#include "fivebar/execution/execution_loop.hpp"
+#include "fivebar/kinematics/five_bar.hpp"
+
+namespace fivebar::execd {
+
+struct ExecdOptions {
+  std::string robot = "dextar";          ///< built-in robot name or YAML file; robot_id = its name
+  execution::ExecutorOptions executor;   ///< plant, controller, supervisor, initial position
+  execution::LoopOptions loop;           ///< real-time settings and queue sizes
+  std::uint32_t monitor_decimation = 10;  ///< fivebar/joint_state_monitor gets every n-th cycle
+  double status_period = 0.1;            ///< execution status at least this often [s]
+  double preempt_timeout = 5.0;          ///< a preempted execution must come to rest within [s]
+
+  /// Throws dds::UsageError naming the bad option.
+  void validate() const;
+};
+
+/// fivebar-execd: one robot's executor (libs/execution) on a real-time thread, wired to the mesh.
+/// Threads besides the loop: `commands` takes fivebar/execution_command and hands stop / hold /
+/// reset / estop to the loop at once; `worker` checks and prepares trajectories (preempting when
+/// asked) and answers every command on fivebar/execution_ack; `publisher` writes every cycle to
+/// fivebar/joint_state, every n-th to fivebar/joint_state_monitor, and fivebar/execution_status
+/// on every change and each status period.
+class ExecutionService {
+ public:
+  ExecutionService(const dds::Participant& participant, ExecdOptions options,
+                   std::shared_ptr<spdlog::logger> logger);
+  ~ExecutionService();
+  ExecutionService(const ExecutionService&) = delete;
+  ExecutionService& operator=(const ExecutionService&) = delete;
+
+  /// Starts the loop and the service threads; returns once the loop runs (its real-time setup
+  /// logged).
+  void start();
+  /// Brings a running execution to rest, cuts the drives, publishes the last state, joins.
+  void stop();
+
+  const std::string& robot_id() const noexcept { return robot_id_; }
+  /// Heartbeat state: BUSY while executing, FAULT in FAULT, DEGRADED in ESTOP, READY otherwise,
+  /// and what is wrong.
+  std::pair<fivebar_ServiceState, std::string> service_state() const;
+  /// Loop body time over the period (median of the window).
+  double load() const;
+
+ private:
+  /// What the service threads know of the loop: its latest cycle.
+  struct Latest {
+    bool known = false;
+    kinematics::Joints q = kinematics::Joints::Zero();
+    control::SupervisorState state = control::SupervisorState::Idle;
+    std::uint64_t sequence = 0;
+    execution::CommandKey active;
+    std::string message;  ///< of the last execution that did not succeed
+    double load = 0.0;
+  };
+  struct Job {
+    dds::Sample<fivebar_ExecutionCommand> command;
+    std::string rejection;  ///< non-empty: answer with this and do nothing else
+  };
+
+  bool for_this_robot(const fivebar_ExecutionCommand& command) const;
+  void accept(dds::Sample<fivebar_ExecutionCommand>&& command);
+  void read_commands();
+  void work();
+  void execute(const fivebar_ExecutionCommand& command);
+  /// Stops the running execution for `key`; false when it did not come to rest in time.
+  bool preempt(const execution::CommandKey& key);
+  void answer_acks();
+  void reply(const execution::CommandKey& key, bool accepted, const std::string& reason);
+  void publish();
+  Latest latest() const;
+
+  ExecdOptions options_;
+  std::shared_ptr<spdlog::logger> logger_;
+  model::RobotModel robot_;
+  std::string robot_id_;
+  kinematics::FiveBar five_bar_;
+  execution::Executor executor_;
+  execution::ExecutionLoop loop_;
+
+  dds::Server<fivebar_ExecutionCommand, fivebar_ExecutionAck> server_;
+  dds::Topic<fivebar_ExecutionStatus> status_topic_;
+  dds::Topic<fivebar_JointState> joint_topic_;
+  dds::Topic<fivebar_JointState> monitor_topic_;
+  dds::Writer<fivebar_ExecutionStatus> status_writer_;
+  dds::Writer<fivebar_JointState> joint_writer_;
+  dds::Writer<fivebar_JointState> monitor_writer_;
+
+  mutable std::mutex latest_mutex_;
+  Latest latest_;
+
+  std::mutex jobs_mutex_;
+  std::condition_variable jobs_ready_;
+  std::deque<Job> jobs_;
+
+  std::atomic<bool> stopping_{false};       ///< commands and worker threads end
+  std::atomic<bool> loop_finished_{false};  ///< the loop returned: the publisher drains and ends
+  bool started_ = false;
+  std::thread loop_thread_;
+  std::thread commands_thread_;
+  std::thread worker_thread_;
+  std::thread publisher_thread_;
+};
+
+}  // namespace fivebar::execd
