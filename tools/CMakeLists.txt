@@ -23,7 +23,12 @@ target_link_libraries(fivebar PRIVATE
   CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark fivebar::warnings)
 
 # Clients of the services: `fivebar plan`, `fivebar obstacles`, `fivebar status`.
-target_sources(fivebar PRIVATE fivebar/mesh_commands.cpp fivebar/plan_json.cpp fivebar/plan_offline.cpp
-                               bench/bench_mesh.cpp)
+target_sources(fivebar PRIVATE fivebar/mesh_commands.cpp fivebar/mesh_support.cpp fivebar/plan_client.cpp
+                               fivebar/plan_json.cpp fivebar/plan_offline.cpp bench/bench_mesh.cpp)
 target_link_libraries(fivebar PRIVATE fivebar::wire)
+
+# Clients of fivebar-execd: `fivebar execute`, `stop`, `hold`, `reset`, `estop`, `monitor`; and
+# `fivebar bench loop`, the execd loop body beside a bare sleeping loop.
+target_sources(fivebar PRIVATE fivebar/execution_client.cpp fivebar/execution_commands.cpp fivebar/loop_bench.cpp)
+target_link_libraries(fivebar PRIVATE fivebar::execution)
 target_compile_definitions(fivebar PRIVATE FIVEBAR_DEPLOY_DIR="${CMAKE_SOURCE_DIR}/deploy")

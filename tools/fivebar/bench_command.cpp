@@ -8,6 +8,7 @@
 
 #include "fivebar/cli_support.hpp"
 #include "fivebar/commands.hpp"
+#include "fivebar/loop_bench.hpp"
 #include "fivebar/thesis_bench.hpp"
 
 namespace fivebar::cli {
@@ -18,11 +19,16 @@ struct BenchOptions {
   std::vector<std::string> benchmark_flags;
   std::string out_dir = "out/thesis";
   std::string deploy_dir = FIVEBAR_DEPLOY_DIR;
+  double seconds = 60.0;
 };
 
 void run_bench(const BenchOptions& options) {
   if (options.suite == "thesis") {
     run_thesis_bench(options.out_dir, options.deploy_dir);
+    return;
+  }
+  if (options.suite == "loop") {
+    run_loop_bench(options.seconds);
     return;
   }
   const bool list = options.suite == "list";
@@ -50,8 +56,10 @@ void register_bench_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "bench",
       "run a benchmark suite (`fivebar bench list` names them; flags after -- go to Google "
-      "Benchmark), or `fivebar bench thesis`: the thesis's tables regenerated with our methods");
-  command->add_option("SUITE", options->suite, "suite name, list, or thesis")->required();
+      "Benchmark), `fivebar bench thesis`: the thesis's tables regenerated with our methods, or `fivebar "
+      "bench loop`: the execd control loop's lateness beside a bare sleeping loop");
+  command->add_option("SUITE", options->suite, "suite name, list, thesis or loop")->required();
+  command->add_option("--seconds", options->seconds, "loop: how long both loops run [s]")->capture_default_str();
   command->add_option("--out", options->out_dir, "thesis: directory of the report")
       ->capture_default_str();
   command->add_option("--deploy", options->deploy_dir, "thesis: the deploy/ directory (obstacles)")

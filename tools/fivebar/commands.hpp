@@ -14,5 +14,7 @@ void register_bench_command(CLI::App& app);
 void register_workspace_commands(CLI::App& app);
 /// `fivebar plan`, `fivebar obstacles` and `fivebar status`: clients of the services.
 void register_mesh_commands(CLI::App& app);
+/// `fivebar execute`, `stop`, `hold`, `reset`, `estop` and `monitor`: clients of fivebar-execd.
+void register_execution_commands(CLI::App& app);
 
 }  // namespace fivebar::cli

@@ -16,6 +16,9 @@
 #include "fivebar/dds/heartbeat.hpp"
 #include "fivebar/dds/request_reply.hpp"
 #include "fivebar/dds/types.hpp"
+#include "fivebar/execution_client.hpp"
+#include "fivebar/mesh_support.hpp"
+#include "fivebar/plan_client.hpp"
 #include "fivebar/plan_json.hpp"
 #include "fivebar/plan_offline.hpp"
 #include "fivebar/trajectory/cartesian_path.hpp"
@@ -25,29 +28,6 @@
 
 namespace fivebar::cli {
 namespace {
-
-/// Options of every mesh command: which domain, how long to wait for a service.
-struct MeshOptions {
-  std::optional<long> domain;
-  double wait = 5.0;  ///< for a service to appear [s]
-};
-
-void add_mesh_options(CLI::App& command, MeshOptions& options) {
-  command.add_option("--domain", options.domain, "DDS domain id (default 0); CYCLONEDDS_URI selects the config");
-  command.add_option("--wait", options.wait, "how long to wait for the service to appear [s]")
-      ->capture_default_str();
-}
-
-dds::DomainConfig domain_config(const MeshOptions& options) {
-  if (!(options.wait > 0.0 && options.wait < 3600.0)) throw UsageError("--wait must be in (0, 3600) s");
-  try {
-    return dds::DomainConfig::from_environment(options.domain);
-  } catch (const dds::UsageError& error) {
-    throw UsageError(error.what());
-  }
-}
-
-dds_duration_t seconds(double value) { return static_cast<dds_duration_t>(value * 1e9); }
 
 std::string_view state_name(fivebar_ServiceState state) {
   switch (state) {
@@ -66,14 +46,9 @@ std::string_view state_name(fivebar_ServiceState state) {
 struct PlanOptions {
   CommonOptions common;
   MeshOptions mesh;
-  std::string goal;
+  PlanRequestOptions request;
   std::string start;
   bool from_current = false;
-  std::string method = "auto";
-  std::string goal_mode = "any";
-  double timeout = 0.0;
-  std::string planner_id;
-  std::uint64_t environment_version = 0;
   // --offline: plan in this process, no service needed.
   bool offline = false;
   std::string from;
@@ -126,86 +101,58 @@ void run_plan_offline(const PlanOptions& options) {
     query.cartesian_path.front() = *query.start_tool;
     query.cartesian_path.back() = *query.start_tool;
   } else {
-    if (options.goal.empty()) throw UsageError("give the goal: --to X,Y (or --goal X,Y)");
-    const auto goal = parse_pair(options.goal, "--to");
+    if (options.request.goal.empty()) throw UsageError("give the goal: --to X,Y (or --goal X,Y)");
+    const auto goal = parse_pair(options.request.goal, "--to");
     query.goal = kinematics::Vec2(units.length_in(goal[0]), units.length_in(goal[1]));
   }
   // Names were checked by run_plan: "auto" and "any" parse to no value.
-  query.method = trajectory::parse_method(options.method);
-  query.goal_mode = model::parse_working_mode(options.goal_mode);
+  query.method = trajectory::parse_method(options.request.method);
+  query.goal_mode = model::parse_working_mode(options.request.goal_mode);
   query.seed = options.seed;
-  if (options.timeout > 0.0) query.timeout = options.timeout;
+  if (options.request.timeout > 0.0) query.timeout = options.request.timeout;
   run_offline_plan(plan);
 }
 
 void run_plan(const PlanOptions& options) {
-  const Units& units = options.common.units;
-  if (options.from_current) {
-    throw UsageError("--from-current needs the executor (fivebar-execd), which does not exist yet: use --start Q1,Q3");
-  }
-  const auto method = wire::parse_method_name(options.method);
-  if (!method) {
-    throw UsageError("--method must be auto, time-optimal, splines, splines-fixed, nlp, straight or "
-                     "straight-smooth, not '" + options.method + "'");
-  }
-  const auto goal_mode = wire::parse_mode_name(options.goal_mode);
-  if (!goal_mode) throw UsageError("--goal-mode must be --, -+, +-, ++ or any, not '" + options.goal_mode + "'");
-  if (!std::isfinite(options.timeout) || options.timeout < 0.0) throw UsageError("--timeout must be >= 0 s");
+  options.request.validate();
   if (options.offline) {
+    if (options.from_current) throw UsageError("--from-current needs the services: not with --offline");
     run_plan_offline(options);
     return;
   }
-  if (options.start.empty()) throw UsageError("give the start: --start Q1,Q3 (or --from-current)");
-  if (options.goal.empty()) throw UsageError("give the goal: --goal X,Y");
-  const auto goal = parse_pair(options.goal, "--goal");
-  const auto start = parse_pair(options.start, "--start");
-
+  if (options.from_current == !options.start.empty()) {
+    throw UsageError("give the start: --start Q1,Q3 or --from-current");
+  }
+  if (options.request.goal.empty()) throw UsageError("give the goal: --goal X,Y");
   const dds::Participant participant(domain_config(options.mesh));
-  dds::Client<fivebar_PlanRequest, fivebar_PlanResponse> client(
-      participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
-  dds::Sample<fivebar_PlanRequest> request;
-  try {
-    dds::assign_string(request->robot_id, options.common.robot, "--robot");
-    dds::assign_string(request->planner_id, options.planner_id, "--planner");
-  } catch (const dds::UsageError& error) {
-    throw UsageError(error.what());
+  std::string robot = options.common.robot;
+  kinematics::Joints start;
+  if (options.from_current) {
+    const RobotPosition current = read_robot_position(participant, robot, options.mesh.wait);
+    if (current.state == fivebar_STATE_EXECUTING) {
+      std::fprintf(stderr, "fivebar plan: robot %s is moving; the plan starts where it is now\n",
+                   current.robot_id.c_str());
+    }
+    robot = current.robot_id;
+    start = current.plan_start;
+  } else {
+    const auto pair = parse_pair(options.start, "--start");
+    start = kinematics::Joints(options.common.units.angle_in(pair[0]), options.common.units.angle_in(pair[1]));
   }
-  request->start_position[0] = units.angle_in(start[0]);
-  request->start_position[1] = units.angle_in(start[1]);
-  request->goal = {units.length_in(goal[0]), units.length_in(goal[1])};
-  request->goal_mode = *goal_mode;
-  request->method = *method;
-  request->timeout = options.timeout;
-  request->environment_version = options.environment_version;
-
-  dds::Sample<fivebar_PlanResponse> response;
-  const double attempt = (options.timeout > 0.0 ? options.timeout : 10.0) + 5.0;
-  const dds::CallResult result =
-      client.call(*request, response, {.attempt_timeout = seconds(attempt), .attempts = 2,
-                                       .match_timeout = seconds(options.mesh.wait)});
-  if (!result.ok()) {
-    throw CommandFailed("plan: " + result.message);
-  }
-  const std::vector<trajectory::TrajectoryPoint> points = wire::points_from_response(*response);
-  const PlanSummary summary{std::string(wire::status_name(response->status)),
-                            std::string(dds::view(response->message)),
-                            std::string(wire::method_name(response->method)),
-                            std::string(wire::mode_name(response->start_mode)),
-                            std::string(wire::mode_name(response->goal_mode)),
-                            response->duration,
-                            response->planning_time,
-                            points};
+  const PlanReply reply = request_plan(participant, options.request, options.common.units, robot, start,
+                                       options.mesh.wait);
+  const PlanSummary summary = reply.summary();
   if (options.common.json) {
     print_json(plan_outcome_json(summary));
-  } else if (response->status == fivebar_PLAN_OK) {
+  } else if (reply.ok()) {
     std::printf("ok: %s, duration %.4f s, modes %s -> %s, planned in %.4f s by %s (environment %llu), %zu points\n",
                 summary.method.c_str(), summary.duration, summary.start_mode.c_str(), summary.goal_mode.c_str(),
-                summary.planning_time, std::string(dds::view(response->planner_id)).c_str(),
-                static_cast<unsigned long long>(response->environment_version), points.size());
+                summary.planning_time, std::string(dds::view(reply.response->planner_id)).c_str(),
+                static_cast<unsigned long long>(reply.response->environment_version), reply.points.size());
   } else {
     std::printf("%s: %s\n", summary.status.c_str(), summary.message.c_str());
   }
-  if (response->status != fivebar_PLAN_OK) throw CommandFailed("");
+  if (!reply.ok()) throw CommandFailed("");
 }
 
 // ---------------------------------------------------------------- obstacles
@@ -368,7 +315,7 @@ void register_mesh_commands(CLI::App& app) {
   CLI::App* plan_command = app.add_subcommand("plan", "plan a trajectory with the running planner services");
   add_common_options(*plan_command, plan->common);
   add_mesh_options(*plan_command, plan->mesh);
-  plan_command->add_option("--goal,--to", plan->goal, "goal point X,Y (m, or mm with --mm)");
+  add_plan_request_options(*plan_command, plan->request);
   plan_command->add_flag("--offline", plan->offline, "plan in this process, without the services");
   plan_command->add_option("--from", plan->from, "offline: start point X,Y (m, or mm with --mm)");
   plan_command->add_option("--start-mode", plan->start_mode, "offline, with --from: --, -+, +-, ++ or any");
@@ -376,15 +323,8 @@ void register_mesh_commands(CLI::App& app) {
   plan_command->add_option("--circle", plan->circle, "offline: follow the circle CX,CY,R from --from");
   plan_command->add_option("--seed", plan->seed, "offline: seed of the stochastic methods");
   plan_command->add_option("--start", plan->start, "start joints Q1,Q3 (rad, or deg with --deg)");
-  plan_command->add_flag("--from-current", plan->from_current, "start where the robot is (needs fivebar-execd)");
-  plan_command->add_option("--method", plan->method,
-                           "auto, time-optimal, splines, splines-fixed, nlp, straight or straight-smooth")
-      ->capture_default_str();
-  plan_command->add_option("--goal-mode", plan->goal_mode, "working mode at the goal: --, -+, +-, ++ or any")
-      ->capture_default_str();
-  plan_command->add_option("--timeout", plan->timeout, "planning time allowed [s] (0: the planner's default)");
-  plan_command->add_option("--planner", plan->planner_id, "instance id of the planner that must answer");
-  plan_command->add_option("--environment-version", plan->environment_version, "map version (0: newest)");
+  plan_command->add_flag("--from-current", plan->from_current,
+                         "start where the robot is (its joint state from fivebar-execd)");
   plan_command->callback([plan] { run_plan(*plan); });
 
   auto obstacles = std::make_shared<ObstacleOptions>();

@@ -3,6 +3,7 @@
 
 #include <span>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -25,5 +26,10 @@ struct PlanSummary {
 /// {"status", "message", "method", "duration", "start_mode", "goal_mode", "planning_time",
 ///  "points": [{"t", "q", "qd", "qdd", "tau"}, ...]}.
 nlohmann::json plan_outcome_json(const PlanSummary& plan);
+
+/// The points of a document in that format (a plan whose status, when given, is "ok"). JSON has
+/// no NaN: a null number (what a NaN is written as) reads as NaN, for the executor to refuse.
+/// Throws UsageError naming the point and the field that is missing or not a number.
+std::vector<trajectory::TrajectoryPoint> points_from_plan_json(const nlohmann::json& document);
 
 }  // namespace fivebar::cli

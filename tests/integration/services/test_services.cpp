@@ -334,9 +334,10 @@ TEST(Services, CliPlansSetsObstaclesAndListsServices) {
   result = run_command(mesh.cli("plan --goal 0,500 --mm --json --start=0,1"));
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_EQ(nlohmann::json::parse(result.out)["status"], "unreachable");
-  result = run_command(mesh.cli("plan --goal 0,0.2 --from-current"));
-  EXPECT_EQ(result.exit_code, 2);
-  EXPECT_NE(result.err.find("does not exist yet"), std::string::npos) << result.err;
+  // Without fivebar-execd there is no current position to start from.
+  result = run_command(mesh.cli("plan --goal 0,0.2 --from-current --wait 1"));
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.err.find("no joint state from fivebar-execd"), std::string::npos) << result.err;
 
   result = run_command(mesh.cli("obstacles set " + mesh.obstacle_file() + " --json"));
   ASSERT_EQ(result.exit_code, 0) << result.out << result.err;

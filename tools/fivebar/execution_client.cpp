@@ -1,0 +1,129 @@
+#include "fivebar/execution_client.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numbers>
+
+#include "fivebar/cli_support.hpp"
+#include "fivebar/mesh_support.hpp"
+#include "fivebar/topics.h"
+#include "fivebar/wire/execution.hpp"
+#include "fivebar/workspace/grid.hpp"
+
+namespace fivebar::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Now plus `seconds`.
+Clock::time_point after(double seconds) {
+  return Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+}
+
+/// q when the planner's multi-turn range holds it, else with whole turns removed: execd adds the
+/// turns back (a trajectory starts at the robot modulo 2 pi).
+kinematics::Joints planner_start(const kinematics::Joints& q) {
+  if (workspace::GridSpec{}.in_search_range(q)) return q;
+  constexpr double kTurn = 2.0 * std::numbers::pi;
+  return q - kTurn * (q / kTurn).array().round().matrix();
+}
+
+}  // namespace
+
+RobotPosition read_robot_position(const dds::Participant& participant, const std::string& robot_id,
+                                  double wait) {
+  dds::Topic<fivebar_JointState> topic(participant, fivebar_topic_names_JOINT_STATE_MONITOR);
+  dds::Reader<fivebar_JointState> reader(participant, topic, dds::reader_qos(dds::Profile::telemetry));
+  dds::SampleBuffer<fivebar_JointState> buffer(16);
+  std::map<std::string, fivebar_JointState> seen;
+  const auto deadline = after(wait);
+  // Once one robot is heard, listen a little longer for others (they publish at ~100 Hz).
+  auto settled = Clock::time_point::max();
+  while (Clock::now() < std::min(deadline, settled)) {
+    if (!reader.wait_for_data(DDS_MSECS(20))) continue;
+    while (reader.take(buffer).count > 0) {
+      for (std::size_t i = 0; i < buffer.size(); ++i) {
+        if (!buffer.valid(i)) continue;
+        const std::string id{dds::view(buffer[i].robot_id)};
+        if (!robot_id.empty() && id != robot_id) continue;
+        seen[id] = buffer[i];
+        if (settled == Clock::time_point::max()) {
+          settled = Clock::now() + std::chrono::milliseconds(robot_id.empty() ? 150 : 0);
+        }
+      }
+    }
+  }
+  if (seen.empty()) {
+    throw CommandFailed("no joint state" + (robot_id.empty() ? std::string() : " of robot " + robot_id) +
+                        " from fivebar-execd within " + std::to_string(wait) + " s (is it running?)");
+  }
+  if (seen.size() > 1) {
+    std::string names;
+    for (const auto& [id, state] : seen) names += (names.empty() ? "" : ", ") + id;
+    throw UsageError("several robots publish their joint state (" + names + "): give --robot");
+  }
+  const auto& [id, state] = *seen.begin();
+  RobotPosition position;
+  position.robot_id = id;
+  position.q = {state.position[0], state.position[1]};
+  position.plan_start = planner_start(position.q);
+  position.state = state.state;
+  return position;
+}
+
+ExecutionClient::ExecutionClient(const dds::Participant& participant)
+    : client_(participant, {fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}}),
+      status_topic_(participant, fivebar_topic_names_EXECUTION_STATUS),
+      status_reader_(participant, status_topic_, dds::reader_qos(dds::Profile::state).keep_last(64)) {}
+
+AckReply ExecutionClient::send(fivebar_ExecutionCommand& command, double wait) {
+  dds::Sample<fivebar_ExecutionAck> ack;
+  const dds::CallResult result = client_.call(
+      command, ack, {.attempt_timeout = DDS_SECS(8), .attempts = 2, .match_timeout = seconds(wait)});
+  if (!result.ok()) throw CommandFailed(std::string(wire::command_kind_name(command.kind)) + ": " + result.message);
+  return {ack->accepted, std::string(dds::view(ack->reason)), ack->command_id, std::string(dds::view(ack->robot_id))};
+}
+
+ExecutionEnd ExecutionClient::wait_for_end(std::uint64_t command_id, const std::string& robot_id, double timeout,
+                                           const std::atomic<bool>* interrupt) {
+  auto deadline = after(timeout);
+  bool stop_sent = false;
+  bool heard = false;
+  while (Clock::now() < deadline) {
+    if (interrupt != nullptr && interrupt->load() && !stop_sent) {
+      stop_sent = true;
+      dds::Sample<fivebar_ExecutionCommand> stop;
+      static_cast<void>(dds::set_string(stop->robot_id, robot_id));
+      stop->kind = fivebar_COMMAND_STOP;
+      try {
+        static_cast<void>(send(*stop, 2.0));
+      } catch (const CommandFailed&) {
+      }
+      deadline = std::min(deadline, after(5.0));
+    }
+    if (!status_reader_.wait_for_data(DDS_MSECS(100))) {
+      if (heard && status_reader_.liveliness().alive == 0) {
+        return {fivebar_RESULT_ABORTED, "fivebar-execd is gone (its status writer is no longer alive)", 0.0, {}};
+      }
+      continue;
+    }
+    while (status_reader_.take(buffer_).count > 0) {
+      for (std::size_t i = 0; i < buffer_.size(); ++i) {
+        if (!buffer_.valid(i)) continue;
+        const fivebar_ExecutionStatus& status = buffer_[i];
+        if (dds::view(status.robot_id) != robot_id) continue;
+        heard = true;
+        if (status.last_command_id == command_id && dds::view(status.last_client_id) == client_id() &&
+            status.last_result != fivebar_RESULT_NONE) {
+          return {status.last_result, std::string(dds::view(status.message)), status.elapsed,
+                  {status.max_tracking_error[0], status.max_tracking_error[1]}};
+        }
+      }
+    }
+  }
+  return {};
+}
+
+}  // namespace fivebar::cli

@@ -1,0 +1,78 @@
+#include "fivebar/plan_client.hpp"
+
+#include <cmath>
+
+#include "fivebar/dds/request_reply.hpp"
+#include "fivebar/mesh_support.hpp"
+#include "fivebar/topics.h"
+#include "fivebar/wire/plan.hpp"
+
+namespace fivebar::cli {
+
+void PlanRequestOptions::validate() const {
+  if (!wire::parse_method_name(method)) {
+    throw UsageError("--method must be auto, time-optimal, splines, splines-fixed, nlp, straight or "
+                     "straight-smooth, not '" + method + "'");
+  }
+  if (!wire::parse_mode_name(goal_mode)) {
+    throw UsageError("--goal-mode must be --, -+, +-, ++ or any, not '" + goal_mode + "'");
+  }
+  if (!std::isfinite(timeout) || timeout < 0.0) throw UsageError("--timeout must be >= 0 s");
+}
+
+void add_plan_request_options(CLI::App& command, PlanRequestOptions& options) {
+  command.add_option("--goal,--to", options.goal, "goal point X,Y (m, or mm with --mm)");
+  command.add_option("--method", options.method,
+                     "auto, time-optimal, splines, splines-fixed, nlp, straight or straight-smooth")
+      ->capture_default_str();
+  command.add_option("--goal-mode", options.goal_mode, "working mode at the goal: --, -+, +-, ++ or any")
+      ->capture_default_str();
+  command.add_option("--timeout", options.timeout, "planning time allowed [s] (0: the planner's default)");
+  command.add_option("--planner", options.planner_id, "instance id of the planner that must answer");
+  command.add_option("--environment-version", options.environment_version, "map version (0: newest)");
+}
+
+PlanSummary PlanReply::summary() const {
+  return {std::string(wire::status_name(response->status)),
+          std::string(dds::view(response->message)),
+          std::string(wire::method_name(response->method)),
+          std::string(wire::mode_name(response->start_mode)),
+          std::string(wire::mode_name(response->goal_mode)),
+          response->duration,
+          response->planning_time,
+          points};
+}
+
+PlanReply request_plan(const dds::Participant& participant, const PlanRequestOptions& options,
+                       const Units& units, const std::string& robot_id, const kinematics::Joints& start,
+                       double wait) {
+  options.validate();
+  if (options.goal.empty()) throw UsageError("give the goal: --goal X,Y");
+  const auto goal = parse_pair(options.goal, "--goal");
+  dds::Client<fivebar_PlanRequest, fivebar_PlanResponse> client(
+      participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
+  dds::Sample<fivebar_PlanRequest> request;
+  try {
+    dds::assign_string(request->robot_id, robot_id, "--robot");
+    dds::assign_string(request->planner_id, options.planner_id, "--planner");
+  } catch (const dds::UsageError& error) {
+    throw UsageError(error.what());
+  }
+  request->start_position[0] = start[0];
+  request->start_position[1] = start[1];
+  request->goal = {units.length_in(goal[0]), units.length_in(goal[1])};
+  request->goal_mode = *wire::parse_mode_name(options.goal_mode);
+  request->method = *wire::parse_method_name(options.method);
+  request->timeout = options.timeout;
+  request->environment_version = options.environment_version;
+
+  PlanReply reply;
+  const double attempt = (options.timeout > 0.0 ? options.timeout : 10.0) + 5.0;
+  const dds::CallResult result = client.call(
+      *request, reply.response, {.attempt_timeout = seconds(attempt), .attempts = 2, .match_timeout = seconds(wait)});
+  if (!result.ok()) throw CommandFailed("plan: " + result.message);
+  reply.points = wire::points_from_response(*reply.response);
+  return reply;
+}
+
+}  // namespace fivebar::cli
