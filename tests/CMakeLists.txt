@@ -90,13 +90,18 @@ fivebar_add_test(test_control
   LIBS fivebar::control fivebar::sim fivebar::trajectory)
 
 # fivebar-envd and fivebar-plannerd as processes on loopback, with the CLI as a client.
+# A test that starts the service binaries (tests/support/service_process.hpp).
+function(fivebar_runs_services name)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(${name} PRIVATE FIVEBAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  add_dependencies(${name} ${ARGN})
+endfunction()
+
 fivebar_add_test(test_services
   USES_CLI
   SOURCES integration/services/test_services.cpp
   LIBS fivebar::dds fivebar::kinematics nlohmann_json::nlohmann_json)
-target_include_directories(test_services PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_compile_definitions(test_services PRIVATE FIVEBAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-add_dependencies(test_services fivebar-envd fivebar-plannerd)
+fivebar_runs_services(test_services fivebar-envd fivebar-plannerd)
 fivebar_add_test(test_trajectory_nlp
   SOURCES unit/trajectory/test_cubic_spline.cpp
           unit/trajectory/test_nlp_timing.cpp
@@ -121,3 +126,10 @@ fivebar_add_test(test_execution
           unit/execution/test_executor.cpp unit/execution/test_execution_loop.cpp
           unit/execution/allocation_counter.cpp
   LIBS fivebar::execution fivebar::trajectory)
+
+# fivebar-execd as a process (with envd and plannerd for execute --goal), the CLI as its client.
+fivebar_add_test(test_execution_service
+  USES_CLI
+  SOURCES integration/services/test_execution.cpp unit/control/control_support.cpp
+  LIBS fivebar::wire fivebar::dds fivebar::control fivebar::sim nlohmann_json::nlohmann_json)
+fivebar_runs_services(test_execution_service fivebar-envd fivebar-plannerd fivebar-execd)

@@ -64,6 +64,13 @@ class Mesh {
     return process;
   }
 
+  /// execd, waited for until its loop runs and it serves.
+  std::unique_ptr<ServiceProcess> execd(std::vector<std::string> args = {}, const std::string& log = "execd") {
+    auto process = start("fivebar-execd", std::move(args), log);
+    EXPECT_TRUE(process->wait_for_log("ready: instance")) << process->log_text();
+    return process;
+  }
+
   /// An obstacle file of the test's own (independent of deploy/ edits): a post at (0, 0.3) m, a
   /// bar and a wedge.
   std::string obstacle_file() const {

@@ -1,0 +1,359 @@
+// fivebar-execd as a real process on loopback, driven by the CLI and by a raw DDS client
+// (DESIGN.md §7). Domains 200-209.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <future>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "../../unit/control/control_support.hpp"
+#include "fivebar/trajectory/straight_line.hpp"
+#include "fivebar/wire/execution.hpp"
+#include "mesh_fixture.hpp"
+
+namespace fivebar::test {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+const Joints kAway = kHome + Joints(0.5, 0.5);
+
+const dynamics::DynamicModel& model() {
+  static const dynamics::DynamicModel dextar(model::dextar());
+  return dextar;
+}
+
+trajectory::Trajectory move(const Joints& from, const Joints& to, double acceleration = 150.0) {
+  return straight(from, to, acceleration, model());
+}
+
+/// A move then a rest of `seconds` at its end.
+trajectory::Trajectory move_and_rest(const Joints& from, const Joints& to, double seconds) {
+  trajectory::Trajectory t = move(from, to);
+  append(t, pause(to, seconds));
+  return t;
+}
+
+/// The table-26 move, built as the control tests build it (checked with their friction estimate).
+const trajectory::Trajectory& table26_move() {
+  static const trajectory::Trajectory move = [] {
+    ControllerOptions identified;
+    identified.friction.viscous = Vec2(0.04, 0.04);
+    const Supervisor checker(model(), identified, SupervisorConfig{}, encoders_of(PlantOptions{}));
+    return table26(checker);
+  }();
+  return move;
+}
+
+/// Writes a trajectory in the format of `fivebar plan --json` (a NaN is written as null).
+std::string write_plan(const Mesh& mesh, const std::string& name, const trajectory::Trajectory& t) {
+  nlohmann::json points = nlohmann::json::array();
+  for (const auto& p : t.points) {
+    points.push_back({{"t", p.time},
+                      {"q", {p.position[0], p.position[1]}},
+                      {"qd", {p.velocity[0], p.velocity[1]}},
+                      {"qdd", {p.acceleration[0], p.acceleration[1]}},
+                      {"tau", {p.effort[0], p.effort[1]}}});
+  }
+  const auto path = mesh.dir() / (name + ".json");
+  std::ofstream(path) << nlohmann::json{{"status", "ok"}, {"points", points}}.dump();
+  return path.string();
+}
+
+/// `fivebar COMMAND --json` in the mesh's domain: exit code and its JSON.
+std::pair<int, nlohmann::json> cli_json(const Mesh& mesh, const std::string& command, int limit = 60) {
+  const CommandResult result = run_command(mesh.cli(command + " --json"), limit);
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(result.out);
+  } catch (const std::exception&) {
+    ADD_FAILURE() << command << ": not JSON: " << result.out << result.err;
+  }
+  return {result.exit_code, document};
+}
+
+/// Every joint state execd publishes at the loop rate, for a while.
+struct JointStates {
+  std::vector<fivebar_JointState> samples;
+
+  JointStates(const dds::Participant& participant, double seconds) {
+    dds::Topic<fivebar_JointState> topic(participant, fivebar_topic_names_JOINT_STATE);
+    dds::Reader<fivebar_JointState> reader(participant, topic,
+                                           dds::reader_qos(dds::Profile::state).keep_last(4096));
+    dds::SampleBuffer<fivebar_JointState> buffer(256);
+    const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+    while (Clock::now() < end) {
+      if (!reader.wait_for_data(DDS_MSECS(20))) continue;
+      while (reader.take(buffer).count > 0) {
+        for (std::size_t i = 0; i < buffer.size(); ++i) {
+          if (buffer.valid(i)) samples.push_back(buffer[i]);
+        }
+      }
+    }
+  }
+  double max_effort() const {
+    double largest = 0.0;
+    for (const auto& s : samples) largest = std::max({largest, std::abs(s.effort[0]), std::abs(s.effort[1])});
+    return largest;
+  }
+  bool all_in(fivebar_ExecutionState state) const {
+    return std::all_of(samples.begin(), samples.end(), [&](const auto& s) { return s.state == state; });
+  }
+};
+
+/// Waits (bounded) until execd's status satisfies pred.
+template <class Pred>
+bool wait_for_status(const dds::Participant& participant, Pred pred, double seconds = 10.0) {
+  dds::Topic<fivebar_ExecutionStatus> topic(participant, fivebar_topic_names_EXECUTION_STATUS);
+  dds::Reader<fivebar_ExecutionStatus> reader(participant, topic, dds::reader_qos(dds::Profile::state));
+  dds::SampleBuffer<fivebar_ExecutionStatus> buffer(16);
+  const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+  while (Clock::now() < end) {
+    if (!reader.wait_for_data(DDS_MSECS(20))) continue;
+    while (reader.take(buffer).count > 0) {
+      for (std::size_t i = 0; i < buffer.size(); ++i) {
+        if (buffer.valid(i) && pred(buffer[i])) return true;
+      }
+    }
+  }
+  return false;
+}
+
+double degrees(const nlohmann::json& radians) { return radians.get<double>() * 180.0 / std::numbers::pi; }
+
+/// The table-26 move through `fivebar execute --trajectory`; max tracking error [deg] of q1, q3.
+std::array<double, 2> execute_table26(const Mesh& mesh) {
+  const std::string file = write_plan(mesh, "table26", table26_move());
+  const auto [code, result] = cli_json(mesh, "execute --trajectory " + file, 60);
+  EXPECT_EQ(code, 0) << result.dump();
+  EXPECT_EQ(result["result"], "succeeded") << result.dump();
+  EXPECT_NEAR(result["duration"].get<double>(), table26_move().duration(), 0.01);
+  return {degrees(result["max_tracking_error"][0]), degrees(result["max_tracking_error"][1])};
+}
+
+TEST(Execution, Table26MoveWithAPerfectModelTracksWithinAHundredthOfADegree) {
+  Mesh mesh(200);
+  auto execd = mesh.execd({"--encoder-counts", "16777216"});
+  const auto error = execute_table26(mesh);
+  RecordProperty("max_error_q1_deg", std::to_string(error[0]));
+  RecordProperty("max_error_q3_deg", std::to_string(error[1]));
+  std::printf("table 26 through fivebar-execd, perfect model: max tracking error %.5f %.5f deg\n", error[0],
+              error[1]);
+  EXPECT_LT(std::max(error[0], error[1]), 0.01);
+  EXPECT_GT(std::min(error[0], error[1]), 0.0);
+  EXPECT_NE(execd->log_text().find("succeeded after"), std::string::npos);
+}
+
+TEST(Execution, Table26MoveWithMismatchFrictionAndQuantizationStaysUnderTheThesisFigure) {
+  Mesh mesh(201);
+  auto execd = mesh.execd({"--mass-scale", "1.1", "--inertia-scale", "1.1", "--viscous-friction", "0.05",
+                           "--coulomb-friction", "0.3", "--encoder-counts", "131072", "--encoder-noise", "0.5",
+                           "--seed", "7", "--viscous-compensation", "0.04"});
+  const auto error = execute_table26(mesh);
+  RecordProperty("max_error_q1_deg", std::to_string(error[0]));
+  RecordProperty("max_error_q3_deg", std::to_string(error[1]));
+  std::printf("table 26 through fivebar-execd, 10 %% mismatch + friction + quantization: max tracking error "
+              "%.4f %.4f deg\n",
+              error[0], error[1]);
+  EXPECT_LT(std::max(error[0], error[1]), 0.7);
+  EXPECT_GT(std::max(error[0], error[1]), 0.05);  // the mismatch options did reach the plant
+}
+
+/// The straight joint-space line from home to (85, -180) mm -+, which meets interferences,
+/// sampled without the dynamics (as a faulty planner might send it).
+trajectory::Trajectory through_an_interference() {
+  const Joints goal = *kinematics::FiveBar(model::dextar()).inverse(Vec2(0.085, -0.180), model::WorkingMode::MinusPlus);
+  const trajectory::StraightLine line(kHome, goal, {52.0, 240.0, 60000.0}, trajectory::StraightLine::Shape::Smoothed);
+  trajectory::Trajectory t;
+  const auto steps = static_cast<int>(std::ceil(line.duration() / kPeriod));
+  for (int k = 0; k <= steps; ++k) {
+    const double time = k == steps ? line.duration() : k * kPeriod;
+    const auto state = line.at(time);
+    t.points.push_back({time, state.position, state.velocity, state.acceleration, Vec2::Zero()});
+  }
+  return t;
+}
+
+TEST(Execution, UnsafeTrajectoriesAreRejectedWithTheirReasonBeforeAnyTorque) {
+  Mesh mesh(202);
+  auto execd = mesh.execd();
+  const trajectory::Trajectory good = move(kHome, kAway);
+  const std::size_t mid = good.points.size() / 2;
+  trajectory::Trajectory jump = good;
+  jump.points[mid].velocity += Vec2(5.0, 0.0);
+  trajectory::Trajectory nan = good;
+  nan.points[mid].acceleration[0] = std::nan("");
+  const std::vector<std::tuple<std::string, trajectory::Trajectory, std::string>> cases{
+      {"velocity_jump", jump, "jump between samples"},
+      {"far_start", move(kAway, kHome), "the start is not the robot's position modulo 2 pi"},
+      {"interference", through_an_interference(), "blocked configuration"},
+      {"torque", move(kHome, kAway, 1000.0), "torque above the limit"},
+      {"nan", nan, "not a finite number"},
+  };
+  for (const auto& [name, trajectory, reason] : cases) {
+    const auto [code, result] = cli_json(mesh, "execute --trajectory " + write_plan(mesh, name, trajectory));
+    EXPECT_EQ(code, 1) << name;
+    EXPECT_EQ(result["result"], "rejected") << name;
+    EXPECT_NE(result["message"].get<std::string>().find(reason), std::string::npos) << name << ": " << result;
+  }
+  // A foreign client on the wire gets the same answer.
+  dds::Client<fivebar_ExecutionCommand, fivebar_ExecutionAck> client(
+      mesh.participant(), {fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}}, "foreign");
+  dds::Sample<fivebar_ExecutionCommand> command;
+  command->kind = fivebar_COMMAND_EXECUTE;
+  wire::points_to_wire(nan.points, command->points);
+  dds::Sample<fivebar_ExecutionAck> ack;
+  ASSERT_TRUE(client.call(*command, ack, {.attempt_timeout = DDS_SECS(5)}).ok());
+  EXPECT_FALSE(ack->accepted);
+  EXPECT_EQ(dds::view(ack->robot_id), "dextar");
+  EXPECT_NE(dds::view(ack->reason).find("not a finite number"), std::string::npos) << dds::view(ack->reason);
+
+  // No torque ever: the robot idles where it started, its joint state published at the loop rate.
+  const JointStates states(mesh.participant(), 0.3);
+  ASSERT_GT(states.samples.size(), 20u);
+  EXPECT_EQ(states.max_effort(), 0.0);
+  EXPECT_TRUE(states.all_in(fivebar_STATE_IDLE));
+  const auto& first = states.samples.front();
+  const auto& last = states.samples.back();
+  EXPECT_GE(2 * states.samples.size(), last.sequence_number - first.sequence_number);  // not decimated
+  EXPECT_LT(std::abs(last.position[0] - kHome[0]) + std::abs(last.position[1] - kHome[1]), 1e-4);
+  EXPECT_EQ(last.working_mode, fivebar_WM_MINUS_PLUS);
+
+  // Any number of monitors: two at once, one snapshot each.
+  auto text = std::async(std::launch::async, [&] { return run_command(mesh.cli("monitor --once"), 30); });
+  const auto [code, snapshot] = cli_json(mesh, "monitor --once");
+  const CommandResult shown = text.get();
+  EXPECT_EQ(shown.exit_code, 0) << shown.err;
+  EXPECT_NE(shown.out.find("robot dextar  state IDLE"), std::string::npos) << shown.out;
+  EXPECT_NE(shown.out.find("loop  1.000 ms"), std::string::npos) << shown.out;
+  ASSERT_EQ(code, 0);
+  ASSERT_EQ(snapshot["robots"].size(), 1u);
+  EXPECT_EQ(snapshot["robots"][0]["state"], "IDLE");
+  EXPECT_NEAR(snapshot["robots"][0]["q"][0].get<double>(), kHome[0], 1e-4);
+  EXPECT_GT(snapshot["robots"][0]["timing"]["cycles"].get<double>(), 100.0);
+  // The replay partition holds nothing live.
+  const CommandResult replay = run_command(mesh.cli("monitor --once --partition replay --wait 1"), 30);
+  EXPECT_EQ(replay.exit_code, 1);
+  EXPECT_NE(replay.err.find("no robot state"), std::string::npos) << replay.err;
+}
+
+TEST(Execution, WeakDrivesFaultWithTheTorqueOffAndResetReturnsToIdle) {
+  Mesh mesh(203);
+  auto execd = mesh.execd({"--drive-torque-limit", "2"});  // far below what the move takes
+  const auto [code, result] = cli_json(mesh, "execute --trajectory " + write_plan(mesh, "fast", move(kHome, kAway)));
+  EXPECT_EQ(code, 1);
+  EXPECT_EQ(result["result"], "fault") << result;
+  EXPECT_NE(result["message"].get<std::string>().find("tracking error above the cutoff"), std::string::npos);
+  EXPECT_GT(std::max(result["max_tracking_error"][0].get<double>(), result["max_tracking_error"][1].get<double>()),
+            0.0873);
+  const JointStates faulted(mesh.participant(), 0.2);
+  ASSERT_FALSE(faulted.samples.empty());
+  EXPECT_TRUE(faulted.all_in(fivebar_STATE_FAULT));
+  EXPECT_EQ(faulted.max_effort(), 0.0);
+  const auto [hold_code, hold] = cli_json(mesh, "hold");
+  EXPECT_EQ(hold_code, 1);
+  EXPECT_EQ(hold["reason"], "the executor is in FAULT: send reset first");
+  const auto [reset_code, reset] = cli_json(mesh, "reset");
+  EXPECT_EQ(reset_code, 0);
+  EXPECT_EQ(reset["accepted"], true);
+  const auto [monitor_code, snapshot] = cli_json(mesh, "monitor --once");
+  EXPECT_EQ(snapshot["robots"][0]["state"], "IDLE");
+  EXPECT_EQ(snapshot["robots"][0]["last_result"], "fault");
+}
+
+TEST(Execution, BusyIsRejectedUnlessPreemptingStopAbortsAndSigtermStopsCleanly) {
+  Mesh mesh(204);
+  auto execd = mesh.execd();
+  const trajectory::Trajectory first = move_and_rest(kHome, kAway, 3.0);
+  const auto [code, accepted] = cli_json(mesh, "execute --no-wait --trajectory " + write_plan(mesh, "first", first));
+  ASSERT_EQ(code, 0);
+  const auto first_id = accepted["command_id"].get<std::uint64_t>();
+  // Busy: refused without preempt.
+  const std::string back = write_plan(mesh, "back", move(kAway, kHome));
+  const auto [busy_code, busy] = cli_json(mesh, "execute --trajectory " + back);
+  EXPECT_EQ(busy_code, 1);
+  EXPECT_EQ(busy["result"], "rejected");
+  EXPECT_NE(busy["message"].get<std::string>().find("busy: command " + std::to_string(first_id)), std::string::npos)
+      << busy;
+  // Once the first rests at kAway, a preempting execute from there replaces it.
+  const double moving = move(kHome, kAway).duration();
+  ASSERT_TRUE(wait_for_status(mesh.participant(), [&](const fivebar_ExecutionStatus& s) {
+    return s.active_command_id == first_id && s.elapsed > moving + 0.1;
+  }));
+  const auto [preempt_code, preempted] = cli_json(mesh, "execute --preempt --trajectory " + back);
+  EXPECT_EQ(preempt_code, 0) << preempted;
+  EXPECT_EQ(preempted["result"], "succeeded");
+  EXPECT_TRUE(execd->wait_for_log("command " + std::to_string(first_id)));
+  EXPECT_NE(execd->log_text().find("aborted after"), std::string::npos);
+  EXPECT_NE(execd->log_text().find("preempted by command " + preempted["command_id"].dump()), std::string::npos)
+      << execd->log_text();
+
+  // stop: the running one is brought to rest and ends aborted.
+  const auto [again_code, again] = cli_json(mesh, "execute --no-wait --trajectory " + write_plan(mesh, "again", first));
+  ASSERT_EQ(again_code, 0) << again;
+  const auto [stop_code, stop] = cli_json(mesh, "stop");
+  EXPECT_EQ(stop_code, 0);
+  EXPECT_EQ(stop["accepted"], true);
+  EXPECT_TRUE(wait_for_status(mesh.participant(), [&](const fivebar_ExecutionStatus& s) {
+    return s.last_command_id == again["command_id"].get<std::uint64_t>() && s.last_result == fivebar_RESULT_ABORTED &&
+           std::string_view(s.message).find("stopped by command") != std::string_view::npos;
+  }));
+
+  // SIGTERM while a repeated execution runs: brought to rest, drives off, exit status 0. It loops
+  // from where the stop left the robot (on the line from kHome to kAway).
+  const auto [where_code, where] = cli_json(mesh, "monitor --once");
+  ASSERT_EQ(where_code, 0);
+  const Joints here(where["robots"][0]["q"][0].get<double>(), where["robots"][0]["q"][1].get<double>());
+  trajectory::Trajectory loop = move(here, kHome);
+  append(loop, move(kHome, here));
+  const auto [loop_code, looping] =
+      cli_json(mesh, "execute --no-wait --repeat --trajectory " + write_plan(mesh, "loop", loop));
+  ASSERT_EQ(loop_code, 0) << looping;
+  EXPECT_TRUE(wait_for_status(mesh.participant(), [&](const fivebar_ExecutionStatus& s) {
+    return s.active_command_id == looping["command_id"].get<std::uint64_t>() && s.elapsed > 1.5 * loop.duration();
+  }));
+  EXPECT_EQ(execd->stop(), 0);
+  EXPECT_NE(execd->log_text().find("fivebar-execd is stopping: drives off"), std::string::npos) << execd->log_text();
+  EXPECT_NE(execd->log_text().find("drives off; control loop stopped"), std::string::npos);
+}
+
+TEST(Execution, ExecuteGoalPlansFromWhereTheRobotIsAndRunsIt) {
+  Mesh mesh(205);
+  auto envd = mesh.envd();
+  auto plannerd = mesh.plannerd();
+  // Start the robot one turn away on q1: the plan starts where it is, modulo 2 pi.
+  auto execd = mesh.execd({"--initial-joints", std::to_string(kHome[0] + kTwoPi) + "," + std::to_string(kHome[1])});
+  const auto [plan_code, plan] = cli_json(mesh, "plan --from-current --goal 50,300 --mm");
+  ASSERT_EQ(plan_code, 0) << plan;
+  EXPECT_EQ(plan["status"], "ok");
+  EXPECT_NEAR(plan["points"][0]["q"][0].get<double>(), kHome[0] + kTwoPi, 1e-4);
+  EXPECT_NEAR(plan["points"][0]["q"][1].get<double>(), kHome[1], 1e-4);
+
+  const auto [code, result] = cli_json(mesh, "execute --goal 50,300 --mm");
+  ASSERT_EQ(code, 0) << result;
+  EXPECT_EQ(result["result"], "succeeded");
+  EXPECT_EQ(result["robot"], "dextar");
+  EXPECT_GT(result["duration"].get<double>(), 0.0);
+  EXPECT_LT(std::max(degrees(result["max_tracking_error"][0]), degrees(result["max_tracking_error"][1])), 0.05);
+  const auto [monitor_code, snapshot] = cli_json(mesh, "monitor --once");
+  ASSERT_EQ(monitor_code, 0);
+  const auto& robot = snapshot["robots"][0];
+  EXPECT_EQ(robot["state"], "HOLDING");
+  const auto reached = kinematics::FiveBar(model::dextar()).direct(
+      {robot["q"][0].get<double>(), robot["q"][1].get<double>()});
+  ASSERT_TRUE(reached.has_value());
+  EXPECT_LT((*reached - Vec2(0.050, 0.300)).norm(), 1e-4);
+
+  // A goal the planner refuses: nothing runs, the answer says why.
+  const auto [far_code, far] = cli_json(mesh, "execute --goal 0,500 --mm");
+  EXPECT_EQ(far_code, 1);
+  EXPECT_EQ(far["result"], "rejected");
+  EXPECT_NE(far["message"].get<std::string>().find("plan unreachable"), std::string::npos) << far;
+}
+
+}  // namespace
+}  // namespace fivebar::test
