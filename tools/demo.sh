@@ -4,7 +4,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/tools/setup.sh"
-FIVEBAR_TARGETS="fivebar fivebar-envd fivebar-plannerd" "$root/tools/build.sh"
+FIVEBAR_TARGETS="fivebar fivebar-envd fivebar-plannerd fivebar-execd" "$root/tools/build.sh"
 fivebar="${FIVEBAR_BUILD_DIR:-$root/build}/bin/fivebar"
 "$fivebar" --version
 
@@ -65,6 +65,11 @@ print("%.12g,%.12g" % tuple(solutions[0]["q"]))')
   echo "move $number: from $from mm (joints $start rad) to $to mm"
   "$fivebar" plan --domain "$domain" --wait 20 --start="$start" --goal "$to" --mm
 done
+echo "executed on the simulated DexTAR (fivebar-execd): from where the robot is to (50, 300) mm"
+"$bin/fivebar-execd" --domain "$domain" --robot dextar 2>"$out/execd.log" &
+pids+=($!)
+"$fivebar" execute --domain "$domain" --wait 20 --goal 50,300 --mm
+"$fivebar" monitor --domain "$domain" --once
 "$fivebar" status --domain "$domain"
 stop_services
 trap - EXIT

@@ -9,7 +9,9 @@
 namespace fivebar::execution {
 namespace {
 
-bool power_of_two(std::size_t n) { return n >= 2 && (n & (n - 1)) == 0; }
+bool power_of_two(std::size_t n) {
+  return n >= 2 && (n & (n - 1)) == 0;
+}
 
 std::size_t ring_size_for(std::size_t count) {
   std::size_t size = 2;
@@ -72,9 +74,10 @@ void ExecutionLoop::cycle(const Wakeup& wakeup) {
   Command command;
   while (commands_.try_pop(command)) push_ack(executor_.apply(command, nullptr));
   while (executes_.try_pop(command)) {
-    const bool has_slot = command.slot >= 0 && static_cast<std::size_t>(command.slot) < slots_.size();
-    push_ack(executor_.apply(command, has_slot ? &slots_[static_cast<std::size_t>(command.slot)]
-                                               : nullptr));
+    const bool has_slot =
+        command.slot >= 0 && static_cast<std::size_t>(command.slot) < slots_.size();
+    push_ack(executor_.apply(command,
+                             has_slot ? &slots_[static_cast<std::size_t>(command.slot)] : nullptr));
     if (has_slot) static_cast<void>(released_.try_push(command.slot));
   }
   executor_.cycle(report_);
@@ -102,14 +105,17 @@ void ExecutionLoop::run(const std::function<void(const RealtimeReport&)>& starte
   PeriodicTimer timer(static_cast<std::int64_t>(std::llround(executor_.period() * 1e9)));
   timer.start();
   constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
-  run_until(timer, [this] { return stop_.load(std::memory_order_acquire); }, kNever);
+  run_until(
+      timer, [this] { return stop_.load(std::memory_order_acquire); }, kNever);
   // Bring a running execution to rest, then cut the drives and report it once more.
   const std::int64_t rest_deadline =
       monotonic_ns() + static_cast<std::int64_t>(options_.shutdown_stop_time * 1e9);
-  run_until(timer, [this] { return executor_.shutdown(false); }, rest_deadline);
+  run_until(
+      timer, [this] { return executor_.shutdown(false); }, rest_deadline);
   executor_.shutdown(true);
   bool reported = false;
-  run_until(timer, [&] { return std::exchange(reported, true); }, kNever);
+  run_until(
+      timer, [&] { return std::exchange(reported, true); }, kNever);
   statistics_.refresh_quantiles();
 }
 

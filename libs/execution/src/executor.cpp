@@ -14,8 +14,9 @@ namespace {
 using control::SupervisorState;
 
 std::array<control::EncoderConfig, 2> encoders_of(const sim::PlantOptions& plant) {
-  return {control::EncoderConfig{plant.counts_per_turn, plant.counter_bits, plant.counter_offset[0]},
-          control::EncoderConfig{plant.counts_per_turn, plant.counter_bits, plant.counter_offset[1]}};
+  return {
+      control::EncoderConfig{plant.counts_per_turn, plant.counter_bits, plant.counter_offset[0]},
+      control::EncoderConfig{plant.counts_per_turn, plant.counter_bits, plant.counter_offset[1]}};
 }
 
 std::string describe(const CommandKey& key) {
@@ -77,7 +78,8 @@ std::string Verdict::message() const {
     case Cause::Check:
       return check.message();
     case Cause::Busy:
-      return "busy: " + describe(by) + " is executing (send the new one with preempt to replace it)";
+      return "busy: " + describe(by) +
+             " is executing (send the new one with preempt to replace it)";
     case Cause::NotExecuting:
       return "nothing is executing (state " + state_name + ")";
     case Cause::NeedsReset:
@@ -124,14 +126,16 @@ Joints default_home(const model::RobotModel& robot) {
   const auto q = five_bar.inverse(Vec2(0.0, 0.330), mode);
   if (!q || !robot.allows(mode) ||
       five_bar.interference(*q).state == kinematics::CellState::Blocked) {
-    throw model::ModelError("robot " + robot.name +
-                            ": the tool cannot start at (0, 0.330) m in -+; give the initial joints");
+    throw model::ModelError(
+        "robot " + robot.name +
+        ": the tool cannot start at (0, 0.330) m in -+; give the initial joints");
   }
   return *q;
 }
 
 Executor::Executor(const model::RobotModel& robot, const ExecutorOptions& options)
-    : plant_(robot, (options.validate(), options.plant), options.initial.value_or(default_home(robot))),
+    : plant_(robot, (options.validate(), options.plant),
+             options.initial.value_or(default_home(robot))),
       supervisor_(dynamics::DynamicModel(robot), options.controller, options.supervisor,
                   encoders_of(options.plant)) {}
 
@@ -219,10 +223,13 @@ double Executor::rest_speed() const {
   if (sequence_ < recent_q_.size()) return std::numeric_limits<double>::infinity();
   const Joints& now = recent_q_[(sequence_ - 1) % recent_q_.size()];
   const Joints& oldest = recent_q_[sequence_ % recent_q_.size()];
-  return (now - oldest).cwiseAbs().maxCoeff() / (static_cast<double>(recent_q_.size() - 1) * period());
+  return (now - oldest).cwiseAbs().maxCoeff() /
+         (static_cast<double>(recent_q_.size() - 1) * period());
 }
 
-void Executor::feed_watchdog(double age) { supervisor_.heartbeat(plant_.time() - age); }
+void Executor::feed_watchdog(double age) {
+  supervisor_.heartbeat(plant_.time() - age);
+}
 
 void Executor::end_active(Outcome outcome, const Verdict& verdict) {
   current_.outcome = outcome;

@@ -7,8 +7,8 @@
 namespace fivebar::execution {
 namespace {
 
-constexpr std::size_t kFineBins = 1000;    ///< 1 us each, below 1 ms
-constexpr std::size_t kCoarseBins = 900;   ///< 10 us each, 1 ms to 10 ms
+constexpr std::size_t kFineBins = 1000;   ///< 1 us each, below 1 ms
+constexpr std::size_t kCoarseBins = 900;  ///< 10 us each, 1 ms to 10 ms
 constexpr std::size_t kOverflow = kFineBins + kCoarseBins;
 constexpr double kMicro = 1e-6;
 
@@ -25,7 +25,8 @@ std::uint16_t bin_of(double seconds) noexcept {
 /// Upper edge of a bin below the overflow [s].
 double upper_edge(std::size_t bin) noexcept {
   if (bin < kFineBins) return static_cast<double>(bin + 1) * kMicro;
-  return (static_cast<double>(kFineBins) + static_cast<double>(bin - kFineBins + 1) * 10.0) * kMicro;
+  return (static_cast<double>(kFineBins) + static_cast<double>(bin - kFineBins + 1) * 10.0) *
+         kMicro;
 }
 
 }  // namespace
@@ -67,7 +68,8 @@ LoopStatistics::LoopStatistics(double period, std::size_t window)
   timing_.period = period;
 }
 
-void LoopStatistics::add(const Wakeup& wakeup, std::int64_t compute_ns, std::int64_t missed) noexcept {
+void LoopStatistics::add(const Wakeup& wakeup, std::int64_t compute_ns,
+                         std::int64_t missed) noexcept {
   const double lateness = static_cast<double>(wakeup.lateness()) * 1e-9;
   const double compute = static_cast<double>(compute_ns) * 1e-9;
   lateness_.add(lateness);

@@ -41,7 +41,8 @@ void RealtimeOptions::validate() const {
 }
 
 std::string RealtimeReport::describe() const {
-  std::string text = fifo ? "SCHED_FIFO " + std::to_string(priority) : "plain scheduling (SCHED_OTHER)";
+  std::string text =
+      fifo ? "SCHED_FIFO " + std::to_string(priority) : "plain scheduling (SCHED_OTHER)";
   text += memory_locked ? ", memory locked" : ", memory not locked";
   if (!problems.empty()) text += " (" + problems + ")";
   return text;
@@ -56,7 +57,8 @@ RealtimeReport enter_realtime(const RealtimeOptions& options) {
   };
   if (options.priority > 0) {
     const sched_param parameters{options.priority};
-    if (const int error = pthread_setschedparam(pthread_self(), SCHED_FIFO, &parameters); error == 0) {
+    if (const int error = pthread_setschedparam(pthread_self(), SCHED_FIFO, &parameters);
+        error == 0) {
       report.fifo = true;
       report.priority = options.priority;
     } else {
@@ -78,7 +80,9 @@ PeriodicTimer::PeriodicTimer(std::int64_t period_ns) : period_(period_ns) {
   if (period_ns <= 0) throw std::invalid_argument("timer period must be positive");
 }
 
-void PeriodicTimer::start() noexcept { next_ = monotonic_ns() + period_; }
+void PeriodicTimer::start() noexcept {
+  next_ = monotonic_ns() + period_;
+}
 
 Wakeup PeriodicTimer::wait() noexcept {
   const timespec deadline = to_timespec(next_);

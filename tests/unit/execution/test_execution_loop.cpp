@@ -69,11 +69,13 @@ struct Running {
   }
   /// Prepares `t` (against `current`, default where the robot is) into a slot and hands it to
   /// the loop.
-  void execute(const Trajectory& t, std::uint64_t id, std::optional<Joints> current = std::nullopt) {
+  void execute(const Trajectory& t, std::uint64_t id,
+               std::optional<Joints> current = std::nullopt) {
     const auto slot = loop.acquire_slot();
     ASSERT_TRUE(slot.has_value());
     ASSERT_TRUE(executor.prepare(t, current.value_or(report.step.q), false, loop.slot(*slot)).ok());
-    ASSERT_TRUE(loop.submit_execute({CommandKind::Execute, CommandKey::make("test", id), false, false, *slot}));
+    ASSERT_TRUE(loop.submit_execute(
+        {CommandKind::Execute, CommandKey::make("test", id), false, false, *slot}));
   }
 };
 
@@ -88,11 +90,13 @@ TEST(ExecutionLoop, RunsWhatOtherThreadsSendAndReportsEveryCycle) {
   EXPECT_EQ(r.report.last.outcome, Outcome::Succeeded);
   EXPECT_EQ(r.report.step.state, SupervisorState::Holding);
   // An internal stop is flagged so; a command from the command thread is answered.
-  EXPECT_TRUE(r.loop.submit_execute({CommandKind::Stop, CommandKey::make("svc", 2), true, true, -1}));
+  EXPECT_TRUE(
+      r.loop.submit_execute({CommandKind::Stop, CommandKey::make("svc", 2), true, true, -1}));
   EXPECT_TRUE(r.loop.submit_command({CommandKind::Reset, CommandKey::make("test", 3)}));
   ASSERT_TRUE(r.wait([&] { return r.acks.size() == 3; }));
   const auto ack_of = [&](std::uint64_t id) {
-    return *std::find_if(r.acks.begin(), r.acks.end(), [&](const Ack& a) { return a.key.id == id; });
+    return *std::find_if(r.acks.begin(), r.acks.end(),
+                         [&](const Ack& a) { return a.key.id == id; });
   };
   EXPECT_TRUE(ack_of(2).internal);
   EXPECT_FALSE(ack_of(2).accepted);  // nothing was executing
@@ -118,7 +122,8 @@ TEST(ExecutionLoop, StopBringsARunningExecutionToRestBeforeTheDrivesGoOff) {
   r.stop();
   EXPECT_EQ(r.report.last.outcome, Outcome::Aborted);
   EXPECT_EQ(r.report.last.verdict.cause, Cause::Shutdown);
-  EXPECT_LT(r.executor.plant().velocity().cwiseAbs().maxCoeff(), r.executor.supervisor().config().rest_velocity);
+  EXPECT_LT(r.executor.plant().velocity().cwiseAbs().maxCoeff(),
+            r.executor.supervisor().config().rest_velocity);
   EXPECT_FALSE(r.executor.plant().enabled());
 }
 
@@ -135,7 +140,8 @@ TEST(ExecutionLoop, TheLoopThreadDoesNotAllocate) {
   r.execute(r.move(away, home), 2, away);  // refused by the loop: it does not start at the robot
   r.execute(out, 3);
   ASSERT_TRUE(r.wait([&] { return r.report.active && r.report.current.key.id == 3; }));
-  for (const CommandKind kind : {CommandKind::Stop, CommandKind::Estop, CommandKind::Reset, CommandKind::Hold}) {
+  for (const CommandKind kind :
+       {CommandKind::Stop, CommandKind::Estop, CommandKind::Reset, CommandKind::Hold}) {
     EXPECT_TRUE(r.loop.submit_command({kind, CommandKey::make("test", 10)}));
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     r.drain();
@@ -147,8 +153,10 @@ TEST(ExecutionLoop, TheLoopThreadDoesNotAllocate) {
 
 TEST(LoopOptions, RefuseBadSizes) {
   for (const auto& change : std::vector<std::function<void(LoopOptions&)>>{
-           [](LoopOptions& o) { o.command_capacity = 3; }, [](LoopOptions& o) { o.report_capacity = 0; },
-           [](LoopOptions& o) { o.trajectory_slots = 0; }, [](LoopOptions& o) { o.realtime.priority = 120; },
+           [](LoopOptions& o) { o.command_capacity = 3; },
+           [](LoopOptions& o) { o.report_capacity = 0; },
+           [](LoopOptions& o) { o.trajectory_slots = 0; },
+           [](LoopOptions& o) { o.realtime.priority = 120; },
            [](LoopOptions& o) { o.shutdown_stop_time = -1.0; }}) {
     LoopOptions options;
     change(options);

@@ -49,7 +49,8 @@ struct Rig {
     PreparedTrajectory prepared;
     const auto check = executor->prepare(t, report.step.q, loop, prepared);
     EXPECT_TRUE(check.ok()) << check.message();
-    return executor->apply({CommandKind::Execute, CommandKey::make("test", id), false, false, -1}, &prepared);
+    return executor->apply({CommandKind::Execute, CommandKey::make("test", id), false, false, -1},
+                           &prepared);
   }
   Ack command(CommandKind kind, std::uint64_t id) {
     return executor->apply({kind, CommandKey::make("test", id)}, nullptr);
@@ -100,14 +101,17 @@ TEST(Executor, RefusesASecondExecutionWhileBusyNamingTheRunningOne) {
   rig.cycle(10);
   PreparedTrajectory other;
   ASSERT_TRUE(rig.executor->prepare(rig.move(kHome, kAway), kHome, false, other).ok());
-  const Ack busy = rig.executor->apply({CommandKind::Execute, CommandKey::make("other", 2), false, false, -1}, &other);
+  const Ack busy = rig.executor->apply(
+      {CommandKind::Execute, CommandKey::make("other", 2), false, false, -1}, &other);
   EXPECT_FALSE(busy.accepted);
   EXPECT_EQ(busy.verdict.cause, Cause::Busy);
   EXPECT_EQ(busy.verdict.by.id, 1u);
-  EXPECT_NE(busy.verdict.message().find("command 1 of test"), std::string::npos) << busy.verdict.message();
+  EXPECT_NE(busy.verdict.message().find("command 1 of test"), std::string::npos)
+      << busy.verdict.message();
   EXPECT_FALSE(other.trajectory.points.empty());  // still the caller's
   EXPECT_TRUE(rig.report.active);
-  const Ack no_trajectory = rig.executor->apply({CommandKind::Execute, CommandKey::make("x", 3)}, nullptr);
+  const Ack no_trajectory =
+      rig.executor->apply({CommandKind::Execute, CommandKey::make("x", 3)}, nullptr);
   EXPECT_EQ(no_trajectory.verdict.cause, Cause::InvalidCommand);
 }
 
@@ -141,7 +145,9 @@ TEST(Executor, PreemptingStopIsReportedAsAPreemption) {
   Rig rig;
   ASSERT_TRUE(rig.execute(rig.move(kHome, kAway), 1).accepted);
   rig.cycle(50);
-  EXPECT_TRUE(rig.executor->apply({CommandKind::Stop, CommandKey::make("next", 9), true, true}, nullptr).internal);
+  EXPECT_TRUE(
+      rig.executor->apply({CommandKind::Stop, CommandKey::make("next", 9), true, true}, nullptr)
+          .internal);
   rig.cycle_until([](const CycleReport& r) { return !r.active; }, 2000);
   EXPECT_EQ(rig.report.last.verdict.cause, Cause::Preempted);
   EXPECT_EQ(rig.report.last.verdict.message(), "preempted by command 9 of next");
@@ -177,8 +183,10 @@ TEST(Executor, EstopCutsTheDrivesAtOnceAndNeedsAReset) {
   EXPECT_EQ(rig.report.last.verdict.cause, Cause::Estop);
   for (const CommandKind kind : {CommandKind::Hold, CommandKind::Execute}) {
     PreparedTrajectory prepared;
-    ASSERT_TRUE(rig.executor->prepare(rig.move(rig.report.step.q, kHome, 50.0), rig.report.step.q, false, prepared)
-                    .ok());
+    ASSERT_TRUE(
+        rig.executor
+            ->prepare(rig.move(rig.report.step.q, kHome, 50.0), rig.report.step.q, false, prepared)
+            .ok());
     const Ack refused = rig.executor->apply({kind, CommandKey::make("test", 3)}, &prepared);
     EXPECT_FALSE(refused.accepted);
     EXPECT_EQ(refused.verdict.cause, Cause::NeedsReset);
@@ -225,9 +233,11 @@ TEST(Executor, ShutdownBringsTheRobotToRestThenCutsTheDrives) {
   ASSERT_TRUE(rig.execute(rig.move(kHome, kAway), 1).accepted);
   rig.cycle(100);
   EXPECT_FALSE(rig.executor->shutdown(false));
-  const int cycles = rig.cycle_until([&](const CycleReport&) { return rig.executor->shutdown(false); }, 2000);
+  const int cycles =
+      rig.cycle_until([&](const CycleReport&) { return rig.executor->shutdown(false); }, 2000);
   EXPECT_LT(cycles, 2000);
-  EXPECT_LT(rig.executor->plant().velocity().cwiseAbs().maxCoeff(), rig.options.supervisor.rest_velocity);
+  EXPECT_LT(rig.executor->plant().velocity().cwiseAbs().maxCoeff(),
+            rig.options.supervisor.rest_velocity);
   EXPECT_EQ(rig.report.last.verdict.cause, Cause::Shutdown);
   EXPECT_TRUE(rig.executor->shutdown(true));
   rig.cycle();

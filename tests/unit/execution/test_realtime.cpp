@@ -54,7 +54,8 @@ TEST(SpscRing, TwoThreadsPassEveryValueInOrder) {
 /// The p-quantile of samples as DurationWindow defines it: the ceil(p n)-th smallest.
 double sorted_quantile(std::vector<double> samples, double p) {
   std::sort(samples.begin(), samples.end());
-  const auto rank = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(p * static_cast<double>(samples.size()))));
+  const auto rank = std::max<std::size_t>(
+      1, static_cast<std::size_t>(std::ceil(p * static_cast<double>(samples.size()))));
   return samples[rank - 1];
 }
 

@@ -16,9 +16,9 @@ namespace fivebar::execution {
 /// Sizes and timing of an ExecutionLoop.
 struct LoopOptions {
   RealtimeOptions realtime;
-  std::size_t trajectory_slots = 4;        ///< trajectories prepared or in flight at once
-  std::size_t command_capacity = 64;       ///< per command queue, a power of two
-  std::size_t report_capacity = 4096;      ///< cycle reports waiting to be published, a power of two
+  std::size_t trajectory_slots = 4;    ///< trajectories prepared or in flight at once
+  std::size_t command_capacity = 64;   ///< per command queue, a power of two
+  std::size_t report_capacity = 4096;  ///< cycle reports waiting to be published, a power of two
   std::size_t statistics_window = 10'000;  ///< cycles of the lateness quantile window
   std::size_t quantile_refresh = 100;      ///< cycles between two quantile refreshes
   double shutdown_stop_time = 1.0;  ///< on stop: time a running execution gets to come to rest [s]

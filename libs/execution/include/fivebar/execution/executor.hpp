@@ -41,20 +41,20 @@ std::string_view to_string(Outcome outcome);
 /// Why a command was refused or an execution ended; Verdict::message() words it, off the loop.
 enum class Cause {
   None,
-  Check,         ///< the trajectory check refused it (Verdict::check)
-  Busy,          ///< an execution is running and the command does not preempt it
-  NotExecuting,  ///< stop while nothing executes
-  NeedsReset,    ///< refused in FAULT or ESTOP (Verdict::state)
-  StillMoving,   ///< reset while executing
-  Completed,     ///< the trajectory ran to its end
-  Stopped,       ///< brought to rest by a stop or hold command (Verdict::by)
-  Preempted,     ///< brought to rest for a preempting execute (Verdict::by)
-  Watchdog,      ///< brought to rest: the watchdog was not fed in time
-  Estop,         ///< emergency stop (Verdict::by)
-  Fault,         ///< the supervisor cut the drives (Verdict::fault)
-  PlantFailure,  ///< the simulated plant could not advance; drives cut
-  Shutdown,      ///< the service stopped
-  NoBuffer,      ///< no free trajectory buffer or command queue slot
+  Check,           ///< the trajectory check refused it (Verdict::check)
+  Busy,            ///< an execution is running and the command does not preempt it
+  NotExecuting,    ///< stop while nothing executes
+  NeedsReset,      ///< refused in FAULT or ESTOP (Verdict::state)
+  StillMoving,     ///< reset while executing
+  Completed,       ///< the trajectory ran to its end
+  Stopped,         ///< brought to rest by a stop or hold command (Verdict::by)
+  Preempted,       ///< brought to rest for a preempting execute (Verdict::by)
+  Watchdog,        ///< brought to rest: the watchdog was not fed in time
+  Estop,           ///< emergency stop (Verdict::by)
+  Fault,           ///< the supervisor cut the drives (Verdict::fault)
+  PlantFailure,    ///< the simulated plant could not advance; drives cut
+  Shutdown,        ///< the service stopped
+  NoBuffer,        ///< no free trajectory buffer or command queue slot
   InvalidCommand,  ///< the command cannot be carried out as sent (e.g. no trajectory)
 };
 
@@ -110,14 +110,14 @@ struct CycleReport {
   control::StepOutput step;    ///< what the supervisor did
   bool active = false;         ///< an execution runs: `current`
   ExecutionRecord current;
-  ExecutionRecord last;        ///< the last execution that ended
-  std::uint64_t changes = 0;   ///< +1 when the state, the running or the last execution changes
-  LoopTiming timing;           ///< of the loop (set by the loop)
+  ExecutionRecord last;       ///< the last execution that ended
+  std::uint64_t changes = 0;  ///< +1 when the state, the running or the last execution changes
+  LoopTiming timing;          ///< of the loop (set by the loop)
 };
 
 /// What the executor is made of besides the robot.
 struct ExecutorOptions {
-  sim::PlantOptions plant;               ///< the simulated drives and their mismatch
+  sim::PlantOptions plant;  ///< the simulated drives and their mismatch
   control::ControllerOptions controller;
   control::SupervisorConfig supervisor;  ///< its period is the loop period
   std::optional<Joints> initial;         ///< plant start [rad]; default: default_home()

@@ -10,8 +10,8 @@ std::int64_t monotonic_ns() noexcept;
 
 /// What a real-time thread asks of the system.
 struct RealtimeOptions {
-  int priority = 80;         ///< SCHED_FIFO priority in [1, 99]; 0: stay SCHED_OTHER
-  bool lock_memory = true;   ///< mlockall(MCL_CURRENT | MCL_FUTURE) for the process
+  int priority = 80;        ///< SCHED_FIFO priority in [1, 99]; 0: stay SCHED_OTHER
+  bool lock_memory = true;  ///< mlockall(MCL_CURRENT | MCL_FUTURE) for the process
 
   /// Throws std::invalid_argument unless priority is in [0, 99].
   void validate() const;
