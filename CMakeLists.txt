@@ -12,6 +12,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(FIVEBAR_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(FIVEBAR_BUILD_TESTS "Build the tests" ON)
+option(FIVEBAR_REQUIRE_FASTDDS "Fail when Fast DDS, which the interop test needs, is missing (on in CI)" OFF)
 
 add_library(fivebar_warnings INTERFACE)
 target_compile_options(fivebar_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion

@@ -115,3 +115,6 @@ fivebar_add_test(test_cli_plan_offline
   USES_CLI
   SOURCES integration/cli/test_cli_plan_offline.cpp
   LIBS nlohmann_json::nlohmann_json)
+
+# A Fast DDS client of the mesh (built when Fast DDS is found).
+add_subdirectory(interop)

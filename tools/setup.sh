@@ -7,6 +7,7 @@ packages=(
   build-essential cmake git          # toolchain
   cyclonedds-dev cyclonedds-tools    # DDS: C API, idlc, ddsperf
   fastddsgen                         # Fast DDS IDL compiler (pulls a JRE): ctest checks idl/ compiles for other vendors
+  libfastrtps-dev                    # Fast DDS 2.x: the interop test's plan client of another vendor (tests/interop)
   libeigen3-dev                      # linear algebra
   libfcl-dev                         # collision and distance between link capsules and obstacles
   libyaml-cpp-dev                    # robot and configuration files

@@ -1,0 +1,44 @@
+# Interop with another DDS vendor (issue 6): a plan client on eProsima Fast DDS 2.x, with C++ types
+# that fastddsgen makes from idl/ at build time, asks a real fivebar-plannerd for a plan; the test
+# checks the answer with our own validator. Built when Fast DDS is found; FIVEBAR_REQUIRE_FASTDDS
+# (tools/test.sh turns it on, tools/setup.sh installs the packages) makes a missing Fast DDS an error.
+find_package(fastrtps 2 QUIET)
+find_package(fastcdr QUIET)
+if(NOT fastrtps_FOUND OR NOT fastcdr_FOUND)
+  if(FIVEBAR_REQUIRE_FASTDDS)
+    message(FATAL_ERROR "Fast DDS (Debian libfastrtps-dev) not found; tools/setup.sh installs it")
+  endif()
+  message(STATUS "Fast DDS not found: the Fast DDS interop test is not built")
+  return()
+endif()
+
+# plan.idl and the files it includes, into generated/fivebar/ (included as "fivebar/planPubSubTypes.h").
+set(generated_dir ${CMAKE_CURRENT_BINARY_DIR}/generated/fivebar)
+set(generated_sources ${generated_dir}/plan.cxx ${generated_dir}/planPubSubTypes.cxx)
+add_custom_command(
+  OUTPUT ${generated_sources} ${generated_dir}/plan.h ${generated_dir}/planPubSubTypes.h
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${generated_dir}
+  COMMAND ${FASTDDSGEN_EXECUTABLE} -I ${PROJECT_SOURCE_DIR}/idl -d ${generated_dir} -replace
+          ${PROJECT_SOURCE_DIR}/idl/fivebar/plan.idl
+  DEPENDS ${PROJECT_SOURCE_DIR}/idl/fivebar/plan.idl
+  COMMENT "fastddsgen: Fast DDS C++ types of idl/fivebar/plan.idl"
+  VERBATIM)
+# Generated code, compiled without our warning flags; its headers count as system headers.
+add_library(fivebar_fastdds_plan_types STATIC ${generated_sources})
+target_include_directories(fivebar_fastdds_plan_types SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(fivebar_fastdds_plan_types PUBLIC fastrtps fastcdr)
+
+add_executable(fivebar-fastdds-plan-client fastdds_plan_client.cpp)
+target_link_libraries(fivebar-fastdds-plan-client PRIVATE fivebar_fastdds_plan_types CLI11::CLI11
+                      nlohmann_json::nlohmann_json fivebar::warnings)
+set_target_properties(fivebar-fastdds-plan-client PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/bin)
+
+fivebar_add_test(test_fastdds_interop
+  USES_CLI
+  SOURCES test_fastdds_interop.cpp
+  LIBS fivebar::dds fivebar::wire fivebar::trajectory fivebar::kinematics nlohmann_json::nlohmann_json)
+target_include_directories(test_fastdds_interop PRIVATE ${PROJECT_SOURCE_DIR}/tests/support
+                           ${PROJECT_SOURCE_DIR}/tests/integration/services)
+target_compile_definitions(test_fastdds_interop PRIVATE FIVEBAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                           FIVEBAR_FASTDDS_CLIENT="$<TARGET_FILE:fivebar-fastdds-plan-client>")
+add_dependencies(test_fastdds_interop fivebar-envd fivebar-plannerd fivebar-fastdds-plan-client)

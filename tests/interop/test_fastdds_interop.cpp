@@ -1,0 +1,115 @@
+// A Fast DDS client (tests/interop/fastdds_plan_client.cpp, types from fastddsgen) asks a real
+// fivebar-plannerd (with fivebar-envd) for a plan on loopback; the trajectory it gets is checked
+// here with our own code: the kinematics and the trajectory validator. Domains 220-229.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "fivebar/dynamics/dynamic_model.hpp"
+#include "fivebar/trajectory/validator.hpp"
+#include "fivebar/wire/plan.hpp"
+#include "fivebar/workspace/joint_map.hpp"
+#include "mesh_fixture.hpp"
+
+namespace fivebar::test {
+namespace {
+
+using model::WorkingMode;
+
+const std::string kFastDdsProfile = FIVEBAR_SOURCE_DIR "/deploy/fastdds/loopback.xml";
+
+std::string joined(double a, double b) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.17g,%.17g", a, b);
+  return text;
+}
+
+/// The client's JSON back into our wire type, so that the checks of the Cyclone tests apply.
+dds::Sample<fivebar_PlanResponse> response_from_json(const nlohmann::json& json) {
+  dds::Sample<fivebar_PlanResponse> response;
+  EXPECT_TRUE(dds::set_string(response->client_id, json.at("client_id").get<std::string>()));
+  response->request_id = json.at("request_id").get<std::uint64_t>();
+  response->status = static_cast<fivebar_PlanStatus>(json.at("status").get<unsigned>());
+  EXPECT_TRUE(dds::set_string(response->message, json.at("message").get<std::string>()));
+  EXPECT_TRUE(dds::set_string(response->planner_id, json.at("planner_id").get<std::string>()));
+  response->method = static_cast<fivebar_PlanMethod>(json.at("method").get<unsigned>());
+  response->duration = json.at("duration").get<double>();
+  response->planning_time = json.at("planning_time").get<double>();
+  response->environment_version = json.at("environment_version").get<std::uint64_t>();
+  const auto& points = json.at("points");
+  dds::resize(response->points, static_cast<std::uint32_t>(points.size()));
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto v = points[i].get<std::vector<double>>();
+    EXPECT_EQ(v.size(), 9u);
+    if (v.size() != 9) break;
+    fivebar_TrajectoryPoint& p = response->points._buffer[i];
+    p.time_from_start = v[0];
+    p.position[0] = v[1], p.position[1] = v[2];
+    p.velocity[0] = v[3], p.velocity[1] = v[4];
+    p.acceleration[0] = v[5], p.acceleration[1] = v[6];
+    p.effort[0] = v[7], p.effort[1] = v[8];
+  }
+  return response;
+}
+
+TEST(FastDdsInterop, FastDdsClientGetsAValidPlanFromPlannerd) {
+  Mesh mesh(220);
+  auto envd = mesh.envd();
+  auto plannerd = mesh.plannerd({"--settle", "0.2"});
+  // Thesis move 2 (DESIGN.md §4) from "--", by the nonlinear program on the A* path: about 240 points.
+  const Vec2 goal{0.150, 0.225};
+  const Joints start = ik({-0.150, 0.225}, WorkingMode::MinusMinus);
+  const auto out = mesh.dir() / "fastdds_response.json";
+  const std::string command = std::string(FIVEBAR_FASTDDS_CLIENT) + " --profile " + kFastDdsProfile +
+                              " --domain " + std::to_string(mesh.domain()) + " --client-id fastdds-interop" +
+                              " --start " + joined(start[0], start[1]) + " --goal " + joined(goal.x(), goal.y()) +
+                              " --method " + std::to_string(fivebar_METHOD_NLP_FIXED) + " --out " + out.string();
+  const CommandResult result = run_command(command);
+  ASSERT_EQ(result.exit_code, 0) << command << "\n" << result.out << result.err << plannerd->log_text();
+
+  const auto response = response_from_json(nlohmann::json::parse(std::ifstream(out)));
+  EXPECT_EQ(dds::view(response->client_id), "fastdds-interop");
+  EXPECT_EQ(response->environment_version, 1u);
+  EXPECT_EQ(response->method, fivebar_METHOD_NLP_FIXED);
+  EXPECT_NE(plannerd->log_text().find(std::string(dds::view(response->planner_id))), std::string::npos)
+      << "the answer names the planner that was started";
+  expect_valid_plan(*response, start, goal);
+
+  // Our validator: limits of the method, torques recomputed by the dynamic model, rest, start and
+  // goal, and the joint-space map between the samples.
+  const model::RobotModel robot = model::dextar();
+  const kinematics::FiveBar five_bar(robot);
+  const dynamics::DynamicModel dynamics(robot);
+  const workspace::JointMap map = workspace::JointMap::build(five_bar);
+  const auto method = trajectory::parse_method(wire::method_name(response->method));
+  ASSERT_TRUE(method.has_value());
+  trajectory::Trajectory trajectory{*method, wire::points_from_response(*response)};
+  trajectory::ValidationOptions options;
+  options.limits = robot.planning;
+  options.restricted = robot.restricted;
+  options.dynamic_acceleration = trajectory::uses_dynamic_model(*method);
+  options.start = start;
+  options.goal_tool = goal;
+  const trajectory::ValidationReport report = trajectory::validate_trajectory(trajectory, dynamics, map, options);
+  EXPECT_TRUE(report.ok()) << trajectory::to_string(report.violation) << ": " << report.message;
+  EXPECT_EQ(plannerd->stop(), 0);
+  EXPECT_EQ(envd->stop(), 0);
+}
+
+TEST(FastDdsInterop, ClientWithoutPlannerOrWithBadArgumentsSaysSo) {
+  Mesh mesh(221);  // no service runs here
+  const auto out = mesh.dir() / "none.json";
+  const std::string client = std::string(FIVEBAR_FASTDDS_CLIENT) + " --domain 221 --start 0,1 --out " + out.string();
+  const CommandResult alone = run_command(client + " --profile " + kFastDdsProfile + " --goal 0,0.3 --match-timeout 0.5");
+  EXPECT_EQ(alone.exit_code, 3) << alone.err;
+  EXPECT_NE(alone.err.find("no planner matched"), std::string::npos) << alone.err;
+  const CommandResult no_profile = run_command(client + " --profile /nonexistent.xml --goal 0,0.3");
+  EXPECT_EQ(no_profile.exit_code, 2) << no_profile.err;
+  const CommandResult bad_goal = run_command(client + " --profile " + kFastDdsProfile + " --goal 0.3");
+  EXPECT_EQ(bad_goal.exit_code, 2) << bad_goal.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+}  // namespace
+}  // namespace fivebar::test
