@@ -1,7 +1,8 @@
-// fivebar-envd and fivebar-plannerd as real processes on loopback (DESIGN.md §7). Domains 190-199.
+// fivebar-envd and fivebar-plannerd as real processes on loopback (DESIGN.md §7). Domains 190-199, 222.
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <latch>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -196,6 +197,68 @@ TEST(Services, TwoPlannersAnswerEachRequestExactlyOnce) {
   }
   EXPECT_EQ(answers.size(), expected.size());
   for (const auto& [id, count] : answers) EXPECT_EQ(count, 1) << "request " << id;
+}
+
+TEST(Services, AFloodGetsPlanBusyForSomeTheRestSucceedAndThePlannerStillServes) {
+  Mesh mesh(222);
+  auto envd = mesh.envd();
+  // One worker and one queue slot: of requests that arrive while a plan runs, one waits, the rest are busy.
+  auto plannerd = mesh.plannerd({"--workers", "1", "--queue", "1"});
+  constexpr int kClients = 8;
+  std::vector<std::unique_ptr<PlanClient>> clients;
+  for (int c = 0; c < kClients; ++c) {
+    clients.push_back(std::make_unique<PlanClient>(mesh.participant(), plan_endpoints(), "flood-" + std::to_string(c)));
+    ASSERT_TRUE(clients.back()->wait_for_server(DDS_SECS(10)));
+  }
+  // Thesis move 2 by random splines: long enough (tenths of a second) for the others to arrive.
+  const Joints start = ik({-150 * kMm, 225 * kMm}, WorkingMode::MinusMinus);
+  const Vec2 goal{150 * kMm, 225 * kMm};
+  int busy = 0;
+  int planned = 0;
+  // Rounds until some request was busy (the first round is all but certain to have some).
+  for (int round = 0; round < 3 && busy == 0; ++round) {
+    std::vector<dds::Sample<fivebar_PlanResponse>> responses(kClients);
+    std::vector<std::uint64_t> ids(kClients);
+    std::latch go(kClients);
+    std::vector<std::thread> threads;
+    for (int c = 0; c < kClients; ++c) {
+      threads.emplace_back([&, c] {
+        auto request = plan_request(start, goal, fivebar_METHOD_RANDOM_SPLINES);
+        go.arrive_and_wait();
+        responses[c] = call(*clients[c], request);
+        ids[c] = request->request_id;
+      });
+    }
+    for (std::thread& thread : threads) thread.join();
+    int planned_now = 0;
+    for (int c = 0; c < kClients; ++c) {
+      const fivebar_PlanResponse& response = *responses[c];
+      ASSERT_EQ(response.request_id, ids[c]) << "every client gets the answer to its own request";
+      if (response.status == fivebar_PLAN_BUSY) {
+        ++busy;
+        EXPECT_NE(dds::view(response.message).find("is busy"), std::string_view::npos) << dds::view(response.message);
+        EXPECT_FALSE(dds::view(response.planner_id).empty());
+        EXPECT_EQ(response.points._length, 0u);
+      } else {
+        expect_valid_plan(response, start, goal);
+        ++planned_now;
+      }
+    }
+    EXPECT_GE(planned_now, 1) << "the request that found the worker free is planned";
+    planned += planned_now;
+  }
+  EXPECT_GT(busy, 0);
+  EXPECT_GT(planned, 0);
+  RecordProperty("busy", busy);
+  RecordProperty("planned", planned);
+  // Afterwards every client is served again (a busy request is retried with a new id).
+  for (auto& client : clients) {
+    auto request = plan_request(start, goal, fivebar_METHOD_STRAIGHT_LINE);
+    const auto response = call(*client, request);
+    expect_valid_plan(*response, start, goal);
+  }
+  EXPECT_TRUE(plannerd->running());
+  EXPECT_EQ(plannerd->stop(), 0);
 }
 
 struct BadRequest {
