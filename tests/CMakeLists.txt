@@ -140,3 +140,5 @@ fivebar_add_test(test_execution_service
   SOURCES integration/services/test_execution.cpp unit/control/control_support.cpp
   LIBS fivebar::wire fivebar::dds fivebar::control fivebar::sim nlohmann_json::nlohmann_json)
 fivebar_runs_services(test_execution_service fivebar-envd fivebar-plannerd fivebar-execd)
+# A Fast DDS client of the mesh (built when Fast DDS is found).
+add_subdirectory(interop)
