@@ -115,3 +115,8 @@ fivebar_add_test(test_cli_plan_offline
   USES_CLI
   SOURCES integration/cli/test_cli_plan_offline.cpp
   LIBS nlohmann_json::nlohmann_json)
+
+# Serialized samples of the run logs (dds_takecdr, dds_writecdr), domain 210.
+fivebar_add_test(test_dds_serialized
+  SOURCES unit/dds/test_serialized.cpp
+  LIBS fivebar::dds)

@@ -1,5 +1,6 @@
 #include "fivebar/dds/qos.hpp"
 
+#include <cstdio>
 #include <utility>
 
 #include "fivebar/dds/error.hpp"
@@ -82,6 +83,57 @@ Qos writer_qos(Profile profile) {
   Qos qos = reader_qos(profile);
   qos.liveliness_automatic(kLivelinessLease);
   return qos;
+}
+
+namespace {
+std::string duration_text(dds_duration_t duration) {
+  if (duration == DDS_INFINITY) return "inf";
+  char text[32];
+  std::snprintf(text, sizeof text, "%g s", static_cast<double>(duration) * 1e-9);
+  return text;
+}
+}  // namespace
+
+std::string describe_qos(const dds_qos_t* qos) {
+  std::string text;
+  const auto add = [&](const std::string& policy) { text += (text.empty() ? "" : ", ") + policy; };
+  dds_reliability_kind_t reliability{};
+  dds_duration_t max_blocking = 0;
+  if (dds_qget_reliability(qos, &reliability, &max_blocking)) {
+    add(reliability == DDS_RELIABILITY_RELIABLE ? "reliability: reliable " + duration_text(max_blocking)
+                                                : std::string("reliability: best_effort"));
+  }
+  dds_durability_kind_t durability{};
+  if (dds_qget_durability(qos, &durability)) {
+    static constexpr const char* kNames[] = {"volatile", "transient_local", "transient", "persistent"};
+    add(std::string("durability: ") + kNames[durability]);
+  }
+  dds_history_kind_t history{};
+  int32_t depth = 0;
+  if (dds_qget_history(qos, &history, &depth)) {
+    add(history == DDS_HISTORY_KEEP_ALL ? std::string("history: keep_all")
+                                        : "history: keep_last " + std::to_string(depth));
+  }
+  dds_liveliness_kind_t liveliness{};
+  dds_duration_t lease = 0;
+  if (dds_qget_liveliness(qos, &liveliness, &lease)) {
+    static constexpr const char* kNames[] = {"automatic", "manual_by_participant", "manual_by_topic"};
+    add(std::string("liveliness: ") + kNames[liveliness] + " " + duration_text(lease));
+  }
+  dds_duration_t deadline = 0;
+  if (dds_qget_deadline(qos, &deadline) && deadline != DDS_INFINITY) add("deadline: " + duration_text(deadline));
+  uint32_t count = 0;
+  char** names = nullptr;
+  if (dds_qget_partition(qos, &count, &names)) {
+    std::string list;
+    for (uint32_t i = 0; i < count; ++i) {
+      list += (i == 0 ? "" : ",") + std::string(names[i]);
+      dds_free(names[i]);
+    }
+    dds_free(names);
+    add("partitions: [" + list + "]");
+  }
+  return text;
 }
 
 }  // namespace fivebar::dds

@@ -1,0 +1,48 @@
+#include "fivebar/dds/catalog.hpp"
+
+#include <algorithm>
+#include <array>
+
+#include "fivebar/dds/types.hpp"
+
+namespace fivebar::dds {
+namespace {
+
+template <Message T>
+constexpr TopicEntry entry(const char* name, Profile profile, bool command = false) {
+  return {name, TypeSupport<T>::descriptor->m_typename, TypeSupport<T>::descriptor, profile,
+          command};
+}
+
+const std::array kCatalog{
+    entry<fivebar_PlanRequest>(fivebar_topic_names_PLAN_REQUEST, Profile::command, true),
+    entry<fivebar_PlanResponse>(fivebar_topic_names_PLAN_RESPONSE, Profile::command),
+    entry<fivebar_RobotDescription>(fivebar_topic_names_ROBOT_DESCRIPTION, Profile::durable),
+    entry<fivebar_ObstacleCommand>(fivebar_topic_names_OBSTACLE_COMMAND, Profile::command, true),
+    entry<fivebar_ObstacleReply>(fivebar_topic_names_OBSTACLE_REPLY, Profile::command),
+    entry<fivebar_ObstacleSet>(fivebar_topic_names_OBSTACLE_SET, Profile::durable),
+    entry<fivebar_JointSpaceMap>(fivebar_topic_names_JOINT_SPACE_MAP, Profile::durable),
+    entry<fivebar_ExecutionCommand>(fivebar_topic_names_EXECUTION_COMMAND, Profile::command, true),
+    entry<fivebar_ExecutionAck>(fivebar_topic_names_EXECUTION_ACK, Profile::command),
+    entry<fivebar_ExecutionStatus>(fivebar_topic_names_EXECUTION_STATUS, Profile::state),
+    entry<fivebar_JointState>(fivebar_topic_names_JOINT_STATE, Profile::state),
+    entry<fivebar_JointState>(fivebar_topic_names_JOINT_STATE_MONITOR, Profile::telemetry),
+    entry<fivebar_ServiceStatus>(fivebar_topic_names_SERVICE_STATUS, Profile::durable),
+    entry<fivebar_LoggerCommand>(fivebar_topic_names_LOGGER_COMMAND, Profile::command, true),
+    entry<fivebar_LoggerReply>(fivebar_topic_names_LOGGER_REPLY, Profile::command),
+    entry<fivebar_LoggerStatus>(fivebar_topic_names_LOGGER_STATUS, Profile::state),
+};
+
+}  // namespace
+
+std::span<const TopicEntry> topic_catalog() noexcept {
+  return kCatalog;
+}
+
+const TopicEntry* find_topic(std::string_view name) noexcept {
+  const auto* found = std::find_if(kCatalog.begin(), kCatalog.end(),
+                                   [&](const TopicEntry& e) { return e.name == name; });
+  return found == kCatalog.end() ? nullptr : found;
+}
+
+}  // namespace fivebar::dds
