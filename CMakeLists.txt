@@ -26,6 +26,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(CycloneDDS REQUIRED)
+find_package(SQLite3 REQUIRED)
 
 # Version string with the git commit, for `--version` of every executable.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}

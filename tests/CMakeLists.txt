@@ -120,3 +120,7 @@ fivebar_add_test(test_cli_plan_offline
 fivebar_add_test(test_dds_serialized
   SOURCES unit/dds/test_serialized.cpp
   LIBS fivebar::dds)
+fivebar_add_test(test_recorder
+  SOURCES unit/recorder/test_log_file.cpp unit/recorder/test_replay.cpp
+  LIBS fivebar::recorder)
+target_include_directories(test_recorder PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)

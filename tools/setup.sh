@@ -18,6 +18,8 @@ packages=(
   libcairo2-dev pkg-config          # PNG pictures of maps, moves and runs (libs/plot)
   libgtest-dev libbenchmark-dev      # tests and benchmarks
   libnlopt-cxx-dev                   # SLSQP/COBYLA: NLP timing of a fixed path (thesis 6.6.4)
+  libsqlite3-dev                     # run logs of fivebar-logd (libs/recorder): SQLite, WAL, rosbag2-like
+  sqlite3                            # the sqlite3 tool: reading run logs by hand; tests check files with it
 )
 
 missing=()
