@@ -13,3 +13,10 @@ add_executable(fivebar-plannerd
 target_include_directories(fivebar-plannerd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/tools/generated)
 target_link_libraries(fivebar-plannerd PRIVATE fivebar::wire fivebar::service fivebar::dds fivebar::trajectory
                       fivebar::planning fivebar::warnings)
+
+add_executable(fivebar-logd
+  logd/main.cpp
+  logd/logger_service.cpp
+  logd/recording.cpp)
+target_include_directories(fivebar-logd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/tools/generated)
+target_link_libraries(fivebar-logd PRIVATE fivebar::service fivebar::dds fivebar::recorder fivebar::warnings)

@@ -116,7 +116,8 @@ fivebar_add_test(test_cli_plan_offline
   SOURCES integration/cli/test_cli_plan_offline.cpp
   LIBS nlohmann_json::nlohmann_json)
 
-# Serialized samples of the run logs (dds_takecdr, dds_writecdr), domain 210.
+# Run logs: serialized samples (domain 210), the recorder library, and fivebar-logd, replay and
+# `fivebar log` as processes on loopback (domains 211-219).
 fivebar_add_test(test_dds_serialized
   SOURCES unit/dds/test_serialized.cpp
   LIBS fivebar::dds)
@@ -124,3 +125,15 @@ fivebar_add_test(test_recorder
   SOURCES unit/recorder/test_log_file.cpp unit/recorder/test_replay.cpp
   LIBS fivebar::recorder)
 target_include_directories(test_recorder PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+
+add_executable(fivebar-test-publisher support/test_publisher.cpp)
+target_link_libraries(fivebar-test-publisher PRIVATE fivebar::dds CLI11::CLI11 fivebar::warnings)
+set_target_properties(fivebar-test-publisher PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/bin)
+fivebar_add_test(test_logger
+  USES_CLI
+  SOURCES integration/logger/test_logd.cpp integration/logger/test_replay_cli.cpp
+  LIBS fivebar::dds fivebar::recorder nlohmann_json::nlohmann_json PkgConfig::CAIRO)
+target_include_directories(test_logger PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(test_logger PRIVATE FIVEBAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                           FIVEBAR_TEST_PUBLISHER="$<TARGET_FILE:fivebar-test-publisher>")
+add_dependencies(test_logger fivebar-logd fivebar-test-publisher)

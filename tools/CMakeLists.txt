@@ -27,3 +27,8 @@ target_sources(fivebar PRIVATE fivebar/mesh_commands.cpp fivebar/plan_json.cpp f
                                bench/bench_mesh.cpp)
 target_link_libraries(fivebar PRIVATE fivebar::wire)
 target_compile_definitions(fivebar PRIVATE FIVEBAR_DEPLOY_DIR="${CMAKE_SOURCE_DIR}/deploy")
+
+# Run logs: `fivebar log ...`, `fivebar replay`, and the suite "logger".
+target_sources(fivebar PRIVATE fivebar/log_commands.cpp fivebar/log_decode.cpp fivebar/run_plot.cpp
+                               bench/bench_logger.cpp)
+target_link_libraries(fivebar PRIVATE fivebar::recorder SQLite::SQLite3)

@@ -14,5 +14,7 @@ void register_bench_command(CLI::App& app);
 void register_workspace_commands(CLI::App& app);
 /// `fivebar plan`, `fivebar obstacles` and `fivebar status`: clients of the services.
 void register_mesh_commands(CLI::App& app);
+/// `fivebar log info|export|plot|start|stop|split` and `fivebar replay`: run logs of fivebar-logd.
+void register_log_commands(CLI::App& app);
 
 }  // namespace fivebar::cli

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   fivebar::cli::register_bench_command(app);
   fivebar::cli::register_workspace_commands(app);
   fivebar::cli::register_mesh_commands(app);
+  fivebar::cli::register_log_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& help) {

@@ -1,0 +1,255 @@
+#include "logd/recording.hpp"
+
+#include <array>
+
+#include "fivebar/dds/matching.hpp"
+#include "fivebar/topics.h"
+
+namespace fivebar::logd {
+namespace {
+
+/// "fivebar-20240131-154502.123": the run's start in UTC, to the millisecond.
+std::string automatic_base_name(std::int64_t now_ns) {
+  return "fivebar-" + recorder::utc_text(now_ns, "%Y%m%d-%H%M%S");
+}
+
+/// Keep every sample: the profile's reliability and durability, but the whole history.
+dds::Qos recording_qos(dds::Profile profile) {
+  dds::Qos qos = dds::reader_qos(profile);
+  qos.keep_all();
+  return qos;
+}
+
+std::string join(const std::set<std::string>& lines) {
+  std::string text;
+  for (const auto& line : lines) text += (text.empty() ? "" : "\n") + line;
+  return text;
+}
+
+}  // namespace
+
+Recording::Recording(const dds::Participant& participant, RecordingOptions options,
+                     std::shared_ptr<spdlog::logger> logger)
+    : options_(std::move(options)),
+      logger_(std::move(logger)),
+      service_topic_(participant, fivebar_topic_names_SERVICE_STATUS),
+      services_(participant, service_topic_, dds::reader_qos(dds::Profile::durable).keep_last(4)),
+      robot_topic_(participant, fivebar_topic_names_ROBOT_DESCRIPTION),
+      robot_descriptions_(participant, robot_topic_, dds::reader_qos(dds::Profile::durable)),
+      wake_(participant),
+      waitset_(participant) {
+  run_start_ns_ = recorder::wall_clock_ns();
+  run_id_ = automatic_base_name(run_start_ns_);
+  // Two runs started within the same millisecond (a restart loop) still get distinct names.
+  for (int n = 2; std::filesystem::exists(options_.directory / (run_id_ + "_0.db3")); ++n) {
+    run_id_ = automatic_base_name(run_start_ns_) + "-" + std::to_string(n);
+  }
+  base_name_ = run_id_;
+  std::int64_t id = 0;
+  for (const dds::TopicEntry* entry : options_.topics) {
+    dds::UntypedTopic topic(participant, *entry);
+    dds::SerializedReader reader(participant, topic, recording_qos(entry->profile));
+    streams_.push_back(std::make_unique<Stream>(entry, ++id, std::move(topic), std::move(reader)));
+  }
+  writer_ = open_file(options_.first_file);
+  for (std::size_t i = 0; i < streams_.size(); ++i) {
+    waitset_.attach(streams_[i]->reader.data_condition(), static_cast<dds_attach_t>(i));
+  }
+  waitset_.attach(wake_, static_cast<dds_attach_t>(streams_.size()));
+  next_commit_ = Clock::now() + options_.batch;
+  receiver_ = std::thread([this] { receive(); });
+}
+
+Recording::~Recording() {
+  try {
+    finish();
+  } catch (const std::exception& error) {
+    logger_->error("closing {}: {}", writer_ ? writer_->path().string() : std::string("the log"),
+                   error.what());
+  }
+}
+
+void Recording::receive() {
+  std::array<dds_attach_t, 64> triggered{};
+  while (!stop_.load()) {
+    static_cast<void>(waitset_.wait(triggered, DDS_MSECS(200)));
+    for (auto& stream : streams_) drain(*stream);
+  }
+}
+
+void Recording::drain(Stream& stream) {
+  auto keep = [&](dds::SerializedView bytes, const dds_sample_info_t&) {
+    if (stream.sequenced) {
+      dds::JointStateStamp stamp;
+      if (dds::peek_joint_state(bytes, stamp)) {
+        stream.gap_lost += stream.gaps.observe(stamp.robot_id, stamp.sequence_number);
+        if (!robots_.contains(stamp.robot_id)) robots_.emplace(stamp.robot_id);
+      }
+    }
+    pending_.add(stream.id, recorder::wall_clock_ns(), bytes);
+  };
+  std::scoped_lock lock(mutex_);
+  while (stream.reader.take(keep).count == dds::SerializedReader::kBatch) {
+  }
+}
+
+void Recording::service(Clock::time_point now) {
+  if (finished_ || now < next_commit_) return;
+  commit();
+  next_commit_ = now + options_.batch;
+  const bool too_big = options_.split_size > 0 && file_bytes_ >= options_.split_size;
+  const bool too_long =
+      options_.split_duration.count() > 0 && now - file_opened_ >= options_.split_duration;
+  if (too_big || too_long) split();
+}
+
+void Recording::split(const std::string& file_name) {
+  if (finished_) return;
+  commit();
+  // The new file first: when it cannot be made, recording goes on in the current one.
+  auto next = open_file(file_name);
+  writer_->close();
+  writer_ = std::move(next);
+}
+
+void Recording::finish() {
+  if (finished_) return;
+  finished_ = true;
+  stop_ = true;
+  wake_.trigger();
+  if (receiver_.joinable()) receiver_.join();
+  for (auto& stream : streams_) drain(*stream);
+  commit();
+  writer_->close();
+  logger_->info("closed {}: {} samples in {} files, {} lost", writer_->path().string(), samples_,
+                files_, total_lost());
+}
+
+void Recording::commit() {
+  {
+    std::scoped_lock lock(mutex_);
+    pending_.swap(committing_);
+  }
+  collect_metadata();
+  std::vector<std::uint64_t> rows(streams_.size() + 1, 0);  // per topic id
+  for (const auto& row : committing_.rows()) ++rows[static_cast<std::size_t>(row.topic_id)];
+  for (auto& stream : streams_) {
+    stream->dds_lost = stream->reader.losses().total();
+    // The QoS every writer seen during this file offered, once discovery has shown them.
+    const dds::MatchCounts matches = stream->reader.match_counts();
+    if (matches != stream->matches_seen) {
+      stream->matches_seen = matches;
+      const std::size_t known = stream->offered_qos.size();
+      for (auto& qos : dds::matched_writer_qos(stream->reader.handle()))
+        stream->offered_qos.insert(std::move(qos));
+      if (stream->offered_qos.size() != known)
+        writer_->set_offered_qos(stream->id, join(stream->offered_qos));
+    }
+  }
+  writer_->commit(committing_, file_metadata());
+  for (auto& stream : streams_) stream->committed += rows[static_cast<std::size_t>(stream->id)];
+  samples_ += committing_.size();
+  committing_.clear();
+  file_bytes_ = writer_->size_bytes();
+}
+
+void Recording::collect_metadata() {
+  auto& statuses = service_buffer_;
+  while (services_.take(statuses).count > 0) {
+    for (std::size_t i = 0; i < statuses.size(); ++i) {
+      if (!statuses.valid(i)) continue;
+      const auto& status = statuses[i];
+      services_seen_[std::string(dds::view(status.service_name)) + "/" +
+                     std::string(dds::view(status.instance_id))] =
+          std::string(dds::view(status.version)) + " " + std::string(dds::view(status.git_commit));
+      std::scoped_lock lock(mutex_);
+      if (status.robot_id[0] != '\0') robots_.emplace(dds::view(status.robot_id));
+    }
+  }
+  auto& descriptions = robot_buffer_;
+  while (robot_descriptions_.take(descriptions).count > 0) {
+    for (std::size_t i = 0; i < descriptions.size(); ++i) {
+      std::scoped_lock lock(mutex_);
+      if (descriptions.valid(i)) robots_.emplace(dds::view(descriptions[i].robot_id));
+    }
+  }
+}
+
+recorder::Metadata Recording::file_metadata() {
+  recorder::Metadata metadata;
+  std::uint64_t lost = 0;
+  {
+    std::scoped_lock lock(mutex_);
+    std::string robots;
+    for (const auto& robot : robots_) robots += (robots.empty() ? "" : ",") + robot;
+    metadata[std::string(recorder::keys::kRobots)] = robots;
+    for (const auto& stream : streams_) {
+      const std::uint64_t in_file = stream->lost() - stream->lost_at_file_start;
+      lost += in_file;
+      metadata[std::string(recorder::keys::kLostPrefix) + std::string(stream->entry->name)] =
+          std::to_string(in_file);
+    }
+  }
+  metadata[std::string(recorder::keys::kLostSamples)] = std::to_string(lost);
+  for (const auto& [service, version] : services_seen_) {
+    metadata[std::string(recorder::keys::kServicePrefix) + service] = version;
+  }
+  return metadata;
+}
+
+std::uint64_t Recording::total_lost() const {
+  std::scoped_lock lock(mutex_);
+  std::uint64_t lost = 0;
+  for (const auto& stream : streams_) lost += stream->lost();
+  return lost;
+}
+
+std::filesystem::path Recording::next_path(const std::string& file_name) {
+  if (file_name.empty())
+    return options_.directory / (base_name_ + "_" + std::to_string(files_) + extension_);
+  // A chosen name; the automatic names of later splits follow it.
+  const std::filesystem::path name(file_name);
+  base_name_ = name.stem().string();
+  extension_ = name.extension().string();
+  return options_.directory / name;
+}
+
+std::unique_ptr<recorder::LogWriter> Recording::open_file(const std::string& file_name) {
+  recorder::Metadata metadata = options_.metadata;
+  metadata[std::string(recorder::keys::kFileIndex)] = std::to_string(files_);
+  metadata[std::string(recorder::keys::kRunId)] = run_id_;
+  auto writer = std::make_unique<recorder::LogWriter>(next_path(file_name), metadata);
+  for (const auto& stream : streams_) {
+    const auto current = dds::matched_writer_qos(stream->reader.handle());
+    stream->offered_qos = {current.begin(), current.end()};
+    writer->add_topic(
+        stream->id, {std::string(stream->entry->name), std::string(stream->entry->type_name), "cdr",
+                     join(stream->offered_qos)});
+  }
+  {
+    std::scoped_lock lock(mutex_);
+    for (auto& stream : streams_) stream->lost_at_file_start = stream->lost();
+  }
+  ++files_;
+  file_opened_ = Clock::now();
+  file_bytes_ = writer->size_bytes();
+  logger_->info("recording to {}", writer->path().string());
+  return writer;
+}
+
+RecordingStats Recording::stats() const {
+  RecordingStats stats{writer_ ? writer_->path() : std::filesystem::path(),
+                       files_,
+                       samples_,
+                       total_lost(),
+                       file_bytes_,
+                       static_cast<double>(run_start_ns_) * 1e-9,
+                       std::chrono::duration<double>(Clock::now() - file_opened_).count(),
+                       {}};
+  std::scoped_lock lock(mutex_);
+  for (const auto& stream : streams_)
+    stats.topics.push_back({std::string(stream->entry->name), stream->committed, stream->lost()});
+  return stats;
+}
+
+}  // namespace fivebar::logd

@@ -1,0 +1,256 @@
+// fivebar-logd as a process on loopback, fed by the test publisher (1 kHz joint states and 10 Hz
+// execution status, the executor's topics and QoS). Domains 211-216.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <set>
+#include <thread>
+
+#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/dds/request_reply.hpp"
+#include "logger_fixture.hpp"
+
+namespace fivebar::test {
+namespace {
+
+using recorder::LogReader;
+
+/// The logger's status as the test sees it (keep-last per logger).
+class StatusWatcher {
+ public:
+  explicit StatusWatcher(const dds::Participant& participant)
+      : topic_(participant, fivebar_topic_names_LOGGER_STATUS),
+        reader_(participant, topic_, dds::reader_qos(dds::Profile::state)) {}
+
+  /// The newest status received so far (after waiting up to timeout for one matching done).
+  template <class Done>
+  bool wait(Done done, std::chrono::milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (reader_.wait_for_data(DDS_MSECS(100))) {
+        while (reader_.take(buffer_).count > 0) {
+          for (std::size_t i = 0; i < buffer_.size(); ++i) {
+            if (buffer_.valid(i)) latest_.swap(buffer_[i]);
+          }
+        }
+      }
+      if (seen() && done(*latest_)) return true;
+    }
+    return false;
+  }
+  bool seen() const { return latest_->logger_id[0] != '\0'; }
+  const fivebar_LoggerStatus& latest() const { return *latest_; }
+  /// Committed samples of one topic in the newest status.
+  std::uint64_t committed(std::string_view topic) const {
+    for (const auto& t : std::span(latest_->topics._buffer, latest_->topics._length)) {
+      if (dds::view(t.topic_name) == topic) return t.samples;
+    }
+    return 0;
+  }
+
+ private:
+  dds::Topic<fivebar_LoggerStatus> topic_;
+  dds::Reader<fivebar_LoggerStatus> reader_;
+  dds::SampleBuffer<fivebar_LoggerStatus> buffer_{8};
+  dds::Sample<fivebar_LoggerStatus> latest_;
+};
+
+TEST(Logd, RecordsOneKilohertzForAMinuteWithoutLoss) {
+  LoggerMesh mesh(211);
+  auto logd = mesh.logd();
+  auto publisher = mesh.publisher({"--rate", "1000", "--duration", "60", "--status-rate", "10"});
+  const auto report = LoggerMesh::report_of(*publisher, 150);
+  ASSERT_TRUE(report.value("acked", false)) << report.dump();
+  const std::uint64_t published = report["joint_state"];
+  EXPECT_EQ(published, 60000u);
+  EXPECT_EQ(logd->stop(), 0) << logd->log_text();
+
+  const auto files = mesh.files();
+  ASSERT_EQ(files.size(), 1u);
+  EXPECT_NE(logd->log_text().find("recording to " + files[0].string()), std::string::npos)
+      << logd->log_text();
+  const LogReader log(files[0]);
+  const auto sequence = joint_sequence(log);
+  EXPECT_EQ(sequence.size(), published);
+  EXPECT_TRUE(contiguous(sequence));
+  EXPECT_EQ(sequence.front(), 1u);
+  EXPECT_EQ(log.find_topic(fivebar_topic_names_EXECUTION_STATUS)->count,
+            report["execution_status"].get<std::uint64_t>());
+  EXPECT_EQ(log.lost_samples(), 0u);
+  EXPECT_EQ(sqlite3_count(files[0], fivebar_topic_names_JOINT_STATE), published);
+  const auto* joints = log.find_topic(fivebar_topic_names_JOINT_STATE);
+  EXPECT_NE(joints->info.offered_qos.find("reliability: reliable"), std::string::npos)
+      << joints->info.offered_qos;
+  EXPECT_EQ(log.metadata_value(recorder::keys::kRobots), "sim");
+}
+
+TEST(Logd, KillNineKeepsEveryCommittedSampleAndARestartStartsANewFile) {
+  LoggerMesh mesh(212);
+  StatusWatcher status(mesh.participant());
+  auto logd = mesh.logd();
+  auto publisher = mesh.publisher({"--rate", "1000", "--duration", "6"});
+  // Let it commit a good part, then kill it between two status reports.
+  ASSERT_TRUE(
+      status.wait([](const auto& s) { return s.samples >= 2000; }, std::chrono::seconds(20)));
+  const std::uint64_t committed = status.committed(fivebar_topic_names_JOINT_STATE);
+  logd->kill();
+  const auto first_files = mesh.files();
+  ASSERT_EQ(first_files.size(), 1u);
+  const auto first = first_files[0];
+
+  EXPECT_EQ(run_command("sqlite3 '" + first.string() + "' 'PRAGMA integrity_check'").out, "ok\n");
+  std::uint64_t kept = 0;
+  {
+    const LogReader log(first);
+    const auto sequence = joint_sequence(log);
+    kept = sequence.size();
+    EXPECT_GE(kept, committed);
+    EXPECT_TRUE(contiguous(sequence));
+  }
+
+  auto restarted = mesh.logd({}, "logs", "logd_restarted");
+  const auto report = LoggerMesh::report_of(*publisher);
+  EXPECT_EQ(restarted->stop(), 0) << restarted->log_text();
+  const auto files = mesh.files();
+  ASSERT_EQ(files.size(), 2u) << restarted->log_text();
+  const auto second = files[0] == first ? files[1] : files[0];
+  EXPECT_NE(restarted->log_text().find("recording to " + second.string()), std::string::npos);
+  EXPECT_EQ(LogReader(first).find_topic(fivebar_topic_names_JOINT_STATE)->count,
+            kept);  // left as it was
+  const LogReader next(second);
+  const auto sequence = joint_sequence(next);
+  ASSERT_FALSE(sequence.empty());
+  EXPECT_TRUE(contiguous(sequence));
+  EXPECT_GT(sequence.front(), kept);
+  EXPECT_EQ(sequence.back(), report["last_sequence"].get<std::uint64_t>());
+}
+
+TEST(Logd, SplitsBySizeAndByDurationWithoutLosingASample) {
+  LoggerMesh mesh(213);
+  auto by_time = mesh.logd({"--split-duration", "1"}, "by_time", "logd_time");
+  auto by_size =
+      mesh.logd({"--split-size", "0.2", "--topics", "joint_state"}, "by_size", "logd_size");
+  auto publisher = mesh.publisher(
+      {"--rate", "1000", "--duration", "3.5", "--readers", "2", "--status-rate", "0"});
+  const auto report = LoggerMesh::report_of(*publisher);
+  const std::uint64_t published = report["joint_state"];
+  EXPECT_EQ(by_time->stop(), 0);
+  EXPECT_EQ(by_size->stop(), 0);
+  for (const std::string subdir : {"by_time", "by_size"}) {
+    SCOPED_TRACE(subdir);
+    const auto files = mesh.files(subdir);
+    ASSERT_GE(files.size(), 3u);
+    std::vector<std::uint64_t> all;
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      const LogReader log(files[i]);
+      EXPECT_EQ(log.metadata_value(recorder::keys::kFileIndex), std::to_string(i));
+      const auto part = joint_sequence(log);
+      all.insert(all.end(), part.begin(), part.end());
+      if (subdir == "by_size" && i + 1 < files.size()) {
+        // Past 0.2 MB at a commit, so by less than one 100 ms batch of joint states.
+        EXPECT_GE(std::filesystem::file_size(files[i]), 200'000u);
+        EXPECT_LE(std::filesystem::file_size(files[i]), 300'000u);
+        EXPECT_EQ(log.topics().size(), 1u);
+      }
+    }
+    EXPECT_EQ(all.size(), published);
+    EXPECT_TRUE(contiguous(all));
+  }
+}
+
+TEST(Logd, CountsSequenceGapsAsLostInStatusMetadataAndHeartbeat) {
+  LoggerMesh mesh(214);
+  StatusWatcher status(mesh.participant());
+  dds::ServiceMonitor monitor(mesh.participant());
+  auto logd = mesh.logd();
+  // Cycles 50, 100, ..., 1000 of 1010 left out: 20 gaps, each followed by a sample that shows it.
+  auto publisher = mesh.publisher({"--rate", "1000", "--duration", "1.01", "--skip-every", "50"});
+  const auto report = LoggerMesh::report_of(*publisher);
+  EXPECT_EQ(report["joint_state"].get<std::uint64_t>(), 990u);
+  ASSERT_TRUE(status.wait([](const auto& s) { return s.lost == 20 && s.samples >= 990; },
+                          std::chrono::seconds(10)))
+      << status.latest().lost;
+  EXPECT_EQ(status.latest().state, fivebar_LOGGER_RECORDING);
+  bool degraded = false;
+  for (int i = 0; i < 50 && !degraded; ++i) {
+    for (const auto& service : monitor.alive()) {
+      degraded |=
+          service.service_name == "fivebar-logd" && service.state == fivebar_SERVICE_DEGRADED;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_TRUE(degraded);
+  EXPECT_EQ(logd->stop(), 0);
+  const auto info = run_command(mesh.cli("log info --json " + mesh.files()[0].string()));
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const auto json = nlohmann::json::parse(info.out);
+  EXPECT_EQ(json["lost"], 20);
+  for (const auto& topic : json["topics"]) {
+    if (topic["name"] == fivebar_topic_names_JOINT_STATE) {
+      EXPECT_EQ(topic["count"], 990);
+      EXPECT_EQ(topic["lost"], 20);
+    }
+  }
+}
+
+TEST(Logd, StartsStopsAndSplitsOnCommand) {
+  LoggerMesh mesh(215);
+  StatusWatcher status(mesh.participant());
+  auto logd = mesh.logd({"--idle", "--instance-id", "logger-a"});
+  ASSERT_TRUE(status.wait([](const auto& s) { return s.state == fivebar_LOGGER_IDLE; },
+                          std::chrono::seconds(10)));
+  EXPECT_TRUE(mesh.files().empty());
+  const auto control = [&](const std::string& args) {
+    return run_command(mesh.cli("log " + args + mesh.domain_arg()));
+  };
+
+  const auto started = control("start --json --file first.db3 --topics joint_state");
+  ASSERT_EQ(started.exit_code, 0) << started.out << started.err;
+  EXPECT_EQ(nlohmann::json::parse(started.out)["file"], (mesh.logs() / "first.db3").string());
+  EXPECT_EQ(control("start").exit_code, 1);  // already recording
+  EXPECT_NE(control("start").out.find("already recording"), std::string::npos);
+  EXPECT_EQ(control("split --logger someone-else --wait 1").exit_code,
+            1);  // no such logger answers
+  auto publisher = mesh.publisher({"--rate", "1000", "--duration", "1", "--status-rate", "0"});
+  const auto report = LoggerMesh::report_of(*publisher);
+  const auto split = control("split --file second.db3 --logger logger-a");
+  ASSERT_EQ(split.exit_code, 0) << split.out << split.err;
+  EXPECT_EQ(control("split --file second.db3").exit_code, 1);  // exists
+  const auto stopped = control("stop --json");
+  ASSERT_EQ(stopped.exit_code, 0) << stopped.out << stopped.err;
+  EXPECT_EQ(nlohmann::json::parse(stopped.out)["file"], "");
+  EXPECT_EQ(control("stop").exit_code, 1);  // not recording
+  ASSERT_TRUE(
+      status.wait([](const auto& s) { return s.state == fivebar_LOGGER_IDLE && s.files == 2; },
+                  std::chrono::seconds(10)));
+  EXPECT_EQ(status.latest().samples, report["joint_state"].get<std::uint64_t>());
+
+  const LogReader first(mesh.logs() / "first.db3");
+  ASSERT_EQ(first.topics().size(), 1u);
+  EXPECT_EQ(first.topics()[0].info.name, fivebar_topic_names_JOINT_STATE);
+  EXPECT_EQ(first.topics()[0].count, report["joint_state"].get<std::uint64_t>());
+  EXPECT_EQ(LogReader(mesh.logs() / "second.db3").message_count(), 0u);
+  EXPECT_EQ(control("start --topics no_such_topic").exit_code, 1);
+  EXPECT_EQ(logd->stop(), 0);
+}
+
+TEST(Logd, RejectsBadOptions) {
+  LoggerMesh mesh(216);
+  const auto logd = [&](const std::string& args) {
+    return run_command(kBin + "/fivebar-logd " + args + mesh.domain_arg());
+  };
+  const std::string dir = mesh.logs().string();
+  EXPECT_EQ(logd("").exit_code, 2);  // --dir is required
+  const auto missing = logd("--dir " + dir + "/nope");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("not a directory"), std::string::npos) << missing.err;
+  const auto topic = logd("--dir " + dir + " --topics fivebar/nope");
+  EXPECT_EQ(topic.exit_code, 2);
+  EXPECT_NE(topic.err.find("unknown topic 'fivebar/nope'"), std::string::npos) << topic.err;
+  EXPECT_EQ(logd("--dir " + dir + " --batch-ms 0").exit_code, 2);
+  EXPECT_EQ(logd("--dir " + dir + " --split-size -1").exit_code, 2);
+  EXPECT_TRUE(mesh.files().empty());
+}
+
+}  // namespace
+}  // namespace fivebar::test

@@ -1,0 +1,207 @@
+#include "fivebar/log_decode.hpp"
+
+#include <array>
+#include <map>
+#include <ostream>
+
+#include "fivebar/dds/types.hpp"
+#include "fivebar/wire/plan.hpp"
+
+namespace fivebar::cli {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+/// The name of an enum value from a table in IDL order, the number when out of range.
+template <std::size_t N>
+Json enum_name(int value, const std::array<const char*, N>& names) {
+  if (value >= 0 && static_cast<std::size_t>(value) < N)
+    return names[static_cast<std::size_t>(value)];
+  return value;
+}
+
+constexpr std::array kExecutionStates{"idle", "executing", "holding", "fault", "estop"};
+constexpr std::array kExecutionResults{"none", "succeeded", "rejected", "aborted", "fault"};
+constexpr std::array kServiceStates{"starting", "ready", "busy", "degraded", "stopping", "fault"};
+constexpr std::array kLoggerStates{"idle", "recording", "fault"};
+
+Json pair(const double (&values)[2]) {
+  return Json::array({values[0], values[1]});
+}
+
+Json to_json(const fivebar_JointState& s) {
+  return {{"robot_id", dds::view(s.robot_id)},
+          {"sequence_number", s.sequence_number},
+          {"stamp", s.stamp},
+          {"position", pair(s.position)},
+          {"velocity", pair(s.velocity)},
+          {"effort", pair(s.effort)},
+          {"desired_position", pair(s.desired_position)},
+          {"desired_velocity", pair(s.desired_velocity)},
+          {"position_error", pair(s.position_error)},
+          {"state", enum_name(s.state, kExecutionStates)},
+          {"working_mode", wire::mode_name(s.working_mode)}};
+}
+
+Json to_json(const fivebar_ExecutionStatus& s) {
+  const fivebar_LoopTiming& t = s.timing;
+  return {{"robot_id", dds::view(s.robot_id)},
+          {"state", enum_name(s.state, kExecutionStates)},
+          {"active_client_id", dds::view(s.active_client_id)},
+          {"active_command_id", s.active_command_id},
+          {"progress", s.progress},
+          {"elapsed", s.elapsed},
+          {"duration", s.duration},
+          {"tracking_error", pair(s.tracking_error)},
+          {"max_tracking_error", pair(s.max_tracking_error)},
+          {"last_client_id", dds::view(s.last_client_id)},
+          {"last_command_id", s.last_command_id},
+          {"last_result", enum_name(s.last_result, kExecutionResults)},
+          {"message", dds::view(s.message)},
+          {"timing",
+           {{"period", t.period},
+            {"lateness_last", t.lateness_last},
+            {"lateness_mean", t.lateness_mean},
+            {"lateness_p99", t.lateness_p99},
+            {"lateness_max", t.lateness_max},
+            {"compute_max", t.compute_max},
+            {"cycles", t.cycles},
+            {"overruns", t.overruns}}}};
+}
+
+Json to_json(const fivebar_ServiceStatus& s) {
+  return {{"service_name", dds::view(s.service_name)},
+          {"instance_id", dds::view(s.instance_id)},
+          {"state", enum_name(s.state, kServiceStates)},
+          {"version", dds::view(s.version)},
+          {"git_commit", dds::view(s.git_commit)},
+          {"host", dds::view(s.host)},
+          {"pid", s.pid},
+          {"robot_id", dds::view(s.robot_id)},
+          {"load", s.load},
+          {"queue_depth", s.queue_depth},
+          {"uptime", s.uptime},
+          {"period", s.period},
+          {"heartbeat_count", s.heartbeat_count},
+          {"message", dds::view(s.message)}};
+}
+
+Json to_json(const fivebar_LoggerStatus& s) {
+  Json topics = Json::array();
+  for (const auto& topic : std::span(s.topics._buffer, s.topics._length)) {
+    topics.push_back({{"topic_name", dds::view(topic.topic_name)},
+                      {"samples", topic.samples},
+                      {"lost", topic.lost}});
+  }
+  return {{"logger_id", dds::view(s.logger_id)},
+          {"state", enum_name(s.state, kLoggerStates)},
+          {"file_name", dds::view(s.file_name)},
+          {"directory", dds::view(s.directory)},
+          {"run_start", s.run_start},
+          {"duration", s.duration},
+          {"samples", s.samples},
+          {"lost", s.lost},
+          {"bytes", s.bytes},
+          {"files", s.files},
+          {"topics", topics},
+          {"message", dds::view(s.message)}};
+}
+
+/// A plan response without its points (their number only), so that CSV rows stay one line.
+Json to_json(const fivebar_PlanResponse& s) {
+  return {{"client_id", dds::view(s.client_id)},
+          {"request_id", s.request_id},
+          {"status", wire::status_name(s.status)},
+          {"message", dds::view(s.message)},
+          {"planner_id", dds::view(s.planner_id)},
+          {"method", wire::method_name(s.method)},
+          {"start_mode", wire::mode_name(s.start_mode)},
+          {"goal_mode", wire::mode_name(s.goal_mode)},
+          {"duration", s.duration},
+          {"planning_time", s.planning_time},
+          {"environment_version", s.environment_version},
+          {"point_count", s.points._length}};
+}
+
+template <dds::Message T>
+Decoder decoder() {
+  return [](dds::SerializedView bytes) -> std::optional<DecodedSample> {
+    dds::Sample<T> sample;
+    if (!dds::deserialize(bytes, sample)) return std::nullopt;
+    return to_json(*sample);
+  };
+}
+
+const std::map<std::string, Decoder, std::less<>>& decoders() {
+  static const std::map<std::string, Decoder, std::less<>> table = [] {
+    std::map<std::string, Decoder, std::less<>> t;
+    const auto add = [&]<dds::Message T>(T*) {
+      t.emplace(dds::TypeSupport<T>::descriptor->m_typename, decoder<T>());
+    };
+    add(static_cast<fivebar_JointState*>(nullptr));
+    add(static_cast<fivebar_ExecutionStatus*>(nullptr));
+    add(static_cast<fivebar_ServiceStatus*>(nullptr));
+    add(static_cast<fivebar_LoggerStatus*>(nullptr));
+    add(static_cast<fivebar_PlanResponse*>(nullptr));
+    return t;
+  }();
+  return table;
+}
+
+void flatten(const Json& value, const std::string& name,
+             std::vector<std::pair<std::string, const Json*>>& out) {
+  if (value.is_object()) {
+    for (const auto& [key, item] : value.items())
+      flatten(item, name.empty() ? key : name + "." + key, out);
+  } else if (value.is_array()) {
+    for (std::size_t i = 0; i < value.size(); ++i)
+      flatten(value[i], name + "_" + std::to_string(i), out);
+  } else {
+    out.emplace_back(name, &value);
+  }
+}
+
+/// A CSV field: numbers as JSON prints them, text quoted when it must be.
+std::string csv_field(const Json& value) {
+  if (!value.is_string()) return value.dump();
+  const auto& text = value.get_ref<const std::string&>();
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+}  // namespace
+
+const Decoder* find_decoder(std::string_view type_name) {
+  const auto& table = decoders();
+  const auto it = table.find(type_name);
+  return it == table.end() ? nullptr : &it->second;
+}
+
+std::vector<std::string> decodable_types() {
+  std::vector<std::string> names;
+  for (const auto& [name, decoder] : decoders()) names.push_back(name);
+  return names;
+}
+
+void CsvWriter::row(const nlohmann::ordered_json& values) {
+  std::vector<std::pair<std::string, const Json*>> fields;
+  flatten(values, "", fields);
+  if (columns_.empty()) {
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      columns_.push_back(fields[i].first);
+      out_ << (i == 0 ? "" : ",") << fields[i].first;
+    }
+    out_ << "\n";
+  }
+  std::map<std::string_view, const Json*> by_name;
+  for (const auto& [name, value] : fields) by_name.emplace(name, value);
+  for (std::size_t i = 0; i < columns_.size(); ++i) {
+    const auto it = by_name.find(columns_[i]);
+    out_ << (i == 0 ? "" : ",") << (it == by_name.end() ? std::string() : csv_field(*it->second));
+  }
+  out_ << "\n";
+}
+
+}  // namespace fivebar::cli
