@@ -204,21 +204,19 @@ std::uint64_t Recording::total_lost() const {
   return lost;
 }
 
-std::filesystem::path Recording::next_path(const std::string& file_name) {
-  if (file_name.empty())
-    return options_.directory / (base_name_ + "_" + std::to_string(files_) + extension_);
-  // A chosen name; the automatic names of later splits follow it.
-  const std::filesystem::path name(file_name);
-  base_name_ = name.stem().string();
-  extension_ = name.extension().string();
-  return options_.directory / name;
-}
-
 std::unique_ptr<recorder::LogWriter> Recording::open_file(const std::string& file_name) {
   recorder::Metadata metadata = options_.metadata;
   metadata[std::string(recorder::keys::kFileIndex)] = std::to_string(files_);
   metadata[std::string(recorder::keys::kRunId)] = run_id_;
-  auto writer = std::make_unique<recorder::LogWriter>(next_path(file_name), metadata);
+  // A chosen name; the automatic names of later splits follow it.
+  const std::filesystem::path chosen(file_name);
+  const std::string base = file_name.empty() ? base_name_ : chosen.stem().string();
+  const std::string extension = file_name.empty() ? extension_ : chosen.extension().string();
+  const std::filesystem::path path =
+      options_.directory / (file_name.empty() ? base + "_" + std::to_string(files_) + extension : file_name);
+  auto writer = std::make_unique<recorder::LogWriter>(path, metadata);
+  base_name_ = base;
+  extension_ = extension;
   for (const auto& stream : streams_) {
     const auto current = dds::matched_writer_qos(stream->reader.handle());
     stream->offered_qos = {current.begin(), current.end()};

@@ -107,7 +107,6 @@ class Recording {
   void drain(Stream& stream);
   void commit();
   std::unique_ptr<recorder::LogWriter> open_file(const std::string& file_name);
-  std::filesystem::path next_path(const std::string& file_name);
   recorder::Metadata file_metadata();
   void collect_metadata();
   std::uint64_t total_lost() const;

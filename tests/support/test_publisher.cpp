@@ -1,15 +1,17 @@
 // fivebar-test-publisher: stands in for fivebar-execd in the logger tests. Publishes
 // fivebar/joint_state at a fixed rate (absolute-time pacing on CLOCK_MONOTONIC) and
 // fivebar/execution_status at a lower one, with the executor's QoS, and prints what it published
-// as one JSON line. Waits for a reader of the joint states before starting and for their
-// acknowledgements before leaving.
+// as one JSON line. Waits for a reader of the joint states (and a moment for discovery to finish)
+// before starting, and for their acknowledgements before leaving.
 #include <CLI/CLI.hpp>
 
 #include <time.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <thread>
 
 #include "fivebar/dds/topic.hpp"
 #include "fivebar/dds/types.hpp"
@@ -52,6 +54,8 @@ int main(int argc, char** argv) {
   app.add_option("--skip-every", skip_every,
                  "leave out every n-th sequence number (a simulated loss)");
   app.add_option("--readers", readers, "joint-state readers to wait for");
+  double settle = 0.5;
+  app.add_option("--settle", settle, "wait after the readers matched [s]");
   CLI11_PARSE(app, argc, argv);
 
   dds::Participant participant(static_cast<dds_domainid_t>(domain));
@@ -68,6 +72,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "fivebar-test-publisher: no reader after 20 s\n");
     return 1;
   }
+  // The writer has seen the readers; give the readers the moment it takes them to see the writer
+  // (a volatile reader does not get what was written before its side of the match).
+  std::this_thread::sleep_for(std::chrono::duration<double>(settle));
   fivebar_JointState state{};
   fivebar_ExecutionStatus status{};
   dds::assign_string(state.robot_id, robot, "--robot");

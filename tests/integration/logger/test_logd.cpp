@@ -97,6 +97,9 @@ TEST(Logd, KillNineKeepsEveryCommittedSampleAndARestartStartsANewFile) {
   const auto first_files = mesh.files();
   ASSERT_EQ(first_files.size(), 1u);
   const auto first = first_files[0];
+  EXPECT_EQ(dds::view(status.latest().file_name), first.string());
+  EXPECT_EQ(dds::view(status.latest().directory), mesh.logs().string());
+  EXPECT_EQ(status.latest().files, 1u);
 
   EXPECT_EQ(run_command("sqlite3 '" + first.string() + "' 'PRAGMA integrity_check'").out, "ok\n");
   std::uint64_t kept = 0;
