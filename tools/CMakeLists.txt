@@ -32,3 +32,8 @@ target_link_libraries(fivebar PRIVATE fivebar::wire)
 target_sources(fivebar PRIVATE fivebar/execution_client.cpp fivebar/execution_commands.cpp fivebar/loop_bench.cpp)
 target_link_libraries(fivebar PRIVATE fivebar::execution)
 target_compile_definitions(fivebar PRIVATE FIVEBAR_DEPLOY_DIR="${CMAKE_SOURCE_DIR}/deploy")
+
+# Run logs: `fivebar log ...`, `fivebar replay`, and the suite "logger".
+target_sources(fivebar PRIVATE fivebar/log_commands.cpp fivebar/log_decode.cpp fivebar/run_plot.cpp
+                               bench/bench_logger.cpp)
+target_link_libraries(fivebar PRIVATE fivebar::recorder SQLite::SQLite3)
