@@ -74,7 +74,9 @@ PlannerService::PlannerService(const dds::Participant& participant, PlannerOptio
       map_topic_(participant, fivebar_topic_names_JOINT_SPACE_MAP),
       obstacle_topic_(participant, fivebar_topic_names_OBSTACLE_SET),
       map_reader_(participant, map_topic_, dds::reader_qos(dds::Profile::durable)),
-      obstacle_reader_(participant, obstacle_topic_, dds::reader_qos(dds::Profile::durable)) {
+      obstacle_reader_(participant, obstacle_topic_, dds::reader_qos(dds::Profile::durable)),
+      joint_topic_(participant, fivebar_topic_names_JOINT_STATE_MONITOR),
+      joint_reader_(participant, joint_topic_, dds::reader_qos(dds::Profile::telemetry)) {
   for (const std::string& name : options_.robots) {
     auto robot = std::make_shared<const model::RobotModel>(model::resolve_robot(name));
     models_[robot->name] = robot;
@@ -215,13 +217,24 @@ std::optional<PlannerService::Environment> PlannerService::environment_for(const
   return std::nullopt;
 }
 
+std::optional<kinematics::Joints> PlannerService::current_position(const std::string& robot_id) const {
+  const auto latest = joint_reader_.read_loan<16>();  // the latest sample of each robot
+  for (std::size_t i = 0; i < latest.size(); ++i) {
+    if (!latest.valid(i) || latest.info(i).instance_state != DDS_IST_ALIVE) continue;
+    if (dds::view(latest[i].robot_id) == robot_id) return kinematics::Joints(latest[i].position[0], latest[i].position[1]);
+  }
+  return std::nullopt;
+}
+
 void PlannerService::answer(const fivebar_PlanRequest& request, Clock::time_point received,
                             fivebar_PlanResponse& response) const {
   std::string problem;
   const std::optional<Environment> environment = environment_for(request, problem);
   if (!environment) return set_message(response, fivebar_PLAN_INVALID_REQUEST, problem);
   response.environment_version = environment->version;
-  wire::RequestCheck check = wire::query_from_request(request, *environment->robot, options_.defaults);
+  const std::optional<kinematics::Joints> current =
+      request.start_from_current ? current_position(environment->robot->name) : std::nullopt;
+  wire::RequestCheck check = wire::query_from_request(request, *environment->robot, options_.defaults, current);
   if (!check.ok()) return set_message(response, check.status, check.message);
   trajectory::PlanQuery& query = check.query;
 

@@ -36,7 +36,8 @@ struct PlannerOptions {
 /// publishes, with its obstacle set; the content hash of the local description must match), and
 /// serves fivebar/plan_request with a worker pool and a bounded queue. Of several planners, the
 /// one named by the request's planner_id answers, or for an untargeted request the live planner
-/// with the lowest instance id (idl/README.md).
+/// with the lowest instance id (idl/README.md). A request with start_from_current starts at the
+/// robot's latest joint state on fivebar/joint_state_monitor (published by fivebar-execd).
 class PlannerService {
  public:
   PlannerService(const dds::Participant& participant, PlannerOptions options, std::string instance_id,
@@ -80,6 +81,8 @@ class PlannerService {
   void answer(const fivebar_PlanRequest& request, std::chrono::steady_clock::time_point received,
               fivebar_PlanResponse& response) const;
   std::optional<Environment> environment_for(const fivebar_PlanRequest& request, std::string& problem) const;
+  /// The robot's measured joints from its executor's latest joint state, if one is alive.
+  std::optional<kinematics::Joints> current_position(const std::string& robot_id) const;
   void watch_environment();
   void try_build(const std::string& robot_id);
 
@@ -93,6 +96,8 @@ class PlannerService {
   dds::Topic<fivebar_ObstacleSet> obstacle_topic_;
   dds::Reader<fivebar_JointSpaceMap> map_reader_;
   dds::Reader<fivebar_ObstacleSet> obstacle_reader_;
+  dds::Topic<fivebar_JointState> joint_topic_;
+  mutable dds::Reader<fivebar_JointState> joint_reader_;  ///< read by the workers (reads are thread-safe)
 
   std::atomic<bool> ready_{false};
   std::atomic<bool> stop_{false};

@@ -4,13 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <map>
-#include <numbers>
 
 #include "fivebar/cli_support.hpp"
 #include "fivebar/mesh_support.hpp"
 #include "fivebar/topics.h"
 #include "fivebar/wire/execution.hpp"
-#include "fivebar/workspace/grid.hpp"
+#include "fivebar/wire/plan.hpp"
 
 namespace fivebar::cli {
 namespace {
@@ -20,14 +19,6 @@ using Clock = std::chrono::steady_clock;
 /// Now plus `seconds`.
 Clock::time_point after(double seconds) {
   return Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
-}
-
-/// q when the planner's multi-turn range holds it, else with whole turns removed: execd adds the
-/// turns back (a trajectory starts at the robot modulo 2 pi).
-kinematics::Joints planner_start(const kinematics::Joints& q) {
-  if (workspace::GridSpec{}.in_search_range(q)) return q;
-  constexpr double kTurn = 2.0 * std::numbers::pi;
-  return q - kTurn * (q / kTurn).array().round().matrix();
 }
 
 }  // namespace
@@ -68,7 +59,7 @@ RobotPosition read_robot_position(const dds::Participant& participant, const std
   RobotPosition position;
   position.robot_id = id;
   position.q = {state.position[0], state.position[1]};
-  position.plan_start = planner_start(position.q);
+  position.plan_start = wire::start_in_search_range(position.q);
   position.state = state.state;
   return position;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <utility>
 
 #include "fivebar/dds/sample.hpp"
@@ -132,15 +133,23 @@ std::optional<fivebar_WorkingMode> parse_mode_name(std::string_view name) noexce
   return std::nullopt;
 }
 
+kinematics::Joints start_in_search_range(const kinematics::Joints& q) {
+  if (workspace::GridSpec{}.in_search_range(q)) return q;
+  constexpr double kTurn = 2.0 * std::numbers::pi;
+  return q - kTurn * (q / kTurn).array().round().matrix();
+}
+
 RequestCheck query_from_request(const fivebar_PlanRequest& request, const model::RobotModel& robot,
-                                const RequestDefaults& defaults) {
+                                const RequestDefaults& defaults, const std::optional<kinematics::Joints>& current) {
   RequestCheck check;
   trajectory::PlanQuery& query = check.query;
-  if (request.start_from_current) {
-    return invalid("start_from_current needs the executor (fivebar-execd), which does not exist yet: "
-                   "give start_position");
+  if (request.start_from_current && !current) {
+    return invalid("start_from_current: no live joint state of robot " + robot.name +
+                   " from fivebar-execd on fivebar/joint_state_monitor; give start_position");
   }
-  const kinematics::Joints start{request.start_position[0], request.start_position[1]};
+  const kinematics::Joints start = request.start_from_current
+                                       ? start_in_search_range(*current)
+                                       : kinematics::Joints{request.start_position[0], request.start_position[1]};
   if (!start.allFinite()) return invalid("start_position is not finite");
   if (!workspace::GridSpec{}.in_search_range(start)) {
     return invalid("start_position (" + number(start[0]) + ", " + number(start[1]) +

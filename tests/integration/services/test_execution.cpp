@@ -76,24 +76,37 @@ std::pair<int, nlohmann::json> cli_json(const Mesh& mesh, const std::string& com
   return {result.exit_code, document};
 }
 
+/// Takes the samples of topic `name` for up to `seconds`, each passed to `each` until it returns
+/// true; true when one did.
+template <class T, class Each>
+bool take_for(const dds::Participant& participant, const char* name, const dds::Qos& qos, double seconds,
+              Each each) {
+  dds::Topic<T> topic(participant, name);
+  dds::Reader<T> reader(participant, topic, qos);
+  dds::SampleBuffer<T> buffer(256);
+  const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+  while (Clock::now() < end) {
+    if (!reader.wait_for_data(DDS_MSECS(20))) continue;
+    while (reader.take(buffer).count > 0) {
+      for (std::size_t i = 0; i < buffer.size(); ++i) {
+        if (buffer.valid(i) && each(buffer[i])) return true;
+      }
+    }
+  }
+  return false;
+}
+
 /// Every joint state execd publishes at the loop rate, for a while.
 struct JointStates {
   std::vector<fivebar_JointState> samples;
 
   JointStates(const dds::Participant& participant, double seconds) {
-    dds::Topic<fivebar_JointState> topic(participant, fivebar_topic_names_JOINT_STATE);
-    dds::Reader<fivebar_JointState> reader(participant, topic,
-                                           dds::reader_qos(dds::Profile::state).keep_last(4096));
-    dds::SampleBuffer<fivebar_JointState> buffer(256);
-    const auto end = Clock::now() + std::chrono::duration<double>(seconds);
-    while (Clock::now() < end) {
-      if (!reader.wait_for_data(DDS_MSECS(20))) continue;
-      while (reader.take(buffer).count > 0) {
-        for (std::size_t i = 0; i < buffer.size(); ++i) {
-          if (buffer.valid(i)) samples.push_back(buffer[i]);
-        }
-      }
-    }
+    take_for<fivebar_JointState>(participant, fivebar_topic_names_JOINT_STATE,
+                                 dds::reader_qos(dds::Profile::state).keep_last(4096), seconds,
+                                 [&](const fivebar_JointState& s) {
+                                   samples.push_back(s);
+                                   return false;
+                                 });
   }
   double max_effort() const {
     double largest = 0.0;
@@ -108,19 +121,8 @@ struct JointStates {
 /// Waits (bounded) until execd's status satisfies pred.
 template <class Pred>
 bool wait_for_status(const dds::Participant& participant, Pred pred, double seconds = 10.0) {
-  dds::Topic<fivebar_ExecutionStatus> topic(participant, fivebar_topic_names_EXECUTION_STATUS);
-  dds::Reader<fivebar_ExecutionStatus> reader(participant, topic, dds::reader_qos(dds::Profile::state));
-  dds::SampleBuffer<fivebar_ExecutionStatus> buffer(16);
-  const auto end = Clock::now() + std::chrono::duration<double>(seconds);
-  while (Clock::now() < end) {
-    if (!reader.wait_for_data(DDS_MSECS(20))) continue;
-    while (reader.take(buffer).count > 0) {
-      for (std::size_t i = 0; i < buffer.size(); ++i) {
-        if (buffer.valid(i) && pred(buffer[i])) return true;
-      }
-    }
-  }
-  return false;
+  return take_for<fivebar_ExecutionStatus>(participant, fivebar_topic_names_EXECUTION_STATUS,
+                                           dds::reader_qos(dds::Profile::state), seconds, pred);
 }
 
 double degrees(const nlohmann::json& radians) { return radians.get<double>() * 180.0 / std::numbers::pi; }
@@ -332,6 +334,16 @@ TEST(Execution, ExecuteGoalPlansFromWhereTheRobotIsAndRunsIt) {
   EXPECT_EQ(plan["status"], "ok");
   EXPECT_NEAR(plan["points"][0]["q"][0].get<double>(), kHome[0] + kTwoPi, 1e-4);
   EXPECT_NEAR(plan["points"][0]["q"][1].get<double>(), kHome[1], 1e-4);
+
+  // A client of the wire contract asks the planner for the same: start_from_current.
+  PlanClient planner(mesh.participant(), plan_endpoints());
+  auto request = plan_request(Joints::Zero(), Vec2(0.050, 0.300));
+  request->start_from_current = true;
+  dds::Sample<fivebar_PlanResponse> response;
+  ASSERT_TRUE(planner.call(*request, response, {.attempt_timeout = DDS_SECS(20)}).ok());
+  ASSERT_EQ(response->status, fivebar_PLAN_OK) << dds::view(response->message);
+  EXPECT_NEAR(response->points._buffer[0].position[0], kHome[0] + kTwoPi, 1e-4);
+  EXPECT_NEAR(response->points._buffer[0].position[1], kHome[1], 1e-4);
 
   const auto [code, result] = cli_json(mesh, "execute --goal 50,300 --mm");
   ASSERT_EQ(code, 0) << result;

@@ -232,7 +232,7 @@ TEST(Services, EveryBadRequestGetsItsStatusAndThePlannerStillServes) {
       {"bad period", [&](auto& r) { r.sample_period = 1.0; }, fivebar_PLAN_INVALID_REQUEST, "sample_period 1 s is outside"},
       {"negative timeout", [&](auto& r) { r.timeout = -1.0; }, fivebar_PLAN_INVALID_REQUEST, "timeout -1 s"},
       {"timeout too long", [&](auto& r) { r.timeout = 1e6; }, fivebar_PLAN_INVALID_REQUEST, "above the planner's maximum"},
-      {"from current", [&](auto& r) { r.start_from_current = true; }, fivebar_PLAN_INVALID_REQUEST, "needs the executor"},
+      {"from current, no executor", [&](auto& r) { r.start_from_current = true; }, fivebar_PLAN_INVALID_REQUEST, "no live joint state of robot dextar"},
   };
   PlanClient client(mesh.participant(), plan_endpoints());
   // Clear of those obstacles: start, goal and the motion between them.

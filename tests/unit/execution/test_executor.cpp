@@ -55,6 +55,13 @@ struct Rig {
   Ack command(CommandKind kind, std::uint64_t id) {
     return executor->apply({kind, CommandKey::make("test", id)}, nullptr);
   }
+  /// Reset is accepted and the next cycle is Idle, drives off.
+  void expect_reset_to_idle(std::uint64_t id) {
+    EXPECT_TRUE(command(CommandKind::Reset, id).accepted);
+    cycle();
+    EXPECT_EQ(report.step.state, SupervisorState::Idle);
+    EXPECT_FALSE(executor->plant().enabled());
+  }
 };
 
 TEST(Executor, StartsAtHomeIdleWithTheDrivesOff) {
@@ -134,10 +141,7 @@ TEST(Executor, StopBringsItToRestAndTheEndSaysWhoStoppedIt) {
   EXPECT_EQ(stop.verdict.cause, Cause::NotExecuting);
   EXPECT_NE(stop.verdict.message().find("HOLDING"), std::string::npos);
   EXPECT_TRUE(rig.command(CommandKind::Hold, 4).accepted);
-  EXPECT_TRUE(rig.command(CommandKind::Reset, 5).accepted);
-  rig.cycle();
-  EXPECT_EQ(rig.report.step.state, SupervisorState::Idle);
-  EXPECT_FALSE(rig.executor->plant().enabled());
+  rig.expect_reset_to_idle(5);
   EXPECT_TRUE(rig.command(CommandKind::Reset, 6).accepted);  // idempotent
 }
 
@@ -162,9 +166,7 @@ TEST(Executor, HoldFromIdleKeepsThePositionWithTheDrivesOn) {
   EXPECT_EQ(rig.report.step.state, SupervisorState::Holding);
   EXPECT_TRUE(rig.executor->plant().enabled());
   EXPECT_LT((rig.report.step.q - kHome).cwiseAbs().maxCoeff(), 1e-4);
-  EXPECT_TRUE(rig.command(CommandKind::Reset, 2).accepted);
-  rig.cycle();
-  EXPECT_EQ(rig.report.step.state, SupervisorState::Idle);
+  rig.expect_reset_to_idle(2);
 }
 
 TEST(Executor, EstopCutsTheDrivesAtOnceAndNeedsAReset) {
@@ -192,9 +194,7 @@ TEST(Executor, EstopCutsTheDrivesAtOnceAndNeedsAReset) {
     EXPECT_EQ(refused.verdict.cause, Cause::NeedsReset);
     EXPECT_EQ(refused.verdict.message(), "the executor is in ESTOP: send reset first");
   }
-  EXPECT_TRUE(rig.command(CommandKind::Reset, 4).accepted);
-  rig.cycle();
-  EXPECT_EQ(rig.report.step.state, SupervisorState::Idle);
+  rig.expect_reset_to_idle(4);
 }
 
 TEST(Executor, WeakDrivesFaultWithTheDrivesOffUntilReset) {
@@ -211,9 +211,7 @@ TEST(Executor, WeakDrivesFaultWithTheDrivesOffUntilReset) {
   EXPECT_FALSE(rig.executor->plant().enabled());
   EXPECT_EQ(rig.report.step.torque, Vec2::Zero());
   EXPECT_FALSE(rig.command(CommandKind::Hold, 2).accepted);
-  EXPECT_TRUE(rig.command(CommandKind::Reset, 3).accepted);
-  rig.cycle();
-  EXPECT_EQ(rig.report.step.state, SupervisorState::Idle);
+  rig.expect_reset_to_idle(3);
 }
 
 TEST(Executor, AStarvedWatchdogBringsTheExecutionToRest) {

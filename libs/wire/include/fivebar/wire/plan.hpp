@@ -43,9 +43,16 @@ struct RequestCheck {
 
 /// Checks every field of a request that does not need the map (NaN/inf, enums, start range,
 /// limits negative or above the robot's hard limits, path length, period, timeout) and converts it.
-/// The robot, environment version and planner id are the service's to check.
+/// The robot, environment version and planner id are the service's to check. With
+/// start_from_current, the start is `current` (the robot's measured joints, whole turns removed
+/// when outside the multi-turn range); none known is an invalid request.
 RequestCheck query_from_request(const fivebar_PlanRequest& request, const model::RobotModel& robot,
-                                const RequestDefaults& defaults = {});
+                                const RequestDefaults& defaults = {},
+                                const std::optional<kinematics::Joints>& current = std::nullopt);
+
+/// q when the planners' multi-turn range [-3 pi, 3 pi) holds it, else q with whole turns removed
+/// (an executor adds them back: a trajectory starts at the robot modulo 2 pi) [rad].
+kinematics::Joints start_in_search_range(const kinematics::Joints& q);
 
 /// Status, message, method, modes, duration, planning time and points of an outcome into a
 /// response (the key, planner_id and environment_version are the service's).
