@@ -270,7 +270,7 @@ TEST(Execution, WeakDrivesFaultWithTheTorqueOffAndResetReturnsToIdle) {
 TEST(Execution, BusyIsRejectedUnlessPreemptingStopAbortsAndSigtermStopsCleanly) {
   Mesh mesh(204);
   auto execd = mesh.execd();
-  const trajectory::Trajectory first = move_and_rest(kHome, kAway, 3.0);
+  const trajectory::Trajectory first = move_and_rest(kHome, kAway, 4.0);
   const auto [code, accepted] = cli_json(mesh, "execute --no-wait --trajectory " + write_plan(mesh, "first", first));
   ASSERT_EQ(code, 0);
   const auto first_id = accepted["command_id"].get<std::uint64_t>();

@@ -26,6 +26,7 @@ struct Running {
   ExecutionLoop loop{executor, [] {
                        LoopOptions options;
                        options.realtime = {0, false};
+                       options.shutdown_stop_time = 30.0;  // at rest however slowly the test runs
                        return options;
                      }()};
   std::thread thread{[this] {

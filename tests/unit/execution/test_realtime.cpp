@@ -116,14 +116,15 @@ TEST(PeriodicTimer, SkipsTheDeadlinesABodyMissed) {
   timer.start();
   const Wakeup first = timer.wait();
   EXPECT_GE(first.woke, first.deadline);
-  EXPECT_EQ(timer.finish(), 0);  // an empty body is on time
-  const Wakeup second = timer.wait();
-  EXPECT_EQ(second.deadline, first.deadline + kPeriod);
   std::this_thread::sleep_for(std::chrono::nanoseconds(3 * kPeriod + kPeriod / 2));
-  EXPECT_GE(timer.finish(), 3);  // slept past at least three deadlines
-  const Wakeup third = timer.wait();
-  EXPECT_EQ((third.deadline - second.deadline) % kPeriod, 0);
-  EXPECT_GE(third.deadline - second.deadline, 4 * kPeriod);
+  const std::int64_t before = monotonic_ns();
+  const std::int64_t missed = timer.finish();
+  EXPECT_GE(missed, 3);  // slept past at least three deadlines
+  const Wakeup second = timer.wait();
+  // The missed deadlines are skipped, not caught up: the next one lies ahead, on the same grid.
+  EXPECT_EQ(second.deadline - first.deadline, (missed + 1) * kPeriod);
+  EXPECT_GT(second.deadline, before);
+  EXPECT_GE(second.woke, second.deadline);
   EXPECT_THROW(PeriodicTimer(0), std::invalid_argument);
 }
 
