@@ -39,6 +39,13 @@ fivebar_add_test(test_trajectory
   SOURCES unit/trajectory/test_straight_line.cpp unit/trajectory/test_validator.cpp
           unit/trajectory/test_trajectory_planner.cpp unit/trajectory/test_trajectory.cpp
   LIBS fivebar::trajectory)
+target_include_directories(test_trajectory PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+
+# Every thesis method on moves 1-5 and on seeded random moves of both robots (issue 4).
+fivebar_add_test(test_thesis_methods
+  SOURCES unit/trajectory/test_thesis_methods.cpp
+  LIBS fivebar::trajectory)
+target_include_directories(test_thesis_methods PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 fivebar_add_test(test_service
   SOURCES unit/service/test_service_runtime.cpp
@@ -133,3 +140,5 @@ fivebar_add_test(test_execution_service
   SOURCES integration/services/test_execution.cpp unit/control/control_support.cpp
   LIBS fivebar::wire fivebar::dds fivebar::control fivebar::sim nlohmann_json::nlohmann_json)
 fivebar_runs_services(test_execution_service fivebar-envd fivebar-plannerd fivebar-execd)
+# A Fast DDS client of the mesh (built when Fast DDS is found).
+add_subdirectory(interop)
