@@ -4,7 +4,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/tools/setup.sh"
-FIVEBAR_TARGETS="fivebar fivebar-envd fivebar-plannerd fivebar-execd" "$root/tools/build.sh"
+FIVEBAR_TARGETS="fivebar fivebar-envd fivebar-plannerd fivebar-execd fivebar-logd" "$root/tools/build.sh"
 fivebar="${FIVEBAR_BUILD_DIR:-$root/build}/bin/fivebar"
 "$fivebar" --version
 
@@ -44,39 +44,111 @@ echo "== Thesis moves 1-4 planned with our methods, beside the thesis's figures"
 "$fivebar" bench thesis --out "$out/thesis"
 
 echo
-echo "== The mesh on loopback: fivebar-envd and fivebar-plannerd, thesis moves 1-3 planned through DDS"
+echo "== The mesh on loopback: envd, plannerd, execd (a simulated DexTAR) and logd recording the run"
 export CYCLONEDDS_URI="file://$root/deploy/cyclonedds/loopback.xml"
 domain=${FIVEBAR_DEMO_DOMAIN:-42}
 bin="${FIVEBAR_BUILD_DIR:-$root/build}/bin"
+report="$out/report"
+rm -rf "$report" "$out/runs"
+mkdir -p "$report" "$out/runs"
 pids=()
-stop_services() { for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; wait "$pid" 2>/dev/null || true; done; }
+stop_services() { for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; wait "$pid" 2>/dev/null || true; done; pids=(); }
 trap stop_services EXIT
+"$bin/fivebar-logd" --domain "$domain" --dir "$out/runs" 2>"$out/logd.log" &
+pids+=($!)
 "$bin/fivebar-envd" --domain "$domain" --robot dextar --cache-dir "$out/cache" 2>"$out/envd.log" &
 pids+=($!)
 "$bin/fivebar-plannerd" --domain "$domain" --robot dextar 2>"$out/plannerd.log" &
 pids+=($!)
-# Joint starts: the IK of each move's start point in a mode that is free there.
-for move in "1 -20,40 280,-70" "2 -150,225 150,225" "3 -308,-55 308,-55"; do
-  read -r number from to <<<"$move"
-  start=$("$fivebar" ik ${from/,/ } --mm --json | python3 -c '
-import json, sys
-solutions = [s for s in json.load(sys.stdin)["solutions"] if s["valid"] and s["state"] == "free"]
-print("%.12g,%.12g" % tuple(solutions[0]["q"]))')
-  echo "move $number: from $from mm (joints $start rad) to $to mm"
-  "$fivebar" plan --domain "$domain" --wait 20 --start="$start" --goal "$to" --mm
-done
-echo "executed on the simulated DexTAR (fivebar-execd): from where the robot is to (50, 300) mm"
-"$bin/fivebar-execd" --domain "$domain" --robot dextar 2>"$out/execd.log" &
+# A plant unlike the controller's model, as a real robot is: 10 % heavier links, friction the
+# controller underestimates, 2^17-count encoders with noise.
+"$bin/fivebar-execd" --domain "$domain" --robot dextar --mass-scale 1.1 --inertia-scale 1.1 \
+  --viscous-friction 0.05 --coulomb-friction 0.3 --viscous-compensation 0.04 --encoder-counts 131072 \
+  --encoder-noise 0.5 --seed 7 2>"$out/execd.log" &
 pids+=($!)
-"$fivebar" execute --domain "$domain" --wait 20 --goal 50,300 --mm
+mesh=(--domain "$domain" --wait 20)
+# Each move: the robot is brought to the move's start (in the mode given), then the move is planned
+# by plannerd from where the robot is and executed; the JSON of both go into the report.
+run_move() {
+  local name=$1 start=$2 start_mode=$3; shift 3
+  "$fivebar" execute "${mesh[@]}" --goal "$start" --mm --goal-mode "$start_mode" --json >"$report/$name.position.json"
+  "$fivebar" plan "${mesh[@]}" --from-current --mm "$@" --json >"$report/$name.plan.json"
+  "$fivebar" execute "${mesh[@]}" --trajectory "$report/$name.plan.json" --json >"$report/$name.execute.json"
+  python3 - "$report/$name" "$name" <<'PY'
+import json, sys
+plan, run = (json.load(open(sys.argv[1] + suffix)) for suffix in (".plan.json", ".execute.json"))
+print("%s: %s %.3f s (%s to %s), executed: %s, max tracking error %.3f / %.3f deg" % (
+    sys.argv[2], plan["method"], plan["duration"], plan["start_mode"], plan["goal_mode"], run["result"],
+    *(e * 57.29577951308232 for e in run["max_tracking_error"])))
+PY
+}
+run_move move1 -20,40 any --goal 280,-70
+run_move move2 -150,225 -- --goal 150,225
+run_move move3 -308,-55 -- --goal 308,-55
+run_move circle -155,-70 -+ --circle -230,-70,75
 "$fivebar" monitor --domain "$domain" --once
 "$fivebar" status --domain "$domain"
 stop_services
 trap - EXIT
 
 echo
-echo "== The 150 mm circle of thesis 7.2.6 followed in -+ (offline planner, same code as plannerd)"
-"$fivebar" plan --offline --from -155,-70 --circle -230,-70,75 --mm --start-mode -+
+echo "== The run log: what logd recorded, the run's plots, and a replay into the 'replay' partition"
+run_log=$(ls -t "$out"/runs/*.db3 | head -n 1)
+"$fivebar" log info "$run_log"
+"$fivebar" log info "$run_log" --json >"$report/run_log.json"
+"$fivebar" log plot "$run_log" --png "$report/run.png" --deg
+"$fivebar" replay "$run_log" --domain "$domain" --rate max --json | tee "$report/replay.json"
+
+python3 - "$report" "$run_log" "$out" <<'PY'
+import json, os, sys
+report, run_log, out = sys.argv[1:]
+deg = 57.29577951308232
+rows = []
+for name, what in (("move1", "thesis move 1: (-20, 40) to (280, -70) mm"),
+                   ("move2", "thesis move 2: (-150, 225) to (150, 225) mm"),
+                   ("move3", "thesis move 3: (-308, -55) to (308, -55) mm"),
+                   ("circle", "150 mm circle at (-230, -70) mm")):
+    plan = json.load(open(os.path.join(report, name + ".plan.json")))
+    run = json.load(open(os.path.join(report, name + ".execute.json")))
+    errors = " / ".join("%.3f" % (e * deg) for e in run["max_tracking_error"])
+    rows.append("| %s | %s | %.3f | %s to %s | %.4f | %s | %.3f | %s |" % (
+        what, plan["method"], plan["duration"], plan["start_mode"], plan["goal_mode"],
+        plan["planning_time"], run["result"], run["duration"], errors))
+log = json.load(open(os.path.join(report, "run_log.json")))
+replay = json.load(open(os.path.join(report, "replay.json")))
+topics = "\n".join("| %s | %s | %d |" % (t["name"], t["type"], t["count"]) for t in log["topics"])
+text = f"""# fivebar-mesh demo run
+
+Four services on loopback (domain {os.environ.get("FIVEBAR_DEMO_DOMAIN", "42")}): fivebar-envd, fivebar-plannerd, fivebar-execd
+(simulated DexTAR with 10 % mass and inertia mismatch, friction and 2^17-count encoders; computed-torque
+control at 1 kHz) and fivebar-logd. Each move was planned by plannerd from where the robot was, then executed.
+
+| move | method | planned duration (s) | modes | planning time (s) | result | executed (s) | max tracking error q1 / q3 (deg) |
+| --- | --- | --- | --- | --- | --- | --- | --- |
+{chr(10).join(rows)}
+
+Thesis reference (DESIGN.md §4): tracking error of the real robot 0.7 deg at most.
+
+## Run log
+
+`{os.path.relpath(run_log, out)}`: {log["duration"]:.1f} s, {log["lost"]} lost samples.
+
+| topic | type | messages |
+| --- | --- | --- |
+{topics}
+
+Replayed at maximum speed into the `replay` partition: {json.dumps(replay)}
+
+![run](run.png)
+
+## Pictures
+
+- The run, per motor: position, velocity, torque and tracking error (`run.png`, above).
+- Thesis moves 1-4 planned by every method: `../thesis/thesis.md` and `../thesis/move1.png` ... `move4.png`.
+- Workspaces: `../workspace_dextar.png`, `../workspace_rp5ah.png`, `../workspace_dextar_move4.png`.
+"""
+open(os.path.join(report, "report.md"), "w").write(text)
+PY
 
 echo
-echo "main job done: outputs in $out"
+echo "main job done: outputs in $out, the run's report in $report/report.md"

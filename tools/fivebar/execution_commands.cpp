@@ -104,11 +104,12 @@ void bring_to_rest(const dds::Participant& participant, ExecutionClient& client,
 }
 
 void run_execute(const ExecuteOptions& options) {
-  const bool planned = !options.request.goal.empty();
+  const bool planned = !options.request.goal.empty() || !options.request.circle.empty();
   if (planned == !options.trajectory_file.empty()) {
-    throw UsageError("give what to execute: --goal X,Y (planned from where the robot is) or --trajectory FILE.json");
+    throw UsageError("give what to execute: --goal X,Y or --circle CX,CY,R (planned from where the robot is), "
+                     "or --trajectory FILE.json");
   }
-  options.request.validate();
+  if (planned) options.request.validate();
   std::vector<trajectory::TrajectoryPoint> points;
   if (!planned) points = load_trajectory(options.trajectory_file);
 

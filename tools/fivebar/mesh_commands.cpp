@@ -54,7 +54,6 @@ struct PlanOptions {
   std::string from;
   std::string start_mode = "any";
   std::string obstacles;
-  std::string circle;
   std::uint64_t seed = 1;
 };
 
@@ -79,29 +78,9 @@ void run_plan_offline(const PlanOptions& options) {
     const auto start = parse_pair(options.start, "--start");
     query.start_joints = kinematics::Joints(units.angle_in(start[0]), units.angle_in(start[1]));
   }
-  if (!options.circle.empty()) {
-    std::vector<double> circle;
-    std::stringstream text(options.circle);
-    for (std::string part; std::getline(text, part, ',');) {
-      try {
-        circle.push_back(std::stod(part));
-      } catch (const std::exception&) {
-        throw UsageError("--circle takes CX,CY,R, not '" + options.circle + "'");
-      }
-    }
-    if (circle.size() != 3) throw UsageError("--circle takes CX,CY,R");
-    const kinematics::Vec2 centre(units.length_in(circle[0]), units.length_in(circle[1]));
-    try {
-      query.cartesian_path = trajectory::circle_points(centre, units.length_in(circle[2]), 48);
-    } catch (const std::invalid_argument& error) {
-      throw UsageError(std::string("--circle: ") + error.what());
-    }
-    // The circle starts where the robot starts: its first point is the start point.
-    if (!query.start_tool) throw UsageError("--circle starts at --from (its first point)");
-    query.cartesian_path.front() = *query.start_tool;
-    query.cartesian_path.back() = *query.start_tool;
+  if (!options.request.circle.empty()) {
+    query.cartesian_path = options.request.circle_path(units);
   } else {
-    if (options.request.goal.empty()) throw UsageError("give the goal: --to X,Y (or --goal X,Y)");
     const auto goal = parse_pair(options.request.goal, "--to");
     query.goal = kinematics::Vec2(units.length_in(goal[0]), units.length_in(goal[1]));
   }
@@ -123,7 +102,6 @@ void run_plan(const PlanOptions& options) {
   if (options.from_current == !options.start.empty()) {
     throw UsageError("give the start: --start Q1,Q3 or --from-current");
   }
-  if (options.request.goal.empty()) throw UsageError("give the goal: --goal X,Y");
   const dds::Participant participant(domain_config(options.mesh));
   std::string robot = options.common.robot;
   kinematics::Joints start;
@@ -320,7 +298,6 @@ void register_mesh_commands(CLI::App& app) {
   plan_command->add_option("--from", plan->from, "offline: start point X,Y (m, or mm with --mm)");
   plan_command->add_option("--start-mode", plan->start_mode, "offline, with --from: --, -+, +-, ++ or any");
   plan_command->add_option("--obstacles", plan->obstacles, "offline: obstacle YAML file");
-  plan_command->add_option("--circle", plan->circle, "offline: follow the circle CX,CY,R from --from");
   plan_command->add_option("--seed", plan->seed, "offline: seed of the stochastic methods");
   plan_command->add_option("--start", plan->start, "start joints Q1,Q3 (rad, or deg with --deg)");
   plan_command->add_flag("--from-current", plan->from_current,

@@ -1,10 +1,13 @@
 #include "fivebar/plan_client.hpp"
 
 #include <cmath>
+#include <sstream>
+#include <stdexcept>
 
 #include "fivebar/dds/request_reply.hpp"
 #include "fivebar/mesh_support.hpp"
 #include "fivebar/topics.h"
+#include "fivebar/trajectory/cartesian_path.hpp"
 #include "fivebar/wire/plan.hpp"
 
 namespace fivebar::cli {
@@ -18,10 +21,33 @@ void PlanRequestOptions::validate() const {
     throw UsageError("--goal-mode must be --, -+, +-, ++ or any, not '" + goal_mode + "'");
   }
   if (!std::isfinite(timeout) || timeout < 0.0) throw UsageError("--timeout must be >= 0 s");
+  if (goal.empty() == circle.empty()) throw UsageError("give the goal: --goal X,Y, or a path: --circle CX,CY,R");
+}
+
+std::vector<kinematics::Vec2> PlanRequestOptions::circle_path(const Units& units) const {
+  std::vector<double> numbers;
+  std::stringstream text(circle);
+  for (std::string part; std::getline(text, part, ',');) {
+    try {
+      numbers.push_back(std::stod(part));
+    } catch (const std::exception&) {
+      throw UsageError("--circle takes CX,CY,R, not '" + circle + "'");
+    }
+  }
+  if (numbers.size() != 3) throw UsageError("--circle takes CX,CY,R, not '" + circle + "'");
+  const kinematics::Vec2 centre(units.length_in(numbers[0]), units.length_in(numbers[1]));
+  try {
+    return trajectory::circle_points(centre, units.length_in(numbers[2]), 48);
+  } catch (const std::invalid_argument& error) {
+    throw UsageError(std::string("--circle: ") + error.what());
+  }
 }
 
 void add_plan_request_options(CLI::App& command, PlanRequestOptions& options) {
   command.add_option("--goal,--to", options.goal, "goal point X,Y (m, or mm with --mm)");
+  command.add_option("--circle", options.circle,
+                     "instead of a goal, follow the circle CX,CY,R in one working mode, counter-clockwise "
+                     "from (CX+R, CY) and back there (a start elsewhere goes there first)");
   command.add_option("--method", options.method,
                      "auto, time-optimal, splines, splines-fixed, nlp, straight or straight-smooth")
       ->capture_default_str();
@@ -47,8 +73,6 @@ PlanReply request_plan(const dds::Participant& participant, const PlanRequestOpt
                        const Units& units, const std::string& robot_id, const kinematics::Joints& start,
                        double wait) {
   options.validate();
-  if (options.goal.empty()) throw UsageError("give the goal: --goal X,Y");
-  const auto goal = parse_pair(options.goal, "--goal");
   dds::Client<fivebar_PlanRequest, fivebar_PlanResponse> client(
       participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
   dds::Sample<fivebar_PlanRequest> request;
@@ -60,7 +84,15 @@ PlanReply request_plan(const dds::Participant& participant, const PlanRequestOpt
   }
   request->start_position[0] = start[0];
   request->start_position[1] = start[1];
-  request->goal = {units.length_in(goal[0]), units.length_in(goal[1])};
+  if (options.circle.empty()) {
+    const auto goal = parse_pair(options.goal, "--goal");
+    request->goal = {units.length_in(goal[0]), units.length_in(goal[1])};
+  } else {
+    const std::vector<kinematics::Vec2> path = options.circle_path(units);
+    dds::resize(request->cartesian_path, static_cast<std::uint32_t>(path.size()));
+    for (std::size_t i = 0; i < path.size(); ++i) request->cartesian_path._buffer[i] = {path[i].x(), path[i].y()};
+    request->goal = request->cartesian_path._buffer[path.size() - 1];
+  }
   request->goal_mode = *wire::parse_mode_name(options.goal_mode);
   request->method = *wire::parse_method_name(options.method);
   request->timeout = options.timeout;

@@ -16,18 +16,23 @@ namespace fivebar::cli {
 
 /// What a plan request asks besides its start.
 struct PlanRequestOptions {
-  std::string goal;  ///< "X,Y" in the CLI's length unit
+  std::string goal;    ///< "X,Y" in the CLI's length unit
+  std::string circle;  ///< "CX,CY,R" in the CLI's length unit: follow this circle instead of going to goal
   std::string method = "auto";
   std::string goal_mode = "any";
   double timeout = 0.0;  ///< [s], 0: the planner's default
   std::string planner_id;
   std::uint64_t environment_version = 0;
 
-  /// Throws UsageError for an unknown method or mode, or a bad timeout.
+  /// Throws UsageError for an unknown method or mode, a bad timeout, or both or neither of goal
+  /// and circle.
   void validate() const;
+  /// The circle as a Cartesian path [m]: 48 segments counter-clockwise from (CX + R, CY), back
+  /// there. Throws UsageError when it is not three numbers with R > 0.
+  std::vector<kinematics::Vec2> circle_path(const Units& units) const;
 };
 
-/// Adds --goal (--to), --method, --goal-mode, --timeout, --planner, --environment-version.
+/// Adds --goal (--to), --circle, --method, --goal-mode, --timeout, --planner, --environment-version.
 void add_plan_request_options(CLI::App& command, PlanRequestOptions& options);
 
 /// A planner's answer.

@@ -348,6 +348,24 @@ TEST(Execution, ExecuteGoalPlansFromWhereTheRobotIsAndRunsIt) {
   ASSERT_TRUE(reached.has_value());
   EXPECT_LT((*reached - Vec2(0.050, 0.300)).norm(), 1e-4);
 
+  // The thesis's 150 mm circle (7.2.6), planned by plannerd from where the robot is and run.
+  const auto [to_circle_code, to_circle] = cli_json(mesh, "execute --goal -155,-70 --mm --goal-mode -+");
+  ASSERT_EQ(to_circle_code, 0) << to_circle;
+  const auto [circle_code, circle] = cli_json(mesh, "execute --circle -230,-70,75 --mm");
+  ASSERT_EQ(circle_code, 0) << circle;
+  EXPECT_EQ(circle["result"], "succeeded");
+  EXPECT_GT(circle["duration"].get<double>(), 0.2);
+  const auto [circle_plan_code, circle_plan] = cli_json(mesh, "plan --from-current --circle -230,-70,75 --mm");
+  ASSERT_EQ(circle_plan_code, 0) << circle_plan;
+  EXPECT_EQ(circle_plan["method"], "cartesian");
+  EXPECT_EQ(circle_plan["start_mode"], "-+");
+  for (const char* bad : {"execute --circle 1,2 --mm", "execute --circle -230,-70,75 --goal 0,300 --mm",
+                          "plan --from-current --circle -230,-70,-5 --mm"}) {
+    const CommandResult refused = run_command(mesh.cli(bad), 60);
+    EXPECT_EQ(refused.exit_code, 2) << bad << ": " << refused.out;
+    EXPECT_NE(refused.err.find("--circle"), std::string::npos) << bad << ": " << refused.err;
+  }
+
   // A goal the planner refuses: nothing runs, the answer says why.
   const auto [far_code, far] = cli_json(mesh, "execute --goal 0,500 --mm");
   EXPECT_EQ(far_code, 1);
