@@ -11,12 +11,14 @@
 
 #include <fcntl.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <numeric>
 #include <regex>
 #include <stdexcept>
 #include <string>
@@ -95,63 +97,110 @@ struct Mesh {
 };
 
 using PlanClient = dds::Client<fivebar_PlanRequest, fivebar_PlanResponse>;
+using Clock = std::chrono::steady_clock;
 
-/// Thesis move 2 (-150, 225) -> (150, 225) mm from `--`, straight line: about 220 points.
-void move2(fivebar_PlanRequest& request) {
+/// Thesis move 2 (-150, 225) -> (150, 225) mm from `--`, straight line, sampled every `period`:
+/// 222 points (16 KB) at 1 ms, 1003 points (72 KB) at 0.22 ms.
+void move2(fivebar_PlanRequest& request, double period) {
   request.start_position[0] = 2.6851336860202;
   request.start_position[1] = 3.131564468392616;
   request.goal = {0.150, 0.225};
   request.method = fivebar_METHOD_STRAIGHT_LINE;
   request.goal_mode = fivebar_WM_ANY;
+  request.sample_period = period;
 }
 
-/// One plan, a new request id each time; false (and the benchmark skipped) when it is not ok.
-bool plan_once(benchmark::State& state, PlanClient& client, dds::Sample<fivebar_PlanResponse>& response) {
-  dds::Sample<fivebar_PlanRequest> request;
-  move2(*request);
+/// One call, a new request id each time; false (and the benchmark skipped) unless the reply has `expected` status.
+bool call_once(benchmark::State& state, PlanClient& client, dds::Sample<fivebar_PlanRequest>& request,
+               dds::Sample<fivebar_PlanResponse>& response, fivebar_PlanStatus expected = fivebar_PLAN_OK) {
+  request->request_id = 0;
   const dds::CallResult result = client.call(*request, response, {.attempt_timeout = DDS_SECS(10)});
-  if (!result.ok() || response->status != fivebar_PLAN_OK) {
+  if (!result.ok() || response->status != expected) {
     state.SkipWithError(result.ok() ? dds::view(response->message).data() : result.message.c_str());
     return false;
   }
   return true;
 }
 
-void round_trip(benchmark::State& state) {
-  Mesh mesh;
-  PlanClient client(mesh.participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
+double median(std::vector<double> values) {
+  if (values.empty()) return NAN;
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+/// Round trip of a request through the mesh, and its overhead: round trip minus the planner's
+/// planning_time, per call, as medians (the machine is shared: means carry its hiccups).
+void time_calls(benchmark::State& state, PlanClient& client, dds::Sample<fivebar_PlanRequest>& request,
+                fivebar_PlanStatus expected) {
   dds::Sample<fivebar_PlanResponse> response;
-  if (!plan_once(state, client, response)) return;  // warm up: first match, first plan
-  double planning = 0.0;
+  if (!call_once(state, client, request, response, expected)) return;  // warm up: first match, first plan
+  std::vector<double> trips;
+  std::vector<double> overheads;
+  std::vector<double> planning;
   for (auto _ : state) {
-    if (!plan_once(state, client, response)) return;
-    planning += response->planning_time;
+    const auto sent = Clock::now();
+    if (!call_once(state, client, request, response, expected)) return;
+    const double trip = std::chrono::duration<double>(Clock::now() - sent).count();
+    trips.push_back(trip);
+    planning.push_back(response->planning_time);
+    overheads.push_back(trip - response->planning_time);
   }
-  state.counters["planning_time_us"] = 1e6 * planning / static_cast<double>(state.iterations());
+  state.counters["round_trip_median_us"] = 1e6 * median(trips);
+  state.counters["planning_median_us"] = 1e6 * median(planning);
+  state.counters["overhead_median_us"] = 1e6 * median(overheads);
+  state.counters["overhead_mean_us"] =
+      1e6 * std::accumulate(overheads.begin(), overheads.end(), 0.0) / static_cast<double>(overheads.size());
+  state.counters["points"] = response->points._length;
   state.counters["payload_bytes"] = 72.0 * response->points._length;
 }
-BENCHMARK(round_trip)->Name("mesh/plan_round_trip")->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+
+/// A plan of move 2; the argument is the sample period [us].
+void plan_round_trip(benchmark::State& state) {
+  Mesh mesh;
+  PlanClient client(mesh.participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
+  dds::Sample<fivebar_PlanRequest> request;
+  move2(*request, static_cast<double>(state.range(0)) * 1e-6);
+  time_calls(state, client, request, fivebar_PLAN_OK);
+}
+BENCHMARK(plan_round_trip)->Name("mesh/plan_round_trip")->ArgName("period_us")->Arg(1000)->Arg(220)
+    ->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+
+/// A request the planner rejects before planning (sample period out of range): the request path
+/// alone, back to back, with a reply of about 200 bytes.
+void rejected_round_trip(benchmark::State& state) {
+  Mesh mesh;
+  PlanClient client(mesh.participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
+  dds::Sample<fivebar_PlanRequest> request;
+  move2(*request, 1.0);
+  time_calls(state, client, request, fivebar_PLAN_INVALID_REQUEST);
+}
+BENCHMARK(rejected_round_trip)->Name("mesh/rejected_round_trip")->UseRealTime()->Unit(benchmark::kMicrosecond)
+    ->MinTime(1.0);
 
 void throughput(benchmark::State& state) {
   const auto clients = static_cast<int>(state.range(0));
   constexpr int kPerClient = 10;
   Mesh mesh;
   std::vector<std::unique_ptr<PlanClient>> pool;
+  dds::Sample<fivebar_PlanRequest> warm_up_request;
+  move2(*warm_up_request, 1e-3);
   dds::Sample<fivebar_PlanResponse> warm_up;
   for (int c = 0; c < clients; ++c) {
     pool.push_back(std::make_unique<PlanClient>(
         mesh.participant, dds::Endpoints{fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}}));
-    if (!plan_once(state, *pool.back(), warm_up)) return;  // matched and served once before timing
+    if (!call_once(state, *pool.back(), warm_up_request, warm_up)) return;  // matched and served once before timing
   }
   for (auto _ : state) {
     std::vector<std::thread> threads;
     std::atomic<int> failures{0};
     for (int c = 0; c < clients; ++c) {
       threads.emplace_back([&, c] {
+        dds::Sample<fivebar_PlanRequest> request;
+        move2(*request, 1e-3);
         dds::Sample<fivebar_PlanResponse> response;
         for (int k = 0; k < kPerClient; ++k) {
-          dds::Sample<fivebar_PlanRequest> request;
-          move2(*request);
+          request->request_id = 0;
           if (!pool[c]->call(*request, response, {.attempt_timeout = DDS_SECS(10)}).ok() ||
               response->status != fivebar_PLAN_OK) {
             ++failures;
@@ -167,37 +216,41 @@ void throughput(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * clients * kPerClient);
 }
-BENCHMARK(throughput)->Name("mesh/throughput")->Arg(1)->Arg(2)->Arg(4)->Arg(8)->UseRealTime()
+BENCHMARK(throughput)->Name("mesh/throughput")->ArgName("clients")->Arg(1)->Arg(2)->Arg(4)->Arg(8)->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
-/// ddsperf ping/pong for a payload of the plan response's size; the median round trip it prints
-/// is reported as the iteration time (manual time).
+/// ddsperf ping/pong (listener mode, its default) for a payload of the plan response's size
+/// (arguments: bytes, and pings per second, 0 for back to back); the median of its per-second
+/// median round trips is the iteration time (manual time). Paced at the rate of the plan round
+/// trips, its processes sleep between pings as the mesh's do while the planner computes.
 void ddsperf_ping(benchmark::State& state) {
   const std::string size = std::to_string(state.range(0));
+  const std::string rate = state.range(1) > 0 ? std::to_string(state.range(1)) + "Hz " : "";
   for (auto _ : state) {
-    Child pong({"ddsperf", "-D", "4", "-i", kDomainArg, "pong"});
-    const std::string command = "ddsperf -D 3 -i " + kDomainArg + " ping size " + size + " 2>&1";
+    Child pong({"ddsperf", "-D", "6", "-i", kDomainArg, "pong"});
+    const std::string command = "ddsperf -D 5 -i " + kDomainArg + " ping " + rate + "size " + size + " 2>&1";
     std::unique_ptr<FILE, int (*)(FILE*)> pipe(::popen(command.c_str(), "r"), ::pclose);
     if (!pipe) {
       state.SkipWithError("cannot run ddsperf");
       return;
     }
-    const std::regex median(R"(size \d+ mean [0-9.]+us min [0-9.]+us 50% ([0-9.]+)us)");
-    double median_us = NAN;
+    const std::regex per_second(R"(size \d+ mean [0-9.]+us min [0-9.]+us 50% ([0-9.]+)us)");
+    std::vector<double> medians_us;
     char line[512];
     while (std::fgets(line, sizeof line, pipe.get()) != nullptr) {
       std::cmatch match;
-      if (std::regex_search(line, match, median)) median_us = std::stod(match[1].str());
+      if (std::regex_search(line, match, per_second)) medians_us.push_back(std::stod(match[1].str()));
     }
-    if (std::isnan(median_us)) {
+    if (medians_us.empty()) {
       state.SkipWithError("no round trip in ddsperf's output (is ddsperf installed?)");
       return;
     }
-    state.SetIterationTime(median_us * 1e-6);
+    state.SetIterationTime(median(medians_us) * 1e-6);
   }
   state.counters["payload_bytes"] = static_cast<double>(state.range(0));
 }
-BENCHMARK(ddsperf_ping)->Name("mesh/ddsperf_ping")->Arg(16000)->Iterations(1)->UseManualTime()
+BENCHMARK(ddsperf_ping)->Name("mesh/ddsperf_ping")->ArgNames({"bytes", "hz"})->Args({256, 0})->Args({16000, 0})
+    ->Args({16000, 50})->Args({72000, 0})->Args({72000, 50})->Iterations(1)->UseManualTime()
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
