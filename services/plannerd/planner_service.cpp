@@ -188,20 +188,23 @@ void PlannerService::work() {
 std::optional<PlannerService::Environment> PlannerService::environment_for(const fivebar_PlanRequest& request,
                                                                             std::string& problem) const {
   std::scoped_lock lock(environment_mutex_);
-  std::string known;
-  for (const auto& [id, versions] : environments_) known += (known.empty() ? "" : ", ") + id;
+  const auto known = [&] {  // for the messages only: not built on the request path
+    std::string names;
+    for (const auto& [id, versions] : environments_) names += (names.empty() ? "" : ", ") + id;
+    return names.empty() ? std::string("none") : names;
+  };
   std::string robot_id{dds::view(request.robot_id)};
   if (robot_id.empty()) {
     if (environments_.size() != 1) {
       problem = "robot_id is empty but the planner knows " + std::to_string(environments_.size()) +
-                " robots (" + known + ")";
+                " robots (" + known() + ")";
       return std::nullopt;
     }
     robot_id = environments_.begin()->first;
   }
   const auto it = environments_.find(robot_id);
   if (it == environments_.end()) {
-    problem = "unknown robot '" + robot_id + "' (the planner has maps of: " + (known.empty() ? "none" : known) + ")";
+    problem = "unknown robot '" + robot_id + "' (the planner has maps of: " + known() + ")";
     return std::nullopt;
   }
   if (request.environment_version == 0) return it->second.back();

@@ -140,6 +140,92 @@ TEST(DdsRequestReply, CacheForgetsTheOldestRepliesOfAClient) {
   EXPECT_EQ(echo.runs(), 4);  // still cached
 }
 
+/// Watches a topic from outside: whether the instance of (client_id, id) is alive at a reader of
+/// its own, i.e. still registered by its writer (waits up to 5 s for the state `alive`).
+template <Keyed T>
+class InstanceSpy {
+ public:
+  InstanceSpy(const Participant& participant, const std::string& topic)
+      : topic_(participant, topic), reader_(participant, topic_, reader_qos(Profile::command)) {}
+  bool wait_for_writers(std::uint32_t count) { return reader_.wait_for_writers(count, kWait); }
+  bool becomes(std::uint64_t id, bool alive) {
+    for (int i = 0; i < 500; ++i) {
+      reader_.read(buffer_);
+      for (std::size_t k = 0; k < buffer_.size(); ++k) {
+        if (request_id_of(buffer_[k]) == id && (buffer_.info(k).instance_state == DDS_IST_ALIVE) == alive) return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
+
+ private:
+  Topic<T> topic_;
+  Reader<T> reader_;
+  SampleBuffer<T> buffer_{64};
+};
+
+TEST(DdsRequestReply, FinishedRequestsAndEvictedRepliesLeaveNoInstances) {
+  ServerOptions options;
+  options.cache_per_client = 2;
+  EchoServer echo(test::domain(73), options);  // domain 223
+  Participant participant(test::domain(73));
+  InstanceSpy<fivebar_PlanRequest> requests(participant, kPlan.request_topic);
+  InstanceSpy<fivebar_PlanResponse> replies(participant, kPlan.reply_topic);
+  PlanClient client(participant, kPlan, "instances");
+  ASSERT_TRUE(requests.wait_for_writers(1));
+  ASSERT_TRUE(replies.wait_for_writers(1));
+  std::vector<std::uint64_t> ids;
+  for (int i = 0; i < 4; ++i) {
+    fivebar_PlanRequest request{};
+    Sample<fivebar_PlanResponse> reply;
+    ASSERT_TRUE(client.call(request, reply).ok());
+    ids.push_back(request.request_id);
+    EXPECT_TRUE(requests.becomes(request.request_id, false)) << "request " << i << " still registered";
+  }
+  // Replies 1 and 2, evicted by requests 3 and 4, are unregistered after the replies to those.
+  EXPECT_TRUE(replies.becomes(ids[0], false));
+  EXPECT_TRUE(replies.becomes(ids[1], false));
+  EXPECT_TRUE(replies.becomes(ids[2], true));
+  EXPECT_TRUE(replies.becomes(ids[3], true));
+}
+
+TEST(DdsRequestReply, AReplyEvictedWhilePendingIsSentAndThenUnregistered) {
+  ServerOptions options;
+  options.cache_per_client = 1;
+  Participant server_side(test::domain(74));  // domain 224
+  PlanServer server(server_side, kPlan, options);
+  Participant client_side(test::domain(74));
+  InstanceSpy<fivebar_PlanResponse> replies(client_side, kPlan.reply_topic);
+  ASSERT_TRUE(replies.wait_for_writers(1));
+  // Two requests of one client_id in flight: admitting the second evicts the first, still pending.
+  PlanClient first(client_side, kPlan, "twin");
+  PlanClient second(client_side, kPlan, "twin");
+  std::vector<std::thread> callers;
+  for (PlanClient* client : {&first, &second}) {
+    callers.emplace_back([client] {
+      fivebar_PlanRequest request{};
+      Sample<fivebar_PlanResponse> reply;
+      EXPECT_TRUE(client->call(request, reply, {.attempt_timeout = DDS_SECS(20), .attempts = 1}).ok());
+    });
+  }
+  std::vector<Sample<fivebar_PlanRequest>> taken;
+  for (int i = 0; i < 200 && taken.size() < 2; ++i) {
+    server.take_new([&](Sample<fivebar_PlanRequest>&& request) { taken.push_back(std::move(request)); },
+                    DDS_MSECS(100));
+  }
+  ASSERT_EQ(taken.size(), 2u);
+  for (const Sample<fivebar_PlanRequest>& request : taken) {
+    Sample<fivebar_PlanResponse> reply;
+    copy_key(*request, *reply);
+    server.reply(std::move(reply));
+  }
+  for (std::thread& caller : callers) caller.join();
+  EXPECT_TRUE(replies.becomes(taken[0]->request_id, false)) << "sent, not cached, unregistered";
+  EXPECT_TRUE(replies.becomes(taken[1]->request_id, true)) << "cached";
+  EXPECT_EQ(server.stats().handled, 2u);
+}
+
 TEST(DdsRequestReply, NoServerGivesNoServerAndASilentServerATimeout) {
   Participant participant(test::domain(23));
   PlanClient client(participant, kPlan, "lonely");

@@ -144,7 +144,11 @@ class Client {
     CallResult result{CallStatus::timeout, 0, {}};
     for (int attempt = 1; attempt <= options.attempts && result.status == CallStatus::timeout; ++attempt) {
       result.attempts = attempt;
-      if (const Retcode code = writer_.write(request); code != Retcode::ok) {
+      const Retcode code = writer_.write(request);
+      // Done with the request's instance here (the sample stays for the server to take): freed now,
+      // while the server works, rather than after the reply, when it would delay the next request.
+      static_cast<void>(writer_.unregister(request));
+      if (code != Retcode::ok) {
         result = {CallStatus::error, attempt, "write to '" + endpoints_.request_topic + "': " +
                                                   std::string(retcode_name(code))};
       } else if (await_reply(request, reply, options.attempt_timeout)) {
@@ -154,7 +158,6 @@ class Client {
     if (result.status == CallStatus::timeout) {
       result.message = detail::timeout_message(endpoints_, result.attempts, options.attempt_timeout);
     }
-    static_cast<void>(writer_.unregister(request));  // the request's instance is done with
     return result;
   }
 
@@ -265,7 +268,9 @@ class Server {
     return passed;
   }
 
-  /// Sends the reply to the request with its key and caches it. Thread-safe.
+  /// Sends the reply to the request with its key and caches it; then unregisters the replies
+  /// evicted from the cache since the last reply (after the write, so that the requester does not
+  /// wait for them). Thread-safe.
   void reply(Sample<Resp>&& answer) {
     const std::string client{view(answer->client_id)};
     const std::uint64_t id = request_id_of(*answer);
@@ -276,11 +281,18 @@ class Server {
     }
     if (requester) wait_for_reply_reader(*requester);
     writer_.write_or_throw(*answer);
-    std::scoped_lock lock(mutex_);
-    if (Entry* entry = find(client, id)) {
-      entry->reply = std::move(answer);
-      entry->answered = true;
+    std::vector<Sample<Resp>> done;
+    {
+      std::scoped_lock lock(mutex_);
+      done.swap(retired_);
+      if (Entry* entry = find(client, id)) {
+        entry->reply = std::move(answer);
+        entry->answered = true;
+      } else {
+        done.push_back(std::move(answer));  // evicted while pending: not cached
+      }
     }
+    for (const Sample<Resp>& sample : done) static_cast<void>(writer_.unregister(*sample));
   }
 
   /// Wakes a thread blocked in serve/take_new (e.g. on shutdown).
@@ -331,7 +343,7 @@ class Server {
     entries.last_seen = ++clock_;
     entries.entries.push_back(Entry{id, requester_of(info.publication_handle), false, {}});
     while (entries.entries.size() > options_.cache_per_client) {
-      forget(entries.entries.front());
+      retire(entries.entries.front());
       entries.entries.pop_front();
     }
     if (clients_.size() > options_.max_clients) evict_least_recent();
@@ -352,15 +364,16 @@ class Server {
     return key;
   }
 
-  void forget(Entry& entry) noexcept {
-    if (entry.answered) static_cast<void>(writer_.unregister(*entry.reply));
+  /// An evicted entry's reply instance is unregistered by the next reply(), off the request path.
+  void retire(Entry& entry) {
+    if (entry.answered) retired_.push_back(std::move(entry.reply));
   }
 
   void evict_least_recent() {
     auto oldest = std::min_element(clients_.begin(), clients_.end(), [](const auto& a, const auto& b) {
       return a.second.last_seen < b.second.last_seen;
     });
-    for (Entry& entry : oldest->second.entries) forget(entry);
+    for (Entry& entry : oldest->second.entries) retire(entry);
     clients_.erase(oldest);
   }
 
@@ -393,6 +406,7 @@ class Server {
   mutable std::mutex mutex_;
   std::map<std::string, ClientEntries, std::less<>> clients_;
   std::vector<ParticipantKey> known_readers_;
+  std::vector<Sample<Resp>> retired_;  ///< evicted replies whose instances reply() unregisters
   std::vector<std::pair<dds_instance_handle_t, ParticipantKey>> requesters_;
   std::uint64_t clock_ = 0;
   ServerStats stats_;
