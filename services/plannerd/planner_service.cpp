@@ -166,6 +166,7 @@ void PlannerService::work() {
     dds::copy_key(*job.request, *response);
     static_cast<void>(dds::set_string(response->planner_id, instance_id_));
     try {
+      server_.release_retired();  // while the requester waits, not while it takes the reply
       answer(*job.request, job.received, *response);
     } catch (const std::exception& error) {  // a bad request never takes a worker down
       dds::resize(response->points, 0);

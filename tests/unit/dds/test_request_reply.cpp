@@ -226,6 +226,46 @@ TEST(DdsRequestReply, AReplyEvictedWhilePendingIsSentAndThenUnregistered) {
   EXPECT_EQ(server.stats().handled, 2u);
 }
 
+TEST(DdsRequestReply, ReleaseRetiredUnregistersEvictedRepliesBeforeTheNextReply) {
+  ServerOptions options;
+  options.cache_per_client = 1;
+  Participant server_side(test::domain(75));  // domain 225
+  PlanServer server(server_side, kPlan, options);
+  Participant client_side(test::domain(75));
+  InstanceSpy<fivebar_PlanResponse> replies(client_side, kPlan.reply_topic);
+  ASSERT_TRUE(replies.wait_for_writers(1));
+  PlanClient client(client_side, kPlan, "sequential");
+  std::thread caller([&] {
+    for (int i = 0; i < 2; ++i) {
+      fivebar_PlanRequest request{};
+      Sample<fivebar_PlanResponse> reply;
+      EXPECT_TRUE(client.call(request, reply, {.attempt_timeout = DDS_SECS(20), .attempts = 1}).ok());
+    }
+  });
+  std::vector<Sample<fivebar_PlanRequest>> taken;
+  const auto take_until = [&](std::size_t count) {
+    for (int i = 0; i < 200 && taken.size() < count; ++i) {
+      server.take_new([&](Sample<fivebar_PlanRequest>&& request) { taken.push_back(std::move(request)); },
+                      DDS_MSECS(100));
+    }
+    return taken.size() == count;
+  };
+  const auto answer = [&](const Sample<fivebar_PlanRequest>& request) {
+    Sample<fivebar_PlanResponse> reply;
+    copy_key(*request, *reply);
+    server.reply(std::move(reply));
+  };
+  ASSERT_TRUE(take_until(1));
+  answer(taken[0]);
+  ASSERT_TRUE(take_until(2));  // admitting the second request evicted the first reply
+  EXPECT_TRUE(replies.becomes(taken[0]->request_id, true)) << "retired, still registered";
+  server.release_retired();
+  EXPECT_TRUE(replies.becomes(taken[0]->request_id, false)) << "unregistered before the second reply";
+  answer(taken[1]);
+  caller.join();
+  EXPECT_TRUE(replies.becomes(taken[1]->request_id, true));
+}
+
 TEST(DdsRequestReply, NoServerGivesNoServerAndASilentServerATimeout) {
   Participant participant(test::domain(23));
   PlanClient client(participant, kPlan, "lonely");

@@ -268,9 +268,8 @@ class Server {
     return passed;
   }
 
-  /// Sends the reply to the request with its key and caches it; then unregisters the replies
-  /// evicted from the cache since the last reply (after the write, so that the requester does not
-  /// wait for them). Thread-safe.
+  /// Sends the reply to the request with its key and caches it, then does release_retired() (after
+  /// the write, so that the requester does not wait for it). Thread-safe.
   void reply(Sample<Resp>&& answer) {
     const std::string client{view(answer->client_id)};
     const std::uint64_t id = request_id_of(*answer);
@@ -281,18 +280,29 @@ class Server {
     }
     if (requester) wait_for_reply_reader(*requester);
     writer_.write_or_throw(*answer);
-    std::vector<Sample<Resp>> done;
+    bool cached = false;
     {
       std::scoped_lock lock(mutex_);
-      done.swap(retired_);
       if (Entry* entry = find(client, id)) {
         entry->reply = std::move(answer);
         entry->answered = true;
-      } else {
-        done.push_back(std::move(answer));  // evicted while pending: not cached
+        cached = true;
       }
     }
-    for (const Sample<Resp>& sample : done) static_cast<void>(writer_.unregister(*sample));
+    if (!cached) static_cast<void>(writer_.unregister(*answer));  // evicted while pending
+    release_retired();
+  }
+
+  /// Unregisters the instances of the replies evicted from the cache since the last call. reply()
+  /// does it too; a worker pool calls it when it starts on a request, so that the messages do not
+  /// arrive while a requester takes its reply. Thread-safe.
+  void release_retired() {
+    std::vector<Sample<Resp>> retired;
+    {
+      std::scoped_lock lock(mutex_);
+      retired.swap(retired_);
+    }
+    for (const Sample<Resp>& sample : retired) static_cast<void>(writer_.unregister(*sample));
   }
 
   /// Wakes a thread blocked in serve/take_new (e.g. on shutdown).
@@ -364,7 +374,7 @@ class Server {
     return key;
   }
 
-  /// An evicted entry's reply instance is unregistered by the next reply(), off the request path.
+  /// An evicted entry's reply instance is unregistered by release_retired(), off the request path.
   void retire(Entry& entry) {
     if (entry.answered) retired_.push_back(std::move(entry.reply));
   }
@@ -406,7 +416,7 @@ class Server {
   mutable std::mutex mutex_;
   std::map<std::string, ClientEntries, std::less<>> clients_;
   std::vector<ParticipantKey> known_readers_;
-  std::vector<Sample<Resp>> retired_;  ///< evicted replies whose instances reply() unregisters
+  std::vector<Sample<Resp>> retired_;  ///< evicted replies whose instances release_retired() unregisters
   std::vector<std::pair<dds_instance_handle_t, ParticipantKey>> requesters_;
   std::uint64_t clock_ = 0;
   ServerStats stats_;
