@@ -190,80 +190,85 @@ TEST(DdsRequestReply, FinishedRequestsAndEvictedRepliesLeaveNoInstances) {
   EXPECT_TRUE(replies.becomes(ids[3], true));
 }
 
-TEST(DdsRequestReply, AReplyEvictedWhilePendingIsSentAndThenUnregistered) {
-  ServerOptions options;
-  options.cache_per_client = 1;
-  Participant server_side(test::domain(74));  // domain 224
-  PlanServer server(server_side, kPlan, options);
-  Participant client_side(test::domain(74));
-  InstanceSpy<fivebar_PlanResponse> replies(client_side, kPlan.reply_topic);
-  ASSERT_TRUE(replies.wait_for_writers(1));
-  // Two requests of one client_id in flight: admitting the second evicts the first, still pending.
-  PlanClient first(client_side, kPlan, "twin");
-  PlanClient second(client_side, kPlan, "twin");
-  std::vector<std::thread> callers;
-  for (PlanClient* client : {&first, &second}) {
-    callers.emplace_back([client] {
-      fivebar_PlanRequest request{};
-      Sample<fivebar_PlanResponse> reply;
-      EXPECT_TRUE(client->call(request, reply, {.attempt_timeout = DDS_SECS(20), .attempts = 1}).ok());
-    });
+/// A server that keeps one reply per client, served by hand from the test's thread (take_new,
+/// reply), with a participant for its clients and a spy on the replies.
+class HandServed {
+ public:
+  explicit HandServed(int test_index)
+      : server_side_(test::domain(test_index)),
+        server_(server_side_, kPlan, ServerOptions{.cache_per_client = 1}),
+        client_side_(test::domain(test_index)),
+        replies_(client_side_, kPlan.reply_topic) {}
+  const Participant& client_side() const { return client_side_; }
+  PlanServer& server() { return server_; }
+  InstanceSpy<fivebar_PlanResponse>& replies() { return replies_; }
+  /// Takes requests until `count` have been taken in all; false when they do not come.
+  bool take_until(std::size_t count) {
+    for (int i = 0; i < 200 && taken_.size() < count; ++i) {
+      server_.take_new([&](Sample<fivebar_PlanRequest>&& request) { taken_.push_back(std::move(request)); },
+                       DDS_MSECS(100));
+    }
+    return taken_.size() == count;
   }
-  std::vector<Sample<fivebar_PlanRequest>> taken;
-  for (int i = 0; i < 200 && taken.size() < 2; ++i) {
-    server.take_new([&](Sample<fivebar_PlanRequest>&& request) { taken.push_back(std::move(request)); },
-                    DDS_MSECS(100));
-  }
-  ASSERT_EQ(taken.size(), 2u);
-  for (const Sample<fivebar_PlanRequest>& request : taken) {
+  std::uint64_t id(std::size_t i) const { return taken_[i]->request_id; }
+  /// Replies to the i-th request taken.
+  void answer(std::size_t i) {
     Sample<fivebar_PlanResponse> reply;
-    copy_key(*request, *reply);
-    server.reply(std::move(reply));
+    copy_key(*taken_[i], *reply);
+    server_.reply(std::move(reply));
   }
-  for (std::thread& caller : callers) caller.join();
-  EXPECT_TRUE(replies.becomes(taken[0]->request_id, false)) << "sent, not cached, unregistered";
-  EXPECT_TRUE(replies.becomes(taken[1]->request_id, true)) << "cached";
-  EXPECT_EQ(server.stats().handled, 2u);
-}
 
-TEST(DdsRequestReply, ReleaseRetiredUnregistersEvictedRepliesBeforeTheNextReply) {
-  ServerOptions options;
-  options.cache_per_client = 1;
-  Participant server_side(test::domain(75));  // domain 225
-  PlanServer server(server_side, kPlan, options);
-  Participant client_side(test::domain(75));
-  InstanceSpy<fivebar_PlanResponse> replies(client_side, kPlan.reply_topic);
-  ASSERT_TRUE(replies.wait_for_writers(1));
-  PlanClient client(client_side, kPlan, "sequential");
-  std::thread caller([&] {
-    for (int i = 0; i < 2; ++i) {
+ private:
+  Participant server_side_;
+  PlanServer server_;
+  Participant client_side_;
+  InstanceSpy<fivebar_PlanResponse> replies_;
+  std::vector<Sample<fivebar_PlanRequest>> taken_;
+};
+
+/// Calls of a client from a thread of their own, each expected to succeed.
+std::thread calling(PlanClient& client, int calls) {
+  return std::thread([&client, calls] {
+    for (int i = 0; i < calls; ++i) {
       fivebar_PlanRequest request{};
       Sample<fivebar_PlanResponse> reply;
       EXPECT_TRUE(client.call(request, reply, {.attempt_timeout = DDS_SECS(20), .attempts = 1}).ok());
     }
   });
-  std::vector<Sample<fivebar_PlanRequest>> taken;
-  const auto take_until = [&](std::size_t count) {
-    for (int i = 0; i < 200 && taken.size() < count; ++i) {
-      server.take_new([&](Sample<fivebar_PlanRequest>&& request) { taken.push_back(std::move(request)); },
-                      DDS_MSECS(100));
-    }
-    return taken.size() == count;
-  };
-  const auto answer = [&](const Sample<fivebar_PlanRequest>& request) {
-    Sample<fivebar_PlanResponse> reply;
-    copy_key(*request, *reply);
-    server.reply(std::move(reply));
-  };
-  ASSERT_TRUE(take_until(1));
-  answer(taken[0]);
-  ASSERT_TRUE(take_until(2));  // admitting the second request evicted the first reply
-  EXPECT_TRUE(replies.becomes(taken[0]->request_id, true)) << "retired, still registered";
-  server.release_retired();
-  EXPECT_TRUE(replies.becomes(taken[0]->request_id, false)) << "unregistered before the second reply";
-  answer(taken[1]);
-  caller.join();
-  EXPECT_TRUE(replies.becomes(taken[1]->request_id, true));
+}
+
+TEST(DdsRequestReply, AReplyEvictedWhilePendingIsSentAndThenUnregistered) {
+  HandServed served(74);  // domain 224
+  ASSERT_TRUE(served.replies().wait_for_writers(1));
+  // Two requests of one client_id in flight: admitting the second evicts the first, still pending.
+  PlanClient first(served.client_side(), kPlan, "twin");
+  PlanClient second(served.client_side(), kPlan, "twin");
+  std::thread first_calls = calling(first, 1);
+  std::thread second_calls = calling(second, 1);
+  ASSERT_TRUE(served.take_until(2));
+  served.answer(0);
+  served.answer(1);
+  first_calls.join();
+  second_calls.join();
+  EXPECT_TRUE(served.replies().becomes(served.id(0), false)) << "sent, not cached, unregistered";
+  EXPECT_TRUE(served.replies().becomes(served.id(1), true)) << "cached";
+  EXPECT_EQ(served.server().stats().handled, 2u);
+}
+
+TEST(DdsRequestReply, ReleaseRetiredUnregistersEvictedRepliesBeforeTheNextReply) {
+  HandServed served(75);  // domain 225
+  ASSERT_TRUE(served.replies().wait_for_writers(1));
+  PlanClient client(served.client_side(), kPlan, "sequential");
+  std::thread calls = calling(client, 2);
+  ASSERT_TRUE(served.take_until(1));
+  served.answer(0);
+  ASSERT_TRUE(served.take_until(2));  // admitting the second request evicted the first reply
+  EXPECT_TRUE(served.replies().becomes(served.id(0), true)) << "retired, still registered";
+  served.server().release_retired();
+  EXPECT_TRUE(served.replies().becomes(served.id(0), false)) << "unregistered before the second reply";
+  served.answer(1);
+  calls.join();
+  EXPECT_TRUE(served.replies().becomes(served.id(1), true));
 }
 
 TEST(DdsRequestReply, NoServerGivesNoServerAndASilentServerATimeout) {
