@@ -1,7 +1,8 @@
 // Suite "mesh": a plan request through the real services (fivebar-envd and fivebar-plannerd
 // started from the CLI's directory, domain 231, loopback via CYCLONEDDS_URI): round trip versus
-// the planner's compute time, throughput with 1, 2, 4 and 8 clients, and ddsperf's ping round
-// trip for a payload of the same size, all in one run.
+// the planner's compute time for replies of 16 KB and 72 KB, a request rejected before planning
+// (the request path alone), throughput with 1, 2, 4 and 8 clients, and ddsperf's ping round trip
+// for payloads of the same sizes, back to back and paced like the plans, all in one run.
 #include <benchmark/benchmark.h>
 
 #include <signal.h>
