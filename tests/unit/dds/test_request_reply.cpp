@@ -140,6 +140,137 @@ TEST(DdsRequestReply, CacheForgetsTheOldestRepliesOfAClient) {
   EXPECT_EQ(echo.runs(), 4);  // still cached
 }
 
+/// Watches a topic from outside: whether the instance of (client_id, id) is alive at a reader of
+/// its own, i.e. still registered by its writer (waits up to 5 s for the state `alive`).
+template <Keyed T>
+class InstanceSpy {
+ public:
+  InstanceSpy(const Participant& participant, const std::string& topic)
+      : topic_(participant, topic), reader_(participant, topic_, reader_qos(Profile::command)) {}
+  bool wait_for_writers(std::uint32_t count) { return reader_.wait_for_writers(count, kWait); }
+  bool becomes(std::uint64_t id, bool alive) {
+    for (int i = 0; i < 500; ++i) {
+      reader_.read(buffer_);
+      for (std::size_t k = 0; k < buffer_.size(); ++k) {
+        if (request_id_of(buffer_[k]) == id && (buffer_.info(k).instance_state == DDS_IST_ALIVE) == alive) return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
+
+ private:
+  Topic<T> topic_;
+  Reader<T> reader_;
+  SampleBuffer<T> buffer_{64};
+};
+
+TEST(DdsRequestReply, FinishedRequestsAndEvictedRepliesLeaveNoInstances) {
+  ServerOptions options;
+  options.cache_per_client = 2;
+  EchoServer echo(test::domain(73), options);  // domain 223
+  Participant participant(test::domain(73));
+  InstanceSpy<fivebar_PlanRequest> requests(participant, kPlan.request_topic);
+  InstanceSpy<fivebar_PlanResponse> replies(participant, kPlan.reply_topic);
+  PlanClient client(participant, kPlan, "instances");
+  ASSERT_TRUE(requests.wait_for_writers(1));
+  ASSERT_TRUE(replies.wait_for_writers(1));
+  std::vector<std::uint64_t> ids;
+  for (int i = 0; i < 4; ++i) {
+    fivebar_PlanRequest request{};
+    Sample<fivebar_PlanResponse> reply;
+    ASSERT_TRUE(client.call(request, reply).ok());
+    ids.push_back(request.request_id);
+    EXPECT_TRUE(requests.becomes(request.request_id, false)) << "request " << i << " still registered";
+  }
+  // Replies 1 and 2, evicted by requests 3 and 4, are unregistered after the replies to those.
+  EXPECT_TRUE(replies.becomes(ids[0], false));
+  EXPECT_TRUE(replies.becomes(ids[1], false));
+  EXPECT_TRUE(replies.becomes(ids[2], true));
+  EXPECT_TRUE(replies.becomes(ids[3], true));
+}
+
+/// A server that keeps one reply per client, served by hand from the test's thread (take_new,
+/// reply), with a participant for its clients and a spy on the replies.
+class HandServed {
+ public:
+  explicit HandServed(int test_index)
+      : server_side_(test::domain(test_index)),
+        server_(server_side_, kPlan, ServerOptions{.cache_per_client = 1}),
+        client_side_(test::domain(test_index)),
+        replies_(client_side_, kPlan.reply_topic) {}
+  const Participant& client_side() const { return client_side_; }
+  PlanServer& server() { return server_; }
+  InstanceSpy<fivebar_PlanResponse>& replies() { return replies_; }
+  /// Takes requests until `count` have been taken in all; false when they do not come.
+  bool take_until(std::size_t count) {
+    for (int i = 0; i < 200 && taken_.size() < count; ++i) {
+      server_.take_new([&](Sample<fivebar_PlanRequest>&& request) { taken_.push_back(std::move(request)); },
+                       DDS_MSECS(100));
+    }
+    return taken_.size() == count;
+  }
+  std::uint64_t id(std::size_t i) const { return taken_[i]->request_id; }
+  /// Replies to the i-th request taken.
+  void answer(std::size_t i) {
+    Sample<fivebar_PlanResponse> reply;
+    copy_key(*taken_[i], *reply);
+    server_.reply(std::move(reply));
+  }
+
+ private:
+  Participant server_side_;
+  PlanServer server_;
+  Participant client_side_;
+  InstanceSpy<fivebar_PlanResponse> replies_;
+  std::vector<Sample<fivebar_PlanRequest>> taken_;
+};
+
+/// Calls of a client from a thread of their own, each expected to succeed.
+std::thread calling(PlanClient& client, int calls) {
+  return std::thread([&client, calls] {
+    for (int i = 0; i < calls; ++i) {
+      fivebar_PlanRequest request{};
+      Sample<fivebar_PlanResponse> reply;
+      EXPECT_TRUE(client.call(request, reply, {.attempt_timeout = DDS_SECS(20), .attempts = 1}).ok());
+    }
+  });
+}
+
+TEST(DdsRequestReply, AReplyEvictedWhilePendingIsSentAndThenUnregistered) {
+  HandServed served(74);  // domain 224
+  ASSERT_TRUE(served.replies().wait_for_writers(1));
+  // Two requests of one client_id in flight: admitting the second evicts the first, still pending.
+  PlanClient first(served.client_side(), kPlan, "twin");
+  PlanClient second(served.client_side(), kPlan, "twin");
+  std::thread first_calls = calling(first, 1);
+  std::thread second_calls = calling(second, 1);
+  ASSERT_TRUE(served.take_until(2));
+  served.answer(0);
+  served.answer(1);
+  first_calls.join();
+  second_calls.join();
+  EXPECT_TRUE(served.replies().becomes(served.id(0), false)) << "sent, not cached, unregistered";
+  EXPECT_TRUE(served.replies().becomes(served.id(1), true)) << "cached";
+  EXPECT_EQ(served.server().stats().handled, 2u);
+}
+
+TEST(DdsRequestReply, ReleaseRetiredUnregistersEvictedRepliesBeforeTheNextReply) {
+  HandServed served(75);  // domain 225
+  ASSERT_TRUE(served.replies().wait_for_writers(1));
+  PlanClient client(served.client_side(), kPlan, "sequential");
+  std::thread calls = calling(client, 2);
+  ASSERT_TRUE(served.take_until(1));
+  served.answer(0);
+  ASSERT_TRUE(served.take_until(2));  // admitting the second request evicted the first reply
+  EXPECT_TRUE(served.replies().becomes(served.id(0), true)) << "retired, still registered";
+  served.server().release_retired();
+  EXPECT_TRUE(served.replies().becomes(served.id(0), false)) << "unregistered before the second reply";
+  served.answer(1);
+  calls.join();
+  EXPECT_TRUE(served.replies().becomes(served.id(1), true));
+}
+
 TEST(DdsRequestReply, NoServerGivesNoServerAndASilentServerATimeout) {
   Participant participant(test::domain(23));
   PlanClient client(participant, kPlan, "lonely");
