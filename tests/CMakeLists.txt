@@ -111,6 +111,14 @@ fivebar_add_test(test_random_splines
   SOURCES unit/trajectory/test_random_splines.cpp
   LIBS fivebar::trajectory fivebar::planning)
 
+fivebar_add_test(test_time_optimal
+  SOURCES unit/trajectory/test_topp.cpp unit/trajectory/test_time_optimal.cpp
+  LIBS fivebar::trajectory)
+
+fivebar_add_test(test_wire
+  SOURCES unit/wire/test_plan_wire.cpp
+  LIBS fivebar::wire)
+
 fivebar_add_test(test_cli_plan_offline
   USES_CLI
   SOURCES integration/cli/test_cli_plan_offline.cpp

@@ -10,17 +10,21 @@ add_executable(fivebar
   fivebar/workspace_commands.cpp
   fivebar/workspace_pictures.cpp
   fivebar/thesis_bench.cpp
+  fivebar/limit_bench.cpp
+  fivebar/collocation.cpp
   bench/bench_kinematics.cpp
   bench/bench_dynamics.cpp
   bench/bench_workspace.cpp
   bench/bench_dds.cpp
   bench/bench_control.cpp
-  bench/bench_nlp.cpp)
+  bench/bench_nlp.cpp
+  bench/bench_topp.cpp)
+find_package(NLopt REQUIRED)  # SLSQP for the collocation of `fivebar bench limit`
 target_include_directories(fivebar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(fivebar PRIVATE
   fivebar::kinematics fivebar::dynamics fivebar::workspace fivebar::planning fivebar::dds
   fivebar::sim fivebar::control fivebar::trajectory fivebar::plot
-  CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark fivebar::warnings)
+  CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark NLopt::nlopt fivebar::warnings)
 
 # Clients of the services: `fivebar plan`, `fivebar obstacles`, `fivebar status`.
 target_sources(fivebar PRIVATE fivebar/mesh_commands.cpp fivebar/plan_json.cpp fivebar/plan_offline.cpp

@@ -7,6 +7,9 @@ add_library(fivebar_trajectory
   src/nlp_timing.cpp
   src/cartesian_path.cpp
   src/random_splines.cpp
+  src/joint_path.cpp
+  src/topp.cpp
+  src/time_optimal.cpp
   src/trajectory.cpp
   src/validator.cpp
   src/trajectory_planner.cpp)

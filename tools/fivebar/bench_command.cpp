@@ -8,6 +8,7 @@
 
 #include "fivebar/cli_support.hpp"
 #include "fivebar/commands.hpp"
+#include "fivebar/limit_bench.hpp"
 #include "fivebar/thesis_bench.hpp"
 
 namespace fivebar::cli {
@@ -23,6 +24,10 @@ struct BenchOptions {
 void run_bench(const BenchOptions& options) {
   if (options.suite == "thesis") {
     run_thesis_bench(options.out_dir, options.deploy_dir);
+    return;
+  }
+  if (options.suite == "limit") {
+    run_limit_bench(options.out_dir, options.deploy_dir);
     return;
   }
   const bool list = options.suite == "list";
@@ -50,11 +55,12 @@ void register_bench_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "bench",
       "run a benchmark suite (`fivebar bench list` names them; flags after -- go to Google "
-      "Benchmark), or `fivebar bench thesis`: the thesis's tables regenerated with our methods");
-  command->add_option("SUITE", options->suite, "suite name, list, or thesis")->required();
-  command->add_option("--out", options->out_dir, "thesis: directory of the report")
+      "Benchmark), `fivebar bench thesis`: the thesis's tables regenerated with our methods, or "
+      "`fivebar bench limit`: the time-optimal planner against an independent optimum");
+  command->add_option("SUITE", options->suite, "suite name, list, thesis or limit")->required();
+  command->add_option("--out", options->out_dir, "thesis, limit: directory of the report")
       ->capture_default_str();
-  command->add_option("--deploy", options->deploy_dir, "thesis: the deploy/ directory (obstacles)")
+  command->add_option("--deploy", options->deploy_dir, "thesis, limit: the deploy/ directory (obstacles)")
       ->capture_default_str();
   command->add_option("benchmark_flags", options->benchmark_flags,
                       "Google Benchmark flags, e.g. -- --benchmark_repetitions=5");

@@ -50,4 +50,12 @@ model::RobotModel load_robot_option(const std::string& name_or_path) {
   }
 }
 
+workspace::ObstacleSet load_obstacles_option(const std::filesystem::path& path) {
+  try {
+    return workspace::load_obstacles(path);
+  } catch (const workspace::ObstacleError& error) {
+    throw UsageError(error.what());
+  }
+}
+
 }  // namespace fivebar::cli

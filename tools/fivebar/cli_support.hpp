@@ -6,6 +6,7 @@
 #include <string>
 
 #include "fivebar/model/robot_model.hpp"
+#include "fivebar/workspace/obstacles.hpp"
 
 namespace fivebar::cli {
 
@@ -56,5 +57,8 @@ double finite_or_throw(double value, const char* name);
 
 /// The robot named by --robot; UsageError when it cannot be loaded.
 model::RobotModel load_robot_option(const std::string& name_or_path);
+
+/// An obstacle file named on the command line; UsageError when it cannot be loaded.
+workspace::ObstacleSet load_obstacles_option(const std::filesystem::path& path);
 
 }  // namespace fivebar::cli

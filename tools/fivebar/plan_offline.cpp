@@ -9,13 +9,7 @@ namespace fivebar::cli {
 
 void run_offline_plan(const OfflinePlan& plan) {
   workspace::MapOptions environment;
-  if (!plan.obstacles_file.empty()) {
-    try {
-      environment.obstacles = workspace::load_obstacles(plan.obstacles_file);
-    } catch (const workspace::ObstacleError& error) {
-      throw UsageError(error.what());
-    }
-  }
+  if (!plan.obstacles_file.empty()) environment.obstacles = load_obstacles_option(plan.obstacles_file);
   const trajectory::TrajectoryPlanner planner(load_robot_option(plan.robot), environment);
   const trajectory::PlanOutcome outcome = planner.plan(plan.query);
   const bool ok = outcome.status == trajectory::PlanStatus::Ok;

@@ -48,12 +48,14 @@ const std::array<ThesisMove, 4> kMoves{{
      kImpossible},
 }};
 
-constexpr std::array<Method, 6> kMethods{Method::TimeOptimal,  Method::RandomSplines,
-                                         Method::RandomSplinesFixed, Method::NlpFixed,
-                                         Method::StraightLine, Method::StraightLineSmooth};
+/// The methods benchmarked; nullopt is AUTO, the best of all.
+constexpr std::array<std::optional<Method>, 7> kMethods{
+    Method::TimeOptimal, Method::RandomSplines, Method::RandomSplinesFixed, Method::NlpFixed,
+    Method::StraightLine, Method::StraightLineSmooth, std::nullopt};
 
-std::optional<double> thesis_figure(const ThesisMove& move, Method method) {
-  switch (method) {
+std::optional<double> thesis_figure(const ThesisMove& move, std::optional<Method> method) {
+  if (!method) return std::nullopt;
+  switch (*method) {
     case Method::RandomSplines: return move.splines;
     case Method::RandomSplinesFixed: return move.splines_fixed;
     case Method::NlpFixed: return move.nlp;
@@ -97,7 +99,7 @@ std::vector<plot::Point> joint_polyline(const trajectory::Trajectory& trajectory
 
 /// The move's trajectories over the joint-space map and the Cartesian workspace (like thesis
 /// figures 52-59), written to `path`.
-void draw_move(const ThesisMove& move, const std::vector<std::pair<Method, PlanOutcome>>& results,
+void draw_move(const ThesisMove& move, const std::vector<std::pair<std::optional<Method>, PlanOutcome>>& results,
                const kinematics::FiveBar& five_bar, const std::filesystem::path& deploy_dir,
                const std::filesystem::path& path) {
   WorkspaceOptions options;
@@ -113,9 +115,9 @@ void draw_move(const ThesisMove& move, const std::vector<std::pair<Method, PlanO
   draw_cartesian_workspace(cartesian, scene, std::nullopt);
   std::size_t colour = 0;
   for (const auto& [method, outcome] : results) {
-    if (outcome.status != PlanStatus::Ok) continue;
+    if (outcome.status != PlanStatus::Ok || !method) continue;
     const plot::Color color = plot::palette::series(colour++);
-    const std::string label = std::string(trajectory::to_string(method));
+    const std::string label = std::string(trajectory::to_string(*method));
     joints.polyline(joint_polyline(outcome.trajectory), color, 2.0, false, label);
     std::vector<plot::Point> tool;
     for (const auto& sample : outcome.trajectory.points) {
@@ -131,8 +133,8 @@ void draw_move(const ThesisMove& move, const std::vector<std::pair<Method, PlanO
 
 std::string table(const ThesisMove& move, const TrajectoryPlanner& planner,
                   const std::filesystem::path& deploy_dir, const std::filesystem::path& picture) {
-  std::vector<std::pair<Method, PlanOutcome>> results;
-  for (const Method method : kMethods) {
+  std::vector<std::pair<std::optional<Method>, PlanOutcome>> results;
+  for (const std::optional<Method> method : kMethods) {
     PlanQuery query;
     query.start_tool = kinematics::Vec2(move.start_mm[0], move.start_mm[1]) / 1000.0;
     query.goal = kinematics::Vec2(move.goal_mm[0], move.goal_mm[1]) / 1000.0;
@@ -156,7 +158,9 @@ std::string table(const ThesisMove& move, const TrajectoryPlanner& planner,
   out << "| method | ours (s) | thesis (s) | gain over straight line | gain over NLP | planning time (s) | modes |\n";
   out << "| --- | --- | --- | --- | --- | --- | --- |\n";
   for (const auto& [method, outcome] : results) {
-    out << "| " << trajectory::to_string(method) << " | ";
+    out << "| " << (method ? std::string(trajectory::to_string(*method))
+                           : "auto (" + std::string(trajectory::to_string(outcome.method)) + ")")
+        << " | ";
     if (outcome.status == PlanStatus::Ok) {
       const double ours = outcome.trajectory.duration();
       char planning[32];

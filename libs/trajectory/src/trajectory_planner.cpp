@@ -12,6 +12,7 @@
 #include "fivebar/trajectory/nlp_timing.hpp"
 #include "fivebar/trajectory/random_splines.hpp"
 #include "fivebar/trajectory/straight_line.hpp"
+#include "fivebar/trajectory/time_optimal.hpp"
 
 namespace fivebar::trajectory {
 namespace {
@@ -338,12 +339,63 @@ std::optional<std::pair<Trajectory, ValidationReport>> cartesian_path(const Cont
   return best;
 }
 
+/// Time-optimal parameterization on optimized paths (time_optimal.hpp) over every start and goal
+/// candidate, avoiding the restricted band, or through it (and then with the restricted set) when
+/// no path avoids it. The ranked results are validated in turn; the first valid one is kept. The
+/// jerk is bounded (and validated) when the request gives a jerk limit.
+std::optional<std::pair<Trajectory, ValidationReport>> time_optimal(const Context& context,
+                                                                    const std::vector<StartCandidate>& starts,
+                                                                    PlanOutcome& outcome) {
+  const bool jerk_limited = context.query.limits.max_jerk > 0.0;
+  std::vector<Joints> start_joints;
+  for (const StartCandidate& start : starts) start_joints.push_back(start.q);
+  const auto& five_bar = context.dynamics.kinematics();
+  for (const bool restricted : {false, true}) {
+    std::vector<planning::GoalCandidate> goals =
+        planning::goal_candidates(five_bar, context.paths.map(), context.query.goal, restricted);
+    if (context.query.goal_mode) {
+      std::erase_if(goals, [&](const planning::GoalCandidate& g) { return g.mode != *context.query.goal_mode; });
+    }
+    const model::ConstraintSet& set = restricted ? context.dynamics.robot().restricted : context.limits;
+    TimeOptimalOptions options;
+    options.sample_period = context.query.sample_period;
+    options.time_budget =
+        std::max(std::chrono::duration<double>(context.deadline - Clock::now()).count(), 1e-3);
+    if (jerk_limited) options.max_jerk = set.max_jerk;
+    const TimeOptimalResult found = plan_time_optimal(context.dynamics, context.paths, start_joints,
+                                                      goals, set, restricted, options);
+    for (const TimeOptimalCandidate& candidate : found.ranked) {
+      const StartCandidate& start = starts[candidate.start];
+      CandidateOutcome tried{Method::TimeOptimal, start.mode, candidate.goal.mode, false, 0.0, ""};
+      ValidationOptions validation = validation_options(context, start, Method::TimeOptimal, jerk_limited);
+      validation.allow_restricted = restricted;
+      auto result = finish(context, *candidate.timing.motion, Method::TimeOptimal, validation, tried);
+      outcome.candidates.push_back(std::move(tried));
+      if (result) {
+        outcome.start_mode = start.mode;
+        outcome.goal_mode = candidate.goal.mode;
+        return result;
+      }
+    }
+    if (found.status == TimeOptimalStatus::Ok || context.out_of_time()) break;
+  }
+  return std::nullopt;
+}
+
+/// Shortest time any path from `start` to `goal` can take under the limits `set` holds a method
+/// to (rest to rest, the joint that moves the most) [s].
+double method_bound(const model::ConstraintSet& set, Method method, const Joints& start, const Joints& goal) {
+  const double acceleration =
+      uses_dynamic_model(method) ? set.max_acceleration_dynamic : set.max_acceleration_kinematic;
+  return rest_to_rest_bound((goal - start).cwiseAbs().maxCoeff(), set.max_velocity, acceleration);
+}
+
 /// Path-based methods time the paths to this many goal candidates per start, shortest first.
 constexpr std::size_t kShortestPaths = 3;
 
-constexpr std::array<Method, 5> kAvailable{Method::StraightLine, Method::StraightLineSmooth,
-                                           Method::NlpFixed, Method::RandomSplines,
-                                           Method::RandomSplinesFixed};
+constexpr std::array<Method, 6> kAvailable{Method::TimeOptimal, Method::StraightLine,
+                                           Method::StraightLineSmooth, Method::NlpFixed,
+                                           Method::RandomSplines, Method::RandomSplinesFixed};
 
 std::vector<Method> methods_to_try(const PlanQuery& query) {
   if (query.method) return {*query.method};
@@ -439,15 +491,47 @@ PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
     best = cartesian_path(context, starts, outcome);
     starts.clear();
   }
+  std::vector<Method> methods = methods_to_try(query);
+  if (query.cartesian_path.empty() && std::erase(methods, Method::TimeOptimal) > 0) {
+    best = time_optimal(context, starts, outcome);
+    any_goal = best.has_value();
+    // AUTO: the random splines are held to the same limits as the time-optimal method, which
+    // beats them on every move measured (tests, bench thesis); they run only when it found nothing.
+    if (best && !query.method) {
+      std::erase_if(methods, [](Method m) { return m == Method::RandomSplines || m == Method::RandomSplinesFixed; });
+    }
+  }
+  // Once a trajectory is known, a method runs only where its lower bound could beat it (with the
+  // restricted set where the method would cross the restricted band).
+  const auto could_beat = [&](Method method, const Joints& from, const Joints& to, bool restricted) {
+    const model::ConstraintSet& set = restricted ? dynamics_.robot().restricted : context.limits;
+    return !best || method_bound(set, method, from, to) < best->first.duration();
+  };
   for (const StartCandidate& start : starts) {
+    if (best) {
+      // Goal candidates outside the band may be reached without it; those inside only with it.
+      const auto free_goals = planning::goal_candidates(dynamics_.kinematics(), map(), query.goal, false);
+      const auto all_goals = planning::goal_candidates(dynamics_.kinematics(), map(), query.goal, true);
+      const auto worth_it = [&](const std::vector<planning::GoalCandidate>& goals, bool restricted) {
+        return std::any_of(goals.begin(), goals.end(), [&](const planning::GoalCandidate& g) {
+          return std::any_of(methods.begin(), methods.end(),
+                             [&](Method m) { return could_beat(m, start.q, g.q, restricted); });
+        });
+      };
+      const bool start_free = map().cell_at(start.q).state == kinematics::CellState::Free;
+      if (!worth_it(free_goals, !start_free) && !worth_it(all_goals, true)) continue;
+    }
     const std::vector<PathCandidate> paths = path_candidates(context, start, message);
     for (std::size_t rank = 0; rank < paths.size(); ++rank) {
       const PathCandidate& path = paths[rank];
       any_goal = true;
-      for (const Method method : methods_to_try(query)) {
+      for (const Method method : methods) {
         if (context.out_of_time()) break;
-        CandidateOutcome tried{method, start.mode, path.goal.mode, false, 0.0, ""};
         const bool needs_path = method != Method::StraightLine && method != Method::StraightLineSmooth;
+        const bool restricted =
+            needs_path ? path.restricted : !planning::segment_passable(map(), start.q, path.goal.q, false);
+        if (!could_beat(method, start.q, path.goal.q, restricted)) continue;
+        CandidateOutcome tried{method, start.mode, path.goal.mode, false, 0.0, ""};
         const bool skipped = needs_path && (path.waypoints.empty() || rank >= kShortestPaths);
         auto result = skipped ? std::nullopt : run_method(context, start, path, method, tried);
         if (skipped) {

@@ -43,6 +43,8 @@ TEST(CliPlanOffline, MethodsObstaclesAndCircle) {
         "--from -150,225 --to 150,225 --mm --method straight-smooth",
         "--from -180,300 --to 180,300 --mm --method splines-fixed --obstacles " FIVEBAR_SOURCE_DIR
         "/deploy/obstacles/move4.yaml",
+        "--from -180,300 --to 180,300 --mm --method time-optimal --obstacles " FIVEBAR_SOURCE_DIR
+        "/deploy/obstacles/move4.yaml",
         "--from -155,-70 --circle -230,-70,75 --mm --start-mode -+"}) {
     const auto result = run_command(cli(std::string("plan --offline --json ") + arguments));
     EXPECT_EQ(result.exit_code, 0) << arguments << ": " << result.out << result.err;
@@ -86,6 +88,8 @@ TEST(CliBenchThesis, WritesTheFourTablesAndPictures) {
   const auto move3 = report.find("### move 3");
   EXPECT_NE(report.find("| straight | no_path | impossible", move3), std::string::npos);
   EXPECT_NE(report.find("| splines-fixed | 0.", move3), std::string::npos);
+  EXPECT_NE(report.find("| time-optimal | 0.", move3), std::string::npos);
+  EXPECT_NE(report.find("| auto (time-optimal) | 0.", move3), std::string::npos);
   std::filesystem::remove_all(dir);
 }
 

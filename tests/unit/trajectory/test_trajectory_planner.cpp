@@ -105,15 +105,15 @@ TEST_F(TrajectoryPlannerTest, AutoKeepsTheFastestCandidate) {
       EXPECT_GE(candidate.duration, outcome.trajectory.duration() - 1e-12);
     }
   }
-  // AUTO is at least as fast as each method alone, and the dynamic-model splines beat the
-  // kinematic straight line here (thesis table 10).
+  // AUTO is at least as fast as each method alone (the random splines, which it does not run once
+  // the time-optimal method found a trajectory, included), and the time-optimal method beats them.
   for (const Method method : {Method::StraightLine, Method::StraightLineSmooth, Method::NlpFixed,
-                              Method::RandomSplines, Method::RandomSplinesFixed}) {
+                              Method::RandomSplines, Method::RandomSplinesFixed, Method::TimeOptimal}) {
     const PlanOutcome alone = planner_->plan(move(mm(-20, 40), mm(280, -70), method));
     ASSERT_EQ(alone.status, PlanStatus::Ok) << trajectory::to_string(method) << ": " << alone.message;
     EXPECT_LE(outcome.trajectory.duration(), alone.trajectory.duration() + 1e-12);
   }
-  EXPECT_TRUE(outcome.method == Method::RandomSplines || outcome.method == Method::RandomSplinesFixed);
+  EXPECT_EQ(outcome.method, Method::TimeOptimal);
 }
 
 TEST_F(TrajectoryPlannerTest, ReproducibleForTheSameQuery) {

@@ -26,7 +26,7 @@ std::string_view to_string(PlanStatus status);
 struct LimitOverrides {
   double max_velocity = 0.0;      ///< [rad/s]
   double max_acceleration = 0.0;  ///< [rad/s^2], replaces both acceleration limits
-  double max_jerk = 0.0;          ///< [rad/s^3]
+  double max_jerk = 0.0;          ///< [rad/s^3]; set, the time-optimal method bounds its jerk too
   double max_torque = 0.0;        ///< [N m]
 };
 
@@ -39,7 +39,10 @@ struct PlanQuery {
   std::optional<WorkingMode> start_mode;
   Vec2 goal = Vec2::Zero();                 ///< tool goal [m]; ignored when cartesian_path is set
   std::optional<WorkingMode> goal_mode;     ///< empty: any
-  std::optional<Method> method;             ///< empty: AUTO, the best valid trajectory of all
+  /// Empty: AUTO, the best valid trajectory of all methods: time-optimal first, then each other
+  /// method where its rest-to-rest lower bound could beat it; the random splines, which it beats
+  /// on every move measured, only when it finds nothing.
+  std::optional<Method> method;
   LimitOverrides limits;
   std::vector<Vec2> cartesian_path;         ///< non-empty: follow this polyline, one working mode
   double sample_period = 1e-3;              ///< [s]

@@ -1,0 +1,45 @@
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "fivebar/trajectory/motion.hpp"
+
+namespace fivebar::trajectory {
+
+/// Position and derivatives of a joint-space path at one value of its parameter s.
+struct PathPoint {
+  Joints q = Joints::Zero();     ///< [rad]
+  Joints dq = Joints::Zero();    ///< dq/ds [rad/rad]
+  Joints ddq = Joints::Zero();   ///< d2q/ds2 [1/rad]
+  Joints dddq = Joints::Zero();  ///< d3q/ds3 [1/rad^2]
+};
+
+/// A C2 path in joint space: the natural cubic spline through points q_0..q_n, parameterized by
+/// the chord length (s_0 = 0, s_i - s_{i-1} = |q_i - q_{i-1}|), so |dq/ds| stays near 1. Two
+/// points give the straight line. Evaluation is const, allocation free and thread-safe.
+class JointPath {
+ public:
+  /// Throws std::invalid_argument for fewer than 2 points, a non-finite point or two consecutive
+  /// points closer than 1e-12 rad.
+  explicit JointPath(std::vector<Joints> points);
+
+  /// Total chord length S [rad]; s runs over [0, S].
+  double length() const { return knots_.back(); }
+  /// The points the spline passes through (start first, goal last).
+  const std::vector<Joints>& points() const { return points_; }
+  /// Parameter of each point [rad].
+  const std::vector<double>& knots() const { return knots_; }
+  /// Position and derivatives at s, clamped to [0, S].
+  PathPoint at(double s) const;
+  /// Largest |dq/ds| of either joint over the path, a bound used to space checks [-].
+  double max_slope() const { return max_slope_; }
+
+ private:
+  std::vector<Joints> points_;
+  std::vector<double> knots_;
+  std::vector<Joints> second_;  ///< d2q/ds2 at the knots (natural: zero at both ends)
+  double max_slope_ = 0.0;
+};
+
+}  // namespace fivebar::trajectory

@@ -1,0 +1,90 @@
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fivebar/planning/planner.hpp"
+#include "fivebar/trajectory/topp.hpp"
+
+namespace fivebar::trajectory {
+
+/// Settings of plan_time_optimal.
+struct TimeOptimalOptions {
+  int search_intervals = 60;     ///< TOPP grid while shapes are compared
+  int final_intervals = 1000;    ///< TOPP grid of the results
+  int max_via_points = 7;        ///< shape search levels: the seed's points (3 on a line), 7, 15...
+  int evaluations_per_point = 30;///< most TOPP runs per free coordinate and level of the search
+  int screened_seeds = 6;        ///< the fastest graph-path seeds given a first level
+  int optimized_seeds = 2;       ///< the fastest of them after that, given every level
+  int results = 3;               ///< ranked results returned (fallbacks for the validator)
+  double time_budget = 1.0;      ///< wall clock of one call [s]
+  double sample_period = 1e-3;   ///< the results are checked at these samples [s]
+  double max_jerk = ToppLimits::kNone;  ///< [rad/s^3]; kNone: no jerk bound
+  double check_step = 0.0;       ///< joint step between map checks [rad]; 0: resolution / 4
+
+  /// Throws std::invalid_argument on a value out of range.
+  void validate() const;
+};
+
+/// Where a path came from.
+enum class PathOrigin { StraightLine, GraphPath, Optimized };
+
+/// "straight line", "graph path", "optimized".
+std::string_view to_string(PathOrigin origin);
+
+/// One start/goal pair's fastest path: its spline points and its time-optimal timing.
+struct TimeOptimalCandidate {
+  std::size_t start = 0;         ///< index into the starts given
+  planning::GoalCandidate goal;
+  PathOrigin origin = PathOrigin::StraightLine;
+  std::vector<Joints> points;    ///< the JointPath's points, start first, goal last [rad]
+  ToppResult timing;             ///< on final_intervals, with its motion
+};
+
+/// Outcome of plan_time_optimal.
+enum class TimeOptimalStatus { Ok, NoPath, Timeout, Invalid };
+
+/// "ok", "no_path", "timeout", "invalid".
+std::string_view to_string(TimeOptimalStatus status);
+
+/// The ranked candidates (fastest first, at most one per start/goal pair) and how the search went.
+struct TimeOptimalResult {
+  TimeOptimalStatus status = TimeOptimalStatus::Invalid;
+  std::string message;
+  std::vector<TimeOptimalCandidate> ranked;
+  int pairs = 0;            ///< start/goal pairs considered
+  int pruned = 0;           ///< of them, skipped by the rest-to-rest lower bound
+  int evaluations = 0;      ///< TOPP runs, all grids together
+};
+
+/// Shortest rest-to-rest time of one joint over `distance` [rad] under velocity and acceleration
+/// limits (bang-bang, trapezoidal velocity) [s]: a lower bound for any path that moves a joint so far.
+double rest_to_rest_bound(double distance, double velocity, double acceleration);
+
+/// True when the path, sampled at most `step` [rad] apart on either joint, stays in passable map
+/// cells and every sample next to a cell that is not passable is also free by the exact
+/// kinematics (restricted allowed if asked): what the validator checks, along the path.
+bool path_is_free(const JointPath& path, const kinematics::FiveBar& five_bar,
+                  const workspace::JointMap& map, bool allow_restricted, double step);
+
+/// Time-optimal motions from any of `starts` to any of `goals` (unwrapped [rad]) on the planner's
+/// map: for every pair, in the order of the rest-to-rest lower bound and skipped once that bound
+/// exceeds the best time found, the seeds are the straight line in joint space (where its cells
+/// are passable) and otherwise the reduced A* graph path (a spline through its points, densified
+/// where the spline strays into blocked cells), each timed by parameterize() on a coarse grid.
+/// The fastest seeds' shapes are then optimized: their interior points move (subplex, TOPP in
+/// the loop, a path leaving the free cells rejected), then points are inserted between them and
+/// the search goes on, up to max_via_points. The best path of each pair is timed on the fine
+/// grid. Working-mode changes come with the goal candidates of other modes: the map lets paths
+/// cross type-1 singularities and keeps them off type-2 ones. Deterministic unless the time
+/// budget stops it. Never throws.
+TimeOptimalResult plan_time_optimal(const dynamics::DynamicModel& model,
+                                    const planning::Planner& paths,
+                                    const std::vector<Joints>& starts,
+                                    const std::vector<planning::GoalCandidate>& goals,
+                                    const model::ConstraintSet& limits, bool allow_restricted,
+                                    const TimeOptimalOptions& options = {});
+
+}  // namespace fivebar::trajectory

@@ -1,0 +1,134 @@
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fivebar/dynamics/dynamic_model.hpp"
+#include "fivebar/trajectory/joint_path.hpp"
+#include "fivebar/trajectory/profile.hpp"
+
+namespace fivebar::trajectory {
+
+/// The dynamics projected on a path: tau = a(s) sdd + b(s) sd^2 + c(s). With s_dot = sd,
+/// q_dot = q' sd and q_ddot = q' sdd + q'' sd^2, so a = M(q) q' and b = M(q) q'' + c(q, q') (the
+/// Coriolis term is quadratic in the rate); c(s) is what depends on neither (gravity, zero for
+/// the horizontal five-bar; the model has no friction).
+struct PathDynamics {
+  Eigen::Vector2d a = Eigen::Vector2d::Zero();  ///< [N m s^2 / rad]
+  Eigen::Vector2d b = Eigen::Vector2d::Zero();  ///< [N m s^2 / rad^2]
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();  ///< [N m]
+};
+
+/// a(s), b(s), c(s) at one path point; the status says when the dynamics are undefined there.
+dynamics::Result<PathDynamics> path_dynamics(const dynamics::DynamicModel& model,
+                                             const PathPoint& point);
+
+/// Limits of a time-optimal parameterization, the same on both joints.
+struct ToppLimits {
+  static constexpr double kNone = std::numeric_limits<double>::infinity();
+  double velocity = 0.0;      ///< [rad/s]
+  double acceleration = 0.0;  ///< [rad/s^2]
+  double torque = kNone;      ///< [N m]; kNone: not constrained
+  double jerk = kNone;        ///< [rad/s^3]; kNone: not bounded (no post-smoothing)
+
+  /// Throws std::invalid_argument unless velocity and acceleration are positive and finite and
+  /// torque and jerk positive (infinity allowed).
+  void validate() const;
+};
+
+/// Velocity, "with dynamics" acceleration and torque of a constraint set; no jerk bound.
+ToppLimits topp_limits(const model::ConstraintSet& constraints);
+
+/// Settings of parameterize().
+struct ToppOptions {
+  int intervals = 1000;        ///< grid intervals N along the path
+  double sample_period = 1e-3; ///< the result is checked at these samples [s]; 0: not checked
+  bool build_motion = true;    ///< false: the profile and duration only (search loops)
+
+  /// Throws std::invalid_argument for fewer than 2 intervals or a negative period.
+  void validate() const;
+};
+
+/// Outcome of parameterize().
+enum class ToppStatus {
+  Ok,
+  Infeasible,    ///< some grid point has an empty controllable set: the path cannot be followed
+  Singular,      ///< the dynamics are undefined at a grid point (type-2 singular, disassembled)
+  InvalidInput,  ///< bad limits or options
+};
+
+/// "ok", "infeasible", "singular", "invalid_input".
+std::string_view to_string(ToppStatus status);
+
+/// The discretized problem and its solution: grid s_i, x_i = sd^2 at s_i, u_i = sdd constant on
+/// [s_i, s_{i+1}] (so x_{i+1} = x_i + 2 (s_{i+1} - s_i) u_i), constraints imposed at both ends of
+/// every interval (TOPP-RA's first-order interpolation scheme).
+struct ToppProfile {
+  std::vector<double> s;      ///< grid, N + 1 values [rad]
+  std::vector<double> x;      ///< sd^2 at the grid [rad^2/s^2]
+  std::vector<double> u;      ///< sdd on each interval, N values [rad/s^2]
+  std::vector<double> lower;  ///< controllable set K_i = [lower_i, upper_i] of x [rad^2/s^2]
+  std::vector<double> upper;
+  std::vector<double> max_x;  ///< what the velocity limits alone allow at s_i [rad^2/s^2]
+  std::vector<double> time;   ///< t at s_i before any time scale [s]
+};
+
+/// s(t) of a profile applied to its path: q(s(t)) from rest to rest. With a jerk bound, s(t) is
+/// replaced by its moving average over a window w (which adds w to the duration, keeps rest at
+/// both ends, makes s_ddd = (s_dd(t) - s_dd(t - w)) / w bounded); then the whole motion is slowed
+/// uniformly by time_scale (>= 1): velocities scale by 1/k, accelerations and torques (no gravity)
+/// by 1/k^2, jerks by 1/k^3.
+class ToppMotion : public Motion {
+ public:
+  /// Throws std::invalid_argument when the profile does not match the path or the window or the
+  /// scale is out of range (window >= 0, scale >= 1).
+  ToppMotion(JointPath path, const ToppProfile& profile, double window, double time_scale);
+
+  double duration() const override;
+  JointState at(double t) const override;
+  /// s and its time derivatives at t.
+  PathState path_state(double t) const;
+  const JointPath& path() const { return path_; }
+  double window() const { return window_; }      ///< [s] before scaling
+  double time_scale() const { return scale_; }   ///< [-]
+
+ private:
+  /// The unsmoothed, unscaled s(t); constant outside [0, T].
+  PathState raw(double t) const;
+  /// Integral of the raw s from 0 to t [rad s].
+  double raw_integral(double t) const;
+
+  JointPath path_;
+  std::vector<double> s_, sd_, u_, t_, integral_;
+  double window_;
+  double scale_;
+};
+
+/// The answer of parameterize().
+struct ToppResult {
+  ToppStatus status = ToppStatus::InvalidInput;
+  std::string message;
+  ToppProfile profile;
+  double duration = 0.0;    ///< of the motion (window and time scale included) [s]
+  double time_scale = 1.0;  ///< the uniform slow-down that removed any excess at the samples [-]
+  std::optional<ToppMotion> motion;  ///< when ok and options.build_motion
+
+  bool ok() const { return status == ToppStatus::Ok; }
+};
+
+/// Time-optimal parameterization of a joint path from rest to rest under joint velocity,
+/// acceleration and motor torque limits, by reachability analysis (Pham and Pham 2018, TOPP-RA):
+/// backward pass of the controllable sets K_N = {0}, K_i = {x : some u meets the constraints at
+/// s_i and s_{i+1} and x + 2 delta u lies in K_{i+1}} (each a two-variable linear programme,
+/// solved exactly by eliminating u), then the greedy forward pass from x_0 = 0 taking the largest
+/// admissible u. Zero-inertia points (a_j(s) = 0) need no special case. With a jerk bound the
+/// profile is smoothed (see ToppMotion). When sample_period > 0 the motion is evaluated at those
+/// samples, as the validator will, and slowed uniformly by the smallest factor that removes any
+/// excess of the discretization. Never throws.
+ToppResult parameterize(const JointPath& path, const dynamics::DynamicModel& model,
+                        const ToppLimits& limits, const ToppOptions& options = {});
+
+}  // namespace fivebar::trajectory

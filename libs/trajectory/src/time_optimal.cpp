@@ -1,0 +1,432 @@
+#include "fivebar/trajectory/time_optimal.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <cmath>
+#include <limits>
+#include <nlopt.hpp>
+#include <optional>
+#include <stdexcept>
+
+#include "fivebar/planning/search.hpp"
+
+namespace fivebar::trajectory {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+/// Seeds slower than this times the best are not optimized: no shape search gained that much.
+constexpr double kHopeless = 1.3;
+/// Clearance of a checked path from the boundary of the free configurations: in joints [rad],
+/// distal angle [rad] and proximal gap [m].
+constexpr double kSlack = 2e-4;
+constexpr double kAngleMargin = 1e-3;
+constexpr double kGapMargin = 2e-4;
+/// Over this much of the path [rad] at either end the clearance grows from nothing.
+constexpr double kFade = 0.05;
+
+/// A start/goal pair and the lower bound of its duration.
+struct Pair {
+  std::size_t start = 0;
+  std::size_t goal = 0;
+  double bound = 0.0;  ///< rest-to-rest bound of the joint that moves the most [s]
+};
+
+/// The best path found so far for one pair, timed on the coarse grid.
+struct Seed {
+  Pair pair;
+  PathOrigin origin = PathOrigin::StraightLine;
+  std::vector<Joints> points;
+  double duration = kInfinity;  ///< coarse [s]
+  std::vector<Joints> frontier; ///< where the next level of the shape search starts from
+};
+
+/// Inserts the midpoint of every segment of a polyline.
+std::vector<Joints> densified(const std::vector<Joints>& points) {
+  std::vector<Joints> dense;
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    dense.push_back(points[i]);
+    dense.push_back(0.5 * (points[i] + points[i + 1]));
+  }
+  dense.push_back(points.back());
+  return dense;
+}
+
+class Search {
+ public:
+  Search(const dynamics::DynamicModel& model, const planning::Planner& paths,
+         const std::vector<Joints>& starts, const std::vector<planning::GoalCandidate>& goals,
+         const model::ConstraintSet& limits, bool allow_restricted, const TimeOptimalOptions& options)
+      : model_(model),
+        paths_(paths),
+        starts_(starts),
+        goals_(goals),
+        constraints_(limits),
+        limits_(topp_limits(limits)),
+        allow_restricted_(allow_restricted),
+        options_(options),
+        step_(options.check_step > 0.0 ? options.check_step : paths.map().grid().resolution() / 4.0),
+        deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                     std::chrono::duration<double>(options.time_budget))) {
+    limits_.jerk = options.max_jerk;
+  }
+
+  TimeOptimalResult run() {
+    TimeOptimalResult result;
+    std::vector<Pair> pairs;
+    for (std::size_t s = 0; s < starts_.size(); ++s) {
+      for (std::size_t g = 0; g < goals_.size(); ++g) {
+        const double distance = (goals_[g].q - starts_[s]).cwiseAbs().maxCoeff();
+        pairs.push_back({s, g, rest_to_rest_bound(distance, limits_.velocity, limits_.acceleration)});
+      }
+    }
+    std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.bound < b.bound; });
+    result.pairs = static_cast<int>(pairs.size());
+
+    std::vector<Seed> seeds;
+    double best = kInfinity;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      if (pairs[k].bound >= best || out_of_time()) {
+        result.pruned = static_cast<int>(pairs.size() - k);
+        break;
+      }
+      if (auto found = seed(pairs[k])) {
+        best = std::min(best, found->duration);
+        seeds.push_back(std::move(*found));
+      }
+    }
+    // Multi-start in two rounds: the graph paths among the fastest seeds get a first level of
+    // the shape search on their own points (their corners make their seed time a poor guide),
+    // then the fastest seeds get every level. A seed far slower than the best is left alone.
+    const auto by_duration = [](const Seed& a, const Seed& b) { return a.duration < b.duration; };
+    for (const auto& [count, via_points] :
+         {std::pair{options_.screened_seeds, std::size_t{0}},
+          std::pair{options_.optimized_seeds, static_cast<std::size_t>(options_.max_via_points)}}) {
+      std::stable_sort(seeds.begin(), seeds.end(), by_duration);
+      for (std::size_t k = 0; k < std::min<std::size_t>(seeds.size(), count) && !out_of_time(); ++k) {
+        Seed& seed = seeds[k];
+        if (seed.pair.bound >= best || seed.duration > kHopeless * best) continue;
+        if (via_points == 0 && seed.origin != PathOrigin::GraphPath) continue;
+        optimize(seed, via_points);
+        best = std::min(best, seed.duration);
+      }
+    }
+    std::stable_sort(seeds.begin(), seeds.end(), by_duration);
+
+    for (const Seed& s : seeds) {
+      if (result.ranked.size() >= static_cast<std::size_t>(options_.results)) break;
+      if (auto candidate = finish(s)) result.ranked.push_back(std::move(*candidate));
+    }
+    std::stable_sort(result.ranked.begin(), result.ranked.end(),
+                     [](const TimeOptimalCandidate& a, const TimeOptimalCandidate& b) {
+                       return a.timing.duration < b.timing.duration;
+                     });
+    result.evaluations = evaluations_;
+    if (!result.ranked.empty()) {
+      result.status = TimeOptimalStatus::Ok;
+      result.message = timed_out_ ? "time budget reached; best paths so far" : "ok";
+    } else if (timed_out_) {
+      result.status = TimeOptimalStatus::Timeout;
+      result.message = "the time budget ran out before any path was timed";
+    } else {
+      result.status = TimeOptimalStatus::NoPath;
+      result.message = pairs.empty() ? "no goal candidate" : "no start/goal pair has a path that can be timed";
+    }
+    return result;
+  }
+
+ private:
+  bool out_of_time() {
+    if (Clock::now() > deadline_) timed_out_ = true;
+    return timed_out_;
+  }
+
+  /// Coarse time-optimal duration of the spline through `points`, or infinity. `path` receives
+  /// the spline when it can be built.
+  double coarse_time(const std::vector<Joints>& points, std::optional<JointPath>& path) {
+    try {
+      path.emplace(points);
+    } catch (const std::invalid_argument&) {
+      return kInfinity;
+    }
+    ToppOptions options;
+    options.intervals = options_.search_intervals;
+    options.sample_period = 0.0;
+    options.build_motion = false;
+    ++evaluations_;
+    const ToppResult timed = parameterize(*path, model_, limits_, options);
+    return timed.ok() ? timed.duration : kInfinity;
+  }
+
+  bool free(const JointPath& path) const {
+    return path_is_free(path, model_.kinematics(), paths_.map(), allow_restricted_, step_);
+  }
+
+  /// The straight line where its cells are passable, else the spline through the reduced A*
+  /// path, densified up to three times while it strays; nothing when neither can be timed.
+  std::optional<Seed> seed(const Pair& pair) {
+    const Joints& start = starts_[pair.start];
+    const Joints& goal = goals_[pair.goal].q;
+    if ((goal - start).norm() <= 1e-12) return std::nullopt;
+    const auto& map = paths_.map();
+    Seed found{pair, PathOrigin::StraightLine, {start, goal}, kInfinity, {}};
+    std::optional<JointPath> path;
+    if (planning::segment_passable(map, start, goal, allow_restricted_)) {
+      found.duration = coarse_time(found.points, path);
+      return std::isfinite(found.duration) ? std::optional<Seed>(found) : std::nullopt;
+    }
+    const planning::Path graph = planning::graph_astar(paths_.paving(allow_restricted_), start, goal);
+    if (graph.status != planning::Status::Ok) return std::nullopt;
+    found.origin = PathOrigin::GraphPath;
+    found.points = planning::shortcut(map, graph.waypoints, allow_restricted_);
+    for (int round = 0; round < 4; ++round, found.points = densified(found.points)) {
+      const double duration = coarse_time(found.points, path);
+      if (path && free(*path)) {
+        if (!std::isfinite(duration)) return std::nullopt;
+        found.duration = duration;
+        return found;
+      }
+    }
+    return std::nullopt;
+  }
+
+  /// Moves the seed's interior points to shorten its coarse time, level by level: from the
+  /// seed's own interior points (three evenly spaced ones on a straight line), then with a point
+  /// inserted between each pair, while the levels have at most `via_points` points (the first
+  /// level always runs).
+  void optimize(Seed& seed, std::size_t via_points) {
+    while (!out_of_time()) {
+      std::vector<Joints> interior;
+      if (seed.frontier.empty()) {
+        interior.assign(seed.points.begin() + 1, seed.points.end() - 1);
+        const Joints start = seed.points.front(), goal = seed.points.back();
+        for (const double f : {0.25, 0.5, 0.75}) {
+          if (seed.points.size() == 2) interior.push_back(start + f * (goal - start));
+        }
+      } else {
+        const JointPath path(seed.frontier);
+        for (std::size_t i = 0; i + 1 < seed.frontier.size(); ++i) {
+          if (i > 0) interior.push_back(seed.frontier[i]);
+          interior.push_back(path.at(0.5 * (path.knots()[i] + path.knots()[i + 1])).q);
+        }
+        if (interior.size() > via_points) return;
+      }
+      search_level(seed, interior);
+    }
+  }
+
+  /// One level of the shape search: subplex over the interior points' coordinates, from the
+  /// given points, the seed keeping the fastest free path seen.
+  void search_level(Seed& seed, const std::vector<Joints>& interior) {
+    const double remaining = std::chrono::duration<double>(deadline_ - Clock::now()).count();
+    if (remaining <= 0.0) return;
+    std::vector<double> x;
+    for (const Joints& q : interior) x.insert(x.end(), {q[0], q[1]});
+    struct Level {
+      Search* search;
+      Seed* seed;
+      std::vector<Joints> points;
+    } level{this, &seed, seed.points};
+    level.points.resize(interior.size() + 2);
+    level.points.back() = seed.points.back();
+    for (std::size_t i = 0; i < interior.size(); ++i) level.points[i + 1] = interior[i];
+    seed.frontier = level.points;
+    nlopt::opt optimizer(nlopt::LN_SBPLX, static_cast<unsigned>(x.size()));
+    optimizer.set_min_objective(
+        [](unsigned n, const double* v, double*, void* data) {
+          auto& l = *static_cast<Level*>(data);
+          for (unsigned i = 0; i + 1 < n; i += 2) l.points[i / 2 + 1] = Joints(v[i], v[i + 1]);
+          return l.search->shape_cost(*l.seed, l.points);
+        },
+        &level);
+    const Joints chord = seed.points.back() - seed.points.front();
+    optimizer.set_initial_step(0.05 * std::max(chord.norm(), 0.2));
+    optimizer.set_maxeval(std::max(40, options_.evaluations_per_point * static_cast<int>(x.size())));
+    optimizer.set_xtol_abs(1e-4);
+    optimizer.set_ftol_rel(1e-3);  // a level stops once its steps gain less than 0.1 %
+    optimizer.set_maxtime(remaining);
+    double value = 0.0;
+    try {
+      optimizer.optimize(x, value);
+    } catch (const std::exception&) {
+      // Round-off or the time limit: the seed keeps the best free path seen.
+    }
+  }
+
+  /// The coarse time of a trial shape; a shape that would improve the seed but leaves the free
+  /// cells costs twice the seed's time.
+  double shape_cost(Seed& seed, const std::vector<Joints>& points) {
+    std::optional<JointPath> path;
+    const double duration = coarse_time(points, path);
+    const double rejected = 2.0 * seed.duration + 1.0;
+    if (!std::isfinite(duration)) return rejected;
+    if (duration < seed.duration) {
+      if (!free(*path)) return rejected;
+      seed.duration = duration;
+      seed.points = points;
+      seed.frontier = points;
+      seed.origin = PathOrigin::Optimized;
+    }
+    return duration;
+  }
+
+  /// The seed timed on the fine grid and checked at the samples, if it is free.
+  std::optional<TimeOptimalCandidate> finish(const Seed& seed) {
+    std::optional<JointPath> path;
+    try {
+      path.emplace(seed.points);
+    } catch (const std::invalid_argument&) {
+      return std::nullopt;
+    }
+    if (!free(*path)) return std::nullopt;
+    ToppOptions options;
+    options.intervals = options_.final_intervals;
+    options.sample_period = options_.sample_period;
+    ++evaluations_;
+    ToppResult timed = parameterize(*path, model_, limits_, options);
+    if (!timed.ok()) return std::nullopt;
+    return TimeOptimalCandidate{seed.pair.start, goals_[seed.pair.goal], seed.origin, seed.points,
+                                std::move(timed)};
+  }
+
+  const dynamics::DynamicModel& model_;
+  const planning::Planner& paths_;
+  const std::vector<Joints>& starts_;
+  const std::vector<planning::GoalCandidate>& goals_;
+  model::ConstraintSet constraints_;
+  ToppLimits limits_;
+  bool allow_restricted_;
+  TimeOptimalOptions options_;
+  double step_;
+  Clock::time_point deadline_;
+  bool timed_out_ = false;
+  int evaluations_ = 0;
+};
+
+}  // namespace
+
+void TimeOptimalOptions::validate() const {
+  const auto require = [](bool condition, const char* message) {
+    if (!condition) throw std::invalid_argument(std::string("time-optimal options: ") + message);
+  };
+  require(search_intervals >= 2 && final_intervals >= 2, "at least 2 TOPP intervals");
+  require(max_via_points >= 1, "max_via_points must be at least 1");
+  require(evaluations_per_point >= 1, "evaluations_per_point must be at least 1");
+  require(screened_seeds >= 0 && optimized_seeds >= 0, "the seed counts must not be negative");
+  require(results >= 1, "results must be at least 1");
+  require(std::isfinite(time_budget) && time_budget > 0.0, "time_budget must be positive");
+  require(std::isfinite(sample_period) && sample_period >= 0.0, "sample_period must not be negative");
+  require(max_jerk > 0.0, "max_jerk must be positive (infinity: none)");
+  require(std::isfinite(check_step) && check_step >= 0.0, "check_step must not be negative");
+}
+
+std::string_view to_string(PathOrigin origin) {
+  switch (origin) {
+    case PathOrigin::StraightLine: return "straight line";
+    case PathOrigin::GraphPath: return "graph path";
+    case PathOrigin::Optimized: return "optimized";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(TimeOptimalStatus status) {
+  switch (status) {
+    case TimeOptimalStatus::Ok: return "ok";
+    case TimeOptimalStatus::NoPath: return "no_path";
+    case TimeOptimalStatus::Timeout: return "timeout";
+    case TimeOptimalStatus::Invalid: return "invalid";
+  }
+  return "invalid";
+}
+
+double rest_to_rest_bound(double distance, double velocity, double acceleration) {
+  distance = std::abs(distance);
+  if (distance * acceleration >= velocity * velocity) return distance / velocity + velocity / acceleration;
+  return 2.0 * std::sqrt(distance / acceleration);
+}
+
+bool path_is_free(const JointPath& path, const kinematics::FiveBar& five_bar,
+                  const workspace::JointMap& map, bool allow_restricted, double step) {
+  const auto& grid = map.grid();
+  const auto& limits = five_bar.robot().interference;
+  const double angle_min = allow_restricted ? limits.restricted_angle_min : limits.distal_angle_min;
+  const double angle_max = allow_restricted ? limits.restricted_angle_max : limits.distal_angle_max;
+  const auto passable = [&](const Joints& q) {
+    return grid.in_search_range(q) &&
+           map.passable_unwrapped(grid.unwrapped_index(q[0]), grid.unwrapped_index(q[1]), allow_restricted);
+  };
+  // The exact verdict can differ from the cell's (judged at its centre) only near a cell that is
+  // not passable: it is computed where a neighbour is not.
+  const auto near_boundary = [&](std::int64_t j1, std::int64_t j3) {
+    for (int d1 = -1; d1 <= 1; ++d1) {
+      for (int d3 = -1; d3 <= 1; ++d3) {
+        if (!map.passable_unwrapped(j1 + d1, j3 + d3, allow_restricted)) return true;
+      }
+    }
+    return false;
+  };
+  const double ds = step / std::max(path.max_slope(), 1e-9);
+  const int samples = std::max(1, static_cast<int>(std::ceil(path.length() / ds)));
+  std::int64_t last_1 = std::numeric_limits<std::int64_t>::min(), last_3 = last_1;
+  bool boundary = true;
+  Joints previous = path.at(0.0).q;
+  for (int i = 0; i <= samples; ++i) {
+    const double s = path.length() * i / samples;
+    const Joints q = path.at(s).q;
+    if (!grid.in_search_range(q)) return false;
+    const std::int64_t j1 = grid.unwrapped_index(q[0]), j3 = grid.unwrapped_index(q[1]);
+    if (j1 != last_1 || j3 != last_3) {
+      if (!map.passable_unwrapped(j1, j3, allow_restricted)) return false;
+      if (i > 0 && !planning::segment_passable(map, previous, q, allow_restricted)) return false;
+      boundary = near_boundary(j1, j3);
+      last_1 = j1;
+      last_3 = j3;
+    }
+    previous = q;
+    if (!boundary) continue;
+    // Near the boundary, the margins keep the validator's samples (on Hermite curves between
+    // samples 1 ms apart, up to ~1e-4 rad off the path) on the same side; they fade out towards
+    // the ends, which are given and checked exactly.
+    const double fade = std::min({1.0, s / kFade, (path.length() - s) / kFade});
+    const double slack = fade * kSlack;
+    for (const Joints& corner : {Joints(q + Joints(slack, slack)), Joints(q + Joints(slack, -slack)),
+                                 Joints(q - Joints(slack, slack)), Joints(q - Joints(slack, -slack))}) {
+      if (!passable(corner)) return false;
+    }
+    const kinematics::Interference exact = five_bar.interference(q);
+    if (exact.state == kinematics::CellState::Blocked ||
+        (exact.state == kinematics::CellState::Restricted && !allow_restricted) ||
+        exact.distal_angle < angle_min + fade * kAngleMargin ||
+        exact.distal_angle > angle_max - fade * kAngleMargin ||
+        exact.proximal_gap < limits.min_proximal_gap + fade * kGapMargin) {
+      return false;
+    }
+  }
+  return true;
+}
+
+TimeOptimalResult plan_time_optimal(const dynamics::DynamicModel& model,
+                                    const planning::Planner& paths,
+                                    const std::vector<Joints>& starts,
+                                    const std::vector<planning::GoalCandidate>& goals,
+                                    const model::ConstraintSet& limits, bool allow_restricted,
+                                    const TimeOptimalOptions& options) {
+  TimeOptimalResult invalid;
+  try {
+    options.validate();
+    topp_limits(limits).validate();
+  } catch (const std::invalid_argument& error) {
+    invalid.message = error.what();
+    return invalid;
+  }
+  for (const Joints& q : starts) {
+    if (!q.allFinite()) {
+      invalid.message = "time-optimal: a start is not finite";
+      return invalid;
+    }
+  }
+  return Search(model, paths, starts, goals, limits, allow_restricted, options).run();
+}
+
+}  // namespace fivebar::trajectory

@@ -1,0 +1,211 @@
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <random>
+
+#include "fivebar/trajectory/time_optimal.hpp"
+#include "fivebar/trajectory/trajectory_planner.hpp"
+#include "fivebar/workspace/obstacles.hpp"
+
+namespace fivebar::trajectory {
+namespace {
+
+Vec2 mm(double x, double y) { return {x / 1000.0, y / 1000.0}; }
+
+PlanQuery query_for(Vec2 from, Vec2 to, std::optional<Method> method) {
+  PlanQuery query;
+  query.start_tool = from;
+  query.goal = to;
+  query.method = method;
+  return query;
+}
+
+/// Re-checks a returned trajectory with a validator of its own: the planning limits (or the
+/// restricted ones where it enters the band), rest, the goal, the map between samples.
+void expect_valid(const PlanOutcome& outcome, const TrajectoryPlanner& planner, const Vec2& goal,
+                  bool jerk = false) {
+  ASSERT_EQ(outcome.status, PlanStatus::Ok) << outcome.message;
+  ValidationOptions options;
+  options.limits = planner.dynamics().robot().planning;
+  options.restricted = planner.dynamics().robot().restricted;
+  options.allow_restricted = outcome.validation.enters_restricted;
+  options.check_jerk = jerk;
+  options.start = outcome.trajectory.points.front().position;
+  options.goal_tool = goal;
+  const ValidationReport report =
+      validate_trajectory(outcome.trajectory, planner.dynamics(), planner.map(), options);
+  EXPECT_TRUE(report.ok()) << report.message;
+  EXPECT_EQ(outcome.trajectory.method, Method::TimeOptimal);
+}
+
+/// Thesis moves 1-4 (DESIGN.md §4); move 4 among the obstacles of deploy/obstacles/move4.yaml.
+struct ThesisMove {
+  Vec2 start, goal;
+  bool obstacles;
+};
+const std::array<ThesisMove, 4> kThesisMoves{{{mm(-20, 40), mm(280, -70), false},
+                                              {mm(-150, 225), mm(150, 225), false},
+                                              {mm(-308, -55), mm(308, -55), false},
+                                              {mm(-180, 300), mm(180, 300), true}}};
+
+class TimeOptimalTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    free_space_ = new TrajectoryPlanner(model::dextar(), {});
+    workspace::MapOptions environment;
+    environment.obstacles = workspace::load_obstacles(FIVEBAR_SOURCE_DIR "/deploy/obstacles/move4.yaml");
+    obstacles_ = new TrajectoryPlanner(model::dextar(), environment);
+  }
+  static void TearDownTestSuite() {
+    delete free_space_;
+    delete obstacles_;
+  }
+  static const TrajectoryPlanner& planner(const ThesisMove& m) { return m.obstacles ? *obstacles_ : *free_space_; }
+
+  static TrajectoryPlanner* free_space_;
+  static TrajectoryPlanner* obstacles_;
+};
+
+TrajectoryPlanner* TimeOptimalTest::free_space_ = nullptr;
+TrajectoryPlanner* TimeOptimalTest::obstacles_ = nullptr;
+
+TEST_F(TimeOptimalTest, ThesisMovesNoThesisMethodIsFaster) {
+  // Durations, not planning times: deterministic for the seed.
+  for (std::size_t i = 0; i < kThesisMoves.size(); ++i) {
+    const ThesisMove& m = kThesisMoves[i];
+    const PlanOutcome best = planner(m).plan(query_for(m.start, m.goal, Method::TimeOptimal));
+    expect_valid(best, planner(m), m.goal);
+    int compared = 0;
+    for (const Method method : {Method::RandomSplines, Method::RandomSplinesFixed, Method::NlpFixed,
+                                Method::StraightLine, Method::StraightLineSmooth}) {
+      const PlanOutcome other = planner(m).plan(query_for(m.start, m.goal, method));
+      if (other.status != PlanStatus::Ok) continue;
+      ++compared;
+      EXPECT_LE(best.trajectory.duration(), other.trajectory.duration())
+          << "move " << i + 1 << ", " << to_string(method);
+    }
+    EXPECT_GE(compared, 3) << "move " << i + 1;
+  }
+}
+
+TEST_F(TimeOptimalTest, AutoReturnsTheTimeOptimalTrajectory) {
+  const ThesisMove& m = kThesisMoves[1];
+  const PlanOutcome automatic = planner(m).plan(query_for(m.start, m.goal, std::nullopt));
+  const PlanOutcome alone = planner(m).plan(query_for(m.start, m.goal, Method::TimeOptimal));
+  expect_valid(automatic, planner(m), m.goal);
+  EXPECT_EQ(automatic.method, Method::TimeOptimal);
+  EXPECT_EQ(automatic.trajectory.duration(), alone.trajectory.duration());
+}
+
+TEST_F(TimeOptimalTest, GoalModeIsHonoured) {
+  const ThesisMove& m = kThesisMoves[1];
+  for (const WorkingMode mode : {WorkingMode::MinusPlus, WorkingMode::PlusPlus}) {
+    PlanQuery query = query_for(m.start, m.goal, Method::TimeOptimal);
+    query.goal_mode = mode;
+    const PlanOutcome outcome = free_space_->plan(query);
+    expect_valid(outcome, *free_space_, m.goal);
+    EXPECT_EQ(outcome.goal_mode, mode);
+    EXPECT_EQ(*free_space_->dynamics().kinematics().working_mode(outcome.trajectory.points.back().position), mode);
+  }
+}
+
+TEST_F(TimeOptimalTest, JerkIsBoundedWhenTheRequestGivesALimit) {
+  const ThesisMove& m = kThesisMoves[0];
+  PlanQuery query = query_for(m.start, m.goal, Method::TimeOptimal);
+  const double free_duration = free_space_->plan(query).trajectory.duration();
+  query.limits.max_jerk = 60000.0;
+  const PlanOutcome bounded = free_space_->plan(query);
+  expect_valid(bounded, *free_space_, m.goal, true);
+  EXPECT_GT(bounded.trajectory.duration(), free_duration);
+}
+
+TEST_F(TimeOptimalTest, StartInTheRestrictedBandUsesTheRestrictedLimits) {
+  // Distal angle 150 deg, inside the restricted band (145, 162]: every path starts in it.
+  const auto& kinematics = free_space_->dynamics().kinematics();
+  std::optional<Joints> start;
+  for (double y = 0.05; y < 0.2 && !start; y += 0.002) {
+    const auto q = kinematics.inverse(Vec2(0.0, y), WorkingMode::MinusPlus);
+    if (q && free_space_->map().cell_at(*q).state == kinematics::CellState::Restricted) start = q;
+  }
+  ASSERT_TRUE(start);
+  PlanQuery query;
+  query.start_joints = *start;
+  query.goal = mm(0, 300);
+  query.method = Method::TimeOptimal;
+  const PlanOutcome outcome = free_space_->plan(query);
+  expect_valid(outcome, *free_space_, query.goal);
+  EXPECT_TRUE(outcome.validation.enters_restricted);
+  EXPECT_LE(outcome.validation.peak_torque_ratio, 1.0 + 1e-6);
+  for (const auto& p : outcome.trajectory.points) {
+    EXPECT_LE(p.effort.cwiseAbs().maxCoeff(), free_space_->dynamics().robot().restricted.max_torque * (1 + 1e-6));
+  }
+}
+
+TEST_F(TimeOptimalTest, SearchRefusalsCarryTheirStatus) {
+  const auto& planner = *free_space_;
+  const auto limits = planner.dynamics().robot().planning;
+  const std::vector<Joints> starts{planner.dynamics().kinematics().inverse(mm(-150, 225), WorkingMode::MinusMinus).value()};
+  const auto goals = planning::goal_candidates(planner.dynamics().kinematics(), planner.map(), mm(150, 225), false);
+  TimeOptimalOptions bad;
+  bad.time_budget = 0.0;
+  EXPECT_EQ(plan_time_optimal(planner.dynamics(), planner.paths(), starts, goals, limits, false, bad).status,
+            TimeOptimalStatus::Invalid);
+  EXPECT_EQ(plan_time_optimal(planner.dynamics(), planner.paths(), {Joints(std::nan(""), 0.0)}, goals, limits, false).status,
+            TimeOptimalStatus::Invalid);
+  const TimeOptimalResult none = plan_time_optimal(planner.dynamics(), planner.paths(), starts, {}, limits, false);
+  EXPECT_EQ(none.status, TimeOptimalStatus::NoPath);
+  EXPECT_FALSE(none.message.empty());
+  const TimeOptimalResult found = plan_time_optimal(planner.dynamics(), planner.paths(), starts, goals, limits, false);
+  ASSERT_EQ(found.status, TimeOptimalStatus::Ok);
+  EXPECT_GT(found.pruned, 0);  // the lower bound spares most of the 9 turn offsets per mode
+  for (std::size_t i = 1; i < found.ranked.size(); ++i) {
+    EXPECT_LE(found.ranked[i - 1].timing.duration, found.ranked[i].timing.duration);
+  }
+}
+
+/// Seeded random moves between free configurations: every time-optimal trajectory valid, none
+/// slower than the straight line in joint space where that is feasible. `fivebar bench moves`
+/// runs the same sweep over 1000 moves.
+void random_moves(const model::RobotModel& robot, int count, std::uint64_t seed) {
+  const TrajectoryPlanner planner(robot, {});
+  const auto& kinematics = planner.dynamics().kinematics();
+  std::mt19937_64 random(seed);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  const auto free_configuration = [&] {
+    for (;;) {
+      const Joints q(angle(random), angle(random));
+      if (planner.map().cell_at(q).state == kinematics::CellState::Free &&
+          kinematics.interference(q).state == kinematics::CellState::Free) {
+        return q;
+      }
+    }
+  };
+  int straight = 0;
+  for (int i = 0; i < count; ++i) {
+    const Joints from = free_configuration();
+    PlanQuery query;
+    if (i % 2 == 0) {
+      query.start_joints = from;
+    } else {
+      query.start_tool = *kinematics.direct(from);
+    }
+    query.goal = *kinematics.direct(free_configuration());
+    query.method = Method::TimeOptimal;
+    const PlanOutcome best = planner.plan(query);
+    SCOPED_TRACE(robot.name + " move " + std::to_string(i));
+    expect_valid(best, planner, query.goal);
+    query.method = Method::StraightLine;
+    const PlanOutcome line = planner.plan(query);
+    if (line.status != PlanStatus::Ok || best.status != PlanStatus::Ok) continue;
+    ++straight;
+    EXPECT_LE(best.trajectory.duration(), line.trajectory.duration());
+  }
+  EXPECT_GT(straight, count / 2);
+}
+
+TEST(TimeOptimalRandomMoves, DexTar) { random_moves(model::dextar(), 150, 2024); }
+TEST(TimeOptimalRandomMoves, Rp5ah) { random_moves(model::rp5ah(), 150, 2025); }
+
+}  // namespace
+}  // namespace fivebar::trajectory

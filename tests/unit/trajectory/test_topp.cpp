@@ -1,0 +1,291 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "fivebar/trajectory/straight_line.hpp"
+#include "fivebar/trajectory/topp.hpp"
+#include "fivebar/trajectory/validator.hpp"
+#include "fivebar/workspace/joint_map.hpp"
+
+namespace fivebar::trajectory {
+namespace {
+
+/// DexTAR in "-+" with the tool at (-150, 350) mm: free of interference 0.3 rad along q1 and
+/// 0.4 rad either way along the zero-inertia direction below.
+const Joints kCentre(2.311892, 2.083063);
+
+/// Thesis move 1 from "++" to "-+" along the path the time-optimal planner finds there: it
+/// crosses a type-1 singularity (the working mode changes) and bends [rad].
+JointPath move_one_path() {
+  return JointPath({Joints(-0.9695, 1.6831), Joints(-0.5737, 1.1599), Joints(-0.1913, -0.2413),
+                    Joints(0.0384, -1.0192), Joints(0.2359, -1.6750)});
+}
+
+class ToppTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    model_ = new dynamics::DynamicModel(model::dextar());
+    map_ = new workspace::JointMap(workspace::JointMap::build(model_->kinematics()));
+  }
+  static void TearDownTestSuite() {
+    delete map_;
+    delete model_;
+  }
+  static ToppLimits planning_limits() { return topp_limits(model_->robot().planning); }
+
+  static dynamics::DynamicModel* model_;
+  static workspace::JointMap* map_;
+};
+
+dynamics::DynamicModel* ToppTest::model_ = nullptr;
+workspace::JointMap* ToppTest::map_ = nullptr;
+
+/// Validates a motion sampled every `period` with the planning limits, "with dynamics".
+ValidationReport validate(const Motion& motion, const dynamics::DynamicModel& model,
+                          const workspace::JointMap& map, double period, bool jerk = false) {
+  const SampleResult sampled = sample(motion, Method::TimeOptimal, period, model);
+  EXPECT_TRUE(sampled.ok) << sampled.message;
+  ValidationOptions options;
+  options.limits = model.robot().planning;
+  options.restricted = model.robot().restricted;
+  options.check_jerk = jerk;
+  options.start = motion.at(0.0).position;
+  options.goal_joints = motion.at(motion.duration()).position;
+  return validate_trajectory(sampled.trajectory, model, map, options);
+}
+
+TEST(JointPath, InterpolatesWithContinuousSecondDerivativeAndNaturalEnds) {
+  const JointPath path = move_one_path();
+  ASSERT_EQ(path.knots().size(), 5u);
+  for (std::size_t i = 0; i < path.points().size(); ++i) {
+    EXPECT_LT((path.at(path.knots()[i]).q - path.points()[i]).norm(), 1e-12);
+  }
+  EXPECT_LT(path.at(0.0).ddq.norm(), 1e-12);
+  EXPECT_LT(path.at(path.length()).ddq.norm(), 1e-12);
+  for (std::size_t i = 1; i + 1 < path.knots().size(); ++i) {
+    const PathPoint before = path.at(path.knots()[i] - 1e-9), after = path.at(path.knots()[i] + 1e-9);
+    EXPECT_LT((before.dq - after.dq).norm(), 1e-6) << "knot " << i;
+    EXPECT_LT((before.ddq - after.ddq).norm(), 1e-6) << "knot " << i;
+  }
+}
+
+TEST(JointPath, DerivativesMatchFiniteDifferences) {
+  const JointPath path = move_one_path();
+  std::mt19937_64 random(3);
+  std::uniform_real_distribution<double> where(0.01, path.length() - 0.01);
+  const double h = 1e-5;
+  for (int k = 0; k < 200; ++k) {
+    const double s = where(random);
+    const PathPoint p = path.at(s), plus = path.at(s + h), minus = path.at(s - h);
+    EXPECT_LT((p.dq - (plus.q - minus.q) / (2 * h)).norm(), 1e-7);
+    EXPECT_LT((p.ddq - (plus.dq - minus.dq) / (2 * h)).norm(), 1e-6);
+    // q''' is piecewise constant: compare inside the piece only.
+    if ((plus.dddq - minus.dddq).norm() < 1e-12) {
+      EXPECT_LT((p.dddq - (plus.ddq - minus.ddq) / (2 * h)).norm(), 1e-5);
+    }
+    EXPECT_LE(p.dq.cwiseAbs().maxCoeff(), path.max_slope() + 1e-12);
+  }
+}
+
+TEST(JointPath, RejectsBadPoints) {
+  EXPECT_THROW(JointPath({Joints(0, 0)}), std::invalid_argument);
+  EXPECT_THROW(JointPath({Joints(0, 0), Joints(0, 0)}), std::invalid_argument);
+  EXPECT_THROW(JointPath({Joints(0, 0), Joints(std::nan(""), 1)}), std::invalid_argument);
+}
+
+TEST_F(ToppTest, PathDynamicsMatchTheInverseDynamicsOfATimedPath) {
+  // tau(t) of q(s(t)) with s(t) = s0 + v t + w t^2 / 2, its rates by central differences in time
+  // (independent of the path's own derivatives), against a sdd + b sd^2 + c at t = 0.
+  const JointPath path = move_one_path();
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> where(0.05, path.length() - 0.05), rate(-40.0, 40.0),
+      accel(-900.0, 900.0);
+  const double h = 1e-5;
+  for (int k = 0; k < 100; ++k) {
+    const double s0 = where(random), v = rate(random), w = accel(random);
+    const auto q = [&](double t) { return path.at(s0 + v * t + 0.5 * w * t * t).q; };
+    const Joints qd = (q(h) - q(-h)) / (2 * h);
+    const Joints qdd = (q(h) - 2 * q(0) + q(-h)) / (h * h);
+    const auto tau = model_->inverse(q(0), qd, qdd);
+    const auto d = path_dynamics(*model_, path.at(s0));
+    ASSERT_TRUE(tau.ok() && d.ok());
+    const Eigen::Vector2d projected = d.value.a * w + d.value.b * v * v + d.value.c;
+    EXPECT_LT((tau.value - projected).norm(), 1e-4 * (1.0 + tau.value.norm())) << "s = " << s0;
+    EXPECT_EQ(d.value.c, Eigen::Vector2d::Zero());  // gravity along z, no friction in the model
+  }
+}
+
+TEST_F(ToppTest, SingleJointWithoutTorqueLimitIsTheTrapezoid) {
+  // Joint 1 alone, velocity and acceleration limits only: bang-bang, T = 2 sqrt(d / a) when the
+  // velocity limit is not reached, T = d / v + v / a when it is.
+  for (const auto& [velocity, expected] :
+       {std::pair{52.0, 2.0 * std::sqrt(0.3 / 500.0)}, std::pair{5.0, 0.3 / 5.0 + 5.0 / 500.0}}) {
+    ToppLimits limits{velocity, 500.0, ToppLimits::kNone, ToppLimits::kNone};
+    const Joints goal = kCentre + Joints(0.3, 0.0);
+    const ToppResult result = parameterize(JointPath({kCentre, goal}), *model_, limits);
+    ASSERT_TRUE(result.ok()) << result.message;
+    EXPECT_NEAR(result.duration, expected, 1e-3 * expected) << "v = " << velocity;
+    const StraightLine trapezoid(kCentre, goal, {velocity, 500.0, 1e9}, StraightLine::Shape::Trapezoid);
+    EXPECT_NEAR(result.duration, trapezoid.duration(), 1e-3 * expected);
+    EXPECT_GE(result.duration, trapezoid.duration() * (1.0 - 1e-9));  // never beats the optimum
+  }
+}
+
+TEST_F(ToppTest, EveryGridPointHasAnActiveConstraint) {
+  // The optimality signature: each step of the forward pass is limited by a velocity,
+  // acceleration or torque limit at its grid points, or joins the boundary of the next
+  // controllable set (a switch to the deceleration curve), where the next step is limited.
+  const JointPath path = move_one_path();
+  const ToppLimits limits = planning_limits();
+  ToppOptions options;
+  options.intervals = 400;
+  const ToppResult result = parameterize(path, *model_, limits, options);
+  ASSERT_TRUE(result.ok()) << result.message;
+  const ToppProfile& p = result.profile;
+  const std::size_t n = p.u.size();
+  const auto ratio = [&](std::size_t k, double u, double x) {
+    const PathPoint point = path.at(p.s[k]);
+    const PathDynamics d = path_dynamics(*model_, point).value;
+    const double torque = (d.a * u + d.b * x).cwiseAbs().maxCoeff() / limits.torque;
+    const double acceleration = (point.dq * u + point.ddq * x).cwiseAbs().maxCoeff() / limits.acceleration;
+    const double velocity = x / p.max_x[k];
+    return std::max({torque, acceleration, velocity});
+  };
+  const auto active = [&](std::size_t i) {
+    return std::max(ratio(i, p.u[i], p.x[i]), ratio(i + 1, p.u[i], p.x[i + 1])) > 1.0 - 1e-6;
+  };
+  int joins = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_LE(std::max(ratio(i, p.u[i], p.x[i]), ratio(i + 1, p.u[i], p.x[i + 1])), 1.0 + 1e-9) << i;
+    if (active(i)) continue;
+    ++joins;
+    ASSERT_LT(i + 1, n) << "the last step stops on a limit";
+    EXPECT_NEAR(p.x[i + 1], p.upper[i + 1], 1e-9 * (1.0 + p.upper[i + 1])) << i;
+    EXPECT_TRUE(active(i + 1)) << i;
+  }
+  EXPECT_LE(joins, 10);  // a handful of switches, not a slack profile
+  EXPECT_EQ(p.x.front(), 0.0);
+  EXPECT_EQ(p.x.back(), 0.0);
+  for (std::size_t i = 0; i <= n; ++i) {
+    EXPECT_LE(p.x[i], p.upper[i] * (1.0 + 1e-12) + 1e-12);
+    EXPECT_GE(p.x[i], p.lower[i] - 1e-12);
+  }
+}
+
+TEST_F(ToppTest, FinerGridsConvergeFromAbove) {
+  // Each grid's solution is feasible for the continuous problem at its points: durations shrink
+  // towards the optimum as the grid is refined.
+  const JointPath path = move_one_path();
+  double previous = std::numeric_limits<double>::infinity();
+  for (const int intervals : {50, 100, 200, 400, 800, 1600}) {
+    ToppOptions options;
+    options.intervals = intervals;
+    options.build_motion = false;
+    const ToppResult result = parameterize(path, *model_, planning_limits(), options);
+    ASSERT_TRUE(result.ok());
+    EXPECT_LT(result.duration, previous * (1.0 + 1e-4)) << intervals;
+    if (intervals == 1600) {
+      EXPECT_NEAR(result.duration, previous, 1e-3 * previous);
+    }
+    previous = result.duration;
+  }
+}
+
+TEST_F(ToppTest, MotionPassesTheValidatorAtSeveralPeriods) {
+  const JointPath path = move_one_path();
+  for (const double period : {5e-4, 1e-3, 2e-3}) {
+    ToppOptions options;
+    options.sample_period = period;
+    const ToppResult result = parameterize(path, *model_, planning_limits(), options);
+    ASSERT_TRUE(result.ok() && result.motion) << result.message;
+    EXPECT_LT(result.time_scale, 1.001);  // the discretization excess is tiny
+    const ValidationReport report = validate(*result.motion, *model_, *map_, period);
+    EXPECT_TRUE(report.ok()) << period << ": " << report.message;
+    EXPECT_GT(report.peak_torque_ratio, 0.999);  // torque-limited: the limit is reached
+    // Rest to rest along the path.
+    EXPECT_LT(result.motion->at(0.0).velocity.norm(), 1e-12);
+    EXPECT_LT(result.motion->at(result.duration).velocity.norm(), 1e-12);
+    EXPECT_LT((result.motion->at(result.duration).position - path.points().back()).norm(), 1e-9);
+  }
+}
+
+TEST_F(ToppTest, WorkEqualsKineticEnergy) {
+  // Energy balance of the sampled motion: the integral of tau . q_dot is the kinetic energy.
+  const ToppResult result = parameterize(move_one_path(), *model_, planning_limits());
+  ASSERT_TRUE(result.ok());
+  const int steps = 20000;
+  const double dt = result.duration / steps;
+  double work = 0.0, peak_energy = 0.0, previous_power = 0.0;
+  for (int k = 0; k <= steps; ++k) {
+    const JointState s = result.motion->at(k * dt);
+    const double power = model_->inverse(s.position, s.velocity, s.acceleration).value.dot(s.velocity);
+    if (k > 0) work += 0.5 * dt * (power + previous_power);
+    previous_power = power;
+    const double energy = model_->kinetic_energy(s.position, s.velocity).value;
+    peak_energy = std::max(peak_energy, energy);
+    if (k % 1000 == 0) {
+      EXPECT_NEAR(work, energy, 2e-3 * peak_energy + 1e-9) << "t = " << k * dt;
+    }
+  }
+  EXPECT_NEAR(work, 0.0, 2e-3 * peak_energy);
+}
+
+TEST_F(ToppTest, ZeroInertiaPointNeedsNoSpecialCase) {
+  // A straight line through q* along (M01, -M00)(q*): a_1(s*) = (M(q*) q')_1 = 0 there, the point
+  // where the torque of joint 1 no longer depends on sdd. The profile must go through it without
+  // stalling and stay valid.
+  const Eigen::Matrix2d m = model_->mass_matrix(kCentre).value;
+  const Joints direction = Joints(m(0, 1), -m(0, 0)).normalized();
+  const JointPath path({kCentre - 0.4 * direction, kCentre + 0.4 * direction});
+  const auto at_middle = path_dynamics(*model_, path.at(0.4));
+  ASSERT_TRUE(at_middle.ok());
+  EXPECT_LT(std::abs(at_middle.value.a[0]), 1e-12);
+  ToppOptions options;
+  options.intervals = 1000;  // s* = 0.4 is the grid point 500
+  const ToppResult result = parameterize(path, *model_, planning_limits(), options);
+  ASSERT_TRUE(result.ok()) << result.message;
+  for (std::size_t i = 1; i + 1 < result.profile.x.size(); ++i) EXPECT_GT(result.profile.x[i], 0.0) << i;
+  const ValidationReport report = validate(*result.motion, *model_, *map_, 1e-3);
+  EXPECT_TRUE(report.ok()) << report.message;
+}
+
+TEST_F(ToppTest, JerkBoundHoldsWhenAsked) {
+  const JointPath path = move_one_path();
+  ToppLimits limits = planning_limits();
+  const ToppResult free = parameterize(path, *model_, limits);
+  limits.jerk = model_->robot().planning.max_jerk;
+  const ToppResult bounded = parameterize(path, *model_, limits);
+  ASSERT_TRUE(free.ok() && bounded.ok()) << bounded.message;
+  EXPECT_GT(bounded.duration, free.duration);
+  EXPECT_LT(bounded.duration, 1.3 * free.duration);
+  EXPECT_GT(bounded.motion->window(), 0.0);
+  const ValidationReport report = validate(*bounded.motion, *model_, *map_, 1e-3, true);
+  EXPECT_TRUE(report.ok()) << report.message;
+  // Without the bound the acceleration jumps (bang-bang): the same check fails.
+  EXPECT_EQ(validate(*free.motion, *model_, *map_, 1e-3, true).violation, Violation::Jerk);
+}
+
+TEST_F(ToppTest, BadInputGivesAStatus) {
+  const JointPath path = move_one_path();
+  ToppLimits negative = planning_limits();
+  negative.velocity = -1.0;
+  EXPECT_EQ(parameterize(path, *model_, negative).status, ToppStatus::InvalidInput);
+  ToppLimits no_torque = planning_limits();
+  no_torque.torque = 0.0;
+  EXPECT_EQ(parameterize(path, *model_, no_torque).status, ToppStatus::InvalidInput);
+  ToppOptions one_interval;
+  one_interval.intervals = 1;
+  EXPECT_EQ(parameterize(path, *model_, planning_limits(), one_interval).status, ToppStatus::InvalidInput);
+  // Through a type-2 singularity (A1 = A2 at q1 = q3 + pi ... disassembled before): undefined.
+  const ToppResult singular =
+      parameterize(JointPath({kCentre, Joints(kCentre[0] + 2.5, kCentre[1] - 2.5)}), *model_, planning_limits());
+  EXPECT_EQ(singular.status, ToppStatus::Singular) << singular.message;
+  EXPECT_FALSE(singular.message.empty());
+  EXPECT_FALSE(singular.motion);
+}
+
+}  // namespace
+}  // namespace fivebar::trajectory

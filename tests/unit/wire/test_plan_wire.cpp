@@ -1,0 +1,53 @@
+#include <gtest/gtest.h>
+
+#include "fivebar/dds/types.hpp"
+#include "fivebar/wire/plan.hpp"
+
+namespace fivebar::wire {
+namespace {
+
+TEST(PlanWire, TimeOptimalAndAutoMapBothWays) {
+  EXPECT_EQ(method_to_wire(trajectory::Method::TimeOptimal), fivebar_METHOD_TIME_OPTIMAL);
+  EXPECT_EQ(method_to_wire(std::nullopt), fivebar_METHOD_AUTO);
+  EXPECT_EQ(method_name(fivebar_METHOD_TIME_OPTIMAL), "time-optimal");
+  EXPECT_EQ(parse_method_name("time-optimal"), fivebar_METHOD_TIME_OPTIMAL);
+  EXPECT_EQ(parse_method_name("auto"), fivebar_METHOD_AUTO);
+}
+
+TEST(PlanWire, TimeOptimalRequestIsPlannedAndAnswered) {
+  // Thesis move 1 from "++" as a request on the wire, planned as fivebar-plannerd plans it.
+  const model::RobotModel robot = model::dextar();
+  const trajectory::TrajectoryPlanner planner(robot, {});
+  dds::Sample<fivebar_PlanRequest> request;
+  const auto start = planner.dynamics().kinematics().inverse({-0.020, 0.040}, model::WorkingMode::PlusPlus);
+  ASSERT_TRUE(start);
+  request->start_position[0] = (*start)[0];
+  request->start_position[1] = (*start)[1];
+  request->goal = {0.280, -0.070};
+  request->goal_mode = fivebar_WM_ANY;
+  request->method = fivebar_METHOD_TIME_OPTIMAL;
+  const RequestCheck check = query_from_request(*request, robot);
+  ASSERT_TRUE(check.ok()) << check.message;
+  ASSERT_TRUE(check.query.method);
+  EXPECT_EQ(*check.query.method, trajectory::Method::TimeOptimal);
+  const trajectory::PlanOutcome outcome = planner.plan(check.query);
+  ASSERT_EQ(outcome.status, trajectory::PlanStatus::Ok) << outcome.message;
+  dds::Sample<fivebar_PlanResponse> response;
+  outcome_to_response(outcome, *response);
+  EXPECT_EQ(response->status, fivebar_PLAN_OK);
+  EXPECT_EQ(response->method, fivebar_METHOD_TIME_OPTIMAL);
+  EXPECT_EQ(response->duration, outcome.trajectory.duration());
+  const auto points = points_from_response(*response);
+  ASSERT_EQ(points.size(), outcome.trajectory.points.size());
+  EXPECT_EQ(points.back().position, outcome.trajectory.points.back().position);
+  // AUTO on the wire answers with the method that won.
+  request->method = fivebar_METHOD_AUTO;
+  const RequestCheck automatic = query_from_request(*request, robot);
+  ASSERT_TRUE(automatic.ok());
+  EXPECT_FALSE(automatic.query.method);
+  outcome_to_response(planner.plan(automatic.query), *response);
+  EXPECT_EQ(response->method, fivebar_METHOD_TIME_OPTIMAL);
+}
+
+}  // namespace
+}  // namespace fivebar::wire

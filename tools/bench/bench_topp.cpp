@@ -1,0 +1,84 @@
+// Suite "topp": the time-optimal parameterization of one path (straight line and a curved spline
+// in joint space, 100 and 1000 intervals), and whole plans of thesis move 1 on DexTAR by AUTO,
+// time-optimal and the random splines side by side (planning time is the benchmark's time; the
+// trajectory durations are counters). Run with -- --benchmark_repetitions=N for medians.
+#include <benchmark/benchmark.h>
+
+#include <memory>
+
+#include "fivebar/trajectory/topp.hpp"
+#include "fivebar/trajectory/trajectory_planner.hpp"
+
+namespace {
+
+using fivebar::trajectory::JointPath;
+using fivebar::trajectory::Joints;
+using fivebar::trajectory::Method;
+
+const fivebar::dynamics::DynamicModel& dextar_model() {
+  static const fivebar::dynamics::DynamicModel model(fivebar::model::dextar());
+  return model;
+}
+
+const fivebar::trajectory::TrajectoryPlanner& dextar_planner() {
+  static const auto planner =
+      std::make_unique<fivebar::trajectory::TrajectoryPlanner>(fivebar::model::dextar(), fivebar::workspace::MapOptions{});
+  return *planner;
+}
+
+/// Thesis move 1 from "++" to "-+": the straight line between its joint configurations, or the
+/// path the time-optimal planner finds [rad].
+JointPath bench_path(bool curved) {
+  const Joints start(-0.9695, 1.6831), goal(0.2359, -1.6750);
+  if (!curved) return JointPath({start, goal});
+  return JointPath({start, Joints(-0.5737, 1.1599), Joints(-0.1913, -0.2413), Joints(0.0384, -1.0192), goal});
+}
+
+void topp_parameterize(benchmark::State& state) {
+  const JointPath path = bench_path(state.range(1) != 0);
+  fivebar::trajectory::ToppOptions options;
+  options.intervals = static_cast<int>(state.range(0));
+  options.sample_period = 0.0;
+  options.build_motion = false;
+  const auto limits = fivebar::trajectory::topp_limits(fivebar::model::dextar().planning);
+  for (auto _ : state) {
+    auto result = fivebar::trajectory::parameterize(path, dextar_model(), limits, options);
+    benchmark::DoNotOptimize(result);
+  }
+  state.counters["duration_s"] = fivebar::trajectory::parameterize(path, dextar_model(), limits, options).duration;
+}
+BENCHMARK(topp_parameterize)
+    ->Name("topp/parameterize")
+    ->ArgNames({"intervals", "curved"})
+    ->ArgsProduct({{40, 100, 1000}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
+
+/// Thesis move 1 planned by one method (or AUTO): the planning time, the trajectory's duration.
+void plan_move_1(benchmark::State& state, std::optional<Method> method) {
+  fivebar::trajectory::PlanQuery query;
+  query.start_tool = fivebar::kinematics::Vec2(-0.020, 0.040);
+  query.goal = fivebar::kinematics::Vec2(0.280, -0.070);
+  query.method = method;
+  const auto& planner = dextar_planner();
+  fivebar::trajectory::PlanOutcome outcome;
+  for (auto _ : state) {
+    outcome = planner.plan(query);
+    benchmark::DoNotOptimize(outcome);
+  }
+  state.counters["duration_s"] =
+      outcome.status == fivebar::trajectory::PlanStatus::Ok ? outcome.trajectory.duration() : -1.0;
+}
+BENCHMARK_CAPTURE(plan_move_1, auto, std::nullopt)
+    ->Name("topp/plan_move_1/auto")
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
+BENCHMARK_CAPTURE(plan_move_1, time_optimal, Method::TimeOptimal)
+    ->Name("topp/plan_move_1/time_optimal")
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
+BENCHMARK_CAPTURE(plan_move_1, splines, Method::RandomSplines)
+    ->Name("topp/plan_move_1/splines")
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
+
+}  // namespace
