@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <nlopt.hpp>
 #include <variant>
 
@@ -11,6 +12,12 @@ namespace {
 
 using kinematics::Vec2;
 using Vector = Eigen::VectorXd;
+
+/// Largest normalized excess over a limit, and largest goal residual (position [rad], velocity
+/// over its limit), of a converged solution.
+constexpr double kExcess = 1e-6;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr double kResidual = 1e-4;
 
 /// Signed distance from p to a convex polygon (negative inside) [m].
 double polygon_distance(const std::vector<Vec2>& vertices, const Vec2& p) {
@@ -315,13 +322,32 @@ CollocationResult solve_collocation(const CollocationProblem& problem, int inter
       },
       const_cast<Shooting*>(&shooting), std::vector<double>(shooting.equalities(), 1e-10));
   optimizer.set_xtol_rel(1e-10);
-  optimizer.set_ftol_rel(1e-12);
+  // No ftol: a step that only moves the accelerations leaves T, the objective, unchanged.
   optimizer.set_maxeval(3000);
   double value = 0.0;
   nlopt::result code = nlopt::FAILURE;
   std::vector<double> inequality(shooting.inequalities()), equality(shooting.equalities());
-  // SLSQP may stop on its tolerances a little outside the constraints: it restarts from there.
-  for (int round = 0; round < 4; ++round) {
+  // SLSQP may stop on its tolerances a little outside the limits. Time scaling restores them
+  // exactly (T k with w / k^2 keeps the positions; velocities scale by 1/k, accelerations and
+  // torques by 1/k^2: no gravity), and SLSQP goes on from the feasible point.
+  double excess = 0.0, residual = 0.0;
+  const auto measure = [&] {
+    shooting.inequalities(z.data(), inequality.data(), nullptr);
+    shooting.equalities(z.data(), equality.data(), nullptr);
+    excess = 0.0;
+    residual = 0.0;
+    for (const double g : inequality) excess = std::max(excess, g);
+    for (const double e : equality) residual = std::max(residual, std::abs(e));
+  };
+  const auto slow_down = [&] {
+    const double k = (1.0 + excess) * (1.0 + 1e-9);
+    z[0] *= k;
+    for (int i = 1; i < n; ++i) z[i] /= k * k;
+  };
+  // SLSQP also stops early on its tolerances, its quasi-Newton model spent: it restarts from
+  // where it stopped while a round still gains time.
+  double previous = kInfinity;
+  for (int round = 0; round < 30; ++round) {
     try {
       code = optimizer.optimize(z, value);
     } catch (const std::exception& error) {
@@ -329,22 +355,27 @@ CollocationResult solve_collocation(const CollocationProblem& problem, int inter
       code = nlopt::FAILURE;
     }
     result.evaluations += optimizer.get_numevals();
-    shooting.inequalities(z.data(), inequality.data(), nullptr);
-    shooting.equalities(z.data(), equality.data(), nullptr);
-    result.violation = 0.0;
-    for (const double g : inequality) result.violation = std::max(result.violation, g);
-    for (const double e : equality) result.violation = std::max(result.violation, std::abs(e));
-    if (code <= 0 || result.violation <= 1e-6) break;
+    measure();
+    if (code <= 0) break;
+    if (excess > kExcess) slow_down();
+    if (excess <= kExcess && residual <= kResidual && z[0] > previous * (1.0 - 1e-7)) break;
+    previous = std::min(previous, z[0]);
   }
+  if (code > 0 && excess > kExcess) {
+    slow_down();
+    measure();
+  }
+  result.violation = excess;
+  result.residual = residual;
   result.duration = z[0] * guess_duration;
   result.torque_between = torque_between(shooting, problem, z, intervals, guess_duration);
-  result.converged = code > 0 && result.violation <= 1e-6;
+  result.converged = code > 0 && excess <= kExcess && residual <= kResidual;
   std::vector<Vector> y;
   shooting.integrate(z.data(), y, result.velocities);
   if (result.message.empty()) {
-    char text[96];
-    std::snprintf(text, sizeof text, "%s: NLopt code %d, violation %.2g", result.converged ? "converged" : "not converged",
-                  static_cast<int>(code), result.violation);
+    char text[128];
+    std::snprintf(text, sizeof text, "%s: NLopt code %d, excess %.2g, goal residual %.2g",
+                  result.converged ? "converged" : "not converged", static_cast<int>(code), excess, residual);
     result.message = text;
   }
   return result;

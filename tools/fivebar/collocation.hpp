@@ -27,10 +27,11 @@ struct CollocationProblem {
 
 /// The optimum found and how far it is from meeting every constraint.
 struct CollocationResult {
-  bool converged = false;    ///< SLSQP stopped on a tolerance and the constraints hold
+  bool converged = false;    ///< SLSQP stopped on a tolerance, limits within 1e-6, goal within 1e-4
   std::string message;
   double duration = 0.0;     ///< T [s]
-  double violation = 0.0;    ///< largest normalized constraint excess at the nodes [-]
+  double violation = 0.0;    ///< largest normalized excess over a limit at the nodes [-]
+  double residual = 0.0;     ///< largest miss of the goal: position [rad], velocity / limit [-]
   double torque_between = 0.0;  ///< largest |tau| / limit between the nodes, sampled densely [-]
   int evaluations = 0;
   std::vector<Eigen::VectorXd> velocities;  ///< q_dot (free) or s_dot (fixed path) at the nodes

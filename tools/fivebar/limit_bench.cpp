@@ -3,6 +3,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -48,18 +49,43 @@ std::vector<Eigen::VectorXd> doubled(const std::vector<Eigen::VectorXd>& velocit
   return dense;
 }
 
-/// Coarse then fine collocation from a guess; the fine result.
-CollocationResult solve_refined(const CollocationProblem& problem, double duration,
-                                const std::vector<Eigen::VectorXd>& coarse_guess) {
-  const CollocationResult coarse = solve_collocation(problem, kCoarse, duration, coarse_guess);
-  if (coarse.velocities.size() != static_cast<std::size_t>(kCoarse) + 1) return coarse;
-  return solve_collocation(problem, kFine, coarse.duration, doubled(coarse.velocities));
+/// Collocation on two grids and the Richardson extrapolation of the pair: the error of constant
+/// accelerations over steps h is first order in h, so 2 T(h/2) - T(h) estimates T(0).
+struct Estimate {
+  CollocationResult coarse;
+  CollocationResult fine;
+
+  bool converged() const { return coarse.converged && fine.converged; }
+  double extrapolated() const { return 2.0 * fine.duration - coarse.duration; }
+};
+
+/// Velocities of an initial guess at N + 1 equal times.
+using Guess = std::function<std::vector<Eigen::VectorXd>(int intervals)>;
+
+/// Coarse collocation from a guess; the fine one from the coarse solution and from the guess,
+/// the faster kept (SLSQP may stall at the coarse solution).
+Estimate solve_refined(const CollocationProblem& problem, double duration, const Guess& guess) {
+  Estimate estimate;
+  estimate.coarse = solve_collocation(problem, kCoarse, duration, guess(kCoarse));
+  estimate.fine = solve_collocation(problem, kFine, duration, guess(kFine));
+  if (estimate.coarse.converged) {
+    CollocationResult refined =
+        solve_collocation(problem, kFine, estimate.coarse.duration, doubled(estimate.coarse.velocities));
+    if (refined.converged && (!estimate.fine.converged || refined.duration < estimate.fine.duration)) {
+      estimate.fine = std::move(refined);
+    }
+  }
+  return estimate;
 }
 
-std::string seconds(const CollocationResult& result) {
-  if (!result.converged) return "not converged (" + result.message + ")";
-  char text[64];
-  std::snprintf(text, sizeof text, "%.4f", result.duration);
+/// "T(40) / T(80) / extrapolated" [s], or why not.
+std::string seconds(const Estimate& estimate) {
+  if (!estimate.converged()) {
+    return "not converged (" + (estimate.coarse.converged ? estimate.fine : estimate.coarse).message + ")";
+  }
+  char text[96];
+  std::snprintf(text, sizeof text, "%.4f / %.4f / %.4f", estimate.coarse.duration, estimate.fine.duration,
+                estimate.extrapolated());
   return text;
 }
 
@@ -80,32 +106,34 @@ std::string row(const LimitMove& move, const TrajectoryPlanner& planner, const w
       planner.dynamics(), planner.paths(), {start}, goals, limits, false);
   CollocationProblem problem{&planner.dynamics(), limits, {}, start, goal, nullptr};
   std::optional<trajectory::JointPath> path;
-  CollocationResult fixed;
+  Estimate fixed;
   double topp = 0.0;
   if (!found.ranked.empty()) {
     const trajectory::TimeOptimalCandidate& best = found.ranked.front();
     topp = best.timing.duration;
     path.emplace(best.points);
     problem.path = &*path;
-    std::vector<Eigen::VectorXd> guess;
-    for (int k = 0; k <= kCoarse; ++k) {
-      guess.push_back(Eigen::VectorXd::Constant(1, best.timing.motion->path_state(topp * k / kCoarse).sd));
-    }
-    fixed = solve_refined(problem, topp, guess);
+    fixed = solve_refined(problem, topp, [&](int intervals) {
+      std::vector<Eigen::VectorXd> velocities;
+      for (int k = 0; k <= intervals; ++k) {
+        velocities.push_back(Eigen::VectorXd::Constant(1, best.timing.motion->path_state(topp * k / intervals).sd));
+      }
+      return velocities;
+    });
   }
 
   // The free path, from the planner's trajectory and from the straight line in joint space.
   problem.path = nullptr;
   problem.obstacles = obstacles;
-  CollocationResult free = solve_refined(problem, outcome.trajectory.duration(),
-                                         velocity_guess(outcome.trajectory, kCoarse));
+  Estimate free = solve_refined(problem, outcome.trajectory.duration(),
+                                [&](int intervals) { return velocity_guess(outcome.trajectory, intervals); });
   const trajectory::StraightLine line(start, goal, {limits.max_velocity, limits.max_acceleration_dynamic, limits.max_jerk},
                                       trajectory::StraightLine::Shape::Trapezoid);
   const trajectory::SampleResult straight = trajectory::sample(line, Method::StraightLine, 1e-3, planner.dynamics());
   if (straight.ok) {
-    const CollocationResult other =
-        solve_refined(problem, line.duration(), velocity_guess(straight.trajectory, kCoarse));
-    if (other.converged && (!free.converged || other.duration < free.duration)) free = other;
+    const Estimate other = solve_refined(
+        problem, line.duration(), [&](int intervals) { return velocity_guess(straight.trajectory, intervals); });
+    if (other.converged() && (!free.converged() || other.extrapolated() < free.extrapolated())) free = other;
   }
 
   std::ostringstream out;
@@ -114,9 +142,10 @@ std::string row(const LimitMove& move, const TrajectoryPlanner& planner, const w
                 std::string(model::to_string(outcome.start_mode)).c_str(),
                 std::string(model::to_string(outcome.goal_mode)).c_str(), outcome.trajectory.duration(), topp);
   out << text << seconds(fixed) << " | " << seconds(free) << " | ";
-  if (free.converged) {
-    std::snprintf(text, sizeof text, "%+.2f %% | %.3f |", 100.0 * (outcome.trajectory.duration() - free.duration) / free.duration,
-                  free.torque_between);
+  if (free.converged()) {
+    std::snprintf(text, sizeof text, "%+.2f %% | %.3f |",
+                  100.0 * (outcome.trajectory.duration() - free.extrapolated()) / free.extrapolated(),
+                  free.fine.torque_between);
     out << text;
   } else {
     out << "- | - |";
@@ -136,12 +165,15 @@ void run_limit_bench(const std::filesystem::path& out_dir, const std::filesystem
   std::ostringstream report;
   report << "## Time-optimal planner against an independent optimum (fivebar bench limit)\n\n"
          << "DexTAR, planning constraints (52 rad/s, 500 rad/s^2, 20 N m). Collocation: direct "
-         << "single shooting, " << kFine << " intervals of constant joint acceleration, SLSQP, "
-         << "constraints at the nodes (exact interference: distal angle, proximal gap, tool disc "
-         << "clear of the obstacles; no joint-space map), same start and goal configurations as "
-         << "the planner's trajectory; free path from the planner's trajectory and from the "
-         << "straight line, the better kept. Gap = (time-optimal - free optimum) / free optimum. "
-         << "The last column is the largest torque / limit between the collocation nodes.\n\n"
+         << "single shooting, " << kCoarse << " then " << kFine << " time steps of constant "
+         << "acceleration (joint, or along the path), SLSQP, limits at both ends of every step, "
+         << "exact interference at the nodes (distal angle, proximal gap, tool disc clear of the "
+         << "obstacles; no joint-space map), the planner's start and goal configurations; free "
+         << "path from the planner's trajectory and from the straight line, the better kept. "
+         << "Durations T(" << kCoarse << ") / T(" << kFine << ") / extrapolated 2 T(" << kFine
+         << ") - T(" << kCoarse << "). Gap = (time-optimal - extrapolated free optimum) / "
+         << "extrapolated free optimum. Last column: largest torque / limit between the nodes of "
+         << "the free solution.\n\n"
          << "| move | modes | time-optimal (s) | TOPP on its path (s) | collocation, same path (s) "
          << "| collocation, free path (s) | gap | torque between nodes |\n"
          << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";

@@ -56,6 +56,7 @@ JointPath::JointPath(std::vector<Joints> points) : points_(std::move(points)) {
       for (const double s : where) max_slope_ = std::max(max_slope_, std::abs(at(s).dq[j]));
     }
   }
+  for (const Joints& m : second_) max_curvature_ = std::max(max_curvature_, m.norm());
 }
 
 PathPoint JointPath::at(double s) const {

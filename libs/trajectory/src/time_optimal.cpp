@@ -23,6 +23,13 @@ constexpr double kHopeless = 1.3;
 constexpr double kSlack = 2e-4;
 constexpr double kAngleMargin = 1e-3;
 constexpr double kGapMargin = 2e-4;
+/// Grid points of the coarse TOPP per piece of the spline at least.
+constexpr int kStationsPerPiece = 8;
+/// Trial shapes more curved than this are rejected: where points bunch up, the coefficients
+/// of the dynamics along the path change too fast for any grid (the best shapes stay below 3).
+constexpr double kMaxCurvature = 5.0;  // [1/rad]
+/// Each level's result is checked on a grid this many times finer than the search's.
+constexpr int kCheckFactor = 4;
 /// Over this much of the path [rad] at either end the clearance grows from nothing.
 constexpr double kFade = 0.05;
 
@@ -145,18 +152,33 @@ class Search {
   /// Coarse time-optimal duration of the spline through `points`, or infinity. `path` receives
   /// the spline when it can be built.
   double coarse_time(const std::vector<Joints>& points, std::optional<JointPath>& path) {
+    // At least kStationsPerPiece grid points per spline piece, so that no shape can bend between
+    // the points where the coarse grid checks it.
+    return timed(points, std::max(options_.search_intervals,
+                                  kStationsPerPiece * static_cast<int>(points.size() - 1)),
+                 path);
+  }
+
+  /// Time-optimal duration of the spline through `points` on `intervals`, or infinity.
+  double timed(const std::vector<Joints>& points, int intervals, std::optional<JointPath>& path) {
     try {
       path.emplace(points);
     } catch (const std::invalid_argument&) {
       return kInfinity;
     }
     ToppOptions options;
-    options.intervals = options_.search_intervals;
+    options.intervals = intervals;
     options.sample_period = 0.0;
     options.build_motion = false;
     ++evaluations_;
-    const ToppResult timed = parameterize(*path, model_, limits_, options);
-    return timed.ok() ? timed.duration : kInfinity;
+    const ToppResult result = parameterize(*path, model_, limits_, options);
+    return result.ok() ? result.duration : kInfinity;
+  }
+
+  /// The seed's duration on a grid kCheckFactor times finer than the search's.
+  double checked_time(const Seed& seed) {
+    std::optional<JointPath> path;
+    return timed(seed.points, kCheckFactor * options_.search_intervals, path);
   }
 
   bool free(const JointPath& path) const {
@@ -196,6 +218,7 @@ class Search {
   /// inserted between each pair, while the levels have at most `via_points` points (the first
   /// level always runs).
   void optimize(Seed& seed, std::size_t via_points) {
+    double checked = checked_time(seed);
     while (!out_of_time()) {
       std::vector<Joints> interior;
       if (seed.frontier.empty()) {
@@ -212,7 +235,16 @@ class Search {
         }
         if (interior.size() > via_points) return;
       }
+      // A level whose gain the finer grid does not confirm exploited the coarse grid: undone.
+      const Seed before = seed;
       search_level(seed, interior);
+      const double now = checked_time(seed);
+      if (now > checked) {
+        seed = before;
+        seed.frontier.clear();
+        return;
+      }
+      checked = now;
     }
   }
 
@@ -260,7 +292,7 @@ class Search {
     std::optional<JointPath> path;
     const double duration = coarse_time(points, path);
     const double rejected = 2.0 * seed.duration + 1.0;
-    if (!std::isfinite(duration)) return rejected;
+    if (!std::isfinite(duration) || path->max_curvature() > kMaxCurvature) return rejected;
     if (duration < seed.duration) {
       if (!free(*path)) return rejected;
       seed.duration = duration;

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "fivebar/trajectory/time_optimal.hpp"
@@ -165,8 +166,7 @@ TEST_F(TimeOptimalTest, SearchRefusalsCarryTheirStatus) {
 }
 
 /// Seeded random moves between free configurations: every time-optimal trajectory valid, none
-/// slower than the straight line in joint space where that is feasible. `fivebar bench moves`
-/// runs the same sweep over 1000 moves.
+/// slower than the straight line in joint space where that is feasible. Prints what it found.
 void random_moves(const model::RobotModel& robot, int count, std::uint64_t seed) {
   const TrajectoryPlanner planner(robot, {});
   const auto& kinematics = planner.dynamics().kinematics();
@@ -181,7 +181,8 @@ void random_moves(const model::RobotModel& robot, int count, std::uint64_t seed)
       }
     }
   };
-  int straight = 0;
+  int valid = 0, straight = 0, slower = 0;
+  double gain = 0.0, least_gain = 1.0;
   for (int i = 0; i < count; ++i) {
     const Joints from = free_configuration();
     PlanQuery query;
@@ -195,17 +196,29 @@ void random_moves(const model::RobotModel& robot, int count, std::uint64_t seed)
     const PlanOutcome best = planner.plan(query);
     SCOPED_TRACE(robot.name + " move " + std::to_string(i));
     expect_valid(best, planner, query.goal);
+    if (best.status == PlanStatus::Ok && !::testing::Test::HasFailure()) ++valid;
     query.method = Method::StraightLine;
     const PlanOutcome line = planner.plan(query);
     if (line.status != PlanStatus::Ok || best.status != PlanStatus::Ok) continue;
     ++straight;
     EXPECT_LE(best.trajectory.duration(), line.trajectory.duration());
+    slower += best.trajectory.duration() > line.trajectory.duration();
+    const double g = 1.0 - best.trajectory.duration() / line.trajectory.duration();
+    gain += g;
+    least_gain = std::min(least_gain, g);
   }
   EXPECT_GT(straight, count / 2);
+  std::printf("%s, seed %llu: %d moves, %d valid; straight line feasible on %d, time-optimal slower "
+              "on %d, faster by %.1f %% on average, %.1f %% at least\n",
+              robot.name.c_str(), static_cast<unsigned long long>(seed), count, valid, straight, slower,
+              100.0 * gain / std::max(straight, 1), 100.0 * least_gain);
 }
 
-TEST(TimeOptimalRandomMoves, DexTar) { random_moves(model::dextar(), 150, 2024); }
-TEST(TimeOptimalRandomMoves, Rp5ah) { random_moves(model::rp5ah(), 150, 2025); }
+// 1000 moves in all, in four tests that ctest can run side by side.
+TEST(TimeOptimalRandomMoves, DexTarA) { random_moves(model::dextar(), 250, 2024); }
+TEST(TimeOptimalRandomMoves, DexTarB) { random_moves(model::dextar(), 250, 2026); }
+TEST(TimeOptimalRandomMoves, Rp5ahA) { random_moves(model::rp5ah(), 250, 2025); }
+TEST(TimeOptimalRandomMoves, Rp5ahB) { random_moves(model::rp5ah(), 250, 2027); }
 
 }  // namespace
 }  // namespace fivebar::trajectory

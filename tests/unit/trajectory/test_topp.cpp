@@ -90,6 +90,19 @@ TEST(JointPath, DerivativesMatchFiniteDifferences) {
   }
 }
 
+TEST(JointPath, CurvatureOfACircularArc) {
+  // 21 points on a quarter circle of radius 0.5 rad: the curvature is 2 / rad inside (the
+  // natural ends, straight, make it overshoot a little next to them); bunched points make it large.
+  std::vector<Joints> arc;
+  for (int k = 0; k <= 20; ++k) arc.emplace_back(0.5 * std::cos(0.025 * M_PI * k), 0.5 * std::sin(0.025 * M_PI * k));
+  const JointPath path(arc);
+  EXPECT_GT(path.max_curvature(), 2.0);
+  EXPECT_LT(path.max_curvature(), 3.0);
+  EXPECT_NEAR(path.at(path.length() / 2).ddq.norm(), 2.0, 0.02);
+  EXPECT_GT(JointPath({Joints(0, 0), Joints(1e-3, 0), Joints(1e-3, 1e-3), Joints(1, 1)}).max_curvature(), 100.0);
+  EXPECT_EQ(JointPath({Joints(0, 0), Joints(1, 2)}).max_curvature(), 0.0);
+}
+
 TEST(JointPath, RejectsBadPoints) {
   EXPECT_THROW(JointPath({Joints(0, 0)}), std::invalid_argument);
   EXPECT_THROW(JointPath({Joints(0, 0), Joints(0, 0)}), std::invalid_argument);

@@ -34,12 +34,16 @@ class JointPath {
   PathPoint at(double s) const;
   /// Largest |dq/ds| of either joint over the path, a bound used to space checks [-].
   double max_slope() const { return max_slope_; }
+  /// Largest |d2q/ds2| (Euclidean, at the knots where it peaks): the curvature of the path, large
+  /// where points bunch up or the path nearly turns back on itself [1/rad].
+  double max_curvature() const { return max_curvature_; }
 
  private:
   std::vector<Joints> points_;
   std::vector<double> knots_;
   std::vector<Joints> second_;  ///< d2q/ds2 at the knots (natural: zero at both ends)
   double max_slope_ = 0.0;
+  double max_curvature_ = 0.0;
 };
 
 }  // namespace fivebar::trajectory
