@@ -8,6 +8,7 @@
 
 #include "fivebar/cli_support.hpp"
 #include "fivebar/commands.hpp"
+#include "fivebar/limit_bench.hpp"
 #include "fivebar/loop_bench.hpp"
 #include "fivebar/thesis_bench.hpp"
 
@@ -29,6 +30,10 @@ void run_bench(const BenchOptions& options) {
   }
   if (options.suite == "loop") {
     run_loop_bench(options.seconds);
+    return;
+  }
+  if (options.suite == "limit") {
+    run_limit_bench(options.out_dir, options.deploy_dir);
     return;
   }
   const bool list = options.suite == "list";
@@ -56,13 +61,14 @@ void register_bench_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "bench",
       "run a benchmark suite (`fivebar bench list` names them; flags after -- go to Google "
-      "Benchmark), `fivebar bench thesis`: the thesis's tables regenerated with our methods, or `fivebar "
+      "Benchmark), `fivebar bench thesis`: the thesis's tables regenerated with our methods, "
+      "`fivebar bench limit`: the time-optimal planner against an independent optimum, or `fivebar "
       "bench loop`: the execd control loop's lateness beside a bare sleeping loop");
-  command->add_option("SUITE", options->suite, "suite name, list, thesis or loop")->required();
+  command->add_option("SUITE", options->suite, "suite name, list, thesis, limit or loop")->required();
   command->add_option("--seconds", options->seconds, "loop: how long both loops run [s]")->capture_default_str();
-  command->add_option("--out", options->out_dir, "thesis: directory of the report")
+  command->add_option("--out", options->out_dir, "thesis, limit: directory of the report")
       ->capture_default_str();
-  command->add_option("--deploy", options->deploy_dir, "thesis: the deploy/ directory (obstacles)")
+  command->add_option("--deploy", options->deploy_dir, "thesis, limit: the deploy/ directory (obstacles)")
       ->capture_default_str();
   command->add_option("benchmark_flags", options->benchmark_flags,
                       "Google Benchmark flags, e.g. -- --benchmark_repetitions=5");
