@@ -350,7 +350,9 @@ TEST(Execution, ExecuteGoalPlansFromWhereTheRobotIsAndRunsIt) {
   EXPECT_EQ(result["result"], "succeeded");
   EXPECT_EQ(result["robot"], "dextar");
   EXPECT_GT(result["duration"].get<double>(), 0.0);
-  EXPECT_LT(std::max(degrees(result["max_tracking_error"][0]), degrees(result["max_tracking_error"][1])), 0.05);
+  // AUTO plans time-optimal: torque at its limits and acceleration jumps at the switch points, which
+  // a 1 kHz controller tracks less tightly than the smooth table-26 move (0.004 deg), even on a perfect model.
+  EXPECT_LT(std::max(degrees(result["max_tracking_error"][0]), degrees(result["max_tracking_error"][1])), 0.25);
   const auto [monitor_code, snapshot] = cli_json(mesh, "monitor --once");
   ASSERT_EQ(monitor_code, 0);
   const auto& robot = snapshot["robots"][0];
