@@ -39,6 +39,13 @@ fivebar_add_test(test_trajectory
   SOURCES unit/trajectory/test_straight_line.cpp unit/trajectory/test_validator.cpp
           unit/trajectory/test_trajectory_planner.cpp unit/trajectory/test_trajectory.cpp
   LIBS fivebar::trajectory)
+target_include_directories(test_trajectory PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+
+# Every thesis method on moves 1-5 and on seeded random moves of both robots (issue 4).
+fivebar_add_test(test_thesis_methods
+  SOURCES unit/trajectory/test_thesis_methods.cpp
+  LIBS fivebar::trajectory)
+target_include_directories(test_thesis_methods PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 fivebar_add_test(test_service
   SOURCES unit/service/test_service_runtime.cpp
@@ -90,13 +97,18 @@ fivebar_add_test(test_control
   LIBS fivebar::control fivebar::sim fivebar::trajectory)
 
 # fivebar-envd and fivebar-plannerd as processes on loopback, with the CLI as a client.
+# A test that starts the service binaries (tests/support/service_process.hpp).
+function(fivebar_runs_services name)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(${name} PRIVATE FIVEBAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  add_dependencies(${name} ${ARGN})
+endfunction()
+
 fivebar_add_test(test_services
   USES_CLI
   SOURCES integration/services/test_services.cpp
   LIBS fivebar::dds fivebar::kinematics nlohmann_json::nlohmann_json)
-target_include_directories(test_services PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_compile_definitions(test_services PRIVATE FIVEBAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-add_dependencies(test_services fivebar-envd fivebar-plannerd)
+fivebar_runs_services(test_services fivebar-envd fivebar-plannerd)
 fivebar_add_test(test_trajectory_nlp
   SOURCES unit/trajectory/test_cubic_spline.cpp
           unit/trajectory/test_nlp_timing.cpp
@@ -114,6 +126,7 @@ fivebar_add_test(test_random_splines
 fivebar_add_test(test_time_optimal
   SOURCES unit/trajectory/test_topp.cpp unit/trajectory/test_time_optimal.cpp
   LIBS fivebar::trajectory)
+target_include_directories(test_time_optimal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 # The collocation of `fivebar bench limit` lives in the CLI; its own test builds it from there.
 find_package(NLopt REQUIRED)
@@ -130,3 +143,39 @@ fivebar_add_test(test_cli_plan_offline
   USES_CLI
   SOURCES integration/cli/test_cli_plan_offline.cpp
   LIBS nlohmann_json::nlohmann_json)
+
+fivebar_add_test(test_execution
+  SOURCES unit/control/control_support.cpp unit/execution/test_realtime.cpp
+          unit/execution/test_executor.cpp unit/execution/test_execution_loop.cpp
+          unit/execution/allocation_counter.cpp
+  LIBS fivebar::execution fivebar::trajectory)
+
+# fivebar-execd as a process (with envd and plannerd for execute --goal), the CLI as its client.
+fivebar_add_test(test_execution_service
+  USES_CLI
+  SOURCES integration/services/test_execution.cpp unit/control/control_support.cpp
+  LIBS fivebar::wire fivebar::dds fivebar::control fivebar::sim nlohmann_json::nlohmann_json)
+fivebar_runs_services(test_execution_service fivebar-envd fivebar-plannerd fivebar-execd)
+# A Fast DDS client of the mesh (built when Fast DDS is found).
+add_subdirectory(interop)
+# Run logs: serialized samples (domain 210), the recorder library, and fivebar-logd, replay and
+# `fivebar log` as processes on loopback (domains 211-219).
+fivebar_add_test(test_dds_serialized
+  SOURCES unit/dds/test_serialized.cpp
+  LIBS fivebar::dds)
+fivebar_add_test(test_recorder
+  SOURCES unit/recorder/test_log_file.cpp unit/recorder/test_replay.cpp
+  LIBS fivebar::recorder)
+target_include_directories(test_recorder PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+
+add_executable(fivebar-test-publisher support/test_publisher.cpp)
+target_link_libraries(fivebar-test-publisher PRIVATE fivebar::dds CLI11::CLI11 fivebar::warnings)
+set_target_properties(fivebar-test-publisher PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/bin)
+fivebar_add_test(test_logger
+  USES_CLI
+  SOURCES integration/logger/test_logd.cpp integration/logger/test_replay_cli.cpp
+  LIBS fivebar::dds fivebar::recorder nlohmann_json::nlohmann_json PkgConfig::CAIRO)
+target_include_directories(test_logger PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(test_logger PRIVATE FIVEBAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                           FIVEBAR_TEST_PUBLISHER="$<TARGET_FILE:fivebar-test-publisher>")
+add_dependencies(test_logger fivebar-logd fivebar-test-publisher)

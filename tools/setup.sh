@@ -7,6 +7,7 @@ packages=(
   build-essential cmake git          # toolchain
   cyclonedds-dev cyclonedds-tools    # DDS: C API, idlc, ddsperf
   fastddsgen                         # Fast DDS IDL compiler (pulls a JRE): ctest checks idl/ compiles for other vendors
+  libfastrtps-dev                    # Fast DDS 2.x: the interop test's plan client of another vendor (tests/interop)
   libeigen3-dev                      # linear algebra
   libfcl-dev                         # collision and distance between link capsules and obstacles
   libyaml-cpp-dev                    # robot and configuration files
@@ -18,6 +19,8 @@ packages=(
   libcairo2-dev pkg-config          # PNG pictures of maps, moves and runs (libs/plot)
   libgtest-dev libbenchmark-dev      # tests and benchmarks
   libnlopt-cxx-dev                   # SLSQP/COBYLA: NLP timing of a fixed path (thesis 6.6.4)
+  libsqlite3-dev                     # run logs of fivebar-logd (libs/recorder): SQLite, WAL, rosbag2-like
+  sqlite3                            # the sqlite3 tool: reading run logs by hand; tests check files with it
 )
 
 missing=()

@@ -9,6 +9,7 @@
 #include "fivebar/cli_support.hpp"
 #include "fivebar/commands.hpp"
 #include "fivebar/limit_bench.hpp"
+#include "fivebar/loop_bench.hpp"
 #include "fivebar/thesis_bench.hpp"
 
 namespace fivebar::cli {
@@ -19,6 +20,7 @@ struct BenchOptions {
   std::vector<std::string> benchmark_flags;
   std::string out_dir = "out/thesis";
   std::string deploy_dir = FIVEBAR_DEPLOY_DIR;
+  double seconds = 60.0;
 };
 
 void run_bench(const BenchOptions& options) {
@@ -28,6 +30,10 @@ void run_bench(const BenchOptions& options) {
   }
   if (options.suite == "limit") {
     run_limit_bench(options.out_dir, options.deploy_dir);
+    return;
+  }
+  if (options.suite == "loop") {
+    run_loop_bench(options.seconds);
     return;
   }
   const bool list = options.suite == "list";
@@ -55,9 +61,11 @@ void register_bench_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "bench",
       "run a benchmark suite (`fivebar bench list` names them; flags after -- go to Google "
-      "Benchmark), `fivebar bench thesis`: the thesis's tables regenerated with our methods, or "
-      "`fivebar bench limit`: the time-optimal planner against an independent optimum");
-  command->add_option("SUITE", options->suite, "suite name, list, thesis or limit")->required();
+      "Benchmark), `fivebar bench thesis`: the thesis's tables regenerated with our methods, "
+      "`fivebar bench limit`: the time-optimal planner against an independent optimum, or "
+      "`fivebar bench loop`: the execd control loop's lateness beside a bare sleeping loop");
+  command->add_option("SUITE", options->suite, "suite name, list, thesis, limit or loop")->required();
+  command->add_option("--seconds", options->seconds, "loop: how long both loops run [s]")->capture_default_str();
   command->add_option("--out", options->out_dir, "thesis, limit: directory of the report")
       ->capture_default_str();
   command->add_option("--deploy", options->deploy_dir, "thesis, limit: the deploy/ directory (obstacles)")

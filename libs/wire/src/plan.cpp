@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <utility>
 
 #include "fivebar/dds/sample.hpp"
 #include "fivebar/dds/types.hpp"
+#include "fivebar/wire/execution.hpp"
 #include "fivebar/workspace/grid.hpp"
 
 namespace fivebar::wire {
@@ -131,15 +133,23 @@ std::optional<fivebar_WorkingMode> parse_mode_name(std::string_view name) noexce
   return std::nullopt;
 }
 
+kinematics::Joints start_in_search_range(const kinematics::Joints& q) {
+  if (workspace::GridSpec{}.in_search_range(q)) return q;
+  constexpr double kTurn = 2.0 * std::numbers::pi;
+  return q - kTurn * (q / kTurn).array().round().matrix();
+}
+
 RequestCheck query_from_request(const fivebar_PlanRequest& request, const model::RobotModel& robot,
-                                const RequestDefaults& defaults) {
+                                const RequestDefaults& defaults, const std::optional<kinematics::Joints>& current) {
   RequestCheck check;
   trajectory::PlanQuery& query = check.query;
-  if (request.start_from_current) {
-    return invalid("start_from_current needs the executor (fivebar-execd), which does not exist yet: "
-                   "give start_position");
+  if (request.start_from_current && !current) {
+    return invalid("start_from_current: no live joint state of robot " + robot.name +
+                   " from fivebar-execd on fivebar/joint_state_monitor; give start_position");
   }
-  const kinematics::Joints start{request.start_position[0], request.start_position[1]};
+  const kinematics::Joints start = request.start_from_current
+                                       ? start_in_search_range(*current)
+                                       : kinematics::Joints{request.start_position[0], request.start_position[1]};
   if (!start.allFinite()) return invalid("start_position is not finite");
   if (!workspace::GridSpec{}.in_search_range(start)) {
     return invalid("start_position (" + number(start[0]) + ", " + number(start[1]) +
@@ -219,30 +229,11 @@ void outcome_to_response(const trajectory::PlanOutcome& outcome, fivebar_PlanRes
   const auto& points = outcome.status == trajectory::PlanStatus::Ok ? outcome.trajectory.points
                                                                      : std::vector<trajectory::TrajectoryPoint>{};
   response.duration = points.empty() ? 0.0 : points.back().time;
-  dds::resize(response.points, static_cast<std::uint32_t>(points.size()));
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    fivebar_TrajectoryPoint& out = response.points._buffer[i];
-    out.time_from_start = points[i].time;
-    for (int k = 0; k < 2; ++k) {
-      out.position[k] = points[i].position[k];
-      out.velocity[k] = points[i].velocity[k];
-      out.acceleration[k] = points[i].acceleration[k];
-      out.effort[k] = points[i].effort[k];
-    }
-  }
+  points_to_wire(points, response.points);
 }
 
 std::vector<trajectory::TrajectoryPoint> points_from_response(const fivebar_PlanResponse& response) {
-  std::vector<trajectory::TrajectoryPoint> points(response.points._length);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const fivebar_TrajectoryPoint& in = response.points._buffer[i];
-    points[i].time = in.time_from_start;
-    points[i].position = {in.position[0], in.position[1]};
-    points[i].velocity = {in.velocity[0], in.velocity[1]};
-    points[i].acceleration = {in.acceleration[0], in.acceleration[1]};
-    points[i].effort = {in.effort[0], in.effort[1]};
-  }
-  return points;
+  return points_from_wire(response.points);
 }
 
 }  // namespace fivebar::wire

@@ -1,7 +1,8 @@
-// fivebar-envd and fivebar-plannerd as real processes on loopback (DESIGN.md §7). Domains 190-199.
+// fivebar-envd and fivebar-plannerd as real processes on loopback (DESIGN.md §7). Domains 190-199, 222.
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <latch>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -198,6 +199,68 @@ TEST(Services, TwoPlannersAnswerEachRequestExactlyOnce) {
   for (const auto& [id, count] : answers) EXPECT_EQ(count, 1) << "request " << id;
 }
 
+TEST(Services, AFloodGetsPlanBusyForSomeTheRestSucceedAndThePlannerStillServes) {
+  Mesh mesh(222);
+  auto envd = mesh.envd();
+  // One worker and one queue slot: of requests that arrive while a plan runs, one waits, the rest are busy.
+  auto plannerd = mesh.plannerd({"--workers", "1", "--queue", "1"});
+  constexpr int kClients = 8;
+  std::vector<std::unique_ptr<PlanClient>> clients;
+  for (int c = 0; c < kClients; ++c) {
+    clients.push_back(std::make_unique<PlanClient>(mesh.participant(), plan_endpoints(), "flood-" + std::to_string(c)));
+    ASSERT_TRUE(clients.back()->wait_for_server(DDS_SECS(10)));
+  }
+  // Thesis move 2 by random splines: long enough (tenths of a second) for the others to arrive.
+  const Joints start = ik({-150 * kMm, 225 * kMm}, WorkingMode::MinusMinus);
+  const Vec2 goal{150 * kMm, 225 * kMm};
+  int busy = 0;
+  int planned = 0;
+  // Rounds until some request was busy (the first round is all but certain to have some).
+  for (int round = 0; round < 3 && busy == 0; ++round) {
+    std::vector<dds::Sample<fivebar_PlanResponse>> responses(kClients);
+    std::vector<std::uint64_t> ids(kClients);
+    std::latch go(kClients);
+    std::vector<std::thread> threads;
+    for (int c = 0; c < kClients; ++c) {
+      threads.emplace_back([&, c] {
+        auto request = plan_request(start, goal, fivebar_METHOD_RANDOM_SPLINES);
+        go.arrive_and_wait();
+        responses[c] = call(*clients[c], request);
+        ids[c] = request->request_id;
+      });
+    }
+    for (std::thread& thread : threads) thread.join();
+    int planned_now = 0;
+    for (int c = 0; c < kClients; ++c) {
+      const fivebar_PlanResponse& response = *responses[c];
+      ASSERT_EQ(response.request_id, ids[c]) << "every client gets the answer to its own request";
+      if (response.status == fivebar_PLAN_BUSY) {
+        ++busy;
+        EXPECT_NE(dds::view(response.message).find("is busy"), std::string_view::npos) << dds::view(response.message);
+        EXPECT_FALSE(dds::view(response.planner_id).empty());
+        EXPECT_EQ(response.points._length, 0u);
+      } else {
+        expect_valid_plan(response, start, goal);
+        ++planned_now;
+      }
+    }
+    EXPECT_GE(planned_now, 1) << "the request that found the worker free is planned";
+    planned += planned_now;
+  }
+  EXPECT_GT(busy, 0);
+  EXPECT_GT(planned, 0);
+  RecordProperty("busy", busy);
+  RecordProperty("planned", planned);
+  // Afterwards every client is served again (a busy request is retried with a new id).
+  for (auto& client : clients) {
+    auto request = plan_request(start, goal, fivebar_METHOD_STRAIGHT_LINE);
+    const auto response = call(*client, request);
+    expect_valid_plan(*response, start, goal);
+  }
+  EXPECT_TRUE(plannerd->running());
+  EXPECT_EQ(plannerd->stop(), 0);
+}
+
 struct BadRequest {
   std::string name;
   std::function<void(fivebar_PlanRequest&)> spoil;
@@ -232,7 +295,7 @@ TEST(Services, EveryBadRequestGetsItsStatusAndThePlannerStillServes) {
       {"bad period", [&](auto& r) { r.sample_period = 1.0; }, fivebar_PLAN_INVALID_REQUEST, "sample_period 1 s is outside"},
       {"negative timeout", [&](auto& r) { r.timeout = -1.0; }, fivebar_PLAN_INVALID_REQUEST, "timeout -1 s"},
       {"timeout too long", [&](auto& r) { r.timeout = 1e6; }, fivebar_PLAN_INVALID_REQUEST, "above the planner's maximum"},
-      {"from current", [&](auto& r) { r.start_from_current = true; }, fivebar_PLAN_INVALID_REQUEST, "needs the executor"},
+      {"from current, no executor", [&](auto& r) { r.start_from_current = true; }, fivebar_PLAN_INVALID_REQUEST, "no live joint state of robot dextar"},
   };
   PlanClient client(mesh.participant(), plan_endpoints());
   // Clear of those obstacles: start, goal and the motion between them.
@@ -334,9 +397,10 @@ TEST(Services, CliPlansSetsObstaclesAndListsServices) {
   result = run_command(mesh.cli("plan --goal 0,500 --mm --json --start=0,1"));
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_EQ(nlohmann::json::parse(result.out)["status"], "unreachable");
-  result = run_command(mesh.cli("plan --goal 0,0.2 --from-current"));
-  EXPECT_EQ(result.exit_code, 2);
-  EXPECT_NE(result.err.find("does not exist yet"), std::string::npos) << result.err;
+  // Without fivebar-execd there is no current position to start from.
+  result = run_command(mesh.cli("plan --goal 0,0.2 --from-current --wait 1"));
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.err.find("no joint state from fivebar-execd"), std::string::npos) << result.err;
 
   result = run_command(mesh.cli("obstacles set " + mesh.obstacle_file() + " --json"));
   ASSERT_EQ(result.exit_code, 0) << result.out << result.err;

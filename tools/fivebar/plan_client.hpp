@@ -1,0 +1,54 @@
+// A plan request to the running planners, shared by `fivebar plan` and `fivebar execute --goal`.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "fivebar/cli_support.hpp"
+#include "fivebar/dds/entity.hpp"
+#include "fivebar/dds/sample.hpp"
+#include "fivebar/dds/types.hpp"
+#include "fivebar/plan_json.hpp"
+
+namespace fivebar::cli {
+
+/// What a plan request asks besides its start.
+struct PlanRequestOptions {
+  std::string goal;    ///< "X,Y" in the CLI's length unit
+  std::string circle;  ///< "CX,CY,R" in the CLI's length unit: follow this circle instead of going to goal
+  std::string method = "auto";
+  std::string goal_mode = "any";
+  double timeout = 0.0;  ///< [s], 0: the planner's default
+  std::string planner_id;
+  std::uint64_t environment_version = 0;
+
+  /// Throws UsageError for an unknown method or mode, a bad timeout, or both or neither of goal
+  /// and circle.
+  void validate() const;
+  /// The circle as a Cartesian path [m]: 48 segments counter-clockwise from (CX + R, CY), back
+  /// there. Throws UsageError when it is not three numbers with R > 0.
+  std::vector<kinematics::Vec2> circle_path(const Units& units) const;
+};
+
+/// Adds --goal (--to), --circle, --method, --goal-mode, --timeout, --planner, --environment-version.
+void add_plan_request_options(CLI::App& command, PlanRequestOptions& options);
+
+/// A planner's answer.
+struct PlanReply {
+  dds::Sample<fivebar_PlanResponse> response;
+  std::vector<trajectory::TrajectoryPoint> points;
+
+  bool ok() const { return response->status == fivebar_PLAN_OK; }
+  /// The summary `plan --json` prints (points refer to this reply).
+  PlanSummary summary() const;
+};
+
+/// Plans from `start` [rad] to the goal with a running planner (robot_id empty: the only robot);
+/// CommandFailed when none answers within `wait` [s] (plus the planning time).
+PlanReply request_plan(const dds::Participant& participant, const PlanRequestOptions& options,
+                       const Units& units, const std::string& robot_id, const kinematics::Joints& start,
+                       double wait);
+
+}  // namespace fivebar::cli
