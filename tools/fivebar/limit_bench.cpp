@@ -38,17 +38,6 @@ const std::array<LimitMove, 4> kLimitMoves{{
 constexpr int kCoarse = 40;
 constexpr int kFine = 80;
 
-/// Velocities at 2N + 1 nodes from those at N + 1 (linear between nodes, as the motion is).
-std::vector<Eigen::VectorXd> doubled(const std::vector<Eigen::VectorXd>& velocities) {
-  std::vector<Eigen::VectorXd> dense;
-  for (std::size_t k = 0; k + 1 < velocities.size(); ++k) {
-    dense.push_back(velocities[k]);
-    dense.push_back(0.5 * (velocities[k] + velocities[k + 1]));
-  }
-  dense.push_back(velocities.back());
-  return dense;
-}
-
 /// Collocation on two grids and the Richardson extrapolation of the pair: the error of constant
 /// accelerations over steps h is first order in h, so 2 T(h/2) - T(h) estimates T(0).
 struct Estimate {
@@ -70,7 +59,7 @@ Estimate solve_refined(const CollocationProblem& problem, double duration, const
   estimate.fine = solve_collocation(problem, kFine, duration, guess(kFine));
   if (estimate.coarse.converged) {
     CollocationResult refined =
-        solve_collocation(problem, kFine, estimate.coarse.duration, doubled(estimate.coarse.velocities));
+        solve_collocation(problem, kFine, estimate.coarse.duration, trajectory::with_midpoints(estimate.coarse.velocities));
     if (refined.converged && (!estimate.fine.converged || refined.duration < estimate.fine.duration)) {
       estimate.fine = std::move(refined);
     }

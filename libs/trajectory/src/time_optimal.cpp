@@ -49,17 +49,6 @@ struct Seed {
   std::vector<Joints> frontier; ///< where the next level of the shape search starts from
 };
 
-/// Inserts the midpoint of every segment of a polyline.
-std::vector<Joints> densified(const std::vector<Joints>& points) {
-  std::vector<Joints> dense;
-  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
-    dense.push_back(points[i]);
-    dense.push_back(0.5 * (points[i] + points[i + 1]));
-  }
-  dense.push_back(points.back());
-  return dense;
-}
-
 class Search {
  public:
   Search(const dynamics::DynamicModel& model, const planning::Planner& paths,
@@ -202,7 +191,7 @@ class Search {
     if (graph.status != planning::Status::Ok) return std::nullopt;
     found.origin = PathOrigin::GraphPath;
     found.points = planning::shortcut(map, graph.waypoints, allow_restricted_);
-    for (int round = 0; round < 4; ++round, found.points = densified(found.points)) {
+    for (int round = 0; round < 4; ++round, found.points = with_midpoints(found.points)) {
       const double duration = coarse_time(found.points, path);
       if (path && free(*path)) {
         if (!std::isfinite(duration)) return std::nullopt;

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "fivebar/trajectory/cartesian_path.hpp"
+#include "fivebar/trajectory/joint_path.hpp"
 #include "fivebar/trajectory/nlp_timing.hpp"
 #include "fivebar/trajectory/random_splines.hpp"
 #include "fivebar/trajectory/straight_line.hpp"
@@ -183,18 +184,6 @@ std::vector<Joints> resampled(const std::vector<Joints>& waypoints, double step)
   return dense;
 }
 
-/// Inserts the midpoint of every segment: a spline through more points strays less.
-std::vector<Joints> densified(const std::vector<Joints>& waypoints) {
-  std::vector<Joints> dense;
-  dense.reserve(2 * waypoints.size());
-  for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
-    dense.push_back(waypoints[i]);
-    dense.push_back(0.5 * (waypoints[i] + waypoints[i + 1]));
-  }
-  dense.push_back(waypoints.back());
-  return dense;
-}
-
 /// Cubic splines through the A* waypoints timed by the NLP (thesis 6.6.4); when the spline
 /// strays into a blocked cell between waypoints, again through twice as many points.
 std::optional<std::pair<Trajectory, ValidationReport>> nlp_on_path(const Context& context,
@@ -215,7 +204,7 @@ std::optional<std::pair<Trajectory, ValidationReport>> nlp_on_path(const Context
     }
     auto result = finish(context, *timed.motion, Method::NlpFixed, options, outcome);
     if (result || outcome.message.rfind("interference", 0) != 0) return result;
-    waypoints = densified(waypoints);
+    waypoints = with_midpoints(waypoints);
   }
   return std::nullopt;
 }

@@ -46,4 +46,18 @@ class JointPath {
   double max_curvature_ = 0.0;
 };
 
+/// The polyline through `points` with the midpoint of every segment inserted: a spline through
+/// more points strays less, a grid of velocities twice as fine.
+template <class Point>
+std::vector<Point> with_midpoints(const std::vector<Point>& points) {
+  std::vector<Point> dense;
+  dense.reserve(2 * points.size());
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    dense.push_back(points[i]);
+    dense.push_back(0.5 * (points[i] + points[i + 1]));
+  }
+  if (!points.empty()) dense.push_back(points.back());
+  return dense;
+}
+
 }  // namespace fivebar::trajectory
