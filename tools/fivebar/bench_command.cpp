@@ -28,12 +28,12 @@ void run_bench(const BenchOptions& options) {
     run_thesis_bench(options.out_dir, options.deploy_dir);
     return;
   }
-  if (options.suite == "limit") {
-    run_limit_bench(options.out_dir, options.deploy_dir);
-    return;
-  }
   if (options.suite == "loop") {
     run_loop_bench(options.seconds);
+    return;
+  }
+  if (options.suite == "limit") {
+    run_limit_bench(options.out_dir, options.deploy_dir);
     return;
   }
   const bool list = options.suite == "list";
@@ -62,8 +62,8 @@ void register_bench_command(CLI::App& app) {
       "bench",
       "run a benchmark suite (`fivebar bench list` names them; flags after -- go to Google "
       "Benchmark), `fivebar bench thesis`: the thesis's tables regenerated with our methods, "
-      "`fivebar bench limit`: the time-optimal planner against an independent optimum, or "
-      "`fivebar bench loop`: the execd control loop's lateness beside a bare sleeping loop");
+      "`fivebar bench limit`: the time-optimal planner against an independent optimum, or `fivebar "
+      "bench loop`: the execd control loop's lateness beside a bare sleeping loop");
   command->add_option("SUITE", options->suite, "suite name, list, thesis, limit or loop")->required();
   command->add_option("--seconds", options->seconds, "loop: how long both loops run [s]")->capture_default_str();
   command->add_option("--out", options->out_dir, "thesis, limit: directory of the report")
