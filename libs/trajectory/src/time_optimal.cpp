@@ -27,7 +27,7 @@ constexpr double kGapMargin = 2e-4;
 constexpr int kStationsPerPiece = 8;
 /// Trial shapes more curved than this are rejected: where points bunch up, the coefficients
 /// of the dynamics along the path change too fast for any grid (the best shapes stay below 3).
-constexpr double kMaxCurvature = 5.0;  // [1/rad]
+constexpr double kMaxCurvature = 30.0;  // [1/rad]
 /// Each level's result is checked on a grid this many times finer than the search's.
 constexpr int kCheckFactor = 4;
 /// Over this much of the path [rad] at either end the clearance grows from nothing.
