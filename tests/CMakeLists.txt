@@ -126,6 +126,7 @@ fivebar_add_test(test_random_splines
 fivebar_add_test(test_time_optimal
   SOURCES unit/trajectory/test_topp.cpp unit/trajectory/test_time_optimal.cpp
   LIBS fivebar::trajectory)
+target_include_directories(test_time_optimal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 # The collocation of `fivebar bench limit` lives in the CLI; its own test builds it from there.
 find_package(NLopt REQUIRED)

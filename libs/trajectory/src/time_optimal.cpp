@@ -27,7 +27,7 @@ constexpr double kGapMargin = 2e-4;
 constexpr int kStationsPerPiece = 8;
 /// Trial shapes more curved than this are rejected: where points bunch up, the coefficients
 /// of the dynamics along the path change too fast for any grid (the best shapes stay below 3).
-constexpr double kMaxCurvature = 5.0;  // [1/rad]
+constexpr double kMaxCurvature = 30.0;  // [1/rad]
 /// Each level's result is checked on a grid this many times finer than the search's.
 constexpr int kCheckFactor = 4;
 /// Over this much of the path [rad] at either end the clearance grows from nothing.
@@ -48,17 +48,6 @@ struct Seed {
   double duration = kInfinity;  ///< coarse [s]
   std::vector<Joints> frontier; ///< where the next level of the shape search starts from
 };
-
-/// Inserts the midpoint of every segment of a polyline.
-std::vector<Joints> densified(const std::vector<Joints>& points) {
-  std::vector<Joints> dense;
-  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
-    dense.push_back(points[i]);
-    dense.push_back(0.5 * (points[i] + points[i + 1]));
-  }
-  dense.push_back(points.back());
-  return dense;
-}
 
 class Search {
  public:
@@ -202,7 +191,7 @@ class Search {
     if (graph.status != planning::Status::Ok) return std::nullopt;
     found.origin = PathOrigin::GraphPath;
     found.points = planning::shortcut(map, graph.waypoints, allow_restricted_);
-    for (int round = 0; round < 4; ++round, found.points = densified(found.points)) {
+    for (int round = 0; round < 4; ++round, found.points = with_midpoints(found.points)) {
       const double duration = coarse_time(found.points, path);
       if (path && free(*path)) {
         if (!std::isfinite(duration)) return std::nullopt;

@@ -83,6 +83,26 @@ TEST_F(ThesisMethodsTest, EveryMethodOnMovesOneToFourIsValidAndReproducible) {
   }
 }
 
+TEST_F(ThesisMethodsTest, TimeOptimalIsNoSlowerThanAnyThesisMethodOnMovesOneToFour) {
+  // Issue 5. Durations, deterministic for the seed; planning times go to `fivebar bench topp`.
+  for (std::size_t index = 0; index < std::size(kMoves); ++index) {
+    const ThesisMove& move = kMoves[index];
+    const TrajectoryPlanner& planner = move.obstacles ? *among_obstacles_ : *free_space_;
+    SCOPED_TRACE("move " + std::to_string(index + 1));
+    const PlanOutcome best = planner.plan(move_query(move.from, move.to, Method::TimeOptimal, 7));
+    expect_sound(best, planner, move.to);
+    EXPECT_EQ(best.method, Method::TimeOptimal);
+    int compared = 0;
+    for (const Method method : kThesisMethods) {
+      const PlanOutcome other = planner.plan(move_query(move.from, move.to, method, 7));
+      if (other.status != PlanStatus::Ok) continue;
+      ++compared;
+      EXPECT_LE(best.trajectory.duration(), other.trajectory.duration()) << to_string(method);
+    }
+    EXPECT_GE(compared, 3);
+  }
+}
+
 TEST_F(ThesisMethodsTest, MoveFiveFollowsTheCircleAndEveryOtherMethodRefusesAPath) {
   const Vec2 centre = mm(-230, -70);
   PlanQuery query;

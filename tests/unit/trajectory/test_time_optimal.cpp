@@ -1,13 +1,12 @@
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <random>
 
 #include "fivebar/trajectory/time_optimal.hpp"
 #include "fivebar/trajectory/trajectory_planner.hpp"
-#include "fivebar/workspace/obstacles.hpp"
+#include "trajectory_checks.hpp"
 
 namespace fivebar::trajectory {
 namespace {
@@ -22,103 +21,59 @@ PlanQuery query_for(Vec2 from, Vec2 to, std::optional<Method> method) {
   return query;
 }
 
-/// Re-checks a returned trajectory with a validator of its own: the planning limits (or the
-/// restricted ones where it enters the band), rest, the goal, the map between samples.
-void expect_valid(const PlanOutcome& outcome, const TrajectoryPlanner& planner, const Vec2& goal,
-                  bool jerk = false) {
-  ASSERT_EQ(outcome.status, PlanStatus::Ok) << outcome.message;
-  ValidationOptions options;
-  options.limits = planner.dynamics().robot().planning;
-  options.restricted = planner.dynamics().robot().restricted;
-  options.allow_restricted = outcome.validation.enters_restricted;
-  options.check_jerk = jerk;
-  options.start = outcome.trajectory.points.front().position;
-  options.goal_tool = goal;
-  const ValidationReport report =
-      validate_trajectory(outcome.trajectory, planner.dynamics(), planner.map(), options);
-  EXPECT_TRUE(report.ok()) << report.message;
+/// The shared soundness check (trajectory_checks.hpp) and the method that produced it.
+void expect_time_optimal(const PlanOutcome& outcome, const TrajectoryPlanner& planner, const Vec2& goal) {
+  expect_sound(outcome, planner, goal);
   EXPECT_EQ(outcome.trajectory.method, Method::TimeOptimal);
 }
 
-/// Thesis moves 1-4 (DESIGN.md §4); move 4 among the obstacles of deploy/obstacles/move4.yaml.
-struct ThesisMove {
-  Vec2 start, goal;
-  bool obstacles;
-};
-const std::array<ThesisMove, 4> kThesisMoves{{{mm(-20, 40), mm(280, -70), false},
-                                              {mm(-150, 225), mm(150, 225), false},
-                                              {mm(-308, -55), mm(308, -55), false},
-                                              {mm(-180, 300), mm(180, 300), true}}};
+/// Thesis moves 1 and 2 (DESIGN.md §4).
+const Vec2 kMoveOneStart = mm(-20, 40), kMoveOneGoal = mm(280, -70);
+const Vec2 kMoveTwoStart = mm(-150, 225), kMoveTwoGoal = mm(150, 225);
 
 class TimeOptimalTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    free_space_ = new TrajectoryPlanner(model::dextar(), {});
-    workspace::MapOptions environment;
-    environment.obstacles = workspace::load_obstacles(FIVEBAR_SOURCE_DIR "/deploy/obstacles/move4.yaml");
-    obstacles_ = new TrajectoryPlanner(model::dextar(), environment);
-  }
-  static void TearDownTestSuite() {
-    delete free_space_;
-    delete obstacles_;
-  }
-  static const TrajectoryPlanner& planner(const ThesisMove& m) { return m.obstacles ? *obstacles_ : *free_space_; }
+  static void SetUpTestSuite() { free_space_ = new TrajectoryPlanner(model::dextar(), {}); }
+  static void TearDownTestSuite() { delete free_space_; }
 
   static TrajectoryPlanner* free_space_;
-  static TrajectoryPlanner* obstacles_;
 };
 
 TrajectoryPlanner* TimeOptimalTest::free_space_ = nullptr;
-TrajectoryPlanner* TimeOptimalTest::obstacles_ = nullptr;
-
-TEST_F(TimeOptimalTest, ThesisMovesNoThesisMethodIsFaster) {
-  // Durations, not planning times: deterministic for the seed.
-  for (std::size_t i = 0; i < kThesisMoves.size(); ++i) {
-    const ThesisMove& m = kThesisMoves[i];
-    const PlanOutcome best = planner(m).plan(query_for(m.start, m.goal, Method::TimeOptimal));
-    expect_valid(best, planner(m), m.goal);
-    int compared = 0;
-    for (const Method method : {Method::RandomSplines, Method::RandomSplinesFixed, Method::NlpFixed,
-                                Method::StraightLine, Method::StraightLineSmooth}) {
-      const PlanOutcome other = planner(m).plan(query_for(m.start, m.goal, method));
-      if (other.status != PlanStatus::Ok) continue;
-      ++compared;
-      EXPECT_LE(best.trajectory.duration(), other.trajectory.duration())
-          << "move " << i + 1 << ", " << to_string(method);
-    }
-    EXPECT_GE(compared, 3) << "move " << i + 1;
-  }
-}
 
 TEST_F(TimeOptimalTest, AutoReturnsTheTimeOptimalTrajectory) {
-  const ThesisMove& m = kThesisMoves[1];
-  const PlanOutcome automatic = planner(m).plan(query_for(m.start, m.goal, std::nullopt));
-  const PlanOutcome alone = planner(m).plan(query_for(m.start, m.goal, Method::TimeOptimal));
-  expect_valid(automatic, planner(m), m.goal);
+  const PlanOutcome automatic = free_space_->plan(query_for(kMoveTwoStart, kMoveTwoGoal, std::nullopt));
+  const PlanOutcome alone = free_space_->plan(query_for(kMoveTwoStart, kMoveTwoGoal, Method::TimeOptimal));
+  expect_time_optimal(automatic, *free_space_, kMoveTwoGoal);
   EXPECT_EQ(automatic.method, Method::TimeOptimal);
   EXPECT_EQ(automatic.trajectory.duration(), alone.trajectory.duration());
 }
 
 TEST_F(TimeOptimalTest, GoalModeIsHonoured) {
-  const ThesisMove& m = kThesisMoves[1];
   for (const WorkingMode mode : {WorkingMode::MinusPlus, WorkingMode::PlusPlus}) {
-    PlanQuery query = query_for(m.start, m.goal, Method::TimeOptimal);
+    PlanQuery query = query_for(kMoveTwoStart, kMoveTwoGoal, Method::TimeOptimal);
     query.goal_mode = mode;
     const PlanOutcome outcome = free_space_->plan(query);
-    expect_valid(outcome, *free_space_, m.goal);
+    expect_time_optimal(outcome, *free_space_, kMoveTwoGoal);
     EXPECT_EQ(outcome.goal_mode, mode);
     EXPECT_EQ(*free_space_->dynamics().kinematics().working_mode(outcome.trajectory.points.back().position), mode);
   }
 }
 
 TEST_F(TimeOptimalTest, JerkIsBoundedWhenTheRequestGivesALimit) {
-  const ThesisMove& m = kThesisMoves[0];
-  PlanQuery query = query_for(m.start, m.goal, Method::TimeOptimal);
+  PlanQuery query = query_for(kMoveOneStart, kMoveOneGoal, Method::TimeOptimal);
   const double free_duration = free_space_->plan(query).trajectory.duration();
   query.limits.max_jerk = 60000.0;
   const PlanOutcome bounded = free_space_->plan(query);
-  expect_valid(bounded, *free_space_, m.goal, true);
+  expect_time_optimal(bounded, *free_space_, kMoveOneGoal);
   EXPECT_GT(bounded.trajectory.duration(), free_duration);
+  ValidationOptions options;
+  options.limits = free_space_->dynamics().robot().planning;
+  options.restricted = free_space_->dynamics().robot().restricted;
+  options.check_jerk = true;
+  const ValidationReport report =
+      validate_trajectory(bounded.trajectory, free_space_->dynamics(), free_space_->map(), options);
+  EXPECT_TRUE(report.ok()) << report.message;
 }
 
 TEST_F(TimeOptimalTest, StartInTheRestrictedBandUsesTheRestrictedLimits) {
@@ -135,7 +90,7 @@ TEST_F(TimeOptimalTest, StartInTheRestrictedBandUsesTheRestrictedLimits) {
   query.goal = mm(0, 300);
   query.method = Method::TimeOptimal;
   const PlanOutcome outcome = free_space_->plan(query);
-  expect_valid(outcome, *free_space_, query.goal);
+  expect_time_optimal(outcome, *free_space_, query.goal);
   EXPECT_TRUE(outcome.validation.enters_restricted);
   EXPECT_LE(outcome.validation.peak_torque_ratio, 1.0 + 1e-6);
   for (const auto& p : outcome.trajectory.points) {
@@ -195,7 +150,7 @@ void random_moves(const model::RobotModel& robot, int count, std::uint64_t seed)
     query.method = Method::TimeOptimal;
     const PlanOutcome best = planner.plan(query);
     SCOPED_TRACE(robot.name + " move " + std::to_string(i));
-    expect_valid(best, planner, query.goal);
+    expect_time_optimal(best, planner, query.goal);
     if (best.status == PlanStatus::Ok && !::testing::Test::HasFailure()) ++valid;
     query.method = Method::StraightLine;
     const PlanOutcome line = planner.plan(query);
