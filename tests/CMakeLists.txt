@@ -4,6 +4,7 @@ function(fivebar_add_test name)
   cmake_parse_arguments(ARG "USES_CLI" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main fivebar::warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(${name} PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   if(ARG_USES_CLI)
     target_compile_definitions(${name} PRIVATE FIVEBAR_CLI="$<TARGET_FILE:fivebar>")
@@ -39,13 +40,13 @@ fivebar_add_test(test_trajectory
   SOURCES unit/trajectory/test_straight_line.cpp unit/trajectory/test_validator.cpp
           unit/trajectory/test_trajectory_planner.cpp unit/trajectory/test_trajectory.cpp
   LIBS fivebar::trajectory)
-target_include_directories(test_trajectory PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 # Every thesis method on moves 1-5 and on seeded random moves of both robots (issue 4).
 fivebar_add_test(test_thesis_methods
   SOURCES unit/trajectory/test_thesis_methods.cpp
   LIBS fivebar::trajectory)
-target_include_directories(test_thesis_methods PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+# The thesis moves of `fivebar bench thesis` and `bench limit` (tools/fivebar/thesis_moves.hpp).
+target_include_directories(test_thesis_methods PRIVATE ${CMAKE_SOURCE_DIR}/tools)
 
 fivebar_add_test(test_service
   SOURCES unit/service/test_service_runtime.cpp
@@ -99,7 +100,6 @@ fivebar_add_test(test_control
 # fivebar-envd and fivebar-plannerd as processes on loopback, with the CLI as a client.
 # A test that starts the service binaries (tests/support/service_process.hpp).
 function(fivebar_runs_services name)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${name} PRIVATE FIVEBAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
   add_dependencies(${name} ${ARGN})
 endfunction()
@@ -126,7 +126,6 @@ fivebar_add_test(test_random_splines
 fivebar_add_test(test_time_optimal
   SOURCES unit/trajectory/test_topp.cpp unit/trajectory/test_time_optimal.cpp
   LIBS fivebar::trajectory)
-target_include_directories(test_time_optimal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 # The collocation of `fivebar bench limit` lives in the CLI; its own test builds it from there.
 find_package(NLopt REQUIRED)
@@ -166,7 +165,6 @@ fivebar_add_test(test_dds_serialized
 fivebar_add_test(test_recorder
   SOURCES unit/recorder/test_log_file.cpp unit/recorder/test_replay.cpp
   LIBS fivebar::recorder)
-target_include_directories(test_recorder PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 add_executable(fivebar-test-publisher support/test_publisher.cpp)
 target_link_libraries(fivebar-test-publisher PRIVATE fivebar::dds CLI11::CLI11 fivebar::warnings)
@@ -175,7 +173,5 @@ fivebar_add_test(test_logger
   USES_CLI
   SOURCES integration/logger/test_logd.cpp integration/logger/test_replay_cli.cpp
   LIBS fivebar::dds fivebar::recorder nlohmann_json::nlohmann_json PkgConfig::CAIRO)
-target_include_directories(test_logger PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_compile_definitions(test_logger PRIVATE FIVEBAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
-                           FIVEBAR_TEST_PUBLISHER="$<TARGET_FILE:fivebar-test-publisher>")
-add_dependencies(test_logger fivebar-logd fivebar-test-publisher)
+fivebar_runs_services(test_logger fivebar-logd fivebar-test-publisher)
+target_compile_definitions(test_logger PRIVATE FIVEBAR_TEST_PUBLISHER="$<TARGET_FILE:fivebar-test-publisher>")

@@ -9,6 +9,7 @@ add_executable(fivebar
   fivebar/dynamics_command.cpp
   fivebar/workspace_commands.cpp
   fivebar/workspace_pictures.cpp
+  fivebar/thesis_moves.cpp
   fivebar/thesis_bench.cpp
   fivebar/limit_bench.cpp
   fivebar/collocation.cpp

@@ -37,8 +37,7 @@ fivebar_add_test(test_fastdds_interop
   USES_CLI
   SOURCES test_fastdds_interop.cpp
   LIBS fivebar::dds fivebar::wire fivebar::trajectory fivebar::kinematics nlohmann_json::nlohmann_json)
-target_include_directories(test_fastdds_interop PRIVATE ${PROJECT_SOURCE_DIR}/tests/support
-                           ${PROJECT_SOURCE_DIR}/tests/integration/services)
-target_compile_definitions(test_fastdds_interop PRIVATE FIVEBAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+target_include_directories(test_fastdds_interop PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration/services)
+fivebar_runs_services(test_fastdds_interop fivebar-envd fivebar-plannerd fivebar-fastdds-plan-client)
+target_compile_definitions(test_fastdds_interop PRIVATE
                            FIVEBAR_FASTDDS_CLIENT="$<TARGET_FILE:fivebar-fastdds-plan-client>")
-add_dependencies(test_fastdds_interop fivebar-envd fivebar-plannerd fivebar-fastdds-plan-client)

@@ -10,6 +10,7 @@
 
 #include "fivebar/cli_support.hpp"
 #include "fivebar/collocation.hpp"
+#include "fivebar/thesis_moves.hpp"
 #include "fivebar/trajectory/straight_line.hpp"
 #include "fivebar/trajectory/time_optimal.hpp"
 #include "fivebar/trajectory/trajectory_planner.hpp"
@@ -20,20 +21,6 @@ namespace {
 using trajectory::Method;
 using trajectory::PlanStatus;
 using trajectory::TrajectoryPlanner;
-
-struct LimitMove {
-  const char* name;
-  std::array<double, 2> start_mm;
-  std::array<double, 2> goal_mm;
-  bool obstacles;
-};
-
-const std::array<LimitMove, 4> kLimitMoves{{
-    {"1", {-20, 40}, {280, -70}, false},
-    {"2", {-150, 225}, {150, 225}, false},
-    {"3", {-308, -55}, {308, -55}, false},
-    {"4, obstacles", {-180, 300}, {180, 300}, true},
-}};
 
 constexpr int kCoarse = 40;
 constexpr int kFine = 80;
@@ -78,13 +65,9 @@ std::string seconds(const Estimate& estimate) {
   return text;
 }
 
-std::string row(const LimitMove& move, const TrajectoryPlanner& planner, const workspace::ObstacleSet& obstacles) {
-  trajectory::PlanQuery query;
-  query.start_tool = kinematics::Vec2(move.start_mm[0], move.start_mm[1]) / 1000.0;
-  query.goal = kinematics::Vec2(move.goal_mm[0], move.goal_mm[1]) / 1000.0;
-  query.method = Method::TimeOptimal;
-  const trajectory::PlanOutcome outcome = planner.plan(query);
-  if (outcome.status != PlanStatus::Ok) return "| " + std::string(move.name) + " | " + outcome.message + " |\n";
+std::string row(const ThesisMove& move, const TrajectoryPlanner& planner, const workspace::ObstacleSet& obstacles) {
+  const trajectory::PlanOutcome outcome = planner.plan(move.query(Method::TimeOptimal));
+  if (outcome.status != PlanStatus::Ok) return "| " + std::string(move.label) + " | " + outcome.message + " |\n";
   const auto& points = outcome.trajectory.points;
   const Joints start = points.front().position, goal = points.back().position;
   const model::ConstraintSet& limits = planner.dynamics().robot().planning;
@@ -127,7 +110,7 @@ std::string row(const LimitMove& move, const TrajectoryPlanner& planner, const w
 
   std::ostringstream out;
   char text[256];
-  std::snprintf(text, sizeof text, "| %s | %s to %s | %.4f | %.4f | ", move.name,
+  std::snprintf(text, sizeof text, "| %s | %s to %s | %.4f | %.4f | ", move.label,
                 std::string(model::to_string(outcome.start_mode)).c_str(),
                 std::string(model::to_string(outcome.goal_mode)).c_str(), outcome.trajectory.duration(), topp);
   out << text << seconds(fixed) << " | " << seconds(free) << " | ";
@@ -146,11 +129,7 @@ std::string row(const LimitMove& move, const TrajectoryPlanner& planner, const w
 }  // namespace
 
 void run_limit_bench(const std::filesystem::path& out_dir, const std::filesystem::path& deploy_dir) {
-  const workspace::ObstacleSet move4 = load_obstacles_option(deploy_dir / "obstacles/move4.yaml");
-  const TrajectoryPlanner free_space(model::dextar(), {});
-  workspace::MapOptions environment;
-  environment.obstacles = move4;
-  const TrajectoryPlanner among_obstacles(model::dextar(), environment);
+  const ThesisPlanners planners(deploy_dir);
   std::ostringstream report;
   report << "## Time-optimal planner against an independent optimum (fivebar bench limit)\n\n"
          << "DexTAR, planning constraints (52 rad/s, 500 rad/s^2, 20 N m). Collocation: direct "
@@ -166,8 +145,8 @@ void run_limit_bench(const std::filesystem::path& out_dir, const std::filesystem
          << "| move | modes | time-optimal (s) | TOPP on its path (s) | collocation, same path (s) "
          << "| collocation, free path (s) | gap | torque between nodes |\n"
          << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  for (const LimitMove& move : kLimitMoves) {
-    const std::string line = move.obstacles ? row(move, among_obstacles, move4) : row(move, free_space, {});
+  for (const ThesisMove& move : kThesisMoves) {
+    const std::string line = row(move, planners.planner(move), planners.obstacles(move));
     std::cout << line << std::flush;
     report << line;
   }

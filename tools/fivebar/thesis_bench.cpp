@@ -13,6 +13,7 @@
 
 #include "fivebar/cli_support.hpp"
 #include "fivebar/workspace_commands.hpp"
+#include "fivebar/thesis_moves.hpp"
 #include "fivebar/workspace_pictures.hpp"
 #include "fivebar/trajectory/cartesian_path.hpp"
 #include "fivebar/trajectory/trajectory_planner.hpp"
@@ -26,29 +27,6 @@ using trajectory::PlanOutcome;
 using trajectory::PlanQuery;
 using trajectory::PlanStatus;
 using trajectory::TrajectoryPlanner;
-
-/// One test move of thesis 7.2 and the thesis's results (DESIGN.md §4) [s]; nullopt: not given,
-/// a negative value: the thesis found it impossible.
-struct ThesisMove {
-  const char* name;
-  std::array<double, 2> start_mm;
-  std::array<double, 2> goal_mm;
-  bool obstacles;
-  std::optional<double> splines;
-  std::optional<double> splines_fixed;
-  std::optional<double> nlp;
-  std::optional<double> straight;
-};
-
-constexpr double kImpossible = -1.0;
-
-const std::array<ThesisMove, 4> kMoves{{
-    {"move 1 (tables 8-10)", {-20, 40}, {280, -70}, false, 0.213, 0.218, 0.290, 0.302},
-    {"move 2 (tables 11-13)", {-150, 225}, {150, 225}, false, 0.176, 0.232, 0.236, 0.270},
-    {"move 3 (tables 14-16)", {-308, -55}, {308, -55}, false, 0.270, 0.218, 0.303, kImpossible},
-    {"move 4, obstacles (tables 17-19)", {-180, 300}, {180, 300}, true, std::nullopt, 0.286, 0.316,
-     kImpossible},
-}};
 
 /// The methods benchmarked; nullopt is AUTO, the best of all.
 constexpr std::array<std::optional<Method>, 7> kMethods{
@@ -137,12 +115,7 @@ std::string table(const ThesisMove& move, const TrajectoryPlanner& planner,
                   const std::filesystem::path& deploy_dir, const std::filesystem::path& picture) {
   std::vector<std::pair<std::optional<Method>, PlanOutcome>> results;
   for (const std::optional<Method> method : kMethods) {
-    PlanQuery query;
-    query.start_tool = kinematics::Vec2(move.start_mm[0], move.start_mm[1]) / 1000.0;
-    query.goal = kinematics::Vec2(move.goal_mm[0], move.goal_mm[1]) / 1000.0;
-    query.method = method;
-    query.seed = 1;
-    results.emplace_back(method, planner.plan(query));
+    results.emplace_back(method, planner.plan(move.query(method)));
   }
   const auto duration_of = [&](Method method) -> std::optional<double> {
     for (const auto& [m, outcome] : results) {
@@ -217,16 +190,7 @@ std::string circle_table(const TrajectoryPlanner& planner) {
 }  // namespace
 
 void run_thesis_bench(const std::filesystem::path& out_dir, const std::filesystem::path& deploy_dir) {
-  const model::RobotModel robot = model::dextar();
-  const TrajectoryPlanner free_space(robot, {});
-  workspace::MapOptions with_obstacles;
-  try {
-    with_obstacles.obstacles = workspace::load_obstacles(deploy_dir / "obstacles/move4.yaml");
-  } catch (const std::exception& error) {
-    throw UsageError(error.what());
-  }
-  const TrajectoryPlanner among_obstacles(robot, with_obstacles);
-
+  const ThesisPlanners planners(deploy_dir);
   std::ostringstream report;
   report << "## Thesis moves on DexTAR, our implementations (fivebar bench thesis)\n\n"
          << "Planning constraints of thesis table 7 (52 rad/s, 220 rad/s^2 without dynamics, "
@@ -234,12 +198,12 @@ void run_thesis_bench(const std::filesystem::path& out_dir, const std::filesyste
          << "passed the validator (limits, torque from our dynamic model, the interference map "
          << "between samples).\n\n";
   std::filesystem::create_directories(out_dir);
-  for (std::size_t i = 0; i < kMoves.size(); ++i) {
-    const ThesisMove& move = kMoves[i];
-    report << table(move, move.obstacles ? among_obstacles : free_space, deploy_dir,
+  for (std::size_t i = 0; i < kThesisMoves.size(); ++i) {
+    const ThesisMove& move = kThesisMoves[i];
+    report << table(move, planners.planner(move), deploy_dir,
                     out_dir / ("move" + std::to_string(i + 1) + ".png"));
   }
-  report << circle_table(free_space);
+  report << circle_table(planners.free_space);
   const auto path = out_dir / "thesis.md";
   std::ofstream(path) << report.str();
   std::cout << report.str() << "report written to " << path.string() << "\n";

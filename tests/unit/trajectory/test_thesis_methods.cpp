@@ -5,6 +5,7 @@
 #include <random>
 #include <vector>
 
+#include "fivebar/thesis_moves.hpp"
 #include "fivebar/trajectory/cartesian_path.hpp"
 #include "fivebar/trajectory/nlp_timing.hpp"
 #include "fivebar/trajectory/straight_line.hpp"
@@ -31,17 +32,8 @@ PlanQuery move_query(Vec2 from, Vec2 to, Method method, std::uint64_t seed) {
   return query;
 }
 
-struct ThesisMove {
-  Vec2 from;
-  Vec2 to;
-  bool obstacles;
-  bool straight_line_exists;  ///< thesis tables 10, 13: yes; 16, 19: impossible
-};
-
-const ThesisMove kMoves[] = {{mm(-20, 40), mm(280, -70), false, true},
-                             {mm(-150, 225), mm(150, 225), false, true},
-                             {mm(-308, -55), mm(308, -55), false, false},
-                             {mm(-180, 300), mm(180, 300), true, false}};
+using cli::kThesisMoves;
+using cli::ThesisMove;
 
 class ThesisMethodsTest : public ::testing::Test {
  protected:
@@ -63,19 +55,19 @@ TrajectoryPlanner* ThesisMethodsTest::free_space_ = nullptr;
 TrajectoryPlanner* ThesisMethodsTest::among_obstacles_ = nullptr;
 
 TEST_F(ThesisMethodsTest, EveryMethodOnMovesOneToFourIsValidAndReproducible) {
-  for (std::size_t index = 0; index < std::size(kMoves); ++index) {
-    const ThesisMove& move = kMoves[index];
+  for (std::size_t index = 0; index < kThesisMoves.size(); ++index) {
+    const ThesisMove& move = kThesisMoves[index];
     const TrajectoryPlanner& planner = move.obstacles ? *among_obstacles_ : *free_space_;
     for (const Method method : kThesisMethods) {
       SCOPED_TRACE("move " + std::to_string(index + 1) + " " + std::string(to_string(method)));
-      const PlanOutcome first = planner.plan(move_query(move.from, move.to, method, 7));
-      if (is_straight(method) && !move.straight_line_exists) {
+      const PlanOutcome first = planner.plan(move_query(move.start(), move.goal(), method, 7));
+      if (is_straight(method) && move.straight_line_impossible()) {
         EXPECT_EQ(first.status, PlanStatus::NoPath) << first.message;
         continue;
       }
-      expect_sound(first, planner, move.to);
+      expect_sound(first, planner, move.goal());
       EXPECT_EQ(first.method, method);
-      const PlanOutcome again = planner.plan(move_query(move.from, move.to, method, 7));
+      const PlanOutcome again = planner.plan(move_query(move.start(), move.goal(), method, 7));
       ASSERT_EQ(again.status, PlanStatus::Ok);
       EXPECT_EQ(again.trajectory.duration(), first.trajectory.duration());
       EXPECT_EQ(again.trajectory.points.size(), first.trajectory.points.size());
@@ -85,16 +77,16 @@ TEST_F(ThesisMethodsTest, EveryMethodOnMovesOneToFourIsValidAndReproducible) {
 
 TEST_F(ThesisMethodsTest, TimeOptimalIsNoSlowerThanAnyThesisMethodOnMovesOneToFour) {
   // Issue 5. Durations, deterministic for the seed; planning times go to `fivebar bench topp`.
-  for (std::size_t index = 0; index < std::size(kMoves); ++index) {
-    const ThesisMove& move = kMoves[index];
+  for (std::size_t index = 0; index < kThesisMoves.size(); ++index) {
+    const ThesisMove& move = kThesisMoves[index];
     const TrajectoryPlanner& planner = move.obstacles ? *among_obstacles_ : *free_space_;
     SCOPED_TRACE("move " + std::to_string(index + 1));
-    const PlanOutcome best = planner.plan(move_query(move.from, move.to, Method::TimeOptimal, 7));
-    expect_sound(best, planner, move.to);
+    const PlanOutcome best = planner.plan(move_query(move.start(), move.goal(), Method::TimeOptimal, 7));
+    expect_sound(best, planner, move.goal());
     EXPECT_EQ(best.method, Method::TimeOptimal);
     int compared = 0;
     for (const Method method : kThesisMethods) {
-      const PlanOutcome other = planner.plan(move_query(move.from, move.to, method, 7));
+      const PlanOutcome other = planner.plan(move_query(move.start(), move.goal(), method, 7));
       if (other.status != PlanStatus::Ok) continue;
       ++compared;
       EXPECT_LE(best.trajectory.duration(), other.trajectory.duration()) << to_string(method);
