@@ -83,12 +83,16 @@ PlannerService::PlannerService(const dds::Participant& participant, PlannerOptio
   }
   watcher_ = std::thread([this] { watch_environment(); });
   for (unsigned i = 0; i < options_.workers; ++i) workers_.emplace_back([this] { work(); });
+  server_.listen([this](dds::Sample<fivebar_PlanRequest>&& request) { accept(std::move(request)); },
+                 [this](const fivebar_PlanRequest& request) { return claims(request); },
+                 [this](const std::string& what) { logger_->error("{}", what); });
 }
 
 PlannerService::~PlannerService() { stop(); }
 
 void PlannerService::stop() {
   if (stop_.exchange(true)) return;
+  server_.stop_listening();
   queue_ready_.notify_all();
   map_reader_.wake();
   server_.wake();
@@ -111,10 +115,7 @@ std::uint32_t PlannerService::queue_depth() const {
   return static_cast<std::uint32_t>(queue_.size());
 }
 
-void PlannerService::serve(dds_duration_t timeout) {
-  server_.take_new([this](dds::Sample<fivebar_PlanRequest>&& request) { accept(std::move(request)); }, timeout,
-                   [this](const fivebar_PlanRequest& request) { return claims(request); });
-}
+void PlannerService::serve(dds_duration_t timeout) { server_.send_deferred(timeout); }
 
 bool PlannerService::claims(const fivebar_PlanRequest& request) {
   const std::string_view target = dds::view(request.planner_id);
@@ -135,22 +136,36 @@ bool PlannerService::claims(const fivebar_PlanRequest& request) {
 }
 
 void PlannerService::accept(dds::Sample<fivebar_PlanRequest>&& request) {
-  std::unique_lock lock(queue_mutex_);
-  if (queue_.size() >= options_.queue) {
+  Job job;
+  job.received = Clock::now();
+  fivebar_PlanResponse& response = *job.response;
+  dds::copy_key(*request, response);
+  static_cast<void>(dds::set_string(response.planner_id, instance_id_));
+  bool valid = false;
+  try {
+    valid = validate(*request, response, job);
+  } catch (const std::exception& error) {  // a bad request never takes the service down
+    set_message(response, fivebar_PLAN_INTERNAL_ERROR, std::string("planner failed: ") + error.what());
+  }
+  job.validation_time = std::chrono::duration<double>(Clock::now() - job.received).count();
+  if (valid) {
+    std::unique_lock lock(queue_mutex_);
+    if (queue_.size() < options_.queue) {
+      queue_.push_back(std::move(job));
+      lock.unlock();
+      queue_ready_.notify_one();
+      return;
+    }
     const std::size_t waiting = queue_.size();
     lock.unlock();
-    dds::Sample<fivebar_PlanResponse> busy;
-    dds::copy_key(*request, *busy);
-    static_cast<void>(dds::set_string(busy->planner_id, instance_id_));
-    set_message(*busy, fivebar_PLAN_BUSY,
+    set_message(response, fivebar_PLAN_BUSY,
                 "planner " + instance_id_ + " is busy: " + std::to_string(waiting) + " requests queued, " +
                     std::to_string(options_.workers) + " workers busy; retry later with a new request id");
-    server_.reply(std::move(busy));
-    return;
   }
-  queue_.push_back(Job{std::move(request), Clock::now()});
-  lock.unlock();
-  queue_ready_.notify_one();
+  response.planning_time = job.validation_time;
+  const std::string refusal = describe_refusal(response);
+  server_.reply_or_defer(std::move(job.response));
+  if (!refusal.empty()) logger_->info("{}", refusal);
 }
 
 void PlannerService::work() {
@@ -164,28 +179,33 @@ void PlannerService::work() {
       queue_.pop_front();
       ++busy_;
     }
-    dds::Sample<fivebar_PlanResponse> response;
-    dds::copy_key(*job.request, *response);
-    static_cast<void>(dds::set_string(response->planner_id, instance_id_));
+    server_.release_retired();  // while the requester waits, not while it takes the reply
+    const auto started = Clock::now();
     try {
-      server_.release_retired();  // while the requester waits, not while it takes the reply
-      answer(*job.request, job.received, *response);
+      plan(job);
     } catch (const std::exception& error) {  // a bad request never takes a worker down
-      dds::resize(response->points, 0);
-      set_message(*response, fivebar_PLAN_INTERNAL_ERROR, std::string("planner failed: ") + error.what());
+      dds::resize(job.response->points, 0);
+      set_message(*job.response, fivebar_PLAN_INTERNAL_ERROR, std::string("planner failed: ") + error.what());
     }
-    if (response->status != fivebar_PLAN_OK) {
-      logger_->info("request {} of {}: {}: {}", job.request->request_id, dds::view(job.request->client_id),
-                    wire::status_name(response->status), dds::view(response->message));
-    }
+    job.response->planning_time =
+        job.validation_time + std::chrono::duration<double>(Clock::now() - started).count();
+    const std::string refusal = describe_refusal(*job.response);
+    const std::uint64_t request_id = job.response->request_id;
     try {
-      server_.reply(std::move(response));
+      server_.reply(std::move(job.response));
     } catch (const std::exception& error) {
-      logger_->error("reply to request {} failed: {}", job.request->request_id, error.what());
+      logger_->error("reply to request {} failed: {}", request_id, error.what());
     }
+    if (!refusal.empty()) logger_->info("{}", refusal);
     std::scoped_lock lock(queue_mutex_);
     --busy_;
   }
+}
+
+std::string PlannerService::describe_refusal(const fivebar_PlanResponse& response) {
+  if (response.status == fivebar_PLAN_OK) return {};
+  return "request " + std::to_string(response.request_id) + " of " + std::string(dds::view(response.client_id)) +
+         ": " + std::string(wire::status_name(response.status)) + ": " + std::string(dds::view(response.message));
 }
 
 std::optional<PlannerService::Environment> PlannerService::environment_for(const fivebar_PlanRequest& request,
@@ -230,43 +250,51 @@ std::optional<kinematics::Joints> PlannerService::current_position(const std::st
   return std::nullopt;
 }
 
-void PlannerService::answer(const fivebar_PlanRequest& request, Clock::time_point received,
-                            fivebar_PlanResponse& response) const {
+bool PlannerService::validate(const fivebar_PlanRequest& request, fivebar_PlanResponse& response, Job& job) const {
+  const auto refuse = [&](fivebar_PlanStatus status, const std::string& message) {
+    set_message(response, status, message);
+    return false;
+  };
   std::string problem;
-  const std::optional<Environment> environment = environment_for(request, problem);
-  if (!environment) return set_message(response, fivebar_PLAN_INVALID_REQUEST, problem);
+  std::optional<Environment> environment = environment_for(request, problem);
+  if (!environment) return refuse(fivebar_PLAN_INVALID_REQUEST, problem);
   response.environment_version = environment->version;
   const std::optional<kinematics::Joints> current =
       request.start_from_current ? current_position(environment->robot->name) : std::nullopt;
   wire::RequestCheck check = wire::query_from_request(request, *environment->robot, options_.defaults, current);
-  if (!check.ok()) return set_message(response, check.status, check.message);
-  trajectory::PlanQuery& query = check.query;
-
-  const double waited = std::chrono::duration<double>(Clock::now() - received).count();
-  if (waited >= query.timeout) {
-    return set_message(response, fivebar_PLAN_TIMEOUT,
-                       "waited " + std::to_string(waited) + " s in the queue, longer than the timeout of " +
-                           std::to_string(query.timeout) + " s");
-  }
-  query.timeout -= waited;
+  if (!check.ok()) return refuse(check.status, check.message);
+  const trajectory::PlanQuery& query = check.query;
 
   const trajectory::TrajectoryPlanner& planner = *environment->planner;
   const kinematics::Joints start = *query.start_joints;
   if (const workspace::Cell cell = planner.map().cell_at(start); cell.state == kinematics::CellState::Blocked) {
-    return set_message(response, fivebar_PLAN_INVALID_REQUEST,
-                       "start_position " + format_point(start[0], start[1], "rad") +
-                           " is not a valid configuration: " + std::string(kinematics::to_string(cell.reason)));
+    return refuse(fivebar_PLAN_INVALID_REQUEST, "start_position " + format_point(start[0], start[1], "rad") +
+                                                    " is not a valid configuration: " +
+                                                    std::string(kinematics::to_string(cell.reason)));
   }
   if (query.cartesian_path.empty()) {
     if (auto [status, message] = check_goal(planner, *environment->obstacles, query); status != fivebar_PLAN_OK) {
-      return set_message(response, status, message);
+      return refuse(status, message);
     }
   }
   if (const std::string message = query.check(); !message.empty()) {
-    return set_message(response, fivebar_PLAN_INVALID_REQUEST, message);
+    return refuse(fivebar_PLAN_INVALID_REQUEST, message);
   }
-  const trajectory::PlanOutcome outcome = planner.plan(query);
-  wire::outcome_to_response(outcome, response);
+  job.environment = std::move(*environment);
+  job.query = std::move(check.query);
+  return true;
+}
+
+void PlannerService::plan(Job& job) const {
+  const double waited = std::chrono::duration<double>(Clock::now() - job.received).count();
+  if (waited >= job.query.timeout) {
+    return set_message(*job.response, fivebar_PLAN_TIMEOUT,
+                       "waited " + std::to_string(waited) + " s in the queue, longer than the timeout of " +
+                           std::to_string(job.query.timeout) + " s");
+  }
+  job.query.timeout -= waited;
+  const trajectory::PlanOutcome outcome = job.environment.planner->plan(job.query);
+  wire::outcome_to_response(outcome, *job.response);
 }
 
 void PlannerService::watch_environment() {

@@ -46,7 +46,9 @@ class PlannerService {
   PlannerService(const PlannerService&) = delete;
   PlannerService& operator=(const PlannerService&) = delete;
 
-  /// Takes requests for up to timeout and queues (or rejects as busy) the ones this planner claims.
+  /// Requests are taken on the thread that delivers them (validated there, rejected or answered
+  /// busy at once, queued for the workers otherwise); this sends, for up to timeout, the immediate
+  /// answers that had to wait until a new requester's reply reader was matched.
   void serve(dds_duration_t timeout);
   /// From now on this planner claims untargeted requests too (when it has the lowest live id).
   void set_ready() { ready_ = true; }
@@ -70,16 +72,24 @@ class PlannerService {
     double resolution = 0.0;
     std::vector<kinematics::CellState> states;  ///< library layout, index i1 * n + i3
   };
+  /// A validated request waiting for a worker.
   struct Job {
-    dds::Sample<fivebar_PlanRequest> request;
+    dds::Sample<fivebar_PlanResponse> response;  ///< key and planner id set
+    Environment environment;
+    trajectory::PlanQuery query;
     std::chrono::steady_clock::time_point received;
+    double validation_time = 0.0;  ///< [s]
   };
 
   bool claims(const fivebar_PlanRequest& request);
+  /// On the delivering thread: validates, then queues the job or answers (rejected, busy) at once.
   void accept(dds::Sample<fivebar_PlanRequest>&& request);
   void work();
-  void answer(const fivebar_PlanRequest& request, std::chrono::steady_clock::time_point received,
-              fivebar_PlanResponse& response) const;
+  /// Every check of a request that needs no planning; false with response's status and message set.
+  bool validate(const fivebar_PlanRequest& request, fivebar_PlanResponse& response, Job& job) const;
+  void plan(Job& job) const;
+  /// What the log says of a response that is not PLAN_OK, empty for PLAN_OK.
+  static std::string describe_refusal(const fivebar_PlanResponse& response);
   std::optional<Environment> environment_for(const fivebar_PlanRequest& request, std::string& problem) const;
   /// The robot's measured joints from its executor's latest joint state, if one is alive.
   std::optional<kinematics::Joints> current_position(const std::string& robot_id) const;
@@ -101,7 +111,7 @@ class PlannerService {
 
   std::atomic<bool> ready_{false};
   std::atomic<bool> stop_{false};
-  std::string claim_owner_;  ///< lowest live planner, refreshed every claim_refresh_
+  std::string claim_owner_;  ///< lowest live planner, refreshed every kClaimRefresh (delivering thread only)
   std::chrono::steady_clock::time_point claim_checked_{};
 
   mutable std::mutex environment_mutex_;

@@ -2,7 +2,11 @@
 // started from the CLI's directory, domain 231, loopback via CYCLONEDDS_URI): round trip versus
 // the planner's compute time for replies of 16 KB and 72 KB, a request rejected before planning
 // (the request path alone), throughput with 1, 2, 4 and 8 clients, and ddsperf's ping round trip
-// for payloads of the same sizes, back to back and paced like the plans, all in one run.
+// for payloads of the same sizes in the same run. Each round-trip benchmark runs ddsperf right
+// after its calls, in the pattern of the calls (ping at the calls' rate, pong in a listener as
+// plannerd takes requests, ping waiting in a waitset as our client does) and reports the ratio of
+// its overhead to ddsperf's round trip; the ddsperf rows give ddsperf's own fastest mode
+// (listeners on both sides, back to back) for reference.
 #include <benchmark/benchmark.h>
 
 #include <signal.h>
@@ -19,7 +23,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <numeric>
 #include <regex>
 #include <stdexcept>
 #include <string>
@@ -111,10 +114,16 @@ void move2(fivebar_PlanRequest& request, double period) {
   request.sample_period = period;
 }
 
-/// One call, a new request id each time; false (and the benchmark skipped) unless the reply has `expected` status.
+/// New requests are planned; a repeated one (same request id) is answered from plannerd's reply cache
+/// on its receiving thread: the mesh's transport alone, with the plan's payload.
+enum class Calls { fresh, repeated };
+
+/// One call, a new request id each time unless repeated; false (and the benchmark skipped) unless
+/// the reply has `expected` status.
 bool call_once(benchmark::State& state, PlanClient& client, dds::Sample<fivebar_PlanRequest>& request,
-               dds::Sample<fivebar_PlanResponse>& response, fivebar_PlanStatus expected = fivebar_PLAN_OK) {
-  request->request_id = 0;
+               dds::Sample<fivebar_PlanResponse>& response, fivebar_PlanStatus expected = fivebar_PLAN_OK,
+               Calls calls = Calls::fresh) {
+  if (calls == Calls::fresh) request->request_id = 0;
   const dds::CallResult result = client.call(*request, response, {.attempt_timeout = DDS_SECS(10)});
   if (!result.ok() || response->status != expected) {
     state.SkipWithError(result.ok() ? dds::view(response->message).data() : result.message.c_str());
@@ -130,30 +139,64 @@ double median(std::vector<double> values) {
   return *middle;
 }
 
-/// Round trip of a request through the mesh, and its overhead: round trip minus the planner's
-/// planning_time, per call, as medians (the machine is shared: means carry its hiccups).
+/// ddsperf's ping round trip [us]: the median of its per-second medians over 4 s, ping at rate_hz
+/// (0: back to back) with size-byte payloads, pong and ping taking samples in the given modes
+/// ("listener" or "waitset"); NAN when ddsperf gave no figure.
+double ddsperf_round_trip_us(std::size_t size, double rate_hz, const char* pong_mode, const char* ping_mode) {
+  Child pong({"ddsperf", "-D", "6", "-i", kDomainArg, "pong", pong_mode});
+  char rate[32] = "";
+  if (rate_hz > 0) std::snprintf(rate, sizeof rate, "%.0fHz ", rate_hz);
+  const std::string command = "ddsperf -D 5 -i " + kDomainArg + " ping " + rate + "size " + std::to_string(size) +
+                              " " + ping_mode + " 2>&1";
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(::popen(command.c_str(), "r"), ::pclose);
+  if (!pipe) return NAN;
+  const std::regex per_second(R"(size \d+ mean [0-9.]+us min [0-9.]+us 50% ([0-9.]+)us)");
+  std::vector<double> medians_us;
+  char line[512];
+  while (std::fgets(line, sizeof line, pipe.get()) != nullptr) {
+    std::cmatch match;
+    if (std::regex_search(line, match, per_second)) medians_us.push_back(std::stod(match[1].str()));
+  }
+  return median(medians_us);
+}
+
+/// Round trip of a request through the mesh and its overhead (round trip minus the planner's
+/// planning_time: its compute for the request, validation and building the reply included), per
+/// call, as medians (the machine is shared: means carry its hiccups); reply_leg: from the reply's
+/// write (its source timestamp, same host clock) to call() returning. Then ddsperf in the same
+/// pattern (header comment), for payload_bytes, and overhead / ddsperf as ratio_to_ddsperf.
 void time_calls(benchmark::State& state, PlanClient& client, dds::Sample<fivebar_PlanRequest>& request,
-                fivebar_PlanStatus expected) {
+                fivebar_PlanStatus expected, std::size_t payload_bytes, Calls calls = Calls::fresh) {
   dds::Sample<fivebar_PlanResponse> response;
   if (!call_once(state, client, request, response, expected)) return;  // warm up: first match, first plan
   std::vector<double> trips;
   std::vector<double> overheads;
   std::vector<double> planning;
+  std::vector<double> reply_legs;
   for (auto _ : state) {
     const auto sent = Clock::now();
-    if (!call_once(state, client, request, response, expected)) return;
+    if (!call_once(state, client, request, response, expected, calls)) return;
     const double trip = std::chrono::duration<double>(Clock::now() - sent).count();
+    const double compute = calls == Calls::fresh ? response->planning_time : 0.0;
+    reply_legs.push_back(1e-9 * static_cast<double>(dds_time() - client.reply_info().source_timestamp));
     trips.push_back(trip);
-    planning.push_back(response->planning_time);
-    overheads.push_back(trip - response->planning_time);
+    planning.push_back(compute);
+    overheads.push_back(trip - compute);
   }
-  state.counters["round_trip_median_us"] = 1e6 * median(trips);
+  const double round_trip = median(trips);
+  const double overhead_us = 1e6 * median(overheads);
+  state.counters["round_trip_median_us"] = 1e6 * round_trip;
   state.counters["planning_median_us"] = 1e6 * median(planning);
-  state.counters["overhead_median_us"] = 1e6 * median(overheads);
-  state.counters["overhead_mean_us"] =
-      1e6 * std::accumulate(overheads.begin(), overheads.end(), 0.0) / static_cast<double>(overheads.size());
+  state.counters["overhead_median_us"] = overhead_us;
+  state.counters["reply_leg_median_us"] = 1e6 * median(reply_legs);
   state.counters["points"] = response->points._length;
-  state.counters["payload_bytes"] = 72.0 * response->points._length;
+  // The calls' rate when they are paced by planning; back to back (0) when they are not.
+  const double rate_hz = round_trip > 2e-3 ? 1.0 / round_trip : 0.0;
+  const double ddsperf_us = ddsperf_round_trip_us(payload_bytes, rate_hz, "listener", "waitset");
+  state.counters["ddsperf_us"] = ddsperf_us;
+  state.counters["ddsperf_hz"] = rate_hz;
+  state.counters["ratio_to_ddsperf"] = overhead_us / ddsperf_us;
+  state.counters["payload_bytes"] = static_cast<double>(payload_bytes);
 }
 
 /// A plan of move 2; the argument is the sample period [us].
@@ -162,10 +205,24 @@ void plan_round_trip(benchmark::State& state) {
   PlanClient client(mesh.participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
   dds::Sample<fivebar_PlanRequest> request;
   move2(*request, static_cast<double>(state.range(0)) * 1e-6);
-  time_calls(state, client, request, fivebar_PLAN_OK);
+  time_calls(state, client, request, fivebar_PLAN_OK, static_cast<std::size_t>(state.range(1)));
 }
-BENCHMARK(plan_round_trip)->Name("mesh/plan_round_trip")->ArgName("period_us")->Arg(1000)->Arg(220)
+/// Arguments: sample period [us] and the reply's size on the wire [B] (72 B per point).
+BENCHMARK(plan_round_trip)->Name("mesh/plan_round_trip")->ArgNames({"period_us", "bytes"})->Args({1000, 16000})
+    ->Args({220, 72300})
     ->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+
+/// The same plan request again and again, answered from plannerd's cache (argument: sample period
+/// [us], and bytes as above).
+void cached_round_trip(benchmark::State& state) {
+  Mesh mesh;
+  PlanClient client(mesh.participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
+  dds::Sample<fivebar_PlanRequest> request;
+  move2(*request, static_cast<double>(state.range(0)) * 1e-6);
+  time_calls(state, client, request, fivebar_PLAN_OK, static_cast<std::size_t>(state.range(1)), Calls::repeated);
+}
+BENCHMARK(cached_round_trip)->Name("mesh/cached_round_trip")->ArgNames({"period_us", "bytes"})->Args({1000, 16000})
+    ->Args({220, 72300})->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 
 /// A request the planner rejects before planning (sample period out of range): the request path
 /// alone, back to back, with a reply of about 200 bytes.
@@ -174,7 +231,7 @@ void rejected_round_trip(benchmark::State& state) {
   PlanClient client(mesh.participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
   dds::Sample<fivebar_PlanRequest> request;
   move2(*request, 1.0);
-  time_calls(state, client, request, fivebar_PLAN_INVALID_REQUEST);
+  time_calls(state, client, request, fivebar_PLAN_INVALID_REQUEST, 256);
 }
 BENCHMARK(rejected_round_trip)->Name("mesh/rejected_round_trip")->UseRealTime()->Unit(benchmark::kMicrosecond)
     ->MinTime(1.0);
@@ -220,38 +277,21 @@ void throughput(benchmark::State& state) {
 BENCHMARK(throughput)->Name("mesh/throughput")->ArgName("clients")->Arg(1)->Arg(2)->Arg(4)->Arg(8)->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
-/// ddsperf ping/pong (listener mode, its default) for a payload of the plan response's size
-/// (arguments: bytes, and pings per second, 0 for back to back); the median of its per-second
-/// median round trips is the iteration time (manual time). Paced at the rate of the plan round
-/// trips, its processes sleep between pings as the mesh's do while the planner computes.
+/// ddsperf's fastest mode (listeners on both sides, its default, back to back) for the payload sizes
+/// above (argument: bytes); the iteration time is its round trip (manual time).
 void ddsperf_ping(benchmark::State& state) {
-  const std::string size = std::to_string(state.range(0));
-  const std::string rate = state.range(1) > 0 ? std::to_string(state.range(1)) + "Hz " : "";
   for (auto _ : state) {
-    Child pong({"ddsperf", "-D", "6", "-i", kDomainArg, "pong"});
-    const std::string command = "ddsperf -D 5 -i " + kDomainArg + " ping " + rate + "size " + size + " 2>&1";
-    std::unique_ptr<FILE, int (*)(FILE*)> pipe(::popen(command.c_str(), "r"), ::pclose);
-    if (!pipe) {
-      state.SkipWithError("cannot run ddsperf");
-      return;
-    }
-    const std::regex per_second(R"(size \d+ mean [0-9.]+us min [0-9.]+us 50% ([0-9.]+)us)");
-    std::vector<double> medians_us;
-    char line[512];
-    while (std::fgets(line, sizeof line, pipe.get()) != nullptr) {
-      std::cmatch match;
-      if (std::regex_search(line, match, per_second)) medians_us.push_back(std::stod(match[1].str()));
-    }
-    if (medians_us.empty()) {
+    const double round_trip_us =
+        ddsperf_round_trip_us(static_cast<std::size_t>(state.range(0)), 0.0, "listener", "listener");
+    if (std::isnan(round_trip_us)) {
       state.SkipWithError("no round trip in ddsperf's output (is ddsperf installed?)");
       return;
     }
-    state.SetIterationTime(median(medians_us) * 1e-6);
+    state.SetIterationTime(round_trip_us * 1e-6);
   }
   state.counters["payload_bytes"] = static_cast<double>(state.range(0));
 }
-BENCHMARK(ddsperf_ping)->Name("mesh/ddsperf_ping")->ArgNames({"bytes", "hz"})->Args({256, 0})->Args({16000, 0})
-    ->Args({16000, 50})->Args({72000, 0})->Args({72000, 50})->Iterations(1)->UseManualTime()
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(ddsperf_ping)->Name("mesh/ddsperf_ping")->ArgName("bytes")->Arg(256)->Arg(16000)->Arg(72300)
+    ->Iterations(1)->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace

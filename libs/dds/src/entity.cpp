@@ -80,4 +80,15 @@ dds_return_t WaitSet::wait(std::span<dds_attach_t> triggered, dds_duration_t tim
   return dds_waitset_wait(handle(), triggered.data(), triggered.size(), timeout);
 }
 
+void set_data_listener(dds_entity_t reader, void (*callback)(dds_entity_t, void*), void* argument,
+                       const std::string& what) {
+  dds_listener_t* listener = dds_create_listener(argument);
+  dds_lset_data_available(listener, callback);
+  const dds_return_t code = dds_set_listener(reader, listener);  // copies the listener
+  dds_delete_listener(listener);
+  check(code, what);
+}
+
+void clear_listener(dds_entity_t entity) noexcept { static_cast<void>(dds_set_listener(entity, nullptr)); }
+
 }  // namespace fivebar::dds

@@ -86,4 +86,12 @@ class WaitSet : public Entity {
   [[nodiscard]] dds_return_t wait(std::span<dds_attach_t> triggered, dds_duration_t timeout) noexcept;
 };
 
+/// Calls callback(reader, argument) on the thread that delivers data to reader (Cyclone's receive
+/// thread for remote writers, the writer's thread for local ones), never two calls at once;
+/// replaces the reader's listener. Throws the typed Error with `what`.
+void set_data_listener(dds_entity_t reader, void (*callback)(dds_entity_t, void*), void* argument,
+                       const std::string& what);
+/// Removes the entity's listener; returns once a call in progress has ended (never call it from the callback).
+void clear_listener(dds_entity_t entity) noexcept;
+
 }  // namespace fivebar::dds

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <cstring>
 #include <deque>
@@ -131,6 +132,9 @@ class Client {
   /// True while some reply writer is alive (its liveliness lease holds).
   bool server_alive() const { return reader_.liveliness().alive > 0; }
   Reader<Resp>& reader() noexcept { return reader_; }
+  /// Sample info of the reply the last successful call() returned (source_timestamp: when the
+  /// server wrote it, on the server's clock).
+  const dds_sample_info_t& reply_info() const noexcept { return reply_info_; }
 
   /// Sets request's client_id (and request id when 0), sends it, and swaps the matching reply into
   /// reply. Retries with the same id after each attempt_timeout.
@@ -173,6 +177,7 @@ class Client {
         for (std::size_t i = 0; i < buffer_.size(); ++i) {
           if (buffer_.valid(i) && request_id_of(buffer_[i]) == id && view(buffer_[i].client_id) == client_id_) {
             reply.swap(buffer_[i]);
+            reply_info_ = buffer_.info(i);
             return true;
           }
         }
@@ -198,6 +203,7 @@ class Client {
   Writer<Req> writer_;
   Reader<Resp> reader_;
   SampleBuffer<Resp> buffer_{8};
+  dds_sample_info_t reply_info_{};
 };
 
 struct ServerOptions {
@@ -216,7 +222,9 @@ struct ServerStats {
 
 /// Server side: takes requests, answers a repeated (client_id, id) from a per-client cache without
 /// running the handler again, waits (bounded) until the requester's reply reader is matched before
-/// replying. reply() may be called from any thread; take_new/serve from one thread.
+/// replying. Requests are taken either by a thread of the caller (serve, take_new) or, after
+/// listen(), on the thread that delivers them, which saves a thread hand-off per request.
+/// reply() and reply_or_defer() may be called from any thread.
 template <Keyed Req, Keyed Resp>
 class Server {
  public:
@@ -225,6 +233,8 @@ class Server {
   /// Says whether this server answers a request at all; a request it declines is neither cached
   /// nor answered (another server answers it, e.g. the claim rule of several planners).
   using Filter = std::function<bool(const Req& request)>;
+  /// Told what went wrong while taking requests on the delivering thread (nothing may throw there).
+  using ErrorSink = std::function<void(const std::string& what)>;
 
   Server(const Participant& participant, Endpoints endpoints, ServerOptions options = {})
       : endpoints_((options.validate(), std::move(endpoints))),
@@ -235,6 +245,10 @@ class Server {
         reply_topic_(participant, endpoints_.reply_topic),
         writer_(publisher_, reply_topic_, writer_qos(Profile::command)),
         reader_(subscriber_, request_topic_, reader_qos(Profile::command)) {}
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+  /// Stops listening first: no callback runs once the members below the reader are gone.
+  ~Server() { stop_listening(); }
 
   /// Waits up to timeout for requests and answers them: a new one with handler (the reply's key
   /// already set), a repeat from the cache. Returns the number of new requests handled.
@@ -254,19 +268,22 @@ class Server {
   /// given) are dropped before the cache. Returns the number passed on.
   std::size_t take_new(const Accept& accept, dds_duration_t timeout, const Filter& wanted = {}) {
     if (!reader_.wait_for_data(timeout)) return 0;
-    std::size_t passed = 0;
-    while (reader_.take(buffer_).count > 0) {
-      for (std::size_t i = 0; i < buffer_.size(); ++i) {
-        if (buffer_.valid(i) && (!wanted || wanted(buffer_[i])) && admit(buffer_[i], buffer_.info(i))) {
-          Sample<Req> request;
-          request.swap(buffer_[i]);
-          ++passed;
-          accept(std::move(request));
-        }
-      }
-    }
-    return passed;
+    return take_pending(accept, wanted);
   }
+
+  /// From now on, takes requests on the thread that delivers them (see set_data_listener): repeats
+  /// are answered there, new requests passed to accept, which must not block (queue the work, or
+  /// answer with reply_or_defer). Exceptions from accept or wanted go to on_error. Replaces an
+  /// earlier listen(); do not mix with serve/take_new.
+  void listen(Accept accept, Filter wanted = {}, ErrorSink on_error = {}) {
+    stop_listening();
+    listening_ = Listening{std::move(accept), std::move(wanted), std::move(on_error)};
+    set_data_listener(reader_.handle(), &Server::on_data_available, this,
+                      "listen to '" + endpoints_.request_topic + "'");
+    take_on_listener();  // requests that arrived before the listener was set
+  }
+  /// Stops listen(); returns once a callback in progress has ended. Not from inside accept.
+  void stop_listening() noexcept { clear_listener(reader_.handle()); }
 
   /// Sends the reply to the request with its key and caches it, then does release_retired() (after
   /// the write, so that the requester does not wait for it). Thread-safe.
@@ -305,8 +322,51 @@ class Server {
     for (const Sample<Resp>& sample : retired) static_cast<void>(writer_.unregister(*sample));
   }
 
-  /// Wakes a thread blocked in serve/take_new (e.g. on shutdown).
-  void wake() noexcept { reader_.wake(); }
+  /// Replies now when the requester's reply reader is known (or the requester is not), else keeps the
+  /// reply for send_deferred(): never waits, for the delivering thread. True when sent now.
+  bool reply_or_defer(Sample<Resp>&& answer) {
+    std::optional<ParticipantKey> requester;
+    {
+      std::scoped_lock lock(mutex_);
+      if (Entry* entry = find(std::string(view(answer->client_id)), request_id_of(*answer))) {
+        requester = entry->requester;
+      }
+    }
+    if (!requester || reply_reader_known(*requester)) {
+      reply(std::move(answer));
+      return true;
+    }
+    {
+      std::scoped_lock lock(mutex_);
+      deferred_.push_back(std::move(answer));
+    }
+    deferred_ready_.notify_one();
+    return false;
+  }
+
+  /// Waits up to timeout for replies that reply_or_defer() kept and sends them, each after a bounded
+  /// wait for its requester's reader (reply()). Returns the number sent.
+  std::size_t send_deferred(dds_duration_t timeout) {
+    std::vector<Sample<Resp>> ready;
+    {
+      std::unique_lock lock(mutex_);
+      deferred_ready_.wait_for(lock, std::chrono::nanoseconds(timeout), [&] { return !deferred_.empty() || woken_; });
+      woken_ = false;
+      ready.swap(deferred_);
+    }
+    for (Sample<Resp>& answer : ready) reply(std::move(answer));
+    return ready.size();
+  }
+
+  /// Wakes a thread blocked in serve/take_new/send_deferred (e.g. on shutdown).
+  void wake() noexcept {
+    reader_.wake();
+    {
+      std::scoped_lock lock(mutex_);
+      woken_ = true;
+    }
+    deferred_ready_.notify_all();
+  }
   ServerStats stats() const {
     std::scoped_lock lock(mutex_);
     return stats_;
@@ -314,6 +374,48 @@ class Server {
   const Writer<Resp>& writer() const noexcept { return writer_; }
 
  private:
+  struct Listening {
+    Accept accept;
+    Filter wanted;
+    ErrorSink on_error;
+  };
+
+  static void on_data_available(dds_entity_t, void* server) noexcept {
+    static_cast<Server*>(server)->take_on_listener();
+  }
+  void take_on_listener() noexcept {
+    try {
+      take_pending(listening_.accept, listening_.wanted);
+    } catch (const std::exception& error) {
+      report(error.what());
+    } catch (...) {
+      report("unknown exception");
+    }
+  }
+  void report(const std::string& what) noexcept {
+    try {
+      if (listening_.on_error) listening_.on_error("taking requests on '" + endpoints_.request_topic + "': " + what);
+    } catch (...) {  // the delivering thread must not see an exception
+    }
+  }
+
+  /// Answers the repeats among the requests held and passes the new ones to accept.
+  std::size_t take_pending(const Accept& accept, const Filter& wanted) {
+    std::scoped_lock taking(take_mutex_);
+    std::size_t passed = 0;
+    while (reader_.take(buffer_).count > 0) {
+      for (std::size_t i = 0; i < buffer_.size(); ++i) {
+        if (buffer_.valid(i) && (!wanted || wanted(buffer_[i])) && admit(buffer_[i], buffer_.info(i))) {
+          Sample<Req> request;
+          request.swap(buffer_[i]);
+          ++passed;
+          accept(std::move(request));
+        }
+      }
+    }
+    return passed;
+  }
+
   struct Entry {
     std::uint64_t id = 0;
     std::optional<ParticipantKey> requester;
@@ -387,21 +489,23 @@ class Server {
     clients_.erase(oldest);
   }
 
-  /// Cyclone delivers only to readers matched when writing: wait (bounded) for the requester's.
-  void wait_for_reply_reader(const ParticipantKey& requester) {
+  /// True when the requester's reply reader is matched with our writer (one look at discovery data
+  /// when it is not among the readers already known).
+  bool reply_reader_known(const ParticipantKey& requester) {
     {
       std::scoped_lock lock(mutex_);
-      if (contains(known_readers_, requester)) return;
+      if (contains(known_readers_, requester)) return true;
     }
-    std::vector<ParticipantKey> readers;
-    detail::wait_until(
-        [&] {
-          readers = reader_participants(writer_.handle());
-          return contains(readers, requester);
-        },
-        options_.reply_match_timeout);
+    std::vector<ParticipantKey> readers = reader_participants(writer_.handle());
+    const bool known = contains(readers, requester);
     std::scoped_lock lock(mutex_);
     known_readers_ = std::move(readers);
+    return known;
+  }
+
+  /// Cyclone delivers only to readers matched when writing: wait (bounded) for the requester's.
+  void wait_for_reply_reader(const ParticipantKey& requester) {
+    detail::wait_until([&] { return reply_reader_known(requester); }, options_.reply_match_timeout);
   }
 
   Endpoints endpoints_;
@@ -412,8 +516,13 @@ class Server {
   Topic<Resp> reply_topic_;
   Writer<Resp> writer_;
   Reader<Req> reader_;
+  std::mutex take_mutex_;  ///< buffer_ and listening_ between the delivering thread and the others
   SampleBuffer<Req> buffer_{8};
+  Listening listening_;
   mutable std::mutex mutex_;
+  std::condition_variable deferred_ready_;
+  std::vector<Sample<Resp>> deferred_;  ///< replies waiting for their requester's reader (reply_or_defer)
+  bool woken_ = false;
   std::map<std::string, ClientEntries, std::less<>> clients_;
   std::vector<ParticipantKey> known_readers_;
   std::vector<Sample<Resp>> retired_;  ///< evicted replies whose instances release_retired() unregisters
