@@ -360,7 +360,11 @@ TEST(Services, BadObstacleSetIsRejectedAndTheOldOneStays) {
   EXPECT_FALSE(unknown->accepted);
   EXPECT_NE(dds::view(unknown->reason).find("unknown robot 'scara'"), std::string_view::npos);
 
-  const auto sets = durable_samples<fivebar_ObstacleSet>(mesh.participant(), fivebar_topic_names_OBSTACLE_SET);
+  // envd publishes the accepted set after its reply: a reader may see version 1 first, then 2.
+  std::vector<dds::Sample<fivebar_ObstacleSet>> sets;
+  for (int attempt = 0; attempt < 100 && (sets.empty() || sets.back()->environment_version < 2); ++attempt) {
+    sets = durable_samples<fivebar_ObstacleSet>(mesh.participant(), fivebar_topic_names_OBSTACLE_SET);
+  }
   ASSERT_EQ(sets.size(), 1u);
   EXPECT_EQ(sets[0]->environment_version, 2u);
   ASSERT_EQ(sets[0]->obstacles._length, 1u);

@@ -293,7 +293,10 @@ class Server {
     std::optional<ParticipantKey> requester;
     {
       std::scoped_lock lock(mutex_);
-      if (Entry* entry = find(client, id)) requester = entry->requester;
+      if (Entry* entry = find(client, id)) {
+        requester = entry->requester;
+        entry->state = EntryState::sending;
+      }
     }
     if (requester) wait_for_reply_reader(*requester);
     writer_.write_or_throw(*answer);
@@ -302,7 +305,8 @@ class Server {
       std::scoped_lock lock(mutex_);
       if (Entry* entry = find(client, id)) {
         entry->reply = std::move(answer);
-        entry->answered = true;
+        if (entry->state == EntryState::repeated_while_sending) writer_.write_or_throw(*entry->reply);
+        entry->state = EntryState::answered;
         cached = true;
       }
     }
@@ -416,10 +420,11 @@ class Server {
     return passed;
   }
 
+  enum class EntryState { pending, sending, repeated_while_sending, answered };
   struct Entry {
     std::uint64_t id = 0;
     std::optional<ParticipantKey> requester;
-    bool answered = false;
+    EntryState state = EntryState::pending;
     Sample<Resp> reply;
   };
   struct ClientEntries {
@@ -442,18 +447,23 @@ class Server {
     const std::string client{view(request.client_id)};
     const std::uint64_t id = request_id_of(request);
     if (Entry* entry = find(client, id)) {
-      if (entry->answered) {
+      if (entry->state == EntryState::answered) {
         writer_.write_or_throw(*entry->reply);
         ++stats_.repeats_answered;
+      } else if (entry->state == EntryState::pending) {
+        ++stats_.repeats_pending;  // the reply to come answers it
       } else {
-        ++stats_.repeats_pending;
+        // The reply is being written and may already have reached the requester, which asks again
+        // for it: written once more when cached.
+        entry->state = EntryState::repeated_while_sending;
+        ++stats_.repeats_answered;
       }
       clients_[client].last_seen = ++clock_;
       return false;
     }
     ClientEntries& entries = clients_[client];
     entries.last_seen = ++clock_;
-    entries.entries.push_back(Entry{id, requester_of(info.publication_handle), false, {}});
+    entries.entries.push_back(Entry{id, requester_of(info.publication_handle), EntryState::pending, {}});
     while (entries.entries.size() > options_.cache_per_client) {
       retire(entries.entries.front());
       entries.entries.pop_front();
@@ -478,7 +488,7 @@ class Server {
 
   /// An evicted entry's reply instance is unregistered by release_retired(), off the request path.
   void retire(Entry& entry) {
-    if (entry.answered) retired_.push_back(std::move(entry.reply));
+    if (entry.state == EntryState::answered) retired_.push_back(std::move(entry.reply));
   }
 
   void evict_least_recent() {
