@@ -6,7 +6,10 @@
 #include <deque>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "dds_test_support.hpp"
 #include "fivebar/dds/request_reply.hpp"
@@ -420,6 +423,234 @@ TEST(DdsRequestReply, ExecutionCommandsUseCommandIdAsTheirKey) {
   ASSERT_TRUE(result.ok()) << result.message;
   EXPECT_EQ(ack->command_id, command.command_id);
   EXPECT_TRUE(ack->accepted);
+}
+
+
+/// A server on its own participant that takes requests on the delivering thread after listen():
+/// accept counts each request and notes its thread, throws for a negative goal.x, else answers at
+/// once with reply_or_defer (duration = goal.x); on_error's messages are kept.
+class ListeningEcho {
+ public:
+  explicit ListeningEcho(dds_domainid_t domain, ServerOptions options = {})
+      : participant_(domain), server_(participant_, kPlan, options) {}
+  void listen(PlanServer::Filter wanted = {}) {
+    server_.listen([this](Sample<fivebar_PlanRequest>&& request) { accept(std::move(request)); }, std::move(wanted),
+                   [this](const std::string& what) {
+                     std::scoped_lock lock(mutex_);
+                     errors_.push_back(what);
+                   });
+  }
+  PlanServer& server() { return server_; }
+  int accepts() const { return accepts_; }
+  /// Replies that reply_or_defer kept for send_deferred.
+  int deferred() const { return deferred_; }
+  std::thread::id accept_thread() const {
+    std::scoped_lock lock(mutex_);
+    return accept_thread_;
+  }
+  std::vector<std::string> errors() const {
+    std::scoped_lock lock(mutex_);
+    return errors_;
+  }
+
+ private:
+  void accept(Sample<fivebar_PlanRequest>&& request) {
+    {
+      std::scoped_lock lock(mutex_);
+      accept_thread_ = std::this_thread::get_id();
+    }
+    ++accepts_;
+    if (request->goal.x < 0) throw std::runtime_error("negative goal " + std::to_string(request->goal.x));
+    Sample<fivebar_PlanResponse> reply;
+    copy_key(*request, *reply);
+    reply->duration = request->goal.x;
+    if (!server_.reply_or_defer(std::move(reply))) ++deferred_;
+  }
+
+  Participant participant_;
+  mutable std::mutex mutex_;
+  std::thread::id accept_thread_;
+  std::vector<std::string> errors_;
+  std::atomic<int> accepts_{0};
+  std::atomic<int> deferred_{0};
+  PlanServer server_;  // last: gone (and no longer listening) before what accept uses
+};
+
+/// Calls with request (a request id of 0 gets a new one); succeeds when the reply is the one to this
+/// request (duration = goal.x).
+::testing::AssertionResult answered(PlanClient& client, fivebar_PlanRequest& request) {
+  Sample<fivebar_PlanResponse> reply;
+  const CallResult result = client.call(request, reply);
+  if (!result.ok()) return ::testing::AssertionFailure() << result.message;
+  if (reply->request_id != request.request_id || reply->duration != request.goal.x) {
+    return ::testing::AssertionFailure() << "reply " << reply->request_id << " with duration " << reply->duration
+                                         << " to request " << request.request_id << " with goal.x "
+                                         << request.goal.x;
+  }
+  return ::testing::AssertionSuccess();
+}
+
+/// A call of a new request with goal.x = x, answered.
+::testing::AssertionResult echoes(PlanClient& client, double x) {
+  fivebar_PlanRequest request{};
+  request.goal.x = x;
+  return answered(client, request);
+}
+
+/// One short attempt, for calls that are expected to time out.
+constexpr CallOptions kOnce{.attempt_timeout = DDS_MSECS(200), .attempts = 1};
+
+/// Writes requests of client "plain" with a bare writer: a requester without a reply reader.
+class PlainRequester {
+ public:
+  explicit PlainRequester(const Participant& participant)
+      : topic_(participant, kPlan.request_topic), writer_(participant, topic_, writer_qos(Profile::command)) {}
+  bool wait_for_server() { return writer_.wait_for_readers(1, kWait); }
+  void send(std::uint64_t id, double x) {
+    fivebar_PlanRequest request{};
+    assign_string(request.client_id, "plain", "client_id");
+    request.request_id = id;
+    request.goal.x = x;
+    writer_.write_or_throw(request);
+  }
+
+ private:
+  Topic<fivebar_PlanRequest> topic_;
+  Writer<fivebar_PlanRequest> writer_;
+};
+
+TEST(DdsRequestReply, ListeningServerAnswersEachCallOnTheDeliveringThread) {
+  ListeningEcho listening(test::domain(14));  // domain 164
+  listening.listen();
+  Participant participant(test::domain(14));
+  PlanClient client(participant, kPlan, "listened");
+  // Cyclone delivers a writer's samples to readers of its own process on the writer's thread
+  // (remote ones on its receive thread): the calls go from a thread other than the test's.
+  std::thread calls([&] {
+    for (int i = 1; i <= 10; ++i) EXPECT_TRUE(echoes(client, i));
+  });
+  calls.join();
+  EXPECT_EQ(listening.accepts(), 10);
+  EXPECT_EQ(listening.server().stats().handled, 10u);
+  EXPECT_EQ(listening.deferred(), 0);
+  EXPECT_NE(listening.accept_thread(), std::this_thread::get_id());
+}
+
+TEST(DdsRequestReply, ListeningServerAnswersARepeatFromTheCacheWithoutAccept) {
+  ListeningEcho listening(test::domain(15));  // domain 165
+  listening.listen();
+  Participant participant(test::domain(15));
+  PlanClient client(participant, kPlan, "repeating");
+  fivebar_PlanRequest request{};
+  request.goal.x = 0.25;
+  ASSERT_TRUE(answered(client, request));
+  EXPECT_TRUE(answered(client, request)) << "again with the same request id";
+  EXPECT_EQ(listening.accepts(), 1);
+  EXPECT_EQ(listening.server().stats().repeats_answered, 1u);
+  EXPECT_EQ(listening.server().stats().handled, 1u);
+}
+
+TEST(DdsRequestReply, ListeningServerDropsDeclinedRequestsAndServesWantedOnes) {
+  ListeningEcho listening(test::domain(16));  // domain 166
+  listening.listen([](const fivebar_PlanRequest& request) { return request.goal.x < 100; });
+  Participant participant(test::domain(16));
+  PlanClient client(participant, kPlan, "declined");
+  fivebar_PlanRequest declined{};
+  declined.goal.x = 100;
+  Sample<fivebar_PlanResponse> reply;
+  EXPECT_EQ(client.call(declined, reply, kOnce).status, CallStatus::timeout);
+  EXPECT_EQ(listening.accepts(), 0);
+  EXPECT_TRUE(echoes(client, 1.0));
+  EXPECT_EQ(listening.accepts(), 1);
+  EXPECT_EQ(listening.server().stats().handled, 1u);
+}
+
+TEST(DdsRequestReply, ListeningServerReportsEachExceptionOfAcceptAndLosesNoOtherRequest) {
+  ListeningEcho listening(test::domain(17));  // domain 167
+  Participant participant(test::domain(17));
+  PlainRequester plain(participant);
+  ASSERT_TRUE(plain.wait_for_server());
+  // Waiting before listen(), so taken at once, together: accept throws for each.
+  for (std::uint64_t id = 1; id <= 3; ++id) plain.send(id, -static_cast<double>(id));
+  listening.listen();
+  ASSERT_TRUE(detail::wait_until([&] { return listening.errors().size() >= 3; }, kWait))
+      << listening.errors().size() << " error(s) reported";
+  for (const std::string& error : listening.errors()) {
+    EXPECT_NE(error.find(kPlan.request_topic), std::string::npos) << error;
+    EXPECT_NE(error.find("negative goal"), std::string::npos) << error;
+  }
+  PlanClient client(participant, kPlan, "after-errors");
+  EXPECT_TRUE(echoes(client, 1.0));
+  EXPECT_EQ(listening.accepts(), 4);
+}
+
+TEST(DdsRequestReply, StopListeningLeavesRequestsInTheReaderUntilListenAgain) {
+  ListeningEcho listening(test::domain(18));  // domain 168
+  listening.listen();
+  Participant participant(test::domain(18));
+  PlanClient client(participant, kPlan, "paused");
+  ASSERT_TRUE(echoes(client, 1.0));
+  listening.server().stop_listening();
+  fivebar_PlanRequest unheard{};
+  Sample<fivebar_PlanResponse> reply;
+  EXPECT_EQ(client.call(unheard, reply, kOnce).status, CallStatus::timeout);
+  EXPECT_EQ(listening.accepts(), 1);
+  // Not taken by the listener: still in the reader for a take by hand.
+  std::vector<std::uint64_t> taken;
+  listening.server().take_new([&](Sample<fivebar_PlanRequest>&& request) { taken.push_back(request->request_id); },
+                              kWait);
+  EXPECT_EQ(taken, std::vector<std::uint64_t>{unheard.request_id});
+  listening.listen();
+  EXPECT_TRUE(echoes(client, 2.0));
+  EXPECT_EQ(listening.accepts(), 2);
+}
+
+TEST(DdsRequestReply, ReplyOrDeferKeepsRepliesUntilTheRequesterCanReadThem) {
+  ListeningEcho listening(test::domain(19), ServerOptions{.reply_match_timeout = DDS_MSECS(50)});  // domain 169
+  listening.listen();
+  Participant requester_side(test::domain(19));
+  PlainRequester plain(requester_side);
+  Participant spy_side(test::domain(19));
+  InstanceSpy<fivebar_PlanResponse> replies(spy_side, kPlan.reply_topic);
+  ASSERT_TRUE(plain.wait_for_server());
+  ASSERT_TRUE(replies.wait_for_writers(1));
+  plain.send(1, 0.5);
+  ASSERT_TRUE(detail::wait_until([&] { return listening.deferred() == 1; }, kWait));
+  EXPECT_EQ(listening.server().send_deferred(kWait), 1u);  // after the bounded wait for its reader
+  EXPECT_TRUE(replies.becomes(1, true)) << "the kept reply was sent";
+  // A client's reply reader is matched: answered at once.
+  PlanClient client(requester_side, kPlan, "matched");
+  EXPECT_TRUE(echoes(client, 1.0));
+  EXPECT_EQ(listening.deferred(), 1);
+  // Nothing kept: wake() ends a long wait with nothing sent.
+  std::size_t sent = 1;
+  std::thread waiting([&] { sent = listening.server().send_deferred(DDS_SECS(60)); });
+  listening.server().wake();
+  waiting.join();
+  EXPECT_EQ(sent, 0u);
+}
+
+TEST(DdsRequestReply, DestroyingAListeningServerWhileRequestsArriveEndsCleanly) {
+  Participant participant(test::domain(29));  // domain 179
+  PlanClient client(participant, kPlan, "insistent");
+  for (int round = 0; round < 3; ++round) {
+    std::optional<ListeningEcho> listening(std::in_place, test::domain(29));
+    listening->listen();
+    std::atomic<bool> stop{false};
+    std::atomic<int> answered{0};
+    std::thread calls([&] {
+      const CallOptions quick{.attempt_timeout = DDS_MSECS(50), .attempts = 1, .match_timeout = DDS_MSECS(50)};
+      for (int i = 0; i < 1000 && !stop; ++i) {
+        fivebar_PlanRequest request{};
+        Sample<fivebar_PlanResponse> reply;
+        if (client.call(request, reply, quick).ok()) ++answered;
+      }
+    });
+    EXPECT_TRUE(detail::wait_until([&] { return answered >= 5; }, kWait)) << "round " << round;
+    listening.reset();  // while calls go on
+    stop = true;
+    calls.join();
+  }
 }
 
 }  // namespace

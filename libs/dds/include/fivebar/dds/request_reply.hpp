@@ -268,7 +268,7 @@ class Server {
   /// given) are dropped before the cache. Returns the number passed on.
   std::size_t take_new(const Accept& accept, dds_duration_t timeout, const Filter& wanted = {}) {
     if (!reader_.wait_for_data(timeout)) return 0;
-    return take_pending(accept, wanted);
+    return take_pending(accept, wanted, [](const auto& step) { step(); });
   }
 
   /// From now on, takes requests on the thread that delivers them (see set_data_listener): repeats
@@ -383,14 +383,18 @@ class Server {
   static void on_data_available(dds_entity_t, void* server) noexcept {
     static_cast<Server*>(server)->take_on_listener();
   }
+  /// Each request on its own: an exception is reported and the other requests taken with it go on.
   void take_on_listener() noexcept {
-    try {
-      take_pending(listening_.accept, listening_.wanted);
-    } catch (const std::exception& error) {
-      report(error.what());
-    } catch (...) {
-      report("unknown exception");
-    }
+    const auto reporting = [this](const auto& step) noexcept {
+      try {
+        step();
+      } catch (const std::exception& error) {
+        report(error.what());
+      } catch (...) {
+        report("unknown exception");
+      }
+    };
+    reporting([&] { take_pending(listening_.accept, listening_.wanted, reporting); });
   }
   void report(const std::string& what) noexcept {
     try {
@@ -399,18 +403,22 @@ class Server {
     }
   }
 
-  /// Answers the repeats among the requests held and passes the new ones to accept.
-  std::size_t take_pending(const Accept& accept, const Filter& wanted) {
+  /// Answers the repeats among the requests held and passes the new ones to accept; each request is
+  /// handled inside guard(step), which lets an exception through (take_new) or reports it (listen).
+  template <class Guard>
+  std::size_t take_pending(const Accept& accept, const Filter& wanted, const Guard& guard) {
     std::scoped_lock taking(take_mutex_);
     std::size_t passed = 0;
     while (reader_.take(buffer_).count > 0) {
       for (std::size_t i = 0; i < buffer_.size(); ++i) {
-        if (buffer_.valid(i) && (!wanted || wanted(buffer_[i])) && admit(buffer_[i], buffer_.info(i))) {
-          Sample<Req> request;
-          request.swap(buffer_[i]);
-          ++passed;
-          accept(std::move(request));
-        }
+        guard([&] {
+          if (buffer_.valid(i) && (!wanted || wanted(buffer_[i])) && admit(buffer_[i], buffer_.info(i))) {
+            Sample<Req> request;
+            request.swap(buffer_[i]);
+            ++passed;
+            accept(std::move(request));
+          }
+        });
       }
     }
     return passed;
