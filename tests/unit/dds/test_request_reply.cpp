@@ -579,9 +579,13 @@ TEST(DdsRequestReply, ListeningServerReportsEachExceptionOfAcceptAndLosesNoOther
     EXPECT_NE(error.find(kPlan.request_topic), std::string::npos) << error;
     EXPECT_NE(error.find("negative goal"), std::string::npos) << error;
   }
+  // A request whose accept threw is not left pending: the same id again runs accept again.
+  plain.send(1, -1.0);
+  EXPECT_TRUE(detail::wait_until([&] { return listening.errors().size() >= 4; }, kWait));
+  EXPECT_EQ(listening.server().stats().repeats_pending, 0u);
   PlanClient client(participant, kPlan, "after-errors");
   EXPECT_TRUE(echoes(client, 1.0));
-  EXPECT_EQ(listening.accepts(), 4);
+  EXPECT_EQ(listening.accepts(), 5);
 }
 
 TEST(DdsRequestReply, StopListeningLeavesRequestsInTheReaderUntilListenAgain) {

@@ -354,7 +354,12 @@ class Server {
     std::vector<Sample<Resp>> ready;
     {
       std::unique_lock lock(mutex_);
-      deferred_ready_.wait_for(lock, std::chrono::nanoseconds(timeout), [&] { return !deferred_.empty() || woken_; });
+      const auto kept_or_woken = [&] { return !deferred_.empty() || woken_; };
+      if (timeout == DDS_INFINITY) {
+        deferred_ready_.wait(lock, kept_or_woken);
+      } else {
+        deferred_ready_.wait_for(lock, std::chrono::nanoseconds(timeout), kept_or_woken);
+      }
       woken_ = false;
       ready.swap(deferred_);
     }
@@ -420,7 +425,14 @@ class Server {
             Sample<Req> request;
             request.swap(buffer_[i]);
             ++passed;
-            accept(std::move(request));
+            const std::string client{view(request->client_id)};
+            const std::uint64_t id = request_id_of(*request);
+            try {
+              accept(std::move(request));
+            } catch (...) {
+              forget(client, id);  // not pending any more: a retry runs it again
+              throw;
+            }
           }
         });
       }
@@ -447,6 +459,12 @@ class Server {
       if (entry.id == id) return &entry;
     }
     return nullptr;
+  }
+
+  void forget(const std::string& client, std::uint64_t id) {
+    std::scoped_lock lock(mutex_);
+    const auto it = clients_.find(client);
+    if (it != clients_.end()) std::erase_if(it->second.entries, [&](const Entry& entry) { return entry.id == id; });
   }
 
   /// True for a new request (now pending); a repeat is answered from the cache or dropped.
