@@ -83,6 +83,9 @@ PlannerService::PlannerService(const dds::Participant& participant, PlannerOptio
   }
   watcher_ = std::thread([this] { watch_environment(); });
   for (unsigned i = 0; i < options_.workers; ++i) workers_.emplace_back([this] { work(); });
+}
+
+void PlannerService::set_ready() {
   server_.listen([this](dds::Sample<fivebar_PlanRequest>&& request) { accept(std::move(request)); },
                  [this](const fivebar_PlanRequest& request) { return claims(request); },
                  [this](const std::string& what) { logger_->error("{}", what); });
@@ -120,7 +123,6 @@ void PlannerService::serve(dds_duration_t timeout) { server_.send_deferred(timeo
 bool PlannerService::claims(const fivebar_PlanRequest& request) {
   const std::string_view target = dds::view(request.planner_id);
   if (!target.empty()) return target == instance_id_;
-  if (!ready_) return false;
   const auto now = Clock::now();
   if (now - claim_checked_ > kClaimRefresh) {
     claim_checked_ = now;

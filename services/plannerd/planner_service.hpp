@@ -50,8 +50,10 @@ class PlannerService {
   /// busy at once, queued for the workers otherwise); this sends, for up to timeout, the immediate
   /// answers that had to wait until a new requester's reply reader was matched.
   void serve(dds_duration_t timeout);
-  /// From now on this planner claims untargeted requests too (when it has the lowest live id).
-  void set_ready() { ready_ = true; }
+  /// From now on this planner takes requests: targeted at it, or untargeted when it has the lowest
+  /// live id. Until then they wait in its reader (a client sending while plannerd settles is answered
+  /// once it is ready, not after a retry).
+  void set_ready();
   /// True once some environment's planner has been built.
   bool has_environment() const;
   double load() const;                ///< busy workers / workers
@@ -109,7 +111,6 @@ class PlannerService {
   dds::Topic<fivebar_JointState> joint_topic_;
   mutable dds::Reader<fivebar_JointState> joint_reader_;  ///< read by the workers (reads are thread-safe)
 
-  std::atomic<bool> ready_{false};
   std::atomic<bool> stop_{false};
   std::string claim_owner_;  ///< lowest live planner, refreshed every kClaimRefresh (delivering thread only)
   std::chrono::steady_clock::time_point claim_checked_{};

@@ -83,6 +83,23 @@ TEST(Services, PlansThesisMovesEndToEnd) {
   EXPECT_EQ(envd->stop(), 0);
 }
 
+TEST(Services, ARequestSentWhilePlannerdSettlesIsAnsweredOnceItIsReady) {
+  Mesh mesh(197);
+  auto envd = mesh.envd();
+  auto plannerd = mesh.start("fivebar-plannerd", {"--settle", "5"}, "plannerd");
+  PlanClient client(mesh.participant(), plan_endpoints());
+  ASSERT_TRUE(client.wait_for_server(DDS_SECS(20)));
+  ASSERT_EQ(plannerd->log_text().find("ready: instance"), std::string::npos) << "plannerd was ready already";
+  const Joints start = ik({0.0, 0.33}, WorkingMode::MinusPlus);
+  auto request = plan_request(start, {0.05, 0.30});
+  dds::Sample<fivebar_PlanResponse> response;
+  // One attempt: the request waits in plannerd's reader until it is ready, it is not dropped.
+  const dds::CallResult result = client.call(*request, response, {.attempt_timeout = DDS_SECS(30), .attempts = 1});
+  ASSERT_TRUE(result.ok()) << result.message << "\n" << plannerd->log_text();
+  EXPECT_NE(plannerd->log_text().find("ready: instance"), std::string::npos);
+  expect_valid_plan(*response, start, {0.05, 0.30});
+}
+
 TEST(Services, EightConcurrentClientsGetTheirOwnAnswers) {
   Mesh mesh(191);
   auto envd = mesh.envd();
