@@ -145,7 +145,7 @@ void PlannerService::accept(dds::Sample<fivebar_PlanRequest>&& request) {
   static_cast<void>(dds::set_string(response.planner_id, instance_id_));
   bool valid = false;
   try {
-    valid = validate(*request, response, job);
+    valid = check_request(*request, response, job);
   } catch (const std::exception& error) {  // a bad request never takes the service down
     set_message(response, fivebar_PLAN_INTERNAL_ERROR, std::string("planner failed: ") + error.what());
   }
@@ -252,7 +252,7 @@ std::optional<kinematics::Joints> PlannerService::current_position(const std::st
   return std::nullopt;
 }
 
-bool PlannerService::validate(const fivebar_PlanRequest& request, fivebar_PlanResponse& response, Job& job) const {
+bool PlannerService::check_request(const fivebar_PlanRequest& request, fivebar_PlanResponse& response, Job& job) const {
   const auto refuse = [&](fivebar_PlanStatus status, const std::string& message) {
     set_message(response, status, message);
     return false;

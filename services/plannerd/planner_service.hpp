@@ -88,7 +88,7 @@ class PlannerService {
   void accept(dds::Sample<fivebar_PlanRequest>&& request);
   void work();
   /// Every check of a request that needs no planning; false with response's status and message set.
-  bool validate(const fivebar_PlanRequest& request, fivebar_PlanResponse& response, Job& job) const;
+  bool check_request(const fivebar_PlanRequest& request, fivebar_PlanResponse& response, Job& job) const;
   void plan(Job& job) const;
   /// What the log says of a response that is not PLAN_OK, empty for PLAN_OK.
   static std::string describe_refusal(const fivebar_PlanResponse& response);

@@ -164,9 +164,10 @@ double ddsperf_round_trip_us(std::size_t size, double rate_hz, const char* pong_
 /// planning_time: its compute for the request, validation and building the reply included), per
 /// call, as medians (the machine is shared: means carry its hiccups); reply_leg: from the reply's
 /// write (its source timestamp, same host clock) to call() returning. Then ddsperf in the same
-/// pattern (header comment), for payload_bytes, and overhead / ddsperf as ratio_to_ddsperf.
+/// pattern (header comment) for the reply's payload (72 B per point, at least 256 B), and overhead /
+/// ddsperf as ratio_to_ddsperf.
 void time_calls(benchmark::State& state, PlanClient& client, dds::Sample<fivebar_PlanRequest>& request,
-                fivebar_PlanStatus expected, std::size_t payload_bytes, Calls calls = Calls::fresh) {
+                fivebar_PlanStatus expected, Calls calls = Calls::fresh) {
   dds::Sample<fivebar_PlanResponse> response;
   if (!call_once(state, client, request, response, expected)) return;  // warm up: first match, first plan
   std::vector<double> trips;
@@ -190,6 +191,7 @@ void time_calls(benchmark::State& state, PlanClient& client, dds::Sample<fivebar
   state.counters["overhead_median_us"] = overhead_us;
   state.counters["reply_leg_median_us"] = 1e6 * median(reply_legs);
   state.counters["points"] = response->points._length;
+  const std::size_t payload_bytes = std::max<std::size_t>(256, 72 * std::size_t{response->points._length});
   // The calls' rate when they are paced by planning; back to back (0) when they are not.
   const double rate_hz = round_trip > 2e-3 ? 1.0 / round_trip : 0.0;
   const double ddsperf_us = ddsperf_round_trip_us(payload_bytes, rate_hz, "listener", "waitset");
@@ -205,24 +207,21 @@ void plan_round_trip(benchmark::State& state) {
   PlanClient client(mesh.participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
   dds::Sample<fivebar_PlanRequest> request;
   move2(*request, static_cast<double>(state.range(0)) * 1e-6);
-  time_calls(state, client, request, fivebar_PLAN_OK, static_cast<std::size_t>(state.range(1)));
+  time_calls(state, client, request, fivebar_PLAN_OK);
 }
-/// Arguments: sample period [us] and the reply's size on the wire [B] (72 B per point).
-BENCHMARK(plan_round_trip)->Name("mesh/plan_round_trip")->ArgNames({"period_us", "bytes"})->Args({1000, 16000})
-    ->Args({220, 72300})
+BENCHMARK(plan_round_trip)->Name("mesh/plan_round_trip")->ArgName("period_us")->Arg(1000)->Arg(220)
     ->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 
-/// The same plan request again and again, answered from plannerd's cache (argument: sample period
-/// [us], and bytes as above).
+/// The same plan request again and again, answered from plannerd's cache (argument: sample period [us]).
 void cached_round_trip(benchmark::State& state) {
   Mesh mesh;
   PlanClient client(mesh.participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
   dds::Sample<fivebar_PlanRequest> request;
   move2(*request, static_cast<double>(state.range(0)) * 1e-6);
-  time_calls(state, client, request, fivebar_PLAN_OK, static_cast<std::size_t>(state.range(1)), Calls::repeated);
+  time_calls(state, client, request, fivebar_PLAN_OK, Calls::repeated);
 }
-BENCHMARK(cached_round_trip)->Name("mesh/cached_round_trip")->ArgNames({"period_us", "bytes"})->Args({1000, 16000})
-    ->Args({220, 72300})->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(1.0);
+BENCHMARK(cached_round_trip)->Name("mesh/cached_round_trip")->ArgName("period_us")->Arg(1000)->Arg(220)
+    ->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 
 /// A request the planner rejects before planning (sample period out of range): the request path
 /// alone, back to back, with a reply of about 200 bytes.
@@ -231,7 +230,7 @@ void rejected_round_trip(benchmark::State& state) {
   PlanClient client(mesh.participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
   dds::Sample<fivebar_PlanRequest> request;
   move2(*request, 1.0);
-  time_calls(state, client, request, fivebar_PLAN_INVALID_REQUEST, 256);
+  time_calls(state, client, request, fivebar_PLAN_INVALID_REQUEST);
 }
 BENCHMARK(rejected_round_trip)->Name("mesh/rejected_round_trip")->UseRealTime()->Unit(benchmark::kMicrosecond)
     ->MinTime(1.0);

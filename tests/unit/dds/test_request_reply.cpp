@@ -425,7 +425,6 @@ TEST(DdsRequestReply, ExecutionCommandsUseCommandIdAsTheirKey) {
   EXPECT_TRUE(ack->accepted);
 }
 
-
 /// A server on its own participant that takes requests on the delivering thread after listen():
 /// accept counts each request and notes its thread, throws for a negative goal.x, else answers at
 /// once with reply_or_defer (duration = goal.x); on_error's messages are kept.
