@@ -3,6 +3,7 @@
 #include <array>
 #include <map>
 #include <ostream>
+#include <span>
 
 #include "fivebar/dds/types.hpp"
 #include "fivebar/wire/plan.hpp"
@@ -24,9 +25,69 @@ constexpr std::array kExecutionStates{"idle", "executing", "holding", "fault", "
 constexpr std::array kExecutionResults{"none", "succeeded", "rejected", "aborted", "fault"};
 constexpr std::array kServiceStates{"starting", "ready", "busy", "degraded", "stopping", "fault"};
 constexpr std::array kLoggerStates{"idle", "recording", "fault"};
+constexpr std::array kCommandKinds{"execute", "stop", "hold", "reset", "estop"};
+constexpr std::array kLoggerActions{"start", "stop", "split"};
+constexpr std::array kObstacleActions{"replace", "clear"};
+constexpr std::array kObstacleShapes{"circle", "box", "polygon"};
 
 Json pair(const double (&values)[2]) {
   return Json::array({values[0], values[1]});
+}
+
+Json point(const fivebar_Point2& p) { return Json::array({p.x, p.y}); }
+
+template <class Sequence>
+auto items(const Sequence& sequence) {
+  return std::span(sequence._buffer, sequence._length);
+}
+
+/// The key of a request, a command or their reply.
+template <class T>
+Json key_of(const T& s) {
+  Json key{{"client_id", dds::view(s.client_id)}};
+  if constexpr (requires { s.request_id; }) {
+    key["request_id"] = s.request_id;
+  } else {
+    key["command_id"] = s.command_id;
+  }
+  return key;
+}
+
+/// A reply's key, verdict and reason, then `fields`.
+template <class T>
+Json verdict_of(const T& s, const Json& fields) {
+  Json reply = key_of(s);
+  reply["accepted"] = s.accepted;
+  reply["reason"] = dds::view(s.reason);
+  reply.update(fields);
+  return reply;
+}
+
+Json to_json(const fivebar_Obstacle& o) {
+  Json vertices = Json::array();
+  for (const fivebar_Point2& vertex : items(o.vertices)) vertices.push_back(point(vertex));
+  return {{"name", dds::view(o.name)},
+          {"shape", enum_name(o.shape, kObstacleShapes)},
+          {"center", point(o.center)},
+          {"radius", o.radius},
+          {"half_extent", pair(o.half_extent)},
+          {"angle", o.angle},
+          {"vertices", vertices}};
+}
+
+template <class Sequence>
+Json obstacles_of(const Sequence& obstacles) {
+  Json list = Json::array();
+  for (const fivebar_Obstacle& obstacle : items(obstacles)) list.push_back(to_json(obstacle));
+  return list;
+}
+
+Json to_json(const fivebar_ConstraintSummary& c) {
+  return {{"max_velocity", c.max_velocity},
+          {"max_acceleration_kinematic", c.max_acceleration_kinematic},
+          {"max_acceleration_dynamic", c.max_acceleration_dynamic},
+          {"max_jerk", c.max_jerk},
+          {"max_torque", c.max_torque}};
 }
 
 Json to_json(const fivebar_JointState& s) {
@@ -107,11 +168,121 @@ Json to_json(const fivebar_LoggerStatus& s) {
           {"message", dds::view(s.message)}};
 }
 
+Json to_json(const fivebar_PlanRequest& s) {
+  Json path = Json::array();
+  for (const fivebar_Point2& waypoint : items(s.cartesian_path)) path.push_back(point(waypoint));
+  Json request = key_of(s);
+  request.update(Json{{"robot_id", dds::view(s.robot_id)},
+                      {"start_from_current", s.start_from_current},
+                      {"start_position", pair(s.start_position)},
+                      {"goal", point(s.goal)},
+                      {"goal_mode", wire::mode_name(s.goal_mode)},
+                      {"method", wire::method_name(s.method)},
+                      {"limits",
+                       {{"max_velocity", s.limits.max_velocity},
+                        {"max_acceleration", s.limits.max_acceleration},
+                        {"max_jerk", s.limits.max_jerk},
+                        {"max_torque", s.limits.max_torque}}},
+                      {"cartesian_path", path},
+                      {"sample_period", s.sample_period},
+                      {"timeout", s.timeout},
+                      {"environment_version", s.environment_version},
+                      {"planner_id", dds::view(s.planner_id)}});
+  return request;
+}
+
+/// An execution command without its points (their number only), as a plan response.
+Json to_json(const fivebar_ExecutionCommand& s) {
+  Json command = key_of(s);
+  command.update(Json{{"robot_id", dds::view(s.robot_id)},
+                      {"kind", enum_name(s.kind, kCommandKinds)},
+                      {"preempt", s.preempt},
+                      {"repeat", s.repeat},
+                      {"plan_request_id", s.plan_request_id},
+                      {"point_count", s.points._length}});
+  return command;
+}
+
+Json to_json(const fivebar_ExecutionAck& s) { return verdict_of(s, {{"robot_id", dds::view(s.robot_id)}}); }
+
+Json to_json(const fivebar_LoggerCommand& s) {
+  Json topics = Json::array();
+  for (const auto& name : items(s.topic_names)) topics.push_back(dds::view(name));
+  Json command = key_of(s);
+  command.update(Json{{"logger_id", dds::view(s.logger_id)},
+                      {"action", enum_name(s.action, kLoggerActions)},
+                      {"file_name", dds::view(s.file_name)},
+                      {"topic_names", topics}});
+  return command;
+}
+
+Json to_json(const fivebar_LoggerReply& s) {
+  return verdict_of(s, {{"logger_id", dds::view(s.logger_id)}, {"file_name", dds::view(s.file_name)}});
+}
+
+Json to_json(const fivebar_ObstacleCommand& s) {
+  Json command = key_of(s);
+  command.update(Json{{"robot_id", dds::view(s.robot_id)},
+                      {"action", enum_name(s.action, kObstacleActions)},
+                      {"obstacles", obstacles_of(s.obstacles)},
+                      {"tool_radius", s.tool_radius},
+                      {"links_must_clear", s.links_must_clear}});
+  return command;
+}
+
+Json to_json(const fivebar_ObstacleReply& s) {
+  return verdict_of(s, {{"robot_id", dds::view(s.robot_id)}, {"environment_version", s.environment_version}});
+}
+
+Json to_json(const fivebar_ObstacleSet& s) {
+  return {{"robot_id", dds::view(s.robot_id)},
+          {"environment_version", s.environment_version},
+          {"obstacles", obstacles_of(s.obstacles)},
+          {"tool_radius", s.tool_radius},
+          {"links_must_clear", s.links_must_clear}};
+}
+
+Json to_json(const fivebar_RobotDescription& s) {
+  Json modes = Json::array();
+  for (const fivebar_WorkingMode mode : items(s.working_modes)) modes.push_back(wire::mode_name(mode));
+  return {{"robot_id", dds::view(s.robot_id)},
+          {"name", dds::view(s.name)},
+          {"proximal_length", pair(s.proximal_length)},
+          {"distal_length", pair(s.distal_length)},
+          {"base_distance", s.base_distance},
+          {"link_width", s.link_width},
+          {"min_proximal_gap", s.min_proximal_gap},
+          {"distal_angle_min", s.distal_angle_min},
+          {"distal_angle_max", s.distal_angle_max},
+          {"restricted_angle_min", s.restricted_angle_min},
+          {"restricted_angle_max", s.restricted_angle_max},
+          {"planning", to_json(s.planning)},
+          {"robot", to_json(s.robot)},
+          {"restricted", to_json(s.restricted)},
+          {"peak_torque", s.peak_torque},
+          {"working_modes", modes},
+          {"content_hash", dds::view(s.content_hash)},
+          {"source", dds::view(s.source)}};
+}
+
+/// A map without its cells, boxes and adjacency (their numbers only), so that CSV rows stay one line.
+Json to_json(const fivebar_JointSpaceMap& s) {
+  return {{"robot_id", dds::view(s.robot_id)},
+          {"environment_version", s.environment_version},
+          {"content_hash", dds::view(s.content_hash)},
+          {"resolution", s.resolution},
+          {"origin", pair(s.origin)},
+          {"size", Json::array({s.size[0], s.size[1]})},
+          {"cell_count", s.states._length},
+          {"box_count", s.boxes._length},
+          {"adjacency_count", s.adjacency._length / 2},
+          {"compute_time", s.compute_time}};
+}
+
 /// A plan response without its points (their number only), so that CSV rows stay one line.
 Json to_json(const fivebar_PlanResponse& s) {
-  return {{"client_id", dds::view(s.client_id)},
-          {"request_id", s.request_id},
-          {"status", wire::status_name(s.status)},
+  Json response = key_of(s);
+  response.update(Json{{"status", wire::status_name(s.status)},
           {"message", dds::view(s.message)},
           {"planner_id", dds::view(s.planner_id)},
           {"method", wire::method_name(s.method)},
@@ -120,7 +291,8 @@ Json to_json(const fivebar_PlanResponse& s) {
           {"duration", s.duration},
           {"planning_time", s.planning_time},
           {"environment_version", s.environment_version},
-          {"point_count", s.points._length}};
+          {"point_count", s.points._length}});
+  return response;
 }
 
 template <dds::Message T>
@@ -143,6 +315,16 @@ const std::map<std::string, Decoder, std::less<>>& decoders() {
     add(static_cast<fivebar_ServiceStatus*>(nullptr));
     add(static_cast<fivebar_LoggerStatus*>(nullptr));
     add(static_cast<fivebar_PlanResponse*>(nullptr));
+    add(static_cast<fivebar_PlanRequest*>(nullptr));
+    add(static_cast<fivebar_ExecutionCommand*>(nullptr));
+    add(static_cast<fivebar_ExecutionAck*>(nullptr));
+    add(static_cast<fivebar_LoggerCommand*>(nullptr));
+    add(static_cast<fivebar_LoggerReply*>(nullptr));
+    add(static_cast<fivebar_ObstacleCommand*>(nullptr));
+    add(static_cast<fivebar_ObstacleReply*>(nullptr));
+    add(static_cast<fivebar_ObstacleSet*>(nullptr));
+    add(static_cast<fivebar_RobotDescription*>(nullptr));
+    add(static_cast<fivebar_JointSpaceMap*>(nullptr));
     return t;
   }();
   return table;

@@ -43,10 +43,25 @@ std::filesystem::path write_run(const std::filesystem::path& dir) {
   const auto add = [&](const char* topic, std::uint64_t i, const std::vector<std::byte>& bytes) {
     batch.add(ids.at(topic), at(i), bytes);
   };
-  add(fivebar_topic_names_PLAN_REQUEST, 0, dds::serialize(fivebar_PlanRequest{}));
+  fivebar_PlanRequest plan{};
+  std::snprintf(plan.client_id, sizeof plan.client_id, "operator");
+  plan.request_id = 7;
+  plan.goal = {0.15, 0.225};
+  plan.method = fivebar_METHOD_STRAIGHT_LINE;
+  add(fivebar_topic_names_PLAN_REQUEST, 0, dds::serialize(plan));
   add(fivebar_topic_names_PLAN_RESPONSE, 0, dds::serialize(fivebar_PlanResponse{}));
-  add(fivebar_topic_names_EXECUTION_COMMAND, 1, dds::serialize(fivebar_ExecutionCommand{}));
-  add(fivebar_topic_names_OBSTACLE_COMMAND, 1, dds::serialize(fivebar_ObstacleCommand{}));
+  fivebar_ExecutionCommand command{};
+  command.command_id = 8;
+  command.kind = fivebar_COMMAND_STOP;
+  add(fivebar_topic_names_EXECUTION_COMMAND, 1, dds::serialize(command));
+  fivebar_Obstacle disc{};
+  std::snprintf(disc.name, sizeof disc.name, "post");
+  disc.shape = fivebar_SHAPE_CIRCLE;
+  disc.center = {0.0, 0.3};
+  disc.radius = 0.02;
+  fivebar_ObstacleCommand obstacles{};
+  obstacles.obstacles = {1, 1, &disc, false};
+  add(fivebar_topic_names_OBSTACLE_COMMAND, 1, dds::serialize(obstacles));
   add(fivebar_topic_names_LOGGER_COMMAND, 1, dds::serialize(fivebar_LoggerCommand{}));
   fivebar_JointState state{};
   std::snprintf(state.robot_id, sizeof state.robot_id, "sim");
@@ -253,11 +268,76 @@ TEST(LogCli, InfoExportAndPlotARun) {
   EXPECT_EQ(statuses["samples"][2]["progress"], 0.4);
   EXPECT_EQ(statuses["samples"][2]["state"], "idle");
   EXPECT_EQ(statuses["samples"][2]["timing"]["cycles"], 0);
-  const auto undecodable =
-      run_command(mesh.cli("log export " + file + " --topic fivebar/plan_request --json"));
+  // Every type of the contract decodes: commands as they were sent, point arrays as their count.
+  const auto requests = nlohmann::json::parse(
+      run_command(mesh.cli("log export " + file + " --topic fivebar/plan_request --json")).out);
+  ASSERT_EQ(requests["samples"].size(), 1u);
+  EXPECT_EQ(requests["samples"][0]["client_id"], "operator");
+  EXPECT_EQ(requests["samples"][0]["request_id"], 7);
+  EXPECT_EQ(requests["samples"][0]["goal"], nlohmann::json::array({0.15, 0.225}));
+  EXPECT_EQ(requests["samples"][0]["method"], "straight");
+  const auto commands = nlohmann::json::parse(
+      run_command(mesh.cli("log export " + file + " --topic fivebar/execution_command --json")).out);
+  ASSERT_EQ(commands["samples"].size(), 1u);
+  EXPECT_EQ(commands["samples"][0]["command_id"], 8);
+  EXPECT_EQ(commands["samples"][0]["kind"], "stop");
+  EXPECT_EQ(commands["samples"][0]["point_count"], 0);
+  const auto obstacle_csv =
+      run_command(mesh.cli("log export " + file + " --topic fivebar/obstacle_command --csv"));
+  ASSERT_EQ(obstacle_csv.exit_code, 0) << obstacle_csv.err;
+  EXPECT_NE(obstacle_csv.out.find("obstacles_0.name"), std::string::npos) << obstacle_csv.out;
+  EXPECT_NE(obstacle_csv.out.find("post,circle,0"), std::string::npos) << obstacle_csv.out;
+  for (const char* topic : {"fivebar/plan_response", "fivebar/logger_command"}) {
+    EXPECT_EQ(run_command(mesh.cli("log export " + file + " --topic " + topic + " --json")).exit_code, 0) << topic;
+  }
+  // The durable environment topics: a robot and its map, the map's arrays as their counts.
+  const auto environment = mesh.dir() / "environment.db3";
+  {
+    recorder::LogWriter writer(environment, {});
+    std::int64_t id = 0;
+    recorder::Batch batch;
+    fivebar_RobotDescription robot{};
+    std::snprintf(robot.robot_id, sizeof robot.robot_id, "dextar");
+    robot.proximal_length[0] = 0.2;
+    fivebar_WorkingMode modes[] = {fivebar_WM_MINUS_PLUS};
+    robot.working_modes = {1, 1, modes, false};
+    fivebar_JointSpaceMap map{};
+    std::snprintf(map.robot_id, sizeof map.robot_id, "dextar");
+    std::uint32_t pairs[] = {0, 1, 1, 2};
+    map.adjacency = {4, 4, pairs, false};
+    for (const auto& [topic, bytes] : {std::pair{fivebar_topic_names_ROBOT_DESCRIPTION, dds::serialize(robot)},
+                                       std::pair{fivebar_topic_names_JOINT_SPACE_MAP, dds::serialize(map)}}) {
+      const dds::TopicEntry& entry = *dds::find_topic(topic);
+      writer.add_topic(++id, {std::string(entry.name), std::string(entry.type_name), "cdr", ""});
+      batch.add(id, recorder::wall_clock_ns(), bytes);
+    }
+    writer.commit(batch, {});
+    writer.close();
+  }
+  const auto robots = nlohmann::json::parse(
+      run_command(mesh.cli("log export " + environment.string() + " --topic robot_description --json")).out);
+  ASSERT_EQ(robots["samples"].size(), 1u);
+  EXPECT_EQ(robots["samples"][0]["proximal_length"][0], 0.2);
+  EXPECT_EQ(robots["samples"][0]["working_modes"], nlohmann::json::array({"-+"}));
+  const auto maps = nlohmann::json::parse(
+      run_command(mesh.cli("log export " + environment.string() + " --topic joint_space_map --json")).out);
+  ASSERT_EQ(maps["samples"].size(), 1u);
+  EXPECT_EQ(maps["samples"][0]["adjacency_count"], 2);
+  EXPECT_EQ(maps["samples"][0]["box_count"], 0);
+
+  // A type this build does not know (another contract version, another vendor's topic) is refused.
+  const auto other = mesh.dir() / "other_type.db3";
+  {
+    recorder::LogWriter writer(other, {});
+    writer.add_topic(1, {"vendor/thing", "vendor::Thing", "cdr", ""});
+    recorder::Batch batch;
+    batch.add(1, recorder::wall_clock_ns(), std::vector<std::byte>(16, std::byte{1}));
+    writer.commit(batch, {});
+    writer.close();
+  }
+  const auto undecodable = run_command(mesh.cli("log export " + other.string() + " --topic vendor/thing --json"));
   EXPECT_EQ(undecodable.exit_code, 2);
-  EXPECT_NE(undecodable.err.find("cannot decode fivebar::PlanRequest"), std::string::npos)
-      << undecodable.err;
+  EXPECT_NE(undecodable.err.find("cannot decode vendor::Thing"), std::string::npos) << undecodable.err;
   EXPECT_EQ(run_command(mesh.cli("log export " + file + " --topic joint_state")).exit_code,
             2);  // no format
 
