@@ -47,6 +47,11 @@ void check_file(const std::filesystem::path& path) {
     throw RecorderError(path.string() + ": damaged SQLite header (page size " +
                         std::to_string(page_size) + ")");
   }
+  // Pages committed to the write-ahead log but not yet copied back (the writer stopped before it
+  // could, e.g. on a full disk) are read from it: the main file alone may then look short.
+  std::filesystem::path wal = path;
+  wal += "-wal";
+  if (std::filesystem::file_size(wal, error) > 0 && !error) return;
   const std::uint32_t pages = big_endian(&header[28], 4);
   const bool pages_valid = pages != 0 && big_endian(&header[24], 4) == big_endian(&header[92], 4);
   const std::uintmax_t expected = static_cast<std::uintmax_t>(pages) * page_size;

@@ -13,7 +13,7 @@ std::string describe(const std::filesystem::path& path, std::string_view what, i
     case SQLITE_CORRUPT:
       return text + " (the file is damaged or truncated)";
     case SQLITE_FULL:
-      return text + " (disk full)";
+      return text + " (disk full: the samples committed before stay in the file and its -wal file)";
     case SQLITE_CANTOPEN:
       return text + " (cannot open the file)";
     default:

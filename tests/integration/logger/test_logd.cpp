@@ -2,6 +2,8 @@
 // execution status, the executor's topics and QoS). Domains 211-216.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <set>
 #include <thread>
@@ -235,6 +237,70 @@ TEST(Logd, StartsStopsAndSplitsOnCommand) {
   EXPECT_EQ(LogReader(mesh.logs() / "second.db3").message_count(), 0u);
   EXPECT_EQ(control("start --topics no_such_topic").exit_code, 1);
   EXPECT_EQ(logd->stop(), 0);
+}
+
+/// A tmpfs of `size` mounted on dir for the test's lifetime (needs root, as in CI).
+class SmallDisk {
+ public:
+  SmallDisk(const std::filesystem::path& dir, const std::string& size) : dir_(dir) {
+    mounted_ = run_command("mount -t tmpfs -o size=" + size + " fivebar-test '" + dir.string() + "'").exit_code == 0;
+  }
+  SmallDisk(const SmallDisk&) = delete;
+  SmallDisk& operator=(const SmallDisk&) = delete;
+  ~SmallDisk() {
+    if (mounted_) static_cast<void>(run_command("umount '" + dir_.string() + "'"));
+  }
+  bool mounted() const { return mounted_; }
+
+ private:
+  std::filesystem::path dir_;
+  bool mounted_ = false;
+};
+
+TEST(Logd, AFullDiskIsAFaultThatKeepsEveryCommittedSample) {
+  if (::geteuid() != 0) GTEST_SKIP() << "mounting a small tmpfs needs root";
+  LoggerMesh mesh(210);
+  const auto copy = mesh.dir() / "copy.db3";
+  {
+    SmallDisk disk(mesh.logs("small"), "256k");
+    ASSERT_TRUE(disk.mounted());
+    StatusWatcher status(mesh.participant());
+    dds::ServiceMonitor monitor(mesh.participant());
+    auto logd = mesh.logd({"--topics", fivebar_topic_names_JOINT_STATE, "--batch-ms", "50"}, "small");
+    auto publisher = mesh.publisher({"--rate", "2000", "--duration", "20", "--status-rate", "0"});
+    ASSERT_TRUE(status.wait([](const auto& s) { return s.state == fivebar_LOGGER_FAULT; }, std::chrono::seconds(30)))
+        << "state " << status.latest().state << ", " << status.latest().samples << " samples";
+    EXPECT_NE(dds::view(status.latest().message).find("disk full"), std::string::npos)
+        << dds::view(status.latest().message);
+    bool fault = false;
+    for (int i = 0; i < 50 && !fault; ++i) {
+      for (const auto& service : monitor.alive()) {
+        fault |= service.service_name == "fivebar-logd" && service.state == fivebar_SERVICE_FAULT;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    EXPECT_TRUE(fault) << "the heartbeat does not say FAULT";
+    EXPECT_TRUE(logd->running()) << logd->log_text();  // it reports, it does not die
+    publisher->stop();
+    EXPECT_EQ(logd->stop(), 0) << logd->log_text();
+    EXPECT_NE(logd->log_text().find("disk full"), std::string::npos) << logd->log_text();
+    const auto files = mesh.files("small");
+    ASSERT_EQ(files.size(), 1u);
+    // The disk had no room to copy the write-ahead log back: the run is the file and its -wal.
+    std::filesystem::path wal = files[0];
+    wal += "-wal";
+    ASSERT_TRUE(std::filesystem::exists(wal));
+    std::filesystem::copy_file(files[0], copy);  // both read off the small disk before it goes
+    std::filesystem::copy_file(wal, copy.string() + "-wal");
+  }
+  // What was committed before the disk filled is a valid run file, in order, without holes.
+  const auto info = run_command(mesh.cli("log info --json " + copy.string()));
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const recorder::LogReader log(copy);
+  const auto sequence = joint_sequence(log);
+  ASSERT_FALSE(sequence.empty());
+  EXPECT_EQ(sequence.front(), 1u);
+  EXPECT_TRUE(contiguous(sequence));
 }
 
 TEST(Logd, RejectsBadOptions) {
