@@ -166,14 +166,20 @@ double ddsperf_round_trip_us(std::size_t size, double rate_hz, const char* pong_
 /// write (its source timestamp, same host clock) to call() returning. Then ddsperf in the same
 /// pattern (header comment) for the reply's payload (72 B per point, at least 256 B), and overhead /
 /// ddsperf as ratio_to_ddsperf.
+/// Google Benchmark runs each benchmark with growing iteration counts until one run lasts its minimum
+/// time [s], and reports that run only: ddsperf (several seconds) runs after that one alone.
+constexpr double kPlanMinTime = 2.0;
+constexpr double kShortMinTime = 1.0;
+
 void time_calls(benchmark::State& state, PlanClient& client, dds::Sample<fivebar_PlanRequest>& request,
-                fivebar_PlanStatus expected, Calls calls = Calls::fresh) {
+                fivebar_PlanStatus expected, double min_time_s, Calls calls = Calls::fresh) {
   dds::Sample<fivebar_PlanResponse> response;
   if (!call_once(state, client, request, response, expected)) return;  // warm up: first match, first plan
   std::vector<double> trips;
   std::vector<double> overheads;
   std::vector<double> planning;
   std::vector<double> reply_legs;
+  const auto loop_start = Clock::now();
   for (auto _ : state) {
     const auto sent = Clock::now();
     if (!call_once(state, client, request, response, expected, calls)) return;
@@ -192,13 +198,14 @@ void time_calls(benchmark::State& state, PlanClient& client, dds::Sample<fivebar
   state.counters["reply_leg_median_us"] = 1e6 * median(reply_legs);
   state.counters["points"] = response->points._length;
   const std::size_t payload_bytes = std::max<std::size_t>(256, 72 * std::size_t{response->points._length});
+  state.counters["payload_bytes"] = static_cast<double>(payload_bytes);
+  if (std::chrono::duration<double>(Clock::now() - loop_start).count() < 0.95 * min_time_s) return;
   // The calls' rate when they are paced by planning; back to back (0) when they are not.
   const double rate_hz = round_trip > 2e-3 ? 1.0 / round_trip : 0.0;
   const double ddsperf_us = ddsperf_round_trip_us(payload_bytes, rate_hz, "listener", "waitset");
   state.counters["ddsperf_us"] = ddsperf_us;
   state.counters["ddsperf_hz"] = rate_hz;
   state.counters["ratio_to_ddsperf"] = overhead_us / ddsperf_us;
-  state.counters["payload_bytes"] = static_cast<double>(payload_bytes);
 }
 
 /// A plan of move 2; the argument is the sample period [us].
@@ -207,10 +214,10 @@ void plan_round_trip(benchmark::State& state) {
   PlanClient client(mesh.participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
   dds::Sample<fivebar_PlanRequest> request;
   move2(*request, static_cast<double>(state.range(0)) * 1e-6);
-  time_calls(state, client, request, fivebar_PLAN_OK);
+  time_calls(state, client, request, fivebar_PLAN_OK, kPlanMinTime);
 }
 BENCHMARK(plan_round_trip)->Name("mesh/plan_round_trip")->ArgName("period_us")->Arg(1000)->Arg(220)
-    ->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+    ->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(kPlanMinTime);
 
 /// The same plan request again and again, answered from plannerd's cache (argument: sample period [us]).
 void cached_round_trip(benchmark::State& state) {
@@ -218,10 +225,10 @@ void cached_round_trip(benchmark::State& state) {
   PlanClient client(mesh.participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
   dds::Sample<fivebar_PlanRequest> request;
   move2(*request, static_cast<double>(state.range(0)) * 1e-6);
-  time_calls(state, client, request, fivebar_PLAN_OK, Calls::repeated);
+  time_calls(state, client, request, fivebar_PLAN_OK, kShortMinTime, Calls::repeated);
 }
 BENCHMARK(cached_round_trip)->Name("mesh/cached_round_trip")->ArgName("period_us")->Arg(1000)->Arg(220)
-    ->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(1.0);
+    ->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(kShortMinTime);
 
 /// A request the planner rejects before planning (sample period out of range): the request path
 /// alone, back to back, with a reply of about 200 bytes.
@@ -230,10 +237,10 @@ void rejected_round_trip(benchmark::State& state) {
   PlanClient client(mesh.participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
   dds::Sample<fivebar_PlanRequest> request;
   move2(*request, 1.0);
-  time_calls(state, client, request, fivebar_PLAN_INVALID_REQUEST);
+  time_calls(state, client, request, fivebar_PLAN_INVALID_REQUEST, kShortMinTime);
 }
 BENCHMARK(rejected_round_trip)->Name("mesh/rejected_round_trip")->UseRealTime()->Unit(benchmark::kMicrosecond)
-    ->MinTime(1.0);
+    ->MinTime(kShortMinTime);
 
 void throughput(benchmark::State& state) {
   const auto clients = static_cast<int>(state.range(0));
