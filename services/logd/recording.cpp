@@ -94,7 +94,7 @@ void Recording::drain(Stream& stream) {
 }
 
 void Recording::service(Clock::time_point now) {
-  if (finished_ || now < next_commit_) return;
+  if (finished_ || write_failed_ || now < next_commit_) return;
   commit();
   next_commit_ = now + options_.batch;
   const bool too_big = options_.split_size > 0 && file_bytes_ >= options_.split_size;
@@ -118,8 +118,10 @@ void Recording::finish() {
   stop_ = true;
   wake_.trigger();
   if (receiver_.joinable()) receiver_.join();
-  for (auto& stream : streams_) drain(*stream);
-  commit();
+  if (!write_failed_) {
+    for (auto& stream : streams_) drain(*stream);
+    commit();
+  }
   writer_->close();
   logger_->info("closed {}: {} samples in {} files, {} lost", writer_->path().string(), samples_,
                 files_, total_lost());
@@ -146,7 +148,13 @@ void Recording::commit() {
         writer_->set_offered_qos(stream->id, join(stream->offered_qos));
     }
   }
-  writer_->commit(committing_, file_metadata());
+  try {
+    writer_->commit(committing_, file_metadata());
+  } catch (...) {
+    write_failed_ = true;  // a later batch written after this lost one would leave a hole
+    committing_.clear();
+    throw;
+  }
   for (auto& stream : streams_) stream->committed += rows[static_cast<std::size_t>(stream->id)];
   samples_ += committing_.size();
   committing_.clear();

@@ -69,11 +69,13 @@ class Recording {
   ~Recording();
 
   /// Commits the samples received when the window has passed and starts a new file when a limit
-  /// is reached. Throws RecorderError when the file cannot be written.
+  /// is reached. Throws RecorderError when the file cannot be written; after that nothing more
+  /// is written, so that the file holds an unbroken prefix of what was received.
   void service(Clock::time_point now);
   /// Commits and continues in a new file (name in the directory, empty: the next automatic name).
   void split(const std::string& file_name = {});
-  /// Stops receiving, commits what arrived and closes the file. Idempotent.
+  /// Stops receiving, commits what arrived (unless a commit failed before) and closes the file.
+  /// Idempotent.
   void finish();
   /// When service() should run next.
   Clock::time_point next_commit() const noexcept { return next_commit_; }
@@ -141,6 +143,7 @@ class Recording {
   std::uint64_t file_bytes_ = 0;
   std::atomic<bool> stop_{false};
   bool finished_ = false;
+  bool write_failed_ = false;  ///< a commit failed: the batches after it are not written
   std::thread receiver_;
 };
 

@@ -297,14 +297,20 @@ TEST(Logd, AFullDiskIsAFaultThatKeepsEveryCommittedSample) {
     std::filesystem::copy_file(files[0], copy);  // both read off the small disk before it goes
     std::filesystem::copy_file(wal, copy.string() + "-wal");
   }
-  // What was committed before the disk filled is a valid run file, in order, without holes.
+  // What was committed before the disk filled is a valid run file, in order; its only holes are
+  // samples the file counts as lost (none written after a failed batch).
   const auto info = run_command(mesh.cli("log info --json " + copy.string()));
   ASSERT_EQ(info.exit_code, 0) << info.err;
+  std::uint64_t lost = 0;
+  for (const auto& topic : nlohmann::json::parse(info.out)["topics"]) {
+    if (topic["name"] == fivebar_topic_names_JOINT_STATE) lost = topic["lost"].get<std::uint64_t>();
+  }
   const recorder::LogReader log(copy);
   const auto sequence = joint_sequence(log);
   ASSERT_FALSE(sequence.empty());
   EXPECT_EQ(sequence.front(), 1u);
-  EXPECT_TRUE(contiguous(sequence));
+  EXPECT_TRUE(std::is_sorted(sequence.begin(), sequence.end()));
+  EXPECT_LE(sequence.back() - sequence.front() + 1 - sequence.size(), lost) << sequence.size() << " samples";
 }
 
 TEST(Logd, RejectsBadOptions) {
