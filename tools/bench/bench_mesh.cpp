@@ -160,19 +160,20 @@ double ddsperf_round_trip_us(std::size_t size, double rate_hz, const char* pong_
   return median(medians_us);
 }
 
+/// Google Benchmark runs each benchmark with growing iteration counts until one run lasts its
+/// minimum time [s], and reports that run only: ddsperf (several seconds) runs after that one alone.
+constexpr double kPlanMinTime = 2.0;
+constexpr double kShortMinTime = 1.0;
+
 /// Round trip of a request through the mesh and its overhead (round trip minus the planner's
 /// planning_time: its compute for the request, validation and building the reply included), per
 /// call, as medians (the machine is shared: means carry its hiccups); reply_leg: from the reply's
 /// write (its source timestamp, same host clock) to call() returning. Then ddsperf in the same
 /// pattern (header comment) for the reply's payload (72 B per point, at least 256 B), and overhead /
-/// ddsperf as ratio_to_ddsperf.
-/// Google Benchmark runs each benchmark with growing iteration counts until one run lasts its minimum
-/// time [s], and reports that run only: ddsperf (several seconds) runs after that one alone.
-constexpr double kPlanMinTime = 2.0;
-constexpr double kShortMinTime = 1.0;
-
-void time_calls(benchmark::State& state, PlanClient& client, dds::Sample<fivebar_PlanRequest>& request,
-                fivebar_PlanStatus expected, double min_time_s, Calls calls = Calls::fresh) {
+/// ddsperf as ratio_to_ddsperf: only after a run of min_time_s, the one that is reported.
+void time_calls(benchmark::State& state, PlanClient& client,
+                dds::Sample<fivebar_PlanRequest>& request, fivebar_PlanStatus expected,
+                double min_time_s, Calls calls = Calls::fresh) {
   dds::Sample<fivebar_PlanResponse> response;
   if (!call_once(state, client, request, response, expected)) return;  // warm up: first match, first plan
   std::vector<double> trips;

@@ -27,22 +27,28 @@ struct BenchOptions {
 };
 
 /// Suites whose benchmarks talk DDS (they start services or participants).
-bool uses_dds(const std::string& suite) { return suite == "dds" || suite == "logger" || suite == "mesh"; }
+bool uses_dds(const std::string& suite) {
+  return suite == "dds" || suite == "logger" || suite == "mesh";
+}
 
 /// Benchmarks run on loopback only (DESIGN.md §7): without CYCLONEDDS_URI, Cyclone would use the
 /// host's network interfaces and multicast, so it is set to the deploy directory's loopback
 /// configuration. A DDS suite refuses to run when that file is missing.
 void select_loopback_config(const BenchOptions& options) {
   if (const char* uri = ::getenv("CYCLONEDDS_URI"); uri != nullptr && *uri != '\0') return;
-  const std::filesystem::path config = std::filesystem::path(options.deploy_dir) / "cyclonedds" / "loopback.xml";
+  const std::filesystem::path config =
+      std::filesystem::path(options.deploy_dir) / "cyclonedds" / "loopback.xml";
   if (!std::filesystem::is_regular_file(config)) {
     if (!uses_dds(options.suite)) return;
-    throw UsageError("CYCLONEDDS_URI is not set and " + config.string() +
-                     " does not exist: set CYCLONEDDS_URI to a loopback configuration or pass --deploy");
+    throw UsageError(
+        "CYCLONEDDS_URI is not set and " + config.string() +
+        " does not exist: set CYCLONEDDS_URI to a loopback configuration or pass --deploy");
   }
   const std::string uri = "file://" + std::filesystem::absolute(config).string();
-  ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);  // before any participant, and inherited by the services
-  std::fprintf(stderr, "fivebar bench: CYCLONEDDS_URI was not set; using %s (loopback only)\n", uri.c_str());
+  ::setenv("CYCLONEDDS_URI", uri.c_str(),
+           1);  // before any participant, and inherited by the services
+  std::fprintf(stderr, "fivebar bench: CYCLONEDDS_URI was not set; using %s (loopback only)\n",
+               uri.c_str());
 }
 
 void run_bench(const BenchOptions& options) {
@@ -91,8 +97,10 @@ void register_bench_command(CLI::App& app) {
   command->add_option("--seconds", options->seconds, "loop: how long both loops run [s]")->capture_default_str();
   command->add_option("--out", options->out_dir, "thesis, limit: directory of the report")
       ->capture_default_str();
-  command->add_option("--deploy", options->deploy_dir, "the deploy/ directory: obstacles (thesis, limit), cyclonedds/loopback.xml "
-                      "(every suite, when CYCLONEDDS_URI is not set)")
+  command
+      ->add_option("--deploy", options->deploy_dir,
+                   "the deploy/ directory: obstacles (thesis, limit), cyclonedds/loopback.xml "
+                   "(every suite, when CYCLONEDDS_URI is not set)")
       ->capture_default_str();
   command->add_option("benchmark_flags", options->benchmark_flags,
                       "Google Benchmark flags, e.g. -- --benchmark_repetitions=5");

@@ -34,7 +34,9 @@ Json pair(const double (&values)[2]) {
   return Json::array({values[0], values[1]});
 }
 
-Json point(const fivebar_Point2& p) { return Json::array({p.x, p.y}); }
+Json point(const fivebar_Point2& p) {
+  return Json::array({p.x, p.y});
+}
 
 template <class Sequence>
 auto items(const Sequence& sequence) {
@@ -203,7 +205,9 @@ Json to_json(const fivebar_ExecutionCommand& s) {
   return command;
 }
 
-Json to_json(const fivebar_ExecutionAck& s) { return verdict_of(s, {{"robot_id", dds::view(s.robot_id)}}); }
+Json to_json(const fivebar_ExecutionAck& s) {
+  return verdict_of(s, {{"robot_id", dds::view(s.robot_id)}});
+}
 
 Json to_json(const fivebar_LoggerCommand& s) {
   Json topics = Json::array();
@@ -217,7 +221,8 @@ Json to_json(const fivebar_LoggerCommand& s) {
 }
 
 Json to_json(const fivebar_LoggerReply& s) {
-  return verdict_of(s, {{"logger_id", dds::view(s.logger_id)}, {"file_name", dds::view(s.file_name)}});
+  return verdict_of(s,
+                    {{"logger_id", dds::view(s.logger_id)}, {"file_name", dds::view(s.file_name)}});
 }
 
 Json to_json(const fivebar_ObstacleCommand& s) {
@@ -231,7 +236,8 @@ Json to_json(const fivebar_ObstacleCommand& s) {
 }
 
 Json to_json(const fivebar_ObstacleReply& s) {
-  return verdict_of(s, {{"robot_id", dds::view(s.robot_id)}, {"environment_version", s.environment_version}});
+  return verdict_of(
+      s, {{"robot_id", dds::view(s.robot_id)}, {"environment_version", s.environment_version}});
 }
 
 Json to_json(const fivebar_ObstacleSet& s) {
@@ -244,7 +250,8 @@ Json to_json(const fivebar_ObstacleSet& s) {
 
 Json to_json(const fivebar_RobotDescription& s) {
   Json modes = Json::array();
-  for (const fivebar_WorkingMode mode : items(s.working_modes)) modes.push_back(wire::mode_name(mode));
+  for (const fivebar_WorkingMode mode : items(s.working_modes))
+    modes.push_back(wire::mode_name(mode));
   return {{"robot_id", dds::view(s.robot_id)},
           {"name", dds::view(s.name)},
           {"proximal_length", pair(s.proximal_length)},
@@ -265,7 +272,8 @@ Json to_json(const fivebar_RobotDescription& s) {
           {"source", dds::view(s.source)}};
 }
 
-/// A map without its cells, boxes and adjacency (their numbers only), so that CSV rows stay one line.
+/// A map without its cells, boxes and adjacency (their numbers only), so that CSV rows stay one
+/// line.
 Json to_json(const fivebar_JointSpaceMap& s) {
   return {{"robot_id", dds::view(s.robot_id)},
           {"environment_version", s.environment_version},
@@ -283,15 +291,15 @@ Json to_json(const fivebar_JointSpaceMap& s) {
 Json to_json(const fivebar_PlanResponse& s) {
   Json response = key_of(s);
   response.update(Json{{"status", wire::status_name(s.status)},
-          {"message", dds::view(s.message)},
-          {"planner_id", dds::view(s.planner_id)},
-          {"method", wire::method_name(s.method)},
-          {"start_mode", wire::mode_name(s.start_mode)},
-          {"goal_mode", wire::mode_name(s.goal_mode)},
-          {"duration", s.duration},
-          {"planning_time", s.planning_time},
-          {"environment_version", s.environment_version},
-          {"point_count", s.points._length}});
+                       {"message", dds::view(s.message)},
+                       {"planner_id", dds::view(s.planner_id)},
+                       {"method", wire::method_name(s.method)},
+                       {"start_mode", wire::mode_name(s.start_mode)},
+                       {"goal_mode", wire::mode_name(s.goal_mode)},
+                       {"duration", s.duration},
+                       {"planning_time", s.planning_time},
+                       {"environment_version", s.environment_version},
+                       {"point_count", s.points._length}});
   return response;
 }
 

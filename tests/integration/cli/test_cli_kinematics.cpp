@@ -77,26 +77,31 @@ TEST(CliErrors, BadArgumentsExitWithStatusTwo) {
   }
 }
 
-// Benchmarks stay on loopback: without CYCLONEDDS_URI, `fivebar bench` takes deploy/'s loopback.xml,
-// and a DDS suite without that file refuses to run rather than use the host's interfaces.
+// Benchmarks stay on loopback: without CYCLONEDDS_URI, `fivebar bench` takes deploy/'s
+// loopback.xml, and a DDS suite without that file refuses to run rather than use the host's
+// interfaces.
 TEST(CliBench, WithoutCycloneConfigUsesTheLoopbackFileOrRefuses) {
   const std::string unset = "env -u CYCLONEDDS_URI ";
   const auto listed = run_command(unset + cli("bench mesh -- --benchmark_list_tests=true"));
   ASSERT_EQ(listed.exit_code, 0) << listed.err;
-  EXPECT_NE(listed.err.find("file://" FIVEBAR_SOURCE_DIR "/deploy/cyclonedds/loopback.xml"), std::string::npos)
+  EXPECT_NE(listed.err.find("file://" FIVEBAR_SOURCE_DIR "/deploy/cyclonedds/loopback.xml"),
+            std::string::npos)
       << listed.err;
   EXPECT_NE(listed.out.find("mesh/plan_round_trip"), std::string::npos) << listed.out;
 
-  const auto refused = run_command(unset + cli("bench mesh --deploy /nonexistent -- --benchmark_list_tests=true"));
+  const auto refused =
+      run_command(unset + cli("bench mesh --deploy /nonexistent -- --benchmark_list_tests=true"));
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_NE(refused.err.find("CYCLONEDDS_URI is not set"), std::string::npos) << refused.err;
   EXPECT_EQ(refused.out.find("mesh/"), std::string::npos) << refused.out;
 
-  const auto no_dds = run_command(unset + cli("bench kinematics --deploy /nonexistent -- --benchmark_list_tests=true"));
+  const auto no_dds = run_command(
+      unset + cli("bench kinematics --deploy /nonexistent -- --benchmark_list_tests=true"));
   EXPECT_EQ(no_dds.exit_code, 0) << no_dds.err;
 
-  const auto configured = run_command("env CYCLONEDDS_URI=file:///given.xml " +
-                                      cli("bench mesh --deploy /nonexistent -- --benchmark_list_tests=true"));
+  const auto configured =
+      run_command("env CYCLONEDDS_URI=file:///given.xml " +
+                  cli("bench mesh --deploy /nonexistent -- --benchmark_list_tests=true"));
   EXPECT_EQ(configured.exit_code, 0) << configured.err;
   EXPECT_EQ(configured.err.find("loopback"), std::string::npos) << configured.err;
 }

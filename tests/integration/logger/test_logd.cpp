@@ -239,11 +239,13 @@ TEST(Logd, StartsStopsAndSplitsOnCommand) {
   EXPECT_EQ(logd->stop(), 0);
 }
 
-/// A tmpfs of `size` mounted on dir for the test's lifetime (needs root and CAP_SYS_ADMIN, as in CI).
+/// A tmpfs of `size` mounted on dir for the test's lifetime (needs root and CAP_SYS_ADMIN, as in
+/// CI).
 class SmallDisk {
  public:
   SmallDisk(const std::filesystem::path& dir, const std::string& size) : dir_(dir) {
-    const auto mount = run_command("mount -t tmpfs -o size=" + size + " fivebar-test '" + dir.string() + "'");
+    const auto mount =
+        run_command("mount -t tmpfs -o size=" + size + " fivebar-test '" + dir.string() + "'");
     mounted_ = mount.exit_code == 0;
     error_ = mount.err;
   }
@@ -270,9 +272,11 @@ TEST(Logd, AFullDiskIsAFaultThatKeepsEveryCommittedSample) {
     if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here: " << disk.error();
     StatusWatcher status(mesh.participant());
     dds::ServiceMonitor monitor(mesh.participant());
-    auto logd = mesh.logd({"--topics", fivebar_topic_names_JOINT_STATE, "--batch-ms", "50"}, "small");
+    auto logd =
+        mesh.logd({"--topics", fivebar_topic_names_JOINT_STATE, "--batch-ms", "50"}, "small");
     auto publisher = mesh.publisher({"--rate", "2000", "--duration", "20", "--status-rate", "0"});
-    ASSERT_TRUE(status.wait([](const auto& s) { return s.state == fivebar_LOGGER_FAULT; }, std::chrono::seconds(30)))
+    ASSERT_TRUE(status.wait([](const auto& s) { return s.state == fivebar_LOGGER_FAULT; },
+                            std::chrono::seconds(30)))
         << "state " << status.latest().state << ", " << status.latest().samples << " samples";
     EXPECT_NE(dds::view(status.latest().message).find("disk full"), std::string::npos)
         << dds::view(status.latest().message);
@@ -310,7 +314,8 @@ TEST(Logd, AFullDiskIsAFaultThatKeepsEveryCommittedSample) {
   ASSERT_FALSE(sequence.empty());
   EXPECT_EQ(sequence.front(), 1u);
   EXPECT_TRUE(std::is_sorted(sequence.begin(), sequence.end()));
-  EXPECT_LE(sequence.back() - sequence.front() + 1 - sequence.size(), lost) << sequence.size() << " samples";
+  EXPECT_LE(sequence.back() - sequence.front() + 1 - sequence.size(), lost)
+      << sequence.size() << " samples";
 }
 
 TEST(Logd, RejectsBadOptions) {

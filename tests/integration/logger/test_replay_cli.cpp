@@ -277,7 +277,8 @@ TEST(LogCli, InfoExportAndPlotARun) {
   EXPECT_EQ(requests["samples"][0]["goal"], nlohmann::json::array({0.15, 0.225}));
   EXPECT_EQ(requests["samples"][0]["method"], "straight");
   const auto commands = nlohmann::json::parse(
-      run_command(mesh.cli("log export " + file + " --topic fivebar/execution_command --json")).out);
+      run_command(mesh.cli("log export " + file + " --topic fivebar/execution_command --json"))
+          .out);
   ASSERT_EQ(commands["samples"].size(), 1u);
   EXPECT_EQ(commands["samples"][0]["command_id"], 8);
   EXPECT_EQ(commands["samples"][0]["kind"], "stop");
@@ -288,7 +289,9 @@ TEST(LogCli, InfoExportAndPlotARun) {
   EXPECT_NE(obstacle_csv.out.find("obstacles_0.name"), std::string::npos) << obstacle_csv.out;
   EXPECT_NE(obstacle_csv.out.find("post,circle,0"), std::string::npos) << obstacle_csv.out;
   for (const char* topic : {"fivebar/plan_response", "fivebar/logger_command"}) {
-    EXPECT_EQ(run_command(mesh.cli("log export " + file + " --topic " + topic + " --json")).exit_code, 0) << topic;
+    EXPECT_EQ(
+        run_command(mesh.cli("log export " + file + " --topic " + topic + " --json")).exit_code, 0)
+        << topic;
   }
   // The durable environment topics: a robot and its map, the map's arrays as their counts.
   const auto environment = mesh.dir() / "environment.db3";
@@ -305,8 +308,9 @@ TEST(LogCli, InfoExportAndPlotARun) {
     std::snprintf(map.robot_id, sizeof map.robot_id, "dextar");
     std::uint32_t pairs[] = {0, 1, 1, 2};
     map.adjacency = {4, 4, pairs, false};
-    for (const auto& [topic, bytes] : {std::pair{fivebar_topic_names_ROBOT_DESCRIPTION, dds::serialize(robot)},
-                                       std::pair{fivebar_topic_names_JOINT_SPACE_MAP, dds::serialize(map)}}) {
+    for (const auto& [topic, bytes] :
+         {std::pair{fivebar_topic_names_ROBOT_DESCRIPTION, dds::serialize(robot)},
+          std::pair{fivebar_topic_names_JOINT_SPACE_MAP, dds::serialize(map)}}) {
       const dds::TopicEntry& entry = *dds::find_topic(topic);
       writer.add_topic(++id, {std::string(entry.name), std::string(entry.type_name), "cdr", ""});
       batch.add(id, recorder::wall_clock_ns(), bytes);
@@ -314,13 +318,17 @@ TEST(LogCli, InfoExportAndPlotARun) {
     writer.commit(batch, {});
     writer.close();
   }
-  const auto robots = nlohmann::json::parse(
-      run_command(mesh.cli("log export " + environment.string() + " --topic robot_description --json")).out);
+  const auto robots =
+      nlohmann::json::parse(run_command(mesh.cli("log export " + environment.string() +
+                                                 " --topic robot_description --json"))
+                                .out);
   ASSERT_EQ(robots["samples"].size(), 1u);
   EXPECT_EQ(robots["samples"][0]["proximal_length"][0], 0.2);
   EXPECT_EQ(robots["samples"][0]["working_modes"], nlohmann::json::array({"-+"}));
-  const auto maps = nlohmann::json::parse(
-      run_command(mesh.cli("log export " + environment.string() + " --topic joint_space_map --json")).out);
+  const auto maps =
+      nlohmann::json::parse(run_command(mesh.cli("log export " + environment.string() +
+                                                 " --topic joint_space_map --json"))
+                                .out);
   ASSERT_EQ(maps["samples"].size(), 1u);
   EXPECT_EQ(maps["samples"][0]["adjacency_count"], 2);
   EXPECT_EQ(maps["samples"][0]["box_count"], 0);
@@ -335,9 +343,11 @@ TEST(LogCli, InfoExportAndPlotARun) {
     writer.commit(batch, {});
     writer.close();
   }
-  const auto undecodable = run_command(mesh.cli("log export " + other.string() + " --topic vendor/thing --json"));
+  const auto undecodable =
+      run_command(mesh.cli("log export " + other.string() + " --topic vendor/thing --json"));
   EXPECT_EQ(undecodable.exit_code, 2);
-  EXPECT_NE(undecodable.err.find("cannot decode vendor::Thing"), std::string::npos) << undecodable.err;
+  EXPECT_NE(undecodable.err.find("cannot decode vendor::Thing"), std::string::npos)
+      << undecodable.err;
   EXPECT_EQ(run_command(mesh.cli("log export " + file + " --topic joint_state")).exit_code,
             2);  // no format
 
