@@ -95,7 +95,7 @@ void Recording::drain(Stream& stream) {
 
 void Recording::service(Clock::time_point now) {
   if (finished_ || write_failed_ || now < next_commit_) return;
-  commit();
+  commit(Commit::when_changed);
   next_commit_ = now + options_.batch;
   const bool too_big = options_.split_size > 0 && file_bytes_ >= options_.split_size;
   const bool too_long =
@@ -105,11 +105,12 @@ void Recording::service(Clock::time_point now) {
 
 void Recording::split(const std::string& file_name) {
   if (finished_) return;
-  commit();
+  commit(Commit::always);
   // The new file first: when it cannot be made, recording goes on in the current one.
   auto next = open_file(file_name);
   writer_->close();
   writer_ = std::move(next);
+  committed_metadata_.clear();
 }
 
 void Recording::finish() {
@@ -120,19 +121,20 @@ void Recording::finish() {
   if (receiver_.joinable()) receiver_.join();
   if (!write_failed_) {
     for (auto& stream : streams_) drain(*stream);
-    commit();
+    commit(Commit::always);
   }
   writer_->close();
   logger_->info("closed {}: {} samples in {} files, {} lost", writer_->path().string(), samples_,
                 files_, total_lost());
 }
 
-void Recording::commit() {
+void Recording::commit(Commit when) {
   {
     std::scoped_lock lock(mutex_);
     pending_.swap(committing_);
   }
   collect_metadata();
+  bool qos_changed = false;
   std::vector<std::uint64_t> rows(streams_.size() + 1, 0);  // per topic id
   for (const auto& row : committing_.rows()) ++rows[static_cast<std::size_t>(row.topic_id)];
   for (auto& stream : streams_) {
@@ -144,17 +146,26 @@ void Recording::commit() {
       const std::size_t known = stream->offered_qos.size();
       for (auto& qos : dds::matched_writer_qos(stream->reader.handle()))
         stream->offered_qos.insert(std::move(qos));
-      if (stream->offered_qos.size() != known)
+      if (stream->offered_qos.size() != known) {
         writer_->set_offered_qos(stream->id, join(stream->offered_qos));
+        qos_changed = true;
+      }
     }
   }
+  recorder::Metadata metadata = file_metadata();
+  // An idle logger would otherwise rewrite the same pages every window (disk wear, WAL growth).
+  if (when == Commit::when_changed && committing_.empty() && !qos_changed &&
+      metadata == committed_metadata_) {
+    return;
+  }
   try {
-    writer_->commit(committing_, file_metadata());
+    writer_->commit(committing_, metadata);
   } catch (...) {
     write_failed_ = true;  // a later batch written after this lost one would leave a hole
     committing_.clear();
     throw;
   }
+  committed_metadata_ = std::move(metadata);
   for (auto& stream : streams_) stream->committed += rows[static_cast<std::size_t>(stream->id)];
   samples_ += committing_.size();
   committing_.clear();

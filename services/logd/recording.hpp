@@ -107,7 +107,10 @@ class Recording {
 
   void receive();
   void drain(Stream& stream);
-  void commit();
+  /// Writes the samples received since the last commit with the file's metadata. An idle window
+  /// (no sample, metadata and writers' QoS unchanged) writes nothing unless `always`.
+  enum class Commit { when_changed, always };
+  void commit(Commit when);
   std::unique_ptr<recorder::LogWriter> open_file(const std::string& file_name);
   recorder::Metadata file_metadata();
   void collect_metadata();
@@ -144,6 +147,7 @@ class Recording {
   std::atomic<bool> stop_{false};
   bool finished_ = false;
   bool write_failed_ = false;  ///< a commit failed: the batches after it are not written
+  recorder::Metadata committed_metadata_;  ///< as last written into the current file
   std::thread receiver_;
 };
 

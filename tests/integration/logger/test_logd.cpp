@@ -254,6 +254,10 @@ class SmallDisk {
   ~SmallDisk() {
     if (mounted_) static_cast<void>(run_command("umount '" + dir_.string() + "'"));
   }
+  /// Gives the file system a new size (an administrator making room); false when refused.
+  bool resize(const std::string& size) {
+    return run_command("mount -o remount,size=" + size + " '" + dir_.string() + "'").exit_code == 0;
+  }
   bool mounted() const { return mounted_; }
   const std::string& error() const { return error_; }
 
@@ -263,7 +267,7 @@ class SmallDisk {
   std::string error_;
 };
 
-TEST(Logd, AFullDiskIsAFaultThatKeepsEveryCommittedSample) {
+TEST(Logd, AFullDiskIsAFaultThatKeepsEveryCommittedSampleAndRecordsAgainOnceFreed) {
   if (::geteuid() != 0) GTEST_SKIP() << "mounting a small tmpfs needs root";
   LoggerMesh mesh(210);
   const auto copy = mesh.dir() / "copy.db3";
@@ -290,7 +294,6 @@ TEST(Logd, AFullDiskIsAFaultThatKeepsEveryCommittedSample) {
     EXPECT_TRUE(fault) << "the heartbeat does not say FAULT";
     EXPECT_TRUE(logd->running()) << logd->log_text();  // it reports, it does not die
     publisher->stop();
-    EXPECT_EQ(logd->stop(), 0) << logd->log_text();
     EXPECT_NE(logd->log_text().find("disk full"), std::string::npos) << logd->log_text();
     const auto files = mesh.files("small");
     ASSERT_EQ(files.size(), 1u);
@@ -298,8 +301,29 @@ TEST(Logd, AFullDiskIsAFaultThatKeepsEveryCommittedSample) {
     std::filesystem::path wal = files[0];
     wal += "-wal";
     ASSERT_TRUE(std::filesystem::exists(wal));
-    std::filesystem::copy_file(files[0], copy);  // both read off the small disk before it goes
+    std::filesystem::copy_file(files[0], copy);  // both read off the small disk, to free it
     std::filesystem::copy_file(wal, copy.string() + "-wal");
+    for (const auto& entry : std::filesystem::directory_iterator(mesh.dir() / "small")) {
+      std::filesystem::remove(entry.path());
+    }
+    ASSERT_TRUE(disk.resize("8m"));
+
+    // Room made, a start command records again, without restarting logd.
+    const auto started = run_command(
+        mesh.cli("log start --json --topics joint_state --file again.db3" + mesh.domain_arg()));
+    ASSERT_EQ(started.exit_code, 0) << started.out << started.err;
+    auto burst = mesh.publisher({"--rate", "1000", "--duration", "0.2", "--status-rate", "0"});
+    EXPECT_EQ(LoggerMesh::report_of(*burst)["joint_state"].get<std::uint64_t>(), 200u);
+    ASSERT_TRUE(status.wait(
+        [](const auto& s) { return s.state == fivebar_LOGGER_RECORDING && s.samples >= 200; },
+        std::chrono::seconds(10)))
+        << "state " << status.latest().state << ", " << status.latest().samples << " samples";
+    EXPECT_EQ(run_command(mesh.cli("log stop" + mesh.domain_arg())).exit_code, 0);
+    EXPECT_EQ(logd->stop(), 0) << logd->log_text();
+    const recorder::LogReader again(mesh.dir() / "small" / "again.db3");
+    const auto resumed = joint_sequence(again);
+    EXPECT_EQ(resumed.size(), 200u);
+    EXPECT_TRUE(contiguous(resumed));
   }
   // What was committed before the disk filled is a valid run file, in order; its only holes are
   // samples the file counts as lost (none written after a failed batch).
