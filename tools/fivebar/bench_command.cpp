@@ -45,8 +45,8 @@ void select_loopback_config(const BenchOptions& options) {
         " does not exist: set CYCLONEDDS_URI to a loopback configuration or pass --deploy");
   }
   const std::string uri = "file://" + std::filesystem::absolute(config).string();
-  ::setenv("CYCLONEDDS_URI", uri.c_str(),
-           1);  // before any participant, and inherited by the services
+  // Before any participant, and inherited by the services the suites start.
+  ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
   std::fprintf(stderr, "fivebar bench: CYCLONEDDS_URI was not set; using %s (loopback only)\n",
                uri.c_str());
 }

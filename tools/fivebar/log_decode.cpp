@@ -3,7 +3,6 @@
 #include <array>
 #include <map>
 #include <ostream>
-#include <span>
 
 #include "fivebar/dds/types.hpp"
 #include "fivebar/wire/plan.hpp"
@@ -38,50 +37,43 @@ Json point(const fivebar_Point2& p) {
   return Json::array({p.x, p.y});
 }
 
-template <class Sequence>
-auto items(const Sequence& sequence) {
-  return std::span(sequence._buffer, sequence._length);
+/// A JSON array of the elements of a sequence, each as `convert` gives it.
+template <class Sequence, class Convert>
+Json array_of(const Sequence& sequence, Convert convert) {
+  Json list = Json::array();
+  for (const auto& element : dds::elements(sequence)) list.push_back(convert(element));
+  return list;
 }
 
-/// The key of a request, a command or their reply.
+/// The key of a request, a command or their reply, then `fields`.
 template <class T>
-Json key_of(const T& s) {
-  Json key{{"client_id", dds::view(s.client_id)}};
+Json keyed(const T& s, const Json& fields) {
+  Json sample{{"client_id", dds::view(s.client_id)}};
   if constexpr (requires { s.request_id; }) {
-    key["request_id"] = s.request_id;
+    sample["request_id"] = s.request_id;
   } else {
-    key["command_id"] = s.command_id;
+    sample["command_id"] = s.command_id;
   }
-  return key;
+  sample.update(fields);
+  return sample;
 }
 
 /// A reply's key, verdict and reason, then `fields`.
 template <class T>
 Json verdict_of(const T& s, const Json& fields) {
-  Json reply = key_of(s);
-  reply["accepted"] = s.accepted;
-  reply["reason"] = dds::view(s.reason);
+  Json reply = keyed(s, {{"accepted", s.accepted}, {"reason", dds::view(s.reason)}});
   reply.update(fields);
   return reply;
 }
 
-Json to_json(const fivebar_Obstacle& o) {
-  Json vertices = Json::array();
-  for (const fivebar_Point2& vertex : items(o.vertices)) vertices.push_back(point(vertex));
+Json obstacle_json(const fivebar_Obstacle& o) {
   return {{"name", dds::view(o.name)},
           {"shape", enum_name(o.shape, kObstacleShapes)},
           {"center", point(o.center)},
           {"radius", o.radius},
           {"half_extent", pair(o.half_extent)},
           {"angle", o.angle},
-          {"vertices", vertices}};
-}
-
-template <class Sequence>
-Json obstacles_of(const Sequence& obstacles) {
-  Json list = Json::array();
-  for (const fivebar_Obstacle& obstacle : items(obstacles)) list.push_back(to_json(obstacle));
-  return list;
+          {"vertices", array_of(o.vertices, point)}};
 }
 
 Json to_json(const fivebar_ConstraintSummary& c) {
@@ -150,12 +142,11 @@ Json to_json(const fivebar_ServiceStatus& s) {
 }
 
 Json to_json(const fivebar_LoggerStatus& s) {
-  Json topics = Json::array();
-  for (const auto& topic : std::span(s.topics._buffer, s.topics._length)) {
-    topics.push_back({{"topic_name", dds::view(topic.topic_name)},
-                      {"samples", topic.samples},
-                      {"lost", topic.lost}});
-  }
+  const Json topics = array_of(s.topics, [](const fivebar_TopicCount& topic) {
+    return Json{{"topic_name", dds::view(topic.topic_name)},
+                {"samples", topic.samples},
+                {"lost", topic.lost}};
+  });
   return {{"logger_id", dds::view(s.logger_id)},
           {"state", enum_name(s.state, kLoggerStates)},
           {"file_name", dds::view(s.file_name)},
@@ -171,38 +162,32 @@ Json to_json(const fivebar_LoggerStatus& s) {
 }
 
 Json to_json(const fivebar_PlanRequest& s) {
-  Json path = Json::array();
-  for (const fivebar_Point2& waypoint : items(s.cartesian_path)) path.push_back(point(waypoint));
-  Json request = key_of(s);
-  request.update(Json{{"robot_id", dds::view(s.robot_id)},
-                      {"start_from_current", s.start_from_current},
-                      {"start_position", pair(s.start_position)},
-                      {"goal", point(s.goal)},
-                      {"goal_mode", wire::mode_name(s.goal_mode)},
-                      {"method", wire::method_name(s.method)},
-                      {"limits",
-                       {{"max_velocity", s.limits.max_velocity},
-                        {"max_acceleration", s.limits.max_acceleration},
-                        {"max_jerk", s.limits.max_jerk},
-                        {"max_torque", s.limits.max_torque}}},
-                      {"cartesian_path", path},
-                      {"sample_period", s.sample_period},
-                      {"timeout", s.timeout},
-                      {"environment_version", s.environment_version},
-                      {"planner_id", dds::view(s.planner_id)}});
-  return request;
+  return keyed(s, {{"robot_id", dds::view(s.robot_id)},
+                   {"start_from_current", s.start_from_current},
+                   {"start_position", pair(s.start_position)},
+                   {"goal", point(s.goal)},
+                   {"goal_mode", wire::mode_name(s.goal_mode)},
+                   {"method", wire::method_name(s.method)},
+                   {"limits",
+                    {{"max_velocity", s.limits.max_velocity},
+                     {"max_acceleration", s.limits.max_acceleration},
+                     {"max_jerk", s.limits.max_jerk},
+                     {"max_torque", s.limits.max_torque}}},
+                   {"cartesian_path", array_of(s.cartesian_path, point)},
+                   {"sample_period", s.sample_period},
+                   {"timeout", s.timeout},
+                   {"environment_version", s.environment_version},
+                   {"planner_id", dds::view(s.planner_id)}});
 }
 
 /// An execution command without its points (their number only), as a plan response.
 Json to_json(const fivebar_ExecutionCommand& s) {
-  Json command = key_of(s);
-  command.update(Json{{"robot_id", dds::view(s.robot_id)},
-                      {"kind", enum_name(s.kind, kCommandKinds)},
-                      {"preempt", s.preempt},
-                      {"repeat", s.repeat},
-                      {"plan_request_id", s.plan_request_id},
-                      {"point_count", s.points._length}});
-  return command;
+  return keyed(s, {{"robot_id", dds::view(s.robot_id)},
+                   {"kind", enum_name(s.kind, kCommandKinds)},
+                   {"preempt", s.preempt},
+                   {"repeat", s.repeat},
+                   {"plan_request_id", s.plan_request_id},
+                   {"point_count", s.points._length}});
 }
 
 Json to_json(const fivebar_ExecutionAck& s) {
@@ -210,14 +195,11 @@ Json to_json(const fivebar_ExecutionAck& s) {
 }
 
 Json to_json(const fivebar_LoggerCommand& s) {
-  Json topics = Json::array();
-  for (const auto& name : items(s.topic_names)) topics.push_back(dds::view(name));
-  Json command = key_of(s);
-  command.update(Json{{"logger_id", dds::view(s.logger_id)},
-                      {"action", enum_name(s.action, kLoggerActions)},
-                      {"file_name", dds::view(s.file_name)},
-                      {"topic_names", topics}});
-  return command;
+  return keyed(s, {{"logger_id", dds::view(s.logger_id)},
+                   {"action", enum_name(s.action, kLoggerActions)},
+                   {"file_name", dds::view(s.file_name)},
+                   {"topic_names",
+                    array_of(s.topic_names, [](const auto& name) { return dds::view(name); })}});
 }
 
 Json to_json(const fivebar_LoggerReply& s) {
@@ -226,13 +208,11 @@ Json to_json(const fivebar_LoggerReply& s) {
 }
 
 Json to_json(const fivebar_ObstacleCommand& s) {
-  Json command = key_of(s);
-  command.update(Json{{"robot_id", dds::view(s.robot_id)},
-                      {"action", enum_name(s.action, kObstacleActions)},
-                      {"obstacles", obstacles_of(s.obstacles)},
-                      {"tool_radius", s.tool_radius},
-                      {"links_must_clear", s.links_must_clear}});
-  return command;
+  return keyed(s, {{"robot_id", dds::view(s.robot_id)},
+                   {"action", enum_name(s.action, kObstacleActions)},
+                   {"obstacles", array_of(s.obstacles, obstacle_json)},
+                   {"tool_radius", s.tool_radius},
+                   {"links_must_clear", s.links_must_clear}});
 }
 
 Json to_json(const fivebar_ObstacleReply& s) {
@@ -243,15 +223,12 @@ Json to_json(const fivebar_ObstacleReply& s) {
 Json to_json(const fivebar_ObstacleSet& s) {
   return {{"robot_id", dds::view(s.robot_id)},
           {"environment_version", s.environment_version},
-          {"obstacles", obstacles_of(s.obstacles)},
+          {"obstacles", array_of(s.obstacles, obstacle_json)},
           {"tool_radius", s.tool_radius},
           {"links_must_clear", s.links_must_clear}};
 }
 
 Json to_json(const fivebar_RobotDescription& s) {
-  Json modes = Json::array();
-  for (const fivebar_WorkingMode mode : items(s.working_modes))
-    modes.push_back(wire::mode_name(mode));
   return {{"robot_id", dds::view(s.robot_id)},
           {"name", dds::view(s.name)},
           {"proximal_length", pair(s.proximal_length)},
@@ -267,7 +244,7 @@ Json to_json(const fivebar_RobotDescription& s) {
           {"robot", to_json(s.robot)},
           {"restricted", to_json(s.restricted)},
           {"peak_torque", s.peak_torque},
-          {"working_modes", modes},
+          {"working_modes", array_of(s.working_modes, wire::mode_name)},
           {"content_hash", dds::view(s.content_hash)},
           {"source", dds::view(s.source)}};
 }
@@ -289,18 +266,16 @@ Json to_json(const fivebar_JointSpaceMap& s) {
 
 /// A plan response without its points (their number only), so that CSV rows stay one line.
 Json to_json(const fivebar_PlanResponse& s) {
-  Json response = key_of(s);
-  response.update(Json{{"status", wire::status_name(s.status)},
-                       {"message", dds::view(s.message)},
-                       {"planner_id", dds::view(s.planner_id)},
-                       {"method", wire::method_name(s.method)},
-                       {"start_mode", wire::mode_name(s.start_mode)},
-                       {"goal_mode", wire::mode_name(s.goal_mode)},
-                       {"duration", s.duration},
-                       {"planning_time", s.planning_time},
-                       {"environment_version", s.environment_version},
-                       {"point_count", s.points._length}});
-  return response;
+  return keyed(s, {{"status", wire::status_name(s.status)},
+                   {"message", dds::view(s.message)},
+                   {"planner_id", dds::view(s.planner_id)},
+                   {"method", wire::method_name(s.method)},
+                   {"start_mode", wire::mode_name(s.start_mode)},
+                   {"goal_mode", wire::mode_name(s.goal_mode)},
+                   {"duration", s.duration},
+                   {"planning_time", s.planning_time},
+                   {"environment_version", s.environment_version},
+                   {"point_count", s.points._length}});
 }
 
 template <dds::Message T>
