@@ -1,5 +1,5 @@
 // fivebar-logd as a process on loopback, fed by the test publisher (1 kHz joint states and 10 Hz
-// execution status, the executor's topics and QoS). Domains 211-216.
+// execution status, the executor's topics and QoS). Domains 210-216.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -18,6 +18,17 @@ namespace {
 using recorder::LogReader;
 
 /// The logger's status as the test sees it (keep-last per logger).
+/// True once fivebar-logd's heartbeat says `state` (looked at every 100 ms for up to 5 s).
+bool logd_heartbeat_says(dds::ServiceMonitor& monitor, fivebar_ServiceState state) {
+  for (int i = 0; i < 50; ++i) {
+    for (const auto& service : monitor.alive()) {
+      if (service.service_name == "fivebar-logd" && service.state == state) return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
+}
+
 class StatusWatcher {
  public:
   explicit StatusWatcher(const dds::Participant& participant)
@@ -176,15 +187,7 @@ TEST(Logd, CountsSequenceGapsAsLostInStatusMetadataAndHeartbeat) {
                           std::chrono::seconds(10)))
       << status.latest().lost;
   EXPECT_EQ(status.latest().state, fivebar_LOGGER_RECORDING);
-  bool degraded = false;
-  for (int i = 0; i < 50 && !degraded; ++i) {
-    for (const auto& service : monitor.alive()) {
-      degraded |=
-          service.service_name == "fivebar-logd" && service.state == fivebar_SERVICE_DEGRADED;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  EXPECT_TRUE(degraded);
+  EXPECT_TRUE(logd_heartbeat_says(monitor, fivebar_SERVICE_DEGRADED));
   EXPECT_EQ(logd->stop(), 0);
   const auto info = run_command(mesh.cli("log info --json " + mesh.files()[0].string()));
   ASSERT_EQ(info.exit_code, 0) << info.err;
@@ -284,14 +287,7 @@ TEST(Logd, AFullDiskIsAFaultThatKeepsEveryCommittedSampleAndRecordsAgainOnceFree
         << "state " << status.latest().state << ", " << status.latest().samples << " samples";
     EXPECT_NE(dds::view(status.latest().message).find("disk full"), std::string::npos)
         << dds::view(status.latest().message);
-    bool fault = false;
-    for (int i = 0; i < 50 && !fault; ++i) {
-      for (const auto& service : monitor.alive()) {
-        fault |= service.service_name == "fivebar-logd" && service.state == fivebar_SERVICE_FAULT;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    EXPECT_TRUE(fault) << "the heartbeat does not say FAULT";
+    EXPECT_TRUE(logd_heartbeat_says(monitor, fivebar_SERVICE_FAULT));
     EXPECT_TRUE(logd->running()) << logd->log_text();  // it reports, it does not die
     publisher->stop();
     EXPECT_NE(logd->log_text().find("disk full"), std::string::npos) << logd->log_text();

@@ -85,6 +85,32 @@ std::filesystem::path write_run(const std::filesystem::path& dir) {
   return file;
 }
 
+/// One sample per topic: its name, type name and serialized bytes.
+struct OneSample {
+  std::string topic;
+  std::string type;
+  std::vector<std::byte> bytes;
+};
+
+/// A sample of a topic of the contract (its type name from the catalog).
+OneSample catalogued(const char* topic, std::vector<std::byte> bytes) {
+  const dds::TopicEntry& entry = *dds::find_topic(topic);
+  return {std::string(entry.name), std::string(entry.type_name), std::move(bytes)};
+}
+
+/// A log holding one sample of each topic given.
+void write_samples(const std::filesystem::path& file, const std::vector<OneSample>& samples) {
+  recorder::LogWriter writer(file, {});
+  recorder::Batch batch;
+  std::int64_t id = 0;
+  for (const OneSample& sample : samples) {
+    writer.add_topic(++id, {sample.topic, sample.type, "cdr", ""});
+    batch.add(id, recorder::wall_clock_ns(), sample.bytes);
+  }
+  writer.commit(batch, {});
+  writer.close();
+}
+
 /// Serialized readers of every topic of the contract in one partition, keeping all they get.
 class EveryTopic {
  public:
@@ -269,20 +295,23 @@ TEST(LogCli, InfoExportAndPlotARun) {
   EXPECT_EQ(statuses["samples"][2]["state"], "idle");
   EXPECT_EQ(statuses["samples"][2]["timing"]["cycles"], 0);
   // Every type of the contract decodes: commands as they were sent, point arrays as their count.
-  const auto requests = nlohmann::json::parse(
-      run_command(mesh.cli("log export " + file + " --topic fivebar/plan_request --json")).out);
-  ASSERT_EQ(requests["samples"].size(), 1u);
-  EXPECT_EQ(requests["samples"][0]["client_id"], "operator");
-  EXPECT_EQ(requests["samples"][0]["request_id"], 7);
-  EXPECT_EQ(requests["samples"][0]["goal"], nlohmann::json::array({0.15, 0.225}));
-  EXPECT_EQ(requests["samples"][0]["method"], "straight");
-  const auto commands = nlohmann::json::parse(
-      run_command(mesh.cli("log export " + file + " --topic fivebar/execution_command --json"))
-          .out);
-  ASSERT_EQ(commands["samples"].size(), 1u);
-  EXPECT_EQ(commands["samples"][0]["command_id"], 8);
-  EXPECT_EQ(commands["samples"][0]["kind"], "stop");
-  EXPECT_EQ(commands["samples"][0]["point_count"], 0);
+  const auto samples_of = [&](const std::string& log, const std::string& topic) {
+    const auto result =
+        run_command(mesh.cli("log export " + log + " --topic " + topic + " --json"));
+    EXPECT_EQ(result.exit_code, 0) << topic << ": " << result.err;
+    return nlohmann::json::parse(result.out)["samples"];
+  };
+  const auto requests = samples_of(file, "fivebar/plan_request");
+  ASSERT_EQ(requests.size(), 1u);
+  EXPECT_EQ(requests[0]["client_id"], "operator");
+  EXPECT_EQ(requests[0]["request_id"], 7);
+  EXPECT_EQ(requests[0]["goal"], nlohmann::json::array({0.15, 0.225}));
+  EXPECT_EQ(requests[0]["method"], "straight");
+  const auto commands = samples_of(file, "fivebar/execution_command");
+  ASSERT_EQ(commands.size(), 1u);
+  EXPECT_EQ(commands[0]["command_id"], 8);
+  EXPECT_EQ(commands[0]["kind"], "stop");
+  EXPECT_EQ(commands[0]["point_count"], 0);
   const auto obstacle_csv =
       run_command(mesh.cli("log export " + file + " --topic fivebar/obstacle_command --csv"));
   ASSERT_EQ(obstacle_csv.exit_code, 0) << obstacle_csv.err;
@@ -294,11 +323,8 @@ TEST(LogCli, InfoExportAndPlotARun) {
         << topic;
   }
   // The durable environment topics: a robot and its map, the map's arrays as their counts.
-  const auto environment = mesh.dir() / "environment.db3";
+  const auto environment = (mesh.dir() / "environment.db3").string();
   {
-    recorder::LogWriter writer(environment, {});
-    std::int64_t id = 0;
-    recorder::Batch batch;
     fivebar_RobotDescription robot{};
     std::snprintf(robot.robot_id, sizeof robot.robot_id, "dextar");
     robot.proximal_length[0] = 0.2;
@@ -308,41 +334,23 @@ TEST(LogCli, InfoExportAndPlotARun) {
     std::snprintf(map.robot_id, sizeof map.robot_id, "dextar");
     std::uint32_t pairs[] = {0, 1, 1, 2};
     map.adjacency = {4, 4, pairs, false};
-    for (const auto& [topic, bytes] :
-         {std::pair{fivebar_topic_names_ROBOT_DESCRIPTION, dds::serialize(robot)},
-          std::pair{fivebar_topic_names_JOINT_SPACE_MAP, dds::serialize(map)}}) {
-      const dds::TopicEntry& entry = *dds::find_topic(topic);
-      writer.add_topic(++id, {std::string(entry.name), std::string(entry.type_name), "cdr", ""});
-      batch.add(id, recorder::wall_clock_ns(), bytes);
-    }
-    writer.commit(batch, {});
-    writer.close();
+    write_samples(environment,
+                  {catalogued(fivebar_topic_names_ROBOT_DESCRIPTION, dds::serialize(robot)),
+                   catalogued(fivebar_topic_names_JOINT_SPACE_MAP, dds::serialize(map))});
   }
-  const auto robots =
-      nlohmann::json::parse(run_command(mesh.cli("log export " + environment.string() +
-                                                 " --topic robot_description --json"))
-                                .out);
-  ASSERT_EQ(robots["samples"].size(), 1u);
-  EXPECT_EQ(robots["samples"][0]["proximal_length"][0], 0.2);
-  EXPECT_EQ(robots["samples"][0]["working_modes"], nlohmann::json::array({"-+"}));
-  const auto maps =
-      nlohmann::json::parse(run_command(mesh.cli("log export " + environment.string() +
-                                                 " --topic joint_space_map --json"))
-                                .out);
-  ASSERT_EQ(maps["samples"].size(), 1u);
-  EXPECT_EQ(maps["samples"][0]["adjacency_count"], 2);
-  EXPECT_EQ(maps["samples"][0]["box_count"], 0);
+  const auto robots = samples_of(environment, "robot_description");
+  ASSERT_EQ(robots.size(), 1u);
+  EXPECT_EQ(robots[0]["proximal_length"][0], 0.2);
+  EXPECT_EQ(robots[0]["working_modes"], nlohmann::json::array({"-+"}));
+  const auto maps = samples_of(environment, "joint_space_map");
+  ASSERT_EQ(maps.size(), 1u);
+  EXPECT_EQ(maps[0]["adjacency_count"], 2);
+  EXPECT_EQ(maps[0]["box_count"], 0);
 
   // A type this build does not know (another contract version, another vendor's topic) is refused.
   const auto other = mesh.dir() / "other_type.db3";
-  {
-    recorder::LogWriter writer(other, {});
-    writer.add_topic(1, {"vendor/thing", "vendor::Thing", "cdr", ""});
-    recorder::Batch batch;
-    batch.add(1, recorder::wall_clock_ns(), std::vector<std::byte>(16, std::byte{1}));
-    writer.commit(batch, {});
-    writer.close();
-  }
+  write_samples(other,
+                {{"vendor/thing", "vendor::Thing", std::vector<std::byte>(16, std::byte{1})}});
   const auto undecodable =
       run_command(mesh.cli("log export " + other.string() + " --topic vendor/thing --json"));
   EXPECT_EQ(undecodable.exit_code, 2);
