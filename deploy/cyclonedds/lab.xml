@@ -20,6 +20,10 @@
     <Internal>
       <!-- Joint state at 1 kHz: keep socket buffers large enough for bursts. -->
       <SocketReceiveBufferSize min="2MB" />
+      <!-- Command writers keep all (idl/README.md): they ask for acknowledgements once 4 MB are
+           unacknowledged and block a write only past 8 MB, e.g. while the reader of a killed
+           client waits for its lease to end (Cyclone's default would start blocking at 30 kB). -->
+      <Watermarks><WhcHighInit>8MB</WhcHighInit><WhcHigh>8MB</WhcHigh></Watermarks>
     </Internal>
   </Domain>
 </CycloneDDS>

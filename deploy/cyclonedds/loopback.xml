@@ -16,5 +16,11 @@
         <Peer address="127.0.0.1" />
       </Peers>
     </Discovery>
+    <Internal>
+      <!-- Command writers keep all (idl/README.md): they ask for acknowledgements once 4 MB are
+           unacknowledged and block a write only past 8 MB, e.g. while the reader of a killed
+           client waits for its lease to end (Cyclone's default would start blocking at 30 kB). -->
+      <Watermarks><WhcHighInit>8MB</WhcHighInit><WhcHigh>8MB</WhcHigh></Watermarks>
+    </Internal>
   </Domain>
 </CycloneDDS>

@@ -79,8 +79,7 @@ void command_qos(fdds::DataWriterQos& qos) {
   qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   qos.reliability().max_blocking_time = Duration_t(1, 0);
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = 1;
+  qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;  // writers keep all, readers keep the last
   qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
   qos.liveliness().lease_duration = Duration_t(1, 0);
   qos.liveliness().announcement_period = Duration_t(0, 500'000'000);

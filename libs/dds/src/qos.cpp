@@ -81,6 +81,11 @@ Qos reader_qos(Profile profile) {
 
 Qos writer_qos(Profile profile) {
   Qos qos = reader_qos(profile);
+  // Each request or reply is an instance of its own. Cyclone 0.10 asks readers to acknowledge a
+  // keep-last writer only after 80 ms without a write, so under a steady stream of calls such a
+  // writer kept every sample it ever sent; a keep-all writer is acknowledged as it goes (its
+  // watermarks), and readers still see one sample per instance.
+  if (profile == Profile::command) qos.keep_all();
   qos.liveliness_automatic(kLivelinessLease);
   return qos;
 }

@@ -128,6 +128,117 @@ TEST(Services, EightConcurrentClientsGetTheirOwnAnswers) {
   EXPECT_EQ(valid.load(), kClients * kRequests);
 }
 
+/// Resident memory of a process [bytes] (VmRSS in /proc/PID/status), 0 if unreadable.
+std::size_t resident_bytes(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "VmRSS:") {
+      std::size_t kib = 0;
+      status >> kib;
+      return kib * 1024;
+    }
+  }
+  return 0;
+}
+
+// Calls back to back, as a script planning many moves makes them: every reply (16 KB, an instance
+// of its own) must be freed once its reader has it. With keep-last writers, Cyclone 0.10 asked for
+// acknowledgements only after 80 ms without a write, and plannerd kept every reply of the stream.
+TEST(Services, AStreamOfPlansLeavesNoRepliesBehindInPlannerd) {
+  Mesh mesh(198);
+  auto envd = mesh.envd();
+  auto plannerd = mesh.plannerd({"--workers", "2"});
+  const Joints start = ik({-0.150, 0.225}, WorkingMode::MinusMinus);
+  constexpr int kClients = 2;
+  constexpr int kWarmUp = 30;     // per client: allocator arenas and caches settle
+  constexpr int kMeasured = 500;  // per client: 1000 replies of 16 KB, 16 MB, after warm-up
+  std::latch warmed_up(kClients + 1);
+  std::latch measured_start(kClients + 1);
+  std::atomic<int> valid{0};
+  std::atomic<std::size_t> reply_bytes{0};
+  std::vector<std::thread> threads;
+  for (int c = 0; c < kClients; ++c) {
+    threads.emplace_back([&, c] {
+      PlanClient client(mesh.participant(), plan_endpoints(), "stream-" + std::to_string(c));
+      const auto plan = [&](int k) {
+        auto request =
+            plan_request(start, {0.150, 0.225 - 0.0001 * (k % 50)}, fivebar_METHOD_STRAIGHT_LINE);
+        request->sample_period = 1e-3;
+        const auto response = call(client, request);
+        if (response->status == fivebar_PLAN_OK) ++valid;
+        reply_bytes += 72 * response->points._length;
+      };
+      for (int k = 0; k < kWarmUp; ++k) plan(k);
+      warmed_up.arrive_and_wait();
+      measured_start.arrive_and_wait();
+      for (int k = 0; k < kMeasured; ++k) plan(k);
+    });
+  }
+  warmed_up.arrive_and_wait();
+  const std::size_t before = resident_bytes(plannerd->pid());
+  reply_bytes = 0;
+  measured_start.arrive_and_wait();
+  for (std::thread& thread : threads) thread.join();
+  const std::size_t after = resident_bytes(plannerd->pid());
+  ASSERT_GT(before, 0u);
+  EXPECT_EQ(valid.load(), kClients * (kWarmUp + kMeasured));
+  const double growth = static_cast<double>(after) - static_cast<double>(before);
+  SCOPED_TRACE("plannerd resident " + std::to_string(before >> 10) + " KiB -> " +
+               std::to_string(after >> 10) + " KiB over " +
+               std::to_string(reply_bytes.load() >> 10) + " KiB of replies");
+  EXPECT_GT(reply_bytes.load(), 12u << 20);
+  // Kept replies would add their 16 MB (measured: 18 MB). The writer may hold 4 MB before it asks
+  // for acknowledgements (deploy/cyclonedds/loopback.xml); measured: 4.4 to 6.7 MB with the
+  // allocator's.
+  EXPECT_LT(growth, 0.6 * static_cast<double>(reply_bytes.load()));
+}
+
+// A client killed while it waits leaves its reply reader matched until its lease ends (Cyclone's
+// default: 10 s) and acknowledging nothing: the keep-all reply writer must go on answering the
+// others at once (deploy/cyclonedds/loopback.xml gives it 8 MB before a write would block; with
+// Cyclone's default of 30 kB growing in steps, some replies were lost to writes that timed out).
+TEST(Services, AClientKilledWhileWaitingDoesNotHoldUpTheOthers) {
+  Mesh mesh(199);
+  auto envd = mesh.envd();
+  auto plannerd = mesh.plannerd({"--workers", "2"});
+  dds::Topic<fivebar_PlanResponse> replies(mesh.participant(), fivebar_topic_names_PLAN_RESPONSE);
+  const dds::Writer<fivebar_PlanResponse> watcher(mesh.participant(), replies,
+                                                  dds::writer_qos(dds::Profile::command));
+  // Its request names a planner that does not exist: it waits for a reply that never comes.
+  const Joints start = ik({-0.150, 0.225}, WorkingMode::MinusMinus);
+  const std::string joints = std::to_string(start[0]) + "," + std::to_string(start[1]);
+  ServiceProcess waiting(
+      FIVEBAR_CLI,
+      {"plan", "--domain", "199", "--start", joints, "--goal", "0.15,0.225", "--planner", "nobody"},
+      mesh.dir() / "waiting_client.log");
+  ASSERT_TRUE(watcher.wait_for_readers(1, DDS_SECS(10))) << waiting.log_text();
+  waiting.kill();
+  constexpr int kClients = 2;
+  constexpr int kPlans =
+      150;  // per client: 300 replies of 16 KB, 4.7 MB the killed reader never acknowledges
+  std::atomic<int> answered_first_time{0};
+  std::vector<std::thread> threads;
+  for (int c = 0; c < kClients; ++c) {
+    threads.emplace_back([&, c] {
+      PlanClient client(mesh.participant(), plan_endpoints(), "survivor-" + std::to_string(c));
+      for (int k = 0; k < kPlans; ++k) {
+        auto request =
+            plan_request(start, {0.150, 0.225 - 0.0001 * (k % 50)}, fivebar_METHOD_STRAIGHT_LINE);
+        request->sample_period = 1e-3;
+        dds::Sample<fivebar_PlanResponse> response;
+        // A reply lost to a blocked write would come on the second attempt only.
+        const dds::CallResult result =
+            client.call(*request, response, {.attempt_timeout = DDS_SECS(5)});
+        if (result.ok() && result.attempts == 1 && response->status == fivebar_PLAN_OK)
+          ++answered_first_time;
+      }
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+  EXPECT_EQ(answered_first_time.load(), kClients * kPlans) << plannerd->log_text();
+}
+
 TEST(Services, LateJoinerGetsTheMapAndARestartedEnvdItsCache) {
   Mesh mesh(192);
   const std::string cache = (mesh.dir() / "cache").string();

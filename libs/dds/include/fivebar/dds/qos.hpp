@@ -36,7 +36,8 @@ class Qos {
 
 /// QoS profiles named after their use (idl/README.md has the table).
 enum class Profile {
-  command,    ///< reliable, volatile, keep-last 1 per instance: requests, replies, commands, acks
+  command,    ///< reliable, volatile; readers keep-last 1 per instance, writers keep-all: requests,
+              ///< replies, commands, acks
   state,      ///< reliable, volatile, keep-last 1 per instance: joint state (1 kHz), status
   durable,    ///< reliable, transient-local, keep-last 1: maps, descriptions, service status
   telemetry,  ///< best-effort, volatile, keep-last 1: decimated monitor streams
@@ -46,7 +47,7 @@ enum class Profile {
 inline constexpr dds_duration_t kLivelinessLease = DDS_SECS(1);
 
 std::string_view profile_name(Profile profile) noexcept;
-/// Writer QoS of a profile: adds the automatic liveliness lease.
+/// Writer QoS of a profile: adds the automatic liveliness lease (and keep-all history to command).
 Qos writer_qos(Profile profile);
 /// Reader QoS of a profile: requests no lease, so it matches writers of any vendor and any lease.
 Qos reader_qos(Profile profile);
