@@ -142,6 +142,14 @@ std::size_t resident_bytes(pid_t pid) {
   return 0;
 }
 
+/// Thesis move 2, straight, to one of 50 goals 0.1 mm apart (k), 1 ms samples: 16 KB replies.
+dds::Sample<fivebar_PlanRequest> move2_request(const Joints& start, int k) {
+  auto request =
+      plan_request(start, {0.150, 0.225 - 0.0001 * (k % 50)}, fivebar_METHOD_STRAIGHT_LINE);
+  request->sample_period = 1e-3;
+  return request;
+}
+
 // Calls back to back, as a script planning many moves makes them: every reply (16 KB, an instance
 // of its own) must be freed once its reader has it. With keep-last writers, Cyclone 0.10 asked for
 // acknowledgements only after 80 ms without a write, and plannerd kept every reply of the stream.
@@ -162,9 +170,7 @@ TEST(Services, AStreamOfPlansLeavesNoRepliesBehindInPlannerd) {
     threads.emplace_back([&, c] {
       PlanClient client(mesh.participant(), plan_endpoints(), "stream-" + std::to_string(c));
       const auto plan = [&](int k) {
-        auto request =
-            plan_request(start, {0.150, 0.225 - 0.0001 * (k % 50)}, fivebar_METHOD_STRAIGHT_LINE);
-        request->sample_period = 1e-3;
+        auto request = move2_request(start, k);
         const auto response = call(client, request);
         if (response->status == fivebar_PLAN_OK) ++valid;
         reply_bytes += 72 * response->points._length;
@@ -223,9 +229,7 @@ TEST(Services, AClientKilledWhileWaitingDoesNotHoldUpTheOthers) {
     threads.emplace_back([&, c] {
       PlanClient client(mesh.participant(), plan_endpoints(), "survivor-" + std::to_string(c));
       for (int k = 0; k < kPlans; ++k) {
-        auto request =
-            plan_request(start, {0.150, 0.225 - 0.0001 * (k % 50)}, fivebar_METHOD_STRAIGHT_LINE);
-        request->sample_period = 1e-3;
+        auto request = move2_request(start, k);
         dds::Sample<fivebar_PlanResponse> response;
         // A reply lost to a blocked write would come on the second attempt only.
         const dds::CallResult result =
