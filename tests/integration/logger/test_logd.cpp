@@ -17,7 +17,6 @@ namespace {
 
 using recorder::LogReader;
 
-/// The logger's status as the test sees it (keep-last per logger).
 /// True once fivebar-logd's heartbeat says `state` (looked at every 100 ms for up to 5 s).
 bool logd_heartbeat_says(dds::ServiceMonitor& monitor, fivebar_ServiceState state) {
   for (int i = 0; i < 50; ++i) {
@@ -29,6 +28,7 @@ bool logd_heartbeat_says(dds::ServiceMonitor& monitor, fivebar_ServiceState stat
   return false;
 }
 
+/// The logger's status as the test sees it (keep-last per logger).
 class StatusWatcher {
  public:
   explicit StatusWatcher(const dds::Participant& participant)

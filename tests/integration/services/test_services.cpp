@@ -214,15 +214,14 @@ TEST(Services, AClientKilledWhileWaitingDoesNotHoldUpTheOthers) {
   // Its request names a planner that does not exist: it waits for a reply that never comes.
   const Joints start = ik({-0.150, 0.225}, WorkingMode::MinusMinus);
   const std::string joints = std::to_string(start[0]) + "," + std::to_string(start[1]);
-  ServiceProcess waiting(
-      FIVEBAR_CLI,
-      {"plan", "--domain", "199", "--start", joints, "--goal", "0.15,0.225", "--planner", "nobody"},
-      mesh.dir() / "waiting_client.log");
-  ASSERT_TRUE(watcher.wait_for_readers(1, DDS_SECS(10))) << waiting.log_text();
-  waiting.kill();
+  const auto waiting =
+      mesh.start("fivebar", {"plan", "--start", joints, "--goal", "0.15,0.225", "--planner", "nobody"},
+                 "waiting_client");
+  ASSERT_TRUE(watcher.wait_for_readers(1, DDS_SECS(10))) << waiting->log_text();
+  waiting->kill();
   constexpr int kClients = 2;
-  constexpr int kPlans =
-      150;  // per client: 300 replies of 16 KB, 4.7 MB the killed reader never acknowledges
+  // Per client: 300 replies of 16 KB in all, 4.7 MB the killed reader never acknowledges.
+  constexpr int kPlans = 150;
   std::atomic<int> answered_first_time{0};
   std::vector<std::thread> threads;
   for (int c = 0; c < kClients; ++c) {
