@@ -64,12 +64,14 @@ void PlannerOptions::validate() const {
   if (versions_kept == 0) throw dds::UsageError("at least one environment version must be kept");
 }
 
-PlannerService::PlannerService(const dds::Participant& participant, PlannerOptions options, std::string instance_id,
-                               std::shared_ptr<spdlog::logger> logger)
+PlannerService::PlannerService(const dds::Participant& participant, PlannerOptions options,
+                               std::string instance_id, std::shared_ptr<spdlog::logger> logger)
     : options_((options.validate(), std::move(options))),
       instance_id_(std::move(instance_id)),
       logger_(std::move(logger)),
-      server_(participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}}),
+      server_(participant,
+              {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}},
+              {.release_retired = dds::ServerOptions::Release::by_owner}),
       monitor_(participant),
       map_topic_(participant, fivebar_topic_names_JOINT_SPACE_MAP),
       obstacle_topic_(participant, fivebar_topic_names_OBSTACLE_SET),
@@ -118,7 +120,10 @@ std::uint32_t PlannerService::queue_depth() const {
   return static_cast<std::uint32_t>(queue_.size());
 }
 
-void PlannerService::serve(dds_duration_t timeout) { server_.send_deferred(timeout); }
+void PlannerService::serve(dds_duration_t timeout) {
+  server_.send_deferred(timeout);
+  server_.release_retired();
+}
 
 bool PlannerService::claims(const fivebar_PlanRequest& request) {
   const std::string_view target = dds::view(request.planner_id);
@@ -181,7 +186,6 @@ void PlannerService::work() {
       queue_.pop_front();
       ++busy_;
     }
-    server_.release_retired();  // while the requester waits, not while it takes the reply
     const auto started = Clock::now();
     try {
       plan(job);

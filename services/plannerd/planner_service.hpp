@@ -48,7 +48,9 @@ class PlannerService {
 
   /// Requests are taken on the thread that delivers them (validated there, rejected or answered
   /// busy at once, queued for the workers otherwise); this sends, for up to timeout, the immediate
-  /// answers that had to wait until a new requester's reply reader was matched.
+  /// answers that had to wait until a new requester's reply reader was matched, then unregisters
+  /// the evicted replies' instances (in bulk here, so that no requester wakes for them per
+  /// request).
   void serve(dds_duration_t timeout);
   /// From now on this planner takes requests: targeted at it, or untargeted when it has the lowest
   /// live id. Until then they wait in its reader (a client sending while plannerd settles is answered

@@ -173,7 +173,9 @@ Retcode SerializedWriter::write(SerializedView bytes) noexcept {
   ddsi_serdata_init(&serdata.c, &kBytesSertype, SDK_DATA);
   serdata.data = bytes.data();
   serdata.size = static_cast<std::uint32_t>(bytes.size());
-  return status(dds_writecdr(handle(), &serdata.c));
+  const dds_return_t code = dds_writecdr(handle(), &serdata.c);
+  dds_write_flush(handle());  // writes are batched (Participant)
+  return status(code);
 }
 
 std::uint32_t SerializedWriter::matched() const {

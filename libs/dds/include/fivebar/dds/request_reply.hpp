@@ -148,9 +148,10 @@ class Client {
     CallResult result{CallStatus::timeout, 0, {}};
     for (int attempt = 1; attempt <= options.attempts && result.status == CallStatus::timeout; ++attempt) {
       result.attempts = attempt;
-      const Retcode code = writer_.write(request);
-      // Done with the request's instance here (the sample stays for the server to take): freed now,
-      // while the server works, rather than after the reply, when it would delay the next request.
+      // The request and the end of its instance (the sample stays for the server to take) in one
+      // datagram: the instance is freed now rather than after the reply, when it would delay the
+      // next request.
+      const Retcode code = writer_.write(request, Send::with_next);
       static_cast<void>(writer_.unregister(request));
       if (code != Retcode::ok) {
         result = {CallStatus::error, attempt, "write to '" + endpoints_.request_topic + "': " +
@@ -210,6 +211,10 @@ struct ServerOptions {
   std::size_t cache_per_client = 16;  ///< replies kept per client for repeated requests
   std::size_t max_clients = 256;      ///< clients kept in the cache, least recently seen evicted
   dds_duration_t reply_match_timeout = DDS_SECS(1);  ///< wait for the requester's reply reader [ns]
+  /// Who unregisters the instances of evicted replies: reply() after each reply (in its datagram),
+  /// or the owner, calling release_retired() from a loop of its own. A requester's reader wakes for
+  /// each such message, so a busy server sends them in bulk, away from the requests.
+  enum class Release { with_each_reply, by_owner } release_retired = Release::with_each_reply;
   /// Throws UsageError unless both sizes are >= 1 and the timeout >= 0.
   void validate() const;
 };
@@ -285,8 +290,9 @@ class Server {
   /// Stops listen(); returns once a callback in progress has ended. Not from inside accept.
   void stop_listening() noexcept { clear_listener(reader_.handle()); }
 
-  /// Sends the reply to the request with its key and caches it, then does release_retired() (after
-  /// the write, so that the requester does not wait for it). Thread-safe.
+  /// Sends the reply to the request with its key and caches it, in one datagram with the
+  /// unregistrations of release_retired() unless the owner releases (after the reply, so that the
+  /// requester does not wait for them). Thread-safe.
   void reply(Sample<Resp>&& answer) {
     const std::string client{view(answer->client_id)};
     const std::uint64_t id = request_id_of(*answer);
@@ -299,7 +305,7 @@ class Server {
       }
     }
     if (requester) wait_for_reply_reader(*requester);
-    writer_.write_or_throw(*answer);
+    writer_.write_or_throw(*answer, Send::with_next);  // with release_retired()'s unregistrations
     bool cached = false;
     {
       std::scoped_lock lock(mutex_);
@@ -310,20 +316,26 @@ class Server {
         cached = true;
       }
     }
-    if (!cached) static_cast<void>(writer_.unregister(*answer));  // evicted while pending
-    release_retired();
+    if (!cached)
+      static_cast<void>(writer_.unregister(*answer, Send::with_next));  // evicted while pending
+    if (options_.release_retired == ServerOptions::Release::with_each_reply) {
+      release_retired();
+    } else {
+      writer_.flush();
+    }
   }
 
-  /// Unregisters the instances of the replies evicted from the cache since the last call. reply()
-  /// does it too; a worker pool calls it when it starts on a request, so that the messages do not
-  /// arrive while a requester takes its reply. Thread-safe.
+  /// Unregisters the instances of the replies evicted from the cache since the last call, in one
+  /// datagram. Thread-safe.
   void release_retired() {
     std::vector<Sample<Resp>> retired;
     {
       std::scoped_lock lock(mutex_);
       retired.swap(retired_);
     }
-    for (const Sample<Resp>& sample : retired) static_cast<void>(writer_.unregister(*sample));
+    for (const Sample<Resp>& sample : retired)
+      static_cast<void>(writer_.unregister(*sample, Send::with_next));
+    writer_.flush();
   }
 
   /// Replies now when the requester's reply reader is known (or the requester is not), else keeps the

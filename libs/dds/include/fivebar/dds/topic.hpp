@@ -77,6 +77,13 @@ bool wait_until(Done done, dds_duration_t timeout) {
 }
 }  // namespace detail
 
+/// When a writer's call goes out. Our participants turn Cyclone's write batching on (Participant),
+/// so that calls queued with `with_next` leave in one datagram with the next call that sends `now`
+/// (or Writer::flush): e.g. a request and the unregistration of its instance, one sendmsg and one
+/// wake-up of the reader instead of two. Flush soon: left queued, a reliable writer's next heartbeat
+/// would bring the sample out by retransmission, milliseconds later.
+enum class Send { now, with_next };
+
 /// A typed writer. write/dispose/unregister return a Retcode and never throw (cyclic paths).
 template <Message T>
 class Writer : public Entity {
@@ -87,15 +94,24 @@ class Writer : public Entity {
                "create writer on '" + topic.name() + "'"),
         topic_name_(topic.name()) {}
 
-  [[nodiscard]] Retcode write(const T& sample) noexcept { return status(dds_write(handle(), &sample)); }
-  /// write, throwing the typed Error naming the topic (setup and service paths).
-  void write_or_throw(const T& sample) { check(dds_write(handle(), &sample), "write to '" + topic_name_ + "'"); }
-  /// Disposes the instance of sample's key (readers see it NOT_ALIVE_DISPOSED).
-  [[nodiscard]] Retcode dispose(const T& sample) noexcept { return status(dds_dispose(handle(), &sample)); }
-  /// Forgets the instance of sample's key (frees its resources here and, without other writers, at readers).
-  [[nodiscard]] Retcode unregister(const T& sample) noexcept {
-    return status(dds_unregister_instance(handle(), &sample));
+  [[nodiscard]] Retcode write(const T& sample, Send send = Send::now) noexcept {
+    return status(sent(dds_write(handle(), &sample), send));
   }
+  /// write, throwing the typed Error naming the topic (setup and service paths).
+  void write_or_throw(const T& sample, Send send = Send::now) {
+    check(sent(dds_write(handle(), &sample), send), "write to '" + topic_name_ + "'");
+  }
+  /// Disposes the instance of sample's key (readers see it NOT_ALIVE_DISPOSED).
+  [[nodiscard]] Retcode dispose(const T& sample, Send send = Send::now) noexcept {
+    return status(sent(dds_dispose(handle(), &sample), send));
+  }
+  /// Forgets the instance of sample's key (frees its resources here and, without other writers, at readers).
+  [[nodiscard]] Retcode unregister(const T& sample, Send send = Send::now) noexcept {
+    return status(sent(dds_unregister_instance(handle(), &sample), send));
+  }
+  /// Sends what was queued with Send::with_next (by any thread).
+  void flush() noexcept { dds_write_flush(handle()); }
+
   /// Readers matched.
   MatchCounts match_counts() const {
     const auto matched_status =
@@ -111,6 +127,10 @@ class Writer : public Entity {
   const std::string& topic_name() const noexcept { return topic_name_; }
 
  private:
+  dds_return_t sent(dds_return_t code, Send send) noexcept {
+    if (send == Send::now) flush();
+    return code;
+  }
   std::string topic_name_;
 };
 
