@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <regex>
 #include <stdexcept>
@@ -64,10 +65,24 @@ class Child {
     ::kill(pid_, SIGTERM);
     ::waitpid(pid_, nullptr, 0);
   }
+  pid_t pid() const noexcept { return pid_; }
 
  private:
   pid_t pid_ = -1;
 };
+
+/// CPU time [s] the threads of process pid have run so far (their schedstat, ns); 0 when gone.
+double cpu_seconds(pid_t pid) {
+  std::uint64_t total_ns = 0;
+  std::error_code error;
+  for (const auto& task :
+       std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task", error)) {
+    std::ifstream schedstat(task.path() / "schedstat");
+    std::uint64_t on_cpu_ns = 0;
+    if (schedstat >> on_cpu_ns) total_ns += on_cpu_ns;
+  }
+  return 1e-9 * static_cast<double>(total_ns);
+}
 
 std::string sibling(const char* name) {
   return (std::filesystem::read_symlink("/proc/self/exe").parent_path() / name).string();
@@ -139,25 +154,37 @@ double median(std::vector<double> values) {
   return *middle;
 }
 
-/// ddsperf's ping round trip [us]: the median of its per-second medians over 4 s, ping at rate_hz
-/// (0: back to back) with size-byte payloads, pong and ping taking samples in the given modes
-/// ("listener" or "waitset"); NAN when ddsperf gave no figure.
-double ddsperf_round_trip_us(std::size_t size, double rate_hz, const char* pong_mode, const char* ping_mode) {
+/// ddsperf's figures for one run: its ping round trip [us], the median of its per-second medians,
+/// and its pong's CPU time per round trip [us] (start-up included); NAN when ddsperf gave none.
+struct DdsperfRun {
+  double round_trip_us = NAN;
+  double pong_cpu_us = NAN;
+};
+
+/// ddsperf for 4 s, ping at rate_hz (0: back to back) with size-byte payloads, pong and ping taking
+/// samples in the given modes ("listener" or "waitset").
+DdsperfRun run_ddsperf(std::size_t size, double rate_hz, const char* pong_mode,
+                       const char* ping_mode) {
   Child pong({"ddsperf", "-D", "6", "-i", kDomainArg, "pong", pong_mode});
   char rate[32] = "";
   if (rate_hz > 0) std::snprintf(rate, sizeof rate, "%.0fHz ", rate_hz);
   const std::string command = "ddsperf -D 5 -i " + kDomainArg + " ping " + rate + "size " + std::to_string(size) +
                               " " + ping_mode + " 2>&1";
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(::popen(command.c_str(), "r"), ::pclose);
-  if (!pipe) return NAN;
-  const std::regex per_second(R"(size \d+ mean [0-9.]+us min [0-9.]+us 50% ([0-9.]+)us)");
+  if (!pipe) return {};
+  const std::regex per_second(
+      R"(size \d+ mean [0-9.]+us min [0-9.]+us 50% ([0-9.]+)us.* cnt (\d+))");
   std::vector<double> medians_us;
+  double round_trips = 0;
   char line[512];
   while (std::fgets(line, sizeof line, pipe.get()) != nullptr) {
     std::cmatch match;
-    if (std::regex_search(line, match, per_second)) medians_us.push_back(std::stod(match[1].str()));
+    if (!std::regex_search(line, match, per_second)) continue;
+    medians_us.push_back(std::stod(match[1].str()));
+    round_trips += std::stod(match[2].str());
   }
-  return median(medians_us);
+  const double pong_cpu_s = cpu_seconds(pong.pid());
+  return {median(medians_us), round_trips > 0 ? 1e6 * pong_cpu_s / round_trips : NAN};
 }
 
 /// Google Benchmark runs each benchmark with growing iteration counts until one run lasts its
@@ -168,10 +195,14 @@ constexpr double kShortMinTime = 1.0;
 /// Round trip of a request through the mesh and its overhead (round trip minus the planner's
 /// planning_time: its compute for the request, validation and building the reply included), per
 /// call, as medians (the machine is shared: means carry its hiccups); reply_leg: from the reply's
-/// write (its source timestamp, same host clock) to call() returning. Then ddsperf in the same
-/// pattern (header comment) for the reply's payload (72 B per point, at least 256 B), and overhead /
-/// ddsperf as ratio_to_ddsperf: only after a run of min_time_s, the one that is reported.
-void time_calls(benchmark::State& state, PlanClient& client,
+/// write (its source timestamp, same host clock) to call() returning; client_cpu_us and
+/// plannerd_cpu_us: CPU time per call of this process (the calling and receiving threads) and of
+/// plannerd (planning included for new requests), steadier than times on a shared machine, with
+/// ddsperf_pong_cpu_us, its pong's per round trip, to compare plannerd with. Then ddsperf in the
+/// same pattern (header comment) for the reply's payload (72 B per point, at least 256 B), and
+/// overhead / ddsperf as ratio_to_ddsperf: only after a run of min_time_s, the one that is
+/// reported.
+void time_calls(benchmark::State& state, const Mesh& mesh, PlanClient& client,
                 dds::Sample<fivebar_PlanRequest>& request, fivebar_PlanStatus expected,
                 double min_time_s, Calls calls = Calls::fresh) {
   dds::Sample<fivebar_PlanResponse> response;
@@ -181,6 +212,8 @@ void time_calls(benchmark::State& state, PlanClient& client,
   std::vector<double> planning;
   std::vector<double> reply_legs;
   const auto loop_start = Clock::now();
+  const double bench_cpu_start = cpu_seconds(::getpid());
+  const double plannerd_cpu_start = cpu_seconds(mesh.plannerd.pid());
   for (auto _ : state) {
     const auto sent = Clock::now();
     if (!call_once(state, client, request, response, expected, calls)) return;
@@ -191,6 +224,10 @@ void time_calls(benchmark::State& state, PlanClient& client,
     planning.push_back(compute);
     overheads.push_back(trip - compute);
   }
+  const double per_call_us = 1e6 / static_cast<double>(trips.size());
+  state.counters["client_cpu_us"] = per_call_us * (cpu_seconds(::getpid()) - bench_cpu_start);
+  state.counters["plannerd_cpu_us"] =
+      per_call_us * (cpu_seconds(mesh.plannerd.pid()) - plannerd_cpu_start);
   const double round_trip = median(trips);
   const double overhead_us = 1e6 * median(overheads);
   state.counters["round_trip_median_us"] = 1e6 * round_trip;
@@ -203,8 +240,10 @@ void time_calls(benchmark::State& state, PlanClient& client,
   if (std::chrono::duration<double>(Clock::now() - loop_start).count() < 0.95 * min_time_s) return;
   // The calls' rate when they are paced by planning; back to back (0) when they are not.
   const double rate_hz = round_trip > 2e-3 ? 1.0 / round_trip : 0.0;
-  const double ddsperf_us = ddsperf_round_trip_us(payload_bytes, rate_hz, "listener", "waitset");
+  const DdsperfRun ddsperf = run_ddsperf(payload_bytes, rate_hz, "listener", "waitset");
+  const double ddsperf_us = ddsperf.round_trip_us;
   state.counters["ddsperf_us"] = ddsperf_us;
+  state.counters["ddsperf_pong_cpu_us"] = ddsperf.pong_cpu_us;
   state.counters["ddsperf_hz"] = rate_hz;
   state.counters["ratio_to_ddsperf"] = overhead_us / ddsperf_us;
 }
@@ -215,7 +254,7 @@ void plan_round_trip(benchmark::State& state) {
   PlanClient client(mesh.participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
   dds::Sample<fivebar_PlanRequest> request;
   move2(*request, static_cast<double>(state.range(0)) * 1e-6);
-  time_calls(state, client, request, fivebar_PLAN_OK, kPlanMinTime);
+  time_calls(state, mesh, client, request, fivebar_PLAN_OK, kPlanMinTime);
 }
 BENCHMARK(plan_round_trip)->Name("mesh/plan_round_trip")->ArgName("period_us")->Arg(1000)->Arg(220)
     ->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(kPlanMinTime);
@@ -226,7 +265,7 @@ void cached_round_trip(benchmark::State& state) {
   PlanClient client(mesh.participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
   dds::Sample<fivebar_PlanRequest> request;
   move2(*request, static_cast<double>(state.range(0)) * 1e-6);
-  time_calls(state, client, request, fivebar_PLAN_OK, kShortMinTime, Calls::repeated);
+  time_calls(state, mesh, client, request, fivebar_PLAN_OK, kShortMinTime, Calls::repeated);
 }
 BENCHMARK(cached_round_trip)->Name("mesh/cached_round_trip")->ArgName("period_us")->Arg(1000)->Arg(220)
     ->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(kShortMinTime);
@@ -238,7 +277,7 @@ void rejected_round_trip(benchmark::State& state) {
   PlanClient client(mesh.participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
   dds::Sample<fivebar_PlanRequest> request;
   move2(*request, 1.0);
-  time_calls(state, client, request, fivebar_PLAN_INVALID_REQUEST, kShortMinTime);
+  time_calls(state, mesh, client, request, fivebar_PLAN_INVALID_REQUEST, kShortMinTime);
 }
 BENCHMARK(rejected_round_trip)->Name("mesh/rejected_round_trip")->UseRealTime()->Unit(benchmark::kMicrosecond)
     ->MinTime(kShortMinTime);
@@ -289,7 +328,8 @@ BENCHMARK(throughput)->Name("mesh/throughput")->ArgName("clients")->Arg(1)->Arg(
 void ddsperf_ping(benchmark::State& state) {
   for (auto _ : state) {
     const double round_trip_us =
-        ddsperf_round_trip_us(static_cast<std::size_t>(state.range(0)), 0.0, "listener", "listener");
+        run_ddsperf(static_cast<std::size_t>(state.range(0)), 0.0, "listener", "listener")
+            .round_trip_us;
     if (std::isnan(round_trip_us)) {
       state.SkipWithError("no round trip in ddsperf's output (is ddsperf installed?)");
       return;
