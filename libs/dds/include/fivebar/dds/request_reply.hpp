@@ -95,6 +95,11 @@ std::string timeout_message(const Endpoints& endpoints, int attempts, dds_durati
 /// Client side: sends a request once a server is matched both ways, waits for the reply with the
 /// same key (ignoring the others), retries with the same id. One call at a time per client; the
 /// participant must outlive it.
+///
+/// Replies are taken on the thread that delivers them (a data-available listener) and handed to the
+/// waiting call through a condition variable of our own. Cyclone signals a waitset from inside its
+/// reader cache's lock: a caller woken there on the delivering thread's core blocked at once on
+/// that lock and on the waitset's, three context switches per reply (ftrace).
 template <Keyed Req, Keyed Resp>
 class Client {
  public:
@@ -111,7 +116,13 @@ class Client {
     Req probe{};
     assign_string(probe.client_id, client_id_, "client_id");
     if (client_id_.empty()) throw UsageError("client_id must not be empty");
+    set_data_listener(reader_.handle(), &Client::on_data_available, this,
+                      "listen to '" + endpoints_.reply_topic + "'");
   }
+  Client(const Client&) = delete;
+  Client& operator=(const Client&) = delete;
+  /// Returns once a listener call in progress has ended.
+  ~Client() { clear_listener(reader_.handle()); }
 
   const std::string& client_id() const noexcept { return client_id_; }
   std::uint64_t next_request_id() noexcept { return next_id_++; }
@@ -145,6 +156,11 @@ class Client {
     if (!wait_for_server(options.match_timeout)) {
       return {CallStatus::no_server, 0, detail::no_server_message(endpoints_, options.match_timeout)};
     }
+    {
+      std::scoped_lock lock(reply_mutex_);
+      awaited_id_ = request_id_of(request);
+      arrived_ = false;
+    }
     CallResult result{CallStatus::timeout, 0, {}};
     for (int attempt = 1; attempt <= options.attempts && result.status == CallStatus::timeout; ++attempt) {
       result.attempts = attempt;
@@ -156,9 +172,13 @@ class Client {
       if (code != Retcode::ok) {
         result = {CallStatus::error, attempt, "write to '" + endpoints_.request_topic + "': " +
                                                   std::string(retcode_name(code))};
-      } else if (await_reply(request, reply, options.attempt_timeout)) {
+      } else if (await_reply(reply, options.attempt_timeout)) {
         result.status = CallStatus::ok;
       }
+    }
+    {
+      std::scoped_lock lock(reply_mutex_);
+      awaited_id_ = 0;  // replies to this request from now on are late: dropped
     }
     if (result.status == CallStatus::timeout) {
       result.message = detail::timeout_message(endpoints_, result.attempts, options.attempt_timeout);
@@ -167,23 +187,36 @@ class Client {
   }
 
  private:
-  bool await_reply(const Req& request, Sample<Resp>& reply, dds_duration_t timeout) {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::nanoseconds(timeout);
-    const std::uint64_t id = request_id_of(request);
-    for (;;) {
-      const auto remaining = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                 deadline - std::chrono::steady_clock::now()).count();
-      if (remaining <= 0 || !reader_.wait_for_data(remaining)) return false;
+  bool await_reply(Sample<Resp>& reply, dds_duration_t timeout) {
+    std::unique_lock lock(reply_mutex_);
+    if (!reply_arrived_.wait_for(lock, std::chrono::nanoseconds(timeout), [&] { return arrived_; }))
+      return false;
+    reply.swap(*arrived_reply_);
+    reply_info_ = arrived_info_;
+    return true;
+  }
+
+  static void on_data_available(dds_entity_t, void* client) noexcept {
+    static_cast<Client*>(client)->take_replies();
+  }
+  /// On the delivering thread: takes every reply, keeps the awaited one, drops the others (late
+  /// replies to earlier calls, instance-state changes).
+  void take_replies() noexcept {
+    bool arrived = false;
+    {
+      std::scoped_lock lock(reply_mutex_);
       while (reader_.take(buffer_).count > 0) {
         for (std::size_t i = 0; i < buffer_.size(); ++i) {
-          if (buffer_.valid(i) && request_id_of(buffer_[i]) == id && view(buffer_[i].client_id) == client_id_) {
-            reply.swap(buffer_[i]);
-            reply_info_ = buffer_.info(i);
-            return true;
+          if (awaited_id_ != 0 && buffer_.valid(i) && request_id_of(buffer_[i]) == awaited_id_ &&
+              view(buffer_[i].client_id) == client_id_) {
+            arrived_reply_.swap(buffer_[i]);
+            arrived_info_ = buffer_.info(i);
+            arrived_ = arrived = true;
           }
         }
       }
     }
+    if (arrived) reply_arrived_.notify_one();
   }
 
   struct MatchStamp {
@@ -203,8 +236,14 @@ class Client {
   Topic<Resp> reply_topic_;
   Writer<Req> writer_;
   Reader<Resp> reader_;
+  std::mutex reply_mutex_;  ///< what follows, between the delivering thread and the caller
+  std::condition_variable reply_arrived_;
+  std::uint64_t awaited_id_ = 0;  ///< request id of the call in progress, 0 between calls
+  bool arrived_ = false;
   SampleBuffer<Resp> buffer_{8};
-  dds_sample_info_t reply_info_{};
+  Sample<Resp> arrived_reply_;
+  dds_sample_info_t arrived_info_{};
+  dds_sample_info_t reply_info_{};  ///< the caller's copy of arrived_info_
 };
 
 struct ServerOptions {
