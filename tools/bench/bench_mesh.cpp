@@ -191,6 +191,8 @@ DdsperfRun run_ddsperf(std::size_t size, double rate_hz, const char* pong_mode,
 /// minimum time [s], and reports that run only: ddsperf (several seconds) runs after that one alone.
 constexpr double kPlanMinTime = 2.0;
 constexpr double kShortMinTime = 1.0;
+/// Calls before each timed run [s].
+constexpr double kWarmUpTime = 1.5;
 
 /// Round trip of a request through the mesh and its overhead (round trip minus the planner's
 /// planning_time: its compute for the request, validation and building the reply included), per
@@ -206,7 +208,13 @@ void time_calls(benchmark::State& state, const Mesh& mesh, PlanClient& client,
                 dds::Sample<fivebar_PlanRequest>& request, fivebar_PlanStatus expected,
                 double min_time_s, Calls calls = Calls::fresh) {
   dds::Sample<fivebar_PlanResponse> response;
-  if (!call_once(state, client, request, response, expected)) return;  // warm up: first match, first plan
+  // Warm up: the first call matches and plans; the calls after it reach the steady state that
+  // ddsperf's figures describe (a fresh plannerd's first thousands of back-to-back calls
+  // took 1.5-2x longer: heaps and writer caches growing).
+  const auto warm_up_end = Clock::now() + std::chrono::duration<double>(kWarmUpTime);
+  do {
+    if (!call_once(state, client, request, response, expected, calls)) return;
+  } while (Clock::now() < warm_up_end);
   std::vector<double> trips;
   std::vector<double> overheads;
   std::vector<double> planning;
