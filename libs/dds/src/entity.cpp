@@ -30,9 +30,9 @@ std::size_t Entity::child_count() const {
 Participant::Participant(dds_domainid_t domain_id, const Qos* qos)
     : Entity(dds_create_participant(domain_id, qos != nullptr ? qos->get() : nullptr, nullptr),
              "create participant in domain " + std::to_string(domain_id)) {
-  // Writers of the domain (created from now on) queue what they write until flushed: every Writer
-  // call flushes unless told to go with the next (Send), so nothing waits in a queue. Cyclone's
-  // switch is per process and reaches the domains that exist, this one included.
+  // Writers queue what they write until flushed: every Writer call flushes unless told to go with
+  // the next (Send), so nothing waits in a queue. Cyclone's switch is per process: it reaches the
+  // domains and writers that exist and the writers created in those domains later.
   dds_write_set_batch(true);
 }
 
