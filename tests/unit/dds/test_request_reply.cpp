@@ -274,6 +274,34 @@ TEST(DdsRequestReply, ReleaseRetiredUnregistersEvictedRepliesBeforeTheNextReply)
   EXPECT_TRUE(served.replies().becomes(served.id(1), true));
 }
 
+// Replies are taken by the client's listener as they arrive: one that comes after its call timed
+// out, while the next call waits, must be dropped and not returned for the next request.
+TEST(DdsRequestReply, AReplyThatComesAfterItsCallTimedOutIsNotTheNextCallsReply) {
+  HandServed served(34);  // domain 184
+  ASSERT_TRUE(served.replies().wait_for_writers(1));
+  PlanClient client(served.client_side(), kPlan, "impatient");
+  fivebar_PlanRequest first{};
+  Sample<fivebar_PlanResponse> reply;
+  EXPECT_EQ(client.call(first, reply, {.attempt_timeout = DDS_MSECS(300), .attempts = 1}).status,
+            CallStatus::timeout);
+  fivebar_PlanRequest second{};
+  CallResult second_result;
+  std::atomic<bool> returned{false};
+  std::thread waiting([&] {
+    second_result = client.call(second, reply, {.attempt_timeout = DDS_SECS(20), .attempts = 1});
+    returned = true;
+  });
+  ASSERT_TRUE(served.take_until(2));  // the second call waits now
+  served.answer(0);                   // late
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_FALSE(returned) << "the second call returned the first call's reply";
+  served.answer(1);
+  waiting.join();
+  ASSERT_TRUE(second_result.ok()) << second_result.message;
+  EXPECT_EQ(reply->request_id, served.id(1));
+  EXPECT_NE(served.id(0), served.id(1));
+}
+
 TEST(DdsRequestReply, NoServerGivesNoServerAndASilentServerATimeout) {
   Participant participant(test::domain(23));
   PlanClient client(participant, kPlan, "lonely");
