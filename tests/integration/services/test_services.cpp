@@ -2,8 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <latch>
 #include <fstream>
+#include <functional>
+#include <latch>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -46,6 +47,13 @@ dds::Sample<fivebar_PlanResponse> call(PlanClient& client, dds::Sample<fivebar_P
   const dds::CallResult result = client.call(*request, response, {.attempt_timeout = DDS_SECS(20)});
   EXPECT_TRUE(result.ok()) << result.message;
   return response;
+}
+
+/// Runs body(c) for c = 0 .. count-1, each on a thread of its own, and joins them.
+void on_threads(int count, const std::function<void(int)>& body) {
+  std::vector<std::thread> threads;
+  for (int c = 0; c < count; ++c) threads.emplace_back(body, c);
+  for (std::thread& thread : threads) thread.join();
 }
 
 struct ThesisMove {
@@ -108,23 +116,19 @@ TEST(Services, EightConcurrentClientsGetTheirOwnAnswers) {
   constexpr int kRequests = 50;
   const Joints start = ik({0.0, 0.33}, WorkingMode::MinusPlus);
   std::atomic<int> valid{0};
-  std::vector<std::thread> threads;
-  for (int c = 0; c < kClients; ++c) {
-    threads.emplace_back([&, c] {
-      PlanClient client(mesh.participant(), plan_endpoints(), "client-" + std::to_string(c));
-      for (int k = 0; k < kRequests; ++k) {
-        // A goal of its own per request: a crossed answer would reach another goal.
-        const Vec2 goal{-0.06 + 0.12 * k / (kRequests - 1), 0.30 + 0.008 * c};
-        auto request = plan_request(start, goal, fivebar_METHOD_STRAIGHT_LINE);
-        const auto response = call(client, request);
-        EXPECT_EQ(dds::view(response->client_id), client.client_id());
-        EXPECT_EQ(response->request_id, request->request_id);
-        expect_valid_plan(*response, start, goal);
-        if (!::testing::Test::HasFailure()) ++valid;
-      }
-    });
-  }
-  for (std::thread& thread : threads) thread.join();
+  on_threads(kClients, [&](int c) {
+    PlanClient client(mesh.participant(), plan_endpoints(), "client-" + std::to_string(c));
+    for (int k = 0; k < kRequests; ++k) {
+      // A goal of its own per request: a crossed answer would reach another goal.
+      const Vec2 goal{-0.06 + 0.12 * k / (kRequests - 1), 0.30 + 0.008 * c};
+      auto request = plan_request(start, goal, fivebar_METHOD_STRAIGHT_LINE);
+      const auto response = call(client, request);
+      EXPECT_EQ(dds::view(response->client_id), client.client_id());
+      EXPECT_EQ(response->request_id, request->request_id);
+      expect_valid_plan(*response, start, goal);
+      if (!::testing::Test::HasFailure()) ++valid;
+    }
+  });
   EXPECT_EQ(valid.load(), kClients * kRequests);
 }
 
@@ -223,22 +227,18 @@ TEST(Services, AClientKilledWhileWaitingDoesNotHoldUpTheOthers) {
   // Per client: 300 replies of 16 KB in all, 4.7 MB the killed reader never acknowledges.
   constexpr int kPlans = 150;
   std::atomic<int> answered_first_time{0};
-  std::vector<std::thread> threads;
-  for (int c = 0; c < kClients; ++c) {
-    threads.emplace_back([&, c] {
-      PlanClient client(mesh.participant(), plan_endpoints(), "survivor-" + std::to_string(c));
-      for (int k = 0; k < kPlans; ++k) {
-        auto request = move2_request(start, k);
-        dds::Sample<fivebar_PlanResponse> response;
-        // A reply lost to a blocked write would come on the second attempt only.
-        const dds::CallResult result =
-            client.call(*request, response, {.attempt_timeout = DDS_SECS(5)});
-        if (result.ok() && result.attempts == 1 && response->status == fivebar_PLAN_OK)
-          ++answered_first_time;
-      }
-    });
-  }
-  for (std::thread& thread : threads) thread.join();
+  on_threads(kClients, [&](int c) {
+    PlanClient client(mesh.participant(), plan_endpoints(), "survivor-" + std::to_string(c));
+    for (int k = 0; k < kPlans; ++k) {
+      auto request = move2_request(start, k);
+      dds::Sample<fivebar_PlanResponse> response;
+      // A reply lost to a blocked write would come on the second attempt only.
+      const dds::CallResult result =
+          client.call(*request, response, {.attempt_timeout = DDS_SECS(5)});
+      if (result.ok() && result.attempts == 1 && response->status == fivebar_PLAN_OK)
+        ++answered_first_time;
+    }
+  });
   EXPECT_EQ(answered_first_time.load(), kClients * kPlans) << plannerd->log_text();
 }
 
@@ -351,16 +351,12 @@ TEST(Services, AFloodGetsPlanBusyForSomeTheRestSucceedAndThePlannerStillServes) 
     std::vector<dds::Sample<fivebar_PlanResponse>> responses(kClients);
     std::vector<std::uint64_t> ids(kClients);
     std::latch go(kClients);
-    std::vector<std::thread> threads;
-    for (int c = 0; c < kClients; ++c) {
-      threads.emplace_back([&, c] {
-        auto request = plan_request(start, goal, fivebar_METHOD_RANDOM_SPLINES);
-        go.arrive_and_wait();
-        responses[c] = call(*clients[c], request);
-        ids[c] = request->request_id;
-      });
-    }
-    for (std::thread& thread : threads) thread.join();
+    on_threads(kClients, [&](int c) {
+      auto request = plan_request(start, goal, fivebar_METHOD_RANDOM_SPLINES);
+      go.arrive_and_wait();
+      responses[c] = call(*clients[c], request);
+      ids[c] = request->request_id;
+    });
     int planned_now = 0;
     for (int c = 0; c < kClients; ++c) {
       const fivebar_PlanResponse& response = *responses[c];
