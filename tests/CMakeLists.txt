@@ -84,7 +84,7 @@ add_test(NAME idl.compiles_with_fastddsgen
 
 fivebar_add_test(test_dds
   SOURCES unit/dds/test_error.cpp unit/dds/test_pubsub.cpp unit/dds/test_request_reply.cpp
-          unit/dds/test_heartbeat.cpp
+          unit/dds/test_heartbeat.cpp unit/dds/test_plan_response_type.cpp
   LIBS fivebar::dds)
 fivebar_add_test(test_sim
   SOURCES unit/sim/test_plant.cpp

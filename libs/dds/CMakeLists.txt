@@ -7,7 +7,8 @@ add_library(fivebar_dds
   src/request_reply.cpp
   src/heartbeat.cpp
   src/catalog.cpp
-  src/serialized.cpp)
+  src/serialized.cpp
+  src/plan_response_type.cpp)
 add_library(fivebar::dds ALIAS fivebar_dds)
 target_include_directories(fivebar_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fivebar_dds PUBLIC fivebar::msgs CycloneDDS::ddsc PRIVATE fivebar::warnings)

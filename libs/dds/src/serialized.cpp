@@ -65,21 +65,27 @@ void bytes_get_keyhash(const ddsi_serdata*, ddsi_keyhash* buf, bool) {
   std::memset(buf, 0, sizeof *buf);
 }
 
-const ddsi_serdata_ops kBytesSerdataOps = [] {
-  ddsi_serdata_ops ops{};
-  ops.eqkey = bytes_eqkey;
-  ops.get_size = bytes_size;
-  ops.to_ser = bytes_to_ser;
-  ops.to_ser_ref = bytes_to_ser_ref;
-  ops.to_ser_unref = bytes_to_ser_unref;
-  ops.to_sample = bytes_to_sample;
-  ops.to_untyped = bytes_to_untyped;
-  ops.untyped_to_sample = bytes_untyped_to_sample;
-  ops.free = bytes_free;
-  ops.print = bytes_print;
-  ops.get_keyhash = bytes_get_keyhash;
-  return ops;
-}();
+const ddsi_serdata_ops kBytesSerdataOps{
+    .eqkey = bytes_eqkey,
+    .get_size = bytes_size,
+    .from_ser = nullptr,
+    .from_ser_iov = nullptr,
+    .from_keyhash = nullptr,
+    .from_sample = nullptr,
+    .to_ser = bytes_to_ser,
+    .to_ser_ref = bytes_to_ser_ref,
+    .to_ser_unref = bytes_to_ser_unref,
+    .to_sample = bytes_to_sample,
+    .to_untyped = bytes_to_untyped,
+    .untyped_to_sample = bytes_untyped_to_sample,
+    .free = bytes_free,
+    .print = bytes_print,
+    .get_keyhash = bytes_get_keyhash,
+#ifdef DDS_HAS_SHM  // Debian's Cyclone has iceoryx support, unused here (no SharedMemory config)
+    .get_sample_size = nullptr,
+    .from_iox_buffer = nullptr,
+#endif
+};
 
 const ddsi_sertype_ops kBytesSertypeOps = [] {
   ddsi_sertype_ops ops{};
@@ -207,14 +213,18 @@ bool deserialize(SerializedView bytes, const dds_topic_descriptor_t* descriptor,
   if (!parse_header(bytes, header)) return false;
   const std::size_t size = bytes.size() - kHeaderSize - header.padding;
   if (size > UINT32_MAX) return false;
-  // The stream functions need the data 8-aligned and normalize it in place: work on a copy.
-  std::vector<std::uint64_t> aligned((size + 7) / 8);
+  // The stream functions need the data 8-aligned and normalize it in place: work on a copy, with a
+  // zeroed word of slack. Cyclone 0.10.2 checks only 4 bytes of room for an XCDR2 8-byte value,
+  // then reads and swaps 8 (check_align_prim): on truncated bytes it goes past the end, seen by
+  // `used`.
+  std::vector<std::uint64_t> aligned((size + 7) / 8 + 1);
   auto* data = reinterpret_cast<char*>(aligned.data());
   std::memcpy(data, bytes.data() + kHeaderSize, size);
   const bool swap = header.little_endian != (std::endian::native == std::endian::little);
   std::uint32_t used = 0;
   if (dds_stream_normalize_data(data, &used, static_cast<std::uint32_t>(size), swap,
-                                header.xcdr_version, descriptor->m_ops) == nullptr) {
+                                header.xcdr_version, descriptor->m_ops) == nullptr ||
+      used > size) {
     return false;
   }
   dds_istream_t is;

@@ -25,13 +25,20 @@ template <Message T>
 class Topic : public Entity {
  public:
   Topic(const Participant& participant, std::string name)
-      : Entity(dds_create_topic(participant.handle(), TypeSupport<T>::descriptor, name.c_str(), nullptr,
-                                nullptr),
+      : Entity(create(participant.handle(), name.c_str()),
                "create topic '" + name + "' of type " + std::string(TypeSupport<T>::name)),
         name_(std::move(name)) {}
   const std::string& name() const noexcept { return name_; }
 
  private:
+  /// With the type's own sertype when it has one (plan_response_type.hpp), else Cyclone's.
+  static dds_entity_t create(dds_entity_t participant, const char* name) {
+    if constexpr (requires { TypeSupport<T>::create_topic(participant, name); }) {
+      return TypeSupport<T>::create_topic(participant, name);
+    } else {
+      return dds_create_topic(participant, TypeSupport<T>::descriptor, name, nullptr, nullptr);
+    }
+  }
   std::string name_;
 };
 

@@ -2,6 +2,7 @@
 
 // TypeSupport of every type of the contract (idl/fivebar/*.idl) and its topic names.
 
+#include "fivebar/dds/plan_response_type.hpp"
 #include "fivebar/dds/sample.hpp"
 #include "fivebar/environment.h"
 #include "fivebar/execution.h"
@@ -9,6 +10,7 @@
 #include "fivebar/status.h"
 #include "fivebar/topics.h"
 
+// A TypeSupport may also give `create_topic(participant, name)`, for a sertype of our own.
 #define FIVEBAR_DDS_TYPE(T)                                                    \
   template <>                                                                  \
   struct fivebar::dds::TypeSupport<T> {                                        \
@@ -17,7 +19,14 @@
   }
 
 FIVEBAR_DDS_TYPE(fivebar_PlanRequest);
-FIVEBAR_DDS_TYPE(fivebar_PlanResponse);
+template <>
+struct fivebar::dds::TypeSupport<fivebar_PlanResponse> {
+  static constexpr const dds_topic_descriptor_t* descriptor = &fivebar_PlanResponse_desc;
+  static constexpr std::string_view name = "fivebar_PlanResponse";
+  static dds_entity_t create_topic(dds_entity_t participant, const char* topic_name) noexcept {
+    return create_plan_response_topic(participant, topic_name);
+  }
+};
 FIVEBAR_DDS_TYPE(fivebar_RobotDescription);
 FIVEBAR_DDS_TYPE(fivebar_ObstacleCommand);
 FIVEBAR_DDS_TYPE(fivebar_ObstacleReply);
