@@ -175,7 +175,7 @@ TEST(DdsRequestReply, FinishedRequestsAndEvictedRepliesLeaveNoInstances) {
   Participant participant(test::domain(73));
   InstanceSpy<fivebar_PlanRequest> requests(participant, kPlan.request_topic);
   InstanceSpy<fivebar_PlanResponse> replies(participant, kPlan.reply_topic);
-  PlanClient client(participant, kPlan, "instances");
+  PlanClient client(participant, kPlan, "instances", 2);  // finished requests released in pairs
   ASSERT_TRUE(requests.wait_for_writers(1));
   ASSERT_TRUE(replies.wait_for_writers(1));
   std::vector<std::uint64_t> ids;
@@ -184,13 +184,23 @@ TEST(DdsRequestReply, FinishedRequestsAndEvictedRepliesLeaveNoInstances) {
     Sample<fivebar_PlanResponse> reply;
     ASSERT_TRUE(client.call(request, reply).ok());
     ids.push_back(request.request_id);
-    EXPECT_TRUE(requests.becomes(request.request_id, false)) << "request " << i << " still registered";
   }
+  // Requests 1 and 2 were unregistered with request 3; 3 and 4 wait for the next call.
+  EXPECT_TRUE(requests.becomes(ids[0], false)) << "request 1 still registered";
+  EXPECT_TRUE(requests.becomes(ids[1], false)) << "request 2 still registered";
+  EXPECT_TRUE(requests.becomes(ids[2], true));
+  EXPECT_TRUE(requests.becomes(ids[3], true));
   // Replies 1 and 2, evicted by requests 3 and 4, are unregistered after the replies to those.
   EXPECT_TRUE(replies.becomes(ids[0], false));
   EXPECT_TRUE(replies.becomes(ids[1], false));
   EXPECT_TRUE(replies.becomes(ids[2], true));
   EXPECT_TRUE(replies.becomes(ids[3], true));
+  fivebar_PlanRequest fifth{};
+  Sample<fivebar_PlanResponse> fifth_reply;
+  ASSERT_TRUE(client.call(fifth, fifth_reply).ok());
+  EXPECT_TRUE(requests.becomes(ids[2], false)) << "request 3 still registered after the next call";
+  EXPECT_TRUE(requests.becomes(ids[3], false)) << "request 4 still registered after the next call";
+  EXPECT_THROW(PlanClient(participant, kPlan, "no-batch", 0), UsageError);
 }
 
 /// A server that keeps one reply per client, served by hand from the test's thread (take_new,

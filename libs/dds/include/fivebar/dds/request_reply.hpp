@@ -100,12 +100,22 @@ std::string timeout_message(const Endpoints& endpoints, int attempts, dds_durati
 /// waiting call through a condition variable of our own. Cyclone signals a waitset from inside its
 /// reader cache's lock: a caller woken there on the delivering thread's core blocked at once on
 /// that lock and on the waitset's, three context switches per reply (ftrace).
+///
+/// A finished request's instance is unregistered together with those of the calls before it, every
+/// requests_released_together calls, in one datagram after the next request: each instance a reader
+/// frees wakes Cyclone's gc thread (the deferred free of its key), a context switch per call on the
+/// server otherwise. Until then up to that many finished requests stay registered at the server.
 template <Keyed Req, Keyed Resp>
 class Client {
  public:
-  Client(const Participant& participant, Endpoints endpoints, std::string client_id = default_client_id())
+  static constexpr std::size_t kRequestsReleasedTogether = 16;
+
+  Client(const Participant& participant, Endpoints endpoints,
+         std::string client_id = default_client_id(),
+         std::size_t requests_released_together = kRequestsReleasedTogether)
       : endpoints_(std::move(endpoints)),
         client_id_(std::move(client_id)),
+        requests_released_together_(requests_released_together),
         next_id_(clock_seeded_id()),
         publisher_(participant, endpoints_.partitions),
         subscriber_(participant, endpoints_.partitions),
@@ -113,9 +123,11 @@ class Client {
         reply_topic_(participant, endpoints_.reply_topic),
         writer_(publisher_, request_topic_, writer_qos(Profile::command)),
         reader_(subscriber_, reply_topic_, reader_qos(Profile::command)) {
-    Req probe{};
-    assign_string(probe.client_id, client_id_, "client_id");
+    assign_string(finished_key_->client_id, client_id_, "client_id");
     if (client_id_.empty()) throw UsageError("client_id must not be empty");
+    if (requests_released_together == 0)
+      throw UsageError("requests_released_together must be at least 1");
+    finished_ids_.reserve(requests_released_together_);
     set_data_listener(reader_.handle(), &Client::on_data_available, this,
                       "listen to '" + endpoints_.reply_topic + "'");
   }
@@ -164,11 +176,11 @@ class Client {
     CallResult result{CallStatus::timeout, 0, {}};
     for (int attempt = 1; attempt <= options.attempts && result.status == CallStatus::timeout; ++attempt) {
       result.attempts = attempt;
-      // The request and the end of its instance (the sample stays for the server to take) in one
-      // datagram: the instance is freed now rather than after the reply, when it would delay the
-      // next request.
+      // The request first, then (a full batch) the ends of the finished requests' instances, in
+      // one datagram: the server takes the request before it frees those.
       const Retcode code = writer_.write(request, Send::with_next);
-      static_cast<void>(writer_.unregister(request));
+      if (attempt == 1) release_finished_requests();
+      writer_.flush();
       if (code != Retcode::ok) {
         result = {CallStatus::error, attempt, "write to '" + endpoints_.request_topic + "': " +
                                                   std::string(retcode_name(code))};
@@ -180,6 +192,7 @@ class Client {
       std::scoped_lock lock(reply_mutex_);
       awaited_id_ = 0;  // replies to this request from now on are late: dropped
     }
+    finished_ids_.push_back(request_id_of(request));
     if (result.status == CallStatus::timeout) {
       result.message = detail::timeout_message(endpoints_, result.attempts, options.attempt_timeout);
     }
@@ -194,6 +207,17 @@ class Client {
     reply.swap(*arrived_reply_);
     reply_info_ = arrived_info_;
     return true;
+  }
+
+  /// Queues (Send::with_next) the unregistrations of the finished requests once there is a full
+  /// batch.
+  void release_finished_requests() noexcept {
+    if (finished_ids_.size() < requests_released_together_) return;
+    for (const std::uint64_t id : finished_ids_) {
+      request_id_of(*finished_key_) = id;
+      static_cast<void>(writer_.unregister(*finished_key_, Send::with_next));
+    }
+    finished_ids_.clear();
   }
 
   static void on_data_available(dds_entity_t, void* client) noexcept {
@@ -227,6 +251,7 @@ class Client {
 
   Endpoints endpoints_;
   std::string client_id_;
+  std::size_t requests_released_together_;
   std::uint64_t next_id_;
   bool server_seen_ = false;
   MatchStamp seen_at_{};
@@ -236,6 +261,8 @@ class Client {
   Topic<Resp> reply_topic_;
   Writer<Req> writer_;
   Reader<Resp> reader_;
+  Sample<Req> finished_key_;                 ///< key of a finished request, to unregister it
+  std::vector<std::uint64_t> finished_ids_;  ///< finished requests still registered
   std::mutex reply_mutex_;  ///< what follows, between the delivering thread and the caller
   std::condition_variable reply_arrived_;
   std::uint64_t awaited_id_ = 0;  ///< request id of the call in progress, 0 between calls
