@@ -12,8 +12,17 @@ int main(int argc, char** argv) {
   fivebar::services::add_common_options(app, common);
   app.add_option("--robot", options.robots, "built-in robot name or YAML file it may plan for (repeatable)")
       ->capture_default_str();
-  app.add_option("--workers", options.workers, "planning threads")->capture_default_str();
-  app.add_option("--queue", options.queue, "requests waiting beyond the busy workers; more get PLAN_BUSY")
+  app.add_option("--workers", options.workers, "planning threads")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--queue", options.queue,
+                 "requests waiting beyond the busy workers; more get PLAN_BUSY")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option(
+         "--idle-spin-us", options.idle_spin_us,
+         "how long a worker that finished a plan polls for the next request before it sleeps [us]")
+      ->check(CLI::Range(0.0, 10000.0))
       ->capture_default_str();
   app.add_option("--default-timeout", options.defaults.timeout, "planning time of a request that says 0 [s]")
       ->capture_default_str();

@@ -62,6 +62,8 @@ void PlannerOptions::validate() const {
   if (workers == 0) throw dds::UsageError("--workers must be at least 1");
   if (queue == 0) throw dds::UsageError("--queue must be at least 1");
   if (versions_kept == 0) throw dds::UsageError("at least one environment version must be kept");
+  if (!(idle_spin_us >= 0.0 && idle_spin_us <= 10000.0))
+    throw dds::UsageError("--idle-spin-us must be between 0 and 10000");
 }
 
 PlannerService::PlannerService(const dds::Participant& participant, PlannerOptions options,
@@ -159,8 +161,10 @@ void PlannerService::accept(dds::Sample<fivebar_PlanRequest>&& request) {
     std::unique_lock lock(queue_mutex_);
     if (queue_.size() < options_.queue) {
       queue_.push_back(std::move(job));
+      queued_ = queue_.size();
+      const bool wake = queue_.size() > polling_;
       lock.unlock();
-      queue_ready_.notify_one();
+      if (wake) queue_ready_.notify_one();
       return;
     }
     const std::size_t waiting = queue_.size();
@@ -175,8 +179,21 @@ void PlannerService::accept(dds::Sample<fivebar_PlanRequest>&& request) {
   if (!refusal.empty()) logger_->info("{}", refusal);
 }
 
+void PlannerService::poll_queue() {
+  {
+    std::scoped_lock lock(queue_mutex_);
+    ++polling_;
+  }
+  const auto end = Clock::now() + std::chrono::duration<double, std::micro>(options_.idle_spin_us);
+  while (queued_.load(std::memory_order_relaxed) == 0 && !stop_ && Clock::now() < end)
+    std::this_thread::yield();
+  std::scoped_lock lock(queue_mutex_);
+  --polling_;
+}
+
 void PlannerService::work() {
-  for (;;) {
+  for (bool finished_one = false;; finished_one = true) {
+    if (finished_one) poll_queue();
     Job job;
     {
       std::unique_lock lock(queue_mutex_);
@@ -184,6 +201,7 @@ void PlannerService::work() {
       if (stop_) return;
       job = std::move(queue_.front());
       queue_.pop_front();
+      queued_ = queue_.size();
       ++busy_;
     }
     const auto started = Clock::now();

@@ -28,7 +28,10 @@ struct PlannerOptions {
   std::size_t queue = 16;                              ///< requests waiting beyond the busy workers
   wire::RequestDefaults defaults;
   std::size_t versions_kept = 4;                       ///< environment versions kept per robot
-  /// Throws dds::UsageError for zero workers or queue.
+  /// How long a worker that finished a job polls the queue before it sleeps [us]: a request that
+  /// comes meanwhile (a client's next one) starts without the wake-up of a sleeping thread.
+  double idle_spin_us = 400.0;
+  /// Throws dds::UsageError for zero workers or queue, or an idle spin outside [0, 10000] us.
   void validate() const;
 };
 
@@ -89,6 +92,8 @@ class PlannerService {
   /// On the delivering thread: validates, then queues the job or answers (rejected, busy) at once.
   void accept(dds::Sample<fivebar_PlanRequest>&& request);
   void work();
+  /// Polls (yielding) for up to idle_spin_us until a job is queued or the service stops.
+  void poll_queue();
   /// Every check of a request that needs no planning; false with response's status and message set.
   bool check_request(const fivebar_PlanRequest& request, fivebar_PlanResponse& response, Job& job) const;
   void plan(Job& job) const;
@@ -125,6 +130,9 @@ class PlannerService {
   mutable std::mutex queue_mutex_;
   std::condition_variable queue_ready_;
   std::deque<Job> queue_;
+  std::atomic<std::size_t> queued_{
+      0};                 ///< queue_.size(), for poll_queue() to read without the lock
+  unsigned polling_ = 0;  ///< workers in poll_queue(): jobs they take need no wake-up
   unsigned busy_ = 0;
 
   std::thread watcher_;

@@ -550,5 +550,17 @@ TEST(Services, CliPlansSetsObstaclesAndListsServices) {
   EXPECT_NE(result.out.find("environment version 3"), std::string::npos) << result.out;
 }
 
+TEST(Services, PlannerdRefusesBadFlagsBeforeJoiningTheDomain) {
+  for (const char* bad :
+       {"--workers 0", "--queue 0", "--idle-spin-us -1", "--idle-spin-us 20000", "--workers two"}) {
+    const CommandResult refused = run_command(kBin + "/fivebar-plannerd --domain 226 " + bad, 30);
+    EXPECT_EQ(refused.exit_code, 2) << bad << ": " << refused.err;
+    const std::string flag = std::string(bad).substr(0, std::string(bad).find(' '));
+    EXPECT_NE(refused.err.find(flag), std::string::npos) << bad << ": " << refused.err;
+    EXPECT_EQ(refused.err.find("on domain"), std::string::npos)
+        << bad << ": joined the domain: " << refused.err;
+  }
+}
+
 }  // namespace
 }  // namespace fivebar::test
