@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   app.add_option(
          "--idle-spin-us", options.idle_spin_us,
          "how long a worker that finished a plan polls for the next request before it sleeps [us]")
-      ->check(CLI::Range(0.0, 10000.0))
+      ->check(CLI::Range(0.0, fivebar::plannerd::PlannerOptions::kMaxIdleSpinUs))
       ->capture_default_str();
   app.add_option("--default-timeout", options.defaults.timeout, "planning time of a request that says 0 [s]")
       ->capture_default_str();

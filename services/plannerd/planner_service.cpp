@@ -62,8 +62,9 @@ void PlannerOptions::validate() const {
   if (workers == 0) throw dds::UsageError("--workers must be at least 1");
   if (queue == 0) throw dds::UsageError("--queue must be at least 1");
   if (versions_kept == 0) throw dds::UsageError("at least one environment version must be kept");
-  if (!(idle_spin_us >= 0.0 && idle_spin_us <= 10000.0))
-    throw dds::UsageError("--idle-spin-us must be between 0 and 10000");
+  if (!(idle_spin_us >= 0.0 && idle_spin_us <= kMaxIdleSpinUs))
+    throw dds::UsageError("--idle-spin-us must be between 0 and " +
+                          std::to_string(static_cast<int>(kMaxIdleSpinUs)));
 }
 
 PlannerService::PlannerService(const dds::Participant& participant, PlannerOptions options,
@@ -192,8 +193,7 @@ void PlannerService::poll_queue() {
 }
 
 void PlannerService::work() {
-  for (bool finished_one = false;; finished_one = true) {
-    if (finished_one) poll_queue();
+  for (;;) {
     Job job;
     {
       std::unique_lock lock(queue_mutex_);
@@ -221,8 +221,11 @@ void PlannerService::work() {
       logger_->error("reply to request {} failed: {}", request_id, error.what());
     }
     if (!refusal.empty()) logger_->info("{}", refusal);
-    std::scoped_lock lock(queue_mutex_);
-    --busy_;
+    {
+      std::scoped_lock lock(queue_mutex_);
+      --busy_;
+    }
+    poll_queue();
   }
 }
 

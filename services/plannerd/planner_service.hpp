@@ -31,7 +31,9 @@ struct PlannerOptions {
   /// How long a worker that finished a job polls the queue before it sleeps [us]: a request that
   /// comes meanwhile (a client's next one) starts without the wake-up of a sleeping thread.
   double idle_spin_us = 400.0;
-  /// Throws dds::UsageError for zero workers or queue, or an idle spin outside [0, 10000] us.
+  static constexpr double kMaxIdleSpinUs = 10000.0;
+  /// Throws dds::UsageError for zero workers or queue, or an idle spin outside [0, kMaxIdleSpinUs]
+  /// us.
   void validate() const;
 };
 
@@ -130,8 +132,8 @@ class PlannerService {
   mutable std::mutex queue_mutex_;
   std::condition_variable queue_ready_;
   std::deque<Job> queue_;
-  std::atomic<std::size_t> queued_{
-      0};                 ///< queue_.size(), for poll_queue() to read without the lock
+  /// queue_.size(), for poll_queue() to read without the lock.
+  std::atomic<std::size_t> queued_{0};
   unsigned polling_ = 0;  ///< workers in poll_queue(): jobs they take need no wake-up
   unsigned busy_ = 0;
 
