@@ -5,8 +5,9 @@
 // for payloads of the same sizes in the same run. Each round-trip benchmark runs ddsperf right
 // after its calls, in the pattern of the calls (ping at the calls' rate, pong in a listener as
 // plannerd takes requests, ping waiting in a waitset as our client does) and reports the ratio of
-// its overhead to ddsperf's round trip; the ddsperf rows give ddsperf's own fastest mode
-// (listeners on both sides, back to back) for reference.
+// its overhead to ddsperf's round trip (twice the latency ddsperf prints, which is half its round
+// trip: DdsperfRun); the ddsperf rows give ddsperf's own fastest mode (listeners on both sides,
+// back to back) for reference.
 #include <benchmark/benchmark.h>
 
 #include <signal.h>
@@ -154,10 +155,15 @@ double median(std::vector<double> values) {
   return *middle;
 }
 
-/// ddsperf's figures for one run: its ping round trip [us], the median of its per-second medians,
-/// and its pong's CPU time per round trip [us] (start-up included); NAN when ddsperf gave none.
+/// ddsperf's figures for one run: its ping round trip [us], the median of its per-second medians
+/// doubled (its ping prints half the round trip as a one-way latency: (the pong's arrival - the
+/// ping's source timestamp) / 2, ddsperf.c of Cyclone 0.10.2); when back to back, the round trip
+/// again from its count of round trips per second (median over the seconds of 1 s / count: a check
+/// of the doubling that does not use its latencies); and its pong's CPU time per round trip [us]
+/// (start-up included). NAN when ddsperf gave none.
 struct DdsperfRun {
   double round_trip_us = NAN;
+  double counted_round_trip_us = NAN;
   double pong_cpu_us = NAN;
 };
 
@@ -174,17 +180,21 @@ DdsperfRun run_ddsperf(std::size_t size, double rate_hz, const char* pong_mode,
   if (!pipe) return {};
   const std::regex per_second(
       R"(size \d+ mean [0-9.]+us min [0-9.]+us 50% ([0-9.]+)us.* cnt (\d+))");
-  std::vector<double> medians_us;
+  std::vector<double> round_trips_us;
+  std::vector<double> counted_us;
   double round_trips = 0;
   char line[512];
   while (std::fgets(line, sizeof line, pipe.get()) != nullptr) {
     std::cmatch match;
     if (!std::regex_search(line, match, per_second)) continue;
-    medians_us.push_back(std::stod(match[1].str()));
-    round_trips += std::stod(match[2].str());
+    const double count = std::stod(match[2].str());
+    round_trips_us.push_back(2.0 * std::stod(match[1].str()));
+    if (count > 0) counted_us.push_back(1e6 / count);
+    round_trips += count;
   }
   const double pong_cpu_s = cpu_seconds(pong.pid());
-  return {median(medians_us), round_trips > 0 ? 1e6 * pong_cpu_s / round_trips : NAN};
+  return {median(round_trips_us), rate_hz > 0 ? NAN : median(counted_us),
+          round_trips > 0 ? 1e6 * pong_cpu_s / round_trips : NAN};
 }
 
 /// Google Benchmark runs each benchmark with growing iteration counts until one run lasts its
@@ -251,6 +261,7 @@ void time_calls(benchmark::State& state, const Mesh& mesh, PlanClient& client,
   const DdsperfRun ddsperf = run_ddsperf(payload_bytes, rate_hz, "listener", "waitset");
   const double ddsperf_us = ddsperf.round_trip_us;
   state.counters["ddsperf_us"] = ddsperf_us;
+  state.counters["ddsperf_counted_us"] = ddsperf.counted_round_trip_us;
   state.counters["ddsperf_pong_cpu_us"] = ddsperf.pong_cpu_us;
   state.counters["ddsperf_hz"] = rate_hz;
   state.counters["ratio_to_ddsperf"] = overhead_us / ddsperf_us;
@@ -335,14 +346,14 @@ BENCHMARK(throughput)->Name("mesh/throughput")->ArgName("clients")->Arg(1)->Arg(
 /// above (argument: bytes); the iteration time is its round trip (manual time).
 void ddsperf_ping(benchmark::State& state) {
   for (auto _ : state) {
-    const double round_trip_us =
-        run_ddsperf(static_cast<std::size_t>(state.range(0)), 0.0, "listener", "listener")
-            .round_trip_us;
-    if (std::isnan(round_trip_us)) {
+    const DdsperfRun run =
+        run_ddsperf(static_cast<std::size_t>(state.range(0)), 0.0, "listener", "listener");
+    if (std::isnan(run.round_trip_us)) {
       state.SkipWithError("no round trip in ddsperf's output (is ddsperf installed?)");
       return;
     }
-    state.SetIterationTime(round_trip_us * 1e-6);
+    state.SetIterationTime(run.round_trip_us * 1e-6);
+    state.counters["ddsperf_counted_us"] = run.counted_round_trip_us;
   }
   state.counters["payload_bytes"] = static_cast<double>(state.range(0));
 }
