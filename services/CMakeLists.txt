@@ -7,8 +7,8 @@ function(fivebar_add_service name)
 endfunction()
 
 fivebar_add_service(fivebar-envd
-  SOURCES envd/main.cpp envd/environment_service.cpp envd/map_cache.cpp
-  LIBS fivebar::wire fivebar::workspace)
+  SOURCES envd/main.cpp envd/environment_service.cpp envd/environment_state.cpp envd/map_cache.cpp
+  LIBS fivebar::wire fivebar::workspace nlohmann_json::nlohmann_json)
 
 fivebar_add_service(fivebar-plannerd
   SOURCES plannerd/main.cpp plannerd/planner_service.cpp

@@ -109,6 +109,13 @@ fivebar_add_test(test_services
   SOURCES integration/services/test_services.cpp
   LIBS fivebar::dds fivebar::kinematics nlohmann_json::nlohmann_json)
 fivebar_runs_services(test_services fivebar-envd fivebar-plannerd)
+
+# envd restarts: obstacles and versions kept, planners never going back (issue 18).
+fivebar_add_test(test_environment_restart
+  USES_CLI
+  SOURCES integration/services/test_environment_restart.cpp
+  LIBS fivebar::dds fivebar::kinematics fivebar::workspace nlohmann_json::nlohmann_json)
+fivebar_runs_services(test_environment_restart fivebar-envd fivebar-plannerd)
 fivebar_add_test(test_trajectory_nlp
   SOURCES unit/trajectory/test_cubic_spline.cpp
           unit/trajectory/test_nlp_timing.cpp

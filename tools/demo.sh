@@ -56,7 +56,10 @@ stop_services() { for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; w
 trap stop_services EXIT
 "$bin/fivebar-logd" --domain "$domain" --dir "$out/runs" 2>"$out/logd.log" &
 pids+=($!)
-"$bin/fivebar-envd" --domain "$domain" --robot dextar --cache-dir "$out/cache" 2>"$out/envd.log" &
+# The demo's obstacle sets and versions stay in out/ (a lab's envd keeps them in /var/lib/fivebar).
+rm -rf "$out/envd-state"
+"$bin/fivebar-envd" --domain "$domain" --robot dextar --state-dir "$out/envd-state" --cache-dir "$out/cache" \
+  2>"$out/envd.log" &
 pids+=($!)
 "$bin/fivebar-plannerd" --domain "$domain" --robot dextar 2>"$out/plannerd.log" &
 pids+=($!)

@@ -7,6 +7,7 @@
 
 #include <spdlog/logger.h>
 
+#include "envd/environment_state.hpp"
 #include "envd/map_cache.hpp"
 #include "fivebar/dds/request_reply.hpp"
 #include "fivebar/dds/types.hpp"
@@ -18,6 +19,7 @@ struct EnvironmentOptions {
   std::vector<std::string> robots{"dextar"};  ///< built-in names or YAML files; robot_id = model name
   double resolution = 0.0;                     ///< [rad] per cell; 0: 1 deg
   std::filesystem::path cache_dir;             ///< empty: memory cache only
+  std::filesystem::path state_dir;             ///< obstacle sets and versions kept across restarts
   unsigned threads = 0;                        ///< map computation threads, 0: one per core
 };
 
@@ -25,7 +27,8 @@ struct EnvironmentOptions {
 /// fivebar/obstacle_command), and their joint-space maps, published durably.
 class EnvironmentService {
  public:
-  /// Loads the robots (throws model::ModelError, or dds::UsageError for a repeated robot id).
+  /// Loads the robots and their saved state (throws model::ModelError, StateError, or
+  /// dds::UsageError for a repeated robot id).
   EnvironmentService(const dds::Participant& participant, EnvironmentOptions options,
                      std::shared_ptr<spdlog::logger> logger);
 
@@ -42,19 +45,23 @@ class EnvironmentService {
     std::string id;
     std::string source;
     model::RobotModel model;
-    workspace::ObstacleSet obstacles;
-    std::uint64_t version = 1;
+    RobotState state;   ///< obstacles and version, as saved
     bool dirty = true;  ///< obstacle set and map still to publish
   };
 
   void answer(const fivebar_ObstacleCommand& command, fivebar_ObstacleReply& reply);
   Robot* find_robot(const std::string& id, std::string& reason);
   void publish(Robot& robot);
+  /// The robot's state from the store, a new version when the description or grid changed since.
+  RobotState restore(const model::RobotModel& model) const;
+  std::string hash_of(const model::RobotModel& model,
+                      const workspace::ObstacleSet& obstacles) const;
 
   EnvironmentOptions options_;
   std::shared_ptr<spdlog::logger> logger_;
   workspace::GridSpec grid_;
   std::vector<Robot> robots_;
+  StateStore store_;
   MapCache cache_;
   dds::Topic<fivebar_RobotDescription> description_topic_;
   dds::Topic<fivebar_ObstacleSet> obstacle_topic_;

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
     dds::Heartbeat heartbeat(participant, identity);
     const auto started = std::chrono::steady_clock::now();
     bool ready = false;
+    std::string environment_problem;  ///< what the heartbeat says now
     while (!shutdown.stop_requested()) {
       service.serve(DDS_MSECS(50));
       if (!ready && service.has_environment() &&
@@ -46,6 +47,14 @@ int main(int argc, char** argv) {
         fivebar::service::notify_ready("serving plan requests");
         logger->info("ready: instance {}, {} workers, queue {}", heartbeat.instance_id(), options.workers,
                      options.queue);
+      }
+      if (ready) {
+        std::string problem = service.environment_problem();
+        if (problem != environment_problem) {
+          heartbeat.set_state(problem.empty() ? fivebar_SERVICE_READY : fivebar_SERVICE_DEGRADED,
+                              problem);
+          environment_problem = std::move(problem);
+        }
       }
       heartbeat.set_load(service.load(), service.queue_depth());
     }

@@ -113,6 +113,14 @@ bool PlannerService::has_environment() const {
   return !environments_.empty();
 }
 
+std::string PlannerService::environment_problem() const {
+  std::scoped_lock lock(environment_mutex_);
+  std::string problems;
+  for (const auto& [robot_id, problem] : environment_problems_)
+    problems += (problems.empty() ? "" : "; ") + problem;
+  return problems;
+}
+
 double PlannerService::load() const {
   std::scoped_lock lock(queue_mutex_);
   return static_cast<double>(busy_) / options_.workers;
@@ -136,7 +144,9 @@ bool PlannerService::claims(const fivebar_PlanRequest& request) {
     claim_checked_ = now;
     claim_owner_ = instance_id_;
     for (const dds::ServiceView& view : monitor_.alive()) {
-      const bool serving = view.state == fivebar_SERVICE_READY || view.state == fivebar_SERVICE_BUSY;
+      const bool serving = view.state == fivebar_SERVICE_READY ||
+                           view.state == fivebar_SERVICE_BUSY ||
+                           view.state == fivebar_SERVICE_DEGRADED;
       if (view.service_name == kServiceName && serving && view.instance_id < claim_owner_) {
         claim_owner_ = view.instance_id;
       }
@@ -384,6 +394,14 @@ void PlannerService::try_build(const std::string& robot_id) {
   if (set == sets.end()) return;  // the obstacle set of this version has not arrived yet
   const PendingMap map = std::move(pending->second);
   pending_maps_.erase(pending);
+  if (Adoption adoption = adoption_of(robot_id, map.version, map.content_hash);
+      adoption.verdict != Adoption::Verdict::adopt) {
+    if (adoption.verdict == Adoption::Verdict::refuse) logger_->error("{}", adoption.reason);
+    std::scoped_lock lock(environment_mutex_);
+    if (adoption.verdict == Adoption::Verdict::refuse)
+      environment_problems_[robot_id] = std::move(adoption.reason);
+    return;
+  }
   const auto model = models_.find(robot_id);
   if (model == models_.end()) {
     logger_->warn("map of robot {} ignored: plannerd has no model of it (give --robot)", robot_id);
@@ -414,9 +432,35 @@ void PlannerService::try_build(const std::string& robot_id) {
                 std::chrono::duration<double>(Clock::now() - started).count());
   std::erase_if(sets, [&](const auto& entry) { return entry.first < map.version; });
   std::scoped_lock lock(environment_mutex_);
+  environment_problems_.erase(robot_id);
   auto& versions = environments_[robot_id];
   versions.push_back(std::move(environment));
   while (versions.size() > options_.versions_kept) versions.pop_front();
+}
+
+PlannerService::Adoption PlannerService::adoption_of(const std::string& robot_id,
+                                                     std::uint64_t version,
+                                                     const std::string& content_hash) const {
+  std::scoped_lock lock(environment_mutex_);
+  const auto held = environments_.find(robot_id);
+  if (held == environments_.end() || held->second.empty()) return {};
+  const Environment& newest = held->second.back();
+  const std::string map =
+      "map version " + std::to_string(version) + " (" + content_hash + ") of robot " + robot_id;
+  if (version < newest.version) {
+    return {Adoption::Verdict::refuse, map + " refused: this planner plans on version " +
+                                           std::to_string(newest.version) +
+                                           " and never goes back to an older one (envd restarted "
+                                           "without its state?); restart plannerd "
+                                           "to accept it"};
+  }
+  if (version == newest.version && content_hash != newest.content_hash) {
+    return {Adoption::Verdict::refuse, map + " refused: version " + std::to_string(version) +
+                                           " is already the map " + newest.content_hash};
+  }
+  if (version == newest.version)
+    return {Adoption::Verdict::already_held, {}};  // envd published it again
+  return {};
 }
 
 }  // namespace fivebar::plannerd

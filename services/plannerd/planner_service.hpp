@@ -63,6 +63,9 @@ class PlannerService {
   void set_ready();
   /// True once some environment's planner has been built.
   bool has_environment() const;
+  /// Why a map envd published was not adopted (an older version than the one held, or a version
+  /// given to another map), empty while every robot plans on envd's latest map.
+  std::string environment_problem() const;
   double load() const;                ///< busy workers / workers
   std::uint32_t queue_depth() const;  ///< requests waiting
   void stop();
@@ -106,6 +109,14 @@ class PlannerService {
   std::optional<kinematics::Joints> current_position(const std::string& robot_id) const;
   void watch_environment();
   void try_build(const std::string& robot_id);
+  /// Whether a map of this version and hash replaces what the robot's planner holds: a planner
+  /// never trades its map for an older version, nor for another map under a version it has.
+  struct Adoption {
+    enum class Verdict { adopt, already_held, refuse } verdict = Verdict::adopt;
+    std::string reason;  ///< of a refusal
+  };
+  Adoption adoption_of(const std::string& robot_id, std::uint64_t version,
+                       const std::string& content_hash) const;
 
   PlannerOptions options_;
   std::string instance_id_;
@@ -128,6 +139,8 @@ class PlannerService {
   std::map<std::string, std::deque<Environment>> environments_;  ///< newest last
   std::map<std::string, PendingMap> pending_maps_;               ///< touched by the watcher only
   std::map<std::string, std::map<std::uint64_t, workspace::ObstacleSet>> obstacle_sets_;
+  std::map<std::string, std::string>
+      environment_problems_;  ///< per robot; guarded by environment_mutex_
 
   mutable std::mutex queue_mutex_;
   std::condition_variable queue_ready_;

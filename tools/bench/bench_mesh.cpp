@@ -92,9 +92,12 @@ std::string sibling(const char* name) {
 /// envd and plannerd running, and a participant of the bench.
 struct Mesh {
   Mesh()
-      : envd({sibling("fivebar-envd"), "--domain", kDomainArg, "--log-level", "warn"}),
-        plannerd({sibling("fivebar-plannerd"), "--domain", kDomainArg, "--workers", "2", "--queue", "64",
-                  "--settle", "0.2", "--log-level", "warn"}),
+      : state_dir{std::filesystem::temp_directory_path() /
+                  ("fivebar-bench-mesh-" + std::to_string(::getpid()))},
+        envd({sibling("fivebar-envd"), "--domain", kDomainArg, "--log-level", "warn", "--state-dir",
+              state_dir.path}),
+        plannerd({sibling("fivebar-plannerd"), "--domain", kDomainArg, "--workers", "2", "--queue",
+                  "64", "--settle", "0.2", "--log-level", "warn"}),
         participant(kMeshDomain),
         monitor(participant) {
     // plannerd claims requests once READY (it has a map and has settled), not when first seen.
@@ -110,6 +113,11 @@ struct Mesh {
     }
     return false;
   }
+  /// envd's state directory, removed once envd has stopped (members end in reverse order).
+  struct StateDir {
+    std::string path;
+    ~StateDir() { std::filesystem::remove_all(path); }
+  } state_dir;
   Child envd;
   Child plannerd;
   dds::Participant participant;

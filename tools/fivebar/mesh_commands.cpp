@@ -267,9 +267,15 @@ void run_status(const StatusOptions& options) {
   if (options.json) {
     nlohmann::json list = nlohmann::json::array();
     for (const auto& s : services) {
-      list.push_back({{"name", s.service_name}, {"instance", s.instance_id}, {"state", state_name(s.state)},
-                      {"version", s.version}, {"git_commit", s.git_commit}, {"host", s.host}, {"load", s.load},
-                      {"heartbeats", s.heartbeat_count}});
+      list.push_back({{"name", s.service_name},
+                      {"instance", s.instance_id},
+                      {"state", state_name(s.state)},
+                      {"version", s.version},
+                      {"git_commit", s.git_commit},
+                      {"host", s.host},
+                      {"load", s.load},
+                      {"heartbeats", s.heartbeat_count},
+                      {"message", s.message}});
     }
     print_json({{"services", list}});
     return;
@@ -280,8 +286,9 @@ void run_status(const StatusOptions& options) {
   }
   std::printf("%-18s %-28s %-9s %-8s %s\n", "name", "instance", "state", "version", "load");
   for (const auto& s : services) {
-    std::printf("%-18s %-28s %-9s %-8s %.2f\n", s.service_name.c_str(), s.instance_id.c_str(),
-                std::string(state_name(s.state)).c_str(), s.version.c_str(), s.load);
+    std::printf("%-18s %-28s %-9s %-8s %.2f%s%s\n", s.service_name.c_str(), s.instance_id.c_str(),
+                std::string(state_name(s.state)).c_str(), s.version.c_str(), s.load,
+                s.message.empty() ? "" : "  ", s.message.c_str());
   }
 }
 

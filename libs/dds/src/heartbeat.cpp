@@ -110,8 +110,9 @@ std::vector<ServiceView> ServiceMonitor::alive() {
     if (!buffer_.valid(i) || buffer_.info(i).instance_state != DDS_IST_ALIVE) continue;
     const fivebar_ServiceStatus& s = buffer_[i];
     views.push_back({std::string(view(s.service_name)), std::string(view(s.instance_id)), s.state,
-                     std::string(view(s.version)), std::string(view(s.git_commit)), std::string(view(s.host)),
-                     s.load, s.heartbeat_count});
+                     std::string(view(s.version)), std::string(view(s.git_commit)),
+                     std::string(view(s.host)), s.load, s.heartbeat_count,
+                     std::string(view(s.message))});
   }
   return views;
 }

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -51,8 +52,11 @@ class Mesh {
     args.insert(args.end(), {"--domain", std::to_string(domain_)});
     return std::make_unique<ServiceProcess>(kBin + "/" + service, std::move(args), dir_ / (log_name + ".log"));
   }
-  /// envd, waited for until it serves.
+  /// envd, waited for until it serves; its state in the test's directory unless args name one.
   std::unique_ptr<ServiceProcess> envd(std::vector<std::string> args = {}, const std::string& log = "envd") {
+    if (std::find(args.begin(), args.end(), "--state-dir") == args.end()) {
+      args.insert(args.end(), {"--state-dir", (dir_ / "envd-state").string()});
+    }
     auto process = start("fivebar-envd", std::move(args), log);
     EXPECT_TRUE(process->wait_for_log("ready: instance")) << process->log_text();
     return process;

@@ -77,6 +77,7 @@ struct ServiceView {
   std::string host;
   double load = 0.0;
   std::uint64_t heartbeat_count = 0;
+  std::string message;  ///< what is wrong when DEGRADED or FAULT
 };
 
 /// Lists the services alive now: their heartbeat instance is alive (not disposed, lease holding).
