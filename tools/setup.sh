@@ -5,6 +5,9 @@ set -euo pipefail
 
 packages=(
   build-essential cmake git          # toolchain
+  ccache                             # compiler cache: the CI's several builds of one tree (tools/build.sh)
+  clang-14 libclang-rt-14-dev        # the fuzz build (clang's libFuzzer and sanitizer runtimes)
+  libfuzzer-14-dev                   # libFuzzer (tools/fuzz.sh, tests/fuzz)
   cyclonedds-dev cyclonedds-tools    # DDS: C API, idlc, ddsperf
   fastddsgen                         # Fast DDS IDL compiler (pulls a JRE): ctest checks idl/ compiles for other vendors
   libfastrtps-dev                    # Fast DDS 2.x: the interop test's plan client of another vendor (tests/interop)

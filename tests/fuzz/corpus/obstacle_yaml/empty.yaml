@@ -1,0 +1,2 @@
+tool_radius: 0.0
+obstacles: []
