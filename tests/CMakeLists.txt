@@ -1,7 +1,8 @@
 # Unit tests per library, integration tests of the executables, and the IDL contract check.
 # Every test knows FIVEBAR_SOURCE_DIR; USES_CLI ones also FIVEBAR_CLI, the fivebar binary they run.
+# LABELS group them for ctest -L: dds, services, execution (the ThreadSanitizer build runs those).
 function(fivebar_add_test name)
-  cmake_parse_arguments(ARG "USES_CLI" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "USES_CLI" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main fivebar::warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
@@ -11,7 +12,11 @@ function(fivebar_add_test name)
     add_dependencies(${name} fivebar)
   endif()
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/bin)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  set(properties)
+  if(ARG_LABELS)
+    set(properties PROPERTIES LABELS "${ARG_LABELS}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 ${properties})
 endfunction()
 
 fivebar_add_test(test_model
@@ -50,7 +55,8 @@ target_include_directories(test_thesis_methods PRIVATE ${CMAKE_SOURCE_DIR}/tools
 
 fivebar_add_test(test_service
   SOURCES unit/service/test_service_runtime.cpp
-  LIBS fivebar::service)
+  LIBS fivebar::service
+  LABELS services)
 
 fivebar_add_test(test_dynamics
   SOURCES unit/dynamics/test_dynamics.cpp unit/dynamics/test_time_scaling.cpp
@@ -85,7 +91,8 @@ add_test(NAME idl.compiles_with_fastddsgen
 fivebar_add_test(test_dds
   SOURCES unit/dds/test_error.cpp unit/dds/test_pubsub.cpp unit/dds/test_request_reply.cpp
           unit/dds/test_heartbeat.cpp unit/dds/test_plan_response_type.cpp
-  LIBS fivebar::dds)
+  LIBS fivebar::dds
+  LABELS dds)
 fivebar_add_test(test_sim
   SOURCES unit/sim/test_plant.cpp
   LIBS fivebar::sim)
@@ -107,7 +114,8 @@ endfunction()
 fivebar_add_test(test_services
   USES_CLI
   SOURCES integration/services/test_services.cpp
-  LIBS fivebar::dds fivebar::kinematics nlohmann_json::nlohmann_json)
+  LIBS fivebar::dds fivebar::kinematics nlohmann_json::nlohmann_json
+  LABELS services)
 fivebar_runs_services(test_services fivebar-envd fivebar-plannerd)
 fivebar_add_test(test_trajectory_nlp
   SOURCES unit/trajectory/test_cubic_spline.cpp
@@ -147,13 +155,15 @@ fivebar_add_test(test_execution
   SOURCES unit/control/control_support.cpp unit/execution/test_realtime.cpp
           unit/execution/test_executor.cpp unit/execution/test_execution_loop.cpp
           unit/execution/allocation_counter.cpp
-  LIBS fivebar::execution fivebar::trajectory)
+  LIBS fivebar::execution fivebar::trajectory
+  LABELS execution)
 
 # fivebar-execd as a process (with envd and plannerd for execute --goal), the CLI as its client.
 fivebar_add_test(test_execution_service
   USES_CLI
   SOURCES integration/services/test_execution.cpp unit/control/control_support.cpp
-  LIBS fivebar::wire fivebar::dds fivebar::control fivebar::sim nlohmann_json::nlohmann_json)
+  LIBS fivebar::wire fivebar::dds fivebar::control fivebar::sim nlohmann_json::nlohmann_json
+  LABELS execution)
 fivebar_runs_services(test_execution_service fivebar-envd fivebar-plannerd fivebar-execd)
 # A Fast DDS client of the mesh (built when Fast DDS is found).
 add_subdirectory(interop)
@@ -161,7 +171,8 @@ add_subdirectory(interop)
 # `fivebar log` as processes on loopback (domains 211-219).
 fivebar_add_test(test_dds_serialized
   SOURCES unit/dds/test_serialized.cpp
-  LIBS fivebar::dds)
+  LIBS fivebar::dds
+  LABELS dds)
 fivebar_add_test(test_recorder
   SOURCES unit/recorder/test_log_file.cpp unit/recorder/test_replay.cpp
   LIBS fivebar::recorder)
@@ -172,6 +183,10 @@ set_target_properties(fivebar-test-publisher PROPERTIES RUNTIME_OUTPUT_DIRECTORY
 fivebar_add_test(test_logger
   USES_CLI
   SOURCES integration/logger/test_logd.cpp integration/logger/test_replay_cli.cpp
-  LIBS fivebar::dds fivebar::recorder nlohmann_json::nlohmann_json PkgConfig::CAIRO)
+  LIBS fivebar::dds fivebar::recorder nlohmann_json::nlohmann_json PkgConfig::CAIRO
+  LABELS services)
 fivebar_runs_services(test_logger fivebar-logd fivebar-test-publisher)
 target_compile_definitions(test_logger PRIVATE FIVEBAR_TEST_PUBLISHER="$<TARGET_FILE:fivebar-test-publisher>")
+
+# Fuzz targets replayed on their corpora (libFuzzer builds: tools/fuzz.sh).
+add_subdirectory(fuzz)
