@@ -46,9 +46,12 @@ for target in "${targets[@]}"; do
   mkdir -p "$corpus" "$crashes" "$(dirname "$log")"
   count_crashes() { find "$crashes" -type f \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' -o -name 'oom-*' \) | wc -l; }
   before=$(count_crashes)
+  # Inputs up to 16 kB, or the largest seed (a run log is SQLite pages of 4 kB).
+  max_len=$(find "$seeds/$target" -type f -printf '%s\n' | sort -n | tail -1)
+  [ "${max_len:-0}" -gt 16384 ] || max_len=16384
   status=0
   # Corpus first: new inputs are written there; the seeds are read only.
-  "$build_dir/fuzz/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=16384 \
+  "$build_dir/fuzz/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len="$max_len" \
     -print_final_stats=1 -artifact_prefix="$crashes/" "$corpus" "$seeds/$target" >"$log" 2>&1 || status=$?
   executions=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   coverage=$(grep -oE 'cov: [0-9]+ ft: [0-9]+' "$log" | tail -1 || true)
