@@ -14,6 +14,18 @@ TEST(PlanWire, TimeOptimalAndAutoMapBothWays) {
   EXPECT_EQ(parse_method_name("auto"), fivebar_METHOD_AUTO);
 }
 
+// Found by tests/fuzz/plan_request_cdr: a start this far out overflowed its grid cell index (a
+// double to int64 conversion out of range, undefined behaviour) before it was refused.
+TEST(PlanWire, StartPositionOf1e137RadIsRefusedWithoutOverflowingItsCellIndex) {
+  dds::Sample<fivebar_PlanRequest> request;
+  request->start_position[0] = 1.30413e137;
+  request->start_position[1] = -1e300;
+  request->goal = {0.15, 0.225};
+  const RequestCheck check = query_from_request(*request, model::dextar());
+  EXPECT_EQ(check.status, fivebar_PLAN_INVALID_REQUEST);
+  EXPECT_NE(check.message.find("outside the multi-turn range"), std::string::npos) << check.message;
+}
+
 TEST(PlanWire, TimeOptimalRequestIsPlannedAndAnswered) {
   // Thesis move 1 from "++" as a request on the wire, planned as fivebar-plannerd plans it.
   const model::RobotModel robot = model::dextar();

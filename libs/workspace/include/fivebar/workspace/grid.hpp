@@ -52,9 +52,11 @@ struct GridSpec {
     return j >= -kSearchTurns * std::int64_t{cells_per_turn} &&
            j < (kSearchTurns + 1) * std::int64_t{cells_per_turn};
   }
-  /// True when q lies in the multi-turn search range [-3 pi, 3 pi) on both axes.
+  /// True when q lies in the multi-turn search range [-3 pi, 3 pi) on both axes. Angles a turn
+  /// beyond it are refused before their cell index is computed (it would not fit an int64).
   bool in_search_range(const Joints& q) const {
-    return std::isfinite(q[0]) && std::isfinite(q[1]) && in_search_range(unwrapped_index(q[0])) &&
+    constexpr double kBeyond = 2.0 * std::numbers::pi * (kSearchTurns + 1);  // [rad]
+    return std::abs(q[0]) < kBeyond && std::abs(q[1]) < kBeyond && in_search_range(unwrapped_index(q[0])) &&
            in_search_range(unwrapped_index(q[1]));
   }
 };
