@@ -13,6 +13,8 @@ namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 /// Absolute slack on position and velocity comparisons (rounding of the samples).
 constexpr double kEpsilon = 1e-9;
+/// Interference verdicts between two samples at most (8700 rad apart at the default step).
+constexpr double kMaxChecksPerSegment = 1e6;
 
 bool finite(const trajectory::TrajectoryPoint& p) {
   return std::isfinite(p.time) && p.position.allFinite() && p.velocity.allFinite() &&
@@ -184,6 +186,14 @@ CheckResult Supervisor::prepare(trajectory::Trajectory candidate, const Joints& 
     restricted[i] = verdict.state == kinematics::CellState::Restricted;
     if (i + 1 == samples.size()) break;
     const double travel = (samples[i + 1].position - samples[i].position).cwiseAbs().maxCoeff();
+    // The dense check costs one verdict per step of travel: a jump farther than the loosest
+    // limits allow in dt (what the continuity check below would refuse), or samples so far apart
+    // that it would take more than kMaxChecksPerSegment verdicts, is refused first.
+    const double dt = samples[i + 1].time - samples[i].time;
+    const double reach = std::min(robot.robot.max_velocity * slack * dt +
+                                      0.25 * robot.robot.max_acceleration_dynamic * slack * dt * dt,
+                                  kMaxChecksPerSegment * config_.interference_step);
+    if (travel > reach + kEpsilon) return {Rejection::Discontinuous, i + 1, -1, travel, reach};
     const auto checks = static_cast<std::size_t>(std::ceil(travel / config_.interference_step));
     for (std::size_t k = 1; k < checks; ++k) {
       const double u = static_cast<double>(k) / static_cast<double>(checks);

@@ -136,6 +136,25 @@ TEST(Supervisor, RejectsUnsafeTrajectoriesBeforeAnyTorque) {
   expect_rejected(rig, good, Rejection::LoopNotClosed, kHome, true);
 }
 
+// Found by tests/fuzz/execution_command_cdr: the dense interference check between two samples
+// ran one verdict per 0.0087 rad of their distance before any limit was checked, so a jump of
+// 1e9 rad took ~1e11 verdicts and one of 1.48e216 rad overflowed the count (undefined behaviour).
+TEST(Supervisor, JumpsFartherThanTheLimitsAllowAreRefusedBeforeTheDenseInterferenceCheck) {
+  Rig rig;
+  const Trajectory good = straight(kHome, kAway, kAcceleration, rig.model);
+  for (const double jump : {1e9, 1.48417e216}) {
+    Trajectory t = good;
+    t.points[t.points.size() / 2].position[0] += jump;
+    expect_rejected(rig, t, Rejection::Discontinuous);
+  }
+  // As far in a time the limits would allow it: 1e300 s later, at rest 1e216 rad away.
+  Trajectory far = good;
+  far.points.push_back(far.points.back());
+  far.points.back().time += 1e300;
+  far.points.back().position[0] += 1.48417e216;
+  expect_rejected(rig, far, Rejection::Discontinuous);
+}
+
 TEST(Supervisor, AppliesTheMultiTurnOffset) {
   const Joints turns(2.0 * std::numbers::pi, -4.0 * std::numbers::pi);
   Rig rig(kHome + turns);
