@@ -237,6 +237,21 @@ TEST(PlanResponseType, AcceptsExactlyTheBytesCycloneAccepts) {
   EXPECT_GT(rejected, 400);
 }
 
+// Found by tests/fuzz/plan_response_serdata: our serdata took an XCDR2 points sequence whose
+// DHEADER counts more bytes than its points, which Cyclone refuses.
+TEST(PlanResponseType, RefusesAnXcdr2PointsSequenceWhoseDheaderIsLargerThanItsPoints) {
+  OwnSertype own;
+  Sample<Response> r;
+  assign_string(r->client_id, "client", "client_id");
+  auto bytes = serialize(*r, Encoding::xcdr2);  // ends with the DHEADER (4) and count 0 (4)
+  const std::uint32_t larger = 8;
+  std::memcpy(bytes.data() + bytes.size() - 8, &larger, sizeof larger);
+  bytes.resize(bytes.size() + 4);  // the 4 bytes it claims
+  Sample<Response> theirs;
+  EXPECT_FALSE(cyclone_accepts(bytes, theirs));
+  EXPECT_EQ(SerdataRef(from_bytes(own.type, bytes)).d, nullptr);
+}
+
 TEST(PlanResponseType, RejectsBadHeadersAndRefusesSamplesCycloneWouldNotWrite) {
   OwnSertype own;
   std::mt19937_64 rng(3);
