@@ -10,7 +10,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   nlohmann::json document;
   try {
     document = nlohmann::json::parse(fivebar::fuzz::text_of(data, size));
-  } catch (const nlohmann::json::parse_error&) {
+  } catch (const nlohmann::json::exception&) {  // what load_trajectory turns into a usage error
     return 0;
   }
   try {

@@ -79,7 +79,7 @@ std::vector<trajectory::TrajectoryPoint> load_trajectory(const std::string& file
   nlohmann::json document;
   try {
     document = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& error) {
+  } catch (const nlohmann::json::exception& error) {  // parse_error, out_of_range (number overflow)
     throw UsageError("'" + file + "' is not JSON: " + error.what());
   }
   try {

@@ -180,6 +180,19 @@ trajectory::Trajectory through_an_interference() {
   return t;
 }
 
+// Found by tests/fuzz/trajectory_json: a number too large for a double escaped load_trajectory as
+// nlohmann's out_of_range, reported as "internal error" with exit status 1 and no file name.
+TEST(Execution, TrajectoryFileWithANumberOverflowIsAUsageErrorNamingTheFile) {
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("fivebar_number_overflow_" + std::to_string(::getpid()) + ".json");
+  std::ofstream(file) << R"({"points": [{"t": 1.85663E1986441655}]})";
+  const CommandResult result = run_command(std::string(FIVEBAR_CLI) + " execute --trajectory " + file.string());
+  std::filesystem::remove(file);
+  EXPECT_EQ(result.exit_code, 2) << result.err;
+  EXPECT_NE(result.err.find(file.string() + "' is not JSON"), std::string::npos) << result.err;
+  EXPECT_EQ(result.err.find("internal error"), std::string::npos) << result.err;
+}
+
 TEST(Execution, UnsafeTrajectoriesAreRejectedWithTheirReasonBeforeAnyTorque) {
   Mesh mesh(202);
   auto execd = mesh.execd();
