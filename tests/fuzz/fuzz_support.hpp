@@ -31,7 +31,9 @@ class ScratchFile {
   ScratchFile& operator=(const ScratchFile&) = delete;
   ~ScratchFile() {
     std::error_code ignored;
-    std::filesystem::remove(path_, ignored);
+    for (const char* companion : {"", "-wal", "-shm"}) {  // and what SQLite makes beside a log
+      std::filesystem::remove(path_.string() + companion, ignored);
+    }
   }
   const std::filesystem::path& write(const std::uint8_t* data, std::size_t size) const {
     std::ofstream(path_, std::ios::binary | std::ios::trunc)
