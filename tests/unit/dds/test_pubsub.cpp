@@ -269,6 +269,15 @@ TEST(DdsPubSub, BoundedStringOverflowIsRejectedAtTheEdge) {
   EXPECT_EQ(view(request.robot_id), "");
 }
 
+// Found by the asan stage (UBSan): set_string of an empty, null view (Heartbeat::set_state's
+// default message) passed the null pointer to memcpy, which is undefined behaviour.
+TEST(DdsPubSub, SetStringOfAnEmptyNullViewClearsTheField) {
+  fivebar_PlanRequest request{};
+  ASSERT_TRUE(set_string(request.client_id, "old"));
+  EXPECT_TRUE(set_string(request.client_id, std::string_view{}));
+  EXPECT_EQ(view(request.client_id), "");
+}
+
 TEST(DdsPubSub, BoundedSequenceOverflowIsRefusedByTheWriter) {
   Participant participant(test::domain(5));
   Topic<fivebar_LoggerCommand> topic(participant, "fivebar/test_bounds");

@@ -30,7 +30,7 @@ concept Message = std::is_trivially_copyable_v<T> && requires {
 template <std::size_t N>
 [[nodiscard]] bool set_string(char (&field)[N], std::string_view value) noexcept {
   if (value.size() >= N || value.find('\0') != std::string_view::npos) return false;
-  std::memcpy(field, value.data(), value.size());
+  if (!value.empty()) std::memcpy(field, value.data(), value.size());  // an empty view may be null
   field[value.size()] = '\0';
   return true;
 }
