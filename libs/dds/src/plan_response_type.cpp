@@ -129,7 +129,8 @@ bool read_response(cdr::Reader& in, Response* out) noexcept {
   if (count > 0 && !in.align(alignof(double))) return false;
   if (count > in.remaining() / sizeof(Point)) return false;
   const std::size_t bytes = sizeof(Point) * count;
-  if (in.layout().xcdr2 && sizeof(std::uint32_t) + bytes != delimiter) return false;  // as Cyclone 0.10
+  // XCDR2: the DHEADER counts the count and the points exactly, as Cyclone 0.10 requires.
+  if (in.layout().xcdr2 && sizeof(std::uint32_t) + bytes != delimiter) return false;
   const std::byte* points = in.take(bytes);
   if (out == nullptr) return true;
 

@@ -56,8 +56,8 @@ struct GridSpec {
   /// beyond it are refused before their cell index is computed (it would not fit an int64).
   bool in_search_range(const Joints& q) const {
     constexpr double kBeyond = 2.0 * std::numbers::pi * (kSearchTurns + 1);  // [rad]
-    return std::abs(q[0]) < kBeyond && std::abs(q[1]) < kBeyond && in_search_range(unwrapped_index(q[0])) &&
-           in_search_range(unwrapped_index(q[1]));
+    return std::abs(q[0]) < kBeyond && std::abs(q[1]) < kBeyond &&
+           in_search_range(unwrapped_index(q[0])) && in_search_range(unwrapped_index(q[1]));
   }
 };
 
