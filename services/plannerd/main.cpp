@@ -28,9 +28,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--max-timeout", options.defaults.max_timeout, "longest planning time a request may ask [s]")
       ->capture_default_str();
+  std::size_t reply_cache_mb = options.reply_cache_bytes >> 20;
+  app.add_option("--reply-cache-mb", reply_cache_mb, "memory of the replies kept for repeated requests [MB]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--settle", settle, "time to learn the other planners before claiming requests [s]")
       ->capture_default_str();
   return fivebar::services::run_service(app, argc, argv, common, "plannerd", [&](const auto& logger, const auto& participant) {
+    options.reply_cache_bytes = reply_cache_mb << 20;
     const auto identity = common.identity("fivebar-plannerd", fivebar::kVersion, fivebar::kGitCommit);
     fivebar::plannerd::PlannerService service(participant, options, identity.instance_id, logger);
     dds::Heartbeat heartbeat(participant, identity);

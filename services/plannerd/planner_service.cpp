@@ -74,7 +74,7 @@ PlannerService::PlannerService(const dds::Participant& participant, PlannerOptio
       logger_(std::move(logger)),
       server_(participant,
               {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}},
-              {.release_retired = dds::ServerOptions::Release::by_owner}),
+              {.cache_bytes = options_.reply_cache_bytes}),
       monitor_(participant),
       map_topic_(participant, fivebar_topic_names_JOINT_SPACE_MAP),
       obstacle_topic_(participant, fivebar_topic_names_OBSTACLE_SET),
@@ -125,7 +125,6 @@ std::uint32_t PlannerService::queue_depth() const {
 
 void PlannerService::serve(dds_duration_t timeout) {
   server_.send_deferred(timeout);
-  server_.release_retired();
 }
 
 bool PlannerService::claims(const fivebar_PlanRequest& request) {

@@ -31,6 +31,8 @@ struct PlannerOptions {
   /// How long a worker that finished a job polls the queue before it sleeps [us]: a request that
   /// comes meanwhile (a client's next one) starts without the wake-up of a sleeping thread.
   double idle_spin_us = 400.0;
+  /// Memory of the replies kept for repeated requests [bytes] (dds::ServerOptions::cache_bytes).
+  std::size_t reply_cache_bytes = std::size_t{64} << 20;
   static constexpr double kMaxIdleSpinUs = 10000.0;
   /// Throws dds::UsageError for zero workers or queue, or an idle spin outside [0, kMaxIdleSpinUs]
   /// us.
@@ -53,9 +55,7 @@ class PlannerService {
 
   /// Requests are taken on the thread that delivers them (validated there, rejected or answered
   /// busy at once, queued for the workers otherwise); this sends, for up to timeout, the immediate
-  /// answers that had to wait until a new requester's reply reader was matched, then unregisters
-  /// the evicted replies' instances (in bulk here, so that no requester wakes for them per
-  /// request).
+  /// answers that had to wait until a new requester's reply reader was matched.
   void serve(dds_duration_t timeout);
   /// From now on this planner takes requests: targeted at it, or untargeted when it has the lowest
   /// live id. Until then they wait in its reader (a client sending while plannerd settles is answered

@@ -1,13 +1,20 @@
-// fivebar-fastdds-plan-client: a plan client written against eProsima Fast DDS 2.x and the types
-// fastddsgen makes from idl/fivebar/plan.idl, sharing no code with the fivebar DDS layer: the proof
-// that any DDS client can use the mesh (issue 6). It follows the contract of idl/README.md: topics
-// fivebar/plan_request and fivebar/plan_response, QoS profile "command" (reliable, volatile,
-// keep-last 1 per instance, writer liveliness automatic with a 1 s lease), key (client_id,
-// request_id); it waits until a planner reads its requests and writes replies it reads, sends, and
-// retries with the same request_id. The response goes to --out as JSON for the test to check.
+// fivebar-fastdds-plan-client: a client written against eProsima Fast DDS 2.x and the types
+// fastddsgen makes from idl/fivebar/*.idl, sharing no code with the fivebar DDS layer: the proof
+// that any DDS client can use the mesh (issues 6 and 18). It follows the contract of idl/README.md:
+// the topics of each request/reply pair, QoS profile "command" (reliable, volatile, keep-last 1 per
+// instance, writer liveliness automatic with a 1 s lease) and nothing else, so Fast DDS's default
+// resource limits (10 instances per writer and per reader) apply; key (client_id, request_id or
+// command_id); it waits until a server reads its requests and writes replies it reads, sends,
+// retries with the same id, and unregisters each request once answered (the instance lifecycle).
 //
-// Exit status: 0 PLAN_OK and the trajectory's times and ends check out, 1 another status or a
-// trajectory that fails those checks, 2 bad arguments, 3 no planner matched or no reply, 4 a DDS
+// Modes: `plan` (default) asks for --calls plans, each reply must have --expect-status (PLAN_OK:
+// a trajectory whose times and ends check out) and the last one goes to --out as JSON;
+// `execution`, `obstacles` and `logger` send --calls commands (STOP, a REPLACE with an obstacle of
+// negative radius, STOP: cheap for the server, refused or not) and need every one answered;
+// `monitor` reads --calls samples of fivebar/joint_state_monitor (profile telemetry).
+//
+// Exit status: 0 every call answered as expected, 1 a reply with another status or a trajectory
+// that fails the checks, 2 bad arguments, 3 no server matched or a call without reply, 4 a DDS
 // error.
 #include <CLI/CLI.hpp>
 
@@ -26,12 +33,16 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "fivebar/environmentPubSubTypes.h"
+#include "fivebar/executionPubSubTypes.h"
 #include "fivebar/planPubSubTypes.h"
+#include "fivebar/statusPubSubTypes.h"
 
 namespace {
 
@@ -39,22 +50,27 @@ namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::Duration_t;
 using Clock = std::chrono::steady_clock;
 
-constexpr const char* kRequestTopic = "fivebar/plan_request";
-constexpr const char* kResponseTopic = "fivebar/plan_response";
 constexpr const char* kProfile = "fivebar_loopback";
 
-enum Exit { kOk = 0, kNotOk = 1, kUsage = 2, kNoPlanner = 3, kError = 4 };
+enum Exit { kOk = 0, kNotOk = 1, kUsage = 2, kNoServer = 3, kError = 4 };
+
+enum class Mode { plan, execution, obstacles, logger, monitor };
 
 struct Options {
   std::string profile_file;
   int domain = 0;
+  Mode mode = Mode::plan;
+  int calls = 1;
   std::string client_id = "fastdds-client";
-  std::vector<double> start;  // q1, q3 [rad]
-  std::vector<double> goal;   // x, y [m]
+  std::vector<double> start{0.0, 0.0};  // q1, q3 [rad]
+  std::vector<double> goal{0.0, 0.0};   // x, y [m]
   unsigned method = fivebar::METHOD_AUTO;
+  double sample_period = 0.0;  // s, 0: the planner's default
+  unsigned expect_status = fivebar::PLAN_OK;
   double attempt_timeout = 10.0;  // s
   int attempts = 3;
   double match_timeout = 10.0;  // s
+  double heartbeat_period = 0.0;  // s, 0: Fast DDS's default (3 s)
   std::string out;
 };
 
@@ -74,7 +90,8 @@ T* require(T* entity, const std::string& what) {
   return entity;
 }
 
-/// The contract's "command" profile (idl/README.md), on the defaults of the XML profile.
+/// The contract's "command" profile (idl/README.md), on the defaults of the XML profile: resource
+/// limits are Fast DDS's own.
 void command_qos(fdds::DataWriterQos& qos) {
   qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   qos.reliability().max_blocking_time = Duration_t(1, 0);
@@ -86,6 +103,13 @@ void command_qos(fdds::DataWriterQos& qos) {
 }
 void command_qos(fdds::DataReaderQos& qos) {
   qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 1;
+}
+/// The "telemetry" profile of a reader.
+void telemetry_qos(fdds::DataReaderQos& qos) {
+  qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = 1;
@@ -102,6 +126,16 @@ std::uint64_t clock_seeded_id() {
                                         .count());
 }
 
+/// The id half of a request's or reply's key: request_id, or command_id for execution.
+template <class T>
+std::uint64_t& id_of(T& sample) {
+  if constexpr (requires { sample.command_id(); }) {
+    return sample.command_id();
+  } else {
+    return sample.request_id();
+  }
+}
+
 /// What is wrong with an OK response's trajectory on its own terms, empty when nothing is.
 std::string check_trajectory(const fivebar::PlanResponse& response) {
   const auto& points = response.points();
@@ -112,9 +146,11 @@ std::string check_trajectory(const fivebar::PlanResponse& response) {
       return "time does not rise at point " + std::to_string(i);
     }
   }
-  if (std::abs(points.back().time_from_start() - response.duration()) > 1e-9) return "last time is not the duration";
+  if (std::abs(points.back().time_from_start() - response.duration()) > 1e-9)
+    return "last time is not the duration";
   for (const auto* end : {&points.front(), &points.back()}) {
-    if (std::abs(end->velocity()[0]) > 1e-6 || std::abs(end->velocity()[1]) > 1e-6) return "not at rest at an end";
+    if (std::abs(end->velocity()[0]) > 1e-6 || std::abs(end->velocity()[1]) > 1e-6)
+      return "not at rest at an end";
   }
   return {};
 }
@@ -122,8 +158,9 @@ std::string check_trajectory(const fivebar::PlanResponse& response) {
 nlohmann::json to_json(const fivebar::PlanResponse& response, int attempts) {
   nlohmann::json points = nlohmann::json::array();
   for (const auto& p : response.points()) {
-    points.push_back({p.time_from_start(), p.position()[0], p.position()[1], p.velocity()[0], p.velocity()[1],
-                      p.acceleration()[0], p.acceleration()[1], p.effort()[0], p.effort()[1]});
+    points.push_back({p.time_from_start(), p.position()[0], p.position()[1], p.velocity()[0],
+                      p.velocity()[1], p.acceleration()[0], p.acceleration()[1], p.effort()[0],
+                      p.effort()[1]});
   }
   return {{"client_id", response.client_id().to_string()},
           {"request_id", response.request_id()},
@@ -138,36 +175,66 @@ nlohmann::json to_json(const fivebar::PlanResponse& response, int attempts) {
           {"points", std::move(points)}};
 }
 
-class PlanClient {
+/// The participant, with its types registered once each.
+class Domain {
  public:
-  explicit PlanClient(const Options& options) : options_(options) {
+  explicit Domain(const Options& options) {
     auto* factory = fdds::DomainParticipantFactory::get_instance();
     if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK) {
       throw std::invalid_argument("cannot load the Fast DDS profile file " + options.profile_file);
     }
     owner_.participant = require(factory->create_participant_with_profile(options.domain, kProfile),
                                  "participant of profile " + std::string(kProfile));
-    fdds::DomainParticipant& participant = *owner_.participant;
-    if (request_type_.register_type(&participant) != ReturnCode_t::RETCODE_OK ||
-        response_type_.register_type(&participant) != ReturnCode_t::RETCODE_OK) {
-      throw std::runtime_error("cannot register the plan types");
+    publisher_ = require(participant().create_publisher(fdds::PUBLISHER_QOS_DEFAULT), "publisher");
+    subscriber_ =
+        require(participant().create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT), "subscriber");
+  }
+  fdds::DomainParticipant& participant() const { return *owner_.participant; }
+  fdds::Publisher& publisher() const { return *publisher_; }
+  fdds::Subscriber& subscriber() const { return *subscriber_; }
+
+  /// The topic of that name and type (PubSubType: a fastddsgen type support).
+  template <class PubSubType>
+  fdds::Topic& topic(const std::string& name) {
+    fdds::TypeSupport type(new PubSubType());
+    if (type.register_type(&participant()) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("cannot register type " + type.get_type_name());
     }
-    auto* request_topic = require(participant.create_topic(kRequestTopic, request_type_.get_type_name(),
-                                                           fdds::TOPIC_QOS_DEFAULT), kRequestTopic);
-    auto* response_topic = require(participant.create_topic(kResponseTopic, response_type_.get_type_name(),
-                                                            fdds::TOPIC_QOS_DEFAULT), kResponseTopic);
-    auto* publisher = require(participant.create_publisher(fdds::PUBLISHER_QOS_DEFAULT), "publisher");
-    auto* subscriber = require(participant.create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT), "subscriber");
-    fdds::DataWriterQos writer_qos = publisher->get_default_datawriter_qos();
-    command_qos(writer_qos);
-    writer_ = require(publisher->create_datawriter(request_topic, writer_qos), "writer on fivebar/plan_request");
-    fdds::DataReaderQos reader_qos = subscriber->get_default_datareader_qos();
-    command_qos(reader_qos);
-    reader_ = require(subscriber->create_datareader(response_topic, reader_qos), "reader on fivebar/plan_response");
+    return *require(participant().create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT),
+                    name);
   }
 
-  /// True once our request writer and our response reader each have a match (a planner).
-  bool wait_for_planner() const {
+ private:
+  Participant owner_;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+};
+
+/// One request/reply pair of the contract, for one call at a time.
+template <class RequestPubSub, class ReplyPubSub, class Request, class Reply>
+class Requester {
+ public:
+  Requester(Domain& domain, const std::string& request_topic, const std::string& reply_topic,
+            const Options& options)
+      : options_(options), request_topic_(request_topic), reply_topic_(reply_topic) {
+    fdds::DataWriterQos writer_qos = domain.publisher().get_default_datawriter_qos();
+    command_qos(writer_qos);
+    // A writer frees an unregistered instance once its readers acknowledged it, and they
+    // acknowledge when the writer asks (its heartbeat): at Fast DDS's default period (3 s) and
+    // instance limit (10), an 11th call within 3 s finds no instance free.
+    if (options.heartbeat_period > 0) writer_qos.reliable_writer_qos().times.heartbeatPeriod = duration(options.heartbeat_period);
+    writer_ = require(domain.publisher().create_datawriter(
+                          &domain.topic<RequestPubSub>(request_topic), writer_qos),
+                      "writer on " + request_topic);
+    fdds::DataReaderQos reader_qos = domain.subscriber().get_default_datareader_qos();
+    command_qos(reader_qos);
+    reader_ = require(
+        domain.subscriber().create_datareader(&domain.topic<ReplyPubSub>(reply_topic), reader_qos),
+        "reader on " + reply_topic);
+  }
+
+  /// True once our request writer and our reply reader each have a match (a server).
+  bool wait_for_server() const {
     const auto deadline = Clock::now() + std::chrono::duration<double>(options_.match_timeout);
     for (;;) {
       fdds::PublicationMatchedStatus writer_status;
@@ -175,31 +242,56 @@ class PlanClient {
       writer_->get_publication_matched_status(writer_status);
       reader_->get_subscription_matched_status(reader_status);
       if (writer_status.current_count > 0 && reader_status.current_count > 0) return true;
-      if (Clock::now() > deadline) return false;
+      if (Clock::now() > deadline) {
+        std::cerr << "fastdds client: no server matched on " << request_topic_ << " and "
+                  << reply_topic_ << " within " << options_.match_timeout << " s\n";
+        return false;
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
 
-  /// Sends the request (same id on every attempt) until its response arrives; attempts made, 0 when none came.
-  int call(fivebar::PlanRequest& request, fivebar::PlanResponse& response) {
+  /// Sends the request (same id on every attempt) until its reply arrives, then unregisters the
+  /// request's instance, as the contract asks. Attempts made, 0 when no reply came.
+  int call(Request& request, Reply& reply) {
+    request.client_id(options_.client_id);
+    id_of(request) = clock_seeded_id();
     for (int attempt = 1; attempt <= options_.attempts; ++attempt) {
-      if (!writer_->write(&request)) throw std::runtime_error("write to fivebar/plan_request failed");
-      if (await(request, response)) return attempt;
+      if (!write(request)) throw std::runtime_error("write to " + request_topic_ + " failed");
+      if (await(request, reply)) {
+        if (writer_->unregister_instance(&request, fdds::HANDLE_NIL) != ReturnCode_t::RETCODE_OK) {
+          throw std::runtime_error("unregister an answered request on " + request_topic_ +
+                                   " failed");
+        }
+        return attempt;
+      }
     }
+    std::cerr << "fastdds client: no reply on " << reply_topic_ << " to request " << id_of(request)
+              << " after " << options_.attempts << " attempt(s) of " << options_.attempt_timeout
+              << " s\n";
     return 0;
   }
 
  private:
-  bool await(const fivebar::PlanRequest& request, fivebar::PlanResponse& response) {
+  /// Writes; when every instance of the writer is taken (Fast DDS's default limit: 10), waits until
+  /// the readers acknowledged the unregistrations, which frees them, and writes again.
+  bool write(Request& request) {
+    if (writer_->write(&request)) return true;
+    return writer_->wait_for_acknowledgments(duration(options_.attempt_timeout)) ==
+               ReturnCode_t::RETCODE_OK &&
+           writer_->write(&request);
+  }
+
+  bool await(Request& request, Reply& reply) {
     const auto deadline = Clock::now() + std::chrono::duration<double>(options_.attempt_timeout);
     for (;;) {
       const double remaining = std::chrono::duration<double>(deadline - Clock::now()).count();
       if (remaining <= 0 || !reader_->wait_for_unread_message(duration(remaining))) return false;
       fdds::SampleInfo info;
-      while (reader_->take_next_sample(&response, &info) == ReturnCode_t::RETCODE_OK) {
+      while (reader_->take_next_sample(&reply, &info) == ReturnCode_t::RETCODE_OK) {
         // Replies to other clients share the topic: only ours counts.
-        if (info.valid_data && response.client_id() == request.client_id() &&
-            response.request_id() == request.request_id()) {
+        if (info.valid_data && reply.client_id() == request.client_id() &&
+            id_of(reply) == id_of(request)) {
           return true;
         }
       }
@@ -207,23 +299,40 @@ class PlanClient {
   }
 
   const Options& options_;
-  Participant owner_;
-  fdds::TypeSupport request_type_{new fivebar::PlanRequestPubSubType()};
-  fdds::TypeSupport response_type_{new fivebar::PlanResponsePubSubType()};
+  std::string request_topic_;
+  std::string reply_topic_;
   fdds::DataWriter* writer_ = nullptr;
   fdds::DataReader* reader_ = nullptr;
 };
 
-int run(const Options& options) {
-  PlanClient client(options);
-  if (!client.wait_for_planner()) {
-    std::cerr << "fastdds client: no planner matched on " << kRequestTopic << " and " << kResponseTopic
-              << " within " << options.match_timeout << " s\n";
-    return kNoPlanner;
+/// Makes options.calls calls of a requester; check(reply, attempts) says whether a reply is as
+/// expected (printing why not). Exit status.
+template <class Requester, class Request, class Reply, class Check>
+int call_each(Requester& requester, const Options& options, Request& request, Reply& reply,
+              const Check& check, const char* what) {
+  if (!requester.wait_for_server()) return kNoServer;
+  for (int call = 1; call <= options.calls; ++call) {
+    const int attempts = requester.call(request, reply);
+    if (attempts == 0) {
+      std::cerr << "fastdds client: " << what << " " << call << " of " << options.calls
+                << " unanswered\n";
+      return kNoServer;
+    }
+    if (!check(reply, attempts)) {
+      std::cerr << "fastdds client: " << what << " " << call << " of " << options.calls << "\n";
+      return kNotOk;
+    }
   }
+  std::cerr << "fastdds client: " << options.calls << " of " << options.calls << " " << what
+            << "s answered\n";
+  return kOk;
+}
+
+int plan(Domain& domain, const Options& options) {
+  Requester<fivebar::PlanRequestPubSubType, fivebar::PlanResponsePubSubType, fivebar::PlanRequest,
+            fivebar::PlanResponse>
+      requester(domain, "fivebar/plan_request", "fivebar/plan_response", options);
   fivebar::PlanRequest request;
-  request.client_id(options.client_id);
-  request.request_id(clock_seeded_id());
   request.start_from_current(false);
   request.start_position({options.start[0], options.start[1]});
   fivebar::Point2 goal;
@@ -232,49 +341,161 @@ int run(const Options& options) {
   request.goal(goal);
   request.goal_mode(fivebar::WM_ANY);
   request.method(static_cast<fivebar::PlanMethod>(options.method));
-
+  request.sample_period(options.sample_period);
   fivebar::PlanResponse response;
-  const int attempts = client.call(request, response);
-  if (attempts == 0) {
-    std::cerr << "fastdds client: no reply to request " << request.request_id() << " after " << options.attempts
-              << " attempt(s) of " << options.attempt_timeout << " s\n";
-    return kNoPlanner;
+  const auto check = [&](const fivebar::PlanResponse& reply, int attempts) {
+    if (!options.out.empty()) std::ofstream(options.out) << to_json(reply, attempts).dump() << "\n";
+    if (reply.status() != options.expect_status) {
+      std::cerr << "fastdds client: status " << reply.status() << ": "
+                << reply.message().to_string() << "\n";
+      return false;
+    }
+    if (reply.status() != fivebar::PLAN_OK) return true;
+    if (const std::string problem = check_trajectory(reply); !problem.empty()) {
+      std::cerr << "fastdds client: trajectory of " << reply.points().size()
+                << " points: " << problem << "\n";
+      return false;
+    }
+    std::cerr << "fastdds client: PLAN_OK from " << reply.planner_id().to_string() << ", "
+              << reply.points().size() << " points, " << reply.duration() << " s, " << attempts
+              << " attempt(s)\n";
+    return true;
+  };
+  return call_each(requester, options, request, response, check, "plan call");
+}
+
+/// Sends `command` options.calls times (each a new id) on a request/reply pair; any reply counts:
+/// the commands are chosen to be refused or harmless.
+template <class RequestPubSub, class ReplyPubSub, class Request>
+int command_each(Domain& domain, const Options& options, const std::string& request_topic,
+                 const std::string& reply_topic, Request& command, const char* what) {
+  using Reply = typename ReplyPubSub::type;
+  Requester<RequestPubSub, ReplyPubSub, Request, Reply> requester(domain, request_topic, reply_topic, options);
+  Reply reply;
+  return call_each(requester, options, command, reply, [](const Reply&, int) { return true; }, what);
+}
+
+int execution(Domain& domain, const Options& options) {
+  fivebar::ExecutionCommand command;
+  command.kind(fivebar::COMMAND_STOP);  // refused while nothing executes
+  return command_each<fivebar::ExecutionCommandPubSubType, fivebar::ExecutionAckPubSubType>(
+      domain, options, "fivebar/execution_command", "fivebar/execution_ack", command, "execution command");
+}
+
+int obstacles(Domain& domain, const Options& options) {
+  fivebar::ObstacleCommand command;
+  command.action(fivebar::OBSTACLES_REPLACE);
+  fivebar::Obstacle invalid;  // refused before any map is built
+  invalid.name("negative");
+  invalid.shape(fivebar::SHAPE_CIRCLE);
+  invalid.radius(-1.0);
+  command.obstacles({invalid});
+  return command_each<fivebar::ObstacleCommandPubSubType, fivebar::ObstacleReplyPubSubType>(
+      domain, options, "fivebar/obstacle_command", "fivebar/obstacle_reply", command, "obstacle command");
+}
+
+int logger(Domain& domain, const Options& options) {
+  fivebar::LoggerCommand command;
+  command.action(fivebar::LOGGER_STOP);
+  return command_each<fivebar::LoggerCommandPubSubType, fivebar::LoggerReplyPubSubType>(
+      domain, options, "fivebar/logger_command", "fivebar/logger_reply", command, "logger command");
+}
+
+/// Reads options.calls samples of the joint state monitor, each call's attempts in time.
+int monitor(Domain& domain, const Options& options) {
+  fdds::DataReaderQos qos = domain.subscriber().get_default_datareader_qos();
+  telemetry_qos(qos);
+  fdds::DataReader* reader =
+      require(domain.subscriber().create_datareader(
+                  &domain.topic<fivebar::JointStatePubSubType>("fivebar/joint_state_monitor"), qos),
+              "reader on fivebar/joint_state_monitor");
+  const auto deadline =
+      Clock::now() + std::chrono::duration<double>(options.match_timeout +
+                                                   options.attempt_timeout * options.attempts);
+  int samples = 0;
+  fivebar::JointState state;
+  fdds::SampleInfo info;
+  while (samples < options.calls) {
+    const double remaining = std::chrono::duration<double>(deadline - Clock::now()).count();
+    if (remaining <= 0 || !reader->wait_for_unread_message(duration(remaining))) {
+      std::cerr << "fastdds client: " << samples << " of " << options.calls
+                << " joint states read\n";
+      return kNoServer;
+    }
+    while (reader->take_next_sample(&state, &info) == ReturnCode_t::RETCODE_OK)
+      samples += info.valid_data ? 1 : 0;
   }
-  std::ofstream(options.out) << to_json(response, attempts).dump() << "\n";
-  if (response.status() != fivebar::PLAN_OK) {
-    std::cerr << "fastdds client: status " << response.status() << ": " << response.message().to_string() << "\n";
-    return kNotOk;
-  }
-  if (const std::string problem = check_trajectory(response); !problem.empty()) {
-    std::cerr << "fastdds client: trajectory of " << response.points().size() << " points: " << problem << "\n";
-    return kNotOk;
-  }
-  std::cerr << "fastdds client: PLAN_OK from " << response.planner_id().to_string() << ", "
-            << response.points().size() << " points, " << response.duration() << " s, " << attempts
-            << " attempt(s)\n";
+  std::cerr << "fastdds client: " << samples << " joint states read\n";
   return kOk;
+}
+
+int run(const Options& options) {
+  Domain domain(options);
+  switch (options.mode) {
+    case Mode::plan:
+      return plan(domain, options);
+    case Mode::execution:
+      return execution(domain, options);
+    case Mode::obstacles:
+      return obstacles(domain, options);
+    case Mode::logger:
+      return logger(domain, options);
+    case Mode::monitor:
+      return monitor(domain, options);
+  }
+  return kUsage;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"fivebar-fastdds-plan-client: requests one plan from the mesh through Fast DDS"};
+  CLI::App app{
+      "fivebar-fastdds-plan-client: calls the mesh through Fast DDS at its default resource "
+      "limits"};
   Options options;
-  app.add_option("--profile", options.profile_file, "Fast DDS XML profile file (profile fivebar_loopback)")
-      ->required()->check(CLI::ExistingFile);
+  app.add_option("--profile", options.profile_file,
+                 "Fast DDS XML profile file (profile fivebar_loopback)")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--domain", options.domain, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--client-id", options.client_id, "client_id of the request (at most 64 characters)")
-      ->check([](const std::string& id) { return id.empty() || id.size() > 64 ? "1 to 64 characters" : ""; });
-  app.add_option("--start", options.start, "start joints q1,q3 [rad]")->required()->delimiter(',')->expected(2);
-  app.add_option("--goal", options.goal, "Cartesian goal x,y [m]")->required()->delimiter(',')->expected(2);
-  app.add_option("--method", options.method, "PlanMethod value of plan.idl (0: auto)")
+  const std::map<std::string, Mode> modes{{"plan", Mode::plan},
+                                          {"execution", Mode::execution},
+                                          {"obstacles", Mode::obstacles},
+                                          {"logger", Mode::logger},
+                                          {"monitor", Mode::monitor}};
+  app.add_option("--mode", options.mode, "plan, execution, obstacles, logger or monitor")
+      ->transform(CLI::CheckedTransformer(modes, CLI::ignore_case));
+  app.add_option("--calls", options.calls, "sequential calls (monitor: samples to read)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--client-id", options.client_id,
+                 "client_id of the requests (at most 64 characters)")
+      ->check([](const std::string& id) {
+        return id.empty() || id.size() > 64 ? "1 to 64 characters" : "";
+      });
+  app.add_option("--start", options.start, "plan: start joints q1,q3 [rad]")
+      ->delimiter(',')
+      ->expected(2);
+  app.add_option("--goal", options.goal, "plan: Cartesian goal x,y [m]")
+      ->delimiter(',')
+      ->expected(2);
+  app.add_option("--method", options.method, "plan: PlanMethod value of plan.idl (0: auto)")
       ->check(CLI::Range(0u, unsigned{fivebar::METHOD_CARTESIAN_PATH}));
-  app.add_option("--attempt-timeout", options.attempt_timeout, "wait for the reply of one attempt [s]")
+  app.add_option("--sample-period", options.sample_period,
+                 "plan: sample period [s] (0: the planner's)");
+  app.add_option("--expect-status", options.expect_status,
+                 "plan: PlanStatus value every reply must have")
+      ->check(CLI::Range(0u, unsigned{fivebar::PLAN_BUSY}));
+  app.add_option("--attempt-timeout", options.attempt_timeout,
+                 "wait for the reply of one attempt [s]")
       ->check(CLI::PositiveNumber);
-  app.add_option("--attempts", options.attempts, "sends of the same request id")->check(CLI::Range(1, 100));
-  app.add_option("--match-timeout", options.match_timeout, "wait for a planner to be matched [s]")
+  app.add_option("--attempts", options.attempts, "sends of the same request id")
+      ->check(CLI::Range(1, 100));
+  app.add_option("--match-timeout", options.match_timeout, "wait for a server to be matched [s]")
       ->check(CLI::PositiveNumber);
-  app.add_option("--out", options.out, "JSON file for the response")->required();
+  app.add_option("--heartbeat-period", options.heartbeat_period,
+                 "request writer's heartbeat period [s] (0: Fast DDS's default, 3 s)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--out", options.out, "plan: JSON file for the last response");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -1,6 +1,8 @@
 // A Fast DDS client (tests/interop/fastdds_plan_client.cpp, types from fastddsgen) asks a real
 // fivebar-plannerd (with fivebar-envd) for a plan on loopback; the trajectory it gets is checked
-// here with our own code: the kinematics and the trajectory validator. Domains 220-229.
+// here with our own code: the kinematics and the trajectory validator. The same client, at Fast
+// DDS's default resource limits, calls every request/reply pair many times. Domains 220-221,
+// 140-143.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -103,12 +105,85 @@ TEST(FastDdsInterop, ClientWithoutPlannerOrWithBadArgumentsSaysSo) {
   const std::string client = std::string(FIVEBAR_FASTDDS_CLIENT) + " --domain 221 --start 0,1 --out " + out.string();
   const CommandResult alone = run_command(client + " --profile " + kFastDdsProfile + " --goal 0,0.3 --match-timeout 0.5");
   EXPECT_EQ(alone.exit_code, 3) << alone.err;
-  EXPECT_NE(alone.err.find("no planner matched"), std::string::npos) << alone.err;
+  EXPECT_NE(alone.err.find("no server matched"), std::string::npos) << alone.err;
   const CommandResult no_profile = run_command(client + " --profile /nonexistent.xml --goal 0,0.3");
   EXPECT_EQ(no_profile.exit_code, 2) << no_profile.err;
   const CommandResult bad_goal = run_command(client + " --profile " + kFastDdsProfile + " --goal 0.3");
   EXPECT_EQ(bad_goal.exit_code, 2) << bad_goal.err;
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+/// The Fast DDS client in a mode, making `calls` calls at Fast DDS's default resource limits
+/// against the services of mesh (each call must be answered within 2 attempts of 5 s).
+CommandResult call_through_fastdds(const Mesh& mesh, const std::string& mode, int calls,
+                                   const std::string& more = "") {
+  const std::string command = std::string(FIVEBAR_FASTDDS_CLIENT) + " --profile " +
+                              kFastDdsProfile + " --domain " + std::to_string(mesh.domain()) +
+                              " --mode " + mode + " --calls " + std::to_string(calls) +
+                              " --attempt-timeout 5 --attempts 2 " + more;
+  return run_command(command, 600);
+}
+std::string answered(int calls, const std::string& what) {
+  return std::to_string(calls) + " of " + std::to_string(calls) + " " + what + "s answered";
+}
+
+// Fast DDS's default DataWriter and DataReader resource limits hold 10 instances and every request
+// and reply is an instance of its own: while plannerd kept 16 replies per client registered, call
+// 11 and every later one went unanswered, with no error anywhere (issue 18). The client's writer
+// frees an unregistered request's instance once plannerd acknowledged it, which it does when the
+// writer asks: every 3 s at Fast DDS's default heartbeat period, so the 10,000 calls ask every 5 ms
+// (the command tests below keep every default: 30 calls, waiting for free instances).
+TEST(FastDdsInterop, AFastDdsClientAtDefaultLimitsGetsEveryAnswer) {
+  Mesh mesh(140);
+  auto envd = mesh.envd();
+  auto plannerd = mesh.plannerd({"--settle", "0.2"});
+  // A request plannerd refuses on its receive thread (sample period 1 s is outside its range): the
+  // whole round trip of the contract, instances and all, without the planning.
+  constexpr int kCalls = 10'000;
+  const CommandResult result =
+      call_through_fastdds(mesh, "plan", kCalls,
+                           "--heartbeat-period 0.005 --start 0,1 --goal 0,0.3 --sample-period 1 "
+                           "--expect-status " +
+                               std::to_string(fivebar_PLAN_INVALID_REQUEST));
+  EXPECT_EQ(result.exit_code, 0) << result.err << plannerd->log_text().substr(0, 4000);
+  EXPECT_NE(result.err.find(answered(kCalls, "plan call")), std::string::npos) << result.err;
+  EXPECT_EQ(plannerd->stop(), 0);
+  EXPECT_EQ(envd->stop(), 0);
+}
+
+TEST(FastDdsInterop, AFastDdsClientAtDefaultLimitsGetsEveryExecutionAckAndJointState) {
+  Mesh mesh(141);
+  auto execd = mesh.execd();
+  constexpr int kCalls = 30;  // STOP with nothing executing: each refused, each acked
+  const CommandResult commands = call_through_fastdds(mesh, "execution", kCalls);
+  EXPECT_EQ(commands.exit_code, 0) << commands.err << execd->log_text();
+  EXPECT_NE(commands.err.find(answered(kCalls, "execution command")), std::string::npos)
+      << commands.err;
+  const CommandResult monitor = call_through_fastdds(mesh, "monitor", 300);  // ~100 Hz: 3 s
+  EXPECT_EQ(monitor.exit_code, 0) << monitor.err;
+  EXPECT_EQ(execd->stop(), 0);
+}
+
+TEST(FastDdsInterop, AFastDdsClientAtDefaultLimitsGetsEveryObstacleReply) {
+  Mesh mesh(142);
+  auto envd = mesh.envd();
+  constexpr int kCalls = 30;  // each a REPLACE with an obstacle of negative radius: refused
+  const CommandResult result = call_through_fastdds(mesh, "obstacles", kCalls);
+  EXPECT_EQ(result.exit_code, 0) << result.err << envd->log_text();
+  EXPECT_NE(result.err.find(answered(kCalls, "obstacle command")), std::string::npos) << result.err;
+  EXPECT_EQ(envd->stop(), 0);
+}
+
+TEST(FastDdsInterop, AFastDdsClientAtDefaultLimitsGetsEveryLoggerReply) {
+  Mesh mesh(143);
+  std::filesystem::create_directories(mesh.dir() / "logs");
+  auto logd = mesh.start("fivebar-logd", {"--dir", (mesh.dir() / "logs").string()}, "logd");
+  ASSERT_TRUE(logd->wait_for_log("ready: instance")) << logd->log_text();
+  constexpr int kCalls = 30;  // STOP while recording nothing
+  const CommandResult result = call_through_fastdds(mesh, "logger", kCalls);
+  EXPECT_EQ(result.exit_code, 0) << result.err << logd->log_text();
+  EXPECT_NE(result.err.find(answered(kCalls, "logger command")), std::string::npos) << result.err;
+  EXPECT_EQ(logd->stop(), 0);
 }
 
 }  // namespace

@@ -89,7 +89,11 @@ void set_data_listener(dds_entity_t reader, void (*callback)(dds_entity_t, void*
                        const std::string& what) {
   dds_listener_t* listener = dds_create_listener(argument);
   dds_lset_data_available(listener, callback);
-  const dds_return_t code = dds_set_listener(reader, listener);  // copies the listener
+  set_listener(reader, listener, what);
+}
+
+void set_listener(dds_entity_t entity, dds_listener_t* listener, const std::string& what) {
+  const dds_return_t code = dds_set_listener(entity, listener);  // copies the listener
   dds_delete_listener(listener);
   check(code, what);
 }

@@ -48,12 +48,16 @@ std::string_view call_status_name(CallStatus status) noexcept {
 void CallOptions::validate() const {
   if (attempt_timeout <= 0) throw UsageError("attempt timeout must be positive");
   if (match_timeout <= 0) throw UsageError("match timeout must be positive");
-  if (attempts < 1) throw UsageError("attempts must be at least 1, got " + std::to_string(attempts));
+  if (attempts < 1)
+    throw UsageError("attempts must be at least 1, got " + std::to_string(attempts));
+  if (resend_interval <= 0 || resend_window <= 0)
+    throw UsageError("resend interval and window must be positive");
 }
 
 void ServerOptions::validate() const {
   if (cache_per_client < 1) throw UsageError("cache_per_client must be at least 1");
   if (max_clients < 1) throw UsageError("max_clients must be at least 1");
+  if (cache_bytes < 1) throw UsageError("cache_bytes must be at least 1");
   if (reply_match_timeout < 0) throw UsageError("reply_match_timeout must not be negative");
 }
 

@@ -95,6 +95,33 @@ class Mesh {
   std::unique_ptr<dds::Participant> participant_;
 };
 
+/// Stops a service (SIGSTOP): it keeps what it has taken and answers nothing, as one in the middle
+/// of a long call does; kill() then ends it.
+inline void freeze(const ServiceProcess& process) {
+  ::kill(process.pid(), SIGSTOP);
+}
+
+/// Sees what the writers of its participant send on a command topic (a client's requests).
+template <class T>
+class SentSpy {
+ public:
+  SentSpy(const dds::Participant& participant, const char* topic)
+      : topic_(participant, topic),
+        reader_(participant, topic_, dds::reader_qos(dds::Profile::command)) {}
+  /// True once a sample was sent (waits up to 10 s).
+  bool wait_for_one() {
+    for (int i = 0; i < 100; ++i) {
+      if (reader_.wait_for_data(DDS_MSECS(100)) && reader_.take(buffer_).count > 0) return true;
+    }
+    return false;
+  }
+
+ private:
+  dds::Topic<T> topic_;
+  dds::Reader<T> reader_;
+  dds::SampleBuffer<T> buffer_{8};
+};
+
 inline dds::Endpoints plan_endpoints() {
   return {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}};
 }

@@ -1,5 +1,5 @@
 // fivebar-execd as a real process on loopback, driven by the CLI and by a raw DDS client
-// (DESIGN.md §7). Domains 200-209.
+// (DESIGN.md §7). Domains 200-209, 146.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -385,6 +385,38 @@ TEST(Execution, ExecuteGoalPlansFromWhereTheRobotIsAndRunsIt) {
   EXPECT_EQ(far_code, 1);
   EXPECT_EQ(far["result"], "rejected");
   EXPECT_NE(far["message"].get<std::string>().find("plan unreachable"), std::string::npos) << far;
+}
+
+// An `execute` whose ack was lost waited for its attempt timeout ("no reply ... 2 attempts of 8 s")
+// although a restarted execd was there within about a second (issue 18): the client resends the
+// same command id once the executors change, and the new one answers it.
+TEST(Execution, AnExecuteWhoseAckIsLostIsAnsweredByARestartedExecdBeforeTheAttemptTimeout) {
+  Mesh mesh(146);
+  auto execd = mesh.execd();
+  SentSpy<fivebar_ExecutionCommand> sent(mesh.participant(), fivebar_topic_names_EXECUTION_COMMAND);
+  dds::Client<fivebar_ExecutionCommand, fivebar_ExecutionAck> client(
+      mesh.participant(),
+      {fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}});
+  ASSERT_TRUE(client.wait_for_server(DDS_SECS(10)));
+  dds::Sample<fivebar_ExecutionCommand> command;
+  command->kind = fivebar_COMMAND_EXECUTE;
+  wire::points_to_wire(move(kHome, kAway).points, command->points);
+  freeze(*execd);  // takes the command, never acks it
+  dds::Sample<fivebar_ExecutionAck> ack;
+  dds::CallResult result;
+  std::thread calling([&] {
+    result = client.call(*command, ack, {.attempt_timeout = DDS_SECS(8), .attempts = 2});
+  });
+  ASSERT_TRUE(sent.wait_for_one());
+  execd->kill();
+  auto restarted = mesh.execd({}, "execd_restarted");
+  calling.join();
+  ASSERT_TRUE(result.ok()) << result.message;
+  EXPECT_EQ(result.attempts, 1) << "acked after the 8 s attempt timeout";
+  EXPECT_GE(result.resends, 1);
+  EXPECT_EQ(ack->command_id, command->command_id);
+  EXPECT_TRUE(ack->accepted) << dds::view(ack->reason);
+  EXPECT_EQ(restarted->stop(), 0);
 }
 
 }  // namespace

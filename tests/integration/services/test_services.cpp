@@ -1,4 +1,5 @@
-// fivebar-envd and fivebar-plannerd as real processes on loopback (DESIGN.md §7). Domains 190-199, 222.
+// fivebar-envd and fivebar-plannerd as real processes on loopback (DESIGN.md §7). Domains 190-199,
+// 222, 144-145.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -328,6 +329,71 @@ TEST(Services, TwoPlannersAnswerEachRequestExactlyOnce) {
   }
   EXPECT_EQ(answers.size(), expected.size());
   for (const auto& [id, count] : answers) EXPECT_EQ(count, 1) << "request " << id;
+}
+
+/// A plan call during which `planner` dies: frozen, it has the request and never answers, then it
+/// is killed (kill -9) and `replace` runs. Returns the call's result.
+dds::CallResult call_across_a_planner_loss(Mesh& mesh, ServiceProcess& planner,
+                                           const std::function<void()>& replace,
+                                           dds::Sample<fivebar_PlanResponse>& response) {
+  SentSpy<fivebar_PlanRequest> sent(mesh.participant(), fivebar_topic_names_PLAN_REQUEST);
+  PlanClient client(mesh.participant(), plan_endpoints());
+  EXPECT_TRUE(client.wait_for_server(DDS_SECS(10)));
+  auto request = plan_request(ik({0.0, 0.33}, WorkingMode::MinusPlus), {0.05, 0.30},
+                              fivebar_METHOD_STRAIGHT_LINE);
+  freeze(planner);
+  dds::CallResult result;
+  std::thread calling([&] {
+    result = client.call(*request, response, {.attempt_timeout = DDS_SECS(15), .attempts = 2});
+  });
+  EXPECT_TRUE(sent.wait_for_one());
+  planner.kill();  // kill -9 in the middle of the call
+  replace();
+  calling.join();
+  EXPECT_EQ(response->request_id, request->request_id);
+  return result;
+}
+
+// A client waiting on a plan when its planner died recovered only after its attempt timeout (15 s
+// in the CLI) although the restarted planner served within about a second (issue 18): the client
+// resends the same request id once the planners change.
+TEST(Services, ACallWhosePlannerIsKilledIsAnsweredByItsRestartBeforeTheAttemptTimeout) {
+  Mesh mesh(144);
+  auto envd = mesh.envd();
+  auto plannerd = mesh.plannerd({"--settle", "0.2"});
+  std::unique_ptr<ServiceProcess> restarted;
+  dds::Sample<fivebar_PlanResponse> response;
+  const dds::CallResult result = call_across_a_planner_loss(
+      mesh, *plannerd,
+      [&] {
+        restarted = mesh.plannerd({"--settle", "0.2"}, "plannerd_restarted");
+      },
+      response);
+  ASSERT_TRUE(result.ok()) << result.message;
+  EXPECT_EQ(result.attempts, 1) << "answered after the 15 s attempt timeout";
+  EXPECT_GE(result.resends, 1);
+  EXPECT_EQ(response->status, fivebar_PLAN_OK) << dds::view(response->message);
+  EXPECT_NE(restarted->log_text().find(std::string(dds::view(response->planner_id))),
+            std::string::npos)
+      << "answered by the restarted planner";
+  EXPECT_EQ(restarted->stop(), 0);
+}
+
+TEST(Services, ACallWhosePlannerIsKilledIsAnsweredByTheOtherPlannerBeforeTheAttemptTimeout) {
+  Mesh mesh(145);
+  auto envd = mesh.envd();
+  auto first =
+      mesh.plannerd({"--instance-id", "planner-a"}, "planner-a");  // claims untargeted requests
+  auto second = mesh.plannerd({"--instance-id", "planner-b"}, "planner-b");
+  dds::Sample<fivebar_PlanResponse> response;
+  const dds::CallResult result = call_across_a_planner_loss(
+      mesh, *first, [] {}, response);
+  ASSERT_TRUE(result.ok()) << result.message;
+  EXPECT_EQ(result.attempts, 1) << "answered after the 15 s attempt timeout";
+  EXPECT_GE(result.resends, 1);
+  EXPECT_EQ(response->status, fivebar_PLAN_OK) << dds::view(response->message);
+  EXPECT_EQ(dds::view(response->planner_id), "planner-b");
+  EXPECT_EQ(second->stop(), 0);
 }
 
 TEST(Services, AFloodGetsPlanBusyForSomeTheRestSucceedAndThePlannerStillServes) {

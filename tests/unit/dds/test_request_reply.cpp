@@ -4,6 +4,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -24,11 +25,15 @@ using PlanServer = Server<fivebar_PlanRequest, fivebar_PlanResponse>;
 const Endpoints kPlan{fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}};
 constexpr dds_duration_t kWait = DDS_SECS(5);
 
-/// A planner stand-in on its own participant and thread: answers duration = goal.x, counts handler runs.
+/// A planner stand-in on its own participant and thread: answers duration = goal.x with `points`
+/// points (the last at goal.x), counts handler runs.
 class EchoServer {
  public:
-  explicit EchoServer(dds_domainid_t domain, ServerOptions options = {})
-      : participant_(domain), server_(participant_, kPlan, options), thread_([this] { run(); }) {}
+  explicit EchoServer(dds_domainid_t domain, ServerOptions options = {}, std::uint32_t points = 2)
+      : points_(points),
+        participant_(domain),
+        server_(participant_, kPlan, options),
+        thread_([this] { run(); }) {}
   ~EchoServer() { stop(); }
   void stop() {
     if (!thread_.joinable()) return;
@@ -48,13 +53,14 @@ class EchoServer {
             ++runs_;
             reply.status = fivebar_PLAN_OK;
             reply.duration = request.goal.x;
-            resize(reply.points, 2);
-            reply.points._buffer[1].time_from_start = request.goal.x;
+            resize(reply.points, points_);
+            reply.points._buffer[points_ - 1].time_from_start = request.goal.x;
           },
           DDS_MSECS(100));
     }
   }
 
+  std::uint32_t points_;
   Participant participant_;
   PlanServer server_;
   std::atomic<bool> stop_{false};
@@ -143,6 +149,75 @@ TEST(DdsRequestReply, CacheForgetsTheOldestRepliesOfAClient) {
   EXPECT_EQ(echo.runs(), 4);  // still cached
 }
 
+// The reply cache was bounded in replies only (16 per client, 256 clients): replies of 829,496
+// points grew plannerd by gigabytes (issue 18). It is bounded in bytes, the oldest reply of any
+// client dropped first, and a repeat of a dropped request is handled again.
+TEST(DdsRequestReply, TheReplyCacheStaysWithinItsBytesWithManyClientsAndLargeReplies) {
+  constexpr std::uint32_t kPoints = 10'000;  // 720 KB a reply
+  ServerOptions options;
+  options.cache_bytes = std::size_t{2} << 20;           // room for two replies
+  EchoServer echo(test::domain(36), options, kPoints);  // domain 186
+  Participant participant(test::domain(36));
+  std::vector<std::unique_ptr<PlanClient>> clients;
+  for (int i = 0; i < 6; ++i) clients.push_back(std::make_unique<PlanClient>(participant, kPlan));
+  std::vector<std::pair<PlanClient*, std::uint64_t>> calls;
+  Sample<fivebar_PlanResponse> reply;
+  for (int round = 0; round < 2; ++round) {
+    for (auto& client : clients) {
+      fivebar_PlanRequest request{};
+      ASSERT_TRUE(client->call(request, reply).ok());
+      ASSERT_EQ(reply->points._length, kPoints);
+      calls.emplace_back(client.get(), request.request_id);
+      EXPECT_LE(echo.server().cached_bytes(), options.cache_bytes);
+    }
+  }
+  EXPECT_GE(echo.server().cached_bytes(), reply_bytes(*reply)) << "the newest reply is cached";
+  // Two replies fit; the last one may still be on its way into the cache.
+  EXPECT_GE(echo.server().stats().evicted_for_bytes, calls.size() - 3);
+  const auto repeat = [&](const std::pair<PlanClient*, std::uint64_t>& call) {
+    fivebar_PlanRequest request{};
+    request.request_id = call.second;
+    EXPECT_TRUE(call.first->call(request, reply).ok());
+    EXPECT_EQ(reply->request_id, call.second);
+  };
+  const int runs = echo.runs();
+  repeat(calls.front());
+  EXPECT_EQ(echo.runs(), runs + 1) << "the oldest reply was dropped: handled again";
+  repeat(calls.back());
+  EXPECT_EQ(echo.runs(), runs + 1) << "the newest reply is answered from the cache";
+  EXPECT_LE(echo.server().cached_bytes(), options.cache_bytes);
+}
+
+// A client waiting on a server that died waited for its attempt timeout (15 s in the CLI) although
+// another server was there within a second (issue 18): a change of the servers resends the request.
+TEST(DdsRequestReply, ACallWhoseServerGoesIsAnsweredByTheNextServerBeforeItsAttemptTimeout) {
+  Participant participant(test::domain(37));  // domain 187
+  PlanClient client(participant, kPlan, "patient");
+  auto mute_side = std::make_unique<Participant>(test::domain(37));
+  auto mute = std::make_unique<PlanServer>(*mute_side, kPlan);  // takes requests, answers none
+  ASSERT_TRUE(client.wait_for_server(kWait));
+  fivebar_PlanRequest request{};
+  Sample<fivebar_PlanResponse> reply;
+  CallResult result;
+  std::thread calling_thread([&] {
+    result = client.call(request, reply, {.attempt_timeout = DDS_SECS(60), .attempts = 1});
+  });
+  std::size_t taken = 0;
+  for (int i = 0; i < 100 && taken == 0; ++i) {
+    taken = mute->take_new([](Sample<fivebar_PlanRequest>&&) {}, DDS_MSECS(100));
+  }
+  ASSERT_EQ(taken, 1u);
+  mute.reset();  // the server that had the request goes, its participant with it
+  mute_side.reset();
+  EchoServer next(test::domain(37));
+  calling_thread.join();
+  ASSERT_TRUE(result.ok()) << result.message;
+  EXPECT_EQ(result.attempts, 1) << "answered before the attempt timeout";
+  EXPECT_GE(result.resends, 1);
+  EXPECT_EQ(reply->request_id, request.request_id);
+  EXPECT_EQ(next.runs(), 1);
+}
+
 /// Watches a topic from outside: whether the instance of (client_id, id) is alive at a reader of
 /// its own, i.e. still registered by its writer (waits up to 5 s for the state `alive`).
 template <Keyed T>
@@ -152,54 +227,75 @@ class InstanceSpy {
       : topic_(participant, topic), reader_(participant, topic_, reader_qos(Profile::command)) {}
   bool wait_for_writers(std::uint32_t count) { return reader_.wait_for_writers(count, kWait); }
   bool becomes(std::uint64_t id, bool alive) {
+    return eventually(id, [&](const dds_sample_info_t& info) {
+      return (info.instance_state == DDS_IST_ALIVE) == alive;
+    });
+  }
+  /// True once a sample of id came, whatever its instance's state now (waits up to 5 s).
+  bool received(std::uint64_t id) {
+    return eventually(id, [](const dds_sample_info_t& info) { return info.valid_data; });
+  }
+
+ private:
+  template <class Holds>
+  bool eventually(std::uint64_t id, const Holds& holds) {
     for (int i = 0; i < 500; ++i) {
       reader_.read(buffer_);
       for (std::size_t k = 0; k < buffer_.size(); ++k) {
-        if (request_id_of(buffer_[k]) == id && (buffer_.info(k).instance_state == DDS_IST_ALIVE) == alive) return true;
+        if (request_id_of(buffer_[k]) == id && holds(buffer_.info(k))) return true;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     return false;
   }
 
- private:
   Topic<T> topic_;
   Reader<T> reader_;
   SampleBuffer<T> buffer_{64};
 };
 
-TEST(DdsRequestReply, FinishedRequestsAndEvictedRepliesLeaveNoInstances) {
-  ServerOptions options;
-  options.cache_per_client = 2;
-  EchoServer echo(test::domain(73), options);  // domain 223
+// Fast DDS's default resource limits hold 10 instances per reader and per writer, and every request
+// and reply is an instance of its own: a server that kept 16 replies per client registered, and a
+// client that kept 16 finished requests, left a Fast DDS peer at its defaults silent from call 11.
+TEST(DdsRequestReply, ReplyInstancesEndWithTheirRequestsWhichEndInBatchesOfThree) {
+  EchoServer echo(test::domain(73));  // domain 223
   Participant participant(test::domain(73));
   InstanceSpy<fivebar_PlanRequest> requests(participant, kPlan.request_topic);
   InstanceSpy<fivebar_PlanResponse> replies(participant, kPlan.reply_topic);
-  PlanClient client(participant, kPlan, "instances", 2);  // finished requests released in pairs
+  PlanClient client(participant, kPlan, "instances");
   ASSERT_TRUE(requests.wait_for_writers(1));
   ASSERT_TRUE(replies.wait_for_writers(1));
   std::vector<std::uint64_t> ids;
-  for (int i = 0; i < 4; ++i) {
+  Sample<fivebar_PlanResponse> reply;
+  for (int i = 0; i < 5; ++i) {
     fivebar_PlanRequest request{};
-    Sample<fivebar_PlanResponse> reply;
     ASSERT_TRUE(client.call(request, reply).ok());
     ids.push_back(request.request_id);
   }
-  // Requests 1 and 2 were unregistered with request 3; 3 and 4 wait for the next call.
-  EXPECT_TRUE(requests.becomes(ids[0], false)) << "request 1 still registered";
-  EXPECT_TRUE(requests.becomes(ids[1], false)) << "request 2 still registered";
-  EXPECT_TRUE(requests.becomes(ids[2], true));
-  EXPECT_TRUE(requests.becomes(ids[3], true));
-  // Replies 1 and 2, evicted by requests 3 and 4, are unregistered after the replies to those.
+  // Requests 1 to 3 were unregistered with request 4, their replies after them; 4 and 5 wait for
+  // the next batch.
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_TRUE(requests.becomes(ids[i], false)) << "request " << i + 1;
+    EXPECT_TRUE(replies.becomes(ids[i], false)) << "reply " << i + 1;
+  }
+  for (std::size_t i = 3; i < 5; ++i) {
+    EXPECT_TRUE(requests.becomes(ids[i], true)) << "request " << i + 1;
+    EXPECT_TRUE(replies.becomes(ids[i], true)) << "reply " << i + 1;
+  }
+  EXPECT_EQ(PlanClient::kRequestsReleasedTogether + 1, 4u) << "at most 4 requests of a client registered";
+  // A repeat of a released reply writes the cached reply again: a new instance, ended with the
+  // repeated request's.
+  fivebar_PlanRequest repeat{};
+  repeat.request_id = ids[0];
+  ASSERT_TRUE(client.call(repeat, reply).ok());
+  EXPECT_EQ(reply->request_id, ids[0]);
+  EXPECT_EQ(echo.server().stats().repeats_answered, 1u);
+  EXPECT_EQ(echo.runs(), 5);
+  EXPECT_TRUE(replies.becomes(ids[0], true));
+  fivebar_PlanRequest next{};
+  ASSERT_TRUE(client.call(next, reply).ok());  // releases requests 4, 5 and the repeat
   EXPECT_TRUE(replies.becomes(ids[0], false));
-  EXPECT_TRUE(replies.becomes(ids[1], false));
-  EXPECT_TRUE(replies.becomes(ids[2], true));
-  EXPECT_TRUE(replies.becomes(ids[3], true));
-  fivebar_PlanRequest fifth{};
-  Sample<fivebar_PlanResponse> fifth_reply;
-  ASSERT_TRUE(client.call(fifth, fifth_reply).ok());
-  EXPECT_TRUE(requests.becomes(ids[2], false)) << "request 3 still registered after the next call";
-  EXPECT_TRUE(requests.becomes(ids[3], false)) << "request 4 still registered after the next call";
+  EXPECT_TRUE(replies.becomes(ids[4], false));
   EXPECT_THROW(PlanClient(participant, kPlan, "no-batch", 0), UsageError);
 }
 
@@ -264,24 +360,8 @@ TEST(DdsRequestReply, AReplyEvictedWhilePendingIsSentAndThenUnregistered) {
   first_calls.join();
   second_calls.join();
   EXPECT_TRUE(served.replies().becomes(served.id(0), false)) << "sent, not cached, unregistered";
-  EXPECT_TRUE(served.replies().becomes(served.id(1), true)) << "cached";
+  EXPECT_TRUE(served.replies().becomes(served.id(1), true)) << "cached, registered while its request is";
   EXPECT_EQ(served.server().stats().handled, 2u);
-}
-
-TEST(DdsRequestReply, ReleaseRetiredUnregistersEvictedRepliesBeforeTheNextReply) {
-  HandServed served(75);  // domain 225
-  ASSERT_TRUE(served.replies().wait_for_writers(1));
-  PlanClient client(served.client_side(), kPlan, "sequential");
-  std::thread calls = calling(client, 2);
-  ASSERT_TRUE(served.take_until(1));
-  served.answer(0);
-  ASSERT_TRUE(served.take_until(2));  // admitting the second request evicted the first reply
-  EXPECT_TRUE(served.replies().becomes(served.id(0), true)) << "retired, still registered";
-  served.server().release_retired();
-  EXPECT_TRUE(served.replies().becomes(served.id(0), false)) << "unregistered before the second reply";
-  served.answer(1);
-  calls.join();
-  EXPECT_TRUE(served.replies().becomes(served.id(1), true));
 }
 
 // Replies are taken by the client's listener as they arrive: one that comes after its call timed
@@ -550,6 +630,13 @@ class PlainRequester {
     request.goal.x = x;
     writer_.write_or_throw(request);
   }
+  /// Ends the instance of request id (the contract's "once answered").
+  void unregister(std::uint64_t id) {
+    fivebar_PlanRequest request{};
+    assign_string(request.client_id, "plain", "client_id");
+    request.request_id = id;
+    ASSERT_EQ(writer_.unregister(request), Retcode::ok);
+  }
 
  private:
   Topic<fivebar_PlanRequest> topic_;
@@ -646,6 +733,31 @@ TEST(DdsRequestReply, StopListeningLeavesRequestsInTheReaderUntilListenAgain) {
   EXPECT_EQ(listening.accepts(), 2);
 }
 
+// What a client of another vendor does (idl/README.md, "Instance lifecycle"): it unregisters each
+// request once answered, and the reply's instance ends then; a requester that is gone ends them too.
+TEST(DdsRequestReply, AReplyInstanceEndsOnceItsRequestsInstanceEnds) {
+  EchoServer echo(test::domain(38));  // domain 188
+  auto requester_side = std::make_unique<Participant>(test::domain(38));
+  auto plain = std::make_unique<PlainRequester>(*requester_side);
+  auto requester_reads = std::make_unique<InstanceSpy<fivebar_PlanResponse>>(*requester_side, kPlan.reply_topic);
+  Participant spy_side(test::domain(38));
+  InstanceSpy<fivebar_PlanResponse> replies(spy_side, kPlan.reply_topic);
+  ASSERT_TRUE(plain->wait_for_server());
+  ASSERT_TRUE(requester_reads->wait_for_writers(1));
+  ASSERT_TRUE(replies.wait_for_writers(1));
+  plain->send(1, 0.5);
+  plain->send(2, 0.5);
+  EXPECT_TRUE(replies.becomes(1, true)) << "answered";
+  EXPECT_TRUE(replies.becomes(2, true)) << "answered";
+  plain->unregister(1);
+  EXPECT_TRUE(replies.becomes(1, false)) << "ended with its request";
+  EXPECT_TRUE(replies.becomes(2, true));
+  requester_reads.reset();
+  plain.reset();  // request 2's writer is gone
+  requester_side.reset();
+  EXPECT_TRUE(replies.becomes(2, false)) << "ended with its requester";
+}
+
 TEST(DdsRequestReply, ReplyOrDeferKeepsRepliesUntilTheRequesterCanReadThem) {
   ListeningEcho listening(test::domain(19), ServerOptions{.reply_match_timeout = DDS_MSECS(50)});  // domain 169
   listening.listen();
@@ -658,7 +770,7 @@ TEST(DdsRequestReply, ReplyOrDeferKeepsRepliesUntilTheRequesterCanReadThem) {
   plain.send(1, 0.5);
   ASSERT_TRUE(detail::wait_until([&] { return listening.deferred() == 1; }, kWait));
   EXPECT_EQ(listening.server().send_deferred(kWait), 1u);  // after the bounded wait for its reader
-  EXPECT_TRUE(replies.becomes(1, true)) << "the kept reply was sent";
+  EXPECT_TRUE(replies.received(1)) << "the kept reply was sent";
   // A client's reply reader is matched: answered at once.
   PlanClient client(requester_side, kPlan, "matched");
   EXPECT_TRUE(echoes(client, 1.0));

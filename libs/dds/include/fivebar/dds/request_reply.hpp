@@ -76,14 +76,20 @@ struct CallOptions {
   dds_duration_t attempt_timeout = DDS_SECS(2);  ///< wait for the reply of one attempt [ns]
   int attempts = 3;                              ///< sends of the same request id
   dds_duration_t match_timeout = DDS_SECS(5);    ///< wait for a server to be matched [ns]
-  /// Throws UsageError unless timeouts are positive and attempts >= 1.
+  /// Once a reply writer comes, goes or changes liveliness during a call (a server died, came back,
+  /// took over), the request is sent again at once and then every resend_interval for resend_window
+  /// after the last such change, within the attempts' time [ns].
+  dds_duration_t resend_interval = DDS_MSECS(250);
+  dds_duration_t resend_window = DDS_SECS(5);
+  /// Throws UsageError unless timeouts and resend times are positive and attempts >= 1.
   void validate() const;
 };
 
 struct CallResult {
   CallStatus status = CallStatus::ok;
-  int attempts = 0;     ///< sends made
+  int attempts = 0;     ///< sends made after an attempt timeout (the first send included)
   std::string message;  ///< what went wrong, empty when ok
+  int resends = 0;      ///< sends made because the servers changed (CallOptions::resend_interval)
   bool ok() const noexcept { return status == CallStatus::ok; }
 };
 
@@ -104,11 +110,18 @@ std::string timeout_message(const Endpoints& endpoints, int attempts, dds_durati
 /// A finished request's instance is unregistered together with those of the calls before it, every
 /// requests_released_together calls, in one datagram after the next request: each instance a reader
 /// frees wakes Cyclone's gc thread (the deferred free of its key), a context switch per call on the
-/// server otherwise. Until then up to that many finished requests stay registered at the server.
+/// server otherwise. Until then up to that many finished requests stay registered at the server, so
+/// that a server of any vendor at its default resource limits (Fast DDS: 10 instances per reader)
+/// holds at most kRequestsReleasedTogether + 1 of a client (idl/README.md, "Instance lifecycle").
+///
+/// The reply reader's listener also sees reply writers (servers) come, go and lose or regain
+/// liveliness: a call in progress then resends its request (the same id) at once and for a while
+/// after, so it is answered as soon as a server claims it again rather than after the attempt
+/// timeout. (Readers of requests alone, e.g. a logger joining, do not count.)
 template <Keyed Req, Keyed Resp>
 class Client {
  public:
-  static constexpr std::size_t kRequestsReleasedTogether = 16;
+  static constexpr std::size_t kRequestsReleasedTogether = 3;
 
   Client(const Participant& participant, Endpoints endpoints,
          std::string client_id = default_client_id(),
@@ -128,8 +141,11 @@ class Client {
     if (requests_released_together == 0)
       throw UsageError("requests_released_together must be at least 1");
     finished_ids_.reserve(requests_released_together_);
-    set_data_listener(reader_.handle(), &Client::on_data_available, this,
-                      "listen to '" + endpoints_.reply_topic + "'");
+    dds_listener_t* reader_listener = dds_create_listener(this);
+    dds_lset_data_available(reader_listener, &Client::on_data_available);
+    dds_lset_liveliness_changed(reader_listener, &Client::on_reply_writers_changed);
+    dds_lset_subscription_matched(reader_listener, &Client::on_reply_writers_matched);
+    set_listener(reader_.handle(), reader_listener, "listen to '" + endpoints_.reply_topic + "'");
   }
   Client(const Client&) = delete;
   Client& operator=(const Client&) = delete;
@@ -160,7 +176,8 @@ class Client {
   const dds_sample_info_t& reply_info() const noexcept { return reply_info_; }
 
   /// Sets request's client_id (and request id when 0), sends it, and swaps the matching reply into
-  /// reply. Retries with the same id after each attempt_timeout.
+  /// reply. Retries with the same id after each attempt_timeout, and resends it while the servers
+  /// change (CallOptions::resend_interval).
   CallResult call(Req& request, Sample<Resp>& reply, const CallOptions& options = {}) {
     options.validate();
     assign_string(request.client_id, client_id_, "client_id");
@@ -172,9 +189,18 @@ class Client {
       std::scoped_lock lock(reply_mutex_);
       awaited_id_ = request_id_of(request);
       arrived_ = false;
+      servers_changed_ = false;
     }
     CallResult result{CallStatus::timeout, 0, {}};
-    for (int attempt = 1; attempt <= options.attempts && result.status == CallStatus::timeout; ++attempt) {
+    std::optional<Clock::time_point> resend_at;  // while the servers are changing
+    Clock::time_point resend_until{};
+    const auto failed_write = [&](Retcode code) {
+      result.status = CallStatus::error;
+      result.message =
+          "write to '" + endpoints_.request_topic + "': " + std::string(retcode_name(code));
+    };
+    for (int attempt = 1; attempt <= options.attempts && result.status == CallStatus::timeout;
+         ++attempt) {
       result.attempts = attempt;
       // The request first, then (a full batch) the ends of the finished requests' instances, in
       // one datagram: the server takes the request before it frees those.
@@ -182,10 +208,29 @@ class Client {
       if (attempt == 1) release_finished_requests();
       writer_.flush();
       if (code != Retcode::ok) {
-        result = {CallStatus::error, attempt, "write to '" + endpoints_.request_topic + "': " +
-                                                  std::string(retcode_name(code))};
-      } else if (await_reply(reply, options.attempt_timeout)) {
-        result.status = CallStatus::ok;
+        failed_write(code);
+        break;
+      }
+      const Clock::time_point attempt_end =
+          Clock::now() + std::chrono::nanoseconds(options.attempt_timeout);
+      for (;;) {
+        const Woken woken = await_reply(reply, attempt_end, resend_at);
+        if (woken == Woken::attempt_over) break;
+        if (woken == Woken::reply) {
+          result.status = CallStatus::ok;
+          break;
+        }
+        const Clock::time_point now = Clock::now();
+        if (woken == Woken::servers_changed)
+          resend_until = now + std::chrono::nanoseconds(options.resend_window);
+        resend_at.reset();
+        if (now > resend_until) continue;
+        if (const Retcode resent = writer_.write(request); resent != Retcode::ok) {
+          failed_write(resent);
+          break;
+        }
+        ++result.resends;
+        resend_at = now + std::chrono::nanoseconds(options.resend_interval);
       }
     }
     {
@@ -200,13 +245,26 @@ class Client {
   }
 
  private:
-  bool await_reply(Sample<Resp>& reply, dds_duration_t timeout) {
+  using Clock = std::chrono::steady_clock;
+  enum class Woken { reply, servers_changed, resend_due, attempt_over };
+
+  /// Waits for the reply (swapped into reply), a change of the servers, resend_at or attempt_end,
+  /// whichever comes first.
+  Woken await_reply(Sample<Resp>& reply, Clock::time_point attempt_end,
+                    std::optional<Clock::time_point> resend_at) {
     std::unique_lock lock(reply_mutex_);
-    if (!reply_arrived_.wait_for(lock, std::chrono::nanoseconds(timeout), [&] { return arrived_; }))
-      return false;
-    reply.swap(*arrived_reply_);
-    reply_info_ = arrived_info_;
-    return true;
+    const Clock::time_point until = resend_at ? std::min(*resend_at, attempt_end) : attempt_end;
+    reply_arrived_.wait_until(lock, until, [&] { return arrived_ || servers_changed_; });
+    if (arrived_) {
+      reply.swap(*arrived_reply_);
+      reply_info_ = arrived_info_;
+      return Woken::reply;
+    }
+    if (servers_changed_) {
+      servers_changed_ = false;
+      return Woken::servers_changed;
+    }
+    return Clock::now() >= attempt_end ? Woken::attempt_over : Woken::resend_due;
   }
 
   /// Queues (Send::with_next) the unregistrations of the finished requests once there is a full
@@ -222,6 +280,23 @@ class Client {
 
   static void on_data_available(dds_entity_t, void* client) noexcept {
     static_cast<Client*>(client)->take_replies();
+  }
+  static void on_reply_writers_changed(dds_entity_t, const dds_liveliness_changed_status_t,
+                                       void* client) noexcept {
+    static_cast<Client*>(client)->note_servers_changed();
+  }
+  static void on_reply_writers_matched(dds_entity_t, const dds_subscription_matched_status_t,
+                                       void* client) noexcept {
+    static_cast<Client*>(client)->note_servers_changed();
+  }
+  /// On the delivering thread: wakes a call in progress to resend.
+  void note_servers_changed() noexcept {
+    {
+      std::scoped_lock lock(reply_mutex_);
+      if (awaited_id_ == 0) return;
+      servers_changed_ = true;
+    }
+    reply_arrived_.notify_one();
   }
   /// On the delivering thread: takes every reply, keeps the awaited one, drops the others (late
   /// replies to earlier calls, instance-state changes).
@@ -267,6 +342,7 @@ class Client {
   std::condition_variable reply_arrived_;
   std::uint64_t awaited_id_ = 0;  ///< request id of the call in progress, 0 between calls
   bool arrived_ = false;
+  bool servers_changed_ = false;  ///< a reply writer came, went or changed liveliness
   SampleBuffer<Resp> buffer_{8};
   Sample<Resp> arrived_reply_;
   dds_sample_info_t arrived_info_{};
@@ -276,12 +352,11 @@ class Client {
 struct ServerOptions {
   std::size_t cache_per_client = 16;  ///< replies kept per client for repeated requests
   std::size_t max_clients = 256;      ///< clients kept in the cache, least recently seen evicted
+  /// Bytes of all cached replies (reply_bytes), the oldest evicted beyond it; a repeat of an
+  /// evicted request is handled as a new one.
+  std::size_t cache_bytes = std::size_t{64} << 20;
   dds_duration_t reply_match_timeout = DDS_SECS(1);  ///< wait for the requester's reply reader [ns]
-  /// Who unregisters the instances of evicted replies: reply() after each reply (in its datagram),
-  /// or the owner, calling release_retired() from a loop of its own. A requester's reader wakes for
-  /// each such message, so a busy server sends them in bulk, away from the requests.
-  enum class Release { with_each_reply, by_owner } release_retired = Release::with_each_reply;
-  /// Throws UsageError unless both sizes are >= 1 and the timeout >= 0.
+  /// Throws UsageError unless the sizes are >= 1 and the timeout >= 0.
   void validate() const;
 };
 
@@ -289,13 +364,29 @@ struct ServerStats {
   std::uint64_t handled = 0;           ///< new requests passed on
   std::uint64_t repeats_answered = 0;  ///< repeated requests answered from the cache
   std::uint64_t repeats_pending = 0;   ///< repeated requests dropped while the first is in progress
+  /// Cached replies dropped to keep ServerOptions::cache_bytes.
+  std::uint64_t evicted_for_bytes = 0;
 };
+
+/// Memory a cached reply holds: the sample and, for replies with an unbounded `points` sequence
+/// (the only heap part of the contract's replies: strings are bounded, inline), its buffer [bytes].
+template <Keyed Resp>
+std::size_t reply_bytes(const Resp& reply) noexcept {
+  std::size_t bytes = sizeof reply;
+  if constexpr (requires { reply.points._length; })
+    bytes += std::size_t{reply.points._length} * sizeof *reply.points._buffer;
+  return bytes;
+}
 
 /// Server side: takes requests, answers a repeated (client_id, id) from a per-client cache without
 /// running the handler again, waits (bounded) until the requester's reply reader is matched before
-/// replying. Requests are taken either by a thread of the caller (serve, take_new) or, after
-/// listen(), on the thread that delivers them, which saves a thread hand-off per request.
-/// reply() and reply_or_defer() may be called from any thread.
+/// replying. A reply's instance lives as long as its request's: once the requester unregisters
+/// the request (it has the answer) or its writer is gone, the server unregisters the reply, and a
+/// repeat writes the cached reply again. So no reader holds more reply instances than the
+/// requesters hold requests, and a requester of any vendor at its default resource limits (Fast
+/// DDS: 10 instances per reader) gets every answer (idl/README.md, "Instance lifecycle"). Requests are taken either by a thread of the
+/// caller (serve, take_new) or, after listen(), on the thread that delivers them, which saves a
+/// thread hand-off per request. reply() and reply_or_defer() may be called from any thread.
 template <Keyed Req, Keyed Resp>
 class Server {
  public:
@@ -356,9 +447,8 @@ class Server {
   /// Stops listen(); returns once a callback in progress has ended. Not from inside accept.
   void stop_listening() noexcept { clear_listener(reader_.handle()); }
 
-  /// Sends the reply to the request with its key and caches it, in one datagram with the
-  /// unregistrations of release_retired() unless the owner releases (after the reply, so that the
-  /// requester does not wait for them). Thread-safe.
+  /// Sends the reply to the request with its key and caches it; its instance ends with the
+  /// request's (at once when that ended already). Thread-safe.
   void reply(Sample<Resp>&& answer) {
     const std::string client{view(answer->client_id)};
     const std::uint64_t id = request_id_of(*answer);
@@ -371,37 +461,21 @@ class Server {
       }
     }
     if (requester) wait_for_reply_reader(*requester);
-    writer_.write_or_throw(*answer, Send::with_next);  // with release_retired()'s unregistrations
-    bool cached = false;
-    {
-      std::scoped_lock lock(mutex_);
-      if (Entry* entry = find(client, id)) {
-        entry->reply = std::move(answer);
-        if (entry->state == EntryState::repeated_while_sending) writer_.write_or_throw(*entry->reply);
-        entry->state = EntryState::answered;
-        cached = true;
-      }
-    }
-    if (!cached)
-      static_cast<void>(writer_.unregister(*answer, Send::with_next));  // evicted while pending
-    if (options_.release_retired == ServerOptions::Release::with_each_reply) {
-      release_retired();
+    writer_.write_or_throw(*answer, Send::with_next);
+    std::scoped_lock lock(mutex_);
+    Entry* entry = find(client, id);
+    if (entry == nullptr || entry->request_ended) {  // evicted while pending, or the requester gave up
+      static_cast<void>(writer_.unregister(*answer));
+      if (entry == nullptr) return;
     } else {
+      if (entry->state == EntryState::repeated_while_sending) writer_.write_or_throw(*answer, Send::with_next);
       writer_.flush();
     }
-  }
-
-  /// Unregisters the instances of the replies evicted from the cache since the last call, in one
-  /// datagram. Thread-safe.
-  void release_retired() {
-    std::vector<Sample<Resp>> retired;
-    {
-      std::scoped_lock lock(mutex_);
-      retired.swap(retired_);
-    }
-    for (const Sample<Resp>& sample : retired)
-      static_cast<void>(writer_.unregister(*sample, Send::with_next));
-    writer_.flush();
+    entry->state = EntryState::answered;
+    entry->bytes = reply_bytes(*answer);
+    entry->reply = std::move(answer);
+    cached_bytes_ += entry->bytes;
+    keep_cache_bytes();
   }
 
   /// Replies now when the requester's reply reader is known (or the requester is not), else keeps the
@@ -458,6 +532,11 @@ class Server {
     std::scoped_lock lock(mutex_);
     return stats_;
   }
+  /// Bytes of the replies in the cache (reply_bytes), at most ServerOptions::cache_bytes.
+  std::size_t cached_bytes() const {
+    std::scoped_lock lock(mutex_);
+    return cached_bytes_;
+  }
   const Writer<Resp>& writer() const noexcept { return writer_; }
 
  private:
@@ -496,10 +575,15 @@ class Server {
   std::size_t take_pending(const Accept& accept, const Filter& wanted, const Guard& guard) {
     std::scoped_lock taking(take_mutex_);
     std::size_t passed = 0;
+    bool released = false;
     while (reader_.take(buffer_).count > 0) {
       for (std::size_t i = 0; i < buffer_.size(); ++i) {
+        if (!buffer_.valid(i)) {
+          if (buffer_.info(i).instance_state != DDS_IST_ALIVE) released |= release(buffer_[i]);
+          continue;
+        }
         guard([&] {
-          if (buffer_.valid(i) && (!wanted || wanted(buffer_[i])) && admit(buffer_[i], buffer_.info(i))) {
+          if ((!wanted || wanted(buffer_[i])) && admit(buffer_[i], buffer_.info(i))) {
             Sample<Req> request;
             request.swap(buffer_[i]);
             ++passed;
@@ -515,7 +599,22 @@ class Server {
         });
       }
     }
+    if (released) writer_.flush();
     return passed;
+  }
+
+  /// The instance of a request ended (its writer unregistered it once answered, or is gone): the
+  /// reply's instance ends too, now if it was written (queued with the next write) or when it is.
+  /// True when an unregistration was queued.
+  bool release(const Req& request) {
+    std::scoped_lock lock(mutex_);
+    if (Entry* entry = find(std::string(view(request.client_id)), request_id_of(request));
+        entry != nullptr && entry->state != EntryState::answered) {
+      entry->request_ended = true;
+      return false;
+    }
+    copy_key(request, *released_key_);  // a reply never written (declined) is no instance: a no-op
+    return writer_.unregister(*released_key_, Send::with_next) == Retcode::ok;
   }
 
   enum class EntryState { pending, sending, repeated_while_sending, answered };
@@ -524,6 +623,9 @@ class Server {
     std::optional<ParticipantKey> requester;
     EntryState state = EntryState::pending;
     Sample<Resp> reply;
+    std::uint64_t admitted = 0;  ///< clock_ when admitted: the oldest go first
+    std::size_t bytes = 0;       ///< reply_bytes of reply once answered
+    bool request_ended = false;  ///< the request's instance ended before the reply was written
   };
   struct ClientEntries {
     std::deque<Entry> entries;
@@ -552,7 +654,7 @@ class Server {
     const std::uint64_t id = request_id_of(request);
     if (Entry* entry = find(client, id)) {
       if (entry->state == EntryState::answered) {
-        writer_.write_or_throw(*entry->reply);
+        writer_.write_or_throw(*entry->reply);  // its instance again, until the request's ends again
         ++stats_.repeats_answered;
       } else if (entry->state == EntryState::pending) {
         ++stats_.repeats_pending;  // the reply to come answers it
@@ -567,9 +669,10 @@ class Server {
     }
     ClientEntries& entries = clients_[client];
     entries.last_seen = ++clock_;
-    entries.entries.push_back(Entry{id, requester_of(info.publication_handle), EntryState::pending, {}});
+    entries.entries.push_back(
+        Entry{id, requester_of(info.publication_handle), EntryState::pending, {}, clock_, 0, false});
     while (entries.entries.size() > options_.cache_per_client) {
-      retire(entries.entries.front());
+      cached_bytes_ -= entries.entries.front().bytes;
       entries.entries.pop_front();
     }
     if (clients_.size() > options_.max_clients) evict_least_recent();
@@ -590,17 +693,34 @@ class Server {
     return key;
   }
 
-  /// An evicted entry's reply instance is unregistered by release_retired(), off the request path.
-  void retire(Entry& entry) {
-    if (entry.state == EntryState::answered) retired_.push_back(std::move(entry.reply));
+  void evict_least_recent() {
+    auto oldest = std::min_element(
+        clients_.begin(), clients_.end(),
+        [](const auto& a, const auto& b) { return a.second.last_seen < b.second.last_seen; });
+    for (const Entry& entry : oldest->second.entries) cached_bytes_ -= entry.bytes;
+    clients_.erase(oldest);
   }
 
-  void evict_least_recent() {
-    auto oldest = std::min_element(clients_.begin(), clients_.end(), [](const auto& a, const auto& b) {
-      return a.second.last_seen < b.second.last_seen;
-    });
-    for (Entry& entry : oldest->second.entries) retire(entry);
-    clients_.erase(oldest);
+  /// Drops the oldest cached replies, of any client, until they fit in ServerOptions::cache_bytes
+  /// (one pass over the cache per reply dropped: they are few next to the replies kept).
+  void keep_cache_bytes() {
+    while (cached_bytes_ > options_.cache_bytes) {
+      ClientEntries* owner = nullptr;
+      std::size_t oldest = 0;
+      for (auto& [client, entries] : clients_) {
+        for (std::size_t i = 0; i < entries.entries.size(); ++i) {
+          const Entry& entry = entries.entries[i];
+          if (entry.bytes > 0 &&
+              (owner == nullptr || entry.admitted < owner->entries[oldest].admitted)) {
+            owner = &entries;
+            oldest = i;
+          }
+        }
+      }
+      cached_bytes_ -= owner->entries[oldest].bytes;
+      owner->entries.erase(owner->entries.begin() + static_cast<std::ptrdiff_t>(oldest));
+      ++stats_.evicted_for_bytes;
+    }
   }
 
   /// True when the requester's reply reader is matched with our writer (one look at discovery data
@@ -639,7 +759,8 @@ class Server {
   bool woken_ = false;
   std::map<std::string, ClientEntries, std::less<>> clients_;
   std::vector<ParticipantKey> known_readers_;
-  std::vector<Sample<Resp>> retired_;  ///< evicted replies whose instances release_retired() unregisters
+  std::size_t cached_bytes_ = 0;  ///< sum of the cached entries' bytes
+  Sample<Resp> released_key_;     ///< key of a reply whose instance release() ends
   std::vector<std::pair<dds_instance_handle_t, ParticipantKey>> requesters_;
   std::uint64_t clock_ = 0;
   ServerStats stats_;
