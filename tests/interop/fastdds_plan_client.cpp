@@ -222,7 +222,8 @@ class Requester {
     // A writer frees an unregistered instance once its readers acknowledged it, and they
     // acknowledge when the writer asks (its heartbeat): at Fast DDS's default period (3 s) and
     // instance limit (10), an 11th call within 3 s finds no instance free.
-    if (options.heartbeat_period > 0) writer_qos.reliable_writer_qos().times.heartbeatPeriod = duration(options.heartbeat_period);
+    if (options.heartbeat_period > 0)
+      writer_qos.reliable_writer_qos().times.heartbeatPeriod = duration(options.heartbeat_period);
     writer_ = require(domain.publisher().create_datawriter(
                           &domain.topic<RequestPubSub>(request_topic), writer_qos),
                       "writer on " + request_topic);
@@ -273,13 +274,18 @@ class Requester {
   }
 
  private:
-  /// Writes; when every instance of the writer is taken (Fast DDS's default limit: 10), waits until
-  /// the readers acknowledged the unregistrations, which frees them, and writes again.
+  /// Writes; while every instance of the writer is taken (Fast DDS's default limit: 10), waits for
+  /// the readers to acknowledge the unregistrations, which frees them (up to the attempt timeout).
   bool write(Request& request) {
-    if (writer_->write(&request)) return true;
-    return writer_->wait_for_acknowledgments(duration(options_.attempt_timeout)) ==
-               ReturnCode_t::RETCODE_OK &&
-           writer_->write(&request);
+    const auto deadline = Clock::now() + std::chrono::duration<double>(options_.attempt_timeout);
+    while (!writer_->write(&request)) {
+      const double remaining = std::chrono::duration<double>(deadline - Clock::now()).count();
+      if (remaining <= 0) return false;
+      static_cast<void>(writer_->wait_for_acknowledgments(duration(remaining)));
+      std::this_thread::sleep_for(
+          std::chrono::milliseconds(1));  // the instance is freed after the ack
+    }
+    return true;
   }
 
   bool await(Request& request, Reply& reply) {
@@ -370,16 +376,19 @@ template <class RequestPubSub, class ReplyPubSub, class Request>
 int command_each(Domain& domain, const Options& options, const std::string& request_topic,
                  const std::string& reply_topic, Request& command, const char* what) {
   using Reply = typename ReplyPubSub::type;
-  Requester<RequestPubSub, ReplyPubSub, Request, Reply> requester(domain, request_topic, reply_topic, options);
+  Requester<RequestPubSub, ReplyPubSub, Request, Reply> requester(domain, request_topic,
+                                                                  reply_topic, options);
   Reply reply;
-  return call_each(requester, options, command, reply, [](const Reply&, int) { return true; }, what);
+  return call_each(
+      requester, options, command, reply, [](const Reply&, int) { return true; }, what);
 }
 
 int execution(Domain& domain, const Options& options) {
   fivebar::ExecutionCommand command;
   command.kind(fivebar::COMMAND_STOP);  // refused while nothing executes
   return command_each<fivebar::ExecutionCommandPubSubType, fivebar::ExecutionAckPubSubType>(
-      domain, options, "fivebar/execution_command", "fivebar/execution_ack", command, "execution command");
+      domain, options, "fivebar/execution_command", "fivebar/execution_ack", command,
+      "execution command");
 }
 
 int obstacles(Domain& domain, const Options& options) {
@@ -391,7 +400,8 @@ int obstacles(Domain& domain, const Options& options) {
   invalid.radius(-1.0);
   command.obstacles({invalid});
   return command_each<fivebar::ObstacleCommandPubSubType, fivebar::ObstacleReplyPubSubType>(
-      domain, options, "fivebar/obstacle_command", "fivebar/obstacle_reply", command, "obstacle command");
+      domain, options, "fivebar/obstacle_command", "fivebar/obstacle_reply", command,
+      "obstacle command");
 }
 
 int logger(Domain& domain, const Options& options) {

@@ -272,17 +272,14 @@ TEST(DdsRequestReply, ReplyInstancesEndWithTheirRequestsWhichEndInBatchesOfThree
     ASSERT_TRUE(client.call(request, reply).ok());
     ids.push_back(request.request_id);
   }
-  // Requests 1 to 3 were unregistered with request 4, their replies after them; 4 and 5 wait for
-  // the next batch.
-  for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_TRUE(requests.becomes(ids[i], false)) << "request " << i + 1;
-    EXPECT_TRUE(replies.becomes(ids[i], false)) << "reply " << i + 1;
+  // Requests 1 to 3 were unregistered with request 4; 4 and 5 wait for the next batch. Each reply
+  // ended with the client's next request (or its own request's end, whichever came first).
+  for (std::size_t i = 0; i < 5; ++i) {
+    EXPECT_TRUE(requests.becomes(ids[i], i >= 3)) << "request " << i + 1;
+    EXPECT_TRUE(replies.becomes(ids[i], i == 4)) << "reply " << i + 1;
   }
-  for (std::size_t i = 3; i < 5; ++i) {
-    EXPECT_TRUE(requests.becomes(ids[i], true)) << "request " << i + 1;
-    EXPECT_TRUE(replies.becomes(ids[i], true)) << "reply " << i + 1;
-  }
-  EXPECT_EQ(PlanClient::kRequestsReleasedTogether + 1, 4u) << "at most 4 requests of a client registered";
+  EXPECT_EQ(PlanClient::kRequestsReleasedTogether + 1, 4u)
+      << "at most 4 requests of a client registered";
   // A repeat of a released reply writes the cached reply again: a new instance, ended with the
   // repeated request's.
   fivebar_PlanRequest repeat{};
@@ -360,7 +357,8 @@ TEST(DdsRequestReply, AReplyEvictedWhilePendingIsSentAndThenUnregistered) {
   first_calls.join();
   second_calls.join();
   EXPECT_TRUE(served.replies().becomes(served.id(0), false)) << "sent, not cached, unregistered";
-  EXPECT_TRUE(served.replies().becomes(served.id(1), true)) << "cached, registered while its request is";
+  EXPECT_TRUE(served.replies().becomes(served.id(1), true))
+      << "cached, registered while its request is";
   EXPECT_EQ(served.server().stats().handled, 2u);
 }
 
@@ -733,29 +731,32 @@ TEST(DdsRequestReply, StopListeningLeavesRequestsInTheReaderUntilListenAgain) {
   EXPECT_EQ(listening.accepts(), 2);
 }
 
-// What a client of another vendor does (idl/README.md, "Instance lifecycle"): it unregisters each
-// request once answered, and the reply's instance ends then; a requester that is gone ends them too.
-TEST(DdsRequestReply, AReplyInstanceEndsOnceItsRequestsInstanceEnds) {
+// The ends of a reply's instance (idl/README.md, "Instance lifecycle"): its request unregistered
+// once answered, the client's next request, or the requester gone.
+TEST(DdsRequestReply, AReplyInstanceEndsWithItsRequestTheClientsNextRequestOrTheClient) {
   EchoServer echo(test::domain(38));  // domain 188
   auto requester_side = std::make_unique<Participant>(test::domain(38));
   auto plain = std::make_unique<PlainRequester>(*requester_side);
-  auto requester_reads = std::make_unique<InstanceSpy<fivebar_PlanResponse>>(*requester_side, kPlan.reply_topic);
+  auto requester_reads =
+      std::make_unique<InstanceSpy<fivebar_PlanResponse>>(*requester_side, kPlan.reply_topic);
   Participant spy_side(test::domain(38));
   InstanceSpy<fivebar_PlanResponse> replies(spy_side, kPlan.reply_topic);
   ASSERT_TRUE(plain->wait_for_server());
   ASSERT_TRUE(requester_reads->wait_for_writers(1));
   ASSERT_TRUE(replies.wait_for_writers(1));
   plain->send(1, 0.5);
-  plain->send(2, 0.5);
   EXPECT_TRUE(replies.becomes(1, true)) << "answered";
-  EXPECT_TRUE(replies.becomes(2, true)) << "answered";
   plain->unregister(1);
   EXPECT_TRUE(replies.becomes(1, false)) << "ended with its request";
-  EXPECT_TRUE(replies.becomes(2, true));
+  plain->send(2, 0.5);
+  EXPECT_TRUE(replies.becomes(2, true)) << "answered";
+  plain->send(3, 0.5);  // the client has taken reply 2 (Fast DDS's unregistrations do not reach us)
+  EXPECT_TRUE(replies.becomes(2, false)) << "ended at the client's next request";
+  EXPECT_TRUE(replies.becomes(3, true)) << "answered";
   requester_reads.reset();
-  plain.reset();  // request 2's writer is gone
+  plain.reset();  // request 3's writer is gone
   requester_side.reset();
-  EXPECT_TRUE(replies.becomes(2, false)) << "ended with its requester";
+  EXPECT_TRUE(replies.becomes(3, false)) << "ended with its requester";
 }
 
 TEST(DdsRequestReply, ReplyOrDeferKeepsRepliesUntilTheRequesterCanReadThem) {

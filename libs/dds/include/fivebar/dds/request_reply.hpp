@@ -380,11 +380,11 @@ std::size_t reply_bytes(const Resp& reply) noexcept {
 
 /// Server side: takes requests, answers a repeated (client_id, id) from a per-client cache without
 /// running the handler again, waits (bounded) until the requester's reply reader is matched before
-/// replying. A reply's instance lives as long as its request's: once the requester unregisters
-/// the request (it has the answer) or its writer is gone, the server unregisters the reply, and a
-/// repeat writes the cached reply again. So no reader holds more reply instances than the
-/// requesters hold requests, and a requester of any vendor at its default resource limits (Fast
-/// DDS: 10 instances per reader) gets every answer (idl/README.md, "Instance lifecycle"). Requests are taken either by a thread of the
+/// replying. A reply's instance ends at its client's next request or when its request's instance
+/// ends (the requester unregistered it, or its writer is gone), and a repeat writes the cached
+/// reply again. So a reader holds about one reply instance per client, and a requester of any
+/// vendor at its default resource limits (Fast DDS: 10 instances per reader) gets every answer
+/// (idl/README.md, "Instance lifecycle"). Requests are taken either by a thread of the
 /// caller (serve, take_new) or, after listen(), on the thread that delivers them, which saves a
 /// thread hand-off per request. reply() and reply_or_defer() may be called from any thread.
 template <Keyed Req, Keyed Resp>
@@ -447,8 +447,8 @@ class Server {
   /// Stops listen(); returns once a callback in progress has ended. Not from inside accept.
   void stop_listening() noexcept { clear_listener(reader_.handle()); }
 
-  /// Sends the reply to the request with its key and caches it; its instance ends with the
-  /// request's (at once when that ended already). Thread-safe.
+  /// Sends the reply to the request with its key and caches it; its instance ends at the client's
+  /// next request or with the request's (at once when that ended already). Thread-safe.
   void reply(Sample<Resp>&& answer) {
     const std::string client{view(answer->client_id)};
     const std::uint64_t id = request_id_of(*answer);
@@ -464,12 +464,15 @@ class Server {
     writer_.write_or_throw(*answer, Send::with_next);
     std::scoped_lock lock(mutex_);
     Entry* entry = find(client, id);
-    if (entry == nullptr || entry->request_ended) {  // evicted while pending, or the requester gave up
+    if (entry == nullptr ||
+        entry->request_ended) {  // evicted while pending, or the requester gave up
       static_cast<void>(writer_.unregister(*answer));
       if (entry == nullptr) return;
     } else {
-      if (entry->state == EntryState::repeated_while_sending) writer_.write_or_throw(*answer, Send::with_next);
+      if (entry->state == EntryState::repeated_while_sending)
+        writer_.write_or_throw(*answer, Send::with_next);
       writer_.flush();
+      entry->registered = true;
     }
     entry->state = EntryState::answered;
     entry->bytes = reply_bytes(*answer);
@@ -599,7 +602,12 @@ class Server {
         });
       }
     }
-    if (released) writer_.flush();
+    bool queued = false;
+    {
+      std::scoped_lock lock(mutex_);
+      queued = std::exchange(release_queued_, false);
+    }
+    if (released || queued) writer_.flush();
     return passed;
   }
 
@@ -608,10 +616,13 @@ class Server {
   /// True when an unregistration was queued.
   bool release(const Req& request) {
     std::scoped_lock lock(mutex_);
-    if (Entry* entry = find(std::string(view(request.client_id)), request_id_of(request));
-        entry != nullptr && entry->state != EntryState::answered) {
-      entry->request_ended = true;
-      return false;
+    if (Entry* entry = find(std::string(view(request.client_id)), request_id_of(request))) {
+      if (entry->state != EntryState::answered) {
+        entry->request_ended = true;
+      } else {
+        end_instance(*entry);
+      }
+      return false;  // end_instance queued it
     }
     copy_key(request, *released_key_);  // a reply never written (declined) is no instance: a no-op
     return writer_.unregister(*released_key_, Send::with_next) == Retcode::ok;
@@ -626,11 +637,21 @@ class Server {
     std::uint64_t admitted = 0;  ///< clock_ when admitted: the oldest go first
     std::size_t bytes = 0;       ///< reply_bytes of reply once answered
     bool request_ended = false;  ///< the request's instance ended before the reply was written
+    bool registered = false;     ///< the reply's instance is registered (written, not yet ended)
   };
   struct ClientEntries {
     std::deque<Entry> entries;
     std::uint64_t last_seen = 0;
   };
+
+  /// Queues the unregistration of a cached reply's instance (sent at the end of the take or with
+  /// the next reply). Under mutex_.
+  void end_instance(Entry& entry) {
+    if (!entry.registered) return;
+    static_cast<void>(writer_.unregister(*entry.reply, Send::with_next));
+    entry.registered = false;
+    release_queued_ = true;
+  }
 
   Entry* find(const std::string& client, std::uint64_t id) {
     const auto it = clients_.find(client);
@@ -654,7 +675,9 @@ class Server {
     const std::uint64_t id = request_id_of(request);
     if (Entry* entry = find(client, id)) {
       if (entry->state == EntryState::answered) {
-        writer_.write_or_throw(*entry->reply);  // its instance again, until the request's ends again
+        writer_.write_or_throw(
+            *entry->reply);  // its instance again, until the request's ends again
+        entry->registered = true;
         ++stats_.repeats_answered;
       } else if (entry->state == EntryState::pending) {
         ++stats_.repeats_pending;  // the reply to come answers it
@@ -669,8 +692,20 @@ class Server {
     }
     ClientEntries& entries = clients_[client];
     entries.last_seen = ++clock_;
-    entries.entries.push_back(
-        Entry{id, requester_of(info.publication_handle), EntryState::pending, {}, clock_, 0, false});
+    // A new request: the client has taken its earlier replies (calls of one client_id follow each
+    // other), whose instances end now even if its unregistrations never reach us (Cyclone cannot
+    // read the key of Fast DDS's unregistration, which carries only the key hash).
+    for (Entry& earlier : entries.entries) {
+      if (earlier.state == EntryState::answered) end_instance(earlier);
+    }
+    entries.entries.push_back(Entry{id,
+                                    requester_of(info.publication_handle),
+                                    EntryState::pending,
+                                    {},
+                                    clock_,
+                                    0,
+                                    false,
+                                    false});
     while (entries.entries.size() > options_.cache_per_client) {
       cached_bytes_ -= entries.entries.front().bytes;
       entries.entries.pop_front();
@@ -697,7 +732,10 @@ class Server {
     auto oldest = std::min_element(
         clients_.begin(), clients_.end(),
         [](const auto& a, const auto& b) { return a.second.last_seen < b.second.last_seen; });
-    for (const Entry& entry : oldest->second.entries) cached_bytes_ -= entry.bytes;
+    for (Entry& entry : oldest->second.entries) {
+      cached_bytes_ -= entry.bytes;
+      end_instance(entry);
+    }
     clients_.erase(oldest);
   }
 
@@ -718,6 +756,7 @@ class Server {
         }
       }
       cached_bytes_ -= owner->entries[oldest].bytes;
+      end_instance(owner->entries[oldest]);
       owner->entries.erase(owner->entries.begin() + static_cast<std::ptrdiff_t>(oldest));
       ++stats_.evicted_for_bytes;
     }
@@ -761,6 +800,7 @@ class Server {
   std::vector<ParticipantKey> known_readers_;
   std::size_t cached_bytes_ = 0;  ///< sum of the cached entries' bytes
   Sample<Resp> released_key_;     ///< key of a reply whose instance release() ends
+  bool release_queued_ = false;   ///< end_instance() queued an unregistration to flush
   std::vector<std::pair<dds_instance_handle_t, ParticipantKey>> requesters_;
   std::uint64_t clock_ = 0;
   ServerStats stats_;
