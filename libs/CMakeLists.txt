@@ -1,3 +1,4 @@
+add_subdirectory(yaml)
 add_subdirectory(model)
 add_subdirectory(kinematics)
 add_subdirectory(dynamics)

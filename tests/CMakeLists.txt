@@ -18,6 +18,10 @@ fivebar_add_test(test_model
   SOURCES unit/model/test_robot_model.cpp
   LIBS fivebar::model)
 
+fivebar_add_test(test_yaml
+  SOURCES unit/yaml/test_duplicate_keys.cpp
+  LIBS fivebar::yaml)
+
 fivebar_add_test(test_kinematics
   SOURCES unit/kinematics/test_five_bar.cpp unit/kinematics/test_link_geometry.cpp
   LIBS fivebar::kinematics)

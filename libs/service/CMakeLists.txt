@@ -7,4 +7,4 @@ add_library(fivebar_service
 add_library(fivebar::service ALIAS fivebar_service)
 target_include_directories(fivebar_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fivebar_service PUBLIC CLI11::CLI11 spdlog::spdlog
-                      PRIVATE yaml-cpp PkgConfig::SYSTEMD fivebar::warnings)
+                      PRIVATE fivebar::yaml PkgConfig::SYSTEMD fivebar::warnings)

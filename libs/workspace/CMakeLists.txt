@@ -10,4 +10,4 @@ add_library(fivebar_workspace
 add_library(fivebar::workspace ALIAS fivebar_workspace)
 target_include_directories(fivebar_workspace PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fivebar_workspace PUBLIC fivebar::kinematics
-                      PRIVATE fcl yaml-cpp fivebar::warnings)
+                      PRIVATE fcl fivebar::yaml fivebar::warnings)

@@ -2,8 +2,6 @@
 // SI; interference angles in degrees (keys end in _deg) because people edit these files.
 #include <yaml-cpp/yaml.h>
 
-#include <array>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -11,18 +9,13 @@
 #include <sstream>
 
 #include "fivebar/model/robot_model.hpp"
+#include "fivebar/yaml/duplicate_keys.hpp"
+#include "shortest_text.hpp"
 
 namespace fivebar::model {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-/// The shortest text that reads back as the same double.
-std::string shortest(double value) {
-  std::array<char, 32> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
-  return std::string(buffer.data(), result.ptr);
-}
 
 /// 1-based line of `key` inside the mapping `node` (the mapping's own line if it is absent).
 int key_line(const YAML::Node& node, const std::string& key) {
@@ -168,6 +161,9 @@ RobotModel robot_from_yaml(const std::string& yaml_text, const std::string& sour
     root = YAML::Load(yaml_text);
   } catch (const YAML::ParserException& error) {
     throw ModelError(source + ":" + std::to_string(error.mark.line + 1) + ": " + error.msg);
+  }
+  if (const auto duplicate = yaml::find_duplicate_key(root)) {
+    throw ModelError(duplicate->describe(source));
   }
   StrictMap doc(root, source, "", 1);
   RobotModel robot;

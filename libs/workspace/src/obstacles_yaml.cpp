@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "fivebar/workspace/obstacles.hpp"
+#include "fivebar/yaml/duplicate_keys.hpp"
 
 namespace fivebar::workspace {
 namespace {
@@ -101,6 +102,9 @@ class Reader {
     } catch (const YAML::Exception& error) {
       throw ObstacleError(source_ + ":" + std::to_string(error.mark.line + 1) +
                           ": not valid YAML: " + error.msg);
+    }
+    if (const auto duplicate = yaml::find_duplicate_key(root)) {
+      throw ObstacleError(duplicate->describe(source_));
     }
     if (!root.IsMap()) throw ObstacleError(source_ + ": document must be a mapping");
     only_keys(root, "document", {"tool_radius", "links_must_clear", "obstacles"});

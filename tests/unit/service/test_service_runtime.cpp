@@ -64,6 +64,20 @@ TEST(YamlConfig, RejectsUnknownKeysBadYamlAndNesting) {
   EXPECT_THROW(missing.parse({"--config", "/nonexistent/config.yaml"}), CLI::ParseError);
 }
 
+// Issue 18: yaml-cpp kept the first of two entries and the second was silently ignored.
+TEST(YamlConfig, ADuplicateKeyInAServiceConfigIsRefused) {
+  const auto file = write_temp("fivebar_cfg_twice", "domain: 7\nrobot: [dextar]\ndomain: 9\n");
+  Options options;
+  try {
+    options.parse({"--config", file.string()});
+    ADD_FAILURE() << "accepted a key given twice";
+  } catch (const CLI::ParseError& error) {
+    EXPECT_EQ(std::string(error.what()),
+              file.string() + ":3: key 'domain' given twice (first at line 1)");
+  }
+  std::filesystem::remove(file);
+}
+
 TEST(YamlConfig, WritesTheCurrentOptionsBack) {
   Options options;
   options.parse({"--domain", "4", "--robot", "dextar"});

@@ -114,6 +114,18 @@ obstacles:
             std::string::npos);
 }
 
+// Issue 18: yaml-cpp kept the first of two entries and the second was silently ignored.
+TEST(Obstacles, ADuplicateKeyInAnObstacleFileIsRefused) {
+  const auto fails = [](const std::string& text) {
+    return error_of([&] { obstacles_from_yaml(text, "bad.yaml"); });
+  };
+  EXPECT_EQ(fails("tool_radius: 0.01\ntool_radius: 0.5\nobstacles: []\n"),
+            "bad.yaml:2: key 'tool_radius' given twice (first at line 1)");
+  EXPECT_EQ(fails("obstacles:\n  - name: a\n    circle: {centre: [0, 0.3], radius: 0.01, "
+                  "radius: 0.2}\n"),
+            "bad.yaml:3: key 'radius' given twice (first at line 3)");
+}
+
 TEST(Obstacles, ShippedMove4SetBlocksTheStraightLineButNotItsEnds) {
   const ObstacleField field(load_obstacles(FIVEBAR_SOURCE_DIR "/deploy/obstacles/move4.yaml"));
   EXPECT_FALSE(field.tool_hit(Vec2(-0.180, 0.300)));

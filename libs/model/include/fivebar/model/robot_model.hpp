@@ -10,7 +10,21 @@
 
 namespace fivebar::model {
 
-/// Lengths of the five-bar chain (DESIGN.md §2-3).
+/// Physical bounds that RobotModel::validate() holds every robot to, built in or read from a file.
+/// Wide enough for any table-top to industrial five-bar; what lies outside is a typing error.
+namespace bounds {
+inline constexpr double kMinLength = 0.001;       ///< shortest link or base distance [m]
+inline constexpr double kMaxLength = 5.0;         ///< longest link or base distance [m]
+inline constexpr double kMaxMass = 100.0;         ///< heaviest link [kg]
+inline constexpr double kMaxRotorInertia = 1.0;   ///< [kg m^2]
+inline constexpr double kMaxPeakTorque = 1000.0;  ///< drive saturation [N m]
+inline constexpr double kMaxVelocity = 1000.0;    ///< [rad/s]
+inline constexpr double kMaxAcceleration = 1e6;   ///< [rad/s^2]
+inline constexpr double kMaxJerk = 1e9;           ///< [rad/s^3]
+}  // namespace bounds
+
+/// Lengths of the five-bar chain (DESIGN.md §2-3), each in [kMinLength, kMaxLength]; the chain
+/// must close for some elbow distance.
 struct Geometry {
   double proximal_1 = 0.0;     ///< l1, O1 to A1 [m]
   double distal_2 = 0.0;       ///< l2, A1 to C [m]
@@ -19,15 +33,18 @@ struct Geometry {
   double base_distance = 0.0;  ///< d, O1 to O2 [m]
 };
 
-/// Rigid-body parameters of one link, in the link frame (x along the link, from its proximal joint).
+/// Rigid-body parameters of one link of length l, in the link frame (x along the link, from its
+/// proximal joint).
 struct LinkDynamics {
-  double mass = 0.0;        ///< [kg]
-  double com_x = 0.0;       ///< centre of mass along the link [m]
-  double com_y = 0.0;       ///< centre of mass across the link [m]
-  double inertia_zz = 0.0;  ///< about the centre of mass [kg m^2]
+  double mass = 0.0;        ///< (0, kMaxMass] [kg]
+  double com_x = 0.0;       ///< centre of mass along the link, |com_x| <= l [m]
+  double com_y = 0.0;       ///< centre of mass across the link, |com_y| <= l [m]
+  double inertia_zz = 0.0;  ///< about the centre of mass, [0, mass l^2] [kg m^2]
 };
 
-/// Mechanical interference limits (thesis tables 21-25).
+/// Mechanical interference limits (thesis tables 21-25). Widths in (0, shortest link] (the gap may
+/// be 0); angles in [0, pi], ordered restricted_angle_min <= distal_angle_min < distal_angle_max
+/// <= restricted_angle_max.
 struct InterferenceLimits {
   double link_width = 0.040;         ///< width of every link, modelled as a capsule [m]
   double min_proximal_gap = 0.040;   ///< minimum distance between the proximal link axes [m]
@@ -37,13 +54,14 @@ struct InterferenceLimits {
   double restricted_angle_max = 0.0; ///< restricted band reaches up to this [rad]
 };
 
-/// One set of motion limits, applied to both motors (thesis tables 7, 23, 25).
+/// One set of motion limits, applied to both motors (thesis tables 7, 23, 25). Every limit is
+/// positive and at most its bound; the planning and restricted sets stay within the robot's.
 struct ConstraintSet {
-  double max_velocity = 0.0;                  ///< [rad/s]
-  double max_acceleration_kinematic = 0.0;    ///< methods without dynamics [rad/s^2]
-  double max_acceleration_dynamic = 0.0;      ///< methods with dynamics [rad/s^2]
-  double max_jerk = 0.0;                      ///< [rad/s^3]
-  double max_torque = 0.0;                    ///< [N m]
+  double max_velocity = 0.0;                ///< (0, kMaxVelocity] [rad/s]
+  double max_acceleration_kinematic = 0.0;  ///< without dynamics, (0, kMaxAcceleration] [rad/s^2]
+  double max_acceleration_dynamic = 0.0;    ///< with dynamics, (0, kMaxAcceleration] [rad/s^2]
+  double max_jerk = 0.0;                    ///< (0, kMaxJerk] [rad/s^3]
+  double max_torque = 0.0;                  ///< (0, peak_torque] [N m]
 };
 
 /// Error raised by validation and by the YAML loader; the message names the place and the field.
@@ -57,15 +75,17 @@ struct RobotModel {
   std::string name;
   Geometry geometry;
   std::array<LinkDynamics, 4> links{};  ///< links 1 (proximal), 2 (distal), 3 (proximal), 4 (distal)
-  double rotor_inertia = 0.0;           ///< motor rotor inertia, added to both actuated joints [kg m^2]
+  /// Motor rotor inertia added to both actuated joints, [0, kMaxRotorInertia] [kg m^2].
+  double rotor_inertia = 0.0;
   InterferenceLimits interference;
   ConstraintSet planning;    ///< thesis table 7: what the planners use by default
   ConstraintSet robot;       ///< thesis table 23: measured on the robot, hard limits
   ConstraintSet restricted;  ///< thesis table 25: inside the restricted distal-angle band
   std::vector<WorkingMode> working_modes{kAllWorkingModes.begin(), kAllWorkingModes.end()};
-  double peak_torque = 60.6;  ///< drive saturation [N m]
+  double peak_torque = 60.6;  ///< drive saturation, (0, kMaxPeakTorque] [N m]
 
-  /// Throws ModelError naming the first field that is wrong.
+  /// Throws ModelError "field: what" naming the first field that is not finite or breaks a bound
+  /// documented on it.
   void validate() const;
 
   /// True when the robot may use this working mode.
