@@ -70,7 +70,8 @@ std::optional<Pose> FiveBar::pose_at_elbows(const Vec2& elbow_1, const Vec2& elb
   const double s = elbow_to_elbow.norm();
   const double l2 = robot_.geometry.distal_2;
   const double l4 = robot_.geometry.distal_4;
-  if (s <= 0.0 || s > l2 + l4 || s < std::abs(l2 - l4)) return std::nullopt;
+  // Written so that a non-finite elbow (joints that are not numbers) never assembles.
+  if (!(s > 0.0 && s <= l2 + l4 && s >= std::abs(l2 - l4))) return std::nullopt;
   const Vec2 v = elbow_to_elbow / s;
   const double along = (l2 * l2 - l4 * l4 + s * s) / (2.0 * s);
   const double height_sq = l2 * l2 - along * along;
@@ -171,9 +172,10 @@ Interference FiveBar::interference(const Pose& p) const {
   const double alpha = std::atan2(cross(a, b), a.dot(b));
   verdict.distal_angle = alpha;
   const auto& lim = robot_.interference;
-  if (alpha < lim.restricted_angle_min || alpha > lim.restricted_angle_max) {
+  // Negated tests: a pose that is not a number is blocked, never free.
+  if (!(alpha >= lim.restricted_angle_min && alpha <= lim.restricted_angle_max)) {
     verdict.reason = Reason::DistalAngle;
-  } else if (verdict.proximal_gap < lim.min_proximal_gap) {
+  } else if (!(verdict.proximal_gap >= lim.min_proximal_gap)) {
     verdict.reason = Reason::ProximalContact;
   } else if (alpha < lim.distal_angle_min || alpha > lim.distal_angle_max) {
     verdict.state = CellState::Restricted;

@@ -1,10 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
 #include "fivebar/kinematics/five_bar.hpp"
+#include "random_robot.hpp"
 
 namespace fivebar::kinematics {
 namespace {
@@ -50,21 +52,25 @@ TEST(FiveBar, KnownSolutionsOfDesignDocument) {
   EXPECT_EQ(*five_bar.working_mode(degrees(28.383, 73.622)), WorkingMode::PlusPlus);
 }
 
-/// DK(IK(C, mode)) = C for every mode that is valid at C, over seeded random reachable points.
-void check_round_trip(const model::RobotModel& robot, unsigned seed) {
+/// DK(IK(C, mode)) = C (within `tolerance` [m]) for every mode that is valid at C, over `wanted`
+/// seeded random reachable points.
+void check_round_trip(const model::RobotModel& robot, std::uint64_t seed, int wanted = 10000,
+                      double tolerance = 1e-9) {
   const FiveBar five_bar(robot);
   std::mt19937_64 random(seed);
   std::uniform_real_distribution<double> angle(-std::numbers::pi, std::numbers::pi);
   int points = 0;
   int solutions_checked = 0;
   int attempts = 0;
-  while (points < 10000 && ++attempts < 1000000) {
+  while (points < wanted && ++attempts < 1000000) {
     const Joints q(angle(random), angle(random));
     const auto c = five_bar.direct(q);
     if (!c) continue;
-    // The working mode is ill-defined on a type-1 singularity: stay a hair away from it.
+    // The working mode is ill-defined on a type-1 singularity, and DK amplifies any rounding
+    // without bound at a type-2 one: stay a hair away from both.
     if (std::abs(*five_bar.type1_measure(q, 0)) < 1e-6 ||
-        std::abs(*five_bar.type1_measure(q, 1)) < 1e-6) {
+        std::abs(*five_bar.type1_measure(q, 1)) < 1e-6 ||
+        std::abs(*five_bar.type2_measure(q)) < 1e-3) {
       continue;
     }
     ++points;
@@ -75,7 +81,7 @@ void check_round_trip(const model::RobotModel& robot, unsigned seed) {
       ++solutions_checked;
       const auto back = five_bar.direct(solution.q);
       ASSERT_TRUE(back);
-      ASSERT_LT((*back - *c).norm(), 1e-9) << "mode " << model::to_string(solution.mode);
+      ASSERT_LT((*back - *c).norm(), tolerance) << "mode " << model::to_string(solution.mode);
       ASSERT_EQ(*five_bar.working_mode(solution.q), solution.mode);
       if (solution.mode == own_mode) {
         own_mode_found = true;
@@ -85,12 +91,36 @@ void check_round_trip(const model::RobotModel& robot, unsigned seed) {
     }
     ASSERT_TRUE(own_mode_found) << "IK lost the configuration's own mode";
   }
-  EXPECT_EQ(points, 10000);
+  EXPECT_EQ(points, wanted);
   EXPECT_GT(solutions_checked, points);
 }
 
 TEST(FiveBar, DirectOfInverseIsIdentityDexTar) { check_round_trip(model::dextar(), 1); }
 TEST(FiveBar, DirectOfInverseIsIdentityRp5ah) { check_round_trip(model::rp5ah(), 2); }
+
+TEST(FiveBar, DirectOfInverseIsIdentityForRandomRobotsWithinTheBounds) {
+  std::mt19937_64 random(18);
+  for (int i = 0; i < 20; ++i) {
+    const model::RobotModel robot = test::random_robot(random);
+    SCOPED_TRACE("robot " + std::to_string(i) + ":\n" + model::robot_to_yaml(robot));
+    const double scale = robot.arm_reach(0) + robot.arm_reach(1) + robot.geometry.base_distance;
+    check_round_trip(robot, 100 + static_cast<std::uint64_t>(i), 500, 1e-9 * scale);
+  }
+}
+
+// Issue 18: joints that are not numbers assembled into a NaN pose whose verdict was "free".
+TEST(FiveBar, JointsThatAreNotNumbersAreNeverFree) {
+  const FiveBar five_bar(model::dextar());
+  constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (const Joints& q : {Joints(kNan, 1.0), Joints(1.0, kNan), Joints(kInf, 1.0), Joints(kNan, kNan)}) {
+    EXPECT_FALSE(five_bar.direct(q)) << q.transpose();
+    EXPECT_NE(five_bar.interference(q).state, CellState::Free) << q.transpose();
+  }
+  Pose nan_pose = *five_bar.pose(degrees(106.378, 73.622));
+  nan_pose.tool.x() = kNan;
+  EXPECT_NE(five_bar.interference(nan_pose).state, CellState::Free);
+}
 
 TEST(FiveBar, AssemblyModesAreOnTheirSides) {
   const FiveBar five_bar(model::dextar());
