@@ -178,4 +178,8 @@ fivebar_add_test(test_logger
   SOURCES integration/logger/test_logd.cpp integration/logger/test_replay_cli.cpp
   LIBS fivebar::dds fivebar::recorder nlohmann_json::nlohmann_json PkgConfig::CAIRO)
 fivebar_runs_services(test_logger fivebar-logd fivebar-test-publisher)
+fivebar_add_test(test_cli_log_export
+  USES_CLI
+  SOURCES integration/cli/test_cli_log_export.cpp
+  LIBS fivebar::dds fivebar::recorder nlohmann_json::nlohmann_json)
 target_compile_definitions(test_logger PRIVATE FIVEBAR_TEST_PUBLISHER="$<TARGET_FILE:fivebar-test-publisher>")

@@ -182,6 +182,7 @@ void run_export(const ExportOptions& options) {
     CsvWriter csv(out);
     nlohmann::ordered_json samples = nlohmann::ordered_json::array();
     std::uint64_t undecodable = 0;
+    std::uint64_t decodable = 0;
     const std::int64_t ids[] = {topic->id};
     auto cursor = log.messages(ids);
     recorder::MessageView message;
@@ -191,6 +192,7 @@ void run_export(const ExportOptions& options) {
         ++undecodable;
         continue;
       }
+      ++decodable;
       nlohmann::ordered_json row{
           {"time", static_cast<double>(message.timestamp_ns - log.first_ns()) * 1e-9},
           {"receive_time_ns", message.timestamp_ns}};
@@ -201,6 +203,10 @@ void run_export(const ExportOptions& options) {
         samples.push_back(std::move(row));
       }
     }
+    const std::string skipped = "skipped " + std::to_string(undecodable) + " of " +
+                                std::to_string(undecodable + decodable) + " messages of " +
+                                topic->info.name + ": not valid " + topic->info.type;
+    if (undecodable > 0 && decodable == 0) throw CommandFailed("log export: " + skipped);
     if (options.json) {
       out << nlohmann::ordered_json{{"topic", topic->info.name},
                                     {"type", topic->info.type},
@@ -208,10 +214,7 @@ void run_export(const ExportOptions& options) {
                  .dump()
           << "\n";
     }
-    if (undecodable > 0) {
-      std::cerr << "fivebar log export: skipped " << undecodable << " messages that are not valid "
-                << topic->info.type << "\n";
-    }
+    if (undecodable > 0) std::cerr << "fivebar log export: " << skipped << "\n";
   });
 }
 

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "../../support/absurd_robot.hpp"
 #include "../../support/run_command.hpp"
 
 namespace {
@@ -65,6 +66,30 @@ TEST(CliDk, RobotFromFile) {
       run_command(cli("dk 1.0 2.0 --json --robot " FIVEBAR_SOURCE_DIR "/deploy/robots/rp5ah.yaml"));
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_TRUE(nlohmann::json::parse(result.out).contains("mode"));
+}
+
+// Issue 18: such a robot was accepted, and `ik` answered q: [null, null] as "free".
+TEST(CliIk, ARobotFileWithLengthsOf1e308IsRefused) {
+  const auto file = fivebar::test::write_absurd_robot("fivebar_cli_absurd_robot");
+  for (const std::string command : {"ik 0 0.33 --json", "ik 0 0.33", "dk 1.0 2.0 --json"}) {
+    const auto result = run_command(cli(command + " --robot " + file.string()));
+    EXPECT_EQ(result.exit_code, 2) << command << ": " << result.out;
+    EXPECT_NE(result.err.find(file.string() + fivebar::test::kAbsurdRobotError), std::string::npos)
+        << command << ": " << result.err;
+    EXPECT_TRUE(result.out.empty()) << command << ": " << result.out;
+  }
+  std::filesystem::remove(file);
+}
+
+TEST(CliIk, NoAnswerThatIsNotANumberIsEverFree) {
+  for (const char* point : {"1e300 1e300", "-1.7e308 0", "4.9e-324 0.33", "0 1e-300", "0.46 0"}) {
+    const auto result = run_command(cli(std::string("ik ") + point + " --json"));
+    ASSERT_EQ(result.exit_code, 0) << point << ": " << result.err;
+    for (const auto& solution : nlohmann::json::parse(result.out)["solutions"]) {
+      EXPECT_TRUE(solution["q"][0].is_number() && solution["q"][1].is_number())
+          << point << ": " << solution.dump();
+    }
+  }
 }
 
 TEST(CliErrors, BadArgumentsExitWithStatusTwo) {
