@@ -159,6 +159,10 @@ fivebar_add_test(test_execution_service
   SOURCES integration/services/test_execution.cpp unit/control/control_support.cpp
   LIBS fivebar::wire fivebar::dds fivebar::control fivebar::sim nlohmann_json::nlohmann_json)
 fivebar_runs_services(test_execution_service fivebar-envd fivebar-plannerd fivebar-execd)
+# Every service's exit status on a bad robot or config file (domain 140).
+fivebar_add_test(test_service_exit_codes
+  SOURCES integration/services/test_service_exit_codes.cpp)
+fivebar_runs_services(test_service_exit_codes fivebar-envd fivebar-plannerd fivebar-execd fivebar-logd)
 # A Fast DDS client of the mesh (built when Fast DDS is found).
 add_subdirectory(interop)
 # Run logs: serialized samples (domain 210), the recorder library, and fivebar-logd, replay and

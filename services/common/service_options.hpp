@@ -13,6 +13,7 @@
 #include "fivebar/dds/domain.hpp"
 #include "fivebar/dds/error.hpp"
 #include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/model/robot_model.hpp"
 #include "fivebar/service/runtime.hpp"
 #include "fivebar/service/yaml_config.hpp"
 #include "fivebar/version.hpp"
@@ -42,11 +43,16 @@ using ServiceBody = std::function<void(const std::shared_ptr<spdlog::logger>&, c
 
 /// What every service main does around its own part: parses the command line, makes the logger
 /// ("fivebar-" + short_name) and the participant, runs body, and turns errors into the exit
-/// status (2: bad options or usage, 1: any other failure), with a line on stderr.
+/// status, with a line on stderr: 2 for bad usage (an option, or a file named on the command line:
+/// config or robot), 1 for any other failure (services/README.md).
 inline int run_service(CLI::App& app, int argc, char** argv, const CommonOptions& common,
                        const std::string& short_name, const ServiceBody& body) {
   const std::string name = "fivebar-" + short_name;
   app.set_version_flag("--version", name + " " + kVersion + " (commit " + kGitCommit + ")");
+  const auto report = [&](const std::exception& error, int status) {
+    std::cerr << name << ": " << error.what() << "\n";
+    return status;
+  };
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -59,11 +65,11 @@ inline int run_service(CLI::App& app, int argc, char** argv, const CommonOptions
     const dds::Participant participant(config);
     body(logger, participant);
   } catch (const dds::UsageError& error) {
-    std::cerr << name << ": " << error.what() << "\n";
-    return 2;
+    return report(error, 2);
+  } catch (const model::ModelError& error) {
+    return report(error, 2);
   } catch (const std::exception& error) {
-    std::cerr << name << ": " << error.what() << "\n";
-    return 1;
+    return report(error, 1);
   }
   return 0;
 }

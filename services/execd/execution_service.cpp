@@ -17,7 +17,8 @@ using Clock = std::chrono::steady_clock;
 using control::SupervisorState;
 using execution::CommandKey;
 
-/// Converts the errors of a library's validation into the usage errors of a service option.
+/// Converts the invalid arguments of a library's validation into the usage errors of a service
+/// option (its model::ModelError already is one to run_service).
 template <class Body>
 auto as_usage(Body body) {
   try {
@@ -25,8 +26,6 @@ auto as_usage(Body body) {
   } catch (const dds::UsageError&) {
     throw;
   } catch (const std::invalid_argument& error) {
-    throw dds::UsageError(error.what());
-  } catch (const model::ModelError& error) {
     throw dds::UsageError(error.what());
   }
 }
@@ -55,7 +54,7 @@ ExecutionService::ExecutionService(const dds::Participant& participant, ExecdOpt
                                    std::shared_ptr<spdlog::logger> logger)
     : options_((options.validate(), std::move(options))),
       logger_(std::move(logger)),
-      robot_(as_usage([&] { return model::resolve_robot(options_.robot); })),
+      robot_(model::resolve_robot(options_.robot)),
       robot_id_(robot_.name),
       five_bar_(robot_),
       executor_(as_usage([&] { return execution::Executor(robot_, options_.executor); })),

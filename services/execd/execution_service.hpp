@@ -26,7 +26,7 @@ struct ExecdOptions {
   double status_period = 0.1;            ///< execution status at least this often [s]
   double preempt_timeout = 5.0;          ///< a preempted execution must come to rest within [s]
 
-  /// Throws dds::UsageError naming the bad option.
+  /// Throws dds::UsageError or model::ModelError naming the bad option.
   void validate() const;
 };
 

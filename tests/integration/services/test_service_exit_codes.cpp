@@ -1,0 +1,69 @@
+// One exit status for every service on bad input (issue 18; services/README.md): a bad file named
+// on the command line is bad usage, status 2, and stderr names the file, the line and the field.
+// Domain 140 (nothing joins it for long: the services refuse to start).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "absurd_robot.hpp"
+#include "run_command.hpp"
+
+namespace fivebar::test {
+namespace {
+
+const std::string kBin = FIVEBAR_BIN_DIR;
+constexpr const char* kDomain = " --domain 140";
+
+/// `fivebar-NAME ARGS` in domain 140, with the loopback configuration; refused within 30 s.
+CommandResult run_service(const std::string& name, const std::string& args) {
+  ::setenv("CYCLONEDDS_URI", "file://" FIVEBAR_SOURCE_DIR "/deploy/cyclonedds/loopback.xml", 1);
+  return run_command(kBin + "/fivebar-" + name + kDomain + " " + args, 30);
+}
+
+/// Options each service needs besides the file under test.
+std::string required_options(const std::string& name) {
+  return name == "logd" ? "--dir " + std::filesystem::temp_directory_path().string() : "";
+}
+
+TEST(ServiceExitCodes, EveryServiceExitsWithTwoOnABadRobotFile) {
+  const auto robot = write_absurd_robot("fivebar_services_absurd_robot");
+  for (const std::string name : {"envd", "plannerd", "execd"}) {
+    const auto result = run_service(name, "--robot " + robot.string());
+    EXPECT_EQ(result.exit_code, 2) << name << ": " << result.err;
+    EXPECT_NE(result.err.find("fivebar-" + name + ": " + robot.string() + kAbsurdRobotError),
+              std::string::npos)
+        << name << ": " << result.err;
+  }
+  std::filesystem::remove(robot);
+}
+
+TEST(ServiceExitCodes, EveryServiceExitsWithTwoOnADuplicateKeyInItsConfig) {
+  const auto config = std::filesystem::temp_directory_path() /
+                      ("fivebar_services_twice_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(config) << "log-level: info\nlog-level: debug\n";
+  for (const std::string name : {"envd", "plannerd", "execd", "logd"}) {
+    const auto result =
+        run_service(name, required_options(name) + " --config " + config.string());
+    EXPECT_EQ(result.exit_code, 2) << name << ": " << result.err;
+    EXPECT_NE(result.err.find(config.string() + ":2: key 'log-level' given twice (first at line 1)"),
+              std::string::npos)
+        << name << ": " << result.err;
+  }
+  std::filesystem::remove(config);
+}
+
+TEST(ServiceExitCodes, AMissingRobotFileIsBadUsageToo) {
+  for (const std::string name : {"envd", "plannerd", "execd"}) {
+    const auto result = run_service(name, "--robot /nonexistent/robot.yaml");
+    EXPECT_EQ(result.exit_code, 2) << name << ": " << result.err;
+    EXPECT_NE(result.err.find("/nonexistent/robot.yaml"), std::string::npos) << name << ": "
+                                                                              << result.err;
+  }
+}
+
+}  // namespace
+}  // namespace fivebar::test
