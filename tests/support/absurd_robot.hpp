@@ -13,7 +13,8 @@
 namespace fivebar::test {
 
 /// Line of the first field the model must refuse in the absurd robot file.
-inline constexpr const char* kAbsurdRobotError = ":4: geometry.proximal_1: must lie in [0.001, 5] m";
+inline constexpr const char* kAbsurdRobotError =
+    ":4: geometry.proximal_1: must lie in [0.001, 5] m";
 
 /// Writes deploy/robots/dextar.yaml with l1..l4 and d = 1e308 into the temporary directory.
 inline std::filesystem::path write_absurd_robot(const std::string& name) {
@@ -22,12 +23,13 @@ inline std::filesystem::path write_absurd_robot(const std::string& name) {
   buffer << in.rdbuf();
   std::string text = buffer.str();
   for (const std::string length : {"0.230 ", "0.275 "}) {
-    for (auto at = text.find(": " + length); at != std::string::npos; at = text.find(": " + length)) {
+    for (auto at = text.find(": " + length); at != std::string::npos;
+         at = text.find(": " + length)) {
       text.replace(at + 2, length.size(), "1e308 ");
     }
   }
-  const auto path = std::filesystem::temp_directory_path() /
-                    (name + "_" + std::to_string(::getpid()) + ".yaml");
+  const auto path =
+      std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()) + ".yaml");
   std::ofstream(path) << text;
   return path;
 }

@@ -34,7 +34,8 @@ inline model::RobotModel random_robot(std::mt19937_64& random) {
     const double elbow_min = std::max({0.0, g.base_distance - g.proximal_1 - g.proximal_3,
                                        std::abs(g.proximal_1 - g.proximal_3) - g.base_distance});
     const double elbow_max = g.base_distance + g.proximal_1 + g.proximal_3;
-    const double low = std::max({bounds::kMinLength, elbow_min - g.distal_2, g.distal_2 - elbow_max});
+    const double low =
+        std::max({bounds::kMinLength, elbow_min - g.distal_2, g.distal_2 - elbow_max});
     const double high = std::min(bounds::kMaxLength, g.distal_2 + elbow_max);
     if (low > high) continue;
     g.distal_4 = log_uniform(low, high);

@@ -21,8 +21,8 @@ namespace {
 /// A log holding these messages on fivebar/joint_state.
 std::filesystem::path joint_state_log(const std::string& name,
                                       const std::vector<std::vector<std::byte>>& messages) {
-  const auto file = std::filesystem::temp_directory_path() /
-                    (name + "_" + std::to_string(::getpid()) + ".db3");
+  const auto file =
+      std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()) + ".db3");
   std::filesystem::remove(file);
   recorder::LogWriter writer(file, {});
   writer.add_topic(1, {fivebar_topic_names_JOINT_STATE, "fivebar::JointState", "cdr", ""});

@@ -46,11 +46,11 @@ TEST(ServiceExitCodes, EveryServiceExitsWithTwoOnADuplicateKeyInItsConfig) {
                       ("fivebar_services_twice_" + std::to_string(::getpid()) + ".yaml");
   std::ofstream(config) << "log-level: info\nlog-level: debug\n";
   for (const std::string name : {"envd", "plannerd", "execd", "logd"}) {
-    const auto result =
-        run_service(name, required_options(name) + " --config " + config.string());
+    const auto result = run_service(name, required_options(name) + " --config " + config.string());
     EXPECT_EQ(result.exit_code, 2) << name << ": " << result.err;
-    EXPECT_NE(result.err.find(config.string() + ":2: key 'log-level' given twice (first at line 1)"),
-              std::string::npos)
+    EXPECT_NE(
+        result.err.find(config.string() + ":2: key 'log-level' given twice (first at line 1)"),
+        std::string::npos)
         << name << ": " << result.err;
   }
   std::filesystem::remove(config);
@@ -60,8 +60,8 @@ TEST(ServiceExitCodes, AMissingRobotFileIsBadUsageToo) {
   for (const std::string name : {"envd", "plannerd", "execd"}) {
     const auto result = run_service(name, "--robot /nonexistent/robot.yaml");
     EXPECT_EQ(result.exit_code, 2) << name << ": " << result.err;
-    EXPECT_NE(result.err.find("/nonexistent/robot.yaml"), std::string::npos) << name << ": "
-                                                                              << result.err;
+    EXPECT_NE(result.err.find("/nonexistent/robot.yaml"), std::string::npos)
+        << name << ": " << result.err;
   }
 }
 
