@@ -23,6 +23,10 @@ fivebar_add_test(test_model
   SOURCES unit/model/test_robot_model.cpp
   LIBS fivebar::model)
 
+fivebar_add_test(test_yaml
+  SOURCES unit/yaml/test_duplicate_keys.cpp
+  LIBS fivebar::yaml)
+
 fivebar_add_test(test_kinematics
   SOURCES unit/kinematics/test_five_bar.cpp unit/kinematics/test_link_geometry.cpp
   LIBS fivebar::kinematics)
@@ -172,6 +176,10 @@ fivebar_add_test(test_execution_service
   LIBS fivebar::wire fivebar::dds fivebar::control fivebar::sim nlohmann_json::nlohmann_json
   LABELS execution)
 fivebar_runs_services(test_execution_service fivebar-envd fivebar-plannerd fivebar-execd)
+# Every service's exit status on a bad robot or config file (domain 140).
+fivebar_add_test(test_service_exit_codes
+  SOURCES integration/services/test_service_exit_codes.cpp)
+fivebar_runs_services(test_service_exit_codes fivebar-envd fivebar-plannerd fivebar-execd fivebar-logd)
 # A Fast DDS client of the mesh (built when Fast DDS is found).
 add_subdirectory(interop)
 # Run logs: serialized samples (domain 210), the recorder library, and fivebar-logd, replay and
@@ -193,6 +201,10 @@ fivebar_add_test(test_logger
   LIBS fivebar::dds fivebar::recorder nlohmann_json::nlohmann_json PkgConfig::CAIRO
   LABELS services)
 fivebar_runs_services(test_logger fivebar-logd fivebar-test-publisher)
+fivebar_add_test(test_cli_log_export
+  USES_CLI
+  SOURCES integration/cli/test_cli_log_export.cpp
+  LIBS fivebar::dds fivebar::recorder nlohmann_json::nlohmann_json)
 target_compile_definitions(test_logger PRIVATE FIVEBAR_TEST_PUBLISHER="$<TARGET_FILE:fivebar-test-publisher>")
 
 # Fuzz targets replayed on their corpora (libFuzzer builds: tools/fuzz.sh).
