@@ -1,6 +1,6 @@
 // One exit status for every service on bad input (issue 18; services/README.md): a bad file named
 // on the command line is bad usage, status 2, and stderr names the file, the line and the field.
-// Domain 140 (nothing joins it for long: the services refuse to start).
+// Domain 149 (nothing joins it for long: the services refuse to start).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -16,9 +16,9 @@ namespace fivebar::test {
 namespace {
 
 const std::string kBin = FIVEBAR_BIN_DIR;
-constexpr const char* kDomain = " --domain 140";
+constexpr const char* kDomain = " --domain 149";
 
-/// `fivebar-NAME ARGS` in domain 140, with the loopback configuration; refused within 30 s.
+/// `fivebar-NAME ARGS` in domain 149, with the loopback configuration; refused within 30 s.
 CommandResult run_service(const std::string& name, const std::string& args) {
   ::setenv("CYCLONEDDS_URI", "file://" FIVEBAR_SOURCE_DIR "/deploy/cyclonedds/loopback.xml", 1);
   return run_command(kBin + "/fivebar-" + name + kDomain + " " + args, 30);
