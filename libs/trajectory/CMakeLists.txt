@@ -10,6 +10,7 @@ add_library(fivebar_trajectory
   src/joint_path.cpp
   src/topp.cpp
   src/time_optimal.cpp
+  src/limits.cpp
   src/trajectory.cpp
   src/validator.cpp
   src/trajectory_planner.cpp)

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
+
+#include "fivebar/trajectory/limits.hpp"
 
 namespace fivebar::trajectory {
 namespace {
@@ -92,6 +95,11 @@ SampleResult sample(const Motion& motion, Method method, double period,
   const double duration = motion.duration();
   if (!(period > 0.0) || !std::isfinite(period) || !std::isfinite(duration) || duration < 0.0) {
     result.message = "sampling needs a positive period and a finite duration";
+    return result;
+  }
+  if (std::string problem = size_problem(duration, period, "the motion lasts"); !problem.empty()) {
+    result.over_cap = true;
+    result.message = std::move(problem);
     return result;
   }
   const auto steps = static_cast<std::size_t>(std::ceil(duration / period - 1e-9));

@@ -10,6 +10,7 @@
 
 #include "fivebar/trajectory/cartesian_path.hpp"
 #include "fivebar/trajectory/joint_path.hpp"
+#include "fivebar/trajectory/limits.hpp"
 #include "fivebar/trajectory/nlp_timing.hpp"
 #include "fivebar/trajectory/random_splines.hpp"
 #include "fivebar/trajectory/straight_line.hpp"
@@ -40,6 +41,8 @@ struct Context {
   const planning::Planner& paths;
   model::ConstraintSet limits;  ///< the full set after the request's overrides
   Clock::time_point deadline;
+  /// Why a timed motion was refused unsampled (limits.hpp), if one was.
+  mutable std::string over_cap;
 
   bool out_of_time() const { return Clock::now() > deadline; }
 };
@@ -137,6 +140,7 @@ std::optional<std::pair<Trajectory, ValidationReport>> finish(const Context& con
                                                               CandidateOutcome& outcome) {
   SampleResult sampled = sample(motion, method, context.query.sample_period, context.dynamics);
   if (!sampled.ok) {
+    if (sampled.over_cap) context.over_cap = sampled.message;
     outcome.message = sampled.message;
     return std::nullopt;
   }
@@ -379,6 +383,29 @@ double method_bound(const model::ConstraintSet& set, Method method, const Joints
   return rest_to_rest_bound((goal - start).cwiseAbs().maxCoeff(), set.max_velocity, acceleration);
 }
 
+/// Why every motion from `starts` to the goal would break the caps of limits.hpp, from the
+/// rest-to-rest bound to the nearest goal candidate under the request's limits (a motion timed with
+/// the restricted set instead fails them outside the band); empty when one may keep within the
+/// caps. A Cartesian path is checked once it is timed.
+std::string predicted_size_problem(const Context& context,
+                                   const std::vector<StartCandidate>& starts) {
+  if (!context.query.cartesian_path.empty()) return {};
+  const model::ConstraintSet& set = context.limits;
+  const double acceleration =
+      std::max(set.max_acceleration_kinematic, set.max_acceleration_dynamic);
+  double shortest = std::numeric_limits<double>::infinity();
+  for (const planning::GoalCandidate& goal : planning::goal_candidates(
+           context.dynamics.kinematics(), context.paths.map(), context.query.goal, true)) {
+    for (const StartCandidate& start : starts) {
+      const double distance = (goal.q - start.q).cwiseAbs().maxCoeff();
+      shortest = std::min(shortest, rest_to_rest_bound(distance, set.max_velocity, acceleration));
+    }
+  }
+  if (!std::isfinite(shortest)) return {};  // no goal candidate: the methods say why
+  return size_problem(shortest, context.query.sample_period,
+                      "with these limits the motion lasts at least");
+}
+
 /// Path-based methods time the paths to this many goal candidates per start, shortest first.
 constexpr std::size_t kShortestPaths = 3;
 
@@ -454,7 +481,8 @@ PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
   }
   Context context{query, dynamics_, paths_, {},
                   started + std::chrono::duration_cast<Clock::duration>(
-                                std::chrono::duration<double>(query.timeout))};
+                                std::chrono::duration<double>(query.timeout)),
+                  {}};
   if (std::string problem = apply_overrides(query.limits, dynamics_.robot(), context.limits);
       !problem.empty()) {
     return finish_with(PlanStatus::InvalidRequest, problem);
@@ -469,6 +497,9 @@ PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
   std::string message;
   if (const PlanStatus status = start_candidates(context, starts, message); status != PlanStatus::Ok) {
     return finish_with(status, message);
+  }
+  if (std::string problem = predicted_size_problem(context, starts); !problem.empty()) {
+    return finish_with(PlanStatus::InvalidRequest, std::move(problem));
   }
 
   std::optional<std::pair<Trajectory, ValidationReport>> best;
@@ -542,6 +573,7 @@ PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
     outcome.validation = std::move(best->second);
     return finish_with(PlanStatus::Ok, context.out_of_time() ? "timed out: best trajectory so far" : "");
   }
+  if (!context.over_cap.empty()) return finish_with(PlanStatus::InvalidRequest, context.over_cap);
   if (context.out_of_time()) return finish_with(PlanStatus::Timeout, "no valid trajectory within the timeout");
   if (!query.cartesian_path.empty()) {
     return finish_with(PlanStatus::Unreachable,

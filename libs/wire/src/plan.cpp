@@ -8,10 +8,18 @@
 
 #include "fivebar/dds/sample.hpp"
 #include "fivebar/dds/types.hpp"
+#include "fivebar/limits.h"
+#include "fivebar/trajectory/limits.hpp"
 #include "fivebar/wire/execution.hpp"
 #include "fivebar/workspace/grid.hpp"
 
 namespace fivebar::wire {
+
+// The contract's caps (idl/fivebar/limits.idl) are the libraries' own.
+static_assert(fivebar_limits_MAX_TRAJECTORY_POINTS == trajectory::kMaxTrajectoryPoints);
+static_assert(fivebar_limits_MAX_PLAN_DURATION == trajectory::kMaxPlanDuration);
+static_assert(fivebar_limits_MAX_CARTESIAN_PATH_POINTS ==
+              trajectory::PlanQuery::kMaxCartesianPoints);
 
 namespace {
 

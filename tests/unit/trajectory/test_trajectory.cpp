@@ -48,6 +48,39 @@ TEST(Trajectory, SamplesAtThePeriodAndTheEndWithInverseDynamicsEffort) {
   EXPECT_TRUE(rejected.trajectory.points.empty());
 }
 
+// Issue 18: a straight line at 1e-4 rad/s was sampled into 8,285,946 points. Beyond the caps of
+// limits.hpp (120 s, 120,001 points) a motion is refused before a single sample is made.
+TEST(Trajectory, AMotionBeyondTheCapsIsRefusedBeforeItIsSampled) {
+  const Line line;
+  const auto slower = [&](double velocity) {
+    return StraightLine(line.motion.at(0.0).position,
+                        line.motion.at(line.motion.duration()).position,
+                        {velocity, velocity, 60000.0}, StraightLine::Shape::Trapezoid);
+  };
+  const StraightLine eight_minutes = slower(1e-3);  // 0.5 rad at 1 mrad/s
+  ASSERT_GT(eight_minutes.duration(), 400.0);
+  const auto too_long = sample(eight_minutes, Method::StraightLine, 1e-3, line.model);
+  EXPECT_FALSE(too_long.ok);
+  EXPECT_TRUE(too_long.over_cap);
+  EXPECT_NE(too_long.message.find("the motion lasts 50"), std::string::npos) << too_long.message;
+  EXPECT_NE(too_long.message.find("above the cap of 120 s (MAX_PLAN_DURATION)"), std::string::npos)
+      << too_long.message;
+  EXPECT_TRUE(too_long.trajectory.points.empty());
+
+  const StraightLine seventeen_seconds = slower(0.03);
+  ASSERT_GT(seventeen_seconds.duration(), 13.0);
+  ASSERT_LT(seventeen_seconds.duration(), 120.0);
+  const auto too_many = sample(seventeen_seconds, Method::StraightLine, 1e-4, line.model);
+  EXPECT_FALSE(too_many.ok);
+  EXPECT_TRUE(too_many.over_cap);
+  EXPECT_NE(too_many.message.find("points: above the cap of 120001 points (MAX_TRAJECTORY_POINTS)"),
+            std::string::npos)
+      << too_many.message;
+  const auto within = sample(seventeen_seconds, Method::StraightLine, 1e-3, line.model);
+  EXPECT_TRUE(within.ok) << within.message;
+  EXPECT_FALSE(within.over_cap);
+}
+
 TEST(Trajectory, InterpolatesBetweenSamplesCloseToTheMotion) {
   const Line line;
   const Trajectory t = line.sampled();

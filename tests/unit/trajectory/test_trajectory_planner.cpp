@@ -160,6 +160,24 @@ TEST_F(TrajectoryPlannerTest, RefusalsCarryTheirStatus) {
   }
 }
 
+// Issue 18: max_velocity = max_acceleration = 1e-4 and the straight line gave 8,285,946 points
+// (8286 s), 583 MB in plannerd. The rest-to-rest bound tells before any method runs.
+TEST_F(TrajectoryPlannerTest, APlanOfEightMillionPointsIsRefusedBeforeItIsPlanned) {
+  for (const double limit : {1e-4, 1e-3}) {
+    PlanQuery query = move(mm(-150, 225), mm(150, 225), Method::StraightLine);
+    query.limits.max_velocity = query.limits.max_acceleration = limit;
+    const PlanOutcome outcome = planner_->plan(query);
+    EXPECT_EQ(outcome.status, PlanStatus::InvalidRequest) << outcome.message;
+    EXPECT_NE(outcome.message.find("with these limits the motion lasts at least"),
+              std::string::npos)
+        << outcome.message;
+    EXPECT_NE(outcome.message.find("above the cap of 120 s (MAX_PLAN_DURATION)"), std::string::npos)
+        << outcome.message;
+    EXPECT_TRUE(outcome.candidates.empty()) << "a method ran";
+    EXPECT_TRUE(outcome.trajectory.points.empty());
+  }
+}
+
 TEST_F(TrajectoryPlannerTest, GoalInsideAnObstacleIsUnreachable) {
   workspace::MapOptions environment;
   workspace::Obstacle post;

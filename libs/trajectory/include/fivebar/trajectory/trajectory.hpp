@@ -60,15 +60,18 @@ Joints hermite_position(const TrajectoryPoint& a, const TrajectoryPoint& b, doub
 /// per call. No allocation.
 JointState interpolate(const Trajectory& trajectory, double t, std::size_t& hint);
 
-/// Result of sampling: the trajectory, or the reason the dynamics are undefined somewhere.
+/// Result of sampling: the trajectory, or the reason the dynamics are undefined somewhere or the
+/// motion is too long to sample.
 struct SampleResult {
   bool ok = false;
+  bool over_cap = false;  ///< refused unsampled: longer than the caps of limits.hpp
   std::string message;
   Trajectory trajectory;
 };
 
 /// Samples a motion every `period` [s] from 0 to its duration (the last sample exactly at the end)
-/// with the torque of the dynamic model at each sample.
+/// with the torque of the dynamic model at each sample; a motion beyond the caps of limits.hpp is
+/// refused before any sample is made.
 SampleResult sample(const Motion& motion, Method method, double period,
                     const dynamics::DynamicModel& dynamics);
 
