@@ -4,9 +4,12 @@
 
 #include "fivebar/dds/sample.hpp"
 #include "fivebar/dds/types.hpp"
+#include "fivebar/limits.h"
 #include "fivebar/wire/hash.hpp"
 
 namespace fivebar::wire {
+
+static_assert(fivebar_limits_MAX_OBSTACLES == workspace::ObstacleSet::kMaxObstacles);
 
 namespace {
 
@@ -31,8 +34,9 @@ fivebar_WorkingMode mode_to_wire(model::WorkingMode mode) {
 }  // namespace
 
 void obstacles_to_wire(const workspace::ObstacleSet& set, dds_sequence_fivebar_Obstacle& obstacles) {
-  if (set.obstacles.size() > 256) {
-    throw workspace::ObstacleError(std::to_string(set.obstacles.size()) + " obstacles: at most 256 fit a message");
+  if (const std::string problem = workspace::ObstacleSet::count_problem(set.obstacles.size());
+      !problem.empty()) {
+    throw workspace::ObstacleError(problem);
   }
   dds::resize(obstacles, static_cast<std::uint32_t>(set.obstacles.size()));
   for (std::size_t i = 0; i < set.obstacles.size(); ++i) {
@@ -66,6 +70,10 @@ void obstacles_to_wire(const workspace::ObstacleSet& set, dds_sequence_fivebar_O
 
 workspace::ObstacleSet obstacles_from_wire(const dds_sequence_fivebar_Obstacle& obstacles, double tool_radius,
                                            bool links_must_clear) {
+  if (const std::string problem = workspace::ObstacleSet::count_problem(obstacles._length);
+      !problem.empty()) {
+    throw workspace::ObstacleError(problem);
+  }
   workspace::ObstacleSet set;
   set.tool_radius = tool_radius;
   set.links_must_clear = links_must_clear;

@@ -147,7 +147,15 @@ void Obstacle::validate() const {
   }
 }
 
+std::string ObstacleSet::count_problem(std::size_t count) {
+  if (count <= kMaxObstacles) return {};
+  return std::to_string(count) + " obstacles: above the cap of " + std::to_string(kMaxObstacles) +
+         " obstacles (MAX_OBSTACLES)";
+}
+
 void ObstacleSet::validate() const {
+  if (const std::string problem = count_problem(obstacles.size()); !problem.empty())
+    throw ObstacleError(problem);
   require(std::isfinite(tool_radius) && tool_radius >= 0.0,
           "tool_radius must be a finite number >= 0");
   for (const Obstacle& obstacle : obstacles) obstacle.validate();

@@ -1,4 +1,5 @@
 // YAML form of an obstacle set: SI lengths, box angles in degrees (angle_deg).
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -6,11 +7,66 @@
 #include <numbers>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include "fivebar/workspace/obstacles.hpp"
 
 namespace fivebar::workspace {
 namespace {
+
+/// Counts the entries of the root's `obstacles` list as the parser reads it and stops the reading
+/// (ObstacleError) at the first entry beyond ObstacleSet::kMaxObstacles, before any node is built.
+class ObstacleCounter : public YAML::EventHandler {
+ public:
+  explicit ObstacleCounter(const std::string& source) : source_(source) {}
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { begin_node(mark, {}); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { begin_node(mark, {}); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string& value) override {
+    begin_node(mark, value);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    const bool obstacles = begin_node(mark, {});
+    levels_.push_back({false, 0, obstacles});
+  }
+  void OnSequenceEnd() override { levels_.pop_back(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    begin_node(mark, {});
+    levels_.push_back({true, 0, false});
+  }
+  void OnMapEnd() override { levels_.pop_back(); }
+
+ private:
+  struct Level {
+    bool map = false;
+    std::size_t nodes = 0;   ///< keys and values of a map, entries of a list
+    bool obstacles = false;  ///< the list of the root's `obstacles` key
+  };
+
+  /// Counts a node in its parent; true when it is the value of the root's `obstacles` key.
+  bool begin_node(const YAML::Mark& mark, const std::string& scalar) {
+    if (levels_.empty()) return false;
+    Level& parent = levels_.back();
+    const std::size_t index = parent.nodes++;
+    if (parent.obstacles && index == ObstacleSet::kMaxObstacles) {
+      throw ObstacleError(source_ + ":" + std::to_string(mark.line + 1) + ": obstacles[" +
+                          std::to_string(index) + "]: at least " +
+                          ObstacleSet::count_problem(index + 1));
+    }
+    if (levels_.size() != 1 || !parent.map) return false;
+    if (index % 2 == 0) root_key_ = scalar;
+    return index % 2 == 1 && root_key_ == "obstacles";
+  }
+
+  const std::string& source_;
+  std::vector<Level> levels_;
+  std::string root_key_;  ///< the key of the root's value being read
+};
 
 /// Reads one YAML document with file:line: field: what errors and no unknown keys.
 class Reader {
@@ -97,6 +153,10 @@ class Reader {
   ObstacleSet read(const std::string& text) const {
     YAML::Node root;
     try {
+      std::istringstream stream(text);
+      YAML::Parser parser(stream);
+      ObstacleCounter counter(source_);
+      parser.HandleNextDocument(counter);
       root = YAML::Load(text);
     } catch (const YAML::Exception& error) {
       throw ObstacleError(source_ + ":" + std::to_string(error.mark.line + 1) +

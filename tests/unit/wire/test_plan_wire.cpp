@@ -1,10 +1,29 @@
 #include <gtest/gtest.h>
 
+#include "fivebar/dds/sample.hpp"
 #include "fivebar/dds/types.hpp"
+#include "fivebar/wire/environment.hpp"
 #include "fivebar/wire/plan.hpp"
 
 namespace fivebar::wire {
 namespace {
+
+// Issue 18 (obstacles per set): envd converts an ObstacleCommand with obstacles_from_wire, which
+// refuses more than MAX_OBSTACLES before it converts one (each of these is a circle of radius -1 m).
+TEST(EnvironmentWire, AnObstacleSetOverTheCapIsRefusedBeforeItIsConverted) {
+  dds::Sample<fivebar_ObstacleCommand> command;
+  dds::resize(command->obstacles, 257);
+  for (std::uint32_t i = 0; i < command->obstacles._length; ++i) {
+    command->obstacles._buffer[i].shape = fivebar_SHAPE_CIRCLE;
+    command->obstacles._buffer[i].radius = -1.0;
+  }
+  try {
+    obstacles_from_wire(command->obstacles, 0.0, false);
+    ADD_FAILURE() << "257 obstacles accepted";
+  } catch (const workspace::ObstacleError& error) {
+    EXPECT_STREQ(error.what(), "257 obstacles: above the cap of 256 obstacles (MAX_OBSTACLES)");
+  }
+}
 
 TEST(PlanWire, TimeOptimalAndAutoMapBothWays) {
   EXPECT_EQ(method_to_wire(trajectory::Method::TimeOptimal), fivebar_METHOD_TIME_OPTIMAL);

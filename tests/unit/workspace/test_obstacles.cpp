@@ -114,6 +114,31 @@ obstacles:
             std::string::npos);
 }
 
+/// An obstacle file of `count` posts, one a line after the two of the header.
+std::string posts_yaml(std::size_t count) {
+  std::string text = "tool_radius: 0.01\nobstacles:\n";
+  for (std::size_t i = 0; i < count; ++i) {
+    text += "  - {name: p" + std::to_string(i) + ", circle: {centre: [0.0, 0.3], radius: 0.001}}\n";
+  }
+  return text;
+}
+
+// Issue 18: 100,000 obstacles cost the CLI 468 MB and 4 s before the rejection. The reader stops
+// at the first entry beyond the cap, before it builds a node of the list.
+TEST(Obstacles, AnObstacleFileOfAHundredThousandObstaclesIsRejectedWhileReading) {
+  EXPECT_EQ(
+      obstacles_from_yaml(posts_yaml(ObstacleSet::kMaxObstacles), "cap.yaml").obstacles.size(),
+      256u);
+  const std::string error = error_of([] { obstacles_from_yaml(posts_yaml(100'000), "many.yaml"); });
+  EXPECT_EQ(error,
+            "many.yaml:259: obstacles[256]: at least 257 obstacles: above the cap of 256 obstacles "
+            "(MAX_OBSTACLES)");
+  ObstacleSet set;
+  set.obstacles.resize(257, {"p", Circle{Vec2(0.0, 0.3), 0.001}});
+  EXPECT_EQ(error_of([&] { set.validate(); }),
+            "257 obstacles: above the cap of 256 obstacles (MAX_OBSTACLES)");
+}
+
 TEST(Obstacles, ShippedMove4SetBlocksTheStraightLineButNotItsEnds) {
   const ObstacleField field(load_obstacles(FIVEBAR_SOURCE_DIR "/deploy/obstacles/move4.yaml"));
   EXPECT_FALSE(field.tool_hit(Vec2(-0.180, 0.300)));

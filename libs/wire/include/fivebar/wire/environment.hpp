@@ -12,7 +12,8 @@ namespace fivebar::wire {
 /// workspace::ObstacleError when a name or polygon does not fit its bound in environment.idl.
 void obstacles_to_wire(const workspace::ObstacleSet& set, dds_sequence_fivebar_Obstacle& obstacles);
 /// The obstacle set of a wire sequence, validated; throws workspace::ObstacleError naming the
-/// obstacle and what is wrong (unknown shape, too many vertices, bad geometry).
+/// obstacle and what is wrong (more than MAX_OBSTACLES, checked before any is converted; unknown
+/// shape, too many vertices, bad geometry).
 workspace::ObstacleSet obstacles_from_wire(const dds_sequence_fivebar_Obstacle& obstacles,
                                            double tool_radius, bool links_must_clear);
 

@@ -59,8 +59,14 @@ struct ObstacleSet {
   double tool_radius = 0.0;       ///< the tool is a disc of this radius about C that must clear [m]
   bool links_must_clear = false;  ///< the four link capsules (link width) must clear them too
 
-  void validate() const;  ///< throws ObstacleError
+  void validate() const;  ///< throws ObstacleError (also beyond kMaxObstacles)
   bool empty() const { return obstacles.empty(); }
+
+  /// Most obstacles of a set: the bound of the wire's sequences (idl/fivebar/limits.idl
+  /// MAX_OBSTACLES).
+  static constexpr std::size_t kMaxObstacles = 256;
+  /// Empty when `count` obstacles keep within kMaxObstacles; otherwise the count and the cap.
+  static std::string count_problem(std::size_t count);
 };
 
 /// Parses the obstacle YAML format (see deploy/obstacles/move4.yaml); `source` names the text in
