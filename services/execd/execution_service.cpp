@@ -7,6 +7,7 @@
 
 #include "fivebar/dds/error.hpp"
 #include "fivebar/topics.h"
+#include "fivebar/trajectory/limits.hpp"
 #include "fivebar/wire/execution.hpp"
 #include "fivebar/wire/plan.hpp"
 
@@ -154,6 +155,9 @@ void ExecutionService::accept(dds::Sample<fivebar_ExecutionCommand>&& command) {
   } else if (*kind != execution::CommandKind::Execute) {
     if (loop_.submit_command({*kind, key_of(*command)})) return;  // the loop answers
     job.rejection = execution::Verdict{.cause = execution::Cause::NoBuffer}.message();
+  } else {
+    job.rejection =
+        trajectory::count_problem(command->points._length);  // before the points are copied
   }
   job.command = std::move(command);
   {

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <numbers>
@@ -73,22 +72,6 @@ void finish(const ExecuteResult& result, bool json) {
   if (result.result != "succeeded") throw CommandFailed("");
 }
 
-std::vector<trajectory::TrajectoryPoint> load_trajectory(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw UsageError("cannot read the trajectory file '" + file + "'");
-  nlohmann::json document;
-  try {
-    document = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& error) {
-    throw UsageError("'" + file + "' is not JSON: " + error.what());
-  }
-  try {
-    return points_from_plan_json(document);
-  } catch (const UsageError& error) {
-    throw UsageError("'" + file + "': " + error.what());
-  }
-}
-
 /// Sends STOP to a moving robot and waits until it is at rest (holding).
 void bring_to_rest(const dds::Participant& participant, ExecutionClient& client, RobotPosition& current,
                    double wait) {
@@ -111,7 +94,7 @@ void run_execute(const ExecuteOptions& options) {
   }
   if (planned) options.request.validate();
   std::vector<trajectory::TrajectoryPoint> points;
-  if (!planned) points = load_trajectory(options.trajectory_file);
+  if (!planned) points = points_from_plan_file(options.trajectory_file);
 
   const dds::Participant participant(domain_config(options.mesh));
   ExecutionClient client(participant);

@@ -1,8 +1,11 @@
 #include "fivebar/plan_json.hpp"
 
+#include <filesystem>
+#include <fstream>
 #include <limits>
 
 #include "fivebar/cli_support.hpp"
+#include "fivebar/trajectory/limits.hpp"
 
 namespace fivebar::cli {
 
@@ -49,6 +52,9 @@ std::vector<trajectory::TrajectoryPoint> points_from_plan_json(const nlohmann::j
   }
   const auto points = document.find("points");
   if (points == document.end() || !points->is_array()) throw UsageError("the document has no \"points\" array");
+  if (const std::string problem = trajectory::count_problem(points->size()); !problem.empty()) {
+    throw UsageError("\"points\" has " + problem);
+  }
   std::vector<trajectory::TrajectoryPoint> out;
   out.reserve(points->size());
   for (std::size_t i = 0; i < points->size(); ++i) {
@@ -58,7 +64,48 @@ std::vector<trajectory::TrajectoryPoint> points_from_plan_json(const nlohmann::j
     out.push_back({number(point["t"], where + ".t"), pair_of(point, "q", where), pair_of(point, "qd", where),
                    pair_of(point, "qdd", where), pair_of(point, "tau", where)});
   }
+  if (!out.empty() && out.front().time != 0.0) {
+    throw UsageError("points[0].t is " + std::to_string(out.front().time) +
+                     " s: a trajectory starts at t = 0");
+  }
   return out;
+}
+
+std::vector<trajectory::TrajectoryPoint> points_from_plan_file(const std::string& file) {
+  std::error_code size_error;
+  const std::uintmax_t bytes = std::filesystem::file_size(file, size_error);
+  if (!size_error && bytes > kMaxTrajectoryFileBytes) {
+    throw UsageError("'" + file + "' is " + std::to_string(bytes) + " bytes: above the cap of " +
+                     std::to_string(kMaxTrajectoryFileBytes >> 20) + " MiB for a trajectory file");
+  }
+  std::ifstream in(file);
+  if (!in) throw UsageError("cannot read the trajectory file '" + file + "'");
+  // Counts the objects of the root's "points" array as they are read: stops at the first beyond the cap.
+  std::string root_key;
+  std::size_t point_count = 0;
+  const auto count_points = [&](int depth, nlohmann::json::parse_event_t event,
+                                nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    if (event == Event::key && depth == 1) root_key = parsed.get<std::string>();
+    if (event == Event::object_start && depth == 2 && root_key == "points" &&
+        ++point_count > trajectory::kMaxTrajectoryPoints) {
+      throw UsageError("'" + file + "': \"points\" has more than " +
+                       std::to_string(trajectory::kMaxTrajectoryPoints) +
+                       " points: above the cap (MAX_TRAJECTORY_POINTS)");
+    }
+    return true;
+  };
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(in, count_points);
+  } catch (const nlohmann::json::parse_error& error) {
+    throw UsageError("'" + file + "' is not JSON: " + error.what());
+  }
+  try {
+    return points_from_plan_json(document);
+  } catch (const UsageError& error) {
+    throw UsageError("'" + file + "': " + error.what());
+  }
 }
 
 }  // namespace fivebar::cli

@@ -82,6 +82,8 @@ std::string_view to_string(Rejection reason) {
       return "the start is not the robot's position modulo 2 pi";
     case Rejection::LoopNotClosed:
       return "loop mode needs the end equal to the start modulo 2 pi";
+    case Rejection::TimeNotFromZero:
+      return "the first sample's time is not 0";
   }
   return "unknown reason";
 }
@@ -159,6 +161,8 @@ CheckResult Supervisor::prepare(trajectory::Trajectory candidate, const Joints& 
   if (!current.allFinite()) return {Rejection::NoPosition, 0, -1, 0.0, 0.0};
   for (std::size_t i = 0; i < samples.size(); ++i) {
     if (!finite(samples[i])) return {Rejection::NotFinite, i, -1, 0.0, 0.0};
+    if (i == 0 && samples[0].time != 0.0)
+      return {Rejection::TimeNotFromZero, 0, -1, samples[0].time, 0.0};
     if (i > 0 && !(samples[i].time > samples[i - 1].time)) {
       return {Rejection::TimeNotIncreasing, i, -1, samples[i].time, samples[i - 1].time};
     }
@@ -247,11 +251,7 @@ CheckResult Supervisor::prepare(trajectory::Trajectory candidate, const Joints& 
       return bad;
     }
   }
-  const double start_time = samples.front().time;
-  for (trajectory::TrajectoryPoint& s : samples) {
-    s.position += offset;
-    s.time -= start_time;
-  }
+  for (trajectory::TrajectoryPoint& s : samples) s.position += offset;
   out.trajectory = std::move(candidate);
   out.loop = loop;
   out.offset = offset;

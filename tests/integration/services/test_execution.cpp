@@ -1,5 +1,5 @@
 // fivebar-execd as a real process on loopback, driven by the CLI and by a raw DDS client
-// (DESIGN.md §7). Domains 200-209.
+// (DESIGN.md §7). Domains 200-209 (206, 207: issue 18's caps).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -241,6 +241,97 @@ TEST(Execution, UnsafeTrajectoriesAreRejectedWithTheirReasonBeforeAnyTorque) {
   const CommandResult replay = run_command(mesh.cli("monitor --once --partition replay --wait 1"), 30);
   EXPECT_EQ(replay.exit_code, 1);
   EXPECT_NE(replay.err.find("no robot state"), std::string::npos) << replay.err;
+}
+
+/// An EXECUTE of `points` from a raw client; its ack.
+dds::Sample<fivebar_ExecutionAck> execute_raw(
+    const Mesh& mesh, const std::vector<trajectory::TrajectoryPoint>& points) {
+  dds::Client<fivebar_ExecutionCommand, fivebar_ExecutionAck> client(
+      mesh.participant(),
+      {fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}}, "raw");
+  dds::Sample<fivebar_ExecutionCommand> command;
+  command->kind = fivebar_COMMAND_EXECUTE;
+  wire::points_to_wire(points, command->points);
+  dds::Sample<fivebar_ExecutionAck> ack;
+  EXPECT_TRUE(client.call(*command, ack, {.attempt_timeout = DDS_SECS(30)}).ok());
+  return ack;
+}
+
+/// The robot idles where it started, no torque, no execution ever started.
+void expect_untouched(const Mesh& mesh) {
+  const JointStates states(mesh.participant(), 0.3);
+  ASSERT_GT(states.samples.size(), 20u);
+  EXPECT_TRUE(states.all_in(fivebar_STATE_IDLE));
+  EXPECT_EQ(states.max_effort(), 0.0);
+  const auto [code, snapshot] = cli_json(mesh, "monitor --once");
+  ASSERT_EQ(code, 0);
+  EXPECT_EQ(snapshot["robots"][0]["state"], "IDLE");
+  EXPECT_EQ(snapshot["robots"][0]["last_result"], "none") << snapshot;
+}
+
+// Issue 18: an EXECUTE of 1,000,000 points (1000 s at rest) was accepted and took execd from 126
+// to 350 MB. It is refused on its length, before its points are copied.
+TEST(Execution, AnExecuteOfAMillionPointsIsRefused) {
+  Mesh mesh(206);
+  auto execd = mesh.execd();
+  std::vector<trajectory::TrajectoryPoint> resting(1'000'000);
+  for (std::size_t i = 0; i < resting.size(); ++i)
+    resting[i] = {1e-3 * static_cast<double>(i), kHome};
+  const auto ack = execute_raw(mesh, resting);
+  EXPECT_FALSE(ack->accepted);
+  EXPECT_EQ(dds::view(ack->reason),
+            "1000000 points: above the cap of 120001 points (MAX_TRAJECTORY_POINTS)");
+  expect_untouched(mesh);
+  // At the cap it runs: a move then a rest, cut to 120,001 points.
+  trajectory::Trajectory longest = move(kHome, kAway);
+  append(longest, pause(kAway, 121.0));
+  longest.points.resize(120'001);
+  EXPECT_TRUE(execute_raw(mesh, longest.points)->accepted);
+}
+
+// Issue 18: a trajectory file starting at -1 s or +1 s was accepted, and a file of 2 M points took
+// the CLI 2 GB before a DDS timeout. The CLI refuses them (exit 2, nothing sent), execd too.
+TEST(Execution, ATrajectoryStartingAtMinusOneSecondIsRefused) {
+  Mesh mesh(207);
+  auto execd = mesh.execd();
+  for (const double start : {-1.0, 1.0}) {
+    trajectory::Trajectory shifted = move(kHome, kAway);
+    for (auto& p : shifted.points) p.time += start;
+    const CommandResult cli =
+        run_command(mesh.cli("execute --trajectory " + write_plan(mesh, "shifted", shifted)));
+    EXPECT_EQ(cli.exit_code, 2) << cli.out << cli.err;
+    EXPECT_NE(cli.err.find("points[0].t is " + std::to_string(start) +
+                           " s: a trajectory starts at t = 0"),
+              std::string::npos)
+        << cli.err;
+    const auto ack = execute_raw(mesh, shifted.points);
+    EXPECT_FALSE(ack->accepted);
+    EXPECT_NE(dds::view(ack->reason)
+                  .find("the first sample's time is not 0 (sample 0: " +
+                        std::string(start < 0 ? "-1" : "1")),
+              std::string_view::npos)
+        << dds::view(ack->reason);
+  }
+  // More points than the cap, refused while the file is read.
+  trajectory::Trajectory too_many = move(kHome, kAway);
+  append(too_many, pause(kAway, 121.0));
+  const CommandResult many =
+      run_command(mesh.cli("execute --trajectory " + write_plan(mesh, "many", too_many)));
+  EXPECT_EQ(many.exit_code, 2) << many.out << many.err;
+  EXPECT_NE(many.err.find(
+                "\"points\" has more than 120001 points: above the cap (MAX_TRAJECTORY_POINTS)"),
+            std::string::npos)
+      << many.err;
+  // A file of 2 GB (sparse) is refused before it is read.
+  const auto huge = mesh.dir() / "huge.json";
+  std::ofstream(huge) << "{\"points\": [";
+  std::filesystem::resize_file(huge, std::uintmax_t{2} << 30);
+  const CommandResult big = run_command(mesh.cli("execute --trajectory " + huge.string()));
+  EXPECT_EQ(big.exit_code, 2) << big.out << big.err;
+  EXPECT_NE(big.err.find("is 2147483648 bytes: above the cap of 64 MiB for a trajectory file"),
+            std::string::npos)
+      << big.err;
+  expect_untouched(mesh);
 }
 
 TEST(Execution, WeakDrivesFaultWithTheTorqueOffAndResetReturnsToIdle) {

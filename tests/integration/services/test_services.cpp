@@ -1,5 +1,6 @@
-// fivebar-envd and fivebar-plannerd as real processes on loopback (DESIGN.md §7). Domains 190-199, 222.
+// fivebar-envd and fivebar-plannerd as real processes on loopback (DESIGN.md §7). Domains 190-199, 222, 230.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <atomic>
 #include <fstream>
@@ -240,6 +241,63 @@ TEST(Services, AClientKilledWhileWaitingDoesNotHoldUpTheOthers) {
     }
   });
   EXPECT_EQ(answered_first_time.load(), kClients * kPlans) << plannerd->log_text();
+}
+
+// Issue 18: max_velocity = max_acceleration = 1e-4 and the straight line gave a reply of 8,285,946
+// points (8286 s), 583 MB more in plannerd; at 1e-3, 829,496 points a reply. Both are refused
+// before they are planned, and plannerd neither grows nor stops answering.
+TEST(Services, APlanOfEightMillionPointsIsRefusedBeforeItIsPlanned) {
+  Mesh mesh(230);
+  auto envd = mesh.envd();
+  auto plannerd = mesh.plannerd();
+  PlanClient client(mesh.participant(), plan_endpoints());
+  const Joints start = ik({-0.150, 0.225}, WorkingMode::MinusMinus);
+  const Vec2 goal{0.150, 0.225};
+  auto warm_up = plan_request(start, goal, fivebar_METHOD_STRAIGHT_LINE);
+  expect_valid_plan(*call(client, warm_up), start, goal);
+  const std::size_t before = resident_bytes(plannerd->pid());
+  for (const double limit : {1e-4, 1e-3}) {
+    SCOPED_TRACE("limits " + std::to_string(limit));
+    auto request = plan_request(start, goal, fivebar_METHOD_STRAIGHT_LINE);
+    request->limits.max_velocity = request->limits.max_acceleration = limit;
+    const auto response = call(client, request);
+    EXPECT_EQ(response->status, fivebar_PLAN_INVALID_REQUEST) << dds::view(response->message);
+    const std::string_view message = dds::view(response->message);
+    EXPECT_NE(message.find("with these limits the motion lasts at least"), std::string_view::npos)
+        << message;
+    EXPECT_NE(message.find("above the cap of 120 s (MAX_PLAN_DURATION)"), std::string_view::npos)
+        << message;
+    EXPECT_EQ(response->points._length, 0u);
+  }
+  // A reply of 8 M points is 600 MB: a generous bound that a kept reply would break.
+  EXPECT_LT(resident_bytes(plannerd->pid()), before + (32u << 20));
+  auto again = plan_request(start, goal, fivebar_METHOD_STRAIGHT_LINE);
+  expect_valid_plan(*call(client, again), start, goal);
+  EXPECT_TRUE(plannerd->running());
+}
+
+// Issue 18: 100,000 obstacles cost the CLI 468 MB and 4 s before the rejection. The file is
+// rejected while it is read (the CLI's peak memory stays small), before anything is sent.
+TEST(Services, AnObstacleFileOfAHundredThousandObstaclesIsRejectedWhileReading) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("fivebar_obstacles_" + std::to_string(::getpid()) + ".yaml");
+  {
+    std::ofstream file(path);
+    file << "tool_radius: 0.01\nobstacles:\n";
+    for (int i = 0; i < 100'000; ++i)
+      file << "  - {name: p" << i << ", circle: {centre: [0.0, 0.3], radius: 0.001}}\n";
+  }
+  const CommandResult refused = run_command(std::string(FIVEBAR_CLI) + " obstacles set " +
+                                            path.string() + " --domain 230 --wait 1");
+  std::filesystem::remove(path);
+  EXPECT_EQ(refused.exit_code, 2) << refused.out << refused.err;
+  EXPECT_NE(refused.err.find(":259: obstacles[256]: at least 257 obstacles: above the cap of 256 "
+                             "obstacles (MAX_OBSTACLES)"),
+            std::string::npos)
+      << refused.err;
+  rusage children{};
+  ASSERT_EQ(::getrusage(RUSAGE_CHILDREN, &children), 0);
+  EXPECT_LT(children.ru_maxrss, 100 * 1024) << "peak resident KiB of the CLI";  // 468 MB before
 }
 
 TEST(Services, LateJoinerGetsTheMapAndARestartedEnvdItsCache) {

@@ -150,19 +150,20 @@ TEST(Supervisor, AppliesTheMultiTurnOffset) {
   EXPECT_LT((rig.plant.position() - (kAway + turns)).cwiseAbs().maxCoeff(), 1e-4);
 }
 
-TEST(Supervisor, StartsTheTimesAtZero) {
+// Issue 18: a trajectory starting at -1 s or +1 s was accepted (and shifted to 0). Times start at 0.
+TEST(Supervisor, ATrajectoryStartingAtMinusOneSecondIsRefused) {
   Rig rig;
-  Trajectory t = straight(kHome, kAway, kAcceleration, rig.model);
-  const double duration = t.duration();
-  for (auto& p : t.points) p.time += 2.5;
-  PreparedTrajectory prepared;
-  ASSERT_TRUE(rig.supervisor.prepare(t, kHome, false, prepared).ok());
-  EXPECT_EQ(prepared.trajectory.points.front().time, 0.0);
-  EXPECT_NEAR(prepared.trajectory.duration(), duration, 1e-12);
-  ASSERT_TRUE(rig.supervisor.execute(prepared, rig.plant.time()).ok());
-  const auto result = run(rig.plant, rig.supervisor, duration + 0.3);
-  EXPECT_EQ(result.last.state, SupervisorState::Holding);
-  EXPECT_EQ(result.last.desired.position, kAway);
+  for (const double start : {-1.0, 1.0, 2.5}) {
+    Trajectory t = straight(kHome, kAway, kAcceleration, rig.model);
+    for (auto& p : t.points) p.time += start;
+    PreparedTrajectory prepared;
+    const CheckResult check = rig.supervisor.prepare(t, kHome, false, prepared);
+    EXPECT_EQ(check.reason, Rejection::TimeNotFromZero) << start;
+    EXPECT_EQ(check.sample, 0u);
+    EXPECT_EQ(check.value, start);
+    EXPECT_NE(check.message().find("the first sample's time is not 0"), std::string::npos)
+        << check.message();
+  }
 }
 
 TEST(Supervisor, RefusesWhileBusyOrWhenTheRobotMoved) {

@@ -37,6 +37,7 @@ enum class Rejection {
   ModelFailure,       ///< the model is undefined at a sample (type-2 singular)
   StartMismatch,      ///< the start is not the robot's position modulo 2 pi
   LoopNotClosed,      ///< loop mode, but the end is not the start modulo 2 pi
+  TimeNotFromZero,    ///< the first sample's time is not 0
 };
 
 /// Why the drives were cut.
@@ -70,7 +71,7 @@ struct CheckResult {
 
 /// A trajectory that passed the checks, shifted by the multi-turn offset, ready to execute.
 struct PreparedTrajectory {
-  fivebar::trajectory::Trajectory trajectory;  ///< times from 0 at the first point
+  fivebar::trajectory::Trajectory trajectory;  ///< times from 0 at the first point, as checked
   bool loop = false;                           ///< repeat until stop()
   Vec2 offset = Vec2::Zero();                  ///< 2 pi k added to every sample [rad]
   Vec2 loop_shift = Vec2::Zero();  ///< end - start, a multiple of 2 pi, added per repetition [rad]
