@@ -5,6 +5,7 @@
 #include <future>
 #include <utility>
 
+#include "fivebar/dds/catalog.hpp"
 #include "fivebar/dds/error.hpp"
 #include "fivebar/topics.h"
 #include "fivebar/wire/execution.hpp"
@@ -60,7 +61,9 @@ ExecutionService::ExecutionService(const dds::Participant& participant, ExecdOpt
       five_bar_(robot_),
       executor_(as_usage([&] { return execution::Executor(robot_, options_.executor); })),
       loop_(executor_, options_.loop),
-      server_(participant, {fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}}),
+      server_(participant,
+              {fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}}),
+      command_writers_(participant, *dds::find_topic(fivebar_topic_names_EXECUTION_COMMAND)),
       status_topic_(participant, fivebar_topic_names_EXECUTION_STATUS),
       joint_topic_(participant, fivebar_topic_names_JOINT_STATE),
       monitor_topic_(participant, fivebar_topic_names_JOINT_STATE_MONITOR),
@@ -137,13 +140,31 @@ bool ExecutionService::for_this_robot(const fivebar_ExecutionCommand& command) c
 // ------------------------------------------------------------------ commands thread
 
 void ExecutionService::read_commands() {
+  CommandKey loop_end_asked;
   while (!stopping_) {
     loop_.feed_watchdog();
     server_.take_new([this](dds::Sample<fivebar_ExecutionCommand>&& command) { accept(std::move(command)); },
                      DDS_MSECS(20), [this](const fivebar_ExecutionCommand& command) {
                        return for_this_robot(command);
                      });
+    end_loop_of_a_lost_client(loop_end_asked);
   }
+}
+
+void ExecutionService::end_loop_of_a_lost_client(CommandKey& asked) {
+  command_writers_.take();
+  const Latest now = latest();
+  if (!now.active_repeats || now.active == asked ||
+      command_writers_.liveliness(now.active.client_id(), now.active.id) !=
+          dds::WriterLiveliness::lost) {
+    return;
+  }
+  if (!loop_.submit_command({execution::CommandKind::EndLoop, now.active, false, true, -1}))
+    return;  // next time
+  asked = now.active;
+  logger_->info(
+      "command {} of {}: its client is lost (liveliness): the loop ends at the end of its pass",
+      now.active.id, now.active.client_id());
 }
 
 void ExecutionService::accept(dds::Sample<fivebar_ExecutionCommand>&& command) {
@@ -312,6 +333,7 @@ void ExecutionService::publish() {
       latest_.state = report.step.state;
       latest_.sequence = report.sequence;
       latest_.active = report.active ? report.current.key : CommandKey{};
+      latest_.active_repeats = report.active && report.current.repeat;
       latest_.load = report.timing.compute_p50 / report.timing.period;
       if (ended) latest_.message = last.outcome == execution::Outcome::Succeeded ? "" : last.verdict.message();
     }

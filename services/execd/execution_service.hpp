@@ -12,6 +12,7 @@
 #include <spdlog/logger.h>
 
 #include "fivebar/dds/request_reply.hpp"
+#include "fivebar/dds/request_writers.hpp"
 #include "fivebar/dds/types.hpp"
 #include "fivebar/execution/execution_loop.hpp"
 #include "fivebar/kinematics/five_bar.hpp"
@@ -35,7 +36,9 @@ struct ExecdOptions {
 /// reset / estop to the loop at once; `worker` checks and prepares trajectories (preempting when
 /// asked) and answers every command on fivebar/execution_ack; `publisher` writes every cycle to
 /// fivebar/joint_state, every n-th to fivebar/joint_state_monitor, and fivebar/execution_status
-/// on every change and each status period.
+/// on every change and each status period. A repeated execution needs its commanding client: once
+/// the writer of its command is lost (liveliness lease ended, or gone), the commands thread tells
+/// the loop, which ends the loop at the end of the pass under way.
 class ExecutionService {
  public:
   ExecutionService(const dds::Participant& participant, ExecdOptions options,
@@ -65,6 +68,7 @@ class ExecutionService {
     control::SupervisorState state = control::SupervisorState::Idle;
     std::uint64_t sequence = 0;
     execution::CommandKey active;
+    bool active_repeats = false;  ///< the running execution is in loop mode
     std::string message;  ///< of the last execution that did not succeed
     double load = 0.0;
   };
@@ -76,6 +80,8 @@ class ExecutionService {
   bool for_this_robot(const fivebar_ExecutionCommand& command) const;
   void accept(dds::Sample<fivebar_ExecutionCommand>&& command);
   void read_commands();
+  /// Asks the loop to end the running loop once its client is lost, once per execution (`asked`).
+  void end_loop_of_a_lost_client(execution::CommandKey& asked);
   void work();
   void execute(const fivebar_ExecutionCommand& command);
   /// Stops the running execution for `key`; false when it did not come to rest in time.
@@ -94,6 +100,7 @@ class ExecutionService {
   execution::ExecutionLoop loop_;
 
   dds::Server<fivebar_ExecutionCommand, fivebar_ExecutionAck> server_;
+  dds::RequestWriters command_writers_;  ///< who sent each command, and whether it is still alive
   dds::Topic<fivebar_ExecutionStatus> status_topic_;
   dds::Topic<fivebar_JointState> joint_topic_;
   dds::Topic<fivebar_JointState> monitor_topic_;

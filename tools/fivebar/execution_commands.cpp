@@ -109,6 +109,12 @@ void run_execute(const ExecuteOptions& options) {
     throw UsageError("give what to execute: --goal X,Y or --circle CX,CY,R (planned from where the robot is), "
                      "or --trajectory FILE.json");
   }
+  if (options.repeat && options.no_wait) {
+    throw UsageError(
+        "--repeat with --no-wait: a loop runs only while its client is alive (it ends at the end "
+        "of "
+        "its pass once the client is gone), so --repeat waits until stopped (Ctrl-C)");
+  }
   if (planned) options.request.validate();
   std::vector<trajectory::TrajectoryPoint> points;
   if (!planned) points = load_trajectory(options.trajectory_file);
@@ -379,7 +385,9 @@ void register_execution_commands(CLI::App& app) {
   add_plan_request_options(*execute_command, execute->request);
   execute_command->add_option("--trajectory", execute->trajectory_file, "a trajectory in the format of plan --json")
       ->check(CLI::ExistingFile);
-  execute_command->add_flag("--repeat", execute->repeat, "loop mode: run it again and again (Ctrl-C stops)");
+  execute_command->add_flag(
+      "--repeat", execute->repeat,
+      "loop mode: run it again and again while this client runs (Ctrl-C stops)");
   execute_command->add_flag("--preempt", execute->preempt, "replace a running execution (brought to rest first)");
   execute_command->add_flag("--no-wait", execute->no_wait, "return once the executor has accepted it");
   execute_command->callback([execute] { run_execute(*execute); });

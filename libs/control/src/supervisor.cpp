@@ -293,6 +293,14 @@ bool Supervisor::stop() {
   return true;
 }
 
+bool Supervisor::end_loop() {
+  if (state_ != SupervisorState::Executing || !active_.loop || stopping_ != StopCause::None) {
+    return false;
+  }
+  active_.loop = false;
+  return true;
+}
+
 bool Supervisor::hold() {
   if (state_ == SupervisorState::Executing) return stop();
   if (state_ != SupervisorState::Idle || !measured_) return false;

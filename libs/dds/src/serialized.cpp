@@ -234,29 +234,44 @@ bool deserialize(SerializedView bytes, const dds_topic_descriptor_t* descriptor,
   return true;
 }
 
-bool peek_joint_state(SerializedView bytes, JointStateStamp& stamp) noexcept {
+namespace {
+
+/// Reads a leading string<64> and the uint64 after it in place; false when the bytes cannot
+/// start so.
+bool peek_string_and_number(SerializedView bytes, std::string_view& text,
+                            std::uint64_t& number) noexcept {
   Encapsulation header;
   if (!parse_header(bytes, header)) return false;
   const std::byte* data = bytes.data() + kHeaderSize;
   const std::size_t size = bytes.size() - kHeaderSize - header.padding;
   const bool swap = header.little_endian != (std::endian::native == std::endian::little);
-  // robot_id: string<64>, a uint32 length (with the NUL) and the characters.
+  // The string: a uint32 length (with the NUL) and the characters.
   std::uint32_t length = 0;
   if (size < sizeof length) return false;
   std::memcpy(&length, data, sizeof length);
   if (swap) length = __builtin_bswap32(length);
   if (length == 0 || length > 65 || sizeof length + length > size) return false;
-  const auto* text = reinterpret_cast<const char*>(data + sizeof length);
-  if (text[length - 1] != '\0') return false;
-  // sequence_number: uint64, aligned to 8 in XCDR1 and to 4 in XCDR2.
+  const auto* characters = reinterpret_cast<const char*>(data + sizeof length);
+  if (characters[length - 1] != '\0') return false;
+  // The uint64, aligned to 8 in XCDR1 and to 4 in XCDR2.
   const std::size_t alignment = header.xcdr_version == CDR_ENC_VERSION_1 ? 8 : 4;
   const std::size_t offset = (sizeof length + length + alignment - 1) / alignment * alignment;
-  if (offset + sizeof stamp.sequence_number > size) return false;
-  std::uint64_t sequence = 0;
-  std::memcpy(&sequence, data + offset, sizeof sequence);
-  stamp.robot_id = std::string_view(text, length - 1);
-  stamp.sequence_number = swap ? __builtin_bswap64(sequence) : sequence;
+  if (offset + sizeof number > size) return false;
+  std::uint64_t value = 0;
+  std::memcpy(&value, data + offset, sizeof value);
+  text = std::string_view(characters, length - 1);
+  number = swap ? __builtin_bswap64(value) : value;
   return true;
+}
+
+}  // namespace
+
+bool peek_joint_state(SerializedView bytes, JointStateStamp& stamp) noexcept {
+  return peek_string_and_number(bytes, stamp.robot_id, stamp.sequence_number);
+}
+
+bool peek_request_key(SerializedView bytes, RequestKey& key) noexcept {
+  return peek_string_and_number(bytes, key.client_id, key.id);
 }
 
 }  // namespace fivebar::dds

@@ -50,6 +50,8 @@ std::string_view to_string(CommandKind kind) {
       return "reset";
     case CommandKind::Estop:
       return "estop";
+    case CommandKind::EndLoop:
+      return "end-loop";
   }
   return "unknown";
 }
@@ -91,6 +93,9 @@ std::string Verdict::message() const {
                              : "completed";
     case Cause::Stopped:
       return "stopped by " + describe(by);
+    case Cause::ClientLost:
+      return "loop ended: commanding client " + std::string(by.client_id()) +
+             " lost (liveliness), at the end of pass " + std::to_string(repetitions + 1);
     case Cause::Preempted:
       return "preempted by " + describe(by);
     case Cause::Watchdog:
@@ -180,11 +185,17 @@ Ack Executor::apply(const Command& command, control::PreparedTrajectory* traject
   switch (command.kind) {
     case CommandKind::Execute:
       return execute(command, trajectory);
+    case CommandKind::EndLoop:
+      if (active_ && current_.key == command.key && supervisor_.end_loop()) {
+        stop_verdict_ = {.cause = Cause::ClientLost, .by = command.key};
+        return answer(command, true);
+      }
+      return answer(command, false, {.cause = Cause::NotExecuting, .state = state});
     case CommandKind::Stop:
     case CommandKind::Hold:
       if (state == SupervisorState::Executing) {
         supervisor_.stop();
-        if (stop_verdict_.cause == Cause::None) {
+        if (stop_verdict_.cause == Cause::None || stop_verdict_.cause == Cause::ClientLost) {
           stop_verdict_ = {.cause = command.preempt ? Cause::Preempted : Cause::Stopped,
                            .by = command.key};
         }

@@ -1,5 +1,5 @@
 // fivebar-execd as a real process on loopback, driven by the CLI and by a raw DDS client
-// (DESIGN.md §7). Domains 200-209.
+// (DESIGN.md §7). Domains 200-209, 141-142.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -135,6 +135,16 @@ std::array<double, 2> execute_table26(const Mesh& mesh) {
   EXPECT_EQ(result["result"], "succeeded") << result.dump();
   EXPECT_NEAR(result["duration"].get<double>(), table26_move().duration(), 0.01);
   return {degrees(result["max_tracking_error"][0]), degrees(result["max_tracking_error"][1])};
+}
+
+/// `fivebar execute --trajectory FILE --repeat` as a process of its own (it runs until stopped).
+std::unique_ptr<ServiceProcess> repeat_in_background(const Mesh& mesh, const std::string& file,
+                                                     const std::string& name = "repeat") {
+  return std::make_unique<ServiceProcess>(
+      FIVEBAR_CLI,
+      std::vector<std::string>{"execute", "--trajectory", file, "--repeat", "--json", "--domain",
+                               std::to_string(mesh.domain())},
+      mesh.dir() / (name + ".log"));
 }
 
 TEST(Execution, Table26MoveWithAPerfectModelTracksWithinAHundredthOfADegree) {
@@ -312,11 +322,13 @@ TEST(Execution, BusyIsRejectedUnlessPreemptingStopAbortsAndSigtermStopsCleanly) 
   const Joints here(where["robots"][0]["q"][0].get<double>(), where["robots"][0]["q"][1].get<double>());
   trajectory::Trajectory loop = move(here, kHome);
   append(loop, move(kHome, here));
-  const auto [loop_code, looping] =
-      cli_json(mesh, "execute --no-wait --repeat --trajectory " + write_plan(mesh, "loop", loop));
-  ASSERT_EQ(loop_code, 0) << looping;
+  const std::string loop_file = write_plan(mesh, "loop", loop);
+  EXPECT_EQ(
+      run_command(mesh.cli("execute --no-wait --repeat --trajectory " + loop_file), 30).exit_code,
+      2);
+  auto looping = repeat_in_background(mesh, loop_file);
   EXPECT_TRUE(wait_for_status(mesh.participant(), [&](const fivebar_ExecutionStatus& s) {
-    return s.active_command_id == looping["command_id"].get<std::uint64_t>() && s.elapsed > 1.5 * loop.duration();
+    return s.active_command_id != 0 && s.elapsed > 1.5 * loop.duration();
   }));
   EXPECT_EQ(execd->stop(), 0);
   EXPECT_NE(execd->log_text().find("fivebar-execd is stopping: drives off"), std::string::npos) << execd->log_text();
@@ -385,6 +397,97 @@ TEST(Execution, ExecuteGoalPlansFromWhereTheRobotIsAndRunsIt) {
   EXPECT_EQ(far_code, 1);
   EXPECT_EQ(far["result"], "rejected");
   EXPECT_NE(far["message"].get<std::string>().find("plan unreachable"), std::string::npos) << far;
+}
+
+/// The first status of a running execution (the CLI process's) past `elapsed` [s] along.
+std::optional<fivebar_ExecutionStatus> running_for(const Mesh& mesh, double elapsed) {
+  std::optional<fivebar_ExecutionStatus> seen;
+  wait_for_status(mesh.participant(), [&](const fivebar_ExecutionStatus& s) {
+    if (s.active_command_id == 0 || s.elapsed <= elapsed) return false;
+    seen = s;
+    return true;
+  });
+  return seen;
+}
+
+/// The status that reports the end of execution (client_id, command_id), waited for up to
+/// `seconds`.
+std::optional<fivebar_ExecutionStatus> end_of(const Mesh& mesh,
+                                              const fivebar_ExecutionStatus& running,
+                                              double seconds) {
+  std::optional<fivebar_ExecutionStatus> seen;
+  wait_for_status(
+      mesh.participant(),
+      [&](const fivebar_ExecutionStatus& s) {
+        if (s.last_command_id != running.active_command_id ||
+            std::string_view(s.last_client_id) != std::string_view(running.active_client_id) ||
+            s.last_result == fivebar_RESULT_NONE) {
+          return false;
+        }
+        seen = s;
+        return true;
+      },
+      seconds);
+  return seen;
+}
+
+TEST(Execution, ARepeatMotionEndsWhenItsClientDies) {
+  Mesh mesh(141);
+  auto execd = mesh.execd();
+  // One pass: out to kAway, a rest there, back home (0.87 s).
+  trajectory::Trajectory pass = move_and_rest(kHome, kAway, 0.5);
+  append(pass, move(kAway, kHome));
+  const std::string file = write_plan(mesh, "pass", pass);
+  auto client = repeat_in_background(mesh, file);
+  // Killed in its second pass, the loop runs to the end of a pass, once the lease has ended.
+  const auto running = running_for(mesh, 1.2 * pass.duration());
+  ASSERT_TRUE(running) << client->log_text() << execd->log_text();
+  client->kill();
+  const double lease = 1.0;
+  const auto ended = end_of(mesh, *running, 10.0 * (lease + pass.duration()));
+  ASSERT_TRUE(ended) << "the loop outlived its client: " << execd->log_text();
+  const std::string message(ended->message);
+  EXPECT_EQ(ended->last_result, fivebar_RESULT_ABORTED) << message;
+  EXPECT_NE(message.find("loop ended: commanding client " + std::string(running->active_client_id) +
+                         " lost (liveliness), at the end of pass"),
+            std::string::npos)
+      << message;
+  // Within the lease and one pass of the kill (plant time; the poll adds ~20 ms, the VM's load
+  // may add more: one more pass of slack).
+  EXPECT_LT(ended->elapsed, running->elapsed + lease + 2.0 * pass.duration()) << message;
+  EXPECT_GT(ended->elapsed, running->elapsed);
+  // Ended where a pass ends: at rest, holding home (loop passes end where they start).
+  const auto [code, snapshot] = cli_json(mesh, "monitor --once");
+  ASSERT_EQ(code, 0);
+  const auto& robot = snapshot["robots"][0];
+  EXPECT_EQ(robot["state"], "HOLDING");
+  EXPECT_EQ(robot["last_result"], "aborted");
+  EXPECT_EQ(robot["message"], message);
+  EXPECT_NEAR(robot["q"][0].get<double>(), kHome[0], 1e-3);
+  EXPECT_NEAR(robot["q"][1].get<double>(), kHome[1], 1e-3);
+  const CommandResult shown = run_command(mesh.cli("monitor --once"), 30);
+  EXPECT_NE(shown.out.find("aborted after"), std::string::npos) << shown.out;
+  EXPECT_NE(shown.out.find(message), std::string::npos) << shown.out;
+  EXPECT_NE(execd->log_text().find("its client is lost (liveliness)"), std::string::npos)
+      << execd->log_text();
+}
+
+TEST(Execution, ASingleMoveWhoseClientDiesStillCompletes) {
+  Mesh mesh(142);
+  auto execd = mesh.execd();
+  const trajectory::Trajectory there = move_and_rest(kHome, kAway, 2.0);
+  auto client = std::make_unique<ServiceProcess>(
+      FIVEBAR_CLI,
+      std::vector<std::string>{"execute", "--trajectory", write_plan(mesh, "there", there),
+                               "--json", "--domain", std::to_string(mesh.domain())},
+      mesh.dir() / "client.log");
+  const auto running = running_for(mesh, 0.2);
+  ASSERT_TRUE(running) << client->log_text() << execd->log_text();
+  client->kill();
+  const auto ended = end_of(mesh, *running, 3.0 * there.duration() + 10.0);
+  ASSERT_TRUE(ended) << execd->log_text();
+  EXPECT_EQ(ended->last_result, fivebar_RESULT_SUCCEEDED) << ended->message;
+  EXPECT_NEAR(ended->elapsed, there.duration(), 0.01);
 }
 
 }  // namespace

@@ -140,6 +140,9 @@ class Supervisor {
 
   /// Decelerate along the path to rest, then hold. False when not executing.
   bool stop();
+  /// Loop mode ends: the pass under way runs to its end, then the robot holds there. False
+  /// unless executing in loop mode and not being brought to rest.
+  bool end_loop();
   /// Idle: hold the current position (drives on). Executing: like stop(). False otherwise.
   bool hold();
   /// Drives off at once, whatever the state.

@@ -132,6 +132,16 @@ struct JointStateStamp {
 /// the bytes cannot be one. Never allocates.
 bool peek_joint_state(SerializedView bytes, JointStateStamp& stamp) noexcept;
 
+/// The key of a serialized request, command or reply of the contract (client_id, then request_id
+/// or command_id), read in place.
+struct RequestKey {
+  std::string_view client_id;  ///< points into the bytes
+  std::uint64_t id = 0;
+};
+/// Reads the two key fields of a serialized request without decoding the rest; false when the
+/// bytes cannot be one. Never allocates.
+bool peek_request_key(SerializedView bytes, RequestKey& key) noexcept;
+
 /// Decodes serialized bytes of the descriptor's type into sample, which must be zeroed or hold a
 /// sample of that type (its strings and sequences are reused or freed). Returns false, leaving
 /// sample as it was, when the bytes are not valid CDR of the type (any byte order, XCDR1 or 2).

@@ -29,8 +29,10 @@ struct CommandKey {
   bool operator==(const CommandKey&) const = default;
 };
 
-enum class CommandKind { Execute, Stop, Hold, Reset, Estop };
-/// "execute", "stop", "hold", "reset", "estop".
+/// EndLoop is the service's own (never on the wire): the loop of execution `key` ends at the end
+/// of its pass, its commanding client being gone.
+enum class CommandKind { Execute, Stop, Hold, Reset, Estop, EndLoop };
+/// "execute", "stop", "hold", "reset", "estop", "end-loop".
 std::string_view to_string(CommandKind kind);
 
 /// How an execution ended (or a command was answered).
@@ -48,6 +50,7 @@ enum class Cause {
   StillMoving,     ///< reset while executing
   Completed,       ///< the trajectory ran to its end
   Stopped,         ///< brought to rest by a stop or hold command (Verdict::by)
+  ClientLost,      ///< loop mode ended at the end of a pass: its client is gone (Verdict::by)
   Preempted,       ///< brought to rest for a preempting execute (Verdict::by)
   Watchdog,        ///< brought to rest: the watchdog was not fed in time
   Estop,           ///< emergency stop (Verdict::by)
@@ -64,7 +67,7 @@ struct Verdict {
   control::CheckResult check{};                                     ///< Check
   control::Fault fault = control::Fault::None;                      ///< Fault
   control::SupervisorState state = control::SupervisorState::Idle;  ///< NeedsReset, NotExecuting
-  CommandKey by{};                                                  ///< Stopped, Preempted, Estop
+  CommandKey by{};  ///< Stopped, Preempted, Estop; ClientLost: the execution itself
   std::int64_t repetitions = 0;                                     ///< loop mode: passes done
 
   /// One sentence for a person (allocates: not for the loop).
