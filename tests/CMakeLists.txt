@@ -155,6 +155,12 @@ fivebar_add_test(test_execution_service
   SOURCES integration/services/test_execution.cpp unit/control/control_support.cpp
   LIBS fivebar::wire fivebar::dds fivebar::control fivebar::sim nlohmann_json::nlohmann_json)
 fivebar_runs_services(test_execution_service fivebar-envd fivebar-plannerd fivebar-execd)
+# `fivebar replay` beside a live mesh of all four services (domain 140).
+fivebar_add_test(test_replay_isolation
+  USES_CLI
+  SOURCES integration/services/test_replay_isolation.cpp
+  LIBS fivebar::dds fivebar::kinematics fivebar::recorder nlohmann_json::nlohmann_json)
+fivebar_runs_services(test_replay_isolation fivebar-envd fivebar-plannerd fivebar-execd fivebar-logd)
 # A Fast DDS client of the mesh (built when Fast DDS is found).
 add_subdirectory(interop)
 # Run logs: serialized samples (domain 210), the recorder library, and fivebar-logd, replay and

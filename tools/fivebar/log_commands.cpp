@@ -1,6 +1,8 @@
 // `fivebar log info|export|plot|start|stop|split` and `fivebar replay`: the run logs of
 // fivebar-logd.
+#include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <csignal>
@@ -313,6 +315,34 @@ void stop_replay(int) {
   g_stop_replay = true;
 }
 
+/// Throws UsageError unless `name` is a replay partition (idl/README.md, partitions): `replay` or
+/// `replay-<name>` with letters, digits, '_', '.' and '-' after the dash, at most 64 characters.
+/// No other name can reach the live traffic, which is in the default partition: the empty name is
+/// that partition, and in Cyclone DDS a pattern of '*' matches it ('?' needs one character);
+/// '[', ']' and the backslash are pattern characters for other vendors.
+void check_replay_partition(const std::string& name) {
+  const std::string rule =
+      ": replay publishes only into 'replay' or 'replay-<name>' (letters, digits, '_', '.', '-'), "
+      "never where live traffic is (the default partition)";
+  if (name.empty()) {
+    throw UsageError("--partition '': the empty name is the default partition" + rule);
+  }
+  const std::size_t pattern = name.find_first_of("*?[]\\");
+  if (pattern != std::string::npos) {
+    throw UsageError("--partition '" + name + "': '" + name[pattern] +
+                     "' is a DDS wildcard, and a pattern can match the default partition" + rule);
+  }
+  constexpr std::string_view kReplay = "replay";
+  const bool plain = name.size() <= 64 && name.starts_with(kReplay) &&
+                     (name.size() == kReplay.size() ||
+                      (name.size() > kReplay.size() + 1 && name[kReplay.size()] == '-' &&
+                       std::all_of(name.begin() + kReplay.size(), name.end(), [](char c) {
+                         return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' ||
+                                c == '.' || c == '-';
+                       })));
+  if (!plain) throw UsageError("--partition '" + name + "': not a replay partition" + rule);
+}
+
 double parse_rate(const std::string& text) {
   if (text == "max") return std::numeric_limits<double>::infinity();
   try {
@@ -358,13 +388,12 @@ std::vector<const recorder::TopicRecord*> replayed_topics(const LogReader& log,
 }
 
 void run_replay(const ReplayOptions& options) {
+  check_replay_partition(options.partition);
   recorder::ReplayOptions replay;
   replay.rate = parse_rate(options.rate);
   replay.loop = options.loop;
   replay.start_offset = finite_or_throw(options.start_offset, "--start-offset");
   if (replay.start_offset < 0.0) throw UsageError("--start-offset must be >= 0 s");
-  if (options.partition.empty())
-    throw UsageError("--partition must name a partition (default: replay)");
   if (!(options.delay >= 0.0 && options.delay < 3600.0))
     throw UsageError("--delay must be in [0, 3600) s");
   if (!(options.wait > 0.0 && options.wait < 3600.0))
@@ -511,7 +540,9 @@ void register_log_commands(CLI::App& app) {
                              "skip this much of the log's start [s]");
   replay_command->add_option("--topics", replay->topics,
                              "topics to replay (default: every non-command topic)");
-  replay_command->add_option("--partition", replay->partition, "DDS partition to publish in")
+  replay_command
+      ->add_option("--partition", replay->partition,
+                   "DDS partition to publish in: replay or replay-<name>, never a wildcard")
       ->capture_default_str();
   replay_command->add_option("--domain", replay->domain, "DDS domain id (default 0)");
   replay_command
