@@ -50,12 +50,13 @@ std::ostream& operator<<(std::ostream& out, const LiveView& view) {
 /// live planner leaves it unanswered.
 LiveView look(const Mesh& mesh) {
   LiveView view;
-  for (const auto& s : cli_json(mesh, "status")["services"]) {
+  const nlohmann::json status = cli_json(mesh, "status");
+  for (const auto& s : status["services"]) {
     view.services.insert(s["name"].get<std::string>() + " " + s["instance"].get<std::string>() +
                          " " + s["state"].get<std::string>());
   }
-  for (const auto& robot : cli_json(mesh, "monitor --once")["robots"])
-    view.robots.insert(robot["robot"]);
+  const nlohmann::json monitor = cli_json(mesh, "monitor --once");
+  for (const auto& robot : monitor["robots"]) view.robots.insert(robot["robot"]);
   view.obstacle_sets = cli_json(mesh, "obstacles show")["robots"];
   PlanClient client(mesh.participant(), plan_endpoints());
   auto request = plan_request(ik(Vec2(-0.15, 0.225), model::WorkingMode::MinusPlus),
