@@ -175,3 +175,5 @@ fivebar_add_test(test_logger
   LIBS fivebar::dds fivebar::recorder nlohmann_json::nlohmann_json PkgConfig::CAIRO)
 fivebar_runs_services(test_logger fivebar-logd fivebar-test-publisher)
 target_compile_definitions(test_logger PRIVATE FIVEBAR_TEST_PUBLISHER="$<TARGET_FILE:fivebar-test-publisher>")
+# The virtual lab: services in network namespaces, faults (label `lab`, domains 120-129).
+add_subdirectory(lab)

@@ -1,0 +1,36 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Lab LAN template without multicast, for switches that block it. Copy to
+     /etc/fivebar/cyclonedds.xml, list every lab PC as a Peer (here the virtual lab's PCs,
+     tests/lab/lab_net.sh: 10.231.0.1-4), and set the interface of the robot network through the
+     environment (FIVEBAR_DDS_INTERFACE=enp3s0, which Cyclone expands as ${FIVEBAR_DDS_INTERFACE}).
+     Discovery goes to each Peer's ports of participant indices 0 .. MaxAutoParticipantIndex: keep
+     it above the number of DDS processes (services and CLI calls at once) of the busiest PC. -->
+<CycloneDDS xmlns="https://cdds.io/config">
+  <Domain Id="any">
+    <General>
+      <Interfaces>
+        <NetworkInterface name="${FIVEBAR_DDS_INTERFACE}" multicast="false" />
+      </Interfaces>
+      <AllowMulticast>false</AllowMulticast>
+      <MaxMessageSize>65500B</MaxMessageSize>
+    </General>
+    <Discovery>
+      <ParticipantIndex>auto</ParticipantIndex>
+      <MaxAutoParticipantIndex>32</MaxAutoParticipantIndex>
+      <Peers>
+        <Peer address="10.231.0.1" />
+        <Peer address="10.231.0.2" />
+        <Peer address="10.231.0.3" />
+        <Peer address="10.231.0.4" />
+      </Peers>
+    </Discovery>
+    <Internal>
+      <!-- Joint state at 1 kHz: keep socket buffers large enough for bursts. -->
+      <SocketReceiveBufferSize min="2MB" />
+      <!-- Command writers keep all (idl/README.md): they ask for acknowledgements once 4 MB are
+           unacknowledged and block a write only past 8 MB, e.g. while the reader of a killed
+           client waits for its lease to end (Cyclone's default would start blocking at 30 kB). -->
+      <Watermarks><WhcHighInit>8MB</WhcHighInit><WhcHigh>8MB</WhcHigh></Watermarks>
+    </Internal>
+  </Domain>
+</CycloneDDS>

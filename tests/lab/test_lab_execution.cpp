@@ -1,0 +1,104 @@
+// Execution across the virtual lab (issue 20): execd on the robot PC pc2, commanded from pc4, with
+// both lab templates. Domains 126-127.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "../unit/control/control_support.hpp"
+#include "fivebar/wire/execution.hpp"
+#include "lab_mesh.hpp"
+
+namespace fivebar::test::lab {
+namespace {
+
+using ExecutionClient = dds::Client<fivebar_ExecutionCommand, fivebar_ExecutionAck>;
+const Joints kAway = kHome + Joints(0.5, 0.5);
+
+/// Waits up to `seconds` for an execution status that satisfies pred.
+template <class Pred>
+bool wait_for_status(const dds::Participant& participant, double seconds, Pred pred) {
+  dds::Topic<fivebar_ExecutionStatus> topic(participant, fivebar_topic_names_EXECUTION_STATUS);
+  dds::Reader<fivebar_ExecutionStatus> reader(participant, topic,
+                                              dds::reader_qos(dds::Profile::state));
+  dds::SampleBuffer<fivebar_ExecutionStatus> buffer(16);
+  const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+  while (Clock::now() < end) {
+    if (!reader.wait_for_data(DDS_MSECS(20))) continue;
+    while (reader.take(buffer).count > 0) {
+      for (std::size_t i = 0; i < buffer.size(); ++i) {
+        if (buffer.valid(i) && pred(buffer[i])) return true;
+      }
+    }
+  }
+  return false;
+}
+
+class LabExecution : public LabTest {};
+
+// The robot PC is cut off for 3 s (link down) while a 4.5 s motion commanded from pc4 runs: the
+// motion completes on pc2 as checked, and once the link is back the client PC sees the truth, in
+// the status and in `fivebar monitor --once`.
+TEST_P(LabExecution, AMotionCompletesOnTheRobotPcThroughAThreeSecondCut) {
+  LabMesh mesh(GetParam(), 126 + GetParam().index);
+  auto execd = mesh.ready("pc2", "fivebar-execd", {}, "execd");
+  const DynamicModel dextar(fivebar::model::dextar());
+  Trajectory motion = straight(kHome, kAway, 150.0, dextar);
+  append(motion, pause(kAway, 4.0));
+
+  ExecutionClient client(
+      mesh.participant(),
+      {fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}}, "lab-cut");
+  dds::Sample<fivebar_ExecutionCommand> command;
+  command->kind = fivebar_COMMAND_EXECUTE;
+  wire::points_to_wire(motion.points, command->points);
+  dds::Sample<fivebar_ExecutionAck> ack;
+  const dds::CallResult sent =
+      client.call(*command, ack, {.attempt_timeout = DDS_SECS(5), .match_timeout = DDS_SECS(20)});
+  ASSERT_TRUE(sent.ok()) << sent.message;
+  ASSERT_TRUE(ack->accepted) << dds::view(ack->reason);
+  const std::uint64_t id = command->command_id;
+  const auto started = Clock::now();
+  ASSERT_TRUE(wait_for_status(mesh.participant(), 5.0, [&](const fivebar_ExecutionStatus& s) {
+    return s.active_command_id == id && s.state == fivebar_STATE_EXECUTING;
+  }));
+
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  mesh.net().cut("pc2");
+  const double cut_at = seconds_since(started);
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  mesh.net().reconnect("pc2");
+  const auto back = Clock::now();
+  double status_back = -1.0;  // link up -> first status of pc2 on pc4 [s]
+  const bool succeeded =
+      wait_for_status(mesh.participant(), 15.0, [&](const fivebar_ExecutionStatus& s) {
+        if (status_back < 0.0) status_back = seconds_since(back);
+        return s.last_command_id == id && s.last_result == fivebar_RESULT_SUCCEEDED;
+      });
+  const double known_after = seconds_since(back);
+  EXPECT_TRUE(succeeded) << execd->log_text();
+  EXPECT_TRUE(execd->wait_for_log("command " + std::to_string(id)));
+  EXPECT_NE(execd->log_text().find("succeeded after"), std::string::npos) << execd->log_text();
+
+  const CommandResult shown = mesh.cli("monitor --once --json", 60);
+  ASSERT_EQ(shown.exit_code, 0) << shown.err;
+  const nlohmann::json snapshot = nlohmann::json::parse(shown.out);
+  ASSERT_EQ(snapshot["robots"].size(), 1u) << snapshot;
+  const auto& robot = snapshot["robots"][0];
+  EXPECT_EQ(robot["state"], "HOLDING") << robot;
+  EXPECT_EQ(robot["last_result"], "succeeded") << robot;
+  EXPECT_NEAR(robot["q"][0].get<double>(), kAway[0], 1e-3);
+  EXPECT_NEAR(robot["q"][1].get<double>(), kAway[1], 1e-3);
+  Figures()
+      .add("motion_s", motion.duration())
+      .add("cut_at_s", cut_at)
+      .add("cut_s", 3)
+      .add("status_back_after_s", status_back)
+      .add("result_known_after_s", known_after)
+      .print(GetParam().name);
+}
+
+INSTANTIATE_TEST_SUITE_P(Lab, LabExecution, ::testing::ValuesIn(kLabConfigs), config_name);
+
+}  // namespace
+}  // namespace fivebar::test::lab
