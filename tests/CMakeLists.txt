@@ -49,7 +49,7 @@ fivebar_add_test(test_thesis_methods
 target_include_directories(test_thesis_methods PRIVATE ${CMAKE_SOURCE_DIR}/tools)
 
 fivebar_add_test(test_service
-  SOURCES unit/service/test_service_runtime.cpp
+  SOURCES unit/service/test_service_runtime.cpp unit/service/test_teardown_deadline.cpp
   LIBS fivebar::service)
 
 fivebar_add_test(test_dynamics

@@ -5,11 +5,14 @@
 #include <systemd/sd-daemon.h>
 #include <unistd.h>
 
+#include <condition_variable>
 #include <cstdlib>
+#include <mutex>
 #include <spdlog/pattern_formatter.h>
 #include <spdlog/sinks/stdout_sinks.h>
 #include <stdexcept>
 #include <system_error>
+#include <thread>
 
 namespace fivebar::service {
 
@@ -80,6 +83,28 @@ std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::
   logger->set_level(parsed);
   logger->flush_on(spdlog::level::info);
   return logger;
+}
+
+void run_with_deadline(const std::function<void()>& teardown, std::chrono::milliseconds deadline,
+                       spdlog::logger& logger, int exit_status) {
+  std::mutex mutex;
+  std::condition_variable finished;
+  bool done = false;
+  std::thread watchdog([&] {
+    std::unique_lock lock(mutex);
+    if (finished.wait_for(lock, deadline, [&] { return done; })) return;
+    logger.warn("DDS teardown did not finish within {:.1f} s: exiting anyway",
+                std::chrono::duration<double>(deadline).count());
+    logger.flush();
+    ::_exit(exit_status);
+  });
+  teardown();
+  {
+    std::scoped_lock lock(mutex);
+    done = true;
+  }
+  finished.notify_one();
+  watchdog.join();
 }
 
 void notify_ready(const std::string& status) {

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <functional>
 #include <memory>
 #include <string>
 #include <spdlog/logger.h>
@@ -35,6 +36,17 @@ class ShutdownSignal {
 /// line starts with the sd-daemon priority prefix (<3> error ... <7> debug) and has no timestamp,
 /// since journald adds its own. Level names: trace, debug, info, warn, error, off.
 std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::string& level);
+
+/// How long a service's DDS teardown (the participant's deletion, after its own stop) may take.
+inline constexpr std::chrono::milliseconds kDdsTeardownDeadline{1000};
+
+/// Runs `teardown` on the calling thread; should it take longer than `deadline`, logs "DDS
+/// teardown did not finish within X s: exiting anyway" and ends the process at once (_exit) with
+/// `exit_status`, the status the service would have had. For Cyclone's participant deletion, which
+/// joins its receive threads: once the interface is gone (a USB adapter unplugged) the packet that
+/// wakes them cannot be sent and they wait in recvmsg for good.
+void run_with_deadline(const std::function<void()>& teardown, std::chrono::milliseconds deadline,
+                       spdlog::logger& logger, int exit_status);
 
 /// systemd notifications; each is a no-op unless the service runs under systemd (NOTIFY_SOCKET).
 void notify_ready(const std::string& status);
