@@ -56,8 +56,9 @@ inline int run_service(CLI::App& app, int argc, char** argv, const CommonOptions
     auto logger = service::make_logger(short_name, common.log_level);
     const auto config = dds::DomainConfig::from_environment(common.domain);
     logger->info("{} {} (commit {}) on {}", name, kVersion, kGitCommit, config.describe());
-    const dds::Participant participant(config);
-    body(logger, participant);
+    std::optional<dds::Participant> participant(std::in_place, config);
+    body(logger, *participant);
+    service::run_with_deadline([&] { participant.reset(); }, service::kDdsTeardownDeadline, *logger, 0);
   } catch (const dds::UsageError& error) {
     std::cerr << name << ": " << error.what() << "\n";
     return 2;
