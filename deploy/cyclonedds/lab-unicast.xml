@@ -27,6 +27,9 @@
     <Internal>
       <!-- Joint state at 1 kHz: keep socket buffers large enough for bursts. -->
       <SocketReceiveBufferSize min="2MB" />
+      <!-- A writer deleted with unacknowledged data waits this long for its readers (Cyclone's
+           default: 1 s, per writer): with the network gone a service's stop took 2.5 s. -->
+      <WriterLingerDuration>200ms</WriterLingerDuration>
       <!-- Command writers keep all (idl/README.md): they ask for acknowledgements once 4 MB are
            unacknowledged and block a write only past 8 MB, e.g. while the reader of a killed
            client waits for its lease to end (Cyclone's default would start blocking at 30 kB). -->
