@@ -88,9 +88,10 @@ class LabMesh {
     ::setenv("FIVEBAR_DDS_INTERFACE", kInterface, 1);
     use_config(config.file);
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ =
-        std::filesystem::temp_directory_path() /
-        ("fivebar_lab_" + std::string(info->test_suite_name()) + "_" + std::to_string(::getpid()));
+    std::string suite = info->test_suite_name();  // "Lab/LabPlanning": one directory name
+    std::replace(suite.begin(), suite.end(), '/', '_');
+    dir_ = std::filesystem::temp_directory_path() /
+           ("fivebar_" + suite + "_" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }

@@ -25,6 +25,7 @@ TEST_P(LabShutdown, EveryServiceStopsWithinTwoSecondsWhenItsInterfaceIsGone) {
       {"fivebar-execd", {}},
       {"fivebar-logd", {"--dir", (mesh.dir() / "runs").string()}},
   };
+  std::filesystem::create_directories(mesh.dir() / "runs");
   std::vector<std::unique_ptr<ServiceProcess>> running;
   for (const auto& [service, args] : services)
     running.push_back(mesh.ready("pc1", service, args, service));
