@@ -58,7 +58,7 @@ fivebar_add_test(test_thesis_methods
 target_include_directories(test_thesis_methods PRIVATE ${CMAKE_SOURCE_DIR}/tools)
 
 fivebar_add_test(test_service
-  SOURCES unit/service/test_service_runtime.cpp
+  SOURCES unit/service/test_service_runtime.cpp unit/service/test_teardown_deadline.cpp
   LIBS fivebar::service
   LABELS services)
 
@@ -216,3 +216,5 @@ target_compile_definitions(test_logger PRIVATE FIVEBAR_TEST_PUBLISHER="$<TARGET_
 
 # Fuzz targets replayed on their corpora (libFuzzer builds: tools/fuzz.sh).
 add_subdirectory(fuzz)
+# The virtual lab: services in network namespaces, faults (label `lab`, domains 120-129).
+add_subdirectory(lab)
