@@ -40,7 +40,7 @@ target_link_libraries(fivebar_fuzz_cli PUBLIC fivebar::trajectory fivebar::works
 
 fivebar_add_fuzz_target(robot_yaml LIBS fivebar::model)
 fivebar_add_fuzz_target(obstacle_yaml LIBS fivebar::workspace)
-fivebar_add_fuzz_target(service_config_yaml LIBS fivebar::service fivebar::dds)
+fivebar_add_fuzz_target(service_config_yaml LIBS fivebar::service fivebar::dds fivebar::model)
 foreach(executable fuzz_service_config_yaml fuzz_replay_service_config_yaml)
   if(TARGET ${executable})
     target_include_directories(${executable} PRIVATE ${PROJECT_SOURCE_DIR}/services ${PROJECT_BINARY_DIR}/tools/generated)
