@@ -42,3 +42,6 @@ target_compile_definitions(fivebar PRIVATE FIVEBAR_DEPLOY_DIR="${CMAKE_SOURCE_DI
 target_sources(fivebar PRIVATE fivebar/log_commands.cpp fivebar/log_decode.cpp fivebar/run_plot.cpp
                                bench/bench_logger.cpp)
 target_link_libraries(fivebar PRIVATE fivebar::recorder SQLite::SQLite3)
+
+# DDS Security material of a lab: `fivebar security init|add|show|revoke` (the openssl tool).
+target_sources(fivebar PRIVATE fivebar/security_commands.cpp)

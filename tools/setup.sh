@@ -21,6 +21,7 @@ packages=(
   libnlopt-cxx-dev                   # SLSQP/COBYLA: NLP timing of a fixed path (thesis 6.6.4)
   libsqlite3-dev                     # run logs of fivebar-logd (libs/recorder): SQLite, WAL, rosbag2-like
   sqlite3                            # the sqlite3 tool: reading run logs by hand; tests check files with it
+  openssl                            # `fivebar security`: the lab's CAs, certificates and signed documents
 )
 
 missing=()

@@ -18,5 +18,7 @@ void register_mesh_commands(CLI::App& app);
 void register_execution_commands(CLI::App& app);
 /// `fivebar log info|export|plot|start|stop|split` and `fivebar replay`: run logs of fivebar-logd.
 void register_log_commands(CLI::App& app);
+/// `fivebar security init|add|show|revoke`: DDS Security material of a lab.
+void register_security_commands(CLI::App& app);
 
 }  // namespace fivebar::cli

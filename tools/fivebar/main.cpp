@@ -4,6 +4,8 @@
 
 #include "fivebar/cli_support.hpp"
 #include "fivebar/commands.hpp"
+#include "fivebar/dds/error.hpp"
+#include "fivebar/security_commands.hpp"
 #include "fivebar/version.hpp"
 
 int main(int argc, char** argv) {
@@ -18,6 +20,7 @@ int main(int argc, char** argv) {
   fivebar::cli::register_mesh_commands(app);
   fivebar::cli::register_execution_commands(app);
   fivebar::cli::register_log_commands(app);
+  fivebar::cli::register_security_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& help) {
@@ -34,6 +37,16 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const fivebar::cli::CommandFailed& failed) {
     if (*failed.what() != '\0') std::cerr << "fivebar " << failed.what() << "\n";
+    return 1;
+  } catch (const fivebar::dds::Error& error) {
+    if (!fivebar::cli::refused_by_security(error)) {
+      std::cerr << "fivebar: internal error: " << error.what() << "\n";
+      return 1;
+    }
+    std::cerr
+        << "fivebar: not allowed by DDS Security: " << error.what()
+        << "\n  (the permissions of the identity in CYCLONEDDS_URI do not grant this, or its own "
+           "certificate, permissions or governance did not verify)\n";
     return 1;
   } catch (const std::exception& error) {
     std::cerr << "fivebar: internal error: " << error.what() << "\n";

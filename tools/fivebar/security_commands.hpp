@@ -1,0 +1,13 @@
+#pragma once
+
+#include "fivebar/dds/error.hpp"
+
+namespace fivebar::cli {
+
+/// True when DDS Security refused what failed: an entity its permissions do not grant
+/// (DDS_RETCODE_NOT_ALLOWED_BY_SECURITY), or the participant of a config with a `<Security>`
+/// section (Cyclone 0.10 returns DDS_RETCODE_ERROR when its own certificate, permissions or
+/// governance do not verify, and prints the reason on stderr).
+bool refused_by_security(const dds::Error& error);
+
+}  // namespace fivebar::cli
