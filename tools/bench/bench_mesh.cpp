@@ -31,63 +31,22 @@
 #include <thread>
 #include <vector>
 
+#include "bench_processes.hpp"
 #include "fivebar/dds/heartbeat.hpp"
 #include "fivebar/dds/request_reply.hpp"
 #include "fivebar/dds/types.hpp"
 #include "fivebar/topics.h"
 
-extern char** environ;
-
 namespace {
 
 namespace dds = fivebar::dds;
+using fivebar::bench::Child;
+using fivebar::bench::cpu_seconds;
+using fivebar::bench::median;
+using fivebar::bench::sibling;
 
 constexpr dds_domainid_t kMeshDomain = 231;
 const std::string kDomainArg = std::to_string(kMeshDomain);
-
-/// A child process, ended (SIGTERM, then waited for) on destruction.
-class Child {
- public:
-  explicit Child(std::vector<std::string> args) {
-    std::vector<char*> argv;
-    for (std::string& arg : args) argv.push_back(arg.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-    const int error = posix_spawnp(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (error != 0) throw std::runtime_error("bench mesh: cannot start " + args[0]);
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-  ~Child() {
-    ::kill(pid_, SIGTERM);
-    ::waitpid(pid_, nullptr, 0);
-  }
-  pid_t pid() const noexcept { return pid_; }
-
- private:
-  pid_t pid_ = -1;
-};
-
-/// CPU time [s] the threads of process pid have run so far (their schedstat, ns); 0 when gone.
-double cpu_seconds(pid_t pid) {
-  std::uint64_t total_ns = 0;
-  std::error_code error;
-  for (const auto& task :
-       std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task", error)) {
-    std::ifstream schedstat(task.path() / "schedstat");
-    std::uint64_t on_cpu_ns = 0;
-    if (schedstat >> on_cpu_ns) total_ns += on_cpu_ns;
-  }
-  return 1e-9 * static_cast<double>(total_ns);
-}
-
-std::string sibling(const char* name) {
-  return (std::filesystem::read_symlink("/proc/self/exe").parent_path() / name).string();
-}
 
 /// envd and plannerd running, and a participant of the bench.
 struct Mesh {
@@ -146,13 +105,6 @@ bool call_once(benchmark::State& state, PlanClient& client, dds::Sample<fivebar_
     return false;
   }
   return true;
-}
-
-double median(std::vector<double> values) {
-  if (values.empty()) return NAN;
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
 }
 
 /// ddsperf's figures for one run: its ping round trip [us], the median of its per-second medians
