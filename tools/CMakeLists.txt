@@ -43,5 +43,6 @@ target_sources(fivebar PRIVATE fivebar/log_commands.cpp fivebar/log_decode.cpp f
                                bench/bench_logger.cpp)
 target_link_libraries(fivebar PRIVATE fivebar::recorder SQLite::SQLite3)
 
-# DDS Security material of a lab: `fivebar security init|add|show|revoke` (the openssl tool).
-target_sources(fivebar PRIVATE fivebar/security_commands.cpp)
+# DDS Security material of a lab: `fivebar security init|add|show|revoke` (the openssl tool);
+# `fivebar bench security`: plain and secured meshes side by side.
+target_sources(fivebar PRIVATE fivebar/security_commands.cpp bench/bench_security.cpp)

@@ -28,7 +28,7 @@ struct BenchOptions {
 
 /// Suites whose benchmarks talk DDS (they start services or participants).
 bool uses_dds(const std::string& suite) {
-  return suite == "dds" || suite == "logger" || suite == "mesh";
+  return suite == "dds" || suite == "logger" || suite == "mesh" || suite == "security";
 }
 
 /// Benchmarks run on loopback only (DESIGN.md §7): without CYCLONEDDS_URI, Cyclone would use the

@@ -1,0 +1,302 @@
+// Suite "security": the cost of DDS Security (Cyclone's builtin plugins, a lab made by `fivebar
+// security` in a scratch directory), each benchmark plain (argument 0, domain 226, the loopback
+// config) and secured (1, domain 227, every process with its identity's config on the same
+// transport) side by side in one run; the secured row also gives its ratio to the plain one.
+// - discovery: from a new participant to its plan client matched with plannerd (the handshake);
+// - plan_overhead: a plan's round trip minus the planner's planning_time (as `bench mesh`);
+// - joint_state_cpu: CPU per 1 kHz joint state sample at the writer (fivebar-execd, the whole
+//   process: its control loop included in both rows) and at a reader (this process).
+#include <benchmark/benchmark.h>
+#include <stdlib.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bench_processes.hpp"
+#include "fivebar/dds/catalog.hpp"
+#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/dds/request_reply.hpp"
+#include "fivebar/dds/serialized.hpp"
+#include "fivebar/dds/types.hpp"
+#include "fivebar/topics.h"
+
+namespace {
+
+namespace dds = fivebar::dds;
+namespace fs = std::filesystem;
+using fivebar::bench::Child;
+using fivebar::bench::cpu_seconds;
+using fivebar::bench::median;
+using fivebar::bench::sibling;
+using Clock = std::chrono::steady_clock;
+using PlanClient = dds::Client<fivebar_PlanRequest, fivebar_PlanResponse>;
+
+constexpr dds_domainid_t kPlainDomain = 226;
+constexpr dds_domainid_t kSecuredDomain = 227;
+
+enum Mode : int { plain = 0, secured = 1 };
+
+/// The lab of the run and the domains of both modes, made once: the plain one with the transport
+/// config of CYCLONEDDS_URI (`fivebar bench` sets the loopback one), the secured one with the same
+/// transport plus the `<Security>` of each identity.
+class Lab {
+ public:
+  static Lab& get() {
+    static Lab lab;
+    return lab;
+  }
+  dds_domainid_t domain(Mode mode) const { return mode == secured ? kSecuredDomain : kPlainDomain; }
+  /// CYCLONEDDS_URI of an identity (envd, plannerd, execd, operator) in a mode.
+  std::string uri(Mode mode, const std::string& identity) const {
+    return mode == secured
+               ? "file://" + (dir_ / "identities" / identity / "cyclonedds.xml").string()
+               : base_uri_;
+  }
+  std::vector<std::string> environment(Mode mode, const std::string& identity) const {
+    return {"CYCLONEDDS_URI=" + uri(mode, identity)};
+  }
+  ~Lab() {
+    for (dds_entity_t domain : domains_) dds_delete(domain);
+    fs::remove_all(dir_);
+  }
+
+ private:
+  Lab()
+      : dir_(fs::temp_directory_path() / ("fivebar_bench_security_" + std::to_string(::getpid()))) {
+    const char* environment_uri = ::getenv("CYCLONEDDS_URI");
+    base_uri_ = environment_uri != nullptr ? environment_uri : "";
+    if (base_uri_.rfind("file://", 0) != 0 || base_uri_.find(',') != std::string::npos) {
+      throw std::runtime_error(
+          "bench security: CYCLONEDDS_URI must name one file:// config, got '" + base_uri_ + "'");
+    }
+    fs::remove_all(dir_);
+    const std::string cli = sibling("fivebar") + " security ";
+    const std::string domains = std::to_string(kPlainDomain) + "-" + std::to_string(kSecuredDomain);
+    run(cli + "init " + dir_.string() + " --lab bench --days 2 --domains " + domains);
+    for (const char* identity : {"envd", "plannerd", "execd", "operator"}) {
+      run(cli + "add " + dir_.string() + " " + identity + " --role " + identity +
+          " --days 2 --base " + base_uri_.substr(7));
+    }
+    for (Mode mode : {plain, secured}) {
+      const dds_entity_t domain =
+          dds_create_domain(this->domain(mode), uri(mode, "operator").c_str());
+      if (domain < 0)
+        throw std::runtime_error("bench security: cannot create the domain of " +
+                                 uri(mode, "operator"));
+      domains_.push_back(domain);
+    }
+  }
+  static void run(const std::string& command) {
+    if (std::system((command + " >/dev/null").c_str()) != 0)
+      throw std::runtime_error("bench security: " + command + " failed");
+  }
+
+  fs::path dir_;
+  std::string base_uri_;
+  std::vector<dds_entity_t> domains_;
+};
+
+/// Medians of the plain rows by benchmark, for the secured rows' ratios.
+std::map<std::string, double>& plain_medians() {
+  static std::map<std::string, double> medians;
+  return medians;
+}
+
+/// Reports `value` under `name`, and for the secured row its ratio to the plain row's (same
+/// benchmark `bench`).
+void report(benchmark::State& state, Mode mode, const char* bench, const std::string& name,
+            double value) {
+  state.counters[name] = value;
+  const std::string key = std::string(bench) + "/" + name;
+  if (mode == plain) {
+    plain_medians()[key] = value;
+  } else if (const auto found = plain_medians().find(key); found != plain_medians().end()) {
+    state.counters[name + "_ratio"] = value / found->second;
+  }
+}
+
+/// envd, plannerd (and execd) of a mode, and a participant of the bench, the services ready.
+struct Mesh {
+  Mesh(Mode mode, bool with_execd)
+      : envd({sibling("fivebar-envd"), "--domain", domain_arg(mode), "--log-level", "warn"},
+             Lab::get().environment(mode, "envd")),
+        plannerd({sibling("fivebar-plannerd"), "--domain", domain_arg(mode), "--workers", "2",
+                  "--settle", "0.2", "--log-level", "warn"},
+                 Lab::get().environment(mode, "plannerd")),
+        participant(Lab::get().domain(mode)),
+        monitor(participant) {
+    if (with_execd) {
+      execd = std::make_unique<Child>(
+          std::vector<std::string>{sibling("fivebar-execd"), "--domain", domain_arg(mode),
+                                   "--robot", "dextar", "--log-level", "warn"},
+          Lab::get().environment(mode, "execd"));
+    }
+    const auto deadline = Clock::now() + std::chrono::seconds(30);
+    while (!ready("fivebar-envd") || !ready("fivebar-plannerd") ||
+           (with_execd && !ready("fivebar-execd"))) {
+      if (Clock::now() > deadline)
+        throw std::runtime_error("bench security: services did not start");
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+  static std::string domain_arg(Mode mode) { return std::to_string(Lab::get().domain(mode)); }
+  bool ready(const std::string& name) {
+    for (const dds::ServiceView& view : monitor.alive()) {
+      if (view.service_name == name && view.state == fivebar_SERVICE_READY) return true;
+    }
+    return false;
+  }
+  Child envd;
+  Child plannerd;
+  std::unique_ptr<Child> execd;
+  dds::Participant participant;
+  dds::ServiceMonitor monitor;
+};
+
+const dds::Endpoints kPlanEndpoints{
+    fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}};
+
+/// Thesis move 2, straight line, 1 ms samples (222 points, 16 KB), as `bench mesh`.
+dds::Sample<fivebar_PlanRequest> move2() {
+  dds::Sample<fivebar_PlanRequest> request;
+  request->start_position[0] = 2.6851336860202;
+  request->start_position[1] = 3.131564468392616;
+  request->goal = {0.150, 0.225};
+  request->method = fivebar_METHOD_STRAIGHT_LINE;
+  request->goal_mode = fivebar_WM_ANY;
+  request->sample_period = 1e-3;
+  return request;
+}
+
+/// A new participant until its plan client is matched with plannerd both ways (iteration time).
+void discovery(benchmark::State& state) {
+  const auto mode = static_cast<Mode>(state.range(0));
+  Mesh mesh(mode, false);
+  std::vector<double> times;
+  for (auto _ : state) {
+    const auto start = Clock::now();
+    const dds::Participant participant(Lab::get().domain(mode));
+    PlanClient client(participant, kPlanEndpoints);
+    if (!client.wait_for_server(DDS_SECS(10))) {
+      state.SkipWithError("no plannerd matched within 10 s");
+      return;
+    }
+    times.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+    state.SetIterationTime(times.back());
+  }
+  report(state, mode, "discovery", "matched_median_ms", 1e3 * median(times));
+}
+BENCHMARK(discovery)
+    ->Name("security/discovery")
+    ->ArgName("secured")
+    ->Arg(plain)
+    ->Arg(secured)
+    ->Iterations(15)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
+/// Plans of move 2 back to back: round trip minus plannerd's planning_time, medians.
+void plan_overhead(benchmark::State& state) {
+  const auto mode = static_cast<Mode>(state.range(0));
+  Mesh mesh(mode, false);
+  PlanClient client(mesh.participant, kPlanEndpoints);
+  dds::Sample<fivebar_PlanRequest> request = move2();
+  dds::Sample<fivebar_PlanResponse> response;
+  std::vector<double> overheads;
+  std::vector<double> trips;
+  const auto call = [&] {
+    request->request_id = 0;
+    const auto sent = Clock::now();
+    const dds::CallResult result =
+        client.call(*request, response, {.attempt_timeout = DDS_SECS(10)});
+    if (!result.ok() || response->status != fivebar_PLAN_OK) {
+      state.SkipWithError(result.ok() ? dds::view(response->message).data()
+                                      : result.message.c_str());
+      return false;
+    }
+    trips.push_back(std::chrono::duration<double>(Clock::now() - sent).count());
+    overheads.push_back(trips.back() - response->planning_time);
+    return true;
+  };
+  // Warm up for 1.5 s as `bench mesh` does: a fresh plannerd's first calls are slower.
+  for (const auto warm_up_end = Clock::now() + std::chrono::milliseconds(1500);
+       Clock::now() < warm_up_end;) {
+    if (!call()) return;
+  }
+  overheads.clear();
+  trips.clear();
+  for (auto _ : state) {
+    if (!call()) return;
+  }
+  report(state, mode, "plan", "overhead_median_us", 1e6 * median(overheads));
+  report(state, mode, "plan", "round_trip_median_us", 1e6 * median(trips));
+}
+BENCHMARK(plan_overhead)
+    ->Name("security/plan_overhead")
+    ->ArgName("secured")
+    ->Arg(plain)
+    ->Arg(secured)
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(2.0);
+
+/// fivebar-execd's 1 kHz joint states read here for 3 s per iteration: CPU time per sample of
+/// execd (the writer, its loop included) and of this process (the reader: Cyclone's receive
+/// thread and the taking thread).
+void joint_state_cpu(benchmark::State& state) {
+  const auto mode = static_cast<Mode>(state.range(0));
+  Mesh mesh(mode, true);
+  const dds::TopicEntry& entry = *dds::find_topic(fivebar_topic_names_JOINT_STATE);
+  const dds::UntypedTopic topic(mesh.participant, entry);
+  const dds::Subscriber subscriber(mesh.participant);
+  dds::SerializedReader reader(subscriber, topic, dds::reader_qos(entry.profile));
+  std::uint64_t samples = 0;
+  auto count = [&](dds::SerializedView, const dds_sample_info_t&) { ++samples; };
+  const auto take_for = [&](std::chrono::milliseconds how_long) {
+    for (const auto end = Clock::now() + how_long; Clock::now() < end;) {
+      while (reader.take(count).count > 0) {
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  };
+  take_for(std::chrono::milliseconds(500));  // matched and flowing
+  double writer_cpu = 0.0;
+  double reader_cpu = 0.0;
+  std::uint64_t timed_samples = 0;
+  for (auto _ : state) {
+    const std::uint64_t samples_before = samples;
+    const double writer_before = cpu_seconds(mesh.execd->pid());
+    const double reader_before = cpu_seconds(::getpid());
+    take_for(std::chrono::seconds(3));
+    writer_cpu += cpu_seconds(mesh.execd->pid()) - writer_before;
+    reader_cpu += cpu_seconds(::getpid()) - reader_before;
+    timed_samples += samples - samples_before;
+  }
+  if (timed_samples == 0) {
+    state.SkipWithError("no joint state arrived");
+    return;
+  }
+  report(state, mode, "joint_state", "writer_cpu_us_per_sample",
+         1e6 * writer_cpu / static_cast<double>(timed_samples));
+  report(state, mode, "joint_state", "reader_cpu_us_per_sample",
+         1e6 * reader_cpu / static_cast<double>(timed_samples));
+  state.counters["samples"] = static_cast<double>(timed_samples);
+}
+BENCHMARK(joint_state_cpu)
+    ->Name("security/joint_state_cpu")
+    ->ArgName("secured")
+    ->Arg(plain)
+    ->Arg(secured)
+    ->Iterations(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
+
+}  // namespace
