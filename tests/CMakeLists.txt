@@ -218,3 +218,12 @@ target_compile_definitions(test_logger PRIVATE FIVEBAR_TEST_PUBLISHER="$<TARGET_
 add_subdirectory(fuzz)
 # The virtual lab: services in network namespaces, faults (label `lab`, domains 120-129).
 add_subdirectory(lab)
+
+# DDS Security (issue 19): a lab made by `fivebar security`, the services and the CLI secured by
+# their identities' configs on loopback (domains 110-119).
+fivebar_add_test(test_security
+  USES_CLI
+  SOURCES integration/security/test_security.cpp
+  LIBS fivebar::dds fivebar::recorder nlohmann_json::nlohmann_json)
+fivebar_runs_services(test_security fivebar-envd fivebar-plannerd fivebar-execd fivebar-test-publisher)
+target_compile_definitions(test_security PRIVATE FIVEBAR_TEST_PUBLISHER="$<TARGET_FILE:fivebar-test-publisher>")
