@@ -403,9 +403,10 @@ TEST(Security, AReplayIdentityReplaysIntoReplayButCannotWriteTheLivePartition) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   EXPECT_EQ(received, 200u);
-  // Into any other partition, and into the live one (a publisher of its own), it is refused.
+  // Into another replay partition (the CLI's rule allows it, the replay role does not), and into
+  // the live one (a publisher of its own), it is refused.
   const CommandResult elsewhere =
-      mesh.cli("replay", "replay " + run.string() + " --partition lab --delay 0");
+      mesh.cli("replay", "replay " + run.string() + " --partition replay-lab --delay 0");
   EXPECT_EQ(elsewhere.exit_code, 1) << text_of(elsewhere);
   EXPECT_TRUE(contains(elsewhere.err, "not allowed by DDS Security")) << elsewhere.err;
   ServiceProcess& live = mesh.launch(FIVEBAR_TEST_PUBLISHER, mesh.config("replay"),

@@ -78,7 +78,9 @@ LiveView look(const Mesh& mesh) {
 std::filesystem::path record_another_mesh(Mesh& mesh) {
   const auto dir = mesh.dir() / "runs";
   std::filesystem::create_directories(dir);
-  auto envd = mesh.envd({}, "recorded-envd");
+  // Another mesh: its envd keeps its versions in a state directory of its own.
+  auto envd =
+      mesh.envd({"--state-dir", (mesh.dir() / "recorded-envd-state").string()}, "recorded-envd");
   auto plannerd = mesh.plannerd({"--instance-id", "a-recorded-planner"}, "recorded-plannerd");
   auto execd = mesh.execd({"--robot", "rp5ah"}, "recorded-execd");
   auto logd = mesh.start("fivebar-logd", {"--dir", dir.string()}, "recorded-logd");
