@@ -64,7 +64,8 @@ inline int run_service(CLI::App& app, int argc, char** argv, const CommonOptions
     logger->info("{} {} (commit {}) on {}", name, kVersion, kGitCommit, config.describe());
     std::optional<dds::Participant> participant(std::in_place, config);
     body(logger, *participant);
-    service::run_with_deadline([&] { participant.reset(); }, service::kDdsTeardownDeadline, *logger, 0);
+    service::run_with_deadline([&] { participant.reset(); }, service::kDdsTeardownDeadline, *logger,
+                               0);
   } catch (const dds::UsageError& error) {
     return report(error, 2);
   } catch (const model::ModelError& error) {

@@ -29,43 +29,47 @@ int main(int argc, char** argv) {
   app.add_option("--max-timeout", options.defaults.max_timeout, "longest planning time a request may ask [s]")
       ->capture_default_str();
   std::size_t reply_cache_mb = options.reply_cache_bytes >> 20;
-  app.add_option("--reply-cache-mb", reply_cache_mb, "memory of the replies kept for repeated requests [MB]")
+  app.add_option("--reply-cache-mb", reply_cache_mb,
+                 "memory of the replies kept for repeated requests [MB]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--settle", settle, "time to learn the other planners before claiming requests [s]")
       ->capture_default_str();
-  return fivebar::services::run_service(app, argc, argv, common, "plannerd", [&](const auto& logger, const auto& participant) {
-    options.reply_cache_bytes = reply_cache_mb << 20;
-    const auto identity = common.identity("fivebar-plannerd", fivebar::kVersion, fivebar::kGitCommit);
-    fivebar::plannerd::PlannerService service(participant, options, identity.instance_id, logger);
-    dds::Heartbeat heartbeat(participant, identity);
-    const auto started = std::chrono::steady_clock::now();
-    bool ready = false;
-    std::string environment_problem;  ///< what the heartbeat says now
-    while (!shutdown.stop_requested()) {
-      service.serve(DDS_MSECS(50));
-      if (!ready && service.has_environment() &&
-          std::chrono::steady_clock::now() - started >= std::chrono::duration<double>(settle)) {
-        ready = true;
-        service.set_ready();
-        heartbeat.set_state(fivebar_SERVICE_READY);
-        fivebar::service::notify_ready("serving plan requests");
-        logger->info("ready: instance {}, {} workers, queue {}", heartbeat.instance_id(), options.workers,
-                     options.queue);
-      }
-      if (ready) {
-        std::string problem = service.environment_problem();
-        if (problem != environment_problem) {
-          heartbeat.set_state(problem.empty() ? fivebar_SERVICE_READY : fivebar_SERVICE_DEGRADED,
-                              problem);
-          environment_problem = std::move(problem);
+  return fivebar::services::run_service(
+      app, argc, argv, common, "plannerd", [&](const auto& logger, const auto& participant) {
+        options.reply_cache_bytes = reply_cache_mb << 20;
+        const auto identity =
+            common.identity("fivebar-plannerd", fivebar::kVersion, fivebar::kGitCommit);
+        fivebar::plannerd::PlannerService service(participant, options, identity.instance_id,
+                                                  logger);
+        dds::Heartbeat heartbeat(participant, identity);
+        const auto started = std::chrono::steady_clock::now();
+        bool ready = false;
+        std::string environment_problem;  ///< what the heartbeat says now
+        while (!shutdown.stop_requested()) {
+          service.serve(DDS_MSECS(50));
+          if (!ready && service.has_environment() &&
+              std::chrono::steady_clock::now() - started >= std::chrono::duration<double>(settle)) {
+            ready = true;
+            service.set_ready();
+            heartbeat.set_state(fivebar_SERVICE_READY);
+            fivebar::service::notify_ready("serving plan requests");
+            logger->info("ready: instance {}, {} workers, queue {}", heartbeat.instance_id(),
+                         options.workers, options.queue);
+          }
+          if (ready) {
+            std::string problem = service.environment_problem();
+            if (problem != environment_problem) {
+              heartbeat.set_state(
+                  problem.empty() ? fivebar_SERVICE_READY : fivebar_SERVICE_DEGRADED, problem);
+              environment_problem = std::move(problem);
+            }
+          }
+          heartbeat.set_load(service.load(), service.queue_depth());
         }
-      }
-      heartbeat.set_load(service.load(), service.queue_depth());
-    }
-    fivebar::service::notify_stopping();
-    logger->info("stopping on signal {}", shutdown.signal_number());
-    heartbeat.set_state(fivebar_SERVICE_STOPPING);
-    service.stop();
-  });
+        fivebar::service::notify_stopping();
+        logger->info("stopping on signal {}", shutdown.signal_number());
+        heartbeat.set_state(fivebar_SERVICE_STOPPING);
+        service.stop();
+      });
 }

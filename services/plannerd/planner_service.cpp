@@ -21,7 +21,8 @@ constexpr std::string_view kServiceName = "fivebar-plannerd";
 
 /// A planner in this state answers requests, so it counts in the claim rule (idl/README.md).
 bool serving(fivebar_ServiceState state) {
-  return state == fivebar_SERVICE_READY || state == fivebar_SERVICE_BUSY || state == fivebar_SERVICE_DEGRADED;
+  return state == fivebar_SERVICE_READY || state == fivebar_SERVICE_BUSY ||
+         state == fivebar_SERVICE_DEGRADED;
 }
 
 std::string format_point(double x, double y, const char* unit) {
@@ -100,13 +101,15 @@ void PlannerService::set_ready() {
   // that serve already, if any (it was not one of them): it answers those only when alone.
   bool alone = true;
   for (const dds::ServiceView& view : monitor_.alive()) {
-    alone &= !(view.service_name == kServiceName && view.instance_id != instance_id_ && serving(view.state));
+    alone &= !(view.service_name == kServiceName && view.instance_id != instance_id_ &&
+               serving(view.state));
   }
-  server_.take_new([this](dds::Sample<fivebar_PlanRequest>&& request) { accept(std::move(request)); }, 0,
-                   [&](const fivebar_PlanRequest& request) {
-                     const std::string_view target = dds::view(request.planner_id);
-                     return target.empty() ? alone : target == instance_id_;
-                   });
+  server_.take_new(
+      [this](dds::Sample<fivebar_PlanRequest>&& request) { accept(std::move(request)); }, 0,
+      [&](const fivebar_PlanRequest& request) {
+        const std::string_view target = dds::view(request.planner_id);
+        return target.empty() ? alone : target == instance_id_;
+      });
   server_.listen([this](dds::Sample<fivebar_PlanRequest>&& request) { accept(std::move(request)); },
                  [this](const fivebar_PlanRequest& request) { return claims(request); },
                  [this](const std::string& what) { logger_->error("{}", what); });
@@ -159,7 +162,8 @@ bool PlannerService::claims(const fivebar_PlanRequest& request) {
     claim_checked_ = now;
     claim_owner_ = instance_id_;
     for (const dds::ServiceView& view : monitor_.alive()) {
-      if (view.service_name == kServiceName && serving(view.state) && view.instance_id < claim_owner_) {
+      if (view.service_name == kServiceName && serving(view.state) &&
+          view.instance_id < claim_owner_) {
         claim_owner_ = view.instance_id;
       }
     }

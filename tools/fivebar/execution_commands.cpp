@@ -1,5 +1,6 @@
 // `fivebar execute`, `fivebar stop|hold|reset|estop` and `fivebar monitor`: clients of
 // fivebar-execd.
+#include <unistd.h>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -9,7 +10,6 @@
 #include <numbers>
 #include <optional>
 #include <thread>
-#include <unistd.h>
 
 #include "fivebar/cli_support.hpp"
 #include "fivebar/commands.hpp"

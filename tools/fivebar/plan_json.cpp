@@ -80,7 +80,8 @@ std::vector<trajectory::TrajectoryPoint> points_from_plan_file(const std::string
   }
   std::ifstream in(file);
   if (!in) throw UsageError("cannot read the trajectory file '" + file + "'");
-  // Counts the objects of the root's "points" array as they are read: stops at the first beyond the cap.
+  // Counts the objects of the root's "points" array as they are read: stops at the first beyond the
+  // cap.
   std::string root_key;
   std::size_t point_count = 0;
   const auto count_points = [&](int depth, nlohmann::json::parse_event_t event,

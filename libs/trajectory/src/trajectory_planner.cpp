@@ -479,7 +479,10 @@ PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
   if (const std::string problem = query.check(); !problem.empty()) {
     return finish_with(PlanStatus::InvalidRequest, problem);
   }
-  Context context{query, dynamics_, paths_, {},
+  Context context{query,
+                  dynamics_,
+                  paths_,
+                  {},
                   started + std::chrono::duration_cast<Clock::duration>(
                                 std::chrono::duration<double>(query.timeout)),
                   {}};

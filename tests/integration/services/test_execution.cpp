@@ -196,7 +196,8 @@ TEST(Execution, TrajectoryFileWithANumberOverflowIsAUsageErrorNamingTheFile) {
   const auto file = std::filesystem::temp_directory_path() /
                     ("fivebar_number_overflow_" + std::to_string(::getpid()) + ".json");
   std::ofstream(file) << R"({"points": [{"t": 1.85663E1986441655}]})";
-  const CommandResult result = run_command(std::string(FIVEBAR_CLI) + " execute --trajectory " + file.string());
+  const CommandResult result =
+      run_command(std::string(FIVEBAR_CLI) + " execute --trajectory " + file.string());
   std::filesystem::remove(file);
   EXPECT_EQ(result.exit_code, 2) << result.err;
   EXPECT_NE(result.err.find(file.string() + "' is not JSON"), std::string::npos) << result.err;

@@ -169,7 +169,8 @@ TEST(Supervisor, AppliesTheMultiTurnOffset) {
   EXPECT_LT((rig.plant.position() - (kAway + turns)).cwiseAbs().maxCoeff(), 1e-4);
 }
 
-// Issue 18: a trajectory starting at -1 s or +1 s was accepted (and shifted to 0). Times start at 0.
+// Issue 18: a trajectory starting at -1 s or +1 s was accepted (and shifted to 0). Times start at
+// 0.
 TEST(Supervisor, ATrajectoryStartingAtMinusOneSecondIsRefused) {
   Rig rig;
   for (const double start : {-1.0, 1.0, 2.5}) {

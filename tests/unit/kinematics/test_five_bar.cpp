@@ -113,7 +113,8 @@ TEST(FiveBar, JointsThatAreNotNumbersAreNeverFree) {
   const FiveBar five_bar(model::dextar());
   constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  for (const Joints& q : {Joints(kNan, 1.0), Joints(1.0, kNan), Joints(kInf, 1.0), Joints(kNan, kNan)}) {
+  for (const Joints& q :
+       {Joints(kNan, 1.0), Joints(1.0, kNan), Joints(kInf, 1.0), Joints(kNan, kNan)}) {
     EXPECT_FALSE(five_bar.direct(q)) << q.transpose();
     EXPECT_NE(five_bar.interference(q).state, CellState::Free) << q.transpose();
   }

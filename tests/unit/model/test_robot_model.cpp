@@ -95,7 +95,8 @@ std::string edited_dextar(const std::string& find, const std::string& replace) {
   std::ifstream in(kRobots / "dextar.yaml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::size_t replaced = 0;
-  for (auto at = text.find(find); at != std::string::npos; at = text.find(find, at + replace.size())) {
+  for (auto at = text.find(find); at != std::string::npos;
+       at = text.find(find, at + replace.size())) {
     text.replace(at, find.size(), replace);
     ++replaced;
   }
@@ -116,7 +117,8 @@ std::string refusal(const std::string& text) {
 TEST_P(RobotYamlRejects, NamesFileLineAndField) {
   const std::string message = refusal(edited_dextar(GetParam().find, GetParam().replace));
   ASSERT_FALSE(message.empty()) << "accepted a bad file: " << GetParam().name;
-  EXPECT_TRUE(std::regex_search(message, std::regex(GetParam().expected))) << "message: " << message;
+  EXPECT_TRUE(std::regex_search(message, std::regex(GetParam().expected)))
+      << "message: " << message;
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -179,33 +181,38 @@ INSTANTIATE_TEST_SUITE_P(
                 R"(^bad\.yaml:5: geometry\.distal_2: must lie in \[0\.001, 5\] m, not 2e-04$)"},
         BadFile{"mass_of_a_tonne", "mass: 0.838,", "mass: 1000,",
                 R"(^bad\.yaml:10: links\.proximal_1\.mass: must not exceed 100 kg, not 1000$)"},
-        BadFile{"centre_of_mass_beyond_the_link", "com_x: 0.12294", "com_x: 0.5",
-                R"(^bad\.yaml:13: links\.distal_4\.com_x: must lie within the link's length 0\.23 m)"},
+        BadFile{
+            "centre_of_mass_beyond_the_link", "com_x: 0.12294", "com_x: 0.5",
+            R"(^bad\.yaml:13: links\.distal_4\.com_x: must lie within the link's length 0\.23 m)"},
         BadFile{"centre_of_mass_across_the_link", "com_y: 0.00011", "com_y: -3",
                 R"(^bad\.yaml:13: links\.distal_4\.com_y: must lie within)"},
-        BadFile{"inertia_larger_than_the_link_allows", "inertia_zz: 0.00423", "inertia_zz: 1e9",
-                R"(^bad\.yaml:13: links\.distal_4\.inertia_zz: must not exceed mass \* length\^2 = )"},
+        BadFile{
+            "inertia_larger_than_the_link_allows", "inertia_zz: 0.00423", "inertia_zz: 1e9",
+            R"(^bad\.yaml:13: links\.distal_4\.inertia_zz: must not exceed mass \* length\^2 = )"},
         BadFile{"negative_inertia", "inertia_zz: 0.00423", "inertia_zz: -1",
                 R"(^bad\.yaml:13: links\.distal_4\.inertia_zz: must not be negative$)"},
         BadFile{"rotor_inertia_of_a_flywheel", "rotor_inertia: 0.0", "rotor_inertia: 50",
                 R"(^bad\.yaml:14: rotor_inertia: must not exceed 1 kg m\^2, not 50$)"},
         BadFile{"peak_torque_of_a_ship", "peak_torque: 60.6", "peak_torque: 1e7",
                 R"(^bad\.yaml:15: peak_torque: must not exceed 1000 N m, not 1e\+07$)"},
-        BadFile{"proximal_gap_longer_than_a_link", "min_proximal_gap: 0.040",
-                "min_proximal_gap: 3", R"(^bad\.yaml:19: interference\.min_proximal_gap: must not exceed)"},
+        BadFile{"proximal_gap_longer_than_a_link", "min_proximal_gap: 0.040", "min_proximal_gap: 3",
+                R"(^bad\.yaml:19: interference\.min_proximal_gap: must not exceed)"},
         BadFile{"zero_link_width", "link_width: 0.040", "link_width: 0",
                 R"(^bad\.yaml:18: interference\.link_width: must be positive$)"},
-        BadFile{"angle_beyond_pi", "restricted_angle_max_deg: 162", "restricted_angle_max_deg: 1e300",
+        BadFile{"angle_beyond_pi", "restricted_angle_max_deg: 162",
+                "restricted_angle_max_deg: 1e300",
                 R"(^bad\.yaml:23: interference\.restricted_angle_max_deg: must lie in \[0, 180\])"},
-        BadFile{"velocity_beyond_bound", "robot: {max_velocity: 52,", "robot: {max_velocity: 1e300,",
+        BadFile{"velocity_beyond_bound", "robot: {max_velocity: 52,",
+                "robot: {max_velocity: 1e300,",
                 R"(^bad\.yaml:26: constraints\.robot\.max_velocity: must not exceed 1000 rad/s)"},
         BadFile{"jerk_beyond_bound", "max_jerk: 60000", "max_jerk: 1e12",
                 R"(^bad\.yaml:26: constraints\.robot\.max_jerk: must not exceed 1e\+09 rad/s\^3)"},
         BadFile{"torque_beyond_the_drive", "max_torque: 22}", "max_torque: 100}",
                 R"(^bad\.yaml:26: constraints\.robot\.max_torque: must not exceed 60\.6 N m)"},
-        BadFile{"planning_beyond_the_hard_limits", "max_acceleration_dynamic: 500,",
-                "max_acceleration_dynamic: 5000,",
-                R"(^bad\.yaml:25: constraints\.planning\.max_acceleration_dynamic: must not exceed the hard limit constraints\.robot\.max_acceleration_dynamic = 1000, not 5000$)"}),
+        BadFile{
+            "planning_beyond_the_hard_limits", "max_acceleration_dynamic: 500,",
+            "max_acceleration_dynamic: 5000,",
+            R"(^bad\.yaml:25: constraints\.planning\.max_acceleration_dynamic: must not exceed the hard limit constraints\.robot\.max_acceleration_dynamic = 1000, not 5000$)"}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
 TEST(RobotModel, RandomRobotsWithinTheBoundsValidate) {

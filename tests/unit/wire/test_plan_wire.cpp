@@ -9,7 +9,8 @@ namespace fivebar::wire {
 namespace {
 
 // Issue 18 (obstacles per set): envd converts an ObstacleCommand with obstacles_from_wire, which
-// refuses more than MAX_OBSTACLES before it converts one (each of these is a circle of radius -1 m).
+// refuses more than MAX_OBSTACLES before it converts one (each of these is a circle of radius -1
+// m).
 TEST(EnvironmentWire, AnObstacleSetOverTheCapIsRefusedBeforeItIsConverted) {
   dds::Sample<fivebar_ObstacleCommand> command;
   dds::resize(command->obstacles, 257);

@@ -1,11 +1,11 @@
 #pragma once
 
+#include <spdlog/logger.h>
 #include <chrono>
 #include <csignal>
 #include <functional>
 #include <memory>
 #include <string>
-#include <spdlog/logger.h>
 
 namespace fivebar::service {
 
