@@ -35,7 +35,9 @@ struct CommonOptions {
 inline void add_common_options(CLI::App& app, CommonOptions& options) {
   service::add_config_option(app);
   app.add_option("--domain", options.domain, "DDS domain id (default 0); CYCLONEDDS_URI selects the config");
-  app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error or off")->capture_default_str();
+  app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->capture_default_str();
   app.add_option("--instance-id", options.instance_id, "instance id in the heartbeat (default host-pid)");
 }
 

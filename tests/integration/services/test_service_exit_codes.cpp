@@ -56,6 +56,16 @@ TEST(ServiceExitCodes, EveryServiceExitsWithTwoOnADuplicateKeyInItsConfig) {
   std::filesystem::remove(config);
 }
 
+TEST(ServiceExitCodes, AnUnknownLogLevelIsBadUsageNotAFailure) {
+  for (const std::string name : {"envd", "plannerd", "execd", "logd"}) {
+    const auto result = run_service(name, required_options(name) + " --log-level loud");
+    EXPECT_EQ(result.exit_code, 2) << name << ": " << result.err;
+    EXPECT_NE(result.err.find("--log-level: loud not in {trace,debug,info,warn,error,off}"),
+              std::string::npos)
+        << name << ": " << result.err;
+  }
+}
+
 TEST(ServiceExitCodes, AMissingRobotFileIsBadUsageToo) {
   for (const std::string name : {"envd", "plannerd", "execd"}) {
     const auto result = run_service(name, "--robot /nonexistent/robot.yaml");
