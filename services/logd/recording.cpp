@@ -20,6 +20,13 @@ dds::Qos recording_qos(dds::Profile profile) {
   return qos;
 }
 
+/// The recording participant's lease: how long a vendor that misses its end (Fast DDS 2.9) still
+/// counts its readers (recording.hpp).
+const dds::Qos* recording_participant_qos() {
+  static const dds::Qos qos = dds::Qos().liveliness_automatic(dds::kLivelinessLease);
+  return &qos;
+}
+
 std::string join(const std::set<std::string>& lines) {
   std::string text;
   for (const auto& line : lines) text += (text.empty() ? "" : "\n") + line;
@@ -32,12 +39,13 @@ Recording::Recording(const dds::Participant& participant, RecordingOptions optio
                      std::shared_ptr<spdlog::logger> logger)
     : options_(std::move(options)),
       logger_(std::move(logger)),
-      service_topic_(participant, fivebar_topic_names_SERVICE_STATUS),
-      services_(participant, service_topic_, dds::reader_qos(dds::Profile::durable).keep_last(4)),
-      robot_topic_(participant, fivebar_topic_names_ROBOT_DESCRIPTION),
-      robot_descriptions_(participant, robot_topic_, dds::reader_qos(dds::Profile::durable)),
-      wake_(participant),
-      waitset_(participant) {
+      participant_(participant.domain_id(), recording_participant_qos()),
+      service_topic_(participant_, fivebar_topic_names_SERVICE_STATUS),
+      services_(participant_, service_topic_, dds::reader_qos(dds::Profile::durable).keep_last(4)),
+      robot_topic_(participant_, fivebar_topic_names_ROBOT_DESCRIPTION),
+      robot_descriptions_(participant_, robot_topic_, dds::reader_qos(dds::Profile::durable)),
+      wake_(participant_),
+      waitset_(participant_) {
   run_start_ns_ = recorder::wall_clock_ns();
   run_id_ = automatic_base_name(run_start_ns_);
   // Two runs started within the same millisecond (a restart loop) still get distinct names.
@@ -47,8 +55,8 @@ Recording::Recording(const dds::Participant& participant, RecordingOptions optio
   base_name_ = run_id_;
   std::int64_t id = 0;
   for (const dds::TopicEntry* entry : options_.topics) {
-    dds::UntypedTopic topic(participant, *entry);
-    dds::SerializedReader reader(participant, topic, recording_qos(entry->profile));
+    dds::UntypedTopic topic(participant_, *entry);
+    dds::SerializedReader reader(participant_, topic, recording_qos(entry->profile));
     streams_.push_back(std::make_unique<Stream>(entry, ++id, std::move(topic), std::move(reader)));
   }
   writer_ = open_file(options_.first_file);

@@ -58,6 +58,13 @@ struct RecordingStats {
 /// batch, which service() commits once per window into the current file and rotates files on a
 /// size or duration limit or on split(). Samples are never decoded: stored as received, with
 /// their receive time; JointState is peeked at for its sequence number only.
+///
+/// Its readers live in a participant of its own (in the domain of the one given, lease 1 s), which
+/// ends with the recording. Fast DDS 2.9 misses Cyclone's notice that a reader or a participant
+/// ended and keeps the reader matched until its participant's lease runs out: with the readers in
+/// logd's participant, a Fast DDS keep-all writer on a recorded topic (any client's command writer)
+/// waited forever for a stopped recording's acknowledgements and, at its default limit of 10
+/// instances, wrote nothing more (issue 18). Now it waits for at most the lease.
 class Recording {
  public:
   /// Opens the first file and starts receiving; throws RecorderError or dds::Error.
@@ -121,6 +128,7 @@ class Recording {
   std::string run_id_;     ///< "fivebar-<UTC start>", the first file's automatic base name
   std::string base_name_;  ///< automatic file names: base_name_ + "_" + index + extension_
   std::string extension_ = ".db3";
+  dds::Participant participant_;  ///< the recording's own; every entity below is in it
   std::vector<std::unique_ptr<Stream>> streams_;
   dds::Topic<fivebar_ServiceStatus> service_topic_;
   dds::Reader<fivebar_ServiceStatus> services_;

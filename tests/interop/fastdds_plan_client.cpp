@@ -9,8 +9,9 @@
 //
 // Modes: `plan` (default) asks for --calls plans, each reply must have --expect-status (PLAN_OK:
 // a trajectory whose times and ends check out) and the last one goes to --out as JSON;
-// `execution`, `obstacles` and `logger` send --calls commands (STOP, a REPLACE with an obstacle of
-// negative radius, STOP: cheap for the server, refused or not) and need every one answered;
+// `execution`, `obstacles` and `logger` send --calls commands (EXECUTE points from -1 s and STOP in
+// turn, a REPLACE with an obstacle of negative radius, STOP: cheap for the server, refused or not)
+// and need every one answered;
 // `monitor` reads --calls samples of fivebar/joint_state_monitor (profile telemetry).
 //
 // Exit status: 0 every call answered as expected, 1 a reply with another status or a trajectory
@@ -258,7 +259,14 @@ class Requester {
     request.client_id(options_.client_id);
     id_of(request) = clock_seeded_id();
     for (int attempt = 1; attempt <= options_.attempts; ++attempt) {
-      if (!write(request)) throw std::runtime_error("write to " + request_topic_ + " failed");
+      if (!write(request)) {
+        // A reader that never acknowledges (e.g. one Fast DDS still counts after it was deleted)
+        // keeps every instance taken: the count tells.
+        fdds::PublicationMatchedStatus matched;
+        writer_->get_publication_matched_status(matched);
+        throw std::runtime_error("write to " + request_topic_ + " failed (no free instance), " +
+                                 std::to_string(matched.current_count) + " reader(s) matched");
+      }
       if (await(request, reply)) {
         if (writer_->unregister_instance(&request, fdds::HANDLE_NIL) != ReturnCode_t::RETCODE_OK) {
           throw std::runtime_error("unregister an answered request on " + request_topic_ +
@@ -311,13 +319,16 @@ class Requester {
   fdds::DataReader* reader_ = nullptr;
 };
 
-/// Makes options.calls calls of a requester; check(reply, attempts) says whether a reply is as
-/// expected (printing why not). Exit status.
-template <class Requester, class Request, class Reply, class Check>
-int call_each(Requester& requester, const Options& options, Request& request, Reply& reply,
-              const Check& check, const char* what) {
+/// Makes options.calls calls of a requester, each request first passed to prepare(request, call);
+/// check(reply, attempts) says whether a reply is as expected (printing why not). Exit status.
+template <class Requester, class Request, class Reply, class Check,
+          class Prepare = void (*)(Request&, int)>
+int call_each(
+    Requester& requester, const Options& options, Request& request, Reply& reply,
+    const Check& check, const char* what, const Prepare& prepare = [](Request&, int) {}) {
   if (!requester.wait_for_server()) return kNoServer;
   for (int call = 1; call <= options.calls; ++call) {
+    prepare(request, call);
     const int attempts = requester.call(request, reply);
     if (attempts == 0) {
       std::cerr << "fastdds client: " << what << " " << call << " of " << options.calls
@@ -370,25 +381,37 @@ int plan(Domain& domain, const Options& options) {
   return call_each(requester, options, request, response, check, "plan call");
 }
 
-/// Sends `command` options.calls times (each a new id) on a request/reply pair; any reply counts:
-/// the commands are chosen to be refused or harmless.
-template <class RequestPubSub, class ReplyPubSub, class Request>
-int command_each(Domain& domain, const Options& options, const std::string& request_topic,
-                 const std::string& reply_topic, Request& command, const char* what) {
+/// Sends `command` options.calls times (each a new id, prepared by prepare(command, call)) on a
+/// request/reply pair; any reply counts: the commands are chosen to be refused or harmless.
+template <class RequestPubSub, class ReplyPubSub, class Request,
+          class Prepare = void (*)(Request&, int)>
+int command_each(
+    Domain& domain, const Options& options, const std::string& request_topic,
+    const std::string& reply_topic, Request& command, const char* what,
+    const Prepare& prepare = [](Request&, int) {}) {
   using Reply = typename ReplyPubSub::type;
   Requester<RequestPubSub, ReplyPubSub, Request, Reply> requester(domain, request_topic,
                                                                   reply_topic, options);
   Reply reply;
   return call_each(
-      requester, options, command, reply, [](const Reply&, int) { return true; }, what);
+      requester, options, command, reply, [](const Reply&, int) { return true; }, what, prepare);
 }
 
+/// EXECUTE and STOP in turn: the EXECUTE's first point is at -1 s (they must start at 0), so execd
+/// refuses it before any torque, and STOP is refused while nothing executes; each is acked.
 int execution(Domain& domain, const Options& options) {
   fivebar::ExecutionCommand command;
-  command.kind(fivebar::COMMAND_STOP);  // refused while nothing executes
+  fivebar::TrajectoryPoint before_start;
+  before_start.time_from_start(-1.0);
+  fivebar::TrajectoryPoint at_start;
+  const std::vector<fivebar::TrajectoryPoint> refused_points{before_start, at_start};
   return command_each<fivebar::ExecutionCommandPubSubType, fivebar::ExecutionAckPubSubType>(
       domain, options, "fivebar/execution_command", "fivebar/execution_ack", command,
-      "execution command");
+      "execution command", [&](fivebar::ExecutionCommand& next, int call) {
+        const bool execute = call % 2 == 1;
+        next.kind(execute ? fivebar::COMMAND_EXECUTE : fivebar::COMMAND_STOP);
+        next.points(execute ? refused_points : std::vector<fivebar::TrajectoryPoint>{});
+      });
 }
 
 int obstacles(Domain& domain, const Options& options) {

@@ -154,8 +154,8 @@ TEST(FastDdsInterop, AFastDdsClientAtDefaultLimitsGetsEveryAnswer) {
 TEST(FastDdsInterop, AFastDdsClientAtDefaultLimitsGetsEveryExecutionAckAndJointState) {
   Mesh mesh(141);
   auto execd = mesh.execd();
-  constexpr int kCalls =
-      15;  // more than the 10 instances; STOP with nothing executing: each refused, each acked
+  constexpr int kCalls = 15;  // more than the 10 instances; EXECUTE (points from -1 s) and STOP
+                              // (nothing executing) in turn: each refused, each acked
   const CommandResult commands = call_through_fastdds(mesh, "execution", kCalls);
   EXPECT_EQ(commands.exit_code, 0) << commands.err << execd->log_text();
   EXPECT_NE(commands.err.find(answered(kCalls, "execution command")), std::string::npos)
@@ -176,18 +176,26 @@ TEST(FastDdsInterop, AFastDdsClientAtDefaultLimitsGetsEveryObstacleReply) {
   EXPECT_EQ(envd->stop(), 0);
 }
 
-// Disabled: against fivebar-logd the Fast DDS client's writer finds no free instance after 10
-// commands, even waiting for acknowledgements with a 5 ms heartbeat (plannerd, execd and envd
-// free them); not yet understood (issue 18, item 4).
-TEST(FastDdsInterop, DISABLED_AFastDdsClientAtDefaultLimitsGetsEveryLoggerReply) {
+// logd's first STOP ends the recording it started with, whose readers of every topic (the logger's
+// commands included) were matched with the client's writer. Fast DDS 2.9 misses Cyclone's notice
+// that a reader ended and keeps it matched until its participant's lease runs out: with the
+// readers in logd's own participant, its keep-all writer waited for their acknowledgements
+// forever, freed no instance, and after 10 commands found none free (issue 18; a Fast DDS plan
+// client was stranded the same way by `fivebar log stop`). A recording's readers now end with a
+// participant of their own, lease 1 s.
+TEST(FastDdsInterop, AFastDdsClientAtDefaultLimitsGetsEveryLoggerReplyAfterLogdStopsARecording) {
   Mesh mesh(143);
   std::filesystem::create_directories(mesh.dir() / "logs");
   auto logd = mesh.start("fivebar-logd", {"--dir", (mesh.dir() / "logs").string()}, "logd");
   ASSERT_TRUE(logd->wait_for_log("ready: instance")) << logd->log_text();
-  constexpr int kCalls = 15;  // more than the 10 instances; STOP while recording nothing
+  constexpr int kCalls = 15;  // more than the 10 instances; STOP: the first stops the recording,
+                              // the others are refused (nothing recording)
   const CommandResult result = call_through_fastdds(mesh, "logger", kCalls);
   EXPECT_EQ(result.exit_code, 0) << result.err << logd->log_text();
   EXPECT_NE(result.err.find(answered(kCalls, "logger command")), std::string::npos) << result.err;
+  EXPECT_NE(logd->log_text().find("from fastdds-client: accepted"), std::string::npos)
+      << "the first STOP ended a recording\n"
+      << logd->log_text();
   EXPECT_EQ(logd->stop(), 0);
 }
 
