@@ -160,6 +160,9 @@ TEST(FastDdsInterop, AFastDdsClientAtDefaultLimitsGetsEveryExecutionAckAndJointS
   EXPECT_EQ(commands.exit_code, 0) << commands.err << execd->log_text();
   EXPECT_NE(commands.err.find(answered(kCalls, "execution command")), std::string::npos)
       << commands.err;
+  EXPECT_NE(execd->log_text().find("the first sample's time is not 0"), std::string::npos)
+      << "each EXECUTE was checked and refused\n"
+      << execd->log_text();
   const CommandResult monitor = call_through_fastdds(mesh, "monitor", 300);  // ~100 Hz: 3 s
   EXPECT_EQ(monitor.exit_code, 0) << monitor.err;
   EXPECT_EQ(execd->stop(), 0);
