@@ -69,9 +69,6 @@ constexpr std::string_view kAnyTopic = "*";
 constexpr std::array<std::string_view, 8> kCommandAndReplyTopics{
     kPlanRequest,     kPlanResponse,  kExecutionCommand, kExecutionAck,
     kObstacleCommand, kObstacleReply, kLoggerCommand,    kLoggerReply};
-/// What a replay never writes (the command topics, README "Run logs").
-constexpr std::array<std::string_view, 4> kCommandTopics{kPlanRequest, kExecutionCommand,
-                                                         kObstacleCommand, kLoggerCommand};
 /// Everything else of the contract: what a replay may republish.
 constexpr std::array<std::string_view, 12> kReplayableTopics{
     kPlanResponse,      kRobotDescription, kObstacleReply,   kObstacleSet,
