@@ -22,3 +22,7 @@ fivebar_add_service(fivebar-execd
 fivebar_add_service(fivebar-logd
   SOURCES logd/main.cpp logd/logger_service.cpp logd/recording.cpp
   LIBS fivebar::recorder)
+
+fivebar_add_service(fivebar-bridge
+  SOURCES bridge/main.cpp bridge/bridge_service.cpp
+  LIBS fivebar::foxglove_server fivebar::kinematics fivebar::wire)

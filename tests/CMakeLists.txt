@@ -227,3 +227,48 @@ fivebar_add_test(test_security
   LIBS fivebar::dds fivebar::recorder nlohmann_json::nlohmann_json)
 fivebar_runs_services(test_security fivebar-envd fivebar-plannerd fivebar-execd fivebar-test-publisher)
 target_compile_definitions(test_security PRIVATE FIVEBAR_TEST_PUBLISHER="$<TARGET_FILE:fivebar-test-publisher>")
+
+# The Foxglove bridge (issue 22): the protocol library, the inlined IDL schema texts compiled by
+# idlc, and fivebar-bridge checked with Foxglove's npm libraries (domains 60-64). The npm packages
+# of tests/bridge/package-lock.json are installed (npm ci) beside a copy of the node script in the
+# build tree; without node the process tests skip.
+fivebar_add_test(test_foxglove_protocol
+  SOURCES unit/foxglove/test_protocol.cpp
+  LIBS fivebar::foxglove)
+add_test(NAME idl.bridge_schemas_compile_with_idlc
+         COMMAND ${CMAKE_COMMAND} -DIDLC=${IDLC_EXECUTABLE}
+                 -DIDL_DIR=${CMAKE_BINARY_DIR}/libs/foxglove/inlined_idl
+                 -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/idl_check_inlined
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/idl/compile_all.cmake)
+find_program(NODE_EXECUTABLE node)
+find_program(NPM_EXECUTABLE npm)
+set(bridge_js_dir ${CMAKE_CURRENT_BINARY_DIR}/bridge_js)
+if(NODE_EXECUTABLE AND NPM_EXECUTABLE)
+  set(bridge_js_sources ${CMAKE_CURRENT_SOURCE_DIR}/bridge/package.json
+                        ${CMAKE_CURRENT_SOURCE_DIR}/bridge/package-lock.json
+                        ${CMAKE_CURRENT_SOURCE_DIR}/bridge/check_bridge.mjs)
+  file(MAKE_DIRECTORY ${bridge_js_dir})
+  add_custom_command(
+    OUTPUT ${bridge_js_dir}/node_modules/.package-lock.json ${bridge_js_dir}/check_bridge.mjs
+    COMMAND ${CMAKE_COMMAND} -E copy ${bridge_js_sources} ${bridge_js_dir}
+    COMMAND ${NPM_EXECUTABLE} ci --no-audit --no-fund --loglevel=error
+    WORKING_DIRECTORY ${bridge_js_dir}
+    DEPENDS ${bridge_js_sources}
+    COMMENT "npm ci of tests/bridge (Foxglove's client and IDL libraries)"
+    VERBATIM)
+  add_custom_target(fivebar_bridge_npm ALL
+                    DEPENDS ${bridge_js_dir}/node_modules/.package-lock.json)
+else()
+  set(NODE_EXECUTABLE "")
+endif()
+fivebar_add_test(test_bridge
+  USES_CLI
+  SOURCES integration/bridge/test_bridge.cpp
+  LIBS fivebar::dds fivebar::kinematics nlohmann_json::nlohmann_json
+  LABELS services)
+fivebar_runs_services(test_bridge fivebar-envd fivebar-plannerd fivebar-execd fivebar-bridge)
+target_compile_definitions(test_bridge PRIVATE FIVEBAR_NODE="${NODE_EXECUTABLE}"
+                           FIVEBAR_BRIDGE_JS_DIR="${bridge_js_dir}")
+if(TARGET fivebar_bridge_npm)
+  add_dependencies(test_bridge fivebar_bridge_npm)
+endif()

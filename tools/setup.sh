@@ -26,7 +26,11 @@ packages=(
   sqlite3                            # the sqlite3 tool: reading run logs by hand; tests check files with it
   iproute2 nftables                  # the virtual lab (tests/lab): network namespaces, UDP loss
   openssl                            # `fivebar security`: the lab's CAs, certificates and signed documents
+  libwebsocketpp-dev libasio-dev     # fivebar-bridge: the Foxglove WebSocket server (libs/foxglove)
+  nodejs                             # tests/bridge: Foxglove's npm client libraries (npm ci at build time)
 )
+# Debian's npm, unless a nodejs that brings its own (NodeSource's conflicts with Debian's) is there.
+command -v npm >/dev/null || packages+=(npm)
 
 missing=()
 for package in "${packages[@]}"; do

@@ -1,0 +1,339 @@
+#include "bridge/bridge_service.hpp"
+
+#include <array>
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "fivebar/dds/catalog.hpp"
+#include "fivebar/dds/error.hpp"
+#include "fivebar/foxglove/idl_schemas.hpp"
+#include "fivebar/topics.h"
+#include "fivebar/wire/execution.hpp"
+
+namespace fivebar::bridge {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+/// Samples a reader holds before the oldest is overwritten: 1 s of joint states at 1 kHz, so the
+/// bridge never holds a writer back (readers keep the last ones, writers are never blocked).
+constexpr std::int32_t kReaderDepth = 1000;
+/// Channel ids: the contract's topics from 1 in the order of topics.idl, the derived from 1000.
+constexpr std::uint32_t kFirstDerivedId = 1000;
+constexpr std::uint32_t kRobot2dId = kFirstDerivedId;
+constexpr std::uint32_t kTrackingErrorId = kFirstDerivedId + 1;
+constexpr std::uint32_t kServiceHealthId = kFirstDerivedId + 2;
+constexpr std::uint32_t kStatusId = kFirstDerivedId + 3;
+/// A service whose last heartbeat is older than this is left out of the health channel [s].
+constexpr double kForgetAfter = 30.0;
+constexpr std::array kServiceStates{"STARTING", "READY", "BUSY", "DEGRADED", "STOPPING", "FAULT"};
+
+const json kPoint{{"type", "object"},
+                  {"properties", {{"x", {{"type", "number"}}}, {"y", {{"type", "number"}}}}}};
+const json kPointPair{{"type", "array"}, {"items", kPoint}, {"minItems", 2}, {"maxItems", 2}};
+const json kNumberPair{
+    {"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 2}, {"maxItems", 2}};
+
+json object_schema(const std::string& title, json properties) {
+  return {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
+          {"title", title},
+          {"type", "object"},
+          {"properties", std::move(properties)}};
+}
+
+/// An array of objects with these properties.
+json array_of(json properties) {
+  return {{"type", "array"},
+          {"items", {{"type", "object"}, {"properties", std::move(properties)}}}};
+}
+
+const json& robot_2d_schema() {
+  static const json schema = object_schema(
+      "fivebar robot drawn in the plane (base frame, metres)",
+      {{"robot_id", {{"type", "string"}}},
+       {"sequence_number", {{"type", "integer"}}},
+       {"stamp", {{"type", "number"}, {"description", "s, CLOCK_MONOTONIC of execd's cycle"}}},
+       {"state", {{"type", "string"}}},
+       {"working_mode", {{"type", "string"}, {"description", "arm 1 then arm 2, e.g. -+"}}},
+       {"base", kPointPair},
+       {"motors", kNumberPair},
+       {"elbows", kPointPair},
+       {"tool", kPoint},
+       {"desired_tool", kPoint},
+       {"links",
+        {{"type", "array"}, {"description", "O1-A1, A1-C, O2-A2, A2-C"}, {"items", kPointPair}}}});
+  return schema;
+}
+
+const json& tracking_error_schema() {
+  static const json schema = object_schema(
+      "fivebar tracking error",
+      {{"robot_id", {{"type", "string"}}},
+       {"sequence_number", {{"type", "integer"}}},
+       {"stamp", {{"type", "number"}}},
+       {"state", {{"type", "string"}}},
+       {"joint_error", {{"description", "rad, desired minus measured q1, q3"}}},
+       {"joint_error_deg", kNumberPair},
+       {"tool_error", {{"type", "number"}, {"description", "m, desired to measured tool point"}}}});
+  return schema;
+}
+
+const json& service_health_schema() {
+  static const json schema = object_schema(
+      "fivebar services seen on fivebar/service_status",
+      {{"services",
+        array_of({{"service_name", {{"type", "string"}}},
+                  {"instance_id", {{"type", "string"}}},
+                  {"state", {{"type", "string"}}},
+                  {"message", {{"type", "string"}}},
+                  {"host", {{"type", "string"}}},
+                  {"robot_id", {{"type", "string"}}},
+                  {"load", {{"type", "number"}}},
+                  {"age", {{"type", "number"}, {"description", "s since its last heartbeat"}}},
+                  {"alive", {{"type", "boolean"}}}})}});
+  return schema;
+}
+
+const json& status_schema() {
+  static const json schema = object_schema(
+      "fivebar-bridge status",
+      {{"clients",
+        array_of({{"id", {{"type", "integer"}}},
+                  {"address", {{"type", "string"}}},
+                  {"subprotocol", {{"type", "string"}}},
+                  {"subscriptions", {{"type", "integer"}}},
+                  {"sent", {{"type", "integer"}}},
+                  {"dropped", {{"type", "integer"}, {"description", "messages its queue lost"}}},
+                  {"queued_bytes", {{"type", "integer"}}}})},
+       {"dropped", {{"type", "integer"}, {"description", "all clients, connected now"}}},
+       {"overflow", {{"type", "integer"}, {"description", "lost for every client"}}},
+       {"dds_lost", {{"type", "integer"}, {"description", "samples DDS lost or rejected"}}}});
+  return schema;
+}
+
+foxglove::Channel json_channel(std::uint32_t id, const char* topic, const char* schema_name,
+                               const json& schema) {
+  return {id, topic, "json", schema_name, "jsonschema", schema.dump()};
+}
+
+json point(const kinematics::Vec2& p) {
+  return {{"x", p.x()}, {"y", p.y()}};
+}
+
+/// Now on the wall clock [ns since the epoch], for the bridge's own messages.
+std::uint64_t wall_ns() {
+  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                        std::chrono::system_clock::now().time_since_epoch())
+                                        .count());
+}
+
+}  // namespace
+
+void BridgeOptions::validate() const {
+  if (bind.empty()) throw dds::UsageError("--bind: empty address");
+  if (port < 0 || port > 65535) throw dds::UsageError("--port: outside [0, 65535]");
+  if (!(client_queue_kb >= 1.0 && client_queue_kb <= 1024.0 * 1024.0)) {
+    throw dds::UsageError("--client-queue-kb: outside [1, 1048576] KiB");
+  }
+  if (robots.empty()) throw dds::UsageError("--robot: none given");
+}
+
+BridgeService::BridgeService(const dds::Participant& participant, BridgeOptions options,
+                             std::shared_ptr<spdlog::logger> logger)
+    : options_(std::move(options)), logger_(std::move(logger)), waitset_(participant) {
+  options_.validate();
+  for (const std::string& name : options_.robots) {
+    model::RobotModel robot = model::resolve_robot(name);
+    const std::string id = robot.name;
+    robots_.emplace(id, kinematics::FiveBar(std::move(robot)));
+  }
+  std::uint32_t channel_id = 0;
+  for (const dds::TopicEntry& entry : dds::topic_catalog()) {
+    dds::UntypedTopic topic(participant, entry);
+    dds::SerializedReader reader(participant, topic,
+                                 dds::reader_qos(entry.profile).keep_last(kReaderDepth));
+    streams_.push_back(
+        std::make_unique<Stream>(&entry, ++channel_id, std::move(topic), std::move(reader)));
+  }
+  for (std::size_t i = 0; i < streams_.size(); ++i) {
+    waitset_.attach(streams_[i]->reader.data_condition(), static_cast<dds_attach_t>(i));
+  }
+  foxglove::ServerOptions server;
+  server.bind = options_.bind;
+  server.port = static_cast<std::uint16_t>(options_.port);
+  server.client_queue_bytes = static_cast<std::size_t>(options_.client_queue_kb * 1024.0);
+  server.backlog_bytes = std::max(server.backlog_bytes, server.client_queue_bytes);
+  server_ = std::make_unique<foxglove::Server>(server, channels(), logger_);
+}
+
+BridgeService::~BridgeService() {
+  stop();
+}
+
+std::vector<foxglove::Channel> BridgeService::channels() const {
+  std::vector<foxglove::Channel> list;
+  for (const auto& stream : streams_) {
+    const dds::TopicEntry& entry = *stream->entry;
+    const std::string_view schema = foxglove::idl_schema(entry.type_name);
+    if (schema.empty()) {
+      throw std::logic_error("no IDL text for " + std::string(entry.type_name));
+    }
+    list.push_back({stream->channel_id, std::string(entry.name), "cdr",
+                    std::string(entry.type_name), "omgidl", std::string(schema)});
+  }
+  list.push_back(
+      json_channel(kRobot2dId, derived::kRobot2d, "fivebar_bridge.Robot2d", robot_2d_schema()));
+  list.push_back(json_channel(kTrackingErrorId, derived::kTrackingError,
+                              "fivebar_bridge.TrackingError", tracking_error_schema()));
+  list.push_back(json_channel(kServiceHealthId, derived::kServiceHealth,
+                              "fivebar_bridge.ServiceHealth", service_health_schema()));
+  list.push_back(
+      json_channel(kStatusId, derived::kStatus, "fivebar_bridge.Status", status_schema()));
+  return list;
+}
+
+void BridgeService::serve(std::chrono::milliseconds max_wait) {
+  std::array<dds_attach_t, 32> triggered{};
+  static_cast<void>(waitset_.wait(triggered, DDS_MSECS(max_wait.count())));
+  for (auto& stream : streams_) drain(*stream);
+  if (Clock::now() >= next_periodic_) {
+    next_periodic_ = Clock::now() + std::chrono::seconds(1);
+    publish_periodic();
+  }
+}
+
+void BridgeService::drain(Stream& stream) {
+  const std::string_view topic = stream.entry->name;
+  const bool monitor = topic == fivebar_topic_names_JOINT_STATE_MONITOR;
+  const bool services = topic == fivebar_topic_names_SERVICE_STATUS;
+  auto forward = [&](dds::SerializedView bytes, const dds_sample_info_t& info) {
+    const auto timestamp_ns = static_cast<std::uint64_t>(info.source_timestamp);
+    server_->publish(stream.channel_id, timestamp_ns, bytes.data(), bytes.size());
+    if (monitor) derive_from_joint_state(bytes, timestamp_ns);
+    if (services) keep_health(bytes);
+  };
+  while (stream.reader.take(forward).count == dds::SerializedReader::kBatch) {
+  }
+}
+
+void BridgeService::derive_from_joint_state(dds::SerializedView bytes, std::uint64_t timestamp_ns) {
+  const bool drawing = server_->subscribed(kRobot2dId);
+  const bool tracking = server_->subscribed(kTrackingErrorId);
+  if (!(drawing || tracking) || !dds::deserialize(bytes, joint_state_)) return;
+  const fivebar_JointState& state = *joint_state_;
+  const auto robot = robots_.find(dds::view(state.robot_id));
+  if (robot == robots_.end()) return;
+  const kinematics::FiveBar& five_bar = robot->second;
+  const auto measured = five_bar.pose({state.position[0], state.position[1]});
+  const auto desired = five_bar.pose({state.desired_position[0], state.desired_position[1]});
+  if (!measured) return;
+  const json common{{"robot_id", dds::view(state.robot_id)},
+                    {"sequence_number", state.sequence_number},
+                    {"stamp", state.stamp},
+                    {"state", wire::state_name(state.state)}};
+  if (drawing) {
+    json message = common;
+    const kinematics::Pose& p = *measured;
+    message["working_mode"] = model::to_string(five_bar.working_mode(p));
+    message["base"] = {point(p.base_1), point(p.base_2)};
+    message["motors"] = {state.position[0], state.position[1]};
+    message["elbows"] = {point(p.elbow_1), point(p.elbow_2)};
+    message["tool"] = point(p.tool);
+    message["desired_tool"] = desired ? point(desired->tool) : json(nullptr);
+    message["links"] = {{point(p.base_1), point(p.elbow_1)},
+                        {point(p.elbow_1), point(p.tool)},
+                        {point(p.base_2), point(p.elbow_2)},
+                        {point(p.elbow_2), point(p.tool)}};
+    publish_json(kRobot2dId, timestamp_ns, message.dump());
+  }
+  if (tracking) {
+    json message = common;
+    const double to_deg = 180.0 / M_PI;
+    message["joint_error"] = {state.position_error[0], state.position_error[1]};
+    message["joint_error_deg"] = {state.position_error[0] * to_deg,
+                                  state.position_error[1] * to_deg};
+    message["tool_error"] = desired ? json((desired->tool - measured->tool).norm()) : json(nullptr);
+    publish_json(kTrackingErrorId, timestamp_ns, message.dump());
+  }
+}
+
+void BridgeService::keep_health(dds::SerializedView bytes) {
+  if (!dds::deserialize(bytes, service_status_)) return;
+  const fivebar_ServiceStatus& status = *service_status_;
+  Health& health = health_[{std::string(dds::view(status.service_name)),
+                            std::string(dds::view(status.instance_id))}];
+  health.status = status;
+  health.received = Clock::now();
+}
+
+void BridgeService::publish_json(std::uint32_t channel_id, std::uint64_t timestamp_ns,
+                                 const std::string& text) {
+  server_->publish(channel_id, timestamp_ns, text.data(), text.size());
+}
+
+void BridgeService::publish_periodic() {
+  const auto now = Clock::now();
+  std::erase_if(health_, [&](const auto& item) {
+    return std::chrono::duration<double>(now - item.second.received).count() > kForgetAfter;
+  });
+  json services = json::array();
+  for (const auto& [key, health] : health_) {
+    const fivebar_ServiceStatus& s = health.status;
+    const double age = std::chrono::duration<double>(now - health.received).count();
+    const auto state = static_cast<std::size_t>(s.state);
+    services.push_back(
+        {{"service_name", key.first},
+         {"instance_id", key.second},
+         {"state", state < kServiceStates.size() ? kServiceStates[state] : "UNKNOWN"},
+         {"message", dds::view(s.message)},
+         {"host", dds::view(s.host)},
+         {"robot_id", dds::view(s.robot_id)},
+         {"load", s.load},
+         {"age", age},
+         {"alive", age < 3.0 * std::max(s.period, 1.0)}});
+  }
+  publish_json(kServiceHealthId, wall_ns(), json{{"services", services}}.dump());
+
+  json clients = json::array();
+  std::uint64_t dropped = 0;
+  for (const foxglove::ClientStats& client : server_->clients()) {
+    dropped += client.dropped;
+    clients.push_back({{"id", client.id},
+                       {"address", client.address},
+                       {"subprotocol", client.subprotocol},
+                       {"subscriptions", client.subscriptions},
+                       {"sent", client.sent},
+                       {"dropped", client.dropped},
+                       {"queued_bytes", client.queued_bytes}});
+    std::uint64_t& reported = reported_drops_[client.id];
+    if (client.dropped > reported) {
+      logger_->warn("client {} ({}) too slow: {} messages dropped so far", client.id,
+                    client.address, client.dropped);
+      reported = client.dropped;
+    }
+  }
+  std::uint64_t dds_lost = 0;
+  for (const auto& stream : streams_) dds_lost += stream->reader.losses().total();
+  publish_json(kStatusId, wall_ns(),
+               json{{"clients", clients},
+                    {"dropped", dropped},
+                    {"overflow", server_->overflow()},
+                    {"dds_lost", dds_lost}}
+                   .dump());
+}
+
+std::string BridgeService::summary() const {
+  const auto clients = server_->clients();
+  std::uint64_t dropped = 0;
+  for (const auto& client : clients) dropped += client.dropped;
+  return std::to_string(clients.size()) + " clients, " + std::to_string(dropped) +
+         " messages dropped";
+}
+
+void BridgeService::stop() {
+  if (server_) server_->stop();
+}
+
+}  // namespace fivebar::bridge

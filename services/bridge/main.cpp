@@ -1,0 +1,40 @@
+// fivebar-bridge: the mesh's topics live over the Foxglove WebSocket protocol (DESIGN.md §1).
+#include "bridge/bridge_service.hpp"
+#include "common/service_options.hpp"
+
+int main(int argc, char** argv) {
+  namespace dds = fivebar::dds;
+  fivebar::service::ShutdownSignal shutdown;
+  CLI::App app{
+      "fivebar-bridge: every topic of the mesh as a Foxglove WebSocket channel (open "
+      "ws://HOST:PORT in Foxglove, Lichtblick or PlotJuggler)"};
+  fivebar::services::CommonOptions common;
+  fivebar::bridge::BridgeOptions options;
+  fivebar::services::add_common_options(app, common);
+  app.add_option("--bind", options.bind, "address to listen on (0.0.0.0: every interface)")
+      ->capture_default_str();
+  app.add_option("--port", options.port, "WebSocket port (0: any free one, logged)")
+      ->capture_default_str();
+  app.add_option("--client-queue-kb", options.client_queue_kb,
+                 "bytes waiting for one client before its messages are dropped [KiB]")
+      ->capture_default_str();
+  app.add_option("--robot", options.robots,
+                 "robots drawn in fivebar/bridge/robot_2d: built-in name or YAML file "
+                 "(repeatable; robot_id = its name)")
+      ->capture_default_str();
+  return fivebar::services::run_service(
+      app, argc, argv, common, "bridge", [&](const auto& logger, const auto& participant) {
+        fivebar::bridge::BridgeService service(participant, options, logger);
+        dds::Heartbeat heartbeat(
+            participant, common.identity("fivebar-bridge", fivebar::kVersion, fivebar::kGitCommit));
+        heartbeat.set_state(fivebar_SERVICE_READY);
+        const std::string url = "ws://" + options.bind + ":" + std::to_string(service.port());
+        fivebar::service::notify_ready("serving " + url);
+        logger->info("ready: instance {}, serving {}", heartbeat.instance_id(), url);
+        while (!shutdown.stop_requested()) service.serve(std::chrono::milliseconds(100));
+        fivebar::service::notify_stopping();
+        logger->info("stopping on signal {}: {}", shutdown.signal_number(), service.summary());
+        heartbeat.set_state(fivebar_SERVICE_STOPPING);
+        service.stop();
+      });
+}

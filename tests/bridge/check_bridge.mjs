@@ -1,0 +1,151 @@
+// Checks fivebar-bridge with Foxglove's own libraries: one FoxgloveClient (on `ws`) per
+// subprotocol name, each sees the advertised channels, parses every schema and subscribes to
+// fivebar/joint_state; every message is decoded from the advertised IDL with
+// @foxglove/omgidl-serialization. With --slow, one more client subscribes and never reads.
+// Usage: node check_bridge.mjs --url ws://127.0.0.1:PORT --seconds S --out FILE [--slow]
+// Prints "subscribed" once every client is subscribed, then after S seconds one JSON summary line;
+// FILE gets one JSON line per decoded joint state. Exit status 1 on any protocol fault.
+import fs from "node:fs";
+import { parseArgs } from "node:util";
+
+import { parseIDL } from "@foxglove/omgidl-parser";
+import { MessageReader } from "@foxglove/omgidl-serialization";
+import wsProtocol from "@foxglove/ws-protocol";
+import WebSocket from "ws";
+
+const { FoxgloveClient } = wsProtocol;  // a CommonJS package
+const { values: args } = parseArgs({
+  options: {
+    url: { type: "string" },
+    seconds: { type: "string", default: "2" },
+    out: { type: "string" },
+    slow: { type: "boolean", default: false },
+  },
+});
+const SUBPROTOCOLS = ["foxglove.websocket.v1", "foxglove.sdk.v1"];
+const JOINT_STATE = "fivebar/joint_state";
+const out = fs.createWriteStream(args.out);
+const faults = [];
+
+function fail(what) {
+  faults.push(what);
+  console.error(what);
+}
+
+/// A reader per channel, built from what the server advertised.
+function readerOf(channel) {
+  if (channel.encoding === "json") {
+    JSON.parse(channel.schema);
+    return { readMessage: (data) => JSON.parse(new TextDecoder().decode(data)) };
+  }
+  if (channel.encoding !== "cdr" || channel.schemaEncoding !== "omgidl") {
+    throw new Error(`${channel.topic}: encoding ${channel.encoding}/${channel.schemaEncoding}`);
+  }
+  return new MessageReader(channel.schemaName, parseIDL(channel.schema));
+}
+
+/// One FoxgloveClient on one subprotocol; resolves once it is subscribed.
+function connect(subprotocol, topics) {
+  return new Promise((resolve, reject) => {
+    const ws = new WebSocket(args.url, [subprotocol]);
+    const client = new FoxgloveClient({ ws });
+    const state = { subprotocol, channels: new Map(), count: 0, gaps: 0, last: {}, client, ws };
+    client.on("error", (error) => reject(new Error(`${subprotocol}: ${error.message ?? error}`)));
+    client.on("open", () => {
+      if (ws.protocol !== subprotocol) fail(`${subprotocol}: server chose '${ws.protocol}'`);
+    });
+    client.on("serverInfo", (info) => (state.serverInfo = info));
+    client.on("status", (status) => fail(`${subprotocol}: status ${JSON.stringify(status)}`));
+    client.on("advertise", (channels) => {
+      state.advertised = channels.map((c) => ({ id: c.id, topic: c.topic, encoding: c.encoding,
+                                                schemaName: c.schemaName }));
+      const subscriptions = new Map();
+      for (const channel of channels) {
+        try {
+          const reader = readerOf(channel);
+          if (topics.includes(channel.topic)) {
+            subscriptions.set(client.subscribe(channel.id), { channel, reader });
+          }
+        } catch (error) {
+          fail(`${channel.topic}: schema not usable: ${error.message}`);
+        }
+      }
+      state.subscriptions = subscriptions;
+      resolve(state);
+    });
+    client.on("message", ({ subscriptionId, timestamp, data }) => {
+      const subscription = state.subscriptions.get(subscriptionId);
+      if (!subscription) return fail(`${subprotocol}: message of unknown subscription`);
+      const topic = subscription.channel.topic;
+      const message = subscription.reader.readMessage(
+        new Uint8Array(data.buffer, data.byteOffset, data.byteLength));
+      if (topic === JOINT_STATE) {
+        const previous = state.last[topic];
+        if (previous !== undefined && message.sequence_number !== previous.sequence_number + 1n) {
+          ++state.gaps;
+        }
+        ++state.count;
+        out.write(JSON.stringify({
+          subprotocol,
+          timestamp: timestamp.toString(),
+          sequence_number: message.sequence_number.toString(),
+          robot_id: message.robot_id,
+          position: Array.from(message.position),
+          velocity: Array.from(message.velocity),
+          desired_position: Array.from(message.desired_position),
+        }) + "\n");
+      }
+      state.last[topic] = message;
+    });
+  });
+}
+
+/// A client that subscribes to fivebar/joint_state and then never reads its socket.
+function connectSlow() {
+  return new Promise((resolve, reject) => {
+    const ws = new WebSocket(args.url, [SUBPROTOCOLS[1]]);
+    ws.on("error", reject);
+    ws.on("message", (data, binary) => {
+      if (binary) return;
+      const message = JSON.parse(data.toString());
+      if (message.op !== "advertise") return;
+      const channel = message.channels.find((c) => c.topic === JOINT_STATE);
+      ws.send(JSON.stringify({ op: "subscribe", subscriptions: [{ id: 7, channelId: channel.id }] }));
+      ws.pause();  // stops reading the socket (ws keeps it paused)
+      resolve(ws);
+    });
+  });
+}
+
+try {
+  const clients = await Promise.all([
+    connect(SUBPROTOCOLS[0], [JOINT_STATE, "fivebar/bridge/robot_2d", "fivebar/bridge/status",
+                              "fivebar/bridge/tracking_error", "fivebar/bridge/service_health"]),
+    connect(SUBPROTOCOLS[1], [JOINT_STATE]),
+  ]);
+  const slow = args.slow ? await connectSlow() : null;
+  console.log("subscribed");
+  await new Promise((r) => setTimeout(r, Number(args.seconds) * 1000));
+  const summary = {
+    faults,
+    clients: clients.map((c) => ({
+      subprotocol: c.subprotocol,
+      serverInfo: c.serverInfo,
+      advertised: c.advertised,
+      joint_states: c.count,
+      gaps: c.gaps,
+    })),
+    robot_2d: clients[0].last["fivebar/bridge/robot_2d"] ?? null,
+    tracking_error: clients[0].last["fivebar/bridge/tracking_error"] ?? null,
+    service_health: clients[0].last["fivebar/bridge/service_health"] ?? null,
+    status: clients[0].last["fivebar/bridge/status"] ?? null,
+  };
+  for (const c of clients) c.client.close();
+  if (slow) slow.terminate();
+  await new Promise((r) => out.end(r));
+  console.log(JSON.stringify(summary, (key, value) => (typeof value === "bigint" ? value.toString() : value)));
+  process.exit(faults.length === 0 ? 0 : 1);
+} catch (error) {
+  console.error(`check_bridge: ${error.stack ?? error}`);
+  process.exit(1);
+}

@@ -1,0 +1,234 @@
+// fivebar-bridge as a process, checked with Foxglove's own client and IDL libraries: a node script
+// (tests/bridge/check_bridge.mjs, npm packages from tests/bridge/package-lock.json) connects with
+// both subprotocol names while execd runs a motion; what it decoded must equal the joint states
+// this test takes from DDS itself. Domains 60-64.
+#include <gtest/gtest.h>
+
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "../services/mesh_fixture.hpp"
+#include "fivebar/dds/catalog.hpp"
+#include "fivebar/dds/sample.hpp"
+#include "fivebar/execution.h"
+#include "run_command.hpp"
+
+namespace fivebar::test {
+namespace {
+
+using nlohmann::json;
+
+const std::string kNode = FIVEBAR_NODE;
+/// A copy of tests/bridge/check_bridge.mjs beside its npm packages (ESM imports ignore NODE_PATH).
+const std::string kJsDir = FIVEBAR_BRIDGE_JS_DIR;
+
+/// The port the bridge logged ("serving ws://127.0.0.1:PORT"); 0 when it did not.
+int logged_port(const ServiceProcess& bridge) {
+  std::smatch match;
+  const std::string log = bridge.log_text();
+  if (!std::regex_search(log, match, std::regex("serving ws://[^:]+:([0-9]+)"))) return 0;
+  return std::stoi(match[1]);
+}
+
+/// fivebar-bridge on a free port, waited for until it serves.
+std::unique_ptr<ServiceProcess> start_bridge(Mesh& mesh, std::vector<std::string> args = {}) {
+  args.insert(args.end(), {"--port", "0"});
+  auto bridge = mesh.start("fivebar-bridge", std::move(args), "bridge");
+  EXPECT_TRUE(bridge->wait_for_log("ready: instance")) << bridge->log_text();
+  return bridge;
+}
+
+/// check_bridge.mjs against the bridge for `seconds`, as a process.
+std::unique_ptr<ServiceProcess> start_checker(const Mesh& mesh, int port, double seconds,
+                                              bool slow_client) {
+  std::vector<std::string> args{
+      kJsDir + "/check_bridge.mjs", "--url", "ws://127.0.0.1:" + std::to_string(port), "--seconds",
+      std::to_string(seconds),      "--out", (mesh.dir() / "decoded.jsonl").string()};
+  if (slow_client) args.push_back("--slow");
+  return std::make_unique<ServiceProcess>(kNode, args, mesh.dir() / "checker.log");
+}
+
+/// The checker's summary (its last line), once it has ended.
+json summary_of(ServiceProcess& checker) {
+  for (int i = 0; i < 600 && checker.running(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_EQ(checker.stop(), 0) << checker.log_text();
+  const std::string log = checker.log_text();
+  const auto start = log.rfind("\n{");
+  if (start == std::string::npos) {
+    ADD_FAILURE() << "no summary from the checker: " << log;
+    return {};
+  }
+  return json::parse(log.substr(start + 1), nullptr, false);
+}
+
+void skip_without_node() {
+  if (kNode.empty() || !std::filesystem::exists(kNode)) GTEST_SKIP() << "node not found: skipped";
+  if (!std::filesystem::exists(kJsDir + "/node_modules/@foxglove/ws-protocol")) {
+    GTEST_SKIP() << "npm packages of tests/bridge not installed in " << kJsDir << ": skipped";
+  }
+}
+
+/// The joint states of fivebar/joint_state, kept by sequence number, for a while.
+std::map<std::uint64_t, fivebar_JointState> joint_states_for(const dds::Participant& participant,
+                                                             double seconds) {
+  dds::Topic<fivebar_JointState> topic(participant, fivebar_topic_names_JOINT_STATE);
+  dds::Reader<fivebar_JointState> reader(participant, topic,
+                                         dds::reader_qos(dds::Profile::state).keep_last(4096));
+  dds::SampleBuffer<fivebar_JointState> buffer(256);
+  std::map<std::uint64_t, fivebar_JointState> samples;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (!reader.wait_for_data(DDS_MSECS(20))) continue;
+    while (reader.take(buffer).count > 0) {
+      for (std::size_t i = 0; i < buffer.size(); ++i) {
+        if (buffer.valid(i)) samples[buffer[i].sequence_number] = buffer[i];
+      }
+    }
+  }
+  return samples;
+}
+
+TEST(BridgeService, FoxgloveClientsDecodeTheJointStatesOfAMotion) {
+  skip_without_node();
+  Mesh mesh(60);
+  auto envd = mesh.envd();
+  auto plannerd = mesh.plannerd();
+  auto execd = mesh.execd();
+  auto bridge = start_bridge(mesh);
+  const int port = logged_port(*bridge);
+  ASSERT_GT(port, 0) << bridge->log_text();
+  auto checker = start_checker(mesh, port, 4.0, false);
+  ASSERT_TRUE(checker->wait_for_log("subscribed")) << checker->log_text();
+  std::map<std::uint64_t, fivebar_JointState> dds_samples;
+  std::thread reader([&] { dds_samples = joint_states_for(mesh.participant(), 3.0); });
+  const CommandResult motion = run_command(mesh.cli("execute --goal 50,300 --mm --json"), 60);
+  reader.join();
+  EXPECT_EQ(motion.exit_code, 0) << motion.out << motion.err;
+  const json summary = summary_of(*checker);
+  ASSERT_TRUE(summary.is_object()) << checker->log_text();
+  EXPECT_TRUE(summary["faults"].empty()) << summary["faults"].dump();
+
+  // Every topic of the contract and every derived channel advertised, to both clients.
+  std::set<std::string> expected;
+  for (const dds::TopicEntry& entry : dds::topic_catalog()) expected.emplace(entry.name);
+  for (const char* derived : {"fivebar/bridge/robot_2d", "fivebar/bridge/tracking_error",
+                              "fivebar/bridge/service_health", "fivebar/bridge/status"}) {
+    expected.emplace(derived);
+  }
+  ASSERT_EQ(summary["clients"].size(), 2u);
+  for (const json& client : summary["clients"]) {
+    std::set<std::string> advertised;
+    for (const json& channel : client["advertised"]) advertised.insert(channel["topic"]);
+    EXPECT_EQ(advertised, expected) << client["subprotocol"];
+    EXPECT_GT(client["joint_states"].get<int>(), 1000) << client["subprotocol"];
+    EXPECT_EQ(client["gaps"], 0) << client["subprotocol"];
+  }
+
+  // Each decoded sample equals the one DDS delivered here, with the same sequence number.
+  std::ifstream decoded(mesh.dir() / "decoded.jsonl");
+  std::map<std::string, std::uint64_t> compared;
+  bool moved = false;
+  for (std::string line; std::getline(decoded, line);) {
+    const json message = json::parse(line);
+    const std::uint64_t sequence = std::stoull(message["sequence_number"].get<std::string>());
+    const auto sample = dds_samples.find(sequence);
+    if (sample == dds_samples.end()) continue;  // outside this test's reading window
+    ++compared[message["subprotocol"]];
+    EXPECT_EQ(message["robot_id"], dds::view(sample->second.robot_id));
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_NEAR(message["position"][k].get<double>(), sample->second.position[k], 1e-12);
+      EXPECT_NEAR(message["velocity"][k].get<double>(), sample->second.velocity[k], 1e-12);
+      EXPECT_NEAR(message["desired_position"][k].get<double>(), sample->second.desired_position[k],
+                  1e-12);
+      moved = moved || std::abs(sample->second.velocity[k]) > 0.1;
+    }
+  }
+  EXPECT_TRUE(moved) << "no motion while the clients were subscribed";
+  for (const char* subprotocol : {"foxglove.websocket.v1", "foxglove.sdk.v1"}) {
+    EXPECT_GT(compared[subprotocol], 1000u) << subprotocol;
+  }
+
+  // The derived channels: the robot drawn where execd's kinematics put it, the bridge's status.
+  const json& drawing = summary["robot_2d"];
+  ASSERT_TRUE(drawing.is_object()) << summary.dump();
+  EXPECT_EQ(drawing["robot_id"], "dextar");
+  EXPECT_NEAR(drawing["tool"]["x"].get<double>(), 0.050, 1e-3) << drawing.dump();
+  EXPECT_NEAR(drawing["tool"]["y"].get<double>(), 0.300, 1e-3) << drawing.dump();
+  EXPECT_EQ(drawing["working_mode"], "-+");
+  EXPECT_TRUE(summary["tracking_error"].is_object()) << summary.dump();
+  std::set<std::string> services;
+  for (const json& s : summary["service_health"]["services"]) services.insert(s["service_name"]);
+  for (const char* name : {"fivebar-envd", "fivebar-plannerd", "fivebar-execd", "fivebar-bridge"}) {
+    EXPECT_TRUE(services.contains(name)) << name << ": " << summary["service_health"].dump();
+  }
+  EXPECT_EQ(summary["status"]["clients"].size(), 2u) << summary["status"].dump();
+  EXPECT_EQ(bridge->stop(), 0) << bridge->log_text();
+}
+
+// A client that never reads fills its own queue and loses its messages (counted in the bridge's
+// status); the clients that read still get every joint state.
+TEST(BridgeService, ClientThatNeverReadsLosesOnlyItsOwnMessages) {
+  skip_without_node();
+  Mesh mesh(61);
+  auto execd = mesh.execd();
+  auto bridge = start_bridge(mesh, {"--client-queue-kb", "16"});
+  const int port = logged_port(*bridge);
+  ASSERT_GT(port, 0) << bridge->log_text();
+  auto checker = start_checker(mesh, port, 6.0, true);
+  ASSERT_TRUE(checker->wait_for_log("subscribed")) << checker->log_text();
+  const json summary = summary_of(*checker);
+  ASSERT_TRUE(summary.is_object()) << checker->log_text();
+  EXPECT_TRUE(summary["faults"].empty()) << summary["faults"].dump();
+  for (const json& client : summary["clients"]) {
+    EXPECT_GT(client["joint_states"].get<int>(), 3000) << client["subprotocol"];
+    EXPECT_EQ(client["gaps"], 0) << client["subprotocol"];
+  }
+  const json& status = summary["status"];
+  ASSERT_EQ(status["clients"].size(), 3u) << status.dump();
+  std::uint64_t readers_dropped = 0;
+  std::uint64_t slow_dropped = 0;
+  for (const json& client : status["clients"]) {
+    (client["id"] == 3 ? slow_dropped : readers_dropped) += client["dropped"].get<std::uint64_t>();
+  }
+  EXPECT_EQ(readers_dropped, 0u) << status.dump();
+  EXPECT_GT(slow_dropped, 0u) << status.dump();
+  EXPECT_EQ(status["dropped"], slow_dropped);
+  EXPECT_TRUE(bridge->wait_for_log("too slow")) << bridge->log_text();
+}
+
+// The port is taken: the bridge says so and exits with the setup failure status (1).
+TEST(BridgeService, PortTakenIsASetupFailure) {
+  Mesh mesh(62);
+  const int holder = ::socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(holder, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(holder, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  ASSERT_EQ(::listen(holder, 1), 0);
+  socklen_t length = sizeof address;
+  ::getsockname(holder, reinterpret_cast<sockaddr*>(&address), &length);
+  const std::string port = std::to_string(ntohs(address.sin_port));
+  auto bridge = mesh.start("fivebar-bridge", {"--port", port}, "bridge");
+  for (int i = 0; i < 200 && bridge->running(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_EQ(bridge->stop(), 1) << bridge->log_text();
+  EXPECT_NE(bridge->log_text().find("cannot listen on 127.0.0.1:" + port), std::string::npos)
+      << bridge->log_text();
+  ::close(holder);
+}
+
+}  // namespace
+}  // namespace fivebar::test
