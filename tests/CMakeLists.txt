@@ -229,7 +229,7 @@ fivebar_runs_services(test_security fivebar-envd fivebar-plannerd fivebar-execd 
 target_compile_definitions(test_security PRIVATE FIVEBAR_TEST_PUBLISHER="$<TARGET_FILE:fivebar-test-publisher>")
 
 # The Foxglove bridge (issue 22): the protocol library, the inlined IDL schema texts compiled by
-# idlc, and fivebar-bridge checked with Foxglove's npm libraries (domains 60-64). The npm packages
+# idlc, and fivebar-bridge checked with Foxglove's npm libraries (domains 60-62). The npm packages
 # of tests/bridge/package-lock.json are installed (npm ci) beside a copy of the node script in the
 # build tree; without node the process tests skip.
 fivebar_add_test(test_foxglove_protocol

@@ -100,7 +100,7 @@ function connect(subprotocol, topics) {
   });
 }
 
-/// A client that subscribes to fivebar/joint_state and then never reads its socket.
+/// A client that subscribes to the joint states and the drawing, then never reads its socket.
 function connectSlow() {
   return new Promise((resolve, reject) => {
     const ws = new WebSocket(args.url, [SUBPROTOCOLS[1]]);
@@ -109,8 +109,12 @@ function connectSlow() {
       if (binary) return;
       const message = JSON.parse(data.toString());
       if (message.op !== "advertise") return;
-      const channel = message.channels.find((c) => c.topic === JOINT_STATE);
-      ws.send(JSON.stringify({ op: "subscribe", subscriptions: [{ id: 7, channelId: channel.id }] }));
+      // The heavy channels, to fill its queue soon.
+      const heavy = [JOINT_STATE, "fivebar/joint_state_monitor", "fivebar/bridge/robot_2d",
+                     "fivebar/bridge/tracking_error"];
+      const subscriptions = message.channels.filter((c) => heavy.includes(c.topic))
+                                            .map((c, i) => ({ id: i, channelId: c.id }));
+      ws.send(JSON.stringify({ op: "subscribe", subscriptions }));
       ws.pause();  // stops reading the socket (ws keeps it paused)
       resolve(ws);
     });

@@ -1,7 +1,7 @@
 // fivebar-bridge as a process, checked with Foxglove's own client and IDL libraries: a node script
 // (tests/bridge/check_bridge.mjs, npm packages from tests/bridge/package-lock.json) connects with
 // both subprotocol names while execd runs a motion; what it decoded must equal the joint states
-// this test takes from DDS itself. Domains 60-64.
+// this test takes from DDS itself. Domains 60-62.
 #include <gtest/gtest.h>
 
 #include <netinet/in.h>
@@ -79,20 +79,28 @@ void skip_without_node() {
   }
 }
 
+/// A joint state and its DDS source timestamp [ns].
+struct Stamped {
+  fivebar_JointState state{};
+  dds_time_t source_timestamp = 0;
+};
+
 /// The joint states of fivebar/joint_state, kept by sequence number, for a while.
-std::map<std::uint64_t, fivebar_JointState> joint_states_for(const dds::Participant& participant,
-                                                             double seconds) {
+std::map<std::uint64_t, Stamped> joint_states_for(const dds::Participant& participant,
+                                                  double seconds) {
   dds::Topic<fivebar_JointState> topic(participant, fivebar_topic_names_JOINT_STATE);
   dds::Reader<fivebar_JointState> reader(participant, topic,
                                          dds::reader_qos(dds::Profile::state).keep_last(4096));
   dds::SampleBuffer<fivebar_JointState> buffer(256);
-  std::map<std::uint64_t, fivebar_JointState> samples;
+  std::map<std::uint64_t, Stamped> samples;
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   while (std::chrono::steady_clock::now() < end) {
     if (!reader.wait_for_data(DDS_MSECS(20))) continue;
     while (reader.take(buffer).count > 0) {
       for (std::size_t i = 0; i < buffer.size(); ++i) {
-        if (buffer.valid(i)) samples[buffer[i].sequence_number] = buffer[i];
+        if (buffer.valid(i)) {
+          samples[buffer[i].sequence_number] = {buffer[i], buffer.info(i).source_timestamp};
+        }
       }
     }
   }
@@ -110,7 +118,7 @@ TEST(BridgeService, FoxgloveClientsDecodeTheJointStatesOfAMotion) {
   ASSERT_GT(port, 0) << bridge->log_text();
   auto checker = start_checker(mesh, port, 4.0, false);
   ASSERT_TRUE(checker->wait_for_log("subscribed")) << checker->log_text();
-  std::map<std::uint64_t, fivebar_JointState> dds_samples;
+  std::map<std::uint64_t, Stamped> dds_samples;
   std::thread reader([&] { dds_samples = joint_states_for(mesh.participant(), 3.0); });
   const CommandResult motion = run_command(mesh.cli("execute --goal 50,300 --mm --json"), 60);
   reader.join();
@@ -145,13 +153,15 @@ TEST(BridgeService, FoxgloveClientsDecodeTheJointStatesOfAMotion) {
     const auto sample = dds_samples.find(sequence);
     if (sample == dds_samples.end()) continue;  // outside this test's reading window
     ++compared[message["subprotocol"]];
-    EXPECT_EQ(message["robot_id"], dds::view(sample->second.robot_id));
+    EXPECT_EQ(std::stoll(message["timestamp"].get<std::string>()), sample->second.source_timestamp)
+        << "not stamped with the DDS source timestamp";
+    const fivebar_JointState& state = sample->second.state;
+    EXPECT_EQ(message["robot_id"], dds::view(state.robot_id));
     for (int k = 0; k < 2; ++k) {
-      EXPECT_NEAR(message["position"][k].get<double>(), sample->second.position[k], 1e-12);
-      EXPECT_NEAR(message["velocity"][k].get<double>(), sample->second.velocity[k], 1e-12);
-      EXPECT_NEAR(message["desired_position"][k].get<double>(), sample->second.desired_position[k],
-                  1e-12);
-      moved = moved || std::abs(sample->second.velocity[k]) > 0.1;
+      EXPECT_NEAR(message["position"][k].get<double>(), state.position[k], 1e-12);
+      EXPECT_NEAR(message["velocity"][k].get<double>(), state.velocity[k], 1e-12);
+      EXPECT_NEAR(message["desired_position"][k].get<double>(), state.desired_position[k], 1e-12);
+      moved = moved || std::abs(state.velocity[k]) > 0.1;
     }
   }
   EXPECT_TRUE(moved) << "no motion while the clients were subscribed";
@@ -182,16 +192,18 @@ TEST(BridgeService, ClientThatNeverReadsLosesOnlyItsOwnMessages) {
   skip_without_node();
   Mesh mesh(61);
   auto execd = mesh.execd();
-  auto bridge = start_bridge(mesh, {"--client-queue-kb", "16"});
+  // Room for 1.5 s of joint states: the clients that read never come near it, the one that does
+  // not fills it (and its socket buffers, about 1 MB in all) within a few seconds.
+  auto bridge = start_bridge(mesh, {"--client-queue-kb", "256"});
   const int port = logged_port(*bridge);
   ASSERT_GT(port, 0) << bridge->log_text();
-  auto checker = start_checker(mesh, port, 6.0, true);
+  auto checker = start_checker(mesh, port, 8.0, true);
   ASSERT_TRUE(checker->wait_for_log("subscribed")) << checker->log_text();
   const json summary = summary_of(*checker);
   ASSERT_TRUE(summary.is_object()) << checker->log_text();
   EXPECT_TRUE(summary["faults"].empty()) << summary["faults"].dump();
   for (const json& client : summary["clients"]) {
-    EXPECT_GT(client["joint_states"].get<int>(), 3000) << client["subprotocol"];
+    EXPECT_GT(client["joint_states"].get<int>(), 6000) << client["subprotocol"];
     EXPECT_EQ(client["gaps"], 0) << client["subprotocol"];
   }
   const json& status = summary["status"];
