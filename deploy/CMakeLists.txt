@@ -6,7 +6,7 @@
 #                                  when already there, so a reinstall never undoes a lab's edits
 #   P/share/fivebar                the Cyclone DDS templates, robot and obstacle files
 #   P/share/doc/fivebar            the user guides
-install(TARGETS fivebar fivebar-envd fivebar-plannerd fivebar-execd fivebar-logd
+install(TARGETS fivebar fivebar-envd fivebar-plannerd fivebar-execd fivebar-logd fivebar-bridge
         RUNTIME DESTINATION bin)
 install(DIRECTORY cyclonedds robots obstacles DESTINATION share/fivebar)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION share/doc/fivebar)

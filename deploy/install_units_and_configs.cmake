@@ -13,7 +13,7 @@ set(FIVEBAR_DEFAULTS ${sysconfdir}/default/fivebar)
 set(root "$ENV{DESTDIR}")
 set(unit_dir ${root}${prefix}/lib/systemd/system)
 
-foreach(service envd plannerd execd logd)
+foreach(service envd plannerd execd logd bridge)
   set(unit ${unit_dir}/fivebar-${service}.service)
   message(STATUS "Installing: ${unit}")
   configure_file(${FIVEBAR_DEPLOY_DIR}/systemd/fivebar-${service}.service.in ${unit} @ONLY)
@@ -27,7 +27,8 @@ file(WRITE ${unit_dir}/fivebar-execd@.service "${unit_text}")
 
 # Source in deploy/, name in SYSCONFDIR/fivebar.
 set(configs config/envd.yaml envd.yaml config/plannerd.yaml plannerd.yaml config/execd.yaml
-            execd.yaml config/logd.yaml logd.yaml cyclonedds/lab.xml cyclonedds.xml)
+            execd.yaml config/logd.yaml logd.yaml config/bridge.yaml bridge.yaml cyclonedds/lab.xml
+            cyclonedds.xml)
 while(configs)
   list(POP_FRONT configs source name)
   set(target ${root}${FIVEBAR_CONFDIR}/${name})

@@ -12,6 +12,6 @@ target_include_directories(test_lab PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(test_lab PRIVATE FIVEBAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            FIVEBAR_CLI="$<TARGET_FILE:fivebar>" FIVEBAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
                            FIVEBAR_BUILD_DIR="${CMAKE_BINARY_DIR}")
-add_dependencies(test_lab fivebar fivebar-envd fivebar-plannerd fivebar-execd fivebar-logd)
+add_dependencies(test_lab fivebar fivebar-envd fivebar-plannerd fivebar-execd fivebar-logd fivebar-bridge)
 set_target_properties(test_lab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/bin)
 gtest_discover_tests(test_lab DISCOVERY_TIMEOUT 60 PROPERTIES LABELS lab TIMEOUT 150)

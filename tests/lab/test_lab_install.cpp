@@ -103,7 +103,7 @@ class LabInstall : public ::testing::Test {
 TEST_F(LabInstall, PutsEveryFileWhereTheUnitsExpectItAndKeepsEditedConfigs) {
   const CommandResult installed = install();
   ASSERT_EQ(installed.exit_code, 0) << installed.out << installed.err;
-  for (const char* service : {"envd", "plannerd", "execd", "logd"}) {
+  for (const char* service : {"envd", "plannerd", "execd", "logd", "bridge"}) {
     const UnitCommand command = read_unit(unit(service));
     ASSERT_GE(command.exec.size(), 3u) << unit(service);
     EXPECT_EQ(command.exec[0], (prefix_ / "bin" / (std::string("fivebar-") + service)).string());
@@ -122,7 +122,7 @@ TEST_F(LabInstall, PutsEveryFileWhereTheUnitsExpectItAndKeepsEditedConfigs) {
 
   if (run_command("sh -c 'command -v systemd-analyze'").exit_code == 0) {
     std::string units;
-    for (const char* service : {"envd", "plannerd", "execd", "logd"})
+    for (const char* service : {"envd", "plannerd", "execd", "logd", "bridge"})
       units += " " + unit(service).string();
     const CommandResult verified = run_command("systemd-analyze verify" + units, 60);
     EXPECT_EQ(verified.exit_code, 0) << verified.out << verified.err;
@@ -153,7 +153,7 @@ TEST_F(LabInstall, TheInstalledServicesRunInTheLabWithTheirUnitsCommandLines) {
   LabNet net;
   std::vector<std::unique_ptr<ServiceProcess>> services;
   const std::vector<std::pair<std::string, std::string>> placement{
-      {"pc1", "envd"}, {"pc1", "plannerd"}, {"pc2", "execd"}, {"pc2", "logd"}};
+      {"pc1", "envd"}, {"pc1", "plannerd"}, {"pc2", "execd"}, {"pc2", "logd"}, {"pc2", "bridge"}};
   for (const auto& [pc, service] : placement) {
     UnitCommand command = read_unit(unit(service));
     command.environment.push_back("STATE_DIRECTORY=" + state.string());
@@ -168,7 +168,8 @@ TEST_F(LabInstall, TheInstalledServicesRunInTheLabWithTheirUnitsCommandLines) {
   const std::string fivebar = (prefix_ / "bin/fivebar").string();
   const CommandResult status = net.run("pc4", client.shell_line(fivebar + " status --json"), 30);
   ASSERT_EQ(status.exit_code, 0) << status.out << status.err;
-  for (const char* service : {"fivebar-envd", "fivebar-plannerd", "fivebar-execd", "fivebar-logd"})
+  for (const char* service :
+       {"fivebar-envd", "fivebar-plannerd", "fivebar-execd", "fivebar-logd", "fivebar-bridge"})
     EXPECT_NE(status.out.find(service), std::string::npos) << status.out;
 
   const CommandResult moved = net.run(
