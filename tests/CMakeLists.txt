@@ -220,12 +220,13 @@ add_subdirectory(fuzz)
 add_subdirectory(lab)
 
 # DDS Security (issue 19): a lab made by `fivebar security`, the services and the CLI secured by
-# their identities' configs on loopback (domains 110-119).
+# their identities' configs or --security on loopback (domains 104, 110-119).
 fivebar_add_test(test_security
   USES_CLI
   SOURCES integration/security/test_security.cpp
   LIBS fivebar::dds fivebar::recorder nlohmann_json::nlohmann_json)
-fivebar_runs_services(test_security fivebar-envd fivebar-plannerd fivebar-execd fivebar-test-publisher)
+fivebar_runs_services(test_security fivebar-envd fivebar-plannerd fivebar-execd fivebar-logd
+                      fivebar-test-publisher)
 target_compile_definitions(test_security PRIVATE FIVEBAR_TEST_PUBLISHER="$<TARGET_FILE:fivebar-test-publisher>")
 
 # The Foxglove bridge (issue 22): the protocol library, the inlined IDL schema texts compiled by

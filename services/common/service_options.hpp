@@ -1,6 +1,7 @@
 #pragma once
 
-// Options every service takes besides its own: --config, --domain, --log-level, --instance-id.
+// Options every service takes besides its own: --config, --domain, --security, --log-level,
+// --instance-id.
 
 #include <CLI/CLI.hpp>
 
@@ -22,6 +23,7 @@ namespace fivebar::services {
 
 struct CommonOptions {
   std::optional<long> domain;  ///< --domain N, default 0
+  std::string security;        ///< --security DIR: a lab identity's directory, empty: none
   std::string log_level = "info";
   std::string instance_id;     ///< empty: host-pid
 
@@ -35,6 +37,7 @@ struct CommonOptions {
 inline void add_common_options(CLI::App& app, CommonOptions& options) {
   service::add_config_option(app);
   app.add_option("--domain", options.domain, "DDS domain id (default 0); CYCLONEDDS_URI selects the config");
+  app.add_option("--security", options.security, dds::kSecurityOptionHelp);
   app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();
@@ -62,7 +65,7 @@ inline int run_service(CLI::App& app, int argc, char** argv, const CommonOptions
   }
   try {
     auto logger = service::make_logger(short_name, common.log_level);
-    const auto config = dds::DomainConfig::from_environment(common.domain);
+    const auto config = dds::DomainConfig::from_environment(common.domain, common.security);
     logger->info("{} {} (commit {}) on {}", name, kVersion, kGitCommit, config.describe());
     std::optional<dds::Participant> participant(std::in_place, config);
     body(logger, *participant);

@@ -54,9 +54,9 @@ void with_log(const std::string& file, Body body) {
   }
 }
 
-dds::DomainConfig domain_config(std::optional<long> domain) {
+dds::DomainConfig domain_config(std::optional<long> domain, const std::string& security) {
   try {
-    return dds::DomainConfig::from_environment(domain);
+    return dds::DomainConfig::from_environment(domain, security);
   } catch (const dds::UsageError& error) {
     throw UsageError(error.what());
   }
@@ -249,6 +249,7 @@ void run_plot(const PlotOptions& options) {
 
 struct ControlOptions {
   std::optional<long> domain;
+  std::string security;  ///< --security DIR
   double wait = 5.0;
   std::string logger;
   std::string file;
@@ -272,7 +273,7 @@ void run_control(const ControlOptions& options, fivebar_LoggerAction action) {
   } catch (const dds::UsageError& error) {
     throw UsageError(error.what());
   }
-  const dds::Participant participant(domain_config(options.domain));
+  const dds::Participant participant(domain_config(options.domain, options.security));
   dds::Client<fivebar_LoggerCommand, fivebar_LoggerReply> client(
       participant, {fivebar_topic_names_LOGGER_COMMAND, fivebar_topic_names_LOGGER_REPLY, {}});
   dds::Sample<fivebar_LoggerReply> reply;
@@ -307,6 +308,7 @@ struct ReplayOptions {
   std::vector<std::string> topics;
   std::string partition = "replay";
   std::optional<long> domain;
+  std::string security;  ///< --security DIR
   double delay = 0.5;
   unsigned wait_readers = 0;
   double wait = 10.0;
@@ -407,7 +409,7 @@ void run_replay(const ReplayOptions& options) {
     std::vector<std::string> skipped;
     const auto topics = replayed_topics(log, options, skipped);
     for (const auto& note : skipped) std::cerr << "fivebar replay: not replaying " << note << "\n";
-    const dds::Participant participant(domain_config(options.domain));
+    const dds::Participant participant(domain_config(options.domain, options.security));
     const dds::Publisher publisher(participant, {options.partition});
     std::vector<std::unique_ptr<dds::UntypedTopic>> dds_topics;
     std::map<std::int64_t, std::unique_ptr<dds::SerializedWriter>> writers;
@@ -518,6 +520,7 @@ void register_log_commands(CLI::App& app) {
     CLI::App* command =
         log->add_subcommand(name, std::string(name) + " the recording of the running loggers");
     command->add_option("--domain", control->domain, "DDS domain id (default 0)");
+    command->add_option("--security", control->security, dds::kSecurityOptionHelp);
     command->add_option("--wait", control->wait, "how long to wait for a logger [s]")
         ->capture_default_str();
     command->add_option("--logger", control->logger,
@@ -548,6 +551,7 @@ void register_log_commands(CLI::App& app) {
                    "DDS partition to publish in: replay or replay-<name>, never a wildcard")
       ->capture_default_str();
   replay_command->add_option("--domain", replay->domain, "DDS domain id (default 0)");
+  replay_command->add_option("--security", replay->security, dds::kSecurityOptionHelp);
   replay_command
       ->add_option("--delay", replay->delay,
                    "wait this long for discovery before the first message [s]")

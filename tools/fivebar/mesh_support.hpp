@@ -3,21 +3,23 @@
 
 #include <CLI/CLI.hpp>
 #include <optional>
+#include <string>
 
 #include "fivebar/dds/domain.hpp"
 
 namespace fivebar::cli {
 
-/// Options of every mesh command: which domain, how long to wait for a service.
+/// Options of every mesh command: which domain, as which identity, how long to wait for a service.
 struct MeshOptions {
   std::optional<long> domain;
+  std::string security;  ///< --security DIR: a lab identity's directory, empty: CYCLONEDDS_URI
   double wait = 5.0;  ///< for a service to appear [s]
 };
 
-/// Adds --domain and --wait.
+/// Adds --domain, --security and --wait.
 void add_mesh_options(CLI::App& command, MeshOptions& options);
 
-/// The domain of the options and CYCLONEDDS_URI; UsageError when either is bad.
+/// The domain of the options and CYCLONEDDS_URI (or --security's); UsageError when either is bad.
 dds::DomainConfig domain_config(const MeshOptions& options);
 
 /// A duration [s] in DDS nanoseconds.

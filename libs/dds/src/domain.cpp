@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string_view>
+#include <system_error>
 
 #include "fivebar/dds/error.hpp"
 
@@ -28,6 +29,20 @@ void check_uri_files(std::string_view uri) {
   }
 }
 
+/// CYCLONEDDS_URI=file://DIR/cyclonedds.xml (absolute), the config `fivebar security add` wrote
+/// for the identity in DIR. Cyclone reads the variable when it creates a domain: before the first
+/// participant of the process.
+void use_security_identity(const std::string& identity_dir) {
+  std::error_code error;
+  const std::filesystem::path config =
+      std::filesystem::absolute(identity_dir, error).lexically_normal() / "cyclonedds.xml";
+  if (error || !std::filesystem::is_regular_file(config)) {
+    throw UsageError("--security " + identity_dir + ": no cyclonedds.xml there (give a lab " +
+                     "identity's directory, LAB/identities/NAME, made by `fivebar security add`)");
+  }
+  ::setenv("CYCLONEDDS_URI", ("file://" + config.string()).c_str(), 1);
+}
+
 }  // namespace
 
 void DomainConfig::validate() const {
@@ -43,7 +58,8 @@ std::string DomainConfig::describe() const {
          (config_uri.empty() ? std::string("(unset: Cyclone defaults)") : config_uri);
 }
 
-DomainConfig DomainConfig::from_environment(std::optional<long> domain_flag) {
+DomainConfig DomainConfig::from_environment(std::optional<long> domain_flag,
+                                            const std::string& security_identity) {
   DomainConfig config;
   const long id = domain_flag.value_or(0);
   if (id < 0 || id > static_cast<long>(kMaxDomainId)) {
@@ -51,6 +67,7 @@ DomainConfig DomainConfig::from_environment(std::optional<long> domain_flag) {
                      std::to_string(id));
   }
   config.domain_id = static_cast<dds_domainid_t>(id);
+  if (!security_identity.empty()) use_security_identity(security_identity);
   if (const char* uri = std::getenv("CYCLONEDDS_URI")) config.config_uri = uri;
   config.validate();
   return config;

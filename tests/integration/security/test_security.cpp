@@ -1,6 +1,6 @@
 // DDS Security on a real mesh (issue 19): a lab made by `fivebar security`, fivebar-envd,
 // fivebar-plannerd and fivebar-execd secured with nothing but CYCLONEDDS_URI, the CLI as the
-// client of each identity; loopback only. Domains 110-119, one per test.
+// client of each identity; loopback only. Domains 104 and 110-119, one per test.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -42,7 +42,7 @@ std::string text_of(const CommandResult& result) {
          "\nstderr: " + result.err;
 }
 
-/// One test's lab and secured mesh: a lab (CAs, governance for domains 110-119) in a scratch
+/// One test's lab and secured mesh: a lab (CAs, governance for the test's domain) in a scratch
 /// directory, identities added with `fivebar security add --base loopback.xml`, the services each
 /// run with its own identity's config, and the CLI run as any identity.
 class SecureMesh {
@@ -67,8 +67,8 @@ class SecureMesh {
 
   /// `fivebar security init DIR` of a lab named `name`.
   void init(const fs::path& lab, const std::string& name) const {
-    const CommandResult made =
-        security("init " + lab.string() + " --lab " + name + " --days 30 --domains 110-119");
+    const CommandResult made = security("init " + lab.string() + " --lab " + name +
+                                        " --days 30 --domains " + std::to_string(domain_));
     ASSERT_EQ(made.exit_code, 0) << text_of(made);
   }
   /// `fivebar security add` of an identity on loopback; extra: more options.
@@ -99,12 +99,13 @@ class SecureMesh {
   /// A program (path) run with any config (maybe refused), not waited for.
   ServiceProcess& launch(const std::string& program, const std::string& config,
                          std::vector<std::string> args, const std::string& log_name) {
-    std::vector<std::string> argv{"CYCLONEDDS_URI=file://" + config, program, "--domain",
-                                  std::to_string(domain_)};
-    argv.insert(argv.end(), args.begin(), args.end());
-    services_.push_back(
-        std::make_unique<ServiceProcess>("/usr/bin/env", argv, dir_ / (log_name + ".log")));
-    return *services_.back();
+    return spawn({"CYCLONEDDS_URI=file://" + config, program}, std::move(args), log_name);
+  }
+  /// A program (path) run without CYCLONEDDS_URI, given its identity by `--security DIR` alone.
+  ServiceProcess& launch_by_option(const std::string& program, const std::string& identity_dir,
+                                   std::vector<std::string> args, const std::string& log_name) {
+    args.insert(args.end(), {"--security", identity_dir});
+    return spawn({"-u", "CYCLONEDDS_URI", program}, std::move(args), log_name);
   }
   /// envd, plannerd and execd, each secured with its own identity.
   void start_services(bool with_execd = true) {
@@ -125,6 +126,16 @@ class SecureMesh {
   ServiceProcess& service(std::size_t index) { return *services_.at(index); }
 
  private:
+  /// `env ENV... --domain N ARGS...`, logged to log_name.log.
+  ServiceProcess& spawn(std::vector<std::string> env, const std::vector<std::string>& args,
+                        const std::string& log_name) {
+    env.insert(env.end(), {"--domain", std::to_string(domain_)});
+    env.insert(env.end(), args.begin(), args.end());
+    services_.push_back(
+        std::make_unique<ServiceProcess>("/usr/bin/env", env, dir_ / (log_name + ".log")));
+    return *services_.back();
+  }
+
   long domain_;
   fs::path dir_;
   std::vector<std::unique_ptr<ServiceProcess>> services_;
@@ -209,6 +220,45 @@ TEST(Security, AnOperatorPlansAndExecutesOnASecuredMesh) {
   const CommandResult executed = mesh.cli("operator", "execute --goal -100,250 --mm --json", 90);
   ASSERT_EQ(executed.exit_code, 0) << text_of(executed);
   EXPECT_EQ(nlohmann::json::parse(executed.out).at("result"), "succeeded");
+}
+
+// `--security LAB/identities/NAME` instead of CYCLONEDDS_URI: a service and the CLI, started
+// without the variable, take their identity's config and plan; a directory without a
+// cyclonedds.xml (the lab's own, or none) is bad usage, exit 2, with what to give instead.
+TEST(Security, AServiceAndTheCliRunSecuredWithTheSecurityOptionAlone) {
+  SecureMesh mesh(104);
+  const fs::path identities = mesh.lab_dir() / "identities";
+  mesh.launch_by_option(kBin + "/fivebar-envd", identities / "envd", {}, "envd");
+  ServiceProcess& plannerd = mesh.launch_by_option(
+      kBin + "/fivebar-plannerd", identities / "plannerd", {"--settle", "0.2"}, "plannerd");
+  ASSERT_TRUE(plannerd.wait_for_log("ready: instance")) << plannerd.log_text();
+  EXPECT_TRUE(contains(plannerd.log_text(), "CYCLONEDDS_URI=file://" + mesh.config("plannerd")))
+      << plannerd.log_text();
+  const std::string cli = "env -u CYCLONEDDS_URI " + kCli + " ";
+  const std::string domain = " --domain " + std::to_string(mesh.domain());
+  const CommandResult plan =
+      run_command(cli + kPlan + domain + " --security " + (identities / "operator").string(), 60);
+  ASSERT_EQ(plan.exit_code, 0) << text_of(plan);
+  EXPECT_EQ(nlohmann::json::parse(plan.out).at("status"), "ok");
+
+  for (const fs::path& bad : {mesh.lab_dir(), mesh.dir() / "no-such-identity"}) {
+    const CommandResult refused =
+        run_command(cli + kPlan + domain + " --security " + bad.string(), 60);
+    EXPECT_EQ(refused.exit_code, 2) << text_of(refused);
+    EXPECT_TRUE(contains(refused.err, "--security " + bad.string() + ": no cyclonedds.xml there"))
+        << refused.err;
+    for (const std::string service : {"envd", "plannerd", "execd", "logd"}) {
+      const std::string logd_dir = service == "logd" ? " --dir " + mesh.dir().string() : "";
+      const CommandResult exited =
+          run_command("env -u CYCLONEDDS_URI " + kBin + "/fivebar-" + service + domain + logd_dir +
+                          " --security " + bad.string(),
+                      30);
+      EXPECT_EQ(exited.exit_code, 2) << service << ": " << text_of(exited);
+      EXPECT_TRUE(contains(exited.err, "fivebar-" + service + ": --security " + bad.string() +
+                                           ": no cyclonedds.xml there"))
+          << exited.err;
+    }
+  }
 }
 
 TEST(Security, AnUnauthenticatedParticipantSeesNoService) {
