@@ -2,7 +2,7 @@
 // `add` (each identity's transport is the test's lab template), every service run with its own
 // identity by `--security`, the test's participant on pc4 as the operator. It survives what the
 // unsecured mesh does: kill -9 and restart of each service, a 3 s cut of the planner's PC. The
-// recovery times are printed (LAB-FIGURE), not asserted. Domains 105-108.
+// recovery times are printed (LAB-FIGURE), not asserted. Domains 105-109 and 138.
 #include <gtest/gtest.h>
 
 #include <future>
@@ -211,10 +211,10 @@ TEST_P(LabSecurity, ASecuredMeshPlansAndExecutesAgainAfterKill9AndRestartOfEachS
       .print(GetParam().name);
 }
 
-// pc1 (envd, plannerd) cut off for 3 s (link down): a plan sent by the operator on pc4 during the
-// cut is answered once the link is back, and the next one as before.
-TEST_P(LabSecurity, PlansAreAnsweredAgainAfterAThreeSecondCutOfThePlannersPc) {
-  SecuredLab lab(GetParam(), 107 + GetParam().index);
+/// pc1 (envd, plannerd) cut off for `cut_s` (link down): a plan sent by the operator on pc4
+/// during the cut is answered once the link is back, and the next one as before.
+void plan_through_a_cut(const LabConfig& config, long domain, int cut_s) {
+  SecuredLab lab(config, domain);
   auto envd = lab.ready("pc1", "envd", "envd");
   auto plannerd = lab.ready("pc1", "plannerd", "plannerd");
   PlanClient planner(lab.mesh.participant(), plan_endpoints(), "lab-secure-cut");
@@ -224,7 +224,7 @@ TEST_P(LabSecurity, PlansAreAnsweredAgainAfterAThreeSecondCutOfThePlannersPc) {
 
   lab.mesh.net().cut("pc1");
   auto during = std::async(std::launch::async, [&] { return patient_plan(planner, 1); });
-  std::this_thread::sleep_for(std::chrono::seconds(3));
+  std::this_thread::sleep_for(std::chrono::seconds(cut_s));
   lab.mesh.net().reconnect("pc1");
   const auto back = Clock::now();
   const dds::CallResult answered = during.get();
@@ -235,11 +235,22 @@ TEST_P(LabSecurity, PlansAreAnsweredAgainAfterAThreeSecondCutOfThePlannersPc) {
   const double next_s = seconds_since(started);
   EXPECT_TRUE(next.ok()) << next.message << plannerd->log_text();
   Figures()
-      .add("cut_s", 3)
+      .add("cut_s", cut_s)
       .add("plan_before_s", before_s)
       .add("answered_after_link_back_s", answered_after_s)
       .add("next_plan_s", next_s)
-      .print(GetParam().name);
+      .print(config.name);
+}
+
+TEST_P(LabSecurity, PlansAreAnsweredAgainAfterAThreeSecondCutOfThePlannersPc) {
+  plan_through_a_cut(GetParam(), 107 + GetParam().index, 3);
+}
+
+// A cut longer than Cyclone's participant lease (10 s): both sides drop the other, and once the
+// link is back they rediscover and authenticate anew (where eclipse-cyclonedds/cyclonedds#1895
+// saw secure links freeze when only one side's lease had expired).
+TEST_P(LabSecurity, PlansAreAnsweredAgainAfterACutLongerThanTheParticipantLease) {
+  plan_through_a_cut(GetParam(), GetParam().index == 0 ? 109 : 138, 12);
 }
 
 INSTANTIATE_TEST_SUITE_P(Lab, LabSecurity, ::testing::ValuesIn(kLabConfigs), config_name);
