@@ -1,11 +1,13 @@
-// Suite "security": the cost of DDS Security (Cyclone's builtin plugins, a lab made by `fivebar
-// security` in a scratch directory), each benchmark plain (argument 0, domain 226, the loopback
-// config) and secured (1, domain 227, every process with its identity's config on the same
-// transport) side by side in one run; the secured row also gives its ratio to the plain one.
+// Suite "security": the cost of DDS Security (Cyclone's builtin plugins, labs made by `fivebar
+// security` in a scratch directory), each benchmark plain (`.../plain`, domain 226, the loopback
+// config) and secured with each governance protection of `fivebar security init --protection`
+// (`.../payload` ..., domain 227, every process with its identity's config on the same transport)
+// side by side in one run; each secured row also gives its ratio to the plain one.
 // - discovery: from a new participant to its plan client matched with plannerd (the handshake);
 // - plan_overhead: a plan's round trip minus the planner's planning_time (as `bench mesh`);
-// - joint_state_cpu: CPU per 1 kHz joint state sample at the writer (fivebar-execd, the whole
-//   process: its control loop included in both rows) and at a reader (this process).
+// - joint_state: CPU per 1 kHz joint state sample at the writer (fivebar-execd, the whole
+//   process: its control loop included in every row) and at a reader (this process, every
+//   sample taken), and the control loop's lateness p99 (execd's LoopTiming in ExecutionStatus).
 #include <benchmark/benchmark.h>
 #include <stdlib.h>
 
@@ -26,6 +28,7 @@
 #include "fivebar/dds/request_reply.hpp"
 #include "fivebar/dds/serialized.hpp"
 #include "fivebar/dds/types.hpp"
+#include "fivebar/security_commands.hpp"
 #include "fivebar/topics.h"
 
 namespace {
@@ -42,10 +45,12 @@ using PlanClient = dds::Client<fivebar_PlanRequest, fivebar_PlanResponse>;
 constexpr dds_domainid_t kPlainDomain = 226;
 constexpr dds_domainid_t kSecuredDomain = 227;
 
-enum Mode : int { plain = 0, secured = 1 };
+/// 0: plain; k >= 1: secured with the (k-1)-th governance protection of `fivebar security init`.
+using Mode = int;
+constexpr Mode kPlain = 0;
 
-/// The lab of the run and the domains of both modes, made once: the plain one with the transport
-/// config of CYCLONEDDS_URI (`fivebar bench` sets the loopback one), the secured one with the same
+/// The labs of the run, one per protection, made once; the plain mode keeps the transport config
+/// of CYCLONEDDS_URI (`fivebar bench` sets the loopback one), each secured one has the same
 /// transport plus the `<Security>` of each identity.
 class Lab {
  public:
@@ -53,20 +58,26 @@ class Lab {
     static Lab lab;
     return lab;
   }
-  dds_domainid_t domain(Mode mode) const { return mode == secured ? kSecuredDomain : kPlainDomain; }
+  static const std::vector<std::string>& protections() {
+    static const std::vector<std::string> names = fivebar::cli::governance_protections();
+    return names;
+  }
+  static int modes() { return 1 + static_cast<int>(protections().size()); }
+  static std::string mode_name(Mode mode) {
+    return mode == kPlain ? "plain" : protections().at(static_cast<std::size_t>(mode - 1));
+  }
+  dds_domainid_t domain(Mode mode) const { return mode == kPlain ? kPlainDomain : kSecuredDomain; }
   /// CYCLONEDDS_URI of an identity (envd, plannerd, execd, operator) in a mode.
   std::string uri(Mode mode, const std::string& identity) const {
-    return mode == secured
-               ? "file://" + (dir_ / "identities" / identity / "cyclonedds.xml").string()
-               : base_uri_;
+    return mode == kPlain
+               ? base_uri_
+               : "file://" +
+                     (dir_ / mode_name(mode) / "identities" / identity / "cyclonedds.xml").string();
   }
   std::vector<std::string> environment(Mode mode, const std::string& identity) const {
     return {"CYCLONEDDS_URI=" + uri(mode, identity)};
   }
-  ~Lab() {
-    for (dds_entity_t domain : domains_) dds_delete(domain);
-    fs::remove_all(dir_);
-  }
+  ~Lab() { fs::remove_all(dir_); }
 
  private:
   Lab()
@@ -80,18 +91,14 @@ class Lab {
     fs::remove_all(dir_);
     const std::string cli = sibling("fivebar") + " security ";
     const std::string domains = std::to_string(kPlainDomain) + "-" + std::to_string(kSecuredDomain);
-    run(cli + "init " + dir_.string() + " --lab bench --days 2 --domains " + domains);
-    for (const char* identity : {"envd", "plannerd", "execd", "operator"}) {
-      run(cli + "add " + dir_.string() + " " + identity + " --role " + identity +
-          " --days 2 --base " + base_uri_.substr(7));
-    }
-    for (Mode mode : {plain, secured}) {
-      const dds_entity_t domain =
-          dds_create_domain(this->domain(mode), uri(mode, "operator").c_str());
-      if (domain < 0)
-        throw std::runtime_error("bench security: cannot create the domain of " +
-                                 uri(mode, "operator"));
-      domains_.push_back(domain);
+    for (const std::string& protection : protections()) {
+      const std::string lab = (dir_ / protection).string();
+      run(cli + "init " + lab + " --lab bench --days 2 --domains " + domains + " --protection " +
+          protection);
+      for (const char* identity : {"envd", "plannerd", "execd", "operator"}) {
+        run(cli + "add " + lab + " " + identity + " --role " + identity + " --days 2 --base " +
+            base_uri_.substr(7));
+      }
     }
   }
   static void run(const std::string& command) {
@@ -101,7 +108,25 @@ class Lab {
 
   fs::path dir_;
   std::string base_uri_;
-  std::vector<dds_entity_t> domains_;
+};
+
+/// The domain of a mode with the operator's config, for this process's participants: made before
+/// them, deleted after them (the secured modes share one domain id, one after the other).
+class ModeDomain {
+ public:
+  explicit ModeDomain(Mode mode)
+      : handle_(
+            dds_create_domain(Lab::get().domain(mode), Lab::get().uri(mode, "operator").c_str())) {
+    if (handle_ < 0)
+      throw std::runtime_error("bench security: cannot create the domain of " +
+                               Lab::get().uri(mode, "operator"));
+  }
+  ModeDomain(const ModeDomain&) = delete;
+  ModeDomain& operator=(const ModeDomain&) = delete;
+  ~ModeDomain() { dds_delete(handle_); }
+
+ private:
+  dds_entity_t handle_;
 };
 
 /// Medians of the plain rows by benchmark, for the secured rows' ratios.
@@ -116,7 +141,7 @@ void report(benchmark::State& state, Mode mode, const char* bench, const std::st
             double value) {
   state.counters[name] = value;
   const std::string key = std::string(bench) + "/" + name;
-  if (mode == plain) {
+  if (mode == kPlain) {
     plain_medians()[key] = value;
   } else if (const auto found = plain_medians().find(key); found != plain_medians().end()) {
     state.counters[name + "_ratio"] = value / found->second;
@@ -126,7 +151,8 @@ void report(benchmark::State& state, Mode mode, const char* bench, const std::st
 /// envd, plannerd (and execd) of a mode, and a participant of the bench, the services ready.
 struct Mesh {
   Mesh(Mode mode, bool with_execd)
-      : envd({sibling("fivebar-envd"), "--domain", domain_arg(mode), "--log-level", "warn"},
+      : domain(mode),
+        envd({sibling("fivebar-envd"), "--domain", domain_arg(mode), "--log-level", "warn"},
              Lab::get().environment(mode, "envd")),
         plannerd({sibling("fivebar-plannerd"), "--domain", domain_arg(mode), "--workers", "2",
                   "--settle", "0.2", "--log-level", "warn"},
@@ -154,6 +180,7 @@ struct Mesh {
     }
     return false;
   }
+  ModeDomain domain;
   Child envd;
   Child plannerd;
   std::unique_ptr<Child> execd;
@@ -177,8 +204,7 @@ dds::Sample<fivebar_PlanRequest> move2() {
 }
 
 /// A new participant until its plan client is matched with plannerd both ways (iteration time).
-void discovery(benchmark::State& state) {
-  const auto mode = static_cast<Mode>(state.range(0));
+void discovery(benchmark::State& state, Mode mode) {
   Mesh mesh(mode, false);
   std::vector<double> times;
   for (auto _ : state) {
@@ -194,18 +220,9 @@ void discovery(benchmark::State& state) {
   }
   report(state, mode, "discovery", "matched_median_ms", 1e3 * median(times));
 }
-BENCHMARK(discovery)
-    ->Name("security/discovery")
-    ->ArgName("secured")
-    ->Arg(plain)
-    ->Arg(secured)
-    ->Iterations(15)
-    ->UseManualTime()
-    ->Unit(benchmark::kMillisecond);
 
 /// Plans of move 2 back to back: round trip minus plannerd's planning_time, medians.
-void plan_overhead(benchmark::State& state) {
-  const auto mode = static_cast<Mode>(state.range(0));
+void plan_overhead(benchmark::State& state, Mode mode) {
   Mesh mesh(mode, false);
   PlanClient client(mesh.participant, kPlanEndpoints);
   dds::Sample<fivebar_PlanRequest> request = move2();
@@ -239,30 +256,39 @@ void plan_overhead(benchmark::State& state) {
   report(state, mode, "plan", "overhead_median_us", 1e6 * median(overheads));
   report(state, mode, "plan", "round_trip_median_us", 1e6 * median(trips));
 }
-BENCHMARK(plan_overhead)
-    ->Name("security/plan_overhead")
-    ->ArgName("secured")
-    ->Arg(plain)
-    ->Arg(secured)
-    ->UseRealTime()
-    ->Unit(benchmark::kMicrosecond)
-    ->MinTime(2.0);
 
-/// fivebar-execd's 1 kHz joint states read here for 3 s per iteration: CPU time per sample of
-/// execd (the writer, its loop included) and of this process (the reader: Cyclone's receive
-/// thread and the taking thread).
-void joint_state_cpu(benchmark::State& state) {
-  const auto mode = static_cast<Mode>(state.range(0));
+/// fivebar-execd's 1 kHz joint states read here for 3 s per iteration, every sample taken (a
+/// reader keeping 1 s of them): CPU time per sample of execd (the writer, its loop included) and
+/// of this process (the reader: Cyclone's receive thread and the taking thread); and the control
+/// loop's lateness p99 (over execd's window, median of its 10 Hz status in the timed seconds).
+void joint_state(benchmark::State& state, Mode mode) {
   Mesh mesh(mode, true);
-  const dds::TopicEntry& entry = *dds::find_topic(fivebar_topic_names_JOINT_STATE);
-  const dds::UntypedTopic topic(mesh.participant, entry);
-  const dds::Subscriber subscriber(mesh.participant);
-  dds::SerializedReader reader(subscriber, topic, dds::reader_qos(entry.profile));
-  std::uint64_t samples = 0;
-  auto count = [&](dds::SerializedView, const dds_sample_info_t&) { ++samples; };
+  const dds::Topic<fivebar_JointState> topic(mesh.participant, fivebar_topic_names_JOINT_STATE);
+  dds::Reader<fivebar_JointState> reader(mesh.participant, topic,
+                                         dds::reader_qos(dds::Profile::state).keep_last(1000));
+  dds::SampleBuffer<fivebar_JointState> samples(256);
+  const dds::Topic<fivebar_ExecutionStatus> status_topic(mesh.participant,
+                                                         fivebar_topic_names_EXECUTION_STATUS);
+  dds::Reader<fivebar_ExecutionStatus> status_reader(mesh.participant, status_topic,
+                                                     dds::reader_qos(dds::Profile::state));
+  dds::SampleBuffer<fivebar_ExecutionStatus> statuses(16);
+  std::uint64_t taken = 0;
+  std::uint64_t first_sequence = 0;
+  std::uint64_t last_sequence = 0;
+  std::vector<double> lateness_p99;
   const auto take_for = [&](std::chrono::milliseconds how_long) {
     for (const auto end = Clock::now() + how_long; Clock::now() < end;) {
-      while (reader.take(count).count > 0) {
+      while (reader.take(samples).count > 0) {
+        for (std::size_t i = 0; i < samples.size(); ++i) {
+          if (!samples.valid(i)) continue;
+          if (taken++ == 0) first_sequence = samples[i].sequence_number;
+          last_sequence = samples[i].sequence_number;
+        }
+      }
+      while (status_reader.take(statuses).count > 0) {
+        for (std::size_t i = 0; i < statuses.size(); ++i) {
+          if (statuses.valid(i)) lateness_p99.push_back(statuses[i].timing.lateness_p99);
+        }
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
@@ -271,32 +297,58 @@ void joint_state_cpu(benchmark::State& state) {
   double writer_cpu = 0.0;
   double reader_cpu = 0.0;
   std::uint64_t timed_samples = 0;
+  taken = 0;
+  lateness_p99.clear();
   for (auto _ : state) {
-    const std::uint64_t samples_before = samples;
+    const std::uint64_t taken_before = taken;
     const double writer_before = cpu_seconds(mesh.execd->pid());
     const double reader_before = cpu_seconds(::getpid());
     take_for(std::chrono::seconds(3));
     writer_cpu += cpu_seconds(mesh.execd->pid()) - writer_before;
     reader_cpu += cpu_seconds(::getpid()) - reader_before;
-    timed_samples += samples - samples_before;
+    timed_samples += taken - taken_before;
   }
-  if (timed_samples == 0) {
-    state.SkipWithError("no joint state arrived");
+  if (timed_samples == 0 || lateness_p99.empty()) {
+    state.SkipWithError("no joint state or execution status arrived");
+    return;
+  }
+  // Samples execd wrote in the timed seconds that this reader never took: per-sample figures
+  // would be too high by as much (a keep-last 1 reader taking every 10 ms saw 1 in 10).
+  const std::uint64_t lost = last_sequence - first_sequence + 1 - taken;
+  if (lost > 0) {
+    state.SkipWithError(("the reader missed " + std::to_string(lost) + " joint states").c_str());
     return;
   }
   report(state, mode, "joint_state", "writer_cpu_us_per_sample",
          1e6 * writer_cpu / static_cast<double>(timed_samples));
   report(state, mode, "joint_state", "reader_cpu_us_per_sample",
          1e6 * reader_cpu / static_cast<double>(timed_samples));
+  report(state, mode, "joint_state", "loop_lateness_p99_us", 1e6 * median(lateness_p99));
   state.counters["samples"] = static_cast<double>(timed_samples);
 }
-BENCHMARK(joint_state_cpu)
-    ->Name("security/joint_state_cpu")
-    ->ArgName("secured")
-    ->Arg(plain)
-    ->Arg(secured)
-    ->Iterations(2)
-    ->UseRealTime()
-    ->Unit(benchmark::kSecond);
+
+/// Registers `security/NAME/MODE` for every mode, plain first (the secured rows' ratios need its
+/// figures); configure sets each one's timing.
+template <class Configure>
+void register_modes(const std::string& name, void (*body)(benchmark::State&, Mode),
+                    Configure configure) {
+  for (Mode mode = kPlain; mode < Lab::modes(); ++mode) {
+    configure(benchmark::RegisterBenchmark(
+        ("security/" + name + "/" + Lab::mode_name(mode)).c_str(), body, mode));
+  }
+}
+
+[[maybe_unused]] const bool registered = [] {
+  register_modes("discovery", discovery, [](benchmark::internal::Benchmark* bench) {
+    bench->Iterations(15)->UseManualTime()->Unit(benchmark::kMillisecond);
+  });
+  register_modes("plan_overhead", plan_overhead, [](benchmark::internal::Benchmark* bench) {
+    bench->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+  });
+  register_modes("joint_state", joint_state, [](benchmark::internal::Benchmark* bench) {
+    bench->Iterations(2)->UseRealTime()->Unit(benchmark::kSecond);
+  });
+  return true;
+}();
 
 }  // namespace

@@ -381,13 +381,47 @@ std::string topic_rule(std::string_view expression, const char* metadata, const 
   return rule.str();
 }
 
-/// Join access control, discovery and liveliness encrypted, commands and replies encrypted (and
-/// their submessages signed), every other topic signed; no unauthenticated participant. The first
-/// rule that matches a topic applies.
-std::string governance_xml(const std::string& lab_name, const DomainRange& domains) {
+/// How a governance protects the wire. Every profile keeps issue 19's floor: join access control
+/// on, no unauthenticated participant, discovery and liveliness encrypted, commands and replies
+/// encrypted, every other topic at least signed. Cyclone's kinds: a submessage (metadata) kind
+/// covers a writer's DATA, DATA_FRAG and HEARTBEAT and its readers' ACKNACK, one per submessage;
+/// a payload (data) kind the serialized sample, once per sample.
+struct Protection {
+  std::string_view name;
+  const char* command_metadata;  ///< commands and replies
+  const char* command_data;
+  const char* other_metadata;  ///< every other topic
+  const char* other_data;
+};
+constexpr std::array<Protection, 3> kProtections{{
+    {"payload", "NONE", "ENCRYPT", "NONE", "SIGN"},
+    {"submessage", "ENCRYPT", "NONE", "SIGN", "NONE"},
+    {"strict", "SIGN", "ENCRYPT", "NONE", "SIGN"},
+}};
+constexpr std::string_view kDefaultProtection = "payload";
+
+std::string protection_names() {
+  std::string names;
+  for (const Protection& protection : kProtections)
+    names += (names.empty() ? "" : ", ") + std::string(protection.name);
+  return names;
+}
+
+const Protection& find_protection(const std::string& name) {
+  for (const Protection& protection : kProtections) {
+    if (protection.name == name) return protection;
+  }
+  throw UsageError("--protection must be one of " + protection_names() + ", got '" + name + "'");
+}
+
+/// The governance of a lab (deploy/security/README.md): the first rule that matches a topic
+/// applies, commands and replies first.
+std::string governance_xml(const std::string& lab_name, const DomainRange& domains,
+                           const Protection& protection) {
   std::ostringstream xml;
   xml << "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
-      << "<!-- Governance of lab " << lab_name << ", made by `fivebar security init`. -->\n"
+      << "<!-- Governance of lab " << lab_name << " (protection " << protection.name
+      << "), made by `fivebar security init`. -->\n"
       << "<dds xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "
          "xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/"
          "omg_shared_ca_governance.xsd\">\n"
@@ -399,8 +433,9 @@ std::string governance_xml(const std::string& lab_name, const DomainRange& domai
       << "      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>\n"
       << "      <rtps_protection_kind>NONE</rtps_protection_kind>\n"
       << "      <topic_access_rules>\n";
-  for (std::string_view topic : kCommandAndReplyTopics) xml << topic_rule(topic, "SIGN", "ENCRYPT");
-  xml << topic_rule(kAnyTopic, "NONE", "SIGN")
+  for (std::string_view topic : kCommandAndReplyTopics)
+    xml << topic_rule(topic, protection.command_metadata, protection.command_data);
+  xml << topic_rule(kAnyTopic, protection.other_metadata, protection.other_data)
       << "      </topic_access_rules>\n    </domain_rule>\n  </domain_access_rules>\n</dds>\n";
   return xml.str();
 }
@@ -494,10 +529,12 @@ struct InitOptions {
   std::string lab = "lab";
   int days = 3650;
   std::string domains = "0-232";
+  std::string protection{kDefaultProtection};
 };
 
 void run_init(const InitOptions& options) {
   check_name(options.lab, "--lab");
+  const Protection& protection = find_protection(options.protection);
   const DomainRange domains = parse_domains(options.domains);
   if (options.days < 1) throw UsageError("--days must be at least 1");
   const Lab lab{fs::absolute(options.dir).lexically_normal()};
@@ -513,20 +550,22 @@ void run_init(const InitOptions& options) {
           "/O=" + options.lab + "/CN=" + options.lab + " identity CA", options.days);
   make_ca(lab, lab.ca("permissions_ca_key.pem"), lab.pub("permissions_ca.pem"),
           "/O=" + options.lab + "/CN=" + options.lab + " permissions CA", options.days);
-  write_file(lab.pub("governance.xml"), governance_xml(options.lab, domains));
+  write_file(lab.pub("governance.xml"), governance_xml(options.lab, domains, protection));
   sign_document(lab, lab.pub("governance.xml"), lab.pub("governance.p7s"));
   generate_crl(lab);
   const auto now = SystemClock::now();
   write_file(lab.dir / "lab.json", json{{"lab", options.lab},
                                         {"domains", {domains.min, domains.max}},
+                                        {"protection", protection.name},
                                         {"created", iso_time(now)},
                                         {"ca_not_after", iso_time(after_days(now, options.days))}}
                                            .dump(2) +
                                        "\n");
   std::printf(
-      "lab %s in %s: identity and permissions CAs, governance (domains %ld-%ld), CRL; "
-      "add identities with `fivebar security add %s NAME --role ROLE`\n",
-      options.lab.c_str(), lab.dir.c_str(), domains.min, domains.max, options.dir.c_str());
+      "lab %s in %s: identity and permissions CAs, governance (domains %ld-%ld, protection %s), "
+      "CRL; add identities with `fivebar security add %s NAME --role ROLE`\n",
+      options.lab.c_str(), lab.dir.c_str(), domains.min, domains.max,
+      std::string(protection.name).c_str(), options.dir.c_str());
 }
 
 struct AddOptions {
@@ -698,6 +737,14 @@ bool refused_by_security(const dds::Error& error) {
          std::string_view(error.what()).starts_with("create participant") && security_configured();
 }
 
+std::vector<std::string> governance_protections() {
+  std::vector<std::string> names{std::string(kDefaultProtection)};
+  for (const Protection& protection : kProtections) {
+    if (protection.name != kDefaultProtection) names.emplace_back(protection.name);
+  }
+  return names;
+}
+
 void register_security_commands(CLI::App& app) {
   CLI::App* security =
       app.add_subcommand("security",
@@ -714,6 +761,11 @@ void register_security_commands(CLI::App& app) {
   init_command->add_option("--days", init->days, "validity of the CAs and the CRL [days]")
       ->capture_default_str();
   init_command->add_option("--domains", init->domains, "DDS domain ids the governance covers, A-B")
+      ->capture_default_str();
+  init_command
+      ->add_option("--protection", init->protection,
+                   "how the governance protects the wire: " + protection_names() +
+                       " (deploy/security/README.md)")
       ->capture_default_str();
   init_command->callback([init] { run_init(*init); });
 

@@ -1,5 +1,8 @@
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include "fivebar/dds/error.hpp"
 
 namespace fivebar::cli {
@@ -9,5 +12,8 @@ namespace fivebar::cli {
 /// section (Cyclone 0.10 returns DDS_RETCODE_ERROR when its own certificate, permissions or
 /// governance do not verify, and prints the reason on stderr).
 bool refused_by_security(const dds::Error& error);
+
+/// The names `fivebar security init --protection` takes, the default first.
+std::vector<std::string> governance_protections();
 
 }  // namespace fivebar::cli

@@ -222,6 +222,60 @@ TEST(Security, AnOperatorPlansAndExecutesOnASecuredMesh) {
   EXPECT_EQ(nlohmann::json::parse(executed.out).at("result"), "succeeded");
 }
 
+// Every protection of `init --protection` keeps issue 19's floor: commands and replies encrypted
+// (as a payload or as the whole submessage), every other topic at least signed, discovery and
+// liveliness encrypted; another name is bad usage.
+TEST(Security, EveryGovernanceProtectionEncryptsCommandsAndRepliesAndSignsTheRest) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("fivebar_protections_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const auto rule_of = [](const std::string& topic, const std::string& kinds) {
+    return std::regex("<topic_expression>" + topic +
+                      "</topic_expression>(?:(?!topic_rule)[\\s\\S])*_protection_kind>(?:" + kinds +
+                      ")<");
+  };
+  for (const std::string protection : {"payload", "submessage", "strict"}) {
+    const fs::path lab = dir / protection;
+    const CommandResult made = run_command(kCli + " security init " + lab.string() +
+                                           " --protection " + protection + " --domains 104");
+    ASSERT_EQ(made.exit_code, 0) << text_of(made);
+    const std::string governance = read_all(lab / "public/governance.xml");
+    for (const char* rule :
+         {"<discovery_protection_kind>ENCRYPT", "<liveliness_protection_kind>ENCRYPT",
+          "<enable_join_access_control>true", "<allow_unauthenticated_participants>false"}) {
+      EXPECT_TRUE(contains(governance, rule)) << protection << ": " << rule;
+    }
+    for (const char* topic :
+         {"plan_request", "plan_response", "execution_command", "execution_ack", "obstacle_command",
+          "obstacle_reply", "logger_command", "logger_reply"}) {
+      EXPECT_TRUE(
+          std::regex_search(governance, rule_of("fivebar/" + std::string(topic), "ENCRYPT")))
+          << protection << ": " << topic;
+    }
+    EXPECT_TRUE(std::regex_search(governance, rule_of("\\*", "SIGN|ENCRYPT"))) << protection;
+  }
+  const CommandResult refused =
+      run_command(kCli + " security init " + (dir / "none").string() + " --protection none");
+  EXPECT_EQ(refused.exit_code, 2) << text_of(refused);
+  EXPECT_TRUE(contains(refused.err, "--protection must be one of ")) << refused.err;
+  if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+}
+
+// `fivebar bench security`'s joint state CPU per sample counted only the samples a keep-last 1
+// reader kept between takes 10 ms apart (about 1 in 10), so its figures were 10 times too high:
+// every 1 kHz sample of the timed 6 s must be counted (bench domain 226).
+TEST(Security, TheJointStateBenchCountsEverySampleOfTheOneKilohertzStream) {
+  const CommandResult bench = run_command(
+      kCli + " bench security -- --benchmark_filter=joint_state/plain --benchmark_format=json",
+      300);
+  ASSERT_EQ(bench.exit_code, 0) << text_of(bench);
+  const auto document = nlohmann::json::parse(bench.out);
+  ASSERT_EQ(document.at("benchmarks").size(), 1u) << bench.out;
+  const auto& row = document.at("benchmarks").at(0);
+  ASSERT_FALSE(row.contains("error_message")) << row.dump();
+  EXPECT_GT(row.at("samples").get<double>(), 0.9 * 6000) << row.dump();
+}
+
 // `--security LAB/identities/NAME` instead of CYCLONEDDS_URI: a service and the CLI, started
 // without the variable, take their identity's config and plan; a directory without a
 // cyclonedds.xml (the lab's own, or none) is bad usage, exit 2, with what to give instead.
