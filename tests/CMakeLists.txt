@@ -220,7 +220,8 @@ add_subdirectory(fuzz)
 add_subdirectory(lab)
 
 # DDS Security (issue 19): a lab made by `fivebar security`, the services and the CLI secured by
-# their identities' configs or --security on loopback (domains 104, 110-119).
+# their identities' configs or --security on loopback (domains 104, 110-119; the bench's count,
+# 226).
 fivebar_add_test(test_security
   USES_CLI
   SOURCES integration/security/test_security.cpp

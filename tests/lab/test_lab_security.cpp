@@ -98,25 +98,6 @@ dds::CallResult patient_plan(PlanClient& client, int k) {
   return result;
 }
 
-/// Waits up to `seconds` for an execution status that satisfies pred.
-template <class Pred>
-bool wait_for_status(const dds::Participant& participant, double seconds, Pred pred) {
-  dds::Topic<fivebar_ExecutionStatus> topic(participant, fivebar_topic_names_EXECUTION_STATUS);
-  dds::Reader<fivebar_ExecutionStatus> reader(participant, topic,
-                                              dds::reader_qos(dds::Profile::state));
-  dds::SampleBuffer<fivebar_ExecutionStatus> buffer(16);
-  const auto end = Clock::now() + std::chrono::duration<double>(seconds);
-  while (Clock::now() < end) {
-    if (!reader.wait_for_data(DDS_MSECS(20))) continue;
-    while (reader.take(buffer).count > 0) {
-      for (std::size_t i = 0; i < buffer.size(); ++i) {
-        if (buffer.valid(i) && pred(buffer[i])) return true;
-      }
-    }
-  }
-  return false;
-}
-
 /// A motion from kHome (where a fresh execd's simulated robot rests) sent as the operator until
 /// accepted (attempts of 0.5 s for up to 30 s); true once it succeeded. accepted_s and done_s:
 /// seconds from `since` to the accepting ack and to the success in the status.
