@@ -398,7 +398,7 @@ constexpr std::array<Protection, 3> kProtections{{
     {"submessage", "ENCRYPT", "NONE", "SIGN", "NONE"},
     {"strict", "SIGN", "ENCRYPT", "NONE", "SIGN"},
 }};
-constexpr std::string_view kDefaultProtection = "payload";
+constexpr std::string_view kDefaultProtection = "strict";
 
 std::string protection_names() {
   std::string names;
