@@ -412,11 +412,12 @@ TEST(Execution, BusyIsRejectedUnlessPreemptingStopAbortsAndSigtermStopsCleanly) 
   // stop: the running one is brought to rest and ends aborted.
   const auto [again_code, again] = cli_json(mesh, "execute --no-wait --trajectory " + write_plan(mesh, "again", first));
   ASSERT_EQ(again_code, 0) << again;
+  const auto again_id = again["command_id"].get<std::uint64_t>();
   const auto [stop_code, stop] = cli_json(mesh, "stop");
   EXPECT_EQ(stop_code, 0);
   EXPECT_EQ(stop["accepted"], true);
   EXPECT_TRUE(wait_for_status(mesh.participant(), [&](const fivebar_ExecutionStatus& s) {
-    return s.last_command_id == again["command_id"].get<std::uint64_t>() && s.last_result == fivebar_RESULT_ABORTED &&
+    return s.last_command_id == again_id && s.last_result == fivebar_RESULT_ABORTED &&
            std::string_view(s.message).find("stopped by command") != std::string_view::npos;
   }));
 
