@@ -165,7 +165,7 @@ fivebar_add_test(test_cli_plan_offline
 fivebar_add_test(test_execution
   SOURCES unit/control/control_support.cpp unit/execution/test_realtime.cpp
           unit/execution/test_executor.cpp unit/execution/test_execution_loop.cpp
-          unit/execution/allocation_counter.cpp
+          unit/execution/allocation_counter.cpp unit/execution/test_control_ownership.cpp
   LIBS fivebar::execution fivebar::trajectory
   LABELS execution)
 

@@ -69,7 +69,8 @@ ExecutionService::ExecutionService(const dds::Participant& participant, ExecdOpt
       monitor_topic_(participant, fivebar_topic_names_JOINT_STATE_MONITOR),
       status_writer_(participant, status_topic_, dds::writer_qos(dds::Profile::state)),
       joint_writer_(participant, joint_topic_, dds::writer_qos(dds::Profile::state)),
-      monitor_writer_(participant, monitor_topic_, dds::writer_qos(dds::Profile::telemetry)) {
+      monitor_writer_(participant, monitor_topic_, dds::writer_qos(dds::Profile::telemetry)),
+      control_(robot_id_) {
   fivebar_JointState probe{};
   dds::assign_string(probe.robot_id, robot_id_, "robot name");
 }
@@ -148,6 +149,7 @@ void ExecutionService::read_commands() {
                        return for_this_robot(command);
                      });
     end_loop_of_a_lost_client(loop_end_asked);
+    release_a_lost_holder();
   }
 }
 
@@ -167,17 +169,75 @@ void ExecutionService::end_loop_of_a_lost_client(CommandKey& asked) {
       now.active.id, now.active.client_id());
 }
 
-void ExecutionService::accept(dds::Sample<fivebar_ExecutionCommand>&& command) {
-  const auto kind = wire::command_kind_from_wire(command->kind);
-  Job job;
-  if (!kind) {
-    job.rejection = "unknown command kind " + std::to_string(static_cast<int>(command->kind));
-  } else if (*kind != execution::CommandKind::Execute) {
-    if (loop_.submit_command({*kind, key_of(*command)})) return;  // the loop answers
-    job.rejection = execution::Verdict{.cause = execution::Cause::NoBuffer}.message();
+void ExecutionService::release_a_lost_holder() {
+  std::scoped_lock lock(control_mutex_);
+  const execution::ControlHolder& holder = control_.holder();
+  if (!holder.held()) return;
+  if (!(holder.lease == lease_)) {
+    lease_ = holder.lease;
+    lease_writer_ = 0;
+  }
+  if (lease_writer_ == 0) lease_writer_ = command_writers_.writer_of(lease_.client_id(), lease_.id);
+  if (command_writers_.liveliness(lease_writer_) != dds::WriterLiveliness::lost) return;
+  const std::uint64_t before = control_.changes();
+  control_.lease_lost();
+  note_control(before);
+}
+
+void ExecutionService::note_control(std::uint64_t changes_before) {
+  if (control_.changes() == changes_before) return;
+  logger_->info("control of {}: {}", robot_id_, control_.last_change());
+  control_changes_ = control_.changes();
+}
+
+void ExecutionService::control_into(fivebar_ExecutionStatus& status) const {
+  std::scoped_lock lock(control_mutex_);
+  wire::control_to_wire(control_.holder(), status.control);
+  status.control_changes = control_.changes();
+  static_cast<void>(dds::set_string(
+      status.control_change, control_.last_change().substr(0, sizeof status.control_change - 1)));
+}
+
+std::optional<ExecutionService::Answer> ExecutionService::decide_control(
+    const fivebar_ExecutionCommand& command) {
+  if (command.kind == fivebar_COMMAND_ESTOP) return std::nullopt;  // from anyone, always
+  const CommandKey key = key_of(command);
+  const std::string_view host = dds::view(command.host);
+  std::scoped_lock lock(control_mutex_);
+  const std::uint64_t before = control_.changes();
+  execution::ControlDecision decision;
+  if (command.kind == fivebar_COMMAND_TAKE_CONTROL) {
+    decision = control_.take(key, host, execution::WallClock::now());
+  } else if (command.kind == fivebar_COMMAND_RELEASE_CONTROL) {
+    decision = control_.release(key.client_id());
   } else {
-    job.rejection =
-        trajectory::count_problem(command->points._length);  // before the points are copied
+    decision = control_.may_command(key.client_id());
+    if (decision.ok() && command.kind == fivebar_COMMAND_EXECUTE) {
+      control_.executing(key, host, command.keep_control, execution::WallClock::now());
+    }
+  }
+  note_control(before);
+  const bool control_command = command.kind == fivebar_COMMAND_TAKE_CONTROL ||
+                               command.kind == fivebar_COMMAND_RELEASE_CONTROL;
+  if (decision.ok() && !control_command) return std::nullopt;
+  return Answer{decision.ok(), decision.refusal, !decision.ok()};
+}
+
+void ExecutionService::accept(dds::Sample<fivebar_ExecutionCommand>&& command) {
+  Job job;
+  job.answer = decide_control(*command);
+  const auto kind = wire::command_kind_from_wire(command->kind);
+  if (!job.answer) {
+    if (!kind) {
+      job.answer =
+          Answer{false, "unknown command kind " + std::to_string(static_cast<int>(command->kind))};
+    } else if (*kind != execution::CommandKind::Execute) {
+      if (loop_.submit_command({*kind, key_of(*command)})) return;  // the loop answers
+      job.answer = Answer{false, execution::Verdict{.cause = execution::Cause::NoBuffer}.message()};
+    } else if (std::string problem = trajectory::count_problem(command->points._length);
+               !problem.empty()) {
+      job.answer = Answer{false, std::move(problem)};  // before the points are copied
+    }
   }
   job.command = std::move(command);
   {
@@ -203,8 +263,8 @@ void ExecutionService::work() {
     answer_acks();
     if (!job) continue;
     const fivebar_ExecutionCommand& command = *job->command;
-    if (!job->rejection.empty()) {
-      reply(key_of(command), false, job->rejection);
+    if (job->answer) {
+      reply(key_of(command), *job->answer);
     } else {
       execute(command);
     }
@@ -213,7 +273,7 @@ void ExecutionService::work() {
 
 void ExecutionService::execute(const fivebar_ExecutionCommand& command) {
   const CommandKey key = key_of(command);
-  const auto reject = [&](const std::string& reason) { reply(key, false, reason); };
+  const auto reject = [&](const std::string& reason) { reply(key, {false, reason}); };
   Latest now = latest();
   if (!now.known) return reject(std::string(control::to_string(control::Rejection::NoPosition)));
   if (now.state == SupervisorState::Executing) {
@@ -260,21 +320,34 @@ void ExecutionService::answer_acks() {
   execution::Ack ack;
   while (loop_.take_ack(ack)) {
     if (ack.internal) continue;
-    reply(ack.key, ack.accepted, ack.accepted ? std::string() : ack.verdict.message());
+    reply(ack.key, {ack.accepted, ack.accepted ? std::string() : ack.verdict.message()});
   }
 }
 
-void ExecutionService::reply(const CommandKey& key, bool accepted, const std::string& reason) {
+void ExecutionService::run_over(const CommandKey& key) {
+  std::scoped_lock lock(control_mutex_);
+  const std::uint64_t before = control_.changes();
+  control_.run_over(key);
+  note_control(before);
+}
+
+void ExecutionService::reply(const CommandKey& key, const Answer& answer) {
+  if (!answer.accepted) run_over(key);  // an execute refused: a control held for it ends
   dds::Sample<fivebar_ExecutionAck> ack;
   static_cast<void>(dds::set_string(ack->client_id, key.client_id()));
   ack->command_id = key.id;
   static_cast<void>(dds::set_string(ack->robot_id, robot_id_));
-  ack->accepted = accepted;
-  static_cast<void>(dds::set_string(ack->reason, reason.substr(0, sizeof ack->reason - 1)));
-  if (accepted) {
+  ack->accepted = answer.accepted;
+  static_cast<void>(dds::set_string(ack->reason, answer.reason.substr(0, sizeof ack->reason - 1)));
+  ack->refused_by_control = answer.refused_by_control;
+  {
+    std::scoped_lock lock(control_mutex_);
+    wire::control_to_wire(control_.holder(), ack->control);
+  }
+  if (answer.accepted) {
     logger_->info("command {} of {}: accepted", key.id, key.client_id());
   } else {
-    logger_->info("command {} of {}: rejected: {}", key.id, key.client_id(), reason);
+    logger_->info("command {} of {}: rejected: {}", key.id, key.client_id(), answer.reason);
   }
   try {
     server_.reply(std::move(ack));
@@ -292,6 +365,7 @@ void ExecutionService::publish() {
   dds::Sample<fivebar_ExecutionStatus> status;
   static_cast<void>(dds::set_string(status->robot_id, robot_id_));
   std::uint64_t published_changes = ~std::uint64_t{0};
+  std::uint64_t published_control = 0;  ///< control changes in the last status written
   double status_stamp = -1e9;
   execution::ExecutionRecord logged_start;
   execution::ExecutionRecord logged_end;
@@ -304,16 +378,14 @@ void ExecutionService::publish() {
       joint.working_mode = wire::mode_to_wire(five_bar_.working_mode(report.step.q));
       static_cast<void>(joint_writer_.write(joint));
       if (report.sequence % options_.monitor_decimation == 0) static_cast<void>(monitor_writer_.write(joint));
-      if (report.changes == published_changes && report.stamp - status_stamp < options_.status_period) {
+      const std::uint64_t control_changes = control_changes_.load();
+      if (report.changes == published_changes && control_changes == published_control &&
+          report.stamp - status_stamp < options_.status_period) {
         std::scoped_lock lock(latest_mutex_);
         latest_.q = report.step.q;
         latest_.sequence = report.sequence;
         continue;
       }
-      wire::status_to_wire(report, *status);
-      static_cast<void>(status_writer_.write(*status));
-      published_changes = report.changes;
-      status_stamp = report.stamp;
       const auto same = [](const execution::ExecutionRecord& a, const execution::ExecutionRecord& b) {
         return a.key == b.key && a.started == b.started;
       };
@@ -329,7 +401,14 @@ void ExecutionService::publish() {
         logger_->info("command {} of {}: {} after {:.3f} s, max tracking error {:.5f} {:.5f} deg: {}", last.key.id,
                       last.key.client_id(), execution::to_string(last.outcome), last.elapsed,
                       last.max_error[0] * 180.0 / std::numbers::pi, last.max_error[1] * 180.0 / std::numbers::pi, last.verdict.message());
+        run_over(last.key);  // the status of its end shows the robot free
       }
+      wire::status_to_wire(report, *status);
+      control_into(*status);
+      static_cast<void>(status_writer_.write(*status));
+      published_changes = report.changes;
+      published_control = status->control_changes;
+      status_stamp = report.stamp;
       std::scoped_lock lock(latest_mutex_);
       latest_.known = true;
       latest_.q = report.step.q;

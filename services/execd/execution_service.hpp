@@ -14,6 +14,7 @@
 #include "fivebar/dds/request_reply.hpp"
 #include "fivebar/dds/request_writers.hpp"
 #include "fivebar/dds/types.hpp"
+#include "fivebar/execution/control_ownership.hpp"
 #include "fivebar/execution/execution_loop.hpp"
 #include "fivebar/kinematics/five_bar.hpp"
 
@@ -38,7 +39,11 @@ struct ExecdOptions {
 /// fivebar/joint_state, every n-th to fivebar/joint_state_monitor, and fivebar/execution_status
 /// on every change and each status period. A repeated execution needs its commanding client: once
 /// the writer of its command is lost (liveliness lease ended, or gone), the commands thread tells
-/// the loop, which ends the loop at the end of the pass under way.
+/// the loop, which ends the loop at the end of the pass under way. Control ownership (issue 19):
+/// the commands thread admits execute, stop, hold and reset only from the holder (or anyone on a
+/// free robot), answers take and release, and frees the robot once the writer of the holder's
+/// latest take is lost (the same liveliness); the publisher releases a control held for a run at
+/// its end and publishes every change in the status.
 class ExecutionService {
  public:
   ExecutionService(const dds::Participant& participant, ExecdOptions options,
@@ -72,13 +77,29 @@ class ExecutionService {
     std::string message;  ///< of the last execution that did not succeed
     double load = 0.0;
   };
+  /// How an ack answers: its reason, and whether it is a refusal by control.
+  struct Answer {
+    bool accepted = false;
+    std::string reason;
+    bool refused_by_control = false;
+  };
   struct Job {
     dds::Sample<fivebar_ExecutionCommand> command;
-    std::string rejection;  ///< non-empty: answer with this and do nothing else
+    std::optional<Answer> answer;  ///< set: answer with this and do nothing else
   };
 
   bool for_this_robot(const fivebar_ExecutionCommand& command) const;
   void accept(dds::Sample<fivebar_ExecutionCommand>&& command);
+  /// Decides a command on control (under control_mutex_); nullopt: control lets it through.
+  std::optional<Answer> decide_control(const fivebar_ExecutionCommand& command);
+  /// Frees the robot once the writer of its holder's lease is lost.
+  void release_a_lost_holder();
+  /// Logs a change of control and cues the publisher; under control_mutex_.
+  void note_control(std::uint64_t changes_before);
+  /// Releases a control held for the run `key` (ended, or refused) when it was its last.
+  void run_over(const execution::CommandKey& key);
+  /// The holder and its last change into a status.
+  void control_into(fivebar_ExecutionStatus& status) const;
   void read_commands();
   /// Asks the loop to end the running loop once its client is lost, once per execution (`asked`).
   void end_loop_of_a_lost_client(execution::CommandKey& asked);
@@ -87,7 +108,7 @@ class ExecutionService {
   /// Stops the running execution for `key`; false when it did not come to rest in time.
   bool preempt(const execution::CommandKey& key);
   void answer_acks();
-  void reply(const execution::CommandKey& key, bool accepted, const std::string& reason);
+  void reply(const execution::CommandKey& key, const Answer& answer);
   void publish();
   Latest latest() const;
 
@@ -110,6 +131,12 @@ class ExecutionService {
 
   mutable std::mutex latest_mutex_;
   Latest latest_;
+
+  mutable std::mutex control_mutex_;  ///< control_, lease_ and lease_writer_ between threads
+  execution::ControlOwnership control_;
+  execution::CommandKey lease_;                    ///< the holder's lease lease_writer_ is of
+  dds_instance_handle_t lease_writer_ = 0;         ///< the writer of lease_, once known
+  std::atomic<std::uint64_t> control_changes_{0};  ///< control_.changes(): the publisher's cue
 
   std::mutex jobs_mutex_;
   std::condition_variable jobs_ready_;

@@ -49,6 +49,14 @@ class CommandFailed : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A motion or control command that fivebar-execd refused because another client holds the
+/// robot's control (issue 19); the refusal, naming the holder, is printed; the CLI exits with
+/// status 3.
+class ControlRefused : public CommandFailed {
+ public:
+  using CommandFailed::CommandFailed;
+};
+
 /// Two finite numbers "A,B"; UsageError naming the argument otherwise.
 std::array<double, 2> parse_pair(const std::string& text, const char* name);
 

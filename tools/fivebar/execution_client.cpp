@@ -5,6 +5,9 @@
 #include <cmath>
 #include <map>
 
+#include <pwd.h>
+#include <unistd.h>
+
 #include "fivebar/cli_support.hpp"
 #include "fivebar/mesh_support.hpp"
 #include "fivebar/topics.h"
@@ -64,17 +67,39 @@ RobotPosition read_robot_position(const dds::Participant& participant, const std
   return position;
 }
 
-ExecutionClient::ExecutionClient(const dds::Participant& participant)
-    : client_(participant, {fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}}),
+std::string host_name() {
+  char host[256] = {};
+  if (gethostname(host, sizeof host - 1) != 0 || host[0] == '\0') return "host";
+  return host;
+}
+
+std::string person_client_id() {
+  const passwd* user = getpwuid(geteuid());
+  std::string id =
+      (user != nullptr ? std::string(user->pw_name) : "uid" + std::to_string(geteuid())) + "@" +
+      host_name();
+  id.resize(std::min<std::size_t>(id.size(), 64));
+  return id;
+}
+
+ExecutionClient::ExecutionClient(const dds::Participant& participant, std::string client_id)
+    : client_(participant,
+              {fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}},
+              std::move(client_id)),
       status_topic_(participant, fivebar_topic_names_EXECUTION_STATUS),
-      status_reader_(participant, status_topic_, dds::reader_qos(dds::Profile::state).keep_last(64)) {}
+      status_reader_(participant, status_topic_,
+                     dds::reader_qos(dds::Profile::state).keep_last(64)) {}
 
 AckReply ExecutionClient::send(fivebar_ExecutionCommand& command, double wait) {
+  static const std::string host = host_name();
+  static_cast<void>(dds::set_string(command.host, host.substr(0, sizeof command.host - 1)));
   dds::Sample<fivebar_ExecutionAck> ack;
   const dds::CallResult result = client_.call(
       command, ack, {.attempt_timeout = DDS_SECS(8), .attempts = 2, .match_timeout = seconds(wait)});
   if (!result.ok()) throw CommandFailed(std::string(wire::command_kind_name(command.kind)) + ": " + result.message);
-  return {ack->accepted, std::string(dds::view(ack->reason)), ack->command_id, std::string(dds::view(ack->robot_id))};
+  return {ack->accepted,           std::string(dds::view(ack->reason)),
+          ack->command_id,         std::string(dds::view(ack->robot_id)),
+          ack->refused_by_control, ack->control};
 }
 
 ExecutionEnd ExecutionClient::wait_for_end(std::uint64_t command_id, const std::string& robot_id, double timeout,
@@ -115,6 +140,32 @@ ExecutionEnd ExecutionClient::wait_for_end(std::uint64_t command_id, const std::
     }
   }
   return {};
+}
+
+bool ExecutionClient::hold_control(const std::string& robot_id, const std::atomic<bool>& interrupt,
+                                   std::string& change) {
+  bool held_seen = false;  // statuses from before the take may still be queued
+  while (!interrupt.load()) {
+    if (!status_reader_.wait_for_data(DDS_MSECS(100))) {
+      if (held_seen && status_reader_.liveliness().alive == 0) {
+        change = "fivebar-execd is gone (its status writer is no longer alive)";
+        return false;
+      }
+      continue;
+    }
+    while (status_reader_.take(buffer_).count > 0) {
+      for (std::size_t i = 0; i < buffer_.size(); ++i) {
+        if (!buffer_.valid(i) || dds::view(buffer_[i].robot_id) != robot_id) continue;
+        const bool held = dds::view(buffer_[i].control.client_id) == client_id();
+        if (held_seen && !held) {
+          change = std::string(dds::view(buffer_[i].control_change));
+          return false;
+        }
+        held_seen = held_seen || held;
+      }
+    }
+  }
+  return true;
 }
 
 }  // namespace fivebar::cli

@@ -31,7 +31,16 @@ struct AckReply {
   std::string reason;
   std::uint64_t command_id = 0;
   std::string robot_id;
+  bool refused_by_control = false;  ///< another client holds the robot's control
+  fivebar_ControlHolder control{};  ///< the holder once the command was decided
 };
+
+/// This machine's host name ("host" when it has none).
+std::string host_name();
+/// The client id of a person's execution commands: USER@HOST (at most 64 characters), the same
+/// in every process of theirs on this host, so that the holder of a robot's control is the
+/// person, not one process (`--client-id` names another).
+std::string person_client_id();
 
 /// How an execution ended, as its status says.
 struct ExecutionEnd {
@@ -44,15 +53,19 @@ struct ExecutionEnd {
 /// Commands to the robots' executors and their execution status.
 class ExecutionClient {
  public:
-  explicit ExecutionClient(const dds::Participant& participant);
+  ExecutionClient(const dds::Participant& participant, std::string client_id);
 
-  /// Sends `command` (its client_id and command_id are set here) and waits for its ack;
+  /// Sends `command` (its client_id, command_id and host are set here) and waits for its ack;
   /// CommandFailed when no fivebar-execd answers within `wait` [s].
   AckReply send(fivebar_ExecutionCommand& command, double wait);
   /// Waits up to `timeout` [s] for the end of execution command_id on robot_id. When `interrupt`
   /// becomes true, sends STOP once and keeps waiting (up to 5 s more).
   ExecutionEnd wait_for_end(std::uint64_t command_id, const std::string& robot_id, double timeout,
                             const std::atomic<bool>* interrupt = nullptr);
+  /// Waits while this client holds the control of robot_id: true once `interrupt` becomes true,
+  /// false once a status shows it no longer does (`change` then says why).
+  bool hold_control(const std::string& robot_id, const std::atomic<bool>& interrupt,
+                    std::string& change);
   const std::string& client_id() const { return client_.client_id(); }
 
  private:

@@ -1,5 +1,5 @@
-// `fivebar execute`, `fivebar stop|hold|reset|estop` and `fivebar monitor`: clients of
-// fivebar-execd.
+// `fivebar execute`, `fivebar stop|hold|reset|estop`, `fivebar control take|release|show` and
+// `fivebar monitor`: clients of fivebar-execd.
 #include <unistd.h>
 #include <atomic>
 #include <chrono>
@@ -13,6 +13,7 @@
 
 #include "fivebar/cli_support.hpp"
 #include "fivebar/commands.hpp"
+#include "fivebar/execution/control_ownership.hpp"
 #include "fivebar/execution_client.hpp"
 #include "fivebar/mesh_support.hpp"
 #include "fivebar/plan_client.hpp"
@@ -31,6 +32,87 @@ std::atomic<bool> interrupted{false};
 
 extern "C" void on_interrupt(int) { interrupted = true; }
 
+// ---------------------------------------------------------------- control ownership
+
+/// Adds --client-id to a command that sends execution commands.
+void add_client_id_option(CLI::App& command, std::string& client_id) {
+  command
+      .add_option("--client-id", client_id,
+                  "who the commands come from, the holder of a robot's control (default USER@HOST: "
+                  "every process of a person on this host)")
+      ->capture_default_str()
+      ->check([](const std::string& id) {
+        return id.empty() || id.size() > 64 ? std::string("1 to 64 characters") : std::string();
+      });
+}
+
+/// "free", or "held by C on H since T (for its run)".
+std::string describe_control(const fivebar_ControlHolder& holder) {
+  const std::string client(dds::view(holder.client_id));
+  if (client.empty()) return "free";
+  const std::string host(dds::view(holder.host));
+  const auto since =
+      execution::WallClock::time_point(std::chrono::duration_cast<execution::WallClock::duration>(
+          std::chrono::duration<double>(holder.since)));
+  return "held by " + client + (host.empty() ? "" : " on " + host) + " since " +
+         execution::utc_text(since) + (holder.for_run ? " (for its run)" : "");
+}
+
+/// {"client_id", "host", "since" (s since 1970 UTC), "for_run"}; null when free.
+nlohmann::json control_json(const fivebar_ControlHolder& holder) {
+  if (dds::view(holder.client_id).empty()) return nullptr;
+  return {{"client_id", dds::view(holder.client_id)},
+          {"host", dds::view(holder.host)},
+          {"since", holder.since},
+          {"for_run", holder.for_run}};
+}
+
+/// Prints an ack; ControlRefused (another client holds control) or CommandFailed when refused.
+void report_ack(fivebar_CommandKind kind, const AckReply& ack, bool json) {
+  const std::string name(wire::command_kind_name(kind));
+  if (json) {
+    print_json({{"accepted", ack.accepted},
+                {"reason", ack.reason},
+                {"refused_by_control", ack.refused_by_control},
+                {"command_id", ack.command_id},
+                {"robot", ack.robot_id},
+                {"control", control_json(ack.control)}});
+  } else if (ack.accepted) {
+    std::printf("%s accepted by %s (%s)\n", name.c_str(), ack.robot_id.c_str(),
+                describe_control(ack.control).c_str());
+  } else {
+    std::printf("%s rejected by %s: %s\n", name.c_str(), ack.robot_id.c_str(), ack.reason.c_str());
+  }
+  if (ack.refused_by_control) throw ControlRefused("");
+  if (!ack.accepted) throw CommandFailed("");
+}
+
+/// Keeps the control this client holds until Ctrl-C or SIGTERM, then releases it; CommandFailed
+/// when it ended otherwise than by a release of this client id (its lease, execd gone).
+void keep_holding(ExecutionClient& client, const std::string& robot, double wait) {
+  std::fprintf(stderr, "holding the control of %s as %s: Ctrl-C releases it\n", robot.c_str(),
+               client.client_id().c_str());
+  interrupted = false;
+  const auto previous_int = std::signal(SIGINT, on_interrupt);
+  const auto previous_term = std::signal(SIGTERM, on_interrupt);
+  std::string change;
+  const bool asked_to_release = client.hold_control(robot, interrupted, change);
+  std::signal(SIGINT, previous_int);
+  std::signal(SIGTERM, previous_term);
+  if (!asked_to_release) {
+    std::fprintf(stderr, "the control of %s ended: %s\n", robot.c_str(), change.c_str());
+    if (change != "released by " + client.client_id()) throw CommandFailed("");
+    return;
+  }
+  dds::Sample<fivebar_ExecutionCommand> release;
+  static_cast<void>(dds::set_string(release->robot_id, robot));
+  release->kind = fivebar_COMMAND_RELEASE_CONTROL;
+  const AckReply ack = client.send(*release, wait);
+  std::fprintf(stderr, "%s\n",
+               ack.accepted ? ("released the control of " + robot).c_str() : ack.reason.c_str());
+  if (!ack.accepted) throw CommandFailed("");
+}
+
 // ---------------------------------------------------------------- execute
 
 struct ExecuteOptions {
@@ -41,6 +123,8 @@ struct ExecuteOptions {
   bool repeat = false;
   bool preempt = false;
   bool no_wait = false;
+  bool keep_control = false;
+  std::string client_id = person_client_id();
 };
 
 /// What `execute` prints: {"result", "message", "command_id", "duration", "max_tracking_error"}.
@@ -51,9 +135,11 @@ struct ExecuteResult {
   std::string robot;
   double duration = 0.0;                                      ///< executed [s]
   kinematics::Joints max_error = kinematics::Joints::Zero();  ///< [rad]
+  bool refused_by_control = false;                            ///< another client holds control
 };
 
-/// Prints the result; CommandFailed unless it succeeded.
+/// Prints the result; ControlRefused when another client holds control, CommandFailed unless it
+/// succeeded.
 void finish(const ExecuteResult& result, bool json) {
   if (json) {
     print_json({{"result", result.result},
@@ -61,7 +147,8 @@ void finish(const ExecuteResult& result, bool json) {
                 {"command_id", result.command_id},
                 {"robot", result.robot},
                 {"duration", result.duration},
-                {"max_tracking_error", {result.max_error[0], result.max_error[1]}}});
+                {"max_tracking_error", {result.max_error[0], result.max_error[1]}},
+                {"refused_by_control", result.refused_by_control}});
   } else if (result.result == "succeeded") {
     std::printf("succeeded: command %llu on %s, %.3f s, max tracking error %.4f %.4f deg\n",
                 static_cast<unsigned long long>(result.command_id), result.robot.c_str(), result.duration,
@@ -69,6 +156,7 @@ void finish(const ExecuteResult& result, bool json) {
   } else {
     std::printf("%s: %s\n", result.result.c_str(), result.message.c_str());
   }
+  if (result.refused_by_control) throw ControlRefused("");
   if (result.result != "succeeded") throw CommandFailed("");
 }
 
@@ -98,12 +186,17 @@ void run_execute(const ExecuteOptions& options) {
         "of "
         "its pass once the client is gone), so --repeat waits until stopped (Ctrl-C)");
   }
+  if (options.keep_control && options.no_wait) {
+    throw UsageError(
+        "--keep-control with --no-wait: control lasts while its client runs, so --keep-control "
+        "holds it after the run until Ctrl-C");
+  }
   if (planned) options.request.validate();
   std::vector<trajectory::TrajectoryPoint> points;
   if (!planned) points = points_from_plan_file(options.trajectory_file);
 
   const dds::Participant participant(domain_config(options.mesh));
-  ExecutionClient client(participant);
+  ExecutionClient client(participant, options.client_id);
   std::string robot = options.common.robot;
   dds::Sample<fivebar_ExecutionCommand> command;
   if (planned) {
@@ -128,10 +221,15 @@ void run_execute(const ExecuteOptions& options) {
   command->kind = fivebar_COMMAND_EXECUTE;
   command->preempt = options.preempt;
   command->repeat = options.repeat;
+  command->keep_control = options.keep_control;
   wire::points_to_wire(points, command->points);
 
   const AckReply ack = client.send(*command, options.mesh.wait);
-  if (!ack.accepted) return finish({"rejected", ack.reason, ack.command_id, ack.robot_id}, options.common.json);
+  if (!ack.accepted) {
+    return finish(
+        {"rejected", ack.reason, ack.command_id, ack.robot_id, 0.0, {}, ack.refused_by_control},
+        options.common.json);
+  }
   if (options.no_wait) {
     if (options.common.json) {
       print_json({{"accepted", true}, {"command_id", ack.command_id}, {"robot", ack.robot_id}});
@@ -154,6 +252,7 @@ void run_execute(const ExecuteOptions& options) {
   finish({std::string(wire::result_name(end.result)), end.message, ack.command_id, ack.robot_id, end.duration,
           end.max_error},
          options.common.json);
+  if (options.keep_control) keep_holding(client, ack.robot_id, options.mesh.wait);
 }
 
 // ---------------------------------------------------------------- stop, hold, reset, estop
@@ -162,25 +261,74 @@ struct CommandOptions {
   MeshOptions mesh;
   std::string robot;
   bool json = false;
+  std::string client_id = person_client_id();
 };
 
+/// Sends one command of `kind` and prints its ack (stop, hold, reset, estop, control take and
+/// release); control take then holds control until Ctrl-C.
 void run_command(const CommandOptions& options, fivebar_CommandKind kind) {
   const dds::Participant participant(domain_config(options.mesh));
-  ExecutionClient client(participant);
+  ExecutionClient client(participant, options.client_id);
   dds::Sample<fivebar_ExecutionCommand> command;
   if (!dds::set_string(command->robot_id, options.robot)) throw UsageError("--robot: longer than 64 characters");
   command->kind = kind;
   const AckReply ack = client.send(*command, options.mesh.wait);
-  if (options.json) {
-    print_json({{"accepted", ack.accepted}, {"reason", ack.reason}, {"command_id", ack.command_id},
-                {"robot", ack.robot_id}});
-  } else if (ack.accepted) {
-    std::printf("%s accepted by %s\n", std::string(wire::command_kind_name(kind)).c_str(), ack.robot_id.c_str());
-  } else {
-    std::printf("%s rejected by %s: %s\n", std::string(wire::command_kind_name(kind)).c_str(),
-                ack.robot_id.c_str(), ack.reason.c_str());
+  report_ack(kind, ack, options.json);
+  if (kind == fivebar_COMMAND_TAKE_CONTROL) keep_holding(client, ack.robot_id, options.mesh.wait);
+}
+
+/// The latest execution status of each robot (only `robot` unless empty) within `wait` [s]: once
+/// one is heard, a little longer for the others (they publish at 10 Hz).
+std::map<std::string, fivebar_ExecutionStatus> read_statuses(const dds::Participant& participant,
+                                                             const std::string& robot,
+                                                             double wait) {
+  dds::Topic<fivebar_ExecutionStatus> topic(participant, fivebar_topic_names_EXECUTION_STATUS);
+  dds::Reader<fivebar_ExecutionStatus> reader(participant, topic,
+                                              dds::reader_qos(dds::Profile::state));
+  dds::SampleBuffer<fivebar_ExecutionStatus> buffer(16);
+  std::map<std::string, fivebar_ExecutionStatus> seen;
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(wait));
+  auto settled = std::chrono::steady_clock::time_point::max();
+  while (std::chrono::steady_clock::now() < std::min(deadline, settled)) {
+    if (!reader.wait_for_data(DDS_MSECS(20))) continue;
+    while (reader.take(buffer).count > 0) {
+      for (std::size_t i = 0; i < buffer.size(); ++i) {
+        if (!buffer.valid(i)) continue;
+        const std::string id{dds::view(buffer[i].robot_id)};
+        if (!robot.empty() && id != robot) continue;
+        seen[id] = buffer[i];
+        settled =
+            std::min(settled, std::chrono::steady_clock::now() + std::chrono::milliseconds(250));
+      }
+    }
   }
-  if (!ack.accepted) throw CommandFailed("");
+  return seen;
+}
+
+void run_control_show(const CommandOptions& options) {
+  const dds::Participant participant(domain_config(options.mesh));
+  const auto statuses = read_statuses(participant, options.robot, options.mesh.wait);
+  if (statuses.empty()) {
+    throw CommandFailed("control show: no execution status" +
+                        (options.robot.empty() ? std::string() : " of robot " + options.robot) +
+                        " from fivebar-execd within " + std::to_string(options.mesh.wait) + " s");
+  }
+  nlohmann::json robots = nlohmann::json::array();
+  for (const auto& [robot, status] : statuses) {
+    const std::string change(dds::view(status.control_change));
+    if (options.json) {
+      robots.push_back({{"robot", robot},
+                        {"control", control_json(status.control)},
+                        {"control_changes", status.control_changes},
+                        {"control_change", change}});
+    } else {
+      std::printf("%s: %s%s\n", robot.c_str(), describe_control(status.control).c_str(),
+                  change.empty() ? "" : ("; last change: " + change).c_str());
+    }
+  }
+  if (options.json) print_json({{"robots", robots}});
 }
 
 // ---------------------------------------------------------------- monitor
@@ -220,6 +368,9 @@ std::string render(const std::string& robot, const RobotView& view) {
                         s.duration));
     }
     out += "\n";
+    add(std::snprintf(line, sizeof line, "control %s%s%s\n", describe_control(s.control).c_str(),
+                      dds::view(s.control_change).empty() ? "" : "; last change: ",
+                      std::string(dds::view(s.control_change)).c_str()));
     if (s.last_command_id != 0) {
       add(std::snprintf(line, sizeof line, "last  command %llu of %s: %s after %.3f s%s%s\n",
                         static_cast<unsigned long long>(s.last_command_id),
@@ -271,10 +422,18 @@ nlohmann::json view_json(const std::string& robot, const RobotView& view) {
                 {"message", dds::view(s.message)},
                 {"tracking_error", pair(s.tracking_error)},
                 {"max_tracking_error", pair(s.max_tracking_error)},
+                {"control", control_json(s.control)},
+                {"control_changes", s.control_changes},
+                {"control_change", dds::view(s.control_change)},
                 {"timing",
-                 {{"period", t.period}, {"lateness_last", t.lateness_last}, {"lateness_mean", t.lateness_mean},
-                  {"lateness_p99", t.lateness_p99}, {"lateness_max", t.lateness_max},
-                  {"compute_max", t.compute_max}, {"cycles", t.cycles}, {"overruns", t.overruns}}}});
+                 {{"period", t.period},
+                  {"lateness_last", t.lateness_last},
+                  {"lateness_mean", t.lateness_mean},
+                  {"lateness_p99", t.lateness_p99},
+                  {"lateness_max", t.lateness_max},
+                  {"compute_max", t.compute_max},
+                  {"cycles", t.cycles},
+                  {"overruns", t.overruns}}}});
   }
   if (view.joints) {
     const fivebar_JointState& j = *view.joints;
@@ -373,6 +532,11 @@ void register_execution_commands(CLI::App& app) {
       "loop mode: run it again and again while this client runs (Ctrl-C stops)");
   execute_command->add_flag("--preempt", execute->preempt, "replace a running execution (brought to rest first)");
   execute_command->add_flag("--no-wait", execute->no_wait, "return once the executor has accepted it");
+  execute_command->add_flag(
+      "--keep-control", execute->keep_control,
+      "keep the robot's control after the run (held until Ctrl-C); without it, "
+      "control taken for the run ends with it");
+  add_client_id_option(*execute_command, execute->client_id);
   execute_command->callback([execute] { run_execute(*execute); });
 
   const std::pair<const char*, fivebar_CommandKind> kinds[] = {
@@ -391,7 +555,33 @@ void register_execution_commands(CLI::App& app) {
     add_mesh_options(*command, options->mesh);
     command->add_option("--robot", options->robot, "robot id (empty: the only robot)");
     command->add_flag("--json", options->json, "one JSON object on stdout");
+    add_client_id_option(*command, options->client_id);
     command->callback([options, kind = kind] { run_command(*options, kind); });
+  }
+
+  CLI::App* control = app.add_subcommand(
+      "control",
+      "control ownership: only the holder of a robot's control moves it (estop: anyone)");
+  control->require_subcommand(1);
+  const std::map<std::string, std::string> control_help{
+      {"take", "take the robot's control and hold it while this runs (Ctrl-C releases it)"},
+      {"release", "release the robot's control (held by this client id)"},
+      {"show", "who holds each robot's control, since when, and its last change"}};
+  for (const auto& [name, text] : control_help) {
+    auto options = std::make_shared<CommandOptions>();
+    CLI::App* command = control->add_subcommand(name, text);
+    add_mesh_options(*command, options->mesh);
+    command->add_option("--robot", options->robot,
+                        "robot id (empty: the only robot; show: every robot)");
+    command->add_flag("--json", options->json, "one JSON object on stdout");
+    if (name == "show") {
+      command->callback([options] { run_control_show(*options); });
+      continue;
+    }
+    add_client_id_option(*command, options->client_id);
+    const fivebar_CommandKind kind =
+        name == "take" ? fivebar_COMMAND_TAKE_CONTROL : fivebar_COMMAND_RELEASE_CONTROL;
+    command->callback([options, kind] { run_command(*options, kind); });
   }
 
   auto monitor = std::make_shared<MonitorOptions>();

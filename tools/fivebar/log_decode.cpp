@@ -24,7 +24,8 @@ constexpr std::array kExecutionStates{"idle", "executing", "holding", "fault", "
 constexpr std::array kExecutionResults{"none", "succeeded", "rejected", "aborted", "fault"};
 constexpr std::array kServiceStates{"starting", "ready", "busy", "degraded", "stopping", "fault"};
 constexpr std::array kLoggerStates{"idle", "recording", "fault"};
-constexpr std::array kCommandKinds{"execute", "stop", "hold", "reset", "estop"};
+constexpr std::array kCommandKinds{"execute", "stop",         "hold",           "reset",
+                                   "estop",   "take-control", "release-control"};
 constexpr std::array kLoggerActions{"start", "stop", "split"};
 constexpr std::array kObstacleActions{"replace", "clear"};
 constexpr std::array kObstacleShapes{"circle", "box", "polygon"};
@@ -98,6 +99,13 @@ Json to_json(const fivebar_JointState& s) {
           {"working_mode", wire::mode_name(s.working_mode)}};
 }
 
+Json to_json(const fivebar_ControlHolder& holder) {
+  return {{"client_id", dds::view(holder.client_id)},
+          {"host", dds::view(holder.host)},
+          {"since", holder.since},
+          {"for_run", holder.for_run}};
+}
+
 Json to_json(const fivebar_ExecutionStatus& s) {
   const fivebar_LoopTiming& t = s.timing;
   return {{"robot_id", dds::view(s.robot_id)},
@@ -121,7 +129,10 @@ Json to_json(const fivebar_ExecutionStatus& s) {
             {"lateness_max", t.lateness_max},
             {"compute_max", t.compute_max},
             {"cycles", t.cycles},
-            {"overruns", t.overruns}}}};
+            {"overruns", t.overruns}}},
+          {"control", to_json(s.control)},
+          {"control_changes", s.control_changes},
+          {"control_change", dds::view(s.control_change)}};
 }
 
 Json to_json(const fivebar_ServiceStatus& s) {
@@ -187,11 +198,15 @@ Json to_json(const fivebar_ExecutionCommand& s) {
                    {"preempt", s.preempt},
                    {"repeat", s.repeat},
                    {"plan_request_id", s.plan_request_id},
-                   {"point_count", s.points._length}});
+                   {"point_count", s.points._length},
+                   {"host", dds::view(s.host)},
+                   {"keep_control", s.keep_control}});
 }
 
 Json to_json(const fivebar_ExecutionAck& s) {
-  return verdict_of(s, {{"robot_id", dds::view(s.robot_id)}});
+  return verdict_of(s, {{"robot_id", dds::view(s.robot_id)},
+                        {"refused_by_control", s.refused_by_control},
+                        {"control", to_json(s.control)}});
 }
 
 Json to_json(const fivebar_LoggerCommand& s) {

@@ -35,6 +35,9 @@ int main(int argc, char** argv) {
   } catch (const fivebar::cli::UsageError& error) {
     std::cerr << "fivebar: " << error.what() << "\n";
     return 2;
+  } catch (const fivebar::cli::ControlRefused& refused) {
+    if (*refused.what() != '\0') std::cerr << "fivebar " << refused.what() << "\n";
+    return 3;
   } catch (const fivebar::cli::CommandFailed& failed) {
     if (*failed.what() != '\0') std::cerr << "fivebar " << failed.what() << "\n";
     return 1;

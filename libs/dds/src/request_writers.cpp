@@ -54,15 +54,24 @@ void RequestWriters::take() {
   }
 }
 
-WriterLiveliness RequestWriters::liveliness(std::string_view client_id, std::uint64_t id) const {
+dds_instance_handle_t RequestWriters::writer_of(std::string_view client_id,
+                                                std::uint64_t id) const {
   const auto written = std::find_if(recent_.begin(), recent_.end(), [&](const Written& w) {
     return w.writer != 0 && w.id == id && w.client_id == client_id;
   });
-  if (written == recent_.end()) return WriterLiveliness::unknown;
+  return written == recent_.end() ? 0 : written->writer;
+}
+
+WriterLiveliness RequestWriters::liveliness(std::string_view client_id, std::uint64_t id) const {
+  return liveliness(writer_of(client_id, id));
+}
+
+WriterLiveliness RequestWriters::liveliness(dds_instance_handle_t writer) const {
+  if (writer == 0) return WriterLiveliness::unknown;
   std::scoped_lock lock(mutex_);
-  const auto writer = alive_.find(written->writer);
-  if (writer == alive_.end()) return WriterLiveliness::unknown;
-  return writer->second ? WriterLiveliness::alive : WriterLiveliness::lost;
+  const auto seen = alive_.find(writer);
+  if (seen == alive_.end()) return WriterLiveliness::unknown;
+  return seen->second ? WriterLiveliness::alive : WriterLiveliness::lost;
 }
 
 }  // namespace fivebar::dds

@@ -76,13 +76,25 @@ std::optional<execution::CommandKind> command_kind_from_wire(fivebar_CommandKind
     case fivebar_COMMAND_HOLD: return execution::CommandKind::Hold;
     case fivebar_COMMAND_RESET: return execution::CommandKind::Reset;
     case fivebar_COMMAND_ESTOP: return execution::CommandKind::Estop;
+    case fivebar_COMMAND_TAKE_CONTROL:
+    case fivebar_COMMAND_RELEASE_CONTROL:
+      break;  // the service's, never the executor's
   }
   return std::nullopt;
 }
 
 std::string_view command_kind_name(fivebar_CommandKind kind) noexcept {
+  if (kind == fivebar_COMMAND_TAKE_CONTROL) return "take-control";
+  if (kind == fivebar_COMMAND_RELEASE_CONTROL) return "release-control";
   const auto known = command_kind_from_wire(kind);
   return known ? execution::to_string(*known) : "unknown";
+}
+
+void control_to_wire(const execution::ControlHolder& holder, fivebar_ControlHolder& out) {
+  static_cast<void>(dds::set_string(out.client_id, holder.client_id));
+  static_cast<void>(dds::set_string(out.host, holder.host));
+  out.since = holder.since_seconds();
+  out.for_run = holder.for_run;
 }
 
 void points_to_wire(std::span<const trajectory::TrajectoryPoint> points,

@@ -1,5 +1,5 @@
 // fivebar-execd as a real process on loopback, driven by the CLI and by a raw DDS client
-// (DESIGN.md §7). Domains 200-209, 146, 151-152.
+// (DESIGN.md §7). Domains 200-209, 146, 151-152; control ownership 130-133.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -9,6 +9,8 @@
 #include <future>
 #include <nlohmann/json.hpp>
 #include <thread>
+
+#include <unistd.h>
 
 #include "../../unit/control/control_support.hpp"
 #include "fivebar/trajectory/straight_line.hpp"
@@ -625,6 +627,183 @@ TEST(Execution, ASingleMoveWhoseClientDiesStillCompletes) {
   ASSERT_TRUE(ended) << execd->log_text();
   EXPECT_EQ(ended->last_result, fivebar_RESULT_SUCCEEDED) << ended->message;
   EXPECT_NEAR(ended->elapsed, there.duration(), 0.01);
+}
+
+// ---------------------------------------------------------------- control ownership (issue 19)
+
+/// This machine's host name, as the CLI sends it.
+std::string host_name() {
+  char host[256] = {};
+  ::gethostname(host, sizeof host - 1);
+  return host;
+}
+
+/// Seconds since 1970 UTC now.
+double wall_seconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+/// `fivebar control take --client-id CLIENT` as a process of its own (it holds control while it
+/// runs), waited for until execd's status names it the holder.
+std::unique_ptr<ServiceProcess> hold_control(const Mesh& mesh, const std::string& client) {
+  auto holder = std::make_unique<ServiceProcess>(
+      FIVEBAR_CLI,
+      std::vector<std::string>{"control", "take", "--client-id", client, "--domain",
+                               std::to_string(mesh.domain())},
+      mesh.dir() / ("take_" + client + ".log"));
+  EXPECT_TRUE(wait_for_status(mesh.participant(), [&](const fivebar_ExecutionStatus& s) {
+    return dds::view(s.control.client_id) == client;
+  })) << holder->log_text();
+  return holder;
+}
+
+/// The execution status once it satisfies pred (waited for up to 10 s).
+template <class Pred>
+std::optional<fivebar_ExecutionStatus> status_when(const Mesh& mesh, Pred pred) {
+  std::optional<fivebar_ExecutionStatus> seen;
+  wait_for_status(mesh.participant(), [&](const fivebar_ExecutionStatus& s) {
+    if (!pred(s)) return false;
+    seen = s;
+    return true;
+  });
+  return seen;
+}
+
+TEST(ControlOwnership, ASecondOperatorsExecuteIsRefusedNamingTheHolder) {
+  Mesh mesh(130);
+  auto execd = mesh.execd();
+  const double before_take = wall_seconds();
+  auto alice = hold_control(mesh, "alice");
+  const std::string there = write_plan(mesh, "there", move(kHome, kAway));
+  // Bob's motion and control commands are refused, naming the holder; the CLI exits with 3.
+  const auto [code, refused] = cli_json(mesh, "execute --client-id bob --trajectory " + there);
+  EXPECT_EQ(code, 3) << refused;
+  EXPECT_EQ(refused["result"], "rejected");
+  EXPECT_EQ(refused["refused_by_control"], true);
+  const std::string message = refused["message"];
+  EXPECT_NE(message.find("dextar is controlled by alice on " + host_name() + " since "),
+            std::string::npos)
+      << message;
+  EXPECT_NE(message.find(" UTC, not by bob"), std::string::npos) << message;
+  for (const std::string command : {"stop", "hold", "reset", "control take", "control release"}) {
+    const auto [refused_code, ack] = cli_json(mesh, command + " --client-id bob");
+    EXPECT_EQ(refused_code, 3) << command << ": " << ack;
+    EXPECT_EQ(ack["refused_by_control"], true) << command;
+    EXPECT_EQ(ack["control"]["client_id"], "alice") << command;
+  }
+  const CommandResult text =
+      run_command(mesh.cli("execute --client-id bob --trajectory " + there), 60);
+  EXPECT_EQ(text.exit_code, 3);
+  EXPECT_NE(text.out.find("rejected: dextar is controlled by alice"), std::string::npos)
+      << text.out;
+  expect_untouched(mesh);  // nothing moved
+  // Who holds it: control show, the monitor, the status (since: the wall clock of the take).
+  const auto [show_code, show] = cli_json(mesh, "control show");
+  ASSERT_EQ(show_code, 0) << show;
+  const auto& held = show["robots"][0]["control"];
+  EXPECT_EQ(held["client_id"], "alice");
+  EXPECT_EQ(held["host"], host_name());
+  EXPECT_EQ(held["for_run"], false);
+  EXPECT_GE(held["since"].get<double>(), before_take - 1.0);
+  EXPECT_LE(held["since"].get<double>(), wall_seconds() + 1.0);
+  EXPECT_EQ(show["robots"][0]["control_change"], "taken by alice on " + host_name());
+  const CommandResult shown = run_command(mesh.cli("control show"), 30);
+  EXPECT_NE(shown.out.find("dextar: held by alice on " + host_name() + " since "),
+            std::string::npos)
+      << shown.out;
+  const CommandResult monitor = run_command(mesh.cli("monitor --once"), 30);
+  EXPECT_NE(monitor.out.find("control held by alice on "), std::string::npos) << monitor.out;
+  // The holder's execute from another process of hers (the same client id) runs.
+  const auto [alice_code, ran] = cli_json(mesh, "execute --client-id alice --trajectory " + there);
+  EXPECT_EQ(alice_code, 0) << ran;
+  // SIGTERM releases it; bob's execute then holds control for its run only.
+  EXPECT_EQ(alice->stop(), 0) << alice->log_text();
+  EXPECT_NE(alice->log_text().find("released the control of dextar"), std::string::npos)
+      << alice->log_text();
+  const auto [bob_code, bob] = cli_json(
+      mesh, "execute --client-id bob --trajectory " + write_plan(mesh, "back", move(kAway, kHome)));
+  EXPECT_EQ(bob_code, 0) << bob;
+  const auto after_run =
+      status_when(mesh, [](const fivebar_ExecutionStatus& s) { return s.control_changes >= 4; });
+  ASSERT_TRUE(after_run) << execd->log_text();
+  EXPECT_EQ(dds::view(after_run->control.client_id), "");
+  EXPECT_EQ(dds::view(after_run->control_change),
+            "released: the run of command " + bob["command_id"].dump() + " of bob is over");
+  for (const std::string change : {"taken by alice on ", "released by alice", "taken by bob on "}) {
+    EXPECT_NE(execd->log_text().find("control of dextar: " + change), std::string::npos) << change;
+  }
+  EXPECT_EQ(
+      run_command(mesh.cli("execute --keep-control --no-wait --trajectory " + there), 30).exit_code,
+      2);
+}
+
+TEST(ControlOwnership, KillingTheHolderFreesTheRobotWithinTheLease) {
+  Mesh mesh(131);
+  auto execd = mesh.execd();
+  auto alice = hold_control(mesh, "alice");
+  const auto killed = Clock::now();
+  alice->kill();
+  const auto freed = status_when(
+      mesh, [](const fivebar_ExecutionStatus& s) { return s.control.client_id[0] == '\0'; });
+  const double after = std::chrono::duration<double>(Clock::now() - killed).count();
+  ASSERT_TRUE(freed) << execd->log_text();
+  EXPECT_EQ(dds::view(freed->control_change), "alice lost (liveliness): control released");
+  RecordProperty("freed_after_kill_ms", static_cast<int>(after * 1000.0));
+  std::printf("control freed %.3f s after the holder's kill -9 (writer lease 1 s)\n", after);
+  const auto [code, bob] = cli_json(mesh, "execute --client-id bob --trajectory " +
+                                              write_plan(mesh, "there", move(kHome, kAway)));
+  EXPECT_EQ(code, 0) << bob;
+}
+
+TEST(ControlOwnership, EstopFromAnyClientIsAcceptedWhileAnotherHoldsControl) {
+  Mesh mesh(132);
+  auto execd = mesh.execd();
+  auto alice = hold_control(mesh, "alice");
+  const auto [code, started] =
+      cli_json(mesh, "execute --no-wait --client-id alice --trajectory " +
+                         write_plan(mesh, "long", move_and_rest(kHome, kAway, 4.0)));
+  ASSERT_EQ(code, 0) << started;
+  ASSERT_TRUE(running_for(mesh, 0.1));
+  const auto [estop_code, estop] = cli_json(mesh, "estop --client-id bob");
+  EXPECT_EQ(estop_code, 0) << estop;
+  EXPECT_EQ(estop["accepted"], true);
+  const auto stopped = status_when(
+      mesh, [](const fivebar_ExecutionStatus& s) { return s.state == fivebar_STATE_ESTOP; });
+  ASSERT_TRUE(stopped);
+  EXPECT_EQ(dds::view(stopped->control.client_id), "alice");  // estop leaves control where it is
+  EXPECT_EQ(cli_json(mesh, "reset --client-id bob").first, 3);
+  const auto [reset_code, reset] = cli_json(mesh, "reset --client-id alice");
+  EXPECT_EQ(reset_code, 0) << reset;
+  EXPECT_EQ(alice->stop(), 0) << alice->log_text();
+}
+
+// The run log holds every change of control, and `fivebar log export` shows them.
+TEST(ControlOwnership, ControlChangesAreInTheRunLog) {
+  Mesh mesh(133);
+  auto execd = mesh.execd();
+  const auto logs = mesh.dir() / "logs";
+  std::filesystem::create_directories(logs);
+  auto logd = mesh.start("fivebar-logd", {"--dir", logs.string()}, "logd");
+  ASSERT_TRUE(logd->wait_for_log("ready: instance")) << logd->log_text();
+  auto alice = hold_control(mesh, "alice");
+  EXPECT_EQ(alice->stop(), 0) << alice->log_text();
+  ASSERT_TRUE(
+      status_when(mesh, [](const fivebar_ExecutionStatus& s) { return s.control_changes >= 2; }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // logd's batch (100 ms) commits
+  EXPECT_EQ(logd->stop(), 0) << logd->log_text();
+  std::filesystem::path file;
+  for (const auto& entry : std::filesystem::directory_iterator(logs)) {
+    if (entry.path().extension() == ".db3") file = entry.path();
+  }
+  ASSERT_FALSE(file.empty()) << logd->log_text();
+  const CommandResult exported = run_command(std::string(FIVEBAR_CLI) + " log export " +
+                                                 file.string() + " --topic execution_status --json",
+                                             60);
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  EXPECT_NE(exported.out.find("\"control_change\":\"taken by alice on " + host_name() + "\""),
+            std::string::npos);
+  EXPECT_NE(exported.out.find("\"control_change\":\"released by alice\""), std::string::npos);
+  EXPECT_NE(exported.out.find("\"client_id\":\"alice\""), std::string::npos);
 }
 
 }  // namespace

@@ -45,6 +45,11 @@ class RequestWriters {
   void take();
   /// Of the writer of request (client_id, id).
   WriterLiveliness liveliness(std::string_view client_id, std::uint64_t id) const;
+  /// The writer (publication handle) of request (client_id, id) while it is among the last
+  /// `capacity` taken; 0 otherwise. For an owner that follows one writer longer than that.
+  dds_instance_handle_t writer_of(std::string_view client_id, std::uint64_t id) const;
+  /// Of `writer` (a writer_of answer); unknown for 0.
+  WriterLiveliness liveliness(dds_instance_handle_t writer) const;
 
  private:
   struct Written {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "fivebar/execution.h"
+#include "fivebar/execution/control_ownership.hpp"
 #include "fivebar/execution/executor.hpp"
 #include "fivebar/trajectory/trajectory.hpp"
 
@@ -19,10 +20,15 @@ fivebar_ExecutionState state_to_wire(control::SupervisorState state) noexcept;
 std::string_view result_name(fivebar_ExecutionResult result) noexcept;
 fivebar_ExecutionResult result_to_wire(execution::Outcome outcome) noexcept;
 
-/// The command kind of the wire value; nullopt out of range.
+/// The executor's command kind of the wire value; nullopt for the control commands (take,
+/// release: the service's) and out of range.
 std::optional<execution::CommandKind> command_kind_from_wire(fivebar_CommandKind kind) noexcept;
-/// "execute", "stop", "hold", "reset", "estop"; "unknown" out of range.
+/// "execute", "stop", "hold", "reset", "estop", "take-control", "release-control"; "unknown" out
+/// of range.
 std::string_view command_kind_name(fivebar_CommandKind kind) noexcept;
+
+/// The holder of a robot's control on the wire (its lease and runs stay in execd).
+void control_to_wire(const execution::ControlHolder& holder, fivebar_ControlHolder& out);
 
 /// Writes trajectory points into a wire sequence (grown with dds_realloc).
 void points_to_wire(std::span<const trajectory::TrajectoryPoint> points,
