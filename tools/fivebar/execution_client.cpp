@@ -28,27 +28,9 @@ Clock::time_point after(double seconds) {
 
 RobotPosition read_robot_position(const dds::Participant& participant, const std::string& robot_id,
                                   double wait) {
-  dds::Topic<fivebar_JointState> topic(participant, fivebar_topic_names_JOINT_STATE_MONITOR);
-  dds::Reader<fivebar_JointState> reader(participant, topic, dds::reader_qos(dds::Profile::telemetry));
-  dds::SampleBuffer<fivebar_JointState> buffer(16);
-  std::map<std::string, fivebar_JointState> seen;
-  const auto deadline = after(wait);
-  // Once one robot is heard, listen a little longer for others (they publish at ~100 Hz).
-  auto settled = Clock::time_point::max();
-  while (Clock::now() < std::min(deadline, settled)) {
-    if (!reader.wait_for_data(DDS_MSECS(20))) continue;
-    while (reader.take(buffer).count > 0) {
-      for (std::size_t i = 0; i < buffer.size(); ++i) {
-        if (!buffer.valid(i)) continue;
-        const std::string id{dds::view(buffer[i].robot_id)};
-        if (!robot_id.empty() && id != robot_id) continue;
-        seen[id] = buffer[i];
-        if (settled == Clock::time_point::max()) {
-          settled = Clock::now() + std::chrono::milliseconds(robot_id.empty() ? 150 : 0);
-        }
-      }
-    }
-  }
+  const auto seen =
+      latest_by_robot<fivebar_JointState>(participant, fivebar_topic_names_JOINT_STATE_MONITOR,
+                                          dds::reader_qos(dds::Profile::telemetry), robot_id, wait);
   if (seen.empty()) {
     throw CommandFailed("no joint state" + (robot_id.empty() ? std::string() : " of robot " + robot_id) +
                         " from fivebar-execd within " + std::to_string(wait) + " s (is it running?)");

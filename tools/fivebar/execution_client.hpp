@@ -2,8 +2,11 @@
 // execution. Used by `fivebar execute`, `stop`, `hold`, `reset`, `estop` and `plan --from-current`.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
+#include <map>
 #include <string>
 
 #include "fivebar/dds/request_reply.hpp"
@@ -19,6 +22,37 @@ struct RobotPosition {
   kinematics::Joints plan_start = kinematics::Joints::Zero();  ///< q in the planner's range [rad]
   fivebar_ExecutionState state = fivebar_STATE_IDLE;
 };
+
+/// The latest sample of each robot on topic `name` (only robot_id's unless it is empty) within
+/// `wait` [s]: once one robot is heard, 150 ms longer for the others when robot_id is empty.
+template <class T>
+std::map<std::string, T> latest_by_robot(const dds::Participant& participant, const char* name,
+                                         const dds::Qos& qos, const std::string& robot_id,
+                                         double wait) {
+  using Clock = std::chrono::steady_clock;
+  dds::Topic<T> topic(participant, name);
+  dds::Reader<T> reader(participant, topic, qos);
+  dds::SampleBuffer<T> buffer(16);
+  std::map<std::string, T> seen;
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(wait));
+  auto settled = Clock::time_point::max();
+  while (Clock::now() < std::min(deadline, settled)) {
+    if (!reader.wait_for_data(DDS_MSECS(20))) continue;
+    while (reader.take(buffer).count > 0) {
+      for (std::size_t i = 0; i < buffer.size(); ++i) {
+        if (!buffer.valid(i)) continue;
+        const std::string id{dds::view(buffer[i].robot_id)};
+        if (!robot_id.empty() && id != robot_id) continue;
+        seen[id] = buffer[i];
+        if (settled == Clock::time_point::max()) {
+          settled = Clock::now() + std::chrono::milliseconds(robot_id.empty() ? 150 : 0);
+        }
+      }
+    }
+  }
+  return seen;
+}
 
 /// The latest joint state of robot_id (empty: the only robot publishing one) within `wait` [s];
 /// CommandFailed when none comes, UsageError when robot_id is empty and several robots publish.

@@ -277,39 +277,18 @@ void run_command(const CommandOptions& options, fivebar_CommandKind kind) {
   if (kind == fivebar_COMMAND_TAKE_CONTROL) keep_holding(client, ack.robot_id, options.mesh.wait);
 }
 
-/// The latest execution status of each robot (only `robot` unless empty) within `wait` [s]: once
-/// one is heard, a little longer for the others (they publish at 10 Hz).
-std::map<std::string, fivebar_ExecutionStatus> read_statuses(const dds::Participant& participant,
-                                                             const std::string& robot,
-                                                             double wait) {
-  dds::Topic<fivebar_ExecutionStatus> topic(participant, fivebar_topic_names_EXECUTION_STATUS);
-  dds::Reader<fivebar_ExecutionStatus> reader(participant, topic,
-                                              dds::reader_qos(dds::Profile::state));
-  dds::SampleBuffer<fivebar_ExecutionStatus> buffer(16);
-  std::map<std::string, fivebar_ExecutionStatus> seen;
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(wait));
-  auto settled = std::chrono::steady_clock::time_point::max();
-  while (std::chrono::steady_clock::now() < std::min(deadline, settled)) {
-    if (!reader.wait_for_data(DDS_MSECS(20))) continue;
-    while (reader.take(buffer).count > 0) {
-      for (std::size_t i = 0; i < buffer.size(); ++i) {
-        if (!buffer.valid(i)) continue;
-        const std::string id{dds::view(buffer[i].robot_id)};
-        if (!robot.empty() && id != robot) continue;
-        seen[id] = buffer[i];
-        settled =
-            std::min(settled, std::chrono::steady_clock::now() + std::chrono::milliseconds(250));
-      }
-    }
-  }
-  return seen;
+/// The holder, the number of changes and the last one, as `control show` and `monitor` print them.
+nlohmann::json control_status_json(const fivebar_ExecutionStatus& s) {
+  return {{"control", control_json(s.control)},
+          {"control_changes", s.control_changes},
+          {"control_change", dds::view(s.control_change)}};
 }
 
 void run_control_show(const CommandOptions& options) {
   const dds::Participant participant(domain_config(options.mesh));
-  const auto statuses = read_statuses(participant, options.robot, options.mesh.wait);
+  const auto statuses = latest_by_robot<fivebar_ExecutionStatus>(
+      participant, fivebar_topic_names_EXECUTION_STATUS, dds::reader_qos(dds::Profile::state),
+      options.robot, options.mesh.wait);
   if (statuses.empty()) {
     throw CommandFailed("control show: no execution status" +
                         (options.robot.empty() ? std::string() : " of robot " + options.robot) +
@@ -319,10 +298,9 @@ void run_control_show(const CommandOptions& options) {
   for (const auto& [robot, status] : statuses) {
     const std::string change(dds::view(status.control_change));
     if (options.json) {
-      robots.push_back({{"robot", robot},
-                        {"control", control_json(status.control)},
-                        {"control_changes", status.control_changes},
-                        {"control_change", change}});
+      nlohmann::json entry{{"robot", robot}};
+      entry.update(control_status_json(status));
+      robots.push_back(entry);
     } else {
       std::printf("%s: %s%s\n", robot.c_str(), describe_control(status.control).c_str(),
                   change.empty() ? "" : ("; last change: " + change).c_str());
@@ -422,9 +400,6 @@ nlohmann::json view_json(const std::string& robot, const RobotView& view) {
                 {"message", dds::view(s.message)},
                 {"tracking_error", pair(s.tracking_error)},
                 {"max_tracking_error", pair(s.max_tracking_error)},
-                {"control", control_json(s.control)},
-                {"control_changes", s.control_changes},
-                {"control_change", dds::view(s.control_change)},
                 {"timing",
                  {{"period", t.period},
                   {"lateness_last", t.lateness_last},
@@ -434,6 +409,7 @@ nlohmann::json view_json(const std::string& robot, const RobotView& view) {
                   {"compute_max", t.compute_max},
                   {"cycles", t.cycles},
                   {"overruns", t.overruns}}}});
+    out.update(control_status_json(s));
   }
   if (view.joints) {
     const fivebar_JointState& j = *view.joints;
