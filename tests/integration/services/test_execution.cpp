@@ -741,6 +741,18 @@ TEST(ControlOwnership, KillingTheHolderFreesTheRobotWithinTheLease) {
   Mesh mesh(131);
   auto execd = mesh.execd();
   auto alice = hold_control(mesh, "alice");
+  // More commands of another client than execd keeps writers of (64) come after the take: the
+  // lease still follows the writer of the take.
+  dds::Client<fivebar_ExecutionCommand, fivebar_ExecutionAck> raw_bob(
+      mesh.participant(),
+      {fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}}, "bob");
+  for (int i = 0; i < 100; ++i) {
+    dds::Sample<fivebar_ExecutionCommand> stop;
+    stop->kind = fivebar_COMMAND_STOP;
+    dds::Sample<fivebar_ExecutionAck> ack;
+    ASSERT_TRUE(raw_bob.call(*stop, ack, {.attempt_timeout = DDS_SECS(10)}).ok());
+    ASSERT_TRUE(ack->refused_by_control) << dds::view(ack->reason);
+  }
   const auto killed = Clock::now();
   alice->kill();
   const auto freed = status_when(
