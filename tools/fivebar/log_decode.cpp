@@ -131,8 +131,8 @@ Json to_json(const fivebar_ExecutionStatus& s) {
             {"cycles", t.cycles},
             {"overruns", t.overruns}}},
           {"control", to_json(s.control)},
-          {"control_changes", s.control_changes},
-          {"control_change", dds::view(s.control_change)}};
+          {"control_change", dds::view(s.control_change)},
+          {"control_changes", s.control_changes}};
 }
 
 Json to_json(const fivebar_ServiceStatus& s) {
