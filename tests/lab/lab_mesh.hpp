@@ -80,25 +80,6 @@ class Figures {
   std::vector<std::pair<std::string, std::string>> pairs_;
 };
 
-/// Waits up to `seconds` for an execution status that satisfies pred (execd on any PC).
-template <class Pred>
-bool wait_for_status(const dds::Participant& participant, double seconds, Pred pred) {
-  dds::Topic<fivebar_ExecutionStatus> topic(participant, fivebar_topic_names_EXECUTION_STATUS);
-  dds::Reader<fivebar_ExecutionStatus> reader(participant, topic,
-                                              dds::reader_qos(dds::Profile::state));
-  dds::SampleBuffer<fivebar_ExecutionStatus> buffer(16);
-  const auto end = Clock::now() + std::chrono::duration<double>(seconds);
-  while (Clock::now() < end) {
-    if (!reader.wait_for_data(DDS_MSECS(20))) continue;
-    while (reader.take(buffer).count > 0) {
-      for (std::size_t i = 0; i < buffer.size(); ++i) {
-        if (buffer.valid(i) && pred(buffer[i])) return true;
-      }
-    }
-  }
-  return false;
-}
-
 /// The lab, the config of its services and the test as the client PC pc4.
 class LabMesh {
  public:

@@ -40,9 +40,12 @@ TEST_P(LabExecution, AMotionCompletesOnTheRobotPcThroughAThreeSecondCut) {
   ASSERT_TRUE(ack->accepted) << dds::view(ack->reason);
   const std::uint64_t id = command->command_id;
   const auto started = Clock::now();
-  ASSERT_TRUE(wait_for_status(mesh.participant(), 5.0, [&](const fivebar_ExecutionStatus& s) {
-    return s.active_command_id == id && s.state == fivebar_STATE_EXECUTING;
-  }));
+  ASSERT_TRUE(wait_for_status(
+      mesh.participant(),
+      [&](const fivebar_ExecutionStatus& s) {
+        return s.active_command_id == id && s.state == fivebar_STATE_EXECUTING;
+      },
+      5.0));
 
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   mesh.net().cut("pc2");
@@ -51,11 +54,13 @@ TEST_P(LabExecution, AMotionCompletesOnTheRobotPcThroughAThreeSecondCut) {
   mesh.net().reconnect("pc2");
   const auto back = Clock::now();
   double status_back = -1.0;  // link up -> first status of pc2 on pc4 [s]
-  const bool succeeded =
-      wait_for_status(mesh.participant(), 15.0, [&](const fivebar_ExecutionStatus& s) {
+  const bool succeeded = wait_for_status(
+      mesh.participant(),
+      [&](const fivebar_ExecutionStatus& s) {
         if (status_back < 0.0) status_back = seconds_since(back);
         return s.last_command_id == id && s.last_result == fivebar_RESULT_SUCCEEDED;
-      });
+      },
+      15.0);
   const double known_after = seconds_since(back);
   EXPECT_TRUE(succeeded) << execd->log_text();
   EXPECT_TRUE(execd->wait_for_log("command " + std::to_string(id)));

@@ -117,9 +117,12 @@ bool execute_from_home(ExecutionClient& client, const dds::Participant& particip
   if (!sent.ok()) return false;
   EXPECT_TRUE(ack->accepted) << dds::view(ack->reason);
   const std::uint64_t id = command->command_id;
-  const bool succeeded = wait_for_status(participant, 15.0, [&](const fivebar_ExecutionStatus& s) {
-    return s.last_command_id == id && s.last_result == fivebar_RESULT_SUCCEEDED;
-  });
+  const bool succeeded = wait_for_status(
+      participant,
+      [&](const fivebar_ExecutionStatus& s) {
+        return s.last_command_id == id && s.last_result == fivebar_RESULT_SUCCEEDED;
+      },
+      15.0);
   done_s = seconds_since(since);
   return ack->accepted && succeeded;
 }

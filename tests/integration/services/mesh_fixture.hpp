@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include "fivebar/dds/heartbeat.hpp"
 #include "fivebar/dds/request_reply.hpp"
 #include "fivebar/dds/types.hpp"
+#include "fivebar/execution.h"
 #include "fivebar/kinematics/five_bar.hpp"
 #include "fivebar/model/robot_model.hpp"
 #include "fivebar/topics.h"
@@ -179,6 +181,33 @@ inline void expect_valid_plan(const fivebar_PlanResponse& response, const Joints
   const auto reached = five_bar.direct({points.back().position[0], points.back().position[1]});
   ASSERT_TRUE(reached.has_value());
   EXPECT_LT((*reached - goal).norm(), 1e-6) << "goal (" << goal.x() << ", " << goal.y() << ")";
+}
+
+/// Takes the samples of topic `name` for up to `seconds`, each passed to `each` until it returns
+/// true; true when one did.
+template <class T, class Each>
+inline bool take_for(const dds::Participant& participant, const char* name, const dds::Qos& qos,
+                     double seconds, Each each) {
+  dds::Topic<T> topic(participant, name);
+  dds::Reader<T> reader(participant, topic, qos);
+  dds::SampleBuffer<T> buffer(256);
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (!reader.wait_for_data(DDS_MSECS(20))) continue;
+    while (reader.take(buffer).count > 0) {
+      for (std::size_t i = 0; i < buffer.size(); ++i) {
+        if (buffer.valid(i) && each(buffer[i])) return true;
+      }
+    }
+  }
+  return false;
+}
+
+/// Waits (bounded) until execd's status satisfies pred.
+template <class Pred>
+inline bool wait_for_status(const dds::Participant& participant, Pred pred, double seconds = 10.0) {
+  return take_for<fivebar_ExecutionStatus>(participant, fivebar_topic_names_EXECUTION_STATUS,
+                                           dds::reader_qos(dds::Profile::state), seconds, pred);
 }
 
 }  // namespace fivebar::test

@@ -78,26 +78,6 @@ std::pair<int, nlohmann::json> cli_json(const Mesh& mesh, const std::string& com
   return {result.exit_code, document};
 }
 
-/// Takes the samples of topic `name` for up to `seconds`, each passed to `each` until it returns
-/// true; true when one did.
-template <class T, class Each>
-bool take_for(const dds::Participant& participant, const char* name, const dds::Qos& qos, double seconds,
-              Each each) {
-  dds::Topic<T> topic(participant, name);
-  dds::Reader<T> reader(participant, topic, qos);
-  dds::SampleBuffer<T> buffer(256);
-  const auto end = Clock::now() + std::chrono::duration<double>(seconds);
-  while (Clock::now() < end) {
-    if (!reader.wait_for_data(DDS_MSECS(20))) continue;
-    while (reader.take(buffer).count > 0) {
-      for (std::size_t i = 0; i < buffer.size(); ++i) {
-        if (buffer.valid(i) && each(buffer[i])) return true;
-      }
-    }
-  }
-  return false;
-}
-
 /// Every joint state execd publishes at the loop rate, for a while.
 struct JointStates {
   std::vector<fivebar_JointState> samples;
@@ -119,13 +99,6 @@ struct JointStates {
     return std::all_of(samples.begin(), samples.end(), [&](const auto& s) { return s.state == state; });
   }
 };
-
-/// Waits (bounded) until execd's status satisfies pred.
-template <class Pred>
-bool wait_for_status(const dds::Participant& participant, Pred pred, double seconds = 10.0) {
-  return take_for<fivebar_ExecutionStatus>(participant, fivebar_topic_names_EXECUTION_STATUS,
-                                           dds::reader_qos(dds::Profile::state), seconds, pred);
-}
 
 double degrees(const nlohmann::json& radians) { return radians.get<double>() * 180.0 / std::numbers::pi; }
 
