@@ -15,6 +15,7 @@
 #include "fivebar/commands.hpp"
 #include "fivebar/execution/control_ownership.hpp"
 #include "fivebar/execution_client.hpp"
+#include "fivebar/log_decode.hpp"
 #include "fivebar/mesh_support.hpp"
 #include "fivebar/plan_client.hpp"
 #include "fivebar/plan_json.hpp"
@@ -30,7 +31,29 @@ constexpr double kDeg = 180.0 / std::numbers::pi;
 /// Set by SIGINT while a command waits, so that it can stop the robot before leaving.
 std::atomic<bool> interrupted{false};
 
-extern "C" void on_interrupt(int) { interrupted = true; }
+extern "C" void on_interrupt(int) {
+  interrupted = true;
+}
+
+/// While it lives, SIGINT and SIGTERM set `interrupted` instead of ending the process.
+class InterruptScope {
+ public:
+  InterruptScope()
+      : previous_int_(std::signal(SIGINT, on_interrupt)),
+        previous_term_(std::signal(SIGTERM, on_interrupt)) {
+    interrupted = false;
+  }
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+  ~InterruptScope() {
+    std::signal(SIGINT, previous_int_);
+    std::signal(SIGTERM, previous_term_);
+  }
+
+ private:
+  void (*previous_int_)(int);
+  void (*previous_term_)(int);
+};
 
 // ---------------------------------------------------------------- control ownership
 
@@ -61,10 +84,7 @@ std::string describe_control(const fivebar_ControlHolder& holder) {
 /// {"client_id", "host", "since" (s since 1970 UTC), "for_run"}; null when free.
 nlohmann::json control_json(const fivebar_ControlHolder& holder) {
   if (dds::view(holder.client_id).empty()) return nullptr;
-  return {{"client_id", dds::view(holder.client_id)},
-          {"host", dds::view(holder.host)},
-          {"since", holder.since},
-          {"for_run", holder.for_run}};
+  return control_holder_json(holder);
 }
 
 /// Prints an ack; ControlRefused (another client holds control) or CommandFailed when refused.
@@ -87,18 +107,14 @@ void report_ack(fivebar_CommandKind kind, const AckReply& ack, bool json) {
   if (!ack.accepted) throw CommandFailed("");
 }
 
-/// Keeps the control this client holds until Ctrl-C or SIGTERM, then releases it; CommandFailed
-/// when it ended otherwise than by a release of this client id (its lease, execd gone).
+/// Keeps the control this client holds until Ctrl-C or SIGTERM (the caller's InterruptScope,
+/// made before the command that took control), then releases it; CommandFailed when it ended
+/// otherwise than by a release of this client id (its lease, execd gone).
 void keep_holding(ExecutionClient& client, const std::string& robot, double wait) {
   std::fprintf(stderr, "holding the control of %s as %s: Ctrl-C releases it\n", robot.c_str(),
                client.client_id().c_str());
-  interrupted = false;
-  const auto previous_int = std::signal(SIGINT, on_interrupt);
-  const auto previous_term = std::signal(SIGTERM, on_interrupt);
   std::string change;
   const bool asked_to_release = client.hold_control(robot, interrupted, change);
-  std::signal(SIGINT, previous_int);
-  std::signal(SIGTERM, previous_term);
   if (!asked_to_release) {
     std::fprintf(stderr, "the control of %s ended: %s\n", robot.c_str(), change.c_str());
     if (change != "released by " + client.client_id()) throw CommandFailed("");
@@ -151,8 +167,8 @@ void finish(const ExecuteResult& result, bool json) {
                 {"refused_by_control", result.refused_by_control}});
   } else if (result.result == "succeeded") {
     std::printf("succeeded: command %llu on %s, %.3f s, max tracking error %.4f %.4f deg\n",
-                static_cast<unsigned long long>(result.command_id), result.robot.c_str(), result.duration,
-                result.max_error[0] * kDeg, result.max_error[1] * kDeg);
+                static_cast<unsigned long long>(result.command_id), result.robot.c_str(),
+                result.duration, result.max_error[0] * kDeg, result.max_error[1] * kDeg);
   } else {
     std::printf("%s: %s\n", result.result.c_str(), result.message.c_str());
   }
@@ -161,8 +177,8 @@ void finish(const ExecuteResult& result, bool json) {
 }
 
 /// Sends STOP to a moving robot and waits until it is at rest (holding).
-void bring_to_rest(const dds::Participant& participant, ExecutionClient& client, RobotPosition& current,
-                   double wait) {
+void bring_to_rest(const dds::Participant& participant, ExecutionClient& client,
+                   RobotPosition& current, double wait) {
   dds::Sample<fivebar_ExecutionCommand> stop;
   static_cast<void>(dds::set_string(stop->robot_id, current.robot_id));
   stop->kind = fivebar_COMMAND_STOP;
@@ -177,8 +193,9 @@ void bring_to_rest(const dds::Participant& participant, ExecutionClient& client,
 void run_execute(const ExecuteOptions& options) {
   const bool planned = !options.request.goal.empty() || !options.request.circle.empty();
   if (planned == !options.trajectory_file.empty()) {
-    throw UsageError("give what to execute: --goal X,Y or --circle CX,CY,R (planned from where the robot is), "
-                     "or --trajectory FILE.json");
+    throw UsageError(
+        "give what to execute: --goal X,Y or --circle CX,CY,R (planned from where the robot is), "
+        "or --trajectory FILE.json");
   }
   if (options.repeat && options.no_wait) {
     throw UsageError(
@@ -205,8 +222,8 @@ void run_execute(const ExecuteOptions& options) {
       bring_to_rest(participant, client, current, options.mesh.wait);
     }
     robot = current.robot_id;
-    const PlanReply plan =
-        request_plan(participant, options.request, options.common.units, robot, current.plan_start, options.mesh.wait);
+    const PlanReply plan = request_plan(participant, options.request, options.common.units, robot,
+                                        current.plan_start, options.mesh.wait);
     if (!plan.ok()) {
       return finish({"rejected",
                      "plan " + std::string(wire::status_name(plan.response->status)) + ": " +
@@ -217,7 +234,8 @@ void run_execute(const ExecuteOptions& options) {
     points = plan.points;
     command->plan_request_id = plan.response->request_id;
   }
-  if (!dds::set_string(command->robot_id, robot)) throw UsageError("--robot: longer than 64 characters");
+  if (!dds::set_string(command->robot_id, robot))
+    throw UsageError("--robot: longer than 64 characters");
   command->kind = fivebar_COMMAND_EXECUTE;
   command->preempt = options.preempt;
   command->repeat = options.repeat;
@@ -246,13 +264,16 @@ void run_execute(const ExecuteOptions& options) {
   const ExecutionEnd end = client.wait_for_end(ack.command_id, ack.robot_id, timeout, &interrupted);
   std::signal(SIGINT, previous);
   if (end.result == fivebar_RESULT_NONE) {
-    throw CommandFailed("execute: no end of command " + std::to_string(ack.command_id) + " seen within " +
-                        std::to_string(timeout) + " s");
+    throw CommandFailed("execute: no end of command " + std::to_string(ack.command_id) +
+                        " seen within " + std::to_string(timeout) + " s");
   }
-  finish({std::string(wire::result_name(end.result)), end.message, ack.command_id, ack.robot_id, end.duration,
-          end.max_error},
+  finish({std::string(wire::result_name(end.result)), end.message, ack.command_id, ack.robot_id,
+          end.duration, end.max_error},
          options.common.json);
-  if (options.keep_control) keep_holding(client, ack.robot_id, options.mesh.wait);
+  if (options.keep_control) {
+    const InterruptScope until_interrupted;
+    keep_holding(client, ack.robot_id, options.mesh.wait);
+  }
 }
 
 // ---------------------------------------------------------------- stop, hold, reset, estop
@@ -270,8 +291,12 @@ void run_command(const CommandOptions& options, fivebar_CommandKind kind) {
   const dds::Participant participant(domain_config(options.mesh));
   ExecutionClient client(participant, options.client_id);
   dds::Sample<fivebar_ExecutionCommand> command;
-  if (!dds::set_string(command->robot_id, options.robot)) throw UsageError("--robot: longer than 64 characters");
+  if (!dds::set_string(command->robot_id, options.robot))
+    throw UsageError("--robot: longer than 64 characters");
   command->kind = kind;
+  // Before the take: a SIGTERM as soon as execd holds the robot for us must still release it.
+  std::optional<InterruptScope> until_interrupted;
+  if (kind == fivebar_COMMAND_TAKE_CONTROL) until_interrupted.emplace();
   const AckReply ack = client.send(*command, options.mesh.wait);
   report_ack(kind, ack, options.json);
   if (kind == fivebar_COMMAND_TAKE_CONTROL) keep_holding(client, ack.robot_id, options.mesh.wait);
@@ -342,8 +367,8 @@ std::string render(const std::string& robot, const RobotView& view) {
     if (s.active_command_id != 0) {
       add(std::snprintf(line, sizeof line, "  command %llu of %s: %.1f %%, %.3f / %.3f s",
                         static_cast<unsigned long long>(s.active_command_id),
-                        std::string(dds::view(s.active_client_id)).c_str(), s.progress * 100.0, s.elapsed,
-                        s.duration));
+                        std::string(dds::view(s.active_client_id)).c_str(), s.progress * 100.0,
+                        s.elapsed, s.duration));
     }
     out += "\n";
     add(std::snprintf(line, sizeof line, "control %s%s%s\n", describe_control(s.control).c_str(),
@@ -353,32 +378,35 @@ std::string render(const std::string& robot, const RobotView& view) {
       add(std::snprintf(line, sizeof line, "last  command %llu of %s: %s after %.3f s%s%s\n",
                         static_cast<unsigned long long>(s.last_command_id),
                         std::string(dds::view(s.last_client_id)).c_str(),
-                        std::string(wire::result_name(s.last_result)).c_str(), s.active_command_id ? 0.0 : s.elapsed,
-                        dds::view(s.message).empty() ? "" : ": ", std::string(dds::view(s.message)).c_str()));
+                        std::string(wire::result_name(s.last_result)).c_str(),
+                        s.active_command_id ? 0.0 : s.elapsed,
+                        dds::view(s.message).empty() ? "" : ": ",
+                        std::string(dds::view(s.message)).c_str()));
     }
     add(std::snprintf(line, sizeof line, "tracking error now %.4f %.4f deg, max %.4f %.4f deg\n",
-                      s.tracking_error[0] * kDeg, s.tracking_error[1] * kDeg, s.max_tracking_error[0] * kDeg,
-                      s.max_tracking_error[1] * kDeg));
+                      s.tracking_error[0] * kDeg, s.tracking_error[1] * kDeg,
+                      s.max_tracking_error[0] * kDeg, s.max_tracking_error[1] * kDeg));
     const fivebar_LoopTiming& t = s.timing;
-    add(std::snprintf(line, sizeof line,
-                      "loop  %.3f ms: lateness last %s, mean %s, p99 %s, max %s; compute max %s; %llu cycles, "
-                      "%llu overruns\n",
-                      t.period * 1e3, micro(t.lateness_last).c_str(), micro(t.lateness_mean).c_str(),
-                      micro(t.lateness_p99).c_str(), micro(t.lateness_max).c_str(), micro(t.compute_max).c_str(),
-                      static_cast<unsigned long long>(t.cycles), static_cast<unsigned long long>(t.overruns)));
+    add(std::snprintf(
+        line, sizeof line,
+        "loop  %.3f ms: lateness last %s, mean %s, p99 %s, max %s; compute max %s; %llu cycles, "
+        "%llu overruns\n",
+        t.period * 1e3, micro(t.lateness_last).c_str(), micro(t.lateness_mean).c_str(),
+        micro(t.lateness_p99).c_str(), micro(t.lateness_max).c_str(), micro(t.compute_max).c_str(),
+        static_cast<unsigned long long>(t.cycles), static_cast<unsigned long long>(t.overruns)));
   } else {
     add(std::snprintf(line, sizeof line, "robot %s  (no execution status yet)\n", robot.c_str()));
   }
   if (view.joints) {
     const fivebar_JointState& j = *view.joints;
-    add(std::snprintf(line, sizeof line, "joint %12s %12s %10s %12s %12s   mode %s, cycle %llu\n", "q [deg]",
-                      "qd [deg/s]", "tau [N m]", "q_d [deg]", "error [deg]",
+    add(std::snprintf(line, sizeof line, "joint %12s %12s %10s %12s %12s   mode %s, cycle %llu\n",
+                      "q [deg]", "qd [deg/s]", "tau [N m]", "q_d [deg]", "error [deg]",
                       std::string(wire::mode_name(j.working_mode)).c_str(),
                       static_cast<unsigned long long>(j.sequence_number)));
     for (int k = 0; k < 2; ++k) {
-      add(std::snprintf(line, sizeof line, "%-5s %12.4f %12.3f %10.4f %12.4f %12.5f\n", k == 0 ? "q1" : "q3",
-                        j.position[k] * kDeg, j.velocity[k] * kDeg, j.effort[k], j.desired_position[k] * kDeg,
-                        j.position_error[k] * kDeg));
+      add(std::snprintf(line, sizeof line, "%-5s %12.4f %12.3f %10.4f %12.4f %12.5f\n",
+                        k == 0 ? "q1" : "q3", j.position[k] * kDeg, j.velocity[k] * kDeg,
+                        j.effort[k], j.desired_position[k] * kDeg, j.position_error[k] * kDeg));
     }
   } else {
     out += "joint (no joint state yet)\n";
@@ -387,7 +415,7 @@ std::string render(const std::string& robot, const RobotView& view) {
 }
 
 nlohmann::json view_json(const std::string& robot, const RobotView& view) {
-  const auto pair = [](const double (&v)[2]) { return nlohmann::json{v[0], v[1]}; };
+  const auto pair = [](const double(&v)[2]) { return nlohmann::json{v[0], v[1]}; };
   nlohmann::json out{{"robot", robot}};
   if (view.status) {
     const fivebar_ExecutionStatus& s = *view.status;
@@ -400,15 +428,7 @@ nlohmann::json view_json(const std::string& robot, const RobotView& view) {
                 {"message", dds::view(s.message)},
                 {"tracking_error", pair(s.tracking_error)},
                 {"max_tracking_error", pair(s.max_tracking_error)},
-                {"timing",
-                 {{"period", t.period},
-                  {"lateness_last", t.lateness_last},
-                  {"lateness_mean", t.lateness_mean},
-                  {"lateness_p99", t.lateness_p99},
-                  {"lateness_max", t.lateness_max},
-                  {"compute_max", t.compute_max},
-                  {"cycles", t.cycles},
-                  {"overruns", t.overruns}}}});
+                {"timing", loop_timing_json(t)}});
     out.update(control_status_json(s));
   }
   if (view.joints) {
@@ -439,20 +459,25 @@ void take_into(dds::Reader<T>& reader, dds::SampleBuffer<T>& buffer, const std::
 }
 
 void run_monitor(const MonitorOptions& options) {
-  if (options.json && !options.once) throw UsageError("--json prints one snapshot: give --once too");
+  if (options.json && !options.once)
+    throw UsageError("--json prints one snapshot: give --once too");
   const dds::Participant participant(domain_config(options.mesh));
   std::vector<std::string> partitions;
   if (!options.partition.empty()) partitions.push_back(options.partition);
   const dds::Subscriber subscriber(participant, partitions);
-  dds::Topic<fivebar_ExecutionStatus> status_topic(participant, fivebar_topic_names_EXECUTION_STATUS);
+  dds::Topic<fivebar_ExecutionStatus> status_topic(participant,
+                                                   fivebar_topic_names_EXECUTION_STATUS);
   dds::Topic<fivebar_JointState> joint_topic(participant, fivebar_topic_names_JOINT_STATE_MONITOR);
-  dds::Reader<fivebar_ExecutionStatus> statuses(subscriber, status_topic, dds::reader_qos(dds::Profile::state));
-  dds::Reader<fivebar_JointState> joints(subscriber, joint_topic, dds::reader_qos(dds::Profile::telemetry));
+  dds::Reader<fivebar_ExecutionStatus> statuses(subscriber, status_topic,
+                                                dds::reader_qos(dds::Profile::state));
+  dds::Reader<fivebar_JointState> joints(subscriber, joint_topic,
+                                         dds::reader_qos(dds::Profile::telemetry));
   dds::SampleBuffer<fivebar_ExecutionStatus> status_buffer(16);
   dds::SampleBuffer<fivebar_JointState> joint_buffer(64);
   std::map<std::string, RobotView> views;
 
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options.mesh.wait);
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(options.mesh.wait);
   const bool terminal = ::isatty(STDOUT_FILENO) != 0;
   interrupted = false;
   const auto previous = std::signal(SIGINT, on_interrupt);
@@ -460,15 +485,17 @@ void run_monitor(const MonitorOptions& options) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     take_into(statuses, status_buffer, options.robot, views, &RobotView::status);
     take_into(joints, joint_buffer, options.robot, views, &RobotView::joints);
-    const bool complete = !views.empty() && std::all_of(views.begin(), views.end(), [](const auto& entry) {
-      return entry.second.status && entry.second.joints;
-    });
+    const bool complete =
+        !views.empty() && std::all_of(views.begin(), views.end(), [](const auto& entry) {
+          return entry.second.status && entry.second.joints;
+        });
     if (options.once) {
       if (!complete && std::chrono::steady_clock::now() < deadline) continue;
       break;
     }
     std::string screen = terminal ? "\033[H\033[2J" : "";
-    screen += "fivebar monitor" + (options.partition.empty() ? std::string() : ", partition " + options.partition) +
+    screen += "fivebar monitor" +
+              (options.partition.empty() ? std::string() : ", partition " + options.partition) +
               " (Ctrl-C to quit)\n\n";
     if (views.empty()) screen += "no robot heard yet\n";
     for (const auto& [robot, view] : views) screen += render(robot, view) + "\n";
@@ -478,8 +505,8 @@ void run_monitor(const MonitorOptions& options) {
   std::signal(SIGINT, previous);
   if (!options.once) return;
   if (views.empty()) {
-    throw CommandFailed("monitor: no robot state from fivebar-execd within " + std::to_string(options.mesh.wait) +
-                        " s");
+    throw CommandFailed("monitor: no robot state from fivebar-execd within " +
+                        std::to_string(options.mesh.wait) + " s");
   }
   if (options.json) {
     nlohmann::json robots = nlohmann::json::array();
@@ -496,18 +523,23 @@ void register_execution_commands(CLI::App& app) {
   auto execute = std::make_shared<ExecuteOptions>();
   execute->common.robot.clear();
   CLI::App* execute_command = app.add_subcommand(
-      "execute", "plan from where the robot is and execute (--goal), or execute a plan file (--trajectory); "
-                 "waits for the end");
+      "execute",
+      "plan from where the robot is and execute (--goal), or execute a plan file (--trajectory); "
+      "waits for the end");
   add_common_options(*execute_command, execute->common);
   add_mesh_options(*execute_command, execute->mesh);
   add_plan_request_options(*execute_command, execute->request);
-  execute_command->add_option("--trajectory", execute->trajectory_file, "a trajectory in the format of plan --json")
+  execute_command
+      ->add_option("--trajectory", execute->trajectory_file,
+                   "a trajectory in the format of plan --json")
       ->check(CLI::ExistingFile);
   execute_command->add_flag(
       "--repeat", execute->repeat,
       "loop mode: run it again and again while this client runs (Ctrl-C stops)");
-  execute_command->add_flag("--preempt", execute->preempt, "replace a running execution (brought to rest first)");
-  execute_command->add_flag("--no-wait", execute->no_wait, "return once the executor has accepted it");
+  execute_command->add_flag("--preempt", execute->preempt,
+                            "replace a running execution (brought to rest first)");
+  execute_command->add_flag("--no-wait", execute->no_wait,
+                            "return once the executor has accepted it");
   execute_command->add_flag(
       "--keep-control", execute->keep_control,
       "keep the robot's control after the run (held until Ctrl-C); without it, "
@@ -515,11 +547,10 @@ void register_execution_commands(CLI::App& app) {
   add_client_id_option(*execute_command, execute->client_id);
   execute_command->callback([execute] { run_execute(*execute); });
 
-  const std::pair<const char*, fivebar_CommandKind> kinds[] = {
-      {"stop", fivebar_COMMAND_STOP},
-      {"hold", fivebar_COMMAND_HOLD},
-      {"reset", fivebar_COMMAND_RESET},
-      {"estop", fivebar_COMMAND_ESTOP}};
+  const std::pair<const char*, fivebar_CommandKind> kinds[] = {{"stop", fivebar_COMMAND_STOP},
+                                                               {"hold", fivebar_COMMAND_HOLD},
+                                                               {"reset", fivebar_COMMAND_RESET},
+                                                               {"estop", fivebar_COMMAND_ESTOP}};
   const std::map<std::string, std::string> help{
       {"stop", "bring the running execution to rest along its path, then hold"},
       {"hold", "hold the current position (stops a running execution first)"},
@@ -561,13 +592,16 @@ void register_execution_commands(CLI::App& app) {
   }
 
   auto monitor = std::make_shared<MonitorOptions>();
-  CLI::App* monitor_command =
-      app.add_subcommand("monitor", "live view of the robots: state, joints, errors, loop timing (~10 Hz)");
+  CLI::App* monitor_command = app.add_subcommand(
+      "monitor", "live view of the robots: state, joints, errors, loop timing (~10 Hz)");
   add_mesh_options(*monitor_command, monitor->mesh);
   monitor_command->add_option("--robot", monitor->robot, "only this robot id");
-  monitor_command->add_option("--partition", monitor->partition, "DDS partition to read (e.g. replay)");
-  monitor_command->add_flag("--once", monitor->once, "print one snapshot and exit (waits up to --wait)");
-  monitor_command->add_flag("--json", monitor->json, "with --once: the snapshot as one JSON object");
+  monitor_command->add_option("--partition", monitor->partition,
+                              "DDS partition to read (e.g. replay)");
+  monitor_command->add_flag("--once", monitor->once,
+                            "print one snapshot and exit (waits up to --wait)");
+  monitor_command->add_flag("--json", monitor->json,
+                            "with --once: the snapshot as one JSON object");
   monitor_command->callback([monitor] { run_monitor(*monitor); });
 }
 

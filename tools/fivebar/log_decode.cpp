@@ -99,15 +99,7 @@ Json to_json(const fivebar_JointState& s) {
           {"working_mode", wire::mode_name(s.working_mode)}};
 }
 
-Json to_json(const fivebar_ControlHolder& holder) {
-  return {{"client_id", dds::view(holder.client_id)},
-          {"host", dds::view(holder.host)},
-          {"since", holder.since},
-          {"for_run", holder.for_run}};
-}
-
 Json to_json(const fivebar_ExecutionStatus& s) {
-  const fivebar_LoopTiming& t = s.timing;
   return {{"robot_id", dds::view(s.robot_id)},
           {"state", enum_name(s.state, kExecutionStates)},
           {"active_client_id", dds::view(s.active_client_id)},
@@ -121,16 +113,8 @@ Json to_json(const fivebar_ExecutionStatus& s) {
           {"last_command_id", s.last_command_id},
           {"last_result", enum_name(s.last_result, kExecutionResults)},
           {"message", dds::view(s.message)},
-          {"timing",
-           {{"period", t.period},
-            {"lateness_last", t.lateness_last},
-            {"lateness_mean", t.lateness_mean},
-            {"lateness_p99", t.lateness_p99},
-            {"lateness_max", t.lateness_max},
-            {"compute_max", t.compute_max},
-            {"cycles", t.cycles},
-            {"overruns", t.overruns}}},
-          {"control", to_json(s.control)},
+          {"timing", loop_timing_json(s.timing)},
+          {"control", control_holder_json(s.control)},
           {"control_change", dds::view(s.control_change)},
           {"control_changes", s.control_changes}};
 }
@@ -206,7 +190,7 @@ Json to_json(const fivebar_ExecutionCommand& s) {
 Json to_json(const fivebar_ExecutionAck& s) {
   return verdict_of(s, {{"robot_id", dds::view(s.robot_id)},
                         {"refused_by_control", s.refused_by_control},
-                        {"control", to_json(s.control)}});
+                        {"control", control_holder_json(s.control)}});
 }
 
 Json to_json(const fivebar_LoggerCommand& s) {
@@ -382,6 +366,24 @@ void CsvWriter::row(const nlohmann::ordered_json& values) {
     out_ << (i == 0 ? "" : ",") << (it == by_name.end() ? std::string() : csv_field(*it->second));
   }
   out_ << "\n";
+}
+
+DecodedSample loop_timing_json(const fivebar_LoopTiming& t) {
+  return {{"period", t.period},
+          {"lateness_last", t.lateness_last},
+          {"lateness_mean", t.lateness_mean},
+          {"lateness_p99", t.lateness_p99},
+          {"lateness_max", t.lateness_max},
+          {"compute_max", t.compute_max},
+          {"cycles", t.cycles},
+          {"overruns", t.overruns}};
+}
+
+DecodedSample control_holder_json(const fivebar_ControlHolder& holder) {
+  return {{"client_id", dds::view(holder.client_id)},
+          {"host", dds::view(holder.host)},
+          {"since", holder.since},
+          {"for_run", holder.for_run}};
 }
 
 }  // namespace fivebar::cli

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fivebar/dds/serialized.hpp"
+#include "fivebar/execution.h"
 
 namespace fivebar::cli {
 
@@ -23,6 +24,10 @@ using Decoder = std::function<std::optional<DecodedSample>(dds::SerializedView b
 const Decoder* find_decoder(std::string_view type_name);
 /// The type names find_decoder knows, for messages.
 std::vector<std::string> decodable_types();
+
+/// Parts of an ExecutionStatus as export writes them, for the live views (monitor, control show).
+DecodedSample loop_timing_json(const fivebar_LoopTiming& timing);
+DecodedSample control_holder_json(const fivebar_ControlHolder& holder);
 
 /// One CSV line per sample: nested objects flattened as "a.b", arrays as "a_0", "a_1".
 class CsvWriter {

@@ -67,7 +67,8 @@ std::string write_plan(const Mesh& mesh, const std::string& name, const trajecto
 }
 
 /// `fivebar COMMAND --json` in the mesh's domain: exit code and its JSON.
-std::pair<int, nlohmann::json> cli_json(const Mesh& mesh, const std::string& command, int limit = 60) {
+std::pair<int, nlohmann::json> cli_json(const Mesh& mesh, const std::string& command,
+                                        int limit = 60) {
   const CommandResult result = run_command(mesh.cli(command + " --json"), limit);
   nlohmann::json document;
   try {
@@ -92,15 +93,19 @@ struct JointStates {
   }
   double max_effort() const {
     double largest = 0.0;
-    for (const auto& s : samples) largest = std::max({largest, std::abs(s.effort[0]), std::abs(s.effort[1])});
+    for (const auto& s : samples)
+      largest = std::max({largest, std::abs(s.effort[0]), std::abs(s.effort[1])});
     return largest;
   }
   bool all_in(fivebar_ExecutionState state) const {
-    return std::all_of(samples.begin(), samples.end(), [&](const auto& s) { return s.state == state; });
+    return std::all_of(samples.begin(), samples.end(),
+                       [&](const auto& s) { return s.state == state; });
   }
 };
 
-double degrees(const nlohmann::json& radians) { return radians.get<double>() * 180.0 / std::numbers::pi; }
+double degrees(const nlohmann::json& radians) {
+  return radians.get<double>() * 180.0 / std::numbers::pi;
+}
 
 /// The table-26 move through `fivebar execute --trajectory`; max tracking error [deg] of q1, q3.
 std::array<double, 2> execute_table26(const Mesh& mesh) {
@@ -128,8 +133,8 @@ TEST(Execution, Table26MoveWithAPerfectModelTracksWithinAHundredthOfADegree) {
   const auto error = execute_table26(mesh);
   RecordProperty("max_error_q1_deg", std::to_string(error[0]));
   RecordProperty("max_error_q3_deg", std::to_string(error[1]));
-  std::printf("table 26 through fivebar-execd, perfect model: max tracking error %.5f %.5f deg\n", error[0],
-              error[1]);
+  std::printf("table 26 through fivebar-execd, perfect model: max tracking error %.5f %.5f deg\n",
+              error[0], error[1]);
   EXPECT_LT(std::max(error[0], error[1]), 0.01);
   EXPECT_GT(std::min(error[0], error[1]), 0.0);
   EXPECT_NE(execd->log_text().find("succeeded after"), std::string::npos);
@@ -137,15 +142,18 @@ TEST(Execution, Table26MoveWithAPerfectModelTracksWithinAHundredthOfADegree) {
 
 TEST(Execution, Table26MoveWithMismatchFrictionAndQuantizationStaysUnderTheThesisFigure) {
   Mesh mesh(201);
-  auto execd = mesh.execd({"--mass-scale", "1.1", "--inertia-scale", "1.1", "--viscous-friction", "0.05",
-                           "--coulomb-friction", "0.3", "--encoder-counts", "131072", "--encoder-noise", "0.5",
-                           "--seed", "7", "--viscous-compensation", "0.04"});
+  auto execd =
+      mesh.execd({"--mass-scale", "1.1", "--inertia-scale", "1.1", "--viscous-friction", "0.05",
+                  "--coulomb-friction", "0.3", "--encoder-counts", "131072", "--encoder-noise",
+                  "0.5", "--seed", "7", "--viscous-compensation", "0.04"});
   const auto error = execute_table26(mesh);
   RecordProperty("max_error_q1_deg", std::to_string(error[0]));
   RecordProperty("max_error_q3_deg", std::to_string(error[1]));
-  std::printf("table 26 through fivebar-execd, 10 %% mismatch + friction + quantization: max tracking error "
-              "%.4f %.4f deg\n",
-              error[0], error[1]);
+  std::printf(
+      "table 26 through fivebar-execd, 10 %% mismatch + friction + quantization: max tracking "
+      "error "
+      "%.4f %.4f deg\n",
+      error[0], error[1]);
   EXPECT_LT(std::max(error[0], error[1]), 0.7);
   EXPECT_GT(std::max(error[0], error[1]), 0.05);  // the mismatch options did reach the plant
 }
@@ -153,8 +161,10 @@ TEST(Execution, Table26MoveWithMismatchFrictionAndQuantizationStaysUnderTheThesi
 /// The straight joint-space line from home to (85, -180) mm -+, which meets interferences,
 /// sampled without the dynamics (as a faulty planner might send it).
 trajectory::Trajectory through_an_interference() {
-  const Joints goal = *kinematics::FiveBar(model::dextar()).inverse(Vec2(0.085, -0.180), model::WorkingMode::MinusPlus);
-  const trajectory::StraightLine line(kHome, goal, {52.0, 240.0, 60000.0}, trajectory::StraightLine::Shape::Smoothed);
+  const Joints goal = *kinematics::FiveBar(model::dextar())
+                           .inverse(Vec2(0.085, -0.180), model::WorkingMode::MinusPlus);
+  const trajectory::StraightLine line(kHome, goal, {52.0, 240.0, 60000.0},
+                                      trajectory::StraightLine::Shape::Smoothed);
   trajectory::Trajectory t;
   const auto steps = static_cast<int>(std::ceil(line.duration() / kPeriod));
   for (int k = 0; k <= steps; ++k) {
@@ -196,14 +206,17 @@ TEST(Execution, UnsafeTrajectoriesAreRejectedWithTheirReasonBeforeAnyTorque) {
       {"nan", nan, "not a finite number"},
   };
   for (const auto& [name, trajectory, reason] : cases) {
-    const auto [code, result] = cli_json(mesh, "execute --trajectory " + write_plan(mesh, name, trajectory));
+    const auto [code, result] =
+        cli_json(mesh, "execute --trajectory " + write_plan(mesh, name, trajectory));
     EXPECT_EQ(code, 1) << name;
     EXPECT_EQ(result["result"], "rejected") << name;
-    EXPECT_NE(result["message"].get<std::string>().find(reason), std::string::npos) << name << ": " << result;
+    EXPECT_NE(result["message"].get<std::string>().find(reason), std::string::npos)
+        << name << ": " << result;
   }
   // A foreign client on the wire gets the same answer.
   dds::Client<fivebar_ExecutionCommand, fivebar_ExecutionAck> client(
-      mesh.participant(), {fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}}, "foreign");
+      mesh.participant(),
+      {fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}}, "foreign");
   dds::Sample<fivebar_ExecutionCommand> command;
   command->kind = fivebar_COMMAND_EXECUTE;
   wire::points_to_wire(nan.points, command->points);
@@ -211,7 +224,8 @@ TEST(Execution, UnsafeTrajectoriesAreRejectedWithTheirReasonBeforeAnyTorque) {
   ASSERT_TRUE(client.call(*command, ack, {.attempt_timeout = DDS_SECS(5)}).ok());
   EXPECT_FALSE(ack->accepted);
   EXPECT_EQ(dds::view(ack->robot_id), "dextar");
-  EXPECT_NE(dds::view(ack->reason).find("not a finite number"), std::string::npos) << dds::view(ack->reason);
+  EXPECT_NE(dds::view(ack->reason).find("not a finite number"), std::string::npos)
+      << dds::view(ack->reason);
 
   // No torque ever: the robot idles where it started, its joint state published at the loop rate.
   const JointStates states(mesh.participant(), 0.3);
@@ -220,12 +234,14 @@ TEST(Execution, UnsafeTrajectoriesAreRejectedWithTheirReasonBeforeAnyTorque) {
   EXPECT_TRUE(states.all_in(fivebar_STATE_IDLE));
   const auto& first = states.samples.front();
   const auto& last = states.samples.back();
-  EXPECT_GE(2 * states.samples.size(), last.sequence_number - first.sequence_number);  // not decimated
+  EXPECT_GE(2 * states.samples.size(),
+            last.sequence_number - first.sequence_number);  // not decimated
   EXPECT_LT(std::abs(last.position[0] - kHome[0]) + std::abs(last.position[1] - kHome[1]), 1e-4);
   EXPECT_EQ(last.working_mode, fivebar_WM_MINUS_PLUS);
 
   // Any number of monitors: two at once, one snapshot each.
-  auto text = std::async(std::launch::async, [&] { return run_command(mesh.cli("monitor --once"), 30); });
+  auto text =
+      std::async(std::launch::async, [&] { return run_command(mesh.cli("monitor --once"), 30); });
   const auto [code, snapshot] = cli_json(mesh, "monitor --once");
   const CommandResult shown = text.get();
   EXPECT_EQ(shown.exit_code, 0) << shown.err;
@@ -237,7 +253,8 @@ TEST(Execution, UnsafeTrajectoriesAreRejectedWithTheirReasonBeforeAnyTorque) {
   EXPECT_NEAR(snapshot["robots"][0]["q"][0].get<double>(), kHome[0], 1e-4);
   EXPECT_GT(snapshot["robots"][0]["timing"]["cycles"].get<double>(), 100.0);
   // The replay partition holds nothing live.
-  const CommandResult replay = run_command(mesh.cli("monitor --once --partition replay --wait 1"), 30);
+  const CommandResult replay =
+      run_command(mesh.cli("monitor --once --partition replay --wait 1"), 30);
   EXPECT_EQ(replay.exit_code, 1);
   EXPECT_NE(replay.err.find("no robot state"), std::string::npos) << replay.err;
 }
@@ -336,11 +353,14 @@ TEST(Execution, ATrajectoryStartingAtMinusOneSecondIsRefused) {
 TEST(Execution, WeakDrivesFaultWithTheTorqueOffAndResetReturnsToIdle) {
   Mesh mesh(203);
   auto execd = mesh.execd({"--drive-torque-limit", "2"});  // far below what the move takes
-  const auto [code, result] = cli_json(mesh, "execute --trajectory " + write_plan(mesh, "fast", move(kHome, kAway)));
+  const auto [code, result] =
+      cli_json(mesh, "execute --trajectory " + write_plan(mesh, "fast", move(kHome, kAway)));
   EXPECT_EQ(code, 1);
   EXPECT_EQ(result["result"], "fault") << result;
-  EXPECT_NE(result["message"].get<std::string>().find("tracking error above the cutoff"), std::string::npos);
-  EXPECT_GT(std::max(result["max_tracking_error"][0].get<double>(), result["max_tracking_error"][1].get<double>()),
+  EXPECT_NE(result["message"].get<std::string>().find("tracking error above the cutoff"),
+            std::string::npos);
+  EXPECT_GT(std::max(result["max_tracking_error"][0].get<double>(),
+                     result["max_tracking_error"][1].get<double>()),
             0.0873);
   const JointStates faulted(mesh.participant(), 0.2);
   ASSERT_FALSE(faulted.samples.empty());
@@ -361,7 +381,8 @@ TEST(Execution, BusyIsRejectedUnlessPreemptingStopAbortsAndSigtermStopsCleanly) 
   Mesh mesh(204);
   auto execd = mesh.execd();
   const trajectory::Trajectory first = move_and_rest(kHome, kAway, 4.0);
-  const auto [code, accepted] = cli_json(mesh, "execute --no-wait --trajectory " + write_plan(mesh, "first", first));
+  const auto [code, accepted] =
+      cli_json(mesh, "execute --no-wait --trajectory " + write_plan(mesh, "first", first));
   ASSERT_EQ(code, 0);
   const auto first_id = accepted["command_id"].get<std::uint64_t>();
   // Busy: refused without preempt.
@@ -369,7 +390,8 @@ TEST(Execution, BusyIsRejectedUnlessPreemptingStopAbortsAndSigtermStopsCleanly) 
   const auto [busy_code, busy] = cli_json(mesh, "execute --trajectory " + back);
   EXPECT_EQ(busy_code, 1);
   EXPECT_EQ(busy["result"], "rejected");
-  EXPECT_NE(busy["message"].get<std::string>().find("busy: command " + std::to_string(first_id)), std::string::npos)
+  EXPECT_NE(busy["message"].get<std::string>().find("busy: command " + std::to_string(first_id)),
+            std::string::npos)
       << busy;
   // Once the first rests at kAway, a preempting execute from there replaces it.
   const double moving = move(kHome, kAway).duration();
@@ -381,11 +403,13 @@ TEST(Execution, BusyIsRejectedUnlessPreemptingStopAbortsAndSigtermStopsCleanly) 
   EXPECT_EQ(preempted["result"], "succeeded");
   EXPECT_TRUE(execd->wait_for_log("command " + std::to_string(first_id)));
   EXPECT_NE(execd->log_text().find("aborted after"), std::string::npos);
-  EXPECT_NE(execd->log_text().find("preempted by command " + preempted["command_id"].dump()), std::string::npos)
+  EXPECT_NE(execd->log_text().find("preempted by command " + preempted["command_id"].dump()),
+            std::string::npos)
       << execd->log_text();
 
   // stop: the running one is brought to rest and ends aborted.
-  const auto [again_code, again] = cli_json(mesh, "execute --no-wait --trajectory " + write_plan(mesh, "again", first));
+  const auto [again_code, again] =
+      cli_json(mesh, "execute --no-wait --trajectory " + write_plan(mesh, "again", first));
   ASSERT_EQ(again_code, 0) << again;
   const auto again_id = again["command_id"].get<std::uint64_t>();
   const auto [stop_code, stop] = cli_json(mesh, "stop");
@@ -400,7 +424,8 @@ TEST(Execution, BusyIsRejectedUnlessPreemptingStopAbortsAndSigtermStopsCleanly) 
   // from where the stop left the robot (on the line from kHome to kAway).
   const auto [where_code, where] = cli_json(mesh, "monitor --once");
   ASSERT_EQ(where_code, 0);
-  const Joints here(where["robots"][0]["q"][0].get<double>(), where["robots"][0]["q"][1].get<double>());
+  const Joints here(where["robots"][0]["q"][0].get<double>(),
+                    where["robots"][0]["q"][1].get<double>());
   trajectory::Trajectory loop = move(here, kHome);
   append(loop, move(kHome, here));
   const std::string loop_file = write_plan(mesh, "loop", loop);
@@ -412,7 +437,8 @@ TEST(Execution, BusyIsRejectedUnlessPreemptingStopAbortsAndSigtermStopsCleanly) 
     return s.active_command_id != 0 && s.elapsed > 1.5 * loop.duration();
   }));
   EXPECT_EQ(execd->stop(), 0);
-  EXPECT_NE(execd->log_text().find("fivebar-execd is stopping: drives off"), std::string::npos) << execd->log_text();
+  EXPECT_NE(execd->log_text().find("fivebar-execd is stopping: drives off"), std::string::npos)
+      << execd->log_text();
   EXPECT_NE(execd->log_text().find("drives off; control loop stopped"), std::string::npos);
 }
 
@@ -421,7 +447,8 @@ TEST(Execution, ExecuteGoalPlansFromWhereTheRobotIsAndRunsIt) {
   auto envd = mesh.envd();
   auto plannerd = mesh.plannerd();
   // Start the robot one turn away on q1: the plan starts where it is, modulo 2 pi.
-  auto execd = mesh.execd({"--initial-joints", std::to_string(kHome[0] + kTwoPi) + "," + std::to_string(kHome[1])});
+  auto execd = mesh.execd(
+      {"--initial-joints", std::to_string(kHome[0] + kTwoPi) + "," + std::to_string(kHome[1])});
   const auto [plan_code, plan] = cli_json(mesh, "plan --from-current --goal 50,300 --mm");
   ASSERT_EQ(plan_code, 0) << plan;
   EXPECT_EQ(plan["status"], "ok");
@@ -445,29 +472,34 @@ TEST(Execution, ExecuteGoalPlansFromWhereTheRobotIsAndRunsIt) {
   EXPECT_GT(result["duration"].get<double>(), 0.0);
   // AUTO plans time-optimal (issue 5): full torque, acceleration steps between the 1 ms samples,
   // so the perfect-model error is larger than on smooth splines (measured 0.08 deg).
-  EXPECT_LT(std::max(degrees(result["max_tracking_error"][0]), degrees(result["max_tracking_error"][1])), 0.2);
+  EXPECT_LT(
+      std::max(degrees(result["max_tracking_error"][0]), degrees(result["max_tracking_error"][1])),
+      0.2);
   const auto [monitor_code, snapshot] = cli_json(mesh, "monitor --once");
   ASSERT_EQ(monitor_code, 0);
   const auto& robot = snapshot["robots"][0];
   EXPECT_EQ(robot["state"], "HOLDING");
-  const auto reached = kinematics::FiveBar(model::dextar()).direct(
-      {robot["q"][0].get<double>(), robot["q"][1].get<double>()});
+  const auto reached = kinematics::FiveBar(model::dextar())
+                           .direct({robot["q"][0].get<double>(), robot["q"][1].get<double>()});
   ASSERT_TRUE(reached.has_value());
   EXPECT_LT((*reached - Vec2(0.050, 0.300)).norm(), 1e-4);
 
   // The thesis's 150 mm circle (7.2.6), planned by plannerd from where the robot is and run.
-  const auto [to_circle_code, to_circle] = cli_json(mesh, "execute --goal -155,-70 --mm --goal-mode -+");
+  const auto [to_circle_code, to_circle] =
+      cli_json(mesh, "execute --goal -155,-70 --mm --goal-mode -+");
   ASSERT_EQ(to_circle_code, 0) << to_circle;
   const auto [circle_code, circle] = cli_json(mesh, "execute --circle -230,-70,75 --mm");
   ASSERT_EQ(circle_code, 0) << circle;
   EXPECT_EQ(circle["result"], "succeeded");
   EXPECT_GT(circle["duration"].get<double>(), 0.2);
-  const auto [circle_plan_code, circle_plan] = cli_json(mesh, "plan --from-current --circle -230,-70,75 --mm");
+  const auto [circle_plan_code, circle_plan] =
+      cli_json(mesh, "plan --from-current --circle -230,-70,75 --mm");
   ASSERT_EQ(circle_plan_code, 0) << circle_plan;
   EXPECT_EQ(circle_plan["method"], "cartesian");
   EXPECT_EQ(circle_plan["start_mode"], "-+");
-  for (const char* bad : {"execute --circle 1,2 --mm", "execute --circle -230,-70,75 --goal 0,300 --mm",
-                          "plan --from-current --circle -230,-70,-5 --mm"}) {
+  for (const char* bad :
+       {"execute --circle 1,2 --mm", "execute --circle -230,-70,75 --goal 0,300 --mm",
+        "plan --from-current --circle -230,-70,-5 --mm"}) {
     const CommandResult refused = run_command(mesh.cli(bad), 60);
     EXPECT_EQ(refused.exit_code, 2) << bad << ": " << refused.out;
     EXPECT_NE(refused.err.find("--circle"), std::string::npos) << bad << ": " << refused.err;
@@ -761,6 +793,24 @@ TEST(ControlOwnership, EstopFromAnyClientIsAcceptedWhileAnotherHoldsControl) {
   const auto [reset_code, reset] = cli_json(mesh, "reset --client-id alice");
   EXPECT_EQ(reset_code, 0) << reset;
   EXPECT_EQ(alice->stop(), 0) << alice->log_text();
+}
+
+// `fivebar control take` stopped by SIGTERM the moment execd shows it holding (before its ack may
+// have arrived) releases the robot and exits 0; it used to die of the signal, holding the robot
+// until its lease ended.
+TEST(ControlOwnership, ASigtermJustAfterTheTakeStillReleasesTheRobot) {
+  Mesh mesh(134);
+  auto execd = mesh.execd();
+  for (int round = 1; round <= 5; ++round) {
+    auto alice = hold_control(mesh, "alice");
+    EXPECT_EQ(alice->stop(), 0) << "round " << round << ": " << alice->log_text();
+    EXPECT_TRUE(status_when(mesh,
+                            [](const fivebar_ExecutionStatus& s) {
+                              return dds::view(s.control.client_id).empty() &&
+                                     dds::view(s.control_change) == "released by alice";
+                            }))
+        << "round " << round;
+  }
 }
 
 // The run log holds every change of control, and `fivebar log export` shows them.
