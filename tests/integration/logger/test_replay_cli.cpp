@@ -146,10 +146,12 @@ TEST(ReplayCli, RepublishesIntoTheReplayPartitionAndNeverTheCommands) {
   const auto file = write_run(mesh.dir());
   EveryTopic replayed(mesh.participant(), {"replay"});
   EveryTopic live(mesh.participant(), {});
-  // Three topics are replayed (joint_state, execution_status, plan_response): wait for our readers.
+  // Three topics are replayed (joint_state, execution_status, plan_response): wait for our readers,
+  // then for them to know the replay's writers (a writer matches a reader before the reader matches
+  // it, and the reader drops what comes first: the first joint state was lost under load).
   const auto run =
       run_command(mesh.cli("replay " + file.string() +
-                           " --rate max --json --delay 0 --wait-readers 3" + mesh.domain_arg()));
+                           " --rate max --json --delay 0.3 --wait-readers 3" + mesh.domain_arg()));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto summary = nlohmann::json::parse(run.out);
   EXPECT_EQ(summary["published"], kJointStates + 5 + 1);
