@@ -25,10 +25,11 @@ struct CommonOptions {
   std::optional<long> domain;  ///< --domain N, default 0
   std::string security;        ///< --security DIR: a lab identity's directory, empty: none
   std::string log_level = "info";
-  std::string instance_id;     ///< empty: host-pid
+  std::string instance_id;  ///< empty: host-pid
 
   /// The heartbeat identity of this service.
-  dds::ServiceIdentity identity(std::string service_name, std::string version, std::string git_commit) const {
+  dds::ServiceIdentity identity(std::string service_name, std::string version,
+                                std::string git_commit) const {
     return {std::move(service_name), instance_id.empty() ? dds::default_instance_id() : instance_id,
             std::move(version), std::move(git_commit), ""};
   }
@@ -36,15 +37,18 @@ struct CommonOptions {
 
 inline void add_common_options(CLI::App& app, CommonOptions& options) {
   service::add_config_option(app);
-  app.add_option("--domain", options.domain, "DDS domain id (default 0); CYCLONEDDS_URI selects the config");
+  app.add_option("--domain", options.domain,
+                 "DDS domain id (default 0); CYCLONEDDS_URI selects the config");
   app.add_option("--security", options.security, dds::kSecurityOptionHelp);
   app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error or off")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->check(CLI::IsMember(service::kLogLevels))
       ->capture_default_str();
-  app.add_option("--instance-id", options.instance_id, "instance id in the heartbeat (default host-pid)");
+  app.add_option("--instance-id", options.instance_id,
+                 "instance id in the heartbeat (default host-pid)");
 }
 
-using ServiceBody = std::function<void(const std::shared_ptr<spdlog::logger>&, const dds::Participant&)>;
+using ServiceBody =
+    std::function<void(const std::shared_ptr<spdlog::logger>&, const dds::Participant&)>;
 
 /// What every service main does around its own part: parses the command line, makes the logger
 /// ("fivebar-" + short_name) and the participant, runs body, and turns errors into the exit

@@ -45,7 +45,9 @@ bool ShutdownSignal::wait(std::chrono::milliseconds timeout) {
   return received_ != 0;
 }
 
-bool ShutdownSignal::stop_requested() { return wait(std::chrono::milliseconds(0)); }
+bool ShutdownSignal::stop_requested() {
+  return wait(std::chrono::milliseconds(0));
+}
 
 namespace {
 
@@ -68,11 +70,12 @@ class JournalPriorityFlag : public spdlog::custom_flag_formatter {
 std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::string& level) {
   const spdlog::level::level_enum parsed = spdlog::level::from_str(level);
   if (parsed == spdlog::level::off && level != "off") {
-    throw std::invalid_argument("unknown log level '" + level +
-                                "' (trace, debug, info, warn, error, off)");
+    std::string levels;
+    for (const std::string& known : kLogLevels) levels += (levels.empty() ? "" : ", ") + known;
+    throw std::invalid_argument("unknown log level '" + level + "' (" + levels + ")");
   }
-  auto logger = std::make_shared<spdlog::logger>(
-      name, std::make_shared<spdlog::sinks::stderr_sink_mt>());
+  auto logger =
+      std::make_shared<spdlog::logger>(name, std::make_shared<spdlog::sinks::stderr_sink_mt>());
   auto formatter = std::make_unique<spdlog::pattern_formatter>();
   if (std::getenv("JOURNAL_STREAM") != nullptr) {
     formatter->add_flag<JournalPriorityFlag>('*').set_pattern("%*%n: %v");
@@ -111,8 +114,12 @@ void notify_ready(const std::string& status) {
   sd_notify(0, ("READY=1\nSTATUS=" + status).c_str());
 }
 
-void notify_status(const std::string& status) { sd_notify(0, ("STATUS=" + status).c_str()); }
+void notify_status(const std::string& status) {
+  sd_notify(0, ("STATUS=" + status).c_str());
+}
 
-void notify_stopping() { sd_notify(0, "STOPPING=1"); }
+void notify_stopping() {
+  sd_notify(0, "STOPPING=1");
+}
 
 }  // namespace fivebar::service

@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace fivebar::service {
 
@@ -32,9 +33,12 @@ class ShutdownSignal {
   sigset_t previous_mask_{};
 };
 
+/// The values of a log level (`--log-level`).
+inline const std::vector<std::string> kLogLevels{"trace", "debug", "info", "warn", "error", "off"};
+
 /// A logger that writes to stderr, one line per message; under systemd (JOURNAL_STREAM set) each
 /// line starts with the sd-daemon priority prefix (<3> error ... <7> debug) and has no timestamp,
-/// since journald adds its own. Level names: trace, debug, info, warn, error, off.
+/// since journald adds its own. `level`: one of kLogLevels.
 std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::string& level);
 
 /// How long a service's DDS teardown (the participant's deletion, after its own stop) may take.
