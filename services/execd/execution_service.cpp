@@ -1,8 +1,8 @@
 #include "execd/execution_service.hpp"
 
 #include <cmath>
-#include <numbers>
 #include <future>
+#include <numbers>
 #include <utility>
 
 #include "fivebar/dds/catalog.hpp"
@@ -75,7 +75,9 @@ ExecutionService::ExecutionService(const dds::Participant& participant, ExecdOpt
   dds::assign_string(probe.robot_id, robot_id_, "robot name");
 }
 
-ExecutionService::~ExecutionService() { stop(); }
+ExecutionService::~ExecutionService() {
+  stop();
+}
 
 void ExecutionService::start() {
   if (started_) return;
@@ -106,8 +108,8 @@ void ExecutionService::stop() {
   jobs_ready_.notify_all();
   commands_thread_.join();
   worker_thread_.join();
-  logger_->info("drives off; control loop stopped after {} cycles ({} overruns)", loop_.timing().cycles,
-                loop_.timing().overruns);
+  logger_->info("drives off; control loop stopped after {} cycles ({} overruns)",
+                loop_.timing().cycles, loop_.timing().overruns);
 }
 
 std::pair<fivebar_ServiceState, std::string> ExecutionService::service_state() const {
@@ -126,7 +128,9 @@ std::pair<fivebar_ServiceState, std::string> ExecutionService::service_state() c
   return {fivebar_SERVICE_READY, {}};
 }
 
-double ExecutionService::load() const { return latest().load; }
+double ExecutionService::load() const {
+  return latest().load;
+}
 
 ExecutionService::Latest ExecutionService::latest() const {
   std::scoped_lock lock(latest_mutex_);
@@ -144,10 +148,10 @@ void ExecutionService::read_commands() {
   CommandKey loop_end_asked;
   while (!stopping_) {
     loop_.feed_watchdog();
-    server_.take_new([this](dds::Sample<fivebar_ExecutionCommand>&& command) { accept(std::move(command)); },
-                     DDS_MSECS(20), [this](const fivebar_ExecutionCommand& command) {
-                       return for_this_robot(command);
-                     });
+    server_.take_new(
+        [this](dds::Sample<fivebar_ExecutionCommand>&& command) { accept(std::move(command)); },
+        DDS_MSECS(20),
+        [this](const fivebar_ExecutionCommand& command) { return for_this_robot(command); });
     end_loop_of_a_lost_client(loop_end_asked);
     release_a_lost_holder();
   }
@@ -254,7 +258,8 @@ void ExecutionService::work() {
     std::optional<Job> job;
     {
       std::unique_lock lock(jobs_mutex_);
-      jobs_ready_.wait_for(lock, std::chrono::milliseconds(2), [&] { return stopping_ || !jobs_.empty(); });
+      jobs_ready_.wait_for(lock, std::chrono::milliseconds(2),
+                           [&] { return stopping_ || !jobs_.empty(); });
       if (!jobs_.empty()) {
         job = std::move(jobs_.front());
         jobs_.pop_front();
@@ -278,7 +283,8 @@ void ExecutionService::execute(const fivebar_ExecutionCommand& command) {
   if (!now.known) return reject(std::string(control::to_string(control::Rejection::NoPosition)));
   if (now.state == SupervisorState::Executing) {
     if (!command.preempt) {
-      return reject(execution::Verdict{.cause = execution::Cause::Busy, .by = now.active}.message());
+      return reject(
+          execution::Verdict{.cause = execution::Cause::Busy, .by = now.active}.message());
     }
     if (!preempt(key)) {
       return reject("preempt: the running execution did not come to rest within " +
@@ -296,7 +302,8 @@ void ExecutionService::execute(const fivebar_ExecutionCommand& command) {
     loop_.release_slot(*slot);
     return reject(check.message());
   }
-  if (!loop_.submit_execute({execution::CommandKind::Execute, key, command.preempt, false, *slot})) {
+  if (!loop_.submit_execute(
+          {execution::CommandKind::Execute, key, command.preempt, false, *slot})) {
     loop_.release_slot(*slot);
     return reject(execution::Verdict{.cause = execution::Cause::NoBuffer}.message());
   }
@@ -377,7 +384,8 @@ void ExecutionService::publish() {
       wire::joint_state_to_wire(report, joint);
       joint.working_mode = wire::mode_to_wire(five_bar_.working_mode(report.step.q));
       static_cast<void>(joint_writer_.write(joint));
-      if (report.sequence % options_.monitor_decimation == 0) static_cast<void>(monitor_writer_.write(joint));
+      if (report.sequence % options_.monitor_decimation == 0)
+        static_cast<void>(monitor_writer_.write(joint));
       const std::uint64_t control_changes = control_changes_.load();
       if (report.changes == published_changes && control_changes == published_control &&
           report.stamp - status_stamp < options_.status_period) {
@@ -386,21 +394,25 @@ void ExecutionService::publish() {
         latest_.sequence = report.sequence;
         continue;
       }
-      const auto same = [](const execution::ExecutionRecord& a, const execution::ExecutionRecord& b) {
+      const auto same = [](const execution::ExecutionRecord& a,
+                           const execution::ExecutionRecord& b) {
         return a.key == b.key && a.started == b.started;
       };
       if (report.active && !same(report.current, logged_start)) {
         logged_start = report.current;
-        logger_->info("command {} of {}: executing {:.3f} s{}", logged_start.key.id, logged_start.key.client_id(),
-                      logged_start.duration, logged_start.repeat ? ", repeated" : "");
+        logger_->info("command {} of {}: executing {:.3f} s{}", logged_start.key.id,
+                      logged_start.key.client_id(), logged_start.duration,
+                      logged_start.repeat ? ", repeated" : "");
       }
       const execution::ExecutionRecord& last = report.last;
       const bool ended = last.outcome != execution::Outcome::None && !same(last, logged_end);
       if (ended) {
         logged_end = last;
-        logger_->info("command {} of {}: {} after {:.3f} s, max tracking error {:.5f} {:.5f} deg: {}", last.key.id,
-                      last.key.client_id(), execution::to_string(last.outcome), last.elapsed,
-                      last.max_error[0] * 180.0 / std::numbers::pi, last.max_error[1] * 180.0 / std::numbers::pi, last.verdict.message());
+        logger_->info(
+            "command {} of {}: {} after {:.3f} s, max tracking error {:.5f} {:.5f} deg: {}",
+            last.key.id, last.key.client_id(), execution::to_string(last.outcome), last.elapsed,
+            last.max_error[0] * 180.0 / std::numbers::pi,
+            last.max_error[1] * 180.0 / std::numbers::pi, last.verdict.message());
         run_over(last.key);  // the status of its end shows the robot free
       }
       wire::status_to_wire(report, *status);
@@ -417,7 +429,9 @@ void ExecutionService::publish() {
       latest_.active = report.active ? report.current.key : CommandKey{};
       latest_.active_repeats = report.active && report.current.repeat;
       latest_.load = report.timing.compute_p50 / report.timing.period;
-      if (ended) latest_.message = last.outcome == execution::Outcome::Succeeded ? "" : last.verdict.message();
+      if (ended)
+        latest_.message =
+            last.outcome == execution::Outcome::Succeeded ? "" : last.verdict.message();
     }
     if (finished && !any) return;
     if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(1));

@@ -21,12 +21,12 @@
 namespace fivebar::execd {
 
 struct ExecdOptions {
-  std::string robot = "dextar";          ///< built-in robot name or YAML file; robot_id = its name
-  execution::ExecutorOptions executor;   ///< plant, controller, supervisor, initial position
-  execution::LoopOptions loop;           ///< real-time settings and queue sizes
+  std::string robot = "dextar";           ///< built-in robot name or YAML file; robot_id = its name
+  execution::ExecutorOptions executor;    ///< plant, controller, supervisor, initial position
+  execution::LoopOptions loop;            ///< real-time settings and queue sizes
   std::uint32_t monitor_decimation = 10;  ///< fivebar/joint_state_monitor gets every n-th cycle
-  double status_period = 0.1;            ///< execution status at least this often [s]
-  double preempt_timeout = 5.0;          ///< a preempted execution must come to rest within [s]
+  double status_period = 0.1;             ///< execution status at least this often [s]
+  double preempt_timeout = 5.0;           ///< a preempted execution must come to rest within [s]
 
   /// Throws dds::UsageError or model::ModelError naming the bad option.
   void validate() const;
@@ -74,7 +74,7 @@ class ExecutionService {
     std::uint64_t sequence = 0;
     execution::CommandKey active;
     bool active_repeats = false;  ///< the running execution is in loop mode
-    std::string message;  ///< of the last execution that did not succeed
+    std::string message;          ///< of the last execution that did not succeed
     double load = 0.0;
   };
   /// How an ack answers: its reason, and whether it is a refusal by control.

@@ -22,7 +22,8 @@ void check_uri_files(std::string_view uri) {
     if (item.starts_with(kFile)) {
       const std::filesystem::path path{std::string(item.substr(kFile.size()))};
       if (!std::filesystem::is_regular_file(path)) {
-        throw UsageError("CYCLONEDDS_URI names " + path.string() + ", which is not a readable file");
+        throw UsageError("CYCLONEDDS_URI names " + path.string() +
+                         ", which is not a readable file");
       }
     }
     start = end + 1;

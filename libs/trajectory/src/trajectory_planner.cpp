@@ -47,11 +47,14 @@ struct Context {
   bool out_of_time() const { return Clock::now() > deadline; }
 };
 
-bool finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
+bool finite(const Vec2& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y());
+}
 
 std::string check_override(double value, double robot_limit, const char* name, const char* unit) {
   if (!std::isfinite(value) || value < 0.0) {
-    return std::string("limits.") + name + " must be a non-negative number (0: the robot's default)";
+    return std::string("limits.") + name +
+           " must be a non-negative number (0: the robot's default)";
   }
   if (value > robot_limit) {
     std::ostringstream text;
@@ -167,9 +170,10 @@ std::optional<std::pair<Trajectory, ValidationReport>> straight_line(
     return std::nullopt;
   }
   const bool restricted = !planning::segment_passable(context.paths.map(), start.q, goal.q, false);
-  const model::ConstraintSet& set = restricted ? context.dynamics.robot().restricted : context.limits;
-  const StraightLine motion(start.q, goal.q,
-                            {set.max_velocity, set.max_acceleration_kinematic, set.max_jerk}, shape);
+  const model::ConstraintSet& set =
+      restricted ? context.dynamics.robot().restricted : context.limits;
+  const StraightLine motion(
+      start.q, goal.q, {set.max_velocity, set.max_acceleration_kinematic, set.max_jerk}, shape);
   ValidationOptions options = validation_options(context, start, method, smooth);
   options.allow_restricted = restricted;
   return finish(context, motion, method, options, outcome);
@@ -182,7 +186,8 @@ std::vector<Joints> resampled(const std::vector<Joints>& waypoints, double step)
   for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
     const Joints delta = waypoints[i + 1] - waypoints[i];
     const int parts = std::max(1, static_cast<int>(std::ceil(delta.cwiseAbs().maxCoeff() / step)));
-    for (int k = 0; k < parts; ++k) dense.push_back(waypoints[i] + (static_cast<double>(k) / parts) * delta);
+    for (int k = 0; k < parts; ++k)
+      dense.push_back(waypoints[i] + (static_cast<double>(k) / parts) * delta);
   }
   dense.push_back(waypoints.back());
   return dense;
@@ -194,7 +199,8 @@ std::optional<std::pair<Trajectory, ValidationReport>> nlp_on_path(const Context
                                                                    const StartCandidate& start,
                                                                    const PathCandidate& path,
                                                                    CandidateOutcome& outcome) {
-  const model::ConstraintSet& set = path.restricted ? context.dynamics.robot().restricted : context.limits;
+  const model::ConstraintSet& set =
+      path.restricted ? context.dynamics.robot().restricted : context.limits;
   ValidationOptions options = validation_options(context, start, Method::NlpFixed, true);
   options.allow_restricted = path.restricted;
   constexpr double kKnotStep = 1.0;  // [rad]
@@ -227,20 +233,21 @@ std::optional<std::pair<Trajectory, ValidationReport>> random_splines(const Cont
   RandomSplineOptions options;
   options.seed = context.query.seed;
   options.sample_period = context.query.sample_period;
-  const double remaining =
-      std::chrono::duration<double>(context.deadline - Clock::now()).count();
+  const double remaining = std::chrono::duration<double>(context.deadline - Clock::now()).count();
   options.time_budget = std::max(remaining, 1e-3);
   const std::vector<Joints> stall_points(path.waypoints.begin() + 1, path.waypoints.end() - 1);
-  const RandomSplineResult found =
-      plan_random_splines(context.dynamics, context.paths.map(), start.q, path.goal.q,
-                          context.limits, fixed_path ? &path.waypoints : nullptr, stall_points, options);
+  const RandomSplineResult found = plan_random_splines(
+      context.dynamics, context.paths.map(), start.q, path.goal.q, context.limits,
+      fixed_path ? &path.waypoints : nullptr, stall_points, options);
   if (found.status != RandomSplineStatus::Ok) {
     outcome.message = found.message;
     return std::nullopt;
   }
-  return finish(context, *found.motion, fixed_path ? Method::RandomSplinesFixed : Method::RandomSplines,
-                validation_options(context, start, fixed_path ? Method::RandomSplinesFixed : Method::RandomSplines, false),
-                outcome);
+  return finish(
+      context, *found.motion, fixed_path ? Method::RandomSplinesFixed : Method::RandomSplines,
+      validation_options(context, start,
+                         fixed_path ? Method::RandomSplinesFixed : Method::RandomSplines, false),
+      outcome);
 }
 
 std::optional<std::pair<Trajectory, ValidationReport>> run_method(const Context& context,
@@ -250,11 +257,17 @@ std::optional<std::pair<Trajectory, ValidationReport>> run_method(const Context&
                                                                   CandidateOutcome& outcome) {
   switch (method) {
     case Method::StraightLine:
-    case Method::StraightLineSmooth: return straight_line(context, start, path.goal, method, outcome);
-    case Method::NlpFixed: return nlp_on_path(context, start, path, outcome);
-    case Method::RandomSplines: return random_splines(context, start, path, false, outcome);
-    case Method::RandomSplinesFixed: return random_splines(context, start, path, true, outcome);
-    default: outcome.message = "not available"; return std::nullopt;
+    case Method::StraightLineSmooth:
+      return straight_line(context, start, path.goal, method, outcome);
+    case Method::NlpFixed:
+      return nlp_on_path(context, start, path, outcome);
+    case Method::RandomSplines:
+      return random_splines(context, start, path, false, outcome);
+    case Method::RandomSplinesFixed:
+      return random_splines(context, start, path, true, outcome);
+    default:
+      outcome.message = "not available";
+      return std::nullopt;
   }
 }
 
@@ -264,31 +277,37 @@ std::vector<PathCandidate> path_candidates(const Context& context, const StartCa
                                            std::string& message) {
   std::vector<PathCandidate> candidates;
   for (const bool restricted : {false, true}) {
-    const planning::PlanResult plans = context.paths.plan({start.q, context.query.goal, restricted});
-    if (plans.status == planning::Status::InvalidRequest || plans.status == planning::Status::Unreachable) {
+    const planning::PlanResult plans =
+        context.paths.plan({start.q, context.query.goal, restricted});
+    if (plans.status == planning::Status::InvalidRequest ||
+        plans.status == planning::Status::Unreachable) {
       if (!restricted || candidates.empty()) message = plans.message;
       continue;
     }
     for (const planning::CandidatePlan& plan : plans.candidates) {
       if (context.query.goal_mode && plan.goal.mode != *context.query.goal_mode) continue;
-      const bool known = std::any_of(candidates.begin(), candidates.end(), [&](const PathCandidate& c) {
-        return c.goal.q == plan.goal.q && !c.waypoints.empty();
-      });
+      const bool known = std::any_of(
+          candidates.begin(), candidates.end(),
+          [&](const PathCandidate& c) { return c.goal.q == plan.goal.q && !c.waypoints.empty(); });
       if (known) continue;
       const bool reached = plan.path.status == planning::Status::Ok;
-      candidates.push_back({plan.goal, reached ? plan.path.waypoints : std::vector<Joints>{}, restricted});
+      candidates.push_back(
+          {plan.goal, reached ? plan.path.waypoints : std::vector<Joints>{}, restricted});
     }
   }
   // Shortest paths first: the path-based methods only time the kShortestPaths best of them.
-  std::stable_sort(candidates.begin(), candidates.end(), [](const PathCandidate& a, const PathCandidate& b) {
-    const auto length = [](const PathCandidate& c) {
-      return c.waypoints.empty() ? std::numeric_limits<double>::infinity() : planning::path_length(c.waypoints);
-    };
-    return length(a) < length(b);
-  });
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const PathCandidate& a, const PathCandidate& b) {
+                     const auto length = [](const PathCandidate& c) {
+                       return c.waypoints.empty() ? std::numeric_limits<double>::infinity()
+                                                  : planning::path_length(c.waypoints);
+                     };
+                     return length(a) < length(b);
+                   });
   // A candidate found unreachable without the band and reachable through it is kept once.
   std::erase_if(candidates, [&](const PathCandidate& c) {
-    return c.waypoints.empty() && std::any_of(candidates.begin(), candidates.end(), [&](const PathCandidate& o) {
+    return c.waypoints.empty() &&
+           std::any_of(candidates.begin(), candidates.end(), [&](const PathCandidate& o) {
              return o.goal.q == c.goal.q && !o.waypoints.empty();
            });
   });
@@ -297,9 +316,8 @@ std::vector<PathCandidate> path_candidates(const Context& context, const StartCa
 
 /// Follows query.cartesian_path in one working mode (thesis 7.2.6), from the start point: the
 /// start is prepended when the path does not begin there. Each allowed mode is tried.
-std::optional<std::pair<Trajectory, ValidationReport>> cartesian_path(const Context& context,
-                                                                      const std::vector<StartCandidate>& starts,
-                                                                      PlanOutcome& outcome) {
+std::optional<std::pair<Trajectory, ValidationReport>> cartesian_path(
+    const Context& context, const std::vector<StartCandidate>& starts, PlanOutcome& outcome) {
   const auto& kinematics = context.dynamics.kinematics();
   std::optional<std::pair<Trajectory, ValidationReport>> best;
   for (const StartCandidate& start : starts) {
@@ -321,7 +339,8 @@ std::optional<std::pair<Trajectory, ValidationReport>> cartesian_path(const Cont
       options.goal_tool = points.back();
       if (timed.status != TimingStatus::Ok) {
         tried.message = timed.message;
-      } else if (auto result = finish(context, *timed.motion, Method::CartesianPath, options, tried);
+      } else if (auto result =
+                     finish(context, *timed.motion, Method::CartesianPath, options, tried);
                  result && (!best || result->first.duration() < best->first.duration())) {
         best = std::move(result);
         outcome.start_mode = outcome.goal_mode = start.mode;
@@ -336,9 +355,8 @@ std::optional<std::pair<Trajectory, ValidationReport>> cartesian_path(const Cont
 /// candidate, avoiding the restricted band, or through it (and then with the restricted set) when
 /// no path avoids it. The ranked results are validated in turn; the first valid one is kept. The
 /// jerk is bounded (and validated) when the request gives a jerk limit.
-std::optional<std::pair<Trajectory, ValidationReport>> time_optimal(const Context& context,
-                                                                    const std::vector<StartCandidate>& starts,
-                                                                    PlanOutcome& outcome) {
+std::optional<std::pair<Trajectory, ValidationReport>> time_optimal(
+    const Context& context, const std::vector<StartCandidate>& starts, PlanOutcome& outcome) {
   const bool jerk_limited = context.query.limits.max_jerk > 0.0;
   std::vector<Joints> start_joints;
   for (const StartCandidate& start : starts) start_joints.push_back(start.q);
@@ -347,9 +365,12 @@ std::optional<std::pair<Trajectory, ValidationReport>> time_optimal(const Contex
     std::vector<planning::GoalCandidate> goals =
         planning::goal_candidates(five_bar, context.paths.map(), context.query.goal, restricted);
     if (context.query.goal_mode) {
-      std::erase_if(goals, [&](const planning::GoalCandidate& g) { return g.mode != *context.query.goal_mode; });
+      std::erase_if(goals, [&](const planning::GoalCandidate& g) {
+        return g.mode != *context.query.goal_mode;
+      });
     }
-    const model::ConstraintSet& set = restricted ? context.dynamics.robot().restricted : context.limits;
+    const model::ConstraintSet& set =
+        restricted ? context.dynamics.robot().restricted : context.limits;
     TimeOptimalOptions options;
     options.sample_period = context.query.sample_period;
     options.time_budget =
@@ -360,9 +381,11 @@ std::optional<std::pair<Trajectory, ValidationReport>> time_optimal(const Contex
     for (const TimeOptimalCandidate& candidate : found.ranked) {
       const StartCandidate& start = starts[candidate.start];
       CandidateOutcome tried{Method::TimeOptimal, start.mode, candidate.goal.mode, false, 0.0, ""};
-      ValidationOptions validation = validation_options(context, start, Method::TimeOptimal, jerk_limited);
+      ValidationOptions validation =
+          validation_options(context, start, Method::TimeOptimal, jerk_limited);
       validation.allow_restricted = restricted;
-      auto result = finish(context, *candidate.timing.motion, Method::TimeOptimal, validation, tried);
+      auto result =
+          finish(context, *candidate.timing.motion, Method::TimeOptimal, validation, tried);
       outcome.candidates.push_back(std::move(tried));
       if (result) {
         outcome.start_mode = start.mode;
@@ -377,7 +400,8 @@ std::optional<std::pair<Trajectory, ValidationReport>> time_optimal(const Contex
 
 /// Shortest time any path from `start` to `goal` can take under the limits `set` holds a method
 /// to (rest to rest, the joint that moves the most) [s].
-double method_bound(const model::ConstraintSet& set, Method method, const Joints& start, const Joints& goal) {
+double method_bound(const model::ConstraintSet& set, Method method, const Joints& start,
+                    const Joints& goal) {
   const double acceleration =
       uses_dynamic_model(method) ? set.max_acceleration_dynamic : set.max_acceleration_kinematic;
   return rest_to_rest_bound((goal - start).cwiseAbs().maxCoeff(), set.max_velocity, acceleration);
@@ -409,9 +433,9 @@ std::string predicted_size_problem(const Context& context,
 /// Path-based methods time the paths to this many goal candidates per start, shortest first.
 constexpr std::size_t kShortestPaths = 3;
 
-constexpr std::array<Method, 6> kAvailable{Method::TimeOptimal, Method::StraightLine,
+constexpr std::array<Method, 6> kAvailable{Method::TimeOptimal,        Method::StraightLine,
                                            Method::StraightLineSmooth, Method::NlpFixed,
-                                           Method::RandomSplines, Method::RandomSplinesFixed};
+                                           Method::RandomSplines,      Method::RandomSplinesFixed};
 
 std::vector<Method> methods_to_try(const PlanQuery& query) {
   if (query.method) return {*query.method};
@@ -427,12 +451,18 @@ bool implemented(Method method) {
 
 std::string_view to_string(PlanStatus status) {
   switch (status) {
-    case PlanStatus::Ok: return "ok";
-    case PlanStatus::InvalidRequest: return "invalid_request";
-    case PlanStatus::Unreachable: return "unreachable";
-    case PlanStatus::NoPath: return "no_path";
-    case PlanStatus::Timeout: return "timeout";
-    case PlanStatus::InternalError: return "internal_error";
+    case PlanStatus::Ok:
+      return "ok";
+    case PlanStatus::InvalidRequest:
+      return "invalid_request";
+    case PlanStatus::Unreachable:
+      return "unreachable";
+    case PlanStatus::NoPath:
+      return "no_path";
+    case PlanStatus::Timeout:
+      return "timeout";
+    case PlanStatus::InternalError:
+      return "internal_error";
   }
   return "internal_error";
 }
@@ -498,7 +528,8 @@ PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
   }
   std::vector<StartCandidate> starts;
   std::string message;
-  if (const PlanStatus status = start_candidates(context, starts, message); status != PlanStatus::Ok) {
+  if (const PlanStatus status = start_candidates(context, starts, message);
+      status != PlanStatus::Ok) {
     return finish_with(status, message);
   }
   if (std::string problem = predicted_size_problem(context, starts); !problem.empty()) {
@@ -509,7 +540,8 @@ PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
   bool any_goal = !query.cartesian_path.empty();
   if (!query.cartesian_path.empty()) {
     if (query.method && *query.method != Method::CartesianPath) {
-      return finish_with(PlanStatus::InvalidRequest, "a Cartesian path is followed by its own method");
+      return finish_with(PlanStatus::InvalidRequest,
+                         "a Cartesian path is followed by its own method");
     }
     best = cartesian_path(context, starts, outcome);
     starts.clear();
@@ -521,21 +553,27 @@ PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
     // AUTO: the random splines are held to the same limits as the time-optimal method, which
     // beats them on every move measured (tests, bench thesis); they run only when it found nothing.
     if (best && !query.method) {
-      std::erase_if(methods, [](Method m) { return m == Method::RandomSplines || m == Method::RandomSplinesFixed; });
+      std::erase_if(methods, [](Method m) {
+        return m == Method::RandomSplines || m == Method::RandomSplinesFixed;
+      });
     }
   }
   // Once a trajectory is known, a method runs only where its lower bound could beat it (with the
   // restricted set where the method would cross the restricted band).
-  const auto could_beat = [&](Method method, const Joints& from, const Joints& to, bool restricted) {
+  const auto could_beat = [&](Method method, const Joints& from, const Joints& to,
+                              bool restricted) {
     const model::ConstraintSet& set = restricted ? dynamics_.robot().restricted : context.limits;
     return !best || method_bound(set, method, from, to) < best->first.duration();
   };
   for (const StartCandidate& start : starts) {
     if (best) {
       // Goal candidates outside the band may be reached without it; those inside only with it.
-      const auto free_goals = planning::goal_candidates(dynamics_.kinematics(), map(), query.goal, false);
-      const auto all_goals = planning::goal_candidates(dynamics_.kinematics(), map(), query.goal, true);
-      const auto worth_it = [&](const std::vector<planning::GoalCandidate>& goals, bool restricted) {
+      const auto free_goals =
+          planning::goal_candidates(dynamics_.kinematics(), map(), query.goal, false);
+      const auto all_goals =
+          planning::goal_candidates(dynamics_.kinematics(), map(), query.goal, true);
+      const auto worth_it = [&](const std::vector<planning::GoalCandidate>& goals,
+                                bool restricted) {
         return std::any_of(goals.begin(), goals.end(), [&](const planning::GoalCandidate& g) {
           return std::any_of(methods.begin(), methods.end(),
                              [&](Method m) { return could_beat(m, start.q, g.q, restricted); });
@@ -550,9 +588,11 @@ PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
       any_goal = true;
       for (const Method method : methods) {
         if (context.out_of_time()) break;
-        const bool needs_path = method != Method::StraightLine && method != Method::StraightLineSmooth;
+        const bool needs_path =
+            method != Method::StraightLine && method != Method::StraightLineSmooth;
         const bool restricted =
-            needs_path ? path.restricted : !planning::segment_passable(map(), start.q, path.goal.q, false);
+            needs_path ? path.restricted
+                       : !planning::segment_passable(map(), start.q, path.goal.q, false);
         if (!could_beat(method, start.q, path.goal.q, restricted)) continue;
         CandidateOutcome tried{method, start.mode, path.goal.mode, false, 0.0, ""};
         const bool skipped = needs_path && (path.waypoints.empty() || rank >= kShortestPaths);
@@ -574,20 +614,25 @@ PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
     outcome.method = best->first.method;
     outcome.trajectory = std::move(best->first);
     outcome.validation = std::move(best->second);
-    return finish_with(PlanStatus::Ok, context.out_of_time() ? "timed out: best trajectory so far" : "");
+    return finish_with(PlanStatus::Ok,
+                       context.out_of_time() ? "timed out: best trajectory so far" : "");
   }
   if (!context.over_cap.empty()) return finish_with(PlanStatus::InvalidRequest, context.over_cap);
-  if (context.out_of_time()) return finish_with(PlanStatus::Timeout, "no valid trajectory within the timeout");
+  if (context.out_of_time())
+    return finish_with(PlanStatus::Timeout, "no valid trajectory within the timeout");
   if (!query.cartesian_path.empty()) {
     return finish_with(PlanStatus::Unreachable,
                        "no working mode follows the Cartesian path: " +
-                           (outcome.candidates.empty() ? std::string("no start") : outcome.candidates.front().message));
+                           (outcome.candidates.empty() ? std::string("no start")
+                                                       : outcome.candidates.front().message));
   }
   if (!any_goal) {
-    return finish_with(PlanStatus::Unreachable,
-                       message.empty() ? "no goal candidate in the requested working mode" : message);
+    return finish_with(
+        PlanStatus::Unreachable,
+        message.empty() ? "no goal candidate in the requested working mode" : message);
   }
-  return finish_with(PlanStatus::NoPath, "no method found a valid trajectory to any goal candidate");
+  return finish_with(PlanStatus::NoPath,
+                     "no method found a valid trajectory to any goal candidate");
 }
 
 }  // namespace fivebar::trajectory

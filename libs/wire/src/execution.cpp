@@ -18,7 +18,8 @@ void copy2(const Eigen::Vector2d& value, double (&out)[2]) noexcept {
 }
 
 /// A client id into a wire field of the same bound.
-void copy_client(const execution::CommandKey& key, char (&field)[execution::kClientIdSize]) noexcept {
+void copy_client(const execution::CommandKey& key,
+                 char (&field)[execution::kClientIdSize]) noexcept {
   std::memcpy(field, key.client.data(), execution::kClientIdSize);
   field[execution::kClientIdSize - 1] = '\0';
 }
@@ -27,55 +28,80 @@ void copy_client(const execution::CommandKey& key, char (&field)[execution::kCli
 
 std::string_view state_name(fivebar_ExecutionState state) noexcept {
   switch (state) {
-    case fivebar_STATE_IDLE: return "IDLE";
-    case fivebar_STATE_EXECUTING: return "EXECUTING";
-    case fivebar_STATE_HOLDING: return "HOLDING";
-    case fivebar_STATE_FAULT: return "FAULT";
-    case fivebar_STATE_ESTOP: return "ESTOP";
+    case fivebar_STATE_IDLE:
+      return "IDLE";
+    case fivebar_STATE_EXECUTING:
+      return "EXECUTING";
+    case fivebar_STATE_HOLDING:
+      return "HOLDING";
+    case fivebar_STATE_FAULT:
+      return "FAULT";
+    case fivebar_STATE_ESTOP:
+      return "ESTOP";
   }
   return "UNKNOWN";
 }
 
 fivebar_ExecutionState state_to_wire(SupervisorState state) noexcept {
   switch (state) {
-    case SupervisorState::Idle: return fivebar_STATE_IDLE;
-    case SupervisorState::Executing: return fivebar_STATE_EXECUTING;
-    case SupervisorState::Holding: return fivebar_STATE_HOLDING;
-    case SupervisorState::Fault: return fivebar_STATE_FAULT;
-    case SupervisorState::Estop: return fivebar_STATE_ESTOP;
+    case SupervisorState::Idle:
+      return fivebar_STATE_IDLE;
+    case SupervisorState::Executing:
+      return fivebar_STATE_EXECUTING;
+    case SupervisorState::Holding:
+      return fivebar_STATE_HOLDING;
+    case SupervisorState::Fault:
+      return fivebar_STATE_FAULT;
+    case SupervisorState::Estop:
+      return fivebar_STATE_ESTOP;
   }
   return fivebar_STATE_FAULT;
 }
 
 std::string_view result_name(fivebar_ExecutionResult result) noexcept {
   switch (result) {
-    case fivebar_RESULT_NONE: return "none";
-    case fivebar_RESULT_SUCCEEDED: return "succeeded";
-    case fivebar_RESULT_REJECTED: return "rejected";
-    case fivebar_RESULT_ABORTED: return "aborted";
-    case fivebar_RESULT_FAULT: return "fault";
+    case fivebar_RESULT_NONE:
+      return "none";
+    case fivebar_RESULT_SUCCEEDED:
+      return "succeeded";
+    case fivebar_RESULT_REJECTED:
+      return "rejected";
+    case fivebar_RESULT_ABORTED:
+      return "aborted";
+    case fivebar_RESULT_FAULT:
+      return "fault";
   }
   return "unknown";
 }
 
 fivebar_ExecutionResult result_to_wire(execution::Outcome outcome) noexcept {
   switch (outcome) {
-    case execution::Outcome::None: return fivebar_RESULT_NONE;
-    case execution::Outcome::Succeeded: return fivebar_RESULT_SUCCEEDED;
-    case execution::Outcome::Rejected: return fivebar_RESULT_REJECTED;
-    case execution::Outcome::Aborted: return fivebar_RESULT_ABORTED;
-    case execution::Outcome::Fault: return fivebar_RESULT_FAULT;
+    case execution::Outcome::None:
+      return fivebar_RESULT_NONE;
+    case execution::Outcome::Succeeded:
+      return fivebar_RESULT_SUCCEEDED;
+    case execution::Outcome::Rejected:
+      return fivebar_RESULT_REJECTED;
+    case execution::Outcome::Aborted:
+      return fivebar_RESULT_ABORTED;
+    case execution::Outcome::Fault:
+      return fivebar_RESULT_FAULT;
   }
   return fivebar_RESULT_NONE;
 }
 
 std::optional<execution::CommandKind> command_kind_from_wire(fivebar_CommandKind kind) noexcept {
   switch (kind) {
-    case fivebar_COMMAND_EXECUTE: return execution::CommandKind::Execute;
-    case fivebar_COMMAND_STOP: return execution::CommandKind::Stop;
-    case fivebar_COMMAND_HOLD: return execution::CommandKind::Hold;
-    case fivebar_COMMAND_RESET: return execution::CommandKind::Reset;
-    case fivebar_COMMAND_ESTOP: return execution::CommandKind::Estop;
+    case fivebar_COMMAND_EXECUTE:
+      return execution::CommandKind::Execute;
+    case fivebar_COMMAND_STOP:
+      return execution::CommandKind::Stop;
+    case fivebar_COMMAND_HOLD:
+      return execution::CommandKind::Hold;
+    case fivebar_COMMAND_RESET:
+      return execution::CommandKind::Reset;
+    case fivebar_COMMAND_ESTOP:
+      return execution::CommandKind::Estop;
     case fivebar_COMMAND_TAKE_CONTROL:
     case fivebar_COMMAND_RELEASE_CONTROL:
       break;  // the service's, never the executor's
@@ -161,8 +187,8 @@ void status_to_wire(const execution::CycleReport& report, fivebar_ExecutionStatu
   copy_client(report.last.key, out.last_client_id);
   out.last_command_id = report.last.key.id;
   out.last_result = result_to_wire(report.last.outcome);
-  const bool explained =
-      report.last.outcome == execution::Outcome::Aborted || report.last.outcome == execution::Outcome::Fault;
+  const bool explained = report.last.outcome == execution::Outcome::Aborted ||
+                         report.last.outcome == execution::Outcome::Fault;
   const std::string message = explained ? report.last.verdict.message() : std::string();
   static_cast<void>(dds::set_string(out.message, message.substr(0, sizeof out.message - 1)));
   timing_to_wire(report.timing, out.timing);

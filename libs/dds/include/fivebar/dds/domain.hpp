@@ -22,7 +22,8 @@ struct DomainConfig {
   dds_domainid_t domain_id = 0;
   std::string config_uri;  ///< CYCLONEDDS_URI as set, empty: Cyclone's built-in defaults
 
-  /// Throws UsageError when the domain id is out of [0, 232] or a file:// in the URI does not exist.
+  /// Throws UsageError when the domain id is out of [0, 232] or a file:// in the URI does not
+  /// exist.
   void validate() const;
   /// One line for logs: "domain 3, CYCLONEDDS_URI=file:///...".
   std::string describe() const;
