@@ -43,6 +43,9 @@ target_sources(fivebar PRIVATE fivebar/log_commands.cpp fivebar/log_decode.cpp f
                                bench/bench_logger.cpp)
 target_link_libraries(fivebar PRIVATE fivebar::recorder SQLite::SQLite3)
 
-# DDS Security material of a lab: `fivebar security init|add|show|revoke` (the openssl tool);
-# `fivebar bench security`: plain and secured meshes side by side.
+# DDS Security material of a lab: `fivebar security init|add|show|revoke` (the openssl tool; libcrypto
+# for the GUID prefix `show` derives from each certificate); `fivebar bench security`: plain and
+# secured meshes side by side.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 target_sources(fivebar PRIVATE fivebar/security_commands.cpp bench/bench_security.cpp)
+target_link_libraries(fivebar PRIVATE OpenSSL::Crypto)

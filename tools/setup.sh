@@ -25,7 +25,7 @@ packages=(
   libsqlite3-dev                     # run logs of fivebar-logd (libs/recorder): SQLite, WAL, rosbag2-like
   sqlite3                            # the sqlite3 tool: reading run logs by hand; tests check files with it
   iproute2 nftables                  # the virtual lab (tests/lab): network namespaces, UDP loss
-  openssl                            # `fivebar security`: the lab's CAs, certificates and signed documents
+  openssl libssl-dev                 # `fivebar security`: the lab's CAs, certificates and signed documents
   libwebsocketpp-dev libasio-dev     # fivebar-bridge: the Foxglove WebSocket server (libs/foxglove)
   nodejs                             # tests/bridge: Foxglove's npm client libraries (npm ci at build time)
 )

@@ -7,6 +7,9 @@
 // command_id); it waits until a server reads its requests and writes replies it reads, sends,
 // retries with the same id, and unregisters each request once answered (the instance lifecycle).
 //
+// With --security DIR/identities/NAME it joins a secured lab (DDS Security, Fast DDS's builtin
+// plugins, the files of `fivebar security add`).
+//
 // Modes: `plan` (default) asks for --calls plans, each reply must have --expect-status (PLAN_OK:
 // a trajectory whose times and ends check out) and the last one goes to --out as JSON;
 // `execution`, `obstacles` and `logger` send --calls commands (EXECUTE points from -1 s and STOP in
@@ -32,6 +35,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -73,6 +77,7 @@ struct Options {
   double match_timeout = 10.0;  // s
   double heartbeat_period = 0.0;  // s, 0: Fast DDS's default (3 s)
   std::string out;
+  std::string security;  ///< identity directory of `fivebar security add` (DIR/identities/NAME)
 };
 
 /// Owner of the participant and everything in it (delete_contained_entities on destruction).
@@ -176,6 +181,34 @@ nlohmann::json to_json(const fivebar::PlanResponse& response, int attempts) {
           {"points", std::move(points)}};
 }
 
+/// DDS Security with Fast DDS's builtin plugins and the files of a lab identity, laid out as
+/// `fivebar security add` writes them: DIR/identities/NAME/{cert,key}.pem and permissions.p7s,
+/// the lab's CAs and governance in DIR/public.
+void add_security(fdds::DomainParticipantQos& qos, const std::filesystem::path& identity) {
+  const std::filesystem::path lab_public = identity.parent_path().parent_path() / "public";
+  const auto uri = [](const std::filesystem::path& file) {
+    if (!std::filesystem::is_regular_file(file)) {
+      throw std::invalid_argument("no security file " + file.string());
+    }
+    return "file://" + std::filesystem::absolute(file).string();
+  };
+  const std::vector<std::pair<std::string, std::string>> properties{
+      {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+      {"dds.sec.auth.builtin.PKI-DH.identity_ca", uri(lab_public / "identity_ca.pem")},
+      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(identity / "cert.pem")},
+      {"dds.sec.auth.builtin.PKI-DH.private_key", uri(identity / "key.pem")},
+      {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions_ca",
+       uri(lab_public / "permissions_ca.pem")},
+      {"dds.sec.access.builtin.Access-Permissions.governance", uri(lab_public / "governance.p7s")},
+      {"dds.sec.access.builtin.Access-Permissions.permissions", uri(identity / "permissions.p7s")},
+      {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
+  };
+  for (const auto& [name, value] : properties) {
+    qos.properties().properties().emplace_back(name, value);
+  }
+}
+
 /// The participant, with its types registered once each.
 class Domain {
  public:
@@ -184,7 +217,12 @@ class Domain {
     if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK) {
       throw std::invalid_argument("cannot load the Fast DDS profile file " + options.profile_file);
     }
-    owner_.participant = require(factory->create_participant_with_profile(options.domain, kProfile),
+    fdds::DomainParticipantQos qos;
+    if (factory->get_participant_qos_from_profile(kProfile, qos) != ReturnCode_t::RETCODE_OK) {
+      throw std::invalid_argument("no participant profile " + std::string(kProfile));
+    }
+    if (!options.security.empty()) add_security(qos, options.security);
+    owner_.participant = require(factory->create_participant(options.domain, qos),
                                  "participant of profile " + std::string(kProfile));
     publisher_ = require(participant().create_publisher(fdds::PUBLISHER_QOS_DEFAULT), "publisher");
     subscriber_ =
@@ -529,6 +567,9 @@ int main(int argc, char** argv) {
                  "request writer's heartbeat period [s] (0: Fast DDS's default, 3 s)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--out", options.out, "plan: JSON file for the last response");
+  app.add_option("--security", options.security,
+                 "DDS Security with a lab identity: DIR/identities/NAME of `fivebar security add`")
+      ->check(CLI::ExistingDirectory);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -1,11 +1,12 @@
 // A Fast DDS client (tests/interop/fastdds_plan_client.cpp, types from fastddsgen) asks a real
 // fivebar-plannerd (with fivebar-envd) for a plan on loopback; the trajectory it gets is checked
 // here with our own code: the kinematics and the trajectory validator. The same client, at Fast
-// DDS's default resource limits, calls every request/reply pair many times. Domains 220-221,
-// 140-143.
+// DDS's default resource limits, calls every request/reply pair many times; with a lab identity, it
+// plans and commands a secured mesh. Domains 220-221, 140-143 and 136.
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "fivebar/dynamics/dynamic_model.hpp"
@@ -200,6 +201,75 @@ TEST(FastDdsInterop, AFastDdsClientAtDefaultLimitsGetsEveryLoggerReplyAfterLogdS
       << "the first STOP ended a recording\n"
       << logd->log_text();
   EXPECT_EQ(logd->stop(), 0);
+}
+
+/// `fivebar security ARGS`, which must succeed.
+nlohmann::json security(const std::string& args) {
+  const CommandResult result = run_command(std::string(FIVEBAR_CLI) + " security " + args, 60);
+  EXPECT_EQ(result.exit_code, 0) << args << "\n" << result.out << result.err;
+  return args.ends_with("--json") && result.exit_code == 0 ? nlohmann::json::parse(result.out)
+                                                           : nlohmann::json{};
+}
+
+// DDS Security between vendors (issue 19). The participant with the lower GUID begins the
+// handshake, and DDS Security derives a secured participant's GUID prefix from its certificate's
+// subject (`fivebar security show` prints it). Fast DDS 2.9 begins with DH+MODP-2048-256 and a
+// public key that Cyclone 0.10 cannot read (cyclonedds#1547, Fast-DDS#3802); Cyclone begins with
+// ECDH, which Fast DDS answers. So a Fast DDS client plans and commands through each service whose
+// prefix is below its own, and with a service above it no handshake completes.
+TEST(FastDdsInterop, AFastDdsClientWithALabIdentityWorksWithTheServicesBelowItsGuidPrefix) {
+  Mesh mesh(136);
+  const auto lab = mesh.dir() / "lab";
+  security("init " + lab.string() + " --lab interop --days 2 --domains 136");
+  const std::string base = " --base " FIVEBAR_SOURCE_DIR "/deploy/cyclonedds/loopback.xml";
+  for (const char* service : {"envd", "plannerd", "execd"})
+    security("add " + lab.string() + " " + service + " --role " + service + base);
+  constexpr int kCandidates = 12;  // operator identities, each prefix above both with odds 1 in 3
+  for (int i = 0; i < kCandidates; ++i)
+    security("add " + lab.string() + " fastdds-" + std::to_string(i) + " --role operator" + base);
+  std::map<std::string, std::string> prefix;
+  const nlohmann::json shown = security("show " + lab.string() + " --json");
+  for (const auto& identity : shown.at("identities"))
+    prefix[identity.at("name").get<std::string>()] = identity.at("guid_prefix").get<std::string>();
+  std::string above;  // above plannerd and execd: they begin the handshakes
+  std::string below;  // below plannerd: the client begins it
+  for (int i = 0; i < kCandidates; ++i) {
+    const std::string name = "fastdds-" + std::to_string(i);
+    if (above.empty() && prefix[name] > prefix["plannerd"] && prefix[name] > prefix["execd"])
+      above = name;
+    if (below.empty() && prefix[name] < prefix["plannerd"]) below = name;
+  }
+  ASSERT_FALSE(above.empty() || below.empty())
+      << "plannerd " << prefix["plannerd"] << ", execd " << prefix["execd"];
+
+  const auto identity = [&](const std::string& name) {
+    return std::vector<std::string>{"--security", (lab / "identities" / name).string()};
+  };
+  auto envd = mesh.envd(identity("envd"));
+  std::vector<std::string> planner_args = identity("plannerd");
+  planner_args.insert(planner_args.end(), {"--settle", "0.2"});
+  auto plannerd = mesh.plannerd(planner_args);
+  auto execd = mesh.execd(identity("execd"));
+  const auto as = [&](const std::string& name) {
+    return " --security " + (lab / "identities" / name).string();
+  };
+  const std::string move2 = " --start 2.6851336860202,3.131564468392616 --goal 0.15,0.225";
+  const CommandResult plans = call_through_fastdds(mesh, "plan", 3, move2 + as(above));
+  EXPECT_EQ(plans.exit_code, 0) << plans.err << plannerd->log_text();
+  EXPECT_NE(plans.err.find(answered(3, "plan call")), std::string::npos) << plans.err;
+  const CommandResult commands = call_through_fastdds(mesh, "execution", 4, as(above));
+  EXPECT_EQ(commands.exit_code, 0) << commands.err << execd->log_text();
+  const CommandResult monitor = call_through_fastdds(mesh, "monitor", 100, as(above));
+  EXPECT_EQ(monitor.exit_code, 0) << monitor.err;
+
+  const CommandResult refused =
+      call_through_fastdds(mesh, "plan", 1, move2 + " --match-timeout 3" + as(below));
+  EXPECT_EQ(refused.exit_code, 3) << refused.err;
+  EXPECT_NE(plannerd->log_text().find("Begin handshake reply failed"), std::string::npos)
+      << plannerd->log_text();
+  EXPECT_EQ(execd->stop(), 0);
+  EXPECT_EQ(plannerd->stop(), 0);
+  EXPECT_EQ(envd->stop(), 0);
 }
 
 }  // namespace

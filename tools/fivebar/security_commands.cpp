@@ -10,6 +10,8 @@
 //   public/                  identity_ca.pem, permissions_ca.pem, governance.xml/.p7s, crl.pem
 //   identities/NAME/         key.pem, cert.pem, permissions.xml/.p7s, cyclonedds.xml, identity.json
 #include <fcntl.h>
+#include <openssl/pem.h>
+#include <openssl/x509.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -344,9 +346,13 @@ void generate_crl(const Lab& lab) {
 
 // ---------------------------------------------------------------- documents
 
+/// The highest domain id a governance document may name: DDS Security's schema (and Cyclone's
+/// parser, which refuses the whole file otherwise) stops at 230, below RTPS's 232.
+constexpr long kMaxSecuredDomain = 230;
+
 struct DomainRange {
   long min = 0;
-  long max = 232;
+  long max = kMaxSecuredDomain;
 };
 
 DomainRange parse_domains(const std::string& text) {
@@ -356,8 +362,10 @@ DomainRange parse_domains(const std::string& text) {
     throw UsageError("--domains must be A-B or A, got '" + text + "'");
   DomainRange domains{std::stol(match[1]),
                       match[2].matched ? std::stol(match[2]) : std::stol(match[1])};
-  if (domains.min > domains.max || domains.max > 232) {
-    throw UsageError("--domains must be A-B with 0 <= A <= B <= 232, got '" + text + "'");
+  if (domains.min > domains.max || domains.max > kMaxSecuredDomain) {
+    throw UsageError(
+        "--domains must be A-B with 0 <= A <= B <= " + std::to_string(kMaxSecuredDomain) +
+        " (DDS Security's governance schema), got '" + text + "'");
   }
   return domains;
 }
@@ -528,7 +536,7 @@ struct InitOptions {
   std::string dir;
   std::string lab = "lab";
   int days = 3650;
-  std::string domains = "0-232";
+  std::string domains = "0-" + std::to_string(kMaxSecuredDomain);
   std::string protection{kDefaultProtection};
 };
 
@@ -640,6 +648,34 @@ void run_add(const AddOptions& options) {
               iso_time(not_after).c_str(), (dir / "cyclonedds.xml").c_str());
 }
 
+/// The first 6 bytes of the GUID prefix a participant of this certificate has on the wire, as
+/// hex: DDS Security derives them from the SHA-256 of the certificate's subject (first bit set,
+/// then 47 bits of the hash). Vendors begin the handshake from the lower GUID; empty if the
+/// certificate cannot be read.
+std::string participant_guid_prefix(const fs::path& certificate) {
+  const std::unique_ptr<FILE, int (*)(FILE*)> file(std::fopen(certificate.c_str(), "r"),
+                                                   std::fclose);
+  if (!file) return {};
+  const std::unique_ptr<X509, void (*)(X509*)> cert(
+      PEM_read_X509(file.get(), nullptr, nullptr, nullptr), X509_free);
+  unsigned char hash[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  if (!cert ||
+      X509_NAME_digest(X509_get_subject_name(cert.get()), EVP_sha256(), hash, &length) != 1 ||
+      length < 6) {
+    return {};
+  }
+  std::string prefix;
+  for (int i = 0; i < 6; ++i) {
+    const unsigned byte =
+        i == 0 ? 0x80u | (hash[0] >> 1) : ((hash[i - 1] << 7) | (hash[i] >> 1)) & 0xffu;
+    char text[4];
+    std::snprintf(text, sizeof text, "%02x", byte);
+    prefix += text;
+  }
+  return prefix;
+}
+
 struct ShowOptions {
   std::string dir;
   bool json = false;
@@ -651,8 +687,9 @@ void run_show(const ShowOptions& options) {
   std::vector<json> identities;
   if (fs::is_directory(lab.dir / "identities")) {
     for (const auto& entry : fs::directory_iterator(lab.dir / "identities")) {
-      if (fs::is_regular_file(entry.path() / "identity.json"))
-        identities.push_back(read_json(entry.path() / "identity.json"));
+      if (!fs::is_regular_file(entry.path() / "identity.json")) continue;
+      identities.push_back(read_json(entry.path() / "identity.json"));
+      identities.back()["guid_prefix"] = participant_guid_prefix(entry.path() / "cert.pem");
     }
   }
   std::sort(identities.begin(), identities.end(), [](const json& a, const json& b) {
@@ -674,13 +711,15 @@ void run_show(const ShowOptions& options) {
               document.at("lab").get<std::string>().c_str(),
               document.at("domains").at(0).get<long>(), document.at("domains").at(1).get<long>(),
               document.at("ca_not_after").get<std::string>().c_str());
-  std::printf("%-20s %-9s %-8s %-21s %s\n", "identity", "role", "state", "expires", "serial");
+  std::printf("%-20s %-9s %-8s %-21s %-7s %s\n", "identity", "role", "state", "expires", "serial",
+              "guid prefix");
   for (const json& identity : identities) {
-    std::printf("%-20s %-9s %-8s %-21s %s\n", identity.at("name").get<std::string>().c_str(),
+    std::printf("%-20s %-9s %-8s %-21s %-7s %s\n", identity.at("name").get<std::string>().c_str(),
                 identity.at("role").get<std::string>().c_str(),
                 identity.at("state").get<std::string>().c_str(),
                 identity.at("not_after").get<std::string>().c_str(),
-                identity.at("serial").get<std::string>().c_str());
+                identity.at("serial").get<std::string>().c_str(),
+                identity.at("guid_prefix").get<std::string>().c_str());
   }
 }
 
@@ -791,8 +830,8 @@ void register_security_commands(CLI::App& app) {
   add_command->callback([add] { run_add(*add); });
 
   auto show = std::make_shared<ShowOptions>();
-  CLI::App* show_command =
-      security->add_subcommand("show", "the lab's identities, roles and expiry dates");
+  CLI::App* show_command = security->add_subcommand(
+      "show", "the lab's identities, roles, expiry dates and GUID prefixes");
   show_command->add_option("DIR", show->dir, "the lab directory")->required();
   show_command->add_flag("--json", show->json, "one JSON object on stdout");
   show_command->callback([show] { run_show(*show); });

@@ -1,6 +1,6 @@
 // DDS Security on a real mesh (issue 19): a lab made by `fivebar security`, fivebar-envd,
 // fivebar-plannerd and fivebar-execd secured with nothing but CYCLONEDDS_URI, the CLI as the
-// client of each identity; loopback only. Domains 104 and 110-119, one per test.
+// client of each identity; loopback only. Domains 104, 110-119 and 135, one per test.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -47,7 +47,11 @@ std::string text_of(const CommandResult& result) {
 /// run with its own identity's config, and the CLI run as any identity.
 class SecureMesh {
  public:
-  explicit SecureMesh(long domain) : domain_(domain) {
+  /// Which domains the lab's governance covers: the test's alone, or `security init`'s default.
+  enum class Governance { test_domain, default_domains };
+
+  explicit SecureMesh(long domain, Governance governance = Governance::test_domain)
+      : domain_(domain), governance_(governance) {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = fs::temp_directory_path() /
            ("fivebar_security_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
@@ -67,8 +71,11 @@ class SecureMesh {
 
   /// `fivebar security init DIR` of a lab named `name`.
   void init(const fs::path& lab, const std::string& name) const {
-    const CommandResult made = security("init " + lab.string() + " --lab " + name +
-                                        " --days 30 --domains " + std::to_string(domain_));
+    const std::string domains = governance_ == Governance::test_domain
+                                    ? " --domains " + std::to_string(domain_)
+                                    : std::string{};
+    const CommandResult made =
+        security("init " + lab.string() + " --lab " + name + " --days 30" + domains);
     ASSERT_EQ(made.exit_code, 0) << text_of(made);
   }
   /// `fivebar security add` of an identity on loopback; extra: more options.
@@ -137,6 +144,7 @@ class SecureMesh {
   }
 
   long domain_;
+  Governance governance_;
   fs::path dir_;
   std::vector<std::unique_ptr<ServiceProcess>> services_;
 };
@@ -313,6 +321,21 @@ TEST(Security, AServiceAndTheCliRunSecuredWithTheSecurityOptionAlone) {
           << exited.err;
     }
   }
+}
+
+// `security init` without --domains wrote 0-232, beyond the 230 of DDS Security's governance
+// schema: Cyclone refused the whole governance file and no secured service started.
+TEST(Security, TheDefaultDomainsOfInitMakeAGovernanceTheServicesAccept) {
+  SecureMesh mesh(135, SecureMesh::Governance::default_domains);
+  mesh.start_services(false);
+  EXPECT_EQ(mesh.cli("operator", kPlan).exit_code, 0);
+
+  const CommandResult refused =
+      mesh.security("init " + (mesh.dir() / "wide").string() + " --domains 0-232");
+  EXPECT_EQ(refused.exit_code, 2) << text_of(refused);
+  EXPECT_TRUE(contains(refused.err, "0 <= A <= B <= 230 (DDS Security's governance schema)"))
+      << refused.err;
+  EXPECT_FALSE(fs::exists(mesh.dir() / "wide" / "public" / "governance.p7s"));
 }
 
 TEST(Security, AnUnauthenticatedParticipantSeesNoService) {
