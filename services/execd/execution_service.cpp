@@ -3,6 +3,7 @@
 #include <cmath>
 #include <future>
 #include <numbers>
+#include <type_traits>
 #include <utility>
 
 #include "fivebar/dds/catalog.hpp"
@@ -173,25 +174,38 @@ void ExecutionService::end_loop_of_a_lost_client(CommandKey& asked) {
       now.active.id, now.active.client_id());
 }
 
-void ExecutionService::release_a_lost_holder() {
+template <class Change>
+decltype(auto) ExecutionService::change_control(Change&& change) {
   std::scoped_lock lock(control_mutex_);
-  const execution::ControlHolder& holder = control_.holder();
-  if (!holder.held()) return;
-  if (!(holder.lease == lease_)) {
-    lease_ = holder.lease;
-    lease_writer_ = 0;
-  }
-  if (lease_writer_ == 0) lease_writer_ = command_writers_.writer_of(lease_.client_id(), lease_.id);
-  if (command_writers_.liveliness(lease_writer_) != dds::WriterLiveliness::lost) return;
   const std::uint64_t before = control_.changes();
-  control_.lease_lost();
-  note_control(before);
+  const auto noted = [&] {
+    if (control_.changes() == before) return;
+    logger_->info("control of {}: {}", robot_id_, control_.last_change());
+    control_changes_ = control_.changes();
+  };
+  if constexpr (std::is_void_v<decltype(change(control_))>) {
+    change(control_);
+    noted();
+  } else {
+    auto result = change(control_);
+    noted();
+    return result;
+  }
 }
 
-void ExecutionService::note_control(std::uint64_t changes_before) {
-  if (control_.changes() == changes_before) return;
-  logger_->info("control of {}: {}", robot_id_, control_.last_change());
-  control_changes_ = control_.changes();
+void ExecutionService::release_a_lost_holder() {
+  change_control([this](execution::ControlOwnership& control) {
+    const execution::ControlHolder& holder = control.holder();
+    if (!holder.held()) return;
+    if (!(holder.lease == lease_)) {
+      lease_ = holder.lease;
+      lease_writer_ = 0;
+    }
+    if (lease_writer_ == 0)
+      lease_writer_ = command_writers_.writer_of(lease_.client_id(), lease_.id);
+    if (command_writers_.liveliness(lease_writer_) == dds::WriterLiveliness::lost)
+      control.lease_lost();
+  });
 }
 
 void ExecutionService::control_into(fivebar_ExecutionStatus& status) const {
@@ -207,20 +221,17 @@ std::optional<ExecutionService::Answer> ExecutionService::decide_control(
   if (command.kind == fivebar_COMMAND_ESTOP) return std::nullopt;  // from anyone, always
   const CommandKey key = key_of(command);
   const std::string_view host = dds::view(command.host);
-  std::scoped_lock lock(control_mutex_);
-  const std::uint64_t before = control_.changes();
-  execution::ControlDecision decision;
-  if (command.kind == fivebar_COMMAND_TAKE_CONTROL) {
-    decision = control_.take(key, host, execution::WallClock::now());
-  } else if (command.kind == fivebar_COMMAND_RELEASE_CONTROL) {
-    decision = control_.release(key.client_id());
-  } else {
-    decision = control_.may_command(key.client_id());
-    if (decision.ok() && command.kind == fivebar_COMMAND_EXECUTE) {
-      control_.executing(key, host, command.keep_control, execution::WallClock::now());
-    }
-  }
-  note_control(before);
+  const execution::ControlDecision decision =
+      change_control([&](execution::ControlOwnership& control) {
+        if (command.kind == fivebar_COMMAND_TAKE_CONTROL)
+          return control.take(key, host, execution::WallClock::now());
+        if (command.kind == fivebar_COMMAND_RELEASE_CONTROL)
+          return control.release(key.client_id());
+        execution::ControlDecision may = control.may_command(key.client_id());
+        if (may.ok() && command.kind == fivebar_COMMAND_EXECUTE)
+          control.executing(key, host, command.keep_control, execution::WallClock::now());
+        return may;
+      });
   const bool control_command = command.kind == fivebar_COMMAND_TAKE_CONTROL ||
                                command.kind == fivebar_COMMAND_RELEASE_CONTROL;
   if (decision.ok() && !control_command) return std::nullopt;
@@ -332,10 +343,7 @@ void ExecutionService::answer_acks() {
 }
 
 void ExecutionService::run_over(const CommandKey& key) {
-  std::scoped_lock lock(control_mutex_);
-  const std::uint64_t before = control_.changes();
-  control_.run_over(key);
-  note_control(before);
+  change_control([&](execution::ControlOwnership& control) { control.run_over(key); });
 }
 
 void ExecutionService::reply(const CommandKey& key, const Answer& answer) {

@@ -94,8 +94,9 @@ class ExecutionService {
   std::optional<Answer> decide_control(const fivebar_ExecutionCommand& command);
   /// Frees the robot once the writer of its holder's lease is lost.
   void release_a_lost_holder();
-  /// Logs a change of control and cues the publisher; under control_mutex_.
-  void note_control(std::uint64_t changes_before);
+  /// change(control_) under control_mutex_; a change it made is logged and cues the publisher.
+  template <class Change>
+  decltype(auto) change_control(Change&& change);
   /// Releases a control held for the run `key` (ended, or refused) when it was its last.
   void run_over(const execution::CommandKey& key);
   /// The holder and its last change into a status.

@@ -1,5 +1,5 @@
 // fivebar-execd as a real process on loopback, driven by the CLI and by a raw DDS client
-// (DESIGN.md §7). Domains 200-209, 146, 151-152; control ownership 130-133.
+// (DESIGN.md §7). Domains 200-209, 146, 151-152; control ownership 130-134.
 #include <gtest/gtest.h>
 
 #include <chrono>
