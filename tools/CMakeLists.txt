@@ -49,3 +49,13 @@ target_link_libraries(fivebar PRIVATE fivebar::recorder SQLite::SQLite3)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 target_sources(fivebar PRIVATE fivebar/security_commands.cpp bench/bench_security.cpp)
 target_link_libraries(fivebar PRIVATE OpenSSL::Crypto)
+
+# `fivebar bench bridge`: fivebar-bridge's added latency, its Foxglove clients on websocketpp's
+# asio client (C++17, as libs/foxglove's server).
+find_path(WEBSOCKETPP_CLIENT_DIR websocketpp/client.hpp REQUIRED)
+add_library(fivebar_bench_foxglove_clients STATIC bench/foxglove_clients.cpp)
+set_target_properties(fivebar_bench_foxglove_clients PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+target_include_directories(fivebar_bench_foxglove_clients SYSTEM PRIVATE ${WEBSOCKETPP_CLIENT_DIR})
+target_link_libraries(fivebar_bench_foxglove_clients PRIVATE fivebar::foxglove Threads::Threads fivebar::warnings)
+target_sources(fivebar PRIVATE bench/bench_bridge.cpp)
+target_link_libraries(fivebar PRIVATE fivebar_bench_foxglove_clients)

@@ -28,7 +28,8 @@ struct BenchOptions {
 
 /// Suites whose benchmarks talk DDS (they start services or participants).
 bool uses_dds(const std::string& suite) {
-  return suite == "dds" || suite == "logger" || suite == "mesh" || suite == "security";
+  return suite == "dds" || suite == "logger" || suite == "mesh" || suite == "security" ||
+         suite == "bridge";
 }
 
 /// Benchmarks run on loopback only (DESIGN.md §7): without CYCLONEDDS_URI, Cyclone would use the
