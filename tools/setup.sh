@@ -23,6 +23,7 @@ packages=(
   libgtest-dev libbenchmark-dev      # tests and benchmarks
   libnlopt-cxx-dev                   # SLSQP/COBYLA: NLP timing of a fixed path (thesis 6.6.4)
   libsqlite3-dev                     # run logs of fivebar-logd (libs/recorder): SQLite, WAL, rosbag2-like
+  libzstd-dev                        # run logs: zstd chunks of the MCAP files (libs/recorder)
   sqlite3                            # the sqlite3 tool: reading run logs by hand; tests check files with it
   iproute2 nftables                  # the virtual lab (tests/lab): network namespaces, UDP loss
   openssl libssl-dev                 # `fivebar security`: the lab's CAs, certificates and signed documents

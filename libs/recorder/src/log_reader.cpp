@@ -8,6 +8,8 @@
 #include <optional>
 #include <set>
 
+#include "log_formats.hpp"
+#include "mcap.hpp"
 #include "sqlite.hpp"
 
 namespace fivebar::recorder {
@@ -22,24 +24,37 @@ std::uint32_t big_endian(const unsigned char* bytes, std::size_t n) {
   return value;
 }
 
-/// What the file's first bytes and size say, before SQLite sees it: the errors SQLite would report
-/// vaguely ("file is not a database", "malformed") or only later in a query.
-void check_file(const std::filesystem::path& path) {
+/// The file's first bytes (up to the SQLite header's size); throws for a missing or empty file.
+std::vector<unsigned char> read_header(const std::filesystem::path& path) {
   std::error_code error;
   const auto status = std::filesystem::status(path, error);
   if (!std::filesystem::exists(status)) throw RecorderError(path.string() + ": no such file");
   if (!std::filesystem::is_regular_file(status))
     throw RecorderError(path.string() + ": not a regular file");
-  const std::uintmax_t size = std::filesystem::file_size(path);
-  if (size == 0) throw RecorderError(path.string() + ": empty file, not a fivebar log");
-  std::array<unsigned char, kHeaderSize> header{};
+  if (std::filesystem::file_size(path) == 0)
+    throw RecorderError(path.string() + ": empty file, not a fivebar log");
+  std::vector<unsigned char> header(kHeaderSize);
   std::ifstream file(path, std::ios::binary);
   if (!file) throw RecorderError(path.string() + ": cannot be read");
   file.read(reinterpret_cast<char*>(header.data()), static_cast<std::streamsize>(header.size()));
-  if (static_cast<std::size_t>(file.gcount()) < kHeaderSize ||
-      std::memcmp(header.data(), kMagic, sizeof kMagic) != 0) {
+  header.resize(static_cast<std::size_t>(file.gcount()));
+  return header;
+}
+
+bool is_mcap(const std::vector<unsigned char>& header) {
+  return mcap::has_magic(std::as_bytes(std::span(header)));
+}
+
+/// What the file's first bytes and size say, before SQLite sees it: the errors SQLite would report
+/// vaguely ("file is not a database", "malformed") or only later in a query.
+void check_sqlite_file(const std::filesystem::path& path,
+                       const std::vector<unsigned char>& header) {
+  std::error_code error;
+  const std::uintmax_t size = std::filesystem::file_size(path);
+  if (header.size() < kHeaderSize || std::memcmp(header.data(), kMagic, sizeof kMagic) != 0) {
     throw RecorderError(path.string() +
-                        ": not an SQLite database (no SQLite header), so not a fivebar log");
+                        ": not an MCAP file and not an SQLite database (neither's header), so not "
+                        "a fivebar log");
   }
   std::uint32_t page_size = big_endian(&header[16], 2);
   if (page_size == 1) page_size = 65536;
@@ -94,64 +109,141 @@ double TopicRecord::rate() const noexcept {
   return static_cast<double>(count - 1) / (static_cast<double>(last_ns - first_ns) * 1e-9);
 }
 
+void check_format(const std::filesystem::path& path, const Metadata& metadata) {
+  const auto value = [&](std::string_view key) {
+    const auto it = metadata.find(key);
+    return it == metadata.end() ? std::string() : it->second;
+  };
+  if (value(keys::kFormat) != kFormat) {
+    throw RecorderError(path.string() + ": not a fivebar log: metadata format is '" +
+                        value(keys::kFormat) + "', not '" + std::string(kFormat) + "'");
+  }
+  if (value(keys::kSchemaVersion) != std::to_string(kSchemaVersion)) {
+    throw RecorderError(path.string() + ": fivebar log schema version " +
+                        value(keys::kSchemaVersion) + ", this build reads version " +
+                        std::to_string(kSchemaVersion));
+  }
+}
+
+namespace {
+
+class SqliteMessages final : public MessageSource {
+ public:
+  SqliteMessages(sqlite::Statement statement, std::int64_t from_ns)
+      : statement_(std::move(statement)), from_ns_(from_ns) {
+    statement_.bind(1, from_ns_);
+  }
+  bool next(MessageView& message) override {
+    if (!statement_.step()) return false;
+    message.topic_id = statement_.column_int(0);
+    message.timestamp_ns = statement_.column_int(1);
+    message.data = statement_.column_blob(2);
+    return true;
+  }
+  void rewind() override {
+    statement_.reset();
+    statement_.bind(1, from_ns_);
+  }
+
+ private:
+  sqlite::Statement statement_;
+  std::int64_t from_ns_;
+};
+
+class SqliteSource final : public LogSource {
+ public:
+  explicit SqliteSource(const std::filesystem::path& path)
+      : db_(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX) {}
+
+  void read(std::vector<TopicRecord>& topics, Metadata& metadata) const {
+    const std::filesystem::path& path = db_.path();
+    check_table(db_, "metadata", {"key", "value"});
+    sqlite::Statement rows(db_, "SELECT key, value FROM metadata");
+    while (rows.step()) metadata.emplace(rows.column_text(0), rows.column_text(1));
+    check_format(path, metadata);
+    check_table(db_, "topics",
+                {"id", "name", "type", "serialization_format", "offered_qos_profiles"});
+    check_table(db_, "messages", {"id", "topic_id", "timestamp", "data"});
+    sqlite::Statement topic_rows(db_,
+                                 "SELECT id, name, type, serialization_format, "
+                                 "offered_qos_profiles FROM topics ORDER BY id");
+    while (topic_rows.step()) {
+      topics.push_back({topic_rows.column_int(0),
+                        {topic_rows.column_text(1),
+                         topic_rows.column_text(2),
+                         topic_rows.column_text(3),
+                         topic_rows.column_text(4),
+                         {}}});
+    }
+    // Reads every row: a damaged file fails here, before any command has printed anything.
+    sqlite::Statement counts(
+        db_,
+        "SELECT topic_id, COUNT(*), MIN(timestamp), MAX(timestamp), SUM(LENGTH(data)) "
+        "FROM messages GROUP BY topic_id");
+    while (counts.step()) {
+      const std::int64_t id = counts.column_int(0);
+      auto it = std::find_if(topics.begin(), topics.end(),
+                             [&](const TopicRecord& t) { return t.id == id; });
+      if (it == topics.end()) {
+        throw RecorderError(path.string() + ": damaged log: messages of topic id " +
+                            std::to_string(id) + ", which the topics table does not have");
+      }
+      it->count = static_cast<std::uint64_t>(counts.column_int(1));
+      it->first_ns = counts.column_int(2);
+      it->last_ns = counts.column_int(3);
+      it->bytes = static_cast<std::uint64_t>(counts.column_int(4));
+    }
+  }
+
+  std::unique_ptr<MessageSource> messages(std::span<const std::int64_t> topic_ids,
+                                          std::int64_t from_ns) const override {
+    std::string sql = "SELECT topic_id, timestamp, data FROM messages WHERE timestamp >= ?1";
+    if (!topic_ids.empty()) {
+      sql += " AND topic_id IN (";
+      for (std::size_t i = 0; i < topic_ids.size(); ++i)
+        sql += (i == 0 ? "" : ",") + std::to_string(topic_ids[i]);
+      sql += ")";
+    }
+    sql += " ORDER BY timestamp, id";
+    return std::make_unique<SqliteMessages>(sqlite::Statement(db_, sql), from_ns);
+  }
+
+ private:
+  sqlite::Database db_;
+};
+
+}  // namespace
+
+std::unique_ptr<LogSource> open_sqlite_source(const std::filesystem::path& path,
+                                              std::vector<TopicRecord>& topics,
+                                              Metadata& metadata) {
+  auto source = std::make_unique<SqliteSource>(path);
+  source->read(topics, metadata);
+  return source;
+}
+
 struct LogReader::Impl {
-  explicit Impl(const std::filesystem::path& path)
-      : db(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX) {}
-  sqlite::Database db;
+  std::unique_ptr<LogSource> source;
 };
 
 struct LogReader::Cursor::Impl {
-  sqlite::Statement statement;
-  std::int64_t from_ns;
+  std::unique_ptr<MessageSource> source;
 };
 
 LogReader::LogReader(std::filesystem::path path) : path_(std::move(path)) {
-  check_file(path_);
-  impl_ = std::make_unique<Impl>(path_);
-  const sqlite::Database& db = impl_->db;
-  check_table(db, "metadata", {"key", "value"});
-  sqlite::Statement metadata(db, "SELECT key, value FROM metadata");
-  while (metadata.step()) metadata_.emplace(metadata.column_text(0), metadata.column_text(1));
-  if (metadata_value(keys::kFormat) != kFormat) {
-    throw RecorderError(path_.string() + ": not a fivebar log: metadata format is '" +
-                        std::string(metadata_value(keys::kFormat)) + "', not '" +
-                        std::string(kFormat) + "'");
+  const std::vector<unsigned char> header = read_header(path_);
+  impl_ = std::make_unique<Impl>();
+  if (is_mcap(header)) {
+    impl_->source = open_mcap_source(path_, topics_, metadata_);
+  } else {
+    check_sqlite_file(path_, header);
+    impl_->source = open_sqlite_source(path_, topics_, metadata_);
   }
-  if (metadata_value(keys::kSchemaVersion) != std::to_string(kSchemaVersion)) {
-    throw RecorderError(path_.string() + ": fivebar log schema version " +
-                        std::string(metadata_value(keys::kSchemaVersion)) +
-                        ", this build reads version " + std::to_string(kSchemaVersion));
-  }
-  check_table(db, "topics", {"id", "name", "type", "serialization_format", "offered_qos_profiles"});
-  check_table(db, "messages", {"id", "topic_id", "timestamp", "data"});
-  sqlite::Statement topics(
-      db,
-      "SELECT id, name, type, serialization_format, offered_qos_profiles FROM topics ORDER BY id");
-  while (topics.step()) {
-    topics_.push_back({topics.column_int(0),
-                       {topics.column_text(1), topics.column_text(2), topics.column_text(3),
-                        topics.column_text(4)}});
-  }
-  // Reads every row: a damaged file fails here, before any command has printed anything.
-  sqlite::Statement counts(
-      db,
-      "SELECT topic_id, COUNT(*), MIN(timestamp), MAX(timestamp), SUM(LENGTH(data)) "
-      "FROM messages GROUP BY topic_id");
   bool any = false;
-  while (counts.step()) {
-    const std::int64_t id = counts.column_int(0);
-    auto it = std::find_if(topics_.begin(), topics_.end(),
-                           [&](const TopicRecord& t) { return t.id == id; });
-    if (it == topics_.end()) {
-      throw RecorderError(path_.string() + ": damaged log: messages of topic id " +
-                          std::to_string(id) + ", which the topics table does not have");
-    }
-    it->count = static_cast<std::uint64_t>(counts.column_int(1));
-    it->first_ns = counts.column_int(2);
-    it->last_ns = counts.column_int(3);
-    it->bytes = static_cast<std::uint64_t>(counts.column_int(4));
-    first_ns_ = any ? std::min(first_ns_, it->first_ns) : it->first_ns;
-    last_ns_ = any ? std::max(last_ns_, it->last_ns) : it->last_ns;
+  for (const TopicRecord& topic : topics_) {
+    if (topic.count == 0) continue;
+    first_ns_ = any ? std::min(first_ns_, topic.first_ns) : topic.first_ns;
+    last_ns_ = any ? std::max(last_ns_, topic.last_ns) : topic.last_ns;
     any = true;
   }
 }
@@ -181,18 +273,8 @@ std::uint64_t LogReader::lost_samples() const noexcept {
 
 LogReader::Cursor LogReader::messages(std::span<const std::int64_t> topic_ids,
                                       std::int64_t from_ns) const {
-  std::string sql = "SELECT topic_id, timestamp, data FROM messages WHERE timestamp >= ?1";
-  if (!topic_ids.empty()) {
-    sql += " AND topic_id IN (";
-    for (std::size_t i = 0; i < topic_ids.size(); ++i)
-      sql += (i == 0 ? "" : ",") + std::to_string(topic_ids[i]);
-    sql += ")";
-  }
-  sql += " ORDER BY timestamp, id";
-  auto impl =
-      std::make_unique<Cursor::Impl>(Cursor::Impl{sqlite::Statement(impl_->db, sql), from_ns});
-  impl->statement.bind(1, from_ns);
-  return Cursor(std::move(impl));
+  return Cursor(
+      std::make_unique<Cursor::Impl>(Cursor::Impl{impl_->source->messages(topic_ids, from_ns)}));
 }
 
 LogReader::Cursor::Cursor(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -200,16 +282,11 @@ LogReader::Cursor::Cursor(Cursor&&) noexcept = default;
 LogReader::Cursor::~Cursor() = default;
 
 bool LogReader::Cursor::next(MessageView& message) {
-  if (!impl_->statement.step()) return false;
-  message.topic_id = impl_->statement.column_int(0);
-  message.timestamp_ns = impl_->statement.column_int(1);
-  message.data = impl_->statement.column_blob(2);
-  return true;
+  return impl_->source->next(message);
 }
 
 void LogReader::Cursor::rewind() {
-  impl_->statement.reset();
-  impl_->statement.bind(1, impl_->from_ns);
+  impl_->source->rewind();
 }
 
 }  // namespace fivebar::recorder

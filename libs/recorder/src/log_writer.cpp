@@ -9,9 +9,25 @@
 #include <ctime>
 #include <optional>
 
+#include "log_formats.hpp"
 #include "sqlite.hpp"
 
 namespace fivebar::recorder {
+
+std::string_view format_name(LogFormat format) noexcept {
+  return format == LogFormat::mcap ? "mcap" : "sqlite";
+}
+
+LogFormat parse_log_format(std::string_view name) {
+  for (LogFormat format : {LogFormat::mcap, LogFormat::sqlite}) {
+    if (name == format_name(format)) return format;
+  }
+  throw RecorderError("unknown log format '" + std::string(name) + "' (mcap or sqlite)");
+}
+
+std::string_view file_extension(LogFormat format) noexcept {
+  return format == LogFormat::mcap ? ".mcap" : ".db3";
+}
 
 void TopicInfo::validate() const {
   if (name.empty()) throw RecorderError("a recorded topic needs a name");
@@ -70,10 +86,9 @@ void create_exclusively(const std::filesystem::path& path) {
   ::close(fd);
 }
 
-}  // namespace
-
-struct LogWriter::Impl {
-  explicit Impl(const std::filesystem::path& path)
+class SqliteStore final : public LogStore {
+ public:
+  SqliteStore(const std::filesystem::path& path, const Metadata& metadata)
       : db(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX) {
     if (db.query_text("PRAGMA journal_mode=WAL") != "wal") {
       throw RecorderError(path.string() + ": the file system does not support SQLite's WAL mode");
@@ -86,8 +101,63 @@ struct LogWriter::Impl {
                             "INSERT INTO metadata (key, value) VALUES (?1, ?2) "
                             "ON CONFLICT (key) DO UPDATE SET value = excluded.value");
     update_qos.emplace(db, "UPDATE topics SET offered_qos_profiles = ?2 WHERE id = ?1");
+    db.exec("BEGIN");
+    write_metadata(metadata);
+    db.exec("COMMIT");
   }
 
+  void add_topic(std::int64_t id, const TopicInfo& topic) override {
+    sqlite::Statement insert(db,
+                             "INSERT INTO topics (id, name, type, serialization_format, "
+                             "offered_qos_profiles) VALUES (?1, ?2, ?3, ?4, ?5)");
+    insert.bind(1, id)
+        .bind(2, topic.name)
+        .bind(3, topic.type)
+        .bind(4, topic.serialization_format)
+        .bind(5, topic.offered_qos);
+    insert.run();
+  }
+
+  void set_offered_qos(std::int64_t id, std::string qos) override {
+    pending_qos[id] = std::move(qos);
+  }
+
+  void commit(const Batch& batch, const Metadata& metadata) override {
+    db.exec("BEGIN IMMEDIATE", "begin a batch");
+    try {
+      for (const Batch::Row& row : batch.rows()) {
+        insert_message->bind(1, row.topic_id)
+            .bind(2, row.timestamp_ns)
+            .bind(3, batch.data(row))
+            .run();
+      }
+      for (const auto& [id, qos] : pending_qos) update_qos->bind(1, id).bind(2, qos).run();
+      write_metadata(metadata);
+      upsert_metadata->bind(1, keys::kEndTime).bind(2, std::to_string(wall_clock_ns())).run();
+      db.exec("COMMIT", "commit a batch");
+    } catch (const RecorderError&) {
+      sqlite3_exec(db.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
+      throw;
+    }
+    pending_qos.clear();
+  }
+
+  /// Pages in use times the page size (WAL included).
+  std::uint64_t size_bytes() const override {
+    return static_cast<std::uint64_t>(db.query_int("PRAGMA page_count") *
+                                      db.query_int("PRAGMA page_size"));
+  }
+
+  /// Moves the WAL into the file: one self-contained file.
+  void close() override {
+    insert_message.reset();
+    upsert_metadata.reset();
+    update_qos.reset();
+    db.exec("PRAGMA wal_checkpoint(TRUNCATE)", "checkpoint");
+    db.close();
+  }
+
+ private:
   void write_metadata(const Metadata& metadata) {
     for (const auto& [key, value] : metadata) upsert_metadata->bind(1, key).bind(2, value).run();
   }
@@ -99,22 +169,27 @@ struct LogWriter::Impl {
   std::map<std::int64_t, std::string> pending_qos;
 };
 
-LogWriter::LogWriter(std::filesystem::path path, const Metadata& metadata)
-    : path_(std::move(path)) {
+}  // namespace
+
+std::unique_ptr<LogStore> make_sqlite_store(const std::filesystem::path& path,
+                                            const Metadata& metadata) {
+  return std::make_unique<SqliteStore>(path, metadata);
+}
+
+LogWriter::LogWriter(std::filesystem::path path, const Metadata& metadata, LogFormat format)
+    : path_(std::move(path)), format_(format) {
   create_exclusively(path_);
   try {
-    impl_ = std::make_unique<Impl>(path_);
     Metadata initial = metadata;
     const std::string now = std::to_string(wall_clock_ns());
     initial[std::string(keys::kFormat)] = kFormat;
     initial[std::string(keys::kSchemaVersion)] = std::to_string(kSchemaVersion);
     initial.try_emplace(std::string(keys::kStartTime), now);
     initial[std::string(keys::kEndTime)] = now;
-    impl_->db.exec("BEGIN");
-    impl_->write_metadata(initial);
-    impl_->db.exec("COMMIT");
+    store_ = format == LogFormat::mcap ? make_mcap_store(path_, initial)
+                                       : make_sqlite_store(path_, initial);
   } catch (const RecorderError&) {
-    impl_.reset();
+    store_.reset();
     std::filesystem::remove(path_);
     throw;
   }
@@ -130,59 +205,29 @@ LogWriter::~LogWriter() {
 
 void LogWriter::add_topic(std::int64_t id, const TopicInfo& topic) {
   topic.validate();
-  if (!impl_) throw RecorderError(path_.string() + ": closed");
-  sqlite::Statement insert(impl_->db,
-                           "INSERT INTO topics (id, name, type, serialization_format, "
-                           "offered_qos_profiles) VALUES (?1, ?2, ?3, ?4, ?5)");
-  insert.bind(1, id)
-      .bind(2, topic.name)
-      .bind(3, topic.type)
-      .bind(4, topic.serialization_format)
-      .bind(5, topic.offered_qos);
-  insert.run();
+  if (!store_) throw RecorderError(path_.string() + ": closed");
+  store_->add_topic(id, topic);
 }
 
 void LogWriter::set_offered_qos(std::int64_t id, std::string qos) {
-  impl_->pending_qos[id] = std::move(qos);
+  if (store_) store_->set_offered_qos(id, std::move(qos));
 }
 
 void LogWriter::commit(const Batch& batch, const Metadata& metadata) {
-  if (!impl_) throw RecorderError(path_.string() + ": closed");
-  Impl& impl = *impl_;
-  impl.db.exec("BEGIN IMMEDIATE", "begin a batch");
-  try {
-    for (const Batch::Row& row : batch.rows()) {
-      impl.insert_message->bind(1, row.topic_id)
-          .bind(2, row.timestamp_ns)
-          .bind(3, batch.data(row))
-          .run();
-    }
-    for (const auto& [id, qos] : impl.pending_qos) impl.update_qos->bind(1, id).bind(2, qos).run();
-    impl.write_metadata(metadata);
-    impl.upsert_metadata->bind(1, keys::kEndTime).bind(2, std::to_string(wall_clock_ns())).run();
-    impl.db.exec("COMMIT", "commit a batch");
-  } catch (const RecorderError&) {
-    sqlite3_exec(impl.db.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
-    throw;
-  }
-  impl.pending_qos.clear();
+  if (!store_) throw RecorderError(path_.string() + ": closed");
+  store_->commit(batch, metadata);
   messages_ += batch.size();
 }
 
 std::uint64_t LogWriter::size_bytes() const {
-  if (!impl_) return std::filesystem::exists(path_) ? std::filesystem::file_size(path_) : 0;
-  return static_cast<std::uint64_t>(impl_->db.query_int("PRAGMA page_count") *
-                                    impl_->db.query_int("PRAGMA page_size"));
+  if (!store_) return std::filesystem::exists(path_) ? std::filesystem::file_size(path_) : 0;
+  return store_->size_bytes();
 }
 
 void LogWriter::close() {
-  if (!impl_) return;
-  std::unique_ptr<Impl> impl = std::move(impl_);
-  impl->insert_message.reset();
-  impl->upsert_metadata.reset();
-  impl->update_qos.reset();
-  impl->db.exec("PRAGMA wal_checkpoint(TRUNCATE)", "checkpoint");
-  impl->db.close();
+  if (!store_) return;
+  std::unique_ptr<LogStore> store = std::move(store_);
+  store->close();
 }
 
 }  // namespace fivebar::recorder

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <fstream>
+#include <map>
 #include <random>
 
 #include "fivebar/recorder/log_reader.hpp"
@@ -21,12 +22,14 @@ using test::sqlite3_query;
 constexpr std::int64_t kT0 = 1'700'000'000'000'000'000;  // ns since the epoch
 constexpr std::int64_t kMs = 1'000'000;
 
+constexpr std::string_view kJointStateIdl = "module fivebar { struct JointState { unsigned long long x; }; };";
+
 /// A file with two topics: 300 messages of topic 1 every ms and 30 of topic 2 every 10 ms, in
 /// commits of 50 rows, closed.
-void write_two_topics(const std::filesystem::path& file) {
-  LogWriter writer(file, {{"run_id", "test-run"}});
-  writer.add_topic(1,
-                   {"fivebar/joint_state", "fivebar::JointState", "cdr", "reliability: reliable"});
+void write_two_topics(const std::filesystem::path& file, LogFormat format = LogFormat::sqlite) {
+  LogWriter writer(file, {{"run_id", "test-run"}}, format);
+  writer.add_topic(1, {"fivebar/joint_state", "fivebar::JointState", "cdr", "reliability: reliable",
+                       std::string(kJointStateIdl)});
   writer.add_topic(2, {"fivebar/execution_status", "fivebar::ExecutionStatus", "cdr", ""});
   Batch batch;
   for (std::uint64_t i = 0; i < 300; ++i) {
@@ -42,11 +45,8 @@ void write_two_topics(const std::filesystem::path& file) {
   writer.close();
 }
 
-TEST(LogFile, ReaderSeesWhatTheWriterCommitted) {
-  ScratchDir dir;
-  const auto file = dir / "run_0.db3";
-  write_two_topics(file);
-  LogReader log(file);
+/// What write_two_topics wrote, read back.
+void expect_two_topics(const LogReader& log) {
   ASSERT_EQ(log.topics().size(), 2u);
   const TopicRecord* joints = log.find_topic("fivebar/joint_state");
   ASSERT_NE(joints, nullptr);
@@ -95,6 +95,101 @@ TEST(LogFile, ReaderSeesWhatTheWriterCommitted) {
   later.rewind();
   ASSERT_TRUE(later.next(message));
   EXPECT_EQ(message.timestamp_ns, kT0 + 105 * kMs);
+}
+
+TEST(LogFile, ReaderSeesWhatTheWriterCommitted) {
+  ScratchDir dir;
+  const auto file = dir / "run_0.db3";
+  write_two_topics(file);
+  expect_two_topics(LogReader(file));
+}
+
+TEST(McapFile, ReaderSeesWhatTheWriterCommitted) {
+  ScratchDir dir;
+  const auto file = dir / "run_0.mcap";
+  write_two_topics(file, LogFormat::mcap);
+  const LogReader log(file);
+  expect_two_topics(log);
+  EXPECT_EQ(log.find_topic("fivebar/joint_state")->info.schema, kJointStateIdl);
+  EXPECT_EQ(log.find_topic("fivebar/execution_status")->info.schema, "");
+  // The QoS is kept in the MCAP metadata record, shown as the topic's, not as metadata.
+  for (const auto& [key, value] : log.metadata()) EXPECT_FALSE(key.starts_with("offered_qos/"));
+  EXPECT_EQ(repair_log(file).repaired, false);  // closed: whole
+}
+
+TEST(McapFile, ReadByItsMagicBytesWhateverItsName) {
+  ScratchDir dir;
+  write_two_topics(dir / "mcap.db3", LogFormat::mcap);
+  write_two_topics(dir / "sqlite.mcap", LogFormat::sqlite);
+  EXPECT_EQ(LogReader(dir / "mcap.db3").message_count(), 330u);
+  EXPECT_EQ(LogReader(dir / "sqlite.mcap").message_count(), 330u);
+  std::ifstream mcap(dir / "mcap.db3", std::ios::binary);
+  std::string magic(8, '\0');
+  mcap.read(magic.data(), 8);
+  EXPECT_EQ(magic, std::string("\x89MCAP0\r\n", 8));
+}
+
+/// The little-endian integer of n bytes at offset in bytes.
+std::uint64_t little_endian(const std::string& bytes, std::size_t offset, std::size_t n) {
+  std::uint64_t value = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    value |= static_cast<std::uint64_t>(static_cast<unsigned char>(bytes[offset + i])) << (8 * i);
+  return value;
+}
+
+std::string file_bytes(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(McapFile, EndsWithASummaryOfChunkIndexesAndStatistics) {
+  ScratchDir dir;
+  const auto file = dir / "run.mcap";
+  write_two_topics(file, LogFormat::mcap);
+  const std::string bytes = file_bytes(file);
+  ASSERT_GT(bytes.size(), 8u + 29u + 8u);
+  EXPECT_EQ(bytes.substr(bytes.size() - 8), std::string("\x89MCAP0\r\n", 8));
+  const std::size_t footer = bytes.size() - 8 - 29;
+  ASSERT_EQ(bytes[footer], '\x02');
+  const std::uint64_t summary_start = little_endian(bytes, footer + 9, 8);
+  const std::uint64_t summary_offset_start = little_endian(bytes, footer + 17, 8);
+  ASSERT_GT(summary_start, 0u);
+  ASSERT_GT(summary_offset_start, summary_start);
+  // The records of the summary, by opcode: Schema 3, Channel 4, Statistics 11, Metadata Index 13,
+  // Chunk Index 8; the Statistics record counts what the file holds.
+  std::map<int, int> records;
+  for (std::size_t at = summary_start; at < summary_offset_start;) {
+    const int op = static_cast<unsigned char>(bytes[at]);
+    const std::uint64_t length = little_endian(bytes, at + 1, 8);
+    ++records[op];
+    if (op == 0x0b) {
+      EXPECT_EQ(little_endian(bytes, at + 9, 8), 330u);  // messages
+      EXPECT_EQ(little_endian(bytes, at + 17, 2), 1u);   // schemas
+      EXPECT_EQ(little_endian(bytes, at + 19, 4), 2u);   // channels
+      EXPECT_EQ(little_endian(bytes, at + 31, 4), 7u);   // chunks: one per commit
+      EXPECT_EQ(little_endian(bytes, at + 35, 8), static_cast<std::uint64_t>(kT0));
+      EXPECT_EQ(little_endian(bytes, at + 43, 8), static_cast<std::uint64_t>(kT0 + 299 * kMs));
+    }
+    at += 9 + length;
+  }
+  EXPECT_EQ(records, (std::map<int, int>{{0x03, 1}, {0x04, 2}, {0x08, 7}, {0x0b, 1}, {0x0d, 4}}));
+}
+
+TEST(McapFile, ReaderRefusesAChunkThatFailsItsCrc) {
+  ScratchDir dir;
+  const auto file = dir / "run.mcap";
+  write_two_topics(file, LogFormat::mcap);
+  std::string bytes = file_bytes(file);
+  ASSERT_NE(bytes.find("zstd"), std::string::npos);
+  bytes[bytes.find("zstd") + 20] ^= 0x5a;  // inside the compressed records of the first chunk
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
+  try {
+    LogReader log(file);
+    FAIL() << "accepted";
+  } catch (const RecorderError& error) {
+    EXPECT_NE(std::string(error.what()).find("damaged MCAP file"), std::string::npos)
+        << error.what();
+  }
 }
 
 TEST(LogFile, Sqlite3AloneReadsIt) {
@@ -159,16 +254,17 @@ TEST(LogFile, WriterRejectsBadTopics) {
   EXPECT_EQ(LogReader(dir / "x.db3").topics().size(), 1u);
 }
 
-TEST(LogFile, KilledWriterLeavesAValidFileWithEveryCommittedBatch) {
-  ScratchDir dir;
-  const auto file = dir / "crash.db3";
-  constexpr int kCommitted = 20;
-  constexpr std::uint64_t kRows = 100;
+constexpr int kCommitted = 20;
+constexpr std::uint64_t kRows = 100;
+
+/// A child process writes kCommitted commits of kRows rows, adds more rows and is killed (kill -9)
+/// before committing them.
+void write_and_die(const std::filesystem::path& file, LogFormat format) {
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
     // No gtest macros here: the child only writes and dies.
-    LogWriter writer(file, {});
+    LogWriter writer(file, {}, format);
     writer.add_topic(1, {"fivebar/joint_state", "fivebar::JointState", "cdr", ""});
     Batch batch;
     std::uint64_t i = 0;
@@ -187,10 +283,12 @@ TEST(LogFile, KilledWriterLeavesAValidFileWithEveryCommittedBatch) {
   int status = 0;
   ASSERT_EQ(::waitpid(child, &status, 0), child);
   ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << status;
-  EXPECT_TRUE(std::filesystem::exists(file.string() + "-wal"));  // the commits live in the WAL
-  EXPECT_EQ(sqlite3_query(file, "PRAGMA integrity_check"), "ok");
+}
+
+/// The log holds the first `rows` rows write_and_die wrote, in order, with their bytes.
+void expect_rows(const std::filesystem::path& file, std::uint64_t rows) {
   LogReader log(file);
-  EXPECT_EQ(log.message_count(), kCommitted * kRows);
+  EXPECT_EQ(log.message_count(), rows);
   auto cursor = log.messages();
   MessageView message;
   std::uint64_t i = 0;
@@ -200,7 +298,60 @@ TEST(LogFile, KilledWriterLeavesAValidFileWithEveryCommittedBatch) {
         std::equal(message.data.begin(), message.data.end(), expected.begin(), expected.end()))
         << i;
   }
-  EXPECT_EQ(i, kCommitted * kRows);
+  EXPECT_EQ(i, rows);
+}
+
+TEST(LogFile, KilledWriterLeavesAValidFileWithEveryCommittedBatch) {
+  ScratchDir dir;
+  const auto file = dir / "crash.db3";
+  write_and_die(file, LogFormat::sqlite);
+  EXPECT_TRUE(std::filesystem::exists(file.string() + "-wal"));  // the commits live in the WAL
+  EXPECT_EQ(sqlite3_query(file, "PRAGMA integrity_check"), "ok");
+  expect_rows(file, kCommitted * kRows);
+  EXPECT_FALSE(repair_log(file).repaired);
+}
+
+TEST(McapFile, KilledWriterLeavesEveryCommittedChunkAndRepairWritesTheSummary) {
+  ScratchDir dir;
+  const auto file = dir / "crash.mcap";
+  write_and_die(file, LogFormat::mcap);
+  expect_rows(file, kCommitted * kRows);  // no summary yet: read record by record
+  const auto size = std::filesystem::file_size(file);
+  const RepairReport repaired = repair_log(file);
+  EXPECT_TRUE(repaired.repaired);
+  EXPECT_EQ(repaired.messages, kCommitted * kRows);
+  EXPECT_EQ(repaired.chunks, static_cast<std::uint64_t>(kCommitted));
+  EXPECT_EQ(repaired.cut_bytes, 0u);
+  EXPECT_GT(std::filesystem::file_size(file), size);
+  expect_rows(file, kCommitted * kRows);
+  EXPECT_FALSE(repair_log(file).repaired);  // now whole
+  const std::string bytes = file_bytes(file);
+  EXPECT_EQ(bytes.substr(bytes.size() - 8), std::string("\x89MCAP0\r\n", 8));
+}
+
+TEST(McapFile, AFileCutInsideAChunkKeepsTheChunksBeforeAndRepairs) {
+  ScratchDir dir;
+  const auto file = dir / "cut.mcap";
+  write_and_die(file, LogFormat::mcap);
+  // The last chunk's message index and half of the chunk gone: a writer stopped inside a write.
+  std::string bytes = file_bytes(file);
+  const std::size_t last_chunk = bytes.rfind("zstd") - 4 - 28 - 9;
+  ASSERT_EQ(bytes[last_chunk], '\x06');
+  std::filesystem::resize_file(file, last_chunk + 100);
+  expect_rows(file, (kCommitted - 1) * kRows);
+  const RepairReport repaired = repair_log(file);
+  EXPECT_TRUE(repaired.repaired);
+  EXPECT_EQ(repaired.cut_bytes, 100u);
+  expect_rows(file, (kCommitted - 1) * kRows);
+  // Cut just after a chunk, before its message index: repair writes the index.
+  write_and_die(dir / "no_index.mcap", LogFormat::mcap);
+  bytes = file_bytes(dir / "no_index.mcap");
+  const std::size_t index = bytes.size() - (9 + 2 + 4 + kRows * 16);  // the file's last record
+  ASSERT_EQ(bytes[index], '\x07');
+  std::filesystem::resize_file(dir / "no_index.mcap", index);
+  expect_rows(dir / "no_index.mcap", kCommitted * kRows);
+  EXPECT_TRUE(repair_log(dir / "no_index.mcap").repaired);
+  expect_rows(dir / "no_index.mcap", kCommitted * kRows);
 }
 
 /// Expects LogReader to refuse the file with a message naming it and containing `words`.

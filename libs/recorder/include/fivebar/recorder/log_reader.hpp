@@ -34,9 +34,12 @@ struct MessageView {
   std::span<const std::byte> data;  ///< serialized CDR as received
 };
 
-/// Reads a log file. The constructor checks it is one (an SQLite file, whole, with the tables,
-/// columns, format and schema version of schema.hpp) and throws RecorderError saying what is
-/// wrong otherwise: missing, empty, not SQLite, truncated, damaged, other schema.
+/// Reads a log file of either format, told apart by its first bytes (not its name). The constructor
+/// checks it is one and reads it all: an MCAP file record by record (chunk CRCs checked; a file
+/// whose writer was killed reads up to its last whole record, end_time_ns then at least its last
+/// message), an SQLite file whole with the tables, columns of schema.hpp. Both need the format and
+/// schema version of schema.hpp. Throws RecorderError saying what is wrong otherwise: missing,
+/// empty, neither format, truncated, damaged, other schema.
 class LogReader {
  public:
   explicit LogReader(std::filesystem::path path);

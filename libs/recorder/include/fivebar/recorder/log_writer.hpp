@@ -44,14 +44,19 @@ class Batch {
   std::vector<std::byte> arena_;
 };
 
-/// Writes one log file: creates it (never over an existing file), SQLite in WAL mode with
-/// synchronous=NORMAL, one transaction per commit. A process killed at any moment leaves a valid
-/// file holding every committed batch. Not thread-safe: one thread writes.
+class LogStore;
+
+/// Writes one log file: creates it (never over an existing file), in either format. SQLite: WAL
+/// mode with synchronous=NORMAL, one transaction per commit. MCAP: one zstd chunk and its message
+/// indexes per commit, handed to the kernel (write) before commit returns; close() writes the
+/// summary (repair_log writes it for a file whose writer was killed). A process killed at any
+/// moment leaves a file holding every committed batch. Not thread-safe: one thread writes.
 class LogWriter {
  public:
-  /// Creates the file and its tables; the metadata gets format, schema version, start and end
+  /// Creates the file (and its tables); the metadata gets format, schema version, start and end
   /// time, plus `metadata`. Throws RecorderError when the file exists or cannot be made.
-  LogWriter(std::filesystem::path path, const Metadata& metadata);
+  LogWriter(std::filesystem::path path, const Metadata& metadata,
+            LogFormat format = LogFormat::sqlite);
   LogWriter(const LogWriter&) = delete;
   LogWriter& operator=(const LogWriter&) = delete;
   ~LogWriter();
@@ -64,19 +69,35 @@ class LogWriter {
   /// Inserts the batch's rows, the metadata given and end_time_ns (now) in one transaction.
   /// Throws RecorderError (disk full, file removed...); the file then holds the earlier commits.
   void commit(const Batch& batch, const Metadata& metadata = {});
-  /// Size of the database [bytes]: pages in use times the page size (WAL included).
+  /// Size of the file [bytes] (SQLite: pages in use times the page size, WAL included).
   std::uint64_t size_bytes() const;
   std::uint64_t messages() const noexcept { return messages_; }  ///< committed rows
   const std::filesystem::path& path() const noexcept { return path_; }
-  /// Moves the WAL into the file and closes it: one self-contained file. Further calls do nothing.
+  LogFormat format() const noexcept { return format_; }
+  /// Closes the file, self-contained (SQLite: the WAL moved into it; MCAP: with its summary).
+  /// Further calls do nothing.
   void close();
 
  private:
-  struct Impl;
   std::filesystem::path path_;
-  std::unique_ptr<Impl> impl_;
+  LogFormat format_;
+  std::unique_ptr<LogStore> store_;
   std::uint64_t messages_ = 0;
 };
+
+/// What repair_log did.
+struct RepairReport {
+  bool repaired = false;        ///< false: the file was whole (closed MCAP, or SQLite)
+  std::uint64_t messages = 0;   ///< in the file afterwards
+  std::uint64_t chunks = 0;     ///< MCAP chunks kept
+  std::uint64_t cut_bytes = 0;  ///< of a record the writer did not finish, dropped
+};
+
+/// Finishes an MCAP log whose writer was killed: cuts it after its last whole record and appends
+/// what close() would have written (the last chunk's missing message indexes, the metadata with
+/// end_time_ns at its last message, Data End, summary, footer). A whole file, MCAP or SQLite (whose
+/// reader replays the WAL), is left as it is. Throws RecorderError for a file that is not a log.
+RepairReport repair_log(const std::filesystem::path& path);
 
 /// Now as ns since the Unix epoch (CLOCK_REALTIME), the clock of receive timestamps.
 std::int64_t wall_clock_ns() noexcept;

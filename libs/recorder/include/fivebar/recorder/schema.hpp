@@ -1,7 +1,8 @@
 #pragma once
 
-// The run log file: one SQLite database per file, in the spirit of rosbag2's sqlite3 storage.
-// Readable with the sqlite3 tool alone, e.g.
+// The run log file, in one of two formats (LogFormat): MCAP (mcap.dev, chunked, indexed, zstd) or
+// one SQLite database per file in the spirit of rosbag2's sqlite3 storage, readable with the
+// sqlite3 tool alone, e.g.
 //   sqlite3 run.db3 "SELECT name, type, COUNT(*) FROM messages JOIN topics ON topics.id = topic_id
 //   GROUP BY name"
 
@@ -17,6 +18,15 @@ class RecorderError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// The formats of a log file; readers tell them apart by their first bytes.
+enum class LogFormat { mcap, sqlite };
+/// "mcap" or "sqlite".
+std::string_view format_name(LogFormat format) noexcept;
+/// The format called name ("mcap", "sqlite"); throws RecorderError for another name.
+LogFormat parse_log_format(std::string_view name);
+/// ".mcap" or ".db3".
+std::string_view file_extension(LogFormat format) noexcept;
 
 /// Version of the schema below; readers refuse other versions.
 inline constexpr int kSchemaVersion = 1;
@@ -50,17 +60,21 @@ CREATE TABLE metadata (
 namespace keys {
 inline constexpr std::string_view kFormat = "format";                 ///< kFormat
 inline constexpr std::string_view kSchemaVersion = "schema_version";  ///< kSchemaVersion
-inline constexpr std::string_view kRunId = "run_id";           ///< run the file belongs to
-inline constexpr std::string_view kFileIndex = "file_index";   ///< 0, then +1 per split
-inline constexpr std::string_view kRecorder = "recorder";      ///< e.g. fivebar-logd 0.1.0 (commit .)
-inline constexpr std::string_view kHost = "host";              ///< host name of the recorder
+inline constexpr std::string_view kRunId = "run_id";                  ///< run the file belongs to
+inline constexpr std::string_view kFileIndex = "file_index";          ///< 0, then +1 per split
+inline constexpr std::string_view kRecorder = "recorder";  ///< e.g. fivebar-logd 0.1.0 (commit .)
+inline constexpr std::string_view kHost = "host";          ///< host name of the recorder
 inline constexpr std::string_view kStartTime = "start_time_ns";  ///< file opened [ns, epoch]
 inline constexpr std::string_view kEndTime = "end_time_ns";      ///< last commit [ns, epoch]
-inline constexpr std::string_view kRobots = "robots";          ///< robot ids seen, comma separated
+inline constexpr std::string_view kRobots = "robots";  ///< robot ids seen, comma separated
 inline constexpr std::string_view kLostSamples = "lost_samples";  ///< total lost in this file
 inline constexpr std::string_view kLostPrefix = "lost/";  ///< + topic name: lost on that topic
 /// + "name/instance" of a service whose heartbeat was seen: "version commit".
 inline constexpr std::string_view kServicePrefix = "service/";
+/// + topic name: the QoS its writers offered (TopicInfo::offered_qos). MCAP files only: their
+/// channel records cannot change, so the QoS found later goes into the metadata record; readers
+/// move it into TopicRecord and leave it out of the metadata.
+inline constexpr std::string_view kOfferedQosPrefix = "offered_qos/";
 }  // namespace keys
 
 /// One recorded topic, a row of the topics table.
@@ -69,6 +83,9 @@ struct TopicInfo {
   std::string type;  ///< e.g. fivebar::JointState
   std::string serialization_format = "cdr";
   std::string offered_qos;  ///< QoS of the writers seen, one line each
+  /// Self-contained OMG IDL text defining type (MCAP schema, encoding omgidl); empty: none. SQLite
+  /// files do not keep it.
+  std::string schema{};
   /// Throws RecorderError for an empty name or type.
   void validate() const;
 };
