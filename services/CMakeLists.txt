@@ -21,7 +21,7 @@ fivebar_add_service(fivebar-execd
 
 fivebar_add_service(fivebar-logd
   SOURCES logd/main.cpp logd/logger_service.cpp logd/recording.cpp
-  LIBS fivebar::recorder)
+  LIBS fivebar::recorder fivebar::foxglove)
 
 fivebar_add_service(fivebar-bridge
   SOURCES bridge/main.cpp bridge/bridge_service.cpp

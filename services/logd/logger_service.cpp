@@ -42,6 +42,11 @@ void LoggerOptions::validate() const {
     throw dds::UsageError("--split-duration must be >= 0 s");
   }
   if (batch_ms < 1 || batch_ms > 10000) throw dds::UsageError("--batch-ms must be in [1, 10000]");
+  try {
+    recorder::parse_log_format(format);
+  } catch (const recorder::RecorderError& unknown) {
+    throw dds::UsageError(std::string("--format: ") + unknown.what());
+  }
 }
 
 std::vector<const dds::TopicEntry*> resolve_topics(const std::vector<std::string>& names) {
@@ -96,7 +101,8 @@ void LoggerService::start(const std::vector<const dds::TopicEntry*>& topics,
                              std::chrono::duration_cast<std::chrono::nanoseconds>(
                                  std::chrono::duration<double>(options_.split_duration)),
                              std::chrono::milliseconds(options_.batch_ms),
-                             identity_};
+                             identity_,
+                             recorder::parse_log_format(options_.format)};
   recording_ = std::make_unique<Recording>(participant_, std::move(recording), logger_);
   state_ = fivebar_LOGGER_RECORDING;
   fault_.clear();

@@ -21,9 +21,10 @@ struct LoggerOptions {
   double split_size_mb = 0.0;       ///< new file past this size [MB = 1e6 bytes]; 0: never
   double split_duration = 0.0;      ///< new file after this long [s]; 0: never
   int batch_ms = 100;               ///< commit window [ms]
+  std::string format = "mcap";      ///< of the files with automatic names: mcap or sqlite
   bool start_recording = true;      ///< false: idle until a LOGGER_START
   /// Throws dds::UsageError for a directory that is not a writable directory, an unknown topic,
-  /// negative limits or a batch window outside [1, 10000] ms.
+  /// negative limits, a batch window outside [1, 10000] ms or an unknown format.
   void validate() const;
 };
 

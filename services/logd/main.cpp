@@ -7,7 +7,7 @@
 int main(int argc, char** argv) {
   namespace dds = fivebar::dds;
   fivebar::service::ShutdownSignal shutdown;
-  CLI::App app{"fivebar-logd: records the topics of the mesh into SQLite run files (one per run)"};
+  CLI::App app{"fivebar-logd: records the topics of the mesh into run files (MCAP or SQLite)"};
   fivebar::services::CommonOptions common;
   fivebar::logd::LoggerOptions options;
   std::string directory;
@@ -23,6 +23,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--batch-ms", options.batch_ms,
                  "commit window [ms]: a crash loses at most this much")
+      ->capture_default_str();
+  app.add_option("--format", options.format,
+                 "format of the run files: mcap (zstd chunks, indexed) or sqlite (rosbag2-like); "
+                 "a file named by a start or split command ending in .mcap or .db3 is in that "
+                 "format")
       ->capture_default_str();
   app.add_flag("--idle", idle, "wait for a start command instead of recording at once");
   return fivebar::services::run_service(

@@ -3,6 +3,7 @@
 #include <array>
 
 #include "fivebar/dds/matching.hpp"
+#include "fivebar/foxglove/idl_schemas.hpp"
 #include "fivebar/topics.h"
 
 namespace fivebar::logd {
@@ -27,6 +28,14 @@ const dds::Qos* recording_participant_qos() {
   return &qos;
 }
 
+/// The format a file of that extension is in; `otherwise` for another extension.
+recorder::LogFormat format_of(const std::string& extension, recorder::LogFormat otherwise) {
+  for (auto format : {recorder::LogFormat::mcap, recorder::LogFormat::sqlite}) {
+    if (extension == recorder::file_extension(format)) return format;
+  }
+  return otherwise;
+}
+
 std::string join(const std::set<std::string>& lines) {
   std::string text;
   for (const auto& line : lines) text += (text.empty() ? "" : "\n") + line;
@@ -48,8 +57,10 @@ Recording::Recording(const dds::Participant& participant, RecordingOptions optio
       waitset_(participant_) {
   run_start_ns_ = recorder::wall_clock_ns();
   run_id_ = automatic_base_name(run_start_ns_);
+  extension_ = recorder::file_extension(options_.format);
   // Two runs started within the same millisecond (a restart loop) still get distinct names.
-  for (int n = 2; std::filesystem::exists(options_.directory / (run_id_ + "_0.db3")); ++n) {
+  for (int n = 2; std::filesystem::exists(options_.directory / (run_id_ + "_0" + extension_));
+       ++n) {
     run_id_ = automatic_base_name(run_start_ns_) + "-" + std::to_string(n);
   }
   base_name_ = run_id_;
@@ -240,16 +251,19 @@ std::unique_ptr<recorder::LogWriter> Recording::open_file(const std::string& fil
   const std::string base = file_name.empty() ? base_name_ : chosen.stem().string();
   const std::string extension = file_name.empty() ? extension_ : chosen.extension().string();
   const std::filesystem::path path =
-      options_.directory / (file_name.empty() ? base + "_" + std::to_string(files_) + extension : file_name);
-  auto writer = std::make_unique<recorder::LogWriter>(path, metadata);
+      options_.directory /
+      (file_name.empty() ? base + "_" + std::to_string(files_) + extension : file_name);
+  auto writer =
+      std::make_unique<recorder::LogWriter>(path, metadata, format_of(extension, options_.format));
   base_name_ = base;
   extension_ = extension;
   for (const auto& stream : streams_) {
     const auto current = dds::matched_writer_qos(stream->reader.handle());
     stream->offered_qos = {current.begin(), current.end()};
-    writer->add_topic(
-        stream->id, {std::string(stream->entry->name), std::string(stream->entry->type_name), "cdr",
-                     join(stream->offered_qos)});
+    const std::string type(stream->entry->type_name);
+    writer->add_topic(stream->id,
+                      {std::string(stream->entry->name), type, "cdr", join(stream->offered_qos),
+                       std::string(foxglove::idl_schema(type))});
   }
   {
     std::scoped_lock lock(mutex_);

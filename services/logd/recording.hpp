@@ -33,6 +33,8 @@ struct RecordingOptions {
   std::chrono::nanoseconds split_duration{0};  ///< start a new file after this long; 0: never
   std::chrono::milliseconds batch{100};        ///< commit window
   recorder::Metadata metadata;                 ///< written into every file (recorder, host...)
+  /// Of the files: a chosen name ending in .mcap or .db3 is in that format, any other in this one.
+  recorder::LogFormat format = recorder::LogFormat::mcap;
 };
 
 /// Counts of one recorded topic since the run started.
@@ -127,7 +129,7 @@ class Recording {
   std::shared_ptr<spdlog::logger> logger_;
   std::string run_id_;     ///< "fivebar-<UTC start>", the first file's automatic base name
   std::string base_name_;  ///< automatic file names: base_name_ + "_" + index + extension_
-  std::string extension_ = ".db3";
+  std::string extension_;
   dds::Participant participant_;  ///< the recording's own; every entity below is in it
   std::vector<std::unique_ptr<Stream>> streams_;
   dds::Topic<fivebar_ServiceStatus> service_topic_;

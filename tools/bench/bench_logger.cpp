@@ -1,6 +1,7 @@
 // Suite "logger": the run log's ingest rate (recorder::Batch + LogWriter, 100-row commits as at
-// 1 kHz with the default 100 ms window) against a plain SQLite insert loop of the same rows into
-// the same schema with the same pragmas, measured alternately in one run; and replay through DDS
+// 1 kHz with the default 100 ms window), in MCAP and in SQLite, against a plain SQLite insert loop
+// of the same rows into the same schema with the same pragmas, measured in turns in one run; and
+// replay (from either format) through DDS
 // (SerializedWriter, a matched reader in the process, domain 228, loopback via CYCLONEDDS_URI):
 // lateness against the recorded schedule at 1x, and the speed-up at maximum rate.
 #include <benchmark/benchmark.h>
@@ -70,10 +71,12 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-/// The recorder's path: rows into a Batch, a LogWriter commit every kRowsPerCommit rows.
+/// The recorder's path: rows into a Batch, a LogWriter commit every kRowsPerCommit rows, and the
+/// close (MCAP writes its summary then).
 double ingest_recorder(const std::filesystem::path& file,
-                       const std::vector<std::vector<std::byte>>& rows) {
-  recorder::LogWriter writer(file, {});
+                       const std::vector<std::vector<std::byte>>& rows,
+                       recorder::LogFormat format) {
+  recorder::LogWriter writer(file, {}, format);
   writer.add_topic(1, {"fivebar/joint_state", "fivebar::JointState", "cdr", ""});
   recorder::Batch batch;
   const auto start = Clock::now();
@@ -84,6 +87,7 @@ double ingest_recorder(const std::filesystem::path& file,
       batch.clear();
     }
   }
+  writer.close();
   return seconds_since(start);
 }
 
@@ -133,21 +137,40 @@ void ingest_vs_raw(benchmark::State& state) {
   const auto rows = joint_states(static_cast<std::size_t>(state.range(0)));
   ScratchDir dir;
   double recorder_time = 0.0;
+  double mcap_time = 0.0;
   double raw_time = 0.0;
-  bool raw_first = false;
+  int turn = 0;
   for (auto _ : state) {
-    // Alternate the order so that neither always runs on a warm page cache.
-    raw_first = !raw_first;
-    if (raw_first) raw_time += ingest_raw(dir.fresh("raw.db3"), rows);
-    const double t = ingest_recorder(dir.fresh("recorder.db3"), rows);
-    recorder_time += t;
-    if (!raw_first) raw_time += ingest_raw(dir.fresh("raw.db3"), rows);
+    // Rotate the order so that none always runs on a warm page cache.
+    double t = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      switch ((turn + k) % 3) {
+        case 0:
+          raw_time += ingest_raw(dir.fresh("raw.db3"), rows);
+          break;
+        case 1:
+          t = ingest_recorder(dir.fresh("recorder.db3"), rows, recorder::LogFormat::sqlite);
+          recorder_time += t;
+          break;
+        default:
+          mcap_time += ingest_recorder(dir.fresh("recorder.mcap"), rows, recorder::LogFormat::mcap);
+      }
+    }
+    ++turn;
     state.SetIterationTime(t);
   }
   const double n = static_cast<double>(rows.size() * state.iterations());
   state.counters["recorder_rows_per_s"] = n / recorder_time;
+  state.counters["mcap_rows_per_s"] = n / mcap_time;
   state.counters["raw_rows_per_s"] = n / raw_time;
   state.counters["ratio_to_raw"] = raw_time / recorder_time;
+  state.counters["mcap_to_sqlite"] = recorder_time / mcap_time;
+  state.counters["mcap_bytes_per_row"] =
+      static_cast<double>(std::filesystem::file_size(dir.path / "recorder.mcap")) /
+      static_cast<double>(rows.size());
+  state.counters["sqlite_bytes_per_row"] =
+      static_cast<double>(std::filesystem::file_size(dir.path / "recorder.db3")) /
+      static_cast<double>(rows.size());
 }
 BENCHMARK(ingest_vs_raw)
     ->Name("logger/ingest_vs_raw")
@@ -156,11 +179,13 @@ BENCHMARK(ingest_vs_raw)
     ->Unit(benchmark::kMillisecond);
 
 /// A log of `seconds` of 1 kHz joint states and 10 Hz execution status, in a scratch file.
-std::filesystem::path make_log(ScratchDir& dir, double seconds) {
-  const auto file = dir.fresh("replay.db3");
+std::filesystem::path make_log(ScratchDir& dir, double seconds,
+                               recorder::LogFormat format = recorder::LogFormat::sqlite) {
+  const auto file =
+      dir.fresh(std::string("replay") + std::string(recorder::file_extension(format)));
   const auto n = static_cast<std::size_t>(seconds * 1000);
   const auto states = joint_states(n);
-  recorder::LogWriter writer(file, {});
+  recorder::LogWriter writer(file, {}, format);
   writer.add_topic(1, {fivebar_topic_names_JOINT_STATE, "fivebar::JointState", "cdr", ""});
   writer.add_topic(2,
                    {fivebar_topic_names_EXECUTION_STATUS, "fivebar::ExecutionStatus", "cdr", ""});
@@ -241,9 +266,11 @@ BENCHMARK(replay_1x)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
+/// Argument 0: from an SQLite log, 1: from an MCAP log.
 void replay_max(benchmark::State& state) {
   ScratchDir dir;
-  const auto file = make_log(dir, 20.0);
+  const auto file = make_log(
+      dir, 20.0, state.range(0) == 1 ? recorder::LogFormat::mcap : recorder::LogFormat::sqlite);
   recorder::ReplayReport report;
   for (auto _ : state) {
     report = replay_through_dds(file, std::numeric_limits<double>::infinity());
@@ -254,6 +281,9 @@ void replay_max(benchmark::State& state) {
 }
 BENCHMARK(replay_max)
     ->Name("logger/replay_max")
+    ->ArgName("mcap")
+    ->Arg(0)
+    ->Arg(1)
     ->Iterations(3)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);

@@ -108,6 +108,7 @@ void run_info(const InfoOptions& options) {
     if (options.json) {
       print_json(
           nlohmann::ordered_json{{"file", log.path().string()},
+                                 {"format", recorder::format_name(log.format())},
                                  {"duration", log.duration()},
                                  {"start_time", static_cast<double>(log.first_ns()) * 1e-9},
                                  {"messages", log.message_count()},
@@ -118,10 +119,13 @@ void run_info(const InfoOptions& options) {
                                  {"run_id", log.metadata_value(recorder::keys::kRunId)},
                                  {"file_index", log.metadata_value(recorder::keys::kFileIndex)},
                                  {"recorder", log.metadata_value(recorder::keys::kRecorder)},
-                                 {"host", log.metadata_value(recorder::keys::kHost)}});
+                                 {"host", log.metadata_value(recorder::keys::kHost)},
+                                 {"first_ns", log.first_ns()},
+                                 {"last_ns", log.last_ns()}});
       return;
     }
-    std::printf("file      %s\n", log.path().c_str());
+    std::printf("file      %s (%s)\n", log.path().c_str(),
+                std::string(recorder::format_name(log.format())).c_str());
     std::printf("run       %s, file %s, by %s on %s\n",
                 std::string(log.metadata_value(recorder::keys::kRunId)).c_str(),
                 std::string(log.metadata_value(recorder::keys::kFileIndex)).c_str(),
@@ -479,6 +483,28 @@ void run_replay(const ReplayOptions& options) {
 
 }  // namespace
 
+// ---------------------------------------------------------------- log repair
+
+void run_repair(const std::string& file) {
+  recorder::RepairReport report;
+  try {
+    report = recorder::repair_log(file);
+  } catch (const recorder::RecorderError& error) {
+    throw UsageError(error.what());
+  }
+  if (!report.repaired) {
+    std::printf("%s: whole, left as it is (%llu messages)\n", file.c_str(),
+                static_cast<unsigned long long>(report.messages));
+    return;
+  }
+  std::printf(
+      "%s: repaired: %llu messages in %llu chunks kept, %llu bytes of an unfinished record "
+      "cut, summary written\n",
+      file.c_str(), static_cast<unsigned long long>(report.messages),
+      static_cast<unsigned long long>(report.chunks),
+      static_cast<unsigned long long>(report.cut_bytes));
+}
+
 void register_log_commands(CLI::App& app) {
   CLI::App* log =
       app.add_subcommand("log", "inspect run logs of fivebar-logd, or control the running loggers");
@@ -487,14 +513,21 @@ void register_log_commands(CLI::App& app) {
   auto info = std::make_shared<InfoOptions>();
   CLI::App* info_command =
       log->add_subcommand("info", "topics, counts, rates, duration and losses of a log file");
-  info_command->add_option("FILE", info->file, "log file (.db3)")->required();
+  info_command->add_option("FILE", info->file, "log file (MCAP or SQLite)")->required();
   info_command->add_flag("--json", info->json, "one JSON object on stdout");
   info_command->callback([info] { run_info(*info); });
+
+  auto repaired = std::make_shared<std::string>();
+  CLI::App* repair_command = log->add_subcommand(
+      "repair",
+      "write the summary (indexes, statistics) an MCAP log whose logger was killed lacks");
+  repair_command->add_option("FILE", *repaired, "log file")->required();
+  repair_command->callback([repaired] { run_repair(*repaired); });
 
   auto exported = std::make_shared<ExportOptions>();
   CLI::App* export_command =
       log->add_subcommand("export", "decode the messages of one topic as CSV or JSON");
-  export_command->add_option("FILE", exported->file, "log file (.db3)")->required();
+  export_command->add_option("FILE", exported->file, "log file (MCAP or SQLite)")->required();
   export_command->add_option("--topic", exported->topic, "topic, e.g. fivebar/joint_state")
       ->required();
   export_command->add_flag("--csv", exported->csv, "one line per message, nested fields flattened");
@@ -505,7 +538,7 @@ void register_log_commands(CLI::App& app) {
   auto plotted = std::make_shared<PlotOptions>();
   CLI::App* plot_command = log->add_subcommand(
       "plot", "position, velocity, torque and tracking error versus time per motor (PNG)");
-  plot_command->add_option("FILE", plotted->file, "log file (.db3)")->required();
+  plot_command->add_option("FILE", plotted->file, "log file (MCAP or SQLite)")->required();
   plot_command->add_option("--png", plotted->png, "PNG to write")->required();
   plot_command->add_option("--robot", plotted->robot,
                            "robot id (default: the first one in the log)");
@@ -537,7 +570,7 @@ void register_log_commands(CLI::App& app) {
   CLI::App* replay_command = app.add_subcommand("replay",
                                                 "republish a log with its recorded timing, into "
                                                 "the 'replay' partition; never its command topics");
-  replay_command->add_option("FILE", replay->file, "log file (.db3)")->required();
+  replay_command->add_option("FILE", replay->file, "log file (MCAP or SQLite)")->required();
   replay_command
       ->add_option("--rate", replay->rate, "speed: 1 is real time, max as fast as possible")
       ->capture_default_str();

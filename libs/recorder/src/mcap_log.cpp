@@ -22,6 +22,11 @@ void write_all(int fd, const std::filesystem::path& path, std::span<const std::b
   while (!bytes.empty()) {
     const ssize_t n = ::write(fd, bytes.data(), bytes.size());
     if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && errno == ENOSPC) {
+      throw RecorderError(path.string() +
+                          ": cannot write the log (disk full: the samples committed before stay "
+                          "in the file)");
+    }
     if (n < 0) throw RecorderError(system_error(path, "cannot write the log"));
     bytes = bytes.subspan(static_cast<std::size_t>(n));
   }

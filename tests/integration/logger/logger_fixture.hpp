@@ -19,6 +19,7 @@
 #include "fivebar/recorder/log_reader.hpp"
 #include "fivebar/topics.h"
 #include "service_process.hpp"
+#include "run_logs.hpp"
 
 namespace fivebar::test {
 
@@ -91,7 +92,7 @@ class LoggerMesh {
   std::vector<std::filesystem::path> files(const std::string& subdir = "logs") const {
     std::vector<std::filesystem::path> found;
     for (const auto& entry : std::filesystem::directory_iterator(dir_ / subdir)) {
-      if (entry.path().extension() == ".db3") found.push_back(entry.path());
+      if (is_run_log(entry.path())) found.push_back(entry.path());
     }
     std::sort(found.begin(), found.end());
     return found;

@@ -1,10 +1,11 @@
 // fivebar-logd as a process on loopback, fed by the test publisher (1 kHz joint states and 10 Hz
-// execution status, the executor's topics and QoS). Domains 210-216.
+// execution status, the executor's topics and QoS). Domains 210-216 and 80 (MCAP after kill -9).
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
 #include <chrono>
+#include <map>
 #include <set>
 #include <thread>
 
@@ -70,7 +71,7 @@ class StatusWatcher {
 
 TEST(Logd, RecordsOneKilohertzForAMinuteWithoutLoss) {
   LoggerMesh mesh(211);
-  auto logd = mesh.logd();
+  auto logd = mesh.logd({"--format", "sqlite"});  // sqlite3 counts below, as a second reader
   auto publisher = mesh.publisher({"--rate", "1000", "--duration", "60", "--status-rate", "10"});
   const auto report = LoggerMesh::report_of(*publisher, 150);
   ASSERT_TRUE(report.value("acked", false)) << report.dump();
@@ -97,10 +98,12 @@ TEST(Logd, RecordsOneKilohertzForAMinuteWithoutLoss) {
   EXPECT_EQ(log.metadata_value(recorder::keys::kRobots), "sim");
 }
 
-TEST(Logd, KillNineKeepsEveryCommittedSampleAndARestartStartsANewFile) {
-  LoggerMesh mesh(212);
+/// logd in that format is killed (kill -9) while recording: its file keeps every committed sample
+/// (an MCAP file also once `fivebar log repair` wrote its summary), a restart starts a new file.
+void kill_nine_keeps_every_committed_sample(long domain, const std::string& format) {
+  LoggerMesh mesh(domain);
   StatusWatcher status(mesh.participant());
-  auto logd = mesh.logd();
+  auto logd = mesh.logd({"--format", format});
   auto publisher = mesh.publisher({"--rate", "1000", "--duration", "6"});
   // Let it commit a good part, then kill it between two status reports.
   ASSERT_TRUE(
@@ -114,7 +117,9 @@ TEST(Logd, KillNineKeepsEveryCommittedSampleAndARestartStartsANewFile) {
   EXPECT_EQ(dds::view(status.latest().directory), mesh.logs().string());
   EXPECT_EQ(status.latest().files, 1u);
 
-  EXPECT_EQ(run_command("sqlite3 '" + first.string() + "' 'PRAGMA integrity_check'").out, "ok\n");
+  if (format == "sqlite") {
+    EXPECT_EQ(run_command("sqlite3 '" + first.string() + "' 'PRAGMA integrity_check'").out, "ok\n");
+  }
   std::uint64_t kept = 0;
   {
     const LogReader log(first);
@@ -123,8 +128,13 @@ TEST(Logd, KillNineKeepsEveryCommittedSampleAndARestartStartsANewFile) {
     EXPECT_GE(kept, committed);
     EXPECT_TRUE(contiguous(sequence));
   }
+  const CommandResult repair = run_command(mesh.cli("log repair " + first.string()), 60);
+  EXPECT_EQ(repair.exit_code, 0) << repair.err;
+  EXPECT_NE(repair.out.find(format == "mcap" ? "repaired" : "whole"), std::string::npos)
+      << repair.out;
+  EXPECT_EQ(LogReader(first).find_topic(fivebar_topic_names_JOINT_STATE)->count, kept);
 
-  auto restarted = mesh.logd({}, "logs", "logd_restarted");
+  auto restarted = mesh.logd({"--format", format}, "logs", "logd_restarted");
   const auto report = LoggerMesh::report_of(*publisher);
   EXPECT_EQ(restarted->stop(), 0) << restarted->log_text();
   const auto files = mesh.files();
@@ -141,18 +151,32 @@ TEST(Logd, KillNineKeepsEveryCommittedSampleAndARestartStartsANewFile) {
   EXPECT_EQ(sequence.back(), report["last_sequence"].get<std::uint64_t>());
 }
 
+TEST(Logd, KillNineKeepsEveryCommittedSampleAndARestartStartsANewFile) {
+  kill_nine_keeps_every_committed_sample(212, "sqlite");
+}
+
+TEST(Logd, KillNineKeepsEveryCommittedMcapChunkAndRepairWritesItsSummary) {
+  kill_nine_keeps_every_committed_sample(80, "mcap");
+}
+
 TEST(Logd, SplitsBySizeAndByDurationWithoutLosingASample) {
   LoggerMesh mesh(213);
   auto by_time = mesh.logd({"--split-duration", "1"}, "by_time", "logd_time");
-  auto by_size =
-      mesh.logd({"--split-size", "0.2", "--topics", "joint_state"}, "by_size", "logd_size");
+  auto by_size = mesh.logd({"--split-size", "0.2", "--topics", "joint_state", "--format", "sqlite"},
+                           "by_size", "logd_size");
+  // zstd packs a 100 ms batch of joint states into a few kB: a smaller limit for as many files.
+  auto by_mcap_size =
+      mesh.logd({"--split-size", "0.05", "--topics", "joint_state"}, "by_mcap_size", "logd_mcap");
   auto publisher = mesh.publisher(
-      {"--rate", "1000", "--duration", "3.5", "--readers", "2", "--status-rate", "0"});
+      {"--rate", "1000", "--duration", "3.5", "--readers", "3", "--status-rate", "0"});
   const auto report = LoggerMesh::report_of(*publisher);
   const std::uint64_t published = report["joint_state"];
   EXPECT_EQ(by_time->stop(), 0);
   EXPECT_EQ(by_size->stop(), 0);
-  for (const std::string subdir : {"by_time", "by_size"}) {
+  EXPECT_EQ(by_mcap_size->stop(), 0);
+  const std::map<std::string, std::uint64_t> size_limits{{"by_size", 200'000},
+                                                         {"by_mcap_size", 50'000}};
+  for (const std::string subdir : {"by_time", "by_size", "by_mcap_size"}) {
     SCOPED_TRACE(subdir);
     const auto files = mesh.files(subdir);
     ASSERT_GE(files.size(), 3u);
@@ -162,10 +186,12 @@ TEST(Logd, SplitsBySizeAndByDurationWithoutLosingASample) {
       EXPECT_EQ(log.metadata_value(recorder::keys::kFileIndex), std::to_string(i));
       const auto part = joint_sequence(log);
       all.insert(all.end(), part.begin(), part.end());
-      if (subdir == "by_size" && i + 1 < files.size()) {
-        // Past 0.2 MB at a commit, so by less than one 100 ms batch of joint states.
-        EXPECT_GE(std::filesystem::file_size(files[i]), 200'000u);
-        EXPECT_LE(std::filesystem::file_size(files[i]), 300'000u);
+      if (size_limits.contains(subdir) && i + 1 < files.size()) {
+        // Past the limit at a commit, so by less than one 100 ms batch of joint states (25 kB
+        // uncompressed) and the closing summary.
+        const std::uint64_t limit = size_limits.at(subdir);
+        EXPECT_GE(std::filesystem::file_size(files[i]), limit);
+        EXPECT_LE(std::filesystem::file_size(files[i]), limit + 100'000u);
         EXPECT_EQ(log.topics().size(), 1u);
       }
     }
@@ -280,7 +306,9 @@ TEST(Logd, AFullDiskIsAFaultThatKeepsEveryCommittedSampleAndRecordsAgainOnceFree
     StatusWatcher status(mesh.participant());
     dds::ServiceMonitor monitor(mesh.participant());
     auto logd =
-        mesh.logd({"--topics", fivebar_topic_names_JOINT_STATE, "--batch-ms", "50"}, "small");
+        mesh.logd({"--topics", fivebar_topic_names_JOINT_STATE, "--batch-ms", "50", "--format",
+                   "sqlite"},
+                  "small");  // the SQLite file and its WAL, below
     auto publisher = mesh.publisher({"--rate", "2000", "--duration", "20", "--status-rate", "0"});
     ASSERT_TRUE(status.wait([](const auto& s) { return s.state == fivebar_LOGGER_FAULT; },
                             std::chrono::seconds(30)))
@@ -353,6 +381,9 @@ TEST(Logd, RejectsBadOptions) {
   EXPECT_NE(topic.err.find("unknown topic 'fivebar/nope'"), std::string::npos) << topic.err;
   EXPECT_EQ(logd("--dir " + dir + " --batch-ms 0").exit_code, 2);
   EXPECT_EQ(logd("--dir " + dir + " --split-size -1").exit_code, 2);
+  const auto format = logd("--dir " + dir + " --format rosbag");
+  EXPECT_EQ(format.exit_code, 2);
+  EXPECT_NE(format.err.find("unknown log format 'rosbag'"), std::string::npos) << format.err;
   EXPECT_TRUE(mesh.files().empty());
 }
 

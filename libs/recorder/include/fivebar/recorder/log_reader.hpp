@@ -69,6 +69,7 @@ class LogReader {
                   std::int64_t from_ns = std::numeric_limits<std::int64_t>::min()) const;
 
   const std::filesystem::path& path() const noexcept { return path_; }
+  LogFormat format() const noexcept { return format_; }
   const std::vector<TopicRecord>& topics() const noexcept { return topics_; }
   /// The topic of that name, nullptr when the file has none.
   const TopicRecord* find_topic(std::string_view name) const noexcept;
@@ -88,6 +89,7 @@ class LogReader {
  private:
   struct Impl;
   std::filesystem::path path_;
+  LogFormat format_ = LogFormat::sqlite;
   std::unique_ptr<Impl> impl_;
   std::vector<TopicRecord> topics_;
   Metadata metadata_;
