@@ -190,7 +190,7 @@ fivebar_runs_services(test_replay_isolation fivebar-envd fivebar-plannerd fiveba
 # A Fast DDS client of the mesh (built when Fast DDS is found).
 add_subdirectory(interop)
 # Run logs: serialized samples (domain 210), the recorder library, and fivebar-logd, replay and
-# `fivebar log` as processes on loopback (domains 211-219).
+# `fivebar log` as processes on loopback (domains 211-219, 80).
 fivebar_add_test(test_dds_serialized
   SOURCES unit/dds/test_serialized.cpp
   LIBS fivebar::dds
@@ -231,7 +231,8 @@ fivebar_runs_services(test_security fivebar-envd fivebar-plannerd fivebar-execd 
 target_compile_definitions(test_security PRIVATE FIVEBAR_TEST_PUBLISHER="$<TARGET_FILE:fivebar-test-publisher>")
 
 # The Foxglove bridge (issue 22): the protocol library, the inlined IDL schema texts compiled by
-# idlc, and fivebar-bridge checked with Foxglove's npm libraries (domains 60-62). The npm packages
+# idlc, and fivebar-bridge checked with Foxglove's npm libraries (domains 60-62); fivebar-logd's MCAP
+# run logs read by the MCAP project's TypeScript reader @mcap/core (domain 81). The npm packages
 # of tests/bridge/package-lock.json are installed (npm ci) beside a copy of the node script in the
 # build tree; without node the process tests skip.
 fivebar_add_test(test_foxglove_protocol
@@ -248,10 +249,12 @@ set(bridge_js_dir ${CMAKE_CURRENT_BINARY_DIR}/bridge_js)
 if(NODE_EXECUTABLE AND NPM_EXECUTABLE)
   set(bridge_js_sources ${CMAKE_CURRENT_SOURCE_DIR}/bridge/package.json
                         ${CMAKE_CURRENT_SOURCE_DIR}/bridge/package-lock.json
-                        ${CMAKE_CURRENT_SOURCE_DIR}/bridge/check_bridge.mjs)
+                        ${CMAKE_CURRENT_SOURCE_DIR}/bridge/check_bridge.mjs
+                        ${CMAKE_CURRENT_SOURCE_DIR}/bridge/check_mcap.mjs)
   file(MAKE_DIRECTORY ${bridge_js_dir})
   add_custom_command(
     OUTPUT ${bridge_js_dir}/node_modules/.package-lock.json ${bridge_js_dir}/check_bridge.mjs
+           ${bridge_js_dir}/check_mcap.mjs
     COMMAND ${CMAKE_COMMAND} -E copy ${bridge_js_sources} ${bridge_js_dir}
     COMMAND ${NPM_EXECUTABLE} ci --no-audit --no-fund --loglevel=error
     WORKING_DIRECTORY ${bridge_js_dir}
@@ -265,10 +268,11 @@ else()
 endif()
 fivebar_add_test(test_bridge
   USES_CLI
-  SOURCES integration/bridge/test_bridge.cpp
+  SOURCES integration/bridge/test_bridge.cpp integration/bridge/test_mcap_log.cpp
   LIBS fivebar::dds fivebar::kinematics nlohmann_json::nlohmann_json
   LABELS services)
-fivebar_runs_services(test_bridge fivebar-envd fivebar-plannerd fivebar-execd fivebar-bridge)
+fivebar_runs_services(test_bridge fivebar-envd fivebar-plannerd fivebar-execd fivebar-bridge
+                      fivebar-logd)
 target_compile_definitions(test_bridge PRIVATE FIVEBAR_NODE="${NODE_EXECUTABLE}"
                            FIVEBAR_BRIDGE_JS_DIR="${bridge_js_dir}")
 if(TARGET fivebar_bridge_npm)

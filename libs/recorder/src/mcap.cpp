@@ -17,16 +17,21 @@ namespace {
 /// zstd's fastest level: the logger compresses at its ingest rate on a small computer.
 constexpr int kZstdLevel = 1;
 
-constexpr std::array<std::uint32_t, 256> crc_table() {
-  std::array<std::uint32_t, 256> table{};
+/// CRC-32 tables for slicing by 8: table[0] is the byte-wise table, table[k] advances k bytes more.
+constexpr std::array<std::array<std::uint32_t, 256>, 8> crc_tables() {
+  std::array<std::array<std::uint32_t, 256>, 8> tables{};
   for (std::uint32_t n = 0; n < 256; ++n) {
     std::uint32_t c = n;
     for (int k = 0; k < 8; ++k) c = (c & 1u) != 0 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    table[n] = c;
+    tables[0][n] = c;
   }
-  return table;
+  for (std::uint32_t n = 0; n < 256; ++n) {
+    for (std::size_t k = 1; k < 8; ++k)
+      tables[k][n] = (tables[k - 1][n] >> 8) ^ tables[0][tables[k - 1][n] & 0xFFu];
+  }
+  return tables;
 }
-constexpr std::array<std::uint32_t, 256> kCrcTable = crc_table();
+constexpr auto kCrcTables = crc_tables();
 
 std::span<const std::byte> as_bytes(std::string_view text) noexcept {
   return std::as_bytes(std::span<const char>(text.data(), text.size()));
@@ -45,9 +50,17 @@ bool has_magic(std::span<const std::byte> bytes) noexcept {
 }
 
 std::uint32_t crc32(std::span<const std::byte> bytes, std::uint32_t crc) noexcept {
+  const auto& t = kCrcTables;
   crc = ~crc;
-  for (std::byte b : bytes)
-    crc = kCrcTable[(crc ^ static_cast<std::uint32_t>(b)) & 0xFFu] ^ (crc >> 8);
+  std::size_t i = 0;
+  for (; i + 8 <= bytes.size(); i += 8) {
+    const auto b = [&](std::size_t k) { return static_cast<std::uint32_t>(bytes[i + k]); };
+    const std::uint32_t low = crc ^ (b(0) | b(1) << 8 | b(2) << 16 | b(3) << 24);
+    crc = t[7][low & 0xFFu] ^ t[6][(low >> 8) & 0xFFu] ^ t[5][(low >> 16) & 0xFFu] ^
+          t[4][low >> 24] ^ t[3][b(4)] ^ t[2][b(5)] ^ t[1][b(6)] ^ t[0][b(7)];
+  }
+  for (; i < bytes.size(); ++i)
+    crc = t[0][(crc ^ static_cast<std::uint32_t>(bytes[i])) & 0xFFu] ^ (crc >> 8);
   return ~crc;
 }
 
@@ -60,7 +73,9 @@ RecordBuilder& RecordBuilder::begin(Op op) {
 }
 
 void RecordBuilder::little_endian(std::uint64_t value, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) out_.push_back(static_cast<std::byte>(value >> (8 * i)));
+  const std::size_t at = out_.size();
+  out_.resize(at + n);
+  for (std::size_t i = 0; i < n; ++i) out_[at + i] = static_cast<std::byte>(value >> (8 * i));
 }
 
 RecordBuilder& RecordBuilder::u8(std::uint8_t value) {

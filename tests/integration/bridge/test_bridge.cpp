@@ -20,16 +20,13 @@
 #include "fivebar/dds/catalog.hpp"
 #include "fivebar/dds/sample.hpp"
 #include "fivebar/execution.h"
+#include "node_support.hpp"
 #include "run_command.hpp"
 
 namespace fivebar::test {
 namespace {
 
 using nlohmann::json;
-
-const std::string kNode = FIVEBAR_NODE;
-/// A copy of tests/bridge/check_bridge.mjs beside its npm packages (ESM imports ignore NODE_PATH).
-const std::string kJsDir = FIVEBAR_BRIDGE_JS_DIR;
 
 /// The port the bridge logged ("serving ws://127.0.0.1:PORT"); 0 when it did not.
 int logged_port(const ServiceProcess& bridge) {
@@ -70,41 +67,6 @@ json summary_of(ServiceProcess& checker) {
     return {};
   }
   return json::parse(log.substr(start + 1), nullptr, false);
-}
-
-void skip_without_node() {
-  if (kNode.empty() || !std::filesystem::exists(kNode)) GTEST_SKIP() << "node not found: skipped";
-  if (!std::filesystem::exists(kJsDir + "/node_modules/@foxglove/ws-protocol")) {
-    GTEST_SKIP() << "npm packages of tests/bridge not installed in " << kJsDir << ": skipped";
-  }
-}
-
-/// A joint state and its DDS source timestamp [ns].
-struct Stamped {
-  fivebar_JointState state{};
-  dds_time_t source_timestamp = 0;
-};
-
-/// The joint states of fivebar/joint_state, kept by sequence number, for a while.
-std::map<std::uint64_t, Stamped> joint_states_for(const dds::Participant& participant,
-                                                  double seconds) {
-  dds::Topic<fivebar_JointState> topic(participant, fivebar_topic_names_JOINT_STATE);
-  dds::Reader<fivebar_JointState> reader(participant, topic,
-                                         dds::reader_qos(dds::Profile::state).keep_last(4096));
-  dds::SampleBuffer<fivebar_JointState> buffer(256);
-  std::map<std::uint64_t, Stamped> samples;
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < end) {
-    if (!reader.wait_for_data(DDS_MSECS(20))) continue;
-    while (reader.take(buffer).count > 0) {
-      for (std::size_t i = 0; i < buffer.size(); ++i) {
-        if (buffer.valid(i)) {
-          samples[buffer[i].sequence_number] = {buffer[i], buffer.info(i).source_timestamp};
-        }
-      }
-    }
-  }
-  return samples;
 }
 
 TEST(BridgeService, FoxgloveClientsDecodeTheJointStatesOfAMotion) {

@@ -16,6 +16,7 @@
 #include "fivebar/trajectory/straight_line.hpp"
 #include "fivebar/wire/execution.hpp"
 #include "mesh_fixture.hpp"
+#include "run_logs.hpp"
 
 namespace fivebar::test {
 namespace {
@@ -829,7 +830,7 @@ TEST(ControlOwnership, ControlChangesAreInTheRunLog) {
   EXPECT_EQ(logd->stop(), 0) << logd->log_text();
   std::filesystem::path file;
   for (const auto& entry : std::filesystem::directory_iterator(logs)) {
-    if (entry.path().extension() == ".db3") file = entry.path();
+    if (is_run_log(entry.path())) file = entry.path();
   }
   ASSERT_FALSE(file.empty()) << logd->log_text();
   const CommandResult exported = run_command(std::string(FIVEBAR_CLI) + " log export " +

@@ -9,6 +9,7 @@
 
 #include "fivebar/recorder/log_reader.hpp"
 #include "mesh_fixture.hpp"
+#include "run_logs.hpp"
 
 namespace fivebar::test {
 namespace {
@@ -101,7 +102,7 @@ std::filesystem::path record_another_mesh(Mesh& mesh) {
   EXPECT_EQ(logd->stop(), 0) << logd->log_text();  // the log ends with every service alive
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    if (entry.path().extension() == ".db3") files.push_back(entry.path());
+    if (is_run_log(entry.path())) files.push_back(entry.path());
   }
   EXPECT_EQ(files.size(), 1u);
   return files.empty() ? std::filesystem::path() : files.front();
