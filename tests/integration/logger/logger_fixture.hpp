@@ -18,8 +18,8 @@
 #include "fivebar/dds/types.hpp"
 #include "fivebar/recorder/log_reader.hpp"
 #include "fivebar/topics.h"
-#include "service_process.hpp"
 #include "run_logs.hpp"
+#include "service_process.hpp"
 
 namespace fivebar::test {
 

@@ -305,10 +305,9 @@ TEST(Logd, AFullDiskIsAFaultThatKeepsEveryCommittedSampleAndRecordsAgainOnceFree
     if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here: " << disk.error();
     StatusWatcher status(mesh.participant());
     dds::ServiceMonitor monitor(mesh.participant());
-    auto logd =
-        mesh.logd({"--topics", fivebar_topic_names_JOINT_STATE, "--batch-ms", "50", "--format",
-                   "sqlite"},
-                  "small");  // the SQLite file and its WAL, below
+    auto logd = mesh.logd(
+        {"--topics", fivebar_topic_names_JOINT_STATE, "--batch-ms", "50", "--format", "sqlite"},
+        "small");  // the SQLite file and its WAL, below
     auto publisher = mesh.publisher({"--rate", "2000", "--duration", "20", "--status-rate", "0"});
     ASSERT_TRUE(status.wait([](const auto& s) { return s.state == fivebar_LOGGER_FAULT; },
                             std::chrono::seconds(30)))

@@ -22,7 +22,8 @@ using test::sqlite3_query;
 constexpr std::int64_t kT0 = 1'700'000'000'000'000'000;  // ns since the epoch
 constexpr std::int64_t kMs = 1'000'000;
 
-constexpr std::string_view kJointStateIdl = "module fivebar { struct JointState { unsigned long long x; }; };";
+constexpr std::string_view kJointStateIdl =
+    "module fivebar { struct JointState { unsigned long long x; }; };";
 
 /// A file with two topics: 300 messages of topic 1 every ms and 30 of topic 2 every 10 ms, in
 /// commits of 50 rows, closed.
@@ -406,6 +407,18 @@ TEST(LogFile, ReaderRefusesBadFilesClearly) {
   std::filesystem::copy_file(dir / "whole.db3", dir / "orphans.db3");
   test::sqlite3_query(dir / "orphans.db3", "DELETE FROM topics WHERE id = 2");
   expect_refused(dir / "orphans.db3", "topic id 2");
+}
+
+TEST(McapFile, ReaderRefusesBadFilesClearly) {
+  ScratchDir dir;
+  std::ofstream(dir / "magic_only.mcap", std::ios::binary)
+      << std::string("\x89MCAP0\r\n", 8) << std::string(40, 'x');
+  expect_refused(dir / "magic_only.mcap", "not a fivebar log");
+  write_two_topics(dir / "whole.mcap", LogFormat::mcap);
+  std::string bytes = file_bytes(dir / "whole.mcap");
+  bytes[8] = '\x05';  // a Message where the Header must be
+  std::ofstream(dir / "no_header.mcap", std::ios::binary) << bytes;
+  expect_refused(dir / "no_header.mcap", "no Header record first");
 }
 
 TEST(GapCounter, CountsMissingNumbersPerStream) {
