@@ -1,12 +1,13 @@
 // Reads a run log of fivebar-logd with the MCAP project's own TypeScript reader: McapIndexedReader
 // (@mcap/core) through the file's summary, chunks decompressed by @mcap/support, CRCs checked;
-// the messages of --topic are decoded from their channel's omgidl schema with
+// the data section's CRC is checked with node's zlib; the messages of --topic are decoded from their channel's omgidl schema with
 // @foxglove/omgidl-serialization.
 // Usage: node check_mcap.mjs --file FILE.mcap --topic fivebar/joint_state --out DECODED.jsonl
 // Prints one JSON summary line; DECODED gets one JSON line per decoded message of the topic.
 // Exit status 1 when the file cannot be read.
 import fs from "node:fs";
 import { parseArgs } from "node:util";
+import zlib from "node:zlib";
 
 import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader } from "@foxglove/omgidl-serialization";
@@ -81,6 +82,10 @@ try {
     out.write(text(decoders.get(channel.id).readMessage(message.data)) + "\n");
   }
   await new Promise((resolve) => out.end(resolve));
+  // Data End's CRC of every byte before it, which the reader keeps but does not check.
+  const dataSection = await readable.read(0n, reader.dataEndOffset);
+  const dataSectionCrcOk =
+    reader.dataSectionCrc !== undefined && zlib.crc32(dataSection) === reader.dataSectionCrc;
   await readable.handle.close();
   console.log(
     text({
@@ -100,6 +105,7 @@ try {
       metadata,
       read,
       outOfOrder,
+      dataSectionCrcOk,
     }),
   );
 } catch (error) {

@@ -266,7 +266,8 @@ void append_metadata(std::vector<std::byte>& out, const Metadata& metadata) {
 void append_end(std::vector<std::byte>& out, std::uint64_t offset, const Summary& summary,
                 std::uint32_t data_crc) {
   RecordBuilder record(out);
-  record.begin(Op::data_end).u32(crc32(out, data_crc)).end();
+  const std::uint32_t data_section_crc = crc32(out, data_crc);  // before Data End is appended
+  record.begin(Op::data_end).u32(data_section_crc).end();
   const std::uint64_t summary_start = offset + out.size();
   struct Group {
     Op op;

@@ -64,6 +64,7 @@ void expect_readers_agree(const std::filesystem::path& file,
   EXPECT_GT(mcap["chunkIndexes"].get<int>(), 10);  // one per 100 ms commit
   EXPECT_EQ(mcap["compression"], json::array({"zstd"}));
   EXPECT_EQ(mcap["outOfOrder"], 0);
+  EXPECT_EQ(mcap["dataSectionCrcOk"], true);
   EXPECT_EQ(mcap["metadata"]["format"], "fivebar-log");
   EXPECT_EQ(mcap["metadata"]["run_id"], info["run_id"]);
   EXPECT_EQ(mcap["metadata"]["robots"], "dextar");
