@@ -80,21 +80,25 @@ class McapStore final : public LogStore {
                           std::to_string(id) + " is already there");
     }
     mcap::RecordBuilder record(out_);
+    // A Schema record for every type, so that the type name is kept: without an IDL text its
+    // encoding is empty (the specification's "no schema available").
     std::uint16_t schema_id = 0;
-    if (!topic.schema.empty()) {
-      const auto known = schema_ids_.find(topic.type);
-      if (known != schema_ids_.end()) {
-        schema_id = known->second;
-      } else {
-        schema_id = static_cast<std::uint16_t>(schema_ids_.size() + 1);
-        schema_ids_.emplace(topic.type, schema_id);
-        const std::size_t start = out_.size();
-        record.begin(mcap::Op::schema).u16(schema_id).string(topic.type).string("omgidl");
-        record.string(topic.schema).end();
-        summary_.schemas.insert(summary_.schemas.end(), out_.begin() + static_cast<long>(start),
-                                out_.end());
-        ++summary_.schema_count;
-      }
+    const auto known = schema_ids_.find(topic.type);
+    if (known != schema_ids_.end()) {
+      schema_id = known->second;
+    } else {
+      schema_id = static_cast<std::uint16_t>(schema_ids_.size() + 1);
+      schema_ids_.emplace(topic.type, schema_id);
+      const std::size_t start = out_.size();
+      record.begin(mcap::Op::schema)
+          .u16(schema_id)
+          .string(topic.type)
+          .string(topic.schema.empty() ? "" : "omgidl")
+          .string(topic.schema)
+          .end();
+      summary_.schemas.insert(summary_.schemas.end(), out_.begin() + static_cast<long>(start),
+                              out_.end());
+      ++summary_.schema_count;
     }
     const std::size_t start = out_.size();
     record.begin(mcap::Op::channel)

@@ -118,6 +118,16 @@ TEST(McapFile, ReaderSeesWhatTheWriterCommitted) {
   EXPECT_EQ(repair_log(file).repaired, false);  // closed: whole
 }
 
+// A topic given without an IDL text lost its type name: the type lived only in the Schema record,
+// and none was written without a text.
+TEST(McapFile, ATopicWithoutSchemaTextKeepsItsType) {
+  ScratchDir dir;
+  write_two_topics(dir / "run.mcap", LogFormat::mcap);
+  const LogReader log(dir / "run.mcap");
+  EXPECT_EQ(log.find_topic("fivebar/execution_status")->info.type, "fivebar::ExecutionStatus");
+  EXPECT_EQ(log.find_topic("fivebar/joint_state")->info.type, "fivebar::JointState");
+}
+
 TEST(McapFile, ReadByItsMagicBytesWhateverItsName) {
   ScratchDir dir;
   write_two_topics(dir / "mcap.db3", LogFormat::mcap);
@@ -165,7 +175,7 @@ TEST(McapFile, EndsWithASummaryOfChunkIndexesAndStatistics) {
     ++records[op];
     if (op == 0x0b) {
       EXPECT_EQ(little_endian(bytes, at + 9, 8), 330u);  // messages
-      EXPECT_EQ(little_endian(bytes, at + 17, 2), 1u);   // schemas
+      EXPECT_EQ(little_endian(bytes, at + 17, 2), 2u);   // schemas: one per type
       EXPECT_EQ(little_endian(bytes, at + 19, 4), 2u);   // channels
       EXPECT_EQ(little_endian(bytes, at + 31, 4), 7u);   // chunks: one per commit
       EXPECT_EQ(little_endian(bytes, at + 35, 8), static_cast<std::uint64_t>(kT0));
@@ -173,7 +183,7 @@ TEST(McapFile, EndsWithASummaryOfChunkIndexesAndStatistics) {
     }
     at += 9 + length;
   }
-  EXPECT_EQ(records, (std::map<int, int>{{0x03, 1}, {0x04, 2}, {0x08, 7}, {0x0b, 1}, {0x0d, 4}}));
+  EXPECT_EQ(records, (std::map<int, int>{{0x03, 2}, {0x04, 2}, {0x08, 7}, {0x0b, 1}, {0x0d, 4}}));
 }
 
 TEST(McapFile, ReaderRefusesAChunkThatFailsItsCrc) {
