@@ -4,7 +4,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/tools/setup.sh"
-FIVEBAR_TARGETS="fivebar fivebar-envd fivebar-plannerd fivebar-execd fivebar-logd" "$root/tools/build.sh"
+FIVEBAR_TARGETS="fivebar fivebar-envd fivebar-plannerd fivebar-execd fivebar-logd fivebar-bridge" "$root/tools/build.sh"
 fivebar="${FIVEBAR_BUILD_DIR:-$root/build}/bin/fivebar"
 "$fivebar" --version
 
@@ -44,7 +44,8 @@ echo "== Thesis moves 1-4 planned with our methods, beside the thesis's figures"
 "$fivebar" bench thesis --out "$out/thesis"
 
 echo
-echo "== The mesh on loopback: envd, plannerd, execd (a simulated DexTAR) and logd recording the run"
+echo "== The mesh on loopback: envd, plannerd, execd (a simulated DexTAR), logd recording the run and"
+echo "   the Foxglove bridge (watch live: Foxglove, Open connection, ws://127.0.0.1:${FIVEBAR_DEMO_BRIDGE_PORT:-8765})"
 export CYCLONEDDS_URI="file://$root/deploy/cyclonedds/loopback.xml"
 domain=${FIVEBAR_DEMO_DOMAIN:-42}
 bin="${FIVEBAR_BUILD_DIR:-$root/build}/bin"
@@ -68,6 +69,9 @@ pids+=($!)
 "$bin/fivebar-execd" --domain "$domain" --robot dextar --mass-scale 1.1 --inertia-scale 1.1 \
   --viscous-friction 0.05 --coulomb-friction 0.3 --viscous-compensation 0.04 --encoder-counts 131072 \
   --encoder-noise 0.5 --seed 7 2>"$out/execd.log" &
+pids+=($!)
+bridge_port=${FIVEBAR_DEMO_BRIDGE_PORT:-8765}
+"$bin/fivebar-bridge" --domain "$domain" --port "$bridge_port" 2>"$out/bridge.log" &
 pids+=($!)
 mesh=(--domain "$domain" --wait 20)
 # Each move: the robot is brought to the move's start (in the mode given), then the move is planned
@@ -102,9 +106,10 @@ run_log=$(ls -t "$out"/runs/*.mcap "$out"/runs/*.db3 2>/dev/null | head -n 1)
 "$fivebar" log plot "$run_log" --png "$report/run.png" --deg
 "$fivebar" replay "$run_log" --domain "$domain" --rate max --json | tee "$report/replay.json"
 
-python3 - "$report" "$run_log" "$out" <<'PY'
+bridge_served=$(grep -o "serving ws://[^ ]*" "$out/bridge.log" | head -n 1 || true)
+python3 - "$report" "$run_log" "$out" "${bridge_served:-not started (see out/bridge.log)}" <<'PY'
 import json, os, sys
-report, run_log, out = sys.argv[1:]
+report, run_log, out, bridge = sys.argv[1:]
 deg = 57.29577951308232
 rows = []
 for name, what in (("move1", "thesis move 1: (-20, 40) to (280, -70) mm"),
@@ -143,6 +148,14 @@ Thesis reference (DESIGN.md §4): tracking error of the real robot 0.7 deg at mo
 Replayed at maximum speed into the `replay` partition: {json.dumps(replay)}
 
 ![run](run.png)
+
+## Open it in Foxglove (or Lichtblick)
+
+- The run: File, Open local file, `{os.path.abspath(run_log)}` (MCAP: the topics' IDL schemas inside,
+  messages in CDR); a Plot panel of `fivebar/joint_state.position[0]` and `.position[1]`.
+- Live: this demo's fivebar-bridge was {bridge}. Run the mesh again (this script, or the services by
+  hand with `fivebar-bridge --domain N`) and in Foxglove: Open connection, Foxglove WebSocket,
+  `ws://127.0.0.1:8765`; Raw Messages of `fivebar/bridge/robot_2d`, a Plot of `fivebar/bridge/tracking_error`.
 
 ## Pictures
 
