@@ -44,7 +44,7 @@ asan_stage() {
 # Only what the dds, services and execution tests run (their executables build the services they start).
 tsan_stage() {
   FIVEBAR_BUILD_DIR=$root/build-tsan \
-    FIVEBAR_TARGETS="test_dds test_dds_serialized test_service test_services test_execution test_execution_service test_logger" \
+    FIVEBAR_TARGETS="test_dds test_dds_serialized test_service test_services test_execution test_execution_service test_logger test_bridge" \
     "$root/tools/build.sh" "${configure[@]}" -DFIVEBAR_SANITIZE=thread
   (cd "$root/build-tsan" &&
     TSAN_OPTIONS=suppressions=$sanitizers/tsan.supp:halt_on_error=1:second_deadlock_stack=1:print_suppressions=0 \
