@@ -154,8 +154,8 @@ BridgeService::BridgeService(const dds::Participant& participant, BridgeOptions 
     dds::UntypedTopic topic(participant, entry);
     dds::SerializedReader reader(participant, topic,
                                  dds::reader_qos(entry.profile).keep_last(kReaderDepth));
-    streams_.push_back(
-        std::make_unique<Stream>(&entry, ++channel_id, std::move(topic), std::move(reader)));
+    streams_.push_back(std::make_unique<Stream>(
+        Stream{&entry, ++channel_id, std::move(topic), std::move(reader)}));
   }
   for (std::size_t i = 0; i < streams_.size(); ++i) {
     waitset_.attach(streams_[i]->reader.data_condition(), static_cast<dds_attach_t>(i));
