@@ -16,7 +16,7 @@ fivebar_add_service(fivebar-plannerd
   LIBS fivebar::wire fivebar::trajectory fivebar::planning)
 
 fivebar_add_service(fivebar-execd
-  SOURCES execd/main.cpp execd/execution_service.cpp
+  SOURCES execd/main.cpp execd/execution_service.cpp execd/robot_claim_watch.cpp
   LIBS fivebar::wire fivebar::execution)
 
 fivebar_add_service(fivebar-logd

@@ -166,6 +166,7 @@ fivebar_add_test(test_execution
   SOURCES unit/control/control_support.cpp unit/execution/test_realtime.cpp
           unit/execution/test_executor.cpp unit/execution/test_execution_loop.cpp
           unit/execution/allocation_counter.cpp unit/execution/test_control_ownership.cpp
+          unit/execution/test_robot_claim.cpp
   LIBS fivebar::execution fivebar::trajectory
   LABELS execution)
 
@@ -216,7 +217,7 @@ target_compile_definitions(test_logger PRIVATE FIVEBAR_TEST_PUBLISHER="$<TARGET_
 
 # Fuzz targets replayed on their corpora (libFuzzer builds: tools/fuzz.sh).
 add_subdirectory(fuzz)
-# The virtual lab: services in network namespaces, faults (label `lab`, domains 120-129).
+# The virtual lab: services in network namespaces, faults (label `lab`, domains 120-129 and 63-70).
 add_subdirectory(lab)
 
 # DDS Security (issue 19): a lab made by `fivebar security`, the services and the CLI secured by

@@ -6,7 +6,8 @@ add_library(fivebar_execution
   src/loop_statistics.cpp
   src/executor.cpp
   src/execution_loop.cpp
-  src/control_ownership.cpp)
+  src/control_ownership.cpp
+  src/robot_claim.cpp)
 add_library(fivebar::execution ALIAS fivebar_execution)
 target_include_directories(fivebar_execution PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fivebar_execution PUBLIC fivebar::control fivebar::sim PRIVATE fivebar::warnings)

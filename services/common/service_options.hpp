@@ -53,7 +53,8 @@ using ServiceBody =
 /// What every service main does around its own part: parses the command line, makes the logger
 /// ("fivebar-" + short_name) and the participant, runs body, and turns errors into the exit
 /// status, with a line on stderr: 2 for bad usage (an option, or a file named on the command line:
-/// config or robot), 1 for any other failure (services/README.md).
+/// config or robot), 3 for a service refusing to run beside another (service::RefusedToStart), 1
+/// for any other failure (services/README.md).
 inline int run_service(CLI::App& app, int argc, char** argv, const CommonOptions& common,
                        const std::string& short_name, const ServiceBody& body) {
   const std::string name = "fivebar-" + short_name;
@@ -79,6 +80,8 @@ inline int run_service(CLI::App& app, int argc, char** argv, const CommonOptions
     return report(error, 2);
   } catch (const model::ModelError& error) {
     return report(error, 2);
+  } catch (const service::RefusedToStart& error) {
+    return report(error, service::kExitRefusedToStart);
   } catch (const std::exception& error) {
     return report(error, 1);
   }

@@ -50,6 +50,9 @@ void ExecdOptions::validate() const {
   if (!(std::isfinite(preempt_timeout) && preempt_timeout > 0.0)) {
     throw dds::UsageError("the preempt timeout must be positive");
   }
+  if (!(std::isfinite(claim_window) && claim_window >= 0.0 && claim_window <= 60.0)) {
+    throw dds::UsageError("--claim-window must be in [0, 60] s");
+  }
 }
 
 ExecutionService::ExecutionService(const dds::Participant& participant, ExecdOptions options,

@@ -27,6 +27,7 @@ struct ExecdOptions {
   std::uint32_t monitor_decimation = 10;  ///< fivebar/joint_state_monitor gets every n-th cycle
   double status_period = 0.1;             ///< execution status at least this often [s]
   double preempt_timeout = 5.0;           ///< a preempted execution must come to rest within [s]
+  double claim_window = 1.0;  ///< at start, look this long for another executor of the robot [s]
 
   /// Throws dds::UsageError or model::ModelError naming the bad option.
   void validate() const;

@@ -1,9 +1,12 @@
 // fivebar-execd: the executor of one robot, here a simulated one (DESIGN.md §1).
+#include <unistd.h>
+
 #include <optional>
 #include <sstream>
 
 #include "common/service_options.hpp"
 #include "execd/execution_service.hpp"
+#include "execd/robot_claim_watch.hpp"
 
 namespace {
 
@@ -24,7 +27,8 @@ fivebar::kinematics::Joints parse_joints(const std::string& text) {
 int main(int argc, char** argv) {
   namespace dds = fivebar::dds;
   fivebar::service::ShutdownSignal shutdown;
-  CLI::App app{"fivebar-execd: runs one robot (a simulated DexTAR or RP-5AH) for the clients of the mesh"};
+  CLI::App app{
+      "fivebar-execd: runs one robot (a simulated DexTAR or RP-5AH) for the clients of the mesh"};
   fivebar::services::CommonOptions common;
   fivebar::execd::ExecdOptions options;
   auto& plant = options.executor.plant;
@@ -37,72 +41,103 @@ int main(int argc, char** argv) {
   double viscous_compensation = 0.0;
   double coulomb_compensation = 0.0;
   fivebar::services::add_common_options(app, common);
-  app.add_option("--robot", options.robot, "built-in robot name (dextar, rp5ah) or YAML file; robot_id = its name")
+  app.add_option("--robot", options.robot,
+                 "built-in robot name (dextar, rp5ah) or YAML file; robot_id = its name")
       ->capture_default_str();
-  app.add_option("--initial-joints", initial, "Q1,Q3 where the simulated robot starts [rad] (default: tool at "
-                                              "(0, 0.330) m in -+)");
+  app.add_option("--initial-joints", initial,
+                 "Q1,Q3 where the simulated robot starts [rad] (default: tool at "
+                 "(0, 0.330) m in -+)");
   // The simulated plant.
-  app.add_option("--mass-scale", plant.mass_scale, "plant link masses / model's (mismatch)")->capture_default_str();
-  app.add_option("--inertia-scale", plant.inertia_scale, "plant inertias / model's (mismatch)")->capture_default_str();
+  app.add_option("--mass-scale", plant.mass_scale, "plant link masses / model's (mismatch)")
+      ->capture_default_str();
+  app.add_option("--inertia-scale", plant.inertia_scale, "plant inertias / model's (mismatch)")
+      ->capture_default_str();
   app.add_option("--viscous-friction", viscous, "plant viscous friction of each motor [N m s/rad]")
       ->capture_default_str();
-  app.add_option("--coulomb-friction", coulomb, "plant Coulomb friction of each motor [N m]")->capture_default_str();
-  app.add_option("--encoder-counts", plant.counts_per_turn, "encoder resolution [counts/turn]")->capture_default_str();
+  app.add_option("--coulomb-friction", coulomb, "plant Coulomb friction of each motor [N m]")
+      ->capture_default_str();
+  app.add_option("--encoder-counts", plant.counts_per_turn, "encoder resolution [counts/turn]")
+      ->capture_default_str();
   app.add_option("--encoder-bits", plant.counter_bits, "encoder counter width, wraps modulo 2^bits")
       ->capture_default_str();
-  app.add_option("--encoder-noise", plant.encoder_noise, "encoder reading noise, standard deviation [counts]")
+  app.add_option("--encoder-noise", plant.encoder_noise,
+                 "encoder reading noise, standard deviation [counts]")
       ->capture_default_str();
-  app.add_option("--drive-torque-limit", plant.torque_limit, "drive saturation [N m] (0: the robot's peak torque)")
+  app.add_option("--drive-torque-limit", plant.torque_limit,
+                 "drive saturation [N m] (0: the robot's peak torque)")
       ->capture_default_str();
-  app.add_option("--plant-step", plant.step, "plant integration step (RK4) [s]")->capture_default_str();
+  app.add_option("--plant-step", plant.step, "plant integration step (RK4) [s]")
+      ->capture_default_str();
   app.add_option("--seed", plant.seed, "seed of the sensor noise")->capture_default_str();
   // The controller and the supervisor.
-  app.add_option("--pole", controller.pole, "triple pole of the computed-torque PID [1/s]")->capture_default_str();
+  app.add_option("--pole", controller.pole, "triple pole of the computed-torque PID [1/s]")
+      ->capture_default_str();
   app.add_option("--viscous-compensation", viscous_compensation,
                  "viscous friction the controller compensates [N m s/rad]")
       ->capture_default_str();
-  app.add_option("--coulomb-compensation", coulomb_compensation, "Coulomb friction the controller compensates [N m]")
+  app.add_option("--coulomb-compensation", coulomb_compensation,
+                 "Coulomb friction the controller compensates [N m]")
       ->capture_default_str();
-  app.add_option("--max-tracking-error", supervisor.max_tracking_error, "fault cutoff on |q_d - q| [rad]")
+  app.add_option("--max-tracking-error", supervisor.max_tracking_error,
+                 "fault cutoff on |q_d - q| [rad]")
       ->capture_default_str();
   app.add_option("--watchdog", supervisor.watchdog_timeout,
                  "stop an execution when the command thread is silent this long [s] (0: off)")
       ->capture_default_str();
-  app.add_option("--start-tolerance", supervisor.start_tolerance, "trajectory start vs robot, modulo 2 pi [rad]")
+  app.add_option("--start-tolerance", supervisor.start_tolerance,
+                 "trajectory start vs robot, modulo 2 pi [rad]")
       ->capture_default_str();
   // The loop.
-  app.add_option("--rt-priority", realtime.priority, "SCHED_FIFO priority of the loop (0: plain scheduling)")
+  app.add_option("--rt-priority", realtime.priority,
+                 "SCHED_FIFO priority of the loop (0: plain scheduling)")
       ->capture_default_str();
-  app.add_flag("--lock-memory,!--no-lock-memory", realtime.lock_memory, "mlockall the process when permitted")
+  app.add_flag("--lock-memory,!--no-lock-memory", realtime.lock_memory,
+               "mlockall the process when permitted")
+      ->capture_default_str();
+  app.add_option("--claim-window", options.claim_window,
+                 "at start, look this long for another fivebar-execd of the robot [s]; one serving "
+                 "it already: exit status 3")
       ->capture_default_str();
   app.add_option("--monitor-decimation", options.monitor_decimation,
                  "fivebar/joint_state_monitor gets every n-th cycle")
       ->capture_default_str();
-  return fivebar::services::run_service(app, argc, argv, common, "execd", [&](const auto& logger, const auto& participant) {
-    plant.friction.viscous.setConstant(viscous);
-    plant.friction.coulomb.setConstant(coulomb);
-    controller.friction.viscous.setConstant(viscous_compensation);
-    controller.friction.coulomb.setConstant(coulomb_compensation);
-    if (!initial.empty()) options.executor.initial = parse_joints(initial);
-    fivebar::execd::ExecutionService service(participant, options, logger);
-    auto identity = common.identity("fivebar-execd", fivebar::kVersion, fivebar::kGitCommit);
-    identity.robot_id = service.robot_id();
-    dds::Heartbeat heartbeat(participant, identity);
-    service.start();
-    heartbeat.set_state(fivebar_SERVICE_READY);
-    fivebar::service::notify_ready("running robot " + service.robot_id());
-    logger->info("ready: instance {}, robot {}", heartbeat.instance_id(), service.robot_id());
-    std::pair<fivebar_ServiceState, std::string> reported{fivebar_SERVICE_READY, ""};
-    while (!shutdown.wait(std::chrono::milliseconds(50))) {
-      if (const auto now = service.service_state(); now != reported) {
-        reported = now;
-        heartbeat.set_state(now.first, now.second);
-      }
-      heartbeat.set_load(service.load(), 0);
-    }
-    fivebar::service::notify_stopping();
-    logger->info("stopping on signal {}", shutdown.signal_number());
-    heartbeat.set_state(fivebar_SERVICE_STOPPING);
-    service.stop();
-  });
+  return fivebar::services::run_service(
+      app, argc, argv, common, "execd", [&](const auto& logger, const auto& participant) {
+        plant.friction.viscous.setConstant(viscous);
+        plant.friction.coulomb.setConstant(coulomb);
+        controller.friction.viscous.setConstant(viscous_compensation);
+        controller.friction.coulomb.setConstant(coulomb_compensation);
+        if (!initial.empty()) options.executor.initial = parse_joints(initial);
+        auto identity = common.identity("fivebar-execd", fivebar::kVersion, fivebar::kGitCommit);
+        identity.robot_id = fivebar::model::resolve_robot(options.robot).name;
+        dds::Heartbeat heartbeat(participant, identity);  // STARTING, with the robot: the claim
+        fivebar::execd::RobotClaimWatch claim(
+            participant, {heartbeat.instance_id(), dds::host_name(),
+                          static_cast<std::uint32_t>(::getpid()), identity.robot_id, true});
+        fivebar::execd::ExecutionService service(participant, options, logger);
+        if (const auto settled = claim.settle(std::chrono::duration<double>(options.claim_window));
+            !settled.ok()) {
+          throw fivebar::service::RefusedToStart(settled.message);
+        }
+        service.start();
+        heartbeat.set_state(fivebar_SERVICE_READY);
+        fivebar::service::notify_ready("running robot " + service.robot_id());
+        logger->info("ready: instance {}, robot {}", heartbeat.instance_id(), service.robot_id());
+        std::pair<fivebar_ServiceState, std::string> reported{fivebar_SERVICE_READY, ""};
+        while (!shutdown.wait(std::chrono::milliseconds(50))) {
+          const auto shared = claim.check();
+          const auto now = shared.ok() ? service.service_state()
+                                       : std::pair{fivebar_SERVICE_DEGRADED, shared.message};
+          if (now != reported) {
+            if (!shared.ok()) logger->error("{}", shared.message);
+            reported = now;
+            heartbeat.set_state(now.first, now.second);
+          }
+          heartbeat.set_load(service.load(), 0);
+        }
+        fivebar::service::notify_stopping();
+        logger->info("stopping on signal {}", shutdown.signal_number());
+        heartbeat.set_state(fivebar_SERVICE_STOPPING);
+        service.stop();
+      });
 }

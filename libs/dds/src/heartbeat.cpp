@@ -5,15 +5,12 @@
 #include <algorithm>
 
 namespace fivebar::dds {
-namespace {
 
 std::string host_name() {
   char host[65] = {};
   if (gethostname(host, sizeof host - 1) != 0 || host[0] == '\0') return "host";
   return host;
 }
-
-}  // namespace
 
 void ServiceIdentity::validate() const {
   if (service_name.empty()) throw UsageError("service_name must not be empty");
@@ -32,7 +29,8 @@ std::string default_instance_id() {
   return host + suffix;
 }
 
-Heartbeat::Heartbeat(const Participant& participant, ServiceIdentity identity, std::chrono::milliseconds period)
+Heartbeat::Heartbeat(const Participant& participant, ServiceIdentity identity,
+                     std::chrono::milliseconds period)
     : identity_(std::move(identity)),
       period_(period),
       started_(std::chrono::steady_clock::now()),
@@ -40,7 +38,8 @@ Heartbeat::Heartbeat(const Participant& participant, ServiceIdentity identity, s
       writer_(participant, topic_, writer_qos(Profile::durable)) {
   if (identity_.instance_id.empty()) identity_.instance_id = default_instance_id();
   identity_.validate();
-  if (period_ <= std::chrono::milliseconds(0)) throw UsageError("heartbeat period must be positive");
+  if (period_ <= std::chrono::milliseconds(0))
+    throw UsageError("heartbeat period must be positive");
   assign_string(status_.service_name, identity_.service_name, "service_name");
   assign_string(status_.instance_id, identity_.instance_id, "instance_id");
   assign_string(status_.version, identity_.version, "version");
@@ -89,7 +88,8 @@ std::uint64_t Heartbeat::count() const {
 
 void Heartbeat::publish_locked() {
   ++status_.heartbeat_count;
-  status_.uptime = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  status_.uptime =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   // A failed heartbeat is retried at the next period; the lease tells clients if it keeps failing.
   static_cast<void>(writer_.write(status_));
 }
@@ -112,14 +112,15 @@ std::vector<ServiceView> ServiceMonitor::alive() {
     views.push_back({std::string(view(s.service_name)), std::string(view(s.instance_id)), s.state,
                      std::string(view(s.version)), std::string(view(s.git_commit)),
                      std::string(view(s.host)), s.load, s.heartbeat_count,
-                     std::string(view(s.message))});
+                     std::string(view(s.message)), std::string(view(s.robot_id)), s.pid});
   }
   return views;
 }
 
 bool ServiceMonitor::has(std::string_view service_name) {
   const auto views = alive();
-  return std::any_of(views.begin(), views.end(), [&](const ServiceView& v) { return v.service_name == service_name; });
+  return std::any_of(views.begin(), views.end(),
+                     [&](const ServiceView& v) { return v.service_name == service_name; });
 }
 
 bool ServiceMonitor::wait_for(std::string_view service_name, dds_duration_t timeout) {

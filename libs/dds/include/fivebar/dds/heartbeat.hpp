@@ -24,11 +24,13 @@ struct ServiceIdentity {
   std::string instance_id;   ///< empty: host-pid
   std::string version;
   std::string git_commit;
-  std::string robot_id;      ///< robot served, empty when all or none
+  std::string robot_id;  ///< robot served, empty when all or none
   /// Throws UsageError for an empty name or a field over its bound in status.idl.
   void validate() const;
 };
 
+/// The host name in a heartbeat ("host" when it has none).
+std::string host_name();
 /// "host-pid", at most 64 characters.
 std::string default_instance_id();
 
@@ -43,7 +45,8 @@ class Heartbeat {
   Heartbeat& operator=(const Heartbeat&) = delete;
   ~Heartbeat();
 
-  /// New state (and message for DEGRADED/FAULT), published now; messages beyond 255 characters are cut.
+  /// New state (and message for DEGRADED/FAULT), published now; messages beyond 255 characters are
+  /// cut.
   void set_state(fivebar_ServiceState state, std::string_view message = {});
   /// Load in [0, 1] and queue depth, published with the next heartbeat.
   void set_load(double load, std::uint32_t queue_depth);
@@ -77,7 +80,9 @@ struct ServiceView {
   std::string host;
   double load = 0.0;
   std::uint64_t heartbeat_count = 0;
-  std::string message;  ///< what is wrong when DEGRADED or FAULT
+  std::string message;   ///< what is wrong when DEGRADED or FAULT
+  std::string robot_id;  ///< robot served, empty when all or none
+  std::uint32_t pid = 0;
 };
 
 /// Lists the services alive now: their heartbeat instance is alive (not disposed, lease holding).

@@ -5,6 +5,7 @@
 #include <csignal>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,14 @@ class ShutdownSignal {
   int received_ = 0;
   sigset_t previous_mask_{};
 };
+
+/// Thrown by a service that must not run beside another one already doing its work (fivebar-execd:
+/// its robot is served by another executor); the service exits with kExitRefusedToStart.
+class RefusedToStart : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+inline constexpr int kExitRefusedToStart = 3;
 
 /// The values of a log level (`--log-level`).
 inline const std::vector<std::string> kLogLevels{"trace", "debug", "info", "warn", "error", "off"};
