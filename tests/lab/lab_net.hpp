@@ -134,6 +134,11 @@ class LabNet {
     std::filesystem::remove(file);
     if (loaded.exit_code != 0) throw std::runtime_error("nft in " + ns(pc) + ": " + loaded.err);
   }
+  /// Ends drop_udp's loss in a PC.
+  void stop_dropping(const std::string& pc) const {
+    const CommandResult deleted = run(pc, "nft delete table inet lab", 30);
+    if (deleted.exit_code != 0) throw std::runtime_error("nft in " + ns(pc) + ": " + deleted.err);
+  }
 
  private:
   void ip(const std::string& args) const {

@@ -1,5 +1,6 @@
-// Execution across the virtual lab (issue 20): execd on the robot PC pc2, commanded from pc4, with
-// both lab templates. Domains 126-127.
+// Execution across the virtual lab (issue 20): execd on the robot PC pc2, commanded from pc4. Cuts
+// of 3 s with both lab templates (domains 126-127), of 1 s and 10 s with the multicast one
+// (domains 69-70).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -15,17 +16,34 @@ namespace {
 using ExecutionClient = dds::Client<fivebar_ExecutionCommand, fivebar_ExecutionAck>;
 const Joints kAway = kHome + Joints(0.5, 0.5);
 
-class LabExecution : public LabTest {};
+/// A cut of the robot PC with one lab template, on its own domain.
+struct Cut {
+  LabConfig config;
+  int seconds = 0;
+  long domain = 0;
+};
+const std::vector<Cut> kCuts{{kLabConfigs[0], 3, 126},
+                             {kLabConfigs[1], 3, 127},
+                             {kLabConfigs[0], 1, 69},
+                             {kLabConfigs[0], 10, 70}};
 
-// The robot PC is cut off for 3 s (link down) while a 4.5 s motion commanded from pc4 runs: the
-// motion completes on pc2 as checked, and once the link is back the client PC sees the truth, in
-// the status and in `fivebar monitor --once`.
-TEST_P(LabExecution, AMotionCompletesOnTheRobotPcThroughAThreeSecondCut) {
-  LabMesh mesh(GetParam(), 126 + GetParam().index);
+class LabExecution : public ::testing::TestWithParam<Cut> {
+ protected:
+  void SetUp() override {
+    if (const auto reason = lab_unavailable()) GTEST_SKIP() << *reason;
+  }
+};
+
+// The robot PC is cut off (link down) while a motion commanded from pc4 runs, 1.2 s longer than
+// the cut: the motion completes on pc2 as checked, and once the link is back the client PC sees
+// the truth, in the status and in `fivebar monitor --once`.
+TEST_P(LabExecution, AMotionCompletesOnTheRobotPcThroughACut) {
+  const Cut& cut = GetParam();
+  LabMesh mesh(cut.config, cut.domain);
   auto execd = mesh.ready("pc2", "fivebar-execd", {}, "execd");
   const DynamicModel dextar(fivebar::model::dextar());
   Trajectory motion = straight(kHome, kAway, 150.0, dextar);
-  append(motion, pause(kAway, 4.0));
+  append(motion, pause(kAway, cut.seconds + 1.2));
 
   ExecutionClient client(
       mesh.participant(),
@@ -50,7 +68,7 @@ TEST_P(LabExecution, AMotionCompletesOnTheRobotPcThroughAThreeSecondCut) {
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   mesh.net().cut("pc2");
   const double cut_at = seconds_since(started);
-  std::this_thread::sleep_for(std::chrono::seconds(3));
+  std::this_thread::sleep_for(std::chrono::seconds(cut.seconds));
   mesh.net().reconnect("pc2");
   const auto back = Clock::now();
   double status_back = -1.0;  // link up -> first status of pc2 on pc4 [s]
@@ -78,13 +96,18 @@ TEST_P(LabExecution, AMotionCompletesOnTheRobotPcThroughAThreeSecondCut) {
   Figures()
       .add("motion_s", motion.duration())
       .add("cut_at_s", cut_at)
-      .add("cut_s", 3)
+      .add("cut_s", cut.seconds)
       .add("status_back_after_s", status_back)
       .add("result_known_after_s", known_after)
-      .print(GetParam().name);
+      .print(cut.config.name);
 }
 
-INSTANTIATE_TEST_SUITE_P(Lab, LabExecution, ::testing::ValuesIn(kLabConfigs), config_name);
+/// "multicast_3s": the template and the cut.
+std::string cut_name(const ::testing::TestParamInfo<Cut>& cut) {
+  return cut.param.config.name + "_" + std::to_string(cut.param.seconds) + "s";
+}
+
+INSTANTIATE_TEST_SUITE_P(Lab, LabExecution, ::testing::ValuesIn(kCuts), cut_name);
 
 }  // namespace
 }  // namespace fivebar::test::lab

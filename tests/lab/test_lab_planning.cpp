@@ -2,6 +2,7 @@
 // the test as a client on pc4, each test with both lab templates. Domains 120-125.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <map>
 #include <mutex>
@@ -153,118 +154,198 @@ class ReplyWitness {
   std::map<std::uint64_t, Seen> seen_;
 };
 
-// Two planners (pc1, pc3) and a client on pc4 calling every 50 ms; pc1's planner, the one that
-// claims (lowest instance id), is killed with SIGKILL and restarted, kCycles times. Every call is
-// answered or fails with a message; none gets a wrong answer (a trajectory that fails the checks,
-// or two different answers to one request).
-TEST_P(LabPlanning, PlannerFailoverAnswersEveryCallRightOrSaysWhy) {
-  LabMesh mesh(GetParam(), 122 + GetParam().index);
-  constexpr int kCycles = 5;
-  constexpr auto kPace = std::chrono::milliseconds(50);
-  const dds::CallOptions options{.attempt_timeout = DDS_MSECS(500), .attempts = 6};
-  auto envd = mesh.ready("pc1", "fivebar-envd", {}, "envd");
-  const std::vector<std::string> pc1_args{"--instance-id", "pc1-plannerd"};
-  auto first = mesh.ready("pc1", "fivebar-plannerd", pc1_args, "plannerd-pc1-0");
-  auto second =
-      mesh.ready("pc3", "fivebar-plannerd", {"--instance-id", "pc3-plannerd"}, "plannerd-pc3");
+/// Cycles of a fault test: FIVEBAR_LAB_CYCLES (`fivebar bench lab` sets 20), else `fallback`.
+int lab_cycles(int fallback) {
+  const char* text = std::getenv("FIVEBAR_LAB_CYCLES");
+  const int cycles = text == nullptr ? 0 : std::atoi(text);
+  return cycles > 0 ? cycles : fallback;
+}
 
-  PlanClient client(mesh.participant(), plan_endpoints(), "lab-failover");
-  ReplyWitness witness(mesh.participant(), client.client_id());
-  ASSERT_TRUE(client.wait_for_server(DDS_SECS(20)));
-  std::mutex mutex;
-  std::vector<CallRecord> calls;  // guarded by mutex
-  std::atomic<bool> calling{true};
-  std::thread caller([&] {
+/// A client on pc4 calling move 2 every 50 ms (new requests) from a thread of its own until
+/// finish(); what it saw of every call, and a witness of its replies.
+class SteadyCaller {
+ public:
+  SteadyCaller(const dds::Participant& participant, const std::string& client_id)
+      : client_(participant, plan_endpoints(), client_id),
+        witness_(participant, client_.client_id()) {
+    EXPECT_TRUE(client_.wait_for_server(DDS_SECS(20)));
+    thread_ = std::thread([this] { run(); });
+  }
+  SteadyCaller(const SteadyCaller&) = delete;
+  SteadyCaller& operator=(const SteadyCaller&) = delete;
+  ~SteadyCaller() { finish(); }
+
+  /// Seconds from `since` to the end of this client's first call that `planner` answered after
+  /// it; negative when there is none yet.
+  double answered_by(const std::string& planner, Clock::time_point since) const {
+    std::scoped_lock lock(mutex_);
+    for (const CallRecord& call : calls_) {
+      if (call.answered && call.ended > since && call.message == planner)
+        return std::chrono::duration<double>(call.ended - since).count();
+    }
+    return -1.0;
+  }
+  /// Stops calling; then the late replies are taken by the witness.
+  void finish() {
+    if (!thread_.joinable()) return;
+    calling_ = false;
+    thread_.join();
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // late second answers
+    witness_.take();
+  }
+  const std::vector<CallRecord>& calls() const { return calls_; }  ///< after finish()
+  const ReplyWitness& witness() const { return witness_; }
+
+ private:
+  void run() {
+    constexpr auto kPace = std::chrono::milliseconds(50);
+    const dds::CallOptions options{.attempt_timeout = DDS_MSECS(500), .attempts = 6};
     const Move2 move;
-    for (int k = 0; calling; ++k) {
+    for (int k = 0; calling_; ++k) {
       CallRecord record;
       auto request = move.request(k);
       const auto sent = Clock::now();
       record.sent = sent;
-      const dds::CallResult result = client.call(*request, record.response, options);
+      const dds::CallResult result = client_.call(*request, record.response, options);
       record.ended = Clock::now();
       record.answered = result.ok();
       record.request_id = request->request_id;
       record.message =
           result.ok() ? std::string(dds::view(record.response->planner_id)) : result.message;
       {
-        std::scoped_lock lock(mutex);
-        calls.push_back(std::move(record));
+        std::scoped_lock lock(mutex_);
+        calls_.push_back(std::move(record));
       }
-      witness.take();
+      witness_.take();
       std::this_thread::sleep_until(sent + kPace);
     }
-  });
-  // Waits (up to 15 s) for the first call that `planner` answered and that ended after `since`;
-  // returns the seconds from `since` to its end, or a negative value.
+  }
+
+  PlanClient client_;
+  ReplyWitness witness_;
+  mutable std::mutex mutex_;
+  std::vector<CallRecord> calls_;  // guarded by mutex_ while the thread runs
+  std::atomic<bool> calling_{true};
+  std::thread thread_;
+};
+
+/// One plannerd of the failover test, restarted under the same instance id.
+struct LabPlanner {
+  std::string pc;
+  std::string instance;
+  std::unique_ptr<ServiceProcess> process;
+
+  void start(const LabMesh& mesh, int restarts) {
+    process = mesh.start(pc, "fivebar-plannerd", {"--instance-id", instance},
+                         instance + "-" + std::to_string(restarts));
+  }
+};
+
+// Two planners (pc1, pc3) and two clients on pc4 calling every 50 ms; each planner in turn is
+// killed with SIGKILL and restarted, lab_cycles(3) times: pc1's, the one that claims (lowest
+// instance id), then pc3's. Every call is answered or fails with a message; none gets a wrong
+// answer (a trajectory that fails the checks, or two different answers to one request).
+TEST_P(LabPlanning, PlannerFailoverAnswersEveryCallRightOrSaysWhy) {
+  LabMesh mesh(GetParam(), 122 + GetParam().index);
+  const int cycles = lab_cycles(3);
+  auto envd = mesh.ready("pc1", "fivebar-envd", {}, "envd");
+  std::array<LabPlanner, 2> planners{LabPlanner{"pc1", "pc1-plannerd", nullptr},
+                                     LabPlanner{"pc3", "pc3-plannerd", nullptr}};
+  for (LabPlanner& planner : planners) {
+    planner.start(mesh, 0);
+    ASSERT_TRUE(planner.process->wait_for_log("ready: instance")) << planner.process->log_text();
+  }
+  std::array<std::unique_ptr<SteadyCaller>, 2> callers{
+      std::make_unique<SteadyCaller>(mesh.participant(), "lab-failover-1"),
+      std::make_unique<SteadyCaller>(mesh.participant(), "lab-failover-2")};
+  // Waits (up to 15 s) for the first call of any client that `planner` answered and that ended
+  // after `since`; returns the seconds from `since` to its end, or a negative value.
   const auto answered_by = [&](const std::string& planner, Clock::time_point since) {
     const auto deadline = since + std::chrono::seconds(15);
     while (Clock::now() < deadline) {
-      {
-        std::scoped_lock lock(mutex);
-        for (const CallRecord& call : calls) {
-          if (call.answered && call.ended > since && call.message == planner)
-            return std::chrono::duration<double>(call.ended - since).count();
-        }
+      double first = -1.0;
+      for (const auto& caller : callers) {
+        const double seconds = caller->answered_by(planner, since);
+        if (seconds >= 0.0 && (first < 0.0 || seconds < first)) first = seconds;
       }
+      if (first >= 0.0) return first;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     return -1.0;
   };
-  std::vector<double> failover;  // kill of pc1's planner -> first answer by pc3's [s]
-  std::vector<double> comeback;  // restart of pc1's planner -> its first answer [s]
+  std::vector<double> failover;      // kill of pc1's planner -> first answer by pc3's [s]
+  std::vector<double> comeback;      // restart of pc1's planner -> its first answer [s]
+  std::vector<double> other_killed;  // kill of pc3's planner -> next answer by pc1's [s]
+  std::vector<double> other_ready;   // restart of pc3's planner -> it is ready [s]
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  for (int cycle = 1; cycle <= kCycles; ++cycle) {
-    const auto killed = Clock::now();
-    first->kill();
-    failover.push_back(answered_by("pc3-plannerd", killed));
-    EXPECT_GE(failover.back(), 0.0) << "cycle " << cycle << ": pc3's planner never answered";
-    const auto restarted = Clock::now();
-    first =
-        mesh.start("pc1", "fivebar-plannerd", pc1_args, "plannerd-pc1-" + std::to_string(cycle));
-    comeback.push_back(answered_by("pc1-plannerd", restarted));
-    EXPECT_GE(comeback.back(), 0.0)
-        << "cycle " << cycle << ": the restarted planner never answered\n"
-        << first->log_text();
+  for (int cycle = 1; cycle <= cycles; ++cycle) {
+    for (std::size_t which = 0; which < planners.size(); ++which) {
+      LabPlanner& planner = planners[which];
+      const LabPlanner& other = planners[1 - which];
+      const auto killed = Clock::now();
+      planner.process->kill();
+      (which == 0 ? failover : other_killed).push_back(answered_by(other.instance, killed));
+      EXPECT_GE((which == 0 ? failover : other_killed).back(), 0.0)
+          << "cycle " << cycle << ": " << other.instance << " never answered";
+      const auto restarted = Clock::now();
+      planner.start(mesh, cycle);
+      if (which == 0) {
+        comeback.push_back(answered_by(planner.instance, restarted));
+      } else {
+        const bool ready = planner.process->wait_for_log("ready: instance");
+        other_ready.push_back(ready ? seconds_since(restarted) : -1.0);
+      }
+      EXPECT_GE((which == 0 ? comeback : other_ready).back(), 0.0)
+          << "cycle " << cycle << ": the restarted " << planner.instance << " never answered\n"
+          << planner.process->log_text();
+    }
   }
-  calling = false;
-  caller.join();
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // late second answers
-  witness.take();
+  for (auto& caller : callers) caller->finish();
 
   const Move2 move;
+  int calls = 0;
   int answered = 0;
   int failed = 0;
-  int invalid = 0;
-  for (std::size_t k = 0; k < calls.size(); ++k) {
-    const CallRecord& call = calls[k];
-    if (!call.answered || call.response->status != fivebar_PLAN_OK) {
-      ++failed;  // no answer, or a refusal (e.g. PLAN_BUSY): both say why
-      EXPECT_FALSE(call.answered ? dds::view(call.response->message).empty()
-                                 : call.message.empty());
-      continue;
+  int wrong = 0;
+  int answered_by_two_planners = 0;
+  for (const auto& caller : callers) {
+    for (std::size_t k = 0; k < caller->calls().size(); ++k) {
+      const CallRecord& call = caller->calls()[k];
+      ++calls;
+      if (!call.answered || call.response->status != fivebar_PLAN_OK) {
+        ++failed;  // no answer, or a refusal (e.g. PLAN_BUSY): both say why
+        EXPECT_FALSE(call.answered ? dds::view(call.response->message).empty()
+                                   : call.message.empty());
+        continue;
+      }
+      ++answered;
+      if (!valid_plan(*call.response, move.start, move.goal(static_cast<int>(k)))) ++wrong;
     }
-    ++answered;
-    if (!valid_plan(*call.response, move.start, move.goal(static_cast<int>(k)))) ++invalid;
+    wrong += caller->witness().requests_answered_differently();
+    answered_by_two_planners += caller->witness().requests_answered_by_two_planners();
   }
-  const int answered_differently = witness.requests_answered_differently();
-  EXPECT_EQ(invalid, 0);
-  EXPECT_EQ(answered_differently, 0);
+  EXPECT_EQ(wrong, 0);
   EXPECT_GT(answered, 0);
-  const double per_1000 = 1000.0 / static_cast<double>(calls.size());
+  const double per_1000 = 1000.0 / static_cast<double>(calls);
   Figures()
-      .add("cycles", kCycles)
-      .add("calls", static_cast<double>(calls.size()))
+      .add("cycles", cycles)
+      .add("clients", static_cast<double>(callers.size()))
+      .add("calls", calls)
       .add("answered", answered)
       .add("failed", failed)
-      .add("wrong", invalid + answered_differently)
-      .add("answered_by_two_planners", witness.requests_answered_by_two_planners())
+      .add("wrong", wrong)
+      .add("answered_by_two_planners", answered_by_two_planners)
       .add("answered_per_1000", answered * per_1000)
       .add("failed_per_1000", failed * per_1000)
+      .add("wrong_per_1000", wrong * per_1000)
       .add("failover_median_s", median(failover))
       .add("failover_max_s", maximum(failover))
       .add("restart_median_s", median(comeback))
       .add("restart_max_s", maximum(comeback))
+      .add("other_killed_median_s", median(other_killed))
+      .add("other_killed_max_s", maximum(other_killed))
+      .add("other_ready_median_s", median(other_ready))
+      .add("other_ready_max_s", maximum(other_ready))
       .print(GetParam().name);
 }
 

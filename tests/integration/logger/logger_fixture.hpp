@@ -14,10 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "fivebar/dds/serialized.hpp"
 #include "fivebar/dds/types.hpp"
-#include "fivebar/recorder/log_reader.hpp"
 #include "fivebar/topics.h"
+#include "run_log_reading.hpp"
 #include "service_process.hpp"
 
 namespace fivebar::test {
@@ -107,30 +106,6 @@ class LoggerMesh {
   std::filesystem::path dir_;
   std::unique_ptr<dds::Participant> participant_;
 };
-
-/// Sequence numbers of the joint states in a log file, in time order, read by peeking at the CDR.
-inline std::vector<std::uint64_t> joint_sequence(const recorder::LogReader& log) {
-  std::vector<std::uint64_t> sequence;
-  const recorder::TopicRecord* topic = log.find_topic(fivebar_topic_names_JOINT_STATE);
-  if (topic == nullptr) return sequence;
-  const std::int64_t ids[] = {topic->id};
-  auto cursor = log.messages(ids);
-  recorder::MessageView message;
-  while (cursor.next(message)) {
-    dds::JointStateStamp stamp;
-    EXPECT_TRUE(dds::peek_joint_state(message.data, stamp));
-    sequence.push_back(stamp.sequence_number);
-  }
-  return sequence;
-}
-
-/// True when the numbers run first, first + 1, ... without a hole or a repeat.
-inline bool contiguous(const std::vector<std::uint64_t>& sequence) {
-  for (std::size_t i = 1; i < sequence.size(); ++i) {
-    if (sequence[i] != sequence[i - 1] + 1) return false;
-  }
-  return true;
-}
 
 /// Count of messages of a topic in a file according to the sqlite3 tool.
 inline std::uint64_t sqlite3_count(const std::filesystem::path& file, const std::string& topic) {

@@ -28,46 +28,6 @@ bool logd_heartbeat_says(dds::ServiceMonitor& monitor, fivebar_ServiceState stat
   return false;
 }
 
-/// The logger's status as the test sees it (keep-last per logger).
-class StatusWatcher {
- public:
-  explicit StatusWatcher(const dds::Participant& participant)
-      : topic_(participant, fivebar_topic_names_LOGGER_STATUS),
-        reader_(participant, topic_, dds::reader_qos(dds::Profile::state)) {}
-
-  /// The newest status received so far (after waiting up to timeout for one matching done).
-  template <class Done>
-  bool wait(Done done, std::chrono::milliseconds timeout) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (reader_.wait_for_data(DDS_MSECS(100))) {
-        while (reader_.take(buffer_).count > 0) {
-          for (std::size_t i = 0; i < buffer_.size(); ++i) {
-            if (buffer_.valid(i)) latest_.swap(buffer_[i]);
-          }
-        }
-      }
-      if (seen() && done(*latest_)) return true;
-    }
-    return false;
-  }
-  bool seen() const { return latest_->logger_id[0] != '\0'; }
-  const fivebar_LoggerStatus& latest() const { return *latest_; }
-  /// Committed samples of one topic in the newest status.
-  std::uint64_t committed(std::string_view topic) const {
-    for (const auto& t : std::span(latest_->topics._buffer, latest_->topics._length)) {
-      if (dds::view(t.topic_name) == topic) return t.samples;
-    }
-    return 0;
-  }
-
- private:
-  dds::Topic<fivebar_LoggerStatus> topic_;
-  dds::Reader<fivebar_LoggerStatus> reader_;
-  dds::SampleBuffer<fivebar_LoggerStatus> buffer_{8};
-  dds::Sample<fivebar_LoggerStatus> latest_;
-};
-
 TEST(Logd, RecordsOneKilohertzForAMinuteWithoutLoss) {
   LoggerMesh mesh(211);
   auto logd = mesh.logd();
