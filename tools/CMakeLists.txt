@@ -12,6 +12,7 @@ add_executable(fivebar
   fivebar/thesis_moves.cpp
   fivebar/thesis_bench.cpp
   fivebar/limit_bench.cpp
+  fivebar/lab_bench.cpp
   fivebar/collocation.cpp
   bench/bench_kinematics.cpp
   bench/bench_dynamics.cpp
@@ -36,7 +37,8 @@ target_link_libraries(fivebar PRIVATE fivebar::wire)
 # `fivebar bench loop`, the execd loop body beside a bare sleeping loop.
 target_sources(fivebar PRIVATE fivebar/execution_client.cpp fivebar/execution_commands.cpp fivebar/loop_bench.cpp)
 target_link_libraries(fivebar PRIVATE fivebar::execution)
-target_compile_definitions(fivebar PRIVATE FIVEBAR_DEPLOY_DIR="${CMAKE_SOURCE_DIR}/deploy")
+target_compile_definitions(fivebar PRIVATE FIVEBAR_DEPLOY_DIR="${CMAKE_SOURCE_DIR}/deploy"
+                           FIVEBAR_LAB_TESTS="${CMAKE_BINARY_DIR}/tests/bin/test_lab")
 
 # Run logs: `fivebar log ...`, `fivebar replay`, and the suite "logger".
 target_sources(fivebar PRIVATE fivebar/log_commands.cpp fivebar/log_decode.cpp fivebar/run_plot.cpp

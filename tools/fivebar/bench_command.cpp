@@ -11,6 +11,7 @@
 
 #include "fivebar/cli_support.hpp"
 #include "fivebar/commands.hpp"
+#include "fivebar/lab_bench.hpp"
 #include "fivebar/limit_bench.hpp"
 #include "fivebar/loop_bench.hpp"
 #include "fivebar/thesis_bench.hpp"
@@ -24,6 +25,8 @@ struct BenchOptions {
   std::string out_dir = "out/thesis";
   std::string deploy_dir = FIVEBAR_DEPLOY_DIR;
   double seconds = 60.0;
+  std::string lab_tests = FIVEBAR_LAB_TESTS;
+  int cycles = 20;
 };
 
 /// Suites whose benchmarks talk DDS (they start services or participants).
@@ -65,10 +68,14 @@ void run_bench(const BenchOptions& options) {
     run_limit_bench(options.out_dir, options.deploy_dir);
     return;
   }
+  if (options.suite == "lab") {
+    run_lab_bench(options.out_dir, options.lab_tests, options.cycles);
+    return;
+  }
   const bool list = options.suite == "list";
-  std::vector<std::string> arguments{"fivebar-bench",
-                                     list ? "--benchmark_list_tests=true"
-                                          : "--benchmark_filter=^" + options.suite + "/"};
+  std::vector<std::string> arguments{
+      "fivebar-bench",
+      list ? "--benchmark_list_tests=true" : "--benchmark_filter=^" + options.suite + "/"};
   arguments.insert(arguments.end(), options.benchmark_flags.begin(), options.benchmark_flags.end());
   std::vector<char*> argv;
   for (auto& argument : arguments) argv.push_back(argument.data());
@@ -91,16 +98,23 @@ void register_bench_command(CLI::App& app) {
       "bench",
       "run a benchmark suite (`fivebar bench list` names them; flags after -- go to Google "
       "Benchmark), `fivebar bench thesis`: the thesis's tables regenerated with our methods, "
-      "`fivebar bench limit`: the time-optimal planner against an independent optimum, or `fivebar "
-      "bench loop`: the execd control loop's lateness beside a bare sleeping loop");
-  command->add_option("SUITE", options->suite, "suite name, list, thesis, limit or loop")->required();
-  command->add_option("--seconds", options->seconds, "loop: how long both loops run [s]")->capture_default_str();
-  command->add_option("--out", options->out_dir, "thesis, limit: directory of the report")
+      "`fivebar bench limit`: the time-optimal planner against an independent optimum, `fivebar "
+      "bench loop`: the execd control loop's lateness beside a bare sleeping loop, or `fivebar "
+      "bench lab`: the virtual lab's faults measured (root)");
+  command->add_option("SUITE", options->suite, "suite name, list, thesis, limit, loop or lab")
+      ->required();
+  command->add_option("--seconds", options->seconds, "loop: how long both loops run [s]")
+      ->capture_default_str();
+  command->add_option("--out", options->out_dir, "thesis, limit, lab: directory of the report")
       ->capture_default_str();
   command
       ->add_option("--deploy", options->deploy_dir,
                    "the deploy/ directory: obstacles (thesis, limit), cyclonedds/loopback.xml "
                    "(every suite, when CYCLONEDDS_URI is not set)")
+      ->capture_default_str();
+  command->add_option("--lab-tests", options->lab_tests, "lab: the test_lab program of a build")
+      ->capture_default_str();
+  command->add_option("--cycles", options->cycles, "lab: kill -9/restart cycles of each plannerd")
       ->capture_default_str();
   command->add_option("benchmark_flags", options->benchmark_flags,
                       "Google Benchmark flags, e.g. -- --benchmark_repetitions=5");
