@@ -1,5 +1,6 @@
 #include "fivebar/lab_bench.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -62,7 +63,8 @@ class FigureTable {
     }
     return nullptr;
   }
-  /// The values of `names` joined by " / " ("-" for one missing), 3 significant digits.
+  /// The values of `names` joined by " / " ("-" for one missing): 3 significant digits, whole
+  /// from 100 on.
   std::string cell(const std::string& test, const std::string& config,
                    const std::vector<std::string>& names) const {
     std::string text;
@@ -70,7 +72,9 @@ class FigureTable {
       if (!text.empty()) text += " / ";
       const double* value = find(test, config, name);
       char number[32] = "-";
-      if (value != nullptr) std::snprintf(number, sizeof number, "%.3g", *value);
+      if (value != nullptr) {  // counts whole, times to 3 significant digits
+        std::snprintf(number, sizeof number, std::abs(*value) >= 100.0 ? "%.0f" : "%.3g", *value);
+      }
       text += number;
     }
     return text;
