@@ -108,7 +108,7 @@ const std::vector<Role>& roles() {
       {"execd",
        "fivebar-execd: runs one robot, answers execution commands",
        {{{kExecutionAck, kExecutionStatus, kJointState, kJointStateMonitor, kServiceStatus}}},
-       {{{kExecutionCommand}}}},
+       {{{kExecutionCommand, kServiceStatus}}}},  // service_status: another execd of its robot
       {"logd",
        "fivebar-logd: records every topic of every partition, answers logger commands",
        {{{kLoggerReply, kLoggerStatus, kServiceStatus}}},
