@@ -100,7 +100,10 @@ trap - EXIT
 
 echo
 echo "== The run log: what logd recorded, the run's plots, and a replay into the 'replay' partition"
-run_log=$(ls -t "$out"/runs/*.mcap "$out"/runs/*.db3 2>/dev/null | head -n 1)
+shopt -s nullglob
+run_logs=("$out"/runs/*.mcap "$out"/runs/*.db3)
+shopt -u nullglob
+run_log=$(ls -t "${run_logs[@]}" | head -n 1)
 "$fivebar" log info "$run_log"
 "$fivebar" log info "$run_log" --json >"$report/run_log.json"
 "$fivebar" log plot "$run_log" --png "$report/run.png" --deg
