@@ -74,7 +74,7 @@ struct Options {
   unsigned expect_status = fivebar::PLAN_OK;
   double attempt_timeout = 10.0;  // s
   int attempts = 3;
-  double match_timeout = 10.0;  // s
+  double match_timeout = 10.0;    // s
   double heartbeat_period = 0.0;  // s, 0: Fast DDS's default (3 s)
   std::string out;
   std::string security;  ///< identity directory of `fivebar security add` (DIR/identities/NAME)

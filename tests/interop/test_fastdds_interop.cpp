@@ -60,22 +60,26 @@ TEST(FastDdsInterop, FastDdsClientGetsAValidPlanFromPlannerd) {
   Mesh mesh(220);
   auto envd = mesh.envd();
   auto plannerd = mesh.plannerd({"--settle", "0.2"});
-  // Thesis move 2 (DESIGN.md §4) from "--", by the nonlinear program on the A* path: about 240 points.
+  // Thesis move 2 (DESIGN.md §4) from "--", by the nonlinear program on the A* path: about 240
+  // points.
   const Vec2 goal{0.150, 0.225};
   const Joints start = ik({-0.150, 0.225}, WorkingMode::MinusMinus);
   const auto out = mesh.dir() / "fastdds_response.json";
-  const std::string command = std::string(FIVEBAR_FASTDDS_CLIENT) + " --profile " + kFastDdsProfile +
-                              " --domain " + std::to_string(mesh.domain()) + " --client-id fastdds-interop" +
-                              " --start " + joined(start[0], start[1]) + " --goal " + joined(goal.x(), goal.y()) +
-                              " --method " + std::to_string(fivebar_METHOD_NLP_FIXED) + " --out " + out.string();
+  const std::string command =
+      std::string(FIVEBAR_FASTDDS_CLIENT) + " --profile " + kFastDdsProfile + " --domain " +
+      std::to_string(mesh.domain()) + " --client-id fastdds-interop" + " --start " +
+      joined(start[0], start[1]) + " --goal " + joined(goal.x(), goal.y()) + " --method " +
+      std::to_string(fivebar_METHOD_NLP_FIXED) + " --out " + out.string();
   const CommandResult result = run_command(command);
-  ASSERT_EQ(result.exit_code, 0) << command << "\n" << result.out << result.err << plannerd->log_text();
+  ASSERT_EQ(result.exit_code, 0) << command << "\n"
+                                 << result.out << result.err << plannerd->log_text();
 
   const auto response = response_from_json(nlohmann::json::parse(std::ifstream(out)));
   EXPECT_EQ(dds::view(response->client_id), "fastdds-interop");
   EXPECT_EQ(response->environment_version, 1u);
   EXPECT_EQ(response->method, fivebar_METHOD_NLP_FIXED);
-  EXPECT_NE(plannerd->log_text().find(std::string(dds::view(response->planner_id))), std::string::npos)
+  EXPECT_NE(plannerd->log_text().find(std::string(dds::view(response->planner_id))),
+            std::string::npos)
       << "the answer names the planner that was started";
   expect_valid_plan(*response, start, goal);
 
@@ -94,7 +98,8 @@ TEST(FastDdsInterop, FastDdsClientGetsAValidPlanFromPlannerd) {
   options.dynamic_acceleration = trajectory::uses_dynamic_model(*method);
   options.start = start;
   options.goal_tool = goal;
-  const trajectory::ValidationReport report = trajectory::validate_trajectory(trajectory, dynamics, map, options);
+  const trajectory::ValidationReport report =
+      trajectory::validate_trajectory(trajectory, dynamics, map, options);
   EXPECT_TRUE(report.ok()) << trajectory::to_string(report.violation) << ": " << report.message;
   EXPECT_EQ(plannerd->stop(), 0);
   EXPECT_EQ(envd->stop(), 0);
@@ -103,13 +108,16 @@ TEST(FastDdsInterop, FastDdsClientGetsAValidPlanFromPlannerd) {
 TEST(FastDdsInterop, ClientWithoutPlannerOrWithBadArgumentsSaysSo) {
   Mesh mesh(221);  // no service runs here
   const auto out = mesh.dir() / "none.json";
-  const std::string client = std::string(FIVEBAR_FASTDDS_CLIENT) + " --domain 221 --start 0,1 --out " + out.string();
-  const CommandResult alone = run_command(client + " --profile " + kFastDdsProfile + " --goal 0,0.3 --match-timeout 0.5");
+  const std::string client =
+      std::string(FIVEBAR_FASTDDS_CLIENT) + " --domain 221 --start 0,1 --out " + out.string();
+  const CommandResult alone =
+      run_command(client + " --profile " + kFastDdsProfile + " --goal 0,0.3 --match-timeout 0.5");
   EXPECT_EQ(alone.exit_code, 3) << alone.err;
   EXPECT_NE(alone.err.find("no server matched"), std::string::npos) << alone.err;
   const CommandResult no_profile = run_command(client + " --profile /nonexistent.xml --goal 0,0.3");
   EXPECT_EQ(no_profile.exit_code, 2) << no_profile.err;
-  const CommandResult bad_goal = run_command(client + " --profile " + kFastDdsProfile + " --goal 0.3");
+  const CommandResult bad_goal =
+      run_command(client + " --profile " + kFastDdsProfile + " --goal 0.3");
   EXPECT_EQ(bad_goal.exit_code, 2) << bad_goal.err;
   EXPECT_FALSE(std::filesystem::exists(out));
 }

@@ -52,10 +52,12 @@ class Mesh {
   std::unique_ptr<ServiceProcess> start(const std::string& service, std::vector<std::string> args,
                                         const std::string& log_name) {
     args.insert(args.end(), {"--domain", std::to_string(domain_)});
-    return std::make_unique<ServiceProcess>(kBin + "/" + service, std::move(args), dir_ / (log_name + ".log"));
+    return std::make_unique<ServiceProcess>(kBin + "/" + service, std::move(args),
+                                            dir_ / (log_name + ".log"));
   }
   /// envd, waited for until it serves; its state in the test's directory unless args name one.
-  std::unique_ptr<ServiceProcess> envd(std::vector<std::string> args = {}, const std::string& log = "envd") {
+  std::unique_ptr<ServiceProcess> envd(std::vector<std::string> args = {},
+                                       const std::string& log = "envd") {
     if (std::find(args.begin(), args.end(), "--state-dir") == args.end()) {
       args.insert(args.end(), {"--state-dir", (dir_ / "envd-state").string()});
     }
@@ -64,14 +66,16 @@ class Mesh {
     return process;
   }
   /// plannerd, waited for until it serves.
-  std::unique_ptr<ServiceProcess> plannerd(std::vector<std::string> args = {}, const std::string& log = "plannerd") {
+  std::unique_ptr<ServiceProcess> plannerd(std::vector<std::string> args = {},
+                                           const std::string& log = "plannerd") {
     auto process = start("fivebar-plannerd", std::move(args), log);
     EXPECT_TRUE(process->wait_for_log("ready: instance")) << process->log_text();
     return process;
   }
 
   /// execd, waited for until its loop runs and it serves.
-  std::unique_ptr<ServiceProcess> execd(std::vector<std::string> args = {}, const std::string& log = "execd") {
+  std::unique_ptr<ServiceProcess> execd(std::vector<std::string> args = {},
+                                        const std::string& log = "execd") {
     auto process = start("fivebar-execd", std::move(args), log);
     EXPECT_TRUE(process->wait_for_log("ready: instance")) << process->log_text();
     return process;
@@ -81,10 +85,11 @@ class Mesh {
   /// bar and a wedge.
   std::string obstacle_file() const {
     const auto path = dir_ / "obstacles.yaml";
-    std::ofstream(path) << "tool_radius: 0.010\nlinks_must_clear: false\nobstacles:\n"
-                           "  - name: post\n    circle: {centre: [0.0, 0.300], radius: 0.025}\n"
-                           "  - name: bar\n    box: {centre: [0.060, 0.400], size: [0.100, 0.020], angle_deg: 20}\n"
-                           "  - name: wedge\n    polygon: [[-0.110, 0.180], [-0.050, 0.180], [-0.080, 0.230]]\n";
+    std::ofstream(path)
+        << "tool_radius: 0.010\nlinks_must_clear: false\nobstacles:\n"
+           "  - name: post\n    circle: {centre: [0.0, 0.300], radius: 0.025}\n"
+           "  - name: bar\n    box: {centre: [0.060, 0.400], size: [0.100, 0.020], angle_deg: 20}\n"
+           "  - name: wedge\n    polygon: [[-0.110, 0.180], [-0.050, 0.180], [-0.080, 0.230]]\n";
     return path.string();
   }
 
@@ -133,8 +138,8 @@ inline dds::Endpoints plan_endpoints() {
 }
 
 /// A request from joints to a Cartesian goal.
-inline dds::Sample<fivebar_PlanRequest> plan_request(const Joints& start, const Vec2& goal,
-                                                    fivebar_PlanMethod method = fivebar_METHOD_AUTO) {
+inline dds::Sample<fivebar_PlanRequest> plan_request(
+    const Joints& start, const Vec2& goal, fivebar_PlanMethod method = fivebar_METHOD_AUTO) {
   dds::Sample<fivebar_PlanRequest> request;
   request->start_position[0] = start[0];
   request->start_position[1] = start[1];
@@ -154,7 +159,8 @@ inline Joints ik(const Vec2& tool, model::WorkingMode mode) {
 
 /// Checks a trajectory on its own terms: times, start, rest at both ends, limits of the robot's
 /// planning set, torques within the limit, and the goal reached by the direct kinematics.
-inline void expect_valid_plan(const fivebar_PlanResponse& response, const Joints& start, const Vec2& goal) {
+inline void expect_valid_plan(const fivebar_PlanResponse& response, const Joints& start,
+                              const Vec2& goal) {
   ASSERT_EQ(response.status, fivebar_PLAN_OK) << dds::view(response.message);
   const model::RobotModel robot = model::dextar();
   const kinematics::FiveBar five_bar(robot);
@@ -162,7 +168,8 @@ inline void expect_valid_plan(const fivebar_PlanResponse& response, const Joints
   ASSERT_GE(points.size(), 2u);
   EXPECT_EQ(points.front().time_from_start, 0.0);
   EXPECT_NEAR(points.back().time_from_start, response.duration, 1e-12);
-  const double acceleration = std::max(robot.planning.max_acceleration_dynamic, robot.planning.max_acceleration_kinematic);
+  const double acceleration =
+      std::max(robot.planning.max_acceleration_dynamic, robot.planning.max_acceleration_kinematic);
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (i > 0) {
       ASSERT_GT(points[i].time_from_start, points[i - 1].time_from_start) << i;
