@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Sets up, builds with warnings as errors, and runs every test. Exit status 0 only when all pass.
 # The CI (.ci/run) runs these stages in order; FIVEBAR_CI_STAGES chooses (default: build
-# asan-edges fuzz, what fits the CI's 45 minutes on 2 cores from a cold compiler cache; tsan-core
-# on request until TSan can see Cyclone's synchronisation; asan and tsan, hours here, on request):
+# asan-edges tsan-core fuzz, what fits the CI's 45 minutes on 2 cores from a cold compiler cache;
+# asan and tsan, hours here, on request):
 #   build       build/ with -Werror, every test (ctest)
 #   asan-edges  build-asan/: clang, AddressSanitizer + UndefinedBehaviorSanitizer, the unit tests
 #               of what reads untrusted input or shares memory between threads ($asan_edge_tests)
@@ -15,7 +15,7 @@
 # Sanitizer reports fail the tests; tests/sanitizers/ holds the suppressions (Cyclone only).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-stages=${FIVEBAR_CI_STAGES:-build asan-edges fuzz}
+stages=${FIVEBAR_CI_STAGES:-build asan-edges tsan-core fuzz}
 asan_edge_tests="test_yaml test_model test_dds test_dds_serialized test_service test_wire test_recorder test_foxglove_protocol test_kinematics test_sim test_execution"
 tsan_core_tests="test_dds test_dds_serialized test_service test_execution"
 "$root/tools/setup.sh"

@@ -53,7 +53,7 @@ class PlainReader {
         buffer_(64) {
     dds::set_data_listener(reader_.handle(), &PlainReader::on_data, this, "bench bridge reader");
   }
-  ~PlainReader() { dds::clear_listener(reader_.handle()); }
+  ~PlainReader() { dds::clear_listener(reader_.handle(), this); }
   void clear() {
     std::scoped_lock lock(mutex_);
     latencies_.clear();
@@ -65,6 +65,7 @@ class PlainReader {
 
  private:
   static void on_data(dds_entity_t, void* self) {
+    const dds::CycloneCall call(self);
     auto& reader = *static_cast<PlainReader*>(self);
     while (reader.reader_.take(reader.buffer_).count > 0) {
       const dds_time_t now = dds_time();

@@ -89,15 +89,20 @@ void set_data_listener(dds_entity_t reader, void (*callback)(dds_entity_t, void*
                        const std::string& what) {
   dds_listener_t* listener = dds_create_listener(argument);
   dds_lset_data_available(listener, callback);
-  set_listener(reader, listener, what);
+  set_listener(reader, listener, argument, what);
 }
 
-void set_listener(dds_entity_t entity, dds_listener_t* listener, const std::string& what) {
+void set_listener(dds_entity_t entity, dds_listener_t* listener, const void* argument,
+                  const std::string& what) {
+  handed_to_cyclone(argument);
   const dds_return_t code = dds_set_listener(entity, listener);  // copies the listener
   dds_delete_listener(listener);
   check(code, what);
 }
 
-void clear_listener(dds_entity_t entity) noexcept { static_cast<void>(dds_set_listener(entity, nullptr)); }
+void clear_listener(dds_entity_t entity, const void* argument) noexcept {
+  static_cast<void>(dds_set_listener(entity, nullptr));
+  taken_from_cyclone(argument);
+}
 
 }  // namespace fivebar::dds

@@ -18,6 +18,7 @@
 
 #include "fivebar/dds/cdr.hpp"
 #include "fivebar/dds/sample.hpp"
+#include "fivebar/dds/thread_sanitizer.hpp"
 #include "fivebar/plan.h"
 
 namespace fivebar::dds {
@@ -285,6 +286,7 @@ ddsi_serdata* written(const ddsi_sertype* type, ddsi_serdata_kind kind, const Ke
                       Write write) noexcept {
   Serdata* d = new_serdata(type, kind, encoded_size(write));
   if (d == nullptr) return nullptr;
+  const CycloneCall call(d);
   encode(d->bytes(), write);
   d->key = key;
   d->layout = kNative;
@@ -293,41 +295,47 @@ ddsi_serdata* written(const ddsi_sertype* type, ddsi_serdata_kind kind, const Ke
   return &d->c;
 }
 
-/// Checks received bytes (copied into d) and takes the key; frees d and returns null when they are
-/// not CDR of a PlanResponse (or of its key, for SDK_KEY).
-ddsi_serdata* received(Serdata* d) noexcept {
-  const std::byte* bytes = d->bytes();
-  bool ok = d->size >= kHeaderSize && bytes[0] == std::byte{0};
+/// Checks received bytes (copied into d) and takes the key; false when they are not CDR of a
+/// PlanResponse (or of its key, for SDK_KEY).
+bool take_received(Serdata& d) noexcept {
+  const CycloneCall call(&d);
+  const std::byte* bytes = d.bytes();
+  bool ok = d.size >= kHeaderSize && bytes[0] == std::byte{0};
   if (ok) {
     const auto kind =
         std::to_integer<unsigned>(bytes[1]);  // CDR_BE 0, CDR_LE 1, CDR2_BE 6, CDR2_LE 7
     const bool little_endian = (kind & 1u) != 0;
     const std::uint32_t padding = std::to_integer<std::uint32_t>(bytes[3]) & 3u;
-    ok = (kind <= 1 || kind == 6 || kind == 7) && padding <= d->size - kHeaderSize;
-    d->layout = {little_endian != kLittleEndianHost, kind >= 6};
-    d->body_size = ok ? d->size - static_cast<std::uint32_t>(kHeaderSize) - padding : 0;
+    ok = (kind <= 1 || kind == 6 || kind == 7) && padding <= d.size - kHeaderSize;
+    d.layout = {little_endian != kLittleEndianHost, kind >= 6};
+    d.body_size = ok ? d.size - static_cast<std::uint32_t>(kHeaderSize) - padding : 0;
   }
   if (ok) {
-    cdr::Reader check = d->body();
-    ok = d->c.kind == SDK_KEY || read_response(check, nullptr);
+    cdr::Reader check = d.body();
+    ok = d.c.kind == SDK_KEY || read_response(check, nullptr);
   }
   if (ok) {
-    cdr::Reader key = d->body();
-    ok = read_key(key, d->key);
+    cdr::Reader key = d.body();
+    ok = read_key(key, d.key);
   }
-  if (!ok) {
-    ddsi_serdata_unref(&d->c);
-    return nullptr;
-  }
-  set_hash(*d, d->c.type->serdata_basehash);
-  return &d->c;
+  if (ok) set_hash(d, d.c.type->serdata_basehash);
+  return ok;
+}
+
+/// d when take_received accepts it, else null (d freed).
+ddsi_serdata* received(Serdata* d) noexcept {
+  if (take_received(*d)) return &d->c;
+  ddsi_serdata_unref(&d->c);
+  return nullptr;
 }
 
 bool eqkey(const ddsi_serdata* a, const ddsi_serdata* b) {
+  const CycloneCall call_a(a), call_b(b);
   return serdata_of(a).key == serdata_of(b).key;
 }
 
 std::uint32_t get_size(const ddsi_serdata* d) {
+  const CycloneCall call(d);
   return serdata_of(d).size;
 }
 
@@ -388,10 +396,12 @@ ddsi_serdata* from_sample(const ddsi_sertype* type, ddsi_serdata_kind kind, cons
 }
 
 void to_ser(const ddsi_serdata* d, size_t offset, size_t size, void* buffer) {
+  const CycloneCall call(d);
   std::memcpy(buffer, serdata_of(d).bytes() + offset, size);
 }
 
 ddsi_serdata* to_ser_ref(const ddsi_serdata* d, size_t offset, size_t size, ddsrt_iovec_t* ref) {
+  const CycloneCall call(d);
   ref->iov_base = const_cast<std::byte*>(serdata_of(d).bytes() + offset);
   ref->iov_len = static_cast<ddsrt_iov_len_t>(size);
   return ddsi_serdata_ref(d);
@@ -409,6 +419,7 @@ void set_key(const Key& key, void* sample) {
 
 bool to_sample(const ddsi_serdata* d, void* sample, void** bufptr, void*) {
   if (bufptr != nullptr) return false;  // Cyclone passes none (and does not support it either)
+  const CycloneCall call(d);
   const Serdata& s = serdata_of(d);
   if (s.c.kind == SDK_KEY) {
     set_key(s.key, sample);
@@ -419,6 +430,7 @@ bool to_sample(const ddsi_serdata* d, void* sample, void** bufptr, void*) {
 }
 
 ddsi_serdata* to_untyped(const ddsi_serdata* d) {
+  const CycloneCall call(d);
   const Serdata& s = serdata_of(d);
   ddsi_serdata* key =
       written(s.c.type, SDK_KEY, s.key, [&](cdr::Writer& out) { write_key(s.key, out); });
@@ -432,15 +444,19 @@ ddsi_serdata* to_untyped(const ddsi_serdata* d) {
 bool untyped_to_sample(const ddsi_sertype*, const ddsi_serdata* d, void* sample, void** bufptr,
                        void*) {
   if (bufptr != nullptr) return false;
+  const CycloneCall call(d);
   set_key(serdata_of(d).key, sample);
+
   return true;
 }
 
 void free_serdata(ddsi_serdata* d) {
+  taken_from_cyclone(d);
   BlockPool::instance().put(&serdata_of(d), serdata_of(d).capacity);
 }
 
 size_t print(const ddsi_sertype*, const ddsi_serdata* d, char* buffer, size_t size) {
+  const CycloneCall call(d);
   const Serdata& s = serdata_of(d);
   const int n =
       std::snprintf(buffer, size, "{client_id=\"%s\",request_id=%" PRIu64 "} (%" PRIu32 " bytes)",
@@ -451,6 +467,7 @@ size_t print(const ddsi_sertype*, const ddsi_serdata* d, char* buffer, size_t si
 /// The key in big-endian CDR of the serdata's version, hashed with MD5 (XTypes 7.6.8): the key's
 /// maximum size exceeds 16 bytes, so the hash is always MD5.
 void get_keyhash(const ddsi_serdata* d, ddsi_keyhash* buffer, bool) {
+  const CycloneCall call(d);
   const Serdata& s = serdata_of(d);
   const cdr::Layout big_endian{kLittleEndianHost, s.layout.xcdr2};
   std::byte key[sizeof(std::uint32_t) + sizeof s.key.client_id + 8 + sizeof s.key.request_id];

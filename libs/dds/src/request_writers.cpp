@@ -14,17 +14,17 @@ RequestWriters::RequestWriters(const Participant& participant, const TopicEntry&
   if (capacity == 0) throw UsageError("RequestWriters: capacity must be at least 1");
   dds_listener_t* listener = dds_create_listener(this);
   dds_lset_liveliness_changed(listener, &RequestWriters::on_liveliness_changed);
-  const dds_return_t code = dds_set_listener(reader_.handle(), listener);  // copies the listener
-  dds_delete_listener(listener);
-  check(code, "listen to the liveliness of the writers of '" + topic_.name() + "'");
+  set_listener(reader_.handle(), listener, this,
+               "listen to the liveliness of the writers of '" + topic_.name() + "'");
 }
 
 RequestWriters::~RequestWriters() {
-  clear_listener(reader_.handle());
+  clear_listener(reader_.handle(), this);
 }
 
 void RequestWriters::on_liveliness_changed(dds_entity_t, dds_liveliness_changed_status_t status,
                                            void* self) noexcept {
+  const CycloneCall call(self);
   // One call per change of one writer (last_publication_handle): it became alive when the
   // alive count grew, else it left or its lease ended.
   auto& writers = *static_cast<RequestWriters*>(self);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fivebar/dds/qos.hpp"
+#include "fivebar/dds/thread_sanitizer.hpp"
 
 namespace fivebar::dds {
 
@@ -91,11 +92,13 @@ class WaitSet : public Entity {
 /// replaces the reader's listener. Throws the typed Error with `what`.
 void set_data_listener(dds_entity_t reader, void (*callback)(dds_entity_t, void*), void* argument,
                        const std::string& what);
-/// Replaces the entity's listener by `listener` (built with dds_create_listener and dds_lset_*),
-/// which it deletes. Throws the typed Error with `what`.
-void set_listener(dds_entity_t entity, dds_listener_t* listener, const std::string& what);
-/// Removes the entity's listener; returns once a call in progress has ended (never call it from the
-/// callback).
-void clear_listener(dds_entity_t entity) noexcept;
+/// Replaces the entity's listener by `listener` (built with dds_create_listener(argument) and
+/// dds_lset_*), which it deletes. Throws the typed Error with `what`. Each callback begins with a
+/// CycloneCall on its argument (thread_sanitizer.hpp).
+void set_listener(dds_entity_t entity, dds_listener_t* listener, const void* argument,
+                  const std::string& what);
+/// Removes the entity's listener set with `argument`; returns once a call in progress has ended
+/// (never call it from the callback).
+void clear_listener(dds_entity_t entity, const void* argument) noexcept;
 
 }  // namespace fivebar::dds

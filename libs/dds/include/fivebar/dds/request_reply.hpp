@@ -145,12 +145,13 @@ class Client {
     dds_lset_data_available(reader_listener, &Client::on_data_available);
     dds_lset_liveliness_changed(reader_listener, &Client::on_reply_writers_changed);
     dds_lset_subscription_matched(reader_listener, &Client::on_reply_writers_matched);
-    set_listener(reader_.handle(), reader_listener, "listen to '" + endpoints_.reply_topic + "'");
+    set_listener(reader_.handle(), reader_listener, this,
+                 "listen to '" + endpoints_.reply_topic + "'");
   }
   Client(const Client&) = delete;
   Client& operator=(const Client&) = delete;
   /// Returns once a listener call in progress has ended.
-  ~Client() { clear_listener(reader_.handle()); }
+  ~Client() { clear_listener(reader_.handle(), this); }
 
   const std::string& client_id() const noexcept { return client_id_; }
   std::uint64_t next_request_id() noexcept { return next_id_++; }
@@ -279,14 +280,17 @@ class Client {
   }
 
   static void on_data_available(dds_entity_t, void* client) noexcept {
+    const CycloneCall call(client);
     static_cast<Client*>(client)->take_replies();
   }
   static void on_reply_writers_changed(dds_entity_t, const dds_liveliness_changed_status_t,
                                        void* client) noexcept {
+    const CycloneCall call(client);
     static_cast<Client*>(client)->note_servers_changed();
   }
   static void on_reply_writers_matched(dds_entity_t, const dds_subscription_matched_status_t,
                                        void* client) noexcept {
+    const CycloneCall call(client);
     static_cast<Client*>(client)->note_servers_changed();
   }
   /// On the delivering thread: wakes a call in progress to resend.
@@ -445,7 +449,7 @@ class Server {
     take_on_listener();  // requests that arrived before the listener was set
   }
   /// Stops listen(); returns once a callback in progress has ended. Not from inside accept.
-  void stop_listening() noexcept { clear_listener(reader_.handle()); }
+  void stop_listening() noexcept { clear_listener(reader_.handle(), this); }
 
   /// Sends the reply to the request with its key and caches it; its instance ends at the client's
   /// next request or with the request's (at once when that ended already). Thread-safe.
@@ -550,6 +554,7 @@ class Server {
   };
 
   static void on_data_available(dds_entity_t, void* server) noexcept {
+    const CycloneCall call(server);
     static_cast<Server*>(server)->take_on_listener();
   }
   /// Each request on its own: an exception is reported and the other requests taken with it go on.
