@@ -101,6 +101,9 @@ def section(suite):
         unit = run.get("time_unit", "")
         if run.get("error_occurred"):
             timing = f"error: {run.get('error_message', '')} | | |"
+        elif run.get("aggregate_unit") == "percentage":  # cv: a fraction of the mean
+            timing = (f"{number(100 * run['real_time'])} % | {number(100 * run['cpu_time'])} % | "
+                      f"{number(run['iterations'])} |")
         else:
             timing = (f"{number(run['real_time'])} {unit} | {number(run['cpu_time'])} {unit} | "
                       f"{number(run['iterations'])} |")
