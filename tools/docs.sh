@@ -35,6 +35,7 @@ out=${FIVEBAR_DOCS_OUT:-$root/docs/performance-figures.md}
 
 # The Google Benchmark suites, in the order of `fivebar bench list` (the prefixes of its names).
 mapfile -t known < <("$fivebar" bench list 2>/dev/null | sed -n 's|^\([a-z_]*\)/.*|\1|p' | uniq)
+[ ${#known[@]} -gt 0 ] || { echo "docs: $fivebar bench list names no suite" >&2; exit 1; }
 if [ ${#suites[@]} -eq 0 ]; then suites=("${known[@]}"); fi
 for suite in "${suites[@]}"; do
   if ! printf '%s\n' "${known[@]}" | grep -qx "$suite"; then
