@@ -10,6 +10,7 @@ install(TARGETS fivebar fivebar-envd fivebar-plannerd fivebar-execd fivebar-logd
         RUNTIME DESTINATION bin)
 install(DIRECTORY cyclonedds robots obstacles DESTINATION share/fivebar)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION share/doc/fivebar)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs DESTINATION share/doc/fivebar)
 install(FILES systemd/README.md RENAME systemd.md DESTINATION share/doc/fivebar)
 install(FILES security/README.md RENAME security.md DESTINATION share/doc/fivebar)
 # Units and configs need the prefix of the install (`--prefix`), known only when it runs.
