@@ -4,7 +4,8 @@ add_library(fivebar_wire
   src/hash.cpp
   src/environment.cpp
   src/plan.cpp
-  src/execution.cpp)
+  src/execution.cpp
+  src/names.cpp)
 add_library(fivebar::wire ALIAS fivebar_wire)
 target_include_directories(fivebar_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fivebar_wire PUBLIC fivebar::dds fivebar::execution fivebar::trajectory fivebar::planning fivebar::workspace fivebar::model

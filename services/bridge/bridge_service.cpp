@@ -10,6 +10,7 @@
 #include "fivebar/foxglove/idl_schemas.hpp"
 #include "fivebar/topics.h"
 #include "fivebar/wire/execution.hpp"
+#include "fivebar/wire/names.hpp"
 
 namespace fivebar::bridge {
 namespace {
@@ -28,7 +29,6 @@ constexpr std::uint32_t kServiceHealthId = kFirstDerivedId + 2;
 constexpr std::uint32_t kStatusId = kFirstDerivedId + 3;
 /// A service whose last heartbeat is older than this is left out of the health channel [s].
 constexpr double kForgetAfter = 30.0;
-constexpr std::array kServiceStates{"STARTING", "READY", "BUSY", "DEGRADED", "STOPPING", "FAULT"};
 
 const json kPoint{{"type", "object"},
                   {"properties", {{"x", {{"type", "number"}}}, {"y", {{"type", "number"}}}}}};
@@ -282,17 +282,15 @@ void BridgeService::publish_periodic() {
   for (const auto& [key, health] : health_) {
     const fivebar_ServiceStatus& s = health.status;
     const double age = std::chrono::duration<double>(now - health.received).count();
-    const auto state = static_cast<std::size_t>(s.state);
-    services.push_back(
-        {{"service_name", key.first},
-         {"instance_id", key.second},
-         {"state", state < kServiceStates.size() ? kServiceStates[state] : "UNKNOWN"},
-         {"message", dds::view(s.message)},
-         {"host", dds::view(s.host)},
-         {"robot_id", dds::view(s.robot_id)},
-         {"load", s.load},
-         {"age", age},
-         {"alive", age < 3.0 * std::max(s.period, 1.0)}});
+    services.push_back({{"service_name", key.first},
+                        {"instance_id", key.second},
+                        {"state", wire::service_state_name(s.state)},
+                        {"message", dds::view(s.message)},
+                        {"host", dds::view(s.host)},
+                        {"robot_id", dds::view(s.robot_id)},
+                        {"load", s.load},
+                        {"age", age},
+                        {"alive", age < 3.0 * std::max(s.period, 1.0)}});
   }
   publish_json(kServiceHealthId, wall_ns(), json{{"services", services}}.dump());
 

@@ -5,6 +5,8 @@
 #include <ostream>
 
 #include "fivebar/dds/types.hpp"
+#include "fivebar/wire/execution.hpp"
+#include "fivebar/wire/names.hpp"
 #include "fivebar/wire/plan.hpp"
 
 namespace fivebar::cli {
@@ -12,23 +14,13 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-/// The name of an enum value from a table in IDL order, the number when out of range.
-template <std::size_t N>
-Json enum_name(int value, const std::array<const char*, N>& names) {
-  if (value >= 0 && static_cast<std::size_t>(value) < N)
-    return names[static_cast<std::size_t>(value)];
-  return value;
+/// The contract's name of an enum value (libs/wire), the number when out of range.
+template <class Enum>
+Json name_of(Enum value, std::string_view (*name)(Enum) noexcept) {
+  const std::string_view text = name(value);
+  if (text == "unknown" || text == "UNKNOWN") return static_cast<int>(value);
+  return text;
 }
-
-constexpr std::array kExecutionStates{"idle", "executing", "holding", "fault", "estop"};
-constexpr std::array kExecutionResults{"none", "succeeded", "rejected", "aborted", "fault"};
-constexpr std::array kServiceStates{"starting", "ready", "busy", "degraded", "stopping", "fault"};
-constexpr std::array kLoggerStates{"idle", "recording", "fault"};
-constexpr std::array kCommandKinds{"execute", "stop",         "hold",           "reset",
-                                   "estop",   "take-control", "release-control"};
-constexpr std::array kLoggerActions{"start", "stop", "split"};
-constexpr std::array kObstacleActions{"replace", "clear"};
-constexpr std::array kObstacleShapes{"circle", "box", "polygon"};
 
 Json pair(const double (&values)[2]) {
   return Json::array({values[0], values[1]});
@@ -69,7 +61,7 @@ Json verdict_of(const T& s, const Json& fields) {
 
 Json obstacle_json(const fivebar_Obstacle& o) {
   return {{"name", dds::view(o.name)},
-          {"shape", enum_name(o.shape, kObstacleShapes)},
+          {"shape", name_of(o.shape, wire::obstacle_shape_name)},
           {"center", point(o.center)},
           {"radius", o.radius},
           {"half_extent", pair(o.half_extent)},
@@ -95,13 +87,13 @@ Json to_json(const fivebar_JointState& s) {
           {"desired_position", pair(s.desired_position)},
           {"desired_velocity", pair(s.desired_velocity)},
           {"position_error", pair(s.position_error)},
-          {"state", enum_name(s.state, kExecutionStates)},
+          {"state", name_of(s.state, wire::state_name)},
           {"working_mode", wire::mode_name(s.working_mode)}};
 }
 
 Json to_json(const fivebar_ExecutionStatus& s) {
   return {{"robot_id", dds::view(s.robot_id)},
-          {"state", enum_name(s.state, kExecutionStates)},
+          {"state", name_of(s.state, wire::state_name)},
           {"active_client_id", dds::view(s.active_client_id)},
           {"active_command_id", s.active_command_id},
           {"progress", s.progress},
@@ -111,7 +103,7 @@ Json to_json(const fivebar_ExecutionStatus& s) {
           {"max_tracking_error", pair(s.max_tracking_error)},
           {"last_client_id", dds::view(s.last_client_id)},
           {"last_command_id", s.last_command_id},
-          {"last_result", enum_name(s.last_result, kExecutionResults)},
+          {"last_result", name_of(s.last_result, wire::result_name)},
           {"message", dds::view(s.message)},
           {"timing", loop_timing_json(s.timing)},
           {"control", control_holder_json(s.control)},
@@ -122,7 +114,7 @@ Json to_json(const fivebar_ExecutionStatus& s) {
 Json to_json(const fivebar_ServiceStatus& s) {
   return {{"service_name", dds::view(s.service_name)},
           {"instance_id", dds::view(s.instance_id)},
-          {"state", enum_name(s.state, kServiceStates)},
+          {"state", name_of(s.state, wire::service_state_name)},
           {"version", dds::view(s.version)},
           {"git_commit", dds::view(s.git_commit)},
           {"host", dds::view(s.host)},
@@ -143,7 +135,7 @@ Json to_json(const fivebar_LoggerStatus& s) {
                 {"lost", topic.lost}};
   });
   return {{"logger_id", dds::view(s.logger_id)},
-          {"state", enum_name(s.state, kLoggerStates)},
+          {"state", name_of(s.state, wire::logger_state_name)},
           {"file_name", dds::view(s.file_name)},
           {"directory", dds::view(s.directory)},
           {"run_start", s.run_start},
@@ -178,7 +170,7 @@ Json to_json(const fivebar_PlanRequest& s) {
 /// An execution command without its points (their number only), as a plan response.
 Json to_json(const fivebar_ExecutionCommand& s) {
   return keyed(s, {{"robot_id", dds::view(s.robot_id)},
-                   {"kind", enum_name(s.kind, kCommandKinds)},
+                   {"kind", name_of(s.kind, wire::command_kind_name)},
                    {"preempt", s.preempt},
                    {"repeat", s.repeat},
                    {"plan_request_id", s.plan_request_id},
@@ -195,7 +187,7 @@ Json to_json(const fivebar_ExecutionAck& s) {
 
 Json to_json(const fivebar_LoggerCommand& s) {
   return keyed(s, {{"logger_id", dds::view(s.logger_id)},
-                   {"action", enum_name(s.action, kLoggerActions)},
+                   {"action", name_of(s.action, wire::logger_action_name)},
                    {"file_name", dds::view(s.file_name)},
                    {"topic_names",
                     array_of(s.topic_names, [](const auto& name) { return dds::view(name); })}});
@@ -208,7 +200,7 @@ Json to_json(const fivebar_LoggerReply& s) {
 
 Json to_json(const fivebar_ObstacleCommand& s) {
   return keyed(s, {{"robot_id", dds::view(s.robot_id)},
-                   {"action", enum_name(s.action, kObstacleActions)},
+                   {"action", name_of(s.action, wire::obstacle_action_name)},
                    {"obstacles", array_of(s.obstacles, obstacle_json)},
                    {"tool_radius", s.tool_radius},
                    {"links_must_clear", s.links_must_clear}});

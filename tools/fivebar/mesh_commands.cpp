@@ -21,25 +21,14 @@
 #include "fivebar/plan_client.hpp"
 #include "fivebar/plan_json.hpp"
 #include "fivebar/plan_offline.hpp"
-#include "fivebar/trajectory/cartesian_path.hpp"
 #include "fivebar/topics.h"
+#include "fivebar/trajectory/cartesian_path.hpp"
 #include "fivebar/wire/environment.hpp"
+#include "fivebar/wire/names.hpp"
 #include "fivebar/wire/plan.hpp"
 
 namespace fivebar::cli {
 namespace {
-
-std::string_view state_name(fivebar_ServiceState state) {
-  switch (state) {
-    case fivebar_SERVICE_STARTING: return "starting";
-    case fivebar_SERVICE_READY: return "ready";
-    case fivebar_SERVICE_BUSY: return "busy";
-    case fivebar_SERVICE_DEGRADED: return "degraded";
-    case fivebar_SERVICE_STOPPING: return "stopping";
-    case fivebar_SERVICE_FAULT: return "fault";
-  }
-  return "unknown";
-}
 
 // ---------------------------------------------------------------- plan
 
@@ -269,7 +258,7 @@ void run_status(const StatusOptions& options) {
     for (const auto& s : services) {
       list.push_back({{"name", s.service_name},
                       {"instance", s.instance_id},
-                      {"state", state_name(s.state)},
+                      {"state", wire::service_state_name(s.state)},
                       {"version", s.version},
                       {"git_commit", s.git_commit},
                       {"host", s.host},
@@ -287,7 +276,7 @@ void run_status(const StatusOptions& options) {
   std::printf("%-18s %-28s %-9s %-8s %s\n", "name", "instance", "state", "version", "load");
   for (const auto& s : services) {
     std::printf("%-18s %-28s %-9s %-8s %.2f%s%s\n", s.service_name.c_str(), s.instance_id.c_str(),
-                std::string(state_name(s.state)).c_str(), s.version.c_str(), s.load,
+                std::string(wire::service_state_name(s.state)).c_str(), s.version.c_str(), s.load,
                 s.message.empty() ? "" : "  ", s.message.c_str());
   }
 }

@@ -295,7 +295,7 @@ TEST(LogCli, InfoExportAndPlotARun) {
   const auto statuses = nlohmann::json::parse(exported.out);
   ASSERT_EQ(statuses["samples"].size(), 5u);
   EXPECT_EQ(statuses["samples"][2]["progress"], 0.4);
-  EXPECT_EQ(statuses["samples"][2]["state"], "idle");
+  EXPECT_EQ(statuses["samples"][2]["state"], "IDLE");
   EXPECT_EQ(statuses["samples"][2]["timing"]["cycles"], 0);
   // Every type of the contract decodes: commands as they were sent, point arrays as their count.
   const auto samples_of = [&](const std::string& log, const std::string& topic) {

@@ -633,7 +633,7 @@ TEST(Services, CliPlansSetsObstaclesAndListsServices) {
   const auto status = nlohmann::json::parse(result.out);
   for (const auto& service : status["services"]) {
     names.insert(service["name"].get<std::string>());
-    EXPECT_EQ(service["state"], "ready");
+    EXPECT_EQ(service["state"], "READY");
     EXPECT_EQ(service["version"], "0.1.0");
   }
   EXPECT_EQ(names, (std::set<std::string>{"fivebar-envd", "fivebar-plannerd"})) << result.out << result.err;
