@@ -6,6 +6,7 @@
 #include "fivebar/dds/types.hpp"
 #include "fivebar/limits.h"
 #include "fivebar/wire/hash.hpp"
+#include "fivebar/wire/plan.hpp"
 
 namespace fivebar::wire {
 
@@ -19,16 +20,6 @@ kinematics::Vec2 point_from_wire(const fivebar_Point2& p) { return {p.x, p.y}; }
 void constraints_to_wire(const model::ConstraintSet& set, fivebar_ConstraintSummary& summary) {
   summary = {set.max_velocity, set.max_acceleration_kinematic, set.max_acceleration_dynamic, set.max_jerk,
              set.max_torque};
-}
-
-fivebar_WorkingMode mode_to_wire(model::WorkingMode mode) {
-  switch (mode) {
-    case model::WorkingMode::MinusMinus: return fivebar_WM_MINUS_MINUS;
-    case model::WorkingMode::MinusPlus: return fivebar_WM_MINUS_PLUS;
-    case model::WorkingMode::PlusMinus: return fivebar_WM_PLUS_MINUS;
-    case model::WorkingMode::PlusPlus: return fivebar_WM_PLUS_PLUS;
-  }
-  return fivebar_WM_ANY;
 }
 
 }  // namespace
