@@ -94,17 +94,9 @@ struct BridgeMesh {
                 std::to_string(kPort), "--log-level", "warn"}),
         participant(kBridgeDomain),
         monitor(participant) {
-    const auto deadline = Clock::now() + std::chrono::seconds(30);
-    while (!ready("fivebar-execd") || !ready("fivebar-bridge")) {
-      if (Clock::now() > deadline) throw std::runtime_error("bench bridge: services did not start");
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-  }
-  bool ready(const std::string& name) {
-    const auto alive = monitor.alive();
-    return std::any_of(alive.begin(), alive.end(), [&](const dds::ServiceView& view) {
-      return view.service_name == name && view.state == fivebar_SERVICE_READY;
-    });
+    const std::string_view services[] = {"fivebar-execd", "fivebar-bridge"};
+    if (!monitor.wait_ready(services, DDS_SECS(30)))
+      throw std::runtime_error("bench bridge: services did not start");
   }
   Child execd;
   Child bridge;

@@ -60,17 +60,9 @@ struct Mesh {
         participant(kMeshDomain),
         monitor(participant) {
     // plannerd claims requests once READY (it has a map and has settled), not when first seen.
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-    while (!ready("fivebar-envd") || !ready("fivebar-plannerd")) {
-      if (std::chrono::steady_clock::now() > deadline) throw std::runtime_error("bench mesh: services did not start");
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-  }
-  bool ready(const std::string& name) {
-    for (const dds::ServiceView& view : monitor.alive()) {
-      if (view.service_name == name && view.state == fivebar_SERVICE_READY) return true;
-    }
-    return false;
+    const std::string_view services[] = {"fivebar-envd", "fivebar-plannerd"};
+    if (!monitor.wait_ready(services, DDS_SECS(20)))
+      throw std::runtime_error("bench mesh: services did not start");
   }
   /// envd's state directory, removed once envd has stopped (members end in reverse order).
   struct StateDir {

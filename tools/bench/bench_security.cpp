@@ -165,21 +165,11 @@ struct Mesh {
                                    "--robot", "dextar", "--log-level", "warn"},
           Lab::get().environment(mode, "execd"));
     }
-    const auto deadline = Clock::now() + std::chrono::seconds(30);
-    while (!ready("fivebar-envd") || !ready("fivebar-plannerd") ||
-           (with_execd && !ready("fivebar-execd"))) {
-      if (Clock::now() > deadline)
-        throw std::runtime_error("bench security: services did not start");
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
+    const std::string_view services[] = {"fivebar-envd", "fivebar-plannerd", "fivebar-execd"};
+    if (!monitor.wait_ready(std::span(services, with_execd ? 3 : 2), DDS_SECS(30)))
+      throw std::runtime_error("bench security: services did not start");
   }
   static std::string domain_arg(Mode mode) { return std::to_string(Lab::get().domain(mode)); }
-  bool ready(const std::string& name) {
-    for (const dds::ServiceView& view : monitor.alive()) {
-      if (view.service_name == name && view.state == fivebar_SERVICE_READY) return true;
-    }
-    return false;
-  }
   ModeDomain domain;
   Child envd;
   Child plannerd;

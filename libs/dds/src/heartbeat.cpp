@@ -127,6 +127,20 @@ bool ServiceMonitor::wait_for(std::string_view service_name, dds_duration_t time
   return detail::wait_until([&] { return has(service_name); }, timeout);
 }
 
+bool ServiceMonitor::wait_ready(std::span<const std::string_view> service_names,
+                                dds_duration_t timeout) {
+  return detail::wait_until(
+      [&] {
+        const auto views = alive();
+        return std::all_of(service_names.begin(), service_names.end(), [&](std::string_view name) {
+          return std::any_of(views.begin(), views.end(), [&](const ServiceView& v) {
+            return v.service_name == name && v.state == fivebar_SERVICE_READY;
+          });
+        });
+      },
+      timeout);
+}
+
 bool ServiceMonitor::wait_gone(std::string_view service_name, dds_duration_t timeout) {
   return detail::wait_until([&] { return !has(service_name); }, timeout);
 }

@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
+#include <span>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -94,6 +95,8 @@ class ServiceMonitor {
   bool wait_for(std::string_view service_name, dds_duration_t timeout);
   /// Waits until no live instance of service_name is left; false on timeout.
   bool wait_gone(std::string_view service_name, dds_duration_t timeout);
+  /// Waits until each of service_names has a live instance in state READY; false on timeout.
+  bool wait_ready(std::span<const std::string_view> service_names, dds_duration_t timeout);
 
  private:
   bool has(std::string_view service_name);
