@@ -29,19 +29,13 @@ namespace dds = fivebar::dds;
 using fivebar::bench::Child;
 using fivebar::bench::cpu_seconds;
 using fivebar::bench::FoxgloveClients;
+using fivebar::bench::quantile;
 using fivebar::bench::sibling;
 using Clock = std::chrono::steady_clock;
 
 constexpr dds_domainid_t kBridgeDomain = 189;
 constexpr int kPort = 18765;
 constexpr auto kWindow = std::chrono::seconds(3);  ///< measured per iteration
-
-double quantile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  const auto at = static_cast<std::size_t>(q * static_cast<double>(values.size() - 1));
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(at), values.end());
-  return values[at];
-}
 
 /// Arrival minus source timestamp [s] of every joint state a plain reader takes, on Cyclone's
 /// receive thread.
