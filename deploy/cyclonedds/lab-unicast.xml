@@ -17,6 +17,10 @@
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
       <MaxAutoParticipantIndex>32</MaxAutoParticipantIndex>
+      <!-- Participants announce themselves every second (Cyclone's default: 30 s), so a PC that
+           was cut off for longer than the 10 s lease is found again within about a second of its
+           link coming back (4.5 s otherwise, docs/lab-figures.md); one datagram per participant, second, Peer and participant index: 132 here. -->
+      <SPDPInterval>1s</SPDPInterval>
       <Peers>
         <Peer address="10.231.0.1" />
         <Peer address="10.231.0.2" />

@@ -15,6 +15,10 @@
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
       <MaxAutoParticipantIndex>64</MaxAutoParticipantIndex>
+      <!-- Participants announce themselves every second (Cyclone's default: 30 s), so a PC that
+           was cut off for longer than the 10 s lease is found again within about a second of its
+           link coming back (4.5 s otherwise, docs/lab-figures.md); one multicast datagram per participant and second. -->
+      <SPDPInterval>1s</SPDPInterval>
       <!-- <Peers><Peer address="192.0.2.10"/></Peers> -->
     </Discovery>
     <Internal>

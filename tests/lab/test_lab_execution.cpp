@@ -1,6 +1,6 @@
 // Execution across the virtual lab (issue 20): execd on the robot PC pc2, commanded from pc4. Cuts
-// of 3 s with both lab templates (domains 126-127), of 1 s and 10 s with the multicast one
-// (domains 69-70).
+// of 3 s and 10 s with both lab templates (domains 126-127, 70 and 90), of 1 s with the multicast
+// one (domain 69).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -25,7 +25,8 @@ struct Cut {
 const std::vector<Cut> kCuts{{kLabConfigs[0], 3, 126},
                              {kLabConfigs[1], 3, 127},
                              {kLabConfigs[0], 1, 69},
-                             {kLabConfigs[0], 10, 70}};
+                             {kLabConfigs[0], 10, 70},
+                             {kLabConfigs[1], 10, 90}};
 
 class LabExecution : public ::testing::TestWithParam<Cut> {
  protected:
