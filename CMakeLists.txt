@@ -23,6 +23,11 @@ if(FIVEBAR_SANITIZE)
   if(FIVEBAR_SANITIZE MATCHES undefined)
     add_compile_options(-fno-sanitize-recover=undefined)
   endif()
+  if(FIVEBAR_SANITIZE MATCHES thread AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC warns that TSan does not model std::atomic_thread_fence, which only asio uses here
+    # (libs/foxglove's server): an order it misses there would show as a report, not a build error.
+    add_compile_options(-Wno-tsan)
+  endif()
 endif()
 if(FIVEBAR_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

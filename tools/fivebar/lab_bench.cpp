@@ -14,12 +14,13 @@
 namespace fivebar::cli {
 namespace {
 
-/// The lab tests the bench runs (gtest filter): plan round trip, planner failover, execution
-/// cuts, logging under faults.
+/// The lab tests the bench runs (gtest filter): plan round trip, planner failover, plans at 20 %
+/// loss, execution cuts, logging under faults.
 constexpr const char* kLabFilter =
     "Lab/LabPlanning.APlanFromTheClientPcIsTheLoopbackPlan/*:"
-    "Lab/LabPlanning.PlannerFailoverAnswersEveryCallRightOrSaysWhy/*:Lab/LabExecution.*:"
-    "Lab/LabLogging.*";
+    "Lab/LabPlanning.PlannerFailoverAnswersEveryCallRightOrSaysWhy/*:"
+    "Lab/LabPlanning.EveryCallIsAnsweredAtTwentyPercentUdpLossOnTheClientPc/*:"
+    "Lab/LabExecution.*:Lab/LabLogging.*";
 const std::vector<std::string> kConfigs{"multicast", "unicast"};
 
 /// One LAB-FIGURE line: its test (`Suite.Name`, the config suffix included) and values.
@@ -119,6 +120,9 @@ std::string markdown(const FigureTable& table, int cycles) {
       {"plan calls in all / answered by two planners",
        failover,
        {"calls", "answered_by_two_planners"}},
+      {"plan calls at 20 % UDP loss on the client's PC: median / max [s] (10 calls)",
+       "TwentyPercentUdpLoss",
+       {"latency_median_s", "latency_max_s"}},
       {"execd's PC cut 1 s in a motion: status back / result known after the link [s]",
        cut + "1s",
        {"status_back_after_s", "result_known_after_s"},
