@@ -279,3 +279,35 @@ target_compile_definitions(test_bridge PRIVATE FIVEBAR_NODE="${NODE_EXECUTABLE}"
 if(TARGET fivebar_bridge_npm)
   add_dependencies(test_bridge fivebar_bridge_npm)
 endif()
+
+# The control panel of the bridge (issue 23) in Debian's chromium, driven by puppeteer-core (the
+# npm packages of tests/browser/package-lock.json, npm ci at build time beside a copy of the
+# script); without node or /usr/bin/chromium the tests skip. Domains 82-88, ports 18882-18888.
+set(panel_js_dir ${CMAKE_CURRENT_BINARY_DIR}/panel_js)
+if(NODE_EXECUTABLE)
+  set(panel_js_sources ${CMAKE_CURRENT_SOURCE_DIR}/browser/package.json
+                       ${CMAKE_CURRENT_SOURCE_DIR}/browser/package-lock.json
+                       ${CMAKE_CURRENT_SOURCE_DIR}/browser/check_panel.mjs)
+  file(MAKE_DIRECTORY ${panel_js_dir})
+  add_custom_command(
+    OUTPUT ${panel_js_dir}/node_modules/.package-lock.json ${panel_js_dir}/check_panel.mjs
+    COMMAND ${CMAKE_COMMAND} -E copy ${panel_js_sources} ${panel_js_dir}
+    COMMAND ${NPM_EXECUTABLE} ci --no-audit --no-fund --loglevel=error
+    WORKING_DIRECTORY ${panel_js_dir}
+    DEPENDS ${panel_js_sources}
+    COMMENT "npm ci of tests/browser (puppeteer-core)"
+    VERBATIM)
+  add_custom_target(fivebar_panel_npm ALL DEPENDS ${panel_js_dir}/node_modules/.package-lock.json)
+endif()
+fivebar_add_test(test_panel
+  USES_CLI
+  SOURCES integration/bridge/test_panel.cpp
+  LIBS fivebar::dds fivebar::kinematics nlohmann_json::nlohmann_json
+  LABELS services)
+fivebar_runs_services(test_panel fivebar-envd fivebar-plannerd fivebar-execd fivebar-bridge)
+target_compile_definitions(test_panel PRIVATE FIVEBAR_NODE="${NODE_EXECUTABLE}"
+                           FIVEBAR_BRIDGE_JS_DIR="${bridge_js_dir}"
+                           FIVEBAR_PANEL_JS_DIR="${panel_js_dir}")
+if(TARGET fivebar_panel_npm)
+  add_dependencies(test_panel fivebar_panel_npm)
+endif()

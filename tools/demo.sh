@@ -93,6 +93,28 @@ run_move move1 -20,40 any --goal 280,-70
 run_move move2 -150,225 -- --goal 150,225
 run_move move3 -308,-55 -- --goal 308,-55
 run_move circle -155,-70 -+ --circle -230,-70,75
+
+echo
+echo "== The control panel (http://127.0.0.1:$bridge_port/) in headless chromium: screenshots in out/panel"
+panel_shot() {  # scenario, screenshot name
+  node "$out/panel_js/check_panel.mjs" --url "http://127.0.0.1:$bridge_port/" --scenario "$1" \
+    --screenshot "$out/panel/$2.png" | tail -n 1
+}
+mkdir -p "$out/panel_js" "$out/panel"
+cp "$root"/tests/browser/{package.json,package-lock.json,check_panel.mjs} "$out/panel_js/"
+if [ -x /usr/bin/chromium ] && (cd "$out/panel_js" && npm ci --no-audit --no-fund --loglevel=error); then
+  panel_shot load 1_live || true
+  panel_shot refusal 2_refused || true
+  panel_shot plan-execute 3_planned_and_executed || true
+  "$fivebar" execute "${mesh[@]}" --circle 0,300,60 --mm --repeat >/dev/null 2>&1 &
+  circle=$!
+  panel_shot estop 4_estop || true
+  kill "$circle" 2>/dev/null || true
+  wait "$circle" 2>/dev/null || true
+  "$fivebar" reset "${mesh[@]}"
+else
+  echo "panel screenshots skipped: no /usr/bin/chromium or npm ci of tests/browser failed"
+fi
 "$fivebar" monitor --domain "$domain" --once
 "$fivebar" status --domain "$domain"
 stop_services

@@ -29,6 +29,7 @@ packages=(
   openssl libssl-dev                 # `fivebar security`: the lab's CAs, certificates and signed documents
   libwebsocketpp-dev libasio-dev     # fivebar-bridge: the Foxglove WebSocket server (libs/foxglove)
   nodejs                             # tests/bridge: Foxglove's npm client libraries (npm ci at build time)
+  chromium                           # tests/browser: the bridge's control panel in a real browser (puppeteer-core)
 )
 # Debian's npm, unless a nodejs that brings its own (NodeSource's conflicts with Debian's) is there.
 command -v npm >/dev/null || packages+=(npm)

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <filesystem>
 
 #include <nlohmann/json.hpp>
 
@@ -26,6 +27,8 @@ constexpr std::uint32_t kRobot2dId = kFirstDerivedId;
 constexpr std::uint32_t kTrackingErrorId = kFirstDerivedId + 1;
 constexpr std::uint32_t kServiceHealthId = kFirstDerivedId + 2;
 constexpr std::uint32_t kStatusId = kFirstDerivedId + 3;
+constexpr std::uint32_t kExecutionId = kFirstDerivedId + 4;
+constexpr std::uint32_t kEnvironmentId = kFirstDerivedId + 5;
 /// A service whose last heartbeat is older than this is left out of the health channel [s].
 constexpr double kForgetAfter = 30.0;
 constexpr std::array kServiceStates{"STARTING", "READY", "BUSY", "DEGRADED", "STOPPING", "FAULT"};
@@ -59,6 +62,10 @@ const json& robot_2d_schema() {
        {"working_mode", {{"type", "string"}, {"description", "arm 1 then arm 2, e.g. -+"}}},
        {"base", kPointPair},
        {"motors", kNumberPair},
+       {"velocity", {{"type", "array"}, {"description", "rad/s, q1 and q3"}}},
+       {"effort", {{"type", "array"}, {"description", "N m, commanded"}}},
+       {"desired_motors", {{"type", "array"}, {"description", "rad"}}},
+       {"interference", {{"type", "string"}, {"description", "free, restricted or blocked"}}},
        {"elbows", kPointPair},
        {"tool", kPoint},
        {"desired_tool", kPoint},
@@ -113,6 +120,39 @@ const json& status_schema() {
   return schema;
 }
 
+const json& execution_schema() {
+  static const json schema = object_schema(
+      "fivebar execution status",
+      {{"robot_id", {{"type", "string"}}},
+       {"state", {{"type", "string"}, {"description", "IDLE, EXECUTING, HOLDING, FAULT, ESTOP"}}},
+       {"progress", {{"type", "number"}, {"description", "0 to 1"}}},
+       {"elapsed", {{"type", "number"}}},
+       {"duration", {{"type", "number"}}},
+       {"last_command_id", {{"type", "string"}, {"description", "decimal: ids pass 2^53"}}},
+       {"last_client_id", {{"type", "string"}}},
+       {"last_result", {{"type", "string"}}},
+       {"message", {{"type", "string"}}},
+       {"control", {{"type", "string"}, {"description", "holder's client id, empty: free"}}}});
+  return schema;
+}
+
+const json& environment_schema() {
+  static const json schema = object_schema(
+      "fivebar obstacles of a robot",
+      {{"robot_id", {{"type", "string"}}},
+       {"environment_version", {{"type", "integer"}}},
+       {"tool_radius", {{"type", "number"}}},
+       {"obstacles",
+        array_of({{"name", {{"type", "string"}}},
+                  {"shape", {{"type", "string"}, {"description", "circle, box or polygon"}}},
+                  {"center", kPoint},
+                  {"radius", {{"type", "number"}}},
+                  {"half_extent", kNumberPair},
+                  {"angle", {{"type", "number"}}},
+                  {"vertices", {{"type", "array"}, {"items", kPoint}}}})}});
+  return schema;
+}
+
 foxglove::Channel json_channel(std::uint32_t id, const char* topic, const char* schema_name,
                                const json& schema) {
   return {id, topic, "json", schema_name, "jsonschema", schema.dump()};
@@ -138,6 +178,9 @@ void BridgeOptions::validate() const {
     throw dds::UsageError("--client-queue-kb: outside [1, 1048576] KiB");
   }
   if (robots.empty()) throw dds::UsageError("--robot: none given");
+  if (!web_dir.empty() && !std::filesystem::is_regular_file(web_dir + "/index.html")) {
+    throw dds::UsageError("--web-dir " + web_dir + ": no index.html there");
+  }
 }
 
 BridgeService::BridgeService(const dds::Participant& participant, BridgeOptions options,
@@ -165,7 +208,24 @@ BridgeService::BridgeService(const dds::Participant& participant, BridgeOptions 
   server.port = static_cast<std::uint16_t>(options_.port);
   server.client_queue_bytes = static_cast<std::size_t>(options_.client_queue_kb * 1024.0);
   server.backlog_bytes = std::max(server.backlog_bytes, server.client_queue_bytes);
-  server_ = std::make_unique<foxglove::Server>(server, channels(), logger_);
+  server.http_root = options_.web_dir;
+  foxglove::ServiceTable services;
+  if (!options_.read_only) {
+    actions_ = std::make_unique<PanelActions>(
+        participant, robots_,
+        [this](std::uint64_t client, const foxglove::ServiceCall& call, bool ok, std::string text) {
+          if (ok) {
+            server_->respond(client, call, std::move(text));
+          } else {
+            server_->fail_call(client, call, std::move(text));
+          }
+        });
+    services.services = panel_services();
+    services.on_call = [this](std::uint64_t client, foxglove::ServiceCall call) {
+      actions_->call(client, std::move(call));
+    };
+  }
+  server_ = std::make_unique<foxglove::Server>(server, channels(), logger_, std::move(services));
 }
 
 BridgeService::~BridgeService() {
@@ -191,6 +251,10 @@ std::vector<foxglove::Channel> BridgeService::channels() const {
                               "fivebar_bridge.ServiceHealth", service_health_schema()));
   list.push_back(
       json_channel(kStatusId, derived::kStatus, "fivebar_bridge.Status", status_schema()));
+  list.push_back(json_channel(kExecutionId, derived::kExecution, "fivebar_bridge.Execution",
+                              execution_schema()));
+  list.push_back(json_channel(kEnvironmentId, derived::kEnvironment, "fivebar_bridge.Environment",
+                              environment_schema()));
   return list;
 }
 
@@ -208,11 +272,15 @@ void BridgeService::drain(Stream& stream) {
   const std::string_view topic = stream.entry->name;
   const bool monitor = topic == fivebar_topic_names_JOINT_STATE_MONITOR;
   const bool services = topic == fivebar_topic_names_SERVICE_STATUS;
+  const bool execution = topic == fivebar_topic_names_EXECUTION_STATUS;
+  const bool obstacles = topic == fivebar_topic_names_OBSTACLE_SET;
   auto forward = [&](dds::SerializedView bytes, const dds_sample_info_t& info) {
     const auto timestamp_ns = static_cast<std::uint64_t>(info.source_timestamp);
     server_->publish(stream.channel_id, timestamp_ns, bytes.data(), bytes.size());
     if (monitor) derive_from_joint_state(bytes, timestamp_ns);
     if (services) keep_health(bytes);
+    if (execution) derive_from_execution_status(bytes, timestamp_ns);
+    if (obstacles) keep_obstacles(bytes);
   };
   while (stream.reader.take(forward).count == dds::SerializedReader::kBatch) {
   }
@@ -221,8 +289,13 @@ void BridgeService::drain(Stream& stream) {
 void BridgeService::derive_from_joint_state(dds::SerializedView bytes, std::uint64_t timestamp_ns) {
   const bool drawing = server_->subscribed(kRobot2dId);
   const bool tracking = server_->subscribed(kTrackingErrorId);
-  if (!(drawing || tracking) || !dds::deserialize(bytes, joint_state_)) return;
+  if (!(drawing || tracking || actions_) || !dds::deserialize(bytes, joint_state_)) return;
   const fivebar_JointState& state = *joint_state_;
+  if (actions_) {
+    actions_->observe(std::string(dds::view(state.robot_id)),
+                      {state.position[0], state.position[1]});
+  }
+  if (!(drawing || tracking)) return;
   const auto robot = robots_.find(dds::view(state.robot_id));
   if (robot == robots_.end()) return;
   const kinematics::FiveBar& five_bar = robot->second;
@@ -239,6 +312,10 @@ void BridgeService::derive_from_joint_state(dds::SerializedView bytes, std::uint
     message["working_mode"] = model::to_string(five_bar.working_mode(p));
     message["base"] = {point(p.base_1), point(p.base_2)};
     message["motors"] = {state.position[0], state.position[1]};
+    message["velocity"] = {state.velocity[0], state.velocity[1]};
+    message["effort"] = {state.effort[0], state.effort[1]};
+    message["desired_motors"] = {state.desired_position[0], state.desired_position[1]};
+    message["interference"] = kinematics::to_string(five_bar.interference(p).state);
     message["elbows"] = {point(p.elbow_1), point(p.elbow_2)};
     message["tool"] = point(p.tool);
     message["desired_tool"] = desired ? point(desired->tool) : json(nullptr);
@@ -268,6 +345,55 @@ void BridgeService::keep_health(dds::SerializedView bytes) {
   health.received = Clock::now();
 }
 
+void BridgeService::derive_from_execution_status(dds::SerializedView bytes,
+                                                 std::uint64_t timestamp_ns) {
+  if (!server_->subscribed(kExecutionId) || !dds::deserialize(bytes, execution_status_)) return;
+  const fivebar_ExecutionStatus& status = *execution_status_;
+  publish_json(kExecutionId, timestamp_ns,
+               json{{"robot_id", dds::view(status.robot_id)},
+                    {"state", wire::state_name(status.state)},
+                    {"progress", status.progress},
+                    {"elapsed", status.elapsed},
+                    {"duration", status.duration},
+                    {"last_command_id", std::to_string(status.last_command_id)},
+                    {"last_client_id", dds::view(status.last_client_id)},
+                    {"last_result", wire::result_name(status.last_result)},
+                    {"message", dds::view(status.message)},
+                    {"control", dds::view(status.control.client_id)}}
+                   .dump());
+}
+
+void BridgeService::keep_obstacles(dds::SerializedView bytes) {
+  if (!dds::deserialize(bytes, obstacle_set_)) return;
+  const fivebar_ObstacleSet& set = *obstacle_set_;
+  constexpr std::array kShapes{"circle", "box", "polygon"};
+  json obstacles = json::array();
+  for (std::uint32_t i = 0; i < set.obstacles._length; ++i) {
+    const fivebar_Obstacle& obstacle = set.obstacles._buffer[i];
+    json vertices = json::array();
+    for (std::uint32_t k = 0; k < obstacle.vertices._length; ++k) {
+      vertices.push_back(
+          {{"x", obstacle.vertices._buffer[k].x}, {"y", obstacle.vertices._buffer[k].y}});
+    }
+    const auto shape = static_cast<std::size_t>(obstacle.shape);
+    obstacles.push_back({{"name", dds::view(obstacle.name)},
+                         {"shape", shape < kShapes.size() ? kShapes[shape] : "unknown"},
+                         {"center", {{"x", obstacle.center.x}, {"y", obstacle.center.y}}},
+                         {"radius", obstacle.radius},
+                         {"half_extent", {obstacle.half_extent[0], obstacle.half_extent[1]}},
+                         {"angle", obstacle.angle},
+                         {"vertices", std::move(vertices)}});
+  }
+  const std::string robot_id(dds::view(set.robot_id));
+  obstacles_[robot_id] = json{
+      {"robot_id", robot_id},
+      {"environment_version", set.environment_version},
+      {"tool_radius", set.tool_radius},
+      {"obstacles",
+       std::move(obstacles)}}.dump();
+  publish_json(kEnvironmentId, wall_ns(), obstacles_[robot_id]);
+}
+
 void BridgeService::publish_json(std::uint32_t channel_id, std::uint64_t timestamp_ns,
                                  const std::string& text) {
   server_->publish(channel_id, timestamp_ns, text.data(), text.size());
@@ -295,6 +421,8 @@ void BridgeService::publish_periodic() {
          {"alive", age < 3.0 * std::max(s.period, 1.0)}});
   }
   publish_json(kServiceHealthId, wall_ns(), json{{"services", services}}.dump());
+  // The obstacles change seldom: again every second, for the clients that came since.
+  for (const auto& [robot_id, text] : obstacles_) publish_json(kEnvironmentId, wall_ns(), text);
 
   json clients = json::array();
   std::uint64_t dropped = 0;

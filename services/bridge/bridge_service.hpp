@@ -9,6 +9,7 @@
 
 #include <spdlog/logger.h>
 
+#include "bridge/panel_actions.hpp"
 #include "fivebar/dds/sample.hpp"
 #include "fivebar/dds/serialized.hpp"
 #include "fivebar/dds/types.hpp"
@@ -24,8 +25,12 @@ struct BridgeOptions {
   /// Robots drawn in fivebar/bridge/robot_2d (built-in names or YAML files); a joint state is drawn
   /// with the robot whose name is its robot_id.
   std::vector<std::string> robots = {"dextar", "rp5ah"};
+  /// The control panel's files, served over HTTP on the same port (empty: no page).
+  std::string web_dir;
+  /// No actions: the services (plan, execute, stop...) are not offered, the page shows none.
+  bool read_only = false;
   /// Throws dds::UsageError for a port outside [0, 65535], a queue outside [1 KiB, 1 GiB], an empty
-  /// bind address or no robot.
+  /// bind address, no robot or a web directory without an index.html.
   void validate() const;
 };
 
@@ -35,10 +40,13 @@ inline constexpr const char* kRobot2d = "fivebar/bridge/robot_2d";
 inline constexpr const char* kTrackingError = "fivebar/bridge/tracking_error";
 inline constexpr const char* kServiceHealth = "fivebar/bridge/service_health";
 inline constexpr const char* kStatus = "fivebar/bridge/status";
+inline constexpr const char* kExecution = "fivebar/bridge/execution";
+inline constexpr const char* kEnvironment = "fivebar/bridge/environment";
 }  // namespace derived
 
 /// fivebar-bridge: every topic of the contract as a Foxglove channel (the CDR bytes off the wire,
-/// stamped with the DDS source timestamp), and the derived JSON channels.
+/// stamped with the DDS source timestamp), and the derived JSON channels; the control panel's
+/// page over HTTP and its actions as services (unless read-only).
 class BridgeService {
  public:
   /// Throws dds::UsageError for bad options or robots, foxglove::ListenError when the port cannot
@@ -74,17 +82,23 @@ class BridgeService {
   void drain(Stream& stream);
   void derive_from_joint_state(dds::SerializedView bytes, std::uint64_t timestamp_ns);
   void keep_health(dds::SerializedView bytes);
+  void derive_from_execution_status(dds::SerializedView bytes, std::uint64_t timestamp_ns);
+  void keep_obstacles(dds::SerializedView bytes);
   void publish_json(std::uint32_t channel_id, std::uint64_t timestamp_ns, const std::string& text);
   void publish_periodic();
 
   BridgeOptions options_;
   std::shared_ptr<spdlog::logger> logger_;
-  std::map<std::string, kinematics::FiveBar, std::less<>> robots_;  ///< by robot_id
+  Robots robots_;
   std::vector<std::unique_ptr<Stream>> streams_;
   dds::WaitSet waitset_;
   std::unique_ptr<foxglove::Server> server_;
+  std::unique_ptr<PanelActions> actions_;  ///< null when read-only
   dds::Sample<fivebar_JointState> joint_state_;
   dds::Sample<fivebar_ServiceStatus> service_status_;
+  dds::Sample<fivebar_ExecutionStatus> execution_status_;
+  dds::Sample<fivebar_ObstacleSet> obstacle_set_;
+  std::map<std::string, std::string> obstacles_;  ///< robot_id -> its environment JSON
   std::map<std::pair<std::string, std::string>, Health> health_;  ///< by (service, instance)
   std::map<std::uint64_t, std::uint64_t> reported_drops_;         ///< client id -> drops logged
   std::chrono::steady_clock::time_point next_periodic_{};

@@ -18,6 +18,12 @@ int main(int argc, char** argv) {
   app.add_option("--client-queue-kb", options.client_queue_kb,
                  "bytes waiting for one client before its messages are dropped [KiB]")
       ->capture_default_str();
+  options.web_dir = FIVEBAR_WEB_DIR;
+  app.add_option("--web-dir", options.web_dir,
+                 "the control panel's files, served at http://HOST:PORT/ (empty: no page)")
+      ->capture_default_str();
+  app.add_flag("--read-only", options.read_only,
+               "no actions: the panel and Foxglove clients only watch (no plan, execute, stop...)");
   app.add_option("--robot", options.robots,
                  "robots drawn in fivebar/bridge/robot_2d: built-in name or YAML file "
                  "(repeatable; robot_id = its name)")
@@ -28,7 +34,10 @@ int main(int argc, char** argv) {
         dds::Heartbeat heartbeat(
             participant, common.identity("fivebar-bridge", fivebar::kVersion, fivebar::kGitCommit));
         heartbeat.set_state(fivebar_SERVICE_READY);
-        const std::string url = "ws://" + options.bind + ":" + std::to_string(service.port());
+        const std::string address = options.bind + ":" + std::to_string(service.port());
+        const std::string url =
+            "ws://" + address +
+            (options.web_dir.empty() ? "" : " (the panel: http://" + address + "/)");
         fivebar::service::notify_ready("serving " + url);
         logger->info("ready: instance {}, serving {}", heartbeat.instance_id(), url);
         while (!shutdown.stop_requested()) service.serve(std::chrono::milliseconds(100));

@@ -41,11 +41,37 @@ void validate_channels(const std::vector<Channel>& channels) {
   }
 }
 
-std::string server_info_message(std::string_view name, std::string_view session_id) {
-  return nlohmann::json{{"op", "serverInfo"},
-                        {"name", name},
-                        {"capabilities", nlohmann::json::array()},
-                        {"sessionId", session_id}}
+std::string server_info_message(std::string_view name, std::string_view session_id,
+                                bool with_services) {
+  nlohmann::json info{{"op", "serverInfo"},
+                      {"name", name},
+                      {"capabilities", nlohmann::json::array()},
+                      {"sessionId", session_id}};
+  if (with_services) {
+    info["capabilities"].push_back("services");
+    info["supportedEncodings"] = {"json"};
+  }
+  return info.dump();
+}
+
+std::string advertise_services_message(const std::vector<Service>& services) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const Service& service : services) {
+    list.push_back({{"id", service.id},
+                    {"name", service.name},
+                    {"type", service.type},
+                    {"requestSchema", service.request_schema},
+                    {"responseSchema", service.response_schema}});
+  }
+  return nlohmann::json{{"op", "advertiseServices"}, {"services", list}}.dump();
+}
+
+std::string service_call_failure_message(std::uint32_t service_id, std::uint32_t call_id,
+                                         std::string_view message) {
+  return nlohmann::json{{"op", "serviceCallFailure"},
+                        {"serviceId", service_id},
+                        {"callId", call_id},
+                        {"message", message}}
       .dump();
 }
 
@@ -83,7 +109,43 @@ std::uint32_t id_field(const nlohmann::json& object, const char* name) {
   return value.get<std::uint32_t>();
 }
 
+/// Appends value as 4 little-endian bytes.
+void append_u32(std::string& out, std::uint32_t value) {
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((value >> (8 * i)) & 0xff));
+}
+
+/// The little-endian u32 at offset of frame (which holds at least offset + 4 bytes).
+std::uint32_t read_u32(std::string_view frame, std::size_t offset) {
+  std::uint32_t value = 0;
+  for (int i = 0; i < 4; ++i) {
+    value |= static_cast<std::uint32_t>(static_cast<unsigned char>(frame[offset + i])) << (8 * i);
+  }
+  return value;
+}
+
 }  // namespace
+
+std::optional<ServiceCall> parse_service_call(std::string_view frame) {
+  constexpr std::size_t kHeader = 1 + 4 + 4 + 4;
+  if (frame.size() < kHeader || static_cast<std::uint8_t>(frame[0]) != kServiceCallRequestOpcode) {
+    return std::nullopt;
+  }
+  const std::uint32_t encoding_length = read_u32(frame, 9);
+  if (encoding_length > frame.size() - kHeader) return std::nullopt;
+  return ServiceCall{read_u32(frame, 1), read_u32(frame, 5),
+                     std::string(frame.substr(kHeader, encoding_length)),
+                     std::string(frame.substr(kHeader + encoding_length))};
+}
+
+std::string frame_service_response(const ServiceCall& call, std::string_view payload) {
+  std::string frame(1, static_cast<char>(kServiceCallResponseOpcode));
+  append_u32(frame, call.service_id);
+  append_u32(frame, call.call_id);
+  append_u32(frame, static_cast<std::uint32_t>(call.encoding.size()));
+  frame += call.encoding;
+  frame += payload;
+  return frame;
+}
 
 ClientRequest parse_client_request(std::string_view text) {
   const nlohmann::json message = nlohmann::json::parse(text, nullptr, false);

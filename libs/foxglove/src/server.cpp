@@ -4,8 +4,11 @@
 #include <websocketpp/config/asio_no_tls.hpp>
 #include <websocketpp/server.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -16,6 +19,24 @@ namespace {
 
 using Endpoint = websocketpp::server<websocketpp::config::asio>;
 using Handle = websocketpp::connection_hdl;
+
+/// Content-Type of a file served over HTTP, by its extension.
+std::string content_type(const std::string& path) {
+  const std::pair<const char*, const char*> types[] = {{".html", "text/html; charset=utf-8"},
+                                                       {".js", "text/javascript; charset=utf-8"},
+                                                       {".css", "text/css; charset=utf-8"},
+                                                       {".json", "application/json"},
+                                                       {".svg", "image/svg+xml"},
+                                                       {".png", "image/png"}};
+  for (const auto& [extension, type] : types) {
+    const std::string ending(extension);
+    if (path.size() >= ending.size() &&
+        path.compare(path.size() - ending.size(), ending.size(), ending) == 0) {
+      return type;
+    }
+  }
+  return "application/octet-stream";
+}
 
 /// A client's state, touched only under Server::Impl::mutex.
 struct Client {
@@ -38,10 +59,11 @@ void ServerOptions::validate() const {
 
 struct Server::Impl {
   Impl(ServerOptions server_options, std::vector<Channel> channel_table,
-       std::shared_ptr<spdlog::logger> log)
+       std::shared_ptr<spdlog::logger> log, ServiceTable service_table)
       : options(std::move(server_options)),
         channels(std::move(channel_table)),
         logger(std::move(log)),
+        services(std::move(service_table)),
         advertise(advertise_message(channels)),
         session_id(std::to_string(std::chrono::system_clock::now().time_since_epoch().count())),
         subscriber_counts(new std::atomic<std::uint32_t>[channels.size()]) {
@@ -71,6 +93,7 @@ struct Server::Impl {
     endpoint.set_fail_handler([this](Handle handle) { fail(handle); });
     endpoint.set_message_handler(
         [this](Handle handle, Endpoint::message_ptr message) { receive(handle, message); });
+    endpoint.set_http_handler([this](Handle handle) { serve_file(handle); });
     listen();
     thread = std::thread([this] { run(); });
   }
@@ -124,9 +147,39 @@ struct Server::Impl {
     if (logger) {
       logger->info("client {} connected from {} ({})", stats.id, stats.address, stats.subprotocol);
     }
-    connection->send(server_info_message(options.name, session_id),
+    connection->send(server_info_message(options.name, session_id, !services.services.empty()),
                      websocketpp::frame::opcode::text);
     connection->send(advertise, websocketpp::frame::opcode::text);
+    if (!services.services.empty()) {
+      connection->send(advertise_services_message(services.services),
+                       websocketpp::frame::opcode::text);
+    }
+  }
+
+  /// A plain HTTP request: a GET of a file under http_root, nothing else.
+  void serve_file(Handle handle) {
+    const auto connection = endpoint.get_con_from_hdl(handle);
+    std::string path = connection->get_resource();
+    path = path.substr(0, path.find('?'));
+    if (path == "/") path = "/index.html";
+    std::string body;
+    const bool allowed = !options.http_root.empty() && path.find("..") == std::string::npos &&
+                         connection->get_request().get_method() == "GET";
+    std::ifstream file;
+    if (allowed) file.open(options.http_root + path, std::ios::binary);
+    if (!file) {
+      connection->set_status(websocketpp::http::status_code::not_found);
+      connection->append_header("Content-Type", "text/plain; charset=utf-8");
+      connection->set_body(options.http_root.empty()
+                               ? "no page here: a Foxglove WebSocket server (ws://)\n"
+                               : "not found: " + path + "\n");
+      return;
+    }
+    body.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+    connection->set_status(websocketpp::http::status_code::ok);
+    connection->append_header("Content-Type", content_type(path));
+    connection->append_header("Cache-Control", "no-store");
+    connection->set_body(std::move(body));
   }
 
   void close(Handle handle) {
@@ -164,9 +217,55 @@ struct Server::Impl {
     endpoint.send(handle, status_message(level, text), websocketpp::frame::opcode::text, ec);
   }
 
+  /// A binary message: a service call (the only binary message a client may send here).
+  void receive_call(Handle handle, const std::string& request) {
+    const std::optional<ServiceCall> call = parse_service_call(request);
+    if (!call || services.services.empty()) {
+      send_status(handle, StatusLevel::error,
+                  services.services.empty()
+                      ? "client publishing and services are off: binary message ignored"
+                      : "not a service call request: binary message ignored");
+      return;
+    }
+    const bool known =
+        std::any_of(services.services.begin(), services.services.end(),
+                    [&](const Service& service) { return service.id == call->service_id; });
+    std::uint64_t client_id = 0;
+    {
+      std::scoped_lock lock(mutex);
+      const auto found = clients.find(handle);
+      if (found == clients.end()) return;
+      client_id = found->second.stats.id;
+    }
+    if (!known || call->encoding != "json") {
+      websocketpp::lib::error_code ec;
+      endpoint.send(handle,
+                    service_call_failure_message(
+                        call->service_id, call->call_id,
+                        known ? "encoding '" + call->encoding + "' not supported: json only"
+                              : "no service " + std::to_string(call->service_id)),
+                    websocketpp::frame::opcode::text, ec);
+      return;
+    }
+    services.on_call(client_id, *call);
+  }
+
+  /// Sends a text or binary message to the client with this id, on the server thread.
+  void send_to(std::uint64_t client_id, std::string message, websocketpp::frame::opcode::value op) {
+    asio::post(endpoint.get_io_service(), [this, client_id, message = std::move(message), op] {
+      std::scoped_lock lock(mutex);
+      for (const auto& [handle, client] : clients) {
+        if (client.stats.id != client_id) continue;
+        websocketpp::lib::error_code ec;
+        endpoint.send(handle, message, op, ec);
+        return;
+      }
+    });
+  }
+
   void receive(Handle handle, const Endpoint::message_ptr& message) {
     if (message->get_opcode() != websocketpp::frame::opcode::text) {
-      send_status(handle, StatusLevel::error, "client publishing is off: binary message ignored");
+      receive_call(handle, message->get_payload());
       return;
     }
     const ClientRequest request = parse_client_request(message->get_payload());
@@ -257,6 +356,7 @@ struct Server::Impl {
   ServerOptions options;
   std::vector<Channel> channels;
   std::shared_ptr<spdlog::logger> logger;
+  ServiceTable services;
   const std::string advertise;
   const std::string session_id;
   std::unordered_map<std::uint32_t, std::size_t> channel_index;     ///< channel id -> index
@@ -274,8 +374,9 @@ struct Server::Impl {
 };
 
 Server::Server(ServerOptions options, std::vector<Channel> channels,
-               std::shared_ptr<spdlog::logger> logger)
-    : impl_(std::make_unique<Impl>(std::move(options), std::move(channels), std::move(logger))) {}
+               std::shared_ptr<spdlog::logger> logger, ServiceTable services)
+    : impl_(std::make_unique<Impl>(std::move(options), std::move(channels), std::move(logger),
+                                   std::move(services))) {}
 
 Server::~Server() {
   stop();
@@ -303,6 +404,16 @@ void Server::publish(std::uint32_t channel_id, std::uint64_t timestamp_ns, const
              [impl = impl_.get(), channel_id, timestamp_ns, payload = std::move(payload)] {
                impl->deliver(channel_id, timestamp_ns, payload);
              });
+}
+
+void Server::respond(std::uint64_t client_id, const ServiceCall& call, std::string payload) {
+  impl_->send_to(client_id, frame_service_response(call, payload),
+                 websocketpp::frame::opcode::binary);
+}
+
+void Server::fail_call(std::uint64_t client_id, const ServiceCall& call, std::string message) {
+  impl_->send_to(client_id, service_call_failure_message(call.service_id, call.call_id, message),
+                 websocketpp::frame::opcode::text);
 }
 
 std::vector<ClientStats> Server::clients() const {

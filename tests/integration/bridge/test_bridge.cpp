@@ -10,13 +10,12 @@
 
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
-#include "../services/mesh_fixture.hpp"
+#include "bridge_process.hpp"
 #include "fivebar/dds/catalog.hpp"
 #include "fivebar/dds/sample.hpp"
 #include "fivebar/execution.h"
@@ -28,22 +27,6 @@ namespace {
 
 using nlohmann::json;
 
-/// The port the bridge logged ("serving ws://127.0.0.1:PORT"); 0 when it did not.
-int logged_port(const ServiceProcess& bridge) {
-  std::smatch match;
-  const std::string log = bridge.log_text();
-  if (!std::regex_search(log, match, std::regex("serving ws://[^:]+:([0-9]+)"))) return 0;
-  return std::stoi(match[1]);
-}
-
-/// fivebar-bridge on a free port, waited for until it serves.
-std::unique_ptr<ServiceProcess> start_bridge(Mesh& mesh, std::vector<std::string> args = {}) {
-  args.insert(args.end(), {"--port", "0"});
-  auto bridge = mesh.start("fivebar-bridge", std::move(args), "bridge");
-  EXPECT_TRUE(bridge->wait_for_log("ready: instance")) << bridge->log_text();
-  return bridge;
-}
-
 /// check_bridge.mjs against the bridge for `seconds`, as a process.
 std::unique_ptr<ServiceProcess> start_checker(const Mesh& mesh, int port, double seconds,
                                               bool slow_client) {
@@ -52,21 +35,6 @@ std::unique_ptr<ServiceProcess> start_checker(const Mesh& mesh, int port, double
       std::to_string(seconds),      "--out", (mesh.dir() / "decoded.jsonl").string()};
   if (slow_client) args.push_back("--slow");
   return std::make_unique<ServiceProcess>(kNode, args, mesh.dir() / "checker.log");
-}
-
-/// The checker's summary (its last line), once it has ended.
-json summary_of(ServiceProcess& checker) {
-  for (int i = 0; i < 600 && checker.running(); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  EXPECT_EQ(checker.stop(), 0) << checker.log_text();
-  const std::string log = checker.log_text();
-  const auto start = log.rfind("\n{");
-  if (start == std::string::npos) {
-    ADD_FAILURE() << "no summary from the checker: " << log;
-    return {};
-  }
-  return json::parse(log.substr(start + 1), nullptr, false);
 }
 
 TEST(BridgeService, FoxgloveClientsDecodeTheJointStatesOfAMotion) {

@@ -64,6 +64,35 @@ TEST(FoxgloveProtocol, AdvertiseListsEveryChannelField) {
   EXPECT_TRUE(info["capabilities"].empty()) << "no client publishing";
 }
 
+TEST(FoxgloveProtocol, ServiceCallIsParsedAndAnsweredWithItsIdsAndEncoding) {
+  // opcode 2, service 0x04030201, call 7, encoding "json", payload {}
+  const std::string request("\x02\x01\x02\x03\x04\x07\x00\x00\x00\x04\x00\x00\x00json{}", 19);
+  const auto call = parse_service_call(request);
+  ASSERT_TRUE(call.has_value());
+  EXPECT_EQ(call->service_id, 0x04030201u);
+  EXPECT_EQ(call->call_id, 7u);
+  EXPECT_EQ(call->encoding, "json");
+  EXPECT_EQ(call->payload, "{}");
+  EXPECT_EQ(frame_service_response(*call, "[1]"),
+            std::string("\x03\x01\x02\x03\x04\x07\x00\x00\x00\x04\x00\x00\x00json[1]", 20));
+  EXPECT_FALSE(parse_service_call(request.substr(0, 12)).has_value()) << "truncated header";
+  EXPECT_FALSE(parse_service_call(request.substr(0, 15)).has_value()) << "truncated encoding";
+  EXPECT_FALSE(parse_service_call("\x01" + request.substr(1)).has_value()) << "not a call";
+  const auto failure = nlohmann::json::parse(service_call_failure_message(3, 9, "no planner"));
+  EXPECT_EQ(failure, (nlohmann::json{{"op", "serviceCallFailure"},
+                                     {"serviceId", 3},
+                                     {"callId", 9},
+                                     {"message", "no planner"}}));
+  const auto info = nlohmann::json::parse(server_info_message("fivebar-bridge", "1", true));
+  EXPECT_EQ(info["capabilities"], nlohmann::json::array({"services"}));
+  EXPECT_EQ(info["supportedEncodings"], nlohmann::json::array({"json"}));
+  const auto advertised = nlohmann::json::parse(
+      advertise_services_message({{1, "fivebar/plan", "fivebar_bridge.Plan", "{}", "{}"}}));
+  EXPECT_EQ(advertised["op"], "advertiseServices");
+  EXPECT_EQ(advertised["services"][0]["name"], "fivebar/plan");
+  EXPECT_EQ(advertised["services"][0]["requestSchema"], "{}");
+}
+
 TEST(IdlSchemas, EachTextIsSelfContained) {
   const std::string_view joint_state = idl_schema("fivebar::JointState");
   EXPECT_EQ(joint_state.find("#include"), std::string_view::npos);

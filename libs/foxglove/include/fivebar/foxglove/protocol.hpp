@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -38,8 +39,24 @@ void validate_channels(const std::vector<Channel>& channels);
 /// Status levels of the protocol's status message.
 enum class StatusLevel { info = 0, warning = 1, error = 2 };
 
-/// The serverInfo message: no capability (no client publishing, no parameters, no services).
-std::string server_info_message(std::string_view name, std::string_view session_id);
+/// One service the server advertises (capability "services"); requests and responses in JSON.
+struct Service {
+  std::uint32_t id = 0;
+  std::string name;             ///< e.g. fivebar/plan
+  std::string type;             ///< e.g. fivebar_bridge.Plan
+  std::string request_schema;   ///< JSON schema text
+  std::string response_schema;  ///< JSON schema text
+};
+
+/// The serverInfo message: capability "services" (encoding json) when with_services, none
+/// otherwise (no client publishing, no parameters).
+std::string server_info_message(std::string_view name, std::string_view session_id,
+                                bool with_services = false);
+/// The advertiseServices message.
+std::string advertise_services_message(const std::vector<Service>& services);
+/// The serviceCallFailure message: the call was not made or not answered (message says why).
+std::string service_call_failure_message(std::uint32_t service_id, std::uint32_t call_id,
+                                         std::string_view message);
 /// The advertise message for channels.
 std::string advertise_message(const std::vector<Channel>& channels);
 /// A status message.
@@ -70,5 +87,21 @@ inline constexpr std::size_t kMessageDataHeader = 1 + 4 + 8;
 /// timestamp [ns] (u64 LE), then the payload.
 void frame_message_data(std::uint32_t subscription_id, std::uint64_t timestamp_ns,
                         const void* payload, std::size_t size, std::string& frame);
+
+/// Opcodes of the binary Service Call Request (client) and Service Call Response (server).
+inline constexpr std::uint8_t kServiceCallRequestOpcode = 0x02;
+inline constexpr std::uint8_t kServiceCallResponseOpcode = 0x03;
+
+/// A client's service call: service id, call id, encoding and payload (all little-endian u32).
+struct ServiceCall {
+  std::uint32_t service_id = 0;
+  std::uint32_t call_id = 0;
+  std::string encoding;
+  std::string payload;
+};
+/// Parses a binary Service Call Request; nullopt when it is not one or is truncated.
+std::optional<ServiceCall> parse_service_call(std::string_view frame);
+/// The binary Service Call Response answering call with payload (in the call's encoding).
+std::string frame_service_response(const ServiceCall& call, std::string_view payload);
 
 }  // namespace fivebar::foxglove

@@ -1,0 +1,264 @@
+#include "bridge/panel_actions.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <stdexcept>
+
+#include "fivebar/dds/error.hpp"
+#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/topics.h"
+#include "fivebar/wire/execution.hpp"
+#include "fivebar/wire/plan.hpp"
+
+namespace fivebar::bridge {
+namespace {
+
+using nlohmann::json;
+
+/// Points of a plan sent back for drawing, at most (the plan itself stays in the bridge).
+constexpr std::size_t kDrawnPoints = 200;
+
+enum ServiceId : std::uint32_t { kPlan = 1, kExecute, kStop, kHold, kReset, kEstop };
+
+std::string schema(const std::string& title, json properties) {
+  return json{{"$schema", "https://json-schema.org/draft/2020-12/schema"},
+              {"title", title},
+              {"type", "object"},
+              {"properties", std::move(properties)}}
+      .dump();
+}
+
+const json kRobotId{{"type", "string"}, {"description", "empty: the only robot"}};
+const json kAck = {{"accepted", {{"type", "boolean"}}},
+                   {"reason", {{"type", "string"}}},
+                   {"command_id", {{"type", "string"}, {"description", "decimal"}}},
+                   {"robot_id", {{"type", "string"}}}};
+
+/// A DDS call's options: a match within 5 s, attempts of `attempt` [s].
+dds::CallOptions call_options(double attempt) {
+  return {.attempt_timeout = static_cast<dds_duration_t>(attempt * 1e9),
+          .attempts = 2,
+          .match_timeout = DDS_SECS(5)};
+}
+
+}  // namespace
+
+JobQueue::JobQueue()
+    : thread_([this] {
+        std::unique_lock lock(mutex_);
+        for (;;) {
+          wake_.wait(lock, [&] { return stopping_ || !jobs_.empty(); });
+          if (jobs_.empty()) return;
+          auto job = std::move(jobs_.front());
+          jobs_.pop_front();
+          lock.unlock();
+          job();
+          lock.lock();
+        }
+      }) {}
+
+JobQueue::~JobQueue() {
+  {
+    std::scoped_lock lock(mutex_);
+    stopping_ = true;
+    jobs_.clear();
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+void JobQueue::push(std::function<void()> job) {
+  {
+    std::scoped_lock lock(mutex_);
+    jobs_.push_back(std::move(job));
+  }
+  wake_.notify_all();
+}
+
+std::vector<foxglove::Service> panel_services() {
+  const std::string robot_only = schema("robot", {{"robot_id", kRobotId}});
+  const std::string ack = schema("execd's ack", kAck);
+  const auto command = [&](std::uint32_t id, const char* name) {
+    return foxglove::Service{id, name, "fivebar_bridge.Command", robot_only, ack};
+  };
+  return {
+      {kPlan, "fivebar/plan", "fivebar_bridge.Plan",
+       schema("plan from where the robot is to a goal",
+              {{"robot_id", kRobotId},
+               {"goal", {{"type", "array"}, {"description", "x, y [m]"}}},
+               {"method", {{"type", "string"}, {"description", "auto, time-optimal, ..."}}},
+               {"goal_mode", {{"type", "string"}, {"description", "--, -+, +-, ++ or any"}}}}),
+       schema("the planner's answer",
+              {{"status", {{"type", "string"}}},
+               {"message", {{"type", "string"}}},
+               {"plan_id", {{"type", "string"}, {"description", "for fivebar/execute, decimal"}}},
+               {"duration", {{"type", "number"}}},
+               {"tool_path", {{"type", "array"}, {"description", "[x, y] [m], sampled"}}}})},
+      {kExecute, "fivebar/execute", "fivebar_bridge.Execute",
+       schema("execute a plan of fivebar/plan", {{"plan_id", {{"type", "string"}}}}), ack},
+      command(kStop, "fivebar/stop"),
+      command(kHold, "fivebar/hold"),
+      command(kReset, "fivebar/reset"),
+      command(kEstop, "fivebar/estop")};
+}
+
+PanelActions::PanelActions(const dds::Participant& participant, const Robots& robots, Answer answer)
+    : robots_(robots),
+      answer_(std::move(answer)),
+      planner_(participant,
+               {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}}),
+      executor_(participant,
+                {fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}},
+                ("fivebar-bridge@" + dds::host_name()).substr(0, 64)) {}
+
+void PanelActions::observe(const std::string& robot_id, const kinematics::Joints& position) {
+  std::scoped_lock lock(mutex_);
+  positions_[robot_id] = position;
+}
+
+void PanelActions::call(std::uint64_t client_id, foxglove::ServiceCall call) {
+  JobQueue& queue = call.service_id == kPlan ? planning_ : commanding_;
+  queue.push([this, client_id, call = std::move(call)] {
+    try {
+      const json request = json::parse(call.payload.empty() ? "{}" : call.payload);
+      if (!request.is_object()) throw std::invalid_argument("the request is not a JSON object");
+      json reply;
+      switch (call.service_id) {
+        case kPlan:
+          reply = plan(request);
+          break;
+        case kExecute:
+          reply = execute(request);
+          break;
+        case kStop:
+          reply = command(fivebar_COMMAND_STOP, request);
+          break;
+        case kHold:
+          reply = command(fivebar_COMMAND_HOLD, request);
+          break;
+        case kReset:
+          reply = command(fivebar_COMMAND_RESET, request);
+          break;
+        case kEstop:
+          reply = command(fivebar_COMMAND_ESTOP, request);
+          break;
+        default:
+          throw std::invalid_argument("no service " + std::to_string(call.service_id));
+      }
+      answer_(client_id, call, true, reply.dump());
+    } catch (const std::exception& error) {
+      answer_(client_id, call, false, error.what());
+    }
+  });
+}
+
+std::string PanelActions::robot_of(const json& request) {
+  const std::string named = request.value("robot_id", "");
+  std::scoped_lock lock(mutex_);
+  if (!named.empty()) return named;
+  if (positions_.size() == 1) return positions_.begin()->first;
+  throw std::invalid_argument(positions_.empty()
+                                  ? "no joint state from fivebar-execd yet (is it running?)"
+                                  : "several robots: give robot_id");
+}
+
+json PanelActions::plan(const json& request) {
+  const std::string robot_id = robot_of(request);
+  const json goal = request.value("goal", json::array());
+  if (!goal.is_array() || goal.size() != 2 || !goal[0].is_number() || !goal[1].is_number()) {
+    throw std::invalid_argument("goal must be [x, y] in metres");
+  }
+  const auto method = wire::parse_method_name(request.value("method", "auto"));
+  const auto mode = wire::parse_mode_name(request.value("goal_mode", "any"));
+  if (!method || !mode) throw std::invalid_argument("unknown method or goal mode");
+  kinematics::Joints start;
+  {
+    std::scoped_lock lock(mutex_);
+    const auto position = positions_.find(robot_id);
+    if (position == positions_.end())
+      throw std::invalid_argument("no joint state of robot " + robot_id);
+    start = wire::start_in_search_range(position->second);
+  }
+  dds::Sample<fivebar_PlanRequest> plan_request;
+  dds::assign_string(plan_request->robot_id, robot_id, "robot_id");
+  plan_request->start_position[0] = start[0];
+  plan_request->start_position[1] = start[1];
+  plan_request->goal = {goal[0].get<double>(), goal[1].get<double>()};
+  plan_request->goal_mode = *mode;
+  plan_request->method = *method;
+  dds::Sample<fivebar_PlanResponse> response;
+  const dds::CallResult result = planner_.call(*plan_request, response, call_options(15.0));
+  if (!result.ok()) throw std::runtime_error("plan: " + result.message);
+
+  json reply{{"status", wire::status_name(response->status)},
+             {"message", dds::view(response->message)},
+             {"method", wire::method_name(response->method)},
+             {"start_mode", wire::mode_name(response->start_mode)},
+             {"goal_mode", wire::mode_name(response->goal_mode)},
+             {"duration", response->duration},
+             {"planning_time", response->planning_time},
+             {"robot_id", robot_id},
+             {"goal", goal}};
+  if (response->status != fivebar_PLAN_OK) return reply;
+  KeptPlan kept{robot_id, response->request_id, wire::points_from_response(*response)};
+  json tool_path = json::array();
+  const auto robot = robots_.find(robot_id);
+  const std::size_t step = std::max<std::size_t>(1, kept.points.size() / kDrawnPoints);
+  for (std::size_t i = 0; robot != robots_.end() && i < kept.points.size(); i += step) {
+    const auto pose = robot->second.pose(kept.points[i].position);
+    if (pose) tool_path.push_back({pose->tool.x(), pose->tool.y()});
+  }
+  reply["plan_id"] = std::to_string(kept.request_id);  // beyond a JavaScript number's 2^53
+  reply["tool_path"] = std::move(tool_path);
+  std::scoped_lock lock(mutex_);
+  plans_[kept.request_id] = std::move(kept);
+  while (plans_.size() > kKeptPlans) plans_.erase(plans_.begin());
+  return reply;
+}
+
+json PanelActions::execute(const json& request) {
+  const std::string plan_text = request.value("plan_id", "");
+  std::uint64_t plan_id = 0;
+  const auto [end, error] =
+      std::from_chars(plan_text.data(), plan_text.data() + plan_text.size(), plan_id);
+  if (error != std::errc() || end != plan_text.data() + plan_text.size()) {
+    throw std::invalid_argument("plan_id must be the decimal text fivebar/plan answered");
+  }
+  dds::Sample<fivebar_ExecutionCommand> command;
+  {
+    std::scoped_lock lock(mutex_);
+    const auto plan = plans_.find(plan_id);
+    if (plan == plans_.end()) {
+      throw std::invalid_argument("no plan " + std::to_string(plan_id) + " here (plan again)");
+    }
+    dds::assign_string(command->robot_id, plan->second.robot_id, "robot_id");
+    command->plan_request_id = plan->second.request_id;
+    wire::points_to_wire(plan->second.points, command->points);
+  }
+  command->kind = fivebar_COMMAND_EXECUTE;
+  return send_command(*command);
+}
+
+json PanelActions::command(fivebar_CommandKind kind, const json& request) {
+  dds::Sample<fivebar_ExecutionCommand> command;
+  dds::assign_string(command->robot_id, request.value("robot_id", ""), "robot_id");
+  command->kind = kind;
+  return send_command(*command);
+}
+
+json PanelActions::send_command(fivebar_ExecutionCommand& command) {
+  static const std::string host = dds::host_name();
+  static_cast<void>(dds::set_string(command.host, host.substr(0, sizeof command.host - 1)));
+  dds::Sample<fivebar_ExecutionAck> ack;
+  const dds::CallResult result = executor_.call(command, ack, call_options(8.0));
+  if (!result.ok()) {
+    throw std::runtime_error(std::string(wire::command_kind_name(command.kind)) + ": " +
+                             result.message);
+  }
+  return {{"accepted", ack->accepted},
+          {"reason", dds::view(ack->reason)},
+          {"command_id", std::to_string(ack->command_id)},
+          {"robot_id", dds::view(ack->robot_id)}};
+}
+
+}  // namespace fivebar::bridge

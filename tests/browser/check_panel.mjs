@@ -1,0 +1,156 @@
+// Drives fivebar-bridge's control panel in Debian's chromium (headless, puppeteer-core), one
+// scenario per run; prints "ready" once the page shows live joint values, then one JSON summary
+// line at the end. Exit status 1 when the scenario could not be played (what failed is printed).
+// Usage: node check_panel.mjs --url http://127.0.0.1:PORT --scenario NAME [--seconds S]
+//        [--screenshot FILE.png]
+// Scenarios:
+//   load        the page, its console errors, the hooks' values, whether actions are offered
+//   watch       samples joint-q1/q3 and exec-state every 20 ms for S seconds (a CLI moves the robot)
+//   plan-execute  a click at the workspace's centre, the plan shown, Execute, its end
+//   estop       waits for EXECUTING (a CLI moves the robot), presses E-stop, waits for ESTOP
+//   refusal     a click in the workspace's top-left corner (out of reach), the refusal shown
+//   bench       the page's figures over S seconds while the robot moves, and its CPU time
+import { parseArgs } from "node:util";
+
+import puppeteer from "puppeteer-core";
+
+const { values: args } = parseArgs({
+  options: {
+    url: { type: "string" },
+    scenario: { type: "string", default: "load" },
+    seconds: { type: "string", default: "3" },
+    screenshot: { type: "string" },
+  },
+});
+const CHROMIUM = process.env.FIVEBAR_CHROMIUM ?? "/usr/bin/chromium";
+const TIMEOUT_MS = 60000;
+
+const browser = await puppeteer.launch({
+  executablePath: CHROMIUM,
+  headless: true,
+  args: ["--no-sandbox", "--disable-gpu", "--window-size=1400,1000"],
+  defaultViewport: { width: 1400, height: 1000 },
+});
+const page = await browser.newPage();
+const consoleErrors = [];
+page.on("console", (message) => {
+  if (message.type() === "error") consoleErrors.push(message.text());
+});
+page.on("pageerror", (error) => consoleErrors.push(`page error: ${error.message}`));
+
+const text = (testid) => page.$eval(`[data-testid="${testid}"]`, (e) => e.textContent.trim());
+const visible = (testid) =>
+  page.$eval(`[data-testid="${testid}"]`, (e) => e.checkVisibility());
+/// Waits until the hook's text satisfies the predicate (given as the source of a function).
+async function waitForText(testid, predicate) {
+  await page.waitForFunction(
+    (id, source) => {
+      const element = document.querySelector(`[data-testid="${id}"]`);
+      return element && new Function("t", `return (${source})(t)`)(element.textContent.trim());
+    },
+    { timeout: TIMEOUT_MS, polling: 20 }, testid, predicate.toString());
+  return text(testid);
+}
+/// Clicks the workspace canvas at a fraction of its width and height.
+async function clickWorkspace(fx, fy) {
+  const box = await (await page.$('[data-testid="workspace"]')).boundingBox();
+  await page.mouse.click(box.x + fx * box.width, box.y + fy * box.height);
+}
+async function hooks() {
+  const values = {};
+  for (const id of ["joint-q1", "joint-q3", "exec-state", "plan-status", "last-result",
+                    "action-reply", "connection"]) {
+    values[id] = await text(id);
+  }
+  for (const id of ["execute", "stop", "estop"]) values[`${id}_visible`] = await visible(id);
+  return values;
+}
+
+const scenarios = {
+  async load() {
+    await new Promise((r) => setTimeout(r, Number(args.seconds) * 1000));
+    return {};
+  },
+  async watch() {
+    const samples = [];
+    const end = Date.now() + Number(args.seconds) * 1000;
+    while (Date.now() < end) {
+      samples.push({ q1: await text("joint-q1"), q3: await text("joint-q3"),
+                     state: await text("exec-state") });
+      await new Promise((r) => setTimeout(r, 20));
+    }
+    return { samples: samples.length, distinct_q1: new Set(samples.map((s) => s.q1)).size,
+             distinct_q3: new Set(samples.map((s) => s.q3)).size,
+             states: [...new Set(samples.map((s) => s.state))] };
+  },
+  async "plan-execute"() {
+    await clickWorkspace(0.5, 0.5);
+    const plan = await waitForText("plan-status", (t) => /^(ok|refused|[a-z_]+:)/.test(t));
+    const goal = await page.$eval('[data-testid="plan-status"]', (e) => e.dataset.goal);
+    if (!plan.startsWith("ok")) return { plan_status: plan, goal: goal.split(",").map(Number) };
+    // Every state the page shows from now on (a short motion is EXECUTING for a few frames).
+    await page.evaluate(() => {
+      const element = document.querySelector('[data-testid="exec-state"]');
+      window.statesSeen = [element.textContent];
+      new MutationObserver(() => window.statesSeen.push(element.textContent))
+        .observe(element, { childList: true, characterData: true, subtree: true });
+    });
+    await page.click('[data-testid="execute"]');
+    const ack = await waitForText("action-reply", (t) => t.startsWith("fivebar/execute:"));
+    const command = /command ([0-9]+)/.exec(ack);
+    if (!command) return { plan_status: plan, execute: ack };
+    const result = await waitForText("last-result", new Function(
+      "t", `return t.includes("(command ${command[1]})")`));
+    // execd holds the last point after a run (HOLDING), as the CLI shows it.
+    await waitForText("exec-state", (t) => t !== "EXECUTING");
+    return { plan_status: plan, goal: goal.split(",").map(Number), execute: ack, result,
+             states_seen: [...new Set(await page.evaluate(() => window.statesSeen))] };
+  },
+  async estop() {
+    await waitForText("exec-state", (t) => t === "EXECUTING");
+    await page.click('[data-testid="estop"]');
+    const state = await waitForText("exec-state", (t) => t === "ESTOP");
+    return { after_estop: state };
+  },
+  async refusal() {
+    await clickWorkspace(0.02, 0.02);
+    const plan = await waitForText("plan-status", (t) => /^(ok|refused|[a-z_]+:)/.test(t));
+    const goal = await page.$eval('[data-testid="plan-status"]', (e) => e.dataset.goal);
+    return { plan_status: plan, goal: goal.split(",").map(Number),
+             plan_refused_class: await page.$eval('[data-testid="plan-status"]',
+                                                  (e) => e.classList.contains("refused")) };
+  },
+  async bench() {
+    const session = await page.createCDPSession();
+    await session.send("Performance.enable");
+    const metric = async (name) =>
+      (await session.send("Performance.getMetrics")).metrics.find((m) => m.name === name).value;
+    await page.evaluate(() => window.fivebarPanel.resetStats());
+    const cpuStart = await metric("TaskDuration");
+    const wallStart = Date.now();
+    await new Promise((r) => setTimeout(r, Number(args.seconds) * 1000));
+    const cpu = (await metric("TaskDuration")) - cpuStart;
+    const figures = await page.evaluate(() => window.fivebarPanel.stats());
+    return { ...figures, page_cpu_percent: (100 * cpu * 1000) / (Date.now() - wallStart) };
+  },
+};
+
+let summary;
+try {
+  await page.goto(args.url, { waitUntil: "load", timeout: TIMEOUT_MS });
+  await waitForText("joint-q1", (t) => /^-?[0-9]/.test(t));
+  await waitForText("connection", (t) => t === "live");
+  console.log("ready");
+  const scenario = scenarios[args.scenario];
+  if (!scenario) throw new Error(`no scenario ${args.scenario}`);
+  const result = await scenario();
+  if (args.screenshot) await page.screenshot({ path: args.screenshot, fullPage: true });
+  summary = { scenario: args.scenario, ...result, hooks: await hooks(), console_errors: consoleErrors };
+} catch (error) {
+  console.error(`check_panel: ${error.stack ?? error}`);
+  if (args.screenshot) await page.screenshot({ path: args.screenshot, fullPage: true }).catch(() => {});
+  await browser.close();
+  process.exit(1);
+}
+await browser.close();
+console.log(JSON.stringify(summary));

@@ -1,0 +1,194 @@
+// The control panel (web/) served by fivebar-bridge, in a real browser: Debian's chromium driven
+// by puppeteer-core (tests/browser/check_panel.mjs, one scenario per run) against real envd,
+// plannerd and execd processes; what the page shows is checked against DDS and the CLI.
+// Domains 82-88, ports 18882-18888.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "bridge_process.hpp"
+#include "fivebar/kinematics/five_bar.hpp"
+#include "fivebar/model/robot_model.hpp"
+#include "node_support.hpp"
+#include "run_command.hpp"
+
+namespace fivebar::test {
+namespace {
+
+using nlohmann::json;
+
+/// A copy of tests/browser/check_panel.mjs beside its npm packages.
+const std::string kPanelJsDir = FIVEBAR_PANEL_JS_DIR;
+const std::string kChromium = "/usr/bin/chromium";
+
+void skip_without_browser() {
+  if (kNode.empty() || !std::filesystem::exists(kNode)) GTEST_SKIP() << "node not found: skipped";
+  if (!std::filesystem::exists(kChromium)) GTEST_SKIP() << kChromium << " not found: skipped";
+  if (!std::filesystem::exists(kPanelJsDir + "/node_modules/puppeteer-core")) {
+    GTEST_SKIP() << "puppeteer-core not installed in " << kPanelJsDir << ": skipped";
+  }
+}
+
+/// The mesh of a panel test: envd, plannerd, execd and a bridge serving the page on `port`.
+struct PanelMesh {
+  explicit PanelMesh(long domain, std::vector<std::string> bridge_args = {})
+      : mesh(domain),
+        envd(mesh.envd()),
+        plannerd(mesh.plannerd()),
+        execd(mesh.execd()),
+        bridge(start_bridge(mesh, std::move(bridge_args), 18800 + static_cast<int>(domain))),
+        url("http://127.0.0.1:" + std::to_string(18800 + domain) + "/") {}
+
+  /// check_panel.mjs playing one scenario, as a process; waited for until the page is live.
+  std::unique_ptr<ServiceProcess> browse(const std::string& scenario, double seconds = 2.0) {
+    auto checker = std::make_unique<ServiceProcess>(
+        kNode,
+        std::vector<std::string>{kPanelJsDir + "/check_panel.mjs", "--url", url, "--scenario",
+                                 scenario, "--seconds", std::to_string(seconds)},
+        mesh.dir() / ("browser_" + scenario + ".log"));
+    EXPECT_TRUE(checker->wait_for_log("ready", std::chrono::seconds(60))) << checker->log_text();
+    return checker;
+  }
+
+  Mesh mesh;
+  std::unique_ptr<ServiceProcess> envd, plannerd, execd, bridge;
+  std::string url;
+};
+
+/// The robot's last joint state on DDS (fivebar/joint_state_monitor).
+fivebar_JointState last_joint_state(const Mesh& mesh) {
+  const auto samples = joint_states_for(mesh.participant(), 0.5);
+  EXPECT_FALSE(samples.empty());
+  return samples.empty() ? fivebar_JointState{} : samples.rbegin()->second.state;
+}
+
+TEST(ControlPanel, PageLoadsWithoutConsoleErrorAndShowsWhereTheRobotIs) {
+  skip_without_browser();
+  PanelMesh panel(82);
+  auto checker = panel.browse("load");
+  const json summary = summary_of(*checker);
+  ASSERT_TRUE(summary.is_object()) << checker->log_text();
+  EXPECT_TRUE(summary["console_errors"].empty()) << summary.dump();
+  const json& hooks = summary["hooks"];
+  const fivebar_JointState state = last_joint_state(panel.mesh);
+  EXPECT_NEAR(std::stod(hooks["joint-q1"].get<std::string>()), state.position[0] * 180 / M_PI, 0.02)
+      << hooks.dump();
+  EXPECT_NEAR(std::stod(hooks["joint-q3"].get<std::string>()), state.position[1] * 180 / M_PI, 0.02)
+      << hooks.dump();
+  EXPECT_EQ(hooks["exec-state"], "IDLE");
+  EXPECT_TRUE(hooks["execute_visible"] && hooks["stop_visible"] && hooks["estop_visible"])
+      << hooks.dump();
+}
+
+TEST(ControlPanel, LiveJointValuesChangeDuringAMotionStartedFromTheCli) {
+  skip_without_browser();
+  PanelMesh panel(83);
+  auto checker = panel.browse("watch", 6.0);
+  const CommandResult motion = run_command(panel.mesh.cli("execute --goal -150,225 --mm"), 60);
+  EXPECT_EQ(motion.exit_code, 0) << motion.out << motion.err;
+  const json summary = summary_of(*checker);
+  ASSERT_TRUE(summary.is_object()) << checker->log_text();
+  EXPECT_GT(summary["distinct_q1"].get<int>(), 5) << summary.dump();
+  EXPECT_GT(summary["distinct_q3"].get<int>(), 5) << summary.dump();
+  EXPECT_NE(summary["states"].dump().find("EXECUTING"), std::string::npos) << summary.dump();
+  EXPECT_TRUE(summary["console_errors"].empty()) << summary.dump();
+}
+
+TEST(ControlPanel, ClickOnTheWorkspacePlansAndExecuteRunsItOnTheRobot) {
+  skip_without_browser();
+  PanelMesh panel(84);
+  auto checker = panel.browse("plan-execute");
+  const json summary = summary_of(*checker);
+  ASSERT_TRUE(summary.is_object()) << checker->log_text();
+  const std::string plan = summary["plan_status"];
+  EXPECT_EQ(plan.rfind("ok: ", 0), 0u) << summary.dump();
+  EXPECT_NE(plan.find(" s, "), std::string::npos) << "no duration: " << plan;
+  EXPECT_NE(plan.find(" -> "), std::string::npos) << "no modes: " << plan;
+  EXPECT_EQ(summary["result"].get<std::string>().rfind("succeeded", 0), 0u) << summary.dump();
+  EXPECT_NE(summary["states_seen"].dump().find("EXECUTING"), std::string::npos) << summary.dump();
+  // At rest again: execd holds the plan's last point after a run (HOLDING; IDLE after a reset).
+  EXPECT_EQ(summary["hooks"]["exec-state"], "HOLDING");
+  EXPECT_TRUE(summary["console_errors"].empty()) << summary.dump();
+  // The robot is where the page's goal was (the page's own goal: the plan-status' data-goal).
+  const std::vector<double> goal = summary["goal"];
+  const fivebar_JointState state = last_joint_state(panel.mesh);
+  const kinematics::FiveBar dextar(model::dextar());
+  const auto pose = dextar.pose({state.position[0], state.position[1]});
+  ASSERT_TRUE(pose.has_value());
+  EXPECT_NEAR(pose->tool.x(), goal[0], 0.002) << summary.dump();
+  EXPECT_NEAR(pose->tool.y(), goal[1], 0.002) << summary.dump();
+}
+
+TEST(ControlPanel, EstopDuringAMotionBringsExecdToEstop) {
+  skip_without_browser();
+  PanelMesh panel(85);
+  auto checker = panel.browse("estop");
+  // A motion that goes on until it is stopped: a circle again and again.
+  ServiceProcess motion(FIVEBAR_CLI,
+                        {"execute", "--circle", "0,300,60", "--mm", "--repeat", "--domain", "85"},
+                        panel.mesh.dir() / "motion.log");
+  const json summary = summary_of(*checker);
+  ASSERT_TRUE(summary.is_object()) << checker->log_text();
+  EXPECT_EQ(summary["after_estop"], "ESTOP") << summary.dump();
+  EXPECT_EQ(last_joint_state(panel.mesh).state, fivebar_STATE_ESTOP);
+  motion.stop();
+}
+
+TEST(ControlPanel, GoalOutOfReachIsRefusedWithThePlannersReason) {
+  skip_without_browser();
+  PanelMesh panel(86);
+  auto checker = panel.browse("refusal");
+  const json summary = summary_of(*checker);
+  ASSERT_TRUE(summary.is_object()) << checker->log_text();
+  EXPECT_TRUE(summary["plan_refused_class"]) << summary.dump();
+  EXPECT_TRUE(summary["hooks"]["execute_visible"]);
+  // The same goal asked of the planner by the CLI: the page shows its status and reason.
+  const std::vector<double> goal = summary["goal"];
+  const CommandResult cli =
+      run_command(panel.mesh.cli("plan --from-current --json --goal " + std::to_string(goal[0]) +
+                                 "," + std::to_string(goal[1])));
+  const json reply = json::parse(cli.out, nullptr, false);
+  ASSERT_TRUE(reply.is_object()) << cli.out << cli.err;
+  ASSERT_NE(reply["status"], "ok") << cli.out;
+  EXPECT_EQ(summary["plan_status"],
+            reply["status"].get<std::string>() + ": " + reply["message"].get<std::string>());
+}
+
+TEST(ControlPanel, ReadOnlyBridgeShowsNoActionButtons) {
+  skip_without_browser();
+  PanelMesh panel(87, {"--read-only"});
+  auto checker = panel.browse("load");
+  const json summary = summary_of(*checker);
+  ASSERT_TRUE(summary.is_object()) << checker->log_text();
+  EXPECT_TRUE(summary["console_errors"].empty()) << summary.dump();
+  for (const char* button : {"execute_visible", "stop_visible", "estop_visible"}) {
+    EXPECT_FALSE(summary["hooks"][button]) << button;
+  }
+  EXPECT_NE(summary["hooks"]["joint-q1"], "–");
+}
+
+// The figures of issue 23, measured in the page while the robot runs circles (printed, not
+// asserted): latency from a joint state's DDS source timestamp (execd's write) to the frame that
+// drew it, frame rate with the plots running, and the page's CPU time (chromium's TaskDuration).
+TEST(ControlPanel, FiguresOfThePageWhileTheRobotMoves) {
+  skip_without_browser();
+  PanelMesh panel(88);
+  ServiceProcess motion(FIVEBAR_CLI,
+                        {"execute", "--circle", "0,300,60", "--mm", "--repeat", "--domain", "88"},
+                        panel.mesh.dir() / "motion.log");
+  auto checker = panel.browse("bench", 10.0);
+  const json summary = summary_of(*checker);
+  ASSERT_TRUE(summary.is_object()) << checker->log_text();
+  motion.stop();
+  std::printf("panel figures: %s\n", summary.dump().c_str());
+  EXPECT_GT(summary["samples"].get<int>(), 100) << summary.dump();
+  EXPECT_GT(summary["fps"].get<double>(), 0.0) << summary.dump();
+  EXPECT_TRUE(summary["console_errors"].empty()) << summary.dump();
+}
+
+}  // namespace
+}  // namespace fivebar::test
