@@ -5,7 +5,7 @@
 //        [--screenshot FILE.png]
 // Scenarios:
 //   load        the page, its console errors, the hooks' values, whether actions are offered
-//   watch       samples joint-q1/q3 and exec-state every 20 ms for S seconds (a CLI moves the robot)
+//   watch       every value joint-q1/q3 and exec-state show for S seconds (a CLI moves the robot)
 //   plan-execute  a click at the workspace's centre, the plan shown, Execute, its end
 //   estop       waits for EXECUTING (a CLI moves the robot), presses E-stop, waits for ESTOP
 //   refusal     a click in the workspace's top-left corner (out of reach), the refusal shown
@@ -56,6 +56,18 @@ async function clickWorkspace(fx, fy) {
   const box = await (await page.$('[data-testid="workspace"]')).boundingBox();
   await page.mouse.click(box.x + fx * box.width, box.y + fy * box.height);
 }
+/// Records in the page every text the hooks show from now on, in window.seen[testid].
+async function recordChanges(testids) {
+  await page.evaluate((ids) => {
+    window.seen = {};
+    for (const id of ids) {
+      const element = document.querySelector(`[data-testid="${id}"]`);
+      window.seen[id] = [element.textContent];
+      new MutationObserver(() => window.seen[id].push(element.textContent))
+        .observe(element, { childList: true, characterData: true, subtree: true });
+    }
+  }, testids);
+}
 async function hooks() {
   const values = {};
   for (const id of ["joint-q1", "joint-q3", "exec-state", "plan-status", "last-result",
@@ -72,29 +84,18 @@ const scenarios = {
     return {};
   },
   async watch() {
-    const samples = [];
-    const end = Date.now() + Number(args.seconds) * 1000;
-    while (Date.now() < end) {
-      samples.push({ q1: await text("joint-q1"), q3: await text("joint-q3"),
-                     state: await text("exec-state") });
-      await new Promise((r) => setTimeout(r, 20));
-    }
-    return { samples: samples.length, distinct_q1: new Set(samples.map((s) => s.q1)).size,
-             distinct_q3: new Set(samples.map((s) => s.q3)).size,
-             states: [...new Set(samples.map((s) => s.state))] };
+    await recordChanges(["joint-q1", "joint-q3", "exec-state"]);
+    await new Promise((r) => setTimeout(r, Number(args.seconds) * 1000));
+    const seen = await page.evaluate(() => window.seen);
+    return { distinct_q1: new Set(seen["joint-q1"]).size, distinct_q3: new Set(seen["joint-q3"]).size,
+             states: [...new Set(seen["exec-state"])] };
   },
   async "plan-execute"() {
     await clickWorkspace(0.5, 0.5);
     const plan = await waitForText("plan-status", (t) => /^(ok|refused|[a-z_]+:)/.test(t));
     const goal = await page.$eval('[data-testid="plan-status"]', (e) => e.dataset.goal);
     if (!plan.startsWith("ok")) return { plan_status: plan, goal: goal.split(",").map(Number) };
-    // Every state the page shows from now on (a short motion is EXECUTING for a few frames).
-    await page.evaluate(() => {
-      const element = document.querySelector('[data-testid="exec-state"]');
-      window.statesSeen = [element.textContent];
-      new MutationObserver(() => window.statesSeen.push(element.textContent))
-        .observe(element, { childList: true, characterData: true, subtree: true });
-    });
+    await recordChanges(["exec-state"]);  // a short motion is EXECUTING for a few frames
     await page.click('[data-testid="execute"]');
     const ack = await waitForText("action-reply", (t) => t.startsWith("fivebar/execute:"));
     const command = /command ([0-9]+)/.exec(ack);
@@ -104,7 +105,7 @@ const scenarios = {
     // execd holds the last point after a run (HOLDING), as the CLI shows it.
     await waitForText("exec-state", (t) => t !== "EXECUTING");
     return { plan_status: plan, goal: goal.split(",").map(Number), execute: ack, result,
-             states_seen: [...new Set(await page.evaluate(() => window.statesSeen))] };
+             states_seen: [...new Set(await page.evaluate(() => window.seen["exec-state"]))] };
   },
   async estop() {
     await waitForText("exec-state", (t) => t === "EXECUTING");

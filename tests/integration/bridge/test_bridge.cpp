@@ -60,8 +60,9 @@ TEST(BridgeService, FoxgloveClientsDecodeTheJointStatesOfAMotion) {
   // Every topic of the contract and every derived channel advertised, to both clients.
   std::set<std::string> expected;
   for (const dds::TopicEntry& entry : dds::topic_catalog()) expected.emplace(entry.name);
-  for (const char* derived : {"fivebar/bridge/robot_2d", "fivebar/bridge/tracking_error",
-                              "fivebar/bridge/service_health", "fivebar/bridge/status"}) {
+  for (const char* derived :
+       {"fivebar/bridge/robot_2d", "fivebar/bridge/tracking_error", "fivebar/bridge/service_health",
+        "fivebar/bridge/status", "fivebar/bridge/execution", "fivebar/bridge/environment"}) {
     expected.emplace(derived);
   }
   ASSERT_EQ(summary["clients"].size(), 2u);

@@ -66,6 +66,18 @@ fivebar_JointState last_joint_state(const Mesh& mesh) {
   return samples.empty() ? fivebar_JointState{} : samples.rbegin()->second.state;
 }
 
+/// A motion that goes on until it is stopped: the robot brought to (20, 330) mm, then the 20 mm
+/// circle that starts there, again and again (the CLI's loop mode), as a process.
+std::unique_ptr<ServiceProcess> circles(const Mesh& mesh) {
+  const CommandResult start = run_command(mesh.cli("execute --goal 20,330 --mm"), 60);
+  EXPECT_EQ(start.exit_code, 0) << start.out << start.err;
+  return std::make_unique<ServiceProcess>(
+      FIVEBAR_CLI,
+      std::vector<std::string>{"execute", "--circle", "0,330,20", "--mm", "--repeat", "--domain",
+                               std::to_string(mesh.domain())},
+      mesh.dir() / "motion.log");
+}
+
 TEST(ControlPanel, PageLoadsWithoutConsoleErrorAndShowsWhereTheRobotIs) {
   skip_without_browser();
   PanelMesh panel(82);
@@ -127,15 +139,12 @@ TEST(ControlPanel, EstopDuringAMotionBringsExecdToEstop) {
   skip_without_browser();
   PanelMesh panel(85);
   auto checker = panel.browse("estop");
-  // A motion that goes on until it is stopped: a circle again and again.
-  ServiceProcess motion(FIVEBAR_CLI,
-                        {"execute", "--circle", "0,300,60", "--mm", "--repeat", "--domain", "85"},
-                        panel.mesh.dir() / "motion.log");
+  auto motion = circles(panel.mesh);
   const json summary = summary_of(*checker);
   ASSERT_TRUE(summary.is_object()) << checker->log_text();
   EXPECT_EQ(summary["after_estop"], "ESTOP") << summary.dump();
   EXPECT_EQ(last_joint_state(panel.mesh).state, fivebar_STATE_ESTOP);
-  motion.stop();
+  motion->stop();
 }
 
 TEST(ControlPanel, GoalOutOfReachIsRefusedWithThePlannersReason) {
@@ -177,13 +186,12 @@ TEST(ControlPanel, ReadOnlyBridgeShowsNoActionButtons) {
 TEST(ControlPanel, FiguresOfThePageWhileTheRobotMoves) {
   skip_without_browser();
   PanelMesh panel(88);
-  ServiceProcess motion(FIVEBAR_CLI,
-                        {"execute", "--circle", "0,300,60", "--mm", "--repeat", "--domain", "88"},
-                        panel.mesh.dir() / "motion.log");
+  auto motion = circles(panel.mesh);
   auto checker = panel.browse("bench", 10.0);
   const json summary = summary_of(*checker);
   ASSERT_TRUE(summary.is_object()) << checker->log_text();
-  motion.stop();
+  EXPECT_TRUE(motion->running()) << "the circles ended: " << motion->log_text();
+  motion->stop();
   std::printf("panel figures: %s\n", summary.dump().c_str());
   EXPECT_GT(summary["samples"].get<int>(), 100) << summary.dump();
   EXPECT_GT(summary["fps"].get<double>(), 0.0) << summary.dump();
