@@ -246,24 +246,31 @@ add_test(NAME idl.bridge_schemas_compile_with_idlc
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/idl/compile_all.cmake)
 find_program(NODE_EXECUTABLE node)
 find_program(NPM_EXECUTABLE npm)
+# A copy of the node scripts of tests/SOURCE in the build tree, beside the npm packages of its
+# package-lock.json (npm ci), made by target TARGET.
+function(fivebar_npm_dir target source out_dir comment)
+  set(sources ${CMAKE_CURRENT_SOURCE_DIR}/${source}/package.json
+              ${CMAKE_CURRENT_SOURCE_DIR}/${source}/package-lock.json)
+  set(copies)
+  foreach(script ${ARGN})
+    list(APPEND sources ${CMAKE_CURRENT_SOURCE_DIR}/${source}/${script})
+    list(APPEND copies ${out_dir}/${script})
+  endforeach()
+  file(MAKE_DIRECTORY ${out_dir})
+  add_custom_command(
+    OUTPUT ${out_dir}/node_modules/.package-lock.json ${copies}
+    COMMAND ${CMAKE_COMMAND} -E copy ${sources} ${out_dir}
+    COMMAND ${NPM_EXECUTABLE} ci --no-audit --no-fund --loglevel=error
+    WORKING_DIRECTORY ${out_dir}
+    DEPENDS ${sources}
+    COMMENT "npm ci of tests/${source} (${comment})"
+    VERBATIM)
+  add_custom_target(${target} ALL DEPENDS ${out_dir}/node_modules/.package-lock.json)
+endfunction()
 set(bridge_js_dir ${CMAKE_CURRENT_BINARY_DIR}/bridge_js)
 if(NODE_EXECUTABLE AND NPM_EXECUTABLE)
-  set(bridge_js_sources ${CMAKE_CURRENT_SOURCE_DIR}/bridge/package.json
-                        ${CMAKE_CURRENT_SOURCE_DIR}/bridge/package-lock.json
-                        ${CMAKE_CURRENT_SOURCE_DIR}/bridge/check_bridge.mjs
-                        ${CMAKE_CURRENT_SOURCE_DIR}/bridge/check_mcap.mjs)
-  file(MAKE_DIRECTORY ${bridge_js_dir})
-  add_custom_command(
-    OUTPUT ${bridge_js_dir}/node_modules/.package-lock.json ${bridge_js_dir}/check_bridge.mjs
-           ${bridge_js_dir}/check_mcap.mjs
-    COMMAND ${CMAKE_COMMAND} -E copy ${bridge_js_sources} ${bridge_js_dir}
-    COMMAND ${NPM_EXECUTABLE} ci --no-audit --no-fund --loglevel=error
-    WORKING_DIRECTORY ${bridge_js_dir}
-    DEPENDS ${bridge_js_sources}
-    COMMENT "npm ci of tests/bridge (Foxglove's client and IDL libraries)"
-    VERBATIM)
-  add_custom_target(fivebar_bridge_npm ALL
-                    DEPENDS ${bridge_js_dir}/node_modules/.package-lock.json)
+  fivebar_npm_dir(fivebar_bridge_npm bridge ${bridge_js_dir} "Foxglove's client and IDL libraries"
+                  check_bridge.mjs check_mcap.mjs)
 else()
   set(NODE_EXECUTABLE "")
 endif()
@@ -285,19 +292,7 @@ endif()
 # script); without node or /usr/bin/chromium the tests skip. Domains 82-88, ports 18882-18888.
 set(panel_js_dir ${CMAKE_CURRENT_BINARY_DIR}/panel_js)
 if(NODE_EXECUTABLE)
-  set(panel_js_sources ${CMAKE_CURRENT_SOURCE_DIR}/browser/package.json
-                       ${CMAKE_CURRENT_SOURCE_DIR}/browser/package-lock.json
-                       ${CMAKE_CURRENT_SOURCE_DIR}/browser/check_panel.mjs)
-  file(MAKE_DIRECTORY ${panel_js_dir})
-  add_custom_command(
-    OUTPUT ${panel_js_dir}/node_modules/.package-lock.json ${panel_js_dir}/check_panel.mjs
-    COMMAND ${CMAKE_COMMAND} -E copy ${panel_js_sources} ${panel_js_dir}
-    COMMAND ${NPM_EXECUTABLE} ci --no-audit --no-fund --loglevel=error
-    WORKING_DIRECTORY ${panel_js_dir}
-    DEPENDS ${panel_js_sources}
-    COMMENT "npm ci of tests/browser (puppeteer-core)"
-    VERBATIM)
-  add_custom_target(fivebar_panel_npm ALL DEPENDS ${panel_js_dir}/node_modules/.package-lock.json)
+  fivebar_npm_dir(fivebar_panel_npm browser ${panel_js_dir} "puppeteer-core" check_panel.mjs)
 endif()
 fivebar_add_test(test_panel
   USES_CLI
