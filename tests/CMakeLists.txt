@@ -246,24 +246,31 @@ add_test(NAME idl.bridge_schemas_compile_with_idlc
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/idl/compile_all.cmake)
 find_program(NODE_EXECUTABLE node)
 find_program(NPM_EXECUTABLE npm)
+# A copy of the node scripts of tests/SOURCE in the build tree, beside the npm packages of its
+# package-lock.json (npm ci), made by target TARGET.
+function(fivebar_npm_dir target source out_dir comment)
+  set(sources ${CMAKE_CURRENT_SOURCE_DIR}/${source}/package.json
+              ${CMAKE_CURRENT_SOURCE_DIR}/${source}/package-lock.json)
+  set(copies)
+  foreach(script ${ARGN})
+    list(APPEND sources ${CMAKE_CURRENT_SOURCE_DIR}/${source}/${script})
+    list(APPEND copies ${out_dir}/${script})
+  endforeach()
+  file(MAKE_DIRECTORY ${out_dir})
+  add_custom_command(
+    OUTPUT ${out_dir}/node_modules/.package-lock.json ${copies}
+    COMMAND ${CMAKE_COMMAND} -E copy ${sources} ${out_dir}
+    COMMAND ${NPM_EXECUTABLE} ci --no-audit --no-fund --loglevel=error
+    WORKING_DIRECTORY ${out_dir}
+    DEPENDS ${sources}
+    COMMENT "npm ci of tests/${source} (${comment})"
+    VERBATIM)
+  add_custom_target(${target} ALL DEPENDS ${out_dir}/node_modules/.package-lock.json)
+endfunction()
 set(bridge_js_dir ${CMAKE_CURRENT_BINARY_DIR}/bridge_js)
 if(NODE_EXECUTABLE AND NPM_EXECUTABLE)
-  set(bridge_js_sources ${CMAKE_CURRENT_SOURCE_DIR}/bridge/package.json
-                        ${CMAKE_CURRENT_SOURCE_DIR}/bridge/package-lock.json
-                        ${CMAKE_CURRENT_SOURCE_DIR}/bridge/check_bridge.mjs
-                        ${CMAKE_CURRENT_SOURCE_DIR}/bridge/check_mcap.mjs)
-  file(MAKE_DIRECTORY ${bridge_js_dir})
-  add_custom_command(
-    OUTPUT ${bridge_js_dir}/node_modules/.package-lock.json ${bridge_js_dir}/check_bridge.mjs
-           ${bridge_js_dir}/check_mcap.mjs
-    COMMAND ${CMAKE_COMMAND} -E copy ${bridge_js_sources} ${bridge_js_dir}
-    COMMAND ${NPM_EXECUTABLE} ci --no-audit --no-fund --loglevel=error
-    WORKING_DIRECTORY ${bridge_js_dir}
-    DEPENDS ${bridge_js_sources}
-    COMMENT "npm ci of tests/bridge (Foxglove's client and IDL libraries)"
-    VERBATIM)
-  add_custom_target(fivebar_bridge_npm ALL
-                    DEPENDS ${bridge_js_dir}/node_modules/.package-lock.json)
+  fivebar_npm_dir(fivebar_bridge_npm bridge ${bridge_js_dir} "Foxglove's client and IDL libraries"
+                  check_bridge.mjs check_mcap.mjs)
 else()
   set(NODE_EXECUTABLE "")
 endif()
@@ -278,4 +285,24 @@ target_compile_definitions(test_bridge PRIVATE FIVEBAR_NODE="${NODE_EXECUTABLE}"
                            FIVEBAR_BRIDGE_JS_DIR="${bridge_js_dir}")
 if(TARGET fivebar_bridge_npm)
   add_dependencies(test_bridge fivebar_bridge_npm)
+endif()
+
+# The control panel of the bridge (issue 23) in Debian's chromium, driven by puppeteer-core (the
+# npm packages of tests/browser/package-lock.json, npm ci at build time beside a copy of the
+# script); without node or /usr/bin/chromium the tests skip. Domains 82-88, ports 18882-18888.
+set(panel_js_dir ${CMAKE_CURRENT_BINARY_DIR}/panel_js)
+if(NODE_EXECUTABLE)
+  fivebar_npm_dir(fivebar_panel_npm browser ${panel_js_dir} "puppeteer-core" check_panel.mjs)
+endif()
+fivebar_add_test(test_panel
+  USES_CLI
+  SOURCES integration/bridge/test_panel.cpp
+  LIBS fivebar::dds fivebar::kinematics nlohmann_json::nlohmann_json
+  LABELS services)
+fivebar_runs_services(test_panel fivebar-envd fivebar-plannerd fivebar-execd fivebar-bridge)
+target_compile_definitions(test_panel PRIVATE FIVEBAR_NODE="${NODE_EXECUTABLE}"
+                           FIVEBAR_BRIDGE_JS_DIR="${bridge_js_dir}"
+                           FIVEBAR_PANEL_JS_DIR="${panel_js_dir}")
+if(TARGET fivebar_panel_npm)
+  add_dependencies(test_panel fivebar_panel_npm)
 endif()
