@@ -49,6 +49,10 @@ fivebar_add_test(test_trajectory
   SOURCES unit/trajectory/test_straight_line.cpp unit/trajectory/test_validator.cpp
           unit/trajectory/test_trajectory_planner.cpp unit/trajectory/test_trajectory.cpp
   LIBS fivebar::trajectory)
+# Starts and goals free by the exact kinematics in cells blocked at their centre (issue 21).
+fivebar_add_test(test_goals_near_interference
+  SOURCES unit/trajectory/test_goals_near_interference.cpp
+  LIBS fivebar::trajectory)
 
 # Every thesis method on moves 1-5 and on seeded random moves of both robots (issue 4).
 fivebar_add_test(test_thesis_methods

@@ -1,5 +1,17 @@
 find_package(NLopt REQUIRED)  # SLSQP/COBYLA for the NLP timing (thesis 6.6.4)
 
+# The trajectory core: sampled trajectories, their caps, and the one motion checker. What the
+# executor and the A* planner need, without the timing methods and NLopt.
+add_library(fivebar_trajectory_core
+  src/limits.cpp
+  src/trajectory.cpp
+  src/motion_checker.cpp)
+add_library(fivebar::trajectory_core ALIAS fivebar_trajectory_core)
+target_include_directories(fivebar_trajectory_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(fivebar_trajectory_core
+  PUBLIC fivebar::kinematics fivebar::dynamics fivebar::workspace
+  PRIVATE fivebar::warnings)
+
 add_library(fivebar_trajectory
   src/profile.cpp
   src/straight_line.cpp
@@ -10,12 +22,10 @@ add_library(fivebar_trajectory
   src/joint_path.cpp
   src/topp.cpp
   src/time_optimal.cpp
-  src/limits.cpp
-  src/trajectory.cpp
   src/validator.cpp
   src/trajectory_planner.cpp)
 add_library(fivebar::trajectory ALIAS fivebar_trajectory)
 target_include_directories(fivebar_trajectory PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fivebar_trajectory
-  PUBLIC fivebar::kinematics fivebar::dynamics fivebar::workspace fivebar::planning
+  PUBLIC fivebar::trajectory_core fivebar::planning
   PRIVATE NLopt::nlopt fivebar::warnings)

@@ -49,7 +49,7 @@ std::pair<fivebar_PlanStatus, std::string> check_goal(const trajectory::Trajecto
   if (const auto hit = obstacles.tool_hit(query.goal)) {
     return {fivebar_PLAN_UNREACHABLE, where + " is inside obstacle '" + obstacles.set().obstacles[*hit].name + "'"};
   }
-  auto candidates = planning::goal_candidates(five_bar, planner.map(), query.goal, true);
+  auto candidates = planner.paths().goal_candidates(query.goal, true);
   if (candidates.empty()) {
     return {fivebar_PLAN_UNREACHABLE, where + ": every configuration that reaches it is blocked (interference, "
                                               "obstacle or a mode the robot does not allow)"};
@@ -320,10 +320,12 @@ bool PlannerService::check_request(const fivebar_PlanRequest& request, fivebar_P
 
   const trajectory::TrajectoryPlanner& planner = *environment->planner;
   const kinematics::Joints start = *query.start_joints;
-  if (const workspace::Cell cell = planner.map().cell_at(start); cell.state == kinematics::CellState::Blocked) {
-    return refuse(fivebar_PLAN_INVALID_REQUEST, "start_position " + format_point(start[0], start[1], "rad") +
-                                                    " is not a valid configuration: " +
-                                                    std::string(kinematics::to_string(cell.reason)));
+  if (const trajectory::ConfigurationVerdict verdict = planner.paths().checker().verdict(start);
+      verdict.state == kinematics::CellState::Blocked) {
+    return refuse(
+        fivebar_PLAN_INVALID_REQUEST,
+        "start_position " + format_point(start[0], start[1], "rad") +
+            " is not a valid configuration: " + std::string(kinematics::to_string(verdict.reason)));
   }
   if (query.cartesian_path.empty()) {
     if (auto [status, message] = check_goal(planner, *environment->obstacles, query); status != fivebar_PLAN_OK) {

@@ -84,11 +84,13 @@ TEST(FastDdsInterop, FastDdsClientGetsAValidPlanFromPlannerd) {
   expect_valid_plan(*response, start, goal);
 
   // Our validator: limits of the method, torques recomputed by the dynamic model, rest, start and
-  // goal, and the joint-space map between the samples.
+  // goal, and the motion checker between the samples.
   const model::RobotModel robot = model::dextar();
   const kinematics::FiveBar five_bar(robot);
   const dynamics::DynamicModel dynamics(robot);
-  const workspace::JointMap map = workspace::JointMap::build(five_bar);
+  const trajectory::MotionChecker checker(
+      five_bar, {},
+      std::make_shared<const workspace::JointMap>(workspace::JointMap::build(five_bar)));
   const auto method = trajectory::parse_method(wire::method_name(response->method));
   ASSERT_TRUE(method.has_value());
   trajectory::Trajectory trajectory{*method, wire::points_from_response(*response)};
@@ -99,7 +101,7 @@ TEST(FastDdsInterop, FastDdsClientGetsAValidPlanFromPlannerd) {
   options.start = start;
   options.goal_tool = goal;
   const trajectory::ValidationReport report =
-      trajectory::validate_trajectory(trajectory, dynamics, map, options);
+      trajectory::validate_trajectory(trajectory, dynamics, checker, options);
   EXPECT_TRUE(report.ok()) << trajectory::to_string(report.violation) << ": " << report.message;
   EXPECT_EQ(plannerd->stop(), 0);
   EXPECT_EQ(envd->stop(), 0);

@@ -26,7 +26,8 @@ inline void expect_sound(const PlanOutcome& outcome, const TrajectoryPlanner& pl
   options.restricted = planner.dynamics().robot().restricted;
   options.dynamic_acceleration = uses_dynamic_model(outcome.method);
   options.allow_restricted = outcome.validation.enters_restricted;
-  const ValidationReport report = validate_trajectory(outcome.trajectory, planner.dynamics(), planner.map(), options);
+  const ValidationReport report = validate_trajectory(outcome.trajectory, planner.dynamics(),
+                                                      planner.paths().checker(), options);
   EXPECT_TRUE(report.ok()) << report.message;
 }
 

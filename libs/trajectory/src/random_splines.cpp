@@ -7,7 +7,6 @@
 #include <random>
 #include <stdexcept>
 
-#include "fivebar/planning/search.hpp"
 #include "fivebar/trajectory/trajectory.hpp"
 #include "fivebar/trajectory/validator.hpp"
 
@@ -49,19 +48,13 @@ std::optional<Timing> time_spline(const CubicSplineMotion& normalized,
   return Timing{duration, dyn.coefficients.objective(duration)};
 }
 
-/// The normalized spline sampled an eighth of a map cell apart: every sample free by the exact
-/// kinematics, every chord between samples through free cells only (segment_passable).
-bool spline_is_free(const CubicSplineMotion& normalized, const dynamics::DynamicModel& model,
-                    const workspace::JointMap& map) {
-  const double speed = std::max(normalized.peaks().velocity.maxCoeff(), 1e-9);
-  const double step = map.grid().resolution() / 8.0;
-  const int samples = std::max(2, static_cast<int>(std::ceil(speed / step)));
-  Joints previous = normalized.at(0.0).position;
+/// The normalized spline sampled at most the checker's step apart, every sample free (not
+/// restricted) by the checker.
+bool spline_is_free(const CubicSplineMotion& normalized, const MotionChecker& checker) {
+  const int samples = std::max(2, checker.intervals(normalized.peaks().velocity.maxCoeff()));
   for (int i = 0; i <= samples; ++i) {
     const Joints q = normalized.at(static_cast<double>(i) / samples).position;
-    if (!planning::segment_passable(map, previous, q, false)) return false;
-    if (model.kinematics().interference(q).state != kinematics::CellState::Free) return false;
-    previous = q;
+    if (!checker.free(q, false, Lookup::Map)) return false;
   }
   return true;
 }
@@ -113,13 +106,19 @@ struct ViaPoint {
 /// The stochastic search (ASRT, thesis 6.7) with the two nested loops of figure 47.
 class Search {
  public:
-  Search(const dynamics::DynamicModel& model, const workspace::JointMap& map, const Joints& start,
+  Search(const dynamics::DynamicModel& model, const MotionChecker& checker, const Joints& start,
          const Joints& goal, const model::ConstraintSet& limits,
          const std::vector<Joints>* fixed_path, const RandomSplineOptions& options)
-      : model_(model), map_(map), start_(start), goal_(goal), limits_(limits), options_(options),
-        random_(options.seed), deadline_(std::chrono::steady_clock::now() +
-                                         std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                             std::chrono::duration<double>(options.time_budget))) {
+      : model_(model),
+        checker_(checker),
+        start_(start),
+        goal_(goal),
+        limits_(limits),
+        options_(options),
+        random_(options.seed),
+        deadline_(std::chrono::steady_clock::now() +
+                  std::chrono::duration_cast<std::chrono::nanoseconds>(
+                      std::chrono::duration<double>(options.time_budget))) {
     if (fixed_path != nullptr) path_.emplace(*fixed_path);
   }
 
@@ -239,7 +238,7 @@ class Search {
     const CubicSplineMotion spline(waypoints, uniform_durations(waypoints));
     const auto timing = time_spline(spline, model_, limits_, options_.mu, options_.torque_samples);
     if (!timing || (best_ && timing->objective >= best_->objective)) return false;
-    if (!spline_is_free(spline, model_, map_)) return false;
+    if (!spline_is_free(spline, checker_)) return false;
     best_ = Best{points, waypoints, timing->objective};
     history_.push_back(*best_);
     return true;
@@ -299,7 +298,7 @@ class Search {
         result.message = "the best spline cannot be sampled: " + sampled.message;
         return false;
       }
-      report = validate_trajectory(sampled.trajectory, model_, map_, validation);
+      report = validate_trajectory(sampled.trajectory, model_, checker_, validation);
       if (report.ok() || report.violation != Violation::Torque) break;
     }
     if (!report.ok()) {
@@ -316,7 +315,7 @@ class Search {
   }
 
   const dynamics::DynamicModel& model_;
-  const workspace::JointMap& map_;
+  const MotionChecker& checker_;
   Joints start_, goal_;
   model::ConstraintSet limits_;
   RandomSplineOptions options_;
@@ -404,7 +403,7 @@ NormalizedDynamics normalized_dynamics(const CubicSplineMotion& normalized,
 }
 
 RandomSplineResult plan_random_splines(const dynamics::DynamicModel& model,
-                                       const workspace::JointMap& map, const Joints& start,
+                                       const MotionChecker& checker, const Joints& start,
                                        const Joints& goal, const model::ConstraintSet& limits,
                                        const std::vector<Joints>* fixed_path,
                                        const std::vector<Joints>& stall_points,
@@ -443,7 +442,7 @@ RandomSplineResult plan_random_splines(const dynamics::DynamicModel& model,
     invalid.message = "random splines: stall points must be finite";
     return invalid;
   }
-  return Search(model, map, start, goal, limits, fixed_path, options).run(stall_points);
+  return Search(model, checker, start, goal, limits, fixed_path, options).run(stall_points);
 }
 
 }  // namespace fivebar::trajectory

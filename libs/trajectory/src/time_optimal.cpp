@@ -18,9 +18,8 @@ using Clock = std::chrono::steady_clock;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 /// Seeds slower than this times the best are not optimized: no shape search gained that much.
 constexpr double kHopeless = 1.3;
-/// Clearance of a checked path from the boundary of the free configurations: in joints [rad],
-/// distal angle [rad] and proximal gap [m].
-constexpr double kSlack = 2e-4;
+/// Clearance of a checked path from the boundary of the free configurations: distal angle [rad]
+/// and proximal gap [m].
 constexpr double kAngleMargin = 1e-3;
 constexpr double kGapMargin = 2e-4;
 /// Grid points of the coarse TOPP per piece of the spline at least.
@@ -53,7 +52,8 @@ class Search {
  public:
   Search(const dynamics::DynamicModel& model, const planning::Planner& paths,
          const std::vector<Joints>& starts, const std::vector<planning::GoalCandidate>& goals,
-         const model::ConstraintSet& limits, bool allow_restricted, const TimeOptimalOptions& options)
+         const model::ConstraintSet& limits, bool allow_restricted,
+         const TimeOptimalOptions& options)
       : model_(model),
         paths_(paths),
         starts_(starts),
@@ -62,7 +62,6 @@ class Search {
         limits_(topp_limits(limits)),
         allow_restricted_(allow_restricted),
         options_(options),
-        step_(options.check_step > 0.0 ? options.check_step : paths.map().grid().resolution() / 4.0),
         deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                      std::chrono::duration<double>(options.time_budget))) {
     limits_.jerk = options.max_jerk;
@@ -171,7 +170,7 @@ class Search {
   }
 
   bool free(const JointPath& path) const {
-    return path_is_free(path, model_.kinematics(), paths_.map(), allow_restricted_, step_);
+    return path_is_free(path, paths_.checker(), allow_restricted_);
   }
 
   /// The straight line where its cells are passable, else the spline through the reduced A*
@@ -187,10 +186,11 @@ class Search {
       found.duration = coarse_time(found.points, path);
       return std::isfinite(found.duration) ? std::optional<Seed>(found) : std::nullopt;
     }
-    const planning::Path graph = planning::graph_astar(paths_.paving(allow_restricted_), start, goal);
+    const planning::Path graph =
+        paths_.connect(start, goal, allow_restricted_, planning::SearchSpace::Graph, true);
     if (graph.status != planning::Status::Ok) return std::nullopt;
     found.origin = PathOrigin::GraphPath;
-    found.points = planning::shortcut(map, graph.waypoints, allow_restricted_);
+    found.points = graph.waypoints;
     for (int round = 0; round < 4; ++round, found.points = with_midpoints(found.points)) {
       const double duration = coarse_time(found.points, path);
       if (path && free(*path)) {
@@ -319,7 +319,6 @@ class Search {
   ToppLimits limits_;
   bool allow_restricted_;
   TimeOptimalOptions options_;
-  double step_;
   Clock::time_point deadline_;
   bool timed_out_ = false;
   int evaluations_ = 0;
@@ -339,7 +338,6 @@ void TimeOptimalOptions::validate() const {
   require(std::isfinite(time_budget) && time_budget > 0.0, "time_budget must be positive");
   require(std::isfinite(sample_period) && sample_period >= 0.0, "sample_period must not be negative");
   require(max_jerk > 0.0, "max_jerk must be positive (infinity: none)");
-  require(std::isfinite(check_step) && check_step >= 0.0, "check_step must not be negative");
 }
 
 std::string_view to_string(PathOrigin origin) {
@@ -367,60 +365,16 @@ double rest_to_rest_bound(double distance, double velocity, double acceleration)
   return 2.0 * std::sqrt(distance / acceleration);
 }
 
-bool path_is_free(const JointPath& path, const kinematics::FiveBar& five_bar,
-                  const workspace::JointMap& map, bool allow_restricted, double step) {
-  const auto& grid = map.grid();
-  const auto& limits = five_bar.robot().interference;
-  const double angle_min = allow_restricted ? limits.restricted_angle_min : limits.distal_angle_min;
-  const double angle_max = allow_restricted ? limits.restricted_angle_max : limits.distal_angle_max;
-  const auto passable = [&](const Joints& q) {
-    return grid.in_search_range(q) &&
-           map.passable_unwrapped(grid.unwrapped_index(q[0]), grid.unwrapped_index(q[1]), allow_restricted);
-  };
-  // The exact verdict can differ from the cell's (judged at its centre) only near a cell that is
-  // not passable: it is computed where a neighbour is not.
-  const auto near_boundary = [&](std::int64_t j1, std::int64_t j3) {
-    for (int d1 = -1; d1 <= 1; ++d1) {
-      for (int d3 = -1; d3 <= 1; ++d3) {
-        if (!map.passable_unwrapped(j1 + d1, j3 + d3, allow_restricted)) return true;
-      }
-    }
-    return false;
-  };
-  const double ds = step / std::max(path.max_slope(), 1e-9);
-  const int samples = std::max(1, static_cast<int>(std::ceil(path.length() / ds)));
-  std::int64_t last_1 = std::numeric_limits<std::int64_t>::min(), last_3 = last_1;
-  bool boundary = true;
-  Joints previous = path.at(0.0).q;
+bool path_is_free(const JointPath& path, const MotionChecker& checker, bool allow_restricted) {
+  const int samples = checker.intervals(path.length() * path.max_slope());
   for (int i = 0; i <= samples; ++i) {
     const double s = path.length() * i / samples;
-    const Joints q = path.at(s).q;
-    if (!grid.in_search_range(q)) return false;
-    const std::int64_t j1 = grid.unwrapped_index(q[0]), j3 = grid.unwrapped_index(q[1]);
-    if (j1 != last_1 || j3 != last_3) {
-      if (!map.passable_unwrapped(j1, j3, allow_restricted)) return false;
-      if (i > 0 && !planning::segment_passable(map, previous, q, allow_restricted)) return false;
-      boundary = near_boundary(j1, j3);
-      last_1 = j1;
-      last_3 = j3;
-    }
-    previous = q;
-    if (!boundary) continue;
     // Near the boundary, the margins keep the validator's samples (on Hermite curves between
     // samples 1 ms apart, up to ~1e-4 rad off the path) on the same side; they fade out towards
     // the ends, which are given and checked exactly.
     const double fade = std::min({1.0, s / kFade, (path.length() - s) / kFade});
-    const double slack = fade * kSlack;
-    for (const Joints& corner : {Joints(q + Joints(slack, slack)), Joints(q + Joints(slack, -slack)),
-                                 Joints(q - Joints(slack, slack)), Joints(q - Joints(slack, -slack))}) {
-      if (!passable(corner)) return false;
-    }
-    const kinematics::Interference exact = five_bar.interference(q);
-    if (exact.state == kinematics::CellState::Blocked ||
-        (exact.state == kinematics::CellState::Restricted && !allow_restricted) ||
-        exact.distal_angle < angle_min + fade * kAngleMargin ||
-        exact.distal_angle > angle_max - fade * kAngleMargin ||
-        exact.proximal_gap < limits.min_proximal_gap + fade * kGapMargin) {
+    if (!checker.free(path.at(s).q, allow_restricted, Lookup::Map,
+                      {fade * kAngleMargin, fade * kGapMargin})) {
       return false;
     }
   }

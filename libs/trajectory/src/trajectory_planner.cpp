@@ -92,18 +92,18 @@ std::string apply_overrides(const LimitOverrides& overrides, const model::RobotM
 PlanStatus start_candidates(const Context& context, std::vector<StartCandidate>& starts,
                             std::string& message) {
   const auto& kinematics = context.dynamics.kinematics();
-  const auto& map = context.paths.map();
+  const MotionChecker& checker = context.paths.checker();
   if (context.query.start_joints) {
     const Joints q = *context.query.start_joints;
-    if (!map.grid().in_search_range(q)) {
+    if (!context.paths.map().grid().in_search_range(q)) {
       message = "the start joints lie outside the search range [-540, 540) deg";
       return PlanStatus::InvalidRequest;
     }
     const auto mode = kinematics.working_mode(q);
-    const auto cell = map.cell_at(q);
-    if (!mode || cell.state == kinematics::CellState::Blocked) {
+    const ConfigurationVerdict verdict = checker.verdict(q);
+    if (!mode || !verdict.passable(true)) {
       message = "the start joints are not a valid configuration (" +
-                std::string(kinematics::to_string(cell.reason)) + ")";
+                std::string(kinematics::to_string(verdict.reason)) + ")";
       return PlanStatus::InvalidRequest;
     }
     starts.push_back({q, *mode});
@@ -113,7 +113,7 @@ PlanStatus start_candidates(const Context& context, std::vector<StartCandidate>&
   for (const auto& solution : kinematics.inverse_all(tool)) {
     if (!solution.valid || !kinematics.robot().allows(solution.mode)) continue;
     if (context.query.start_mode && solution.mode != *context.query.start_mode) continue;
-    if (map.cell_at(solution.q).state == kinematics::CellState::Blocked) continue;
+    if (!checker.verdict(solution.q).passable(true)) continue;
     starts.push_back({solution.q, solution.mode});
   }
   if (starts.empty()) {
@@ -148,9 +148,10 @@ std::optional<std::pair<Trajectory, ValidationReport>> finish(const Context& con
     return std::nullopt;
   }
   ValidationReport report =
-      validate_trajectory(sampled.trajectory, context.dynamics, context.paths.map(), options);
+      validate_trajectory(sampled.trajectory, context.dynamics, context.paths.checker(), options);
   if (!report.ok()) {
     outcome.message = std::string(to_string(report.violation)) + ": " + report.message;
+    outcome.violation = report.violation;
     return std::nullopt;
   }
   outcome.valid = true;
@@ -213,7 +214,7 @@ std::optional<std::pair<Trajectory, ValidationReport>> nlp_on_path(const Context
       return std::nullopt;
     }
     auto result = finish(context, *timed.motion, Method::NlpFixed, options, outcome);
-    if (result || outcome.message.rfind("interference", 0) != 0) return result;
+    if (result || outcome.violation != Violation::Interference) return result;
     waypoints = with_midpoints(waypoints);
   }
   return std::nullopt;
@@ -237,7 +238,7 @@ std::optional<std::pair<Trajectory, ValidationReport>> random_splines(const Cont
   options.time_budget = std::max(remaining, 1e-3);
   const std::vector<Joints> stall_points(path.waypoints.begin() + 1, path.waypoints.end() - 1);
   const RandomSplineResult found = plan_random_splines(
-      context.dynamics, context.paths.map(), start.q, path.goal.q, context.limits,
+      context.dynamics, context.paths.checker(), start.q, path.goal.q, context.limits,
       fixed_path ? &path.waypoints : nullptr, stall_points, options);
   if (found.status != RandomSplineStatus::Ok) {
     outcome.message = found.message;
@@ -360,10 +361,9 @@ std::optional<std::pair<Trajectory, ValidationReport>> time_optimal(
   const bool jerk_limited = context.query.limits.max_jerk > 0.0;
   std::vector<Joints> start_joints;
   for (const StartCandidate& start : starts) start_joints.push_back(start.q);
-  const auto& five_bar = context.dynamics.kinematics();
   for (const bool restricted : {false, true}) {
     std::vector<planning::GoalCandidate> goals =
-        planning::goal_candidates(five_bar, context.paths.map(), context.query.goal, restricted);
+        context.paths.goal_candidates(context.query.goal, restricted);
     if (context.query.goal_mode) {
       std::erase_if(goals, [&](const planning::GoalCandidate& g) {
         return g.mode != *context.query.goal_mode;
@@ -418,8 +418,8 @@ std::string predicted_size_problem(const Context& context,
   const double acceleration =
       std::max(set.max_acceleration_kinematic, set.max_acceleration_dynamic);
   double shortest = std::numeric_limits<double>::infinity();
-  for (const planning::GoalCandidate& goal : planning::goal_candidates(
-           context.dynamics.kinematics(), context.paths.map(), context.query.goal, true)) {
+  for (const planning::GoalCandidate& goal :
+       context.paths.goal_candidates(context.query.goal, true)) {
     for (const StartCandidate& start : starts) {
       const double distance = (goal.q - start.q).cwiseAbs().maxCoeff();
       shortest = std::min(shortest, rest_to_rest_bound(distance, set.max_velocity, acceleration));
@@ -568,10 +568,8 @@ PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
   for (const StartCandidate& start : starts) {
     if (best) {
       // Goal candidates outside the band may be reached without it; those inside only with it.
-      const auto free_goals =
-          planning::goal_candidates(dynamics_.kinematics(), map(), query.goal, false);
-      const auto all_goals =
-          planning::goal_candidates(dynamics_.kinematics(), map(), query.goal, true);
+      const auto free_goals = paths_.goal_candidates(query.goal, false);
+      const auto all_goals = paths_.goal_candidates(query.goal, true);
       const auto worth_it = [&](const std::vector<planning::GoalCandidate>& goals,
                                 bool restricted) {
         return std::any_of(goals.begin(), goals.end(), [&](const planning::GoalCandidate& g) {
@@ -579,7 +577,8 @@ PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
                              [&](Method m) { return could_beat(m, start.q, g.q, restricted); });
         });
       };
-      const bool start_free = map().cell_at(start.q).state == kinematics::CellState::Free;
+      const bool start_free =
+          paths_.checker().verdict(start.q).state == kinematics::CellState::Free;
       if (!worth_it(free_goals, !start_free) && !worth_it(all_goals, true)) continue;
     }
     const std::vector<PathCandidate> paths = path_candidates(context, start, message);

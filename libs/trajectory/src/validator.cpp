@@ -8,8 +8,6 @@
 namespace fivebar::trajectory {
 namespace {
 
-using kinematics::CellState;
-
 std::string format_time(double t) {
   std::ostringstream text;
   text << "t = " << t << " s";
@@ -32,12 +30,12 @@ Limits limits_of(const model::ConstraintSet& set, bool dynamic_acceleration) {
 class Checker {
  public:
   Checker(const Trajectory& trajectory, const dynamics::DynamicModel& dynamics,
-          const workspace::JointMap& map, const ValidationOptions& options)
-      : trajectory_(trajectory), dynamics_(dynamics), map_(map), options_(options) {}
+          const MotionChecker& checker, const ValidationOptions& options)
+      : trajectory_(trajectory), dynamics_(dynamics), checker_(checker), options_(options) {}
 
   ValidationReport run() {
     const auto& points = trajectory_.points;
-    if (points.empty()) return fail(Violation::Empty, 0.0, "the trajectory has no sample");
+    if (points.empty()) return fail(Violation::TooShort, 0.0, "the trajectory has no sample");
     if (!check_form() || !check_ends() || !check_path()) return report_;
     const Limits limits = limits_of(report_.enters_restricted ? options_.restricted : options_.limits,
                                     options_.dynamic_acceleration);
@@ -56,7 +54,7 @@ class Checker {
   bool check_form() {
     const auto& points = trajectory_.points;
     if (points.front().time != 0.0) {
-      fail(Violation::Time, points.front().time, "the first sample must be at t = 0");
+      fail(Violation::TimeNotFromZero, points.front().time, "the first sample must be at t = 0");
       return false;
     }
     for (std::size_t i = 0; i < points.size(); ++i) {
@@ -67,8 +65,9 @@ class Checker {
         return false;
       }
       if (i > 0 && !(p.time > points[i - 1].time)) {
-        fail(Violation::Time, p.time,
-             "time does not increase at sample " + std::to_string(i) + " (" + format_time(p.time) + ")");
+        fail(Violation::TimeNotIncreasing, p.time,
+             "time does not increase at sample " + std::to_string(i) + " (" + format_time(p.time) +
+                 ")");
         return false;
       }
     }
@@ -80,18 +79,20 @@ class Checker {
     const auto& last = trajectory_.points.back();
     if (options_.start && (first.position - *options_.start).cwiseAbs().maxCoeff() >
                               options_.position_tolerance) {
-      fail(Violation::Start, 0.0, "the first sample is not at the requested start");
+      fail(Violation::StartMismatch, 0.0, "the first sample is not at the requested start");
       return false;
     }
     if (options_.goal_joints && (last.position - *options_.goal_joints).cwiseAbs().maxCoeff() >
                                     options_.position_tolerance) {
-      fail(Violation::Goal, last.time, "the last sample is not at the requested goal joints");
+      fail(Violation::GoalMismatch, last.time,
+           "the last sample is not at the requested goal joints");
       return false;
     }
     if (options_.goal_tool) {
       const auto tool = dynamics_.kinematics().direct(last.position);
       if (!tool || (*tool - *options_.goal_tool).norm() > options_.tool_tolerance) {
-        fail(Violation::Goal, last.time, "the last sample does not put the tool at the goal");
+        fail(Violation::GoalMismatch, last.time,
+             "the last sample does not put the tool at the goal");
         return false;
       }
     }
@@ -104,49 +105,27 @@ class Checker {
     return true;
   }
 
-  /// One configuration against the map (with obstacles) and the exact interference verdict.
-  bool check_configuration(const Joints& q, double time) {
-    if (!map_.grid().in_search_range(q)) {
-      fail(Violation::Interference, time, "leaves the multi-turn search range at " + format_time(time));
-      return false;
-    }
-    const workspace::Cell cell = map_.cell_at(q);
-    const kinematics::Interference exact = dynamics_.kinematics().interference(q);
-    if (cell.state == CellState::Blocked || exact.state == CellState::Blocked) {
-      const auto reason = cell.state == CellState::Blocked ? cell.reason : exact.reason;
-      fail(Violation::Interference, time,
-           "blocked (" + std::string(kinematics::to_string(reason)) + ") at " + format_time(time));
-      return false;
-    }
-    if (cell.state == CellState::Restricted || exact.state == CellState::Restricted) {
-      report_.enters_restricted = true;
-      if (!options_.allow_restricted) {
-        fail(Violation::Restricted, time, "enters the restricted band at " + format_time(time));
-        return false;
-      }
-    }
-    return true;
-  }
-
+  /// The samples and the Hermite curves between them, by the motion checker's exact verdicts.
   bool check_path() {
-    const auto& points = trajectory_.points;
-    const double step =
-        options_.check_step > 0.0 ? options_.check_step : map_.grid().resolution() / 4.0;
-    if (!check_configuration(points.front().position, 0.0)) return false;
-    for (std::size_t i = 1; i < points.size(); ++i) {
-      const auto& a = points[i - 1];
-      const auto& b = points[i];
-      // Hermite curves bulge at most ~ dt |v| / 4 beyond the chord: count that in the step number.
-      const double span = (b.position - a.position).cwiseAbs().maxCoeff() +
-                          0.25 * (b.time - a.time) *
-                              std::max(a.velocity.cwiseAbs().maxCoeff(), b.velocity.cwiseAbs().maxCoeff());
-      const int steps = std::max(1, static_cast<int>(std::ceil(span / step)));
-      for (int k = 1; k <= steps; ++k) {
-        const double u = static_cast<double>(k) / steps;
-        if (!check_configuration(hermite_position(a, b, u), a.time + u * (b.time - a.time))) return false;
-      }
+    const MotionChecker::TrajectoryCheck path =
+        checker_.check_trajectory(trajectory_.points, options_.allow_restricted);
+    report_.enters_restricted = path.enters_restricted;
+    switch (path.result.reason) {
+      case Violation::None:
+        return true;
+      case Violation::Interference:
+        fail(Violation::Interference, path.time,
+             "blocked (" + std::string(kinematics::to_string(path.blocked_by)) + ") at " +
+                 format_time(path.time));
+        return false;
+      case Violation::Restricted:
+        fail(Violation::Restricted, path.time,
+             "enters the restricted band at " + format_time(path.time));
+        return false;
+      default:
+        fail(path.result.reason, path.time, path.result.message());
+        return false;
     }
-    return true;
   }
 
   bool check_limits(const Limits& limits) {
@@ -202,7 +181,8 @@ class Checker {
         (b.position - a.position - 0.5 * dt * (a.velocity + b.velocity)).cwiseAbs().maxCoeff();
     if (velocity_jump > limits.acceleration * dt * slack + 1e-9 ||
         position_error > 0.25 * limits.acceleration * dt * dt * slack + 1e-9) {
-      fail(Violation::Continuity, b.time, "position or velocity jumps at " + format_time(b.time));
+      fail(Violation::Discontinuous, b.time,
+           "position or velocity jumps at " + format_time(b.time));
       return false;
     }
     const double jerk = (b.acceleration - a.acceleration).cwiseAbs().maxCoeff() / dt;
@@ -223,7 +203,7 @@ class Checker {
 
   const Trajectory& trajectory_;
   const dynamics::DynamicModel& dynamics_;
-  const workspace::JointMap& map_;
+  const MotionChecker& checker_;
   const ValidationOptions& options_;
   ValidationReport report_;
 };
@@ -248,39 +228,14 @@ void ValidationOptions::validate() const {
   require_positive(tool_tolerance, "tool_tolerance");
   require_positive(rest_tolerance, "rest_tolerance");
   require_positive(relative_tolerance, "relative_tolerance");
-  if (check_step < 0.0 || !std::isfinite(check_step)) {
-    throw std::invalid_argument("validation option check_step must not be negative");
-  }
-}
-
-std::string_view to_string(Violation violation) {
-  switch (violation) {
-    case Violation::None: return "valid";
-    case Violation::Empty: return "empty";
-    case Violation::NotFinite: return "not finite";
-    case Violation::Time: return "time";
-    case Violation::Start: return "start";
-    case Violation::Goal: return "goal";
-    case Violation::NotAtRest: return "not at rest";
-    case Violation::Velocity: return "velocity";
-    case Violation::Acceleration: return "acceleration";
-    case Violation::Jerk: return "jerk";
-    case Violation::Torque: return "torque";
-    case Violation::EffortMismatch: return "effort mismatch";
-    case Violation::Continuity: return "continuity";
-    case Violation::Interference: return "interference";
-    case Violation::Restricted: return "restricted band";
-    case Violation::Singular: return "singular";
-  }
-  return "unknown";
 }
 
 ValidationReport validate_trajectory(const Trajectory& trajectory,
                                      const dynamics::DynamicModel& dynamics,
-                                     const workspace::JointMap& map,
+                                     const MotionChecker& checker,
                                      const ValidationOptions& options) {
   options.validate();
-  return Checker(trajectory, dynamics, map, options).run();
+  return Checker(trajectory, dynamics, checker, options).run();
 }
 
 }  // namespace fivebar::trajectory

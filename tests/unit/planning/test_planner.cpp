@@ -33,8 +33,7 @@ TEST(GoalCandidates, AllMapBackToTheGoalAndStayInRange) {
   const Planner& planner = planner_with_obstacles();
   for (const Vec2& goal : {Vec2(0.0, 0.33), Vec2(0.18, 0.30), Vec2(-0.25, -0.05)}) {
     for (const bool restricted : {false, true}) {
-      const auto candidates =
-          goal_candidates(planner.five_bar(), planner.map(), goal, restricted);
+      const auto candidates = planner.goal_candidates(goal, restricted);
       ASSERT_LE(candidates.size(), 36u);
       std::set<std::tuple<int, int, int>> seen;
       for (const auto& candidate : candidates) {
@@ -45,8 +44,7 @@ TEST(GoalCandidates, AllMapBackToTheGoalAndStayInRange) {
         EXPECT_NEAR((*c - goal).norm(), 0.0, 1e-9);
         EXPECT_EQ(planner.five_bar().working_mode(candidate.q), candidate.mode);
         EXPECT_TRUE(planner.map().grid().in_search_range(candidate.q));
-        const auto [i1, i3] = planner.map().cell_of(candidate.q);
-        EXPECT_TRUE(planner.map().passable(i1, i3, restricted));
+        EXPECT_TRUE(planner.checker().free(candidate.q, restricted));
         const Joints base = *planner.five_bar().inverse(goal, candidate.mode);
         EXPECT_NEAR((candidate.q - base - kTwoPi * Joints(candidate.turns[0], candidate.turns[1])).norm(),
                     0.0, 1e-12);
@@ -54,11 +52,10 @@ TEST(GoalCandidates, AllMapBackToTheGoalAndStayInRange) {
     }
   }
   // DexTAR at (0, 330) mm, no obstacles: "-+", "++" and "--" reach it (DESIGN.md §2), "+-" not.
-  const FiveBar dextar(fivebar::model::dextar());
-  const auto plain = fivebar::workspace::JointMap::build(dextar);
-  EXPECT_TRUE(goal_candidates(planner.five_bar(), planner.map(), Vec2(0.0, 0.33), false).empty())
+  const Planner plain(FiveBar(fivebar::model::dextar()), MapOptions{});
+  EXPECT_TRUE(planner.goal_candidates(Vec2(0.0, 0.33), false).empty())
       << "(0, 330) mm is within the tool radius of the post";
-  const auto candidates = goal_candidates(dextar, plain, Vec2(0.0, 0.33), false);
+  const auto candidates = plain.goal_candidates(Vec2(0.0, 0.33), false);
   std::set<WorkingMode> modes;
   for (const auto& candidate : candidates) modes.insert(candidate.mode);
   EXPECT_TRUE(modes.contains(WorkingMode::MinusPlus));
@@ -111,7 +108,8 @@ TEST(Planner, BadRequestsGetAStatusAndAMessage) {
   request.start = Joints(std::numbers::pi, 0.0);  // disassembled
   result = planner.plan(request);
   EXPECT_EQ(result.status, Status::Unreachable);
-  EXPECT_NE(result.message.find("blocked cell (disassembled)"), std::string::npos) << result.message;
+  EXPECT_NE(result.message.find("blocked configuration (disassembled)"), std::string::npos)
+      << result.message;
 
   request.start = Joints(12.0, 0.0);
   EXPECT_EQ(planner.plan(request).status, Status::InvalidRequest);

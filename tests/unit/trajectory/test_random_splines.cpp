@@ -56,7 +56,7 @@ class RandomSplinesTest : public ::testing::Test {
   }
 
   static RandomSplineResult plan(const Move& m, bool fixed, const RandomSplineOptions& options = {}) {
-    return plan_random_splines(*dynamics_, planner_->map(), m.start, m.goal,
+    return plan_random_splines(*dynamics_, planner_->checker(), m.start, m.goal,
                                dynamics_->robot().planning, fixed ? &m.path : nullptr, m.interior,
                                options);
   }
@@ -71,7 +71,7 @@ class RandomSplinesTest : public ::testing::Test {
     options.dynamic_acceleration = true;
     options.start = m.start;
     options.goal_joints = m.goal;
-    return validate_trajectory(sampled.trajectory, *dynamics_, planner_->map(), options);
+    return validate_trajectory(sampled.trajectory, *dynamics_, planner_->checker(), options);
   }
 
   static dynamics::DynamicModel* dynamics_;
@@ -306,7 +306,7 @@ TEST_F(RandomSplinesTest, ImpossibleRequestsEndWithAClearStatus) {
   blocked.interior.clear();
   RandomSplineOptions quick;
   quick.max_failures = 10;
-  const RandomSplineResult none = plan_random_splines(*dynamics_, planner_->map(), m.start,
+  const RandomSplineResult none = plan_random_splines(*dynamics_, planner_->checker(), m.start,
                                                       blocked.goal, limits, nullptr, {}, quick);
   EXPECT_EQ(none.status, RandomSplineStatus::NoPath) << none.message;
   EXPECT_FALSE(none.motion.has_value());
@@ -318,8 +318,8 @@ TEST_F(RandomSplinesTest, ImpossibleRequestsEndWithAClearStatus) {
 
   model::ConstraintSet no_torque = limits;
   no_torque.max_torque = 0.0;
-  const RandomSplineResult zero = plan_random_splines(*dynamics_, planner_->map(), m.start, m.goal,
-                                                      no_torque, nullptr, {}, {});
+  const RandomSplineResult zero = plan_random_splines(*dynamics_, planner_->checker(), m.start,
+                                                      m.goal, no_torque, nullptr, {}, {});
   EXPECT_EQ(zero.status, RandomSplineStatus::Invalid);
   EXPECT_NE(zero.message.find("limits"), std::string::npos);
 
@@ -328,11 +328,15 @@ TEST_F(RandomSplinesTest, ImpossibleRequestsEndWithAClearStatus) {
   EXPECT_THROW(bad.validate(), std::invalid_argument);
   EXPECT_EQ(plan(m, false, bad).status, RandomSplineStatus::Invalid);
   const Joints nan(std::nan(""), 0.0);
-  EXPECT_EQ(plan_random_splines(*dynamics_, planner_->map(), nan, m.goal, limits, nullptr, {}, {})
-                .status, RandomSplineStatus::Invalid);
+  EXPECT_EQ(
+      plan_random_splines(*dynamics_, planner_->checker(), nan, m.goal, limits, nullptr, {}, {})
+          .status,
+      RandomSplineStatus::Invalid);
   const std::vector<Joints> wrong_path{m.goal, m.start};
-  EXPECT_EQ(plan_random_splines(*dynamics_, planner_->map(), m.start, m.goal, limits, &wrong_path,
-                                {}, {}).status, RandomSplineStatus::Invalid);
+  EXPECT_EQ(plan_random_splines(*dynamics_, planner_->checker(), m.start, m.goal, limits,
+                                &wrong_path, {}, {})
+                .status,
+            RandomSplineStatus::Invalid);
 }
 
 }  // namespace

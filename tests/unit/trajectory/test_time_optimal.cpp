@@ -71,8 +71,8 @@ TEST_F(TimeOptimalTest, JerkIsBoundedWhenTheRequestGivesALimit) {
   options.limits = free_space_->dynamics().robot().planning;
   options.restricted = free_space_->dynamics().robot().restricted;
   options.check_jerk = true;
-  const ValidationReport report =
-      validate_trajectory(bounded.trajectory, free_space_->dynamics(), free_space_->map(), options);
+  const ValidationReport report = validate_trajectory(bounded.trajectory, free_space_->dynamics(),
+                                                      free_space_->paths().checker(), options);
   EXPECT_TRUE(report.ok()) << report.message;
 }
 
@@ -102,7 +102,7 @@ TEST_F(TimeOptimalTest, SearchRefusalsCarryTheirStatus) {
   const auto& planner = *free_space_;
   const auto limits = planner.dynamics().robot().planning;
   const std::vector<Joints> starts{planner.dynamics().kinematics().inverse(mm(-150, 225), WorkingMode::MinusMinus).value()};
-  const auto goals = planning::goal_candidates(planner.dynamics().kinematics(), planner.map(), mm(150, 225), false);
+  const auto goals = planner.paths().goal_candidates(mm(150, 225), false);
   TimeOptimalOptions bad;
   bad.time_budget = 0.0;
   EXPECT_EQ(plan_time_optimal(planner.dynamics(), planner.paths(), starts, goals, limits, false, bad).status,
@@ -130,8 +130,9 @@ void random_moves(const model::RobotModel& robot, int count, std::uint64_t seed)
   const auto free_configuration = [&] {
     for (;;) {
       const Joints q(angle(random), angle(random));
+      // Free in its cell and at q itself (interference, allowed working mode).
       if (planner.map().cell_at(q).state == kinematics::CellState::Free &&
-          kinematics.interference(q).state == kinematics::CellState::Free) {
+          planner.paths().checker().verdict(q).state == kinematics::CellState::Free) {
         return q;
       }
     }

@@ -28,24 +28,26 @@ class ToppTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     model_ = new dynamics::DynamicModel(model::dextar());
-    map_ = new workspace::JointMap(workspace::JointMap::build(model_->kinematics()));
+    checker_ = new MotionChecker(model_->kinematics(), {},
+                                 std::make_shared<const workspace::JointMap>(
+                                     workspace::JointMap::build(model_->kinematics())));
   }
   static void TearDownTestSuite() {
-    delete map_;
+    delete checker_;
     delete model_;
   }
   static ToppLimits planning_limits() { return topp_limits(model_->robot().planning); }
 
   static dynamics::DynamicModel* model_;
-  static workspace::JointMap* map_;
+  static MotionChecker* checker_;
 };
 
 dynamics::DynamicModel* ToppTest::model_ = nullptr;
-workspace::JointMap* ToppTest::map_ = nullptr;
+MotionChecker* ToppTest::checker_ = nullptr;
 
 /// Validates a motion sampled every `period` with the planning limits, "with dynamics".
 ValidationReport validate(const Motion& motion, const dynamics::DynamicModel& model,
-                          const workspace::JointMap& map, double period, bool jerk = false) {
+                          const MotionChecker& checker, double period, bool jerk = false) {
   const SampleResult sampled = sample(motion, Method::TimeOptimal, period, model);
   EXPECT_TRUE(sampled.ok) << sampled.message;
   ValidationOptions options;
@@ -54,7 +56,7 @@ ValidationReport validate(const Motion& motion, const dynamics::DynamicModel& mo
   options.check_jerk = jerk;
   options.start = motion.at(0.0).position;
   options.goal_joints = motion.at(motion.duration()).position;
-  return validate_trajectory(sampled.trajectory, model, map, options);
+  return validate_trajectory(sampled.trajectory, model, checker, options);
 }
 
 TEST(JointPath, InterpolatesWithContinuousSecondDerivativeAndNaturalEnds) {
@@ -215,7 +217,7 @@ TEST_F(ToppTest, MotionPassesTheValidatorAtSeveralPeriods) {
     const ToppResult result = parameterize(path, *model_, planning_limits(), options);
     ASSERT_TRUE(result.ok() && result.motion) << result.message;
     EXPECT_LT(result.time_scale, 1.001);  // the discretization excess is tiny
-    const ValidationReport report = validate(*result.motion, *model_, *map_, period);
+    const ValidationReport report = validate(*result.motion, *model_, *checker_, period);
     EXPECT_TRUE(report.ok()) << period << ": " << report.message;
     EXPECT_GT(report.peak_torque_ratio, 0.999);  // torque-limited: the limit is reached
     // Rest to rest along the path.
@@ -261,7 +263,7 @@ TEST_F(ToppTest, ZeroInertiaPointNeedsNoSpecialCase) {
   const ToppResult result = parameterize(path, *model_, planning_limits(), options);
   ASSERT_TRUE(result.ok()) << result.message;
   for (std::size_t i = 1; i + 1 < result.profile.x.size(); ++i) EXPECT_GT(result.profile.x[i], 0.0) << i;
-  const ValidationReport report = validate(*result.motion, *model_, *map_, 1e-3);
+  const ValidationReport report = validate(*result.motion, *model_, *checker_, 1e-3);
   EXPECT_TRUE(report.ok()) << report.message;
 }
 
@@ -275,10 +277,10 @@ TEST_F(ToppTest, JerkBoundHoldsWhenAsked) {
   EXPECT_GT(bounded.duration, free.duration);
   EXPECT_LT(bounded.duration, 1.3 * free.duration);
   EXPECT_GT(bounded.motion->window(), 0.0);
-  const ValidationReport report = validate(*bounded.motion, *model_, *map_, 1e-3, true);
+  const ValidationReport report = validate(*bounded.motion, *model_, *checker_, 1e-3, true);
   EXPECT_TRUE(report.ok()) << report.message;
   // Without the bound the acceleration jumps (bang-bang): the same check fails.
-  EXPECT_EQ(validate(*free.motion, *model_, *map_, 1e-3, true).violation, Violation::Jerk);
+  EXPECT_EQ(validate(*free.motion, *model_, *checker_, 1e-3, true).violation, Violation::Jerk);
 }
 
 TEST_F(ToppTest, BadInputGivesAStatus) {

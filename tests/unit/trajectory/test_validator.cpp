@@ -19,8 +19,11 @@ class ValidatorTest : public ::testing::Test {
     robot_ = new model::RobotModel(model::dextar());
     dynamics_ = new dynamics::DynamicModel(*robot_);
     map_ = new workspace::JointMap(workspace::JointMap::build(dynamics_->kinematics()));
+    checker_ = new MotionChecker(dynamics_->kinematics(), {},
+                                 std::make_shared<const workspace::JointMap>(*map_));
   }
   static void TearDownTestSuite() {
+    delete checker_;
     delete map_;
     delete dynamics_;
     delete robot_;
@@ -50,11 +53,13 @@ class ValidatorTest : public ::testing::Test {
   static model::RobotModel* robot_;
   static dynamics::DynamicModel* dynamics_;
   static workspace::JointMap* map_;
+  static MotionChecker* checker_;
 };
 
 model::RobotModel* ValidatorTest::robot_ = nullptr;
 dynamics::DynamicModel* ValidatorTest::dynamics_ = nullptr;
 workspace::JointMap* ValidatorTest::map_ = nullptr;
+MotionChecker* ValidatorTest::checker_ = nullptr;
 
 TEST_F(ValidatorTest, SampledStraightLineIsValidAndTouchesItsLimit) {
   const Joints a = ik(-0.05, 0.30);
@@ -66,7 +71,7 @@ TEST_F(ValidatorTest, SampledStraightLineIsValidAndTouchesItsLimit) {
   ValidationOptions o = options();
   o.start = a;
   o.goal_tool = Vec2(0.06, 0.34);
-  const ValidationReport report = validate_trajectory(trajectory, *dynamics_, *map_, o);
+  const ValidationReport report = validate_trajectory(trajectory, *dynamics_, *checker_, o);
   EXPECT_TRUE(report.ok()) << report.message;
   EXPECT_FALSE(report.enters_restricted);
   EXPECT_NEAR(std::max(report.peak_velocity_ratio, report.peak_acceleration_ratio), 1.0, 1e-9);
@@ -88,14 +93,16 @@ TEST_F(ValidatorTest, EachBrokenRuleIsNamed) {
     std::function<void(Trajectory&, ValidationOptions&)> edit;
   };
   const std::vector<Case> cases{
-      {"empty", Violation::Empty, [](Trajectory& t, ValidationOptions&) { t.points.clear(); }},
+      {"empty", Violation::TooShort, [](Trajectory& t, ValidationOptions&) { t.points.clear(); }},
       {"nan", Violation::NotFinite,
        [&](Trajectory& t, ValidationOptions&) { t.points[middle].position[0] = std::nan(""); }},
-      {"time", Violation::Time,
-       [&](Trajectory& t, ValidationOptions&) { t.points[middle].time = t.points[middle - 1].time; }},
-      {"start", Violation::Start,
+      {"time", Violation::TimeNotIncreasing,
+       [&](Trajectory& t, ValidationOptions&) {
+         t.points[middle].time = t.points[middle - 1].time;
+       }},
+      {"start", Violation::StartMismatch,
        [&](Trajectory&, ValidationOptions& o) { o.start = a + Joints(0.01, 0.0); }},
-      {"goal", Violation::Goal,
+      {"goal", Violation::GoalMismatch,
        [&](Trajectory&, ValidationOptions& o) { o.goal_tool = Vec2(0.07, 0.34); }},
       {"not_at_rest", Violation::NotAtRest,
        [&](Trajectory& t, ValidationOptions& o) {
@@ -110,7 +117,7 @@ TEST_F(ValidatorTest, EachBrokenRuleIsNamed) {
        [&](Trajectory&, ValidationOptions& o) { o.limits.max_torque = 1e-3; }},
       {"effort", Violation::EffortMismatch,
        [&](Trajectory& t, ValidationOptions&) { t.points[middle].effort[0] += 0.5; }},
-      {"continuity", Violation::Continuity,
+      {"continuity", Violation::Discontinuous,
        [&](Trajectory& t, ValidationOptions&) { t.points[middle].position[1] += 0.01; }},
   };
   for (const auto& c : cases) {
@@ -119,7 +126,7 @@ TEST_F(ValidatorTest, EachBrokenRuleIsNamed) {
     o.start = a;
     o.goal_tool = Vec2(0.06, 0.34);
     c.edit(t, o);
-    const ValidationReport report = validate_trajectory(t, *dynamics_, *map_, o);
+    const ValidationReport report = validate_trajectory(t, *dynamics_, *checker_, o);
     EXPECT_EQ(report.violation, c.expected) << c.name << ": " << report.message;
     EXPECT_FALSE(report.message.empty()) << c.name;
   }
@@ -139,26 +146,27 @@ TEST_F(ValidatorTest, InterferenceBetweenSamplesIsCaught) {
   trajectory.points.push_back({motion.duration(), b, Joints::Zero(), Joints::Zero(), Joints::Zero()});
   ValidationOptions o = options();
   o.allow_restricted = true;
-  ValidationReport report = validate_trajectory(trajectory, *dynamics_, *map_, o);
+  ValidationReport report = validate_trajectory(trajectory, *dynamics_, *checker_, o);
   EXPECT_EQ(report.violation, Violation::Interference) << report.message;
 
   // Two samples only: the check between them must still find the blocked cells.
   Trajectory sparse = trajectory;
   sparse.points = {trajectory.points.front(), trajectory.points.back()};
-  report = validate_trajectory(sparse, *dynamics_, *map_, o);
+  report = validate_trajectory(sparse, *dynamics_, *checker_, o);
   EXPECT_EQ(report.violation, Violation::Interference) << report.message;
 }
 
-TEST_F(ValidatorTest, ObstacleInTheMapBlocks) {
+TEST_F(ValidatorTest, ObstacleBlocks) {
   const Joints a = ik(-0.05, 0.30);
   const Joints b = ik(0.06, 0.34);
   const Trajectory trajectory = line(a, b, robot_->planning);
-  workspace::MapOptions with_obstacle;
+  workspace::ObstacleSet obstacles;
   workspace::Obstacle disc;
   disc.shape = workspace::Circle{Vec2(0.005, 0.32), 0.01};
-  with_obstacle.obstacles.obstacles.push_back(disc);
-  const auto blocked_map = workspace::JointMap::build(dynamics_->kinematics(), with_obstacle);
-  const ValidationReport report = validate_trajectory(trajectory, *dynamics_, blocked_map, options());
+  obstacles.obstacles.push_back(disc);
+  const MotionChecker with_obstacle(dynamics_->kinematics(), obstacles);
+  const ValidationReport report =
+      validate_trajectory(trajectory, *dynamics_, with_obstacle, options());
   EXPECT_EQ(report.violation, Violation::Interference) << report.message;
   EXPECT_NE(report.message.find("obstacle"), std::string::npos) << report.message;
 }
@@ -176,12 +184,13 @@ TEST_F(ValidatorTest, RestrictedBandNeedsPermissionAndTheRestrictedLimits) {
   ASSERT_TRUE(inside);
   const Joints outside = ik(0.0, 0.33);
   ValidationOptions o = options();
-  EXPECT_EQ(validate_trajectory(line(outside, *inside, robot_->planning), *dynamics_, *map_, o).violation,
+  EXPECT_EQ(validate_trajectory(line(outside, *inside, robot_->planning), *dynamics_, *checker_, o)
+                .violation,
             Violation::Restricted);
   o.allow_restricted = true;
   // Fast (planning limits) inside the band: the restricted set applies and is broken.
   const ValidationReport fast =
-      validate_trajectory(line(outside, *inside, robot_->planning), *dynamics_, *map_, o);
+      validate_trajectory(line(outside, *inside, robot_->planning), *dynamics_, *checker_, o);
   EXPECT_TRUE(fast.enters_restricted);
   EXPECT_EQ(fast.violation, Violation::Acceleration) << fast.message;
   // Timed within the restricted set (and slowly enough for its 1 N m), it is valid.
@@ -189,7 +198,7 @@ TEST_F(ValidatorTest, RestrictedBandNeedsPermissionAndTheRestrictedLimits) {
   gentle.max_velocity = 2.0;
   gentle.max_acceleration_kinematic = 5.0;
   const ValidationReport slow =
-      validate_trajectory(line(outside, *inside, gentle), *dynamics_, *map_, o);
+      validate_trajectory(line(outside, *inside, gentle), *dynamics_, *checker_, o);
   EXPECT_TRUE(slow.ok()) << to_string(slow.violation) << ": " << slow.message;
   EXPECT_TRUE(slow.enters_restricted);
 }
@@ -200,17 +209,17 @@ TEST_F(ValidatorTest, JerkCheckedOnlyWhenAsked) {
   ValidationOptions o = options();
   o.check_jerk = true;
   // The trapezoid's acceleration steps: infinite jerk.
-  EXPECT_EQ(validate_trajectory(line(a, b, robot_->planning), *dynamics_, *map_, o).violation,
+  EXPECT_EQ(validate_trajectory(line(a, b, robot_->planning), *dynamics_, *checker_, o).violation,
             Violation::Jerk);
   const auto smooth = line(a, b, robot_->planning, StraightLine::Shape::Smoothed);
-  const ValidationReport report = validate_trajectory(smooth, *dynamics_, *map_, o);
+  const ValidationReport report = validate_trajectory(smooth, *dynamics_, *checker_, o);
   EXPECT_TRUE(report.ok()) << report.message;
 }
 
 TEST_F(ValidatorTest, BadOptionsThrow) {
   ValidationOptions o = options();
   o.limits.max_torque = -1.0;
-  EXPECT_THROW(validate_trajectory(Trajectory{}, *dynamics_, *map_, o), std::invalid_argument);
+  EXPECT_THROW(validate_trajectory(Trajectory{}, *dynamics_, *checker_, o), std::invalid_argument);
 }
 
 TEST(Method, NamesRoundTrip) {

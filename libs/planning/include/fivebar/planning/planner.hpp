@@ -1,11 +1,13 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "fivebar/planning/search.hpp"
+#include "fivebar/trajectory/motion_checker.hpp"
 #include "fivebar/workspace/obstacles.hpp"
 
 namespace fivebar::planning {
@@ -19,11 +21,6 @@ struct GoalCandidate {
   std::array<int, 2> turns{};  ///< 2 pi turns added to q1, q3 (-1, 0, 1)
   Joints q;                    ///< unwrapped [rad]
 };
-
-/// Every valid IK solution of the goal with turn offsets {-1, 0, 1} on q1 and q3 (up to 36), kept
-/// when inside the search range, allowed by the robot, and in a passable map cell.
-std::vector<GoalCandidate> goal_candidates(const FiveBar& five_bar, const JointMap& map,
-                                           const Vec2& goal, bool allow_restricted);
 
 /// Which search finds the paths.
 enum class SearchSpace { Graph, Grid };
@@ -52,6 +49,8 @@ struct PlanResult {
 };
 
 /// Joint-space planner over a robot's map (obstacles merged) and its pavings. Thread-safe.
+/// The map guides the search; starts, goals and the segments that join them to the map's graph
+/// are judged by the motion checker at the configurations themselves.
 class Planner {
  public:
   /// Builds the map, merges the obstacles and paves it (with and without the restricted band).
@@ -61,19 +60,37 @@ class Planner {
   /// it was made with, used to tell a goal inside an obstacle. Throws like Paving::build.
   Planner(FiveBar five_bar, JointMap map, const workspace::ObstacleSet& obstacles);
 
-  const FiveBar& five_bar() const { return five_bar_; }
-  const JointMap& map() const { return map_; }
+  const FiveBar& five_bar() const { return checker_.five_bar(); }
+  const JointMap& map() const { return *map_; }
+  /// Exact verdicts with this planner's obstacles, and its map for Lookup::Map.
+  const trajectory::MotionChecker& checker() const { return checker_; }
   const Paving& paving(bool allow_restricted) const {
     return allow_restricted ? paving_restricted_ : paving_free_;
   }
+
+  /// Every valid IK solution of the goal with turn offsets {-1, 0, 1} on q1 and q3 (up to 36),
+  /// kept when inside the search range and free by the checker (allowed mode, no obstacle).
+  std::vector<GoalCandidate> goal_candidates(const Vec2& goal, bool allow_restricted) const;
+
+  /// A path from start to goal (both free by the checker): each end in a cell that is not
+  /// passable is first joined by a free straight segment to the nearest passable cell centre
+  /// within kGateReach cells, then the search runs between the passable ends; `reduce` shortens
+  /// the result by line-of-sight shortcuts.
+  Path connect(const Joints& start, const Joints& goal, bool allow_restricted, SearchSpace search,
+               bool reduce) const;
+  /// Cells around an end that connect() looks at, per axis and side.
+  static constexpr int kGateReach = 3;
 
   /// Never throws on bad requests: the status and message say what is wrong.
   PlanResult plan(const PlanRequest& request) const;
 
  private:
-  FiveBar five_bar_;
-  workspace::ObstacleField obstacles_;
-  JointMap map_;
+  /// q when its cell is passable; else the nearest passable cell centre joined to q by a free
+  /// segment; nothing when there is none within kGateReach cells.
+  std::optional<Joints> gate(const Joints& q, bool allow_restricted) const;
+
+  std::shared_ptr<const JointMap> map_;
+  trajectory::MotionChecker checker_;
   Paving paving_free_;
   Paving paving_restricted_;
 };

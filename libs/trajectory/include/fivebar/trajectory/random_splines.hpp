@@ -10,7 +10,7 @@
 #include "fivebar/dynamics/dynamic_model.hpp"
 #include "fivebar/dynamics/time_scaling.hpp"
 #include "fivebar/trajectory/cubic_spline.hpp"
-#include "fivebar/workspace/joint_map.hpp"
+#include "fivebar/trajectory/motion_checker.hpp"
 
 namespace fivebar::trajectory {
 
@@ -101,18 +101,17 @@ NormalizedDynamics normalized_dynamics(const CubicSplineMotion& normalized,
 /// 1); a level's new points start on the best spline halfway in time between its points (halfway
 /// in arc length on a fixed path), so the old points keep their times and a level starts from the
 /// previous level's curve. T = max(T_opt (6.17), T*, T_L); a trial is rejected when T > T_R, when
-/// the dynamics are undefined, or when the spline, sampled an eighth of a cell apart, crosses a
-/// cell that is not free (restricted cells are not) or a configuration the exact kinematics do
-/// not find free. When a level finds nothing, `stall_points` (A* interior waypoints) become the
-/// via points. The best spline is then timed on final_torque_samples, raised by safety_factor,
-/// sampled every sample_period and must pass validate_trajectory (dynamic acceleration, restricted
-/// band not allowed); a torque excess there raises T by 0.1 % at a time (a few times at most), any
-/// other rejection falls back to the previous improvement of the search.
-/// `fixed_path` (the A* waypoints, start first and goal last) set: via points are drawn on that
-/// polyline by arc length, kept in order. Deterministic for a seed unless the time budget
-/// stops the search. Never throws; bad input gives Invalid.
+/// the dynamics are undefined, or when the spline, sampled the checker's step apart, meets a
+/// configuration the checker does not find free (restricted ones are not). When a level finds
+/// nothing, `stall_points` (A* interior waypoints) become the via points. The best spline is then
+/// timed on final_torque_samples, raised by safety_factor, sampled every sample_period and must
+/// pass validate_trajectory (dynamic acceleration, restricted band not allowed); a torque excess
+/// there raises T by 0.1 % at a time (a few times at most), any other rejection falls back to the
+/// previous improvement of the search. `fixed_path` (the A* waypoints, start first and goal last)
+/// set: via points are drawn on that polyline by arc length, kept in order. Deterministic for a
+/// seed unless the time budget stops the search. Never throws; bad input gives Invalid.
 RandomSplineResult plan_random_splines(const dynamics::DynamicModel& model,
-                                       const workspace::JointMap& map, const Joints& start,
+                                       const MotionChecker& checker, const Joints& start,
                                        const Joints& goal, const model::ConstraintSet& limits,
                                        const std::vector<Joints>* fixed_path,
                                        const std::vector<Joints>& stall_points,

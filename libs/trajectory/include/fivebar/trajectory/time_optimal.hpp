@@ -22,7 +22,6 @@ struct TimeOptimalOptions {
   double time_budget = 1.0;      ///< wall clock of one call [s]
   double sample_period = 1e-3;   ///< the results are checked at these samples [s]
   double max_jerk = ToppLimits::kNone;  ///< [rad/s^3]; kNone: no jerk bound
-  double check_step = 0.0;       ///< joint step between map checks [rad]; 0: resolution / 4
 
   /// Throws std::invalid_argument on a value out of range.
   void validate() const;
@@ -63,11 +62,10 @@ struct TimeOptimalResult {
 /// limits (bang-bang, trapezoidal velocity) [s]: a lower bound for any path that moves a joint so far.
 double rest_to_rest_bound(double distance, double velocity, double acceleration);
 
-/// True when the path, sampled at most `step` [rad] apart on either joint, stays in passable map
-/// cells and every sample next to a cell that is not passable is also free by the exact
-/// kinematics (restricted allowed if asked): what the validator checks, along the path.
-bool path_is_free(const JointPath& path, const kinematics::FiveBar& five_bar,
-                  const workspace::JointMap& map, bool allow_restricted, double step);
+/// True when the path, sampled at most the checker's step apart on either joint, is free by the
+/// checker (map lookup, restricted allowed if asked), with a clearance from the distal-angle and
+/// proximal-gap limits that fades out near the ends: what the validator checks, along the path.
+bool path_is_free(const JointPath& path, const MotionChecker& checker, bool allow_restricted);
 
 /// Time-optimal motions from any of `starts` to any of `goals` (unwrapped [rad]) on the planner's
 /// map: for every pair, in the order of the rest-to-rest lower bound and skipped once that bound

@@ -63,6 +63,7 @@ struct CandidateOutcome {
   bool valid = false;
   double duration = 0.0;  ///< [s], when valid
   std::string message;    ///< why not, when not valid
+  Violation violation = Violation::None;  ///< the validator's verdict, when it refused the result
 };
 
 /// The answer: the fastest valid trajectory found, or why there is none.

@@ -4,8 +4,8 @@
 #include <string>
 
 #include "fivebar/dynamics/dynamic_model.hpp"
+#include "fivebar/trajectory/motion_checker.hpp"
 #include "fivebar/trajectory/trajectory.hpp"
-#include "fivebar/workspace/joint_map.hpp"
 
 namespace fivebar::trajectory {
 
@@ -22,34 +22,11 @@ struct ValidationOptions {
   double position_tolerance = 1e-6; ///< on start and goal joints [rad]
   double tool_tolerance = 1e-6;     ///< on the goal tool position [m]
   double rest_tolerance = 1e-6;     ///< |velocity| at both ends [rad/s]
-  double relative_tolerance = 1e-6; ///< on every limit, relative
-  double check_step = 0.0;          ///< largest joint step between map checks [rad]; 0: resolution / 4
+  double relative_tolerance = 1e-6;  ///< on every limit, relative
 
   /// Throws std::invalid_argument for non-positive limits or tolerances.
   void validate() const;
 };
-
-/// The first rule a trajectory breaks.
-enum class Violation {
-  None,
-  Empty,           ///< no sample
-  NotFinite,       ///< NaN or infinite value
-  Time,            ///< not starting at 0 or not strictly increasing
-  Start,           ///< first sample not at the requested start
-  Goal,            ///< last sample not at the requested goal
-  NotAtRest,       ///< velocity not zero at an end
-  Velocity,
-  Acceleration,
-  Jerk,
-  Torque,          ///< torque from the dynamic model above the limit
-  EffortMismatch,  ///< stored effort differs from the dynamic model's torque
-  Continuity,      ///< positions or velocities jump between samples
-  Interference,    ///< a blocked configuration between or at samples
-  Restricted,      ///< enters the restricted band when not allowed
-  Singular,        ///< dynamics undefined (type-2 singular or disassembled)
-};
-
-std::string_view to_string(Violation violation);
 
 /// Verdict, where it failed, and how close to the limits the trajectory goes.
 struct ValidationReport {
@@ -65,13 +42,12 @@ struct ValidationReport {
 };
 
 /// Checks every sample against the limits (torque recomputed by the dynamic model), rest at both
-/// ends, start and goal, continuity, and the joint-space map (with its obstacles) densely along
-/// the cubic Hermite curve between consecutive samples; the exact interference verdict of the
-/// kinematics must not be blocked either. The restricted set replaces the full one when the
-/// trajectory enters the restricted band.
+/// ends, start and goal, continuity, and the motion checker's exact verdicts (interference,
+/// allowed modes, obstacles) at the samples and densely along the cubic Hermite curve between
+/// them. The restricted set replaces the full one when the trajectory enters the restricted band.
 ValidationReport validate_trajectory(const Trajectory& trajectory,
                                      const dynamics::DynamicModel& dynamics,
-                                     const workspace::JointMap& map,
+                                     const MotionChecker& checker,
                                      const ValidationOptions& options);
 
 }  // namespace fivebar::trajectory
