@@ -13,8 +13,6 @@ namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 /// Absolute slack on position and velocity comparisons (rounding of the samples).
 constexpr double kEpsilon = 1e-9;
-/// Interference verdicts between two samples at most (8700 rad apart at the default step).
-constexpr double kMaxChecksPerSegment = 1e6;
 
 bool finite(const trajectory::TrajectoryPoint& p) {
   return std::isfinite(p.time) && p.position.allFinite() && p.velocity.allFinite() &&
@@ -22,7 +20,7 @@ bool finite(const trajectory::TrajectoryPoint& p) {
 }
 
 /// First joint where |v| > limit, as a failed check; None when both are within.
-CheckResult over_limit(const Vec2& v, double limit, Rejection reason, std::size_t sample) {
+CheckResult over_limit(const Vec2& v, double limit, Violation reason, std::size_t sample) {
   for (int j = 0; j < 2; ++j) {
     if (std::abs(v[j]) > limit) return {reason, sample, j, v[j], limit};
   }
@@ -52,44 +50,6 @@ std::string_view to_string(SupervisorState state) {
   return "UNKNOWN";
 }
 
-std::string_view to_string(Rejection reason) {
-  switch (reason) {
-    case Rejection::None:
-      return "accepted";
-    case Rejection::Busy:
-      return "busy: not idle or holding";
-    case Rejection::NoPosition:
-      return "the robot's position is not known yet";
-    case Rejection::TooShort:
-      return "a trajectory needs at least two samples";
-    case Rejection::NotFinite:
-      return "a value is not a finite number";
-    case Rejection::TimeNotIncreasing:
-      return "sample times do not strictly increase";
-    case Rejection::NotAtRest:
-      return "the trajectory does not start and end at rest";
-    case Rejection::VelocityLimit:
-      return "velocity above the limit";
-    case Rejection::AccelerationLimit:
-      return "acceleration above the limit";
-    case Rejection::TorqueLimit:
-      return "torque above the limit";
-    case Rejection::Discontinuous:
-      return "jump between samples beyond what the limits allow";
-    case Rejection::Interference:
-      return "the path goes through a blocked configuration";
-    case Rejection::ModelFailure:
-      return "the dynamic model is undefined at a sample";
-    case Rejection::StartMismatch:
-      return "the start is not the robot's position modulo 2 pi";
-    case Rejection::LoopNotClosed:
-      return "loop mode needs the end equal to the start modulo 2 pi";
-    case Rejection::TimeNotFromZero:
-      return "the first sample's time is not 0";
-  }
-  return "unknown reason";
-}
-
 std::string_view to_string(Fault fault) {
   switch (fault) {
     case Fault::None:
@@ -116,17 +76,6 @@ std::string_view to_string(StopCause cause) {
   return "unknown cause";
 }
 
-std::string CheckResult::message() const {
-  std::ostringstream out;
-  out << to_string(reason);
-  if (ok()) return out.str();
-  out << " (sample " << sample;
-  if (joint >= 0) out << ", joint " << (joint == 0 ? "q1" : "q3");
-  if (value != 0.0 || limit != 0.0) out << ": " << value << ", limit " << limit;
-  out << ")";
-  return out.str();
-}
-
 void SupervisorConfig::validate() const {
   const auto require = [](bool ok, const char* what) {
     if (!ok) throw std::invalid_argument(std::string("supervisor config: ") + what);
@@ -151,6 +100,7 @@ Supervisor::Supervisor(dynamics::DynamicModel model, const ControllerOptions& co
                        const SupervisorConfig& config, const std::array<EncoderConfig, 2>& encoders)
     : controller_(std::move(model), controller),
       config_((config.validate(), config)),
+      checker_(controller_.model().kinematics(), {}, nullptr, config_.interference_step),
       stop_acceleration_(config.stop_acceleration > 0.0
                              ? config.stop_acceleration
                              : controller_.model().robot().robot.max_acceleration_kinematic),
@@ -159,67 +109,51 @@ Supervisor::Supervisor(dynamics::DynamicModel model, const ControllerOptions& co
 CheckResult Supervisor::prepare(trajectory::Trajectory candidate, const Joints& current, bool loop,
                                 PreparedTrajectory& out) const {
   auto& samples = candidate.points;
-  if (samples.size() < 2) return {Rejection::TooShort, 0, -1, 0.0, 0.0};
-  if (!current.allFinite()) return {Rejection::NoPosition, 0, -1, 0.0, 0.0};
+  if (samples.size() < 2) return {Violation::TooShort, 0, -1, 0.0, 0.0};
+  if (!current.allFinite()) return {Violation::NoPosition, 0, -1, 0.0, 0.0};
   for (std::size_t i = 0; i < samples.size(); ++i) {
-    if (!finite(samples[i])) return {Rejection::NotFinite, i, -1, 0.0, 0.0};
+    if (!finite(samples[i])) return {Violation::NotFinite, i, -1, 0.0, 0.0};
     if (i == 0 && samples[0].time != 0.0)
-      return {Rejection::TimeNotFromZero, 0, -1, samples[0].time, 0.0};
+      return {Violation::TimeNotFromZero, 0, -1, samples[0].time, 0.0};
     if (i > 0 && !(samples[i].time > samples[i - 1].time)) {
-      return {Rejection::TimeNotIncreasing, i, -1, samples[i].time, samples[i - 1].time};
+      return {Violation::TimeNotIncreasing, i, -1, samples[i].time, samples[i - 1].time};
     }
   }
   for (const std::size_t i : {std::size_t{0}, samples.size() - 1}) {
-    if (auto bad = over_limit(samples[i].velocity, config_.rest_velocity, Rejection::NotAtRest, i);
+    if (auto bad = over_limit(samples[i].velocity, config_.rest_velocity, Violation::NotAtRest, i);
         !bad.ok()) {
       return bad;
     }
   }
 
   const dynamics::DynamicModel& model = controller_.model();
-  const kinematics::FiveBar& five_bar = model.kinematics();
   const model::RobotModel& robot = model.robot();
   const double slack = 1.0 + config_.limit_tolerance;
-  // The path first: no blocked configuration at or between the samples.
-  std::vector<bool> restricted(samples.size(), false);
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    const auto verdict = five_bar.interference(samples[i].position);
-    if (verdict.state == kinematics::CellState::Blocked) {
-      return {Rejection::Interference, i, -1, verdict.distal_angle, 0.0};
-    }
-    restricted[i] = verdict.state == kinematics::CellState::Restricted;
-    if (i + 1 == samples.size()) break;
+  // The path first: no blocked configuration at or between the samples. The dense check costs
+  // one verdict per step of travel: a jump farther than the loosest limits allow in dt (what the
+  // continuity check below would refuse) is refused before it.
+  for (std::size_t i = 0; i + 1 < samples.size(); ++i) {
     const double travel = (samples[i + 1].position - samples[i].position).cwiseAbs().maxCoeff();
-    // The dense check costs one verdict per step of travel: a jump farther than the loosest
-    // limits allow in dt (what the continuity check below would refuse), or samples so far apart
-    // that it would take more than kMaxChecksPerSegment verdicts, is refused first.
     const double dt = samples[i + 1].time - samples[i].time;
-    const double reach = std::min(robot.robot.max_velocity * slack * dt +
-                                      0.25 * robot.robot.max_acceleration_dynamic * slack * dt * dt,
-                                  kMaxChecksPerSegment * config_.interference_step);
-    if (travel > reach + kEpsilon) return {Rejection::Discontinuous, i + 1, -1, travel, reach};
-    const auto checks = static_cast<std::size_t>(std::ceil(travel / config_.interference_step));
-    for (std::size_t k = 1; k < checks; ++k) {
-      const double u = static_cast<double>(k) / static_cast<double>(checks);
-      const auto between =
-          five_bar.interference(trajectory::hermite_position(samples[i], samples[i + 1], u));
-      if (between.state == kinematics::CellState::Blocked) {
-        return {Rejection::Interference, i, -1, between.distal_angle, 0.0};
-      }
-    }
+    const double reach = robot.robot.max_velocity * slack * dt +
+                         0.25 * robot.robot.max_acceleration_dynamic * slack * dt * dt;
+    if (travel > reach + kEpsilon) return {Violation::Discontinuous, i + 1, -1, travel, reach};
   }
+  const trajectory::MotionChecker::TrajectoryCheck path = checker_.check_trajectory(samples, true);
+  if (!path.result.ok()) return path.result;
+  const std::vector<bool>& restricted = path.restricted;
   // Limits of each sample: the restricted set inside the restricted distal-angle band.
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const trajectory::TrajectoryPoint& s = samples[i];
     const model::ConstraintSet& set = restricted[i] ? robot.restricted : robot.robot;
     const auto torque = model.inverse(s.position, s.velocity, s.acceleration);
-    if (!torque.ok()) return {Rejection::ModelFailure, i, -1, 0.0, 0.0};
+    if (!torque.ok()) return {Violation::Singular, i, -1, 0.0, 0.0};
     const Vec2 model_torque = torque.value + controller_.options().friction.torque(s.velocity);
-    for (auto bad : {over_limit(s.velocity, set.max_velocity * slack, Rejection::VelocityLimit, i),
+    for (auto bad : {over_limit(s.velocity, set.max_velocity * slack, Violation::Velocity, i),
                      over_limit(s.acceleration, set.max_acceleration_dynamic * slack,
-                                Rejection::AccelerationLimit, i),
-                     over_limit(s.effort, set.max_torque * slack, Rejection::TorqueLimit, i),
-                     over_limit(model_torque, set.max_torque * slack, Rejection::TorqueLimit, i)}) {
+                                Violation::Acceleration, i),
+                     over_limit(s.effort, set.max_torque * slack, Violation::Torque, i),
+                     over_limit(model_torque, set.max_torque * slack, Violation::Torque, i)}) {
       if (!bad.ok()) return bad;
     }
   }
@@ -237,10 +171,10 @@ CheckResult Supervisor::prepare(trajectory::Trajectory candidate, const Joints& 
     const Vec2 position_defect = b.position - a.position - 0.5 * dt * (a.velocity + b.velocity);
     for (int j = 0; j < 2; ++j) {
       if (std::abs(velocity_jump[j]) > accel * dt + kEpsilon) {
-        return {Rejection::Discontinuous, i + 1, j, velocity_jump[j], accel * dt};
+        return {Violation::Discontinuous, i + 1, j, velocity_jump[j], accel * dt};
       }
       if (std::abs(position_defect[j]) > 0.25 * accel * dt * dt + kEpsilon) {
-        return {Rejection::Discontinuous, i + 1, j, b.position[j] - a.position[j],
+        return {Violation::Discontinuous, i + 1, j, b.position[j] - a.position[j],
                 0.25 * accel * dt * dt};
       }
     }
@@ -248,14 +182,14 @@ CheckResult Supervisor::prepare(trajectory::Trajectory candidate, const Joints& 
 
   const Vec2 offset = whole_turns(current - samples.front().position);
   const Vec2 start_error = samples.front().position + offset - current;
-  if (auto bad = over_limit(start_error, config_.start_tolerance, Rejection::StartMismatch, 0);
+  if (auto bad = over_limit(start_error, config_.start_tolerance, Violation::StartMismatch, 0);
       !bad.ok()) {
     return bad;
   }
   const Vec2 shift = whole_turns(samples.back().position - samples.front().position);
   if (loop) {
     const Vec2 closure = samples.back().position - samples.front().position - shift;
-    if (auto bad = over_limit(closure, config_.start_tolerance, Rejection::LoopNotClosed,
+    if (auto bad = over_limit(closure, config_.start_tolerance, Violation::LoopNotClosed,
                               samples.size() - 1);
         !bad.ok()) {
       return bad;
@@ -271,12 +205,12 @@ CheckResult Supervisor::prepare(trajectory::Trajectory candidate, const Joints& 
 
 CheckResult Supervisor::execute(PreparedTrajectory& prepared, double now) {
   if (state_ != SupervisorState::Idle && state_ != SupervisorState::Holding) {
-    return {Rejection::Busy, 0, -1, 0.0, 0.0};
+    return {Violation::Busy, 0, -1, 0.0, 0.0};
   }
-  if (!measured_) return {Rejection::NoPosition, 0, -1, 0.0, 0.0};
-  if (prepared.trajectory.points.size() < 2) return {Rejection::TooShort, 0, -1, 0.0, 0.0};
+  if (!measured_) return {Violation::NoPosition, 0, -1, 0.0, 0.0};
+  if (prepared.trajectory.points.size() < 2) return {Violation::TooShort, 0, -1, 0.0, 0.0};
   const Vec2 start_error = prepared.trajectory.points.front().position - q_;
-  if (auto bad = over_limit(start_error, config_.start_tolerance, Rejection::StartMismatch, 0);
+  if (auto bad = over_limit(start_error, config_.start_tolerance, Violation::StartMismatch, 0);
       !bad.ok()) {
     return bad;
   }

@@ -210,7 +210,7 @@ Ack Executor::apply(const Command& command, control::PreparedTrajectory* traject
         return answer(command, true);
       }
       return answer(command, false,
-                    {.cause = Cause::Check, .check = {control::Rejection::NoPosition}});
+                    {.cause = Cause::Check, .check = {control::Violation::NoPosition}});
     case CommandKind::Reset:
       if (state == SupervisorState::Executing) {
         return answer(command, false, {.cause = Cause::StillMoving});

@@ -150,7 +150,7 @@ std::optional<std::pair<Trajectory, ValidationReport>> finish(const Context& con
   ValidationReport report =
       validate_trajectory(sampled.trajectory, context.dynamics, context.paths.checker(), options);
   if (!report.ok()) {
-    outcome.message = std::string(to_string(report.violation)) + ": " + report.message;
+    outcome.message = report.message;
     outcome.violation = report.violation;
     return std::nullopt;
   }

@@ -115,7 +115,8 @@ class Checker {
         return true;
       case Violation::Interference:
         fail(Violation::Interference, path.time,
-             "blocked (" + std::string(kinematics::to_string(path.blocked_by)) + ") at " +
+             std::string(to_string(Violation::Interference)) + " (" +
+                 std::string(kinematics::to_string(path.blocked_by)) + ") at " +
                  format_time(path.time));
         return false;
       case Violation::Restricted:

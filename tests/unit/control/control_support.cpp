@@ -64,8 +64,8 @@ trajectory::Trajectory checked_segment(const Supervisor& checker, const Joints& 
     PreparedTrajectory prepared;
     const CheckResult result = checker.prepare(segment, a, false, prepared);
     if (result.ok()) return segment;
-    if (result.reason != Rejection::TorqueLimit && result.reason != Rejection::AccelerationLimit &&
-        result.reason != Rejection::Discontinuous) {
+    if (result.reason != Violation::Torque && result.reason != Violation::Acceleration &&
+        result.reason != Violation::Discontinuous) {
       throw std::runtime_error("table 26 segment rejected: " + result.message());
     }
   }

@@ -54,7 +54,7 @@ TEST(Supervisor, AcceptsAValidTrajectoryAndEndsHolding) {
 }
 
 /// Expects `trajectory` rejected with `reason`, and no torque on the plant afterwards.
-void expect_rejected(Rig& rig, const Trajectory& trajectory, Rejection reason,
+void expect_rejected(Rig& rig, const Trajectory& trajectory, Violation reason,
                      const Joints& current = kHome, bool loop = false) {
   PreparedTrajectory prepared;
   const CheckResult result = rig.supervisor.prepare(trajectory, current, loop, prepared);
@@ -75,14 +75,14 @@ TEST(Supervisor, RejectsUnsafeTrajectoriesBeforeAnyTorque) {
   {
     Trajectory t = good;
     t.points[mid].velocity += Vec2(5.0, 0.0);  // velocity jump of 5 rad/s in 1 ms
-    expect_rejected(rig, t, Rejection::Discontinuous);
+    expect_rejected(rig, t, Violation::Discontinuous);
   }
   {
     Trajectory t = good;
     t.points[mid].position += Vec2(0.0, 0.01);  // position jump
-    expect_rejected(rig, t, Rejection::Discontinuous);
+    expect_rejected(rig, t, Violation::Discontinuous);
   }
-  expect_rejected(rig, good, Rejection::StartMismatch, kHome + Joints(0.2, 0.0));
+  expect_rejected(rig, good, Violation::StartMismatch, kHome + Joints(0.2, 0.0));
   {
     // (0, 330) -+ to (85, -180) -+ in a straight joint-space line meets interferences, and
     // disassembled configurations where the model has no torque: a planner cannot sample it, so
@@ -103,37 +103,37 @@ TEST(Supervisor, RejectsUnsafeTrajectoriesBeforeAnyTorque) {
       const auto state = line.at(time);
       t.points.push_back({time, state.position, state.velocity, state.acceleration, Vec2::Zero()});
     }
-    expect_rejected(rig, t, Rejection::Interference);
+    expect_rejected(rig, t, Violation::Interference);
   }
   // 1000 rad/s^2 is within the acceleration limit, but the torque it takes is not.
-  expect_rejected(rig, straight(kHome, kAway, 1000.0, rig.model), Rejection::TorqueLimit);
+  expect_rejected(rig, straight(kHome, kAway, 1000.0, rig.model), Violation::Torque);
   {
     Trajectory t = good;
     t.points[mid].effort[1] = 30.0;  // the planner's effort above 22 N m
-    expect_rejected(rig, t, Rejection::TorqueLimit);
+    expect_rejected(rig, t, Violation::Torque);
   }
   {
     Trajectory t = good;
     t.points[mid].acceleration[0] = std::nan("");
-    expect_rejected(rig, t, Rejection::NotFinite);
+    expect_rejected(rig, t, Violation::NotFinite);
   }
   {
     Trajectory t = good;
     t.points[mid].velocity[0] = 60.0;
-    expect_rejected(rig, t, Rejection::VelocityLimit);
+    expect_rejected(rig, t, Violation::Velocity);
   }
   {
     Trajectory t = good;
     t.points[mid].time = t.points[mid - 1].time;
-    expect_rejected(rig, t, Rejection::TimeNotIncreasing);
+    expect_rejected(rig, t, Violation::TimeNotIncreasing);
   }
   {
     Trajectory t = good;
     t.points.resize(mid);  // ends moving
-    expect_rejected(rig, t, Rejection::NotAtRest);
+    expect_rejected(rig, t, Violation::NotAtRest);
   }
-  expect_rejected(rig, Trajectory{good.method, {good.points[0]}}, Rejection::TooShort);
-  expect_rejected(rig, good, Rejection::LoopNotClosed, kHome, true);
+  expect_rejected(rig, Trajectory{good.method, {good.points[0]}}, Violation::TooShort);
+  expect_rejected(rig, good, Violation::LoopNotClosed, kHome, true);
 }
 
 // Found by tests/fuzz/execution_command_cdr: the dense interference check between two samples
@@ -145,14 +145,14 @@ TEST(Supervisor, JumpsFartherThanTheLimitsAllowAreRefusedBeforeTheDenseInterfere
   for (const double jump : {1e9, 1.48417e216}) {
     Trajectory t = good;
     t.points[t.points.size() / 2].position[0] += jump;
-    expect_rejected(rig, t, Rejection::Discontinuous);
+    expect_rejected(rig, t, Violation::Discontinuous);
   }
   // As far in a time the limits would allow it: 1e300 s later, at rest 1e216 rad away.
   Trajectory far = good;
   far.points.push_back(far.points.back());
   far.points.back().time += 1e300;
   far.points.back().position[0] += 1.48417e216;
-  expect_rejected(rig, far, Rejection::Discontinuous);
+  expect_rejected(rig, far, Violation::Discontinuous);
 }
 
 TEST(Supervisor, AppliesTheMultiTurnOffset) {
@@ -178,7 +178,7 @@ TEST(Supervisor, ATrajectoryStartingAtMinusOneSecondIsRefused) {
     for (auto& p : t.points) p.time += start;
     PreparedTrajectory prepared;
     const CheckResult check = rig.supervisor.prepare(t, kHome, false, prepared);
-    EXPECT_EQ(check.reason, Rejection::TimeNotFromZero) << start;
+    EXPECT_EQ(check.reason, Violation::TimeNotFromZero) << start;
     EXPECT_EQ(check.sample, 0u);
     EXPECT_EQ(check.value, start);
     EXPECT_NE(check.message().find("the first sample's time is not 0"), std::string::npos)
@@ -192,10 +192,10 @@ TEST(Supervisor, RefusesWhileBusyOrWhenTheRobotMoved) {
   ASSERT_TRUE(rig.start(t).ok());
   PreparedTrajectory prepared;
   ASSERT_TRUE(rig.supervisor.prepare(t, kHome, false, prepared).ok());
-  EXPECT_EQ(rig.supervisor.execute(prepared, rig.plant.time()).reason, Rejection::Busy);
+  EXPECT_EQ(rig.supervisor.execute(prepared, rig.plant.time()).reason, Violation::Busy);
   run(rig.plant, rig.supervisor, t.duration() + 0.1);
   // Holding at kAway now: the trajectory prepared from kHome no longer starts at the robot.
-  EXPECT_EQ(rig.supervisor.execute(prepared, rig.plant.time()).reason, Rejection::StartMismatch);
+  EXPECT_EQ(rig.supervisor.execute(prepared, rig.plant.time()).reason, Violation::StartMismatch);
   EXPECT_EQ(prepared.trajectory.points.size(), t.points.size());
 }
 
@@ -272,7 +272,7 @@ TEST(Supervisor, EstopCutsTheTorqueAtOnce) {
                   .prepare(pause(rig.supervisor.position(), 0.1), rig.supervisor.position(), false,
                            prepared)
                   .ok());
-  EXPECT_EQ(rig.supervisor.execute(prepared, rig.plant.time()).reason, Rejection::Busy);
+  EXPECT_EQ(rig.supervisor.execute(prepared, rig.plant.time()).reason, Violation::Busy);
   EXPECT_TRUE(rig.supervisor.reset());
   EXPECT_EQ(rig.supervisor.state(), SupervisorState::Idle);
 }
@@ -359,7 +359,7 @@ TEST(Supervisor, RestrictedBandLimitsApplyInsideTheBand) {
   // 50 rad/s^2 is fine outside the band, above the restricted set's 10 rad/s^2 inside it.
   const CheckResult fast =
       rig.supervisor.prepare(straight(band, nearby, 50.0, rig.model), band, false, prepared);
-  EXPECT_EQ(fast.reason, Rejection::AccelerationLimit) << fast.message();
+  EXPECT_EQ(fast.reason, Violation::Acceleration) << fast.message();
   EXPECT_NEAR(fast.limit, 10.0 * (1.0 + rig.supervisor.config().limit_tolerance), 1e-12);
   EXPECT_TRUE(
       rig.supervisor.prepare(straight(band, nearby, 5.0, rig.model), band, false, prepared).ok());

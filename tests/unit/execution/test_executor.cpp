@@ -266,7 +266,7 @@ TEST(Executor, LoopModeRepeatsAndCountsThePasses) {
 TEST(Executor, EveryCauseHasAMessage) {
   for (int c = static_cast<int>(Cause::Check); c <= static_cast<int>(Cause::InvalidCommand); ++c) {
     Verdict verdict{.cause = static_cast<Cause>(c)};
-    verdict.check.reason = fivebar::control::Rejection::TorqueLimit;
+    verdict.check.reason = fivebar::control::Violation::Torque;
     EXPECT_FALSE(verdict.message().empty()) << c;
   }
   EXPECT_EQ(Verdict{}.message(), "");

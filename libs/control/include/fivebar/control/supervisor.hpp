@@ -7,7 +7,7 @@
 
 #include "fivebar/control/controller.hpp"
 #include "fivebar/control/encoder.hpp"
-#include "fivebar/trajectory/trajectory.hpp"
+#include "fivebar/trajectory/motion_checker.hpp"
 
 namespace fivebar::control {
 
@@ -20,25 +20,9 @@ enum class SupervisorState {
   Estop,      ///< drives off after an emergency stop; reset() returns to Idle
 };
 
-/// Why a trajectory is refused.
-enum class Rejection {
-  None,
-  Busy,               ///< the supervisor is not Idle or Holding
-  NoPosition,         ///< no encoder reading yet: the robot's position is unknown
-  TooShort,           ///< fewer than two samples
-  NotFinite,          ///< a value is NaN or infinite
-  TimeNotIncreasing,  ///< sample times do not strictly increase
-  NotAtRest,          ///< the first or the last sample moves
-  VelocityLimit,      ///< |qd| above the constraint set
-  AccelerationLimit,  ///< |qdd| above the constraint set
-  TorqueLimit,        ///< planner effort or model torque above the constraint set
-  Discontinuous,      ///< position or velocity jumps between samples beyond the limits
-  Interference,       ///< a blocked configuration on the path between samples
-  ModelFailure,       ///< the model is undefined at a sample (type-2 singular)
-  StartMismatch,      ///< the start is not the robot's position modulo 2 pi
-  LoopNotClosed,      ///< loop mode, but the end is not the start modulo 2 pi
-  TimeNotFromZero,    ///< the first sample's time is not 0
-};
+/// Why a trajectory is refused, and where: the motion checker's vocabulary.
+using trajectory::CheckResult;
+using trajectory::Violation;
 
 /// Why the drives were cut.
 enum class Fault {
@@ -52,22 +36,8 @@ enum class Fault {
 enum class StopCause { None, Command, Watchdog };
 
 std::string_view to_string(SupervisorState state);
-std::string_view to_string(Rejection reason);
 std::string_view to_string(Fault fault);
 std::string_view to_string(StopCause cause);
-
-/// Verdict of a trajectory check: the first failure found, where, and by how much.
-struct CheckResult {
-  Rejection reason = Rejection::None;
-  std::size_t sample = 0;  ///< index of the offending sample
-  int joint = -1;          ///< offending joint (0: q1, 1: q3), -1 when not joint-specific
-  double value = 0.0;      ///< offending value (SI)
-  double limit = 0.0;      ///< the limit it broke (SI)
-
-  bool ok() const { return reason == Rejection::None; }
-  /// One sentence for a person (allocates; not for the control loop).
-  std::string message() const;
-};
 
 /// A trajectory that passed the checks, shifted by the multi-turn offset, ready to execute.
 struct PreparedTrajectory {
@@ -84,7 +54,7 @@ struct SupervisorConfig {
   double watchdog_timeout = 0.5;      ///< executing without heartbeat() this long stops [s]; 0: off
   double start_tolerance = 0.0175;    ///< start vs robot position, modulo 2 pi (1 deg) [rad]
   double rest_velocity = 0.05;        ///< first and last sample speeds below this [rad/s]
-  double interference_step = 0.0087;  ///< path checked every this much joint motion [rad]
+  double interference_step = 0.0087;  ///< step of the motion checker along the path [rad]
   double limit_tolerance = 1e-3;      ///< relative slack on every limit [-]
   double stop_acceleration = 0.0;     ///< path deceleration of stop() [rad/s^2]; 0: the robot
                                       ///< set's kinematic acceleration (the restricted set's
@@ -169,6 +139,7 @@ class Supervisor {
 
   ComputedTorque controller_;
   SupervisorConfig config_;
+  trajectory::MotionChecker checker_;  ///< exact kinematics, no map, no obstacles
   double stop_acceleration_;
   std::array<EncoderDecoder, 2> decoders_;
 

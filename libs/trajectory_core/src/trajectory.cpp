@@ -110,8 +110,8 @@ SampleResult sample(const Motion& motion, Method method, double period,
     const JointState state = motion.at(t);
     const auto torque = dynamics.inverse(state.position, state.velocity, state.acceleration);
     if (!torque.ok()) {
-      result.message = "dynamics undefined at t = " + std::to_string(t) + " s: " +
-                       std::string(torque.message());
+      result.message =
+          "dynamics undefined at t = " + std::to_string(t) + " s: " + std::string(torque.message());
       result.trajectory.points.clear();
       return result;
     }

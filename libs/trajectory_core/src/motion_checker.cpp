@@ -35,9 +35,9 @@ std::string_view to_string(Violation violation) {
     case Violation::TimeNotIncreasing:
       return "sample times do not strictly increase";
     case Violation::StartMismatch:
-      return "the start is not the requested start";
+      return "the start is not the robot's position modulo 2 pi";
     case Violation::GoalMismatch:
-      return "the end is not the requested goal";
+      return "the end is not at the requested goal";
     case Violation::NotAtRest:
       return "the trajectory does not start and end at rest";
     case Violation::Velocity:
