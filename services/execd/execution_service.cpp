@@ -294,7 +294,7 @@ void ExecutionService::execute(const fivebar_ExecutionCommand& command) {
   const CommandKey key = key_of(command);
   const auto reject = [&](const std::string& reason) { reply(key, {false, reason}); };
   Latest now = latest();
-  if (!now.known) return reject(std::string(control::to_string(control::Violation::NoPosition)));
+  if (!now.known) return reject(std::string(trajectory::to_string(control::Violation::NoPosition)));
   if (now.state == SupervisorState::Executing) {
     if (!command.preempt) {
       return reject(

@@ -150,7 +150,8 @@ TEST_F(ThesisMethodsTest, RestrictedBandIsUsedOnlyWhenTheGoalNeedsIt) {
       for (const WorkingMode mode : model::kAllWorkingModes) {
         const auto q = kinematics.inverse(Vec2(x, y), mode);
         if (!q) continue;
-        const workspace::CellState state = free_space_->map().cell_at(*q).state;
+        // Judged at the configuration itself, as the planner judges goals.
+        const workspace::CellState state = free_space_->paths().checker().verdict(*q).state;
         restricted |= state == workspace::CellState::Restricted;
         free |= state == workspace::CellState::Free;
       }
