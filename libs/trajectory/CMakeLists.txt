@@ -10,12 +10,10 @@ add_library(fivebar_trajectory
   src/joint_path.cpp
   src/topp.cpp
   src/time_optimal.cpp
-  src/limits.cpp
-  src/trajectory.cpp
   src/validator.cpp
   src/trajectory_planner.cpp)
 add_library(fivebar::trajectory ALIAS fivebar_trajectory)
 target_include_directories(fivebar_trajectory PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fivebar_trajectory
-  PUBLIC fivebar::kinematics fivebar::dynamics fivebar::workspace fivebar::planning
+  PUBLIC fivebar::trajectory_core fivebar::planning
   PRIVATE NLopt::nlopt fivebar::warnings)
