@@ -101,6 +101,10 @@ fivebar_add_test(test_sim
   SOURCES unit/sim/test_plant.cpp
   LIBS fivebar::sim)
 
+fivebar_add_test(test_drives
+  SOURCES unit/drives/test_drives.cpp
+  LIBS fivebar::drives_sim fivebar::drives_log fivebar::dds)
+
 fivebar_add_test(test_control
   SOURCES unit/control/control_support.cpp unit/control/test_encoder.cpp
           unit/control/test_controller.cpp unit/control/test_supervisor.cpp
