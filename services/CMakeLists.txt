@@ -17,7 +17,7 @@ fivebar_add_service(fivebar-plannerd
 
 fivebar_add_service(fivebar-execd
   SOURCES execd/main.cpp execd/execution_service.cpp execd/robot_claim_watch.cpp
-  LIBS fivebar::wire fivebar::execution)
+  LIBS fivebar::wire fivebar::execution fivebar::drives_sim fivebar::drives_log)
 
 fivebar_add_service(fivebar-logd
   SOURCES logd/main.cpp logd/logger_service.cpp logd/recording.cpp

@@ -171,14 +171,15 @@ fivebar_add_test(test_execution
           unit/execution/test_executor.cpp unit/execution/test_execution_loop.cpp
           unit/execution/allocation_counter.cpp unit/execution/test_control_ownership.cpp
           unit/execution/test_robot_claim.cpp
-  LIBS fivebar::execution fivebar::trajectory
+  LIBS fivebar::execution fivebar::drives_sim fivebar::trajectory
   LABELS execution)
 
 # fivebar-execd as a process (with envd and plannerd for execute --goal), the CLI as its client.
 fivebar_add_test(test_execution_service
   USES_CLI
   SOURCES integration/services/test_execution.cpp unit/control/control_support.cpp
-  LIBS fivebar::wire fivebar::dds fivebar::control fivebar::sim nlohmann_json::nlohmann_json
+  LIBS fivebar::wire fivebar::dds fivebar::control fivebar::sim fivebar::drives_log
+       nlohmann_json::nlohmann_json
   LABELS execution)
 fivebar_runs_services(test_execution_service fivebar-envd fivebar-plannerd fivebar-execd)
 # Every service's exit status on a bad robot or config file (domain 149).

@@ -36,7 +36,7 @@ target_link_libraries(fivebar PRIVATE fivebar::wire)
 # Clients of fivebar-execd: `fivebar execute`, `stop`, `hold`, `reset`, `estop`, `monitor`; and
 # `fivebar bench loop`, the execd loop body beside a bare sleeping loop.
 target_sources(fivebar PRIVATE fivebar/execution_client.cpp fivebar/execution_commands.cpp fivebar/loop_bench.cpp)
-target_link_libraries(fivebar PRIVATE fivebar::execution)
+target_link_libraries(fivebar PRIVATE fivebar::execution fivebar::drives_sim)
 target_compile_definitions(fivebar PRIVATE FIVEBAR_DEPLOY_DIR="${CMAKE_SOURCE_DIR}/deploy"
                            FIVEBAR_LAB_TESTS="${CMAKE_BINARY_DIR}/tests/bin/test_lab")
 

@@ -1,4 +1,4 @@
-# The executor of one robot without DDS: the simulated plant and the supervisor stepped by a
+# The executor of one robot without DDS: its drives (libs/drives) and the supervisor stepped by a
 # real-time loop (absolute deadlines, SCHED_FIFO when permitted), wait-free queues to the service
 # threads, loop timing statistics.
 add_library(fivebar_execution
@@ -10,4 +10,4 @@ add_library(fivebar_execution
   src/robot_claim.cpp)
 add_library(fivebar::execution ALIAS fivebar_execution)
 target_include_directories(fivebar_execution PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(fivebar_execution PUBLIC fivebar::control fivebar::sim PRIVATE fivebar::warnings)
+target_link_libraries(fivebar_execution PUBLIC fivebar::control fivebar::drives PRIVATE fivebar::warnings)

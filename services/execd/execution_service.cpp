@@ -8,6 +8,8 @@
 
 #include "fivebar/dds/catalog.hpp"
 #include "fivebar/dds/error.hpp"
+#include "fivebar/drives/recorded_run.hpp"
+#include "fivebar/drives/simulated_drive.hpp"
 #include "fivebar/topics.h"
 #include "fivebar/trajectory/limits.hpp"
 #include "fivebar/wire/execution.hpp"
@@ -37,9 +39,36 @@ CommandKey key_of(const fivebar_ExecutionCommand& command) {
   return CommandKey::make(dds::view(command.client_id), command.command_id);
 }
 
+constexpr std::string_view kPlayback = "playback:";
+
+/// The drive --drive names: the simulated plant, or the playback of the robot's joint states in a
+/// run log (its encoders those of the plant options). Throws dds::UsageError when the log cannot
+/// be played back.
+std::unique_ptr<drives::Drive> make_drive(const ExecdOptions& options,
+                                          const model::RobotModel& robot) {
+  if (options.drive == "sim") {
+    return std::make_unique<drives::SimulatedDrive>(
+        robot, options.plant, options.initial.value_or(execution::default_home(robot)));
+  }
+  try {
+    const recorder::LogReader log(options.drive.substr(kPlayback.size()));
+    return std::make_unique<drives::PlaybackDrive>(drives::read_recorded_run(log, robot.name),
+                                                   drives::encoders_of(options.plant));
+  } catch (const std::exception& error) {
+    throw dds::UsageError("--drive " + options.drive + ": " + error.what());
+  }
+}
+
 }  // namespace
 
 void ExecdOptions::validate() const {
+  if (drive != "sim" && !(drive.starts_with(kPlayback) && drive.size() > kPlayback.size())) {
+    throw dds::UsageError("--drive must be sim or playback:FILE, not '" + drive + "'");
+  }
+  plant.validate();
+  if (initial && !initial->allFinite()) {
+    throw dds::UsageError("--initial-joints must be finite");
+  }
   as_usage([&] {
     executor.validate();
     loop.validate();
@@ -63,7 +92,8 @@ ExecutionService::ExecutionService(const dds::Participant& participant, ExecdOpt
       robot_(model::resolve_robot(options_.robot)),
       robot_id_(robot_.name),
       five_bar_(robot_),
-      executor_(as_usage([&] { return execution::Executor(robot_, options_.executor); })),
+      drive_(make_drive(options_, robot_)),
+      executor_(as_usage([&] { return execution::Executor(robot_, options_.executor, *drive_); })),
       loop_(executor_, options_.loop),
       server_(participant,
               {fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}}),

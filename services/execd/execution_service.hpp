@@ -6,6 +6,7 @@
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -14,20 +15,25 @@
 #include "fivebar/dds/request_reply.hpp"
 #include "fivebar/dds/request_writers.hpp"
 #include "fivebar/dds/types.hpp"
+#include "fivebar/drives/drive.hpp"
 #include "fivebar/execution/control_ownership.hpp"
 #include "fivebar/execution/execution_loop.hpp"
 #include "fivebar/kinematics/five_bar.hpp"
+#include "fivebar/sim/plant.hpp"
 
 namespace fivebar::execd {
 
 struct ExecdOptions {
-  std::string robot = "dextar";           ///< built-in robot name or YAML file; robot_id = its name
-  execution::ExecutorOptions executor;    ///< plant, controller, supervisor, initial position
-  execution::LoopOptions loop;            ///< real-time settings and queue sizes
-  std::uint32_t monitor_decimation = 10;  ///< fivebar/joint_state_monitor gets every n-th cycle
-  double status_period = 0.1;             ///< execution status at least this often [s]
-  double preempt_timeout = 5.0;           ///< a preempted execution must come to rest within [s]
-  double claim_window = 1.0;  ///< at start, look this long for another executor of the robot [s]
+  std::string robot = "dextar";  ///< built-in robot name or YAML file; robot_id = its name
+  std::string drive = "sim";     ///< "sim", or "playback:FILE" (a run log of the robot)
+  sim::PlantOptions plant;       ///< the simulated drive; its encoders are the playback's
+  std::optional<kinematics::Joints> initial;  ///< simulated start [rad]; default: default_home()
+  execution::ExecutorOptions executor;        ///< controller, supervisor
+  execution::LoopOptions loop;                ///< real-time settings and queue sizes
+  std::uint32_t monitor_decimation = 10;      ///< fivebar/joint_state_monitor gets every n-th cycle
+  double status_period = 0.1;                 ///< execution status at least this often [s]
+  double preempt_timeout = 5.0;  ///< a preempted execution must come to rest within [s]
+  double claim_window = 1.0;     ///< at start, look this long for another executor of the robot [s]
 
   /// Throws dds::UsageError or model::ModelError naming the bad option.
   void validate() const;
@@ -119,6 +125,7 @@ class ExecutionService {
   model::RobotModel robot_;
   std::string robot_id_;
   kinematics::FiveBar five_bar_;
+  std::unique_ptr<drives::Drive> drive_;
   execution::Executor executor_;
   execution::ExecutionLoop loop_;
 

@@ -1,4 +1,4 @@
-// fivebar-execd: the executor of one robot, here a simulated one (DESIGN.md §1).
+// fivebar-execd: the executor of one robot, simulated or played back (DESIGN.md §1).
 #include <unistd.h>
 
 #include <optional>
@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
       "fivebar-execd: runs one robot (a simulated DexTAR or RP-5AH) for the clients of the mesh"};
   fivebar::services::CommonOptions common;
   fivebar::execd::ExecdOptions options;
-  auto& plant = options.executor.plant;
+  auto& plant = options.plant;
   auto& controller = options.executor.controller;
   auto& supervisor = options.executor.supervisor;
   auto& realtime = options.loop.realtime;
@@ -43,6 +43,11 @@ int main(int argc, char** argv) {
   fivebar::services::add_common_options(app, common);
   app.add_option("--robot", options.robot,
                  "built-in robot name (dextar, rp5ah) or YAML file; robot_id = its name")
+      ->capture_default_str();
+  app.add_option("--drive", options.drive,
+                 "the robot's drives: sim (the simulated plant) or playback:FILE (the joint "
+                 "states of the robot in a run log of fivebar-logd, played back; torques go "
+                 "nowhere)")
       ->capture_default_str();
   app.add_option("--initial-joints", initial,
                  "Q1,Q3 where the simulated robot starts [rad] (default: tool at "
@@ -107,7 +112,7 @@ int main(int argc, char** argv) {
         plant.friction.coulomb.setConstant(coulomb);
         controller.friction.viscous.setConstant(viscous_compensation);
         controller.friction.coulomb.setConstant(coulomb_compensation);
-        if (!initial.empty()) options.executor.initial = parse_joints(initial);
+        if (!initial.empty()) options.initial = parse_joints(initial);
         auto identity = common.identity("fivebar-execd", fivebar::kVersion, fivebar::kGitCommit);
         identity.robot_id = fivebar::model::resolve_robot(options.robot).name;
         dds::Heartbeat heartbeat(participant, identity);  // STARTING, with the robot: the claim

@@ -49,7 +49,8 @@ endforeach()
 fivebar_add_fuzz_target(trajectory_json LIBS fivebar_fuzz_cli)
 fivebar_add_fuzz_target(cli_numbers LIBS fivebar_fuzz_cli)
 fivebar_add_fuzz_target(plan_request_cdr LIBS fivebar::wire fivebar::dds)
-fivebar_add_fuzz_target(execution_command_cdr LIBS fivebar::wire fivebar::execution fivebar::dds)
+fivebar_add_fuzz_target(execution_command_cdr LIBS fivebar::wire fivebar::execution fivebar::drives_sim
+                        fivebar::dds)
 fivebar_add_fuzz_target(plan_response_serdata LIBS fivebar::dds)
 fivebar_add_fuzz_target(run_log LIBS fivebar::recorder fivebar_fuzz_cli)
 

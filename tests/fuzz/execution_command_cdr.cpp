@@ -2,6 +2,7 @@
 // execd's part before the loop: the command kind, and for EXECUTE the points and the
 // executor's check of the trajectory against the robot at its home position.
 #include "cyclone_sertype.hpp"
+#include "fivebar/drives/simulated_drive.hpp"
 #include "fivebar/execution/executor.hpp"
 #include "fivebar/model/robot_model.hpp"
 #include "fivebar/wire/execution.hpp"
@@ -12,8 +13,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const ddsi_sertype* const type =
       fivebar::fuzz::cyclone_sertype<fivebar_ExecutionCommand>("fuzz/execution_command");
   static const fivebar::model::RobotModel robot = fivebar::model::dextar();
-  static const execution::Executor executor(robot, {});
   static const fivebar::kinematics::Joints home = execution::default_home(robot);
+  static fivebar::drives::SimulatedDrive drive(robot, {}, home);
+  static const execution::Executor executor(robot, {}, drive);
   fivebar::dds::Sample<fivebar_ExecutionCommand> command;
   if (!fivebar::fuzz::decode_like_a_reader(type, fivebar::fuzz::bytes_of(data, size), command))
     return 0;

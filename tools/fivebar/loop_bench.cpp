@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "fivebar/cli_support.hpp"
+#include "fivebar/drives/simulated_drive.hpp"
 #include "fivebar/execution/execution_loop.hpp"
 #include "fivebar/trajectory/straight_line.hpp"
 
@@ -53,7 +54,8 @@ void run_loop_bench(double seconds) {
   const model::RobotModel robot = model::dextar();
   execution::ExecutorOptions options;
   options.supervisor.watchdog_timeout = 0.0;  // no command thread here
-  execution::Executor executor(robot, options);
+  drives::SimulatedDrive drive(robot, {}, execution::default_home(robot));
+  execution::Executor executor(robot, options, drive);
   execution::LoopOptions loop_options;
   const auto window = static_cast<std::size_t>(seconds / executor.period()) + 16;
   loop_options.statistics_window = window;

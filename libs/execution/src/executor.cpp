@@ -13,12 +13,6 @@ namespace {
 
 using control::SupervisorState;
 
-std::array<control::EncoderConfig, 2> encoders_of(const sim::PlantOptions& plant) {
-  return {
-      control::EncoderConfig{plant.counts_per_turn, plant.counter_bits, plant.counter_offset[0]},
-      control::EncoderConfig{plant.counts_per_turn, plant.counter_bits, plant.counter_offset[1]}};
-}
-
 std::string describe(const CommandKey& key) {
   return "command " + std::to_string(key.id) + " of " + std::string(key.client_id());
 }
@@ -104,8 +98,8 @@ std::string Verdict::message() const {
       return "emergency stop by " + describe(by) + ": drives off";
     case Cause::Fault:
       return "fault: " + std::string(control::to_string(fault)) + ": drives off";
-    case Cause::PlantFailure:
-      return "the simulated plant could not advance (forward dynamics undefined): drives off";
+    case Cause::DriveFault:
+      return "drive fault: " + std::string(drive.message()) + ": drives off";
     case Cause::Shutdown:
       return "fivebar-execd is stopping: drives off";
     case Cause::NoBuffer:
@@ -117,12 +111,8 @@ std::string Verdict::message() const {
 }
 
 void ExecutorOptions::validate() const {
-  plant.validate();
   controller.validate();
   supervisor.validate();
-  if (initial && !initial->allFinite()) {
-    throw std::invalid_argument("executor: the initial joint angles must be finite");
-  }
 }
 
 Joints default_home(const model::RobotModel& robot) {
@@ -138,11 +128,11 @@ Joints default_home(const model::RobotModel& robot) {
   return *q;
 }
 
-Executor::Executor(const model::RobotModel& robot, const ExecutorOptions& options)
-    : plant_(robot, (options.validate(), options.plant),
-             options.initial.value_or(default_home(robot))),
+Executor::Executor(const model::RobotModel& robot, const ExecutorOptions& options,
+                   drives::Drive& drive)
+    : drive_((options.validate(), drive)),
       supervisor_(dynamics::DynamicModel(robot), options.controller, options.supervisor,
-                  encoders_of(options.plant)) {}
+                  drive.encoders()) {}
 
 control::CheckResult Executor::prepare(trajectory::Trajectory candidate, const Joints& current,
                                        bool loop, control::PreparedTrajectory& out) const {
@@ -166,12 +156,12 @@ Ack Executor::execute(const Command& command, control::PreparedTrajectory* traje
   }
   const double duration = trajectory->trajectory.duration();
   const bool repeat = trajectory->loop;
-  const control::CheckResult check = supervisor_.execute(*trajectory, plant_.time());
+  const control::CheckResult check = supervisor_.execute(*trajectory, drive_.time());
   if (!check.ok()) return answer(command, false, {.cause = Cause::Check, .check = check});
   active_ = true;
   current_ = ExecutionRecord{};
   current_.key = command.key;
-  current_.started = plant_.time();
+  current_.started = drive_.time();
   current_.duration = duration;
   current_.repeat = repeat;
   stop_verdict_ = {};
@@ -222,7 +212,7 @@ Ack Executor::apply(const Command& command, control::PreparedTrajectory* traject
       return answer(command, true);
     case CommandKind::Estop:
       supervisor_.estop();
-      plant_.disable();
+      static_cast<void>(drive_.disable());  // off already, if it fails
       if (active_) end_active(Outcome::Aborted, {.cause = Cause::Estop, .by = command.key});
       ++changes_;
       return answer(command, true);
@@ -239,7 +229,7 @@ double Executor::rest_speed() const {
 }
 
 void Executor::feed_watchdog(double age) {
-  supervisor_.heartbeat(plant_.time() - age);
+  supervisor_.heartbeat(drive_.time() - age);
 }
 
 void Executor::end_active(Outcome outcome, const Verdict& verdict) {
@@ -252,19 +242,32 @@ void Executor::end_active(Outcome outcome, const Verdict& verdict) {
   ++changes_;
 }
 
-void Executor::cycle(CycleReport& report) {
-  const sim::EncoderReading reading = plant_.read_encoders();
-  const control::StepOutput out = supervisor_.step(reading.time, reading.counts);
-  if (out.drives_enabled && !shut_down_) {
-    plant_.enable();
-  } else {
-    plant_.disable();
+drives::DriveStatus Executor::switch_drives(bool on) {
+  if (on == drive_.enabled()) return {};
+  return on ? drive_.enable() : drive_.disable();
+}
+
+void Executor::drive_fault(const drives::DriveStatus& status) {
+  if (shut_down_ || supervisor_.state() == SupervisorState::Estop) return;
+  supervisor_.estop();
+  static_cast<void>(drive_.disable());  // off already, if it fails
+  if (!active_) {
+    current_ = ExecutionRecord{};
+    current_.started = reading_.time;
   }
-  static_cast<void>(plant_.write_torque(out.torque));
-  const bool advanced = plant_.advance(period()) == sim::PlantStatus::Ok;
+  end_active(Outcome::Fault, {.cause = Cause::DriveFault, .drive = status});
+}
+
+void Executor::cycle(CycleReport& report) {
+  // A failed read leaves the last reading: the supervisor, cut first, steps on it drives off.
+  const drives::DriveStatus read = drive_.read(reading_);
+  if (!read.ok()) drive_fault(read);
+  const control::StepOutput out = supervisor_.step(reading_.time, reading_.counts);
+  drives::DriveStatus written = switch_drives(out.drives_enabled && !shut_down_);
+  if (written.ok()) written = drive_.write({out.torque, period()});
 
   if (active_) {
-    current_.elapsed = reading.time - current_.started;
+    current_.elapsed = reading_.time - current_.started;
     current_.max_error = out.max_error;
     current_.verdict.repetitions = out.repetitions;
     if (out.stopping == control::StopCause::Watchdog && stop_verdict_.cause == Cause::None) {
@@ -293,18 +296,14 @@ void Executor::cycle(CycleReport& report) {
         break;
     }
   }
-  if (!advanced && !shut_down_ && supervisor_.state() != SupervisorState::Estop) {
-    supervisor_.estop();
-    plant_.disable();
-    if (active_) end_active(Outcome::Fault, {.cause = Cause::PlantFailure});
-  }
+  if (!written.ok()) drive_fault(written);
   recent_q_[sequence_ % recent_q_.size()] = out.q;
   if (out.state != last_state_) {
     last_state_ = out.state;
     ++changes_;
   }
   report.sequence = sequence_++;
-  report.time = reading.time;
+  report.time = reading_.time;
   report.step = out;
   report.active = active_;
   report.current = current_;
@@ -324,7 +323,7 @@ bool Executor::shutdown(bool immediately) {
     return false;
   }
   supervisor_.estop();
-  plant_.disable();
+  static_cast<void>(drive_.disable());  // off already, if it fails
   if (active_) end_active(Outcome::Aborted, {.cause = Cause::Shutdown});
   shut_down_ = true;
   ++changes_;

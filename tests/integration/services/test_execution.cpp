@@ -1,5 +1,5 @@
 // fivebar-execd as a real process on loopback, driven by the CLI and by a raw DDS client
-// (DESIGN.md §7). Domains 200-209, 146, 151-152; control ownership 130-134.
+// (DESIGN.md §7). Domains 200-209, 146, 151-152; control ownership 130-134; the playback drive 75.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -13,6 +13,8 @@
 #include <unistd.h>
 
 #include "../../unit/control/control_support.hpp"
+#include "fivebar/dds/serialized.hpp"
+#include "fivebar/drives/recorded_run.hpp"
 #include "fivebar/trajectory/straight_line.hpp"
 #include "fivebar/wire/execution.hpp"
 #include "mesh_fixture.hpp"
@@ -841,6 +843,79 @@ TEST(ControlOwnership, ControlChangesAreInTheRunLog) {
             std::string::npos);
   EXPECT_NE(exported.out.find("\"control_change\":\"released by alice\""), std::string::npos);
   EXPECT_NE(exported.out.find("\"client_id\":\"alice\""), std::string::npos);
+}
+
+TEST(ExecdPlayback, PlaysBackARunLogdRecordedSampleBySampleThenFaultsWithTheDrivesMessage) {
+  Mesh mesh(75);
+  const auto runs = mesh.dir() / "runs";
+  std::filesystem::create_directories(runs);
+  {
+    auto logd = mesh.start("fivebar-logd", {"--dir", runs.string()}, "logd");
+    ASSERT_TRUE(logd->wait_for_log("ready: instance")) << logd->log_text();
+    auto execd = mesh.execd();
+    const auto [code, result] =
+        cli_json(mesh, "execute --trajectory " + write_plan(mesh, "move", move(kHome, kAway)));
+    ASSERT_EQ(code, 0) << result;
+    EXPECT_EQ(execd->stop(), 0) << execd->log_text();
+    EXPECT_EQ(logd->stop(), 0) << logd->log_text();
+  }
+  const std::filesystem::path file = the_run_log(runs);
+  ASSERT_FALSE(file.empty());
+  const recorder::LogReader log(file);
+
+  // The log read on its own: the robot's joint states in order, the move among them.
+  std::vector<fivebar_JointState> recorded;
+  const std::int64_t ids[] = {log.find_topic(fivebar_topic_names_JOINT_STATE)->id};
+  auto cursor = log.messages(ids);
+  recorder::MessageView message;
+  dds::Sample<fivebar_JointState> state;
+  while (cursor.next(message)) {
+    ASSERT_TRUE(dds::deserialize(message.data, state));
+    recorded.push_back(*state);
+  }
+  ASSERT_GT(recorded.size(), 1000u);
+  EXPECT_TRUE(std::any_of(recorded.begin(), recorded.end(), [](const fivebar_JointState& s) {
+    return std::abs(s.position[0] - kAway[0]) < 1e-3;
+  }));
+
+  // The playback drive reads back the encoder positions of the log, sample by sample.
+  const drives::RecordedRun run = drives::read_recorded_run(log, "dextar");
+  ASSERT_EQ(run.samples.size(), recorded.size());
+  drives::PlaybackDrive drive(run, encoders_of(PlantOptions{}));
+  std::array<control::EncoderDecoder, 2> decoders{control::EncoderDecoder(drive.encoders()[0]),
+                                                  control::EncoderDecoder(drive.encoders()[1])};
+  drives::DriveState reading;
+  for (std::size_t k = 0; k < recorded.size(); ++k) {
+    ASSERT_TRUE(drive.read(reading).ok()) << k;
+    EXPECT_EQ(reading.time, recorded[k].stamp - recorded[0].stamp) << k;
+    for (std::size_t j = 0; j < 2; ++j) {
+      ASSERT_NEAR(decoders[j].update(reading.counts[j]), recorded[k].position[j], 1e-12) << k;
+    }
+    ASSERT_TRUE(drive.write({Vec2::Zero(), 0.001}).ok());
+  }
+  const drives::DriveStatus ended = drive.read(reading);
+  EXPECT_EQ(ended.code, drives::DriveCode::Fault);
+  EXPECT_NE(ended.message().find("the recorded run ended"), std::string::npos);
+
+  // fivebar-execd on that playback publishes the recorded positions, then faults at its end.
+  auto execd = mesh.execd({"--drive", "playback:" + file.string()}, "playback-execd");
+  const JointStates played(mesh.participant(), run.samples.back().time + 2.0);
+  std::size_t compared = 0;
+  for (const auto& s : played.samples) {
+    if (s.sequence_number >= run.samples.size()) continue;
+    const Joints& position = run.samples[s.sequence_number].position;
+    EXPECT_NEAR(s.position[0], position[0], 1e-12) << s.sequence_number;
+    EXPECT_NEAR(s.position[1], position[1], 1e-12) << s.sequence_number;
+    ++compared;
+  }
+  EXPECT_GT(compared, run.samples.size() / 2);
+  const std::string message = "drive fault: playback: the recorded run ended after " +
+                              std::to_string(run.samples.size()) + " samples";
+  EXPECT_TRUE(wait_for_status(mesh.participant(), [&](const fivebar_ExecutionStatus& s) {
+    return s.state == fivebar_STATE_ESTOP && s.last_result == fivebar_RESULT_FAULT &&
+           std::string_view(s.message).starts_with(message);
+  })) << execd->log_text();
+  EXPECT_EQ(execd->stop(), 0) << execd->log_text();
 }
 
 }  // namespace

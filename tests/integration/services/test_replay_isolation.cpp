@@ -100,12 +100,7 @@ std::filesystem::path record_another_mesh(Mesh& mesh) {
   EXPECT_EQ(run_command(mesh.cli("reset"), 60).exit_code, 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // logger status and heartbeats
   EXPECT_EQ(logd->stop(), 0) << logd->log_text();  // the log ends with every service alive
-  std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    if (is_run_log(entry.path())) files.push_back(entry.path());
-  }
-  EXPECT_EQ(files.size(), 1u);
-  return files.empty() ? std::filesystem::path() : files.front();
+  return the_run_log(dir);
 }
 
 TEST(Replay, WithAWildcardPartitionReachesNoLiveService) {

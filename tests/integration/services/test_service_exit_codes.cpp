@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "absurd_robot.hpp"
 #include "run_command.hpp"
@@ -72,6 +74,17 @@ TEST(ServiceExitCodes, AMissingRobotFileIsBadUsageToo) {
     EXPECT_EQ(result.exit_code, 2) << name << ": " << result.err;
     EXPECT_NE(result.err.find("/nonexistent/robot.yaml"), std::string::npos)
         << name << ": " << result.err;
+  }
+}
+
+TEST(ServiceExitCodes, ExecdRefusesADriveItCannotUseAsBadUsage) {
+  for (const auto& [drive, error] : std::vector<std::pair<std::string, std::string>>{
+           {"q8", "--drive must be sim or playback:FILE, not 'q8'"},
+           {"playback:", "--drive must be sim or playback:FILE, not 'playback:'"},
+           {"playback:/nonexistent/run.mcap", "--drive playback:/nonexistent/run.mcap: "}}) {
+    const auto result = run_service("execd", "--drive " + drive);
+    EXPECT_EQ(result.exit_code, 2) << drive << ": " << result.err;
+    EXPECT_NE(result.err.find(error), std::string::npos) << drive << ": " << result.err;
   }
 }
 

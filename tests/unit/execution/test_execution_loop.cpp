@@ -11,6 +11,7 @@
 
 #include "../control/control_support.hpp"
 #include "allocation_counter.hpp"
+#include "fivebar/drives/simulated_drive.hpp"
 #include "fivebar/execution/execution_loop.hpp"
 
 namespace {
@@ -22,7 +23,8 @@ using fivebar::control::SupervisorState;
 /// on destruction; this thread plays the service's threads.
 struct Running {
   fivebar::model::RobotModel robot = fivebar::model::dextar();
-  Executor executor{robot, ExecutorOptions{}};
+  fivebar::drives::SimulatedDrive drive{robot, {}, default_home(robot)};
+  Executor executor{robot, ExecutorOptions{}, drive};
   ExecutionLoop loop{executor, [] {
                        LoopOptions options;
                        options.realtime = {0, false};
@@ -123,9 +125,9 @@ TEST(ExecutionLoop, StopBringsARunningExecutionToRestBeforeTheDrivesGoOff) {
   r.stop();
   EXPECT_EQ(r.report.last.outcome, Outcome::Aborted);
   EXPECT_EQ(r.report.last.verdict.cause, Cause::Shutdown);
-  EXPECT_LT(r.executor.plant().velocity().cwiseAbs().maxCoeff(),
+  EXPECT_LT(r.drive.plant().velocity().cwiseAbs().maxCoeff(),
             r.executor.supervisor().config().rest_velocity);
-  EXPECT_FALSE(r.executor.plant().enabled());
+  EXPECT_FALSE(r.drive.plant().enabled());
 }
 
 TEST(ExecutionLoop, TheLoopThreadDoesNotAllocate) {

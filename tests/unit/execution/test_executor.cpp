@@ -3,28 +3,49 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "../control/control_support.hpp"
+#include "fivebar/drives/playback_drive.hpp"
+#include "fivebar/drives/simulated_drive.hpp"
 #include "fivebar/execution/executor.hpp"
 
 namespace {
 
 using namespace fivebar::execution;
 using fivebar::control::SupervisorState;
+using fivebar::drives::PlaybackDrive;
+using fivebar::drives::RecordedRun;
+using fivebar::drives::SimulatedDrive;
+using fivebar::sim::PlantOptions;
 
 const Joints kAway = kHome + Joints(0.5, 0.5);
 
 struct Rig {
   fivebar::model::RobotModel robot = fivebar::model::dextar();
   ExecutorOptions options;
+  std::unique_ptr<SimulatedDrive> simulated;
+  std::unique_ptr<PlaybackDrive> playback;
   std::unique_ptr<Executor> executor;
   CycleReport report;
   bool feed = true;  ///< feed the watchdog every cycle, as the service's command thread does
 
-  explicit Rig(ExecutorOptions o = {}) : options(o) {
-    executor = std::make_unique<Executor>(robot, options);
+  /// On the simulated plant, at home.
+  explicit Rig(ExecutorOptions o = {}, const PlantOptions& plant = {})
+      : options(o), simulated(std::make_unique<SimulatedDrive>(robot, plant, default_home(robot))) {
+    start(*simulated);
+  }
+  /// On the playback of `run`, with the default plant's encoders.
+  explicit Rig(const RecordedRun& run)
+      : playback(
+            std::make_unique<PlaybackDrive>(run, fivebar::drives::encoders_of(PlantOptions{}))) {
+    start(*playback);
+  }
+  void start(fivebar::drives::Drive& drive) {
+    executor = std::make_unique<Executor>(robot, options, drive);
     cycle();  // the position is known from here
   }
+  const fivebar::sim::Plant& plant() const { return simulated->plant(); }
   void cycle(int n = 1) {
     for (int i = 0; i < n; ++i) {
       if (feed) executor->feed_watchdog(0.0);
@@ -60,7 +81,7 @@ struct Rig {
     EXPECT_TRUE(command(CommandKind::Reset, id).accepted);
     cycle();
     EXPECT_EQ(report.step.state, SupervisorState::Idle);
-    EXPECT_FALSE(executor->plant().enabled());
+    EXPECT_FALSE(plant().enabled());
   }
 };
 
@@ -68,7 +89,7 @@ TEST(Executor, StartsAtHomeIdleWithTheDrivesOff) {
   Rig rig;
   EXPECT_LT((rig.report.step.q - kHome).cwiseAbs().maxCoeff(), 1e-4);
   EXPECT_EQ(rig.report.step.state, SupervisorState::Idle);
-  EXPECT_FALSE(rig.executor->plant().enabled());
+  EXPECT_FALSE(rig.plant().enabled());
   EXPECT_EQ(rig.report.sequence, 0u);
   rig.cycle();
   EXPECT_EQ(rig.report.sequence, 1u);
@@ -99,7 +120,7 @@ TEST(Executor, RunsATrajectoryToItsEndAndReportsSuccess) {
   EXPECT_NEAR(last.elapsed, t.duration(), 2e-3);
   EXPECT_GT(last.max_error.maxCoeff(), 0.0);
   EXPECT_LT(last.max_error.maxCoeff(), 0.01 * kDeg);
-  EXPECT_LT((rig.executor->plant().position() - kAway).cwiseAbs().maxCoeff(), 1e-4);
+  EXPECT_LT((rig.plant().position() - kAway).cwiseAbs().maxCoeff(), 1e-4);
 }
 
 TEST(Executor, RefusesASecondExecutionWhileBusyNamingTheRunningOne) {
@@ -134,7 +155,7 @@ TEST(Executor, StopBringsItToRestAndTheEndSaysWhoStoppedIt) {
   EXPECT_LT(rig.report.last.progress, 1.0);
   EXPECT_EQ(rig.report.step.state, SupervisorState::Holding);
   rig.cycle(300);
-  EXPECT_LT(rig.executor->plant().velocity().norm(), 0.02);
+  EXPECT_LT(rig.plant().velocity().norm(), 0.02);
   // Nothing runs any more: stop is refused, hold accepted (already holding), reset to Idle.
   const Ack stop = rig.command(CommandKind::Stop, 3);
   EXPECT_FALSE(stop.accepted);
@@ -164,7 +185,7 @@ TEST(Executor, HoldFromIdleKeepsThePositionWithTheDrivesOn) {
   EXPECT_TRUE(rig.command(CommandKind::Hold, 1).accepted);
   rig.cycle(50);
   EXPECT_EQ(rig.report.step.state, SupervisorState::Holding);
-  EXPECT_TRUE(rig.executor->plant().enabled());
+  EXPECT_TRUE(rig.plant().enabled());
   EXPECT_LT((rig.report.step.q - kHome).cwiseAbs().maxCoeff(), 1e-4);
   rig.expect_reset_to_idle(2);
 }
@@ -173,14 +194,14 @@ TEST(Executor, EstopCutsTheDrivesAtOnceAndNeedsAReset) {
   Rig rig;
   ASSERT_TRUE(rig.execute(rig.move(kHome, kAway), 1).accepted);
   rig.cycle(100);
-  EXPECT_TRUE(rig.executor->plant().enabled());
+  EXPECT_TRUE(rig.plant().enabled());
   EXPECT_TRUE(rig.command(CommandKind::Estop, 2).accepted);
-  EXPECT_FALSE(rig.executor->plant().enabled());
+  EXPECT_FALSE(rig.plant().enabled());
   rig.cycle();
   EXPECT_FALSE(rig.report.active);
   EXPECT_EQ(rig.report.step.state, SupervisorState::Estop);
   EXPECT_EQ(rig.report.step.torque, Vec2::Zero());
-  EXPECT_EQ(rig.executor->plant().applied_torque(), Vec2::Zero());
+  EXPECT_EQ(rig.plant().applied_torque(), Vec2::Zero());
   EXPECT_EQ(rig.report.last.outcome, Outcome::Aborted);
   EXPECT_EQ(rig.report.last.verdict.cause, Cause::Estop);
   for (const CommandKind kind : {CommandKind::Hold, CommandKind::Execute}) {
@@ -198,9 +219,9 @@ TEST(Executor, EstopCutsTheDrivesAtOnceAndNeedsAReset) {
 }
 
 TEST(Executor, WeakDrivesFaultWithTheDrivesOffUntilReset) {
-  ExecutorOptions options;
-  options.plant.torque_limit = 2.0;  // the drives saturate far below what the move needs
-  Rig rig(options);
+  PlantOptions plant;
+  plant.torque_limit = 2.0;  // the drives saturate far below what the move needs
+  Rig rig({}, plant);
   ASSERT_TRUE(rig.execute(rig.move(kHome, kAway), 1).accepted);
   rig.cycle_until([](const CycleReport& r) { return !r.active; }, 3000);
   EXPECT_EQ(rig.report.step.state, SupervisorState::Fault);
@@ -208,10 +229,72 @@ TEST(Executor, WeakDrivesFaultWithTheDrivesOffUntilReset) {
   EXPECT_EQ(rig.report.last.verdict.fault, fivebar::control::Fault::TrackingError);
   EXPECT_GT(rig.report.last.max_error.maxCoeff(), rig.options.supervisor.max_tracking_error);
   rig.cycle(10);
-  EXPECT_FALSE(rig.executor->plant().enabled());
+  EXPECT_FALSE(rig.plant().enabled());
   EXPECT_EQ(rig.report.step.torque, Vec2::Zero());
   EXPECT_FALSE(rig.command(CommandKind::Hold, 2).accepted);
   rig.expect_reset_to_idle(3);
+}
+
+/// Runs `t` as command 1 until it ends; the position measured at every cycle from the rig's
+/// first, as a recorded run.
+RecordedRun run_and_record(Rig& rig, const Trajectory& t) {
+  RecordedRun run{"dextar", "executor test", {{rig.report.time, rig.report.step.q}}};
+  EXPECT_TRUE(rig.execute(t, 1).accepted);
+  do {
+    rig.cycle();
+    run.samples.push_back({rig.report.time, rig.report.step.q});
+  } while (rig.report.active && run.samples.size() < 5000);
+  return run;
+}
+
+TEST(Executor, OnThePlaybackOfItsOwnRunItMeasuresAndEndsTheSame) {
+  Rig simulated;
+  const Trajectory t = simulated.move(kHome, kAway);
+  const RecordedRun run = run_and_record(simulated, t);
+  ASSERT_EQ(simulated.report.last.outcome, Outcome::Succeeded);
+  Rig replay(run);
+  EXPECT_EQ(replay.report.step.q, run.samples[0].position);
+  ASSERT_TRUE(replay.execute(t, 1).accepted);
+  for (std::size_t k = 1; k < run.samples.size(); ++k) {
+    replay.cycle();
+    ASSERT_EQ(replay.report.step.q, run.samples[k].position) << "sample " << k;
+    ASSERT_EQ(replay.report.time, run.samples[k].time) << "sample " << k;
+  }
+  EXPECT_EQ(replay.report.last.outcome, Outcome::Succeeded);
+  EXPECT_EQ(replay.report.last.max_error, simulated.report.last.max_error);
+  EXPECT_EQ(replay.report.step.torque, simulated.report.step.torque);
+}
+
+TEST(Executor, ADriveFaultMidMotionCutsTheDrivesAndEndsTheRunWithTheDrivesMessage) {
+  Rig simulated;
+  const Trajectory t = simulated.move(kHome, kAway);
+  RecordedRun run = run_and_record(simulated, t);
+  run.samples.resize(run.samples.size() / 2);  // the recording ends mid-motion
+  Rig replay(run);
+  ASSERT_TRUE(replay.execute(t, 1).accepted);
+  replay.cycle_until([](const CycleReport& r) { return !r.active; }, 5000);
+  EXPECT_EQ(replay.report.step.state, SupervisorState::Estop);
+  EXPECT_EQ(replay.report.step.torque, Vec2::Zero());
+  EXPECT_FALSE(replay.playback->enabled());
+  const ExecutionRecord& last = replay.report.last;
+  EXPECT_EQ(last.key.id, 1u);
+  EXPECT_EQ(last.outcome, Outcome::Fault);
+  EXPECT_EQ(last.verdict.cause, Cause::DriveFault);
+  EXPECT_GT(last.progress, 0.3);
+  EXPECT_LT(last.progress, 0.7);
+  char ended[96];
+  std::snprintf(ended, sizeof ended, "the recorded run ended after %zu samples (%.3f s)",
+                run.samples.size(), run.samples.back().time);
+  EXPECT_EQ(last.verdict.message(),
+            "drive fault: playback: " + std::string(ended) + ": drives off");
+  EXPECT_FALSE(replay.command(CommandKind::Hold, 2).accepted);
+  // Reset, the drive fails again at once: cut again, recorded without a command.
+  EXPECT_TRUE(replay.command(CommandKind::Reset, 3).accepted);
+  replay.cycle();
+  EXPECT_EQ(replay.report.step.state, SupervisorState::Estop);
+  EXPECT_EQ(replay.report.last.key, CommandKey{});
+  EXPECT_EQ(replay.report.last.outcome, Outcome::Fault);
+  EXPECT_EQ(replay.report.last.verdict.drive.message(), "playback: " + std::string(ended));
 }
 
 TEST(Executor, AStarvedWatchdogBringsTheExecutionToRest) {
@@ -234,18 +317,17 @@ TEST(Executor, ShutdownBringsTheRobotToRestThenCutsTheDrives) {
   const int cycles =
       rig.cycle_until([&](const CycleReport&) { return rig.executor->shutdown(false); }, 2000);
   EXPECT_LT(cycles, 2000);
-  EXPECT_LT(rig.executor->plant().velocity().cwiseAbs().maxCoeff(),
-            rig.options.supervisor.rest_velocity);
+  EXPECT_LT(rig.plant().velocity().cwiseAbs().maxCoeff(), rig.options.supervisor.rest_velocity);
   EXPECT_EQ(rig.report.last.verdict.cause, Cause::Shutdown);
   EXPECT_TRUE(rig.executor->shutdown(true));
   rig.cycle();
   EXPECT_EQ(rig.report.step.state, SupervisorState::Estop);
-  EXPECT_FALSE(rig.executor->plant().enabled());
+  EXPECT_FALSE(rig.plant().enabled());
   // The drives stay off for good, even held after a reset.
   EXPECT_TRUE(rig.command(CommandKind::Reset, 3).accepted);
   EXPECT_TRUE(rig.command(CommandKind::Hold, 4).accepted);
   rig.cycle(5);
-  EXPECT_FALSE(rig.executor->plant().enabled());
+  EXPECT_FALSE(rig.plant().enabled());
 }
 
 TEST(Executor, LoopModeRepeatsAndCountsThePasses) {
@@ -276,15 +358,14 @@ TEST(Executor, EveryCauseHasAMessage) {
 
 TEST(Executor, RefusesBadOptionsAndUnreachableStarts) {
   const auto robot = fivebar::model::dextar();
-  ExecutorOptions bad;
-  bad.plant.mass_scale = -1.0;
-  EXPECT_THROW(Executor(robot, bad), fivebar::model::ModelError);
-  ExecutorOptions nan;
-  nan.initial = Joints(std::nan(""), 0.0);
-  EXPECT_THROW(Executor(robot, nan), std::invalid_argument);
+  PlantOptions bad;
+  bad.mass_scale = -1.0;
+  EXPECT_THROW(SimulatedDrive(robot, bad, kHome), fivebar::model::ModelError);
+  EXPECT_THROW(SimulatedDrive(robot, {}, Joints(std::nan(""), 0.0)), fivebar::model::ModelError);
+  SimulatedDrive drive(robot, {}, kHome);
   ExecutorOptions far;
   far.supervisor.period = -1.0;
-  EXPECT_THROW(Executor(robot, far), std::invalid_argument);
+  EXPECT_THROW(Executor(robot, far, drive), std::invalid_argument);
   EXPECT_EQ(CommandKey::make(std::string(100, 'x'), 1).client_id().size(), kClientIdSize - 1);
 }
 

@@ -2,13 +2,12 @@
 
 #include <array>
 #include <cstdint>
-#include <optional>
 #include <string>
 #include <string_view>
 
 #include "fivebar/control/supervisor.hpp"
+#include "fivebar/drives/drive.hpp"
 #include "fivebar/execution/loop_statistics.hpp"
-#include "fivebar/sim/plant.hpp"
 
 namespace fivebar::execution {
 
@@ -55,7 +54,7 @@ enum class Cause {
   Watchdog,        ///< brought to rest: the watchdog was not fed in time
   Estop,           ///< emergency stop (Verdict::by)
   Fault,           ///< the supervisor cut the drives (Verdict::fault)
-  PlantFailure,    ///< the simulated plant could not advance; drives cut
+  DriveFault,      ///< a drive call failed; drives cut (Verdict::drive)
   Shutdown,        ///< the service stopped
   NoBuffer,        ///< no free trajectory buffer or command queue slot
   InvalidCommand,  ///< the command cannot be carried out as sent (e.g. no trajectory)
@@ -67,8 +66,9 @@ struct Verdict {
   control::CheckResult check{};                                     ///< Check
   control::Fault fault = control::Fault::None;                      ///< Fault
   control::SupervisorState state = control::SupervisorState::Idle;  ///< NeedsReset, NotExecuting
-  CommandKey by{};  ///< Stopped, Preempted, Estop; ClientLost: the execution itself
-  std::int64_t repetitions = 0;                                     ///< loop mode: passes done
+  CommandKey by{};               ///< Stopped, Preempted, Estop; ClientLost: the execution itself
+  std::int64_t repetitions = 0;  ///< loop mode: passes done
+  drives::DriveStatus drive{};   ///< DriveFault
 
   /// One sentence for a person (allocates: not for the loop).
   std::string message() const;
@@ -97,7 +97,7 @@ struct ExecutionRecord {
   CommandKey key;
   Outcome outcome = Outcome::None;  ///< None while it runs
   Verdict verdict;                  ///< how it ended
-  double started = 0.0;             ///< plant time of its start [s]
+  double started = 0.0;             ///< drive time of its start [s]
   double elapsed = 0.0;             ///< time since its start, or its length once ended [s]
   double duration = 0.0;            ///< of its trajectory, one pass [s]
   double progress = 0.0;            ///< along the trajectory, in [0, 1]
@@ -109,7 +109,7 @@ struct ExecutionRecord {
 struct CycleReport {
   std::uint64_t sequence = 0;  ///< cycle number, from 0
   double stamp = 0.0;          ///< CLOCK_MONOTONIC at the cycle's wake-up [s] (set by the loop)
-  double time = 0.0;           ///< plant time at the encoder reading [s]
+  double time = 0.0;           ///< drive time at the encoder reading [s]
   control::StepOutput step;    ///< what the supervisor did
   bool active = false;         ///< an execution runs: `current`
   ExecutionRecord current;
@@ -118,12 +118,10 @@ struct CycleReport {
   LoopTiming timing;          ///< of the loop (set by the loop)
 };
 
-/// What the executor is made of besides the robot.
+/// What the executor is made of besides the robot and its drives.
 struct ExecutorOptions {
-  sim::PlantOptions plant;  ///< the simulated drives and their mismatch
   control::ControllerOptions controller;
   control::SupervisorConfig supervisor;  ///< its period is the loop period
-  std::optional<Joints> initial;         ///< plant start [rad]; default: default_home()
 
   /// Throws std::invalid_argument / model::ModelError naming the bad field.
   void validate() const;
@@ -133,17 +131,20 @@ struct ExecutorOptions {
 /// Throws model::ModelError when the robot cannot be there.
 Joints default_home(const model::RobotModel& robot);
 
-/// One robot's executor without threads or DDS: the simulated plant behind its drive interface,
-/// the supervisor (controller on the nominal model), and the bookkeeping of which command runs
-/// and how the last one ended. Deterministic: plant time advances one period per cycle().
+/// One robot's executor without threads or DDS: the robot's drives (drives::Drive, e.g. the
+/// simulated plant), the supervisor (controller on the nominal model), and the bookkeeping of
+/// which command runs and how the last one ended. Deterministic with a simulated or recorded
+/// drive: its time advances one period per cycle(). A failed drive call in the cycle cuts the
+/// drives (ESTOP) and ends the running execution as a fault with the drive's message (with none
+/// running, an execution without a command key records it).
 ///
 /// Threads: prepare() reads only what never changes after construction, so any thread may call
 /// it while the loop runs; everything else belongs to the loop thread and neither allocates nor
 /// blocks.
 class Executor {
  public:
-  /// Throws on bad options or when the initial position is not a valid configuration.
-  Executor(const model::RobotModel& robot, const ExecutorOptions& options);
+  /// Drives `drive`, which must outlive the executor. Throws on bad options or encoders.
+  Executor(const model::RobotModel& robot, const ExecutorOptions& options, drives::Drive& drive);
 
   /// Supervisor::prepare against `current`, the robot's position.
   control::CheckResult prepare(trajectory::Trajectory candidate, const Joints& current, bool loop,
@@ -154,8 +155,8 @@ class Executor {
   Ack apply(const Command& command, control::PreparedTrajectory* trajectory);
   /// The watchdog was last fed `age` [s] ago (on the service's clock).
   void feed_watchdog(double age);
-  /// One period: encoders read, supervisor step, torque to the drives, plant advanced. Fills
-  /// `report` except its stamp and timing.
+  /// One period: encoders read, supervisor step, torque written to the drives for the period.
+  /// Fills `report` except its stamp and timing.
   void cycle(CycleReport& report);
   /// The service stops. Not `immediately`: brings a running execution to rest, true once nothing
   /// runs and the robot is at rest (supervisor rest_velocity). `immediately`: drives off for good
@@ -164,7 +165,6 @@ class Executor {
 
   bool executing() const { return supervisor_.state() == control::SupervisorState::Executing; }
   const control::Supervisor& supervisor() const { return supervisor_; }
-  const sim::Plant& plant() const { return plant_; }
   double period() const { return supervisor_.config().period; }
 
  private:
@@ -174,8 +174,13 @@ class Executor {
   void end_active(Outcome outcome, const Verdict& verdict);
   Ack answer(const Command& command, bool accepted, const Verdict& verdict = {}) const;
   Ack execute(const Command& command, control::PreparedTrajectory* trajectory);
+  /// Drives on or off as the step says; the status of the call, if one was needed.
+  drives::DriveStatus switch_drives(bool on);
+  /// A drive call failed: drives cut, the execution (running or not) ends with `status`.
+  void drive_fault(const drives::DriveStatus& status);
 
-  sim::Plant plant_;
+  drives::Drive& drive_;
+  drives::DriveState reading_;  ///< the last good encoder reading
   control::Supervisor supervisor_;
   std::uint64_t sequence_ = 0;
   std::uint64_t changes_ = 0;
