@@ -909,11 +909,11 @@ TEST(ExecdPlayback, PlaysBackARunLogdRecordedSampleBySampleThenFaultsWithTheDriv
     ++compared;
   }
   EXPECT_GT(compared, run.samples.size() / 2);
-  const std::string message = "drive fault: playback: the recorded run ended after " +
-                              std::to_string(run.samples.size()) + " samples";
+  const std::string fault = "drive fault: playback: the recorded run ended after " +
+                            std::to_string(run.samples.size()) + " samples";
   EXPECT_TRUE(wait_for_status(mesh.participant(), [&](const fivebar_ExecutionStatus& s) {
     return s.state == fivebar_STATE_ESTOP && s.last_result == fivebar_RESULT_FAULT &&
-           std::string_view(s.message).starts_with(message);
+           std::string_view(s.message).starts_with(fault);
   })) << execd->log_text();
   EXPECT_EQ(execd->stop(), 0) << execd->log_text();
 }
