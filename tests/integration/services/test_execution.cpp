@@ -856,6 +856,7 @@ TEST(ExecdPlayback, PlaysBackARunLogdRecordedSampleBySampleThenFaultsWithTheDriv
     const auto [code, result] =
         cli_json(mesh, "execute --trajectory " + write_plan(mesh, "move", move(kHome, kAway)));
     ASSERT_EQ(code, 0) << result;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // at rest at kAway: recorded
     EXPECT_EQ(execd->stop(), 0) << execd->log_text();
     EXPECT_EQ(logd->stop(), 0) << logd->log_text();
   }
