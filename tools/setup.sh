@@ -7,6 +7,7 @@ packages=(
   build-essential cmake git          # toolchain
   ccache                             # compiler cache: the CI's several builds of one tree (tools/build.sh)
   clang-14 libclang-rt-14-dev        # the fuzz build (clang's libFuzzer and sanitizer runtimes)
+  clang-format-14                    # the format stage of tools/test.sh (.clang-format)
   libfuzzer-14-dev                   # libFuzzer (tools/fuzz.sh, tests/fuzz)
   cyclonedds-dev cyclonedds-tools    # DDS: C API, idlc, ddsperf
   fastddsgen                         # Fast DDS IDL compiler (pulls a JRE): ctest checks idl/ compiles for other vendors

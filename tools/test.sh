@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Sets up, builds with warnings as errors, and runs every test. Exit status 0 only when all pass.
-# The CI (.ci/run) runs these stages in order; FIVEBAR_CI_STAGES chooses (default: build
+# The CI (.ci/run) runs these stages in order; FIVEBAR_CI_STAGES chooses (default: format build
 # asan-edges tsan-core fuzz, what fits the CI's 45 minutes on 2 cores from a cold compiler cache;
 # asan and tsan, hours here, on request):
+#   format      every C++ file of the tree as .clang-format has it (clang-format 14; fix with
+#               tools/format.sh)
 #   build       build/ with -Werror, every test (ctest)
 #   asan-edges  build-asan/: clang, AddressSanitizer + UndefinedBehaviorSanitizer, the unit tests
 #               of what reads untrusted input or shares memory between threads ($asan_edge_tests)
@@ -15,7 +17,7 @@
 # Sanitizer reports fail the tests; tests/sanitizers/ holds the suppressions (Cyclone only).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-stages=${FIVEBAR_CI_STAGES:-build asan-edges tsan-core fuzz}
+stages=${FIVEBAR_CI_STAGES:-format build asan-edges tsan-core fuzz}
 asan_edge_tests="test_yaml test_model test_dds test_dds_serialized test_service test_wire test_recorder test_foxglove_protocol test_kinematics test_sim test_execution"
 tsan_core_tests="test_dds test_dds_serialized test_service test_execution"
 "$root/tools/setup.sh"
@@ -31,6 +33,10 @@ timed() {
   echo "test.sh: stage $stage"
   "$@"
   echo "test.sh: stage $stage passed in $((SECONDS - started)) s"
+}
+
+format_stage() {
+  "$root/tools/format.sh" --check
 }
 
 build_stage() {
@@ -94,7 +100,7 @@ fuzz_stage() {
 
 for stage in $stages; do
   case $stage in
-    build | asan-edges | tsan-core | asan | tsan | fuzz) timed "$stage" "${stage//-/_}_stage" ;;
-    *) echo "test.sh: unknown stage '$stage' in FIVEBAR_CI_STAGES (build, asan-edges, tsan-core, asan, tsan, fuzz)" >&2; exit 2 ;;
+    format | build | asan-edges | tsan-core | asan | tsan | fuzz) timed "$stage" "${stage//-/_}_stage" ;;
+    *) echo "test.sh: unknown stage '$stage' in FIVEBAR_CI_STAGES (format, build, asan-edges, tsan-core, asan, tsan, fuzz)" >&2; exit 2 ;;
   esac
 done

@@ -93,20 +93,22 @@ void EnvironmentService::publish_all() {
 }
 
 std::size_t EnvironmentService::serve(dds_duration_t timeout) {
-  const std::size_t handled = server_.serve(
-      [&](const fivebar_ObstacleCommand& command, fivebar_ObstacleReply& reply) { answer(command, reply); },
-      timeout);
+  const std::size_t handled =
+      server_.serve([&](const fivebar_ObstacleCommand& command,
+                        fivebar_ObstacleReply& reply) { answer(command, reply); },
+                    timeout);
   for (Robot& robot : robots_) {
     if (robot.dirty) publish(robot);
   }
   return handled;
 }
 
-EnvironmentService::Robot* EnvironmentService::find_robot(const std::string& id, std::string& reason) {
+EnvironmentService::Robot* EnvironmentService::find_robot(const std::string& id,
+                                                          std::string& reason) {
   if (id.empty()) {
     if (robots_.size() == 1) return &robots_.front();
-    reason = "robot_id is empty but envd serves " + std::to_string(robots_.size()) + " robots: " +
-             robot_list(robots_);
+    reason = "robot_id is empty but envd serves " + std::to_string(robots_.size()) +
+             " robots: " + robot_list(robots_);
     return nullptr;
   }
   for (Robot& robot : robots_) {
@@ -116,14 +118,16 @@ EnvironmentService::Robot* EnvironmentService::find_robot(const std::string& id,
   return nullptr;
 }
 
-void EnvironmentService::answer(const fivebar_ObstacleCommand& command, fivebar_ObstacleReply& reply) {
+void EnvironmentService::answer(const fivebar_ObstacleCommand& command,
+                                fivebar_ObstacleReply& reply) {
   std::string reason;
   Robot* robot = find_robot(std::string(dds::view(command.robot_id)), reason);
   if (robot != nullptr) {
     try {
       workspace::ObstacleSet set;
       if (command.action == fivebar_OBSTACLES_REPLACE) {
-        set = wire::obstacles_from_wire(command.obstacles, command.tool_radius, command.links_must_clear);
+        set = wire::obstacles_from_wire(command.obstacles, command.tool_radius,
+                                        command.links_must_clear);
         const workspace::ObstacleField field(set);  // the checks the map builder makes
       } else if (command.action != fivebar_OBSTACLES_CLEAR) {
         throw std::invalid_argument("unknown action " + std::to_string(int(command.action)));
@@ -165,10 +169,12 @@ void EnvironmentService::publish(Robot& robot) {
   if (!cached) {
     found.map = std::make_shared<const MapData>(
         compute_map(robot.model, robot.state.obstacles, grid_, hash, options_.threads));
-    if (const std::string warning = cache_.store(found.map); !warning.empty()) logger_->warn("{}", warning);
+    if (const std::string warning = cache_.store(found.map); !warning.empty())
+      logger_->warn("{}", warning);
   }
   const MapData& data = *found.map;
-  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const double took =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (cached) {
     logger_->info(
         "robot {} version {}: map {} from the {} cache in {:.4f} s (computing it took {:.3f} s)",

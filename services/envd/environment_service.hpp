@@ -16,11 +16,12 @@
 namespace fivebar::envd {
 
 struct EnvironmentOptions {
-  std::vector<std::string> robots{"dextar"};  ///< built-in names or YAML files; robot_id = model name
-  double resolution = 0.0;                     ///< [rad] per cell; 0: 1 deg
-  std::filesystem::path cache_dir;             ///< empty: memory cache only
-  std::filesystem::path state_dir;             ///< obstacle sets and versions kept across restarts
-  unsigned threads = 0;                        ///< map computation threads, 0: one per core
+  std::vector<std::string> robots{
+      "dextar"};                    ///< built-in names or YAML files; robot_id = model name
+  double resolution = 0.0;          ///< [rad] per cell; 0: 1 deg
+  std::filesystem::path cache_dir;  ///< empty: memory cache only
+  std::filesystem::path state_dir;  ///< obstacle sets and versions kept across restarts
+  unsigned threads = 0;             ///< map computation threads, 0: one per core
 };
 
 /// fivebar-envd: robot descriptions, one obstacle set per robot (updated on

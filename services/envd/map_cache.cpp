@@ -25,7 +25,9 @@ class Writer {
     const auto* bytes = reinterpret_cast<const char*>(&value);
     data_.append(bytes, sizeof value);
   }
-  void put_bytes(const void* bytes, std::size_t size) { data_.append(static_cast<const char*>(bytes), size); }
+  void put_bytes(const void* bytes, std::size_t size) {
+    data_.append(static_cast<const char*>(bytes), size);
+  }
   std::string& data() { return data_; }
 
  private:
@@ -78,7 +80,8 @@ std::vector<std::uint32_t> regions(const workspace::Paving& paving) {
 }  // namespace
 
 MapData compute_map(const model::RobotModel& robot, const workspace::ObstacleSet& obstacles,
-                    const workspace::GridSpec& grid, const std::string& content_hash, unsigned threads) {
+                    const workspace::GridSpec& grid, const std::string& content_hash,
+                    unsigned threads) {
   const auto started = std::chrono::steady_clock::now();
   workspace::MapOptions options;
   options.grid = grid;
@@ -95,8 +98,8 @@ MapData compute_map(const model::RobotModel& robot, const workspace::ObstacleSet
   data.states.resize(std::size_t(n) * n);
   for (int i1 = 0; i1 < n; ++i1) {
     for (int i3 = 0; i3 < n; ++i3) {
-      data.states[std::size_t(i3) * n + i1] =
-          static_cast<std::uint8_t>(wire::cell_state_to_wire(map.state(i1, i3), map.reason(i1, i3)));
+      data.states[std::size_t(i3) * n + i1] = static_cast<std::uint8_t>(
+          wire::cell_state_to_wire(map.state(i1, i3), map.reason(i1, i3)));
     }
   }
   const std::vector<std::uint32_t> region = regions(paving);
@@ -121,7 +124,8 @@ MapData compute_map(const model::RobotModel& robot, const workspace::ObstacleSet
     data.adjacency.push_back(a);
     data.adjacency.push_back(b);
   }
-  data.compute_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  data.compute_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return data;
 }
 
@@ -217,14 +221,16 @@ std::filesystem::path MapCache::file_of(const std::string& content_hash) const {
 }
 
 MapCache::Found MapCache::find(const std::string& content_hash) {
-  if (const auto it = memory_.find(content_hash); it != memory_.end()) return {it->second, false, {}};
+  if (const auto it = memory_.find(content_hash); it != memory_.end())
+    return {it->second, false, {}};
   if (directory_.empty() || !std::filesystem::exists(file_of(content_hash))) return {};
   try {
     auto map = std::make_shared<const MapData>(read_map_file(file_of(content_hash), content_hash));
     memory_[content_hash] = map;
     return {map, true, {}};
   } catch (const CacheError& error) {
-    return {nullptr, false, "cache file " + file_of(content_hash).string() + " ignored: " + error.what()};
+    return {nullptr, false,
+            "cache file " + file_of(content_hash).string() + " ignored: " + error.what()};
   }
 }
 

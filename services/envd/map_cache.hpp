@@ -17,16 +17,17 @@ namespace fivebar::envd {
 /// A joint-space map and box graph as published on fivebar/joint_space_map (wire layout).
 struct MapData {
   std::string content_hash;
-  int cells = 0;                          ///< cells per turn and axis
-  std::vector<std::uint8_t> states;       ///< fivebar_CellState, index i3 * cells + i1
-  std::vector<fivebar_MapBox> boxes;      ///< paving of the free and restricted cells
-  std::vector<std::uint32_t> adjacency;   ///< pairs (a, b), a < b
-  double compute_time = 0.0;              ///< of the first computation [s]
+  int cells = 0;                         ///< cells per turn and axis
+  std::vector<std::uint8_t> states;      ///< fivebar_CellState, index i3 * cells + i1
+  std::vector<fivebar_MapBox> boxes;     ///< paving of the free and restricted cells
+  std::vector<std::uint32_t> adjacency;  ///< pairs (a, b), a < b
+  double compute_time = 0.0;             ///< of the first computation [s]
 };
 
 /// Builds the map (with obstacles), paves it (restricted band included) and labels the regions.
 MapData compute_map(const model::RobotModel& robot, const workspace::ObstacleSet& obstacles,
-                    const workspace::GridSpec& grid, const std::string& content_hash, unsigned threads);
+                    const workspace::GridSpec& grid, const std::string& content_hash,
+                    unsigned threads);
 
 /// A cache file that cannot be used: wrong magic, hash, sizes, values or checksum.
 class CacheError : public std::runtime_error {
@@ -47,10 +48,11 @@ class MapCache {
   struct Found {
     std::shared_ptr<const MapData> map;  ///< null when neither memory nor disk has it
     bool from_disk = false;
-    std::string warning;                 ///< a cache file was unusable (and is ignored)
+    std::string warning;  ///< a cache file was unusable (and is ignored)
   };
   Found find(const std::string& content_hash);
-  /// Keeps the map in memory and writes its file; returns a warning when the file cannot be written.
+  /// Keeps the map in memory and writes its file; returns a warning when the file cannot be
+  /// written.
   std::string store(std::shared_ptr<const MapData> map);
   std::filesystem::path file_of(const std::string& content_hash) const;
 

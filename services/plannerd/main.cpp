@@ -10,7 +10,8 @@ int main(int argc, char** argv) {
   fivebar::plannerd::PlannerOptions options;
   double settle = 1.0;
   fivebar::services::add_common_options(app, common);
-  app.add_option("--robot", options.robots, "built-in robot name or YAML file it may plan for (repeatable)")
+  app.add_option("--robot", options.robots,
+                 "built-in robot name or YAML file it may plan for (repeatable)")
       ->capture_default_str();
   app.add_option("--workers", options.workers, "planning threads")
       ->check(CLI::PositiveNumber)
@@ -24,16 +25,19 @@ int main(int argc, char** argv) {
          "how long a worker that finished a plan polls for the next request before it sleeps [us]")
       ->check(CLI::Range(0.0, fivebar::plannerd::PlannerOptions::kMaxIdleSpinUs))
       ->capture_default_str();
-  app.add_option("--default-timeout", options.defaults.timeout, "planning time of a request that says 0 [s]")
+  app.add_option("--default-timeout", options.defaults.timeout,
+                 "planning time of a request that says 0 [s]")
       ->capture_default_str();
-  app.add_option("--max-timeout", options.defaults.max_timeout, "longest planning time a request may ask [s]")
+  app.add_option("--max-timeout", options.defaults.max_timeout,
+                 "longest planning time a request may ask [s]")
       ->capture_default_str();
   std::size_t reply_cache_mb = options.reply_cache_bytes >> 20;
   app.add_option("--reply-cache-mb", reply_cache_mb,
                  "memory of the replies kept for repeated requests [MB]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--settle", settle, "time to learn the other planners before claiming requests [s]")
+  app.add_option("--settle", settle,
+                 "time to learn the other planners before claiming requests [s]")
       ->capture_default_str();
   return fivebar::services::run_service(
       app, argc, argv, common, "plannerd", [&](const auto& logger, const auto& participant) {

@@ -31,9 +31,11 @@ std::string format_point(double x, double y, const char* unit) {
   return buffer;
 }
 
-void set_message(fivebar_PlanResponse& response, fivebar_PlanStatus status, const std::string& message) {
+void set_message(fivebar_PlanResponse& response, fivebar_PlanStatus status,
+                 const std::string& message) {
   response.status = status;
-  static_cast<void>(dds::set_string(response.message, message.substr(0, sizeof response.message - 1)));
+  static_cast<void>(
+      dds::set_string(response.message, message.substr(0, sizeof response.message - 1)));
 }
 
 /// Why the goal has no valid configuration, or empty when it has one (in the mode asked).
@@ -47,17 +49,20 @@ std::pair<fivebar_PlanStatus, std::string> check_goal(const trajectory::Trajecto
     return {fivebar_PLAN_UNREACHABLE, where + " is out of reach of the robot"};
   }
   if (const auto hit = obstacles.tool_hit(query.goal)) {
-    return {fivebar_PLAN_UNREACHABLE, where + " is inside obstacle '" + obstacles.set().obstacles[*hit].name + "'"};
+    return {fivebar_PLAN_UNREACHABLE,
+            where + " is inside obstacle '" + obstacles.set().obstacles[*hit].name + "'"};
   }
   auto candidates = planner.paths().goal_candidates(query.goal, true);
   if (candidates.empty()) {
-    return {fivebar_PLAN_UNREACHABLE, where + ": every configuration that reaches it is blocked (interference, "
-                                              "obstacle or a mode the robot does not allow)"};
+    return {fivebar_PLAN_UNREACHABLE,
+            where +
+                ": every configuration that reaches it is blocked (interference, "
+                "obstacle or a mode the robot does not allow)"};
   }
   if (query.goal_mode && std::none_of(candidates.begin(), candidates.end(),
                                       [&](const auto& c) { return c.mode == *query.goal_mode; })) {
-    return {fivebar_PLAN_UNREACHABLE,
-            where + " has no valid configuration in working mode " + std::string(model::to_string(*query.goal_mode))};
+    return {fivebar_PLAN_UNREACHABLE, where + " has no valid configuration in working mode " +
+                                          std::string(model::to_string(*query.goal_mode))};
   }
   return {fivebar_PLAN_OK, {}};
 }
@@ -115,7 +120,9 @@ void PlannerService::set_ready() {
                  [this](const std::string& what) { logger_->error("{}", what); });
 }
 
-PlannerService::~PlannerService() { stop(); }
+PlannerService::~PlannerService() {
+  stop();
+}
 
 void PlannerService::stop() {
   if (stop_.exchange(true)) return;
@@ -181,7 +188,8 @@ void PlannerService::accept(dds::Sample<fivebar_PlanRequest>&& request) {
   try {
     valid = check_request(*request, response, job);
   } catch (const std::exception& error) {  // a bad request never takes the service down
-    set_message(response, fivebar_PLAN_INTERNAL_ERROR, std::string("planner failed: ") + error.what());
+    set_message(response, fivebar_PLAN_INTERNAL_ERROR,
+                std::string("planner failed: ") + error.what());
   }
   job.validation_time = std::chrono::duration<double>(Clock::now() - job.received).count();
   if (valid) {
@@ -197,8 +205,9 @@ void PlannerService::accept(dds::Sample<fivebar_PlanRequest>&& request) {
     const std::size_t waiting = queue_.size();
     lock.unlock();
     set_message(response, fivebar_PLAN_BUSY,
-                "planner " + instance_id_ + " is busy: " + std::to_string(waiting) + " requests queued, " +
-                    std::to_string(options_.workers) + " workers busy; retry later with a new request id");
+                "planner " + instance_id_ + " is busy: " + std::to_string(waiting) +
+                    " requests queued, " + std::to_string(options_.workers) +
+                    " workers busy; retry later with a new request id");
   }
   response.planning_time = job.validation_time;
   const std::string refusal = describe_refusal(response);
@@ -235,7 +244,8 @@ void PlannerService::work() {
       plan(job);
     } catch (const std::exception& error) {  // a bad request never takes a worker down
       dds::resize(job.response->points, 0);
-      set_message(*job.response, fivebar_PLAN_INTERNAL_ERROR, std::string("planner failed: ") + error.what());
+      set_message(*job.response, fivebar_PLAN_INTERNAL_ERROR,
+                  std::string("planner failed: ") + error.what());
     }
     job.response->planning_time =
         job.validation_time + std::chrono::duration<double>(Clock::now() - started).count();
@@ -257,12 +267,14 @@ void PlannerService::work() {
 
 std::string PlannerService::describe_refusal(const fivebar_PlanResponse& response) {
   if (response.status == fivebar_PLAN_OK) return {};
-  return "request " + std::to_string(response.request_id) + " of " + std::string(dds::view(response.client_id)) +
-         ": " + std::string(wire::status_name(response.status)) + ": " + std::string(dds::view(response.message));
+  return "request " + std::to_string(response.request_id) + " of " +
+         std::string(dds::view(response.client_id)) + ": " +
+         std::string(wire::status_name(response.status)) + ": " +
+         std::string(dds::view(response.message));
 }
 
-std::optional<PlannerService::Environment> PlannerService::environment_for(const fivebar_PlanRequest& request,
-                                                                            std::string& problem) const {
+std::optional<PlannerService::Environment> PlannerService::environment_for(
+    const fivebar_PlanRequest& request, std::string& problem) const {
   std::scoped_lock lock(environment_mutex_);
   const auto known = [&] {  // for the messages only: not built on the request path
     std::string names;
@@ -289,21 +301,24 @@ std::optional<PlannerService::Environment> PlannerService::environment_for(const
     if (environment.version == request.environment_version) return environment;
     versions += (versions.empty() ? "" : ", ") + std::to_string(environment.version);
   }
-  problem = "environment_version " + std::to_string(request.environment_version) + " of robot " + robot_id +
-            " is unknown (known: " + versions + ")";
+  problem = "environment_version " + std::to_string(request.environment_version) + " of robot " +
+            robot_id + " is unknown (known: " + versions + ")";
   return std::nullopt;
 }
 
-std::optional<kinematics::Joints> PlannerService::current_position(const std::string& robot_id) const {
+std::optional<kinematics::Joints> PlannerService::current_position(
+    const std::string& robot_id) const {
   const auto latest = joint_reader_.read_loan<16>();  // the latest sample of each robot
   for (std::size_t i = 0; i < latest.size(); ++i) {
     if (!latest.valid(i) || latest.info(i).instance_state != DDS_IST_ALIVE) continue;
-    if (dds::view(latest[i].robot_id) == robot_id) return kinematics::Joints(latest[i].position[0], latest[i].position[1]);
+    if (dds::view(latest[i].robot_id) == robot_id)
+      return kinematics::Joints(latest[i].position[0], latest[i].position[1]);
   }
   return std::nullopt;
 }
 
-bool PlannerService::check_request(const fivebar_PlanRequest& request, fivebar_PlanResponse& response, Job& job) const {
+bool PlannerService::check_request(const fivebar_PlanRequest& request,
+                                   fivebar_PlanResponse& response, Job& job) const {
   const auto refuse = [&](fivebar_PlanStatus status, const std::string& message) {
     set_message(response, status, message);
     return false;
@@ -314,7 +329,8 @@ bool PlannerService::check_request(const fivebar_PlanRequest& request, fivebar_P
   response.environment_version = environment->version;
   const std::optional<kinematics::Joints> current =
       request.start_from_current ? current_position(environment->robot->name) : std::nullopt;
-  wire::RequestCheck check = wire::query_from_request(request, *environment->robot, options_.defaults, current);
+  wire::RequestCheck check =
+      wire::query_from_request(request, *environment->robot, options_.defaults, current);
   if (!check.ok()) return refuse(check.status, check.message);
   const trajectory::PlanQuery& query = check.query;
 
@@ -328,7 +344,8 @@ bool PlannerService::check_request(const fivebar_PlanRequest& request, fivebar_P
             " is not a valid configuration: " + std::string(kinematics::to_string(verdict.reason)));
   }
   if (query.cartesian_path.empty()) {
-    if (auto [status, message] = check_goal(planner, *environment->obstacles, query); status != fivebar_PLAN_OK) {
+    if (auto [status, message] = check_goal(planner, *environment->obstacles, query);
+        status != fivebar_PLAN_OK) {
       return refuse(status, message);
     }
   }
@@ -344,7 +361,8 @@ void PlannerService::plan(Job& job) const {
   const double waited = std::chrono::duration<double>(Clock::now() - job.received).count();
   if (waited >= job.query.timeout) {
     return set_message(*job.response, fivebar_PLAN_TIMEOUT,
-                       "waited " + std::to_string(waited) + " s in the queue, longer than the timeout of " +
+                       "waited " + std::to_string(waited) +
+                           " s in the queue, longer than the timeout of " +
                            std::to_string(job.query.timeout) + " s");
   }
   job.query.timeout -= waited;
@@ -368,7 +386,8 @@ void PlannerService::watch_environment() {
               wire::obstacles_from_wire(set.obstacles, set.tool_radius, set.links_must_clear);
           touched.push_back(robot_id);
         } catch (const std::exception& error) {
-          logger_->error("obstacle set {} of robot {} unusable: {}", set.environment_version, robot_id, error.what());
+          logger_->error("obstacle set {} of robot {} unusable: {}", set.environment_version,
+                         robot_id, error.what());
         }
       }
     }
@@ -379,18 +398,21 @@ void PlannerService::watch_environment() {
         const std::string robot_id{dds::view(map.robot_id)};
         const std::uint32_t n = map.size[0];
         if (map.size[1] != n || map.states._length != std::size_t(n) * n) {
-          logger_->error("map {} of robot {} ignored: {} states for {} x {} cells", map.environment_version,
-                         robot_id, map.states._length, map.size[0], map.size[1]);
+          logger_->error("map {} of robot {} ignored: {} states for {} x {} cells",
+                         map.environment_version, robot_id, map.states._length, map.size[0],
+                         map.size[1]);
           continue;
         }
-        PendingMap pending{map.environment_version, std::string(dds::view(map.content_hash)), map.resolution,
-                           std::vector<kinematics::CellState>(map.states._length, kinematics::CellState::Blocked)};
+        PendingMap pending{
+            map.environment_version, std::string(dds::view(map.content_hash)), map.resolution,
+            std::vector<kinematics::CellState>(map.states._length, kinematics::CellState::Blocked)};
         for (std::uint32_t i1 = 0; i1 < n; ++i1) {
           for (std::uint32_t i3 = 0; i3 < n; ++i3) {
             const auto state = map.states._buffer[std::size_t(i3) * n + i1];
-            pending.states[std::size_t(i1) * n + i3] = state == fivebar_CELL_FREE         ? kinematics::CellState::Free
-                                                       : state == fivebar_CELL_RESTRICTED ? kinematics::CellState::Restricted
-                                                                                          : kinematics::CellState::Blocked;
+            pending.states[std::size_t(i1) * n + i3] =
+                state == fivebar_CELL_FREE         ? kinematics::CellState::Free
+                : state == fivebar_CELL_RESTRICTED ? kinematics::CellState::Restricted
+                                                   : kinematics::CellState::Blocked;
           }
         }
         pending_maps_[robot_id] = std::move(pending);
@@ -428,8 +450,10 @@ void PlannerService::try_build(const std::string& robot_id) {
   const workspace::GridSpec grid = workspace::GridSpec::from_resolution(map.resolution);
   const std::string hash = wire::environment_hash(*model->second, set->second, grid.cells_per_turn);
   if (hash != map.content_hash) {
-    logger_->error("map {} of robot {} ignored: local description and obstacles hash to {} (descriptions differ)",
-                   map.content_hash, robot_id, hash);
+    logger_->error(
+        "map {} of robot {} ignored: local description and obstacles hash to {} (descriptions "
+        "differ)",
+        map.content_hash, robot_id, hash);
     return;
   }
   const auto started = Clock::now();
@@ -443,11 +467,12 @@ void PlannerService::try_build(const std::string& robot_id) {
     environment.planner = std::make_shared<const trajectory::TrajectoryPlanner>(
         *model->second, workspace::JointMap::from_states(five_bar, grid, map.states), set->second);
   } catch (const std::exception& error) {
-    logger_->error("environment {} of robot {}: planner not built: {}", map.version, robot_id, error.what());
+    logger_->error("environment {} of robot {}: planner not built: {}", map.version, robot_id,
+                   error.what());
     return;
   }
-  logger_->info("robot {} version {}: planner ready on map {} (built in {:.3f} s)", robot_id, map.version, hash,
-                std::chrono::duration<double>(Clock::now() - started).count());
+  logger_->info("robot {} version {}: planner ready on map {} (built in {:.3f} s)", robot_id,
+                map.version, hash, std::chrono::duration<double>(Clock::now() - started).count());
   std::erase_if(sets, [&](const auto& entry) { return entry.first < map.version; });
   std::scoped_lock lock(environment_mutex_);
   environment_problems_.erase(robot_id);

@@ -23,11 +23,12 @@
 namespace fivebar::plannerd {
 
 struct PlannerOptions {
-  std::vector<std::string> robots{"dextar", "rp5ah"};  ///< models plannerd can plan for (robot_id = name)
-  unsigned workers = 2;                                ///< planning threads
-  std::size_t queue = 16;                              ///< requests waiting beyond the busy workers
+  std::vector<std::string> robots{"dextar",
+                                  "rp5ah"};  ///< models plannerd can plan for (robot_id = name)
+  unsigned workers = 2;                      ///< planning threads
+  std::size_t queue = 16;                    ///< requests waiting beyond the busy workers
   wire::RequestDefaults defaults;
-  std::size_t versions_kept = 4;                       ///< environment versions kept per robot
+  std::size_t versions_kept = 4;  ///< environment versions kept per robot
   /// How long a worker that finished a job polls the queue before it sleeps [us]: a request that
   /// comes meanwhile (a client's next one) starts without the wake-up of a sleeping thread.
   double idle_spin_us = 400.0;
@@ -47,8 +48,8 @@ struct PlannerOptions {
 /// robot's latest joint state on fivebar/joint_state_monitor (published by fivebar-execd).
 class PlannerService {
  public:
-  PlannerService(const dds::Participant& participant, PlannerOptions options, std::string instance_id,
-                 std::shared_ptr<spdlog::logger> logger);
+  PlannerService(const dds::Participant& participant, PlannerOptions options,
+                 std::string instance_id, std::shared_ptr<spdlog::logger> logger);
   ~PlannerService();
   PlannerService(const PlannerService&) = delete;
   PlannerService& operator=(const PlannerService&) = delete;
@@ -58,8 +59,8 @@ class PlannerService {
   /// answers that had to wait until a new requester's reply reader was matched.
   void serve(dds_duration_t timeout);
   /// From now on this planner takes requests: targeted at it, or untargeted when it has the lowest
-  /// live id. Until then they wait in its reader (a client sending while plannerd settles is answered
-  /// once it is ready, not after a retry).
+  /// live id. Until then they wait in its reader (a client sending while plannerd settles is
+  /// answered once it is ready, not after a retry).
   void set_ready();
   /// True once some environment's planner has been built.
   bool has_environment() const;
@@ -100,11 +101,13 @@ class PlannerService {
   /// Polls (yielding) for up to idle_spin_us until a job is queued or the service stops.
   void poll_queue();
   /// Every check of a request that needs no planning; false with response's status and message set.
-  bool check_request(const fivebar_PlanRequest& request, fivebar_PlanResponse& response, Job& job) const;
+  bool check_request(const fivebar_PlanRequest& request, fivebar_PlanResponse& response,
+                     Job& job) const;
   void plan(Job& job) const;
   /// What the log says of a response that is not PLAN_OK, empty for PLAN_OK.
   static std::string describe_refusal(const fivebar_PlanResponse& response);
-  std::optional<Environment> environment_for(const fivebar_PlanRequest& request, std::string& problem) const;
+  std::optional<Environment> environment_for(const fivebar_PlanRequest& request,
+                                             std::string& problem) const;
   /// The robot's measured joints from its executor's latest joint state, if one is alive.
   std::optional<kinematics::Joints> current_position(const std::string& robot_id) const;
   void watch_environment();
@@ -129,10 +132,12 @@ class PlannerService {
   dds::Reader<fivebar_JointSpaceMap> map_reader_;
   dds::Reader<fivebar_ObstacleSet> obstacle_reader_;
   dds::Topic<fivebar_JointState> joint_topic_;
-  mutable dds::Reader<fivebar_JointState> joint_reader_;  ///< read by the workers (reads are thread-safe)
+  mutable dds::Reader<fivebar_JointState>
+      joint_reader_;  ///< read by the workers (reads are thread-safe)
 
   std::atomic<bool> stop_{false};
-  std::string claim_owner_;  ///< lowest live planner, refreshed every kClaimRefresh (delivering thread only)
+  std::string claim_owner_;  ///< lowest live planner, refreshed every kClaimRefresh (delivering
+                             ///< thread only)
   std::chrono::steady_clock::time_point claim_checked_{};
 
   mutable std::mutex environment_mutex_;

@@ -2,13 +2,13 @@
 
 #include <sys/wait.h>
 
+#include <unistd.h>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 namespace fivebar::test {
 
@@ -28,13 +28,12 @@ inline std::string read_all(const std::filesystem::path& path) {
 
 /// Runs `command` through the shell with a time limit [s]; captures stdout and stderr.
 inline CommandResult run_command(const std::string& command, int time_limit_seconds = 120) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("fivebar_cmd_" + std::to_string(::getpid()) + "_" +
-                    std::to_string(std::rand()));
+  const auto dir =
+      std::filesystem::temp_directory_path() /
+      ("fivebar_cmd_" + std::to_string(::getpid()) + "_" + std::to_string(std::rand()));
   std::filesystem::create_directories(dir);
-  const std::string full = "timeout " + std::to_string(time_limit_seconds) + " " + command +
-                           " >" + (dir / "out").string() + " 2>" + (dir / "err").string() +
-                           " </dev/null";
+  const std::string full = "timeout " + std::to_string(time_limit_seconds) + " " + command + " >" +
+                           (dir / "out").string() + " 2>" + (dir / "err").string() + " </dev/null";
   const int status = std::system(full.c_str());
   CommandResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

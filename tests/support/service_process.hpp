@@ -49,7 +49,8 @@ class ServiceProcess {
   ~ServiceProcess() { stop(); }
 
   /// True once the log holds `text` `occurrence` times, false on timeout or exit.
-  bool wait_for_log(const std::string& text, std::chrono::milliseconds timeout = std::chrono::seconds(30),
+  bool wait_for_log(const std::string& text,
+                    std::chrono::milliseconds timeout = std::chrono::seconds(30),
                     std::size_t occurrence = 1) const {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < deadline) {

@@ -10,7 +10,8 @@ namespace fivebar::trajectory {
 /// Re-checks a returned trajectory independently of the planner's own validation: at rest at
 /// both ends, at the goal [m] in the goal mode it reports, and accepted by the validator with the
 /// robot's own planning set (the interference map checked densely between samples).
-inline void expect_sound(const PlanOutcome& outcome, const TrajectoryPlanner& planner, const Vec2& goal) {
+inline void expect_sound(const PlanOutcome& outcome, const TrajectoryPlanner& planner,
+                         const Vec2& goal) {
   ASSERT_EQ(outcome.status, PlanStatus::Ok) << outcome.message;
   const auto& points = outcome.trajectory.points;
   ASSERT_GE(points.size(), 2u);
@@ -20,7 +21,8 @@ inline void expect_sound(const PlanOutcome& outcome, const TrajectoryPlanner& pl
   ASSERT_TRUE(tool);
   EXPECT_LT((*tool - goal).norm(), 1e-6);
   EXPECT_NEAR(outcome.trajectory.duration(), points.back().time, 0.0);
-  EXPECT_EQ(*planner.dynamics().kinematics().working_mode(points.back().position), outcome.goal_mode);
+  EXPECT_EQ(*planner.dynamics().kinematics().working_mode(points.back().position),
+            outcome.goal_mode);
   ValidationOptions options;
   options.limits = planner.dynamics().robot().planning;
   options.restricted = planner.dynamics().robot().restricted;

@@ -61,8 +61,9 @@ void request_reply(benchmark::State& state) {
   dds::Server<fivebar_PlanRequest, fivebar_PlanResponse> server(participant, endpoints);
   Background serving(
       [&] {
-        server.serve([n](const fivebar_PlanRequest&, fivebar_PlanResponse& reply) { fill_reply(reply, n); },
-                     DDS_MSECS(100));
+        server.serve(
+            [n](const fivebar_PlanRequest&, fivebar_PlanResponse& reply) { fill_reply(reply, n); },
+            DDS_MSECS(100));
       },
       [&] { server.wake(); });
   dds::Client<fivebar_PlanRequest, fivebar_PlanResponse> client(participant, endpoints);
@@ -79,7 +80,12 @@ void request_reply(benchmark::State& state) {
   }
   state.counters["payload_bytes"] = 72.0 * n;
 }
-BENCHMARK(request_reply)->Name("dds/request_reply")->Arg(1)->Arg(300)->Arg(1000)->UseRealTime()
+BENCHMARK(request_reply)
+    ->Name("dds/request_reply")
+    ->Arg(1)
+    ->Arg(300)
+    ->Arg(1000)
+    ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 
 /// The same exchange without the layer's request/reply: a PlanRequest out, a prebuilt PlanResponse
@@ -89,10 +95,14 @@ void raw_ping_pong(benchmark::State& state) {
   dds::Participant participant(kBenchDomain);
   dds::Topic<fivebar_PlanRequest> ping_topic(participant, "fivebar/bench_ping");
   dds::Topic<fivebar_PlanResponse> pong_topic(participant, "fivebar/bench_pong");
-  dds::Writer<fivebar_PlanRequest> ping(participant, ping_topic, dds::writer_qos(dds::Profile::command));
-  dds::Reader<fivebar_PlanRequest> ping_in(participant, ping_topic, dds::reader_qos(dds::Profile::command));
-  dds::Writer<fivebar_PlanResponse> pong(participant, pong_topic, dds::writer_qos(dds::Profile::command));
-  dds::Reader<fivebar_PlanResponse> pong_in(participant, pong_topic, dds::reader_qos(dds::Profile::command));
+  dds::Writer<fivebar_PlanRequest> ping(participant, ping_topic,
+                                        dds::writer_qos(dds::Profile::command));
+  dds::Reader<fivebar_PlanRequest> ping_in(participant, ping_topic,
+                                           dds::reader_qos(dds::Profile::command));
+  dds::Writer<fivebar_PlanResponse> pong(participant, pong_topic,
+                                         dds::writer_qos(dds::Profile::command));
+  dds::Reader<fivebar_PlanResponse> pong_in(participant, pong_topic,
+                                            dds::reader_qos(dds::Profile::command));
   if (!ping.wait_for_readers(1, kWait) || !pong.wait_for_readers(1, kWait)) {
     throw std::runtime_error("bench: ping/pong not matched");
   }
@@ -101,7 +111,8 @@ void raw_ping_pong(benchmark::State& state) {
   fill_reply(*reply, n);
   Background echo(
       [&] {
-        if (ping_in.wait_for_data(DDS_MSECS(100)) && ping_in.take(requests).count == 1 && requests.valid(0)) {
+        if (ping_in.wait_for_data(DDS_MSECS(100)) && ping_in.take(requests).count == 1 &&
+            requests.valid(0)) {
           reply->request_id = requests[0].request_id;
           static_cast<void>(pong.write(*reply));
         }
@@ -116,7 +127,8 @@ void raw_ping_pong(benchmark::State& state) {
       break;
     }
     bool back = false;
-    while (!back && pong_in.wait_for_data(kWait)) back = pong_in.take(buffer).count == 1 && buffer.valid(0);
+    while (!back && pong_in.wait_for_data(kWait))
+      back = pong_in.take(buffer).count == 1 && buffer.valid(0);
     if (!back) {
       state.SkipWithError("pong lost");
       break;
@@ -124,7 +136,12 @@ void raw_ping_pong(benchmark::State& state) {
   }
   state.counters["payload_bytes"] = 72.0 * n;
 }
-BENCHMARK(raw_ping_pong)->Name("dds/raw_ping_pong")->Arg(1)->Arg(300)->Arg(1000)->UseRealTime()
+BENCHMARK(raw_ping_pong)
+    ->Name("dds/raw_ping_pong")
+    ->Arg(1)
+    ->Arg(300)
+    ->Arg(1000)
+    ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 
 /// Cyclone's own sertype of PlanResponse (the one dds_create_topic makes from the descriptor): it

@@ -89,15 +89,16 @@ void move2(fivebar_PlanRequest& request, double period) {
   request.sample_period = period;
 }
 
-/// New requests are planned; a repeated one (same request id) is answered from plannerd's reply cache
-/// on its receiving thread: the mesh's transport alone, with the plan's payload.
+/// New requests are planned; a repeated one (same request id) is answered from plannerd's reply
+/// cache on its receiving thread: the mesh's transport alone, with the plan's payload.
 enum class Calls { fresh, repeated };
 
 /// One call, a new request id each time unless repeated; false (and the benchmark skipped) unless
 /// the reply has `expected` status.
-bool call_once(benchmark::State& state, PlanClient& client, dds::Sample<fivebar_PlanRequest>& request,
-               dds::Sample<fivebar_PlanResponse>& response, fivebar_PlanStatus expected = fivebar_PLAN_OK,
-               Calls calls = Calls::fresh) {
+bool call_once(benchmark::State& state, PlanClient& client,
+               dds::Sample<fivebar_PlanRequest>& request,
+               dds::Sample<fivebar_PlanResponse>& response,
+               fivebar_PlanStatus expected = fivebar_PLAN_OK, Calls calls = Calls::fresh) {
   if (calls == Calls::fresh) request->request_id = 0;
   const dds::CallResult result = client.call(*request, response, {.attempt_timeout = DDS_SECS(10)});
   if (!result.ok() || response->status != expected) {
@@ -126,8 +127,8 @@ DdsperfRun run_ddsperf(std::size_t size, double rate_hz, const char* pong_mode,
   Child pong({"ddsperf", "-D", "6", "-i", kDomainArg, "pong", pong_mode});
   char rate[32] = "";
   if (rate_hz > 0) std::snprintf(rate, sizeof rate, "%.0fHz ", rate_hz);
-  const std::string command = "ddsperf -D 5 -i " + kDomainArg + " ping " + rate + "size " + std::to_string(size) +
-                              " " + ping_mode + " 2>&1";
+  const std::string command = "ddsperf -D 5 -i " + kDomainArg + " ping " + rate + "size " +
+                              std::to_string(size) + " " + ping_mode + " 2>&1";
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(::popen(command.c_str(), "r"), ::pclose);
   if (!pipe) return {};
   const std::regex per_second(
@@ -150,7 +151,8 @@ DdsperfRun run_ddsperf(std::size_t size, double rate_hz, const char* pong_mode,
 }
 
 /// Google Benchmark runs each benchmark with growing iteration counts until one run lasts its
-/// minimum time [s], and reports that run only: ddsperf (several seconds) runs after that one alone.
+/// minimum time [s], and reports that run only: ddsperf (several seconds) runs after that one
+/// alone.
 constexpr double kPlanMinTime = 2.0;
 constexpr double kShortMinTime = 1.0;
 /// Calls before each timed run [s].
@@ -189,7 +191,8 @@ void time_calls(benchmark::State& state, const Mesh& mesh, PlanClient& client,
     if (!call_once(state, client, request, response, expected, calls)) return;
     const double trip = std::chrono::duration<double>(Clock::now() - sent).count();
     const double compute = calls == Calls::fresh ? response->planning_time : 0.0;
-    reply_legs.push_back(1e-9 * static_cast<double>(dds_time() - client.reply_info().source_timestamp));
+    reply_legs.push_back(1e-9 *
+                         static_cast<double>(dds_time() - client.reply_info().source_timestamp));
     trips.push_back(trip);
     planning.push_back(compute);
     overheads.push_back(trip - compute);
@@ -205,7 +208,8 @@ void time_calls(benchmark::State& state, const Mesh& mesh, PlanClient& client,
   state.counters["overhead_median_us"] = overhead_us;
   state.counters["reply_leg_median_us"] = 1e6 * median(reply_legs);
   state.counters["points"] = response->points._length;
-  const std::size_t payload_bytes = std::max<std::size_t>(256, 72 * std::size_t{response->points._length});
+  const std::size_t payload_bytes =
+      std::max<std::size_t>(256, 72 * std::size_t{response->points._length});
   state.counters["payload_bytes"] = static_cast<double>(payload_bytes);
   if (std::chrono::duration<double>(Clock::now() - loop_start).count() < 0.95 * min_time_s) return;
   // The calls' rate when they are paced by planning; back to back (0) when they are not.
@@ -222,35 +226,54 @@ void time_calls(benchmark::State& state, const Mesh& mesh, PlanClient& client,
 /// A plan of move 2; the argument is the sample period [us].
 void plan_round_trip(benchmark::State& state) {
   Mesh mesh;
-  PlanClient client(mesh.participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
+  PlanClient client(mesh.participant,
+                    {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
   dds::Sample<fivebar_PlanRequest> request;
   move2(*request, static_cast<double>(state.range(0)) * 1e-6);
   time_calls(state, mesh, client, request, fivebar_PLAN_OK, kPlanMinTime);
 }
-BENCHMARK(plan_round_trip)->Name("mesh/plan_round_trip")->ArgName("period_us")->Arg(1000)->Arg(220)
-    ->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(kPlanMinTime);
+BENCHMARK(plan_round_trip)
+    ->Name("mesh/plan_round_trip")
+    ->ArgName("period_us")
+    ->Arg(1000)
+    ->Arg(220)
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(kPlanMinTime);
 
-/// The same plan request again and again, answered from plannerd's cache (argument: sample period [us]).
+/// The same plan request again and again, answered from plannerd's cache (argument: sample period
+/// [us]).
 void cached_round_trip(benchmark::State& state) {
   Mesh mesh;
-  PlanClient client(mesh.participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
+  PlanClient client(mesh.participant,
+                    {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
   dds::Sample<fivebar_PlanRequest> request;
   move2(*request, static_cast<double>(state.range(0)) * 1e-6);
   time_calls(state, mesh, client, request, fivebar_PLAN_OK, kShortMinTime, Calls::repeated);
 }
-BENCHMARK(cached_round_trip)->Name("mesh/cached_round_trip")->ArgName("period_us")->Arg(1000)->Arg(220)
-    ->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(kShortMinTime);
+BENCHMARK(cached_round_trip)
+    ->Name("mesh/cached_round_trip")
+    ->ArgName("period_us")
+    ->Arg(1000)
+    ->Arg(220)
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(kShortMinTime);
 
 /// A request the planner rejects before planning (sample period out of range): the request path
 /// alone, back to back, with a reply of about 200 bytes.
 void rejected_round_trip(benchmark::State& state) {
   Mesh mesh;
-  PlanClient client(mesh.participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
+  PlanClient client(mesh.participant,
+                    {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
   dds::Sample<fivebar_PlanRequest> request;
   move2(*request, 1.0);
   time_calls(state, mesh, client, request, fivebar_PLAN_INVALID_REQUEST, kShortMinTime);
 }
-BENCHMARK(rejected_round_trip)->Name("mesh/rejected_round_trip")->UseRealTime()->Unit(benchmark::kMicrosecond)
+BENCHMARK(rejected_round_trip)
+    ->Name("mesh/rejected_round_trip")
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond)
     ->MinTime(kShortMinTime);
 
 void throughput(benchmark::State& state) {
@@ -263,8 +286,10 @@ void throughput(benchmark::State& state) {
   dds::Sample<fivebar_PlanResponse> warm_up;
   for (int c = 0; c < clients; ++c) {
     pool.push_back(std::make_unique<PlanClient>(
-        mesh.participant, dds::Endpoints{fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}}));
-    if (!call_once(state, *pool.back(), warm_up_request, warm_up)) return;  // matched and served once before timing
+        mesh.participant,
+        dds::Endpoints{fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}}));
+    if (!call_once(state, *pool.back(), warm_up_request, warm_up))
+      return;  // matched and served once before timing
   }
   for (auto _ : state) {
     std::vector<std::thread> threads;
@@ -291,11 +316,18 @@ void throughput(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * clients * kPerClient);
 }
-BENCHMARK(throughput)->Name("mesh/throughput")->ArgName("clients")->Arg(1)->Arg(2)->Arg(4)->Arg(8)->UseRealTime()
+BENCHMARK(throughput)
+    ->Name("mesh/throughput")
+    ->ArgName("clients")
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
-/// ddsperf's fastest mode (listeners on both sides, its default, back to back) for the payload sizes
-/// above (argument: bytes); the iteration time is its round trip (manual time).
+/// ddsperf's fastest mode (listeners on both sides, its default, back to back) for the payload
+/// sizes above (argument: bytes); the iteration time is its round trip (manual time).
 void ddsperf_ping(benchmark::State& state) {
   for (auto _ : state) {
     const DdsperfRun run =
@@ -309,7 +341,14 @@ void ddsperf_ping(benchmark::State& state) {
   }
   state.counters["payload_bytes"] = static_cast<double>(state.range(0));
 }
-BENCHMARK(ddsperf_ping)->Name("mesh/ddsperf_ping")->ArgName("bytes")->Arg(256)->Arg(16000)->Arg(72300)
-    ->Iterations(1)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(ddsperf_ping)
+    ->Name("mesh/ddsperf_ping")
+    ->ArgName("bytes")
+    ->Arg(256)
+    ->Arg(16000)
+    ->Arg(72300)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -21,8 +21,8 @@ const fivebar::dynamics::DynamicModel& dextar_model() {
 }
 
 const fivebar::trajectory::TrajectoryPlanner& dextar_planner() {
-  static const auto planner =
-      std::make_unique<fivebar::trajectory::TrajectoryPlanner>(fivebar::model::dextar(), fivebar::workspace::MapOptions{});
+  static const auto planner = std::make_unique<fivebar::trajectory::TrajectoryPlanner>(
+      fivebar::model::dextar(), fivebar::workspace::MapOptions{});
   return *planner;
 }
 
@@ -31,7 +31,8 @@ const fivebar::trajectory::TrajectoryPlanner& dextar_planner() {
 JointPath bench_path(bool curved) {
   const Joints start(-0.9695, 1.6831), goal(0.2359, -1.6750);
   if (!curved) return JointPath({start, goal});
-  return JointPath({start, Joints(-0.5737, 1.1599), Joints(-0.1913, -0.2413), Joints(0.0384, -1.0192), goal});
+  return JointPath(
+      {start, Joints(-0.5737, 1.1599), Joints(-0.1913, -0.2413), Joints(0.0384, -1.0192), goal});
 }
 
 void topp_parameterize(benchmark::State& state) {
@@ -45,7 +46,8 @@ void topp_parameterize(benchmark::State& state) {
     auto result = fivebar::trajectory::parameterize(path, dextar_model(), limits, options);
     benchmark::DoNotOptimize(result);
   }
-  state.counters["duration_s"] = fivebar::trajectory::parameterize(path, dextar_model(), limits, options).duration;
+  state.counters["duration_s"] =
+      fivebar::trajectory::parameterize(path, dextar_model(), limits, options).duration;
 }
 BENCHMARK(topp_parameterize)
     ->Name("topp/parameterize")
@@ -68,10 +70,8 @@ void plan_move_1(benchmark::State& state, std::optional<Method> method) {
   state.counters["duration_s"] =
       outcome.status == fivebar::trajectory::PlanStatus::Ok ? outcome.trajectory.duration() : -1.0;
 }
-BENCHMARK_CAPTURE(plan_move_1, auto, std::nullopt)
-    ->Name("topp/plan_move_1/auto")
-    ->Unit(benchmark::kMillisecond)
-    ->MinTime(1.0);
+BENCHMARK_CAPTURE(plan_move_1, auto, std::nullopt) -> Name("topp/plan_move_1/auto")
+    -> Unit(benchmark::kMillisecond) -> MinTime(1.0);
 BENCHMARK_CAPTURE(plan_move_1, time_optimal, Method::TimeOptimal)
     ->Name("topp/plan_move_1/time_optimal")
     ->Unit(benchmark::kMillisecond)

@@ -43,22 +43,35 @@ void bare_dk_loop(benchmark::State& state) {
     benchmark::DoNotOptimize(assembled);
   }
 }
-BENCHMARK(bare_dk_loop)->Name("workspace/bare_dk_loop")->Arg(360)->Arg(720)->Arg(1440)
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(bare_dk_loop)
+    ->Name("workspace/bare_dk_loop")
+    ->Arg(360)
+    ->Arg(720)
+    ->Arg(1440)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void map_build(benchmark::State& state) {
   const MapOptions options = options_for(state);
   for (auto _ : state) benchmark::DoNotOptimize(JointMap::build(dextar(), options));
 }
-BENCHMARK(map_build)->Name("workspace/map")->Arg(360)->Arg(720)->Arg(1440)
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(map_build)
+    ->Name("workspace/map")
+    ->Arg(360)
+    ->Arg(720)
+    ->Arg(1440)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void map_build_one_thread(benchmark::State& state) {
   const MapOptions options = options_for(state, 1);
   for (auto _ : state) benchmark::DoNotOptimize(JointMap::build(dextar(), options));
 }
-BENCHMARK(map_build_one_thread)->Name("workspace/map_1_thread")->Arg(360)
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(map_build_one_thread)
+    ->Name("workspace/map_1_thread")
+    ->Arg(360)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void paving_and_graph(benchmark::State& state) {
   const JointMap map = JointMap::build(dextar(), options_for(state));
@@ -72,8 +85,13 @@ void paving_and_graph(benchmark::State& state) {
   state.counters["boxes"] = static_cast<double>(boxes);
   state.counters["edges"] = static_cast<double>(edges);
 }
-BENCHMARK(paving_and_graph)->Name("workspace/paving_graph")->Arg(360)->Arg(720)->Arg(1440)
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(paving_and_graph)
+    ->Name("workspace/paving_graph")
+    ->Arg(360)
+    ->Arg(720)
+    ->Arg(1440)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void map_paving_graph(benchmark::State& state) {
   const MapOptions options = options_for(state);
@@ -82,8 +100,11 @@ void map_paving_graph(benchmark::State& state) {
     benchmark::DoNotOptimize(Paving::build(map, false));
   }
 }
-BENCHMARK(map_paving_graph)->Name("workspace/map_paving_graph")->Arg(360)
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(map_paving_graph)
+    ->Name("workspace/map_paving_graph")
+    ->Arg(360)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 /// 64 seeded start and goal pairs in free cells of the 1 deg map, anywhere in the 3 x 3 tiles.
 struct Queries {

@@ -23,15 +23,17 @@ void add_common_options(CLI::App& command, CommonOptions& options) {
   command.add_flag("--json", options.json, "one JSON object on stdout, always in SI units");
 }
 
-void print_json(const nlohmann::json& document) { std::cout << document.dump() << "\n"; }
+void print_json(const nlohmann::json& document) {
+  std::cout << document.dump() << "\n";
+}
 
 std::array<double, 2> parse_pair(const std::string& text, const char* name) {
   std::istringstream stream(text);
   double a = 0.0;
   double b = 0.0;
   char comma = 0;
-  if (!(stream >> a >> comma >> b) || comma != ',' || !(stream >> std::ws).eof() || !std::isfinite(a) ||
-      !std::isfinite(b)) {
+  if (!(stream >> a >> comma >> b) || comma != ',' || !(stream >> std::ws).eof() ||
+      !std::isfinite(a) || !std::isfinite(b)) {
     throw UsageError(std::string(name) + " must be X,Y (two finite numbers), not '" + text + "'");
   }
   return {a, b};

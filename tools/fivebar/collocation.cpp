@@ -47,7 +47,8 @@ double obstacle_distance(const workspace::Obstacle& obstacle, const Vec2& p) {
   if (const auto* circle = std::get_if<workspace::Circle>(&obstacle.shape)) {
     return (p - circle->centre).norm() - circle->radius;
   }
-  if (const auto* box = std::get_if<workspace::Box>(&obstacle.shape)) return polygon_distance(box->corners(), p);
+  if (const auto* box = std::get_if<workspace::Box>(&obstacle.shape))
+    return polygon_distance(box->corners(), p);
   return polygon_distance(std::get<workspace::ConvexPolygon>(obstacle.shape).vertices, p);
 }
 
@@ -67,7 +68,9 @@ class Shooting {
   int variables() const { return 1 + n_ * d_; }
   int equalities() const { return 2 * d_; }
   /// Rows at a node that depend on the state only; at an interval end, on the state and w.
-  int node_rows() const { return 4 + (p_.path ? 1 : 3 + static_cast<int>(p_.obstacles.obstacles.size())); }
+  int node_rows() const {
+    return 4 + (p_.path ? 1 : 3 + static_cast<int>(p_.obstacles.obstacles.size()));
+  }
   int end_rows() const { return p_.path ? 8 : 4; }
   int inequalities() const { return (n_ + 1) * node_rows() + 2 * n_ * end_rows(); }
 
@@ -88,7 +91,8 @@ class Shooting {
   }
 
   /// Joint position, velocity and acceleration of a (y, yd, w) state.
-  void joints(const Vector& y, const Vector& yd, const Vector& w, Joints& q, Joints& qd, Joints& qdd) const {
+  void joints(const Vector& y, const Vector& yd, const Vector& w, Joints& q, Joints& qd,
+              Joints& qdd) const {
     if (!p_.path) {
       q = y;
       qd = yd;
@@ -125,7 +129,9 @@ class Shooting {
     out[5] = (alpha - limits.distal_angle_max) / 0.1;
     out[6] = (limits.min_proximal_gap - five_bar.proximal_gap(q)) / 0.01;
     for (std::size_t i = 0; i < p_.obstacles.obstacles.size(); ++i) {
-      out[7 + i] = (p_.obstacles.tool_radius - obstacle_distance(p_.obstacles.obstacles[i], pose->tool)) / 0.01;
+      out[7 + i] =
+          (p_.obstacles.tool_radius - obstacle_distance(p_.obstacles.obstacles[i], pose->tool)) /
+          0.01;
     }
   }
 
@@ -156,9 +162,10 @@ class Shooting {
     for (int k = 0; k <= n_; ++k) {
       node(y[k], yd[k], out + row);
       if (gradient) {
-        chain(z, k, -1, node_rows(), y[k], yd[k], none,
-              [&](const Vector& a, const Vector& b, const Vector&, double* o) { node(a, b, o); },
-              gradient + static_cast<std::size_t>(row) * n);
+        chain(
+            z, k, -1, node_rows(), y[k], yd[k], none,
+            [&](const Vector& a, const Vector& b, const Vector&, double* o) { node(a, b, o); },
+            gradient + static_cast<std::size_t>(row) * n);
       }
       row += node_rows();
     }
@@ -167,9 +174,12 @@ class Shooting {
       for (const int at : {k, k + 1}) {
         end(y[at], yd[at], w, out + row);
         if (gradient) {
-          chain(z, at, k, end_rows(), y[at], yd[at], w,
-                [&](const Vector& a, const Vector& b, const Vector& c, double* o) { end(a, b, c, o); },
-                gradient + static_cast<std::size_t>(row) * n);
+          chain(
+              z, at, k, end_rows(), y[at], yd[at], w,
+              [&](const Vector& a, const Vector& b, const Vector& c, double* o) {
+                end(a, b, c, o);
+              },
+              gradient + static_cast<std::size_t>(row) * n);
         }
         row += end_rows();
       }
@@ -214,7 +224,8 @@ class Shooting {
       Vector a = y, b = yd, u = w;
       Vector& v = c < d_ ? a : (c < 2 * d_ ? b : u);
       const int i = c % d_;
-      const double step = c < d_ ? 1e-6 : (c < 2 * d_ ? 1e-5 * (1.0 + std::abs(v[i])) : 1e-3 * scale_);
+      const double step =
+          c < d_ ? 1e-6 : (c < 2 * d_ ? 1e-5 * (1.0 + std::abs(v[i])) : 1e-3 * scale_);
       v[i] += step;
       f(a, b, u, plus.data());
       v[i] -= 2.0 * step;
@@ -243,8 +254,8 @@ class Shooting {
 };
 
 /// Largest |tau| / limit over the piecewise-constant-acceleration motion, 20 samples an interval.
-double torque_between(const Shooting& shooting, const CollocationProblem& problem, const std::vector<double>& z,
-                      int intervals, double t0) {
+double torque_between(const Shooting& shooting, const CollocationProblem& problem,
+                      const std::vector<double>& z, int intervals, double t0) {
   std::vector<Vector> y, yd;
   shooting.integrate(z.data(), y, yd);
   const double h = z[0] * t0 / intervals;
@@ -256,7 +267,8 @@ double torque_between(const Shooting& shooting, const CollocationProblem& proble
       Joints q, qd, qdd;
       shooting.joints(y[k] + t * yd[k] + 0.5 * t * t * w, yd[k] + t * w, w, q, qd, qdd);
       const auto tau = problem.model->inverse(q, qd, qdd);
-      if (tau.ok()) peak = std::max(peak, tau.value.cwiseAbs().maxCoeff() / problem.limits.max_torque);
+      if (tau.ok())
+        peak = std::max(peak, tau.value.cwiseAbs().maxCoeff() / problem.limits.max_torque);
     }
   }
   return peak;
@@ -264,7 +276,8 @@ double torque_between(const Shooting& shooting, const CollocationProblem& proble
 
 }  // namespace
 
-std::vector<Eigen::VectorXd> velocity_guess(const trajectory::Trajectory& trajectory, int intervals) {
+std::vector<Eigen::VectorXd> velocity_guess(const trajectory::Trajectory& trajectory,
+                                            int intervals) {
   std::vector<Eigen::VectorXd> velocities;
   std::size_t hint = 0;
   for (int k = 0; k <= intervals; ++k) {
@@ -375,7 +388,8 @@ CollocationResult solve_collocation(const CollocationProblem& problem, int inter
   if (result.message.empty()) {
     char text[128];
     std::snprintf(text, sizeof text, "%s: NLopt code %d, excess %.2g, goal residual %.2g",
-                  result.converged ? "converged" : "not converged", static_cast<int>(code), excess, residual);
+                  result.converged ? "converged" : "not converged", static_cast<int>(code), excess,
+                  residual);
     result.message = text;
   }
   return result;

@@ -18,20 +18,20 @@ using kinematics::Joints;
 /// joint-space map.
 struct CollocationProblem {
   const dynamics::DynamicModel* model = nullptr;
-  model::ConstraintSet limits;              ///< velocity, acceleration "with dynamics", torque
-  workspace::ObstacleSet obstacles;         ///< tool disc only (links_must_clear is refused)
-  Joints start = Joints::Zero();            ///< [rad], unwrapped
-  Joints goal = Joints::Zero();             ///< [rad]
+  model::ConstraintSet limits;                  ///< velocity, acceleration "with dynamics", torque
+  workspace::ObstacleSet obstacles;             ///< tool disc only (links_must_clear is refused)
+  Joints start = Joints::Zero();                ///< [rad], unwrapped
+  Joints goal = Joints::Zero();                 ///< [rad]
   const trajectory::JointPath* path = nullptr;  ///< set: the motion must follow this path
 };
 
 /// The optimum found and how far it is from meeting every constraint.
 struct CollocationResult {
-  bool converged = false;    ///< SLSQP stopped on a tolerance, limits within 1e-6, goal within 1e-4
+  bool converged = false;  ///< SLSQP stopped on a tolerance, limits within 1e-6, goal within 1e-4
   std::string message;
-  double duration = 0.0;     ///< T [s]
-  double violation = 0.0;    ///< largest normalized excess over a limit at the nodes [-]
-  double residual = 0.0;     ///< largest miss of the goal: position [rad], velocity / limit [-]
+  double duration = 0.0;        ///< T [s]
+  double violation = 0.0;       ///< largest normalized excess over a limit at the nodes [-]
+  double residual = 0.0;        ///< largest miss of the goal: position [rad], velocity / limit [-]
   double torque_between = 0.0;  ///< largest |tau| / limit between the nodes, sampled densely [-]
   int evaluations = 0;
   std::vector<Eigen::VectorXd> velocities;  ///< q_dot (free) or s_dot (fixed path) at the nodes
@@ -50,6 +50,7 @@ CollocationResult solve_collocation(const CollocationProblem& problem, int inter
                                     const std::vector<Eigen::VectorXd>& guess_velocities);
 
 /// The velocities at N + 1 equal times of a sampled trajectory (the initial guess of a free path).
-std::vector<Eigen::VectorXd> velocity_guess(const trajectory::Trajectory& trajectory, int intervals);
+std::vector<Eigen::VectorXd> velocity_guess(const trajectory::Trajectory& trajectory,
+                                            int intervals);
 
 }  // namespace fivebar::cli

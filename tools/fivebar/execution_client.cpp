@@ -21,7 +21,8 @@ using Clock = std::chrono::steady_clock;
 
 /// Now plus `seconds`.
 Clock::time_point after(double seconds) {
-  return Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  return Clock::now() +
+         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
 }
 
 }  // namespace
@@ -32,8 +33,9 @@ RobotPosition read_robot_position(const dds::Participant& participant, const std
       latest_by_robot<fivebar_JointState>(participant, fivebar_topic_names_JOINT_STATE_MONITOR,
                                           dds::reader_qos(dds::Profile::telemetry), robot_id, wait);
   if (seen.empty()) {
-    throw CommandFailed("no joint state" + (robot_id.empty() ? std::string() : " of robot " + robot_id) +
-                        " from fivebar-execd within " + std::to_string(wait) + " s (is it running?)");
+    throw CommandFailed(
+        "no joint state" + (robot_id.empty() ? std::string() : " of robot " + robot_id) +
+        " from fivebar-execd within " + std::to_string(wait) + " s (is it running?)");
   }
   if (seen.size() > 1) {
     std::string names;
@@ -76,16 +78,18 @@ AckReply ExecutionClient::send(fivebar_ExecutionCommand& command, double wait) {
   static const std::string host = host_name();
   static_cast<void>(dds::set_string(command.host, host.substr(0, sizeof command.host - 1)));
   dds::Sample<fivebar_ExecutionAck> ack;
-  const dds::CallResult result = client_.call(
-      command, ack, {.attempt_timeout = DDS_SECS(8), .attempts = 2, .match_timeout = seconds(wait)});
-  if (!result.ok()) throw CommandFailed(std::string(wire::command_kind_name(command.kind)) + ": " + result.message);
+  const dds::CallResult result =
+      client_.call(command, ack,
+                   {.attempt_timeout = DDS_SECS(8), .attempts = 2, .match_timeout = seconds(wait)});
+  if (!result.ok())
+    throw CommandFailed(std::string(wire::command_kind_name(command.kind)) + ": " + result.message);
   return {ack->accepted,           std::string(dds::view(ack->reason)),
           ack->command_id,         std::string(dds::view(ack->robot_id)),
           ack->refused_by_control, ack->control};
 }
 
-ExecutionEnd ExecutionClient::wait_for_end(std::uint64_t command_id, const std::string& robot_id, double timeout,
-                                           const std::atomic<bool>* interrupt) {
+ExecutionEnd ExecutionClient::wait_for_end(std::uint64_t command_id, const std::string& robot_id,
+                                           double timeout, const std::atomic<bool>* interrupt) {
   auto deadline = after(timeout);
   bool stop_sent = false;
   bool heard = false;
@@ -103,7 +107,10 @@ ExecutionEnd ExecutionClient::wait_for_end(std::uint64_t command_id, const std::
     }
     if (!status_reader_.wait_for_data(DDS_MSECS(100))) {
       if (heard && status_reader_.liveliness().alive == 0) {
-        return {fivebar_RESULT_ABORTED, "fivebar-execd is gone (its status writer is no longer alive)", 0.0, {}};
+        return {fivebar_RESULT_ABORTED,
+                "fivebar-execd is gone (its status writer is no longer alive)",
+                0.0,
+                {}};
       }
       continue;
     }
@@ -113,9 +120,12 @@ ExecutionEnd ExecutionClient::wait_for_end(std::uint64_t command_id, const std::
         const fivebar_ExecutionStatus& status = buffer_[i];
         if (dds::view(status.robot_id) != robot_id) continue;
         heard = true;
-        if (status.last_command_id == command_id && dds::view(status.last_client_id) == client_id() &&
+        if (status.last_command_id == command_id &&
+            dds::view(status.last_client_id) == client_id() &&
             status.last_result != fivebar_RESULT_NONE) {
-          return {status.last_result, std::string(dds::view(status.message)), status.elapsed,
+          return {status.last_result,
+                  std::string(dds::view(status.message)),
+                  status.elapsed,
                   {status.max_tracking_error[0], status.max_tracking_error[1]}};
         }
       }

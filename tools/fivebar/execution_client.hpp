@@ -80,7 +80,7 @@ std::string person_client_id();
 struct ExecutionEnd {
   fivebar_ExecutionResult result = fivebar_RESULT_NONE;  ///< NONE: no end seen in time
   std::string message;
-  double duration = 0.0;  ///< [s]
+  double duration = 0.0;                                      ///< [s]
   kinematics::Joints max_error = kinematics::Joints::Zero();  ///< [rad]
 };
 

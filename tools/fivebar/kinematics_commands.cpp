@@ -106,14 +106,16 @@ void run_dk(const DkOptions& options) {
 
 void register_kinematics_commands(CLI::App& app) {
   auto ik = std::make_shared<IkOptions>();
-  CLI::App* ik_command = app.add_subcommand("ik", "inverse kinematics: joint angles of every working mode");
+  CLI::App* ik_command =
+      app.add_subcommand("ik", "inverse kinematics: joint angles of every working mode");
   ik_command->add_option("X", ik->x, "end-effector x (m, or mm with --mm)")->required();
   ik_command->add_option("Y", ik->y, "end-effector y (m, or mm with --mm)")->required();
   add_common_options(*ik_command, ik->common);
   ik_command->callback([ik] { run_ik(*ik); });
 
   auto dk = std::make_shared<DkOptions>();
-  CLI::App* dk_command = app.add_subcommand("dk", "direct kinematics in the positive assembly mode");
+  CLI::App* dk_command =
+      app.add_subcommand("dk", "direct kinematics in the positive assembly mode");
   dk_command->add_option("Q1", dk->q1, "motor 1 angle (rad, or deg with --deg)")->required();
   dk_command->add_option("Q3", dk->q3, "motor 2 angle (rad, or deg with --deg)")->required();
   add_common_options(*dk_command, dk->common);

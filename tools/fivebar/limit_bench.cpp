@@ -46,8 +46,10 @@ Estimate solve_refined(const CollocationProblem& problem, double duration, const
   estimate.fine = solve_collocation(problem, kFine, duration, guess(kFine));
   if (estimate.coarse.converged) {
     CollocationResult refined =
-        solve_collocation(problem, kFine, estimate.coarse.duration, trajectory::with_midpoints(estimate.coarse.velocities));
-    if (refined.converged && (!estimate.fine.converged || refined.duration < estimate.fine.duration)) {
+        solve_collocation(problem, kFine, estimate.coarse.duration,
+                          trajectory::with_midpoints(estimate.coarse.velocities));
+    if (refined.converged &&
+        (!estimate.fine.converged || refined.duration < estimate.fine.duration)) {
       estimate.fine = std::move(refined);
     }
   }
@@ -57,17 +59,20 @@ Estimate solve_refined(const CollocationProblem& problem, double duration, const
 /// "T(40) / T(80) / extrapolated" [s], or why not.
 std::string seconds(const Estimate& estimate) {
   if (!estimate.converged()) {
-    return "not converged (" + (estimate.coarse.converged ? estimate.fine : estimate.coarse).message + ")";
+    return "not converged (" +
+           (estimate.coarse.converged ? estimate.fine : estimate.coarse).message + ")";
   }
   char text[96];
-  std::snprintf(text, sizeof text, "%.4f / %.4f / %.4f", estimate.coarse.duration, estimate.fine.duration,
-                estimate.extrapolated());
+  std::snprintf(text, sizeof text, "%.4f / %.4f / %.4f", estimate.coarse.duration,
+                estimate.fine.duration, estimate.extrapolated());
   return text;
 }
 
-std::string row(const ThesisMove& move, const TrajectoryPlanner& planner, const workspace::ObstacleSet& obstacles) {
+std::string row(const ThesisMove& move, const TrajectoryPlanner& planner,
+                const workspace::ObstacleSet& obstacles) {
   const trajectory::PlanOutcome outcome = planner.plan(move.query(Method::TimeOptimal));
-  if (outcome.status != PlanStatus::Ok) return "| " + std::string(move.label) + " | " + outcome.message + " |\n";
+  if (outcome.status != PlanStatus::Ok)
+    return "| " + std::string(move.label) + " | " + outcome.message + " |\n";
   const auto& points = outcome.trajectory.points;
   const Joints start = points.front().position, goal = points.back().position;
   const model::ConstraintSet& limits = planner.dynamics().robot().planning;
@@ -88,7 +93,8 @@ std::string row(const ThesisMove& move, const TrajectoryPlanner& planner, const 
     fixed = solve_refined(problem, topp, [&](int intervals) {
       std::vector<Eigen::VectorXd> velocities;
       for (int k = 0; k <= intervals; ++k) {
-        velocities.push_back(Eigen::VectorXd::Constant(1, best.timing.motion->path_state(topp * k / intervals).sd));
+        velocities.push_back(
+            Eigen::VectorXd::Constant(1, best.timing.motion->path_state(topp * k / intervals).sd));
       }
       return velocities;
     });
@@ -97,27 +103,34 @@ std::string row(const ThesisMove& move, const TrajectoryPlanner& planner, const 
   // The free path, from the planner's trajectory and from the straight line in joint space.
   problem.path = nullptr;
   problem.obstacles = obstacles;
-  Estimate free = solve_refined(problem, outcome.trajectory.duration(),
-                                [&](int intervals) { return velocity_guess(outcome.trajectory, intervals); });
-  const trajectory::StraightLine line(start, goal, {limits.max_velocity, limits.max_acceleration_dynamic, limits.max_jerk},
-                                      trajectory::StraightLine::Shape::Trapezoid);
-  const trajectory::SampleResult straight = trajectory::sample(line, Method::StraightLine, 1e-3, planner.dynamics());
+  Estimate free = solve_refined(problem, outcome.trajectory.duration(), [&](int intervals) {
+    return velocity_guess(outcome.trajectory, intervals);
+  });
+  const trajectory::StraightLine line(
+      start, goal, {limits.max_velocity, limits.max_acceleration_dynamic, limits.max_jerk},
+      trajectory::StraightLine::Shape::Trapezoid);
+  const trajectory::SampleResult straight =
+      trajectory::sample(line, Method::StraightLine, 1e-3, planner.dynamics());
   if (straight.ok) {
-    const Estimate other = solve_refined(
-        problem, line.duration(), [&](int intervals) { return velocity_guess(straight.trajectory, intervals); });
-    if (other.converged() && (!free.converged() || other.extrapolated() < free.extrapolated())) free = other;
+    const Estimate other = solve_refined(problem, line.duration(), [&](int intervals) {
+      return velocity_guess(straight.trajectory, intervals);
+    });
+    if (other.converged() && (!free.converged() || other.extrapolated() < free.extrapolated()))
+      free = other;
   }
 
   std::ostringstream out;
   char text[256];
   std::snprintf(text, sizeof text, "| %s | %s to %s | %.4f | %.4f | ", move.label,
                 std::string(model::to_string(outcome.start_mode)).c_str(),
-                std::string(model::to_string(outcome.goal_mode)).c_str(), outcome.trajectory.duration(), topp);
+                std::string(model::to_string(outcome.goal_mode)).c_str(),
+                outcome.trajectory.duration(), topp);
   out << text << seconds(fixed) << " | " << seconds(free) << " | ";
   if (free.converged()) {
-    std::snprintf(text, sizeof text, "%+.2f %% | %.3f |",
-                  100.0 * (outcome.trajectory.duration() - free.extrapolated()) / free.extrapolated(),
-                  free.fine.torque_between);
+    std::snprintf(
+        text, sizeof text, "%+.2f %% | %.3f |",
+        100.0 * (outcome.trajectory.duration() - free.extrapolated()) / free.extrapolated(),
+        free.fine.torque_between);
     out << text;
   } else {
     out << "- | - |";
@@ -128,7 +141,8 @@ std::string row(const ThesisMove& move, const TrajectoryPlanner& planner, const 
 
 }  // namespace
 
-void run_limit_bench(const std::filesystem::path& out_dir, const std::filesystem::path& deploy_dir) {
+void run_limit_bench(const std::filesystem::path& out_dir,
+                     const std::filesystem::path& deploy_dir) {
   const ThesisPlanners planners(deploy_dir);
   std::ostringstream report;
   report << "## Time-optimal planner against an independent optimum (fivebar bench limit)\n\n"

@@ -19,16 +19,19 @@ namespace {
 using execution::LoopTiming;
 
 /// The home position to 0.5 rad away on both joints and back, smoothed straight lines.
-trajectory::Trajectory out_and_back(const model::RobotModel& robot, const kinematics::Joints& home) {
+trajectory::Trajectory out_and_back(const model::RobotModel& robot,
+                                    const kinematics::Joints& home) {
   const dynamics::DynamicModel model(robot);
   const trajectory::JointLimits limits{robot.robot.max_velocity, 150.0, robot.robot.max_jerk};
   const kinematics::Joints away = home + kinematics::Joints(0.5, 0.5);
   trajectory::Trajectory move;
   for (const auto& [from, to] : {std::pair{home, away}, std::pair{away, home}}) {
-    const trajectory::StraightLine line(from, to, limits, trajectory::StraightLine::Shape::Smoothed);
+    const trajectory::StraightLine line(from, to, limits,
+                                        trajectory::StraightLine::Shape::Smoothed);
     const trajectory::SampleResult sampled =
         trajectory::sample(line, trajectory::Method::StraightLineSmooth, 1e-3, model);
-    if (!sampled.ok) throw CommandFailed("bench loop: the test move cannot be sampled: " + sampled.message);
+    if (!sampled.ok)
+      throw CommandFailed("bench loop: the test move cannot be sampled: " + sampled.message);
     const double shift = move.duration();
     for (std::size_t i = move.points.empty() ? 0 : 1; i < sampled.trajectory.points.size(); ++i) {
       trajectory::TrajectoryPoint point = sampled.trajectory.points[i];
@@ -40,9 +43,10 @@ trajectory::Trajectory out_and_back(const model::RobotModel& robot, const kinema
 }
 
 void print_row(const char* name, const LoopTiming& t) {
-  std::printf("%-28s %8llu %9.1f %9.1f %9.1f %9llu %9.1f %9.1f\n", name, static_cast<unsigned long long>(t.cycles),
-              t.lateness_p50 * 1e6, t.lateness_p99 * 1e6, t.lateness_max * 1e6,
-              static_cast<unsigned long long>(t.overruns), t.compute_p50 * 1e6, t.compute_max * 1e6);
+  std::printf("%-28s %8llu %9.1f %9.1f %9.1f %9llu %9.1f %9.1f\n", name,
+              static_cast<unsigned long long>(t.cycles), t.lateness_p50 * 1e6, t.lateness_p99 * 1e6,
+              t.lateness_max * 1e6, static_cast<unsigned long long>(t.overruns),
+              t.compute_p50 * 1e6, t.compute_max * 1e6);
 }
 
 }  // namespace
@@ -65,10 +69,12 @@ void run_loop_bench(double seconds) {
   execution::RealtimeReport execd_granted;
   execution::RealtimeReport bare_granted;
   execution::LoopStatistics bare(executor.period(), window);
-  std::thread execd_thread([&] { loop.run([&](const execution::RealtimeReport& r) { execd_granted = r; }); });
+  std::thread execd_thread(
+      [&] { loop.run([&](const execution::RealtimeReport& r) { execd_granted = r; }); });
   std::thread bare_thread([&] {
     bare_granted = execution::enter_realtime(loop_options.realtime);
-    execution::PeriodicTimer timer(static_cast<std::int64_t>(std::llround(executor.period() * 1e9)));
+    execution::PeriodicTimer timer(
+        static_cast<std::int64_t>(std::llround(executor.period() * 1e9)));
     timer.start();
     while (!stop_bare.load(std::memory_order_relaxed)) {
       const execution::Wakeup wakeup = timer.wait();
@@ -89,10 +95,13 @@ void run_loop_bench(double seconds) {
     while (loop.take_ack(ack)) accepted = ack.accepted;
     if (!submitted && report.sequence > 0) {
       const int slot = *loop.acquire_slot();
-      const auto check = executor.prepare(out_and_back(robot, report.step.q), report.step.q, true, loop.slot(slot));
-      if (!check.ok()) throw CommandFailed("bench loop: the test move is refused: " + check.message());
-      submitted = loop.submit_execute({execution::CommandKind::Execute, execution::CommandKey::make("bench", 1),
-                                       false, false, slot});
+      const auto check = executor.prepare(out_and_back(robot, report.step.q), report.step.q, true,
+                                          loop.slot(slot));
+      if (!check.ok())
+        throw CommandFailed("bench loop: the test move is refused: " + check.message());
+      submitted =
+          loop.submit_execute({execution::CommandKind::Execute,
+                               execution::CommandKey::make("bench", 1), false, false, slot});
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
@@ -105,11 +114,12 @@ void run_loop_bench(double seconds) {
               1.0 / executor.period(), std::thread::hardware_concurrency());
   std::printf("  bare loop:  %s\n  execd loop: %s\n", bare_granted.describe().c_str(),
               execd_granted.describe().c_str());
-  std::printf("  execd body: supervisor + computed torque + simulated plant, looping a 0.5 rad move: %s, "
-              "%lld passes\n\n",
-              accepted ? "executing" : "NOT EXECUTING", static_cast<long long>(repetitions));
-  std::printf("%-28s %8s %9s %9s %9s %9s %9s %9s\n", "loop [us]", "cycles", "late p50", "late p99", "late max",
-              "overruns", "body p50", "body max");
+  std::printf(
+      "  execd body: supervisor + computed torque + simulated plant, looping a 0.5 rad move: %s, "
+      "%lld passes\n\n",
+      accepted ? "executing" : "NOT EXECUTING", static_cast<long long>(repetitions));
+  std::printf("%-28s %8s %9s %9s %9s %9s %9s %9s\n", "loop [us]", "cycles", "late p50", "late p99",
+              "late max", "overruns", "body p50", "body max");
   print_row("bare clock_nanosleep", bare.timing());
   print_row("execd body (control + sim)", loop.timing());
   const double ratio = loop.timing().lateness_p99 / std::max(bare.timing().lateness_p99, 1e-9);

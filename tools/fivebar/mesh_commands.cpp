@@ -50,7 +50,9 @@ struct PlanOptions {
 void run_plan_offline(const PlanOptions& options) {
   const Units& units = options.common.units;
   // Offline there is no "only robot" of the services: no --robot means DexTAR.
-  OfflinePlan plan{options.common.robot.empty() ? "dextar" : options.common.robot, options.obstacles, {},
+  OfflinePlan plan{options.common.robot.empty() ? "dextar" : options.common.robot,
+                   options.obstacles,
+                   {},
                    options.common.json};
   trajectory::PlanQuery& query = plan.query;
   if (options.from.empty() == options.start.empty()) {
@@ -84,7 +86,8 @@ void run_plan_offline(const PlanOptions& options) {
 void run_plan(const PlanOptions& options) {
   options.request.validate();
   if (options.offline) {
-    if (options.from_current) throw UsageError("--from-current needs the services: not with --offline");
+    if (options.from_current)
+      throw UsageError("--from-current needs the services: not with --offline");
     run_plan_offline(options);
     return;
   }
@@ -104,18 +107,22 @@ void run_plan(const PlanOptions& options) {
     start = current.plan_start;
   } else {
     const auto pair = parse_pair(options.start, "--start");
-    start = kinematics::Joints(options.common.units.angle_in(pair[0]), options.common.units.angle_in(pair[1]));
+    start = kinematics::Joints(options.common.units.angle_in(pair[0]),
+                               options.common.units.angle_in(pair[1]));
   }
-  const PlanReply reply = request_plan(participant, options.request, options.common.units, robot, start,
-                                       options.mesh.wait);
+  const PlanReply reply = request_plan(participant, options.request, options.common.units, robot,
+                                       start, options.mesh.wait);
   const PlanSummary summary = reply.summary();
   if (options.common.json) {
     print_json(plan_outcome_json(summary));
   } else if (reply.ok()) {
-    std::printf("ok: %s, duration %.4f s, modes %s -> %s, planned in %.4f s by %s (environment %llu), %zu points\n",
-                summary.method.c_str(), summary.duration, summary.start_mode.c_str(), summary.goal_mode.c_str(),
-                summary.planning_time, std::string(dds::view(reply.response->planner_id)).c_str(),
-                static_cast<unsigned long long>(reply.response->environment_version), reply.points.size());
+    std::printf(
+        "ok: %s, duration %.4f s, modes %s -> %s, planned in %.4f s by %s (environment %llu), %zu "
+        "points\n",
+        summary.method.c_str(), summary.duration, summary.start_mode.c_str(),
+        summary.goal_mode.c_str(), summary.planning_time,
+        std::string(dds::view(reply.response->planner_id)).c_str(),
+        static_cast<unsigned long long>(reply.response->environment_version), reply.points.size());
   } else {
     std::printf("%s: %s\n", summary.status.c_str(), summary.message.c_str());
   }
@@ -144,13 +151,15 @@ void send_obstacles(const ObstacleOptions& options, fivebar_ObstacleAction actio
       throw UsageError(error.what());
     }
   }
-  if (!dds::set_string(command->robot_id, options.robot)) throw UsageError("--robot: longer than 64 characters");
+  if (!dds::set_string(command->robot_id, options.robot))
+    throw UsageError("--robot: longer than 64 characters");
   const dds::Participant participant(domain_config(options.mesh));
   dds::Client<fivebar_ObstacleCommand, fivebar_ObstacleReply> client(
       participant, {fivebar_topic_names_OBSTACLE_COMMAND, fivebar_topic_names_OBSTACLE_REPLY, {}});
   dds::Sample<fivebar_ObstacleReply> reply;
   const dds::CallResult result =
-      client.call(*command, reply, {.attempt_timeout = DDS_SECS(5), .match_timeout = seconds(options.mesh.wait)});
+      client.call(*command, reply,
+                  {.attempt_timeout = DDS_SECS(5), .match_timeout = seconds(options.mesh.wait)});
   if (!result.ok()) {
     throw CommandFailed("obstacles: " + result.message);
   }
@@ -165,7 +174,8 @@ void send_obstacles(const ObstacleOptions& options, fivebar_ObstacleAction actio
     std::printf("accepted: robot %s, environment version %llu\n", robot.c_str(),
                 static_cast<unsigned long long>(reply->environment_version));
   } else {
-    std::printf("rejected: %s (the current set of robot %s stays)\n", reason.c_str(), robot.c_str());
+    std::printf("rejected: %s (the current set of robot %s stays)\n", reason.c_str(),
+                robot.c_str());
   }
   if (!reply->accepted) throw CommandFailed("");
 }
@@ -173,7 +183,9 @@ void send_obstacles(const ObstacleOptions& options, fivebar_ObstacleAction actio
 nlohmann::json obstacle_json(const workspace::Obstacle& obstacle) {
   nlohmann::json out{{"name", obstacle.name}};
   if (const auto* circle = std::get_if<workspace::Circle>(&obstacle.shape)) {
-    out.update({{"shape", "circle"}, {"center", {circle->centre.x(), circle->centre.y()}}, {"radius", circle->radius}});
+    out.update({{"shape", "circle"},
+                {"center", {circle->centre.x(), circle->centre.y()}},
+                {"radius", circle->radius}});
   } else if (const auto* box = std::get_if<workspace::Box>(&obstacle.shape)) {
     out.update({{"shape", "box"},
                 {"center", {box->centre.x(), box->centre.y()}},
@@ -181,7 +193,8 @@ nlohmann::json obstacle_json(const workspace::Obstacle& obstacle) {
                 {"angle", box->angle}});
   } else {
     nlohmann::json vertices = nlohmann::json::array();
-    for (const auto& v : std::get<workspace::ConvexPolygon>(obstacle.shape).vertices) vertices.push_back({v.x(), v.y()});
+    for (const auto& v : std::get<workspace::ConvexPolygon>(obstacle.shape).vertices)
+      vertices.push_back({v.x(), v.y()});
     out.update({{"shape", "polygon"}, {"vertices", vertices}});
   }
   return out;
@@ -191,10 +204,12 @@ void show_obstacles(const ObstacleOptions& options) {
   const dds::Participant participant(domain_config(options.mesh));
   dds::ServiceMonitor monitor(participant);
   if (!monitor.wait_for("fivebar-envd", seconds(options.mesh.wait))) {
-    throw CommandFailed("obstacles: no fivebar-envd alive after " + std::to_string(options.mesh.wait) + " s");
+    throw CommandFailed("obstacles: no fivebar-envd alive after " +
+                        std::to_string(options.mesh.wait) + " s");
   }
   dds::Topic<fivebar_ObstacleSet> topic(participant, fivebar_topic_names_OBSTACLE_SET);
-  dds::Reader<fivebar_ObstacleSet> reader(participant, topic, dds::reader_qos(dds::Profile::durable));
+  dds::Reader<fivebar_ObstacleSet> reader(participant, topic,
+                                          dds::reader_qos(dds::Profile::durable));
   dds::SampleBuffer<fivebar_ObstacleSet> buffer(16);
   std::map<std::string, nlohmann::json> robots;
   // Durable sets arrive once the reader is matched; stop after a quiet spell once some came.
@@ -208,7 +223,8 @@ void show_obstacles(const ObstacleOptions& options) {
         if (!options.robot.empty() && id != options.robot) continue;
         nlohmann::json obstacles = nlohmann::json::array();
         for (const auto& obstacle :
-             wire::obstacles_from_wire(set.obstacles, set.tool_radius, set.links_must_clear).obstacles) {
+             wire::obstacles_from_wire(set.obstacles, set.tool_radius, set.links_must_clear)
+                 .obstacles) {
           obstacles.push_back(obstacle_json(obstacle));
         }
         robots[id] = {{"robot", id},
@@ -221,7 +237,8 @@ void show_obstacles(const ObstacleOptions& options) {
     wait = DDS_MSECS(300);
   }
   if (!options.robot.empty() && robots.empty()) {
-    throw CommandFailed("obstacles: envd publishes no obstacle set of robot '" + options.robot + "'");
+    throw CommandFailed("obstacles: envd publishes no obstacle set of robot '" + options.robot +
+                        "'");
   }
   if (options.json) {
     nlohmann::json list = nlohmann::json::array();
@@ -286,13 +303,15 @@ void run_status(const StatusOptions& options) {
 void register_mesh_commands(CLI::App& app) {
   auto plan = std::make_shared<PlanOptions>();
   plan->common.robot.clear();
-  CLI::App* plan_command = app.add_subcommand("plan", "plan a trajectory with the running planner services");
+  CLI::App* plan_command =
+      app.add_subcommand("plan", "plan a trajectory with the running planner services");
   add_common_options(*plan_command, plan->common);
   add_mesh_options(*plan_command, plan->mesh);
   add_plan_request_options(*plan_command, plan->request);
   plan_command->add_flag("--offline", plan->offline, "plan in this process, without the services");
   plan_command->add_option("--from", plan->from, "offline: start point X,Y (m, or mm with --mm)");
-  plan_command->add_option("--start-mode", plan->start_mode, "offline, with --from: --, -+, +-, ++ or any");
+  plan_command->add_option("--start-mode", plan->start_mode,
+                           "offline, with --from: --, -+, +-, ++ or any");
   plan_command->add_option("--obstacles", plan->obstacles, "offline: obstacle YAML file");
   plan_command->add_option("--seed", plan->seed, "offline: seed of the stochastic methods");
   plan_command->add_option("--start", plan->start, "start joints Q1,Q3 (rad, or deg with --deg)");
@@ -301,21 +320,26 @@ void register_mesh_commands(CLI::App& app) {
   plan_command->callback([plan] { run_plan(*plan); });
 
   auto obstacles = std::make_shared<ObstacleOptions>();
-  CLI::App* obstacles_command = app.add_subcommand("obstacles", "set, clear or show the obstacles envd applies");
+  CLI::App* obstacles_command =
+      app.add_subcommand("obstacles", "set, clear or show the obstacles envd applies");
   obstacles_command->require_subcommand(1);
   const auto add_options = [&](CLI::App* command) {
     add_mesh_options(*command, obstacles->mesh);
     command->add_option("--robot", obstacles->robot, "robot id (empty: the only robot)");
     command->add_flag("--json", obstacles->json, "one JSON object on stdout");
   };
-  CLI::App* set = obstacles_command->add_subcommand("set", "replace a robot's obstacles with those of a YAML file");
-  set->add_option("file", obstacles->file, "obstacle YAML file")->required()->check(CLI::ExistingFile);
+  CLI::App* set = obstacles_command->add_subcommand(
+      "set", "replace a robot's obstacles with those of a YAML file");
+  set->add_option("file", obstacles->file, "obstacle YAML file")
+      ->required()
+      ->check(CLI::ExistingFile);
   add_options(set);
   set->callback([obstacles] { send_obstacles(*obstacles, fivebar_OBSTACLES_REPLACE); });
   CLI::App* clear = obstacles_command->add_subcommand("clear", "remove a robot's obstacles");
   add_options(clear);
   clear->callback([obstacles] { send_obstacles(*obstacles, fivebar_OBSTACLES_CLEAR); });
-  CLI::App* show = obstacles_command->add_subcommand("show", "print the obstacle sets envd publishes");
+  CLI::App* show =
+      obstacles_command->add_subcommand("show", "print the obstacle sets envd publishes");
   add_options(show);
   show->callback([obstacles] { show_obstacles(*obstacles); });
 

@@ -13,7 +13,7 @@ namespace fivebar::cli {
 struct MeshOptions {
   std::optional<long> domain;
   std::string security;  ///< --security DIR: a lab identity's directory, empty: CYCLONEDDS_URI
-  double wait = 5.0;  ///< for a service to appear [s]
+  double wait = 5.0;     ///< for a service to appear [s]
 };
 
 /// Adds --domain, --security and --wait.
@@ -23,6 +23,8 @@ void add_mesh_options(CLI::App& command, MeshOptions& options);
 dds::DomainConfig domain_config(const MeshOptions& options);
 
 /// A duration [s] in DDS nanoseconds.
-inline dds_duration_t seconds(double value) { return static_cast<dds_duration_t>(value * 1e9); }
+inline dds_duration_t seconds(double value) {
+  return static_cast<dds_duration_t>(value * 1e9);
+}
 
 }  // namespace fivebar::cli

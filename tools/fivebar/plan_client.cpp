@@ -14,14 +14,17 @@ namespace fivebar::cli {
 
 void PlanRequestOptions::validate() const {
   if (!wire::parse_method_name(method)) {
-    throw UsageError("--method must be auto, time-optimal, splines, splines-fixed, nlp, straight or "
-                     "straight-smooth, not '" + method + "'");
+    throw UsageError(
+        "--method must be auto, time-optimal, splines, splines-fixed, nlp, straight or "
+        "straight-smooth, not '" +
+        method + "'");
   }
   if (!wire::parse_mode_name(goal_mode)) {
     throw UsageError("--goal-mode must be --, -+, +-, ++ or any, not '" + goal_mode + "'");
   }
   if (!std::isfinite(timeout) || timeout < 0.0) throw UsageError("--timeout must be >= 0 s");
-  if (goal.empty() == circle.empty()) throw UsageError("give the goal: --goal X,Y, or a path: --circle CX,CY,R");
+  if (goal.empty() == circle.empty())
+    throw UsageError("give the goal: --goal X,Y, or a path: --circle CX,CY,R");
 }
 
 std::vector<kinematics::Vec2> PlanRequestOptions::circle_path(const Units& units) const {
@@ -45,17 +48,24 @@ std::vector<kinematics::Vec2> PlanRequestOptions::circle_path(const Units& units
 
 void add_plan_request_options(CLI::App& command, PlanRequestOptions& options) {
   command.add_option("--goal,--to", options.goal, "goal point X,Y (m, or mm with --mm)");
-  command.add_option("--circle", options.circle,
-                     "instead of a goal, follow the circle CX,CY,R in one working mode, counter-clockwise "
-                     "from (CX+R, CY) and back there (a start elsewhere goes there first)");
-  command.add_option("--method", options.method,
-                     "auto, time-optimal, splines, splines-fixed, nlp, straight or straight-smooth")
+  command.add_option(
+      "--circle", options.circle,
+      "instead of a goal, follow the circle CX,CY,R in one working mode, counter-clockwise "
+      "from (CX+R, CY) and back there (a start elsewhere goes there first)");
+  command
+      .add_option("--method", options.method,
+                  "auto, time-optimal, splines, splines-fixed, nlp, straight or straight-smooth")
       ->capture_default_str();
-  command.add_option("--goal-mode", options.goal_mode, "working mode at the goal: --, -+, +-, ++ or any")
+  command
+      .add_option("--goal-mode", options.goal_mode,
+                  "working mode at the goal: --, -+, +-, ++ or any")
       ->capture_default_str();
-  command.add_option("--timeout", options.timeout, "planning time allowed [s] (0: the planner's default)");
-  command.add_option("--planner", options.planner_id, "instance id of the planner that must answer");
-  command.add_option("--environment-version", options.environment_version, "map version (0: newest)");
+  command.add_option("--timeout", options.timeout,
+                     "planning time allowed [s] (0: the planner's default)");
+  command.add_option("--planner", options.planner_id,
+                     "instance id of the planner that must answer");
+  command.add_option("--environment-version", options.environment_version,
+                     "map version (0: newest)");
 }
 
 PlanSummary PlanReply::summary() const {
@@ -70,8 +80,8 @@ PlanSummary PlanReply::summary() const {
 }
 
 PlanReply request_plan(const dds::Participant& participant, const PlanRequestOptions& options,
-                       const Units& units, const std::string& robot_id, const kinematics::Joints& start,
-                       double wait) {
+                       const Units& units, const std::string& robot_id,
+                       const kinematics::Joints& start, double wait) {
   options.validate();
   dds::Client<fivebar_PlanRequest, fivebar_PlanResponse> client(
       participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
@@ -90,7 +100,8 @@ PlanReply request_plan(const dds::Participant& participant, const PlanRequestOpt
   } else {
     const std::vector<kinematics::Vec2> path = options.circle_path(units);
     dds::resize(request->cartesian_path, static_cast<std::uint32_t>(path.size()));
-    for (std::size_t i = 0; i < path.size(); ++i) request->cartesian_path._buffer[i] = {path[i].x(), path[i].y()};
+    for (std::size_t i = 0; i < path.size(); ++i)
+      request->cartesian_path._buffer[i] = {path[i].x(), path[i].y()};
     request->goal = request->cartesian_path._buffer[path.size() - 1];
   }
   request->goal_mode = *wire::parse_mode_name(options.goal_mode);
@@ -101,7 +112,8 @@ PlanReply request_plan(const dds::Participant& participant, const PlanRequestOpt
   PlanReply reply;
   const double attempt = (options.timeout > 0.0 ? options.timeout : 10.0) + 5.0;
   const dds::CallResult result = client.call(
-      *request, reply.response, {.attempt_timeout = seconds(attempt), .attempts = 2, .match_timeout = seconds(wait)});
+      *request, reply.response,
+      {.attempt_timeout = seconds(attempt), .attempts = 2, .match_timeout = seconds(wait)});
   if (!result.ok()) throw CommandFailed("plan: " + result.message);
   reply.points = wire::points_from_response(*reply.response);
   return reply;

@@ -16,8 +16,9 @@ namespace fivebar::cli {
 
 /// What a plan request asks besides its start.
 struct PlanRequestOptions {
-  std::string goal;    ///< "X,Y" in the CLI's length unit
-  std::string circle;  ///< "CX,CY,R" in the CLI's length unit: follow this circle instead of going to goal
+  std::string goal;  ///< "X,Y" in the CLI's length unit
+  std::string
+      circle;  ///< "CX,CY,R" in the CLI's length unit: follow this circle instead of going to goal
   std::string method = "auto";
   std::string goal_mode = "any";
   double timeout = 0.0;  ///< [s], 0: the planner's default
@@ -32,7 +33,8 @@ struct PlanRequestOptions {
   std::vector<kinematics::Vec2> circle_path(const Units& units) const;
 };
 
-/// Adds --goal (--to), --circle, --method, --goal-mode, --timeout, --planner, --environment-version.
+/// Adds --goal (--to), --circle, --method, --goal-mode, --timeout, --planner,
+/// --environment-version.
 void add_plan_request_options(CLI::App& command, PlanRequestOptions& options);
 
 /// A planner's answer.
@@ -48,7 +50,7 @@ struct PlanReply {
 /// Plans from `start` [rad] to the goal with a running planner (robot_id empty: the only robot);
 /// CommandFailed when none answers within `wait` [s] (plus the planning time).
 PlanReply request_plan(const dds::Participant& participant, const PlanRequestOptions& options,
-                       const Units& units, const std::string& robot_id, const kinematics::Joints& start,
-                       double wait);
+                       const Units& units, const std::string& robot_id,
+                       const kinematics::Joints& start, double wait);
 
 }  // namespace fivebar::cli

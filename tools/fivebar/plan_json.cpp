@@ -11,7 +11,9 @@ namespace fivebar::cli {
 
 namespace {
 
-nlohmann::json pair(const kinematics::Joints& value) { return {value[0], value[1]}; }
+nlohmann::json pair(const kinematics::Joints& value) {
+  return {value[0], value[1]};
+}
 
 /// A number of a point, null as NaN.
 double number(const nlohmann::json& value, const std::string& where) {
@@ -25,7 +27,8 @@ kinematics::Joints pair_of(const nlohmann::json& point, const char* key, const s
   if (found == point.end() || !found->is_array() || found->size() != 2) {
     throw UsageError(where + "." + key + " must be a pair [q1, q3]");
   }
-  return {number((*found)[0], where + "." + key + "[0]"), number((*found)[1], where + "." + key + "[1]")};
+  return {number((*found)[0], where + "." + key + "[0]"),
+          number((*found)[1], where + "." + key + "[1]")};
 }
 
 }  // namespace
@@ -39,19 +42,26 @@ nlohmann::json plan_outcome_json(const PlanSummary& plan) {
                       {"qdd", pair(point.acceleration)},
                       {"tau", pair(point.effort)}});
   }
-  return {{"status", plan.status},         {"message", plan.message},
-          {"method", plan.method},         {"duration", plan.duration},
-          {"start_mode", plan.start_mode}, {"goal_mode", plan.goal_mode},
-          {"planning_time", plan.planning_time}, {"points", std::move(points)}};
+  return {{"status", plan.status},
+          {"message", plan.message},
+          {"method", plan.method},
+          {"duration", plan.duration},
+          {"start_mode", plan.start_mode},
+          {"goal_mode", plan.goal_mode},
+          {"planning_time", plan.planning_time},
+          {"points", std::move(points)}};
 }
 
 std::vector<trajectory::TrajectoryPoint> points_from_plan_json(const nlohmann::json& document) {
-  if (!document.is_object()) throw UsageError("a trajectory document is a JSON object (the output of plan --json)");
+  if (!document.is_object())
+    throw UsageError("a trajectory document is a JSON object (the output of plan --json)");
   if (const auto status = document.find("status"); status != document.end() && *status != "ok") {
-    throw UsageError("the plan's status is " + status->dump() + ": it has no trajectory to execute");
+    throw UsageError("the plan's status is " + status->dump() +
+                     ": it has no trajectory to execute");
   }
   const auto points = document.find("points");
-  if (points == document.end() || !points->is_array()) throw UsageError("the document has no \"points\" array");
+  if (points == document.end() || !points->is_array())
+    throw UsageError("the document has no \"points\" array");
   if (const std::string problem = trajectory::count_problem(points->size()); !problem.empty()) {
     throw UsageError("\"points\" has " + problem);
   }
@@ -61,8 +71,9 @@ std::vector<trajectory::TrajectoryPoint> points_from_plan_json(const nlohmann::j
     const nlohmann::json& point = (*points)[i];
     const std::string where = "points[" + std::to_string(i) + "]";
     if (!point.is_object() || !point.contains("t")) throw UsageError(where + " has no time \"t\"");
-    out.push_back({number(point["t"], where + ".t"), pair_of(point, "q", where), pair_of(point, "qd", where),
-                   pair_of(point, "qdd", where), pair_of(point, "tau", where)});
+    out.push_back({number(point["t"], where + ".t"), pair_of(point, "q", where),
+                   pair_of(point, "qd", where), pair_of(point, "qdd", where),
+                   pair_of(point, "tau", where)});
   }
   if (!out.empty() && out.front().time != 0.0) {
     throw UsageError("points[0].t is " + std::to_string(out.front().time) +

@@ -14,10 +14,10 @@ namespace fivebar::cli {
 
 /// What `fivebar plan --json` prints, whoever planned (SI units).
 struct PlanSummary {
-  std::string status;       ///< ok, invalid_request, unreachable, no_path, timeout, internal_error, busy
+  std::string status;  ///< ok, invalid_request, unreachable, no_path, timeout, internal_error, busy
   std::string message;
-  std::string method;       ///< trajectory::to_string of the method, or auto
-  std::string start_mode;   ///< "-+" ..., or any
+  std::string method;      ///< trajectory::to_string of the method, or auto
+  std::string start_mode;  ///< "-+" ..., or any
   std::string goal_mode;
   double duration = 0.0;       ///< [s]
   double planning_time = 0.0;  ///< [s]

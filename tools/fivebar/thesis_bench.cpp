@@ -12,12 +12,12 @@
 #include <vector>
 
 #include "fivebar/cli_support.hpp"
-#include "fivebar/workspace_commands.hpp"
 #include "fivebar/thesis_moves.hpp"
-#include "fivebar/workspace_pictures.hpp"
 #include "fivebar/trajectory/cartesian_path.hpp"
 #include "fivebar/trajectory/trajectory_planner.hpp"
 #include "fivebar/workspace/obstacles.hpp"
+#include "fivebar/workspace_commands.hpp"
+#include "fivebar/workspace_pictures.hpp"
 
 namespace fivebar::cli {
 namespace {
@@ -30,17 +30,23 @@ using trajectory::TrajectoryPlanner;
 
 /// The methods benchmarked; nullopt is AUTO, the best of all.
 constexpr std::array<std::optional<Method>, 7> kMethods{
-    Method::TimeOptimal, Method::RandomSplines, Method::RandomSplinesFixed, Method::NlpFixed,
-    Method::StraightLine, Method::StraightLineSmooth, std::nullopt};
+    Method::TimeOptimal, Method::RandomSplines, Method::RandomSplinesFixed,
+    Method::NlpFixed,    Method::StraightLine,  Method::StraightLineSmooth,
+    std::nullopt};
 
 std::optional<double> thesis_figure(const ThesisMove& move, std::optional<Method> method) {
   if (!method) return std::nullopt;
   switch (*method) {
-    case Method::RandomSplines: return move.splines;
-    case Method::RandomSplinesFixed: return move.splines_fixed;
-    case Method::NlpFixed: return move.nlp;
-    case Method::StraightLine: return move.straight;
-    default: return std::nullopt;
+    case Method::RandomSplines:
+      return move.splines;
+    case Method::RandomSplinesFixed:
+      return move.splines_fixed;
+    case Method::NlpFixed:
+      return move.nlp;
+    case Method::StraightLine:
+      return move.straight;
+    default:
+      return std::nullopt;
   }
 }
 
@@ -79,7 +85,8 @@ std::vector<plot::Point> joint_polyline(const trajectory::Trajectory& trajectory
 
 /// The move's trajectories over the joint-space map and the Cartesian workspace (like thesis
 /// figures 52-59), written to `path`.
-void draw_move(const ThesisMove& move, const std::vector<std::pair<std::optional<Method>, PlanOutcome>>& results,
+void draw_move(const ThesisMove& move,
+               const std::vector<std::pair<std::optional<Method>, PlanOutcome>>& results,
                const kinematics::FiveBar& five_bar, const std::filesystem::path& deploy_dir,
                const std::filesystem::path& path) {
   WorkspaceOptions options;
@@ -129,12 +136,15 @@ std::string table(const ThesisMove& move, const TrajectoryPlanner& planner,
   char start_goal[128];
   std::snprintf(start_goal, sizeof start_goal, "(%g, %g) mm to (%g, %g) mm", move.start_mm[0],
                 move.start_mm[1], move.goal_mm[0], move.goal_mm[1]);
-  out << "### " << move.name << ": " << start_goal << (move.obstacles ? ", obstacles of deploy/obstacles/move4.yaml" : "") << "\n\n";
-  out << "| method | ours (s) | thesis (s) | gain over straight line | gain over NLP | planning time (s) | modes |\n";
+  out << "### " << move.name << ": " << start_goal
+      << (move.obstacles ? ", obstacles of deploy/obstacles/move4.yaml" : "") << "\n\n";
+  out << "| method | ours (s) | thesis (s) | gain over straight line | gain over NLP | planning "
+         "time (s) | modes |\n";
   out << "| --- | --- | --- | --- | --- | --- | --- |\n";
   for (const auto& [method, outcome] : results) {
-    out << "| " << (method ? std::string(trajectory::to_string(*method))
-                           : "auto (" + std::string(trajectory::to_string(outcome.method)) + ")")
+    out << "| "
+        << (method ? std::string(trajectory::to_string(*method))
+                   : "auto (" + std::string(trajectory::to_string(outcome.method)) + ")")
         << " | ";
     if (outcome.status == PlanStatus::Ok) {
       const double ours = outcome.trajectory.duration();
@@ -155,7 +165,8 @@ std::string table(const ThesisMove& move, const TrajectoryPlanner& planner,
 }
 
 /// Thesis 7.2.6 (DESIGN.md §4, move 5): a 150 mm circle followed in "-+" without a mode change,
-/// equal time steps then NLP timing; its centre (-230, -70) mm is where "-+" holds the whole circle.
+/// equal time steps then NLP timing; its centre (-230, -70) mm is where "-+" holds the whole
+/// circle.
 constexpr double kCircleThesis = 0.911;  // [s]
 
 std::string circle_table(const TrajectoryPlanner& planner) {
@@ -168,11 +179,12 @@ std::string circle_table(const TrajectoryPlanner& planner) {
   const PlanOutcome outcome = planner.plan(query);
   std::ostringstream out;
   out << "### move 5, circle (7.2.6): 150 mm diameter, centre (-230, -70) mm, mode -+\n\n"
-      << "| method | ours (s) | thesis (s) | planning time (s) | largest distance to the circle (mm) |\n"
+      << "| method | ours (s) | thesis (s) | planning time (s) | largest distance to the circle "
+         "(mm) |\n"
       << "| --- | --- | --- | --- | --- |\n";
   if (outcome.status != PlanStatus::Ok) {
-    out << "| cartesian | " << trajectory::to_string(outcome.status) << " | " << seconds(kCircleThesis)
-        << " | - | " << outcome.message << " |\n\n";
+    out << "| cartesian | " << trajectory::to_string(outcome.status) << " | "
+        << seconds(kCircleThesis) << " | - | " << outcome.message << " |\n\n";
     return out.str();
   }
   double deviation = 0.0;  // [m]
@@ -182,14 +194,16 @@ std::string circle_table(const TrajectoryPlanner& planner) {
   }
   char row[160];
   std::snprintf(row, sizeof row, "| cartesian | %.3f | %.3f | %.4f | %.2f |\n\n",
-                outcome.trajectory.duration(), kCircleThesis, outcome.planning_time, deviation * 1000.0);
+                outcome.trajectory.duration(), kCircleThesis, outcome.planning_time,
+                deviation * 1000.0);
   out << row;
   return out.str();
 }
 
 }  // namespace
 
-void run_thesis_bench(const std::filesystem::path& out_dir, const std::filesystem::path& deploy_dir) {
+void run_thesis_bench(const std::filesystem::path& out_dir,
+                      const std::filesystem::path& deploy_dir) {
   const ThesisPlanners planners(deploy_dir);
   std::ostringstream report;
   report << "## Thesis moves on DexTAR, our implementations (fivebar bench thesis)\n\n"

@@ -25,8 +25,12 @@ struct ThesisMove {
   std::optional<double> nlp;
   std::optional<double> straight;
 
-  kinematics::Vec2 start() const { return kinematics::Vec2(start_mm[0], start_mm[1]) / 1000.0; }  ///< [m]
-  kinematics::Vec2 goal() const { return kinematics::Vec2(goal_mm[0], goal_mm[1]) / 1000.0; }     ///< [m]
+  kinematics::Vec2 start() const {
+    return kinematics::Vec2(start_mm[0], start_mm[1]) / 1000.0;
+  }  ///< [m]
+  kinematics::Vec2 goal() const {
+    return kinematics::Vec2(goal_mm[0], goal_mm[1]) / 1000.0;
+  }  ///< [m]
   /// The thesis found no straight line in joint space.
   bool straight_line_impossible() const { return straight == kImpossible; }
 
@@ -44,9 +48,24 @@ struct ThesisMove {
 inline const std::array<ThesisMove, 4> kThesisMoves{{
     {"move 1 (tables 8-10)", "1", {-20, 40}, {280, -70}, false, 0.213, 0.218, 0.290, 0.302},
     {"move 2 (tables 11-13)", "2", {-150, 225}, {150, 225}, false, 0.176, 0.232, 0.236, 0.270},
-    {"move 3 (tables 14-16)", "3", {-308, -55}, {308, -55}, false, 0.270, 0.218, 0.303, kImpossible},
-    {"move 4, obstacles (tables 17-19)", "4, obstacles", {-180, 300}, {180, 300}, true, std::nullopt, 0.286,
-     0.316, kImpossible},
+    {"move 3 (tables 14-16)",
+     "3",
+     {-308, -55},
+     {308, -55},
+     false,
+     0.270,
+     0.218,
+     0.303,
+     kImpossible},
+    {"move 4, obstacles (tables 17-19)",
+     "4, obstacles",
+     {-180, 300},
+     {180, 300},
+     true,
+     std::nullopt,
+     0.286,
+     0.316,
+     kImpossible},
 }};
 
 /// DexTAR planners for the thesis moves: in free space and among the move-4 obstacles of

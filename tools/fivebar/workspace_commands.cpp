@@ -1,6 +1,7 @@
 // `fivebar workspace [--export-map F] [--export-loci F] [--area] [--png F]` and `fivebar path`.
 #include "fivebar/workspace_commands.hpp"
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -8,7 +9,6 @@
 #include <memory>
 #include <numbers>
 #include <sstream>
-#include <unistd.h>
 
 #include "fivebar/commands.hpp"
 #include "fivebar/planning/planner.hpp"
@@ -132,7 +132,8 @@ void run_workspace(const WorkspaceOptions& options) {
   }
   if (!options.export_loci.empty()) {
     const auto loci_json = [](const workspace::Loci& loci) {
-      return nlohmann::json{{"joint", polylines(loci.joint)}, {"cartesian", polylines(loci.cartesian)}};
+      return nlohmann::json{{"joint", polylines(loci.joint)},
+                            {"cartesian", polylines(loci.cartesian)}};
     };
     write_file(options.export_loci, nlohmann::json{{"type1", loci_json(scene.loci.type1)},
                                                    {"type2", loci_json(scene.loci.type2)}}
@@ -174,7 +175,8 @@ void run_workspace(const WorkspaceOptions& options) {
   std::printf("%s joint-space map %d x %d (%g deg): %zu free, %zu restricted, %zu blocked cells\n",
               scene.five_bar.robot().name.c_str(), map.size(), map.size(),
               map.grid().resolution() / kDeg, map.count(kinematics::CellState::Free),
-              map.count(kinematics::CellState::Restricted), map.count(kinematics::CellState::Blocked));
+              map.count(kinematics::CellState::Restricted),
+              map.count(kinematics::CellState::Blocked));
   std::printf("  paving of the free cells: %zu boxes, %zu directed edges\n", free.boxes().size(),
               free.edge_count());
 }
@@ -184,7 +186,9 @@ Vec2 point_option(const std::string& text, const char* name, const Units& units)
   return {units.length_in(x), units.length_in(y)};
 }
 
-nlohmann::json joints_json(const Joints& q) { return {q[0], q[1]}; }
+nlohmann::json joints_json(const Joints& q) {
+  return {q[0], q[1]};
+}
 
 void run_path(const PathOptions& options) {
   const Units& units = options.common.units;
@@ -198,8 +202,8 @@ void run_path(const PathOptions& options) {
   map_options.threads = options.threads;
   kinematics::FiveBar five_bar(load_robot_option(options.common.robot));
   const auto start = five_bar.inverse(from, *start_mode);
-  const bool start_valid = start && five_bar.direct(*start) &&
-                           (*five_bar.direct(*start) - from).norm() < 1e-9;
+  const bool start_valid =
+      start && five_bar.direct(*start) && (*five_bar.direct(*start) - from).norm() < 1e-9;
   planning::PlanResult result;
   if (!start_valid) {
     result.status = planning::Status::Unreachable;
@@ -241,8 +245,8 @@ void run_path(const PathOptions& options) {
   for (std::size_t i = 0; i < result.candidates.size(); ++i) {
     const auto& candidate = result.candidates[i];
     std::printf("%s %s turns (%+d, %+d): %s", result.best == i ? "*" : " ",
-                std::string(model::to_string(candidate.goal.mode)).c_str(),
-                candidate.goal.turns[0], candidate.goal.turns[1],
+                std::string(model::to_string(candidate.goal.mode)).c_str(), candidate.goal.turns[0],
+                candidate.goal.turns[1],
                 std::string(planning::to_string(candidate.path.status)).c_str());
     if (candidate.path.status != planning::Status::Ok) {
       std::printf("\n");
@@ -277,7 +281,8 @@ WorkspaceScene build_workspace_scene(const WorkspaceOptions& options, SceneParts
   bar.reset();
   WorkspaceScene scene{five_bar, map_options.obstacles, std::move(map), {}, {}};
   if (parts.loci) {
-    scene.loci = workspace::singularity_loci(scene.five_bar, std::min(0.5 * kDeg, scene.map.grid().resolution()));
+    scene.loci = workspace::singularity_loci(scene.five_bar,
+                                             std::min(0.5 * kDeg, scene.map.grid().resolution()));
   }
   if (parts.coverage) {
     workspace::CoverageOptions coverage;
@@ -291,7 +296,8 @@ WorkspaceScene build_workspace_scene(const WorkspaceOptions& options, SceneParts
 void register_workspace_commands(CLI::App& app) {
   auto ws = std::make_shared<WorkspaceOptions>();
   CLI::App* command = app.add_subcommand(
-      "workspace", "joint-space map of the robot (with obstacles): summary, exports, areas, pictures");
+      "workspace",
+      "joint-space map of the robot (with obstacles): summary, exports, areas, pictures");
   add_common_options(*command, ws->common);
   command->add_option("--resolution-deg", ws->resolution_deg, "map resolution [deg]")
       ->capture_default_str();
@@ -312,7 +318,8 @@ void register_workspace_commands(CLI::App& app) {
   CLI::App* path_command = app.add_subcommand(
       "path", "A* joint-space paths from a point to every goal candidate of another point");
   add_common_options(*path_command, path->common);
-  path_command->add_option("--from", path->from, "start point X,Y (m, or mm with --mm)")->required();
+  path_command->add_option("--from", path->from, "start point X,Y (m, or mm with --mm)")
+      ->required();
   path_command->add_option("--to", path->to, "goal point X,Y (m, or mm with --mm)")->required();
   path_command->add_option("--start-mode", path->start_mode, "working mode at the start")
       ->capture_default_str();

@@ -27,12 +27,15 @@ constexpr double kMmPerM = 1000.0;
 constexpr double kMm2PerM2 = 1e6;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string mode_name(WorkingMode mode) { return std::string(model::to_string(mode)); }
+std::string mode_name(WorkingMode mode) {
+  return std::string(model::to_string(mode));
+}
 
 /// An area [m^2] as "292,110 mm²".
 std::string area_text(double area) {
   std::string digits = std::to_string(std::llround(area * kMm2PerM2));
-  for (int i = static_cast<int>(digits.size()) - 3; i > 0; i -= 3) digits.insert(std::size_t(i), ",");
+  for (int i = static_cast<int>(digits.size()) - 3; i > 0; i -= 3)
+    digits.insert(std::size_t(i), ",");
   return digits + " mm²";
 }
 
@@ -82,7 +85,8 @@ void draw_obstacles_and_base(plot::Axes& axes, const WorkspaceScene& scene, bool
   const Vec2 o1 = scene.five_bar.base(0) * kMmPerM;
   const Vec2 o2 = scene.five_bar.base(1) * kMmPerM;
   axes.polyline({{o1.x(), o1.y()}, {o2.x(), o2.y()}}, palette::kBlack, 3.0);
-  axes.markers({{o1.x(), o1.y()}, {o2.x(), o2.y()}}, palette::kBlack, 4.5, legend ? "motors O₁, O₂" : "");
+  axes.markers({{o1.x(), o1.y()}, {o2.x(), o2.y()}}, palette::kBlack, 4.5,
+               legend ? "motors O₁, O₂" : "");
   axes.text({o1.x(), o1.y()}, "O₁");
   axes.text({o2.x(), o2.y()}, "O₂");
 }
@@ -141,10 +145,14 @@ MapCensus census(const workspace::JointMap& map) {
       if (cell.state == CellState::Free && cell.mode) seen.free[mode] = true;
       if (cell.state == CellState::Restricted && cell.mode) seen.restricted[mode] = true;
       if (cell.state != CellState::Blocked) continue;
-      if (cell.reason == Reason::Disassembled) seen.disassembled = true;
-      else if (cell.reason == Reason::Obstacle) seen.obstacle = true;
-      else if (cell.reason == Reason::ModeNotAllowed) seen.mode_not_allowed = true;
-      else seen.interference = true;
+      if (cell.reason == Reason::Disassembled)
+        seen.disassembled = true;
+      else if (cell.reason == Reason::Obstacle)
+        seen.obstacle = true;
+      else if (cell.reason == Reason::ModeNotAllowed)
+        seen.mode_not_allowed = true;
+      else
+        seen.interference = true;
     }
   }
   return seen;
@@ -152,7 +160,9 @@ MapCensus census(const workspace::JointMap& map) {
 
 }  // namespace
 
-Color mode_color(WorkingMode mode) { return palette::kWorkingModes[static_cast<std::size_t>(mode)]; }
+Color mode_color(WorkingMode mode) {
+  return palette::kWorkingModes[static_cast<std::size_t>(mode)];
+}
 
 Color cell_color(const workspace::Cell& cell) {
   if (cell.state != CellState::Blocked && cell.mode) {
@@ -160,10 +170,14 @@ Color cell_color(const workspace::Cell& cell) {
     return cell.state == CellState::Free ? free : palette::lighten(free, palette::kRestrictedTint);
   }
   switch (cell.reason) {
-    case Reason::Disassembled: return palette::kDisassembled;
-    case Reason::Obstacle: return palette::kObstacle;
-    case Reason::ModeNotAllowed: return palette::kModeNotAllowed;
-    default: return palette::kInterference;
+    case Reason::Disassembled:
+      return palette::kDisassembled;
+    case Reason::Obstacle:
+      return palette::kObstacle;
+    case Reason::ModeNotAllowed:
+      return palette::kModeNotAllowed;
+    default:
+      return palette::kInterference;
   }
 }
 
@@ -172,7 +186,8 @@ void draw_joint_map(plot::Axes& axes, const WorkspaceScene& scene) {
   const auto n = static_cast<std::size_t>(map.size());
   plot::Raster raster{n, n, {-180.0, 180.0}, {-180.0, 180.0}, std::vector<Color>(n * n)};
   for (int i1 = 0; i1 < map.size(); ++i1) {
-    for (int i3 = 0; i3 < map.size(); ++i3) raster.at(std::size_t(i1), std::size_t(i3)) = cell_color(map.cell(i1, i3));
+    for (int i3 = 0; i3 < map.size(); ++i3)
+      raster.at(std::size_t(i1), std::size_t(i3)) = cell_color(map.cell(i1, i3));
   }
   std::vector<double> ticks;
   for (int degrees = -180; degrees <= 180; degrees += 30) ticks.push_back(degrees);
@@ -207,28 +222,28 @@ void draw_cartesian_workspace(plot::Axes& axes, const WorkspaceScene& scene,
   const Color free = mode ? mode_color(*mode) : palette::kTotalWorkspace;
   const Color restricted = palette::lighten(free, palette::kRestrictedTint);
   const Color outside{1.0, 1.0, 1.0, 0.0};
-  const std::uint8_t bits = mode ? std::uint8_t(1u << static_cast<unsigned>(*mode)) : std::uint8_t{0x0f};
+  const std::uint8_t bits =
+      mode ? std::uint8_t(1u << static_cast<unsigned>(*mode)) : std::uint8_t{0x0f};
   const auto nx = static_cast<std::size_t>(coverage.nx);
   const auto ny = static_cast<std::size_t>(coverage.ny);
   const double half = coverage.step / 2.0;
   const Vec2 low = (coverage.origin - Vec2(half, half)) * kMmPerM;
   const Vec2 high = (coverage.point(coverage.nx - 1, coverage.ny - 1) + Vec2(half, half)) * kMmPerM;
-  plot::Raster raster{nx, ny, {low.x(), high.x()}, {low.y(), high.y()}, std::vector<Color>(nx * ny)};
+  plot::Raster raster{
+      nx, ny, {low.x(), high.x()}, {low.y(), high.y()}, std::vector<Color>(nx * ny)};
   for (std::size_t i = 0; i < raster.cells.size(); ++i) {
     raster.cells[i] = (coverage.free_modes[i] & bits) != 0         ? free
                       : (coverage.restricted_modes[i] & bits) != 0 ? restricted
                                                                    : outside;
   }
   const auto [x_range, y_range] = cartesian_extent(scene);
-  axes.raster(std::move(raster))
-      .limits(x_range, y_range)
-      .equal_aspect()
-      .labels("x [mm]", "y [mm]");
+  axes.raster(std::move(raster)).limits(x_range, y_range).equal_aspect().labels("x [mm]", "y [mm]");
 
   const auto report = workspace::workspace_area(coverage);
   const std::string& robot = scene.five_bar.robot().name;
   if (!mode) {
-    axes.title("Cartesian workspace, all modes (with mode changes): " + area_text(report.full.total));
+    axes.title("Cartesian workspace, all modes (with mode changes): " +
+               area_text(report.full.total));
     axes.legend_entry("reached in a free cell", free);
     axes.legend_entry("only through the restricted band", restricted);
   } else if (!scene.five_bar.robot().allows(*mode)) {
@@ -246,12 +261,12 @@ plot::Figure workspace_figure(const WorkspaceScene& scene) {
   plot::Figure figure(kWorkspaceFigureWidth, kWorkspaceFigureHeight, 8, 4);
   char title[256];
   const auto report = workspace::workspace_area(scene.coverage);
-  std::snprintf(title, sizeof title,
-                "%s workspace: joint map %d x %d at %g°, Cartesian step %g mm; best single mode %s: %s",
-                scene.five_bar.robot().name.c_str(), scene.map.size(), scene.map.size(),
-                scene.map.grid().resolution() * kDegPerRad, scene.coverage.step * kMmPerM,
-                mode_name(report.full.best_mode).c_str(),
-                area_text(report.full.single_mode_best).c_str());
+  std::snprintf(
+      title, sizeof title,
+      "%s workspace: joint map %d x %d at %g°, Cartesian step %g mm; best single mode %s: %s",
+      scene.five_bar.robot().name.c_str(), scene.map.size(), scene.map.size(),
+      scene.map.grid().resolution() * kDegPerRad, scene.coverage.step * kMmPerM,
+      mode_name(report.full.best_mode).c_str(), area_text(report.full.single_mode_best).c_str());
   std::string text = title;
   if (!scene.obstacles.empty()) {
     std::snprintf(title, sizeof title, "; %zu obstacles, tool radius %g mm",

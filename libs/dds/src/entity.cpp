@@ -16,7 +16,9 @@ Entity& Entity::operator=(Entity&& other) noexcept {
   }
   return *this;
 }
-Entity::~Entity() { reset(); }
+Entity::~Entity() {
+  reset();
+}
 
 void Entity::reset() noexcept {
   if (handle_ > 0) static_cast<void>(dds_delete(handle_));
@@ -36,7 +38,8 @@ Participant::Participant(dds_domainid_t domain_id, const Qos* qos)
   dds_write_set_batch(true);
 }
 
-Participant::Participant(const DomainConfig& config) : Participant((config.validate(), config.domain_id)) {}
+Participant::Participant(const DomainConfig& config)
+    : Participant((config.validate(), config.domain_id)) {}
 
 dds_domainid_t Participant::domain_id() const {
   dds_domainid_t id = 0;
@@ -53,16 +56,20 @@ std::string partition_list(const std::vector<std::string>& partitions) {
 }  // namespace
 
 Publisher::Publisher(const Participant& participant, const std::vector<std::string>& partitions)
-    : Entity(dds_create_publisher(participant.handle(), Qos().partitions(partitions).get(), nullptr),
-             "create publisher in " + partition_list(partitions)) {}
+    : Entity(
+          dds_create_publisher(participant.handle(), Qos().partitions(partitions).get(), nullptr),
+          "create publisher in " + partition_list(partitions)) {}
 
 Subscriber::Subscriber(const Participant& participant, const std::vector<std::string>& partitions)
-    : Entity(dds_create_subscriber(participant.handle(), Qos().partitions(partitions).get(), nullptr),
-             "create subscriber in " + partition_list(partitions)) {}
+    : Entity(
+          dds_create_subscriber(participant.handle(), Qos().partitions(partitions).get(), nullptr),
+          "create subscriber in " + partition_list(partitions)) {}
 
 GuardCondition::GuardCondition(const Participant& participant)
     : Entity(dds_create_guardcondition(participant.handle()), "create guard condition") {}
-void GuardCondition::trigger() noexcept { static_cast<void>(dds_set_guardcondition(handle(), true)); }
+void GuardCondition::trigger() noexcept {
+  static_cast<void>(dds_set_guardcondition(handle(), true));
+}
 bool GuardCondition::take() noexcept {
   bool triggered = false;
   return dds_take_guardcondition(handle(), &triggered) == DDS_RETCODE_OK && triggered;

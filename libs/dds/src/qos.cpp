@@ -37,7 +37,8 @@ Qos& Qos::transient_local() {
   return *this;
 }
 Qos& Qos::keep_last(std::int32_t depth) {
-  if (depth < 1) throw UsageError("keep-last history depth must be at least 1, got " + std::to_string(depth));
+  if (depth < 1)
+    throw UsageError("keep-last history depth must be at least 1, got " + std::to_string(depth));
   dds_qset_history(qos_, DDS_HISTORY_KEEP_LAST, depth);
   return *this;
 }
@@ -59,10 +60,14 @@ Qos& Qos::partitions(const std::vector<std::string>& names) {
 
 std::string_view profile_name(Profile profile) noexcept {
   switch (profile) {
-    case Profile::command: return "command";
-    case Profile::state: return "state";
-    case Profile::durable: return "durable";
-    case Profile::telemetry: return "telemetry";
+    case Profile::command:
+      return "command";
+    case Profile::state:
+      return "state";
+    case Profile::durable:
+      return "durable";
+    case Profile::telemetry:
+      return "telemetry";
   }
   return "unknown";
 }
@@ -72,9 +77,15 @@ Qos reader_qos(Profile profile) {
   qos.keep_last(1);
   switch (profile) {
     case Profile::command:
-    case Profile::state: qos.reliable().volatile_durability(); break;
-    case Profile::durable: qos.reliable().transient_local(); break;
-    case Profile::telemetry: qos.best_effort().volatile_durability(); break;
+    case Profile::state:
+      qos.reliable().volatile_durability();
+      break;
+    case Profile::durable:
+      qos.reliable().transient_local();
+      break;
+    case Profile::telemetry:
+      qos.best_effort().volatile_durability();
+      break;
   }
   return qos;
 }
@@ -105,12 +116,14 @@ std::string describe_qos(const dds_qos_t* qos) {
   dds_reliability_kind_t reliability{};
   dds_duration_t max_blocking = 0;
   if (dds_qget_reliability(qos, &reliability, &max_blocking)) {
-    add(reliability == DDS_RELIABILITY_RELIABLE ? "reliability: reliable " + duration_text(max_blocking)
-                                                : std::string("reliability: best_effort"));
+    add(reliability == DDS_RELIABILITY_RELIABLE
+            ? "reliability: reliable " + duration_text(max_blocking)
+            : std::string("reliability: best_effort"));
   }
   dds_durability_kind_t durability{};
   if (dds_qget_durability(qos, &durability)) {
-    static constexpr const char* kNames[] = {"volatile", "transient_local", "transient", "persistent"};
+    static constexpr const char* kNames[] = {"volatile", "transient_local", "transient",
+                                             "persistent"};
     add(std::string("durability: ") + kNames[durability]);
   }
   dds_history_kind_t history{};
@@ -122,11 +135,13 @@ std::string describe_qos(const dds_qos_t* qos) {
   dds_liveliness_kind_t liveliness{};
   dds_duration_t lease = 0;
   if (dds_qget_liveliness(qos, &liveliness, &lease)) {
-    static constexpr const char* kNames[] = {"automatic", "manual_by_participant", "manual_by_topic"};
+    static constexpr const char* kNames[] = {"automatic", "manual_by_participant",
+                                             "manual_by_topic"};
     add(std::string("liveliness: ") + kNames[liveliness] + " " + duration_text(lease));
   }
   dds_duration_t deadline = 0;
-  if (dds_qget_deadline(qos, &deadline) && deadline != DDS_INFINITY) add("deadline: " + duration_text(deadline));
+  if (dds_qget_deadline(qos, &deadline) && deadline != DDS_INFINITY)
+    add("deadline: " + duration_text(deadline));
   uint32_t count = 0;
   char** names = nullptr;
   if (dds_qget_partition(qos, &count, &names)) {

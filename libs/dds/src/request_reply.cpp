@@ -30,17 +30,21 @@ std::string default_client_id() {
 }
 
 std::uint64_t clock_seeded_id() noexcept {
-  return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-          .count());
+  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                        std::chrono::system_clock::now().time_since_epoch())
+                                        .count());
 }
 
 std::string_view call_status_name(CallStatus status) noexcept {
   switch (status) {
-    case CallStatus::ok: return "ok";
-    case CallStatus::no_server: return "no_server";
-    case CallStatus::timeout: return "timeout";
-    case CallStatus::error: return "error";
+    case CallStatus::ok:
+      return "ok";
+    case CallStatus::no_server:
+      return "no_server";
+    case CallStatus::timeout:
+      return "timeout";
+    case CallStatus::error:
+      return "error";
   }
   return "unknown";
 }
@@ -68,9 +72,10 @@ std::string no_server_message(const Endpoints& endpoints, dds_duration_t timeout
          "' (waited " + seconds(timeout) + ")";
 }
 
-std::string timeout_message(const Endpoints& endpoints, int attempts, dds_duration_t attempt_timeout) {
-  return "no reply on '" + endpoints.reply_topic + "' after " + std::to_string(attempts) + " attempt(s) of " +
-         seconds(attempt_timeout);
+std::string timeout_message(const Endpoints& endpoints, int attempts,
+                            dds_duration_t attempt_timeout) {
+  return "no reply on '" + endpoints.reply_topic + "' after " + std::to_string(attempts) +
+         " attempt(s) of " + seconds(attempt_timeout);
 }
 
 }  // namespace detail

@@ -9,10 +9,14 @@ namespace fivebar::kinematics {
 namespace {
 
 /// z component of the 2D cross product.
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+double cross(const Vec2& a, const Vec2& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 /// a rotated by +90 degrees.
-Vec2 perpendicular(const Vec2& a) { return {-a.y(), a.x()}; }
+Vec2 perpendicular(const Vec2& a) {
+  return {-a.y(), a.x()};
+}
 
 /// Relative tolerance on a square root's argument: tangent circles still meet.
 constexpr double kContactTolerance = 1e-12;
@@ -21,22 +25,32 @@ constexpr double kContactTolerance = 1e-12;
 
 std::string_view to_string(CellState state) {
   switch (state) {
-    case CellState::Free: return "free";
-    case CellState::Restricted: return "restricted";
-    case CellState::Blocked: return "blocked";
+    case CellState::Free:
+      return "free";
+    case CellState::Restricted:
+      return "restricted";
+    case CellState::Blocked:
+      return "blocked";
   }
   return "unknown";
 }
 
 std::string_view to_string(Reason reason) {
   switch (reason) {
-    case Reason::None: return "";
-    case Reason::Disassembled: return "disassembled";
-    case Reason::DistalAngle: return "distal angle";
-    case Reason::RestrictedBand: return "restricted band";
-    case Reason::ProximalContact: return "proximal contact";
-    case Reason::Obstacle: return "obstacle";
-    case Reason::ModeNotAllowed: return "mode not allowed";
+    case Reason::None:
+      return "";
+    case Reason::Disassembled:
+      return "disassembled";
+    case Reason::DistalAngle:
+      return "distal angle";
+    case Reason::RestrictedBand:
+      return "restricted band";
+    case Reason::ProximalContact:
+      return "proximal contact";
+    case Reason::Obstacle:
+      return "obstacle";
+    case Reason::ModeNotAllowed:
+      return "mode not allowed";
   }
   return "unknown";
 }
@@ -47,7 +61,9 @@ double wrap_angle(double angle) {
   return wrapped;
 }
 
-FiveBar::FiveBar(model::RobotModel robot) : robot_(std::move(robot)) { robot_.validate(); }
+FiveBar::FiveBar(model::RobotModel robot) : robot_(std::move(robot)) {
+  robot_.validate();
+}
 
 Vec2 FiveBar::base(int arm) const {
   const double half = robot_.geometry.base_distance / 2.0;

@@ -1,16 +1,18 @@
 #include "fivebar/kinematics/link_geometry.hpp"
 
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/narrowphase/distance.h>
 #include <algorithm>
 #include <cmath>
-#include <fcl/narrowphase/distance.h>
-#include <fcl/geometry/shape/capsule.h>
 #include <memory>
 #include <numbers>
 
 namespace fivebar::kinematics {
 namespace {
 
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+double cross(const Vec2& a, const Vec2& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 double point_segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
   const Vec2 ab = b - a;
@@ -35,10 +37,9 @@ fcl::Transform3d capsule_pose(const Capsule& capsule) {
   const double heading = std::atan2(direction.y(), direction.x());
   fcl::Transform3d transform = fcl::Transform3d::Identity();
   transform.translation() = fcl::Vector3d(middle.x(), middle.y(), 0.0);
-  transform.linear() =
-      (Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) *
-       Eigen::AngleAxisd(std::numbers::pi / 2.0, Eigen::Vector3d::UnitY()))
-          .toRotationMatrix();
+  transform.linear() = (Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) *
+                        Eigen::AngleAxisd(std::numbers::pi / 2.0, Eigen::Vector3d::UnitY()))
+                           .toRotationMatrix();
   return transform;
 }
 

@@ -40,7 +40,9 @@ class StrictMap {
     throw ModelError(source_ + ":" + std::to_string(line) + ": " + field + ": " + what);
   }
 
-  std::string field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  std::string field(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+  }
 
   YAML::Node required(const std::string& key) {
     seen_.insert(key);
@@ -146,8 +148,10 @@ void emit_link(YAML::Emitter& out, const char* key, const LinkDynamics& link) {
 void emit_constraints(YAML::Emitter& out, const char* key, const ConstraintSet& set) {
   out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginMap;
   out << YAML::Key << "max_velocity" << YAML::Value << shortest(set.max_velocity);
-  out << YAML::Key << "max_acceleration_kinematic" << YAML::Value << shortest(set.max_acceleration_kinematic);
-  out << YAML::Key << "max_acceleration_dynamic" << YAML::Value << shortest(set.max_acceleration_dynamic);
+  out << YAML::Key << "max_acceleration_kinematic" << YAML::Value
+      << shortest(set.max_acceleration_kinematic);
+  out << YAML::Key << "max_acceleration_dynamic" << YAML::Value
+      << shortest(set.max_acceleration_dynamic);
   out << YAML::Key << "max_jerk" << YAML::Value << shortest(set.max_jerk);
   out << YAML::Key << "max_torque" << YAML::Value << shortest(set.max_torque);
   out << YAML::EndMap;
@@ -258,10 +262,14 @@ std::string robot_to_yaml(const RobotModel& robot) {
   out << YAML::Key << "interference" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "link_width" << YAML::Value << shortest(lim.link_width);
   out << YAML::Key << "min_proximal_gap" << YAML::Value << shortest(lim.min_proximal_gap);
-  out << YAML::Key << "distal_angle_min_deg" << YAML::Value << shortest(lim.distal_angle_min / kDeg);
-  out << YAML::Key << "distal_angle_max_deg" << YAML::Value << shortest(lim.distal_angle_max / kDeg);
-  out << YAML::Key << "restricted_angle_min_deg" << YAML::Value << shortest(lim.restricted_angle_min / kDeg);
-  out << YAML::Key << "restricted_angle_max_deg" << YAML::Value << shortest(lim.restricted_angle_max / kDeg);
+  out << YAML::Key << "distal_angle_min_deg" << YAML::Value
+      << shortest(lim.distal_angle_min / kDeg);
+  out << YAML::Key << "distal_angle_max_deg" << YAML::Value
+      << shortest(lim.distal_angle_max / kDeg);
+  out << YAML::Key << "restricted_angle_min_deg" << YAML::Value
+      << shortest(lim.restricted_angle_min / kDeg);
+  out << YAML::Key << "restricted_angle_max_deg" << YAML::Value
+      << shortest(lim.restricted_angle_max / kDeg);
   out << YAML::EndMap;
   out << YAML::Key << "constraints" << YAML::Value << YAML::BeginMap;
   emit_constraints(out, "planning", robot.planning);

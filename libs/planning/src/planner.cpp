@@ -102,9 +102,8 @@ PlanResult Planner::plan(const PlanRequest& request) const {
     return refuse(Status::InvalidRequest, "the goal point is not finite");
   }
   if (!map_->grid().in_search_range(request.start)) {
-    return refuse(Status::InvalidRequest,
-                  format_point("the start", request.start, "rad") +
-                      " lies outside the search range [-540, 540) deg");
+    return refuse(Status::InvalidRequest, format_point("the start", request.start, "rad") +
+                                              " lies outside the search range [-540, 540) deg");
   }
   const trajectory::ConfigurationVerdict start = checker_.verdict(request.start);
   if (!start.passable(request.allow_restricted)) {
@@ -112,7 +111,8 @@ PlanResult Planner::plan(const PlanRequest& request) const {
                                 ? "in the restricted band (allow the restricted band to use it)"
                                 : "in a blocked configuration (" +
                                       std::string(kinematics::to_string(start.reason)) + ")";
-    return refuse(Status::Unreachable, format_point("the start", request.start, "rad") + " lies " + why);
+    return refuse(Status::Unreachable,
+                  format_point("the start", request.start, "rad") + " lies " + why);
   }
   if (const auto hit = checker_.obstacles().tool_hit(request.goal)) {
     return refuse(Status::Unreachable, format_point("the goal", request.goal, "m") +

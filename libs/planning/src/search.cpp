@@ -87,10 +87,14 @@ Path finished(double cost, std::vector<Joints> waypoints) {
 
 std::string_view to_string(Status status) {
   switch (status) {
-    case Status::Ok: return "ok";
-    case Status::Unreachable: return "unreachable";
-    case Status::NoPath: return "no_path";
-    case Status::InvalidRequest: return "invalid_request";
+    case Status::Ok:
+      return "ok";
+    case Status::Unreachable:
+      return "unreachable";
+    case Status::NoPath:
+      return "no_path";
+    case Status::InvalidRequest:
+      return "invalid_request";
   }
   return "unknown";
 }
@@ -107,7 +111,8 @@ Path grid_astar(const JointMap& map, const Joints& start, const Joints& goal,
                 bool allow_restricted) {
   const GridSpec& grid = map.grid();
   if (!grid.in_search_range(start) || !grid.in_search_range(goal)) {
-    return failure(Status::InvalidRequest, "start or goal outside the search range [-540, 540) deg");
+    return failure(Status::InvalidRequest,
+                   "start or goal outside the search range [-540, 540) deg");
   }
   const std::int64_t n = grid.cells_per_turn;
   const std::int64_t low = -kSearchTurns * n;
@@ -140,16 +145,16 @@ Path grid_astar(const JointMap& map, const Joints& start, const Joints& goal,
         if (d1 == 0 && d3 == 0) continue;
         const std::int64_t k1 = j1 + d1, k3 = j3 + d3;
         if (!map.passable_unwrapped(k1, k3, allow_restricted)) continue;
-        if (d1 != 0 && d3 != 0 && (!map.passable_unwrapped(k1, j3, allow_restricted) ||
-                                   !map.passable_unwrapped(j1, k3, allow_restricted))) {
+        if (d1 != 0 && d3 != 0 &&
+            (!map.passable_unwrapped(k1, j3, allow_restricted) ||
+             !map.passable_unwrapped(j1, k3, allow_restricted))) {
           continue;
         }
         relax(node_of(k1, k3), d1 != 0 && d3 != 0 ? diagonal : r, 0);
       }
     }
   };
-  const SearchTree tree =
-      best_first(std::size_t(side) * side, source, target, octile, expand);
+  const SearchTree tree = best_first(std::size_t(side) * side, source, target, octile, expand);
   if (!tree.reached) return failure(Status::NoPath, "no passable grid path joins start and goal");
   std::vector<Joints> waypoints{goal};
   for (std::uint32_t node = target;; node = tree.parent[node]) {
@@ -164,7 +169,8 @@ Path grid_astar(const JointMap& map, const Joints& start, const Joints& goal,
 Path graph_astar(const Paving& paving, const Joints& start, const Joints& goal) {
   const GridSpec& grid = paving.grid();
   if (!grid.in_search_range(start) || !grid.in_search_range(goal)) {
-    return failure(Status::InvalidRequest, "start or goal outside the search range [-540, 540) deg");
+    return failure(Status::InvalidRequest,
+                   "start or goal outside the search range [-540, 540) deg");
   }
   struct Lifted {
     std::int32_t box;
@@ -241,7 +247,8 @@ bool segment_passable(const JointMap& map, const Joints& a, const Joints& b,
   for (int k = 0; k < 2; ++k) {
     step[k] = d[k] > 0.0 ? 1 : (d[k] < 0.0 ? -1 : 0);
     delta[k] = step[k] != 0 ? 1.0 / std::abs(d[k]) : kInf;
-    const double boundary = step[k] > 0 ? static_cast<double>(cell[k] + 1) : static_cast<double>(cell[k]);
+    const double boundary =
+        step[k] > 0 ? static_cast<double>(cell[k] + 1) : static_cast<double>(cell[k]);
     next[k] = step[k] != 0 ? std::abs(boundary - u[k]) * delta[k] : kInf;
   }
   const auto ok = [&](std::int64_t j1, std::int64_t j3) {

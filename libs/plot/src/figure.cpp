@@ -15,11 +15,11 @@ namespace fivebar::plot {
 namespace palette {
 
 Color series(std::size_t index) {
-  static constexpr std::array<Color, 10> kCycle{
-      Color{0.12, 0.47, 0.71}, Color{1.0, 0.5, 0.05},  Color{0.17, 0.63, 0.17},
-      Color{0.84, 0.15, 0.16}, Color{0.58, 0.40, 0.74}, Color{0.55, 0.34, 0.29},
-      Color{0.89, 0.47, 0.76}, Color{0.5, 0.5, 0.5},    Color{0.74, 0.74, 0.13},
-      Color{0.09, 0.75, 0.81}};
+  static constexpr std::array<Color, 10> kCycle{Color{0.12, 0.47, 0.71}, Color{1.0, 0.5, 0.05},
+                                                Color{0.17, 0.63, 0.17}, Color{0.84, 0.15, 0.16},
+                                                Color{0.58, 0.40, 0.74}, Color{0.55, 0.34, 0.29},
+                                                Color{0.89, 0.47, 0.76}, Color{0.5, 0.5, 0.5},
+                                                Color{0.74, 0.74, 0.13}, Color{0.09, 0.75, 0.81}};
   return kCycle[index % kCycle.size()];
 }
 
@@ -172,7 +172,9 @@ struct Frame {
   Range x, y;
 
   double px(double data_x) const { return left + (data_x - x.min) / (x.max - x.min) * width; }
-  double py(double data_y) const { return top + height - (data_y - y.min) / (y.max - y.min) * height; }
+  double py(double data_y) const {
+    return top + height - (data_y - y.min) / (y.max - y.min) * height;
+  }
 };
 
 void draw_text(cairo_t* cr, double x, double y, const std::string& text, double size,
@@ -211,11 +213,14 @@ void draw_raster(cairo_t* cr, const Frame& frame, const Raster& image) {
   };
   for (int row = 0; row < rows; ++row) {
     // Image rows run downwards, raster rows upwards; channels are premultiplied by alpha.
-    auto* line = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(rows - 1 - row) * stride);
+    auto* line = reinterpret_cast<std::uint32_t*>(
+        data + static_cast<std::ptrdiff_t>(rows - 1 - row) * stride);
     for (int column = 0; column < columns; ++column) {
-      const Color& c = image.cells[static_cast<std::size_t>(row) * image.columns + static_cast<std::size_t>(column)];
+      const Color& c = image.cells[static_cast<std::size_t>(row) * image.columns +
+                                   static_cast<std::size_t>(column)];
       const double a = std::clamp(c.a, 0.0, 1.0);
-      line[column] = channel(1.0, a) << 24 | channel(c.r, a) << 16 | channel(c.g, a) << 8 | channel(c.b, a);
+      line[column] =
+          channel(1.0, a) << 24 | channel(c.r, a) << 16 | channel(c.g, a) << 8 | channel(c.b, a);
     }
   }
   cairo_surface_mark_dirty(surface.get());
@@ -228,7 +233,8 @@ void draw_raster(cairo_t* cr, const Frame& frame, const Raster& image) {
   cairo_scale(cr, sx, sy);
   cairo_set_source_surface(cr, surface.get(), 0.0, 0.0);
   cairo_pattern_t* pattern = cairo_get_source(cr);
-  cairo_pattern_set_filter(pattern, sx >= 1.0 && sy >= 1.0 ? CAIRO_FILTER_NEAREST : CAIRO_FILTER_GOOD);
+  cairo_pattern_set_filter(pattern,
+                           sx >= 1.0 && sy >= 1.0 ? CAIRO_FILTER_NEAREST : CAIRO_FILTER_GOOD);
   cairo_pattern_set_extend(pattern, CAIRO_EXTEND_PAD);
   cairo_rectangle(cr, 0.0, 0.0, columns, rows);
   cairo_fill(cr);
@@ -280,7 +286,8 @@ double legend_width(cairo_t* cr, const Axes& axes) {
 void draw_legend(cairo_t* cr, const Axes& axes, double left, double top, double width) {
   if (axes.legend().empty()) return;
   set_color(cr, palette::kWhite);
-  cairo_rectangle(cr, left - 4.0, top - 4.0, width, kLegendRow * static_cast<double>(axes.legend().size()) + 4.0);
+  cairo_rectangle(cr, left - 4.0, top - 4.0, width,
+                  kLegendRow * static_cast<double>(axes.legend().size()) + 4.0);
   cairo_fill(cr);
   double y = top;
   for (const auto& entry : axes.legend()) {
@@ -296,9 +303,8 @@ std::vector<double> visible_ticks(const std::vector<double>& given, Range range)
   if (given.empty()) return nice_ticks(range);
   std::vector<double> ticks;
   const double slack = (range.max - range.min) * 1e-9;
-  std::copy_if(given.begin(), given.end(), std::back_inserter(ticks), [&](double tick) {
-    return tick >= range.min - slack && tick <= range.max + slack;
-  });
+  std::copy_if(given.begin(), given.end(), std::back_inserter(ticks),
+               [&](double tick) { return tick >= range.min - slack && tick <= range.max + slack; });
   return ticks;
 }
 
@@ -311,8 +317,12 @@ void draw_panel(cairo_t* cr, const Axes& axes, double left, double top, double w
   const double legend_w = legend_width(cr, axes);
   const double outside_w = axes.is_legend_outside() && legend_w > 0.0 ? legend_w + 10.0 : 0.0;
   auto [x_range, y_range] = axes.visible_ranges();
-  Frame frame{left + kMarginLeft, top + kMarginTop, width - kMarginLeft - kMarginRight - outside_w,
-              height - kMarginTop - kMarginBottom, x_range, y_range};
+  Frame frame{left + kMarginLeft,
+              top + kMarginTop,
+              width - kMarginLeft - kMarginRight - outside_w,
+              height - kMarginTop - kMarginBottom,
+              x_range,
+              y_range};
   if (frame.width <= 10.0 || frame.height <= 10.0) throw PlotError("panel too small to draw");
   if (axes.is_equal_aspect()) {
     const double sx = frame.width / (x_range.max - x_range.min);
@@ -406,10 +416,10 @@ void draw_panel(cairo_t* cr, const Axes& axes, double left, double top, double w
   // Labels and title follow the frame, which equal_aspect may have shrunk.
   draw_text(cr, frame.left + frame.width / 2.0, frame.top + frame.height + kMarginBottom - 6.0,
             axes.x_label(), 12.0, 0.5, 1.0);
-  draw_text(cr, frame.left - kMarginLeft + 6.0, frame.top + frame.height / 2.0, axes.y_label(), 12.0,
-            0.5, 0.0, -M_PI / 2.0);
-  draw_text(cr, frame.left + frame.width / 2.0, frame.top - kMarginTop + 6.0, axes.title_text(), 13.0,
-            0.5, 0.0);
+  draw_text(cr, frame.left - kMarginLeft + 6.0, frame.top + frame.height / 2.0, axes.y_label(),
+            12.0, 0.5, 0.0, -M_PI / 2.0);
+  draw_text(cr, frame.left + frame.width / 2.0, frame.top - kMarginTop + 6.0, axes.title_text(),
+            13.0, 0.5, 0.0);
 
   if (axes.is_legend_outside()) {
     draw_legend(cr, axes, frame.left + frame.width + 14.0, frame.top + 4.0, legend_w);
@@ -430,12 +440,15 @@ Figure::Figure(int width_px, int height_px, int rows, int columns)
   spans_.assign(panels_.size(), {1, 1});
 }
 
-Axes& Figure::panel(int row, int column) { return panel(row, column, 1, 1); }
+Axes& Figure::panel(int row, int column) {
+  return panel(row, column, 1, 1);
+}
 
 Axes& Figure::panel(int row, int column, int row_span, int column_span) {
   const std::string name = "panel (" + std::to_string(row) + ", " + std::to_string(column) + ")";
   if (row < 0 || row >= rows_ || column < 0 || column >= columns_) throw PlotError("no " + name);
-  if (row_span < 1 || column_span < 1 || row + row_span > rows_ || column + column_span > columns_) {
+  if (row_span < 1 || column_span < 1 || row + row_span > rows_ ||
+      column + column_span > columns_) {
     throw PlotError(name + " cannot span " + std::to_string(row_span) + " x " +
                     std::to_string(column_span) + " cells of a " + std::to_string(rows_) + " x " +
                     std::to_string(columns_) + " grid");

@@ -9,8 +9,8 @@
 
 namespace fivebar::service {
 
-std::string YamlConfig::to_config(const CLI::App* app, bool default_also, bool /*write_description*/,
-                                  std::string /*prefix*/) const {
+std::string YamlConfig::to_config(const CLI::App* app, bool default_also,
+                                  bool /*write_description*/, std::string /*prefix*/) const {
   YAML::Emitter out;
   out << YAML::BeginMap;
   for (const CLI::Option* option : app->get_options()) {

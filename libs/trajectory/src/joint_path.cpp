@@ -24,8 +24,8 @@ JointPath::JointPath(std::vector<Joints> points) : points_(std::move(points)) {
     }
     knots_[i] = knots_[i - 1] + chord;
   }
-  // Natural spline: h_{i-1} M_{i-1} + 2 (h_{i-1} + h_i) M_i + h_i M_{i+1} = 6 (slope_i - slope_{i-1}),
-  // M_0 = M_n = 0, solved by the Thomas algorithm (diagonally dominant).
+  // Natural spline: h_{i-1} M_{i-1} + 2 (h_{i-1} + h_i) M_i + h_i M_{i+1} = 6 (slope_i -
+  // slope_{i-1}), M_0 = M_n = 0, solved by the Thomas algorithm (diagonally dominant).
   second_.assign(n, Joints::Zero());
   if (n > 2) {
     std::vector<double> diagonal(n, 0.0), upper(n, 0.0);
@@ -71,7 +71,8 @@ PathPoint JointPath::at(double s) const {
   PathPoint p;
   p.q = a * points_[i] + b * points_[i + 1] +
         (h * h / 6.0) * ((a * a * a - a) * m0 + (b * b * b - b) * m1);
-  p.dq = (points_[i + 1] - points_[i]) / h + (h / 6.0) * ((1.0 - 3.0 * a * a) * m0 + (3.0 * b * b - 1.0) * m1);
+  p.dq = (points_[i + 1] - points_[i]) / h +
+         (h / 6.0) * ((1.0 - 3.0 * a * a) * m0 + (3.0 * b * b - 1.0) * m1);
   p.ddq = a * m0 + b * m1;
   p.dddq = (m1 - m0) / h;
   return p;

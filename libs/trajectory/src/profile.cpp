@@ -26,8 +26,8 @@ PathState TrapezoidProfile::at(double t) const {
   const double a = acceleration_;
   if (t < accel_time_) return {0.5 * a * t * t, a * t, a, 0.0};
   if (t <= accel_time_ + cruise_time_) {
-    return {0.5 * peak_velocity_ * accel_time_ + peak_velocity_ * (t - accel_time_),
-            peak_velocity_, 0.0, 0.0};
+    return {0.5 * peak_velocity_ * accel_time_ + peak_velocity_ * (t - accel_time_), peak_velocity_,
+            0.0, 0.0};
   }
   const double remaining = total - t;
   return {1.0 - 0.5 * a * remaining * remaining, a * remaining, remaining > 0.0 ? -a : 0.0, 0.0};

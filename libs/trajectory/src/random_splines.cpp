@@ -40,8 +40,8 @@ std::optional<Timing> time_spline(const CubicSplineMotion& normalized,
   if (dyn.status != dynamics::Status::Ok || !dyn.torque_interval.feasible) return std::nullopt;
   const double bound =
       velocity_acceleration_bound(normalized, limits.max_velocity, limits.max_acceleration_dynamic);
-  const double duration = std::max({dyn.coefficients.optimal_duration(), bound,
-                                    dyn.torque_interval.lower});
+  const double duration =
+      std::max({dyn.coefficients.optimal_duration(), bound, dyn.torque_interval.lower});
   if (!std::isfinite(duration) || duration <= 0.0 || duration > dyn.torque_interval.upper) {
     return std::nullopt;
   }
@@ -351,10 +351,14 @@ void RandomSplineOptions::validate() const {
 
 std::string_view to_string(RandomSplineStatus status) {
   switch (status) {
-    case RandomSplineStatus::Ok: return "ok";
-    case RandomSplineStatus::NoPath: return "no_path";
-    case RandomSplineStatus::Timeout: return "timeout";
-    case RandomSplineStatus::Invalid: return "invalid";
+    case RandomSplineStatus::Ok:
+      return "ok";
+    case RandomSplineStatus::NoPath:
+      return "no_path";
+    case RandomSplineStatus::Timeout:
+      return "timeout";
+    case RandomSplineStatus::Invalid:
+      return "invalid";
   }
   return "invalid";
 }
@@ -371,8 +375,9 @@ double ObjectiveCoefficients::optimal_duration() const {
 double velocity_acceleration_bound(const CubicSplineMotion& normalized, double max_velocity,
                                    double max_acceleration) {
   const JointPeaks peaks = normalized.peaks();
-  const double velocity_bound = peaks.velocity.maxCoeff() / max_velocity;                // 6.21
-  const double acceleration_bound = std::sqrt(peaks.acceleration.maxCoeff() / max_acceleration);  // 6.23
+  const double velocity_bound = peaks.velocity.maxCoeff() / max_velocity;  // 6.21
+  const double acceleration_bound =
+      std::sqrt(peaks.acceleration.maxCoeff() / max_acceleration);  // 6.23
   return std::max(velocity_bound, acceleration_bound);
 }
 

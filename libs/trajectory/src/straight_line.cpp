@@ -12,7 +12,8 @@ PathLimits path_limits(const Joints& start, const Joints& goal, const JointLimit
   }
   for (const double limit : {limits.velocity, limits.acceleration, limits.jerk}) {
     if (!std::isfinite(limit) || limit <= 0.0) {
-      throw std::invalid_argument("straight line: velocity, acceleration and jerk limits must be positive");
+      throw std::invalid_argument(
+          "straight line: velocity, acceleration and jerk limits must be positive");
     }
   }
   // A motion of zero length still gets a well-formed (instant) profile.

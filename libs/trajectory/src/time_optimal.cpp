@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <nlopt.hpp>
 #include <optional>
@@ -44,8 +44,8 @@ struct Seed {
   Pair pair;
   PathOrigin origin = PathOrigin::StraightLine;
   std::vector<Joints> points;
-  double duration = kInfinity;  ///< coarse [s]
-  std::vector<Joints> frontier; ///< where the next level of the shape search starts from
+  double duration = kInfinity;   ///< coarse [s]
+  std::vector<Joints> frontier;  ///< where the next level of the shape search starts from
 };
 
 class Search {
@@ -73,10 +73,12 @@ class Search {
     for (std::size_t s = 0; s < starts_.size(); ++s) {
       for (std::size_t g = 0; g < goals_.size(); ++g) {
         const double distance = (goals_[g].q - starts_[s]).cwiseAbs().maxCoeff();
-        pairs.push_back({s, g, rest_to_rest_bound(distance, limits_.velocity, limits_.acceleration)});
+        pairs.push_back(
+            {s, g, rest_to_rest_bound(distance, limits_.velocity, limits_.acceleration)});
       }
     }
-    std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.bound < b.bound; });
+    std::stable_sort(pairs.begin(), pairs.end(),
+                     [](const Pair& a, const Pair& b) { return a.bound < b.bound; });
     result.pairs = static_cast<int>(pairs.size());
 
     std::vector<Seed> seeds;
@@ -99,7 +101,8 @@ class Search {
          {std::pair{options_.screened_seeds, std::size_t{0}},
           std::pair{options_.optimized_seeds, static_cast<std::size_t>(options_.max_via_points)}}) {
       std::stable_sort(seeds.begin(), seeds.end(), by_duration);
-      for (std::size_t k = 0; k < std::min<std::size_t>(seeds.size(), count) && !out_of_time(); ++k) {
+      for (std::size_t k = 0; k < std::min<std::size_t>(seeds.size(), count) && !out_of_time();
+           ++k) {
         Seed& seed = seeds[k];
         if (seed.pair.bound >= best || seed.duration > kHopeless * best) continue;
         if (via_points == 0 && seed.origin != PathOrigin::GraphPath) continue;
@@ -126,7 +129,8 @@ class Search {
       result.message = "the time budget ran out before any path was timed";
     } else {
       result.status = TimeOptimalStatus::NoPath;
-      result.message = pairs.empty() ? "no goal candidate" : "no start/goal pair has a path that can be timed";
+      result.message =
+          pairs.empty() ? "no goal candidate" : "no start/goal pair has a path that can be timed";
     }
     return result;
   }
@@ -142,8 +146,9 @@ class Search {
   double coarse_time(const std::vector<Joints>& points, std::optional<JointPath>& path) {
     // At least kStationsPerPiece grid points per spline piece, so that no shape can bend between
     // the points where the coarse grid checks it.
-    return timed(points, std::max(options_.search_intervals,
-                                  kStationsPerPiece * static_cast<int>(points.size() - 1)),
+    return timed(points,
+                 std::max(options_.search_intervals,
+                          kStationsPerPiece * static_cast<int>(points.size() - 1)),
                  path);
   }
 
@@ -263,7 +268,8 @@ class Search {
         &level);
     const Joints chord = seed.points.back() - seed.points.front();
     optimizer.set_initial_step(0.05 * std::max(chord.norm(), 0.2));
-    optimizer.set_maxeval(std::max(40, options_.evaluations_per_point * static_cast<int>(x.size())));
+    optimizer.set_maxeval(
+        std::max(40, options_.evaluations_per_point * static_cast<int>(x.size())));
     optimizer.set_xtol_abs(1e-4);
     optimizer.set_ftol_rel(1e-3);  // a level stops once its steps gain less than 0.1 %
     optimizer.set_maxtime(remaining);
@@ -336,32 +342,41 @@ void TimeOptimalOptions::validate() const {
   require(screened_seeds >= 0 && optimized_seeds >= 0, "the seed counts must not be negative");
   require(results >= 1, "results must be at least 1");
   require(std::isfinite(time_budget) && time_budget > 0.0, "time_budget must be positive");
-  require(std::isfinite(sample_period) && sample_period >= 0.0, "sample_period must not be negative");
+  require(std::isfinite(sample_period) && sample_period >= 0.0,
+          "sample_period must not be negative");
   require(max_jerk > 0.0, "max_jerk must be positive (infinity: none)");
 }
 
 std::string_view to_string(PathOrigin origin) {
   switch (origin) {
-    case PathOrigin::StraightLine: return "straight line";
-    case PathOrigin::GraphPath: return "graph path";
-    case PathOrigin::Optimized: return "optimized";
+    case PathOrigin::StraightLine:
+      return "straight line";
+    case PathOrigin::GraphPath:
+      return "graph path";
+    case PathOrigin::Optimized:
+      return "optimized";
   }
   return "unknown";
 }
 
 std::string_view to_string(TimeOptimalStatus status) {
   switch (status) {
-    case TimeOptimalStatus::Ok: return "ok";
-    case TimeOptimalStatus::NoPath: return "no_path";
-    case TimeOptimalStatus::Timeout: return "timeout";
-    case TimeOptimalStatus::Invalid: return "invalid";
+    case TimeOptimalStatus::Ok:
+      return "ok";
+    case TimeOptimalStatus::NoPath:
+      return "no_path";
+    case TimeOptimalStatus::Timeout:
+      return "timeout";
+    case TimeOptimalStatus::Invalid:
+      return "invalid";
   }
   return "invalid";
 }
 
 double rest_to_rest_bound(double distance, double velocity, double acceleration) {
   distance = std::abs(distance);
-  if (distance * acceleration >= velocity * velocity) return distance / velocity + velocity / acceleration;
+  if (distance * acceleration >= velocity * velocity)
+    return distance / velocity + velocity / acceleration;
   return 2.0 * std::sqrt(distance / acceleration);
 }
 

@@ -25,7 +25,7 @@ struct StationRows {
   std::array<Row, 8> lower{};
   std::size_t uppers = 0;
   std::size_t lowers = 0;
-  double x_min = 0.0;         ///< from the rows free of u
+  double x_min = 0.0;  ///< from the rows free of u
   double x_max = kInfinity;
 
   void add(double alpha, double beta, double gamma) {
@@ -100,7 +100,7 @@ struct Station {
   PathDynamics dynamics;
   double max_x = kInfinity;  ///< velocity limit curve
   StationRows start_rows;    ///< as the start of an interval, on (u, x_i)
-  StationRows end_rows;      ///< as the end of an interval, on (u, x_{i-1}), x_i = x_{i-1} + 2 delta u
+  StationRows end_rows;  ///< as the end of an interval, on (u, x_{i-1}), x_i = x_{i-1} + 2 delta u
 };
 
 /// The rows of grid point `at` on an interval's unknowns (u, x): at the start of the interval
@@ -149,7 +149,8 @@ double excess_factor(const ToppMotion& motion, const dynamics::DynamicModel& mod
     acceleration = std::max(acceleration, state.acceleration.cwiseAbs().maxCoeff());
     torque = std::max(torque, tau.value.cwiseAbs().maxCoeff());
     if (i > 0 && t > previous_time) {
-      jerk = std::max(jerk, (state.acceleration - previous).cwiseAbs().maxCoeff() / (t - previous_time));
+      jerk = std::max(jerk,
+                      (state.acceleration - previous).cwiseAbs().maxCoeff() / (t - previous_time));
     }
     previous = state.acceleration;
     previous_time = t;
@@ -196,10 +197,14 @@ void ToppOptions::validate() const {
 
 std::string_view to_string(ToppStatus status) {
   switch (status) {
-    case ToppStatus::Ok: return "ok";
-    case ToppStatus::Infeasible: return "infeasible";
-    case ToppStatus::Singular: return "singular";
-    case ToppStatus::InvalidInput: return "invalid_input";
+    case ToppStatus::Ok:
+      return "ok";
+    case ToppStatus::Infeasible:
+      return "infeasible";
+    case ToppStatus::Singular:
+      return "singular";
+    case ToppStatus::InvalidInput:
+      return "invalid_input";
   }
   return "invalid_input";
 }
@@ -216,7 +221,8 @@ ToppMotion::ToppMotion(JointPath path, const ToppProfile& profile, double window
       std::abs(s_.back() - path_.length()) > 1e-9 * (1.0 + path_.length())) {
     throw std::invalid_argument("TOPP motion: the profile does not match the path");
   }
-  if (!(window >= 0.0) || !std::isfinite(window) || !(time_scale >= 1.0) || !std::isfinite(time_scale)) {
+  if (!(window >= 0.0) || !std::isfinite(window) || !(time_scale >= 1.0) ||
+      !std::isfinite(time_scale)) {
     throw std::invalid_argument("TOPP motion: the window must be >= 0 and the time scale >= 1");
   }
   sd_.resize(n);
@@ -228,12 +234,15 @@ ToppMotion::ToppMotion(JointPath path, const ToppProfile& profile, double window
   }
 }
 
-double ToppMotion::duration() const { return (t_.back() + window_) * scale_; }
+double ToppMotion::duration() const {
+  return (t_.back() + window_) * scale_;
+}
 
 PathState ToppMotion::raw(double t) const {
   if (t <= 0.0) return {s_.front(), 0.0, 0.0, 0.0};
   if (t >= t_.back()) return {s_.back(), 0.0, 0.0, 0.0};
-  const auto i = static_cast<std::size_t>(std::upper_bound(t_.begin() + 1, t_.end(), t) - t_.begin()) - 1;
+  const auto i =
+      static_cast<std::size_t>(std::upper_bound(t_.begin() + 1, t_.end(), t) - t_.begin()) - 1;
   const double h = t - t_[i];
   return {s_[i] + h * (sd_[i] + 0.5 * h * u_[i]), sd_[i] + h * u_[i], u_[i], 0.0};
 }
@@ -241,7 +250,8 @@ PathState ToppMotion::raw(double t) const {
 double ToppMotion::raw_integral(double t) const {
   if (t <= 0.0) return 0.0;
   if (t >= t_.back()) return integral_.back() + s_.back() * (t - t_.back());
-  const auto i = static_cast<std::size_t>(std::upper_bound(t_.begin() + 1, t_.end(), t) - t_.begin()) - 1;
+  const auto i =
+      static_cast<std::size_t>(std::upper_bound(t_.begin() + 1, t_.end(), t) - t_.begin()) - 1;
   const double h = t - t_[i];
   return integral_[i] + h * (s_[i] + h * (0.5 * sd_[i] + h * u_[i] / 6.0));
 }
@@ -254,8 +264,9 @@ PathState ToppMotion::path_state(double t) const {
   } else {
     const PathState now = raw(tau);
     const PathState before = raw(tau - window_);
-    state = {(raw_integral(tau) - raw_integral(tau - window_)) / window_, (now.s - before.s) / window_,
-             (now.sd - before.sd) / window_, (now.sdd - before.sdd) / window_};
+    state = {(raw_integral(tau) - raw_integral(tau - window_)) / window_,
+             (now.s - before.s) / window_, (now.sd - before.sd) / window_,
+             (now.sdd - before.sdd) / window_};
   }
   const double k = scale_;
   return {state.s, state.sd / k, state.sdd / (k * k), state.sddd / (k * k * k)};
@@ -323,15 +334,16 @@ ToppResult parameterize(const JointPath& path, const dynamics::DynamicModel& mod
   profile.time.assign(n + 1, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     const double x = profile.x[i];
-    double next =
-        i + 1 == n ? 0.0
-                   : x + two_delta * largest_u(stations[i].start_rows, stations[i + 1].end_rows,
-                                               two_delta, profile.upper[i + 1], x);
+    double next = i + 1 == n
+                      ? 0.0
+                      : x + two_delta * largest_u(stations[i].start_rows, stations[i + 1].end_rows,
+                                                  two_delta, profile.upper[i + 1], x);
     next = std::clamp(next, profile.lower[i + 1], profile.upper[i + 1]);
     profile.x[i + 1] = next;
     profile.u[i] = (next - x) / (2.0 * delta);
     const double speed = std::sqrt(x) + std::sqrt(next);
-    if (!(speed > 0.0)) return failure(ToppStatus::Infeasible, at_s("the path stalls", profile.s[i]));
+    if (!(speed > 0.0))
+      return failure(ToppStatus::Infeasible, at_s("the path stalls", profile.s[i]));
     profile.time[i + 1] = profile.time[i] + 2.0 * delta / speed;
   }
 

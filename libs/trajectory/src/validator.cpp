@@ -37,8 +37,9 @@ class Checker {
     const auto& points = trajectory_.points;
     if (points.empty()) return fail(Violation::TooShort, 0.0, "the trajectory has no sample");
     if (!check_form() || !check_ends() || !check_path()) return report_;
-    const Limits limits = limits_of(report_.enters_restricted ? options_.restricted : options_.limits,
-                                    options_.dynamic_acceleration);
+    const Limits limits =
+        limits_of(report_.enters_restricted ? options_.restricted : options_.limits,
+                  options_.dynamic_acceleration);
     check_limits(limits);
     return report_;
   }
@@ -77,8 +78,8 @@ class Checker {
   bool check_ends() {
     const auto& first = trajectory_.points.front();
     const auto& last = trajectory_.points.back();
-    if (options_.start && (first.position - *options_.start).cwiseAbs().maxCoeff() >
-                              options_.position_tolerance) {
+    if (options_.start &&
+        (first.position - *options_.start).cwiseAbs().maxCoeff() > options_.position_tolerance) {
       fail(Violation::StartMismatch, 0.0, "the first sample is not at the requested start");
       return false;
     }
@@ -155,7 +156,8 @@ class Checker {
     }
     const auto torque = dynamics_.inverse(p.position, p.velocity, p.acceleration);
     if (!torque.ok()) {
-      fail(Violation::Singular, p.time, std::string(torque.message()) + " at " + format_time(p.time));
+      fail(Violation::Singular, p.time,
+           std::string(torque.message()) + " at " + format_time(p.time));
       return false;
     }
     const double peak_torque = torque.value.cwiseAbs().maxCoeff();

@@ -14,17 +14,22 @@ static_assert(fivebar_limits_MAX_OBSTACLES == workspace::ObstacleSet::kMaxObstac
 
 namespace {
 
-fivebar_Point2 point_to_wire(const kinematics::Vec2& p) { return {p.x(), p.y()}; }
-kinematics::Vec2 point_from_wire(const fivebar_Point2& p) { return {p.x, p.y}; }
+fivebar_Point2 point_to_wire(const kinematics::Vec2& p) {
+  return {p.x(), p.y()};
+}
+kinematics::Vec2 point_from_wire(const fivebar_Point2& p) {
+  return {p.x, p.y};
+}
 
 void constraints_to_wire(const model::ConstraintSet& set, fivebar_ConstraintSummary& summary) {
-  summary = {set.max_velocity, set.max_acceleration_kinematic, set.max_acceleration_dynamic, set.max_jerk,
-             set.max_torque};
+  summary = {set.max_velocity, set.max_acceleration_kinematic, set.max_acceleration_dynamic,
+             set.max_jerk, set.max_torque};
 }
 
 }  // namespace
 
-void obstacles_to_wire(const workspace::ObstacleSet& set, dds_sequence_fivebar_Obstacle& obstacles) {
+void obstacles_to_wire(const workspace::ObstacleSet& set,
+                       dds_sequence_fivebar_Obstacle& obstacles) {
   if (const std::string problem = workspace::ObstacleSet::count_problem(set.obstacles.size());
       !problem.empty()) {
     throw workspace::ObstacleError(problem);
@@ -34,7 +39,8 @@ void obstacles_to_wire(const workspace::ObstacleSet& set, dds_sequence_fivebar_O
     const workspace::Obstacle& obstacle = set.obstacles[i];
     fivebar_Obstacle& out = obstacles._buffer[i];
     if (!dds::set_string(out.name, obstacle.name)) {
-      throw workspace::ObstacleError("obstacle '" + obstacle.name + "': name longer than 64 characters");
+      throw workspace::ObstacleError("obstacle '" + obstacle.name +
+                                     "': name longer than 64 characters");
     }
     if (const auto* circle = std::get_if<workspace::Circle>(&obstacle.shape)) {
       out.shape = fivebar_SHAPE_CIRCLE;
@@ -49,18 +55,20 @@ void obstacles_to_wire(const workspace::ObstacleSet& set, dds_sequence_fivebar_O
     } else {
       const auto& vertices = std::get<workspace::ConvexPolygon>(obstacle.shape).vertices;
       if (vertices.size() > 64) {
-        throw workspace::ObstacleError("obstacle '" + obstacle.name + "': " + std::to_string(vertices.size()) +
+        throw workspace::ObstacleError("obstacle '" + obstacle.name +
+                                       "': " + std::to_string(vertices.size()) +
                                        " vertices, at most 64 fit a message");
       }
       out.shape = fivebar_SHAPE_POLYGON;
       dds::resize(out.vertices, static_cast<std::uint32_t>(vertices.size()));
-      for (std::size_t v = 0; v < vertices.size(); ++v) out.vertices._buffer[v] = point_to_wire(vertices[v]);
+      for (std::size_t v = 0; v < vertices.size(); ++v)
+        out.vertices._buffer[v] = point_to_wire(vertices[v]);
     }
   }
 }
 
-workspace::ObstacleSet obstacles_from_wire(const dds_sequence_fivebar_Obstacle& obstacles, double tool_radius,
-                                           bool links_must_clear) {
+workspace::ObstacleSet obstacles_from_wire(const dds_sequence_fivebar_Obstacle& obstacles,
+                                           double tool_radius, bool links_must_clear) {
   if (const std::string problem = workspace::ObstacleSet::count_problem(obstacles._length);
       !problem.empty()) {
     throw workspace::ObstacleError(problem);
@@ -78,7 +86,8 @@ workspace::ObstacleSet obstacles_from_wire(const dds_sequence_fivebar_Obstacle& 
         break;
       case fivebar_SHAPE_BOX:
         obstacle.shape = workspace::Box{point_from_wire(in.center),
-                                        {2.0 * in.half_extent[0], 2.0 * in.half_extent[1]}, in.angle};
+                                        {2.0 * in.half_extent[0], 2.0 * in.half_extent[1]},
+                                        in.angle};
         break;
       case fivebar_SHAPE_POLYGON: {
         workspace::ConvexPolygon polygon;
@@ -98,8 +107,8 @@ workspace::ObstacleSet obstacles_from_wire(const dds_sequence_fivebar_Obstacle& 
   return set;
 }
 
-void describe_robot(const model::RobotModel& robot, const std::string& robot_id, const std::string& source,
-                    fivebar_RobotDescription& description) {
+void describe_robot(const model::RobotModel& robot, const std::string& robot_id,
+                    const std::string& source, fivebar_RobotDescription& description) {
   dds::assign_string(description.robot_id, robot_id, "robot_id");
   dds::assign_string(description.name, robot.name, "name");
   description.proximal_length[0] = robot.geometry.proximal_1;
@@ -125,16 +134,23 @@ void describe_robot(const model::RobotModel& robot, const std::string& robot_id,
   dds::assign_string(description.source, source, "source");
 }
 
-fivebar_CellState cell_state_to_wire(kinematics::CellState state, kinematics::Reason reason) noexcept {
+fivebar_CellState cell_state_to_wire(kinematics::CellState state,
+                                     kinematics::Reason reason) noexcept {
   switch (state) {
-    case kinematics::CellState::Free: return fivebar_CELL_FREE;
-    case kinematics::CellState::Restricted: return fivebar_CELL_RESTRICTED;
-    case kinematics::CellState::Blocked: break;
+    case kinematics::CellState::Free:
+      return fivebar_CELL_FREE;
+    case kinematics::CellState::Restricted:
+      return fivebar_CELL_RESTRICTED;
+    case kinematics::CellState::Blocked:
+      break;
   }
   switch (reason) {
-    case kinematics::Reason::Obstacle: return fivebar_CELL_OBSTACLE;
-    case kinematics::Reason::Disassembled: return fivebar_CELL_UNASSEMBLABLE;
-    default: return fivebar_CELL_INTERFERENCE;
+    case kinematics::Reason::Obstacle:
+      return fivebar_CELL_OBSTACLE;
+    case kinematics::Reason::Disassembled:
+      return fivebar_CELL_UNASSEMBLABLE;
+    default:
+      return fivebar_CELL_INTERFERENCE;
   }
 }
 

@@ -64,8 +64,8 @@ std::string description_hash(const model::RobotModel& robot) {
   return hex_digest(fnv1a64(model::robot_to_yaml(robot)));
 }
 
-std::string environment_hash(const model::RobotModel& robot, const workspace::ObstacleSet& obstacles,
-                             int cells_per_turn) {
+std::string environment_hash(const model::RobotModel& robot,
+                             const workspace::ObstacleSet& obstacles, int cells_per_turn) {
   std::uint64_t state = fnv1a64(model::robot_to_yaml(robot));
   state = fnv1a64(canonical_obstacles(obstacles), state);
   state = fnv1a64("cells_per_turn " + std::to_string(cells_per_turn), state);

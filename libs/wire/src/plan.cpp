@@ -51,10 +51,11 @@ std::string number(double value) {
 /// Empty when value is finite, non-negative and at most limit; otherwise what is wrong.
 std::string check_limit(const char* name, double value, double limit, const char* unit) {
   if (!std::isfinite(value)) return std::string("limits.") + name + " is not finite";
-  if (value < 0.0) return std::string("limits.") + name + " is negative (" + number(value) + " " + unit + ")";
+  if (value < 0.0)
+    return std::string("limits.") + name + " is negative (" + number(value) + " " + unit + ")";
   if (value > limit * (1.0 + 1e-12)) {
-    return std::string("limits.") + name + " " + number(value) + " " + unit + " is above the robot's limit " +
-           number(limit) + " " + unit;
+    return std::string("limits.") + name + " " + number(value) + " " + unit +
+           " is above the robot's limit " + number(limit) + " " + unit;
   }
   return {};
 }
@@ -70,25 +71,38 @@ RequestCheck invalid(std::string message) {
 
 std::string_view status_name(fivebar_PlanStatus status) noexcept {
   switch (status) {
-    case fivebar_PLAN_OK: return "ok";
-    case fivebar_PLAN_INVALID_REQUEST: return "invalid_request";
-    case fivebar_PLAN_UNREACHABLE: return "unreachable";
-    case fivebar_PLAN_NO_PATH: return "no_path";
-    case fivebar_PLAN_TIMEOUT: return "timeout";
-    case fivebar_PLAN_INTERNAL_ERROR: return "internal_error";
-    case fivebar_PLAN_BUSY: return "busy";
+    case fivebar_PLAN_OK:
+      return "ok";
+    case fivebar_PLAN_INVALID_REQUEST:
+      return "invalid_request";
+    case fivebar_PLAN_UNREACHABLE:
+      return "unreachable";
+    case fivebar_PLAN_NO_PATH:
+      return "no_path";
+    case fivebar_PLAN_TIMEOUT:
+      return "timeout";
+    case fivebar_PLAN_INTERNAL_ERROR:
+      return "internal_error";
+    case fivebar_PLAN_BUSY:
+      return "busy";
   }
   return "unknown";
 }
 
 fivebar_PlanStatus status_to_wire(trajectory::PlanStatus status) noexcept {
   switch (status) {
-    case trajectory::PlanStatus::Ok: return fivebar_PLAN_OK;
-    case trajectory::PlanStatus::InvalidRequest: return fivebar_PLAN_INVALID_REQUEST;
-    case trajectory::PlanStatus::Unreachable: return fivebar_PLAN_UNREACHABLE;
-    case trajectory::PlanStatus::NoPath: return fivebar_PLAN_NO_PATH;
-    case trajectory::PlanStatus::Timeout: return fivebar_PLAN_TIMEOUT;
-    case trajectory::PlanStatus::InternalError: return fivebar_PLAN_INTERNAL_ERROR;
+    case trajectory::PlanStatus::Ok:
+      return fivebar_PLAN_OK;
+    case trajectory::PlanStatus::InvalidRequest:
+      return fivebar_PLAN_INVALID_REQUEST;
+    case trajectory::PlanStatus::Unreachable:
+      return fivebar_PLAN_UNREACHABLE;
+    case trajectory::PlanStatus::NoPath:
+      return fivebar_PLAN_NO_PATH;
+    case trajectory::PlanStatus::Timeout:
+      return fivebar_PLAN_TIMEOUT;
+    case trajectory::PlanStatus::InternalError:
+      return fivebar_PLAN_INTERNAL_ERROR;
   }
   return fivebar_PLAN_INTERNAL_ERROR;
 }
@@ -148,53 +162,61 @@ kinematics::Joints start_in_search_range(const kinematics::Joints& q) {
 }
 
 RequestCheck query_from_request(const fivebar_PlanRequest& request, const model::RobotModel& robot,
-                                const RequestDefaults& defaults, const std::optional<kinematics::Joints>& current) {
+                                const RequestDefaults& defaults,
+                                const std::optional<kinematics::Joints>& current) {
   RequestCheck check;
   trajectory::PlanQuery& query = check.query;
   if (request.start_from_current && !current) {
     return invalid("start_from_current: no live joint state of robot " + robot.name +
                    " from fivebar-execd on fivebar/joint_state_monitor; give start_position");
   }
-  const kinematics::Joints start = request.start_from_current
-                                       ? start_in_search_range(*current)
-                                       : kinematics::Joints{request.start_position[0], request.start_position[1]};
+  const kinematics::Joints start =
+      request.start_from_current
+          ? start_in_search_range(*current)
+          : kinematics::Joints{request.start_position[0], request.start_position[1]};
   if (!start.allFinite()) return invalid("start_position is not finite");
   if (!workspace::GridSpec{}.in_search_range(start)) {
     return invalid("start_position (" + number(start[0]) + ", " + number(start[1]) +
                    ") rad is outside the multi-turn range [-3 pi, 3 pi)");
   }
   query.start_joints = start;
-  if (!std::isfinite(request.goal.x) || !std::isfinite(request.goal.y)) return invalid("goal is not finite");
+  if (!std::isfinite(request.goal.x) || !std::isfinite(request.goal.y))
+    return invalid("goal is not finite");
   query.goal = {request.goal.x, request.goal.y};
 
   if (request.goal_mode != fivebar_WM_ANY) {
-    const auto found = std::find_if(kModes.begin(), kModes.end(),
-                                    [&](const auto& pair) { return pair.first == request.goal_mode; });
-    if (found == kModes.end()) return invalid("goal_mode " + std::to_string(int(request.goal_mode)) + " is unknown");
+    const auto found = std::find_if(kModes.begin(), kModes.end(), [&](const auto& pair) {
+      return pair.first == request.goal_mode;
+    });
+    if (found == kModes.end())
+      return invalid("goal_mode " + std::to_string(int(request.goal_mode)) + " is unknown");
     if (!robot.allows(found->second)) {
-      return invalid("goal_mode " + std::string(model::to_string(found->second)) + " is not a mode of robot " +
-                     robot.name);
+      return invalid("goal_mode " + std::string(model::to_string(found->second)) +
+                     " is not a mode of robot " + robot.name);
     }
     query.goal_mode = found->second;
   }
   if (request.method != fivebar_METHOD_AUTO) {
     const auto found = std::find_if(kMethods.begin(), kMethods.end(),
                                     [&](const auto& pair) { return pair.first == request.method; });
-    if (found == kMethods.end()) return invalid("method " + std::to_string(int(request.method)) + " is unknown");
+    if (found == kMethods.end())
+      return invalid("method " + std::to_string(int(request.method)) + " is unknown");
     query.method = found->second;
   }
 
   const model::ConstraintSet& hard = robot.robot;
-  const double max_acceleration = std::max(hard.max_acceleration_dynamic, hard.max_acceleration_kinematic);
+  const double max_acceleration =
+      std::max(hard.max_acceleration_dynamic, hard.max_acceleration_kinematic);
   for (const std::string& problem :
        {check_limit("max_velocity", request.limits.max_velocity, hard.max_velocity, "rad/s"),
-        check_limit("max_acceleration", request.limits.max_acceleration, max_acceleration, "rad/s^2"),
+        check_limit("max_acceleration", request.limits.max_acceleration, max_acceleration,
+                    "rad/s^2"),
         check_limit("max_jerk", request.limits.max_jerk, hard.max_jerk, "rad/s^3"),
         check_limit("max_torque", request.limits.max_torque, hard.max_torque, "N m")}) {
     if (!problem.empty()) return invalid(problem);
   }
-  query.limits = {request.limits.max_velocity, request.limits.max_acceleration, request.limits.max_jerk,
-                  request.limits.max_torque};
+  query.limits = {request.limits.max_velocity, request.limits.max_acceleration,
+                  request.limits.max_jerk, request.limits.max_torque};
 
   const std::uint32_t path_points = request.cartesian_path._length;
   if (path_points > trajectory::PlanQuery::kMaxCartesianPoints) {
@@ -210,9 +232,11 @@ RequestCheck query_from_request(const fivebar_PlanRequest& request, const model:
   }
 
   if (!std::isfinite(request.sample_period)) return invalid("sample_period is not finite");
-  query.sample_period = request.sample_period == 0.0 ? defaults.sample_period : request.sample_period;
+  query.sample_period =
+      request.sample_period == 0.0 ? defaults.sample_period : request.sample_period;
   if (query.sample_period < 1e-4 || query.sample_period > 0.1) {
-    return invalid("sample_period " + number(request.sample_period) + " s is outside [1e-4, 0.1] s");
+    return invalid("sample_period " + number(request.sample_period) +
+                   " s is outside [1e-4, 0.1] s");
   }
   if (!std::isfinite(request.timeout) || request.timeout < 0.0) {
     return invalid("timeout " + number(request.timeout) + " s is not a finite duration >= 0");
@@ -234,13 +258,15 @@ void outcome_to_response(const trajectory::PlanOutcome& outcome, fivebar_PlanRes
   response.start_mode = mode_to_wire(outcome.start_mode);
   response.goal_mode = mode_to_wire(outcome.goal_mode);
   response.planning_time = outcome.planning_time;
-  const auto& points = outcome.status == trajectory::PlanStatus::Ok ? outcome.trajectory.points
-                                                                     : std::vector<trajectory::TrajectoryPoint>{};
+  const auto& points = outcome.status == trajectory::PlanStatus::Ok
+                           ? outcome.trajectory.points
+                           : std::vector<trajectory::TrajectoryPoint>{};
   response.duration = points.empty() ? 0.0 : points.back().time;
   points_to_wire(points, response.points);
 }
 
-std::vector<trajectory::TrajectoryPoint> points_from_response(const fivebar_PlanResponse& response) {
+std::vector<trajectory::TrajectoryPoint> points_from_response(
+    const fivebar_PlanResponse& response) {
   return points_from_wire(response.points);
 }
 

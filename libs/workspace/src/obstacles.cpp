@@ -27,9 +27,13 @@ fcl::DistanceRequestd distance_request() {
   return request;
 }
 
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+double cross(const Vec2& a, const Vec2& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
-bool finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
+bool finite(const Vec2& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y());
+}
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw ObstacleError(what);
@@ -108,8 +112,8 @@ std::vector<Vec2> Box::corners() const {
 }
 
 void ConvexPolygon::validate() const {
-  require(vertices.size() >= 3, "polygon needs at least 3 vertices, has " +
-                                    std::to_string(vertices.size()));
+  require(vertices.size() >= 3,
+          "polygon needs at least 3 vertices, has " + std::to_string(vertices.size()));
   for (const Vec2& v : vertices) require(finite(v), "polygon vertices must be finite");
   const std::size_t k = vertices.size();
   double scale = 0.0;
@@ -122,9 +126,9 @@ void ConvexPolygon::validate() const {
     const double turn = cross(a, b);
     require(a.norm() > 1e-9 * scale, "degenerate polygon: vertex " + std::to_string((i + 1) % k) +
                                          " repeats the one before");
-    require(std::abs(turn) > 1e-12 * scale * scale,
-            "degenerate polygon: vertices " + std::to_string(i) + ".." + std::to_string(i + 2) +
-                " are collinear");
+    require(std::abs(turn) > 1e-12 * scale * scale, "degenerate polygon: vertices " +
+                                                        std::to_string(i) + ".." +
+                                                        std::to_string(i + 2) + " are collinear");
     const int s = turn > 0.0 ? 1 : -1;
     require(sign == 0 || s == sign, "polygon is not convex (turns both ways)");
     sign = s;
@@ -164,8 +168,8 @@ void ObstacleSet::validate() const {
 struct ObstacleField::Geometry {
   std::shared_ptr<fcl::CollisionGeometryd> shape;
   fcl::Transform3d pose;
-  Vec2 centre;           ///< of the bounding circle [m]
-  double bound = 0.0;    ///< bounding circle radius [m]
+  Vec2 centre;         ///< of the bounding circle [m]
+  double bound = 0.0;  ///< bounding circle radius [m]
 };
 
 ObstacleField::ObstacleField(ObstacleSet set) : set_(std::move(set)) {

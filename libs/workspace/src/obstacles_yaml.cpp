@@ -89,7 +89,8 @@ class Reader {
     }
   }
 
-  YAML::Node required(const YAML::Node& map, const std::string& key, const std::string& field) const {
+  YAML::Node required(const YAML::Node& map, const std::string& key,
+                      const std::string& field) const {
     const YAML::Node child = map[key];
     if (!child) fail(map, field + "." + key, "missing field");
     return child;
@@ -185,8 +186,8 @@ class Reader {
       const YAML::Node entry = list[i];
       const std::string field = "obstacles[" + std::to_string(i) + "]";
       only_keys(entry, field, {"name", "circle", "box", "polygon"});
-      const int shapes = (entry["circle"] ? 1 : 0) + (entry["box"] ? 1 : 0) +
-                         (entry["polygon"] ? 1 : 0);
+      const int shapes =
+          (entry["circle"] ? 1 : 0) + (entry["box"] ? 1 : 0) + (entry["polygon"] ? 1 : 0);
       if (shapes != 1) fail(entry, field, "needs exactly one shape: circle, box or polygon");
       Obstacle obstacle;
       obstacle.name = entry["name"] ? entry["name"].Scalar() : "obstacle " + std::to_string(i);

@@ -68,7 +68,8 @@ std::vector<Polyline> contour(const Field& f, int m) {
   };
   for (int i = 0; i < m; ++i) {
     for (int j = 0; j < m; ++j) {
-      const double corners[4] = {value(i, j), value(i + 1, j), value(i + 1, j + 1), value(i, j + 1)};
+      const double corners[4] = {value(i, j), value(i + 1, j), value(i + 1, j + 1),
+                                 value(i, j + 1)};
       if (std::isnan(corners[0]) || std::isnan(corners[1]) || std::isnan(corners[2]) ||
           std::isnan(corners[3])) {
         continue;
@@ -175,8 +176,8 @@ SingularityLoci singularity_loci(const kinematics::FiveBar& five_bar, double res
     if (h_sq >= 0.0) {
       for (const double side : {1.0, -1.0}) {
         const Vec2 p = o1 + Vec2(a, side * std::sqrt(h_sq));
-        loci.type2.joint.push_back(
-            {Vec2(std::atan2(p.y() - o1.y(), p.x() - o1.x()), std::atan2(p.y() - o2.y(), p.x() - o2.x()))});
+        loci.type2.joint.push_back({Vec2(std::atan2(p.y() - o1.y(), p.x() - o1.x()),
+                                         std::atan2(p.y() - o2.y(), p.x() - o2.x()))});
       }
     }
   }

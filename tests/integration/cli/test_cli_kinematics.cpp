@@ -13,7 +13,9 @@ namespace {
 using fivebar::test::run_command;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-std::string cli(const std::string& arguments) { return std::string(FIVEBAR_CLI) + " " + arguments; }
+std::string cli(const std::string& arguments) {
+  return std::string(FIVEBAR_CLI) + " " + arguments;
+}
 
 TEST(CliIk, JsonHasOneSolutionPerModeInRadians) {
   const auto result = run_command(cli("ik 0 330 --mm --deg --json"));

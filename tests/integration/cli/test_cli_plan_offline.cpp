@@ -11,7 +11,9 @@ namespace {
 
 using fivebar::test::run_command;
 
-std::string cli(const std::string& arguments) { return std::string(FIVEBAR_CLI) + " " + arguments; }
+std::string cli(const std::string& arguments) {
+  return std::string(FIVEBAR_CLI) + " " + arguments;
+}
 
 TEST(CliPlanOffline, ThesisMoveOneJsonIsAValidTrajectory) {
   const auto result = run_command(cli("plan --offline --from -20,40 --to 280,-70 --mm --json"));
@@ -33,7 +35,8 @@ TEST(CliPlanOffline, ThesisMoveOneJsonIsAValidTrajectory) {
     EXPECT_LE(std::abs(p["tau"][1].get<double>()), 20.0 * (1 + 1e-6));
   }
   for (const auto* end : {&points.front(), &points.back()}) {
-    EXPECT_LT(std::abs((*end)["qd"][0].get<double>()) + std::abs((*end)["qd"][1].get<double>()), 1e-9);
+    EXPECT_LT(std::abs((*end)["qd"][0].get<double>()) + std::abs((*end)["qd"][1].get<double>()),
+              1e-9);
   }
 }
 
@@ -57,16 +60,16 @@ TEST(CliPlanOffline, RefusalsAndBadArguments) {
   const auto far = run_command(cli("plan --offline --from -20,40 --to 0,900 --mm --json"));
   EXPECT_EQ(far.exit_code, 1);
   EXPECT_EQ(nlohmann::json::parse(far.out)["status"], "unreachable");
-  const auto blocked = run_command(
-      cli("plan --offline --from -180,300 --to 180,300 --mm --method straight --json --obstacles " FIVEBAR_SOURCE_DIR
-          "/deploy/obstacles/move4.yaml"));
+  const auto blocked =
+      run_command(cli("plan --offline --from -180,300 --to 180,300 --mm --method straight --json "
+                      "--obstacles " FIVEBAR_SOURCE_DIR "/deploy/obstacles/move4.yaml"));
   EXPECT_EQ(blocked.exit_code, 1);
   EXPECT_EQ(nlohmann::json::parse(blocked.out)["status"], "no_path");
   // Bad arguments: a message and exit 2.
-  for (const char* arguments : {"--from -20,40 --mm", "--from -20,40 --to 1,nan", "--to 0,0.3",
-                                "--from 0,0.3 --to 0,0.35 --method fastest",
-                                "--from 0,0.3 --to 0,0.35 --obstacles /nonexistent.yaml",
-                                "--from 0,0.3 --circle 1,2"}) {
+  for (const char* arguments :
+       {"--from -20,40 --mm", "--from -20,40 --to 1,nan", "--to 0,0.3",
+        "--from 0,0.3 --to 0,0.35 --method fastest",
+        "--from 0,0.3 --to 0,0.35 --obstacles /nonexistent.yaml", "--from 0,0.3 --circle 1,2"}) {
     const auto result = run_command(cli(std::string("plan --offline ") + arguments));
     EXPECT_EQ(result.exit_code, 2) << arguments << ": " << result.out;
     EXPECT_FALSE(result.err.empty()) << arguments;
@@ -74,7 +77,8 @@ TEST(CliPlanOffline, RefusalsAndBadArguments) {
 }
 
 TEST(CliBenchThesis, WritesTheFourTablesAndPictures) {
-  const auto dir = std::filesystem::temp_directory_path() / ("fivebar_thesis_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("fivebar_thesis_" + std::to_string(::getpid()));
   const auto result = run_command(cli("bench thesis --out " + dir.string()), 300);
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const std::string report = fivebar::test::read_all(dir / "thesis.md");

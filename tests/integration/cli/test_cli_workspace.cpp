@@ -1,11 +1,11 @@
 // `fivebar workspace` and `fivebar path`, run as a person would run them.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <numbers>
-#include <unistd.h>
 
 #include "../../support/run_command.hpp"
 #include "fivebar/kinematics/five_bar.hpp"
@@ -16,7 +16,9 @@ using fivebar::test::read_all;
 using fivebar::test::run_command;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-std::string cli(const std::string& arguments) { return std::string(FIVEBAR_CLI) + " " + arguments; }
+std::string cli(const std::string& arguments) {
+  return std::string(FIVEBAR_CLI) + " " + arguments;
+}
 
 std::filesystem::path temp_file(const std::string& name) {
   return std::filesystem::temp_directory_path() /
@@ -27,7 +29,8 @@ const std::string kMove4 = std::string(FIVEBAR_SOURCE_DIR) + "/deploy/obstacles/
 
 TEST(CliWorkspace, ExportMapWritesTheDocumentedFormat) {
   const auto file = temp_file("map.json");
-  const auto result = run_command(cli("workspace --export-map " + file.string() + " --resolution-deg 2"));
+  const auto result =
+      run_command(cli("workspace --export-map " + file.string() + " --resolution-deg 2"));
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const auto doc = nlohmann::json::parse(read_all(file));
   std::filesystem::remove(file);
@@ -47,7 +50,8 @@ TEST(CliWorkspace, ExportMapWritesTheDocumentedFormat) {
   for (int i1 = 0; i1 < n1; i1 += 7) {
     for (int i3 = 0; i3 < n3; i3 += 5) {
       const auto verdict = five_bar.interference({q1_0 + i1 * r, q3_0 + i3 * r});
-      ASSERT_EQ(states[std::size_t(i1) * n3 + i3], static_cast<char>(verdict.state)) << i1 << "," << i3;
+      ASSERT_EQ(states[std::size_t(i1) * n3 + i3], static_cast<char>(verdict.state))
+          << i1 << "," << i3;
     }
   }
 }
@@ -116,8 +120,8 @@ TEST(CliWorkspace, BadInputExitsWithStatus2) {
 }
 
 TEST(CliPath, Move4JsonListsTheCandidatesWithWaypoints) {
-  const auto result = run_command(
-      cli("path --from -180,300 --to 180,300 --mm --json --obstacles " + kMove4));
+  const auto result =
+      run_command(cli("path --from -180,300 --to 180,300 --mm --json --obstacles " + kMove4));
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const auto doc = nlohmann::json::parse(result.out);
   EXPECT_EQ(doc["status"], "ok");

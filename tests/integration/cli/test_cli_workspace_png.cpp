@@ -2,6 +2,7 @@
 // colour of each cell's verdict, computed here independently from the kinematics.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -10,7 +11,6 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include <unistd.h>
 
 #include "../../support/png_image.hpp"
 #include "../../support/run_command.hpp"
@@ -32,7 +32,9 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr int kWidth = 1800;   // kWorkspaceFigureWidth
 constexpr int kHeight = 1260;  // kWorkspaceFigureHeight
 
-std::string cli(const std::string& arguments) { return std::string(FIVEBAR_CLI) + " " + arguments; }
+std::string cli(const std::string& arguments) {
+  return std::string(FIVEBAR_CLI) + " " + arguments;
+}
 
 std::filesystem::path temp_file(const std::string& name) {
   return std::filesystem::temp_directory_path() /
@@ -105,7 +107,8 @@ class WorkspacePng : public ::testing::Test {
 
   /// Runs `fivebar workspace --png` with these options; reads the PNG back and finds the map.
   void draw(const std::string& options) {
-    const auto result = run_command(cli("workspace --quiet " + options + " --png " + file_.string()));
+    const auto result =
+        run_command(cli("workspace --quiet " + options + " --png " + file_.string()));
     ASSERT_EQ(result.exit_code, 0) << result.err;
     png_ = std::make_unique<PngImage>(file_);
     ASSERT_TRUE(png_->ok());
@@ -146,7 +149,8 @@ TEST_F(WorkspacePng, DextarMapShowsEachVerdictInItsColour) {
   for (double q1 = -170.0; q1 < 170.0 && !restricted_seen; q1 += 2.0) {
     for (double q3 = -170.0; q3 < 170.0 && !restricted_seen; q3 += 2.0) {
       const auto mode = five_bar.working_mode({q1 * kDeg, q3 * kDeg});
-      if (!mode || !uniform_around(five_bar, q1, q3, CellState::Restricted, std::nullopt, mode, 3)) {
+      if (!mode ||
+          !uniform_around(five_bar, q1, q3, CellState::Restricted, std::nullopt, mode, 3)) {
         continue;
       }
       restricted_seen = true;
@@ -179,7 +183,8 @@ TEST_F(WorkspacePng, ObstaclesHaveTheirOwnColourInTheMap) {
   ASSERT_TRUE(clear);
   const double q1 = (*clear)[0] / kDeg;
   const double q3 = (*clear)[1] / kDeg;
-  ASSERT_TRUE(uniform_around(five_bar, q1, q3, CellState::Free, std::nullopt, WorkingMode::MinusPlus));
+  ASSERT_TRUE(
+      uniform_around(five_bar, q1, q3, CellState::Free, std::nullopt, WorkingMode::MinusPlus));
   EXPECT_EQ(at(q1, q3), argb(palette::kWorkingModes[1]));
 }
 
@@ -192,8 +197,8 @@ TEST_F(WorkspacePng, Rp5ahShowsTheModesItDoesNotAllow) {
       const auto mode = five_bar.working_mode({q1 * kDeg, q3 * kDeg});
       // The map blocks the free cells of the modes the robot does not allow.
       if (!mode || !uniform_around(five_bar, q1, q3, CellState::Free, std::nullopt, mode)) continue;
-      const Color expected = *mode == WorkingMode::MinusPlus ? palette::kWorkingModes[1]
-                                                             : palette::kModeNotAllowed;
+      const Color expected =
+          *mode == WorkingMode::MinusPlus ? palette::kWorkingModes[1] : palette::kModeNotAllowed;
       EXPECT_EQ(at(q1, q3), argb(expected)) << q1 << ", " << q3;
       ++checked;
     }

@@ -24,8 +24,8 @@ constexpr double kMm = 1e-3;
 
 /// Durable samples of a topic as a late joiner sees them (waits for the first, up to 10 s).
 template <class T>
-std::vector<dds::Sample<T>> durable_samples(const dds::Participant& participant, const char* topic_name,
-                                            std::size_t at_least = 1) {
+std::vector<dds::Sample<T>> durable_samples(const dds::Participant& participant,
+                                            const char* topic_name, std::size_t at_least = 1) {
   dds::Topic<T> topic(participant, topic_name);
   dds::Reader<T> reader(participant, topic, dds::reader_qos(dds::Profile::durable));
   dds::SampleBuffer<T> buffer(8);
@@ -44,7 +44,8 @@ std::vector<dds::Sample<T>> durable_samples(const dds::Participant& participant,
   return samples;
 }
 
-dds::Sample<fivebar_PlanResponse> call(PlanClient& client, dds::Sample<fivebar_PlanRequest>& request) {
+dds::Sample<fivebar_PlanResponse> call(PlanClient& client,
+                                       dds::Sample<fivebar_PlanRequest>& request) {
   dds::Sample<fivebar_PlanResponse> response;
   const dds::CallResult result = client.call(*request, response, {.attempt_timeout = DDS_SECS(20)});
   EXPECT_TRUE(result.ok()) << result.message;
@@ -81,7 +82,8 @@ TEST(Services, PlansThesisMovesEndToEnd) {
     const Joints start = ik(kMoves[m].start_tool, kMoves[m].start_mode);
     auto request = plan_request(start, kMoves[m].goal);
     const auto response = call(client, request);
-    SCOPED_TRACE("move " + std::to_string(m + 1) + ": " + std::string(dds::view(response->message)));
+    SCOPED_TRACE("move " + std::to_string(m + 1) + ": " +
+                 std::string(dds::view(response->message)));
     EXPECT_EQ(response->environment_version, 1u);
     EXPECT_EQ(dds::view(response->planner_id).empty(), false);
     if (m == 2 && response->status == fivebar_PLAN_NO_PATH) continue;  // straight lines only so far
@@ -99,12 +101,14 @@ TEST(Services, ARequestSentWhilePlannerdSettlesIsAnsweredOnceItIsReady) {
   auto plannerd = mesh.start("fivebar-plannerd", {"--settle", "5"}, "plannerd");
   PlanClient client(mesh.participant(), plan_endpoints());
   ASSERT_TRUE(client.wait_for_server(DDS_SECS(20)));
-  ASSERT_EQ(plannerd->log_text().find("ready: instance"), std::string::npos) << "plannerd was ready already";
+  ASSERT_EQ(plannerd->log_text().find("ready: instance"), std::string::npos)
+      << "plannerd was ready already";
   const Joints start = ik({0.0, 0.33}, WorkingMode::MinusPlus);
   auto request = plan_request(start, {0.05, 0.30});
   dds::Sample<fivebar_PlanResponse> response;
   // One attempt: the request waits in plannerd's reader until it is ready, it is not dropped.
-  const dds::CallResult result = client.call(*request, response, {.attempt_timeout = DDS_SECS(30), .attempts = 1});
+  const dds::CallResult result =
+      client.call(*request, response, {.attempt_timeout = DDS_SECS(30), .attempts = 1});
   ASSERT_TRUE(result.ok()) << result.message << "\n" << plannerd->log_text();
   EXPECT_NE(plannerd->log_text().find("ready: instance"), std::string::npos);
   expect_valid_plan(*response, start, {0.05, 0.30});
@@ -220,9 +224,9 @@ TEST(Services, AClientKilledWhileWaitingDoesNotHoldUpTheOthers) {
   // Its request names a planner that does not exist: it waits for a reply that never comes.
   const Joints start = ik({-0.150, 0.225}, WorkingMode::MinusMinus);
   const std::string joints = std::to_string(start[0]) + "," + std::to_string(start[1]);
-  const auto waiting =
-      mesh.start("fivebar", {"plan", "--start", joints, "--goal", "0.15,0.225", "--planner", "nobody"},
-                 "waiting_client");
+  const auto waiting = mesh.start(
+      "fivebar", {"plan", "--start", joints, "--goal", "0.15,0.225", "--planner", "nobody"},
+      "waiting_client");
   ASSERT_TRUE(watcher.wait_for_readers(1, DDS_SECS(10))) << waiting->log_text();
   waiting->kill();
   constexpr int kClients = 2;
@@ -307,7 +311,8 @@ TEST(Services, LateJoinerGetsTheMapAndARestartedEnvdItsCache) {
   std::string first_hash;
   {
     auto envd = mesh.envd({"--cache-dir", cache}, "envd-first");
-    const auto maps = durable_samples<fivebar_JointSpaceMap>(mesh.participant(), fivebar_topic_names_JOINT_SPACE_MAP);
+    const auto maps = durable_samples<fivebar_JointSpaceMap>(mesh.participant(),
+                                                             fivebar_topic_names_JOINT_SPACE_MAP);
     ASSERT_EQ(maps.size(), 1u);
     EXPECT_GT(maps[0]->compute_time, 0.0);
     EXPECT_EQ(maps[0]->size[0], 360u);
@@ -325,19 +330,23 @@ TEST(Services, LateJoinerGetsTheMapAndARestartedEnvdItsCache) {
   {
     auto envd = mesh.envd({"--cache-dir", cache}, "envd-second");
     EXPECT_NE(envd->log_text().find("from the disk cache"), std::string::npos) << envd->log_text();
-    const auto maps = durable_samples<fivebar_JointSpaceMap>(mesh.participant(), fivebar_topic_names_JOINT_SPACE_MAP);
+    const auto maps = durable_samples<fivebar_JointSpaceMap>(mesh.participant(),
+                                                             fivebar_topic_names_JOINT_SPACE_MAP);
     ASSERT_EQ(maps.size(), 1u);
     EXPECT_EQ(maps[0]->compute_time, 0.0);
     EXPECT_EQ(dds::view(maps[0]->content_hash), first_hash);
   }
   {  // a corrupt cache file is ignored with a warning and the map computed again
-    std::fstream file(std::filesystem::path(cache) / (first_hash + ".fbmap"), std::ios::in | std::ios::out | std::ios::binary);
+    std::fstream file(std::filesystem::path(cache) / (first_hash + ".fbmap"),
+                      std::ios::in | std::ios::out | std::ios::binary);
     file.seekp(100);
     file.put('\x7f');
   }
   auto envd = mesh.envd({"--cache-dir", cache}, "envd-third");
-  EXPECT_NE(envd->log_text().find("ignored: checksum mismatch"), std::string::npos) << envd->log_text();
-  const auto maps = durable_samples<fivebar_JointSpaceMap>(mesh.participant(), fivebar_topic_names_JOINT_SPACE_MAP);
+  EXPECT_NE(envd->log_text().find("ignored: checksum mismatch"), std::string::npos)
+      << envd->log_text();
+  const auto maps = durable_samples<fivebar_JointSpaceMap>(mesh.participant(),
+                                                           fivebar_topic_names_JOINT_SPACE_MAP);
   ASSERT_EQ(maps.size(), 1u);
   EXPECT_GT(maps[0]->compute_time, 0.0);
 }
@@ -349,11 +358,13 @@ TEST(Services, TwoPlannersAnswerEachRequestExactlyOnce) {
   auto second = mesh.plannerd({"--instance-id", "planner-b"}, "planner-b");
   // Every response on the topic, whoever it is for.
   dds::Topic<fivebar_PlanResponse> topic(mesh.participant(), fivebar_topic_names_PLAN_RESPONSE);
-  dds::Reader<fivebar_PlanResponse> spy(mesh.participant(), topic, dds::reader_qos(dds::Profile::command));
+  dds::Reader<fivebar_PlanResponse> spy(mesh.participant(), topic,
+                                        dds::reader_qos(dds::Profile::command));
   PlanClient client(mesh.participant(), plan_endpoints());
   ASSERT_TRUE(client.wait_for_server(DDS_SECS(10)));
   const auto matched = [&] { return spy.match_counts().current >= 2; };
-  for (int i = 0; i < 500 && !matched(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (int i = 0; i < 500 && !matched(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_TRUE(matched());
 
   const Joints start = ik({0.0, 0.33}, WorkingMode::MinusPlus);
@@ -366,16 +377,18 @@ TEST(Services, TwoPlannersAnswerEachRequestExactlyOnce) {
     expected[request->request_id] = target.empty() ? "planner-a" : target;
     EXPECT_EQ(dds::view(response->planner_id), expected[request->request_id]);
   };
-  for (int k = 0; k < 10; ++k) send("", k);           // the lowest live instance id claims them
-  for (int k = 0; k < 5; ++k) send("planner-b", k);   // targeted
-  first->kill();                                      // failover once its lease expires
+  for (int k = 0; k < 10; ++k) send("", k);          // the lowest live instance id claims them
+  for (int k = 0; k < 5; ++k) send("planner-b", k);  // targeted
+  first->kill();                                     // failover once its lease expires
   auto request = plan_request(start, {0.055, 0.30}, fivebar_METHOD_STRAIGHT_LINE);
   dds::Sample<fivebar_PlanResponse> response;
-  ASSERT_TRUE(client.call(*request, response, {.attempt_timeout = DDS_SECS(2), .attempts = 5}).ok());
+  ASSERT_TRUE(
+      client.call(*request, response, {.attempt_timeout = DDS_SECS(2), .attempts = 5}).ok());
   EXPECT_EQ(dds::view(response->planner_id), "planner-b");
   expected[request->request_id] = "planner-b";
 
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // any late duplicate would be in by now
+  std::this_thread::sleep_for(
+      std::chrono::milliseconds(500));  // any late duplicate would be in by now
   std::map<std::uint64_t, int> answers;
   dds::SampleBuffer<fivebar_PlanResponse> buffer(16);
   while (spy.take(buffer).count > 0) {
@@ -457,12 +470,14 @@ TEST(Services, ACallWhosePlannerIsKilledIsAnsweredByTheOtherPlannerBeforeTheAtte
 TEST(Services, AFloodGetsPlanBusyForSomeTheRestSucceedAndThePlannerStillServes) {
   Mesh mesh(222);
   auto envd = mesh.envd();
-  // One worker and one queue slot: of requests that arrive while a plan runs, one waits, the rest are busy.
+  // One worker and one queue slot: of requests that arrive while a plan runs, one waits, the rest
+  // are busy.
   auto plannerd = mesh.plannerd({"--workers", "1", "--queue", "1"});
   constexpr int kClients = 8;
   std::vector<std::unique_ptr<PlanClient>> clients;
   for (int c = 0; c < kClients; ++c) {
-    clients.push_back(std::make_unique<PlanClient>(mesh.participant(), plan_endpoints(), "flood-" + std::to_string(c)));
+    clients.push_back(std::make_unique<PlanClient>(mesh.participant(), plan_endpoints(),
+                                                   "flood-" + std::to_string(c)));
     ASSERT_TRUE(clients.back()->wait_for_server(DDS_SECS(10)));
   }
   // Thesis move 2 by random splines: long enough (tenths of a second) for the others to arrive.
@@ -487,7 +502,8 @@ TEST(Services, AFloodGetsPlanBusyForSomeTheRestSucceedAndThePlannerStillServes) 
       ASSERT_EQ(response.request_id, ids[c]) << "every client gets the answer to its own request";
       if (response.status == fivebar_PLAN_BUSY) {
         ++busy;
-        EXPECT_NE(dds::view(response.message).find("is busy"), std::string_view::npos) << dds::view(response.message);
+        EXPECT_NE(dds::view(response.message).find("is busy"), std::string_view::npos)
+            << dds::view(response.message);
         EXPECT_FALSE(dds::view(response.planner_id).empty());
         EXPECT_EQ(response.points._length, 0u);
       } else {
@@ -530,23 +546,54 @@ TEST(Services, EveryBadRequestGetsItsStatusAndThePlannerStillServes) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   const std::vector<BadRequest> cases{
-      {"nan start", [&](auto& r) { r.start_position[0] = nan; }, fivebar_PLAN_INVALID_REQUEST, "start_position is not finite"},
-      {"inf goal", [&](auto& r) { r.goal.y = inf; }, fivebar_PLAN_INVALID_REQUEST, "goal is not finite"},
-      {"start off range", [&](auto& r) { r.start_position[1] = 20.0; }, fivebar_PLAN_INVALID_REQUEST, "outside the multi-turn range"},
-      {"unknown robot", [&](auto& r) { ASSERT_TRUE(dds::set_string(r.robot_id, "scara")); }, fivebar_PLAN_INVALID_REQUEST, "unknown robot 'scara'"},
-      {"unknown version", [&](auto& r) { r.environment_version = 7; }, fivebar_PLAN_INVALID_REQUEST, "environment_version 7 of robot dextar is unknown"},
-      {"out of reach", [&](auto& r) { r.goal = {0.0, 0.5}; }, fivebar_PLAN_UNREACHABLE, "out of reach"},
-      {"in an obstacle", [&](auto& r) { r.goal = {0.0, 0.3}; }, fivebar_PLAN_UNREACHABLE, "inside obstacle 'post'"},
-      {"blocked start", [&](auto& r) { r.start_position[0] = 0.0; r.start_position[1] = std::numbers::pi; }, fivebar_PLAN_INVALID_REQUEST, "is not a valid configuration"},
-      {"negative limit", [&](auto& r) { r.limits.max_velocity = -1.0; }, fivebar_PLAN_INVALID_REQUEST, "limits.max_velocity is negative"},
-      {"limit above the robot's", [&](auto& r) { r.limits.max_torque = 100.0; }, fivebar_PLAN_INVALID_REQUEST, "above the robot's limit 22"},
-      {"nan limit", [&](auto& r) { r.limits.max_jerk = nan; }, fivebar_PLAN_INVALID_REQUEST, "limits.max_jerk is not finite"},
-      {"path too long", [&](auto& r) { dds::resize(r.cartesian_path, 10001); }, fivebar_PLAN_INVALID_REQUEST, "cartesian_path has 10001 points, at most 10000"},
-      {"nan path point", [&](auto& r) { dds::resize(r.cartesian_path, 2); r.cartesian_path._buffer[1].x = nan; }, fivebar_PLAN_INVALID_REQUEST, "cartesian_path point 1 is not finite"},
-      {"bad period", [&](auto& r) { r.sample_period = 1.0; }, fivebar_PLAN_INVALID_REQUEST, "sample_period 1 s is outside"},
-      {"negative timeout", [&](auto& r) { r.timeout = -1.0; }, fivebar_PLAN_INVALID_REQUEST, "timeout -1 s"},
-      {"timeout too long", [&](auto& r) { r.timeout = 1e6; }, fivebar_PLAN_INVALID_REQUEST, "above the planner's maximum"},
-      {"from current, no executor", [&](auto& r) { r.start_from_current = true; }, fivebar_PLAN_INVALID_REQUEST, "no live joint state of robot dextar"},
+      {"nan start", [&](auto& r) { r.start_position[0] = nan; }, fivebar_PLAN_INVALID_REQUEST,
+       "start_position is not finite"},
+      {"inf goal", [&](auto& r) { r.goal.y = inf; }, fivebar_PLAN_INVALID_REQUEST,
+       "goal is not finite"},
+      {"start off range", [&](auto& r) { r.start_position[1] = 20.0; },
+       fivebar_PLAN_INVALID_REQUEST, "outside the multi-turn range"},
+      {"unknown robot", [&](auto& r) { ASSERT_TRUE(dds::set_string(r.robot_id, "scara")); },
+       fivebar_PLAN_INVALID_REQUEST, "unknown robot 'scara'"},
+      {"unknown version", [&](auto& r) { r.environment_version = 7; }, fivebar_PLAN_INVALID_REQUEST,
+       "environment_version 7 of robot dextar is unknown"},
+      {"out of reach",
+       [&](auto& r) {
+         r.goal = {0.0, 0.5};
+       },
+       fivebar_PLAN_UNREACHABLE, "out of reach"},
+      {"in an obstacle",
+       [&](auto& r) {
+         r.goal = {0.0, 0.3};
+       },
+       fivebar_PLAN_UNREACHABLE, "inside obstacle 'post'"},
+      {"blocked start",
+       [&](auto& r) {
+         r.start_position[0] = 0.0;
+         r.start_position[1] = std::numbers::pi;
+       },
+       fivebar_PLAN_INVALID_REQUEST, "is not a valid configuration"},
+      {"negative limit", [&](auto& r) { r.limits.max_velocity = -1.0; },
+       fivebar_PLAN_INVALID_REQUEST, "limits.max_velocity is negative"},
+      {"limit above the robot's", [&](auto& r) { r.limits.max_torque = 100.0; },
+       fivebar_PLAN_INVALID_REQUEST, "above the robot's limit 22"},
+      {"nan limit", [&](auto& r) { r.limits.max_jerk = nan; }, fivebar_PLAN_INVALID_REQUEST,
+       "limits.max_jerk is not finite"},
+      {"path too long", [&](auto& r) { dds::resize(r.cartesian_path, 10001); },
+       fivebar_PLAN_INVALID_REQUEST, "cartesian_path has 10001 points, at most 10000"},
+      {"nan path point",
+       [&](auto& r) {
+         dds::resize(r.cartesian_path, 2);
+         r.cartesian_path._buffer[1].x = nan;
+       },
+       fivebar_PLAN_INVALID_REQUEST, "cartesian_path point 1 is not finite"},
+      {"bad period", [&](auto& r) { r.sample_period = 1.0; }, fivebar_PLAN_INVALID_REQUEST,
+       "sample_period 1 s is outside"},
+      {"negative timeout", [&](auto& r) { r.timeout = -1.0; }, fivebar_PLAN_INVALID_REQUEST,
+       "timeout -1 s"},
+      {"timeout too long", [&](auto& r) { r.timeout = 1e6; }, fivebar_PLAN_INVALID_REQUEST,
+       "above the planner's maximum"},
+      {"from current, no executor", [&](auto& r) { r.start_from_current = true; },
+       fivebar_PLAN_INVALID_REQUEST, "no live joint state of robot dextar"},
   };
   PlanClient client(mesh.participant(), plan_endpoints());
   // Clear of those obstacles: start, goal and the motion between them.
@@ -558,7 +605,8 @@ TEST(Services, EveryBadRequestGetsItsStatusAndThePlannerStillServes) {
     bad.spoil(*request);
     const auto response = call(client, request);
     EXPECT_EQ(response->status, bad.status) << dds::view(response->message);
-    EXPECT_NE(dds::view(response->message).find(bad.message), std::string_view::npos) << dds::view(response->message);
+    EXPECT_NE(dds::view(response->message).find(bad.message), std::string_view::npos)
+        << dds::view(response->message);
     EXPECT_EQ(response->points._length, 0u);
   }
   auto good = plan_request(start, goal);
@@ -576,7 +624,8 @@ TEST(Services, BadObstacleSetIsRejectedAndTheOldOneStays) {
   Mesh mesh(195);
   auto envd = mesh.envd();
   dds::Client<fivebar_ObstacleCommand, fivebar_ObstacleReply> client(
-      mesh.participant(), {fivebar_topic_names_OBSTACLE_COMMAND, fivebar_topic_names_OBSTACLE_REPLY, {}});
+      mesh.participant(),
+      {fivebar_topic_names_OBSTACLE_COMMAND, fivebar_topic_names_OBSTACLE_REPLY, {}});
   const auto send = [&](const std::function<void(fivebar_ObstacleCommand&)>& fill) {
     dds::Sample<fivebar_ObstacleCommand> command;
     fill(*command);
@@ -613,8 +662,10 @@ TEST(Services, BadObstacleSetIsRejectedAndTheOldOneStays) {
 
   // envd publishes the accepted set after its reply: a reader may see version 1 first, then 2.
   std::vector<dds::Sample<fivebar_ObstacleSet>> sets;
-  for (int attempt = 0; attempt < 100 && (sets.empty() || sets.back()->environment_version < 2); ++attempt) {
-    sets = durable_samples<fivebar_ObstacleSet>(mesh.participant(), fivebar_topic_names_OBSTACLE_SET);
+  for (int attempt = 0; attempt < 100 && (sets.empty() || sets.back()->environment_version < 2);
+       ++attempt) {
+    sets =
+        durable_samples<fivebar_ObstacleSet>(mesh.participant(), fivebar_topic_names_OBSTACLE_SET);
   }
   ASSERT_EQ(sets.size(), 1u);
   EXPECT_EQ(sets[0]->environment_version, 2u);
@@ -636,7 +687,8 @@ TEST(Services, CliPlansSetsObstaclesAndListsServices) {
     EXPECT_EQ(service["state"], "READY");
     EXPECT_EQ(service["version"], "0.1.0");
   }
-  EXPECT_EQ(names, (std::set<std::string>{"fivebar-envd", "fivebar-plannerd"})) << result.out << result.err;
+  EXPECT_EQ(names, (std::set<std::string>{"fivebar-envd", "fivebar-plannerd"}))
+      << result.out << result.err;
 
   const Joints start = ik({-150 * kMm, 225 * kMm}, WorkingMode::MinusMinus);
   result = run_command(mesh.cli("plan --goal 150,225 --mm --method straight --json --start=" +

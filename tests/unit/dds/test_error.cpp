@@ -61,7 +61,8 @@ TEST(DdsError, UnknownCodeIsAGenericErrorThatKeepsTheNumber) {
     FAIL();
   } catch (const CodeError<Retcode::error>& error) {
     EXPECT_EQ(error.raw(), -77);
-    EXPECT_NE(std::string(error.what()).find("unknown return code -77"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("unknown return code -77"), std::string::npos)
+        << error.what();
   }
 }
 
@@ -81,7 +82,8 @@ TEST(DdsError, RealCallFailureCarriesContext) {
     FAIL();
   } catch (const Error& error) {
     EXPECT_NE(error.code(), Retcode::ok);
-    EXPECT_NE(std::string(error.what()).find("attach to waitset"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("attach to waitset"), std::string::npos)
+        << error.what();
   }
 }
 

@@ -18,7 +18,9 @@ namespace {
 
 constexpr dds_duration_t kWait = DDS_SECS(5);
 
-ServiceIdentity planner() { return {"fivebar-plannerd", "", "0.1.0", "abc123", ""}; }
+ServiceIdentity planner() {
+  return {"fivebar-plannerd", "", "0.1.0", "abc123", ""};
+}
 
 TEST(DdsHeartbeat, MonitorSeesTheServiceItsStateAndItsCleanStop) {
   Participant client_side(test::domain(30));
@@ -33,7 +35,8 @@ TEST(DdsHeartbeat, MonitorSeesTheServiceItsStateAndItsCleanStop) {
   ASSERT_TRUE(detail::wait_until(
       [&] {
         const auto views = monitor.alive();
-        return views.size() == 1 && views[0].state == fivebar_SERVICE_READY && views[0].load == 0.25;
+        return views.size() == 1 && views[0].state == fivebar_SERVICE_READY &&
+               views[0].load == 0.25;
       },
       kWait));
   const auto views = monitor.alive();
@@ -79,7 +82,8 @@ TEST(DdsHeartbeat, KilledServiceIsNoticedThroughItsLivelinessLease) {
   const auto killed_at = std::chrono::steady_clock::now();
   EXPECT_TRUE(monitor.wait_gone("fivebar-plannerd", DDS_SECS(5)));  // generous; the lease is 1 s
   std::cout << "lease expiry noticed after "
-            << std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count() << " s\n";
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count()
+            << " s\n";
 }
 
 TEST(DdsHeartbeat, BadIdentityIsRejected) {

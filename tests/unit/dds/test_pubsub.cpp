@@ -14,7 +14,9 @@ namespace {
 constexpr dds_duration_t kWait = DDS_SECS(5);
 
 /// A string of exactly n characters.
-std::string text(std::size_t n, char c = 'x') { return std::string(n, c); }
+std::string text(std::size_t n, char c = 'x') {
+  return std::string(n, c);
+}
 
 /// Writes one sample filled by fill on a fresh topic, takes it on a reader and runs expect on it.
 template <Message T>
@@ -47,7 +49,8 @@ TEST(DdsPubSub, PlanRequestAndResponseRoundTripAtTheirBounds) {
         r.method = fivebar_METHOD_NLP_FIXED;
         r.limits.max_torque = 20.0;
         resize(r.cartesian_path, 1000);
-        for (std::uint32_t i = 0; i < 1000; ++i) r.cartesian_path._buffer[i] = {i * 1e-3, -i * 1e-3};
+        for (std::uint32_t i = 0; i < 1000; ++i)
+          r.cartesian_path._buffer[i] = {i * 1e-3, -i * 1e-3};
         r.timeout = 2.5;
       },
       [](const fivebar_PlanRequest& r) {
@@ -132,7 +135,11 @@ TEST(DdsPubSub, EnvironmentTypesRoundTrip) {
         EXPECT_EQ(r.environment_version, 9u);
       });
   round_trip<fivebar_ObstacleSet>(
-      test::domain(2), [](fivebar_ObstacleSet& s) { resize(s.obstacles, 2); s.obstacles._buffer[1].radius = 0.05; },
+      test::domain(2),
+      [](fivebar_ObstacleSet& s) {
+        resize(s.obstacles, 2);
+        s.obstacles._buffer[1].radius = 0.05;
+      },
       [](const fivebar_ObstacleSet& s) {
         ASSERT_EQ(s.obstacles._length, 2u);
         EXPECT_EQ(s.obstacles._buffer[1].radius, 0.05);
@@ -143,7 +150,8 @@ TEST(DdsPubSub, EnvironmentTypesRoundTrip) {
       [](fivebar_JointSpaceMap& m) {
         m.size[0] = m.size[1] = 720;
         resize(m.states, 720 * 720);
-        for (std::uint32_t i = 0; i < m.states._length; ++i) m.states._buffer[i] = static_cast<std::uint8_t>(i % 5);
+        for (std::uint32_t i = 0; i < m.states._length; ++i)
+          m.states._buffer[i] = static_cast<std::uint8_t>(i % 5);
         resize(m.boxes, 3000);
         m.boxes._buffer[2999].upper[1] = 720;
         resize(m.adjacency, 8000);
@@ -175,8 +183,15 @@ TEST(DdsPubSub, ExecutionTypesRoundTrip) {
         EXPECT_EQ(c.points._buffer[999].position[0], 6.5);
       });
   round_trip<fivebar_ExecutionAck>(
-      test::domain(3), [](fivebar_ExecutionAck& a) { a.accepted = true; a.command_id = 4; },
-      [](const fivebar_ExecutionAck& a) { EXPECT_TRUE(a.accepted); EXPECT_EQ(a.command_id, 4u); });
+      test::domain(3),
+      [](fivebar_ExecutionAck& a) {
+        a.accepted = true;
+        a.command_id = 4;
+      },
+      [](const fivebar_ExecutionAck& a) {
+        EXPECT_TRUE(a.accepted);
+        EXPECT_EQ(a.command_id, 4u);
+      });
   round_trip<fivebar_ExecutionStatus>(
       test::domain(3),
       [](fivebar_ExecutionStatus& s) {
@@ -235,7 +250,8 @@ TEST(DdsPubSub, StatusAndLoggerTypesRoundTrip) {
         EXPECT_EQ(std::string(c.topic_names._buffer[63]), text(128, 't'));
       });
   round_trip<fivebar_LoggerReply>(
-      test::domain(4), [](fivebar_LoggerReply& r) { assign_string(r.file_name, "run-1.db3", "file_name"); },
+      test::domain(4),
+      [](fivebar_LoggerReply& r) { assign_string(r.file_name, "run-1.db3", "file_name"); },
       [](const fivebar_LoggerReply& r) { EXPECT_EQ(view(r.file_name), "run-1.db3"); });
   round_trip<fivebar_LoggerStatus>(
       test::domain(4),
@@ -435,7 +451,8 @@ TEST(DdsPubSub, BadSetupThrowsTypedErrorsWithContext) {
     FAIL();
   } catch (const Error& error) {
     EXPECT_EQ(error.code(), Retcode::bad_parameter);
-    EXPECT_NE(std::string(error.what()).find("create topic 'bad name with spaces*' of type fivebar_PlanRequest"),
+    EXPECT_NE(std::string(error.what())
+                  .find("create topic 'bad name with spaces*' of type fivebar_PlanRequest"),
               std::string::npos)
         << error.what();
   }

@@ -311,8 +311,9 @@ class HandServed {
   /// Takes requests until `count` have been taken in all; false when they do not come.
   bool take_until(std::size_t count) {
     for (int i = 0; i < 200 && taken_.size() < count; ++i) {
-      server_.take_new([&](Sample<fivebar_PlanRequest>&& request) { taken_.push_back(std::move(request)); },
-                       DDS_MSECS(100));
+      server_.take_new(
+          [&](Sample<fivebar_PlanRequest>&& request) { taken_.push_back(std::move(request)); },
+          DDS_MSECS(100));
     }
     return taken_.size() == count;
   }
@@ -338,7 +339,8 @@ std::thread calling(PlanClient& client, int calls) {
     for (int i = 0; i < calls; ++i) {
       fivebar_PlanRequest request{};
       Sample<fivebar_PlanResponse> reply;
-      EXPECT_TRUE(client.call(request, reply, {.attempt_timeout = DDS_SECS(20), .attempts = 1}).ok());
+      EXPECT_TRUE(
+          client.call(request, reply, {.attempt_timeout = DDS_SECS(20), .attempts = 1}).ok());
     }
   });
 }
@@ -415,8 +417,12 @@ TEST(DdsRequestReply, NoServerGivesNoServerAndASilentServerATimeout) {
   EXPECT_NE(result.message.find("2 attempt(s)"), std::string::npos) << result.message;
   // Both sends carried one id: the server sees one new request and one repeat still pending.
   std::size_t taken = 0;
-  silent.take_new([&](Sample<fivebar_PlanRequest>&& r) { ++taken; EXPECT_EQ(r->request_id, request.request_id); },
-                  DDS_MSECS(500));
+  silent.take_new(
+      [&](Sample<fivebar_PlanRequest>&& r) {
+        ++taken;
+        EXPECT_EQ(r->request_id, request.request_id);
+      },
+      DDS_MSECS(500));
   EXPECT_EQ(taken, 1u);
 }
 
@@ -487,7 +493,8 @@ TEST(DdsRequestReply, WorkerThreadsReplyToRequestsTakenElsewhere) {
   std::thread worker([&] {
     std::unique_lock lock(mutex);
     while (!stop) {
-      if (!ready.wait_for(lock, std::chrono::milliseconds(50), [&] { return !queue.empty(); })) continue;
+      if (!ready.wait_for(lock, std::chrono::milliseconds(50), [&] { return !queue.empty(); }))
+        continue;
       Sample<fivebar_PlanRequest> request = std::move(queue.front());
       queue.pop_front();
       lock.unlock();
@@ -518,13 +525,15 @@ TEST(DdsRequestReply, WorkerThreadsReplyToRequestsTakenElsewhere) {
 TEST(DdsRequestReply, ExecutionCommandsUseCommandIdAsTheirKey) {
   using ExecClient = Client<fivebar_ExecutionCommand, fivebar_ExecutionAck>;
   using ExecServer = Server<fivebar_ExecutionCommand, fivebar_ExecutionAck>;
-  const Endpoints endpoints{fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}};
+  const Endpoints endpoints{
+      fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}};
   Participant participant(test::domain(27));
   ExecServer server(participant, endpoints);
   std::atomic<bool> stop{false};
   std::thread serving([&] {
     while (!stop) {
-      server.serve([](const fivebar_ExecutionCommand& c, fivebar_ExecutionAck& ack) { ack.accepted = c.preempt; },
+      server.serve([](const fivebar_ExecutionCommand& c,
+                      fivebar_ExecutionAck& ack) { ack.accepted = c.preempt; },
                    DDS_MSECS(50));
     }
   });
@@ -549,7 +558,8 @@ class ListeningEcho {
   explicit ListeningEcho(dds_domainid_t domain, ServerOptions options = {})
       : participant_(domain), server_(participant_, kPlan, options) {}
   void listen(PlanServer::Filter wanted = {}) {
-    server_.listen([this](Sample<fivebar_PlanRequest>&& request) { accept(std::move(request)); }, std::move(wanted),
+    server_.listen([this](Sample<fivebar_PlanRequest>&& request) { accept(std::move(request)); },
+                   std::move(wanted),
                    [this](const std::string& what) {
                      std::scoped_lock lock(mutex_);
                      errors_.push_back(what);
@@ -575,7 +585,8 @@ class ListeningEcho {
       accept_thread_ = std::this_thread::get_id();
     }
     ++accepts_;
-    if (request->goal.x < 0) throw std::runtime_error("negative goal " + std::to_string(request->goal.x));
+    if (request->goal.x < 0)
+      throw std::runtime_error("negative goal " + std::to_string(request->goal.x));
     Sample<fivebar_PlanResponse> reply;
     copy_key(*request, *reply);
     reply->duration = request->goal.x;
@@ -591,16 +602,16 @@ class ListeningEcho {
   PlanServer server_;  // last: gone (and no longer listening) before what accept uses
 };
 
-/// Calls with request (a request id of 0 gets a new one); succeeds when the reply is the one to this
-/// request (duration = goal.x).
+/// Calls with request (a request id of 0 gets a new one); succeeds when the reply is the one to
+/// this request (duration = goal.x).
 ::testing::AssertionResult answered(PlanClient& client, fivebar_PlanRequest& request) {
   Sample<fivebar_PlanResponse> reply;
   const CallResult result = client.call(request, reply);
   if (!result.ok()) return ::testing::AssertionFailure() << result.message;
   if (reply->request_id != request.request_id || reply->duration != request.goal.x) {
-    return ::testing::AssertionFailure() << "reply " << reply->request_id << " with duration " << reply->duration
-                                         << " to request " << request.request_id << " with goal.x "
-                                         << request.goal.x;
+    return ::testing::AssertionFailure()
+           << "reply " << reply->request_id << " with duration " << reply->duration
+           << " to request " << request.request_id << " with goal.x " << request.goal.x;
   }
   return ::testing::AssertionSuccess();
 }
@@ -619,7 +630,8 @@ constexpr CallOptions kOnce{.attempt_timeout = DDS_MSECS(200), .attempts = 1};
 class PlainRequester {
  public:
   explicit PlainRequester(const Participant& participant)
-      : topic_(participant, kPlan.request_topic), writer_(participant, topic_, writer_qos(Profile::command)) {}
+      : topic_(participant, kPlan.request_topic),
+        writer_(participant, topic_, writer_qos(Profile::command)) {}
   bool wait_for_server() { return writer_.wait_for_readers(1, kWait); }
   void send(std::uint64_t id, double x) {
     fivebar_PlanRequest request{};
@@ -723,8 +735,8 @@ TEST(DdsRequestReply, StopListeningLeavesRequestsInTheReaderUntilListenAgain) {
   EXPECT_EQ(listening.accepts(), 1);
   // Not taken by the listener: still in the reader for a take by hand.
   std::vector<std::uint64_t> taken;
-  listening.server().take_new([&](Sample<fivebar_PlanRequest>&& request) { taken.push_back(request->request_id); },
-                              kWait);
+  listening.server().take_new(
+      [&](Sample<fivebar_PlanRequest>&& request) { taken.push_back(request->request_id); }, kWait);
   EXPECT_EQ(taken, std::vector<std::uint64_t>{unheard.request_id});
   listening.listen();
   EXPECT_TRUE(echoes(client, 2.0));
@@ -760,7 +772,8 @@ TEST(DdsRequestReply, AReplyInstanceEndsWithItsRequestTheClientsNextRequestOrThe
 }
 
 TEST(DdsRequestReply, ReplyOrDeferKeepsRepliesUntilTheRequesterCanReadThem) {
-  ListeningEcho listening(test::domain(19), ServerOptions{.reply_match_timeout = DDS_MSECS(50)});  // domain 169
+  ListeningEcho listening(test::domain(19),
+                          ServerOptions{.reply_match_timeout = DDS_MSECS(50)});  // domain 169
   listening.listen();
   Participant requester_side(test::domain(19));
   PlainRequester plain(requester_side);
@@ -793,7 +806,8 @@ TEST(DdsRequestReply, DestroyingAListeningServerWhileRequestsArriveEndsCleanly) 
     std::atomic<bool> stop{false};
     std::atomic<int> answered{0};
     std::thread calls([&] {
-      const CallOptions quick{.attempt_timeout = DDS_MSECS(50), .attempts = 1, .match_timeout = DDS_MSECS(50)};
+      const CallOptions quick{
+          .attempt_timeout = DDS_MSECS(50), .attempts = 1, .match_timeout = DDS_MSECS(50)};
       for (int i = 0; i < 1000 && !stop; ++i) {
         fivebar_PlanRequest request{};
         Sample<fivebar_PlanResponse> reply;

@@ -13,9 +13,13 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-Joints degrees(double q1, double q3) { return {q1 * kDeg, q3 * kDeg}; }
+Joints degrees(double q1, double q3) {
+  return {q1 * kDeg, q3 * kDeg};
+}
 
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+double cross(const Vec2& a, const Vec2& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 TEST(FiveBar, KnownSolutionsOfDesignDocument) {
   const FiveBar five_bar(model::dextar());
@@ -37,7 +41,8 @@ TEST(FiveBar, KnownSolutionsOfDesignDocument) {
   const auto solutions = five_bar.inverse_all(c);
   ASSERT_EQ(solutions.size(), 4u);
   for (const auto& solution : solutions) {
-    EXPECT_EQ(solution.valid, solution.mode != WorkingMode::PlusMinus) << model::to_string(solution.mode);
+    EXPECT_EQ(solution.valid, solution.mode != WorkingMode::PlusMinus)
+        << model::to_string(solution.mode);
   }
   // With the "+-" angles the positive assembly mode puts C at (0, -0.1113).
   const auto wrong = five_bar.direct(degrees(28.383, 151.617));
@@ -95,8 +100,12 @@ void check_round_trip(const model::RobotModel& robot, std::uint64_t seed, int wa
   EXPECT_GT(solutions_checked, points);
 }
 
-TEST(FiveBar, DirectOfInverseIsIdentityDexTar) { check_round_trip(model::dextar(), 1); }
-TEST(FiveBar, DirectOfInverseIsIdentityRp5ah) { check_round_trip(model::rp5ah(), 2); }
+TEST(FiveBar, DirectOfInverseIsIdentityDexTar) {
+  check_round_trip(model::dextar(), 1);
+}
+TEST(FiveBar, DirectOfInverseIsIdentityRp5ah) {
+  check_round_trip(model::rp5ah(), 2);
+}
 
 TEST(FiveBar, DirectOfInverseIsIdentityForRandomRobotsWithinTheBounds) {
   std::mt19937_64 random(18);
@@ -222,7 +231,8 @@ TEST(FiveBar, SingularitiesAreZeroesOfTheJacobianDeterminants) {
   EXPECT_TRUE(five_bar.is_type2_singular(aligned, 1e-6));
   EXPECT_NEAR(five_bar.jacobians(aligned)->det_a(), 0.0, 1e-6);
   EXPECT_NEAR(*five_bar.distal_angle(aligned), std::numbers::pi, 1e-3);
-  EXPECT_FALSE(five_bar.tool_jacobian(aligned) && std::abs(five_bar.jacobians(aligned)->det_a()) > 1e-9);
+  EXPECT_FALSE(five_bar.tool_jacobian(aligned) &&
+               std::abs(five_bar.jacobians(aligned)->det_a()) > 1e-9);
 
   // A regular configuration has neither.
   const Joints regular = degrees(106.378, 73.622);

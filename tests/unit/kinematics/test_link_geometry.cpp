@@ -46,9 +46,9 @@ TEST(LinkGeometry, LinkCapsulesFollowThePose) {
 }
 
 TEST(LinkGeometry, SegmentDistanceCases) {
-  EXPECT_DOUBLE_EQ(segment_distance({0, 0}, {1, 0}, {0, 1}, {1, 1}), 1.0);   // parallel
-  EXPECT_DOUBLE_EQ(segment_distance({0, 0}, {1, 1}, {0, 1}, {1, 0}), 0.0);   // crossing
-  EXPECT_DOUBLE_EQ(segment_distance({0, 0}, {1, 0}, {2, 0}, {3, 0}), 1.0);   // collinear
+  EXPECT_DOUBLE_EQ(segment_distance({0, 0}, {1, 0}, {0, 1}, {1, 1}), 1.0);          // parallel
+  EXPECT_DOUBLE_EQ(segment_distance({0, 0}, {1, 1}, {0, 1}, {1, 0}), 0.0);          // crossing
+  EXPECT_DOUBLE_EQ(segment_distance({0, 0}, {1, 0}, {2, 0}, {3, 0}), 1.0);          // collinear
   EXPECT_NEAR(segment_distance({0, 0}, {1, 0}, {0.5, 0.5}, {0.5, 2}), 0.5, 1e-15);  // T
 }
 

@@ -86,7 +86,9 @@ struct BadFile {
   const char* expected;  ///< regular expression the message must match
 };
 
-void PrintTo(const BadFile& bad, std::ostream* out) { *out << bad.name; }
+void PrintTo(const BadFile& bad, std::ostream* out) {
+  *out << bad.name;
+}
 
 class RobotYamlRejects : public ::testing::TestWithParam<BadFile> {};
 
@@ -134,7 +136,8 @@ INSTANTIATE_TEST_SUITE_P(
                 R"(^bad\.yaml:10: links\.proximal_1\.mass: 'heavy' is not a number)"},
         BadFile{"unknown_key", "rotor_inertia: 0.0", "rotor_inertia: 0.0\ngear_ratio: 3",
                 R"(^bad\.yaml:15: gear_ratio: unknown key)"},
-        BadFile{"unknown_nested_key", "min_proximal_gap: 0.040", "min_proximal_gap: 0.040\n  colour: red",
+        BadFile{"unknown_nested_key", "min_proximal_gap: 0.040",
+                "min_proximal_gap: 0.040\n  colour: red",
                 R"(^bad\.yaml:20: interference\.colour: unknown key)"},
         BadFile{"limits_inverted", "distal_angle_min_deg: 35", "distal_angle_min_deg: 150",
                 R"(^bad\.yaml:\d+: interference\.\w+: limits inverted)"},
@@ -144,8 +147,7 @@ INSTANTIATE_TEST_SUITE_P(
                 R"(^bad\.yaml:16: working_modes: each entry must be one of)"},
         BadFile{"negative_torque", "max_torque: 22}", "max_torque: -1}",
                 R"(^bad\.yaml:\d+: constraints\.robot\.max_torque: must be positive)"},
-        BadFile{"not_yaml", "geometry:", "geometry: [",
-                R"(^bad\.yaml:\d+: )"}),
+        BadFile{"not_yaml", "geometry:", "geometry: [", R"(^bad\.yaml:\d+: )"}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
 // Issue 18: absurd values passed as long as they were finite.

@@ -37,8 +37,9 @@ TEST(GoalCandidates, AllMapBackToTheGoalAndStayInRange) {
       ASSERT_LE(candidates.size(), 36u);
       std::set<std::tuple<int, int, int>> seen;
       for (const auto& candidate : candidates) {
-        ASSERT_TRUE(seen.insert({static_cast<int>(candidate.mode), candidate.turns[0],
-                                 candidate.turns[1]}).second);
+        ASSERT_TRUE(
+            seen.insert({static_cast<int>(candidate.mode), candidate.turns[0], candidate.turns[1]})
+                .second);
         const auto c = planner.five_bar().direct(candidate.q);
         ASSERT_TRUE(c);
         EXPECT_NEAR((*c - goal).norm(), 0.0, 1e-9);
@@ -46,8 +47,9 @@ TEST(GoalCandidates, AllMapBackToTheGoalAndStayInRange) {
         EXPECT_TRUE(planner.map().grid().in_search_range(candidate.q));
         EXPECT_TRUE(planner.checker().free(candidate.q, restricted));
         const Joints base = *planner.five_bar().inverse(goal, candidate.mode);
-        EXPECT_NEAR((candidate.q - base - kTwoPi * Joints(candidate.turns[0], candidate.turns[1])).norm(),
-                    0.0, 1e-12);
+        EXPECT_NEAR(
+            (candidate.q - base - kTwoPi * Joints(candidate.turns[0], candidate.turns[1])).norm(),
+            0.0, 1e-12);
       }
     }
   }

@@ -23,7 +23,8 @@ struct Fixture {
   JointMap map;
   Paving paving;
   explicit Fixture(int cells)
-      : map(JointMap::build(FiveBar(fivebar::model::dextar()), MapOptions{GridSpec{cells}, {}, 0, {}})),
+      : map(JointMap::build(FiveBar(fivebar::model::dextar()),
+                            MapOptions{GridSpec{cells}, {}, 0, {}})),
         paving(Paving::build(map, false)) {}
 };
 
@@ -33,7 +34,8 @@ const Fixture& fixture() {
 }
 
 /// Random unwrapped configurations in passable cells anywhere in the 3 x 3 tiles.
-std::vector<Joints> passable_points(const JointMap& map, int count, unsigned seed, bool restricted) {
+std::vector<Joints> passable_points(const JointMap& map, int count, unsigned seed,
+                                    bool restricted) {
   std::mt19937_64 random(seed);
   std::uniform_real_distribution<double> angle(-3.0 * std::numbers::pi, 3.0 * std::numbers::pi);
   std::vector<Joints> points;
@@ -47,7 +49,8 @@ std::vector<Joints> passable_points(const JointMap& map, int count, unsigned see
 }
 
 /// Plain Dijkstra over the lifted grid with the same moves as grid_astar.
-double grid_dijkstra(const JointMap& map, const Joints& start, const Joints& goal, bool restricted) {
+double grid_dijkstra(const JointMap& map, const Joints& start, const Joints& goal,
+                     bool restricted) {
   const auto& grid = map.grid();
   const std::int64_t n = grid.cells_per_turn;
   const std::int64_t side = 3 * n;
@@ -70,8 +73,9 @@ double grid_dijkstra(const JointMap& map, const Joints& start, const Joints& goa
       for (int b = -1; b <= 1; ++b) {
         if (a == 0 && b == 0) continue;
         if (!map.passable_unwrapped(j1 + a, j3 + b, restricted)) continue;
-        if (a != 0 && b != 0 && (!map.passable_unwrapped(j1 + a, j3, restricted) ||
-                                 !map.passable_unwrapped(j1, j3 + b, restricted))) {
+        if (a != 0 && b != 0 &&
+            (!map.passable_unwrapped(j1 + a, j3, restricted) ||
+             !map.passable_unwrapped(j1, j3 + b, restricted))) {
           continue;
         }
         const double next = d + ((a != 0 && b != 0) ? std::sqrt(2.0) * r : r);
@@ -134,8 +138,8 @@ void expect_passable_path(const JointMap& map, const Path& path, const Joints& s
 /// Runs search and reference on start/goal pairs: the same verdict, the same cost, a passable
 /// path, and a shortcut of it that is passable and no longer. Returns how many pairs connect.
 template <typename Search, typename Reference>
-int compare_with_reference(const JointMap& map, const std::vector<Joints>& points,
-                           bool restricted, const Search& search, const Reference& reference) {
+int compare_with_reference(const JointMap& map, const std::vector<Joints>& points, bool restricted,
+                           const Search& search, const Reference& reference) {
   int found = 0;
   for (std::size_t i = 0; i + 1 < points.size(); i += 2) {
     const Path path = search(points[i], points[i + 1]);
@@ -163,11 +167,14 @@ TEST(GridAstar, CostEqualsDijkstraAndPathsArePassable) {
   const Fixture& s = fixture();
   for (const bool restricted : {false, true}) {
     const auto points = passable_points(s.map, 24, restricted ? 2 : 1, restricted);
-    EXPECT_GT(compare_with_reference(
-                  s.map, points, restricted,
-                  [&](const Joints& a, const Joints& b) { return grid_astar(s.map, a, b, restricted); },
-                  [&](const Joints& a, const Joints& b) { return grid_dijkstra(s.map, a, b, restricted); }),
-              3);
+    EXPECT_GT(
+        compare_with_reference(
+            s.map, points, restricted,
+            [&](const Joints& a, const Joints& b) { return grid_astar(s.map, a, b, restricted); },
+            [&](const Joints& a, const Joints& b) {
+              return grid_dijkstra(s.map, a, b, restricted);
+            }),
+        3);
   }
 }
 
@@ -185,7 +192,8 @@ TEST(Search, MultiTurnPathsCrossTheSeams) {
   const Fixture& s = fixture();
   // The same configuration one turn further: reachable only across the seams of the map.
   const Joints start(1.6, 1.0);
-  for (const Joints& turns : {Joints(0.0, 1.0), Joints(1.0, 0.0), Joints(1.0, 1.0), Joints(-1.0, 0.0)}) {
+  for (const Joints& turns :
+       {Joints(0.0, 1.0), Joints(1.0, 0.0), Joints(1.0, 1.0), Joints(-1.0, 0.0)}) {
     const Joints goal = start + kTwoPi * turns;
     for (const Path& path :
          {grid_astar(s.map, start, goal, false), graph_astar(s.paving, start, goal)}) {
@@ -202,7 +210,8 @@ TEST(Search, MultiTurnPathsCrossTheSeams) {
   EXPECT_EQ(graph_astar(s.paving, Joints(std::nan(""), 0.0), start).status, Status::InvalidRequest);
   EXPECT_EQ(grid_astar(s.map, Joints(std::numbers::pi, 0.0), start, false).status,
             Status::Unreachable);
-  EXPECT_EQ(graph_astar(s.paving, Joints(std::numbers::pi, 0.0), start).status, Status::Unreachable);
+  EXPECT_EQ(graph_astar(s.paving, Joints(std::numbers::pi, 0.0), start).status,
+            Status::Unreachable);
 }
 
 TEST(SegmentPassable, NeverPassesWhatDenseSamplingBlocks) {

@@ -35,7 +35,8 @@ TEST(Figure, WritesARasterWithItsColours) {
 TEST(Figure, PanelsLinesAndUnwritablePath) {
   Figure figure(600, 300, 1, 2);
   figure.title("two panels");
-  figure.panel(0, 0).polyline({{0, 0}, {1, 1}, {NAN, NAN}, {2, 0}}, palette::kBlack, 2.0, false, "a");
+  figure.panel(0, 0).polyline({{0, 0}, {1, 1}, {NAN, NAN}, {2, 0}}, palette::kBlack, 2.0, false,
+                              "a");
   figure.panel(0, 1).markers({{0, 0}, {3, 4}}, palette::kGreen).equal_aspect();
   EXPECT_THROW(figure.panel(1, 0), PlotError);
   EXPECT_THROW(figure.save_png("/nonexistent-dir/x.png"), PlotError);
@@ -49,10 +50,10 @@ TEST(Figure, SpannedPanelsCoverTheirCellsAndFramesSitOutsideThePlotArea) {
   Figure figure(400, 300, 2, 2);
   figure.panel(0, 0, 2, 1).raster({1, 1, {0.0, 1.0}, {0.0, 1.0}, {palette::kRed}});
   figure.panel(0, 1, 2, 1).raster({1, 1, {0.0, 1.0}, {0.0, 1.0}, {palette::kBlue}});
-  EXPECT_NO_THROW(figure.panel(0, 0, 2, 1));             // the same span again
-  EXPECT_THROW(figure.panel(1, 0), PlotError);           // covered by (0, 0)
-  EXPECT_THROW(figure.panel(0, 0, 1, 2), PlotError);     // already spans other cells
-  EXPECT_THROW(figure.panel(0, 1, 3, 1), PlotError);     // beyond the grid
+  EXPECT_NO_THROW(figure.panel(0, 0, 2, 1));          // the same span again
+  EXPECT_THROW(figure.panel(1, 0), PlotError);        // covered by (0, 0)
+  EXPECT_THROW(figure.panel(0, 0, 1, 2), PlotError);  // already spans other cells
+  EXPECT_THROW(figure.panel(0, 1, 3, 1), PlotError);  // beyond the grid
   EXPECT_THROW(figure.panel(0, 0, 0, 1), PlotError);
   figure.save_png(path);
   const Png png(path);

@@ -103,7 +103,8 @@ TEST(Logger, RejectsUnknownLevel) {
 
 TEST(Logger, JournalPrefixesUnderSystemd) {
   // Capture stderr in a file while logging with JOURNAL_STREAM set.
-  const auto path = std::filesystem::temp_directory_path() / ("fivebar_log" + std::to_string(::getpid()));
+  const auto path =
+      std::filesystem::temp_directory_path() / ("fivebar_log" + std::to_string(::getpid()));
   const int saved = ::dup(STDERR_FILENO);
   {
     std::FILE* file = std::fopen(path.c_str(), "w");
@@ -129,7 +130,8 @@ TEST(Notify, SendsReadyToTheNotifySocket) {
   sockaddr_un address{};
   address.sun_family = AF_UNIX;
   const std::string socket_path =
-      (std::filesystem::temp_directory_path() / ("fivebar_notify" + std::to_string(::getpid()))).string();
+      (std::filesystem::temp_directory_path() / ("fivebar_notify" + std::to_string(::getpid())))
+          .string();
   std::filesystem::remove(socket_path);
   std::strncpy(address.sun_path, socket_path.c_str(), sizeof address.sun_path - 1);
   ASSERT_EQ(::bind(receiver, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
@@ -143,7 +145,8 @@ TEST(Notify, SendsReadyToTheNotifySocket) {
   ::close(receiver);
   std::filesystem::remove(socket_path);
   ASSERT_GT(size, 0);
-  EXPECT_EQ(std::string(buffer, static_cast<std::size_t>(size)), "READY=1\nSTATUS=serving 2 robots");
+  EXPECT_EQ(std::string(buffer, static_cast<std::size_t>(size)),
+            "READY=1\nSTATUS=serving 2 robots");
   notify_status("no socket: no-op");  // must not fail without NOTIFY_SOCKET
 }
 

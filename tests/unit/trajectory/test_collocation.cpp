@@ -24,7 +24,8 @@ CollocationProblem problem_without_torque(const dynamics::DynamicModel& model) {
 }
 
 /// Velocities of a slow rest-to-rest guess (half sine) over `duration` at N + 1 times.
-std::vector<Eigen::VectorXd> guess(const Eigen::VectorXd& distance, double duration, int intervals) {
+std::vector<Eigen::VectorXd> guess(const Eigen::VectorXd& distance, double duration,
+                                   int intervals) {
   std::vector<Eigen::VectorXd> velocities;
   for (int k = 0; k <= intervals; ++k) {
     velocities.push_back(distance * (M_PI / (2.0 * duration)) * std::sin(M_PI * k / intervals));
@@ -35,7 +36,8 @@ std::vector<Eigen::VectorXd> guess(const Eigen::VectorXd& distance, double durat
 TEST(Collocation, FreePathFindsTheBangBangOfTheLongestJoint) {
   const dynamics::DynamicModel model(model::dextar());
   const CollocationProblem problem = problem_without_torque(model);
-  const CollocationResult result = solve_collocation(problem, 20, 0.1, guess(problem.goal - problem.start, 0.1, 20));
+  const CollocationResult result =
+      solve_collocation(problem, 20, 0.1, guess(problem.goal - problem.start, 0.1, 20));
   ASSERT_TRUE(result.converged) << result.message;
   // Joint 1 moves 0.3 rad at 500 rad/s^2 without reaching 52 rad/s: T = 2 sqrt(0.3 / 500).
   EXPECT_NEAR(result.duration, 2.0 * std::sqrt(0.3 / 500.0), 1e-6);
@@ -47,8 +49,9 @@ TEST(Collocation, FixedPathAgreesWithTheTimeOptimalParameterization) {
   // "++" to "-+") under velocity, acceleration and torque limits, by reachability analysis and by
   // collocation on 40 intervals of constant s_ddot.
   const dynamics::DynamicModel model(model::dextar());
-  const trajectory::JointPath path({Joints(-0.9695, 1.6831), Joints(-0.5737, 1.1599), Joints(-0.1913, -0.2413),
-                                    Joints(0.0384, -1.0192), Joints(0.2359, -1.6750)});
+  const trajectory::JointPath path({Joints(-0.9695, 1.6831), Joints(-0.5737, 1.1599),
+                                    Joints(-0.1913, -0.2413), Joints(0.0384, -1.0192),
+                                    Joints(0.2359, -1.6750)});
   const trajectory::ToppResult topp =
       trajectory::parameterize(path, model, trajectory::topp_limits(model.robot().planning));
   ASSERT_TRUE(topp.ok());
@@ -62,7 +65,8 @@ TEST(Collocation, FixedPathAgreesWithTheTimeOptimalParameterization) {
   const double slow = 1.2 * topp.duration;
   std::vector<Eigen::VectorXd> profile;
   for (int k = 0; k <= 40; ++k) {
-    profile.push_back(Eigen::VectorXd::Constant(1, topp.motion->path_state(topp.duration * k / 40).sd / 1.2));
+    profile.push_back(
+        Eigen::VectorXd::Constant(1, topp.motion->path_state(topp.duration * k / 40).sd / 1.2));
   }
   const CollocationResult result = solve_collocation(problem, 40, slow, profile);
   ASSERT_TRUE(result.converged) << result.message;

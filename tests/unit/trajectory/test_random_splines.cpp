@@ -17,7 +17,9 @@ namespace {
 
 using kinematics::Vec2;
 
-Vec2 mm(double x, double y) { return {x / 1000.0, y / 1000.0}; }
+Vec2 mm(double x, double y) {
+  return {x / 1000.0, y / 1000.0};
+}
 
 /// A start, an A* path to the nearest goal candidate, and its interior points.
 struct Move {
@@ -55,7 +57,8 @@ class RandomSplinesTest : public ::testing::Test {
     return {};
   }
 
-  static RandomSplineResult plan(const Move& m, bool fixed, const RandomSplineOptions& options = {}) {
+  static RandomSplineResult plan(const Move& m, bool fixed,
+                                 const RandomSplineOptions& options = {}) {
     return plan_random_splines(*dynamics_, planner_->checker(), m.start, m.goal,
                                dynamics_->robot().planning, fixed ? &m.path : nullptr, m.interior,
                                options);
@@ -122,7 +125,8 @@ TEST(RandomSplines, OptimalDurationIsTheMinimumOfTheObjective) {
     for (double t = 1e-4; t < 100.0; t *= 1.01) {
       if (c.objective(t) < c.objective(best)) best = t;
     }
-    const double brute = golden_minimum([&](double t) { return c.objective(t); }, best / 1.02, best * 1.02);
+    const double brute =
+        golden_minimum([&](double t) { return c.objective(t); }, best / 1.02, best * 1.02);
     EXPECT_NEAR(c.optimal_duration(), brute, 1e-6 * brute) << trial;
   }
   EXPECT_EQ((ObjectiveCoefficients{0.0, 0.0, 1.0}.optimal_duration()), 0.0);  // minimum time
@@ -143,7 +147,8 @@ TEST_F(RandomSplinesTest, CoefficientsGiveTheObjectiveOfTheTimedMotion) {
     for (int i = 0; i <= n; ++i) {
       const JointState s = spline.at(duration * i / n);
       const auto tau = dynamics_->inverse(s.position, s.velocity, s.acceleration);
-      integral += (i == 0 || i == n ? 0.5 : 1.0) * duration / n * (tau.value / tau_max).squaredNorm();
+      integral +=
+          (i == 0 || i == n ? 0.5 : 1.0) * duration / n * (tau.value / tau_max).squaredNorm();
     }
     return mu * duration + (1.0 - mu) * integral;
   };
@@ -167,21 +172,25 @@ TEST_F(RandomSplinesTest, BoundsPutThePeaksExactlyOnTheLimits) {
     return peaks;
   };
   // T* (eq. 6.19): the larger of the velocity and acceleration ratios is exactly 1.
-  const double bound = velocity_acceleration_bound(normalized, limits.max_velocity,
-                                                   limits.max_acceleration_dynamic);
+  const double bound =
+      velocity_acceleration_bound(normalized, limits.max_velocity, limits.max_acceleration_dynamic);
   const JointPeaks peaks = dense_peaks(timed(normalized, bound));
   EXPECT_NEAR(std::max(peaks.velocity.maxCoeff() / limits.max_velocity,
                        peaks.acceleration.maxCoeff() / limits.max_acceleration_dynamic),
               1.0, 1e-6);
   // Each bound alone puts its own peak on its limit.
-  EXPECT_NEAR(dense_peaks(timed(normalized, velocity_acceleration_bound(normalized, limits.max_velocity, 1e30)))
-                      .velocity.maxCoeff(), limits.max_velocity, 1e-6 * limits.max_velocity);
-  EXPECT_NEAR(dense_peaks(timed(normalized, velocity_acceleration_bound(normalized, 1e30, limits.max_acceleration_dynamic)))
-                      .acceleration.maxCoeff(), limits.max_acceleration_dynamic,
-              1e-6 * limits.max_acceleration_dynamic);
+  EXPECT_NEAR(dense_peaks(timed(normalized,
+                                velocity_acceleration_bound(normalized, limits.max_velocity, 1e30)))
+                  .velocity.maxCoeff(),
+              limits.max_velocity, 1e-6 * limits.max_velocity);
+  EXPECT_NEAR(dense_peaks(timed(normalized, velocity_acceleration_bound(
+                                                normalized, 1e30, limits.max_acceleration_dynamic)))
+                  .acceleration.maxCoeff(),
+              limits.max_acceleration_dynamic, 1e-6 * limits.max_acceleration_dynamic);
   // T_L (table 6): at T_L the largest |tau| over the same samples is the torque limit.
   const int samples = 500;
-  const NormalizedDynamics dyn = normalized_dynamics(normalized, *dynamics_, limits.max_torque, 1.0, samples);
+  const NormalizedDynamics dyn =
+      normalized_dynamics(normalized, *dynamics_, limits.max_torque, 1.0, samples);
   ASSERT_EQ(dyn.status, dynamics::Status::Ok);
   EXPECT_TRUE(std::isinf(dyn.torque_interval.upper));  // no gravity in the plane
   const double lower = dyn.torque_interval.lower;
@@ -189,15 +198,16 @@ TEST_F(RandomSplinesTest, BoundsPutThePeaksExactlyOnTheLimits) {
   double peak_torque = 0.0;
   for (int i = 0; i <= samples; ++i) {
     const JointState s = spline.at(lower * i / samples);
-    peak_torque = std::max(peak_torque, dynamics_->inverse(s.position, s.velocity, s.acceleration)
-                                            .value.cwiseAbs().maxCoeff());
+    peak_torque = std::max(
+        peak_torque,
+        dynamics_->inverse(s.position, s.velocity, s.acceleration).value.cwiseAbs().maxCoeff());
   }
   EXPECT_NEAR(peak_torque, limits.max_torque, 1e-9 * limits.max_torque);
 }
 
 TEST_F(RandomSplinesTest, ThesisMovesOneAndTwoAreValidFreeAndOnTheFixedPath) {
-  for (const auto& [from, to] : {std::pair{mm(-20, 40), mm(280, -70)},
-                                 std::pair{mm(-150, 225), mm(150, 225)}}) {
+  for (const auto& [from, to] :
+       {std::pair{mm(-20, 40), mm(280, -70)}, std::pair{mm(-150, 225), mm(150, 225)}}) {
     const Move m = move(from, to);
     for (bool fixed : {false, true}) {
       const RandomSplineResult result = plan(m, fixed);
@@ -210,7 +220,8 @@ TEST_F(RandomSplinesTest, ThesisMovesOneAndTwoAreValidFreeAndOnTheFixedPath) {
       EXPECT_TRUE(report.ok()) << report.message;
       // Minimum time: the timing sits on a limit (torque through the dynamics, or velocity).
       EXPECT_GT(std::max({report.peak_torque_ratio, report.peak_velocity_ratio,
-                          report.peak_acceleration_ratio}), 0.99);
+                          report.peak_acceleration_ratio}),
+                0.99);
       if (fixed) {  // every via point lies on the A* polyline
         const auto& w = result.motion->waypoints();
         for (std::size_t i = 1; i + 1 < w.size(); ++i) {
@@ -242,7 +253,8 @@ TEST_F(RandomSplinesTest, EffortWeightGivesAValidSlowerTradeOff) {
   for (int i = 0; i <= n; ++i) {
     const JointState s = result.motion->at(result.duration * i / n);
     const auto tau = dynamics_->inverse(s.position, s.velocity, s.acceleration);
-    integral += (i == 0 || i == n ? 0.5 : 1.0) * result.duration / n * (tau.value / tau_max).squaredNorm();
+    integral +=
+        (i == 0 || i == n ? 0.5 : 1.0) * result.duration / n * (tau.value / tau_max).squaredNorm();
   }
   EXPECT_NEAR(result.objective, 0.5 * result.duration + 0.5 * integral, 1e-3 * result.objective);
   // Effort counts, so no limit is reached: the duration is the interior minimum of eq. 6.17.

@@ -39,17 +39,19 @@ void check_profile(const StraightLine& line, const JointLimits& limits, bool jer
   EXPECT_LE(peak_velocity, limits.velocity * (1.0 + 1e-9));
   EXPECT_LE(peak_acceleration, limits.acceleration * (1.0 + 1e-9));
   // Minimum time: the binding limit is reached by the joint that moves the most.
-  EXPECT_TRUE(peak_velocity > limits.velocity * 0.999 || peak_acceleration > limits.acceleration * 0.999 ||
-              jerk_limited);
+  EXPECT_TRUE(peak_velocity > limits.velocity * 0.999 ||
+              peak_acceleration > limits.acceleration * 0.999 || jerk_limited);
 }
 
 TEST(StraightLine, TrapezoidClosedFormDurations) {
   const JointLimits limits{52.0, 220.0, 60000.0};
   // Long move: v^2/a = 12.3 rad < 20 rad, so it cruises: T = d/v + v/a.
-  const StraightLine cruise(Joints(0.0, 0.0), Joints(20.0, -5.0), limits, StraightLine::Shape::Trapezoid);
+  const StraightLine cruise(Joints(0.0, 0.0), Joints(20.0, -5.0), limits,
+                            StraightLine::Shape::Trapezoid);
   EXPECT_NEAR(cruise.duration(), 20.0 / 52.0 + 52.0 / 220.0, 1e-12);
   // Short move: T = 2 sqrt(d / a).
-  const StraightLine short_move(Joints(1.0, 2.0), Joints(0.0, 3.5), limits, StraightLine::Shape::Trapezoid);
+  const StraightLine short_move(Joints(1.0, 2.0), Joints(0.0, 3.5), limits,
+                                StraightLine::Shape::Trapezoid);
   EXPECT_NEAR(short_move.duration(), 2.0 * std::sqrt(1.5 / 220.0), 1e-12);
 }
 
@@ -76,12 +78,11 @@ TEST(StraightLine, ProfilesRespectLimitsAndEndAtRest) {
 
 TEST(StraightLine, SmoothedCoversAllPhaseCases) {
   // Low jerk: acceleration limit never reached; tiny move: no cruise; long move: all seven phases.
-  for (const auto& [distance, limits] :
-       {std::pair{0.001, JointLimits{52.0, 220.0, 60000.0}},
-        std::pair{0.5, JointLimits{52.0, 220.0, 60000.0}},
-        std::pair{30.0, JointLimits{52.0, 220.0, 60000.0}},
-        std::pair{3.0, JointLimits{52.0, 1000.0, 500.0}},
-        std::pair{30.0, JointLimits{5.0, 1000.0, 100.0}}}) {
+  for (const auto& [distance, limits] : {std::pair{0.001, JointLimits{52.0, 220.0, 60000.0}},
+                                         std::pair{0.5, JointLimits{52.0, 220.0, 60000.0}},
+                                         std::pair{30.0, JointLimits{52.0, 220.0, 60000.0}},
+                                         std::pair{3.0, JointLimits{52.0, 1000.0, 500.0}},
+                                         std::pair{30.0, JointLimits{5.0, 1000.0, 100.0}}}) {
     const StraightLine line(Joints(0.0, 0.0), Joints(distance, 0.0), limits,
                             StraightLine::Shape::Smoothed);
     check_profile(line, limits, true);
@@ -90,11 +91,13 @@ TEST(StraightLine, SmoothedCoversAllPhaseCases) {
 
 TEST(StraightLine, ZeroLengthAndBadLimits) {
   const JointLimits limits{52.0, 220.0, 60000.0};
-  const StraightLine still(Joints(1.0, 1.0), Joints(1.0, 1.0), limits, StraightLine::Shape::Smoothed);
+  const StraightLine still(Joints(1.0, 1.0), Joints(1.0, 1.0), limits,
+                           StraightLine::Shape::Smoothed);
   EXPECT_EQ(still.duration(), 0.0);
   EXPECT_EQ(still.at(0.5).position, Joints(1.0, 1.0));
-  EXPECT_THROW(StraightLine(Joints(0, 0), Joints(1, 1), {0.0, 1.0, 1.0}, StraightLine::Shape::Trapezoid),
-               std::invalid_argument);
+  EXPECT_THROW(
+      StraightLine(Joints(0, 0), Joints(1, 1), {0.0, 1.0, 1.0}, StraightLine::Shape::Trapezoid),
+      std::invalid_argument);
   EXPECT_THROW(StraightLine(Joints(NAN, 0), Joints(1, 1), limits, StraightLine::Shape::Trapezoid),
                std::invalid_argument);
 }

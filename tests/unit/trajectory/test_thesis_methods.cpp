@@ -16,12 +16,17 @@
 namespace fivebar::trajectory {
 namespace {
 
-Vec2 mm(double x, double y) { return {x / 1000.0, y / 1000.0}; }
+Vec2 mm(double x, double y) {
+  return {x / 1000.0, y / 1000.0};
+}
 
-constexpr Method kThesisMethods[] = {Method::StraightLine, Method::StraightLineSmooth, Method::NlpFixed,
-                                     Method::RandomSplines, Method::RandomSplinesFixed};
+constexpr Method kThesisMethods[] = {Method::StraightLine, Method::StraightLineSmooth,
+                                     Method::NlpFixed, Method::RandomSplines,
+                                     Method::RandomSplinesFixed};
 
-bool is_straight(Method method) { return method == Method::StraightLine || method == Method::StraightLineSmooth; }
+bool is_straight(Method method) {
+  return method == Method::StraightLine || method == Method::StraightLineSmooth;
+}
 
 PlanQuery move_query(Vec2 from, Vec2 to, Method method, std::uint64_t seed) {
   PlanQuery query;
@@ -40,7 +45,8 @@ class ThesisMethodsTest : public ::testing::Test {
   static void SetUpTestSuite() {
     free_space_ = new TrajectoryPlanner(model::dextar(), {});
     workspace::MapOptions with_obstacles;
-    with_obstacles.obstacles = workspace::load_obstacles(FIVEBAR_SOURCE_DIR "/deploy/obstacles/move4.yaml");
+    with_obstacles.obstacles =
+        workspace::load_obstacles(FIVEBAR_SOURCE_DIR "/deploy/obstacles/move4.yaml");
     among_obstacles_ = new TrajectoryPlanner(model::dextar(), with_obstacles);
   }
   static void TearDownTestSuite() {
@@ -81,7 +87,8 @@ TEST_F(ThesisMethodsTest, TimeOptimalIsNoSlowerThanAnyThesisMethodOnMovesOneToFo
     const ThesisMove& move = kThesisMoves[index];
     const TrajectoryPlanner& planner = move.obstacles ? *among_obstacles_ : *free_space_;
     SCOPED_TRACE("move " + std::to_string(index + 1));
-    const PlanOutcome best = planner.plan(move_query(move.start(), move.goal(), Method::TimeOptimal, 7));
+    const PlanOutcome best =
+        planner.plan(move_query(move.start(), move.goal(), Method::TimeOptimal, 7));
     expect_sound(best, planner, move.goal());
     EXPECT_EQ(best.method, Method::TimeOptimal);
     int compared = 0;
@@ -128,8 +135,10 @@ TEST_F(ThesisMethodsTest, OnTheStraightSegmentNlpIsNeverFasterThanTheTrapezoid) 
     if ((goal - start).norm() < 0.05) continue;
     std::vector<Joints> waypoints;
     for (int k = 0; k <= 4; ++k) waypoints.push_back(start + (goal - start) * (k / 4.0));
-    const double trapezoid = StraightLine(start, goal, limits, StraightLine::Shape::Trapezoid).duration();
-    const double smoothed = StraightLine(start, goal, limits, StraightLine::Shape::Smoothed).duration();
+    const double trapezoid =
+        StraightLine(start, goal, limits, StraightLine::Shape::Trapezoid).duration();
+    const double smoothed =
+        StraightLine(start, goal, limits, StraightLine::Shape::Smoothed).duration();
     const TimingResult nlp = time_fixed_path(waypoints, limits);
     ASSERT_EQ(nlp.status, TimingStatus::Ok) << nlp.message;
     EXPECT_GE(smoothed, trapezoid - 1e-9);
@@ -176,7 +185,8 @@ TEST_F(ThesisMethodsTest, RestrictedBandIsUsedOnlyWhenTheGoalNeedsIt) {
 }
 
 /// Seeded random tool positions that some configuration of the robot reaches in a free cell.
-std::vector<Vec2> random_reachable_points(const TrajectoryPlanner& planner, std::uint64_t seed, int count) {
+std::vector<Vec2> random_reachable_points(const TrajectoryPlanner& planner, std::uint64_t seed,
+                                          int count) {
   std::mt19937_64 random(seed);
   std::uniform_real_distribution<double> angle(-M_PI, M_PI);
   std::vector<Vec2> points;
@@ -184,7 +194,9 @@ std::vector<Vec2> random_reachable_points(const TrajectoryPlanner& planner, std:
   while (static_cast<int>(points.size()) < count) {
     const Joints q(angle(random), angle(random));
     const auto tool = kinematics.direct(q);
-    if (!tool || !kinematics.working_mode(q) || planner.map().cell_at(q).state != workspace::CellState::Free) continue;
+    if (!tool || !kinematics.working_mode(q) ||
+        planner.map().cell_at(q).state != workspace::CellState::Free)
+      continue;
     points.push_back(*tool);
   }
   return points;
@@ -198,7 +210,8 @@ void expect_random_moves_sound(const model::RobotModel& robot, std::uint64_t see
     const Vec2 from = points[2 * k];
     const Vec2 to = points[2 * k + 1];
     for (const Method method : kThesisMethods) {
-      SCOPED_TRACE(robot.name + " move " + std::to_string(k) + " " + std::string(to_string(method)));
+      SCOPED_TRACE(robot.name + " move " + std::to_string(k) + " " +
+                   std::string(to_string(method)));
       const PlanOutcome outcome = planner.plan(move_query(from, to, method, seed + k));
       if (outcome.status != PlanStatus::Ok) {
         // The straight line may be blocked; every other method plans on the A* path.
@@ -217,9 +230,13 @@ void expect_random_moves_sound(const model::RobotModel& robot, std::uint64_t see
   EXPECT_GE(planned, 4 * moves);
 }
 
-TEST(ThesisMethodsRandomMoves, DexTar) { expect_random_moves_sound(model::dextar(), 2026, 6); }
+TEST(ThesisMethodsRandomMoves, DexTar) {
+  expect_random_moves_sound(model::dextar(), 2026, 6);
+}
 
-TEST(ThesisMethodsRandomMoves, Rp5ah) { expect_random_moves_sound(model::rp5ah(), 2027, 6); }
+TEST(ThesisMethodsRandomMoves, Rp5ah) {
+  expect_random_moves_sound(model::rp5ah(), 2027, 6);
+}
 
 }  // namespace
 }  // namespace fivebar::trajectory

@@ -11,7 +11,9 @@
 namespace fivebar::trajectory {
 namespace {
 
-Vec2 mm(double x, double y) { return {x / 1000.0, y / 1000.0}; }
+Vec2 mm(double x, double y) {
+  return {x / 1000.0, y / 1000.0};
+}
 
 PlanQuery query_for(Vec2 from, Vec2 to, std::optional<Method> method) {
   PlanQuery query;
@@ -22,7 +24,8 @@ PlanQuery query_for(Vec2 from, Vec2 to, std::optional<Method> method) {
 }
 
 /// The shared soundness check (trajectory_checks.hpp) and the method that produced it.
-void expect_time_optimal(const PlanOutcome& outcome, const TrajectoryPlanner& planner, const Vec2& goal) {
+void expect_time_optimal(const PlanOutcome& outcome, const TrajectoryPlanner& planner,
+                         const Vec2& goal) {
   expect_sound(outcome, planner, goal);
   EXPECT_EQ(outcome.trajectory.method, Method::TimeOptimal);
 }
@@ -42,8 +45,10 @@ class TimeOptimalTest : public ::testing::Test {
 TrajectoryPlanner* TimeOptimalTest::free_space_ = nullptr;
 
 TEST_F(TimeOptimalTest, AutoReturnsTheTimeOptimalTrajectory) {
-  const PlanOutcome automatic = free_space_->plan(query_for(kMoveTwoStart, kMoveTwoGoal, std::nullopt));
-  const PlanOutcome alone = free_space_->plan(query_for(kMoveTwoStart, kMoveTwoGoal, Method::TimeOptimal));
+  const PlanOutcome automatic =
+      free_space_->plan(query_for(kMoveTwoStart, kMoveTwoGoal, std::nullopt));
+  const PlanOutcome alone =
+      free_space_->plan(query_for(kMoveTwoStart, kMoveTwoGoal, Method::TimeOptimal));
   expect_time_optimal(automatic, *free_space_, kMoveTwoGoal);
   EXPECT_EQ(automatic.method, Method::TimeOptimal);
   EXPECT_EQ(automatic.trajectory.duration(), alone.trajectory.duration());
@@ -56,7 +61,9 @@ TEST_F(TimeOptimalTest, GoalModeIsHonoured) {
     const PlanOutcome outcome = free_space_->plan(query);
     expect_time_optimal(outcome, *free_space_, kMoveTwoGoal);
     EXPECT_EQ(outcome.goal_mode, mode);
-    EXPECT_EQ(*free_space_->dynamics().kinematics().working_mode(outcome.trajectory.points.back().position), mode);
+    EXPECT_EQ(*free_space_->dynamics().kinematics().working_mode(
+                  outcome.trajectory.points.back().position),
+              mode);
   }
 }
 
@@ -94,25 +101,33 @@ TEST_F(TimeOptimalTest, StartInTheRestrictedBandUsesTheRestrictedLimits) {
   EXPECT_TRUE(outcome.validation.enters_restricted);
   EXPECT_LE(outcome.validation.peak_torque_ratio, 1.0 + 1e-6);
   for (const auto& p : outcome.trajectory.points) {
-    EXPECT_LE(p.effort.cwiseAbs().maxCoeff(), free_space_->dynamics().robot().restricted.max_torque * (1 + 1e-6));
+    EXPECT_LE(p.effort.cwiseAbs().maxCoeff(),
+              free_space_->dynamics().robot().restricted.max_torque * (1 + 1e-6));
   }
 }
 
 TEST_F(TimeOptimalTest, SearchRefusalsCarryTheirStatus) {
   const auto& planner = *free_space_;
   const auto limits = planner.dynamics().robot().planning;
-  const std::vector<Joints> starts{planner.dynamics().kinematics().inverse(mm(-150, 225), WorkingMode::MinusMinus).value()};
+  const std::vector<Joints> starts{
+      planner.dynamics().kinematics().inverse(mm(-150, 225), WorkingMode::MinusMinus).value()};
   const auto goals = planner.paths().goal_candidates(mm(150, 225), false);
   TimeOptimalOptions bad;
   bad.time_budget = 0.0;
-  EXPECT_EQ(plan_time_optimal(planner.dynamics(), planner.paths(), starts, goals, limits, false, bad).status,
+  EXPECT_EQ(
+      plan_time_optimal(planner.dynamics(), planner.paths(), starts, goals, limits, false, bad)
+          .status,
+      TimeOptimalStatus::Invalid);
+  EXPECT_EQ(plan_time_optimal(planner.dynamics(), planner.paths(), {Joints(std::nan(""), 0.0)},
+                              goals, limits, false)
+                .status,
             TimeOptimalStatus::Invalid);
-  EXPECT_EQ(plan_time_optimal(planner.dynamics(), planner.paths(), {Joints(std::nan(""), 0.0)}, goals, limits, false).status,
-            TimeOptimalStatus::Invalid);
-  const TimeOptimalResult none = plan_time_optimal(planner.dynamics(), planner.paths(), starts, {}, limits, false);
+  const TimeOptimalResult none =
+      plan_time_optimal(planner.dynamics(), planner.paths(), starts, {}, limits, false);
   EXPECT_EQ(none.status, TimeOptimalStatus::NoPath);
   EXPECT_FALSE(none.message.empty());
-  const TimeOptimalResult found = plan_time_optimal(planner.dynamics(), planner.paths(), starts, goals, limits, false);
+  const TimeOptimalResult found =
+      plan_time_optimal(planner.dynamics(), planner.paths(), starts, goals, limits, false);
   ASSERT_EQ(found.status, TimeOptimalStatus::Ok);
   EXPECT_GT(found.pruned, 0);  // the lower bound spares most of the 9 turn offsets per mode
   for (std::size_t i = 1; i < found.ranked.size(); ++i) {
@@ -164,17 +179,26 @@ void random_moves(const model::RobotModel& robot, int count, std::uint64_t seed)
     least_gain = std::min(least_gain, g);
   }
   EXPECT_GT(straight, count / 2);
-  std::printf("%s, seed %llu: %d moves, %d valid; straight line feasible on %d, time-optimal slower "
-              "on %d, faster by %.1f %% on average, %.1f %% at least\n",
-              robot.name.c_str(), static_cast<unsigned long long>(seed), count, valid, straight, slower,
-              100.0 * gain / std::max(straight, 1), 100.0 * least_gain);
+  std::printf(
+      "%s, seed %llu: %d moves, %d valid; straight line feasible on %d, time-optimal slower "
+      "on %d, faster by %.1f %% on average, %.1f %% at least\n",
+      robot.name.c_str(), static_cast<unsigned long long>(seed), count, valid, straight, slower,
+      100.0 * gain / std::max(straight, 1), 100.0 * least_gain);
 }
 
 // 1000 moves in all, in four tests that ctest can run side by side.
-TEST(TimeOptimalRandomMoves, DexTarA) { random_moves(model::dextar(), 250, 2024); }
-TEST(TimeOptimalRandomMoves, DexTarB) { random_moves(model::dextar(), 250, 2026); }
-TEST(TimeOptimalRandomMoves, Rp5ahA) { random_moves(model::rp5ah(), 250, 2025); }
-TEST(TimeOptimalRandomMoves, Rp5ahB) { random_moves(model::rp5ah(), 250, 2027); }
+TEST(TimeOptimalRandomMoves, DexTarA) {
+  random_moves(model::dextar(), 250, 2024);
+}
+TEST(TimeOptimalRandomMoves, DexTarB) {
+  random_moves(model::dextar(), 250, 2026);
+}
+TEST(TimeOptimalRandomMoves, Rp5ahA) {
+  random_moves(model::rp5ah(), 250, 2025);
+}
+TEST(TimeOptimalRandomMoves, Rp5ahB) {
+  random_moves(model::rp5ah(), 250, 2027);
+}
 
 }  // namespace
 }  // namespace fivebar::trajectory

@@ -68,7 +68,8 @@ TEST(JointPath, InterpolatesWithContinuousSecondDerivativeAndNaturalEnds) {
   EXPECT_LT(path.at(0.0).ddq.norm(), 1e-12);
   EXPECT_LT(path.at(path.length()).ddq.norm(), 1e-12);
   for (std::size_t i = 1; i + 1 < path.knots().size(); ++i) {
-    const PathPoint before = path.at(path.knots()[i] - 1e-9), after = path.at(path.knots()[i] + 1e-9);
+    const PathPoint before = path.at(path.knots()[i] - 1e-9),
+                    after = path.at(path.knots()[i] + 1e-9);
     EXPECT_LT((before.dq - after.dq).norm(), 1e-6) << "knot " << i;
     EXPECT_LT((before.ddq - after.ddq).norm(), 1e-6) << "knot " << i;
   }
@@ -96,12 +97,15 @@ TEST(JointPath, CurvatureOfACircularArc) {
   // 21 points on a quarter circle of radius 0.5 rad: the curvature is 2 / rad inside (the
   // natural ends, straight, make it overshoot a little next to them); bunched points make it large.
   std::vector<Joints> arc;
-  for (int k = 0; k <= 20; ++k) arc.emplace_back(0.5 * std::cos(0.025 * M_PI * k), 0.5 * std::sin(0.025 * M_PI * k));
+  for (int k = 0; k <= 20; ++k)
+    arc.emplace_back(0.5 * std::cos(0.025 * M_PI * k), 0.5 * std::sin(0.025 * M_PI * k));
   const JointPath path(arc);
   EXPECT_GT(path.max_curvature(), 2.0);
   EXPECT_LT(path.max_curvature(), 3.0);
   EXPECT_NEAR(path.at(path.length() / 2).ddq.norm(), 2.0, 0.02);
-  EXPECT_GT(JointPath({Joints(0, 0), Joints(1e-3, 0), Joints(1e-3, 1e-3), Joints(1, 1)}).max_curvature(), 100.0);
+  EXPECT_GT(
+      JointPath({Joints(0, 0), Joints(1e-3, 0), Joints(1e-3, 1e-3), Joints(1, 1)}).max_curvature(),
+      100.0);
   EXPECT_EQ(JointPath({Joints(0, 0), Joints(1, 2)}).max_curvature(), 0.0);
 }
 
@@ -143,7 +147,8 @@ TEST_F(ToppTest, SingleJointWithoutTorqueLimitIsTheTrapezoid) {
     const ToppResult result = parameterize(JointPath({kCentre, goal}), *model_, limits);
     ASSERT_TRUE(result.ok()) << result.message;
     EXPECT_NEAR(result.duration, expected, 1e-3 * expected) << "v = " << velocity;
-    const StraightLine trapezoid(kCentre, goal, {velocity, 500.0, 1e9}, StraightLine::Shape::Trapezoid);
+    const StraightLine trapezoid(kCentre, goal, {velocity, 500.0, 1e9},
+                                 StraightLine::Shape::Trapezoid);
     EXPECT_NEAR(result.duration, trapezoid.duration(), 1e-3 * expected);
     EXPECT_GE(result.duration, trapezoid.duration() * (1.0 - 1e-9));  // never beats the optimum
   }
@@ -165,7 +170,8 @@ TEST_F(ToppTest, EveryGridPointHasAnActiveConstraint) {
     const PathPoint point = path.at(p.s[k]);
     const PathDynamics d = path_dynamics(*model_, point).value;
     const double torque = (d.a * u + d.b * x).cwiseAbs().maxCoeff() / limits.torque;
-    const double acceleration = (point.dq * u + point.ddq * x).cwiseAbs().maxCoeff() / limits.acceleration;
+    const double acceleration =
+        (point.dq * u + point.ddq * x).cwiseAbs().maxCoeff() / limits.acceleration;
     const double velocity = x / p.max_x[k];
     return std::max({torque, acceleration, velocity});
   };
@@ -174,7 +180,8 @@ TEST_F(ToppTest, EveryGridPointHasAnActiveConstraint) {
   };
   int joins = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    EXPECT_LE(std::max(ratio(i, p.u[i], p.x[i]), ratio(i + 1, p.u[i], p.x[i + 1])), 1.0 + 1e-9) << i;
+    EXPECT_LE(std::max(ratio(i, p.u[i], p.x[i]), ratio(i + 1, p.u[i], p.x[i + 1])), 1.0 + 1e-9)
+        << i;
     if (active(i)) continue;
     ++joins;
     ASSERT_LT(i + 1, n) << "the last step stops on a limit";
@@ -236,7 +243,8 @@ TEST_F(ToppTest, WorkEqualsKineticEnergy) {
   double work = 0.0, peak_energy = 0.0, previous_power = 0.0;
   for (int k = 0; k <= steps; ++k) {
     const JointState s = result.motion->at(k * dt);
-    const double power = model_->inverse(s.position, s.velocity, s.acceleration).value.dot(s.velocity);
+    const double power =
+        model_->inverse(s.position, s.velocity, s.acceleration).value.dot(s.velocity);
     if (k > 0) work += 0.5 * dt * (power + previous_power);
     previous_power = power;
     const double energy = model_->kinetic_energy(s.position, s.velocity).value;
@@ -262,7 +270,8 @@ TEST_F(ToppTest, ZeroInertiaPointNeedsNoSpecialCase) {
   options.intervals = 1000;  // s* = 0.4 is the grid point 500
   const ToppResult result = parameterize(path, *model_, planning_limits(), options);
   ASSERT_TRUE(result.ok()) << result.message;
-  for (std::size_t i = 1; i + 1 < result.profile.x.size(); ++i) EXPECT_GT(result.profile.x[i], 0.0) << i;
+  for (std::size_t i = 1; i + 1 < result.profile.x.size(); ++i)
+    EXPECT_GT(result.profile.x[i], 0.0) << i;
   const ValidationReport report = validate(*result.motion, *model_, *checker_, 1e-3);
   EXPECT_TRUE(report.ok()) << report.message;
 }
@@ -293,10 +302,11 @@ TEST_F(ToppTest, BadInputGivesAStatus) {
   EXPECT_EQ(parameterize(path, *model_, no_torque).status, ToppStatus::InvalidInput);
   ToppOptions one_interval;
   one_interval.intervals = 1;
-  EXPECT_EQ(parameterize(path, *model_, planning_limits(), one_interval).status, ToppStatus::InvalidInput);
+  EXPECT_EQ(parameterize(path, *model_, planning_limits(), one_interval).status,
+            ToppStatus::InvalidInput);
   // Through a type-2 singularity (A1 = A2 at q1 = q3 + pi ... disassembled before): undefined.
-  const ToppResult singular =
-      parameterize(JointPath({kCentre, Joints(kCentre[0] + 2.5, kCentre[1] - 2.5)}), *model_, planning_limits());
+  const ToppResult singular = parameterize(
+      JointPath({kCentre, Joints(kCentre[0] + 2.5, kCentre[1] - 2.5)}), *model_, planning_limits());
   EXPECT_EQ(singular.status, ToppStatus::Singular) << singular.message;
   EXPECT_FALSE(singular.message.empty());
   EXPECT_FALSE(singular.motion);

@@ -3,13 +3,15 @@
 #include <cmath>
 
 #include "fivebar/trajectory/trajectory_planner.hpp"
-#include "trajectory_checks.hpp"
 #include "fivebar/workspace/obstacles.hpp"
+#include "trajectory_checks.hpp"
 
 namespace fivebar::trajectory {
 namespace {
 
-Vec2 mm(double x, double y) { return {x / 1000.0, y / 1000.0}; }
+Vec2 mm(double x, double y) {
+  return {x / 1000.0, y / 1000.0};
+}
 
 class TrajectoryPlannerTest : public ::testing::Test {
  protected:
@@ -30,8 +32,8 @@ class TrajectoryPlannerTest : public ::testing::Test {
 TrajectoryPlanner* TrajectoryPlannerTest::planner_ = nullptr;
 
 TEST_F(TrajectoryPlannerTest, ThesisMovesOneAndTwoByStraightLine) {
-  for (const auto& [from, to] : {std::pair{mm(-20, 40), mm(280, -70)},
-                                 std::pair{mm(-150, 225), mm(150, 225)}}) {
+  for (const auto& [from, to] :
+       {std::pair{mm(-20, 40), mm(280, -70)}, std::pair{mm(-150, 225), mm(150, 225)}}) {
     for (const Method method : {Method::StraightLine, Method::StraightLineSmooth}) {
       const PlanOutcome outcome = planner_->plan(move(from, to, method));
       expect_sound(outcome, *planner_, to);
@@ -88,10 +90,12 @@ TEST_F(TrajectoryPlannerTest, AutoKeepsTheFastestCandidate) {
   }
   // AUTO is at least as fast as each method alone (the random splines, which it does not run once
   // the time-optimal method found a trajectory, included), and the time-optimal method beats them.
-  for (const Method method : {Method::StraightLine, Method::StraightLineSmooth, Method::NlpFixed,
-                              Method::RandomSplines, Method::RandomSplinesFixed, Method::TimeOptimal}) {
+  for (const Method method :
+       {Method::StraightLine, Method::StraightLineSmooth, Method::NlpFixed, Method::RandomSplines,
+        Method::RandomSplinesFixed, Method::TimeOptimal}) {
     const PlanOutcome alone = planner_->plan(move(mm(-20, 40), mm(280, -70), method));
-    ASSERT_EQ(alone.status, PlanStatus::Ok) << trajectory::to_string(method) << ": " << alone.message;
+    ASSERT_EQ(alone.status, PlanStatus::Ok)
+        << trajectory::to_string(method) << ": " << alone.message;
     EXPECT_LE(outcome.trajectory.duration(), alone.trajectory.duration() + 1e-12);
   }
   EXPECT_EQ(outcome.method, Method::TimeOptimal);
@@ -192,11 +196,13 @@ TEST_F(TrajectoryPlannerTest, GoalInsideAnObstacleIsUnreachable) {
 
 TEST_F(TrajectoryPlannerTest, MoveFourObstaclesBlockEveryStraightLineButNotThePath) {
   workspace::MapOptions environment;
-  environment.obstacles = workspace::load_obstacles(FIVEBAR_SOURCE_DIR "/deploy/obstacles/move4.yaml");
+  environment.obstacles =
+      workspace::load_obstacles(FIVEBAR_SOURCE_DIR "/deploy/obstacles/move4.yaml");
   const TrajectoryPlanner among_obstacles(model::dextar(), environment);
   EXPECT_EQ(among_obstacles.plan(move(mm(-180, 300), mm(180, 300), Method::StraightLine)).status,
             PlanStatus::NoPath);
-  const PlanOutcome around = among_obstacles.plan(move(mm(-180, 300), mm(180, 300), Method::NlpFixed));
+  const PlanOutcome around =
+      among_obstacles.plan(move(mm(-180, 300), mm(180, 300), Method::NlpFixed));
   expect_sound(around, among_obstacles, mm(180, 300));
 }
 
@@ -210,10 +216,12 @@ TEST_F(TrajectoryPlannerTest, ReceivedMapPlansLikeALocalOne) {
   const TrajectoryPlanner received(
       model::dextar(), workspace::JointMap::from_states(five_bar, local.grid(), states), {});
   const PlanQuery query = move(mm(-150, 225), mm(150, 225), std::nullopt);
-  EXPECT_EQ(received.plan(query).trajectory.duration(), planner_->plan(query).trajectory.duration());
+  EXPECT_EQ(received.plan(query).trajectory.duration(),
+            planner_->plan(query).trajectory.duration());
   // A map of another robot is refused.
-  EXPECT_THROW(workspace::JointMap::from_states(kinematics::FiveBar(model::rp5ah()), local.grid(), states),
-               std::invalid_argument);
+  EXPECT_THROW(
+      workspace::JointMap::from_states(kinematics::FiveBar(model::rp5ah()), local.grid(), states),
+      std::invalid_argument);
 }
 
 }  // namespace

@@ -43,8 +43,8 @@ class ValidatorTest : public ::testing::Test {
 
   Trajectory line(const Joints& a, const Joints& b, const model::ConstraintSet& set,
                   StraightLine::Shape shape = StraightLine::Shape::Trapezoid) const {
-    const StraightLine motion(a, b, {set.max_velocity, set.max_acceleration_kinematic, set.max_jerk},
-                              shape);
+    const StraightLine motion(
+        a, b, {set.max_velocity, set.max_acceleration_kinematic, set.max_jerk}, shape);
     SampleResult sampled = sample(motion, Method::StraightLine, 1e-3, *dynamics_);
     EXPECT_TRUE(sampled.ok) << sampled.message;
     return sampled.trajectory;
@@ -67,7 +67,9 @@ TEST_F(ValidatorTest, SampledStraightLineIsValidAndTouchesItsLimit) {
   const Trajectory trajectory = line(a, b, robot_->planning);
   ASSERT_GT(trajectory.points.size(), 10u);
   EXPECT_EQ(trajectory.points.front().time, 0.0);
-  EXPECT_NEAR(trajectory.duration(), StraightLine(a, b, {52, 220, 60000}, StraightLine::Shape::Trapezoid).duration(), 1e-12);
+  EXPECT_NEAR(trajectory.duration(),
+              StraightLine(a, b, {52, 220, 60000}, StraightLine::Shape::Trapezoid).duration(),
+              1e-12);
   ValidationOptions o = options();
   o.start = a;
   o.goal_tool = Vec2(0.06, 0.34);
@@ -143,7 +145,8 @@ TEST_F(ValidatorTest, InterferenceBetweenSamplesIsCaught) {
     const JointState s = motion.at(t);
     trajectory.points.push_back({t, s.position, s.velocity, s.acceleration, Joints::Zero()});
   }
-  trajectory.points.push_back({motion.duration(), b, Joints::Zero(), Joints::Zero(), Joints::Zero()});
+  trajectory.points.push_back(
+      {motion.duration(), b, Joints::Zero(), Joints::Zero(), Joints::Zero()});
   ValidationOptions o = options();
   o.allow_restricted = true;
   ValidationReport report = validate_trajectory(trajectory, *dynamics_, *checker_, o);
@@ -223,9 +226,9 @@ TEST_F(ValidatorTest, BadOptionsThrow) {
 }
 
 TEST(Method, NamesRoundTrip) {
-  for (const Method m : {Method::TimeOptimal, Method::RandomSplines, Method::RandomSplinesFixed,
-                         Method::NlpFixed, Method::StraightLine, Method::StraightLineSmooth,
-                         Method::CartesianPath}) {
+  for (const Method m :
+       {Method::TimeOptimal, Method::RandomSplines, Method::RandomSplinesFixed, Method::NlpFixed,
+        Method::StraightLine, Method::StraightLineSmooth, Method::CartesianPath}) {
     EXPECT_EQ(parse_method(to_string(m)), m);
   }
   EXPECT_FALSE(parse_method("fastest"));

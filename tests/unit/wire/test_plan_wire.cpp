@@ -51,7 +51,8 @@ TEST(PlanWire, TimeOptimalRequestIsPlannedAndAnswered) {
   const model::RobotModel robot = model::dextar();
   const trajectory::TrajectoryPlanner planner(robot, {});
   dds::Sample<fivebar_PlanRequest> request;
-  const auto start = planner.dynamics().kinematics().inverse({-0.020, 0.040}, model::WorkingMode::PlusPlus);
+  const auto start =
+      planner.dynamics().kinematics().inverse({-0.020, 0.040}, model::WorkingMode::PlusPlus);
   ASSERT_TRUE(start);
   request->start_position[0] = (*start)[0];
   request->start_position[1] = (*start)[1];

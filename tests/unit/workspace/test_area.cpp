@@ -55,7 +55,8 @@ TEST(Area, FiguresAreConsistentAndInRange) {
   EXPECT_NEAR(f.dextar.full.per_mode[0], f.dextar.full.per_mode[3], 2e-4);
   // RP-5AH: elbows out only, smaller than DexTAR.
   EXPECT_LT(f.rp5ah.full.total, f.dextar.full.total);
-  EXPECT_DOUBLE_EQ(f.rp5ah.full.total, f.rp5ah.full.per_mode[static_cast<int>(WorkingMode::MinusPlus)]);
+  EXPECT_DOUBLE_EQ(f.rp5ah.full.total,
+                   f.rp5ah.full.per_mode[static_cast<int>(WorkingMode::MinusPlus)]);
   EXPECT_GT(f.rp5ah.full.total, 0.15);
 }
 

@@ -42,9 +42,9 @@ TEST(JointMap, HoldsEveryStateAndReason) {
   EXPECT_GT(map.count(CellState::Free), 0u);
   EXPECT_GT(map.count(CellState::Restricted), 0u);
   EXPECT_GT(map.count(CellState::Blocked), 0u);
-  EXPECT_EQ(map.count(CellState::Free) + map.count(CellState::Restricted) +
-                map.count(CellState::Blocked),
-            360u * 360u);
+  EXPECT_EQ(
+      map.count(CellState::Free) + map.count(CellState::Restricted) + map.count(CellState::Blocked),
+      360u * 360u);
   bool seen[7] = {};
   for (int i1 = 0; i1 < 360; ++i1) {
     for (int i3 = 0; i3 < 360; ++i3) seen[static_cast<int>(map.reason(i1, i3))] = true;

@@ -35,24 +35,37 @@ std::string error_of(const std::function<void()>& action) {
 }
 
 TEST(Obstacles, ValidationRejectsBadShapesWithClearMessages) {
-  EXPECT_NE(error_of([] { Circle{Vec2(std::nan(""), 0.0), 0.1}.validate(); }).find("finite"),
+  EXPECT_NE(error_of([] {
+              Circle{Vec2(std::nan(""), 0.0), 0.1}.validate();
+            }).find("finite"),
             std::string::npos);
-  EXPECT_NE(error_of([] { Circle{Vec2(0.0, 0.0), -0.1}.validate(); }).find("positive"),
+  EXPECT_NE(error_of([] {
+              Circle{Vec2(0.0, 0.0), -0.1}.validate();
+            }).find("positive"),
             std::string::npos);
-  EXPECT_NE(error_of([] { Circle{Vec2(0.0, 0.0), std::nan("")}.validate(); }).find("finite"),
+  EXPECT_NE(error_of([] {
+              Circle{Vec2(0.0, 0.0), std::nan("")}.validate();
+            }).find("finite"),
             std::string::npos);
-  EXPECT_NE(error_of([] { Box{Vec2(0.0, 0.0), Vec2(0.1, 0.0), 0.0}.validate(); }).find("positive"),
+  EXPECT_NE(error_of([] {
+              Box{Vec2(0.0, 0.0), Vec2(0.1, 0.0), 0.0}.validate();
+            }).find("positive"),
             std::string::npos);
-  EXPECT_NE(error_of([] { Box{Vec2(0.0, 0.0), Vec2(0.1, 0.1), std::nan("")}.validate(); })
-                .find("angle"),
+  EXPECT_NE(error_of([] {
+              Box{Vec2(0.0, 0.0), Vec2(0.1, 0.1), std::nan("")}.validate();
+            }).find("angle"),
             std::string::npos);
-  EXPECT_NE(error_of([] { ConvexPolygon{{Vec2(0, 0), Vec2(1, 0)}}.validate(); }).find("at least 3"),
+  EXPECT_NE(error_of([] {
+              ConvexPolygon{{Vec2(0, 0), Vec2(1, 0)}}.validate();
+            }).find("at least 3"),
             std::string::npos);
-  EXPECT_NE(error_of([] { ConvexPolygon{{Vec2(0, 0), Vec2(1, 0), Vec2(2, 0)}}.validate(); })
-                .find("collinear"),
+  EXPECT_NE(error_of([] {
+              ConvexPolygon{{Vec2(0, 0), Vec2(1, 0), Vec2(2, 0)}}.validate();
+            }).find("collinear"),
             std::string::npos);
-  EXPECT_NE(error_of([] { ConvexPolygon{{Vec2(0, 0), Vec2(0, 0), Vec2(1, 1)}}.validate(); })
-                .find("degenerate"),
+  EXPECT_NE(error_of([] {
+              ConvexPolygon{{Vec2(0, 0), Vec2(0, 0), Vec2(1, 1)}}.validate();
+            }).find("degenerate"),
             std::string::npos);
   EXPECT_NE(error_of([] {
               ConvexPolygon{{Vec2(0, 0), Vec2(2, 0), Vec2(1, 0.2), Vec2(1, 2)}}.validate();
@@ -67,7 +80,9 @@ TEST(Obstacles, ValidationRejectsBadShapesWithClearMessages) {
     ConvexPolygon{star}.validate();
   });
   EXPECT_NE(pentagram.find("not convex"), std::string::npos) << pentagram;
-  EXPECT_NE(error_of([] { Obstacle{"pin", Circle{Vec2(0, 0), 0.0}}.validate(); }).find("'pin'"),
+  EXPECT_NE(error_of([] {
+              Obstacle{"pin", Circle{Vec2(0, 0), 0.0}}.validate();
+            }).find("'pin'"),
             std::string::npos);
   ObstacleSet set = sample_set();
   set.tool_radius = -0.01;
@@ -177,8 +192,10 @@ TEST(Obstacles, FclToolDistanceMatchesClosedForms) {
     for (std::size_t k = 0; k < set.obstacles.size(); ++k) {
       const double exact = point_obstacle(p, set.obstacles[k]) - set.tool_radius;
       const double fcl = field.tool_distance(p, k);
-      if (exact > 0.0) ASSERT_NEAR(fcl, exact, 1e-7) << p.transpose() << " obstacle " << k;
-      else ASSERT_LE(fcl, 1e-6);
+      if (exact > 0.0)
+        ASSERT_NEAR(fcl, exact, 1e-7) << p.transpose() << " obstacle " << k;
+      else
+        ASSERT_LE(fcl, 1e-6);
     }
   }
 }
@@ -217,7 +234,8 @@ TEST(Obstacles, MapBlocksExactlyTheCellsWhoseToolDiscTouches) {
       const Vec2 tool = *five_bar.direct(plain.centre(i1, i3));
       double clearance = 1e9;
       for (const auto& obstacle : options.obstacles.obstacles) {
-        clearance = std::min(clearance, point_obstacle(tool, obstacle) - options.obstacles.tool_radius);
+        clearance =
+            std::min(clearance, point_obstacle(tool, obstacle) - options.obstacles.tool_radius);
       }
       if (std::abs(clearance) < 1e-7) continue;  // on the edge: either verdict is right
       const bool hit = clearance <= 0.0;
@@ -243,7 +261,8 @@ TEST(Obstacles, LinksThatMustClearBlockMoreCells) {
       if (tool_only.reason(i1, i3) == Reason::Obstacle) {
         ASSERT_EQ(links.reason(i1, i3), Reason::Obstacle);
       }
-      if (links.reason(i1, i3) == Reason::Obstacle && tool_only.reason(i1, i3) != Reason::Obstacle) {
+      if (links.reason(i1, i3) == Reason::Obstacle &&
+          tool_only.reason(i1, i3) != Reason::Obstacle) {
         ++extra;
         // Some link capsule really comes within its half width of an obstacle.
         const auto pose = *five_bar.pose(links.centre(i1, i3));

@@ -73,7 +73,8 @@ TEST_P(PavingTest, EdgesJoinExactlyTheBoxesThatShareASideAndComeInPairs) {
   std::map<std::tuple<std::uint32_t, std::uint32_t, int, int>, double> found;
   for (std::size_t b = 0; b < paving.boxes().size(); ++b) {
     for (const BoxEdge& edge : paving.edges(b)) {
-      const auto key = std::make_tuple(std::uint32_t(b), edge.target, int(edge.turn[0]), int(edge.turn[1]));
+      const auto key =
+          std::make_tuple(std::uint32_t(b), edge.target, int(edge.turn[0]), int(edge.turn[1]));
       ASSERT_FALSE(found.contains(key)) << "duplicate edge";
       found[key] = edge.length;
       // Never shorter than the straight line between the lifted centres.

@@ -51,13 +51,15 @@ class Participant : public Entity {
 /// A publisher in some partitions (empty: the default partition).
 class Publisher : public Entity {
  public:
-  explicit Publisher(const Participant& participant, const std::vector<std::string>& partitions = {});
+  explicit Publisher(const Participant& participant,
+                     const std::vector<std::string>& partitions = {});
 };
 
 /// A subscriber in some partitions (empty: the default partition).
 class Subscriber : public Entity {
  public:
-  explicit Subscriber(const Participant& participant, const std::vector<std::string>& partitions = {});
+  explicit Subscriber(const Participant& participant,
+                      const std::vector<std::string>& partitions = {});
 };
 
 /// A guard condition, triggered by hand (e.g. to wake a waitset on shutdown).
@@ -84,7 +86,8 @@ class WaitSet : public Entity {
   void attach(const Entity& condition, dds_attach_t argument);
   void detach(const Entity& condition);
   /// Number of triggered conditions written into triggered (0 on timeout), or a negative rc.
-  [[nodiscard]] dds_return_t wait(std::span<dds_attach_t> triggered, dds_duration_t timeout) noexcept;
+  [[nodiscard]] dds_return_t wait(std::span<dds_attach_t> triggered,
+                                  dds_duration_t timeout) noexcept;
 };
 
 /// Calls callback(reader, argument) on the thread that delivers data to reader (Cyclone's receive

@@ -38,16 +38,33 @@ enum class Retcode : dds_return_t {
 };
 
 /// All return codes, for tables and tests.
-inline constexpr std::array kAllRetcodes{
-    Retcode::ok, Retcode::error, Retcode::unsupported, Retcode::bad_parameter,
-    Retcode::precondition_not_met, Retcode::out_of_resources, Retcode::not_enabled,
-    Retcode::immutable_policy, Retcode::inconsistent_policy, Retcode::already_deleted,
-    Retcode::timeout, Retcode::no_data, Retcode::illegal_operation,
-    Retcode::not_allowed_by_security, Retcode::in_progress, Retcode::try_again,
-    Retcode::interrupted, Retcode::not_allowed, Retcode::host_not_found, Retcode::no_network,
-    Retcode::no_connection, Retcode::not_enough_space, Retcode::out_of_range, Retcode::not_found};
+inline constexpr std::array kAllRetcodes{Retcode::ok,
+                                         Retcode::error,
+                                         Retcode::unsupported,
+                                         Retcode::bad_parameter,
+                                         Retcode::precondition_not_met,
+                                         Retcode::out_of_resources,
+                                         Retcode::not_enabled,
+                                         Retcode::immutable_policy,
+                                         Retcode::inconsistent_policy,
+                                         Retcode::already_deleted,
+                                         Retcode::timeout,
+                                         Retcode::no_data,
+                                         Retcode::illegal_operation,
+                                         Retcode::not_allowed_by_security,
+                                         Retcode::in_progress,
+                                         Retcode::try_again,
+                                         Retcode::interrupted,
+                                         Retcode::not_allowed,
+                                         Retcode::host_not_found,
+                                         Retcode::no_network,
+                                         Retcode::no_connection,
+                                         Retcode::not_enough_space,
+                                         Retcode::out_of_range,
+                                         Retcode::not_found};
 
-/// The code of a C API result: ok for any rc >= 0 (entity handles, counts), error for an unknown code.
+/// The code of a C API result: ok for any rc >= 0 (entity handles, counts), error for an unknown
+/// code.
 Retcode to_retcode(dds_return_t rc) noexcept;
 /// "DDS_RETCODE_TIMEOUT" and so on; never allocates.
 std::string_view retcode_name(Retcode code) noexcept;
@@ -86,7 +103,9 @@ inline dds_return_t check(dds_return_t rc, std::string_view what) {
 }
 
 /// Cyclic paths: the code, no exception, no allocation.
-[[nodiscard]] inline Retcode status(dds_return_t rc) noexcept { return to_retcode(rc); }
+[[nodiscard]] inline Retcode status(dds_return_t rc) noexcept {
+  return to_retcode(rc);
+}
 
 /// Error for misuse of this layer that is not a DDS return code (bad names, bounds).
 class UsageError : public std::invalid_argument {

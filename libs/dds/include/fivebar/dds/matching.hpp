@@ -18,12 +18,14 @@ bool contains(const std::vector<ParticipantKey>& keys, const ParticipantKey& key
 std::vector<ParticipantKey> reader_participants(dds_entity_t writer);
 /// Participants of the writers matched with a reader now.
 std::vector<ParticipantKey> writer_participants(dds_entity_t reader);
-/// Participant of the matched writer that wrote a sample (its dds_sample_info_t::publication_handle).
-std::optional<ParticipantKey> publisher_participant(dds_entity_t reader, dds_instance_handle_t publication);
+/// Participant of the matched writer that wrote a sample (its
+/// dds_sample_info_t::publication_handle).
+std::optional<ParticipantKey> publisher_participant(dds_entity_t reader,
+                                                    dds_instance_handle_t publication);
 /// The QoS each writer matched with a reader offers now (describe_qos), one string per writer.
 std::vector<std::string> matched_writer_qos(dds_entity_t reader);
-/// True when one participant has both a reader matched with writer and a writer matched with reader:
-/// a server that can hear a request and be heard answering.
+/// True when one participant has both a reader matched with writer and a writer matched with
+/// reader: a server that can hear a request and be heard answering.
 bool matched_both_ways(dds_entity_t writer, dds_entity_t reader);
 
 }  // namespace fivebar::dds

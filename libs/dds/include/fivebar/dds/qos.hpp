@@ -52,8 +52,9 @@ Qos writer_qos(Profile profile);
 /// Reader QoS of a profile: requests no lease, so it matches writers of any vendor and any lease.
 Qos reader_qos(Profile profile);
 
-/// The standard policies of a QoS on one line, e.g. "reliability: reliable 1 s, durability: volatile,
-/// history: keep_last 1, liveliness: automatic 1 s, partitions: [replay]" (unset policies left out).
+/// The standard policies of a QoS on one line, e.g. "reliability: reliable 1 s, durability:
+/// volatile, history: keep_last 1, liveliness: automatic 1 s, partitions: [replay]" (unset policies
+/// left out).
 std::string describe_qos(const dds_qos_t* qos);
 
 }  // namespace fivebar::dds

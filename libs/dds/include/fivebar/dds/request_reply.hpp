@@ -28,8 +28,10 @@ namespace fivebar::dds {
 
 /// A request or reply type: keyed by client_id and request_id (or command_id).
 template <class T>
-concept Keyed = Message<T> && requires(T t) { t.client_id; } &&
-                (requires(T t) { t.request_id; } || requires(T t) { t.command_id; });
+concept Keyed = Message<T> && requires(T t) {
+  t.client_id;
+} &&(
+    requires(T t) { t.request_id; } || requires(T t) { t.command_id; });
 
 template <Keyed T>
 std::uint64_t& request_id_of(T& sample) noexcept {
@@ -64,8 +66,8 @@ std::uint64_t clock_seeded_id() noexcept;
 
 /// The two topics and the partitions of a request/reply pair.
 struct Endpoints {
-  std::string request_topic;  ///< e.g. fivebar/plan_request
-  std::string reply_topic;    ///< e.g. fivebar/plan_response
+  std::string request_topic;            ///< e.g. fivebar/plan_request
+  std::string reply_topic;              ///< e.g. fivebar/plan_response
   std::vector<std::string> partitions;  ///< empty: the default partition
 };
 
@@ -95,7 +97,8 @@ struct CallResult {
 
 namespace detail {
 std::string no_server_message(const Endpoints& endpoints, dds_duration_t timeout);
-std::string timeout_message(const Endpoints& endpoints, int attempts, dds_duration_t attempt_timeout);
+std::string timeout_message(const Endpoints& endpoints, int attempts,
+                            dds_duration_t attempt_timeout);
 }  // namespace detail
 
 /// Client side: sends a request once a server is matched both ways, waits for the reply with the
@@ -184,7 +187,8 @@ class Client {
     assign_string(request.client_id, client_id_, "client_id");
     if (request_id_of(request) == 0) request_id_of(request) = next_request_id();
     if (!wait_for_server(options.match_timeout)) {
-      return {CallStatus::no_server, 0, detail::no_server_message(endpoints_, options.match_timeout)};
+      return {CallStatus::no_server, 0,
+              detail::no_server_message(endpoints_, options.match_timeout)};
     }
     {
       std::scoped_lock lock(reply_mutex_);
@@ -240,7 +244,8 @@ class Client {
     }
     finished_ids_.push_back(request_id_of(request));
     if (result.status == CallStatus::timeout) {
-      result.message = detail::timeout_message(endpoints_, result.attempts, options.attempt_timeout);
+      result.message =
+          detail::timeout_message(endpoints_, result.attempts, options.attempt_timeout);
     }
     return result;
   }
@@ -485,8 +490,8 @@ class Server {
     keep_cache_bytes();
   }
 
-  /// Replies now when the requester's reply reader is known (or the requester is not), else keeps the
-  /// reply for send_deferred(): never waits, for the delivering thread. True when sent now.
+  /// Replies now when the requester's reply reader is known (or the requester is not), else keeps
+  /// the reply for send_deferred(): never waits, for the delivering thread. True when sent now.
   bool reply_or_defer(Sample<Resp>&& answer) {
     std::optional<ParticipantKey> requester;
     {
@@ -507,8 +512,8 @@ class Server {
     return false;
   }
 
-  /// Waits up to timeout for replies that reply_or_defer() kept and sends them, each after a bounded
-  /// wait for its requester's reader (reply()). Returns the number sent.
+  /// Waits up to timeout for replies that reply_or_defer() kept and sends them, each after a
+  /// bounded wait for its requester's reader (reply()). Returns the number sent.
   std::size_t send_deferred(dds_duration_t timeout) {
     std::vector<Sample<Resp>> ready;
     {
@@ -572,7 +577,8 @@ class Server {
   }
   void report(const std::string& what) noexcept {
     try {
-      if (listening_.on_error) listening_.on_error("taking requests on '" + endpoints_.request_topic + "': " + what);
+      if (listening_.on_error)
+        listening_.on_error("taking requests on '" + endpoints_.request_topic + "': " + what);
     } catch (...) {  // the delivering thread must not see an exception
     }
   }
@@ -670,7 +676,8 @@ class Server {
   void forget(const std::string& client, std::uint64_t id) {
     std::scoped_lock lock(mutex_);
     const auto it = clients_.find(client);
-    if (it != clients_.end()) std::erase_if(it->second.entries, [&](const Entry& entry) { return entry.id == id; });
+    if (it != clients_.end())
+      std::erase_if(it->second.entries, [&](const Entry& entry) { return entry.id == id; });
   }
 
   /// True for a new request (now pending); a repeat is answered from the cache or dropped.
@@ -799,7 +806,8 @@ class Server {
   Listening listening_;
   mutable std::mutex mutex_;
   std::condition_variable deferred_ready_;
-  std::vector<Sample<Resp>> deferred_;  ///< replies waiting for their requester's reader (reply_or_defer)
+  std::vector<Sample<Resp>>
+      deferred_;  ///< replies waiting for their requester's reader (reply_or_defer)
   bool woken_ = false;
   std::map<std::string, ClientEntries, std::less<>> clients_;
   std::vector<ParticipantKey> known_readers_;

@@ -66,8 +66,8 @@ auto elements(S& sequence) noexcept {
   return std::span(sequence._buffer, sequence._length);
 }
 
-/// Sets the length of a sequence, growing its buffer (dds_realloc, so dds_sample_free frees it) only
-/// when needed; new elements are zeroed. Throws OutOfResourcesError when memory runs out.
+/// Sets the length of a sequence, growing its buffer (dds_realloc, so dds_sample_free frees it)
+/// only when needed; new elements are zeroed. Throws OutOfResourcesError when memory runs out.
 template <Sequence S>
 void resize(S& sequence, std::uint32_t length) {
   using Element = std::remove_pointer_t<decltype(sequence._buffer)>;

@@ -66,7 +66,8 @@ struct MatchCounts {
 namespace detail {
 /// One status of an entity, through its dds_get_*_status function; throws with what as context.
 template <class Status>
-Status get_status(dds_return_t (*get)(dds_entity_t, Status*), dds_entity_t entity, const char* what) {
+Status get_status(dds_return_t (*get)(dds_entity_t, Status*), dds_entity_t entity,
+                  const char* what) {
   Status value{};
   check(get(entity, &value), what);
   return value;
@@ -87,8 +88,8 @@ bool wait_until(Done done, dds_duration_t timeout) {
 /// When a writer's call goes out. Our participants turn Cyclone's write batching on (Participant),
 /// so that calls queued with `with_next` leave in one datagram with the next call that sends `now`
 /// (or Writer::flush): e.g. a request and the unregistration of its instance, one sendmsg and one
-/// wake-up of the reader instead of two. Flush soon: left queued, a reliable writer's next heartbeat
-/// would bring the sample out by retransmission, milliseconds later.
+/// wake-up of the reader instead of two. Flush soon: left queued, a reliable writer's next
+/// heartbeat would bring the sample out by retransmission, milliseconds later.
 enum class Send { now, with_next };
 
 /// A typed writer. write/dispose/unregister return a Retcode and never throw (cyclic paths).
@@ -112,7 +113,8 @@ class Writer : public Entity {
   [[nodiscard]] Retcode dispose(const T& sample, Send send = Send::now) noexcept {
     return status(sent(dds_dispose(handle(), &sample), send));
   }
-  /// Forgets the instance of sample's key (frees its resources here and, without other writers, at readers).
+  /// Forgets the instance of sample's key (frees its resources here and, without other writers, at
+  /// readers).
   [[nodiscard]] Retcode unregister(const T& sample, Send send = Send::now) noexcept {
     return status(sent(dds_unregister_instance(handle(), &sample), send));
   }
@@ -121,8 +123,8 @@ class Writer : public Entity {
 
   /// Readers matched.
   MatchCounts match_counts() const {
-    const auto matched_status =
-        detail::get_status(dds_get_publication_matched_status, handle(), "publication matched status");
+    const auto matched_status = detail::get_status(dds_get_publication_matched_status, handle(),
+                                                   "publication matched status");
     return {matched_status.current_count, matched_status.total_count};
   }
   /// Readers matched now.
@@ -146,7 +148,8 @@ class Writer : public Entity {
 template <Message T>
 class SampleBuffer {
  public:
-  explicit SampleBuffer(std::size_t capacity) : samples_(capacity), infos_(capacity), pointers_(capacity) {
+  explicit SampleBuffer(std::size_t capacity)
+      : samples_(capacity), infos_(capacity), pointers_(capacity) {
     if (capacity == 0) throw UsageError("a sample buffer needs a capacity of at least 1");
     for (std::size_t i = 0; i < capacity; ++i) pointers_[i] = samples_[i].get();
   }
@@ -172,7 +175,8 @@ class SampleBuffer {
   std::size_t size_ = 0;
 };
 
-/// Up to N samples loaned from the reader's cache (no copy into user memory); returned on destruction.
+/// Up to N samples loaned from the reader's cache (no copy into user memory); returned on
+/// destruction.
 template <Message T, std::size_t N>
 class Loan {
  public:
@@ -189,7 +193,8 @@ class Loan {
   Loan(const Loan&) = delete;
   Loan& operator=(const Loan&) = delete;
   ~Loan() {
-    if (size_ > 0) static_cast<void>(dds_return_loan(reader_, pointers_.data(), static_cast<int32_t>(size_)));
+    if (size_ > 0)
+      static_cast<void>(dds_return_loan(reader_, pointers_.data(), static_cast<int32_t>(size_)));
   }
   Retcode code() const noexcept { return code_; }
   std::size_t size() const noexcept { return size_; }
@@ -231,10 +236,14 @@ class Reader : public Entity {
   ReadResult read(SampleBuffer<T>& buffer) noexcept { return fill(buffer, false); }
   /// Takes up to N samples as a loan, returned when the Loan goes.
   template <std::size_t N = 16>
-  Loan<T, N> take_loan() noexcept { return Loan<T, N>(handle(), true); }
+  Loan<T, N> take_loan() noexcept {
+    return Loan<T, N>(handle(), true);
+  }
   /// Reads up to N samples as a loan.
   template <std::size_t N = 16>
-  Loan<T, N> read_loan() noexcept { return Loan<T, N>(handle(), false); }
+  Loan<T, N> read_loan() noexcept {
+    return Loan<T, N>(handle(), false);
+  }
 
   /// Blocks until the reader holds samples or timeout passes; true when it holds some.
   bool wait_for_data(dds_duration_t timeout) noexcept {
@@ -244,12 +253,14 @@ class Reader : public Entity {
   /// Wakes wait_for_data from another thread (e.g. on shutdown); it then returns false.
   void wake() noexcept { static_cast<void>(dds_waitset_set_trigger(waitset_.handle(), true)); }
   /// Clears a wake().
-  void clear_wake() noexcept { static_cast<void>(dds_waitset_set_trigger(waitset_.handle(), false)); }
+  void clear_wake() noexcept {
+    static_cast<void>(dds_waitset_set_trigger(waitset_.handle(), false));
+  }
 
   /// Writers matched.
   MatchCounts match_counts() const {
-    const auto matched_status =
-        detail::get_status(dds_get_subscription_matched_status, handle(), "subscription matched status");
+    const auto matched_status = detail::get_status(dds_get_subscription_matched_status, handle(),
+                                                   "subscription matched status");
     return {matched_status.current_count, matched_status.total_count};
   }
   /// Writers matched now.
@@ -260,7 +271,8 @@ class Reader : public Entity {
   }
   /// Liveliness of the matched writers (a writer whose lease expired or that left is not alive).
   LivelinessStatus liveliness() const {
-    const auto changed = detail::get_status(dds_get_liveliness_changed_status, handle(), "liveliness changed status");
+    const auto changed = detail::get_status(dds_get_liveliness_changed_status, handle(),
+                                            "liveliness changed status");
     return {changed.alive_count, changed.not_alive_count};
   }
   const std::string& topic_name() const noexcept { return topic_name_; }
@@ -268,9 +280,10 @@ class Reader : public Entity {
  private:
   ReadResult fill(SampleBuffer<T>& buffer, bool take) noexcept {
     const auto capacity = buffer.capacity();
-    const dds_return_t n =
-        take ? dds_take(handle(), buffer.pointers(), buffer.infos(), capacity, static_cast<uint32_t>(capacity))
-             : dds_read(handle(), buffer.pointers(), buffer.infos(), capacity, static_cast<uint32_t>(capacity));
+    const dds_return_t n = take ? dds_take(handle(), buffer.pointers(), buffer.infos(), capacity,
+                                           static_cast<uint32_t>(capacity))
+                                : dds_read(handle(), buffer.pointers(), buffer.infos(), capacity,
+                                           static_cast<uint32_t>(capacity));
     buffer.set_size(n > 0 ? static_cast<std::size_t>(n) : 0);
     return {status(n), buffer.size()};
   }

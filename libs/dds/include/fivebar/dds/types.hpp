@@ -11,11 +11,11 @@
 #include "fivebar/topics.h"
 
 // A TypeSupport may also give `create_topic(participant, name)`, for a sertype of our own.
-#define FIVEBAR_DDS_TYPE(T)                                                    \
-  template <>                                                                  \
-  struct fivebar::dds::TypeSupport<T> {                                        \
-    static constexpr const dds_topic_descriptor_t* descriptor = &T##_desc;     \
-    static constexpr std::string_view name = #T;                               \
+#define FIVEBAR_DDS_TYPE(T)                                                \
+  template <>                                                              \
+  struct fivebar::dds::TypeSupport<T> {                                    \
+    static constexpr const dds_topic_descriptor_t* descriptor = &T##_desc; \
+    static constexpr std::string_view name = #T;                           \
   }
 
 FIVEBAR_DDS_TYPE(fivebar_PlanRequest);

@@ -46,12 +46,12 @@ struct LinkDynamics {
 /// be 0); angles in [0, pi], ordered restricted_angle_min <= distal_angle_min < distal_angle_max
 /// <= restricted_angle_max.
 struct InterferenceLimits {
-  double link_width = 0.040;         ///< width of every link, modelled as a capsule [m]
-  double min_proximal_gap = 0.040;   ///< minimum distance between the proximal link axes [m]
-  double distal_angle_min = 0.0;     ///< full constraints: distal angle >= this [rad]
-  double distal_angle_max = 0.0;     ///< full constraints: distal angle <= this [rad]
-  double restricted_angle_min = 0.0; ///< restricted band reaches down to this [rad]
-  double restricted_angle_max = 0.0; ///< restricted band reaches up to this [rad]
+  double link_width = 0.040;          ///< width of every link, modelled as a capsule [m]
+  double min_proximal_gap = 0.040;    ///< minimum distance between the proximal link axes [m]
+  double distal_angle_min = 0.0;      ///< full constraints: distal angle >= this [rad]
+  double distal_angle_max = 0.0;      ///< full constraints: distal angle <= this [rad]
+  double restricted_angle_min = 0.0;  ///< restricted band reaches down to this [rad]
+  double restricted_angle_max = 0.0;  ///< restricted band reaches up to this [rad]
 };
 
 /// One set of motion limits, applied to both motors (thesis tables 7, 23, 25). Every limit is
@@ -74,7 +74,8 @@ class ModelError : public std::runtime_error {
 struct RobotModel {
   std::string name;
   Geometry geometry;
-  std::array<LinkDynamics, 4> links{};  ///< links 1 (proximal), 2 (distal), 3 (proximal), 4 (distal)
+  std::array<LinkDynamics, 4>
+      links{};  ///< links 1 (proximal), 2 (distal), 3 (proximal), 4 (distal)
   /// Motor rotor inertia added to both actuated joints, [0, kMaxRotorInertia] [kg m^2].
   double rotor_inertia = 0.0;
   InterferenceLimits interference;

@@ -33,10 +33,14 @@ constexpr WorkingMode make_working_mode(ArmSign arm1, ArmSign arm2) {
 /// "--", "-+", "+-" or "++".
 constexpr std::string_view to_string(WorkingMode mode) {
   switch (mode) {
-    case WorkingMode::MinusMinus: return "--";
-    case WorkingMode::MinusPlus: return "-+";
-    case WorkingMode::PlusMinus: return "+-";
-    case WorkingMode::PlusPlus: return "++";
+    case WorkingMode::MinusMinus:
+      return "--";
+    case WorkingMode::MinusPlus:
+      return "-+";
+    case WorkingMode::PlusMinus:
+      return "+-";
+    case WorkingMode::PlusPlus:
+      return "++";
   }
   return "??";
 }

@@ -35,7 +35,8 @@ double path_length(const std::vector<Joints>& waypoints);
 /// A* on the lifted grid: 8-connected over the cells of [-3 pi, 3 pi)^2, a diagonal step only when
 /// both cells beside it are passable too (no corner cutting), octile heuristic (consistent, so the
 /// cost is optimal). Waypoints: start, the centres of the cells, goal.
-Path grid_astar(const JointMap& map, const Joints& start, const Joints& goal, bool allow_restricted);
+Path grid_astar(const JointMap& map, const Joints& start, const Joints& goal,
+                bool allow_restricted);
 
 /// A* on the box graph lifted to the 3 x 3 tiles (node = box and turn), Euclidean heuristic to the
 /// goal box centre (consistent: an edge is never shorter than the distance it spans).

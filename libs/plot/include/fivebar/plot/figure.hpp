@@ -30,7 +30,8 @@ inline constexpr Color kOrange{1.0, 0.5, 0.05};
 inline constexpr Color kPurple{0.58, 0.40, 0.74};
 /// Working modes, in the order of model::WorkingMode: --, -+, +-, ++ (thesis figure 21 colours).
 inline constexpr std::array<Color, 4> kWorkingModes{
-    Color{0.12, 0.47, 0.71}, Color{0.17, 0.63, 0.17}, Color{0.89, 0.47, 0.76}, Color{0.93, 0.73, 0.10}};
+    Color{0.12, 0.47, 0.71}, Color{0.17, 0.63, 0.17}, Color{0.89, 0.47, 0.76},
+    Color{0.93, 0.73, 0.10}};
 /// How much lighter (see lighten) a restricted cell is than a free cell of its mode.
 inline constexpr double kRestrictedTint = 0.55;
 inline constexpr Color kInterference{0.0, 0.0, 0.0};     ///< blocked by a mechanical interference

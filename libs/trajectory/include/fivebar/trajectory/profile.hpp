@@ -5,9 +5,9 @@ namespace fivebar::trajectory {
 /// Path parameter and its derivatives at one instant: s in [0, 1], rates per second.
 struct PathState {
   double s = 0.0;
-  double sd = 0.0;   ///< [1/s]
-  double sdd = 0.0;  ///< [1/s^2]
-  double sddd = 0.0; ///< [1/s^3]
+  double sd = 0.0;    ///< [1/s]
+  double sdd = 0.0;   ///< [1/s^2]
+  double sddd = 0.0;  ///< [1/s^3]
 };
 
 /// Limits on the path parameter s (already divided by the longest joint displacement).

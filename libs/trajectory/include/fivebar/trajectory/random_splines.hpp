@@ -16,13 +16,13 @@ namespace fivebar::trajectory {
 
 /// Settings of the random cubic splines method (Chettibi and Lehtihet; thesis 6.6.1, 6.7).
 struct RandomSplineOptions {
-  double mu = 1.0;              ///< weight of time against effort in (0, 1]; 1: minimum time [-]
-  std::uint64_t seed = 1;       ///< of the stochastic search
-  int max_free_points = 7;      ///< outer loop stops above this many via points (1, 3, 7, ...)
-  int max_failures = 60;        ///< inner loop: trials in a row without improvement
-  int max_trials = 4000;        ///< all trials together (keeps a run bounded and deterministic)
-  double expansion = 1.5;       ///< half-size of a new point's region / half its neighbours' gap [-]
-  double contraction = 0.3;     ///< an optimized point's region, relative to a new point's [-]
+  double mu = 1.0;           ///< weight of time against effort in (0, 1]; 1: minimum time [-]
+  std::uint64_t seed = 1;    ///< of the stochastic search
+  int max_free_points = 7;   ///< outer loop stops above this many via points (1, 3, 7, ...)
+  int max_failures = 60;     ///< inner loop: trials in a row without improvement
+  int max_trials = 4000;     ///< all trials together (keeps a run bounded and deterministic)
+  double expansion = 1.5;    ///< half-size of a new point's region / half its neighbours' gap [-]
+  double contraction = 0.3;  ///< an optimized point's region, relative to a new point's [-]
   double failure_shrink = 0.9;  ///< every failure in a row shrinks all regions by this [-]
   double relative_gain = 0.0;   ///< outer loop stops when a level gains less; 0: every level [-]
   double time_budget = 5.0;     ///< wall-clock budget of one call [s]
@@ -65,7 +65,9 @@ struct ObjectiveCoefficients {
   double s3 = 0.0;  ///< mu + (1 - mu) integral of sum Gbar_j^2 dx [-]
 
   /// F(T) for T > 0 [s].
-  double objective(double duration) const { return s3 * duration + s2 / duration + s1 / (duration * duration * duration); }
+  double objective(double duration) const {
+    return s3 * duration + s2 / duration + s1 / (duration * duration * duration);
+  }
   /// The minimum of F over T > 0, eq. 6.17 (the form that does not cancel for the sign of s2);
   /// 0 when s1 = 0 (minimum time); infinite when s3 = 0 [s].
   double optimal_duration() const;

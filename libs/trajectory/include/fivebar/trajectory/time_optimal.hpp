@@ -12,15 +12,15 @@ namespace fivebar::trajectory {
 
 /// Settings of plan_time_optimal.
 struct TimeOptimalOptions {
-  int search_intervals = 60;     ///< TOPP grid while shapes are compared
-  int final_intervals = 1000;    ///< TOPP grid of the results
-  int max_via_points = 7;        ///< shape search levels: the seed's points (3 on a line), 7, 15...
-  int evaluations_per_point = 30;///< most TOPP runs per free coordinate and level of the search
-  int screened_seeds = 6;        ///< the fastest graph-path seeds given a first level
-  int optimized_seeds = 2;       ///< the fastest of them after that, given every level
-  int results = 3;               ///< ranked results returned (fallbacks for the validator)
-  double time_budget = 1.0;      ///< wall clock of one call [s]
-  double sample_period = 1e-3;   ///< the results are checked at these samples [s]
+  int search_intervals = 60;   ///< TOPP grid while shapes are compared
+  int final_intervals = 1000;  ///< TOPP grid of the results
+  int max_via_points = 7;      ///< shape search levels: the seed's points (3 on a line), 7, 15...
+  int evaluations_per_point = 30;  ///< most TOPP runs per free coordinate and level of the search
+  int screened_seeds = 6;          ///< the fastest graph-path seeds given a first level
+  int optimized_seeds = 2;         ///< the fastest of them after that, given every level
+  int results = 3;                 ///< ranked results returned (fallbacks for the validator)
+  double time_budget = 1.0;        ///< wall clock of one call [s]
+  double sample_period = 1e-3;     ///< the results are checked at these samples [s]
   double max_jerk = ToppLimits::kNone;  ///< [rad/s^3]; kNone: no jerk bound
 
   /// Throws std::invalid_argument on a value out of range.
@@ -35,11 +35,11 @@ std::string_view to_string(PathOrigin origin);
 
 /// One start/goal pair's fastest path: its spline points and its time-optimal timing.
 struct TimeOptimalCandidate {
-  std::size_t start = 0;         ///< index into the starts given
+  std::size_t start = 0;  ///< index into the starts given
   planning::GoalCandidate goal;
   PathOrigin origin = PathOrigin::StraightLine;
-  std::vector<Joints> points;    ///< the JointPath's points, start first, goal last [rad]
-  ToppResult timing;             ///< on final_intervals, with its motion
+  std::vector<Joints> points;  ///< the JointPath's points, start first, goal last [rad]
+  ToppResult timing;           ///< on final_intervals, with its motion
 };
 
 /// Outcome of plan_time_optimal.
@@ -53,13 +53,14 @@ struct TimeOptimalResult {
   TimeOptimalStatus status = TimeOptimalStatus::Invalid;
   std::string message;
   std::vector<TimeOptimalCandidate> ranked;
-  int pairs = 0;            ///< start/goal pairs considered
-  int pruned = 0;           ///< of them, skipped by the rest-to-rest lower bound
-  int evaluations = 0;      ///< TOPP runs, all grids together
+  int pairs = 0;        ///< start/goal pairs considered
+  int pruned = 0;       ///< of them, skipped by the rest-to-rest lower bound
+  int evaluations = 0;  ///< TOPP runs, all grids together
 };
 
 /// Shortest rest-to-rest time of one joint over `distance` [rad] under velocity and acceleration
-/// limits (bang-bang, trapezoidal velocity) [s]: a lower bound for any path that moves a joint so far.
+/// limits (bang-bang, trapezoidal velocity) [s]: a lower bound for any path that moves a joint so
+/// far.
 double rest_to_rest_bound(double distance, double velocity, double acceleration);
 
 /// True when the path, sampled at most the checker's step apart on either joint, is free by the

@@ -44,9 +44,9 @@ ToppLimits topp_limits(const model::ConstraintSet& constraints);
 
 /// Settings of parameterize().
 struct ToppOptions {
-  int intervals = 1000;        ///< grid intervals N along the path
-  double sample_period = 1e-3; ///< the result is checked at these samples [s]; 0: not checked
-  bool build_motion = true;    ///< false: the profile and duration only (search loops)
+  int intervals = 1000;         ///< grid intervals N along the path
+  double sample_period = 1e-3;  ///< the result is checked at these samples [s]; 0: not checked
+  bool build_motion = true;     ///< false: the profile and duration only (search loops)
 
   /// Throws std::invalid_argument for fewer than 2 intervals or a negative period.
   void validate() const;
@@ -92,8 +92,8 @@ class ToppMotion : public Motion {
   /// s and its time derivatives at t.
   PathState path_state(double t) const;
   const JointPath& path() const { return path_; }
-  double window() const { return window_; }      ///< [s] before scaling
-  double time_scale() const { return scale_; }   ///< [-]
+  double window() const { return window_; }     ///< [s] before scaling
+  double time_scale() const { return scale_; }  ///< [-]
 
  private:
   /// The unsmoothed, unscaled s(t); constant outside [0, T].

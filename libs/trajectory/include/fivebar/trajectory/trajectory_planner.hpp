@@ -35,19 +35,19 @@ struct PlanQuery {
   /// Start: joint angles (unwrapped [rad]), or a tool position with a working mode (any mode when
   /// start_mode is empty: every valid start is tried).
   std::optional<Joints> start_joints;
-  std::optional<Vec2> start_tool;           ///< [m]
+  std::optional<Vec2> start_tool;  ///< [m]
   std::optional<WorkingMode> start_mode;
-  Vec2 goal = Vec2::Zero();                 ///< tool goal [m]; ignored when cartesian_path is set
-  std::optional<WorkingMode> goal_mode;     ///< empty: any
+  Vec2 goal = Vec2::Zero();              ///< tool goal [m]; ignored when cartesian_path is set
+  std::optional<WorkingMode> goal_mode;  ///< empty: any
   /// Empty: AUTO, the best valid trajectory of all methods: time-optimal first, then each other
   /// method where its rest-to-rest lower bound could beat it; the random splines, which it beats
   /// on every move measured, only when it finds nothing.
   std::optional<Method> method;
   LimitOverrides limits;
-  std::vector<Vec2> cartesian_path;         ///< non-empty: follow this polyline, one working mode
-  double sample_period = 1e-3;              ///< [s]
-  double timeout = 10.0;                    ///< [s] of planning time
-  std::uint64_t seed = 1;                   ///< for the stochastic methods
+  std::vector<Vec2> cartesian_path;  ///< non-empty: follow this polyline, one working mode
+  double sample_period = 1e-3;       ///< [s]
+  double timeout = 10.0;             ///< [s] of planning time
+  std::uint64_t seed = 1;            ///< for the stochastic methods
 
   /// Empty when the query is well formed; otherwise what is wrong (NaN, negative, both or no
   /// start, period outside [1e-4, 0.1] s, path longer than kMaxCartesianPoints, ...).
@@ -61,8 +61,8 @@ struct CandidateOutcome {
   WorkingMode start_mode = WorkingMode::MinusPlus;
   WorkingMode goal_mode = WorkingMode::MinusPlus;
   bool valid = false;
-  double duration = 0.0;  ///< [s], when valid
-  std::string message;    ///< why not, when not valid
+  double duration = 0.0;                  ///< [s], when valid
+  std::string message;                    ///< why not, when not valid
   Violation violation = Violation::None;  ///< the validator's verdict, when it refused the result
 };
 
@@ -73,9 +73,9 @@ struct PlanOutcome {
   Method method = Method::StraightLine;
   WorkingMode start_mode = WorkingMode::MinusPlus;
   WorkingMode goal_mode = WorkingMode::MinusPlus;
-  Trajectory trajectory;              ///< validated; empty unless ok
+  Trajectory trajectory;  ///< validated; empty unless ok
   ValidationReport validation;
-  double planning_time = 0.0;         ///< [s]
+  double planning_time = 0.0;  ///< [s]
   std::vector<CandidateOutcome> candidates;
 };
 

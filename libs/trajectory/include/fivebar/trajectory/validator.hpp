@@ -11,18 +11,18 @@ namespace fivebar::trajectory {
 
 /// Which limits a trajectory must meet and where it must start and end.
 struct ValidationOptions {
-  model::ConstraintSet limits;      ///< the full constraint set (e.g. robot.planning)
-  model::ConstraintSet restricted;  ///< applies to the whole trajectory once it enters the band
-  bool dynamic_acceleration = true; ///< acceleration limit of methods with dynamics, or without
-  bool check_jerk = false;          ///< jerk from finite differences of the sampled acceleration
-  bool allow_restricted = false;    ///< may the trajectory enter the restricted band
-  std::optional<Joints> start;      ///< the first sample must be here [rad]
-  std::optional<Joints> goal_joints;///< the last sample must be here [rad]
+  model::ConstraintSet limits;        ///< the full constraint set (e.g. robot.planning)
+  model::ConstraintSet restricted;    ///< applies to the whole trajectory once it enters the band
+  bool dynamic_acceleration = true;   ///< acceleration limit of methods with dynamics, or without
+  bool check_jerk = false;            ///< jerk from finite differences of the sampled acceleration
+  bool allow_restricted = false;      ///< may the trajectory enter the restricted band
+  std::optional<Joints> start;        ///< the first sample must be here [rad]
+  std::optional<Joints> goal_joints;  ///< the last sample must be here [rad]
   std::optional<kinematics::Vec2> goal_tool;  ///< the last sample must put the tool here [m]
-  double position_tolerance = 1e-6; ///< on start and goal joints [rad]
-  double tool_tolerance = 1e-6;     ///< on the goal tool position [m]
-  double rest_tolerance = 1e-6;     ///< |velocity| at both ends [rad/s]
-  double relative_tolerance = 1e-6;  ///< on every limit, relative
+  double position_tolerance = 1e-6;           ///< on start and goal joints [rad]
+  double tool_tolerance = 1e-6;               ///< on the goal tool position [m]
+  double rest_tolerance = 1e-6;               ///< |velocity| at both ends [rad/s]
+  double relative_tolerance = 1e-6;           ///< on every limit, relative
 
   /// Throws std::invalid_argument for non-positive limits or tolerances.
   void validate() const;

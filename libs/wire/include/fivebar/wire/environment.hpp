@@ -19,10 +19,11 @@ workspace::ObstacleSet obstacles_from_wire(const dds_sequence_fivebar_Obstacle& 
 
 /// Fills a RobotDescription (content_hash = description_hash). Throws dds::UsageError when a
 /// name does not fit.
-void describe_robot(const model::RobotModel& robot, const std::string& robot_id, const std::string& source,
-                    fivebar_RobotDescription& description);
+void describe_robot(const model::RobotModel& robot, const std::string& robot_id,
+                    const std::string& source, fivebar_RobotDescription& description);
 
 /// Wire value of one map cell of the workspace library.
-fivebar_CellState cell_state_to_wire(kinematics::CellState state, kinematics::Reason reason) noexcept;
+fivebar_CellState cell_state_to_wire(kinematics::CellState state,
+                                     kinematics::Reason reason) noexcept;
 
 }  // namespace fivebar::wire

@@ -21,7 +21,7 @@ std::string canonical_obstacles(const workspace::ObstacleSet& obstacles);
 /// Hash of the robot's description (its YAML text).
 std::string description_hash(const model::RobotModel& robot);
 /// Hash of what a joint-space map depends on: description, obstacles, cells per turn.
-std::string environment_hash(const model::RobotModel& robot, const workspace::ObstacleSet& obstacles,
-                             int cells_per_turn);
+std::string environment_hash(const model::RobotModel& robot,
+                             const workspace::ObstacleSet& obstacles, int cells_per_turn);
 
 }  // namespace fivebar::wire

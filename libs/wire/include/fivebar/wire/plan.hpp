@@ -4,8 +4,8 @@
 #include <string>
 #include <string_view>
 
-#include "fivebar/plan.h"
 #include "fivebar/model/robot_model.hpp"
+#include "fivebar/plan.h"
 #include "fivebar/trajectory/trajectory_planner.hpp"
 
 namespace fivebar::wire {
@@ -28,9 +28,9 @@ std::optional<fivebar_WorkingMode> parse_mode_name(std::string_view name) noexce
 
 /// Service-side defaults of a request's zero fields.
 struct RequestDefaults {
-  double timeout = 10.0;         ///< planning time when the request says 0 [s]
-  double max_timeout = 600.0;    ///< longest planning time a request may ask [s]
-  double sample_period = 1e-3;   ///< when the request says 0 [s]
+  double timeout = 10.0;        ///< planning time when the request says 0 [s]
+  double max_timeout = 600.0;   ///< longest planning time a request may ask [s]
+  double sample_period = 1e-3;  ///< when the request says 0 [s]
 };
 
 /// A request turned into a query, or the status and message that say what is wrong with it.

@@ -27,9 +27,9 @@ struct Cell {
 
 /// How to build a joint-space map.
 struct MapOptions {
-  GridSpec grid;            ///< default 1 deg, 360 x 360
-  ObstacleSet obstacles;    ///< merged into the map with reason obstacle
-  unsigned threads = 0;     ///< 0: one per core
+  GridSpec grid;          ///< default 1 deg, 360 x 360
+  ObstacleSet obstacles;  ///< merged into the map with reason obstacle
+  unsigned threads = 0;   ///< 0: one per core
   ProgressCallback progress;
 };
 

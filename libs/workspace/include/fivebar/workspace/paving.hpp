@@ -17,21 +17,22 @@ struct CellBox {
 
 /// A connection from one box to an adjacent one (they share a stretch of a side).
 struct BoxEdge {
-  std::uint32_t target = 0;  ///< box index
+  std::uint32_t target = 0;           ///< box index
   std::array<std::int8_t, 2> turn{};  ///< turns added to reach the target across a seam (-1, 0, 1)
-  double length = 0.0;  ///< centre -> portal -> target centre [rad]
-  Joints portal;        ///< middle of the shared side, in the source box's turn [rad]
+  double length = 0.0;                ///< centre -> portal -> target centre [rad]
+  Joints portal;                      ///< middle of the shared side, in the source box's turn [rad]
 };
 
 /// SIVIA paving of a joint-space map (thesis 6.4.2) and its connectivity graph.
 ///
 /// Boxes are bisected, longer side first, until they hold only passable cells (kept) or only
-/// impassable ones (dropped; a single cell is one or the other), so every kept box is passable cell by cell and the boxes cover
-/// exactly the passable cells. Boxes are adjacent when they share part of a side, including across
-/// the seams of the torus (the edge then carries a turn offset). Edge lengths go through the
-/// middle of the shared side: the straight line between two centres can leave the two boxes when
-/// they differ in size, the broken line through the portal cannot. The graph is stored in
-/// compressed sparse rows (the thesis's dense matrix ran out of memory at 1 deg).
+/// impassable ones (dropped; a single cell is one or the other), so every kept box is passable cell
+/// by cell and the boxes cover exactly the passable cells. Boxes are adjacent when they share part
+/// of a side, including across the seams of the torus (the edge then carries a turn offset). Edge
+/// lengths go through the middle of the shared side: the straight line between two centres can
+/// leave the two boxes when they differ in size, the broken line through the portal cannot. The
+/// graph is stored in compressed sparse rows (the thesis's dense matrix ran out of memory at 1
+/// deg).
 class Paving {
  public:
   /// Paves the passable cells (free, and restricted when allow_restricted).
@@ -48,7 +49,9 @@ class Paving {
   }
   std::size_t edge_count() const { return edges_.size(); }
   /// Box that holds a cell of the principal turn, or -1 when the cell is not passable.
-  std::int32_t box_at(int i1, int i3) const { return labels_[std::size_t(i1) * grid_.cells_per_turn + i3]; }
+  std::int32_t box_at(int i1, int i3) const {
+    return labels_[std::size_t(i1) * grid_.cells_per_turn + i3];
+  }
 
  private:
   GridSpec grid_;
