@@ -1,6 +1,15 @@
 // fivebar-plannerd: the planner service of the mesh (DESIGN.md §1).
+#include <algorithm>
+#include <chrono>
+
 #include "common/service_options.hpp"
+#include "fivebar/dds/heartbeat.hpp"
 #include "plannerd/planner_service.hpp"
+
+namespace {
+/// How often the planner looks whether an envd is alive (the heartbeats' lease is 1 s).
+constexpr auto kEnvdCheckPeriod = std::chrono::milliseconds(500);
+}  // namespace
 
 int main(int argc, char** argv) {
   namespace dds = fivebar::dds;
@@ -47,6 +56,9 @@ int main(int argc, char** argv) {
         fivebar::plannerd::PlannerService service(participant, options, identity.instance_id,
                                                   logger);
         dds::Heartbeat heartbeat(participant, identity);
+        dds::ServiceMonitor services(participant);  ///< is an envd alive
+        auto envd_checked = std::chrono::steady_clock::time_point{};
+        bool envd_alive = true;
         const auto started = std::chrono::steady_clock::now();
         bool ready = false;
         std::string environment_problem;  ///< what the heartbeat says now
@@ -61,8 +73,18 @@ int main(int argc, char** argv) {
             logger->info("ready: instance {}, {} workers, queue {}", heartbeat.instance_id(),
                          options.workers, options.queue);
           }
+          if (const auto now = std::chrono::steady_clock::now();
+              now - envd_checked >= kEnvdCheckPeriod) {
+            envd_checked = now;
+            const auto alive = services.alive();
+            envd_alive = std::any_of(alive.begin(), alive.end(), [](const dds::ServiceView& v) {
+              return v.service_name == "fivebar-envd";
+            });
+          }
           if (ready) {
             std::string problem = service.environment_problem();
+            if (problem.empty() && !envd_alive)
+              problem = "no fivebar-envd alive: planning on the last maps it published";
             if (problem != environment_problem) {
               heartbeat.set_state(
                   problem.empty() ? fivebar_SERVICE_READY : fivebar_SERVICE_DEGRADED, problem);

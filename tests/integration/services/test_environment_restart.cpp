@@ -1,5 +1,6 @@
 // fivebar-envd restarts (issue 18, item 1): the obstacle set and its version survive, versions are
-// never given twice, and a planner never trades its map for an older one. Domains 100-103.
+// never given twice, and a planner never trades its map for an older one; with envd gone the
+// planners plan on and say so (issue 20). Domains 100-103 and 91.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -81,6 +82,36 @@ TEST(EnvironmentRestart, AnEnvdRestartForgetsNoObstacleAndGivesNoVersionTwice) {
   EXPECT_TRUE(envd->wait_for_log("restored version 3 with 0 obstacles")) << envd->log_text();
 }
 
+/// Waits up to 10 s for plannerd's heartbeat in `state` with a message holding `text`.
+bool planner_says(const Mesh& mesh, fivebar_ServiceState state, const std::string& text) {
+  dds::ServiceMonitor monitor(mesh.participant());
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    for (const dds::ServiceView& view : monitor.alive()) {
+      if (view.service_name == "fivebar-plannerd" && view.state == state &&
+          view.message.find(text) != std::string::npos)
+        return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
+}
+
+TEST(EnvironmentRestart, APlannerWhoseEnvdIsGoneKeepsPlanningAndSaysSoInItsStatus) {
+  Mesh mesh(91);
+  auto [envd, plannerd] = WallAtVersionTwo(mesh);
+  ASSERT_TRUE(planner_says(mesh, fivebar_SERVICE_READY, ""));
+
+  envd->kill();
+  EXPECT_TRUE(planner_says(mesh, fivebar_SERVICE_DEGRADED, "no fivebar-envd alive"))
+      << "plannerd's heartbeat does not say envd is gone";
+  const auto planned = plan_past_the_wall(mesh);
+  EXPECT_EQ(planned->environment_version, 2u);
+  expect_clear_of_the_wall(*planned);
+
+  envd = mesh.envd({}, "envd-back");
+  EXPECT_TRUE(planner_says(mesh, fivebar_SERVICE_READY, "")) << plannerd->log_text();
+}
+
 TEST(EnvironmentRestart, APlannerNeverTradesItsMapForAnOlderVersion) {
   Mesh mesh(101);
   auto [envd, plannerd] = WallAtVersionTwo(mesh);
@@ -96,17 +127,8 @@ TEST(EnvironmentRestart, APlannerNeverTradesItsMapForAnOlderVersion) {
   EXPECT_EQ(response->environment_version, 2u);
   expect_clear_of_the_wall(*response);
 
-  dds::ServiceMonitor monitor(mesh.participant());
-  bool degraded = false;
-  for (int attempt = 0; attempt < 100 && !degraded; ++attempt) {
-    for (const dds::ServiceView& view : monitor.alive()) {
-      degraded |= view.service_name == "fivebar-plannerd" &&
-                  view.state == fivebar_SERVICE_DEGRADED &&
-                  view.message.find("never goes back to an older one") != std::string::npos;
-    }
-    if (!degraded) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  EXPECT_TRUE(degraded) << "plannerd's heartbeat does not say it refused the older map";
+  EXPECT_TRUE(planner_says(mesh, fivebar_SERVICE_DEGRADED, "never goes back to an older one"))
+      << "plannerd's heartbeat does not say it refused the older map";
 }
 
 TEST(EnvironmentRestart, AnEnvdWithAnUnreadableStateFileRefusesToStart) {
