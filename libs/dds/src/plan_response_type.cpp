@@ -438,6 +438,7 @@ ddsi_serdata* to_untyped(const ddsi_serdata* d) {
   key->type = nullptr;
   key->hash = s.c.hash;
   key->timestamp.v = INT64_MIN;
+  handed_to_cyclone(key);  // with the fields set after written() handed it over
   return key;
 }
 
