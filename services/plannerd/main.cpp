@@ -1,5 +1,4 @@
 // fivebar-plannerd: the planner service of the mesh (DESIGN.md §1).
-#include <algorithm>
 #include <chrono>
 
 #include "common/service_options.hpp"
@@ -76,10 +75,7 @@ int main(int argc, char** argv) {
           if (const auto now = std::chrono::steady_clock::now();
               now - envd_checked >= kEnvdCheckPeriod) {
             envd_checked = now;
-            const auto alive = services.alive();
-            envd_alive = std::any_of(alive.begin(), alive.end(), [](const dds::ServiceView& v) {
-              return v.service_name == "fivebar-envd";
-            });
+            envd_alive = services.has("fivebar-envd");
           }
           if (ready) {
             std::string problem = service.environment_problem();

@@ -91,6 +91,8 @@ class ServiceMonitor {
  public:
   explicit ServiceMonitor(const Participant& participant);
   std::vector<ServiceView> alive();
+  /// True when service_name has a live instance now.
+  bool has(std::string_view service_name);
   /// Waits until service_name has a live instance; false on timeout.
   bool wait_for(std::string_view service_name, dds_duration_t timeout);
   /// Waits until no live instance of service_name is left; false on timeout.
@@ -99,8 +101,6 @@ class ServiceMonitor {
   bool wait_ready(std::span<const std::string_view> service_names, dds_duration_t timeout);
 
  private:
-  bool has(std::string_view service_name);
-
   Topic<fivebar_ServiceStatus> topic_;
   Reader<fivebar_ServiceStatus> reader_;
   SampleBuffer<fivebar_ServiceStatus> buffer_{256};
