@@ -9,6 +9,7 @@ add_library(fivebar_dds
   src/catalog.cpp
   src/serialized.cpp
   src/request_writers.cpp
+  src/fast_serdata.cpp
   src/plan_response_type.cpp)
 add_library(fivebar::dds ALIAS fivebar_dds)
 target_include_directories(fivebar_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

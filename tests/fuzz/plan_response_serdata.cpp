@@ -1,7 +1,7 @@
-// A PlanResponse as it comes off the wire into our own serdata
-// (libs/dds/src/plan_response_type.cpp, every client's reply reader), checked against Cyclone's
-// generic CDR as the independent method: both accept the same bytes and decode them to the same
-// sample. Key-only messages (the end of an instance) go through the same bytes as SDK_KEY.
+// A PlanResponse as it comes off the wire into our own serdata (fivebar/dds/fast_serdata.hpp with
+// the codec of libs/dds/src/plan_response_type.cpp, every client's reply reader), checked against
+// Cyclone's generic CDR as the independent method: both accept the same bytes and decode them to
+// the same sample. Key-only messages (the end of an instance) go through the same bytes as SDK_KEY.
 #include <cstdio>
 #include <cstdlib>
 #include <vector>

@@ -1,7 +1,7 @@
 #pragma once
 
 // A cursor over the body of plain CDR (the encoding of final types, after the 4-byte
-// encapsulation header), for the types whose serdata we own (plan_response_type.hpp). Offsets and
+// encapsulation header), for the types whose serdata we own (fast_serdata.hpp). Offsets and
 // alignment count from the start of the body; XCDR1 aligns 8-byte values to 8, XCDR2 to 4.
 
 #include <bit>

@@ -1,10 +1,9 @@
 #pragma once
 
-// fivebar::PlanResponse with a serdata of our own. Its trajectory points (9 doubles each, the same
-// bytes in memory and in XCDR1) are copied in one block where Cyclone's generic CDR writes, checks
-// and reads them field by field: most of the CPU a plan reply cost on both ends (README, mesh).
-// The bytes on the wire are the same as Cyclone's (XCDR1 in this host's byte order); XCDR2 and
-// the other byte order are read too. Every Topic<fivebar_PlanResponse> uses it (types.hpp).
+// fivebar::PlanResponse with the fast serdata (fast_serdata.hpp): its trajectory points are
+// copied in one block where Cyclone's generic CDR writes, checks and reads them field by field,
+// most of the CPU a plan reply cost on both ends (docs/performance.md, mesh). Every
+// Topic<fivebar_PlanResponse> uses it (types.hpp).
 
 #include <dds/dds.h>
 
