@@ -154,12 +154,9 @@ fivebar_add_test(test_time_optimal
   SOURCES unit/trajectory/test_topp.cpp unit/trajectory/test_time_optimal.cpp
   LIBS fivebar::trajectory)
 
-# The collocation of `fivebar bench limit` lives in the CLI; its own test builds it from there.
-find_package(NLopt REQUIRED)
 fivebar_add_test(test_collocation
-  SOURCES unit/trajectory/test_collocation.cpp ${CMAKE_SOURCE_DIR}/tools/fivebar/collocation.cpp
-  LIBS fivebar::trajectory NLopt::nlopt)
-target_include_directories(test_collocation PRIVATE ${CMAKE_SOURCE_DIR}/tools)
+  SOURCES unit/trajectory/test_collocation.cpp
+  LIBS fivebar::collocation)
 
 fivebar_add_test(test_wire
   SOURCES unit/wire/test_plan_wire.cpp

@@ -13,7 +13,6 @@ add_executable(fivebar
   fivebar/thesis_bench.cpp
   fivebar/limit_bench.cpp
   fivebar/lab_bench.cpp
-  fivebar/collocation.cpp
   bench/bench_kinematics.cpp
   bench/bench_dynamics.cpp
   bench/bench_workspace.cpp
@@ -21,12 +20,11 @@ add_executable(fivebar
   bench/bench_control.cpp
   bench/bench_nlp.cpp
   bench/bench_topp.cpp)
-find_package(NLopt REQUIRED)  # SLSQP for the collocation of `fivebar bench limit`
 target_include_directories(fivebar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(fivebar PRIVATE
   fivebar::kinematics fivebar::dynamics fivebar::workspace fivebar::planning fivebar::dds
-  fivebar::sim fivebar::control fivebar::trajectory fivebar::plot
-  CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark NLopt::nlopt fivebar::warnings)
+  fivebar::sim fivebar::control fivebar::trajectory fivebar::collocation fivebar::plot
+  CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark fivebar::warnings)
 
 # Clients of the services: `fivebar plan`, `fivebar obstacles`, `fivebar status`.
 target_sources(fivebar PRIVATE fivebar/mesh_commands.cpp fivebar/mesh_support.cpp fivebar/plan_client.cpp

@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "fivebar/cli_support.hpp"
-#include "fivebar/collocation.hpp"
+#include "fivebar/collocation/collocation.hpp"
 #include "fivebar/thesis_moves.hpp"
 #include "fivebar/trajectory/straight_line.hpp"
 #include "fivebar/trajectory/time_optimal.hpp"
@@ -18,6 +18,7 @@
 namespace fivebar::cli {
 namespace {
 
+using kinematics::Joints;
 using trajectory::Method;
 using trajectory::PlanStatus;
 using trajectory::TrajectoryPlanner;
@@ -28,8 +29,8 @@ constexpr int kFine = 80;
 /// Collocation on two grids and the Richardson extrapolation of the pair: the error of constant
 /// accelerations over steps h is first order in h, so 2 T(h/2) - T(h) estimates T(0).
 struct Estimate {
-  CollocationResult coarse;
-  CollocationResult fine;
+  collocation::Result coarse;
+  collocation::Result fine;
 
   bool converged() const { return coarse.converged && fine.converged; }
   double extrapolated() const { return 2.0 * fine.duration - coarse.duration; }
@@ -40,14 +41,14 @@ using Guess = std::function<std::vector<Eigen::VectorXd>(int intervals)>;
 
 /// Coarse collocation from a guess; the fine one from the coarse solution and from the guess,
 /// the faster kept (SLSQP may stall at the coarse solution).
-Estimate solve_refined(const CollocationProblem& problem, double duration, const Guess& guess) {
+Estimate solve_refined(const collocation::Problem& problem, double duration, const Guess& guess) {
   Estimate estimate;
-  estimate.coarse = solve_collocation(problem, kCoarse, duration, guess(kCoarse));
-  estimate.fine = solve_collocation(problem, kFine, duration, guess(kFine));
+  estimate.coarse = collocation::solve(problem, kCoarse, duration, guess(kCoarse));
+  estimate.fine = collocation::solve(problem, kFine, duration, guess(kFine));
   if (estimate.coarse.converged) {
-    CollocationResult refined =
-        solve_collocation(problem, kFine, estimate.coarse.duration,
-                          trajectory::with_midpoints(estimate.coarse.velocities));
+    collocation::Result refined =
+        collocation::solve(problem, kFine, estimate.coarse.duration,
+                           trajectory::with_midpoints(estimate.coarse.velocities));
     if (refined.converged &&
         (!estimate.fine.converged || refined.duration < estimate.fine.duration)) {
       estimate.fine = std::move(refined);
@@ -81,7 +82,7 @@ std::string row(const ThesisMove& move, const TrajectoryPlanner& planner,
   const std::vector<planning::GoalCandidate> goals{{outcome.goal_mode, {0, 0}, goal}};
   const trajectory::TimeOptimalResult found = trajectory::plan_time_optimal(
       planner.dynamics(), planner.paths(), {start}, goals, limits, false);
-  CollocationProblem problem{&planner.dynamics(), limits, {}, start, goal, nullptr};
+  collocation::Problem problem{&planner.dynamics(), limits, {}, start, goal, nullptr};
   std::optional<trajectory::JointPath> path;
   Estimate fixed;
   double topp = 0.0;
@@ -104,7 +105,7 @@ std::string row(const ThesisMove& move, const TrajectoryPlanner& planner,
   problem.path = nullptr;
   problem.obstacles = obstacles;
   Estimate free = solve_refined(problem, outcome.trajectory.duration(), [&](int intervals) {
-    return velocity_guess(outcome.trajectory, intervals);
+    return collocation::velocity_guess(outcome.trajectory, intervals);
   });
   const trajectory::StraightLine line(
       start, goal, {limits.max_velocity, limits.max_acceleration_dynamic, limits.max_jerk},
@@ -113,7 +114,7 @@ std::string row(const ThesisMove& move, const TrajectoryPlanner& planner,
       trajectory::sample(line, Method::StraightLine, 1e-3, planner.dynamics());
   if (straight.ok) {
     const Estimate other = solve_refined(problem, line.duration(), [&](int intervals) {
-      return velocity_guess(straight.trajectory, intervals);
+      return collocation::velocity_guess(straight.trajectory, intervals);
     });
     if (other.converged() && (!free.converged() || other.extrapolated() < free.extrapolated()))
       free = other;

@@ -1,20 +1,20 @@
-// The independent optimum of `fivebar bench limit` (tools/fivebar/collocation.hpp) on problems
+// The independent optimum of `fivebar bench limit` (libs/collocation) on problems
 // with a closed-form answer.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "fivebar/collocation.hpp"
+#include "fivebar/collocation/collocation.hpp"
 #include "fivebar/trajectory/topp.hpp"
 
-namespace fivebar::cli {
+namespace fivebar::collocation {
 namespace {
 
 /// DexTAR in "-+" with the tool at (-150, 350) mm, free 0.3 rad along q1 (as in test_topp.cpp).
 const Joints kCentre(2.311892, 2.083063);
 
-CollocationProblem problem_without_torque(const dynamics::DynamicModel& model) {
-  CollocationProblem problem;
+Problem problem_without_torque(const dynamics::DynamicModel& model) {
+  Problem problem;
   problem.model = &model;
   problem.limits = model.robot().planning;
   problem.limits.max_torque = 1e6;  // velocity and acceleration limits alone
@@ -35,9 +35,8 @@ std::vector<Eigen::VectorXd> guess(const Eigen::VectorXd& distance, double durat
 
 TEST(Collocation, FreePathFindsTheBangBangOfTheLongestJoint) {
   const dynamics::DynamicModel model(model::dextar());
-  const CollocationProblem problem = problem_without_torque(model);
-  const CollocationResult result =
-      solve_collocation(problem, 20, 0.1, guess(problem.goal - problem.start, 0.1, 20));
+  const Problem problem = problem_without_torque(model);
+  const Result result = solve(problem, 20, 0.1, guess(problem.goal - problem.start, 0.1, 20));
   ASSERT_TRUE(result.converged) << result.message;
   // Joint 1 moves 0.3 rad at 500 rad/s^2 without reaching 52 rad/s: T = 2 sqrt(0.3 / 500).
   EXPECT_NEAR(result.duration, 2.0 * std::sqrt(0.3 / 500.0), 1e-6);
@@ -55,7 +54,7 @@ TEST(Collocation, FixedPathAgreesWithTheTimeOptimalParameterization) {
   const trajectory::ToppResult topp =
       trajectory::parameterize(path, model, trajectory::topp_limits(model.robot().planning));
   ASSERT_TRUE(topp.ok());
-  CollocationProblem problem;
+  Problem problem;
   problem.model = &model;
   problem.limits = model.robot().planning;
   problem.start = path.points().front();
@@ -68,7 +67,7 @@ TEST(Collocation, FixedPathAgreesWithTheTimeOptimalParameterization) {
     profile.push_back(
         Eigen::VectorXd::Constant(1, topp.motion->path_state(topp.duration * k / 40).sd / 1.2));
   }
-  const CollocationResult result = solve_collocation(problem, 40, slow, profile);
+  const Result result = solve(problem, 40, slow, profile);
   ASSERT_TRUE(result.converged) << result.message;
   // Constant s_ddot over each of 40 time steps restricts the motion: a little slower than TOPP.
   EXPECT_GT(result.duration, topp.duration);
@@ -77,4 +76,4 @@ TEST(Collocation, FixedPathAgreesWithTheTimeOptimalParameterization) {
 }
 
 }  // namespace
-}  // namespace fivebar::cli
+}  // namespace fivebar::collocation

@@ -8,7 +8,7 @@
 #include "fivebar/trajectory/trajectory.hpp"
 #include "fivebar/workspace/obstacles.hpp"
 
-namespace fivebar::cli {
+namespace fivebar::collocation {
 
 using kinematics::Joints;
 
@@ -16,7 +16,7 @@ using kinematics::Joints;
 /// planners: the same dynamic model and limits, the exact interference constraints (distal
 /// angle in the full range, proximal link gap, tool disc clear of the obstacles) instead of the
 /// joint-space map.
-struct CollocationProblem {
+struct Problem {
   const dynamics::DynamicModel* model = nullptr;
   model::ConstraintSet limits;                  ///< velocity, acceleration "with dynamics", torque
   workspace::ObstacleSet obstacles;             ///< tool disc only (links_must_clear is refused)
@@ -26,7 +26,7 @@ struct CollocationProblem {
 };
 
 /// The optimum found and how far it is from meeting every constraint.
-struct CollocationResult {
+struct Result {
   bool converged = false;  ///< SLSQP stopped on a tolerance, limits within 1e-6, goal within 1e-4
   std::string message;
   double duration = 0.0;        ///< T [s]
@@ -45,12 +45,11 @@ struct CollocationResult {
 /// integration with local central differences. SLSQP (NLopt) from the initial guess: a duration
 /// and the velocities (q_dot on a free path, s_dot on a fixed one) at N + 1 equally spaced
 /// times, whose differences give the accelerations.
-CollocationResult solve_collocation(const CollocationProblem& problem, int intervals,
-                                    double guess_duration,
-                                    const std::vector<Eigen::VectorXd>& guess_velocities);
+Result solve(const Problem& problem, int intervals, double guess_duration,
+             const std::vector<Eigen::VectorXd>& guess_velocities);
 
 /// The velocities at N + 1 equal times of a sampled trajectory (the initial guess of a free path).
 std::vector<Eigen::VectorXd> velocity_guess(const trajectory::Trajectory& trajectory,
                                             int intervals);
 
-}  // namespace fivebar::cli
+}  // namespace fivebar::collocation

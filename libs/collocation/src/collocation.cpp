@@ -1,4 +1,4 @@
-#include "fivebar/collocation.hpp"
+#include "fivebar/collocation/collocation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <nlopt.hpp>
 #include <variant>
 
-namespace fivebar::cli {
+namespace fivebar::collocation {
 namespace {
 
 using kinematics::Vec2;
@@ -55,7 +55,7 @@ double obstacle_distance(const workspace::Obstacle& obstacle, const Vec2& p) {
 /// The problem with its variables z = (T / T0, w_0 / scale, ..., w_{N-1} / scale).
 class Shooting {
  public:
-  Shooting(const CollocationProblem& problem, int intervals, double t0)
+  Shooting(const Problem& problem, int intervals, double t0)
       : p_(problem),
         d_(problem.path ? 1 : 2),
         n_(intervals),
@@ -245,7 +245,7 @@ class Shooting {
     }
   }
 
-  const CollocationProblem& p_;
+  const Problem& p_;
   int d_;
   int n_;
   double t0_;
@@ -254,7 +254,7 @@ class Shooting {
 };
 
 /// Largest |tau| / limit over the piecewise-constant-acceleration motion, 20 samples an interval.
-double torque_between(const Shooting& shooting, const CollocationProblem& problem,
+double torque_between(const Shooting& shooting, const Problem& problem,
                       const std::vector<double>& z, int intervals, double t0) {
   std::vector<Vector> y, yd;
   shooting.integrate(z.data(), y, yd);
@@ -287,10 +287,9 @@ std::vector<Eigen::VectorXd> velocity_guess(const trajectory::Trajectory& trajec
   return velocities;
 }
 
-CollocationResult solve_collocation(const CollocationProblem& problem, int intervals,
-                                    double guess_duration,
-                                    const std::vector<Eigen::VectorXd>& guess_velocities) {
-  CollocationResult result;
+Result solve(const Problem& problem, int intervals, double guess_duration,
+             const std::vector<Eigen::VectorXd>& guess_velocities) {
+  Result result;
   if (!problem.obstacles.obstacles.empty() && problem.obstacles.links_must_clear) {
     result.message = "links_must_clear is not modelled";
     return result;
@@ -395,4 +394,4 @@ CollocationResult solve_collocation(const CollocationProblem& problem, int inter
   return result;
 }
 
-}  // namespace fivebar::cli
+}  // namespace fivebar::collocation
