@@ -113,7 +113,7 @@ fivebar_add_test(test_control
   SOURCES unit/control/control_support.cpp unit/control/test_encoder.cpp
           unit/control/test_controller.cpp unit/control/test_supervisor.cpp
           unit/control/test_tracking.cpp
-          unit/control/test_no_allocation.cpp
+          unit/control/test_no_allocation.cpp support/allocation_counter.cpp
   LIBS fivebar::control fivebar::sim fivebar::trajectory)
 
 # fivebar-envd and fivebar-plannerd as processes on loopback, with the CLI as a client.
@@ -170,7 +170,7 @@ fivebar_add_test(test_cli_plan_offline
 fivebar_add_test(test_execution
   SOURCES unit/control/control_support.cpp unit/execution/test_realtime.cpp
           unit/execution/test_executor.cpp unit/execution/test_execution_loop.cpp
-          unit/execution/allocation_counter.cpp unit/execution/test_control_ownership.cpp
+          support/allocation_counter.cpp unit/execution/test_control_ownership.cpp
           unit/execution/test_robot_claim.cpp
   LIBS fivebar::execution fivebar::drives_sim fivebar::trajectory
   LABELS execution)

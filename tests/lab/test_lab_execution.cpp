@@ -10,6 +10,9 @@
 #include "fivebar/wire/execution.hpp"
 #include "lab_mesh.hpp"
 
+using namespace fivebar::control;
+using namespace fivebar::control::testing;
+
 namespace fivebar::test::lab {
 namespace {
 

@@ -20,6 +20,9 @@
 #include "mesh_fixture.hpp"
 #include "run_logs.hpp"
 
+using namespace fivebar::control;
+using namespace fivebar::control::testing;
+
 namespace fivebar::test {
 namespace {
 

@@ -151,7 +151,6 @@ RunResult run(sim::Plant& plant, Supervisor& supervisor, double seconds, bool he
     const sim::EncoderReading reading = plant.read_encoders();
     if (heartbeat) supervisor.heartbeat(reading.time);
     result.last = supervisor.step(reading.time, reading.counts);
-    ++result.steps;
     if (result.last.drives_enabled) {
       plant.enable();
       ++result.torque_steps;

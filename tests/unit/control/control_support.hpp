@@ -13,6 +13,13 @@
 
 namespace fivebar::control::testing {
 
+// Every control test speaks of the same types.
+using dynamics::DynamicModel;
+using sim::Plant;
+using sim::PlantOptions;
+using trajectory::Trajectory;
+using trajectory::TrajectoryPoint;
+
 constexpr double kPeriod = 1e-3;  ///< loop period [s]
 constexpr double kDeg = std::numbers::pi / 180.0;
 inline const Joints kHome(106.378 * kDeg, 73.622 * kDeg);  ///< (0, 330) mm in the -+ mode
@@ -38,7 +45,6 @@ std::array<EncoderConfig, 2> encoders_of(const sim::PlantOptions& options);
 struct RunResult {
   Vec2 max_error = Vec2::Zero();  ///< max |q_d - q| while executing or holding [rad]
   control::StepOutput last;       ///< output of the last step
-  std::int64_t steps = 0;
   std::int64_t torque_steps = 0;  ///< steps with the drives enabled
 };
 
@@ -48,12 +54,3 @@ RunResult run(sim::Plant& plant, Supervisor& supervisor, double seconds, bool he
               const std::function<bool(const StepOutput&)>& each = {});
 
 }  // namespace fivebar::control::testing
-
-// Every control test speaks of the same types.
-using namespace fivebar::control;
-using namespace fivebar::control::testing;
-using fivebar::dynamics::DynamicModel;
-using fivebar::sim::Plant;
-using fivebar::sim::PlantOptions;
-using fivebar::trajectory::Trajectory;
-using fivebar::trajectory::TrajectoryPoint;

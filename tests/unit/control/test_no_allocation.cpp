@@ -2,31 +2,16 @@
 // advance/read/write) must not allocate: a replaced global operator new counts allocations.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "allocation_counter.hpp"
 #include "control_support.hpp"
 
-namespace {
-std::atomic<long> allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  ++allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
+using namespace fivebar::control;
+using namespace fivebar::control::testing;
 
 namespace {
 
 TEST(NoAllocation, LoopCallsDoNotAllocate) {
+  fivebar::test::count_allocations_of_this_thread();
   const DynamicModel model(fivebar::model::dextar());
   PlantOptions options;
   options.encoder_noise = 0.5;
@@ -39,7 +24,7 @@ TEST(NoAllocation, LoopCallsDoNotAllocate) {
   supervisor.step(0.0, plant.read_encoders().counts);
   ASSERT_TRUE(supervisor.prepare(out, supervisor.position(), true, prepared).ok());
 
-  const long before = allocations.load();
+  const long before = fivebar::test::counted_allocations();
   ASSERT_GT(before, 0);  // the counter sees the allocations of the set-up
   const auto cycle = [&](int steps) {
     for (int k = 0; k < steps; ++k) {
@@ -61,7 +46,7 @@ TEST(NoAllocation, LoopCallsDoNotAllocate) {
   supervisor.reset();
   supervisor.hold();
   cycle(5);
-  EXPECT_EQ(allocations.load() - before, 0);
+  EXPECT_EQ(fivebar::test::counted_allocations() - before, 0);
   EXPECT_EQ(supervisor.state(), SupervisorState::Holding);
 }
 

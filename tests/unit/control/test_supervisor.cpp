@@ -4,6 +4,9 @@
 
 #include "control_support.hpp"
 
+using namespace fivebar::control;
+using namespace fivebar::control::testing;
+
 namespace {
 
 const Joints kAway = kHome + Joints(0.5, 0.5);  // a free configuration nearby, -+

@@ -7,6 +7,9 @@
 
 #include "control_support.hpp"
 
+using namespace fivebar::control;
+using namespace fivebar::control::testing;
+
 namespace {
 
 /// The controller's friction estimate in the mismatch test (the plant's viscous friction 20 %

@@ -14,6 +14,9 @@
 #include "fivebar/drives/simulated_drive.hpp"
 #include "fivebar/execution/execution_loop.hpp"
 
+using namespace fivebar::control;
+using namespace fivebar::control::testing;
+
 namespace {
 
 using namespace fivebar::execution;

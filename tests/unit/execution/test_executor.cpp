@@ -10,6 +10,9 @@
 #include "fivebar/drives/simulated_drive.hpp"
 #include "fivebar/execution/executor.hpp"
 
+using namespace fivebar::control;
+using namespace fivebar::control::testing;
+
 namespace {
 
 using namespace fivebar::execution;
