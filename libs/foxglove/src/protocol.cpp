@@ -155,14 +155,14 @@ ClientRequest parse_client_request(std::string_view text) {
   try {
     ClientRequest request;
     if (*op == "subscribe") {
-      request.kind = ClientRequest::Kind::subscribe;
+      request.kind = ClientRequest::Kind::Subscribe;
       for (const nlohmann::json& entry : message.at("subscriptions")) {
         request.subscriptions.push_back({id_field(entry, "id"), id_field(entry, "channelId")});
       }
       return request;
     }
     if (*op == "unsubscribe") {
-      request.kind = ClientRequest::Kind::unsubscribe;
+      request.kind = ClientRequest::Kind::Unsubscribe;
       for (const nlohmann::json& id : message.at("subscriptionIds")) {
         if (!id.is_number_unsigned()) throw std::invalid_argument("subscription id not unsigned");
         request.unsubscriptions.push_back(id.get<std::uint32_t>());

@@ -221,7 +221,7 @@ struct Server::Impl {
   void receive_call(Handle handle, const std::string& request) {
     const std::optional<ServiceCall> call = parse_service_call(request);
     if (!call || services.services.empty()) {
-      send_status(handle, StatusLevel::error,
+      send_status(handle, StatusLevel::Error,
                   services.services.empty()
                       ? "client publishing and services are off: binary message ignored"
                       : "not a service call request: binary message ignored");
@@ -270,7 +270,7 @@ struct Server::Impl {
     }
     const ClientRequest request = parse_client_request(message->get_payload());
     std::vector<std::string> problems;
-    if (request.kind == ClientRequest::Kind::refused) problems.push_back(request.reason);
+    if (request.kind == ClientRequest::Kind::Refused) problems.push_back(request.reason);
     {
       std::scoped_lock lock(mutex);
       const auto found = clients.find(handle);
@@ -302,7 +302,7 @@ struct Server::Impl {
       }
       client.stats.subscriptions = client.by_channel.size();
     }
-    for (const std::string& problem : problems) send_status(handle, StatusLevel::warning, problem);
+    for (const std::string& problem : problems) send_status(handle, StatusLevel::Warning, problem);
   }
 
   void deliver(std::uint32_t channel, std::uint64_t timestamp_ns,

@@ -27,20 +27,20 @@ TEST(FoxgloveProtocol, BothSubprotocolNamesAreAccepted) {
 TEST(FoxgloveProtocol, SubscribeAndUnsubscribeAreParsedOtherOpsRefused) {
   const ClientRequest subscribe = parse_client_request(
       R"({"op":"subscribe","subscriptions":[{"id":0,"channelId":3},{"id":1,"channelId":5}]})");
-  ASSERT_EQ(subscribe.kind, ClientRequest::Kind::subscribe);
+  ASSERT_EQ(subscribe.kind, ClientRequest::Kind::Subscribe);
   ASSERT_EQ(subscribe.subscriptions.size(), 2u);
   EXPECT_EQ(subscribe.subscriptions[1].id, 1u);
   EXPECT_EQ(subscribe.subscriptions[1].channel_id, 5u);
   const ClientRequest unsubscribe =
       parse_client_request(R"({"op":"unsubscribe","subscriptionIds":[0,1]})");
-  ASSERT_EQ(unsubscribe.kind, ClientRequest::Kind::unsubscribe);
+  ASSERT_EQ(unsubscribe.kind, ClientRequest::Kind::Unsubscribe);
   EXPECT_EQ(unsubscribe.unsubscriptions, (std::vector<std::uint32_t>{0, 1}));
   for (const char* bad : {"nonsense", "[]", R"({"op":"advertise","channels":[]})",
                           R"({"op":"subscribe","subscriptions":[{"id":-1,"channelId":3}]})",
                           R"({"op":"subscribe","subscriptions":[{"id":4294967296,"channelId":3}]})",
                           R"({"op":"subscribe"})"}) {
     const ClientRequest request = parse_client_request(bad);
-    EXPECT_EQ(request.kind, ClientRequest::Kind::refused) << bad;
+    EXPECT_EQ(request.kind, ClientRequest::Kind::Refused) << bad;
     EXPECT_FALSE(request.reason.empty()) << bad;
   }
 }

@@ -37,7 +37,7 @@ struct Channel {
 void validate_channels(const std::vector<Channel>& channels);
 
 /// Status levels of the protocol's status message.
-enum class StatusLevel { info = 0, warning = 1, error = 2 };
+enum class StatusLevel { Info = 0, Warning = 1, Error = 2 };
 
 /// One service the server advertises (capability "services"); requests and responses in JSON.
 struct Service {
@@ -70,8 +70,8 @@ struct Subscription {
 
 /// What a client's text message asks for.
 struct ClientRequest {
-  enum class Kind { subscribe, unsubscribe, refused };
-  Kind kind = Kind::refused;
+  enum class Kind { Subscribe, Unsubscribe, Refused };
+  Kind kind = Kind::Refused;
   std::vector<Subscription> subscriptions;     ///< subscribe
   std::vector<std::uint32_t> unsubscriptions;  ///< unsubscribe: subscription ids
   std::string reason;                          ///< refused: why, for a status message
