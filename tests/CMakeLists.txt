@@ -298,7 +298,8 @@ endif()
 
 # The control panel of the bridge (issue 23) in Debian's chromium, driven by puppeteer-core (the
 # npm packages of tests/browser/package-lock.json, npm ci at build time beside a copy of the
-# script); without node or /usr/bin/chromium the tests skip. Domains 82-88, ports 18882-18888.
+# script); without node or /usr/bin/chromium the tests skip. Domains 76-79 and 82-89, ports
+# 18800 + domain.
 set(panel_js_dir ${CMAKE_CURRENT_BINARY_DIR}/panel_js)
 if(NODE_EXECUTABLE)
   fivebar_npm_dir(fivebar_panel_npm browser ${panel_js_dir} "puppeteer-core" check_panel.mjs)

@@ -155,8 +155,10 @@ std::pair<fivebar_ServiceState, std::string> ExecutionService::service_state() c
       return {fivebar_SERVICE_FAULT, now.message.empty() ? "fault: send reset" : now.message};
     case SupervisorState::Estop:
       return {fivebar_SERVICE_DEGRADED, "emergency stop: send reset to resume"};
-    case SupervisorState::Idle:
     case SupervisorState::Holding:
+      // After a run: at rest but powered, which `fivebar status` and the panel must not hide.
+      return {fivebar_SERVICE_READY, "HOLDING its last position, drives on (reset: IDLE)"};
+    case SupervisorState::Idle:
       break;
   }
   return {fivebar_SERVICE_READY, {}};

@@ -67,7 +67,7 @@ class ExecutionService {
 
   const std::string& robot_id() const noexcept { return robot_id_; }
   /// Heartbeat state: BUSY while executing, FAULT in FAULT, DEGRADED in ESTOP, READY otherwise,
-  /// and what is wrong.
+  /// and what is wrong (or, in HOLDING, that the drives are on).
   std::pair<fivebar_ServiceState, std::string> service_state() const;
   /// Loop body time over the period (median of the window).
   double load() const;

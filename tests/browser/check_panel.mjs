@@ -75,6 +75,9 @@ async function hooks() {
     values[id] = await text(id);
   }
   for (const id of ["execute", "stop", "estop"]) values[`${id}_visible`] = await visible(id);
+  // The services table: per row, its cells' texts (name, state, age, message).
+  values.services = await page.$$eval('[data-testid="services"] tr', (rows) =>
+    rows.map((row) => [...row.cells].map((cell) => cell.textContent.trim())));
   return values;
 }
 

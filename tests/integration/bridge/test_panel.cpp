@@ -1,7 +1,7 @@
 // The control panel (web/) served by fivebar-bridge, in a real browser: Debian's chromium driven
 // by puppeteer-core (tests/browser/check_panel.mjs, one scenario per run) against real envd,
 // plannerd and execd processes; what the page shows is checked against DDS and the CLI.
-// Domains 82-88, ports 18882-18888.
+// Domains 76-79 and 82-89, ports 18800 + domain.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -133,6 +133,33 @@ TEST(ControlPanel, ClickOnTheWorkspacePlansAndExecuteRunsItOnTheRobot) {
   ASSERT_TRUE(pose.has_value());
   EXPECT_NEAR(pose->tool.x(), goal[0], 0.002) << summary.dump();
   EXPECT_NEAR(pose->tool.y(), goal[1], 0.002) << summary.dump();
+}
+
+// After a run execd holds the plan's last point with the drives on (HOLDING, IDLE only after a
+// reset); its heartbeat said READY with no message, as when idle, so `fivebar status` and the
+// panel's services table could not tell a powered robot from one at rest with its drives off.
+TEST(ControlPanel, AfterARunFivebarStatusAndThePanelSayExecdIsHolding) {
+  skip_without_browser();
+  PanelMesh panel(76);
+  const CommandResult motion = run_command(panel.mesh.cli("execute --goal -150,225 --mm"), 60);
+  ASSERT_EQ(motion.exit_code, 0) << motion.out << motion.err;
+  auto checker = panel.browse("load", 2.5);  // the services table comes at 1 Hz
+  const json summary = summary_of(*checker);
+  ASSERT_TRUE(summary.is_object()) << checker->log_text();
+  EXPECT_EQ(summary["hooks"]["exec-state"], "HOLDING") << summary.dump();
+  std::string execd_row;
+  for (const json& row : summary["hooks"]["services"]) {
+    if (row.dump().find("fivebar-execd") != std::string::npos) execd_row = row.dump();
+  }
+  EXPECT_NE(execd_row.find("HOLDING"), std::string::npos) << summary["hooks"].dump();
+  const CommandResult status = run_command(panel.mesh.cli("status --json"));
+  const json services = json::parse(status.out, nullptr, false);
+  ASSERT_TRUE(services.is_object()) << status.out << status.err;
+  std::string execd_message = "no execd listed";
+  for (const json& service : services["services"]) {
+    if (service["name"] == "fivebar-execd") execd_message = service["message"];
+  }
+  EXPECT_NE(execd_message.find("HOLDING"), std::string::npos) << status.out;
 }
 
 TEST(ControlPanel, EstopDuringAMotionBringsExecdToEstop) {
