@@ -1,4 +1,6 @@
 // fivebar-bridge: the mesh's topics live over the Foxglove WebSocket protocol (DESIGN.md §1).
+#include <optional>
+
 #include "bridge/bridge_service.hpp"
 #include "common/service_options.hpp"
 
@@ -31,19 +33,31 @@ int main(int argc, char** argv) {
   return fivebar::services::run_service(
       app, argc, argv, common, "bridge", [&](const auto& logger, const auto& participant) {
         fivebar::bridge::BridgeService service(participant, options, logger);
-        dds::Heartbeat heartbeat(
-            participant, common.identity("fivebar-bridge", fivebar::kVersion, fivebar::kGitCommit));
-        heartbeat.set_state(fivebar_SERVICE_READY);
+        const dds::ServiceIdentity identity =
+            common.identity("fivebar-bridge", fivebar::kVersion, fivebar::kGitCommit);
+        // A person's identity in a secured mesh (viewer, operator) may not write service_status:
+        // the bridge then serves without a heartbeat rather than not at all.
+        std::optional<dds::Heartbeat> heartbeat;
+        try {
+          heartbeat.emplace(participant, identity);
+          heartbeat->set_state(fivebar_SERVICE_READY);
+        } catch (const dds::CodeError<dds::Retcode::not_allowed_by_security>& refused) {
+          logger->warn(
+              "no heartbeat, `fivebar status` does not list this bridge: this identity's role may "
+              "not write fivebar/service_status ({})",
+              refused.what());
+        }
         const std::string address = options.bind + ":" + std::to_string(service.port());
         const std::string url =
             "ws://" + address +
             (options.web_dir.empty() ? "" : " (the panel: http://" + address + "/)");
         fivebar::service::notify_ready("serving " + url);
-        logger->info("ready: instance {}, serving {}", heartbeat.instance_id(), url);
+        logger->info("ready: instance {}, serving {}",
+                     heartbeat ? heartbeat->instance_id() : identity.instance_id, url);
         while (!shutdown.stop_requested()) service.serve(std::chrono::milliseconds(100));
         fivebar::service::notify_stopping();
         logger->info("stopping on signal {}: {}", shutdown.signal_number(), service.summary());
-        heartbeat.set_state(fivebar_SERVICE_STOPPING);
+        if (heartbeat) heartbeat->set_state(fivebar_SERVICE_STOPPING);
         service.stop();
       });
 }

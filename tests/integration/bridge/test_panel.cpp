@@ -207,6 +207,52 @@ TEST(ControlPanel, ReadOnlyBridgeShowsNoActionButtons) {
   EXPECT_NE(summary["hooks"]["joint-q1"], "–");
 }
 
+// A viewer's page in a secured mesh (issue 19's roles): the bridge runs --read-only as a viewer
+// identity, which may write nothing, not even the bridge's heartbeat; the bridge exited on the
+// refused heartbeat writer ("not allowed by DDS Security") instead of serving the page.
+TEST(ControlPanel, AReadOnlyBridgeWithAViewerIdentityServesThePageOfASecuredMesh) {
+  skip_without_browser();
+  constexpr long kDomain = 77;
+  Mesh mesh(kDomain);
+  const std::filesystem::path lab = mesh.dir() / "lab";
+  const auto security = [&](const std::string& args) {
+    const CommandResult done = run_command(std::string(FIVEBAR_CLI) + " security " + args, 60);
+    EXPECT_EQ(done.exit_code, 0) << args << "\n" << done.out << done.err;
+  };
+  security("init " + lab.string() + " --lab panel-test --days 2 --domains " +
+           std::to_string(kDomain));
+  for (const char* role : {"envd", "plannerd", "execd", "viewer"}) {
+    security("add " + lab.string() + " " + role + " --role " + role +
+             " --base " FIVEBAR_SOURCE_DIR "/deploy/cyclonedds/loopback.xml");
+  }
+  const auto as = [&](const char* identity, std::vector<std::string> args) {
+    args.insert(args.end(), {"--security", (lab / "identities" / identity).string()});
+    return args;
+  };
+  auto envd = mesh.envd(as("envd", {}));
+  auto plannerd = mesh.plannerd(as("plannerd", {}));
+  auto execd = mesh.execd(as("execd", {}));
+  auto bridge = start_bridge(mesh, as("viewer", {"--read-only"}), 18800 + kDomain);
+  ASSERT_TRUE(bridge->running()) << bridge->log_text();
+  EXPECT_NE(bridge->log_text().find("no heartbeat"), std::string::npos) << bridge->log_text();
+
+  auto checker = std::make_unique<ServiceProcess>(
+      kNode,
+      std::vector<std::string>{kPanelJsDir + "/check_panel.mjs", "--url",
+                               "http://127.0.0.1:" + std::to_string(18800 + kDomain) + "/",
+                               "--scenario", "load"},
+      mesh.dir() / "browser_load.log");
+  const json summary = summary_of(*checker);
+  ASSERT_TRUE(summary.is_object()) << checker->log_text();
+  EXPECT_TRUE(summary["console_errors"].empty()) << summary.dump();
+  const json& hooks = summary["hooks"];
+  EXPECT_EQ(hooks["exec-state"], "IDLE") << hooks.dump();
+  EXPECT_NE(hooks["joint-q1"], "–");
+  for (const char* button : {"execute_visible", "stop_visible", "estop_visible"}) {
+    EXPECT_FALSE(hooks[button]) << button;
+  }
+}
+
 // The figures of issue 23, measured in the page while the robot runs circles (printed, not
 // asserted): latency from a joint state's DDS source timestamp (execd's write) to the frame that
 // drew it, frame rate with the plots running, and the page's CPU time (chromium's TaskDuration).
