@@ -25,6 +25,7 @@ fivebar_add_service(fivebar-logd
 
 fivebar_add_service(fivebar-bridge
   SOURCES bridge/main.cpp bridge/bridge_service.cpp bridge/panel_actions.cpp
-  LIBS fivebar::foxglove_server fivebar::kinematics fivebar::wire fivebar::trajectory)
+  LIBS fivebar::foxglove_server fivebar::kinematics fivebar::wire fivebar::trajectory
+       fivebar::plot fivebar::mesh_client)
 # The control panel's page (web/), served by the bridge from the source tree unless --web-dir.
 target_compile_definitions(fivebar-bridge PRIVATE FIVEBAR_WEB_DIR="${PROJECT_SOURCE_DIR}/web")

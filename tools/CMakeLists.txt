@@ -31,7 +31,7 @@ target_link_libraries(fivebar PRIVATE
 # Clients of the services: `fivebar plan`, `fivebar obstacles`, `fivebar status`.
 target_sources(fivebar PRIVATE fivebar/mesh_commands.cpp fivebar/mesh_support.cpp fivebar/plan_client.cpp
                                fivebar/plan_json.cpp fivebar/plan_offline.cpp bench/bench_mesh.cpp)
-target_link_libraries(fivebar PRIVATE fivebar::wire)
+target_link_libraries(fivebar PRIVATE fivebar::wire fivebar::mesh_client)
 
 # Clients of fivebar-execd: `fivebar execute`, `stop`, `hold`, `reset`, `estop`, `monitor`; and
 # `fivebar bench loop`, the execd loop body beside a bare sleeping loop.

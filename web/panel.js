@@ -7,9 +7,16 @@ const TRACKING = "fivebar/bridge/tracking_error";
 const HEALTH = "fivebar/bridge/service_health";
 const EXECUTION = "fivebar/bridge/execution";
 const ENVIRONMENT = "fivebar/bridge/environment";
+const JOINT_MAP = "fivebar/bridge/joint_map";
 const PLOT_SECONDS = 10;         // history shown in the plots [s]
 const KEPT_LATENCIES = 20000;    // latency samples kept for the figures
 const RECONNECT_MS = 2000;
+const JOG_GRAB_PX = 14;          // a press this close to the tool point drags it [canvas px]
+const JOG_STEP_M = 0.015;        // longest jog step [m]
+const JOG_REACHED_M = 0.003;     // a step's goal this close to the dragged point is it, and
+                                 // the shortest step (the planner finds no path for < 1 mm) [m]
+const JOG_MIN_INTERVAL_MS = 100; // at most 10 jog steps a second
+const JOG_RUN_TIMEOUT_MS = 5000; // a step's motion that has not ended by then ends the jog
 
 const $ = (id) => document.getElementById(id);
 const deg = (rad) => (rad * 180) / Math.PI;
@@ -18,9 +25,12 @@ const live = {
   robot: null,          // last robot_2d message
   execution: null,      // last execution message
   environment: null,    // last environment message of the robot drawn
+  jointMap: null,       // last joint map of the robot drawn, with its picture: {message, image}
   plan: null,           // last plan answered ok (with plan_id, tool_path)
   goal: null,           // last goal clicked [m]
   arrivals: [],         // source timestamps [ms] of robot_2d messages not drawn yet
+  jog: null,            // while the tool point is dragged: {target, dragging, steps, moves, ...}
+  clickTaken: false,    // the click that ends a drag of the tool plans nothing
   dirty: true,          // something to draw
 };
 const history = { t: [], q1: [], q3: [], qd1: [], qd3: [], tau1: [], tau3: [], e1: [], e3: [] };
@@ -129,11 +139,120 @@ function drawRobot(context, robot) {
     context.arc(x, y, 8, 0, 2 * Math.PI);
     context.stroke();
   }
+  drawDistalAngle(context, robot);
   const [x, y] = view.toCanvas(robot.tool);
   context.fillStyle = "#d1242f";
   context.beginPath();
   context.arc(x, y, 5, 0, 2 * Math.PI);
   context.fill();
+}
+
+/// The restricted band at the tool point: around C, from the distal link C-A1, the free sector
+/// (green), the restricted band on both sides (amber), the rest blocked; the link C-A2 shows
+/// where the distal angle is in it.
+function drawDistalAngle(context, robot) {
+  const limits = robot.distal_limits;
+  if (!limits) return;
+  const [c, a1] = [robot.tool, robot.elbows[0]];
+  const [x, y] = view.toCanvas(c);
+  // Canvas angles run clockwise (y down); the distal angle runs from C-A1 to C-A2, anticlockwise.
+  const start = -Math.atan2(a1.y - c.y, a1.x - c.x);
+  const sector = (from, to, colour) => {
+    context.strokeStyle = colour;
+    context.lineWidth = 5;
+    context.beginPath();
+    context.arc(x, y, 24, start - to, start - from);
+    context.stroke();
+  };
+  sector(0, limits.band[0], "rgba(209, 36, 47, 0.6)");
+  sector(limits.band[0], limits.free[0], "rgba(210, 153, 34, 0.85)");
+  sector(limits.free[0], limits.free[1], "rgba(45, 164, 78, 0.6)");
+  sector(limits.free[1], limits.band[1], "rgba(210, 153, 34, 0.85)");
+  sector(limits.band[1], Math.PI, "rgba(209, 36, 47, 0.6)");
+}
+
+// ------------------------------------------------------------------ joint-space map
+const MAP_PERIOD = 2 * Math.PI;
+const wrapInto = (q, origin) => origin + ((((q - origin) % MAP_PERIOD) + MAP_PERIOD) % MAP_PERIOD);
+
+/// The map's cells as a picture, one pixel per cell, q3 upwards.
+function mapImage(message) {
+  const [n1, n3] = message.size;
+  const image = document.createElement("canvas");
+  image.width = n1;
+  image.height = n3;
+  const context = image.getContext("2d");
+  const pixels = context.createImageData(n1, n3);
+  const rgb = {};
+  for (const [letter, entry] of Object.entries(message.legend)) {
+    const hex = parseInt(entry.colour.slice(1), 16);
+    rgb[letter] = [(hex >> 16) & 255, (hex >> 8) & 255, hex & 255, 255];
+  }
+  for (let i3 = 0; i3 < n3; ++i3) {
+    for (let i1 = 0; i1 < n1; ++i1) {
+      const colour = rgb[message.cells[i3 * n1 + i1]] ?? [255, 255, 255, 255];
+      pixels.data.set(colour, 4 * ((n3 - 1 - i3) * n1 + i1));
+    }
+  }
+  context.putImageData(pixels, 0, 0);
+  return image;
+}
+
+/// A configuration [rad] on the map canvas [px], and the letter of its cell.
+function onMap(q, message, canvas) {
+  const [n1, n3] = message.size;
+  const q1 = wrapInto(q[0], message.origin[0]), q3 = wrapInto(q[1], message.origin[1]);
+  const i1 = Math.min(n1 - 1, Math.floor((q1 - message.origin[0]) / message.resolution));
+  const i3 = Math.min(n3 - 1, Math.floor((q3 - message.origin[1]) / message.resolution));
+  return { x: ((q1 - message.origin[0]) / MAP_PERIOD) * canvas.width,
+           y: canvas.height - ((q3 - message.origin[1]) / MAP_PERIOD) * canvas.height,
+           cell: message.cells[i3 * n1 + i1] };
+}
+
+function drawJointMap() {
+  const canvas = $("joint-map");
+  const context = canvas.getContext("2d");
+  if (!live.jointMap) return;
+  const { message, image } = live.jointMap;
+  context.imageSmoothingEnabled = false;
+  context.drawImage(image, 0, 0, canvas.width, canvas.height);
+  if (live.plan?.joint_path) {
+    context.strokeStyle = "#8250df";
+    context.lineWidth = 2;
+    context.beginPath();
+    let previous = null;
+    for (const q of live.plan.joint_path) {
+      const p = onMap(q, message, canvas);
+      // A jump across the period's edge starts a new piece.
+      const jumps = previous && Math.hypot(p.x - previous.x, p.y - previous.y) > canvas.width / 2;
+      previous && !jumps ? context.lineTo(p.x, p.y) : context.moveTo(p.x, p.y);
+      previous = p;
+    }
+    context.stroke();
+  }
+  const here = onMap(live.robot.motors, message, canvas);
+  context.fillStyle = "#d1242f";
+  context.strokeStyle = "#fff";
+  context.lineWidth = 2;
+  context.beginPath();
+  context.arc(here.x, here.y, 5, 0, 2 * Math.PI);
+  context.fill();
+  context.stroke();
+  canvas.dataset.cell = here.cell;
+  canvas.dataset.cellName = message.legend[here.cell]?.name ?? "";
+}
+
+function showJointMapLegend(message) {
+  const used = new Set(message.cells);
+  $("joint-map-legend").replaceChildren(...Object.entries(message.legend)
+    .filter(([letter]) => used.has(letter))
+    .map(([, entry]) => {
+      const item = document.createElement("span");
+      const swatch = document.createElement("i");
+      swatch.style.background = entry.colour;
+      item.append(swatch, entry.name);
+      return item;
+    }));
 }
 
 function drawWorkspace() {
@@ -148,6 +267,14 @@ function drawWorkspace() {
     line(context, live.plan.tool_path.map(([px, py]) => view.toCanvas({ x: px, y: py })));
     context.setLineDash([]);
   }
+  if (live.jog) {
+    const [x, y] = view.toCanvas(live.jog.target);
+    context.strokeStyle = "#bf8700";
+    context.lineWidth = 2;
+    context.beginPath();
+    context.arc(x, y, JOG_GRAB_PX, 0, 2 * Math.PI);
+    context.stroke();
+  }
   if (live.goal) {
     const [x, y] = view.toCanvas(live.goal);
     context.strokeStyle = "#8250df";
@@ -156,6 +283,7 @@ function drawWorkspace() {
     line(context, [[x - 8, y + 8], [x + 8, y - 8]]);
   }
   drawRobot(context, live.robot);
+  drawJointMap();
 }
 
 // ------------------------------------------------------------------ plots
@@ -224,6 +352,12 @@ function showRobot(robot) {
   $("joint-q3").textContent = deg(robot.motors[1]).toFixed(2);
   $("working-mode").textContent = robot.working_mode;
   $("interference").textContent = robot.interference;
+  if (robot.distal_limits) {
+    const [free, band] = [robot.distal_limits.free.map(deg), robot.distal_limits.band.map(deg)];
+    $("distal-angle").textContent = deg(robot.distal_angle).toFixed(1);
+    $("distal-angle").title = `free ${free[0].toFixed(0)}-${free[1].toFixed(0)} deg, restricted ` +
+                              `band out to ${band[0].toFixed(0)}-${band[1].toFixed(0)} deg`;
+  }
   $("tool").textContent = `${(robot.tool.x * 1000).toFixed(1)}, ${(robot.tool.y * 1000).toFixed(1)}`;
   $("robot-id").textContent = robot.robot_id;
   if (!live.execution) $("exec-state").textContent = robot.state;
@@ -271,6 +405,17 @@ function receive(topic, message, timestampNs) {
     showExecution(message);
   } else if (topic === HEALTH) {
     showHealth(message);
+  } else if (topic === JOINT_MAP) {
+    const robotId = live.robot?.robot_id;
+    if ((!robotId || message.robot_id === robotId) &&
+        live.jointMap?.message.environment_version !== message.environment_version) {
+      live.jointMap = { message, image: mapImage(message) };
+      showJointMapLegend(message);
+      const [low1, low3] = message.origin.map(deg);
+      $("joint-map").title = `q1 from ${low1.toFixed(0)} deg (left), q3 from ${low3.toFixed(0)} ` +
+                             `deg (bottom), ${deg(MAP_PERIOD)} deg across`;
+      live.dirty = true;
+    }
   } else if (topic === ENVIRONMENT) {
     if (!live.robot || message.robot_id === live.robot.robot_id) live.environment = message;
     live.dirty = true;
@@ -308,6 +453,7 @@ window.fivebarPanel = {
              p99_ms: percentile(sorted, 0.99), max_ms: sorted[sorted.length - 1] ?? null, fps };
   },
   resetStats() { stats.latencies = []; stats.frames = []; },
+  tool,
 };
 
 // ------------------------------------------------------------------ actions
@@ -316,12 +462,20 @@ function showReply(element, text, refused) {
   element.classList.toggle("refused", refused);
 }
 
-async function plan(event) {
-  if (!connection?.canAct || !view) return;
+/// A mouse event's point in canvas pixels (the canvas may be drawn scaled).
+function canvasPoint(event) {
   const canvas = event.currentTarget;
-  const px = (event.offsetX * canvas.width) / canvas.clientWidth;
-  const py = (event.offsetY * canvas.height) / canvas.clientHeight;
-  live.goal = view.toWorld(px, py);
+  return [(event.offsetX * canvas.width) / canvas.clientWidth,
+          (event.offsetY * canvas.height) / canvas.clientHeight];
+}
+
+async function plan(event) {
+  if (live.clickTaken) {
+    live.clickTaken = false;
+    return;
+  }
+  if (!connection?.canAct || !view) return;
+  live.goal = view.toWorld(...canvasPoint(event));
   live.plan = null;
   live.dirty = true;
   const status = $("plan-status");
@@ -365,6 +519,125 @@ async function execute() {
   await act("fivebar/execute", { plan_id: live.plan.plan_id });
 }
 
+// ------------------------------------------------------------------ jog by dragging the tool
+// The thesis's mouse control: while the tool point is dragged, one short planned move after
+// another towards the pointer, each from where the robot is, one at a time and at most every
+// JOG_MIN_INTERVAL_MS; the release point is the last target.
+
+function showJog(text, refused = false) {
+  showReply($("jog-status"), text, refused);
+}
+
+/// Resolves once execd's status says command `commandId` has ended, false after the timeout.
+function runEnded(commandId) {
+  return new Promise((resolve) => {
+    const started = performance.now();
+    const poll = () => {
+      const status = live.execution;
+      // As the CLI waits for a run's end: its result is known (none while it runs).
+      if (status && status.last_command_id === commandId && status.last_result !== "none") {
+        resolve(true);
+      } else if (performance.now() - started > JOG_RUN_TIMEOUT_MS) {
+        resolve(false);
+      } else {
+        setTimeout(poll, 10);
+      }
+    };
+    poll();
+  });
+}
+
+/// One jog step: at most JOG_STEP_M from the tool towards the target, planned and executed;
+/// the reason when it was refused or failed, null when the robot got there.
+async function jogStep(jog) {
+  const tool = live.robot.tool;
+  const gap = distance(jog.target, tool);
+  const f = Math.min(1, JOG_STEP_M / gap);
+  const goal = { x: tool.x + f * (jog.target.x - tool.x), y: tool.y + f * (jog.target.y - tool.y) };
+  const mode = ["--", "-+", "+-", "++"].includes(live.robot.working_mode)
+      ? live.robot.working_mode : "any";
+  const planned = await connection.call("fivebar/plan", {
+    robot_id: live.robot.robot_id, goal: [goal.x, goal.y], method: "auto", goal_mode: mode });
+  if (planned.status !== "ok") return `${planned.status}: ${planned.message}`;
+  const ack = await connection.call("fivebar/execute", { plan_id: planned.plan_id });
+  if (!ack.accepted) return `execute refused: ${ack.reason}`;
+  if (!(await runEnded(ack.command_id))) return "the step did not end in time";
+  const result = live.execution.last_result;
+  if (result !== "succeeded") return `step ${result}: ${live.execution.message}`;
+  jog.reached = goal;
+  return null;
+}
+
+async function jogLoop(jog) {
+  let last = -Infinity;
+  // Where the last step went (not where the robot stopped: its tracking error is no new step).
+  const there = () => distance(jog.target, jog.reached) <= JOG_REACHED_M;
+  while (jog.dragging || !there()) {
+    if (there()) {
+      await new Promise((r) => setTimeout(r, 20));  // still dragged, at the pointer
+      continue;
+    }
+    const wait = last + JOG_MIN_INTERVAL_MS - performance.now();
+    if (wait > 0) await new Promise((r) => setTimeout(r, wait));
+    last = performance.now();
+    let problem;
+    try {
+      problem = await jogStep(jog);
+    } catch (error) {
+      problem = error.message;
+    }
+    ++jog.steps;
+    if (problem) {
+      showJog(`jog stopped after ${jog.steps} steps: ${problem}`, true);
+      live.jog = null;
+      live.dirty = true;
+      return;
+    }
+    showJog(`jog: ${jog.steps} steps`);
+  }
+  showJog(`jog done: ${jog.steps} steps, ${jog.moves} pointer moves`);
+  live.jog = null;
+  live.dirty = true;
+}
+
+function startJog(event) {
+  if (!connection?.canAct || !view || !live.robot || live.jog) return;
+  const [px, py] = canvasPoint(event);
+  const [tx, ty] = view.toCanvas(live.robot.tool);
+  if (Math.hypot(px - tx, py - ty) > JOG_GRAB_PX) return;
+  // The tool is grabbed where it is: nothing moves until the pointer does.
+  live.jog = { target: { ...live.robot.tool }, reached: { ...live.robot.tool }, dragging: true,
+               steps: 0, moves: 0 };
+  live.dirty = true;
+  live.clickTaken = true;  // the click that ends the drag plans nothing
+  showJog("jog: dragging the tool");
+  jogLoop(live.jog);
+}
+
+function dragJog(event) {
+  if (!live.jog?.dragging) return;
+  live.jog.target = view.toWorld(...canvasPoint(event));
+  $("jog-status").dataset.target = `${live.jog.target.x},${live.jog.target.y}`;
+  ++live.jog.moves;
+  live.dirty = true;
+}
+
+function endJog(event) {
+  if (!live.jog?.dragging) return;
+  dragJog(event);
+  live.jog.dragging = false;
+  if (event.type !== "mouseup") live.clickTaken = false;  // no click comes after a leave
+}
+
+/// The tool point [m] and where it is drawn, in fractions of the workspace canvas (for tests).
+function tool() {
+  if (!view || !live.robot) return null;
+  const [x, y] = view.toCanvas(live.robot.tool);
+  return { world: [live.robot.tool.x, live.robot.tool.y],
+           fraction: [x / view.canvas.width, y / view.canvas.height],
+           fraction_per_m: view.scale / view.canvas.width };
+}
+
 function robotRequest() {
   return { robot_id: live.robot ? live.robot.robot_id : "" };
 }
@@ -373,7 +646,7 @@ function robotRequest() {
 function connect() {
   const status = $("connection");
   connection = new FoxgloveConnection(`ws://${location.host}/`,
-                                      [ROBOT, TRACKING, HEALTH, EXECUTION, ENVIRONMENT], {
+                                      [ROBOT, TRACKING, HEALTH, EXECUTION, ENVIRONMENT, JOINT_MAP], {
     open() {
       status.textContent = "live";
       status.className = "live";
@@ -390,6 +663,10 @@ function connect() {
 }
 
 $("workspace").addEventListener("click", plan);
+$("workspace").addEventListener("mousedown", startJog);
+$("workspace").addEventListener("mousemove", dragJog);
+$("workspace").addEventListener("mouseup", endJog);
+$("workspace").addEventListener("mouseleave", endJog);
 $("execute").addEventListener("click", execute);
 $("stop").addEventListener("click", () => act("fivebar/stop", robotRequest()));
 $("hold").addEventListener("click", () => act("fivebar/hold", robotRequest()));

@@ -1,7 +1,9 @@
 #include "bridge/bridge_service.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -9,6 +11,7 @@
 #include "fivebar/dds/catalog.hpp"
 #include "fivebar/dds/error.hpp"
 #include "fivebar/foxglove/idl_schemas.hpp"
+#include "fivebar/plot/figure.hpp"
 #include "fivebar/topics.h"
 #include "fivebar/wire/execution.hpp"
 #include "fivebar/wire/names.hpp"
@@ -30,6 +33,9 @@ constexpr std::uint32_t kServiceHealthId = kFirstDerivedId + 2;
 constexpr std::uint32_t kStatusId = kFirstDerivedId + 3;
 constexpr std::uint32_t kExecutionId = kFirstDerivedId + 4;
 constexpr std::uint32_t kEnvironmentId = kFirstDerivedId + 5;
+constexpr std::uint32_t kJointMapId = kFirstDerivedId + 6;
+/// The joint maps are large (a cell a degree: 130 000 cells): again every this many seconds.
+constexpr unsigned kJointMapEvery = 5;
 /// A service whose last heartbeat is older than this is left out of the health channel [s].
 constexpr double kForgetAfter = 30.0;
 
@@ -66,6 +72,11 @@ const json& robot_2d_schema() {
        {"effort", {{"type", "array"}, {"description", "N m, commanded"}}},
        {"desired_motors", {{"type", "array"}, {"description", "rad"}}},
        {"interference", {{"type", "string"}, {"description", "free, restricted or blocked"}}},
+       {"distal_angle", {{"type", "number"}, {"description", "rad, between the distal links"}}},
+       {"distal_limits",
+        {{"type", "object"},
+         {"description", "rad: free within `free`, restricted band out to `band`, blocked beyond"},
+         {"properties", {{"free", kNumberPair}, {"band", kNumberPair}}}}},
        {"elbows", kPointPair},
        {"tool", kPoint},
        {"desired_tool", kPoint},
@@ -153,6 +164,23 @@ const json& environment_schema() {
   return schema;
 }
 
+const json& joint_map_schema() {
+  static const json schema = object_schema(
+      "fivebar joint-space map of a robot (as fivebar workspace --png draws it)",
+      {{"robot_id", {{"type", "string"}}},
+       {"environment_version", {{"type", "integer"}}},
+       {"resolution", {{"type", "number"}, {"description", "rad per cell, both axes"}}},
+       {"origin", {{"type", "array"}, {"description", "rad, q1 and q3 of cell (0, 0)'s corner"}}},
+       {"size", {{"type", "array"}, {"description", "cells along q1 and q3; one period, 2 pi"}}},
+       {"cells",
+        {{"type", "string"},
+         {"description", "a letter per cell of `legend`, row-major: index = i3 * size[0] + i1"}}},
+       {"legend",
+        {{"type", "object"},
+         {"description", "per letter: name (e.g. '-+ restricted') and colour (#rrggbb)"}}}});
+  return schema;
+}
+
 foxglove::Channel json_channel(std::uint32_t id, const char* topic, const char* schema_name,
                                const json& schema) {
   return {id, topic, "json", schema_name, "jsonschema", schema.dump()};
@@ -161,6 +189,47 @@ foxglove::Channel json_channel(std::uint32_t id, const char* topic, const char* 
 json point(const kinematics::Vec2& p) {
   return {{"x", p.x()}, {"y", p.y()}};
 }
+
+/// "#rrggbb" of a colour of the pictures' palette.
+std::string hex(const plot::Color& colour) {
+  const auto byte = [](double channel) {
+    return static_cast<unsigned>(std::lround(std::clamp(channel, 0.0, 1.0) * 255.0));
+  };
+  std::array<char, 8> text{};
+  std::snprintf(text.data(), text.size(), "#%02x%02x%02x", byte(colour.r), byte(colour.g),
+                byte(colour.b));
+  return text.data();
+}
+
+/// The letters of a joint map's cells: free and restricted per working mode (the colours of
+/// `fivebar workspace --png`), then the blocked cells by why.
+struct MapLetters {
+  static constexpr std::array<char, 4> kFree{'a', 'b', 'c', 'd'};        ///< --, -+, +-, ++
+  static constexpr std::array<char, 4> kRestricted{'A', 'B', 'C', 'D'};  ///< in the band
+  static constexpr char kInterference = 'i';
+  static constexpr char kObstacle = 'o';
+  static constexpr char kDisassembled = 'u';
+
+  static json legend() {
+    json legend = json::object();
+    for (const model::WorkingMode mode : model::kAllWorkingModes) {
+      const auto m = static_cast<std::size_t>(mode);
+      const std::string name(model::to_string(mode));
+      const plot::Color colour = plot::palette::kWorkingModes[m];
+      legend[std::string(1, kFree[m])] = {{"name", name + " free"}, {"colour", hex(colour)}};
+      legend[std::string(1, kRestricted[m])] = {
+          {"name", name + " restricted"},
+          {"colour", hex(plot::palette::lighten(colour, plot::palette::kRestrictedTint))}};
+    }
+    legend[std::string(1, kInterference)] = {{"name", "interference"},
+                                             {"colour", hex(plot::palette::kInterference)}};
+    legend[std::string(1, kObstacle)] = {{"name", "obstacle"},
+                                         {"colour", hex(plot::palette::kObstacle)}};
+    legend[std::string(1, kDisassembled)] = {{"name", "chain cannot close"},
+                                             {"colour", hex(plot::palette::kDisassembled)}};
+    return legend;
+  }
+};
 
 /// Now on the wall clock [ns since the epoch], for the bridge's own messages.
 std::uint64_t wall_ns() {
@@ -255,6 +324,8 @@ std::vector<foxglove::Channel> BridgeService::channels() const {
                               execution_schema()));
   list.push_back(json_channel(kEnvironmentId, derived::kEnvironment, "fivebar_bridge.Environment",
                               environment_schema()));
+  list.push_back(
+      json_channel(kJointMapId, derived::kJointMap, "fivebar_bridge.JointMap", joint_map_schema()));
   return list;
 }
 
@@ -274,6 +345,7 @@ void BridgeService::drain(Stream& stream) {
   const bool services = topic == fivebar_topic_names_SERVICE_STATUS;
   const bool execution = topic == fivebar_topic_names_EXECUTION_STATUS;
   const bool obstacles = topic == fivebar_topic_names_OBSTACLE_SET;
+  const bool map = topic == fivebar_topic_names_JOINT_SPACE_MAP;
   auto forward = [&](dds::SerializedView bytes, const dds_sample_info_t& info) {
     const auto timestamp_ns = static_cast<std::uint64_t>(info.source_timestamp);
     server_->publish(stream.channel_id, timestamp_ns, bytes.data(), bytes.size());
@@ -281,6 +353,7 @@ void BridgeService::drain(Stream& stream) {
     if (services) keep_health(bytes);
     if (execution) derive_from_execution_status(bytes, timestamp_ns);
     if (obstacles) keep_obstacles(bytes);
+    if (map) keep_joint_map(bytes);
   };
   while (stream.reader.take(forward).count == dds::SerializedReader::kBatch) {
   }
@@ -315,7 +388,13 @@ void BridgeService::derive_from_joint_state(dds::SerializedView bytes, std::uint
     message["velocity"] = {state.velocity[0], state.velocity[1]};
     message["effort"] = {state.effort[0], state.effort[1]};
     message["desired_motors"] = {state.desired_position[0], state.desired_position[1]};
-    message["interference"] = kinematics::to_string(five_bar.interference(p).state);
+    const kinematics::Interference interference = five_bar.interference(p);
+    const model::InterferenceLimits& limits = five_bar.robot().interference;
+    message["interference"] = kinematics::to_string(interference.state);
+    message["distal_angle"] = interference.distal_angle;
+    message["distal_limits"] = {
+        {"free", {limits.distal_angle_min, limits.distal_angle_max}},
+        {"band", {limits.restricted_angle_min, limits.restricted_angle_max}}};
     message["elbows"] = {point(p.elbow_1), point(p.elbow_2)};
     message["tool"] = point(p.tool);
     message["desired_tool"] = desired ? point(desired->tool) : json(nullptr);
@@ -394,6 +473,47 @@ void BridgeService::keep_obstacles(dds::SerializedView bytes) {
   publish_json(kEnvironmentId, wall_ns(), obstacles_[robot_id]);
 }
 
+void BridgeService::keep_joint_map(dds::SerializedView bytes) {
+  if (!dds::deserialize(bytes, joint_space_map_)) return;
+  const fivebar_JointSpaceMap& map = *joint_space_map_;
+  const std::string robot_id(dds::view(map.robot_id));
+  const auto robot = robots_.find(robot_id);
+  const std::size_t n1 = map.size[0], n3 = map.size[1];
+  if (robot == robots_.end() || map.states._length != n1 * n3) return;
+  // The working mode of a free or restricted cell is its centre's, as the pictures colour it.
+  std::string cells(n1 * n3, MapLetters::kInterference);
+  for (std::size_t i3 = 0; i3 < n3; ++i3) {
+    for (std::size_t i1 = 0; i1 < n1; ++i1) {
+      const std::size_t index = i3 * n1 + i1;
+      const auto state = static_cast<fivebar_CellState>(map.states._buffer[index]);
+      if (state == fivebar_CELL_FREE || state == fivebar_CELL_RESTRICTED) {
+        const kinematics::Joints q(
+            map.origin[0] + (static_cast<double>(i1) + 0.5) * map.resolution,
+            map.origin[1] + (static_cast<double>(i3) + 0.5) * map.resolution);
+        const auto mode = robot->second.working_mode(q);
+        if (!mode) continue;
+        const auto m = static_cast<std::size_t>(*mode);
+        cells[index] =
+            state == fivebar_CELL_FREE ? MapLetters::kFree[m] : MapLetters::kRestricted[m];
+      } else if (state == fivebar_CELL_OBSTACLE) {
+        cells[index] = MapLetters::kObstacle;
+      } else if (state == fivebar_CELL_UNASSEMBLABLE) {
+        cells[index] = MapLetters::kDisassembled;
+      }
+    }
+  }
+  static const json legend = MapLetters::legend();
+  joint_maps_[robot_id] = json{
+      {"robot_id", robot_id},
+      {"environment_version", map.environment_version},
+      {"resolution", map.resolution},
+      {"origin", {map.origin[0], map.origin[1]}},
+      {"size", {n1, n3}},
+      {"cells", std::move(cells)},
+      {"legend", legend}}.dump();
+  publish_json(kJointMapId, wall_ns(), joint_maps_[robot_id]);
+}
+
 void BridgeService::publish_json(std::uint32_t channel_id, std::uint64_t timestamp_ns,
                                  const std::string& text) {
   server_->publish(channel_id, timestamp_ns, text.data(), text.size());
@@ -421,6 +541,9 @@ void BridgeService::publish_periodic() {
   publish_json(kServiceHealthId, wall_ns(), json{{"services", services}}.dump());
   // The obstacles change seldom: again every second, for the clients that came since.
   for (const auto& [robot_id, text] : obstacles_) publish_json(kEnvironmentId, wall_ns(), text);
+  if (periodic_count_++ % kJointMapEvery == 0) {
+    for (const auto& [robot_id, text] : joint_maps_) publish_json(kJointMapId, wall_ns(), text);
+  }
 
   json clients = json::array();
   std::uint64_t dropped = 0;

@@ -42,6 +42,7 @@ inline constexpr const char* kServiceHealth = "fivebar/bridge/service_health";
 inline constexpr const char* kStatus = "fivebar/bridge/status";
 inline constexpr const char* kExecution = "fivebar/bridge/execution";
 inline constexpr const char* kEnvironment = "fivebar/bridge/environment";
+inline constexpr const char* kJointMap = "fivebar/bridge/joint_map";
 }  // namespace derived
 
 /// fivebar-bridge: every topic of the contract as a Foxglove channel (the CDR bytes off the wire,
@@ -84,6 +85,7 @@ class BridgeService {
   void keep_health(dds::SerializedView bytes);
   void derive_from_execution_status(dds::SerializedView bytes, std::uint64_t timestamp_ns);
   void keep_obstacles(dds::SerializedView bytes);
+  void keep_joint_map(dds::SerializedView bytes);
   void publish_json(std::uint32_t channel_id, std::uint64_t timestamp_ns, const std::string& text);
   void publish_periodic();
 
@@ -98,7 +100,10 @@ class BridgeService {
   dds::Sample<fivebar_ServiceStatus> service_status_;
   dds::Sample<fivebar_ExecutionStatus> execution_status_;
   dds::Sample<fivebar_ObstacleSet> obstacle_set_;
-  std::map<std::string, std::string> obstacles_;  ///< robot_id -> its environment JSON
+  dds::Sample<fivebar_JointSpaceMap> joint_space_map_;
+  std::map<std::string, std::string> obstacles_;   ///< robot_id -> its environment JSON
+  std::map<std::string, std::string> joint_maps_;  ///< robot_id -> its joint map JSON
+  unsigned periodic_count_ = 0;                    ///< once-a-second rounds so far
   std::map<std::pair<std::string, std::string>, Health> health_;  ///< by (service, instance)
   std::map<std::uint64_t, std::uint64_t> reported_drops_;         ///< client id -> drops logged
   std::chrono::steady_clock::time_point next_periodic_{};

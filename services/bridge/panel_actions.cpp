@@ -6,6 +6,7 @@
 
 #include "fivebar/dds/error.hpp"
 #include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/mesh_client/requests.hpp"
 #include "fivebar/topics.h"
 #include "fivebar/wire/execution.hpp"
 #include "fivebar/wire/plan.hpp"
@@ -18,7 +19,11 @@ using nlohmann::json;
 /// Points of a plan sent back for drawing, at most (the plan itself stays in the bridge).
 constexpr std::size_t kDrawnPoints = 200;
 
-enum ServiceId : std::uint32_t { kPlan = 1, kExecute, kStop, kHold, kReset, kEstop };
+enum class ServiceId : std::uint32_t { Plan = 1, Execute, Stop, Hold, Reset, Estop };
+
+constexpr std::uint32_t id_of(ServiceId service) {
+  return static_cast<std::uint32_t>(service);
+}
 
 std::string schema(const std::string& title, json properties) {
   return json{{"$schema", "https://json-schema.org/draft/2020-12/schema"},
@@ -34,12 +39,8 @@ const json kAck = {{"accepted", {{"type", "boolean"}}},
                    {"command_id", {{"type", "string"}, {"description", "decimal"}}},
                    {"robot_id", {{"type", "string"}}}};
 
-/// A DDS call's options: a match within 5 s, attempts of `attempt` [s].
-dds::CallOptions call_options(double attempt) {
-  return {.attempt_timeout = static_cast<dds_duration_t>(attempt * 1e9),
-          .attempts = 2,
-          .match_timeout = DDS_SECS(5)};
-}
+/// A planner or executor matched within this [ns].
+constexpr dds_duration_t kMatchTimeout = DDS_SECS(5);
 
 }  // namespace
 
@@ -78,11 +79,11 @@ void JobQueue::push(std::function<void()> job) {
 std::vector<foxglove::Service> panel_services() {
   const std::string robot_only = schema("robot", {{"robot_id", kRobotId}});
   const std::string ack = schema("execd's ack", kAck);
-  const auto command = [&](std::uint32_t id, const char* name) {
-    return foxglove::Service{id, name, "fivebar_bridge.Command", robot_only, ack};
+  const auto command = [&](ServiceId id, const char* name) {
+    return foxglove::Service{id_of(id), name, "fivebar_bridge.Command", robot_only, ack};
   };
   return {
-      {kPlan, "fivebar/plan", "fivebar_bridge.Plan",
+      {id_of(ServiceId::Plan), "fivebar/plan", "fivebar_bridge.Plan",
        schema("plan from where the robot is to a goal",
               {{"robot_id", kRobotId},
                {"goal", {{"type", "array"}, {"description", "x, y [m]"}}},
@@ -93,13 +94,15 @@ std::vector<foxglove::Service> panel_services() {
                {"message", {{"type", "string"}}},
                {"plan_id", {{"type", "string"}, {"description", "for fivebar/execute, decimal"}}},
                {"duration", {{"type", "number"}}},
-               {"tool_path", {{"type", "array"}, {"description", "[x, y] [m], sampled"}}}})},
-      {kExecute, "fivebar/execute", "fivebar_bridge.Execute",
+               {"tool_path", {{"type", "array"}, {"description", "[x, y] [m], sampled"}}},
+               {"joint_path",
+                {{"type", "array"}, {"description", "[q1, q3] [rad], the same samples"}}}})},
+      {id_of(ServiceId::Execute), "fivebar/execute", "fivebar_bridge.Execute",
        schema("execute a plan of fivebar/plan", {{"plan_id", {{"type", "string"}}}}), ack},
-      command(kStop, "fivebar/stop"),
-      command(kHold, "fivebar/hold"),
-      command(kReset, "fivebar/reset"),
-      command(kEstop, "fivebar/estop")};
+      command(ServiceId::Stop, "fivebar/stop"),
+      command(ServiceId::Hold, "fivebar/hold"),
+      command(ServiceId::Reset, "fivebar/reset"),
+      command(ServiceId::Estop, "fivebar/estop")};
 }
 
 PanelActions::PanelActions(const dds::Participant& participant, const Robots& robots, Answer answer)
@@ -117,29 +120,29 @@ void PanelActions::observe(const std::string& robot_id, const kinematics::Joints
 }
 
 void PanelActions::call(std::uint64_t client_id, foxglove::ServiceCall call) {
-  JobQueue& queue = call.service_id == kPlan ? planning_ : commanding_;
+  JobQueue& queue = call.service_id == id_of(ServiceId::Plan) ? planning_ : commanding_;
   queue.push([this, client_id, call = std::move(call)] {
     try {
       const json request = json::parse(call.payload.empty() ? "{}" : call.payload);
       if (!request.is_object()) throw std::invalid_argument("the request is not a JSON object");
       json reply;
-      switch (call.service_id) {
-        case kPlan:
+      switch (static_cast<ServiceId>(call.service_id)) {
+        case ServiceId::Plan:
           reply = plan(request);
           break;
-        case kExecute:
+        case ServiceId::Execute:
           reply = execute(request);
           break;
-        case kStop:
+        case ServiceId::Stop:
           reply = command(fivebar_COMMAND_STOP, request);
           break;
-        case kHold:
+        case ServiceId::Hold:
           reply = command(fivebar_COMMAND_HOLD, request);
           break;
-        case kReset:
+        case ServiceId::Reset:
           reply = command(fivebar_COMMAND_RESET, request);
           break;
-        case kEstop:
+        case ServiceId::Estop:
           reply = command(fivebar_COMMAND_ESTOP, request);
           break;
         default:
@@ -171,23 +174,23 @@ json PanelActions::plan(const json& request) {
   const auto method = wire::parse_method_name(request.value("method", "auto"));
   const auto mode = wire::parse_mode_name(request.value("goal_mode", "any"));
   if (!method || !mode) throw std::invalid_argument("unknown method or goal mode");
-  kinematics::Joints start;
+  mesh_client::PlanAsk ask;
+  ask.robot_id = robot_id;
+  ask.goal = {goal[0].get<double>(), goal[1].get<double>()};
+  ask.goal_mode = *mode;
+  ask.method = *method;
   {
     std::scoped_lock lock(mutex_);
     const auto position = positions_.find(robot_id);
     if (position == positions_.end())
       throw std::invalid_argument("no joint state of robot " + robot_id);
-    start = wire::start_in_search_range(position->second);
+    ask.start = wire::start_in_search_range(position->second);
   }
   dds::Sample<fivebar_PlanRequest> plan_request;
-  dds::assign_string(plan_request->robot_id, robot_id, "robot_id");
-  plan_request->start_position[0] = start[0];
-  plan_request->start_position[1] = start[1];
-  plan_request->goal = {goal[0].get<double>(), goal[1].get<double>()};
-  plan_request->goal_mode = *mode;
-  plan_request->method = *method;
+  mesh_client::fill_plan_request(ask, *plan_request);
   dds::Sample<fivebar_PlanResponse> response;
-  const dds::CallResult result = planner_.call(*plan_request, response, call_options(15.0));
+  const dds::CallResult result =
+      planner_.call(*plan_request, response, mesh_client::plan_call_options(0.0, kMatchTimeout));
   if (!result.ok()) throw std::runtime_error("plan: " + result.message);
 
   json reply{{"status", wire::status_name(response->status)},
@@ -202,14 +205,18 @@ json PanelActions::plan(const json& request) {
   if (response->status != fivebar_PLAN_OK) return reply;
   KeptPlan kept{robot_id, response->request_id, wire::points_from_response(*response)};
   json tool_path = json::array();
+  json joint_path = json::array();
   const auto robot = robots_.find(robot_id);
   const std::size_t step = std::max<std::size_t>(1, kept.points.size() / kDrawnPoints);
-  for (std::size_t i = 0; robot != robots_.end() && i < kept.points.size(); i += step) {
-    const auto pose = robot->second.pose(kept.points[i].position);
+  for (std::size_t i = 0; i < kept.points.size(); i += step) {
+    const kinematics::Joints& q = kept.points[i].position;
+    joint_path.push_back({q[0], q[1]});
+    const auto pose = robot != robots_.end() ? robot->second.pose(q) : std::nullopt;
     if (pose) tool_path.push_back({pose->tool.x(), pose->tool.y()});
   }
   reply["plan_id"] = std::to_string(kept.request_id);  // beyond a JavaScript number's 2^53
   reply["tool_path"] = std::move(tool_path);
+  reply["joint_path"] = std::move(joint_path);
   std::scoped_lock lock(mutex_);
   plans_[kept.request_id] = std::move(kept);
   while (plans_.size() > kKeptPlans) plans_.erase(plans_.begin());
@@ -247,10 +254,9 @@ json PanelActions::command(fivebar_CommandKind kind, const json& request) {
 }
 
 json PanelActions::send_command(fivebar_ExecutionCommand& command) {
-  static const std::string host = dds::host_name();
-  static_cast<void>(dds::set_string(command.host, host.substr(0, sizeof command.host - 1)));
   dds::Sample<fivebar_ExecutionAck> ack;
-  const dds::CallResult result = executor_.call(command, ack, call_options(8.0));
+  const dds::CallResult result =
+      mesh_client::send_execution_command(executor_, command, ack, kMatchTimeout);
   if (!result.ok()) {
     throw std::runtime_error(std::string(wire::command_kind_name(command.kind)) + ": " +
                              result.message);

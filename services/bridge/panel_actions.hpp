@@ -21,6 +21,7 @@
 #include "fivebar/dds/types.hpp"
 #include "fivebar/foxglove/protocol.hpp"
 #include "fivebar/kinematics/five_bar.hpp"
+#include "fivebar/mesh_client/requests.hpp"
 #include "fivebar/trajectory/trajectory.hpp"
 
 namespace fivebar::bridge {
@@ -83,7 +84,7 @@ class PanelActions {
   const Robots& robots_;
   Answer answer_;
   dds::Client<fivebar_PlanRequest, fivebar_PlanResponse> planner_;
-  dds::Client<fivebar_ExecutionCommand, fivebar_ExecutionAck> executor_;
+  mesh_client::ExecutionClient executor_;
   std::mutex mutex_;  ///< guards positions_, plans_
   std::map<std::string, kinematics::Joints> positions_;
   std::map<std::uint64_t, KeptPlan> plans_;  ///< by plan id (the request id)

@@ -9,6 +9,8 @@
 //   plan-execute  a click at the workspace's centre, the plan shown, Execute, its end
 //   estop       waits for EXECUTING (a CLI moves the robot), presses E-stop, waits for ESTOP
 //   refusal     a click in the workspace's top-left corner (out of reach), the refusal shown
+//   jog         drags the tool point 40 mm towards the workspace's centre in 40 mouse moves,
+//               releases it and waits for the jog's end (jog-status)
 //   bench       the page's figures over S seconds while the robot moves, and its CPU time
 import { parseArgs } from "node:util";
 
@@ -71,10 +73,13 @@ async function recordChanges(testids) {
 async function hooks() {
   const values = {};
   for (const id of ["joint-q1", "joint-q3", "exec-state", "plan-status", "last-result",
-                    "action-reply", "connection"]) {
+                    "action-reply", "connection", "working-mode", "interference", "distal-angle"]) {
     values[id] = await text(id);
   }
   for (const id of ["execute", "stop", "estop"]) values[`${id}_visible`] = await visible(id);
+  // The joint map's cell under the current configuration, by its legend's name ("-+ free").
+  values.joint_map_cell = await page.$eval('[data-testid="joint-map"]',
+                                           (e) => e.dataset.cellName ?? null);
   // The services table: per row, its cells' texts (name, state, age, message).
   values.services = await page.$$eval('[data-testid="services"] tr', (rows) =>
     rows.map((row) => [...row.cells].map((cell) => cell.textContent.trim())));
@@ -123,6 +128,30 @@ const scenarios = {
     return { plan_status: plan, goal: goal.split(",").map(Number),
              plan_refused_class: await page.$eval('[data-testid="plan-status"]',
                                                   (e) => e.classList.contains("refused")) };
+  },
+  async jog() {
+    const box = await (await page.$('[data-testid="workspace"]')).boundingBox();
+    const start = await page.evaluate(() => window.fivebarPanel.tool());
+    const [fx, fy] = start.fraction;
+    const gap = Math.hypot(0.5 - fx, 0.5 - fy);
+    const length = Math.min(0.04 * start.fraction_per_m, gap);
+    const [ux, uy] = [(0.5 - fx) / gap, (0.5 - fy) / gap];
+    const at = (f) => [box.x + (fx + f * length * ux) * box.width,
+                       box.y + (fy + f * length * uy) * box.height];
+    const moves = 40;
+    await page.mouse.move(...at(0));
+    await page.mouse.down();
+    for (let i = 1; i <= moves; ++i) {
+      await page.mouse.move(...at(i / moves));
+      await new Promise((r) => setTimeout(r, 25));
+    }
+    await page.mouse.up();
+    const jog = await waitForText("jog-status", (t) => /^jog (done|stopped)/.test(t));
+    const target = await page.$eval('[data-testid="jog-status"]', (e) => e.dataset.target);
+    const steps = /([0-9]+) steps/.exec(jog);
+    return { jog_status: jog, steps: steps ? Number(steps[1]) : 0, moves,
+             start: start.world, target: target ? target.split(",").map(Number) : null,
+             plan_status: await text("plan-status") };
   },
   async bench() {
     const session = await page.createCDPSession();

@@ -9,6 +9,8 @@
 #include <unistd.h>
 
 #include "fivebar/cli_support.hpp"
+#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/mesh_client/requests.hpp"
 #include "fivebar/mesh_support.hpp"
 #include "fivebar/topics.h"
 #include "fivebar/wire/execution.hpp"
@@ -51,17 +53,11 @@ RobotPosition read_robot_position(const dds::Participant& participant, const std
   return position;
 }
 
-std::string host_name() {
-  char host[256] = {};
-  if (gethostname(host, sizeof host - 1) != 0 || host[0] == '\0') return "host";
-  return host;
-}
-
 std::string person_client_id() {
   const passwd* user = getpwuid(geteuid());
   std::string id =
       (user != nullptr ? std::string(user->pw_name) : "uid" + std::to_string(geteuid())) + "@" +
-      host_name();
+      dds::host_name();
   id.resize(std::min<std::size_t>(id.size(), 64));
   return id;
 }
@@ -75,12 +71,9 @@ ExecutionClient::ExecutionClient(const dds::Participant& participant, std::strin
                      dds::reader_qos(dds::Profile::state).keep_last(64)) {}
 
 AckReply ExecutionClient::send(fivebar_ExecutionCommand& command, double wait) {
-  static const std::string host = host_name();
-  static_cast<void>(dds::set_string(command.host, host.substr(0, sizeof command.host - 1)));
   dds::Sample<fivebar_ExecutionAck> ack;
   const dds::CallResult result =
-      client_.call(command, ack,
-                   {.attempt_timeout = DDS_SECS(8), .attempts = 2, .match_timeout = seconds(wait)});
+      mesh_client::send_execution_command(client_, command, ack, seconds(wait));
   if (!result.ok())
     throw CommandFailed(std::string(wire::command_kind_name(command.kind)) + ": " + result.message);
   return {ack->accepted,           std::string(dds::view(ack->reason)),

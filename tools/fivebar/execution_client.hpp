@@ -69,8 +69,6 @@ struct AckReply {
   fivebar_ControlHolder control{};  ///< the holder once the command was decided
 };
 
-/// This machine's host name ("host" when it has none).
-std::string host_name();
 /// The client id of a person's execution commands: USER@HOST (at most 64 characters), the same
 /// in every process of theirs on this host, so that the holder of a robot's control is the
 /// person, not one process (`--client-id` names another).

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "fivebar/dds/request_reply.hpp"
+#include "fivebar/mesh_client/requests.hpp"
 #include "fivebar/mesh_support.hpp"
 #include "fivebar/topics.h"
 #include "fivebar/trajectory/cartesian_path.hpp"
@@ -85,35 +86,30 @@ PlanReply request_plan(const dds::Participant& participant, const PlanRequestOpt
   options.validate();
   dds::Client<fivebar_PlanRequest, fivebar_PlanResponse> client(
       participant, {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
-  dds::Sample<fivebar_PlanRequest> request;
-  try {
-    dds::assign_string(request->robot_id, robot_id, "--robot");
-    dds::assign_string(request->planner_id, options.planner_id, "--planner");
-  } catch (const dds::UsageError& error) {
-    throw UsageError(error.what());
-  }
-  request->start_position[0] = start[0];
-  request->start_position[1] = start[1];
+  mesh_client::PlanAsk ask;
+  ask.robot_id = robot_id;
+  ask.start = start;
+  ask.goal_mode = *wire::parse_mode_name(options.goal_mode);
+  ask.method = *wire::parse_method_name(options.method);
+  ask.timeout = options.timeout;
+  ask.planner_id = options.planner_id;
+  ask.environment_version = options.environment_version;
   if (options.circle.empty()) {
     const auto goal = parse_pair(options.goal, "--goal");
-    request->goal = {units.length_in(goal[0]), units.length_in(goal[1])};
+    ask.goal = {units.length_in(goal[0]), units.length_in(goal[1])};
   } else {
-    const std::vector<kinematics::Vec2> path = options.circle_path(units);
-    dds::resize(request->cartesian_path, static_cast<std::uint32_t>(path.size()));
-    for (std::size_t i = 0; i < path.size(); ++i)
-      request->cartesian_path._buffer[i] = {path[i].x(), path[i].y()};
-    request->goal = request->cartesian_path._buffer[path.size() - 1];
+    ask.path = options.circle_path(units);
   }
-  request->goal_mode = *wire::parse_mode_name(options.goal_mode);
-  request->method = *wire::parse_method_name(options.method);
-  request->timeout = options.timeout;
-  request->environment_version = options.environment_version;
+  dds::Sample<fivebar_PlanRequest> request;
+  try {
+    mesh_client::fill_plan_request(ask, *request);
+  } catch (const dds::UsageError& error) {
+    throw UsageError(error.what());  // a --robot or --planner too long
+  }
 
   PlanReply reply;
-  const double attempt = (options.timeout > 0.0 ? options.timeout : 10.0) + 5.0;
   const dds::CallResult result = client.call(
-      *request, reply.response,
-      {.attempt_timeout = seconds(attempt), .attempts = 2, .match_timeout = seconds(wait)});
+      *request, reply.response, mesh_client::plan_call_options(options.timeout, seconds(wait)));
   if (!result.ok()) throw CommandFailed("plan: " + result.message);
   reply.points = wire::points_from_response(*reply.response);
   return reply;

@@ -62,7 +62,8 @@ TEST(BridgeService, FoxgloveClientsDecodeTheJointStatesOfAMotion) {
   for (const dds::TopicEntry& entry : dds::topic_catalog()) expected.emplace(entry.name);
   for (const char* derived :
        {"fivebar/bridge/robot_2d", "fivebar/bridge/tracking_error", "fivebar/bridge/service_health",
-        "fivebar/bridge/status", "fivebar/bridge/execution", "fivebar/bridge/environment"}) {
+        "fivebar/bridge/status", "fivebar/bridge/execution", "fivebar/bridge/environment",
+        "fivebar/bridge/joint_map"}) {
     expected.emplace(derived);
   }
   ASSERT_EQ(summary["clients"].size(), 2u);

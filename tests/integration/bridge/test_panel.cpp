@@ -207,6 +207,59 @@ TEST(ControlPanel, ReadOnlyBridgeShowsNoActionButtons) {
   EXPECT_NE(summary["hooks"]["joint-q1"], "–");
 }
 
+// The joint-space map (envd's, coloured as `fivebar workspace --png` draws it) with the robot's
+// configuration on it, and the restricted band at the tool point: the page's cell and distal
+// angle are those of the robot's joint state by the kinematics here.
+TEST(ControlPanel, TheJointMapAndTheDistalAngleShowWhereTheRobotIs) {
+  skip_without_browser();
+  PanelMesh panel(79);
+  auto checker = panel.browse("load", 6.0);  // the map comes again every 5 s
+  const json summary = summary_of(*checker);
+  ASSERT_TRUE(summary.is_object()) << checker->log_text();
+  EXPECT_TRUE(summary["console_errors"].empty()) << summary.dump();
+  const json& hooks = summary["hooks"];
+  const fivebar_JointState state = last_joint_state(panel.mesh);
+  const kinematics::FiveBar dextar(model::dextar());
+  const kinematics::Joints q(state.position[0], state.position[1]);
+  const kinematics::Interference interference = dextar.interference(q);
+  ASSERT_NE(interference.state, kinematics::CellState::Blocked);
+  const std::string mode(model::to_string(*dextar.working_mode(q)));
+  EXPECT_EQ(hooks["working-mode"], mode) << hooks.dump();
+  EXPECT_EQ(hooks["joint_map_cell"],
+            mode + (interference.state == kinematics::CellState::Free ? " free" : " restricted"))
+      << hooks.dump();
+  EXPECT_NEAR(std::stod(hooks["distal-angle"].get<std::string>()),
+              interference.distal_angle * 180 / M_PI, 0.06)
+      << hooks.dump();
+}
+
+// The thesis's mouse control: the tool point dragged 40 mm in 40 mouse moves; the robot follows in
+// short planned steps, one at a time (fewer steps than moves), ends at the release point, and the
+// drag plans nothing of its own (no click plan).
+TEST(ControlPanel, DraggingTheToolPointJogsTheRobotThereInShortPlannedSteps) {
+  skip_without_browser();
+  PanelMesh panel(78);
+  auto checker = panel.browse("jog");
+  const json summary = summary_of(*checker);
+  ASSERT_TRUE(summary.is_object()) << checker->log_text();
+  ASSERT_EQ(summary["jog_status"].get<std::string>().rfind("jog done", 0), 0u) << summary.dump();
+  EXPECT_GE(summary["steps"].get<int>(), 2) << summary.dump();
+  EXPECT_LT(summary["steps"].get<int>(), summary["moves"].get<int>()) << summary.dump();
+  EXPECT_EQ(summary["plan_status"], "click a goal in the workspace") << summary.dump();
+  EXPECT_TRUE(summary["console_errors"].empty()) << summary.dump();
+  const std::vector<double> start = summary["start"];
+  const std::vector<double> target = summary["target"];
+  EXPECT_GT(std::hypot(target[0] - start[0], target[1] - start[1]), 0.02) << summary.dump();
+  const fivebar_JointState state = last_joint_state(panel.mesh);
+  const auto pose =
+      kinematics::FiveBar(model::dextar()).pose({state.position[0], state.position[1]});
+  ASSERT_TRUE(pose.has_value());
+  // Within the shortest step (3 mm) of the release point, and the tracking error.
+  EXPECT_LT(std::hypot(pose->tool.x() - target[0], pose->tool.y() - target[1]), 0.004)
+      << summary.dump();
+  EXPECT_EQ(state.state, fivebar_STATE_HOLDING);
+}
+
 // A viewer's page in a secured mesh (issue 19's roles): the bridge runs --read-only as a viewer
 // identity, which may write nothing, not even the bridge's heartbeat; the bridge exited on the
 // refused heartbeat writer ("not allowed by DDS Security") instead of serving the page.
