@@ -1,7 +1,7 @@
 // The control panel (web/) served by fivebar-bridge, in a real browser: Debian's chromium driven
 // by puppeteer-core (tests/browser/check_panel.mjs, one scenario per run) against real envd,
 // plannerd and execd processes; what the page shows is checked against DDS and the CLI.
-// Domains 82-88, ports 18882-18888.
+// Domains 76-79 and 82-89, ports 18800 + domain.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -135,6 +135,33 @@ TEST(ControlPanel, ClickOnTheWorkspacePlansAndExecuteRunsItOnTheRobot) {
   EXPECT_NEAR(pose->tool.y(), goal[1], 0.002) << summary.dump();
 }
 
+// After a run execd holds the plan's last point with the drives on (HOLDING, IDLE only after a
+// reset); its heartbeat said READY with no message, as when idle, so `fivebar status` and the
+// panel's services table could not tell a powered robot from one at rest with its drives off.
+TEST(ControlPanel, AfterARunFivebarStatusAndThePanelSayExecdIsHolding) {
+  skip_without_browser();
+  PanelMesh panel(76);
+  const CommandResult motion = run_command(panel.mesh.cli("execute --goal -150,225 --mm"), 60);
+  ASSERT_EQ(motion.exit_code, 0) << motion.out << motion.err;
+  auto checker = panel.browse("load", 2.5);  // the services table comes at 1 Hz
+  const json summary = summary_of(*checker);
+  ASSERT_TRUE(summary.is_object()) << checker->log_text();
+  EXPECT_EQ(summary["hooks"]["exec-state"], "HOLDING") << summary.dump();
+  std::string execd_row;
+  for (const json& row : summary["hooks"]["services"]) {
+    if (row.dump().find("fivebar-execd") != std::string::npos) execd_row = row.dump();
+  }
+  EXPECT_NE(execd_row.find("HOLDING"), std::string::npos) << summary["hooks"].dump();
+  const CommandResult status = run_command(panel.mesh.cli("status --json"));
+  const json services = json::parse(status.out, nullptr, false);
+  ASSERT_TRUE(services.is_object()) << status.out << status.err;
+  std::string execd_message = "no execd listed";
+  for (const json& service : services["services"]) {
+    if (service["name"] == "fivebar-execd") execd_message = service["message"];
+  }
+  EXPECT_NE(execd_message.find("HOLDING"), std::string::npos) << status.out;
+}
+
 TEST(ControlPanel, EstopDuringAMotionBringsExecdToEstop) {
   skip_without_browser();
   PanelMesh panel(85);
@@ -178,6 +205,105 @@ TEST(ControlPanel, ReadOnlyBridgeShowsNoActionButtons) {
     EXPECT_FALSE(summary["hooks"][button]) << button;
   }
   EXPECT_NE(summary["hooks"]["joint-q1"], "–");
+}
+
+// The joint-space map (envd's, coloured as `fivebar workspace --png` draws it) with the robot's
+// configuration on it, and the restricted band at the tool point: the page's cell and distal
+// angle are those of the robot's joint state by the kinematics here.
+TEST(ControlPanel, TheJointMapAndTheDistalAngleShowWhereTheRobotIs) {
+  skip_without_browser();
+  PanelMesh panel(79);
+  auto checker = panel.browse("load", 6.0);  // the map comes again every 5 s
+  const json summary = summary_of(*checker);
+  ASSERT_TRUE(summary.is_object()) << checker->log_text();
+  EXPECT_TRUE(summary["console_errors"].empty()) << summary.dump();
+  const json& hooks = summary["hooks"];
+  const fivebar_JointState state = last_joint_state(panel.mesh);
+  const kinematics::FiveBar dextar(model::dextar());
+  const kinematics::Joints q(state.position[0], state.position[1]);
+  const kinematics::Interference interference = dextar.interference(q);
+  ASSERT_NE(interference.state, kinematics::CellState::Blocked);
+  const std::string mode(model::to_string(*dextar.working_mode(q)));
+  EXPECT_EQ(hooks["working-mode"], mode) << hooks.dump();
+  EXPECT_EQ(hooks["joint_map_cell"],
+            mode + (interference.state == kinematics::CellState::Free ? " free" : " restricted"))
+      << hooks.dump();
+  EXPECT_NEAR(std::stod(hooks["distal-angle"].get<std::string>()),
+              interference.distal_angle * 180 / M_PI, 0.06)
+      << hooks.dump();
+}
+
+// The thesis's mouse control: the tool point dragged 40 mm in 40 mouse moves; the robot follows in
+// short planned steps, one at a time (fewer steps than moves), ends at the release point, and the
+// drag plans nothing of its own (no click plan).
+TEST(ControlPanel, DraggingTheToolPointJogsTheRobotThereInShortPlannedSteps) {
+  skip_without_browser();
+  PanelMesh panel(78);
+  auto checker = panel.browse("jog");
+  const json summary = summary_of(*checker);
+  ASSERT_TRUE(summary.is_object()) << checker->log_text();
+  ASSERT_EQ(summary["jog_status"].get<std::string>().rfind("jog done", 0), 0u) << summary.dump();
+  EXPECT_GE(summary["steps"].get<int>(), 2) << summary.dump();
+  EXPECT_LT(summary["steps"].get<int>(), summary["moves"].get<int>()) << summary.dump();
+  EXPECT_EQ(summary["plan_status"], "click a goal in the workspace") << summary.dump();
+  EXPECT_TRUE(summary["console_errors"].empty()) << summary.dump();
+  const std::vector<double> start = summary["start"];
+  const std::vector<double> target = summary["target"];
+  EXPECT_GT(std::hypot(target[0] - start[0], target[1] - start[1]), 0.02) << summary.dump();
+  const fivebar_JointState state = last_joint_state(panel.mesh);
+  const auto pose =
+      kinematics::FiveBar(model::dextar()).pose({state.position[0], state.position[1]});
+  ASSERT_TRUE(pose.has_value());
+  // Within the shortest step (3 mm) of the release point, and the tracking error.
+  EXPECT_LT(std::hypot(pose->tool.x() - target[0], pose->tool.y() - target[1]), 0.004)
+      << summary.dump();
+  EXPECT_EQ(state.state, fivebar_STATE_HOLDING);
+}
+
+// A viewer's page in a secured mesh (issue 19's roles): the bridge runs --read-only as a viewer
+// identity, which may write nothing, not even the bridge's heartbeat; the bridge exited on the
+// refused heartbeat writer ("not allowed by DDS Security") instead of serving the page.
+TEST(ControlPanel, AReadOnlyBridgeWithAViewerIdentityServesThePageOfASecuredMesh) {
+  skip_without_browser();
+  constexpr long kDomain = 77;
+  Mesh mesh(kDomain);
+  const std::filesystem::path lab = mesh.dir() / "lab";
+  const auto security = [&](const std::string& args) {
+    const CommandResult done = run_command(std::string(FIVEBAR_CLI) + " security " + args, 60);
+    EXPECT_EQ(done.exit_code, 0) << args << "\n" << done.out << done.err;
+  };
+  security("init " + lab.string() + " --lab panel-test --days 2 --domains " +
+           std::to_string(kDomain));
+  for (const char* role : {"envd", "plannerd", "execd", "viewer"}) {
+    security("add " + lab.string() + " " + role + " --role " + role +
+             " --base " FIVEBAR_SOURCE_DIR "/deploy/cyclonedds/loopback.xml");
+  }
+  const auto as = [&](const char* identity, std::vector<std::string> args) {
+    args.insert(args.end(), {"--security", (lab / "identities" / identity).string()});
+    return args;
+  };
+  auto envd = mesh.envd(as("envd", {}));
+  auto plannerd = mesh.plannerd(as("plannerd", {}));
+  auto execd = mesh.execd(as("execd", {}));
+  auto bridge = start_bridge(mesh, as("viewer", {"--read-only"}), 18800 + kDomain);
+  ASSERT_TRUE(bridge->running()) << bridge->log_text();
+  EXPECT_NE(bridge->log_text().find("no heartbeat"), std::string::npos) << bridge->log_text();
+
+  auto checker = std::make_unique<ServiceProcess>(
+      kNode,
+      std::vector<std::string>{kPanelJsDir + "/check_panel.mjs", "--url",
+                               "http://127.0.0.1:" + std::to_string(18800 + kDomain) + "/",
+                               "--scenario", "load"},
+      mesh.dir() / "browser_load.log");
+  const json summary = summary_of(*checker);
+  ASSERT_TRUE(summary.is_object()) << checker->log_text();
+  EXPECT_TRUE(summary["console_errors"].empty()) << summary.dump();
+  const json& hooks = summary["hooks"];
+  EXPECT_EQ(hooks["exec-state"], "IDLE") << hooks.dump();
+  EXPECT_NE(hooks["joint-q1"], "–");
+  for (const char* button : {"execute_visible", "stop_visible", "estop_visible"}) {
+    EXPECT_FALSE(hooks[button]) << button;
+  }
 }
 
 // The figures of issue 23, measured in the page while the robot runs circles (printed, not
