@@ -25,46 +25,11 @@ bool serving(fivebar_ServiceState state) {
          state == fivebar_SERVICE_DEGRADED;
 }
 
-std::string format_point(double x, double y, const char* unit) {
-  char buffer[96];
-  std::snprintf(buffer, sizeof buffer, "(%.6g, %.6g) %s", x, y, unit);
-  return buffer;
-}
-
 void set_message(fivebar_PlanResponse& response, fivebar_PlanStatus status,
                  const std::string& message) {
   response.status = status;
   static_cast<void>(
       dds::set_string(response.message, message.substr(0, sizeof response.message - 1)));
-}
-
-/// Why the goal has no valid configuration, or empty when it has one (in the mode asked).
-std::pair<fivebar_PlanStatus, std::string> check_goal(const trajectory::TrajectoryPlanner& planner,
-                                                      const workspace::ObstacleField& obstacles,
-                                                      const trajectory::PlanQuery& query) {
-  const kinematics::FiveBar& five_bar = planner.paths().five_bar();
-  const std::string where = "goal " + format_point(query.goal.x(), query.goal.y(), "m");
-  const auto solutions = five_bar.inverse_all(query.goal);
-  if (std::none_of(solutions.begin(), solutions.end(), [](const auto& s) { return s.valid; })) {
-    return {fivebar_PLAN_UNREACHABLE, where + " is out of reach of the robot"};
-  }
-  if (const auto hit = obstacles.tool_hit(query.goal)) {
-    return {fivebar_PLAN_UNREACHABLE,
-            where + " is inside obstacle '" + obstacles.set().obstacles[*hit].name + "'"};
-  }
-  auto candidates = planner.paths().goal_candidates(query.goal, true);
-  if (candidates.empty()) {
-    return {fivebar_PLAN_UNREACHABLE,
-            where +
-                ": every configuration that reaches it is blocked (interference, "
-                "obstacle or a mode the robot does not allow)"};
-  }
-  if (query.goal_mode && std::none_of(candidates.begin(), candidates.end(),
-                                      [&](const auto& c) { return c.mode == *query.goal_mode; })) {
-    return {fivebar_PLAN_UNREACHABLE, where + " has no valid configuration in working mode " +
-                                          std::string(model::to_string(*query.goal_mode))};
-  }
-  return {fivebar_PLAN_OK, {}};
 }
 
 }  // namespace
@@ -332,41 +297,28 @@ bool PlannerService::check_request(const fivebar_PlanRequest& request,
   wire::RequestCheck check =
       wire::query_from_request(request, *environment->robot, options_.defaults, current);
   if (!check.ok()) return refuse(check.status, check.message);
-  const trajectory::PlanQuery& query = check.query;
-
-  const trajectory::TrajectoryPlanner& planner = *environment->planner;
-  const kinematics::Joints start = *query.start_joints;
-  if (const trajectory::ConfigurationVerdict verdict = planner.paths().checker().verdict(start);
-      verdict.state == kinematics::CellState::Blocked) {
-    return refuse(
-        fivebar_PLAN_INVALID_REQUEST,
-        "start_position " + format_point(start[0], start[1], "rad") +
-            " is not a valid configuration: " + std::string(kinematics::to_string(verdict.reason)));
-  }
-  if (query.cartesian_path.empty()) {
-    if (auto [status, message] = check_goal(planner, *environment->obstacles, query);
-        status != fivebar_PLAN_OK) {
-      return refuse(status, message);
-    }
-  }
-  if (const std::string message = query.check(); !message.empty()) {
-    return refuse(fivebar_PLAN_INVALID_REQUEST, message);
-  }
+  trajectory::Admission admission = environment->planner->admit(std::move(check.query));
+  if (!admission.ok()) return refuse(wire::status_to_wire(admission.status), admission.message);
   job.environment = std::move(*environment);
-  job.query = std::move(check.query);
+  job.admission = std::move(admission);
   return true;
 }
 
 void PlannerService::plan(Job& job) const {
-  const double waited = std::chrono::duration<double>(Clock::now() - job.received).count();
-  if (waited >= job.query.timeout) {
+  // The request's timeout counts from its arrival: time in the queue is planning time spent.
+  const double timeout = job.admission.query.timeout;
+  const trajectory::Termination termination(
+      job.received +
+          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout)),
+      &stop_);
+  if (Clock::now() > termination.deadline()) {
+    const double waited = std::chrono::duration<double>(Clock::now() - job.received).count();
     return set_message(*job.response, fivebar_PLAN_TIMEOUT,
                        "waited " + std::to_string(waited) +
                            " s in the queue, longer than the timeout of " +
-                           std::to_string(job.query.timeout) + " s");
+                           std::to_string(timeout) + " s");
   }
-  job.query.timeout -= waited;
-  const trajectory::PlanOutcome outcome = job.environment.planner->plan(job.query);
+  const trajectory::PlanOutcome outcome = job.environment.planner->plan(job.admission, termination);
   wire::outcome_to_response(outcome, *job.response);
 }
 
@@ -462,7 +414,6 @@ void PlannerService::try_build(const std::string& robot_id) {
   environment.content_hash = hash;
   environment.robot = model->second;
   try {
-    environment.obstacles = std::make_shared<const workspace::ObstacleField>(set->second);
     const kinematics::FiveBar five_bar(*model->second);
     environment.planner = std::make_shared<const trajectory::TrajectoryPlanner>(
         *model->second, workspace::JointMap::from_states(five_bar, grid, map.states), set->second);

@@ -77,7 +77,6 @@ class PlannerService {
     std::string content_hash;
     std::shared_ptr<const model::RobotModel> robot;
     std::shared_ptr<const trajectory::TrajectoryPlanner> planner;
-    std::shared_ptr<const workspace::ObstacleField> obstacles;
   };
   struct PendingMap {
     std::uint64_t version = 0;
@@ -85,11 +84,11 @@ class PlannerService {
     double resolution = 0.0;
     std::vector<kinematics::CellState> states;  ///< library layout, index i1 * n + i3
   };
-  /// A validated request waiting for a worker.
+  /// An admitted request waiting for a worker.
   struct Job {
     dds::Sample<fivebar_PlanResponse> response;  ///< key and planner id set
     Environment environment;
-    trajectory::PlanQuery query;
+    trajectory::Admission admission;
     std::chrono::steady_clock::time_point received;
     double validation_time = 0.0;  ///< [s]
   };
@@ -100,7 +99,8 @@ class PlannerService {
   void work();
   /// Polls (yielding) for up to idle_spin_us until a job is queued or the service stops.
   void poll_queue();
-  /// Every check of a request that needs no planning; false with response's status and message set.
+  /// The request mapped by wire and admitted by its environment's planner (once); false with the
+  /// response's status and message set.
   bool check_request(const fivebar_PlanRequest& request, fivebar_PlanResponse& response,
                      Job& job) const;
   void plan(Job& job) const;

@@ -4,9 +4,9 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
-#include <sstream>
 
 #include "fivebar/trajectory/cartesian_path.hpp"
 #include "fivebar/trajectory/joint_path.hpp"
@@ -21,12 +21,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// One joint configuration the motion may start from.
-struct StartCandidate {
-  Joints q;
-  WorkingMode mode;
-};
-
 /// A goal candidate with the A* path that reaches it, through the restricted band or not.
 struct PathCandidate {
   planning::GoalCandidate goal;
@@ -34,85 +28,126 @@ struct PathCandidate {
   bool restricted = false;
 };
 
-/// Everything one request needs while it is planned.
+/// Everything one admitted request needs while it is planned.
 struct Context {
   const PlanQuery& query;
   const dynamics::DynamicModel& dynamics;
   const planning::Planner& paths;
-  model::ConstraintSet limits;  ///< the full set after the request's overrides
-  Clock::time_point deadline;
+  const model::ConstraintSet& limits;  ///< the full set after the request's overrides
+  const Termination& termination;
   /// Why a timed motion was refused unsampled (limits.hpp), if one was.
   mutable std::string over_cap;
 
-  bool out_of_time() const { return Clock::now() > deadline; }
+  bool out_of_time() const { return termination.reached(); }
 };
 
 bool finite(const Vec2& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y());
 }
 
-std::string check_override(double value, double robot_limit, const char* name, const char* unit) {
-  if (!std::isfinite(value) || value < 0.0) {
-    return std::string("limits.") + name +
-           " must be a non-negative number (0: the robot's default)";
+std::string number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  return buffer;
+}
+
+/// "(x, y) unit".
+std::string point(double x, double y, const char* unit) {
+  return "(" + number(x) + ", " + number(y) + ") " + unit;
+}
+
+/// Empty when the fields are well formed; otherwise what is wrong.
+std::string check_fields(const PlanQuery& query) {
+  if (query.start_joints.has_value() == query.start_tool.has_value()) {
+    return "give exactly one start: joint angles or a tool position";
   }
-  if (value > robot_limit) {
-    std::ostringstream text;
-    text << "limits." << name << " " << value << " " << unit << " is above the robot's limit "
-         << robot_limit << " " << unit;
-    return text.str();
+  if (query.start_joints && !query.start_joints->allFinite()) {
+    return "the start joints are not finite";
   }
-  return "";
+  if (query.start_tool && !finite(*query.start_tool)) return "the start point is not finite";
+  if (query.start_joints && query.start_mode) {
+    return "a start mode goes with a start point, not with joints";
+  }
+  if (query.cartesian_path.empty() && !finite(query.goal)) return "the goal is not finite";
+  if (query.cartesian_path.size() > PlanQuery::kMaxCartesianPoints) {
+    return "the Cartesian path has " + std::to_string(query.cartesian_path.size()) +
+           " points, more than " + std::to_string(PlanQuery::kMaxCartesianPoints);
+  }
+  for (const Vec2& p : query.cartesian_path) {
+    if (!finite(p)) return "a Cartesian path point is not finite";
+  }
+  if (!std::isfinite(query.sample_period) || query.sample_period < 1e-4 ||
+      query.sample_period > 0.1) {
+    return "sample_period " + number(query.sample_period) + " s is outside [1e-4, 0.1] s";
+  }
+  if (!std::isfinite(query.timeout) || query.timeout <= 0.0) return "the timeout must be positive";
+  return {};
+}
+
+/// Empty when value is finite, non-negative and at most limit; otherwise what is wrong.
+std::string check_limit(const char* name, double value, double limit, const char* unit) {
+  if (!std::isfinite(value)) return std::string("limits.") + name + " is not finite";
+  if (value < 0.0)
+    return std::string("limits.") + name + " is negative (" + number(value) + " " + unit + ")";
+  if (value > limit * (1.0 + 1e-12)) {
+    return std::string("limits.") + name + " " + number(value) + " " + unit +
+           " is above the robot's limit " + number(limit) + " " + unit;
+  }
+  return {};
 }
 
 /// The planning set with the request's overrides, or why they are refused.
 std::string apply_overrides(const LimitOverrides& overrides, const model::RobotModel& robot,
                             model::ConstraintSet& limits) {
   limits = robot.planning;
-  const auto& hard = robot.robot;
-  for (const std::string& error :
-       {check_override(overrides.max_velocity, hard.max_velocity, "max_velocity", "rad/s"),
-        check_override(overrides.max_acceleration, hard.max_acceleration_dynamic,
-                       "max_acceleration", "rad/s^2"),
-        check_override(overrides.max_jerk, hard.max_jerk, "max_jerk", "rad/s^3"),
-        check_override(overrides.max_torque, hard.max_torque, "max_torque", "N m")}) {
-    if (!error.empty()) return error;
+  const model::ConstraintSet& hard = robot.robot;
+  const double max_acceleration =
+      std::max(hard.max_acceleration_dynamic, hard.max_acceleration_kinematic);
+  for (const std::string& problem :
+       {check_limit("max_velocity", overrides.max_velocity, hard.max_velocity, "rad/s"),
+        check_limit("max_acceleration", overrides.max_acceleration, max_acceleration, "rad/s^2"),
+        check_limit("max_jerk", overrides.max_jerk, hard.max_jerk, "rad/s^3"),
+        check_limit("max_torque", overrides.max_torque, hard.max_torque, "N m")}) {
+    if (!problem.empty()) return problem;
   }
   if (overrides.max_velocity > 0.0) limits.max_velocity = overrides.max_velocity;
   if (overrides.max_acceleration > 0.0) {
-    limits.max_acceleration_kinematic = overrides.max_acceleration;
-    limits.max_acceleration_dynamic = overrides.max_acceleration;
+    limits.max_acceleration_kinematic =
+        std::min(overrides.max_acceleration, hard.max_acceleration_kinematic);
+    limits.max_acceleration_dynamic =
+        std::min(overrides.max_acceleration, hard.max_acceleration_dynamic);
   }
   if (overrides.max_jerk > 0.0) limits.max_jerk = overrides.max_jerk;
   if (overrides.max_torque > 0.0) limits.max_torque = overrides.max_torque;
-  return "";
+  return {};
 }
 
 /// The configurations the motion may start from, or a refusal.
-PlanStatus start_candidates(const Context& context, std::vector<StartCandidate>& starts,
+PlanStatus start_candidates(const dynamics::DynamicModel& dynamics, const planning::Planner& paths,
+                            const PlanQuery& query, std::vector<StartCandidate>& starts,
                             std::string& message) {
-  const auto& kinematics = context.dynamics.kinematics();
-  const MotionChecker& checker = context.paths.checker();
-  if (context.query.start_joints) {
-    const Joints q = *context.query.start_joints;
-    if (!context.paths.map().grid().in_search_range(q)) {
-      message = "the start joints lie outside the search range [-540, 540) deg";
+  const auto& kinematics = dynamics.kinematics();
+  const MotionChecker& checker = paths.checker();
+  if (query.start_joints) {
+    const Joints q = *query.start_joints;
+    const std::string where = "the start " + point(q[0], q[1], "rad");
+    if (!paths.map().grid().in_search_range(q)) {
+      message = where + " is outside the multi-turn range [-3 pi, 3 pi)";
       return PlanStatus::InvalidRequest;
     }
     const auto mode = kinematics.working_mode(q);
     const ConfigurationVerdict verdict = checker.verdict(q);
     if (!mode || !verdict.passable(true)) {
-      message = "the start joints are not a valid configuration (" +
-                std::string(kinematics::to_string(verdict.reason)) + ")";
+      message = where + " is not a valid configuration: " +
+                std::string(kinematics::to_string(verdict.reason));
       return PlanStatus::InvalidRequest;
     }
     starts.push_back({q, *mode});
     return PlanStatus::Ok;
   }
-  const Vec2 tool = *context.query.start_tool;
-  for (const auto& solution : kinematics.inverse_all(tool)) {
+  for (const auto& solution : kinematics.inverse_all(*query.start_tool)) {
     if (!solution.valid || !kinematics.robot().allows(solution.mode)) continue;
-    if (context.query.start_mode && solution.mode != *context.query.start_mode) continue;
+    if (query.start_mode && solution.mode != *query.start_mode) continue;
     if (!checker.verdict(solution.q).passable(true)) continue;
     starts.push_back({solution.q, solution.mode});
   }
@@ -121,6 +156,31 @@ PlanStatus start_candidates(const Context& context, std::vector<StartCandidate>&
     return PlanStatus::Unreachable;
   }
   return PlanStatus::Ok;
+}
+
+/// Why the goal has no valid configuration (in the mode asked), or empty when it has one.
+std::string goal_problem(const planning::Planner& paths, const PlanQuery& query) {
+  const std::string where = "goal " + point(query.goal.x(), query.goal.y(), "m");
+  const auto solutions = paths.five_bar().inverse_all(query.goal);
+  if (std::none_of(solutions.begin(), solutions.end(), [](const auto& s) { return s.valid; })) {
+    return where + " is out of reach of the robot";
+  }
+  const workspace::ObstacleField& obstacles = paths.checker().obstacles();
+  if (const auto hit = obstacles.tool_hit(query.goal)) {
+    return where + " is inside obstacle '" + obstacles.set().obstacles[*hit].name + "'";
+  }
+  const auto candidates = paths.goal_candidates(query.goal, true);
+  if (candidates.empty()) {
+    return where +
+           ": every configuration that reaches it is blocked (interference, obstacle or a mode "
+           "the robot does not allow)";
+  }
+  if (query.goal_mode && std::none_of(candidates.begin(), candidates.end(),
+                                      [&](const auto& c) { return c.mode == *query.goal_mode; })) {
+    return where + " has no valid configuration in working mode " +
+           std::string(model::to_string(*query.goal_mode));
+  }
+  return {};
 }
 
 ValidationOptions validation_options(const Context& context, const StartCandidate& start,
@@ -234,8 +294,7 @@ std::optional<std::pair<Trajectory, ValidationReport>> random_splines(const Cont
   RandomSplineOptions options;
   options.seed = context.query.seed;
   options.sample_period = context.query.sample_period;
-  const double remaining = std::chrono::duration<double>(context.deadline - Clock::now()).count();
-  options.time_budget = std::max(remaining, 1e-3);
+  options.time_budget = std::max(context.termination.remaining(), 1e-3);
   const std::vector<Joints> stall_points(path.waypoints.begin() + 1, path.waypoints.end() - 1);
   const RandomSplineResult found = plan_random_splines(
       context.dynamics, context.paths.checker(), start.q, path.goal.q, context.limits,
@@ -373,8 +432,7 @@ std::optional<std::pair<Trajectory, ValidationReport>> time_optimal(
         restricted ? context.dynamics.robot().restricted : context.limits;
     TimeOptimalOptions options;
     options.sample_period = context.query.sample_period;
-    options.time_budget =
-        std::max(std::chrono::duration<double>(context.deadline - Clock::now()).count(), 1e-3);
+    options.time_budget = std::max(context.termination.remaining(), 1e-3);
     if (jerk_limited) options.max_jerk = set.max_jerk;
     const TimeOptimalResult found = plan_time_optimal(context.dynamics, context.paths, start_joints,
                                                       goals, set, restricted, options);
@@ -411,23 +469,21 @@ double method_bound(const model::ConstraintSet& set, Method method, const Joints
 /// rest-to-rest bound to the nearest goal candidate under the request's limits (a motion timed with
 /// the restricted set instead fails them outside the band); empty when one may keep within the
 /// caps. A Cartesian path is checked once it is timed.
-std::string predicted_size_problem(const Context& context,
-                                   const std::vector<StartCandidate>& starts) {
-  if (!context.query.cartesian_path.empty()) return {};
-  const model::ConstraintSet& set = context.limits;
+std::string predicted_size_problem(const planning::Planner& paths, const Admission& admission) {
+  const PlanQuery& query = admission.query;
+  if (!query.cartesian_path.empty()) return {};
+  const model::ConstraintSet& set = admission.limits;
   const double acceleration =
       std::max(set.max_acceleration_kinematic, set.max_acceleration_dynamic);
   double shortest = std::numeric_limits<double>::infinity();
-  for (const planning::GoalCandidate& goal :
-       context.paths.goal_candidates(context.query.goal, true)) {
-    for (const StartCandidate& start : starts) {
+  for (const planning::GoalCandidate& goal : paths.goal_candidates(query.goal, true)) {
+    for (const StartCandidate& start : admission.starts) {
       const double distance = (goal.q - start.q).cwiseAbs().maxCoeff();
       shortest = std::min(shortest, rest_to_rest_bound(distance, set.max_velocity, acceleration));
     }
   }
   if (!std::isfinite(shortest)) return {};  // no goal candidate: the methods say why
-  return size_problem(shortest, context.query.sample_period,
-                      "with these limits the motion lasts at least");
+  return size_problem(shortest, query.sample_period, "with these limits the motion lasts at least");
 }
 
 /// Path-based methods time the paths to this many goal candidates per start, shortest first.
@@ -442,9 +498,40 @@ std::vector<Method> methods_to_try(const PlanQuery& query) {
   return {kAvailable.begin(), kAvailable.end()};
 }
 
-bool implemented(Method method) {
-  return std::find(kAvailable.begin(), kAvailable.end(), method) != kAvailable.end() ||
-         method == Method::CartesianPath;
+/// Every check of TrajectoryPlanner::admit, in order; fills `admission` and returns its status.
+PlanStatus judge(const dynamics::DynamicModel& dynamics, const planning::Planner& paths,
+                 Admission& admission) {
+  const PlanQuery& query = admission.query;
+  const model::RobotModel& robot = dynamics.robot();
+  std::string& message = admission.message;
+  if (message = check_fields(query); !message.empty()) return PlanStatus::InvalidRequest;
+  if (message = apply_overrides(query.limits, robot, admission.limits); !message.empty()) {
+    return PlanStatus::InvalidRequest;
+  }
+  if (query.goal_mode && !robot.allows(*query.goal_mode)) {
+    message = "goal_mode " + std::string(model::to_string(*query.goal_mode)) +
+              " is not a mode of robot " + robot.name;
+    return PlanStatus::InvalidRequest;
+  }
+  if (query.method == Method::CartesianPath && query.cartesian_path.empty()) {
+    message = "method cartesian follows a Cartesian path and none is given";
+    return PlanStatus::InvalidRequest;
+  }
+  if (!query.cartesian_path.empty() && query.method && *query.method != Method::CartesianPath) {
+    message = "a Cartesian path is followed by its own method";
+    return PlanStatus::InvalidRequest;
+  }
+  if (const PlanStatus status = start_candidates(dynamics, paths, query, admission.starts, message);
+      status != PlanStatus::Ok) {
+    return status;
+  }
+  if (query.cartesian_path.empty()) {
+    if (message = goal_problem(paths, query); !message.empty()) return PlanStatus::Unreachable;
+  }
+  if (message = predicted_size_problem(paths, admission); !message.empty()) {
+    return PlanStatus::InvalidRequest;
+  }
+  return PlanStatus::Ok;
 }
 
 }  // namespace
@@ -467,28 +554,6 @@ std::string_view to_string(PlanStatus status) {
   return "internal_error";
 }
 
-std::string PlanQuery::check() const {
-  if (start_joints.has_value() == start_tool.has_value()) {
-    return "give exactly one start: joint angles or a tool position";
-  }
-  if (start_joints && !start_joints->allFinite()) return "the start joints are not finite";
-  if (start_tool && !finite(*start_tool)) return "the start point is not finite";
-  if (start_joints && start_mode) return "a start mode goes with a start point, not with joints";
-  if (cartesian_path.empty() && !finite(goal)) return "the goal is not finite";
-  if (cartesian_path.size() > kMaxCartesianPoints) {
-    return "the Cartesian path has " + std::to_string(cartesian_path.size()) +
-           " points, more than " + std::to_string(kMaxCartesianPoints);
-  }
-  for (const Vec2& point : cartesian_path) {
-    if (!finite(point)) return "a Cartesian path point is not finite";
-  }
-  if (!std::isfinite(sample_period) || sample_period < 1e-4 || sample_period > 0.1) {
-    return "the sample period must lie in [0.0001, 0.1] s";
-  }
-  if (!std::isfinite(timeout) || timeout <= 0.0) return "the timeout must be positive";
-  return "";
-}
-
 TrajectoryPlanner::TrajectoryPlanner(const model::RobotModel& robot,
                                      workspace::MapOptions environment)
     : dynamics_(robot), paths_(kinematics::FiveBar(robot), std::move(environment)) {}
@@ -497,7 +562,24 @@ TrajectoryPlanner::TrajectoryPlanner(const model::RobotModel& robot, workspace::
                                      const workspace::ObstacleSet& obstacles)
     : dynamics_(robot), paths_(kinematics::FiveBar(robot), std::move(map), obstacles) {}
 
+Admission TrajectoryPlanner::admit(PlanQuery query) const {
+  Admission admission;
+  admission.query = std::move(query);
+  admission.status = judge(dynamics_, paths_, admission);
+  if (!admission.ok()) admission.starts.clear();
+  return admission;
+}
+
 PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
+  const auto started = Clock::now();
+  const Termination termination = Termination::after(query.timeout);
+  PlanOutcome outcome = plan(admit(query), termination);
+  outcome.planning_time = std::chrono::duration<double>(Clock::now() - started).count();
+  return outcome;
+}
+
+PlanOutcome TrajectoryPlanner::plan(const Admission& admission,
+                                    const Termination& termination) const {
   const auto started = Clock::now();
   PlanOutcome outcome;
   const auto finish_with = [&](PlanStatus status, std::string message) {
@@ -506,43 +588,15 @@ PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
     outcome.planning_time = std::chrono::duration<double>(Clock::now() - started).count();
     return outcome;
   };
-  if (const std::string problem = query.check(); !problem.empty()) {
-    return finish_with(PlanStatus::InvalidRequest, problem);
-  }
-  Context context{query,
-                  dynamics_,
-                  paths_,
-                  {},
-                  started + std::chrono::duration_cast<Clock::duration>(
-                                std::chrono::duration<double>(query.timeout)),
-                  {}};
-  if (std::string problem = apply_overrides(query.limits, dynamics_.robot(), context.limits);
-      !problem.empty()) {
-    return finish_with(PlanStatus::InvalidRequest, problem);
-  }
-  for (const Method method : methods_to_try(query)) {
-    if (!implemented(method)) {
-      return finish_with(PlanStatus::InvalidRequest,
-                         "method " + std::string(to_string(method)) + " is not available yet");
-    }
-  }
-  std::vector<StartCandidate> starts;
+  if (!admission.ok()) return finish_with(admission.status, admission.message);
+  const PlanQuery& query = admission.query;
+  const Context context{query, dynamics_, paths_, admission.limits, termination, {}};
+  std::vector<StartCandidate> starts = admission.starts;
   std::string message;
-  if (const PlanStatus status = start_candidates(context, starts, message);
-      status != PlanStatus::Ok) {
-    return finish_with(status, message);
-  }
-  if (std::string problem = predicted_size_problem(context, starts); !problem.empty()) {
-    return finish_with(PlanStatus::InvalidRequest, std::move(problem));
-  }
 
   std::optional<std::pair<Trajectory, ValidationReport>> best;
   bool any_goal = !query.cartesian_path.empty();
   if (!query.cartesian_path.empty()) {
-    if (query.method && *query.method != Method::CartesianPath) {
-      return finish_with(PlanStatus::InvalidRequest,
-                         "a Cartesian path is followed by its own method");
-    }
     best = cartesian_path(context, starts, outcome);
     starts.clear();
   }

@@ -48,18 +48,6 @@ std::string number(double value) {
   return buffer;
 }
 
-/// Empty when value is finite, non-negative and at most limit; otherwise what is wrong.
-std::string check_limit(const char* name, double value, double limit, const char* unit) {
-  if (!std::isfinite(value)) return std::string("limits.") + name + " is not finite";
-  if (value < 0.0)
-    return std::string("limits.") + name + " is negative (" + number(value) + " " + unit + ")";
-  if (value > limit * (1.0 + 1e-12)) {
-    return std::string("limits.") + name + " " + number(value) + " " + unit +
-           " is above the robot's limit " + number(limit) + " " + unit;
-  }
-  return {};
-}
-
 RequestCheck invalid(std::string message) {
   RequestCheck check;
   check.status = fivebar_PLAN_INVALID_REQUEST;
@@ -175,10 +163,6 @@ RequestCheck query_from_request(const fivebar_PlanRequest& request, const model:
           ? start_in_search_range(*current)
           : kinematics::Joints{request.start_position[0], request.start_position[1]};
   if (!start.allFinite()) return invalid("start_position is not finite");
-  if (!workspace::GridSpec{}.in_search_range(start)) {
-    return invalid("start_position (" + number(start[0]) + ", " + number(start[1]) +
-                   ") rad is outside the multi-turn range [-3 pi, 3 pi)");
-  }
   query.start_joints = start;
   if (!std::isfinite(request.goal.x) || !std::isfinite(request.goal.y))
     return invalid("goal is not finite");
@@ -190,10 +174,6 @@ RequestCheck query_from_request(const fivebar_PlanRequest& request, const model:
     });
     if (found == kModes.end())
       return invalid("goal_mode " + std::to_string(int(request.goal_mode)) + " is unknown");
-    if (!robot.allows(found->second)) {
-      return invalid("goal_mode " + std::string(model::to_string(found->second)) +
-                     " is not a mode of robot " + robot.name);
-    }
     query.goal_mode = found->second;
   }
   if (request.method != fivebar_METHOD_AUTO) {
@@ -204,16 +184,12 @@ RequestCheck query_from_request(const fivebar_PlanRequest& request, const model:
     query.method = found->second;
   }
 
-  const model::ConstraintSet& hard = robot.robot;
-  const double max_acceleration =
-      std::max(hard.max_acceleration_dynamic, hard.max_acceleration_kinematic);
-  for (const std::string& problem :
-       {check_limit("max_velocity", request.limits.max_velocity, hard.max_velocity, "rad/s"),
-        check_limit("max_acceleration", request.limits.max_acceleration, max_acceleration,
-                    "rad/s^2"),
-        check_limit("max_jerk", request.limits.max_jerk, hard.max_jerk, "rad/s^3"),
-        check_limit("max_torque", request.limits.max_torque, hard.max_torque, "N m")}) {
-    if (!problem.empty()) return invalid(problem);
+  const fivebar_MotionLimits& limits = request.limits;
+  for (const auto& [name, value] :
+       {std::pair{"max_velocity", limits.max_velocity},
+        std::pair{"max_acceleration", limits.max_acceleration},
+        std::pair{"max_jerk", limits.max_jerk}, std::pair{"max_torque", limits.max_torque}}) {
+    if (!std::isfinite(value)) return invalid(std::string("limits.") + name + " is not finite");
   }
   query.limits = {request.limits.max_velocity, request.limits.max_acceleration,
                   request.limits.max_jerk, request.limits.max_torque};
@@ -234,10 +210,6 @@ RequestCheck query_from_request(const fivebar_PlanRequest& request, const model:
   if (!std::isfinite(request.sample_period)) return invalid("sample_period is not finite");
   query.sample_period =
       request.sample_period == 0.0 ? defaults.sample_period : request.sample_period;
-  if (query.sample_period < 1e-4 || query.sample_period > 0.1) {
-    return invalid("sample_period " + number(request.sample_period) +
-                   " s is outside [1e-4, 0.1] s");
-  }
   if (!std::isfinite(request.timeout) || request.timeout < 0.0) {
     return invalid("timeout " + number(request.timeout) + " s is not a finite duration >= 0");
   }

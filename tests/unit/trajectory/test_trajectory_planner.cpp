@@ -182,6 +182,118 @@ TEST_F(TrajectoryPlannerTest, APlanOfEightMillionPointsIsRefusedBeforeItIsPlanne
   }
 }
 
+// Issue 21: limits.max_acceleration replaced both acceleration limits unchecked against the
+// kinematic one: 500 rad/s^2 (below the robot's dynamic 1000) timed the straight line at 500
+// rad/s^2, above the robot's own 240 rad/s^2 without dynamics.
+TEST_F(TrajectoryPlannerTest, AnAccelerationOf500TimesTheStraightLineWithinTheRobots240) {
+  PlanQuery query = move(mm(-150, 225), mm(150, 225), Method::StraightLine);
+  query.limits.max_acceleration = 500.0;
+  const Admission admission = planner_->admit(query);
+  ASSERT_TRUE(admission.ok()) << admission.message;
+  const model::ConstraintSet& hard = planner_->dynamics().robot().robot;
+  EXPECT_EQ(admission.limits.max_acceleration_kinematic, hard.max_acceleration_kinematic);
+  EXPECT_EQ(admission.limits.max_acceleration_dynamic, 500.0);
+  const PlanOutcome outcome = planner_->plan(query);  // validated against the limits asked
+  ASSERT_EQ(outcome.status, PlanStatus::Ok) << outcome.message;
+  double peak = 0.0;  // [rad/s^2]
+  for (const TrajectoryPoint& p : outcome.trajectory.points)
+    peak = std::max(peak, p.acceleration.cwiseAbs().maxCoeff());
+  EXPECT_LE(peak, hard.max_acceleration_kinematic * (1.0 + 1e-9));
+}
+
+// Issue 21: method cartesian without a Cartesian path was admitted and every goal candidate told
+// "not available": no_path, as if the map had no way to the goal.
+TEST_F(TrajectoryPlannerTest, TheCartesianMethodWithoutAPathIsAnInvalidRequest) {
+  const PlanOutcome outcome =
+      planner_->plan(move(mm(-150, 225), mm(150, 225), Method::CartesianPath));
+  EXPECT_EQ(outcome.status, PlanStatus::InvalidRequest) << outcome.message;
+  EXPECT_EQ(outcome.message, "method cartesian follows a Cartesian path and none is given");
+}
+
+// Issue 21: one admission. plannerd refused a goal out of reach, in an obstacle or without a
+// configuration in the mode asked by its own checks, the offline planner by others (or not before
+// planning); both now ask admit(), and plan() answers what admit() said, once.
+TEST_F(TrajectoryPlannerTest, EveryRefusalIsTheAdmissionsAndPlanAnswersIt) {
+  const auto with = [&](auto spoil) {
+    PlanQuery query = move(mm(-150, 225), mm(150, 225), std::nullopt);
+    spoil(query);
+    return query;
+  };
+  struct Case {
+    const char* name;
+    PlanQuery query;
+    PlanStatus status;
+    const char* message;  // part of it
+  };
+  const double nan = std::nan("");
+  const std::vector<Case> cases{
+      {"two starts", with([](PlanQuery& q) { q.start_joints = Joints(0, 0); }),
+       PlanStatus::InvalidRequest, "give exactly one start"},
+      {"nan start", with([&](PlanQuery& q) { q.start_tool->x() = nan; }),
+       PlanStatus::InvalidRequest, "the start point is not finite"},
+      {"start mode with joints", with([](PlanQuery& q) {
+         q.start_tool.reset();
+         q.start_joints = Joints(0, 0);
+         q.start_mode = WorkingMode::MinusPlus;
+       }),
+       PlanStatus::InvalidRequest, "a start mode goes with a start point"},
+      {"start off range", with([](PlanQuery& q) {
+         q.start_tool.reset();
+         q.start_joints = Joints(1.30413e137, -1e300);
+       }),
+       PlanStatus::InvalidRequest, "outside the multi-turn range [-3 pi, 3 pi)"},
+      {"blocked start", with([](PlanQuery& q) {
+         q.start_tool.reset();
+         q.start_joints = Joints(M_PI, 0.0);
+       }),
+       PlanStatus::InvalidRequest, "is not a valid configuration"},
+      {"start out of reach", with([](PlanQuery& q) { q.start_tool = mm(0, 900); }),
+       PlanStatus::Unreachable, "no allowed working mode reaches the start point"},
+      {"nan goal", with([&](PlanQuery& q) { q.goal.y() = nan; }), PlanStatus::InvalidRequest,
+       "the goal is not finite"},
+      {"goal out of reach", with([](PlanQuery& q) { q.goal = mm(0, 900); }),
+       PlanStatus::Unreachable, "goal (0, 0.9) m is out of reach of the robot"},
+      {"nan limit", with([&](PlanQuery& q) { q.limits.max_jerk = nan; }),
+       PlanStatus::InvalidRequest, "limits.max_jerk is not finite"},
+      {"negative limit", with([](PlanQuery& q) { q.limits.max_velocity = -1.0; }),
+       PlanStatus::InvalidRequest, "limits.max_velocity is negative (-1 rad/s)"},
+      {"limit above the robot's", with([](PlanQuery& q) { q.limits.max_torque = 100.0; }),
+       PlanStatus::InvalidRequest, "limits.max_torque 100 N m is above the robot's limit 22 N m"},
+      {"acceleration above both", with([](PlanQuery& q) { q.limits.max_acceleration = 1001.0; }),
+       PlanStatus::InvalidRequest, "limits.max_acceleration 1001 rad/s^2 is above the robot's"},
+      {"bad period", with([](PlanQuery& q) { q.sample_period = 1.0; }), PlanStatus::InvalidRequest,
+       "sample_period 1 s is outside [1e-4, 0.1] s"},
+      {"no timeout", with([](PlanQuery& q) { q.timeout = 0.0; }), PlanStatus::InvalidRequest,
+       "the timeout must be positive"},
+      {"long path",
+       with([](PlanQuery& q) { q.cartesian_path.assign(PlanQuery::kMaxCartesianPoints + 1, {}); }),
+       PlanStatus::InvalidRequest, "more than 10000"},
+      {"nan path point", with([&](PlanQuery& q) {
+         q.cartesian_path = {mm(0, 300), Vec2(nan, 0.0)};
+       }),
+       PlanStatus::InvalidRequest, "a Cartesian path point is not finite"},
+      {"path by another method", with([](PlanQuery& q) {
+         q.cartesian_path = {mm(-150, 225), mm(0, 300)};
+         q.method = Method::StraightLine;
+       }),
+       PlanStatus::InvalidRequest, "a Cartesian path is followed by its own method"},
+      {"eight million points",
+       with([](PlanQuery& q) { q.limits.max_velocity = q.limits.max_acceleration = 1e-4; }),
+       PlanStatus::InvalidRequest, "with these limits the motion lasts at least"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const Admission admission = planner_->admit(c.query);
+    EXPECT_EQ(admission.status, c.status) << admission.message;
+    EXPECT_NE(admission.message.find(c.message), std::string::npos) << admission.message;
+    EXPECT_TRUE(admission.starts.empty());
+    const PlanOutcome outcome = planner_->plan(c.query);
+    EXPECT_EQ(outcome.status, admission.status);
+    EXPECT_EQ(outcome.message, admission.message);
+    EXPECT_TRUE(outcome.candidates.empty()) << "a method ran";
+  }
+}
+
 TEST_F(TrajectoryPlannerTest, GoalInsideAnObstacleIsUnreachable) {
   workspace::MapOptions environment;
   workspace::Obstacle post;

@@ -41,9 +41,14 @@ TEST(PlanWire, StartPositionOf1e137RadIsRefusedWithoutOverflowingItsCellIndex) {
   request->start_position[0] = 1.30413e137;
   request->start_position[1] = -1e300;
   request->goal = {0.15, 0.225};
-  const RequestCheck check = query_from_request(*request, model::dextar());
-  EXPECT_EQ(check.status, fivebar_PLAN_INVALID_REQUEST);
-  EXPECT_NE(check.message.find("outside the multi-turn range"), std::string::npos) << check.message;
+  const model::RobotModel robot = model::dextar();
+  const RequestCheck check = query_from_request(*request, robot);
+  ASSERT_TRUE(check.ok()) << check.message;  // finite: wire maps it, the admission judges it
+  const trajectory::Admission admission =
+      trajectory::TrajectoryPlanner(robot, {}).admit(check.query);
+  EXPECT_EQ(status_to_wire(admission.status), fivebar_PLAN_INVALID_REQUEST);
+  EXPECT_NE(admission.message.find("outside the multi-turn range"), std::string::npos)
+      << admission.message;
 }
 
 TEST(PlanWire, TimeOptimalRequestIsPlannedAndAnswered) {

@@ -7,6 +7,7 @@
 
 #include "fivebar/dynamics/dynamic_model.hpp"
 #include "fivebar/planning/planner.hpp"
+#include "fivebar/trajectory/termination.hpp"
 #include "fivebar/trajectory/trajectory.hpp"
 #include "fivebar/trajectory/validator.hpp"
 
@@ -24,10 +25,12 @@ std::string_view to_string(PlanStatus status);
 /// Limits a client may ask for; 0 means the robot's planning default. Values above the robot's
 /// own limits (robot constraint set) are rejected.
 struct LimitOverrides {
-  double max_velocity = 0.0;      ///< [rad/s]
-  double max_acceleration = 0.0;  ///< [rad/s^2], replaces both acceleration limits
-  double max_jerk = 0.0;          ///< [rad/s^3]; set, the time-optimal method bounds its jerk too
-  double max_torque = 0.0;        ///< [N m]
+  double max_velocity = 0.0;  ///< [rad/s]
+  /// [rad/s^2], replaces both acceleration limits, each held to the robot's own limit of its kind
+  /// (a value above the larger of the two is rejected).
+  double max_acceleration = 0.0;
+  double max_jerk = 0.0;    ///< [rad/s^3]; set, the time-optimal method bounds its jerk too
+  double max_torque = 0.0;  ///< [N m]
 };
 
 /// One planning request, in the planner's own terms (the service converts plan.idl to this).
@@ -49,10 +52,24 @@ struct PlanQuery {
   double timeout = 10.0;             ///< [s] of planning time
   std::uint64_t seed = 1;            ///< for the stochastic methods
 
-  /// Empty when the query is well formed; otherwise what is wrong (NaN, negative, both or no
-  /// start, period outside [1e-4, 0.1] s, path longer than kMaxCartesianPoints, ...).
-  std::string check() const;
   static constexpr std::size_t kMaxCartesianPoints = 10000;
+};
+
+/// One joint configuration the motion may start from.
+struct StartCandidate {
+  Joints q;  ///< unwrapped [rad]
+  WorkingMode mode;
+};
+
+/// A query judged by TrajectoryPlanner::admit (Ruckig's validate() with its one Result): Ok with
+/// what planning needs, or the status and message of its refusal.
+struct Admission {
+  PlanStatus status = PlanStatus::InvalidRequest;
+  std::string message;
+  PlanQuery query;
+  model::ConstraintSet limits;         ///< the robot's planning set after the query's overrides
+  std::vector<StartCandidate> starts;  ///< free by the exact kinematics, in an allowed mode
+  bool ok() const { return status == PlanStatus::Ok; }
 };
 
 /// How one method did on one start/goal candidate pair.
@@ -94,7 +111,15 @@ class TrajectoryPlanner {
   const planning::Planner& paths() const { return paths_; }
   const workspace::JointMap& map() const { return paths_.map(); }
 
-  /// Never throws on a bad query: the status and message say what is wrong.
+  /// Every check of a query, once: its fields (NaN, both or no start, period outside [1e-4, 0.1]
+  /// s, path longer than kMaxCartesianPoints, ...), its limits against the robot's, its method,
+  /// its start and goal by the exact kinematics and obstacles, and the duration its limits
+  /// imply against the caps of limits.hpp. Never throws.
+  Admission admit(PlanQuery query) const;
+  /// Plans a query this planner admitted until done or until `termination` is reached (the best
+  /// trajectory found so far is kept); a refused admission comes back as its outcome. Never throws.
+  PlanOutcome plan(const Admission& admission, const Termination& termination) const;
+  /// admit, then plan with query.timeout from now. Never throws.
   PlanOutcome plan(const PlanQuery& query) const;
 
  private:

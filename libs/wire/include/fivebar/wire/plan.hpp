@@ -41,11 +41,12 @@ struct RequestCheck {
   bool ok() const noexcept { return status == fivebar_PLAN_OK; }
 };
 
-/// Checks every field of a request that does not need the map (NaN/inf, enums, start range,
-/// limits negative or above the robot's hard limits, path length, period, timeout) and converts it.
-/// The robot, environment version and planner id are the service's to check. With
-/// start_from_current, the start is `current` (the robot's measured joints, whole turns removed
-/// when outside the multi-turn range); none known is an invalid request.
+/// Maps the fields of a request onto a query, refusing only what cannot be mapped: NaN/inf, enums
+/// out of range, a path over its cap, a timeout that is negative or above the service's maximum.
+/// Everything else (ranges, limits against the robot's, start and goal) is
+/// TrajectoryPlanner::admit's; the robot, environment version and planner id are the service's.
+/// With start_from_current, the start is `current` (the robot's measured joints, whole turns
+/// removed when outside the multi-turn range); none known is an invalid request.
 RequestCheck query_from_request(const fivebar_PlanRequest& request, const model::RobotModel& robot,
                                 const RequestDefaults& defaults = {},
                                 const std::optional<kinematics::Joints>& current = std::nullopt);
