@@ -79,8 +79,9 @@ std::string row(const ThesisMove& move, const TrajectoryPlanner& planner,
 
   // The parameterization on one path: TOPP against collocation along the same path.
   const std::vector<planning::GoalCandidate> goals{{outcome.goal_mode, {0, 0}, goal}};
-  const trajectory::TimeOptimalResult found = trajectory::plan_time_optimal(
-      planner.dynamics(), planner.paths(), {start}, goals, limits, false);
+  const trajectory::TimeOptimalResult found =
+      trajectory::plan_time_optimal(planner.dynamics(), planner.paths(), {start}, goals, limits,
+                                    false, trajectory::Termination::after(1.0));
   CollocationProblem problem{&planner.dynamics(), limits, {}, start, goal, nullptr};
   std::optional<trajectory::JointPath> path;
   Estimate fixed;

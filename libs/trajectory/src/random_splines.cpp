@@ -1,7 +1,6 @@
 #include "fivebar/trajectory/random_splines.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -108,7 +107,8 @@ class Search {
  public:
   Search(const dynamics::DynamicModel& model, const MotionChecker& checker, const Joints& start,
          const Joints& goal, const model::ConstraintSet& limits,
-         const std::vector<Joints>* fixed_path, const RandomSplineOptions& options)
+         const std::vector<Joints>* fixed_path, const Termination& termination,
+         const RandomSplineOptions& options)
       : model_(model),
         checker_(checker),
         start_(start),
@@ -116,9 +116,7 @@ class Search {
         limits_(limits),
         options_(options),
         random_(options.seed),
-        deadline_(std::chrono::steady_clock::now() +
-                  std::chrono::duration_cast<std::chrono::nanoseconds>(
-                      std::chrono::duration<double>(options.time_budget))) {
+        termination_(termination) {
     if (fixed_path != nullptr) path_.emplace(*fixed_path);
   }
 
@@ -251,7 +249,7 @@ class Search {
     double scale = 1.0;
     const std::size_t size = level.size();
     while (failures < options_.max_failures && trials_ < options_.max_trials) {
-      if (std::chrono::steady_clock::now() > deadline_) {
+      if (termination_.reached()) {
         timed_out_ = true;
         return;
       }
@@ -321,7 +319,7 @@ class Search {
   RandomSplineOptions options_;
   std::optional<Polyline> path_;
   std::mt19937_64 random_;
-  std::chrono::steady_clock::time_point deadline_;
+  const Termination& termination_;
   std::optional<Best> best_;
   std::vector<Best> history_;  ///< every improvement, the best last
   int trials_ = 0;
@@ -342,7 +340,6 @@ void RandomSplineOptions::validate() const {
           "failure_shrink must be in (0, 1]");
   require(std::isfinite(relative_gain) && relative_gain >= 0.0,
           "relative_gain must not be negative");
-  require(std::isfinite(time_budget) && time_budget > 0.0, "time_budget must be positive");
   require(torque_samples >= 2 && final_torque_samples >= 2, "torque samples must be at least 2");
   require(std::isfinite(safety_factor) && safety_factor >= 0.0 && safety_factor < 1.0,
           "safety_factor must be in [0, 1)");
@@ -412,6 +409,7 @@ RandomSplineResult plan_random_splines(const dynamics::DynamicModel& model,
                                        const Joints& goal, const model::ConstraintSet& limits,
                                        const std::vector<Joints>* fixed_path,
                                        const std::vector<Joints>& stall_points,
+                                       const Termination& termination,
                                        const RandomSplineOptions& options) {
   RandomSplineResult invalid;
   try {
@@ -447,7 +445,8 @@ RandomSplineResult plan_random_splines(const dynamics::DynamicModel& model,
     invalid.message = "random splines: stall points must be finite";
     return invalid;
   }
-  return Search(model, checker, start, goal, limits, fixed_path, options).run(stall_points);
+  return Search(model, checker, start, goal, limits, fixed_path, termination, options)
+      .run(stall_points);
 }
 
 }  // namespace fivebar::trajectory

@@ -1,7 +1,6 @@
 #include "fivebar/trajectory/time_optimal.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -14,7 +13,6 @@
 namespace fivebar::trajectory {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 /// Seeds slower than this times the best are not optimized: no shape search gained that much.
 constexpr double kHopeless = 1.3;
@@ -52,7 +50,7 @@ class Search {
  public:
   Search(const dynamics::DynamicModel& model, const planning::Planner& paths,
          const std::vector<Joints>& starts, const std::vector<planning::GoalCandidate>& goals,
-         const model::ConstraintSet& limits, bool allow_restricted,
+         const model::ConstraintSet& limits, bool allow_restricted, const Termination& termination,
          const TimeOptimalOptions& options)
       : model_(model),
         paths_(paths),
@@ -62,8 +60,7 @@ class Search {
         limits_(topp_limits(limits)),
         allow_restricted_(allow_restricted),
         options_(options),
-        deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                     std::chrono::duration<double>(options.time_budget))) {
+        termination_(termination) {
     limits_.jerk = options.max_jerk;
   }
 
@@ -137,7 +134,7 @@ class Search {
 
  private:
   bool out_of_time() {
-    if (Clock::now() > deadline_) timed_out_ = true;
+    if (termination_.reached()) timed_out_ = true;
     return timed_out_;
   }
 
@@ -245,7 +242,7 @@ class Search {
   /// One level of the shape search: subplex over the interior points' coordinates, from the
   /// given points, the seed keeping the fastest free path seen.
   void search_level(Seed& seed, const std::vector<Joints>& interior) {
-    const double remaining = std::chrono::duration<double>(deadline_ - Clock::now()).count();
+    const double remaining = termination_.remaining();
     if (remaining <= 0.0) return;
     std::vector<double> x;
     for (const Joints& q : interior) x.insert(x.end(), {q[0], q[1]});
@@ -325,7 +322,7 @@ class Search {
   ToppLimits limits_;
   bool allow_restricted_;
   TimeOptimalOptions options_;
-  Clock::time_point deadline_;
+  const Termination& termination_;
   bool timed_out_ = false;
   int evaluations_ = 0;
 };
@@ -341,7 +338,6 @@ void TimeOptimalOptions::validate() const {
   require(evaluations_per_point >= 1, "evaluations_per_point must be at least 1");
   require(screened_seeds >= 0 && optimized_seeds >= 0, "the seed counts must not be negative");
   require(results >= 1, "results must be at least 1");
-  require(std::isfinite(time_budget) && time_budget > 0.0, "time_budget must be positive");
   require(std::isfinite(sample_period) && sample_period >= 0.0,
           "sample_period must not be negative");
   require(max_jerk > 0.0, "max_jerk must be positive (infinity: none)");
@@ -401,6 +397,7 @@ TimeOptimalResult plan_time_optimal(const dynamics::DynamicModel& model,
                                     const std::vector<Joints>& starts,
                                     const std::vector<planning::GoalCandidate>& goals,
                                     const model::ConstraintSet& limits, bool allow_restricted,
+                                    const Termination& termination,
                                     const TimeOptimalOptions& options) {
   TimeOptimalResult invalid;
   try {
@@ -416,7 +413,7 @@ TimeOptimalResult plan_time_optimal(const dynamics::DynamicModel& model,
       return invalid;
     }
   }
-  return Search(model, paths, starts, goals, limits, allow_restricted, options).run();
+  return Search(model, paths, starts, goals, limits, allow_restricted, termination, options).run();
 }
 
 }  // namespace fivebar::trajectory

@@ -294,11 +294,10 @@ std::optional<std::pair<Trajectory, ValidationReport>> random_splines(const Cont
   RandomSplineOptions options;
   options.seed = context.query.seed;
   options.sample_period = context.query.sample_period;
-  options.time_budget = std::max(context.termination.remaining(), 1e-3);
   const std::vector<Joints> stall_points(path.waypoints.begin() + 1, path.waypoints.end() - 1);
   const RandomSplineResult found = plan_random_splines(
       context.dynamics, context.paths.checker(), start.q, path.goal.q, context.limits,
-      fixed_path ? &path.waypoints : nullptr, stall_points, options);
+      fixed_path ? &path.waypoints : nullptr, stall_points, context.termination, options);
   if (found.status != RandomSplineStatus::Ok) {
     outcome.message = found.message;
     return std::nullopt;
@@ -432,10 +431,10 @@ std::optional<std::pair<Trajectory, ValidationReport>> time_optimal(
         restricted ? context.dynamics.robot().restricted : context.limits;
     TimeOptimalOptions options;
     options.sample_period = context.query.sample_period;
-    options.time_budget = std::max(context.termination.remaining(), 1e-3);
     if (jerk_limited) options.max_jerk = set.max_jerk;
-    const TimeOptimalResult found = plan_time_optimal(context.dynamics, context.paths, start_joints,
-                                                      goals, set, restricted, options);
+    const TimeOptimalResult found =
+        plan_time_optimal(context.dynamics, context.paths, start_joints, goals, set, restricted,
+                          context.termination, options);
     for (const TimeOptimalCandidate& candidate : found.ranked) {
       const StartCandidate& start = starts[candidate.start];
       CandidateOutcome tried{Method::TimeOptimal, start.mode, candidate.goal.mode, false, 0.0, ""};

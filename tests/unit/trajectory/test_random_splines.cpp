@@ -57,11 +57,11 @@ class RandomSplinesTest : public ::testing::Test {
     return {};
   }
 
-  static RandomSplineResult plan(const Move& m, bool fixed,
-                                 const RandomSplineOptions& options = {}) {
+  static RandomSplineResult plan(const Move& m, bool fixed, const RandomSplineOptions& options = {},
+                                 double budget = 5.0) {
     return plan_random_splines(*dynamics_, planner_->checker(), m.start, m.goal,
                                dynamics_->robot().planning, fixed ? &m.path : nullptr, m.interior,
-                               options);
+                               Termination::after(budget), options);
   }
 
   /// Samples the result at 1 ms and runs the validator with the dynamic acceleration limit.
@@ -318,20 +318,20 @@ TEST_F(RandomSplinesTest, ImpossibleRequestsEndWithAClearStatus) {
   blocked.interior.clear();
   RandomSplineOptions quick;
   quick.max_failures = 10;
-  const RandomSplineResult none = plan_random_splines(*dynamics_, planner_->checker(), m.start,
-                                                      blocked.goal, limits, nullptr, {}, quick);
+  const RandomSplineResult none =
+      plan_random_splines(*dynamics_, planner_->checker(), m.start, blocked.goal, limits, nullptr,
+                          {}, Termination::after(5.0), quick);
   EXPECT_EQ(none.status, RandomSplineStatus::NoPath) << none.message;
   EXPECT_FALSE(none.motion.has_value());
   EXPECT_LE(none.trials, quick.max_trials);
 
-  RandomSplineOptions instant;
-  instant.time_budget = 1e-9;
-  EXPECT_EQ(plan(m, false, instant).status, RandomSplineStatus::Timeout);
+  EXPECT_EQ(plan(m, false, {}, 0.0).status, RandomSplineStatus::Timeout);
 
   model::ConstraintSet no_torque = limits;
   no_torque.max_torque = 0.0;
-  const RandomSplineResult zero = plan_random_splines(*dynamics_, planner_->checker(), m.start,
-                                                      m.goal, no_torque, nullptr, {}, {});
+  const RandomSplineResult zero =
+      plan_random_splines(*dynamics_, planner_->checker(), m.start, m.goal, no_torque, nullptr, {},
+                          Termination::after(5.0));
   EXPECT_EQ(zero.status, RandomSplineStatus::Invalid);
   EXPECT_NE(zero.message.find("limits"), std::string::npos);
 
@@ -340,13 +340,13 @@ TEST_F(RandomSplinesTest, ImpossibleRequestsEndWithAClearStatus) {
   EXPECT_THROW(bad.validate(), std::invalid_argument);
   EXPECT_EQ(plan(m, false, bad).status, RandomSplineStatus::Invalid);
   const Joints nan(std::nan(""), 0.0);
-  EXPECT_EQ(
-      plan_random_splines(*dynamics_, planner_->checker(), nan, m.goal, limits, nullptr, {}, {})
-          .status,
-      RandomSplineStatus::Invalid);
+  EXPECT_EQ(plan_random_splines(*dynamics_, planner_->checker(), nan, m.goal, limits, nullptr, {},
+                                Termination::after(5.0))
+                .status,
+            RandomSplineStatus::Invalid);
   const std::vector<Joints> wrong_path{m.goal, m.start};
   EXPECT_EQ(plan_random_splines(*dynamics_, planner_->checker(), m.start, m.goal, limits,
-                                &wrong_path, {}, {})
+                                &wrong_path, {}, Termination::after(5.0))
                 .status,
             RandomSplineStatus::Invalid);
 }

@@ -112,22 +112,23 @@ TEST_F(TimeOptimalTest, SearchRefusalsCarryTheirStatus) {
   const std::vector<Joints> starts{
       planner.dynamics().kinematics().inverse(mm(-150, 225), WorkingMode::MinusMinus).value()};
   const auto goals = planner.paths().goal_candidates(mm(150, 225), false);
+  const Termination budget = Termination::after(10.0);
   TimeOptimalOptions bad;
-  bad.time_budget = 0.0;
-  EXPECT_EQ(
-      plan_time_optimal(planner.dynamics(), planner.paths(), starts, goals, limits, false, bad)
-          .status,
-      TimeOptimalStatus::Invalid);
+  bad.results = 0;
+  EXPECT_EQ(plan_time_optimal(planner.dynamics(), planner.paths(), starts, goals, limits, false,
+                              budget, bad)
+                .status,
+            TimeOptimalStatus::Invalid);
   EXPECT_EQ(plan_time_optimal(planner.dynamics(), planner.paths(), {Joints(std::nan(""), 0.0)},
-                              goals, limits, false)
+                              goals, limits, false, budget)
                 .status,
             TimeOptimalStatus::Invalid);
   const TimeOptimalResult none =
-      plan_time_optimal(planner.dynamics(), planner.paths(), starts, {}, limits, false);
+      plan_time_optimal(planner.dynamics(), planner.paths(), starts, {}, limits, false, budget);
   EXPECT_EQ(none.status, TimeOptimalStatus::NoPath);
   EXPECT_FALSE(none.message.empty());
   const TimeOptimalResult found =
-      plan_time_optimal(planner.dynamics(), planner.paths(), starts, goals, limits, false);
+      plan_time_optimal(planner.dynamics(), planner.paths(), starts, goals, limits, false, budget);
   ASSERT_EQ(found.status, TimeOptimalStatus::Ok);
   EXPECT_GT(found.pruned, 0);  // the lower bound spares most of the 9 turn offsets per mode
   for (std::size_t i = 1; i < found.ranked.size(); ++i) {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 
 #include "fivebar/trajectory/trajectory_planner.hpp"
@@ -292,6 +294,18 @@ TEST_F(TrajectoryPlannerTest, EveryRefusalIsTheAdmissionsAndPlanAnswersIt) {
     EXPECT_EQ(outcome.message, admission.message);
     EXPECT_TRUE(outcome.candidates.empty()) << "a method ran";
   }
+}
+
+// The termination is handed down to every method (OMPL's PlannerTerminationCondition): cancelled
+// before planning starts, no method times anything and the answer is a timeout.
+TEST_F(TrajectoryPlannerTest, APlanCancelledBeforeItStartsTimesOutWithoutATrajectory) {
+  const Admission admission = planner_->admit(move(mm(-150, 225), mm(150, 225), std::nullopt));
+  ASSERT_TRUE(admission.ok()) << admission.message;
+  const std::atomic<bool> cancel{true};
+  const Termination termination(Termination::Clock::now() + std::chrono::hours(1), &cancel);
+  const PlanOutcome outcome = planner_->plan(admission, termination);
+  EXPECT_EQ(outcome.status, PlanStatus::Timeout) << outcome.message;
+  EXPECT_TRUE(outcome.trajectory.points.empty());
 }
 
 TEST_F(TrajectoryPlannerTest, GoalInsideAnObstacleIsUnreachable) {

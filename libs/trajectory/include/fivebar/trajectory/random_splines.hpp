@@ -11,6 +11,7 @@
 #include "fivebar/dynamics/time_scaling.hpp"
 #include "fivebar/trajectory/cubic_spline.hpp"
 #include "fivebar/trajectory/motion_checker.hpp"
+#include "fivebar/trajectory/termination.hpp"
 
 namespace fivebar::trajectory {
 
@@ -25,7 +26,6 @@ struct RandomSplineOptions {
   double contraction = 0.3;  ///< an optimized point's region, relative to a new point's [-]
   double failure_shrink = 0.9;  ///< every failure in a row shrinks all regions by this [-]
   double relative_gain = 0.0;   ///< outer loop stops when a level gains less; 0: every level [-]
-  double time_budget = 5.0;     ///< wall-clock budget of one call [s]
   int torque_samples = 100;     ///< samples of x in [0, 1] for [T_L, T_R] during the search
   int final_torque_samples = 4000;  ///< samples of x for the final interval of the best spline
   double safety_factor = 1e-4;  ///< final T is raised by this fraction over the sampled bound [-]
@@ -39,7 +39,7 @@ struct RandomSplineOptions {
 enum class RandomSplineStatus {
   Ok,       ///< a motion within the limits and the map
   NoPath,   ///< no trial met the constraints
-  Timeout,  ///< the time budget ran out before any trial met them
+  Timeout,  ///< the termination came before any trial met them
   Invalid,  ///< bad input
 };
 
@@ -110,13 +110,15 @@ NormalizedDynamics normalized_dynamics(const CubicSplineMotion& normalized,
 /// pass validate_trajectory (dynamic acceleration, restricted band not allowed); a torque excess
 /// there raises T by 0.1 % at a time (a few times at most), any other rejection falls back to the
 /// previous improvement of the search. `fixed_path` (the A* waypoints, start first and goal last)
-/// set: via points are drawn on that polyline by arc length, kept in order. Deterministic for a
-/// seed unless the time budget stops the search. Never throws; bad input gives Invalid.
+/// set: via points are drawn on that polyline by arc length, kept in order. The search stops,
+/// with its best so far, once `termination` is reached. Deterministic for a seed unless that stops
+/// it. Never throws; bad input gives Invalid.
 RandomSplineResult plan_random_splines(const dynamics::DynamicModel& model,
                                        const MotionChecker& checker, const Joints& start,
                                        const Joints& goal, const model::ConstraintSet& limits,
                                        const std::vector<Joints>* fixed_path,
                                        const std::vector<Joints>& stall_points,
+                                       const Termination& termination,
                                        const RandomSplineOptions& options = {});
 
 }  // namespace fivebar::trajectory

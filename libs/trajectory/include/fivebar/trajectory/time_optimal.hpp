@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "fivebar/planning/planner.hpp"
+#include "fivebar/trajectory/termination.hpp"
 #include "fivebar/trajectory/topp.hpp"
 
 namespace fivebar::trajectory {
@@ -19,7 +20,6 @@ struct TimeOptimalOptions {
   int screened_seeds = 6;          ///< the fastest graph-path seeds given a first level
   int optimized_seeds = 2;         ///< the fastest of them after that, given every level
   int results = 3;                 ///< ranked results returned (fallbacks for the validator)
-  double time_budget = 1.0;        ///< wall clock of one call [s]
   double sample_period = 1e-3;     ///< the results are checked at these samples [s]
   double max_jerk = ToppLimits::kNone;  ///< [rad/s^3]; kNone: no jerk bound
 
@@ -77,13 +77,14 @@ bool path_is_free(const JointPath& path, const MotionChecker& checker, bool allo
 /// the loop, a path leaving the free cells rejected), then points are inserted between them and
 /// the search goes on, up to max_via_points. The best path of each pair is timed on the fine
 /// grid. Working-mode changes come with the goal candidates of other modes: the map lets paths
-/// cross type-1 singularities and keeps them off type-2 ones. Deterministic unless the time
-/// budget stops it. Never throws.
+/// cross type-1 singularities and keeps them off type-2 ones. Stops early, with the best paths
+/// so far, once `termination` is reached. Deterministic unless that stops it. Never throws.
 TimeOptimalResult plan_time_optimal(const dynamics::DynamicModel& model,
                                     const planning::Planner& paths,
                                     const std::vector<Joints>& starts,
                                     const std::vector<planning::GoalCandidate>& goals,
                                     const model::ConstraintSet& limits, bool allow_restricted,
+                                    const Termination& termination,
                                     const TimeOptimalOptions& options = {});
 
 }  // namespace fivebar::trajectory
