@@ -28,6 +28,17 @@ struct PathCandidate {
   bool restricted = false;
 };
 
+/// A trajectory that passed the validator, with its report.
+using Found = std::optional<std::pair<Trajectory, ValidationReport>>;
+
+/// One path method on one start and goal candidate: what each is handed (the Context holds the
+/// request, its limits and its termination).
+struct Attempt {
+  Method method;
+  const StartCandidate& start;
+  const PathCandidate& path;
+};
+
 /// Everything one admitted request needs while it is planned.
 struct Context {
   const PlanQuery& query;
@@ -184,8 +195,9 @@ std::string goal_problem(const planning::Planner& paths, const PlanQuery& query)
 }
 
 ValidationOptions validation_options(const Context& context, const StartCandidate& start,
-                                     Method method, bool jerk_limited) {
+                                     Method method, bool jerk_limited, bool allow_restricted) {
   ValidationOptions options;
+  options.allow_restricted = allow_restricted;
   options.limits = context.limits;
   options.restricted = context.dynamics.robot().restricted;
   options.dynamic_acceleration = uses_dynamic_model(method);
@@ -197,10 +209,8 @@ ValidationOptions validation_options(const Context& context, const StartCandidat
 }
 
 /// A timed motion, sampled and validated; `outcome` records how it went.
-std::optional<std::pair<Trajectory, ValidationReport>> finish(const Context& context,
-                                                              const Motion& motion, Method method,
-                                                              const ValidationOptions& options,
-                                                              CandidateOutcome& outcome) {
+Found finish(const Context& context, const Motion& motion, Method method,
+             const ValidationOptions& options, CandidateOutcome& outcome) {
   SampleResult sampled = sample(motion, method, context.query.sample_period, context.dynamics);
   if (!sampled.ok) {
     if (sampled.over_cap) context.over_cap = sampled.message;
@@ -219,25 +229,33 @@ std::optional<std::pair<Trajectory, ValidationReport>> finish(const Context& con
   return std::pair{std::move(sampled.trajectory), std::move(report)};
 }
 
+/// Samples and validates what a method timed for an attempt (with the limits it was timed to);
+/// `outcome` records how it went.
+Found finish(const Context& context, const Attempt& attempt, const Motion& motion,
+             bool jerk_limited, bool restricted, CandidateOutcome& outcome) {
+  return finish(
+      context, motion, attempt.method,
+      validation_options(context, attempt.start, attempt.method, jerk_limited, restricted),
+      outcome);
+}
+
 /// Straight line in joint space, first with the full set avoiding the restricted band, then,
 /// if the line enters the band, with the restricted set (thesis 7.3.1).
-std::optional<std::pair<Trajectory, ValidationReport>> straight_line(
-    const Context& context, const StartCandidate& start, const planning::GoalCandidate& goal,
-    Method method, CandidateOutcome& outcome) {
-  const bool smooth = method == Method::StraightLineSmooth;
-  const auto shape = smooth ? StraightLine::Shape::Smoothed : StraightLine::Shape::Trapezoid;
-  if (!planning::segment_passable(context.paths.map(), start.q, goal.q, true)) {
+Found straight_line(const Context& context, const Attempt& attempt, CandidateOutcome& outcome) {
+  const Joints& from = attempt.start.q;
+  const Joints& to = attempt.path.goal.q;
+  if (!planning::segment_passable(context.paths.map(), from, to, true)) {
     outcome.message = "the straight line crosses blocked cells";
     return std::nullopt;
   }
-  const bool restricted = !planning::segment_passable(context.paths.map(), start.q, goal.q, false);
+  const bool smooth = attempt.method == Method::StraightLineSmooth;
+  const bool restricted = !planning::segment_passable(context.paths.map(), from, to, false);
   const model::ConstraintSet& set =
       restricted ? context.dynamics.robot().restricted : context.limits;
   const StraightLine motion(
-      start.q, goal.q, {set.max_velocity, set.max_acceleration_kinematic, set.max_jerk}, shape);
-  ValidationOptions options = validation_options(context, start, method, smooth);
-  options.allow_restricted = restricted;
-  return finish(context, motion, method, options, outcome);
+      from, to, {set.max_velocity, set.max_acceleration_kinematic, set.max_jerk},
+      smooth ? StraightLine::Shape::Smoothed : StraightLine::Shape::Trapezoid);
+  return finish(context, attempt, motion, smooth, restricted, outcome);
 }
 
 /// Splits every segment into equal parts no longer than `step` [rad] on either joint: the
@@ -256,14 +274,10 @@ std::vector<Joints> resampled(const std::vector<Joints>& waypoints, double step)
 
 /// Cubic splines through the A* waypoints timed by the NLP (thesis 6.6.4); when the spline
 /// strays into a blocked cell between waypoints, again through twice as many points.
-std::optional<std::pair<Trajectory, ValidationReport>> nlp_on_path(const Context& context,
-                                                                   const StartCandidate& start,
-                                                                   const PathCandidate& path,
-                                                                   CandidateOutcome& outcome) {
+Found nlp_on_path(const Context& context, const Attempt& attempt, CandidateOutcome& outcome) {
+  const PathCandidate& path = attempt.path;
   const model::ConstraintSet& set =
       path.restricted ? context.dynamics.robot().restricted : context.limits;
-  ValidationOptions options = validation_options(context, start, Method::NlpFixed, true);
-  options.allow_restricted = path.restricted;
   constexpr double kKnotStep = 1.0;  // [rad]
   std::vector<Joints> waypoints = resampled(path.waypoints, kKnotStep);
   constexpr int kRefinements = 3;
@@ -273,7 +287,7 @@ std::optional<std::pair<Trajectory, ValidationReport>> nlp_on_path(const Context
       outcome.message = timed.message;
       return std::nullopt;
     }
-    auto result = finish(context, *timed.motion, Method::NlpFixed, options, outcome);
+    Found result = finish(context, attempt, *timed.motion, true, path.restricted, outcome);
     if (result || outcome.violation != Violation::Interference) return result;
     waypoints = with_midpoints(waypoints);
   }
@@ -282,11 +296,8 @@ std::optional<std::pair<Trajectory, ValidationReport>> nlp_on_path(const Context
 
 /// Random cubic splines (thesis 6.6.1, 6.6.2): free via points, or via points on the A* path;
 /// the A* points are injected when the search stalls. Timed with the dynamic model.
-std::optional<std::pair<Trajectory, ValidationReport>> random_splines(const Context& context,
-                                                                      const StartCandidate& start,
-                                                                      const PathCandidate& path,
-                                                                      bool fixed_path,
-                                                                      CandidateOutcome& outcome) {
+Found random_splines(const Context& context, const Attempt& attempt, CandidateOutcome& outcome) {
+  const PathCandidate& path = attempt.path;
   if (path.restricted) {
     outcome.message = "the path crosses the restricted band, which the spline search avoids";
     return std::nullopt;
@@ -294,40 +305,36 @@ std::optional<std::pair<Trajectory, ValidationReport>> random_splines(const Cont
   RandomSplineOptions options;
   options.seed = context.query.seed;
   options.sample_period = context.query.sample_period;
+  const bool fixed_path = attempt.method == Method::RandomSplinesFixed;
   const std::vector<Joints> stall_points(path.waypoints.begin() + 1, path.waypoints.end() - 1);
   const RandomSplineResult found = plan_random_splines(
-      context.dynamics, context.paths.checker(), start.q, path.goal.q, context.limits,
+      context.dynamics, context.paths.checker(), attempt.start.q, path.goal.q, context.limits,
       fixed_path ? &path.waypoints : nullptr, stall_points, context.termination, options);
   if (found.status != RandomSplineStatus::Ok) {
     outcome.message = found.message;
     return std::nullopt;
   }
-  return finish(
-      context, *found.motion, fixed_path ? Method::RandomSplinesFixed : Method::RandomSplines,
-      validation_options(context, start,
-                         fixed_path ? Method::RandomSplinesFixed : Method::RandomSplines, false),
-      outcome);
+  return finish(context, attempt, *found.motion, false, false, outcome);
 }
 
-std::optional<std::pair<Trajectory, ValidationReport>> run_method(const Context& context,
-                                                                  const StartCandidate& start,
-                                                                  const PathCandidate& path,
-                                                                  Method method,
-                                                                  CandidateOutcome& outcome) {
-  switch (method) {
+/// The method of an attempt, on it. Every path method has this one shape; the time-optimal
+/// method and the Cartesian path, which time every candidate at once, are run before.
+Found solve(const Context& context, const Attempt& attempt, CandidateOutcome& outcome) {
+  switch (attempt.method) {
     case Method::StraightLine:
     case Method::StraightLineSmooth:
-      return straight_line(context, start, path.goal, method, outcome);
+      return straight_line(context, attempt, outcome);
     case Method::NlpFixed:
-      return nlp_on_path(context, start, path, outcome);
+      return nlp_on_path(context, attempt, outcome);
     case Method::RandomSplines:
-      return random_splines(context, start, path, false, outcome);
     case Method::RandomSplinesFixed:
-      return random_splines(context, start, path, true, outcome);
-    default:
-      outcome.message = "not available";
-      return std::nullopt;
+      return random_splines(context, attempt, outcome);
+    case Method::TimeOptimal:
+    case Method::CartesianPath:
+      break;
   }
+  outcome.message = "not a path method";
+  return std::nullopt;
 }
 
 /// Goal candidates with their paths: avoiding the restricted band where a path exists, through
@@ -375,10 +382,10 @@ std::vector<PathCandidate> path_candidates(const Context& context, const StartCa
 
 /// Follows query.cartesian_path in one working mode (thesis 7.2.6), from the start point: the
 /// start is prepended when the path does not begin there. Each allowed mode is tried.
-std::optional<std::pair<Trajectory, ValidationReport>> cartesian_path(
-    const Context& context, const std::vector<StartCandidate>& starts, PlanOutcome& outcome) {
+Found cartesian_path(const Context& context, const std::vector<StartCandidate>& starts,
+                     PlanOutcome& outcome) {
   const auto& kinematics = context.dynamics.kinematics();
-  std::optional<std::pair<Trajectory, ValidationReport>> best;
+  Found best;
   for (const StartCandidate& start : starts) {
     std::vector<Vec2> points = context.query.cartesian_path;
     const Vec2 start_tool = *kinematics.direct(start.q);
@@ -394,7 +401,8 @@ std::optional<std::pair<Trajectory, ValidationReport>> cartesian_path(
       std::vector<Joints> waypoints = followed.waypoints;
       for (Joints& q : waypoints) q += shift;
       const TimingResult timed = time_fixed_path(waypoints, kinematic_limits(context.limits));
-      ValidationOptions options = validation_options(context, start, Method::CartesianPath, true);
+      ValidationOptions options =
+          validation_options(context, start, Method::CartesianPath, true, false);
       options.goal_tool = points.back();
       if (timed.status != TimingStatus::Ok) {
         tried.message = timed.message;
@@ -414,8 +422,8 @@ std::optional<std::pair<Trajectory, ValidationReport>> cartesian_path(
 /// candidate, avoiding the restricted band, or through it (and then with the restricted set) when
 /// no path avoids it. The ranked results are validated in turn; the first valid one is kept. The
 /// jerk is bounded (and validated) when the request gives a jerk limit.
-std::optional<std::pair<Trajectory, ValidationReport>> time_optimal(
-    const Context& context, const std::vector<StartCandidate>& starts, PlanOutcome& outcome) {
+Found time_optimal(const Context& context, const std::vector<StartCandidate>& starts,
+                   PlanOutcome& outcome) {
   const bool jerk_limited = context.query.limits.max_jerk > 0.0;
   std::vector<Joints> start_joints;
   for (const StartCandidate& start : starts) start_joints.push_back(start.q);
@@ -438,11 +446,10 @@ std::optional<std::pair<Trajectory, ValidationReport>> time_optimal(
     for (const TimeOptimalCandidate& candidate : found.ranked) {
       const StartCandidate& start = starts[candidate.start];
       CandidateOutcome tried{Method::TimeOptimal, start.mode, candidate.goal.mode, false, 0.0, ""};
-      ValidationOptions validation =
-          validation_options(context, start, Method::TimeOptimal, jerk_limited);
-      validation.allow_restricted = restricted;
-      auto result =
-          finish(context, *candidate.timing.motion, Method::TimeOptimal, validation, tried);
+      const PathCandidate timed{candidate.goal, candidate.points, restricted};
+      const Attempt attempt{Method::TimeOptimal, start, timed};
+      Found result =
+          finish(context, attempt, *candidate.timing.motion, jerk_limited, restricted, tried);
       outcome.candidates.push_back(std::move(tried));
       if (result) {
         outcome.start_mode = start.mode;
@@ -593,7 +600,7 @@ PlanOutcome TrajectoryPlanner::plan(const Admission& admission,
   std::vector<StartCandidate> starts = admission.starts;
   std::string message;
 
-  std::optional<std::pair<Trajectory, ValidationReport>> best;
+  Found best;
   bool any_goal = !query.cartesian_path.empty();
   if (!query.cartesian_path.empty()) {
     best = cartesian_path(context, starts, outcome);
@@ -648,7 +655,7 @@ PlanOutcome TrajectoryPlanner::plan(const Admission& admission,
         if (!could_beat(method, start.q, path.goal.q, restricted)) continue;
         CandidateOutcome tried{method, start.mode, path.goal.mode, false, 0.0, ""};
         const bool skipped = needs_path && (path.waypoints.empty() || rank >= kShortestPaths);
-        auto result = skipped ? std::nullopt : run_method(context, start, path, method, tried);
+        Found result = skipped ? std::nullopt : solve(context, {method, start, path}, tried);
         if (skipped) {
           tried.message = path.waypoints.empty() ? "no path to this goal candidate"
                                                  : "not among the shortest paths timed";
