@@ -169,8 +169,10 @@ PlanStatus start_candidates(const dynamics::DynamicModel& dynamics, const planni
   return PlanStatus::Ok;
 }
 
-/// Why the goal has no valid configuration (in the mode asked), or empty when it has one.
-std::string goal_problem(const planning::Planner& paths, const PlanQuery& query) {
+/// Why the goal has no valid configuration (in the mode asked), or empty when it has one;
+/// `candidates` are the planner's goal candidates of it, the restricted band allowed.
+std::string goal_problem(const planning::Planner& paths, const PlanQuery& query,
+                         const std::vector<planning::GoalCandidate>& candidates) {
   const std::string where = "goal " + point(query.goal.x(), query.goal.y(), "m");
   const auto solutions = paths.five_bar().inverse_all(query.goal);
   if (std::none_of(solutions.begin(), solutions.end(), [](const auto& s) { return s.valid; })) {
@@ -180,7 +182,6 @@ std::string goal_problem(const planning::Planner& paths, const PlanQuery& query)
   if (const auto hit = obstacles.tool_hit(query.goal)) {
     return where + " is inside obstacle '" + obstacles.set().obstacles[*hit].name + "'";
   }
-  const auto candidates = paths.goal_candidates(query.goal, true);
   if (candidates.empty()) {
     return where +
            ": every configuration that reaches it is blocked (interference, obstacle or a mode "
@@ -471,25 +472,25 @@ double method_bound(const model::ConstraintSet& set, Method method, const Joints
   return rest_to_rest_bound((goal - start).cwiseAbs().maxCoeff(), set.max_velocity, acceleration);
 }
 
-/// Why every motion from `starts` to the goal would break the caps of limits.hpp, from the
-/// rest-to-rest bound to the nearest goal candidate under the request's limits (a motion timed with
-/// the restricted set instead fails them outside the band); empty when one may keep within the
-/// caps. A Cartesian path is checked once it is timed.
-std::string predicted_size_problem(const planning::Planner& paths, const Admission& admission) {
-  const PlanQuery& query = admission.query;
-  if (!query.cartesian_path.empty()) return {};
+/// Why every motion from the admission's starts to `goals` would break the caps of limits.hpp,
+/// from the rest-to-rest bound to the nearest goal candidate under the request's limits (a motion
+/// timed with the restricted set instead fails them outside the band); empty when one may keep
+/// within the caps.
+std::string predicted_size_problem(const Admission& admission,
+                                   const std::vector<planning::GoalCandidate>& goals) {
   const model::ConstraintSet& set = admission.limits;
   const double acceleration =
       std::max(set.max_acceleration_kinematic, set.max_acceleration_dynamic);
   double shortest = std::numeric_limits<double>::infinity();
-  for (const planning::GoalCandidate& goal : paths.goal_candidates(query.goal, true)) {
+  for (const planning::GoalCandidate& goal : goals) {
     for (const StartCandidate& start : admission.starts) {
       const double distance = (goal.q - start.q).cwiseAbs().maxCoeff();
       shortest = std::min(shortest, rest_to_rest_bound(distance, set.max_velocity, acceleration));
     }
   }
   if (!std::isfinite(shortest)) return {};  // no goal candidate: the methods say why
-  return size_problem(shortest, query.sample_period, "with these limits the motion lasts at least");
+  return size_problem(shortest, admission.query.sample_period,
+                      "with these limits the motion lasts at least");
 }
 
 /// Path-based methods time the paths to this many goal candidates per start, shortest first.
@@ -531,10 +532,10 @@ PlanStatus judge(const dynamics::DynamicModel& dynamics, const planning::Planner
       status != PlanStatus::Ok) {
     return status;
   }
-  if (query.cartesian_path.empty()) {
-    if (message = goal_problem(paths, query); !message.empty()) return PlanStatus::Unreachable;
-  }
-  if (message = predicted_size_problem(paths, admission); !message.empty()) {
+  if (!query.cartesian_path.empty()) return PlanStatus::Ok;  // its size is known once it is timed
+  const std::vector<planning::GoalCandidate> goals = paths.goal_candidates(query.goal, true);
+  if (message = goal_problem(paths, query, goals); !message.empty()) return PlanStatus::Unreachable;
+  if (message = predicted_size_problem(admission, goals); !message.empty()) {
     return PlanStatus::InvalidRequest;
   }
   return PlanStatus::Ok;
