@@ -4,9 +4,9 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
-#include <sstream>
 
 #include "fivebar/trajectory/cartesian_path.hpp"
 #include "fivebar/trajectory/joint_path.hpp"
@@ -21,12 +21,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// One joint configuration the motion may start from.
-struct StartCandidate {
-  Joints q;
-  WorkingMode mode;
-};
-
 /// A goal candidate with the A* path that reaches it, through the restricted band or not.
 struct PathCandidate {
   planning::GoalCandidate goal;
@@ -34,85 +28,137 @@ struct PathCandidate {
   bool restricted = false;
 };
 
-/// Everything one request needs while it is planned.
+/// A trajectory that passed the validator, with its report.
+using Found = std::optional<std::pair<Trajectory, ValidationReport>>;
+
+/// One path method on one start and goal candidate: what each is handed (the Context holds the
+/// request, its limits and its termination).
+struct Attempt {
+  Method method;
+  const StartCandidate& start;
+  const PathCandidate& path;
+};
+
+/// Everything one admitted request needs while it is planned.
 struct Context {
   const PlanQuery& query;
   const dynamics::DynamicModel& dynamics;
   const planning::Planner& paths;
-  model::ConstraintSet limits;  ///< the full set after the request's overrides
-  Clock::time_point deadline;
+  const model::ConstraintSet& limits;  ///< the full set after the request's overrides
+  const Termination& termination;
   /// Why a timed motion was refused unsampled (limits.hpp), if one was.
   mutable std::string over_cap;
 
-  bool out_of_time() const { return Clock::now() > deadline; }
+  bool out_of_time() const { return termination.reached(); }
 };
 
 bool finite(const Vec2& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y());
 }
 
-std::string check_override(double value, double robot_limit, const char* name, const char* unit) {
-  if (!std::isfinite(value) || value < 0.0) {
-    return std::string("limits.") + name +
-           " must be a non-negative number (0: the robot's default)";
+std::string number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  return buffer;
+}
+
+/// "(x, y) unit".
+std::string point(double x, double y, const char* unit) {
+  return "(" + number(x) + ", " + number(y) + ") " + unit;
+}
+
+/// Empty when the fields are well formed; otherwise what is wrong.
+std::string check_fields(const PlanQuery& query) {
+  if (query.start_joints.has_value() == query.start_tool.has_value()) {
+    return "give exactly one start: joint angles or a tool position";
   }
-  if (value > robot_limit) {
-    std::ostringstream text;
-    text << "limits." << name << " " << value << " " << unit << " is above the robot's limit "
-         << robot_limit << " " << unit;
-    return text.str();
+  if (query.start_joints && !query.start_joints->allFinite()) {
+    return "the start joints are not finite";
   }
-  return "";
+  if (query.start_tool && !finite(*query.start_tool)) return "the start point is not finite";
+  if (query.start_joints && query.start_mode) {
+    return "a start mode goes with a start point, not with joints";
+  }
+  if (query.cartesian_path.empty() && !finite(query.goal)) return "the goal is not finite";
+  if (query.cartesian_path.size() > PlanQuery::kMaxCartesianPoints) {
+    return "the Cartesian path has " + std::to_string(query.cartesian_path.size()) +
+           " points, more than " + std::to_string(PlanQuery::kMaxCartesianPoints);
+  }
+  for (const Vec2& p : query.cartesian_path) {
+    if (!finite(p)) return "a Cartesian path point is not finite";
+  }
+  if (!std::isfinite(query.sample_period) || query.sample_period < 1e-4 ||
+      query.sample_period > 0.1) {
+    return "sample_period " + number(query.sample_period) + " s is outside [1e-4, 0.1] s";
+  }
+  if (!std::isfinite(query.timeout) || query.timeout <= 0.0) return "the timeout must be positive";
+  return {};
+}
+
+/// Empty when value is finite, non-negative and at most limit; otherwise what is wrong.
+std::string check_limit(const char* name, double value, double limit, const char* unit) {
+  if (!std::isfinite(value)) return std::string("limits.") + name + " is not finite";
+  if (value < 0.0)
+    return std::string("limits.") + name + " is negative (" + number(value) + " " + unit + ")";
+  if (value > limit * (1.0 + 1e-12)) {
+    return std::string("limits.") + name + " " + number(value) + " " + unit +
+           " is above the robot's limit " + number(limit) + " " + unit;
+  }
+  return {};
 }
 
 /// The planning set with the request's overrides, or why they are refused.
 std::string apply_overrides(const LimitOverrides& overrides, const model::RobotModel& robot,
                             model::ConstraintSet& limits) {
   limits = robot.planning;
-  const auto& hard = robot.robot;
-  for (const std::string& error :
-       {check_override(overrides.max_velocity, hard.max_velocity, "max_velocity", "rad/s"),
-        check_override(overrides.max_acceleration, hard.max_acceleration_dynamic,
-                       "max_acceleration", "rad/s^2"),
-        check_override(overrides.max_jerk, hard.max_jerk, "max_jerk", "rad/s^3"),
-        check_override(overrides.max_torque, hard.max_torque, "max_torque", "N m")}) {
-    if (!error.empty()) return error;
+  const model::ConstraintSet& hard = robot.robot;
+  const double max_acceleration =
+      std::max(hard.max_acceleration_dynamic, hard.max_acceleration_kinematic);
+  for (const std::string& problem :
+       {check_limit("max_velocity", overrides.max_velocity, hard.max_velocity, "rad/s"),
+        check_limit("max_acceleration", overrides.max_acceleration, max_acceleration, "rad/s^2"),
+        check_limit("max_jerk", overrides.max_jerk, hard.max_jerk, "rad/s^3"),
+        check_limit("max_torque", overrides.max_torque, hard.max_torque, "N m")}) {
+    if (!problem.empty()) return problem;
   }
   if (overrides.max_velocity > 0.0) limits.max_velocity = overrides.max_velocity;
   if (overrides.max_acceleration > 0.0) {
-    limits.max_acceleration_kinematic = overrides.max_acceleration;
-    limits.max_acceleration_dynamic = overrides.max_acceleration;
+    limits.max_acceleration_kinematic =
+        std::min(overrides.max_acceleration, hard.max_acceleration_kinematic);
+    limits.max_acceleration_dynamic =
+        std::min(overrides.max_acceleration, hard.max_acceleration_dynamic);
   }
   if (overrides.max_jerk > 0.0) limits.max_jerk = overrides.max_jerk;
   if (overrides.max_torque > 0.0) limits.max_torque = overrides.max_torque;
-  return "";
+  return {};
 }
 
 /// The configurations the motion may start from, or a refusal.
-PlanStatus start_candidates(const Context& context, std::vector<StartCandidate>& starts,
+PlanStatus start_candidates(const dynamics::DynamicModel& dynamics, const planning::Planner& paths,
+                            const PlanQuery& query, std::vector<StartCandidate>& starts,
                             std::string& message) {
-  const auto& kinematics = context.dynamics.kinematics();
-  const MotionChecker& checker = context.paths.checker();
-  if (context.query.start_joints) {
-    const Joints q = *context.query.start_joints;
-    if (!context.paths.map().grid().in_search_range(q)) {
-      message = "the start joints lie outside the search range [-540, 540) deg";
+  const auto& kinematics = dynamics.kinematics();
+  const MotionChecker& checker = paths.checker();
+  if (query.start_joints) {
+    const Joints q = *query.start_joints;
+    const std::string where = "the start " + point(q[0], q[1], "rad");
+    if (!paths.map().grid().in_search_range(q)) {
+      message = where + " is outside the multi-turn range [-3 pi, 3 pi)";
       return PlanStatus::InvalidRequest;
     }
     const auto mode = kinematics.working_mode(q);
     const ConfigurationVerdict verdict = checker.verdict(q);
     if (!mode || !verdict.passable(true)) {
-      message = "the start joints are not a valid configuration (" +
-                std::string(kinematics::to_string(verdict.reason)) + ")";
+      message = where + " is not a valid configuration: " +
+                std::string(kinematics::to_string(verdict.reason));
       return PlanStatus::InvalidRequest;
     }
     starts.push_back({q, *mode});
     return PlanStatus::Ok;
   }
-  const Vec2 tool = *context.query.start_tool;
-  for (const auto& solution : kinematics.inverse_all(tool)) {
+  for (const auto& solution : kinematics.inverse_all(*query.start_tool)) {
     if (!solution.valid || !kinematics.robot().allows(solution.mode)) continue;
-    if (context.query.start_mode && solution.mode != *context.query.start_mode) continue;
+    if (query.start_mode && solution.mode != *query.start_mode) continue;
     if (!checker.verdict(solution.q).passable(true)) continue;
     starts.push_back({solution.q, solution.mode});
   }
@@ -123,9 +169,36 @@ PlanStatus start_candidates(const Context& context, std::vector<StartCandidate>&
   return PlanStatus::Ok;
 }
 
+/// Why the goal has no valid configuration (in the mode asked), or empty when it has one;
+/// `candidates` are the planner's goal candidates of it, the restricted band allowed.
+std::string goal_problem(const planning::Planner& paths, const PlanQuery& query,
+                         const std::vector<planning::GoalCandidate>& candidates) {
+  const std::string where = "goal " + point(query.goal.x(), query.goal.y(), "m");
+  const auto solutions = paths.five_bar().inverse_all(query.goal);
+  if (std::none_of(solutions.begin(), solutions.end(), [](const auto& s) { return s.valid; })) {
+    return where + " is out of reach of the robot";
+  }
+  const workspace::ObstacleField& obstacles = paths.checker().obstacles();
+  if (const auto hit = obstacles.tool_hit(query.goal)) {
+    return where + " is inside obstacle '" + obstacles.set().obstacles[*hit].name + "'";
+  }
+  if (candidates.empty()) {
+    return where +
+           ": every configuration that reaches it is blocked (interference, obstacle or a mode "
+           "the robot does not allow)";
+  }
+  if (query.goal_mode && std::none_of(candidates.begin(), candidates.end(),
+                                      [&](const auto& c) { return c.mode == *query.goal_mode; })) {
+    return where + " has no valid configuration in working mode " +
+           std::string(model::to_string(*query.goal_mode));
+  }
+  return {};
+}
+
 ValidationOptions validation_options(const Context& context, const StartCandidate& start,
-                                     Method method, bool jerk_limited) {
+                                     Method method, bool jerk_limited, bool allow_restricted) {
   ValidationOptions options;
+  options.allow_restricted = allow_restricted;
   options.limits = context.limits;
   options.restricted = context.dynamics.robot().restricted;
   options.dynamic_acceleration = uses_dynamic_model(method);
@@ -137,10 +210,8 @@ ValidationOptions validation_options(const Context& context, const StartCandidat
 }
 
 /// A timed motion, sampled and validated; `outcome` records how it went.
-std::optional<std::pair<Trajectory, ValidationReport>> finish(const Context& context,
-                                                              const Motion& motion, Method method,
-                                                              const ValidationOptions& options,
-                                                              CandidateOutcome& outcome) {
+Found finish(const Context& context, const Motion& motion, Method method,
+             const ValidationOptions& options, CandidateOutcome& outcome) {
   SampleResult sampled = sample(motion, method, context.query.sample_period, context.dynamics);
   if (!sampled.ok) {
     if (sampled.over_cap) context.over_cap = sampled.message;
@@ -159,25 +230,33 @@ std::optional<std::pair<Trajectory, ValidationReport>> finish(const Context& con
   return std::pair{std::move(sampled.trajectory), std::move(report)};
 }
 
+/// Samples and validates what a method timed for an attempt (with the limits it was timed to);
+/// `outcome` records how it went.
+Found finish(const Context& context, const Attempt& attempt, const Motion& motion,
+             bool jerk_limited, bool restricted, CandidateOutcome& outcome) {
+  return finish(
+      context, motion, attempt.method,
+      validation_options(context, attempt.start, attempt.method, jerk_limited, restricted),
+      outcome);
+}
+
 /// Straight line in joint space, first with the full set avoiding the restricted band, then,
 /// if the line enters the band, with the restricted set (thesis 7.3.1).
-std::optional<std::pair<Trajectory, ValidationReport>> straight_line(
-    const Context& context, const StartCandidate& start, const planning::GoalCandidate& goal,
-    Method method, CandidateOutcome& outcome) {
-  const bool smooth = method == Method::StraightLineSmooth;
-  const auto shape = smooth ? StraightLine::Shape::Smoothed : StraightLine::Shape::Trapezoid;
-  if (!planning::segment_passable(context.paths.map(), start.q, goal.q, true)) {
+Found straight_line(const Context& context, const Attempt& attempt, CandidateOutcome& outcome) {
+  const Joints& from = attempt.start.q;
+  const Joints& to = attempt.path.goal.q;
+  if (!planning::segment_passable(context.paths.map(), from, to, true)) {
     outcome.message = "the straight line crosses blocked cells";
     return std::nullopt;
   }
-  const bool restricted = !planning::segment_passable(context.paths.map(), start.q, goal.q, false);
+  const bool smooth = attempt.method == Method::StraightLineSmooth;
+  const bool restricted = !planning::segment_passable(context.paths.map(), from, to, false);
   const model::ConstraintSet& set =
       restricted ? context.dynamics.robot().restricted : context.limits;
   const StraightLine motion(
-      start.q, goal.q, {set.max_velocity, set.max_acceleration_kinematic, set.max_jerk}, shape);
-  ValidationOptions options = validation_options(context, start, method, smooth);
-  options.allow_restricted = restricted;
-  return finish(context, motion, method, options, outcome);
+      from, to, {set.max_velocity, set.max_acceleration_kinematic, set.max_jerk},
+      smooth ? StraightLine::Shape::Smoothed : StraightLine::Shape::Trapezoid);
+  return finish(context, attempt, motion, smooth, restricted, outcome);
 }
 
 /// Splits every segment into equal parts no longer than `step` [rad] on either joint: the
@@ -196,14 +275,10 @@ std::vector<Joints> resampled(const std::vector<Joints>& waypoints, double step)
 
 /// Cubic splines through the A* waypoints timed by the NLP (thesis 6.6.4); when the spline
 /// strays into a blocked cell between waypoints, again through twice as many points.
-std::optional<std::pair<Trajectory, ValidationReport>> nlp_on_path(const Context& context,
-                                                                   const StartCandidate& start,
-                                                                   const PathCandidate& path,
-                                                                   CandidateOutcome& outcome) {
+Found nlp_on_path(const Context& context, const Attempt& attempt, CandidateOutcome& outcome) {
+  const PathCandidate& path = attempt.path;
   const model::ConstraintSet& set =
       path.restricted ? context.dynamics.robot().restricted : context.limits;
-  ValidationOptions options = validation_options(context, start, Method::NlpFixed, true);
-  options.allow_restricted = path.restricted;
   constexpr double kKnotStep = 1.0;  // [rad]
   std::vector<Joints> waypoints = resampled(path.waypoints, kKnotStep);
   constexpr int kRefinements = 3;
@@ -213,7 +288,7 @@ std::optional<std::pair<Trajectory, ValidationReport>> nlp_on_path(const Context
       outcome.message = timed.message;
       return std::nullopt;
     }
-    auto result = finish(context, *timed.motion, Method::NlpFixed, options, outcome);
+    Found result = finish(context, attempt, *timed.motion, true, path.restricted, outcome);
     if (result || outcome.violation != Violation::Interference) return result;
     waypoints = with_midpoints(waypoints);
   }
@@ -222,11 +297,8 @@ std::optional<std::pair<Trajectory, ValidationReport>> nlp_on_path(const Context
 
 /// Random cubic splines (thesis 6.6.1, 6.6.2): free via points, or via points on the A* path;
 /// the A* points are injected when the search stalls. Timed with the dynamic model.
-std::optional<std::pair<Trajectory, ValidationReport>> random_splines(const Context& context,
-                                                                      const StartCandidate& start,
-                                                                      const PathCandidate& path,
-                                                                      bool fixed_path,
-                                                                      CandidateOutcome& outcome) {
+Found random_splines(const Context& context, const Attempt& attempt, CandidateOutcome& outcome) {
+  const PathCandidate& path = attempt.path;
   if (path.restricted) {
     outcome.message = "the path crosses the restricted band, which the spline search avoids";
     return std::nullopt;
@@ -234,42 +306,36 @@ std::optional<std::pair<Trajectory, ValidationReport>> random_splines(const Cont
   RandomSplineOptions options;
   options.seed = context.query.seed;
   options.sample_period = context.query.sample_period;
-  const double remaining = std::chrono::duration<double>(context.deadline - Clock::now()).count();
-  options.time_budget = std::max(remaining, 1e-3);
+  const bool fixed_path = attempt.method == Method::RandomSplinesFixed;
   const std::vector<Joints> stall_points(path.waypoints.begin() + 1, path.waypoints.end() - 1);
   const RandomSplineResult found = plan_random_splines(
-      context.dynamics, context.paths.checker(), start.q, path.goal.q, context.limits,
-      fixed_path ? &path.waypoints : nullptr, stall_points, options);
+      context.dynamics, context.paths.checker(), attempt.start.q, path.goal.q, context.limits,
+      fixed_path ? &path.waypoints : nullptr, stall_points, context.termination, options);
   if (found.status != RandomSplineStatus::Ok) {
     outcome.message = found.message;
     return std::nullopt;
   }
-  return finish(
-      context, *found.motion, fixed_path ? Method::RandomSplinesFixed : Method::RandomSplines,
-      validation_options(context, start,
-                         fixed_path ? Method::RandomSplinesFixed : Method::RandomSplines, false),
-      outcome);
+  return finish(context, attempt, *found.motion, false, false, outcome);
 }
 
-std::optional<std::pair<Trajectory, ValidationReport>> run_method(const Context& context,
-                                                                  const StartCandidate& start,
-                                                                  const PathCandidate& path,
-                                                                  Method method,
-                                                                  CandidateOutcome& outcome) {
-  switch (method) {
+/// The method of an attempt, on it. Every path method has this one shape; the time-optimal
+/// method and the Cartesian path, which time every candidate at once, are run before.
+Found solve(const Context& context, const Attempt& attempt, CandidateOutcome& outcome) {
+  switch (attempt.method) {
     case Method::StraightLine:
     case Method::StraightLineSmooth:
-      return straight_line(context, start, path.goal, method, outcome);
+      return straight_line(context, attempt, outcome);
     case Method::NlpFixed:
-      return nlp_on_path(context, start, path, outcome);
+      return nlp_on_path(context, attempt, outcome);
     case Method::RandomSplines:
-      return random_splines(context, start, path, false, outcome);
     case Method::RandomSplinesFixed:
-      return random_splines(context, start, path, true, outcome);
-    default:
-      outcome.message = "not available";
-      return std::nullopt;
+      return random_splines(context, attempt, outcome);
+    case Method::TimeOptimal:
+    case Method::CartesianPath:
+      break;
   }
+  outcome.message = "not a path method";
+  return std::nullopt;
 }
 
 /// Goal candidates with their paths: avoiding the restricted band where a path exists, through
@@ -317,10 +383,10 @@ std::vector<PathCandidate> path_candidates(const Context& context, const StartCa
 
 /// Follows query.cartesian_path in one working mode (thesis 7.2.6), from the start point: the
 /// start is prepended when the path does not begin there. Each allowed mode is tried.
-std::optional<std::pair<Trajectory, ValidationReport>> cartesian_path(
-    const Context& context, const std::vector<StartCandidate>& starts, PlanOutcome& outcome) {
+Found cartesian_path(const Context& context, const std::vector<StartCandidate>& starts,
+                     PlanOutcome& outcome) {
   const auto& kinematics = context.dynamics.kinematics();
-  std::optional<std::pair<Trajectory, ValidationReport>> best;
+  Found best;
   for (const StartCandidate& start : starts) {
     std::vector<Vec2> points = context.query.cartesian_path;
     const Vec2 start_tool = *kinematics.direct(start.q);
@@ -336,7 +402,8 @@ std::optional<std::pair<Trajectory, ValidationReport>> cartesian_path(
       std::vector<Joints> waypoints = followed.waypoints;
       for (Joints& q : waypoints) q += shift;
       const TimingResult timed = time_fixed_path(waypoints, kinematic_limits(context.limits));
-      ValidationOptions options = validation_options(context, start, Method::CartesianPath, true);
+      ValidationOptions options =
+          validation_options(context, start, Method::CartesianPath, true, false);
       options.goal_tool = points.back();
       if (timed.status != TimingStatus::Ok) {
         tried.message = timed.message;
@@ -356,8 +423,8 @@ std::optional<std::pair<Trajectory, ValidationReport>> cartesian_path(
 /// candidate, avoiding the restricted band, or through it (and then with the restricted set) when
 /// no path avoids it. The ranked results are validated in turn; the first valid one is kept. The
 /// jerk is bounded (and validated) when the request gives a jerk limit.
-std::optional<std::pair<Trajectory, ValidationReport>> time_optimal(
-    const Context& context, const std::vector<StartCandidate>& starts, PlanOutcome& outcome) {
+Found time_optimal(const Context& context, const std::vector<StartCandidate>& starts,
+                   PlanOutcome& outcome) {
   const bool jerk_limited = context.query.limits.max_jerk > 0.0;
   std::vector<Joints> start_joints;
   for (const StartCandidate& start : starts) start_joints.push_back(start.q);
@@ -373,19 +440,17 @@ std::optional<std::pair<Trajectory, ValidationReport>> time_optimal(
         restricted ? context.dynamics.robot().restricted : context.limits;
     TimeOptimalOptions options;
     options.sample_period = context.query.sample_period;
-    options.time_budget =
-        std::max(std::chrono::duration<double>(context.deadline - Clock::now()).count(), 1e-3);
     if (jerk_limited) options.max_jerk = set.max_jerk;
-    const TimeOptimalResult found = plan_time_optimal(context.dynamics, context.paths, start_joints,
-                                                      goals, set, restricted, options);
+    const TimeOptimalResult found =
+        plan_time_optimal(context.dynamics, context.paths, start_joints, goals, set, restricted,
+                          context.termination, options);
     for (const TimeOptimalCandidate& candidate : found.ranked) {
       const StartCandidate& start = starts[candidate.start];
       CandidateOutcome tried{Method::TimeOptimal, start.mode, candidate.goal.mode, false, 0.0, ""};
-      ValidationOptions validation =
-          validation_options(context, start, Method::TimeOptimal, jerk_limited);
-      validation.allow_restricted = restricted;
-      auto result =
-          finish(context, *candidate.timing.motion, Method::TimeOptimal, validation, tried);
+      const PathCandidate timed{candidate.goal, candidate.points, restricted};
+      const Attempt attempt{Method::TimeOptimal, start, timed};
+      Found result =
+          finish(context, attempt, *candidate.timing.motion, jerk_limited, restricted, tried);
       outcome.candidates.push_back(std::move(tried));
       if (result) {
         outcome.start_mode = start.mode;
@@ -407,26 +472,24 @@ double method_bound(const model::ConstraintSet& set, Method method, const Joints
   return rest_to_rest_bound((goal - start).cwiseAbs().maxCoeff(), set.max_velocity, acceleration);
 }
 
-/// Why every motion from `starts` to the goal would break the caps of limits.hpp, from the
-/// rest-to-rest bound to the nearest goal candidate under the request's limits (a motion timed with
-/// the restricted set instead fails them outside the band); empty when one may keep within the
-/// caps. A Cartesian path is checked once it is timed.
-std::string predicted_size_problem(const Context& context,
-                                   const std::vector<StartCandidate>& starts) {
-  if (!context.query.cartesian_path.empty()) return {};
-  const model::ConstraintSet& set = context.limits;
+/// Why every motion from the admission's starts to `goals` would break the caps of limits.hpp,
+/// from the rest-to-rest bound to the nearest goal candidate under the request's limits (a motion
+/// timed with the restricted set instead fails them outside the band); empty when one may keep
+/// within the caps.
+std::string predicted_size_problem(const Admission& admission,
+                                   const std::vector<planning::GoalCandidate>& goals) {
+  const model::ConstraintSet& set = admission.limits;
   const double acceleration =
       std::max(set.max_acceleration_kinematic, set.max_acceleration_dynamic);
   double shortest = std::numeric_limits<double>::infinity();
-  for (const planning::GoalCandidate& goal :
-       context.paths.goal_candidates(context.query.goal, true)) {
-    for (const StartCandidate& start : starts) {
+  for (const planning::GoalCandidate& goal : goals) {
+    for (const StartCandidate& start : admission.starts) {
       const double distance = (goal.q - start.q).cwiseAbs().maxCoeff();
       shortest = std::min(shortest, rest_to_rest_bound(distance, set.max_velocity, acceleration));
     }
   }
   if (!std::isfinite(shortest)) return {};  // no goal candidate: the methods say why
-  return size_problem(shortest, context.query.sample_period,
+  return size_problem(shortest, admission.query.sample_period,
                       "with these limits the motion lasts at least");
 }
 
@@ -442,9 +505,40 @@ std::vector<Method> methods_to_try(const PlanQuery& query) {
   return {kAvailable.begin(), kAvailable.end()};
 }
 
-bool implemented(Method method) {
-  return std::find(kAvailable.begin(), kAvailable.end(), method) != kAvailable.end() ||
-         method == Method::CartesianPath;
+/// Every check of TrajectoryPlanner::admit, in order; fills `admission` and returns its status.
+PlanStatus judge(const dynamics::DynamicModel& dynamics, const planning::Planner& paths,
+                 Admission& admission) {
+  const PlanQuery& query = admission.query;
+  const model::RobotModel& robot = dynamics.robot();
+  std::string& message = admission.message;
+  if (message = check_fields(query); !message.empty()) return PlanStatus::InvalidRequest;
+  if (message = apply_overrides(query.limits, robot, admission.limits); !message.empty()) {
+    return PlanStatus::InvalidRequest;
+  }
+  if (query.goal_mode && !robot.allows(*query.goal_mode)) {
+    message = "goal_mode " + std::string(model::to_string(*query.goal_mode)) +
+              " is not a mode of robot " + robot.name;
+    return PlanStatus::InvalidRequest;
+  }
+  if (query.method == Method::CartesianPath && query.cartesian_path.empty()) {
+    message = "method cartesian follows a Cartesian path and none is given";
+    return PlanStatus::InvalidRequest;
+  }
+  if (!query.cartesian_path.empty() && query.method && *query.method != Method::CartesianPath) {
+    message = "a Cartesian path is followed by its own method";
+    return PlanStatus::InvalidRequest;
+  }
+  if (const PlanStatus status = start_candidates(dynamics, paths, query, admission.starts, message);
+      status != PlanStatus::Ok) {
+    return status;
+  }
+  if (!query.cartesian_path.empty()) return PlanStatus::Ok;  // its size is known once it is timed
+  const std::vector<planning::GoalCandidate> goals = paths.goal_candidates(query.goal, true);
+  if (message = goal_problem(paths, query, goals); !message.empty()) return PlanStatus::Unreachable;
+  if (message = predicted_size_problem(admission, goals); !message.empty()) {
+    return PlanStatus::InvalidRequest;
+  }
+  return PlanStatus::Ok;
 }
 
 }  // namespace
@@ -467,28 +561,6 @@ std::string_view to_string(PlanStatus status) {
   return "internal_error";
 }
 
-std::string PlanQuery::check() const {
-  if (start_joints.has_value() == start_tool.has_value()) {
-    return "give exactly one start: joint angles or a tool position";
-  }
-  if (start_joints && !start_joints->allFinite()) return "the start joints are not finite";
-  if (start_tool && !finite(*start_tool)) return "the start point is not finite";
-  if (start_joints && start_mode) return "a start mode goes with a start point, not with joints";
-  if (cartesian_path.empty() && !finite(goal)) return "the goal is not finite";
-  if (cartesian_path.size() > kMaxCartesianPoints) {
-    return "the Cartesian path has " + std::to_string(cartesian_path.size()) +
-           " points, more than " + std::to_string(kMaxCartesianPoints);
-  }
-  for (const Vec2& point : cartesian_path) {
-    if (!finite(point)) return "a Cartesian path point is not finite";
-  }
-  if (!std::isfinite(sample_period) || sample_period < 1e-4 || sample_period > 0.1) {
-    return "the sample period must lie in [0.0001, 0.1] s";
-  }
-  if (!std::isfinite(timeout) || timeout <= 0.0) return "the timeout must be positive";
-  return "";
-}
-
 TrajectoryPlanner::TrajectoryPlanner(const model::RobotModel& robot,
                                      workspace::MapOptions environment)
     : dynamics_(robot), paths_(kinematics::FiveBar(robot), std::move(environment)) {}
@@ -497,7 +569,24 @@ TrajectoryPlanner::TrajectoryPlanner(const model::RobotModel& robot, workspace::
                                      const workspace::ObstacleSet& obstacles)
     : dynamics_(robot), paths_(kinematics::FiveBar(robot), std::move(map), obstacles) {}
 
+Admission TrajectoryPlanner::admit(PlanQuery query) const {
+  Admission admission;
+  admission.query = std::move(query);
+  admission.status = judge(dynamics_, paths_, admission);
+  if (!admission.ok()) admission.starts.clear();
+  return admission;
+}
+
 PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
+  const auto started = Clock::now();
+  const Termination termination = Termination::after(query.timeout);
+  PlanOutcome outcome = plan(admit(query), termination);
+  outcome.planning_time = std::chrono::duration<double>(Clock::now() - started).count();
+  return outcome;
+}
+
+PlanOutcome TrajectoryPlanner::plan(const Admission& admission,
+                                    const Termination& termination) const {
   const auto started = Clock::now();
   PlanOutcome outcome;
   const auto finish_with = [&](PlanStatus status, std::string message) {
@@ -506,43 +595,15 @@ PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
     outcome.planning_time = std::chrono::duration<double>(Clock::now() - started).count();
     return outcome;
   };
-  if (const std::string problem = query.check(); !problem.empty()) {
-    return finish_with(PlanStatus::InvalidRequest, problem);
-  }
-  Context context{query,
-                  dynamics_,
-                  paths_,
-                  {},
-                  started + std::chrono::duration_cast<Clock::duration>(
-                                std::chrono::duration<double>(query.timeout)),
-                  {}};
-  if (std::string problem = apply_overrides(query.limits, dynamics_.robot(), context.limits);
-      !problem.empty()) {
-    return finish_with(PlanStatus::InvalidRequest, problem);
-  }
-  for (const Method method : methods_to_try(query)) {
-    if (!implemented(method)) {
-      return finish_with(PlanStatus::InvalidRequest,
-                         "method " + std::string(to_string(method)) + " is not available yet");
-    }
-  }
-  std::vector<StartCandidate> starts;
+  if (!admission.ok()) return finish_with(admission.status, admission.message);
+  const PlanQuery& query = admission.query;
+  const Context context{query, dynamics_, paths_, admission.limits, termination, {}};
+  std::vector<StartCandidate> starts = admission.starts;
   std::string message;
-  if (const PlanStatus status = start_candidates(context, starts, message);
-      status != PlanStatus::Ok) {
-    return finish_with(status, message);
-  }
-  if (std::string problem = predicted_size_problem(context, starts); !problem.empty()) {
-    return finish_with(PlanStatus::InvalidRequest, std::move(problem));
-  }
 
-  std::optional<std::pair<Trajectory, ValidationReport>> best;
+  Found best;
   bool any_goal = !query.cartesian_path.empty();
   if (!query.cartesian_path.empty()) {
-    if (query.method && *query.method != Method::CartesianPath) {
-      return finish_with(PlanStatus::InvalidRequest,
-                         "a Cartesian path is followed by its own method");
-    }
     best = cartesian_path(context, starts, outcome);
     starts.clear();
   }
@@ -595,7 +656,7 @@ PlanOutcome TrajectoryPlanner::plan(const PlanQuery& query) const {
         if (!could_beat(method, start.q, path.goal.q, restricted)) continue;
         CandidateOutcome tried{method, start.mode, path.goal.mode, false, 0.0, ""};
         const bool skipped = needs_path && (path.waypoints.empty() || rank >= kShortestPaths);
-        auto result = skipped ? std::nullopt : run_method(context, start, path, method, tried);
+        Found result = skipped ? std::nullopt : solve(context, {method, start, path}, tried);
         if (skipped) {
           tried.message = path.waypoints.empty() ? "no path to this goal candidate"
                                                  : "not among the shortest paths timed";
