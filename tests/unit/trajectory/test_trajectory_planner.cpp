@@ -267,8 +267,9 @@ TEST_F(TrajectoryPlannerTest, EveryRefusalIsTheAdmissionsAndPlanAnswersIt) {
        "sample_period 1 s is outside [1e-4, 0.1] s"},
       {"no timeout", with([](PlanQuery& q) { q.timeout = 0.0; }), PlanStatus::InvalidRequest,
        "the timeout must be positive"},
-      {"long path",
-       with([](PlanQuery& q) { q.cartesian_path.assign(PlanQuery::kMaxCartesianPoints + 1, {}); }),
+      {"long path", with([](PlanQuery& q) {
+         q.cartesian_path.assign(PlanQuery::kMaxCartesianPoints + 1, Vec2::Zero());
+       }),
        PlanStatus::InvalidRequest, "more than 10000"},
       {"nan path point", with([&](PlanQuery& q) {
          q.cartesian_path = {mm(0, 300), Vec2(nan, 0.0)};
