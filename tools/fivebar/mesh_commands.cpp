@@ -79,6 +79,7 @@ void run_plan_offline(const PlanOptions& options) {
   query.method = trajectory::parse_method(options.request.method);
   query.goal_mode = model::parse_working_mode(options.request.goal_mode);
   query.seed = options.seed;
+  query.limits = options.request.limits_in(units);
   if (options.request.timeout > 0.0) query.timeout = options.request.timeout;
   run_offline_plan(plan);
 }

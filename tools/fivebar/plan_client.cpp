@@ -24,6 +24,14 @@ void PlanRequestOptions::validate() const {
     throw UsageError("--goal-mode must be --, -+, +-, ++ or any, not '" + goal_mode + "'");
   }
   if (!std::isfinite(timeout) || timeout < 0.0) throw UsageError("--timeout must be >= 0 s");
+  for (const auto& [name, value] : {std::pair{"--max-velocity", limits.max_velocity},
+                                    {"--max-acceleration", limits.max_acceleration},
+                                    {"--max-jerk", limits.max_jerk},
+                                    {"--max-torque", limits.max_torque}}) {
+    if (!std::isfinite(value) || value < 0.0) {
+      throw UsageError(std::string(name) + " must be a number >= 0 (0: the robot's default)");
+    }
+  }
   if (goal.empty() == circle.empty())
     throw UsageError("give the goal: --goal X,Y, or a path: --circle CX,CY,R");
 }
@@ -47,6 +55,11 @@ std::vector<kinematics::Vec2> PlanRequestOptions::circle_path(const Units& units
   }
 }
 
+trajectory::LimitOverrides PlanRequestOptions::limits_in(const Units& units) const {
+  return {units.angle_in(limits.max_velocity), units.angle_in(limits.max_acceleration),
+          units.angle_in(limits.max_jerk), limits.max_torque};
+}
+
 void add_plan_request_options(CLI::App& command, PlanRequestOptions& options) {
   command.add_option("--goal,--to", options.goal, "goal point X,Y (m, or mm with --mm)");
   command.add_option(
@@ -67,6 +80,16 @@ void add_plan_request_options(CLI::App& command, PlanRequestOptions& options) {
                      "instance id of the planner that must answer");
   command.add_option("--environment-version", options.environment_version,
                      "map version (0: newest)");
+  command.add_option("--max-velocity", options.limits.max_velocity,
+                     "joint velocity limit [rad/s, or deg/s with --deg] (0: the robot's default)");
+  command.add_option(
+      "--max-acceleration", options.limits.max_acceleration,
+      "joint acceleration limit [rad/s^2, or deg/s^2 with --deg] (0: the robot's default)");
+  command.add_option("--max-jerk", options.limits.max_jerk,
+                     "joint jerk limit [rad/s^3, or deg/s^3 with --deg]; given, the time-optimal "
+                     "motion is jerk-limited (0: the robot's default, not jerk-limited)");
+  command.add_option("--max-torque", options.limits.max_torque,
+                     "motor torque limit [N m] (0: the robot's default)");
 }
 
 PlanSummary PlanReply::summary() const {
@@ -94,6 +117,8 @@ PlanReply request_plan(const dds::Participant& participant, const PlanRequestOpt
   ask.timeout = options.timeout;
   ask.planner_id = options.planner_id;
   ask.environment_version = options.environment_version;
+  const trajectory::LimitOverrides limits = options.limits_in(units);
+  ask.limits = {limits.max_velocity, limits.max_acceleration, limits.max_jerk, limits.max_torque};
   if (options.circle.empty()) {
     const auto goal = parse_pair(options.goal, "--goal");
     ask.goal = {units.length_in(goal[0]), units.length_in(goal[1])};

@@ -11,6 +11,7 @@
 #include "fivebar/dds/sample.hpp"
 #include "fivebar/dds/types.hpp"
 #include "fivebar/plan_json.hpp"
+#include "fivebar/trajectory/trajectory_planner.hpp"
 
 namespace fivebar::cli {
 
@@ -24,17 +25,22 @@ struct PlanRequestOptions {
   double timeout = 0.0;  ///< [s], 0: the planner's default
   std::string planner_id;
   std::uint64_t environment_version = 0;
+  /// --max-velocity, --max-acceleration, --max-jerk (rad or, with --deg, deg per s, s^2, s^3) and
+  /// --max-torque (N m), one value for both joints; 0: the robot's planning default.
+  trajectory::LimitOverrides limits;
 
-  /// Throws UsageError for an unknown method or mode, a bad timeout, or both or neither of goal
-  /// and circle.
+  /// Throws UsageError for an unknown method or mode, a bad timeout or limit, or both or neither
+  /// of goal and circle.
   void validate() const;
+  /// The limits in SI units: velocity, acceleration and jerk from deg with --deg.
+  trajectory::LimitOverrides limits_in(const Units& units) const;
   /// The circle as a Cartesian path [m]: 48 segments counter-clockwise from (CX + R, CY), back
   /// there. Throws UsageError when it is not three numbers with R > 0.
   std::vector<kinematics::Vec2> circle_path(const Units& units) const;
 };
 
 /// Adds --goal (--to), --circle, --method, --goal-mode, --timeout, --planner,
-/// --environment-version.
+/// --environment-version, --max-velocity, --max-acceleration, --max-jerk, --max-torque.
 void add_plan_request_options(CLI::App& command, PlanRequestOptions& options);
 
 /// A planner's answer.

@@ -164,9 +164,9 @@ std::string table(const ThesisMove& move, const TrajectoryPlanner& planner,
   return out.str();
 }
 
-/// Thesis 7.2.6 (DESIGN.md §4, move 5): a 150 mm circle followed in "-+" without a mode change,
-/// equal time steps then NLP timing; its centre (-230, -70) mm is where "-+" holds the whole
-/// circle.
+/// Thesis 7.2.6 (DESIGN.md §4, move 5): a 150 mm circle followed in "-+" without a mode change
+/// (the thesis timed it with equal steps, then an NLP; the planner times the spline through the
+/// IK of its points by TOPP-RA); its centre (-230, -70) mm is where "-+" holds the whole circle.
 constexpr double kCircleThesis = 0.911;  // [s]
 
 std::string circle_table(const TrajectoryPlanner& planner) {

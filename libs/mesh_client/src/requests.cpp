@@ -22,6 +22,7 @@ void fill_plan_request(const PlanAsk& ask, fivebar_PlanRequest& request) {
   request.method = ask.method;
   request.timeout = ask.timeout;
   request.environment_version = ask.environment_version;
+  request.limits = ask.limits;
 }
 
 dds::CallOptions plan_call_options(double timeout, dds_duration_t match_timeout) {

@@ -80,10 +80,9 @@ std::string describe(std::size_t index, const Vec2& point) {
 
 }  // namespace
 
-CartesianPathResult follow_cartesian_path(const kinematics::FiveBar& five_bar,
-                                          const std::vector<Vec2>& points, model::WorkingMode mode,
-                                          const JointLimits& limits, const NlpOptions& options) {
-  CartesianPathResult result;
+CartesianWaypoints cartesian_waypoints(const kinematics::FiveBar& five_bar,
+                                       const std::vector<Vec2>& points, model::WorkingMode mode) {
+  CartesianWaypoints result;
   const std::string mode_name(model::to_string(mode));
   if (points.size() < 2) {
     result.message =
@@ -128,6 +127,21 @@ CartesianPathResult follow_cartesian_path(const kinematics::FiveBar& five_bar,
     }
     result.waypoints.push_back(unwrapped);
   }
+  result.status = TimingStatus::Ok;
+  return result;
+}
+
+CartesianPathResult follow_cartesian_path(const kinematics::FiveBar& five_bar,
+                                          const std::vector<Vec2>& points, model::WorkingMode mode,
+                                          const JointLimits& limits, const NlpOptions& options) {
+  CartesianPathResult result;
+  CartesianWaypoints joints = cartesian_waypoints(five_bar, points, mode);
+  if (!joints.ok()) {
+    result.status = joints.status;
+    result.message = std::move(joints.message);
+    return result;
+  }
+  result.waypoints = std::move(joints.waypoints);
   result.equal_steps = time_equal_steps(result.waypoints, limits);
   result.nlp = time_fixed_path(result.waypoints, limits, options);
   result.status = result.nlp.status;

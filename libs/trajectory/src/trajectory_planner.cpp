@@ -15,6 +15,7 @@
 #include "fivebar/trajectory/random_splines.hpp"
 #include "fivebar/trajectory/straight_line.hpp"
 #include "fivebar/trajectory/time_optimal.hpp"
+#include "fivebar/trajectory/topp.hpp"
 
 namespace fivebar::trajectory {
 namespace {
@@ -202,7 +203,8 @@ ValidationOptions validation_options(const Context& context, const StartCandidat
   options.limits = context.limits;
   options.restricted = context.dynamics.robot().restricted;
   options.dynamic_acceleration = uses_dynamic_model(method);
-  options.check_jerk = jerk_limited;
+  // A jerk limit the client gives binds every method, not only the jerk-limited ones.
+  options.check_jerk = jerk_limited || context.query.limits.max_jerk > 0.0;
   options.start = start.q;
   options.goal_tool = context.query.goal;
   options.tool_tolerance = 1e-6;
@@ -382,37 +384,50 @@ std::vector<PathCandidate> path_candidates(const Context& context, const StartCa
 }
 
 /// Follows query.cartesian_path in one working mode (thesis 7.2.6), from the start point: the
-/// start is prepended when the path does not begin there. Each allowed mode is tried.
+/// start is prepended when the path does not begin there. The spline through the joint waypoints
+/// is timed by TOPP-RA under the velocity, "with dynamics" acceleration, torque and jerk limits.
+/// Each allowed mode is tried.
 Found cartesian_path(const Context& context, const std::vector<StartCandidate>& starts,
                      PlanOutcome& outcome) {
   const auto& kinematics = context.dynamics.kinematics();
+  ToppLimits limits = topp_limits(context.limits);
+  limits.jerk = context.limits.max_jerk;
+  ToppOptions timing;
+  timing.sample_period = context.query.sample_period;
   Found best;
   for (const StartCandidate& start : starts) {
     std::vector<Vec2> points = context.query.cartesian_path;
     const Vec2 start_tool = *kinematics.direct(start.q);
     if ((points.front() - start_tool).norm() > 1e-9) points.insert(points.begin(), start_tool);
     CandidateOutcome tried{Method::CartesianPath, start.mode, start.mode, false, 0.0, ""};
-    const CartesianPathResult followed =
-        follow_cartesian_path(kinematics, points, start.mode, kinematic_limits(context.limits));
-    if (followed.status != TimingStatus::Ok) {
-      tried.message = followed.message;
-    } else {
-      // The joint waypoints are unwrapped from the first IK solution: shift them onto the start.
-      const Joints shift = start.q - followed.waypoints.front();
-      std::vector<Joints> waypoints = followed.waypoints;
-      for (Joints& q : waypoints) q += shift;
-      const TimingResult timed = time_fixed_path(waypoints, kinematic_limits(context.limits));
-      ValidationOptions options =
-          validation_options(context, start, Method::CartesianPath, true, false);
-      options.goal_tool = points.back();
-      if (timed.status != TimingStatus::Ok) {
-        tried.message = timed.message;
-      } else if (auto result =
-                     finish(context, *timed.motion, Method::CartesianPath, options, tried);
-                 result && (!best || result->first.duration() < best->first.duration())) {
-        best = std::move(result);
-        outcome.start_mode = outcome.goal_mode = start.mode;
+    const CartesianWaypoints joints = cartesian_waypoints(kinematics, points, start.mode);
+    if (!joints.ok()) {
+      tried.message = joints.message;
+      outcome.candidates.push_back(std::move(tried));
+      continue;
+    }
+    // The waypoints are unwrapped from the first IK solution: shift them onto the start. Repeated
+    // points are dropped (the path needs distinct consecutive points).
+    const Joints shift = start.q - joints.waypoints.front();
+    std::vector<Joints> waypoints;
+    for (const Joints& q : joints.waypoints) {
+      if (waypoints.empty() || (q + shift - waypoints.back()).norm() > 1e-9) {
+        waypoints.push_back(q + shift);
       }
+    }
+    ValidationOptions options =
+        validation_options(context, start, Method::CartesianPath, true, false);
+    options.goal_tool = points.back();
+    if (waypoints.size() < 2) {
+      tried.message = "the Cartesian path does not move";
+    } else if (const ToppResult timed =
+                   parameterize(JointPath(std::move(waypoints)), context.dynamics, limits, timing);
+               !timed.ok()) {
+      tried.message = "cartesian path: " + timed.message;
+    } else if (auto result = finish(context, *timed.motion, Method::CartesianPath, options, tried);
+               result && (!best || result->first.duration() < best->first.duration())) {
+      best = std::move(result);
+      outcome.start_mode = outcome.goal_mode = start.mode;
     }
     outcome.candidates.push_back(std::move(tried));
   }

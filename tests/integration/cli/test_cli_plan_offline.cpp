@@ -76,6 +76,42 @@ TEST(CliPlanOffline, RefusalsAndBadArguments) {
   }
 }
 
+// Issue 24: limits where a user sets them. --max-velocity (deg/s with --deg) and --max-jerk are
+// honoured by every sample (AUTO answered a trapezoid of unbounded jerk to a jerk limit); above
+// the robot's limits, or negative, they are refused.
+TEST(CliPlanOffline, LimitsFromTheCommandLineBoundEverySampleAndBadOnesAreRefused) {
+  const std::string move = "plan --offline --from -20,40 --to 280,-70 --mm --json ";
+  const auto free = run_command(cli(move));
+  ASSERT_EQ(free.exit_code, 0) << free.err;
+  const auto limited = run_command(cli(move + "--deg --max-velocity 573 --max-jerk 200000"));
+  ASSERT_EQ(limited.exit_code, 0) << limited.err;
+  const auto doc = nlohmann::json::parse(limited.out);
+  EXPECT_GT(doc["duration"].get<double>(),
+            nlohmann::json::parse(free.out)["duration"].get<double>());
+  const double velocity = 573.0 * M_PI / 180.0;  // [rad/s]
+  const double jerk = 200000.0 * M_PI / 180.0;   // [rad/s^3]
+  const auto& points = doc["points"];
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    for (int joint = 0; joint < 2; ++joint) {
+      EXPECT_LE(std::abs(points[i]["qd"][joint].get<double>()), velocity * (1 + 1e-6));
+      if (i == 0) continue;
+      const double step = points[i]["t"].get<double>() - points[i - 1]["t"].get<double>();
+      EXPECT_LE(std::abs(points[i]["qdd"][joint].get<double>() -
+                         points[i - 1]["qdd"][joint].get<double>()),
+                jerk * step * (1 + 1e-6));
+    }
+  }
+  const auto above = run_command(cli(move + "--max-velocity 1000"));
+  EXPECT_EQ(above.exit_code, 1);
+  EXPECT_EQ(nlohmann::json::parse(above.out)["status"], "invalid_request");
+  EXPECT_NE(above.out.find("above the robot's limit"), std::string::npos) << above.out;
+  for (const char* bad : {"--max-torque -1", "--max-acceleration nan", "--max-jerk x"}) {
+    const auto result = run_command(cli(move + bad));
+    EXPECT_EQ(result.exit_code, 2) << bad << ": " << result.out;
+    EXPECT_FALSE(result.err.empty()) << bad;
+  }
+}
+
 TEST(CliBenchThesis, WritesTheFourTablesAndPictures) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("fivebar_thesis_" + std::to_string(::getpid()));

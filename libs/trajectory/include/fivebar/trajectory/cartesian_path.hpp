@@ -21,6 +21,22 @@ std::vector<Vec2> circle_points(const Vec2& centre, double radius, int segments,
 /// polyline of zero length.
 std::vector<Vec2> polyline_points(const std::vector<Vec2>& vertices, int count);
 
+/// The joint waypoints of a Cartesian path in one working mode.
+struct CartesianWaypoints {
+  TimingStatus status = TimingStatus::InvalidRequest;
+  std::string message;
+  std::vector<Joints> waypoints;  ///< IK of every point in the mode, unwrapped [rad]
+
+  bool ok() const { return status == TimingStatus::Ok; }
+};
+
+/// Inverse kinematics of every point in `mode` (no mode change; every point must be free of
+/// interference in that mode, with the positive assembly mode), each solution on the turn
+/// closest to the previous one. Never throws: bad input gives InvalidRequest, a point that the
+/// mode cannot reach (or not free of interference) gives Unreachable with its index.
+CartesianWaypoints cartesian_waypoints(const kinematics::FiveBar& five_bar,
+                                       const std::vector<Vec2>& points, model::WorkingMode mode);
+
 /// A Cartesian path followed in one working mode, timed two ways (thesis 7.2.6).
 struct CartesianPathResult {
   TimingStatus status = TimingStatus::InvalidRequest;
@@ -32,10 +48,9 @@ struct CartesianPathResult {
   double nlp_deviation = 0.0;          ///< the same for the NLP timing [m]
 };
 
-/// Inverse kinematics of every point in `mode` (no mode change; every point must be free of
-/// interference in that mode, with the positive assembly mode), then the spline through those
-/// joint waypoints timed with equal steps and with the NLP. Never throws: bad input gives
-/// InvalidRequest, a point that the mode cannot reach gives Unreachable with its index.
+/// cartesian_waypoints(), then the spline through those joint waypoints timed with equal steps
+/// and with the NLP. Never throws; the status and message are those of cartesian_waypoints()
+/// when it fails.
 CartesianPathResult follow_cartesian_path(const kinematics::FiveBar& five_bar,
                                           const std::vector<Vec2>& points, model::WorkingMode mode,
                                           const JointLimits& limits,

@@ -30,7 +30,7 @@ std::optional<Method> parse_method(std::string_view name);
 /// limit applies to (thesis table 7); the others use the "without dynamics" one.
 constexpr bool uses_dynamic_model(Method method) {
   return method == Method::TimeOptimal || method == Method::RandomSplines ||
-         method == Method::RandomSplinesFixed;
+         method == Method::RandomSplinesFixed || method == Method::CartesianPath;
 }
 
 /// One sample at the controller period (plan.idl TrajectoryPoint).
