@@ -45,10 +45,13 @@ class Checker {
   }
 
  private:
-  ValidationReport fail(Violation violation, double time, const std::string& message) {
+  ValidationReport fail(Violation violation, double time, const std::string& message,
+                        CheckResult where = {}) {
     report_.violation = violation;
     report_.time = time;
     report_.message = message;
+    report_.where = where;
+    report_.where.reason = violation;
     return report_;
   }
 
@@ -118,14 +121,15 @@ class Checker {
         fail(Violation::Interference, path.time,
              std::string(to_string(Violation::Interference)) + " (" +
                  std::string(kinematics::to_string(path.blocked_by)) + ") at " +
-                 format_time(path.time));
+                 format_time(path.time),
+             path.result);
         return false;
       case Violation::Restricted:
         fail(Violation::Restricted, path.time,
-             "enters the restricted band at " + format_time(path.time));
+             "enters the restricted band at " + format_time(path.time), path.result);
         return false;
       default:
-        fail(path.result.reason, path.time, path.result.message());
+        fail(path.result.reason, path.time, path.result.message(), path.result);
         return false;
     }
   }
@@ -133,26 +137,31 @@ class Checker {
   bool check_limits(const Limits& limits) {
     const auto& points = trajectory_.points;
     for (std::size_t i = 0; i < points.size(); ++i) {
-      if (i > 0 && !check_step(points[i - 1], points[i], limits)) return false;
-      if (!check_sample(points[i], limits)) return false;
+      if (i > 0 && !check_step(i, limits)) return false;
+      if (!check_sample(i, limits)) return false;
     }
     return true;
   }
 
-  /// Limits at one sample, torque recomputed by the dynamic model.
-  bool check_sample(const TrajectoryPoint& p, const Limits& limits) {
+  /// Limits at sample i, torque recomputed by the dynamic model.
+  bool check_sample(std::size_t i, const Limits& limits) {
+    const TrajectoryPoint& p = trajectory_.points[i];
     const double slack = 1.0 + options_.relative_tolerance;
-    const double velocity = p.velocity.cwiseAbs().maxCoeff();
-    const double acceleration = p.acceleration.cwiseAbs().maxCoeff();
+    Eigen::Index velocity_joint = 0, acceleration_joint = 0, torque_joint = 0;
+    const double velocity = p.velocity.cwiseAbs().maxCoeff(&velocity_joint);
+    const double acceleration = p.acceleration.cwiseAbs().maxCoeff(&acceleration_joint);
     report_.peak_velocity_ratio = std::max(report_.peak_velocity_ratio, velocity / limits.velocity);
     report_.peak_acceleration_ratio =
         std::max(report_.peak_acceleration_ratio, acceleration / limits.acceleration);
     if (velocity > limits.velocity * slack) {
-      return over(Violation::Velocity, p.time, "velocity", velocity, limits.velocity, "rad/s");
+      return over(
+          {Violation::Velocity, i, static_cast<int>(velocity_joint), velocity, limits.velocity},
+          "velocity", "rad/s");
     }
     if (acceleration > limits.acceleration * slack) {
-      return over(Violation::Acceleration, p.time, "acceleration", acceleration,
-                  limits.acceleration, "rad/s^2");
+      return over({Violation::Acceleration, i, static_cast<int>(acceleration_joint), acceleration,
+                   limits.acceleration},
+                  "acceleration", "rad/s^2");
     }
     const auto torque = dynamics_.inverse(p.position, p.velocity, p.acceleration);
     if (!torque.ok()) {
@@ -160,10 +169,12 @@ class Checker {
            std::string(torque.message()) + " at " + format_time(p.time));
       return false;
     }
-    const double peak_torque = torque.value.cwiseAbs().maxCoeff();
+    const double peak_torque = torque.value.cwiseAbs().maxCoeff(&torque_joint);
     report_.peak_torque_ratio = std::max(report_.peak_torque_ratio, peak_torque / limits.torque);
     if (peak_torque > limits.torque * slack) {
-      return over(Violation::Torque, p.time, "torque", peak_torque, limits.torque, "N m");
+      return over(
+          {Violation::Torque, i, static_cast<int>(torque_joint), peak_torque, limits.torque},
+          "torque", "N m");
     }
     if ((torque.value - p.effort).cwiseAbs().maxCoeff() >
         options_.relative_tolerance * limits.torque + 1e-9) {
@@ -174,8 +185,10 @@ class Checker {
     return true;
   }
 
-  /// Continuity and jerk between consecutive samples a and b.
-  bool check_step(const TrajectoryPoint& a, const TrajectoryPoint& b, const Limits& limits) {
+  /// Continuity and jerk between samples i - 1 and i.
+  bool check_step(std::size_t i, const Limits& limits) {
+    const TrajectoryPoint& a = trajectory_.points[i - 1];
+    const TrajectoryPoint& b = trajectory_.points[i];
     const double slack = 1.0 + options_.relative_tolerance;
     const double dt = b.time - a.time;
     // |acceleration| <= limit bounds how far velocity and position can move within one period.
@@ -188,19 +201,22 @@ class Checker {
            "position or velocity jumps at " + format_time(b.time));
       return false;
     }
-    const double jerk = (b.acceleration - a.acceleration).cwiseAbs().maxCoeff() / dt;
+    Eigen::Index jerk_joint = 0;
+    const double jerk = (b.acceleration - a.acceleration).cwiseAbs().maxCoeff(&jerk_joint) / dt;
     if (options_.check_jerk && jerk > limits.jerk * slack) {
-      return over(Violation::Jerk, b.time, "jerk", jerk, limits.jerk, "rad/s^3");
+      return over({Violation::Jerk, i, static_cast<int>(jerk_joint), jerk, limits.jerk}, "jerk",
+                  "rad/s^3");
     }
     return true;
   }
 
-  bool over(Violation violation, double time, const char* what, double value, double limit,
-            const char* unit) {
+  /// A limit broken at a sample: the message names the quantity, value, limit and time.
+  bool over(const CheckResult& where, const char* what, const char* unit) {
+    const double time = trajectory_.points[where.sample].time;
     std::ostringstream text;
-    text << what << " " << value << " " << unit << " above the limit " << limit << " at "
-         << format_time(time);
-    fail(violation, time, text.str());
+    text << what << " " << where.value << " " << unit << " above the limit " << where.limit
+         << " at " << format_time(time);
+    fail(where.reason, time, text.str(), where);
     return false;
   }
 

@@ -134,6 +134,34 @@ TEST_F(ValidatorTest, EachBrokenRuleIsNamed) {
   }
 }
 
+// Issue 21: a broken limit says where, in the motion checker's terms: the sample, the joint, the
+// value and the limit it broke.
+TEST_F(ValidatorTest, ABrokenLimitNamesItsSampleJointValueAndLimit) {
+  const Joints a = ik(-0.05, 0.30);
+  const Joints b = ik(0.06, 0.34);
+  Trajectory t = line(a, b, robot_->planning);
+  const std::size_t middle = t.points.size() / 2;
+  t.points[middle].acceleration[1] = 300.0;
+  ValidationOptions o = options();
+  const ValidationReport report = validate_trajectory(t, *dynamics_, *checker_, o);
+  ASSERT_EQ(report.violation, Violation::Acceleration) << report.message;
+  EXPECT_EQ(report.where.reason, Violation::Acceleration);
+  EXPECT_EQ(report.where.sample, middle);
+  EXPECT_EQ(report.where.joint, 1);
+  EXPECT_EQ(report.where.value, 300.0);
+  EXPECT_EQ(report.where.limit, robot_->planning.max_acceleration_kinematic);
+  EXPECT_EQ(report.time, t.points[middle].time);
+
+  o.limits.max_velocity = 1.0;
+  const ValidationReport fast =
+      validate_trajectory(line(a, b, robot_->planning), *dynamics_, *checker_, o);
+  ASSERT_EQ(fast.violation, Violation::Velocity) << fast.message;
+  EXPECT_GT(fast.where.sample, 0u);
+  EXPECT_GE(fast.where.joint, 0);
+  EXPECT_GT(fast.where.value, 1.0);
+  EXPECT_EQ(fast.where.limit, 1.0);
+}
+
 TEST_F(ValidatorTest, InterferenceBetweenSamplesIsCaught) {
   // A full turn of motor 1 at q3 = 82 deg sweeps through the disassembled region.
   const Joints a = ik(-0.05, 0.30);

@@ -32,7 +32,10 @@ struct ValidationOptions {
 struct ValidationReport {
   Violation violation = Violation::None;
   std::string message;
-  double time = 0.0;                     ///< of the first violation [s]
+  double time = 0.0;  ///< of the first violation [s]
+  /// The first violation's sample (the later one of a step), joint, value and limit (SI), in the
+  /// motion checker's terms; reason is the same as violation.
+  CheckResult where;
   bool enters_restricted = false;        ///< some checked configuration lies in the band
   double peak_velocity_ratio = 0.0;      ///< max |qd| / limit
   double peak_acceleration_ratio = 0.0;  ///< max |qdd| / limit
