@@ -37,6 +37,15 @@ PlanQuery move_query(Vec2 from, Vec2 to, Method method, std::uint64_t seed) {
   return query;
 }
 
+/// Thesis move 5: the 150 mm circle around (-230, -70) mm, 48 segments, in "-+" from (-155, -70).
+PlanQuery circle_query() {
+  PlanQuery query;
+  query.cartesian_path = circle_points(mm(-230, -70), 0.075, 48);
+  query.start_tool = query.cartesian_path.front();
+  query.start_mode = WorkingMode::MinusPlus;
+  return query;
+}
+
 using cli::kThesisMoves;
 using cli::ThesisMove;
 
@@ -104,10 +113,7 @@ TEST_F(ThesisMethodsTest, TimeOptimalIsNoSlowerThanAnyThesisMethodOnMovesOneToFo
 
 TEST_F(ThesisMethodsTest, MoveFiveFollowsTheCircleAndEveryOtherMethodRefusesAPath) {
   const Vec2 centre = mm(-230, -70);
-  PlanQuery query;
-  query.cartesian_path = circle_points(centre, 0.075, 48);
-  query.start_tool = query.cartesian_path.front();
-  query.start_mode = WorkingMode::MinusPlus;
+  PlanQuery query = circle_query();
   const PlanOutcome outcome = free_space_->plan(query);
   ASSERT_EQ(outcome.status, PlanStatus::Ok) << outcome.message;
   EXPECT_EQ(outcome.method, Method::CartesianPath);
@@ -120,6 +126,39 @@ TEST_F(ThesisMethodsTest, MoveFiveFollowsTheCircleAndEveryOtherMethodRefusesAPat
   // A path is followed by the Cartesian method only: asking another is a bad request.
   query.method = Method::NlpFixed;
   EXPECT_EQ(free_space_->plan(query).status, PlanStatus::InvalidRequest);
+}
+
+// Issue 24: the 150 mm circle took seconds to plan (an NLP timed the spline through its joint
+// waypoints, twice) and ignored the torque limit. TOPP-RA times the same spline under the
+// velocity, dynamic acceleration, torque and jerk limits: 5 % faster than the NLP or more, every
+// sample within the limits and jerk-limited.
+TEST_F(ThesisMethodsTest, ACartesianCircleIsTimedByToppFasterThanTheNlpAndJerkLimited) {
+  PlanQuery query = circle_query();
+  const PlanOutcome outcome = free_space_->plan(query);
+  ASSERT_EQ(outcome.status, PlanStatus::Ok) << outcome.message;
+  EXPECT_EQ(outcome.method, Method::CartesianPath);
+
+  const model::RobotModel& robot = free_space_->dynamics().robot();
+  const CartesianPathResult nlp =
+      follow_cartesian_path(free_space_->dynamics().kinematics(), query.cartesian_path,
+                            WorkingMode::MinusPlus, kinematic_limits(robot.planning));
+  ASSERT_EQ(nlp.status, TimingStatus::Ok) << nlp.message;
+  EXPECT_LT(outcome.trajectory.duration(), 0.95 * nlp.nlp.motion->duration());
+
+  const auto& points = outcome.trajectory.points;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    EXPECT_LE(points[i].velocity.cwiseAbs().maxCoeff(), robot.planning.max_velocity * (1 + 1e-9));
+    EXPECT_LE(points[i].acceleration.cwiseAbs().maxCoeff(),
+              robot.planning.max_acceleration_dynamic * (1 + 1e-9));
+    EXPECT_LE(points[i].effort.cwiseAbs().maxCoeff(), robot.planning.max_torque * (1 + 1e-9));
+    if (i > 0) {
+      EXPECT_LE((points[i].acceleration - points[i - 1].acceleration).cwiseAbs().maxCoeff(),
+                robot.planning.max_jerk * (points[i].time - points[i - 1].time) * (1 + 1e-6));
+    }
+  }
+  // A path that does not move (its points all the start) is refused, not planned.
+  query.cartesian_path.assign(3, query.cartesian_path.front());
+  EXPECT_NE(free_space_->plan(query).status, PlanStatus::Ok);
 }
 
 // On the straight joint-space segment the synchronized trapezoid is bang-bang in the velocity and

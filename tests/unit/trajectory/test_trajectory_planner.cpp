@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 
-#include "fivebar/trajectory/cartesian_path.hpp"
 #include "fivebar/trajectory/trajectory_planner.hpp"
 #include "fivebar/workspace/obstacles.hpp"
 #include "trajectory_checks.hpp"
@@ -80,43 +79,6 @@ TEST_F(TrajectoryPlannerTest, CartesianCircleInOneMode) {
   }
   // The same circle in "+-" is out of reach.
   query.start_mode = WorkingMode::PlusMinus;
-  EXPECT_NE(planner_->plan(query).status, PlanStatus::Ok);
-}
-
-// Issue 24: the 150 mm circle took seconds to plan (an NLP timed the spline through its joint
-// waypoints, twice) and ignored the torque limit. TOPP-RA times the same spline under the
-// velocity, dynamic acceleration, torque and jerk limits: 5 % faster than the NLP or more, every
-// sample within the limits and jerk-limited.
-TEST_F(TrajectoryPlannerTest, ACartesianCircleIsTimedByToppNoSlowerThanTheNlpAndJerkLimited) {
-  const Vec2 centre(-0.23, -0.07);
-  PlanQuery query;
-  query.cartesian_path = circle_points(centre, 0.075, 48);
-  query.start_tool = query.cartesian_path.front();
-  query.start_mode = WorkingMode::MinusPlus;
-  const PlanOutcome outcome = planner_->plan(query);
-  ASSERT_EQ(outcome.status, PlanStatus::Ok) << outcome.message;
-  EXPECT_EQ(outcome.method, Method::CartesianPath);
-
-  const model::RobotModel& robot = planner_->dynamics().robot();
-  const CartesianPathResult nlp =
-      follow_cartesian_path(planner_->dynamics().kinematics(), query.cartesian_path,
-                            WorkingMode::MinusPlus, kinematic_limits(robot.planning));
-  ASSERT_EQ(nlp.status, TimingStatus::Ok) << nlp.message;
-  EXPECT_LT(outcome.trajectory.duration(), 0.95 * nlp.nlp.motion->duration());
-
-  const auto& points = outcome.trajectory.points;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    EXPECT_LE(points[i].velocity.cwiseAbs().maxCoeff(), robot.planning.max_velocity * (1 + 1e-9));
-    EXPECT_LE(points[i].acceleration.cwiseAbs().maxCoeff(),
-              robot.planning.max_acceleration_dynamic * (1 + 1e-9));
-    EXPECT_LE(points[i].effort.cwiseAbs().maxCoeff(), robot.planning.max_torque * (1 + 1e-9));
-    if (i > 0) {
-      EXPECT_LE((points[i].acceleration - points[i - 1].acceleration).cwiseAbs().maxCoeff(),
-                robot.planning.max_jerk * (points[i].time - points[i - 1].time) * (1 + 1e-6));
-    }
-  }
-  // A path that does not move (its points all the start) is refused, not planned.
-  query.cartesian_path.assign(3, query.cartesian_path.front());
   EXPECT_NE(planner_->plan(query).status, PlanStatus::Ok);
 }
 
