@@ -12,6 +12,7 @@ add_executable(fivebar
   fivebar/thesis_moves.cpp
   fivebar/thesis_bench.cpp
   fivebar/limit_bench.cpp
+  fivebar/jerk_bench.cpp
   fivebar/lab_bench.cpp
   bench/bench_kinematics.cpp
   bench/bench_dynamics.cpp

@@ -2,6 +2,7 @@ find_package(NLopt REQUIRED)  # SLSQP/COBYLA for the NLP timing (thesis 6.6.4)
 
 add_library(fivebar_trajectory
   src/profile.cpp
+  src/ramped_timing.cpp
   src/straight_line.cpp
   src/cubic_spline.cpp
   src/nlp_timing.cpp

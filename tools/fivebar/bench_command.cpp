@@ -11,6 +11,7 @@
 
 #include "fivebar/cli_support.hpp"
 #include "fivebar/commands.hpp"
+#include "fivebar/jerk_bench.hpp"
 #include "fivebar/lab_bench.hpp"
 #include "fivebar/limit_bench.hpp"
 #include "fivebar/loop_bench.hpp"
@@ -27,6 +28,7 @@ struct BenchOptions {
   double seconds = 60.0;
   std::string lab_tests = FIVEBAR_LAB_TESTS;
   int cycles = 20;
+  int moves = 200;
 };
 
 /// Suites whose benchmarks talk DDS (they start services or participants).
@@ -69,6 +71,10 @@ void run_bench(const BenchOptions& options) {
     run_limit_bench(options.out_dir, options.deploy_dir);
     return;
   }
+  if (options.suite == "jerk") {
+    run_jerk_bench(options.out_dir, options.deploy_dir, options.moves);
+    return;
+  }
   if (options.suite == "lab") {
     run_lab_bench(options.out_dir, options.lab_tests, options.cycles);
     return;
@@ -100,22 +106,27 @@ void register_bench_command(CLI::App& app) {
       "run a benchmark suite (`fivebar bench list` names them; flags after -- go to Google "
       "Benchmark), `fivebar bench thesis`: the thesis's tables regenerated with our methods, "
       "`fivebar bench limit`: the time-optimal planner against an independent optimum, `fivebar "
+      "bench jerk`: time-optimal durations with and without the jerk limit, `fivebar "
       "bench loop`: the execd control loop's lateness beside a bare sleeping loop, or `fivebar "
       "bench lab`: the virtual lab's faults measured (root)");
-  command->add_option("SUITE", options->suite, "suite name, list, thesis, limit, loop or lab")
+  command->add_option("SUITE", options->suite, "suite name, list, thesis, limit, jerk, loop or lab")
       ->required();
   command->add_option("--seconds", options->seconds, "loop: how long both loops run [s]")
       ->capture_default_str();
-  command->add_option("--out", options->out_dir, "thesis, limit, lab: directory of the report")
+  command
+      ->add_option("--out", options->out_dir, "thesis, limit, jerk, lab: directory of the report")
       ->capture_default_str();
   command
-      ->add_option("--deploy", options->deploy_dir,
-                   "the deploy/ directory: obstacles (thesis, limit), cyclonedds/loopback.xml "
-                   "(every suite, when CYCLONEDDS_URI is not set)")
+      ->add_option(
+          "--deploy", options->deploy_dir,
+          "the deploy/ directory: obstacles (thesis, limit, jerk), cyclonedds/loopback.xml "
+          "(every suite, when CYCLONEDDS_URI is not set)")
       ->capture_default_str();
   command->add_option("--lab-tests", options->lab_tests, "lab: the test_lab program of a build")
       ->capture_default_str();
   command->add_option("--cycles", options->cycles, "lab: kill -9/restart cycles of each plannerd")
+      ->capture_default_str();
+  command->add_option("--moves", options->moves, "jerk: how many seeded random moves")
       ->capture_default_str();
   command->add_option("benchmark_flags", options->benchmark_flags,
                       "Google Benchmark flags, e.g. -- --benchmark_repetitions=5");

@@ -209,65 +209,39 @@ std::string_view to_string(ToppStatus status) {
   return "invalid_input";
 }
 
-ToppMotion::ToppMotion(JointPath path, const ToppProfile& profile, double window, double time_scale)
-    : path_(std::move(path)),
-      s_(profile.s),
-      u_(profile.u),
-      t_(profile.time),
-      window_(window),
-      scale_(time_scale) {
-  const std::size_t n = s_.size();
-  if (n < 2 || profile.x.size() != n || u_.size() + 1 != n || t_.size() != n ||
-      std::abs(s_.back() - path_.length()) > 1e-9 * (1.0 + path_.length())) {
+namespace {
+
+/// The ramped s(t) of a profile on a path of the given length; throws when they do not match.
+RampedTiming ramped_timing(const ToppProfile& profile, const JerkRamps& ramps, double length) {
+  const std::size_t n = profile.s.size();
+  if (n < 2 || profile.x.size() != n || profile.u.size() + 1 != n || profile.time.size() != n ||
+      std::abs(profile.s.back() - length) > 1e-9 * (1.0 + length)) {
     throw std::invalid_argument("TOPP motion: the profile does not match the path");
   }
-  if (!(window >= 0.0) || !std::isfinite(window) || !(time_scale >= 1.0) ||
-      !std::isfinite(time_scale)) {
-    throw std::invalid_argument("TOPP motion: the window must be >= 0 and the time scale >= 1");
-  }
-  sd_.resize(n);
-  integral_.assign(n, 0.0);
-  for (std::size_t i = 0; i < n; ++i) sd_[i] = std::sqrt(std::max(profile.x[i], 0.0));
-  for (std::size_t i = 0; i + 1 < n; ++i) {
-    const double h = t_[i + 1] - t_[i];
-    integral_[i + 1] = integral_[i] + h * (s_[i] + h * (0.5 * sd_[i] + h * u_[i] / 6.0));
+  return RampedTiming(
+      ramped_steps(profile.time, profile.u, ramps.start_width, ramps.width, ramps.end_width),
+      length);
+}
+
+}  // namespace
+
+ToppMotion::ToppMotion(JointPath path, const ToppProfile& profile, const JerkRamps& ramps,
+                       double time_scale)
+    : path_(std::move(path)),
+      ramps_(ramps),
+      timing_(ramped_timing(profile, ramps, path_.length())),
+      scale_(time_scale) {
+  if (!(time_scale >= 1.0) || !std::isfinite(time_scale)) {
+    throw std::invalid_argument("TOPP motion: the time scale must be >= 1");
   }
 }
 
 double ToppMotion::duration() const {
-  return (t_.back() + window_) * scale_;
-}
-
-PathState ToppMotion::raw(double t) const {
-  if (t <= 0.0) return {s_.front(), 0.0, 0.0, 0.0};
-  if (t >= t_.back()) return {s_.back(), 0.0, 0.0, 0.0};
-  const auto i =
-      static_cast<std::size_t>(std::upper_bound(t_.begin() + 1, t_.end(), t) - t_.begin()) - 1;
-  const double h = t - t_[i];
-  return {s_[i] + h * (sd_[i] + 0.5 * h * u_[i]), sd_[i] + h * u_[i], u_[i], 0.0};
-}
-
-double ToppMotion::raw_integral(double t) const {
-  if (t <= 0.0) return 0.0;
-  if (t >= t_.back()) return integral_.back() + s_.back() * (t - t_.back());
-  const auto i =
-      static_cast<std::size_t>(std::upper_bound(t_.begin() + 1, t_.end(), t) - t_.begin()) - 1;
-  const double h = t - t_[i];
-  return integral_[i] + h * (s_[i] + h * (0.5 * sd_[i] + h * u_[i] / 6.0));
+  return timing_.duration() * scale_;
 }
 
 PathState ToppMotion::path_state(double t) const {
-  const double tau = std::clamp(t, 0.0, duration()) / scale_;
-  PathState state;
-  if (window_ == 0.0) {
-    state = raw(tau);
-  } else {
-    const PathState now = raw(tau);
-    const PathState before = raw(tau - window_);
-    state = {(raw_integral(tau) - raw_integral(tau - window_)) / window_,
-             (now.s - before.s) / window_, (now.sd - before.sd) / window_,
-             (now.sdd - before.sdd) / window_};
-  }
+  const PathState state = timing_.at(std::clamp(t, 0.0, duration()) / scale_);
   const double k = scale_;
   return {state.s, state.sd / k, state.sdd / (k * k), state.sddd / (k * k * k)};
 }
@@ -347,31 +321,49 @@ ToppResult parameterize(const JointPath& path, const dynamics::DynamicModel& mod
     profile.time[i + 1] = profile.time[i] + 2.0 * delta / speed;
   }
 
-  // The moving average spreads each jump of s_ddd over the window: a window of twice the peak
-  // joint acceleration over the jerk limit keeps the largest swing (+peak to -peak) within it.
-  double peak = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (const std::size_t k : {i, i + 1}) {
-      const PathPoint& p = stations[k].point;
-      peak = std::max(peak, (p.dq * profile.u[i] + p.ddq * profile.x[k]).cwiseAbs().maxCoeff());
+  // A step of s_dd costs its joints (dq s_dd) / jerk to ramp: at the ends from and to rest,
+  // elsewhere centred on the step, where the widest swing (+peak to -peak) needs twice the peak
+  // joint acceleration over the jerk limit.
+  JerkRamps ramps;
+  if (std::isfinite(limits.jerk)) {
+    double peak = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (const std::size_t k : {i, i + 1}) {
+        const PathPoint& p = stations[k].point;
+        peak = std::max(peak, (p.dq * profile.u[i] + p.ddq * profile.x[k]).cwiseAbs().maxCoeff());
+      }
     }
+    const auto ramp = [&](const Station& at, double step) {
+      return at.point.dq.cwiseAbs().maxCoeff() * std::abs(step) / limits.jerk;
+    };
+    ramps = {ramp(stations.front(), profile.u.front()), 2.0 * peak / limits.jerk,
+             ramp(stations.back(), profile.u.back())};
   }
-  const double window = std::isfinite(limits.jerk) ? 2.0 * peak / limits.jerk : 0.0;
   result.status = ToppStatus::Ok;
-  result.duration = profile.time.back() + window;
+  result.duration = profile.time.back() + ramps.added_time();
   if (!options.build_motion) return result;
-  ToppMotion motion(path, profile, window, 1.0);
-  if (options.sample_period > 0.0) {
-    for (int attempt = 0; attempt < 8; ++attempt) {
-      const double factor = excess_factor(motion, model, limits, options.sample_period);
-      if (factor == 0.0) return failure(ToppStatus::Singular, "the dynamics fail at a sample");
-      if (factor <= 1.0) break;
-      result.time_scale *= factor * (1.0 + 1e-9);
-      motion = ToppMotion(path, profile, window, result.time_scale);
+  // Wider ramps between the ends cost no time but leave more of the jerk limit to the terms
+  // of the path's curvature (3 q'' sd sdd + q''' sd^3): the shortest after the slow-down wins.
+  std::vector<JerkRamps> tried{ramps};
+  if (ramps.width > 0.0) tried.push_back({ramps.start_width, 1.5 * ramps.width, ramps.end_width});
+  std::optional<ToppMotion> best;
+  for (const JerkRamps& candidate : tried) {
+    ToppMotion motion(path, profile, candidate, 1.0);
+    double scale = 1.0;
+    if (options.sample_period > 0.0) {
+      for (int attempt = 0; attempt < 8; ++attempt) {
+        const double factor = excess_factor(motion, model, limits, options.sample_period);
+        if (factor == 0.0) return failure(ToppStatus::Singular, "the dynamics fail at a sample");
+        if (factor <= 1.0) break;
+        scale *= factor * (1.0 + 1e-9);
+        motion = ToppMotion(path, profile, candidate, scale);
+      }
     }
+    if (!best || motion.duration() < best->duration()) best = std::move(motion);
   }
-  result.duration = motion.duration();
-  result.motion = std::move(motion);
+  result.duration = best->duration();
+  result.time_scale = best->time_scale();
+  result.motion = std::move(best);
   return result;
 }
 

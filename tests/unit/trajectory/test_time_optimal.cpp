@@ -67,20 +67,42 @@ TEST_F(TimeOptimalTest, GoalModeIsHonoured) {
   }
 }
 
-TEST_F(TimeOptimalTest, JerkIsBoundedWhenTheRequestGivesALimit) {
-  PlanQuery query = query_for(kMoveOneStart, kMoveOneGoal, Method::TimeOptimal);
-  const double free_duration = free_space_->plan(query).trajectory.duration();
-  query.limits.max_jerk = 60000.0;
-  const PlanOutcome bounded = free_space_->plan(query);
-  expect_time_optimal(bounded, *free_space_, kMoveOneGoal);
-  EXPECT_GT(bounded.trajectory.duration(), free_duration);
+/// Time-optimal from `from` to `to` without and with the robot's jerk limit; the bounded one
+/// valid with every sample within the jerk limit. Returns bounded / unbounded duration.
+double jerk_cost(const TrajectoryPlanner& planner, PlanQuery query, const Vec2& goal) {
+  query.method = Method::TimeOptimal;
+  const PlanOutcome free = planner.plan(query);
+  query.limits.max_jerk = planner.dynamics().robot().planning.max_jerk;
+  const PlanOutcome bounded = planner.plan(query);
+  expect_time_optimal(free, planner, goal);
+  expect_time_optimal(bounded, planner, goal);
   ValidationOptions options;
-  options.limits = free_space_->dynamics().robot().planning;
-  options.restricted = free_space_->dynamics().robot().restricted;
+  options.limits = planner.dynamics().robot().planning;
+  options.restricted = planner.dynamics().robot().restricted;
   options.check_jerk = true;
-  const ValidationReport report = validate_trajectory(bounded.trajectory, free_space_->dynamics(),
-                                                      free_space_->paths().checker(), options);
+  const ValidationReport report = validate_trajectory(bounded.trajectory, planner.dynamics(),
+                                                      planner.paths().checker(), options);
   EXPECT_TRUE(report.ok()) << report.message;
+  return bounded.trajectory.duration() / free.trajectory.duration();
+}
+
+// The time-optimal motion was smoothed by a moving average of twice the peak acceleration over
+// the jerk limit (16.7 ms on DexTAR) and slowed until the curvature's jerk fitted: thesis move 1
+// took 12.8 % longer with the limit, move 2 14.3 %, move 3 31 %. Ramps centred on the steps of
+// the acceleration cost only what the ends from and to rest need (a / j, 8.3 ms at 500 rad/s^2).
+TEST_F(TimeOptimalTest, AJerkLimitCostsTheRampsFromAndToRestNotAWholeMovingAverage) {
+  const double move_one =
+      jerk_cost(*free_space_, query_for(kMoveOneStart, kMoveOneGoal, {}), kMoveOneGoal);
+  const double move_two =
+      jerk_cost(*free_space_, query_for(kMoveTwoStart, kMoveTwoGoal, {}), kMoveTwoGoal);
+  const double move_three =
+      jerk_cost(*free_space_, query_for(mm(-308, -55), mm(308, -55), {}), mm(308, -55));
+  EXPECT_GT(move_one, 1.0);
+  EXPECT_LT(move_one, 1.08);
+  EXPECT_LT(move_two, 1.08);
+  EXPECT_LT(move_three, 1.15);
+  std::printf("jerk-limited / unbounded: move 1 %.3f, move 2 %.3f, move 3 %.3f\n", move_one,
+              move_two, move_three);
 }
 
 TEST_F(TimeOptimalTest, StartInTheRestrictedBandUsesTheRestrictedLimits) {

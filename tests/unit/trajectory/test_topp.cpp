@@ -285,7 +285,7 @@ TEST_F(ToppTest, JerkBoundHoldsWhenAsked) {
   ASSERT_TRUE(free.ok() && bounded.ok()) << bounded.message;
   EXPECT_GT(bounded.duration, free.duration);
   EXPECT_LT(bounded.duration, 1.3 * free.duration);
-  EXPECT_GT(bounded.motion->window(), 0.0);
+  EXPECT_GT(bounded.motion->ramps().width, 0.0);
   const ValidationReport report = validate(*bounded.motion, *model_, *checker_, 1e-3, true);
   EXPECT_TRUE(report.ok()) << report.message;
   // Without the bound the acceleration jumps (bang-bang): the same check fails.

@@ -9,6 +9,7 @@
 #include "fivebar/dynamics/dynamic_model.hpp"
 #include "fivebar/trajectory/joint_path.hpp"
 #include "fivebar/trajectory/profile.hpp"
+#include "fivebar/trajectory/ramped_timing.hpp"
 
 namespace fivebar::trajectory {
 
@@ -76,34 +77,40 @@ struct ToppProfile {
   std::vector<double> time;   ///< t at s_i before any time scale [s]
 };
 
-/// s(t) of a profile applied to its path: q(s(t)) from rest to rest. With a jerk bound, s(t) is
-/// replaced by its moving average over a window w (which adds w to the duration, keeps rest at
-/// both ends, makes s_ddd = (s_dd(t) - s_dd(t - w)) / w bounded); then the whole motion is slowed
-/// uniformly by time_scale (>= 1): velocities scale by 1/k, accelerations and torques (no gravity)
-/// by 1/k^2, jerks by 1/k^3.
+/// How the steps of a profile's path acceleration are spread to bound the jerk: over
+/// start_width and end_width at the ends (from and to rest) and over `width` elsewhere, where
+/// a ramp costs no time (it is centred on its step); all 0 without a jerk bound.
+struct JerkRamps {
+  double start_width = 0.0;  ///< [s]
+  double width = 0.0;        ///< [s]
+  double end_width = 0.0;    ///< [s]
+
+  /// What the ramps add to the profile's duration [s].
+  double added_time() const { return (start_width + end_width) / 2.0; }
+};
+
+/// s(t) of a profile applied to its path: q(s(t)) from rest to rest. With a jerk bound, each
+/// step of the profile's piecewise-constant s_dd is spread over a ramp centred on it (see
+/// RampedTiming and jerk_ramps()); then the whole motion is slowed uniformly by time_scale (>= 1):
+/// velocities scale by 1/k, accelerations and torques (no gravity) by 1/k^2, jerks by 1/k^3.
 class ToppMotion : public Motion {
  public:
-  /// Throws std::invalid_argument when the profile does not match the path or the window or the
-  /// scale is out of range (window >= 0, scale >= 1).
-  ToppMotion(JointPath path, const ToppProfile& profile, double window, double time_scale);
+  /// Throws std::invalid_argument when the profile does not match the path, a ramp width is
+  /// negative or the scale is below 1.
+  ToppMotion(JointPath path, const ToppProfile& profile, const JerkRamps& ramps, double time_scale);
 
   double duration() const override;
   JointState at(double t) const override;
   /// s and its time derivatives at t.
   PathState path_state(double t) const;
   const JointPath& path() const { return path_; }
-  double window() const { return window_; }     ///< [s] before scaling
+  const JerkRamps& ramps() const { return ramps_; }
   double time_scale() const { return scale_; }  ///< [-]
 
  private:
-  /// The unsmoothed, unscaled s(t); constant outside [0, T].
-  PathState raw(double t) const;
-  /// Integral of the raw s from 0 to t [rad s].
-  double raw_integral(double t) const;
-
   JointPath path_;
-  std::vector<double> s_, sd_, u_, t_, integral_;
-  double window_;
+  JerkRamps ramps_;
+  RampedTiming timing_;
   double scale_;
 };
 
@@ -112,7 +119,7 @@ struct ToppResult {
   ToppStatus status = ToppStatus::InvalidInput;
   std::string message;
   ToppProfile profile;
-  double duration = 0.0;    ///< of the motion (window and time scale included) [s]
+  double duration = 0.0;    ///< of the motion (ramps and time scale included) [s]
   double time_scale = 1.0;  ///< the uniform slow-down that removed any excess at the samples [-]
   std::optional<ToppMotion> motion;  ///< when ok and options.build_motion
 
@@ -125,9 +132,9 @@ struct ToppResult {
 /// s_i and s_{i+1} and x + 2 delta u lies in K_{i+1}} (each a two-variable linear programme,
 /// solved exactly by eliminating u), then the greedy forward pass from x_0 = 0 taking the largest
 /// admissible u. Zero-inertia points (a_j(s) = 0) need no special case. With a jerk bound the
-/// profile is smoothed (see ToppMotion). When sample_period > 0 the motion is evaluated at those
-/// samples, as the validator will, and slowed uniformly by the smallest factor that removes any
-/// excess of the discretization. Never throws.
+/// profile's acceleration steps are ramped (see ToppMotion). When sample_period > 0 the motion is
+/// evaluated at those samples, as the validator will, and slowed uniformly by the smallest factor
+/// that removes any excess of the discretization. Never throws.
 ToppResult parameterize(const JointPath& path, const dynamics::DynamicModel& model,
                         const ToppLimits& limits, const ToppOptions& options = {});
 
