@@ -295,7 +295,7 @@ endif()
 
 # The control panel of the bridge (issue 23) in Debian's chromium, driven by puppeteer-core (the
 # npm packages of tests/browser/package-lock.json, npm ci at build time beside a copy of the
-# script); without node or /usr/bin/chromium the tests skip. Domains 76-79 and 82-89, ports
+# script); without node or /usr/bin/chromium the tests skip. Domains 71, 76-79 and 82-89, ports
 # 18800 + domain.
 set(panel_js_dir ${CMAKE_CURRENT_BINARY_DIR}/panel_js)
 if(NODE_EXECUTABLE)

@@ -1,5 +1,8 @@
 // The control panel: live views of the mesh and its actions, all through fivebar-bridge's
 // WebSocket (services/README.md, "fivebar-bridge: channels" and "the control panel").
+// Drawing (issue 23's frame budget): what changes seldom (the reachable area, the obstacles, the
+// plan, the joint map's picture) is drawn once into offscreen layers and blitted; a frame draws
+// only the robot, the markers and the plots' newest part, and only when new data came.
 import { FoxgloveConnection } from "./foxglove.js";
 
 const ROBOT = "fivebar/bridge/robot_2d";
@@ -9,7 +12,9 @@ const EXECUTION = "fivebar/bridge/execution";
 const ENVIRONMENT = "fivebar/bridge/environment";
 const JOINT_MAP = "fivebar/bridge/joint_map";
 const PLOT_SECONDS = 10;         // history shown in the plots [s]
+const PLOT_CAPACITY = 8192;      // samples the plots keep: 10 s at up to 800 Hz
 const KEPT_LATENCIES = 20000;    // latency samples kept for the figures
+const KEPT_FRAMES = 600;         // frame times kept for the frame rate
 const RECONNECT_MS = 2000;
 const JOG_GRAB_PX = 14;          // a press this close to the tool point drags it [canvas px]
 const JOG_STEP_M = 0.015;        // longest jog step [m]
@@ -33,13 +38,37 @@ const live = {
   clickTaken: false,    // the click that ends a drag of the tool plans nothing
   dirty: true,          // something to draw
 };
-const history = { t: [], q1: [], q3: [], qd1: [], qd3: [], tau1: [], tau3: [], e1: [], e3: [] };
-const stats = { latencies: [], frames: [], messages: 0 };
+// The layers drawn again before the next frame: the workspace's scene (reachable area,
+// obstacles, plan, goal) and the joint map's (its picture and the plan's joint path).
+const stale = { scene: true, map: true };
+const stats = { latencies: [], frames: [], drawing: [], messages: 0 };
 let view = null;        // world <-> canvas transform, from the robot's geometry
 let connection = null;
 
+// ------------------------------------------------------------------ texts
+const elements = new Map();
+const shownTexts = new Map();
+const element = (id) => {
+  if (!elements.has(id)) elements.set(id, $(id));
+  return elements.get(id);
+};
+/// Shows a text in element `id`, writing it only when it changed (a write costs style and layout).
+function show(id, text) {
+  if (shownTexts.get(id) === text) return;
+  shownTexts.set(id, text);
+  element(id).textContent = text;
+}
+
 // ------------------------------------------------------------------ geometry and drawing
 const distance = (a, b) => Math.hypot(a.x - b.x, a.y - b.y);
+
+/// An offscreen canvas of the size of `canvas`: a layer drawn seldom and blitted every frame.
+function layerOf(canvas) {
+  const layer = document.createElement("canvas");
+  layer.width = canvas.width;
+  layer.height = canvas.height;
+  return layer;
+}
 
 /// The view of a robot: centred above its bases so that the centre is inside the workspace.
 function makeView(robot, canvas) {
@@ -56,11 +85,10 @@ function makeView(robot, canvas) {
                       canvas.height / 2 - (p.y - centre.y) * scale],
     toWorld: (px, py) => ({ x: (px - canvas.width / 2) / scale + centre.x,
                             y: (canvas.height / 2 - py) / scale + centre.y }),
+    scene: layerOf(canvas),
   };
   // The points both arms reach (annuli around O1 and O2), drawn once.
-  v.background = document.createElement("canvas");
-  v.background.width = canvas.width;
-  v.background.height = canvas.height;
+  v.background = layerOf(canvas);
   const context = v.background.getContext("2d");
   const image = context.createImageData(canvas.width, canvas.height);
   for (let py = 0; py < canvas.height; ++py) {
@@ -111,14 +139,19 @@ function drawObstacles(context) {
   }
 }
 
+const DISTAL_COLOURS = { free: "#1f6feb", restricted: "#d29922", blocked: "#d1242f" };
+
 function drawRobot(context, robot) {
-  const distalColour = { free: "#1f6feb", restricted: "#d29922", blocked: "#d1242f" };
   context.lineCap = "round";
-  robot.links.forEach(([a, b], i) => {
+  for (let i = 0; i < robot.links.length; ++i) {
+    const [a, b] = robot.links[i];
     context.lineWidth = i % 2 === 0 ? 9 : 6;
-    context.strokeStyle = i % 2 === 0 ? "#30363d" : distalColour[robot.interference] ?? "#1f6feb";
-    line(context, [view.toCanvas(a), view.toCanvas(b)]);
-  });
+    context.strokeStyle = i % 2 === 0 ? "#30363d" : DISTAL_COLOURS[robot.interference] ?? "#1f6feb";
+    context.beginPath();
+    context.moveTo(...view.toCanvas(a));
+    context.lineTo(...view.toCanvas(b));
+    context.stroke();
+  }
   context.fillStyle = "#30363d";
   for (const motor of robot.base) {
     const [x, y] = view.toCanvas(motor);
@@ -209,27 +242,36 @@ function onMap(q, message, canvas) {
            cell: message.cells[i3 * n1 + i1] };
 }
 
-function drawJointMap() {
-  const canvas = $("joint-map");
-  const context = canvas.getContext("2d");
-  if (!live.jointMap) return;
+/// The joint map's layer: its picture and the plan's joint path.
+function drawJointMapLayer(canvas) {
+  live.jointMap.layer ??= layerOf(canvas);
+  const context = live.jointMap.layer.getContext("2d");
   const { message, image } = live.jointMap;
   context.imageSmoothingEnabled = false;
   context.drawImage(image, 0, 0, canvas.width, canvas.height);
-  if (live.plan?.joint_path) {
-    context.strokeStyle = "#8250df";
-    context.lineWidth = 2;
-    context.beginPath();
-    let previous = null;
-    for (const q of live.plan.joint_path) {
-      const p = onMap(q, message, canvas);
-      // A jump across the period's edge starts a new piece.
-      const jumps = previous && Math.hypot(p.x - previous.x, p.y - previous.y) > canvas.width / 2;
-      previous && !jumps ? context.lineTo(p.x, p.y) : context.moveTo(p.x, p.y);
-      previous = p;
-    }
-    context.stroke();
+  if (!live.plan?.joint_path) return;
+  context.strokeStyle = "#8250df";
+  context.lineWidth = 2;
+  context.beginPath();
+  let previous = null;
+  for (const q of live.plan.joint_path) {
+    const p = onMap(q, message, canvas);
+    // A jump across the period's edge starts a new piece.
+    const jumps = previous && Math.hypot(p.x - previous.x, p.y - previous.y) > canvas.width / 2;
+    previous && !jumps ? context.lineTo(p.x, p.y) : context.moveTo(p.x, p.y);
+    previous = p;
   }
+  context.stroke();
+}
+
+function drawJointMap() {
+  if (!live.jointMap) return;
+  const canvas = element("joint-map");
+  if (stale.map) drawJointMapLayer(canvas);
+  stale.map = false;
+  const context = canvas.getContext("2d");
+  context.drawImage(live.jointMap.layer, 0, 0);
+  const { message } = live.jointMap;
   const here = onMap(live.robot.motors, message, canvas);
   context.fillStyle = "#d1242f";
   context.strokeStyle = "#fff";
@@ -238,8 +280,10 @@ function drawJointMap() {
   context.arc(here.x, here.y, 5, 0, 2 * Math.PI);
   context.fill();
   context.stroke();
-  canvas.dataset.cell = here.cell;
-  canvas.dataset.cellName = message.legend[here.cell]?.name ?? "";
+  if (canvas.dataset.cell !== here.cell) {
+    canvas.dataset.cell = here.cell;
+    canvas.dataset.cellName = message.legend[here.cell]?.name ?? "";
+  }
 }
 
 function showJointMapLegend(message) {
@@ -255,9 +299,9 @@ function showJointMapLegend(message) {
     }));
 }
 
-function drawWorkspace() {
-  const canvas = $("workspace");
-  const context = canvas.getContext("2d");
+/// The workspace's scene layer: the reachable area, the obstacles, the plan and its goal.
+function drawScene() {
+  const context = view.scene.getContext("2d");
   context.drawImage(view.background, 0, 0);
   drawObstacles(context);
   if (live.plan) {
@@ -267,6 +311,20 @@ function drawWorkspace() {
     line(context, live.plan.tool_path.map(([px, py]) => view.toCanvas({ x: px, y: py })));
     context.setLineDash([]);
   }
+  if (live.goal) {
+    const [x, y] = view.toCanvas(live.goal);
+    context.strokeStyle = "#8250df";
+    context.lineWidth = 2;
+    line(context, [[x - 8, y - 8], [x + 8, y + 8]]);
+    line(context, [[x - 8, y + 8], [x + 8, y - 8]]);
+  }
+}
+
+function drawWorkspace() {
+  if (stale.scene) drawScene();
+  stale.scene = false;
+  const context = view.canvas.getContext("2d");
+  context.drawImage(view.scene, 0, 0);
   if (live.jog) {
     const [x, y] = view.toCanvas(live.jog.target);
     context.strokeStyle = "#bf8700";
@@ -275,117 +333,203 @@ function drawWorkspace() {
     context.arc(x, y, JOG_GRAB_PX, 0, 2 * Math.PI);
     context.stroke();
   }
-  if (live.goal) {
-    const [x, y] = view.toCanvas(live.goal);
-    context.strokeStyle = "#8250df";
-    context.lineWidth = 2;
-    line(context, [[x - 8, y - 8], [x + 8, y + 8]]);
-    line(context, [[x - 8, y + 8], [x + 8, y - 8]]);
-  }
   drawRobot(context, live.robot);
   drawJointMap();
 }
 
+/// The plan or its goal changed: the layers that show them are drawn again.
+function planChanged() {
+  stale.scene = stale.map = true;
+  live.dirty = true;
+}
+
 // ------------------------------------------------------------------ plots
 const COLOURS = ["#1f6feb", "#d1242f"];
+const SERIES = ["t", "q1", "q3", "qd1", "qd3", "tau1", "tau3", "e1", "e3"];
 
-/// A plot of the history; its vertical range spans at least minSpan (encoder noise stays small).
-function drawPlot(canvas, title, minSpan, series) {
-  const context = canvas.getContext("2d");
-  const { width, height } = canvas;
-  context.clearRect(0, 0, width, height);
-  context.fillStyle = "#222";
-  context.font = "12px system-ui";
-  context.fillText(title, 6, 14);
-  const t = history.t;
-  if (t.length < 2) return;
-  const tEnd = t[t.length - 1];
-  let low = Infinity, high = -Infinity;
-  for (const values of series) {
-    for (const v of values) {
-      if (v < low) low = v;
-      if (v > high) high = v;
-    }
-  }
-  if (high - low < minSpan) {
-    const middle = (high + low) / 2;
-    low = middle - minSpan / 2;
-    high = middle + minSpan / 2;
-  }
-  const margin = 0.1 * (high - low);
-  low -= margin; high += margin;
-  const x = (time) => ((time - (tEnd - PLOT_SECONDS)) / PLOT_SECONDS) * width;
-  const y = (v) => height - 4 - ((v - low) / (high - low)) * (height - 24);
-  context.fillText(`${high.toFixed(1)}`, width - 50, 14);
-  context.fillText(`${low.toFixed(1)}`, width - 50, height - 6);
-  series.forEach((values, k) => {
-    context.strokeStyle = COLOURS[k];
-    context.lineWidth = 1.5;
-    context.beginPath();
-    for (let i = 0; i < values.length; ++i) {
-      i === 0 ? context.moveTo(x(t[i]), y(values[i])) : context.lineTo(x(t[i]), y(values[i]));
-    }
-    context.stroke();
-  });
-}
-
-function drawPlots() {
-  drawPlot($("plot-position"), "position q1 (blue), q3 (red) [deg]", 10, [history.q1, history.q3]);
-  drawPlot($("plot-velocity"), "velocity [deg/s]", 100, [history.qd1, history.qd3]);
-  drawPlot($("plot-effort"), "torque [N m]", 2, [history.tau1, history.tau3]);
-  drawPlot($("plot-error"), "tracking error [deg]", 0.2, [history.e1, history.e3]);
-}
+/// The last PLOT_SECONDS of samples, a ring of PLOT_CAPACITY per series (no allocation per sample).
+const history = {
+  start: 0,  // index of the oldest sample
+  count: 0,
+  added: 0,  // samples ever added: a plot compares it with what it drew
+  values: Object.fromEntries(SERIES.map((key) => [key, new Float64Array(PLOT_CAPACITY)])),
+  index(i) { return (this.start + i) % PLOT_CAPACITY; },  // of the i-th oldest sample
+};
 
 function remember(robot, error) {
-  const entries = { t: robot.stamp, q1: deg(robot.motors[0]), q3: deg(robot.motors[1]),
-                    qd1: deg(robot.velocity[0]), qd3: deg(robot.velocity[1]),
-                    tau1: robot.effort[0], tau3: robot.effort[1],
-                    e1: error ? error.joint_error_deg[0] : 0, e3: error ? error.joint_error_deg[1] : 0 };
-  for (const [key, value] of Object.entries(entries)) history[key].push(value);
-  const tooOld = history.t.findIndex((time) => time >= robot.stamp - PLOT_SECONDS);
-  if (tooOld > 0) for (const values of Object.values(history)) values.splice(0, tooOld);
+  const v = history.values;
+  const t = robot.stamp;
+  if (history.count > 0 && t < v.t[history.index(history.count - 1)]) history.count = 0;  // restarted
+  if (history.count === PLOT_CAPACITY) {
+    history.start = history.index(1);
+    --history.count;
+  }
+  const i = history.index(history.count);
+  v.t[i] = t;
+  v.q1[i] = deg(robot.motors[0]);
+  v.q3[i] = deg(robot.motors[1]);
+  v.qd1[i] = deg(robot.velocity[0]);
+  v.qd3[i] = deg(robot.velocity[1]);
+  v.tau1[i] = robot.effort[0];
+  v.tau3[i] = robot.effort[1];
+  v.e1[i] = error ? error.joint_error_deg[0] : 0;
+  v.e3[i] = error ? error.joint_error_deg[1] : 0;
+  ++history.count;
+  ++history.added;
+  while (history.count > 1 && v.t[history.start] < t - PLOT_SECONDS) {
+    history.start = history.index(1);
+    --history.count;
+  }
 }
+
+/// A plot of two series of the history that scrolls: a frame shifts its pixels by the time
+/// passed and draws the newest segments; all of it is drawn again only when the values leave
+/// its vertical range or fill less than half of it. The range spans at least minSpan (encoder
+/// noise stays small); its ends are shown in the labels beside the canvas.
+class ScrollingPlot {
+  constructor(id, keys, minSpan) {
+    this.canvas = $(id);
+    this.context = this.canvas.getContext("2d");
+    this.id = id;
+    this.keys = keys;
+    this.minSpan = minSpan;
+    this.pxPerSecond = this.canvas.width / PLOT_SECONDS;
+    this.low = 0;
+    this.high = 0;
+    this.endPx = 0;     // the newest sample's time [s] * pxPerSecond, floored, when drawn
+    this.drawn = 0;     // history.added when drawn
+  }
+
+  x(t) { return t * this.pxPerSecond - this.endPx + this.canvas.width - 2; }
+  y(v) {
+    const height = this.canvas.height;
+    return height - 4 - ((v - this.low) / (this.high - this.low)) * (height - 24);
+  }
+
+  draw() {
+    const fresh = history.added - this.drawn;
+    if (history.count < 2 || fresh === 0) return;
+    let low = Infinity, high = -Infinity;
+    for (const key of this.keys) {
+      const values = history.values[key];
+      for (let i = 0; i < history.count; ++i) {
+        const v = values[history.index(i)];
+        if (v < low) low = v;
+        if (v > high) high = v;
+      }
+    }
+    const newest = history.values.t[history.index(history.count - 1)];
+    const endPx = Math.floor(newest * this.pxPerSecond);
+    const shift = endPx - this.endPx;
+    // Values leaving the range get room to grow (a motion's speeding up is not drawn anew
+    // every frame).
+    const leaving = low < this.low || high > this.high;
+    const span = Math.max(high - low, this.minSpan) * (leaving && this.drawn > 0 ? 1.6 : 1.2);
+    if (leaving || span < 0.5 * (this.high - this.low) || fresh >= history.count || shift < 0 ||
+        shift >= this.canvas.width) {
+      const middle = (high + low) / 2;
+      this.low = middle - span / 2;
+      this.high = middle + span / 2;
+      this.endPx = endPx;
+      this.redraw();
+    } else {
+      this.scroll(shift, endPx, fresh);
+    }
+    this.drawn = history.added;
+  }
+
+  redraw() {
+    const { width, height } = this.canvas;
+    this.context.clearRect(0, 0, width, height);
+    this.strokeFrom(0);
+    show(`${this.id}-high`, this.high.toFixed(1));
+    show(`${this.id}-low`, this.low.toFixed(1));
+  }
+
+  scroll(shift, endPx, fresh) {
+    const { width, height } = this.canvas;
+    if (shift > 0) {
+      // The pixels moved left: copied over what was there (not drawn over it).
+      this.context.globalCompositeOperation = "copy";
+      this.context.drawImage(this.canvas, shift, 0, width - shift, height, 0, 0, width - shift,
+                             height);
+      this.context.globalCompositeOperation = "source-over";
+      this.context.clearRect(width - shift, 0, shift, height);
+    }
+    this.endPx = endPx;
+    this.strokeFrom(history.count - 1 - fresh);
+  }
+
+  /// Strokes the series from the first-th oldest sample to the newest.
+  strokeFrom(first) {
+    const t = history.values.t;
+    this.context.lineWidth = 1.5;
+    this.keys.forEach((key, k) => {
+      const values = history.values[key];
+      this.context.strokeStyle = COLOURS[k];
+      this.context.beginPath();
+      for (let i = first; i < history.count; ++i) {
+        const j = history.index(i);
+        const [x, y] = [this.x(t[j]), this.y(values[j])];
+        i === first ? this.context.moveTo(x, y) : this.context.lineTo(x, y);
+      }
+      this.context.stroke();
+    });
+  }
+}
+
+const plots = [new ScrollingPlot("plot-position", ["q1", "q3"], 10),
+               new ScrollingPlot("plot-velocity", ["qd1", "qd3"], 100),
+               new ScrollingPlot("plot-effort", ["tau1", "tau3"], 2),
+               new ScrollingPlot("plot-error", ["e1", "e3"], 0.2)];
 
 // ------------------------------------------------------------------ live values
 function showRobot(robot) {
-  $("joint-q1").textContent = deg(robot.motors[0]).toFixed(2);
-  $("joint-q3").textContent = deg(robot.motors[1]).toFixed(2);
-  $("working-mode").textContent = robot.working_mode;
-  $("interference").textContent = robot.interference;
+  show("joint-q1", deg(robot.motors[0]).toFixed(2));
+  show("joint-q3", deg(robot.motors[1]).toFixed(2));
+  show("working-mode", robot.working_mode);
+  show("interference", robot.interference);
   if (robot.distal_limits) {
     const [free, band] = [robot.distal_limits.free.map(deg), robot.distal_limits.band.map(deg)];
-    $("distal-angle").textContent = deg(robot.distal_angle).toFixed(1);
-    $("distal-angle").title = `free ${free[0].toFixed(0)}-${free[1].toFixed(0)} deg, restricted ` +
-                              `band out to ${band[0].toFixed(0)}-${band[1].toFixed(0)} deg`;
+    show("distal-angle", deg(robot.distal_angle).toFixed(1));
+    const title = `free ${free[0].toFixed(0)}-${free[1].toFixed(0)} deg, restricted ` +
+                  `band out to ${band[0].toFixed(0)}-${band[1].toFixed(0)} deg`;
+    if (element("distal-angle").title !== title) element("distal-angle").title = title;
   }
-  $("tool").textContent = `${(robot.tool.x * 1000).toFixed(1)}, ${(robot.tool.y * 1000).toFixed(1)}`;
-  $("robot-id").textContent = robot.robot_id;
-  if (!live.execution) $("exec-state").textContent = robot.state;
+  show("tool", `${(robot.tool.x * 1000).toFixed(1)}, ${(robot.tool.y * 1000).toFixed(1)}`);
+  show("robot-id", robot.robot_id);
+  if (!live.execution) show("exec-state", robot.state);
 }
 
 function showExecution(status) {
-  $("exec-state").textContent = status.state;
-  $("progress").value = status.progress;
+  show("exec-state", status.state);
+  if (element("progress").value !== status.progress) element("progress").value = status.progress;
   const result = status.last_result === "none" ? "–"
       : `${status.last_result} (command ${status.last_command_id})` +
         (status.message ? `: ${status.message}` : "");
-  $("last-result").textContent = result;
-  $("control").textContent = status.control || "free";
+  show("last-result", result);
+  show("control", status.control || "free");
 }
 
+/// The services table, its rows made again only when their number changes.
 function showHealth(health) {
-  const table = $("services");
-  table.replaceChildren(...health.services.map((s) => {
-    const row = document.createElement("tr");
-    row.className = s.alive ? "" : "down";
-    for (const text of [s.service_name, s.state, s.alive ? `${s.age.toFixed(1)} s` : "gone",
-                        s.message]) {
-      const cell = document.createElement("td");
-      cell.textContent = text;
-      row.append(cell);
-    }
-    return row;
-  }));
+  const table = element("services");
+  if (table.rows.length !== health.services.length) {
+    table.replaceChildren(...health.services.map(() => {
+      const row = document.createElement("tr");
+      for (let i = 0; i < 4; ++i) row.append(document.createElement("td"));
+      return row;
+    }));
+  }
+  health.services.forEach((s, i) => {
+    const row = table.rows[i];
+    const down = s.alive ? "" : "down";
+    if (row.className !== down) row.className = down;
+    [s.service_name, s.state, s.alive ? `${s.age.toFixed(1)} s` : "gone", s.message]
+      .forEach((text, k) => {
+        if (row.cells[k].textContent !== text) row.cells[k].textContent = text;
+      });
+  });
 }
 
 function receive(topic, message, timestampNs) {
@@ -393,12 +537,15 @@ function receive(topic, message, timestampNs) {
     ++stats.messages;
     live.arrivals.push(Number(timestampNs) / 1e6);
     live.robot = message;
-    if (!view || view.robotId !== message.robot_id) view = makeView(message, $("workspace"));
-    showRobot(message);
+    if (!view || view.robotId !== message.robot_id) {
+      view = makeView(message, $("workspace"));
+      stale.scene = true;
+    }
     live.dirty = true;
   } else if (topic === TRACKING) {
     if (live.robot && live.robot.sequence_number === message.sequence_number) {
       remember(live.robot, message);
+      live.dirty = true;
     }
   } else if (topic === EXECUTION) {
     live.execution = message;
@@ -414,11 +561,19 @@ function receive(topic, message, timestampNs) {
       const [low1, low3] = message.origin.map(deg);
       $("joint-map").title = `q1 from ${low1.toFixed(0)} deg (left), q3 from ${low3.toFixed(0)} ` +
                              `deg (bottom), ${deg(MAP_PERIOD)} deg across`;
+      stale.map = true;
       live.dirty = true;
     }
   } else if (topic === ENVIRONMENT) {
-    if (!live.robot || message.robot_id === live.robot.robot_id) live.environment = message;
-    live.dirty = true;
+    // Again every second, mostly the same: drawn again only when it changed.
+    const seen = live.environment;
+    if ((!live.robot || message.robot_id === live.robot.robot_id) &&
+        (seen?.robot_id !== message.robot_id ||
+         seen?.environment_version !== message.environment_version)) {
+      live.environment = message;
+      stale.scene = true;
+      live.dirty = true;
+    }
   }
 }
 
@@ -426,13 +581,16 @@ function receive(topic, message, timestampNs) {
 function frame() {
   const now = performance.timeOrigin + performance.now();
   stats.frames.push(now);
-  if (stats.frames.length > 600) stats.frames.shift();
+  if (stats.frames.length > 2 * KEPT_FRAMES) stats.frames.splice(0, KEPT_FRAMES);
   if (live.dirty && view && live.robot) {
+    showRobot(live.robot);
     drawWorkspace();
-    drawPlots();
+    for (const plot of plots) plot.draw();
     for (const sent of live.arrivals) stats.latencies.push(now - sent);
     if (stats.latencies.length > KEPT_LATENCIES) stats.latencies.splice(0, KEPT_LATENCIES / 2);
-    live.arrivals = [];
+    stats.drawing.push(performance.timeOrigin + performance.now() - now);
+    if (stats.drawing.length > KEPT_LATENCIES) stats.drawing.splice(0, KEPT_LATENCIES / 2);
+    live.arrivals.length = 0;
     live.dirty = false;
   }
   requestAnimationFrame(frame);
@@ -443,16 +601,19 @@ function percentile(sorted, p) {
 }
 
 /// The figures the bench reads: latency from a joint state's DDS source timestamp to the frame
-/// that drew it [ms], frame rate over the last frames [Hz].
+/// that drew it (the frame's start) [ms], the time the frame took to draw [ms], frame rate over
+/// the last frames [Hz].
 window.fivebarPanel = {
   stats() {
     const sorted = [...stats.latencies].sort((a, b) => a - b);
-    const f = stats.frames;
+    const drawing = [...stats.drawing].sort((a, b) => a - b);
+    const f = stats.frames.slice(-KEPT_FRAMES);
     const fps = f.length > 1 ? ((f.length - 1) * 1000) / (f[f.length - 1] - f[0]) : 0;
     return { samples: sorted.length, messages: stats.messages, p50_ms: percentile(sorted, 0.5),
-             p99_ms: percentile(sorted, 0.99), max_ms: sorted[sorted.length - 1] ?? null, fps };
+             p99_ms: percentile(sorted, 0.99), max_ms: sorted[sorted.length - 1] ?? null, fps,
+             draw_p50_ms: percentile(drawing, 0.5), draw_p99_ms: percentile(drawing, 0.99) };
   },
-  resetStats() { stats.latencies = []; stats.frames = []; },
+  resetStats() { stats.latencies = []; stats.frames = []; stats.drawing = []; },
   tool,
 };
 
@@ -469,6 +630,20 @@ function canvasPoint(event) {
           (event.offsetY * canvas.height) / canvas.clientHeight];
 }
 
+const LIMITS = { max_velocity: "rad/s", max_acceleration: "rad/s^2", max_jerk: "rad/s^3",
+                 max_torque: "N m" };
+
+/// The plan form's limits (SI units, the fields' ids those of PlanRequest.limits with dashes),
+/// only those given: an empty field is the robot's limit.
+function formLimits() {
+  const limits = {};
+  for (const name of Object.keys(LIMITS)) {
+    const text = $(name.replaceAll("_", "-")).value.trim();
+    if (text !== "") limits[name] = Number(text);
+  }
+  return limits;
+}
+
 async function plan(event) {
   if (live.clickTaken) {
     live.clickTaken = false;
@@ -477,27 +652,30 @@ async function plan(event) {
   if (!connection?.canAct || !view) return;
   live.goal = view.toWorld(...canvasPoint(event));
   live.plan = null;
-  live.dirty = true;
+  planChanged();
   const status = $("plan-status");
   status.dataset.goal = `${live.goal.x},${live.goal.y}`;
   $("execute").disabled = true;
   showReply(status, `planning to ${(live.goal.x * 1000).toFixed(0)}, ${(live.goal.y * 1000).toFixed(0)} mm`, false);
+  const limits = formLimits();
+  const under = Object.entries(limits).map(([name, value]) => `${name} ${value} ${LIMITS[name]}`);
   try {
     const reply = await connection.call("fivebar/plan", {
       robot_id: live.robot.robot_id, goal: [live.goal.x, live.goal.y],
-      method: $("method").value, goal_mode: $("goal-mode").value });
+      method: $("method").value, goal_mode: $("goal-mode").value, limits });
     if (reply.status === "ok") {
       live.plan = reply;
       $("execute").disabled = false;
       showReply(status, `ok: ${reply.duration.toFixed(3)} s, ${reply.start_mode} -> ${reply.goal_mode}, ` +
-                        `${reply.method} (planned in ${reply.planning_time.toFixed(3)} s)`, false);
+                        `${reply.method} (planned in ${reply.planning_time.toFixed(3)} s)` +
+                        (under.length ? `, under ${under.join(", ")}` : ""), false);
     } else {
       showReply(status, `${reply.status}: ${reply.message}`, true);
     }
   } catch (error) {
     showReply(status, `refused: ${error.message}`, true);
   }
-  live.dirty = true;
+  planChanged();
 }
 
 async function act(service, request) {

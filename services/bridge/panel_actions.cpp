@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <charconv>
+#include <iterator>
 #include <stdexcept>
+#include <string_view>
+#include <utility>
 
 #include "fivebar/dds/error.hpp"
 #include "fivebar/dds/heartbeat.hpp"
@@ -41,6 +44,33 @@ const json kAck = {{"accepted", {{"type", "boolean"}}},
 
 /// A planner or executor matched within this [ns].
 constexpr dds_duration_t kMatchTimeout = DDS_SECS(5);
+
+/// The motion limits a plan request may give (`fivebar plan --max-velocity ...`), by name.
+constexpr std::pair<const char*, double fivebar_MotionLimits::*> kLimitFields[] = {
+    {"max_velocity", &fivebar_MotionLimits::max_velocity},
+    {"max_acceleration", &fivebar_MotionLimits::max_acceleration},
+    {"max_jerk", &fivebar_MotionLimits::max_jerk},
+    {"max_torque", &fivebar_MotionLimits::max_torque}};
+
+/// A plan request's `limits` (each absent: 0, the robot's), judged by the planner as the CLI's.
+fivebar_MotionLimits limits_of(const json& request) {
+  fivebar_MotionLimits limits{};
+  const auto given = request.find("limits");
+  if (given == request.end()) return limits;
+  if (!given->is_object()) throw std::invalid_argument("limits must be a JSON object");
+  for (const auto& [name, value] : given->items()) {
+    const auto field = std::ranges::find(kLimitFields, name, [](const auto& f) {
+      return std::string_view(f.first);
+    });
+    if (field == std::end(kLimitFields)) {
+      throw std::invalid_argument("limits." + name +
+                                  ": not max_velocity, max_acceleration, max_jerk or max_torque");
+    }
+    if (!value.is_number()) throw std::invalid_argument("limits." + name + " must be a number");
+    limits.*(field->second) = value.get<double>();
+  }
+  return limits;
+}
 
 }  // namespace
 
@@ -88,7 +118,12 @@ std::vector<foxglove::Service> panel_services() {
               {{"robot_id", kRobotId},
                {"goal", {{"type", "array"}, {"description", "x, y [m]"}}},
                {"method", {{"type", "string"}, {"description", "auto, time-optimal, ..."}}},
-               {"goal_mode", {{"type", "string"}, {"description", "--, -+, +-, ++ or any"}}}}),
+               {"goal_mode", {{"type", "string"}, {"description", "--, -+, +-, ++ or any"}}},
+               {"limits",
+                {{"type", "object"},
+                 {"description",
+                  "optional max_velocity [rad/s], max_acceleration [rad/s^2], max_jerk "
+                  "[rad/s^3], max_torque [N m]; absent or 0: the robot's"}}}}),
        schema("the planner's answer",
               {{"status", {{"type", "string"}}},
                {"message", {{"type", "string"}}},
@@ -179,6 +214,7 @@ json PanelActions::plan(const json& request) {
   ask.goal = {goal[0].get<double>(), goal[1].get<double>()};
   ask.goal_mode = *mode;
   ask.method = *method;
+  ask.limits = limits_of(request);
   {
     std::scoped_lock lock(mutex_);
     const auto position = positions_.find(robot_id);

@@ -11,6 +11,9 @@
 //   refusal     a click in the workspace's top-left corner (out of reach), the refusal shown
 //   jog         drags the tool point 40 mm towards the workspace's centre in 40 mouse moves,
 //               releases it and waits for the jog's end (jog-status)
+//   limits      three plans to the workspace's centre: with the robot's limits, with the plan
+//               form's field --absurd NAME=VALUE (refused), with --limit NAME=VALUE (names as
+//               PlanRequest.limits: max_velocity, max_jerk, ...; SI units)
 //   bench       the page's figures over S seconds while the robot moves, and its CPU time
 import { parseArgs } from "node:util";
 
@@ -22,6 +25,8 @@ const { values: args } = parseArgs({
     scenario: { type: "string", default: "load" },
     seconds: { type: "string", default: "3" },
     screenshot: { type: "string" },
+    limit: { type: "string", default: "max_velocity=0.5" },
+    absurd: { type: "string", default: "max_jerk=1e9" },
   },
 });
 const CHROMIUM = process.env.FIVEBAR_CHROMIUM ?? "/usr/bin/chromium";
@@ -57,6 +62,20 @@ async function waitForText(testid, predicate) {
 async function clickWorkspace(fx, fy) {
   const box = await (await page.$('[data-testid="workspace"]')).boundingBox();
   await page.mouse.click(box.x + fx * box.width, box.y + fy * box.height);
+}
+/// Clicks the workspace's centre and waits for the plan's outcome (plan-status).
+async function planAtCentre() {
+  await page.$eval('[data-testid="plan-status"]', (e) => { e.textContent = ""; });
+  await clickWorkspace(0.5, 0.5);
+  return waitForText("plan-status", (t) => /^(ok|refused|[a-z_]+:)/.test(t));
+}
+/// Sets a field of the plan form's limits (NAME=VALUE, NAME as in PlanRequest.limits), typed.
+async function setLimit(assignment) {
+  const [name, value] = assignment.split("=");
+  const field = `[data-testid="${name.replaceAll("_", "-")}"]`;
+  await page.$eval(field, (e) => { e.value = ""; });
+  if (value) await page.type(field, value);
+  return name;
 }
 /// Records in the page every text the hooks show from now on, in window.seen[testid].
 async function recordChanges(testids) {
@@ -152,6 +171,18 @@ const scenarios = {
     return { jog_status: jog, steps: steps ? Number(steps[1]) : 0, moves,
              start: start.world, target: target ? target.split(",").map(Number) : null,
              plan_status: await text("plan-status") };
+  },
+  async limits() {
+    const plain = await planAtCentre();
+    const goal = await page.$eval('[data-testid="plan-status"]', (e) => e.dataset.goal);
+    const absurd = await setLimit(args.absurd);
+    const refused = await planAtCentre();
+    const refusedClass = await page.$eval('[data-testid="plan-status"]',
+                                          (e) => e.classList.contains("refused"));
+    await setLimit(`${absurd}=`);
+    await setLimit(args.limit);
+    const limited = await planAtCentre();
+    return { plain, refused, refused_class: refusedClass, limited, goal: goal.split(",").map(Number) };
   },
   async bench() {
     const session = await page.createCDPSession();

@@ -1,7 +1,7 @@
 // The control panel (web/) served by fivebar-bridge, in a real browser: Debian's chromium driven
 // by puppeteer-core (tests/browser/check_panel.mjs, one scenario per run) against real envd,
 // plannerd and execd processes; what the page shows is checked against DDS and the CLI.
-// Domains 76-79 and 82-89, ports 18800 + domain.
+// Domains 71, 76-79 and 82-89, ports 18800 + domain.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -44,12 +44,13 @@ struct PanelMesh {
         url("http://127.0.0.1:" + std::to_string(18800 + domain) + "/") {}
 
   /// check_panel.mjs playing one scenario, as a process; waited for until the page is live.
-  std::unique_ptr<ServiceProcess> browse(const std::string& scenario, double seconds = 2.0) {
-    auto checker = std::make_unique<ServiceProcess>(
-        kNode,
-        std::vector<std::string>{kPanelJsDir + "/check_panel.mjs", "--url", url, "--scenario",
-                                 scenario, "--seconds", std::to_string(seconds)},
-        mesh.dir() / ("browser_" + scenario + ".log"));
+  std::unique_ptr<ServiceProcess> browse(const std::string& scenario, double seconds = 2.0,
+                                         const std::vector<std::string>& options = {}) {
+    std::vector<std::string> args{kPanelJsDir + "/check_panel.mjs", "--url", url, "--scenario",
+                                  scenario, "--seconds", std::to_string(seconds)};
+    args.insert(args.end(), options.begin(), options.end());
+    auto checker = std::make_unique<ServiceProcess>(kNode, std::move(args),
+                                                    mesh.dir() / ("browser_" + scenario + ".log"));
     EXPECT_TRUE(checker->wait_for_log("ready", std::chrono::seconds(60))) << checker->log_text();
     return checker;
   }
@@ -76,6 +77,22 @@ std::unique_ptr<ServiceProcess> circles(const Mesh& mesh) {
       std::vector<std::string>{"execute", "--circle", "0,330,20", "--mm", "--repeat", "--domain",
                                std::to_string(mesh.domain())},
       mesh.dir() / "motion.log");
+}
+
+/// The planner's answer to the CLI's `fivebar plan --from-current --json` to the page's goal.
+json cli_plan(const Mesh& mesh, const std::vector<double>& goal, const std::string& options = "") {
+  const CommandResult cli =
+      run_command(mesh.cli("plan --from-current --json --goal " + std::to_string(goal[0]) + "," +
+                           std::to_string(goal[1]) + options));
+  const json reply = json::parse(cli.out, nullptr, false);
+  EXPECT_TRUE(reply.is_object()) << cli.out << cli.err;
+  return reply;
+}
+
+/// The duration [s] plan-status shows for a plan ("ok: 0.512 s, ..."), NaN for a refusal.
+double shown_duration(const json& plan_status) {
+  const std::string text = plan_status;
+  return text.rfind("ok: ", 0) == 0 ? std::stod(text.substr(4)) : std::nan("");
 }
 
 TEST(ControlPanel, PageLoadsWithoutConsoleErrorAndShowsWhereTheRobotIs) {
@@ -183,15 +200,38 @@ TEST(ControlPanel, GoalOutOfReachIsRefusedWithThePlannersReason) {
   EXPECT_TRUE(summary["plan_refused_class"]) << summary.dump();
   EXPECT_TRUE(summary["hooks"]["execute_visible"]);
   // The same goal asked of the planner by the CLI: the page shows its status and reason.
-  const std::vector<double> goal = summary["goal"];
-  const CommandResult cli =
-      run_command(panel.mesh.cli("plan --from-current --json --goal " + std::to_string(goal[0]) +
-                                 "," + std::to_string(goal[1])));
-  const json reply = json::parse(cli.out, nullptr, false);
-  ASSERT_TRUE(reply.is_object()) << cli.out << cli.err;
-  ASSERT_NE(reply["status"], "ok") << cli.out;
+  const json reply = cli_plan(panel.mesh, summary["goal"]);
+  ASSERT_NE(reply["status"], "ok") << reply.dump();
   EXPECT_EQ(summary["plan_status"],
             reply["status"].get<std::string>() + ": " + reply["message"].get<std::string>());
+}
+
+// The plan form's limits (SI units) go to the planner as `fivebar plan --max-velocity ...` gives
+// them: a low velocity limit makes the plan to the same goal longer, as long as the CLI's under
+// it; an absurd jerk limit is refused with the planner's reason. The bridge dropped them.
+TEST(ControlPanel, ThePlanFormsLimitsReachThePlannerAndAnAbsurdOneIsRefusedWithItsReason) {
+  skip_without_browser();
+  PanelMesh panel(71);
+  auto checker =
+      panel.browse("limits", 0.0, {"--limit", "max_velocity=0.5", "--absurd", "max_jerk=1e9"});
+  const json summary = summary_of(*checker);
+  ASSERT_TRUE(summary.is_object()) << checker->log_text();
+  EXPECT_TRUE(summary["console_errors"].empty()) << summary.dump();
+  const double plain = shown_duration(summary["plain"]);
+  const double limited = shown_duration(summary["limited"]);
+  ASSERT_FALSE(std::isnan(plain) || std::isnan(limited)) << summary.dump();
+  EXPECT_GT(limited, 1.5 * plain) << summary.dump();
+  EXPECT_NE(summary["limited"].get<std::string>().find("max_velocity 0.5 rad/s"), std::string::npos)
+      << summary.dump();
+  const std::vector<double> goal = summary["goal"];
+  const json slow = cli_plan(panel.mesh, goal, " --max-velocity 0.5");
+  EXPECT_NEAR(limited, slow["duration"].get<double>(), 1e-3) << slow.dump();
+
+  EXPECT_TRUE(summary["refused_class"]) << summary.dump();
+  const json refused = cli_plan(panel.mesh, goal, " --max-jerk 1e9");
+  ASSERT_NE(refused["status"], "ok") << refused.dump();
+  EXPECT_EQ(summary["refused"],
+            refused["status"].get<std::string>() + ": " + refused["message"].get<std::string>());
 }
 
 TEST(ControlPanel, ReadOnlyBridgeShowsNoActionButtons) {
