@@ -59,9 +59,8 @@ fivebar_MotionLimits limits_of(const json& request) {
   if (given == request.end()) return limits;
   if (!given->is_object()) throw std::invalid_argument("limits must be a JSON object");
   for (const auto& [name, value] : given->items()) {
-    const auto field = std::ranges::find(kLimitFields, name, [](const auto& f) {
-      return std::string_view(f.first);
-    });
+    const auto field = std::ranges::find(kLimitFields, name,
+                                         [](const auto& f) { return std::string_view(f.first); });
     if (field == std::end(kLimitFields)) {
       throw std::invalid_argument("limits." + name +
                                   ": not max_velocity, max_acceleration, max_jerk or max_torque");

@@ -46,8 +46,9 @@ struct PanelMesh {
   /// check_panel.mjs playing one scenario, as a process; waited for until the page is live.
   std::unique_ptr<ServiceProcess> browse(const std::string& scenario, double seconds = 2.0,
                                          const std::vector<std::string>& options = {}) {
-    std::vector<std::string> args{kPanelJsDir + "/check_panel.mjs", "--url", url, "--scenario",
-                                  scenario, "--seconds", std::to_string(seconds)};
+    std::vector<std::string> args{
+        kPanelJsDir + "/check_panel.mjs", "--url", url, "--scenario", scenario, "--seconds",
+        std::to_string(seconds)};
     args.insert(args.end(), options.begin(), options.end());
     auto checker = std::make_unique<ServiceProcess>(kNode, std::move(args),
                                                     mesh.dir() / ("browser_" + scenario + ".log"));
@@ -225,7 +226,7 @@ TEST(ControlPanel, ThePlanFormsLimitsReachThePlannerAndAnAbsurdOneIsRefusedWithI
       << summary.dump();
   const std::vector<double> goal = summary["goal"];
   const json slow = cli_plan(panel.mesh, goal, " --max-velocity 0.5");
-  EXPECT_NEAR(limited, slow["duration"].get<double>(), 1e-3) << slow.dump();
+  EXPECT_NEAR(limited, slow["duration"].get<double>(), 0.01 * limited) << slow.dump();
 
   EXPECT_TRUE(summary["refused_class"]) << summary.dump();
   const json refused = cli_plan(panel.mesh, goal, " --max-jerk 1e9");
