@@ -113,6 +113,12 @@ if [ -x /usr/bin/chromium ] && (cd "$out/panel_js" && npm ci --no-audit --no-fun
   kill "$circle" 2>/dev/null || true
   wait "$circle" 2>/dev/null || true
   "$fivebar" reset "${mesh[@]}"
+  # The plan form's limits (the plan under 0.5 rad/s drawn on the workspace and the joint map,
+  # after an absurd jerk limit refused), a jog, then the tool in the restricted band.
+  panel_shot limits 5_limits_and_plan_on_the_joint_map || true
+  panel_shot jog 6_jog || true
+  "$fivebar" execute "${mesh[@]}" --goal 0,255 --mm --goal-mode -+ >/dev/null
+  panel_shot load 7_restricted_band || true
 else
   echo "panel screenshots skipped: no /usr/bin/chromium or npm ci of tests/browser failed"
 fi

@@ -249,9 +249,7 @@ function drawJointMapLayer(canvas) {
   const { message, image } = live.jointMap;
   context.imageSmoothingEnabled = false;
   context.drawImage(image, 0, 0, canvas.width, canvas.height);
-  if (!live.plan?.joint_path) return;
-  context.strokeStyle = "#8250df";
-  context.lineWidth = 2;
+  if (!live.plan?.joint_path?.length) return;
   context.beginPath();
   let previous = null;
   for (const q of live.plan.joint_path) {
@@ -261,6 +259,15 @@ function drawJointMapLayer(canvas) {
     previous && !jumps ? context.lineTo(p.x, p.y) : context.moveTo(p.x, p.y);
     previous = p;
   }
+  // The plan's end: a ring at its goal configuration.
+  context.moveTo(previous.x + 5, previous.y);
+  context.arc(previous.x, previous.y, 5, 0, 2 * Math.PI);
+  // Outlined in white, to be seen on every colour of the map.
+  context.strokeStyle = "#fff";
+  context.lineWidth = 4;
+  context.stroke();
+  context.strokeStyle = "#8250df";
+  context.lineWidth = 2;
   context.stroke();
 }
 
