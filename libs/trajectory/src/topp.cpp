@@ -21,8 +21,8 @@ struct Row {
 /// The constraints of one grid point on an interval's unknowns, sorted by what they do to u:
 /// bound it above (alpha > 0), below (alpha < 0), or bound x alone (alpha = 0).
 struct StationRows {
-  std::array<Row, 8> upper{};
-  std::array<Row, 8> lower{};
+  std::array<Row, 8> upper;  ///< the first `uppers` are set
+  std::array<Row, 8> lower;  ///< the first `lowers` are set
   std::size_t uppers = 0;
   std::size_t lowers = 0;
   double x_min = 0.0;  ///< from the rows free of u
@@ -103,10 +103,12 @@ struct Station {
   StationRows end_rows;  ///< as the end of an interval, on (u, x_{i-1}), x_i = x_{i-1} + 2 delta u
 };
 
-/// The rows of grid point `at` on an interval's unknowns (u, x): at the start of the interval
-/// (offset 0) x_i = x; at its end (offset 2 delta) x_{i+1} = x + 2 delta u.
-StationRows station_rows(const Station& at, double offset, const ToppLimits& limits) {
-  StationRows rows;
+/// `rows` become those of grid point `at` on an interval's unknowns (u, x): at the start of the
+/// interval (offset 0) x_i = x; at its end (offset 2 delta) x_{i+1} = x + 2 delta u.
+void station_rows(const Station& at, double offset, const ToppLimits& limits, StationRows& rows) {
+  rows.uppers = rows.lowers = 0;
+  rows.x_min = 0.0;
+  rows.x_max = kInfinity;
   for (int j = 0; j < 2; ++j) {
     const double qa = at.point.dq[j], qb = at.point.ddq[j];  // q_ddot_j = qa u + qb x
     const double ta = at.dynamics.a[j], tb = at.dynamics.b[j], tc = at.dynamics.c[j];
@@ -115,7 +117,6 @@ StationRows station_rows(const Station& at, double offset, const ToppLimits& lim
       rows.add(sign * (ta + offset * tb), sign * tb, limits.torque - sign * tc);
     }
   }
-  return rows;
 }
 
 std::string at_s(const char* what, double s) {
@@ -289,7 +290,11 @@ ToppResult parameterize(const JointPath& path, const dynamics::DynamicModel& mod
   }
   const auto n = static_cast<std::size_t>(options.intervals);
   const double delta = path.length() / static_cast<double>(n);
-  std::vector<Station> stations(n + 1);
+  // The stations of the last call on this thread are overwritten, not cleared and reallocated:
+  // the search loops call this thousands of times per plan (a thread keeps its largest grid,
+  // about 1 KB per grid point).
+  thread_local std::vector<Station> stations;
+  if (stations.size() < n + 1) stations.resize(n + 1);
   ToppResult result;
   ToppProfile& profile = result.profile;
   profile.s.resize(n + 1);
@@ -303,8 +308,8 @@ ToppResult parameterize(const JointPath& path, const dynamics::DynamicModel& mod
     station.dynamics = d.value;
     const double slope = station.point.dq.cwiseAbs().maxCoeff();
     station.max_x = slope > 0.0 ? std::pow(limits.velocity / slope, 2) : kInfinity;
-    station.start_rows = station_rows(station, 0.0, limits);
-    station.end_rows = station_rows(station, 2.0 * delta, limits);
+    station_rows(station, 0.0, limits, station.start_rows);
+    station_rows(station, 2.0 * delta, limits, station.end_rows);
   }
 
   // Backward pass: the controllable sets.
