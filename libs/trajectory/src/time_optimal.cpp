@@ -138,24 +138,29 @@ class Search {
     return timed_out_;
   }
 
-  /// Coarse time-optimal duration of the spline through `points`, or infinity. `path` receives
-  /// the spline when it can be built.
-  double coarse_time(const std::vector<Joints>& points, std::optional<JointPath>& path) {
+  /// Coarse time-optimal duration of the spline through `points`, or infinity (also when the
+  /// spline is more curved than `max_curvature` [1/rad], without timing it). `path` receives the
+  /// spline when it can be built.
+  double coarse_time(const std::vector<Joints>& points, std::optional<JointPath>& path,
+                     double max_curvature = kInfinity) {
     // At least kStationsPerPiece grid points per spline piece, so that no shape can bend between
     // the points where the coarse grid checks it.
     return timed(points,
                  std::max(options_.search_intervals,
                           kStationsPerPiece * static_cast<int>(points.size() - 1)),
-                 path);
+                 path, max_curvature);
   }
 
-  /// Time-optimal duration of the spline through `points` on `intervals`, or infinity.
-  double timed(const std::vector<Joints>& points, int intervals, std::optional<JointPath>& path) {
+  /// Time-optimal duration of the spline through `points` on `intervals`, or infinity (also when
+  /// the spline is more curved than `max_curvature` [1/rad]).
+  double timed(const std::vector<Joints>& points, int intervals, std::optional<JointPath>& path,
+               double max_curvature = kInfinity) {
     try {
       path.emplace(points);
     } catch (const std::invalid_argument&) {
       return kInfinity;
     }
+    if (path->max_curvature() > max_curvature) return kInfinity;
     ToppOptions options;
     options.intervals = intervals;
     options.sample_period = 0.0;
@@ -282,9 +287,9 @@ class Search {
   /// cells costs twice the seed's time.
   double shape_cost(Seed& seed, const std::vector<Joints>& points) {
     std::optional<JointPath> path;
-    const double duration = coarse_time(points, path);
+    const double duration = coarse_time(points, path, kMaxCurvature);
     const double rejected = 2.0 * seed.duration + 1.0;
-    if (!std::isfinite(duration) || path->max_curvature() > kMaxCurvature) return rejected;
+    if (!std::isfinite(duration)) return rejected;
     if (duration < seed.duration) {
       if (!free(*path)) return rejected;
       seed.duration = duration;
