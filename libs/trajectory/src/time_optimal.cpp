@@ -29,6 +29,8 @@ constexpr double kMaxCurvature = 30.0;  // [1/rad]
 constexpr int kCheckFactor = 4;
 /// Over this much of the path [rad] at either end the clearance grows from nothing.
 constexpr double kFade = 0.05;
+/// path_is_free looks at every this many samples before the others.
+constexpr int kFreeStride = 8;
 
 /// A start/goal pair and the lower bound of its duration.
 struct Pair {
@@ -383,16 +385,21 @@ double rest_to_rest_bound(double distance, double velocity, double acceleration)
 
 bool path_is_free(const JointPath& path, const MotionChecker& checker, bool allow_restricted) {
   const int samples = checker.intervals(path.length() * path.max_slope());
-  for (int i = 0; i <= samples; ++i) {
+  const auto sample_is_free = [&](int i) {
     const double s = path.length() * i / samples;
     // Near the boundary, the margins keep the validator's samples (on Hermite curves between
     // samples 1 ms apart, up to ~1e-4 rad off the path) on the same side; they fade out towards
     // the ends, which are given and checked exactly.
     const double fade = std::min({1.0, s / kFade, (path.length() - s) / kFade});
-    if (!checker.free(path.at(s).q, allow_restricted, Lookup::Map,
-                      {fade * kAngleMargin, fade * kGapMargin})) {
-      return false;
-    }
+    return checker.free(path.at(s).q, allow_restricted, Lookup::Map,
+                        {fade * kAngleMargin, fade * kGapMargin});
+  };
+  // Every kFreeStride-th sample first: a trial shape that leaves the free cells is told sooner.
+  for (int i = 0; i <= samples; i += kFreeStride) {
+    if (!sample_is_free(i)) return false;
+  }
+  for (int i = 0; i <= samples; ++i) {
+    if (i % kFreeStride != 0 && !sample_is_free(i)) return false;
   }
   return true;
 }
