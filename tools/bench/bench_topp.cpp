@@ -1,11 +1,13 @@
 // Suite "topp": the time-optimal parameterization of one path (straight line and a curved spline
 // in joint space, 100 and 1000 intervals), and whole plans of thesis move 1 on DexTAR by AUTO,
 // time-optimal and the random splines side by side (planning time is the benchmark's time; the
-// trajectory durations are counters). Run with -- --benchmark_repetitions=N for medians.
+// trajectory durations are counters), and AUTO on thesis moves 2-4 and on the move through the
+// restricted band, (0, 330) to (0, 18) mm. Run with -- --benchmark_repetitions=N for medians.
 #include <benchmark/benchmark.h>
 
 #include <memory>
 
+#include "fivebar/thesis_moves.hpp"
 #include "fivebar/trajectory/topp.hpp"
 #include "fivebar/trajectory/trajectory_planner.hpp"
 
@@ -78,6 +80,38 @@ BENCHMARK_CAPTURE(plan_move_1, time_optimal, Method::TimeOptimal)
     ->MinTime(1.0);
 BENCHMARK_CAPTURE(plan_move_1, splines, Method::RandomSplines)
     ->Name("topp/plan_move_1/splines")
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
+
+/// AUTO on one case (argument: thesis move 2-4, or 0 for the restricted-band move, seed 1).
+void plan_auto(benchmark::State& state) {
+  static const fivebar::cli::ThesisPlanners planners(FIVEBAR_DEPLOY_DIR);
+  const auto move = static_cast<std::size_t>(state.range(0));
+  fivebar::trajectory::PlanQuery query;
+  if (move == 0) {
+    query.start_tool = fivebar::kinematics::Vec2(0.0, 0.330);
+    query.goal = fivebar::kinematics::Vec2(0.0, 0.018);
+    query.seed = 1;
+  } else {
+    query = fivebar::cli::kThesisMoves[move - 1].query(std::nullopt);
+  }
+  const auto& planner =
+      move == 0 ? planners.free_space : planners.planner(fivebar::cli::kThesisMoves[move - 1]);
+  fivebar::trajectory::PlanOutcome outcome;
+  for (auto _ : state) {
+    outcome = planner.plan(query);
+    benchmark::DoNotOptimize(outcome);
+  }
+  state.counters["duration_s"] =
+      outcome.status == fivebar::trajectory::PlanStatus::Ok ? outcome.trajectory.duration() : -1.0;
+}
+BENCHMARK(plan_auto)
+    ->Name("topp/plan_auto")
+    ->ArgName("thesis_move")
+    ->Arg(2)
+    ->Arg(3)
+    ->Arg(4)
+    ->Arg(0)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
 
