@@ -57,13 +57,9 @@ BENCHMARK(topp_parameterize)
     ->ArgsProduct({{40, 100, 1000}, {0, 1}})
     ->Unit(benchmark::kMicrosecond);
 
-/// Thesis move 1 planned by one method (or AUTO): the planning time, the trajectory's duration.
-void plan_move_1(benchmark::State& state, std::optional<Method> method) {
-  fivebar::trajectory::PlanQuery query;
-  query.start_tool = fivebar::kinematics::Vec2(-0.020, 0.040);
-  query.goal = fivebar::kinematics::Vec2(0.280, -0.070);
-  query.method = method;
-  const auto& planner = dextar_planner();
+/// The query planned in each iteration; the trajectory's duration as a counter [s] (-1: none).
+void time_plans(benchmark::State& state, const fivebar::trajectory::TrajectoryPlanner& planner,
+                const fivebar::trajectory::PlanQuery& query) {
   fivebar::trajectory::PlanOutcome outcome;
   for (auto _ : state) {
     outcome = planner.plan(query);
@@ -71,6 +67,15 @@ void plan_move_1(benchmark::State& state, std::optional<Method> method) {
   }
   state.counters["duration_s"] =
       outcome.status == fivebar::trajectory::PlanStatus::Ok ? outcome.trajectory.duration() : -1.0;
+}
+
+/// Thesis move 1 planned by one method (or AUTO): the planning time, the trajectory's duration.
+void plan_move_1(benchmark::State& state, std::optional<Method> method) {
+  fivebar::trajectory::PlanQuery query;
+  query.start_tool = fivebar::kinematics::Vec2(-0.020, 0.040);
+  query.goal = fivebar::kinematics::Vec2(0.280, -0.070);
+  query.method = method;
+  time_plans(state, dextar_planner(), query);
 }
 BENCHMARK_CAPTURE(plan_move_1, auto, std::nullopt) -> Name("topp/plan_move_1/auto")
     -> Unit(benchmark::kMillisecond) -> MinTime(1.0);
@@ -95,15 +100,10 @@ void plan_auto(benchmark::State& state) {
   } else {
     query = fivebar::cli::kThesisMoves[move - 1].query(std::nullopt);
   }
-  const auto& planner =
-      move == 0 ? planners.free_space : planners.planner(fivebar::cli::kThesisMoves[move - 1]);
-  fivebar::trajectory::PlanOutcome outcome;
-  for (auto _ : state) {
-    outcome = planner.plan(query);
-    benchmark::DoNotOptimize(outcome);
-  }
-  state.counters["duration_s"] =
-      outcome.status == fivebar::trajectory::PlanStatus::Ok ? outcome.trajectory.duration() : -1.0;
+  time_plans(
+      state,
+      move == 0 ? planners.free_space : planners.planner(fivebar::cli::kThesisMoves[move - 1]),
+      query);
 }
 BENCHMARK(plan_auto)
     ->Name("topp/plan_auto")
