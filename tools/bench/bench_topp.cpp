@@ -1,11 +1,13 @@
 // Suite "topp": the time-optimal parameterization of one path (straight line and a curved spline
 // in joint space, 100 and 1000 intervals), and whole plans of thesis move 1 on DexTAR by AUTO,
 // time-optimal and the random splines side by side (planning time is the benchmark's time; the
-// trajectory durations are counters). Run with -- --benchmark_repetitions=N for medians.
+// trajectory durations are counters), and AUTO on thesis moves 2-4 and on the move through the
+// restricted band, (0, 330) to (0, 18) mm. Run with -- --benchmark_repetitions=N for medians.
 #include <benchmark/benchmark.h>
 
 #include <memory>
 
+#include "fivebar/thesis_moves.hpp"
 #include "fivebar/trajectory/topp.hpp"
 #include "fivebar/trajectory/trajectory_planner.hpp"
 
@@ -55,13 +57,9 @@ BENCHMARK(topp_parameterize)
     ->ArgsProduct({{40, 100, 1000}, {0, 1}})
     ->Unit(benchmark::kMicrosecond);
 
-/// Thesis move 1 planned by one method (or AUTO): the planning time, the trajectory's duration.
-void plan_move_1(benchmark::State& state, std::optional<Method> method) {
-  fivebar::trajectory::PlanQuery query;
-  query.start_tool = fivebar::kinematics::Vec2(-0.020, 0.040);
-  query.goal = fivebar::kinematics::Vec2(0.280, -0.070);
-  query.method = method;
-  const auto& planner = dextar_planner();
+/// The query planned in each iteration; the trajectory's duration as a counter [s] (-1: none).
+void time_plans(benchmark::State& state, const fivebar::trajectory::TrajectoryPlanner& planner,
+                const fivebar::trajectory::PlanQuery& query) {
   fivebar::trajectory::PlanOutcome outcome;
   for (auto _ : state) {
     outcome = planner.plan(query);
@@ -69,6 +67,15 @@ void plan_move_1(benchmark::State& state, std::optional<Method> method) {
   }
   state.counters["duration_s"] =
       outcome.status == fivebar::trajectory::PlanStatus::Ok ? outcome.trajectory.duration() : -1.0;
+}
+
+/// Thesis move 1 planned by one method (or AUTO): the planning time, the trajectory's duration.
+void plan_move_1(benchmark::State& state, std::optional<Method> method) {
+  fivebar::trajectory::PlanQuery query;
+  query.start_tool = fivebar::kinematics::Vec2(-0.020, 0.040);
+  query.goal = fivebar::kinematics::Vec2(0.280, -0.070);
+  query.method = method;
+  time_plans(state, dextar_planner(), query);
 }
 BENCHMARK_CAPTURE(plan_move_1, auto, std::nullopt) -> Name("topp/plan_move_1/auto")
     -> Unit(benchmark::kMillisecond) -> MinTime(1.0);
@@ -78,6 +85,33 @@ BENCHMARK_CAPTURE(plan_move_1, time_optimal, Method::TimeOptimal)
     ->MinTime(1.0);
 BENCHMARK_CAPTURE(plan_move_1, splines, Method::RandomSplines)
     ->Name("topp/plan_move_1/splines")
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
+
+/// AUTO on one case (argument: thesis move 2-4, or 0 for the restricted-band move, seed 1).
+void plan_auto(benchmark::State& state) {
+  static const fivebar::cli::ThesisPlanners planners(FIVEBAR_DEPLOY_DIR);
+  const auto move = static_cast<std::size_t>(state.range(0));
+  fivebar::trajectory::PlanQuery query;
+  if (move == 0) {
+    query.start_tool = fivebar::kinematics::Vec2(0.0, 0.330);
+    query.goal = fivebar::kinematics::Vec2(0.0, 0.018);
+    query.seed = 1;
+  } else {
+    query = fivebar::cli::kThesisMoves[move - 1].query(std::nullopt);
+  }
+  time_plans(
+      state,
+      move == 0 ? planners.free_space : planners.planner(fivebar::cli::kThesisMoves[move - 1]),
+      query);
+}
+BENCHMARK(plan_auto)
+    ->Name("topp/plan_auto")
+    ->ArgName("thesis_move")
+    ->Arg(2)
+    ->Arg(3)
+    ->Arg(4)
+    ->Arg(0)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
 

@@ -29,6 +29,8 @@ constexpr double kMaxCurvature = 30.0;  // [1/rad]
 constexpr int kCheckFactor = 4;
 /// Over this much of the path [rad] at either end the clearance grows from nothing.
 constexpr double kFade = 0.05;
+/// path_is_free looks at every this many samples before the others.
+constexpr int kFreeStride = 8;
 
 /// A start/goal pair and the lower bound of its duration.
 struct Pair {
@@ -138,24 +140,29 @@ class Search {
     return timed_out_;
   }
 
-  /// Coarse time-optimal duration of the spline through `points`, or infinity. `path` receives
-  /// the spline when it can be built.
-  double coarse_time(const std::vector<Joints>& points, std::optional<JointPath>& path) {
+  /// Coarse time-optimal duration of the spline through `points`, or infinity (also when the
+  /// spline is more curved than `max_curvature` [1/rad], without timing it). `path` receives the
+  /// spline when it can be built.
+  double coarse_time(const std::vector<Joints>& points, std::optional<JointPath>& path,
+                     double max_curvature = kInfinity) {
     // At least kStationsPerPiece grid points per spline piece, so that no shape can bend between
     // the points where the coarse grid checks it.
     return timed(points,
                  std::max(options_.search_intervals,
                           kStationsPerPiece * static_cast<int>(points.size() - 1)),
-                 path);
+                 path, max_curvature);
   }
 
-  /// Time-optimal duration of the spline through `points` on `intervals`, or infinity.
-  double timed(const std::vector<Joints>& points, int intervals, std::optional<JointPath>& path) {
+  /// Time-optimal duration of the spline through `points` on `intervals`, or infinity (also when
+  /// the spline is more curved than `max_curvature` [1/rad]).
+  double timed(const std::vector<Joints>& points, int intervals, std::optional<JointPath>& path,
+               double max_curvature = kInfinity) {
     try {
       path.emplace(points);
     } catch (const std::invalid_argument&) {
       return kInfinity;
     }
+    if (path->max_curvature() > max_curvature) return kInfinity;
     ToppOptions options;
     options.intervals = intervals;
     options.sample_period = 0.0;
@@ -282,9 +289,9 @@ class Search {
   /// cells costs twice the seed's time.
   double shape_cost(Seed& seed, const std::vector<Joints>& points) {
     std::optional<JointPath> path;
-    const double duration = coarse_time(points, path);
+    const double duration = coarse_time(points, path, kMaxCurvature);
     const double rejected = 2.0 * seed.duration + 1.0;
-    if (!std::isfinite(duration) || path->max_curvature() > kMaxCurvature) return rejected;
+    if (!std::isfinite(duration)) return rejected;
     if (duration < seed.duration) {
       if (!free(*path)) return rejected;
       seed.duration = duration;
@@ -378,16 +385,21 @@ double rest_to_rest_bound(double distance, double velocity, double acceleration)
 
 bool path_is_free(const JointPath& path, const MotionChecker& checker, bool allow_restricted) {
   const int samples = checker.intervals(path.length() * path.max_slope());
-  for (int i = 0; i <= samples; ++i) {
+  const auto sample_is_free = [&](int i) {
     const double s = path.length() * i / samples;
     // Near the boundary, the margins keep the validator's samples (on Hermite curves between
     // samples 1 ms apart, up to ~1e-4 rad off the path) on the same side; they fade out towards
     // the ends, which are given and checked exactly.
     const double fade = std::min({1.0, s / kFade, (path.length() - s) / kFade});
-    if (!checker.free(path.at(s).q, allow_restricted, Lookup::Map,
-                      {fade * kAngleMargin, fade * kGapMargin})) {
-      return false;
-    }
+    return checker.free(path.at(s).q, allow_restricted, Lookup::Map,
+                        {fade * kAngleMargin, fade * kGapMargin});
+  };
+  // Every kFreeStride-th sample first: a trial shape that leaves the free cells is told sooner.
+  for (int i = 0; i <= samples; i += kFreeStride) {
+    if (!sample_is_free(i)) return false;
+  }
+  for (int i = 0; i <= samples; ++i) {
+    if (i % kFreeStride != 0 && !sample_is_free(i)) return false;
   }
   return true;
 }
