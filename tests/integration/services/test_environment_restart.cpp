@@ -1,6 +1,7 @@
 // fivebar-envd restarts (issue 18, item 1): the obstacle set and its version survive, versions are
 // never given twice, and a planner never trades its map for an older one; with envd gone the
-// planners plan on and say so (issue 20). Domains 100-103 and 91.
+// planners plan on and say so (issue 20); the same request after an obstacle change is planned on
+// the new map (issue 24). Domains 100-103, 91 and 73.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -129,6 +130,33 @@ TEST(EnvironmentRestart, APlannerNeverTradesItsMapForAnOlderVersion) {
 
   EXPECT_TRUE(planner_says(mesh, fivebar_SERVICE_DEGRADED, "never goes back to an older one"))
       << "plannerd's heartbeat does not say it refused the older map";
+}
+
+TEST(EnvironmentRestart, TheSameRequestAfterAnObstacleChangeIsPlannedOnTheNewMap) {
+  Mesh mesh(73);
+  auto envd = mesh.envd();
+  auto plannerd = mesh.plannerd();
+  ASSERT_TRUE(plannerd->wait_for_log("robot dextar version 1: planner ready"));
+  // One client, two requests alike but for their ids: the second is no repeat of the first.
+  PlanClient client(mesh.participant(), plan_endpoints());
+  const auto plan = [&] {
+    auto request = plan_request(kStart, kGoal);
+    dds::Sample<fivebar_PlanResponse> response;
+    const dds::CallResult result =
+        client.call(*request, response, {.attempt_timeout = DDS_SECS(20)});
+    EXPECT_TRUE(result.ok()) << result.message;
+    expect_valid_plan(*response, kStart, kGoal);
+    return response;
+  };
+  const auto through = plan();
+  EXPECT_EQ(through->environment_version, 1u);
+
+  EXPECT_EQ(cli_json(mesh, "obstacles set " + kWall)["environment_version"], 2);
+  ASSERT_TRUE(plannerd->wait_for_log("robot dextar version 2: planner ready"));
+  const auto around = plan();
+  EXPECT_EQ(around->environment_version, 2u);
+  expect_clear_of_the_wall(*around);
+  EXPECT_GT(around->duration, through->duration);  // the way around the wall is longer
 }
 
 TEST(EnvironmentRestart, AnEnvdWithAnUnreadableStateFileRefusesToStart) {
