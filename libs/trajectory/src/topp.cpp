@@ -342,7 +342,7 @@ ToppResult parameterize(const JointPath& path, const dynamics::DynamicModel& mod
       return at.point.dq.cwiseAbs().maxCoeff() * std::abs(step) / limits.jerk;
     };
     ramps = {ramp(stations.front(), profile.u.front()), 2.0 * peak / limits.jerk,
-             ramp(stations.back(), profile.u.back())};
+             ramp(stations[n], profile.u.back())};
   }
   result.status = ToppStatus::Ok;
   result.duration = profile.time.back() + ramps.added_time();
