@@ -347,10 +347,15 @@ ToppResult parameterize(const JointPath& path, const dynamics::DynamicModel& mod
   result.status = ToppStatus::Ok;
   result.duration = profile.time.back() + ramps.added_time();
   if (!options.build_motion) return result;
-  // Wider ramps between the ends cost no time but leave more of the jerk limit to the terms
-  // of the path's curvature (3 q'' sd sdd + q''' sd^3): the shortest after the slow-down wins.
+  // Other widths between the ends cost no time: wider ramps leave more of the jerk limit to the
+  // path's curvature (3 q'' sd sdd + q''' sd^3), narrower ones stay closer to the profile's
+  // torques. The shortest after the slow-down wins.
   std::vector<JerkRamps> tried{ramps};
-  if (ramps.width > 0.0) tried.push_back({ramps.start_width, 1.5 * ramps.width, ramps.end_width});
+  if (ramps.width > 0.0) {
+    for (const double factor : {0.5, 1.5}) {
+      tried.push_back({ramps.start_width, factor * ramps.width, ramps.end_width});
+    }
+  }
   std::optional<ToppMotion> best;
   for (const JerkRamps& candidate : tried) {
     ToppMotion motion(path, profile, candidate, 1.0);
