@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
         try {
           heartbeat.emplace(participant, identity);
           heartbeat->set_state(fivebar_SERVICE_READY);
-        } catch (const dds::CodeError<dds::Retcode::not_allowed_by_security>& refused) {
+        } catch (const dds::CodeError<dds::Retcode::NotAllowedBySecurity>& refused) {
           logger->warn(
               "no heartbeat, `fivebar status` does not list this bridge: this identity's role may "
               "not write fivebar/service_status ({})",

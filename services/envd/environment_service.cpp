@@ -35,9 +35,9 @@ EnvironmentService::EnvironmentService(const dds::Participant& participant,
       description_topic_(participant, fivebar_topic_names_ROBOT_DESCRIPTION),
       obstacle_topic_(participant, fivebar_topic_names_OBSTACLE_SET),
       map_topic_(participant, fivebar_topic_names_JOINT_SPACE_MAP),
-      description_writer_(participant, description_topic_, dds::writer_qos(dds::Profile::durable)),
-      obstacle_writer_(participant, obstacle_topic_, dds::writer_qos(dds::Profile::durable)),
-      map_writer_(participant, map_topic_, dds::writer_qos(dds::Profile::durable)),
+      description_writer_(participant, description_topic_, dds::writer_qos(dds::Profile::Durable)),
+      obstacle_writer_(participant, obstacle_topic_, dds::writer_qos(dds::Profile::Durable)),
+      map_writer_(participant, map_topic_, dds::writer_qos(dds::Profile::Durable)),
       server_(participant,
               {fivebar_topic_names_OBSTACLE_COMMAND, fivebar_topic_names_OBSTACLE_REPLY, {}}) {
   std::set<std::string> ids;

@@ -101,9 +101,9 @@ ExecutionService::ExecutionService(const dds::Participant& participant, ExecdOpt
       status_topic_(participant, fivebar_topic_names_EXECUTION_STATUS),
       joint_topic_(participant, fivebar_topic_names_JOINT_STATE),
       monitor_topic_(participant, fivebar_topic_names_JOINT_STATE_MONITOR),
-      status_writer_(participant, status_topic_, dds::writer_qos(dds::Profile::state)),
-      joint_writer_(participant, joint_topic_, dds::writer_qos(dds::Profile::state)),
-      monitor_writer_(participant, monitor_topic_, dds::writer_qos(dds::Profile::telemetry)),
+      status_writer_(participant, status_topic_, dds::writer_qos(dds::Profile::State)),
+      joint_writer_(participant, joint_topic_, dds::writer_qos(dds::Profile::State)),
+      monitor_writer_(participant, monitor_topic_, dds::writer_qos(dds::Profile::Telemetry)),
       control_(robot_id_) {
   fivebar_JointState probe{};
   dds::assign_string(probe.robot_id, robot_id_, "robot name");
@@ -198,7 +198,7 @@ void ExecutionService::end_loop_of_a_lost_client(CommandKey& asked) {
   const Latest now = latest();
   if (!now.active_repeats || now.active == asked ||
       command_writers_.liveliness(now.active.client_id(), now.active.id) !=
-          dds::WriterLiveliness::lost) {
+          dds::WriterLiveliness::Lost) {
     return;
   }
   if (!loop_.submit_command({execution::CommandKind::EndLoop, now.active, false, true, -1}))
@@ -238,7 +238,7 @@ void ExecutionService::release_a_lost_holder() {
     }
     if (lease_writer_ == 0)
       lease_writer_ = command_writers_.writer_of(lease_.client_id(), lease_.id);
-    if (command_writers_.liveliness(lease_writer_) == dds::WriterLiveliness::lost)
+    if (command_writers_.liveliness(lease_writer_) == dds::WriterLiveliness::Lost)
       control.lease_lost();
   });
 }

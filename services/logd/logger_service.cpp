@@ -77,7 +77,7 @@ LoggerService::LoggerService(const dds::Participant& participant, LoggerOptions 
       server_(participant,
               {fivebar_topic_names_LOGGER_COMMAND, fivebar_topic_names_LOGGER_REPLY, {}}),
       status_topic_(participant, fivebar_topic_names_LOGGER_STATUS),
-      status_writer_(participant, status_topic_, dds::writer_qos(dds::Profile::state)) {
+      status_writer_(participant, status_topic_, dds::writer_qos(dds::Profile::State)) {
   if (options_.start_recording) {
     try {
       start(resolve_topics(options_.topics), {});
@@ -230,7 +230,7 @@ void LoggerService::publish_status() {
     topic.samples = last_.topics[i].samples;
     topic.lost = last_.topics[i].lost;
   }
-  if (status_writer_.write(*status) != dds::Retcode::ok)
+  if (status_writer_.write(*status) != dds::Retcode::Ok)
     logger_->warn("could not publish the logger status");
   next_status_ = Clock::now() + kStatusPeriod;
 }

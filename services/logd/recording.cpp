@@ -30,7 +30,7 @@ const dds::Qos* recording_participant_qos() {
 
 /// The format a file of that extension is in; `otherwise` for another extension.
 recorder::LogFormat format_of(const std::string& extension, recorder::LogFormat otherwise) {
-  for (auto format : {recorder::LogFormat::mcap, recorder::LogFormat::sqlite}) {
+  for (auto format : {recorder::LogFormat::Mcap, recorder::LogFormat::Sqlite}) {
     if (extension == recorder::file_extension(format)) return format;
   }
   return otherwise;
@@ -50,9 +50,9 @@ Recording::Recording(const dds::Participant& participant, RecordingOptions optio
       logger_(std::move(logger)),
       participant_(participant.domain_id(), recording_participant_qos()),
       service_topic_(participant_, fivebar_topic_names_SERVICE_STATUS),
-      services_(participant_, service_topic_, dds::reader_qos(dds::Profile::durable).keep_last(4)),
+      services_(participant_, service_topic_, dds::reader_qos(dds::Profile::Durable).keep_last(4)),
       robot_topic_(participant_, fivebar_topic_names_ROBOT_DESCRIPTION),
-      robot_descriptions_(participant_, robot_topic_, dds::reader_qos(dds::Profile::durable)),
+      robot_descriptions_(participant_, robot_topic_, dds::reader_qos(dds::Profile::Durable)),
       wake_(participant_),
       waitset_(participant_) {
   run_start_ns_ = recorder::wall_clock_ns();
@@ -114,7 +114,7 @@ void Recording::drain(Stream& stream) {
 
 void Recording::service(Clock::time_point now) {
   if (finished_ || write_failed_ || now < next_commit_) return;
-  commit(Commit::when_changed);
+  commit(Commit::WhenChanged);
   next_commit_ = now + options_.batch;
   const bool too_big = options_.split_size > 0 && file_bytes_ >= options_.split_size;
   const bool too_long =
@@ -124,7 +124,7 @@ void Recording::service(Clock::time_point now) {
 
 void Recording::split(const std::string& file_name) {
   if (finished_) return;
-  commit(Commit::always);
+  commit(Commit::Always);
   // The new file first: when it cannot be made, recording goes on in the current one.
   auto next = open_file(file_name);
   writer_->close();
@@ -140,7 +140,7 @@ void Recording::finish() {
   if (receiver_.joinable()) receiver_.join();
   if (!write_failed_) {
     for (auto& stream : streams_) drain(*stream);
-    commit(Commit::always);
+    commit(Commit::Always);
   }
   writer_->close();
   logger_->info("closed {}: {} samples in {} files, {} lost", writer_->path().string(), samples_,
@@ -173,7 +173,7 @@ void Recording::commit(Commit when) {
   }
   recorder::Metadata metadata = file_metadata();
   // An idle logger would otherwise rewrite the same pages every window (disk wear, WAL growth).
-  if (when == Commit::when_changed && committing_.empty() && !qos_changed &&
+  if (when == Commit::WhenChanged && committing_.empty() && !qos_changed &&
       metadata == committed_metadata_) {
     return;
   }

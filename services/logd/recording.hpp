@@ -34,7 +34,7 @@ struct RecordingOptions {
   std::chrono::milliseconds batch{100};        ///< commit window
   recorder::Metadata metadata;                 ///< written into every file (recorder, host...)
   /// Of the files: a chosen name ending in .mcap or .db3 is in that format, any other in this one.
-  recorder::LogFormat format = recorder::LogFormat::mcap;
+  recorder::LogFormat format = recorder::LogFormat::Mcap;
 };
 
 /// Counts of one recorded topic since the run started.
@@ -118,7 +118,7 @@ class Recording {
   void drain(Stream& stream);
   /// Writes the samples received since the last commit with the file's metadata. An idle window
   /// (no sample, metadata and writers' QoS unchanged) writes nothing unless `always`.
-  enum class Commit { when_changed, always };
+  enum class Commit { WhenChanged, Always };
   void commit(Commit when);
   std::unique_ptr<recorder::LogWriter> open_file(const std::string& file_name);
   recorder::Metadata file_metadata();

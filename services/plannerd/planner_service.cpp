@@ -54,10 +54,10 @@ PlannerService::PlannerService(const dds::Participant& participant, PlannerOptio
       monitor_(participant),
       map_topic_(participant, fivebar_topic_names_JOINT_SPACE_MAP),
       obstacle_topic_(participant, fivebar_topic_names_OBSTACLE_SET),
-      map_reader_(participant, map_topic_, dds::reader_qos(dds::Profile::durable)),
-      obstacle_reader_(participant, obstacle_topic_, dds::reader_qos(dds::Profile::durable)),
+      map_reader_(participant, map_topic_, dds::reader_qos(dds::Profile::Durable)),
+      obstacle_reader_(participant, obstacle_topic_, dds::reader_qos(dds::Profile::Durable)),
       joint_topic_(participant, fivebar_topic_names_JOINT_STATE_MONITOR),
-      joint_reader_(participant, joint_topic_, dds::reader_qos(dds::Profile::telemetry)) {
+      joint_reader_(participant, joint_topic_, dds::reader_qos(dds::Profile::Telemetry)) {
   for (const std::string& name : options_.robots) {
     auto robot = std::make_shared<const model::RobotModel>(model::resolve_robot(name));
     models_[robot->name] = robot;
@@ -387,10 +387,10 @@ void PlannerService::try_build(const std::string& robot_id) {
   const PendingMap map = std::move(pending->second);
   pending_maps_.erase(pending);
   if (Adoption adoption = adoption_of(robot_id, map.version, map.content_hash);
-      adoption.verdict != Adoption::Verdict::adopt) {
-    if (adoption.verdict == Adoption::Verdict::refuse) logger_->error("{}", adoption.reason);
+      adoption.verdict != Adoption::Verdict::Adopt) {
+    if (adoption.verdict == Adoption::Verdict::Refuse) logger_->error("{}", adoption.reason);
     std::scoped_lock lock(environment_mutex_);
-    if (adoption.verdict == Adoption::Verdict::refuse)
+    if (adoption.verdict == Adoption::Verdict::Refuse)
       environment_problems_[robot_id] = std::move(adoption.reason);
     return;
   }
@@ -442,18 +442,18 @@ PlannerService::Adoption PlannerService::adoption_of(const std::string& robot_id
   const std::string map =
       "map version " + std::to_string(version) + " (" + content_hash + ") of robot " + robot_id;
   if (version < newest.version) {
-    return {Adoption::Verdict::refuse, map + " refused: this planner plans on version " +
+    return {Adoption::Verdict::Refuse, map + " refused: this planner plans on version " +
                                            std::to_string(newest.version) +
                                            " and never goes back to an older one (envd restarted "
                                            "without its state?); restart plannerd "
                                            "to accept it"};
   }
   if (version == newest.version && content_hash != newest.content_hash) {
-    return {Adoption::Verdict::refuse, map + " refused: version " + std::to_string(version) +
+    return {Adoption::Verdict::Refuse, map + " refused: version " + std::to_string(version) +
                                            " is already the map " + newest.content_hash};
   }
   if (version == newest.version)
-    return {Adoption::Verdict::already_held, {}};  // envd published it again
+    return {Adoption::Verdict::AlreadyHeld, {}};  // envd published it again
   return {};
 }
 

@@ -115,7 +115,7 @@ class PlannerService {
   /// Whether a map of this version and hash replaces what the robot's planner holds: a planner
   /// never trades its map for an older version, nor for another map under a version it has.
   struct Adoption {
-    enum class Verdict { adopt, already_held, refuse } verdict = Verdict::adopt;
+    enum class Verdict { Adopt, AlreadyHeld, Refuse } verdict = Verdict::Adopt;
     std::string reason;  ///< of a refusal
   };
   Adoption adoption_of(const std::string& robot_id, std::uint64_t version,

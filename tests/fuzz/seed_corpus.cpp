@@ -49,7 +49,7 @@ std::vector<std::byte> big_endian(const T& sample) {
 template <class T>
 void write_encodings(const fs::path& dir, const std::string& name, const T& sample) {
   write_file(dir / (name + "_xcdr1"), dds::serialize(sample));
-  write_file(dir / (name + "_xcdr2"), dds::serialize(sample, dds::Encoding::xcdr2));
+  write_file(dir / (name + "_xcdr2"), dds::serialize(sample, dds::Encoding::Xcdr2));
   write_file(dir / (name + "_big_endian"), big_endian(sample));
 }
 

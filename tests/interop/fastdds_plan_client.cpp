@@ -59,12 +59,12 @@ constexpr const char* kProfile = "fivebar_loopback";
 
 enum Exit { kOk = 0, kNotOk = 1, kUsage = 2, kNoServer = 3, kError = 4 };
 
-enum class Mode { plan, execution, obstacles, logger, monitor };
+enum class Mode { Plan, Execution, Obstacles, Logger, Monitor };
 
 struct Options {
   std::string profile_file;
   int domain = 0;
-  Mode mode = Mode::plan;
+  Mode mode = Mode::Plan;
   int calls = 1;
   std::string client_id = "fastdds-client";
   std::vector<double> start{0.0, 0.0};  // q1, q3 [rad]
@@ -503,15 +503,15 @@ int monitor(Domain& domain, const Options& options) {
 int run(const Options& options) {
   Domain domain(options);
   switch (options.mode) {
-    case Mode::plan:
+    case Mode::Plan:
       return plan(domain, options);
-    case Mode::execution:
+    case Mode::Execution:
       return execution(domain, options);
-    case Mode::obstacles:
+    case Mode::Obstacles:
       return obstacles(domain, options);
-    case Mode::logger:
+    case Mode::Logger:
       return logger(domain, options);
-    case Mode::monitor:
+    case Mode::Monitor:
       return monitor(domain, options);
   }
   return kUsage;
@@ -529,11 +529,11 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--domain", options.domain, "DDS domain id")->check(CLI::Range(0, 232));
-  const std::map<std::string, Mode> modes{{"plan", Mode::plan},
-                                          {"execution", Mode::execution},
-                                          {"obstacles", Mode::obstacles},
-                                          {"logger", Mode::logger},
-                                          {"monitor", Mode::monitor}};
+  const std::map<std::string, Mode> modes{{"plan", Mode::Plan},
+                                          {"execution", Mode::Execution},
+                                          {"obstacles", Mode::Obstacles},
+                                          {"logger", Mode::Logger},
+                                          {"monitor", Mode::Monitor}};
   app.add_option("--mode", options.mode, "plan, execution, obstacles, logger or monitor")
       ->transform(CLI::CheckedTransformer(modes, CLI::ignore_case));
   app.add_option("--calls", options.calls, "sequential calls (monitor: samples to read)")

@@ -25,7 +25,7 @@ class JointSequence {
  public:
   explicit JointSequence(const dds::Participant& participant)
       : topic_(participant, fivebar_topic_names_JOINT_STATE),
-        reader_(participant, topic_, dds::reader_qos(dds::Profile::state)) {}
+        reader_(participant, topic_, dds::reader_qos(dds::Profile::State)) {}
   std::uint64_t now() {
     for (int i = 0; i < 100 && !reader_.wait_for_data(DDS_MSECS(100)); ++i) {
     }

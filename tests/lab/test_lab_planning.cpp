@@ -112,7 +112,7 @@ class ReplyWitness {
   ReplyWitness(const dds::Participant& participant, std::string client_id)
       : client_id_(std::move(client_id)),
         topic_(participant, fivebar_topic_names_PLAN_RESPONSE),
-        reader_(participant, topic_, dds::reader_qos(dds::Profile::command)) {}
+        reader_(participant, topic_, dds::reader_qos(dds::Profile::Command)) {}
 
   void take() {
     while (reader_.take(buffer_).count > 0) {

@@ -48,7 +48,7 @@ TEST_P(LabRobots, ASecondExecdForOneRobotExitsWithStatusThreeAndOneExecutorAnswe
 
   dds::Topic<fivebar_ExecutionAck> ack_topic(mesh.participant(), fivebar_topic_names_EXECUTION_ACK);
   dds::Reader<fivebar_ExecutionAck> acks(mesh.participant(), ack_topic,
-                                         dds::reader_qos(dds::Profile::command));
+                                         dds::reader_qos(dds::Profile::Command));
   ExecutionClient client(
       mesh.participant(),
       {fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}}, "lab-twins");

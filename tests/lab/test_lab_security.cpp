@@ -95,7 +95,7 @@ dds::CallResult patient_plan(PlanClient& client, int k) {
       *request, response,
       {.attempt_timeout = DDS_MSECS(500), .attempts = 60, .match_timeout = DDS_SECS(30)});
   if (result.ok() && response->status != fivebar_PLAN_OK) {
-    result.status = dds::CallStatus::timeout;
+    result.status = dds::CallStatus::Timeout;
     result.message = "planner refused: " + std::string(dds::view(response->message));
   }
   return result;

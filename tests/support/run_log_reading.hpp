@@ -24,7 +24,7 @@ class StatusWatcher {
  public:
   explicit StatusWatcher(const dds::Participant& participant)
       : topic_(participant, fivebar_topic_names_LOGGER_STATUS),
-        reader_(participant, topic_, dds::reader_qos(dds::Profile::state)) {}
+        reader_(participant, topic_, dds::reader_qos(dds::Profile::State)) {}
 
   /// The newest status received so far (after waiting up to timeout for one matching done).
   template <class Done>

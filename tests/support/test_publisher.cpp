@@ -63,9 +63,9 @@ int main(int argc, char** argv) {
   dds::Topic<fivebar_ExecutionStatus> status_topic(participant,
                                                    fivebar_topic_names_EXECUTION_STATUS);
   dds::Writer<fivebar_JointState> joints(participant, joint_topic,
-                                         dds::writer_qos(dds::Profile::state));
+                                         dds::writer_qos(dds::Profile::State));
   dds::Writer<fivebar_ExecutionStatus> statuses(participant, status_topic,
-                                                dds::writer_qos(dds::Profile::state));
+                                                dds::writer_qos(dds::Profile::State));
   const bool with_status = status_rate > 0.0;
   if (!joints.wait_for_readers(readers, DDS_SECS(20)) ||
       (with_status && !statuses.wait_for_readers(readers, DDS_SECS(20)))) {
@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
     state.state = fivebar_STATE_EXECUTING;
     state.working_mode = fivebar_WM_MINUS_PLUS;
     if (skip_every == 0 || cycle % skip_every != 0) {
-      if (joints.write(state) == dds::Retcode::ok) {
+      if (joints.write(state) == dds::Retcode::Ok) {
         ++joint_count;
       } else {
         ++failed;
@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
       status.state = fivebar_STATE_EXECUTING;
       status.progress = static_cast<double>(cycle) / static_cast<double>(cycles);
       status.timing.cycles = cycle;
-      if (statuses.write(status) == dds::Retcode::ok) {
+      if (statuses.write(status) == dds::Retcode::Ok) {
         ++status_count;
       } else {
         ++failed;

@@ -43,7 +43,7 @@ class PlainReader {
  public:
   explicit PlainReader(const dds::Participant& participant)
       : topic_(participant, fivebar_topic_names_JOINT_STATE),
-        reader_(participant, topic_, dds::reader_qos(dds::Profile::state).keep_last(1000)),
+        reader_(participant, topic_, dds::reader_qos(dds::Profile::State).keep_last(1000)),
         buffer_(64) {
     dds::set_data_listener(reader_.handle(), &PlainReader::on_data, this, "bench bridge reader");
   }

@@ -96,13 +96,13 @@ void raw_ping_pong(benchmark::State& state) {
   dds::Topic<fivebar_PlanRequest> ping_topic(participant, "fivebar/bench_ping");
   dds::Topic<fivebar_PlanResponse> pong_topic(participant, "fivebar/bench_pong");
   dds::Writer<fivebar_PlanRequest> ping(participant, ping_topic,
-                                        dds::writer_qos(dds::Profile::command));
+                                        dds::writer_qos(dds::Profile::Command));
   dds::Reader<fivebar_PlanRequest> ping_in(participant, ping_topic,
-                                           dds::reader_qos(dds::Profile::command));
+                                           dds::reader_qos(dds::Profile::Command));
   dds::Writer<fivebar_PlanResponse> pong(participant, pong_topic,
-                                         dds::writer_qos(dds::Profile::command));
+                                         dds::writer_qos(dds::Profile::Command));
   dds::Reader<fivebar_PlanResponse> pong_in(participant, pong_topic,
-                                            dds::reader_qos(dds::Profile::command));
+                                            dds::reader_qos(dds::Profile::Command));
   if (!ping.wait_for_readers(1, kWait) || !pong.wait_for_readers(1, kWait)) {
     throw std::runtime_error("bench: ping/pong not matched");
   }
@@ -122,7 +122,7 @@ void raw_ping_pong(benchmark::State& state) {
   dds::SampleBuffer<fivebar_PlanResponse> buffer(1);
   for (auto _ : state) {
     ++request.request_id;
-    if (ping.write(request) != dds::Retcode::ok) {
+    if (ping.write(request) != dds::Retcode::Ok) {
       state.SkipWithError("ping write failed");
       break;
     }
@@ -150,10 +150,10 @@ ddsi_sertype* generic_plan_response_sertype(const dds::Participant& participant)
   dds::Topic<fivebar_PlanResponse> own_topic(participant, "fivebar/bench_cdr");
   dds::UntypedTopic generic_topic(participant, "fivebar/bench_cdr", &fivebar_PlanResponse_desc);
   dds::Writer<fivebar_PlanResponse> writer(participant, own_topic,
-                                           dds::writer_qos(dds::Profile::command));
+                                           dds::writer_qos(dds::Profile::Command));
   const dds_entity_t reader =
       dds_create_reader(participant.handle(), generic_topic.handle(),
-                        dds::reader_qos(dds::Profile::command).get(), nullptr);
+                        dds::reader_qos(dds::Profile::Command).get(), nullptr);
   if (reader < 0 || !writer.wait_for_readers(1, kWait))
     throw std::runtime_error("bench: cdr topic not matched");
   dds::Sample<fivebar_PlanResponse> sample;

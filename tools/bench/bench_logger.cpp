@@ -149,11 +149,11 @@ void ingest_vs_raw(benchmark::State& state) {
           raw_time += ingest_raw(dir.fresh("raw.db3"), rows);
           break;
         case 1:
-          t = ingest_recorder(dir.fresh("recorder.db3"), rows, recorder::LogFormat::sqlite);
+          t = ingest_recorder(dir.fresh("recorder.db3"), rows, recorder::LogFormat::Sqlite);
           recorder_time += t;
           break;
         default:
-          mcap_time += ingest_recorder(dir.fresh("recorder.mcap"), rows, recorder::LogFormat::mcap);
+          mcap_time += ingest_recorder(dir.fresh("recorder.mcap"), rows, recorder::LogFormat::Mcap);
       }
     }
     ++turn;
@@ -180,7 +180,7 @@ BENCHMARK(ingest_vs_raw)
 
 /// A log of `seconds` of 1 kHz joint states and 10 Hz execution status, in a scratch file.
 std::filesystem::path make_log(ScratchDir& dir, double seconds,
-                               recorder::LogFormat format = recorder::LogFormat::sqlite) {
+                               recorder::LogFormat format = recorder::LogFormat::Sqlite) {
   const auto file =
       dir.fresh(std::string("replay") + std::string(recorder::file_extension(format)));
   const auto n = static_cast<std::size_t>(seconds * 1000);
@@ -212,12 +212,12 @@ recorder::ReplayReport replay_through_dds(const std::filesystem::path& file, dou
   dds::UntypedTopic joint_topic(participant, *dds::find_topic(fivebar_topic_names_JOINT_STATE));
   dds::UntypedTopic status_topic(participant,
                                  *dds::find_topic(fivebar_topic_names_EXECUTION_STATUS));
-  dds::SerializedWriter joints(publisher, joint_topic, dds::writer_qos(dds::Profile::state));
-  dds::SerializedWriter statuses(publisher, status_topic, dds::writer_qos(dds::Profile::state));
+  dds::SerializedWriter joints(publisher, joint_topic, dds::writer_qos(dds::Profile::State));
+  dds::SerializedWriter statuses(publisher, status_topic, dds::writer_qos(dds::Profile::State));
   dds::SerializedReader joint_reader(subscriber, joint_topic,
-                                     dds::reader_qos(dds::Profile::state).keep_all());
+                                     dds::reader_qos(dds::Profile::State).keep_all());
   dds::SerializedReader status_reader(subscriber, status_topic,
-                                      dds::reader_qos(dds::Profile::state).keep_all());
+                                      dds::reader_qos(dds::Profile::State).keep_all());
   const auto deadline = Clock::now() + std::chrono::seconds(10);
   while ((joints.matched() == 0 || statuses.matched() == 0) && Clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -238,7 +238,7 @@ recorder::ReplayReport replay_through_dds(const std::filesystem::path& file, dou
   const auto report = recorder::replay(
       log, options,
       [&](const recorder::MessageView& message) {
-        return (message.topic_id == 1 ? joints : statuses).write(message.data) == dds::Retcode::ok;
+        return (message.topic_id == 1 ? joints : statuses).write(message.data) == dds::Retcode::Ok;
       },
       never);
   stop = true;
@@ -270,7 +270,7 @@ BENCHMARK(replay_1x)
 void replay_max(benchmark::State& state) {
   ScratchDir dir;
   const auto file = make_log(
-      dir, 20.0, state.range(0) == 1 ? recorder::LogFormat::mcap : recorder::LogFormat::sqlite);
+      dir, 20.0, state.range(0) == 1 ? recorder::LogFormat::Mcap : recorder::LogFormat::Sqlite);
   recorder::ReplayReport report;
   for (auto _ : state) {
     report = replay_through_dds(file, std::numeric_limits<double>::infinity());

@@ -91,15 +91,15 @@ void move2(fivebar_PlanRequest& request, double period) {
 
 /// New requests are planned; a repeated one (same request id) is answered from plannerd's reply
 /// cache on its receiving thread: the mesh's transport alone, with the plan's payload.
-enum class Calls { fresh, repeated };
+enum class Calls { Fresh, Repeated };
 
 /// One call, a new request id each time unless repeated; false (and the benchmark skipped) unless
 /// the reply has `expected` status.
 bool call_once(benchmark::State& state, PlanClient& client,
                dds::Sample<fivebar_PlanRequest>& request,
                dds::Sample<fivebar_PlanResponse>& response,
-               fivebar_PlanStatus expected = fivebar_PLAN_OK, Calls calls = Calls::fresh) {
-  if (calls == Calls::fresh) request->request_id = 0;
+               fivebar_PlanStatus expected = fivebar_PLAN_OK, Calls calls = Calls::Fresh) {
+  if (calls == Calls::Fresh) request->request_id = 0;
   const dds::CallResult result = client.call(*request, response, {.attempt_timeout = DDS_SECS(10)});
   if (!result.ok() || response->status != expected) {
     state.SkipWithError(result.ok() ? dds::view(response->message).data() : result.message.c_str());
@@ -170,7 +170,7 @@ constexpr double kWarmUpTime = 1.5;
 /// reported.
 void time_calls(benchmark::State& state, const Mesh& mesh, PlanClient& client,
                 dds::Sample<fivebar_PlanRequest>& request, fivebar_PlanStatus expected,
-                double min_time_s, Calls calls = Calls::fresh) {
+                double min_time_s, Calls calls = Calls::Fresh) {
   dds::Sample<fivebar_PlanResponse> response;
   // Warm up: the first call matches and plans; the calls after it reach the steady state that
   // ddsperf's figures describe (a fresh plannerd's first thousands of back-to-back calls
@@ -190,7 +190,7 @@ void time_calls(benchmark::State& state, const Mesh& mesh, PlanClient& client,
     const auto sent = Clock::now();
     if (!call_once(state, client, request, response, expected, calls)) return;
     const double trip = std::chrono::duration<double>(Clock::now() - sent).count();
-    const double compute = calls == Calls::fresh ? response->planning_time : 0.0;
+    const double compute = calls == Calls::Fresh ? response->planning_time : 0.0;
     reply_legs.push_back(1e-9 *
                          static_cast<double>(dds_time() - client.reply_info().source_timestamp));
     trips.push_back(trip);
@@ -249,7 +249,7 @@ void cached_round_trip(benchmark::State& state) {
                     {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}});
   dds::Sample<fivebar_PlanRequest> request;
   move2(*request, static_cast<double>(state.range(0)) * 1e-6);
-  time_calls(state, mesh, client, request, fivebar_PLAN_OK, kShortMinTime, Calls::repeated);
+  time_calls(state, mesh, client, request, fivebar_PLAN_OK, kShortMinTime, Calls::Repeated);
 }
 BENCHMARK(cached_round_trip)
     ->Name("mesh/cached_round_trip")

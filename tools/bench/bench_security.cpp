@@ -255,12 +255,12 @@ void joint_state(benchmark::State& state, Mode mode) {
   Mesh mesh(mode, true);
   const dds::Topic<fivebar_JointState> topic(mesh.participant, fivebar_topic_names_JOINT_STATE);
   dds::Reader<fivebar_JointState> reader(mesh.participant, topic,
-                                         dds::reader_qos(dds::Profile::state).keep_last(1000));
+                                         dds::reader_qos(dds::Profile::State).keep_last(1000));
   dds::SampleBuffer<fivebar_JointState> samples(256);
   const dds::Topic<fivebar_ExecutionStatus> status_topic(mesh.participant,
                                                          fivebar_topic_names_EXECUTION_STATUS);
   dds::Reader<fivebar_ExecutionStatus> status_reader(mesh.participant, status_topic,
-                                                     dds::reader_qos(dds::Profile::state));
+                                                     dds::reader_qos(dds::Profile::State));
   dds::SampleBuffer<fivebar_ExecutionStatus> statuses(16);
   std::uint64_t taken = 0;
   std::uint64_t first_sequence = 0;

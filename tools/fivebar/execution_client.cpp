@@ -33,7 +33,7 @@ RobotPosition read_robot_position(const dds::Participant& participant, const std
                                   double wait) {
   const auto seen =
       latest_by_robot<fivebar_JointState>(participant, fivebar_topic_names_JOINT_STATE_MONITOR,
-                                          dds::reader_qos(dds::Profile::telemetry), robot_id, wait);
+                                          dds::reader_qos(dds::Profile::Telemetry), robot_id, wait);
   if (seen.empty()) {
     throw CommandFailed(
         "no joint state" + (robot_id.empty() ? std::string() : " of robot " + robot_id) +
@@ -68,7 +68,7 @@ ExecutionClient::ExecutionClient(const dds::Participant& participant, std::strin
               std::move(client_id)),
       status_topic_(participant, fivebar_topic_names_EXECUTION_STATUS),
       status_reader_(participant, status_topic_,
-                     dds::reader_qos(dds::Profile::state).keep_last(64)) {}
+                     dds::reader_qos(dds::Profile::State).keep_last(64)) {}
 
 AckReply ExecutionClient::send(fivebar_ExecutionCommand& command, double wait) {
   dds::Sample<fivebar_ExecutionAck> ack;

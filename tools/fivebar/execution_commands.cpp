@@ -312,7 +312,7 @@ nlohmann::json control_status_json(const fivebar_ExecutionStatus& s) {
 void run_control_show(const CommandOptions& options) {
   const dds::Participant participant(domain_config(options.mesh));
   const auto statuses = latest_by_robot<fivebar_ExecutionStatus>(
-      participant, fivebar_topic_names_EXECUTION_STATUS, dds::reader_qos(dds::Profile::state),
+      participant, fivebar_topic_names_EXECUTION_STATUS, dds::reader_qos(dds::Profile::State),
       options.robot, options.mesh.wait);
   if (statuses.empty()) {
     throw CommandFailed("control show: no execution status" +
@@ -469,9 +469,9 @@ void run_monitor(const MonitorOptions& options) {
                                                    fivebar_topic_names_EXECUTION_STATUS);
   dds::Topic<fivebar_JointState> joint_topic(participant, fivebar_topic_names_JOINT_STATE_MONITOR);
   dds::Reader<fivebar_ExecutionStatus> statuses(subscriber, status_topic,
-                                                dds::reader_qos(dds::Profile::state));
+                                                dds::reader_qos(dds::Profile::State));
   dds::Reader<fivebar_JointState> joints(subscriber, joint_topic,
-                                         dds::reader_qos(dds::Profile::telemetry));
+                                         dds::reader_qos(dds::Profile::Telemetry));
   dds::SampleBuffer<fivebar_ExecutionStatus> status_buffer(16);
   dds::SampleBuffer<fivebar_JointState> joint_buffer(64);
   std::map<std::string, RobotView> views;

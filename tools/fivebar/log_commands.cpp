@@ -445,7 +445,7 @@ void run_replay(const ReplayOptions& options) {
     const recorder::ReplayReport report = recorder::replay(
         log, replay,
         [&](const recorder::MessageView& message) {
-          return writers.at(message.topic_id)->write(message.data) == dds::Retcode::ok;
+          return writers.at(message.topic_id)->write(message.data) == dds::Retcode::Ok;
         },
         g_stop_replay);
     // Reliable readers get the last samples before the writers go.

@@ -210,7 +210,7 @@ void show_obstacles(const ObstacleOptions& options) {
   }
   dds::Topic<fivebar_ObstacleSet> topic(participant, fivebar_topic_names_OBSTACLE_SET);
   dds::Reader<fivebar_ObstacleSet> reader(participant, topic,
-                                          dds::reader_qos(dds::Profile::durable));
+                                          dds::reader_qos(dds::Profile::Durable));
   dds::SampleBuffer<fivebar_ObstacleSet> buffer(16);
   std::map<std::string, nlohmann::json> robots;
   // Durable sets arrive once the reader is matched; stop after a quiet spell once some came.

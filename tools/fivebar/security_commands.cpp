@@ -78,12 +78,12 @@ constexpr std::array<std::string_view, 12> kReplayableTopics{
     kJointStateMonitor, kServiceStatus,    kLoggerReply,     kLoggerStatus};
 
 /// Where a rule applies: the live (default) partition only, any partition, or `replay` only.
-enum class Partitions { live, any, replay };
+enum class Partitions { Live, Any, Replay };
 
 /// A publish or subscribe rule of a permissions grant.
 struct Rule {
   std::vector<std::string_view> topics;
-  Partitions partitions = Partitions::live;
+  Partitions partitions = Partitions::Live;
 };
 
 /// What an identity of a role may do: the least it needs (issue 19).
@@ -112,16 +112,16 @@ const std::vector<Role>& roles() {
       {"logd",
        "fivebar-logd: records every topic of every partition, answers logger commands",
        {{{kLoggerReply, kLoggerStatus, kServiceStatus}}},
-       {{{kAnyTopic}, Partitions::any}}},
+       {{{kAnyTopic}, Partitions::Any}}},
       {"operator",
        "a person or script that plans, executes, sets obstacles and records",
        {{{kPlanRequest, kExecutionCommand, kObstacleCommand, kLoggerCommand}}},
-       {{{kAnyTopic}, Partitions::any}}},
-      {"viewer", "reads everything, writes nothing", {}, {{{kAnyTopic}, Partitions::any}}},
+       {{{kAnyTopic}, Partitions::Any}}},
+      {"viewer", "reads everything, writes nothing", {}, {{{kAnyTopic}, Partitions::Any}}},
       {"replay",
        "fivebar replay: republishes logs into the 'replay' partition only",
-       {{{kReplayableTopics.begin(), kReplayableTopics.end()}, Partitions::replay}},
-       {{{kAnyTopic}, Partitions::replay}}},
+       {{{kReplayableTopics.begin(), kReplayableTopics.end()}, Partitions::Replay}},
+       {{{kAnyTopic}, Partitions::Replay}}},
   };
   return table;
 }
@@ -454,9 +454,9 @@ std::string criteria_xml(const char* kind, const Rule& rule) {
   for (std::string_view topic : rule.topics) xml << "            <topic>" << topic << "</topic>\n";
   xml << "          </topics>\n";
   // Without <partitions> a rule allows only the default partition: the live one.
-  if (rule.partitions != Partitions::live) {
+  if (rule.partitions != Partitions::Live) {
     xml << "          <partitions><partition>"
-        << (rule.partitions == Partitions::any ? "*" : "replay") << "</partition></partitions>\n";
+        << (rule.partitions == Partitions::Any ? "*" : "replay") << "</partition></partitions>\n";
   }
   xml << "        </" << kind << ">\n";
   return xml.str();
@@ -771,8 +771,8 @@ bool security_configured() {
 }  // namespace
 
 bool refused_by_security(const dds::Error& error) {
-  if (error.code() == dds::Retcode::not_allowed_by_security) return true;
-  return error.code() == dds::Retcode::error &&
+  if (error.code() == dds::Retcode::NotAllowedBySecurity) return true;
+  return error.code() == dds::Retcode::Error &&
          std::string_view(error.what()).starts_with("create participant") && security_configured();
 }
 

@@ -13,62 +13,62 @@ template <Retcode C>
 }  // namespace
 
 Retcode to_retcode(dds_return_t rc) noexcept {
-  if (rc >= 0) return Retcode::ok;
+  if (rc >= 0) return Retcode::Ok;
   for (Retcode code : kAllRetcodes) {
     if (static_cast<dds_return_t>(code) == rc) return code;
   }
-  return Retcode::error;
+  return Retcode::Error;
 }
 
 std::string_view retcode_name(Retcode code) noexcept {
   switch (code) {
-    case Retcode::ok:
+    case Retcode::Ok:
       return "DDS_RETCODE_OK";
-    case Retcode::error:
+    case Retcode::Error:
       return "DDS_RETCODE_ERROR";
-    case Retcode::unsupported:
+    case Retcode::Unsupported:
       return "DDS_RETCODE_UNSUPPORTED";
-    case Retcode::bad_parameter:
+    case Retcode::BadParameter:
       return "DDS_RETCODE_BAD_PARAMETER";
-    case Retcode::precondition_not_met:
+    case Retcode::PreconditionNotMet:
       return "DDS_RETCODE_PRECONDITION_NOT_MET";
-    case Retcode::out_of_resources:
+    case Retcode::OutOfResources:
       return "DDS_RETCODE_OUT_OF_RESOURCES";
-    case Retcode::not_enabled:
+    case Retcode::NotEnabled:
       return "DDS_RETCODE_NOT_ENABLED";
-    case Retcode::immutable_policy:
+    case Retcode::ImmutablePolicy:
       return "DDS_RETCODE_IMMUTABLE_POLICY";
-    case Retcode::inconsistent_policy:
+    case Retcode::InconsistentPolicy:
       return "DDS_RETCODE_INCONSISTENT_POLICY";
-    case Retcode::already_deleted:
+    case Retcode::AlreadyDeleted:
       return "DDS_RETCODE_ALREADY_DELETED";
-    case Retcode::timeout:
+    case Retcode::Timeout:
       return "DDS_RETCODE_TIMEOUT";
-    case Retcode::no_data:
+    case Retcode::NoData:
       return "DDS_RETCODE_NO_DATA";
-    case Retcode::illegal_operation:
+    case Retcode::IllegalOperation:
       return "DDS_RETCODE_ILLEGAL_OPERATION";
-    case Retcode::not_allowed_by_security:
+    case Retcode::NotAllowedBySecurity:
       return "DDS_RETCODE_NOT_ALLOWED_BY_SECURITY";
-    case Retcode::in_progress:
+    case Retcode::InProgress:
       return "DDS_RETCODE_IN_PROGRESS";
-    case Retcode::try_again:
+    case Retcode::TryAgain:
       return "DDS_RETCODE_TRY_AGAIN";
-    case Retcode::interrupted:
+    case Retcode::Interrupted:
       return "DDS_RETCODE_INTERRUPTED";
-    case Retcode::not_allowed:
+    case Retcode::NotAllowed:
       return "DDS_RETCODE_NOT_ALLOWED";
-    case Retcode::host_not_found:
+    case Retcode::HostNotFound:
       return "DDS_RETCODE_HOST_NOT_FOUND";
-    case Retcode::no_network:
+    case Retcode::NoNetwork:
       return "DDS_RETCODE_NO_NETWORK";
-    case Retcode::no_connection:
+    case Retcode::NoConnection:
       return "DDS_RETCODE_NO_CONNECTION";
-    case Retcode::not_enough_space:
+    case Retcode::NotEnoughSpace:
       return "DDS_RETCODE_NOT_ENOUGH_SPACE";
-    case Retcode::out_of_range:
+    case Retcode::OutOfRange:
       return "DDS_RETCODE_OUT_OF_RANGE";
-    case Retcode::not_found:
+    case Retcode::NotFound:
       return "DDS_RETCODE_NOT_FOUND";
   }
   return "DDS_RETCODE_UNKNOWN";
@@ -85,56 +85,56 @@ Error::Error(Retcode code, dds_return_t rc, std::string_view what)
 
 void throw_error(dds_return_t rc, std::string_view what) {
   switch (to_retcode(rc)) {
-    case Retcode::ok:
-      throw Error(Retcode::ok, rc, std::string(what) + " (success thrown as error)");
-    case Retcode::error:
-      raise<Retcode::error>(rc, what);
-    case Retcode::unsupported:
-      raise<Retcode::unsupported>(rc, what);
-    case Retcode::bad_parameter:
-      raise<Retcode::bad_parameter>(rc, what);
-    case Retcode::precondition_not_met:
-      raise<Retcode::precondition_not_met>(rc, what);
-    case Retcode::out_of_resources:
-      raise<Retcode::out_of_resources>(rc, what);
-    case Retcode::not_enabled:
-      raise<Retcode::not_enabled>(rc, what);
-    case Retcode::immutable_policy:
-      raise<Retcode::immutable_policy>(rc, what);
-    case Retcode::inconsistent_policy:
-      raise<Retcode::inconsistent_policy>(rc, what);
-    case Retcode::already_deleted:
-      raise<Retcode::already_deleted>(rc, what);
-    case Retcode::timeout:
-      raise<Retcode::timeout>(rc, what);
-    case Retcode::no_data:
-      raise<Retcode::no_data>(rc, what);
-    case Retcode::illegal_operation:
-      raise<Retcode::illegal_operation>(rc, what);
-    case Retcode::not_allowed_by_security:
-      raise<Retcode::not_allowed_by_security>(rc, what);
-    case Retcode::in_progress:
-      raise<Retcode::in_progress>(rc, what);
-    case Retcode::try_again:
-      raise<Retcode::try_again>(rc, what);
-    case Retcode::interrupted:
-      raise<Retcode::interrupted>(rc, what);
-    case Retcode::not_allowed:
-      raise<Retcode::not_allowed>(rc, what);
-    case Retcode::host_not_found:
-      raise<Retcode::host_not_found>(rc, what);
-    case Retcode::no_network:
-      raise<Retcode::no_network>(rc, what);
-    case Retcode::no_connection:
-      raise<Retcode::no_connection>(rc, what);
-    case Retcode::not_enough_space:
-      raise<Retcode::not_enough_space>(rc, what);
-    case Retcode::out_of_range:
-      raise<Retcode::out_of_range>(rc, what);
-    case Retcode::not_found:
-      raise<Retcode::not_found>(rc, what);
+    case Retcode::Ok:
+      throw Error(Retcode::Ok, rc, std::string(what) + " (success thrown as error)");
+    case Retcode::Error:
+      raise<Retcode::Error>(rc, what);
+    case Retcode::Unsupported:
+      raise<Retcode::Unsupported>(rc, what);
+    case Retcode::BadParameter:
+      raise<Retcode::BadParameter>(rc, what);
+    case Retcode::PreconditionNotMet:
+      raise<Retcode::PreconditionNotMet>(rc, what);
+    case Retcode::OutOfResources:
+      raise<Retcode::OutOfResources>(rc, what);
+    case Retcode::NotEnabled:
+      raise<Retcode::NotEnabled>(rc, what);
+    case Retcode::ImmutablePolicy:
+      raise<Retcode::ImmutablePolicy>(rc, what);
+    case Retcode::InconsistentPolicy:
+      raise<Retcode::InconsistentPolicy>(rc, what);
+    case Retcode::AlreadyDeleted:
+      raise<Retcode::AlreadyDeleted>(rc, what);
+    case Retcode::Timeout:
+      raise<Retcode::Timeout>(rc, what);
+    case Retcode::NoData:
+      raise<Retcode::NoData>(rc, what);
+    case Retcode::IllegalOperation:
+      raise<Retcode::IllegalOperation>(rc, what);
+    case Retcode::NotAllowedBySecurity:
+      raise<Retcode::NotAllowedBySecurity>(rc, what);
+    case Retcode::InProgress:
+      raise<Retcode::InProgress>(rc, what);
+    case Retcode::TryAgain:
+      raise<Retcode::TryAgain>(rc, what);
+    case Retcode::Interrupted:
+      raise<Retcode::Interrupted>(rc, what);
+    case Retcode::NotAllowed:
+      raise<Retcode::NotAllowed>(rc, what);
+    case Retcode::HostNotFound:
+      raise<Retcode::HostNotFound>(rc, what);
+    case Retcode::NoNetwork:
+      raise<Retcode::NoNetwork>(rc, what);
+    case Retcode::NoConnection:
+      raise<Retcode::NoConnection>(rc, what);
+    case Retcode::NotEnoughSpace:
+      raise<Retcode::NotEnoughSpace>(rc, what);
+    case Retcode::OutOfRange:
+      raise<Retcode::OutOfRange>(rc, what);
+    case Retcode::NotFound:
+      raise<Retcode::NotFound>(rc, what);
   }
-  raise<Retcode::error>(rc, what);
+  raise<Retcode::Error>(rc, what);
 }
 
 }  // namespace fivebar::dds

@@ -35,7 +35,7 @@ Heartbeat::Heartbeat(const Participant& participant, ServiceIdentity identity,
       period_(period),
       started_(std::chrono::steady_clock::now()),
       topic_(participant, fivebar_topic_names_SERVICE_STATUS),
-      writer_(participant, topic_, writer_qos(Profile::durable)) {
+      writer_(participant, topic_, writer_qos(Profile::Durable)) {
   if (identity_.instance_id.empty()) identity_.instance_id = default_instance_id();
   identity_.validate();
   if (period_ <= std::chrono::milliseconds(0))
@@ -101,7 +101,7 @@ void Heartbeat::run() {
 
 ServiceMonitor::ServiceMonitor(const Participant& participant)
     : topic_(participant, fivebar_topic_names_SERVICE_STATUS),
-      reader_(participant, topic_, reader_qos(Profile::durable)) {}
+      reader_(participant, topic_, reader_qos(Profile::Durable)) {}
 
 std::vector<ServiceView> ServiceMonitor::alive() {
   std::vector<ServiceView> views;

@@ -60,13 +60,13 @@ Qos& Qos::partitions(const std::vector<std::string>& names) {
 
 std::string_view profile_name(Profile profile) noexcept {
   switch (profile) {
-    case Profile::command:
+    case Profile::Command:
       return "command";
-    case Profile::state:
+    case Profile::State:
       return "state";
-    case Profile::durable:
+    case Profile::Durable:
       return "durable";
-    case Profile::telemetry:
+    case Profile::Telemetry:
       return "telemetry";
   }
   return "unknown";
@@ -76,14 +76,14 @@ Qos reader_qos(Profile profile) {
   Qos qos;
   qos.keep_last(1);
   switch (profile) {
-    case Profile::command:
-    case Profile::state:
+    case Profile::Command:
+    case Profile::State:
       qos.reliable().volatile_durability();
       break;
-    case Profile::durable:
+    case Profile::Durable:
       qos.reliable().transient_local();
       break;
-    case Profile::telemetry:
+    case Profile::Telemetry:
       qos.best_effort().volatile_durability();
       break;
   }
@@ -96,7 +96,7 @@ Qos writer_qos(Profile profile) {
   // keep-last writer only after 80 ms without a write, so under a steady stream of calls such a
   // writer kept every sample it ever sent; a keep-all writer is acknowledged as it goes (its
   // watermarks), and readers still see one sample per instance.
-  if (profile == Profile::command) qos.keep_all();
+  if (profile == Profile::Command) qos.keep_all();
   qos.liveliness_automatic(kLivelinessLease);
   return qos;
 }

@@ -37,13 +37,13 @@ std::uint64_t clock_seeded_id() noexcept {
 
 std::string_view call_status_name(CallStatus status) noexcept {
   switch (status) {
-    case CallStatus::ok:
+    case CallStatus::Ok:
       return "ok";
-    case CallStatus::no_server:
+    case CallStatus::NoServer:
       return "no_server";
-    case CallStatus::timeout:
+    case CallStatus::Timeout:
       return "timeout";
-    case CallStatus::error:
+    case CallStatus::Error:
       return "error";
   }
   return "unknown";

@@ -67,11 +67,11 @@ WriterLiveliness RequestWriters::liveliness(std::string_view client_id, std::uin
 }
 
 WriterLiveliness RequestWriters::liveliness(dds_instance_handle_t writer) const {
-  if (writer == 0) return WriterLiveliness::unknown;
+  if (writer == 0) return WriterLiveliness::Unknown;
   std::scoped_lock lock(mutex_);
   const auto seen = alive_.find(writer);
-  if (seen == alive_.end()) return WriterLiveliness::unknown;
-  return seen->second ? WriterLiveliness::alive : WriterLiveliness::lost;
+  if (seen == alive_.end()) return WriterLiveliness::Unknown;
+  return seen->second ? WriterLiveliness::Alive : WriterLiveliness::Lost;
 }
 
 }  // namespace fivebar::dds

@@ -156,7 +156,7 @@ ReadResult SerializedReader::take_into(Sink sink, void* context) noexcept {
     }
     ddsi_serdata_unref(d);
   }
-  return {Retcode::ok, count};
+  return {Retcode::Ok, count};
 }
 
 LossCounts SerializedReader::losses() const noexcept {
@@ -174,7 +174,7 @@ MatchCounts SerializedReader::match_counts() const {
 }
 
 Retcode SerializedWriter::write(SerializedView bytes) noexcept {
-  if (bytes.size() < kHeaderSize || bytes.size() > UINT32_MAX) return Retcode::bad_parameter;
+  if (bytes.size() < kHeaderSize || bytes.size() > UINT32_MAX) return Retcode::BadParameter;
   BytesSerdata serdata{};
   ddsi_serdata_init(&serdata.c, &kBytesSertype, SDK_DATA);
   serdata.data = bytes.data();
@@ -196,7 +196,7 @@ bool SerializedWriter::wait_for_acks(dds_duration_t timeout) const noexcept {
 
 std::vector<std::byte> serialize(const void* sample, const dds_topic_descriptor_t* descriptor,
                                  Encoding encoding) {
-  const bool xcdr2 = encoding == Encoding::xcdr2;
+  const bool xcdr2 = encoding == Encoding::Xcdr2;
   dds_ostream_t os;
   dds_ostream_init(&os, 0, xcdr2 ? CDR_ENC_VERSION_2 : CDR_ENC_VERSION_1);
   dds_stream_write(&os, static_cast<const char*>(sample), descriptor->m_ops);

@@ -234,7 +234,7 @@ LogReader::LogReader(std::filesystem::path path) : path_(std::move(path)) {
   const std::vector<unsigned char> header = read_header(path_);
   impl_ = std::make_unique<Impl>();
   if (is_mcap(header)) {
-    format_ = LogFormat::mcap;
+    format_ = LogFormat::Mcap;
     impl_->source = open_mcap_source(path_, topics_, metadata_);
   } else {
     check_sqlite_file(path_, header);

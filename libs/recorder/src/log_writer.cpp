@@ -15,18 +15,18 @@
 namespace fivebar::recorder {
 
 std::string_view format_name(LogFormat format) noexcept {
-  return format == LogFormat::mcap ? "mcap" : "sqlite";
+  return format == LogFormat::Mcap ? "mcap" : "sqlite";
 }
 
 LogFormat parse_log_format(std::string_view name) {
-  for (LogFormat format : {LogFormat::mcap, LogFormat::sqlite}) {
+  for (LogFormat format : {LogFormat::Mcap, LogFormat::Sqlite}) {
     if (name == format_name(format)) return format;
   }
   throw RecorderError("unknown log format '" + std::string(name) + "' (mcap or sqlite)");
 }
 
 std::string_view file_extension(LogFormat format) noexcept {
-  return format == LogFormat::mcap ? ".mcap" : ".db3";
+  return format == LogFormat::Mcap ? ".mcap" : ".db3";
 }
 
 void TopicInfo::validate() const {
@@ -186,7 +186,7 @@ LogWriter::LogWriter(std::filesystem::path path, const Metadata& metadata, LogFo
     initial[std::string(keys::kSchemaVersion)] = std::to_string(kSchemaVersion);
     initial.try_emplace(std::string(keys::kStartTime), now);
     initial[std::string(keys::kEndTime)] = now;
-    store_ = format == LogFormat::mcap ? make_mcap_store(path_, initial)
+    store_ = format == LogFormat::Mcap ? make_mcap_store(path_, initial)
                                        : make_sqlite_store(path_, initial);
   } catch (const RecorderError&) {
     store_.reset();

@@ -201,7 +201,7 @@ void append_message_indexes(std::vector<std::byte>& out, std::uint64_t offset,
     if (entries.empty()) continue;
     const std::size_t start = out.size();
     chunk.message_index_offsets[channel] = offset + start;
-    record.begin(Op::message_index)
+    record.begin(Op::MessageIndex)
         .u16(channel)
         .u32(static_cast<std::uint32_t>(entries.size() * 16));
     for (const IndexEntry& entry : entries) record.u64(entry.log_time).u64(entry.offset);
@@ -223,7 +223,7 @@ void ChunkEncoder::append(std::vector<std::byte>& out, std::uint64_t offset, con
     const auto time = static_cast<std::uint64_t>(row.timestamp_ns);
     index_[channel].push_back({time, records_.size()});
     ++counts[channel];
-    record.begin(Op::message).u16(channel).u32(++sequences_[channel]).u64(time).u64(time);
+    record.begin(Op::Message).u16(channel).u32(++sequences_[channel]).u64(time).u64(time);
     record.bytes(batch.data(row)).end();
     chunk.start_time = std::min(chunk.start_time, time);
     chunk.end_time = std::max(chunk.end_time, time);
@@ -233,7 +233,7 @@ void ChunkEncoder::append(std::vector<std::byte>& out, std::uint64_t offset, con
   chunk.compression = kCompression;
   chunk.uncompressed_size = records_.size();
   RecordBuilder chunk_record(out);
-  chunk_record.begin(Op::chunk)
+  chunk_record.begin(Op::Chunk)
       .u64(chunk.start_time)
       .u64(chunk.end_time)
       .u64(chunk.uncompressed_size)
@@ -260,14 +260,14 @@ void ChunkEncoder::append(std::vector<std::byte>& out, std::uint64_t offset, con
 }
 
 void append_metadata(std::vector<std::byte>& out, const Metadata& metadata) {
-  RecordBuilder(out).begin(Op::metadata).string(kMetadataName).string_map(metadata).end();
+  RecordBuilder(out).begin(Op::Metadata).string(kMetadataName).string_map(metadata).end();
 }
 
 void append_end(std::vector<std::byte>& out, std::uint64_t offset, const Summary& summary,
                 std::uint32_t data_crc) {
   RecordBuilder record(out);
   const std::uint32_t data_section_crc = crc32(out, data_crc);  // before Data End is appended
-  record.begin(Op::data_end).u32(data_section_crc).end();
+  record.begin(Op::DataEnd).u32(data_section_crc).end();
   const std::uint64_t summary_start = offset + out.size();
   struct Group {
     Op op;
@@ -280,10 +280,10 @@ void append_end(std::vector<std::byte>& out, std::uint64_t offset, const Summary
     write();
     if (out.size() > start) groups.push_back({op, offset + start, out.size() - start});
   };
-  group(Op::schema, [&] { record.bytes(summary.schemas); });
-  group(Op::channel, [&] { record.bytes(summary.channels); });
-  group(Op::statistics, [&] {
-    record.begin(Op::statistics)
+  group(Op::Schema, [&] { record.bytes(summary.schemas); });
+  group(Op::Channel, [&] { record.bytes(summary.channels); });
+  group(Op::Statistics, [&] {
+    record.begin(Op::Statistics)
         .u64(summary.message_count)
         .u16(summary.schema_count)
         .u32(summary.channel_count)
@@ -297,18 +297,18 @@ void append_end(std::vector<std::byte>& out, std::uint64_t offset, const Summary
       record.u16(channel).u64(count);
     record.end();
   });
-  group(Op::metadata_index, [&] {
+  group(Op::MetadataIndex, [&] {
     for (const auto& metadata : summary.metadata) {
-      record.begin(Op::metadata_index)
+      record.begin(Op::MetadataIndex)
           .u64(metadata.offset)
           .u64(metadata.length)
           .string(kMetadataName)
           .end();
     }
   });
-  group(Op::chunk_index, [&] {
+  group(Op::ChunkIndex, [&] {
     for (const ChunkIndex& chunk : summary.chunks) {
-      record.begin(Op::chunk_index)
+      record.begin(Op::ChunkIndex)
           .u64(chunk.start_time)
           .u64(chunk.end_time)
           .u64(chunk.chunk_offset)
@@ -324,12 +324,12 @@ void append_end(std::vector<std::byte>& out, std::uint64_t offset, const Summary
   });
   const std::uint64_t summary_offset_start = offset + out.size();
   for (const Group& g : groups) {
-    record.begin(Op::summary_offset).u8(static_cast<std::uint8_t>(g.op)).u64(g.start).u64(g.length);
+    record.begin(Op::SummaryOffset).u8(static_cast<std::uint8_t>(g.op)).u64(g.start).u64(g.length);
     record.end();
   }
   const std::size_t summary_at = static_cast<std::size_t>(summary_start - offset);
   // The footer's length is fixed and its CRC covers its own first fields: written by hand.
-  record.u8(static_cast<std::uint8_t>(Op::footer)).u64(8 + 8 + 4);
+  record.u8(static_cast<std::uint8_t>(Op::Footer)).u64(8 + 8 + 4);
   record.u64(summary_start).u64(summary_offset_start);
   record.u32(crc32(std::span(out).subspan(summary_at)));
   out.insert(out.end(), kMagic.begin(), kMagic.end());
@@ -429,23 +429,23 @@ Scan scan(const std::filesystem::path& path, std::span<const std::byte> file) {
     const auto record =
         file.subspan(static_cast<std::size_t>(position), static_cast<std::size_t>(length) + 9);
     FieldReader fields(record.subspan(kRecordPrefix));
-    if (first && op != Op::header) throw damaged(path, position, "no Header record first");
+    if (first && op != Op::Header) throw damaged(path, position, "no Header record first");
     first = false;
     try {
-      if (op == Op::data_end || op == Op::footer) {
-        result.closed = op == Op::data_end &&
+      if (op == Op::DataEnd || op == Op::Footer) {
+        result.closed = op == Op::DataEnd &&
                         std::equal(kMagic.begin(), kMagic.end(), file.end() - kMagic.size());
         result.valid_end = position;
         return result;
       }
       switch (op) {
-        case Op::schema:
+        case Op::Schema:
           table.schema(fields, record);
           break;
-        case Op::channel:
+        case Op::Channel:
           table.channel(fields, record);
           break;
-        case Op::metadata: {
+        case Op::Metadata: {
           const std::string name = fields.string();
           Metadata metadata = fields.string_map();
           if (name == kMetadataName) {
@@ -454,9 +454,9 @@ Scan scan(const std::filesystem::path& path, std::span<const std::byte> file) {
           result.summary.metadata.push_back({position, record.size()});
           break;
         }
-        case Op::message:
+        case Op::Message:
           throw RecorderError("a message outside chunks");
-        case Op::chunk: {
+        case Op::Chunk: {
           ChunkIndex index;
           index.start_time = fields.u64();
           index.end_time = fields.u64();
@@ -483,9 +483,9 @@ Scan scan(const std::filesystem::path& path, std::span<const std::byte> file) {
             const auto inner_record = inner.bytes(inner.u64());
             const auto whole = std::span(records).subspan(at, inner.position() - at);
             FieldReader inner_fields(inner_record);
-            if (inner_op == Op::schema) table.schema(inner_fields, whole);
-            if (inner_op == Op::channel) table.channel(inner_fields, whole);
-            if (inner_op != Op::message) continue;
+            if (inner_op == Op::Schema) table.schema(inner_fields, whole);
+            if (inner_op == Op::Channel) table.channel(inner_fields, whole);
+            if (inner_op != Op::Message) continue;
             ScannedMessage message;
             message.channel = inner_fields.u16();
             static_cast<void>(inner_fields.u32());  // sequence
@@ -511,7 +511,7 @@ Scan scan(const std::filesystem::path& path, std::span<const std::byte> file) {
           result.chunks.push_back(chunk);
           break;
         }
-        case Op::message_index: {
+        case Op::MessageIndex: {
           const std::uint16_t channel = fields.u16();
           if (result.missing_indexes.erase(channel) > 0) {
             ChunkIndex& chunk = result.summary.chunks.back();

@@ -29,19 +29,19 @@ inline constexpr std::string_view kMetadataName = "fivebar";
 inline constexpr std::string_view kCompression = "zstd";
 
 enum class Op : std::uint8_t {
-  header = 0x01,
-  footer = 0x02,
-  schema = 0x03,
-  channel = 0x04,
-  message = 0x05,
-  chunk = 0x06,
-  message_index = 0x07,
-  chunk_index = 0x08,
-  statistics = 0x0b,
-  metadata = 0x0c,
-  metadata_index = 0x0d,
-  summary_offset = 0x0e,
-  data_end = 0x0f,
+  Header = 0x01,
+  Footer = 0x02,
+  Schema = 0x03,
+  Channel = 0x04,
+  Message = 0x05,
+  Chunk = 0x06,
+  MessageIndex = 0x07,
+  ChunkIndex = 0x08,
+  Statistics = 0x0b,
+  Metadata = 0x0c,
+  MetadataIndex = 0x0d,
+  SummaryOffset = 0x0e,
+  DataEnd = 0x0f,
 };
 
 /// True when bytes start with kMagic.

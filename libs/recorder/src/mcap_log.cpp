@@ -54,7 +54,7 @@ class McapStore final : public LogStore {
     out_.assign(mcap::kMagic.begin(), mcap::kMagic.end());
     const auto recorder = metadata.find(keys::kRecorder);
     mcap::RecordBuilder(out_)
-        .begin(mcap::Op::header)
+        .begin(mcap::Op::Header)
         .string("")  // profile: none of the well-known ones
         .string(recorder == metadata.end() ? "fivebar recorder" : recorder->second)
         .end();
@@ -90,7 +90,7 @@ class McapStore final : public LogStore {
       schema_id = static_cast<std::uint16_t>(schema_ids_.size() + 1);
       schema_ids_.emplace(topic.type, schema_id);
       const std::size_t start = out_.size();
-      record.begin(mcap::Op::schema)
+      record.begin(mcap::Op::Schema)
           .u16(schema_id)
           .string(topic.type)
           .string(topic.schema.empty() ? "" : "omgidl")
@@ -101,7 +101,7 @@ class McapStore final : public LogStore {
       ++summary_.schema_count;
     }
     const std::size_t start = out_.size();
-    record.begin(mcap::Op::channel)
+    record.begin(mcap::Op::Channel)
         .u16(channel)
         .u16(schema_id)
         .string(topic.name)

@@ -39,7 +39,7 @@ inline std::map<std::uint64_t, Stamped> joint_states_for(const dds::Participant&
                                                          double seconds) {
   dds::Topic<fivebar_JointState> topic(participant, fivebar_topic_names_JOINT_STATE);
   dds::Reader<fivebar_JointState> reader(participant, topic,
-                                         dds::reader_qos(dds::Profile::state).keep_last(4096));
+                                         dds::reader_qos(dds::Profile::State).keep_last(4096));
   dds::SampleBuffer<fivebar_JointState> buffer(256);
   std::map<std::uint64_t, Stamped> samples;
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);

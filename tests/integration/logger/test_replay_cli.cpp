@@ -24,7 +24,7 @@ constexpr std::uint64_t kJointStates = 500;
 /// A log (SQLite unless told) of 500 joint states at 1 kHz and 5 execution statuses, plus one
 /// sample of each command topic and a plan response: everything a recorded run holds.
 std::filesystem::path write_run(const std::filesystem::path& dir,
-                                recorder::LogFormat format = recorder::LogFormat::sqlite) {
+                                recorder::LogFormat format = recorder::LogFormat::Sqlite) {
   const auto file = dir / ("run" + std::string(recorder::file_extension(format)));
   recorder::LogWriter writer(file, {{std::string(recorder::keys::kRobots), "sim"}}, format);
   std::map<std::string_view, std::int64_t> ids;
@@ -215,7 +215,7 @@ TEST(ReplayCli, RefusesCommandTopicsAndBadOptions) {
 
 TEST(ReplayCli, KeepsTheRecordedTimingAndLoopsUntilInterrupted) {
   LoggerMesh mesh(219);
-  const auto file = write_run(mesh.dir(), recorder::LogFormat::mcap).string();
+  const auto file = write_run(mesh.dir(), recorder::LogFormat::Mcap).string();
   // At 1x the replay cannot finish before the recording's 0.499 s have passed (a lower bound,
   // not a timing target; `fivebar bench logger` measures the lateness).
   const auto once =
@@ -250,7 +250,7 @@ TEST(ReplayCli, KeepsTheRecordedTimingAndLoopsUntilInterrupted) {
 
 TEST(LogCli, InfoExportAndPlotARun) {
   LoggerMesh mesh(219);
-  const auto file = write_run(mesh.dir(), recorder::LogFormat::mcap).string();
+  const auto file = write_run(mesh.dir(), recorder::LogFormat::Mcap).string();
   const auto info = run_command(mesh.cli("log info --json " + file));
   ASSERT_EQ(info.exit_code, 0) << info.err;
   const auto json = nlohmann::json::parse(info.out);

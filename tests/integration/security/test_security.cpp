@@ -48,9 +48,9 @@ std::string text_of(const CommandResult& result) {
 class SecureMesh {
  public:
   /// Which domains the lab's governance covers: the test's alone, or `security init`'s default.
-  enum class Governance { test_domain, default_domains };
+  enum class Governance { TestDomain, DefaultDomains };
 
-  explicit SecureMesh(long domain, Governance governance = Governance::test_domain)
+  explicit SecureMesh(long domain, Governance governance = Governance::TestDomain)
       : domain_(domain), governance_(governance) {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = fs::temp_directory_path() /
@@ -71,7 +71,7 @@ class SecureMesh {
 
   /// `fivebar security init DIR` of a lab named `name`.
   void init(const fs::path& lab, const std::string& name) const {
-    const std::string domains = governance_ == Governance::test_domain
+    const std::string domains = governance_ == Governance::TestDomain
                                     ? " --domains " + std::to_string(domain_)
                                     : std::string{};
     const CommandResult made =
@@ -326,7 +326,7 @@ TEST(Security, AServiceAndTheCliRunSecuredWithTheSecurityOptionAlone) {
 // `security init` without --domains wrote 0-232, beyond the 230 of DDS Security's governance
 // schema: Cyclone refused the whole governance file and no secured service started.
 TEST(Security, TheDefaultDomainsOfInitMakeAGovernanceTheServicesAccept) {
-  SecureMesh mesh(135, SecureMesh::Governance::default_domains);
+  SecureMesh mesh(135, SecureMesh::Governance::DefaultDomains);
   mesh.start_services(false);
   EXPECT_EQ(mesh.cli("operator", kPlan).exit_code, 0);
 

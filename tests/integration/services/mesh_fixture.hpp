@@ -118,7 +118,7 @@ class SentSpy {
  public:
   SentSpy(const dds::Participant& participant, const char* topic)
       : topic_(participant, topic),
-        reader_(participant, topic_, dds::reader_qos(dds::Profile::command)) {}
+        reader_(participant, topic_, dds::reader_qos(dds::Profile::Command)) {}
   /// True once a sample was sent (waits up to 10 s).
   bool wait_for_one() {
     for (int i = 0; i < 100; ++i) {
@@ -214,7 +214,7 @@ inline bool take_for(const dds::Participant& participant, const char* name, cons
 template <class Pred>
 inline bool wait_for_status(const dds::Participant& participant, Pred pred, double seconds = 10.0) {
   return take_for<fivebar_ExecutionStatus>(participant, fivebar_topic_names_EXECUTION_STATUS,
-                                           dds::reader_qos(dds::Profile::state), seconds, pred);
+                                           dds::reader_qos(dds::Profile::State), seconds, pred);
 }
 
 }  // namespace fivebar::test

@@ -91,7 +91,7 @@ struct JointStates {
 
   JointStates(const dds::Participant& participant, double seconds) {
     take_for<fivebar_JointState>(participant, fivebar_topic_names_JOINT_STATE,
-                                 dds::reader_qos(dds::Profile::state).keep_last(4096), seconds,
+                                 dds::reader_qos(dds::Profile::State).keep_last(4096), seconds,
                                  [&](const fivebar_JointState& s) {
                                    samples.push_back(s);
                                    return false;

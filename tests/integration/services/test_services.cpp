@@ -27,7 +27,7 @@ template <class T>
 std::vector<dds::Sample<T>> durable_samples(const dds::Participant& participant,
                                             const char* topic_name, std::size_t at_least = 1) {
   dds::Topic<T> topic(participant, topic_name);
-  dds::Reader<T> reader(participant, topic, dds::reader_qos(dds::Profile::durable));
+  dds::Reader<T> reader(participant, topic, dds::reader_qos(dds::Profile::Durable));
   dds::SampleBuffer<T> buffer(8);
   std::vector<dds::Sample<T>> samples;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
@@ -220,7 +220,7 @@ TEST(Services, AClientKilledWhileWaitingDoesNotHoldUpTheOthers) {
   auto plannerd = mesh.plannerd({"--workers", "2"});
   dds::Topic<fivebar_PlanResponse> replies(mesh.participant(), fivebar_topic_names_PLAN_RESPONSE);
   const dds::Writer<fivebar_PlanResponse> watcher(mesh.participant(), replies,
-                                                  dds::writer_qos(dds::Profile::command));
+                                                  dds::writer_qos(dds::Profile::Command));
   // Its request names a planner that does not exist: it waits for a reply that never comes.
   const Joints start = ik({-0.150, 0.225}, WorkingMode::MinusMinus);
   const std::string joints = std::to_string(start[0]) + "," + std::to_string(start[1]);
@@ -359,7 +359,7 @@ TEST(Services, TwoPlannersAnswerEachRequestExactlyOnce) {
   // Every response on the topic, whoever it is for.
   dds::Topic<fivebar_PlanResponse> topic(mesh.participant(), fivebar_topic_names_PLAN_RESPONSE);
   dds::Reader<fivebar_PlanResponse> spy(mesh.participant(), topic,
-                                        dds::reader_qos(dds::Profile::command));
+                                        dds::reader_qos(dds::Profile::Command));
   PlanClient client(mesh.participant(), plan_endpoints());
   ASSERT_TRUE(client.wait_for_server(DDS_SECS(10)));
   const auto matched = [&] { return spy.match_counts().current >= 2; };

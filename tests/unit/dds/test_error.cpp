@@ -30,7 +30,7 @@ TEST(DdsError, EveryRetcodeHasItsOwnNameAndMessageWithContext) {
     const std::string name{retcode_name(code)};
     EXPECT_TRUE(name.starts_with("DDS_RETCODE_")) << name;
     names.insert(name);
-    if (code == Retcode::ok) continue;
+    if (code == Retcode::Ok) continue;
     try {
       throw_error(rc, "write to 'fivebar/x'");
       ADD_FAILURE() << "no throw for " << name;
@@ -47,19 +47,19 @@ TEST(DdsError, EveryRetcodeHasItsOwnNameAndMessageWithContext) {
 }
 
 TEST(DdsError, EachCodeThrowsItsTypedException) {
-  EXPECT_TRUE(thrown_as<Retcode::timeout>(DDS_RETCODE_TIMEOUT));
-  EXPECT_TRUE(thrown_as<Retcode::bad_parameter>(DDS_RETCODE_BAD_PARAMETER));
-  EXPECT_TRUE(thrown_as<Retcode::not_found>(DDS_RETCODE_NOT_FOUND));
-  EXPECT_TRUE(thrown_as<Retcode::inconsistent_policy>(DDS_RETCODE_INCONSISTENT_POLICY));
-  EXPECT_FALSE(thrown_as<Retcode::timeout>(DDS_RETCODE_BAD_PARAMETER));
+  EXPECT_TRUE(thrown_as<Retcode::Timeout>(DDS_RETCODE_TIMEOUT));
+  EXPECT_TRUE(thrown_as<Retcode::BadParameter>(DDS_RETCODE_BAD_PARAMETER));
+  EXPECT_TRUE(thrown_as<Retcode::NotFound>(DDS_RETCODE_NOT_FOUND));
+  EXPECT_TRUE(thrown_as<Retcode::InconsistentPolicy>(DDS_RETCODE_INCONSISTENT_POLICY));
+  EXPECT_FALSE(thrown_as<Retcode::Timeout>(DDS_RETCODE_BAD_PARAMETER));
 }
 
 TEST(DdsError, UnknownCodeIsAGenericErrorThatKeepsTheNumber) {
-  EXPECT_EQ(to_retcode(-77), Retcode::error);
+  EXPECT_EQ(to_retcode(-77), Retcode::Error);
   try {
     throw_error(-77, "odd call");
     FAIL();
-  } catch (const CodeError<Retcode::error>& error) {
+  } catch (const CodeError<Retcode::Error>& error) {
     EXPECT_EQ(error.raw(), -77);
     EXPECT_NE(std::string(error.what()).find("unknown return code -77"), std::string::npos)
         << error.what();
@@ -68,8 +68,8 @@ TEST(DdsError, UnknownCodeIsAGenericErrorThatKeepsTheNumber) {
 
 TEST(DdsError, CheckPassesHandlesAndCountsThrough) {
   EXPECT_EQ(check(5, "count"), 5);
-  EXPECT_EQ(status(123456), Retcode::ok);
-  EXPECT_EQ(status(DDS_RETCODE_TIMEOUT), Retcode::timeout);
+  EXPECT_EQ(status(123456), Retcode::Ok);
+  EXPECT_EQ(status(DDS_RETCODE_TIMEOUT), Retcode::Timeout);
 }
 
 TEST(DdsError, RealCallFailureCarriesContext) {
@@ -81,7 +81,7 @@ TEST(DdsError, RealCallFailureCarriesContext) {
     waitset.attach(none, 0);
     FAIL();
   } catch (const Error& error) {
-    EXPECT_NE(error.code(), Retcode::ok);
+    EXPECT_NE(error.code(), Retcode::Ok);
     EXPECT_NE(std::string(error.what()).find("attach to waitset"), std::string::npos)
         << error.what();
   }

@@ -67,7 +67,7 @@ ddsi_serdata* from_bytes(const ddsi_sertype* type, std::span<const std::byte> by
 std::vector<std::byte> cyclone_bytes(const Response& r, Encoding encoding,
                                      bool big_endian = false) {
   if (!big_endian) return serialize(r, encoding);
-  const bool xcdr2 = encoding == Encoding::xcdr2;
+  const bool xcdr2 = encoding == Encoding::Xcdr2;
   dds_ostream_t os;
   dds_ostream_init(&os, 0, xcdr2 ? CDR_ENC_VERSION_2 : CDR_ENC_VERSION_1);
   EXPECT_NE(dds_stream_write_with_byte_order(&os, reinterpret_cast<const char*>(&r),
@@ -152,7 +152,7 @@ TEST(PlanResponseType, WritesTheBytesCyclonesGenericCdrWrites) {
     const Sample<Response> r = random_response(rng);
     SerdataRef d(ddsi_serdata_from_sample(own.type, SDK_DATA, r.get()));
     ASSERT_NE(d.d, nullptr);
-    ASSERT_EQ(bytes_of(d.d), cyclone_bytes(*r, Encoding::xcdr1))
+    ASSERT_EQ(bytes_of(d.d), cyclone_bytes(*r, Encoding::Xcdr1))
         << "sample " << i << ", " << r->points._length << " points";
   }
 }
@@ -160,13 +160,13 @@ TEST(PlanResponseType, WritesTheBytesCyclonesGenericCdrWrites) {
 TEST(PlanResponseType, ReadsEveryEncodingCycloneWrites) {
   OwnSertype own;
   std::mt19937_64 rng(7);
-  for (const Encoding encoding : {Encoding::xcdr1, Encoding::xcdr2}) {
+  for (const Encoding encoding : {Encoding::Xcdr1, Encoding::Xcdr2}) {
     for (const bool big_endian : {false, true}) {
       for (int i = 0; i < 60; ++i) {
         const Sample<Response> sent = random_response(rng);
         const auto bytes = cyclone_bytes(*sent, encoding, big_endian);
         SerdataRef d(from_bytes(own.type, bytes));
-        ASSERT_NE(d.d, nullptr) << "xcdr" << (encoding == Encoding::xcdr2 ? 2 : 1)
+        ASSERT_NE(d.d, nullptr) << "xcdr" << (encoding == Encoding::Xcdr2 ? 2 : 1)
                                 << (big_endian ? " BE" : " LE");
         Sample<Response> fresh;
         ASSERT_TRUE(ddsi_serdata_to_sample(d.d, fresh.get(), nullptr, nullptr));
@@ -182,7 +182,7 @@ TEST(PlanResponseType, ReadsEveryEncodingCycloneWrites) {
   }
   // XCDR2 may end in padding that its header counts (options, 2 low bits): not part of the data.
   const Sample<Response> sent = random_response(rng);
-  auto padded = cyclone_bytes(*sent, Encoding::xcdr2);
+  auto padded = cyclone_bytes(*sent, Encoding::Xcdr2);
   padded.resize(padded.size() + 3, std::byte{0});
   padded[3] = std::byte{3};
   SerdataRef d(from_bytes(own.type, padded));
@@ -205,7 +205,7 @@ TEST(PlanResponseType, AcceptsExactlyTheBytesCycloneAccepts) {
   int rejected = 0;
   for (int i = 0; i < 4000; ++i) {
     const Sample<Response> r = random_response(rng, 4);
-    auto bytes = cyclone_bytes(*r, i % 4 == 3 ? Encoding::xcdr2 : Encoding::xcdr1, i % 2 == 1);
+    auto bytes = cyclone_bytes(*r, i % 4 == 3 ? Encoding::Xcdr2 : Encoding::Xcdr1, i % 2 == 1);
     switch (rng() % 4) {  // one damage: a byte, a length field's low byte, or the end
       case 0:
         bytes[4 + rng() % (bytes.size() - 4)] = std::byte(rng());
@@ -243,7 +243,7 @@ TEST(PlanResponseType, RefusesAnXcdr2PointsSequenceWhoseDheaderIsLargerThanItsPo
   OwnSertype own;
   Sample<Response> r;
   assign_string(r->client_id, "client", "client_id");
-  auto bytes = serialize(*r, Encoding::xcdr2);  // ends with the DHEADER (4) and count 0 (4)
+  auto bytes = serialize(*r, Encoding::Xcdr2);  // ends with the DHEADER (4) and count 0 (4)
   const std::uint32_t larger = 8;
   std::memcpy(bytes.data() + bytes.size() - 8, &larger, sizeof larger);
   bytes.resize(bytes.size() + 4);  // the 4 bytes it claims
@@ -256,7 +256,7 @@ TEST(PlanResponseType, RejectsBadHeadersAndRefusesSamplesCycloneWouldNotWrite) {
   OwnSertype own;
   std::mt19937_64 rng(3);
   const Sample<Response> r = random_response(rng);
-  auto bytes = cyclone_bytes(*r, Encoding::xcdr1);
+  auto bytes = cyclone_bytes(*r, Encoding::Xcdr1);
   for (const unsigned kind :
        {2u, 3u, 8u, 9u, 10u, 11u}) {  // PL_CDR, D_CDR2, PL_CDR2: not a final type's
     bytes[1] = std::byte(kind);
@@ -295,13 +295,13 @@ TEST(PlanResponseType, TradesDataKeysAndKeyHashesWithCyclonesOwnSertype) {
   Participant participant(test::domain(35));
   Topic<Response> own_topic(participant, "test/plan_response");
   UntypedTopic generic_topic(participant, "test/plan_response", &fivebar_PlanResponse_desc);
-  const Qos qos = writer_qos(Profile::command);
+  const Qos qos = writer_qos(Profile::Command);
   Writer<Response> own_writer(participant, own_topic, qos);
-  Reader<Response> own_reader(participant, own_topic, reader_qos(Profile::command));
+  Reader<Response> own_reader(participant, own_topic, reader_qos(Profile::Command));
   const dds_entity_t generic_writer =
       dds_create_writer(participant.handle(), generic_topic.handle(), qos.get(), nullptr);
   const dds_entity_t generic_reader = dds_create_reader(
-      participant.handle(), generic_topic.handle(), reader_qos(Profile::command).get(), nullptr);
+      participant.handle(), generic_topic.handle(), reader_qos(Profile::Command).get(), nullptr);
   ASSERT_GT(generic_writer, 0);
   ASSERT_GT(generic_reader, 0);
   ASSERT_TRUE(own_writer.wait_for_readers(2, kWait));  // ours and the generic reader
@@ -310,7 +310,7 @@ TEST(PlanResponseType, TradesDataKeysAndKeyHashesWithCyclonesOwnSertype) {
   std::mt19937_64 rng(11);
   const Sample<Response> sent = random_response(rng, 1004);
   // Ours to theirs: the data, then the end of its instance (a key-only message, key fields only).
-  ASSERT_EQ(own_writer.write(*sent), Retcode::ok);
+  ASSERT_EQ(own_writer.write(*sent), Retcode::Ok);
   Sample<Response> got;
   dds_sample_info_t info{};
   ASSERT_TRUE(take_one(generic_reader, got, info));
@@ -320,7 +320,7 @@ TEST(PlanResponseType, TradesDataKeysAndKeyHashesWithCyclonesOwnSertype) {
   ASSERT_TRUE(take_one(own_reader.handle(), own_copy, info));
   expect_same(*sent, *own_copy);
 
-  ASSERT_EQ(own_writer.unregister(*sent), Retcode::ok);
+  ASSERT_EQ(own_writer.unregister(*sent), Retcode::Ok);
   Sample<Response> notice;
   ASSERT_TRUE(take_one(generic_reader, notice, info));
   EXPECT_FALSE(info.valid_data);
@@ -349,14 +349,14 @@ TEST(PlanResponseType, TradesDataKeysAndKeyHashesWithCyclonesOwnSertype) {
 
   // The key hash of a sample: Cyclone's serdata of it (taken serialized) against ours.
   const dds_entity_t raw_reader = dds_create_reader(participant.handle(), generic_topic.handle(),
-                                                    reader_qos(Profile::command).get(), nullptr);
+                                                    reader_qos(Profile::Command).get(), nullptr);
   ASSERT_GT(raw_reader, 0);
   ASSERT_TRUE(eventually([&] {
     dds_subscription_matched_status_t matched{};
     return dds_get_subscription_matched_status(raw_reader, &matched) == DDS_RETCODE_OK &&
            matched.current_count == 2;
   }));
-  ASSERT_EQ(own_writer.write(*sent), Retcode::ok);
+  ASSERT_EQ(own_writer.write(*sent), Retcode::Ok);
   ddsi_serdata* theirs = nullptr;
   ASSERT_TRUE(
       eventually([&] { return dds_takecdr(raw_reader, &theirs, 1, &info, DDS_ANY_STATE) == 1; }));

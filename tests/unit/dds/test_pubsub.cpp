@@ -24,12 +24,12 @@ void round_trip(dds_domainid_t domain, const std::function<void(T&)>& fill,
                 const std::function<void(const T&)>& expect) {
   Participant participant(domain);
   Topic<T> topic(participant, "fivebar/test_round_trip");
-  Writer<T> writer(participant, topic, writer_qos(Profile::command));
-  Reader<T> reader(participant, topic, reader_qos(Profile::command));
+  Writer<T> writer(participant, topic, writer_qos(Profile::Command));
+  Reader<T> reader(participant, topic, reader_qos(Profile::Command));
   ASSERT_TRUE(writer.wait_for_readers(1, kWait));
   Sample<T> sent;
   fill(*sent);
-  ASSERT_EQ(writer.write(*sent), Retcode::ok);
+  ASSERT_EQ(writer.write(*sent), Retcode::Ok);
   SampleBuffer<T> buffer(4);
   ASSERT_TRUE(reader.wait_for_data(kWait));
   ASSERT_EQ(reader.take(buffer).count, 1u);
@@ -297,21 +297,21 @@ TEST(DdsPubSub, SetStringOfAnEmptyNullViewClearsTheField) {
 TEST(DdsPubSub, BoundedSequenceOverflowIsRefusedByTheWriter) {
   Participant participant(test::domain(5));
   Topic<fivebar_LoggerCommand> topic(participant, "fivebar/test_bounds");
-  Writer<fivebar_LoggerCommand> writer(participant, topic, writer_qos(Profile::command));
+  Writer<fivebar_LoggerCommand> writer(participant, topic, writer_qos(Profile::Command));
   Sample<fivebar_LoggerCommand> command;
   resize(command->topic_names, 65);  // bound is 64
   for (auto& name : elements(command->topic_names)) assign_string(name, "t", "topic_names");
-  EXPECT_NE(writer.write(*command), Retcode::ok);
+  EXPECT_NE(writer.write(*command), Retcode::Ok);
   EXPECT_THROW(writer.write_or_throw(*command), Error);
   command->topic_names._length = 64;  // at the bound
-  EXPECT_EQ(writer.write(*command), Retcode::ok);
+  EXPECT_EQ(writer.write(*command), Retcode::Ok);
 }
 
 TEST(DdsPubSub, TakeIntoPreallocatedBufferReusesItsMemory) {
   Participant participant(test::domain(6));
   Topic<fivebar_PlanResponse> topic(participant, "fivebar/test_reuse");
-  Writer<fivebar_PlanResponse> writer(participant, topic, writer_qos(Profile::state));
-  Reader<fivebar_PlanResponse> reader(participant, topic, reader_qos(Profile::state));
+  Writer<fivebar_PlanResponse> writer(participant, topic, writer_qos(Profile::State));
+  Reader<fivebar_PlanResponse> reader(participant, topic, reader_qos(Profile::State));
   ASSERT_TRUE(writer.wait_for_readers(1, kWait));
   SampleBuffer<fivebar_PlanResponse> buffer(1);
   Sample<fivebar_PlanResponse> sent;
@@ -321,7 +321,7 @@ TEST(DdsPubSub, TakeIntoPreallocatedBufferReusesItsMemory) {
     sent->request_id = static_cast<std::uint64_t>(round);
     sent->points._buffer[0].time_from_start = round;
     sent->points._length = static_cast<std::uint32_t>(500 - round);  // shrinking: fits the buffer
-    ASSERT_EQ(writer.write(*sent), Retcode::ok);
+    ASSERT_EQ(writer.write(*sent), Retcode::Ok);
     ASSERT_TRUE(reader.wait_for_data(kWait));
     ASSERT_EQ(reader.take(buffer).count, 1u);
     ASSERT_EQ(buffer[0].points._length, static_cast<std::uint32_t>(500 - round));
@@ -334,13 +334,13 @@ TEST(DdsPubSub, TakeIntoPreallocatedBufferReusesItsMemory) {
 TEST(DdsPubSub, LoanedTakeSeesTheSamples) {
   Participant participant(test::domain(7));
   Topic<fivebar_JointState> topic(participant, "fivebar/test_loan");
-  Writer<fivebar_JointState> writer(participant, topic, writer_qos(Profile::state));
-  Reader<fivebar_JointState> reader(participant, topic, reader_qos(Profile::state).keep_last(100));
+  Writer<fivebar_JointState> writer(participant, topic, writer_qos(Profile::State));
+  Reader<fivebar_JointState> reader(participant, topic, reader_qos(Profile::State).keep_last(100));
   ASSERT_TRUE(writer.wait_for_readers(1, kWait));
   fivebar_JointState state{};
   for (std::uint64_t i = 1; i <= 10; ++i) {
     state.sequence_number = i;
-    ASSERT_EQ(writer.write(state), Retcode::ok);
+    ASSERT_EQ(writer.write(state), Retcode::Ok);
   }
   std::uint64_t last = 0;
   std::size_t seen = 0;
@@ -359,17 +359,17 @@ TEST(DdsPubSub, LoanedTakeSeesTheSamples) {
 TEST(DdsPubSub, DurableLateJoinerGetsTheLastSample) {
   Participant publisher_side(test::domain(8));
   Topic<fivebar_JointSpaceMap> topic(publisher_side, "fivebar/joint_space_map");
-  Writer<fivebar_JointSpaceMap> writer(publisher_side, topic, writer_qos(Profile::durable));
+  Writer<fivebar_JointSpaceMap> writer(publisher_side, topic, writer_qos(Profile::Durable));
   Sample<fivebar_JointSpaceMap> map;
   assign_string(map->robot_id, "dextar", "robot_id");
   for (std::uint64_t version = 1; version <= 3; ++version) {
     map->environment_version = version;
-    ASSERT_EQ(writer.write(*map), Retcode::ok);
+    ASSERT_EQ(writer.write(*map), Retcode::Ok);
   }
   // A participant that appears afterwards.
   Participant late(test::domain(8));
   Topic<fivebar_JointSpaceMap> late_topic(late, "fivebar/joint_space_map");
-  Reader<fivebar_JointSpaceMap> reader(late, late_topic, reader_qos(Profile::durable));
+  Reader<fivebar_JointSpaceMap> reader(late, late_topic, reader_qos(Profile::Durable));
   SampleBuffer<fivebar_JointSpaceMap> buffer(4);
   ASSERT_TRUE(reader.wait_for_data(kWait));
   ASSERT_EQ(reader.take(buffer).count, 1u);
@@ -380,10 +380,10 @@ TEST(DdsPubSub, DurableLateJoinerGetsTheLastSample) {
 TEST(DdsPubSub, VolatileLateJoinerGetsNothingOld) {
   Participant participant(test::domain(9));
   Topic<fivebar_JointState> topic(participant, "fivebar/joint_state");
-  Writer<fivebar_JointState> writer(participant, topic, writer_qos(Profile::state));
+  Writer<fivebar_JointState> writer(participant, topic, writer_qos(Profile::State));
   fivebar_JointState state{};
-  ASSERT_EQ(writer.write(state), Retcode::ok);
-  Reader<fivebar_JointState> reader(participant, topic, reader_qos(Profile::state));
+  ASSERT_EQ(writer.write(state), Retcode::Ok);
+  Reader<fivebar_JointState> reader(participant, topic, reader_qos(Profile::State));
   ASSERT_TRUE(writer.wait_for_readers(1, kWait));
   EXPECT_FALSE(reader.wait_for_data(DDS_MSECS(200)));
 }
@@ -392,16 +392,16 @@ TEST(DdsPubSub, PartitionsIsolate) {
   Participant participant(test::domain(10));
   Topic<fivebar_JointState> topic(participant, "fivebar/joint_state");
   Publisher replay(participant, {"replay"});
-  Writer<fivebar_JointState> replay_writer(replay, topic, writer_qos(Profile::state));
+  Writer<fivebar_JointState> replay_writer(replay, topic, writer_qos(Profile::State));
   Subscriber live(participant);
   Subscriber watching_replay(participant, {"replay"});
-  Reader<fivebar_JointState> live_reader(live, topic, reader_qos(Profile::state));
-  Reader<fivebar_JointState> replay_reader(watching_replay, topic, reader_qos(Profile::state));
+  Reader<fivebar_JointState> live_reader(live, topic, reader_qos(Profile::State));
+  Reader<fivebar_JointState> replay_reader(watching_replay, topic, reader_qos(Profile::State));
   ASSERT_TRUE(replay_writer.wait_for_readers(1, kWait));
   EXPECT_EQ(live_reader.matched(), 0u);
   fivebar_JointState state{};
   state.sequence_number = 42;
-  ASSERT_EQ(replay_writer.write(state), Retcode::ok);
+  ASSERT_EQ(replay_writer.write(state), Retcode::Ok);
   SampleBuffer<fivebar_JointState> buffer(2);
   ASSERT_TRUE(replay_reader.wait_for_data(kWait));
   ASSERT_EQ(replay_reader.take(buffer).count, 1u);
@@ -416,8 +416,8 @@ TEST(DdsPubSub, OwnersDeleteEverythingTheyCreate) {
     Topic<fivebar_PlanRequest> topic(participant, "fivebar/test_raii");
     Publisher publisher(participant, {"a", "b"});
     Subscriber subscriber(participant);
-    Writer<fivebar_PlanRequest> writer(publisher, topic, writer_qos(Profile::command));
-    Reader<fivebar_PlanRequest> reader(subscriber, topic, reader_qos(Profile::command));
+    Writer<fivebar_PlanRequest> writer(publisher, topic, writer_qos(Profile::Command));
+    Reader<fivebar_PlanRequest> reader(subscriber, topic, reader_qos(Profile::Command));
     WaitSet waitset(participant);
     GuardCondition guard(participant);
     waitset.attach(guard, 1);
@@ -450,7 +450,7 @@ TEST(DdsPubSub, BadSetupThrowsTypedErrorsWithContext) {
     Topic<fivebar_PlanRequest> topic(participant, "bad name with spaces*");
     FAIL();
   } catch (const Error& error) {
-    EXPECT_EQ(error.code(), Retcode::bad_parameter);
+    EXPECT_EQ(error.code(), Retcode::BadParameter);
     EXPECT_NE(std::string(error.what())
                   .find("create topic 'bad name with spaces*' of type fivebar_PlanRequest"),
               std::string::npos)

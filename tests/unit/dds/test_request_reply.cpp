@@ -224,7 +224,7 @@ template <Keyed T>
 class InstanceSpy {
  public:
   InstanceSpy(const Participant& participant, const std::string& topic)
-      : topic_(participant, topic), reader_(participant, topic_, reader_qos(Profile::command)) {}
+      : topic_(participant, topic), reader_(participant, topic_, reader_qos(Profile::Command)) {}
   bool wait_for_writers(std::uint32_t count) { return reader_.wait_for_writers(count, kWait); }
   bool becomes(std::uint64_t id, bool alive) {
     return eventually(id, [&](const dds_sample_info_t& info) {
@@ -373,7 +373,7 @@ TEST(DdsRequestReply, AReplyThatComesAfterItsCallTimedOutIsNotTheNextCallsReply)
   fivebar_PlanRequest first{};
   Sample<fivebar_PlanResponse> reply;
   EXPECT_EQ(client.call(first, reply, {.attempt_timeout = DDS_MSECS(300), .attempts = 1}).status,
-            CallStatus::timeout);
+            CallStatus::Timeout);
   fivebar_PlanRequest second{};
   CallResult second_result;
   std::atomic<bool> returned{false};
@@ -402,7 +402,7 @@ TEST(DdsRequestReply, NoServerGivesNoServerAndASilentServerATimeout) {
   options.attempt_timeout = DDS_MSECS(100);
   options.attempts = 2;
   CallResult result = client.call(request, reply, options);
-  EXPECT_EQ(result.status, CallStatus::no_server);
+  EXPECT_EQ(result.status, CallStatus::NoServer);
   EXPECT_EQ(result.attempts, 0);
   EXPECT_NE(result.message.find("fivebar/plan_request"), std::string::npos) << result.message;
 
@@ -412,7 +412,7 @@ TEST(DdsRequestReply, NoServerGivesNoServerAndASilentServerATimeout) {
   ASSERT_TRUE(client.wait_for_server(kWait));
   request.request_id = 0;
   result = client.call(request, reply, options);
-  EXPECT_EQ(result.status, CallStatus::timeout);
+  EXPECT_EQ(result.status, CallStatus::Timeout);
   EXPECT_EQ(result.attempts, 2);
   EXPECT_NE(result.message.find("2 attempt(s)"), std::string::npos) << result.message;
   // Both sends carried one id: the server sees one new request and one repeat still pending.
@@ -432,7 +432,7 @@ TEST(DdsRequestReply, A_ReaderThatIsNotAServerDoesNotCountAsMatched) {
   // A logger-like participant reads requests but never writes replies.
   Participant logger(test::domain(24));
   Topic<fivebar_PlanRequest> topic(logger, kPlan.request_topic);
-  Reader<fivebar_PlanRequest> recorder(logger, topic, reader_qos(Profile::command));
+  Reader<fivebar_PlanRequest> recorder(logger, topic, reader_qos(Profile::Command));
   ASSERT_TRUE(recorder.wait_for_writers(1, kWait));
   EXPECT_FALSE(client.wait_for_server(DDS_MSECS(300)));
 }
@@ -453,7 +453,7 @@ TEST(DdsRequestReply, ClientLearnsQuicklyThatTheServerIsGone) {
   Sample<fivebar_PlanResponse> reply;
   CallOptions options;
   options.match_timeout = DDS_MSECS(200);
-  EXPECT_EQ(client.call(request, reply, options).status, CallStatus::no_server);
+  EXPECT_EQ(client.call(request, reply, options).status, CallStatus::NoServer);
 }
 
 TEST(DdsRequestReply, BadClientAndOptionsAreRejected) {
@@ -631,7 +631,7 @@ class PlainRequester {
  public:
   explicit PlainRequester(const Participant& participant)
       : topic_(participant, kPlan.request_topic),
-        writer_(participant, topic_, writer_qos(Profile::command)) {}
+        writer_(participant, topic_, writer_qos(Profile::Command)) {}
   bool wait_for_server() { return writer_.wait_for_readers(1, kWait); }
   void send(std::uint64_t id, double x) {
     fivebar_PlanRequest request{};
@@ -645,7 +645,7 @@ class PlainRequester {
     fivebar_PlanRequest request{};
     assign_string(request.client_id, "plain", "client_id");
     request.request_id = id;
-    ASSERT_EQ(writer_.unregister(request), Retcode::ok);
+    ASSERT_EQ(writer_.unregister(request), Retcode::Ok);
   }
 
  private:
@@ -692,7 +692,7 @@ TEST(DdsRequestReply, ListeningServerDropsDeclinedRequestsAndServesWantedOnes) {
   fivebar_PlanRequest declined{};
   declined.goal.x = 100;
   Sample<fivebar_PlanResponse> reply;
-  EXPECT_EQ(client.call(declined, reply, kOnce).status, CallStatus::timeout);
+  EXPECT_EQ(client.call(declined, reply, kOnce).status, CallStatus::Timeout);
   EXPECT_EQ(listening.accepts(), 0);
   EXPECT_TRUE(echoes(client, 1.0));
   EXPECT_EQ(listening.accepts(), 1);
@@ -731,7 +731,7 @@ TEST(DdsRequestReply, StopListeningLeavesRequestsInTheReaderUntilListenAgain) {
   listening.server().stop_listening();
   fivebar_PlanRequest unheard{};
   Sample<fivebar_PlanResponse> reply;
-  EXPECT_EQ(client.call(unheard, reply, kOnce).status, CallStatus::timeout);
+  EXPECT_EQ(client.call(unheard, reply, kOnce).status, CallStatus::Timeout);
   EXPECT_EQ(listening.accepts(), 1);
   // Not taken by the listener: still in the reader for a take by hand.
   std::vector<std::uint64_t> taken;

@@ -63,7 +63,7 @@ void expect_same(const fivebar_LoggerStatus& a, const fivebar_LoggerStatus& b) {
 }
 
 TEST(Serialized, RoundTripsBothCdrVersions) {
-  for (const Encoding encoding : {Encoding::xcdr1, Encoding::xcdr2}) {
+  for (const Encoding encoding : {Encoding::Xcdr1, Encoding::Xcdr2}) {
     const auto sent = logger_status();
     const auto bytes = serialize(*sent, encoding);
     Sample<fivebar_LoggerStatus> back;
@@ -96,7 +96,7 @@ TEST(Serialized, DeserializeRejectsWhatIsNotCdrOfTheType) {
 }
 
 TEST(Serialized, PeekReadsKeyAndSequenceAtEveryAlignment) {
-  for (const Encoding encoding : {Encoding::xcdr1, Encoding::xcdr2}) {
+  for (const Encoding encoding : {Encoding::Xcdr1, Encoding::Xcdr2}) {
     for (std::size_t length = 0; length <= 64; ++length) {
       const std::string robot(length, 'r');
       const auto bytes = serialize(*joint_state(robot, 1000 + length), encoding);
@@ -127,18 +127,18 @@ TEST(Serialized, ReaderTakesTheBytesAWriterPutOnTheWireAndWriterSendsThemBack) {
   const Publisher live(participant);
   const Publisher replay(participant, {"replay"});
   const Subscriber replay_subscriber(participant, {"replay"});
-  Writer<fivebar_JointState> writer(live, typed, writer_qos(Profile::state));
-  SerializedReader raw(participant, untyped, reader_qos(Profile::state).keep_all());
-  SerializedWriter raw_writer(replay, untyped, writer_qos(Profile::state));
+  Writer<fivebar_JointState> writer(live, typed, writer_qos(Profile::State));
+  SerializedReader raw(participant, untyped, reader_qos(Profile::State).keep_all());
+  SerializedWriter raw_writer(replay, untyped, writer_qos(Profile::State));
   Reader<fivebar_JointState> replayed(replay_subscriber, typed,
-                                      reader_qos(Profile::state).keep_all());
+                                      reader_qos(Profile::State).keep_all());
   ASSERT_TRUE(writer.wait_for_readers(1, kWait));
   ASSERT_TRUE(replayed.wait_for_writers(1, kWait));
   EXPECT_EQ(raw_writer.matched(), 1u);  // the live raw reader is in the default partition only
 
   std::vector<std::vector<std::byte>> taken;
   for (std::uint64_t i = 1; i <= 100; ++i)
-    ASSERT_EQ(writer.write(*joint_state("sim", i)), Retcode::ok);
+    ASSERT_EQ(writer.write(*joint_state("sim", i)), Retcode::Ok);
   auto keep = [&](SerializedView bytes, const dds_sample_info_t&) {
     taken.emplace_back(bytes.begin(), bytes.end());
   };
@@ -153,10 +153,10 @@ TEST(Serialized, ReaderTakesTheBytesAWriterPutOnTheWireAndWriterSendsThemBack) {
     EXPECT_EQ(taken[i - 1], serialize(*joint_state("sim", i))) << i;
   }
 
-  for (const auto& bytes : taken) ASSERT_EQ(raw_writer.write(bytes), Retcode::ok);
+  for (const auto& bytes : taken) ASSERT_EQ(raw_writer.write(bytes), Retcode::Ok);
   const std::vector<std::byte> garbage(12, std::byte{0x5a});
-  EXPECT_NE(raw_writer.write(garbage), Retcode::ok);
-  EXPECT_EQ(raw_writer.write(std::span(garbage).first(2)), Retcode::bad_parameter);
+  EXPECT_NE(raw_writer.write(garbage), Retcode::Ok);
+  EXPECT_EQ(raw_writer.write(std::span(garbage).first(2)), Retcode::BadParameter);
   SampleBuffer<fivebar_JointState> buffer(128);
   std::uint64_t next = 1;
   while (next <= 100 && replayed.wait_for_data(kWait)) {
@@ -174,11 +174,11 @@ TEST(Serialized, ReaderTakesTheBytesAWriterPutOnTheWireAndWriterSendsThemBack) {
 TEST(Serialized, MatchedWriterQosIsDescribed) {
   Participant participant(kDomain);
   UntypedTopic topic(participant, *find_topic(fivebar_topic_names_EXECUTION_STATUS));
-  SerializedReader reader(participant, topic, reader_qos(Profile::state).keep_all());
+  SerializedReader reader(participant, topic, reader_qos(Profile::State).keep_all());
   const Publisher replay(participant, {"replay", "other"});
   const Subscriber both(participant, {"replay"});
-  SerializedReader replay_reader(both, topic, reader_qos(Profile::state));
-  SerializedWriter writer(replay, topic, writer_qos(Profile::state));
+  SerializedReader replay_reader(both, topic, reader_qos(Profile::State));
+  SerializedWriter writer(replay, topic, writer_qos(Profile::State));
   ASSERT_TRUE(detail::wait_until([&] { return replay_reader.matched() == 1; }, kWait));
   const auto texts = matched_writer_qos(replay_reader.handle());
   ASSERT_EQ(texts.size(), 1u);
@@ -202,7 +202,7 @@ TEST(Catalog, NamesEveryTopicOnceAndMarksTheCommands) {
                 fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_OBSTACLE_COMMAND,
                 fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_LOGGER_COMMAND}));
   ASSERT_NE(find_topic(fivebar_topic_names_JOINT_STATE_MONITOR), nullptr);
-  EXPECT_EQ(find_topic(fivebar_topic_names_JOINT_STATE_MONITOR)->profile, Profile::telemetry);
+  EXPECT_EQ(find_topic(fivebar_topic_names_JOINT_STATE_MONITOR)->profile, Profile::Telemetry);
   EXPECT_EQ(find_topic("fivebar/no_such_topic"), nullptr);
 }
 

@@ -145,7 +145,7 @@ std::vector<std::byte> joint_state(const std::string& robot, std::uint64_t seque
 }
 
 TEST(RecordedRun, IsReadFromTheJointStatesOfOneRobotInALogOfEitherFormat) {
-  for (const auto format : {recorder::LogFormat::mcap, recorder::LogFormat::sqlite}) {
+  for (const auto format : {recorder::LogFormat::Mcap, recorder::LogFormat::Sqlite}) {
     const auto file = std::filesystem::temp_directory_path() /
                       ("fivebar_recorded_run_" + std::to_string(::getpid()) + "." +
                        std::string(recorder::format_name(format)));

@@ -27,7 +27,7 @@ constexpr std::string_view kJointStateIdl =
 
 /// A file with two topics: 300 messages of topic 1 every ms and 30 of topic 2 every 10 ms, in
 /// commits of 50 rows, closed.
-void write_two_topics(const std::filesystem::path& file, LogFormat format = LogFormat::sqlite) {
+void write_two_topics(const std::filesystem::path& file, LogFormat format = LogFormat::Sqlite) {
   LogWriter writer(file, {{"run_id", "test-run"}}, format);
   writer.add_topic(1, {"fivebar/joint_state", "fivebar::JointState", "cdr", "reliability: reliable",
                        std::string(kJointStateIdl)});
@@ -108,7 +108,7 @@ TEST(LogFile, ReaderSeesWhatTheWriterCommitted) {
 TEST(McapFile, ReaderSeesWhatTheWriterCommitted) {
   ScratchDir dir;
   const auto file = dir / "run_0.mcap";
-  write_two_topics(file, LogFormat::mcap);
+  write_two_topics(file, LogFormat::Mcap);
   const LogReader log(file);
   expect_two_topics(log);
   EXPECT_EQ(log.find_topic("fivebar/joint_state")->info.schema, kJointStateIdl);
@@ -122,7 +122,7 @@ TEST(McapFile, ReaderSeesWhatTheWriterCommitted) {
 // and none was written without a text.
 TEST(McapFile, ATopicWithoutSchemaTextKeepsItsType) {
   ScratchDir dir;
-  write_two_topics(dir / "run.mcap", LogFormat::mcap);
+  write_two_topics(dir / "run.mcap", LogFormat::Mcap);
   const LogReader log(dir / "run.mcap");
   EXPECT_EQ(log.find_topic("fivebar/execution_status")->info.type, "fivebar::ExecutionStatus");
   EXPECT_EQ(log.find_topic("fivebar/joint_state")->info.type, "fivebar::JointState");
@@ -130,8 +130,8 @@ TEST(McapFile, ATopicWithoutSchemaTextKeepsItsType) {
 
 TEST(McapFile, ReadByItsMagicBytesWhateverItsName) {
   ScratchDir dir;
-  write_two_topics(dir / "mcap.db3", LogFormat::mcap);
-  write_two_topics(dir / "sqlite.mcap", LogFormat::sqlite);
+  write_two_topics(dir / "mcap.db3", LogFormat::Mcap);
+  write_two_topics(dir / "sqlite.mcap", LogFormat::Sqlite);
   EXPECT_EQ(LogReader(dir / "mcap.db3").message_count(), 330u);
   EXPECT_EQ(LogReader(dir / "sqlite.mcap").message_count(), 330u);
   std::ifstream mcap(dir / "mcap.db3", std::ios::binary);
@@ -156,7 +156,7 @@ std::string file_bytes(const std::filesystem::path& file) {
 TEST(McapFile, EndsWithASummaryOfChunkIndexesAndStatistics) {
   ScratchDir dir;
   const auto file = dir / "run.mcap";
-  write_two_topics(file, LogFormat::mcap);
+  write_two_topics(file, LogFormat::Mcap);
   const std::string bytes = file_bytes(file);
   ASSERT_GT(bytes.size(), 8u + 29u + 8u);
   EXPECT_EQ(bytes.substr(bytes.size() - 8), std::string("\x89MCAP0\r\n", 8));
@@ -189,7 +189,7 @@ TEST(McapFile, EndsWithASummaryOfChunkIndexesAndStatistics) {
 TEST(McapFile, ReaderRefusesAChunkThatFailsItsCrc) {
   ScratchDir dir;
   const auto file = dir / "run.mcap";
-  write_two_topics(file, LogFormat::mcap);
+  write_two_topics(file, LogFormat::Mcap);
   std::string bytes = file_bytes(file);
   ASSERT_NE(bytes.find("zstd"), std::string::npos);
   bytes[bytes.find("zstd") + 20] ^= 0x5a;  // inside the compressed records of the first chunk
@@ -315,7 +315,7 @@ void expect_rows(const std::filesystem::path& file, std::uint64_t rows) {
 TEST(LogFile, KilledWriterLeavesAValidFileWithEveryCommittedBatch) {
   ScratchDir dir;
   const auto file = dir / "crash.db3";
-  write_and_die(file, LogFormat::sqlite);
+  write_and_die(file, LogFormat::Sqlite);
   EXPECT_TRUE(std::filesystem::exists(file.string() + "-wal"));  // the commits live in the WAL
   EXPECT_EQ(sqlite3_query(file, "PRAGMA integrity_check"), "ok");
   expect_rows(file, kCommitted * kRows);
@@ -325,7 +325,7 @@ TEST(LogFile, KilledWriterLeavesAValidFileWithEveryCommittedBatch) {
 TEST(McapFile, KilledWriterLeavesEveryCommittedChunkAndRepairWritesTheSummary) {
   ScratchDir dir;
   const auto file = dir / "crash.mcap";
-  write_and_die(file, LogFormat::mcap);
+  write_and_die(file, LogFormat::Mcap);
   expect_rows(file, kCommitted * kRows);  // no summary yet: read record by record
   const auto size = std::filesystem::file_size(file);
   const RepairReport repaired = repair_log(file);
@@ -343,7 +343,7 @@ TEST(McapFile, KilledWriterLeavesEveryCommittedChunkAndRepairWritesTheSummary) {
 TEST(McapFile, AFileCutInsideAChunkKeepsTheChunksBeforeAndRepairs) {
   ScratchDir dir;
   const auto file = dir / "cut.mcap";
-  write_and_die(file, LogFormat::mcap);
+  write_and_die(file, LogFormat::Mcap);
   // The last chunk's message index and half of the chunk gone: a writer stopped inside a write.
   std::string bytes = file_bytes(file);
   const std::size_t last_chunk = bytes.rfind("zstd") - 4 - 28 - 9;
@@ -355,7 +355,7 @@ TEST(McapFile, AFileCutInsideAChunkKeepsTheChunksBeforeAndRepairs) {
   EXPECT_EQ(repaired.cut_bytes, 100u);
   expect_rows(file, (kCommitted - 1) * kRows);
   // Cut just after a chunk, before its message index: repair writes the index.
-  write_and_die(dir / "no_index.mcap", LogFormat::mcap);
+  write_and_die(dir / "no_index.mcap", LogFormat::Mcap);
   bytes = file_bytes(dir / "no_index.mcap");
   const std::size_t index = bytes.size() - (9 + 2 + 4 + kRows * 16);  // the file's last record
   ASSERT_EQ(bytes[index], '\x07');
@@ -424,7 +424,7 @@ TEST(McapFile, ReaderRefusesBadFilesClearly) {
   std::ofstream(dir / "magic_only.mcap", std::ios::binary)
       << std::string("\x89MCAP0\r\n", 8) << std::string(40, 'x');
   expect_refused(dir / "magic_only.mcap", "not a fivebar log");
-  write_two_topics(dir / "whole.mcap", LogFormat::mcap);
+  write_two_topics(dir / "whole.mcap", LogFormat::Mcap);
   std::string bytes = file_bytes(dir / "whole.mcap");
   bytes[8] = '\x05';  // a Message where the Header must be
   std::ofstream(dir / "no_header.mcap", std::ios::binary) << bytes;

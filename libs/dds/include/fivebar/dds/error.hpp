@@ -11,57 +11,57 @@ namespace fivebar::dds {
 
 /// Every return code of the Cyclone DDS C API (dds/ddsrt/retcode.h).
 enum class Retcode : dds_return_t {
-  ok = DDS_RETCODE_OK,
-  error = DDS_RETCODE_ERROR,
-  unsupported = DDS_RETCODE_UNSUPPORTED,
-  bad_parameter = DDS_RETCODE_BAD_PARAMETER,
-  precondition_not_met = DDS_RETCODE_PRECONDITION_NOT_MET,
-  out_of_resources = DDS_RETCODE_OUT_OF_RESOURCES,
-  not_enabled = DDS_RETCODE_NOT_ENABLED,
-  immutable_policy = DDS_RETCODE_IMMUTABLE_POLICY,
-  inconsistent_policy = DDS_RETCODE_INCONSISTENT_POLICY,
-  already_deleted = DDS_RETCODE_ALREADY_DELETED,
-  timeout = DDS_RETCODE_TIMEOUT,
-  no_data = DDS_RETCODE_NO_DATA,
-  illegal_operation = DDS_RETCODE_ILLEGAL_OPERATION,
-  not_allowed_by_security = DDS_RETCODE_NOT_ALLOWED_BY_SECURITY,
-  in_progress = DDS_RETCODE_IN_PROGRESS,
-  try_again = DDS_RETCODE_TRY_AGAIN,
-  interrupted = DDS_RETCODE_INTERRUPTED,
-  not_allowed = DDS_RETCODE_NOT_ALLOWED,
-  host_not_found = DDS_RETCODE_HOST_NOT_FOUND,
-  no_network = DDS_RETCODE_NO_NETWORK,
-  no_connection = DDS_RETCODE_NO_CONNECTION,
-  not_enough_space = DDS_RETCODE_NOT_ENOUGH_SPACE,
-  out_of_range = DDS_RETCODE_OUT_OF_RANGE,
-  not_found = DDS_RETCODE_NOT_FOUND,
+  Ok = DDS_RETCODE_OK,
+  Error = DDS_RETCODE_ERROR,
+  Unsupported = DDS_RETCODE_UNSUPPORTED,
+  BadParameter = DDS_RETCODE_BAD_PARAMETER,
+  PreconditionNotMet = DDS_RETCODE_PRECONDITION_NOT_MET,
+  OutOfResources = DDS_RETCODE_OUT_OF_RESOURCES,
+  NotEnabled = DDS_RETCODE_NOT_ENABLED,
+  ImmutablePolicy = DDS_RETCODE_IMMUTABLE_POLICY,
+  InconsistentPolicy = DDS_RETCODE_INCONSISTENT_POLICY,
+  AlreadyDeleted = DDS_RETCODE_ALREADY_DELETED,
+  Timeout = DDS_RETCODE_TIMEOUT,
+  NoData = DDS_RETCODE_NO_DATA,
+  IllegalOperation = DDS_RETCODE_ILLEGAL_OPERATION,
+  NotAllowedBySecurity = DDS_RETCODE_NOT_ALLOWED_BY_SECURITY,
+  InProgress = DDS_RETCODE_IN_PROGRESS,
+  TryAgain = DDS_RETCODE_TRY_AGAIN,
+  Interrupted = DDS_RETCODE_INTERRUPTED,
+  NotAllowed = DDS_RETCODE_NOT_ALLOWED,
+  HostNotFound = DDS_RETCODE_HOST_NOT_FOUND,
+  NoNetwork = DDS_RETCODE_NO_NETWORK,
+  NoConnection = DDS_RETCODE_NO_CONNECTION,
+  NotEnoughSpace = DDS_RETCODE_NOT_ENOUGH_SPACE,
+  OutOfRange = DDS_RETCODE_OUT_OF_RANGE,
+  NotFound = DDS_RETCODE_NOT_FOUND,
 };
 
 /// All return codes, for tables and tests.
-inline constexpr std::array kAllRetcodes{Retcode::ok,
-                                         Retcode::error,
-                                         Retcode::unsupported,
-                                         Retcode::bad_parameter,
-                                         Retcode::precondition_not_met,
-                                         Retcode::out_of_resources,
-                                         Retcode::not_enabled,
-                                         Retcode::immutable_policy,
-                                         Retcode::inconsistent_policy,
-                                         Retcode::already_deleted,
-                                         Retcode::timeout,
-                                         Retcode::no_data,
-                                         Retcode::illegal_operation,
-                                         Retcode::not_allowed_by_security,
-                                         Retcode::in_progress,
-                                         Retcode::try_again,
-                                         Retcode::interrupted,
-                                         Retcode::not_allowed,
-                                         Retcode::host_not_found,
-                                         Retcode::no_network,
-                                         Retcode::no_connection,
-                                         Retcode::not_enough_space,
-                                         Retcode::out_of_range,
-                                         Retcode::not_found};
+inline constexpr std::array kAllRetcodes{Retcode::Ok,
+                                         Retcode::Error,
+                                         Retcode::Unsupported,
+                                         Retcode::BadParameter,
+                                         Retcode::PreconditionNotMet,
+                                         Retcode::OutOfResources,
+                                         Retcode::NotEnabled,
+                                         Retcode::ImmutablePolicy,
+                                         Retcode::InconsistentPolicy,
+                                         Retcode::AlreadyDeleted,
+                                         Retcode::Timeout,
+                                         Retcode::NoData,
+                                         Retcode::IllegalOperation,
+                                         Retcode::NotAllowedBySecurity,
+                                         Retcode::InProgress,
+                                         Retcode::TryAgain,
+                                         Retcode::Interrupted,
+                                         Retcode::NotAllowed,
+                                         Retcode::HostNotFound,
+                                         Retcode::NoNetwork,
+                                         Retcode::NoConnection,
+                                         Retcode::NotEnoughSpace,
+                                         Retcode::OutOfRange,
+                                         Retcode::NotFound};
 
 /// The code of a C API result: ok for any rc >= 0 (entity handles, counts), error for an unknown
 /// code.
@@ -81,17 +81,17 @@ class Error : public std::runtime_error {
   dds_return_t raw_;
 };
 
-/// One exception type per code: catch `CodeError<Retcode::timeout>` or the base Error.
+/// One exception type per code: catch `CodeError<Retcode::Timeout>` or the base Error.
 template <Retcode C>
 class CodeError : public Error {
  public:
   CodeError(dds_return_t rc, std::string_view what) : Error(C, rc, what) {}
 };
-using TimeoutError = CodeError<Retcode::timeout>;
-using BadParameterError = CodeError<Retcode::bad_parameter>;
-using PreconditionError = CodeError<Retcode::precondition_not_met>;
-using InconsistentPolicyError = CodeError<Retcode::inconsistent_policy>;
-using OutOfResourcesError = CodeError<Retcode::out_of_resources>;
+using TimeoutError = CodeError<Retcode::Timeout>;
+using BadParameterError = CodeError<Retcode::BadParameter>;
+using PreconditionError = CodeError<Retcode::PreconditionNotMet>;
+using InconsistentPolicyError = CodeError<Retcode::InconsistentPolicy>;
+using OutOfResourcesError = CodeError<Retcode::OutOfResources>;
 
 /// Throws the CodeError of rc with `what` as context.
 [[noreturn]] void throw_error(dds_return_t rc, std::string_view what);

@@ -36,11 +36,11 @@ class Qos {
 
 /// QoS profiles named after their use (idl/README.md has the table).
 enum class Profile {
-  command,    ///< reliable, volatile; readers keep-last 1 per instance, writers keep-all: requests,
+  Command,    ///< reliable, volatile; readers keep-last 1 per instance, writers keep-all: requests,
               ///< replies, commands, acks
-  state,      ///< reliable, volatile, keep-last 1 per instance: joint state (1 kHz), status
-  durable,    ///< reliable, transient-local, keep-last 1: maps, descriptions, service status
-  telemetry,  ///< best-effort, volatile, keep-last 1: decimated monitor streams
+  State,      ///< reliable, volatile, keep-last 1 per instance: joint state (1 kHz), status
+  Durable,    ///< reliable, transient-local, keep-last 1: maps, descriptions, service status
+  Telemetry,  ///< best-effort, volatile, keep-last 1: decimated monitor streams
 };
 
 /// Liveliness lease every writer offers: a reader learns within this time that a writer is gone.

@@ -71,7 +71,7 @@ struct Endpoints {
   std::vector<std::string> partitions;  ///< empty: the default partition
 };
 
-enum class CallStatus { ok, no_server, timeout, error };
+enum class CallStatus { Ok, NoServer, Timeout, Error };
 std::string_view call_status_name(CallStatus status) noexcept;
 
 struct CallOptions {
@@ -88,11 +88,11 @@ struct CallOptions {
 };
 
 struct CallResult {
-  CallStatus status = CallStatus::ok;
+  CallStatus status = CallStatus::Ok;
   int attempts = 0;     ///< sends made after an attempt timeout (the first send included)
   std::string message;  ///< what went wrong, empty when ok
   int resends = 0;      ///< sends made because the servers changed (CallOptions::resend_interval)
-  bool ok() const noexcept { return status == CallStatus::ok; }
+  bool ok() const noexcept { return status == CallStatus::Ok; }
 };
 
 namespace detail {
@@ -137,8 +137,8 @@ class Client {
         subscriber_(participant, endpoints_.partitions),
         request_topic_(participant, endpoints_.request_topic),
         reply_topic_(participant, endpoints_.reply_topic),
-        writer_(publisher_, request_topic_, writer_qos(Profile::command)),
-        reader_(subscriber_, reply_topic_, reader_qos(Profile::command)) {
+        writer_(publisher_, request_topic_, writer_qos(Profile::Command)),
+        reader_(subscriber_, reply_topic_, reader_qos(Profile::Command)) {
     assign_string(finished_key_->client_id, client_id_, "client_id");
     if (client_id_.empty()) throw UsageError("client_id must not be empty");
     if (requests_released_together == 0)
@@ -187,7 +187,7 @@ class Client {
     assign_string(request.client_id, client_id_, "client_id");
     if (request_id_of(request) == 0) request_id_of(request) = next_request_id();
     if (!wait_for_server(options.match_timeout)) {
-      return {CallStatus::no_server, 0,
+      return {CallStatus::NoServer, 0,
               detail::no_server_message(endpoints_, options.match_timeout)};
     }
     {
@@ -196,23 +196,23 @@ class Client {
       arrived_ = false;
       servers_changed_ = false;
     }
-    CallResult result{CallStatus::timeout, 0, {}};
+    CallResult result{CallStatus::Timeout, 0, {}};
     std::optional<Clock::time_point> resend_at;  // while the servers are changing
     Clock::time_point resend_until{};
     const auto failed_write = [&](Retcode code) {
-      result.status = CallStatus::error;
+      result.status = CallStatus::Error;
       result.message =
           "write to '" + endpoints_.request_topic + "': " + std::string(retcode_name(code));
     };
-    for (int attempt = 1; attempt <= options.attempts && result.status == CallStatus::timeout;
+    for (int attempt = 1; attempt <= options.attempts && result.status == CallStatus::Timeout;
          ++attempt) {
       result.attempts = attempt;
       // The request first, then (a full batch) the ends of the finished requests' instances, in
       // one datagram: the server takes the request before it frees those.
-      const Retcode code = writer_.write(request, Send::with_next);
+      const Retcode code = writer_.write(request, Send::WithNext);
       if (attempt == 1) release_finished_requests();
       writer_.flush();
-      if (code != Retcode::ok) {
+      if (code != Retcode::Ok) {
         failed_write(code);
         break;
       }
@@ -220,17 +220,17 @@ class Client {
           Clock::now() + std::chrono::nanoseconds(options.attempt_timeout);
       for (;;) {
         const Woken woken = await_reply(reply, attempt_end, resend_at);
-        if (woken == Woken::attempt_over) break;
-        if (woken == Woken::reply) {
-          result.status = CallStatus::ok;
+        if (woken == Woken::AttemptOver) break;
+        if (woken == Woken::Reply) {
+          result.status = CallStatus::Ok;
           break;
         }
         const Clock::time_point now = Clock::now();
-        if (woken == Woken::servers_changed)
+        if (woken == Woken::ServersChanged)
           resend_until = now + std::chrono::nanoseconds(options.resend_window);
         resend_at.reset();
         if (now > resend_until) continue;
-        if (const Retcode resent = writer_.write(request); resent != Retcode::ok) {
+        if (const Retcode resent = writer_.write(request); resent != Retcode::Ok) {
           failed_write(resent);
           break;
         }
@@ -243,7 +243,7 @@ class Client {
       awaited_id_ = 0;  // replies to this request from now on are late: dropped
     }
     finished_ids_.push_back(request_id_of(request));
-    if (result.status == CallStatus::timeout) {
+    if (result.status == CallStatus::Timeout) {
       result.message =
           detail::timeout_message(endpoints_, result.attempts, options.attempt_timeout);
     }
@@ -252,7 +252,7 @@ class Client {
 
  private:
   using Clock = std::chrono::steady_clock;
-  enum class Woken { reply, servers_changed, resend_due, attempt_over };
+  enum class Woken { Reply, ServersChanged, ResendDue, AttemptOver };
 
   /// Waits for the reply (swapped into reply), a change of the servers, resend_at or attempt_end,
   /// whichever comes first.
@@ -264,22 +264,22 @@ class Client {
     if (arrived_) {
       reply.swap(*arrived_reply_);
       reply_info_ = arrived_info_;
-      return Woken::reply;
+      return Woken::Reply;
     }
     if (servers_changed_) {
       servers_changed_ = false;
-      return Woken::servers_changed;
+      return Woken::ServersChanged;
     }
-    return Clock::now() >= attempt_end ? Woken::attempt_over : Woken::resend_due;
+    return Clock::now() >= attempt_end ? Woken::AttemptOver : Woken::ResendDue;
   }
 
-  /// Queues (Send::with_next) the unregistrations of the finished requests once there is a full
+  /// Queues (Send::WithNext) the unregistrations of the finished requests once there is a full
   /// batch.
   void release_finished_requests() noexcept {
     if (finished_ids_.size() < requests_released_together_) return;
     for (const std::uint64_t id : finished_ids_) {
       request_id_of(*finished_key_) = id;
-      static_cast<void>(writer_.unregister(*finished_key_, Send::with_next));
+      static_cast<void>(writer_.unregister(*finished_key_, Send::WithNext));
     }
     finished_ids_.clear();
   }
@@ -414,8 +414,8 @@ class Server {
         subscriber_(participant, endpoints_.partitions),
         request_topic_(participant, endpoints_.request_topic),
         reply_topic_(participant, endpoints_.reply_topic),
-        writer_(publisher_, reply_topic_, writer_qos(Profile::command)),
-        reader_(subscriber_, request_topic_, reader_qos(Profile::command)) {}
+        writer_(publisher_, reply_topic_, writer_qos(Profile::Command)),
+        reader_(subscriber_, request_topic_, reader_qos(Profile::Command)) {}
   Server(const Server&) = delete;
   Server& operator=(const Server&) = delete;
   /// Stops listening first: no callback runs once the members below the reader are gone.
@@ -466,11 +466,11 @@ class Server {
       std::scoped_lock lock(mutex_);
       if (Entry* entry = find(client, id)) {
         requester = entry->requester;
-        entry->state = EntryState::sending;
+        entry->state = EntryState::Sending;
       }
     }
     if (requester) wait_for_reply_reader(*requester);
-    writer_.write_or_throw(*answer, Send::with_next);
+    writer_.write_or_throw(*answer, Send::WithNext);
     std::scoped_lock lock(mutex_);
     Entry* entry = find(client, id);
     if (entry == nullptr ||
@@ -478,12 +478,12 @@ class Server {
       static_cast<void>(writer_.unregister(*answer));
       if (entry == nullptr) return;
     } else {
-      if (entry->state == EntryState::repeated_while_sending)
-        writer_.write_or_throw(*answer, Send::with_next);
+      if (entry->state == EntryState::RepeatedWhileSending)
+        writer_.write_or_throw(*answer, Send::WithNext);
       writer_.flush();
       entry->registered = true;
     }
-    entry->state = EntryState::answered;
+    entry->state = EntryState::Answered;
     entry->bytes = reply_bytes(*answer);
     entry->reply = std::move(answer);
     cached_bytes_ += entry->bytes;
@@ -628,7 +628,7 @@ class Server {
   bool release(const Req& request) {
     std::scoped_lock lock(mutex_);
     if (Entry* entry = find(std::string(view(request.client_id)), request_id_of(request))) {
-      if (entry->state != EntryState::answered) {
+      if (entry->state != EntryState::Answered) {
         entry->request_ended = true;
       } else {
         end_instance(*entry);
@@ -636,14 +636,14 @@ class Server {
       return false;  // end_instance queued it
     }
     copy_key(request, *released_key_);  // a reply never written (declined) is no instance: a no-op
-    return writer_.unregister(*released_key_, Send::with_next) == Retcode::ok;
+    return writer_.unregister(*released_key_, Send::WithNext) == Retcode::Ok;
   }
 
-  enum class EntryState { pending, sending, repeated_while_sending, answered };
+  enum class EntryState { Pending, Sending, RepeatedWhileSending, Answered };
   struct Entry {
     std::uint64_t id = 0;
     std::optional<ParticipantKey> requester;
-    EntryState state = EntryState::pending;
+    EntryState state = EntryState::Pending;
     Sample<Resp> reply;
     std::uint64_t admitted = 0;  ///< clock_ when admitted: the oldest go first
     std::size_t bytes = 0;       ///< reply_bytes of reply once answered
@@ -659,7 +659,7 @@ class Server {
   /// the next reply). Under mutex_.
   void end_instance(Entry& entry) {
     if (!entry.registered) return;
-    static_cast<void>(writer_.unregister(*entry.reply, Send::with_next));
+    static_cast<void>(writer_.unregister(*entry.reply, Send::WithNext));
     entry.registered = false;
     release_queued_ = true;
   }
@@ -686,17 +686,17 @@ class Server {
     const std::string client{view(request.client_id)};
     const std::uint64_t id = request_id_of(request);
     if (Entry* entry = find(client, id)) {
-      if (entry->state == EntryState::answered) {
+      if (entry->state == EntryState::Answered) {
         writer_.write_or_throw(
             *entry->reply);  // its instance again, until the request's ends again
         entry->registered = true;
         ++stats_.repeats_answered;
-      } else if (entry->state == EntryState::pending) {
+      } else if (entry->state == EntryState::Pending) {
         ++stats_.repeats_pending;  // the reply to come answers it
       } else {
         // The reply is being written and may already have reached the requester, which asks again
         // for it: written once more when cached.
-        entry->state = EntryState::repeated_while_sending;
+        entry->state = EntryState::RepeatedWhileSending;
         ++stats_.repeats_answered;
       }
       clients_[client].last_seen = ++clock_;
@@ -708,11 +708,11 @@ class Server {
     // other), whose instances end now even if its unregistrations never reach us (Cyclone cannot
     // read the key of Fast DDS's unregistration, which carries only the key hash).
     for (Entry& earlier : entries.entries) {
-      if (earlier.state == EntryState::answered) end_instance(earlier);
+      if (earlier.state == EntryState::Answered) end_instance(earlier);
     }
     entries.entries.push_back(Entry{id,
                                     requester_of(info.publication_handle),
-                                    EntryState::pending,
+                                    EntryState::Pending,
                                     {},
                                     clock_,
                                     0,

@@ -20,9 +20,9 @@ namespace fivebar::dds {
 
 /// What is known of the writer of a request.
 enum class WriterLiveliness {
-  unknown,  ///< its request not taken yet, or its writer not seen by the listener
-  alive,    ///< matched, its liveliness lease holds
-  lost,     ///< its lease ended (a killed client) or it left (deleted, its participant gone)
+  Unknown,  ///< its request not taken yet, or its writer not seen by the listener
+  Alive,    ///< matched, its liveliness lease holds
+  Lost,     ///< its lease ended (a killed client) or it left (deleted, its participant gone)
 };
 
 /// A reader of its own on a request topic (default partition, the topic's reader QoS; samples

@@ -112,14 +112,14 @@ class SerializedWriter : public Entity {
 };
 
 /// CDR versions of plain (final) types.
-enum class Encoding { xcdr1, xcdr2 };
+enum class Encoding { Xcdr1, Xcdr2 };
 
 /// The serialized form of a sample in this host's byte order, header first; XCDR1 is what a
 /// Cyclone 0.10 writer puts on the wire for the contract's final types.
 std::vector<std::byte> serialize(const void* sample, const dds_topic_descriptor_t* descriptor,
-                                 Encoding encoding = Encoding::xcdr1);
+                                 Encoding encoding = Encoding::Xcdr1);
 template <Message T>
-std::vector<std::byte> serialize(const T& sample, Encoding encoding = Encoding::xcdr1) {
+std::vector<std::byte> serialize(const T& sample, Encoding encoding = Encoding::Xcdr1) {
   return serialize(&sample, TypeSupport<T>::descriptor, encoding);
 }
 

@@ -90,7 +90,7 @@ bool wait_until(Done done, dds_duration_t timeout) {
 /// (or Writer::flush): e.g. a request and the unregistration of its instance, one sendmsg and one
 /// wake-up of the reader instead of two. Flush soon: left queued, a reliable writer's next
 /// heartbeat would bring the sample out by retransmission, milliseconds later.
-enum class Send { now, with_next };
+enum class Send { Now, WithNext };
 
 /// A typed writer. write/dispose/unregister return a Retcode and never throw (cyclic paths).
 template <Message T>
@@ -102,23 +102,23 @@ class Writer : public Entity {
                "create writer on '" + topic.name() + "'"),
         topic_name_(topic.name()) {}
 
-  [[nodiscard]] Retcode write(const T& sample, Send send = Send::now) noexcept {
+  [[nodiscard]] Retcode write(const T& sample, Send send = Send::Now) noexcept {
     return status(sent(dds_write(handle(), &sample), send));
   }
   /// write, throwing the typed Error naming the topic (setup and service paths).
-  void write_or_throw(const T& sample, Send send = Send::now) {
+  void write_or_throw(const T& sample, Send send = Send::Now) {
     check(sent(dds_write(handle(), &sample), send), "write to '" + topic_name_ + "'");
   }
   /// Disposes the instance of sample's key (readers see it NOT_ALIVE_DISPOSED).
-  [[nodiscard]] Retcode dispose(const T& sample, Send send = Send::now) noexcept {
+  [[nodiscard]] Retcode dispose(const T& sample, Send send = Send::Now) noexcept {
     return status(sent(dds_dispose(handle(), &sample), send));
   }
   /// Forgets the instance of sample's key (frees its resources here and, without other writers, at
   /// readers).
-  [[nodiscard]] Retcode unregister(const T& sample, Send send = Send::now) noexcept {
+  [[nodiscard]] Retcode unregister(const T& sample, Send send = Send::Now) noexcept {
     return status(sent(dds_unregister_instance(handle(), &sample), send));
   }
-  /// Sends what was queued with Send::with_next (by any thread).
+  /// Sends what was queued with Send::WithNext (by any thread).
   void flush() noexcept { dds_write_flush(handle()); }
 
   /// Readers matched.
@@ -137,7 +137,7 @@ class Writer : public Entity {
 
  private:
   dds_return_t sent(dds_return_t code, Send send) noexcept {
-    if (send == Send::now) flush();
+    if (send == Send::Now) flush();
     return code;
   }
   std::string topic_name_;
@@ -207,12 +207,12 @@ class Loan {
   std::array<void*, N> pointers_{};
   std::array<dds_sample_info_t, N> infos_{};
   std::size_t size_ = 0;
-  Retcode code_ = Retcode::ok;
+  Retcode code_ = Retcode::Ok;
 };
 
 /// Result of a take or read: samples in the buffer, or why none.
 struct ReadResult {
-  Retcode code = Retcode::ok;
+  Retcode code = Retcode::Ok;
   std::size_t count = 0;  ///< samples (valid or not) now in the buffer
 };
 

@@ -89,7 +89,7 @@ class LogReader {
  private:
   struct Impl;
   std::filesystem::path path_;
-  LogFormat format_ = LogFormat::sqlite;
+  LogFormat format_ = LogFormat::Sqlite;
   std::unique_ptr<Impl> impl_;
   std::vector<TopicRecord> topics_;
   Metadata metadata_;

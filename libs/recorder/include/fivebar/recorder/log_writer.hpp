@@ -56,7 +56,7 @@ class LogWriter {
   /// Creates the file (and its tables); the metadata gets format, schema version, start and end
   /// time, plus `metadata`. Throws RecorderError when the file exists or cannot be made.
   LogWriter(std::filesystem::path path, const Metadata& metadata,
-            LogFormat format = LogFormat::sqlite);
+            LogFormat format = LogFormat::Sqlite);
   LogWriter(const LogWriter&) = delete;
   LogWriter& operator=(const LogWriter&) = delete;
   ~LogWriter();

@@ -20,7 +20,7 @@ class RecorderError : public std::runtime_error {
 };
 
 /// The formats of a log file; readers tell them apart by their first bytes.
-enum class LogFormat { mcap, sqlite };
+enum class LogFormat { Mcap, Sqlite };
 /// "mcap" or "sqlite".
 std::string_view format_name(LogFormat format) noexcept;
 /// The format called name ("mcap", "sqlite"); throws RecorderError for another name.
