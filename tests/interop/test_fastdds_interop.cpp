@@ -102,7 +102,7 @@ TEST(FastDdsInterop, FastDdsClientGetsAValidPlanFromPlannerd) {
   options.goal_tool = goal;
   const trajectory::ValidationReport report =
       trajectory::validate_trajectory(trajectory, dynamics, checker, options);
-  EXPECT_TRUE(report.ok()) << trajectory::to_string(report.violation) << ": " << report.message;
+  EXPECT_TRUE(report.ok()) << trajectory::to_string(report.where.reason) << ": " << report.message;
   EXPECT_EQ(plannerd->stop(), 0);
   EXPECT_EQ(envd->stop(), 0);
 }

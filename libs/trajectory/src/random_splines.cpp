@@ -297,7 +297,7 @@ class Search {
         return false;
       }
       report = validate_trajectory(sampled.trajectory, model_, checker_, validation);
-      if (report.ok() || report.violation != Violation::Torque) break;
+      if (report.ok() || report.where.reason != Violation::Torque) break;
     }
     if (!report.ok()) {
       result.status = RandomSplineStatus::NoPath;

@@ -224,7 +224,7 @@ Found finish(const Context& context, const Motion& motion, Method method,
       validate_trajectory(sampled.trajectory, context.dynamics, context.paths.checker(), options);
   if (!report.ok()) {
     outcome.message = report.message;
-    outcome.violation = report.violation;
+    outcome.violation = report.where.reason;
     return std::nullopt;
   }
   outcome.valid = true;

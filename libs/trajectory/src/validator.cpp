@@ -47,7 +47,6 @@ class Checker {
  private:
   ValidationReport fail(Violation violation, double time, const std::string& message,
                         CheckResult where = {}) {
-    report_.violation = violation;
     report_.time = time;
     report_.message = message;
     report_.where = where;

@@ -289,7 +289,7 @@ TEST_F(ToppTest, JerkBoundHoldsWhenAsked) {
   const ValidationReport report = validate(*bounded.motion, *model_, *checker_, 1e-3, true);
   EXPECT_TRUE(report.ok()) << report.message;
   // Without the bound the acceleration jumps (bang-bang): the same check fails.
-  EXPECT_EQ(validate(*free.motion, *model_, *checker_, 1e-3, true).violation, Violation::Jerk);
+  EXPECT_EQ(validate(*free.motion, *model_, *checker_, 1e-3, true).where.reason, Violation::Jerk);
 }
 
 TEST_F(ToppTest, BadInputGivesAStatus) {

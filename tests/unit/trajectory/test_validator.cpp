@@ -129,7 +129,7 @@ TEST_F(ValidatorTest, EachBrokenRuleIsNamed) {
     o.goal_tool = Vec2(0.06, 0.34);
     c.edit(t, o);
     const ValidationReport report = validate_trajectory(t, *dynamics_, *checker_, o);
-    EXPECT_EQ(report.violation, c.expected) << c.name << ": " << report.message;
+    EXPECT_EQ(report.where.reason, c.expected) << c.name << ": " << report.message;
     EXPECT_FALSE(report.message.empty()) << c.name;
   }
 }
@@ -144,7 +144,7 @@ TEST_F(ValidatorTest, ABrokenLimitNamesItsSampleJointValueAndLimit) {
   t.points[middle].acceleration[1] = 300.0;
   ValidationOptions o = options();
   const ValidationReport report = validate_trajectory(t, *dynamics_, *checker_, o);
-  ASSERT_EQ(report.violation, Violation::Acceleration) << report.message;
+  ASSERT_EQ(report.where.reason, Violation::Acceleration) << report.message;
   EXPECT_EQ(report.where.reason, Violation::Acceleration);
   EXPECT_EQ(report.where.sample, middle);
   EXPECT_EQ(report.where.joint, 1);
@@ -155,7 +155,7 @@ TEST_F(ValidatorTest, ABrokenLimitNamesItsSampleJointValueAndLimit) {
   o.limits.max_velocity = 1.0;
   const ValidationReport fast =
       validate_trajectory(line(a, b, robot_->planning), *dynamics_, *checker_, o);
-  ASSERT_EQ(fast.violation, Violation::Velocity) << fast.message;
+  ASSERT_EQ(fast.where.reason, Violation::Velocity) << fast.message;
   EXPECT_GT(fast.where.sample, 0u);
   EXPECT_GE(fast.where.joint, 0);
   EXPECT_GT(fast.where.value, 1.0);
@@ -178,13 +178,13 @@ TEST_F(ValidatorTest, InterferenceBetweenSamplesIsCaught) {
   ValidationOptions o = options();
   o.allow_restricted = true;
   ValidationReport report = validate_trajectory(trajectory, *dynamics_, *checker_, o);
-  EXPECT_EQ(report.violation, Violation::Interference) << report.message;
+  EXPECT_EQ(report.where.reason, Violation::Interference) << report.message;
 
   // Two samples only: the check between them must still find the blocked cells.
   Trajectory sparse = trajectory;
   sparse.points = {trajectory.points.front(), trajectory.points.back()};
   report = validate_trajectory(sparse, *dynamics_, *checker_, o);
-  EXPECT_EQ(report.violation, Violation::Interference) << report.message;
+  EXPECT_EQ(report.where.reason, Violation::Interference) << report.message;
 }
 
 TEST_F(ValidatorTest, ObstacleBlocks) {
@@ -198,7 +198,7 @@ TEST_F(ValidatorTest, ObstacleBlocks) {
   const MotionChecker with_obstacle(dynamics_->kinematics(), obstacles);
   const ValidationReport report =
       validate_trajectory(trajectory, *dynamics_, with_obstacle, options());
-  EXPECT_EQ(report.violation, Violation::Interference) << report.message;
+  EXPECT_EQ(report.where.reason, Violation::Interference) << report.message;
   EXPECT_NE(report.message.find("obstacle"), std::string::npos) << report.message;
 }
 
@@ -216,21 +216,21 @@ TEST_F(ValidatorTest, RestrictedBandNeedsPermissionAndTheRestrictedLimits) {
   const Joints outside = ik(0.0, 0.33);
   ValidationOptions o = options();
   EXPECT_EQ(validate_trajectory(line(outside, *inside, robot_->planning), *dynamics_, *checker_, o)
-                .violation,
+                .where.reason,
             Violation::Restricted);
   o.allow_restricted = true;
   // Fast (planning limits) inside the band: the restricted set applies and is broken.
   const ValidationReport fast =
       validate_trajectory(line(outside, *inside, robot_->planning), *dynamics_, *checker_, o);
   EXPECT_TRUE(fast.enters_restricted);
-  EXPECT_EQ(fast.violation, Violation::Acceleration) << fast.message;
+  EXPECT_EQ(fast.where.reason, Violation::Acceleration) << fast.message;
   // Timed within the restricted set (and slowly enough for its 1 N m), it is valid.
   model::ConstraintSet gentle = robot_->restricted;
   gentle.max_velocity = 2.0;
   gentle.max_acceleration_kinematic = 5.0;
   const ValidationReport slow =
       validate_trajectory(line(outside, *inside, gentle), *dynamics_, *checker_, o);
-  EXPECT_TRUE(slow.ok()) << to_string(slow.violation) << ": " << slow.message;
+  EXPECT_TRUE(slow.ok()) << to_string(slow.where.reason) << ": " << slow.message;
   EXPECT_TRUE(slow.enters_restricted);
 }
 
@@ -240,8 +240,9 @@ TEST_F(ValidatorTest, JerkCheckedOnlyWhenAsked) {
   ValidationOptions o = options();
   o.check_jerk = true;
   // The trapezoid's acceleration steps: infinite jerk.
-  EXPECT_EQ(validate_trajectory(line(a, b, robot_->planning), *dynamics_, *checker_, o).violation,
-            Violation::Jerk);
+  EXPECT_EQ(
+      validate_trajectory(line(a, b, robot_->planning), *dynamics_, *checker_, o).where.reason,
+      Violation::Jerk);
   const auto smooth = line(a, b, robot_->planning, StraightLine::Shape::Smoothed);
   const ValidationReport report = validate_trajectory(smooth, *dynamics_, *checker_, o);
   EXPECT_TRUE(report.ok()) << report.message;

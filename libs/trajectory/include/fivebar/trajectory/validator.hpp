@@ -30,18 +30,17 @@ struct ValidationOptions {
 
 /// Verdict, where it failed, and how close to the limits the trajectory goes.
 struct ValidationReport {
-  Violation violation = Violation::None;
   std::string message;
   double time = 0.0;  ///< of the first violation [s]
-  /// The first violation's sample (the later one of a step), joint, value and limit (SI), in the
-  /// motion checker's terms; reason is the same as violation.
+  /// The first violation (reason: None when accepted), its sample (the later one of a step),
+  /// joint, value and limit (SI), in the motion checker's terms.
   CheckResult where;
   bool enters_restricted = false;        ///< some checked configuration lies in the band
   double peak_velocity_ratio = 0.0;      ///< max |qd| / limit
   double peak_acceleration_ratio = 0.0;  ///< max |qdd| / limit
   double peak_torque_ratio = 0.0;        ///< max |tau| / limit
 
-  bool ok() const { return violation == Violation::None; }
+  bool ok() const { return where.ok(); }
 };
 
 /// Checks every sample against the limits (torque recomputed by the dynamic model), rest at both
