@@ -22,11 +22,14 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// A goal candidate with the A* path that reaches it, through the restricted band or not.
+/// A goal candidate with the path that reaches it (A*, the time-optimal search's or the Cartesian
+/// path's waypoints), through the restricted band or not.
 struct PathCandidate {
   planning::GoalCandidate goal;
   std::vector<Joints> waypoints;
   bool restricted = false;
+  /// The motion along waypoints when the search that found them timed it (time-optimal).
+  const Motion* timed = nullptr;
 };
 
 /// A trajectory that passed the validator, with its report.
@@ -206,15 +209,20 @@ ValidationOptions validation_options(const Context& context, const StartCandidat
   // A jerk limit the client gives binds every method, not only the jerk-limited ones.
   options.check_jerk = jerk_limited || context.query.limits.max_jerk > 0.0;
   options.start = start.q;
-  options.goal_tool = context.query.goal;
+  options.goal_tool = context.query.cartesian_path.empty() ? context.query.goal
+                                                           : context.query.cartesian_path.back();
   options.tool_tolerance = 1e-6;
   return options;
 }
 
-/// A timed motion, sampled and validated; `outcome` records how it went.
-Found finish(const Context& context, const Motion& motion, Method method,
-             const ValidationOptions& options, CandidateOutcome& outcome) {
-  SampleResult sampled = sample(motion, method, context.query.sample_period, context.dynamics);
+/// Samples and validates what a method timed for an attempt (with the limits it was timed to);
+/// `outcome` records how it went.
+Found finish(const Context& context, const Attempt& attempt, const Motion& motion,
+             bool jerk_limited, bool restricted, CandidateOutcome& outcome) {
+  const ValidationOptions options =
+      validation_options(context, attempt.start, attempt.method, jerk_limited, restricted);
+  SampleResult sampled =
+      sample(motion, attempt.method, context.query.sample_period, context.dynamics);
   if (!sampled.ok) {
     if (sampled.over_cap) context.over_cap = sampled.message;
     outcome.message = sampled.message;
@@ -230,16 +238,6 @@ Found finish(const Context& context, const Motion& motion, Method method,
   outcome.valid = true;
   outcome.duration = sampled.trajectory.duration();
   return std::pair{std::move(sampled.trajectory), std::move(report)};
-}
-
-/// Samples and validates what a method timed for an attempt (with the limits it was timed to);
-/// `outcome` records how it went.
-Found finish(const Context& context, const Attempt& attempt, const Motion& motion,
-             bool jerk_limited, bool restricted, CandidateOutcome& outcome) {
-  return finish(
-      context, motion, attempt.method,
-      validation_options(context, attempt.start, attempt.method, jerk_limited, restricted),
-      outcome);
 }
 
 /// Straight line in joint space, first with the full set avoiding the restricted band, then,
@@ -320,8 +318,42 @@ Found random_splines(const Context& context, const Attempt& attempt, CandidateOu
   return finish(context, attempt, *found.motion, false, false, outcome);
 }
 
-/// The method of an attempt, on it. Every path method has this one shape; the time-optimal
-/// method and the Cartesian path, which time every candidate at once, are run before.
+/// The motion the time-optimal search timed along the attempt's path (it times every start and
+/// goal candidate at once, time_optimal.hpp). The jerk is bounded (and validated) when the
+/// request gives a jerk limit.
+Found time_optimal_on_path(const Context& context, const Attempt& attempt,
+                           CandidateOutcome& outcome) {
+  if (attempt.path.timed == nullptr) {
+    outcome.message = "the time-optimal search timed no motion on this path";
+    return std::nullopt;
+  }
+  const bool jerk_limited = context.query.limits.max_jerk > 0.0;
+  return finish(context, attempt, *attempt.path.timed, jerk_limited, attempt.path.restricted,
+                outcome);
+}
+
+/// The spline through the Cartesian path's joint waypoints, timed by TOPP-RA under the velocity,
+/// "with dynamics" acceleration, torque and jerk limits (thesis 7.2.6).
+Found topp_on_cartesian_path(const Context& context, const Attempt& attempt,
+                             CandidateOutcome& outcome) {
+  const std::vector<Joints>& waypoints = attempt.path.waypoints;
+  if (waypoints.size() < 2) {
+    outcome.message = "the Cartesian path does not move";
+    return std::nullopt;
+  }
+  ToppLimits limits = topp_limits(context.limits);
+  limits.jerk = context.limits.max_jerk;
+  ToppOptions timing;
+  timing.sample_period = context.query.sample_period;
+  const ToppResult timed = parameterize(JointPath(waypoints), context.dynamics, limits, timing);
+  if (!timed.ok()) {
+    outcome.message = "cartesian path: " + timed.message;
+    return std::nullopt;
+  }
+  return finish(context, attempt, *timed.motion, true, false, outcome);
+}
+
+/// The method of an attempt, on it: every method has this one shape.
 Found solve(const Context& context, const Attempt& attempt, CandidateOutcome& outcome) {
   switch (attempt.method) {
     case Method::StraightLine:
@@ -333,11 +365,29 @@ Found solve(const Context& context, const Attempt& attempt, CandidateOutcome& ou
     case Method::RandomSplinesFixed:
       return random_splines(context, attempt, outcome);
     case Method::TimeOptimal:
+      return time_optimal_on_path(context, attempt, outcome);
     case Method::CartesianPath:
-      break;
+      return topp_on_cartesian_path(context, attempt, outcome);
   }
-  outcome.message = "not a path method";
+  outcome.message = "not a method";
   return std::nullopt;
+}
+
+/// Solves an attempt, records how it went in `outcome` and keeps its trajectory in `best` when it
+/// is the first or the fastest; true when it is valid.
+bool try_attempt(const Context& context, const Attempt& attempt, Found& best,
+                 PlanOutcome& outcome) {
+  CandidateOutcome tried{
+      attempt.method, attempt.start.mode, attempt.path.goal.mode, false, 0.0, ""};
+  Found result = solve(context, attempt, tried);
+  const bool valid = result.has_value();
+  if (result && (!best || result->first.duration() < best->first.duration())) {
+    best = std::move(result);
+    outcome.start_mode = attempt.start.mode;
+    outcome.goal_mode = attempt.path.goal.mode;
+  }
+  outcome.candidates.push_back(std::move(tried));
+  return valid;
 }
 
 /// Goal candidates with their paths: avoiding the restricted band where a path exists, through
@@ -383,64 +433,54 @@ std::vector<PathCandidate> path_candidates(const Context& context, const StartCa
   return candidates;
 }
 
-/// Follows query.cartesian_path in one working mode (thesis 7.2.6), from the start point: the
-/// start is prepended when the path does not begin there. The spline through the joint waypoints
-/// is timed by TOPP-RA under the velocity, "with dynamics" acceleration, torque and jerk limits.
-/// Each allowed mode is tried.
-Found cartesian_path(const Context& context, const std::vector<StartCandidate>& starts,
-                     PlanOutcome& outcome) {
+/// The joint waypoints that follow query.cartesian_path in the start's working mode (no mode
+/// change), from the start point: the start is prepended when the path does not begin there. Empty
+/// with `message` when the inverse kinematics fails.
+std::optional<PathCandidate> cartesian_candidate(const Context& context,
+                                                 const StartCandidate& start,
+                                                 std::string& message) {
   const auto& kinematics = context.dynamics.kinematics();
-  ToppLimits limits = topp_limits(context.limits);
-  limits.jerk = context.limits.max_jerk;
-  ToppOptions timing;
-  timing.sample_period = context.query.sample_period;
-  Found best;
-  for (const StartCandidate& start : starts) {
-    std::vector<Vec2> points = context.query.cartesian_path;
-    const Vec2 start_tool = *kinematics.direct(start.q);
-    if ((points.front() - start_tool).norm() > 1e-9) points.insert(points.begin(), start_tool);
-    CandidateOutcome tried{Method::CartesianPath, start.mode, start.mode, false, 0.0, ""};
-    const CartesianWaypoints joints = cartesian_waypoints(kinematics, points, start.mode);
-    if (!joints.ok()) {
-      tried.message = joints.message;
-      outcome.candidates.push_back(std::move(tried));
-      continue;
-    }
-    // The waypoints are unwrapped from the first IK solution: shift them onto the start. Repeated
-    // points are dropped (the path needs distinct consecutive points).
-    const Joints shift = start.q - joints.waypoints.front();
-    std::vector<Joints> waypoints;
-    for (const Joints& q : joints.waypoints) {
-      if (waypoints.empty() || (q + shift - waypoints.back()).norm() > 1e-9) {
-        waypoints.push_back(q + shift);
-      }
-    }
-    ValidationOptions options =
-        validation_options(context, start, Method::CartesianPath, true, false);
-    options.goal_tool = points.back();
-    if (waypoints.size() < 2) {
-      tried.message = "the Cartesian path does not move";
-    } else if (const ToppResult timed =
-                   parameterize(JointPath(std::move(waypoints)), context.dynamics, limits, timing);
-               !timed.ok()) {
-      tried.message = "cartesian path: " + timed.message;
-    } else if (auto result = finish(context, *timed.motion, Method::CartesianPath, options, tried);
-               result && (!best || result->first.duration() < best->first.duration())) {
-      best = std::move(result);
-      outcome.start_mode = outcome.goal_mode = start.mode;
-    }
-    outcome.candidates.push_back(std::move(tried));
+  std::vector<Vec2> points = context.query.cartesian_path;
+  const Vec2 start_tool = *kinematics.direct(start.q);
+  if ((points.front() - start_tool).norm() > 1e-9) points.insert(points.begin(), start_tool);
+  const CartesianWaypoints joints = cartesian_waypoints(kinematics, points, start.mode);
+  if (!joints.ok()) {
+    message = joints.message;
+    return std::nullopt;
   }
-  return best;
+  // The waypoints are unwrapped from the first IK solution: shift them onto the start. Repeated
+  // points are dropped (the path needs distinct consecutive points).
+  const Joints shift = start.q - joints.waypoints.front();
+  PathCandidate path{{start.mode, {}, joints.waypoints.back() + shift}, {}, false};
+  for (const Joints& q : joints.waypoints) {
+    if (path.waypoints.empty() || (q + shift - path.waypoints.back()).norm() > 1e-9) {
+      path.waypoints.push_back(q + shift);
+    }
+  }
+  return path;
+}
+
+/// Follows query.cartesian_path (thesis 7.2.6) from each start, in its working mode; the fastest
+/// valid trajectory is kept in `best`.
+void try_cartesian_path(const Context& context, const std::vector<StartCandidate>& starts,
+                        Found& best, PlanOutcome& outcome) {
+  for (const StartCandidate& start : starts) {
+    std::string message;
+    if (const std::optional<PathCandidate> path = cartesian_candidate(context, start, message)) {
+      try_attempt(context, {Method::CartesianPath, start, *path}, best, outcome);
+    } else {
+      outcome.candidates.push_back(
+          {Method::CartesianPath, start.mode, start.mode, false, 0.0, std::move(message)});
+    }
+  }
 }
 
 /// Time-optimal parameterization on optimized paths (time_optimal.hpp) over every start and goal
 /// candidate, avoiding the restricted band, or through it (and then with the restricted set) when
-/// no path avoids it. The ranked results are validated in turn; the first valid one is kept. The
-/// jerk is bounded (and validated) when the request gives a jerk limit.
-Found time_optimal(const Context& context, const std::vector<StartCandidate>& starts,
-                   PlanOutcome& outcome) {
-  const bool jerk_limited = context.query.limits.max_jerk > 0.0;
+/// no path avoids it. The ranked results are attempts, validated in turn; the first valid one is
+/// kept in `best`.
+void try_time_optimal(const Context& context, const std::vector<StartCandidate>& starts,
+                      Found& best, PlanOutcome& outcome) {
   std::vector<Joints> start_joints;
   for (const StartCandidate& start : starts) start_joints.push_back(start.q);
   for (const bool restricted : {false, true}) {
@@ -455,27 +495,18 @@ Found time_optimal(const Context& context, const std::vector<StartCandidate>& st
         restricted ? context.dynamics.robot().restricted : context.limits;
     TimeOptimalOptions options;
     options.sample_period = context.query.sample_period;
-    if (jerk_limited) options.max_jerk = set.max_jerk;
+    if (context.query.limits.max_jerk > 0.0) options.max_jerk = set.max_jerk;
     const TimeOptimalResult found =
         plan_time_optimal(context.dynamics, context.paths, start_joints, goals, set, restricted,
                           context.termination, options);
     for (const TimeOptimalCandidate& candidate : found.ranked) {
-      const StartCandidate& start = starts[candidate.start];
-      CandidateOutcome tried{Method::TimeOptimal, start.mode, candidate.goal.mode, false, 0.0, ""};
-      const PathCandidate timed{candidate.goal, candidate.points, restricted};
-      const Attempt attempt{Method::TimeOptimal, start, timed};
-      Found result =
-          finish(context, attempt, *candidate.timing.motion, jerk_limited, restricted, tried);
-      outcome.candidates.push_back(std::move(tried));
-      if (result) {
-        outcome.start_mode = start.mode;
-        outcome.goal_mode = candidate.goal.mode;
-        return result;
-      }
+      const PathCandidate timed{candidate.goal, candidate.points, restricted,
+                                candidate.timing.motion ? &*candidate.timing.motion : nullptr};
+      const Attempt attempt{Method::TimeOptimal, starts[candidate.start], timed};
+      if (try_attempt(context, attempt, best, outcome)) return;
     }
     if (found.status == TimeOptimalStatus::Ok || context.out_of_time()) break;
   }
-  return std::nullopt;
 }
 
 /// Shortest time any path from `start` to `goal` can take under the limits `set` holds a method
@@ -619,12 +650,12 @@ PlanOutcome TrajectoryPlanner::plan(const Admission& admission,
   Found best;
   bool any_goal = !query.cartesian_path.empty();
   if (!query.cartesian_path.empty()) {
-    best = cartesian_path(context, starts, outcome);
+    try_cartesian_path(context, starts, best, outcome);
     starts.clear();
   }
   std::vector<Method> methods = methods_to_try(query);
   if (query.cartesian_path.empty() && std::erase(methods, Method::TimeOptimal) > 0) {
-    best = time_optimal(context, starts, outcome);
+    try_time_optimal(context, starts, best, outcome);
     any_goal = best.has_value();
     // AUTO: the random splines are held to the same limits as the time-optimal method, which
     // beats them on every move measured (tests, bench thesis); they run only when it found nothing.
@@ -669,19 +700,14 @@ PlanOutcome TrajectoryPlanner::plan(const Admission& admission,
             needs_path ? path.restricted
                        : !planning::segment_passable(map(), start.q, path.goal.q, false);
         if (!could_beat(method, start.q, path.goal.q, restricted)) continue;
-        CandidateOutcome tried{method, start.mode, path.goal.mode, false, 0.0, ""};
-        const bool skipped = needs_path && (path.waypoints.empty() || rank >= kShortestPaths);
-        Found result = skipped ? std::nullopt : solve(context, {method, start, path}, tried);
-        if (skipped) {
-          tried.message = path.waypoints.empty() ? "no path to this goal candidate"
-                                                 : "not among the shortest paths timed";
+        if (needs_path && (path.waypoints.empty() || rank >= kShortestPaths)) {
+          outcome.candidates.push_back({method, start.mode, path.goal.mode, false, 0.0,
+                                        path.waypoints.empty()
+                                            ? "no path to this goal candidate"
+                                            : "not among the shortest paths timed"});
+          continue;
         }
-        if (result && (!best || result->first.duration() < best->first.duration())) {
-          best = std::move(result);
-          outcome.start_mode = start.mode;
-          outcome.goal_mode = path.goal.mode;
-        }
-        outcome.candidates.push_back(std::move(tried));
+        try_attempt(context, {method, start, path}, best, outcome);
       }
     }
   }
