@@ -3,7 +3,7 @@ function(fivebar_add_service name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/tools/generated)
-  target_link_libraries(${name} PRIVATE fivebar::service fivebar::dds fivebar::model ${ARG_LIBS}
+  target_link_libraries(${name} PRIVATE fivebar::service fivebar::contract fivebar::model ${ARG_LIBS}
                         fivebar::warnings)
 endfunction()
 

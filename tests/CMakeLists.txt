@@ -99,7 +99,7 @@ add_test(NAME idl.compiles_with_fastddsgen
 fivebar_add_test(test_dds
   SOURCES unit/dds/test_error.cpp unit/dds/test_pubsub.cpp unit/dds/test_request_reply.cpp
           unit/dds/test_heartbeat.cpp unit/dds/test_plan_response_type.cpp
-  LIBS fivebar::dds
+  LIBS fivebar::contract
   LABELS dds)
 fivebar_add_test(test_sim
   SOURCES unit/sim/test_plant.cpp
@@ -107,7 +107,7 @@ fivebar_add_test(test_sim
 
 fivebar_add_test(test_drives
   SOURCES unit/drives/test_drives.cpp
-  LIBS fivebar::drives_sim fivebar::drives_log fivebar::dds)
+  LIBS fivebar::drives_sim fivebar::drives_log fivebar::contract)
 
 fivebar_add_test(test_control
   SOURCES unit/control/control_support.cpp unit/control/test_encoder.cpp
@@ -126,7 +126,7 @@ endfunction()
 fivebar_add_test(test_services
   USES_CLI
   SOURCES integration/services/test_services.cpp
-  LIBS fivebar::dds fivebar::kinematics nlohmann_json::nlohmann_json
+  LIBS fivebar::contract fivebar::kinematics nlohmann_json::nlohmann_json
   LABELS services)
 fivebar_runs_services(test_services fivebar-envd fivebar-plannerd)
 
@@ -134,7 +134,7 @@ fivebar_runs_services(test_services fivebar-envd fivebar-plannerd)
 fivebar_add_test(test_environment_restart
   USES_CLI
   SOURCES integration/services/test_environment_restart.cpp
-  LIBS fivebar::dds fivebar::kinematics fivebar::workspace nlohmann_json::nlohmann_json)
+  LIBS fivebar::contract fivebar::kinematics fivebar::workspace nlohmann_json::nlohmann_json)
 fivebar_runs_services(test_environment_restart fivebar-envd fivebar-plannerd)
 fivebar_add_test(test_trajectory_nlp
   SOURCES unit/trajectory/test_cubic_spline.cpp
@@ -179,7 +179,7 @@ fivebar_add_test(test_execution
 fivebar_add_test(test_execution_service
   USES_CLI
   SOURCES integration/services/test_execution.cpp unit/control/control_support.cpp
-  LIBS fivebar::wire fivebar::dds fivebar::control fivebar::sim fivebar::drives_log
+  LIBS fivebar::wire fivebar::contract fivebar::control fivebar::sim fivebar::drives_log
        nlohmann_json::nlohmann_json
   LABELS execution)
 fivebar_runs_services(test_execution_service fivebar-envd fivebar-plannerd fivebar-execd)
@@ -192,7 +192,7 @@ fivebar_runs_services(test_service_exit_codes fivebar-envd fivebar-plannerd five
 fivebar_add_test(test_replay_isolation
   USES_CLI
   SOURCES integration/services/test_replay_isolation.cpp
-  LIBS fivebar::dds fivebar::kinematics fivebar::recorder nlohmann_json::nlohmann_json)
+  LIBS fivebar::contract fivebar::kinematics fivebar::recorder nlohmann_json::nlohmann_json)
 fivebar_runs_services(test_replay_isolation fivebar-envd fivebar-plannerd fivebar-execd fivebar-logd)
 # A Fast DDS client of the mesh (built when Fast DDS is found).
 add_subdirectory(interop)
@@ -200,25 +200,25 @@ add_subdirectory(interop)
 # `fivebar log` as processes on loopback (domains 211-219, 80).
 fivebar_add_test(test_dds_serialized
   SOURCES unit/dds/test_serialized.cpp
-  LIBS fivebar::dds
+  LIBS fivebar::contract
   LABELS dds)
 fivebar_add_test(test_recorder
   SOURCES unit/recorder/test_log_file.cpp unit/recorder/test_replay.cpp
   LIBS fivebar::recorder)
 
 add_executable(fivebar-test-publisher support/test_publisher.cpp)
-target_link_libraries(fivebar-test-publisher PRIVATE fivebar::dds CLI11::CLI11 fivebar::warnings)
+target_link_libraries(fivebar-test-publisher PRIVATE fivebar::contract CLI11::CLI11 fivebar::warnings)
 set_target_properties(fivebar-test-publisher PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/bin)
 fivebar_add_test(test_logger
   USES_CLI
   SOURCES integration/logger/test_logd.cpp integration/logger/test_replay_cli.cpp
-  LIBS fivebar::dds fivebar::recorder nlohmann_json::nlohmann_json PkgConfig::CAIRO
+  LIBS fivebar::contract fivebar::recorder nlohmann_json::nlohmann_json PkgConfig::CAIRO
   LABELS services)
 fivebar_runs_services(test_logger fivebar-logd fivebar-test-publisher)
 fivebar_add_test(test_cli_log_export
   USES_CLI
   SOURCES integration/cli/test_cli_log_export.cpp
-  LIBS fivebar::dds fivebar::recorder nlohmann_json::nlohmann_json)
+  LIBS fivebar::contract fivebar::recorder nlohmann_json::nlohmann_json)
 target_compile_definitions(test_logger PRIVATE FIVEBAR_TEST_PUBLISHER="$<TARGET_FILE:fivebar-test-publisher>")
 
 # Fuzz targets replayed on their corpora (libFuzzer builds: tools/fuzz.sh).
@@ -232,7 +232,7 @@ add_subdirectory(lab)
 fivebar_add_test(test_security
   USES_CLI
   SOURCES integration/security/test_security.cpp
-  LIBS fivebar::dds fivebar::recorder nlohmann_json::nlohmann_json)
+  LIBS fivebar::contract fivebar::recorder nlohmann_json::nlohmann_json)
 fivebar_runs_services(test_security fivebar-envd fivebar-plannerd fivebar-execd fivebar-logd
                       fivebar-test-publisher)
 target_compile_definitions(test_security PRIVATE FIVEBAR_TEST_PUBLISHER="$<TARGET_FILE:fivebar-test-publisher>")
@@ -283,7 +283,7 @@ endif()
 fivebar_add_test(test_bridge
   USES_CLI
   SOURCES integration/bridge/test_bridge.cpp integration/bridge/test_mcap_log.cpp
-  LIBS fivebar::dds fivebar::kinematics nlohmann_json::nlohmann_json
+  LIBS fivebar::contract fivebar::kinematics nlohmann_json::nlohmann_json
   LABELS services)
 fivebar_runs_services(test_bridge fivebar-envd fivebar-plannerd fivebar-execd fivebar-bridge
                       fivebar-logd)
@@ -304,7 +304,7 @@ endif()
 fivebar_add_test(test_panel
   USES_CLI
   SOURCES integration/bridge/test_panel.cpp
-  LIBS fivebar::dds fivebar::kinematics nlohmann_json::nlohmann_json
+  LIBS fivebar::contract fivebar::kinematics nlohmann_json::nlohmann_json
   LABELS services)
 fivebar_runs_services(test_panel fivebar-envd fivebar-plannerd fivebar-execd fivebar-bridge)
 target_compile_definitions(test_panel PRIVATE FIVEBAR_NODE="${NODE_EXECUTABLE}"

@@ -22,7 +22,7 @@ add_executable(fivebar
   bench/bench_topp.cpp)
 target_include_directories(fivebar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(fivebar PRIVATE
-  fivebar::kinematics fivebar::dynamics fivebar::workspace fivebar::planning fivebar::dds
+  fivebar::kinematics fivebar::dynamics fivebar::workspace fivebar::planning fivebar::contract
   fivebar::sim fivebar::control fivebar::trajectory fivebar::collocation fivebar::plot
   CLI11::CLI11 nlohmann_json::nlohmann_json benchmark::benchmark fivebar::warnings)
 

@@ -5,12 +5,9 @@ add_library(fivebar_dds
   src/domain.cpp
   src/matching.cpp
   src/request_reply.cpp
-  src/heartbeat.cpp
-  src/catalog.cpp
   src/serialized.cpp
   src/request_writers.cpp
-  src/fast_serdata.cpp
-  src/plan_response_type.cpp)
+  src/fast_serdata.cpp)
 add_library(fivebar::dds ALIAS fivebar_dds)
 target_include_directories(fivebar_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(fivebar_dds PUBLIC fivebar::msgs CycloneDDS::ddsc PRIVATE fivebar::warnings)
+target_link_libraries(fivebar_dds PUBLIC CycloneDDS::ddsc PRIVATE fivebar::warnings)

@@ -20,4 +20,4 @@ add_library(fivebar_drives_log
   src/recorded_run.cpp)
 add_library(fivebar::drives_log ALIAS fivebar_drives_log)
 target_link_libraries(fivebar_drives_log PUBLIC fivebar::drives fivebar::recorder
-                      PRIVATE fivebar::dds fivebar::warnings)
+                      PRIVATE fivebar::contract fivebar::warnings)

@@ -8,5 +8,5 @@ add_library(fivebar_wire
   src/names.cpp)
 add_library(fivebar::wire ALIAS fivebar_wire)
 target_include_directories(fivebar_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(fivebar_wire PUBLIC fivebar::dds fivebar::execution fivebar::trajectory fivebar::planning fivebar::workspace fivebar::model
+target_link_libraries(fivebar_wire PUBLIC fivebar::contract fivebar::execution fivebar::trajectory fivebar::planning fivebar::workspace fivebar::model
                       PRIVATE fivebar::warnings)

@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "fivebar/dds/catalog.hpp"
+#include "fivebar/contract/catalog.hpp"
 #include "fivebar/dds/error.hpp"
 #include "fivebar/foxglove/idl_schemas.hpp"
 #include "fivebar/plot/figure.hpp"
@@ -262,7 +262,7 @@ BridgeService::BridgeService(const dds::Participant& participant, BridgeOptions 
     robots_.emplace(id, kinematics::FiveBar(std::move(robot)));
   }
   std::uint32_t channel_id = 0;
-  for (const dds::TopicEntry& entry : dds::topic_catalog()) {
+  for (const dds::TopicEntry& entry : contract::topic_catalog()) {
     dds::UntypedTopic topic(participant, entry);
     dds::SerializedReader reader(participant, topic,
                                  dds::reader_qos(entry.profile).keep_last(kReaderDepth));

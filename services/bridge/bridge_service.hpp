@@ -10,9 +10,9 @@
 #include <spdlog/logger.h>
 
 #include "bridge/panel_actions.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/sample.hpp"
 #include "fivebar/dds/serialized.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/foxglove/server.hpp"
 #include "fivebar/kinematics/five_bar.hpp"
 

@@ -5,6 +5,7 @@
 #include "common/service_options.hpp"
 
 int main(int argc, char** argv) {
+  namespace contract = fivebar::contract;
   namespace dds = fivebar::dds;
   fivebar::service::ShutdownSignal shutdown;
   CLI::App app{
@@ -33,11 +34,11 @@ int main(int argc, char** argv) {
   return fivebar::services::run_service(
       app, argc, argv, common, "bridge", [&](const auto& logger, const auto& participant) {
         fivebar::bridge::BridgeService service(participant, options, logger);
-        const dds::ServiceIdentity identity =
+        const contract::ServiceIdentity identity =
             common.identity("fivebar-bridge", fivebar::kVersion, fivebar::kGitCommit);
         // A person's identity in a secured mesh (viewer, operator) may not write service_status:
         // the bridge then serves without a heartbeat rather than not at all.
-        std::optional<dds::Heartbeat> heartbeat;
+        std::optional<contract::Heartbeat> heartbeat;
         try {
           heartbeat.emplace(participant, identity);
           heartbeat->set_state(fivebar_SERVICE_READY);

@@ -4,8 +4,8 @@
 #include <charconv>
 #include <stdexcept>
 
+#include "fivebar/contract/heartbeat.hpp"
 #include "fivebar/dds/error.hpp"
-#include "fivebar/dds/heartbeat.hpp"
 #include "fivebar/mesh_client/requests.hpp"
 #include "fivebar/topics.h"
 #include "fivebar/wire/execution.hpp"
@@ -112,7 +112,7 @@ PanelActions::PanelActions(const dds::Participant& participant, const Robots& ro
                {fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}}),
       executor_(participant,
                 {fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}},
-                ("fivebar-bridge@" + dds::host_name()).substr(0, 64)) {}
+                ("fivebar-bridge@" + contract::host_name()).substr(0, 64)) {}
 
 void PanelActions::observe(const std::string& robot_id, const kinematics::Joints& position) {
   std::scoped_lock lock(mutex_);

@@ -17,8 +17,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/request_reply.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/foxglove/protocol.hpp"
 #include "fivebar/kinematics/five_bar.hpp"
 #include "fivebar/mesh_client/requests.hpp"

@@ -11,9 +11,9 @@
 #include <optional>
 #include <string>
 
+#include "fivebar/contract/heartbeat.hpp"
 #include "fivebar/dds/domain.hpp"
 #include "fivebar/dds/error.hpp"
-#include "fivebar/dds/heartbeat.hpp"
 #include "fivebar/model/robot_model.hpp"
 #include "fivebar/service/runtime.hpp"
 #include "fivebar/service/yaml_config.hpp"
@@ -28,10 +28,11 @@ struct CommonOptions {
   std::string instance_id;  ///< empty: host-pid
 
   /// The heartbeat identity of this service.
-  dds::ServiceIdentity identity(std::string service_name, std::string version,
-                                std::string git_commit) const {
-    return {std::move(service_name), instance_id.empty() ? dds::default_instance_id() : instance_id,
-            std::move(version), std::move(git_commit), ""};
+  contract::ServiceIdentity identity(std::string service_name, std::string version,
+                                     std::string git_commit) const {
+    return {std::move(service_name),
+            instance_id.empty() ? contract::default_instance_id() : instance_id, std::move(version),
+            std::move(git_commit), ""};
   }
 };
 

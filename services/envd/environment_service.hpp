@@ -9,8 +9,8 @@
 
 #include "envd/environment_state.hpp"
 #include "envd/map_cache.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/request_reply.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/model/robot_model.hpp"
 
 namespace fivebar::envd {

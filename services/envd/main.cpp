@@ -5,6 +5,7 @@
 #include "envd/environment_service.hpp"
 
 int main(int argc, char** argv) {
+  namespace contract = fivebar::contract;
   namespace dds = fivebar::dds;
   fivebar::service::ShutdownSignal shutdown;
   CLI::App app{"fivebar-envd: robot descriptions, obstacle sets and joint-space maps of the mesh"};
@@ -36,7 +37,7 @@ int main(int argc, char** argv) {
         options.cache_dir =
             cache_dir.empty() ? options.state_dir / "maps" : std::filesystem::path(cache_dir);
         fivebar::envd::EnvironmentService service(participant, options, logger);
-        dds::Heartbeat heartbeat(
+        contract::Heartbeat heartbeat(
             participant, common.identity("fivebar-envd", fivebar::kVersion, fivebar::kGitCommit));
         heartbeat.set_state(fivebar_SERVICE_BUSY, "computing maps");
         service.publish_all();

@@ -6,7 +6,7 @@
 #include <type_traits>
 #include <utility>
 
-#include "fivebar/dds/catalog.hpp"
+#include "fivebar/contract/catalog.hpp"
 #include "fivebar/dds/error.hpp"
 #include "fivebar/drives/recorded_run.hpp"
 #include "fivebar/drives/simulated_drive.hpp"
@@ -97,7 +97,7 @@ ExecutionService::ExecutionService(const dds::Participant& participant, ExecdOpt
       loop_(executor_, options_.loop),
       server_(participant,
               {fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}}),
-      command_writers_(participant, *dds::find_topic(fivebar_topic_names_EXECUTION_COMMAND)),
+      command_writers_(participant, *contract::find_topic(fivebar_topic_names_EXECUTION_COMMAND)),
       status_topic_(participant, fivebar_topic_names_EXECUTION_STATUS),
       joint_topic_(participant, fivebar_topic_names_JOINT_STATE),
       monitor_topic_(participant, fivebar_topic_names_JOINT_STATE_MONITOR),

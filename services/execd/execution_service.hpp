@@ -12,9 +12,9 @@
 
 #include <spdlog/logger.h>
 
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/request_reply.hpp"
 #include "fivebar/dds/request_writers.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/drives/drive.hpp"
 #include "fivebar/execution/control_ownership.hpp"
 #include "fivebar/execution/execution_loop.hpp"

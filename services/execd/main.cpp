@@ -25,6 +25,7 @@ fivebar::kinematics::Joints parse_joints(const std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  namespace contract = fivebar::contract;
   namespace dds = fivebar::dds;
   fivebar::service::ShutdownSignal shutdown;
   CLI::App app{
@@ -115,9 +116,10 @@ int main(int argc, char** argv) {
         if (!initial.empty()) options.initial = parse_joints(initial);
         auto identity = common.identity("fivebar-execd", fivebar::kVersion, fivebar::kGitCommit);
         identity.robot_id = fivebar::model::resolve_robot(options.robot).name;
-        dds::Heartbeat heartbeat(participant, identity);  // STARTING, with the robot: the claim
+        // STARTING, with the robot: the claim
+        contract::Heartbeat heartbeat(participant, identity);
         fivebar::execd::RobotClaimWatch claim(
-            participant, {heartbeat.instance_id(), dds::host_name(),
+            participant, {heartbeat.instance_id(), contract::host_name(),
                           static_cast<std::uint32_t>(::getpid()), identity.robot_id, true});
         fivebar::execd::ExecutionService service(participant, options, logger);
         if (const auto settled = claim.settle(std::chrono::duration<double>(options.claim_window));

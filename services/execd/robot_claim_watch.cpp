@@ -11,7 +11,7 @@ RobotClaimWatch::RobotClaimWatch(const dds::Participant& participant, execution:
 
 std::vector<execution::ExecutorSeen> RobotClaimWatch::executors() {
   std::vector<execution::ExecutorSeen> seen;
-  for (const dds::ServiceView& view : monitor_.alive()) {
+  for (const contract::ServiceView& view : monitor_.alive()) {
     if (view.service_name != "fivebar-execd" || view.state == fivebar_SERVICE_STOPPING) continue;
     seen.push_back({view.instance_id, view.host, view.pid, view.robot_id,
                     view.state == fivebar_SERVICE_STARTING, view.heartbeat_count});

@@ -3,7 +3,7 @@
 #include <chrono>
 #include <vector>
 
-#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/contract/heartbeat.hpp"
 #include "fivebar/execution/robot_claim.hpp"
 
 namespace fivebar::execd {
@@ -30,7 +30,7 @@ class RobotClaimWatch {
 
   execution::ExecutorSeen self_;
   std::chrono::steady_clock::time_point since_;
-  dds::ServiceMonitor monitor_;
+  contract::ServiceMonitor monitor_;
 };
 
 }  // namespace fivebar::execd

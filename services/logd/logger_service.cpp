@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fivebar/contract/catalog.hpp"
 #include "fivebar/recorder/schema.hpp"
 #include "fivebar/topics.h"
 
@@ -52,13 +53,13 @@ void LoggerOptions::validate() const {
 std::vector<const dds::TopicEntry*> resolve_topics(const std::vector<std::string>& names) {
   std::vector<const dds::TopicEntry*> topics;
   if (names.empty()) {
-    for (const dds::TopicEntry& entry : dds::topic_catalog()) topics.push_back(&entry);
+    for (const dds::TopicEntry& entry : contract::topic_catalog()) topics.push_back(&entry);
     return topics;
   }
   for (const std::string& name : names) {
     // "joint_state" is short for "fivebar/joint_state".
-    const dds::TopicEntry* entry = dds::find_topic(name);
-    if (entry == nullptr) entry = dds::find_topic("fivebar/" + name);
+    const dds::TopicEntry* entry = contract::find_topic(name);
+    if (entry == nullptr) entry = contract::find_topic("fivebar/" + name);
     if (entry == nullptr)
       throw dds::UsageError("unknown topic '" + name + "' (topics are listed in idl/README.md)");
     if (std::find(topics.begin(), topics.end(), entry) == topics.end()) topics.push_back(entry);

@@ -9,8 +9,8 @@
 
 #include <spdlog/logger.h>
 
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/request_reply.hpp"
-#include "fivebar/dds/types.hpp"
 #include "logd/recording.hpp"
 
 namespace fivebar::logd {

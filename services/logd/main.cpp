@@ -5,6 +5,7 @@
 #include "logd/logger_service.hpp"
 
 int main(int argc, char** argv) {
+  namespace contract = fivebar::contract;
   namespace dds = fivebar::dds;
   fivebar::service::ShutdownSignal shutdown;
   CLI::App app{"fivebar-logd: records the topics of the mesh into run files (MCAP or SQLite)"};
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
             {std::string(fivebar::recorder::keys::kHost), host}};
         fivebar::logd::LoggerService service(participant, options, identity.instance_id, metadata,
                                              logger);
-        dds::Heartbeat heartbeat(participant, identity);
+        contract::Heartbeat heartbeat(participant, identity);
         std::string reported = "?";
         const auto report = [&] {
           std::string problem = service.problem();

@@ -2,6 +2,7 @@
 
 #include <array>
 
+#include "fivebar/contract/joint_state_stamp.hpp"
 #include "fivebar/dds/matching.hpp"
 #include "fivebar/foxglove/idl_schemas.hpp"
 #include "fivebar/topics.h"
@@ -99,8 +100,8 @@ void Recording::receive() {
 void Recording::drain(Stream& stream) {
   auto keep = [&](dds::SerializedView bytes, const dds_sample_info_t&) {
     if (stream.sequenced) {
-      dds::JointStateStamp stamp;
-      if (dds::peek_joint_state(bytes, stamp)) {
+      contract::JointStateStamp stamp;
+      if (contract::peek_joint_state(bytes, stamp)) {
         stream.gap_lost += stream.gaps.observe(stamp.robot_id, stamp.sequence_number);
         if (!robots_.contains(stamp.robot_id)) robots_.emplace(stamp.robot_id);
       }

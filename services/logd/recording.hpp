@@ -14,10 +14,10 @@
 
 #include <spdlog/logger.h>
 
-#include "fivebar/dds/catalog.hpp"
+#include "fivebar/contract/catalog.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/entity.hpp"
 #include "fivebar/dds/serialized.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/recorder/log_writer.hpp"
 #include "fivebar/recorder/sequence_gaps.hpp"
 

@@ -2,7 +2,7 @@
 #include <chrono>
 
 #include "common/service_options.hpp"
-#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/contract/heartbeat.hpp"
 #include "plannerd/planner_service.hpp"
 
 namespace {
@@ -11,6 +11,7 @@ constexpr auto kEnvdCheckPeriod = std::chrono::milliseconds(500);
 }  // namespace
 
 int main(int argc, char** argv) {
+  namespace contract = fivebar::contract;
   namespace dds = fivebar::dds;
   fivebar::service::ShutdownSignal shutdown;
   CLI::App app{"fivebar-plannerd: plans minimum-time trajectories for the clients of the mesh"};
@@ -54,8 +55,8 @@ int main(int argc, char** argv) {
             common.identity("fivebar-plannerd", fivebar::kVersion, fivebar::kGitCommit);
         fivebar::plannerd::PlannerService service(participant, options, identity.instance_id,
                                                   logger);
-        dds::Heartbeat heartbeat(participant, identity);
-        dds::ServiceMonitor services(participant);  ///< is an envd alive
+        contract::Heartbeat heartbeat(participant, identity);
+        contract::ServiceMonitor services(participant);  ///< is an envd alive
         auto envd_checked = std::chrono::steady_clock::time_point{};
         bool envd_alive = true;
         const auto started = std::chrono::steady_clock::now();

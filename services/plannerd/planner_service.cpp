@@ -70,7 +70,7 @@ void PlannerService::set_ready() {
   // The untargeted requests that came while this planner settled were claimed by the planners
   // that serve already, if any (it was not one of them): it answers those only when alone.
   bool alone = true;
-  for (const dds::ServiceView& view : monitor_.alive()) {
+  for (const contract::ServiceView& view : monitor_.alive()) {
     alone &= !(view.service_name == kServiceName && view.instance_id != instance_id_ &&
                serving(view.state));
   }
@@ -133,7 +133,7 @@ bool PlannerService::claims(const fivebar_PlanRequest& request) {
   if (now - claim_checked_ > kClaimRefresh) {
     claim_checked_ = now;
     claim_owner_ = instance_id_;
-    for (const dds::ServiceView& view : monitor_.alive()) {
+    for (const contract::ServiceView& view : monitor_.alive()) {
       if (view.service_name == kServiceName && serving(view.state) &&
           view.instance_id < claim_owner_) {
         claim_owner_ = view.instance_id;

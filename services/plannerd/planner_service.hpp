@@ -14,9 +14,9 @@
 
 #include <spdlog/logger.h>
 
-#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/contract/heartbeat.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/request_reply.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/trajectory/trajectory_planner.hpp"
 #include "fivebar/wire/plan.hpp"
 
@@ -126,7 +126,7 @@ class PlannerService {
   std::shared_ptr<spdlog::logger> logger_;
   std::map<std::string, std::shared_ptr<const model::RobotModel>> models_;
   dds::Server<fivebar_PlanRequest, fivebar_PlanResponse> server_;
-  dds::ServiceMonitor monitor_;
+  contract::ServiceMonitor monitor_;
   dds::Topic<fivebar_JointSpaceMap> map_topic_;
   dds::Topic<fivebar_ObstacleSet> obstacle_topic_;
   dds::Reader<fivebar_JointSpaceMap> map_reader_;

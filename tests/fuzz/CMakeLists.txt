@@ -35,12 +35,12 @@ endif()
 set(cli_dir ${PROJECT_SOURCE_DIR}/tools/fivebar)
 add_library(fivebar_fuzz_cli STATIC ${cli_dir}/cli_support.cpp ${cli_dir}/plan_json.cpp ${cli_dir}/log_decode.cpp)
 target_include_directories(fivebar_fuzz_cli PUBLIC ${PROJECT_SOURCE_DIR}/tools)
-target_link_libraries(fivebar_fuzz_cli PUBLIC fivebar::trajectory fivebar::workspace fivebar::wire fivebar::dds
+target_link_libraries(fivebar_fuzz_cli PUBLIC fivebar::trajectory fivebar::workspace fivebar::wire fivebar::contract
                       CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE fivebar::warnings)
 
 fivebar_add_fuzz_target(robot_yaml LIBS fivebar::model)
 fivebar_add_fuzz_target(obstacle_yaml LIBS fivebar::workspace)
-fivebar_add_fuzz_target(service_config_yaml LIBS fivebar::service fivebar::dds fivebar::model)
+fivebar_add_fuzz_target(service_config_yaml LIBS fivebar::service fivebar::contract fivebar::model)
 foreach(executable fuzz_service_config_yaml fuzz_replay_service_config_yaml)
   if(TARGET ${executable})
     target_include_directories(${executable} PRIVATE ${PROJECT_SOURCE_DIR}/services ${PROJECT_BINARY_DIR}/tools/generated)
@@ -48,10 +48,10 @@ foreach(executable fuzz_service_config_yaml fuzz_replay_service_config_yaml)
 endforeach()
 fivebar_add_fuzz_target(trajectory_json LIBS fivebar_fuzz_cli)
 fivebar_add_fuzz_target(cli_numbers LIBS fivebar_fuzz_cli)
-fivebar_add_fuzz_target(plan_request_cdr LIBS fivebar::wire fivebar::dds)
+fivebar_add_fuzz_target(plan_request_cdr LIBS fivebar::wire fivebar::contract)
 fivebar_add_fuzz_target(execution_command_cdr LIBS fivebar::wire fivebar::execution fivebar::drives_sim
-                        fivebar::dds)
-fivebar_add_fuzz_target(plan_response_serdata LIBS fivebar::dds)
+                        fivebar::contract)
+fivebar_add_fuzz_target(plan_response_serdata LIBS fivebar::contract)
 fivebar_add_fuzz_target(run_log LIBS fivebar::recorder fivebar_fuzz_cli)
 
 # The generated part of the seed corpora (seed_corpus.cpp says how to run it).

@@ -12,8 +12,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/sample.hpp"
-#include "fivebar/dds/types.hpp"
 
 namespace fivebar::fuzz {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "cyclone_sertype.hpp"
-#include "fivebar/dds/plan_response_type.hpp"
+#include "fivebar/contract/plan_response_type.hpp"
 #include "fivebar/dds/serialized.hpp"
 #include "fuzz_support.hpp"
 
@@ -48,7 +48,7 @@ void use(const ddsi_serdata* d) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static ddsi_sertype* const type = fivebar::dds::new_plan_response_sertype();
+  static ddsi_sertype* const type = fivebar::contract::new_plan_response_sertype();
   const auto bytes = fivebar::fuzz::bytes_of(data, size);
 
   Sample<Response> theirs;

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "fivebar/dds/catalog.hpp"
+#include "fivebar/contract/catalog.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/serialized.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/execution/executor.hpp"
 #include "fivebar/model/robot_model.hpp"
 #include "fivebar/plan_json.hpp"

@@ -44,7 +44,7 @@ set_target_properties(fivebar-fastdds-plan-client PROPERTIES RUNTIME_OUTPUT_DIRE
 fivebar_add_test(test_fastdds_interop
   USES_CLI
   SOURCES test_fastdds_interop.cpp
-  LIBS fivebar::dds fivebar::wire fivebar::trajectory fivebar::kinematics nlohmann_json::nlohmann_json)
+  LIBS fivebar::contract fivebar::wire fivebar::trajectory fivebar::kinematics nlohmann_json::nlohmann_json)
 target_include_directories(test_fastdds_interop PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration/services)
 fivebar_runs_services(test_fastdds_interop fivebar-envd fivebar-plannerd fivebar-execd fivebar-logd
                       fivebar-fastdds-plan-client)

@@ -8,7 +8,7 @@ add_executable(test_lab
   test_lab_planning.cpp test_lab_execution.cpp test_lab_shutdown.cpp test_lab_install.cpp
   test_lab_security.cpp test_lab_robots.cpp test_lab_logging.cpp
   ${PROJECT_SOURCE_DIR}/tests/unit/control/control_support.cpp)
-target_link_libraries(test_lab PRIVATE fivebar::dds fivebar::kinematics fivebar::wire fivebar::control
+target_link_libraries(test_lab PRIVATE fivebar::contract fivebar::kinematics fivebar::wire fivebar::control
                       fivebar::sim fivebar::trajectory fivebar::recorder nlohmann_json::nlohmann_json GTest::gtest_main
                       fivebar::warnings)
 target_include_directories(test_lab PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

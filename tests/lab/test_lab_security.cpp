@@ -10,8 +10,8 @@
 #include <thread>
 
 #include "../unit/control/control_support.hpp"
+#include "fivebar/contract/heartbeat.hpp"
 #include "fivebar/dds/domain.hpp"
-#include "fivebar/dds/heartbeat.hpp"
 #include "fivebar/wire/execution.hpp"
 #include "lab_mesh.hpp"
 
@@ -131,11 +131,11 @@ bool execute_from_home(ExecutionClient& client, const dds::Participant& particip
 }
 
 /// Waits up to 30 s until `instance` of `service` is alive and ready in the monitor's view.
-bool wait_ready(dds::ServiceMonitor& monitor, const std::string& service,
+bool wait_ready(contract::ServiceMonitor& monitor, const std::string& service,
                 const std::string& instance) {
   const auto end = Clock::now() + std::chrono::seconds(30);
   while (Clock::now() < end) {
-    for (const dds::ServiceView& view : monitor.alive()) {
+    for (const contract::ServiceView& view : monitor.alive()) {
       if (view.service_name == service && view.instance_id == instance &&
           view.state == fivebar_SERVICE_READY)
         return true;
@@ -160,7 +160,7 @@ TEST_P(LabSecurity, ASecuredMeshPlansAndExecutesAgainAfterKill9AndRestartOfEachS
   ExecutionClient executor(
       participant, {fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_EXECUTION_ACK, {}},
       "lab-secure-restart");
-  dds::ServiceMonitor monitor(participant);
+  contract::ServiceMonitor monitor(participant);
   const dds::CallResult first = patient_plan(planner, 0);
   ASSERT_TRUE(first.ok()) << first.message << plannerd->log_text();
   double accepted_s = 0.0;

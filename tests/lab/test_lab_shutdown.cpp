@@ -30,7 +30,7 @@ TEST_P(LabShutdown, EveryServiceStopsWithinTwoSecondsWhenItsInterfaceIsGone) {
   for (const auto& [service, args] : services)
     running.push_back(mesh.ready("pc1", service, args, service));
   // A peer on pc4 that every service has discovered and sends to.
-  dds::ServiceMonitor peer(mesh.participant());
+  contract::ServiceMonitor peer(mesh.participant());
   for (const auto& [service, args] : services)
     ASSERT_TRUE(peer.wait_for(service, DDS_SECS(20))) << service;
 

@@ -11,9 +11,10 @@
 #include <string_view>
 #include <vector>
 
+#include "fivebar/contract/joint_state_stamp.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/serialized.hpp"
 #include "fivebar/dds/topic.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/recorder/log_reader.hpp"
 #include "fivebar/topics.h"
 
@@ -68,8 +69,8 @@ inline std::vector<std::uint64_t> joint_sequence(const recorder::LogReader& log)
   auto cursor = log.messages(ids);
   recorder::MessageView message;
   while (cursor.next(message)) {
-    dds::JointStateStamp stamp;
-    EXPECT_TRUE(dds::peek_joint_state(message.data, stamp));
+    contract::JointStateStamp stamp;
+    EXPECT_TRUE(contract::peek_joint_state(message.data, stamp));
     sequence.push_back(stamp.sequence_number);
   }
   return sequence;

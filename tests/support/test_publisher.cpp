@@ -13,8 +13,8 @@
 #include <string>
 #include <thread>
 
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/topic.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/topics.h"
 
 namespace dds = fivebar::dds;

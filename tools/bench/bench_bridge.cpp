@@ -15,15 +15,17 @@
 #include <vector>
 
 #include "bench_processes.hpp"
+#include "fivebar/contract/heartbeat.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/entity.hpp"
-#include "fivebar/dds/heartbeat.hpp"
 #include "fivebar/dds/qos.hpp"
 #include "fivebar/dds/topic.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/topics.h"
 #include "foxglove_clients.hpp"
 
 namespace {
+
+namespace contract = fivebar::contract;
 
 namespace dds = fivebar::dds;
 using fivebar::bench::Child;
@@ -95,7 +97,7 @@ struct BridgeMesh {
   Child execd;
   Child bridge;
   dds::Participant participant;
-  dds::ServiceMonitor monitor;
+  contract::ServiceMonitor monitor;
 };
 
 void latency(benchmark::State& state) {

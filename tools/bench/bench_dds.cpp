@@ -16,11 +16,13 @@
 #include <dds/ddsi/ddsi_serdata.h>
 #include <dds/ddsi/ddsi_sertype.h>
 
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/request_reply.hpp"
 #include "fivebar/dds/serialized.hpp"
-#include "fivebar/dds/types.hpp"
 
 namespace {
+
+namespace contract = fivebar::contract;
 
 namespace dds = fivebar::dds;
 
@@ -178,7 +180,7 @@ void plan_response_cdr(benchmark::State& state) {
   const auto n = static_cast<std::uint32_t>(state.range(1));
   dds::Participant participant(kBenchDomain);
   ddsi_sertype* type =
-      own ? dds::new_plan_response_sertype() : generic_plan_response_sertype(participant);
+      own ? contract::new_plan_response_sertype() : generic_plan_response_sertype(participant);
   dds::Sample<fivebar_PlanResponse> reply;
   fill_reply(*reply, n);
   dds::assign_string(reply->client_id, "host-1234-1", "client_id");

@@ -19,14 +19,17 @@
 #include <thread>
 #include <vector>
 
+#include "fivebar/contract/catalog.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/serialized.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/recorder/log_reader.hpp"
 #include "fivebar/recorder/log_writer.hpp"
 #include "fivebar/recorder/replay.hpp"
 #include "fivebar/topics.h"
 
 namespace {
+
+namespace contract = fivebar::contract;
 
 namespace dds = fivebar::dds;
 namespace recorder = fivebar::recorder;
@@ -209,9 +212,10 @@ recorder::ReplayReport replay_through_dds(const std::filesystem::path& file, dou
   dds::Participant participant(kBenchDomain);
   const dds::Publisher publisher(participant, {"replay"});
   const dds::Subscriber subscriber(participant, {"replay"});
-  dds::UntypedTopic joint_topic(participant, *dds::find_topic(fivebar_topic_names_JOINT_STATE));
+  dds::UntypedTopic joint_topic(participant,
+                                *contract::find_topic(fivebar_topic_names_JOINT_STATE));
   dds::UntypedTopic status_topic(participant,
-                                 *dds::find_topic(fivebar_topic_names_EXECUTION_STATUS));
+                                 *contract::find_topic(fivebar_topic_names_EXECUTION_STATUS));
   dds::SerializedWriter joints(publisher, joint_topic, dds::writer_qos(dds::Profile::State));
   dds::SerializedWriter statuses(publisher, status_topic, dds::writer_qos(dds::Profile::State));
   dds::SerializedReader joint_reader(subscriber, joint_topic,

@@ -32,12 +32,14 @@
 #include <vector>
 
 #include "bench_processes.hpp"
-#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/contract/heartbeat.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/request_reply.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/topics.h"
 
 namespace {
+
+namespace contract = fivebar::contract;
 
 namespace dds = fivebar::dds;
 using fivebar::bench::Child;
@@ -72,7 +74,7 @@ struct Mesh {
   Child envd;
   Child plannerd;
   dds::Participant participant;
-  dds::ServiceMonitor monitor;
+  contract::ServiceMonitor monitor;
 };
 
 using PlanClient = dds::Client<fivebar_PlanRequest, fivebar_PlanResponse>;

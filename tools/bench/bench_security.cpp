@@ -23,15 +23,17 @@
 #include <vector>
 
 #include "bench_processes.hpp"
-#include "fivebar/dds/catalog.hpp"
-#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/contract/catalog.hpp"
+#include "fivebar/contract/heartbeat.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/request_reply.hpp"
 #include "fivebar/dds/serialized.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/security_commands.hpp"
 #include "fivebar/topics.h"
 
 namespace {
+
+namespace contract = fivebar::contract;
 
 namespace dds = fivebar::dds;
 namespace fs = std::filesystem;
@@ -175,7 +177,7 @@ struct Mesh {
   Child plannerd;
   std::unique_ptr<Child> execd;
   dds::Participant participant;
-  dds::ServiceMonitor monitor;
+  contract::ServiceMonitor monitor;
 };
 
 const dds::Endpoints kPlanEndpoints{

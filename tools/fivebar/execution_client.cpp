@@ -9,7 +9,7 @@
 #include <unistd.h>
 
 #include "fivebar/cli_support.hpp"
-#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/contract/heartbeat.hpp"
 #include "fivebar/mesh_client/requests.hpp"
 #include "fivebar/mesh_support.hpp"
 #include "fivebar/topics.h"
@@ -57,7 +57,7 @@ std::string person_client_id() {
   const passwd* user = getpwuid(geteuid());
   std::string id =
       (user != nullptr ? std::string(user->pw_name) : "uid" + std::to_string(geteuid())) + "@" +
-      dds::host_name();
+      contract::host_name();
   id.resize(std::min<std::size_t>(id.size(), 64));
   return id;
 }

@@ -9,8 +9,8 @@
 #include <map>
 #include <string>
 
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/request_reply.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/kinematics/five_bar.hpp"
 
 namespace fivebar::cli {

@@ -17,11 +17,11 @@
 
 #include "fivebar/cli_support.hpp"
 #include "fivebar/commands.hpp"
-#include "fivebar/dds/catalog.hpp"
+#include "fivebar/contract/catalog.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/domain.hpp"
 #include "fivebar/dds/request_reply.hpp"
 #include "fivebar/dds/serialized.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/log_decode.hpp"
 #include "fivebar/plot/figure.hpp"
 #include "fivebar/recorder/log_reader.hpp"
@@ -373,7 +373,7 @@ std::vector<const recorder::TopicRecord*> replayed_topics(const LogReader& log,
       const recorder::TopicRecord* topic = log.find_topic(name);
       if (topic == nullptr) topic = log.find_topic("fivebar/" + name);
       if (topic == nullptr) throw UsageError(options.file + " has no topic '" + name + "'");
-      const dds::TopicEntry* entry = dds::find_topic(topic->info.name);
+      const dds::TopicEntry* entry = contract::find_topic(topic->info.name);
       if (entry != nullptr && entry->command) {
         throw UsageError(topic->info.name + " is a command topic: replay never publishes commands");
       }
@@ -384,7 +384,7 @@ std::vector<const recorder::TopicRecord*> replayed_topics(const LogReader& log,
   }
   std::vector<const recorder::TopicRecord*> kept;
   for (const recorder::TopicRecord* topic : chosen) {
-    const dds::TopicEntry* entry = dds::find_topic(topic->info.name);
+    const dds::TopicEntry* entry = contract::find_topic(topic->info.name);
     if (entry == nullptr || entry->type_name != topic->info.type) {
       skipped.push_back(topic->info.name + " (not a topic of this contract)");
     } else if (entry->command) {
@@ -419,7 +419,7 @@ void run_replay(const ReplayOptions& options) {
     std::map<std::int64_t, std::unique_ptr<dds::SerializedWriter>> writers;
     nlohmann::json names = nlohmann::json::array();
     for (const recorder::TopicRecord* topic : topics) {
-      const dds::TopicEntry& entry = *dds::find_topic(topic->info.name);
+      const dds::TopicEntry& entry = *contract::find_topic(topic->info.name);
       dds_topics.push_back(std::make_unique<dds::UntypedTopic>(participant, entry));
       writers[topic->id] = std::make_unique<dds::SerializedWriter>(publisher, *dds_topics.back(),
                                                                    dds::writer_qos(entry.profile));

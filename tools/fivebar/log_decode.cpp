@@ -4,7 +4,7 @@
 #include <map>
 #include <ostream>
 
-#include "fivebar/dds/types.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/wire/execution.hpp"
 #include "fivebar/wire/names.hpp"
 #include "fivebar/wire/plan.hpp"

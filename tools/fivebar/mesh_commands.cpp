@@ -12,10 +12,10 @@
 
 #include "fivebar/cli_support.hpp"
 #include "fivebar/commands.hpp"
+#include "fivebar/contract/heartbeat.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/domain.hpp"
-#include "fivebar/dds/heartbeat.hpp"
 #include "fivebar/dds/request_reply.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/execution_client.hpp"
 #include "fivebar/mesh_support.hpp"
 #include "fivebar/plan_client.hpp"
@@ -203,7 +203,7 @@ nlohmann::json obstacle_json(const workspace::Obstacle& obstacle) {
 
 void show_obstacles(const ObstacleOptions& options) {
   const dds::Participant participant(domain_config(options.mesh));
-  dds::ServiceMonitor monitor(participant);
+  contract::ServiceMonitor monitor(participant);
   if (!monitor.wait_for("fivebar-envd", seconds(options.mesh.wait))) {
     throw CommandFailed("obstacles: no fivebar-envd alive after " +
                         std::to_string(options.mesh.wait) + " s");
@@ -264,10 +264,10 @@ struct StatusOptions {
 
 void run_status(const StatusOptions& options) {
   const dds::Participant participant(domain_config(options.mesh));
-  dds::ServiceMonitor monitor(participant);
+  contract::ServiceMonitor monitor(participant);
   // Heartbeats are durable: they arrive once discovery has matched us, well within a second.
   std::this_thread::sleep_for(std::chrono::duration<double>(std::min(options.mesh.wait, 1.5)));
-  std::vector<dds::ServiceView> services = monitor.alive();
+  std::vector<contract::ServiceView> services = monitor.alive();
   std::sort(services.begin(), services.end(), [](const auto& a, const auto& b) {
     return std::tie(a.service_name, a.instance_id) < std::tie(b.service_name, b.instance_id);
   });

@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "fivebar/cli_support.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/entity.hpp"
 #include "fivebar/dds/sample.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/plan_json.hpp"
 #include "fivebar/trajectory/trajectory_planner.hpp"
 

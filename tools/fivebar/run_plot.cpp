@@ -3,8 +3,8 @@
 #include <numbers>
 
 #include "fivebar/cli_support.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/serialized.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/plot/figure.hpp"
 #include "fivebar/topics.h"
 

@@ -234,10 +234,6 @@ bool deserialize(SerializedView bytes, const dds_topic_descriptor_t* descriptor,
   return true;
 }
 
-namespace {
-
-/// Reads a leading string<64> and the uint64 after it in place; false when the bytes cannot
-/// start so.
 bool peek_string_and_number(SerializedView bytes, std::string_view& text,
                             std::uint64_t& number) noexcept {
   Encapsulation header;
@@ -262,12 +258,6 @@ bool peek_string_and_number(SerializedView bytes, std::string_view& text,
   text = std::string_view(characters, length - 1);
   number = swap ? __builtin_bswap64(value) : value;
   return true;
-}
-
-}  // namespace
-
-bool peek_joint_state(SerializedView bytes, JointStateStamp& stamp) noexcept {
-  return peek_string_and_number(bytes, stamp.robot_id, stamp.sequence_number);
 }
 
 bool peek_request_key(SerializedView bytes, RequestKey& key) noexcept {

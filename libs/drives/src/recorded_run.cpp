@@ -1,7 +1,7 @@
 #include "fivebar/drives/recorded_run.hpp"
 
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/serialized.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/topics.h"
 
 namespace fivebar::drives {

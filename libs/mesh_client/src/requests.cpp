@@ -1,6 +1,6 @@
 #include "fivebar/mesh_client/requests.hpp"
 
-#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/contract/heartbeat.hpp"
 #include "fivebar/dds/sample.hpp"
 
 namespace fivebar::mesh_client {
@@ -35,7 +35,7 @@ dds::CallOptions plan_call_options(double timeout, dds_duration_t match_timeout)
 dds::CallResult send_execution_command(ExecutionClient& client, fivebar_ExecutionCommand& command,
                                        dds::Sample<fivebar_ExecutionAck>& ack,
                                        dds_duration_t match_timeout) {
-  static const std::string host = dds::host_name();
+  static const std::string host = contract::host_name();
   static_cast<void>(dds::set_string(command.host, host.substr(0, sizeof command.host - 1)));
   return client.call(
       command, ack,

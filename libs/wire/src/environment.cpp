@@ -2,8 +2,8 @@
 
 #include <variant>
 
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/sample.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/limits.h"
 #include "fivebar/wire/hash.hpp"
 #include "fivebar/wire/plan.hpp"

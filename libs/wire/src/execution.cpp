@@ -4,8 +4,8 @@
 #include <cstring>
 #include <string>
 
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/sample.hpp"
-#include "fivebar/dds/types.hpp"
 
 namespace fivebar::wire {
 namespace {

@@ -6,8 +6,8 @@
 #include <numbers>
 #include <utility>
 
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/sample.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/limits.h"
 #include "fivebar/trajectory/limits.hpp"
 #include "fivebar/wire/execution.hpp"

@@ -16,7 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bridge_process.hpp"
-#include "fivebar/dds/catalog.hpp"
+#include "fivebar/contract/catalog.hpp"
 #include "fivebar/dds/sample.hpp"
 #include "fivebar/execution.h"
 #include "node_support.hpp"
@@ -59,7 +59,7 @@ TEST(BridgeService, FoxgloveClientsDecodeTheJointStatesOfAMotion) {
 
   // Every topic of the contract and every derived channel advertised, to both clients.
   std::set<std::string> expected;
-  for (const dds::TopicEntry& entry : dds::topic_catalog()) expected.emplace(entry.name);
+  for (const dds::TopicEntry& entry : contract::topic_catalog()) expected.emplace(entry.name);
   for (const char* derived :
        {"fivebar/bridge/robot_2d", "fivebar/bridge/tracking_error", "fivebar/bridge/service_health",
         "fivebar/bridge/status", "fivebar/bridge/execution", "fivebar/bridge/environment",

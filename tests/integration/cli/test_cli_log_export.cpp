@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "../../support/run_command.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/serialized.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/recorder/log_writer.hpp"
 #include "fivebar/topics.h"
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "fivebar/dds/types.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/topics.h"
 #include "run_log_reading.hpp"
 #include "run_logs.hpp"

@@ -9,7 +9,7 @@
 #include <set>
 #include <thread>
 
-#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/contract/heartbeat.hpp"
 #include "fivebar/dds/request_reply.hpp"
 #include "logger_fixture.hpp"
 
@@ -19,7 +19,7 @@ namespace {
 using recorder::LogReader;
 
 /// True once fivebar-logd's heartbeat says `state` (looked at every 100 ms for up to 5 s).
-bool logd_heartbeat_says(dds::ServiceMonitor& monitor, fivebar_ServiceState state) {
+bool logd_heartbeat_says(contract::ServiceMonitor& monitor, fivebar_ServiceState state) {
   for (int i = 0; i < 50; ++i) {
     for (const auto& service : monitor.alive()) {
       if (service.service_name == "fivebar-logd" && service.state == state) return true;
@@ -163,7 +163,7 @@ TEST(Logd, SplitsBySizeAndByDurationWithoutLosingASample) {
 TEST(Logd, CountsSequenceGapsAsLostInStatusMetadataAndHeartbeat) {
   LoggerMesh mesh(214);
   StatusWatcher status(mesh.participant());
-  dds::ServiceMonitor monitor(mesh.participant());
+  contract::ServiceMonitor monitor(mesh.participant());
   auto logd = mesh.logd();
   // Cycles 50, 100, ..., 1000 of 1010 left out: 20 gaps, each followed by a sample that shows it.
   auto publisher = mesh.publisher({"--rate", "1000", "--duration", "1.01", "--skip-every", "50"});
@@ -264,7 +264,7 @@ TEST(Logd, AFullDiskIsAFaultThatKeepsEveryCommittedSampleAndRecordsAgainOnceFree
     SmallDisk disk(mesh.logs("small"), "256k");
     if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here: " << disk.error();
     StatusWatcher status(mesh.participant());
-    dds::ServiceMonitor monitor(mesh.participant());
+    contract::ServiceMonitor monitor(mesh.participant());
     auto logd = mesh.logd(
         {"--topics", fivebar_topic_names_JOINT_STATE, "--batch-ms", "50", "--format", "sqlite"},
         "small");  // the SQLite file and its WAL, below

@@ -8,7 +8,7 @@
 #include <map>
 #include <sstream>
 
-#include "fivebar/dds/catalog.hpp"
+#include "fivebar/contract/catalog.hpp"
 #include "fivebar/recorder/log_writer.hpp"
 #include "logger_fixture.hpp"
 #include "png_image.hpp"
@@ -33,7 +33,7 @@ std::filesystem::path write_run(const std::filesystem::path& dir,
         fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE,
         fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_OBSTACLE_COMMAND,
         fivebar_topic_names_LOGGER_COMMAND}) {
-    const dds::TopicEntry& entry = *dds::find_topic(name);
+    const dds::TopicEntry& entry = *contract::find_topic(name);
     ids[entry.name] = static_cast<std::int64_t>(ids.size()) + 1;
     writer.add_topic(ids[entry.name],
                      {std::string(entry.name), std::string(entry.type_name), "cdr", ""});
@@ -95,7 +95,7 @@ struct OneSample {
 
 /// A sample of a topic of the contract (its type name from the catalog).
 OneSample catalogued(const char* topic, std::vector<std::byte> bytes) {
-  const dds::TopicEntry& entry = *dds::find_topic(topic);
+  const dds::TopicEntry& entry = *contract::find_topic(topic);
   return {std::string(entry.name), std::string(entry.type_name), std::move(bytes)};
 }
 
@@ -117,7 +117,7 @@ class EveryTopic {
  public:
   EveryTopic(const dds::Participant& participant, const std::vector<std::string>& partitions)
       : subscriber_(participant, partitions) {
-    for (const dds::TopicEntry& entry : dds::topic_catalog()) {
+    for (const dds::TopicEntry& entry : contract::topic_catalog()) {
       topics_.push_back(std::make_unique<dds::UntypedTopic>(participant, entry));
       readers_.push_back(std::make_unique<dds::SerializedReader>(
           subscriber_, *topics_.back(), dds::reader_qos(entry.profile).keep_all()));

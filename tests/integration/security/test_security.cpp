@@ -15,10 +15,10 @@
 #include <thread>
 #include <vector>
 
-#include "fivebar/dds/catalog.hpp"
+#include "fivebar/contract/catalog.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/error.hpp"
 #include "fivebar/dds/serialized.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/recorder/log_writer.hpp"
 #include "fivebar/topics.h"
 #include "service_process.hpp"
@@ -493,7 +493,7 @@ TEST(Security, AViewerMonitorsButCannotPlanOrExecute) {
 fs::path write_joint_states(const fs::path& dir) {
   const auto file = dir / "run.db3";
   recorder::LogWriter writer(file, {});
-  const dds::TopicEntry& entry = *dds::find_topic(fivebar_topic_names_JOINT_STATE);
+  const dds::TopicEntry& entry = *contract::find_topic(fivebar_topic_names_JOINT_STATE);
   writer.add_topic(1, {std::string(entry.name), std::string(entry.type_name), "cdr", ""});
   recorder::Batch batch;
   const std::int64_t t0 = recorder::wall_clock_ns();
@@ -515,7 +515,7 @@ TEST(Security, AReplayIdentityReplaysIntoReplayButCannotWriteTheLivePartition) {
   ::setenv("CYCLONEDDS_URI", ("file://" + mesh.config("viewer")).c_str(), 1);
   const dds::Participant viewer(static_cast<dds_domainid_t>(mesh.domain()));
   const dds::Subscriber subscriber(viewer, {"replay"});
-  const dds::TopicEntry& entry = *dds::find_topic(fivebar_topic_names_JOINT_STATE);
+  const dds::TopicEntry& entry = *contract::find_topic(fivebar_topic_names_JOINT_STATE);
   const dds::UntypedTopic topic(viewer, entry);
   dds::SerializedReader reader(subscriber, topic, dds::reader_qos(entry.profile).keep_all());
   const CommandResult replayed =

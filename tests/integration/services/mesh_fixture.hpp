@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/contract/heartbeat.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/request_reply.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/execution.h"
 #include "fivebar/kinematics/five_bar.hpp"
 #include "fivebar/model/robot_model.hpp"

@@ -84,9 +84,9 @@ TEST(EnvironmentRestart, AnEnvdRestartForgetsNoObstacleAndGivesNoVersionTwice) {
 
 /// Waits up to 10 s for plannerd's heartbeat in `state` with a message holding `text`.
 bool planner_says(const Mesh& mesh, fivebar_ServiceState state, const std::string& text) {
-  dds::ServiceMonitor monitor(mesh.participant());
+  contract::ServiceMonitor monitor(mesh.participant());
   for (int attempt = 0; attempt < 100; ++attempt) {
-    for (const dds::ServiceView& view : monitor.alive()) {
+    for (const contract::ServiceView& view : monitor.alive()) {
       if (view.service_name == "fivebar-plannerd" && view.state == state &&
           view.message.find(text) != std::string::npos)
         return true;

@@ -11,23 +11,23 @@
 #include <thread>
 
 #include "dds_test_support.hpp"
-#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/contract/heartbeat.hpp"
 
 namespace fivebar::dds {
 namespace {
 
 constexpr dds_duration_t kWait = DDS_SECS(5);
 
-ServiceIdentity planner() {
+contract::ServiceIdentity planner() {
   return {"fivebar-plannerd", "", "0.1.0", "abc123", ""};
 }
 
 TEST(DdsHeartbeat, MonitorSeesTheServiceItsStateAndItsCleanStop) {
   Participant client_side(test::domain(30));
-  ServiceMonitor monitor(client_side);
+  contract::ServiceMonitor monitor(client_side);
   std::optional<Participant> service_side;
   service_side.emplace(test::domain(30));
-  std::optional<Heartbeat> heartbeat;
+  std::optional<contract::Heartbeat> heartbeat;
   heartbeat.emplace(*service_side, planner(), std::chrono::milliseconds(50));
   ASSERT_TRUE(monitor.wait_for("fivebar-plannerd", kWait));
   heartbeat->set_state(fivebar_SERVICE_READY);
@@ -52,9 +52,9 @@ TEST(DdsHeartbeat, LateMonitorGetsTheStatusAtOnceAndLosesItWithTheParticipant) {
   std::optional<Participant> service_side;
   service_side.emplace(test::domain(31));
   // Long period: the late monitor must get the status from durability, not from a new heartbeat.
-  Heartbeat heartbeat(*service_side, planner(), std::chrono::seconds(60));
+  contract::Heartbeat heartbeat(*service_side, planner(), std::chrono::seconds(60));
   Participant client_side(test::domain(31));
-  ServiceMonitor monitor(client_side);
+  contract::ServiceMonitor monitor(client_side);
   ASSERT_TRUE(monitor.wait_for("fivebar-plannerd", kWait));
   EXPECT_EQ(heartbeat.count(), 1u);
   // The participant goes without the heartbeat's clean stop (as when the process dies).
@@ -69,12 +69,12 @@ TEST(DdsHeartbeat, KilledServiceIsNoticedThroughItsLivelinessLease) {
   ASSERT_GE(child, 0);
   if (child == 0) {
     Participant participant(test::domain(33));
-    Heartbeat heartbeat(participant, planner(), std::chrono::seconds(60));
+    contract::Heartbeat heartbeat(participant, planner(), std::chrono::seconds(60));
     for (int i = 0; i < 300; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
     _exit(0);  // not reached in a passing run: killed first
   }
   Participant client_side(test::domain(33));
-  ServiceMonitor monitor(client_side);
+  contract::ServiceMonitor monitor(client_side);
   const bool seen = monitor.wait_for("fivebar-plannerd", DDS_SECS(20));
   kill(child, SIGKILL);
   waitpid(child, nullptr, 0);
@@ -88,9 +88,11 @@ TEST(DdsHeartbeat, KilledServiceIsNoticedThroughItsLivelinessLease) {
 
 TEST(DdsHeartbeat, BadIdentityIsRejected) {
   Participant participant(test::domain(32));
-  EXPECT_THROW(Heartbeat(participant, {"", "", "", "", ""}), UsageError);
-  EXPECT_THROW(Heartbeat(participant, {"x", "", std::string(33, 'v'), "", ""}), UsageError);
-  EXPECT_THROW(Heartbeat(participant, planner(), std::chrono::milliseconds(0)), UsageError);
+  EXPECT_THROW(contract::Heartbeat(participant, {"", "", "", "", ""}), UsageError);
+  EXPECT_THROW(contract::Heartbeat(participant, {"x", "", std::string(33, 'v'), "", ""}),
+               UsageError);
+  EXPECT_THROW(contract::Heartbeat(participant, planner(), std::chrono::milliseconds(0)),
+               UsageError);
   EXPECT_EQ(participant.child_count(), 0u);
 }
 

@@ -20,9 +20,9 @@
 #include <vector>
 
 #include "dds_test_support.hpp"
-#include "fivebar/dds/plan_response_type.hpp"
+#include "fivebar/contract/plan_response_type.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/serialized.hpp"
-#include "fivebar/dds/types.hpp"
 
 namespace fivebar::dds {
 namespace {
@@ -32,7 +32,7 @@ constexpr dds_duration_t kWait = DDS_SECS(5);
 
 /// Our sertype, unregistered, for calling the serdata operations directly.
 struct OwnSertype {
-  ddsi_sertype* type = new_plan_response_sertype();
+  ddsi_sertype* type = contract::new_plan_response_sertype();
   OwnSertype() = default;
   OwnSertype(const OwnSertype&) = delete;
   OwnSertype& operator=(const OwnSertype&) = delete;

@@ -4,9 +4,9 @@
 #include <string>
 
 #include "dds_test_support.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/domain.hpp"
 #include "fivebar/dds/topic.hpp"
-#include "fivebar/dds/types.hpp"
 
 namespace fivebar::dds {
 namespace {

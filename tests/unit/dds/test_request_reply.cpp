@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "dds_test_support.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/request_reply.hpp"
-#include "fivebar/dds/types.hpp"
 
 namespace fivebar::dds {
 namespace {

@@ -7,10 +7,11 @@
 #include <string>
 #include <thread>
 
-#include "fivebar/dds/catalog.hpp"
+#include "fivebar/contract/catalog.hpp"
+#include "fivebar/contract/joint_state_stamp.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/matching.hpp"
 #include "fivebar/dds/serialized.hpp"
-#include "fivebar/dds/types.hpp"
 
 namespace fivebar::dds {
 namespace {
@@ -100,8 +101,8 @@ TEST(Serialized, PeekReadsKeyAndSequenceAtEveryAlignment) {
     for (std::size_t length = 0; length <= 64; ++length) {
       const std::string robot(length, 'r');
       const auto bytes = serialize(*joint_state(robot, 1000 + length), encoding);
-      JointStateStamp stamp;
-      ASSERT_TRUE(peek_joint_state(bytes, stamp)) << length;
+      contract::JointStateStamp stamp;
+      ASSERT_TRUE(contract::peek_joint_state(bytes, stamp)) << length;
       EXPECT_EQ(stamp.robot_id, robot);
       EXPECT_EQ(stamp.sequence_number, 1000 + length);
       // The rest decodes to the same values: the peek read the right offsets.
@@ -111,17 +112,17 @@ TEST(Serialized, PeekReadsKeyAndSequenceAtEveryAlignment) {
       EXPECT_EQ(decoded->position[1], -7.5);
     }
   }
-  JointStateStamp stamp;
+  contract::JointStateStamp stamp;
   const auto bytes = serialize(*joint_state("sim", 7));
-  EXPECT_FALSE(peek_joint_state(std::span(bytes).first(10), stamp));
+  EXPECT_FALSE(contract::peek_joint_state(std::span(bytes).first(10), stamp));
   auto no_nul = bytes;
   no_nul[4 + 4 + 3] = std::byte{'x'};
-  EXPECT_FALSE(peek_joint_state(no_nul, stamp));
+  EXPECT_FALSE(contract::peek_joint_state(no_nul, stamp));
 }
 
 TEST(Serialized, ReaderTakesTheBytesAWriterPutOnTheWireAndWriterSendsThemBack) {
   Participant participant(kDomain);
-  const TopicEntry& entry = *find_topic(fivebar_topic_names_JOINT_STATE);
+  const TopicEntry& entry = *contract::find_topic(fivebar_topic_names_JOINT_STATE);
   UntypedTopic untyped(participant, entry);
   Topic<fivebar_JointState> typed(participant, fivebar_topic_names_JOINT_STATE);
   const Publisher live(participant);
@@ -173,7 +174,7 @@ TEST(Serialized, ReaderTakesTheBytesAWriterPutOnTheWireAndWriterSendsThemBack) {
 
 TEST(Serialized, MatchedWriterQosIsDescribed) {
   Participant participant(kDomain);
-  UntypedTopic topic(participant, *find_topic(fivebar_topic_names_EXECUTION_STATUS));
+  UntypedTopic topic(participant, *contract::find_topic(fivebar_topic_names_EXECUTION_STATUS));
   SerializedReader reader(participant, topic, reader_qos(Profile::State).keep_all());
   const Publisher replay(participant, {"replay", "other"});
   const Subscriber both(participant, {"replay"});
@@ -191,7 +192,7 @@ TEST(Serialized, MatchedWriterQosIsDescribed) {
 TEST(Catalog, NamesEveryTopicOnceAndMarksTheCommands) {
   std::set<std::string_view> names;
   std::set<std::string_view> commands;
-  for (const TopicEntry& entry : topic_catalog()) {
+  for (const TopicEntry& entry : contract::topic_catalog()) {
     EXPECT_TRUE(names.insert(entry.name).second) << entry.name;
     EXPECT_EQ(entry.type_name, entry.descriptor->m_typename);
     if (entry.command) commands.insert(entry.name);
@@ -201,9 +202,10 @@ TEST(Catalog, NamesEveryTopicOnceAndMarksTheCommands) {
             (std::set<std::string_view>{
                 fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_OBSTACLE_COMMAND,
                 fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_LOGGER_COMMAND}));
-  ASSERT_NE(find_topic(fivebar_topic_names_JOINT_STATE_MONITOR), nullptr);
-  EXPECT_EQ(find_topic(fivebar_topic_names_JOINT_STATE_MONITOR)->profile, Profile::Telemetry);
-  EXPECT_EQ(find_topic("fivebar/no_such_topic"), nullptr);
+  ASSERT_NE(contract::find_topic(fivebar_topic_names_JOINT_STATE_MONITOR), nullptr);
+  EXPECT_EQ(contract::find_topic(fivebar_topic_names_JOINT_STATE_MONITOR)->profile,
+            Profile::Telemetry);
+  EXPECT_EQ(contract::find_topic("fivebar/no_such_topic"), nullptr);
 }
 
 }  // namespace

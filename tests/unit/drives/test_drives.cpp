@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <numbers>
 
+#include "fivebar/contract/types.hpp"
 #include "fivebar/control/encoder.hpp"
 #include "fivebar/dds/serialized.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/drives/recorded_run.hpp"
 #include "fivebar/drives/simulated_drive.hpp"
 #include "fivebar/recorder/log_writer.hpp"

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/sample.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/wire/environment.hpp"
 #include "fivebar/wire/plan.hpp"
 

@@ -12,9 +12,9 @@
 #include <string_view>
 #include <vector>
 
-#include "fivebar/dds/catalog.hpp"
 #include "fivebar/dds/entity.hpp"
 #include "fivebar/dds/serialized.hpp"
+#include "fivebar/dds/topic_entry.hpp"
 
 namespace fivebar::dds {
 

@@ -14,12 +14,12 @@
 #include <string_view>
 #include <vector>
 
-#include "fivebar/dds/catalog.hpp"
 #include "fivebar/dds/entity.hpp"
 #include "fivebar/dds/error.hpp"
 #include "fivebar/dds/qos.hpp"
 #include "fivebar/dds/sample.hpp"
 #include "fivebar/dds/topic.hpp"
+#include "fivebar/dds/topic_entry.hpp"
 
 namespace fivebar::dds {
 
@@ -123,17 +123,13 @@ std::vector<std::byte> serialize(const T& sample, Encoding encoding = Encoding::
   return serialize(&sample, TypeSupport<T>::descriptor, encoding);
 }
 
-/// The key and sequence number of a serialized fivebar::JointState, read in place.
-struct JointStateStamp {
-  std::string_view robot_id;  ///< points into the bytes
-  std::uint64_t sequence_number = 0;
-};
-/// Reads the first two fields of a serialized JointState without decoding the rest; false when
-/// the bytes cannot be one. Never allocates.
-bool peek_joint_state(SerializedView bytes, JointStateStamp& stamp) noexcept;
+/// Reads a leading string<64> and the uint64 after it in place (text points into the bytes)
+/// without decoding the rest; false when the bytes cannot start so. Never allocates.
+bool peek_string_and_number(SerializedView bytes, std::string_view& text,
+                            std::uint64_t& number) noexcept;
 
-/// The key of a serialized request, command or reply of the contract (client_id, then request_id
-/// or command_id), read in place.
+/// The key of a serialized request, command or reply (client_id, then request_id or
+/// command_id), read in place.
 struct RequestKey {
   std::string_view client_id;  ///< points into the bytes
   std::uint64_t id = 0;

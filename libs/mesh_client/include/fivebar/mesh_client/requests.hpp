@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/request_reply.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/execution.h"
 #include "fivebar/kinematics/five_bar.hpp"
 #include "fivebar/plan.h"

@@ -1,10 +1,14 @@
-#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/contract/heartbeat.hpp"
 
 #include <unistd.h>
 
 #include <algorithm>
 
-namespace fivebar::dds {
+namespace fivebar::contract {
+
+using dds::assign_string;
+using dds::Profile;
+using dds::UsageError;
 
 std::string host_name() {
   char host[65] = {};
@@ -29,13 +33,13 @@ std::string default_instance_id() {
   return host + suffix;
 }
 
-Heartbeat::Heartbeat(const Participant& participant, ServiceIdentity identity,
+Heartbeat::Heartbeat(const dds::Participant& participant, ServiceIdentity identity,
                      std::chrono::milliseconds period)
     : identity_(std::move(identity)),
       period_(period),
       started_(std::chrono::steady_clock::now()),
       topic_(participant, fivebar_topic_names_SERVICE_STATUS),
-      writer_(participant, topic_, writer_qos(Profile::Durable)) {
+      writer_(participant, topic_, dds::writer_qos(Profile::Durable)) {
   if (identity_.instance_id.empty()) identity_.instance_id = default_instance_id();
   identity_.validate();
   if (period_ <= std::chrono::milliseconds(0))
@@ -45,7 +49,7 @@ Heartbeat::Heartbeat(const Participant& participant, ServiceIdentity identity,
   assign_string(status_.version, identity_.version, "version");
   assign_string(status_.git_commit, identity_.git_commit, "git_commit");
   assign_string(status_.robot_id, identity_.robot_id, "robot_id");
-  static_cast<void>(set_string(status_.host, host_name().substr(0, 64)));
+  static_cast<void>(dds::set_string(status_.host, host_name().substr(0, 64)));
   status_.pid = static_cast<std::uint32_t>(getpid());
   status_.period = std::chrono::duration<double>(period_).count();
   status_.state = fivebar_SERVICE_STARTING;
@@ -71,7 +75,8 @@ Heartbeat::~Heartbeat() {
 void Heartbeat::set_state(fivebar_ServiceState state, std::string_view message) {
   std::scoped_lock lock(mutex_);
   status_.state = state;
-  static_cast<void>(set_string(status_.message, message.substr(0, sizeof status_.message - 1)));
+  static_cast<void>(
+      dds::set_string(status_.message, message.substr(0, sizeof status_.message - 1)));
   publish_locked();
 }
 
@@ -99,9 +104,9 @@ void Heartbeat::run() {
   while (!wake_.wait_for(lock, period_, [this] { return stop_; })) publish_locked();
 }
 
-ServiceMonitor::ServiceMonitor(const Participant& participant)
+ServiceMonitor::ServiceMonitor(const dds::Participant& participant)
     : topic_(participant, fivebar_topic_names_SERVICE_STATUS),
-      reader_(participant, topic_, reader_qos(Profile::Durable)) {}
+      reader_(participant, topic_, dds::reader_qos(Profile::Durable)) {}
 
 std::vector<ServiceView> ServiceMonitor::alive() {
   std::vector<ServiceView> views;
@@ -109,10 +114,11 @@ std::vector<ServiceView> ServiceMonitor::alive() {
   for (std::size_t i = 0; i < buffer_.size(); ++i) {
     if (!buffer_.valid(i) || buffer_.info(i).instance_state != DDS_IST_ALIVE) continue;
     const fivebar_ServiceStatus& s = buffer_[i];
-    views.push_back({std::string(view(s.service_name)), std::string(view(s.instance_id)), s.state,
-                     std::string(view(s.version)), std::string(view(s.git_commit)),
-                     std::string(view(s.host)), s.load, s.heartbeat_count,
-                     std::string(view(s.message)), std::string(view(s.robot_id)), s.pid});
+    views.push_back({std::string(dds::view(s.service_name)), std::string(dds::view(s.instance_id)),
+                     s.state, std::string(dds::view(s.version)),
+                     std::string(dds::view(s.git_commit)), std::string(dds::view(s.host)), s.load,
+                     s.heartbeat_count, std::string(dds::view(s.message)),
+                     std::string(dds::view(s.robot_id)), s.pid});
   }
   return views;
 }
@@ -124,12 +130,12 @@ bool ServiceMonitor::has(std::string_view service_name) {
 }
 
 bool ServiceMonitor::wait_for(std::string_view service_name, dds_duration_t timeout) {
-  return detail::wait_until([&] { return has(service_name); }, timeout);
+  return dds::detail::wait_until([&] { return has(service_name); }, timeout);
 }
 
 bool ServiceMonitor::wait_ready(std::span<const std::string_view> service_names,
                                 dds_duration_t timeout) {
-  return detail::wait_until(
+  return dds::detail::wait_until(
       [&] {
         const auto views = alive();
         return std::all_of(service_names.begin(), service_names.end(), [&](std::string_view name) {
@@ -142,7 +148,7 @@ bool ServiceMonitor::wait_ready(std::span<const std::string_view> service_names,
 }
 
 bool ServiceMonitor::wait_gone(std::string_view service_name, dds_duration_t timeout) {
-  return detail::wait_until([&] { return !has(service_name); }, timeout);
+  return dds::detail::wait_until([&] { return !has(service_name); }, timeout);
 }
 
-}  // namespace fivebar::dds
+}  // namespace fivebar::contract

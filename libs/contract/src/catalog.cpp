@@ -1,17 +1,20 @@
-#include "fivebar/dds/catalog.hpp"
+#include "fivebar/contract/catalog.hpp"
 
 #include <algorithm>
 #include <array>
 
-#include "fivebar/dds/types.hpp"
+#include "fivebar/contract/types.hpp"
 
-namespace fivebar::dds {
+namespace fivebar::contract {
 namespace {
 
-template <Message T>
+using dds::Profile;
+using dds::TopicEntry;
+
+template <dds::Message T>
 constexpr TopicEntry entry(const char* name, Profile profile, bool command = false) {
-  return {name, TypeSupport<T>::descriptor->m_typename, TypeSupport<T>::descriptor, profile,
-          command};
+  return {name, dds::TypeSupport<T>::descriptor->m_typename, dds::TypeSupport<T>::descriptor,
+          profile, command};
 }
 
 const std::array kCatalog{
@@ -35,14 +38,14 @@ const std::array kCatalog{
 
 }  // namespace
 
-std::span<const TopicEntry> topic_catalog() noexcept {
+std::span<const dds::TopicEntry> topic_catalog() noexcept {
   return kCatalog;
 }
 
-const TopicEntry* find_topic(std::string_view name) noexcept {
+const dds::TopicEntry* find_topic(std::string_view name) noexcept {
   const auto* found = std::find_if(kCatalog.begin(), kCatalog.end(),
                                    [&](const TopicEntry& e) { return e.name == name; });
   return found == kCatalog.end() ? nullptr : found;
 }
 
-}  // namespace fivebar::dds
+}  // namespace fivebar::contract

@@ -2,7 +2,7 @@
 
 // TypeSupport of every type of the contract (idl/fivebar/*.idl) and its topic names.
 
-#include "fivebar/dds/plan_response_type.hpp"
+#include "fivebar/contract/plan_response_type.hpp"
 #include "fivebar/dds/sample.hpp"
 #include "fivebar/environment.h"
 #include "fivebar/execution.h"
@@ -24,7 +24,7 @@ struct fivebar::dds::TypeSupport<fivebar_PlanResponse> {
   static constexpr const dds_topic_descriptor_t* descriptor = &fivebar_PlanResponse_desc;
   static constexpr std::string_view name = "fivebar_PlanResponse";
   static dds_entity_t create_topic(dds_entity_t participant, const char* topic_name) noexcept {
-    return create_plan_response_topic(participant, topic_name);
+    return contract::create_plan_response_topic(participant, topic_name);
   }
 };
 FIVEBAR_DDS_TYPE(fivebar_RobotDescription);

@@ -1,4 +1,4 @@
-#include "fivebar/dds/plan_response_type.hpp"
+#include "fivebar/contract/plan_response_type.hpp"
 
 #include <cinttypes>
 #include <cstdio>
@@ -8,9 +8,13 @@
 #include "fivebar/dds/sample.hpp"
 #include "fivebar/plan.h"
 
-namespace fivebar::dds {
+namespace fivebar::contract {
 namespace {
 
+namespace cdr = dds::cdr;
+using dds::FixedSequence;
+using dds::put_fixed_sequence;
+using dds::view;
 using Response = fivebar_PlanResponse;
 using Point = fivebar_TrajectoryPoint;
 static_assert(sizeof(Point) == 9 * sizeof(double), "a TrajectoryPoint is 9 doubles, unpadded");
@@ -121,11 +125,11 @@ struct PlanResponseCodec {
 }  // namespace
 
 ddsi_sertype* new_plan_response_sertype() noexcept {
-  return new_fast_sertype<PlanResponseCodec>();
+  return dds::new_fast_sertype<PlanResponseCodec>();
 }
 
 dds_entity_t create_plan_response_topic(dds_entity_t participant, const char* name) noexcept {
-  return create_fast_topic<PlanResponseCodec>(participant, name);
+  return dds::create_fast_topic<PlanResponseCodec>(participant, name);
 }
 
-}  // namespace fivebar::dds
+}  // namespace fivebar::contract

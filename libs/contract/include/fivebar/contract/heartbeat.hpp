@@ -13,11 +13,11 @@
 #include <thread>
 #include <vector>
 
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/entity.hpp"
 #include "fivebar/dds/topic.hpp"
-#include "fivebar/dds/types.hpp"
 
-namespace fivebar::dds {
+namespace fivebar::contract {
 
 /// Who a service is, as its heartbeat says.
 struct ServiceIdentity {
@@ -26,7 +26,7 @@ struct ServiceIdentity {
   std::string version;
   std::string git_commit;
   std::string robot_id;  ///< robot served, empty when all or none
-  /// Throws UsageError for an empty name or a field over its bound in status.idl.
+  /// Throws dds::UsageError for an empty name or a field over its bound in status.idl.
   void validate() const;
 };
 
@@ -40,7 +40,7 @@ std::string default_instance_id();
 /// service is noticed through the writer's liveliness lease instead (kLivelinessLease).
 class Heartbeat {
  public:
-  Heartbeat(const Participant& participant, ServiceIdentity identity,
+  Heartbeat(const dds::Participant& participant, ServiceIdentity identity,
             std::chrono::milliseconds period = std::chrono::milliseconds(500));
   Heartbeat(const Heartbeat&) = delete;
   Heartbeat& operator=(const Heartbeat&) = delete;
@@ -62,8 +62,8 @@ class Heartbeat {
   ServiceIdentity identity_;
   std::chrono::milliseconds period_;
   std::chrono::steady_clock::time_point started_;
-  Topic<fivebar_ServiceStatus> topic_;
-  Writer<fivebar_ServiceStatus> writer_;
+  dds::Topic<fivebar_ServiceStatus> topic_;
+  dds::Writer<fivebar_ServiceStatus> writer_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   fivebar_ServiceStatus status_{};
@@ -89,7 +89,7 @@ struct ServiceView {
 /// Lists the services alive now: their heartbeat instance is alive (not disposed, lease holding).
 class ServiceMonitor {
  public:
-  explicit ServiceMonitor(const Participant& participant);
+  explicit ServiceMonitor(const dds::Participant& participant);
   std::vector<ServiceView> alive();
   /// True when service_name has a live instance now.
   bool has(std::string_view service_name);
@@ -101,9 +101,9 @@ class ServiceMonitor {
   bool wait_ready(std::span<const std::string_view> service_names, dds_duration_t timeout);
 
  private:
-  Topic<fivebar_ServiceStatus> topic_;
-  Reader<fivebar_ServiceStatus> reader_;
-  SampleBuffer<fivebar_ServiceStatus> buffer_{256};
+  dds::Topic<fivebar_ServiceStatus> topic_;
+  dds::Reader<fivebar_ServiceStatus> reader_;
+  dds::SampleBuffer<fivebar_ServiceStatus> buffer_{256};
 };
 
-}  // namespace fivebar::dds
+}  // namespace fivebar::contract
