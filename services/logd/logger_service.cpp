@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fivebar/contract/catalog.hpp"
 #include "fivebar/recorder/schema.hpp"
 #include "fivebar/topics.h"
 
@@ -52,13 +53,13 @@ void LoggerOptions::validate() const {
 std::vector<const dds::TopicEntry*> resolve_topics(const std::vector<std::string>& names) {
   std::vector<const dds::TopicEntry*> topics;
   if (names.empty()) {
-    for (const dds::TopicEntry& entry : dds::topic_catalog()) topics.push_back(&entry);
+    for (const dds::TopicEntry& entry : contract::topic_catalog()) topics.push_back(&entry);
     return topics;
   }
   for (const std::string& name : names) {
     // "joint_state" is short for "fivebar/joint_state".
-    const dds::TopicEntry* entry = dds::find_topic(name);
-    if (entry == nullptr) entry = dds::find_topic("fivebar/" + name);
+    const dds::TopicEntry* entry = contract::find_topic(name);
+    if (entry == nullptr) entry = contract::find_topic("fivebar/" + name);
     if (entry == nullptr)
       throw dds::UsageError("unknown topic '" + name + "' (topics are listed in idl/README.md)");
     if (std::find(topics.begin(), topics.end(), entry) == topics.end()) topics.push_back(entry);
@@ -77,7 +78,7 @@ LoggerService::LoggerService(const dds::Participant& participant, LoggerOptions 
       server_(participant,
               {fivebar_topic_names_LOGGER_COMMAND, fivebar_topic_names_LOGGER_REPLY, {}}),
       status_topic_(participant, fivebar_topic_names_LOGGER_STATUS),
-      status_writer_(participant, status_topic_, dds::writer_qos(dds::Profile::state)) {
+      status_writer_(participant, status_topic_, dds::writer_qos(dds::Profile::State)) {
   if (options_.start_recording) {
     try {
       start(resolve_topics(options_.topics), {});
@@ -230,7 +231,7 @@ void LoggerService::publish_status() {
     topic.samples = last_.topics[i].samples;
     topic.lost = last_.topics[i].lost;
   }
-  if (status_writer_.write(*status) != dds::Retcode::ok)
+  if (status_writer_.write(*status) != dds::Retcode::Ok)
     logger_->warn("could not publish the logger status");
   next_status_ = Clock::now() + kStatusPeriod;
 }

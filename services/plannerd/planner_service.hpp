@@ -14,9 +14,9 @@
 
 #include <spdlog/logger.h>
 
-#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/contract/heartbeat.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/request_reply.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/trajectory/trajectory_planner.hpp"
 #include "fivebar/wire/plan.hpp"
 
@@ -115,7 +115,7 @@ class PlannerService {
   /// Whether a map of this version and hash replaces what the robot's planner holds: a planner
   /// never trades its map for an older version, nor for another map under a version it has.
   struct Adoption {
-    enum class Verdict { adopt, already_held, refuse } verdict = Verdict::adopt;
+    enum class Verdict { Adopt, AlreadyHeld, Refuse } verdict = Verdict::Adopt;
     std::string reason;  ///< of a refusal
   };
   Adoption adoption_of(const std::string& robot_id, std::uint64_t version,
@@ -126,7 +126,7 @@ class PlannerService {
   std::shared_ptr<spdlog::logger> logger_;
   std::map<std::string, std::shared_ptr<const model::RobotModel>> models_;
   dds::Server<fivebar_PlanRequest, fivebar_PlanResponse> server_;
-  dds::ServiceMonitor monitor_;
+  contract::ServiceMonitor monitor_;
   dds::Topic<fivebar_JointSpaceMap> map_topic_;
   dds::Topic<fivebar_ObstacleSet> obstacle_topic_;
   dds::Reader<fivebar_JointSpaceMap> map_reader_;

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "fivebar/dds/catalog.hpp"
+#include "fivebar/contract/catalog.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/serialized.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/execution/executor.hpp"
 #include "fivebar/model/robot_model.hpp"
 #include "fivebar/plan_json.hpp"
@@ -49,7 +49,7 @@ std::vector<std::byte> big_endian(const T& sample) {
 template <class T>
 void write_encodings(const fs::path& dir, const std::string& name, const T& sample) {
   write_file(dir / (name + "_xcdr1"), dds::serialize(sample));
-  write_file(dir / (name + "_xcdr2"), dds::serialize(sample, dds::Encoding::xcdr2));
+  write_file(dir / (name + "_xcdr2"), dds::serialize(sample, dds::Encoding::Xcdr2));
   write_file(dir / (name + "_big_endian"), big_endian(sample));
 }
 

@@ -23,15 +23,17 @@
 #include <vector>
 
 #include "bench_processes.hpp"
-#include "fivebar/dds/catalog.hpp"
-#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/contract/catalog.hpp"
+#include "fivebar/contract/heartbeat.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/request_reply.hpp"
 #include "fivebar/dds/serialized.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/security_commands.hpp"
 #include "fivebar/topics.h"
 
 namespace {
+
+namespace contract = fivebar::contract;
 
 namespace dds = fivebar::dds;
 namespace fs = std::filesystem;
@@ -175,7 +177,7 @@ struct Mesh {
   Child plannerd;
   std::unique_ptr<Child> execd;
   dds::Participant participant;
-  dds::ServiceMonitor monitor;
+  contract::ServiceMonitor monitor;
 };
 
 const dds::Endpoints kPlanEndpoints{
@@ -255,12 +257,12 @@ void joint_state(benchmark::State& state, Mode mode) {
   Mesh mesh(mode, true);
   const dds::Topic<fivebar_JointState> topic(mesh.participant, fivebar_topic_names_JOINT_STATE);
   dds::Reader<fivebar_JointState> reader(mesh.participant, topic,
-                                         dds::reader_qos(dds::Profile::state).keep_last(1000));
+                                         dds::reader_qos(dds::Profile::State).keep_last(1000));
   dds::SampleBuffer<fivebar_JointState> samples(256);
   const dds::Topic<fivebar_ExecutionStatus> status_topic(mesh.participant,
                                                          fivebar_topic_names_EXECUTION_STATUS);
   dds::Reader<fivebar_ExecutionStatus> status_reader(mesh.participant, status_topic,
-                                                     dds::reader_qos(dds::Profile::state));
+                                                     dds::reader_qos(dds::Profile::State));
   dds::SampleBuffer<fivebar_ExecutionStatus> statuses(16);
   std::uint64_t taken = 0;
   std::uint64_t first_sequence = 0;

@@ -9,7 +9,7 @@
 #include <unistd.h>
 
 #include "fivebar/cli_support.hpp"
-#include "fivebar/dds/heartbeat.hpp"
+#include "fivebar/contract/heartbeat.hpp"
 #include "fivebar/mesh_client/requests.hpp"
 #include "fivebar/mesh_support.hpp"
 #include "fivebar/topics.h"
@@ -33,7 +33,7 @@ RobotPosition read_robot_position(const dds::Participant& participant, const std
                                   double wait) {
   const auto seen =
       latest_by_robot<fivebar_JointState>(participant, fivebar_topic_names_JOINT_STATE_MONITOR,
-                                          dds::reader_qos(dds::Profile::telemetry), robot_id, wait);
+                                          dds::reader_qos(dds::Profile::Telemetry), robot_id, wait);
   if (seen.empty()) {
     throw CommandFailed(
         "no joint state" + (robot_id.empty() ? std::string() : " of robot " + robot_id) +
@@ -57,7 +57,7 @@ std::string person_client_id() {
   const passwd* user = getpwuid(geteuid());
   std::string id =
       (user != nullptr ? std::string(user->pw_name) : "uid" + std::to_string(geteuid())) + "@" +
-      dds::host_name();
+      contract::host_name();
   id.resize(std::min<std::size_t>(id.size(), 64));
   return id;
 }
@@ -68,7 +68,7 @@ ExecutionClient::ExecutionClient(const dds::Participant& participant, std::strin
               std::move(client_id)),
       status_topic_(participant, fivebar_topic_names_EXECUTION_STATUS),
       status_reader_(participant, status_topic_,
-                     dds::reader_qos(dds::Profile::state).keep_last(64)) {}
+                     dds::reader_qos(dds::Profile::State).keep_last(64)) {}
 
 AckReply ExecutionClient::send(fivebar_ExecutionCommand& command, double wait) {
   dds::Sample<fivebar_ExecutionAck> ack;

@@ -12,10 +12,10 @@
 
 #include "fivebar/cli_support.hpp"
 #include "fivebar/commands.hpp"
+#include "fivebar/contract/heartbeat.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/domain.hpp"
-#include "fivebar/dds/heartbeat.hpp"
 #include "fivebar/dds/request_reply.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/execution_client.hpp"
 #include "fivebar/mesh_support.hpp"
 #include "fivebar/plan_client.hpp"
@@ -203,14 +203,14 @@ nlohmann::json obstacle_json(const workspace::Obstacle& obstacle) {
 
 void show_obstacles(const ObstacleOptions& options) {
   const dds::Participant participant(domain_config(options.mesh));
-  dds::ServiceMonitor monitor(participant);
+  contract::ServiceMonitor monitor(participant);
   if (!monitor.wait_for("fivebar-envd", seconds(options.mesh.wait))) {
     throw CommandFailed("obstacles: no fivebar-envd alive after " +
                         std::to_string(options.mesh.wait) + " s");
   }
   dds::Topic<fivebar_ObstacleSet> topic(participant, fivebar_topic_names_OBSTACLE_SET);
   dds::Reader<fivebar_ObstacleSet> reader(participant, topic,
-                                          dds::reader_qos(dds::Profile::durable));
+                                          dds::reader_qos(dds::Profile::Durable));
   dds::SampleBuffer<fivebar_ObstacleSet> buffer(16);
   std::map<std::string, nlohmann::json> robots;
   // Durable sets arrive once the reader is matched; stop after a quiet spell once some came.
@@ -264,10 +264,10 @@ struct StatusOptions {
 
 void run_status(const StatusOptions& options) {
   const dds::Participant participant(domain_config(options.mesh));
-  dds::ServiceMonitor monitor(participant);
+  contract::ServiceMonitor monitor(participant);
   // Heartbeats are durable: they arrive once discovery has matched us, well within a second.
   std::this_thread::sleep_for(std::chrono::duration<double>(std::min(options.mesh.wait, 1.5)));
-  std::vector<dds::ServiceView> services = monitor.alive();
+  std::vector<contract::ServiceView> services = monitor.alive();
   std::sort(services.begin(), services.end(), [](const auto& a, const auto& b) {
     return std::tie(a.service_name, a.instance_id) < std::tie(b.service_name, b.instance_id);
   });

@@ -156,7 +156,7 @@ ReadResult SerializedReader::take_into(Sink sink, void* context) noexcept {
     }
     ddsi_serdata_unref(d);
   }
-  return {Retcode::ok, count};
+  return {Retcode::Ok, count};
 }
 
 LossCounts SerializedReader::losses() const noexcept {
@@ -174,7 +174,7 @@ MatchCounts SerializedReader::match_counts() const {
 }
 
 Retcode SerializedWriter::write(SerializedView bytes) noexcept {
-  if (bytes.size() < kHeaderSize || bytes.size() > UINT32_MAX) return Retcode::bad_parameter;
+  if (bytes.size() < kHeaderSize || bytes.size() > UINT32_MAX) return Retcode::BadParameter;
   BytesSerdata serdata{};
   ddsi_serdata_init(&serdata.c, &kBytesSertype, SDK_DATA);
   serdata.data = bytes.data();
@@ -196,7 +196,7 @@ bool SerializedWriter::wait_for_acks(dds_duration_t timeout) const noexcept {
 
 std::vector<std::byte> serialize(const void* sample, const dds_topic_descriptor_t* descriptor,
                                  Encoding encoding) {
-  const bool xcdr2 = encoding == Encoding::xcdr2;
+  const bool xcdr2 = encoding == Encoding::Xcdr2;
   dds_ostream_t os;
   dds_ostream_init(&os, 0, xcdr2 ? CDR_ENC_VERSION_2 : CDR_ENC_VERSION_1);
   dds_stream_write(&os, static_cast<const char*>(sample), descriptor->m_ops);
@@ -234,10 +234,6 @@ bool deserialize(SerializedView bytes, const dds_topic_descriptor_t* descriptor,
   return true;
 }
 
-namespace {
-
-/// Reads a leading string<64> and the uint64 after it in place; false when the bytes cannot
-/// start so.
 bool peek_string_and_number(SerializedView bytes, std::string_view& text,
                             std::uint64_t& number) noexcept {
   Encapsulation header;
@@ -262,12 +258,6 @@ bool peek_string_and_number(SerializedView bytes, std::string_view& text,
   text = std::string_view(characters, length - 1);
   number = swap ? __builtin_bswap64(value) : value;
   return true;
-}
-
-}  // namespace
-
-bool peek_joint_state(SerializedView bytes, JointStateStamp& stamp) noexcept {
-  return peek_string_and_number(bytes, stamp.robot_id, stamp.sequence_number);
 }
 
 bool peek_request_key(SerializedView bytes, RequestKey& key) noexcept {

@@ -8,7 +8,7 @@
 #include <map>
 #include <sstream>
 
-#include "fivebar/dds/catalog.hpp"
+#include "fivebar/contract/catalog.hpp"
 #include "fivebar/recorder/log_writer.hpp"
 #include "logger_fixture.hpp"
 #include "png_image.hpp"
@@ -24,7 +24,7 @@ constexpr std::uint64_t kJointStates = 500;
 /// A log (SQLite unless told) of 500 joint states at 1 kHz and 5 execution statuses, plus one
 /// sample of each command topic and a plan response: everything a recorded run holds.
 std::filesystem::path write_run(const std::filesystem::path& dir,
-                                recorder::LogFormat format = recorder::LogFormat::sqlite) {
+                                recorder::LogFormat format = recorder::LogFormat::Sqlite) {
   const auto file = dir / ("run" + std::string(recorder::file_extension(format)));
   recorder::LogWriter writer(file, {{std::string(recorder::keys::kRobots), "sim"}}, format);
   std::map<std::string_view, std::int64_t> ids;
@@ -33,7 +33,7 @@ std::filesystem::path write_run(const std::filesystem::path& dir,
         fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE,
         fivebar_topic_names_EXECUTION_COMMAND, fivebar_topic_names_OBSTACLE_COMMAND,
         fivebar_topic_names_LOGGER_COMMAND}) {
-    const dds::TopicEntry& entry = *dds::find_topic(name);
+    const dds::TopicEntry& entry = *contract::find_topic(name);
     ids[entry.name] = static_cast<std::int64_t>(ids.size()) + 1;
     writer.add_topic(ids[entry.name],
                      {std::string(entry.name), std::string(entry.type_name), "cdr", ""});
@@ -95,7 +95,7 @@ struct OneSample {
 
 /// A sample of a topic of the contract (its type name from the catalog).
 OneSample catalogued(const char* topic, std::vector<std::byte> bytes) {
-  const dds::TopicEntry& entry = *dds::find_topic(topic);
+  const dds::TopicEntry& entry = *contract::find_topic(topic);
   return {std::string(entry.name), std::string(entry.type_name), std::move(bytes)};
 }
 
@@ -117,7 +117,7 @@ class EveryTopic {
  public:
   EveryTopic(const dds::Participant& participant, const std::vector<std::string>& partitions)
       : subscriber_(participant, partitions) {
-    for (const dds::TopicEntry& entry : dds::topic_catalog()) {
+    for (const dds::TopicEntry& entry : contract::topic_catalog()) {
       topics_.push_back(std::make_unique<dds::UntypedTopic>(participant, entry));
       readers_.push_back(std::make_unique<dds::SerializedReader>(
           subscriber_, *topics_.back(), dds::reader_qos(entry.profile).keep_all()));
@@ -215,7 +215,7 @@ TEST(ReplayCli, RefusesCommandTopicsAndBadOptions) {
 
 TEST(ReplayCli, KeepsTheRecordedTimingAndLoopsUntilInterrupted) {
   LoggerMesh mesh(219);
-  const auto file = write_run(mesh.dir(), recorder::LogFormat::mcap).string();
+  const auto file = write_run(mesh.dir(), recorder::LogFormat::Mcap).string();
   // At 1x the replay cannot finish before the recording's 0.499 s have passed (a lower bound,
   // not a timing target; `fivebar bench logger` measures the lateness).
   const auto once =
@@ -250,7 +250,7 @@ TEST(ReplayCli, KeepsTheRecordedTimingAndLoopsUntilInterrupted) {
 
 TEST(LogCli, InfoExportAndPlotARun) {
   LoggerMesh mesh(219);
-  const auto file = write_run(mesh.dir(), recorder::LogFormat::mcap).string();
+  const auto file = write_run(mesh.dir(), recorder::LogFormat::Mcap).string();
   const auto info = run_command(mesh.cli("log info --json " + file));
   ASSERT_EQ(info.exit_code, 0) << info.err;
   const auto json = nlohmann::json::parse(info.out);

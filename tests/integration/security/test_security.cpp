@@ -15,10 +15,10 @@
 #include <thread>
 #include <vector>
 
-#include "fivebar/dds/catalog.hpp"
+#include "fivebar/contract/catalog.hpp"
+#include "fivebar/contract/types.hpp"
 #include "fivebar/dds/error.hpp"
 #include "fivebar/dds/serialized.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/recorder/log_writer.hpp"
 #include "fivebar/topics.h"
 #include "service_process.hpp"
@@ -48,9 +48,9 @@ std::string text_of(const CommandResult& result) {
 class SecureMesh {
  public:
   /// Which domains the lab's governance covers: the test's alone, or `security init`'s default.
-  enum class Governance { test_domain, default_domains };
+  enum class Governance { TestDomain, DefaultDomains };
 
-  explicit SecureMesh(long domain, Governance governance = Governance::test_domain)
+  explicit SecureMesh(long domain, Governance governance = Governance::TestDomain)
       : domain_(domain), governance_(governance) {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = fs::temp_directory_path() /
@@ -71,7 +71,7 @@ class SecureMesh {
 
   /// `fivebar security init DIR` of a lab named `name`.
   void init(const fs::path& lab, const std::string& name) const {
-    const std::string domains = governance_ == Governance::test_domain
+    const std::string domains = governance_ == Governance::TestDomain
                                     ? " --domains " + std::to_string(domain_)
                                     : std::string{};
     const CommandResult made =
@@ -326,7 +326,7 @@ TEST(Security, AServiceAndTheCliRunSecuredWithTheSecurityOptionAlone) {
 // `security init` without --domains wrote 0-232, beyond the 230 of DDS Security's governance
 // schema: Cyclone refused the whole governance file and no secured service started.
 TEST(Security, TheDefaultDomainsOfInitMakeAGovernanceTheServicesAccept) {
-  SecureMesh mesh(135, SecureMesh::Governance::default_domains);
+  SecureMesh mesh(135, SecureMesh::Governance::DefaultDomains);
   mesh.start_services(false);
   EXPECT_EQ(mesh.cli("operator", kPlan).exit_code, 0);
 
@@ -493,7 +493,7 @@ TEST(Security, AViewerMonitorsButCannotPlanOrExecute) {
 fs::path write_joint_states(const fs::path& dir) {
   const auto file = dir / "run.db3";
   recorder::LogWriter writer(file, {});
-  const dds::TopicEntry& entry = *dds::find_topic(fivebar_topic_names_JOINT_STATE);
+  const dds::TopicEntry& entry = *contract::find_topic(fivebar_topic_names_JOINT_STATE);
   writer.add_topic(1, {std::string(entry.name), std::string(entry.type_name), "cdr", ""});
   recorder::Batch batch;
   const std::int64_t t0 = recorder::wall_clock_ns();
@@ -515,7 +515,7 @@ TEST(Security, AReplayIdentityReplaysIntoReplayButCannotWriteTheLivePartition) {
   ::setenv("CYCLONEDDS_URI", ("file://" + mesh.config("viewer")).c_str(), 1);
   const dds::Participant viewer(static_cast<dds_domainid_t>(mesh.domain()));
   const dds::Subscriber subscriber(viewer, {"replay"});
-  const dds::TopicEntry& entry = *dds::find_topic(fivebar_topic_names_JOINT_STATE);
+  const dds::TopicEntry& entry = *contract::find_topic(fivebar_topic_names_JOINT_STATE);
   const dds::UntypedTopic topic(viewer, entry);
   dds::SerializedReader reader(subscriber, topic, dds::reader_qos(entry.profile).keep_all());
   const CommandResult replayed =

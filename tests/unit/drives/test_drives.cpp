@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <numbers>
 
+#include "fivebar/contract/types.hpp"
 #include "fivebar/control/encoder.hpp"
 #include "fivebar/dds/serialized.hpp"
-#include "fivebar/dds/types.hpp"
 #include "fivebar/drives/recorded_run.hpp"
 #include "fivebar/drives/simulated_drive.hpp"
 #include "fivebar/recorder/log_writer.hpp"
@@ -145,7 +145,7 @@ std::vector<std::byte> joint_state(const std::string& robot, std::uint64_t seque
 }
 
 TEST(RecordedRun, IsReadFromTheJointStatesOfOneRobotInALogOfEitherFormat) {
-  for (const auto format : {recorder::LogFormat::mcap, recorder::LogFormat::sqlite}) {
+  for (const auto format : {recorder::LogFormat::Mcap, recorder::LogFormat::Sqlite}) {
     const auto file = std::filesystem::temp_directory_path() /
                       ("fivebar_recorded_run_" + std::to_string(::getpid()) + "." +
                        std::string(recorder::format_name(format)));

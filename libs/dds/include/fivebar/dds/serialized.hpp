@@ -14,12 +14,12 @@
 #include <string_view>
 #include <vector>
 
-#include "fivebar/dds/catalog.hpp"
 #include "fivebar/dds/entity.hpp"
 #include "fivebar/dds/error.hpp"
 #include "fivebar/dds/qos.hpp"
 #include "fivebar/dds/sample.hpp"
 #include "fivebar/dds/topic.hpp"
+#include "fivebar/dds/topic_entry.hpp"
 
 namespace fivebar::dds {
 
@@ -112,28 +112,24 @@ class SerializedWriter : public Entity {
 };
 
 /// CDR versions of plain (final) types.
-enum class Encoding { xcdr1, xcdr2 };
+enum class Encoding { Xcdr1, Xcdr2 };
 
 /// The serialized form of a sample in this host's byte order, header first; XCDR1 is what a
 /// Cyclone 0.10 writer puts on the wire for the contract's final types.
 std::vector<std::byte> serialize(const void* sample, const dds_topic_descriptor_t* descriptor,
-                                 Encoding encoding = Encoding::xcdr1);
+                                 Encoding encoding = Encoding::Xcdr1);
 template <Message T>
-std::vector<std::byte> serialize(const T& sample, Encoding encoding = Encoding::xcdr1) {
+std::vector<std::byte> serialize(const T& sample, Encoding encoding = Encoding::Xcdr1) {
   return serialize(&sample, TypeSupport<T>::descriptor, encoding);
 }
 
-/// The key and sequence number of a serialized fivebar::JointState, read in place.
-struct JointStateStamp {
-  std::string_view robot_id;  ///< points into the bytes
-  std::uint64_t sequence_number = 0;
-};
-/// Reads the first two fields of a serialized JointState without decoding the rest; false when
-/// the bytes cannot be one. Never allocates.
-bool peek_joint_state(SerializedView bytes, JointStateStamp& stamp) noexcept;
+/// Reads a leading string<64> and the uint64 after it in place (text points into the bytes)
+/// without decoding the rest; false when the bytes cannot start so. Never allocates.
+bool peek_string_and_number(SerializedView bytes, std::string_view& text,
+                            std::uint64_t& number) noexcept;
 
-/// The key of a serialized request, command or reply of the contract (client_id, then request_id
-/// or command_id), read in place.
+/// The key of a serialized request, command or reply (client_id, then request_id or
+/// command_id), read in place.
 struct RequestKey {
   std::string_view client_id;  ///< points into the bytes
   std::uint64_t id = 0;
