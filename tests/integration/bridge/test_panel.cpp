@@ -118,7 +118,10 @@ TEST(ControlPanel, LiveJointValuesChangeDuringAMotionStartedFromTheCli) {
   skip_without_browser();
   PanelMesh panel(83);
   auto checker = panel.browse("watch", 6.0);
-  const CommandResult motion = run_command(panel.mesh.cli("execute --goal -150,225 --mm"), 60);
+  // About 2 s at 1 rad/s, so a page drawing only a few frames a second on a loaded machine still
+  // shows several values (the page writes a value once per frame, when it changed).
+  const CommandResult motion =
+      run_command(panel.mesh.cli("execute --goal -150,225 --mm --max-velocity 1"), 60);
   EXPECT_EQ(motion.exit_code, 0) << motion.out << motion.err;
   const json summary = summary_of(*checker);
   ASSERT_TRUE(summary.is_object()) << checker->log_text();
