@@ -140,7 +140,10 @@ void free_samples(const dds_topic_descriptor_t& descriptor, void** pointers, siz
 ddsi_sertype* new_sertype(const char* type_name, const ddsi_sertype_ops* ops,
                           const ddsi_serdata_ops* serdata_ops) noexcept {
   auto* type = new (std::nothrow) ddsi_sertype{};
-  if (type != nullptr) ddsi_sertype_init(type, type_name, ops, serdata_ops, false);
+  if (type != nullptr) {
+    ddsi_sertype_init(type, type_name, ops, serdata_ops, false);
+    handed_to_cyclone(type);  // its receive threads read serdata_basehash
+  }
   return type;
 }
 

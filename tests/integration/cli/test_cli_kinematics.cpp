@@ -87,7 +87,8 @@ TEST(CliIk, NoAnswerThatIsNotANumberIsEverFree) {
   for (const char* point : {"1e300 1e300", "-1.7e308 0", "4.9e-324 0.33", "0 1e-300", "0.46 0"}) {
     const auto result = run_command(cli(std::string("ik ") + point + " --json"));
     ASSERT_EQ(result.exit_code, 0) << point << ": " << result.err;
-    for (const auto& solution : nlohmann::json::parse(result.out)["solutions"]) {
+    const auto answer = nlohmann::json::parse(result.out);
+    for (const auto& solution : answer.at("solutions")) {
       EXPECT_TRUE(solution["q"][0].is_number() && solution["q"][1].is_number())
           << point << ": " << solution.dump();
     }

@@ -313,7 +313,8 @@ TEST(Logd, AFullDiskIsAFaultThatKeepsEveryCommittedSampleAndRecordsAgainOnceFree
   const auto info = run_command(mesh.cli("log info --json " + copy.string()));
   ASSERT_EQ(info.exit_code, 0) << info.err;
   std::uint64_t lost = 0;
-  for (const auto& topic : nlohmann::json::parse(info.out)["topics"]) {
+  const auto report = nlohmann::json::parse(info.out);
+  for (const auto& topic : report.at("topics")) {
     if (topic["name"] == fivebar_topic_names_JOINT_STATE) lost = topic["lost"].get<std::uint64_t>();
   }
   const recorder::LogReader log(copy);

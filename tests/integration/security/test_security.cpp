@@ -445,7 +445,8 @@ TEST(Security, ARevokedIdentityIsRefusedEvenWithItsOldFiles) {
   const CommandResult revoked = mesh.security("revoke " + mesh.lab_dir().string() + " mallory");
   ASSERT_EQ(revoked.exit_code, 0) << text_of(revoked);
   const CommandResult shown = mesh.security("show " + mesh.lab_dir().string() + " --json");
-  for (const auto& identity : nlohmann::json::parse(shown.out).at("identities")) {
+  const auto lab = nlohmann::json::parse(shown.out);
+  for (const auto& identity : lab.at("identities")) {
     EXPECT_EQ(identity.at("state"), identity.at("name") == "mallory" ? "revoked" : "valid");
   }
   // The services start after the revocation: they load the new CRL.

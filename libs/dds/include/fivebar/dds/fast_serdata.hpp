@@ -242,6 +242,7 @@ struct Serdata {
   /// CDR of the type (or of its key, for SDK_KEY).
   bool take_received() noexcept {
     const CycloneCall call(this);
+    taken_from_cyclone(head.c.type);
     bool ok = read_header(head, bytes());
     if (ok) {
       cdr::Reader check = body();
