@@ -359,6 +359,7 @@ struct SerdataOps {
   }
   static void free_serdata(ddsi_serdata* d) {
     taken_from_cyclone(d);
+    taken_from_cyclone(&d->refc);  // the last unref: after every other thread's atomic one
     put_block(&S::of(d), S::of(d).head.capacity);
   }
   static size_t print(const ddsi_sertype*, const ddsi_serdata* d, char* buffer, size_t size) {
