@@ -326,7 +326,10 @@ struct SerdataOps {
     ref->iov_len = static_cast<ddsrt_iov_len_t>(size);
     return ddsi_serdata_ref(d);
   }
-  static void to_ser_unref(ddsi_serdata* d, const ddsrt_iovec_t*) { ddsi_serdata_unref(d); }
+  static void to_ser_unref(ddsi_serdata* d, const ddsrt_iovec_t*) {
+    taken_from_cyclone(d);  // no handing back: the unref may free d
+    ddsi_serdata_unref(d);
+  }
   static bool to_sample(const ddsi_serdata* d, void* sample, void** bufptr, void*) {
     if (bufptr != nullptr) return false;  // Cyclone passes none (and does not support it either)
     const CycloneCall call(d);
