@@ -651,6 +651,19 @@ function formLimits() {
   return limits;
 }
 
+/// Asks the planner for a plan from where the robot is to `goal` [m] under the plan form's
+/// limits; resolves to {reply, under} (under: the limits given, as "max_velocity 0.5 rad/s").
+async function askPlan(goal, method, goalMode) {
+  const limits = formLimits();
+  const under = Object.entries(limits).map(([name, value]) => `${name} ${value} ${LIMITS[name]}`);
+  const reply = await connection.call("fivebar/plan", {
+    robot_id: live.robot.robot_id, goal: [goal.x, goal.y], method, goal_mode: goalMode, limits });
+  return { reply, under };
+}
+
+/// A refused plan as the planner gives it: "status: message".
+const refusal = (reply) => `${reply.status}: ${reply.message}`;
+
 async function plan(event) {
   if (live.clickTaken) {
     live.clickTaken = false;
@@ -664,12 +677,8 @@ async function plan(event) {
   status.dataset.goal = `${live.goal.x},${live.goal.y}`;
   $("execute").disabled = true;
   showReply(status, `planning to ${(live.goal.x * 1000).toFixed(0)}, ${(live.goal.y * 1000).toFixed(0)} mm`, false);
-  const limits = formLimits();
-  const under = Object.entries(limits).map(([name, value]) => `${name} ${value} ${LIMITS[name]}`);
   try {
-    const reply = await connection.call("fivebar/plan", {
-      robot_id: live.robot.robot_id, goal: [live.goal.x, live.goal.y],
-      method: $("method").value, goal_mode: $("goal-mode").value, limits });
+    const { reply, under } = await askPlan(live.goal, $("method").value, $("goal-mode").value);
     if (reply.status === "ok") {
       live.plan = reply;
       $("execute").disabled = false;
@@ -677,7 +686,7 @@ async function plan(event) {
                         `${reply.method} (planned in ${reply.planning_time.toFixed(3)} s)` +
                         (under.length ? `, under ${under.join(", ")}` : ""), false);
     } else {
-      showReply(status, `${reply.status}: ${reply.message}`, true);
+      showReply(status, refusal(reply), true);
     }
   } catch (error) {
     showReply(status, `refused: ${error.message}`, true);
@@ -732,8 +741,9 @@ function runEnded(commandId) {
   });
 }
 
-/// One jog step: at most JOG_STEP_M from the tool towards the target, planned and executed;
-/// the reason when it was refused or failed, null when the robot got there.
+/// One jog step: at most JOG_STEP_M from the tool towards the target, planned under the plan
+/// form's limits and executed; the reason when it was refused or failed, null when the robot got
+/// there. The step's plan is kept in jog.step (and in jog-status' data-step, for tests).
 async function jogStep(jog) {
   const tool = live.robot.tool;
   const gap = distance(jog.target, tool);
@@ -741,16 +751,25 @@ async function jogStep(jog) {
   const goal = { x: tool.x + f * (jog.target.x - tool.x), y: tool.y + f * (jog.target.y - tool.y) };
   const mode = ["--", "-+", "+-", "++"].includes(live.robot.working_mode)
       ? live.robot.working_mode : "any";
-  const planned = await connection.call("fivebar/plan", {
-    robot_id: live.robot.robot_id, goal: [goal.x, goal.y], method: "auto", goal_mode: mode });
-  if (planned.status !== "ok") return `${planned.status}: ${planned.message}`;
-  const ack = await connection.call("fivebar/execute", { plan_id: planned.plan_id });
+  const { reply, under } = await askPlan(goal, "auto", mode);
+  jog.step = { goal: [goal.x, goal.y], goal_mode: mode, status: reply.status,
+               duration: reply.duration, start: reply.joint_path?.[0] ?? null };
+  jog.under = under;
+  $("jog-status").dataset.step = JSON.stringify(jog.step);
+  if (reply.status !== "ok") return refusal(reply);
+  const ack = await connection.call("fivebar/execute", { plan_id: reply.plan_id });
   if (!ack.accepted) return `execute refused: ${ack.reason}`;
   if (!(await runEnded(ack.command_id))) return "the step did not end in time";
   const result = live.execution.last_result;
   if (result !== "succeeded") return `step ${result}: ${live.execution.message}`;
   jog.reached = goal;
   return null;
+}
+
+/// The jog's steps so far, the last one's duration and the limits it was planned under.
+function jogProgress(jog) {
+  const last = jog.step?.status === "ok" ? `, last ${jog.step.duration.toFixed(3)} s` : "";
+  return `${jog.steps} steps${last}` + (jog.under.length ? ` under ${jog.under.join(", ")}` : "");
 }
 
 async function jogLoop(jog) {
@@ -778,9 +797,9 @@ async function jogLoop(jog) {
       live.dirty = true;
       return;
     }
-    showJog(`jog: ${jog.steps} steps`);
+    showJog(`jog: ${jogProgress(jog)}`);
   }
-  showJog(`jog done: ${jog.steps} steps, ${jog.moves} pointer moves`);
+  showJog(`jog done: ${jogProgress(jog)}, ${jog.moves} pointer moves`);
   live.jog = null;
   live.dirty = true;
 }
@@ -792,7 +811,7 @@ function startJog(event) {
   if (Math.hypot(px - tx, py - ty) > JOG_GRAB_PX) return;
   // The tool is grabbed where it is: nothing moves until the pointer does.
   live.jog = { target: { ...live.robot.tool }, reached: { ...live.robot.tool }, dragging: true,
-               steps: 0, moves: 0 };
+               steps: 0, moves: 0, step: null, under: [] };
   live.dirty = true;
   live.clickTaken = true;  // the click that ends the drag plans nothing
   showJog("jog: dragging the tool");

@@ -11,6 +11,8 @@
 //   refusal     a click in the workspace's top-left corner (out of reach), the refusal shown
 //   jog         drags the tool point 40 mm towards the workspace's centre in 40 mouse moves,
 //               releases it and waits for the jog's end (jog-status)
+//   jog-limits  the same drag in one mouse move with the plan form's field --absurd NAME=VALUE
+//               (refused), then again with --limit NAME=VALUE instead
 //   limits      three plans to the workspace's centre: with the robot's limits, with the plan
 //               form's field --absurd NAME=VALUE (refused), with --limit NAME=VALUE (names as
 //               PlanRequest.limits: max_velocity, max_jerk, ...; SI units)
@@ -76,6 +78,33 @@ async function setLimit(assignment) {
   await page.$eval(field, (e) => { e.value = ""; });
   if (value) await page.type(field, value);
   return name;
+}
+/// Drags the tool point 40 mm (or to the workspace's centre if nearer) towards the workspace's
+/// centre in `moves` mouse moves, releases it and waits for the jog's end (jog-status); its last
+/// step as the page planned it (data-step: goal, goal_mode, status, duration, start joints).
+async function dragTool(moves = 40) {
+  const box = await (await page.$('[data-testid="workspace"]')).boundingBox();
+  const start = await page.evaluate(() => window.fivebarPanel.tool());
+  const [fx, fy] = start.fraction;
+  const gap = Math.hypot(0.5 - fx, 0.5 - fy);
+  const length = Math.min(0.04 * start.fraction_per_m, gap);
+  const [ux, uy] = [(0.5 - fx) / gap, (0.5 - fy) / gap];
+  const at = (f) => [box.x + (fx + f * length * ux) * box.width,
+                     box.y + (fy + f * length * uy) * box.height];
+  await page.$eval('[data-testid="jog-status"]', (e) => { e.textContent = ""; });
+  await page.mouse.move(...at(0));
+  await page.mouse.down();
+  for (let i = 1; i <= moves; ++i) {
+    await page.mouse.move(...at(i / moves));
+    await new Promise((r) => setTimeout(r, 25));
+  }
+  await page.mouse.up();
+  const jog = await waitForText("jog-status", (t) => /^jog (done|stopped)/.test(t));
+  const { target, step } = await page.$eval('[data-testid="jog-status"]', (e) => ({ ...e.dataset }));
+  const steps = /([0-9]+) steps/.exec(jog);
+  return { jog_status: jog, steps: steps ? Number(steps[1]) : 0, moves,
+           start: start.world, target: target ? target.split(",").map(Number) : null,
+           last_step: step ? JSON.parse(step) : null, plan_status: await text("plan-status") };
 }
 /// Records in the page every text the hooks show from now on, in window.seen[testid].
 async function recordChanges(testids) {
@@ -148,29 +177,16 @@ const scenarios = {
              plan_refused_class: await page.$eval('[data-testid="plan-status"]',
                                                   (e) => e.classList.contains("refused")) };
   },
-  async jog() {
-    const box = await (await page.$('[data-testid="workspace"]')).boundingBox();
-    const start = await page.evaluate(() => window.fivebarPanel.tool());
-    const [fx, fy] = start.fraction;
-    const gap = Math.hypot(0.5 - fx, 0.5 - fy);
-    const length = Math.min(0.04 * start.fraction_per_m, gap);
-    const [ux, uy] = [(0.5 - fx) / gap, (0.5 - fy) / gap];
-    const at = (f) => [box.x + (fx + f * length * ux) * box.width,
-                       box.y + (fy + f * length * uy) * box.height];
-    const moves = 40;
-    await page.mouse.move(...at(0));
-    await page.mouse.down();
-    for (let i = 1; i <= moves; ++i) {
-      await page.mouse.move(...at(i / moves));
-      await new Promise((r) => setTimeout(r, 25));
-    }
-    await page.mouse.up();
-    const jog = await waitForText("jog-status", (t) => /^jog (done|stopped)/.test(t));
-    const target = await page.$eval('[data-testid="jog-status"]', (e) => e.dataset.target);
-    const steps = /([0-9]+) steps/.exec(jog);
-    return { jog_status: jog, steps: steps ? Number(steps[1]) : 0, moves,
-             start: start.world, target: target ? target.split(",").map(Number) : null,
-             plan_status: await text("plan-status") };
+  jog: () => dragTool(),
+  async "jog-limits"() {
+    const absurd = await setLimit(args.absurd);
+    const refused = await dragTool(1);
+    const refusedClass = await page.$eval('[data-testid="jog-status"]',
+                                          (e) => e.classList.contains("refused"));
+    await setLimit(`${absurd}=`);
+    await setLimit(args.limit);
+    const limited = await dragTool(1);  // steps of 15, 15 and 10 mm
+    return { refused, refused_class: refusedClass, limited };
   },
   async limits() {
     const plain = await planAtCentre();

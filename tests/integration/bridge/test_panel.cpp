@@ -304,6 +304,52 @@ TEST(ControlPanel, DraggingTheToolPointJogsTheRobotThereInShortPlannedSteps) {
   EXPECT_EQ(state.state, fivebar_STATE_HOLDING);
 }
 
+// A jog's steps are planned under the plan form's limits, as a click's plan is: with a low
+// velocity limit the last step is as long as the CLI's plan of it from the same start under that
+// limit (and longer than under the robot's); an absurd jerk limit stops the jog at its first step
+// with the planner's reason. The steps were planned under the robot's limits.
+TEST(ControlPanel, JogStepsArePlannedUnderThePlanFormsLimitsAndAnAbsurdOneStopsTheJog) {
+  skip_without_browser();
+  PanelMesh panel(89);
+  auto checker =
+      panel.browse("jog-limits", 0.0, {"--limit", "max_velocity=0.3", "--absurd", "max_jerk=1e9"});
+  const json summary = summary_of(*checker);
+  ASSERT_TRUE(summary.is_object()) << checker->log_text();
+  EXPECT_TRUE(summary["console_errors"].empty()) << summary.dump();
+
+  const json& refused = summary["refused"];
+  const json& refused_step = refused["last_step"];
+  ASSERT_TRUE(refused_step.is_object()) << summary.dump();
+  EXPECT_EQ(refused["steps"], 1) << summary.dump();
+  EXPECT_TRUE(summary["refused_class"]) << summary.dump();
+  const json reason = cli_plan(panel.mesh, refused_step["goal"], " --max-jerk 1e9");
+  ASSERT_NE(reason["status"], "ok") << reason.dump();
+  EXPECT_EQ(refused["jog_status"],
+            "jog stopped after 1 steps: " + reason["status"].get<std::string>() + ": " +
+                reason["message"].get<std::string>());
+
+  const json& limited = summary["limited"];
+  ASSERT_EQ(limited["jog_status"].get<std::string>().rfind("jog done", 0), 0u) << summary.dump();
+  EXPECT_NE(limited["jog_status"].get<std::string>().find("under max_velocity 0.3 rad/s"),
+            std::string::npos)
+      << summary.dump();
+  const json& step = limited["last_step"];
+  ASSERT_TRUE(step.is_object() && step["start"].is_array()) << summary.dump();
+  const std::string same_step = " --goal=" + step["goal"][0].dump() + "," + step["goal"][1].dump() +
+                                " --start=" + step["start"][0].dump() + "," +
+                                step["start"][1].dump() +
+                                " --goal-mode=" + step["goal_mode"].get<std::string>() + " --json";
+  const auto plan_of_step = [&](const std::string& limits) {
+    const CommandResult cli = run_command(panel.mesh.cli("plan" + same_step + limits));
+    const json reply = json::parse(cli.out, nullptr, false);
+    EXPECT_TRUE(reply.is_object() && reply["status"] == "ok") << cli.out << cli.err;
+    return reply.is_object() ? reply.value("duration", 0.0) : 0.0;
+  };
+  const double duration = step["duration"];
+  EXPECT_NEAR(duration, plan_of_step(" --max-velocity 0.3"), 0.01 * duration) << step.dump();
+  EXPECT_GT(duration, 1.5 * plan_of_step("")) << step.dump();
+}
+
 // A viewer's page in a secured mesh (issue 19's roles): the bridge runs --read-only as a viewer
 // identity, which may write nothing, not even the bridge's heartbeat; the bridge exited on the
 // refused heartbeat writer ("not allowed by DDS Security") instead of serving the page.
