@@ -1,8 +1,9 @@
 // The control panel: live views of the mesh and its actions, all through fivebar-bridge's
 // WebSocket (services/README.md, "fivebar-bridge: channels" and "the control panel").
 // Drawing (issue 23's frame budget): what changes seldom (the reachable area, the obstacles, the
-// plan, the joint map's picture) is drawn once into offscreen layers and blitted; a frame draws
-// only the robot, the markers and the plots' newest part, and only when new data came.
+// plan, the joint map's picture) is drawn on canvases of its own only when it changes; a frame,
+// only when new data came, clears and draws the robot in its box on the canvas above the scene,
+// moves the joint map's marker by a transform and scrolls the plots once a pixel has passed.
 import { FoxgloveConnection } from "./foxglove.js";
 
 const ROBOT = "fivebar/bridge/robot_2d";
@@ -41,7 +42,7 @@ const live = {
 // The layers drawn again before the next frame: the workspace's scene (reachable area,
 // obstacles, plan, goal) and the joint map's (its picture and the plan's joint path).
 const stale = { scene: true, map: true };
-const stats = { latencies: [], frames: [], drawing: [], messages: 0 };
+const stats = { latencies: [], arrivals: [], frames: [], drawing: [], messages: 0 };
 let view = null;        // world <-> canvas transform, from the robot's geometry
 let connection = null;
 
@@ -85,7 +86,8 @@ function makeView(robot, canvas) {
                       canvas.height / 2 - (p.y - centre.y) * scale],
     toWorld: (px, py) => ({ x: (px - canvas.width / 2) / scale + centre.x,
                             y: (canvas.height / 2 - py) / scale + centre.y }),
-    scene: layerOf(canvas),
+    scene: $("workspace-scene"),
+    drawn: null,  // the robot canvas' box drawn last frame: {x, y, width, height} [px]
   };
   // The points both arms reach (annuli around O1 and O2), drawn once.
   v.background = layerOf(canvas);
@@ -242,10 +244,9 @@ function onMap(q, message, canvas) {
            cell: message.cells[i3 * n1 + i1] };
 }
 
-/// The joint map's layer: its picture and the plan's joint path.
-function drawJointMapLayer(canvas) {
-  live.jointMap.layer ??= layerOf(canvas);
-  const context = live.jointMap.layer.getContext("2d");
+/// The joint map's canvas: its picture and the plan's joint path, drawn when either changes.
+function drawJointMapPicture(canvas) {
+  const context = canvas.getContext("2d");
   const { message, image } = live.jointMap;
   context.imageSmoothingEnabled = false;
   context.drawImage(image, 0, 0, canvas.width, canvas.height);
@@ -271,22 +272,27 @@ function drawJointMapLayer(canvas) {
   context.stroke();
 }
 
+const MAP_BORDER_PX = 1;  // the joint map canvas' border, inside the marker's box [px]
+const MARKER_RADIUS_PX = 5;
+let markerTransform = "";  // the marker's transform as last written
+
+/// The joint map: its canvas drawn again only when stale; the robot's configuration on it is an
+/// element moved by a transform (a frame repaints no canvas for it).
 function drawJointMap() {
   if (!live.jointMap) return;
   const canvas = element("joint-map");
-  if (stale.map) drawJointMapLayer(canvas);
+  if (stale.map) drawJointMapPicture(canvas);
   stale.map = false;
-  const context = canvas.getContext("2d");
-  context.drawImage(live.jointMap.layer, 0, 0);
   const { message } = live.jointMap;
   const here = onMap(live.robot.motors, message, canvas);
-  context.fillStyle = "#d1242f";
-  context.strokeStyle = "#fff";
-  context.lineWidth = 2;
-  context.beginPath();
-  context.arc(here.x, here.y, 5, 0, 2 * Math.PI);
-  context.fill();
-  context.stroke();
+  const marker = element("joint-map-here");
+  const offset = MAP_BORDER_PX - MARKER_RADIUS_PX;
+  const transform = `translate(${(here.x + offset).toFixed(1)}px, ${(here.y + offset).toFixed(1)}px)`;
+  if (markerTransform !== transform) {
+    markerTransform = transform;
+    marker.style.transform = transform;
+    marker.hidden = false;
+  }
   if (canvas.dataset.cell !== here.cell) {
     canvas.dataset.cell = here.cell;
     canvas.dataset.cellName = message.legend[here.cell]?.name ?? "";
@@ -306,7 +312,7 @@ function showJointMapLegend(message) {
     }));
 }
 
-/// The workspace's scene layer: the reachable area, the obstacles, the plan and its goal.
+/// The workspace's scene: the reachable area, the obstacles, the plan and its goal.
 function drawScene() {
   const context = view.scene.getContext("2d");
   context.drawImage(view.background, 0, 0);
@@ -327,20 +333,39 @@ function drawScene() {
   }
 }
 
+/// The box [px] around points [px] and their marks (the distal angle's sectors, 29 px at most).
+function boxAround(points) {
+  const margin = 32;
+  const xs = points.map(([x]) => x), ys = points.map(([, y]) => y);
+  const [x, y] = [Math.floor(Math.min(...xs)) - margin, Math.floor(Math.min(...ys)) - margin];
+  return { x, y, width: Math.ceil(Math.max(...xs)) + margin - x,
+           height: Math.ceil(Math.max(...ys)) + margin - y };
+}
+
+/// The workspace: its scene canvas drawn again only when stale; over it the robot's canvas, of
+/// which a frame clears only the box the last frame drew.
 function drawWorkspace() {
   if (stale.scene) drawScene();
   stale.scene = false;
   const context = view.canvas.getContext("2d");
-  context.drawImage(view.scene, 0, 0);
+  if (view.drawn) {
+    const { x, y, width, height } = view.drawn;
+    context.clearRect(x, y, width, height);
+  }
+  const robot = live.robot;
+  const points = [...robot.base, ...robot.elbows, robot.tool].map((p) => view.toCanvas(p));
+  if (robot.desired_tool) points.push(view.toCanvas(robot.desired_tool));
   if (live.jog) {
     const [x, y] = view.toCanvas(live.jog.target);
+    points.push([x, y]);
     context.strokeStyle = "#bf8700";
     context.lineWidth = 2;
     context.beginPath();
     context.arc(x, y, JOG_GRAB_PX, 0, 2 * Math.PI);
     context.stroke();
   }
-  drawRobot(context, live.robot);
+  drawRobot(context, robot);
+  view.drawn = boxAround(points);
   drawJointMap();
 }
 
@@ -389,9 +414,9 @@ function remember(robot, error) {
   }
 }
 
-/// A plot of two series of the history that scrolls: a frame shifts its pixels by the time
-/// passed and draws the newest segments; all of it is drawn again only when the values leave
-/// its vertical range or fill less than half of it. The range spans at least minSpan (encoder
+/// A plot of two series of the history that scrolls: once the time passed makes a pixel, a frame
+/// shifts its pixels by it and draws the newest segments; all of it is drawn again only when the
+/// values leave its vertical range or fill less than half of it. The range spans at least minSpan (encoder
 /// noise stays small); its ends are shown in the labels beside the canvas.
 class ScrollingPlot {
   constructor(id, keys, minSpan) {
@@ -439,6 +464,8 @@ class ScrollingPlot {
       this.high = middle + span / 2;
       this.endPx = endPx;
       this.redraw();
+    } else if (shift === 0) {
+      return;  // not a pixel scrolled yet: the new samples are drawn with the next ones
     } else {
       this.scroll(shift, endPx, fresh);
     }
@@ -542,7 +569,9 @@ function showHealth(health) {
 function receive(topic, message, timestampNs) {
   if (topic === ROBOT) {
     ++stats.messages;
-    live.arrivals.push(Number(timestampNs) / 1e6);
+    const sent = Number(timestampNs) / 1e6;
+    live.arrivals.push(sent);
+    keep(stats.arrivals, performance.timeOrigin + performance.now() - sent);
     live.robot = message;
     if (!view || view.robotId !== message.robot_id) {
       view = makeView(message, $("workspace"));
@@ -585,6 +614,12 @@ function receive(topic, message, timestampNs) {
 }
 
 // ------------------------------------------------------------------ frames and figures
+/// Appends a figure to its samples, the oldest half dropped when KEPT_LATENCIES are kept.
+function keep(samples, value) {
+  samples.push(value);
+  if (samples.length > KEPT_LATENCIES) samples.splice(0, KEPT_LATENCIES / 2);
+}
+
 function frame() {
   const now = performance.timeOrigin + performance.now();
   stats.frames.push(now);
@@ -593,10 +628,8 @@ function frame() {
     showRobot(live.robot);
     drawWorkspace();
     for (const plot of plots) plot.draw();
-    for (const sent of live.arrivals) stats.latencies.push(now - sent);
-    if (stats.latencies.length > KEPT_LATENCIES) stats.latencies.splice(0, KEPT_LATENCIES / 2);
-    stats.drawing.push(performance.timeOrigin + performance.now() - now);
-    if (stats.drawing.length > KEPT_LATENCIES) stats.drawing.splice(0, KEPT_LATENCIES / 2);
+    for (const sent of live.arrivals) keep(stats.latencies, now - sent);
+    keep(stats.drawing, performance.timeOrigin + performance.now() - now);
     live.arrivals.length = 0;
     live.dirty = false;
   }
@@ -608,19 +641,23 @@ function percentile(sorted, p) {
 }
 
 /// The figures the bench reads: latency from a joint state's DDS source timestamp to the frame
-/// that drew it (the frame's start) [ms], the time the frame took to draw [ms], frame rate over
-/// the last frames [Hz].
+/// that drew it (the frame's start) [ms], and to its arrival in the page (the WebSocket message
+/// handled) [ms], the time the frame took to draw [ms], frame rate over the last frames [Hz].
 window.fivebarPanel = {
   stats() {
     const sorted = [...stats.latencies].sort((a, b) => a - b);
+    const arrivals = [...stats.arrivals].sort((a, b) => a - b);
     const drawing = [...stats.drawing].sort((a, b) => a - b);
     const f = stats.frames.slice(-KEPT_FRAMES);
     const fps = f.length > 1 ? ((f.length - 1) * 1000) / (f[f.length - 1] - f[0]) : 0;
     return { samples: sorted.length, messages: stats.messages, p50_ms: percentile(sorted, 0.5),
              p99_ms: percentile(sorted, 0.99), max_ms: sorted[sorted.length - 1] ?? null, fps,
+             arrival_p50_ms: percentile(arrivals, 0.5), arrival_p99_ms: percentile(arrivals, 0.99),
              draw_p50_ms: percentile(drawing, 0.5), draw_p99_ms: percentile(drawing, 0.99) };
   },
-  resetStats() { stats.latencies = []; stats.frames = []; stats.drawing = []; },
+  resetStats() {
+    for (const key of ["latencies", "arrivals", "frames", "drawing"]) stats[key] = [];
+  },
   tool,
 };
 

@@ -2,7 +2,7 @@
 // scenario per run; prints "ready" once the page shows live joint values, then one JSON summary
 // line at the end. Exit status 1 when the scenario could not be played (what failed is printed).
 // Usage: node check_panel.mjs --url http://127.0.0.1:PORT --scenario NAME [--seconds S]
-//        [--screenshot FILE.png]
+//        [--screenshot FILE.png] [--trace FILE.json (bench: chromium's performance trace)]
 // Scenarios:
 //   load        the page, its console errors, the hooks' values, whether actions are offered
 //   watch       every value joint-q1/q3 and exec-state show for S seconds (a CLI moves the robot)
@@ -29,6 +29,7 @@ const { values: args } = parseArgs({
     screenshot: { type: "string" },
     limit: { type: "string", default: "max_velocity=0.5" },
     absurd: { type: "string", default: "max_jerk=1e9" },
+    trace: { type: "string" },
   },
 });
 const CHROMIUM = process.env.FIVEBAR_CHROMIUM ?? "/usr/bin/chromium";
@@ -203,15 +204,26 @@ const scenarios = {
   async bench() {
     const session = await page.createCDPSession();
     await session.send("Performance.enable");
-    const metric = async (name) =>
-      (await session.send("Performance.getMetrics")).metrics.find((m) => m.name === name).value;
+    // The page's main-thread times [s]: all its tasks, and their script, style and layout parts.
+    const DURATIONS = { cpu: "TaskDuration", script: "ScriptDuration", style: "RecalcStyleDuration",
+                        layout: "LayoutDuration" };
+    const durations = async () => {
+      const { metrics } = await session.send("Performance.getMetrics");
+      return Object.fromEntries(Object.entries(DURATIONS).map(
+        ([key, name]) => [key, metrics.find((m) => m.name === name).value]));
+    };
     await page.evaluate(() => window.fivebarPanel.resetStats());
-    const cpuStart = await metric("TaskDuration");
+    if (args.trace) await page.tracing.start({ path: args.trace, categories: ["devtools.timeline"] });
+    const start = await durations();
     const wallStart = Date.now();
     await new Promise((r) => setTimeout(r, Number(args.seconds) * 1000));
-    const cpu = (await metric("TaskDuration")) - cpuStart;
+    const end = await durations();
+    const wall = (Date.now() - wallStart) / 1000;
+    if (args.trace) await page.tracing.stop();
     const figures = await page.evaluate(() => window.fivebarPanel.stats());
-    return { ...figures, page_cpu_percent: (100 * cpu * 1000) / (Date.now() - wallStart) };
+    const percent = (key) => (100 * (end[key] - start[key])) / wall;
+    return { ...figures, page_cpu_percent: percent("cpu"), script_percent: percent("script"),
+             style_percent: percent("style"), layout_percent: percent("layout") };
   },
 };
 
