@@ -2,7 +2,7 @@
 // scenario per run; prints "ready" once the page shows live joint values, then one JSON summary
 // line at the end. Exit status 1 when the scenario could not be played (what failed is printed).
 // Usage: node check_panel.mjs --url http://127.0.0.1:PORT --scenario NAME [--seconds S]
-//        [--screenshot FILE.png]
+//        [--screenshot FILE.png] [--trace FILE.json (bench: chromium's performance trace)]
 // Scenarios:
 //   load        the page, its console errors, the hooks' values, whether actions are offered
 //   watch       every value joint-q1/q3 and exec-state show for S seconds (a CLI moves the robot)
@@ -11,6 +11,8 @@
 //   refusal     a click in the workspace's top-left corner (out of reach), the refusal shown
 //   jog         drags the tool point 40 mm towards the workspace's centre in 40 mouse moves,
 //               releases it and waits for the jog's end (jog-status)
+//   jog-limits  the same drag in one mouse move with the plan form's field --absurd NAME=VALUE
+//               (refused), then again with --limit NAME=VALUE instead
 //   limits      three plans to the workspace's centre: with the robot's limits, with the plan
 //               form's field --absurd NAME=VALUE (refused), with --limit NAME=VALUE (names as
 //               PlanRequest.limits: max_velocity, max_jerk, ...; SI units)
@@ -27,6 +29,7 @@ const { values: args } = parseArgs({
     screenshot: { type: "string" },
     limit: { type: "string", default: "max_velocity=0.5" },
     absurd: { type: "string", default: "max_jerk=1e9" },
+    trace: { type: "string" },
   },
 });
 const CHROMIUM = process.env.FIVEBAR_CHROMIUM ?? "/usr/bin/chromium";
@@ -76,6 +79,33 @@ async function setLimit(assignment) {
   await page.$eval(field, (e) => { e.value = ""; });
   if (value) await page.type(field, value);
   return name;
+}
+/// Drags the tool point 40 mm (or to the workspace's centre if nearer) towards the workspace's
+/// centre in `moves` mouse moves, releases it and waits for the jog's end (jog-status); its last
+/// step as the page planned it (data-step: goal, goal_mode, status, duration, start joints).
+async function dragTool(moves = 40) {
+  const box = await (await page.$('[data-testid="workspace"]')).boundingBox();
+  const start = await page.evaluate(() => window.fivebarPanel.tool());
+  const [fx, fy] = start.fraction;
+  const gap = Math.hypot(0.5 - fx, 0.5 - fy);
+  const length = Math.min(0.04 * start.fraction_per_m, gap);
+  const [ux, uy] = [(0.5 - fx) / gap, (0.5 - fy) / gap];
+  const at = (f) => [box.x + (fx + f * length * ux) * box.width,
+                     box.y + (fy + f * length * uy) * box.height];
+  await page.$eval('[data-testid="jog-status"]', (e) => { e.textContent = ""; });
+  await page.mouse.move(...at(0));
+  await page.mouse.down();
+  for (let i = 1; i <= moves; ++i) {
+    await page.mouse.move(...at(i / moves));
+    await new Promise((r) => setTimeout(r, 25));
+  }
+  await page.mouse.up();
+  const jog = await waitForText("jog-status", (t) => /^jog (done|stopped)/.test(t));
+  const { target, step } = await page.$eval('[data-testid="jog-status"]', (e) => ({ ...e.dataset }));
+  const steps = /([0-9]+) steps/.exec(jog);
+  return { jog_status: jog, steps: steps ? Number(steps[1]) : 0, moves,
+           start: start.world, target: target ? target.split(",").map(Number) : null,
+           last_step: step ? JSON.parse(step) : null, plan_status: await text("plan-status") };
 }
 /// Records in the page every text the hooks show from now on, in window.seen[testid].
 async function recordChanges(testids) {
@@ -148,29 +178,16 @@ const scenarios = {
              plan_refused_class: await page.$eval('[data-testid="plan-status"]',
                                                   (e) => e.classList.contains("refused")) };
   },
-  async jog() {
-    const box = await (await page.$('[data-testid="workspace"]')).boundingBox();
-    const start = await page.evaluate(() => window.fivebarPanel.tool());
-    const [fx, fy] = start.fraction;
-    const gap = Math.hypot(0.5 - fx, 0.5 - fy);
-    const length = Math.min(0.04 * start.fraction_per_m, gap);
-    const [ux, uy] = [(0.5 - fx) / gap, (0.5 - fy) / gap];
-    const at = (f) => [box.x + (fx + f * length * ux) * box.width,
-                       box.y + (fy + f * length * uy) * box.height];
-    const moves = 40;
-    await page.mouse.move(...at(0));
-    await page.mouse.down();
-    for (let i = 1; i <= moves; ++i) {
-      await page.mouse.move(...at(i / moves));
-      await new Promise((r) => setTimeout(r, 25));
-    }
-    await page.mouse.up();
-    const jog = await waitForText("jog-status", (t) => /^jog (done|stopped)/.test(t));
-    const target = await page.$eval('[data-testid="jog-status"]', (e) => e.dataset.target);
-    const steps = /([0-9]+) steps/.exec(jog);
-    return { jog_status: jog, steps: steps ? Number(steps[1]) : 0, moves,
-             start: start.world, target: target ? target.split(",").map(Number) : null,
-             plan_status: await text("plan-status") };
+  jog: () => dragTool(),
+  async "jog-limits"() {
+    const absurd = await setLimit(args.absurd);
+    const refused = await dragTool(1);
+    const refusedClass = await page.$eval('[data-testid="jog-status"]',
+                                          (e) => e.classList.contains("refused"));
+    await setLimit(`${absurd}=`);
+    await setLimit(args.limit);
+    const limited = await dragTool(1);  // steps of 15, 15 and 10 mm
+    return { refused, refused_class: refusedClass, limited };
   },
   async limits() {
     const plain = await planAtCentre();
@@ -187,15 +204,26 @@ const scenarios = {
   async bench() {
     const session = await page.createCDPSession();
     await session.send("Performance.enable");
-    const metric = async (name) =>
-      (await session.send("Performance.getMetrics")).metrics.find((m) => m.name === name).value;
+    // The page's main-thread times [s]: all its tasks, and their script, style and layout parts.
+    const DURATIONS = { cpu: "TaskDuration", script: "ScriptDuration", style: "RecalcStyleDuration",
+                        layout: "LayoutDuration" };
+    const durations = async () => {
+      const { metrics } = await session.send("Performance.getMetrics");
+      return Object.fromEntries(Object.entries(DURATIONS).map(
+        ([key, name]) => [key, metrics.find((m) => m.name === name).value]));
+    };
     await page.evaluate(() => window.fivebarPanel.resetStats());
-    const cpuStart = await metric("TaskDuration");
+    if (args.trace) await page.tracing.start({ path: args.trace, categories: ["devtools.timeline"] });
+    const start = await durations();
     const wallStart = Date.now();
     await new Promise((r) => setTimeout(r, Number(args.seconds) * 1000));
-    const cpu = (await metric("TaskDuration")) - cpuStart;
+    const end = await durations();
+    const wall = (Date.now() - wallStart) / 1000;
+    if (args.trace) await page.tracing.stop();
     const figures = await page.evaluate(() => window.fivebarPanel.stats());
-    return { ...figures, page_cpu_percent: (100 * cpu * 1000) / (Date.now() - wallStart) };
+    const percent = (key) => (100 * (end[key] - start[key])) / wall;
+    return { ...figures, page_cpu_percent: percent("cpu"), script_percent: percent("script"),
+             style_percent: percent("style"), layout_percent: percent("layout") };
   },
 };
 
