@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 
 #include "fivebar/cli_support.hpp"
@@ -30,6 +31,46 @@ kinematics::Joints pair_of(const nlohmann::json& point, const char* key, const s
   return {number((*found)[0], where + "." + key + "[0]"),
           number((*found)[1], where + "." + key + "[1]")};
 }
+
+/// Counts the objects of the root's "points" array as nlohmann's SAX parser reads them, without
+/// building a document, and stops at the first beyond the cap. (A parse callback that builds the
+/// document instead scans the array at every point's end: quadratic, 4 s for 130,000 points.)
+struct PointCounter {
+  using json = nlohmann::json;
+  std::size_t depth = 0;   ///< containers open
+  bool in_points = false;  ///< the root's key last read is "points"
+  std::size_t points = 0;
+
+  bool start_object(std::size_t) {
+    if (depth == 2 && in_points) ++points;
+    ++depth;
+    return points <= trajectory::kMaxTrajectoryPoints;
+  }
+  bool start_array(std::size_t) {
+    ++depth;
+    return true;
+  }
+  bool end_object() { return leave(); }
+  bool end_array() { return leave(); }
+  bool leave() {
+    --depth;
+    return true;
+  }
+  bool key(json::string_t& name) {
+    if (depth == 1) in_points = name == "points";
+    return true;
+  }
+  bool null() { return true; }
+  bool boolean(bool) { return true; }
+  bool number_integer(json::number_integer_t) { return true; }
+  bool number_unsigned(json::number_unsigned_t) { return true; }
+  bool number_float(json::number_float_t, const json::string_t&) { return true; }
+  bool string(json::string_t&) { return true; }
+  bool binary(json::binary_t&) { return true; }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) {
+    return false;
+  }
+};
 
 }  // namespace
 
@@ -89,27 +130,19 @@ std::vector<trajectory::TrajectoryPoint> points_from_plan_file(const std::string
     throw UsageError("'" + file + "' is " + std::to_string(bytes) + " bytes: above the cap of " +
                      std::to_string(kMaxTrajectoryFileBytes >> 20) + " MiB for a trajectory file");
   }
-  std::ifstream in(file);
+  std::ifstream in(file, std::ios::binary);
   if (!in) throw UsageError("cannot read the trajectory file '" + file + "'");
-  // Counts the objects of the root's "points" array as they are read: stops at the first beyond the
-  // cap.
-  std::string root_key;
-  std::size_t point_count = 0;
-  const auto count_points = [&](int depth, nlohmann::json::parse_event_t event,
-                                nlohmann::json& parsed) {
-    using Event = nlohmann::json::parse_event_t;
-    if (event == Event::key && depth == 1) root_key = parsed.get<std::string>();
-    if (event == Event::object_start && depth == 2 && root_key == "points" &&
-        ++point_count > trajectory::kMaxTrajectoryPoints) {
-      throw UsageError("'" + file + "': \"points\" has more than " +
-                       std::to_string(trajectory::kMaxTrajectoryPoints) +
-                       " points: above the cap (MAX_TRAJECTORY_POINTS)");
-    }
-    return true;
-  };
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  PointCounter counter;
+  static_cast<void>(nlohmann::json::sax_parse(text, &counter));  // errors: reported by parse
+  if (counter.points > trajectory::kMaxTrajectoryPoints) {
+    throw UsageError("'" + file + "': \"points\" has more than " +
+                     std::to_string(trajectory::kMaxTrajectoryPoints) +
+                     " points: above the cap (MAX_TRAJECTORY_POINTS)");
+  }
   nlohmann::json document;
   try {
-    document = nlohmann::json::parse(in, count_points);
+    document = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& error) {  // parse_error, out_of_range (number overflow)
     throw UsageError("'" + file + "' is not JSON: " + error.what());
   }
