@@ -1,7 +1,8 @@
 // fivebar::PlanResponse with a serdata of our own (plan_response_type.hpp), checked against
 // Cyclone's generic CDR of the same type as the independent method: the bytes it writes, the
-// samples it reads in every encoding, the bytes it accepts and rejects, and, on a domain (185,
-// loopback), data, key-only messages and key hashes exchanged with Cyclone's own sertype.
+// samples it reads in every encoding, the bytes it accepts and rejects, and, on domains (185,
+// 184; loopback), data, key-only messages and key hashes exchanged with Cyclone's own sertype and
+// replies written from two threads at once.
 #include <gtest/gtest.h>
 
 #include <dds/ddsi/ddsi_cdrstream.h>
@@ -14,6 +15,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <random>
 #include <string>
 #include <thread>
@@ -371,6 +373,45 @@ TEST(PlanResponseType, TradesDataKeysAndKeyHashesWithCyclonesOwnSertype) {
   EXPECT_EQ(dds_delete(raw_reader), DDS_RETCODE_OK);
   EXPECT_EQ(dds_delete(generic_reader), DDS_RETCODE_OK);
   EXPECT_EQ(dds_delete(generic_writer), DDS_RETCODE_OK);
+}
+
+// Issue 18: under ThreadSanitizer plannerd's worker and its listener, both writing replies, wrote
+// the same transmit buffer of Cyclone's (the iovec to_ser_ref fills), ordered by Cyclone's own
+// locks, which TSan does not see. Two threads write through one writer at once; every reply
+// arrives whole.
+TEST(PlanResponseType, RepliesWrittenFromTwoThreadsAtOnceArriveWhole) {
+  Participant participant(test::domain(34));
+  Topic<Response> topic(participant, "test/plan_response");
+  Writer<Response> writer(participant, topic, writer_qos(Profile::Command));
+  Reader<Response> reader(participant, topic, reader_qos(Profile::Command).keep_all());
+  ASSERT_TRUE(writer.wait_for_readers(1, kWait));
+  constexpr int kPerThread = 200;
+  std::vector<Sample<Response>> sent;
+  std::mt19937_64 rng(18);
+  for (int i = 0; i < 2 * kPerThread; ++i) sent.push_back(random_response(rng, 100));
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 2; ++t) {
+    threads.emplace_back([&, t] {
+      for (int i = t; i < 2 * kPerThread; i += 2) EXPECT_EQ(writer.write(*sent[i]), Retcode::Ok);
+    });
+  }
+  for (auto& thread : threads) thread.join();
+  std::map<std::uint64_t, const Response*> by_request;
+  for (const auto& response : sent) by_request[response->request_id] = response.get();
+  std::size_t received = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (received < sent.size() && std::chrono::steady_clock::now() < deadline) {
+    if (!reader.wait_for_data(kWait)) continue;
+    const auto loan = reader.take_loan<16>();
+    for (std::size_t i = 0; i < loan.size(); ++i) {
+      if (!loan.valid(i)) continue;
+      ++received;
+      const auto found = by_request.find(loan[i].request_id);
+      ASSERT_NE(found, by_request.end());
+      expect_same(*found->second, loan[i]);
+    }
+  }
+  EXPECT_EQ(received, sent.size());
 }
 
 }  // namespace

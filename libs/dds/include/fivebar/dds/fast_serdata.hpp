@@ -315,13 +315,14 @@ struct SerdataOps {
     }
     return nullptr;
   }
+  // Cyclone's transmit buffers (buffer, ref) pass from thread to thread under its own locks.
   static void to_ser(const ddsi_serdata* d, size_t offset, size_t size, void* buffer) {
-    const CycloneCall call(d);
+    const CycloneCall call(d), into(buffer);
     std::memcpy(buffer, S::of(d).bytes() + offset, size);
   }
   static ddsi_serdata* to_ser_ref(const ddsi_serdata* d, size_t offset, size_t size,
                                   ddsrt_iovec_t* ref) {
-    const CycloneCall call(d);
+    const CycloneCall call(d), into(ref);
     ref->iov_base = const_cast<std::byte*>(S::of(d).bytes() + offset);
     ref->iov_len = static_cast<ddsrt_iov_len_t>(size);
     return ddsi_serdata_ref(d);
