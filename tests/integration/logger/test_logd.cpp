@@ -12,6 +12,7 @@
 #include "fivebar/contract/heartbeat.hpp"
 #include "fivebar/dds/request_reply.hpp"
 #include "logger_fixture.hpp"
+#include "sanitizers.hpp"
 
 namespace fivebar::test {
 namespace {
@@ -64,7 +65,8 @@ void kill_nine_keeps_every_committed_sample(long domain, const std::string& form
   LoggerMesh mesh(domain);
   StatusWatcher status(mesh.participant());
   auto logd = mesh.logd({"--format", format});
-  auto publisher = mesh.publisher({"--rate", "1000", "--duration", "6"});
+  // Long enough to still publish once the restarted logd records.
+  auto publisher = mesh.publisher({"--rate", "1000", "--duration", std::to_string(6 * kSlowdown)});
   // Let it commit a good part, then kill it between two status reports.
   ASSERT_TRUE(
       status.wait([](const auto& s) { return s.samples >= 2000; }, std::chrono::seconds(20)));
@@ -148,10 +150,10 @@ TEST(Logd, SplitsBySizeAndByDurationWithoutLosingASample) {
       all.insert(all.end(), part.begin(), part.end());
       if (size_limits.contains(subdir) && i + 1 < files.size()) {
         // Past the limit at a commit, so by less than one 100 ms batch of joint states (25 kB
-        // uncompressed) and the closing summary.
+        // uncompressed) and the closing summary; a slower logd commits later, so more.
         const std::uint64_t limit = size_limits.at(subdir);
         EXPECT_GE(std::filesystem::file_size(files[i]), limit);
-        EXPECT_LE(std::filesystem::file_size(files[i]), limit + 100'000u);
+        EXPECT_LE(std::filesystem::file_size(files[i]), limit + 100'000u * kSlowdown);
         EXPECT_EQ(log.topics().size(), 1u);
       }
     }

@@ -19,6 +19,7 @@
 #include "fivebar/wire/execution.hpp"
 #include "mesh_fixture.hpp"
 #include "run_logs.hpp"
+#include "sanitizers.hpp"
 
 using namespace fivebar::control;
 using namespace fivebar::control::testing;
@@ -296,13 +297,16 @@ void expect_untouched(const Mesh& mesh) {
 TEST(Execution, AnExecuteOfAMillionPointsIsRefused) {
   Mesh mesh(206);
   auto execd = mesh.execd();
-  std::vector<trajectory::TrajectoryPoint> resting(1'000'000);
+  // ThreadSanitizer's shadow of 1,000,000 points (72 MB in each process) took 20 minutes here.
+  const std::size_t count = kThreadSanitizer ? 200'000 : 1'000'000;
+  std::vector<trajectory::TrajectoryPoint> resting(count);
   for (std::size_t i = 0; i < resting.size(); ++i)
     resting[i] = {1e-3 * static_cast<double>(i), kHome};
   const auto ack = execute_raw(mesh, resting);
   EXPECT_FALSE(ack->accepted);
-  EXPECT_EQ(dds::view(ack->reason),
-            "1000000 points: above the cap of 120001 points (MAX_TRAJECTORY_POINTS)");
+  EXPECT_EQ(dds::view(ack->reason), std::to_string(count) +
+                                        " points: above the cap of 120001 points "
+                                        "(MAX_TRAJECTORY_POINTS)");
   expect_untouched(mesh);
   // At the cap it runs: a move then a rest, cut to 120,001 points.
   trajectory::Trajectory longest = move(kHome, kAway);

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "mesh_fixture.hpp"
+#include "sanitizers.hpp"
 
 namespace fivebar::test {
 namespace {
@@ -302,7 +303,8 @@ TEST(Services, AnObstacleFileOfAHundredThousandObstaclesIsRejectedWhileReading) 
       << refused.err;
   rusage children{};
   ASSERT_EQ(::getrusage(RUSAGE_CHILDREN, &children), 0);
-  EXPECT_LT(children.ru_maxrss, 100 * 1024) << "peak resident KiB of the CLI";  // 468 MB before
+  EXPECT_LT(children.ru_maxrss, 100 * 1024 + kExtraResidentKiB)  // 468 MB before
+      << "peak resident KiB of the CLI";
 }
 
 TEST(Services, LateJoinerGetsTheMapAndARestartedEnvdItsCache) {
