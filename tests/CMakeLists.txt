@@ -112,7 +112,7 @@ fivebar_add_test(test_drives
 fivebar_add_test(test_control
   SOURCES unit/control/control_support.cpp unit/control/test_encoder.cpp
           unit/control/test_controller.cpp unit/control/test_supervisor.cpp
-          unit/control/test_tracking.cpp
+          unit/control/test_tracking.cpp unit/control/test_friction_plan.cpp
           unit/control/test_no_allocation.cpp support/allocation_counter.cpp
   LIBS fivebar::control fivebar::sim fivebar::trajectory)
 

@@ -167,6 +167,7 @@ class Search {
     options.intervals = intervals;
     options.sample_period = 0.0;
     options.build_motion = false;
+    options.friction = options_.friction;
     ++evaluations_;
     const ToppResult result = parameterize(*path, model_, limits_, options);
     return result.ok() ? result.duration : kInfinity;
@@ -314,6 +315,7 @@ class Search {
     ToppOptions options;
     options.intervals = options_.final_intervals;
     options.sample_period = options_.sample_period;
+    options.friction = options_.friction;
     ++evaluations_;
     ToppResult timed = parameterize(*path, model_, limits_, options);
     if (!timed.ok()) return std::nullopt;
@@ -348,6 +350,7 @@ void TimeOptimalOptions::validate() const {
   require(std::isfinite(sample_period) && sample_period >= 0.0,
           "sample_period must not be negative");
   require(max_jerk > 0.0, "max_jerk must be positive (infinity: none)");
+  require(friction.valid(), "friction coefficients must be >= 0, coulomb_velocity > 0");
 }
 
 std::string_view to_string(PathOrigin origin) {

@@ -99,12 +99,16 @@ struct Station {
   PathPoint point;
   PathDynamics dynamics;
   double max_x = kInfinity;  ///< velocity limit curve
-  StationRows start_rows;    ///< as the start of an interval, on (u, x_i)
+  /// Where sqrt(x) of the viscous friction is bounded by its tangent [rad^2/s^2], > 0.
+  double reference_x = kInfinity;
+  StationRows start_rows;  ///< as the start of an interval, on (u, x_i)
   StationRows end_rows;  ///< as the end of an interval, on (u, x_{i-1}), x_i = x_{i-1} + 2 delta u
 };
 
 /// `rows` become those of grid point `at` on an interval's unknowns (u, x): at the start of the
-/// interval (offset 0) x_i = x; at its end (offset 2 delta) x_{i+1} = x + 2 delta u.
+/// interval (offset 0) x_i = x; at its end (offset 2 delta) x_{i+1} = x + 2 delta u. The viscous
+/// torque +-v sqrt(x) is bounded linearly where it loads the row: from above by the tangent at
+/// reference_x, from below by the chord from 0 to max_x.
 void station_rows(const Station& at, double offset, const ToppLimits& limits, StationRows& rows) {
   rows.uppers = rows.lowers = 0;
   rows.x_min = 0.0;
@@ -114,7 +118,13 @@ void station_rows(const Station& at, double offset, const ToppLimits& limits, St
     const double ta = at.dynamics.a[j], tb = at.dynamics.b[j], tc = at.dynamics.c[j];
     for (const double sign : {1.0, -1.0}) {
       rows.add(sign * (qa + offset * qb), sign * qb, limits.acceleration);
-      rows.add(sign * (ta + offset * tb), sign * tb, limits.torque - sign * tc);
+      const double tv = sign * at.dynamics.viscous[j];  // tv sqrt(x) <= x_slope x + x_shift
+      const double x_slope = tv > 0.0   ? tv / (2.0 * std::sqrt(at.reference_x))
+                             : tv < 0.0 ? tv / std::sqrt(at.max_x)
+                                        : 0.0;
+      const double x_shift = tv > 0.0 ? tv * std::sqrt(at.reference_x) / 2.0 : 0.0;
+      rows.add(sign * (ta + offset * tb) + offset * x_slope, sign * tb + x_slope,
+               limits.torque - sign * tc - x_shift);
     }
   }
 }
@@ -132,43 +142,71 @@ ToppResult failure(ToppStatus status, std::string message) {
   return result;
 }
 
-/// Peak ratios of the samples the validator will take to the limits, as one uniform slow-down
-/// factor (velocity 1/k, acceleration and torque 1/k^2, jerk 1/k^3); 0 when the dynamics fail.
-double excess_factor(const ToppMotion& motion, const dynamics::DynamicModel& model,
-                     const ToppLimits& limits, double period) {
+/// The uniform slow-down factor k that brings a sample within the limits (velocity 1/k,
+/// acceleration and torque 1/k^2, jerk 1/k^3), at least 1.
+struct SampleExcess {
+  double time;    ///< [s]
+  double factor;  ///< [-]
+};
+
+/// The excess of every sample the validator will take (jerk from the step ending at a sample,
+/// given to both of its samples); false when the dynamics fail at one.
+bool sample_excess(const ToppMotion& motion, const dynamics::DynamicModel& model,
+                   const ToppLimits& limits, const ToppOptions& options,
+                   std::vector<SampleExcess>& excess) {
+  const double period = options.sample_period;
   const double duration = motion.duration();
   const auto steps = static_cast<std::size_t>(std::ceil(duration / period - 1e-9));
-  double velocity = 0.0, acceleration = 0.0, torque = 0.0, jerk = 0.0;
+  excess.clear();
   Joints previous = Joints::Zero();
-  double previous_time = 0.0;
   for (std::size_t i = 0; i <= steps; ++i) {
     const double t = i == steps ? duration : static_cast<double>(i) * period;
     const JointState state = motion.at(t);
     const auto tau = model.inverse(state.position, state.velocity, state.acceleration);
-    if (!tau.ok()) return 0.0;
-    velocity = std::max(velocity, state.velocity.cwiseAbs().maxCoeff());
-    acceleration = std::max(acceleration, state.acceleration.cwiseAbs().maxCoeff());
-    torque = std::max(torque, tau.value.cwiseAbs().maxCoeff());
-    if (i > 0 && t > previous_time) {
-      jerk = std::max(jerk,
-                      (state.acceleration - previous).cwiseAbs().maxCoeff() / (t - previous_time));
+    if (!tau.ok()) return false;
+    const Joints effort = tau.value + options.friction.torque(state.velocity);
+    double factor =
+        std::max({1.0, state.velocity.cwiseAbs().maxCoeff() / limits.velocity,
+                  std::sqrt(state.acceleration.cwiseAbs().maxCoeff() / limits.acceleration),
+                  std::sqrt(effort.cwiseAbs().maxCoeff() / limits.torque)});
+    if (i > 0 && t > excess.back().time) {
+      const double jerk_factor = std::cbrt((state.acceleration - previous).cwiseAbs().maxCoeff() /
+                                           (t - excess.back().time) / limits.jerk);
+      factor = std::max(factor, jerk_factor);
+      excess.back().factor = std::max(excess.back().factor, jerk_factor);
     }
+    excess.push_back({t, factor});
     previous = state.acceleration;
-    previous_time = t;
   }
-  return std::max({1.0, velocity / limits.velocity, std::sqrt(acceleration / limits.acceleration),
-                   std::sqrt(torque / limits.torque), std::cbrt(jerk / limits.jerk)});
+  return true;
+}
+
+/// The largest excess of the samples as one uniform slow-down factor; 0 when the dynamics fail.
+double excess_factor(const ToppMotion& motion, const dynamics::DynamicModel& model,
+                     const ToppLimits& limits, const ToppOptions& options) {
+  thread_local std::vector<SampleExcess> excess;
+  if (!sample_excess(motion, model, limits, options, excess)) return 0.0;
+  double factor = 1.0;
+  for (const SampleExcess& e : excess) factor = std::max(factor, e.factor);
+  return factor;
 }
 
 }  // namespace
 
 dynamics::Result<PathDynamics> path_dynamics(const dynamics::DynamicModel& model,
-                                             const PathPoint& point) {
+                                             const PathPoint& point,
+                                             const dynamics::Friction& friction) {
   const auto terms = model.terms(point.q, point.dq);
   if (!terms.ok()) return {terms.status, {}};
   PathDynamics d;
   d.a = terms.value.mass * point.dq;
   d.b = terms.value.mass * point.ddq + terms.value.coriolis;
+  d.viscous = friction.viscous.cwiseProduct(point.dq);
+  for (int j = 0; j < 2; ++j) {
+    d.c[j] = point.dq[j] > 0.0   ? friction.coulomb[j]
+             : point.dq[j] < 0.0 ? -friction.coulomb[j]
+                                 : 0.0;
+  }
   return {dynamics::Status::Ok, d};
 }
 
@@ -193,6 +231,10 @@ void ToppOptions::validate() const {
   if (intervals < 2) throw std::invalid_argument("TOPP options: at least 2 intervals");
   if (!(sample_period >= 0.0) || !std::isfinite(sample_period)) {
     throw std::invalid_argument("TOPP options: the sample period must not be negative");
+  }
+  if (!friction.valid()) {
+    throw std::invalid_argument(
+        "TOPP options: friction coefficients must be >= 0, coulomb_velocity > 0");
   }
 }
 
@@ -230,11 +272,8 @@ ToppMotion::ToppMotion(JointPath path, const ToppProfile& profile, const JerkRam
                        double time_scale)
     : path_(std::move(path)),
       ramps_(ramps),
-      timing_(ramped_timing(profile, ramps, path_.length())),
-      scale_(time_scale) {
-  if (!(time_scale >= 1.0) || !std::isfinite(time_scale)) {
-    throw std::invalid_argument("TOPP motion: the time scale must be >= 1");
-  }
+      timing_(ramped_timing(profile, ramps, path_.length())) {
+  set_time_scale(time_scale);
 }
 
 double ToppMotion::duration() const {
@@ -254,14 +293,28 @@ JointState ToppMotion::at(double t) const {
           q.dq * p.sddd + 3.0 * q.ddq * (p.sd * p.sdd) + q.dddq * (p.sd * p.sd * p.sd)};
 }
 
-ToppResult parameterize(const JointPath& path, const dynamics::DynamicModel& model,
-                        const ToppLimits& limits, const ToppOptions& options) {
-  try {
-    limits.validate();
-    options.validate();
-  } catch (const std::invalid_argument& error) {
-    return failure(ToppStatus::InvalidInput, error.what());
+void ToppMotion::set_time_scale(double time_scale) {
+  if (!(time_scale >= 1.0) || !std::isfinite(time_scale)) {
+    throw std::invalid_argument("TOPP motion: the time scale must be >= 1");
   }
+  scale_ = time_scale;
+}
+
+namespace {
+
+/// Most rounds of local slow-down of a jerk-limited motion before a uniform one takes the rest.
+constexpr int kLocalRounds = 12;
+/// A local slow-down lowers the limits a little more than the excess asks, to converge [-].
+constexpr double kLocalMargin = 1.002;
+
+/// The time-optimal profile on options.intervals with the limits of grid point i (velocity limit
+/// curve, acceleration and torque) scaled by derate[i] in (0, 1] (empty: none), the viscous
+/// friction bounded by its tangent at reference_x[i] (empty: at the velocity limit curve) and,
+/// with a jerk bound, the ramps of its steps; duration: the profile's and the ramps'.
+ToppResult optimal_profile(const JointPath& path, const dynamics::DynamicModel& model,
+                           const ToppLimits& limits, const ToppOptions& options,
+                           const std::vector<double>& derate,
+                           const std::vector<double>& reference_x, JerkRamps& ramps) {
   const auto n = static_cast<std::size_t>(options.intervals);
   const double delta = path.length() / static_cast<double>(n);
   // The stations of the last call on this thread are overwritten, not cleared and reallocated:
@@ -277,13 +330,22 @@ ToppResult parameterize(const JointPath& path, const dynamics::DynamicModel& mod
     profile.s[i] = s;
     Station& station = stations[i];
     station.point = path.at(s);
-    const auto d = path_dynamics(model, station.point);
+    const auto d = path_dynamics(model, station.point, options.friction);
     if (!d.ok()) return failure(ToppStatus::Singular, at_s(std::string(d.message()).c_str(), s));
     station.dynamics = d.value;
     const double slope = station.point.dq.cwiseAbs().maxCoeff();
-    station.max_x = slope > 0.0 ? std::pow(limits.velocity / slope, 2) : kInfinity;
-    station_rows(station, 0.0, limits, station.start_rows);
-    station_rows(station, 2.0 * delta, limits, station.end_rows);
+    ToppLimits local = limits;
+    if (!derate.empty()) {
+      local.velocity *= std::sqrt(derate[i]);
+      local.acceleration *= derate[i];
+      local.torque *= derate[i];
+    }
+    station.max_x = slope > 0.0 ? std::pow(local.velocity / slope, 2) : kInfinity;
+    // A tangent at x = 0 is vertical: the reference keeps a thousandth of the curve.
+    station.reference_x =
+        std::max(reference_x.empty() ? station.max_x : reference_x[i], 1e-3 * station.max_x);
+    station_rows(station, 0.0, local, station.start_rows);
+    station_rows(station, 2.0 * delta, local, station.end_rows);
   }
 
   // Backward pass: the controllable sets.
@@ -329,7 +391,7 @@ ToppResult parameterize(const JointPath& path, const dynamics::DynamicModel& mod
   // A step of s_dd costs its joints (dq s_dd) / jerk to ramp: at the ends from and to rest,
   // elsewhere centred on the step, where the widest swing (+peak to -peak) needs twice the peak
   // joint acceleration over the jerk limit.
-  JerkRamps ramps;
+  ramps = {};
   if (std::isfinite(limits.jerk)) {
     double peak = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -346,35 +408,121 @@ ToppResult parameterize(const JointPath& path, const dynamics::DynamicModel& mod
   }
   result.status = ToppStatus::Ok;
   result.duration = profile.time.back() + ramps.added_time();
-  if (!options.build_motion) return result;
+  return result;
+}
+
+/// Slows the motion uniformly until every sample is within the limits (at most 8 rounds, the
+/// ramped timing kept); false when the dynamics fail at a sample.
+bool slow_down_uniformly(ToppMotion& motion, const dynamics::DynamicModel& model,
+                         const ToppLimits& limits, const ToppOptions& options) {
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    const double factor = excess_factor(motion, model, limits, options);
+    if (factor == 0.0) return false;
+    if (factor <= 1.0) break;
+    motion.set_time_scale(motion.time_scale() * factor * (1.0 + 1e-9));
+  }
+  return true;
+}
+
+/// `result` gets the motion, slowed down uniformly when it still exceeds a limit; Singular when
+/// the dynamics fail at a sample.
+void finish_motion(ToppMotion motion, bool exceeds, const dynamics::DynamicModel& model,
+                   const ToppLimits& limits, const ToppOptions& options, ToppResult& result) {
+  if (exceeds && !slow_down_uniformly(motion, model, limits, options)) {
+    result = failure(ToppStatus::Singular, "the dynamics fail at a sample");
+    return;
+  }
+  result.duration = motion.duration();
+  result.time_scale = motion.time_scale();
+  result.motion = std::move(motion);
+}
+
+/// A jerk-limited motion along `path` with ramps as wide as `ramps` (the first profile's),
+/// slowed down where its samples exceed a limit: every grid point within a ramp width (in time)
+/// of a sample that needs the slow-down k gets its limits lowered as k would lower them (velocity
+/// by 1/k, acceleration and torque by 1/k^2) and the profile is computed again, up to
+/// kLocalRounds times; what then remains is removed uniformly. `result` (the first profile) gets
+/// the profile, the motion and its duration.
+void slow_down_locally(const JointPath& path, const dynamics::DynamicModel& model,
+                       const ToppLimits& limits, const ToppOptions& options, const JerkRamps& ramps,
+                       ToppResult& result) {
+  const double reach = std::max({ramps.start_width, ramps.width, ramps.end_width});
+  const double delta = path.length() / static_cast<double>(options.intervals);
+  std::vector<double> derate(result.profile.s.size(), 1.0), need;
+  std::vector<SampleExcess> excess;
+  for (int round = 0;; ++round) {
+    const ToppProfile& profile = result.profile;
+    ToppMotion motion(path, profile, ramps, 1.0);
+    if (!sample_excess(motion, model, limits, options, excess)) {
+      result = failure(ToppStatus::Singular, "the dynamics fail at a sample");
+      return;
+    }
+    need.assign(derate.size(), 1.0);
+    bool exceeds = false;
+    for (const SampleExcess& e : excess) {
+      if (e.factor <= 1.0) continue;
+      exceeds = true;
+      const auto at = std::min(derate.size() - 1,
+                               static_cast<std::size_t>(motion.path_state(e.time).s / delta));
+      const auto first =
+          std::lower_bound(profile.time.begin(), profile.time.end(), profile.time[at] - reach);
+      const auto last = std::upper_bound(first, profile.time.end(), profile.time[at] + reach);
+      for (auto k = first - profile.time.begin(); k < last - profile.time.begin(); ++k) {
+        need[k] = std::max(need[k], e.factor);
+      }
+    }
+    if (!exceeds || round == kLocalRounds) {
+      return finish_motion(std::move(motion), exceeds, model, limits, options, result);
+    }
+    for (std::size_t k = 0; k < derate.size(); ++k) {
+      if (need[k] > 1.0) derate[k] /= need[k] * need[k] * kLocalMargin;
+    }
+    JerkRamps unused;
+    ToppResult slower = optimal_profile(path, model, limits, options, derate, profile.x, unused);
+    // Lowered limits can leave no controllable set: then the rest is removed uniformly.
+    if (!slower.ok()) {
+      return finish_motion(std::move(motion), true, model, limits, options, result);
+    }
+    result.profile = std::move(slower.profile);
+  }
+}
+
+}  // namespace
+
+ToppResult parameterize(const JointPath& path, const dynamics::DynamicModel& model,
+                        const ToppLimits& limits, const ToppOptions& options) {
+  try {
+    limits.validate();
+    options.validate();
+  } catch (const std::invalid_argument& error) {
+    return failure(ToppStatus::InvalidInput, error.what());
+  }
+  JerkRamps ramps;
+  ToppResult result = optimal_profile(path, model, limits, options, {}, {}, ramps);
+  // The first tangents of the viscous friction are at the velocity limit curve; a second pass
+  // puts them at the first profile, nearly exact.
+  if (result.ok() && (options.friction.viscous.array() > 0.0).any()) {
+    const std::vector<double> first = result.profile.x;
+    result = optimal_profile(path, model, limits, options, {}, first, ramps);
+  }
+  if (!result.ok() || !options.build_motion) return result;
+  if (!std::isfinite(limits.jerk) || options.sample_period <= 0.0) {
+    finish_motion(ToppMotion(path, result.profile, ramps, 1.0), options.sample_period > 0.0, model,
+                  limits, options, result);
+    return result;
+  }
   // Other widths between the ends cost no time: wider ramps leave more of the jerk limit to the
   // path's curvature (3 q'' sd sdd + q''' sd^3), narrower ones stay closer to the profile's
   // torques. The shortest after the slow-down wins.
-  std::vector<JerkRamps> tried{ramps};
-  if (ramps.width > 0.0) {
-    for (const double factor : {0.5, 1.5}) {
-      tried.push_back({ramps.start_width, factor * ramps.width, ramps.end_width});
-    }
+  std::optional<ToppResult> best;
+  for (const double factor : {1.0, 0.5, 1.5}) {
+    ToppResult candidate = result;
+    slow_down_locally(path, model, limits, options,
+                      {ramps.start_width, factor * ramps.width, ramps.end_width}, candidate);
+    if (!candidate.ok()) return candidate;
+    if (!best || candidate.duration < best->duration) best = std::move(candidate);
   }
-  std::optional<ToppMotion> best;
-  for (const JerkRamps& candidate : tried) {
-    ToppMotion motion(path, profile, candidate, 1.0);
-    double scale = 1.0;
-    if (options.sample_period > 0.0) {
-      for (int attempt = 0; attempt < 8; ++attempt) {
-        const double factor = excess_factor(motion, model, limits, options.sample_period);
-        if (factor == 0.0) return failure(ToppStatus::Singular, "the dynamics fail at a sample");
-        if (factor <= 1.0) break;
-        scale *= factor * (1.0 + 1e-9);
-        motion = ToppMotion(path, profile, candidate, scale);
-      }
-    }
-    if (!best || motion.duration() < best->duration()) best = std::move(motion);
-  }
-  result.duration = best->duration();
-  result.time_scale = best->time_scale();
-  result.motion = std::move(best);
-  return result;
+  return std::move(*best);
 }
 
 }  // namespace fivebar::trajectory

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -135,6 +136,64 @@ TEST_F(ToppTest, PathDynamicsMatchTheInverseDynamicsOfATimedPath) {
     EXPECT_LT((tau.value - projected).norm(), 1e-4 * (1.0 + tau.value.norm())) << "s = " << s0;
     EXPECT_EQ(d.value.c, Eigen::Vector2d::Zero());  // gravity along z, no friction in the model
   }
+}
+
+TEST_F(ToppTest, PathDynamicsWithFrictionMatchTheInverseDynamicsPlusTheFriction) {
+  // As above, forward along the path (sd > 0), with the plant's friction at rates far above its
+  // tanh smoothing: a sdd + b sd^2 + v sd + c against M qdd + c(q, qd) + Fv qd + Fc sign(qd).
+  dynamics::Friction friction;
+  friction.viscous = Eigen::Vector2d(0.05, 0.07);
+  friction.coulomb = Eigen::Vector2d(0.3, 0.2);
+  friction.coulomb_velocity = 1e-9;
+  const JointPath path = move_one_path();
+  std::mt19937_64 random(11);
+  std::uniform_real_distribution<double> where(0.05, path.length() - 0.05), rate(1.0, 40.0),
+      accel(-900.0, 900.0);
+  const double h = 1e-5;
+  for (int k = 0; k < 100; ++k) {
+    const double s0 = where(random), v = rate(random), w = accel(random);
+    const auto q = [&](double t) { return path.at(s0 + v * t + 0.5 * w * t * t).q; };
+    const Joints qd = (q(h) - q(-h)) / (2 * h);
+    const Joints qdd = (q(h) - 2 * q(0) + q(-h)) / (h * h);
+    const auto tau = model_->inverse(q(0), qd, qdd);
+    const auto d = path_dynamics(*model_, path.at(s0), friction);
+    ASSERT_TRUE(tau.ok() && d.ok());
+    const Eigen::Vector2d effort = tau.value + friction.torque(qd);
+    const Eigen::Vector2d projected =
+        d.value.a * w + d.value.b * v * v + d.value.viscous * v + d.value.c;
+    EXPECT_LT((effort - projected).norm(), 1e-4 * (1.0 + effort.norm())) << "s = " << s0;
+  }
+}
+
+TEST_F(ToppTest, TorqueLimitsHoldForTheModelTorquePlusTheFriction) {
+  // Planned without friction, the motion needs more than the torque limit once the drives also
+  // overcome the plant's friction; planned with it, every sample stays within the limit.
+  dynamics::Friction friction;
+  friction.viscous = Eigen::Vector2d(0.05, 0.05);
+  friction.coulomb = Eigen::Vector2d(0.3, 0.3);
+  const JointPath path = move_one_path();
+  const ToppLimits limits = planning_limits();
+  const auto peak_effort = [&](const ToppMotion& motion) {
+    double peak = 0.0;
+    for (double t = 0.0; t <= motion.duration(); t += 1e-4) {
+      const JointState state = motion.at(t);
+      const auto tau = model_->inverse(state.position, state.velocity, state.acceleration);
+      EXPECT_TRUE(tau.ok());
+      peak = std::max(peak, (tau.value + friction.torque(state.velocity)).cwiseAbs().maxCoeff());
+    }
+    return peak;
+  };
+  const ToppResult without = parameterize(path, *model_, limits);
+  ToppOptions options;
+  options.friction = friction;
+  const ToppResult with = parameterize(path, *model_, limits, options);
+  ASSERT_TRUE(without.ok() && with.ok()) << with.message;
+  EXPECT_GT(peak_effort(*without.motion), 1.02 * limits.torque);
+  EXPECT_LT(peak_effort(*with.motion), limits.torque * (1.0 + 1e-3));
+  EXPECT_GT(with.duration, without.duration);
+  EXPECT_LT(with.time_scale, 1.01);  // the rows bound the friction: little left to the samples
+  std::printf("move 1 path: %.4f s without friction, %.4f s with it\n", without.duration,
+              with.duration);
 }
 
 TEST_F(ToppTest, SingleJointWithoutTorqueLimitIsTheTrapezoid) {
@@ -290,6 +349,42 @@ TEST_F(ToppTest, JerkBoundHoldsWhenAsked) {
   EXPECT_TRUE(report.ok()) << report.message;
   // Without the bound the acceleration jumps (bang-bang): the same check fails.
   EXPECT_EQ(validate(*free.motion, *model_, *checker_, 1e-3, true).where.reason, Violation::Jerk);
+}
+
+// A ramped motion that exceeded a limit at some samples was slowed as a whole by a uniform time
+// scale: thesis move 1 took 6.8 % longer with the jerk limit, of which the ramps from and to
+// rest (a / j) are 5.1 %. Now only the grid points near the samples in excess are slowed.
+TEST_F(ToppTest, AJerkLimitedMotionIsSlowedWhereItExceedsNotUniformly) {
+  const JointPath path = move_one_path();
+  ToppLimits limits = planning_limits();
+  const ToppResult free = parameterize(path, *model_, limits);
+  limits.jerk = model_->robot().planning.max_jerk;
+  const ToppResult bounded = parameterize(path, *model_, limits);
+  ASSERT_TRUE(free.ok() && bounded.ok()) << bounded.message;
+  EXPECT_EQ(bounded.time_scale, 1.0);
+  const double ends = bounded.motion->ramps().added_time();
+  EXPECT_LT(bounded.duration, free.duration + ends + 0.015 * free.duration);
+  const ValidationReport report = validate(*bounded.motion, *model_, *checker_, 1e-3, true);
+  EXPECT_TRUE(report.ok()) << report.message;
+}
+
+TEST_F(ToppTest, ATimeScaleSlowsTheSameTimingUniformly) {
+  const JointPath path = move_one_path();
+  ToppLimits limits = planning_limits();
+  limits.jerk = model_->robot().planning.max_jerk;
+  const ToppResult bounded = parameterize(path, *model_, limits);
+  ASSERT_TRUE(bounded.ok()) << bounded.message;
+  ToppMotion slower = *bounded.motion;
+  slower.set_time_scale(2.0 * bounded.motion->time_scale());
+  EXPECT_DOUBLE_EQ(slower.duration(), 2.0 * bounded.motion->duration());
+  for (double f = 0.0; f <= 1.0; f += 0.125) {
+    const PathState fast = bounded.motion->path_state(f * bounded.motion->duration());
+    const PathState slow = slower.path_state(f * slower.duration());
+    EXPECT_NEAR(slow.s, fast.s, 1e-12);
+    EXPECT_NEAR(slow.sd, fast.sd / 2.0, 1e-9);
+    EXPECT_NEAR(slow.sdd, fast.sdd / 4.0, 1e-9);
+  }
+  EXPECT_THROW(slower.set_time_scale(0.5), std::invalid_argument);
 }
 
 TEST_F(ToppTest, BadInputGivesAStatus) {

@@ -22,6 +22,7 @@ struct TimeOptimalOptions {
   int results = 3;                 ///< ranked results returned (fallbacks for the validator)
   double sample_period = 1e-3;     ///< the results are checked at these samples [s]
   double max_jerk = ToppLimits::kNone;  ///< [rad/s^3]; kNone: no jerk bound
+  dynamics::Friction friction;          ///< of the motors, in the torque limits (ToppOptions)
 
   /// Throws std::invalid_argument on a value out of range.
   void validate() const;

@@ -7,25 +7,31 @@
 #include <vector>
 
 #include "fivebar/dynamics/dynamic_model.hpp"
+#include "fivebar/dynamics/friction.hpp"
 #include "fivebar/trajectory/joint_path.hpp"
 #include "fivebar/trajectory/profile.hpp"
 #include "fivebar/trajectory/ramped_timing.hpp"
 
 namespace fivebar::trajectory {
 
-/// The dynamics projected on a path: tau = a(s) sdd + b(s) sd^2 + c(s). With s_dot = sd,
-/// q_dot = q' sd and q_ddot = q' sdd + q'' sd^2, so a = M(q) q' and b = M(q) q'' + c(q, q') (the
-/// Coriolis term is quadratic in the rate); c(s) is what depends on neither (gravity, zero for
-/// the horizontal five-bar; the model has no friction).
+/// The dynamics projected on a path: tau = a(s) sdd + b(s) sd^2 + v(s) sd + c(s). With
+/// s_dot = sd, q_dot = q' sd and q_ddot = q' sdd + q'' sd^2, so a = M(q) q' and
+/// b = M(q) q'' + c(q, q') (the Coriolis term is quadratic in the rate); the friction of the
+/// motors adds v = Fv q' (viscous, linear in the rate) and c = Fc sign(q') (Coulomb, constant
+/// while a joint keeps its direction; the path moves forward, sd >= 0). No gravity: the five-bar
+/// is horizontal.
 struct PathDynamics {
-  Eigen::Vector2d a = Eigen::Vector2d::Zero();  ///< [N m s^2 / rad]
-  Eigen::Vector2d b = Eigen::Vector2d::Zero();  ///< [N m s^2 / rad^2]
-  Eigen::Vector2d c = Eigen::Vector2d::Zero();  ///< [N m]
+  Eigen::Vector2d a = Eigen::Vector2d::Zero();        ///< [N m s^2 / rad]
+  Eigen::Vector2d b = Eigen::Vector2d::Zero();        ///< [N m s^2 / rad^2]
+  Eigen::Vector2d viscous = Eigen::Vector2d::Zero();  ///< v [N m s / rad]
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();        ///< [N m]
 };
 
-/// a(s), b(s), c(s) at one path point; the status says when the dynamics are undefined there.
+/// a(s), b(s), v(s), c(s) at one path point with the motors' friction (tanh smoothing of the
+/// Coulomb step aside); the status says when the dynamics are undefined there.
 dynamics::Result<PathDynamics> path_dynamics(const dynamics::DynamicModel& model,
-                                             const PathPoint& point);
+                                             const PathPoint& point,
+                                             const dynamics::Friction& friction = {});
 
 /// Limits of a time-optimal parameterization, the same on both joints.
 struct ToppLimits {
@@ -48,6 +54,9 @@ struct ToppOptions {
   int intervals = 1000;         ///< grid intervals N along the path
   double sample_period = 1e-3;  ///< the result is checked at these samples [s]; 0: not checked
   bool build_motion = true;     ///< false: the profile and duration only (search loops)
+  /// Friction of the motors: the torque limits hold for the model's torque plus this, as
+  /// the drives see it (viscous and Coulomb, fivebar::sim's plant and execd's supervisor).
+  dynamics::Friction friction;
 
   /// Throws std::invalid_argument for fewer than 2 intervals or a negative period.
   void validate() const;
@@ -106,12 +115,15 @@ class ToppMotion : public Motion {
   const JointPath& path() const { return path_; }
   const JerkRamps& ramps() const { return ramps_; }
   double time_scale() const { return scale_; }  ///< [-]
+  /// Slows the motion uniformly by time_scale (>= 1, else std::invalid_argument), the ramped
+  /// timing kept.
+  void set_time_scale(double time_scale);
 
  private:
   JointPath path_;
   JerkRamps ramps_;
   RampedTiming timing_;
-  double scale_;
+  double scale_ = 1.0;
 };
 
 /// The answer of parameterize().
@@ -120,7 +132,7 @@ struct ToppResult {
   std::string message;
   ToppProfile profile;
   double duration = 0.0;    ///< of the motion (ramps and time scale included) [s]
-  double time_scale = 1.0;  ///< the uniform slow-down that removed any excess at the samples [-]
+  double time_scale = 1.0;  ///< the uniform slow-down that removed what excess remained [-]
   std::optional<ToppMotion> motion;  ///< when ok and options.build_motion
 
   bool ok() const { return status == ToppStatus::Ok; }
@@ -133,8 +145,11 @@ struct ToppResult {
 /// solved exactly by eliminating u), then the greedy forward pass from x_0 = 0 taking the largest
 /// admissible u. Zero-inertia points (a_j(s) = 0) need no special case. With a jerk bound the
 /// profile's acceleration steps are ramped (see ToppMotion). When sample_period > 0 the motion is
-/// evaluated at those samples, as the validator will, and slowed uniformly by the smallest factor
-/// that removes any excess of the discretization. Never throws.
+/// evaluated at those samples, as the validator will: without a jerk bound it is slowed
+/// uniformly by the smallest factor that removes any excess of the discretization; with one,
+/// the limits of the grid points near a sample in excess are lowered as much as a local time
+/// scale would and the profile computed again (a few rounds), a uniform slow-down removing what
+/// remains. Never throws.
 ToppResult parameterize(const JointPath& path, const dynamics::DynamicModel& model,
                         const ToppLimits& limits, const ToppOptions& options = {});
 
