@@ -106,9 +106,10 @@ struct Station {
 };
 
 /// `rows` become those of grid point `at` on an interval's unknowns (u, x): at the start of the
-/// interval (offset 0) x_i = x; at its end (offset 2 delta) x_{i+1} = x + 2 delta u. The viscous
-/// torque +-v sqrt(x) is bounded linearly where it loads the row: from above by the tangent at
-/// reference_x, from below by the chord from 0 to max_x.
+/// interval (offset 0) x_i = x; at its end (offset 2 delta) x_{i+1} = x + 2 delta u. Friction
+/// counts only in the rows it loads, so that the torque holds the limits with and without it
+/// (execd's supervisor checks both): the viscous torque v sqrt(x) there bounded from above by
+/// its tangent at reference_x.
 void station_rows(const Station& at, double offset, const ToppLimits& limits, StationRows& rows) {
   rows.uppers = rows.lowers = 0;
   rows.x_min = 0.0;
@@ -118,13 +119,12 @@ void station_rows(const Station& at, double offset, const ToppLimits& limits, St
     const double ta = at.dynamics.a[j], tb = at.dynamics.b[j], tc = at.dynamics.c[j];
     for (const double sign : {1.0, -1.0}) {
       rows.add(sign * (qa + offset * qb), sign * qb, limits.acceleration);
-      const double tv = sign * at.dynamics.viscous[j];  // tv sqrt(x) <= x_slope x + x_shift
-      const double x_slope = tv > 0.0   ? tv / (2.0 * std::sqrt(at.reference_x))
-                             : tv < 0.0 ? tv / std::sqrt(at.max_x)
-                                        : 0.0;
+      const double tv = std::max(0.0, sign * at.dynamics.viscous[j]);
+      // tv sqrt(x) <= x_slope x + x_shift
+      const double x_slope = tv > 0.0 ? tv / (2.0 * std::sqrt(at.reference_x)) : 0.0;
       const double x_shift = tv > 0.0 ? tv * std::sqrt(at.reference_x) / 2.0 : 0.0;
       rows.add(sign * (ta + offset * tb) + offset * x_slope, sign * tb + x_slope,
-               limits.torque - sign * tc - x_shift);
+               limits.torque - std::max(0.0, sign * tc) - x_shift);
     }
   }
 }
@@ -165,10 +165,11 @@ bool sample_excess(const ToppMotion& motion, const dynamics::DynamicModel& model
     const auto tau = model.inverse(state.position, state.velocity, state.acceleration);
     if (!tau.ok()) return false;
     const Joints effort = tau.value + options.friction.torque(state.velocity);
+    const double torque = std::max(tau.value.cwiseAbs().maxCoeff(), effort.cwiseAbs().maxCoeff());
     double factor =
         std::max({1.0, state.velocity.cwiseAbs().maxCoeff() / limits.velocity,
                   std::sqrt(state.acceleration.cwiseAbs().maxCoeff() / limits.acceleration),
-                  std::sqrt(effort.cwiseAbs().maxCoeff() / limits.torque)});
+                  std::sqrt(torque / limits.torque)});
     if (i > 0 && t > excess.back().time) {
       const double jerk_factor = std::cbrt((state.acceleration - previous).cwiseAbs().maxCoeff() /
                                            (t - excess.back().time) / limits.jerk);

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <random>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "fivebar/trajectory/straight_line.hpp"
@@ -38,6 +39,16 @@ class ToppTest : public ::testing::Test {
     delete model_;
   }
   static ToppLimits planning_limits() { return topp_limits(model_->robot().planning); }
+  /// Move 1's path timed without and with the robot's jerk limit; fails the test unless both ok.
+  static std::pair<ToppResult, ToppResult> move_one_free_and_bounded() {
+    const JointPath path = move_one_path();
+    ToppLimits limits = planning_limits();
+    ToppResult free = parameterize(path, *model_, limits);
+    limits.jerk = model_->robot().planning.max_jerk;
+    ToppResult bounded = parameterize(path, *model_, limits);
+    EXPECT_TRUE(free.ok() && bounded.ok()) << bounded.message;
+    return {std::move(free), std::move(bounded)};
+  }
 
   static dynamics::DynamicModel* model_;
   static MotionChecker* checker_;
@@ -116,12 +127,13 @@ TEST(JointPath, RejectsBadPoints) {
   EXPECT_THROW(JointPath({Joints(0, 0), Joints(std::nan(""), 1)}), std::invalid_argument);
 }
 
-TEST_F(ToppTest, PathDynamicsMatchTheInverseDynamicsOfATimedPath) {
-  // tau(t) of q(s(t)) with s(t) = s0 + v t + w t^2 / 2, its rates by central differences in time
-  // (independent of the path's own derivatives), against a sdd + b sd^2 + c at t = 0.
-  const JointPath path = move_one_path();
+/// tau(t) + friction(qd(t)) of q(s(t)) with s(t) = s0 + v t + w t^2 / 2 at 100 random (s0, v, w)
+/// with v in [slowest, 40], its rates by central differences in time (independent of the path's
+/// own derivatives), against a sdd + b sd^2 + v sd + c at t = 0.
+void expect_path_dynamics_match(const JointPath& path, const dynamics::DynamicModel& model,
+                                const dynamics::Friction& friction, double slowest) {
   std::mt19937_64 random(7);
-  std::uniform_real_distribution<double> where(0.05, path.length() - 0.05), rate(-40.0, 40.0),
+  std::uniform_real_distribution<double> where(0.05, path.length() - 0.05), rate(slowest, 40.0),
       accel(-900.0, 900.0);
   const double h = 1e-5;
   for (int k = 0; k < 100; ++k) {
@@ -129,40 +141,30 @@ TEST_F(ToppTest, PathDynamicsMatchTheInverseDynamicsOfATimedPath) {
     const auto q = [&](double t) { return path.at(s0 + v * t + 0.5 * w * t * t).q; };
     const Joints qd = (q(h) - q(-h)) / (2 * h);
     const Joints qdd = (q(h) - 2 * q(0) + q(-h)) / (h * h);
-    const auto tau = model_->inverse(q(0), qd, qdd);
-    const auto d = path_dynamics(*model_, path.at(s0));
-    ASSERT_TRUE(tau.ok() && d.ok());
-    const Eigen::Vector2d projected = d.value.a * w + d.value.b * v * v + d.value.c;
-    EXPECT_LT((tau.value - projected).norm(), 1e-4 * (1.0 + tau.value.norm())) << "s = " << s0;
-    EXPECT_EQ(d.value.c, Eigen::Vector2d::Zero());  // gravity along z, no friction in the model
-  }
-}
-
-TEST_F(ToppTest, PathDynamicsWithFrictionMatchTheInverseDynamicsPlusTheFriction) {
-  // As above, forward along the path (sd > 0), with the plant's friction at rates far above its
-  // tanh smoothing: a sdd + b sd^2 + v sd + c against M qdd + c(q, qd) + Fv qd + Fc sign(qd).
-  dynamics::Friction friction;
-  friction.viscous = Eigen::Vector2d(0.05, 0.07);
-  friction.coulomb = Eigen::Vector2d(0.3, 0.2);
-  friction.coulomb_velocity = 1e-9;
-  const JointPath path = move_one_path();
-  std::mt19937_64 random(11);
-  std::uniform_real_distribution<double> where(0.05, path.length() - 0.05), rate(1.0, 40.0),
-      accel(-900.0, 900.0);
-  const double h = 1e-5;
-  for (int k = 0; k < 100; ++k) {
-    const double s0 = where(random), v = rate(random), w = accel(random);
-    const auto q = [&](double t) { return path.at(s0 + v * t + 0.5 * w * t * t).q; };
-    const Joints qd = (q(h) - q(-h)) / (2 * h);
-    const Joints qdd = (q(h) - 2 * q(0) + q(-h)) / (h * h);
-    const auto tau = model_->inverse(q(0), qd, qdd);
-    const auto d = path_dynamics(*model_, path.at(s0), friction);
+    const auto tau = model.inverse(q(0), qd, qdd);
+    const auto d = path_dynamics(model, path.at(s0), friction);
     ASSERT_TRUE(tau.ok() && d.ok());
     const Eigen::Vector2d effort = tau.value + friction.torque(qd);
     const Eigen::Vector2d projected =
         d.value.a * w + d.value.b * v * v + d.value.viscous * v + d.value.c;
     EXPECT_LT((effort - projected).norm(), 1e-4 * (1.0 + effort.norm())) << "s = " << s0;
   }
+}
+
+TEST_F(ToppTest, PathDynamicsMatchTheInverseDynamicsOfATimedPath) {
+  const JointPath path = move_one_path();
+  expect_path_dynamics_match(path, *model_, {}, -40.0);
+  // Gravity along z and no friction: nothing depends on neither sdd nor sd.
+  EXPECT_EQ(path_dynamics(*model_, path.at(0.3)).value.c, Eigen::Vector2d::Zero());
+}
+
+TEST_F(ToppTest, PathDynamicsWithFrictionMatchTheInverseDynamicsPlusTheFriction) {
+  // Forward along the path (sd > 0), at rates far above the tanh smoothing of the Coulomb step.
+  dynamics::Friction friction;
+  friction.viscous = Eigen::Vector2d(0.05, 0.07);
+  friction.coulomb = Eigen::Vector2d(0.3, 0.2);
+  friction.coulomb_velocity = 1e-9;
+  expect_path_dynamics_match(move_one_path(), *model_, friction, 1.0);
 }
 
 TEST_F(ToppTest, TorqueLimitsHoldForTheModelTorquePlusTheFriction) {
@@ -336,12 +338,7 @@ TEST_F(ToppTest, ZeroInertiaPointNeedsNoSpecialCase) {
 }
 
 TEST_F(ToppTest, JerkBoundHoldsWhenAsked) {
-  const JointPath path = move_one_path();
-  ToppLimits limits = planning_limits();
-  const ToppResult free = parameterize(path, *model_, limits);
-  limits.jerk = model_->robot().planning.max_jerk;
-  const ToppResult bounded = parameterize(path, *model_, limits);
-  ASSERT_TRUE(free.ok() && bounded.ok()) << bounded.message;
+  const auto [free, bounded] = move_one_free_and_bounded();
   EXPECT_GT(bounded.duration, free.duration);
   EXPECT_LT(bounded.duration, 1.3 * free.duration);
   EXPECT_GT(bounded.motion->ramps().width, 0.0);
@@ -355,12 +352,7 @@ TEST_F(ToppTest, JerkBoundHoldsWhenAsked) {
 // scale: thesis move 1 took 6.8 % longer with the jerk limit, of which the ramps from and to
 // rest (a / j) are 5.1 %. Now only the grid points near the samples in excess are slowed.
 TEST_F(ToppTest, AJerkLimitedMotionIsSlowedWhereItExceedsNotUniformly) {
-  const JointPath path = move_one_path();
-  ToppLimits limits = planning_limits();
-  const ToppResult free = parameterize(path, *model_, limits);
-  limits.jerk = model_->robot().planning.max_jerk;
-  const ToppResult bounded = parameterize(path, *model_, limits);
-  ASSERT_TRUE(free.ok() && bounded.ok()) << bounded.message;
+  const auto [free, bounded] = move_one_free_and_bounded();
   EXPECT_EQ(bounded.time_scale, 1.0);
   const double ends = bounded.motion->ramps().added_time();
   EXPECT_LT(bounded.duration, free.duration + ends + 0.015 * free.duration);
