@@ -447,7 +447,7 @@ void finish_motion(ToppMotion motion, bool exceeds, const dynamics::DynamicModel
 void slow_down_locally(const JointPath& path, const dynamics::DynamicModel& model,
                        const ToppLimits& limits, const ToppOptions& options, const JerkRamps& ramps,
                        ToppResult& result) {
-  const double reach = std::max({ramps.start_width, ramps.width, ramps.end_width});
+  const double reach = std::max({ramps.start_width, ramps.width, ramps.end_width}) / 2.0;
   const double delta = path.length() / static_cast<double>(options.intervals);
   std::vector<double> derate(result.profile.s.size(), 1.0), need;
   std::vector<SampleExcess> excess;
