@@ -76,6 +76,24 @@ std::optional<Joints> Planner::gate(const Joints& q, bool allow_restricted) cons
 
 Path Planner::connect(const Joints& start, const Joints& goal, bool allow_restricted,
                       SearchSpace search, bool reduce) const {
+  if (!start.allFinite() || !goal.allFinite()) {
+    return find_path(start, goal, allow_restricted, search, reduce);
+  }
+  const ConnectKey key{start[0], start[1], goal[0], goal[1], allow_restricted, search, reduce};
+  {
+    const std::lock_guard lock(connect_cache_->mutex);
+    const auto known = connect_cache_->paths.find(key);
+    if (known != connect_cache_->paths.end()) return known->second;
+  }
+  Path path = find_path(start, goal, allow_restricted, search, reduce);
+  const std::lock_guard lock(connect_cache_->mutex);
+  if (connect_cache_->paths.size() >= kConnectCacheSize) connect_cache_->paths.clear();
+  connect_cache_->paths.emplace(key, path);
+  return path;
+}
+
+Path Planner::find_path(const Joints& start, const Joints& goal, bool allow_restricted,
+                        SearchSpace search, bool reduce) const {
   const std::optional<Joints> from = gate(start, allow_restricted);
   const std::optional<Joints> to = gate(goal, allow_restricted);
   if (!from || !to) {

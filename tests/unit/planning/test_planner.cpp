@@ -88,6 +88,30 @@ TEST(Planner, Move4AroundTheObstaclesGivesPassableReducedPaths) {
   }
 }
 
+// connect() keeps its answers per planner: asked again, it gives the path of its first search;
+// another planner (another map: obstacles added) searches its own map for the same ends.
+TEST(Planner, ConnectAnswersFromItsCacheAsItsSearchAndPerMap) {
+  const Planner plain(FiveBar(fivebar::model::dextar()), MapOptions{});
+  const Planner& walled = planner_with_obstacles();
+  const Joints start = ik(walled, Vec2(-0.18, 0.30), WorkingMode::MinusPlus);
+  const Joints goal = ik(walled, Vec2(0.18, 0.30), WorkingMode::MinusPlus);
+  for (int round = 0; round < 2; ++round) {
+    std::vector<Path> paths;
+    for (const Planner* planner : {&plain, &walled, &plain}) {
+      paths.push_back(planner->connect(start, goal, false, SearchSpace::Graph, true));
+      ASSERT_EQ(paths.back().status, Status::Ok) << paths.back().message;
+      const auto& w = paths.back().waypoints;
+      for (std::size_t i = 1; i < w.size(); ++i) {
+        ASSERT_TRUE(densely_passable(planner->map(), w[i - 1], w[i], false));
+      }
+    }
+    EXPECT_EQ(paths[0].waypoints, paths[2].waypoints);
+    EXPECT_EQ(paths[0].length, paths[2].length);
+    EXPECT_EQ(paths[0].waypoints.size(), 2u) << "nothing between the ends without obstacles";
+    EXPECT_GT(paths[1].waypoints.size(), 2u) << "around the post";
+  }
+}
+
 TEST(Planner, BadRequestsGetAStatusAndAMessage) {
   const Planner& planner = planner_with_obstacles();
   PlanRequest request;

@@ -1,9 +1,12 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "fivebar/planning/search.hpp"
@@ -78,6 +81,10 @@ class Planner {
   /// the result by line-of-sight shortcuts.
   Path connect(const Joints& start, const Joints& goal, bool allow_restricted, SearchSpace search,
                bool reduce) const;
+  /// connect() answers kept per planner (so per map and obstacle set): a plan asks for the same
+  /// paths from its time-optimal seeds and from its path candidates. Cleared when it holds this
+  /// many.
+  static constexpr std::size_t kConnectCacheSize = 512;
   /// Cells around an end that connect() looks at, per axis and side.
   static constexpr int kGateReach = 3;
 
@@ -88,11 +95,22 @@ class Planner {
   /// q when its cell is passable; else the nearest passable cell centre joined to q by a free
   /// segment; nothing when there is none within kGateReach cells.
   std::optional<Joints> gate(const Joints& q, bool allow_restricted) const;
+  /// connect() without the cache.
+  Path find_path(const Joints& start, const Joints& goal, bool allow_restricted, SearchSpace search,
+                 bool reduce) const;
+
+  /// The arguments of connect() (finite ones), compared exactly.
+  using ConnectKey = std::tuple<double, double, double, double, bool, SearchSpace, bool>;
+  struct ConnectCache {
+    std::mutex mutex;
+    std::map<ConnectKey, Path> paths;
+  };
 
   std::shared_ptr<const JointMap> map_;
   trajectory::MotionChecker checker_;
   Paving paving_free_;
   Paving paving_restricted_;
+  std::shared_ptr<ConnectCache> connect_cache_ = std::make_shared<ConnectCache>();
 };
 
 }  // namespace fivebar::planning
