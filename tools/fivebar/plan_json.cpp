@@ -132,11 +132,16 @@ std::vector<trajectory::TrajectoryPoint> points_from_plan_file(const std::string
   }
   std::ifstream in(file, std::ios::binary);
   if (!in) throw UsageError("cannot read the trajectory file '" + file + "'");
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return points_from_plan_text(
+      std::string{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()}, file);
+}
+
+std::vector<trajectory::TrajectoryPoint> points_from_plan_text(const std::string& text,
+                                                               const std::string& name) {
   PointCounter counter;
   static_cast<void>(nlohmann::json::sax_parse(text, &counter));  // errors: reported by parse
   if (counter.points > trajectory::kMaxTrajectoryPoints) {
-    throw UsageError("'" + file + "': \"points\" has more than " +
+    throw UsageError("'" + name + "': \"points\" has more than " +
                      std::to_string(trajectory::kMaxTrajectoryPoints) +
                      " points: above the cap (MAX_TRAJECTORY_POINTS)");
   }
@@ -144,12 +149,12 @@ std::vector<trajectory::TrajectoryPoint> points_from_plan_file(const std::string
   try {
     document = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& error) {  // parse_error, out_of_range (number overflow)
-    throw UsageError("'" + file + "' is not JSON: " + error.what());
+    throw UsageError("'" + name + "' is not JSON: " + error.what());
   }
   try {
     return points_from_plan_json(document);
   } catch (const UsageError& error) {
-    throw UsageError("'" + file + "': " + error.what());
+    throw UsageError("'" + name + "': " + error.what());
   }
 }
 

@@ -43,4 +43,9 @@ inline constexpr std::uintmax_t kMaxTrajectoryFileBytes = std::uintmax_t{64} << 
 /// (while it is read, before the first point beyond), or what points_from_plan_json refuses.
 std::vector<trajectory::TrajectoryPoint> points_from_plan_file(const std::string& file);
 
+/// The points of the text of a file named `name`: what points_from_plan_file refuses once the file
+/// is read (the points counted before a document is built).
+std::vector<trajectory::TrajectoryPoint> points_from_plan_text(const std::string& text,
+                                                               const std::string& name);
+
 }  // namespace fivebar::cli
