@@ -375,10 +375,8 @@ TEST(PlanResponseType, TradesDataKeysAndKeyHashesWithCyclonesOwnSertype) {
   EXPECT_EQ(dds_delete(generic_writer), DDS_RETCODE_OK);
 }
 
-// Issue 18: under ThreadSanitizer plannerd's worker and its listener, both writing replies, wrote
-// the same transmit buffer of Cyclone's (the iovec to_ser_ref fills), ordered by Cyclone's own
-// locks, which TSan does not see. Two threads write through one writer at once; every reply
-// arrives whole.
+// Two threads write replies through one writer at once, as plannerd's worker and its listener do
+// (issue 18); every reply arrives whole.
 TEST(PlanResponseType, RepliesWrittenFromTwoThreadsAtOnceArriveWhole) {
   Participant participant(test::domain(34));
   Topic<Response> topic(participant, "test/plan_response");
