@@ -439,7 +439,7 @@ void finish_motion(ToppMotion motion, bool exceeds, const dynamics::DynamicModel
 }
 
 /// A jerk-limited motion along `path` with ramps as wide as `ramps` (the first profile's),
-/// slowed down where its samples exceed a limit: every grid point within a ramp width (in time)
+/// slowed down where its samples exceed a limit: every grid point within half a ramp width
 /// of a sample that needs the slow-down k gets its limits lowered as k would lower them (velocity
 /// by 1/k, acceleration and torque by 1/k^2) and the profile is computed again, up to
 /// kLocalRounds times; what then remains is removed uniformly. `result` (the first profile) gets
