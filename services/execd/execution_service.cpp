@@ -3,6 +3,8 @@
 #include <cmath>
 #include <future>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <utility>
 
@@ -40,6 +42,8 @@ CommandKey key_of(const fivebar_ExecutionCommand& command) {
 }
 
 constexpr std::string_view kPlayback = "playback:";
+/// How long start() waits for the loop's first report [s].
+constexpr std::chrono::seconds kFirstReportTimeout{10};
 
 /// The drive --drive names: the simulated plant, or the playback of the robot's joint states in a
 /// run log (its encoders those of the plant options). Throws dds::UsageError when the log cannot
@@ -127,6 +131,20 @@ void ExecutionService::start() {
   });
   ready.wait();
   publisher_thread_ = std::thread([this] { publish(); });
+  {
+    // Commands are taken once the robot's position is known: a command resent to a restarted
+    // execd, already in its reader, is decided from where the robot is.
+    std::unique_lock lock(latest_mutex_);
+    if (!position_known_.wait_for(lock, kFirstReportTimeout, [this] { return latest_.known; })) {
+      lock.unlock();
+      loop_.request_stop();
+      loop_thread_.join();
+      publisher_thread_.join();
+      started_ = false;
+      throw std::runtime_error("the control loop reported no position within " +
+                               std::to_string(kFirstReportTimeout.count()) + " s");
+    }
+  }
   worker_thread_ = std::thread([this] { work(); });
   commands_thread_ = std::thread([this] { read_commands(); });
 }
@@ -464,8 +482,11 @@ void ExecutionService::publish() {
       published_changes = report.changes;
       published_control = status->control_changes;
       status_stamp = report.stamp;
-      std::scoped_lock lock(latest_mutex_);
-      latest_.known = true;
+      std::unique_lock lock(latest_mutex_);
+      if (!latest_.known) {
+        latest_.known = true;
+        position_known_.notify_all();
+      }
       latest_.q = report.step.q;
       latest_.state = report.step.state;
       latest_.sequence = report.sequence;

@@ -140,6 +140,7 @@ class ExecutionService {
 
   mutable std::mutex latest_mutex_;
   Latest latest_;
+  std::condition_variable position_known_;  ///< latest_.known became true
 
   mutable std::mutex control_mutex_;  ///< control_, lease_ and lease_writer_ between threads
   execution::ControlOwnership control_;

@@ -1,5 +1,6 @@
 // fivebar-execd as a real process on loopback, driven by the CLI and by a raw DDS client
-// (DESIGN.md §7). Domains 200-209, 146, 151-152; control ownership 130-134; the playback drive 75.
+// (DESIGN.md §7). Domains 200-209, 146, 151-152, 72; control ownership 130-134; the playback
+// drive 75.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -552,6 +553,55 @@ TEST(Execution, AnExecuteWhoseAckIsLostIsAnsweredByARestartedExecdBeforeTheAttem
   EXPECT_EQ(ack->command_id, command->command_id);
   EXPECT_TRUE(ack->accepted) << dds::view(ack->reason);
   EXPECT_EQ(restarted->stop(), 0);
+}
+
+// A restarted execd took a command that reached it as it started, before its control loop had
+// reported once, and refused it: "the robot's position is not known yet" (issue 18, seen in CI
+// under load). A client sends commands every 2 ms from before execd starts, eight starts in a row;
+// before the fix one run of this test in three saw the refusal here.
+TEST(Execution, ACommandInTheReaderOfAStartingExecdIsDecidedFromTheRobotsPosition) {
+  Mesh mesh(72);
+  dds::Topic<fivebar_ExecutionCommand> command_topic(mesh.participant(),
+                                                     fivebar_topic_names_EXECUTION_COMMAND);
+  dds::Topic<fivebar_ExecutionAck> ack_topic(mesh.participant(), fivebar_topic_names_EXECUTION_ACK);
+  dds::Writer<fivebar_ExecutionCommand> commands(mesh.participant(), command_topic,
+                                                 dds::writer_qos(dds::Profile::Command));
+  dds::Reader<fivebar_ExecutionAck> acks(mesh.participant(), ack_topic,
+                                         dds::reader_qos(dds::Profile::Command));
+  dds::SampleBuffer<fivebar_ExecutionAck> buffer(256);
+  dds::Sample<fivebar_ExecutionCommand> command;
+  command->kind = fivebar_COMMAND_EXECUTE;
+  wire::points_to_wire(move(kHome, kAway).points, command->points);
+  for (int start = 0; start < 8; ++start) {
+    SCOPED_TRACE("execd start " + std::to_string(start));
+    const std::string client = "starting-execd-" + std::to_string(start);
+    ASSERT_TRUE(dds::set_string(command->client_id, client));
+    std::atomic<bool> answered{false};
+    std::thread sending([&] {
+      for (std::uint64_t id = 1; id <= 5'000 && !answered; ++id) {  // 10 s at most
+        command->command_id = id;
+        static_cast<void>(commands.write(*command));
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      }
+    });
+    auto execd = mesh.execd({}, "execd_" + std::to_string(start));
+    int accepted = 0;
+    for (int wait = 0; wait < 100 && accepted == 0; ++wait) {  // 10 s at most
+      if (!acks.wait_for_data(DDS_MSECS(100))) continue;
+      const auto taken = acks.take(buffer);
+      for (std::size_t k = 0; k < taken.count; ++k) {
+        if (!buffer.valid(k) || dds::view(buffer[k].client_id) != client) continue;
+        answered = true;
+        if (buffer[k].accepted) ++accepted;
+        EXPECT_EQ(dds::view(buffer[k].reason).find("not known"), std::string_view::npos)
+            << dds::view(buffer[k].reason);
+      }
+    }
+    answered = true;
+    sending.join();
+    EXPECT_GE(accepted, 1);
+    EXPECT_EQ(execd->stop(), 0);
+  }
 }
 
 /// The first status of a running execution (the CLI process's) past `elapsed` [s] along.
