@@ -27,3 +27,11 @@ constraints:
   planning: {max_velocity: 52, max_acceleration_kinematic: 220, max_acceleration_dynamic: 500, max_jerk: 60000, max_torque: 20}
   robot: {max_velocity: 52, max_acceleration_kinematic: 240, max_acceleration_dynamic: 1000, max_jerk: 60000, max_torque: 22}
   restricted: {max_velocity: 52, max_acceleration_kinematic: 10, max_acceleration_dynamic: 10, max_jerk: 60000, max_torque: 1}
+# Motor friction, optional (absent: none). Not published for this robot, so not given; a robot
+# whose drives were identified adds, per motor (one number for both, or [motor 1, motor 2]):
+# friction:
+#   viscous: [0.05, 0.05]    # [N m s/rad], at most 100
+#   coulomb: [0.3, 0.3]      # [N m], below constraints.robot.max_torque
+#   coulomb_velocity: 0.01   # Coulomb torque = coulomb tanh(qd / this) [rad/s], in (0, 1]; optional
+# The planners then hold the torque limits for the model's torque plus this friction, the
+# simulated plant of fivebar-execd has it and its controller compensates it.

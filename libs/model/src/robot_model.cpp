@@ -78,6 +78,24 @@ void require_within_robot(const ConstraintSet& set, const ConstraintSet& robot,
   }
 }
 
+/// Each coefficient within its bound, the Coulomb torques below `max_torque` [N m].
+void validate_friction(const MotorFriction& friction, double max_torque) {
+  for (const std::size_t motor : {std::size_t{0}, std::size_t{1}}) {
+    const std::string which = " (motor " + std::to_string(motor + 1) + ")";
+    const double viscous = friction.viscous[motor];
+    const double coulomb = friction.coulomb[motor];
+    require_non_negative(viscous, "friction.viscous");
+    require_at_most(viscous, bounds::kMaxViscousFriction, "friction.viscous", "N m s/rad" + which);
+    require_non_negative(coulomb, "friction.coulomb");
+    require(coulomb < max_torque, "friction.coulomb",
+            "must be below constraints.robot.max_torque = " + shortest(max_torque) +
+                " N m (the drives could not move the motor), not " + shortest(coulomb) + which);
+  }
+  require_positive(friction.coulomb_velocity, "friction.coulomb_velocity");
+  require_at_most(friction.coulomb_velocity, bounds::kMaxCoulombVelocity,
+                  "friction.coulomb_velocity", "rad/s");
+}
+
 ConstraintSet constraint_set(double velocity, double accel_kinematic, double accel_dynamic,
                              double jerk, double torque) {
   return {velocity, accel_kinematic, accel_dynamic, jerk, torque};
@@ -164,6 +182,7 @@ void RobotModel::validate() const {
   require_within_robot(planning, robot, "constraints.planning");
   require_within_robot(restricted, robot, "constraints.restricted");
   require(!working_modes.empty(), "working_modes", "must name at least one working mode");
+  validate_friction(friction, robot.max_torque);
 }
 
 bool RobotModel::allows(WorkingMode mode) const {

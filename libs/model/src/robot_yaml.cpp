@@ -1,7 +1,9 @@
 // YAML form of a robot description. Lengths in metres, masses in kg, inertias in kg m^2, limits in
-// SI; interference angles in degrees (keys end in _deg) because people edit these files.
+// SI; interference angles in degrees (keys end in _deg) because people edit these files. The
+// optional friction block gives one number for both motors or a list [motor 1, motor 2].
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -53,18 +55,33 @@ class StrictMap {
 
   bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
 
-  double number(const std::string& key) {
-    const YAML::Node child = required(key);
-    if (!child.IsScalar()) fail(child, field(key), "must be a number");
+  /// The finite number held by `child`, the value of `field`.
+  double number_in(const YAML::Node& child, const std::string& field) const {
+    if (!child.IsScalar()) fail(child, field, "must be a number");
     const std::string text = child.Scalar();
     double value = 0.0;
     try {
       value = child.as<double>();
     } catch (const YAML::Exception&) {
-      fail(child, field(key), "'" + text + "' is not a number");
+      fail(child, field, "'" + text + "' is not a number");
     }
-    if (!std::isfinite(value)) fail(child, field(key), "must be a finite number, not " + text);
+    if (!std::isfinite(value)) fail(child, field, "must be a finite number, not " + text);
     return value;
+  }
+
+  double number(const std::string& key) { return number_in(required(key), field(key)); }
+
+  /// One value per motor: a number for both, or a list of two [q1, q3].
+  std::array<double, 2> per_motor(const std::string& key) {
+    const YAML::Node child = required(key);
+    if (child.IsScalar()) {
+      const double both = number_in(child, field(key));
+      return {both, both};
+    }
+    if (!child.IsSequence() || child.size() != 2) {
+      fail(child, field(key), "must be a number or a list of two numbers [motor 1, motor 2]");
+    }
+    return {number_in(child[0], field(key)), number_in(child[1], field(key))};
   }
 
   double number_or(const std::string& key, double fallback) {
@@ -216,6 +233,15 @@ RobotModel robot_from_yaml(const std::string& yaml_text, const std::string& sour
   robot.robot = read_constraints(constraints.map("robot"));
   robot.restricted = read_constraints(constraints.map("restricted"));
   constraints.finish();
+
+  if (doc.has("friction")) {
+    StrictMap friction = doc.map("friction");
+    robot.friction.viscous = friction.per_motor("viscous");
+    robot.friction.coulomb = friction.per_motor("coulomb");
+    robot.friction.coulomb_velocity =
+        friction.number_or("coulomb_velocity", robot.friction.coulomb_velocity);
+    friction.finish();
+  }
   doc.finish();
 
   try {
@@ -276,6 +302,17 @@ std::string robot_to_yaml(const RobotModel& robot) {
   emit_constraints(out, "robot", robot.robot);
   emit_constraints(out, "restricted", robot.restricted);
   out << YAML::EndMap;
+  if (robot.friction.any()) {
+    const MotorFriction& friction = robot.friction;
+    out << YAML::Key << "friction" << YAML::Value << YAML::BeginMap;
+    for (const auto& [key, values] :
+         {std::pair{"viscous", friction.viscous}, std::pair{"coulomb", friction.coulomb}}) {
+      out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq << shortest(values[0])
+          << shortest(values[1]) << YAML::EndSeq;
+    }
+    out << YAML::Key << "coulomb_velocity" << YAML::Value << shortest(friction.coulomb_velocity);
+    out << YAML::EndMap;
+  }
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }

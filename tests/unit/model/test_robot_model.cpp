@@ -36,6 +36,9 @@ void expect_same(const RobotModel& a, const RobotModel& b) {
   EXPECT_DOUBLE_EQ(a.robot.max_torque, b.robot.max_torque);
   EXPECT_DOUBLE_EQ(a.restricted.max_torque, b.restricted.max_torque);
   EXPECT_EQ(a.working_modes, b.working_modes);
+  EXPECT_EQ(a.friction.viscous, b.friction.viscous);
+  EXPECT_EQ(a.friction.coulomb, b.friction.coulomb);
+  EXPECT_DOUBLE_EQ(a.friction.coulomb_velocity, b.friction.coulomb_velocity);
 }
 
 TEST(RobotModel, BuiltInRobotsValidate) {
@@ -70,6 +73,88 @@ TEST(RobotYaml, SaveThenLoadRoundTrips) {
   save_robot(robot, path);
   expect_same(load_robot(path), robot);
   std::filesystem::remove(path);
+}
+
+/// The shipped DexTAR file with a friction block appended.
+std::string dextar_with_friction(const std::string& block) {
+  std::ifstream in(kRobots / "dextar.yaml");
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()) +
+         "friction:\n" + block;
+}
+
+TEST(RobotYaml, FrictionIsReadPerMotorOrForBoth) {
+  const RobotModel robot = robot_from_yaml(
+      dextar_with_friction("  viscous: [0.05, 0.04]\n  coulomb: 0.3\n  coulomb_velocity: 0.02\n"),
+      "friction.yaml");
+  EXPECT_EQ(robot.friction.viscous, (std::array<double, 2>{0.05, 0.04}));
+  EXPECT_EQ(robot.friction.coulomb, (std::array<double, 2>{0.3, 0.3}));
+  EXPECT_DOUBLE_EQ(robot.friction.coulomb_velocity, 0.02);
+  // Without coulomb_velocity: the default smoothing.
+  EXPECT_DOUBLE_EQ(
+      robot_from_yaml(dextar_with_friction("  viscous: 0.0\n  coulomb: 0.1\n"), "friction.yaml")
+          .friction.coulomb_velocity,
+      MotorFriction{}.coulomb_velocity);
+  // The fuzz seed with the block loads too.
+  EXPECT_TRUE(load_robot(std::filesystem::path(FIVEBAR_SOURCE_DIR) /
+                         "tests/fuzz/corpus/robot_yaml/dextar_friction.yaml")
+                  .friction.any());
+}
+
+TEST(RobotYaml, WithoutAFrictionBlockTheRobotHasNone) {
+  EXPECT_FALSE(load_robot(kRobots / "dextar.yaml").friction.any());
+  EXPECT_FALSE(dextar().friction.any());
+  EXPECT_FALSE(rp5ah().friction.any());
+  // Nor does its YAML form gain one.
+  EXPECT_EQ(robot_to_yaml(dextar()).find("friction"), std::string::npos);
+}
+
+TEST(RobotYaml, FrictionRoundTrips) {
+  RobotModel robot = dextar();
+  robot.friction.viscous = {0.05, 0.07};
+  robot.friction.coulomb = {0.3, 0.2};
+  robot.friction.coulomb_velocity = 0.005;
+  expect_same(robot_from_yaml(robot_to_yaml(robot), "round.yaml"), robot);
+}
+
+TEST(RobotYaml, BadFrictionIsRefusedNamingTheField) {
+  const auto refused = [](const std::string& block) {
+    try {
+      robot_from_yaml(dextar_with_friction(block), "bad.yaml");
+    } catch (const ModelError& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(refused("  viscous: -0.1\n  coulomb: 0.3\n"),
+            "bad.yaml:37: friction.viscous: must not be negative");
+  EXPECT_EQ(refused("  viscous: [0.1, 500]\n  coulomb: 0.3\n"),
+            "bad.yaml:37: friction.viscous: must not exceed 100 N m s/rad (motor 2), not 500");
+  EXPECT_EQ(refused("  viscous: 0.1\n  coulomb: [0.3, 22]\n"),
+            "bad.yaml:38: friction.coulomb: must be below constraints.robot.max_torque = 22 N m "
+            "(the drives could not move the motor), not 22 (motor 2)");
+  EXPECT_EQ(refused("  viscous: 0.1\n  coulomb: .nan\n"),
+            "bad.yaml:38: friction.coulomb: must be a finite number, not .nan");
+  EXPECT_EQ(refused("  viscous: [0.1, 0.2, 0.3]\n  coulomb: 0.3\n"),
+            "bad.yaml:37: friction.viscous: must be a number or a list of two numbers [motor 1, "
+            "motor 2]");
+  EXPECT_EQ(refused("  viscous: 0.1\n  coulomb: 0.3\n  coulomb_velocity: 0\n"),
+            "bad.yaml:39: friction.coulomb_velocity: must be positive");
+  EXPECT_EQ(refused("  viscous: 0.1\n  coulomb: 0.3\n  coulomb_velocity: 5\n"),
+            "bad.yaml:39: friction.coulomb_velocity: must not exceed 1 rad/s, not 5");
+  EXPECT_EQ(refused("  viscous: 0.1\n  coulomb: 0.3\n  stiction: 0.5\n"),
+            "bad.yaml:39: friction.stiction: unknown key");
+  EXPECT_EQ(refused("  coulomb: 0.3\n"), "bad.yaml:36: friction.viscous: missing field");
+  EXPECT_EQ(refused("  viscous: slippery\n  coulomb: 0.3\n"),
+            "bad.yaml:37: friction.viscous: 'slippery' is not a number");
+}
+
+TEST(RobotModel, BuiltInsWithBadFrictionAreRefused) {
+  RobotModel robot = dextar();
+  robot.friction.coulomb[0] = -1.0;
+  EXPECT_THROW(robot.validate(), ModelError);
+  robot = dextar();
+  robot.friction.viscous[1] = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(robot.validate(), ModelError);
 }
 
 TEST(RobotYaml, ResolveNamesBuiltInsAndFiles) {

@@ -21,6 +21,9 @@ inline constexpr double kMaxPeakTorque = 1000.0;  ///< drive saturation [N m]
 inline constexpr double kMaxVelocity = 1000.0;    ///< [rad/s]
 inline constexpr double kMaxAcceleration = 1e6;   ///< [rad/s^2]
 inline constexpr double kMaxJerk = 1e9;           ///< [rad/s^3]
+
+inline constexpr double kMaxViscousFriction = 100.0;  ///< of one motor [N m s/rad]
+inline constexpr double kMaxCoulombVelocity = 1.0;    ///< Coulomb tanh smoothing [rad/s]
 }  // namespace bounds
 
 /// Lengths of the five-bar chain (DESIGN.md §2-3), each in [kMinLength, kMaxLength]; the chain
@@ -64,6 +67,20 @@ struct ConstraintSet {
   double max_torque = 0.0;                  ///< (0, peak_torque] [N m]
 };
 
+/// Friction of the two motors (q1, q3), opposing their rates: viscous qd + coulomb tanh(qd /
+/// coulomb_velocity) [N m] (dynamics::Friction computes it). All zero: none (the default).
+struct MotorFriction {
+  std::array<double, 2> viscous{};  ///< [0, kMaxViscousFriction] [N m s/rad]
+  /// [0, constraints.robot.max_torque): below it, or the drives could not move the motor [N m]
+  std::array<double, 2> coulomb{};
+  double coulomb_velocity = 0.01;  ///< (0, kMaxCoulombVelocity] [rad/s]
+
+  /// True when some coefficient is not zero.
+  bool any() const {
+    return viscous != std::array<double, 2>{} || coulomb != std::array<double, 2>{};
+  }
+};
+
 /// Error raised by validation and by the YAML loader; the message names the place and the field.
 class ModelError : public std::runtime_error {
  public:
@@ -84,6 +101,9 @@ struct RobotModel {
   ConstraintSet restricted;  ///< thesis table 25: inside the restricted distal-angle band
   std::vector<WorkingMode> working_modes{kAllWorkingModes.begin(), kAllWorkingModes.end()};
   double peak_torque = 60.6;  ///< drive saturation, (0, kMaxPeakTorque] [N m]
+  /// Of the motors: the planners hold the torque limits with it, the simulated plant has it and
+  /// the controller compensates it (none on the built-in robots: not published).
+  MotorFriction friction;
 
   /// Throws ModelError "field: what" naming the first field that is not finite or breaks a bound
   /// documented on it.
