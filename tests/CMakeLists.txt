@@ -48,6 +48,7 @@ fivebar_add_test(test_plot
 fivebar_add_test(test_trajectory
   SOURCES unit/trajectory/test_straight_line.cpp unit/trajectory/test_validator.cpp
           unit/trajectory/test_trajectory_planner.cpp unit/trajectory/test_trajectory.cpp
+          unit/trajectory/test_friction_planning.cpp
   LIBS fivebar::trajectory)
 # Starts and goals free by the exact kinematics in cells blocked at their centre (issue 21).
 fivebar_add_test(test_goals_near_interference

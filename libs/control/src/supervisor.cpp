@@ -148,12 +148,13 @@ CheckResult Supervisor::prepare(trajectory::Trajectory candidate, const Joints& 
     const model::ConstraintSet& set = restricted[i] ? robot.restricted : robot.robot;
     const auto torque = model.inverse(s.position, s.velocity, s.acceleration);
     if (!torque.ok()) return {Violation::Singular, i, -1, 0.0, 0.0};
-    const Vec2 model_torque = torque.value + controller_.options().friction.torque(s.velocity);
+    const Vec2 drive =
+        trajectory::drive_torque(torque.value, s.velocity, controller_.options().friction);
     for (auto bad : {over_limit(s.velocity, set.max_velocity * slack, Violation::Velocity, i),
                      over_limit(s.acceleration, set.max_acceleration_dynamic * slack,
                                 Violation::Acceleration, i),
                      over_limit(s.effort, set.max_torque * slack, Violation::Torque, i),
-                     over_limit(model_torque, set.max_torque * slack, Violation::Torque, i)}) {
+                     over_limit(drive, set.max_torque * slack, Violation::Torque, i)}) {
       if (!bad.ok()) return bad;
     }
   }

@@ -47,6 +47,7 @@ DynamicModel::DynamicModel(model::RobotModel robot, double type2_tolerance)
     : five_bar_(std::move(robot)),
       arm_1_(five_bar_.robot(), 0),
       arm_2_(five_bar_.robot(), 1),
+      friction_(Friction::of(five_bar_.robot().friction)),
       type2_tolerance_(type2_tolerance) {
   if (!(type2_tolerance >= 0.0 && type2_tolerance < 1.0)) {
     throw model::ModelError("dynamics: type2_tolerance must be in [0, 1)");

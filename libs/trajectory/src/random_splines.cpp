@@ -30,12 +30,14 @@ struct Timing {
   double objective = kInfinity;
 };
 
-/// T = max(T_opt, T*, T_L) within [T_L, T_R]; nothing when no T fits or the dynamics fail.
-std::optional<Timing> time_spline(const CubicSplineMotion& normalized,
-                                  const dynamics::DynamicModel& model,
-                                  const model::ConstraintSet& limits, double mu, int samples) {
-  const NormalizedDynamics dyn =
-      normalized_dynamics(normalized, model, limits.max_torque, mu, samples);
+/// T = max(T_opt, T*, T_L) within [T_L, T_R] for the torque limit `max_torque` [N m]; nothing
+/// when no T fits or the dynamics fail.
+std::optional<Timing> time_spline_within(const CubicSplineMotion& normalized,
+                                         const dynamics::DynamicModel& model,
+                                         const model::ConstraintSet& limits, double max_torque,
+                                         double mu, int samples) {
+  if (!(max_torque > 0.0)) return std::nullopt;
+  const NormalizedDynamics dyn = normalized_dynamics(normalized, model, max_torque, mu, samples);
   if (dyn.status != dynamics::Status::Ok || !dyn.torque_interval.feasible) return std::nullopt;
   const double bound =
       velocity_acceleration_bound(normalized, limits.max_velocity, limits.max_acceleration_dynamic);
@@ -45,6 +47,23 @@ std::optional<Timing> time_spline(const CubicSplineMotion& normalized,
     return std::nullopt;
   }
   return Timing{duration, dyn.coefficients.objective(duration)};
+}
+
+/// time_spline_within the torque limit, less what the model's friction may take of it: the
+/// normalized torque scales as 1 / T^2 and friction does not, so the motors' share, at most
+/// Fv |qd| + Fc with the rates of the spline timed without friction (slower timings have lower
+/// rates), is held back from the limit and the spline timed again.
+std::optional<Timing> time_spline(const CubicSplineMotion& normalized,
+                                  const dynamics::DynamicModel& model,
+                                  const model::ConstraintSet& limits, double mu, int samples) {
+  const auto rigid = time_spline_within(normalized, model, limits, limits.max_torque, mu, samples);
+  const dynamics::Friction& friction = model.friction();
+  if (!rigid || !(friction.viscous.array() > 0.0 || friction.coulomb.array() > 0.0).any()) {
+    return rigid;
+  }
+  const Joints peak_rate = normalized.peaks().velocity / rigid->duration;
+  const double reserve = (friction.viscous.cwiseProduct(peak_rate) + friction.coulomb).maxCoeff();
+  return time_spline_within(normalized, model, limits, limits.max_torque - reserve, mu, samples);
 }
 
 /// The normalized spline sampled at most the checker's step apart, every sample free (not

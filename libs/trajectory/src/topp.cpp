@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "fivebar/trajectory/trajectory.hpp"
+
 namespace fivebar::trajectory {
 namespace {
 
@@ -164,8 +166,7 @@ bool sample_excess(const ToppMotion& motion, const dynamics::DynamicModel& model
     const JointState state = motion.at(t);
     const auto tau = model.inverse(state.position, state.velocity, state.acceleration);
     if (!tau.ok()) return false;
-    const Joints effort = tau.value + options.friction.torque(state.velocity);
-    const double torque = std::max(tau.value.cwiseAbs().maxCoeff(), effort.cwiseAbs().maxCoeff());
+    const double torque = drive_torque(tau.value, state.velocity, options.friction).maxCoeff();
     double factor =
         std::max({1.0, state.velocity.cwiseAbs().maxCoeff() / limits.velocity,
                   std::sqrt(state.acceleration.cwiseAbs().maxCoeff() / limits.acceleration),

@@ -345,6 +345,7 @@ Found topp_on_cartesian_path(const Context& context, const Attempt& attempt,
   limits.jerk = context.limits.max_jerk;
   ToppOptions timing;
   timing.sample_period = context.query.sample_period;
+  timing.friction = context.dynamics.friction();
   const ToppResult timed = parameterize(JointPath(waypoints), context.dynamics, limits, timing);
   if (!timed.ok()) {
     outcome.message = "cartesian path: " + timed.message;
@@ -495,6 +496,7 @@ void try_time_optimal(const Context& context, const std::vector<StartCandidate>&
         restricted ? context.dynamics.robot().restricted : context.limits;
     TimeOptimalOptions options;
     options.sample_period = context.query.sample_period;
+    options.friction = context.dynamics.friction();
     if (context.query.limits.max_jerk > 0.0) options.max_jerk = set.max_jerk;
     const TimeOptimalResult found =
         plan_time_optimal(context.dynamics, context.paths, start_joints, goals, set, restricted,

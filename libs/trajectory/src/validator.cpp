@@ -142,7 +142,7 @@ class Checker {
     return true;
   }
 
-  /// Limits at sample i, torque recomputed by the dynamic model.
+  /// Limits at sample i, torque recomputed by the dynamic model, the drives' with its friction.
   bool check_sample(std::size_t i, const Limits& limits) {
     const TrajectoryPoint& p = trajectory_.points[i];
     const double slack = 1.0 + options_.relative_tolerance;
@@ -168,7 +168,8 @@ class Checker {
            std::string(torque.message()) + " at " + format_time(p.time));
       return false;
     }
-    const double peak_torque = torque.value.cwiseAbs().maxCoeff(&torque_joint);
+    const double peak_torque =
+        drive_torque(torque.value, p.velocity, dynamics_.friction()).maxCoeff(&torque_joint);
     report_.peak_torque_ratio = std::max(report_.peak_torque_ratio, peak_torque / limits.torque);
     if (peak_torque > limits.torque * slack) {
       return over(

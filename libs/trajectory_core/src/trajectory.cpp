@@ -122,4 +122,8 @@ SampleResult sample(const Motion& motion, Method method, double period,
   return result;
 }
 
+Joints drive_torque(const Joints& tau, const Joints& velocity, const dynamics::Friction& friction) {
+  return tau.cwiseAbs().cwiseMax((tau + friction.torque(velocity)).cwiseAbs());
+}
+
 }  // namespace fivebar::trajectory

@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "fivebar/dynamics/arm_model.hpp"
+#include "fivebar/dynamics/friction.hpp"
 #include "fivebar/kinematics/five_bar.hpp"
 
 namespace fivebar::dynamics {
@@ -75,6 +76,9 @@ class DynamicModel {
 
   const kinematics::FiveBar& kinematics() const { return five_bar_; }
   const model::RobotModel& robot() const { return five_bar_.robot(); }
+  /// The motors' friction of the robot description; not in inverse() or forward(), which are the
+  /// rigid bodies' (the planners add it to the torque limits, the plant to its motion).
+  const Friction& friction() const { return friction_; }
   /// Configurations with |sin(distal angle)| <= this are treated as type-2 singular [-].
   double type2_tolerance() const { return type2_tolerance_; }
 
@@ -109,6 +113,7 @@ class DynamicModel {
   kinematics::FiveBar five_bar_;
   ArmModel arm_1_;
   ArmModel arm_2_;
+  Friction friction_;
   double type2_tolerance_;
 };
 

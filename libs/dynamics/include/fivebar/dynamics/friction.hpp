@@ -3,6 +3,8 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "fivebar/model/robot_model.hpp"
+
 namespace fivebar::dynamics {
 
 /// Joint friction of both motors: viscous plus Coulomb, the Coulomb step smoothed by a tanh so
@@ -11,6 +13,12 @@ struct Friction {
   Eigen::Vector2d viscous = Eigen::Vector2d::Zero();  ///< [N m s/rad]
   Eigen::Vector2d coulomb = Eigen::Vector2d::Zero();  ///< [N m]
   double coulomb_velocity = 0.01;  ///< the Coulomb torque is Fc tanh(qd / this) [rad/s]
+
+  /// The friction a robot description gives its motors.
+  static Friction of(const model::MotorFriction& motors) {
+    return {Eigen::Vector2d(motors.viscous[0], motors.viscous[1]),
+            Eigen::Vector2d(motors.coulomb[0], motors.coulomb[1]), motors.coulomb_velocity};
+  }
 
   /// True when every coefficient is finite and >= 0 and coulomb_velocity > 0.
   bool valid() const {

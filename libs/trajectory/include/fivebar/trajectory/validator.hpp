@@ -38,12 +38,14 @@ struct ValidationReport {
   bool enters_restricted = false;        ///< some checked configuration lies in the band
   double peak_velocity_ratio = 0.0;      ///< max |qd| / limit
   double peak_acceleration_ratio = 0.0;  ///< max |qdd| / limit
-  double peak_torque_ratio = 0.0;        ///< max |tau| / limit
+  double peak_torque_ratio = 0.0;        ///< max drive_torque / limit
 
   bool ok() const { return where.ok(); }
 };
 
-/// Checks every sample against the limits (torque recomputed by the dynamic model), rest at both
+/// Checks every sample against the limits (torque recomputed by the dynamic model, held to the
+/// limit with the model's friction by drive_torque; the stored effort must be the model's torque
+/// without it), rest at both
 /// ends, start and goal, continuity, and the motion checker's exact verdicts (interference,
 /// allowed modes, obstacles) at the samples and densely along the cubic Hermite curve between
 /// them. The restricted set replaces the full one when the trajectory enters the restricted band.

@@ -75,4 +75,10 @@ struct SampleResult {
 SampleResult sample(const Motion& motion, Method method, double period,
                     const dynamics::DynamicModel& dynamics);
 
+/// The torque a motion asks of the drives at one state, the one rule of the torque limits for the
+/// planners, the validator and the supervisor: per joint the larger of |tau| and |tau + friction
+/// at qd| [N m] (the drives overcome the motors' friction, which never brakes for the plan); tau
+/// is the rigid bodies' torque, DynamicModel::inverse (what a sample stores as its effort).
+Joints drive_torque(const Joints& tau, const Joints& velocity, const dynamics::Friction& friction);
+
 }  // namespace fivebar::trajectory
