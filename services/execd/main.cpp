@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <sstream>
+#include <tuple>
 
 #include "common/service_options.hpp"
 #include "execd/execution_service.hpp"
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   auto& supervisor = options.executor.supervisor;
   auto& realtime = options.loop.realtime;
   std::string initial;
+  // Friction of both motors; not given: the robot description's.
   double viscous = 0.0;
   double coulomb = 0.0;
   double viscous_compensation = 0.0;
@@ -58,10 +60,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--inertia-scale", plant.inertia_scale, "plant inertias / model's (mismatch)")
       ->capture_default_str();
-  app.add_option("--viscous-friction", viscous, "plant viscous friction of each motor [N m s/rad]")
-      ->capture_default_str();
-  app.add_option("--coulomb-friction", coulomb, "plant Coulomb friction of each motor [N m]")
-      ->capture_default_str();
+  const auto* viscous_option = app.add_option(
+      "--viscous-friction", viscous,
+      "plant viscous friction of each motor [N m s/rad] (default: the robot description's)");
+  const auto* coulomb_option = app.add_option(
+      "--coulomb-friction", coulomb,
+      "plant Coulomb friction of each motor [N m] (default: the robot description's)");
   app.add_option("--encoder-counts", plant.counts_per_turn, "encoder resolution [counts/turn]")
       ->capture_default_str();
   app.add_option("--encoder-bits", plant.counter_bits, "encoder counter width, wraps modulo 2^bits")
@@ -78,12 +82,12 @@ int main(int argc, char** argv) {
   // The controller and the supervisor.
   app.add_option("--pole", controller.pole, "triple pole of the computed-torque PID [1/s]")
       ->capture_default_str();
-  app.add_option("--viscous-compensation", viscous_compensation,
-                 "viscous friction the controller compensates [N m s/rad]")
-      ->capture_default_str();
-  app.add_option("--coulomb-compensation", coulomb_compensation,
-                 "Coulomb friction the controller compensates [N m]")
-      ->capture_default_str();
+  const auto* viscous_compensation_option = app.add_option(
+      "--viscous-compensation", viscous_compensation,
+      "viscous friction the controller compensates [N m s/rad] (default: the robot description's)");
+  const auto* coulomb_compensation_option = app.add_option(
+      "--coulomb-compensation", coulomb_compensation,
+      "Coulomb friction the controller compensates [N m] (default: the robot description's)");
   app.add_option("--max-tracking-error", supervisor.max_tracking_error,
                  "fault cutoff on |q_d - q| [rad]")
       ->capture_default_str();
@@ -109,13 +113,21 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   return fivebar::services::run_service(
       app, argc, argv, common, "execd", [&](const auto& logger, const auto& participant) {
-        plant.friction.viscous.setConstant(viscous);
-        plant.friction.coulomb.setConstant(coulomb);
-        controller.friction.viscous.setConstant(viscous_compensation);
-        controller.friction.coulomb.setConstant(coulomb_compensation);
+        const fivebar::model::RobotModel robot = fivebar::model::resolve_robot(options.robot);
+        // The plant has the robot's friction and the controller compensates it, unless told.
+        plant.friction = controller.friction = fivebar::dynamics::Friction::of(robot.friction);
+        for (const auto& [option, value, coefficients] :
+             {std::tuple{viscous_option, viscous, &plant.friction.viscous},
+              std::tuple{coulomb_option, coulomb, &plant.friction.coulomb},
+              std::tuple{viscous_compensation_option, viscous_compensation,
+                         &controller.friction.viscous},
+              std::tuple{coulomb_compensation_option, coulomb_compensation,
+                         &controller.friction.coulomb}}) {
+          if (option->count() > 0) coefficients->setConstant(value);
+        }
         if (!initial.empty()) options.initial = parse_joints(initial);
         auto identity = common.identity("fivebar-execd", fivebar::kVersion, fivebar::kGitCommit);
-        identity.robot_id = fivebar::model::resolve_robot(options.robot).name;
+        identity.robot_id = robot.name;
         // STARTING, with the robot: the claim
         contract::Heartbeat heartbeat(participant, identity);
         fivebar::execd::RobotClaimWatch claim(

@@ -1,6 +1,6 @@
 // fivebar-execd as a real process on loopback, driven by the CLI and by a raw DDS client
 // (DESIGN.md §7). Domains 200-209, 146, 151-152, 72; control ownership 130-134; the playback
-// drive 75.
+// drive 75; a robot file with friction 92.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -451,6 +451,56 @@ TEST(Execution, BusyIsRejectedUnlessPreemptingStopAbortsAndSigtermStopsCleanly) 
   EXPECT_NE(execd->log_text().find("fivebar-execd is stopping: drives off"), std::string::npos)
       << execd->log_text();
   EXPECT_NE(execd->log_text().find("drives off; control loop stopped"), std::string::npos);
+}
+
+TEST(Execution, ARobotFileWithFrictionIsPlannedForAndRunWithItsFriction) {
+  // Issue 24: the motors' friction of the robot file is in plannerd's torque limits, in execd's
+  // plant and in its controller's compensation.
+  Mesh mesh(92);
+  model::RobotModel robot = model::dextar();
+  robot.friction.viscous = {0.05, 0.05};
+  robot.friction.coulomb = {0.3, 0.3};
+  const std::string file = (mesh.dir() / "dextar_friction.yaml").string();
+  model::save_robot(robot, file);
+  auto envd = mesh.envd({"--robot", file});
+  auto plannerd = mesh.plannerd({"--robot", file});
+  auto execd = mesh.execd({"--robot", file, "--encoder-counts", "16777216"});
+  const auto [plan_code, plan] = cli_json(mesh, "plan --from-current --goal 50,300 --mm");
+  ASSERT_EQ(plan_code, 0) << plan;
+  ASSERT_EQ(plan["status"], "ok") << plan;
+  // Every sample within the limit for the stored torque plus the friction.
+  const dynamics::Friction friction = dynamics::Friction::of(robot.friction);
+  double peak = 0.0;
+  for (const auto& p : plan["points"]) {
+    const Vec2 qd(p["qd"][0].get<double>(), p["qd"][1].get<double>());
+    const Vec2 tau(p["tau"][0].get<double>(), p["tau"][1].get<double>());
+    peak = std::max(peak, (tau + friction.torque(qd)).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LE(peak, robot.planning.max_torque * (1.0 + 1e-6));
+
+  /// execute --goal 50,300 mm from the home of a fresh execd; its max tracking error [deg].
+  const auto execute = [&] {
+    const auto [code, result] = cli_json(mesh, "execute --goal 50,300 --mm");
+    EXPECT_EQ(code, 0) << result;
+    EXPECT_EQ(result["result"], "succeeded") << result;
+    return std::max(degrees(result["max_tracking_error"][0]),
+                    degrees(result["max_tracking_error"][1]));
+  };
+  // As small as on the frictionless robot (ExecuteGoalPlansFromWhereTheRobotIsAndRunsIt): the
+  // controller compensates the plant's friction...
+  const double compensated = execute();
+  execd.reset();
+  // ... which it does not when told to compensate none: the PID alone lags behind it.
+  execd = mesh.execd({"--robot", file, "--encoder-counts", "16777216", "--viscous-compensation",
+                      "0", "--coulomb-compensation", "0"},
+                     "execd-uncompensated");
+  const double uncompensated = execute();
+  std::printf(
+      "execute --goal with friction in the robot file: max tracking error %.4f deg, "
+      "%.4f deg without compensation\n",
+      compensated, uncompensated);
+  EXPECT_LT(compensated, 0.2);
+  EXPECT_LT(compensated, uncompensated);
 }
 
 TEST(Execution, ExecuteGoalPlansFromWhereTheRobotIsAndRunsIt) {
