@@ -43,6 +43,10 @@ int main(int argc, char** argv) {
   double coulomb = 0.0;
   double viscous_compensation = 0.0;
   double coulomb_compensation = 0.0;
+  const auto friction_option = [&](const std::string& name, double& value,
+                                   const std::string& what) {
+    return app.add_option(name, value, what + " (default: the robot description's)");
+  };
   fivebar::services::add_common_options(app, common);
   app.add_option("--robot", options.robot,
                  "built-in robot name (dextar, rp5ah) or YAML file; robot_id = its name")
@@ -60,12 +64,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--inertia-scale", plant.inertia_scale, "plant inertias / model's (mismatch)")
       ->capture_default_str();
-  const auto* viscous_option = app.add_option(
-      "--viscous-friction", viscous,
-      "plant viscous friction of each motor [N m s/rad] (default: the robot description's)");
-  const auto* coulomb_option = app.add_option(
-      "--coulomb-friction", coulomb,
-      "plant Coulomb friction of each motor [N m] (default: the robot description's)");
+  const auto* viscous_option = friction_option("--viscous-friction", viscous,
+                                               "plant viscous friction of each motor [N m s/rad]");
+  const auto* coulomb_option =
+      friction_option("--coulomb-friction", coulomb, "plant Coulomb friction of each motor [N m]");
   app.add_option("--encoder-counts", plant.counts_per_turn, "encoder resolution [counts/turn]")
       ->capture_default_str();
   app.add_option("--encoder-bits", plant.counter_bits, "encoder counter width, wraps modulo 2^bits")
@@ -82,12 +84,12 @@ int main(int argc, char** argv) {
   // The controller and the supervisor.
   app.add_option("--pole", controller.pole, "triple pole of the computed-torque PID [1/s]")
       ->capture_default_str();
-  const auto* viscous_compensation_option = app.add_option(
-      "--viscous-compensation", viscous_compensation,
-      "viscous friction the controller compensates [N m s/rad] (default: the robot description's)");
-  const auto* coulomb_compensation_option = app.add_option(
-      "--coulomb-compensation", coulomb_compensation,
-      "Coulomb friction the controller compensates [N m] (default: the robot description's)");
+  const auto* viscous_compensation_option =
+      friction_option("--viscous-compensation", viscous_compensation,
+                      "viscous friction the controller compensates [N m s/rad]");
+  const auto* coulomb_compensation_option =
+      friction_option("--coulomb-compensation", coulomb_compensation,
+                      "Coulomb friction the controller compensates [N m]");
   app.add_option("--max-tracking-error", supervisor.max_tracking_error,
                  "fault cutoff on |q_d - q| [rad]")
       ->capture_default_str();

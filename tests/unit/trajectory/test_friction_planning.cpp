@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include "fivebar/trajectory/trajectory_planner.hpp"
@@ -41,13 +42,14 @@ double peak_torque_ratio_with_friction(const Trajectory& trajectory) {
 class FrictionPlanningTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    rigid_ = new TrajectoryPlanner(model::dextar(), {});
+    rigid_ = std::make_unique<TrajectoryPlanner>(model::dextar(), workspace::MapOptions{});
     // The same map: friction changes no configuration.
-    with_friction_ = new TrajectoryPlanner(dextar_with_friction(), rigid_->map(), {});
+    with_friction_ = std::make_unique<TrajectoryPlanner>(dextar_with_friction(), rigid_->map(),
+                                                         workspace::ObstacleSet{});
   }
   static void TearDownTestSuite() {
-    delete with_friction_;
-    delete rigid_;
+    with_friction_.reset();
+    rigid_.reset();
   }
 
   /// Thesis move 1, (-20, 40) to (280, -70) mm.
@@ -59,12 +61,9 @@ class FrictionPlanningTest : public ::testing::Test {
     return query;
   }
 
-  static TrajectoryPlanner* rigid_;
-  static TrajectoryPlanner* with_friction_;
+  inline static std::unique_ptr<TrajectoryPlanner> rigid_;
+  inline static std::unique_ptr<TrajectoryPlanner> with_friction_;
 };
-
-TrajectoryPlanner* FrictionPlanningTest::rigid_ = nullptr;
-TrajectoryPlanner* FrictionPlanningTest::with_friction_ = nullptr;
 
 TEST_F(FrictionPlanningTest, TheDynamicModelCarriesTheRobotsFriction) {
   EXPECT_EQ(with_friction_->dynamics().friction().viscous, Vec2(0.05, 0.05));
