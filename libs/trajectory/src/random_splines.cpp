@@ -30,40 +30,37 @@ struct Timing {
   double objective = kInfinity;
 };
 
-/// T = max(T_opt, T*, T_L) within [T_L, T_R] for the torque limit `max_torque` [N m]; nothing
-/// when no T fits or the dynamics fail.
-std::optional<Timing> time_spline_within(const CubicSplineMotion& normalized,
-                                         const dynamics::DynamicModel& model,
-                                         const model::ConstraintSet& limits, double max_torque,
-                                         double mu, int samples) {
-  if (!(max_torque > 0.0)) return std::nullopt;
-  const NormalizedDynamics dyn = normalized_dynamics(normalized, model, max_torque, mu, samples);
+/// T = max(T_opt, T*, T_L) within [T_L, T_R]; nothing when no T fits or the dynamics fail. The
+/// model's friction takes its share of the torque limit: at most Fv |qd| + Fc on each joint, with
+/// the rates at that T (a longer T has lower rates), so T is then held to the T_L of the limit
+/// less that share, and the objective stays the rigid bodies' one at the T chosen.
+std::optional<Timing> time_spline(const CubicSplineMotion& normalized,
+                                  const dynamics::DynamicModel& model,
+                                  const model::ConstraintSet& limits, double mu, int samples) {
+  const NormalizedDynamics dyn =
+      normalized_dynamics(normalized, model, limits.max_torque, mu, samples);
   if (dyn.status != dynamics::Status::Ok || !dyn.torque_interval.feasible) return std::nullopt;
   const double bound =
       velocity_acceleration_bound(normalized, limits.max_velocity, limits.max_acceleration_dynamic);
-  const double duration =
+  double duration =
       std::max({dyn.coefficients.optimal_duration(), bound, dyn.torque_interval.lower});
   if (!std::isfinite(duration) || duration <= 0.0 || duration > dyn.torque_interval.upper) {
     return std::nullopt;
   }
-  return Timing{duration, dyn.coefficients.objective(duration)};
-}
-
-/// time_spline_within the torque limit, less what the model's friction may take of it: the
-/// normalized torque scales as 1 / T^2 and friction does not, so the motors' share, at most
-/// Fv |qd| + Fc with the rates of the spline timed without friction (slower timings have lower
-/// rates), is held back from the limit and the spline timed again.
-std::optional<Timing> time_spline(const CubicSplineMotion& normalized,
-                                  const dynamics::DynamicModel& model,
-                                  const model::ConstraintSet& limits, double mu, int samples) {
-  const auto rigid = time_spline_within(normalized, model, limits, limits.max_torque, mu, samples);
   const dynamics::Friction& friction = model.friction();
-  if (!rigid || !(friction.viscous.array() > 0.0 || friction.coulomb.array() > 0.0).any()) {
-    return rigid;
+  if ((friction.viscous.array() > 0.0 || friction.coulomb.array() > 0.0).any()) {
+    const Joints peak_rate = normalized.peaks().velocity / duration;
+    const double reserve = (friction.viscous.cwiseProduct(peak_rate) + friction.coulomb).maxCoeff();
+    if (!(limits.max_torque > reserve)) return std::nullopt;
+    const NormalizedDynamics within =
+        normalized_dynamics(normalized, model, limits.max_torque - reserve, mu, samples);
+    if (within.status != dynamics::Status::Ok || !within.torque_interval.feasible) {
+      return std::nullopt;
+    }
+    duration = std::max(duration, within.torque_interval.lower);
+    if (duration > within.torque_interval.upper) return std::nullopt;
   }
-  const Joints peak_rate = normalized.peaks().velocity / rigid->duration;
-  const double reserve = (friction.viscous.cwiseProduct(peak_rate) + friction.coulomb).maxCoeff();
-  return time_spline_within(normalized, model, limits, limits.max_torque - reserve, mu, samples);
+  return Timing{duration, dyn.coefficients.objective(duration)};
 }
 
 /// The normalized spline sampled at most the checker's step apart, every sample free (not

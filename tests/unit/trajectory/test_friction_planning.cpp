@@ -81,22 +81,27 @@ TEST_F(FrictionPlanningTest, EveryMethodOnTorqueLimitsHoldsThemWithTheRobotsFric
     expect_sound(with, *with_friction_, Vec2(0.280, -0.070));
     ASSERT_EQ(rigid.status, PlanStatus::Ok) << name << ": " << rigid.message;
     // Every sample within the limit for the model's torque plus the friction, which takes a share
-    // of the torque: the motion is slower than without friction.
+    // of the torque: the motion is no faster than without friction.
     EXPECT_LE(peak_torque_ratio_with_friction(with.trajectory), 1.0 + 1e-6) << name;
-    EXPECT_GT(with.trajectory.duration(), rigid.trajectory.duration()) << name;
+    EXPECT_GE(with.trajectory.duration(), rigid.trajectory.duration()) << name;
     std::printf("%s: %.6f s without friction, %.6f s with it\n", name.c_str(),
                 rigid.trajectory.duration(), with.trajectory.duration());
   }
 }
 
 TEST_F(FrictionPlanningTest, TheTimeOptimalMotionPlannedWithoutFrictionBreaksTheLimitWithIt) {
-  // Move 1 is torque-limited: planned without friction, its drives would need more than the
-  // limit to overcome the friction as well (the random splines' move 1 is not torque-limited).
+  // The time-optimal move 1 is torque-limited: planned without friction, its drives would need
+  // more than the limit to overcome the friction as well, so with friction it takes longer (the
+  // random splines' move 1 is not torque-limited).
   for (const std::optional<Method> method :
        {std::optional<Method>{}, std::optional{Method::TimeOptimal}}) {
     const PlanOutcome rigid = rigid_->plan(move_one(method));
+    const PlanOutcome with = with_friction_->plan(move_one(method));
     ASSERT_EQ(rigid.status, PlanStatus::Ok) << rigid.message;
+    ASSERT_EQ(with.status, PlanStatus::Ok) << with.message;
     EXPECT_GT(peak_torque_ratio_with_friction(rigid.trajectory), 1.0 + 1e-3);
+    EXPECT_GT(with.trajectory.duration(), rigid.trajectory.duration());
+    EXPECT_EQ(with.method, Method::TimeOptimal);
   }
 }
 
