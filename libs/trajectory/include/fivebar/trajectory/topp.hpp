@@ -54,9 +54,10 @@ struct ToppOptions {
   int intervals = 1000;         ///< grid intervals N along the path
   double sample_period = 1e-3;  ///< the result is checked at these samples [s]; 0: not checked
   bool build_motion = true;     ///< false: the profile and duration only (search loops)
-  /// Friction of the motors: the torque limits hold for the model's torque plus this, as the
-  /// drives see it (fivebar::sim's plant), and without it (friction never brakes for the plan;
-  /// execd's supervisor checks both).
+  /// Friction of the motors (TrajectoryPlanner gives the robot's, DynamicModel::friction): the
+  /// torque limits hold for the model's torque plus this, as the drives see it (fivebar::sim's
+  /// plant), and without it (friction never brakes for the plan): drive_torque, as the validator
+  /// and execd's supervisor check them.
   dynamics::Friction friction;
 
   /// Throws std::invalid_argument for fewer than 2 intervals or a negative period.
