@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -103,6 +104,30 @@ TEST_F(FrictionPlanningTest, TheTimeOptimalMotionPlannedWithoutFrictionBreaksThe
     EXPECT_GT(with.trajectory.duration(), rigid.trajectory.duration());
     EXPECT_EQ(with.method, Method::TimeOptimal);
   }
+}
+
+TEST_F(FrictionPlanningTest, TheCartesianPathHoldsTheTorqueLimitWithTheRobotsFriction) {
+  // The thesis's 150 mm circle in "-+" (CartesianCircleInOneMode), timed by TOPP-RA.
+  PlanQuery query;
+  const Vec2 centre(-0.23, -0.07);
+  for (int k = 0; k <= 24; ++k) {
+    const double angle = 2.0 * M_PI * k / 24;
+    query.cartesian_path.push_back(centre + 0.075 * Vec2(std::cos(angle), std::sin(angle)));
+  }
+  query.start_tool = query.cartesian_path.front();
+  query.start_mode = model::WorkingMode::MinusPlus;
+  const PlanOutcome rigid = rigid_->plan(query);
+  const PlanOutcome with = with_friction_->plan(query);
+  ASSERT_EQ(rigid.status, PlanStatus::Ok) << rigid.message;
+  ASSERT_EQ(with.status, PlanStatus::Ok) << with.message;
+  EXPECT_EQ(with.method, Method::CartesianPath);
+  EXPECT_LE(peak_torque_ratio_with_friction(with.trajectory), 1.0 + 1e-6);
+  // Torque-limited: planned without friction, the drives would need more than the limit. (The
+  // durations are not compared: the jerk ramps' local slow-downs are not monotone in the limits.)
+  EXPECT_GT(peak_torque_ratio_with_friction(rigid.trajectory), 1.0 + 1e-3);
+  std::printf("circle: %.6f s without friction (peak with it %.4f of the limit), %.6f s with it\n",
+              rigid.trajectory.duration(), peak_torque_ratio_with_friction(rigid.trajectory),
+              with.trajectory.duration());
 }
 
 TEST_F(FrictionPlanningTest, TheValidatorOfARobotWithFrictionRefusesAMotionPlannedWithoutIt) {
