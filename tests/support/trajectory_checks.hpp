@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "fivebar/trajectory/trajectory_planner.hpp"
 #include "fivebar/trajectory/validator.hpp"
 
@@ -31,6 +33,20 @@ inline void expect_sound(const PlanOutcome& outcome, const TrajectoryPlanner& pl
   const ValidationReport report = validate_trajectory(outcome.trajectory, planner.dynamics(),
                                                       planner.paths().checker(), options);
   EXPECT_TRUE(report.ok()) << report.message;
+}
+
+/// The thesis's 150 mm circle (7.2.6) as a Cartesian path query in "-+", from its first point:
+/// centre (-0.23, -0.07) m, 24 segments.
+inline PlanQuery circle_query() {
+  PlanQuery query;
+  const Vec2 centre(-0.23, -0.07);
+  for (int k = 0; k <= 24; ++k) {
+    const double angle = 2.0 * M_PI * k / 24;
+    query.cartesian_path.push_back(centre + 0.075 * Vec2(std::cos(angle), std::sin(angle)));
+  }
+  query.start_tool = query.cartesian_path.front();
+  query.start_mode = WorkingMode::MinusPlus;
+  return query;
 }
 
 }  // namespace fivebar::trajectory

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -108,16 +107,8 @@ TEST_F(FrictionPlanningTest, TheTimeOptimalMotionPlannedWithoutFrictionBreaksThe
 
 TEST_F(FrictionPlanningTest, TheCartesianPathHoldsTheTorqueLimitWithTheRobotsFriction) {
   // The thesis's 150 mm circle in "-+" (CartesianCircleInOneMode), timed by TOPP-RA.
-  PlanQuery query;
-  const Vec2 centre(-0.23, -0.07);
-  for (int k = 0; k <= 24; ++k) {
-    const double angle = 2.0 * M_PI * k / 24;
-    query.cartesian_path.push_back(centre + 0.075 * Vec2(std::cos(angle), std::sin(angle)));
-  }
-  query.start_tool = query.cartesian_path.front();
-  query.start_mode = model::WorkingMode::MinusPlus;
-  const PlanOutcome rigid = rigid_->plan(query);
-  const PlanOutcome with = with_friction_->plan(query);
+  const PlanOutcome rigid = rigid_->plan(circle_query());
+  const PlanOutcome with = with_friction_->plan(circle_query());
   ASSERT_EQ(rigid.status, PlanStatus::Ok) << rigid.message;
   ASSERT_EQ(with.status, PlanStatus::Ok) << with.message;
   EXPECT_EQ(with.method, Method::CartesianPath);

@@ -60,14 +60,8 @@ TEST_F(TrajectoryPlannerTest, NlpOnThePathPlansMoveThreeWhereNoStraightLineExist
 
 TEST_F(TrajectoryPlannerTest, CartesianCircleInOneMode) {
   // A 150 mm diameter circle that "-+" holds (nlp helper: centre (-0.23, -0.07) m).
-  PlanQuery query;
+  PlanQuery query = circle_query();
   const Vec2 centre(-0.23, -0.07);
-  for (int k = 0; k <= 24; ++k) {
-    const double angle = 2.0 * M_PI * k / 24;
-    query.cartesian_path.push_back(centre + 0.075 * Vec2(std::cos(angle), std::sin(angle)));
-  }
-  query.start_tool = query.cartesian_path.front();
-  query.start_mode = WorkingMode::MinusPlus;
   const PlanOutcome outcome = planner_->plan(query);
   ASSERT_EQ(outcome.status, PlanStatus::Ok) << outcome.message;
   EXPECT_EQ(outcome.method, Method::CartesianPath);
