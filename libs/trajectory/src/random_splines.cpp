@@ -30,7 +30,10 @@ struct Timing {
   double objective = kInfinity;
 };
 
-/// T = max(T_opt, T*, T_L) within [T_L, T_R]; nothing when no T fits or the dynamics fail.
+/// T = max(T_opt, T*, T_L) within [T_L, T_R]; nothing when no T fits or the dynamics fail. The
+/// model's friction takes its share of the torque limit: at most Fv |qd| + Fc on each joint, with
+/// the rates at that T (a longer T has lower rates), so T is then held to the T_L of the limit
+/// less that share, and the objective stays the rigid bodies' one at the T chosen.
 std::optional<Timing> time_spline(const CubicSplineMotion& normalized,
                                   const dynamics::DynamicModel& model,
                                   const model::ConstraintSet& limits, double mu, int samples) {
@@ -39,10 +42,23 @@ std::optional<Timing> time_spline(const CubicSplineMotion& normalized,
   if (dyn.status != dynamics::Status::Ok || !dyn.torque_interval.feasible) return std::nullopt;
   const double bound =
       velocity_acceleration_bound(normalized, limits.max_velocity, limits.max_acceleration_dynamic);
-  const double duration =
+  double duration =
       std::max({dyn.coefficients.optimal_duration(), bound, dyn.torque_interval.lower});
   if (!std::isfinite(duration) || duration <= 0.0 || duration > dyn.torque_interval.upper) {
     return std::nullopt;
+  }
+  const dynamics::Friction& friction = model.friction();
+  if ((friction.viscous.array() > 0.0 || friction.coulomb.array() > 0.0).any()) {
+    const Joints peak_rate = normalized.peaks().velocity / duration;
+    const double reserve = (friction.viscous.cwiseProduct(peak_rate) + friction.coulomb).maxCoeff();
+    if (!(limits.max_torque > reserve)) return std::nullopt;
+    const NormalizedDynamics within =
+        normalized_dynamics(normalized, model, limits.max_torque - reserve, mu, samples);
+    if (within.status != dynamics::Status::Ok || !within.torque_interval.feasible) {
+      return std::nullopt;
+    }
+    duration = std::max(duration, within.torque_interval.lower);
+    if (duration > within.torque_interval.upper) return std::nullopt;
   }
   return Timing{duration, dyn.coefficients.objective(duration)};
 }
