@@ -2,12 +2,14 @@
 // in joint space, 100 and 1000 intervals), and whole plans of thesis move 1 on DexTAR by AUTO,
 // time-optimal and the random splines side by side (planning time is the benchmark's time; the
 // trajectory durations are counters), and AUTO on thesis moves 2-4 and on the move through the
-// restricted band, (0, 330) to (0, 18) mm. Run with -- --benchmark_repetitions=N for medians.
+// restricted band, (0, 330) to (0, 18) mm, and the 150 mm circle of thesis 7.2.6 (move 5). Run with
+// -- --benchmark_repetitions=N for medians.
 #include <benchmark/benchmark.h>
 
 #include <memory>
 
 #include "fivebar/thesis_moves.hpp"
+#include "fivebar/trajectory/cartesian_path.hpp"
 #include "fivebar/trajectory/topp.hpp"
 #include "fivebar/trajectory/trajectory_planner.hpp"
 
@@ -114,5 +116,17 @@ BENCHMARK(plan_auto)
     ->Arg(0)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
+
+/// Thesis move 5 (7.2.6), as `fivebar bench thesis` plans it: the 150 mm circle centred at
+/// (-230, -70) mm, 48 points, followed in "-+" from its first point, jerk-limited.
+void plan_circle(benchmark::State& state) {
+  fivebar::trajectory::PlanQuery query;
+  query.cartesian_path =
+      fivebar::trajectory::circle_points(fivebar::kinematics::Vec2(-0.230, -0.070), 0.075, 48);
+  query.start_tool = query.cartesian_path.front();
+  query.start_mode = fivebar::model::WorkingMode::MinusPlus;
+  time_plans(state, dextar_planner(), query);
+}
+BENCHMARK(plan_circle)->Name("topp/plan_circle")->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 }  // namespace
