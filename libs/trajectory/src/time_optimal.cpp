@@ -1,6 +1,7 @@
 #include "fivebar/trajectory/time_optimal.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -9,6 +10,7 @@
 #include <stdexcept>
 
 #include "fivebar/planning/search.hpp"
+#include "fivebar/workspace/joint_map.hpp"
 
 namespace fivebar::trajectory {
 namespace {
@@ -31,6 +33,43 @@ constexpr int kCheckFactor = 4;
 constexpr double kFade = 0.05;
 /// path_is_free looks at every this many samples before the others.
 constexpr int kFreeStride = 8;
+
+/// path_is_free's check; of every kFreeStride-th sample only (a screen) when `screen_only`.
+bool samples_free(const JointPath& path, const MotionChecker& checker, bool allow_restricted,
+                  bool screen_only) {
+  const int samples = checker.intervals(path.length() * path.max_slope());
+  // The samples are a quarter of a cell apart: one whose cell the map cleared last time is free
+  // without asking the cell's neighbours again.
+  const workspace::JointMap* map = checker.map();
+  std::array<std::int64_t, 2> cleared{std::numeric_limits<std::int64_t>::min(), 0};
+  const auto sample_is_free = [&](int i) {
+    const double s = path.length() * i / samples;
+    const Joints q = path.at(s).q;
+    if (map != nullptr) {
+      const std::array cell{map->grid().unwrapped_index(q[0]), map->grid().unwrapped_index(q[1])};
+      if (cell == cleared) return true;
+      if (checker.clear_of_cells(q, allow_restricted)) {
+        cleared = cell;
+        return true;
+      }
+    }
+    // Near the boundary, the margins keep the validator's samples (on Hermite curves between
+    // samples 1 ms apart, up to ~1e-4 rad off the path) on the same side; they fade out towards
+    // the ends, which are given and checked exactly.
+    const double fade = std::min({1.0, s / kFade, (path.length() - s) / kFade});
+    return checker.free(q, allow_restricted, Lookup::Exact,
+                        {fade * kAngleMargin, fade * kGapMargin});
+  };
+  // Every kFreeStride-th sample first: a trial shape that leaves the free cells is told sooner.
+  for (int i = 0; i <= samples; i += kFreeStride) {
+    if (!sample_is_free(i)) return false;
+  }
+  if (screen_only) return true;
+  for (int i = 0; i <= samples; ++i) {
+    if (i % kFreeStride != 0 && !sample_is_free(i)) return false;
+  }
+  return true;
+}
 
 /// A start/goal pair and the lower bound of its duration.
 struct Pair {
@@ -105,7 +144,7 @@ class Search {
         Seed& seed = seeds[k];
         if (seed.pair.bound >= best || seed.duration > kHopeless * best) continue;
         if (via_points == 0 && seed.origin != PathOrigin::GraphPath) continue;
-        optimize(seed, via_points);
+        optimize(seed, via_points, best);
         best = std::min(best, seed.duration);
       }
     }
@@ -215,10 +254,12 @@ class Search {
   /// Moves the seed's interior points to shorten its coarse time, level by level: from the
   /// seed's own interior points (three evenly spaced ones on a straight line), then with a point
   /// inserted between each pair, while the levels have at most `via_points` points (the first
-  /// level always runs).
-  void optimize(Seed& seed, std::size_t via_points) {
+  /// level always runs). Branch and bound: no level after the seed's first runs while the seed is
+  /// slower than (1 + level_margin) times the `best` coarse time of all seeds.
+  void optimize(Seed& seed, std::size_t via_points, double best) {
     double checked = checked_time(seed);
     while (!out_of_time()) {
+      if (!seed.frontier.empty() && seed.duration > (1.0 + options_.level_margin) * best) return;
       std::vector<Joints> interior;
       if (seed.frontier.empty()) {
         interior.assign(seed.points.begin() + 1, seed.points.end() - 1);
@@ -263,6 +304,8 @@ class Search {
     level.points.back() = seed.points.back();
     for (std::size_t i = 0; i < interior.size(); ++i) level.points[i + 1] = interior[i];
     seed.frontier = level.points;
+    const Seed start = seed;
+    screened_.clear();
     nlopt::opt optimizer(nlopt::LN_SBPLX, static_cast<unsigned>(x.size()));
     optimizer.set_min_objective(
         [](unsigned n, const double* v, double*, void* data) {
@@ -284,21 +327,36 @@ class Search {
     } catch (const std::exception&) {
       // Round-off or the time limit: the seed keeps the best free path seen.
     }
+    keep_fastest_free(seed, start);
+  }
+
+  /// The seed becomes the fastest shape the level screened that is free at every sample, or the
+  /// level's start when none is.
+  void keep_fastest_free(Seed& seed, const Seed& start) {
+    for (; !screened_.empty(); screened_.pop_back()) {
+      auto& [duration, points] = screened_.back();
+      if (!free(JointPath(points))) continue;
+      seed.duration = duration;
+      seed.points = std::move(points);
+      seed.frontier = seed.points;
+      seed.origin = PathOrigin::Optimized;
+      return;
+    }
+    seed = start;
   }
 
   /// The coarse time of a trial shape; a shape that would improve the seed but leaves the free
-  /// cells costs twice the seed's time.
+  /// cells at one of path_is_free's screening samples costs twice the seed's time. The others
+  /// improve the seed's time and are kept for keep_fastest_free, which checks every sample.
   double shape_cost(Seed& seed, const std::vector<Joints>& points) {
     std::optional<JointPath> path;
     const double duration = coarse_time(points, path, kMaxCurvature);
     const double rejected = 2.0 * seed.duration + 1.0;
     if (!std::isfinite(duration)) return rejected;
     if (duration < seed.duration) {
-      if (!free(*path)) return rejected;
+      if (!samples_free(*path, paths_.checker(), allow_restricted_, true)) return rejected;
       seed.duration = duration;
-      seed.points = points;
-      seed.frontier = points;
-      seed.origin = PathOrigin::Optimized;
+      screened_.emplace_back(duration, points);
     }
     return duration;
   }
@@ -333,6 +391,8 @@ class Search {
   TimeOptimalOptions options_;
   const Termination& termination_;
   bool timed_out_ = false;
+  /// The shapes of the running level that improved its seed, in order [s, rad].
+  std::vector<std::pair<double, std::vector<Joints>>> screened_;
   int evaluations_ = 0;
 };
 
@@ -347,6 +407,7 @@ void TimeOptimalOptions::validate() const {
   require(evaluations_per_point >= 1, "evaluations_per_point must be at least 1");
   require(screened_seeds >= 0 && optimized_seeds >= 0, "the seed counts must not be negative");
   require(results >= 1, "results must be at least 1");
+  require(level_margin >= 0.0, "level_margin must not be negative (infinity: none)");
   require(std::isfinite(sample_period) && sample_period >= 0.0,
           "sample_period must not be negative");
   require(max_jerk > 0.0, "max_jerk must be positive (infinity: none)");
@@ -387,24 +448,7 @@ double rest_to_rest_bound(double distance, double velocity, double acceleration)
 }
 
 bool path_is_free(const JointPath& path, const MotionChecker& checker, bool allow_restricted) {
-  const int samples = checker.intervals(path.length() * path.max_slope());
-  const auto sample_is_free = [&](int i) {
-    const double s = path.length() * i / samples;
-    // Near the boundary, the margins keep the validator's samples (on Hermite curves between
-    // samples 1 ms apart, up to ~1e-4 rad off the path) on the same side; they fade out towards
-    // the ends, which are given and checked exactly.
-    const double fade = std::min({1.0, s / kFade, (path.length() - s) / kFade});
-    return checker.free(path.at(s).q, allow_restricted, Lookup::Map,
-                        {fade * kAngleMargin, fade * kGapMargin});
-  };
-  // Every kFreeStride-th sample first: a trial shape that leaves the free cells is told sooner.
-  for (int i = 0; i <= samples; i += kFreeStride) {
-    if (!sample_is_free(i)) return false;
-  }
-  for (int i = 0; i <= samples; ++i) {
-    if (i % kFreeStride != 0 && !sample_is_free(i)) return false;
-  }
-  return true;
+  return samples_free(path, checker, allow_restricted, false);
 }
 
 TimeOptimalResult plan_time_optimal(const dynamics::DynamicModel& model,

@@ -110,6 +110,7 @@ ConfigurationVerdict MotionChecker::verdict(const Joints& q) const {
 }
 
 bool MotionChecker::clear_of_cells(const Joints& q, bool allow_restricted) const {
+  if (!map_) return false;
   const workspace::GridSpec& grid = map_->grid();
   if (!grid.in_search_range(q)) return false;
   const std::int64_t j1 = grid.unwrapped_index(q[0]), j3 = grid.unwrapped_index(q[1]);
@@ -124,7 +125,7 @@ bool MotionChecker::clear_of_cells(const Joints& q, bool allow_restricted) const
 bool MotionChecker::free(const Joints& q, bool allow_restricted, Lookup lookup,
                          const Clearance& clearance) const {
   // Far from every cell that is not passable, the cells' verdict stands for the exact one.
-  if (lookup == Lookup::Map && map_ && clear_of_cells(q, allow_restricted)) return true;
+  if (lookup == Lookup::Map && clear_of_cells(q, allow_restricted)) return true;
   const ConfigurationVerdict exact = verdict(q);
   if (!exact.passable(allow_restricted)) return false;
   if (clearance.distal_angle <= 0.0 && clearance.proximal_gap <= 0.0) return true;

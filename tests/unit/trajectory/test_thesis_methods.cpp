@@ -111,6 +111,20 @@ TEST_F(ThesisMethodsTest, TimeOptimalIsNoSlowerThanAnyThesisMethodOnMovesOneToFo
   }
 }
 
+TEST_F(ThesisMethodsTest, AutoIsNoSlowerOnMovesOneToFourThanBeforeTheSearchWasPruned) {
+  // Issue 24: AUTO's durations on main before the time-optimal search skipped levels and checked
+  // its trial shapes on a screen of samples [s]; the same or shorter within 0.1 %.
+  constexpr double kBefore[] = {0.164174, 0.152852, 0.150948, 0.201756};
+  for (std::size_t index = 0; index < kThesisMoves.size(); ++index) {
+    const ThesisMove& move = kThesisMoves[index];
+    const TrajectoryPlanner& planner = move.obstacles ? *among_obstacles_ : *free_space_;
+    SCOPED_TRACE("move " + std::to_string(index + 1));
+    const PlanOutcome automatic = planner.plan(move.query(std::nullopt));
+    expect_sound(automatic, planner, move.goal());
+    EXPECT_LE(automatic.trajectory.duration(), kBefore[index] * 1.001);
+  }
+}
+
 TEST_F(ThesisMethodsTest, MoveFiveFollowsTheCircleAndEveryOtherMethodRefusesAPath) {
   const Vec2 centre = mm(-230, -70);
   PlanQuery query = circle_query();

@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include "fivebar/trajectory/time_optimal.hpp"
 #include "fivebar/trajectory/trajectory_planner.hpp"
+#include "fivebar/workspace/obstacles.hpp"
 #include "trajectory_checks.hpp"
 
 namespace fivebar::trajectory {
@@ -207,6 +209,69 @@ void random_moves(const model::RobotModel& robot, int count, std::uint64_t seed)
       "on %d, faster by %.1f %% on average, %.1f %% at least\n",
       robot.name.c_str(), static_cast<unsigned long long>(seed), count, valid, straight, slower,
       100.0 * gain / std::max(straight, 1), 100.0 * least_gain);
+}
+
+/// The fastest duration of plan_time_optimal on the free configurations `from` to the tool point
+/// of `to` [s], and its TOPP runs; 0 s when it found nothing.
+std::pair<double, int> fastest(const TrajectoryPlanner& planner, const Joints& from,
+                               const Joints& to, const TimeOptimalOptions& options) {
+  const Vec2 goal = *planner.dynamics().kinematics().direct(to);
+  const TimeOptimalResult found = plan_time_optimal(
+      planner.dynamics(), planner.paths(), {from}, planner.paths().goal_candidates(goal, false),
+      planner.dynamics().robot().planning, false, Termination::after(60.0), options);
+  if (found.status != TimeOptimalStatus::Ok) return {0.0, found.evaluations};
+  return {found.ranked.front().timing.duration, found.evaluations};
+}
+
+/// Seeded random moves of DexTAR in free space and among the obstacles of thesis move 4: the
+/// search as configured (later levels only for seeds within level_margin of the best) against
+/// every level for every seed optimized (level_margin infinity): the same fastest duration
+/// within 0.5 % (the optimizer's noise) on every move and within 0.05 % on average, never more
+/// TOPP runs. Prints what it found.
+TEST(TimeOptimalBranchAndBound, LosesNoOptimumOfAnExhaustiveSearchOnSeededRandomMoves) {
+  workspace::MapOptions with_obstacles;
+  with_obstacles.obstacles =
+      workspace::load_obstacles(FIVEBAR_SOURCE_DIR "/deploy/obstacles/move4.yaml");
+  const TrajectoryPlanner free_space(model::dextar(), {});
+  const TrajectoryPlanner among_obstacles(model::dextar(), with_obstacles);
+  TimeOptimalOptions exhaustive;
+  exhaustive.level_margin = std::numeric_limits<double>::infinity();
+  std::mt19937_64 random(2426);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  int moves = 0, pruned_evaluations = 0, exhaustive_evaluations = 0;
+  double ratio_sum = 0.0, worst = 0.0;
+  for (const TrajectoryPlanner* planner : {&free_space, &among_obstacles}) {
+    const auto free_configuration = [&] {
+      for (;;) {
+        const Joints q(angle(random), angle(random));
+        if (planner->map().cell_at(q).state == kinematics::CellState::Free &&
+            planner->paths().checker().verdict(q).state == kinematics::CellState::Free) {
+          return q;
+        }
+      }
+    };
+    for (int i = 0; i < 20; ++i) {
+      const Joints from = free_configuration(), to = free_configuration();
+      const auto [pruned, pruned_runs] = fastest(*planner, from, to, {});
+      const auto [best, exhaustive_runs] = fastest(*planner, from, to, exhaustive);
+      SCOPED_TRACE("move " + std::to_string(moves));
+      ASSERT_EQ(pruned > 0.0, best > 0.0);
+      EXPECT_LE(pruned_runs, exhaustive_runs);
+      if (best == 0.0) continue;
+      EXPECT_LE(pruned, best * 1.005);
+      ++moves;
+      ratio_sum += pruned / best;
+      worst = std::max(worst, pruned / best);
+      pruned_evaluations += pruned_runs;
+      exhaustive_evaluations += exhaustive_runs;
+    }
+  }
+  ASSERT_GT(moves, 30);
+  EXPECT_LE(ratio_sum / moves, 1.0005);
+  std::printf(
+      "branch and bound on %d moves: duration / exhaustive %.5f on average, %.5f at most; TOPP "
+      "runs %d against %d\n",
+      moves, ratio_sum / moves, worst, pruned_evaluations, exhaustive_evaluations);
 }
 
 // 1000 moves in all, in four tests that ctest can run side by side.

@@ -19,8 +19,12 @@ struct TimeOptimalOptions {
   int evaluations_per_point = 30;  ///< most TOPP runs per free coordinate and level of the search
   int screened_seeds = 6;          ///< the fastest graph-path seeds given a first level
   int optimized_seeds = 2;         ///< the fastest of them after that, given every level
-  int results = 3;                 ///< ranked results returned (fallbacks for the validator)
-  double sample_period = 1e-3;     ///< the results are checked at these samples [s]
+  /// A seed slower than the best one by more than this fraction gets no level after its first:
+  /// later levels gained up to 1.7 % on the thesis moves, 2 % lost a winner among obstacles in
+  /// the seeded random moves of the tests, 3 % too; infinity: every level runs [-].
+  double level_margin = 0.05;
+  int results = 3;                      ///< ranked results returned (fallbacks for the validator)
+  double sample_period = 1e-3;          ///< the results are checked at these samples [s]
   double max_jerk = ToppLimits::kNone;  ///< [rad/s^3]; kNone: no jerk bound
   dynamics::Friction friction;          ///< of the motors, in the torque limits (ToppOptions)
 
@@ -75,11 +79,13 @@ bool path_is_free(const JointPath& path, const MotionChecker& checker, bool allo
 /// are passable) and otherwise the reduced A* graph path (a spline through its points, densified
 /// where the spline strays into blocked cells), each timed by parameterize() on a coarse grid.
 /// The fastest seeds' shapes are then optimized: their interior points move (subplex, TOPP in
-/// the loop, a path leaving the free cells rejected), then points are inserted between them and
-/// the search goes on, up to max_via_points. The best path of each pair is timed on the fine
-/// grid. Working-mode changes come with the goal candidates of other modes: the map lets paths
-/// cross type-1 singularities and keeps them off type-2 ones. Stops early, with the best paths
-/// so far, once `termination` is reached. Deterministic unless that stops it. Never throws.
+/// the loop, a path leaving the free cells at a screen of its samples rejected, the fastest that
+/// is free at every sample kept), then points are inserted between them and the search goes on,
+/// up to max_via_points, for the seeds within level_margin of the best. The best path of each pair
+/// is timed on the fine grid. Working-mode changes come with the goal candidates of other modes:
+/// the map lets paths cross type-1 singularities and keeps them off type-2 ones. Stops early, with
+/// the best paths so far, once `termination` is reached. Deterministic unless that stops it. Never
+/// throws.
 TimeOptimalResult plan_time_optimal(const dynamics::DynamicModel& model,
                                     const planning::Planner& paths,
                                     const std::vector<Joints>& starts,

@@ -112,6 +112,10 @@ class MotionChecker {
   /// True when q is free (restricted too when allowed), with the clearance on exact verdicts.
   bool free(const Joints& q, bool allow_restricted, Lookup lookup = Lookup::Exact,
             const Clearance& clearance = {}) const;
+  /// True when q's map cell and its eight neighbours are passable (restricted too when allowed):
+  /// then q is free by Lookup::Map whatever the clearance, and so is every q in that cell. False
+  /// without a map.
+  bool clear_of_cells(const Joints& q, bool allow_restricted) const;
   /// True when the straight joint-space segment from a to b is free at every sample.
   bool segment_free(const Joints& a, const Joints& b, bool allow_restricted,
                     Lookup lookup = Lookup::Exact) const;
@@ -132,8 +136,6 @@ class MotionChecker {
   static constexpr double kMaxChecksPerSegment = 1e6;
 
  private:
-  bool clear_of_cells(const Joints& q, bool allow_restricted) const;
-
   kinematics::FiveBar five_bar_;
   workspace::ObstacleField obstacles_;
   std::shared_ptr<const workspace::JointMap> map_;
