@@ -31,6 +31,8 @@ constexpr double kMaxCurvature = 30.0;  // [1/rad]
 constexpr int kCheckFactor = 4;
 /// Over this much of the path [rad] at either end the clearance grows from nothing.
 constexpr double kFade = 0.05;
+/// Error of the coarse grid's times against the fine grid's: up to ~0.5 % on the thesis moves.
+constexpr double kCoarseError = 0.01;
 /// path_is_free looks at every this many samples before the others.
 constexpr int kFreeStride = 8;
 
@@ -92,7 +94,7 @@ class Search {
   Search(const dynamics::DynamicModel& model, const planning::Planner& paths,
          const std::vector<Joints>& starts, const std::vector<planning::GoalCandidate>& goals,
          const model::ConstraintSet& limits, bool allow_restricted, const Termination& termination,
-         const TimeOptimalOptions& options)
+         const TimeOptimalOptions& options, const CandidateCheck& accept)
       : model_(model),
         paths_(paths),
         starts_(starts),
@@ -101,7 +103,8 @@ class Search {
         limits_(topp_limits(limits)),
         allow_restricted_(allow_restricted),
         options_(options),
-        termination_(termination) {
+        termination_(termination),
+        accept_(accept) {
     limits_.jerk = options.max_jerk;
   }
 
@@ -150,9 +153,14 @@ class Search {
     }
     std::stable_sort(seeds.begin(), seeds.end(), by_duration);
 
+    double taken = kInfinity;  // coarse time of the first candidate accept_ took [s]
     for (const Seed& s : seeds) {
       if (result.ranked.size() >= static_cast<std::size_t>(options_.results)) break;
-      if (auto candidate = finish(s)) result.ranked.push_back(std::move(*candidate));
+      if (s.duration > (1.0 + kCoarseError) * taken) break;
+      auto candidate = finish(s);
+      if (!candidate) continue;
+      if (accept_ && accept_(*candidate)) taken = std::min(taken, s.duration);
+      result.ranked.push_back(std::move(*candidate));
     }
     std::stable_sort(result.ranked.begin(), result.ranked.end(),
                      [](const TimeOptimalCandidate& a, const TimeOptimalCandidate& b) {
@@ -390,6 +398,7 @@ class Search {
   bool allow_restricted_;
   TimeOptimalOptions options_;
   const Termination& termination_;
+  const CandidateCheck& accept_;
   bool timed_out_ = false;
   /// The shapes of the running level that improved its seed, in order [s, rad].
   std::vector<std::pair<double, std::vector<Joints>>> screened_;
@@ -451,13 +460,11 @@ bool path_is_free(const JointPath& path, const MotionChecker& checker, bool allo
   return samples_free(path, checker, allow_restricted, false);
 }
 
-TimeOptimalResult plan_time_optimal(const dynamics::DynamicModel& model,
-                                    const planning::Planner& paths,
-                                    const std::vector<Joints>& starts,
-                                    const std::vector<planning::GoalCandidate>& goals,
-                                    const model::ConstraintSet& limits, bool allow_restricted,
-                                    const Termination& termination,
-                                    const TimeOptimalOptions& options) {
+TimeOptimalResult plan_time_optimal(
+    const dynamics::DynamicModel& model, const planning::Planner& paths,
+    const std::vector<Joints>& starts, const std::vector<planning::GoalCandidate>& goals,
+    const model::ConstraintSet& limits, bool allow_restricted, const Termination& termination,
+    const TimeOptimalOptions& options, const CandidateCheck& accept) {
   TimeOptimalResult invalid;
   try {
     options.validate();
@@ -472,7 +479,8 @@ TimeOptimalResult plan_time_optimal(const dynamics::DynamicModel& model,
       return invalid;
     }
   }
-  return Search(model, paths, starts, goals, limits, allow_restricted, termination, options).run();
+  return Search(model, paths, starts, goals, limits, allow_restricted, termination, options, accept)
+      .run();
 }
 
 }  // namespace fivebar::trajectory

@@ -478,8 +478,8 @@ void try_cartesian_path(const Context& context, const std::vector<StartCandidate
 
 /// Time-optimal parameterization on optimized paths (time_optimal.hpp) over every start and goal
 /// candidate, avoiding the restricted band, or through it (and then with the restricted set) when
-/// no path avoids it. The ranked results are attempts, validated in turn; the first valid one is
-/// kept in `best`.
+/// no path avoids it. The search hands its results to the validator as it finishes them, fastest
+/// first; the fastest valid one is kept in `best`.
 void try_time_optimal(const Context& context, const std::vector<StartCandidate>& starts,
                       Found& best, PlanOutcome& outcome) {
   std::vector<Joints> start_joints;
@@ -498,15 +498,19 @@ void try_time_optimal(const Context& context, const std::vector<StartCandidate>&
     options.sample_period = context.query.sample_period;
     options.friction = context.dynamics.friction();
     if (context.query.limits.max_jerk > 0.0) options.max_jerk = set.max_jerk;
-    const TimeOptimalResult found =
-        plan_time_optimal(context.dynamics, context.paths, start_joints, goals, set, restricted,
-                          context.termination, options);
-    for (const TimeOptimalCandidate& candidate : found.ranked) {
+    bool valid = false;
+    const auto validate = [&](const TimeOptimalCandidate& candidate) {
       const PathCandidate timed{candidate.goal, candidate.points, restricted,
                                 candidate.timing.motion ? &*candidate.timing.motion : nullptr};
       const Attempt attempt{Method::TimeOptimal, starts[candidate.start], timed};
-      if (try_attempt(context, attempt, best, outcome)) return;
-    }
+      const bool taken = try_attempt(context, attempt, best, outcome);
+      valid = valid || taken;
+      return taken;
+    };
+    const TimeOptimalResult found =
+        plan_time_optimal(context.dynamics, context.paths, start_joints, goals, set, restricted,
+                          context.termination, options, validate);
+    if (valid) return;
     if (found.status == TimeOptimalStatus::Ok || context.out_of_time()) break;
   }
 }

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -63,6 +64,9 @@ struct TimeOptimalResult {
   int evaluations = 0;  ///< TOPP runs, all grids together
 };
 
+/// Judges a finished candidate (the planner validates it): true when it is taken.
+using CandidateCheck = std::function<bool(const TimeOptimalCandidate&)>;
+
 /// Shortest rest-to-rest time of one joint over `distance` [rad] under velocity and acceleration
 /// limits (bang-bang, trapezoidal velocity) [s]: a lower bound for any path that moves a joint so
 /// far.
@@ -84,14 +88,15 @@ bool path_is_free(const JointPath& path, const MotionChecker& checker, bool allo
 /// up to max_via_points, for the seeds within level_margin of the best. The best path of each pair
 /// is timed on the fine grid. Working-mode changes come with the goal candidates of other modes:
 /// the map lets paths cross type-1 singularities and keeps them off type-2 ones. Stops early, with
-/// the best paths so far, once `termination` is reached. Deterministic unless that stops it. Never
+/// the best paths so far, once `termination` is reached. Deterministic unless that stops it. With
+/// `accept`, the best paths are finished (timed on the fine grid) one by one in the order of their
+/// coarse times and handed to it; finishing stops once one is taken and the next is more than 1 %
+/// slower on the coarse grid (its error), so that fallbacks are timed only when needed. Never
 /// throws.
-TimeOptimalResult plan_time_optimal(const dynamics::DynamicModel& model,
-                                    const planning::Planner& paths,
-                                    const std::vector<Joints>& starts,
-                                    const std::vector<planning::GoalCandidate>& goals,
-                                    const model::ConstraintSet& limits, bool allow_restricted,
-                                    const Termination& termination,
-                                    const TimeOptimalOptions& options = {});
+TimeOptimalResult plan_time_optimal(
+    const dynamics::DynamicModel& model, const planning::Planner& paths,
+    const std::vector<Joints>& starts, const std::vector<planning::GoalCandidate>& goals,
+    const model::ConstraintSet& limits, bool allow_restricted, const Termination& termination,
+    const TimeOptimalOptions& options = {}, const CandidateCheck& accept = {});
 
 }  // namespace fivebar::trajectory
