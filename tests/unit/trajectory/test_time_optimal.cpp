@@ -160,6 +160,44 @@ TEST_F(TimeOptimalTest, SearchRefusalsCarryTheirStatus) {
   }
 }
 
+TEST_F(TimeOptimalTest, ACandidateRefusedByTheValidatorGetsTheNextOneFinished) {
+  // Thesis move 3 has many start/goal pairs: the fallbacks are finished only when asked for.
+  const auto& planner = *free_space_;
+  const auto& kinematics = planner.dynamics().kinematics();
+  std::vector<Joints> starts;
+  for (const auto& solution : kinematics.inverse_all(mm(-308, -55))) {
+    if (solution.valid && planner.paths().checker().verdict(solution.q).passable(false)) {
+      starts.push_back(solution.q);
+    }
+  }
+  const auto goals = planner.paths().goal_candidates(mm(308, -55), false);
+  const auto limits = planner.dynamics().robot().planning;
+  const Termination budget = Termination::after(10.0);
+  const TimeOptimalResult all =
+      plan_time_optimal(planner.dynamics(), planner.paths(), starts, goals, limits, false, budget);
+  ASSERT_EQ(all.status, TimeOptimalStatus::Ok);
+  ASSERT_GE(all.ranked.size(), 2u);
+  std::vector<double> handed;
+  const auto take = [&](bool refuse_first) {
+    handed.clear();
+    return plan_time_optimal(planner.dynamics(), planner.paths(), starts, goals, limits, false,
+                             budget, {}, [&](const TimeOptimalCandidate& candidate) {
+                               handed.push_back(candidate.timing.duration);
+                               return !(refuse_first && handed.size() == 1);
+                             });
+  };
+  const TimeOptimalResult first = take(false);
+  ASSERT_EQ(first.status, TimeOptimalStatus::Ok);
+  EXPECT_LT(first.evaluations, all.evaluations);  // the fallbacks were not timed
+  ASSERT_FALSE(handed.empty());
+  EXPECT_EQ(handed.front(), all.ranked.front().timing.duration);
+  const TimeOptimalResult second = take(true);
+  ASSERT_GE(handed.size(), 2u);
+  EXPECT_EQ(handed[0], all.ranked[0].timing.duration);
+  EXPECT_EQ(handed[1], all.ranked[1].timing.duration);
+  EXPECT_EQ(second.ranked.size(), handed.size());
+}
+
 /// Seeded random moves between free configurations: every time-optimal trajectory valid, none
 /// slower than the straight line in joint space where that is feasible. Prints what it found.
 void random_moves(const model::RobotModel& robot, int count, std::uint64_t seed) {
