@@ -40,20 +40,21 @@ constexpr int kFreeStride = 8;
 bool samples_free(const JointPath& path, const MotionChecker& checker, bool allow_restricted,
                   bool screen_only) {
   const int samples = checker.intervals(path.length() * path.max_slope());
-  // The samples are a quarter of a cell apart: one whose cell the map cleared last time is free
-  // without asking the cell's neighbours again.
+  // The samples are a quarter of a cell apart: the cell of the last sample the map judged, and
+  // whether it cleared it, stand for the next samples in that cell.
   const workspace::JointMap* map = checker.map();
-  std::array<std::int64_t, 2> cleared{std::numeric_limits<std::int64_t>::min(), 0};
+  std::array<std::int64_t, 2> judged{std::numeric_limits<std::int64_t>::min(), 0};
+  bool cleared = false;
   const auto sample_is_free = [&](int i) {
     const double s = path.length() * i / samples;
     const Joints q = path.at(s).q;
     if (map != nullptr) {
       const std::array cell{map->grid().unwrapped_index(q[0]), map->grid().unwrapped_index(q[1])};
-      if (cell == cleared) return true;
-      if (checker.clear_of_cells(q, allow_restricted)) {
-        cleared = cell;
-        return true;
+      if (cell != judged) {
+        judged = cell;
+        cleared = checker.clear_of_cells(q, allow_restricted);
       }
+      if (cleared) return true;
     }
     // Near the boundary, the margins keep the validator's samples (on Hermite curves between
     // samples 1 ms apart, up to ~1e-4 rad off the path) on the same side; they fade out towards
