@@ -36,15 +36,23 @@ constexpr double kCoarseError = 0.01;
 /// path_is_free looks at every this many samples before the others.
 constexpr int kFreeStride = 8;
 
+/// What samples_free found.
+enum class Samples {
+  Blocked,  ///< a sample is not free
+  Free,     ///< every sample is free, some by their exact verdicts (near blocked cells)
+  Clear,    ///< every sample is in a cell the map cleared (it and its neighbours passable)
+};
+
 /// path_is_free's check; of every kFreeStride-th sample only (a screen) when `screen_only`.
-bool samples_free(const JointPath& path, const MotionChecker& checker, bool allow_restricted,
-                  bool screen_only) {
+Samples samples_free(const JointPath& path, const MotionChecker& checker, bool allow_restricted,
+                     bool screen_only) {
   const int samples = checker.intervals(path.length() * path.max_slope());
   // The samples are a quarter of a cell apart: the cell of the last sample the map judged, and
   // whether it cleared it, stand for the next samples in that cell.
   const workspace::JointMap* map = checker.map();
   std::array<std::int64_t, 2> judged{std::numeric_limits<std::int64_t>::min(), 0};
   bool cleared = false;
+  Samples found = Samples::Clear;
   const auto sample_is_free = [&](int i) {
     const double s = path.length() * i / samples;
     const Joints q = path.at(s).q;
@@ -56,6 +64,7 @@ bool samples_free(const JointPath& path, const MotionChecker& checker, bool allo
       }
       if (cleared) return true;
     }
+    found = Samples::Free;
     // Near the boundary, the margins keep the validator's samples (on Hermite curves between
     // samples 1 ms apart, up to ~1e-4 rad off the path) on the same side; they fade out towards
     // the ends, which are given and checked exactly.
@@ -65,13 +74,13 @@ bool samples_free(const JointPath& path, const MotionChecker& checker, bool allo
   };
   // Every kFreeStride-th sample first: a trial shape that leaves the free cells is told sooner.
   for (int i = 0; i <= samples; i += kFreeStride) {
-    if (!sample_is_free(i)) return false;
+    if (!sample_is_free(i)) return Samples::Blocked;
   }
-  if (screen_only) return true;
+  if (screen_only) return found;
   for (int i = 0; i <= samples; ++i) {
-    if (i % kFreeStride != 0 && !sample_is_free(i)) return false;
+    if (i % kFreeStride != 0 && !sample_is_free(i)) return Samples::Blocked;
   }
-  return true;
+  return found;
 }
 
 /// A start/goal pair and the lower bound of its duration.
@@ -343,8 +352,8 @@ class Search {
   /// level's start when none is.
   void keep_fastest_free(Seed& seed, const Seed& start) {
     for (; !screened_.empty(); screened_.pop_back()) {
-      auto& [duration, points] = screened_.back();
-      if (!free(JointPath(points))) continue;
+      auto& [duration, points, checked] = screened_.back();
+      if (!checked && !free(JointPath(points))) continue;
       seed.duration = duration;
       seed.points = std::move(points);
       seed.frontier = seed.points;
@@ -355,17 +364,21 @@ class Search {
   }
 
   /// The coarse time of a trial shape; a shape that would improve the seed but leaves the free
-  /// cells at one of path_is_free's screening samples costs twice the seed's time. The others
-  /// improve the seed's time and are kept for keep_fastest_free, which checks every sample.
+  /// cells costs twice the seed's time. Far from blocked cells (its screening samples in cells the
+  /// map cleared), a shape that improves the seed is kept for keep_fastest_free to check at every
+  /// sample; nearer, where the rejection steers the search, it is checked at once.
   double shape_cost(Seed& seed, const std::vector<Joints>& points) {
     std::optional<JointPath> path;
     const double duration = coarse_time(points, path, kMaxCurvature);
     const double rejected = 2.0 * seed.duration + 1.0;
     if (!std::isfinite(duration)) return rejected;
     if (duration < seed.duration) {
-      if (!samples_free(*path, paths_.checker(), allow_restricted_, true)) return rejected;
+      const Samples screen = samples_free(*path, paths_.checker(), allow_restricted_, true);
+      if (screen == Samples::Blocked) return rejected;
+      const bool checked = screen == Samples::Free;
+      if (checked && !free(*path)) return rejected;
       seed.duration = duration;
-      screened_.emplace_back(duration, points);
+      screened_.push_back({duration, points, checked});
     }
     return duration;
   }
@@ -401,8 +414,14 @@ class Search {
   const Termination& termination_;
   const CandidateCheck& accept_;
   bool timed_out_ = false;
-  /// The shapes of the running level that improved its seed, in order [s, rad].
-  std::vector<std::pair<double, std::vector<Joints>>> screened_;
+  /// A shape of the running level that improved its seed.
+  struct Screened {
+    double duration;  ///< coarse [s]
+    std::vector<Joints> points;
+    bool checked;  ///< free at every sample
+  };
+  /// In the order found.
+  std::vector<Screened> screened_;
   int evaluations_ = 0;
 };
 
@@ -458,7 +477,7 @@ double rest_to_rest_bound(double distance, double velocity, double acceleration)
 }
 
 bool path_is_free(const JointPath& path, const MotionChecker& checker, bool allow_restricted) {
-  return samples_free(path, checker, allow_restricted, false);
+  return samples_free(path, checker, allow_restricted, false) != Samples::Blocked;
 }
 
 TimeOptimalResult plan_time_optimal(
