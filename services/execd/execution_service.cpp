@@ -89,11 +89,11 @@ void ExecdOptions::validate() const {
   }
 }
 
-ExecutionService::ExecutionService(const dds::Participant& participant, ExecdOptions options,
-                                   std::shared_ptr<spdlog::logger> logger)
+ExecutionService::ExecutionService(const dds::Participant& participant, model::RobotModel robot,
+                                   ExecdOptions options, std::shared_ptr<spdlog::logger> logger)
     : options_((options.validate(), std::move(options))),
       logger_(std::move(logger)),
-      robot_(model::resolve_robot(options_.robot)),
+      robot_(std::move(robot)),
       robot_id_(robot_.name),
       five_bar_(robot_),
       drive_(make_drive(options_, robot_)),
@@ -343,8 +343,7 @@ void ExecutionService::work() {
 void ExecutionService::execute(const fivebar_ExecutionCommand& command) {
   const CommandKey key = key_of(command);
   const auto reject = [&](const std::string& reason) { reply(key, {false, reason}); };
-  Latest now = latest();
-  if (!now.known) return reject(std::string(trajectory::to_string(control::Violation::NoPosition)));
+  Latest now = latest();  // known: the worker starts after the loop's first report
   if (now.state == SupervisorState::Executing) {
     if (!command.preempt) {
       return reject(

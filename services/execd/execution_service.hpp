@@ -24,9 +24,8 @@
 namespace fivebar::execd {
 
 struct ExecdOptions {
-  std::string robot = "dextar";  ///< built-in robot name or YAML file; robot_id = its name
-  std::string drive = "sim";     ///< "sim", or "playback:FILE" (a run log of the robot)
-  sim::PlantOptions plant;       ///< the simulated drive; its encoders are the playback's
+  std::string drive = "sim";  ///< "sim", or "playback:FILE" (a run log of the robot)
+  sim::PlantOptions plant;    ///< the simulated drive; its encoders are the playback's
   std::optional<kinematics::Joints> initial;  ///< simulated start [rad]; default: default_home()
   execution::ExecutorOptions executor;        ///< controller, supervisor
   execution::LoopOptions loop;                ///< real-time settings and queue sizes
@@ -53,8 +52,9 @@ struct ExecdOptions {
 /// its end and publishes every change in the status.
 class ExecutionService {
  public:
-  ExecutionService(const dds::Participant& participant, ExecdOptions options,
-                   std::shared_ptr<spdlog::logger> logger);
+  /// Runs `robot` (robot_id: its name).
+  ExecutionService(const dds::Participant& participant, model::RobotModel robot,
+                   ExecdOptions options, std::shared_ptr<spdlog::logger> logger);
   ~ExecutionService();
   ExecutionService(const ExecutionService&) = delete;
   ExecutionService& operator=(const ExecutionService&) = delete;

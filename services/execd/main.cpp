@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   auto& controller = options.executor.controller;
   auto& supervisor = options.executor.supervisor;
   auto& realtime = options.loop.realtime;
+  std::string robot_name = "dextar";
   std::string initial;
   // Friction of both motors; not given: the robot description's.
   double viscous = 0.0;
@@ -48,7 +49,7 @@ int main(int argc, char** argv) {
     return app.add_option(name, value, what + " (default: the robot description's)");
   };
   fivebar::services::add_common_options(app, common);
-  app.add_option("--robot", options.robot,
+  app.add_option("--robot", robot_name,
                  "built-in robot name (dextar, rp5ah) or YAML file; robot_id = its name")
       ->capture_default_str();
   app.add_option("--drive", options.drive,
@@ -115,7 +116,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   return fivebar::services::run_service(
       app, argc, argv, common, "execd", [&](const auto& logger, const auto& participant) {
-        const fivebar::model::RobotModel robot = fivebar::model::resolve_robot(options.robot);
+        const fivebar::model::RobotModel robot = fivebar::model::resolve_robot(robot_name);
         // The plant has the robot's friction and the controller compensates it, unless told.
         plant.friction = controller.friction = fivebar::dynamics::Friction::of(robot.friction);
         for (const auto& [option, value, coefficients] :
@@ -135,7 +136,7 @@ int main(int argc, char** argv) {
         fivebar::execd::RobotClaimWatch claim(
             participant, {heartbeat.instance_id(), contract::host_name(),
                           static_cast<std::uint32_t>(::getpid()), identity.robot_id, true});
-        fivebar::execd::ExecutionService service(participant, options, logger);
+        fivebar::execd::ExecutionService service(participant, robot, options, logger);
         if (const auto settled = claim.settle(std::chrono::duration<double>(options.claim_window));
             !settled.ok()) {
           throw fivebar::service::RefusedToStart(settled.message);

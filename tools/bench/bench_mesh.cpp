@@ -1,8 +1,9 @@
 // Suite "mesh": a plan request through the real services (fivebar-envd and fivebar-plannerd
 // started from the CLI's directory, domain 231, loopback via CYCLONEDDS_URI): round trip versus
 // the planner's compute time for replies of 16 KB and 72 KB, a request rejected before planning
-// (the request path alone), throughput with 1, 2, 4 and 8 clients, and ddsperf's ping round trip
-// for payloads of the same sizes in the same run. Each round-trip benchmark runs ddsperf right
+// (the request path alone), throughput with 1, 2, 4 and 8 clients (thesis move 2 on a straight
+// line, and a mix of thesis and seeded random moves planned time-optimal), and ddsperf's ping round
+// trip for payloads of the same sizes in the same run. Each round-trip benchmark runs ddsperf right
 // after its calls, in the pattern of the calls (ping at the calls' rate, pong in a listener as
 // plannerd takes requests, ping waiting in a waitset as our client does) and reports the ratio of
 // its overhead to ddsperf's round trip (twice the latency ddsperf prints, which is half its round
@@ -24,7 +25,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
+#include <random>
 #include <regex>
 #include <stdexcept>
 #include <string>
@@ -35,7 +38,10 @@
 #include "fivebar/contract/heartbeat.hpp"
 #include "fivebar/contract/types.hpp"
 #include "fivebar/dds/request_reply.hpp"
+#include "fivebar/model/robot_model.hpp"
+#include "fivebar/thesis_moves.hpp"
 #include "fivebar/topics.h"
+#include "fivebar/trajectory/trajectory_planner.hpp"
 
 namespace {
 
@@ -278,20 +284,26 @@ BENCHMARK(rejected_round_trip)
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(kShortMinTime);
 
-void throughput(benchmark::State& state) {
+/// Sets the request of a client's k-th call.
+using FillRequest = std::function<void(fivebar_PlanRequest& request, int client, int call)>;
+
+/// Plans per second of `clients` threads, each making kPerClient calls filled by `fill` and waiting
+/// for each reply; every client is matched and served once before the timing.
+void time_throughput(benchmark::State& state, const FillRequest& fill) {
   const auto clients = static_cast<int>(state.range(0));
-  constexpr int kPerClient = 10;
+  constexpr int kPerClient = 12;
   Mesh mesh;
   std::vector<std::unique_ptr<PlanClient>> pool;
   dds::Sample<fivebar_PlanRequest> warm_up_request;
-  move2(*warm_up_request, 1e-3);
   dds::Sample<fivebar_PlanResponse> warm_up;
   for (int c = 0; c < clients; ++c) {
     pool.push_back(std::make_unique<PlanClient>(
         mesh.participant,
         dds::Endpoints{fivebar_topic_names_PLAN_REQUEST, fivebar_topic_names_PLAN_RESPONSE, {}}));
-    if (!call_once(state, *pool.back(), warm_up_request, warm_up))
-      return;  // matched and served once before timing
+    for (int k = 0; k < kPerClient; ++k) {
+      fill(*warm_up_request, c, k);
+      if (!call_once(state, *pool.back(), warm_up_request, warm_up)) return;
+    }
   }
   for (auto _ : state) {
     std::vector<std::thread> threads;
@@ -299,9 +311,9 @@ void throughput(benchmark::State& state) {
     for (int c = 0; c < clients; ++c) {
       threads.emplace_back([&, c] {
         dds::Sample<fivebar_PlanRequest> request;
-        move2(*request, 1e-3);
         dds::Sample<fivebar_PlanResponse> response;
         for (int k = 0; k < kPerClient; ++k) {
+          fill(*request, c, k);
           request->request_id = 0;
           if (!pool[c]->call(*request, response, {.attempt_timeout = DDS_SECS(10)}).ok() ||
               response->status != fivebar_PLAN_OK) {
@@ -318,6 +330,11 @@ void throughput(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * clients * kPerClient);
 }
+
+/// Thesis move 2 on a straight line, every call.
+void throughput(benchmark::State& state) {
+  time_throughput(state, [](fivebar_PlanRequest& request, int, int) { move2(request, 1e-3); });
+}
 BENCHMARK(throughput)
     ->Name("mesh/throughput")
     ->ArgName("clients")
@@ -326,6 +343,68 @@ BENCHMARK(throughput)
     ->Arg(4)
     ->Arg(8)
     ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+/// One move of the mix: start joints [rad] and goal [m].
+struct MixMove {
+  fivebar::kinematics::Joints start;
+  fivebar::kinematics::Vec2 goal;
+};
+
+/// Thesis moves 1-3 and kRandomMoves seeded random moves of DexTAR between free configurations,
+/// each one that the planner of this process plans with AUTO (the thesis moves' start joints are
+/// those its plans start from).
+std::vector<MixMove> mixed_moves() {
+  constexpr int kRandomMoves = 9;
+  constexpr std::uint64_t kSeed = 2026;
+  const fivebar::trajectory::TrajectoryPlanner planner(fivebar::model::dextar(), {});
+  std::vector<MixMove> moves;
+  for (const fivebar::cli::ThesisMove& move : fivebar::cli::kThesisMoves) {
+    if (move.obstacles) continue;
+    const fivebar::trajectory::PlanOutcome outcome = planner.plan(move.query({}));
+    if (outcome.status != fivebar::trajectory::PlanStatus::Ok)
+      throw std::runtime_error(std::string("bench mesh: no plan of thesis ") + move.name);
+    moves.push_back({outcome.trajectory.points.front().position, move.goal()});
+  }
+  std::mt19937_64 random(kSeed);
+  for (int i = 0; i < kRandomMoves; ++i) {
+    fivebar::trajectory::PlanQuery query;
+    query.start_joints = fivebar::cli::random_free_configuration(planner, random);
+    query.goal = *planner.dynamics().kinematics().direct(
+        fivebar::cli::random_free_configuration(planner, random));
+    query.seed = 1;
+    if (planner.plan(query).status == fivebar::trajectory::PlanStatus::Ok)
+      moves.push_back({*query.start_joints, query.goal});
+  }
+  return moves;
+}
+
+/// The mix above, time-optimal (AUTO), client c starting at its c-th move: every call is planned
+/// anew (a new request id; plannerd keeps only its A* paths between map cells, filled by the warm
+/// up).
+void throughput_mix(benchmark::State& state) {
+  static const std::vector<MixMove> moves = mixed_moves();
+  state.counters["moves"] = static_cast<double>(moves.size());
+  time_throughput(state, [](fivebar_PlanRequest& request, int client, int call) {
+    const MixMove& move = moves[static_cast<std::size_t>(client + call) % moves.size()];
+    request.start_from_current = false;
+    request.start_position[0] = move.start.x();
+    request.start_position[1] = move.start.y();
+    request.goal = {move.goal.x(), move.goal.y()};
+    request.method = fivebar_METHOD_AUTO;
+    request.goal_mode = fivebar_WM_ANY;
+    request.sample_period = 1e-3;
+  });
+}
+BENCHMARK(throughput_mix)
+    ->Name("mesh/throughput_mix")
+    ->ArgName("clients")
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->UseRealTime()
+    ->MinTime(kPlanMinTime)
     ->Unit(benchmark::kMillisecond);
 
 /// ddsperf's fastest mode (listeners on both sides, its default, back to back) for the payload

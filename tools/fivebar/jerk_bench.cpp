@@ -15,7 +15,6 @@
 namespace fivebar::cli {
 namespace {
 
-using kinematics::Joints;
 using trajectory::Method;
 using trajectory::PlanOutcome;
 using trajectory::PlanQuery;
@@ -55,18 +54,6 @@ std::string row(const std::string& label, const Pair& pair) {
   return text;
 }
 
-/// A configuration free in its map cell and at itself.
-Joints free_configuration(const TrajectoryPlanner& planner, std::mt19937_64& random) {
-  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
-  for (;;) {
-    const Joints q(angle(random), angle(random));
-    if (planner.map().cell_at(q).state == kinematics::CellState::Free &&
-        planner.paths().checker().verdict(q).state == kinematics::CellState::Free) {
-      return q;
-    }
-  }
-}
-
 }  // namespace
 
 void run_jerk_bench(const std::filesystem::path& out_dir, const std::filesystem::path& deploy_dir,
@@ -91,8 +78,9 @@ void run_jerk_bench(const std::filesystem::path& out_dir, const std::filesystem:
   const TrajectoryPlanner& planner = planners.free_space;
   for (int i = 0; i < random_moves; ++i) {
     PlanQuery query;
-    query.start_joints = free_configuration(planner, random);
-    query.goal = *planner.dynamics().kinematics().direct(free_configuration(planner, random));
+    query.start_joints = random_free_configuration(planner, random);
+    query.goal =
+        *planner.dynamics().kinematics().direct(random_free_configuration(planner, random));
     query.seed = 1;
     const Pair pair = plan_pair(planner, query);
     if (!pair.ok()) {

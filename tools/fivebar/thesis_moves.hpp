@@ -4,6 +4,7 @@
 #include <array>
 #include <filesystem>
 #include <optional>
+#include <random>
 
 #include "fivebar/trajectory/trajectory_planner.hpp"
 #include "fivebar/workspace/obstacles.hpp"
@@ -85,5 +86,9 @@ struct ThesisPlanners {
   trajectory::TrajectoryPlanner free_space;
   trajectory::TrajectoryPlanner among_obstacles;
 };
+
+/// A uniformly drawn configuration that is free in its cell of `planner`'s map and at itself.
+kinematics::Joints random_free_configuration(const trajectory::TrajectoryPlanner& planner,
+                                             std::mt19937_64& random);
 
 }  // namespace fivebar::cli
