@@ -48,7 +48,7 @@ std::optional<Timing> time_spline(const CubicSplineMotion& normalized,
     return std::nullopt;
   }
   const dynamics::Friction& friction = model.friction();
-  if ((friction.viscous.array() > 0.0 || friction.coulomb.array() > 0.0).any()) {
+  if (friction.any()) {
     const Joints peak_rate = normalized.peaks().velocity / duration;
     const double reserve = (friction.viscous.cwiseProduct(peak_rate) + friction.coulomb).maxCoeff();
     if (!(limits.max_torque > reserve)) return std::nullopt;

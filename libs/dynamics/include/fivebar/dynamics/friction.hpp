@@ -27,6 +27,9 @@ struct Friction {
            coulomb_velocity > 0.0;
   }
 
+  /// True when some coefficient is not zero.
+  bool any() const { return (viscous.array() != 0.0).any() || (coulomb.array() != 0.0).any(); }
+
   /// Friction torque at joint rates qd, opposing the motion [N m].
   Eigen::Vector2d torque(const Eigen::Vector2d& qd) const {
     Eigen::Vector2d tau;
