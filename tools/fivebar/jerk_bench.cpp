@@ -37,7 +37,7 @@ Pair plan_pair(const TrajectoryPlanner& planner, PlanQuery query) {
   query.method = Method::TimeOptimal;
   Pair pair;
   pair.free = planner.plan(query);
-  query.limits.max_jerk = planner.dynamics().robot().planning.max_jerk;
+  query.limits.max_jerk.setConstant(planner.dynamics().robot().planning.max_jerk);
   pair.bounded = planner.plan(query);
   return pair;
 }

@@ -103,13 +103,12 @@ class Search {
  public:
   Search(const dynamics::DynamicModel& model, const planning::Planner& paths,
          const std::vector<Joints>& starts, const std::vector<planning::GoalCandidate>& goals,
-         const model::ConstraintSet& limits, bool allow_restricted, const Termination& termination,
+         const JointConstraints& limits, bool allow_restricted, const Termination& termination,
          const TimeOptimalOptions& options, const CandidateCheck& accept)
       : model_(model),
         paths_(paths),
         starts_(starts),
         goals_(goals),
-        constraints_(limits),
         limits_(topp_limits(limits)),
         allow_restricted_(allow_restricted),
         options_(options),
@@ -123,9 +122,9 @@ class Search {
     std::vector<Pair> pairs;
     for (std::size_t s = 0; s < starts_.size(); ++s) {
       for (std::size_t g = 0; g < goals_.size(); ++g) {
-        const double distance = (goals_[g].q - starts_[s]).cwiseAbs().maxCoeff();
         pairs.push_back(
-            {s, g, rest_to_rest_bound(distance, limits_.velocity, limits_.acceleration)});
+            {s, g,
+             rest_to_rest_bound(goals_[g].q - starts_[s], limits_.velocity, limits_.acceleration)});
       }
     }
     std::stable_sort(pairs.begin(), pairs.end(),
@@ -407,7 +406,6 @@ class Search {
   const planning::Planner& paths_;
   const std::vector<Joints>& starts_;
   const std::vector<planning::GoalCandidate>& goals_;
-  model::ConstraintSet constraints_;
   ToppLimits limits_;
   bool allow_restricted_;
   TimeOptimalOptions options_;
@@ -439,7 +437,7 @@ void TimeOptimalOptions::validate() const {
   require(level_margin >= 0.0, "level_margin must not be negative (infinity: none)");
   require(std::isfinite(sample_period) && sample_period >= 0.0,
           "sample_period must not be negative");
-  require(max_jerk > 0.0, "max_jerk must be positive (infinity: none)");
+  require((max_jerk.array() > 0.0).all(), "max_jerk must be positive (infinity: none)");
   require(friction.valid(), "friction coefficients must be >= 0, coulomb_velocity > 0");
 }
 
@@ -476,6 +474,12 @@ double rest_to_rest_bound(double distance, double velocity, double acceleration)
   return 2.0 * std::sqrt(distance / acceleration);
 }
 
+double rest_to_rest_bound(const Joints& distance, const Eigen::Vector2d& velocity,
+                          const Eigen::Vector2d& acceleration) {
+  return std::max(rest_to_rest_bound(distance[0], velocity[0], acceleration[0]),
+                  rest_to_rest_bound(distance[1], velocity[1], acceleration[1]));
+}
+
 bool path_is_free(const JointPath& path, const MotionChecker& checker, bool allow_restricted) {
   return samples_free(path, checker, allow_restricted, false) != Samples::Blocked;
 }
@@ -483,7 +487,7 @@ bool path_is_free(const JointPath& path, const MotionChecker& checker, bool allo
 TimeOptimalResult plan_time_optimal(
     const dynamics::DynamicModel& model, const planning::Planner& paths,
     const std::vector<Joints>& starts, const std::vector<planning::GoalCandidate>& goals,
-    const model::ConstraintSet& limits, bool allow_restricted, const Termination& termination,
+    const JointConstraints& limits, bool allow_restricted, const Termination& termination,
     const TimeOptimalOptions& options, const CandidateCheck& accept) {
   TimeOptimalResult invalid;
   try {

@@ -120,13 +120,13 @@ void station_rows(const Station& at, double offset, const ToppLimits& limits, St
     const double qa = at.point.dq[j], qb = at.point.ddq[j];  // q_ddot_j = qa u + qb x
     const double ta = at.dynamics.a[j], tb = at.dynamics.b[j], tc = at.dynamics.c[j];
     for (const double sign : {1.0, -1.0}) {
-      rows.add(sign * (qa + offset * qb), sign * qb, limits.acceleration);
+      rows.add(sign * (qa + offset * qb), sign * qb, limits.acceleration[j]);
       const double tv = std::max(0.0, sign * at.dynamics.viscous[j]);
       // tv sqrt(x) <= x_slope x + x_shift
       const double x_slope = tv > 0.0 ? tv / (2.0 * std::sqrt(at.reference_x)) : 0.0;
       const double x_shift = tv > 0.0 ? tv * std::sqrt(at.reference_x) / 2.0 : 0.0;
       rows.add(sign * (ta + offset * tb) + offset * x_slope, sign * tb + x_slope,
-               limits.torque - std::max(0.0, sign * tc) - x_shift);
+               limits.torque[j] - std::max(0.0, sign * tc) - x_shift);
     }
   }
 }
@@ -166,14 +166,16 @@ bool sample_excess(const ToppMotion& motion, const dynamics::DynamicModel& model
     const JointState state = motion.at(t);
     const auto tau = model.inverse(state.position, state.velocity, state.acceleration);
     if (!tau.ok()) return false;
-    const double torque = drive_torque(tau.value, state.velocity, options.friction).maxCoeff();
-    double factor =
-        std::max({1.0, state.velocity.cwiseAbs().maxCoeff() / limits.velocity,
-                  std::sqrt(state.acceleration.cwiseAbs().maxCoeff() / limits.acceleration),
-                  std::sqrt(torque / limits.torque)});
+    const double torque = drive_torque(tau.value, state.velocity, options.friction)
+                              .cwiseQuotient(limits.torque)
+                              .maxCoeff();
+    double factor = std::max(
+        {1.0, state.velocity.cwiseAbs().cwiseQuotient(limits.velocity).maxCoeff(),
+         std::sqrt(state.acceleration.cwiseAbs().cwiseQuotient(limits.acceleration).maxCoeff()),
+         std::sqrt(torque)});
     if (i > 0 && t > excess.back().time) {
-      const double jerk_factor = std::cbrt((state.acceleration - previous).cwiseAbs().maxCoeff() /
-                                           (t - excess.back().time) / limits.jerk);
+      const Joints jerk = (state.acceleration - previous).cwiseAbs() / (t - excess.back().time);
+      const double jerk_factor = std::cbrt(jerk.cwiseQuotient(limits.jerk).maxCoeff());
       factor = std::max(factor, jerk_factor);
       excess.back().factor = std::max(excess.back().factor, jerk_factor);
     }
@@ -216,17 +218,21 @@ void ToppLimits::validate() const {
   const auto positive = [](double value, bool infinite_ok) {
     return value > 0.0 && (infinite_ok || std::isfinite(value));
   };
-  if (!positive(velocity, false) || !positive(acceleration, false) || !positive(torque, true) ||
-      !positive(jerk, true)) {
+  bool ok = true;
+  for (int j = 0; j < 2; ++j) {
+    ok = ok && positive(velocity[j], false) && positive(acceleration[j], false) &&
+         positive(torque[j], true) && positive(jerk[j], true);
+  }
+  if (!ok) {
     throw std::invalid_argument(
         "TOPP limits: velocity and acceleration must be positive and finite, torque and jerk "
         "positive (infinity: none)");
   }
 }
 
-ToppLimits topp_limits(const model::ConstraintSet& constraints) {
+ToppLimits topp_limits(const JointConstraints& constraints) {
   return {constraints.max_velocity, constraints.max_acceleration_dynamic, constraints.max_torque,
-          ToppLimits::kNone};
+          Eigen::Vector2d::Constant(ToppLimits::kNone)};
 }
 
 void ToppOptions::validate() const {
@@ -335,14 +341,19 @@ ToppResult optimal_profile(const JointPath& path, const dynamics::DynamicModel& 
     const auto d = path_dynamics(model, station.point, options.friction);
     if (!d.ok()) return failure(ToppStatus::Singular, at_s(std::string(d.message()).c_str(), s));
     station.dynamics = d.value;
-    const double slope = station.point.dq.cwiseAbs().maxCoeff();
     ToppLimits local = limits;
     if (!derate.empty()) {
       local.velocity *= std::sqrt(derate[i]);
       local.acceleration *= derate[i];
       local.torque *= derate[i];
     }
-    station.max_x = slope > 0.0 ? std::pow(local.velocity / slope, 2) : kInfinity;
+    // Each joint's |q'_j| sqrt(x) <= its velocity limit.
+    station.max_x = kInfinity;
+    for (int j = 0; j < 2; ++j) {
+      const double slope = std::abs(station.point.dq[j]);
+      if (slope > 0.0)
+        station.max_x = std::min(station.max_x, std::pow(local.velocity[j] / slope, 2));
+    }
     // A tangent at x = 0 is vertical: the reference keeps a thousandth of the curve.
     station.reference_x =
         std::max(reference_x.empty() ? station.max_x : reference_x[i], 1e-3 * station.max_x);
@@ -394,18 +405,19 @@ ToppResult optimal_profile(const JointPath& path, const dynamics::DynamicModel& 
   // elsewhere centred on the step, where the widest swing (+peak to -peak) needs twice the peak
   // joint acceleration over the jerk limit.
   ramps = {};
-  if (std::isfinite(limits.jerk)) {
-    double peak = 0.0;
+  if (limits.jerk_bounded()) {
+    Joints peak = Joints::Zero();  // of each joint [rad/s^2]
     for (std::size_t i = 0; i < n; ++i) {
       for (const std::size_t k : {i, i + 1}) {
         const PathPoint& p = stations[k].point;
-        peak = std::max(peak, (p.dq * profile.u[i] + p.ddq * profile.x[k]).cwiseAbs().maxCoeff());
+        peak = peak.cwiseMax((p.dq * profile.u[i] + p.ddq * profile.x[k]).cwiseAbs());
       }
     }
     const auto ramp = [&](const Station& at, double step) {
-      return at.point.dq.cwiseAbs().maxCoeff() * std::abs(step) / limits.jerk;
+      return (at.point.dq.cwiseAbs() * std::abs(step)).cwiseQuotient(limits.jerk).maxCoeff();
     };
-    ramps = {ramp(stations.front(), profile.u.front()), 2.0 * peak / limits.jerk,
+    ramps = {ramp(stations.front(), profile.u.front()),
+             (2.0 * peak).cwiseQuotient(limits.jerk).maxCoeff(),
              ramp(stations[n], profile.u.back())};
   }
   result.status = ToppStatus::Ok;
@@ -508,7 +520,7 @@ ToppResult parameterize(const JointPath& path, const dynamics::DynamicModel& mod
     result = optimal_profile(path, model, limits, options, {}, first, ramps);
   }
   if (!result.ok() || !options.build_motion) return result;
-  if (!std::isfinite(limits.jerk) || options.sample_period <= 0.0) {
+  if (!limits.jerk_bounded() || options.sample_period <= 0.0) {
     finish_motion(ToppMotion(path, result.profile, ramps, 1.0), options.sample_period > 0.0, model,
                   limits, options, result);
     return result;

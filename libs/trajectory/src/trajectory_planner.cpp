@@ -48,12 +48,16 @@ struct Context {
   const PlanQuery& query;
   const dynamics::DynamicModel& dynamics;
   const planning::Planner& paths;
-  const model::ConstraintSet& limits;  ///< the full set after the request's overrides
+  const JointConstraints& limits;  ///< the full set after the request's overrides
   const Termination& termination;
   /// Why a timed motion was refused unsampled (limits.hpp), if one was.
   mutable std::string over_cap;
 
   bool out_of_time() const { return termination.reached(); }
+  /// The robot's restricted set for a motion through the restricted band, else `limits`.
+  JointConstraints set_for(bool restricted) const {
+    return restricted ? JointConstraints(dynamics.robot().restricted) : limits;
+  }
 };
 
 bool finite(const Vec2& v) {
@@ -99,21 +103,31 @@ std::string check_fields(const PlanQuery& query) {
   return {};
 }
 
-/// Empty when value is finite, non-negative and at most limit; otherwise what is wrong.
-std::string check_limit(const char* name, double value, double limit, const char* unit) {
-  if (!std::isfinite(value)) return std::string("limits.") + name + " is not finite";
-  if (value < 0.0)
-    return std::string("limits.") + name + " is negative (" + number(value) + " " + unit + ")";
-  if (value > limit * (1.0 + 1e-12)) {
-    return std::string("limits.") + name + " " + number(value) + " " + unit +
-           " is above the robot's limit " + number(limit) + " " + unit;
+/// Empty when each joint's value is finite, non-negative and at most limit; otherwise what is
+/// wrong (limit_name names the joint).
+std::string check_limit(const char* name, const Eigen::Vector2d& values, double limit,
+                        const char* unit) {
+  for (int j = 0; j < 2; ++j) {
+    const double value = values[j];
+    const std::string what = limit_name(name, values, j) + " ";
+    if (!std::isfinite(value)) return what + "is not finite";
+    if (value < 0.0) return what + "is negative (" + number(value) + " " + unit + ")";
+    if (value > limit * (1.0 + 1e-12)) {
+      return what + number(value) + " " + unit + " is above the robot's limit " + number(limit) +
+             " " + unit;
+    }
   }
   return {};
 }
 
+/// Each joint of `limit` where `request` sets it (> 0).
+void override_where_set(const Eigen::Vector2d& request, Eigen::Vector2d& limit) {
+  limit = (request.array() > 0.0).select(request, limit);
+}
+
 /// The planning set with the request's overrides, or why they are refused.
 std::string apply_overrides(const LimitOverrides& overrides, const model::RobotModel& robot,
-                            model::ConstraintSet& limits) {
+                            JointConstraints& limits) {
   limits = robot.planning;
   const model::ConstraintSet& hard = robot.robot;
   const double max_acceleration =
@@ -125,15 +139,13 @@ std::string apply_overrides(const LimitOverrides& overrides, const model::RobotM
         check_limit("max_torque", overrides.max_torque, hard.max_torque, "N m")}) {
     if (!problem.empty()) return problem;
   }
-  if (overrides.max_velocity > 0.0) limits.max_velocity = overrides.max_velocity;
-  if (overrides.max_acceleration > 0.0) {
-    limits.max_acceleration_kinematic =
-        std::min(overrides.max_acceleration, hard.max_acceleration_kinematic);
-    limits.max_acceleration_dynamic =
-        std::min(overrides.max_acceleration, hard.max_acceleration_dynamic);
-  }
-  if (overrides.max_jerk > 0.0) limits.max_jerk = overrides.max_jerk;
-  if (overrides.max_torque > 0.0) limits.max_torque = overrides.max_torque;
+  override_where_set(overrides.max_velocity, limits.max_velocity);
+  override_where_set(overrides.max_acceleration.cwiseMin(hard.max_acceleration_kinematic),
+                     limits.max_acceleration_kinematic);
+  override_where_set(overrides.max_acceleration.cwiseMin(hard.max_acceleration_dynamic),
+                     limits.max_acceleration_dynamic);
+  override_where_set(overrides.max_jerk, limits.max_jerk);
+  override_where_set(overrides.max_torque, limits.max_torque);
   return {};
 }
 
@@ -207,7 +219,7 @@ ValidationOptions validation_options(const Context& context, const StartCandidat
   options.restricted = context.dynamics.robot().restricted;
   options.dynamic_acceleration = uses_dynamic_model(method);
   // A jerk limit the client gives binds every method, not only the jerk-limited ones.
-  options.check_jerk = jerk_limited || context.query.limits.max_jerk > 0.0;
+  options.check_jerk = jerk_limited || context.query.limits.jerk_set();
   options.start = start.q;
   options.goal_tool = context.query.cartesian_path.empty() ? context.query.goal
                                                            : context.query.cartesian_path.back();
@@ -251,8 +263,7 @@ Found straight_line(const Context& context, const Attempt& attempt, CandidateOut
   }
   const bool smooth = attempt.method == Method::StraightLineSmooth;
   const bool restricted = !planning::segment_passable(context.paths.map(), from, to, false);
-  const model::ConstraintSet& set =
-      restricted ? context.dynamics.robot().restricted : context.limits;
+  const model::ConstraintSet set = context.set_for(restricted).conservative();
   const StraightLine motion(
       from, to, {set.max_velocity, set.max_acceleration_kinematic, set.max_jerk},
       smooth ? StraightLine::Shape::Smoothed : StraightLine::Shape::Trapezoid);
@@ -277,8 +288,7 @@ std::vector<Joints> resampled(const std::vector<Joints>& waypoints, double step)
 /// strays into a blocked cell between waypoints, again through twice as many points.
 Found nlp_on_path(const Context& context, const Attempt& attempt, CandidateOutcome& outcome) {
   const PathCandidate& path = attempt.path;
-  const model::ConstraintSet& set =
-      path.restricted ? context.dynamics.robot().restricted : context.limits;
+  const model::ConstraintSet set = context.set_for(path.restricted).conservative();
   constexpr double kKnotStep = 1.0;  // [rad]
   std::vector<Joints> waypoints = resampled(path.waypoints, kKnotStep);
   constexpr int kRefinements = 3;
@@ -308,9 +318,10 @@ Found random_splines(const Context& context, const Attempt& attempt, CandidateOu
   options.sample_period = context.query.sample_period;
   const bool fixed_path = attempt.method == Method::RandomSplinesFixed;
   const std::vector<Joints> stall_points(path.waypoints.begin() + 1, path.waypoints.end() - 1);
-  const RandomSplineResult found = plan_random_splines(
-      context.dynamics, context.paths.checker(), attempt.start.q, path.goal.q, context.limits,
-      fixed_path ? &path.waypoints : nullptr, stall_points, context.termination, options);
+  const RandomSplineResult found =
+      plan_random_splines(context.dynamics, context.paths.checker(), attempt.start.q, path.goal.q,
+                          context.limits.conservative(), fixed_path ? &path.waypoints : nullptr,
+                          stall_points, context.termination, options);
   if (found.status != RandomSplineStatus::Ok) {
     outcome.message = found.message;
     return std::nullopt;
@@ -327,7 +338,7 @@ Found time_optimal_on_path(const Context& context, const Attempt& attempt,
     outcome.message = "the time-optimal search timed no motion on this path";
     return std::nullopt;
   }
-  const bool jerk_limited = context.query.limits.max_jerk > 0.0;
+  const bool jerk_limited = context.query.limits.jerk_set();
   return finish(context, attempt, *attempt.path.timed, jerk_limited, attempt.path.restricted,
                 outcome);
 }
@@ -492,12 +503,11 @@ void try_time_optimal(const Context& context, const std::vector<StartCandidate>&
         return g.mode != *context.query.goal_mode;
       });
     }
-    const model::ConstraintSet& set =
-        restricted ? context.dynamics.robot().restricted : context.limits;
+    const JointConstraints set = context.set_for(restricted);
     TimeOptimalOptions options;
     options.sample_period = context.query.sample_period;
     options.friction = context.dynamics.friction();
-    if (context.query.limits.max_jerk > 0.0) options.max_jerk = set.max_jerk;
+    if (context.query.limits.jerk_set()) options.max_jerk = set.max_jerk;
     bool valid = false;
     const auto validate = [&](const TimeOptimalCandidate& candidate) {
       const PathCandidate timed{candidate.goal, candidate.points, restricted,
@@ -517,11 +527,11 @@ void try_time_optimal(const Context& context, const std::vector<StartCandidate>&
 
 /// Shortest time any path from `start` to `goal` can take under the limits `set` holds a method
 /// to (rest to rest, the joint that moves the most) [s].
-double method_bound(const model::ConstraintSet& set, Method method, const Joints& start,
+double method_bound(const JointConstraints& set, Method method, const Joints& start,
                     const Joints& goal) {
-  const double acceleration =
+  const Eigen::Vector2d& acceleration =
       uses_dynamic_model(method) ? set.max_acceleration_dynamic : set.max_acceleration_kinematic;
-  return rest_to_rest_bound((goal - start).cwiseAbs().maxCoeff(), set.max_velocity, acceleration);
+  return rest_to_rest_bound(goal - start, set.max_velocity, acceleration);
 }
 
 /// Why every motion from the admission's starts to `goals` would break the caps of limits.hpp,
@@ -530,14 +540,14 @@ double method_bound(const model::ConstraintSet& set, Method method, const Joints
 /// within the caps.
 std::string predicted_size_problem(const Admission& admission,
                                    const std::vector<planning::GoalCandidate>& goals) {
-  const model::ConstraintSet& set = admission.limits;
-  const double acceleration =
-      std::max(set.max_acceleration_kinematic, set.max_acceleration_dynamic);
+  const JointConstraints& set = admission.limits;
+  const Eigen::Vector2d acceleration =
+      set.max_acceleration_kinematic.cwiseMax(set.max_acceleration_dynamic);
   double shortest = std::numeric_limits<double>::infinity();
   for (const planning::GoalCandidate& goal : goals) {
     for (const StartCandidate& start : admission.starts) {
-      const double distance = (goal.q - start.q).cwiseAbs().maxCoeff();
-      shortest = std::min(shortest, rest_to_rest_bound(distance, set.max_velocity, acceleration));
+      shortest =
+          std::min(shortest, rest_to_rest_bound(goal.q - start.q, set.max_velocity, acceleration));
     }
   }
   if (!std::isfinite(shortest)) return {};  // no goal candidate: the methods say why
@@ -594,6 +604,12 @@ PlanStatus judge(const dynamics::DynamicModel& dynamics, const planning::Planner
 }
 
 }  // namespace
+
+std::string limit_name(const char* name, const Eigen::Vector2d& values, int joint) {
+  const bool one_value = values[0] == values[1] || (std::isnan(values[0]) && std::isnan(values[1]));
+  return std::string("limits.") + name +
+         (one_value ? "" : " of motor " + std::to_string(joint + 1));
+}
 
 std::string_view to_string(PlanStatus status) {
   switch (status) {
@@ -675,8 +691,8 @@ PlanOutcome TrajectoryPlanner::plan(const Admission& admission,
   // restricted set where the method would cross the restricted band).
   const auto could_beat = [&](Method method, const Joints& from, const Joints& to,
                               bool restricted) {
-    const model::ConstraintSet& set = restricted ? dynamics_.robot().restricted : context.limits;
-    return !best || method_bound(set, method, from, to) < best->first.duration();
+    return !best ||
+           method_bound(context.set_for(restricted), method, from, to) < best->first.duration();
   };
   for (const StartCandidate& start : starts) {
     if (best) {

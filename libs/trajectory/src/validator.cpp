@@ -14,14 +14,15 @@ std::string format_time(double t) {
   return text.str();
 }
 
+/// Per joint (index 0: q1, 1: q3).
 struct Limits {
-  double velocity;
-  double acceleration;
-  double jerk;
-  double torque;
+  Eigen::Vector2d velocity;
+  Eigen::Vector2d acceleration;
+  Eigen::Vector2d jerk;
+  Eigen::Vector2d torque;
 };
 
-Limits limits_of(const model::ConstraintSet& set, bool dynamic_acceleration) {
+Limits limits_of(const JointConstraints& set, bool dynamic_acceleration) {
   return {set.max_velocity,
           dynamic_acceleration ? set.max_acceleration_dynamic : set.max_acceleration_kinematic,
           set.max_jerk, set.max_torque};
@@ -146,20 +147,22 @@ class Checker {
   bool check_sample(std::size_t i, const Limits& limits) {
     const TrajectoryPoint& p = trajectory_.points[i];
     const double slack = 1.0 + options_.relative_tolerance;
-    Eigen::Index velocity_joint = 0, acceleration_joint = 0, torque_joint = 0;
-    const double velocity = p.velocity.cwiseAbs().maxCoeff(&velocity_joint);
-    const double acceleration = p.acceleration.cwiseAbs().maxCoeff(&acceleration_joint);
-    report_.peak_velocity_ratio = std::max(report_.peak_velocity_ratio, velocity / limits.velocity);
+    // Each joint against its own limit; v, a: the joints nearest theirs.
+    Eigen::Index v = 0, a = 0, torque_joint = 0;
+    const Eigen::Vector2d velocity = p.velocity.cwiseAbs();
+    const Eigen::Vector2d acceleration = p.acceleration.cwiseAbs();
+    report_.peak_velocity_ratio =
+        std::max(report_.peak_velocity_ratio, velocity.cwiseQuotient(limits.velocity).maxCoeff(&v));
     report_.peak_acceleration_ratio =
-        std::max(report_.peak_acceleration_ratio, acceleration / limits.acceleration);
-    if (velocity > limits.velocity * slack) {
-      return over(
-          {Violation::Velocity, i, static_cast<int>(velocity_joint), velocity, limits.velocity},
-          "velocity", "rad/s");
+        std::max(report_.peak_acceleration_ratio,
+                 acceleration.cwiseQuotient(limits.acceleration).maxCoeff(&a));
+    if (velocity[v] > limits.velocity[v] * slack) {
+      return over({Violation::Velocity, i, static_cast<int>(v), velocity[v], limits.velocity[v]},
+                  "velocity", "rad/s");
     }
-    if (acceleration > limits.acceleration * slack) {
-      return over({Violation::Acceleration, i, static_cast<int>(acceleration_joint), acceleration,
-                   limits.acceleration},
+    if (acceleration[a] > limits.acceleration[a] * slack) {
+      return over({Violation::Acceleration, i, static_cast<int>(a), acceleration[a],
+                   limits.acceleration[a]},
                   "acceleration", "rad/s^2");
     }
     const auto torque = dynamics_.inverse(p.position, p.velocity, p.acceleration);
@@ -168,16 +171,17 @@ class Checker {
            std::string(torque.message()) + " at " + format_time(p.time));
       return false;
     }
-    const double peak_torque =
-        drive_torque(torque.value, p.velocity, dynamics_.friction()).maxCoeff(&torque_joint);
-    report_.peak_torque_ratio = std::max(report_.peak_torque_ratio, peak_torque / limits.torque);
-    if (peak_torque > limits.torque * slack) {
-      return over(
-          {Violation::Torque, i, static_cast<int>(torque_joint), peak_torque, limits.torque},
-          "torque", "N m");
+    const Eigen::Vector2d drive = drive_torque(torque.value, p.velocity, dynamics_.friction());
+    report_.peak_torque_ratio = std::max(
+        report_.peak_torque_ratio, drive.cwiseQuotient(limits.torque).maxCoeff(&torque_joint));
+    if (drive[torque_joint] > limits.torque[torque_joint] * slack) {
+      return over({Violation::Torque, i, static_cast<int>(torque_joint), drive[torque_joint],
+                   limits.torque[torque_joint]},
+                  "torque", "N m");
     }
-    if ((torque.value - p.effort).cwiseAbs().maxCoeff() >
-        options_.relative_tolerance * limits.torque + 1e-9) {
+    if (((torque.value - p.effort).cwiseAbs().array() >
+         (options_.relative_tolerance * limits.torque).array() + 1e-9)
+            .any()) {
       fail(Violation::EffortMismatch, p.time,
            "stored effort differs from the dynamic model at " + format_time(p.time));
       return false;
@@ -192,19 +196,21 @@ class Checker {
     const double slack = 1.0 + options_.relative_tolerance;
     const double dt = b.time - a.time;
     // |acceleration| <= limit bounds how far velocity and position can move within one period.
-    const double velocity_jump = (b.velocity - a.velocity).cwiseAbs().maxCoeff();
-    const double position_error =
-        (b.position - a.position - 0.5 * dt * (a.velocity + b.velocity)).cwiseAbs().maxCoeff();
-    if (velocity_jump > limits.acceleration * dt * slack + 1e-9 ||
-        position_error > 0.25 * limits.acceleration * dt * dt * slack + 1e-9) {
+    const Eigen::Vector2d velocity_jump = (b.velocity - a.velocity).cwiseAbs();
+    const Eigen::Vector2d position_error =
+        (b.position - a.position - 0.5 * dt * (a.velocity + b.velocity)).cwiseAbs();
+    if ((velocity_jump.array() > (limits.acceleration * dt * slack).array() + 1e-9).any() ||
+        (position_error.array() > (0.25 * limits.acceleration * dt * dt * slack).array() + 1e-9)
+            .any()) {
       fail(Violation::Discontinuous, b.time,
            "position or velocity jumps at " + format_time(b.time));
       return false;
     }
-    Eigen::Index jerk_joint = 0;
-    const double jerk = (b.acceleration - a.acceleration).cwiseAbs().maxCoeff(&jerk_joint) / dt;
-    if (options_.check_jerk && jerk > limits.jerk * slack) {
-      return over({Violation::Jerk, i, static_cast<int>(jerk_joint), jerk, limits.jerk}, "jerk",
+    Eigen::Index j = 0;
+    const Eigen::Vector2d jerk = (b.acceleration - a.acceleration).cwiseAbs() / dt;
+    jerk.cwiseQuotient(limits.jerk).maxCoeff(&j);
+    if (options_.check_jerk && jerk[j] > limits.jerk[j] * slack) {
+      return over({Violation::Jerk, i, static_cast<int>(j), jerk[j], limits.jerk[j]}, "jerk",
                   "rad/s^3");
     }
     return true;
@@ -237,11 +243,13 @@ void require_positive(double value, const char* name) {
 
 void ValidationOptions::validate() const {
   for (const auto* set : {&limits, &restricted}) {
-    require_positive(set->max_velocity, "max_velocity");
-    require_positive(set->max_acceleration_kinematic, "max_acceleration_kinematic");
-    require_positive(set->max_acceleration_dynamic, "max_acceleration_dynamic");
-    require_positive(set->max_jerk, "max_jerk");
-    require_positive(set->max_torque, "max_torque");
+    for (int j = 0; j < 2; ++j) {
+      require_positive(set->max_velocity[j], "max_velocity");
+      require_positive(set->max_acceleration_kinematic[j], "max_acceleration_kinematic");
+      require_positive(set->max_acceleration_dynamic[j], "max_acceleration_dynamic");
+      require_positive(set->max_jerk[j], "max_jerk");
+      require_positive(set->max_torque[j], "max_torque");
+    }
   }
   require_positive(position_tolerance, "position_tolerance");
   require_positive(tool_tolerance, "tool_tolerance");

@@ -74,7 +74,7 @@ TEST_F(TimeOptimalTest, GoalModeIsHonoured) {
 double jerk_cost(const TrajectoryPlanner& planner, PlanQuery query, const Vec2& goal) {
   query.method = Method::TimeOptimal;
   const PlanOutcome free = planner.plan(query);
-  query.limits.max_jerk = planner.dynamics().robot().planning.max_jerk;
+  query.limits.max_jerk.setConstant(planner.dynamics().robot().planning.max_jerk);
   const PlanOutcome bounded = planner.plan(query);
   expect_time_optimal(free, planner, goal);
   expect_time_optimal(bounded, planner, goal);

@@ -44,7 +44,7 @@ class ToppTest : public ::testing::Test {
     const JointPath path = move_one_path();
     ToppLimits limits = planning_limits();
     ToppResult free = parameterize(path, *model_, limits);
-    limits.jerk = model_->robot().planning.max_jerk;
+    limits.jerk.setConstant(model_->robot().planning.max_jerk);
     ToppResult bounded = parameterize(path, *model_, limits);
     EXPECT_TRUE(free.ok() && bounded.ok()) << bounded.message;
     return {std::move(free), std::move(bounded)};
@@ -190,8 +190,8 @@ TEST_F(ToppTest, TorqueLimitsHoldForTheModelTorquePlusTheFriction) {
   options.friction = friction;
   const ToppResult with = parameterize(path, *model_, limits, options);
   ASSERT_TRUE(without.ok() && with.ok()) << with.message;
-  EXPECT_GT(peak_effort(*without.motion), 1.02 * limits.torque);
-  EXPECT_LT(peak_effort(*with.motion), limits.torque * (1.0 + 1e-3));
+  EXPECT_GT(peak_effort(*without.motion), 1.02 * limits.torque[0]);
+  EXPECT_LT(peak_effort(*with.motion), limits.torque[0] * (1.0 + 1e-3));
   EXPECT_GT(with.duration, without.duration);
   EXPECT_LT(with.time_scale, 1.01);  // the rows bound the friction: little left to the samples
   std::printf("move 1 path: %.4f s without friction, %.4f s with it\n", without.duration,
@@ -203,7 +203,7 @@ TEST_F(ToppTest, SingleJointWithoutTorqueLimitIsTheTrapezoid) {
   // velocity limit is not reached, T = d / v + v / a when it is.
   for (const auto& [velocity, expected] :
        {std::pair{52.0, 2.0 * std::sqrt(0.3 / 500.0)}, std::pair{5.0, 0.3 / 5.0 + 5.0 / 500.0}}) {
-    ToppLimits limits{velocity, 500.0, ToppLimits::kNone, ToppLimits::kNone};
+    const ToppLimits limits{Eigen::Vector2d::Constant(velocity), Eigen::Vector2d::Constant(500.0)};
     const Joints goal = kCentre + Joints(0.3, 0.0);
     const ToppResult result = parameterize(JointPath({kCentre, goal}), *model_, limits);
     ASSERT_TRUE(result.ok()) << result.message;
@@ -230,9 +230,9 @@ TEST_F(ToppTest, EveryGridPointHasAnActiveConstraint) {
   const auto ratio = [&](std::size_t k, double u, double x) {
     const PathPoint point = path.at(p.s[k]);
     const PathDynamics d = path_dynamics(*model_, point).value;
-    const double torque = (d.a * u + d.b * x).cwiseAbs().maxCoeff() / limits.torque;
+    const double torque = (d.a * u + d.b * x).cwiseAbs().cwiseQuotient(limits.torque).maxCoeff();
     const double acceleration =
-        (point.dq * u + point.ddq * x).cwiseAbs().maxCoeff() / limits.acceleration;
+        (point.dq * u + point.ddq * x).cwiseAbs().cwiseQuotient(limits.acceleration).maxCoeff();
     const double velocity = x / p.max_x[k];
     return std::max({torque, acceleration, velocity});
   };
@@ -360,10 +360,36 @@ TEST_F(ToppTest, AJerkLimitedMotionIsSlowedWhereItExceedsNotUniformly) {
   EXPECT_TRUE(report.ok()) << report.message;
 }
 
+// Issue 24: each joint its own limit. On a straight joint path where motor 1 moves twice as far as
+// motor 2, motor 2 held to 5 rad/s reaches it and no more while motor 1 runs at twice that, below
+// its own limit; with 5 rad/s on both joints motor 1 is held to it, and the motion is slower.
+TEST_F(ToppTest, EachJointReachesItsOwnVelocityLimit) {
+  const JointPath path({kCentre, kCentre + Joints(0.6, 0.3)});
+  const auto peak_velocity = [](const ToppMotion& motion) {
+    Eigen::Vector2d peak = Eigen::Vector2d::Zero();  // [rad/s]
+    for (double t = 0.0; t <= motion.duration(); t += 1e-4)
+      peak = peak.cwiseMax(motion.at(t).velocity.cwiseAbs());
+    return peak;
+  };
+  ToppLimits limits = planning_limits();
+  limits.velocity[1] = 5.0;
+  const ToppResult motor2 = parameterize(path, *model_, limits);
+  ASSERT_TRUE(motor2.ok()) << motor2.message;
+  const Eigen::Vector2d peak = peak_velocity(*motor2.motion);
+  EXPECT_LE(peak[1], 5.0 * (1.0 + 1e-6));
+  EXPECT_GT(peak[1], 5.0 * 0.97);
+  EXPECT_NEAR(peak[0], 2.0 * peak[1], 1e-6);
+  limits.velocity.setConstant(5.0);
+  const ToppResult both = parameterize(path, *model_, limits);
+  ASSERT_TRUE(both.ok()) << both.message;
+  EXPECT_LE(peak_velocity(*both.motion)[0], 5.0 * (1.0 + 1e-6));
+  EXPECT_GT(both.duration, motor2.duration);
+}
+
 TEST_F(ToppTest, ATimeScaleSlowsTheSameTimingUniformly) {
   const JointPath path = move_one_path();
   ToppLimits limits = planning_limits();
-  limits.jerk = model_->robot().planning.max_jerk;
+  limits.jerk.setConstant(model_->robot().planning.max_jerk);
   const ToppResult bounded = parameterize(path, *model_, limits);
   ASSERT_TRUE(bounded.ok()) << bounded.message;
   ToppMotion slower = *bounded.motion;
@@ -382,10 +408,10 @@ TEST_F(ToppTest, ATimeScaleSlowsTheSameTimingUniformly) {
 TEST_F(ToppTest, BadInputGivesAStatus) {
   const JointPath path = move_one_path();
   ToppLimits negative = planning_limits();
-  negative.velocity = -1.0;
+  negative.velocity[1] = -1.0;
   EXPECT_EQ(parameterize(path, *model_, negative).status, ToppStatus::InvalidInput);
   ToppLimits no_torque = planning_limits();
-  no_torque.torque = 0.0;
+  no_torque.torque[0] = 0.0;
   EXPECT_EQ(parameterize(path, *model_, no_torque).status, ToppStatus::InvalidInput);
   ToppOptions one_interval;
   one_interval.intervals = 1;

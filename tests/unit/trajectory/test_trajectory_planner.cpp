@@ -136,9 +136,9 @@ TEST_F(TrajectoryPlannerTest, RefusalsCarryTheirStatus) {
   blocked_start.start_joints = Joints(M_PI, 0.0);  // disassembled
   blocked_start.goal = mm(150, 225);
   PlanQuery too_fast = move(mm(-150, 225), mm(150, 225), std::nullopt);
-  too_fast.limits.max_velocity = 100.0;  // above the robot's 52 rad/s
+  too_fast.limits.max_velocity.setConstant(100.0);  // above the robot's 52 rad/s
   PlanQuery negative = too_fast;
-  negative.limits.max_velocity = -1.0;
+  negative.limits.max_velocity.setConstant(-1.0);
   PlanQuery bad_period = move(mm(-150, 225), mm(150, 225), std::nullopt);
   bad_period.sample_period = 0.0;
   PlanQuery long_path = move(mm(-150, 225), mm(150, 225), std::nullopt);
@@ -165,7 +165,8 @@ TEST_F(TrajectoryPlannerTest, RefusalsCarryTheirStatus) {
 TEST_F(TrajectoryPlannerTest, APlanOfEightMillionPointsIsRefusedBeforeItIsPlanned) {
   for (const double limit : {1e-4, 1e-3}) {
     PlanQuery query = move(mm(-150, 225), mm(150, 225), Method::StraightLine);
-    query.limits.max_velocity = query.limits.max_acceleration = limit;
+    query.limits.max_velocity.setConstant(limit);
+    query.limits.max_acceleration.setConstant(limit);
     const PlanOutcome outcome = planner_->plan(query);
     EXPECT_EQ(outcome.status, PlanStatus::InvalidRequest) << outcome.message;
     EXPECT_NE(outcome.message.find("with these limits the motion lasts at least"),
@@ -183,18 +184,69 @@ TEST_F(TrajectoryPlannerTest, APlanOfEightMillionPointsIsRefusedBeforeItIsPlanne
 // rad/s^2, above the robot's own 240 rad/s^2 without dynamics.
 TEST_F(TrajectoryPlannerTest, AnAccelerationOf500TimesTheStraightLineWithinTheRobots240) {
   PlanQuery query = move(mm(-150, 225), mm(150, 225), Method::StraightLine);
-  query.limits.max_acceleration = 500.0;
+  query.limits.max_acceleration.setConstant(500.0);
   const Admission admission = planner_->admit(query);
   ASSERT_TRUE(admission.ok()) << admission.message;
   const model::ConstraintSet& hard = planner_->dynamics().robot().robot;
-  EXPECT_EQ(admission.limits.max_acceleration_kinematic, hard.max_acceleration_kinematic);
-  EXPECT_EQ(admission.limits.max_acceleration_dynamic, 500.0);
+  EXPECT_EQ(admission.limits.max_acceleration_kinematic,
+            Eigen::Vector2d::Constant(hard.max_acceleration_kinematic));
+  EXPECT_EQ(admission.limits.max_acceleration_dynamic, Eigen::Vector2d::Constant(500.0));
   const PlanOutcome outcome = planner_->plan(query);  // validated against the limits asked
   ASSERT_EQ(outcome.status, PlanStatus::Ok) << outcome.message;
   double peak = 0.0;  // [rad/s^2]
   for (const TrajectoryPoint& p : outcome.trajectory.points)
     peak = std::max(peak, p.acceleration.cwiseAbs().maxCoeff());
   EXPECT_LE(peak, hard.max_acceleration_kinematic * (1.0 + 1e-9));
+}
+
+// Issue 24: limits per joint. Thesis move 2 (both motors near 35 rad/s), time-optimal, with motor 2
+// alone held to half of its free peak velocity: motor 2 runs up to its own limit (within 3 %) and
+// no faster, motor 1 faster than that, and the validator held each joint to its own limit.
+TEST_F(TrajectoryPlannerTest, AVelocityLimitOnMotorTwoOnlyBindsMotorTwoAlone) {
+  const auto peak_velocity = [](const Trajectory& trajectory) {
+    Eigen::Vector2d peak = Eigen::Vector2d::Zero();  // [rad/s]
+    for (const TrajectoryPoint& p : trajectory.points) peak = peak.cwiseMax(p.velocity.cwiseAbs());
+    return peak;
+  };
+  PlanQuery query = move(mm(-150, 225), mm(150, 225), Method::TimeOptimal);
+  const PlanOutcome free = planner_->plan(query);
+  ASSERT_EQ(free.status, PlanStatus::Ok) << free.message;
+  const double limit = 0.5 * peak_velocity(free.trajectory)[1];  // [rad/s]
+  query.limits.max_velocity = Eigen::Vector2d(0.0, limit);       // motor 1: the robot's
+  const PlanOutcome limited = planner_->plan(query);
+  expect_sound(limited, *planner_, mm(150, 225));
+  const Eigen::Vector2d peak = peak_velocity(limited.trajectory);
+  EXPECT_LE(peak[1], limit * (1.0 + 1e-6));
+  EXPECT_GT(peak[1], limit * 0.97);
+  EXPECT_GT(peak[0], limit * 1.1);
+  std::printf("move 2: motor 2 held to %.3f rad/s: peaks %.3f, %.3f rad/s; %.4f s (free %.4f s)\n",
+              limit, peak[0], peak[1], limited.trajectory.duration(), free.trajectory.duration());
+  EXPECT_GT(limited.trajectory.duration(), free.trajectory.duration());
+  // The same limit on both joints as one value: both held to it.
+  query.limits.max_velocity.setConstant(limit);
+  const PlanOutcome both = planner_->plan(query);
+  ASSERT_EQ(both.status, PlanStatus::Ok) << both.message;
+  EXPECT_LE(peak_velocity(both.trajectory).maxCoeff(), limit * (1.0 + 1e-6));
+  EXPECT_GE(both.trajectory.duration(), limited.trajectory.duration());
+}
+
+// Issue 24: a limit per joint is refused naming the joint it is wrong on; one value for both
+// joints is named without one.
+TEST_F(TrajectoryPlannerTest, ABadLimitOnOneJointIsRefusedNamingThatMotor) {
+  const double nan = std::nan("");
+  PlanQuery query = move(mm(-150, 225), mm(150, 225), std::nullopt);
+  for (const auto& [velocity, message] :
+       {std::pair{Eigen::Vector2d(10.0, -1.0), "limits.max_velocity of motor 2 is negative"},
+        std::pair{Eigen::Vector2d(nan, 10.0), "limits.max_velocity of motor 1 is not finite"},
+        std::pair{Eigen::Vector2d(10.0, 60.0),
+                  "limits.max_velocity of motor 2 60 rad/s is above the robot's limit 52 rad/s"},
+        std::pair{Eigen::Vector2d(60.0, 60.0),
+                  "limits.max_velocity 60 rad/s is above the robot's limit 52 rad/s"}}) {
+    query.limits.max_velocity = velocity;
+    const Admission admission = planner_->admit(query);
+    EXPECT_EQ(admission.status, PlanStatus::InvalidRequest) << message;
+    EXPECT_NE(admission.message.find(message), std::string::npos) << admission.message;
+  }
 }
 
 // Issue 21: method cartesian without a Cartesian path was admitted and every goal candidate told
@@ -249,13 +301,15 @@ TEST_F(TrajectoryPlannerTest, EveryRefusalIsTheAdmissionsAndPlanAnswersIt) {
        "the goal is not finite"},
       {"goal out of reach", with([](PlanQuery& q) { q.goal = mm(0, 900); }),
        PlanStatus::Unreachable, "goal (0, 0.9) m is out of reach of the robot"},
-      {"nan limit", with([&](PlanQuery& q) { q.limits.max_jerk = nan; }),
+      {"nan limit", with([&](PlanQuery& q) { q.limits.max_jerk.setConstant(nan); }),
        PlanStatus::InvalidRequest, "limits.max_jerk is not finite"},
-      {"negative limit", with([](PlanQuery& q) { q.limits.max_velocity = -1.0; }),
+      {"negative limit", with([](PlanQuery& q) { q.limits.max_velocity.setConstant(-1.0); }),
        PlanStatus::InvalidRequest, "limits.max_velocity is negative (-1 rad/s)"},
-      {"limit above the robot's", with([](PlanQuery& q) { q.limits.max_torque = 100.0; }),
+      {"limit above the robot's",
+       with([](PlanQuery& q) { q.limits.max_torque.setConstant(100.0); }),
        PlanStatus::InvalidRequest, "limits.max_torque 100 N m is above the robot's limit 22 N m"},
-      {"acceleration above both", with([](PlanQuery& q) { q.limits.max_acceleration = 1001.0; }),
+      {"acceleration above both",
+       with([](PlanQuery& q) { q.limits.max_acceleration.setConstant(1001.0); }),
        PlanStatus::InvalidRequest, "limits.max_acceleration 1001 rad/s^2 is above the robot's"},
       {"bad period", with([](PlanQuery& q) { q.sample_period = 1.0; }), PlanStatus::InvalidRequest,
        "sample_period 1 s is outside [1e-4, 0.1] s"},
@@ -274,8 +328,10 @@ TEST_F(TrajectoryPlannerTest, EveryRefusalIsTheAdmissionsAndPlanAnswersIt) {
          q.method = Method::StraightLine;
        }),
        PlanStatus::InvalidRequest, "a Cartesian path is followed by its own method"},
-      {"eight million points",
-       with([](PlanQuery& q) { q.limits.max_velocity = q.limits.max_acceleration = 1e-4; }),
+      {"eight million points", with([](PlanQuery& q) {
+         q.limits.max_velocity.setConstant(1e-4);
+         q.limits.max_acceleration.setConstant(1e-4);
+       }),
        PlanStatus::InvalidRequest, "with these limits the motion lasts at least"},
   };
   for (const Case& c : cases) {

@@ -112,11 +112,11 @@ TEST_F(ValidatorTest, EachBrokenRuleIsNamed) {
          o.goal_tool.reset();
        }},
       {"velocity", Violation::Velocity,
-       [&](Trajectory&, ValidationOptions& o) { o.limits.max_velocity = 1.0; }},
+       [&](Trajectory&, ValidationOptions& o) { o.limits.max_velocity.setConstant(1.0); }},
       {"acceleration", Violation::Acceleration,
        [&](Trajectory& t, ValidationOptions&) { t.points[middle].acceleration[1] = 300.0; }},
       {"torque", Violation::Torque,
-       [&](Trajectory&, ValidationOptions& o) { o.limits.max_torque = 1e-3; }},
+       [&](Trajectory&, ValidationOptions& o) { o.limits.max_torque.setConstant(1e-3); }},
       {"effort", Violation::EffortMismatch,
        [&](Trajectory& t, ValidationOptions&) { t.points[middle].effort[0] += 0.5; }},
       {"continuity", Violation::Discontinuous,
@@ -152,7 +152,7 @@ TEST_F(ValidatorTest, ABrokenLimitNamesItsSampleJointValueAndLimit) {
   EXPECT_EQ(report.where.limit, robot_->planning.max_acceleration_kinematic);
   EXPECT_EQ(report.time, t.points[middle].time);
 
-  o.limits.max_velocity = 1.0;
+  o.limits.max_velocity.setConstant(1.0);
   const ValidationReport fast =
       validate_trajectory(line(a, b, robot_->planning), *dynamics_, *checker_, o);
   ASSERT_EQ(fast.where.reason, Violation::Velocity) << fast.message;
@@ -234,6 +234,30 @@ TEST_F(ValidatorTest, RestrictedBandNeedsPermissionAndTheRestrictedLimits) {
   EXPECT_TRUE(slow.enters_restricted);
 }
 
+// Issue 24: each joint against its own limit. On a line where one motor moves faster than the
+// other, a limit between their peaks refuses the trajectory on the fast motor only.
+TEST_F(ValidatorTest, EachJointIsHeldToItsOwnVelocityLimit) {
+  const Joints a = ik(-0.05, 0.30);
+  const Joints b = ik(0.06, 0.34);
+  const Trajectory t = line(a, b, robot_->planning);
+  Eigen::Vector2d peak = Eigen::Vector2d::Zero();  // [rad/s]
+  for (const TrajectoryPoint& p : t.points) peak = peak.cwiseMax(p.velocity.cwiseAbs());
+  const int fast = peak[0] > peak[1] ? 0 : 1;
+  const int slow = 1 - fast;
+  ASSERT_GT(peak[fast], 1.2 * peak[slow]);
+  const double between = 0.5 * (peak[0] + peak[1]);
+  ValidationOptions o = options();
+  o.limits.max_velocity[slow] = between;
+  EXPECT_TRUE(validate_trajectory(t, *dynamics_, *checker_, o).ok());
+  o.limits.max_velocity[slow] = robot_->planning.max_velocity;
+  o.limits.max_velocity[fast] = between;
+  const ValidationReport report = validate_trajectory(t, *dynamics_, *checker_, o);
+  ASSERT_EQ(report.where.reason, Violation::Velocity) << report.message;
+  EXPECT_EQ(report.where.joint, fast);
+  EXPECT_EQ(report.where.limit, between);
+  EXPECT_GT(report.where.value, between);
+}
+
 TEST_F(ValidatorTest, JerkCheckedOnlyWhenAsked) {
   const Joints a = ik(-0.05, 0.30);
   const Joints b = ik(0.06, 0.34);
@@ -250,7 +274,7 @@ TEST_F(ValidatorTest, JerkCheckedOnlyWhenAsked) {
 
 TEST_F(ValidatorTest, BadOptionsThrow) {
   ValidationOptions o = options();
-  o.limits.max_torque = -1.0;
+  o.limits.max_torque[1] = -1.0;
   EXPECT_THROW(validate_trajectory(Trajectory{}, *dynamics_, *checker_, o), std::invalid_argument);
 }
 

@@ -24,10 +24,11 @@ struct TimeOptimalOptions {
   /// later levels gained up to 1.7 % on the thesis moves, 2 % lost a winner among obstacles in
   /// the seeded random moves of the tests, 3 % too; infinity: every level runs [-].
   double level_margin = 0.05;
-  int results = 3;                      ///< ranked results returned (fallbacks for the validator)
-  double sample_period = 1e-3;          ///< the results are checked at these samples [s]
-  double max_jerk = ToppLimits::kNone;  ///< [rad/s^3]; kNone: no jerk bound
-  dynamics::Friction friction;          ///< of the motors, in the torque limits (ToppOptions)
+  int results = 3;              ///< ranked results returned (fallbacks for the validator)
+  double sample_period = 1e-3;  ///< the results are checked at these samples [s]
+  /// Per joint [rad/s^3]; kNone: no jerk bound.
+  Eigen::Vector2d max_jerk = Eigen::Vector2d::Constant(ToppLimits::kNone);
+  dynamics::Friction friction;  ///< of the motors, in the torque limits (ToppOptions)
 
   /// Throws std::invalid_argument on a value out of range.
   void validate() const;
@@ -71,6 +72,9 @@ using CandidateCheck = std::function<bool(const TimeOptimalCandidate&)>;
 /// limits (bang-bang, trapezoidal velocity) [s]: a lower bound for any path that moves a joint so
 /// far.
 double rest_to_rest_bound(double distance, double velocity, double acceleration);
+/// The slower joint's rest-to-rest time over `distance` [rad], each under its own limits [s].
+double rest_to_rest_bound(const Joints& distance, const Eigen::Vector2d& velocity,
+                          const Eigen::Vector2d& acceleration);
 
 /// True when the path, sampled at most the checker's step apart on either joint, is free by the
 /// checker (map lookup, restricted allowed if asked), with a clearance from the distal-angle and
@@ -96,7 +100,7 @@ bool path_is_free(const JointPath& path, const MotionChecker& checker, bool allo
 TimeOptimalResult plan_time_optimal(
     const dynamics::DynamicModel& model, const planning::Planner& paths,
     const std::vector<Joints>& starts, const std::vector<planning::GoalCandidate>& goals,
-    const model::ConstraintSet& limits, bool allow_restricted, const Termination& termination,
+    const JointConstraints& limits, bool allow_restricted, const Termination& termination,
     const TimeOptimalOptions& options = {}, const CandidateCheck& accept = {});
 
 }  // namespace fivebar::trajectory

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <string>
@@ -8,6 +9,7 @@
 
 #include "fivebar/dynamics/dynamic_model.hpp"
 #include "fivebar/dynamics/friction.hpp"
+#include "fivebar/trajectory/joint_constraints.hpp"
 #include "fivebar/trajectory/joint_path.hpp"
 #include "fivebar/trajectory/profile.hpp"
 #include "fivebar/trajectory/ramped_timing.hpp"
@@ -33,21 +35,24 @@ dynamics::Result<PathDynamics> path_dynamics(const dynamics::DynamicModel& model
                                              const PathPoint& point,
                                              const dynamics::Friction& friction = {});
 
-/// Limits of a time-optimal parameterization, the same on both joints.
+/// Limits of a time-optimal parameterization, per joint (index 0: q1, 1: q3).
 struct ToppLimits {
   static constexpr double kNone = std::numeric_limits<double>::infinity();
-  double velocity = 0.0;      ///< [rad/s]
-  double acceleration = 0.0;  ///< [rad/s^2]
-  double torque = kNone;      ///< [N m]; kNone: not constrained
-  double jerk = kNone;        ///< [rad/s^3]; kNone: not bounded (no post-smoothing)
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();         ///< [rad/s]
+  Eigen::Vector2d acceleration = Eigen::Vector2d::Zero();     ///< [rad/s^2]
+  Eigen::Vector2d torque = Eigen::Vector2d::Constant(kNone);  ///< [N m]; kNone: not constrained
+  /// [rad/s^3]; kNone: not bounded (no post-smoothing)
+  Eigen::Vector2d jerk = Eigen::Vector2d::Constant(kNone);
 
   /// Throws std::invalid_argument unless velocity and acceleration are positive and finite and
   /// torque and jerk positive (infinity allowed).
   void validate() const;
+  /// True when some joint's jerk is bounded.
+  bool jerk_bounded() const { return std::isfinite(jerk.minCoeff()); }
 };
 
 /// Velocity, "with dynamics" acceleration and torque of a constraint set; no jerk bound.
-ToppLimits topp_limits(const model::ConstraintSet& constraints);
+ToppLimits topp_limits(const JointConstraints& constraints);
 
 /// Settings of parameterize().
 struct ToppOptions {

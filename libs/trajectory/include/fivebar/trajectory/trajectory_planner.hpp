@@ -7,6 +7,7 @@
 
 #include "fivebar/dynamics/dynamic_model.hpp"
 #include "fivebar/planning/planner.hpp"
+#include "fivebar/trajectory/joint_constraints.hpp"
 #include "fivebar/trajectory/termination.hpp"
 #include "fivebar/trajectory/trajectory.hpp"
 #include "fivebar/trajectory/validator.hpp"
@@ -22,16 +23,25 @@ enum class PlanStatus { Ok, InvalidRequest, Unreachable, NoPath, Timeout, Intern
 /// "ok", "invalid_request", "unreachable", "no_path", "timeout", "internal_error".
 std::string_view to_string(PlanStatus status);
 
-/// Limits a client may ask for; 0 means the robot's planning default. Values above the robot's
-/// own limits (robot constraint set) are rejected.
+/// Limits a client may ask for, per joint (index 0: motor 1, q1; 1: motor 2, q3); 0 means the
+/// robot's planning default for that joint. Values above the robot's own limits (robot constraint
+/// set) are rejected.
 struct LimitOverrides {
-  double max_velocity = 0.0;  ///< [rad/s]
+  Eigen::Vector2d max_velocity = Eigen::Vector2d::Zero();  ///< [rad/s]
   /// [rad/s^2], replaces both acceleration limits, each held to the robot's own limit of its kind
   /// (a value above the larger of the two is rejected).
-  double max_acceleration = 0.0;
-  double max_jerk = 0.0;    ///< [rad/s^3]; set, the time-optimal method bounds its jerk too
-  double max_torque = 0.0;  ///< [N m]
+  Eigen::Vector2d max_acceleration = Eigen::Vector2d::Zero();
+  /// [rad/s^3]; set on a joint, the time-optimal method bounds its jerk too
+  Eigen::Vector2d max_jerk = Eigen::Vector2d::Zero();
+  Eigen::Vector2d max_torque = Eigen::Vector2d::Zero();  ///< [N m]
+
+  /// True when some joint's jerk limit is set.
+  bool jerk_set() const { return (max_jerk.array() > 0.0).any(); }
 };
+
+/// How messages name a requested limit: "limits.max_velocity", with " of motor 2" (joint 1) when
+/// the two joints' values differ.
+std::string limit_name(const char* name, const Eigen::Vector2d& values, int joint);
 
 /// One planning request, in the planner's own terms (the service converts plan.idl to this).
 struct PlanQuery {
@@ -67,7 +77,7 @@ struct Admission {
   PlanStatus status = PlanStatus::InvalidRequest;
   std::string message;
   PlanQuery query;
-  model::ConstraintSet limits;         ///< the robot's planning set after the query's overrides
+  JointConstraints limits;             ///< the robot's planning set after the query's overrides
   std::vector<StartCandidate> starts;  ///< free by the exact kinematics, in an allowed mode
   bool ok() const { return status == PlanStatus::Ok; }
 };

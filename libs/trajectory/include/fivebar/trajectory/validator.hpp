@@ -4,6 +4,7 @@
 #include <string>
 
 #include "fivebar/dynamics/dynamic_model.hpp"
+#include "fivebar/trajectory/joint_constraints.hpp"
 #include "fivebar/trajectory/motion_checker.hpp"
 #include "fivebar/trajectory/trajectory.hpp"
 
@@ -11,8 +12,8 @@ namespace fivebar::trajectory {
 
 /// Which limits a trajectory must meet and where it must start and end.
 struct ValidationOptions {
-  model::ConstraintSet limits;        ///< the full constraint set (e.g. robot.planning)
-  model::ConstraintSet restricted;    ///< applies to the whole trajectory once it enters the band
+  JointConstraints limits;            ///< the full set (e.g. robot.planning), each joint its own
+  JointConstraints restricted;        ///< applies to the whole trajectory once it enters the band
   bool dynamic_acceleration = true;   ///< acceleration limit of methods with dynamics, or without
   bool check_jerk = false;            ///< jerk from finite differences of the sampled acceleration
   bool allow_restricted = false;      ///< may the trajectory enter the restricted band
@@ -36,9 +37,9 @@ struct ValidationReport {
   /// joint, value and limit (SI), in the motion checker's terms.
   CheckResult where;
   bool enters_restricted = false;        ///< some checked configuration lies in the band
-  double peak_velocity_ratio = 0.0;      ///< max |qd| / limit
-  double peak_acceleration_ratio = 0.0;  ///< max |qdd| / limit
-  double peak_torque_ratio = 0.0;        ///< max drive_torque / limit
+  double peak_velocity_ratio = 0.0;      ///< max |qd| / its joint's limit
+  double peak_acceleration_ratio = 0.0;  ///< max |qdd| / its joint's limit
+  double peak_torque_ratio = 0.0;        ///< max drive_torque / its joint's limit
 
   bool ok() const { return where.ok(); }
 };
