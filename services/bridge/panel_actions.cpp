@@ -46,13 +46,14 @@ const json kAck = {{"accepted", {{"type", "boolean"}}},
 constexpr dds_duration_t kMatchTimeout = DDS_SECS(5);
 
 /// The motion limits a plan request may give (`fivebar plan --max-velocity ...`), by name.
-constexpr std::pair<const char*, double fivebar_MotionLimits::*> kLimitFields[] = {
+constexpr std::pair<const char*, double (fivebar_MotionLimits::*)[2]> kLimitFields[] = {
     {"max_velocity", &fivebar_MotionLimits::max_velocity},
     {"max_acceleration", &fivebar_MotionLimits::max_acceleration},
     {"max_jerk", &fivebar_MotionLimits::max_jerk},
     {"max_torque", &fivebar_MotionLimits::max_torque}};
 
-/// A plan request's `limits` (each absent: 0, the robot's), judged by the planner as the CLI's.
+/// A plan request's `limits` (each absent: 0, the robot's; one value, for both joints), judged by
+/// the planner as the CLI's.
 fivebar_MotionLimits limits_of(const json& request) {
   fivebar_MotionLimits limits{};
   const auto given = request.find("limits");
@@ -66,7 +67,8 @@ fivebar_MotionLimits limits_of(const json& request) {
                                   ": not max_velocity, max_acceleration, max_jerk or max_torque");
     }
     if (!value.is_number()) throw std::invalid_argument("limits." + name + " must be a number");
-    limits.*(field->second) = value.get<double>();
+    double(&joints)[2] = limits.*(field->second);
+    joints[0] = joints[1] = value.get<double>();
   }
   return limits;
 }
@@ -122,7 +124,8 @@ std::vector<foxglove::Service> panel_services() {
                 {{"type", "object"},
                  {"description",
                   "optional max_velocity [rad/s], max_acceleration [rad/s^2], max_jerk "
-                  "[rad/s^3], max_torque [N m]; absent or 0: the robot's"}}}}),
+                  "[rad/s^3], max_torque [N m], each one value for both motors; absent or "
+                  "0: the robot's"}}}}),
        schema("the planner's answer",
               {{"status", {{"type", "string"}}},
                {"message", {{"type", "string"}}},

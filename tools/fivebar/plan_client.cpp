@@ -1,5 +1,6 @@
 #include "fivebar/plan_client.hpp"
 
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -12,6 +13,18 @@
 #include "fivebar/wire/plan.hpp"
 
 namespace fivebar::cli {
+namespace {
+
+/// Each limit flag's name with its values.
+std::array<std::pair<const char*, const std::vector<double>*>, 4> limit_flags(
+    const LimitFlags& limits) {
+  return {{{"--max-velocity", &limits.max_velocity},
+           {"--max-acceleration", &limits.max_acceleration},
+           {"--max-jerk", &limits.max_jerk},
+           {"--max-torque", &limits.max_torque}}};
+}
+
+}  // namespace
 
 void PlanRequestOptions::validate() const {
   if (!wire::parse_method_name(method)) {
@@ -24,12 +37,20 @@ void PlanRequestOptions::validate() const {
     throw UsageError("--goal-mode must be --, -+, +-, ++ or any, not '" + goal_mode + "'");
   }
   if (!std::isfinite(timeout) || timeout < 0.0) throw UsageError("--timeout must be >= 0 s");
-  for (const auto& [name, value] : {std::pair{"--max-velocity", limits.max_velocity},
-                                    {"--max-acceleration", limits.max_acceleration},
-                                    {"--max-jerk", limits.max_jerk},
-                                    {"--max-torque", limits.max_torque}}) {
-    if (!std::isfinite(value) || value < 0.0) {
-      throw UsageError(std::string(name) + " must be a number >= 0 (0: the robot's default)");
+  for (const auto& [name, values] : limit_flags(limits)) {
+    if (values->size() > 2) {
+      throw UsageError(std::string(name) +
+                       " takes one value (both motors) or two, MOTOR1,MOTOR2; not " +
+                       std::to_string(values->size()));
+    }
+    for (std::size_t j = 0; j < values->size(); ++j) {
+      const double value = (*values)[j];
+      if (!std::isfinite(value) || value < 0.0) {
+        const std::string joint =
+            values->size() == 2 ? " of motor " + std::to_string(j + 1) : std::string();
+        throw UsageError(std::string(name) + joint +
+                         " must be a number >= 0 (0: the robot's default)");
+      }
     }
   }
   if (goal.empty() == circle.empty())
@@ -56,8 +77,18 @@ std::vector<kinematics::Vec2> PlanRequestOptions::circle_path(const Units& units
 }
 
 trajectory::LimitOverrides PlanRequestOptions::limits_in(const Units& units) const {
-  return {units.angle_in(limits.max_velocity), units.angle_in(limits.max_acceleration),
-          units.angle_in(limits.max_jerk), limits.max_torque};
+  // One value: both motors; two: motor 1, motor 2.
+  const auto joints = [](const std::vector<double>& values, auto&& in_si) {
+    if (values.empty()) return Eigen::Vector2d::Zero().eval();
+    return Eigen::Vector2d(in_si(values.front()), in_si(values.back()));
+  };
+  const auto angle = [&](double value) { return units.angle_in(value); };
+  trajectory::LimitOverrides overrides;
+  overrides.max_velocity = joints(limits.max_velocity, angle);
+  overrides.max_acceleration = joints(limits.max_acceleration, angle);
+  overrides.max_jerk = joints(limits.max_jerk, angle);
+  overrides.max_torque = joints(limits.max_torque, [](double value) { return value; });
+  return overrides;
 }
 
 void add_plan_request_options(CLI::App& command, PlanRequestOptions& options) {
@@ -80,16 +111,27 @@ void add_plan_request_options(CLI::App& command, PlanRequestOptions& options) {
                      "instance id of the planner that must answer");
   command.add_option("--environment-version", options.environment_version,
                      "map version (0: newest)");
-  command.add_option("--max-velocity", options.limits.max_velocity,
-                     "joint velocity limit [rad/s, or deg/s with --deg] (0: the robot's default)");
-  command.add_option(
-      "--max-acceleration", options.limits.max_acceleration,
-      "joint acceleration limit [rad/s^2, or deg/s^2 with --deg] (0: the robot's default)");
-  command.add_option("--max-jerk", options.limits.max_jerk,
-                     "joint jerk limit [rad/s^3, or deg/s^3 with --deg]; given, the time-optimal "
-                     "motion is jerk-limited (0: the robot's default, not jerk-limited)");
-  command.add_option("--max-torque", options.limits.max_torque,
-                     "motor torque limit [N m] (0: the robot's default)");
+  // Each one value for both motors or two, MOTOR1,MOTOR2.
+  command
+      .add_option("--max-velocity", options.limits.max_velocity,
+                  "joint velocity limit V or V1,V3 per motor [rad/s, or deg/s with --deg] (0: the "
+                  "robot's default)")
+      ->delimiter(',');
+  command
+      .add_option("--max-acceleration", options.limits.max_acceleration,
+                  "joint acceleration limit A or A1,A3 per motor [rad/s^2, or deg/s^2 with --deg] "
+                  "(0: the robot's default)")
+      ->delimiter(',');
+  command
+      .add_option("--max-jerk", options.limits.max_jerk,
+                  "joint jerk limit J or J1,J3 per motor [rad/s^3, or deg/s^3 with --deg]; given, "
+                  "the time-optimal motion is jerk-limited (0: the robot's default, not "
+                  "jerk-limited)")
+      ->delimiter(',');
+  command
+      .add_option("--max-torque", options.limits.max_torque,
+                  "motor torque limit T or T1,T3 per motor [N m] (0: the robot's default)")
+      ->delimiter(',');
 }
 
 PlanSummary PlanReply::summary() const {
@@ -118,7 +160,12 @@ PlanReply request_plan(const dds::Participant& participant, const PlanRequestOpt
   ask.planner_id = options.planner_id;
   ask.environment_version = options.environment_version;
   const trajectory::LimitOverrides limits = options.limits_in(units);
-  ask.limits = {limits.max_velocity, limits.max_acceleration, limits.max_jerk, limits.max_torque};
+  for (int j = 0; j < 2; ++j) {
+    ask.limits.max_velocity[j] = limits.max_velocity[j];
+    ask.limits.max_acceleration[j] = limits.max_acceleration[j];
+    ask.limits.max_jerk[j] = limits.max_jerk[j];
+    ask.limits.max_torque[j] = limits.max_torque[j];
+  }
   if (options.circle.empty()) {
     const auto goal = parse_pair(options.goal, "--goal");
     ask.goal = {units.length_in(goal[0]), units.length_in(goal[1])};

@@ -15,6 +15,16 @@
 
 namespace fivebar::cli {
 
+/// The limit flags as given, each empty (the robot's), one value for both joints, or two: motor 1
+/// (q1), motor 2 (q3). Velocity, acceleration and jerk in rad or, with --deg, deg per s, s^2,
+/// s^3; torque in N m; 0: the robot's planning default.
+struct LimitFlags {
+  std::vector<double> max_velocity;
+  std::vector<double> max_acceleration;
+  std::vector<double> max_jerk;
+  std::vector<double> max_torque;
+};
+
 /// What a plan request asks besides its start.
 struct PlanRequestOptions {
   std::string goal;  ///< "X,Y" in the CLI's length unit
@@ -25,12 +35,11 @@ struct PlanRequestOptions {
   double timeout = 0.0;  ///< [s], 0: the planner's default
   std::string planner_id;
   std::uint64_t environment_version = 0;
-  /// --max-velocity, --max-acceleration, --max-jerk (rad or, with --deg, deg per s, s^2, s^3) and
-  /// --max-torque (N m), one value for both joints; 0: the robot's planning default.
-  trajectory::LimitOverrides limits;
+  /// --max-velocity, --max-acceleration, --max-jerk and --max-torque.
+  LimitFlags limits;
 
-  /// Throws UsageError for an unknown method or mode, a bad timeout or limit, or both or neither
-  /// of goal and circle.
+  /// Throws UsageError for an unknown method or mode, a bad timeout, a limit flag with more than
+  /// two values or one not finite or negative, or both or neither of goal and circle.
   void validate() const;
   /// The limits in SI units: velocity, acceleration and jerk from deg with --deg.
   trajectory::LimitOverrides limits_in(const Units& units) const;

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <tuple>
 #include <utility>
 
 #include "fivebar/contract/types.hpp"
@@ -184,15 +185,20 @@ RequestCheck query_from_request(const fivebar_PlanRequest& request, const model:
     query.method = found->second;
   }
 
+  // Per joint: [0] motor 1, [1] motor 2. Negative values and values above the robot's are the
+  // planner's to refuse (TrajectoryPlanner::admit), with the CLI's messages.
   const fivebar_MotionLimits& limits = request.limits;
-  for (const auto& [name, value] :
-       {std::pair{"max_velocity", limits.max_velocity},
-        std::pair{"max_acceleration", limits.max_acceleration},
-        std::pair{"max_jerk", limits.max_jerk}, std::pair{"max_torque", limits.max_torque}}) {
-    if (!std::isfinite(value)) return invalid(std::string("limits.") + name + " is not finite");
+  for (const auto& [name, values, joints] :
+       {std::tuple{"max_velocity", limits.max_velocity, &query.limits.max_velocity},
+        std::tuple{"max_acceleration", limits.max_acceleration, &query.limits.max_acceleration},
+        std::tuple{"max_jerk", limits.max_jerk, &query.limits.max_jerk},
+        std::tuple{"max_torque", limits.max_torque, &query.limits.max_torque}}) {
+    *joints = Eigen::Vector2d(values[0], values[1]);
+    for (int j = 0; j < 2; ++j) {
+      if (!std::isfinite(values[j]))
+        return invalid(trajectory::limit_name(name, *joints, j) + " is not finite");
+    }
   }
-  query.limits = {request.limits.max_velocity, request.limits.max_acceleration,
-                  request.limits.max_jerk, request.limits.max_torque};
 
   const std::uint32_t path_points = request.cartesian_path._length;
   if (path_points > trajectory::PlanQuery::kMaxCartesianPoints) {

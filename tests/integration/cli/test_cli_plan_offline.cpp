@@ -112,6 +112,40 @@ TEST(CliPlanOffline, LimitsFromTheCommandLineBoundEverySampleAndBadOnesAreRefuse
   }
 }
 
+// Issue 24: a limit flag takes one value (both motors) or two, MOTOR1,MOTOR2. Per motor, each is
+// held to its own limit; a third value, a negative one, NaN or one above the robot's limit is
+// refused with a message naming the flag (and the motor) and nothing is planned.
+TEST(CliPlanOffline, LimitFlagsTakeAValuePerMotorAndBadOnesAreRefused) {
+  const std::string move = "plan --offline --from -20,40 --to 280,-70 --mm --json ";
+  const auto per_motor = run_command(cli(move + "--method time-optimal --max-velocity 0,10"));
+  ASSERT_EQ(per_motor.exit_code, 0) << per_motor.err;
+  const auto doc = nlohmann::json::parse(per_motor.out);
+  double motor1 = 0.0, motor2 = 0.0;  // peaks [rad/s]
+  for (const auto& p : doc["points"]) {
+    motor1 = std::max(motor1, std::abs(p["qd"][0].get<double>()));
+    motor2 = std::max(motor2, std::abs(p["qd"][1].get<double>()));
+  }
+  EXPECT_LE(motor2, 10.0 * (1 + 1e-6));
+  EXPECT_GT(motor1, 10.0);
+  for (const auto& [bad, message] :
+       {std::pair{"--max-velocity 10,0,3",
+                  "--max-velocity takes one value (both motors) or two, MOTOR1,MOTOR2; not 3"},
+        std::pair{"--max-velocity 10,-1", "--max-velocity of motor 2 must be a number >= 0"},
+        std::pair{"--max-jerk nan,1000", "--max-jerk of motor 1 must be a number >= 0"},
+        std::pair{"--max-torque -1", "--max-torque must be a number >= 0"}}) {
+    const auto result = run_command(cli(move + bad));
+    EXPECT_EQ(result.exit_code, 2) << bad << ": " << result.out;
+    EXPECT_NE(result.err.find(message), std::string::npos) << bad << ": " << result.err;
+    EXPECT_TRUE(result.out.empty()) << bad;  // nothing planned
+  }
+  const auto above = run_command(cli(move + "--max-velocity 10,60"));
+  EXPECT_EQ(above.exit_code, 1);
+  EXPECT_EQ(nlohmann::json::parse(above.out)["status"], "invalid_request");
+  EXPECT_NE(above.out.find("limits.max_velocity of motor 2 60 rad/s is above the robot's limit"),
+            std::string::npos)
+      << above.out;
+}
+
 TEST(CliBenchThesis, WritesTheFourTablesAndPictures) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("fivebar_thesis_" + std::to_string(::getpid()));

@@ -92,6 +92,18 @@ TEST(Services, PlansThesisMovesEndToEnd) {
     ++planned;
   }
   EXPECT_GE(planned, 2);
+  // Issue 24: per-joint limits on the wire. Move 2 with motor 2 alone held to 5 rad/s (motor 1
+  // at the robot's default, 0): motor 2 keeps to its own limit.
+  const Joints start = ik(kMoves[1].start_tool, kMoves[1].start_mode);
+  auto slow_motor2 = plan_request(start, kMoves[1].goal, fivebar_METHOD_TIME_OPTIMAL);
+  slow_motor2->limits.max_velocity[1] = 5.0;  // [rad/s]
+  const auto limited = call(client, slow_motor2);
+  expect_valid_plan(*limited, start, kMoves[1].goal);
+  double peak = 0.0;  // motor 2 [rad/s]
+  for (std::uint32_t i = 0; i < limited->points._length; ++i)
+    peak = std::max(peak, std::abs(limited->points._buffer[i].velocity[1]));
+  EXPECT_LE(peak, 5.0 * (1 + 1e-6));
+  EXPECT_GT(peak, 5.0 * 0.9);
   EXPECT_EQ(plannerd->stop(), 0);
   EXPECT_EQ(envd->stop(), 0);
 }
@@ -265,7 +277,8 @@ TEST(Services, APlanOfEightMillionPointsIsRefusedBeforeItIsPlanned) {
   for (const double limit : {1e-4, 1e-3}) {
     SCOPED_TRACE("limits " + std::to_string(limit));
     auto request = plan_request(start, goal, fivebar_METHOD_STRAIGHT_LINE);
-    request->limits.max_velocity = request->limits.max_acceleration = limit;
+    for (int j = 0; j < 2; ++j)
+      request->limits.max_velocity[j] = request->limits.max_acceleration[j] = limit;
     const auto response = call(client, request);
     EXPECT_EQ(response->status, fivebar_PLAN_INVALID_REQUEST) << dds::view(response->message);
     const std::string_view message = dds::view(response->message);
@@ -574,12 +587,13 @@ TEST(Services, EveryBadRequestGetsItsStatusAndThePlannerStillServes) {
          r.start_position[1] = std::numbers::pi;
        },
        fivebar_PLAN_INVALID_REQUEST, "is not a valid configuration"},
-      {"negative limit", [&](auto& r) { r.limits.max_velocity = -1.0; },
-       fivebar_PLAN_INVALID_REQUEST, "limits.max_velocity is negative"},
-      {"limit above the robot's", [&](auto& r) { r.limits.max_torque = 100.0; },
-       fivebar_PLAN_INVALID_REQUEST, "above the robot's limit 22"},
-      {"nan limit", [&](auto& r) { r.limits.max_jerk = nan; }, fivebar_PLAN_INVALID_REQUEST,
-       "limits.max_jerk is not finite"},
+      {"negative limit", [&](auto& r) { r.limits.max_velocity[1] = -1.0; },
+       fivebar_PLAN_INVALID_REQUEST, "limits.max_velocity of motor 2 is negative"},
+      {"limit above the robot's",
+       [&](auto& r) { r.limits.max_torque[0] = r.limits.max_torque[1] = 100.0; },
+       fivebar_PLAN_INVALID_REQUEST, "limits.max_torque 100 N m is above the robot's limit 22"},
+      {"nan limit", [&](auto& r) { r.limits.max_jerk[0] = nan; }, fivebar_PLAN_INVALID_REQUEST,
+       "limits.max_jerk of motor 1 is not finite"},
       {"path too long", [&](auto& r) { dds::resize(r.cartesian_path, 10001); },
        fivebar_PLAN_INVALID_REQUEST, "cartesian_path has 10001 points, at most 10000"},
       {"nan path point",

@@ -47,7 +47,8 @@ TEST(DdsPubSub, PlanRequestAndResponseRoundTripAtTheirBounds) {
         r.goal = {0.1, -0.25};
         r.goal_mode = fivebar_WM_PLUS_MINUS;
         r.method = fivebar_METHOD_NLP_FIXED;
-        r.limits.max_torque = 20.0;
+        r.limits.max_torque[0] = 20.0;
+        r.limits.max_torque[1] = 18.0;
         resize(r.cartesian_path, 1000);
         for (std::uint32_t i = 0; i < 1000; ++i)
           r.cartesian_path._buffer[i] = {i * 1e-3, -i * 1e-3};
@@ -60,7 +61,8 @@ TEST(DdsPubSub, PlanRequestAndResponseRoundTripAtTheirBounds) {
         EXPECT_EQ(r.goal.y, -0.25);
         EXPECT_EQ(r.goal_mode, fivebar_WM_PLUS_MINUS);
         EXPECT_EQ(r.method, fivebar_METHOD_NLP_FIXED);
-        EXPECT_EQ(r.limits.max_torque, 20.0);
+        EXPECT_EQ(r.limits.max_torque[0], 20.0);
+        EXPECT_EQ(r.limits.max_torque[1], 18.0);
         ASSERT_EQ(r.cartesian_path._length, 1000u);
         EXPECT_EQ(r.cartesian_path._buffer[999].x, 0.999);
         EXPECT_EQ(r.timeout, 2.5);

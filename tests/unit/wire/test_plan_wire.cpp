@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "fivebar/contract/types.hpp"
 #include "fivebar/dds/sample.hpp"
 #include "fivebar/wire/environment.hpp"
@@ -49,6 +51,29 @@ TEST(PlanWire, StartPositionOf1e137RadIsRefusedWithoutOverflowingItsCellIndex) {
   EXPECT_EQ(status_to_wire(admission.status), fivebar_PLAN_INVALID_REQUEST);
   EXPECT_NE(admission.message.find("outside the multi-turn range"), std::string::npos)
       << admission.message;
+}
+
+// Issue 24: MotionLimits per joint ([0] motor 1, [1] motor 2) reach the query joint by joint; a
+// value that is not finite is refused naming its motor.
+TEST(PlanWire, MotionLimitsArePerJointAndANanOneIsRefusedNamingItsMotor) {
+  const model::RobotModel robot = model::dextar();
+  dds::Sample<fivebar_PlanRequest> request;
+  request->goal = {0.280, -0.070};
+  request->goal_mode = fivebar_WM_ANY;
+  request->limits.max_velocity[1] = 10.0;
+  request->limits.max_acceleration[0] = 200.0;
+  request->limits.max_jerk[0] = request->limits.max_jerk[1] = 5000.0;
+  request->limits.max_torque[1] = 15.0;
+  const RequestCheck check = query_from_request(*request, robot);
+  ASSERT_TRUE(check.ok()) << check.message;
+  EXPECT_EQ(check.query.limits.max_velocity, Eigen::Vector2d(0.0, 10.0));
+  EXPECT_EQ(check.query.limits.max_acceleration, Eigen::Vector2d(200.0, 0.0));
+  EXPECT_EQ(check.query.limits.max_jerk, Eigen::Vector2d(5000.0, 5000.0));
+  EXPECT_EQ(check.query.limits.max_torque, Eigen::Vector2d(0.0, 15.0));
+  request->limits.max_torque[1] = std::nan("");
+  const RequestCheck refused = query_from_request(*request, robot);
+  EXPECT_FALSE(refused.ok());
+  EXPECT_EQ(refused.message, "limits.max_torque of motor 2 is not finite");
 }
 
 TEST(PlanWire, TimeOptimalRequestIsPlannedAndAnswered) {

@@ -27,7 +27,7 @@ struct PlanAsk {
   double timeout = 0.0;                   ///< planning time allowed [s], 0: the planner's default
   std::string planner_id;                 ///< empty: any planner
   std::uint64_t environment_version = 0;  ///< 0: the newest map
-  fivebar_MotionLimits limits{};          ///< each 0: the robot's planning default
+  fivebar_MotionLimits limits{};          ///< per joint, each 0: the robot's planning default
 };
 
 /// The request of `ask` (a path's last point is its goal); throws dds::UsageError for a robot or
