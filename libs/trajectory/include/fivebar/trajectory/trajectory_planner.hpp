@@ -31,7 +31,8 @@ struct LimitOverrides {
   /// [rad/s^2], replaces both acceleration limits, each held to the robot's own limit of its kind
   /// (a value above the larger of the two is rejected).
   Eigen::Vector2d max_acceleration = Eigen::Vector2d::Zero();
-  /// [rad/s^3]; set on a joint, the time-optimal method bounds its jerk too
+  /// [rad/s^3]; set on either joint, every method is held to it and the time-optimal one bounds
+  /// both joints' jerk (the other at the robot's)
   Eigen::Vector2d max_jerk = Eigen::Vector2d::Zero();
   Eigen::Vector2d max_torque = Eigen::Vector2d::Zero();  ///< [N m]
 
