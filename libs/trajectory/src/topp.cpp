@@ -166,13 +166,14 @@ bool sample_excess(const ToppMotion& motion, const dynamics::DynamicModel& model
     const JointState state = motion.at(t);
     const auto tau = model.inverse(state.position, state.velocity, state.acceleration);
     if (!tau.ok()) return false;
-    const double torque = drive_torque(tau.value, state.velocity, options.friction)
-                              .cwiseQuotient(limits.torque)
-                              .maxCoeff();
+    // Each joint against its own limits.
+    const double torque_ratio = drive_torque(tau.value, state.velocity, options.friction)
+                                    .cwiseQuotient(limits.torque)
+                                    .maxCoeff();
     double factor = std::max(
         {1.0, state.velocity.cwiseAbs().cwiseQuotient(limits.velocity).maxCoeff(),
          std::sqrt(state.acceleration.cwiseAbs().cwiseQuotient(limits.acceleration).maxCoeff()),
-         std::sqrt(torque)});
+         std::sqrt(torque_ratio)});
     if (i > 0 && t > excess.back().time) {
       const Joints jerk = (state.acceleration - previous).cwiseAbs() / (t - excess.back().time);
       const double jerk_factor = std::cbrt(jerk.cwiseQuotient(limits.jerk).maxCoeff());
