@@ -263,9 +263,9 @@ Found straight_line(const Context& context, const Attempt& attempt, CandidateOut
   }
   const bool smooth = attempt.method == Method::StraightLineSmooth;
   const bool restricted = !planning::segment_passable(context.paths.map(), from, to, false);
-  const model::ConstraintSet set = context.set_for(restricted).conservative();
+  const JointConstraints set = context.set_for(restricted);
   const StraightLine motion(
-      from, to, {set.max_velocity, set.max_acceleration_kinematic, set.max_jerk},
+      from, to, set.max_velocity, set.max_acceleration_kinematic, set.max_jerk,
       smooth ? StraightLine::Shape::Smoothed : StraightLine::Shape::Trapezoid);
   return finish(context, attempt, motion, smooth, restricted, outcome);
 }

@@ -89,6 +89,26 @@ TEST(StraightLine, SmoothedCoversAllPhaseCases) {
   }
 }
 
+// Issue 24: limits per joint. Motor 1 moves twice as far as motor 2; with motor 2 held to 4 rad/s
+// and motor 1 to 10, motor 2 cruises at its own limit and motor 1 at twice that, below its own.
+TEST(StraightLine, EachJointIsHeldToItsOwnLimits) {
+  const Joints start(0.0, 0.0), goal(6.0, 3.0);
+  const StraightLine line(start, goal, Eigen::Vector2d(10.0, 4.0), Eigen::Vector2d(220.0, 220.0),
+                          Eigen::Vector2d(6e4, 6e4), StraightLine::Shape::Trapezoid);
+  Eigen::Vector2d peak = Eigen::Vector2d::Zero();  // [rad/s]
+  for (double t = 0.0; t <= line.duration(); t += 1e-3)
+    peak = peak.cwiseMax(line.at(t).velocity.cwiseAbs());
+  EXPECT_NEAR(peak[1], 4.0, 1e-9);
+  EXPECT_NEAR(peak[0], 8.0, 1e-9);
+  EXPECT_NEAR(line.duration(), 3.0 / 4.0 + 4.0 / 110.0, 1e-12);  // s: v = 4/3, a = 220/6
+  // The same limits on both joints as one value give the same line as JointLimits.
+  const StraightLine both(start, goal, Eigen::Vector2d::Constant(4.0),
+                          Eigen::Vector2d::Constant(220.0), Eigen::Vector2d::Constant(6e4),
+                          StraightLine::Shape::Smoothed);
+  EXPECT_EQ(both.duration(),
+            StraightLine(start, goal, {4.0, 220.0, 6e4}, StraightLine::Shape::Smoothed).duration());
+}
+
 TEST(StraightLine, ZeroLengthAndBadLimits) {
   const JointLimits limits{52.0, 220.0, 60000.0};
   const StraightLine still(Joints(1.0, 1.0), Joints(1.0, 1.0), limits,

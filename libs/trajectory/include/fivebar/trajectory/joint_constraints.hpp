@@ -25,7 +25,7 @@ struct JointConstraints {
         max_torque(Eigen::Vector2d::Constant(set.max_torque)) {}
 
   /// The smaller joint's limit of each kind, for both joints: for methods that time both joints
-  /// with one limit (NLP timing, random splines, straight line).
+  /// with one limit (NLP timing, random splines).
   model::ConstraintSet conservative() const {
     return {max_velocity.minCoeff(), max_acceleration_kinematic.minCoeff(),
             max_acceleration_dynamic.minCoeff(), max_jerk.minCoeff(), max_torque.minCoeff()};

@@ -13,6 +13,10 @@ class StraightLine : public Motion {
 
   /// Throws std::invalid_argument for non-finite positions or non-positive limits.
   StraightLine(const Joints& start, const Joints& goal, const JointLimits& limits, Shape shape);
+  /// Limits per joint (index 0: q1, 1: q3) [rad/s, rad/s^2, rad/s^3]: the line goes as fast as
+  /// the joint nearest its own limits allows.
+  StraightLine(const Joints& start, const Joints& goal, const Eigen::Vector2d& velocity,
+               const Eigen::Vector2d& acceleration, const Eigen::Vector2d& jerk, Shape shape);
 
   double duration() const override;
   JointState at(double t) const override;
@@ -23,7 +27,7 @@ class StraightLine : public Motion {
   Joints start_;
   Joints goal_;
   Shape shape_;
-  double scale_;  ///< largest joint displacement [rad]; limits on s are the joint limits / scale
+  double scale_;  ///< largest joint displacement [rad]; 0: no motion
   TrapezoidProfile trapezoid_;
   DoubleSProfile smoothed_;
 };
