@@ -678,12 +678,15 @@ const LIMITS = { max_velocity: "rad/s", max_acceleration: "rad/s^2", max_jerk: "
                  max_torque: "N m" };
 
 /// The plan form's limits (SI units, the fields' ids those of PlanRequest.limits with dashes),
-/// only those given: an empty field is the robot's limit.
+/// only those given: an empty field is the robot's limit; "V" is one value for both motors,
+/// "V1,V3" one per motor (the bridge refuses anything else with its reason).
 function formLimits() {
   const limits = {};
   for (const name of Object.keys(LIMITS)) {
     const text = $(name.replaceAll("_", "-")).value.trim();
-    if (text !== "") limits[name] = Number(text);
+    if (text === "") continue;
+    const values = text.split(",").map((part) => Number(part.trim()));
+    limits[name] = values.length === 1 ? values[0] : values;
   }
   return limits;
 }

@@ -52,8 +52,8 @@ constexpr std::pair<const char*, double (fivebar_MotionLimits::*)[2]> kLimitFiel
     {"max_jerk", &fivebar_MotionLimits::max_jerk},
     {"max_torque", &fivebar_MotionLimits::max_torque}};
 
-/// A plan request's `limits` (each absent: 0, the robot's; one value, for both joints), judged by
-/// the planner as the CLI's.
+/// A plan request's `limits` (each absent: 0, the robot's; one value for both joints, or [motor 1,
+/// motor 2]), judged by the planner as the CLI's.
 fivebar_MotionLimits limits_of(const json& request) {
   fivebar_MotionLimits limits{};
   const auto given = request.find("limits");
@@ -66,9 +66,15 @@ fivebar_MotionLimits limits_of(const json& request) {
       throw std::invalid_argument("limits." + name +
                                   ": not max_velocity, max_acceleration, max_jerk or max_torque");
     }
-    if (!value.is_number()) throw std::invalid_argument("limits." + name + " must be a number");
+    const bool per_joint =
+        value.is_array() && value.size() == 2 && value[0].is_number() && value[1].is_number();
+    if (!value.is_number() && !per_joint) {
+      throw std::invalid_argument("limits." + name +
+                                  " must be a number (both motors) or [motor 1, motor 2]");
+    }
     double(&joints)[2] = limits.*(field->second);
-    joints[0] = joints[1] = value.get<double>();
+    joints[0] = (per_joint ? value[0] : value).get<double>();
+    joints[1] = (per_joint ? value[1] : value).get<double>();
   }
   return limits;
 }
@@ -124,8 +130,8 @@ std::vector<foxglove::Service> panel_services() {
                 {{"type", "object"},
                  {"description",
                   "optional max_velocity [rad/s], max_acceleration [rad/s^2], max_jerk "
-                  "[rad/s^3], max_torque [N m], each one value for both motors; absent or "
-                  "0: the robot's"}}}}),
+                  "[rad/s^3], max_torque [N m], each one value for both motors or [motor 1, "
+                  "motor 2]; absent or 0: the robot's"}}}}),
        schema("the planner's answer",
               {{"status", {{"type", "string"}}},
                {"message", {{"type", "string"}}},

@@ -95,7 +95,7 @@ void plan_requests(const fs::path& dir) {
   path->request_id = 8;
   path->start_from_current = true;
   path->method = fivebar_METHOD_CARTESIAN_PATH;
-  path->limits = {5.0, 50.0, 1000.0, 10.0};
+  path->limits = {{5.0, 4.0}, {50.0, 50.0}, {1000.0, 1000.0}, {10.0, 10.0}};
   dds::resize(path->cartesian_path, 3);
   path->cartesian_path._buffer[0] = {-0.155, -0.070};
   path->cartesian_path._buffer[1] = {-0.230, 0.005};

@@ -210,14 +210,15 @@ TEST(ControlPanel, GoalOutOfReachIsRefusedWithThePlannersReason) {
             reply["status"].get<std::string>() + ": " + reply["message"].get<std::string>());
 }
 
-// The plan form's limits (SI units) go to the planner as `fivebar plan --max-velocity ...` gives
-// them: a low velocity limit makes the plan to the same goal longer, as long as the CLI's under
-// it; an absurd jerk limit is refused with the planner's reason. The bridge dropped them.
+// The plan form's limits (SI units, one per motor here) go to the planner as `fivebar plan
+// --max-velocity V1,V3` gives them: low velocity limits make the plan to the same goal longer, as
+// long as the CLI's under them; an absurd jerk limit is refused with the planner's reason. The
+// bridge dropped them.
 TEST(ControlPanel, ThePlanFormsLimitsReachThePlannerAndAnAbsurdOneIsRefusedWithItsReason) {
   skip_without_browser();
   PanelMesh panel(71);
   auto checker =
-      panel.browse("limits", 0.0, {"--limit", "max_velocity=0.5", "--absurd", "max_jerk=1e9"});
+      panel.browse("limits", 0.0, {"--limit", "max_velocity=0.5,0.4", "--absurd", "max_jerk=1e9"});
   const json summary = summary_of(*checker);
   ASSERT_TRUE(summary.is_object()) << checker->log_text();
   EXPECT_TRUE(summary["console_errors"].empty()) << summary.dump();
@@ -225,10 +226,11 @@ TEST(ControlPanel, ThePlanFormsLimitsReachThePlannerAndAnAbsurdOneIsRefusedWithI
   const double limited = shown_duration(summary["limited"]);
   ASSERT_FALSE(std::isnan(plain) || std::isnan(limited)) << summary.dump();
   EXPECT_GT(limited, 1.5 * plain) << summary.dump();
-  EXPECT_NE(summary["limited"].get<std::string>().find("max_velocity 0.5 rad/s"), std::string::npos)
+  EXPECT_NE(summary["limited"].get<std::string>().find("max_velocity 0.5,0.4 rad/s"),
+            std::string::npos)
       << summary.dump();
   const std::vector<double> goal = summary["goal"];
-  const json slow = cli_plan(panel.mesh, goal, " --max-velocity 0.5");
+  const json slow = cli_plan(panel.mesh, goal, " --max-velocity 0.5,0.4");
   EXPECT_NEAR(limited, slow["duration"].get<double>(), 0.01 * limited) << slow.dump();
 
   EXPECT_TRUE(summary["refused_class"]) << summary.dump();
