@@ -111,6 +111,35 @@ Status DynamicModel::dynamic_terms(const Joints& q, const Vec2& qd, DynamicTerms
   return Status::Ok;
 }
 
+Result<PathTorques> DynamicModel::path_torques(const Joints& q, const Vec2& dq_ds,
+                                               const Vec2& d2q_ds2) const {
+  if (!d2q_ds2.allFinite()) return {Status::InvalidInput, {}};
+  ChainState state;
+  const Status status = chain_state(q, dq_ds, state);
+  if (status != Status::Ok) return {status, {}};
+  const PassiveMotion& passive = state.passive;
+  const Mat2& jacobian = passive.jacobian;
+  // Rates and accelerations of arm i, (q1, q2) or (q3, q4), per unit s and s^2.
+  const Vec2 rates_1(dq_ds[0], passive.velocity[0]);
+  const Vec2 rates_2(dq_ds[1], passive.velocity[1]);
+  const Vec2 accelerations_1(d2q_ds2[0],
+                             jacobian.row(0).dot(d2q_ds2) + passive.acceleration_bias[0]);
+  const Vec2 accelerations_2(d2q_ds2[1],
+                             jacobian.row(1).dot(d2q_ds2) + passive.acceleration_bias[1]);
+  const Mat2 m_1 = arm_1_.mass_matrix(state.cos_q2, state.sin_q2);
+  const Mat2 m_2 = arm_2_.mass_matrix(state.cos_q4, state.sin_q4);
+  // W_1^T f_1 + W_2^T f_2 with W_i of dynamic_terms.
+  const auto reduced = [&](const Vec2& f_1, const Vec2& f_2) {
+    return Vec2(f_1[0] + jacobian(0, 0) * f_1[1] + jacobian(1, 0) * f_2[1],
+                f_2[0] + jacobian(0, 1) * f_1[1] + jacobian(1, 1) * f_2[1]);
+  };
+  PathTorques torques;
+  torques.a = reduced(m_1 * rates_1, m_2 * rates_2);
+  torques.b = reduced(m_1 * accelerations_1 + arm_1_.coriolis(state.cos_q2, state.sin_q2, rates_1),
+                      m_2 * accelerations_2 + arm_2_.coriolis(state.cos_q4, state.sin_q4, rates_2));
+  return {Status::Ok, torques};
+}
+
 Result<PassiveMotion> DynamicModel::passive_motion(const Joints& q, const Vec2& qd) const {
   ChainState state;
   const Status status = chain_state(q, qd, state);

@@ -198,11 +198,11 @@ double excess_factor(const ToppMotion& motion, const dynamics::DynamicModel& mod
 dynamics::Result<PathDynamics> path_dynamics(const dynamics::DynamicModel& model,
                                              const PathPoint& point,
                                              const dynamics::Friction& friction) {
-  const auto terms = model.terms(point.q, point.dq);
-  if (!terms.ok()) return {terms.status, {}};
+  const auto torques = model.path_torques(point.q, point.dq, point.ddq);
+  if (!torques.ok()) return {torques.status, {}};
   PathDynamics d;
-  d.a = terms.value.mass * point.dq;
-  d.b = terms.value.mass * point.ddq + terms.value.coriolis;
+  d.a = torques.value.a;
+  d.b = torques.value.b;
   d.viscous = friction.viscous.cwiseProduct(point.dq);
   for (int j = 0; j < 2; ++j) {
     d.c[j] = point.dq[j] > 0.0   ? friction.coulomb[j]

@@ -432,6 +432,27 @@ TEST(DynamicModel, NormalizedTermsGiveTheTorqueOfTheTimeScaledPath) {
       Status::InvalidInput);
 }
 
+TEST(DynamicModel, PathTorquesEqualTheGeneralTermsOnSeededRandomStates) {
+  for (const model::RobotModel& robot : robots()) {
+    SCOPED_TRACE(robot.name);
+    const DynamicModel dynamics(robot);
+    StateSampler sampler(dynamics, 27, 0.01);
+    for (int n = 0; n < 3000; ++n) {
+      const Joints q = sampler.configuration();
+      const Vec2 dq_ds = sampler.vector(2.0);
+      const Vec2 d2q_ds2 = sampler.vector(10.0);
+      const auto torques = dynamics.path_torques(q, dq_ds, d2q_ds2);
+      const auto terms = dynamics.terms(q, dq_ds);
+      ASSERT_TRUE(torques.ok() && terms.ok());
+      // tau = a sdd + b sd^2 with q_dot = q' sd, q_ddot = q' sdd + q'' sd^2.
+      const Vec2 a = terms.value.mass * dq_ds;
+      const Vec2 b = terms.value.mass * d2q_ds2 + terms.value.coriolis;
+      EXPECT_LT((torques.value.a - a).norm(), 1e-12 * (1.0 + a.norm()));
+      EXPECT_LT((torques.value.b - b).norm(), 1e-12 * (1.0 + b.norm()));
+    }
+  }
+}
+
 /// q1, q3 that put A1, C, A2 nearly on one line (distal angle near pi) for DexTAR:
 /// A_i = (-/+ (l2 - shortfall), y).
 Joints aligned_configuration(const model::RobotModel& robot, double shortfall) {
@@ -453,6 +474,7 @@ TEST(DynamicModel, SingularAndDisassembledConfigurationsReturnStatus) {
     EXPECT_EQ(dynamics.kinetic_energy(q, qd).status, status);
     EXPECT_EQ(dynamics.passive_motion(q, qd).status, status);
     EXPECT_EQ(dynamics.normalized(q, qd, one, one).status, status);
+    EXPECT_EQ(dynamics.path_torques(q, qd, one).status, status);
   };
   expect_everywhere(Joints(kPi, 0.0), one, Status::Disassembled);
 
@@ -480,6 +502,8 @@ TEST(DynamicModel, SingularAndDisassembledConfigurationsReturnStatus) {
   EXPECT_EQ(dynamics.passive_motion(good, Vec2(nan, 0.0)).status, Status::InvalidInput);
   EXPECT_EQ(dynamics.normalized(good, one, Vec2(nan, 0.0), one).status, Status::InvalidInput);
   EXPECT_EQ(dynamics.inverse(good, one, Vec2(nan, 0.0)).status, Status::InvalidInput);
+  EXPECT_EQ(dynamics.path_torques(good, Vec2(nan, 0.0), one).status, Status::InvalidInput);
+  EXPECT_EQ(dynamics.path_torques(good, one, Vec2(nan, 0.0)).status, Status::InvalidInput);
   EXPECT_EQ(dynamics.forward(good, one, Vec2(0.0, INFINITY)).status, Status::InvalidInput);
   EXPECT_TRUE(dynamics.inverse(good, one, one).ok());
   for (const Status status : {Status::Ok, Status::InvalidInput, Status::Disassembled,

@@ -50,6 +50,14 @@ struct DynamicTerms {
   Vec2 coriolis = Vec2::Zero();  ///< c(q, q_dot), centrifugal and Coriolis [N m]
 };
 
+/// The torque along a path q(s) as a function of the path rate sd and acceleration sdd:
+/// q_dot = q' sd and q_ddot = q' sdd + q'' sd^2 give tau = a sdd + b sd^2 (c is quadratic in
+/// q_dot).
+struct PathTorques {
+  Vec2 a = Vec2::Zero();  ///< M(q) q' [N m s^2 / rad]
+  Vec2 b = Vec2::Zero();  ///< M(q) q'' + c(q, q') [N m s^2 / rad^2]
+};
+
 /// Normalized model along a time-scaled path q(s), s in [0, 1], t = T s (thesis eq. 6.6-6.11).
 /// Eq. 6.6: tau_j = sum_i M_ji q_ddot_i + Q_j(q, q_dot) + G_j(q).
 /// Eq. 6.7: psi_j = tau_j / tau_max_j, Mbar_ji = M_ji / tau_max_j, Qbar_j = Q_j / tau_max_j,
@@ -98,6 +106,11 @@ class DynamicModel {
   Result<Vec2> forward(const Joints& q, const Vec2& qd, const Vec2& tau) const;
   /// Kinetic energy of the four links and the two rotors, 0.5 q_dot^T M q_dot [J].
   Result<double> kinetic_energy(const Joints& q, const Vec2& qd) const;
+
+  /// a(s) and b(s) at q with path derivatives dq_ds = q', d2q_ds2 = q'', without forming M: the
+  /// arms' own matrices act on their rates (what a time-optimal parameterization asks at every
+  /// grid point).
+  Result<PathTorques> path_torques(const Joints& q, const Vec2& dq_ds, const Vec2& d2q_ds2) const;
 
   /// Normalized terms along a path at q with path derivatives dq_ds = q', d2q_ds2 = q'' and the
   /// torque limits tau_max (> 0) of the two motors [N m].
