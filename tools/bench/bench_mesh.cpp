@@ -338,10 +338,8 @@ void throughput(benchmark::State& state) {
 BENCHMARK(throughput)
     ->Name("mesh/throughput")
     ->ArgName("clients")
-    ->Arg(1)
-    ->Arg(2)
-    ->Arg(4)
-    ->Arg(8)
+    ->RangeMultiplier(2)
+    ->Range(1, 8)  // 1, 2, 4, 8
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
@@ -399,10 +397,8 @@ void throughput_mix(benchmark::State& state) {
 BENCHMARK(throughput_mix)
     ->Name("mesh/throughput_mix")
     ->ArgName("clients")
-    ->Arg(1)
-    ->Arg(2)
-    ->Arg(4)
-    ->Arg(8)
+    ->RangeMultiplier(2)
+    ->Range(1, 8)  // 1, 2, 4, 8
     ->UseRealTime()
     ->MinTime(kPlanMinTime)
     ->Unit(benchmark::kMillisecond);
