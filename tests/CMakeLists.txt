@@ -153,7 +153,7 @@ fivebar_add_test(test_random_splines
 
 fivebar_add_test(test_time_optimal
   SOURCES unit/trajectory/test_topp.cpp unit/trajectory/test_time_optimal.cpp
-    unit/trajectory/test_ramped_timing.cpp
+    unit/trajectory/test_ramped_timing.cpp unit/trajectory/test_topp_elimination.cpp
   LIBS fivebar::trajectory)
 
 fivebar_add_test(test_collocation

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "fivebar/trajectory/topp_elimination.hpp"
 #include "fivebar/trajectory/trajectory.hpp"
 
 namespace fivebar::trajectory {
@@ -13,50 +14,113 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-/// One linear constraint alpha u + beta x <= gamma on (u, x) = (sdd, sd^2).
-struct Row {
-  double alpha;
-  double beta;
-  double gamma;
+/// The terms of the pair of an upper row p and a lower row l: u >= (gamma_l - beta_l x) / alpha_l
+/// and u <= (gamma_p - beta_p x) / alpha_p leave u room where c x <= d.
+struct PairTerms {
+  double c;
+  double d;
+  double scale;  ///< of c, its rounding
 };
 
-/// The constraints of one grid point on an interval's unknowns, sorted by what they do to u:
-/// bound it above (alpha > 0), below (alpha < 0), or bound x alone (alpha = 0).
-struct StationRows {
-  std::array<Row, 8> upper;  ///< the first `uppers` are set
-  std::array<Row, 8> lower;  ///< the first `lowers` are set
-  std::size_t uppers = 0;
-  std::size_t lowers = 0;
-  double x_min = 0.0;  ///< from the rows free of u
-  double x_max = kInfinity;
+PairTerms pair_terms(const ToppRow& p, const ToppRow& l) {
+  return {l.beta * p.alpha - p.beta * l.alpha, l.gamma * p.alpha - p.gamma * l.alpha,
+          std::abs(l.beta * p.alpha) + std::abs(p.beta * l.alpha)};
+}
 
-  void add(double alpha, double beta, double gamma) {
-    if (!std::isfinite(gamma)) return;
-    if (alpha > 0.0) {
-      upper[uppers++] = {alpha, beta, gamma};
-    } else if (alpha < 0.0) {
-      lower[lowers++] = {alpha, beta, gamma};
-    } else if (beta > 0.0) {
-      x_max = std::min(x_max, gamma / beta);
-    } else if (beta < 0.0) {
-      x_min = std::max(x_min, gamma / beta);
-    } else if (gamma < 0.0) {
-      x_max = -kInfinity;
-    }
+/// The rows of an interval bounding u on one side: start's, end's, then the one of the next set.
+struct SideRows {
+  const std::array<ToppRow, 8>& start;
+  std::size_t starts;
+  const std::array<ToppRow, 8>& end;
+  std::size_t ends;
+  const ToppRow& next;
+
+  std::size_t size() const { return starts + ends + 1; }
+  const ToppRow& operator[](std::size_t k) const {
+    return k < starts ? start[k] : k < starts + ends ? end[k - starts] : next;
   }
 };
 
-/// [lo, hi] of the x for which some u meets the rows of both grid points of an interval and puts
-/// x + 2 delta u in [next_lo, next_hi]: Fourier-Motzkin elimination of u, every pair of a row
-/// bounding u above and one bounding it below, exact for two variables and free of any division
-/// by a small alpha (a zero-inertia point is no special case).
+/// The bound of row r on u at x, (gamma - beta x) / alpha, moved inwards by 1e-12 of its terms:
+/// a margin far above the rounding of eliminate()'s pair terms and its 1e-13 test of c.
+double cleared_bound(const ToppRow& r, double x) {
+  const double beta_x = r.beta * x;
+  return (r.gamma - beta_x - 1e-12 * (std::abs(r.gamma) + std::abs(beta_x))) / r.alpha;
+}
+
+/// Whether at x every pair of an upper and a lower row but (skip_upper, skip_lower) leaves u
+/// room by cleared_bound()'s margin (then no such pair of eliminate() moves hi across x, nor
+/// sets it to -infinity when all gammas are >= 0), and all gammas are >= 0 (then no pair raises
+/// a lo >= 0: its d >= 0 is exact).
+bool clears(const SideRows& uppers, const SideRows& lowers, double x, std::size_t skip_upper,
+            std::size_t skip_lower) {
+  double least_upper = kInfinity, skipped_upper = kInfinity;
+  double largest_lower = -kInfinity, skipped_lower = -kInfinity;
+  bool ok = true;
+  for (std::size_t k = 0; k < uppers.size(); ++k) {
+    const double bound = cleared_bound(uppers[k], x);
+    ok &= uppers[k].gamma >= 0.0 && !std::isnan(bound);
+    if (k == skip_upper) {
+      skipped_upper = bound;
+    } else {
+      least_upper = std::min(least_upper, bound);
+    }
+  }
+  for (std::size_t k = 0; k < lowers.size(); ++k) {
+    const double bound = cleared_bound(lowers[k], x);
+    ok &= lowers[k].gamma >= 0.0 && !std::isnan(bound);
+    if (k == skip_lower) {
+      skipped_lower = bound;
+    } else {
+      largest_lower = std::max(largest_lower, bound);
+    }
+  }
+  return ok && least_upper > largest_lower && least_upper > skipped_lower &&
+         skipped_upper > largest_lower;
+}
+
+/// Whether x is of a magnitude whose products keep their relative rounding.
+bool normal_range(double x) {
+  return x == 0.0 || (std::abs(x) >= 1e-200 && std::abs(x) <= 1e200);
+}
+
+/// The binding of hi after eliminate(): the bounds free of u, or the upper row least and the
+/// lower row largest on u at hi.
+ToppBinding binding_at(const SideRows& uppers, const SideRows& lowers, double hi,
+                       double bounds_hi) {
+  ToppBinding binding;
+  if (hi == bounds_hi) {
+    binding.kind = ToppBinding::Kind::Bounds;
+    return binding;
+  }
+  if (!std::isfinite(hi)) return binding;
+  double least = kInfinity, largest = -kInfinity;
+  for (std::size_t k = 0; k < uppers.size(); ++k) {
+    const ToppRow& r = uppers[k];
+    const double bound = (r.gamma - r.beta * hi) / r.alpha;
+    if (bound < least) {
+      least = bound;
+      binding.upper = k;
+    }
+  }
+  for (std::size_t k = 0; k < lowers.size(); ++k) {
+    const ToppRow& r = lowers[k];
+    const double bound = (r.gamma - r.beta * hi) / r.alpha;
+    if (bound > largest) {
+      largest = bound;
+      binding.lower = k;
+    }
+  }
+  binding.kind = ToppBinding::Kind::Pair;
+  return binding;
+}
+
+}  // namespace
+
 void eliminate(const StationRows& start, const StationRows& end, double two_delta, double next_lo,
                double next_hi, double& lo, double& hi) {
-  const auto pair = [&](const Row& p, const Row& l) {
-    // u >= (gamma_l - beta_l x) / alpha_l and u <= (gamma_p - beta_p x) / alpha_p: c x <= d.
-    const double c = l.beta * p.alpha - p.beta * l.alpha;
-    const double d = l.gamma * p.alpha - p.gamma * l.alpha;
-    const double scale = std::abs(l.beta * p.alpha) + std::abs(p.beta * l.alpha);
+  const auto pair = [&](const ToppRow& p, const ToppRow& l) {
+    const auto [c, d, scale] = pair_terms(p, l);
     if (c > 1e-13 * scale) {
       if (d < hi * c) hi = d / c;
     } else if (c < -1e-13 * scale) {
@@ -65,8 +129,8 @@ void eliminate(const StationRows& start, const StationRows& end, double two_delt
       hi = -kInfinity;
     }
   };
-  const Row next_upper{two_delta, 1.0, next_hi};
-  const Row next_lower{-two_delta, -1.0, -next_lo};
+  const ToppRow next_upper{two_delta, 1.0, next_hi};
+  const ToppRow next_lower{-two_delta, -1.0, -next_lo};
   const std::array<const StationRows*, 2> both{&start, &end};
   for (const StationRows* rows : both) {
     lo = std::max(lo, rows->x_min);
@@ -82,6 +146,46 @@ void eliminate(const StationRows& start, const StationRows& end, double two_delt
   pair(next_upper, next_lower);
 }
 
+// Exactness of the warm start (x = the candidate hi, all gammas >= 0, lo >= 0, no underflow):
+// - lo: no pair raises it (d >= 0 >= lo c for c < 0), so lo is its bounds free of u;
+// - every pair but the binding one has d - x c = alpha_p |alpha_l| (room for u at x) above
+//   1e-12 (|d| terms + |x| |c| terms), which outweighs the rounding of d, c, x c and of
+//   cleared_bound(): it never lowers hi to x or below, and leaves hi = x alone;
+// - the binding pair, met with some hi above x (1 + 2e-12), sets hi = d / c = x as eliminate()
+//   computes it; the bounds free of u are above x too.
+bool eliminate_warm(const StationRows& start, const StationRows& end, double two_delta,
+                    double next_lo, double next_hi, double& lo, double& hi, ToppBinding& binding) {
+  const ToppRow next_upper{two_delta, 1.0, next_hi};
+  const ToppRow next_lower{-two_delta, -1.0, -next_lo};
+  const SideRows uppers{start.upper, start.uppers, end.upper, end.uppers, next_upper};
+  const SideRows lowers{start.lower, start.lowers, end.lower, end.lowers, next_lower};
+  const double bounds_hi = std::min(std::min(hi, start.x_max), end.x_max);
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  double x = bounds_hi;
+  bool candidate = false;
+  std::size_t skip_upper = kNone, skip_lower = kNone;
+  if (binding.kind == ToppBinding::Kind::Bounds) {
+    candidate = std::isfinite(x) && normal_range(x);
+  } else if (binding.kind == ToppBinding::Kind::Pair && binding.upper < uppers.size() &&
+             binding.lower < lowers.size()) {
+    const auto [c, d, scale] = pair_terms(uppers[binding.upper], lowers[binding.lower]);
+    x = d / c;
+    candidate = c > 1e-13 * scale && x >= 1e-200 && x <= 1e200 && bounds_hi > x + 2e-12 * x;
+    skip_upper = binding.upper;
+    skip_lower = binding.lower;
+  }
+  if (candidate && lo >= 0.0 && clears(uppers, lowers, x, skip_upper, skip_lower)) {
+    lo = std::max(std::max(lo, start.x_min), end.x_min);
+    hi = x;
+    return true;
+  }
+  eliminate(start, end, two_delta, next_lo, next_hi, lo, hi);
+  binding = binding_at(uppers, lowers, hi, bounds_hi);
+  return false;
+}
+
+namespace {
+
 /// Largest u the rows of an interval allow at x, with x + 2 delta u <= next_hi (rows nearly free
 /// of u are left to the range of x).
 double largest_u(const StationRows& start, const StationRows& end, double two_delta, double next_hi,
@@ -89,7 +193,7 @@ double largest_u(const StationRows& start, const StationRows& end, double two_de
   double u = (next_hi - x) / two_delta;
   for (const StationRows* rows : {&start, &end}) {
     for (std::size_t k = 0; k < rows->uppers; ++k) {
-      const Row& r = rows->upper[k];
+      const ToppRow& r = rows->upper[k];
       if (r.alpha > 1e-9 * std::abs(r.beta)) u = std::min(u, (r.gamma - r.beta * x) / r.alpha);
     }
   }
@@ -368,10 +472,11 @@ ToppResult optimal_profile(const JointPath& path, const dynamics::DynamicModel& 
   profile.max_x.resize(n + 1);
   for (std::size_t i = 0; i <= n; ++i) profile.max_x[i] = stations[i].max_x;
   const double two_delta = 2.0 * delta;
+  ToppBinding binding;
   for (std::size_t i = n; i-- > 0;) {
     double lo = 0.0, hi = std::min(stations[i].max_x, 1e12);
-    eliminate(stations[i].start_rows, stations[i + 1].end_rows, two_delta, profile.lower[i + 1],
-              profile.upper[i + 1], lo, hi);
+    eliminate_warm(stations[i].start_rows, stations[i + 1].end_rows, two_delta,
+                   profile.lower[i + 1], profile.upper[i + 1], lo, hi, binding);
     if (!(lo <= hi)) {
       return failure(ToppStatus::Infeasible,
                      at_s("no admissible velocity (empty controllable set)", profile.s[i]));
