@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 
@@ -48,33 +51,42 @@ double cleared_bound(const ToppRow& r, double x) {
   return (r.gamma - beta_x - 1e-12 * (std::abs(r.gamma) + std::abs(beta_x))) / r.alpha;
 }
 
-/// Whether at x every pair of an upper and a lower row but (skip_upper, skip_lower) leaves u
-/// room by cleared_bound()'s margin (then no such pair of eliminate() moves hi across x, nor
-/// sets it to -infinity when all gammas are >= 0), and all gammas are >= 0 (then no pair raises
-/// a lo >= 0: its d >= 0 is exact).
+/// Whether two rows are the same bit for bit: their pairs with any row have the same terms.
+bool same_row(const ToppRow& a, const ToppRow& b) {
+  return std::bit_cast<std::uint64_t>(a.alpha) == std::bit_cast<std::uint64_t>(b.alpha) &&
+         std::bit_cast<std::uint64_t>(a.beta) == std::bit_cast<std::uint64_t>(b.beta) &&
+         std::bit_cast<std::uint64_t>(a.gamma) == std::bit_cast<std::uint64_t>(b.gamma);
+}
+
+/// The least (largest) cleared_bound() on u of `rows` at x, kept apart for the row `skip` and
+/// the rows the same as it; false when a gamma is < 0 or a bound is NaN.
+template <class Better>
+bool side_bounds(const SideRows& rows, double x, std::size_t skip, Better better, double& others,
+                 double& skipped) {
+  bool ok = true;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const double bound = cleared_bound(rows[k], x);
+    ok &= rows[k].gamma >= 0.0 && !std::isnan(bound);
+    if (skip < rows.size() && (k == skip || same_row(rows[k], rows[skip]))) {
+      skipped = bound;
+    } else if (better(bound, others)) {
+      others = bound;
+    }
+  }
+  return ok;
+}
+
+/// Whether at x every pair of an upper and a lower row but the pair (skip_upper, skip_lower) and
+/// its copies leaves u room by cleared_bound()'s margin (then no such pair of eliminate() moves
+/// hi across x, nor sets it to -infinity when all gammas are >= 0), and all gammas are >= 0
+/// (then no pair raises a lo >= 0: its d >= 0 is exact).
 bool clears(const SideRows& uppers, const SideRows& lowers, double x, std::size_t skip_upper,
             std::size_t skip_lower) {
   double least_upper = kInfinity, skipped_upper = kInfinity;
   double largest_lower = -kInfinity, skipped_lower = -kInfinity;
-  bool ok = true;
-  for (std::size_t k = 0; k < uppers.size(); ++k) {
-    const double bound = cleared_bound(uppers[k], x);
-    ok &= uppers[k].gamma >= 0.0 && !std::isnan(bound);
-    if (k == skip_upper) {
-      skipped_upper = bound;
-    } else {
-      least_upper = std::min(least_upper, bound);
-    }
-  }
-  for (std::size_t k = 0; k < lowers.size(); ++k) {
-    const double bound = cleared_bound(lowers[k], x);
-    ok &= lowers[k].gamma >= 0.0 && !std::isnan(bound);
-    if (k == skip_lower) {
-      skipped_lower = bound;
-    } else {
-      largest_lower = std::max(largest_lower, bound);
-    }
-  }
+  const bool ok =
+      side_bounds(uppers, x, skip_upper, std::less<>(), least_upper, skipped_upper) &
+      side_bounds(lowers, x, skip_lower, std::greater<>(), largest_lower, skipped_lower);
   return ok && least_upper > largest_lower && least_upper > skipped_lower &&
          skipped_upper > largest_lower;
 }
@@ -148,7 +160,8 @@ void eliminate(const StationRows& start, const StationRows& end, double two_delt
 
 // Exactness of the warm start (x = the candidate hi, all gammas >= 0, lo >= 0, no underflow):
 // - lo: no pair raises it (d >= 0 >= lo c for c < 0), so lo is its bounds free of u;
-// - every pair but the binding one has d - x c = alpha_p |alpha_l| (room for u at x) above
+// - every pair but the binding one and its copies (which set hi = x too) has d - x c = alpha_p
+// |alpha_l| (room for u at x) above
 //   1e-12 (|d| terms + |x| |c| terms), which outweighs the rounding of d, c, x c and of
 //   cleared_bound(): it never lowers hi to x or below, and leaves hi = x alone;
 // - the binding pair, met with some hi above x (1 + 2e-12), sets hi = d / c = x as eliminate()

@@ -74,10 +74,10 @@ TEST(ToppElimination, WarmStartIsBitIdenticalToTheFullElimination) {
       eliminate(start, end, 0.02, next_lo, next_hi, lo, hi);
       double warm_lo = 0.0, warm_hi = max_x;
       (eliminate_warm(start, end, 0.02, next_lo, next_hi, warm_lo, warm_hi, binding) ? warm
-                                                                                      : full)++;
+                                                                                     : full)++;
       ASSERT_TRUE(same_bits(lo, warm_lo) && same_bits(hi, warm_hi))
-          << "seed " << seed << " interval " << i << ": lo " << lo << " vs " << warm_lo
-          << ", hi " << hi << " vs " << warm_hi;
+          << "seed " << seed << " interval " << i << ": lo " << lo << " vs " << warm_lo << ", hi "
+          << hi << " vs " << warm_hi;
       if (lo <= hi) {
         next_lo = drift.uniform() < 0.05 ? 0.5 * hi : lo;
         next_hi = hi;
