@@ -160,10 +160,10 @@ void eliminate(const StationRows& start, const StationRows& end, double two_delt
 
 // Exactness of the warm start (x = the candidate hi, all gammas >= 0, lo >= 0, no underflow):
 // - lo: no pair raises it (d >= 0 >= lo c for c < 0), so lo is its bounds free of u;
-// - every pair but the binding one and its copies (which set hi = x too) has d - x c = alpha_p
-// |alpha_l| (room for u at x) above
-//   1e-12 (|d| terms + |x| |c| terms), which outweighs the rounding of d, c, x c and of
-//   cleared_bound(): it never lowers hi to x or below, and leaves hi = x alone;
+// - every pair but the binding one and its copies (which set hi = x too) has
+//   d - x c = alpha_p |alpha_l| (room for u at x) above 1e-12 (|d| terms + |x| |c| terms),
+//   which outweighs the rounding of d, c, x c and of cleared_bound(): it never lowers hi to x
+//   or below, leaves hi = x alone and never sets it to -infinity;
 // - the binding pair, met with some hi above x (1 + 2e-12), sets hi = d / c = x as eliminate()
 //   computes it; the bounds free of u are above x too.
 bool eliminate_warm(const StationRows& start, const StationRows& end, double two_delta,
