@@ -148,12 +148,15 @@ class SqliteStore final : public LogStore {
                                       db.query_int("PRAGMA page_size"));
   }
 
-  /// Moves the WAL into the file: one self-contained file.
+  /// Moves the WAL into the file, one self-contained file, and leaves WAL mode: a reader opens
+  /// the log read-only and cannot remove the -wal and -shm it would make beside a WAL database.
+  /// Where that switch fails (a full disk) the log stays in WAL mode, as readable.
   void close() override {
     insert_message.reset();
     upsert_metadata.reset();
     update_qos.reset();
     db.exec("PRAGMA wal_checkpoint(TRUNCATE)", "checkpoint");
+    sqlite3_exec(db.handle(), "PRAGMA journal_mode=DELETE", nullptr, nullptr, nullptr);
     db.close();
   }
 

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <map>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "fivebar/recorder/log_reader.hpp"
 #include "fivebar/recorder/log_writer.hpp"
@@ -103,6 +105,20 @@ TEST(LogFile, ReaderSeesWhatTheWriterCommitted) {
   const auto file = dir / "run_0.db3";
   write_two_topics(file);
   expect_two_topics(LogReader(file));
+}
+
+// Readers (`fivebar log export`, `replay`, `info`) open a closed log read-only: a log left in WAL
+// mode got a -wal and a -shm beside it that the reader could not remove.
+TEST(LogFile, ReadingAClosedSqliteLogLeavesNoFileBesideIt) {
+  ScratchDir dir;
+  const auto file = dir / "run_0.db3";
+  write_two_topics(file);
+  expect_two_topics(LogReader(file));
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+    names.push_back(entry.path().filename().string());
+  }
+  EXPECT_EQ(names, std::vector<std::string>{"run_0.db3"});
 }
 
 TEST(McapFile, ReaderSeesWhatTheWriterCommitted) {
@@ -208,7 +224,8 @@ TEST(LogFile, Sqlite3AloneReadsIt) {
   const auto file = dir / "run_0.db3";
   write_two_topics(file);
   EXPECT_EQ(sqlite3_query(file, "PRAGMA integrity_check"), "ok");
-  EXPECT_EQ(sqlite3_query(file, "PRAGMA journal_mode"), "wal");
+  // WAL while it was written; closed, a rollback-journal database.
+  EXPECT_EQ(sqlite3_query(file, "PRAGMA journal_mode"), "delete");
   EXPECT_EQ(sqlite3_query(
                 file,
                 "SELECT name, type, serialization_format, COUNT(*) FROM messages JOIN topics ON "

@@ -47,7 +47,8 @@ class Batch {
 class LogStore;
 
 /// Writes one log file: creates it (never over an existing file), in either format. SQLite: WAL
-/// mode with synchronous=NORMAL, one transaction per commit. MCAP: one zstd chunk and its message
+/// mode with synchronous=NORMAL, one transaction per commit, rollback-journal mode once closed
+/// (readers open it read-only and leave nothing beside it). MCAP: one zstd chunk and its message
 /// indexes per commit, handed to the kernel (write) before commit returns; close() writes the
 /// summary (repair_log writes it for a file whose writer was killed). A process killed at any
 /// moment leaves a file holding every committed batch. Not thread-safe: one thread writes.
