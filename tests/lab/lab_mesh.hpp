@@ -108,11 +108,15 @@ class LabMesh {
     ::setenv("CYCLONEDDS_URI", config_uri(file).c_str(), 1);
   }
 
-  /// A service of build/bin in a PC, on the test's domain.
+  /// A service of build/bin in a PC, on the test's domain; envd keeps its state in the test's
+  /// directory, one per PC (not in the machine's /var/lib/fivebar), unless told.
   std::unique_ptr<ServiceProcess> start(const std::string& pc, const std::string& service,
                                         std::vector<std::string> args,
                                         const std::string& log_name) const {
     args.insert(args.end(), {"--domain", std::to_string(domain_)});
+    if (service == "fivebar-envd" && std::ranges::find(args, "--state-dir") == args.end()) {
+      args.insert(args.end(), {"--state-dir", (dir_ / ("envd-state-" + pc)).string()});
+    }
     return net_.start(pc, kBin + "/" + service, std::move(args), dir_ / (log_name + ".log"));
   }
   /// As start(), waited for until the service says it is ready.

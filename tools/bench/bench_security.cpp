@@ -79,6 +79,8 @@ class Lab {
   std::vector<std::string> environment(Mode mode, const std::string& identity) const {
     return {"CYCLONEDDS_URI=" + uri(mode, identity)};
   }
+  /// envd's state directory in a mode, in the run's scratch directory.
+  std::string envd_state(Mode mode) const { return (dir_ / ("envd-" + mode_name(mode))).string(); }
   ~Lab() { fs::remove_all(dir_); }
 
  private:
@@ -154,7 +156,8 @@ void report(benchmark::State& state, Mode mode, const char* bench, const std::st
 struct Mesh {
   Mesh(Mode mode, bool with_execd)
       : domain(mode),
-        envd({sibling("fivebar-envd"), "--domain", domain_arg(mode), "--log-level", "warn"},
+        envd({sibling("fivebar-envd"), "--domain", domain_arg(mode), "--log-level", "warn",
+              "--state-dir", Lab::get().envd_state(mode)},
              Lab::get().environment(mode, "envd")),
         plannerd({sibling("fivebar-plannerd"), "--domain", domain_arg(mode), "--workers", "2",
                   "--settle", "0.2", "--log-level", "warn"},

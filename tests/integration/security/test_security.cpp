@@ -133,11 +133,17 @@ class SecureMesh {
   ServiceProcess& service(std::size_t index) { return *services_.at(index); }
 
  private:
-  /// `env ENV... --domain N ARGS...`, logged to log_name.log.
+  /// `env ENV... --domain N ARGS...`, logged to log_name.log; envd keeps its state in the test's
+  /// directory (not in the machine's /var/lib/fivebar), unless told.
   ServiceProcess& spawn(std::vector<std::string> env, const std::vector<std::string>& args,
                         const std::string& log_name) {
     env.insert(env.end(), {"--domain", std::to_string(domain_)});
     env.insert(env.end(), args.begin(), args.end());
+    const bool envd =
+        std::ranges::any_of(env, [](const std::string& a) { return a.ends_with("/fivebar-envd"); });
+    if (envd && std::ranges::find(args, "--state-dir") == args.end()) {
+      env.insert(env.end(), {"--state-dir", (dir_ / "envd-state").string()});
+    }
     services_.push_back(
         std::make_unique<ServiceProcess>("/usr/bin/env", env, dir_ / (log_name + ".log")));
     return *services_.back();

@@ -20,10 +20,17 @@ namespace {
 const std::string kBin = FIVEBAR_BIN_DIR;
 constexpr const char* kDomain = " --domain 149";
 
-/// `fivebar-NAME ARGS` in domain 149, with the loopback configuration; refused within 30 s.
+/// `fivebar-NAME ARGS` in domain 149, with the loopback configuration; refused within 30 s. envd
+/// gets a state directory of this process's: the tests of this file run in parallel, and envd's
+/// default one (/var/lib/fivebar/envd/domain-149) is locked by the first envd that opens it.
 CommandResult run_service(const std::string& name, const std::string& args) {
   ::setenv("CYCLONEDDS_URI", "file://" FIVEBAR_SOURCE_DIR "/deploy/cyclonedds/loopback.xml", 1);
-  return run_command(kBin + "/fivebar-" + name + kDomain + " " + args, 30);
+  const auto state_dir = std::filesystem::temp_directory_path() /
+                         ("fivebar_exit_codes_envd_" + std::to_string(::getpid()));
+  const std::string own = name == "envd" ? " --state-dir " + state_dir.string() : "";
+  CommandResult result = run_command(kBin + "/fivebar-" + name + kDomain + own + " " + args, 30);
+  std::filesystem::remove_all(state_dir);
+  return result;
 }
 
 /// Options each service needs besides the file under test.
