@@ -107,7 +107,8 @@ if [ -x /usr/bin/chromium ] && (cd "$out/panel_js" && npm ci --no-audit --no-fun
   panel_shot refusal 2_refused || true
   panel_shot plan-execute 3_planned_and_executed || true
   "$fivebar" execute "${mesh[@]}" --goal 20,330 --mm >/dev/null
-  "$fivebar" execute "${mesh[@]}" --circle 0,330,20 --mm --repeat >/dev/null 2>&1 &
+  # Slowly: the e-stop turns the drives off and the simulated arms coast on from their speed.
+  "$fivebar" execute "${mesh[@]}" --circle 0,330,20 --mm --repeat --max-velocity 0.5 >/dev/null 2>&1 &
   circle=$!
   panel_shot estop 4_estop || true
   kill "$circle" 2>/dev/null || true
