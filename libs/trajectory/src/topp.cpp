@@ -85,7 +85,7 @@ bool clears(const SideRows& uppers, const SideRows& lowers, double x, std::size_
   double least_upper = kInfinity, skipped_upper = kInfinity;
   double largest_lower = -kInfinity, skipped_lower = -kInfinity;
   const bool ok =
-      side_bounds(uppers, x, skip_upper, std::less<>(), least_upper, skipped_upper) &
+      side_bounds(uppers, x, skip_upper, std::less<>(), least_upper, skipped_upper) &&
       side_bounds(lowers, x, skip_lower, std::greater<>(), largest_lower, skipped_lower);
   return ok && least_upper > largest_lower && least_upper > skipped_lower &&
          skipped_upper > largest_lower;
