@@ -320,6 +320,7 @@ void joint_state(benchmark::State& state, Mode mode) {
          1e6 * reader_cpu / static_cast<double>(timed_samples));
   report(state, mode, "joint_state", "loop_lateness_p99_us", 1e6 * median(lateness_p99));
   state.counters["samples"] = static_cast<double>(timed_samples);
+  state.counters["samples_written"] = static_cast<double>(last_sequence - first_sequence + 1);
 }
 
 /// Registers `security/NAME/MODE` for every mode, plain first (the secured rows' ratios need its

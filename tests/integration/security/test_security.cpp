@@ -277,7 +277,8 @@ TEST(Security, EveryGovernanceProtectionEncryptsCommandsAndRepliesAndSignsTheRes
 
 // `fivebar bench security`'s joint state CPU per sample counted only the samples a keep-last 1
 // reader kept between takes 10 ms apart (about 1 in 10), so its figures were 10 times too high:
-// every 1 kHz sample of the timed 6 s must be counted (bench domain 226).
+// every sample execd wrote in the timed seconds must be counted, however many a loaded machine's
+// loop wrote (bench domain 226).
 TEST(Security, TheJointStateBenchCountsEverySampleOfTheOneKilohertzStream) {
   const CommandResult bench = run_command(
       kCli + " bench security -- --benchmark_filter=joint_state/plain --benchmark_format=json",
@@ -287,7 +288,8 @@ TEST(Security, TheJointStateBenchCountsEverySampleOfTheOneKilohertzStream) {
   ASSERT_EQ(document.at("benchmarks").size(), 1u) << bench.out;
   const auto& row = document.at("benchmarks").at(0);
   ASSERT_FALSE(row.contains("error_message")) << row.dump();
-  EXPECT_GT(row.at("samples").get<double>(), 0.9 * 6000) << row.dump();
+  EXPECT_GT(row.at("samples").get<double>(), 0.0) << row.dump();
+  EXPECT_EQ(row.at("samples").get<double>(), row.at("samples_written").get<double>()) << row.dump();
 }
 
 // `--security LAB/identities/NAME` instead of CYCLONEDDS_URI: a service and the CLI, started
