@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <charconv>
-#include <iterator>
 #include <stdexcept>
 #include <string_view>
 #include <utility>
@@ -45,13 +44,6 @@ const json kAck = {{"accepted", {{"type", "boolean"}}},
 /// A planner or executor matched within this [ns].
 constexpr dds_duration_t kMatchTimeout = DDS_SECS(5);
 
-/// The motion limits a plan request may give (`fivebar plan --max-velocity ...`), by name.
-constexpr std::pair<const char*, double (fivebar_MotionLimits::*)[2]> kLimitFields[] = {
-    {"max_velocity", &fivebar_MotionLimits::max_velocity},
-    {"max_acceleration", &fivebar_MotionLimits::max_acceleration},
-    {"max_jerk", &fivebar_MotionLimits::max_jerk},
-    {"max_torque", &fivebar_MotionLimits::max_torque}};
-
 /// A plan request's `limits` (each absent: 0, the robot's; one value for both joints, or [motor 1,
 /// motor 2]), judged by the planner as the CLI's.
 fivebar_MotionLimits limits_of(const json& request) {
@@ -60,9 +52,9 @@ fivebar_MotionLimits limits_of(const json& request) {
   if (given == request.end()) return limits;
   if (!given->is_object()) throw std::invalid_argument("limits must be a JSON object");
   for (const auto& [name, value] : given->items()) {
-    const auto field = std::ranges::find(kLimitFields, name,
-                                         [](const auto& f) { return std::string_view(f.first); });
-    if (field == std::end(kLimitFields)) {
+    const auto field = std::ranges::find(wire::kMotionLimitFields, name,
+                                         [](const auto& f) { return std::string_view(f.name); });
+    if (field == wire::kMotionLimitFields.end()) {
       throw std::invalid_argument("limits." + name +
                                   ": not max_velocity, max_acceleration, max_jerk or max_torque");
     }
@@ -72,7 +64,7 @@ fivebar_MotionLimits limits_of(const json& request) {
       throw std::invalid_argument("limits." + name +
                                   " must be a number (both motors) or [motor 1, motor 2]");
     }
-    double(&joints)[2] = limits.*(field->second);
+    double(&joints)[2] = limits.*(field->wire);
     joints[0] = (per_joint ? value[0] : value).get<double>();
     joints[1] = (per_joint ? value[1] : value).get<double>();
   }

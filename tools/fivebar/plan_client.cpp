@@ -159,13 +159,7 @@ PlanReply request_plan(const dds::Participant& participant, const PlanRequestOpt
   ask.timeout = options.timeout;
   ask.planner_id = options.planner_id;
   ask.environment_version = options.environment_version;
-  const trajectory::LimitOverrides limits = options.limits_in(units);
-  for (int j = 0; j < 2; ++j) {
-    ask.limits.max_velocity[j] = limits.max_velocity[j];
-    ask.limits.max_acceleration[j] = limits.max_acceleration[j];
-    ask.limits.max_jerk[j] = limits.max_jerk[j];
-    ask.limits.max_torque[j] = limits.max_torque[j];
-  }
+  ask.limits = wire::limits_to_wire(options.limits_in(units));
   if (options.circle.empty()) {
     const auto goal = parse_pair(options.goal, "--goal");
     ask.goal = {units.length_in(goal[0]), units.length_in(goal[1])};

@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <numbers>
-#include <tuple>
 #include <utility>
 
 #include "fivebar/contract/types.hpp"
@@ -144,6 +143,16 @@ std::optional<fivebar_WorkingMode> parse_mode_name(std::string_view name) noexce
   return std::nullopt;
 }
 
+fivebar_MotionLimits limits_to_wire(const trajectory::LimitOverrides& overrides) noexcept {
+  fivebar_MotionLimits limits{};
+  for (const MotionLimitField& field : kMotionLimitFields) {
+    const Eigen::Vector2d& joints = overrides.*field.overrides;
+    (limits.*field.wire)[0] = joints[0];
+    (limits.*field.wire)[1] = joints[1];
+  }
+  return limits;
+}
+
 kinematics::Joints start_in_search_range(const kinematics::Joints& q) {
   if (workspace::GridSpec{}.in_search_range(q)) return q;
   constexpr double kTurn = 2.0 * std::numbers::pi;
@@ -187,16 +196,13 @@ RequestCheck query_from_request(const fivebar_PlanRequest& request, const model:
 
   // Per joint: [0] motor 1, [1] motor 2. Negative values and values above the robot's are the
   // planner's to refuse (TrajectoryPlanner::admit), with the CLI's messages.
-  const fivebar_MotionLimits& limits = request.limits;
-  for (const auto& [name, values, joints] :
-       {std::tuple{"max_velocity", limits.max_velocity, &query.limits.max_velocity},
-        std::tuple{"max_acceleration", limits.max_acceleration, &query.limits.max_acceleration},
-        std::tuple{"max_jerk", limits.max_jerk, &query.limits.max_jerk},
-        std::tuple{"max_torque", limits.max_torque, &query.limits.max_torque}}) {
-    *joints = Eigen::Vector2d(values[0], values[1]);
+  for (const MotionLimitField& field : kMotionLimitFields) {
+    const double(&values)[2] = request.limits.*field.wire;
+    Eigen::Vector2d& joints = query.limits.*field.overrides;
+    joints = Eigen::Vector2d(values[0], values[1]);
     for (int j = 0; j < 2; ++j) {
       if (!std::isfinite(values[j]))
-        return invalid(trajectory::limit_name(name, *joints, j) + " is not finite");
+        return invalid(trajectory::limit_name(field.name, joints, j) + " is not finite");
     }
   }
 

@@ -76,6 +76,25 @@ TEST(PlanWire, MotionLimitsArePerJointAndANanOneIsRefusedNamingItsMotor) {
   EXPECT_EQ(refused.message, "limits.max_torque of motor 2 is not finite");
 }
 
+// The CLI writes its limits with limits_to_wire: every field and motor reaches the query as given.
+TEST(PlanWire, LimitsWrittenByLimitsToWireReadBackFieldByFieldAndMotorByMotor) {
+  trajectory::LimitOverrides given;
+  given.max_velocity = {1.0, 2.0};
+  given.max_acceleration = {3.0, 4.0};
+  given.max_jerk = {5.0, 6.0};
+  given.max_torque = {7.0, 8.0};
+  dds::Sample<fivebar_PlanRequest> request;
+  request->goal = {0.280, -0.070};
+  request->goal_mode = fivebar_WM_ANY;
+  request->limits = limits_to_wire(given);
+  EXPECT_EQ(request->limits.max_jerk[1], 6.0);
+  const RequestCheck check = query_from_request(*request, model::dextar());
+  ASSERT_TRUE(check.ok()) << check.message;
+  for (const MotionLimitField& field : kMotionLimitFields) {
+    EXPECT_EQ(check.query.limits.*field.overrides, given.*field.overrides) << field.name;
+  }
+}
+
 TEST(PlanWire, TimeOptimalRequestIsPlannedAndAnswered) {
   // Thesis move 1 from "++" as a request on the wire, planned as fivebar-plannerd plans it.
   const model::RobotModel robot = model::dextar();

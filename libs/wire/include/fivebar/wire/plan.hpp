@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -25,6 +26,24 @@ std::string_view mode_name(fivebar_WorkingMode mode) noexcept;
 fivebar_WorkingMode mode_to_wire(std::optional<model::WorkingMode> mode) noexcept;
 /// "any" parses to WM_ANY.
 std::optional<fivebar_WorkingMode> parse_mode_name(std::string_view name) noexcept;
+
+/// A limit a plan request may set (`fivebar plan --max-velocity ...`): its name, the request's
+/// field and the planner's ([0] motor 1, [1] motor 2; 0: the robot's).
+struct MotionLimitField {
+  const char* name;
+  double (fivebar_MotionLimits::*wire)[2];
+  Eigen::Vector2d trajectory::LimitOverrides::*overrides;
+};
+inline constexpr std::array<MotionLimitField, 4> kMotionLimitFields{{
+    {"max_velocity", &fivebar_MotionLimits::max_velocity,
+     &trajectory::LimitOverrides::max_velocity},
+    {"max_acceleration", &fivebar_MotionLimits::max_acceleration,
+     &trajectory::LimitOverrides::max_acceleration},
+    {"max_jerk", &fivebar_MotionLimits::max_jerk, &trajectory::LimitOverrides::max_jerk},
+    {"max_torque", &fivebar_MotionLimits::max_torque, &trajectory::LimitOverrides::max_torque},
+}};
+/// `overrides` as a request's limits.
+fivebar_MotionLimits limits_to_wire(const trajectory::LimitOverrides& overrides) noexcept;
 
 /// Service-side defaults of a request's zero fields.
 struct RequestDefaults {
