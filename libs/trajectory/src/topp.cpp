@@ -63,16 +63,20 @@ bool same_row(const ToppRow& a, const ToppRow& b) {
 template <class Better>
 bool side_bounds(const SideRows& rows, double x, std::size_t skip, Better better, double& others,
                  double& skipped) {
+  const ToppRow* skipped_row = skip < rows.size() ? &rows[skip] : nullptr;
   bool ok = true;
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    const double bound = cleared_bound(rows[k], x);
-    ok &= rows[k].gamma >= 0.0 && !std::isnan(bound);
-    if (skip < rows.size() && (k == skip || same_row(rows[k], rows[skip]))) {
+  const auto bound_of = [&](const ToppRow& r) {
+    const double bound = cleared_bound(r, x);
+    ok &= r.gamma >= 0.0 && !std::isnan(bound);
+    if (skipped_row != nullptr && same_row(r, *skipped_row)) {
       skipped = bound;
     } else if (better(bound, others)) {
       others = bound;
     }
-  }
+  };
+  for (std::size_t k = 0; k < rows.starts; ++k) bound_of(rows.start[k]);
+  for (std::size_t k = 0; k < rows.ends; ++k) bound_of(rows.end[k]);
+  bound_of(rows.next);
   return ok;
 }
 
@@ -96,6 +100,26 @@ bool normal_range(double x) {
   return x == 0.0 || (std::abs(x) >= 1e-200 && std::abs(x) <= 1e200);
 }
 
+/// The index in [0, count) whose value is the `better` of all and than `worst`; count when none
+/// is (NaN never is).
+template <class ValueOf, class Better>
+std::size_t best_index(std::size_t count, ValueOf value_of, Better better, double worst) {
+  std::size_t found = count;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double value = value_of(k);
+    if (better(value, worst)) {
+      worst = value;
+      found = k;
+    }
+  }
+  return found;
+}
+
+/// The bound of row r on u at x, (gamma - beta x) / alpha.
+double bound_at(const ToppRow& r, double x) {
+  return (r.gamma - r.beta * x) / r.alpha;
+}
+
 /// The binding of hi after eliminate(): the bounds free of u, or the upper row least and the
 /// lower row largest on u at hi.
 ToppBinding binding_at(const SideRows& uppers, const SideRows& lowers, double hi,
@@ -106,24 +130,13 @@ ToppBinding binding_at(const SideRows& uppers, const SideRows& lowers, double hi
     return binding;
   }
   if (!std::isfinite(hi)) return binding;
-  double least = kInfinity, largest = -kInfinity;
-  for (std::size_t k = 0; k < uppers.size(); ++k) {
-    const ToppRow& r = uppers[k];
-    const double bound = (r.gamma - r.beta * hi) / r.alpha;
-    if (bound < least) {
-      least = bound;
-      binding.upper = k;
-    }
-  }
-  for (std::size_t k = 0; k < lowers.size(); ++k) {
-    const ToppRow& r = lowers[k];
-    const double bound = (r.gamma - r.beta * hi) / r.alpha;
-    if (bound > largest) {
-      largest = bound;
-      binding.lower = k;
-    }
-  }
   binding.kind = ToppBinding::Kind::Pair;
+  binding.upper = best_index(
+      uppers.size(), [&](std::size_t k) { return bound_at(uppers[k], hi); }, std::less<>(),
+      kInfinity);
+  binding.lower = best_index(
+      lowers.size(), [&](std::size_t k) { return bound_at(lowers[k], hi); }, std::greater<>(),
+      -kInfinity);
   return binding;
 }
 
@@ -166,6 +179,8 @@ void eliminate(const StationRows& start, const StationRows& end, double two_delt
 //   or below, leaves hi = x alone and never sets it to -infinity;
 // - the binding pair, met with some hi above x (1 + 2e-12), sets hi = d / c = x as eliminate()
 //   computes it; the bounds free of u are above x too.
+// Which pair gives the candidate does not matter: the interval before's, else (when the bound
+// moved on to another row on one side) the pair that keeps one of its rows and is least in x.
 bool eliminate_warm(const StationRows& start, const StationRows& end, double two_delta,
                     double next_lo, double next_hi, double& lo, double& hi, ToppBinding& binding) {
   const ToppRow next_upper{two_delta, 1.0, next_hi};
@@ -174,23 +189,41 @@ bool eliminate_warm(const StationRows& start, const StationRows& end, double two
   const SideRows lowers{start.lower, start.lowers, end.lower, end.lowers, next_lower};
   const double bounds_hi = std::min(std::min(hi, start.x_max), end.x_max);
   constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
-  double x = bounds_hi;
-  bool candidate = false;
-  std::size_t skip_upper = kNone, skip_lower = kNone;
-  if (binding.kind == ToppBinding::Kind::Bounds) {
-    candidate = std::isfinite(x) && normal_range(x);
-  } else if (binding.kind == ToppBinding::Kind::Pair && binding.upper < uppers.size() &&
-             binding.lower < lowers.size()) {
-    const auto [c, d, scale] = pair_terms(uppers[binding.upper], lowers[binding.lower]);
-    x = d / c;
-    candidate = c > 1e-13 * scale && x >= 1e-200 && x <= 1e200 && bounds_hi > x + 2e-12 * x;
-    skip_upper = binding.upper;
-    skip_lower = binding.lower;
-  }
-  if (candidate && lo >= 0.0 && clears(uppers, lowers, x, skip_upper, skip_lower)) {
+  const auto take = [&](double x) {
     lo = std::max(std::max(lo, start.x_min), end.x_min);
     hi = x;
     return true;
+  };
+  // The x of a pair that can bind hi as eliminate() computes it (c clear of its rounding, x of a
+  // normal magnitude and below the bounds free of u), else NaN.
+  const auto pair_x = [&](std::size_t upper, std::size_t lower) {
+    const auto [c, d, scale] = pair_terms(uppers[upper], lowers[lower]);
+    const double x = d / c;
+    const bool binds = c > 1e-13 * scale && x >= 1e-200 && x <= 1e200 && bounds_hi > x + 2e-12 * x;
+    return binds ? x : std::numeric_limits<double>::quiet_NaN();
+  };
+  const auto take_pair = [&](std::size_t upper, std::size_t lower) {
+    if (upper >= uppers.size() || lower >= lowers.size()) return false;
+    const double x = pair_x(upper, lower);
+    if (std::isnan(x) || !clears(uppers, lowers, x, upper, lower)) return false;
+    binding = {ToppBinding::Kind::Pair, upper, lower};
+    return take(x);
+  };
+  if (lo >= 0.0 && binding.kind == ToppBinding::Kind::Bounds) {
+    if (std::isfinite(bounds_hi) && normal_range(bounds_hi) &&
+        clears(uppers, lowers, bounds_hi, kNone, kNone)) {
+      return take(bounds_hi);
+    }
+  } else if (lo >= 0.0 && binding.kind == ToppBinding::Kind::Pair &&
+             binding.upper < uppers.size() && binding.lower < lowers.size()) {
+    const std::size_t upper = binding.upper, lower = binding.lower;
+    if (take_pair(upper, lower)) return true;
+    const std::size_t other_lower = best_index(
+        lowers.size(), [&](std::size_t k) { return pair_x(upper, k); }, std::less<>(), kInfinity);
+    if (other_lower != lower && take_pair(upper, other_lower)) return true;
+    const std::size_t other_upper = best_index(
+        uppers.size(), [&](std::size_t k) { return pair_x(k, lower); }, std::less<>(), kInfinity);
+    if (other_upper != upper && take_pair(other_upper, lower)) return true;
   }
   eliminate(start, end, two_delta, next_lo, next_hi, lo, hi);
   binding = binding_at(uppers, lowers, hi, bounds_hi);
