@@ -59,7 +59,7 @@ bool same_row(const ToppRow& a, const ToppRow& b) {
 }
 
 /// The least (largest) cleared_bound() on u of `rows` at x, kept apart for the row `skip` and
-/// the rows the same as it; false when a gamma is < 0 or a bound is NaN.
+/// the rows the same as it; false when a bound is NaN.
 template <class Better>
 bool side_bounds(const SideRows& rows, double x, std::size_t skip, Better better, double& others,
                  double& skipped) {
@@ -67,7 +67,7 @@ bool side_bounds(const SideRows& rows, double x, std::size_t skip, Better better
   bool ok = true;
   const auto bound_of = [&](const ToppRow& r) {
     const double bound = cleared_bound(r, x);
-    ok &= r.gamma >= 0.0 && !std::isnan(bound);
+    ok &= !std::isnan(bound);
     if (skipped_row != nullptr && same_row(r, *skipped_row)) {
       skipped = bound;
     } else if (better(bound, others)) {
@@ -81,9 +81,8 @@ bool side_bounds(const SideRows& rows, double x, std::size_t skip, Better better
 }
 
 /// Whether at x every pair of an upper and a lower row but the pair (skip_upper, skip_lower) and
-/// its copies leaves u room by cleared_bound()'s margin (then no such pair of eliminate() moves
-/// hi across x, nor sets it to -infinity when all gammas are >= 0), and all gammas are >= 0
-/// (then no pair raises a lo >= 0: its d >= 0 is exact).
+/// its copies leaves u room by cleared_bound()'s margin: then, with all gammas >= 0, no such pair
+/// of eliminate() moves hi across x nor sets it to -infinity.
 bool clears(const SideRows& uppers, const SideRows& lowers, double x, std::size_t skip_upper,
             std::size_t skip_lower) {
   double least_upper = kInfinity, skipped_upper = kInfinity;
@@ -209,13 +208,16 @@ bool eliminate_warm(const StationRows& start, const StationRows& end, double two
     binding = {ToppBinding::Kind::Pair, upper, lower};
     return take(x);
   };
-  if (lo >= 0.0 && binding.kind == ToppBinding::Kind::Bounds) {
+  // With all gammas >= 0 no pair raises a lo >= 0 (its d >= 0 is exact).
+  const bool lo_stays = lo >= 0.0 && start.least_gamma >= 0.0 && end.least_gamma >= 0.0 &&
+                        next_upper.gamma >= 0.0 && next_lower.gamma >= 0.0;
+  if (lo_stays && binding.kind == ToppBinding::Kind::Bounds) {
     if (std::isfinite(bounds_hi) && normal_range(bounds_hi) &&
         clears(uppers, lowers, bounds_hi, kNone, kNone)) {
       return take(bounds_hi);
     }
-  } else if (lo >= 0.0 && binding.kind == ToppBinding::Kind::Pair &&
-             binding.upper < uppers.size() && binding.lower < lowers.size()) {
+  } else if (lo_stays && binding.kind == ToppBinding::Kind::Pair && binding.upper < uppers.size() &&
+             binding.lower < lowers.size()) {
     const std::size_t upper = binding.upper, lower = binding.lower;
     if (take_pair(upper, lower)) return true;
     const std::size_t other_lower = best_index(
@@ -263,9 +265,7 @@ struct Station {
 /// (execd's supervisor checks both): the viscous torque v sqrt(x) there bounded from above by
 /// its tangent at reference_x.
 void station_rows(const Station& at, double offset, const ToppLimits& limits, StationRows& rows) {
-  rows.uppers = rows.lowers = 0;
-  rows.x_min = 0.0;
-  rows.x_max = kInfinity;
+  rows.clear();
   for (int j = 0; j < 2; ++j) {
     const double qa = at.point.dq[j], qb = at.point.ddq[j];  // q_ddot_j = qa u + qb x
     const double ta = at.dynamics.a[j], tb = at.dynamics.b[j], tc = at.dynamics.c[j];

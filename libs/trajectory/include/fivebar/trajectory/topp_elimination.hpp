@@ -24,13 +24,22 @@ struct StationRows {
   std::size_t lowers = 0;
   double x_min = 0.0;  ///< from the rows free of u
   double x_max = std::numeric_limits<double>::infinity();
+  double least_gamma = std::numeric_limits<double>::infinity();  ///< of the rows bounding u
 
+  /// No rows.
+  void clear() {
+    uppers = lowers = 0;
+    x_min = 0.0;
+    x_max = least_gamma = std::numeric_limits<double>::infinity();
+  }
   void add(double alpha, double beta, double gamma) {
     if (!std::isfinite(gamma)) return;
     if (alpha > 0.0) {
       upper[uppers++] = {alpha, beta, gamma};
+      least_gamma = std::min(least_gamma, gamma);
     } else if (alpha < 0.0) {
       lower[lowers++] = {alpha, beta, gamma};
+      least_gamma = std::min(least_gamma, gamma);
     } else if (beta > 0.0) {
       x_max = std::min(x_max, gamma / beta);
     } else if (beta < 0.0) {
