@@ -113,13 +113,8 @@ bool MotionChecker::clear_of_cells(const Joints& q, bool allow_restricted) const
   if (!map_) return false;
   const workspace::GridSpec& grid = map_->grid();
   if (!grid.in_search_range(q)) return false;
-  const std::int64_t j1 = grid.unwrapped_index(q[0]), j3 = grid.unwrapped_index(q[1]);
-  for (int d1 = -1; d1 <= 1; ++d1) {
-    for (int d3 = -1; d3 <= 1; ++d3) {
-      if (!map_->passable_unwrapped(j1 + d1, j3 + d3, allow_restricted)) return false;
-    }
-  }
-  return true;
+  return map_->cleared_unwrapped(grid.unwrapped_index(q[0]), grid.unwrapped_index(q[1]),
+                                 allow_restricted);
 }
 
 bool MotionChecker::free(const Joints& q, bool allow_restricted, Lookup lookup,

@@ -1,6 +1,7 @@
 #include "fivebar/workspace/joint_map.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -59,6 +60,8 @@ JointMap JointMap::build(const FiveBar& five_bar, const MapOptions& options) {
         options.progress ? ProgressCallback([&](double f) { options.progress(0.5 + 0.5 * f); })
                          : ProgressCallback{};
     map.add_obstacles(five_bar, options.obstacles, options.threads, obstacle_progress);
+  } else {
+    map.update_cleared(options.threads);  // add_obstacles updates them otherwise
   }
   return map;
 }
@@ -87,6 +90,7 @@ JointMap JointMap::from_states(const FiveBar& five_bar, const GridSpec& grid,
                                 " cells disagree with the robot's own map: not a map of " +
                                 five_bar.robot().name);
   }
+  map.update_cleared(0);
   return map;
 }
 
@@ -109,6 +113,25 @@ void JointMap::add_obstacles(const FiveBar& five_bar, const ObstacleSet& obstacl
         }
       },
       progress);
+  update_cleared(threads);
+}
+
+void JointMap::update_cleared(unsigned threads) {
+  const int n = size();
+  cleared_.assign(states_.size(), 0);
+  parallel_rows(n, threads, [&](int i1) {
+    const std::array<int, 3> rows{(i1 + n - 1) % n, i1, (i1 + 1) % n};
+    for (int i3 = 0; i3 < n; ++i3) {
+      const std::array<int, 3> columns{(i3 + n - 1) % n, i3, (i3 + 1) % n};
+      for (const bool allow_restricted : {false, true}) {
+        const bool cleared = std::all_of(rows.begin(), rows.end(), [&](int r) {
+          return std::all_of(columns.begin(), columns.end(),
+                             [&](int c) { return passable(r, c, allow_restricted); });
+        });
+        if (cleared) cleared_[index(i1, i3)] |= cleared_bit(allow_restricted);
+      }
+    }
+  });
 }
 
 std::optional<WorkingMode> JointMap::mode(int i1, int i3) const {

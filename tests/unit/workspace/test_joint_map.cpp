@@ -1,8 +1,11 @@
 // The joint-space map against FiveBar at every cell sample, periodicity, determinism, grids.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdint>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include "fivebar/workspace/joint_map.hpp"
 
@@ -88,6 +91,58 @@ TEST(JointMap, SameResultOnOneOrManyThreadsAndProgressReachesOne) {
   ASSERT_FALSE(reported.empty());
   EXPECT_DOUBLE_EQ(reported.back(), 1.0);
   for (std::size_t i = 1; i < reported.size(); ++i) EXPECT_GE(reported[i], reported[i - 1]);
+}
+
+/// Cells (j1, j3) of the search range and one beyond each side where cleared_unwrapped differs
+/// from its definition, all nine cells passable_unwrapped; the count of cleared cells per
+/// allow_restricted in `cleared`.
+std::size_t cleared_mismatches(const JointMap& map, std::array<std::size_t, 2>& cleared) {
+  const std::int64_t n = map.size();
+  std::size_t mismatches = 0;
+  cleared = {0, 0};
+  for (std::int64_t j1 = -n - 1; j1 <= 2 * n; ++j1) {
+    for (std::int64_t j3 = -n - 1; j3 <= 2 * n; ++j3) {
+      for (const bool allow_restricted : {false, true}) {
+        bool nine = true;
+        for (int d1 = -1; d1 <= 1; ++d1) {
+          for (int d3 = -1; d3 <= 1; ++d3) {
+            nine = nine && map.passable_unwrapped(j1 + d1, j3 + d3, allow_restricted);
+          }
+        }
+        const bool lookup = map.cleared_unwrapped(j1, j3, allow_restricted);
+        if (lookup != nine) ++mismatches;
+        if (lookup) ++cleared[allow_restricted];
+      }
+    }
+  }
+  return mismatches;
+}
+
+TEST(JointMap, ClearedUnwrappedIsItsNineCellsPassableAfterEveryChangeOfTheStates) {
+  const FiveBar five_bar(fivebar::model::dextar());
+  MapOptions options;
+  options.grid = GridSpec{90};
+  options.obstacles.obstacles.push_back({"post", Circle{Vec2(0.0, 0.30), 0.03}});
+  JointMap map = JointMap::build(five_bar, options);
+  std::array<std::size_t, 2> built{}, added{}, received{};
+  EXPECT_EQ(cleared_mismatches(map, built), 0u);
+  EXPECT_GT(built[0], 0u);
+  EXPECT_GT(built[1], built[0]);  // the restricted band clears more cells
+
+  ObstacleSet more;
+  more.obstacles.push_back({"wall", Box{Vec2(0.1, 0.2), Vec2(0.05, 0.2), 0.3}});
+  map.add_obstacles(five_bar, more);
+  EXPECT_EQ(cleared_mismatches(map, added), 0u);
+  EXPECT_LT(added[0], built[0]);
+  EXPECT_LT(added[1], built[1]);
+
+  std::vector<CellState> states(std::size_t(map.size()) * map.size());
+  for (int i1 = 0; i1 < map.size(); ++i1) {
+    for (int i3 = 0; i3 < map.size(); ++i3) states[map.index(i1, i3)] = map.state(i1, i3);
+  }
+  const JointMap from_states = JointMap::from_states(five_bar, map.grid(), states);
+  EXPECT_EQ(cleared_mismatches(from_states, received), 0u);
+  EXPECT_EQ(received, added);
 }
 
 TEST(GridSpec, ResolutionRoundsToADivisorOfATurnAndRejectsNonsense) {

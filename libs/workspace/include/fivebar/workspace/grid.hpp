@@ -39,8 +39,8 @@ struct GridSpec {
   }
   /// Cell j on the principal turn, in [0, n).
   int wrap(std::int64_t j) const {
-    const std::int64_t n = cells_per_turn;
-    return static_cast<int>(((j % n) + n) % n);
+    const std::int64_t r = j % cells_per_turn;
+    return static_cast<int>(r < 0 ? r + cells_per_turn : r);
   }
   /// Turn of unwrapped cell j: 0 for the principal tile [-pi, pi).
   int turn(std::int64_t j) const {

@@ -79,6 +79,13 @@ class JointMap {
     return grid_.in_search_range(j1) && grid_.in_search_range(j3) &&
            passable(grid_.wrap(j1), grid_.wrap(j3), allow_restricted);
   }
+  /// True when unwrapped cell (j1, j3) and its eight neighbours are passable_unwrapped(): one
+  /// lookup of what every change of the states recomputes.
+  bool cleared_unwrapped(std::int64_t j1, std::int64_t j3, bool allow_restricted) const {
+    return grid_.in_search_range(j1 - 1) && grid_.in_search_range(j1 + 1) &&
+           grid_.in_search_range(j3 - 1) && grid_.in_search_range(j3 + 1) &&
+           (cleared_[index(grid_.wrap(j1), grid_.wrap(j3))] & cleared_bit(allow_restricted)) != 0;
+  }
 
   /// Number of cells in a state.
   std::size_t count(CellState state) const;
@@ -90,10 +97,17 @@ class JointMap {
                      const ProgressCallback& progress = {});
 
  private:
+  static std::uint8_t cleared_bit(bool allow_restricted) { return allow_restricted ? 2 : 1; }
+  /// Recomputes cleared_ from states_: called by every function that changes the states.
+  void update_cleared(unsigned threads);
+
   GridSpec grid_;
   std::vector<CellState> states_;
   std::vector<Reason> reasons_;
   std::vector<std::int8_t> modes_;  ///< WorkingMode as an integer, -1 when disassembled
+  /// Per cell, cleared_bit(allow_restricted) set when the cell and its eight neighbours on the
+  /// torus are passable.
+  std::vector<std::uint8_t> cleared_;
 };
 
 }  // namespace fivebar::workspace
