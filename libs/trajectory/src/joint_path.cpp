@@ -59,18 +59,29 @@ JointPath::JointPath(std::vector<Joints> points) : points_(std::move(points)) {
   for (const Joints& m : second_) max_curvature_ = std::max(max_curvature_, m.norm());
 }
 
-PathPoint JointPath::at(double s) const {
+JointPath::Piece JointPath::piece(double s) const {
   s = std::clamp(s, 0.0, length());
   const auto upper = std::upper_bound(knots_.begin() + 1, knots_.end() - 1, s);
   const auto i = static_cast<std::size_t>(upper - knots_.begin()) - 1;
   const double h = knots_[i + 1] - knots_[i];
-  const double a = (knots_[i + 1] - s) / h;  // weight of the left knot
+  return {i, h, (knots_[i + 1] - s) / h};
+}
+
+Joints JointPath::position(const Piece& piece) const {
+  const auto [i, h, a] = piece;
+  const double b = 1.0 - a;
+  return a * points_[i] + b * points_[i + 1] +
+         (h * h / 6.0) * ((a * a * a - a) * second_[i] + (b * b * b - b) * second_[i + 1]);
+}
+
+PathPoint JointPath::at(double s) const {
+  const Piece where = piece(s);
+  const auto [i, h, a] = where;
   const double b = 1.0 - a;
   const Joints& m0 = second_[i];
   const Joints& m1 = second_[i + 1];
   PathPoint p;
-  p.q = a * points_[i] + b * points_[i + 1] +
-        (h * h / 6.0) * ((a * a * a - a) * m0 + (b * b * b - b) * m1);
+  p.q = position(where);
   p.dq = (points_[i + 1] - points_[i]) / h +
          (h / 6.0) * ((1.0 - 3.0 * a * a) * m0 + (3.0 * b * b - 1.0) * m1);
   p.ddq = a * m0 + b * m1;

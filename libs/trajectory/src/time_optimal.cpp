@@ -55,7 +55,7 @@ Samples samples_free(const JointPath& path, const MotionChecker& checker, bool a
   Samples found = Samples::Clear;
   const auto sample_is_free = [&](int i) {
     const double s = path.length() * i / samples;
-    const Joints q = path.at(s).q;
+    const Joints q = path.position(s);
     if (map != nullptr) {
       const std::array cell{map->grid().unwrapped_index(q[0]), map->grid().unwrapped_index(q[1])};
       if (cell != judged) {
@@ -288,7 +288,7 @@ class Search {
         const JointPath path(seed.frontier);
         for (std::size_t i = 0; i + 1 < seed.frontier.size(); ++i) {
           if (i > 0) interior.push_back(seed.frontier[i]);
-          interior.push_back(path.at(0.5 * (path.knots()[i] + path.knots()[i + 1])).q);
+          interior.push_back(path.position(0.5 * (path.knots()[i] + path.knots()[i + 1])));
         }
         if (interior.size() > via_points) return;
       }

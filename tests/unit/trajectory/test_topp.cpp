@@ -87,6 +87,16 @@ TEST(JointPath, InterpolatesWithContinuousSecondDerivativeAndNaturalEnds) {
   }
 }
 
+TEST(JointPath, PositionIsBitForBitThePositionOfAt) {
+  const JointPath path = move_one_path();
+  for (int i = -10; i <= 1010; ++i) {
+    const double s = path.length() * i / 1000.0;  // beyond both ends too: clamped alike
+    const Joints q = path.position(s);
+    ASSERT_EQ(q[0], path.at(s).q[0]) << s;
+    ASSERT_EQ(q[1], path.at(s).q[1]) << s;
+  }
+}
+
 TEST(JointPath, DerivativesMatchFiniteDifferences) {
   const JointPath path = move_one_path();
   std::mt19937_64 random(3);

@@ -32,6 +32,8 @@ class JointPath {
   const std::vector<double>& knots() const { return knots_; }
   /// Position and derivatives at s, clamped to [0, S].
   PathPoint at(double s) const;
+  /// at(s).q without the derivatives [rad].
+  Joints position(double s) const { return position(piece(s)); }
   /// Largest |dq/ds| of either joint over the path, a bound used to space checks [-].
   double max_slope() const { return max_slope_; }
   /// Largest |d2q/ds2| (Euclidean, at the knots where it peaks): the curvature of the path, large
@@ -39,6 +41,15 @@ class JointPath {
   double max_curvature() const { return max_curvature_; }
 
  private:
+  /// Where s, clamped to [0, S], lies on the spline.
+  struct Piece {
+    std::size_t i = 0;  ///< from knot i to knot i + 1
+    double h = 0.0;     ///< length of the piece [rad]
+    double a = 0.0;     ///< weight of knot i, 1 - weight of knot i + 1 [-]
+  };
+  Piece piece(double s) const;
+  Joints position(const Piece& piece) const;
+
   std::vector<Joints> points_;
   std::vector<double> knots_;
   std::vector<Joints> second_;  ///< d2q/ds2 at the knots (natural: zero at both ends)
