@@ -119,18 +119,20 @@ void JointMap::add_obstacles(const FiveBar& five_bar, const ObstacleSet& obstacl
 void JointMap::update_cleared(unsigned threads) {
   const int n = size();
   cleared_.assign(states_.size(), 0);
+  // The cleared bits of a cell alone; a cell is cleared where its nine cells all have them.
+  const auto alone = [&](int i1, int i3) {
+    return static_cast<std::uint8_t>((passable(i1, i3, false) ? cleared_bit(false) : 0) |
+                                     (passable(i1, i3, true) ? cleared_bit(true) : 0));
+  };
   parallel_rows(n, threads, [&](int i1) {
-    const std::array<int, 3> rows{(i1 + n - 1) % n, i1, (i1 + 1) % n};
-    for (int i3 = 0; i3 < n; ++i3) {
-      const std::array<int, 3> columns{(i3 + n - 1) % n, i3, (i3 + 1) % n};
-      for (const bool allow_restricted : {false, true}) {
-        const bool cleared = std::all_of(rows.begin(), rows.end(), [&](int r) {
-          return std::all_of(columns.begin(), columns.end(),
-                             [&](int c) { return passable(r, c, allow_restricted); });
-        });
-        if (cleared) cleared_[index(i1, i3)] |= cleared_bit(allow_restricted);
-      }
-    }
+    const int before = (i1 + n - 1) % n, after = (i1 + 1) % n;
+    std::vector<std::uint8_t> column(n);  // the bits the three rows share, per column
+    for (int i3 = 0; i3 < n; ++i3)
+      column[i3] = alone(before, i3) & alone(i1, i3) & alone(after, i3);
+    std::uint8_t* row = &cleared_[index(i1, 0)];
+    for (int i3 = 1; i3 + 1 < n; ++i3) row[i3] = column[i3 - 1] & column[i3] & column[i3 + 1];
+    row[0] = column[n - 1] & column[0] & column[1];
+    row[n - 1] = column[n - 2] & column[n - 1] & column[0];
   });
 }
 
