@@ -1,6 +1,7 @@
 #include "fivebar/workspace/joint_map.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -59,6 +60,8 @@ JointMap JointMap::build(const FiveBar& five_bar, const MapOptions& options) {
         options.progress ? ProgressCallback([&](double f) { options.progress(0.5 + 0.5 * f); })
                          : ProgressCallback{};
     map.add_obstacles(five_bar, options.obstacles, options.threads, obstacle_progress);
+  } else {
+    map.update_cleared(options.threads);  // add_obstacles updates them otherwise
   }
   return map;
 }
@@ -87,6 +90,7 @@ JointMap JointMap::from_states(const FiveBar& five_bar, const GridSpec& grid,
                                 " cells disagree with the robot's own map: not a map of " +
                                 five_bar.robot().name);
   }
+  map.update_cleared(0);
   return map;
 }
 
@@ -109,6 +113,27 @@ void JointMap::add_obstacles(const FiveBar& five_bar, const ObstacleSet& obstacl
         }
       },
       progress);
+  update_cleared(threads);
+}
+
+void JointMap::update_cleared(unsigned threads) {
+  const int n = size();
+  cleared_.assign(states_.size(), 0);
+  // The cleared bits of a cell alone; a cell is cleared where its nine cells all have them.
+  const auto alone = [&](int i1, int i3) {
+    return static_cast<std::uint8_t>((passable(i1, i3, false) ? cleared_bit(false) : 0) |
+                                     (passable(i1, i3, true) ? cleared_bit(true) : 0));
+  };
+  parallel_rows(n, threads, [&](int i1) {
+    const int before = (i1 + n - 1) % n, after = (i1 + 1) % n;
+    std::vector<std::uint8_t> column(n);  // the bits the three rows share, per column
+    for (int i3 = 0; i3 < n; ++i3)
+      column[i3] = alone(before, i3) & alone(i1, i3) & alone(after, i3);
+    std::uint8_t* row = &cleared_[index(i1, 0)];
+    for (int i3 = 1; i3 + 1 < n; ++i3) row[i3] = column[i3 - 1] & column[i3] & column[i3 + 1];
+    row[0] = column[n - 1] & column[0] & column[1];
+    row[n - 1] = column[n - 2] & column[n - 1] & column[0];
+  });
 }
 
 std::optional<WorkingMode> JointMap::mode(int i1, int i3) const {
