@@ -114,9 +114,7 @@ class LabMesh {
                                         std::vector<std::string> args,
                                         const std::string& log_name) const {
     args.insert(args.end(), {"--domain", std::to_string(domain_)});
-    if (service == "fivebar-envd" && std::ranges::find(args, "--state-dir") == args.end()) {
-      args.insert(args.end(), {"--state-dir", (dir_ / ("envd-state-" + pc)).string()});
-    }
+    if (service == "fivebar-envd") give_envd_state_dir(args, dir_ / ("envd-state-" + pc));
     return net_.start(pc, kBin + "/" + service, std::move(args), dir_ / (log_name + ".log"));
   }
   /// As start(), waited for until the service says it is ready.

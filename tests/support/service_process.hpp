@@ -106,4 +106,14 @@ class ServiceProcess {
   mutable int exit_code_ = -1;
 };
 
+/// envd's arguments with `--state-dir dir` added unless they name one: a test's envd keeps its
+/// state in the test's directory, never in the machine's /var/lib/fivebar, whose directory per
+/// domain the first envd to open it locks.
+inline void give_envd_state_dir(std::vector<std::string>& args, const std::filesystem::path& dir) {
+  for (const std::string& arg : args) {
+    if (arg == "--state-dir") return;
+  }
+  args.insert(args.end(), {"--state-dir", dir.string()});
+}
+
 }  // namespace fivebar::test

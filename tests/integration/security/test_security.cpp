@@ -141,9 +141,7 @@ class SecureMesh {
     env.insert(env.end(), args.begin(), args.end());
     const bool envd =
         std::ranges::any_of(env, [](const std::string& a) { return a.ends_with("/fivebar-envd"); });
-    if (envd && std::ranges::find(args, "--state-dir") == args.end()) {
-      env.insert(env.end(), {"--state-dir", (dir_ / "envd-state").string()});
-    }
+    if (envd) give_envd_state_dir(env, dir_ / "envd-state");
     services_.push_back(
         std::make_unique<ServiceProcess>("/usr/bin/env", env, dir_ / (log_name + ".log")));
     return *services_.back();

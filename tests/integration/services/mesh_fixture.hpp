@@ -58,9 +58,7 @@ class Mesh {
   /// envd, waited for until it serves; its state in the test's directory unless args name one.
   std::unique_ptr<ServiceProcess> envd(std::vector<std::string> args = {},
                                        const std::string& log = "envd") {
-    if (std::find(args.begin(), args.end(), "--state-dir") == args.end()) {
-      args.insert(args.end(), {"--state-dir", (dir_ / "envd-state").string()});
-    }
+    give_envd_state_dir(args, dir_ / "envd-state");
     auto process = start("fivebar-envd", std::move(args), log);
     EXPECT_TRUE(process->wait_for_log("ready: instance")) << process->log_text();
     return process;
