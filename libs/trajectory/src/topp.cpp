@@ -198,7 +198,7 @@ bool eliminate_warm(const StationRows& start, const StationRows& end, double two
   const auto pair_x = [&](std::size_t upper, std::size_t lower) {
     const auto [c, d, scale] = pair_terms(uppers[upper], lowers[lower]);
     const double x = d / c;
-    const bool binds = c > 1e-13 * scale && x >= 1e-200 && x <= 1e200 && bounds_hi > x + 2e-12 * x;
+    const bool binds = c > 1e-13 * scale && x > 0.0 && normal_range(x) && bounds_hi > x + 2e-12 * x;
     return binds ? x : std::numeric_limits<double>::quiet_NaN();
   };
   const auto take_pair = [&](std::size_t upper, std::size_t lower) {
@@ -242,7 +242,7 @@ double largest_u(const StationRows& start, const StationRows& end, double two_de
   for (const StationRows* rows : {&start, &end}) {
     for (std::size_t k = 0; k < rows->uppers; ++k) {
       const ToppRow& r = rows->upper[k];
-      if (r.alpha > 1e-9 * std::abs(r.beta)) u = std::min(u, (r.gamma - r.beta * x) / r.alpha);
+      if (r.alpha > 1e-9 * std::abs(r.beta)) u = std::min(u, bound_at(r, x));
     }
   }
   return u;
