@@ -275,13 +275,18 @@ class Requester {
 
   /// True once our request writer and our reply reader each have a match (a server).
   bool wait_for_server() const {
-    const auto deadline = Clock::now() + std::chrono::duration<double>(options_.match_timeout);
+    const auto started = Clock::now();
+    const auto deadline = started + std::chrono::duration<double>(options_.match_timeout);
     for (;;) {
       fdds::PublicationMatchedStatus writer_status;
       fdds::SubscriptionMatchedStatus reader_status;
       writer_->get_publication_matched_status(writer_status);
       reader_->get_subscription_matched_status(reader_status);
-      if (writer_status.current_count > 0 && reader_status.current_count > 0) return true;
+      if (writer_status.current_count > 0 && reader_status.current_count > 0) {
+        std::cerr << "fastdds client: server matched after "
+                  << std::chrono::duration<double>(Clock::now() - started).count() << " s\n";
+        return true;
+      }
       if (Clock::now() > deadline) {
         std::cerr << "fastdds client: no server matched on " << request_topic_ << " and "
                   << reply_topic_ << " within " << options_.match_timeout << " s\n";
@@ -483,6 +488,7 @@ int monitor(Domain& domain, const Options& options) {
   const auto deadline =
       Clock::now() + std::chrono::duration<double>(options.match_timeout +
                                                    options.attempt_timeout * options.attempts);
+  const auto started = Clock::now();
   int samples = 0;
   fivebar::JointState state;
   fdds::SampleInfo info;
@@ -493,8 +499,13 @@ int monitor(Domain& domain, const Options& options) {
                 << " joint states read\n";
       return kNoServer;
     }
+    const bool first = samples == 0;
     while (reader->take_next_sample(&state, &info) == ReturnCode_t::RETCODE_OK)
       samples += info.valid_data ? 1 : 0;
+    if (first && samples > 0) {
+      std::cerr << "fastdds client: first joint state after "
+                << std::chrono::duration<double>(Clock::now() - started).count() << " s\n";
+    }
   }
   std::cerr << "fastdds client: " << samples << " joint states read\n";
   return kOk;
