@@ -62,7 +62,19 @@ JointPath::JointPath(std::vector<Joints> points) : points_(std::move(points)) {
 JointPath::Piece JointPath::piece(double s) const {
   s = std::clamp(s, 0.0, length());
   const auto upper = std::upper_bound(knots_.begin() + 1, knots_.end() - 1, s);
-  const auto i = static_cast<std::size_t>(upper - knots_.begin()) - 1;
+  return piece_of(static_cast<std::size_t>(upper - knots_.begin()) - 1, s);
+}
+
+JointPath::Piece JointPath::piece(double s, std::size_t from) const {
+  const double clamped = std::clamp(s, 0.0, length());
+  const std::size_t last = knots_.size() - 2;
+  if (!(from <= last && knots_[from] <= clamped)) return piece(s);
+  std::size_t i = from;
+  while (i < last && knots_[i + 1] <= clamped) ++i;
+  return piece_of(i, clamped);
+}
+
+JointPath::Piece JointPath::piece_of(std::size_t i, double s) const {
   const double h = knots_[i + 1] - knots_[i];
   return {i, h, (knots_[i + 1] - s) / h};
 }
@@ -75,7 +87,10 @@ Joints JointPath::position(const Piece& piece) const {
 }
 
 PathPoint JointPath::at(double s) const {
-  const Piece where = piece(s);
+  return at(piece(s));
+}
+
+PathPoint JointPath::at(const Piece& where) const {
   const auto [i, h, a] = where;
   const double b = 1.0 - a;
   const Joints& m0 = second_[i];

@@ -53,9 +53,10 @@ Samples samples_free(const JointPath& path, const MotionChecker& checker, bool a
   std::array<std::int64_t, 2> judged{std::numeric_limits<std::int64_t>::min(), 0};
   bool cleared = false;
   Samples found = Samples::Clear;
+  JointPath::Walk walk(path);  // each pass is in increasing s
   const auto sample_is_free = [&](int i) {
     const double s = path.length() * i / samples;
-    const Joints q = path.position(s);
+    const Joints q = walk.position(s);
     if (map != nullptr) {
       const std::array cell{map->grid().unwrapped_index(q[0]), map->grid().unwrapped_index(q[1])};
       if (cell != judged) {

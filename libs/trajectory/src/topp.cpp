@@ -259,24 +259,30 @@ struct Station {
   StationRows end_rows;  ///< as the end of an interval, on (u, x_{i-1}), x_i = x_{i-1} + 2 delta u
 };
 
-/// `rows` become those of grid point `at` on an interval's unknowns (u, x): at the start of the
-/// interval (offset 0) x_i = x; at its end (offset 2 delta) x_{i+1} = x + 2 delta u. Friction
-/// counts only in the rows it loads, so that the torque holds the limits with and without it
-/// (execd's supervisor checks both): the viscous torque v sqrt(x) there bounded from above by
-/// its tangent at reference_x.
-void station_rows(const Station& at, double offset, const ToppLimits& limits, StationRows& rows) {
-  rows.clear();
+/// `start` and `end` become the rows of grid point `at` on an interval's unknowns (u, x): as the
+/// start of an interval x_i = x, as its end x_{i+1} = x + two_delta u. Friction counts only in
+/// the rows it loads, so that the torque holds the limits with and without it (execd's supervisor
+/// checks both): the viscous torque v sqrt(x) there bounded from above by its tangent at
+/// reference_x.
+void station_rows(const Station& at, double two_delta, const ToppLimits& limits, StationRows& start,
+                  StationRows& end) {
+  start.clear();
+  end.clear();
   for (int j = 0; j < 2; ++j) {
     const double qa = at.point.dq[j], qb = at.point.ddq[j];  // q_ddot_j = qa u + qb x
     const double ta = at.dynamics.a[j], tb = at.dynamics.b[j], tc = at.dynamics.c[j];
     for (const double sign : {1.0, -1.0}) {
-      rows.add(sign * (qa + offset * qb), sign * qb, limits.acceleration[j]);
       const double tv = std::max(0.0, sign * at.dynamics.viscous[j]);
       // tv sqrt(x) <= x_slope x + x_shift
       const double x_slope = tv > 0.0 ? tv / (2.0 * std::sqrt(at.reference_x)) : 0.0;
       const double x_shift = tv > 0.0 ? tv * std::sqrt(at.reference_x) / 2.0 : 0.0;
-      rows.add(sign * (ta + offset * tb) + offset * x_slope, sign * tb + x_slope,
-               limits.torque[j] - std::max(0.0, sign * tc) - x_shift);
+      const double torque = limits.torque[j] - std::max(0.0, sign * tc) - x_shift;
+      const auto add = [&](double offset, StationRows& rows) {
+        rows.add(sign * (qa + offset * qb), sign * qb, limits.acceleration[j]);
+        rows.add(sign * (ta + offset * tb) + offset * x_slope, sign * tb + x_slope, torque);
+      };
+      add(0.0, start);
+      add(two_delta, end);
     }
   }
 }
@@ -484,11 +490,12 @@ ToppResult optimal_profile(const JointPath& path, const dynamics::DynamicModel& 
   ToppResult result;
   ToppProfile& profile = result.profile;
   profile.s.resize(n + 1);
+  JointPath::Walk walk(path);
   for (std::size_t i = 0; i <= n; ++i) {
     const double s = i == n ? path.length() : static_cast<double>(i) * delta;
     profile.s[i] = s;
     Station& station = stations[i];
-    station.point = path.at(s);
+    station.point = walk.at(s);
     const auto d = path_dynamics(model, station.point, options.friction);
     if (!d.ok()) return failure(ToppStatus::Singular, at_s(std::string(d.message()).c_str(), s));
     station.dynamics = d.value;
@@ -508,8 +515,7 @@ ToppResult optimal_profile(const JointPath& path, const dynamics::DynamicModel& 
     // A tangent at x = 0 is vertical: the reference keeps a thousandth of the curve.
     station.reference_x =
         std::max(reference_x.empty() ? station.max_x : reference_x[i], 1e-3 * station.max_x);
-    station_rows(station, 0.0, local, station.start_rows);
-    station_rows(station, 2.0 * delta, local, station.end_rows);
+    station_rows(station, 2.0 * delta, local, station.start_rows, station.end_rows);
   }
 
   // Backward pass: the controllable sets.

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <random>
 #include <stdexcept>
@@ -94,6 +96,47 @@ TEST(JointPath, PositionIsBitForBitThePositionOfAt) {
     const Joints q = path.position(s);
     ASSERT_EQ(q[0], path.at(s).q[0]) << s;
     ASSERT_EQ(q[1], path.at(s).q[1]) << s;
+  }
+}
+
+/// Bit for bit (NaN included).
+std::uint64_t bits(double value) {
+  return std::bit_cast<std::uint64_t>(value);
+}
+
+void expect_same_point(const PathPoint& a, const PathPoint& b, double s) {
+  for (int j = 0; j < 2; ++j) {
+    ASSERT_EQ(bits(a.q[j]), bits(b.q[j])) << s;
+    ASSERT_EQ(bits(a.dq[j]), bits(b.dq[j])) << s;
+    ASSERT_EQ(bits(a.ddq[j]), bits(b.ddq[j])) << s;
+    ASSERT_EQ(bits(a.dddq[j]), bits(b.dddq[j])) << s;
+  }
+}
+
+// A walk along the path finds each piece from the one before; asked in any order (rising, on the
+// knots, repeated, back again, beyond the ends, NaN) it must still give at() and position().
+TEST(JointPath, AWalkIsBitForBitAtAndPositionInAnyOrder) {
+  std::mt19937_64 random(24);
+  std::uniform_real_distribution<double> angle(-2.0, 2.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<Joints> points;
+    const int count = 2 + trial % 15;
+    for (int i = 0; i < count; ++i) points.emplace_back(angle(random), angle(random));
+    const JointPath path(points);
+    std::vector<double> where;
+    for (int i = -2; i <= 62; ++i) where.push_back(path.length() * i / 60.0);
+    for (const double knot : path.knots()) where.insert(where.end(), {knot, knot});
+    std::uniform_real_distribution<double> anywhere(-0.1, path.length() + 0.1);
+    for (int i = 0; i < 40; ++i) where.push_back(anywhere(random));
+    where.push_back(std::nan(""));
+    where.push_back(0.3 * path.length());
+    JointPath::Walk walk(path), positions(path);
+    for (const double s : where) {
+      expect_same_point(walk.at(s), path.at(s), s);
+      const Joints q = positions.position(s), expected = path.position(s);
+      ASSERT_EQ(bits(q[0]), bits(expected[0])) << s;
+      ASSERT_EQ(bits(q[1]), bits(expected[1])) << s;
+    }
   }
 }
 

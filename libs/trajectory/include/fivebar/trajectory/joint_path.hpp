@@ -48,13 +48,38 @@ class JointPath {
     double a = 0.0;     ///< weight of knot i, 1 - weight of knot i + 1 [-]
   };
   Piece piece(double s) const;
+  /// piece(s), looked for from piece `from` on when s is not before it (the last piece whose first
+  /// knot is at or before s).
+  Piece piece(double s, std::size_t from) const;
+  /// Piece i at s in it [rad].
+  Piece piece_of(std::size_t i, double s) const;
   Joints position(const Piece& piece) const;
+  PathPoint at(const Piece& piece) const;
 
   std::vector<Joints> points_;
   std::vector<double> knots_;
   std::vector<Joints> second_;  ///< d2q/ds2 at the knots (natural: zero at both ends)
   double max_slope_ = 0.0;
   double max_curvature_ = 0.0;
+
+ public:
+  /// The path evaluated at increasing s: each call looks for the piece of s from the piece of the
+  /// call before, not by a search of every knot (at() and position() bit for bit, for any s).
+  class Walk {
+   public:
+    explicit Walk(const JointPath& path) : path_(path) {}
+    PathPoint at(double s) { return path_.at(next(s)); }
+    Joints position(double s) { return path_.position(next(s)); }
+
+   private:
+    Piece next(double s) {
+      const Piece found = path_.piece(s, piece_);
+      piece_ = found.i;
+      return found;
+    }
+    const JointPath& path_;
+    std::size_t piece_ = 0;
+  };
 };
 
 /// The polyline through `points` with the midpoint of every segment inserted: a spline through
