@@ -24,7 +24,7 @@ std::string_view to_string(TimingStatus status) {
   return "internal_error";
 }
 
-JointLimits kinematic_limits(const model::ConstraintSet& constraints) {
+JointLimits kinematic_limits(const JointConstraints& constraints) {
   return {constraints.max_velocity, constraints.max_acceleration_kinematic, constraints.max_jerk};
 }
 
@@ -40,9 +40,9 @@ void NlpOptions::validate() const {
 double feasible_time_scale(const JointPeaks& peaks, const JointLimits& limits) {
   double scale = 0.0;
   for (int joint = 0; joint < 2; ++joint) {
-    scale = std::max({scale, peaks.velocity[joint] / limits.velocity,
-                      std::sqrt(peaks.acceleration[joint] / limits.acceleration),
-                      std::cbrt(peaks.jerk[joint] / limits.jerk)});
+    scale = std::max({scale, peaks.velocity[joint] / limits.velocity[joint],
+                      std::sqrt(peaks.acceleration[joint] / limits.acceleration[joint]),
+                      std::cbrt(peaks.jerk[joint] / limits.jerk[joint])});
   }
   return scale;
 }
@@ -60,8 +60,8 @@ std::string check_request(const std::vector<Joints>& waypoints, const JointLimit
   for (std::size_t i = 0; i < waypoints.size(); ++i) {
     if (!waypoints[i].allFinite()) return "waypoint " + std::to_string(i) + " is not finite";
   }
-  for (const double limit : {limits.velocity, limits.acceleration, limits.jerk}) {
-    if (!std::isfinite(limit) || limit <= 0.0) {
+  for (const Joints& limit : {limits.velocity, limits.acceleration, limits.jerk}) {
+    if (!limit.allFinite() || (limit.array() <= 0.0).any()) {
       return "velocity, acceleration and jerk limits must be positive and finite";
     }
   }
@@ -93,11 +93,11 @@ void constraint_values(const CubicSplineMotion& spline, const JointLimits& limit
     const JointState start = piece.at(0.0);
     for (int joint = 0; joint < 2; ++joint) {
       const double extremum = piece.at(piece.velocity_extremum_time(joint)).velocity[joint];
-      *out++ = std::abs(extremum) / limits.velocity - 1.0;
-      *out++ = std::abs(start.jerk[joint]) / limits.jerk - 1.0;
+      *out++ = std::abs(extremum) / limits.velocity[joint] - 1.0;
+      *out++ = std::abs(start.jerk[joint]) / limits.jerk[joint] - 1.0;
       if (k == 0) continue;  // the start knot is at rest
-      *out++ = std::abs(start.velocity[joint]) / limits.velocity - 1.0;
-      *out++ = std::abs(start.acceleration[joint]) / limits.acceleration - 1.0;
+      *out++ = std::abs(start.velocity[joint]) / limits.velocity[joint] - 1.0;
+      *out++ = std::abs(start.acceleration[joint]) / limits.acceleration[joint] - 1.0;
     }
   }
 }
@@ -180,8 +180,9 @@ std::vector<double> chord_durations(const std::vector<Joints>& waypoints) {
 }
 
 /// Durations that run along the path length (the sum of the largest joint steps) with the
-/// rest-to-rest jerk-limited profile of the straight line: short steps cruising, long ones where
-/// the motion starts and stops. Often close to the optimum.
+/// rest-to-rest jerk-limited profile of the straight line at the smaller joint's limits: short
+/// steps cruising, long ones where the motion starts and stops. Often close to the optimum (a
+/// start of the optimizer, which scales its result onto each joint's limits).
 std::vector<double> profile_durations(const std::vector<Joints>& waypoints,
                                       const JointLimits& limits) {
   std::vector<double> arc{0.0};
@@ -189,8 +190,9 @@ std::vector<double> profile_durations(const std::vector<Joints>& waypoints,
     arc.push_back(arc.back() + (waypoints[i] - waypoints[i - 1]).cwiseAbs().maxCoeff());
   }
   const double length = arc.back();
-  const DoubleSProfile profile(
-      {limits.velocity / length, limits.acceleration / length, limits.jerk / length});
+  const DoubleSProfile profile({limits.velocity.minCoeff() / length,
+                                limits.acceleration.minCoeff() / length,
+                                limits.jerk.minCoeff() / length});
   // Time at which the profile reaches each waypoint's share of the length (s is monotonic).
   std::vector<double> times;
   for (const double s : arc) {

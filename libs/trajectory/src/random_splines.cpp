@@ -36,7 +36,7 @@ struct Timing {
 /// less that share, and the objective stays the rigid bodies' one at the T chosen.
 std::optional<Timing> time_spline(const CubicSplineMotion& normalized,
                                   const dynamics::DynamicModel& model,
-                                  const model::ConstraintSet& limits, double mu, int samples) {
+                                  const JointConstraints& limits, double mu, int samples) {
   const NormalizedDynamics dyn =
       normalized_dynamics(normalized, model, limits.max_torque, mu, samples);
   if (dyn.status != dynamics::Status::Ok || !dyn.torque_interval.feasible) return std::nullopt;
@@ -50,8 +50,8 @@ std::optional<Timing> time_spline(const CubicSplineMotion& normalized,
   const dynamics::Friction& friction = model.friction();
   if (friction.any()) {
     const Joints peak_rate = normalized.peaks().velocity / duration;
-    const double reserve = (friction.viscous.cwiseProduct(peak_rate) + friction.coulomb).maxCoeff();
-    if (!(limits.max_torque > reserve)) return std::nullopt;
+    const Eigen::Vector2d reserve = friction.viscous.cwiseProduct(peak_rate) + friction.coulomb;
+    if (!(limits.max_torque.array() > reserve.array()).all()) return std::nullopt;
     const NormalizedDynamics within =
         normalized_dynamics(normalized, model, limits.max_torque - reserve, mu, samples);
     if (within.status != dynamics::Status::Ok || !within.torque_interval.feasible) {
@@ -122,9 +122,8 @@ struct ViaPoint {
 class Search {
  public:
   Search(const dynamics::DynamicModel& model, const MotionChecker& checker, const Joints& start,
-         const Joints& goal, const model::ConstraintSet& limits,
-         const std::vector<Joints>* fixed_path, const Termination& termination,
-         const RandomSplineOptions& options)
+         const Joints& goal, const JointConstraints& limits, const std::vector<Joints>* fixed_path,
+         const Termination& termination, const RandomSplineOptions& options)
       : model_(model),
         checker_(checker),
         start_(start),
@@ -331,7 +330,7 @@ class Search {
   const dynamics::DynamicModel& model_;
   const MotionChecker& checker_;
   Joints start_, goal_;
-  model::ConstraintSet limits_;
+  JointConstraints limits_;
   RandomSplineOptions options_;
   std::optional<Polyline> path_;
   std::mt19937_64 random_;
@@ -385,20 +384,20 @@ double ObjectiveCoefficients::optimal_duration() const {
   return std::sqrt(squared);
 }
 
-double velocity_acceleration_bound(const CubicSplineMotion& normalized, double max_velocity,
-                                   double max_acceleration) {
+double velocity_acceleration_bound(const CubicSplineMotion& normalized,
+                                   const Eigen::Vector2d& max_velocity,
+                                   const Eigen::Vector2d& max_acceleration) {
   const JointPeaks peaks = normalized.peaks();
-  const double velocity_bound = peaks.velocity.maxCoeff() / max_velocity;  // 6.21
+  const double velocity_bound = peaks.velocity.cwiseQuotient(max_velocity).maxCoeff();  // 6.21
   const double acceleration_bound =
-      std::sqrt(peaks.acceleration.maxCoeff() / max_acceleration);  // 6.23
+      std::sqrt(peaks.acceleration.cwiseQuotient(max_acceleration).maxCoeff());  // 6.23
   return std::max(velocity_bound, acceleration_bound);
 }
 
 NormalizedDynamics normalized_dynamics(const CubicSplineMotion& normalized,
-                                       const dynamics::DynamicModel& model, double max_torque,
-                                       double mu, int samples) {
+                                       const dynamics::DynamicModel& model,
+                                       const Eigen::Vector2d& tau_max, double mu, int samples) {
   NormalizedDynamics out;
-  const Eigen::Vector2d tau_max = Eigen::Vector2d::Constant(max_torque);
   double h2 = 0.0, hg = 0.0, g2 = 0.0;
   const double x_end = normalized.duration();
   for (int i = 0; i <= samples; ++i) {
@@ -422,7 +421,7 @@ NormalizedDynamics normalized_dynamics(const CubicSplineMotion& normalized,
 
 RandomSplineResult plan_random_splines(const dynamics::DynamicModel& model,
                                        const MotionChecker& checker, const Joints& start,
-                                       const Joints& goal, const model::ConstraintSet& limits,
+                                       const Joints& goal, const JointConstraints& limits,
                                        const std::vector<Joints>* fixed_path,
                                        const std::vector<Joints>& stall_points,
                                        const Termination& termination,
@@ -442,9 +441,11 @@ RandomSplineResult plan_random_splines(const dynamics::DynamicModel& model,
     invalid.message = "random splines: start and goal coincide";
     return invalid;
   }
-  if (!(limits.max_velocity > 0.0 && limits.max_acceleration_dynamic > 0.0 &&
-        limits.max_torque > 0.0) ||
-      !std::isfinite(limits.max_velocity + limits.max_acceleration_dynamic + limits.max_torque)) {
+  const auto positive = [](const Eigen::Vector2d& limit) {
+    return limit.allFinite() && (limit.array() > 0.0).all();
+  };
+  if (!positive(limits.max_velocity) || !positive(limits.max_acceleration_dynamic) ||
+      !positive(limits.max_torque)) {
     invalid.message = "random splines: velocity, acceleration and torque limits must be positive";
     return invalid;
   }

@@ -28,9 +28,7 @@ PathLimits path_limits(const Joints& start, const Joints& goal, const Eigen::Vec
 
 StraightLine::StraightLine(const Joints& start, const Joints& goal, const JointLimits& limits,
                            Shape shape)
-    : StraightLine(start, goal, Eigen::Vector2d::Constant(limits.velocity),
-                   Eigen::Vector2d::Constant(limits.acceleration),
-                   Eigen::Vector2d::Constant(limits.jerk), shape) {}
+    : StraightLine(start, goal, limits.velocity, limits.acceleration, limits.jerk, shape) {}
 
 StraightLine::StraightLine(const Joints& start, const Joints& goal, const Eigen::Vector2d& velocity,
                            const Eigen::Vector2d& acceleration, const Eigen::Vector2d& jerk,

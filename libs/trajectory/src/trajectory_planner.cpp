@@ -288,7 +288,7 @@ std::vector<Joints> resampled(const std::vector<Joints>& waypoints, double step)
 /// strays into a blocked cell between waypoints, again through twice as many points.
 Found nlp_on_path(const Context& context, const Attempt& attempt, CandidateOutcome& outcome) {
   const PathCandidate& path = attempt.path;
-  const model::ConstraintSet set = context.set_for(path.restricted).conservative();
+  const JointConstraints set = context.set_for(path.restricted);
   constexpr double kKnotStep = 1.0;  // [rad]
   std::vector<Joints> waypoints = resampled(path.waypoints, kKnotStep);
   constexpr int kRefinements = 3;
@@ -318,10 +318,9 @@ Found random_splines(const Context& context, const Attempt& attempt, CandidateOu
   options.sample_period = context.query.sample_period;
   const bool fixed_path = attempt.method == Method::RandomSplinesFixed;
   const std::vector<Joints> stall_points(path.waypoints.begin() + 1, path.waypoints.end() - 1);
-  const RandomSplineResult found =
-      plan_random_splines(context.dynamics, context.paths.checker(), attempt.start.q, path.goal.q,
-                          context.limits.conservative(), fixed_path ? &path.waypoints : nullptr,
-                          stall_points, context.termination, options);
+  const RandomSplineResult found = plan_random_splines(
+      context.dynamics, context.paths.checker(), attempt.start.q, path.goal.q, context.limits,
+      fixed_path ? &path.waypoints : nullptr, stall_points, context.termination, options);
   if (found.status != RandomSplineStatus::Ok) {
     outcome.message = found.message;
     return std::nullopt;

@@ -67,9 +67,9 @@ void check_followed(const CartesianPathResult& result, const std::vector<Vec2>& 
     for (int i = 0; i <= 2000; ++i) {
       const JointState s = motion->at(motion->duration() * i / 2000);
       ASSERT_EQ(dextar().working_mode(s.position), mode) << "sample " << i;
-      EXPECT_LE(s.velocity.cwiseAbs().maxCoeff(), kLimits.velocity * (1 + 1e-6));
-      EXPECT_LE(s.acceleration.cwiseAbs().maxCoeff(), kLimits.acceleration * (1 + 1e-6));
-      EXPECT_LE(s.jerk.cwiseAbs().maxCoeff(), kLimits.jerk * (1 + 1e-6));
+      EXPECT_LE(s.velocity.cwiseAbs().cwiseQuotient(kLimits.velocity).maxCoeff(), 1 + 1e-6);
+      EXPECT_LE(s.acceleration.cwiseAbs().cwiseQuotient(kLimits.acceleration).maxCoeff(), 1 + 1e-6);
+      EXPECT_LE(s.jerk.cwiseAbs().cwiseQuotient(kLimits.jerk).maxCoeff(), 1 + 1e-6);
     }
   }
   const auto& steps = result.equal_steps.motion->durations();

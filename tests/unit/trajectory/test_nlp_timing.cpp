@@ -29,17 +29,17 @@ double sampled_limit_ratio(const Motion& motion, const JointLimits& limits) {
   const int samples = 50000;
   for (int i = 0; i <= samples; ++i) {
     const JointState s = motion.at(motion.duration() * i / samples);
-    ratio = std::max({ratio, s.velocity.cwiseAbs().maxCoeff() / limits.velocity,
-                      s.acceleration.cwiseAbs().maxCoeff() / limits.acceleration,
-                      s.jerk.cwiseAbs().maxCoeff() / limits.jerk});
+    ratio = std::max({ratio, s.velocity.cwiseAbs().cwiseQuotient(limits.velocity).maxCoeff(),
+                      s.acceleration.cwiseAbs().cwiseQuotient(limits.acceleration).maxCoeff(),
+                      s.jerk.cwiseAbs().cwiseQuotient(limits.jerk).maxCoeff()});
   }
   return ratio;
 }
 
 TEST(NlpTiming, UsesTheLimitsWithoutDynamics) {
-  EXPECT_DOUBLE_EQ(kLimits.velocity, 52.0);
-  EXPECT_DOUBLE_EQ(kLimits.acceleration, 220.0);
-  EXPECT_DOUBLE_EQ(kLimits.jerk, 60000.0);
+  EXPECT_EQ(kLimits.velocity, Joints::Constant(52.0));
+  EXPECT_EQ(kLimits.acceleration, Joints::Constant(220.0));
+  EXPECT_EQ(kLimits.jerk, Joints::Constant(60000.0));
 }
 
 TEST(NlpTiming, FeasibleAndNeverSlowerThanEqualSteps) {
@@ -121,8 +121,8 @@ TEST(NlpTiming, TwoWaypointsGiveTheClosedFormMinimum) {
     ASSERT_EQ(result.status, TimingStatus::Ok) << result.message;
     const double d = delta.cwiseAbs().maxCoeff();
     const double expected =
-        std::max({2.25 * d / kLimits.velocity, std::sqrt(9.0 * d / kLimits.acceleration),
-                  std::cbrt(54.0 * d / kLimits.jerk)});
+        std::max({2.25 * d / kLimits.velocity[0], std::sqrt(9.0 * d / kLimits.acceleration[0]),
+                  std::cbrt(54.0 * d / kLimits.jerk[0])});
     EXPECT_NEAR(result.motion->duration(), expected, 1e-9 * expected) << delta.transpose();
     EXPECT_NEAR(result.equal_steps_duration, expected, 1e-9 * expected);
   }

@@ -138,7 +138,8 @@ TEST_F(RandomSplinesTest, CoefficientsGiveTheObjectiveOfTheTimedMotion) {
   // inverse dynamics of the timed spline.
   const CubicSplineMotion normalized = normalized_spline();
   const double mu = 0.3, tau_max = 20.0;
-  const NormalizedDynamics dyn = normalized_dynamics(normalized, *dynamics_, tau_max, mu, 2000);
+  const NormalizedDynamics dyn =
+      normalized_dynamics(normalized, *dynamics_, Eigen::Vector2d::Constant(tau_max), mu, 2000);
   ASSERT_EQ(dyn.status, dynamics::Status::Ok);
   const auto direct = [&](double duration) {
     const CubicSplineMotion spline = timed(normalized, duration);
@@ -159,9 +160,15 @@ TEST_F(RandomSplinesTest, CoefficientsGiveTheObjectiveOfTheTimedMotion) {
   EXPECT_NEAR(dyn.coefficients.optimal_duration(), brute, 1e-5 * brute);
 }
 
+// Each joint against its own limits (motor 2 held lower than motor 1): the larger ratio of a peak
+// to its joint's limit is exactly 1.
 TEST_F(RandomSplinesTest, BoundsPutThePeaksExactlyOnTheLimits) {
   const CubicSplineMotion normalized = normalized_spline();
-  const auto limits = dynamics_->robot().planning;
+  JointConstraints limits = dynamics_->robot().planning;
+  limits.max_velocity[1] = 0.6 * limits.max_velocity[0];
+  limits.max_acceleration_dynamic[1] = 0.6 * limits.max_acceleration_dynamic[0];
+  limits.max_torque[1] = 0.6 * limits.max_torque[0];
+  const Eigen::Vector2d unbounded = Eigen::Vector2d::Constant(1e30);
   const auto dense_peaks = [](const CubicSplineMotion& spline) {
     JointPeaks peaks;
     for (int i = 0; i <= 100000; ++i) {
@@ -175,18 +182,22 @@ TEST_F(RandomSplinesTest, BoundsPutThePeaksExactlyOnTheLimits) {
   const double bound =
       velocity_acceleration_bound(normalized, limits.max_velocity, limits.max_acceleration_dynamic);
   const JointPeaks peaks = dense_peaks(timed(normalized, bound));
-  EXPECT_NEAR(std::max(peaks.velocity.maxCoeff() / limits.max_velocity,
-                       peaks.acceleration.maxCoeff() / limits.max_acceleration_dynamic),
-              1.0, 1e-6);
+  EXPECT_NEAR(
+      std::max(peaks.velocity.cwiseQuotient(limits.max_velocity).maxCoeff(),
+               peaks.acceleration.cwiseQuotient(limits.max_acceleration_dynamic).maxCoeff()),
+      1.0, 1e-6);
   // Each bound alone puts its own peak on its limit.
-  EXPECT_NEAR(dense_peaks(timed(normalized,
-                                velocity_acceleration_bound(normalized, limits.max_velocity, 1e30)))
-                  .velocity.maxCoeff(),
-              limits.max_velocity, 1e-6 * limits.max_velocity);
   EXPECT_NEAR(dense_peaks(timed(normalized, velocity_acceleration_bound(
-                                                normalized, 1e30, limits.max_acceleration_dynamic)))
-                  .acceleration.maxCoeff(),
-              limits.max_acceleration_dynamic, 1e-6 * limits.max_acceleration_dynamic);
+                                                normalized, limits.max_velocity, unbounded)))
+                  .velocity.cwiseQuotient(limits.max_velocity)
+                  .maxCoeff(),
+              1.0, 1e-6);
+  EXPECT_NEAR(
+      dense_peaks(timed(normalized, velocity_acceleration_bound(normalized, unbounded,
+                                                                limits.max_acceleration_dynamic)))
+          .acceleration.cwiseQuotient(limits.max_acceleration_dynamic)
+          .maxCoeff(),
+      1.0, 1e-6);
   // T_L (table 6): at T_L the largest |tau| over the same samples is the torque limit.
   const int samples = 500;
   const NormalizedDynamics dyn =
@@ -195,14 +206,13 @@ TEST_F(RandomSplinesTest, BoundsPutThePeaksExactlyOnTheLimits) {
   EXPECT_TRUE(std::isinf(dyn.torque_interval.upper));  // no gravity in the plane
   const double lower = dyn.torque_interval.lower;
   const CubicSplineMotion spline = timed(normalized, lower);
-  double peak_torque = 0.0;
+  double peak_ratio = 0.0;
   for (int i = 0; i <= samples; ++i) {
     const JointState s = spline.at(lower * i / samples);
-    peak_torque = std::max(
-        peak_torque,
-        dynamics_->inverse(s.position, s.velocity, s.acceleration).value.cwiseAbs().maxCoeff());
+    const auto tau = dynamics_->inverse(s.position, s.velocity, s.acceleration).value;
+    peak_ratio = std::max(peak_ratio, tau.cwiseAbs().cwiseQuotient(limits.max_torque).maxCoeff());
   }
-  EXPECT_NEAR(peak_torque, limits.max_torque, 1e-9 * limits.max_torque);
+  EXPECT_NEAR(peak_ratio, 1.0, 1e-9);
 }
 
 TEST_F(RandomSplinesTest, ThesisMovesOneAndTwoAreValidFreeAndOnTheFixedPath) {
@@ -327,8 +337,8 @@ TEST_F(RandomSplinesTest, ImpossibleRequestsEndWithAClearStatus) {
 
   EXPECT_EQ(plan(m, false, {}, 0.0).status, RandomSplineStatus::Timeout);
 
-  model::ConstraintSet no_torque = limits;
-  no_torque.max_torque = 0.0;
+  JointConstraints no_torque = limits;
+  no_torque.max_torque[1] = 0.0;
   const RandomSplineResult zero =
       plan_random_splines(*dynamics_, planner_->checker(), m.start, m.goal, no_torque, nullptr, {},
                           Termination::after(5.0));

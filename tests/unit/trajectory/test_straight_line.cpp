@@ -13,8 +13,8 @@ namespace {
 void check_profile(const StraightLine& line, const JointLimits& limits, bool jerk_limited) {
   const double total = line.duration();
   const double dt = total / 20000.0;
-  double peak_velocity = 0.0;
-  double peak_acceleration = 0.0;
+  double peak_velocity = 0.0;      // of |v_j| / its limit [-]
+  double peak_acceleration = 0.0;  // of |a_j| / its limit [-]
   JointState previous = line.at(0.0);
   EXPECT_LT((previous.position - line.start()).norm(), 1e-12);
   EXPECT_LT(previous.velocity.norm(), 1e-12);
@@ -23,24 +23,29 @@ void check_profile(const StraightLine& line, const JointLimits& limits, bool jer
     // Trapezoidal: position and velocity continuous; smoothed: acceleration too.
     const Joints mean_velocity = (now.position - previous.position) / dt;
     EXPECT_LT((mean_velocity - 0.5 * (now.velocity + previous.velocity)).norm(),
-              limits.acceleration * dt + 1e-9)
+              limits.acceleration.maxCoeff() * dt + 1e-9)
         << "t = " << i * dt;
     if (jerk_limited) {
-      EXPECT_LT((now.acceleration - previous.acceleration).cwiseAbs().maxCoeff(),
-                limits.jerk * dt * 1.0001 + 1e-9)
+      EXPECT_LT((now.acceleration - previous.acceleration)
+                    .cwiseAbs()
+                    .cwiseQuotient(limits.jerk * dt * 1.0001 + Joints::Constant(1e-9))
+                    .maxCoeff(),
+                1.0)
           << "acceleration jumps at t = " << i * dt;
     }
-    peak_velocity = std::max(peak_velocity, now.velocity.cwiseAbs().maxCoeff());
-    peak_acceleration = std::max(peak_acceleration, now.acceleration.cwiseAbs().maxCoeff());
+    peak_velocity =
+        std::max(peak_velocity, now.velocity.cwiseAbs().cwiseQuotient(limits.velocity).maxCoeff());
+    peak_acceleration =
+        std::max(peak_acceleration,
+                 now.acceleration.cwiseAbs().cwiseQuotient(limits.acceleration).maxCoeff());
     previous = now;
   }
   EXPECT_LT((previous.position - line.goal()).norm(), 1e-9);
   EXPECT_LT(previous.velocity.norm(), 1e-9);
-  EXPECT_LE(peak_velocity, limits.velocity * (1.0 + 1e-9));
-  EXPECT_LE(peak_acceleration, limits.acceleration * (1.0 + 1e-9));
+  EXPECT_LE(peak_velocity, 1.0 + 1e-9);
+  EXPECT_LE(peak_acceleration, 1.0 + 1e-9);
   // Minimum time: the binding limit is reached by the joint that moves the most.
-  EXPECT_TRUE(peak_velocity > limits.velocity * 0.999 ||
-              peak_acceleration > limits.acceleration * 0.999 || jerk_limited);
+  EXPECT_TRUE(peak_velocity > 0.999 || peak_acceleration > 0.999 || jerk_limited);
 }
 
 TEST(StraightLine, TrapezoidClosedFormDurations) {

@@ -3,6 +3,8 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "fivebar/trajectory/trajectory_planner.hpp"
 #include "fivebar/workspace/obstacles.hpp"
@@ -228,6 +230,40 @@ TEST_F(TrajectoryPlannerTest, AVelocityLimitOnMotorTwoOnlyBindsMotorTwoAlone) {
   ASSERT_EQ(both.status, PlanStatus::Ok) << both.message;
   EXPECT_LE(peak_velocity(both.trajectory).maxCoeff(), limit * (1.0 + 1e-6));
   EXPECT_GE(both.trajectory.duration(), limited.trajectory.duration());
+}
+
+// Issue 24: the NLP timing and the random splines timed both joints with the smaller of their two
+// limits. On a move of motor 1 by 0.9 rad and motor 2 by 0.1 rad, motor 2 held to 4 rad/s held
+// motor 1 to 4 rad/s too: the motion of both held (NLP 0.506 s instead of 0.192 s). Each motor now
+// runs to its own limit: each peak within its own, motor 1 well above 4 rad/s, and the motion far
+// shorter than with both held.
+TEST_F(TrajectoryPlannerTest, NlpTimingAndRandomSplinesHoldEachMotorToItsOwnVelocityLimit) {
+  const Joints goal_joints(2.9, 2.2);
+  const Vec2 goal = *planner_->dynamics().kinematics().direct(goal_joints);
+  constexpr double kLimit = 4.0;  // [rad/s], below motor 1's free peaks, near motor 2's
+  for (const Method method : {Method::NlpFixed, Method::RandomSplines}) {
+    PlanQuery query;
+    query.start_joints = Joints(2.0, 2.1);
+    query.goal = goal;
+    query.goal_mode = WorkingMode::MinusPlus;
+    query.method = method;
+    query.limits.max_velocity = Eigen::Vector2d(0.0, kLimit);  // motor 1: the robot's
+    const PlanOutcome one = planner_->plan(query);
+    expect_sound(one, *planner_, goal);
+    query.limits.max_velocity.setConstant(kLimit);
+    const PlanOutcome both = planner_->plan(query);
+    expect_sound(both, *planner_, goal);
+    Eigen::Vector2d peak = Eigen::Vector2d::Zero();  // [rad/s]
+    for (const TrajectoryPoint& p : one.trajectory.points)
+      peak = peak.cwiseMax(p.velocity.cwiseAbs());
+    std::printf(
+        "%s, motor 2 held to %.1f rad/s: peaks %.3f, %.3f rad/s, %.4f s; both held %.4f s\n",
+        std::string(to_string(method)).c_str(), kLimit, peak[0], peak[1], one.trajectory.duration(),
+        both.trajectory.duration());
+    EXPECT_LE(peak[1], kLimit * (1.0 + 1e-6)) << to_string(method);
+    EXPECT_GT(peak[0], 1.5 * kLimit) << to_string(method) << ": motor 1 held to motor 2's limit";
+    EXPECT_LT(one.trajectory.duration(), 0.6 * both.trajectory.duration()) << to_string(method);
+  }
 }
 
 // Issue 24: a limit per joint is refused naming the joint it is wrong on; one value for both

@@ -23,13 +23,6 @@ struct JointConstraints {
         max_acceleration_dynamic(Eigen::Vector2d::Constant(set.max_acceleration_dynamic)),
         max_jerk(Eigen::Vector2d::Constant(set.max_jerk)),
         max_torque(Eigen::Vector2d::Constant(set.max_torque)) {}
-
-  /// The smaller joint's limit of each kind, for both joints: for methods that time both joints
-  /// with one limit (NLP timing, random splines).
-  model::ConstraintSet conservative() const {
-    return {max_velocity.minCoeff(), max_acceleration_kinematic.minCoeff(),
-            max_acceleration_dynamic.minCoeff(), max_jerk.minCoeff(), max_torque.minCoeff()};
-  }
 };
 
 }  // namespace fivebar::trajectory

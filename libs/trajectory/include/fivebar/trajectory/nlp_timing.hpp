@@ -5,8 +5,8 @@
 #include <string_view>
 #include <vector>
 
-#include "fivebar/model/robot_model.hpp"
 #include "fivebar/trajectory/cubic_spline.hpp"
+#include "fivebar/trajectory/joint_constraints.hpp"
 
 namespace fivebar::trajectory {
 
@@ -21,7 +21,7 @@ enum class TimingStatus {
 std::string_view to_string(TimingStatus status);
 
 /// The "without dynamics" limits of a constraint set: velocity, kinematic acceleration, jerk.
-JointLimits kinematic_limits(const model::ConstraintSet& constraints);
+JointLimits kinematic_limits(const JointConstraints& constraints);
 
 /// Nonlinear programme used to optimize the interval durations.
 enum class NlpAlgorithm {

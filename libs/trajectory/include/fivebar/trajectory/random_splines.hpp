@@ -10,6 +10,7 @@
 #include "fivebar/dynamics/dynamic_model.hpp"
 #include "fivebar/dynamics/time_scaling.hpp"
 #include "fivebar/trajectory/cubic_spline.hpp"
+#include "fivebar/trajectory/joint_constraints.hpp"
 #include "fivebar/trajectory/motion_checker.hpp"
 #include "fivebar/trajectory/termination.hpp"
 
@@ -74,9 +75,11 @@ struct ObjectiveCoefficients {
 };
 
 /// A path in the normalized time x in [0, 1]: the spline with durations summing to 1.
-/// T_v, T_a of eq. 6.21 and 6.23 and their maximum T* (eq. 6.19) from its exact peaks [s].
-double velocity_acceleration_bound(const CubicSplineMotion& normalized, double max_velocity,
-                                   double max_acceleration);
+/// T_v, T_a of eq. 6.21 and 6.23 and their maximum T* (eq. 6.19) from its exact peaks, each
+/// joint against its own limits [s].
+double velocity_acceleration_bound(const CubicSplineMotion& normalized,
+                                   const Eigen::Vector2d& max_velocity,
+                                   const Eigen::Vector2d& max_acceleration);
 
 /// The S coefficients (trapezoid rule on `samples` + 1 points of x) and the torque interval
 /// [T_L, T_R] (table 6, intersected over the same samples) of a normalized spline. Status not ok
@@ -87,8 +90,8 @@ struct NormalizedDynamics {
   dynamics::TimeInterval torque_interval;
 };
 NormalizedDynamics normalized_dynamics(const CubicSplineMotion& normalized,
-                                       const dynamics::DynamicModel& model, double max_torque,
-                                       double mu, int samples);
+                                       const dynamics::DynamicModel& model,
+                                       const Eigen::Vector2d& tau_max, double mu, int samples);
 
 /// Random cubic splines from `start` to `goal` (unwrapped joints [rad]) at rest at both ends.
 /// Outer loop: 1 via point, then one inserted between each pair (1, 3, 7, ...) up to
@@ -115,7 +118,7 @@ NormalizedDynamics normalized_dynamics(const CubicSplineMotion& normalized,
 /// it. Never throws; bad input gives Invalid.
 RandomSplineResult plan_random_splines(const dynamics::DynamicModel& model,
                                        const MotionChecker& checker, const Joints& start,
-                                       const Joints& goal, const model::ConstraintSet& limits,
+                                       const Joints& goal, const JointConstraints& limits,
                                        const std::vector<Joints>* fixed_path,
                                        const std::vector<Joints>& stall_points,
                                        const Termination& termination,

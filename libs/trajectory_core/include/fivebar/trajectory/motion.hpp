@@ -14,11 +14,20 @@ struct JointState {
   Joints jerk = Joints::Zero();          ///< [rad/s^3]
 };
 
-/// Per-joint limits of a kinematic timing law (the "without dynamics" set of the thesis).
+/// Limits of a kinematic timing law per joint (index 0: motor 1, q1; 1: motor 2, q3), the
+/// "without dynamics" set of the thesis.
 struct JointLimits {
-  double velocity = 0.0;      ///< [rad/s]
-  double acceleration = 0.0;  ///< [rad/s^2]
-  double jerk = 0.0;          ///< [rad/s^3]
+  Joints velocity = Joints::Zero();      ///< [rad/s]
+  Joints acceleration = Joints::Zero();  ///< [rad/s^2]
+  Joints jerk = Joints::Zero();          ///< [rad/s^3]
+
+  JointLimits() = default;
+  JointLimits(const Joints& max_velocity, const Joints& max_acceleration, const Joints& max_jerk)
+      : velocity(max_velocity), acceleration(max_acceleration), jerk(max_jerk) {}
+  /// The same limits on both joints.
+  JointLimits(double max_velocity, double max_acceleration, double max_jerk)
+      : JointLimits(Joints::Constant(max_velocity), Joints::Constant(max_acceleration),
+                    Joints::Constant(max_jerk)) {}
 };
 
 /// A motion of both joints as a continuous function of time, from rest to rest: what every
