@@ -155,6 +155,7 @@ Json to_json(const fivebar_PlanRequest& s) {
                    {"goal", point(s.goal)},
                    {"goal_mode", wire::mode_name(s.goal_mode)},
                    {"method", wire::method_name(s.method)},
+                   {"search", wire::search_name(s.search)},
                    {"limits",
                     {{"max_velocity", pair(s.limits.max_velocity)},
                      {"max_acceleration", pair(s.limits.max_acceleration)},

@@ -78,6 +78,7 @@ void run_plan_offline(const PlanOptions& options) {
   // Names were checked by run_plan: "auto" and "any" parse to no value.
   query.method = trajectory::parse_method(options.request.method);
   query.goal_mode = model::parse_working_mode(options.request.goal_mode);
+  query.search = *trajectory::parse_shape_search(options.request.search);
   query.seed = options.seed;
   query.limits = options.request.limits_in(units);
   if (options.request.timeout > 0.0) query.timeout = options.request.timeout;

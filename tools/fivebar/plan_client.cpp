@@ -36,6 +36,9 @@ void PlanRequestOptions::validate() const {
   if (!wire::parse_mode_name(goal_mode)) {
     throw UsageError("--goal-mode must be --, -+, +-, ++ or any, not '" + goal_mode + "'");
   }
+  if (!wire::parse_search_name(search)) {
+    throw UsageError("--search must be thorough or quick, not '" + search + "'");
+  }
   if (!std::isfinite(timeout) || timeout < 0.0) throw UsageError("--timeout must be >= 0 s");
   for (const auto& [name, values] : limit_flags(limits)) {
     if (values->size() > 2) {
@@ -105,6 +108,11 @@ void add_plan_request_options(CLI::App& command, PlanRequestOptions& options) {
       .add_option("--goal-mode", options.goal_mode,
                   "working mode at the goal: --, -+, +-, ++ or any")
       ->capture_default_str();
+  command
+      .add_option("--search", options.search,
+                  "thorough: the time-optimal search's every level, the shortest motions; quick: "
+                  "its first level only, 2-3x faster planning, motions up to ~4 % longer")
+      ->capture_default_str();
   command.add_option("--timeout", options.timeout,
                      "planning time allowed [s] (0: the planner's default)");
   command.add_option("--planner", options.planner_id,
@@ -156,6 +164,7 @@ PlanReply request_plan(const dds::Participant& participant, const PlanRequestOpt
   ask.start = start;
   ask.goal_mode = *wire::parse_mode_name(options.goal_mode);
   ask.method = *wire::parse_method_name(options.method);
+  ask.search = *wire::parse_search_name(options.search);
   ask.timeout = options.timeout;
   ask.planner_id = options.planner_id;
   ask.environment_version = options.environment_version;

@@ -32,14 +32,15 @@ struct PlanRequestOptions {
       circle;  ///< "CX,CY,R" in the CLI's length unit: follow this circle instead of going to goal
   std::string method = "auto";
   std::string goal_mode = "any";
+  std::string search = "thorough";
   double timeout = 0.0;  ///< [s], 0: the planner's default
   std::string planner_id;
   std::uint64_t environment_version = 0;
   /// --max-velocity, --max-acceleration, --max-jerk and --max-torque.
   LimitFlags limits;
 
-  /// Throws UsageError for an unknown method or mode, a bad timeout, a limit flag with more than
-  /// two values or one not finite or negative, or both or neither of goal and circle.
+  /// Throws UsageError for an unknown method, mode or search, a bad timeout, a limit flag with more
+  /// than two values or one not finite or negative, or both or neither of goal and circle.
   void validate() const;
   /// The limits in SI units: velocity, acceleration and jerk from deg with --deg.
   trajectory::LimitOverrides limits_in(const Units& units) const;
@@ -48,7 +49,7 @@ struct PlanRequestOptions {
   std::vector<kinematics::Vec2> circle_path(const Units& units) const;
 };
 
-/// Adds --goal (--to), --circle, --method, --goal-mode, --timeout, --planner,
+/// Adds --goal (--to), --circle, --method, --goal-mode, --search, --timeout, --planner,
 /// --environment-version, --max-velocity, --max-acceleration, --max-jerk, --max-torque.
 void add_plan_request_options(CLI::App& command, PlanRequestOptions& options);
 

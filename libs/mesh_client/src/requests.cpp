@@ -20,6 +20,7 @@ void fill_plan_request(const PlanAsk& ask, fivebar_PlanRequest& request) {
   }
   request.goal_mode = ask.goal_mode;
   request.method = ask.method;
+  request.search = ask.search;
   request.timeout = ask.timeout;
   request.environment_version = ask.environment_version;
   request.limits = ask.limits;

@@ -507,6 +507,8 @@ void try_time_optimal(const Context& context, const std::vector<StartCandidate>&
     options.sample_period = context.query.sample_period;
     options.friction = context.dynamics.friction();
     if (context.query.limits.jerk_set()) options.max_jerk = set.max_jerk;
+    // The first level always runs; every later one has more than one point.
+    if (context.query.search == ShapeSearch::Quick) options.max_via_points = 1;
     bool valid = false;
     const auto validate = [&](const TimeOptimalCandidate& candidate) {
       const PathCandidate timed{candidate.goal, candidate.points, restricted,
@@ -519,6 +521,7 @@ void try_time_optimal(const Context& context, const std::vector<StartCandidate>&
     const TimeOptimalResult found =
         plan_time_optimal(context.dynamics, context.paths, start_joints, goals, set, restricted,
                           context.termination, options, validate);
+    outcome.topp_runs += found.evaluations;
     if (valid) return;
     if (found.status == TimeOptimalStatus::Ok || context.out_of_time()) break;
   }
@@ -626,6 +629,17 @@ std::string_view to_string(PlanStatus status) {
       return "internal_error";
   }
   return "internal_error";
+}
+
+std::string_view to_string(ShapeSearch search) {
+  return search == ShapeSearch::Quick ? "quick" : "thorough";
+}
+
+std::optional<ShapeSearch> parse_shape_search(std::string_view name) {
+  for (const ShapeSearch search : {ShapeSearch::Thorough, ShapeSearch::Quick}) {
+    if (to_string(search) == name) return search;
+  }
+  return std::nullopt;
 }
 
 TrajectoryPlanner::TrajectoryPlanner(const model::RobotModel& robot,

@@ -1,9 +1,12 @@
 #include "fivebar/wire/plan.hpp"
 
-#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <numbers>
+#include <optional>
 #include <utility>
 
 #include "fivebar/contract/types.hpp"
@@ -41,6 +44,31 @@ constexpr std::array<std::pair<fivebar_WorkingMode, model::WorkingMode>, 4> kMod
     {fivebar_WM_PLUS_MINUS, model::WorkingMode::PlusMinus},
     {fivebar_WM_PLUS_PLUS, model::WorkingMode::PlusPlus},
 }};
+
+constexpr std::array<std::pair<fivebar_PlanSearch, trajectory::ShapeSearch>, 2> kSearches{{
+    {fivebar_SEARCH_THOROUGH, trajectory::ShapeSearch::Thorough},
+    {fivebar_SEARCH_QUICK, trajectory::ShapeSearch::Quick},
+}};
+
+/// An enum field's number as it came, read without loading it as the enum: a foreign client may
+/// send one outside it.
+template <class Enum>
+std::int32_t number_of(const Enum& field) {
+  static_assert(sizeof(Enum) == sizeof(std::int32_t));
+  std::int32_t number = 0;
+  std::memcpy(&number, &field, sizeof number);
+  return number;
+}
+
+/// The library's value of the enum field `field` in `table`, nullopt when the table has none.
+template <class Wire, class Value, std::size_t N>
+std::optional<Value> from_wire(const std::array<std::pair<Wire, Value>, N>& table,
+                               const Wire& field) {
+  for (const auto& [key, value] : table) {
+    if (static_cast<std::int32_t>(key) == number_of(field)) return value;
+  }
+  return std::nullopt;
+}
 
 std::string number(double value) {
   char buffer[32];
@@ -143,6 +171,20 @@ std::optional<fivebar_WorkingMode> parse_mode_name(std::string_view name) noexce
   return std::nullopt;
 }
 
+std::string_view search_name(fivebar_PlanSearch search) noexcept {
+  for (const auto& [wire, value] : kSearches) {
+    if (wire == search) return trajectory::to_string(value);
+  }
+  return "unknown";
+}
+
+std::optional<fivebar_PlanSearch> parse_search_name(std::string_view name) noexcept {
+  for (const auto& [wire, value] : kSearches) {
+    if (trajectory::to_string(value) == name) return wire;
+  }
+  return std::nullopt;
+}
+
 fivebar_MotionLimits limits_to_wire(const trajectory::LimitOverrides& overrides) noexcept {
   fivebar_MotionLimits limits{};
   for (const MotionLimitField& field : kMotionLimitFields) {
@@ -178,21 +220,20 @@ RequestCheck query_from_request(const fivebar_PlanRequest& request, const model:
     return invalid("goal is not finite");
   query.goal = {request.goal.x, request.goal.y};
 
-  if (request.goal_mode != fivebar_WM_ANY) {
-    const auto found = std::find_if(kModes.begin(), kModes.end(), [&](const auto& pair) {
-      return pair.first == request.goal_mode;
-    });
-    if (found == kModes.end())
-      return invalid("goal_mode " + std::to_string(int(request.goal_mode)) + " is unknown");
-    query.goal_mode = found->second;
+  if (number_of(request.goal_mode) != fivebar_WM_ANY) {
+    query.goal_mode = from_wire(kModes, request.goal_mode);
+    if (!query.goal_mode)
+      return invalid("goal_mode " + std::to_string(number_of(request.goal_mode)) + " is unknown");
   }
-  if (request.method != fivebar_METHOD_AUTO) {
-    const auto found = std::find_if(kMethods.begin(), kMethods.end(),
-                                    [&](const auto& pair) { return pair.first == request.method; });
-    if (found == kMethods.end())
-      return invalid("method " + std::to_string(int(request.method)) + " is unknown");
-    query.method = found->second;
+  if (number_of(request.method) != fivebar_METHOD_AUTO) {
+    query.method = from_wire(kMethods, request.method);
+    if (!query.method)
+      return invalid("method " + std::to_string(number_of(request.method)) + " is unknown");
   }
+  const std::optional<trajectory::ShapeSearch> search = from_wire(kSearches, request.search);
+  if (!search)
+    return invalid("search " + std::to_string(number_of(request.search)) + " is unknown");
+  query.search = *search;
 
   // Per joint: [0] motor 1, [1] motor 2. Negative values and values above the robot's are the
   // planner's to refuse (TrajectoryPlanner::admit), with the CLI's messages.

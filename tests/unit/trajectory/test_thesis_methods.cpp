@@ -125,6 +125,26 @@ TEST_F(ThesisMethodsTest, AutoIsNoSlowerOnMovesOneToFourThanBeforeTheSearchWasPr
   }
 }
 
+// Issue 24: AUTO with the quick search (a jog's) on moves 1-4: sound and reproducible, under half
+// the TOPP runs of the thorough search, motions at most 3 % longer.
+TEST_F(ThesisMethodsTest,
+       TheQuickSearchTakesUnderHalfTheToppRunsOnMovesOneToFourWithinThreePercent) {
+  for (std::size_t index = 0; index < kThesisMoves.size(); ++index) {
+    const ThesisMove& move = kThesisMoves[index];
+    const TrajectoryPlanner& planner = move.obstacles ? *among_obstacles_ : *free_space_;
+    SCOPED_TRACE("move " + std::to_string(index + 1));
+    PlanQuery query = move.query(std::nullopt);
+    const PlanOutcome thorough = planner.plan(query);
+    query.search = ShapeSearch::Quick;
+    const PlanOutcome quick = planner.plan(query);
+    expect_sound(quick, planner, move.goal());
+    EXPECT_EQ(planner.plan(query).trajectory.duration(), quick.trajectory.duration());
+    EXPECT_GT(quick.topp_runs, 0);
+    EXPECT_LT(2 * quick.topp_runs, thorough.topp_runs);
+    EXPECT_LE(quick.trajectory.duration(), 1.03 * thorough.trajectory.duration());
+  }
+}
+
 TEST_F(ThesisMethodsTest, MoveFiveFollowsTheCircleAndEveryOtherMethodRefusesAPath) {
   const Vec2 centre = mm(-230, -70);
   PlanQuery query = circle_query();

@@ -198,34 +198,36 @@ TEST_F(TimeOptimalTest, ACandidateRefusedByTheValidatorGetsTheNextOneFinished) {
   EXPECT_EQ(second.ranked.size(), handed.size());
 }
 
+/// A uniformly drawn configuration, free in its cell of `planner`'s map and at itself
+/// (interference, allowed working mode).
+Joints free_configuration(const TrajectoryPlanner& planner, std::mt19937_64& random) {
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  for (;;) {
+    const Joints q(angle(random), angle(random));
+    if (planner.map().cell_at(q).state == kinematics::CellState::Free &&
+        planner.paths().checker().verdict(q).state == kinematics::CellState::Free) {
+      return q;
+    }
+  }
+}
+
 /// Seeded random moves between free configurations: every time-optimal trajectory valid, none
 /// slower than the straight line in joint space where that is feasible. Prints what it found.
 void random_moves(const model::RobotModel& robot, int count, std::uint64_t seed) {
   const TrajectoryPlanner planner(robot, {});
   const auto& kinematics = planner.dynamics().kinematics();
   std::mt19937_64 random(seed);
-  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
-  const auto free_configuration = [&] {
-    for (;;) {
-      const Joints q(angle(random), angle(random));
-      // Free in its cell and at q itself (interference, allowed working mode).
-      if (planner.map().cell_at(q).state == kinematics::CellState::Free &&
-          planner.paths().checker().verdict(q).state == kinematics::CellState::Free) {
-        return q;
-      }
-    }
-  };
   int valid = 0, straight = 0, slower = 0;
   double gain = 0.0, least_gain = 1.0;
   for (int i = 0; i < count; ++i) {
-    const Joints from = free_configuration();
+    const Joints from = free_configuration(planner, random);
     PlanQuery query;
     if (i % 2 == 0) {
       query.start_joints = from;
     } else {
       query.start_tool = *kinematics.direct(from);
     }
-    query.goal = *kinematics.direct(free_configuration());
+    query.goal = *kinematics.direct(free_configuration(planner, random));
     query.method = Method::TimeOptimal;
     const PlanOutcome best = planner.plan(query);
     SCOPED_TRACE(robot.name + " move " + std::to_string(i));
@@ -275,21 +277,12 @@ TEST(TimeOptimalBranchAndBound, LosesNoOptimumOfAnExhaustiveSearchOnSeededRandom
   TimeOptimalOptions exhaustive;
   exhaustive.level_margin = std::numeric_limits<double>::infinity();
   std::mt19937_64 random(2426);
-  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
   int moves = 0, pruned_evaluations = 0, exhaustive_evaluations = 0;
   double ratio_sum = 0.0, worst = 0.0;
   for (const TrajectoryPlanner* planner : {&free_space, &among_obstacles}) {
-    const auto free_configuration = [&] {
-      for (;;) {
-        const Joints q(angle(random), angle(random));
-        if (planner->map().cell_at(q).state == kinematics::CellState::Free &&
-            planner->paths().checker().verdict(q).state == kinematics::CellState::Free) {
-          return q;
-        }
-      }
-    };
     for (int i = 0; i < 20; ++i) {
-      const Joints from = free_configuration(), to = free_configuration();
+      const Joints from = free_configuration(*planner, random);
+      const Joints to = free_configuration(*planner, random);
       const auto [pruned, pruned_runs] = fastest(*planner, from, to, {});
       const auto [best, exhaustive_runs] = fastest(*planner, from, to, exhaustive);
       SCOPED_TRACE("move " + std::to_string(moves));
@@ -310,6 +303,50 @@ TEST(TimeOptimalBranchAndBound, LosesNoOptimumOfAnExhaustiveSearchOnSeededRandom
       "branch and bound on %d moves: duration / exhaustive %.5f on average, %.5f at most; TOPP "
       "runs %d against %d\n",
       moves, ratio_sum / moves, worst, pruned_evaluations, exhaustive_evaluations);
+}
+
+/// Issue 24: the quick search (a jog's) gives the shapes their first level only. On seeded random
+/// moves of DexTAR and 10 mm steps from their starts, every quick plan is sound and reproducible,
+/// never asks for more TOPP runs than the thorough one and for under half of them in all, and its
+/// motions are at most 5 % longer, 0.5 % on average. Prints what it found.
+TEST(TimeOptimalQuickSearch, TakesUnderHalfTheToppRunsOfTheThoroughOneOnRandomMovesAndSteps) {
+  const TrajectoryPlanner planner(model::dextar(), {});
+  std::mt19937_64 random(2427);
+  std::uniform_real_distribution<double> direction(-M_PI, M_PI);
+  int moves = 0, quick_runs = 0, thorough_runs = 0;
+  double ratio_sum = 0.0, worst = 0.0;
+  for (int i = 0; i < 24; ++i) {
+    PlanQuery query;
+    query.start_joints = free_configuration(planner, random);
+    const Vec2 start = *planner.dynamics().kinematics().direct(*query.start_joints);
+    const double step = direction(random);
+    query.goal = i % 2 == 0
+                     ? *planner.dynamics().kinematics().direct(free_configuration(planner, random))
+                     : start + 0.010 * Vec2(std::cos(step), std::sin(step));
+    const PlanOutcome thorough = planner.plan(query);
+    query.search = ShapeSearch::Quick;
+    const PlanOutcome quick = planner.plan(query);
+    SCOPED_TRACE("move " + std::to_string(i));
+    ASSERT_EQ(quick.status, thorough.status) << quick.message;
+    if (quick.status != PlanStatus::Ok) continue;
+    expect_sound(quick, planner, query.goal);
+    EXPECT_EQ(planner.plan(query).trajectory.duration(), quick.trajectory.duration());
+    EXPECT_LE(quick.topp_runs, thorough.topp_runs);
+    const double ratio = quick.trajectory.duration() / thorough.trajectory.duration();
+    EXPECT_LE(ratio, 1.05);
+    ++moves;
+    ratio_sum += ratio;
+    worst = std::max(worst, ratio);
+    quick_runs += quick.topp_runs;
+    thorough_runs += thorough.topp_runs;
+  }
+  ASSERT_GT(moves, 16);
+  EXPECT_LT(2 * quick_runs, thorough_runs);
+  EXPECT_LE(ratio_sum / moves, 1.005);
+  std::printf(
+      "quick search on %d moves: duration / thorough %.5f on average, %.5f at most; TOPP runs %d "
+      "against %d\n",
+      moves, ratio_sum / moves, worst, quick_runs, thorough_runs);
 }
 
 // 1000 moves in all, in four tests that ctest can run side by side.

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "fivebar/contract/types.hpp"
 #include "fivebar/dds/sample.hpp"
@@ -34,6 +36,37 @@ TEST(PlanWire, TimeOptimalAndAutoMapBothWays) {
   EXPECT_EQ(method_name(fivebar_METHOD_TIME_OPTIMAL), "time-optimal");
   EXPECT_EQ(parse_method_name("time-optimal"), fivebar_METHOD_TIME_OPTIMAL);
   EXPECT_EQ(parse_method_name("auto"), fivebar_METHOD_AUTO);
+}
+
+// Issue 24: a request's search reaches the query, thorough when the client leaves it at 0.
+TEST(PlanWire, TheSearchIsThoroughUnlessQuickIsAsked) {
+  const model::RobotModel robot = model::dextar();
+  dds::Sample<fivebar_PlanRequest> request;
+  request->goal = {0.15, 0.225};
+  EXPECT_EQ(query_from_request(*request, robot).query.search, trajectory::ShapeSearch::Thorough);
+  request->search = fivebar_SEARCH_QUICK;
+  EXPECT_EQ(query_from_request(*request, robot).query.search, trajectory::ShapeSearch::Quick);
+  EXPECT_EQ(search_name(fivebar_SEARCH_QUICK), "quick");
+  EXPECT_EQ(parse_search_name("thorough"), fivebar_SEARCH_THOROUGH);
+  EXPECT_EQ(parse_search_name("fast"), std::nullopt);
+}
+
+// Found by the CI's UndefinedBehaviorSanitizer: a search of 7 was loaded as a PlanSearch, whose
+// values are 0 and 1 (undefined behaviour), to be refused. Each enum field's number is refused,
+// named, without being loaded as its enum.
+TEST(PlanWire, EnumNumbersOutsideTheirTypesAreRefusedWithoutLoadingThem) {
+  const model::RobotModel robot = model::dextar();
+  const auto refusal = [&](auto fivebar_PlanRequest::*field, std::int32_t number) {
+    dds::Sample<fivebar_PlanRequest> request;
+    request->goal = {0.15, 0.225};
+    std::memcpy(&(*request.*field), &number, sizeof number);  // as a foreign client's bytes decode
+    const RequestCheck check = query_from_request(*request, robot);
+    EXPECT_EQ(check.status, fivebar_PLAN_INVALID_REQUEST);
+    return check.message;
+  };
+  EXPECT_EQ(refusal(&fivebar_PlanRequest::search, 7), "search 7 is unknown");
+  EXPECT_EQ(refusal(&fivebar_PlanRequest::method, 1000), "method 1000 is unknown");
+  EXPECT_EQ(refusal(&fivebar_PlanRequest::goal_mode, -1), "goal_mode -1 is unknown");
 }
 
 // Found by tests/fuzz/plan_request_cdr: a start this far out overflowed its grid cell index (a

@@ -24,6 +24,7 @@ struct PlanAsk {
   std::vector<kinematics::Vec2> path;  ///< a Cartesian path to follow [m], empty: to goal
   fivebar_WorkingMode goal_mode = fivebar_WM_ANY;
   fivebar_PlanMethod method = fivebar_METHOD_AUTO;
+  fivebar_PlanSearch search = fivebar_SEARCH_THOROUGH;
   double timeout = 0.0;                   ///< planning time allowed [s], 0: the planner's default
   std::string planner_id;                 ///< empty: any planner
   std::uint64_t environment_version = 0;  ///< 0: the newest map

@@ -23,6 +23,17 @@ enum class PlanStatus { Ok, InvalidRequest, Unreachable, NoPath, Timeout, Intern
 /// "ok", "invalid_request", "unreachable", "no_path", "timeout", "internal_error".
 std::string_view to_string(PlanStatus status);
 
+/// How long the time-optimal search shapes the path (plan.idl PlanSearch).
+enum class ShapeSearch {
+  Thorough,  ///< every level: the shortest motions
+  Quick,     ///< the first level only: 2-3x fewer TOPP runs, motions up to ~4 % longer
+};
+
+/// "thorough", "quick".
+std::string_view to_string(ShapeSearch search);
+/// The search named by to_string; nullopt for another name.
+std::optional<ShapeSearch> parse_shape_search(std::string_view name);
+
 /// Limits a client may ask for, per joint (index 0: motor 1, q1; 1: motor 2, q3); 0 means the
 /// robot's planning default for that joint. Values above the robot's own limits (robot constraint
 /// set) are rejected.
@@ -62,6 +73,7 @@ struct PlanQuery {
   double sample_period = 1e-3;       ///< [s]
   double timeout = 10.0;             ///< [s] of planning time
   std::uint64_t seed = 1;            ///< for the stochastic methods
+  ShapeSearch search = ShapeSearch::Thorough;
 
   static constexpr std::size_t kMaxCartesianPoints = 10000;
 };
@@ -104,6 +116,7 @@ struct PlanOutcome {
   Trajectory trajectory;  ///< validated; empty unless ok
   ValidationReport validation;
   double planning_time = 0.0;  ///< [s]
+  int topp_runs = 0;           ///< TOPP runs of the time-optimal search
   std::vector<CandidateOutcome> candidates;
 };
 

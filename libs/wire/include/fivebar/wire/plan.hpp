@@ -27,6 +27,11 @@ fivebar_WorkingMode mode_to_wire(std::optional<model::WorkingMode> mode) noexcep
 /// "any" parses to WM_ANY.
 std::optional<fivebar_WorkingMode> parse_mode_name(std::string_view name) noexcept;
 
+/// "thorough" or "quick" (trajectory::to_string); "unknown" out of range.
+std::string_view search_name(fivebar_PlanSearch search) noexcept;
+/// nullopt for an unknown name.
+std::optional<fivebar_PlanSearch> parse_search_name(std::string_view name) noexcept;
+
 /// A limit a plan request may set (`fivebar plan --max-velocity ...`): its name, the request's
 /// field and the planner's ([0] motor 1, [1] motor 2; 0: the robot's).
 struct MotionLimitField {
