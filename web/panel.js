@@ -692,12 +692,14 @@ function formLimits() {
 }
 
 /// Asks the planner for a plan from where the robot is to `goal` [m] under the plan form's
-/// limits; resolves to {reply, under} (under: the limits given, as "max_velocity 0.5 rad/s").
-async function askPlan(goal, method, goalMode) {
+/// limits, its search "thorough" or "quick"; resolves to {reply, under} (under: the limits given,
+/// as "max_velocity 0.5 rad/s").
+async function askPlan(goal, method, goalMode, search) {
   const limits = formLimits();
   const under = Object.entries(limits).map(([name, value]) => `${name} ${value} ${LIMITS[name]}`);
   const reply = await connection.call("fivebar/plan", {
-    robot_id: live.robot.robot_id, goal: [goal.x, goal.y], method, goal_mode: goalMode, limits });
+    robot_id: live.robot.robot_id, goal: [goal.x, goal.y], method, goal_mode: goalMode, search,
+    limits });
   return { reply, under };
 }
 
@@ -718,12 +720,14 @@ async function plan(event) {
   $("execute").disabled = true;
   showReply(status, `planning to ${(live.goal.x * 1000).toFixed(0)}, ${(live.goal.y * 1000).toFixed(0)} mm`, false);
   try {
-    const { reply, under } = await askPlan(live.goal, $("method").value, $("goal-mode").value);
+    const { reply, under } = await askPlan(live.goal, $("method").value, $("goal-mode").value,
+                                           $("search").value);
     if (reply.status === "ok") {
       live.plan = reply;
       $("execute").disabled = false;
       showReply(status, `ok: ${reply.duration.toFixed(3)} s, ${reply.start_mode} -> ${reply.goal_mode}, ` +
-                        `${reply.method} (planned in ${reply.planning_time.toFixed(3)} s)` +
+                        `${reply.method}${reply.search === "quick" ? ", quick search" : ""} ` +
+                        `(planned in ${reply.planning_time.toFixed(3)} s)` +
                         (under.length ? `, under ${under.join(", ")}` : ""), false);
     } else {
       showReply(status, refusal(reply), true);
@@ -781,9 +785,10 @@ function runEnded(commandId) {
   });
 }
 
-/// One jog step: at most JOG_STEP_M from the tool towards the target, planned under the plan
-/// form's limits and executed; the reason when it was refused or failed, null when the robot got
-/// there. The step's plan is kept in jog.step (and in jog-status' data-step, for tests).
+/// One jog step: at most JOG_STEP_M from the tool towards the target, planned (quick search)
+/// under the plan form's limits and executed; the reason when it was refused or failed, null when
+/// the robot got there. The step's plan is kept in jog.step (and in jog-status' data-step, for
+/// tests).
 async function jogStep(jog) {
   const tool = live.robot.tool;
   const gap = distance(jog.target, tool);
@@ -791,9 +796,11 @@ async function jogStep(jog) {
   const goal = { x: tool.x + f * (jog.target.x - tool.x), y: tool.y + f * (jog.target.y - tool.y) };
   const mode = ["--", "-+", "+-", "++"].includes(live.robot.working_mode)
       ? live.robot.working_mode : "any";
-  const { reply, under } = await askPlan(goal, "auto", mode);
+  // A step is executed as soon as it is planned: the quick search arrives sooner.
+  const { reply, under } = await askPlan(goal, "auto", mode, "quick");
   jog.step = { goal: [goal.x, goal.y], goal_mode: mode, status: reply.status,
-               duration: reply.duration, start: reply.joint_path?.[0] ?? null };
+               duration: reply.duration, search: reply.search,
+               start: reply.joint_path?.[0] ?? null };
   jog.under = under;
   $("jog-status").dataset.step = JSON.stringify(jog.step);
   if (reply.status !== "ok") return refusal(reply);

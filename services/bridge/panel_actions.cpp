@@ -118,6 +118,11 @@ std::vector<foxglove::Service> panel_services() {
                {"goal", {{"type", "array"}, {"description", "x, y [m]"}}},
                {"method", {{"type", "string"}, {"description", "auto, time-optimal, ..."}}},
                {"goal_mode", {{"type", "string"}, {"description", "--, -+, +-, ++ or any"}}},
+               {"search",
+                {{"type", "string"},
+                 {"description",
+                  "thorough (default): the shortest motions; quick: 2-3x faster planning, "
+                  "motions up to ~4 % longer"}}},
                {"limits",
                 {{"type", "object"},
                  {"description",
@@ -208,12 +213,15 @@ json PanelActions::plan(const json& request) {
   }
   const auto method = wire::parse_method_name(request.value("method", "auto"));
   const auto mode = wire::parse_mode_name(request.value("goal_mode", "any"));
-  if (!method || !mode) throw std::invalid_argument("unknown method or goal mode");
+  const auto search = wire::parse_search_name(request.value("search", "thorough"));
+  if (!method || !mode || !search)
+    throw std::invalid_argument("unknown method, goal mode or search");
   mesh_client::PlanAsk ask;
   ask.robot_id = robot_id;
   ask.goal = {goal[0].get<double>(), goal[1].get<double>()};
   ask.goal_mode = *mode;
   ask.method = *method;
+  ask.search = *search;
   ask.limits = limits_of(request);
   {
     std::scoped_lock lock(mutex_);
@@ -236,6 +244,7 @@ json PanelActions::plan(const json& request) {
              {"goal_mode", wire::mode_name(response->goal_mode)},
              {"duration", response->duration},
              {"planning_time", response->planning_time},
+             {"search", wire::search_name(plan_request->search)},
              {"robot_id", robot_id},
              {"goal", goal}};
   if (response->status != fivebar_PLAN_OK) return reply;

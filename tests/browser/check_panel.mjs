@@ -13,9 +13,10 @@
 //               releases it and waits for the jog's end (jog-status)
 //   jog-limits  the same drag in one mouse move with the plan form's field --absurd NAME=VALUE
 //               (refused), then again with --limit NAME=VALUE instead
-//   limits      three plans to the workspace's centre: with the robot's limits, with the plan
+//   limits      four plans to the workspace's centre: with the robot's limits, with the plan
 //               form's field --absurd NAME=VALUE (refused), with --limit NAME=VALUE (names as
-//               PlanRequest.limits: max_velocity, max_jerk, ...; SI units)
+//               PlanRequest.limits: max_velocity, max_jerk, ...; SI units), and with it and the
+//               quick search
 //   bench       the page's figures over S seconds while the robot moves, and its CPU time
 import { parseArgs } from "node:util";
 
@@ -199,7 +200,10 @@ const scenarios = {
     await setLimit(`${absurd}=`);
     await setLimit(args.limit);
     const limited = await planAtCentre();
-    return { plain, refused, refused_class: refusedClass, limited, goal: goal.split(",").map(Number) };
+    await page.select('[data-testid="search"]', "quick");
+    const quick = await planAtCentre();
+    return { plain, refused, refused_class: refusedClass, limited, quick,
+             goal: goal.split(",").map(Number) };
   },
   async bench() {
     const session = await page.createCDPSession();

@@ -212,8 +212,8 @@ TEST(ControlPanel, GoalOutOfReachIsRefusedWithThePlannersReason) {
 
 // The plan form's limits (SI units, one per motor here) go to the planner as `fivebar plan
 // --max-velocity V1,V3` gives them: low velocity limits make the plan to the same goal longer, as
-// long as the CLI's under them; an absurd jerk limit is refused with the planner's reason. The
-// bridge dropped them.
+// long as the CLI's under them; an absurd jerk limit is refused with the planner's reason; the
+// form's quick search plans as the CLI's `--search quick`. The bridge dropped the limits.
 TEST(ControlPanel, ThePlanFormsLimitsReachThePlannerAndAnAbsurdOneIsRefusedWithItsReason) {
   skip_without_browser();
   PanelMesh panel(71);
@@ -232,6 +232,13 @@ TEST(ControlPanel, ThePlanFormsLimitsReachThePlannerAndAnAbsurdOneIsRefusedWithI
   const std::vector<double> goal = summary["goal"];
   const json slow = cli_plan(panel.mesh, goal, " --max-velocity 0.5,0.4");
   EXPECT_NEAR(limited, slow["duration"].get<double>(), 0.01 * limited) << slow.dump();
+  EXPECT_EQ(summary["limited"].get<std::string>().find("quick"), std::string::npos);
+  // The form's quick search reaches the planner too: the CLI's quick plan.
+  const double quick = shown_duration(summary["quick"]);
+  EXPECT_NE(summary["quick"].get<std::string>().find(", quick search ("), std::string::npos)
+      << summary.dump();
+  const json quick_slow = cli_plan(panel.mesh, goal, " --search quick --max-velocity 0.5,0.4");
+  EXPECT_NEAR(quick, quick_slow["duration"].get<double>(), 0.01 * quick) << quick_slow.dump();
 
   EXPECT_TRUE(summary["refused_class"]) << summary.dump();
   const json refused = cli_plan(panel.mesh, goal, " --max-jerk 1e9");
@@ -306,10 +313,11 @@ TEST(ControlPanel, DraggingTheToolPointJogsTheRobotThereInShortPlannedSteps) {
   EXPECT_EQ(state.state, fivebar_STATE_HOLDING);
 }
 
-// A jog's steps are planned under the plan form's limits, as a click's plan is: with a low
-// velocity limit the last step is as long as the CLI's plan of it from the same start under that
-// limit (and longer than under the robot's); an absurd jerk limit stops the jog at its first step
-// with the planner's reason. The steps were planned under the robot's limits.
+// A jog's steps are planned under the plan form's limits, as a click's plan is, with the quick
+// search: with a low velocity limit the last step is as long as the CLI's quick plan of it from
+// the same start under that limit (and longer than under the robot's); an absurd jerk limit
+// stops the jog at its first step with the planner's reason. The steps were planned under the
+// robot's limits.
 TEST(ControlPanel, JogStepsArePlannedUnderThePlanFormsLimitsAndAnAbsurdOneStopsTheJog) {
   skip_without_browser();
   PanelMesh panel(89);
@@ -348,8 +356,10 @@ TEST(ControlPanel, JogStepsArePlannedUnderThePlanFormsLimitsAndAnAbsurdOneStopsT
     return reply.is_object() ? reply.value("duration", 0.0) : 0.0;
   };
   const double duration = step["duration"];
-  EXPECT_NEAR(duration, plan_of_step(" --max-velocity 0.3"), 0.01 * duration) << step.dump();
-  EXPECT_GT(duration, 1.5 * plan_of_step("")) << step.dump();
+  EXPECT_EQ(step["search"], "quick") << step.dump();
+  EXPECT_NEAR(duration, plan_of_step(" --search quick --max-velocity 0.3"), 0.01 * duration)
+      << step.dump();
+  EXPECT_GT(duration, 1.5 * plan_of_step(" --search quick")) << step.dump();
 }
 
 // A viewer's page in a secured mesh (issue 19's roles): the bridge runs --read-only as a viewer
