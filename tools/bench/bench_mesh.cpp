@@ -379,11 +379,13 @@ std::vector<MixMove> mixed_moves() {
 
 /// The mix above, time-optimal (AUTO), client c starting at its c-th move: every call is planned
 /// anew (a new request id; plannerd keeps only its A* paths between map cells, filled by the warm
-/// up).
+/// up); the second argument asks for the quick search.
 void throughput_mix(benchmark::State& state) {
   static const std::vector<MixMove> moves = mixed_moves();
   state.counters["moves"] = static_cast<double>(moves.size());
-  time_throughput(state, [](fivebar_PlanRequest& request, int client, int call) {
+  const fivebar_PlanSearch search =
+      state.range(1) != 0 ? fivebar_SEARCH_QUICK : fivebar_SEARCH_THOROUGH;
+  time_throughput(state, [search](fivebar_PlanRequest& request, int client, int call) {
     const MixMove& move = moves[static_cast<std::size_t>(client + call) % moves.size()];
     request.start_from_current = false;
     request.start_position[0] = move.start.x();
@@ -391,14 +393,14 @@ void throughput_mix(benchmark::State& state) {
     request.goal = {move.goal.x(), move.goal.y()};
     request.method = fivebar_METHOD_AUTO;
     request.goal_mode = fivebar_WM_ANY;
+    request.search = search;
     request.sample_period = 1e-3;
   });
 }
 BENCHMARK(throughput_mix)
     ->Name("mesh/throughput_mix")
-    ->ArgName("clients")
-    ->RangeMultiplier(2)
-    ->Range(1, 8)  // 1, 2, 4, 8
+    ->ArgNames({"clients", "quick"})
+    ->ArgsProduct({{1, 2, 4, 8}, {0, 1}})
     ->UseRealTime()
     ->MinTime(kPlanMinTime)
     ->Unit(benchmark::kMillisecond);

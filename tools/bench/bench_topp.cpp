@@ -2,11 +2,16 @@
 // in joint space, 100 and 1000 intervals), and whole plans of thesis move 1 on DexTAR by AUTO,
 // time-optimal and the random splines side by side (planning time is the benchmark's time; the
 // trajectory durations are counters), and AUTO on thesis moves 2-4 and on the move through the
-// restricted band, (0, 330) to (0, 18) mm, and the 150 mm circle of thesis 7.2.6 (move 5). Run with
-// -- --benchmark_repetitions=N for medians.
+// restricted band, (0, 330) to (0, 18) mm, and the 150 mm circle of thesis 7.2.6 (move 5); AUTO
+// with the quick search beside the thorough one on moves 1-4, the band and 10 mm jog steps. Run
+// with -- --benchmark_repetitions=N for medians.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <cstdint>
 #include <memory>
+#include <random>
+#include <vector>
 
 #include "fivebar/thesis_moves.hpp"
 #include "fivebar/trajectory/cartesian_path.hpp"
@@ -18,6 +23,7 @@ namespace {
 using fivebar::trajectory::JointPath;
 using fivebar::trajectory::Joints;
 using fivebar::trajectory::Method;
+using fivebar::trajectory::ShapeSearch;
 
 const fivebar::dynamics::DynamicModel& dextar_model() {
   static const fivebar::dynamics::DynamicModel model(fivebar::model::dextar());
@@ -72,15 +78,21 @@ void time_plans(benchmark::State& state, const fivebar::trajectory::TrajectoryPl
 }
 
 /// Thesis move 1 planned by one method (or AUTO): the planning time, the trajectory's duration.
-void plan_move_1(benchmark::State& state, std::optional<Method> method) {
+void plan_move_1(benchmark::State& state, std::optional<Method> method,
+                 ShapeSearch search = ShapeSearch::Thorough) {
   fivebar::trajectory::PlanQuery query;
   query.start_tool = fivebar::kinematics::Vec2(-0.020, 0.040);
   query.goal = fivebar::kinematics::Vec2(0.280, -0.070);
   query.method = method;
+  query.search = search;
   time_plans(state, dextar_planner(), query);
 }
 BENCHMARK_CAPTURE(plan_move_1, auto, std::nullopt) -> Name("topp/plan_move_1/auto")
     -> Unit(benchmark::kMillisecond) -> MinTime(1.0);
+BENCHMARK_CAPTURE(plan_move_1, quick, std::nullopt, ShapeSearch::Quick)
+    ->Name("topp/plan_move_1/quick")
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
 BENCHMARK_CAPTURE(plan_move_1, time_optimal, Method::TimeOptimal)
     ->Name("topp/plan_move_1/time_optimal")
     ->Unit(benchmark::kMillisecond)
@@ -90,7 +102,13 @@ BENCHMARK_CAPTURE(plan_move_1, splines, Method::RandomSplines)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
 
-/// AUTO on one case (argument: thesis move 2-4, or 0 for the restricted-band move, seed 1).
+/// The search of argument `quick` (0: thorough, 1: quick).
+ShapeSearch search_of(std::int64_t quick) {
+  return quick != 0 ? ShapeSearch::Quick : ShapeSearch::Thorough;
+}
+
+/// AUTO on one case (arguments: thesis move 2-4, or 0 for the restricted-band move, seed 1; the
+/// quick search or not).
 void plan_auto(benchmark::State& state) {
   static const fivebar::cli::ThesisPlanners planners(FIVEBAR_DEPLOY_DIR);
   const auto move = static_cast<std::size_t>(state.range(0));
@@ -102,6 +120,7 @@ void plan_auto(benchmark::State& state) {
   } else {
     query = fivebar::cli::kThesisMoves[move - 1].query(std::nullopt);
   }
+  query.search = search_of(state.range(1));
   time_plans(
       state,
       move == 0 ? planners.free_space : planners.planner(fivebar::cli::kThesisMoves[move - 1]),
@@ -109,11 +128,48 @@ void plan_auto(benchmark::State& state) {
 }
 BENCHMARK(plan_auto)
     ->Name("topp/plan_auto")
-    ->ArgName("thesis_move")
-    ->Arg(2)
-    ->Arg(3)
-    ->Arg(4)
+    ->ArgNames({"thesis_move", "quick"})
+    ->ArgsProduct({{2, 3, 4, 0}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
+
+/// AUTO on jog steps (argument: the quick search or not): 10 mm from 24 seeded random free
+/// configurations of DexTAR, in a random direction, one step per iteration in turn; the mean
+/// duration of the steps as a counter [s].
+void plan_steps(benchmark::State& state) {
+  static const std::vector<fivebar::trajectory::PlanQuery> steps = [] {
+    const auto& planner = dextar_planner();
+    std::mt19937_64 random(2428);
+    std::uniform_real_distribution<double> direction(-M_PI, M_PI);
+    std::vector<fivebar::trajectory::PlanQuery> queries;
+    while (queries.size() < 24) {
+      fivebar::trajectory::PlanQuery query;
+      query.start_joints = fivebar::cli::random_free_configuration(planner, random);
+      const double angle = direction(random);
+      query.goal = *planner.dynamics().kinematics().direct(*query.start_joints) +
+                   0.010 * fivebar::kinematics::Vec2(std::cos(angle), std::sin(angle));
+      if (planner.plan(query).status == fivebar::trajectory::PlanStatus::Ok)
+        queries.push_back(query);
+    }
+    return queries;
+  }();
+  std::vector<fivebar::trajectory::PlanQuery> queries = steps;
+  for (auto& query : queries) query.search = search_of(state.range(0));
+  std::size_t next = 0;
+  for (auto _ : state) {
+    auto outcome = dextar_planner().plan(queries[next]);
+    benchmark::DoNotOptimize(outcome);
+    next = (next + 1) % queries.size();
+  }
+  double durations = 0.0;
+  for (const auto& query : queries) durations += dextar_planner().plan(query).trajectory.duration();
+  state.counters["duration_s"] = durations / static_cast<double>(queries.size());
+}
+BENCHMARK(plan_steps)
+    ->Name("topp/plan_steps")
+    ->ArgName("quick")
     ->Arg(0)
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
 
