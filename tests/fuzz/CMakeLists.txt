@@ -59,3 +59,8 @@ add_executable(fuzz_seed_corpus seed_corpus.cpp)
 target_link_libraries(fuzz_seed_corpus PRIVATE fivebar_fuzz_cli fivebar::execution fivebar::recorder
                       fivebar::warnings)
 set_target_properties(fuzz_seed_corpus PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/bin)
+add_test(NAME fuzz.seed_corpus_is_current
+         COMMAND ${CMAKE_COMMAND} -DGENERATOR=$<TARGET_FILE:fuzz_seed_corpus>
+                 -DCORPUS=${CMAKE_CURRENT_SOURCE_DIR}/corpus -DOUT=${CMAKE_CURRENT_BINARY_DIR}/seeds_now
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_seed_corpus.cmake)
+set_tests_properties(fuzz.seed_corpus_is_current PROPERTIES LABELS fuzz)

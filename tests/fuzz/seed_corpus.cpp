@@ -103,6 +103,7 @@ void plan_requests(const fs::path& dir) {
   path->sample_period = 1e-3;
   path->timeout = 2.0;
   dds::assign_string(path->planner_id, "host-1", "planner_id");
+  path->search = fivebar_SEARCH_QUICK;
   write_encodings(dir, "cartesian_path", *path);
 }
 
