@@ -91,6 +91,7 @@ PY
 }
 run_move move1 -20,40 any --goal 280,-70
 run_move move2 -150,225 -- --goal 150,225
+run_move move2_quick -150,225 -- --goal 150,225 --search quick
 run_move move3 -308,-55 -- --goal 308,-55
 run_move circle -155,-70 -+ --circle -230,-70,75
 
@@ -147,6 +148,7 @@ deg = 57.29577951308232
 rows = []
 for name, what in (("move1", "thesis move 1: (-20, 40) to (280, -70) mm"),
                    ("move2", "thesis move 2: (-150, 225) to (150, 225) mm"),
+                   ("move2_quick", "thesis move 2, `--search quick`"),
                    ("move3", "thesis move 3: (-308, -55) to (308, -55) mm"),
                    ("circle", "150 mm circle at (-230, -70) mm")):
     plan = json.load(open(os.path.join(report, name + ".plan.json")))
