@@ -211,11 +211,17 @@ json PanelActions::plan(const json& request) {
   if (!goal.is_array() || goal.size() != 2 || !goal[0].is_number() || !goal[1].is_number()) {
     throw std::invalid_argument("goal must be [x, y] in metres");
   }
-  const auto method = wire::parse_method_name(request.value("method", "auto"));
-  const auto mode = wire::parse_mode_name(request.value("goal_mode", "any"));
-  const auto search = wire::parse_search_name(request.value("search", "thorough"));
-  if (!method || !mode || !search)
-    throw std::invalid_argument("unknown method, goal mode or search");
+  const std::string method_text = request.value("method", "auto");
+  const std::string mode_text = request.value("goal_mode", "any");
+  const std::string search_text = request.value("search", "thorough");
+  const auto method = wire::parse_method_name(method_text);
+  const auto mode = wire::parse_mode_name(mode_text);
+  const auto search = wire::parse_search_name(search_text);
+  if (!method) throw std::invalid_argument("unknown method '" + method_text + "'");
+  if (!mode) throw std::invalid_argument("unknown goal mode '" + mode_text + "'");
+  if (!search) {
+    throw std::invalid_argument("unknown search '" + search_text + "': thorough or quick");
+  }
   mesh_client::PlanAsk ask;
   ask.robot_id = robot_id;
   ask.goal = {goal[0].get<double>(), goal[1].get<double>()};

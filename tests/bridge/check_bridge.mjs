@@ -1,10 +1,13 @@
 // Checks fivebar-bridge with Foxglove's own libraries: one FoxgloveClient (on `ws`) per
 // subprotocol name, each sees the advertised channels, parses every schema and subscribes to
 // fivebar/joint_state; every message is decoded from the advertised IDL with
-// @foxglove/omgidl-serialization. With --slow, one more client subscribes and never reads.
+// @foxglove/omgidl-serialization. With --slow, one more client subscribes and never reads. Each
+// --call SERVICE=JSON is a service call of the first client, in turn, after the S seconds.
 // Usage: node check_bridge.mjs --url ws://127.0.0.1:PORT --seconds S --out FILE [--slow]
-// Prints "subscribed" once every client is subscribed, then after S seconds one JSON summary line;
-// FILE gets one JSON line per decoded joint state. Exit status 1 on any protocol fault.
+//        [--call fivebar/plan={"goal":[0.05,0.3]} ...]
+// Prints "subscribed" once every client is subscribed, then after S seconds (and the calls) one
+// JSON summary line; FILE gets one JSON line per decoded joint state. Exit status 1 on any
+// protocol fault.
 import fs from "node:fs";
 import { parseArgs } from "node:util";
 
@@ -20,8 +23,10 @@ const { values: args } = parseArgs({
     seconds: { type: "string", default: "2" },
     out: { type: "string" },
     slow: { type: "boolean", default: false },
+    call: { type: "string", multiple: true, default: [] },
   },
 });
+const CALL_TIMEOUT_MS = 30000;
 const SUBPROTOCOLS = ["foxglove.websocket.v1", "foxglove.sdk.v1"];
 const JOINT_STATE = "fivebar/joint_state";
 const out = fs.createWriteStream(args.out);
@@ -55,6 +60,9 @@ function connect(subprotocol, topics) {
       if (ws.protocol !== subprotocol) fail(`${subprotocol}: server chose '${ws.protocol}'`);
     });
     client.on("serverInfo", (info) => (state.serverInfo = info));
+    client.on("advertiseServices", (services) => {
+      state.services = [...(state.services ?? []), ...services];
+    });
     client.on("status", (status) => fail(`${subprotocol}: status ${JSON.stringify(status)}`));
     client.on("advertise", (channels) => {
       state.advertised = channels.map((c) => ({ id: c.id, topic: c.topic, encoding: c.encoding,
@@ -100,6 +108,45 @@ function connect(subprotocol, topics) {
   });
 }
 
+/// The service calls of --call by `state`'s client, one after the other: per call its service,
+/// request and either the response (ok) or the failure's message.
+async function callServices(state) {
+  const results = [];
+  let callId = 0;
+  for (const call of args.call) {
+    const [service, request] = [call.slice(0, call.indexOf("=")), call.slice(call.indexOf("=") + 1)];
+    const advertised = (state.services ?? []).find((s) => s.name === service);
+    if (!advertised) {
+      fail(`--call: service ${service} not advertised`);
+      continue;
+    }
+    const id = ++callId;
+    const answer = new Promise((resolve) => {
+      const timer = setTimeout(() => resolve({ ok: false, message: "no answer" }), CALL_TIMEOUT_MS);
+      const done = (result) => {
+        clearTimeout(timer);
+        state.client.off("serviceCallResponse", onResponse);
+        state.client.off("serviceCallFailure", onFailure);
+        resolve(result);
+      };
+      const onResponse = (response) => {
+        if (response.callId !== id) return;
+        const text = new TextDecoder().decode(response.data);
+        done({ ok: true, response: JSON.parse(text) });
+      };
+      const onFailure = (failure) => {
+        if (failure.callId === id) done({ ok: false, message: failure.message });
+      };
+      state.client.on("serviceCallResponse", onResponse);
+      state.client.on("serviceCallFailure", onFailure);
+    });
+    state.client.sendServiceCallRequest({ serviceId: advertised.id, callId: id, encoding: "json",
+                                          data: new DataView(new TextEncoder().encode(request).buffer) });
+    results.push({ service, request, ...(await answer) });
+  }
+  return results;
+}
+
 /// A client that subscribes to the joint states and the drawing, then never reads its socket.
 function connectSlow() {
   return new Promise((resolve, reject) => {
@@ -130,8 +177,10 @@ try {
   const slow = args.slow ? await connectSlow() : null;
   console.log("subscribed");
   await new Promise((r) => setTimeout(r, Number(args.seconds) * 1000));
+  const calls = await callServices(clients[0]);
   const summary = {
     faults,
+    calls,
     clients: clients.map((c) => ({
       subprotocol: c.subprotocol,
       serverInfo: c.serverInfo,

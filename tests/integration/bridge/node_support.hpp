@@ -56,4 +56,11 @@ inline std::map<std::uint64_t, Stamped> joint_states_for(const dds::Participant&
   return samples;
 }
 
+/// The robot's last joint state on DDS (fivebar/joint_state, read for 0.5 s).
+inline fivebar_JointState last_joint_state(const dds::Participant& participant) {
+  const auto samples = joint_states_for(participant, 0.5);
+  EXPECT_FALSE(samples.empty());
+  return samples.empty() ? fivebar_JointState{} : samples.rbegin()->second.state;
+}
+
 }  // namespace fivebar::test

@@ -1,7 +1,7 @@
 // fivebar-bridge as a process, checked with Foxglove's own client and IDL libraries: a node script
 // (tests/bridge/check_bridge.mjs, npm packages from tests/bridge/package-lock.json) connects with
 // both subprotocol names while execd runs a motion; what it decoded must equal the joint states
-// this test takes from DDS itself. Domains 60-62.
+// this test takes from DDS itself; its service calls get what the panel gets. Domains 60-62, 74.
 #include <gtest/gtest.h>
 
 #include <netinet/in.h>
@@ -27,13 +27,16 @@ namespace {
 
 using nlohmann::json;
 
-/// check_bridge.mjs against the bridge for `seconds`, as a process.
+/// check_bridge.mjs against the bridge for `seconds`, then its service calls (SERVICE=JSON), as a
+/// process.
 std::unique_ptr<ServiceProcess> start_checker(const Mesh& mesh, int port, double seconds,
-                                              bool slow_client) {
+                                              bool slow_client,
+                                              const std::vector<std::string>& calls = {}) {
   std::vector<std::string> args{
       kJsDir + "/check_bridge.mjs", "--url", "ws://127.0.0.1:" + std::to_string(port), "--seconds",
       std::to_string(seconds),      "--out", (mesh.dir() / "decoded.jsonl").string()};
   if (slow_client) args.push_back("--slow");
+  for (const std::string& call : calls) args.insert(args.end(), {"--call", call});
   return std::make_unique<ServiceProcess>(kNode, args, mesh.dir() / "checker.log");
 }
 
@@ -149,6 +152,53 @@ TEST(BridgeService, ClientThatNeverReadsLosesOnlyItsOwnMessages) {
   EXPECT_GT(slow_dropped, 0u) << status.dump();
   EXPECT_EQ(status["dropped"], slow_dropped);
   EXPECT_TRUE(bridge->wait_for_log("too slow")) << bridge->log_text();
+}
+
+// A Foxglove client's service calls with bad requests (fivebar/plan, fivebar/execute) fail with
+// what is wrong in each, and the robot does not move; a good one gets the planner's answer with
+// the search it asked for. Before, an unknown search, method or mode got one message for all.
+TEST(BridgeService, BadServiceCallsFailSayingWhatIsWrongAndMoveNothing) {
+  skip_without_node();
+  Mesh mesh(74);
+  auto envd = mesh.envd();
+  auto plannerd = mesh.plannerd();
+  auto execd = mesh.execd();
+  auto bridge = start_bridge(mesh);
+  const int port = logged_port(*bridge);
+  ASSERT_GT(port, 0) << bridge->log_text();
+  const std::vector<std::pair<std::string, std::string>> refused{
+      {R"(fivebar/plan={"goal":[0.05]})", "goal must be [x, y] in metres"},
+      {R"(fivebar/plan={"goal":[0.05,0.3],"method":"fastest"})", "unknown method 'fastest'"},
+      {R"(fivebar/plan={"goal":[0.05,0.3],"goal_mode":"+"})", "unknown goal mode '+'"},
+      {R"(fivebar/plan={"goal":[0.05,0.3],"search":"fast"})",
+       "unknown search 'fast': thorough or quick"},
+      {R"(fivebar/plan={"goal":[0.05,0.3],"limits":{"max_speed":1}})",
+       "limits.max_speed: not max_velocity, max_acceleration, max_jerk or max_torque"},
+      {R"(fivebar/execute={"plan_id":"12x"})",
+       "plan_id must be the decimal text fivebar/plan answered"},
+      {R"(fivebar/execute={"plan_id":"999"})", "no plan 999 here (plan again)"},
+  };
+  std::vector<std::string> calls;
+  for (const auto& [call, message] : refused) calls.push_back(call);
+  calls.push_back(R"(fivebar/plan={"goal":[0.05,0.3],"search":"quick"})");
+  const fivebar_JointState before = last_joint_state(mesh.participant());
+  auto checker = start_checker(mesh, port, 1.0, false, calls);
+  const json summary = summary_of(*checker);
+  ASSERT_TRUE(summary.is_object()) << checker->log_text();
+  EXPECT_TRUE(summary["faults"].empty()) << summary["faults"].dump();
+  const json& answers = summary["calls"];
+  ASSERT_EQ(answers.size(), calls.size()) << summary.dump();
+  for (std::size_t i = 0; i < refused.size(); ++i) {
+    EXPECT_FALSE(answers[i]["ok"]) << answers[i].dump();
+    EXPECT_EQ(answers[i]["message"], refused[i].second) << answers[i].dump();
+  }
+  const json& planned = answers.back();
+  ASSERT_TRUE(planned["ok"]) << planned.dump();
+  EXPECT_EQ(planned["response"]["status"], "ok") << planned.dump();
+  EXPECT_EQ(planned["response"]["search"], "quick") << planned.dump();
+  const fivebar_JointState after = last_joint_state(mesh.participant());
+  for (int k = 0; k < 2; ++k) EXPECT_EQ(after.position[k], before.position[k]);
+  EXPECT_EQ(after.state, fivebar_STATE_IDLE);
 }
 
 // The port is taken: the bridge says so and exits with the setup failure status (1).

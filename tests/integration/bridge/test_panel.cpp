@@ -61,13 +61,6 @@ struct PanelMesh {
   std::string url;
 };
 
-/// The robot's last joint state on DDS (fivebar/joint_state_monitor).
-fivebar_JointState last_joint_state(const Mesh& mesh) {
-  const auto samples = joint_states_for(mesh.participant(), 0.5);
-  EXPECT_FALSE(samples.empty());
-  return samples.empty() ? fivebar_JointState{} : samples.rbegin()->second.state;
-}
-
 /// A motion that goes on until it is stopped: the robot brought to (20, 330) mm, then the 20 mm
 /// circle that starts there, again and again (the CLI's loop mode), as a process.
 std::unique_ptr<ServiceProcess> circles(const Mesh& mesh) {
@@ -104,7 +97,7 @@ TEST(ControlPanel, PageLoadsWithoutConsoleErrorAndShowsWhereTheRobotIs) {
   ASSERT_TRUE(summary.is_object()) << checker->log_text();
   EXPECT_TRUE(summary["console_errors"].empty()) << summary.dump();
   const json& hooks = summary["hooks"];
-  const fivebar_JointState state = last_joint_state(panel.mesh);
+  const fivebar_JointState state = last_joint_state(panel.mesh.participant());
   EXPECT_NEAR(std::stod(hooks["joint-q1"].get<std::string>()), state.position[0] * 180 / M_PI, 0.02)
       << hooks.dump();
   EXPECT_NEAR(std::stod(hooks["joint-q3"].get<std::string>()), state.position[1] * 180 / M_PI, 0.02)
@@ -148,7 +141,7 @@ TEST(ControlPanel, ClickOnTheWorkspacePlansAndExecuteRunsItOnTheRobot) {
   EXPECT_TRUE(summary["console_errors"].empty()) << summary.dump();
   // The robot is where the page's goal was (the page's own goal: the plan-status' data-goal).
   const std::vector<double> goal = summary["goal"];
-  const fivebar_JointState state = last_joint_state(panel.mesh);
+  const fivebar_JointState state = last_joint_state(panel.mesh.participant());
   const kinematics::FiveBar dextar(model::dextar());
   const auto pose = dextar.pose({state.position[0], state.position[1]});
   ASSERT_TRUE(pose.has_value());
@@ -191,7 +184,7 @@ TEST(ControlPanel, EstopDuringAMotionBringsExecdToEstop) {
   const json summary = summary_of(*checker);
   ASSERT_TRUE(summary.is_object()) << checker->log_text();
   EXPECT_EQ(summary["after_estop"], "ESTOP") << summary.dump();
-  EXPECT_EQ(last_joint_state(panel.mesh).state, fivebar_STATE_ESTOP);
+  EXPECT_EQ(last_joint_state(panel.mesh.participant()).state, fivebar_STATE_ESTOP);
   motion->stop();
 }
 
@@ -271,7 +264,7 @@ TEST(ControlPanel, TheJointMapAndTheDistalAngleShowWhereTheRobotIs) {
   ASSERT_TRUE(summary.is_object()) << checker->log_text();
   EXPECT_TRUE(summary["console_errors"].empty()) << summary.dump();
   const json& hooks = summary["hooks"];
-  const fivebar_JointState state = last_joint_state(panel.mesh);
+  const fivebar_JointState state = last_joint_state(panel.mesh.participant());
   const kinematics::FiveBar dextar(model::dextar());
   const kinematics::Joints q(state.position[0], state.position[1]);
   const kinematics::Interference interference = dextar.interference(q);
@@ -303,7 +296,7 @@ TEST(ControlPanel, DraggingTheToolPointJogsTheRobotThereInShortPlannedSteps) {
   const std::vector<double> start = summary["start"];
   const std::vector<double> target = summary["target"];
   EXPECT_GT(std::hypot(target[0] - start[0], target[1] - start[1]), 0.02) << summary.dump();
-  const fivebar_JointState state = last_joint_state(panel.mesh);
+  const fivebar_JointState state = last_joint_state(panel.mesh.participant());
   const auto pose =
       kinematics::FiveBar(model::dextar()).pose({state.position[0], state.position[1]});
   ASSERT_TRUE(pose.has_value());
