@@ -35,6 +35,22 @@ inline std::unique_ptr<ServiceProcess> start_bridge(Mesh& mesh, std::vector<std:
   return bridge;
 }
 
+/// A mesh of envd, plannerd, execd and fivebar-bridge (with `bridge_args`) on `port` (0: a free
+/// one), and the port it serves.
+struct BridgedMesh {
+  explicit BridgedMesh(long domain, std::vector<std::string> bridge_args = {}, int bridge_port = 0)
+      : mesh(domain),
+        envd(mesh.envd()),
+        plannerd(mesh.plannerd()),
+        execd(mesh.execd()),
+        bridge(start_bridge(mesh, std::move(bridge_args), bridge_port)),
+        port(logged_port(*bridge)) {}
+
+  Mesh mesh;
+  std::unique_ptr<ServiceProcess> envd, plannerd, execd, bridge;
+  int port;
+};
+
 /// A checker script's summary (the last line of its log that is a JSON object), once it has
 /// ended with status 0.
 inline nlohmann::json summary_of(ServiceProcess& checker) {

@@ -42,14 +42,11 @@ std::unique_ptr<ServiceProcess> start_checker(const Mesh& mesh, int port, double
 
 TEST(BridgeService, FoxgloveClientsDecodeTheJointStatesOfAMotion) {
   skip_without_node();
-  Mesh mesh(60);
-  auto envd = mesh.envd();
-  auto plannerd = mesh.plannerd();
-  auto execd = mesh.execd();
-  auto bridge = start_bridge(mesh);
-  const int port = logged_port(*bridge);
-  ASSERT_GT(port, 0) << bridge->log_text();
-  auto checker = start_checker(mesh, port, 4.0, false);
+  BridgedMesh served(60);
+  const Mesh& mesh = served.mesh;
+  ServiceProcess& bridge = *served.bridge;
+  ASSERT_GT(served.port, 0) << bridge.log_text();
+  auto checker = start_checker(mesh, served.port, 4.0, false);
   ASSERT_TRUE(checker->wait_for_log("subscribed")) << checker->log_text();
   std::map<std::uint64_t, Stamped> dds_samples;
   std::thread reader([&] { dds_samples = joint_states_for(mesh.participant(), 3.0); });
@@ -118,7 +115,7 @@ TEST(BridgeService, FoxgloveClientsDecodeTheJointStatesOfAMotion) {
     EXPECT_TRUE(services.contains(name)) << name << ": " << summary["service_health"].dump();
   }
   EXPECT_EQ(summary["status"]["clients"].size(), 2u) << summary["status"].dump();
-  EXPECT_EQ(bridge->stop(), 0) << bridge->log_text();
+  EXPECT_EQ(bridge.stop(), 0) << bridge.log_text();
 }
 
 // A client that never reads fills its own queue and loses its messages (counted in the bridge's
@@ -159,13 +156,8 @@ TEST(BridgeService, ClientThatNeverReadsLosesOnlyItsOwnMessages) {
 // the search it asked for. Before, an unknown search, method or mode got one message for all.
 TEST(BridgeService, BadServiceCallsFailSayingWhatIsWrongAndMoveNothing) {
   skip_without_node();
-  Mesh mesh(74);
-  auto envd = mesh.envd();
-  auto plannerd = mesh.plannerd();
-  auto execd = mesh.execd();
-  auto bridge = start_bridge(mesh);
-  const int port = logged_port(*bridge);
-  ASSERT_GT(port, 0) << bridge->log_text();
+  BridgedMesh served(74);
+  ASSERT_GT(served.port, 0) << served.bridge->log_text();
   const std::vector<std::pair<std::string, std::string>> refused{
       {R"(fivebar/plan={"goal":[0.05]})", "goal must be [x, y] in metres"},
       {R"(fivebar/plan={"goal":[0.05,0.3],"method":"fastest"})", "unknown method 'fastest'"},
@@ -181,8 +173,8 @@ TEST(BridgeService, BadServiceCallsFailSayingWhatIsWrongAndMoveNothing) {
   std::vector<std::string> calls;
   for (const auto& [call, message] : refused) calls.push_back(call);
   calls.push_back(R"(fivebar/plan={"goal":[0.05,0.3],"search":"quick"})");
-  const fivebar_JointState before = last_joint_state(mesh.participant());
-  auto checker = start_checker(mesh, port, 1.0, false, calls);
+  const fivebar_JointState before = last_joint_state(served.mesh.participant());
+  auto checker = start_checker(served.mesh, served.port, 1.0, false, calls);
   const json summary = summary_of(*checker);
   ASSERT_TRUE(summary.is_object()) << checker->log_text();
   EXPECT_TRUE(summary["faults"].empty()) << summary["faults"].dump();
@@ -196,7 +188,7 @@ TEST(BridgeService, BadServiceCallsFailSayingWhatIsWrongAndMoveNothing) {
   ASSERT_TRUE(planned["ok"]) << planned.dump();
   EXPECT_EQ(planned["response"]["status"], "ok") << planned.dump();
   EXPECT_EQ(planned["response"]["search"], "quick") << planned.dump();
-  const fivebar_JointState after = last_joint_state(mesh.participant());
+  const fivebar_JointState after = last_joint_state(served.mesh.participant());
   for (int k = 0; k < 2; ++k) EXPECT_EQ(after.position[k], before.position[k]);
   EXPECT_EQ(after.state, fivebar_STATE_IDLE);
 }

@@ -33,14 +33,10 @@ void skip_without_browser() {
   }
 }
 
-/// The mesh of a panel test: envd, plannerd, execd and a bridge serving the page on `port`.
-struct PanelMesh {
+/// The mesh of a panel test: envd, plannerd, execd and a bridge serving the page on 18800 + domain.
+struct PanelMesh : BridgedMesh {
   explicit PanelMesh(long domain, std::vector<std::string> bridge_args = {})
-      : mesh(domain),
-        envd(mesh.envd()),
-        plannerd(mesh.plannerd()),
-        execd(mesh.execd()),
-        bridge(start_bridge(mesh, std::move(bridge_args), 18800 + static_cast<int>(domain))),
+      : BridgedMesh(domain, std::move(bridge_args), 18800 + static_cast<int>(domain)),
         url("http://127.0.0.1:" + std::to_string(18800 + domain) + "/") {}
 
   /// check_panel.mjs playing one scenario, as a process; waited for until the page is live.
@@ -56,8 +52,6 @@ struct PanelMesh {
     return checker;
   }
 
-  Mesh mesh;
-  std::unique_ptr<ServiceProcess> envd, plannerd, execd, bridge;
   std::string url;
 };
 
