@@ -41,6 +41,15 @@ const json kAck = {{"accepted", {{"type", "boolean"}}},
                    {"command_id", {{"type", "string"}, {"description", "decimal"}}},
                    {"robot_id", {{"type", "string"}}}};
 
+/// The text field `name` of a request, `absent` when it has none; invalid_argument when it is
+/// not a string.
+std::string text_of(const json& request, const char* name, const char* absent) {
+  const auto field = request.find(name);
+  if (field == request.end()) return absent;
+  if (!field->is_string()) throw std::invalid_argument(std::string(name) + " must be a string");
+  return field->get<std::string>();
+}
+
 /// A planner or executor matched within this [ns].
 constexpr dds_duration_t kMatchTimeout = DDS_SECS(5);
 
@@ -196,7 +205,7 @@ void PanelActions::call(std::uint64_t client_id, foxglove::ServiceCall call) {
 }
 
 std::string PanelActions::robot_of(const json& request) {
-  const std::string named = request.value("robot_id", "");
+  const std::string named = text_of(request, "robot_id", "");
   std::scoped_lock lock(mutex_);
   if (!named.empty()) return named;
   if (positions_.size() == 1) return positions_.begin()->first;
@@ -211,9 +220,9 @@ json PanelActions::plan(const json& request) {
   if (!goal.is_array() || goal.size() != 2 || !goal[0].is_number() || !goal[1].is_number()) {
     throw std::invalid_argument("goal must be [x, y] in metres");
   }
-  const std::string method_text = request.value("method", "auto");
-  const std::string mode_text = request.value("goal_mode", "any");
-  const std::string search_text = request.value("search", "thorough");
+  const std::string method_text = text_of(request, "method", "auto");
+  const std::string mode_text = text_of(request, "goal_mode", "any");
+  const std::string search_text = text_of(request, "search", "thorough");
   const auto method = wire::parse_method_name(method_text);
   const auto mode = wire::parse_mode_name(mode_text);
   const auto search = wire::parse_search_name(search_text);
@@ -275,7 +284,7 @@ json PanelActions::plan(const json& request) {
 }
 
 json PanelActions::execute(const json& request) {
-  const std::string plan_text = request.value("plan_id", "");
+  const std::string plan_text = text_of(request, "plan_id", "");
   std::uint64_t plan_id = 0;
   const auto [end, error] =
       std::from_chars(plan_text.data(), plan_text.data() + plan_text.size(), plan_id);
@@ -299,7 +308,7 @@ json PanelActions::execute(const json& request) {
 
 json PanelActions::command(fivebar_CommandKind kind, const json& request) {
   dds::Sample<fivebar_ExecutionCommand> command;
-  dds::assign_string(command->robot_id, request.value("robot_id", ""), "robot_id");
+  dds::assign_string(command->robot_id, text_of(request, "robot_id", ""), "robot_id");
   command->kind = kind;
   return send_command(*command);
 }

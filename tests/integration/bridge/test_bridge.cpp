@@ -153,7 +153,8 @@ TEST(BridgeService, ClientThatNeverReadsLosesOnlyItsOwnMessages) {
 
 // A Foxglove client's service calls with bad requests (fivebar/plan, fivebar/execute) fail with
 // what is wrong in each, and the robot does not move; a good one gets the planner's answer with
-// the search it asked for. Before, an unknown search, method or mode got one message for all.
+// the search it asked for. Before, an unknown search, method or mode got one message for all, and
+// a number for a text field nlohmann's type error.
 TEST(BridgeService, BadServiceCallsFailSayingWhatIsWrongAndMoveNothing) {
   skip_without_node();
   BridgedMesh served(74);
@@ -164,6 +165,7 @@ TEST(BridgeService, BadServiceCallsFailSayingWhatIsWrongAndMoveNothing) {
       {R"(fivebar/plan={"goal":[0.05,0.3],"goal_mode":"+"})", "unknown goal mode '+'"},
       {R"(fivebar/plan={"goal":[0.05,0.3],"search":"fast"})",
        "unknown search 'fast': thorough or quick"},
+      {R"(fivebar/plan={"goal":[0.05,0.3],"method":3})", "method must be a string"},
       {R"(fivebar/plan={"goal":[0.05,0.3],"limits":{"max_speed":1}})",
        "limits.max_speed: not max_velocity, max_acceleration, max_jerk or max_torque"},
       {R"(fivebar/execute={"plan_id":"12x"})",
