@@ -64,8 +64,9 @@ std::int32_t number_of(const Enum& field) {
 template <class Wire, class Value, std::size_t N>
 std::optional<Value> from_wire(const std::array<std::pair<Wire, Value>, N>& table,
                                const Wire& field) {
+  const std::int32_t number = number_of(field);
   for (const auto& [key, value] : table) {
-    if (static_cast<std::int32_t>(key) == number_of(field)) return value;
+    if (static_cast<std::int32_t>(key) == number) return value;
   }
   return std::nullopt;
 }
