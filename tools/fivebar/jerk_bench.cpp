@@ -27,16 +27,28 @@ constexpr std::uint64_t kSeed = 2026;
 struct Pair {
   PlanOutcome free;
   PlanOutcome bounded;
+  double jerk = 0.0;  ///< the limit [rad/s^3]
 
   bool ok() const { return free.status == PlanStatus::Ok && bounded.status == PlanStatus::Ok; }
   double ratio() const { return bounded.trajectory.duration() / free.trajectory.duration(); }
+  /// What ramping the unbounded motion's acceleration from rest and back to rest costs, to first
+  /// order: half of each end's peak joint acceleration (at the samples next to the ends, where
+  /// the samples at rest hold none) over the jerk limit, a / j in all (any jerk-limited motion
+  /// from rest to rest at that acceleration loses it), over its duration.
+  double ramps() const {
+    const auto& points = free.trajectory.points;
+    const double ends = points[1].acceleration.cwiseAbs().maxCoeff() +
+                        points[points.size() - 2].acceleration.cwiseAbs().maxCoeff();
+    return ends / (2.0 * jerk) / free.trajectory.duration();
+  }
 };
 
 Pair plan_pair(const TrajectoryPlanner& planner, PlanQuery query) {
   query.method = Method::TimeOptimal;
   Pair pair;
   pair.free = planner.plan(query);
-  query.limits.max_jerk.setConstant(planner.dynamics().robot().planning.max_jerk);
+  pair.jerk = planner.dynamics().robot().planning.max_jerk;
+  query.limits.max_jerk.setConstant(pair.jerk);
   pair.bounded = planner.plan(query);
   return pair;
 }
@@ -47,9 +59,11 @@ std::string row(const std::string& label, const Pair& pair) {
            (pair.free.status == PlanStatus::Ok ? pair.bounded : pair.free).message + " |\n";
   }
   char text[256];
-  std::snprintf(text, sizeof text, "| %s | %.4f | %.4f | %+.1f %% | %.1f | %.1f |\n", label.c_str(),
-                pair.free.trajectory.duration(), pair.bounded.trajectory.duration(),
-                100.0 * (pair.ratio() - 1.0), 1e3 * pair.free.planning_time,
+  std::snprintf(text, sizeof text,
+                "| %s | %.4f | %.4f | %+.1f %% | %+.1f %% | %+.1f %% | %.1f | %.1f |\n",
+                label.c_str(), pair.free.trajectory.duration(), pair.bounded.trajectory.duration(),
+                100.0 * (pair.ratio() - 1.0), 100.0 * pair.ramps(),
+                100.0 * (pair.ratio() - 1.0 - pair.ramps()), 1e3 * pair.free.planning_time,
                 1e3 * pair.bounded.planning_time);
   return text;
 }
@@ -64,16 +78,20 @@ void run_jerk_bench(const std::filesystem::path& out_dir, const std::filesystem:
   report << "## Jerk-limited time-optimal motions (fivebar bench jerk)\n\n"
          << "DexTAR, planning constraints, time-optimal method: without a jerk bound and with "
          << jerk << " rad/s^3 (every sample within it, checked by the validator at 1 ms). "
-         << "Planning times as the planner reports them.\n\n"
-         << "| move | unbounded (s) | jerk-limited (s) | longer by | planned in (ms) | "
-         << "jerk-limited planned in (ms) |\n| --- | --- | --- | --- | --- | --- |\n";
+         << "Planning times as the planner reports them. The ramps from and to rest: half of each "
+         << "end's peak joint acceleration of the unbounded motion over the jerk limit, what any "
+         << "jerk-limited motion from rest to rest at that acceleration loses (to first order); "
+         << "beyond them: what the jerk limit costs on top.\n\n"
+         << "| move | unbounded (s) | jerk-limited (s) | longer by | ramps from and to rest | "
+         << "beyond them | planned in (ms) | jerk-limited planned in (ms) |\n"
+         << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const ThesisMove& move : kThesisMoves) {
     const std::string line = row(move.label, plan_pair(planners.planner(move), move.query({})));
     std::cout << line << std::flush;
     report << line;
   }
   std::mt19937_64 random(kSeed);
-  std::vector<double> ratios;
+  std::vector<double> longer, ramps, beyond;  // over the unbounded durations [-]
   int refused = 0;
   const TrajectoryPlanner& planner = planners.free_space;
   for (int i = 0; i < random_moves; ++i) {
@@ -87,22 +105,38 @@ void run_jerk_bench(const std::filesystem::path& out_dir, const std::filesystem:
       ++refused;
       continue;
     }
-    ratios.push_back(pair.ratio());
+    longer.push_back(pair.ratio() - 1.0);
+    ramps.push_back(pair.ramps());
+    beyond.push_back(pair.ratio() - 1.0 - pair.ramps());
   }
-  if (!ratios.empty()) {
-    std::sort(ratios.begin(), ratios.end());
-    const auto within =
-        std::count_if(ratios.begin(), ratios.end(), [](double r) { return r <= 1.05; });
-    char text[256];
-    std::snprintf(text, sizeof text,
-                  "| %zu random moves (seed %llu) | | median %+.1f %%, 90th percentile %+.1f %%, "
-                  "largest %+.1f %% | %lld within 5 %% | |\n",
-                  ratios.size(), static_cast<unsigned long long>(kSeed),
-                  100.0 * (ratios[ratios.size() / 2] - 1.0),
-                  100.0 * (ratios[ratios.size() * 9 / 10] - 1.0), 100.0 * (ratios.back() - 1.0),
-                  static_cast<long long>(within));
-    std::cout << text;
-    report << text;
+  if (!longer.empty()) {
+    const auto within = [](const std::vector<double>& values) {
+      return static_cast<long long>(
+          std::count_if(values.begin(), values.end(), [](double v) { return v <= 0.05; }));
+    };
+    const long long reachable = within(ramps), met = within(longer);
+    // Median, 90th percentile and largest of each column [%].
+    const auto spread = [](std::vector<double> values) {
+      std::sort(values.begin(), values.end());
+      char text[96];
+      std::snprintf(text, sizeof text,
+                    "median %+.1f %%, 90th percentile %+.1f %%, largest %+.1f %%",
+                    100.0 * values[values.size() / 2], 100.0 * values[values.size() * 9 / 10],
+                    100.0 * values.back());
+      return std::string(text);
+    };
+    char text[128];
+    std::snprintf(text, sizeof text, "| %zu random moves (seed %llu) | | ", longer.size(),
+                  static_cast<unsigned long long>(kSeed));
+    const std::string line =
+        text + spread(longer) + " | " + spread(ramps) + " | " + spread(beyond) + " | | |\n";
+    std::ostringstream counts;
+    counts << "\n"
+           << met << " of the random moves are within 5 % with the jerk limit; on "
+           << static_cast<long long>(longer.size()) - reachable
+           << " the ramps from and to rest alone cost more than 5 %.\n";
+    std::cout << line << counts.str();
+    report << line << counts.str();
   }
   if (refused > 0) report << "\n" << refused << " random moves had no time-optimal plan.\n";
   std::filesystem::create_directories(out_dir);

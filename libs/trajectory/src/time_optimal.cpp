@@ -224,6 +224,7 @@ class Search {
     options.intervals = intervals;
     options.sample_period = 0.0;
     options.build_motion = false;
+    options.bending_bound = true;
     options.friction = options_.friction;
     ++evaluations_;
     const ToppResult result = parameterize(*path, model_, limits_, options);

@@ -11,6 +11,7 @@
 
 #include "fivebar/trajectory/topp_elimination.hpp"
 #include "fivebar/trajectory/trajectory.hpp"
+#include "fivebar/trajectory/validator.hpp"
 
 namespace fivebar::trajectory {
 namespace {
@@ -300,12 +301,29 @@ ToppResult failure(ToppStatus status, std::string message) {
   return result;
 }
 
-/// The uniform slow-down factor k that brings a sample within the limits (velocity 1/k,
+/// The uniform slow-down factors k that bring a sample within the limits (velocity 1/k,
 /// acceleration and torque 1/k^2, jerk 1/k^3), at least 1.
 struct SampleExcess {
   double time;    ///< [s]
-  double factor;  ///< [-]
+  double factor;  ///< its limits and the jerk of the steps either side [-]
+  /// The steps either side: the velocity and position changes that the acceleration limit
+  /// bounds, as the validator checks them (an acceleration that peaks between the samples moves
+  /// them further than one held at the limit) [-].
+  double between;
 };
+
+/// SampleExcess::between of the step between two samples dt apart, within the validator's
+/// tolerance.
+double continuity_excess(const JointState& a, const JointState& b, double dt,
+                         const ToppLimits& limits) {
+  static const double slack = 1.0 + ValidationOptions{}.relative_tolerance;
+  const Joints velocity_jump = (b.velocity - a.velocity).cwiseAbs() / dt;
+  const Joints position_error =
+      (b.position - a.position - 0.5 * dt * (a.velocity + b.velocity)).cwiseAbs() /
+      (0.25 * dt * dt);
+  return std::sqrt(
+      velocity_jump.cwiseMax(position_error).cwiseQuotient(slack * limits.acceleration).maxCoeff());
+}
 
 /// The excess of every sample the validator will take (jerk from the step ending at a sample,
 /// given to both of its samples); false when the dynamics fail at one.
@@ -316,7 +334,7 @@ bool sample_excess(const ToppMotion& motion, const dynamics::DynamicModel& model
   const double duration = motion.duration();
   const auto steps = static_cast<std::size_t>(std::ceil(duration / period - 1e-9));
   excess.clear();
-  Joints previous = Joints::Zero();
+  JointState previous;
   for (std::size_t i = 0; i <= steps; ++i) {
     const double t = i == steps ? duration : static_cast<double>(i) * period;
     const JointState state = motion.at(t);
@@ -330,14 +348,18 @@ bool sample_excess(const ToppMotion& motion, const dynamics::DynamicModel& model
         {1.0, state.velocity.cwiseAbs().cwiseQuotient(limits.velocity).maxCoeff(),
          std::sqrt(state.acceleration.cwiseAbs().cwiseQuotient(limits.acceleration).maxCoeff()),
          std::sqrt(torque_ratio)});
+    double between = 1.0;
     if (i > 0 && t > excess.back().time) {
-      const Joints jerk = (state.acceleration - previous).cwiseAbs() / (t - excess.back().time);
+      const double dt = t - excess.back().time;
+      const Joints jerk = (state.acceleration - previous.acceleration).cwiseAbs() / dt;
       const double jerk_factor = std::cbrt(jerk.cwiseQuotient(limits.jerk).maxCoeff());
       factor = std::max(factor, jerk_factor);
       excess.back().factor = std::max(excess.back().factor, jerk_factor);
+      between = continuity_excess(previous, state, dt, limits);
+      excess.back().between = std::max(excess.back().between, between);
     }
-    excess.push_back({t, factor});
-    previous = state.acceleration;
+    excess.push_back({t, factor, between});
+    previous = state;
   }
   return true;
 }
@@ -348,7 +370,7 @@ double excess_factor(const ToppMotion& motion, const dynamics::DynamicModel& mod
   thread_local std::vector<SampleExcess> excess;
   if (!sample_excess(motion, model, limits, options, excess)) return 0.0;
   double factor = 1.0;
-  for (const SampleExcess& e : excess) factor = std::max(factor, e.factor);
+  for (const SampleExcess& e : excess) factor = std::max({factor, e.factor, e.between});
   return factor;
 }
 
@@ -504,6 +526,7 @@ ToppResult optimal_profile(const JointPath& path, const dynamics::DynamicModel& 
       local.velocity *= std::sqrt(derate[i]);
       local.acceleration *= derate[i];
       local.torque *= derate[i];
+      local.jerk *= derate[i] * std::sqrt(derate[i]);
     }
     // Each joint's |q'_j| sqrt(x) <= its velocity limit.
     station.max_x = kInfinity;
@@ -511,6 +534,16 @@ ToppResult optimal_profile(const JointPath& path, const dynamics::DynamicModel& 
       const double slope = std::abs(station.point.dq[j]);
       if (slope > 0.0)
         station.max_x = std::min(station.max_x, std::pow(local.velocity[j] / slope, 2));
+    }
+    // Each joint's |q'''_j| sqrt(x)^3 <= its jerk limit, when asked.
+    if (options.bending_bound && limits.jerk_bounded()) {
+      double x_cubed = kInfinity;
+      for (int j = 0; j < 2; ++j) {
+        const double bending = std::abs(station.point.dddq[j]);
+        if (bending > 0.0) x_cubed = std::min(x_cubed, std::pow(local.jerk[j] / bending, 2));
+      }
+      const double max_x = station.max_x;
+      if (x_cubed < max_x * max_x * max_x) station.max_x = std::cbrt(x_cubed);
     }
     // A tangent at x = 0 is vertical: the reference keeps a thousandth of the curve.
     station.reference_x =
@@ -630,9 +663,13 @@ void slow_down_locally(const JointPath& path, const dynamics::DynamicModel& mode
       return;
     }
     need.assign(derate.size(), 1.0);
+    // The samples' own excess first; the steps between them once the samples are within.
+    const bool samples_exceed = std::any_of(excess.begin(), excess.end(),
+                                            [](const SampleExcess& e) { return e.factor > 1.0; });
     bool exceeds = false;
     for (const SampleExcess& e : excess) {
-      if (e.factor <= 1.0) continue;
+      const double factor = samples_exceed ? e.factor : e.between;
+      if (factor <= 1.0) continue;
       exceeds = true;
       const auto at = std::min(derate.size() - 1,
                                static_cast<std::size_t>(motion.path_state(e.time).s / delta));
@@ -640,7 +677,7 @@ void slow_down_locally(const JointPath& path, const dynamics::DynamicModel& mode
           std::lower_bound(profile.time.begin(), profile.time.end(), profile.time[at] - reach);
       const auto last = std::upper_bound(first, profile.time.end(), profile.time[at] + reach);
       for (auto k = first - profile.time.begin(); k < last - profile.time.begin(); ++k) {
-        need[k] = std::max(need[k], e.factor);
+        need[k] = std::max(need[k], factor);
       }
     }
     if (!exceeds || round == kLocalRounds) {

@@ -107,6 +107,24 @@ TEST_F(TimeOptimalTest, AJerkLimitCostsTheRampsFromAndToRestNotAWholeMovingAvera
               move_two, move_three);
 }
 
+// The jerk-limited search timed its trial shapes with the ramps from and to rest only, not the
+// jerk of their own bending at speed (q''' s_dot^3): on this random move (bench jerk, seed 2026,
+// move 51) it kept a shape whose last piece made 9 times the jerk limit at 30 rad/s, and the
+// slow-down around it made the motion 28 % longer than the unbounded one (the ramps from and to
+// rest are 5.6 %). The bending now bounds the path speed in every TOPP run with a jerk limit.
+TEST_F(TimeOptimalTest, TheJerkLimitedSearchTimesTheJerkOfItsShapesOwnBending) {
+  const Joints start(-0.6829851780287175, 0.64291092815162809);
+  const Vec2 goal =
+      *free_space_->dynamics().kinematics().direct(Joints(-1.0390880419131003, 2.9029382738237217));
+  PlanQuery query;
+  query.start_joints = start;
+  query.goal = goal;
+  query.seed = 1;
+  const double cost = jerk_cost(*free_space_, query, goal);
+  std::printf("jerk-limited / unbounded: %.4f\n", cost);
+  EXPECT_LT(cost, 1.10);
+}
+
 TEST_F(TimeOptimalTest, StartInTheRestrictedBandUsesTheRestrictedLimits) {
   // Distal angle 150 deg, inside the restricted band (145, 162]: every path starts in it.
   const auto& kinematics = free_space_->dynamics().kinematics();

@@ -413,6 +413,28 @@ TEST_F(ToppTest, AJerkLimitedMotionIsSlowedWhereItExceedsNotUniformly) {
   EXPECT_TRUE(report.ok()) << report.message;
 }
 
+// The samples of a jerk-limited motion were checked against the acceleration limit where they
+// lie, not between them: on this path (bench jerk, seed 2026, move 130, the shape the jerk-limited
+// search found) motor 2 held 499 rad/s^2 at two samples and more between them, so that its
+// velocity rose by 500.2 rad/s^2 times the period and the validator refused the motion.
+TEST_F(ToppTest, AJerkLimitedMotionIsCheckedBetweenItsSamplesAsTheValidatorChecksIt) {
+  const JointPath path({Joints(0.22250508872967512, -0.47459549688097491),
+                        Joints(0.079304019956232791, -0.23343087142569879),
+                        Joints(-0.026894630511277464, -0.048965535404479524),
+                        Joints(-0.14348932595190733, 0.17835962608370684),
+                        Joints(-0.24036795984243506, 0.38459245801781594),
+                        Joints(-0.32440654185187001, 0.56800329442091513),
+                        Joints(-0.42615790888788824, 0.77905787431148377),
+                        Joints(-0.53863777236140398, 0.9831942711192253),
+                        Joints(-0.62733610813148488, 1.1381268443474899)});
+  ToppLimits limits = planning_limits();
+  limits.jerk.setConstant(model_->robot().planning.max_jerk);
+  const ToppResult bounded = parameterize(path, *model_, limits);
+  ASSERT_TRUE(bounded.ok()) << bounded.message;
+  const ValidationReport report = validate(*bounded.motion, *model_, *checker_, 1e-3, true);
+  EXPECT_TRUE(report.ok()) << report.message;
+}
+
 // Issue 24: each joint its own limit. On a straight joint path where motor 1 moves twice as far as
 // motor 2, motor 2 held to 5 rad/s reaches it and no more while motor 1 runs at twice that, below
 // its own limit; with 5 rad/s on both joints motor 1 is held to it, and the motion is slower.

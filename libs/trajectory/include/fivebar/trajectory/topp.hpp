@@ -59,6 +59,11 @@ struct ToppOptions {
   int intervals = 1000;         ///< grid intervals N along the path
   double sample_period = 1e-3;  ///< the result is checked at these samples [s]; 0: not checked
   bool build_motion = true;     ///< false: the profile and duration only (search loops)
+  /// With a jerk bound, the jerk of the path's own bending at constant speed bounds the speed:
+  /// |q'''_j| s_dot^3 <= jerk_j. A search comparing paths needs it (without it a path that bends
+  /// fast at speed looks as fast as one that does not); a motion is better slowed only where its
+  /// samples exceed, as it always is (the other terms of the jerk can cancel the bending's).
+  bool bending_bound = false;
   /// Friction of the motors (TrajectoryPlanner gives the robot's, DynamicModel::friction): the
   /// torque limits hold for the model's torque plus this, as the drives see it (fivebar::sim's
   /// plant), and without it (friction never brakes for the plan): drive_torque, as the validator
