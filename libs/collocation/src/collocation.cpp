@@ -60,7 +60,8 @@ class Shooting {
         d_(problem.path ? 1 : 2),
         n_(intervals),
         t0_(t0),
-        scale_(problem.limits.max_acceleration_dynamic) {
+        scale_(problem.limits.max_acceleration_dynamic),
+        friction_(problem.model->friction().any()) {
     y0_ = problem.path ? Vector::Zero(1) : Vector(problem.start);
     y1_ = problem.path ? Vector::Constant(1, problem.path->length()) : Vector(problem.goal);
   }
@@ -71,7 +72,7 @@ class Shooting {
   int node_rows() const {
     return 4 + (p_.path ? 1 : 3 + static_cast<int>(p_.obstacles.obstacles.size()));
   }
-  int end_rows() const { return p_.path ? 8 : 4; }
+  int end_rows() const { return 4 + (friction_ ? 4 : 0) + (p_.path ? 4 : 0); }
   int inequalities() const { return (n_ + 1) * node_rows() + 2 * n_ * end_rows(); }
 
   /// States at the nodes for variables z.
@@ -135,19 +136,27 @@ class Shooting {
     }
   }
 
-  /// Rows at an interval end: torque, and on a fixed path the joint accelerations.
+  /// Rows at an interval end: torque, with the motors' friction too when the robot has some
+  /// (the drives overcome it, and it never brakes for them: trajectory::drive_torque), and on a
+  /// fixed path the joint accelerations.
   void end(const Vector& y, const Vector& yd, const Vector& w, double* out) const {
     Joints q, qd, qdd;
     joints(y, yd, w, q, qd, qdd);
     const auto tau = p_.model->inverse(q, qd, qdd);
+    const auto bound = [&](double value, double limit, double* rows) {
+      rows[0] = value / limit - 1.0;
+      rows[1] = -value / limit - 1.0;
+    };
+    const Joints friction = p_.model->friction().torque(qd);
     for (int j = 0; j < 2; ++j) {
-      const double value = tau.ok() ? tau.value[j] / p_.limits.max_torque : 10.0;
-      out[2 * j] = value - 1.0;
-      out[2 * j + 1] = -value - 1.0;
-      if (p_.path) {
-        out[4 + 2 * j] = qdd[j] / p_.limits.max_acceleration_dynamic - 1.0;
-        out[5 + 2 * j] = -qdd[j] / p_.limits.max_acceleration_dynamic - 1.0;
+      const double torque = tau.ok() ? tau.value[j] : 10.0 * p_.limits.max_torque;
+      bound(torque, p_.limits.max_torque, out + 2 * j);
+      double* rest = out + 4;
+      if (friction_) {
+        bound(torque + friction[j], p_.limits.max_torque, rest + 2 * j);
+        rest += 4;
       }
+      if (p_.path) bound(qdd[j], p_.limits.max_acceleration_dynamic, rest + 2 * j);
     }
   }
 
@@ -250,10 +259,12 @@ class Shooting {
   int n_;
   double t0_;
   double scale_;
+  bool friction_;  ///< the robot's motors have friction: its torque rows too
   Vector y0_, y1_;
 };
 
-/// Largest |tau| / limit over the piecewise-constant-acceleration motion, 20 samples an interval.
+/// Largest drive torque / limit over the piecewise-constant-acceleration motion, 20 samples an
+/// interval.
 double torque_between(const Shooting& shooting, const Problem& problem,
                       const std::vector<double>& z, int intervals, double t0) {
   std::vector<Vector> y, yd;
@@ -267,8 +278,10 @@ double torque_between(const Shooting& shooting, const Problem& problem,
       Joints q, qd, qdd;
       shooting.joints(y[k] + t * yd[k] + 0.5 * t * t * w, yd[k] + t * w, w, q, qd, qdd);
       const auto tau = problem.model->inverse(q, qd, qdd);
-      if (tau.ok())
-        peak = std::max(peak, tau.value.cwiseAbs().maxCoeff() / problem.limits.max_torque);
+      if (tau.ok()) {
+        const Joints drive = trajectory::drive_torque(tau.value, qd, problem.model->friction());
+        peak = std::max(peak, drive.maxCoeff() / problem.limits.max_torque);
+      }
     }
   }
   return peak;

@@ -13,9 +13,9 @@ namespace fivebar::collocation {
 using kinematics::Joints;
 
 /// A minimum-time problem for the direct method of `fivebar bench limit`, independent of the
-/// planners: the same dynamic model and limits, the exact interference constraints (distal
-/// angle in the full range, proximal link gap, tool disc clear of the obstacles) instead of the
-/// joint-space map.
+/// planners: the same dynamic model (with its robot's motor friction) and limits, the exact
+/// interference constraints (distal angle in the full range, proximal link gap, tool disc clear of
+/// the obstacles) instead of the joint-space map.
 struct Problem {
   const dynamics::DynamicModel* model = nullptr;
   model::ConstraintSet limits;                  ///< velocity, acceleration "with dynamics", torque
@@ -29,10 +29,11 @@ struct Problem {
 struct Result {
   bool converged = false;  ///< SLSQP stopped on a tolerance, limits within 1e-6, goal within 1e-4
   std::string message;
-  double duration = 0.0;        ///< T [s]
-  double violation = 0.0;       ///< largest normalized excess over a limit at the nodes [-]
-  double residual = 0.0;        ///< largest miss of the goal: position [rad], velocity / limit [-]
-  double torque_between = 0.0;  ///< largest |tau| / limit between the nodes, sampled densely [-]
+  double duration = 0.0;   ///< T [s]
+  double violation = 0.0;  ///< largest normalized excess over a limit at the nodes [-]
+  double residual = 0.0;   ///< largest miss of the goal: position [rad], velocity / limit [-]
+  double torque_between =
+      0.0;  ///< largest drive torque / limit between the nodes, sampled densely [-]
   int evaluations = 0;
   std::vector<Eigen::VectorXd> velocities;  ///< q_dot (free) or s_dot (fixed path) at the nodes
 };
@@ -40,7 +41,8 @@ struct Result {
 /// Direct single shooting with N intervals of constant joint acceleration (free path: q_ddot in
 /// R^2; fixed path: s_ddot) and duration T: q_{k+1} = q_k + h q_dot_k + h^2 w_k / 2,
 /// q_dot_{k+1} = q_dot_k + h w_k, h = T / N. Minimize T subject to rest at both ends, the goal,
-/// velocity at the nodes, torque and acceleration at both ends of every interval, and on a free
+/// velocity at the nodes, torque (and with friction the drive torque, as
+/// trajectory::drive_torque) and acceleration at both ends of every interval, and on a free
 /// path the interference constraints at the nodes; gradients by the chain rule through the
 /// integration with local central differences. SLSQP (NLopt) from the initial guess: a duration
 /// and the velocities (q_dot on a free path, s_dot on a fixed one) at N + 1 equally spaced
