@@ -169,6 +169,10 @@ fivebar_add_test(test_cli_plan_offline
   SOURCES integration/cli/test_cli_plan_offline.cpp
   LIBS nlohmann_json::nlohmann_json)
 
+fivebar_add_test(test_cli_bench_jerk
+  USES_CLI
+  SOURCES integration/cli/test_cli_bench_jerk.cpp)
+
 fivebar_add_test(test_execution
   SOURCES unit/control/control_support.cpp unit/execution/test_realtime.cpp
           unit/execution/test_executor.cpp unit/execution/test_execution_loop.cpp
