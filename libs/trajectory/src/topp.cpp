@@ -526,7 +526,6 @@ ToppResult optimal_profile(const JointPath& path, const dynamics::DynamicModel& 
       local.velocity *= std::sqrt(derate[i]);
       local.acceleration *= derate[i];
       local.torque *= derate[i];
-      local.jerk *= derate[i] * std::sqrt(derate[i]);
     }
     // Each joint's |q'_j| sqrt(x) <= its velocity limit.
     station.max_x = kInfinity;

@@ -18,10 +18,9 @@ using fivebar::test::run_command;
 TEST(CliBenchJerk, EachMoveSaysWhatTheRampsFromAndToRestCostAndWhatIsBeyondThem) {
   const std::filesystem::path out =
       std::filesystem::temp_directory_path() / ("fivebar_bench_jerk_" + std::to_string(::getpid()));
-  const auto result =
-      run_command(std::string(FIVEBAR_CLI) + " bench jerk --moves 6 --out " + out.string() +
-                      " --deploy " + FIVEBAR_SOURCE_DIR + "/deploy",
-                  120);
+  const auto result = run_command(std::string(FIVEBAR_CLI) + " bench jerk --moves 6 --out " +
+                                      out.string() + " --deploy " + FIVEBAR_SOURCE_DIR + "/deploy",
+                                  120);
   ASSERT_EQ(result.exit_code, 0) << result.err;
   std::ifstream file(out / "jerk.md");
   std::stringstream text;

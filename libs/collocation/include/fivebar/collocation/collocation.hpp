@@ -29,11 +29,10 @@ struct Problem {
 struct Result {
   bool converged = false;  ///< SLSQP stopped on a tolerance, limits within 1e-6, goal within 1e-4
   std::string message;
-  double duration = 0.0;   ///< T [s]
-  double violation = 0.0;  ///< largest normalized excess over a limit at the nodes [-]
-  double residual = 0.0;   ///< largest miss of the goal: position [rad], velocity / limit [-]
-  double torque_between =
-      0.0;  ///< largest drive torque / limit between the nodes, sampled densely [-]
+  double duration = 0.0;        ///< T [s]
+  double violation = 0.0;       ///< largest normalized excess over a limit at the nodes [-]
+  double residual = 0.0;        ///< largest miss of the goal: position [rad], velocity / limit [-]
+  double torque_between = 0.0;  ///< largest drive torque / limit between the nodes (dense) [-]
   int evaluations = 0;
   std::vector<Eigen::VectorXd> velocities;  ///< q_dot (free) or s_dot (fixed path) at the nodes
 };
