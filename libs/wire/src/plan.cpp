@@ -71,6 +71,34 @@ std::optional<Value> from_wire(const std::array<std::pair<Wire, Value>, N>& tabl
   return std::nullopt;
 }
 
+/// The name (to_string) of the library's value of the enum field `field` in `table`, "unknown"
+/// when the table has none.
+template <class Wire, class Value, std::size_t N>
+std::string_view name_in(const std::array<std::pair<Wire, Value>, N>& table, const Wire& field) {
+  const std::optional<Value> value = from_wire(table, field);
+  return value ? to_string(*value) : std::string_view("unknown");
+}
+
+/// The wire value of the library's value named `name` in `table`, nullopt when none is.
+template <class Wire, class Value, std::size_t N>
+std::optional<Wire> wire_named(const std::array<std::pair<Wire, Value>, N>& table,
+                               std::string_view name) {
+  for (const auto& [wire, value] : table) {
+    if (to_string(value) == name) return wire;
+  }
+  return std::nullopt;
+}
+
+/// The wire value of the library's `value` in `table`, `otherwise` when the table has none.
+template <class Wire, class Value, std::size_t N>
+Wire to_wire(const std::array<std::pair<Wire, Value>, N>& table, const Value& value,
+             Wire otherwise) {
+  for (const auto& [wire, entry] : table) {
+    if (entry == value) return wire;
+  }
+  return otherwise;
+}
+
 std::string number(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.6g", value);
@@ -125,65 +153,39 @@ fivebar_PlanStatus status_to_wire(trajectory::PlanStatus status) noexcept {
 }
 
 std::string_view method_name(fivebar_PlanMethod method) noexcept {
-  if (method == fivebar_METHOD_AUTO) return "auto";
-  for (const auto& [wire, value] : kMethods) {
-    if (wire == method) return trajectory::to_string(value);
-  }
-  return "unknown";
+  if (number_of(method) == fivebar_METHOD_AUTO) return "auto";
+  return name_in(kMethods, method);
 }
 
 fivebar_PlanMethod method_to_wire(std::optional<trajectory::Method> method) noexcept {
-  if (!method) return fivebar_METHOD_AUTO;
-  for (const auto& [wire, value] : kMethods) {
-    if (value == *method) return wire;
-  }
-  return fivebar_METHOD_AUTO;
+  return method ? to_wire(kMethods, *method, fivebar_METHOD_AUTO) : fivebar_METHOD_AUTO;
 }
 
 std::optional<fivebar_PlanMethod> parse_method_name(std::string_view name) noexcept {
   if (name == "auto") return fivebar_METHOD_AUTO;
-  for (const auto& [wire, value] : kMethods) {
-    if (trajectory::to_string(value) == name) return wire;
-  }
-  return std::nullopt;
+  return wire_named(kMethods, name);
 }
 
 std::string_view mode_name(fivebar_WorkingMode mode) noexcept {
-  if (mode == fivebar_WM_ANY) return "any";
-  for (const auto& [wire, value] : kModes) {
-    if (wire == mode) return model::to_string(value);
-  }
-  return "unknown";
+  if (number_of(mode) == fivebar_WM_ANY) return "any";
+  return name_in(kModes, mode);
 }
 
 fivebar_WorkingMode mode_to_wire(std::optional<model::WorkingMode> mode) noexcept {
-  if (!mode) return fivebar_WM_ANY;
-  for (const auto& [wire, value] : kModes) {
-    if (value == *mode) return wire;
-  }
-  return fivebar_WM_ANY;
+  return mode ? to_wire(kModes, *mode, fivebar_WM_ANY) : fivebar_WM_ANY;
 }
 
 std::optional<fivebar_WorkingMode> parse_mode_name(std::string_view name) noexcept {
   if (name == "any") return fivebar_WM_ANY;
-  for (const auto& [wire, value] : kModes) {
-    if (model::to_string(value) == name) return wire;
-  }
-  return std::nullopt;
+  return wire_named(kModes, name);
 }
 
 std::string_view search_name(fivebar_PlanSearch search) noexcept {
-  for (const auto& [wire, value] : kSearches) {
-    if (wire == search) return trajectory::to_string(value);
-  }
-  return "unknown";
+  return name_in(kSearches, search);
 }
 
 std::optional<fivebar_PlanSearch> parse_search_name(std::string_view name) noexcept {
-  for (const auto& [wire, value] : kSearches) {
-    if (trajectory::to_string(value) == name) return wire;
-  }
-  return std::nullopt;
+  return wire_named(kSearches, name);
 }
 
 fivebar_MotionLimits limits_to_wire(const trajectory::LimitOverrides& overrides) noexcept {
