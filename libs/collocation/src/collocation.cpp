@@ -147,7 +147,7 @@ class Shooting {
       rows[0] = value / limit - 1.0;
       rows[1] = -value / limit - 1.0;
     };
-    const Joints friction = p_.model->friction().torque(qd);
+    const Joints friction = friction_ ? p_.model->friction().torque(qd) : Joints::Zero();
     for (int j = 0; j < 2; ++j) {
       const double torque = tau.ok() ? tau.value[j] : 10.0 * p_.limits.max_torque;
       bound(torque, p_.limits.max_torque, out + 2 * j);
